@@ -1,0 +1,3 @@
+"""Example ``dosbench check`` specs (package data)."""
+
+__all__: list[str] = []

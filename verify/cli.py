@@ -1,0 +1,115 @@
+"""The ``dosbench`` command line.
+
+Layer: top of ``verify``.  Each subcommand lives in its own module under
+:mod:`verify.commands` (or elsewhere) and is imported only when it is run, so
+``dosbench decide`` never pays for python-control or matplotlib.
+
+A command module defines ``add_arguments(parser)`` and ``run(args) -> int``.
+
+Exit codes (all commands): 0 = holds / observable, 1 = does not hold / not
+observable, 2 = bad input (one line on stderr, no traceback), 3 = budget exhausted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from typing import Sequence
+
+from verify.errors import DosbenchError
+
+__all__ = ["main", "COMMANDS", "build_parser"]
+
+# name -> (module, one-line help).  Keep the order: it is the order of --help.
+COMMANDS: dict[str, tuple[str, str]] = {
+    "systems": ("verify.commands.systems", "list the embedded example systems"),
+    "obsv": ("verify.commands.obsv",
+             "exact rank of the generalized observability matrix O({s_m}) (eq:Obs_matrix_DoS)"),
+}
+
+_DESCRIPTION = """\
+dosbench: exact verification bench for networked control under DoS attacks and
+output quantization (Wakaiki, Cetinkaya, Ishii). SYSTEM arguments accept a path
+to a .toml/.json system file or the name of an embedded system (see
+'dosbench systems').
+
+exit codes: 0 holds/observable, 1 does not hold/not observable, 2 bad input,
+3 budget exhausted."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one line on stderr and exit code 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        raise SystemExit(2)
+
+
+def _version() -> str:
+    try:
+        from importlib.metadata import version
+
+        return version("dosbench")
+    except Exception:  # not installed (running from a checkout)
+        from verify import __version__
+
+        return __version__
+
+
+def _selected(argv: Sequence[str]) -> str | None:
+    for arg in argv:
+        if arg in COMMANDS:
+            return arg
+        if not arg.startswith("-"):
+            return None
+    return None
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The full parser; only ``command``'s module is imported to add its arguments."""
+    parser = _Parser(prog="dosbench", description=_DESCRIPTION,
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"dosbench {_version()}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name, (module_name, help_text) in COMMANDS.items():
+        if name == command:
+            module = importlib.import_module(module_name)
+            description = (module.__doc__ or help_text).strip()
+            p = sub.add_parser(name, help=help_text, description=description,
+                               formatter_class=argparse.RawDescriptionHelpFormatter)
+            module.add_arguments(p)
+            p.set_defaults(_run=module.run)
+        else:
+            sub.add_parser(name, help=help_text)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``dosbench`` console script; returns the exit code."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(_selected(argv))
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return 2
+    try:
+        return int(args._run(args))
+    except DosbenchError as exc:
+        message = str(exc).replace("\n", " ")
+        sys.stderr.write(f"dosbench {args.command}: error: {message}\n")
+        stats = getattr(exc, "stats", None)
+        if stats and getattr(args, "json", False):
+            import json
+
+            sys.stdout.write(json.dumps({"error": message, "budget_exhausted": True, **stats}) + "\n")
+        return exc.exit_code
+    except KeyboardInterrupt:
+        sys.stderr.write(f"dosbench {args.command}: interrupted\n")
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())
