@@ -148,7 +148,7 @@ def parse_rational(value: Any, where: Location | str | None = None) -> Fraction:
     if isinstance(value, float):
         if not math.isfinite(value):
             raise _fail(where, f"expected a finite number, got {value!r}")
-        return Fraction(repr(value))
+        return Fraction(repr(float(value)))  # float(): numpy.float64 reprs as np.float64(...)
     if isinstance(value, Decimal):
         if not value.is_finite():
             raise _fail(where, f"expected a finite number, got {value!r}")

@@ -51,7 +51,7 @@ def parse_nonnegative_int(text: str | int, name: str, maximum: int = MAX_REASONA
             raise InputError(f"{name} must be a non-negative integer, got {text!r}")
         value = int(s)
     if value < 0:
-        raise InputError(f"{name} must be >= 0, got {value}")
+        raise InputError(f"{name} must be a non-negative integer, got {value}")
     if value > maximum:
         raise InputError(f"{name} = {value} is absurdly large (at most {maximum})")
     return value
