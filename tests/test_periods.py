@@ -103,3 +103,23 @@ def test_against_oracle(blocks, steps):
     assert eigenvalue_ratio_period(matrix_power(A, L)) == 1
     assert all(L % m == 0 for m in ratio_orders(A))
     assert L == math.lcm(1, *ratio_orders(A))
+
+
+@given(st.lists(st.lists(st.integers(-4, 4), min_size=4, max_size=4), min_size=4, max_size=4),
+       st.lists(st.sampled_from([[[1]], [[-1]], [[2]], ROT90, CYCLE3, [[0, 2], [-2, -2]]]), max_size=2))
+def test_factor_pair_series_agrees_with_whole_kronecker(rows, blocks):
+    """ratio_orders (factor pairs, power series) == ratio_orders_naive (one Kronecker charpoly)."""
+    from verify.periods import ratio_orders_naive
+
+    A = exact_matrix(block_diag(rows, *blocks))
+    assert ratio_orders(A) == ratio_orders_naive(A)
+
+
+def test_series_ratio_polynomial_matches_kronecker():
+    from verify.periods import _ratio_poly_series, companion_matrix, _kron, _primitive
+
+    g = flint.fmpz_poly([-28, -123, 43, 2, 1])
+    h = flint.fmpz_poly([3, 0, 1])
+    for a, b in [(g, g), (g, h), (h, g), (h, h)]:
+        K = _kron(companion_matrix(a), companion_matrix(b).inv())
+        assert _ratio_poly_series(a, b) == _primitive(K.charpoly())
