@@ -26,6 +26,18 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "systems": ("verify.commands.systems", "list the embedded example systems"),
     "obsv": ("verify.commands.obsv",
              "exact rank of the generalized observability matrix O({s_m}) (eq:Obs_matrix_DoS)"),
+    "decide": ("verify.commands.decide",
+               "exact verdict under at most varpi consecutive losses, with a certificate (assump:consecutiveDOS)"),
+    "certify": ("verify.commands.certify",
+                "re-check a 'dosbench decide --json' document independently of the search"),
+    "structure": ("verify.commands.structure",
+                  "eigenvalue root-of-unity classes, assump:diagonal, thm:prime / lem:one_cycle bounds"),
+    "vandermonde": ("verify.commands.vandermonde",
+                    "exact rank of a generalized Vandermonde matrix at roots of unity (thm:evans)"),
+    "thresholds": ("verify.commands.thresholds",
+                   "sufficient conditions on N, DoS duration/frequency (thm:state_conv, coro:simle_case, ...)"),
+    "reproduce": ("verify.commands.reproduce",
+                  "rerun the paper's Section V example: table, figures, report.html/json"),
 }
 
 _DESCRIPTION = """\

@@ -1,0 +1,108 @@
+"""Eigenvalue root-of-unity structure of a plant: assump:diagonal, assump:single_output, thm:prime bounds.
+
+Prints the classes of eigenvalues whose ratios are roots of unity (size n_j, exponent
+zeta_j, residues a_{j,l} relative to lambda_j, the minimal polynomial of lambda_j and an
+enclosure), the eigenvalue-ratio period L, whether assump:diagonal and
+assump:single_output hold (with the reason when not), and the DoS-duration bounds of
+thm:prime (nu_d < 1/zeta) and, for a single class, of lem:one_cycle
+(nu_d < (zeta_1 - n_1 + 1)/zeta_1).  The time bound of thm:prime involves a constant
+Z(A,C) that the paper does not give; it is reported as unknown.  With --duration PI,NU
+the lem:one_cycle time (ell_e + 1) * zeta_1 is computed exactly.
+
+Exit 0 when assump:diagonal holds, 1 when it does not, 2 on bad input.
+
+JSON keys: system, n, period, diagonalizable, classes (each: size, zeta, residues,
+lambda_minpoly, lambda_minpoly_coeffs, lambda, eigenvalues), assumption_diagonal, reason,
+single_output, observable, zeta, bounds (applies, thm_prime, one_cycle, duration).
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from verify.commands._common import (add_json_argument, add_system_argument, parse_rational_pair,
+                                     print_json)
+from verify.errors import InputError
+from verify.structure import eigenvalue_structure, format_polynomial, one_cycle_time_bound
+from verify.systems import load_system
+
+__all__ = ["add_arguments", "run"]
+
+
+def add_arguments(parser) -> None:
+    add_system_argument(parser)
+    parser.add_argument("--duration", metavar="PI,NU",
+                        help="DoS duration bound (assump:duration) Pi_d,nu_d, e.g. 2,1/10: "
+                             "evaluate the lem:one_cycle time bound")
+    add_json_argument(parser)
+
+
+def _fr(x: Fraction) -> str:
+    return str(x.numerator) if x.denominator == 1 else str(x)
+
+
+def run(args) -> int:
+    duration = None
+    if args.duration is not None:
+        Pi_d, nu_d = parse_rational_pair(args.duration, "argument --duration")
+        if Pi_d < 0 or not 0 <= nu_d <= 1:
+            raise InputError(f"argument --duration: need Pi_d >= 0 and 0 <= nu_d <= 1, got {args.duration!r}")
+        duration = (Pi_d, nu_d)
+    system = load_system(args.system)
+    s = eigenvalue_structure(system.A, system.C)
+    b = s.bounds
+    dur_json = None
+    if duration is not None:
+        Pi_d, nu_d = duration
+        dur_json = {"Pi_d": _fr(Pi_d), "nu_d": _fr(nu_d),
+                    "thm_prime_condition": None if b.thm_prime_nu_d is None else nu_d < b.thm_prime_nu_d,
+                    "one_cycle": None}
+        if b.one_cycle_nu_d is not None:
+            c = s.classes[0]
+            res = one_cycle_time_bound(c.zeta, c.size, Pi_d, nu_d)
+            dur_json["one_cycle"] = None if res is None else {"ell_e": res[0], "time": res[1]}
+    if args.json:
+        data = {"system": system.name, **s.to_json()}
+        data["bounds"]["duration"] = dur_json
+        print_json(data)
+        return 0 if s.assumption_diagonal else 1
+
+    flags = ["diagonalizable" if s.diagonalizable else "NOT diagonalizable",
+             {True: "single output", False: f"{system.outputs} outputs", None: ""}[s.single_output],
+             {True: "observable", False: "NOT observable", None: ""}[s.observable]]
+    print(f"{system.name}: n = {s.n}, eigenvalue-ratio period L = {s.period}, "
+          + ", ".join(f for f in flags if f))
+    print(f"classes of nonzero eigenvalues with root-of-unity ratios ({len(s.classes)}):")
+    for i, c in enumerate(s.classes, 1):
+        poly = format_polynomial(c.lambda_minpoly)
+        if len(poly) > 80:
+            poly = f"of degree {len(c.lambda_minpoly) - 1}, {len(poly)} characters: see --json"
+        print(f"  {i}. size {c.size}, zeta {c.zeta}, residues {{{', '.join(map(str, c.residues))}}}, "
+              f"lambda = {c.lambda_enclosure} (minimal polynomial {poly})")
+    if s.assumption_diagonal:
+        print(f"assump:diagonal: holds, zeta = lcm(zeta_j) = {s.zeta}")
+    else:
+        print(f"assump:diagonal: FAILS: {s.reason}")
+    print(f"assump:single_output: {'holds' if s.single_output else 'FAILS'}")
+    if b.thm_prime_nu_d is not None:
+        z = s.zeta
+        missing = [name for name, ok in (("assump:single_output", s.single_output),
+                                         ("assump:observability", s.observable)) if not ok]
+        pre = "" if b.applies else f"(not applicable: {' and '.join(missing)} fail) "
+        print(f"thm:prime: {pre}(C2) holds in finite time if nu_d < {_fr(b.thm_prime_nu_d)}; by time "
+              f"(ell_e + 1)*{z} with ell_e <= (Pi_d + Z(A,C))/(1 - {z}*nu_d), "
+              "Z(A,C) unknown (the paper gives no value)")
+    if b.one_cycle_nu_d is not None:
+        c = s.classes[0]
+        print(f"lem:one_cycle (single block): nu_d < {_fr(b.one_cycle_nu_d)}; ell_e <= Pi_d/"
+              f"({c.zeta - c.size + 1} - {c.zeta}*nu_d); full column rank by (ell_e + 1)*{c.zeta}")
+    if dur_json is not None:
+        line = f"with Pi_d = {dur_json['Pi_d']}, nu_d = {dur_json['nu_d']}:"
+        if dur_json["thm_prime_condition"] is not None:
+            line += f" thm:prime condition {'holds' if dur_json['thm_prime_condition'] else 'fails'};"
+        if b.one_cycle_nu_d is not None:
+            oc = dur_json["one_cycle"]
+            line += (" lem:one_cycle condition fails" if oc is None else
+                     f" lem:one_cycle: ell_e = {oc['ell_e']}, full column rank by k = {oc['time']}")
+        print(line)
+    return 0 if s.assumption_diagonal else 1

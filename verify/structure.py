@@ -1,0 +1,584 @@
+"""Root-of-unity structure of the eigenvalues of a rational ``A``: ``assump:diagonal`` and bounds.
+
+Layer: ``verify`` exact primitives, above :mod:`verify.periods` and
+:mod:`verify.observability` (python-flint only; no numpy, no floats in any verdict).
+
+What is computed, and how it is proved
+--------------------------------------
+*Exact* (flint ``fmpz_poly`` / ``fmpq_mat``):
+
+* the factorization of the characteristic polynomial ``χ_A`` over Q (multiplicities,
+  the eigenvalue 0);
+* diagonalizability: the minimal polynomial of ``A`` is squarefree;
+* the eigenvalue-ratio period ``L`` (:func:`verify.periods.eigenvalue_ratio_period`);
+* the number ``K`` of *classes*: two nonzero eigenvalues ``μ, ν`` are in one class
+  when ``μ/ν`` is a root of unity.  Every such ratio has an order dividing ``L``,
+  so ``μ ~ ν ⇔ μ^L = ν^L`` and ``K`` is the number of distinct values ``μ^L``:
+  the degree of the squarefree part of ``χ(F^L)``, ``F`` the companion matrix of
+  the distinct nonzero eigenvalue polynomial.
+
+*Rigorous enclosures* (flint ``acb``), used only to tell apart finitely many
+candidates whose algebraic relation is already known exactly:
+
+* the roots of every irreducible factor are isolated (``complex_roots``) and the
+  enclosures of all distinct nonzero eigenvalues are checked pairwise disjoint;
+* eigenvalues are grouped by overlapping enclosures of ``μ^L``.  The grouping is
+  accepted only when there are exactly ``K`` groups and enclosures of different
+  groups are disjoint: then each group holds at least one value of ``μ^L``, there are
+  ``K`` values, so each group is exactly one class;
+* inside a class ``ν/μ`` is known to be an ``L``-th root of unity; the unique
+  ``e^{2πi a/L}`` whose enclosure meets that of ``ν/μ`` gives ``a`` (the true value
+  lies in both enclosures, so a unique meeting candidate is the true one).
+
+Precision starts at 64 bits and doubles until every such test is conclusive.
+
+Classes, ``ζ_j``, ``λ_j`` and residues (the canonical choice)
+-------------------------------------------------------------
+For a class ``{μ_1, ..., μ_s}`` its *exponent* ``ζ_j`` is the lcm of the orders of
+the ratios ``μ_k/μ_l`` (1 for a singleton).  ``assump:diagonal`` asks for
+``λ_j ≠ 0``, ``ζ_j`` one or a prime and residues distinct mod ``ζ_j`` with
+class = ``{λ_j e^{2πi a_{j,l}/ζ_j}}``.  If such ``λ_j, ζ'`` exist then all ratios
+are ``ζ'``-th roots of unity, so the exponent divides ``ζ'``: the assumption holds for
+the class exactly when its exponent is 1 or a prime, and then ``ζ_j`` *is* the
+exponent.  ``λ_j`` may be any member (the assumption does not require ``λ_j`` to be an
+eigenvalue, but some member always works); we take
+
+1. the member that makes the sorted residue tuple ``(a_{j,1} < ... < a_{j,n_j})``,
+   ``0 <= a < ζ_j``, lexicographically least (it always starts with 0);
+2. on ties (only when the residues are invariant under a shift, e.g. all of
+   ``Z_ζ`` for prime ``ζ``): the member whose minimal polynomial has the least degree,
+   then the largest real part, then positive imaginary part (conjugate pairs).
+
+So ``λ·P_ζ`` (cyclic permutation times a rational ``λ > 0``) gets ``λ_j = λ``,
+residues ``0..ζ-1``; ``λ·companion(Φ_ζ)`` (eigenvalues ``λω^a``, ``a = 1..ζ-1``,
+``λ`` itself *not* an eigenvalue) gets ``λ_j = λω``, residues ``0..ζ-2``.
+Residues are relative to ``ω = e^{2πi/ζ_j}`` (the embedding in C matters).
+
+The cross-class condition ``(λ_{j1}/λ_{j2})^k ≠ 1`` holds by construction (classes
+are the root-of-unity equivalence classes).  Distinct residues need simple
+eigenvalues, so a repeated eigenvalue violates the assumption even when ``A`` is
+diagonalizable (e.g. ``A = I``).
+
+Examples
+--------
+>>> from verify.matrices import exact_matrix
+>>> from verify.structure import eigenvalue_structure
+>>> P5 = exact_matrix([[0, 1, 0, 0, 0], [0, 0, 1, 0, 0], [0, 0, 0, 1, 0], [0, 0, 0, 0, 1],
+...                    [1, 0, 0, 0, 0]])
+>>> s = eigenvalue_structure(P5, exact_matrix([[1, 0, 0, 0, 0]]))
+>>> s.period, s.assumption_diagonal, s.zeta, [(c.size, c.zeta, c.residues) for c in s.classes]
+(5, True, 5, [(5, 5, (0, 1, 2, 3, 4))])
+>>> s.bounds.thm_prime_nu_d, s.bounds.one_cycle_nu_d
+(Fraction(1, 5), Fraction(1, 5))
+
+References
+----------
+``assump:diagonal``, ``assump:single_output``, ``thm:prime`` and the remark after it,
+``lem:one_cycle``, ``thm:evans`` (appendix).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+import flint
+
+from verify.errors import DimensionError, InputError
+from verify.matrices import matrix_power
+from verify.observability import is_observable
+from verify.periods import (companion_matrix, distinct_nonzero_eigenvalue_polynomial,
+                            eigenvalue_ratio_period)
+
+__all__ = [
+    "EigenvalueClass",
+    "StructureBounds",
+    "Structure",
+    "eigenvalue_structure",
+    "structure_bounds",
+    "one_cycle_time_bound",
+    "format_polynomial",
+    "is_prime_or_one",
+]
+
+_START_PREC = 64
+_MAX_PREC = 1 << 14
+_DISPLAY_DIGITS = 10
+
+
+class _NeedPrecision(Exception):
+    """An enclosure test was inconclusive: retry at a higher precision."""
+
+
+def is_prime_or_one(k: int) -> bool:
+    """``k == 1`` or ``k`` prime.
+
+    >>> [k for k in range(1, 12) if is_prime_or_one(k)]
+    [1, 2, 3, 5, 7, 11]
+    """
+    return k == 1 or (k >= 2 and bool(flint.fmpz(k).is_prime()))
+
+
+def format_polynomial(coeffs: tuple[int, ...] | list[int], var: str = "x") -> str:
+    """``(−2, 0, 1)`` (low to high) as ``'x^2 - 2'``.
+
+    >>> format_polynomial((-2, 0, 1)), format_polynomial((1, 1)), format_polynomial((0, -3))
+    ('x^2 - 2', 'x + 1', '-3*x')
+    """
+    terms = []
+    for i in range(len(coeffs) - 1, -1, -1):
+        c = int(coeffs[i])
+        if c == 0:
+            continue
+        mono = "" if i == 0 else (var if i == 1 else f"{var}^{i}")
+        if mono == "":
+            body = str(abs(c))
+        elif abs(c) == 1:
+            body = mono
+        else:
+            body = f"{abs(c)}*{mono}"
+        terms.append(("-" if c < 0 else "+", body))
+    if not terms:
+        return "0"
+    out = ("-" if terms[0][0] == "-" else "") + terms[0][1]
+    for sign, body in terms[1:]:
+        out += f" {sign} {body}"
+    return out
+
+
+@dataclass(frozen=True)
+class EigenvalueClass:
+    """One class of nonzero eigenvalues whose pairwise ratios are roots of unity.
+
+    Attributes
+    ----------
+    size : int
+        Number of distinct eigenvalues in the class (``n_j`` of ``assump:diagonal``).
+    zeta : int
+        The exponent: lcm of the orders of the ratios (``ζ_j`` when it is 1 or prime).
+    residues : tuple of int
+        Sorted ``a_{j,l}`` in ``[0, zeta)``: the class is ``{λ_j e^{2πi a/ζ_j}}``.
+    lambda_minpoly : tuple of int
+        Minimal polynomial of ``λ_j`` over Q (primitive integer coefficients, low to high).
+    lambda_enclosure : str
+        A rigorous enclosure of ``λ_j`` (display only).
+    eigenvalue_enclosures : tuple of str
+        Enclosures of ``λ_j e^{2πi a/ζ_j}`` in the order of ``residues`` (display only).
+    lambda_value : flint.acb
+        The enclosure of ``λ_j`` itself (not compared, not hashed).
+    """
+
+    size: int
+    zeta: int
+    residues: tuple[int, ...]
+    lambda_minpoly: tuple[int, ...]
+    lambda_enclosure: str
+    eigenvalue_enclosures: tuple[str, ...]
+    lambda_value: Any = field(default=None, compare=False, hash=False, repr=False)
+
+    @property
+    def prime_or_one(self) -> bool:
+        return is_prime_or_one(self.zeta)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"size": self.size, "zeta": self.zeta, "residues": list(self.residues),
+                "lambda_minpoly": format_polynomial(self.lambda_minpoly),
+                "lambda_minpoly_coeffs": list(self.lambda_minpoly),
+                "lambda": self.lambda_enclosure,
+                "eigenvalues": list(self.eigenvalue_enclosures)}
+
+
+@dataclass(frozen=True)
+class StructureBounds:
+    """DoS-duration bounds of ``thm:prime`` and of ``lem:one_cycle`` (exact Fractions).
+
+    Attributes
+    ----------
+    applies : bool
+        ``thm:prime``'s plant hypotheses hold: ``assump:diagonal``, ``assump:single_output``
+        and ``assump:observability`` (observable ``(C, A)``).
+    thm_prime_nu_d : Fraction or None
+        ``1/ζ``: (C2) holds in finite time when ``ν_d < 1/ζ`` (``eq:duration_prime``).
+        The time ``(ℓ_e + 1)ζ`` with ``ℓ_e ≤ (Π_d + Z(A, C))/(1 − ζν_d)``
+        (``eq:ell_cond_prime``) involves a constant ``Z(A, C)`` that the paper does not
+        give (it comes from the Skolem–Mahler–Lech type ``thm:multi_cyclic``); it is
+        not computed here.
+    single_block : bool
+        Only one class (``Λ = Λ_1``): ``lem:one_cycle`` applies.
+    one_cycle_nu_d : Fraction or None
+        ``(ζ_1 − n_1 + 1)/ζ_1`` (``eq:duration_prime_onecycle``).
+    """
+
+    applies: bool
+    thm_prime_nu_d: Fraction | None
+    single_block: bool
+    one_cycle_nu_d: Fraction | None
+    zeta: int | None = None
+    n1: int | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        def fr(x: Fraction | None) -> str | None:
+            return None if x is None else (str(x.numerator) if x.denominator == 1 else str(x))
+
+        return {
+            "applies": self.applies,
+            "thm_prime": None if self.thm_prime_nu_d is None else {
+                "nu_d_below": fr(self.thm_prime_nu_d),
+                "time": "(ell_e + 1) * zeta, ell_e <= (Pi_d + Z(A,C)) / (1 - zeta * nu_d)",
+                "Z_known": False,
+            },
+            "one_cycle": None if self.one_cycle_nu_d is None else {
+                "nu_d_below": fr(self.one_cycle_nu_d),
+                "time": "(ell_e + 1) * zeta_1, ell_e = floor(Pi_d / (zeta_1 - n_1 + 1 - zeta_1 * nu_d))",
+            },
+        }
+
+
+@dataclass(frozen=True)
+class Structure:
+    """Eigenvalue structure of ``A`` (and ``C``) against ``assump:diagonal`` / ``assump:single_output``.
+
+    Attributes
+    ----------
+    n : int
+    period : int
+        ``L`` of :func:`verify.periods.eigenvalue_ratio_period`.
+    diagonalizable : bool
+        Exact: the minimal polynomial is squarefree.
+    has_zero_eigenvalue, simple : bool
+        ``0`` is an eigenvalue; all eigenvalues have multiplicity 1.
+    classes : tuple of EigenvalueClass
+        Ordered by decreasing ``|λ_j|``, then real, then imaginary part (display order).
+    assumption_diagonal : bool
+    reasons : tuple of str
+        Why ``assump:diagonal`` fails (empty when it holds).
+    single_output : bool or None
+        ``C`` has one row (``None`` when no ``C`` was given).
+    observable : bool or None
+        ``(C, A)`` observable (``assump:observability``).
+    zeta : int
+        lcm of the class exponents (equals ``period``); the paper's ``ζ`` when the
+        assumption holds.
+    bounds : StructureBounds
+    """
+
+    n: int
+    period: int
+    diagonalizable: bool
+    has_zero_eigenvalue: bool
+    simple: bool
+    classes: tuple[EigenvalueClass, ...]
+    assumption_diagonal: bool
+    reasons: tuple[str, ...]
+    single_output: bool | None
+    observable: bool | None
+    zeta: int
+    bounds: StructureBounds = field(repr=False)
+
+    @property
+    def reason(self) -> str | None:
+        return "; ".join(self.reasons) if self.reasons else None
+
+    def to_json(self) -> dict[str, Any]:
+        return {"n": self.n, "period": self.period, "diagonalizable": self.diagonalizable,
+                "classes": [c.to_json() for c in self.classes],
+                "assumption_diagonal": self.assumption_diagonal, "reason": self.reason,
+                "single_output": self.single_output, "observable": self.observable,
+                "zeta": self.zeta, "bounds": self.bounds.to_json()}
+
+
+def _int_coeffs(p: flint.fmpz_poly) -> tuple[int, ...]:
+    return tuple(int(c) for c in p.coeffs())
+
+
+def _primitive_charpoly(A: flint.fmpq_mat) -> flint.fmpz_poly:
+    return _primitive(A.charpoly())
+
+
+def _primitive(chi: flint.fmpq_poly) -> flint.fmpz_poly:
+    """Integer multiple of ``chi`` with coprime coefficients and positive leading coefficient."""
+    den = 1
+    for c in chi.coeffs():
+        den = den * int(c.q) // math.gcd(den, int(c.q))
+    ints = [int(c.p) * (den // int(c.q)) for c in chi.coeffs()]
+    g = 0
+    for c in ints:
+        g = math.gcd(g, c)
+    g = g or 1
+    if ints and ints[-1] < 0:
+        g = -g
+    return flint.fmpz_poly([c // g for c in ints])
+
+
+def _is_squarefree(p: flint.fmpq_poly) -> bool:
+    return p.gcd(p.derivative()).degree() == 0
+
+
+def _count_classes(A: flint.fmpq_mat, L: int) -> int:
+    """Exact number of distinct values ``μ^L`` over the distinct nonzero eigenvalues ``μ``."""
+    f = distinct_nonzero_eigenvalue_polynomial(A)
+    if f.degree() < 1:
+        return 0
+    chi = _primitive_charpoly(matrix_power(companion_matrix(f), L))
+    return chi.degree() - chi.gcd(chi.derivative()).degree()
+
+
+def _uf_find(parent: list[int], i: int) -> int:
+    while parent[i] != i:
+        parent[i] = parent[parent[i]]
+        i = parent[i]
+    return i
+
+
+def _analyse(factors: list[tuple[flint.fmpz_poly, int]], L: int,
+             K: int) -> list[tuple[tuple[float, float, float], EigenvalueClass]]:
+    """The classes, at the current ``flint.ctx.prec``; raises :class:`_NeedPrecision`."""
+    roots: list[flint.acb] = []
+    owner: list[int] = []
+    for idx, (p, _) in enumerate(factors):
+        for z, _mult in p.complex_roots():
+            roots.append(z)
+            owner.append(idx)
+    r = len(roots)
+    for i in range(r):
+        for j in range(i + 1, r):
+            if roots[i].overlaps(roots[j]):
+                raise _NeedPrecision
+    powers = [z ** L for z in roots]
+    parent = list(range(r))
+    for i in range(r):
+        for j in range(i + 1, r):
+            if powers[i].overlaps(powers[j]):
+                parent[_uf_find(parent, i)] = _uf_find(parent, j)
+    groups: dict[int, list[int]] = {}
+    for i in range(r):
+        groups.setdefault(_uf_find(parent, i), []).append(i)
+    if len(groups) != K:
+        raise _NeedPrecision
+    unity = [flint.acb(flint.arb(2 * a) / L).exp_pi_i() for a in range(L)]
+
+    def unity_index(z: flint.acb) -> int:
+        hits = [a for a in range(L) if z.overlaps(unity[a])]
+        if len(hits) != 1:
+            raise _NeedPrecision
+        return hits[0]
+
+    def conjugate_index(i: int) -> int:
+        zc = roots[i].conjugate()
+        hits = [j for j in range(r) if zc.overlaps(roots[j])]
+        if len(hits) != 1:
+            raise _NeedPrecision
+        return hits[0]
+
+    classes = []
+    for members in groups.values():
+        ref = members[0]
+        exps = {i: unity_index(roots[i] / roots[ref]) for i in members}
+        zeta = 1
+        for a in exps.values():
+            order = L // math.gcd(a, L)
+            zeta = zeta * order // math.gcd(zeta, order)
+        res = {i: (a * zeta) // L for i, a in exps.items()}
+        best: list[tuple[tuple[int, ...], int]] = []
+        for t in members:
+            tup = tuple(sorted((res[i] - res[t]) % zeta for i in members))
+            best.append((tup, t))
+        least = min(tup for tup, _ in best)
+        tied = [t for tup, t in best if tup == least]
+        deg = min(factors[owner[t]][0].degree() for t in tied)
+        tied = [t for t in tied if factors[owner[t]][0].degree() == deg]
+
+        def better(u: int, v: int) -> int:
+            ru, rv = roots[u].real, roots[v].real
+            if ru > rv:
+                return u
+            if rv > ru:
+                return v
+            if conjugate_index(u) == v:  # same modulus, equal real parts: a conjugate pair
+                if roots[u].imag > 0:
+                    return u
+                if roots[v].imag > 0:
+                    return v
+            raise _NeedPrecision
+
+        lam = tied[0]
+        for t in tied[1:]:
+            lam = better(lam, t)
+        ordered = sorted(members, key=lambda i: (res[i] - res[lam]) % zeta)
+        cls = EigenvalueClass(
+            size=len(members), zeta=zeta, residues=least,
+            lambda_minpoly=_int_coeffs(factors[owner[lam]][0]),
+            lambda_enclosure=roots[lam].str(_DISPLAY_DIGITS),
+            eigenvalue_enclosures=tuple(roots[i].str(_DISPLAY_DIGITS) for i in ordered),
+            lambda_value=roots[lam])
+        # Display order only (midpoints): never used for a verdict.
+        key = (-float(abs(roots[lam]).mid()), -float(roots[lam].real.mid()),
+               -float(roots[lam].imag.mid()))
+        classes.append((key, cls))
+    return classes
+
+
+def _eigenvalue_classes(factors: list[tuple[flint.fmpz_poly, int]], L: int, K: int) -> list[EigenvalueClass]:
+    prec = _START_PREC
+    saved = flint.ctx.prec
+    try:
+        while True:
+            flint.ctx.prec = prec
+            try:
+                keyed = _analyse(factors, L, K)
+                break
+            except _NeedPrecision:
+                if prec >= _MAX_PREC:  # pragma: no cover (would need astronomically close roots)
+                    raise InputError("eigenvalue enclosures could not be separated within "
+                                     f"{_MAX_PREC} bits of precision")
+                prec *= 2
+    finally:
+        flint.ctx.prec = saved
+    keyed.sort(key=lambda kc: kc[0])
+    return [c for _, c in keyed]
+
+
+def structure_bounds(classes: tuple[EigenvalueClass, ...] | list[EigenvalueClass], *,
+                     assumption_diagonal: bool, single_output: bool | None,
+                     observable: bool | None) -> StructureBounds:
+    """The DoS-duration bounds of ``thm:prime`` and ``lem:one_cycle`` for a structure.
+
+    Examples
+    --------
+    >>> c = EigenvalueClass(size=2, zeta=3, residues=(0, 1), lambda_minpoly=(-4, 2, 1),
+    ...                     lambda_enclosure="", eigenvalue_enclosures=())
+    >>> b = structure_bounds([c], assumption_diagonal=True, single_output=True, observable=True)
+    >>> b.thm_prime_nu_d, b.one_cycle_nu_d
+    (Fraction(1, 3), Fraction(2, 3))
+
+    References
+    ----------
+    ``thm:prime`` (``eq:duration_prime``, ``eq:ell_cond_prime``) and the remark after it;
+    ``lem:one_cycle`` (``eq:duration_prime_onecycle``, ``eq:ell_cond_prime_onecycle``).
+    """
+    applies = bool(assumption_diagonal and single_output and observable)
+    if not assumption_diagonal:
+        return StructureBounds(applies=False, thm_prime_nu_d=None, single_block=len(classes) == 1,
+                               one_cycle_nu_d=None)
+    zeta = 1
+    for c in classes:
+        zeta = zeta * c.zeta // math.gcd(zeta, c.zeta)
+    single = len(classes) == 1
+    one = None
+    n1 = None
+    if single:
+        z1, n1 = classes[0].zeta, classes[0].size
+        one = Fraction(z1 - n1 + 1, z1)
+    return StructureBounds(applies=applies, thm_prime_nu_d=Fraction(1, zeta), single_block=single,
+                           one_cycle_nu_d=one, zeta=zeta, n1=n1)
+
+
+def one_cycle_time_bound(zeta1: int, n1: int, Pi_d: Fraction | int | str,
+                         nu_d: Fraction | int | str) -> tuple[int, int] | None:
+    """``(ℓ_e, (ℓ_e + 1)ζ_1)`` of ``lem:one_cycle``, or ``None`` when ``ν_d`` is not below the bound.
+
+    ``ℓ_e`` is the largest integer with ``ℓ_e ≤ Π_d/(ζ_1 − n_1 + 1 − ζ_1ν_d)``
+    (``eq:ell_cond_prime_onecycle``); ``O({s_m})`` is full column rank by time
+    ``(ℓ_e + 1)ζ_1`` under ``Φ_d(k) ≤ Π_d + ν_d k``.
+
+    Examples
+    --------
+    >>> one_cycle_time_bound(5, 5, 2, Fraction(1, 10))      # circulant5, Π_d = 2, ν_d = 1/10
+    (4, 25)
+    >>> one_cycle_time_bound(5, 5, 2, Fraction(1, 5)) is None
+    True
+
+    References
+    ----------
+    ``lem:one_cycle``; the remark after ``thm:prime``.
+    """
+    Pi_d, nu_d = Fraction(Pi_d), Fraction(nu_d)
+    if zeta1 < 1 or n1 < 1 or n1 > zeta1:
+        raise InputError(f"lem:one_cycle needs 1 <= n_1 <= zeta_1, got n_1 = {n1}, zeta_1 = {zeta1}")
+    if Pi_d < 0 or not 0 <= nu_d <= 1:
+        raise InputError(f"assump:duration needs Pi_d >= 0 and nu_d in [0, 1], got {Pi_d}, {nu_d}")
+    slack = zeta1 - n1 + 1 - zeta1 * nu_d
+    if slack <= 0:
+        return None
+    ell = math.floor(Pi_d / slack)
+    return ell, (ell + 1) * zeta1
+
+
+def eigenvalue_structure(A: flint.fmpq_mat, C: flint.fmpq_mat | None = None) -> Structure:
+    """Eigenvalue classes of ``A``, ``assump:diagonal``, ``assump:single_output`` and the bounds.
+
+    Parameters
+    ----------
+    A : flint.fmpq_mat
+        Square rational matrix (the discrete-time plant matrix).
+    C : flint.fmpq_mat, optional
+        Output matrix; needed for ``single_output`` / ``observable`` and ``bounds.applies``.
+
+    Returns
+    -------
+    Structure
+
+    Examples
+    --------
+    >>> from verify.matrices import exact_matrix
+    >>> s = eigenvalue_structure(exact_matrix([[0, 2], [-2, -2]]), exact_matrix([[1, 0]]))
+    >>> [(c.size, c.zeta, c.residues, format_polynomial(c.lambda_minpoly)) for c in s.classes]
+    [(2, 3, (0, 1), 'x^2 + 2*x + 4')]
+    >>> s.assumption_diagonal, s.bounds.one_cycle_nu_d
+    (True, Fraction(2, 3))
+    >>> eigenvalue_structure(exact_matrix([[2, 1], [0, 2]])).reason
+    'A is not diagonalizable (its minimal polynomial x^2 - 4*x + 4 is not squarefree)'
+
+    References
+    ----------
+    ``assump:diagonal``, ``assump:single_output``, ``thm:prime``, ``lem:one_cycle``.
+    """
+    if A.nrows() != A.ncols():
+        raise DimensionError(f"A must be square, got {A.nrows()}x{A.ncols()}")
+    if C is not None and C.ncols() != A.nrows():
+        raise DimensionError(f"C must have {A.nrows()} columns, got {C.ncols()}")
+    n = A.nrows()
+    chi = _primitive_charpoly(A)
+    _, all_factors = chi.factor()
+    all_factors = sorted(all_factors, key=lambda pe: (pe[0].degree(), _int_coeffs(pe[0])))
+    x = flint.fmpz_poly([0, 1])
+    has_zero = any(p == x for p, _ in all_factors)
+    factors = [(p, e) for p, e in all_factors if p != x]
+    minpoly = A.minpoly()
+    diagonalizable = _is_squarefree(minpoly)
+    simple = all(e == 1 for _, e in all_factors)
+    L = eigenvalue_ratio_period(A)
+    K = _count_classes(A, L)
+    classes = tuple(_eigenvalue_classes(factors, L, K)) if factors else ()
+
+    reasons = []
+    if has_zero:
+        reasons.append("A has the eigenvalue 0 (assump:diagonal needs nonzero eigenvalues)")
+    if not diagonalizable:
+        mp = _primitive(minpoly)
+        reasons.append(f"A is not diagonalizable (its minimal polynomial {format_polynomial(_int_coeffs(mp))}"
+                       " is not squarefree)")
+    for p, e in all_factors:
+        if e > 1 and diagonalizable:
+            reasons.append(f"the eigenvalues with minimal polynomial {format_polynomial(_int_coeffs(p))} "
+                           f"have multiplicity {e} (assump:diagonal needs distinct residues, "
+                           "hence simple eigenvalues)")
+    for c in classes:
+        if not c.prime_or_one:
+            reasons.append(f"the class of lambda = {c.lambda_enclosure} (minimal polynomial "
+                           f"{format_polynomial(c.lambda_minpoly)}) has eigenvalue ratios of order "
+                           f"{c.zeta}, which is neither 1 nor a prime")
+    holds = not reasons
+    single_output = None if C is None else C.nrows() == 1
+    observable = None if C is None else is_observable(A, C)
+    zeta = 1
+    for c in classes:
+        zeta = zeta * c.zeta // math.gcd(zeta, c.zeta)
+    bounds = structure_bounds(classes, assumption_diagonal=holds, single_output=single_output,
+                              observable=observable)
+    return Structure(n=n, period=L, diagonalizable=diagonalizable, has_zero_eigenvalue=has_zero,
+                     simple=simple, classes=classes, assumption_diagonal=holds,
+                     reasons=tuple(reasons), single_output=single_output, observable=observable,
+                     zeta=zeta, bounds=bounds)
