@@ -1,0 +1,288 @@
+"""Tests of model.conditions: constants and sufficient conditions of Sections III and IV.
+
+A second plant where every norm is computed by hand, naive oracles for the sups
+of eq:normcond_all and for the least N, and a brute-force check of the
+zooming-out time bounds over all DoS patterns.
+"""
+
+import itertools
+import json
+import math
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from hypothesis import given, strategies as st
+
+from verify.cli import main
+from verify.errors import BudgetExhausted, DesignError, InputError
+from model.conditions import (SCHEMES, check_dos_bounds, duration_condition,
+                              frequency_duration_condition, norm_sup, scheme_constants)
+from model.transforms import inf_norm, user_transform
+
+# Hand plant: A = diag(2, 3), C = I, B = I, K = diag(3/2, 5/2) (A - BK = I/2),
+# L = A - X with X = [[1/2, 0], [1, 1/4]].  With R = I:
+#   X^l / 2^-l = [[1, 0], [4 (1 - 2^-l), 2^-l]]            -> M0 = sup (4 - 3 2^-l) = 4 (approached)
+#   X^l L / 2^-l = [[3/2, 0], [6 - 7 2^-l, (11/4) 2^-l]]   -> M = sup (6 - (17/4) 2^-l) = 6 (approached)
+#   theta_a = ||A|| = 3, ||CR^-1|| = 1, rho = varrho(X) = 1/2.
+HAND = dict(A=[[2.0, 0.0], [0.0, 3.0]], B=np.eye(2), C=np.eye(2),
+            K=[[1.5, 0.0], [0.0, 2.5]], L=[[1.5, 0.0], [-1.0, 2.75]])
+
+
+def test_hand_plant_general_scheme():
+    c = scheme_constants("estimate-general", R=user_transform(np.eye(2)), **HAND)
+    assert c.attack_rate == pytest.approx(3.0)
+    assert c.rho == pytest.approx(0.5)
+    assert c.M0.value == pytest.approx(4.0, rel=1e-10) and c.M0.approached
+    assert c.M.value == pytest.approx(6.0, rel=1e-10) and c.M.approached
+    assert c.norms["CR_inv"] == pytest.approx(1.0)
+    assert c.N_lower_bound == pytest.approx(12.0)       # M ||CR^-1|| / (1 - rho) = 6 / (1/2)
+    N = 24                                              # theta = 3/4, theta_0 = 9/4
+    a, t0, t = c.rates(N)
+    assert (t0, t) == (pytest.approx(2.25), pytest.approx(0.75))
+    intercept, slope = c.dos_line(N)
+    assert intercept == pytest.approx(math.log(4 / 3) / math.log(4))
+    assert slope == pytest.approx(-math.log(3) / math.log(4))
+    li, ls = c.limit_line()
+    assert li == pytest.approx(math.log(2) / math.log(6))
+    assert ls == pytest.approx(-math.log(4) / math.log(6))
+    assert c.dos_line(11) is None                       # N must exceed 12
+
+
+def test_hand_plant_contractive_scheme():
+    # eig-ALC of X: eigenvalues 1/2, 1/4, so ||R X R^-1|| = 1/2.  Check against the definitions.
+    c = scheme_constants("estimate-contractive", **HAND)
+    R, Ri = c.transform.R, c.transform.R_inv
+    A, L, C = (np.asarray(HAND[k]) for k in "ALC")
+    assert c.base == pytest.approx(0.5)
+    assert c.attack_rate == pytest.approx(inf_norm(R @ A @ Ri))
+    assert c.coupling == pytest.approx(inf_norm(R @ L) * inf_norm(C @ Ri))
+    N = 100
+    v = 0.5 + c.coupling / N
+    assert c.dos_line(N) == (pytest.approx(math.log(1 / v) / math.log(c.attack_rate / v)), 0.0)
+
+
+def test_scalar_plant_every_number_by_hand():
+    # x+ = 2x + u, y = x, K = L = 3/2: A - LC = A - BK = 1/2, R = 1.
+    kw = dict(A=[[2.0]], B=[[1.0]], C=[[1.0]], K=[[1.5]], L=[[1.5]])
+    c = scheme_constants("estimate-contractive", **kw)
+    assert (c.attack_rate, c.base, c.coupling, c.N_lower_bound) == (2.0, 0.5, 1.5, 3.0)
+    # nu_d < log(1/v)/log(2/v) with v = 1/2 + 3/(2N); N = 6: v = 3/4
+    assert c.dos_line(6)[0] == pytest.approx(math.log(4 / 3) / math.log(8 / 3))
+    # least N for nu_d = 0.3: need (1 - 0.3) log v + 0.3 log 2 < 0
+    want = next(N for N in range(4, 10_000)
+                if 0.7 * math.log(0.5 + 1.5 / N) + 0.3 * math.log(2) < 0)
+    assert c.min_N(0.3) == want
+    assert c.min_N(0.5) is None                         # limit is exactly 1/2
+    g = scheme_constants("estimate-general", **kw)      # R = eig-A = 1, M0 = 1, M = 3/2
+    assert (g.M0.value, g.M.value, g.M0.ell, g.M.ell) == (1.0, 1.5, 0, 0)
+
+
+def test_origin_scheme_defective_closed_loop_needs_jordan():
+    # A_cl = [[1/2, 3/2], [0, 1/2]] is defective: eig-Acl must refuse, jordan-Acl works
+    kw = dict(A=[[2.0]], B=[[1.0]], C=[[1.0]], K=[[1.5]], L=[[1.5]])
+    with pytest.raises(DesignError, match="eigenvector basis"):
+        scheme_constants("origin-contractive", R="eig-Acl", **kw)
+    c = scheme_constants("origin-contractive", R="jordan-Acl", epsilon=0.1, **kw)
+    assert c.base == pytest.approx(0.6)                 # varrho(A_cl) + eps, eq:max_norm_prop
+    with pytest.raises(DesignError, match="eigenvector basis"):
+        scheme_constants("origin-general", R="jordan-Acl", epsilon=0.1, **kw)
+    g = scheme_constants("origin-general", R="jordan-Acl", epsilon=0.1, rho=0.6, **kw)
+    assert g.M0.method == "submultiplicative" and g.M0.value >= 1
+
+
+def _naive_sup(X, R, Ri, Y, rho, terms=3000):
+    Z, best = np.asarray(Y, dtype=complex), 0.0
+    for _ in range(terms):
+        best = max(best, inf_norm(R @ Z))
+        Z = (X / rho) @ Z
+    return best
+
+
+@given(st.lists(st.floats(0.05, 0.9), min_size=2, max_size=3), st.booleans(),
+       st.integers(0, 10**6), st.sampled_from([0.0, 0.05]))
+def test_norm_sup_agrees_with_naive_oracle(moduli, negate, seed, extra):
+    moduli = sorted(moduli, reverse=True)
+    if moduli[0] - moduli[1] < 0.05:
+        return
+    rng = np.random.default_rng(seed)
+    n = len(moduli)
+    eigs = np.array(moduli) * (-1 if negate else 1)
+    S = rng.normal(size=(n, n)) + 2 * np.eye(n)
+    if np.linalg.cond(S) > 1e3:
+        return
+    X = S @ np.diag(eigs) @ np.linalg.inv(S)
+    R = rng.normal(size=(n, n)) + 3 * np.eye(n)
+    Ri = np.linalg.inv(R)
+    Y = rng.normal(size=(n, 1))
+    rho = moduli[0] + extra
+    for right in (Ri, Y):
+        s = norm_sup(X, R, Ri, right, rho)
+        assert s.value == pytest.approx(_naive_sup(X, R, Ri, right, rho), rel=1e-9)
+
+
+def test_norm_sup_errors():
+    X = np.diag([0.5, 0.25])
+    with pytest.raises(DesignError, match="sup in eq:normcond_all is infinite"):
+        norm_sup(X, np.eye(2), np.eye(2), np.eye(2), 0.4)
+    with pytest.raises(DesignError, match="eigenvector basis"):
+        norm_sup(np.array([[0.5, 1.0], [0.0, 0.5]]), np.eye(2), np.eye(2), np.eye(2), 0.5)
+    with pytest.raises(BudgetExhausted):
+        norm_sup(np.diag([0.5, 0.4999]), np.ones((2, 2)) + np.eye(2),
+                 np.linalg.inv(np.ones((2, 2)) + np.eye(2)), np.eye(2), 0.5, max_terms=50)
+
+
+def _naive_min_N(c, nu_d, nu_f, limit=20_000):
+    for N in range(1, limit):
+        a, t0, t = c.rates(N)
+        if N > c.N_lower_bound and t * (t0 / t) ** nu_f * (a / t) ** nu_d < 1:
+            return N
+    return None
+
+
+@given(st.floats(0.0, 0.14), st.floats(0.0, 0.05))
+def test_min_N_agrees_with_linear_scan(nu_d, nu_f):
+    c = scheme_constants("estimate-general", R=user_transform(np.eye(2)), **HAND)
+    got = c.min_N(nu_d, nu_f)
+    want = _naive_min_N(c, nu_d, nu_f)
+    if want is None:                                 # beyond the scan: must be huge or impossible
+        assert got is None or got >= 20_000
+    else:
+        assert got == want
+
+
+def test_check_dos_bounds():
+    with pytest.raises(InputError, match="nu_d must be in"):
+        check_dos_bounds(1.5)
+    assert check_dos_bounds(Fraction(1, 10), Fraction(1, 20)) == (0.1, 0.05)
+
+
+def _has_window(received, eta, upto):
+    run = 0
+    for k in range(upto + 1):
+        run = run + 1 if received[k] else 0
+        if run >= eta:
+            return True
+    return False
+
+
+def _admissible(pattern, Pi_d, nu_d, Pi_f=None, nu_f=None):
+    d = f = 0
+    for k in range(len(pattern) + 1):
+        if d > Pi_d + nu_d * k or (Pi_f is not None and f > Pi_f + nu_f * k):
+            return False
+        if k < len(pattern) and pattern[k]:
+            d += 1
+            f += 1 if (k == 0 or not pattern[k - 1]) else 0
+    return True
+
+
+@pytest.mark.parametrize("eta, Pi_d, nu_d", [(2, 1, Fraction(1, 4)), (3, 0, Fraction(1, 5)),
+                                             (2, 2, Fraction(1, 10)), (1, 1, Fraction(1, 2))])
+def test_duration_time_bound_by_brute_force(eta, Pi_d, nu_d):
+    """thm:DoS_duration: every admissible pattern leaves eta consecutive receptions in [0, k_e]."""
+    c = duration_condition(eta, Pi_d, nu_d)
+    assert c.holds and c.time_bound == c.k_e + 1
+    length = c.k_e + 1
+    assert length <= 16
+    for pattern in itertools.product((0, 1), repeat=length):
+        if _admissible(pattern, Pi_d, nu_d):
+            assert _has_window([1 - a for a in pattern], eta, c.k_e), pattern
+
+
+@pytest.mark.parametrize("eta, Pi_d, nu_d, Pi_f, nu_f", [(2, 1, Fraction(3, 10), 0, Fraction(1, 10)),
+                                                         (3, 1, Fraction(1, 5), 0, Fraction(1, 10)),
+                                                         (2, 2, Fraction(15, 100), 1, Fraction(35, 1000))])
+def test_frequency_duration_time_bound_by_brute_force(eta, Pi_d, nu_d, Pi_f, nu_f):
+    """thm:DoS_frequency_duration with the proof's denominator 1 - nu_d - (eta-1) nu_f."""
+    c = frequency_duration_condition(eta, Pi_d, nu_d, Pi_f, nu_f)
+    assert c.holds
+    length = c.k_e + 1
+    assert length <= 16
+    for pattern in itertools.product((0, 1), repeat=length):
+        if _admissible(pattern, Pi_d, nu_d, Pi_f, nu_f):
+            assert _has_window([1 - a for a in pattern], eta, c.k_e), pattern
+
+
+def test_zoom_out_conditions_fail_beyond_the_line():
+    assert duration_condition(2, 0, Fraction(1, 2)).holds is False
+    assert frequency_duration_condition(3, 0, Fraction(1, 2), 0, Fraction(1, 4)).holds is False
+    assert frequency_duration_condition(3).nu_d_slope == -2
+
+
+def _write_system(tmp_path, L):
+    p = tmp_path / "hand.toml"
+    p.write_text(
+        'name = "hand"\ntime = "discrete"\nA = [[2, 0], [0, 3]]\nB = [[1, 0], [0, 1]]\n'
+        'C = [[1, 0], [0, 1]]\n[design]\nK = [["1.5", 0], [0, "2.5"]]\n'
+        f'L = {json.dumps(L)}\n')
+    return str(p)
+
+
+def test_cli_thresholds_hand_plant_json(tmp_path, capsys):
+    path = _write_system(tmp_path, [["1.5", "0"], ["-1", "2.75"]])
+    rfile = tmp_path / "r.toml"
+    rfile.write_text("R = [[1, 0], [0, 1]]\n")
+    rc = main(["thresholds", path, "--scheme", "estimate-general", "--N", "24", "--R", str(rfile),
+               "--json", "--min-N", "--nu-d", "0.1", "--nu-f", "0.05"])
+    out = json.loads(capsys.readouterr().out)
+    assert out["M0"] == pytest.approx(4.0) and out["M"] == pytest.approx(6.0)
+    assert out["M0_ell"] is None and out["M_ell"] is None
+    assert out["N_lower_bound"] == pytest.approx(12.0)
+    assert out["nu_d_intercept"] == pytest.approx(math.log(4 / 3) / math.log(4))
+    assert out["nu_d_limit_slope"] == pytest.approx(-math.log(4) / math.log(6))
+    assert out["zoom_out"]["eta"] == 1
+    assert rc == (0 if out["min_N"] is not None else 1)
+    for key in ("theta_a", "theta_0", "theta", "rho", "M0", "M", "N_lower_bound", "nu_d_intercept",
+                "nu_d_slope", "nu_d_limit_intercept", "nu_d_limit_slope", "min_N"):
+        assert key in out
+
+
+def test_cli_thresholds_unstable_observer_exit_2(tmp_path, capsys):
+    path = _write_system(tmp_path, [["0.5", "0"], ["0", "0.5"]])   # A - LC = diag(1.5, 2.5)
+    rc = main(["thresholds", path, "--scheme", "estimate-contractive", "--N", "71"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "A - LC is not Schur stable" in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--scheme", "estimate-fast"], "invalid choice: 'estimate-fast'"),
+    (["--scheme", "estimate-general", "--N", "0"], "--N must be a positive integer"),
+    (["--scheme", "estimate-general", "--N", "7.5"], "non-negative integer"),
+    (["--scheme", "estimate-general", "--min-N"], "--min-N needs --nu-d"),
+    (["--scheme", "estimate-general", "--N", "71", "--nu-d", "1.5"], "nu_d must be in"),
+    (["--scheme", "estimate-general", "--N", "71", "--R", "eig-X"], "unknown R choice"),
+    (["--scheme", "estimate-contractive", "--N", "71", "--R", "eig-A"], "eq:R_ALC_cond"),
+    (["--scheme", "estimate-general", "--N", "71", "--rho", "0.5"], "rho must satisfy"),
+])
+def test_cli_thresholds_bad_input(argv, message, capsys):
+    with pytest.raises(SystemExit) if "invalid choice" in message else _nullcontext():
+        rc = main(["thresholds", "batch_reactor", *argv])
+        assert rc == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+class _nullcontext:
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+
+def test_cli_thresholds_text_batch_reactor(capsys):
+    rc = main(["thresholds", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+               "--nu-d", "0.1"])
+    out = capsys.readouterr().out
+    assert rc == 0 and "nu_d < 0.1064" in out and "holds" in out
+    rc = main(["thresholds", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+               "--nu-d", "0.11"])
+    assert rc == 1 and "does NOT hold" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("scheme", SCHEMES)
+def test_every_scheme_runs_on_the_batch_reactor(scheme, capsys):
+    rc = main(["thresholds", "batch_reactor", "--scheme", scheme, "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["theorem"] and out["nu_d_limit_intercept"] > 0

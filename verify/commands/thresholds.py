@@ -1,0 +1,181 @@
+"""The paper's sufficient conditions for a plant and its coder design.
+
+For one encoding scheme (--scheme) and one transform R (--R) print the growth
+constants, the lower bound on the quantization level N, the tolerated DoS
+duration bound nu_d as a line in the frequency bound nu_f at the given N and in
+the limit N -> infinity, and (with --min-N) the least integer N for given
+(nu_d, nu_f).  The zooming-out conditions thm:DoS_duration and
+thm:DoS_frequency_duration use the exact observability index eta of (C, A).
+
+Schemes: estimate-general = thm:state_conv, estimate-contractive =
+coro:simle_case, origin-general = thm:state_conv_origin, origin-contractive =
+coro:simle_case_origin.  Gains: dlqr(Q=I, R=I) and the predictor-form Kalman
+gain (noise I, 0.1 I) unless the system file's [design] table says otherwise.
+
+Exit codes: 0 = the conditions hold (N > the bound; with --nu-d also the DoS
+condition; with --min-N some N exists), 1 = they do not, 2 = bad input (unknown
+scheme, A - LC not Schur, ...).
+
+JSON keys (stable): scheme, theorem, system, N, theta_a, theta_0, theta, rho,
+M0, M, M0_ell, M_ell (general schemes; for origin-general also phi_a, phi_0,
+phi) or vartheta_a, vartheta, norm_RXR_inv (contractive; origin-contractive
+also varphi_a, varphi), CR_inv_norm, RL_norm, N_lower_bound, N_ok,
+nu_d_intercept, nu_d_slope, nu_d_limit_intercept, nu_d_limit_slope, [nu_d,
+nu_f, holds, min_N], R, sups, zoom_out.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from verify.commands._common import add_json_argument, add_system_argument, print_json
+from verify.errors import InputError, NotObservableError
+
+__all__ = ["add_arguments", "run", "SCHEME_NAMES"]
+
+SCHEME_NAMES = ("estimate-general", "estimate-contractive", "origin-general", "origin-contractive")
+
+
+def add_arguments(parser) -> None:
+    add_system_argument(parser)
+    parser.add_argument("--scheme", required=True, choices=SCHEME_NAMES,
+                        help="encoding scheme (theorem): estimate-general=thm:state_conv, "
+                             "estimate-contractive=coro:simle_case, origin-general="
+                             "thm:state_conv_origin, origin-contractive=coro:simle_case_origin")
+    parser.add_argument("--N", dest="N", metavar="N", default=None,
+                        help="quantization level N (positive integer)")
+    parser.add_argument("--R", dest="R", metavar="CHOICE", default=None,
+                        help="eig-ALC | eig-A | eig-Acl | jordan-ALC | jordan-A | jordan-Acl | FILE "
+                             "(.toml/.json with key R, optional R_imag); default: eig-A "
+                             "(estimate-general), eig-ALC (estimate-contractive), eig-Acl (origin)")
+    parser.add_argument("--epsilon", default=None, metavar="E",
+                        help="epsilon of prop:Rc_existence for the jordan-* choices (default 1e-3)")
+    parser.add_argument("--rho", default=None, metavar="RHO",
+                        help="decay rate rho of eq:normcond_all (general schemes; default "
+                             "varrho(A-LC), resp. varrho(A_cl))")
+    parser.add_argument("--min-N", dest="min_N", action="store_true",
+                        help="also compute the least integer N for --nu-d (and --nu-f)")
+    parser.add_argument("--nu-d", dest="nu_d", default=None, metavar="NU_D",
+                        help="DoS duration bound nu_d in [0, 1]")
+    parser.add_argument("--nu-f", dest="nu_f", default=None, metavar="NU_F",
+                        help="DoS frequency bound nu_f in [0, 0.5] (general schemes)")
+    parser.add_argument("--Pi-d", dest="Pi_d", default="0", metavar="PI_D",
+                        help="Pi_d of assump:duration for the zooming-out time bounds (default 0)")
+    parser.add_argument("--Pi-f", dest="Pi_f", default="0", metavar="PI_F",
+                        help="Pi_f of assump:freq for the zooming-out time bound (default 0)")
+    add_json_argument(parser)
+
+
+def _positive_int(text: str, name: str) -> int:
+    from verify.commands._common import parse_nonnegative_int
+
+    value = parse_nonnegative_int(text, name, maximum=10**12)
+    if value < 1:
+        raise InputError(f"{name} must be a positive integer, got {text!r}")
+    return value
+
+
+def _fmt(x) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, bool):
+        return str(x)
+    if isinstance(x, float):
+        return f"{x:.6g}"
+    return str(x)
+
+
+def run(args) -> int:
+    from verify.commands._common import parse_rational_arg
+    from verify.observability import observability_index
+    from verify.systems import load_system
+
+    N = None if args.N is None else _positive_int(args.N, "argument --N")
+    nu_d = None if args.nu_d is None else parse_rational_arg(args.nu_d, "argument --nu-d")
+    nu_f = None if args.nu_f is None else parse_rational_arg(args.nu_f, "argument --nu-f")
+    eps = None if args.epsilon is None else float(parse_rational_arg(args.epsilon, "argument --epsilon"))
+    rho = None if args.rho is None else float(parse_rational_arg(args.rho, "argument --rho"))
+    Pi_d = parse_rational_arg(args.Pi_d, "argument --Pi-d")
+    Pi_f = parse_rational_arg(args.Pi_f, "argument --Pi-f")
+    if args.min_N and nu_d is None:
+        raise InputError("--min-N needs --nu-d (and optionally --nu-f)")
+    if nu_f is not None and nu_d is None:
+        raise InputError("--nu-f needs --nu-d")
+    if N is None and nu_d is not None and not args.min_N:
+        raise InputError("--nu-d needs --N (check the condition at N) or --min-N")
+    if args.scheme.endswith("contractive") and nu_f is not None and not args.json:
+        sys.stderr.write(f"dosbench thresholds: note: {args.scheme} has no frequency assumption; "
+                         f"--nu-f is ignored\n")
+    from model.conditions import check_dos_bounds, duration_condition, frequency_duration_condition
+    from model.conditions import scheme_constants
+    from model.plant import design_gains
+
+    if nu_d is not None:
+        check_dos_bounds(nu_d, nu_f)
+    system = load_system(args.system)
+    d = design_gains(system)
+    c = scheme_constants(args.scheme, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L, R=args.R, rho=rho,
+                         epsilon=eps)
+    out = {"system": system.name}
+    out.update(c.to_json(N, nu_d=None if nu_d is None else float(nu_d),
+                         nu_f=None if nu_f is None else float(nu_f), min_N=args.min_N))
+    try:
+        eta = observability_index(system.A, system.C)
+        zo_d = duration_condition(eta, Pi_d if nu_d is not None else None, nu_d)
+        zo_f = frequency_duration_condition(eta, Pi_d, nu_d, Pi_f, nu_f)
+        out["zoom_out"] = {"eta": eta, "thm:DoS_duration": zo_d.to_json(),
+                           "thm:DoS_frequency_duration": zo_f.to_json()}
+    except NotObservableError as exc:
+        out["zoom_out"] = {"eta": None, "reason": str(exc)}
+    if args.min_N:
+        ok = out.get("min_N") is not None
+    elif nu_d is not None:
+        ok = bool(out.get("holds"))
+    elif N is not None:
+        ok = bool(out["N_ok"])
+    else:
+        ok = True
+    if args.json:
+        print_json(out)
+        return 0 if ok else 1
+    general = c.general
+    lines = [f"{system.name}: {args.scheme} ({c.label}), R = {c.transform.kind} of {c.transform.target}"
+             + (f" (eps = {c.transform.epsilon:g})" if c.transform.kind == 'jordan' else "")]
+    if general:
+        a = "phi" if args.scheme.startswith("origin") else "theta"
+        lines.append(f"  {a}_a = {_fmt(out['theta_a'])}   rho = {_fmt(out['rho'])}   "
+                     f"M0 = {_fmt(out['M0'])} ({'approached as l -> inf' if c.M0.approached else f'at l = {c.M0.ell}'})"
+                     f"   M = {_fmt(out['M'])} ({'approached as l -> inf' if c.M.approached else f'at l = {c.M.ell}'})")
+        if N is not None:
+            lines.append(f"  at N = {N}: {a}_0 = {_fmt(out['theta_0'])}   {a} = {_fmt(out['theta'])}")
+    else:
+        a = "varphi" if args.scheme.startswith("origin") else "vartheta"
+        lines.append(f"  {a}_a = {_fmt(out['vartheta_a'])}   ||R X R^-1|| = {_fmt(out['norm_RXR_inv'])}"
+                     + (f"   {a} (N = {N}) = {_fmt(out['vartheta'])}" if N is not None else ""))
+    lines.append(f"  ||CR^-1|| = {_fmt(out['CR_inv_norm'])}   ||RL|| = {_fmt(out['RL_norm'])}")
+    lines.append(f"  N > {_fmt(out['N_lower_bound'])} needed"
+                 + ("" if N is None else f": N = {N} {'ok' if out['N_ok'] else 'TOO SMALL'}"))
+    if N is not None and out["nu_d_intercept"] is not None:
+        lines.append(f"  at N = {N}: nu_d < {out['nu_d_intercept']:.4f}"
+                     + (f" {out['nu_d_slope']:+.4f} nu_f" if general else ""))
+    lines.append(f"  N -> inf: nu_d < {out['nu_d_limit_intercept']:.4f}"
+                 + (f" {out['nu_d_limit_slope']:+.4f} nu_f" if general else ""))
+    if nu_d is not None:
+        bounds = f"nu_d = {float(nu_d):g}" + (f", nu_f = {float(nu_f):g}" if general and nu_f is not None else "")
+        if N is not None:
+            lines.append(f"  {bounds} at N = {N}: {'holds' if out['holds'] else 'does NOT hold'}")
+        if args.min_N:
+            m = out["min_N"]
+            lines.append(f"  least N for {bounds}: {m if m is not None else 'none (beyond the N -> inf limit)'}")
+    zo = out["zoom_out"]
+    if zo["eta"] is None:
+        lines.append(f"  zooming-out: not applicable ({zo['reason']})")
+    else:
+        zd, zf = zo["thm:DoS_duration"], zo["thm:DoS_frequency_duration"]
+        lines.append(f"  zooming-out (eta = {zo['eta']}): thm:DoS_duration nu_d < {zd['nu_d_intercept_exact']}"
+                     f"; thm:DoS_frequency_duration nu_d < 1 - {zo['eta'] - 1} nu_f")
+        if nu_d is not None:
+            for key, z in (("thm:DoS_duration", zd), ("thm:DoS_frequency_duration", zf)):
+                lines.append(f"    {key}: {'holds, eta consecutive outputs by k = ' + str(z['time_bound']) if z['holds'] else 'does NOT hold'}")
+    print("\n".join(lines))
+    return 0 if ok else 1
