@@ -1,0 +1,468 @@
+"""Eigenvalue root-of-unity structure (verify.structure): assump:diagonal, thm:prime, lem:one_cycle.
+
+Oracles used here, independent of the enclosure-based class analysis:
+
+* ``distinct_counts``: the number of distinct nonzero eigenvalues of ``A^d`` (exact, from
+  the squarefree part of chi(A^d)) must equal ``sum_j |{r d mod zeta_j : r in residues_j}|``
+  for every ``d``: this pins down the class sizes, exponents and residue sets;
+* the eigenvalues ``lambda_j e^{2 pi i r/zeta_j}`` built from the reported data must be
+  roots of chi_A (acb evaluation contains 0) and lambda_j a root of the reported minimal
+  polynomial;
+* the lem:one_cycle formula is checked by brute force over residue sets, the rank
+  characterization by exact ranks of O({s_m}), and both against verify.decide.
+
+References: assump:diagonal, assump:single_output, thm:prime (and the remark after it),
+lem:one_cycle, thm:evans.
+"""
+
+import itertools
+import json
+import math
+import subprocess
+import sys
+from fractions import Fraction
+
+import flint
+import pytest
+from hypothesis import assume, given, settings, strategies as st
+
+from verify.cli import main
+from verify.errors import DimensionError, InputError
+from verify.matrices import exact_matrix, matrix_power
+from verify.observability import generalized_observability_matrix, is_observable
+from verify.periods import distinct_nonzero_eigenvalue_polynomial
+from verify.structure import (eigenvalue_structure, format_polynomial, is_prime_or_one,
+                              one_cycle_time_bound, structure_bounds)
+
+# ----------------------------------------------------------------------------- builders
+
+
+def cyclic_permutation(zeta, lam=1):
+    """lambda * P_zeta: eigenvalues lambda w^a, a = 0..zeta-1."""
+    M = [[0] * zeta for _ in range(zeta)]
+    for i in range(zeta):
+        M[i][(i + 1) % zeta] = Fraction(lam)
+    return M
+
+
+def companion_rows(coeffs):
+    """Companion matrix (last column -c_i) of the monic polynomial with low-to-high coeffs."""
+    d = len(coeffs) - 1
+    M = [[Fraction(0)] * d for _ in range(d)]
+    for i in range(1, d):
+        M[i][i - 1] = Fraction(1)
+    for i in range(d):
+        M[i][d - 1] = -Fraction(coeffs[i]) / Fraction(coeffs[-1])
+    return M
+
+
+def scaled_companion_phi(zeta, lam=1):
+    """lambda * companion(Phi_zeta): eigenvalues lambda w^a, a = 1..zeta-1 (n = zeta - 1)."""
+    return [[Fraction(lam) * v for v in row]
+            for row in companion_rows([int(c) for c in flint.fmpz_poly.cyclotomic(zeta).coeffs()])]
+
+
+def radical_companion(zeta, beta):
+    """companion(x^zeta - beta): eigenvalues beta^(1/zeta) w^a, a = 0..zeta-1 (lambda irrational)."""
+    return companion_rows([-beta] + [0] * (zeta - 1) + [1])
+
+
+def block_diag(*blocks):
+    n = sum(len(b) for b in blocks)
+    M = [[Fraction(0)] * n for _ in range(n)]
+    at = 0
+    for b in blocks:
+        for i, row in enumerate(b):
+            for j, v in enumerate(row):
+                M[at + i][at + j] = Fraction(v)
+        at += len(b)
+    return M
+
+
+def unimodular(n, ops):
+    """Product of elementary integer matrices I + k e_i e_j^T (det 1, integer inverse)."""
+    U = flint.fmpq_mat(n, n)
+    for i in range(n):
+        U[i, i] = 1
+    for i, j, k in ops:
+        if i % n != j % n:
+            E = flint.fmpq_mat(n, n)
+            for t in range(n):
+                E[t, t] = 1
+            E[i % n, j % n] = k
+            U = U * E
+    return U
+
+
+def conjugate(M, U):
+    return U * exact_matrix(M) * U.inv()
+
+
+def distinct_nonzero(A):
+    return distinct_nonzero_eigenvalue_polynomial(A).degree()
+
+
+def horner(coeffs, z):
+    """Ball evaluation of a polynomial (low-to-high rational coefficients) at an acb."""
+    acc = flint.acb(0)
+    for c in reversed(list(coeffs)):
+        c = flint.fmpq(c)
+        acc = acc * z + flint.acb(flint.arb(c.p) / flint.arb(c.q))
+    return acc
+
+
+def check_against_oracles(A, s):
+    """The reported classes explain the distinct-eigenvalue counts of A^d, and are roots of chi_A."""
+    for d in range(1, 2 * s.period + 2):
+        predicted = sum(len({(r * d) % c.zeta for r in c.residues}) for c in s.classes)
+        assert distinct_nonzero(matrix_power(A, d)) == predicted, d
+    chi = A.charpoly().coeffs()
+    for c in s.classes:
+        lam = c.lambda_value
+        assert horner(c.lambda_minpoly, lam).contains(0)
+        for r in c.residues:
+            mu = lam * flint.acb(flint.arb(2 * r) / c.zeta).exp_pi_i()
+            assert horner(chi, mu).contains(0)
+
+
+def summary(s):
+    return sorted((c.size, c.zeta, c.residues) for c in s.classes)
+
+
+# ----------------------------------------------------------------------------- detection
+
+
+@pytest.mark.parametrize("zeta", [2, 3, 5, 7])
+@pytest.mark.parametrize("lam", [1, 2, -3, Fraction(1, 2)])
+def test_scaled_cyclic_permutation_one_class(zeta, lam):
+    A = exact_matrix(cyclic_permutation(zeta, lam))
+    s = eigenvalue_structure(A, exact_matrix([[1] + [0] * (zeta - 1)]))
+    assert summary(s) == [(zeta, zeta, tuple(range(zeta)))]
+    assert s.assumption_diagonal and s.reason is None and s.zeta == zeta == s.period
+    assert s.single_output and s.observable and s.bounds.applies and s.bounds.single_block
+    lam_j = abs(lam) if zeta == 2 else lam    # the rational member; for zeta = 2, the positive one
+    q = Fraction(lam_j)
+    assert s.classes[0].lambda_minpoly == (-q.numerator, q.denominator)
+    assert s.bounds.thm_prime_nu_d == Fraction(1, zeta)
+    assert s.bounds.one_cycle_nu_d == Fraction(1, zeta)      # (zeta - zeta + 1)/zeta
+    check_against_oracles(A, s)
+
+
+@pytest.mark.parametrize("zeta", [3, 5, 7, 11])
+@pytest.mark.parametrize("lam", [1, 2, -1])
+def test_scaled_companion_of_cyclotomic(zeta, lam):
+    A = exact_matrix(scaled_companion_phi(zeta, lam))
+    s = eigenvalue_structure(A)
+    assert summary(s) == [(zeta - 1, zeta, tuple(range(zeta - 1)))]
+    assert s.assumption_diagonal and s.zeta == zeta
+    # lambda_j = lam * w is not rational: its minimal polynomial is lam^(zeta-1) Phi_zeta(x / lam)
+    phi = [int(c) for c in flint.fmpz_poly.cyclotomic(zeta).coeffs()]
+    expected = [c * lam ** (zeta - 1 - i) for i, c in enumerate(phi)]
+    if expected[-1] < 0:
+        expected = [-c for c in expected]
+    assert list(s.classes[0].lambda_minpoly) == expected
+    assert s.bounds.one_cycle_nu_d == Fraction(2, zeta)
+    check_against_oracles(A, s)
+
+
+def test_paper_example_two_omega():
+    A = exact_matrix([[0, 2], [-2, -2]])          # eigenvalues 2w, 2w^2, zeta = 3
+    s = eigenvalue_structure(A, exact_matrix([[1, 0]]))
+    assert summary(s) == [(2, 3, (0, 1))] and s.assumption_diagonal
+    assert format_polynomial(s.classes[0].lambda_minpoly) == "x^2 + 2*x + 4"
+    assert s.bounds.one_cycle_nu_d == Fraction(2, 3) and s.bounds.thm_prime_nu_d == Fraction(1, 3)
+    check_against_oracles(A, s)
+
+
+def test_irrational_lambda_radical_companion():
+    A = exact_matrix(radical_companion(5, 2))     # 2^(1/5) w^a
+    s = eigenvalue_structure(A)
+    assert summary(s) == [(5, 5, (0, 1, 2, 3, 4))] and s.assumption_diagonal
+    assert s.classes[0].lambda_minpoly == (-2, 0, 0, 0, 0, 1)
+    assert s.classes[0].lambda_value.imag.contains(0)       # the real positive fifth root
+    check_against_oracles(A, s)
+
+
+BLOCKS = {
+    "P2": lambda lam: cyclic_permutation(2, lam),
+    "P3": lambda lam: cyclic_permutation(3, lam),
+    "P5": lambda lam: cyclic_permutation(5, lam),
+    "Phi3": lambda lam: scaled_companion_phi(3, lam),
+    "Phi5": lambda lam: scaled_companion_phi(5, lam),
+    "scalar": lambda lam: [[lam]],
+    "rotation": lambda lam: [[Fraction(3, 5) * lam, Fraction(-4, 5) * lam],
+                             [Fraction(4, 5) * lam, Fraction(3, 5) * lam]],   # irrational angle
+}
+EXPECTED = {
+    "P2": [(2, 2, (0, 1))], "P3": [(3, 3, (0, 1, 2))], "P5": [(5, 5, (0, 1, 2, 3, 4))],
+    "Phi3": [(2, 3, (0, 1))], "Phi5": [(4, 5, (0, 1, 2, 3))], "scalar": [(1, 1, (0,))],
+    "rotation": [(1, 1, (0,)), (1, 1, (0,))],
+}
+
+
+@st.composite
+def block_plants(draw):
+    names = draw(st.lists(st.sampled_from(sorted(BLOCKS)), min_size=1, max_size=3))
+    assume(sum(len(BLOCKS[k](1)) for k in names) <= 8)
+    # distinct moduli |lambda|: cross-class ratios have modulus != 1, never roots of unity
+    lams = draw(st.lists(st.integers(1, 6), min_size=len(names), max_size=len(names), unique=True))
+    signs = draw(st.lists(st.sampled_from([1, -1]), min_size=len(names), max_size=len(names)))
+    blocks = [BLOCKS[k](l * sg) for k, l, sg in zip(names, lams, signs)]
+    n = sum(len(b) for b in blocks)
+    ops = draw(st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1), st.integers(-2, 2)),
+                        max_size=6))
+    return names, block_diag(*blocks), unimodular(n, ops)
+
+
+@settings(max_examples=40)
+@given(block_plants())
+def test_block_diagonal_combinations_conjugated(plant):
+    names, M, U = plant
+    A = conjugate(M, U)
+    s = eigenvalue_structure(A)
+    expected = sorted(c for k in names for c in EXPECTED[k])
+    assert summary(s) == expected
+    assert s.assumption_diagonal and s.diagonalizable
+    zeta = math.lcm(*(z for _, z, _ in expected))
+    assert s.zeta == zeta == s.period
+    assert s.bounds.thm_prime_nu_d == Fraction(1, zeta)
+    assert s.bounds.single_block == (len(expected) == 1)
+    check_against_oracles(A, s)
+
+
+@pytest.mark.parametrize("M, fragment", [
+    ([[2, 1], [0, 2]], "not diagonalizable"),                                   # Jordan block
+    (block_diag([[3, 1], [0, 3]], cyclic_permutation(3)), "not diagonalizable"),
+    (cyclic_permutation(4), "order 4, which is neither 1 nor a prime"),           # ratio i
+    (block_diag([[2]], [[0, -2], [2, 0]]), "order 4"),                            # 2, 2i, -2i
+    (block_diag([[1]], scaled_companion_phi(3, -1)), "order 6"),                  # 1, -w, -w^2
+    ([[1, 0], [0, 1]], "multiplicity 2"),                                         # repeated eigenvalue
+    (block_diag([[0]], [[2]]), "eigenvalue 0"),
+])
+def test_violations_have_reasons(M, fragment):
+    A = exact_matrix(M)
+    s = eigenvalue_structure(A)
+    assert not s.assumption_diagonal and fragment in s.reason
+    assert s.bounds.thm_prime_nu_d is None and s.bounds.one_cycle_nu_d is None
+    if s.diagonalizable and s.simple:
+        check_against_oracles(A, s)
+
+
+def test_jordan_block_diagonalizability_is_exact():
+    s = eigenvalue_structure(exact_matrix(block_diag([[2, 1], [0, 2]], [[-2]])))
+    assert not s.diagonalizable and summary(s) == [(2, 2, (0, 1))]
+    s = eigenvalue_structure(exact_matrix(block_diag([[2, 0], [0, 2]], [[-2]])))
+    assert s.diagonalizable and not s.simple
+
+
+def test_conjugated_order4_violation_detected():
+    U = unimodular(4, [(0, 1, 2), (2, 3, -1), (3, 0, 1)])
+    s = eigenvalue_structure(conjugate(cyclic_permutation(4, 3), U))
+    assert summary(s) == [(4, 4, (0, 1, 2, 3))] and not s.assumption_diagonal
+
+
+def test_input_errors():
+    with pytest.raises(DimensionError, match="A must be square"):
+        eigenvalue_structure(exact_matrix([[1, 2]]))
+    with pytest.raises(DimensionError, match="C must have 2 columns"):
+        eigenvalue_structure(exact_matrix([[1, 0], [0, 2]]), exact_matrix([[1, 0, 0]]))
+    with pytest.raises(InputError, match="n_1 <= zeta_1"):
+        one_cycle_time_bound(3, 4, 0, 0)
+    with pytest.raises(InputError, match="nu_d in"):
+        one_cycle_time_bound(3, 2, 0, 2)
+
+
+def test_is_prime_or_one():
+    assert [k for k in range(0, 14) if is_prime_or_one(k)] == [1, 2, 3, 5, 7, 11, 13]
+
+
+# ----------------------------------------------------------------------------- lem:one_cycle
+
+
+def not_observable_formula(zeta, n, varpi):
+    """The issue's claim: not observable under varpi <=> varpi >= 1 and ceil((zeta-n+1)/varpi) <= n-1."""
+    return varpi >= 1 and -(-(zeta - n + 1) // varpi) <= n - 1
+
+
+def not_observable_brute(zeta, n, varpi):
+    """rank O = min(#distinct received residues, n): not observable iff some admissible
+    residue set R (non-empty, every cyclic gap <= varpi + 1) has |R| <= n - 1."""
+    for size in range(1, n):
+        for R in itertools.combinations(range(zeta), size):
+            gaps = [(R[(i + 1) % size] - R[i]) % zeta or zeta for i in range(size)]
+            if max(gaps) <= varpi + 1:
+                return True
+    return False
+
+
+@pytest.mark.parametrize("zeta", [2, 3, 5, 7, 11])
+def test_one_cycle_formula_by_brute_force(zeta):
+    for n in range(1, zeta + 1):
+        for varpi in range(0, zeta + 2):
+            assert not_observable_formula(zeta, n, varpi) == not_observable_brute(zeta, n, varpi)
+
+
+@pytest.mark.parametrize("M, C", [
+    (scaled_companion_phi(5, 2), [[1, 0, 0, 0]]),
+    (cyclic_permutation(5, 1), [[1, 0, 0, 0, 0]]),
+    ([[0, 2], [-2, -2]], [[1, 0]]),
+    (radical_companion(3, 2), [[1, 2, 0]]),
+])
+def test_rank_characterization_by_exact_ranks(M, C):
+    """lem:one_cycle + thm:evans: rank O({s_m}) = min(#distinct residues of s_m mod zeta, n)."""
+    A, C = exact_matrix(M), exact_matrix(C)
+    s = eigenvalue_structure(A, C)
+    (c,) = s.classes
+    zeta, n = c.zeta, c.size
+    for k in range(1, 2 * zeta + 1):
+        for times in itertools.combinations(range(2 * zeta), k):
+            if times[0] != 0 and k > 3:
+                continue
+            r = generalized_observability_matrix(A, C, list(times)).rank()
+            assert r == min(len({t % zeta for t in times}), n), times
+
+
+@st.composite
+def single_block_plants(draw):
+    zeta = draw(st.sampled_from([2, 3, 5, 7]))
+    kind = draw(st.sampled_from(["P", "Phi", "radical", "scalar"]))
+    lam = draw(st.sampled_from([1, 2, -1, 3]))
+    if kind == "P":
+        M = cyclic_permutation(zeta, lam)
+    elif kind == "Phi":
+        assume(zeta >= 3)
+        M = scaled_companion_phi(zeta, lam)
+    elif kind == "radical":
+        M = radical_companion(zeta, draw(st.sampled_from([2, 3, -2])))
+    else:
+        M = [[lam]]
+    n = len(M)
+    C = draw(st.lists(st.integers(-2, 2), min_size=n, max_size=n))
+    ops = draw(st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1), st.integers(-2, 2)),
+                        max_size=4))
+    U = unimodular(n, ops)
+    A = conjugate(M, U)
+    Cq = exact_matrix([C]) * U.inv()
+    assume(is_observable(A, Cq))          # single output, simple eigenvalues: all c_j != 0
+    return A, Cq
+
+
+@settings(max_examples=30)
+@given(single_block_plants())
+def test_one_cycle_against_decision_procedure(plant):
+    from verify.decide import decide, max_varpi
+
+    A, C = plant
+    s = eigenvalue_structure(A, C)
+    assert s.assumption_diagonal and s.bounds.single_block
+    (c,) = s.classes
+    zeta, n = c.zeta, c.size
+    for varpi in range(0, zeta + 2):
+        assert decide(A, C, varpi).observable == (not not_observable_formula(zeta, n, varpi)), varpi
+    expected = "unbounded" if n == 1 else -(-zeta // (n - 1)) - 2
+    assert max_varpi(A, C) == expected
+
+
+@pytest.mark.parametrize("M, C, expected", [
+    ([[0, 2], [-2, -2]], [[1, 0]], 1),
+    (cyclic_permutation(5), [[1, 0, 0, 0, 0]], 0),
+    (cyclic_permutation(7, 2), [[1, 0, 0, 0, 0, 0, 0]], 0),
+    (scaled_companion_phi(5, 1), [[1, 0, 0, 0]], 0),
+    (scaled_companion_phi(7, 3), [[1, 0, 0, 0, 0, 0]], 0),
+    (scaled_companion_phi(3, 5), [[1, 0]], 1),
+])
+def test_issue_examples_max_varpi(M, C, expected):
+    from verify.decide import max_varpi
+
+    assert max_varpi(exact_matrix(M), exact_matrix(C)) == expected
+
+
+def admissible_prefixes(T, Pi_d, nu_d):
+    """All sigma in {0,1}^T (1 = received) with Phi_d(k) <= Pi_d + nu_d k for k = 1..T."""
+    out = []
+
+    def rec(prefix, attacks):
+        k = len(prefix)
+        if k == T:
+            out.append(prefix)
+            return
+        for bit in (1, 0):
+            a = attacks + (bit == 0)
+            if a <= Pi_d + nu_d * (k + 1):
+                rec(prefix + [bit], a)
+
+    rec([], 0)
+    return out
+
+
+@pytest.mark.parametrize("M, C, Pi_d, nu_d", [
+    ([[0, 2], [-2, -2]], [[1, 0]], 1, Fraction(1, 2)),
+    ([[0, 2], [-2, -2]], [[1, 0]], 2, Fraction(1, 3)),
+    ([[0, 2], [-2, -2]], [[1, 0]], 0, Fraction(3, 5)),
+    (cyclic_permutation(3), [[1, 0, 0]], 1, Fraction(1, 6)),
+    (cyclic_permutation(3), [[1, 0, 0]], 2, Fraction(0)),
+    (scaled_companion_phi(5, 1), [[1, 0, 0, 0]], 1, Fraction(1, 5)),
+])
+def test_one_cycle_time_bound_holds_for_every_attack(M, C, Pi_d, nu_d):
+    """lem:one_cycle: under Phi_d(k) <= Pi_d + nu_d k, O({s_m}) over [0, (ell_e+1) zeta) has full rank."""
+    A, C = exact_matrix(M), exact_matrix(C)
+    s = eigenvalue_structure(A, C)
+    (c,) = s.classes
+    assert nu_d < s.bounds.one_cycle_nu_d
+    ell, T = one_cycle_time_bound(c.zeta, c.size, Pi_d, nu_d)
+    assert T == (ell + 1) * c.zeta and ell == math.floor(Pi_d / (c.zeta - c.size + 1 - c.zeta * nu_d))
+    sigmas = admissible_prefixes(T, Pi_d, nu_d)
+    assert sigmas
+    for sigma in sigmas:
+        times = [k for k, bit in enumerate(sigma) if bit]
+        assert times and generalized_observability_matrix(A, C, times).rank() == s.n, sigma
+
+
+def test_bounds_without_assumption_and_time_bound_edge():
+    b = structure_bounds([], assumption_diagonal=False, single_output=True, observable=True)
+    assert not b.applies and b.thm_prime_nu_d is None
+    assert one_cycle_time_bound(5, 5, 2, Fraction(1, 5)) is None
+    assert one_cycle_time_bound(1, 1, 3, Fraction(1, 2)) == (6, 7)
+
+
+# ----------------------------------------------------------------------------- CLI
+
+
+def test_cli_structure_circulant5(capsys):
+    assert main(["structure", "circulant5", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["period"] == 5 and data["zeta"] == 5 and data["diagonalizable"] is True
+    assert data["assumption_diagonal"] is True and data["reason"] is None
+    assert data["single_output"] is True
+    assert [(c["size"], c["zeta"], c["residues"], c["lambda_minpoly"]) for c in data["classes"]] == \
+        [(5, 5, [0, 1, 2, 3, 4], "x - 1")]
+    assert data["bounds"]["thm_prime"]["nu_d_below"] == "1/5"
+    assert data["bounds"]["thm_prime"]["Z_known"] is False
+    assert data["bounds"]["one_cycle"]["nu_d_below"] == "1/5"
+    assert main(["structure", "circulant5"]) == 0
+    out = capsys.readouterr().out
+    assert "assump:diagonal: holds" in out and "nu_d < 1/5" in out and "Z(A,C) unknown" in out
+
+
+def test_cli_structure_duration_and_failure(capsys):
+    assert main(["structure", "circulant5", "--duration", "2,1/10", "--json"]) == 0
+    dur = json.loads(capsys.readouterr().out)["bounds"]["duration"]
+    assert dur == {"Pi_d": "2", "nu_d": "1/10", "thm_prime_condition": True,
+                   "one_cycle": {"ell_e": 4, "time": 25}}
+    assert main(["structure", "circulant4", "--json"]) == 1
+    data = json.loads(capsys.readouterr().out)
+    assert data["assumption_diagonal"] is False and "order 4" in data["reason"]
+    assert data["bounds"]["thm_prime"] is None
+
+
+@pytest.mark.parametrize("args, message", [
+    (["structure", "nosuch"], "no file and no embedded system"),
+    (["structure", "circulant5", "--duration", "1"], "two numbers"),
+    (["structure", "circulant5", "--duration", "1,2"], "0 <= nu_d <= 1"),
+    (["structure", "circulant5", "--duration=-1,0"], "Pi_d >= 0"),
+    (["structure"], "required"),
+])
+def test_cli_structure_bad_input(args, message):
+    proc = subprocess.run([sys.executable, "-m", "verify.cli", *args], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and message in proc.stderr and "Traceback" not in proc.stderr
