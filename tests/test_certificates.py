@@ -1,0 +1,254 @@
+"""verify.certificates: every rule of the certificate check, tampering, and whole documents."""
+
+from __future__ import annotations
+
+import json
+import re
+from fractions import Fraction
+
+import flint
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from verify.certificates import (MAX_CHECK_PERIOD, check_certificate, check_document,
+                                 check_observable_claim, load_document)
+from verify.decide import decide, decision_document, max_varpi
+from verify.errors import BudgetExhausted, DimensionError, InputError, ParseError
+
+CIRC4 = [[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [1, 0, 0, 0]]
+E1 = [[1, 0, 0, 0]]
+
+
+def naive_certificate_ok(A, C, varpi, mode, prefix, cycle, x0, horizon):
+    """Simulate σ = prefix·cycle^ω and the outputs of x0 for `horizon` steps (no theory)."""
+    A = flint.fmpq_mat(A)
+    C = flint.fmpq_mat(C)
+    n = A.nrows()
+    if not cycle or set(prefix + cycle) - {"0", "1"}:
+        return False
+    x = flint.fmpq_mat(n, 1, [flint.fmpq(Fraction(v).numerator, Fraction(v).denominator) for v in x0])
+    if all(e == 0 for e in x.entries()):
+        return False
+    if mode == "reconstructability" and all(e == 0 for e in ((A ** n) * x).entries()):
+        return False
+    run, v = 0, x
+    for k in range(horizon):
+        bit = prefix[k] if k < len(prefix) else cycle[(k - len(prefix)) % len(cycle)]
+        if bit == "0":
+            run += 1
+            if run > varpi:
+                return False
+        else:
+            run = 0
+            if any(e != 0 for e in (C * v).entries()):
+                return False
+        v = A * v
+    return True
+
+
+# -- valid certificates ----------------------------------------------------------------
+
+def test_paper_attack_is_a_valid_certificate():
+    # ex:cycle, n = 4: DoS at 0, 4, 8, ... ; x0 = e_1
+    assert check_certificate(CIRC4, E1, 1, "observability", "", "0111", [1, 0, 0, 0]) == []
+    assert check_certificate(CIRC4, E1, 1, "reconstructability", "", "0111", ["1", "0", "0", "0"]) == []
+    # the same attack written with a prefix and a rotated cycle
+    assert check_certificate(CIRC4, E1, 1, "observability", "01", "1101", [1, 0, 0, 0]) == []
+
+
+# -- every rejection rule, with its reason ------------------------------------------------
+
+@pytest.mark.parametrize("varpi, mode, prefix, cycle, x0, match", [
+    (1, "observability", "", "0110", [1, 0, 0, 0], "run of 2 consecutive losses"),   # across the wrap
+    (1, "observability", "00", "1", [1, 0, 0, 0], "run of 2 consecutive losses"),    # in the prefix
+    (3, "observability", "", "0000", [1, 0, 0, 0], "no received step"),
+    (1, "observability", "", "", [1, 0, 0, 0], "cycle is empty"),
+    (1, "observability", "", "01a1", [1, 0, 0, 0], "string over"),
+    (1, "observability", "", "0111", [0, 0, 0, 0], "x0 is zero"),
+    (1, "observability", "", "0111", [1, 0, 0], "x0 has 3 entries"),
+    (1, "observability", "1", "0111", [1, 0, 0, 0], "time 0 \\(prefix\\)"),
+    (1, "observability", "", "0111", [0, 1, 0, 0], "time 1 \\(cycle offset 1\\)"),
+])
+def test_rejections(varpi, mode, prefix, cycle, x0, match):
+    problems = check_certificate(CIRC4, E1, varpi, mode, prefix, cycle, x0)
+    assert problems and any(re.search(match, p) for p in problems), problems
+
+
+def test_reconstructability_needs_a_state_that_is_never_determined():
+    A, C = [[0, 1], [0, 0]], [[0, 1]]
+    # x0 = e1 is in ker A: unseen by C (C e1 = 0) and not A-visible after one step
+    assert check_certificate(A, C, 1, "observability", "", "1", [1, 0]) == []
+    problems = check_certificate(A, C, 1, "reconstructability", "", "1", [1, 0])
+    assert problems and "A^2 x0 = 0" in problems[0]
+
+
+def test_cycle_check_looks_beyond_the_first_period():
+    """C A^o x0 = 0 at the first visit of an offset but not later: needs the n-step test."""
+    # A = diag(1, 2), C = [1, -1], cycle "1": C x0 = 0 for x0 = (1, 1), C A x0 = 1 - 2 != 0
+    problems = check_certificate([[1, 0], [0, 2]], [[1, -1]], 0, "observability", "", "1", [1, 1])
+    assert problems and "time 1" in problems[0]
+    # with period 2 and x0 = (1,1): times 0, 2, 4, ... : C A^2 x0 = 1 - 4 != 0 (second period)
+    problems = check_certificate([[1, 0], [0, 2]], [[1, -1]], 1, "observability", "", "10", [1, 1])
+    assert problems and "time 2" in problems[0]
+
+
+def test_malformed_input_raises():
+    with pytest.raises(ParseError):
+        check_certificate(CIRC4, E1, 1, "observability", "", "0111", ["x", 0, 0, 0])
+    with pytest.raises(InputError, match="mode"):
+        check_certificate(CIRC4, E1, 1, "observe", "", "0111", [1, 0, 0, 0])
+    with pytest.raises(InputError, match="varpi"):
+        check_certificate(CIRC4, E1, -1, "observability", "", "0111", [1, 0, 0, 0])
+    with pytest.raises(DimensionError):
+        check_certificate(CIRC4, [[1, 0]], 1, "observability", "", "0111", [1, 0, 0, 0])
+    with pytest.raises(InputError, match="strings"):
+        check_certificate(CIRC4, E1, 1, "observability", None, "0111", [1, 0, 0, 0])
+
+
+# -- tampering, against a naive simulation ---------------------------------------------------
+
+PLANTS = [
+    (CIRC4, E1),
+    ([[0, 1, 0], [0, 0, 1], [1, 0, 0]], [[1, 0, 0]]),
+    ([[2, 0], [0, -2]], [[1, 1]]),
+    ([[2, 0, 0], [0, 0, -2], [0, 2, 0]], [[1, 1, 0]]),
+    ([[0, 1, 0], [0, 0, 1], [0, 0, 0]], [[1, 0, 0]]),
+    ([[1, 0, 0], [0, 1, 0], [0, 0, 1]], [[1, 0, 0], [0, 1, 1]]),
+]
+
+
+@given(st.sampled_from(PLANTS), st.integers(1, 3), st.sampled_from(["observability", "reconstructability"]),
+       st.data())
+def test_tampered_certificates_agree_with_simulation(plant, varpi, mode, data):
+    A, C = plant
+    d = decide(A, C, varpi, mode)
+    if d.certificate is None:
+        return
+    prefix, cycle, x0 = d.certificate.prefix, d.certificate.cycle, list(d.certificate.x0)
+    n = len(A)
+    assert check_certificate(A, C, varpi, mode, prefix, cycle, x0) == []
+    kind = data.draw(st.sampled_from(["prefix", "cycle", "x0", "pad"]))
+    if kind == "prefix" and prefix:
+        i = data.draw(st.integers(0, len(prefix) - 1))
+        prefix = prefix[:i] + "10"[int(prefix[i])] + prefix[i + 1:]
+    elif kind in ("cycle", "prefix"):
+        i = data.draw(st.integers(0, len(cycle) - 1))
+        cycle = cycle[:i] + "10"[int(cycle[i])] + cycle[i + 1:]
+    elif kind == "x0":
+        i = data.draw(st.integers(0, n - 1))
+        x0[i] += data.draw(st.sampled_from([-1, 1, 2]))
+    else:
+        prefix = data.draw(st.text("01", max_size=3)) + prefix
+    ok = naive_certificate_ok(A, C, varpi, mode, prefix, cycle, x0,
+                              horizon=len(prefix) + 3 * len(cycle) * (n + 1) + 5)
+    problems = check_certificate(A, C, varpi, mode, prefix, cycle, x0)
+    assert (problems == []) == ok, problems
+
+
+def test_one_bit_flip_and_changed_x0_are_rejected():
+    d = decide(CIRC4, E1, 1)
+    c = d.certificate
+    for i in range(len(c.cycle)):
+        flipped = c.cycle[:i] + "10"[int(c.cycle[i])] + c.cycle[i + 1:]
+        assert check_certificate(CIRC4, E1, 1, "observability", c.prefix, flipped, c.x0) != []
+    # x0 = e2 is seen at no received time (even times see x_1, x_3); any change of
+    # those entries is seen (changing x_2, x_4 keeps a valid certificate: naive test above)
+    assert c.cycle == "10" and list(c.x0) == [0, 1, 0, 0]
+    for i in (0, 2):
+        x0 = list(c.x0)
+        x0[i] += 1
+        assert check_certificate(CIRC4, E1, 1, "observability", c.prefix, c.cycle, x0) != []
+
+
+# -- observable claims and documents -------------------------------------------------------
+
+def test_observable_claim():
+    assert check_observable_claim(CIRC4, E1, 0, "observability") == []
+    problems = check_observable_claim(CIRC4, E1, 1, "observability")
+    assert problems and "zero outputs forever" in problems[0]
+    assert check_observable_claim([[0, 1], [0, 0]], [[1, 0]], 1, "observability") != []
+    assert check_observable_claim([[0, 1], [0, 0]], [[1, 0]], 1, "reconstructability") == []
+    assert check_observable_claim([["3/5", "-4/5"], ["4/5", "3/5"]], [[1, 0]], 50, "observability") == []
+
+
+def test_observable_claim_period_limit():
+    n = MAX_CHECK_PERIOD + 1
+    A = [[1 if j == (i + 1) % n else 0 for j in range(n)] for i in range(n)]
+    with pytest.raises(BudgetExhausted, match="too large"):
+        check_observable_claim(A, [[1] + [0] * (n - 1)], 0, "observability")
+
+
+def _doc(A, C, varpi, mode="observability"):
+    d = decide(A, C, varpi, mode)
+    return json.loads(json.dumps(decision_document(d, A, C, system="t",
+                                                   max_varpi=max_varpi(A, C, mode), seconds=0.0)))
+
+
+@pytest.mark.parametrize("field, value, match", [
+    ("period", 2, "period = 2"),
+    ("unobservable_dim_AL", 1, "unobservable_dim_AL = 1"),
+    ("n", 5, "n = 5"),
+    ("outputs", 2, "outputs = 2"),
+    ("max_varpi", 1, "max_varpi = 1"),
+    ("max_varpi", "unbounded", "max_varpi"),
+    ("verdict", "observable", "observable claim"),
+])
+def test_document_tampering(field, value, match):
+    doc = _doc(CIRC4, E1, 1)
+    assert check_document(doc) == []
+    doc[field] = value
+    problems = check_document(doc)
+    assert any(match in p for p in problems), problems
+
+
+def test_document_observable_with_false_claims():
+    doc = _doc(CIRC4, E1, 0)
+    assert doc["verdict"] == "observable" and check_document(doc) == []
+    doc["varpi"] = 2
+    assert any("observable claim" in p for p in check_document(doc))
+
+
+def test_document_malformed(tmp_path):
+    doc = _doc(CIRC4, E1, 1)
+    del doc["A"]
+    with pytest.raises(InputError, match="lacks the key"):
+        check_document(doc)
+    doc = _doc(CIRC4, E1, 1)
+    doc["certificate"] = None
+    with pytest.raises(InputError, match="needs a certificate"):
+        check_document(doc)
+    path = tmp_path / "bad.json"
+    path.write_text("{not json")
+    with pytest.raises(InputError, match="not valid JSON"):
+        load_document(str(path))
+    with pytest.raises(InputError, match="cannot read"):
+        load_document(str(tmp_path / "missing.json"))
+
+
+def test_certify_cli_bad_input(tmp_path, capsys):
+    from verify.cli import main
+
+    path = tmp_path / "bad.json"
+    path.write_text("[1, 2]")
+    assert main(["certify", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "expected a JSON object" in err and len(err.strip().splitlines()) == 1
+
+
+def test_certify_cli_json(tmp_path, capsys):
+    from verify.cli import main
+
+    doc = _doc(CIRC4, E1, 1)
+    doc["certificate"]["x0"] = ["0", "0", "0", "0"]
+    path = tmp_path / "zero.json"
+    path.write_text(json.dumps(doc))
+    assert main(["certify", str(path), "--json"]) == 1
+    out = json.loads(capsys.readouterr().out)
+    assert out["valid"] is False and any("x0 is zero" in p for p in out["problems"])
+
+
+@settings(max_examples=max(40, settings().max_examples))
+@given(st.sampled_from(PLANTS), st.integers(0, 3), st.sampled_from(["observability", "reconstructability"]))
+def test_every_decide_document_certifies(plant, varpi, mode):
+    A, C = plant
+    assert check_document(_doc(A, C, varpi, mode)) == []

@@ -1,0 +1,372 @@
+"""verify.decide: the paper's cases, validation, and agreement with the brute-force oracle."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from fractions import Fraction
+
+import flint
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from oracles.brute_force import brute_force_decide, brute_force_worst_time
+from verify.certificates import check_certificate, check_document, check_observable_claim
+from verify.cli import main
+from verify.decide import Decision, decide, decision_document, max_varpi
+from verify.errors import BudgetExhausted, DimensionError, InputError, InvalidArgument
+from verify.systems import load_system
+
+MODES = ("observability", "reconstructability")
+
+
+def circulant(n):
+    """ex:cycle: A = [[0, I_{n-1}], [1, 0]], C = e_1."""
+    A = [[1 if j == i + 1 else 0 for j in range(n)] for i in range(n)]
+    A[n - 1][0] = 1
+    return A, [[1] + [0] * (n - 1)]
+
+
+def block_diag(*blocks):
+    n = sum(len(b) for b in blocks)
+    M = [[0] * n for _ in range(n)]
+    at = 0
+    for b in blocks:
+        for i, row in enumerate(b):
+            for j, v in enumerate(row):
+                M[at + i][at + j] = v
+        at += len(b)
+    return M
+
+
+def assert_certificate(A, C, d: Decision):
+    cert = d.certificate
+    assert cert is not None
+    assert check_certificate(A, C, d.varpi, d.mode, cert.prefix, cert.cycle, cert.x0) == []
+
+
+# -- the paper's and the issue's cases ----------------------------------------------------
+
+@pytest.mark.parametrize("n", [3, 4, 5, 6, 7])
+def test_ex_cycle_circulants(n):
+    A, C = circulant(n)
+    d0 = decide(A, C, 0)
+    assert d0.verdict == "observable" and d0.certificate is None
+    assert d0.period == n and d0.unobservable_dim_AL == n - 1
+    d1 = decide(A, C, 1)
+    assert d1.verdict == "not_observable"
+    assert_certificate(A, C, d1)
+    assert max_varpi(A, C) == 0
+    # the paper's own attack: DoS at k = 0, n, 2n, ...; x0 = e_1 is never seen
+    e1 = [1] + [0] * (n - 1)
+    assert check_certificate(A, C, 1, "observability", "", "0" + "1" * (n - 1), e1) == []
+    assert brute_force_decide(A, C, 1, "observability", 3 * n) == "unresolved"
+    assert brute_force_worst_time(A, C, 0, "observability", 3 * n) == n
+
+
+def test_diag_two_minus_two():
+    A, C = [[2, 0], [0, -2]], [[1, 1]]
+    assert max_varpi(A, C) == 0 and max_varpi(A, C, "reconstructability") == 0
+    d = decide(A, C, 1)
+    assert d.verdict == "not_observable" and d.period == 2 and d.unobservable_dim_AL == 1
+    assert_certificate(A, C, d)
+
+
+def test_irrational_rotation_is_unbounded():
+    s = load_system("rotation")
+    assert max_varpi(s.A, s.C) == "unbounded"
+    for varpi in (0, 1, 5, 10**6):
+        d = decide(s.A, s.C, varpi)
+        assert d.verdict == "observable" and d.period == 1 and d.unobservable_dim_AL == 0
+
+
+def test_identity_with_fewer_outputs():
+    A = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+    C = [[1, 0, 0], [0, 1, 1]]
+    for mode in MODES:
+        assert max_varpi(A, C, mode) == -1
+        d = decide(A, C, 0, mode)
+        assert d.verdict == "not_observable"
+        assert_certificate(A, C, d)
+
+
+def test_nilpotent():
+    A = [[0, 1, 0], [0, 0, 1], [0, 0, 0]]
+    C = [[1, 0, 0]]
+    assert decide(A, C, 0).verdict == "observable"
+    for varpi in (1, 2, 3):
+        d = decide(A, C, varpi)
+        assert d.verdict == "not_observable" and not d.modes_coincide
+        assert d.certificate.prefix == "0"
+        assert_certificate(A, C, d)
+        assert decide(A, C, varpi, "reconstructability").verdict == "observable"
+        # even with no output at all the state is known after n steps
+        assert decide(A, [[0, 0, 0]], varpi, "reconstructability").verdict == "observable"
+    assert max_varpi(A, C) == 0
+    assert max_varpi(A, C, "reconstructability") == "unbounded"
+    assert max_varpi(A, [[0, 0, 1]]) == -1
+
+
+def test_singular_with_observable_A_L_is_not_unbounded():
+    """(C, A^L) observable does NOT give 'unbounded' for singular A in observability mode."""
+    A, C = [[1, 0], [0, 0]], [[1, 1]]
+    d = decide(A, C, 1)
+    assert d.unobservable_dim_AL == 0 and d.verdict == "not_observable"
+    assert_certificate(A, C, d)
+    assert max_varpi(A, C) == 0
+    assert max_varpi(A, C, "reconstructability") == "unbounded"
+    assert brute_force_decide(A, C, 1, "observability", 10) == "unresolved"
+    assert brute_force_decide(A, C, 3, "reconstructability", 10) == "observable"
+
+
+def test_mixed_order_trap():
+    """Eigenvalues 2, 2i, -2i: ratio orders 2 and 4, so L = 4 (not 2)."""
+    A = block_diag([[2]], [[0, -2], [2, 0]])
+    for C in ([[1, 1, 0]], [[1, 1, 1]], [[0, 1, 0]]):
+        for varpi in range(4):
+            d = decide(A, C, varpi)
+            assert d.period == 4
+            oracle = brute_force_decide(A, C, varpi, "observability", 24)
+            assert (oracle == "observable") == d.observable
+            if not d.observable:
+                assert_certificate(A, C, d)
+    assert max_varpi(A, [[1, 1, 0]]) == 0
+    assert max_varpi(A, [[0, 1, 0]]) == -1
+
+
+def test_batch_reactor_zoh():
+    s = load_system("batch_reactor")
+    for mode in MODES:
+        d = decide(s.A, s.C, 3, mode)
+        assert d.verdict == "observable" and d.modes_coincide
+        assert d.period == 1 and d.unobservable_dim_AL == 0
+        assert max_varpi(s.A, s.C, mode) == "unbounded"
+    assert brute_force_decide(s.A, s.C, 1, "observability", 8) == "observable"
+
+
+def test_max_varpi_above_zero():
+    """A 3-cycle ⊕ a fixed mode with C seeing both: one loss is tolerated, two are not."""
+    A = block_diag([[0, 1, 0], [0, 0, 1], [1, 0, 0]])
+    C = [[1, 1, 0]]
+    m = max_varpi(A, C)
+    for varpi in range(4):
+        d = decide(A, C, varpi)
+        assert d.observable == (m == "unbounded" or varpi <= m)
+        assert (brute_force_decide(A, C, varpi, "observability", 20) == "observable") == d.observable
+
+
+# -- validation -----------------------------------------------------------------------
+
+@pytest.mark.parametrize("varpi, error, match", [
+    (-1, InputError, "varpi must be >= 0"),
+    (10**6 + 1, InputError, "absurdly large"),
+    (True, InvalidArgument, "varpi must be an integer"),
+    (1.5, InvalidArgument, "varpi must be an integer"),
+    ("2", InvalidArgument, "varpi must be an integer"),
+    (None, InvalidArgument, "varpi must be an integer"),
+])
+def test_bad_varpi(varpi, error, match):
+    with pytest.raises(error, match=match):
+        decide([[1]], [[1]], varpi)
+
+
+def test_bad_mode_and_shapes():
+    with pytest.raises(InputError, match="mode must be"):
+        decide([[1]], [[1]], 0, mode="detectability")
+    with pytest.raises(DimensionError, match="square"):
+        decide([[1, 2]], [[1, 0]], 0)
+    with pytest.raises(DimensionError, match="columns"):
+        decide([[1, 0], [0, 1]], [[1, 0, 0]], 0)
+    with pytest.raises(InvalidArgument, match="budget"):
+        decide([[1]], [[1]], 0, budget=0)
+
+
+def test_accepts_fmpq_mat_and_strings():
+    A = flint.fmpq_mat([[0, 1], [1, 0]])
+    assert decide(A, [["1", "0"]], 0).verdict == "observable"
+    assert decide([["0", "1"], ["1", "0.0"]], flint.fmpq_mat([[1, 0]]), 1).verdict == "not_observable"
+
+
+def test_budget_exhausted():
+    A, C = circulant(7)
+    with pytest.raises(BudgetExhausted) as info:
+        decide(A, C, 0, budget=1)
+    assert info.value.stats["states_explored"] == 2
+
+
+def test_decision_is_frozen():
+    d = decide([[1]], [[1]], 0)
+    with pytest.raises(AttributeError):
+        d.verdict = "not_observable"  # type: ignore[misc]
+
+
+# -- differential: decide vs the brute-force oracle ------------------------------------
+
+def _blocks(draw, n):
+    blocks, room = [], n
+    while room > 0:
+        lam = draw(st.sampled_from([1, -1, 2, -2, 3]))
+        kinds = ["scalar", "random", "zero"] + (["rot90", "perm", "pm", "nilpotent"] if room >= 2 else [])
+        kind = draw(st.sampled_from(kinds))
+        if kind == "scalar":
+            b = [[lam]]
+        elif kind == "zero":
+            b = [[0]]
+        elif kind == "random":
+            k = draw(st.integers(1, min(room, 2)))
+            b = [[draw(st.integers(-2, 2)) for _ in range(k)] for _ in range(k)]
+        elif kind == "rot90":
+            b = [[0, -lam], [lam, 0]]
+        elif kind == "perm":
+            k = draw(st.integers(2, room))
+            b = [[lam if j == (i + 1) % k else 0 for j in range(k)] for i in range(k)]
+        elif kind == "pm":
+            b = [[lam, 0], [0, -lam]]
+        else:
+            b = [[0, 1], [0, 0]]
+        blocks.append(b)
+        room -= len(b)
+    return blocks
+
+
+@st.composite
+def small_plants(draw):
+    """(A, C): block-diagonal eigenvalue cycles conjugated by a unimodular integer matrix."""
+    n = draw(st.integers(1, 4))
+    A = flint.fmpq_mat(block_diag(*_blocks(draw, n)))
+    U = flint.fmpq_mat(block_diag(*[[[1]]] * n))
+    for _ in range(draw(st.integers(0, 3))):
+        if n < 2:
+            break
+        i, j = draw(st.permutations(range(n)))[:2]
+        E = flint.fmpq_mat(block_diag(*[[[1]]] * n))
+        E[i, j] = draw(st.sampled_from([-1, 1]))
+        U = U * E
+    A = U * A * U.inv()
+    p = draw(st.integers(1, 2))
+    C = flint.fmpq_mat([[draw(st.integers(-1, 1)) for _ in range(n)] for _ in range(p)])
+    return A, C
+
+
+@settings(max_examples=max(300, settings().max_examples))
+@given(small_plants(), st.integers(0, 3), st.sampled_from(MODES))
+def test_agrees_with_brute_force(plant, varpi, mode):
+    A, C = plant
+    n = A.nrows()
+    d = decide(A, C, varpi, mode)
+    horizon = 3 * (n + 1) * (varpi + 1)
+    worst = brute_force_worst_time(A, C, varpi, mode, horizon)
+    # oracle "observable" is a proof; "unresolved" at this horizon is evidence
+    assert (worst is not None) == d.observable, (d, worst)
+    if d.observable:
+        assert d.certificate is None
+    else:
+        assert_certificate(A, C, d)
+    m = max_varpi(A, C, mode)
+    assert d.observable == (m == "unbounded" or varpi <= m)
+    if d.modes_coincide:
+        other = "reconstructability" if mode == "observability" else "observability"
+        assert decide(A, C, varpi, other).verdict == d.verdict
+
+
+@settings(max_examples=max(80, settings().max_examples))
+@given(small_plants(), st.integers(0, 3), st.sampled_from(MODES))
+def test_agrees_with_independent_observable_check(plant, varpi, mode):
+    A, C = plant
+    d = decide(A, C, varpi, mode)
+    assert (check_observable_claim(A, C, varpi, mode) == []) == d.observable
+    doc = decision_document(d, A, C, system="h", max_varpi=max_varpi(A, C, mode), seconds=0.0)
+    assert check_document(json.loads(json.dumps(doc))) == []
+
+
+# -- CLI ------------------------------------------------------------------------------
+
+def test_cli_decide_and_certify_roundtrip(tmp_path, capsys):
+    out = tmp_path / "out.json"
+    assert main(["decide", "circulant4", "--varpi", "1", "--json", "-o", str(out)]) == 1
+    doc = json.loads(capsys.readouterr().out)
+    assert doc == json.loads(out.read_text())
+    assert list(doc)[:13] == ["system", "n", "outputs", "mode", "varpi", "verdict", "period",
+                              "unobservable_dim_AL", "max_varpi", "certificate", "seconds", "A", "C"]
+    assert doc["verdict"] == "not_observable" and doc["max_varpi"] == 0 and doc["period"] == 4
+    assert main(["certify", str(out)]) == 0
+    assert "certificate valid" in capsys.readouterr().out
+    # one bit flipped
+    bad = dict(doc, certificate=dict(doc["certificate"], cycle="11"))
+    (tmp_path / "bit.json").write_text(json.dumps(bad))
+    assert main(["certify", str(tmp_path / "bit.json")]) == 1
+    assert "received output at time 1" in capsys.readouterr().out
+    # x0 changed
+    bad = dict(doc, certificate=dict(doc["certificate"], x0=["1", "0", "0", "0"]))
+    (tmp_path / "x0.json").write_text(json.dumps(bad))
+    assert main(["certify", str(tmp_path / "x0.json")]) == 1
+    assert "received output at time 0" in capsys.readouterr().out
+
+
+def test_cli_max_varpi(capsys):
+    assert main(["decide", "circulant3", "--max-varpi", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["max_varpi"] == 0 and doc["varpi"] == 1 and doc["verdict"] == "not_observable"
+    assert check_document(doc) == []
+    assert main(["decide", "rotation", "--max-varpi", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["max_varpi"] == "unbounded" and doc["varpi"] is None and doc["certificate"] is None
+    assert check_document(doc) == []
+    assert main(["decide", "batch_reactor", "--max-varpi", "--mode", "reconstructability"]) == 0
+    assert "unbounded" in capsys.readouterr().out
+
+
+def test_cli_text_output(capsys):
+    assert main(["decide", "circulant5", "--varpi", "0"]) == 0
+    text = capsys.readouterr().out
+    assert "varpi = 0: OBSERVABLE" in text and "period L = 5" in text
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["decide", "circulant4", "--varpi", "-1"], "--varpi"),
+    (["decide", "circulant4", "--varpi", "1.5"], "--varpi"),
+    (["decide", "circulant4", "--varpi", "two"], "--varpi"),
+    (["decide", "circulant4", "--varpi", "10000001"], "absurdly large"),
+    (["decide", "no_such_system", "--varpi", "1"], "no_such_system"),
+    (["decide", "circulant4"], "required"),
+    (["decide", "circulant4", "--varpi", "1", "--max-varpi"], "not allowed"),
+    (["decide", "circulant4", "--varpi", "1", "--mode", "x"], "invalid choice"),
+])
+def test_cli_bad_input(argv, match, capsys):
+    try:
+        code = main(argv)
+    except SystemExit as exc:      # argparse errors
+        code = exc.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert match in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_cli_budget_exhausted(capsys):
+    assert main(["decide", "circulant5", "--varpi", "0", "--budget", "1"]) == 3
+    assert "budget" in capsys.readouterr().err
+
+
+def test_process_pipeline_and_light_imports(tmp_path):
+    """The README flow as real processes; `dosbench decide` imports no heavy library."""
+    out = tmp_path / "c4.json"
+    r = subprocess.run([sys.executable, "-m", "verify.cli", "decide", "circulant4", "--varpi", "1",
+                        "--json"], capture_output=True, text=True)
+    assert r.returncode == 1, r.stderr
+    out.write_text(r.stdout)
+    r = subprocess.run([sys.executable, "-m", "verify.cli", "certify", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    code = ("import sys, io, contextlib\nfrom verify.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    main(['decide', 'batch_reactor', '--varpi', '2'])\n"
+            "print(sorted(m for m in ('control', 'matplotlib', 'scipy') if m in sys.modules))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "[]"
+
+
+def test_certificate_x0_is_exact_and_primitive():
+    d = decide([[0, 1, 0], [0, 0, 1], [1, 0, 0]], [[1, 0, 0]], 1)
+    assert all(isinstance(v, Fraction) and v.denominator == 1 for v in d.certificate.x0)

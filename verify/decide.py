@@ -1,0 +1,555 @@
+"""Exact decision of observability under at most ϖ consecutive losses, with certificates.
+
+Layer: ``verify`` decision procedure, above :mod:`verify.observability`,
+:mod:`verify.subspaces` and :mod:`verify.periods` (flint only; no numpy, scipy,
+python-control or matplotlib, so ``dosbench decide`` starts fast).
+
+Semantics (``assump:consecutiveDOS``, Section IV-B3).  ``σ(k) = 1`` means the
+packet at time ``k`` is received, ``0`` lost; ``σ`` is *admissible* when it has no
+run of more than ``ϖ`` zeros (``σ(0)`` may be ``0``).
+
+* ``mode="observability"``: every admissible ``σ`` has a ``k`` with ``O_σ(k)`` of
+  full column rank (Jungers, Kundu, Heemels 2018, as used by the paper).
+* ``mode="reconstructability"``: the current state becomes determined, i.e. with
+  ``W_0 = Q^n``, ``W_{k+1} = A(W_k ∩ ker C)`` (received) or ``A W_k`` (lost), some
+  ``W_k = {0}``.  By induction ``W_k = A^k N_σ(k)`` with
+  ``N_σ(k) = ker O_σ(k)``.
+
+Theory implemented here (the proofs; ``../shared/DESIGN.md`` facts 1-4)
+-------------------------------------------------------------------------
+Both notions fail exactly when some admissible ``σ`` and some ``x_0`` make every
+received output ``C A^j x_0`` zero *forever* with ``x_0 ≠ 0`` (observability) or
+``A^n x_0 ≠ 0`` (reconstructability): the decreasing subspaces ``N_σ(k)``
+stabilise at a finite ``k``, and ``A^k N = {0}`` for some ``k`` iff
+``A^n N = {0}``.
+
+**Invertible A.**  Let ``L`` be the eigenvalue-ratio period
+(:func:`verify.periods.eigenvalue_ratio_period`).  ``A^L`` is non-degenerate: if
+``λ_i^L ≠ λ_j^L`` had a root-of-unity ratio, so would ``λ_i/λ_j``, of an order
+``m`` dividing ``L``, whence ``λ_i^L = λ_j^L``.  Let ``N_L`` be the unobservable
+subspace of ``(C, A^L)`` and ``U_a = {x : A^a x ∈ N_L}`` (``0 <= a < L``), so
+``x ∈ U_a`` iff ``C A^{a+Lt} x = 0`` for every ``t >= 0``.
+
+*Claim.*  Not observable under ``ϖ`` iff some ``R ⊆ Z_L`` with ``0 ∈ R`` and all
+cyclic gaps ``<= ϖ + 1`` has ``∩_{a ∈ R} U_a ≠ {0}``.
+
+(⇐) Take ``x`` in the intersection and ``σ(j) = 1`` iff ``j mod L ∈ R``: every
+received output vanishes, and a run of zeros is at most a cyclic gap minus one.
+(⇒) Let ``σ, x ≠ 0`` be a counterexample.  For each residue ``a`` each entry of
+``t ↦ C A^{a+Lt} x`` is a non-degenerate linear recurrence, so by
+Skolem-Mahler-Lech it is identically zero (``a ∈ R(x) = {a : x ∈ U_a}``) or has
+finitely many zeros.  After some time ``T`` every received time therefore lies in
+a residue of ``R(x)``; a cyclic gap of ``R(x)`` larger than ``ϖ + 1`` would give
+``ϖ + 1`` consecutive lost steps after ``T``, so ``R(x)`` has all gaps
+``<= ϖ + 1``.  Rotating by ``a_0 ∈ R(x)`` (``x' = A^{a_0} x ≠ 0``,
+``R(x') = R(x) - a_0``) puts ``0`` in the set.  ∎
+
+Corollaries: ``N_L = {0}`` gives observability for every finite ``ϖ``
+(``max_varpi = "unbounded"``); ``ϖ >= L - 1`` with ``N_L ≠ {0}`` gives *not
+observable* (``R = {0}``); ``ϖ = 0`` forces ``R = Z_L`` and
+``∩_a U_a`` is the unobservable subspace of ``(C, A)``: classical observability.
+For invertible ``A`` both modes coincide (``A^n x_0 ≠ 0`` for every ``x_0 ≠ 0``).
+
+The search: a depth-first search over ``R = {0 = r_0 < r_1 < ... < r_m}`` with
+``r_{i+1} - r_i <= ϖ + 1`` that closes when ``L - r_m <= ϖ + 1``, carrying
+``V = ∩ U_{r_i}`` (pruned when ``V = {0}``).  What can follow depends only on
+``(r_m, V)``, so failed states (keyed by the canonical RREF key of ``V``) are
+memoised; the state space is finite, hence the search terminates.
+
+**Singular A, observability.**  For ``ϖ >= 1`` the pair is never observable:
+``σ = 0 1 1 1 ...`` is admissible and any ``x_0 ∈ ker A \\ {0}`` has
+``C A^j x_0 = 0`` for every ``j >= 1`` whatever ``C`` is (this is why
+``max_varpi`` is then ``0`` or ``-1``, never ``"unbounded"``, even when
+``(C, A^L)`` is observable: DESIGN fact 3's corollary needs invertible ``A``).
+For ``ϖ = 0`` the only admissible ``σ`` is all ones: classical observability.
+
+**Singular A, reconstructability** (Fitting decomposition).  ``S = Im A^n`` is
+``A``-invariant and ``A|_S`` is invertible.  *Claim*: ``(C, A)`` is
+reconstructable under ``ϖ`` iff ``(C|_S, A|_S)`` is observable under ``ϖ``.
+(⇐ contrapositive) a certificate ``σ, s ∈ S \\ {0}`` of the restriction is one of
+``(C, A)``: ``A^n s ≠ 0``.  (⇒ contrapositive) from ``σ, x_0`` with
+``A^n x_0 ≠ 0`` take ``s = A^n x_0 ∈ S \\ {0}`` and the suffix
+``σ'(j) = σ(j + n)``, still admissible.  ∎  A nilpotent ``A`` (``S = {0}``) is
+reconstructable under every ``ϖ`` (``W_n = {0}``).
+
+Examples
+--------
+>>> from verify.decide import decide, max_varpi
+>>> A = [[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [1, 0, 0, 0]]   # ex:cycle, n = 4
+>>> C = [[1, 0, 0, 0]]
+>>> decide(A, C, 0).verdict
+'observable'
+>>> d = decide(A, C, 1)
+>>> d.verdict, d.period, d.unobservable_dim_AL, d.certificate.cycle
+('not_observable', 4, 3, '10')
+>>> max_varpi(A, C), max_varpi([[2, 0], [0, -2]], [[1, 1]]), max_varpi([[1, 0], [0, 1]], [[1, 0]])
+(0, 0, -1)
+
+References
+----------
+``assump:consecutiveDOS`` and Section IV-B3 (``O_σ(k)``); ``ex:cycle``;
+``eq:Obs_matrix_DoS``.  R. M. Jungers, A. Kundu, W. P. M. H. Heemels,
+*Observability and controllability analysis of linear systems subject to data
+losses*, IEEE TAC 63(10), 2018.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any, Literal
+
+import flint
+
+from verify.errors import BudgetExhausted, InputError, InvalidArgument
+from verify.matrices import exact_matrix, identity, matrix_to_strings
+from verify.numbers import format_rational
+from verify.observability import check_pair, unobservable_subspace
+from verify.periods import eigenvalue_ratio_period
+from verify.subspaces import Subspace, image, kernel
+
+__all__ = [
+    "MODES",
+    "MAX_VARPI",
+    "DEFAULT_BUDGET",
+    "Certificate",
+    "Decision",
+    "decide",
+    "max_varpi",
+    "validate_varpi",
+    "validate_mode",
+    "decision_document",
+]
+
+MODES = ("observability", "reconstructability")
+MAX_VARPI = 10**6
+DEFAULT_BUDGET = 200_000
+
+Mode = Literal["observability", "reconstructability"]
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """A witness of *not observable*: ``σ = prefix · cycle^ω`` and an initial state ``x0``.
+
+    Attributes
+    ----------
+    prefix, cycle : str
+        Strings over ``{0, 1}`` (``1`` = received); ``cycle`` is non-empty.
+    x0 : tuple of Fraction
+        Every received output ``C A^j x0`` is zero forever; ``x0 ≠ 0`` and, in
+        reconstructability mode, ``A^n x0 ≠ 0``.
+    """
+
+    prefix: str
+    cycle: str
+    x0: tuple[Fraction, ...]
+
+    def sigma(self, k: int) -> int:
+        """``σ(k)`` of the certificate's loss pattern."""
+        if k < len(self.prefix):
+            return int(self.prefix[k])
+        return int(self.cycle[(k - len(self.prefix)) % len(self.cycle)])
+
+    def to_json(self) -> dict[str, Any]:
+        """``{"prefix", "cycle", "x0"}`` with ``x0`` as exact rational strings."""
+        return {"prefix": self.prefix, "cycle": self.cycle,
+                "x0": [format_rational(v) for v in self.x0]}
+
+
+@dataclass(frozen=True)
+class Decision:
+    """Result of :func:`decide`.
+
+    Attributes
+    ----------
+    verdict : str
+        ``"observable"`` or ``"not_observable"`` (in reconstructability mode these
+        mean reconstructable or not).
+    mode : str
+    varpi : int
+    n, outputs : int
+    period : int
+        The eigenvalue-ratio period ``L`` of ``A``.
+    unobservable_dim_AL : int
+        Dimension of the unobservable subspace of ``(C, A^L)`` on the space the
+        verdict is about: ``Q^n`` in observability mode, the invertible part
+        ``Im A^n`` in reconstructability mode (the same when ``A`` is invertible).
+    certificate : Certificate or None
+        Present exactly when the verdict is ``"not_observable"``.
+    modes_coincide : bool
+        ``A`` is invertible, so both modes give the same verdict.
+    reason : str
+        The proof in words (which theorem, which data).
+    states_explored : int
+        Search states expanded (0 when a corollary decided).
+    """
+
+    verdict: str
+    mode: str
+    varpi: int
+    n: int
+    outputs: int
+    period: int
+    unobservable_dim_AL: int
+    certificate: Certificate | None
+    modes_coincide: bool
+    reason: str
+    states_explored: int = 0
+
+    @property
+    def observable(self) -> bool:
+        """True for the verdict ``"observable"``."""
+        return self.verdict == "observable"
+
+
+# -- validation ---------------------------------------------------------------
+
+def validate_varpi(varpi: Any, name: str = "varpi") -> int:
+    """An integer ``0 <= varpi <= 10**6`` (bools and non-integers are rejected).
+
+    Examples
+    --------
+    >>> validate_varpi(3)
+    3
+    >>> validate_varpi(-1)
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: varpi must be >= 0 (a number of consecutive losses), got -1
+    """
+    if isinstance(varpi, bool) or not isinstance(varpi, numbers.Integral):
+        raise InvalidArgument(f"{name} must be an integer, got {varpi!r} ({type(varpi).__name__})")
+    value = int(varpi)
+    if value < 0:
+        raise InputError(f"{name} must be >= 0 (a number of consecutive losses), got {value}")
+    if value > MAX_VARPI:
+        raise InputError(f"{name} = {value} is absurdly large (at most {MAX_VARPI})")
+    return value
+
+
+def validate_mode(mode: Any) -> str:
+    """``"observability"`` or ``"reconstructability"``."""
+    if not isinstance(mode, str) or mode not in MODES:
+        raise InputError(f"mode must be 'observability' or 'reconstructability', got {mode!r}")
+    return mode
+
+
+def _pair(A: Any, C: Any) -> tuple[flint.fmpq_mat, flint.fmpq_mat]:
+    A = exact_matrix(A, name="A", square=True)
+    C = exact_matrix(C, name="C")
+    check_pair(A, C)
+    return A, C
+
+
+# -- exact helpers ------------------------------------------------------------
+
+def _vector(M: flint.fmpq_mat, column: int = 0) -> list[Fraction]:
+    return [Fraction(int(M[i, column].p), int(M[i, column].q)) for i in range(M.nrows())]
+
+
+def _primitive_vector(v: list[Fraction]) -> tuple[Fraction, ...]:
+    """Scale a nonzero rational vector to coprime integers, first nonzero entry positive."""
+    den = 1
+    for c in v:
+        den = den * c.denominator // math.gcd(den, c.denominator)
+    ints = [int(c * den) for c in v]
+    g = 0
+    for c in ints:
+        g = math.gcd(g, c)
+    ints = [c // g for c in ints]
+    first = next(c for c in ints if c != 0)
+    if first < 0:
+        ints = [-c for c in ints]
+    return tuple(Fraction(c) for c in ints)
+
+
+def _some_vector(U: Subspace) -> list[Fraction]:
+    """A nonzero vector of a nonzero subspace (its first canonical basis vector)."""
+    return _vector(U.basis_columns(), 0)
+
+
+def _primitive_cycle(cycle: str) -> str:
+    """Shortest ``w`` with ``cycle = w^k`` (same infinite repetition)."""
+    c = len(cycle)
+    for d in range(1, c + 1):
+        if c % d == 0 and cycle[:d] * (c // d) == cycle:
+            return cycle[:d]
+    return cycle
+
+
+def _pivots(basis_rows: flint.fmpq_mat) -> list[int]:
+    pivots = []
+    for i in range(basis_rows.nrows()):
+        j = 0
+        while basis_rows[i, j] == 0:
+            j += 1
+        pivots.append(j)
+    return pivots
+
+
+@dataclass(frozen=True)
+class _Part:
+    """The invertible restriction ``(C_S, A_S)`` on ``S`` with basis ``T`` (columns)."""
+
+    T: flint.fmpq_mat
+    A: flint.fmpq_mat
+    C: flint.fmpq_mat
+
+
+def _invertible_part(A: flint.fmpq_mat, C: flint.fmpq_mat) -> _Part:
+    """Restriction to ``S = Im A^n`` (Fitting decomposition).
+
+    ``T`` is the canonical (RREF) basis of ``S`` as columns, so its rows at the
+    pivot positions form the identity and ``A_S = (A T)[pivots, :]`` solves
+    ``A T = T A_S`` exactly.
+    """
+    n = A.nrows()
+    S = image(A ** n)
+    T = S.basis_columns()
+    r = S.dim
+    if r == 0:
+        return _Part(T, flint.fmpq_mat(0, 0), flint.fmpq_mat(C.nrows(), 0))
+    AT = A * T
+    piv = _pivots(S.basis)
+    A_S = flint.fmpq_mat(r, r, [AT[i, j] for i in piv for j in range(r)])
+    return _Part(T, A_S, C * T)
+
+
+class _Search:
+    """Fact-3 search on an invertible pair, with ``U_a`` computed once."""
+
+    def __init__(self, A: flint.fmpq_mat, C: flint.fmpq_mat, L: int):
+        self.L = L
+        self.r = A.nrows()
+        self.N_L = unobservable_subspace(A ** L, C)
+        self.U: list[Subspace] = [self.N_L]
+        if not self.N_L.is_zero():
+            power = identity(self.r)
+            for _ in range(1, L):
+                power = power * A
+                self.U.append(self.N_L.preimage(power))
+        self.explored = 0
+
+    def find(self, varpi: int, budget: int) -> tuple[list[int], Subspace] | None:
+        """``(R, ∩ U_a)`` with ``0 ∈ R``, cyclic gaps ``<= varpi + 1``, nonzero intersection; or None."""
+        L, step = self.L, varpi + 1
+        if self.N_L.is_zero():
+            return None
+        if step >= L:
+            return [0], self.N_L
+        failed: set[tuple[int, tuple]] = set()
+        path = [0]
+        spaces = [self.N_L]
+        # next candidates for each frame, largest jump first (fewer constraints)
+        todo = [list(range(1, min(step, L - 1) + 1))]
+        explored = 0
+        while todo:
+            a, V = path[-1], spaces[-1]
+            if L - a <= step:
+                self.explored += explored
+                return list(path), V
+            if not todo[-1]:
+                failed.add((a, V.key))
+                path.pop(); spaces.pop(); todo.pop()
+                continue
+            b = todo[-1].pop()
+            W = V & self.U[b]
+            if W.is_zero() or (b, W.key) in failed:
+                continue
+            explored += 1
+            if explored > budget:
+                self.explored += explored
+                raise BudgetExhausted(
+                    f"decision search exceeded its budget of {budget} states (L = {L}, varpi = {varpi})",
+                    {"states_explored": explored, "period": L, "varpi": varpi})
+            path.append(b); spaces.append(W)
+            todo.append(list(range(b + 1, min(b + step, L - 1) + 1)))
+        self.explored += explored
+        return None
+
+
+def _certificate_from(part: _Part, L: int, R: list[int], V: Subspace) -> Certificate:
+    s = V.basis_columns()
+    x = part.T * flint.fmpq_mat(s.nrows(), 1, [s[i, 0] for i in range(s.nrows())])
+    bits = "".join("1" if a in set(R) else "0" for a in range(L))
+    return Certificate("", _primitive_cycle(bits), _primitive_vector(_vector(x)))
+
+
+# -- public API ---------------------------------------------------------------
+
+def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
+           budget: int = DEFAULT_BUDGET) -> Decision:
+    """Decide observability (or reconstructability) under at most ``varpi`` consecutive losses.
+
+    Parameters
+    ----------
+    A, C : flint.fmpq_mat or anything :func:`verify.matrices.exact_matrix` accepts
+        ``n x n`` and ``p x n``, rational.
+    varpi : int
+        ``ϖ >= 0``, the largest number of consecutive lost packets.
+    mode : {"observability", "reconstructability"}
+    budget : int, keyword-only
+        Largest number of search states to expand before giving up.
+
+    Returns
+    -------
+    Decision
+        With a :class:`Certificate` when not observable.
+
+    Raises
+    ------
+    InputError, InvalidArgument, DimensionError, ParseError
+        Bad ``varpi``, ``mode`` or matrices.
+    BudgetExhausted
+        The search expanded more than ``budget`` states.
+
+    References
+    ----------
+    ``assump:consecutiveDOS``; Section IV-B3 (``O_σ(k)``); ``ex:cycle``.
+
+    Examples
+    --------
+    >>> d = decide([[0, 1], [0, 0]], [[1, 0]], 1)          # nilpotent: drop σ(0), x0 ∈ ker A
+    >>> d.verdict, d.certificate.prefix, d.certificate.cycle, d.certificate.x0
+    ('not_observable', '0', '1', (Fraction(1, 1), Fraction(0, 1)))
+    >>> decide([[0, 1], [0, 0]], [[1, 0]], 1, mode="reconstructability").verdict
+    'observable'
+    >>> decide([["3/5", "-4/5"], ["4/5", "3/5"]], [[1, 0]], 1000).verdict   # irrational rotation
+    'observable'
+    """
+    A, C = _pair(A, C)
+    varpi = validate_varpi(varpi)
+    mode = validate_mode(mode)
+    if isinstance(budget, bool) or not isinstance(budget, int) or budget < 1:
+        raise InvalidArgument(f"budget must be a positive integer, got {budget!r}")
+    n, p = A.nrows(), C.nrows()
+    L = eigenvalue_ratio_period(A)
+    invertible = A.det() != 0
+    common = dict(mode=mode, varpi=varpi, n=n, outputs=p, period=L, modes_coincide=invertible)
+
+    if mode == "observability" and not invertible:
+        dim_AL = unobservable_subspace(A ** L, C).dim
+        if varpi >= 1:
+            x0 = _primitive_vector(_some_vector(kernel(A)))
+            return Decision("not_observable", unobservable_dim_AL=dim_AL,
+                            certificate=Certificate("0", "1", x0),
+                            reason=("A is singular and varpi >= 1: lose the packet at time 0, then "
+                                    "x0 in ker A gives C A^j x0 = 0 for every j >= 1"), **common)
+        N = unobservable_subspace(A, C)
+        if N.is_zero():
+            return Decision("observable", unobservable_dim_AL=dim_AL, certificate=None,
+                            reason="varpi = 0: every packet is received, and (C, A) is observable",
+                            **common)
+        return Decision("not_observable", unobservable_dim_AL=dim_AL,
+                        certificate=Certificate("", "1", _primitive_vector(_some_vector(N))),
+                        reason=(f"varpi = 0 and (C, A) is not observable: x0 in its {N.dim}-dimensional "
+                                "unobservable subspace gives zero outputs at every time"), **common)
+
+    part = _invertible_part(A, C) if not invertible else _Part(identity(n), A, C)
+    r = part.A.nrows()
+    if r == 0:
+        return Decision("observable", unobservable_dim_AL=0, certificate=None,
+                        reason=("A is nilpotent: W_n = A^n(...) = {0}, the state is determined "
+                                "by time n under every loss pattern"), **common)
+    search = _Search(part.A, part.C, L)
+    where = "" if invertible else f" on the invertible part Im A^n (dim {r}, Fitting decomposition)"
+    found = search.find(varpi, budget)
+    dim_AL = search.N_L.dim
+    if found is None:
+        if dim_AL == 0:
+            why = (f"the unobservable subspace of (C, A^L) with L = {L} is {{0}}{where}, so the pair "
+                   "is observable under every finite number of consecutive losses")
+        else:
+            why = (f"L = {L}, the unobservable subspace N_L of (C, A^L){where} has dimension {dim_AL}, "
+                   f"and no R in Z_L containing 0 with cyclic gaps <= varpi + 1 = {varpi + 1} "
+                   "has a nonzero intersection of the U_a = {x : A^a x in N_L} "
+                   f"(exhaustive search, {search.explored} states)")
+        return Decision("observable", unobservable_dim_AL=dim_AL, certificate=None, reason=why,
+                        states_explored=search.explored, **common)
+    R, V = found
+    cert = _certificate_from(part, L, R, V)
+    why = (f"L = {L}; x0 satisfies A^a x0 in N_L (unobservable subspace of (C, A^L){where}, "
+           f"dimension {dim_AL}) for a in R = {R}, whose cyclic gaps are <= varpi + 1 = {varpi + 1}; "
+           f"receiving exactly at times = R (mod L) keeps every received output of x0 zero forever")
+    return Decision("not_observable", unobservable_dim_AL=dim_AL, certificate=cert, reason=why,
+                    states_explored=search.explored, **common)
+
+
+def max_varpi(A: Any, C: Any, mode: Mode = "observability", *,
+              budget: int = DEFAULT_BUDGET) -> int | str:
+    """The largest ``ϖ`` under which the verdict is observable.
+
+    Returns ``"unbounded"`` when every ``ϖ`` is (the unobservable subspace of
+    ``(C, A^L)`` on the invertible part is ``{0}``, and ``A`` is invertible in
+    observability mode), and ``-1`` when the pair is not observable (not
+    reconstructable) even without losses.  The verdict is monotone in ``ϖ``
+    (more losses allowed, more admissible ``σ``), and ``ϖ >= L - 1`` fails when
+    ``N_L ≠ {0}``, so a binary search over ``[0, L - 2]`` is exact.
+
+    References
+    ----------
+    ``assump:consecutiveDOS``; ``ex:cycle`` (circulants: 0).
+
+    Examples
+    --------
+    >>> max_varpi([["3/5", "-4/5"], ["4/5", "3/5"]], [[1, 0]])
+    'unbounded'
+    >>> max_varpi([[1, 0], [0, 0]], [[1, 1]]), max_varpi([[1, 0], [0, 0]], [[1, 1]], "reconstructability")
+    (0, 'unbounded')
+    """
+    A, C = _pair(A, C)
+    mode = validate_mode(mode)
+    n = A.nrows()
+    invertible = A.det() != 0
+    if mode == "observability" and not invertible:
+        return 0 if unobservable_subspace(A, C).is_zero() else -1
+    part = _invertible_part(A, C) if not invertible else _Part(identity(n), A, C)
+    if part.A.nrows() == 0:
+        return "unbounded"
+    L = eigenvalue_ratio_period(A)
+    search = _Search(part.A, part.C, L)
+    if search.N_L.is_zero():
+        return "unbounded"
+    if search.find(0, budget) is not None:
+        return -1
+    lo, hi = 0, L - 1          # observable at lo, not observable at hi
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if search.find(mid, budget) is None:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def decision_document(decision: Decision, A: Any, C: Any, *, system: str | None = None,
+                      max_varpi: int | str | None = None, seconds: float | None = None) -> dict:
+    """The self-contained JSON document of ``dosbench decide --json`` (keys in documented order).
+
+    Examples
+    --------
+    >>> d = decide([[0, 1], [1, 0]], [[1, 0]], 1)
+    >>> doc = decision_document(d, [[0, 1], [1, 0]], [[1, 0]], system="swap", max_varpi=0, seconds=0.0)
+    >>> doc["verdict"], doc["certificate"], doc["A"]
+    ('not_observable', {'prefix': '', 'cycle': '10', 'x0': ['0', '1']}, [['0', '1'], ['1', '0']])
+    """
+    A, C = _pair(A, C)
+    return {
+        "system": system,
+        "n": decision.n,
+        "outputs": decision.outputs,
+        "mode": decision.mode,
+        "varpi": decision.varpi,
+        "verdict": decision.verdict,
+        "period": decision.period,
+        "unobservable_dim_AL": decision.unobservable_dim_AL,
+        "max_varpi": max_varpi,
+        "certificate": None if decision.certificate is None else decision.certificate.to_json(),
+        "seconds": seconds,
+        "A": matrix_to_strings(A),
+        "C": matrix_to_strings(C),
+        "modes_coincide": decision.modes_coincide,
+        "reason": decision.reason,
+    }
