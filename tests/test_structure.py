@@ -32,7 +32,7 @@ from verify.matrices import exact_matrix, matrix_power
 from verify.observability import generalized_observability_matrix, is_observable
 from verify.periods import distinct_nonzero_eigenvalue_polynomial
 from verify.structure import (eigenvalue_structure, format_polynomial, is_prime_or_one,
-                              one_cycle_time_bound, structure_bounds)
+                              one_cycle_max_varpi, one_cycle_time_bound, structure_bounds)
 
 # ----------------------------------------------------------------------------- builders
 
@@ -300,6 +300,12 @@ def test_one_cycle_formula_by_brute_force(zeta):
     for n in range(1, zeta + 1):
         for varpi in range(0, zeta + 2):
             assert not_observable_formula(zeta, n, varpi) == not_observable_brute(zeta, n, varpi)
+        observable = [v for v in range(0, zeta + 2) if not not_observable_brute(zeta, n, v)]
+        mv = one_cycle_max_varpi(zeta, n)
+        if mv == "unbounded":
+            assert n == 1 and len(observable) == zeta + 2
+        else:
+            assert observable == list(range(0, mv + 1))
 
 
 @pytest.mark.parametrize("M, C", [
@@ -360,7 +366,9 @@ def test_one_cycle_against_decision_procedure(plant):
     for varpi in range(0, zeta + 2):
         assert decide(A, C, varpi).observable == (not not_observable_formula(zeta, n, varpi)), varpi
     expected = "unbounded" if n == 1 else -(-zeta // (n - 1)) - 2
-    assert max_varpi(A, C) == expected
+    assert max_varpi(A, C) == expected == one_cycle_max_varpi(zeta, n)
+    if n >= 2:
+        assert s.to_json()["bounds"]["one_cycle"]["max_varpi"] == expected
 
 
 @pytest.mark.parametrize("M, C, expected", [
@@ -439,6 +447,7 @@ def test_cli_structure_circulant5(capsys):
     assert data["bounds"]["thm_prime"]["nu_d_below"] == "1/5"
     assert data["bounds"]["thm_prime"]["Z_known"] is False
     assert data["bounds"]["one_cycle"]["nu_d_below"] == "1/5"
+    assert data["bounds"]["one_cycle"]["max_varpi"] == 0
     assert main(["structure", "circulant5"]) == 0
     out = capsys.readouterr().out
     assert "assump:diagonal: holds" in out and "nu_d < 1/5" in out and "Z(A,C) unknown" in out
@@ -466,3 +475,32 @@ def test_cli_structure_bad_input(args, message):
     proc = subprocess.run([sys.executable, "-m", "verify.cli", *args], capture_output=True, text=True)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and message in proc.stderr and "Traceback" not in proc.stderr
+
+
+@st.composite
+def sparse_matrices(draw):
+    """Small integer matrices that often have root-of-unity ratios: signed permutations
+    (scaled), sparse {-1, 0, 1} matrices, and either conjugated by a unimodular matrix."""
+    n = draw(st.integers(1, 6))
+    if draw(st.booleans()):
+        perm = draw(st.permutations(list(range(n))))
+        signs = draw(st.lists(st.sampled_from([1, -1, 2]), min_size=n, max_size=n))
+        M = [[signs[i] if j == perm[i] else 0 for j in range(n)] for i in range(n)]
+    else:
+        M = [[draw(st.sampled_from([0, 0, 1, -1])) for _ in range(n)] for _ in range(n)]
+    ops = draw(st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1), st.integers(-1, 1)),
+                        max_size=3))
+    return conjugate(M, unimodular(n, ops))
+
+
+@settings(max_examples=60)
+@given(sparse_matrices())
+def test_classes_explain_eigenvalue_counts_of_powers(A):
+    """Any rational A: the reported classes predict the distinct nonzero eigenvalue counts of A^d."""
+    s = eigenvalue_structure(A)
+    assert s.zeta == s.period
+    assert sum(c.size for c in s.classes) == distinct_nonzero(A)
+    check_against_oracles(A, s)
+    holds = (s.diagonalizable and s.simple and not s.has_zero_eigenvalue
+             and all(is_prime_or_one(c.zeta) for c in s.classes))
+    assert s.assumption_diagonal == holds

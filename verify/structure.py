@@ -99,6 +99,7 @@ __all__ = [
     "eigenvalue_structure",
     "structure_bounds",
     "one_cycle_time_bound",
+    "one_cycle_max_varpi",
     "format_polynomial",
     "is_prime_or_one",
 ]
@@ -232,6 +233,8 @@ class StructureBounds:
             "one_cycle": None if self.one_cycle_nu_d is None else {
                 "nu_d_below": fr(self.one_cycle_nu_d),
                 "time": "(ell_e + 1) * zeta_1, ell_e = floor(Pi_d / (zeta_1 - n_1 + 1 - zeta_1 * nu_d))",
+                "max_varpi": (one_cycle_max_varpi(self.zeta, self.n1)
+                              if self.applies and self.zeta is not None and self.n1 is not None else None),
             },
         }
 
@@ -504,6 +507,39 @@ def one_cycle_time_bound(zeta1: int, n1: int, Pi_d: Fraction | int | str,
         return None
     ell = math.floor(Pi_d / slack)
     return ell, (ell + 1) * zeta1
+
+
+def one_cycle_max_varpi(zeta1: int, n1: int) -> int | str:
+    """Largest ``ϖ`` (``assump:consecutiveDOS``) keeping a single-block plant observable.
+
+    For a plant satisfying ``assump:diagonal`` with one class (``ζ_1`` prime or 1, ``n_1``
+    distinct residues), single output and observable (so every modal component
+    ``c_j`` of ``C R`` is nonzero), the factorization in the proof of ``lem:one_cycle``,
+    ``O({s_m}) = diag(λ^{b_m}) 𝒱 diag(c_j) R^{-1}``, and ``thm:evans`` give
+    ``rank O = min(#{s_m mod ζ_1}, n_1)``.  A loss pattern with no run of more than ``ϖ``
+    losses receives in a residue set whose cyclic gaps are all ``<= ϖ + 1``, hence in at
+    least ``⌈ζ_1/(ϖ + 1)⌉`` residues, and the periodic pattern receiving exactly at such a
+    set is admissible.  So the plant is **not** observable under ``ϖ`` iff
+    ``⌈ζ_1/(ϖ + 1)⌉ <= n_1 − 1``, i.e. ``ζ_1 <= (ϖ + 1)(n_1 − 1)`` — for ``ϖ >= 1`` the same
+    as ``⌈(ζ_1 − n_1 + 1)/ϖ⌉ <= n_1 − 1``.  The largest observable ``ϖ`` is
+    ``⌈ζ_1/(n_1 − 1)⌉ − 2`` (``"unbounded"`` when ``n_1 = 1``).
+
+    Examples
+    --------
+    >>> one_cycle_max_varpi(3, 2), one_cycle_max_varpi(5, 5), one_cycle_max_varpi(7, 6), one_cycle_max_varpi(7, 1)
+    (1, 0, 0, 'unbounded')
+    >>> one_cycle_max_varpi(11, 3)
+    4
+
+    References
+    ----------
+    ``lem:one_cycle``, ``thm:evans``; ``assump:consecutiveDOS``.
+    """
+    if zeta1 < 1 or n1 < 1 or n1 > zeta1:
+        raise InputError(f"lem:one_cycle needs 1 <= n_1 <= zeta_1, got n_1 = {n1}, zeta_1 = {zeta1}")
+    if n1 == 1:
+        return "unbounded"
+    return -(-zeta1 // (n1 - 1)) - 2
 
 
 def eigenvalue_structure(A: flint.fmpq_mat, C: flint.fmpq_mat | None = None) -> Structure:

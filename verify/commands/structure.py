@@ -23,7 +23,8 @@ from fractions import Fraction
 from verify.commands._common import (add_json_argument, add_system_argument, parse_rational_pair,
                                      print_json)
 from verify.errors import InputError
-from verify.structure import eigenvalue_structure, format_polynomial, one_cycle_time_bound
+from verify.structure import (eigenvalue_structure, format_polynomial, one_cycle_max_varpi,
+                              one_cycle_time_bound)
 from verify.systems import load_system
 
 __all__ = ["add_arguments", "run"]
@@ -96,6 +97,11 @@ def run(args) -> int:
         c = s.classes[0]
         print(f"lem:one_cycle (single block): nu_d < {_fr(b.one_cycle_nu_d)}; ell_e <= Pi_d/"
               f"({c.zeta - c.size + 1} - {c.zeta}*nu_d); full column rank by (ell_e + 1)*{c.zeta}")
+        if b.applies:
+            mv = one_cycle_max_varpi(c.zeta, c.size)
+            print(f"lem:one_cycle + thm:evans: observable under at most varpi consecutive losses "
+                  f"iff varpi <= {mv}" if mv != "unbounded" else
+                  "lem:one_cycle + thm:evans: observable under every finite number of consecutive losses")
     if dur_json is not None:
         line = f"with Pi_d = {dur_json['Pi_d']}, nu_d = {dur_json['nu_d']}:"
         if dur_json["thm_prime_condition"] is not None:
