@@ -12,7 +12,6 @@ References: thm:evans (Evans & Isaacs, Theorem 6), lem:one_cycle.
 
 import itertools
 import json
-import math
 import subprocess
 import sys
 
