@@ -485,8 +485,9 @@ class LookaheadAttacker(Attacker):
     """Look-ahead ("MPC-like") attacker of the remark after ``eq:DoS_rule``.
 
     At each zoom-in step it enumerates all ``2^h`` 0/1 sequences for times
-    ``k, ..., k+h-1``, keeps the admissible ones, and predicts ``E_{R,k+h}`` under
-    the coder's own update rule (``eq:E_diff_equation`` and its variants: growth
+    ``k, ..., k+h-1``, keeps the admissible ones, and predicts ``E_{R,k+h+1}``
+    (the sequence followed by one reception, which charges the recovery cost of
+    an attack at the end of the horizon) under the coder's own update rule (``eq:E_diff_equation`` and its variants: growth
     ``a`` on an attack, ``first`` on a reception right after DoS or at the start
     of zoom-in, ``plain`` otherwise).  It attacks now iff a maximizing sequence
     attacks now (ties broken towards attacking now).  ``E_R`` is the natural
@@ -508,20 +509,28 @@ class LookaheadAttacker(Attacker):
         self._seqs = ((rows[:, None] >> np.arange(horizon - 1, -1, -1)[None, :]) & 1).astype(np.int64)
 
     def predicted_log_E(self, growth, first_next: bool) -> np.ndarray:
-        """``log E_{R,k+h} - log E_{R,k}`` for every enumerated sequence."""
+        """``log E_{R,k+h+1} - log E_{R,k}`` for every enumerated sequence of
+        ``k..k+h-1`` followed by a reception at ``k+h``."""
         a, first, plain = (np.log(g) for g in growth)
         seqs = self._seqs
         prev = np.concatenate([np.full((len(seqs), 1), 1 if first_next else 0), seqs[:, :-1]],
                               axis=1)
         per_step = np.where(seqs == 1, a, np.where(prev == 1, first, plain))
-        return per_step.sum(axis=1)
+        # terminal reception at k+h: charges the cost of recovering from an attack
+        # placed at the end of the horizon (otherwise the attacker would postpone
+        # its attacks to the horizon's end forever when first > plain)
+        terminal = np.where(seqs[:, -1] == 1, first, plain)
+        return per_step.sum(axis=1) + terminal
 
     def wants(self, obs: Observation) -> bool:
         if obs.stage != "zoom-in" or obs.growth is None:
             return True
         ok = self.tracker.sequences_allowed(self._seqs)
         value = np.where(ok, self.predicted_log_E(obs.growth, obs.first_next), -np.inf)
-        best = int(np.argmax(value))
+        top = np.max(value)
+        # sums of logs of equal products differ in the last bits: treat them as ties,
+        # and break ties towards attacking now (rows with an attack now come first)
+        best = int(np.argmax(value >= top - 1e-12 * (1 + abs(top))))
         return bool(self._seqs[best, 0] == 1)
 
 

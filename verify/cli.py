@@ -38,6 +38,12 @@ COMMANDS: dict[str, tuple[str, str]] = {
                    "sufficient conditions on N, DoS duration/frequency (thm:state_conv, coro:simle_case, ...)"),
     "reproduce": ("verify.commands.reproduce",
                   "rerun the paper's Section V example: table, figures, report.html/json"),
+    "simulate": ("verify.commands.simulate",
+                 "simulate the quantized closed loop under DoS attackers (zoom-out, then zoom-in), with plots"),
+    "worst-time": ("verify.commands.worst_time",
+                   "exact worst-case detection time under a DoS automaton or averaged model (T_1)"),
+    "consecutive": ("verify.commands.consecutive",
+                    "exact worst time to eta consecutive data vs thm:DoS_frequency_duration / thm:DoS_duration"),
 }
 
 _DESCRIPTION = """\
