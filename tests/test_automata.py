@@ -1,0 +1,203 @@
+"""DoS automata and the averaged model against brute-force counting of admissible words."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from fractions import Fraction
+
+import networkx as nx
+import pytest
+from hypothesis import given, strategies as st
+
+from verify.automata import (AutomatonModel, AveragedModel, averaged, bounded_runs, count_admissible,
+                             duration_count, frequency_count, is_admissible, parse_pattern, periodic,
+                             sliding_window, trim)
+from verify.errors import InputError, InvalidArgument
+
+
+def words(length: int):
+    return ("".join(bits) for bits in itertools.product("01", repeat=length))
+
+
+# -- naive predicates, written from the definitions ----------------------------------
+
+
+def naive_bounded_runs(word: str, varpi: int) -> bool:
+    return "0" * (varpi + 1) not in word
+
+
+def naive_window(word: str, d: int, w: int) -> bool:
+    return all(word[i:i + w].count("0") <= d for i in range(len(word)))
+
+
+def naive_periodic(word: str, pattern: str) -> bool:
+    return all(ch == pattern[i % len(pattern)] for i, ch in enumerate(word))
+
+
+def naive_averaged(word: str, Pi_d, nu_d, freq=None) -> bool:
+    for k in range(len(word) + 1):
+        prefix = word[:k]
+        lost = sum(1 for ch in prefix if ch == "0")
+        if lost > Pi_d + nu_d * k:
+            return False
+        if freq is not None:
+            runs = len([r for r in prefix.split("1") if r])     # maximal runs of zeros
+            if runs > freq[0] + freq[1] * k:
+                return False
+    return True
+
+
+# -- builders ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("varpi", [0, 1, 2, 3])
+def test_bounded_runs_counts_and_membership(varpi):
+    G = bounded_runs(varpi)
+    for length in range(0, 9):
+        admissible = [w for w in words(length) if naive_bounded_runs(w, varpi)]
+        assert count_admissible(G, length) == len(admissible)
+        for w in words(length):
+            assert is_admissible(G, w) == naive_bounded_runs(w, varpi)
+
+
+@pytest.mark.parametrize("d,w", [(0, 1), (1, 1), (0, 3), (1, 3), (2, 3), (2, 5), (3, 4), (5, 4)])
+def test_sliding_window_counts_and_membership(d, w):
+    G = sliding_window(d, w)
+    for length in range(0, 10):
+        admissible = [x for x in words(length) if naive_window(x, d, w)]
+        assert count_admissible(G, length) == len(admissible), (d, w, length)
+    for x in words(9):
+        assert is_admissible(G, x) == naive_window(x, d, w)
+
+
+@pytest.mark.parametrize("pattern", ["1", "0", "01", "110", "10010"])
+def test_periodic(pattern):
+    G = periodic(pattern)
+    for length in range(0, 9):
+        assert count_admissible(G, length) == sum(naive_periodic(x, pattern) for x in words(length)) == 1
+    assert is_admissible(G, (pattern * 3)[:7])
+
+
+def test_bounded_runs_matches_fibonacci_like_recurrence():
+    # words without '00' of length k are Fibonacci numbers F(k+2)
+    fib = [0, 1]
+    for _ in range(30):
+        fib.append(fib[-1] + fib[-2])
+    assert [count_admissible(bounded_runs(1), k) for k in range(12)] == [fib[k + 2] for k in range(12)]
+
+
+def test_trim_removes_dead_ends_and_rejects_empty_models():
+    G = nx.DiGraph(start="s")
+    G.add_edge("s", "t", sigma=0)
+    G.add_edge("t", "t", sigma=1)
+    G.add_edge("s", "dead", sigma=1)
+    T = trim(G)
+    assert sorted(T.nodes) == ["s", "t"]
+    assert not is_admissible(G, "1")          # "1" only leads to a dead end
+    assert is_admissible(G, "0111")
+    H = nx.DiGraph(start="a")
+    H.add_edge("a", "b", sigma=1)
+    with pytest.raises(InputError, match="no admissible infinite pattern"):
+        trim(H)
+
+
+def test_nondeterministic_automaton_counts_words_not_paths():
+    G = nx.DiGraph(start="a")
+    G.add_edge("a", "b", sigma=1)
+    G.add_edge("a", "c", sigma=1)
+    G.add_edge("b", "a", sigma=0)
+    G.add_edge("c", "a", sigma=0)
+    G.add_edge("a", "a", sigma=0)
+    # two paths read "10", one word
+    assert count_admissible(G, 2) == sum(is_admissible(G, x) for x in words(2))
+
+
+# -- averaged model -------------------------------------------------------------------
+
+
+rationals = st.fractions(min_value=0, max_value=3, max_denominator=6)
+nu_d_st = st.fractions(min_value=0, max_value=1, max_denominator=6)
+nu_f_st = st.fractions(min_value=0, max_value=Fraction(1, 2), max_denominator=6)
+
+
+@given(Pi_d=rationals, nu_d=nu_d_st, freq=st.none() | st.tuples(rationals, nu_f_st))
+def test_averaged_slack_recursion_matches_counting_from_scratch(Pi_d, nu_d, freq):
+    M = averaged((Pi_d, nu_d), freq)
+    length = 7
+    assert count_admissible(M, length) == sum(naive_averaged(x, Pi_d, nu_d, freq) for x in words(length))
+    for x in words(length):
+        assert is_admissible(M, x) == naive_averaged(x, Pi_d, nu_d, freq)
+
+
+@given(Pi_d=rationals, nu_d=nu_d_st, freq=st.none() | st.tuples(rationals, nu_f_st))
+def test_averaged_dominance_is_a_simulation(Pi_d, nu_d, freq):
+    M = averaged((Pi_d, nu_d), freq)
+    # collect the states reached in 5 steps, then check the simulation property pairwise
+    layer = {M.start}
+    states = set(layer)
+    for _ in range(5):
+        layer = {v for u in layer for _, v in M.successors(u)}
+        states |= layer
+    for a in states:
+        for b in states:
+            if not M.dominates(a, b):
+                continue
+            succ_a = dict(M.successors(a))
+            for bit, vb in M.successors(b):
+                assert bit in succ_a
+                assert M.dominates(succ_a[bit], vb)
+
+
+def test_phi_counts():
+    assert duration_count("0010011") == 4
+    assert frequency_count("0010011") == 2
+    assert frequency_count("1") == 0
+    assert [frequency_count("0101", k) for k in range(5)] == [0, 1, 1, 2, 2]
+
+
+def test_paper_attack_at_every_ell_n_is_admissible_for_matching_bounds():
+    # ex:cycle: attacks at 0, n, 2n, ...: Phi_d(k) = ceil(k/n) <= 1 + k/n
+    n = 4
+    word = "".join("0" if k % n == 0 else "1" for k in range(40))
+    assert is_admissible(averaged((1, Fraction(1, n))), word)
+    assert not is_admissible(averaged((0, Fraction(1, n))), word)
+
+
+# -- invalid arguments, one table -------------------------------------------------------
+
+
+@pytest.mark.parametrize("call,error,match", [
+    (lambda: bounded_runs(-1), InputError, "varpi must be >= 0"),
+    (lambda: bounded_runs(1.5), InvalidArgument, "varpi must be an int"),
+    (lambda: bounded_runs(True), InvalidArgument, "varpi must be an int"),
+    (lambda: periodic(""), InputError, "must not be empty"),
+    (lambda: periodic("012"), InputError, "string over"),
+    (lambda: sliding_window(1, 0), InputError, "w must be >= 1"),
+    (lambda: sliding_window(1, 99), InputError, "w must be <= 20"),
+    (lambda: averaged((-1, 0)), InputError, "Pi must be >= 0"),
+    (lambda: averaged((1, "3/2")), InputError, r"nu must lie in \[0, 1\]"),
+    (lambda: averaged((1, 0), (1, "0.6")), InputError, r"nu must lie in \[0, 1/2\]"),
+    (lambda: averaged((1, "nan")), InputError, "finite number"),
+    (lambda: averaged("1,2"), InvalidArgument, "pair"),
+    (lambda: parse_pattern([0, 2]), InputError, "0 or 1"),
+    (lambda: AutomatonModel(nx.MultiDiGraph(start=0)), InvalidArgument, "DiGraph"),
+    (lambda: AutomatonModel(nx.DiGraph()), InputError, "start"),
+])
+def test_invalid_arguments(call, error, match):
+    with pytest.raises(error, match=match):
+        call()
+
+
+def test_edge_labels_checked():
+    G = nx.DiGraph(start=0)
+    G.add_edge(0, 0, sigma=2)
+    with pytest.raises(InputError, match="sigma=2"):
+        AutomatonModel(G)
+
+
+def test_models_describe_themselves():
+    assert AutomatonModel(sliding_window(1, 3)).describe() == "sliding_window(d=1, w=3)"
+    assert isinstance(averaged((1, 0)), AveragedModel)
+    assert "nu_f=1/4" in averaged((1, 0), (0, "0.25")).describe()
+    assert math.isfinite(float(averaged((1, "0.1")).duration[1]))

@@ -1,0 +1,427 @@
+"""Exploration of DoS automata against naive prefix enumeration; paper time bounds; CLI."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from fractions import Fraction
+
+import flint
+import networkx as nx
+import pytest
+from hypothesis import assume, given, settings, strategies as st
+
+from verify.automata import averaged, bounded_runs, is_admissible, periodic, sliding_window
+from verify.cli import main
+from verify.errors import BudgetExhausted, InputError
+from verify.explore import (averaged_worst_case_time, consecutive_worst_time, paper_consecutive_bounds,
+                            worst_case_time)
+from verify.matrices import exact_matrix, matrix_to_strings
+from verify.systems import load_system
+
+try:  # the shared oracle of issue 3 (naive prefix layers over row spaces)
+    from oracles.brute_force import brute_force_worst_time
+except ImportError:  # pragma: no cover - until it lands
+    brute_force_worst_time = None
+
+
+# -- a fully naive oracle: every admissible prefix, ranks recomputed from scratch ---------------
+
+
+def _rows(A, C, word):
+    n = A.nrows()
+    blocks, CAj = [], flint.fmpq_mat(C)
+    for j, ch in enumerate(word):
+        if j:
+            CAj = CAj * A
+        if ch == "1":
+            blocks.extend(CAj.entries())
+    return flint.fmpq_mat(len(blocks) // n, n, blocks) if blocks else flint.fmpq_mat(0, n)
+
+
+def naive_resolved(A, C, word, mode):
+    n = A.nrows()
+    O = _rows(A, C, word)
+    r = O.rank() if O.nrows() else 0
+    if mode == "observability":
+        return r == n
+    if r == n:
+        return True
+    numer, _ = (O if O.nrows() else flint.fmpq_mat(1, n)).numer_denom()
+    K, nullity = numer.nullspace()
+    K = flint.fmpq_mat(n, nullity, [K[i, j] for i in range(n) for j in range(nullity)])
+    Ak = A ** len(word) if word else flint.fmpq_mat([[int(i == j) for j in range(n)] for i in range(n)])
+    return all(e == 0 for e in (Ak * K).entries())
+
+
+def naive_worst_time(A, C, admissible, mode, horizon):
+    """(worst, None) when every admissible prefix resolves by ``horizon``, else (None, prefix)."""
+    frontier = [""]
+    for k in range(horizon + 1):
+        if not frontier:
+            return k, None
+        if k == horizon:
+            return None, frontier[0]
+        frontier = [w + b for w in frontier for b in "01"
+                    if admissible(w + b) and not naive_resolved(A, C, w + b, mode)]
+    raise AssertionError("unreachable")
+
+
+def runs_ok(varpi):
+    return lambda w: "0" * (varpi + 1) not in w
+
+
+def check_against_naive(A, C, model, admissible, mode, horizon=9):
+    r = worst_case_time(A, C, model, mode=mode)
+    if r.resolved:
+        T = r.worst_case_time
+        assert naive_worst_time(A, C, admissible, mode, T) == (T, None)
+        if T:
+            assert naive_worst_time(A, C, admissible, mode, T - 1)[0] is None
+        p = r.worst_case_pattern
+        assert len(p) == T and admissible(p) and naive_resolved(A, C, p, mode)
+        assert not naive_resolved(A, C, p[:-1], mode) if T else True
+    else:
+        assert naive_worst_time(A, C, admissible, mode, horizon)[0] is None
+        p = r.unresolved_pattern
+        if r.unresolved_reason == "cycle":
+            loop = p[-r.cycle_length:]
+            long = p + loop * (2 + 12 // len(loop))
+            assert admissible(long) and not naive_resolved(A, C, long, mode)
+        else:
+            assert r.unresolved_reason == "doomed"
+            assert admissible(p) and not naive_resolved(A, C, p, mode)
+    return r
+
+
+small_int = st.integers(min_value=-2, max_value=2)
+
+
+@st.composite
+def small_systems(draw, max_n=3, max_p=2):
+    n = draw(st.integers(1, max_n))
+    p = draw(st.integers(1, max_p))
+    A = exact_matrix(draw(st.lists(st.lists(small_int, min_size=n, max_size=n), min_size=n, max_size=n)))
+    C = exact_matrix(draw(st.lists(st.lists(small_int, min_size=n, max_size=n), min_size=p, max_size=p)))
+    return A, C
+
+
+@given(sys_=small_systems(), varpi=st.integers(0, 3), mode=st.sampled_from(["observability",
+                                                                             "reconstructability"]))
+def test_bounded_runs_agree_with_naive_enumeration(sys_, varpi, mode):
+    A, C = sys_
+    check_against_naive(A, C, bounded_runs(varpi), runs_ok(varpi), mode)
+
+
+@pytest.mark.skipif(brute_force_worst_time is None, reason="shared oracle not present yet")
+@given(sys_=small_systems(), varpi=st.integers(0, 3), mode=st.sampled_from(["observability",
+                                                                             "reconstructability"]))
+def test_bounded_runs_agree_with_shared_brute_force_oracle(sys_, varpi, mode):
+    A, C = sys_
+    r = worst_case_time(A, C, bounded_runs(varpi), mode=mode)
+    horizon = r.worst_case_time if r.resolved else 10
+    expected = brute_force_worst_time(matrix_to_strings(A), matrix_to_strings(C), varpi, mode, horizon)
+    assert expected == (r.worst_case_time if r.resolved else None)
+
+
+@given(sys_=small_systems(max_n=3, max_p=1), dw=st.sampled_from([(1, 2), (1, 3), (2, 4), (2, 3)]),
+       mode=st.sampled_from(["observability", "reconstructability"]))
+def test_sliding_window_agrees_with_naive_enumeration(sys_, dw, mode):
+    A, C = sys_
+    d, w = dw
+    model = sliding_window(d, w)
+    r = worst_case_time(A, C, model, mode=mode, horizon=10)
+    expected = naive_worst_time(A, C, lambda x: all(x[i:i + w].count("0") <= d for i in range(len(x))),
+                                mode, 10)
+    assert (r.worst_case_time if r.resolved else None) == expected[0]
+
+
+@given(sys_=small_systems(max_n=3, max_p=1), pattern=st.text("01", min_size=1, max_size=4),
+       mode=st.sampled_from(["observability", "reconstructability"]))
+def test_periodic_agrees_with_naive_enumeration(sys_, pattern, mode):
+    A, C = sys_
+    r = worst_case_time(A, C, periodic(pattern), mode=mode)
+    # along a periodic word the kernels stop changing after p (n + 1) <= 16 steps
+    word = (pattern * 30)[:24]
+    expected = next((k for k in range(25) if naive_resolved(A, C, word[:k], mode)), None)
+    assert (r.worst_case_time if r.resolved else None) == expected
+    if r.resolved:
+        assert r.worst_case_pattern == word[:expected]
+
+
+@given(sys_=small_systems(max_n=2, max_p=1), Pi_d=st.fractions(0, 2, max_denominator=3),
+       nu_d=st.fractions(0, 1, max_denominator=4),
+       freq=st.none() | st.tuples(st.fractions(0, 2, max_denominator=3),
+                                  st.fractions(0, Fraction(1, 2), max_denominator=4)),
+       mode=st.sampled_from(["observability", "reconstructability"]))
+def test_averaged_model_agrees_with_naive_enumeration(sys_, Pi_d, nu_d, freq, mode):
+    A, C = sys_
+    M = averaged((Pi_d, nu_d), freq)
+    r = worst_case_time(A, C, M, mode=mode, horizon=9)
+    expected = naive_worst_time(A, C, lambda x: is_admissible(M, x), mode, 9)
+    assert (r.worst_case_time if r.resolved else None) == expected[0]
+    if r.resolved:
+        assert is_admissible(M, r.worst_case_pattern)
+        assert naive_resolved(A, C, r.worst_case_pattern, mode)
+    elif r.unresolved_reason == "horizon":
+        assert is_admissible(M, r.unresolved_pattern) and len(r.unresolved_pattern) == 9
+
+
+# -- known values ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
+@pytest.mark.parametrize("varpi", [0, 1, 2, 3])
+def test_generic_single_output_plants_give_n_times_varpi_plus_one(n, varpi):
+    # distinct positive eigenvalues, every modal coefficient of C nonzero, hidden by a
+    # unimodular change of basis: every n received rows are independent (generalized
+    # Vandermonde with positive bases), so k_e = n (varpi + 1) exactly.
+    D = flint.fmpq_mat([[i + 1 if i == j else 0 for j in range(n)] for i in range(n)])
+    T = flint.fmpq_mat([[1 if j >= i else 0 for j in range(n)] for i in range(n)])
+    A = T * D * T.inv()
+    C = flint.fmpq_mat([[1] * n]) * T.inv()
+    for mode in ("observability", "reconstructability"):
+        r = worst_case_time(A, C, bounded_runs(varpi), mode=mode)
+        assert r.resolved and r.worst_case_time == n * (varpi + 1)
+        assert r.worst_case_pattern == ("0" * varpi + "1") * n
+
+
+def test_rotation_with_varpi_3_gives_8():
+    s = load_system("rotation")
+    r = worst_case_time(s.A, s.C, bounded_runs(3))
+    assert (r.worst_case_time, r.worst_case_pattern) == (8, "00010001")
+
+
+def test_batch_reactor_two_outputs():
+    s = load_system("batch_reactor")
+    for varpi in (0, 1, 3):
+        r = worst_case_time(s.A, s.C, bounded_runs(varpi))
+        assert r.worst_case_time == 2 * (varpi + 1)
+
+
+@pytest.mark.parametrize("n", [3, 4, 5])
+def test_ex_cycle_is_not_observable_and_gives_a_lasso(n):
+    s = load_system(f"circulant{n}")
+    r = worst_case_time(s.A, s.C, bounded_runs(1))
+    assert not r.resolved and r.unresolved_reason == "cycle"
+    loop = r.unresolved_pattern[-r.cycle_length:]
+    word = r.unresolved_pattern + loop * 10
+    assert "00" not in word and not naive_resolved(s.A, s.C, word, "observability")
+    # without losses it is observable with eta = n
+    assert worst_case_time(s.A, s.C, bounded_runs(0)).worst_case_time == n
+
+
+def test_singular_A_observability_is_doomed_but_reconstructability_is_finite():
+    A = exact_matrix([[0, 1], [0, 0]])
+    C = exact_matrix([[1, 0]])
+    r = worst_case_time(A, C, bounded_runs(1), mode="observability")
+    assert not r.resolved and r.unresolved_reason == "doomed" and r.unresolved_pattern == "0"
+    s = worst_case_time(A, C, bounded_runs(1), mode="reconstructability")
+    assert s.resolved and s.worst_case_time == 2    # A^2 = 0: the state is known at time 2
+    t = worst_case_time(A, C, bounded_runs(0), mode="observability")
+    assert t.resolved and t.worst_case_time == 2
+
+
+def test_classically_unobservable_pair_is_doomed_at_the_start():
+    A = exact_matrix([[1, 0], [0, 2]])
+    C = exact_matrix([[1, 0]])
+    r = worst_case_time(A, C, bounded_runs(2))
+    assert (r.resolved, r.unresolved_reason, r.unresolved_pattern) == (False, "doomed", "")
+
+
+def test_horizon_reports_an_unresolved_prefix():
+    s = load_system("rotation")
+    r = worst_case_time(s.A, s.C, bounded_runs(3), horizon=5)
+    assert not r.resolved and r.unresolved_reason == "horizon" and len(r.unresolved_pattern) == 5
+    assert not naive_resolved(s.A, s.C, r.unresolved_pattern, "observability")
+    assert worst_case_time(s.A, s.C, bounded_runs(3), horizon=8).worst_case_time == 8
+
+
+def test_budgets_raise_with_partial_statistics():
+    s = load_system("circulant5")
+    with pytest.raises(BudgetExhausted, match="state budget") as info:
+        worst_case_time(s.A, s.C, bounded_runs(5), max_states=5)
+    assert info.value.stats["states"] > 5 and "depth" in info.value.stats
+    with pytest.raises(BudgetExhausted, match="state budget"):
+        consecutive_worst_time(3, (50, "1/10"), max_states=3)
+    with pytest.raises(InputError, match="horizon must be"):
+        worst_case_time(s.A, s.C, bounded_runs(1), horizon=-1)
+    with pytest.raises(InputError, match="mode must be"):
+        worst_case_time(s.A, s.C, bounded_runs(1), mode="detectability")
+
+
+def test_graph_is_the_explored_dag():
+    s = load_system("rotation")
+    r = worst_case_time(s.A, s.C, bounded_runs(2), keep_graph=True)
+    G = r.graph
+    assert "resolved" in G and nx.is_directed_acyclic_graph(G)
+    assert nx.dag_longest_path_length(G) == r.worst_case_time
+    assert all(bit in (0, 1) for _, _, bit in G.edges(data="sigma"))
+
+
+# -- consecutive data: exact vs the paper -----------------------------------------------------
+
+
+def naive_consecutive(eta, M, limit=14):
+    """Least T such that every admissible word of length T contains 1^eta (None if > limit)."""
+    frontier = [""]
+    for k in range(limit + 1):
+        if not frontier:
+            return k
+        frontier = [w + b for w in frontier for b in "01"
+                    if is_admissible(M, w + b) and "1" * eta not in w + b]
+    return None
+
+
+@given(eta=st.integers(1, 3), Pi_d=st.fractions(0, 2, max_denominator=3),
+       nu_d=st.fractions(0, Fraction(1, 2), max_denominator=5),
+       freq=st.none() | st.tuples(st.fractions(0, 2, max_denominator=3),
+                                  st.fractions(0, Fraction(1, 2), max_denominator=5)))
+def test_consecutive_agrees_with_naive_enumeration(eta, Pi_d, nu_d, freq):
+    M = averaged((Pi_d, nu_d), freq)
+    r = consecutive_worst_time(eta, (Pi_d, nu_d), freq)
+    expected = naive_consecutive(eta, M)
+    if r.resolved and r.worst_case_time <= 14:
+        assert r.worst_case_time == expected
+        p = r.worst_case_pattern
+        assert len(p) == r.worst_case_time and is_admissible(M, p) and "1" * eta not in p[:-1]
+        assert p.endswith("1" * eta)
+    elif not r.resolved:
+        assert expected is None
+        assert is_admissible(M, r.unresolved_pattern) and "1" * eta not in r.unresolved_pattern
+
+
+@settings(max_examples=150)
+@given(eta=st.integers(1, 5), Pi_d=st.fractions(0, 5, max_denominator=7),
+       nu_d=st.fractions(0, 1, max_denominator=9),
+       Pi_f=st.fractions(0, 5, max_denominator=7), nu_f=st.fractions(0, Fraction(1, 2), max_denominator=9),
+       use_freq=st.booleans())
+def test_exact_consecutive_time_never_exceeds_the_paper_bounds(eta, Pi_d, nu_d, Pi_f, nu_f, use_freq):
+    freq = (Pi_f, nu_f) if use_freq else None
+    fd, d = paper_consecutive_bounds(eta, (Pi_d, nu_d), freq)
+    assume(fd.bound is not None or d.bound is not None)
+    assume(min(b.bound for b in (fd, d) if b.bound is not None) < 400)
+    r = consecutive_worst_time(eta, (Pi_d, nu_d), freq)
+    assert r.resolved                       # a bound exists, so the worst case is finite
+    for b in (fd, d):
+        if b.bound is not None:
+            assert r.worst_case_time <= b.bound, b
+    assert r.ratio is not None and 0 < r.ratio <= 1
+
+
+def test_printed_T_cond_is_exceeded_sign_typo():
+    # eq:T_cond prints the denominator 1 - nu_d + (eta-1) nu_f; the proof (eqT_cond) has a minus.
+    r = consecutive_worst_time(3, (2, "1/10"), (1, "1/10"))
+    fd = r.bounds[0]
+    assert (r.worst_case_time, r.worst_case_pattern) == (7, "1100111")
+    assert fd.printed_bound == 6 < r.worst_case_time <= fd.bound == 9
+
+
+def test_conditions_failing_give_no_bound_but_exact_times_may_still_be_finite():
+    # eta = 3, nu_f = 1/2: eq:duration_frequency_cond needs nu_d < 0; nu_d = 3/10 < 1/3 keeps thm:DoS_duration
+    r = consecutive_worst_time(3, (1, "3/10"), (1, "1/2"))
+    fd, d = r.bounds
+    assert not fd.condition_holds and fd.bound is None
+    assert d.condition_holds and r.paper_bound == d.bound and r.resolved
+    # neither condition: nu_d = 1/3 = 1/eta, and 110110... is admissible forever
+    s = consecutive_worst_time(3, (1, "1/3"), (1, "1/2"))
+    assert s.paper_bound is None and s.ratio is None and not s.resolved
+    assert is_admissible(averaged((1, "1/3"), (1, "1/2")), s.unresolved_pattern)
+    # nu_d = 0.35 > 1/3 but still finite? no: 110 repeated has loss density 1/3 < 0.35
+    assert not consecutive_worst_time(3, (0, "0.35")).resolved
+
+
+def test_averaged_full_rank_time_is_below_consecutive_and_paper_bounds():
+    s = load_system("batch_reactor")
+    r, c = averaged_worst_case_time(s.A, s.C, (2, "1/10"), (1, "1/10"))
+    assert c.eta == 2 and r.resolved
+    assert r.worst_case_time <= c.worst_case_time <= c.paper_bound
+    with pytest.raises(InputError, match="horizon is required"):
+        averaged_worst_case_time(s.A, s.C, (1, "1/2"))
+
+
+# -- CLI --------------------------------------------------------------------------------------
+
+
+def run_cli(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_cli_worst_time_json(capsys):
+    code, out, err = run_cli(capsys, "worst-time", "batch_reactor", "--varpi", "3", "--json")
+    data = json.loads(out)
+    assert code == 0 and data["worst_case_time"] == 8 and data["worst_case_pattern"] == "00010001"
+    assert {"states", "seconds", "resolved", "depth"} <= set(data)
+
+
+def test_cli_worst_time_unobservable_exit_1(capsys):
+    code, out, _ = run_cli(capsys, "worst-time", "circulant4", "--varpi", "1")
+    assert code == 1 and "NOT resolved" in out
+
+
+def test_cli_averaged_and_consecutive(capsys):
+    code, out, _ = run_cli(capsys, "worst-time", "batch_reactor", "--duration", "2,1/10",
+                           "--frequency", "1,1/10", "--json")
+    data = json.loads(out)
+    assert code == 0 and data["eta"] == 2 and data["paper_bound"] == data["consecutive"]["paper_bound"]
+    code, out, _ = run_cli(capsys, "consecutive", "--eta", "2", "--duration", "2,1/10", "--json")
+    data = json.loads(out)
+    assert code == 0 and (data["worst_case_time"], data["paper_bound"], data["ratio_exact"]) == (6, 7, "6/7")
+    code, out, _ = run_cli(capsys, "consecutive", "--eta", "2", "--duration", "2,1/10")
+    assert code == 0 and "worst-case time 6" in out and "k_e = 6" in out
+    code, out, _ = run_cli(capsys, "consecutive", "--eta", "2", "--duration", "1,1/2", "--json")
+    assert code == 1 and json.loads(out)["paper_bound"] is None
+
+
+@pytest.mark.parametrize("argv,match", [
+    (["worst-time", "rotation", "--varpi", "-1"], "varpi"),
+    (["worst-time", "rotation", "--varpi", "x"], "varpi"),
+    (["worst-time", "rotation", "--window", "1"], "window"),
+    (["worst-time", "rotation", "--periodic", "012"], "pattern"),
+    (["worst-time", "rotation", "--duration", "1,2"], "nu must lie"),
+    (["worst-time", "rotation", "--varpi", "1", "--frequency", "1,0"], "needs --duration"),
+    (["worst-time", "rotation", "--varpi", "1", "--graph", "out.png"], "graphml"),
+    (["worst-time", "rotation", "--varpi", "1", "--timeout", "0"], "timeout"),
+    (["worst-time", "nosuchsystem", "--varpi", "1"], ""),
+    (["consecutive", "--eta", "0", "--duration", "1,0"], "eta"),
+    (["consecutive", "--eta", "2", "--duration", "1"], "two numbers"),
+    (["consecutive", "--eta", "2", "--duration", "1,0", "--frequency", "1,0.7"], "nu must lie"),
+])
+def test_cli_bad_input_one_line_exit_2(capsys, argv, match):
+    code, out, err = run_cli(capsys, *argv)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and match in err
+
+
+def test_cli_budget_exit_3_with_partial_statistics(capsys):
+    code, out, err = run_cli(capsys, "worst-time", "circulant5", "--varpi", "5", "--max-states", "5", "--json")
+    assert code == 3 and "state budget" in err
+    data = json.loads(out)
+    assert data["budget_exhausted"] and data["states"] > 5 and "depth" in data
+
+
+def test_cli_graph_files(tmp_path, capsys):
+    gml, dot = tmp_path / "g.graphml", tmp_path / "g.dot"
+    assert run_cli(capsys, "worst-time", "rotation", "--varpi", "2", "--graph", str(gml))[0] == 0
+    G = nx.read_graphml(gml)
+    assert "resolved" in G and nx.is_directed_acyclic_graph(G)
+    assert run_cli(capsys, "worst-time", "rotation", "--varpi", "2", "--graph", str(dot))[0] == 0
+    text = dot.read_text()
+    assert text.startswith("digraph dosbench {") and '-> "resolved"' in text
+    assert run_cli(capsys, "worst-time", "rotation", "--varpi", "2", "--graph",
+                   str(tmp_path / "missing" / "g.dot"))[0] == 2
+
+
+def test_cli_progress_goes_to_stderr_only(capsys):
+    code, out, err = run_cli(capsys, "worst-time", "rotation", "--varpi", "2", "--progress", "--json")
+    assert code == 0 and json.loads(out)["worst_case_time"] == 6
+
+
+def test_console_script_runs():
+    proc = subprocess.run([sys.executable, "-m", "verify.cli", "worst-time", "rotation", "--varpi", "3"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0 and "worst-case time 8" in proc.stdout

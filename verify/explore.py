@@ -1,0 +1,803 @@
+"""Worst-case detection time under DoS: exact exploration of DoS automata.
+
+Layer: ``verify``, above :mod:`verify.subspaces`, :mod:`verify.observability` and
+:mod:`verify.automata`.  Imports python-flint and networkx; nothing heavy, and
+nothing from :mod:`verify.decide` (the exploration terminates on its own).
+
+Time convention
+---------------
+``worst_case_time`` is **the length of the shortest prefix after which the
+property holds, maximized over admissible σ**: a value ``T`` means that after
+``σ(0) .. σ(T-1)`` every admissible pattern is resolved and some admissible
+pattern is not resolved after ``T - 1`` steps.  ``worst_case_pattern`` is a 0/1
+string of length ``T`` attaining it.  The paper's "the decoder receives η
+consecutive data by time ``k = k_e + 1``" (``thm:DoS_frequency_duration``) is, in
+this convention, the bound ``k_e + 1``: the η data lie in ``σ(0) .. σ(k_e)``.
+
+Time-invariant state (both modes)
+---------------------------------
+Let ``N_k = ker O_σ(k)`` (``O_σ(k) = [σ(0) C; ...; σ(k-1) C A^{k-1}]``), so
+``N_{k+1} = N_k ∩ ker(C A^k)`` when ``σ(k) = 1`` and ``N_k`` otherwise.
+
+*Reconstructability* (the current state is determined): ``W_k = A^k N_k``.  For
+**any** ``A`` (singular too), ``W_0 = Q^n`` and ``W_{k+1} = A (W_k ∩ ker C)`` when
+received, ``A W_k`` when lost.  Proof: if ``y = A^k x`` with ``x ∈ N_k`` and
+``C y = 0``, then ``x ∈ N_k ∩ ker(C A^k) = N_{k+1}``, so
+``W_k ∩ ker C = A^k N_{k+1}``.  Resolved when ``W_k = {0}``.
+
+*Observability* (``O_σ(k)`` of full column rank, i.e. ``N_k = {0}``): ``A^k N_k``
+forgets the part of ``N_k`` killed by ``A^k``, so it is wrong for singular ``A``.
+Take the Fitting decomposition ``Q^n = Im A^n ⊕ ker A^n`` (``A`` invertible on the
+first summand, nilpotent on the second), let ``P`` be the projection onto
+``ker A^n`` along ``Im A^n`` written in a basis of ``ker A^n`` (``s x n``,
+``s = dim ker A^n``), and ``Φ_k(x) = (A^k x, P x) ∈ Q^{n+s}``.  ``Φ_k`` is
+injective (``P x = 0`` puts ``x`` in ``Im A^n``, where ``A^k`` is injective), and
+``Φ_{k+1} = (A ⊕ I_s) Φ_k``.  Hence ``G_k = Φ_k(N_k)`` obeys the time-invariant
+recursion ``G_0 = Im [I_n; P]``, ``G_{k+1} = (A ⊕ I)(G_k ∩ ker [C 0])`` when
+received and ``(A ⊕ I) G_k`` when lost, and ``G_k = {0} ⇔ N_k = {0}``.  For
+invertible ``A`` (``s = 0``) this is ``W_k`` and the two modes coincide.
+
+The exploration state is ``(G, q)`` with ``q`` the DoS-model state, keyed by the
+canonical RREF basis of ``G`` (:attr:`verify.subspaces.Subspace.key`), so equal
+states reached by different prefixes (or at different times) are merged.
+
+Termination
+-----------
+*Layers.*  ``layer_d`` is the set of unresolved states reached by an admissible
+prefix of length exactly ``d``; ``layer_{d+1}`` is the set of unresolved
+successors.  If ``layer_d`` is nonempty and ``layer_{d+1}`` empty, the worst-case
+time is ``d + 1`` (every admissible prefix extends to an admissible pattern:
+:func:`verify.automata.trim`, or "append ones" for the averaged model).
+
+*Observable case: a finite DAG.*  If every admissible σ resolves, the tree of
+unresolved admissible prefixes is finitely branching without infinite branch,
+hence finite by König's lemma, of depth ``k_e - 1``; the reachable unresolved
+states are therefore finitely many, and a cycle among them would give an
+infinite unresolved admissible σ, so they form a DAG and the layers empty at
+``d = k_e``.  No horizon is needed.
+
+*A reachable cycle of unresolved states means not resolved* (pump it).  For
+bounded runs the converse holds too, so the exploration also stops in the
+unobservable case: by the DESIGN facts 3-4 (``verify.decide``), an unresolved
+plant has an unresolved admissible σ periodic from time 0 with some period
+``L'`` (a multiple of the period ``L``).  Along it ``N_k`` stabilizes to
+``N_∞ = {x : C A^j x = 0 for every received j}``, and ``A^{L'} N_∞ ⊆ N_∞``
+(shift the received times), so ``W_{k+L'} ⊆ W_k``: the decreasing chain stops at
+a nonzero ``W`` with ``W_{k+L'} = W_k`` -- a reachable cycle.  (For singular
+``A`` in observability mode with ``ϖ >= 1`` the doom test below fires at depth
+1.)  Cycles are looked for each time the explored graph has doubled and when a
+layer brings no new state, so the extra work is linear in the graph.
+
+*Doomed states.*  With ``N_uo`` the unobservable subspace of ``(C, A)`` put
+``Z = N_uo ∩ Im A^n`` (reconstructability) or ``Z = (N_uo ∩ Im A^n) ⊕ Q^s``
+(observability).  A nonzero ``g ∈ G ∩ Z`` satisfies ``[C 0] g = 0`` and stays
+nonzero in ``Z`` under ``A ⊕ I``, so such a state is never resolved, whatever
+follows: the exploration stops there.
+
+For other models (sliding windows, periodic patterns, the averaged counter
+model) a horizon may be needed when the answer is "not resolved"; the
+exploration then reports a prefix still unresolved after ``H`` steps.
+
+Examples
+--------
+>>> from verify.matrices import exact_matrix
+>>> from verify.automata import bounded_runs
+>>> R = exact_matrix([["3/5", "-4/5"], ["4/5", "3/5"]]); C = exact_matrix([[1, 0]])
+>>> r = worst_case_time(R, C, bounded_runs(3))
+>>> r.worst_case_time, r.worst_case_pattern, r.resolved
+(8, '00010001', True)
+>>> A = exact_matrix([[0, 1, 0], [0, 0, 1], [1, 0, 0]]); C3 = exact_matrix([[1, 0, 0]])
+>>> s = worst_case_time(A, C3, bounded_runs(1))       # ex:cycle: attack at 0, 3, 6, ...
+>>> s.resolved, s.unresolved_reason, s.unresolved_pattern, s.cycle_length
+(False, 'cycle', '101101', 3)
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any, Callable, Hashable, Sequence
+
+import flint
+import networkx as nx
+
+from verify.automata import AveragedModel, as_model, averaged
+from verify.errors import BudgetExhausted, InputError, InvalidArgument, NotObservableError
+from verify.matrices import hstack, identity, matrix_power, nullspace, rank, vstack, zero_matrix
+from verify.numbers import format_rational, parse_rational
+from verify.observability import check_pair, observability_index, unobservable_subspace
+from verify.subspaces import Subspace, image
+
+__all__ = [
+    "MODES",
+    "WorstCaseResult",
+    "PaperBound",
+    "ConsecutiveResult",
+    "worst_case_time",
+    "consecutive_worst_time",
+    "paper_consecutive_bounds",
+    "averaged_worst_case_time",
+]
+
+MODES = ("observability", "reconstructability")
+
+ProgressCallback = Callable[[int, int, int], None]
+"""``progress(depth, states, layer_size)``, called once per layer."""
+
+
+@dataclass(frozen=True)
+class WorstCaseResult:
+    """Outcome of :func:`worst_case_time`.
+
+    Attributes
+    ----------
+    worst_case_time : int or None
+        Length of the shortest prefix after which the property holds, maximized
+        over admissible σ; None when some pattern is not resolved.
+    worst_case_pattern : str or None
+        A 0/1 prefix of that length attaining it.
+    resolved : bool
+        True when every admissible pattern is resolved.
+    unresolved_pattern : str or None
+        When not resolved: for ``"cycle"`` a prefix whose last ``cycle_length`` bits
+        repeat forever without resolution; for ``"doomed"`` a prefix after which
+        every admissible continuation stays unresolved; for ``"horizon"`` an
+        admissible prefix of length ``horizon`` still unresolved.
+    unresolved_reason : {"cycle", "doomed", "horizon"} or None
+    cycle_length : int or None
+    states : int
+        Distinct ``(G, q)`` states created.
+    depth : int
+        Layers explored.
+    seconds : float
+    mode, model : str
+    horizon : int or None
+    graph : networkx.DiGraph or None
+        The explored state graph when requested (``keep_graph=True``).
+    """
+
+    worst_case_time: int | None
+    worst_case_pattern: str | None
+    resolved: bool
+    unresolved_pattern: str | None
+    unresolved_reason: str | None
+    cycle_length: int | None
+    states: int
+    depth: int
+    seconds: float
+    mode: str
+    model: str
+    horizon: int | None
+    graph: nx.DiGraph | None = field(default=None, compare=False, repr=False)
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict (without the graph)."""
+        return {
+            "mode": self.mode, "model": self.model,
+            "worst_case_time": self.worst_case_time, "worst_case_pattern": self.worst_case_pattern,
+            "resolved": self.resolved, "unresolved_pattern": self.unresolved_pattern,
+            "unresolved_reason": self.unresolved_reason, "cycle_length": self.cycle_length,
+            "horizon": self.horizon, "states": self.states, "depth": self.depth,
+            "seconds": round(self.seconds, 6),
+        }
+
+
+# -- encoding ------------------------------------------------------------------------
+
+
+class _Encoding:
+    """The time-invariant linear recursion of the module docstring for one mode."""
+
+    def __init__(self, A: flint.fmpq_mat, C: flint.fmpq_mat, mode: str):
+        if mode not in MODES:
+            raise InputError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+        n = check_pair(A, C)
+        p = C.nrows()
+        self.n = n
+        An = matrix_power(A, n)
+        im_An = image(An)
+        ker_An = nullspace(An)                       # n x s
+        s = ker_An.ncols() if mode == "observability" else 0
+        N_uo = unobservable_subspace(A, C)
+        Z = N_uo & im_An
+        if s == 0:
+            self.T, self.Cx, self.m = A, C, n
+            G0 = identity(n)
+            Zcols = Z.basis_columns()
+        else:
+            U = im_An.basis_columns()                 # n x r
+            S = hstack([U, ker_An]) if U.ncols() else ker_An
+            P_full = S.inv()
+            r = U.ncols()
+            P = flint.fmpq_mat(s, n, [P_full[r + i, j] for i in range(s) for j in range(n)])
+            self.m = n + s
+            self.T = vstack([hstack([A, zero_matrix(n, s)]), hstack([zero_matrix(s, n), identity(s)])])
+            self.Cx = hstack([C, zero_matrix(p, s)])
+            G0 = vstack([identity(n), P])
+            zc = Z.basis_columns()
+            top = hstack([zc, zero_matrix(n, s)]) if zc.ncols() else zero_matrix(n, s)
+            bottom = hstack([zero_matrix(s, zc.ncols()), identity(s)]) if zc.ncols() else identity(s)
+            Zcols = vstack([top, bottom])
+        self.start = Subspace.from_columns(G0)
+        self.Z = Zcols if Zcols.ncols() else None
+        self.zdim = Zcols.ncols()
+
+    def step(self, G: Subspace, bit: int) -> Subspace:
+        B = G.basis_columns()
+        if bit:
+            K = nullspace(self.Cx * B)
+            if K.ncols() == 0:
+                return Subspace.zero(self.m)
+            B = B * K
+        return Subspace.from_columns(self.T * B)
+
+    def doomed(self, G: Subspace) -> bool:
+        if self.Z is None or G.dim == 0:
+            return False
+        return rank(hstack([G.basis_columns(), self.Z])) < G.dim + self.zdim
+
+
+# -- the explorer ----------------------------------------------------------------------
+
+_RESOLVED = -1
+
+
+class _Explorer:
+    def __init__(self, enc: _Encoding, model: Any, *, horizon: int | None, max_states: int | None,
+                 timeout: float | None, progress: ProgressCallback | None, prune: bool):
+        self.enc, self.model = enc, model
+        self.horizon, self.max_states, self.timeout = horizon, max_states, timeout
+        self.progress, self.prune = progress, prune
+        self.ids: dict[tuple, int] = {}
+        self.space: list[Subspace | None] = []   # dropped once expanded (memory)
+        self.qstate: list[Hashable] = []
+        self.dims: list[int] = []
+        self.doom: list[bool] = []
+        self.succ: list[tuple | None] = []
+        self.first_depth: list[int] = []
+        self.t0 = time.monotonic()
+        self.depth = 0
+
+    def stats(self) -> dict:
+        return {"states": len(self.qstate), "depth": self.depth,
+                "seconds": round(time.monotonic() - self.t0, 6)}
+
+    def _budget(self) -> None:
+        if self.max_states is not None and len(self.qstate) > self.max_states:
+            raise BudgetExhausted(f"state budget exhausted: more than {self.max_states} states "
+                                  f"(depth {self.depth})", self.stats())
+        if self.timeout is not None and time.monotonic() - self.t0 > self.timeout:
+            raise BudgetExhausted(f"time budget exhausted after {self.timeout} s "
+                                  f"({len(self.qstate)} states, depth {self.depth})", self.stats())
+
+    def node(self, G: Subspace, q: Hashable) -> int:
+        if G.dim == 0:
+            return _RESOLVED
+        key = (G.key, q)
+        i = self.ids.get(key)
+        if i is None:
+            i = len(self.qstate)
+            self.ids[key] = i
+            self.space.append(G)
+            self.qstate.append(q)
+            self.dims.append(G.dim)
+            self.doom.append(self.enc.doomed(G))
+            self.succ.append(None)
+            self.first_depth.append(self.depth + 1 if self.qstate[1:] or self.succ else 0)
+            self._budget()
+        return i
+
+    def expand(self, i: int) -> tuple:
+        out = self.succ[i]
+        if out is None:
+            G, q = self.space[i], self.qstate[i]
+            cache: dict[int, Subspace] = {}
+            out = []
+            for bit, q2 in self.model.successors(q):
+                if bit not in cache:
+                    cache[bit] = self.enc.step(G, bit)
+                out.append((bit, self.node(cache[bit], q2)))
+            out = tuple(out)
+            self.succ[i] = out
+            if not self.prune:
+                self.space[i] = None
+            if self.timeout is not None:
+                self._budget()
+        return out
+
+    def _subspace(self, i: int) -> Subspace:
+        G = self.space[i]
+        assert G is not None
+        return G
+
+    def prune_layer(self, layer: dict[int, tuple]) -> dict[int, tuple]:
+        ids = sorted(layer, key=lambda i: -self.dims[i])
+        kept: list[int] = []
+        for i in ids:
+            q = self.qstate[i]
+            dominated = False
+            for j in kept:
+                if self.dims[j] >= self.dims[i] and self.model.dominates(self.qstate[j], q) \
+                        and self._subspace(i) <= self._subspace(j):
+                    dominated = True
+                    break
+            if not dominated:
+                kept.append(i)
+        return {i: layer[i] for i in kept}
+
+    def path(self, parents: list[dict[int, tuple]], i: int, d: int) -> str:
+        bits = []
+        while d > 0:
+            j, bit = parents[d][i]
+            bits.append(str(bit))
+            i, d = j, d - 1
+        return "".join(reversed(bits))
+
+    def find_cycle(self) -> tuple[str, int] | None:
+        H = nx.DiGraph()
+        for i, out in enumerate(self.succ):
+            if out is None:
+                continue
+            for bit, j in out:
+                if j != _RESOLVED and not H.has_edge(i, j):
+                    H.add_edge(i, j, sigma=bit)
+        try:
+            cycle = nx.find_cycle(H, source=0)
+        except nx.NetworkXNoCycle:
+            return None
+        entry = cycle[0][0]
+        route = nx.shortest_path(H, 0, entry)
+        prefix = "".join(str(H.edges[u, v]["sigma"]) for u, v in zip(route, route[1:]))
+        loop = "".join(str(H.edges[u, v]["sigma"]) for u, v, *_ in cycle)
+        return prefix + loop, len(loop)
+
+    def run(self) -> dict:
+        start = self.node(self.enc.start, self.model.start)
+        if start == _RESOLVED:
+            return dict(worst=0, pattern="", resolved=True)
+        if self.doom[start]:
+            return dict(resolved=False, reason="doomed", upattern="")
+        layer: dict[int, tuple] = {start: ()}
+        parents: list[dict[int, tuple]] = [layer]
+        checked_size = 0
+        while True:
+            if self.progress is not None:
+                self.progress(self.depth, len(self.qstate), len(layer))
+            if self.horizon is not None and self.depth >= self.horizon:
+                i = next(iter(layer))
+                return dict(resolved=False, reason="horizon", upattern=self.path(parents, i, self.depth))
+            before = len(self.qstate)
+            nxt: dict[int, tuple] = {}
+            all_old = True
+            for i in layer:
+                for bit, j in self.expand(i):
+                    if j == _RESOLVED:
+                        continue
+                    if j not in nxt:
+                        nxt[j] = (i, bit)
+                        if self.succ[j] is None:
+                            all_old = False
+                    if self.doom[j]:
+                        self.depth += 1
+                        parents.append(nxt)
+                        return dict(resolved=False, reason="doomed",
+                                    upattern=self.path(parents, j, self.depth))
+            if not nxt:
+                i = next(iter(layer))
+                bit = self.succ[i][0][0]
+                return dict(worst=self.depth + 1, pattern=self.path(parents, i, self.depth) + str(bit),
+                            resolved=True)
+            if self.prune:
+                nxt = self.prune_layer(nxt)
+            self.depth += 1
+            parents.append(nxt)
+            layer = nxt
+            expanded = len(self.qstate)
+            if expanded >= 2 * max(checked_size, 8) or (all_old and expanded > checked_size) \
+                    or (len(self.qstate) == before and expanded > checked_size):
+                checked_size = expanded
+                found = self.find_cycle()
+                if found is not None:
+                    return dict(resolved=False, reason="cycle", upattern=found[0], cycle=found[1])
+
+    def export_graph(self) -> nx.DiGraph:
+        G = nx.DiGraph(mode=self.enc_mode, model=self.model_name)
+        G.add_node("resolved", dim=0, state="", resolved=True, first_depth=-1)
+        for i, q in enumerate(self.qstate):
+            G.add_node(i, dim=self.dims[i], state=_label(self.model, q), resolved=False,
+                       doomed=self.doom[i], first_depth=self.first_depth[i])
+        for i, out in enumerate(self.succ):
+            if out is None:
+                continue
+            for bit, j in out:
+                G.add_edge(i, "resolved" if j == _RESOLVED else j, sigma=bit)
+        return G
+
+
+def _label(model: Any, q: Hashable) -> str:
+    f = getattr(model, "state_label", None)
+    return f(q) if f is not None else str(q)
+
+
+def _check_budget_args(horizon, max_states, timeout) -> None:
+    for name, value in (("horizon", horizon), ("max_states", max_states)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int) or value < 0):
+            raise InputError(f"{name} must be a non-negative int or None, got {value!r}")
+    if timeout is not None and (isinstance(timeout, bool) or not isinstance(timeout, (int, float))
+                                or not timeout > 0):
+        raise InputError(f"timeout must be a positive number of seconds or None, got {timeout!r}")
+
+
+def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str = "observability",
+                    horizon: int | None = None, max_states: int | None = None,
+                    timeout: float | None = None, progress: ProgressCallback | None = None,
+                    keep_graph: bool = False, prune: bool | None = None) -> WorstCaseResult:
+    """Exact worst-case first resolution time over the admissible patterns of a DoS model.
+
+    Parameters
+    ----------
+    A, C : flint.fmpq_mat
+        The plant (``n x n``, ``p x n``), exact.
+    model : networkx.DiGraph or AveragedModel
+        A DoS automaton (:mod:`verify.automata`) or the averaged counter model.
+    mode : {"observability", "reconstructability"}
+        Observability: ``O_σ(k)`` of full column rank.  Reconstructability:
+        ``W_k = {0}`` (the current state is determined).
+    horizon : int, optional
+        Explore at most this many steps; needed for some unresolved answers
+        outside bounded runs (see the module docstring).
+    max_states, timeout : optional
+        Budgets; exceeding one raises :class:`~verify.errors.BudgetExhausted`
+        with ``stats`` = states seen, depth reached, seconds.
+    progress : callable, optional
+        ``progress(depth, states, layer_size)`` once per layer.
+    keep_graph : bool
+        Return the explored state graph in ``result.graph``.
+    prune : bool, optional
+        Drop, in each layer, states dominated by another (smaller subspace and a
+        model state with less budget).  Default: on for the averaged model.
+
+    Returns
+    -------
+    WorstCaseResult
+
+    References
+    ----------
+    ``assump:consecutiveDOS`` and Section IV-B3 (``O_σ(k)``; Jungers, Kundu,
+    Heemels 2018); ``assump:duration``, ``assump:freq``; ``sec:Lyap_stability``
+    (the bound ``T̄_1`` of the zoom-out stage).
+
+    Examples
+    --------
+    >>> from verify.matrices import exact_matrix
+    >>> from verify.automata import bounded_runs, periodic
+    >>> A = exact_matrix([[2, 0], [0, 3]]); C = exact_matrix([[1, 1]])
+    >>> worst_case_time(A, C, bounded_runs(2)).worst_case_time      # generic: n (ϖ + 1)
+    6
+    >>> worst_case_time(A, C, periodic("01")).worst_case_pattern
+    '0101'
+    """
+    _check_budget_args(horizon, max_states, timeout)
+    enc = _Encoding(A, C, mode)
+    m = as_model(model)
+    if prune is None:
+        prune = isinstance(m, AveragedModel)
+    ex = _Explorer(enc, m, horizon=horizon, max_states=max_states, timeout=timeout,
+                   progress=progress, prune=prune)
+    ex.enc_mode, ex.model_name = mode, m.describe()
+    out = ex.run()
+    graph = ex.export_graph() if keep_graph else None
+    return WorstCaseResult(
+        worst_case_time=out.get("worst"), worst_case_pattern=out.get("pattern"),
+        resolved=out["resolved"], unresolved_pattern=out.get("upattern"),
+        unresolved_reason=out.get("reason"), cycle_length=out.get("cycle"),
+        states=len(ex.qstate), depth=ex.depth, seconds=time.monotonic() - ex.t0,
+        mode=mode, model=m.describe(), horizon=horizon, graph=graph)
+
+
+# -- η consecutive received data under the averaged model ---------------------------------
+
+
+@dataclass(frozen=True)
+class PaperBound:
+    """One of the paper's bounds on the first time η consecutive data are received.
+
+    ``bound = k_e + 1`` in this module's convention (prefix length).  ``printed_bound``
+    is the value of ``eq:T_cond`` with its printed denominator when that differs
+    from the proof's (see :func:`paper_consecutive_bounds`).
+    """
+
+    label: str
+    equation: str
+    condition: str
+    applicable: bool
+    condition_holds: bool
+    k_e: int | None
+    bound: int | None
+    printed_bound: int | None = None
+
+    def to_dict(self) -> dict:
+        return {"label": self.label, "equation": self.equation, "condition": self.condition,
+                "applicable": self.applicable, "condition_holds": self.condition_holds,
+                "k_e": self.k_e, "bound": self.bound, "printed_bound": self.printed_bound}
+
+
+def paper_consecutive_bounds(eta: int, duration: Sequence[Any],
+                             frequency: Sequence[Any] | None = None) -> tuple[PaperBound, PaperBound]:
+    """``thm:DoS_frequency_duration`` and ``thm:DoS_duration`` bounds, exact.
+
+    * ``thm:DoS_frequency_duration`` (needs the frequency bound): if
+      ``ν_d < 1 - (η - 1) ν_f`` (``eq:duration_frequency_cond``), η consecutive data
+      arrive by time ``k_e + 1`` with ``k_e`` the largest integer
+      ``<= (Π_d + (Π_f + 1)(η - 1)) / (1 - ν_d - (η - 1) ν_f)``.  That is the
+      denominator the proof derives (``eqT_cond``); the statement ``eq:T_cond``
+      prints ``1 - ν_d + (η - 1) ν_f``, which is a sign typo: its value is
+      returned as ``printed_bound`` and is exceeded by exact worst cases (e.g.
+      ``η = 3``, ``(Π_d, ν_d) = (2, 1/10)``, ``(Π_f, ν_f) = (1, 1/10)``: printed 6,
+      exact 7).
+    * ``thm:DoS_duration``: if ``ν_d < 1/η`` (``eq:duration_cond``), by time
+      ``k_e + 1`` with ``k_e <= ((Π_d + 1) η - 1) / (1 - η ν_d)``
+      (``eq:T_cond_duration_only``).
+
+    When a condition fails, ``bound`` is None (no number is invented).
+
+    References
+    ----------
+    ``thm:DoS_frequency_duration`` (``eq:duration_frequency_cond``, ``eq:T_cond``,
+    ``eqT_cond``), ``thm:DoS_duration`` (``eq:duration_cond``,
+    ``eq:T_cond_duration_only``).
+
+    Examples
+    --------
+    >>> fd, d = paper_consecutive_bounds(2, (2, "1/10"))
+    >>> fd.applicable, d.condition_holds, d.k_e, d.bound
+    (False, True, 6, 7)
+    >>> fd, d = paper_consecutive_bounds(3, (2, "1/10"), (1, "1/10"))
+    >>> fd.k_e, fd.bound, fd.printed_bound
+    (8, 9, 6)
+    """
+    M = averaged(duration, frequency)
+    eta = _eta(eta)
+    Pi_d, nu_d = M.duration
+    if M.frequency is None:
+        fd = PaperBound("thm:DoS_frequency_duration", "eq:T_cond", "eq:duration_frequency_cond",
+                        False, False, None, None)
+    else:
+        Pi_f, nu_f = M.frequency
+        holds = nu_d < 1 - (eta - 1) * nu_f
+        numer = Pi_d + (Pi_f + 1) * (eta - 1)
+        printed_den = 1 - nu_d + (eta - 1) * nu_f
+        printed = math.floor(numer / printed_den) + 1 if printed_den > 0 else None
+        if holds:
+            k_e = math.floor(numer / (1 - nu_d - (eta - 1) * nu_f))
+            fd = PaperBound("thm:DoS_frequency_duration", "eq:T_cond", "eq:duration_frequency_cond",
+                            True, True, k_e, k_e + 1, printed)
+        else:
+            fd = PaperBound("thm:DoS_frequency_duration", "eq:T_cond", "eq:duration_frequency_cond",
+                            True, False, None, None, None)
+    if nu_d < Fraction(1, eta):
+        k_e = math.floor(((Pi_d + 1) * eta - 1) / (1 - eta * nu_d))
+        d = PaperBound("thm:DoS_duration", "eq:T_cond_duration_only", "eq:duration_cond",
+                       True, True, k_e, k_e + 1)
+    else:
+        d = PaperBound("thm:DoS_duration", "eq:T_cond_duration_only", "eq:duration_cond",
+                       True, False, None, None)
+    return fd, d
+
+
+def _eta(eta: Any) -> int:
+    if isinstance(eta, bool) or not isinstance(eta, int):
+        raise InvalidArgument(f"eta must be an int, got {eta!r}")
+    if not 1 <= eta <= 10**4:
+        raise InputError(f"eta must be in [1, 10000], got {eta}")
+    return eta
+
+
+@dataclass(frozen=True)
+class ConsecutiveResult:
+    """Outcome of :func:`consecutive_worst_time`.
+
+    ``worst_case_time`` (prefix-length convention) is the largest ``T`` such that
+    some admissible σ has no η consecutive ones in ``σ(0) .. σ(T-2)``; None when
+    some admissible σ never has η consecutive ones (``unresolved_pattern`` is then
+    an admissible prefix without them, of length ``depth``).  ``paper_bound`` is
+    the smallest applicable bound of :func:`paper_consecutive_bounds` (None when
+    no condition holds), ``ratio = worst_case_time / paper_bound``.
+    """
+
+    eta: int
+    duration: tuple[Fraction, Fraction]
+    frequency: tuple[Fraction, Fraction] | None
+    worst_case_time: int | None
+    worst_case_pattern: str | None
+    resolved: bool
+    unresolved_pattern: str | None
+    states: int
+    depth: int
+    seconds: float
+    bounds: tuple[PaperBound, PaperBound]
+    paper_bound: int | None
+    paper_bound_source: str | None
+    ratio: Fraction | None
+
+    def to_dict(self) -> dict:
+        fr = None if self.frequency is None else [format_rational(x) for x in self.frequency]
+        return {
+            "eta": self.eta, "duration": [format_rational(x) for x in self.duration], "frequency": fr,
+            "worst_case_time": self.worst_case_time, "worst_case_pattern": self.worst_case_pattern,
+            "resolved": self.resolved, "unresolved_pattern": self.unresolved_pattern,
+            "paper_bound": self.paper_bound, "paper_bound_source": self.paper_bound_source,
+            "ratio": None if self.ratio is None else float(self.ratio),
+            "ratio_exact": None if self.ratio is None else format_rational(self.ratio),
+            "bounds": {b.label: b.to_dict() for b in self.bounds},
+            "states": self.states, "depth": self.depth, "seconds": round(self.seconds, 6),
+        }
+
+
+def _hoare_le(lower: list, upper: list, dom: Callable[[Any, Any], bool]) -> bool:
+    return all(any(dom(y, x) for y in upper) for x in lower)
+
+
+def consecutive_worst_time(eta: int, duration: Sequence[Any], frequency: Sequence[Any] | None = None,
+                           max_states: int | None = None, timeout: float | None = None,
+                           progress: ProgressCallback | None = None) -> ConsecutiveResult:
+    """Exact worst-case first time at which η consecutive data have been received.
+
+    Pure combinatorics over patterns admissible for ``Φ_d(k) <= Π_d + ν_d k`` (and
+    ``Φ_f(k) <= Π_f + ν_f k``) for every ``k``.  State: the slacks of
+    :class:`~verify.automata.AveragedModel`, the "last lost" bit and the current
+    run ``r < η`` of received data.  Each layer keeps only its maximal states
+    (more slack, shorter run, last-lost dominates), which preserves the answer
+    since dominance is a simulation.
+
+    Termination.  If every admissible σ contains η consecutive ones, the layers
+    empty (König's lemma).  Otherwise the search stops when a layer dominates an
+    earlier one in the Hoare order (every state of layer ``k`` is dominated by one
+    of layer ``k' > k``): by simulation layer ``k' + t`` dominates ``k + t`` for all
+    ``t``, so no layer is ever empty.  The slack states form a well-quasi-order
+    (``N^2`` times a finite set, the slacks having bounded denominators), and so do
+    finite sets of them under the Hoare order (Higman), so one of the two happens.
+
+    References
+    ----------
+    ``thm:DoS_frequency_duration``, ``thm:DoS_duration`` (the bounds compared in
+    :func:`paper_consecutive_bounds`); ``assump:duration``, ``assump:freq``.
+
+    Examples
+    --------
+    >>> r = consecutive_worst_time(2, (2, "1/10"))
+    >>> r.worst_case_time, r.worst_case_pattern, r.paper_bound, r.ratio
+    (6, '101011', 7, Fraction(6, 7))
+    >>> consecutive_worst_time(2, (1, "1/2")).resolved        # 0101... is admissible forever
+    False
+    """
+    _check_budget_args(None, max_states, timeout)
+    eta = _eta(eta)
+    M = averaged(duration, frequency)
+    bounds = paper_consecutive_bounds(eta, M.duration, M.frequency)
+    t0 = time.monotonic()
+
+    def dom(a: tuple, b: tuple) -> bool:
+        return a[1] <= b[1] and M.dominates(a[0], b[0])
+
+    start = (M.start, 0)
+    layer: dict[tuple, tuple] = {start: ()}
+    parents = [layer]
+    history: list[list] = [[start]]
+    states = 1
+    depth = 0
+    result: dict = {}
+    while True:
+        if progress is not None:
+            progress(depth, states, len(layer))
+        nxt: dict[tuple, tuple] = {}
+        for u in layer:
+            q, r = u
+            for bit, q2 in M.successors(q):
+                r2 = r + 1 if bit else 0
+                if r2 >= eta:
+                    continue
+                v = (q2, r2)
+                if v not in nxt:
+                    nxt[v] = (u, bit)
+        if not nxt:
+            u = next(iter(layer))
+            result = dict(worst=depth + 1, pattern=_path(parents, u, depth) + "1")
+            break
+        keep = sorted(nxt, key=lambda v: (v[1], -v[0][0], -(v[0][1] or 0)))
+        kept: list = []
+        for v in keep:
+            if not any(dom(w, v) for w in kept):
+                kept.append(v)
+        nxt = {v: nxt[v] for v in kept}
+        states += len(nxt)
+        depth += 1
+        parents.append(nxt)
+        layer = nxt
+        if max_states is not None and states > max_states:
+            raise BudgetExhausted(f"state budget exhausted: more than {max_states} states (depth {depth})",
+                                  {"states": states, "depth": depth,
+                                   "seconds": round(time.monotonic() - t0, 6)})
+        if timeout is not None and time.monotonic() - t0 > timeout:
+            raise BudgetExhausted(f"time budget exhausted after {timeout} s (depth {depth})",
+                                  {"states": states, "depth": depth,
+                                   "seconds": round(time.monotonic() - t0, 6)})
+        if any(_hoare_le(old, kept, dom) for old in history):
+            u = next(iter(layer))
+            result = dict(upattern=_path(parents, u, depth))
+            break
+        history.append(kept)
+    worst = result.get("worst")
+    valid = [b for b in bounds if b.bound is not None]
+    best = min(valid, key=lambda b: b.bound) if valid else None
+    ratio = Fraction(worst, best.bound) if (best is not None and worst is not None) else None
+    return ConsecutiveResult(
+        eta=eta, duration=M.duration, frequency=M.frequency, worst_case_time=worst,
+        worst_case_pattern=result.get("pattern"), resolved=worst is not None,
+        unresolved_pattern=result.get("upattern"), states=states, depth=depth,
+        seconds=time.monotonic() - t0, bounds=bounds,
+        paper_bound=None if best is None else best.bound,
+        paper_bound_source=None if best is None else best.label, ratio=ratio)
+
+
+def _path(parents: list[dict], u: Any, d: int) -> str:
+    bits = []
+    while d > 0:
+        w, bit = parents[d][u]
+        bits.append(str(bit))
+        u, d = w, d - 1
+    return "".join(reversed(bits))
+
+
+# -- full rank under the averaged model --------------------------------------------------
+
+
+def averaged_worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, duration: Sequence[Any],
+                             frequency: Sequence[Any] | None = None, mode: str = "observability",
+                             horizon: int | None = None, max_states: int | None = None,
+                             timeout: float | None = None, progress: ProgressCallback | None = None,
+                             keep_graph: bool = False) -> tuple[WorstCaseResult, ConsecutiveResult | None]:
+    """Worst-case time to full rank (or to ``W = {0}``) under the averaged model.
+
+    Returns the exploration result and the η-consecutive-data result beside it
+    (``η`` = observability index of ``(C, A)``; None when ``(C, A)`` is not
+    observable).  When ``horizon`` is None, the exact consecutive-data worst time
+    ``T_c`` is used as horizon, which is safe: η consecutive received data at
+    ``s .. s+η-1`` give ``W_{s+η} = A^{s+η} ker(O A^s) = {0}`` (and ``N_{s+η} = {0}``
+    when ``A`` is invertible), so every admissible σ is resolved by ``T_c``.  If no
+    such horizon exists (observability of a singular ``A``, or no ``T_c``), a
+    horizon must be given.
+
+    References
+    ----------
+    ``thm:DoS_frequency_duration``, ``thm:DoS_duration``, ``eq:O_def``.
+
+    Examples
+    --------
+    >>> from verify.matrices import exact_matrix
+    >>> A = exact_matrix([[2, 0], [0, 3]]); C = exact_matrix([[1, 1]])
+    >>> r, c = averaged_worst_case_time(A, C, (2, "1/10"))
+    >>> r.worst_case_time, c.worst_case_time, c.paper_bound
+    (4, 6, 7)
+    """
+    model = averaged(duration, frequency)
+    try:
+        eta = observability_index(A, C)
+    except NotObservableError:
+        eta = None
+    consecutive = None
+    if eta is not None:
+        consecutive = consecutive_worst_time(eta, model.duration, model.frequency,
+                                             max_states=max_states, timeout=timeout)
+    if horizon is None:
+        invertible = A.nrows() == 0 or A.det() != 0
+        if consecutive is not None and consecutive.resolved and (mode == "reconstructability" or invertible):
+            horizon = consecutive.worst_case_time
+        else:
+            raise InputError("a horizon is required here: no exact consecutive-data time bounds "
+                             "the resolution time (pass --horizon H)")
+    result = worst_case_time(A, C, model, mode=mode, horizon=horizon, max_states=max_states,
+                             timeout=timeout, progress=progress, keep_graph=keep_graph)
+    return result, consecutive
