@@ -171,7 +171,8 @@ def converged_from_bounds(E_R: np.ndarray, T1, final_E_R, diverged) -> np.ndarra
         kbar = np.where(mask, k, 0).sum(axis=1) / cnt
         lbar = np.where(mask, logs, 0).sum(axis=1) / cnt
         cov = np.where(mask, (k - kbar[:, None]) * (logs - lbar[:, None]), 0).sum(axis=1)
-        start = np.array([E_R[i, T1[i]] if 0 <= T1[i] < steps else np.nan for i in range(runs)])
+        inside = (T1 >= 0) & (T1 < steps)
+        start = np.where(inside, E_R[np.arange(runs), np.clip(T1, 0, steps - 1)], np.nan)
         ok = (~diverged) & (T1 >= 0) & (T1 < steps) & (cnt >= 2) & (cov < 0) & (final < start)
     return ok
 
@@ -319,33 +320,40 @@ def simulate_batch(cfg: CoderConfig, x0s, attacks, *, record_states: bool = True
     alive = np.ones(T, dtype=bool)
     dstep = np.full(T, -1, dtype=np.int64)
     nan = np.nan
-    rec = dict(E_R=np.full((T, steps), nan), e_R_norm=np.full((T, steps), nan),
-               zoom_in=np.zeros((T, steps), dtype=bool))
+    # time-major buffers (contiguous writes per step); every entry is written
+    rec = dict(E_R=np.empty((steps, T)), e_R_norm=np.empty((steps, T)),
+               zoom_in=np.empty((steps, T), dtype=bool))
     if record_states:
-        rec.update(x=np.full((T, steps, n), nan), xhat=np.full((T, steps, n), nan),
-                   q=np.full((T, steps, p), nan))
+        rec.update(x=np.empty((steps, T, n)), xhat=np.empty((steps, T, n)),
+                   q=np.empty((steps, T, p)))
     growth_rx = np.where(first, c.first, c.plain)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         for k in range(steps):
             got = ~attacks[:, k]
             y = mv(d.C, x)
             # ---- zoom-in quantities
-            centre = np.zeros((T, p)) if c.origin else mv(d.C, xhat)
+            Cxhat = mv(d.C, xhat)
+            centre = np.zeros((T, p)) if c.origin else Cxhat
             half = c.CR_inv_norm * E_R
             cells = quantize_cells(y, centre, half, N)
             q = cells_centre(cells, centre, half, N)
             u = np.where(zoom_in[:, None], -mv(d.K, xhat), 0.0)
             e = x - xhat
             v = np.concatenate([x, e], axis=1) if c.origin else e
-            rec["E_R"][:, k] = np.where(zoom_in & alive, E_R, nan)
-            rec["e_R_norm"][:, k] = np.where(zoom_in & alive, np.max(np.abs(mv(c.R, v)), axis=1), nan)
-            rec["zoom_in"][:, k] = zoom_in
+            shown = zoom_in & alive
+            rec["E_R"][k] = np.where(shown, E_R, nan)
+            rec["e_R_norm"][k] = np.where(shown, np.max(np.abs(mv(c.R, v)), axis=1), nan)
+            rec["zoom_in"][k] = zoom_in
             if record_states:
-                rec["x"][:, k] = np.where(alive[:, None], x, nan)
-                rec["xhat"][:, k] = np.where(alive[:, None], xhat, nan)
-                rec["q"][:, k] = np.where((zoom_in & got & alive)[:, None], q, nan)
-            innov = np.where(got[:, None], mv(d.L, q - mv(d.C, xhat)), 0.0)
-            xhat_next = np.where(zoom_in[:, None], mv(d.A, xhat) + mv(d.B, u) + innov, 0.0)
+                if alive.all():
+                    rec["x"][k], rec["xhat"][k] = x, xhat
+                else:
+                    rec["x"][k] = np.where(alive[:, None], x, nan)
+                    rec["xhat"][k] = np.where(alive[:, None], xhat, nan)
+                rec["q"][k] = np.where((shown & got)[:, None], q, nan)
+            Bu = mv(d.B, u)
+            innov = np.where(got[:, None], mv(d.L, q - Cxhat), 0.0)
+            xhat_next = np.where(zoom_in[:, None], mv(d.A, xhat) + Bu + innov, 0.0)
             growth = np.where(got, np.where(first, c.first, c.plain), c.a)
             E_R_next = np.where(zoom_in, E_R * growth, nan)
             first_next = np.where(zoom_in, ~got, True)
@@ -366,7 +374,7 @@ def simulate_batch(cfg: CoderConfig, x0s, attacks, *, record_states: bool = True
                 first_next = np.where(done, True, first_next)
                 E_x = (1 + zo.kappa) * cfg.A_norm * E_x
                 zoom_in = zoom_in | done
-            x = mv(d.A, x) + mv(d.B, u)
+            x = mv(d.A, x) + Bu
             xhat, E_R, first = xhat_next, E_R_next, first_next
             bad = alive & ~(np.all(np.isfinite(x) & (np.abs(x) <= DIVERGENCE_LIMIT), axis=1)
                             & np.all(np.isfinite(xhat) & (np.abs(xhat) <= DIVERGENCE_LIMIT), axis=1)
@@ -375,6 +383,8 @@ def simulate_batch(cfg: CoderConfig, x0s, attacks, *, record_states: bool = True
             alive &= ~bad
     diverged = dstep >= 0
     final = np.where(diverged, np.inf, np.where(zoom_in, E_R, nan))
+    # back to trajectory-major views
+    rec = {key: np.swapaxes(val, 0, 1) for key, val in rec.items()}
     conv = converged_from_bounds(rec["E_R"], T1, final, diverged)
     return BatchResult(x=rec.get("x"), xhat=rec.get("xhat"), q=rec.get("q"),
                        sigma=(~attacks).astype(np.int8), zoom_in=rec["zoom_in"], E_R=rec["E_R"],
