@@ -225,7 +225,7 @@ def _check_psd(M: np.ndarray, name: str, strict: bool) -> None:
 
 
 def design_gains(system, *, Q=None, R=None, process_noise=None, measurement_noise=None,
-                 K=None, L=None) -> Design:
+                 K=None, L=None, controller_poles=None, observer_poles=None) -> Design:
     """Gains ``K`` (dlqr) and ``L`` (predictor-form Kalman) for a system, checked Schur.
 
     Parameters
@@ -238,6 +238,9 @@ def design_gains(system, *, Q=None, R=None, process_noise=None, measurement_nois
         Kalman covariances ``W`` (default ``I_n``) and ``R_n`` (default ``0.1 I_p``).
     K, L : array_like, optional
         Gains given directly (override everything for that gain).
+    controller_poles, observer_poles : sequence of complex, optional
+        Pole placement instead of dlqr / Kalman: ``eig(A - BK)`` and ``eig(A - LC)``
+        (python-control ``place``; conjugate pairs for complex poles).
 
     Returns
     -------
@@ -272,7 +275,8 @@ def design_gains(system, *, Q=None, R=None, process_noise=None, measurement_nois
         # A plant without input: only K = 0 (m = 0) makes sense.
         B = np.zeros((n, 0))
     m = B.shape[1]
-    explicit = any(v is not None for v in (Q, R, process_noise, measurement_noise, K, L))
+    explicit = any(v is not None for v in (Q, R, process_noise, measurement_noise, K, L,
+                                           controller_poles, observer_poles))
     used_table = False
 
     def pick(kw, key, shape):
@@ -286,6 +290,10 @@ def design_gains(system, *, Q=None, R=None, process_noise=None, measurement_nois
 
     Kg = pick(K, "K", (m, n))
     Lg = pick(L, "L", (n, p))
+    if Kg is None and controller_poles is not None:
+        Kg = _place(A, B, controller_poles, "controller_poles", system.name)
+    if Lg is None and observer_poles is not None:
+        Lg = _place(A.T, C.T, observer_poles, "observer_poles", system.name).T
     weights: dict[str, Any] = {}
     if Kg is None:
         Qw = pick(Q, "Q", (n, n))
@@ -329,6 +337,20 @@ def design_gains(system, *, Q=None, R=None, process_noise=None, measurement_nois
         raise DesignError(f"A - LC is not Schur stable for system {system.name!r} "
                           f"(spectral radius {d.spectral_radius_ALC:.6g}); choose another L")
     return d
+
+
+def _place(A: np.ndarray, B: np.ndarray, poles, name: str, system_name: str) -> np.ndarray:
+    import control
+
+    poles = np.asarray(poles, dtype=complex).ravel()
+    if poles.shape[0] != A.shape[0]:
+        raise DimensionError(f"{name} needs {A.shape[0]} poles, got {poles.shape[0]}")
+    if not np.all(np.isfinite(poles)):
+        raise DesignError(f"{name} has non-finite entries")
+    try:
+        return np.asarray(control.place(A, B, poles), dtype=float)
+    except Exception as exc:  # python-control / scipy raise several kinds
+        raise DesignError(f"pole placement ({name}) failed for system {system_name!r}: {exc}") from None
 
 
 def c2d_zoh(A_c, B_c, C, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -59,7 +59,7 @@ def plot_run(result, path: str | Path | None = None, *, title: str = "") -> byte
     ax1.plot(k, result.x[:, 0], "b-", lw=1.2, label="$x^1$")
     ax1.plot(k, result.xhat[:, 0], "r--", lw=1.2, label=r"$\hat x^1$")
     ax1.set_ylabel("state")
-    ax1.legend(loc="upper right")
+    ax1.legend(loc="best", framealpha=0.7)
     ER = np.where(result.E_R > 0, result.E_R, np.nan)
     eR = np.where(result.e_R_norm > 0, result.e_R_norm, np.nan)
     if np.any(np.isfinite(ER)):
@@ -71,7 +71,7 @@ def plot_run(result, path: str | Path | None = None, *, title: str = "") -> byte
         ax2.set_yscale("log")
     ax2.set_xlabel("time step k")
     ax2.set_ylabel("error bound")
-    ax2.legend(loc="upper right")
+    ax2.legend(loc="best", framealpha=0.7)
     verdict = "converged" if result.converged else ("diverged" if result.diverged else "not converged")
     fig.suptitle((title + ": " if title else "") + verdict)
     fig.tight_layout()

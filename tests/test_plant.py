@@ -137,3 +137,18 @@ def test_is_schur_exact_on_boundary():
     assert not is_schur(np.array([[0.0, -1.0], [1.0, 0.0]]))       # +-i
     assert is_schur(np.array([[1.0 - 2.0**-52]]))                  # 1 - eps is inside
     assert not is_schur(np.array([[np.nan]]))
+
+
+def test_pole_placement(reactor):
+    d = design_gains(reactor, controller_poles=[0.5, 0.4, 0.3, 0.2],
+                     observer_poles=[0.1, -0.1, 0.2 + 0.1j, 0.2 - 0.1j])
+    assert d.gain_source == "keywords"
+    np.testing.assert_allclose(sorted(np.linalg.eigvals(d.A_BK).real), [0.2, 0.3, 0.4, 0.5],
+                               atol=1e-8)
+    ev = np.linalg.eigvals(d.A_LC)
+    np.testing.assert_allclose(sorted(np.abs(ev)), sorted(np.abs([0.1, -0.1, 0.2 + 0.1j, 0.2 - 0.1j])),
+                               atol=1e-8)
+    with pytest.raises(DimensionError, match=r"controller_poles needs 4 poles, got 2"):
+        design_gains(reactor, controller_poles=[0.5, 0.4])
+    with pytest.raises(DesignError, match=r"A - BK is not Schur stable"):
+        design_gains(reactor, controller_poles=[1.5, 0.4, 0.3, 0.2])
