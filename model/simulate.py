@@ -139,6 +139,7 @@ class BatchResult:
     x: np.ndarray | None
     xhat: np.ndarray | None
     q: np.ndarray | None
+    u: np.ndarray | None
     sigma: np.ndarray
     zoom_in: np.ndarray          # bool (count, steps): stage is zoom-in
     E_R: np.ndarray
@@ -197,10 +198,22 @@ def _check_x0(cfg: CoderConfig, x0) -> np.ndarray:
     return x0
 
 
+def _R_parts(R: np.ndarray) -> np.ndarray:
+    # [Re R; Im R]: two real products are cheaper than one complex product
+    return np.vstack([R.real, R.imag])
+
+
+def _R_norms(R_parts: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``|R v|_inf`` for a vector or each row of ``v`` (same arithmetic for both)."""
+    w = mv(R_parts, v)
+    m = R_parts.shape[0] // 2
+    return np.max(np.hypot(w[..., :m], w[..., m:]), axis=-1)
+
+
 def _e_R_norm(cfg: CoderConfig, x: np.ndarray, xhat: np.ndarray) -> float:
     e = x - xhat
     v = np.concatenate([x, e]) if cfg.constants.origin else e
-    return float(np.max(np.abs(mv(cfg.constants.R, v))))
+    return float(_R_norms(_R_parts(cfg.constants.R), v))
 
 
 def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | Sequence[int],
@@ -325,8 +338,8 @@ def simulate_batch(cfg: CoderConfig, x0s, attacks, *, record_states: bool = True
                zoom_in=np.empty((steps, T), dtype=bool))
     if record_states:
         rec.update(x=np.empty((steps, T, n)), xhat=np.empty((steps, T, n)),
-                   q=np.empty((steps, T, p)))
-    growth_rx = np.where(first, c.first, c.plain)
+                   q=np.empty((steps, T, p)), u=np.empty((steps, T, d.inputs)))
+    R_parts = _R_parts(c.R)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         for k in range(steps):
             got = ~attacks[:, k]
@@ -342,7 +355,7 @@ def simulate_batch(cfg: CoderConfig, x0s, attacks, *, record_states: bool = True
             v = np.concatenate([x, e], axis=1) if c.origin else e
             shown = zoom_in & alive
             rec["E_R"][k] = np.where(shown, E_R, nan)
-            rec["e_R_norm"][k] = np.where(shown, np.max(np.abs(mv(c.R, v)), axis=1), nan)
+            rec["e_R_norm"][k] = np.where(shown, _R_norms(R_parts, v), nan)
             rec["zoom_in"][k] = zoom_in
             if record_states:
                 if alive.all():
@@ -351,6 +364,7 @@ def simulate_batch(cfg: CoderConfig, x0s, attacks, *, record_states: bool = True
                     rec["x"][k] = np.where(alive[:, None], x, nan)
                     rec["xhat"][k] = np.where(alive[:, None], xhat, nan)
                 rec["q"][k] = np.where((shown & got)[:, None], q, nan)
+                rec["u"][k] = np.where(alive[:, None], u, nan)
             Bu = mv(d.B, u)
             innov = np.where(got[:, None], mv(d.L, q - Cxhat), 0.0)
             xhat_next = np.where(zoom_in[:, None], mv(d.A, xhat) + Bu + innov, 0.0)
@@ -376,9 +390,10 @@ def simulate_batch(cfg: CoderConfig, x0s, attacks, *, record_states: bool = True
                 zoom_in = zoom_in | done
             x = mv(d.A, x) + Bu
             xhat, E_R, first = xhat_next, E_R_next, first_next
-            bad = alive & ~(np.all(np.isfinite(x) & (np.abs(x) <= DIVERGENCE_LIMIT), axis=1)
-                            & np.all(np.isfinite(xhat) & (np.abs(xhat) <= DIVERGENCE_LIMIT), axis=1)
-                            & (~zoom_in | (np.isfinite(E_R) & (np.abs(E_R) <= DIVERGENCE_LIMIT))))
+            # one reduction per array: a NaN makes the comparison False, so it counts as bad
+            size = np.maximum(np.max(np.abs(x), axis=1), np.max(np.abs(xhat), axis=1))
+            bad = alive & ~((size <= DIVERGENCE_LIMIT)
+                            & (~zoom_in | (np.abs(E_R) <= DIVERGENCE_LIMIT)))
             dstep = np.where(bad, k, dstep)
             alive &= ~bad
     diverged = dstep >= 0
@@ -386,7 +401,7 @@ def simulate_batch(cfg: CoderConfig, x0s, attacks, *, record_states: bool = True
     # back to trajectory-major views
     rec = {key: np.swapaxes(val, 0, 1) for key, val in rec.items()}
     conv = converged_from_bounds(rec["E_R"], T1, final, diverged)
-    return BatchResult(x=rec.get("x"), xhat=rec.get("xhat"), q=rec.get("q"),
+    return BatchResult(x=rec.get("x"), xhat=rec.get("xhat"), q=rec.get("q"), u=rec.get("u"),
                        sigma=(~attacks).astype(np.int8), zoom_in=rec["zoom_in"], E_R=rec["E_R"],
                        e_R_norm=rec["e_R_norm"], T1=T1, E_T1=E_T1, final_E_R=final,
                        converged=conv, diverged=diverged, diverged_step=dstep,

@@ -77,7 +77,7 @@ def test_batch_equals_loop(reactor):
                 b = simulate_batch(cfg, x0s, pats)
                 for i in range(count):
                     r = simulate(cfg, x0s[i], pats[i].tolist(), steps=steps)
-                    for name in ("x", "xhat", "E_R", "e_R_norm", "q", "sigma"):
+                    for name in ("x", "xhat", "u", "E_R", "e_R_norm", "q", "sigma"):
                         np.testing.assert_array_equal(getattr(b, name)[i], getattr(r, name),
                                                       err_msg=name)
                     assert b.T1[i] == (r.T1 if r.T1 is not None else -1)
@@ -197,3 +197,13 @@ class _nullcontext:
 
     def __exit__(self, *exc):
         return False
+
+
+def test_cli_frequency_and_varpi_constraints(capsys):
+    code = main(BASE + ["--frequency", "1,0.05", "--varpi", "2", "--attacker", "greedy", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code in (0, 1)
+    assert out["dos"] == {"duration": ["2", "1/10"], "frequency": ["1", "1/20"], "varpi": 2}
+    c = DosConstraints(duration=(2, "0.1"), frequency=(1, "0.05"), varpi=2)
+    pattern = [1 - s for s in out["sigma"]]
+    assert check_pattern(pattern, c).admissible and sum(pattern) > 0
