@@ -12,7 +12,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given, settings, strategies as st
 
 from verify.cli import main
 from verify.errors import BudgetExhausted, DesignError, InputError
@@ -286,3 +286,24 @@ def test_every_scheme_runs_on_the_batch_reactor(scheme, capsys):
     rc = main(["thresholds", "batch_reactor", "--scheme", scheme, "--json"])
     out = json.loads(capsys.readouterr().out)
     assert rc == 0 and out["theorem"] and out["nu_d_limit_intercept"] > 0
+
+
+@settings(max_examples=15)
+@given(st.floats(0.3, 2.8), st.integers(0, 10**6))
+def test_norm_sup_complex_dominant_pair_agrees_with_naive_oracle(angle, seed):
+    """A rotation-scaled dominant block: the dominant part is quasi-periodic in l."""
+    rng = np.random.default_rng(seed)
+    c, s = math.cos(angle), math.sin(angle)
+    D = np.zeros((3, 3))
+    D[:2, :2] = 0.8 * np.array([[c, -s], [s, c]])
+    D[2, 2] = 0.3
+    S = rng.normal(size=(3, 3)) + 2 * np.eye(3)
+    if np.linalg.cond(S) > 1e3:
+        return
+    X = S @ D @ np.linalg.inv(S)
+    R = rng.normal(size=(3, 3)) + 3 * np.eye(3)
+    Ri = np.linalg.inv(R)
+    got = norm_sup(X, R, Ri, Ri, 0.8)
+    want = _naive_sup(X, R, Ri, Ri, 0.8, terms=4000)
+    # both sample the quasi-periodic limit; they agree up to the sampling of the torus
+    assert got.value == pytest.approx(want, rel=1e-5)
