@@ -29,8 +29,9 @@ least-squares slope of ``log E_R`` over the zoom-in steps is negative.  Since
 ``|e_{R,k}| <= E_{R,k}`` (``lem:ERk_bound``), a decreasing ``E_R`` certifies that the
 estimation error decreases; the state then follows (proof of ``thm:state_conv``).
 A run *diverged* when ``x``, ``xhat`` or ``E_R`` became non-finite or exceeded
-``1e100`` in absolute value; it stops there (the remaining entries are NaN) and
-the result says at which step.
+``1e100`` in absolute value; it stops there and the result says at which step
+(:func:`simulate` returns the records up to that step; :func:`simulate_batch`
+fills the rest of that trajectory with NaN).
 
 Conventions of the paper: ``xhat_0 = 0``; ``L_k = 0`` under DoS (``eq:L_def``);
 ``u_k = -K xhat_k`` (``eq:controller``), ``u = 0`` during zoom-out;
@@ -229,6 +230,15 @@ def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | Sequenc
     attacker : Attacker or 0/1 sequence
         An online attacker (reset first) or an explicit pattern (1 = DoS).
     steps : int
+
+    Returns
+    -------
+    SimulationResult
+        Records of length ``steps`` (shorter after a divergence).
+
+    References
+    ----------
+    ``eq:plant``, ``eq:controller``, ``eq:L_def``, ``sec:Lyap_stability``, ``lem:ERk_bound``.
     """
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
         raise InputError(f"steps must be an integer >= 1, got {steps!r}")
@@ -277,6 +287,10 @@ def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | Sequenc
     final = s.E_R if s.stage == "zoom-in" and diverged_step is None else (
         float("inf") if diverged_step is not None else nan)
     diverged = diverged_step is not None
+    if diverged:   # the records end with the last step that was computed
+        end = diverged_step + 1
+        X, XH, U, Q, IDX, SIG, ER, ERN, EX = (a[:end] for a in (X, XH, U, Q, IDX, SIG, ER, ERN, EX))
+        STAGE = STAGE[:end]
     T1 = s.T1 if cfg.zoom_out is not None else 0
     conv = bool(converged_from_bounds(ER[None, :], [T1 if T1 is not None else -1], [final],
                                       [diverged])[0])

@@ -78,8 +78,8 @@ def test_batch_equals_loop(reactor):
                 for i in range(count):
                     r = simulate(cfg, x0s[i], pats[i].tolist(), steps=steps)
                     for name in ("x", "xhat", "u", "E_R", "e_R_norm", "q", "sigma"):
-                        np.testing.assert_array_equal(getattr(b, name)[i], getattr(r, name),
-                                                      err_msg=name)
+                        np.testing.assert_array_equal(getattr(b, name)[i][:r.steps],
+                                                      getattr(r, name), err_msg=name)
                     assert b.T1[i] == (r.T1 if r.T1 is not None else -1)
                     assert b.converged[i] == r.converged and b.diverged[i] == r.diverged
                     assert b.final_E_R[i] == r.final_E_R or (np.isnan(b.final_E_R[i])
@@ -109,9 +109,10 @@ def test_divergence_is_a_result(reactor):
     always = DosConstraints(duration=(0, 1))
     r = simulate(cfg, [1.0, 1.0, 1.0, 1.0], make_attacker("greedy", always), steps=400)
     assert r.diverged and not r.converged and r.diverged_step is not None
-    assert r.diverged_step < 400 and np.all(np.isnan(r.x[r.diverged_step + 1:]))
+    assert r.diverged_step < 399 and r.steps == r.diverged_step + 1 == len(r.stage)
     b = simulate_batch(cfg, [[1.0, 1.0, 1.0, 1.0]], np.ones((1, 400)))
     assert b.diverged[0] and b.diverged_step[0] == r.diverged_step and not b.converged[0]
+    assert np.all(np.isnan(b.x[0, r.diverged_step + 1:]))
 
 
 def test_convergence_definition():
@@ -207,3 +208,12 @@ def test_cli_frequency_and_varpi_constraints(capsys):
     c = DosConstraints(duration=(2, "0.1"), frequency=(1, "0.05"), varpi=2)
     pattern = [1 - s for s in out["sigma"]]
     assert check_pattern(pattern, c).admissible and sum(pattern) > 0
+
+
+def test_cli_reports_divergence(capsys):
+    code = main(["simulate", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+                 "--zoom-out", "none", "--E0", "2", "--x0", "1,1,1,1", "--dos", "duration=0,1",
+                 "--attacker", "greedy", "--steps", "400", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 1 and out["diverged"] and not out["converged"] and out["final_E_R"] is None
+    assert out["steps_simulated"] == out["diverged_step"] + 1 == len(out["sigma"]) < 400

@@ -12,7 +12,8 @@ E_R below its value at the start of zoom-in, and the least-squares slope of
 log E_R over the zoom-in steps is negative.  Exit 0 converged, 1 not converged
 (or diverged), 2 bad input (nothing written).
 
-JSON keys: system, scheme, theorem, N, dos, attacker, steps, x0, E0, kappa,
+JSON keys: system, scheme, theorem, N, dos, attacker, steps, steps_simulated
+(shorter than steps after a divergence), x0, E0, kappa,
 zoom_out, seed, constants, eta, T1, E_T1, bound_times, sigma, stage, x, xhat, u,
 q, index, E_R, e_R_norm, attacks, converged, diverged, diverged_step, final_E_R.
 """
@@ -208,7 +209,7 @@ def run(args) -> int:
         print_json({
             "system": system.name, "scheme": args.scheme, "theorem": SCHEME_LABELS[args.scheme],
             "N": args.N, "dos": constraints.to_dict(), "attacker": attacker.name,
-            "steps": args.steps, "x0": x0, "E0": E0, "kappa": kappa,
+            "steps": args.steps, "steps_simulated": result.steps, "x0": x0, "E0": E0, "kappa": kappa,
             "zoom_out": args.zoom_out, "seed": args.seed,
             "constants": {"a": c.a, "first": c.first, "plain": c.plain,
                           "CR_inv_norm": c.CR_inv_norm, "R_norm": c.R_norm},
