@@ -89,13 +89,14 @@ Examples
 >>> A = exact_matrix([[0, 1, 0], [0, 0, 1], [1, 0, 0]]); C3 = exact_matrix([[1, 0, 0]])
 >>> s = worst_case_time(A, C3, bounded_runs(1))       # ex:cycle: attack at 0, 3, 6, ...
 >>> s.resolved, s.unresolved_reason, s.unresolved_pattern, s.cycle_length
-(False, 'cycle', '101101', 3)
+(False, 'cycle', '11011', 3)
 """
 
 from __future__ import annotations
 
 import math
 import time
+from array import array
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any, Callable, Hashable, Sequence
@@ -224,8 +225,8 @@ class _Encoding:
         self.Z = Zcols if Zcols.ncols() else None
         self.zdim = Zcols.ncols()
 
-    def step(self, G: Subspace, bit: int) -> Subspace:
-        B = G.basis_columns()
+    def step(self, B: flint.fmpq_mat, bit: int) -> Subspace:
+        """Successor of the subspace spanned by the columns of ``B``."""
         if bit:
             K = nullspace(self.Cx * B)
             if K.ncols() == 0:
@@ -251,7 +252,7 @@ class _Explorer:
         self.horizon, self.max_states, self.timeout = horizon, max_states, timeout
         self.progress, self.prune = progress, prune
         self.ids: dict[tuple, int] = {}
-        self.space: list[Subspace | None] = []   # dropped once expanded (memory)
+        self.space: list[Any] = []   # basis (or Subspace when pruning); dropped once expanded
         self.qstate: list[Hashable] = []
         self.dims: list[int] = []
         self.doom: list[bool] = []
@@ -275,12 +276,13 @@ class _Explorer:
     def node(self, G: Subspace, q: Hashable) -> int:
         if G.dim == 0:
             return _RESOLVED
-        key = (G.key, q)
+        key = (_compact_key(G), q)
         i = self.ids.get(key)
         if i is None:
             i = len(self.qstate)
             self.ids[key] = i
-            self.space.append(G)
+            # keep only the flint basis matrix (compact C storage) unless pruning needs the Subspace
+            self.space.append(G if self.prune else G.basis_columns())
             self.qstate.append(q)
             self.dims.append(G.dim)
             self.doom.append(self.enc.doomed(G))
@@ -293,11 +295,12 @@ class _Explorer:
         out = self.succ[i]
         if out is None:
             G, q = self.space[i], self.qstate[i]
+            B = G.basis_columns() if isinstance(G, Subspace) else G
             cache: dict[int, Subspace] = {}
             out = []
             for bit, q2 in self.model.successors(q):
                 if bit not in cache:
-                    cache[bit] = self.enc.step(G, bit)
+                    cache[bit] = self.enc.step(B, bit)
                 out.append((bit, self.node(cache[bit], q2)))
             out = tuple(out)
             self.succ[i] = out
@@ -309,7 +312,7 @@ class _Explorer:
 
     def _subspace(self, i: int) -> Subspace:
         G = self.space[i]
-        assert G is not None
+        assert isinstance(G, Subspace)
         return G
 
     def prune_layer(self, layer: dict[int, tuple]) -> dict[int, tuple]:
@@ -327,31 +330,71 @@ class _Explorer:
                 kept.append(i)
         return {i: layer[i] for i in kept}
 
-    def path(self, parents: list[dict[int, tuple]], i: int, d: int) -> str:
+    def path(self, parents: list, i: int, d: int) -> str:
+        """Bits of a prefix of length ``d`` reaching ``i`` through the stored layers.
+
+        ``parents[d]`` is a pair of aligned arrays (node ids of layer ``d``, their
+        parents in layer ``d - 1``): 8 bytes per entry, where a dict costs about 100.
+        """
         bits = []
         while d > 0:
-            j, bit = parents[d][i]
-            bits.append(str(bit))
+            nodes, pars = parents[d]
+            j = pars[nodes.index(i)]
+            bits.append(str(next(b for b, v in self.succ[j] if v == i)))
             i, d = j, d - 1
         return "".join(reversed(bits))
 
+    @staticmethod
+    def _frozen_layer(layer: dict[int, tuple]) -> tuple[array, array]:
+        return array("q", layer.keys()), array("q", (u for u, _ in layer.values()))
+
     def find_cycle(self) -> tuple[str, int] | None:
-        H = nx.DiGraph()
-        for i, out in enumerate(self.succ):
-            if out is None:
+        # dim G never increases along an edge, so a cycle uses dimension-preserving edges only;
+        # iterative three-colour DFS over the stored successor lists (no graph copy).
+        succ, dims = self.succ, self.dims
+        colour = bytearray(len(succ))          # 0 new, 1 on the stack, 2 done
+        for root in range(len(succ)):
+            if colour[root] or succ[root] is None:
                 continue
-            for bit, j in out:
-                if j != _RESOLVED and not H.has_edge(i, j):
-                    H.add_edge(i, j, sigma=bit)
-        try:
-            cycle = nx.find_cycle(H, source=0)
-        except nx.NetworkXNoCycle:
-            return None
-        entry = cycle[0][0]
-        route = nx.shortest_path(H, 0, entry)
-        prefix = "".join(str(H.edges[u, v]["sigma"]) for u, v in zip(route, route[1:]))
-        loop = "".join(str(H.edges[u, v]["sigma"]) for u, v, *_ in cycle)
-        return prefix + loop, len(loop)
+            colour[root] = 1
+            stack = [(root, 0)]
+            while stack:
+                u, k = stack[-1]
+                out = succ[u] or ()
+                if k == len(out):
+                    colour[u] = 2
+                    stack.pop()
+                    continue
+                stack[-1] = (u, k + 1)
+                bit, v = out[k]
+                if v == _RESOLVED or dims[v] != dims[u] or succ[v] is None:
+                    continue
+                if colour[v] == 1:
+                    nodes = [w for w, _ in stack]
+                    at = nodes.index(v)
+                    loop = "".join(str(succ[w][kk - 1][0]) for w, kk in stack[at:])
+                    return self._route(v) + loop, len(loop)
+                if colour[v] == 0:
+                    colour[v] = 1
+                    stack.append((v, 0))
+        return None
+
+    def _route(self, target: int) -> str:
+        """Bits of a shortest path from the start (node 0) to ``target`` in the explored graph."""
+        back: dict[int, tuple[int, int]] = {0: (-1, -1)}
+        queue = [0]
+        for u in queue:
+            if u == target:
+                break
+            for bit, v in self.succ[u] or ():
+                if v != _RESOLVED and v not in back:
+                    back[v] = (u, bit)
+                    queue.append(v)
+        bits = []
+        while target != 0:
+            target, bit = back[target]
+            bits.append(str(bit))
+        return "".join(reversed(bits))
 
     def run(self) -> dict:
         start = self.node(self.enc.start, self.model.start)
@@ -360,7 +403,7 @@ class _Explorer:
         if self.doom[start]:
             return dict(resolved=False, reason="doomed", upattern="")
         layer: dict[int, tuple] = {start: ()}
-        parents: list[dict[int, tuple]] = [layer]
+        parents: list = [(array("q", [start]), array("q", [-1]))]
         checked_size = 0
         while True:
             if self.progress is not None:
@@ -381,7 +424,7 @@ class _Explorer:
                             all_old = False
                     if self.doom[j]:
                         self.depth += 1
-                        parents.append(nxt)
+                        parents.append(self._frozen_layer(nxt))
                         return dict(resolved=False, reason="doomed",
                                     upattern=self.path(parents, j, self.depth))
             if not nxt:
@@ -392,7 +435,7 @@ class _Explorer:
             if self.prune:
                 nxt = self.prune_layer(nxt)
             self.depth += 1
-            parents.append(nxt)
+            parents.append(self._frozen_layer(nxt))
             layer = nxt
             expanded = len(self.qstate)
             if expanded >= 2 * max(checked_size, 8) or (all_old and expanded > checked_size) \
@@ -414,6 +457,13 @@ class _Explorer:
             for bit, j in out:
                 G.add_edge(i, "resolved" if j == _RESOLVED else j, sigma=bit)
         return G
+
+
+def _compact_key(G: Subspace) -> tuple:
+    """The RREF basis as ``(denominator, integer entries)``: canonical like ``G.key``, cheaper to
+    hash and about a quarter of its memory (small Python ints are shared)."""
+    numer, den = G.basis.numer_denom()
+    return (int(den), tuple(map(int, numer.entries())))
 
 
 def _label(model: Any, q: Hashable) -> str:

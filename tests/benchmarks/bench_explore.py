@@ -1,0 +1,264 @@
+"""Benchmark of the exact exploration of DoS automata (issue 4).
+
+Measures, in one run and against baselines measured in the same run:
+
+* n = 4, ϖ = 5 plants with eigenvalue cycles (ratios that are roots of unity):
+  :func:`verify.explore.worst_case_time` beside the naive prefix enumeration (every
+  admissible prefix, ranks of ``O_σ(k)`` recomputed from scratch, resolved prefixes
+  not extended), and beside the shared oracle ``tests/oracles/brute_force.py``
+  (prefix layers merged by row space) when present.  Same answers are checked:
+  the exact worst time, or "unresolved" (our cycle / doomed state, the baselines'
+  unresolved prefix at the horizon).  Target: at least 20x faster than naive.
+* a generic n = 6, ϖ = 4 single-output plant (worst time n (ϖ + 1) = 30; target 10 s).
+* memory per stored state, with tracemalloc: retained by the explorer after the run,
+  and the peak during the run, divided by the number of states (target < 1 KB).
+
+Run ``python tests/benchmarks/bench_explore.py [--json] [--horizon H]``.  Not a test:
+nothing here asserts a time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import json
+import os
+import random
+import sys
+import time
+import tracemalloc
+
+import flint
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(HERE))          # tests/ (for oracles.brute_force)
+
+from verify.automata import as_model, bounded_runs  # noqa: E402
+from verify.explore import _Encoding, _Explorer, worst_case_time  # noqa: E402
+from verify.matrices import exact_matrix, matrix_to_strings  # noqa: E402
+from verify.systems import load_system  # noqa: E402
+
+try:
+    from oracles.brute_force import brute_force_worst_time
+except ImportError:  # pragma: no cover
+    brute_force_worst_time = None
+
+__all__ = ["main", "naive_worst_time"]
+
+
+def _rows(A, C, word):
+    n = A.nrows()
+    entries, CAj = [], flint.fmpq_mat(C)
+    for j, ch in enumerate(word):
+        if j:
+            CAj = CAj * A
+        if ch == "1":
+            entries.extend(CAj.entries())
+    return flint.fmpq_mat(len(entries) // n, n, entries) if entries else flint.fmpq_mat(0, n)
+
+
+def _resolved(A, C, word, mode):
+    n = A.nrows()
+    O = _rows(A, C, word)
+    r = O.rank() if O.nrows() else 0
+    if mode == "observability" or r == n:
+        return r == n
+    numer, _ = (O if O.nrows() else flint.fmpq_mat(1, n)).numer_denom()
+    K, nullity = numer.nullspace()
+    K = flint.fmpq_mat(n, nullity, [K[i, j] for i in range(n) for j in range(nullity)])
+    return all(e == 0 for e in ((A ** len(word)) * K).entries())
+
+
+def naive_worst_time(A, C, varpi, mode, horizon):
+    """Naive prefix enumeration: ``(worst, None)`` or ``(None, unresolved prefix of length horizon)``."""
+    frontier = [""]
+    forbidden = "0" * (varpi + 1)
+    for k in range(horizon + 1):
+        if not frontier:
+            return k, None
+        if k == horizon:
+            return None, frontier[0]
+        frontier = [w + b for w in frontier for b in "01"
+                    if forbidden not in (w + b)[-(varpi + 1):] and not _resolved(A, C, w + b, mode)]
+    raise AssertionError
+
+
+def _conjugate(D, seed):
+    rng = random.Random(seed)
+    n = D.nrows()
+    U = flint.fmpq_mat([[1 if i == j else (rng.randint(-1, 1) if j > i else 0) for j in range(n)]
+                        for i in range(n)])
+    L = flint.fmpq_mat([[1 if i == j else (rng.randint(-1, 1) if j < i else 0) for j in range(n)]
+                        for i in range(n)])
+    S = U * L
+    return S * D * S.inv(), S
+
+
+def cycle_plants():
+    """n = 4 plants whose eigenvalue ratios include roots of unity."""
+    out = []
+    s = load_system("circulant4")
+    out.append(("circulant4 (ex:cycle, L=4, p=1)", s.A, s.C))
+    # eigenvalues i, -i, w, w^2 (w = exp(2 pi i/3)): ratio orders 2, 3, 12 -> L = 12
+    D = exact_matrix([[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 0, -1], [0, 0, 1, -1]])
+    A, S = _conjugate(D, 2)
+    out.append(("{±i, w, w^2} (L=12, p=1)", A, exact_matrix([[1, 1, 1, 1]]) * S.inv()))
+    # companion of Phi_5 with two outputs: L = 5
+    D = exact_matrix([[0, 0, 0, -1], [1, 0, 0, -1], [0, 1, 0, -1], [0, 0, 1, -1]])
+    A, S = _conjugate(D, 3)
+    out.append(("companion(Phi_5) (L=5, p=2)", A, exact_matrix([[1, 0, 2, 1], [0, 1, -1, 3]]) * S.inv()))
+    # diag(1, -1, 2, -2): L = 2, (C, A^2) observable with two outputs
+    D = exact_matrix([[1, 0, 0, 0], [0, -1, 0, 0], [0, 0, 2, 0], [0, 0, 0, -2]])
+    A, S = _conjugate(D, 1)
+    out.append(("diag(1,-1,2,-2) (L=2, p=2)", A, exact_matrix([[1, 1, 1, 1], [1, 2, 3, 5]]) * S.inv()))
+    # rot90 + 2 rot90: eigenvalues ±i, ±2i, L = 4
+    D = exact_matrix([[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 0, -2], [0, 0, 2, 0]])
+    A, S = _conjugate(D, 5)
+    out.append(("rot90 + 2 rot90 (L=4, p=2)", A, exact_matrix([[1, 0, 1, 0], [0, 1, 1, 2]]) * S.inv()))
+    return out
+
+
+def random_cycle_family(count, seed=11):
+    """``count`` plants ``S D S^{-1}`` with ``D`` one of the cycle-structured blocks above, C random."""
+    blocks = [
+        [[1, 0, 0, 0], [0, -1, 0, 0], [0, 0, 2, 0], [0, 0, 0, -2]],
+        [[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 2, 0], [0, 0, 0, 3]],
+        [[0, 1, 0, 0], [0, 0, 1, 0], [1, 0, 0, 0], [0, 0, 0, 2]],
+        [[0, -1, 0, 0], [1, -1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 2]],
+        [[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [1, 0, 0, 0]],
+    ]
+    rng = random.Random(seed)
+    out = []
+    for k in range(count):
+        A, S = _conjugate(exact_matrix(blocks[k % len(blocks)]), rng.randint(0, 10**6))
+        p = rng.choice([1, 2])
+        C = exact_matrix([[rng.randint(-1, 1) or 1 for _ in range(4)] for _ in range(p)]) * S.inv()
+        out.append((A, C))
+    return out
+
+
+def bench_family(count, varpi, horizon, mode):
+    t_ours = t_naive = 0.0
+    same = True
+    resolved = 0
+    for A, C in random_cycle_family(count):
+        ours, t = _time(lambda: worst_case_time(A, C, bounded_runs(varpi), mode=mode))
+        t_ours += t
+        H = ours.worst_case_time if ours.resolved else horizon
+        (naive, _), t = _time(lambda: naive_worst_time(A, C, varpi, mode, H))
+        t_naive += t
+        same &= naive == (ours.worst_case_time if ours.resolved else None)
+        resolved += ours.resolved
+    return {"plant": f"{count} random cycle plants", "observable": resolved, "ours_s": t_ours,
+            "naive_s": t_naive, "naive_horizon": horizon, "same_answer": same,
+            "speedup_vs_naive": t_naive / t_ours}
+
+
+def _time(fn):
+    t0 = time.perf_counter()
+    value = fn()
+    return value, time.perf_counter() - t0
+
+
+def bench_cycles(varpi, horizon, mode):
+    rows = []
+    for name, A, C in cycle_plants():
+        ours, t_ours = _time(lambda: worst_case_time(A, C, bounded_runs(varpi), mode=mode))
+        H = ours.worst_case_time if ours.resolved else horizon
+        (naive, _), t_naive = _time(lambda: naive_worst_time(A, C, varpi, mode, H))
+        ours_answer = ours.worst_case_time if ours.resolved else None
+        row = {"plant": name, "n": A.nrows(), "varpi": varpi, "mode": mode,
+               "worst_case_time": ours_answer,
+               "ours_answer": ours_answer if ours.resolved else f"unresolved ({ours.unresolved_reason})",
+               "states": ours.states, "ours_s": t_ours, "naive_horizon": H, "naive_s": t_naive,
+               "same_answer": naive == ours_answer, "speedup_vs_naive": t_naive / t_ours}
+        if brute_force_worst_time is not None:
+            shared, t_shared = _time(lambda: brute_force_worst_time(matrix_to_strings(A), matrix_to_strings(C),
+                                                                    varpi, mode, H))
+            row.update(shared_oracle_s=t_shared, same_as_shared=shared == ours_answer,
+                       speedup_vs_shared=t_shared / t_ours)
+        rows.append(row)
+    return rows
+
+
+def generic_plant(n, seed=3):
+    rng = random.Random(seed)
+    A = exact_matrix([[rng.randint(-3, 3) for _ in range(n)] for _ in range(n)])
+    C = exact_matrix([[rng.randint(-3, 3) for _ in range(n)]])
+    return A, C
+
+
+def bench_generic(n, varpi, with_naive):
+    A, C = generic_plant(n)
+    ours, t_ours = _time(lambda: worst_case_time(A, C, bounded_runs(varpi)))
+    row = {"plant": f"generic n={n}, p=1 (seed 3)", "n": n, "varpi": varpi,
+           "worst_case_time": ours.worst_case_time, "expected_n_varpi_plus_1": n * (varpi + 1),
+           "states": ours.states, "ours_s": t_ours, "target_s": 10.0}
+    if with_naive:
+        (naive, _), t_naive = _time(lambda: naive_worst_time(A, C, varpi, "observability",
+                                                             ours.worst_case_time))
+        row.update(naive_s=t_naive, same_answer=naive == ours.worst_case_time, speedup_vs_naive=t_naive / t_ours)
+    return row
+
+
+def bench_memory(n, varpi):
+    A, C = generic_plant(n)
+    enc = _Encoding(A, C, "observability")
+    model = as_model(bounded_runs(varpi))
+    gc.collect()
+    tracemalloc.start()
+    base, _ = tracemalloc.get_traced_memory()
+    ex = _Explorer(enc, model, horizon=None, max_states=None, timeout=None, progress=None, prune=False)
+    ex.enc_mode, ex.model_name = "observability", model.describe()
+    ex.run()
+    gc.collect()
+    current, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    states = len(ex.qstate)
+    return {"plant": f"generic n={n}, varpi={varpi}", "states": states,
+            "retained_bytes_per_state": (current - base) / states,
+            "peak_bytes_per_state": (peak - base) / states, "target_bytes": 1024}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--json", action="store_true")
+    parser.add_argument("--horizon", type=int, default=18,
+                        help="horizon of the baselines on unresolved plants (default 18)")
+    parser.add_argument("--family", type=int, default=8, help="random cycle plants in the aggregate row")
+    parser.add_argument("--no-naive-generic", action="store_true", help="skip the naive run on n = 6")
+    args = parser.parse_args(argv)
+    cycles = bench_cycles(5, args.horizon, "observability")
+    family = bench_family(args.family, 5, args.horizon, "observability")
+    generic = bench_generic(6, 4, not args.no_naive_generic)
+    memory = bench_memory(6, 4)
+    if args.json:
+        print(json.dumps({"cycles": cycles, "family": family, "generic": generic, "memory": memory}, indent=2))
+        return 0
+    print("n = 4, varpi = 5, plants with eigenvalue cycles (observability)")
+    head = f"{'plant':34} {'answer':22} {'states':>6} {'ours s':>8} {'naive s':>9} {'H':>3} {'same':>5} {'x naive':>8}"
+    if brute_force_worst_time is not None:
+        head += f" {'shared s':>9} {'x shared':>8}"
+    print(head)
+    for r in cycles:
+        line = (f"{r['plant']:34} {str(r['ours_answer']):22} {r['states']:6d} {r['ours_s']:8.4f} "
+                f"{r['naive_s']:9.3f} {r['naive_horizon']:3d} {str(r['same_answer']):>5} {r['speedup_vs_naive']:8.0f}")
+        if "shared_oracle_s" in r:
+            line += f" {r['shared_oracle_s']:9.3f} {r['speedup_vs_shared']:8.1f}"
+        print(line)
+    f = family
+    print(f"{f['plant']} ({f['observable']} observable): ours {f['ours_s']:.3f} s, naive {f['naive_s']:.3f} s "
+          f"(H = {f['naive_horizon']} when unresolved), same {f['same_answer']}, x{f['speedup_vs_naive']:.0f}")
+    g = generic
+    print(f"\n{g['plant']}, varpi = {g['varpi']}: worst time {g['worst_case_time']} "
+          f"(n (varpi+1) = {g['expected_n_varpi_plus_1']}), {g['states']} states, {g['ours_s']:.2f} s "
+          f"(target {g['target_s']:.0f} s)" + (f"; naive {g['naive_s']:.2f} s, same {g['same_answer']}, "
+                                              f"x{g['speedup_vs_naive']:.1f}" if "naive_s" in g else ""))
+    m = memory
+    print(f"memory ({m['plant']}, {m['states']} states): retained {m['retained_bytes_per_state']:.0f} B/state, "
+          f"peak {m['peak_bytes_per_state']:.0f} B/state (target < {m['target_bytes']} B)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
