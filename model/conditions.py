@@ -37,9 +37,14 @@ sup can be that limit.  :func:`norm_sup` therefore splits
 = rho``) and a tail bounded by ``sum |lambda_i/rho|^l ||G_i||``, and iterates
 until the tail is below ``rtol`` relative to the sup; it reports the ``l``
 where the sup is attained, or that it is only approached (``l -> infinity``).
-For the Section V batch reactor with ``R = V^-1`` of ``A`` the sup
-``M_0 = 2.9725`` is attained at a finite ``l`` and ``M = ||RL||`` at
-``l = 0``; these give the printed ``0.3042``, ``0.230``, slopes within 0.3 %.
+For the Section V batch reactor with ``R = V^-1`` of ``A`` the terms of
+``M_0`` increase to the norm of the dominant spectral part, so
+``M_0 = 2.9725`` is only approached as ``l -> infinity`` (no finite ``l``
+attains it), while ``M = ||RL||`` is attained at ``l = 0``.  The printed numbers
+decide the choice of ``rho``: the limit intercept ``-log rho/(log theta_a - log
+rho)`` equals the printed ``0.3042`` to four digits only for ``rho =
+varrho(A - LC)``, and with these sups the printed ``0.230`` comes out too
+(slopes within 0.3 %).
 A user ``rho`` above ``varrho`` makes the terms decay; then the sup is
 certified by submultiplicativity: once ``q = ||R X^m R^-1||/rho^m < 1``, every
 later term is at most ``q`` times one ``m`` steps earlier, so the sup is the
