@@ -425,3 +425,17 @@ def test_console_script_runs():
     proc = subprocess.run([sys.executable, "-m", "verify.cli", "worst-time", "rotation", "--varpi", "3"],
                           capture_output=True, text=True)
     assert proc.returncode == 0 and "worst-case time 8" in proc.stdout
+
+
+@given(eta=st.integers(1, 6), Pi_d=st.fractions(0, 5, max_denominator=7),
+       nu_d=st.fractions(0, 1, max_denominator=9), Pi_f=st.fractions(0, 5, max_denominator=7),
+       nu_f=st.fractions(0, Fraction(1, 2), max_denominator=9))
+def test_paper_bounds_agree_with_model_conditions(eta, Pi_d, nu_d, Pi_f, nu_f):
+    # model.conditions implements the same two theorems independently (float side's exact helpers)
+    from model.conditions import duration_condition, frequency_duration_condition
+
+    fd, d = paper_consecutive_bounds(eta, (Pi_d, nu_d), (Pi_f, nu_f))
+    other_fd = frequency_duration_condition(eta, Pi_d=Pi_d, nu_d=nu_d, Pi_f=Pi_f, nu_f=nu_f)
+    other_d = duration_condition(eta, Pi_d=Pi_d, nu_d=nu_d)
+    assert (fd.condition_holds, fd.k_e, fd.bound) == (other_fd.holds, other_fd.k_e, other_fd.time_bound)
+    assert (d.condition_holds, d.k_e, d.bound) == (other_d.holds, other_d.k_e, other_d.time_bound)

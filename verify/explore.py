@@ -280,6 +280,7 @@ class _Explorer:
         i = self.ids.get(key)
         if i is None:
             i = len(self.qstate)
+            self.first_depth.append(self.depth + 1 if i else 0)
             self.ids[key] = i
             # keep only the flint basis matrix (compact C storage) unless pruning needs the Subspace
             self.space.append(G if self.prune else G.basis_columns())
@@ -287,7 +288,6 @@ class _Explorer:
             self.dims.append(G.dim)
             self.doom.append(self.enc.doomed(G))
             self.succ.append(None)
-            self.first_depth.append(self.depth + 1 if self.qstate[1:] or self.succ else 0)
             self._budget()
         return i
 

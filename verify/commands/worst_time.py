@@ -234,6 +234,8 @@ def _print_text(data: dict, result) -> None:
         print(f"{head}: some pattern is unresolved at horizon {result.horizon}: {result.unresolved_pattern}")
     if "consecutive" in data and data["consecutive"] is not None:
         c = data["consecutive"]
-        print(f"  eta = {data['eta']}: eta consecutive data by time {c['worst_case_time']} (exact); "
-              f"paper bound {data['paper_bound'] if data['paper_bound'] is not None else 'none (condition fails)'}")
+        when = (f"by time {c['worst_case_time']} (exact)" if c["resolved"]
+                else "never guaranteed (the attacker can avoid them forever)")
+        bound = data["paper_bound"] if data["paper_bound"] is not None else "none (condition fails or n/a)"
+        print(f"  eta = {data['eta']}: eta consecutive data {when}; paper bound {bound}")
     print(f"  states {result.states}, depth {result.depth}, {result.seconds:.3f} s")
