@@ -1,0 +1,656 @@
+"""Property checks of the paper's lemmas: plain functions that return violations.
+
+Layer: ``properties`` (top).  Imports :mod:`properties.patterns`, numpy and
+:mod:`verify` (exact side); the simulation records come from
+:mod:`model.simulate` but any object or mapping with the same fields works, and
+nothing from :mod:`model` is imported at module level.
+
+Every check returns a list of :class:`~properties.patterns.Violation` (empty =
+the property holds) naming the property by its label in the paper, the time
+step and the numbers, so it can be used from any pytest test::
+
+    assert check_error_bound(result) == []
+
+Two kinds of check:
+
+*Float checks on simulation records* (the paper computes these with reals).  A
+record is a :class:`model.simulate.SimulationResult`, a
+:class:`model.simulate.BatchResult` (every trajectory is checked; the values
+name the trajectory) or a mapping with the keys ``sigma`` (1 = received),
+``E_R``, ``e_R_norm`` and optionally ``stage``/``zoom_in``, ``x``, ``q``,
+``T1``, ``E_T1``, ``final_E_R``.
+
+**Tolerance.**  An inequality ``lhs <= rhs`` is reported as violated only when
+``lhs > rhs (1 + rtol)`` with ``rtol = 1e-9`` by default (:data:`RTOL`), and an
+identity ``lhs = rhs`` when ``|lhs - rhs| > rtol |rhs|``.  Why 1e-9: ``E_{R,k}``
+is a product of ``k`` float factors and ``e_{R,k} = R e_k`` a float matrix
+product, each with relative rounding error below ``(k + n) u`` with
+``u = 1.1e-16``; for runs of up to ``10^4`` steps and ``n <= 100`` that is below
+``1.2e-12``, so ``1e-9`` leaves a margin of about 1000 against false alarms,
+while the broken coders of ``tests/test_mutations.py`` violate the bounds by
+relative amounts of ``1e-3`` or more.  Pass ``rtol=0`` to compare exactly.
+
+*Exact checks* (verdicts, ranks, time bounds): no tolerance at all.
+
+Checks and their labels
+-----------------------
+================================  ==========================================================
+:func:`check_error_bound`         ``lem:ERk_bound`` (``eq:eRk<ERk``): ``|e_{R,k}| <= E_{R,k}``;
+                                  with an origin-scheme record it is the bound
+                                  ``|z_{R,k}| <= E^z_{R,k}`` of ``thm:state_conv_origin``
+:func:`check_update_rule`         ``eq:E_diff_equation`` (and its three variants)
+:func:`check_representation`      ``lem:E_representation`` (``eq:Ek_def_naive``)
+:func:`check_geometric_decay`     ``lem:ERk_conv`` (``eq:ERk_conv``), ``Ω``, ``γ`` of its proof
+:func:`check_quantizer_bound`     ``eq:qe_y``
+:func:`check_zoom_out_bound`      ``eq:Ek1_eta_bound``
+:func:`check_time_bound`          ``thm:DoS_frequency_duration`` / ``thm:DoS_duration``: the
+                                  bound is never below the exact worst case
+                                  (:func:`verify.explore.consecutive_worst_time`)
+:func:`check_decision`            ``dosbench decide`` verdict against the independent
+                                  certificate checks of :mod:`verify.certificates`
+:func:`check_cyclotomic_rank`     modular rank certificate against exact elimination
+:func:`check_evans_isaacs`        ``thm:evans`` (Evans and Isaacs, Theorem 6)
+================================  ==========================================================
+
+References
+----------
+``lem:E_representation``, ``lem:ERk_bound``, ``lem:ERk_conv``, ``eq:qe_y``,
+``eq:E_diff_equation``, ``eq:Ek1_eta_bound``, ``thm:state_conv_origin``,
+``thm:DoS_frequency_duration``, ``thm:DoS_duration``, ``thm:evans``.
+
+Examples
+--------
+>>> record = {"sigma": [1, 0, 1], "E_R": [1.0, 0.5, 1.0], "e_R_norm": [0.9, 0.6, 0.1]}
+>>> check_error_bound(record)
+[Violation(name='eq:eRk<ERk', step=1, values={'e_R_norm': 0.6, 'E_R': 0.5})]
+>>> g = GrowthConstants(a=2.0, M0=1.5, rho=0.5, Delta=0.25)
+>>> g.theta0, g.theta
+(1.0, 0.75)
+>>> check_update_rule({"sigma": [1, 0, 1], "E_R": [1.0, 1.0, 2.0], "e_R_norm": [0, 0, 0]}, g)
+[]
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from properties.patterns import DosConstraints, Violation
+from verify.errors import InvalidArgument
+
+__all__ = [
+    "RTOL",
+    "Violation",
+    "GrowthConstants",
+    "Trajectory",
+    "trajectories",
+    "check_error_bound",
+    "check_update_rule",
+    "check_representation",
+    "convergence_constants",
+    "check_geometric_decay",
+    "check_quantizer_bound",
+    "check_zoom_out_bound",
+    "check_time_bound",
+    "check_decision",
+    "check_cyclotomic_rank",
+    "check_evans_isaacs",
+    "check_lemma_invariants",
+]
+
+#: Default relative tolerance of the float checks (justified in the module docstring).
+RTOL = 1e-9
+
+
+# --------------------------------------------------------------------------- constants
+
+@dataclass(frozen=True)
+class GrowthConstants:
+    """The numbers of one zoom-in update rule: ``a``, ``M_0``, ``ρ`` and ``Δ = M ||CR^{-1}|| / N``.
+
+    Then ``θ_0 = M_0 ρ + Δ`` and ``θ = ρ + Δ`` (``eq:theta0_def``, ``eq:theta_def``) and the
+    rule ``eq:E_diff_equation`` multiplies ``E_{R,k}`` by ``a`` under DoS, by ``θ_0`` at the
+    first step (``k = 0``, or DoS at ``k - 1``) and by ``θ`` otherwise.  The contractive
+    schemes (``coro:simle_case``, ``coro:simle_case_origin``) have ``M_0 = 1``,
+    ``ρ = ||R(A-LC)R^{-1}||`` and ``Δ = ||RL|| ||CR^{-1}|| / N``.
+
+    Attributes
+    ----------
+    a, M0, rho, Delta : float
+        ``a`` is ``θ_a`` (``ϑ_a``, ``φ_a``, ``ϕ_a`` for the other schemes).
+    """
+
+    a: float
+    M0: float
+    rho: float
+    Delta: float
+
+    @property
+    def theta0(self) -> float:
+        return self.M0 * self.rho + self.Delta
+
+    @property
+    def theta(self) -> float:
+        return self.rho + self.Delta
+
+    @classmethod
+    def from_scheme_constants(cls, sc: Any, N: int) -> "GrowthConstants":
+        """From :class:`model.conditions.SchemeConstants` at quantization level ``N``."""
+        return cls(a=float(sc.attack_rate), M0=float(sc.base_first) / float(sc.base),
+                   rho=float(sc.base), Delta=float(sc.coupling) / float(N))
+
+
+# --------------------------------------------------------------------------- records
+
+@dataclass(frozen=True)
+class Trajectory:
+    """One trajectory of a record, as plain numpy arrays (see :func:`trajectories`)."""
+
+    index: int | None
+    sigma: np.ndarray
+    E_R: np.ndarray
+    e_R_norm: np.ndarray
+    zoom_in: np.ndarray
+    T1: int | None
+    E_T1: float | None
+    final_E_R: float | None
+    x: np.ndarray | None
+    q: np.ndarray | None
+
+    def tag(self, values: dict) -> dict:
+        return values if self.index is None else {"trajectory": self.index, **values}
+
+
+def _get(record: Any, key: str, default: Any = None) -> Any:
+    if isinstance(record, dict):
+        return record.get(key, default)
+    return getattr(record, key, default)
+
+
+def _opt_int(v: Any) -> int | None:
+    if v is None:
+        return None
+    v = int(v)
+    return None if v < 0 else v
+
+
+def _opt_float(v: Any) -> float | None:
+    if v is None:
+        return None
+    v = float(v)
+    return None if math.isnan(v) else v
+
+
+def trajectories(record: Any) -> list[Trajectory]:
+    """Split a record (single run, batch, or mapping) into :class:`Trajectory` objects.
+
+    Raises
+    ------
+    verify.errors.InvalidArgument
+        A required field (``sigma``, ``E_R``, ``e_R_norm``) is missing or the shapes differ.
+    """
+    for key in ("sigma", "E_R", "e_R_norm"):
+        if _get(record, key) is None:
+            raise InvalidArgument(f"record has no field {key!r} (need sigma, E_R, e_R_norm)")
+    sigma = np.atleast_1d(np.asarray(_get(record, "sigma"), dtype=np.int64))
+    E_R = np.atleast_1d(np.asarray(_get(record, "E_R"), dtype=float))
+    eR = np.atleast_1d(np.asarray(_get(record, "e_R_norm"), dtype=float))
+    if sigma.shape != E_R.shape or sigma.shape != eR.shape:
+        raise InvalidArgument(f"record shapes differ: sigma {sigma.shape}, E_R {E_R.shape}, "
+                              f"e_R_norm {eR.shape}")
+    batch = sigma.ndim == 2
+    zoom = _get(record, "zoom_in")
+    stage = _get(record, "stage")
+    if zoom is None and stage is not None:
+        zoom = np.asarray([s == "zoom-in" for s in stage])
+    if zoom is None:
+        zoom = np.isfinite(E_R)
+    zoom = np.asarray(zoom, dtype=bool)
+    x, q = _get(record, "x"), _get(record, "q")
+    T1, E_T1, final = _get(record, "T1"), _get(record, "E_T1"), _get(record, "final_E_R")
+    if not batch:
+        return [Trajectory(None, sigma, E_R, eR, zoom, _opt_int(T1), _opt_float(E_T1),
+                           _opt_float(final), None if x is None else np.asarray(x, dtype=float),
+                           None if q is None else np.asarray(q, dtype=float))]
+    out = []
+    for i in range(sigma.shape[0]):
+        pick = (lambda v: None if v is None else np.asarray(v)[i])
+        out.append(Trajectory(i, sigma[i], E_R[i], eR[i], zoom[i], _opt_int(pick(T1)),
+                              _opt_float(pick(E_T1)), _opt_float(pick(final)),
+                              None if x is None else np.asarray(x[i], dtype=float),
+                              None if q is None else np.asarray(q[i], dtype=float)))
+    return out
+
+
+def _zoom_start(t: Trajectory) -> int | None:
+    """First zoom-in step (``T_1``; ``0`` for zoom-in-only runs)."""
+    idx = np.flatnonzero(t.zoom_in & np.isfinite(t.E_R))
+    return int(idx[0]) if idx.size else None
+
+
+def _exceeds(lhs: float, rhs: float, rtol: float) -> bool:
+    return not lhs <= rhs * (1 + rtol) if rhs >= 0 else not lhs <= rhs * (1 - rtol)
+
+
+def _differs(lhs: float, rhs: float, rtol: float) -> bool:
+    return not abs(lhs - rhs) <= rtol * abs(rhs)
+
+
+def _bounds(t: Trajectory) -> np.ndarray:
+    """``E_{R,k}`` for ``k = 0..steps`` (the last one is ``final_E_R`` when known)."""
+    tail = np.nan if t.final_E_R is None else t.final_E_R
+    return np.concatenate([t.E_R, [tail]])
+
+
+# --------------------------------------------------------------------------- lemma checks
+
+def check_error_bound(record: Any, *, rtol: float = RTOL,
+                      name: str = "eq:eRk<ERk") -> list[Violation]:
+    """``lem:ERk_bound`` (``eq:eRk<ERk``): ``|e_{R,k}|_inf <= E_{R,k}`` at every zoom-in step.
+
+    For an origin-scheme record (``e_R_norm`` is ``|R_cl z_k|``) this is the bound
+    ``|z_{R,k}|_inf <= E^z_{R,k}`` of ``thm:state_conv_origin``; pass
+    ``name="thm:state_conv_origin"`` to label it so.  A non-finite value in zoom-in
+    (a diverged run) is a violation too.
+
+    Parameters
+    ----------
+    record
+        See the module docstring.
+    rtol : float, default RTOL
+        Relative tolerance (module docstring).
+
+    References
+    ----------
+    ``lem:ERk_bound``, ``eq:eRk<ERk``, ``thm:state_conv_origin``.
+    """
+    out = []
+    for t in trajectories(record):
+        for k in np.flatnonzero(t.zoom_in):
+            e, E = float(t.e_R_norm[k]), float(t.E_R[k])
+            if not (math.isfinite(e) and math.isfinite(E)) or _exceeds(e, E, rtol):
+                out.append(Violation(name, int(k), t.tag({"e_R_norm": e, "E_R": E})))
+                break
+    return out
+
+
+def check_update_rule(record: Any, constants: GrowthConstants, *,
+                      rtol: float = RTOL) -> list[Violation]:
+    """``eq:E_diff_equation``: each zoom-in step multiplies ``E_{R,k}`` by ``a``, ``θ_0`` or ``θ``.
+
+    ``a`` under DoS at ``k``; ``θ_0`` when ``k`` is the first zoom-in step or DoS
+    occurred at ``k - 1``; ``θ`` otherwise.  Also the ``eq:E_diff_equation_coro``,
+    ``eq:E_diff_equation_origin``, ``eq:E_diff_equation_coro_origin`` variants, with
+    their constants.
+
+    References
+    ----------
+    ``eq:E_diff_equation``, ``lem:Ek_design_DoS`` (``eq:E_update_with_attack``),
+    ``lem:E_representation`` (``eq:E_update_without_attack``).
+    """
+    out = []
+    g = constants
+    for t in trajectories(record):
+        start = _zoom_start(t)
+        if start is None:
+            continue
+        E = _bounds(t)
+        for k in range(start, len(t.sigma)):
+            if not t.zoom_in[k] or not math.isfinite(E[k + 1]):
+                break
+            first = k == start or not t.sigma[k - 1]
+            factor, which = ((g.a, "a") if not t.sigma[k] else
+                             (g.theta0, "theta_0") if first else (g.theta, "theta"))
+            if _differs(float(E[k + 1]), float(E[k]) * factor, rtol):
+                out.append(Violation("eq:E_diff_equation", k + 1, t.tag(
+                    {"E_R": float(E[k + 1]), "expected": float(E[k]) * factor, "rule": which})))
+                break
+    return out
+
+
+def check_representation(record: Any, constants: GrowthConstants, *,
+                         rtol: float = RTOL) -> list[Violation]:
+    """``lem:E_representation`` (``eq:Ek_def_naive``) on every DoS-free stretch.
+
+    For each ``k`` that starts a stretch (first zoom-in step or DoS at ``k - 1``,
+    no DoS at ``k``) and every ``ℓ >= 1`` with no DoS on ``[k, k + ℓ)``:
+    ``E_{R,k+ℓ} = M_0 ρ^ℓ E_{R,k} + Δ Σ_{j<ℓ} ρ^{ℓ-j-1} E_{R,k+j}``
+    (an identity; compared with relative tolerance ``rtol``).
+
+    References
+    ----------
+    ``lem:E_representation``, ``eq:E_update_without_attack``, ``eq:Ek_def_naive``.
+    """
+    out = []
+    g = constants
+    for t in trajectories(record):
+        start = _zoom_start(t)
+        if start is None:
+            continue
+        E = _bounds(t)
+        steps = len(t.sigma)
+        found = False
+        for k in range(start, steps):
+            if found or not t.zoom_in[k]:
+                break
+            if not t.sigma[k] or not (k == start or not t.sigma[k - 1]):
+                continue
+            ell = 1
+            while k + ell <= steps and t.sigma[k + ell - 1] and math.isfinite(E[k + ell]):
+                rhs = g.M0 * g.rho ** ell * E[k] + g.Delta * sum(
+                    g.rho ** (ell - j - 1) * E[k + j] for j in range(ell))
+                if _differs(float(E[k + ell]), float(rhs), rtol):
+                    out.append(Violation("eq:Ek_def_naive", k + ell, t.tag(
+                        {"stretch_start": k, "ell": ell, "E_R": float(E[k + ell]),
+                         "representation": float(rhs)})))
+                    found = True
+                    break
+                ell += 1
+    return out
+
+
+def _pair_floats(pair: Any) -> tuple[float, float] | None:
+    if pair is None:
+        return None
+    c = DosConstraints(duration=pair)
+    return float(c.duration[0]), float(c.duration[1])
+
+
+def convergence_constants(constants: GrowthConstants, duration: Any,
+                          frequency: Any = None) -> tuple[float, float]:
+    """``(Ω, γ)`` of the proof of ``lem:ERk_conv``.
+
+    ``Ω = θ_0^{Π_f+1} θ_a^{Π_d} / θ^{Π_f+Π_d+1}`` and
+    ``γ = θ (θ_0/θ)^{ν_f} (θ_a/θ)^{ν_d}``, from ``E_{R,k} = θ^k (θ_0/θ)^{b} (θ_a/θ)^{d} E_{R,0}``
+    with ``d = Φ_d(k)`` attacked steps and ``b <= Φ_f(k) + 1`` first steps (``eq:ET``).
+    The proof needs ``θ_0 >= θ`` and ``θ_a >= θ``; when a ratio is below 1 the factor
+    is at most 1 anyway, so the ratio is replaced by 1 (the bound stays valid).
+    Without a frequency constraint ``Φ_f(k) <= Φ_d(k)`` (every interval has an attacked
+    step), so ``(Π_f, ν_f) = (Π_d, ν_d)`` is used.  ``γ < 1`` is exactly
+    ``eq:DoS_cond``; the inequality ``E_{R,k} <= Ω E_{R,0} γ^k`` holds either way.
+
+    Examples
+    --------
+    >>> g = GrowthConstants(a=2.0, M0=1.0, rho=0.5, Delta=0.0)
+    >>> convergence_constants(g, (0, "1/4"))     # θ = θ_0 = 1/2: γ = 4^(1/4) / 2
+    (1.0, 0.7071067811865476)
+    """
+    d = _pair_floats(duration)
+    if d is None:
+        raise InvalidArgument("convergence_constants needs the duration bound (Pi_d, nu_d)")
+    f = _pair_floats(frequency) if frequency is not None else d
+    th, th0, tha = constants.theta, constants.theta0, constants.a
+    r0, ra = max(th0 / th, 1.0), max(tha / th, 1.0)
+    omega = r0 ** (f[0] + 1) * ra ** d[0]
+    gamma = th * r0 ** f[1] * ra ** d[1]
+    return omega, gamma
+
+
+def check_geometric_decay(record: Any, constants: GrowthConstants, *, duration: Any,
+                          frequency: Any = None, rtol: float = RTOL) -> list[Violation]:
+    """``lem:ERk_conv`` (``eq:ERk_conv``): ``E_{R,k} <= Ω E_{R,0} γ^k`` with the proof's ``Ω, γ``.
+
+    Time is counted from the first zoom-in step ``T_1`` (``0`` without zoom-out);
+    as the paper notes after ``eq:y_bound_zo``, the shifted pattern satisfies the
+    constraints with ``Π_d + ν_d T_1`` and ``Π_f + ν_f T_1``.  The pattern itself is
+    checked exactly first: an inadmissible pattern is reported as a violation of
+    ``assump:duration`` / ``assump:freq`` (the lemma's hypothesis), not of the lemma.
+
+    References
+    ----------
+    ``lem:ERk_conv``, ``eq:ERk_conv``, ``eq:ET``, ``eq:dp_bound``.
+    """
+    c = DosConstraints(duration=duration, frequency=frequency)
+    out = []
+    for t in trajectories(record):
+        v = c.first_violation(t.sigma)
+        if v is not None:
+            label = "assump:duration" if v.name == "duration" else "assump:freq"
+            out.append(Violation(label, v.step, t.tag(dict(v.values, note="hypothesis of lem:ERk_conv"))))
+            continue
+        start = _zoom_start(t)
+        if start is None:
+            continue
+        Pi_d, nu_d = c.duration
+        shifted_d = (Pi_d + nu_d * start, nu_d)
+        shifted_f = None if c.frequency is None else (c.frequency[0] + c.frequency[1] * start,
+                                                      c.frequency[1])
+        omega, gamma = convergence_constants(constants, shifted_d, shifted_f)
+        E = _bounds(t)
+        E0 = float(E[start])
+        for k in range(start, len(E)):
+            if not math.isfinite(E[k]):
+                if k < len(t.sigma) and t.zoom_in[k]:
+                    out.append(Violation("eq:ERk_conv", k, t.tag({"E_R": float(E[k])})))
+                break
+            bound = omega * E0 * gamma ** (k - start)
+            if _exceeds(float(E[k]), bound, rtol):
+                out.append(Violation("eq:ERk_conv", k, t.tag(
+                    {"E_R": float(E[k]), "bound": bound, "Omega": omega, "gamma": gamma})))
+                break
+    return out
+
+
+def check_quantizer_bound(record: Any, *, C: Any, CR_inv_norm: float, N: int,
+                          rtol: float = RTOL) -> list[Violation]:
+    """``eq:qe_y``: ``|y_k - q_k|_inf <= ||C R^{-1}||_inf E_{R,k} / N`` at received zoom-in steps.
+
+    ``y_k = C x_k`` from the recorded state; ``q_k`` is the decoded value.  For the
+    origin schemes pass ``||C_cl R_cl^{-1}||`` as ``CR_inv_norm``.
+
+    References
+    ----------
+    ``eq:quantization``, ``eq:qe_y``.
+    """
+    C = np.atleast_2d(np.asarray(C, dtype=float))
+    out = []
+    for t in trajectories(record):
+        if t.x is None or t.q is None:
+            raise InvalidArgument("check_quantizer_bound needs a record with x and q")
+        for k in np.flatnonzero(t.zoom_in & (t.sigma == 1)):
+            y = C @ t.x[k]
+            err = float(np.max(np.abs(y - t.q[k])))
+            bound = CR_inv_norm * float(t.E_R[k]) / N
+            if not math.isfinite(err) or _exceeds(err, bound, rtol):
+                out.append(Violation("eq:qe_y", int(k), t.tag({"quantization_error": err,
+                                                               "bound": bound})))
+                break
+    return out
+
+
+def check_zoom_out_bound(record: Any, *, rtol: float = RTOL) -> list[Violation]:
+    """``eq:Ek1_eta_bound``: the zoom-out state bound holds, ``|x_{T_1}|_inf <= E_{T_1}``.
+
+    Runs that never left zoom-out (or have no zoom-out) have nothing to check.
+
+    References
+    ----------
+    ``eq:x_0_reconstruction_time_varying``, ``eq:Ek1_eta_bound``.
+    """
+    out = []
+    for t in trajectories(record):
+        if t.T1 is None or t.E_T1 is None or t.x is None or t.T1 >= len(t.sigma) or t.T1 == 0:
+            continue
+        xn = float(np.max(np.abs(t.x[t.T1])))
+        if not math.isfinite(xn) or _exceeds(xn, t.E_T1, rtol):
+            out.append(Violation("eq:Ek1_eta_bound", t.T1, t.tag({"x_norm": xn, "E_T1": t.E_T1})))
+    return out
+
+
+# --------------------------------------------------------------------------- exact checks
+
+def check_time_bound(time_bound: int | None, eta: int, duration: Any, frequency: Any = None, *,
+                     theorem: str = "thm:DoS_frequency_duration",
+                     worst_time_function: Callable | None = None) -> list[Violation]:
+    """A claimed time bound (``k_e + 1`` of ``eq:T_cond`` / ``eq:T_cond_duration_only``) is
+    never below the exact worst case.
+
+    The worst case is the largest first time by which ``η`` consecutive packets have
+    been received, over all patterns with ``Φ_d(k) <= Π_d + ν_d k`` (and
+    ``Φ_f(k) <= Π_f + ν_f k``) for every ``k``, computed exactly by
+    :func:`verify.explore.consecutive_worst_time` (or ``worst_time_function(eta,
+    duration, frequency)`` returning an object with ``worst_case_time``,
+    ``worst_case_pattern``, ``unresolved_pattern``).  ``time_bound=None`` means
+    "the theorem gives no bound" (its condition fails): nothing to check.  The
+    violation shows the worst pattern (``1`` = received).
+
+    References
+    ----------
+    ``thm:DoS_frequency_duration`` (``eq:T_cond``, ``eqT_cond``), ``thm:DoS_duration``
+    (``eq:T_cond_duration_only``).
+
+    Examples
+    --------
+    >>> check_time_bound(7, 2, (2, "1/10"), theorem="thm:DoS_duration")
+    []
+    >>> check_time_bound(5, 2, (2, "1/10"), theorem="thm:DoS_duration")
+    [Violation(name='thm:DoS_duration', step=5, values={'time_bound': 5, 'worst_time': 6, 'pattern': '101011'})]
+    """
+    if time_bound is None:
+        return []
+    if worst_time_function is None:
+        from verify.explore import consecutive_worst_time as worst_time_function
+    r = worst_time_function(eta, duration, frequency)
+    if r.worst_case_time is None:
+        return [Violation(theorem, None, {"time_bound": int(time_bound), "worst_time": "infinite",
+                                          "pattern": r.unresolved_pattern})]
+    if r.worst_case_time > time_bound:
+        return [Violation(theorem, r.worst_case_time - 1,
+                          {"time_bound": int(time_bound), "worst_time": r.worst_case_time,
+                           "pattern": r.worst_case_pattern})]
+    return []
+
+
+def check_decision(A: Any, C: Any, varpi: int, mode: str = "observability", *,
+                   decide_function: Callable | None = None) -> list[Violation]:
+    """The decision verdict against the independent checks of :mod:`verify.certificates`.
+
+    *not observable*: the certificate ``σ = prefix·cycle^ω, x0`` must pass
+    :func:`verify.certificates.check_certificate`; *observable*: the claim must pass
+    :func:`verify.certificates.check_observable_claim` (exhaustive over the minimal
+    residue sets; it refuses periods ``L > 16``, reported as a violation named
+    ``unchecked``).  ``decide_function`` defaults to :func:`verify.decide.decide`
+    (the mutation tests pass broken ones).
+
+    References
+    ----------
+    ``assump:consecutiveDOS``; DESIGN.md facts 1-4.
+    """
+    from verify import certificates
+
+    if decide_function is None:
+        from verify.decide import decide as decide_function
+    d = decide_function(A, C, varpi, mode)
+    if d.observable:
+        try:
+            problems = certificates.check_observable_claim(A, C, varpi, mode)
+        except Exception as exc:  # the independent check refuses large periods
+            return [Violation("unchecked", None, {"verdict": d.verdict, "reason": str(exc)})]
+        return [Violation("decision", None, {"verdict": d.verdict, "problem": p}) for p in problems]
+    cert = d.certificate
+    if cert is None:
+        return [Violation("decision", None, {"verdict": d.verdict, "problem": "no certificate"})]
+    problems = certificates.check_certificate(A, C, varpi, mode, cert.prefix, cert.cycle,
+                                              list(cert.x0))
+    return [Violation("decision", None, {"verdict": d.verdict, "prefix": cert.prefix,
+                                         "cycle": cert.cycle, "problem": p}) for p in problems]
+
+
+def check_cyclotomic_rank(entries: Sequence[Sequence[Any]], m: int, *,
+                          fast: Callable | None = None, exact: Callable | None = None
+                          ) -> list[Violation]:
+    """The modular fast path of :func:`verify.cyclotomic.cyclotomic_rank` against exact elimination.
+
+    Also checks that the rank modulo every prime ``q ≡ 1 (mod m)`` the fast path may
+    use is at most the exact rank (reduction can only lose rank).  ``fast`` and
+    ``exact`` default to ``cyclotomic_rank(..., method="auto")`` and
+    ``cyclotomic_rank(..., method="exact")``.
+
+    References
+    ----------
+    ``thm:evans``, ``lem:one_cycle``.
+    """
+    from verify import cyclotomic as cy
+
+    fast = fast or (lambda e, mm: cy.cyclotomic_rank(e, mm))
+    exact = exact or (lambda e, mm: cy.cyclotomic_rank(e, mm, method="exact"))
+    r_fast, r_exact = fast(entries, m), exact(entries, m)
+    out = []
+    if r_fast.rank != r_exact.rank:
+        out.append(Violation("cyclotomic_rank", None, {"m": m, "fast_rank": r_fast.rank,
+                                                       "method": r_fast.method,
+                                                       "exact_rank": r_exact.rank}))
+    for q in cy.primes_one_mod(m, 2):
+        r_mod = cy.modular_rank(entries, m, q)
+        if r_mod > r_exact.rank:
+            out.append(Violation("modular_rank", None, {"m": m, "prime": q, "modular_rank": r_mod,
+                                                        "exact_rank": r_exact.rank}))
+    return out
+
+
+def _is_prime(p: int) -> bool:
+    return p >= 2 and all(p % d for d in range(2, int(math.isqrt(p)) + 1))
+
+
+def check_evans_isaacs(zeta: int, a: Sequence[int], b: Sequence[int], *,
+                       rank_function: Callable | None = None) -> list[Violation]:
+    """``thm:evans``: for prime ``ζ`` and ``a``'s, ``b``'s distinct mod ``ζ``, ``[ω_ζ^{a_l b_k}]``
+    is invertible.  The rank comes from :func:`verify.cyclotomic.vandermonde_rank`
+    (or ``rank_function(zeta, a, b)``).
+
+    Raises
+    ------
+    verify.errors.InvalidArgument
+        The hypotheses of the theorem fail (``ζ`` not prime, residues repeated,
+        ``len(a) != len(b)``): there is nothing to check.
+
+    Examples
+    --------
+    >>> check_evans_isaacs(7, [0, 1, 3], [0, 2, 5])
+    []
+    """
+    if not _is_prime(int(zeta)):
+        raise InvalidArgument(f"thm:evans needs a prime zeta, got {zeta}")
+    if len(a) != len(b) or not a:
+        raise InvalidArgument(f"thm:evans needs len(a) == len(b) >= 1, got {len(a)} and {len(b)}")
+    for name, xs in (("a", a), ("b", b)):
+        if len({x % zeta for x in xs}) != len(xs):
+            raise InvalidArgument(f"thm:evans needs the {name}'s distinct mod {zeta}, got {list(xs)}")
+    if rank_function is None:
+        from verify.cyclotomic import vandermonde_rank as rank_function
+    r = rank_function(zeta, list(a), list(b))
+    if r.rank != len(a):
+        return [Violation("thm:evans", None, {"zeta": zeta, "a": list(a), "b": list(b),
+                                              "rank": r.rank})]
+    return []
+
+
+# --------------------------------------------------------------------------- all at once
+
+def check_lemma_invariants(record: Any, constants: GrowthConstants, *, duration: Any = None,
+                           frequency: Any = None, C: Any = None, CR_inv_norm: float | None = None,
+                           N: int | None = None, origin: bool = False,
+                           rtol: float = RTOL) -> list[Violation]:
+    """Every record check that applies: ``eq:eRk<ERk`` (or the origin bound),
+    ``eq:E_diff_equation``, ``eq:Ek_def_naive``, ``eq:ERk_conv`` (when ``duration`` is
+    given), ``eq:qe_y`` (when ``C``, ``CR_inv_norm``, ``N`` are given and the record has
+    ``x``, ``q``), ``eq:Ek1_eta_bound``.
+    """
+    out = check_error_bound(record, rtol=rtol,
+                            name="thm:state_conv_origin" if origin else "eq:eRk<ERk")
+    out += check_update_rule(record, constants, rtol=rtol)
+    out += check_representation(record, constants, rtol=rtol)
+    if duration is not None:
+        out += check_geometric_decay(record, constants, duration=duration, frequency=frequency,
+                                     rtol=rtol)
+    if C is not None and CR_inv_norm is not None and N is not None \
+            and _get(record, "x") is not None and _get(record, "q") is not None:
+        out += check_quantizer_bound(record, C=C, CR_inv_norm=CR_inv_norm, N=N, rtol=rtol)
+    if _get(record, "x") is not None:
+        out += check_zoom_out_bound(record, rtol=rtol)
+    return out
+
