@@ -50,10 +50,13 @@ def add_arguments(parser) -> None:
     add_json_argument(parser)
 
 
-def _describe(doc: dict) -> str:
+def _describe(doc: dict, max_run: bool = False) -> str:
     name = doc["system"]
     lines = [f"{name}: n = {doc['n']}, {doc['outputs']} output(s), mode {doc['mode']}"]
     mv = doc["max_varpi"]
+    if max_run and mv != "unbounded":
+        lines.append(f"  max_varpi = {mv}" + (" (not observable even without losses)" if mv == -1 else "")
+                     + f"; the certificate below shows varpi = {doc['varpi']} fails")
     if doc["varpi"] is None:
         lines.append("  observable under every finite varpi (max_varpi: unbounded)")
     else:
@@ -98,5 +101,5 @@ def run(args) -> int:
     if args.json:
         print_json(doc)
     else:
-        print(_describe(doc))
+        print(_describe(doc, max_run=args.max_varpi))
     return code
