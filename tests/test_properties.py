@@ -1,0 +1,245 @@
+"""The paper's lemmas as properties of the real simulator and of the exact procedures.
+
+Every check of properties.checks must hold (return no violation) on the real
+coders, for random admissible DoS patterns and initial states drawn by
+properties.strategies, for all four schemes, with and without zoom-out.
+tests/test_mutations.py shows that the same checks fail on broken coders.
+"""
+
+from __future__ import annotations
+
+import functools
+import sys
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from properties import strategies as S
+from properties.checks import (GrowthConstants, check_cyclotomic_rank, check_decision,
+                               check_evans_isaacs, check_geometric_decay, check_lemma_invariants,
+                               check_time_bound, convergence_constants)
+from properties.patterns import DosConstraints
+
+SCHEMES = ("estimate-general", "estimate-contractive", "origin-general", "origin-contractive")
+N = 71
+
+
+@functools.lru_cache(maxsize=None)
+def reactor():
+    from model.plant import design_gains
+    from verify.systems import load_system
+
+    return design_gains(load_system("batch_reactor"))
+
+
+@functools.lru_cache(maxsize=None)
+def scheme(name: str):
+    """(SchemeConstants, GrowthConstants at N, zoom-in-only config, zoom-out config)."""
+    from model.coders import make_coders
+    from model.conditions import scheme_constants
+
+    d = reactor()
+    sc = scheme_constants(name, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L)
+    return (sc, GrowthConstants.from_scheme_constants(sc, N),
+            make_coders(d, name, N, zoom_out=False), make_coders(d, name, N, zoom_out=True))
+
+
+def run_checks(name: str, zoom_out: bool, x0, sigma, duration, frequency):
+    from model.simulate import simulate
+
+    sc, g, cfg_in, cfg_out = scheme(name)
+    attacks = [1 - s for s in sigma]
+    r = simulate(cfg_out if zoom_out else cfg_in, x0, attacks, steps=len(sigma))
+    return check_lemma_invariants(r, g, duration=duration, frequency=frequency, C=reactor().C,
+                                  CR_inv_norm=sc.norms["CR_inv"], N=N,
+                                  origin=name.startswith("origin"))
+
+
+dos_bounds = st.tuples(st.integers(0, 6), st.fractions(0, Fraction(3, 10), max_denominator=20))
+freq_bounds = st.none() | st.tuples(st.integers(0, 3), st.fractions(0, Fraction(1, 10),
+                                                                      max_denominator=40))
+
+
+@st.composite
+def scenarios(draw, length=80):
+    duration = draw(dos_bounds)
+    frequency = draw(freq_bounds)
+    sigma = draw(S.dos_patterns(length=length, duration=duration, frequency=frequency))
+    x0 = draw(S.initial_states(4, E0=0.01))
+    return duration, frequency, sigma, x0
+
+
+@pytest.mark.parametrize("name", SCHEMES)
+@given(scenario=scenarios(), zoom_out=st.booleans())
+def test_lemmas_hold_on_the_real_coders(name, scenario, zoom_out):
+    duration, frequency, sigma, x0 = scenario
+    assert run_checks(name, zoom_out, x0, sigma, duration, frequency) == []
+
+
+@pytest.mark.parametrize("name", SCHEMES)
+def test_lemmas_hold_in_batch_mode(name):
+    """simulate_batch over 300 random admissible patterns and corner initial states."""
+    from model.dos import DosConstraints as ModelConstraints
+    from model.dos import random_admissible_patterns
+    from model.simulate import simulate_batch
+
+    sc, g, cfg, _ = scheme(name)
+    duration, frequency = (3, "3/20"), (1, "1/20")
+    attacks = random_admissible_patterns(ModelConstraints(duration=duration, frequency=frequency),
+                                         120, 300, seed=7)
+    rng = np.random.default_rng(3)
+    x0s = 0.01 * rng.choice([-1.0, 1.0], size=(300, 4))
+    r = simulate_batch(cfg, x0s, attacks)
+    assert check_lemma_invariants(r, g, duration=duration, frequency=frequency, C=reactor().C,
+                                  CR_inv_norm=sc.norms["CR_inv"], N=N,
+                                  origin=name.startswith("origin")) == []
+
+
+@settings(max_examples=10)
+@given(S.designed_plants(max_n=3), st.sampled_from(["estimate-general", "estimate-contractive"]),
+       st.data())
+def test_lemmas_hold_on_random_designed_plants(dp, name, data):
+    from hypothesis import assume
+
+    from model.coders import make_coders, ZoomInConstants
+    from model.conditions import scheme_constants
+    from model.simulate import simulate
+    from verify.errors import DesignError
+
+    d = dp.design
+    try:
+        sc = scheme_constants(name, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L, R=dp.transform)
+        Nmin = int(sc.N_lower_bound) + 2
+        cfg = make_coders(d, name, Nmin, zoom_out=False,
+                          constants=ZoomInConstants.from_scheme_constants(sc, Nmin))
+    except DesignError:
+        assume(False)
+    g = GrowthConstants.from_scheme_constants(sc, Nmin)
+    duration = (2, "1/10")
+    sigma = data.draw(S.dos_patterns(length=60, duration=duration))
+    x0 = data.draw(S.initial_states(d.n, E0=0.01))
+    r = simulate(cfg, x0, [1 - s for s in sigma], steps=60)
+    assert check_lemma_invariants(r, g, duration=duration, C=d.C, CR_inv_norm=sc.norms["CR_inv"],
+                                  N=Nmin) == []
+
+
+def test_convergence_constants_match_the_proof_by_hand():
+    # θ_a = 2, θ_0 = 3/4 + 1/4 = 1, θ = 1/2 + 1/4 = 3/4; (Π_d, ν_d) = (1, 1/10), (Π_f, ν_f) = (1, 1/20)
+    g = GrowthConstants(a=2.0, M0=1.5, rho=0.5, Delta=0.25)
+    omega, gamma = convergence_constants(g, (1, "1/10"), (1, "1/20"))
+    assert omega == pytest.approx(1.0 ** 2 * 2.0 ** 1 / 0.75 ** 3, rel=1e-15)
+    assert gamma == pytest.approx(0.75 * (1 / 0.75) ** 0.05 * (2 / 0.75) ** 0.1, rel=1e-15)
+
+
+def test_geometric_decay_is_attained_by_the_extreme_pattern():
+    """E_{R,k} of eq:ET for a pattern that uses the whole duration budget at once equals the bound."""
+    g = GrowthConstants(a=2.0, M0=1.0, rho=0.5, Delta=0.0)       # θ_0 = θ = 1/2
+    sigma = [0, 0, 1, 1, 1]                                       # Φ_d(k) <= 2 + 0 k
+    E = [1.0]
+    for k, s in enumerate(sigma):
+        E.append(E[-1] * (2.0 if not s else 0.5))
+    record = {"sigma": sigma, "E_R": E[:-1], "e_R_norm": [0.0] * 5, "final_E_R": E[-1]}
+    assert check_geometric_decay(record, g, duration=(2, 0)) == []
+    # with a smaller Π_d the same record breaks the (now wrong) hypothesis, reported as such
+    (v,) = check_geometric_decay(record, g, duration=(1, 0))
+    assert v.name == "assump:duration" and v.step == 2
+
+
+# --------------------------------------------------------------------------- exact checks
+
+def dfs_worst_time(eta: int, duration, frequency=None, limit: int = 200) -> int:
+    """Naive oracle: depth-first search over explicit admissible prefixes (no dominance)."""
+    c = DosConstraints(duration=duration, frequency=frequency)
+    sys.setrecursionlimit(max(sys.getrecursionlimit(), 10 * limit))
+
+    def worst(prefix: list[int], ones: int) -> int:
+        if ones >= eta:
+            return len(prefix)
+        if len(prefix) > limit:
+            raise RuntimeError("unbounded")
+        best = worst(prefix + [1], ones + 1)
+        if c.allows_attack(prefix):
+            best = max(best, worst(prefix + [0], 0))
+        return best
+
+    return worst([], 0)
+
+
+small_duration = st.tuples(st.integers(0, 3), st.fractions(0, Fraction(2, 5), max_denominator=10))
+small_frequency = st.none() | st.tuples(st.integers(0, 2), st.fractions(0, Fraction(1, 5),
+                                                                          max_denominator=10))
+
+
+@given(st.integers(1, 3), small_duration, small_frequency)
+def test_exact_worst_time_agrees_with_naive_search(eta, duration, frequency):
+    from verify.explore import consecutive_worst_time
+
+    r = consecutive_worst_time(eta, duration, frequency)
+    if r.worst_case_time is None:
+        return
+    assert dfs_worst_time(eta, duration, frequency) == r.worst_case_time
+
+
+@given(st.integers(1, 4), small_duration, small_frequency)
+def test_paper_time_bounds_are_never_below_the_exact_worst_case(eta, duration, frequency):
+    from model.conditions import duration_condition, frequency_duration_condition
+
+    fd = frequency_duration_condition(eta, duration[0], duration[1],
+                                      *(frequency if frequency is not None else (0, 0)))
+    if frequency is not None:
+        assert check_time_bound(fd.time_bound, eta, duration, frequency) == []
+    d = duration_condition(eta, *duration)
+    assert check_time_bound(d.time_bound, eta, duration, frequency,
+                            theorem="thm:DoS_duration") == []
+
+
+@settings(max_examples=30)
+@given(S.cycle_plants(max_n=4, max_cycle=4), st.integers(0, 3))
+def test_decision_passes_the_independent_certificate_checks(plant, varpi):
+    from oracles.brute_force import brute_force_decide
+
+    from verify.decide import decide
+
+    assert check_decision(plant.A, plant.C, varpi) == []
+    verdict = decide(plant.A, plant.C, varpi).verdict
+    horizon = plant.n * (varpi + 1) * plant.known_ratio_period() + 2 * plant.n
+    oracle = brute_force_decide(plant.A, plant.C, varpi, "observability", horizon)
+    if oracle == "observable":
+        assert verdict == "observable"
+    else:
+        assert verdict == "not_observable"
+
+
+cyclo_entry = st.lists(st.integers(-2, 2), min_size=1, max_size=4)
+
+
+@given(st.sampled_from([3, 4, 5, 6, 7, 8, 12]), st.integers(1, 3), st.integers(1, 3), st.data())
+def test_modular_cyclotomic_rank_agrees_with_exact_elimination(m, rows, cols, data):
+    entries = data.draw(st.lists(st.lists(cyclo_entry, min_size=cols, max_size=cols),
+                                 min_size=rows, max_size=rows))
+    assert check_cyclotomic_rank(entries, m) == []
+
+
+@given(st.sampled_from([2, 3, 5, 7, 11]), st.data())
+def test_evans_isaacs(p, data):
+    n = data.draw(st.integers(1, min(p, 4)))
+    a = data.draw(st.lists(st.integers(0, 3 * p), min_size=n, max_size=n,
+                           unique_by=lambda x: x % p))
+    b = data.draw(st.lists(st.integers(0, 3 * p), min_size=n, max_size=n,
+                           unique_by=lambda x: x % p))
+    assert check_evans_isaacs(p, a, b) == []
+
+
+@pytest.mark.parametrize("zeta, a, b, message", [
+    (4, [0, 1], [0, 1], "needs a prime zeta"),
+    (5, [0, 5], [0, 1], "the a's distinct mod 5"),
+    (5, [0, 1], [0], "len"),
+])
+def test_evans_isaacs_rejects_inputs_outside_the_theorem(zeta, a, b, message):
+    from verify.errors import InvalidArgument
+
+    with pytest.raises(InvalidArgument, match=message):
+        check_evans_isaacs(zeta, a, b)
