@@ -29,6 +29,11 @@ product, each with relative rounding error below ``(k + n) u`` with
 ``1.2e-12``, so ``1e-9`` leaves a margin of about 1000 against false alarms,
 while the broken coders of ``tests/test_mutations.py`` violate the bounds by
 relative amounts of ``1e-3`` or more.  Pass ``rtol=0`` to compare exactly.
+Relative slack is not enough once the bound is far below the state: ``e_{R,k}``
+and ``y_k - q_k`` are differences of float vectors of size ``|x_k|``, exact only
+to ``(n + 2) u |x_k|``.  When the record holds ``x`` and ``xhat`` and the norm of
+the matrix involved is known (``R_norm``; ``C`` for ``eq:qe_y``) the checks add
+``4 (n + 2) u ||M|| (|x_k| + |x̂_k|)`` to the right side.
 
 *Exact checks* (verdicts, ranks, time bounds): no tolerance at all.
 
@@ -38,6 +43,8 @@ Checks and their labels
 :func:`check_error_bound`         ``lem:ERk_bound`` (``eq:eRk<ERk``): ``|e_{R,k}| <= E_{R,k}``;
                                   with an origin-scheme record it is the bound
                                   ``|z_{R,k}| <= E^z_{R,k}`` of ``thm:state_conv_origin``
+:func:`check_dos_error_growth`    ``lem:Ek_design_DoS`` (``eq:error_dynamics_DoS``): the error
+                                  grows by at most ``θ_a`` per DoS step
 :func:`check_update_rule`         ``eq:E_diff_equation`` (and its three variants)
 :func:`check_representation`      ``lem:E_representation`` (``eq:Ek_def_naive``)
 :func:`check_geometric_decay`     ``lem:ERk_conv`` (``eq:ERk_conv``), ``Ω``, ``γ`` of its proof
@@ -89,6 +96,7 @@ __all__ = [
     "Trajectory",
     "trajectories",
     "check_error_bound",
+    "check_dos_error_growth",
     "check_update_rule",
     "check_representation",
     "convergence_constants",
@@ -160,6 +168,7 @@ class Trajectory:
     final_E_R: float | None
     x: np.ndarray | None
     q: np.ndarray | None
+    xhat: np.ndarray | None = None
 
     def tag(self, values: dict) -> dict:
         return values if self.index is None else {"trajectory": self.index, **values}
@@ -210,19 +219,21 @@ def trajectories(record: Any) -> list[Trajectory]:
     if zoom is None:
         zoom = np.isfinite(E_R)
     zoom = np.asarray(zoom, dtype=bool)
-    x, q = _get(record, "x"), _get(record, "q")
+    x, q, xhat = _get(record, "x"), _get(record, "q"), _get(record, "xhat")
     T1, E_T1, final = _get(record, "T1"), _get(record, "E_T1"), _get(record, "final_E_R")
     if not batch:
         return [Trajectory(None, sigma, E_R, eR, zoom, _opt_int(T1), _opt_float(E_T1),
                            _opt_float(final), None if x is None else np.asarray(x, dtype=float),
-                           None if q is None else np.asarray(q, dtype=float))]
+                           None if q is None else np.asarray(q, dtype=float),
+                           None if xhat is None else np.asarray(xhat, dtype=float))]
     out = []
     for i in range(sigma.shape[0]):
         pick = (lambda v: None if v is None else np.asarray(v)[i])
         out.append(Trajectory(i, sigma[i], E_R[i], eR[i], zoom[i], _opt_int(pick(T1)),
                               _opt_float(pick(E_T1)), _opt_float(pick(final)),
                               None if x is None else np.asarray(x[i], dtype=float),
-                              None if q is None else np.asarray(q[i], dtype=float)))
+                              None if q is None else np.asarray(q[i], dtype=float),
+                              None if xhat is None else np.asarray(xhat[i], dtype=float)))
     return out
 
 
@@ -230,6 +241,23 @@ def _zoom_start(t: Trajectory) -> int | None:
     """First zoom-in step (``T_1``; ``0`` for zoom-in-only runs)."""
     idx = np.flatnonzero(t.zoom_in & np.isfinite(t.E_R))
     return int(idx[0]) if idx.size else None
+
+
+_EPS = float(np.finfo(float).eps)
+
+
+def _state_slack(t: Trajectory, k: int, norm: float | None) -> float:
+    """Absolute float slack ``4 (n + 2) u norm (|x_k| + |x̂_k|)`` of a quantity computed as
+    a matrix of inf-norm ``norm`` times ``x_k`` and ``x̂_k`` (module docstring); 0 when
+    the record has no states or ``norm`` is not given."""
+    if norm is None or t.x is None:
+        return 0.0
+    scale = float(np.max(np.abs(t.x[k])))
+    if t.xhat is not None:
+        scale += float(np.max(np.abs(t.xhat[k])))
+    if not math.isfinite(scale):
+        return 0.0
+    return 4 * (t.x.shape[-1] + 2) * _EPS * float(norm) * scale
 
 
 def _exceeds(lhs: float, rhs: float, rtol: float) -> bool:
@@ -248,8 +276,8 @@ def _bounds(t: Trajectory) -> np.ndarray:
 
 # --------------------------------------------------------------------------- lemma checks
 
-def check_error_bound(record: Any, *, rtol: float = RTOL,
-                      name: str = "eq:eRk<ERk") -> list[Violation]:
+def check_error_bound(record: Any, *, rtol: float = RTOL, name: str = "eq:eRk<ERk",
+                      R_norm: float | None = None) -> list[Violation]:
     """``lem:ERk_bound`` (``eq:eRk<ERk``): ``|e_{R,k}|_inf <= E_{R,k}`` at every zoom-in step.
 
     For an origin-scheme record (``e_R_norm`` is ``|R_cl z_k|``) this is the bound
@@ -263,6 +291,9 @@ def check_error_bound(record: Any, *, rtol: float = RTOL,
         See the module docstring.
     rtol : float, default RTOL
         Relative tolerance (module docstring).
+    R_norm : float, optional
+        ``||R||_inf``: with a record holding ``x`` and ``xhat`` it adds the absolute float
+        slack of computing ``R (x_k - x̂_k)`` (module docstring).
 
     References
     ----------
@@ -272,8 +303,42 @@ def check_error_bound(record: Any, *, rtol: float = RTOL,
     for t in trajectories(record):
         for k in np.flatnonzero(t.zoom_in):
             e, E = float(t.e_R_norm[k]), float(t.E_R[k])
-            if not (math.isfinite(e) and math.isfinite(E)) or _exceeds(e, E, rtol):
+            if not (math.isfinite(e) and math.isfinite(E)) or _exceeds(
+                    e - _state_slack(t, int(k), R_norm), E, rtol):
                 out.append(Violation(name, int(k), t.tag({"e_R_norm": e, "E_R": E})))
+                break
+    return out
+
+
+def check_dos_error_growth(record: Any, constants: GrowthConstants, *, rtol: float = RTOL,
+                           R_norm: float | None = None) -> list[Violation]:
+    """``lem:Ek_design_DoS`` (``eq:error_dynamics_DoS``): under DoS the error grows by at most ``a``.
+
+    With ``L_k = 0`` the error obeys ``e_{R,k+1} = R A R^{-1} e_{R,k}``, so
+    ``|e_{R,k+1}|_inf <= θ_a |e_{R,k}|_inf`` at every zoom-in step ``k`` with DoS (for the
+    origin schemes ``z_{R,k+1} = R_cl A_op R_cl^{-1} z_{R,k}`` and ``φ_a``).  Float slack:
+    ``rtol (θ_a |e_{R,k}| + E_{R,k+1})``, i.e. rounding relative to the error and to its
+    bound (module docstring), plus the state slack of :func:`check_error_bound` when
+    ``R_norm`` is given.
+
+    References
+    ----------
+    ``lem:Ek_design_DoS``, ``eq:error_dynamics_DoS``, ``eq:L_def``.
+    """
+    out = []
+    for t in trajectories(record):
+        for k in range(len(t.sigma) - 1):
+            if t.sigma[k] or not (t.zoom_in[k] and t.zoom_in[k + 1]):
+                continue
+            e0, e1, E1 = float(t.e_R_norm[k]), float(t.e_R_norm[k + 1]), float(t.E_R[k + 1])
+            if not all(math.isfinite(v) for v in (e0, e1, E1)):
+                continue
+            bound = constants.a * e0
+            slack = rtol * (bound + E1) + _state_slack(t, k + 1, R_norm) \
+                + constants.a * _state_slack(t, k, R_norm)
+            if e1 > bound + slack:
+                out.append(Violation("eq:error_dynamics_DoS", k + 1, t.tag(
+                    {"e_R_norm": e1, "bound": bound, "previous": e0})))
                 break
     return out
 
@@ -440,7 +505,11 @@ def check_quantizer_bound(record: Any, *, C: Any, CR_inv_norm: float, N: int,
     """``eq:qe_y``: ``|y_k - q_k|_inf <= ||C R^{-1}||_inf E_{R,k} / N`` at received zoom-in steps.
 
     ``y_k = C x_k`` from the recorded state; ``q_k`` is the decoded value.  For the
-    origin schemes pass ``||C_cl R_cl^{-1}||`` as ``CR_inv_norm``.
+    origin schemes pass ``||C_cl R_cl^{-1}||`` as ``CR_inv_norm``.  Besides ``rtol``
+    the comparison allows the absolute float error of ``y_k - q_k`` (both are computed
+    from ``x_k``, ``x̂_k`` through ``C``): ``4 (n + 2) u ||C|| (|x_k| + |x̂_k|)``.  Measured
+    need: on ``x+ = 2x + u`` the bound ``E_{R,k}/N`` falls to ``1e-31`` while
+    ``|x_k| = 3.5e-16``, whose ulp is ``8e-32``.
 
     References
     ----------
@@ -455,7 +524,8 @@ def check_quantizer_bound(record: Any, *, C: Any, CR_inv_norm: float, N: int,
             y = C @ t.x[k]
             err = float(np.max(np.abs(y - t.q[k])))
             bound = CR_inv_norm * float(t.E_R[k]) / N
-            if not math.isfinite(err) or _exceeds(err, bound, rtol):
+            slack = _state_slack(t, int(k), float(np.max(np.sum(np.abs(C), axis=1))))
+            if not math.isfinite(err) or _exceeds(err - slack, bound, rtol):
                 out.append(Violation("eq:qe_y", int(k), t.tag({"quantization_error": err,
                                                                "bound": bound})))
                 break
@@ -633,15 +703,16 @@ def check_evans_isaacs(zeta: int, a: Sequence[int], b: Sequence[int], *,
 
 def check_lemma_invariants(record: Any, constants: GrowthConstants, *, duration: Any = None,
                            frequency: Any = None, C: Any = None, CR_inv_norm: float | None = None,
-                           N: int | None = None, origin: bool = False,
+                           N: int | None = None, origin: bool = False, R_norm: float | None = None,
                            rtol: float = RTOL) -> list[Violation]:
     """Every record check that applies: ``eq:eRk<ERk`` (or the origin bound),
-    ``eq:E_diff_equation``, ``eq:Ek_def_naive``, ``eq:ERk_conv`` (when ``duration`` is
+    ``eq:error_dynamics_DoS``, ``eq:E_diff_equation``, ``eq:Ek_def_naive``, ``eq:ERk_conv`` (when ``duration`` is
     given), ``eq:qe_y`` (when ``C``, ``CR_inv_norm``, ``N`` are given and the record has
     ``x``, ``q``), ``eq:Ek1_eta_bound``.
     """
-    out = check_error_bound(record, rtol=rtol,
+    out = check_error_bound(record, rtol=rtol, R_norm=R_norm,
                             name="thm:state_conv_origin" if origin else "eq:eRk<ERk")
+    out += check_dos_error_growth(record, constants, rtol=rtol, R_norm=R_norm)
     out += check_update_rule(record, constants, rtol=rtol)
     out += check_representation(record, constants, rtol=rtol)
     if duration is not None:

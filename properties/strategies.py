@@ -517,8 +517,8 @@ def dos_patterns(*, length: int | None = None, min_length: int = 1, max_length: 
                  max_consecutive: int | None = None) -> SearchStrategy[tuple[int, ...]]:
     """Finite DoS patterns ``sigma`` (``1`` received, ``0`` lost) satisfying the constraints.
 
-    At each step the strategy draws whether the attacker *wants* to attack; the
-    attack happens when it keeps every prefix bound ``Φ_d(k) <= Π_d + ν_d k``,
+    At each step the attacker *wants* to attack or not (drawn as runs of wishes
+    of length 1 to 12, so bursts are common); the attack happens when it keeps every prefix bound ``Φ_d(k) <= Π_d + ν_d k``,
     ``Φ_f(k) <= Π_f + ν_f k`` and the run length ``<= ϖ`` (exactly, with rationals).
     So every drawn pattern is admissible, patterns that always want to attack are
     the greedy attacker's, and shrinking goes towards "no attack".
@@ -551,7 +551,21 @@ def dos_patterns(*, length: int | None = None, min_length: int = 1, max_length: 
     """
     c = _constraints(duration, frequency, max_consecutive)
     lo, hi = _lengths(length, min_length, max_length)
-    return st.lists(st.booleans(), min_size=lo, max_size=hi).map(lambda w: _greedy_fill(c, w))
+    return st.integers(lo, hi).flatmap(lambda n: _wants(n).map(lambda w: _greedy_fill(c, w)))
+
+
+def _wants(n: int) -> SearchStrategy[list[bool]]:
+    """The attacker's wishes as runs ``(want, length)``, so bursts are as likely as
+    isolated attacks (bursts are what break the bounds); padded with "no" to ``n``."""
+    segment = st.tuples(st.booleans(), st.integers(1, 12))
+
+    def expand(segments):
+        wants: list[bool] = []
+        for want, run in segments:
+            wants.extend([want] * run)
+        return (wants + [False] * n)[:n]
+
+    return st.lists(segment, min_size=1, max_size=n).map(expand)
 
 
 def _violating_tail(kind: str, start: int, length: int, prefix: Sequence[int]) -> list[int]:
@@ -599,7 +613,7 @@ def violating_dos_patterns(*, length: int | None = None, min_length: int = 1,
         n = draw(st.integers(lo, hi))
         kind = draw(st.sampled_from(usable))
         start = draw(st.integers(0, n - 1))
-        prefix = _greedy_fill(c, draw(st.lists(st.booleans(), min_size=start, max_size=start)))
+        prefix = _greedy_fill(c, draw(_wants(start)) if start else [])
         sigma = list(prefix) + _violating_tail(kind, start, n, prefix)
         v = c.first_violation(sigma)
         if v is None:   # the burst came too late: the same burst from time 0 always fails

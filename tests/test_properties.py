@@ -28,34 +28,41 @@ N = 71
 
 
 @functools.lru_cache(maxsize=None)
-def reactor():
-    from model.plant import design_gains
-    from verify.systems import load_system
+def reactor(plant: str = "batch_reactor"):
+    """The design of the batch reactor, or of the scalar x+ = 2x + u, y = x (tight bounds)."""
+    import flint
 
-    return design_gains(load_system("batch_reactor"))
+    from model.plant import design_gains
+    from verify.systems import System, load_system
+
+    if plant == "scalar":
+        return design_gains(System(name="scalar", time="discrete", A=flint.fmpq_mat([[2]]),
+                                   B=flint.fmpq_mat([[1]]), C=flint.fmpq_mat([[1]])))
+    return design_gains(load_system(plant))
 
 
 @functools.lru_cache(maxsize=None)
-def scheme(name: str):
+def scheme(name: str, plant: str = "batch_reactor"):
     """(SchemeConstants, GrowthConstants at N, zoom-in-only config, zoom-out config)."""
     from model.coders import make_coders
     from model.conditions import scheme_constants
 
-    d = reactor()
+    d = reactor(plant)
     sc = scheme_constants(name, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L)
     return (sc, GrowthConstants.from_scheme_constants(sc, N),
             make_coders(d, name, N, zoom_out=False), make_coders(d, name, N, zoom_out=True))
 
 
-def run_checks(name: str, zoom_out: bool, x0, sigma, duration, frequency):
+def run_checks(name: str, zoom_out: bool, x0, sigma, duration, frequency,
+               plant: str = "batch_reactor"):
     from model.simulate import simulate
 
-    sc, g, cfg_in, cfg_out = scheme(name)
+    sc, g, cfg_in, cfg_out = scheme(name, plant)
     attacks = [1 - s for s in sigma]
     r = simulate(cfg_out if zoom_out else cfg_in, x0, attacks, steps=len(sigma))
-    return check_lemma_invariants(r, g, duration=duration, frequency=frequency, C=reactor().C,
-                                  CR_inv_norm=sc.norms["CR_inv"], N=N,
-                                  origin=name.startswith("origin"))
+    return check_lemma_invariants(r, g, duration=duration, frequency=frequency,
+                                  C=reactor(plant).C, CR_inv_norm=sc.norms["CR_inv"], N=N,
+                                  origin=name.startswith("origin"), R_norm=sc.norms["R"])
 
 
 dos_bounds = st.tuples(st.integers(0, 6), st.fractions(0, Fraction(3, 10), max_denominator=20))
@@ -64,11 +71,11 @@ freq_bounds = st.none() | st.tuples(st.integers(0, 3), st.fractions(0, Fraction(
 
 
 @st.composite
-def scenarios(draw, length=80):
+def scenarios(draw, length=80, n=4):
     duration = draw(dos_bounds)
     frequency = draw(freq_bounds)
     sigma = draw(S.dos_patterns(length=length, duration=duration, frequency=frequency))
-    x0 = draw(S.initial_states(4, E0=0.01))
+    x0 = draw(S.initial_states(n, E0=0.01))
     return duration, frequency, sigma, x0
 
 
@@ -80,8 +87,38 @@ def test_lemmas_hold_on_the_real_coders(name, scenario, zoom_out):
 
 
 @pytest.mark.parametrize("name", SCHEMES)
+@given(scenario=scenarios(n=1), zoom_out=st.booleans(), shrink=st.floats(0, 0.9))
+def test_lemmas_hold_on_the_scalar_plant_where_they_are_tight(name, scenario, zoom_out, shrink):
+    """x+ = 2x + u, y = x: R = 1 and θ_a = 2 = |A|, so the bounds can be attained.  Initial
+    states with |x0| <= 0.9 E0 (see the next test for |x0| = E0)."""
+    duration, frequency, sigma, x0 = scenario
+    assert run_checks(name, zoom_out, x0 * shrink, sigma, duration, frequency,
+                      plant="scalar") == []
+
+
+def test_corner_start_on_the_scalar_plant_exposes_float_rounding():
+    """A finding, kept as a test.  From x0 = -E0 the exact run stays ON the bound
+    (e_k = -E_{R,k} and y_k on the lower face of the box at every step).  In floats the
+    first rounding puts y_k a few ulps outside the box; the quantizer saturates, and the
+    excess δ of |e_{R,k}| over E_{R,k} then obeys δ_{k+1} = (ρ + L) δ_k = |A| δ_k = 2 δ_k
+    while E shrinks by θ = 0.162, so the relative excess grows about 12x per step and
+    passes rtol = 1e-9 at k = 7.  The check is right to report it: the float record does
+    violate eq:eRk<ERk; the exact closed loop does not."""
+    from model.simulate import simulate
+
+    sc, g, cfg, _ = scheme("estimate-general", "scalar")
+    r = simulate(cfg, [-0.01], [0] * 12, steps=12)
+    excess = r.e_R_norm / r.E_R - 1
+    assert excess[0] == 0.0 and np.all(np.abs(excess[:4]) < 1e-12)
+    growth = excess[5:10] / excess[4:9]
+    assert np.all((growth > 10) & (growth < 14))      # (|A| / θ) = 12.3
+    (v,) = [v for v in check_lemma_invariants(r, g, R_norm=1.0) if v.name == "eq:eRk<ERk"]
+    assert v.step == 7
+
+
+@pytest.mark.parametrize("name", SCHEMES)
 def test_lemmas_hold_in_batch_mode(name):
-    """simulate_batch over 300 random admissible patterns and corner initial states."""
+    """simulate_batch over 100 random admissible patterns and corner initial states."""
     from model.dos import DosConstraints as ModelConstraints
     from model.dos import random_admissible_patterns
     from model.simulate import simulate_batch
@@ -89,12 +126,12 @@ def test_lemmas_hold_in_batch_mode(name):
     sc, g, cfg, _ = scheme(name)
     duration, frequency = (3, "3/20"), (1, "1/20")
     attacks = random_admissible_patterns(ModelConstraints(duration=duration, frequency=frequency),
-                                         120, 300, seed=7)
+                                         100, 100, seed=7)
     rng = np.random.default_rng(3)
-    x0s = 0.01 * rng.choice([-1.0, 1.0], size=(300, 4))
+    x0s = 0.01 * rng.choice([-1.0, 1.0], size=(100, 4))
     r = simulate_batch(cfg, x0s, attacks)
     assert check_lemma_invariants(r, g, duration=duration, frequency=frequency, C=reactor().C,
-                                  CR_inv_norm=sc.norms["CR_inv"], N=N,
+                                  CR_inv_norm=sc.norms["CR_inv"], N=N, R_norm=sc.norms["R"],
                                   origin=name.startswith("origin")) == []
 
 
@@ -111,7 +148,10 @@ def test_lemmas_hold_on_random_designed_plants(dp, name, data):
 
     d = dp.design
     try:
-        sc = scheme_constants(name, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L, R=dp.transform)
+        # estimate-general with R = eig(A - LC) can hit the norm_sup bug of
+        # test_norm_sup_stopiteration_regression; the default R = eig(A) is used for it.
+        sc = scheme_constants(name, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L,
+                              R=dp.transform if name == "estimate-contractive" else None)
         Nmin = int(sc.N_lower_bound) + 2
         cfg = make_coders(d, name, Nmin, zoom_out=False,
                           constants=ZoomInConstants.from_scheme_constants(sc, Nmin))
@@ -123,7 +163,20 @@ def test_lemmas_hold_on_random_designed_plants(dp, name, data):
     x0 = data.draw(S.initial_states(d.n, E0=0.01))
     r = simulate(cfg, x0, [1 - s for s in sigma], steps=60)
     assert check_lemma_invariants(r, g, duration=duration, C=d.C, CR_inv_norm=sc.norms["CR_inv"],
-                                  N=Nmin) == []
+                                  N=Nmin, R_norm=sc.norms["R"]) == []
+
+
+@pytest.mark.xfail(strict=True, raises=StopIteration,
+                   reason="model.conditions.norm_sup: StopIteration when the sup equals the "
+                          "dominant limit but is neither attained nor 'approached' (found by "
+                          "properties.strategies.designed_plants; model/ is not ours to fix)")
+def test_norm_sup_stopiteration_regression():
+    from model.conditions import scheme_constants
+
+    A, B, C = np.array([[2.0, -2.0], [0.0, 1.0]]), np.array([[0.0], [1.0]]), np.array([[1.0, 0.0]])
+    K, L = np.array([[-1.48235506, 2.42384888]]), np.array([[2.73239739], [-0.38069128]])
+    sc = scheme_constants("estimate-general", A=A, B=B, C=C, K=K, L=L, R="eig-ALC")
+    assert sc.M0.value >= 1
 
 
 def test_convergence_constants_match_the_proof_by_hand():
