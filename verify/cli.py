@@ -44,6 +44,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
                    "exact worst-case detection time under a DoS automaton or averaged model (T_1)"),
     "consecutive": ("verify.commands.consecutive",
                     "exact worst time to eta consecutive data vs thm:DoS_frequency_duration / thm:DoS_duration"),
+    "check": ("verify.commands.check",
+              "check a spec's claims about a design (CI gate): table, --json, --junit"),
 }
 
 _DESCRIPTION = """\

@@ -1,0 +1,530 @@
+"""Claim specs for ``dosbench check``: read a TOML spec, evaluate its claims.
+
+Layer: ``properties`` (top).  Parsing uses only :mod:`verify` (system files,
+exact numbers); every claim imports its backing module (``verify.decide``,
+``verify.explore``, ``model.*``) when it is evaluated, so a missing module turns
+into an ``error`` result ("claim kind X unavailable"), never into a pass.
+
+Spec format (TOML)
+------------------
+Top level (other keys are rejected, listing the valid ones):
+
+``system`` (string, required)
+    A system file path (``.toml``/``.json``, relative paths are relative to the
+    spec file) or an embedded system name (``dosbench systems``).
+``name`` (string, default: the file name), ``description`` (string, optional)
+``[design]`` (table, needed by ``nu_d_bound``, ``min_N``, ``lemma_invariants``)
+    ``scheme`` (``estimate-general`` | ``estimate-contractive`` | ``origin-general``
+    | ``origin-contractive``, required), ``N`` (int >= 1, required), ``R``
+    (``eig-ALC`` | ``eig-A`` | ``eig-Acl`` | ``jordan-ALC`` | ``jordan-A`` |
+    ``jordan-Acl`` | a file; default: the scheme's Section V choice), ``K``, ``L``
+    (matrices; default: ``dlqr``/``dlqe`` as in Section V, or the system's
+    ``[design]`` table), ``E0`` (number > 0, default 0.01), ``zoom_out`` (bool,
+    default false: zoom-in from ``|x0| <= E0``; true: zoom-out first, ``N`` odd),
+    ``kappa`` (number > 0, default 0.01).
+``[[claims]]`` (array of tables, at least one), each with ``kind`` and an
+optional ``name`` (default: made from the kind and its parameters):
+
+=====================  ============================================  =========================
+kind                   keys (defaults)                               holds when
+=====================  ============================================  =========================
+``observable``         ``varpi`` (int), ``mode`` ("observability"    ``decide`` says observable
+                       or "reconstructability")
+``max_varpi``          ``at_least`` (int), ``mode``                  ``max_varpi >= at_least``
+                                                                     ("unbounded" always)
+``nu_d_bound``         ``at_least`` (number), ``nu_f`` (0)           ``intercept + slope nu_f
+                                                                     >= at_least`` at ``N``
+``min_N``              ``at_most`` (int), ``nu_d``, ``nu_f`` (0)     least ``N`` <= ``at_most``
+``worst_time``         ``at_most`` (int), ``varpi`` (int), ``mode``  exact worst case <= at_most
+``lemma_invariants``   ``duration`` ([Pi_d, nu_d]), ``frequency``    no violation of
+                       (optional), ``examples`` (20), ``steps``      :func:`properties.checks.
+                       (100), ``seed`` (0)                           check_lemma_invariants`
+=====================  ============================================  =========================
+
+``lemma_invariants`` simulates ``examples`` runs: the greedy attacker's pattern
+and random admissible patterns (:func:`model.dos.random_admissible_patterns`,
+seeded), with initial states in ``|x0| <= E0`` (corners first).  A failing
+claim carries its counterexample: the pattern (``1`` = received), the initial
+state, the step and the numbers.
+
+References
+----------
+``assump:consecutiveDOS`` (observable, max_varpi, worst_time), ``eq:DoS_cond`` /
+``eq:DoS_cond_coro`` (nu_d_bound), ``fig:Nnud`` (min_N), ``lem:ERk_bound``,
+``lem:ERk_conv`` and the other checks of :mod:`properties.checks`.
+
+Examples
+--------
+>>> spec = load_spec("batch_reactor_pass")
+>>> spec.system.name, [c.kind for c in spec.claims][:3]
+('batch_reactor', ['observable', 'max_varpi', 'worst_time'])
+>>> parse_spec({"system": "rotation", "claims": [{"kind": "obs"}]}, source="s.toml")
+Traceback (most recent call last):
+...
+verify.errors.SystemFileError: s.toml: claims[1]: unknown kind 'obs'; valid kinds are observable, max_varpi, nu_d_bound, min_N, worst_time, lemma_invariants
+"""
+
+from __future__ import annotations
+
+import time
+import tomllib
+from dataclasses import dataclass, field
+from fractions import Fraction
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from verify.errors import DosbenchError, InputError, SystemFileError
+from verify.numbers import format_rational, parse_rational
+
+__all__ = [
+    "SPEC_KEYS",
+    "DESIGN_KEYS",
+    "CLAIM_KEYS",
+    "Claim",
+    "Spec",
+    "ClaimResult",
+    "embedded_specs",
+    "load_spec",
+    "parse_spec",
+    "evaluate",
+]
+
+SPEC_KEYS = ("system", "name", "description", "design", "claims")
+DESIGN_KEYS = ("scheme", "N", "R", "K", "L", "E0", "zoom_out", "kappa")
+CLAIM_KEYS: dict[str, tuple[str, ...]] = {
+    "observable": ("varpi", "mode"),
+    "max_varpi": ("at_least", "mode"),
+    "nu_d_bound": ("at_least", "nu_f"),
+    "min_N": ("at_most", "nu_d", "nu_f"),
+    "worst_time": ("at_most", "varpi", "mode"),
+    "lemma_invariants": ("duration", "frequency", "examples", "steps", "seed"),
+}
+_REQUIRED = {"observable": ("varpi",), "max_varpi": ("at_least",), "nu_d_bound": ("at_least",),
+             "min_N": ("at_most", "nu_d"), "worst_time": ("at_most", "varpi"),
+             "lemma_invariants": ("duration",)}
+_NEEDS_DESIGN = ("nu_d_bound", "min_N", "lemma_invariants")
+_SCHEMES = ("estimate-general", "estimate-contractive", "origin-general", "origin-contractive")
+_MODES = ("observability", "reconstructability")
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One claim of a spec: its ``kind``, display ``name`` and validated parameters."""
+
+    kind: str
+    name: str
+    params: dict
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A parsed spec (see the module docstring)."""
+
+    name: str
+    source: str
+    system: Any
+    design: dict | None
+    claims: tuple[Claim, ...]
+    description: str = ""
+
+
+@dataclass
+class ClaimResult:
+    """Outcome of one claim.
+
+    Attributes
+    ----------
+    claim : Claim
+    status : {"holds", "fails", "error"}
+    summary : str
+        One line, e.g. ``"max_varpi = unbounded >= 2"``.
+    value : Any
+        The computed quantity (JSON-ready).
+    counterexample : dict or None
+        For a failing claim: ``pattern`` (``1`` = received), ``step`` and the numbers.
+    seconds : float
+    """
+
+    claim: Claim
+    status: str
+    summary: str
+    value: Any = None
+    counterexample: dict | None = None
+    seconds: float = 0.0
+
+    def to_json(self) -> dict:
+        return {"name": self.claim.name, "kind": self.claim.kind, "status": self.status,
+                "summary": self.summary, "value": self.value,
+                "counterexample": self.counterexample, "seconds": round(self.seconds, 6)}
+
+
+# --------------------------------------------------------------------------- parsing
+
+def embedded_specs() -> dict[str, str]:
+    """Names of the specs shipped in :mod:`properties.specs` and their descriptions."""
+    out = {}
+    for entry in sorted(resources.files("properties.specs").iterdir(), key=lambda p: p.name):
+        if entry.name.endswith(".toml"):
+            data = tomllib.loads(entry.read_text(encoding="utf-8"))
+            out[entry.name[:-5]] = str(data.get("description", ""))
+    return out
+
+
+def load_spec(spec: str | Path) -> Spec:
+    """Read a spec from a TOML file or by embedded name (``batch_reactor_pass``, ...).
+
+    Raises
+    ------
+    SystemFileError
+        No such file or embedded spec, invalid TOML, unknown keys, bad values.
+    """
+    path = Path(spec)
+    if path.is_file():
+        try:
+            text = path.read_text(encoding="utf-8")
+        except OSError as exc:
+            raise SystemFileError(f"{path}: cannot read spec: {exc.strerror}") from None
+        source, base = str(path), path.parent
+    else:
+        names = embedded_specs()
+        if str(spec) not in names:
+            raise SystemFileError(f"no spec file {str(spec)!r} and no embedded spec of that name; "
+                                  f"embedded specs: {', '.join(names)}")
+        text = resources.files("properties.specs").joinpath(f"{spec}.toml").read_text(encoding="utf-8")
+        source, base = f"embedded:{spec}", None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SystemFileError(f"{source}: invalid TOML: {exc}") from None
+    return parse_spec(data, source=source, base=base,
+                      default_name=path.stem if path.is_file() else str(spec))
+
+
+def _unknown(table: dict, valid: tuple[str, ...], where: str) -> None:
+    bad = sorted(set(table) - set(valid))
+    if bad:
+        raise SystemFileError(f"{where}: unknown key(s) {', '.join(map(repr, bad))}; "
+                              f"valid keys are {', '.join(valid)}")
+
+
+def _int(value: Any, where: str, minimum: int = 0) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+        raise SystemFileError(f"{where} must be an integer >= {minimum}, got {value!r}")
+    return value
+
+
+def _number(value: Any, where: str) -> Fraction:
+    if isinstance(value, bool):
+        raise SystemFileError(f"{where} must be a number, got {value!r}")
+    try:
+        return parse_rational(value, where)
+    except ValueError as exc:
+        raise SystemFileError(str(exc)) from None
+
+
+def _pair(value: Any, where: str) -> tuple[Fraction, Fraction]:
+    if not isinstance(value, list) or len(value) != 2:
+        raise SystemFileError(f"{where} must be a pair [Pi, nu], got {value!r}")
+    return _number(value[0], where), _number(value[1], where)
+
+
+def _parse_design(table: Any, source: str) -> dict:
+    where = f"{source}: [design]"
+    if not isinstance(table, dict):
+        raise SystemFileError(f"{where} must be a table")
+    _unknown(table, DESIGN_KEYS, where)
+    for key in ("scheme", "N"):
+        if key not in table:
+            raise SystemFileError(f"{where}: missing key {key!r}")
+    if table["scheme"] not in _SCHEMES:
+        raise SystemFileError(f"{where}: scheme must be one of {', '.join(_SCHEMES)}, "
+                              f"got {table['scheme']!r}")
+    out = {"scheme": table["scheme"], "N": _int(table["N"], f"{where}: N", 1),
+           "R": table.get("R"), "K": table.get("K"), "L": table.get("L"),
+           "E0": float(_number(table.get("E0", "0.01"), f"{where}: E0")),
+           "zoom_out": table.get("zoom_out", False),
+           "kappa": float(_number(table.get("kappa", "0.01"), f"{where}: kappa"))}
+    if out["R"] is not None and not isinstance(out["R"], str):
+        raise SystemFileError(f"{where}: R must be a string (a choice name or a file)")
+    if not isinstance(out["zoom_out"], bool):
+        raise SystemFileError(f"{where}: zoom_out must be true or false")
+    if out["E0"] <= 0 or out["kappa"] <= 0:
+        raise SystemFileError(f"{where}: E0 and kappa must be > 0")
+    return out
+
+
+def _claim_name(kind: str, p: dict) -> str:
+    shown = {k: (format_rational(v) if isinstance(v, Fraction) else
+                 "[" + ", ".join(format_rational(x) for x in v) + "]" if isinstance(v, tuple) else v)
+             for k, v in p.items() if k not in ("mode",) or v != "observability"}
+    return f"{kind}(" + ", ".join(f"{k}={v}" for k, v in shown.items()) + ")"
+
+
+def _parse_claim(table: Any, index: int, source: str) -> Claim:
+    where = f"{source}: claims[{index}]"
+    if not isinstance(table, dict):
+        raise SystemFileError(f"{where} must be a table")
+    kind = table.get("kind")
+    if kind not in CLAIM_KEYS:
+        raise SystemFileError(f"{where}: unknown kind {kind!r}; valid kinds are "
+                              f"{', '.join(CLAIM_KEYS)}")
+    valid = ("kind", "name") + CLAIM_KEYS[kind]
+    _unknown(table, valid, f"{where} ({kind})")
+    for key in _REQUIRED[kind]:
+        if key not in table:
+            raise SystemFileError(f"{where} ({kind}): missing key {key!r}")
+    p: dict[str, Any] = {}
+    for key, value in table.items():
+        w = f"{where}: {key}"
+        if key in ("kind", "name"):
+            continue
+        if key in ("varpi", "seed"):
+            p[key] = _int(value, w, 0)
+        elif key in ("examples", "steps"):
+            p[key] = _int(value, w, 1)
+        elif key == "at_least" and kind == "max_varpi":
+            p[key] = _int(value, w, 0)
+        elif key == "at_most":
+            p[key] = _int(value, w, 0)
+        elif key == "mode":
+            if value not in _MODES:
+                raise SystemFileError(f"{w} must be one of {', '.join(_MODES)}, got {value!r}")
+            p[key] = value
+        elif key in ("duration", "frequency"):
+            p[key] = _pair(value, w)
+        else:
+            p[key] = _number(value, w)
+    if kind in ("observable", "max_varpi", "worst_time"):
+        p.setdefault("mode", "observability")
+    if kind == "lemma_invariants":
+        p.setdefault("examples", 20)
+        p.setdefault("steps", 100)
+        p.setdefault("seed", 0)
+    if kind in ("nu_d_bound", "min_N"):
+        p.setdefault("nu_f", Fraction(0))
+    name = table.get("name", _claim_name(kind, p))
+    if not isinstance(name, str) or not name:
+        raise SystemFileError(f"{where}: name must be a non-empty string")
+    return Claim(kind=kind, name=name, params=p)
+
+
+def parse_spec(data: Any, *, source: str = "<spec>", base: Path | None = None,
+               default_name: str = "spec") -> Spec:
+    """Validate a parsed TOML mapping (see the module docstring) and load its system."""
+    from verify.systems import load_system
+
+    if not isinstance(data, dict):
+        raise SystemFileError(f"{source}: expected a table of keys")
+    _unknown(data, SPEC_KEYS, source)
+    if "system" not in data or not isinstance(data["system"], str):
+        raise SystemFileError(f"{source}: 'system' (a file or an embedded name) is required")
+    claims_data = data.get("claims")
+    if not isinstance(claims_data, list) or not claims_data:
+        raise SystemFileError(f"{source}: at least one [[claims]] table is required")
+    claims = tuple(_parse_claim(t, i + 1, source) for i, t in enumerate(claims_data))
+    design = _parse_design(data["design"], source) if "design" in data else None
+    if design is None:
+        for c in claims:
+            if c.kind in _NEEDS_DESIGN:
+                raise SystemFileError(f"{source}: claim {c.name!r} needs a [design] table")
+    ref = data["system"]
+    candidate = (base / ref) if base is not None else Path(ref)
+    system = load_system(candidate if candidate.suffix in (".toml", ".json") and candidate.is_file()
+                         else ref)
+    name = data.get("name", default_name)
+    description = data.get("description", "")
+    if not isinstance(name, str) or not isinstance(description, str):
+        raise SystemFileError(f"{source}: name and description must be strings")
+    return Spec(name=name, source=source, system=system, design=design, claims=claims,
+                description=description)
+
+
+# --------------------------------------------------------------------------- evaluation
+
+class _Unavailable(Exception):
+    pass
+
+
+def _need(module: str, kind: str):
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise _Unavailable(f"claim kind {kind} unavailable: module {module} is missing") from None
+
+
+@dataclass
+class _Context:
+    spec: Spec
+    cache: dict = field(default_factory=dict)
+
+    def design(self):
+        if "design" not in self.cache:
+            plant = _need("model.plant", "design")
+            d = self.spec.design
+            self.cache["design"] = plant.design_gains(self.spec.system, K=d["K"], L=d["L"])
+        return self.cache["design"]
+
+    def scheme_constants(self, kind: str):
+        if "sc" not in self.cache:
+            conditions = _need("model.conditions", kind)
+            g = self.design()
+            self.cache["sc"] = conditions.scheme_constants(
+                self.spec.design["scheme"], A=g.A, B=g.B, C=g.C, K=g.K, L=g.L,
+                R=self.spec.design["R"])
+        return self.cache["sc"]
+
+
+def _observable(ctx: _Context, c: Claim) -> ClaimResult:
+    decide = _need("verify.decide", c.kind)
+    s, p = ctx.spec.system, c.params
+    d = decide.decide(s.A, s.C, p["varpi"], p["mode"])
+    if d.observable:
+        return ClaimResult(c, "holds", f"observable under varpi = {p['varpi']} (L = {d.period})",
+                           value=d.verdict)
+    cert = d.certificate
+    cex = {"pattern": f"{cert.prefix}({cert.cycle})^w", "step": None,
+           "x0": [format_rational(v) for v in cert.x0],
+           "note": "every received output C A^k x0 is zero forever"}
+    return ClaimResult(c, "fails", f"NOT observable under varpi = {p['varpi']}: "
+                       f"sigma = {cex['pattern']}, x0 = ({', '.join(cex['x0'])})",
+                       value=d.verdict, counterexample=cex)
+
+
+def _max_varpi(ctx: _Context, c: Claim) -> ClaimResult:
+    decide = _need("verify.decide", c.kind)
+    s, p = ctx.spec.system, c.params
+    m = decide.max_varpi(s.A, s.C, p["mode"])
+    ok = m == "unbounded" or m >= p["at_least"]
+    summary = f"max_varpi = {m} {'>=' if ok else '<'} {p['at_least']}"
+    cex = None
+    if not ok and m >= -1:
+        d = decide.decide(s.A, s.C, m + 1, p["mode"])
+        cert = d.certificate
+        cex = {"pattern": f"{cert.prefix}({cert.cycle})^w", "step": None, "varpi": m + 1,
+               "x0": [format_rational(v) for v in cert.x0]}
+        summary += f"; at varpi = {m + 1}: sigma = {cex['pattern']}, x0 = ({', '.join(cex['x0'])})"
+    return ClaimResult(c, "holds" if ok else "fails", summary, value=m, counterexample=cex)
+
+
+def _worst_time(ctx: _Context, c: Claim) -> ClaimResult:
+    explore = _need("verify.explore", c.kind)
+    automata = _need("verify.automata", c.kind)
+    s, p = ctx.spec.system, c.params
+    r = explore.worst_case_time(s.A, s.C, automata.bounded_runs(p["varpi"]), p["mode"])
+    if not r.resolved:
+        cex = {"pattern": r.unresolved_pattern, "step": None, "reason": r.unresolved_reason}
+        return ClaimResult(c, "fails", f"worst time is infinite under varpi = {p['varpi']} "
+                           f"(unresolved pattern {r.unresolved_pattern})", value=None,
+                           counterexample=cex)
+    ok = r.worst_case_time <= p["at_most"]
+    summary = f"worst time = {r.worst_case_time} {'<=' if ok else '>'} {p['at_most']}"
+    cex = None
+    if not ok:
+        cex = {"pattern": r.worst_case_pattern, "step": r.worst_case_time}
+        summary += f"; sigma = {r.worst_case_pattern} is unresolved until k = {r.worst_case_time}"
+    return ClaimResult(c, "holds" if ok else "fails", summary, value=r.worst_case_time,
+                       counterexample=cex)
+
+
+def _nu_d_bound(ctx: _Context, c: Claim) -> ClaimResult:
+    sc = ctx.scheme_constants(c.kind)
+    p, N = c.params, ctx.spec.design["N"]
+    line = sc.dos_line(N)
+    if line is None:
+        return ClaimResult(c, "fails", f"N = {N} does not satisfy the quantization condition "
+                           f"(N > {sc.N_lower_bound:.6g}): no nu_d is tolerated", value=None)
+    value = line[0] + line[1] * float(p["nu_f"])
+    ok = value >= float(p["at_least"])
+    return ClaimResult(c, "holds" if ok else "fails",
+                       f"nu_d < {value:.6g} at nu_f = {format_rational(p['nu_f'])}, N = {N} "
+                       f"({'>=' if ok else '<'} {format_rational(p['at_least'])})", value=value)
+
+
+def _min_N(ctx: _Context, c: Claim) -> ClaimResult:
+    sc = ctx.scheme_constants(c.kind)
+    p = c.params
+    m = sc.min_N(float(p["nu_d"]), float(p["nu_f"]))
+    ok = m is not None and m <= p["at_most"]
+    shown = "none (no N suffices)" if m is None else str(m)
+    return ClaimResult(c, "holds" if ok else "fails",
+                       f"min N = {shown} at nu_d = {format_rational(p['nu_d'])}, nu_f = "
+                       f"{format_rational(p['nu_f'])} ({'<=' if ok else '>'} {p['at_most']})",
+                       value=m)
+
+
+def _lemma_invariants(ctx: _Context, c: Claim) -> ClaimResult:
+    import numpy as np
+
+    coders = _need("model.coders", c.kind)
+    dos = _need("model.dos", c.kind)
+    simulate = _need("model.simulate", c.kind)
+    checks = _need("properties.checks", c.kind)
+    p, d = c.params, ctx.spec.design
+    g = ctx.design()
+    sc = ctx.scheme_constants(c.kind)
+    zo = coders.ZoomOutSettings(E0x=d["E0"], kappa=d["kappa"]) if d["zoom_out"] else None
+    cfg = coders.make_coders(g, d["scheme"], d["N"], E0=d["E0"], zoom_out=zo,
+                             constants=coders.ZoomInConstants.from_scheme_constants(sc, d["N"]))
+    growth = checks.GrowthConstants.from_scheme_constants(sc, d["N"])
+    constraints = dos.DosConstraints(duration=p["duration"], frequency=p.get("frequency"))
+    k, steps = p["examples"], p["steps"]
+    patterns = [dos.greedy_pattern(constraints, steps)]
+    if k > 1:
+        patterns += list(dos.random_admissible_patterns(constraints, steps, k - 1, seed=p["seed"]))
+    rng = np.random.default_rng(p["seed"])
+    n = g.n
+    x0s = []
+    for i in range(k):
+        if i < 2 ** min(n, 4):   # corners first: |x0| = E0 in every coordinate
+            signs = [1.0 if (i >> j) & 1 else -1.0 for j in range(n)]
+            x0s.append(d["E0"] * np.array(signs))
+        else:
+            x0s.append(rng.uniform(-d["E0"], d["E0"], n))
+    origin = d["scheme"].startswith("origin")
+    for i, (attacks, x0) in enumerate(zip(patterns, x0s)):
+        r = simulate.simulate(cfg, x0, attacks, steps=steps)
+        v = checks.check_lemma_invariants(r, growth, duration=p["duration"],
+                                          frequency=p.get("frequency"), C=g.C,
+                                          CR_inv_norm=sc.norms["CR_inv"], N=d["N"],
+                                          origin=origin, R_norm=sc.norms["R"])
+        if v:
+            first = v[0]
+            sigma = "".join("0" if a else "1" for a in attacks)
+            cex = {"pattern": sigma, "step": first.step, "x0": [float(x) for x in x0],
+                   "example": i, "violation": first.name,
+                   "values": {key: (val if isinstance(val, (int, float, str)) else str(val))
+                              for key, val in first.values.items()}}
+            return ClaimResult(c, "fails", f"{first.describe()} in example {i}", value=len(v),
+                               counterexample=cex)
+    return ClaimResult(c, "holds", f"{k} runs of {steps} steps, no violation", value=0)
+
+
+_EVALUATORS = {"observable": _observable, "max_varpi": _max_varpi, "worst_time": _worst_time,
+               "nu_d_bound": _nu_d_bound, "min_N": _min_N, "lemma_invariants": _lemma_invariants}
+
+
+def evaluate(spec: Spec, progress=None) -> list[ClaimResult]:
+    """Evaluate every claim; never raises for a claim (errors become ``status="error"``).
+
+    ``progress(i, total, claim)`` is called before each claim when given.
+    """
+    ctx = _Context(spec)
+    out = []
+    for i, claim in enumerate(spec.claims):
+        if progress is not None:
+            progress(i, len(spec.claims), claim)
+        t0 = time.perf_counter()
+        try:
+            result = _EVALUATORS[claim.kind](ctx, claim)
+        except _Unavailable as exc:
+            result = ClaimResult(claim, "error", str(exc))
+        except DosbenchError as exc:
+            result = ClaimResult(claim, "error", f"{type(exc).__name__}: {exc}")
+        except (InputError, ValueError, ArithmeticError) as exc:
+            result = ClaimResult(claim, "error", f"{type(exc).__name__}: {exc}")
+        result.seconds = time.perf_counter() - t0
+        out.append(result)
+    return out
