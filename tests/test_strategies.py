@@ -102,6 +102,21 @@ def test_greedy_draw_is_the_greedy_attacker():
     assert c.first_violation(sigma + (0,)) == Violation("duration", 10, {"count": 5, "bound": "13/3"})
 
 
+@given(st.lists(st.integers(0, 1), max_size=30), st.none() | bounds_d, st.none() | bounds_f,
+       consecutive)
+def test_checker_agrees_with_model_dos(sigma, duration, frequency, varpi):
+    """properties.patterns (σ, 1 = received) against model.dos (attacks, 1 = DoS)."""
+    from model.dos import DosConstraints as ModelConstraints
+    from model.dos import check_pattern
+
+    ours = DosConstraints(duration, frequency, varpi)
+    theirs = check_pattern([1 - s for s in sigma], ModelConstraints(duration, frequency, varpi))
+    assert ours.admits(sigma) == theirs.admissible
+    if not theirs.admissible:
+        assert ours.first_violation(sigma).step == min(
+            v["k"] + (1 if v["constraint"] == "varpi" else 0) for v in theirs.violations)
+
+
 def test_as_sigma_rejects_other_values():
     with pytest.raises(InvalidArgument, match="pattern entry 1 must be 0"):
         as_sigma([1, 2])

@@ -1,0 +1,117 @@
+"""Benchmark of the property suite (issue 8).
+
+Measures, in one run, each against a baseline measured in the same run (ratios):
+
+* ``check_lemma_invariants`` on one 150-step batch-reactor record (coro:simle_case coder)
+  beside ``simulate`` producing that record: the checks' overhead per trajectory;
+* the same checks on a ``simulate_batch`` record of 200 trajectories beside the batch
+  simulation itself;
+* drawing one 150-step admissible DoS pattern from ``properties.strategies.dos_patterns``
+  (inside a Hypothesis ``@given`` run, 100 examples) beside
+  ``model.dos.random_admissible_patterns`` (vectorized numpy) per pattern;
+* ``dosbench check batch_reactor_pass`` as a whole process beside ``python -c pass``.
+
+Run ``python tests/benchmarks/bench_properties.py [--json] [--repeat K]``.  Not a test:
+nothing here asserts a time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import time
+
+__all__ = ["main"]
+
+
+def _median(fn, repeat):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true")
+    parser.add_argument("--repeat", type=int, default=5)
+    args = parser.parse_args(argv)
+
+    import numpy as np
+    from hypothesis import HealthCheck, given, settings
+
+    from model.coders import make_coders
+    from model.conditions import scheme_constants
+    from model.dos import DosConstraints, random_admissible_patterns
+    from model.plant import design_gains
+    from model.simulate import simulate, simulate_batch
+    from properties.checks import GrowthConstants, check_lemma_invariants
+    from properties.strategies import dos_patterns
+    from verify.systems import load_system
+
+    d = design_gains(load_system("batch_reactor"))
+    scheme, N, steps = "estimate-contractive", 71, 150
+    sc = scheme_constants(scheme, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L)
+    g = GrowthConstants.from_scheme_constants(sc, N)
+    cfg = make_coders(d, scheme, N, zoom_out=False)
+    duration = (2, "1/10")
+    c = DosConstraints(duration=duration)
+    pattern = random_admissible_patterns(c, steps, 1, seed=1)[0]
+    x0 = [0.0, 0.005, 0.005, 0.01]
+    kw = dict(duration=duration, C=d.C, CR_inv_norm=sc.norms["CR_inv"], N=N, R_norm=sc.norms["R"])
+
+    record = simulate(cfg, x0, pattern, steps=steps)
+    t_sim = _median(lambda: simulate(cfg, x0, pattern, steps=steps), args.repeat)
+    t_chk = _median(lambda: check_lemma_invariants(record, g, **kw), args.repeat)
+
+    count = 200
+    pats = random_admissible_patterns(c, steps, count, seed=2)
+    x0s = 0.01 * np.random.default_rng(0).choice([-1.0, 1.0], size=(count, 4))
+    batch = simulate_batch(cfg, x0s, pats)
+    t_bsim = _median(lambda: simulate_batch(cfg, x0s, pats), args.repeat)
+    t_bchk = _median(lambda: check_lemma_invariants(batch, g, **kw), max(1, args.repeat // 2))
+
+    draws = 100
+    drawn = []
+
+    @settings(max_examples=draws, database=None, deadline=None, derandomize=True,
+              suppress_health_check=list(HealthCheck))
+    @given(dos_patterns(length=steps, duration=duration))
+    def collect(sigma):
+        drawn.append(sigma)
+
+    t0 = time.perf_counter()
+    collect()
+    t_draw = (time.perf_counter() - t0) / max(1, len(drawn))
+    t_np = _median(lambda: random_admissible_patterns(c, steps, draws, seed=3), args.repeat) / draws
+
+    def process(cmd):
+        return _median(lambda: subprocess.run(cmd, capture_output=True, check=False),
+                       max(1, args.repeat // 2))
+
+    t_check = process([sys.executable, "-m", "verify.cli", "check", "batch_reactor_pass"])
+    t_pass = process([sys.executable, "-c", "pass"])
+
+    rows = [
+        ("lemma checks, 1 record of 150 steps", t_chk, "simulate (same record)", t_sim),
+        (f"lemma checks, batch of {count} x {steps}", t_bchk, "simulate_batch (same)", t_bsim),
+        ("dos_patterns draw, per pattern", t_draw, "random_admissible_patterns, per pattern", t_np),
+        ("dosbench check batch_reactor_pass (process)", t_check, "python -c pass", t_pass),
+    ]
+    if args.json:
+        print(json.dumps([{"measure": a, "seconds": b, "baseline": c_, "baseline_seconds": d_,
+                           "ratio": b / d_} for a, b, c_, d_ in rows], indent=2))
+    else:
+        print(f"{'measure':<46} {'seconds':>10}  {'baseline':<42} {'seconds':>10} {'ratio':>8}")
+        for a, b, c_, d_ in rows:
+            print(f"{a:<46} {b:>10.5f}  {c_:<42} {d_:>10.5f} {b / d_:>8.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
