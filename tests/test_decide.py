@@ -370,3 +370,12 @@ def test_process_pipeline_and_light_imports(tmp_path):
 def test_certificate_x0_is_exact_and_primitive():
     d = decide([[0, 1, 0], [0, 0, 1], [1, 0, 0]], [[1, 0, 0]], 1)
     assert all(isinstance(v, Fraction) and v.denominator == 1 for v in d.certificate.x0)
+
+
+def test_package_level_api():
+    import importlib
+
+    import verify
+
+    assert verify.decide([[0, 1], [1, 0]], [[1, 0]], 1).verdict == "not_observable"
+    assert importlib.import_module("verify.decide").max_varpi([[0, 1], [1, 0]], [[1, 0]]) == 0

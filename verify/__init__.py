@@ -20,6 +20,10 @@ from verify.observability import (generalized_observability_matrix, is_observabl
                                   unobservable_subspace)
 from verify.subspaces import Subspace
 from verify.systems import System, load_system
+# ``verify.decide`` is the function (as the API names it); the module stays
+# importable with ``from verify.decide import ...`` (avoid ``import verify.decide as m``).
+from verify.certificates import check_certificate
+from verify.decide import Certificate, Decision, decide, max_varpi
 
 __version__ = "0.1.0"
 
@@ -29,4 +33,5 @@ __all__ = [
     "exact_matrix", "parse_rational", "Subspace", "System", "load_system",
     "generalized_observability_matrix", "sigma_observability_matrix", "is_observable",
     "observability_index", "unobservable_subspace",
+    "decide", "max_varpi", "Decision", "Certificate", "check_certificate",
 ]
