@@ -252,3 +252,22 @@ def test_certify_cli_json(tmp_path, capsys):
 def test_every_decide_document_certifies(plant, varpi, mode):
     A, C = plant
     assert check_document(_doc(A, C, varpi, mode)) == []
+
+
+def test_large_period_certificate_still_checked(tmp_path, capsys):
+    from verify.cli import main
+
+    n = MAX_CHECK_PERIOD + 1
+    A = [[1 if j == (i + 1) % n else 0 for j in range(n)] for i in range(n)]
+    C = [[1] + [0] * (n - 1)]
+    d = decide(A, C, 1)
+    doc = json.loads(json.dumps(decision_document(d, A, C, system="big", max_varpi=0, seconds=0.0)))
+    notes: list = []
+    assert check_document(doc, notes=notes) == [] and "not re-checked" in notes[0]
+    path = tmp_path / "big.json"
+    path.write_text(json.dumps(doc))
+    assert main(["certify", str(path)]) == 0
+    assert "note: max_varpi not re-checked" in capsys.readouterr().out
+    doc["certificate"]["x0"][0] = "5"
+    path.write_text(json.dumps(doc))
+    assert main(["certify", str(path)]) == 1

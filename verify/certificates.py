@@ -321,7 +321,8 @@ def _max_varpi_problems(A, C, mode, L, claimed) -> list[str]:
     return problems
 
 
-def check_document(doc: dict, *, check_max_varpi: bool = True) -> list[str]:
+def check_document(doc: dict, *, check_max_varpi: bool = True,
+                   notes: list[str] | None = None) -> list[str]:
     """Problems with a ``dosbench decide --json`` document (empty list = everything checks).
 
     Checks, independently of the decision search: shapes (``n``, ``outputs``),
@@ -331,10 +332,16 @@ def check_document(doc: dict, *, check_max_varpi: bool = True) -> list[str]:
     ``check_max_varpi`` is false, the ``max_varpi`` claim (observable at it, not
     observable one above it; ``"unbounded"``: observable under ``max(L - 1, 1)``).
 
+    ``notes``, when given, receives one line per check that was skipped (the
+    ``max_varpi`` claim of a *not observable* document whose ``L`` exceeds
+    :data:`MAX_CHECK_PERIOD`; the certificate itself is still checked).
+
     Raises
     ------
     InputError
         The document lacks keys or has values of the wrong kind.
+    BudgetExhausted
+        An *observable* claim with ``L > MAX_CHECK_PERIOD``.
     """
     if not isinstance(doc, dict):
         raise InputError(f"expected a JSON object, got {type(doc).__name__}")
@@ -383,5 +390,9 @@ def check_document(doc: dict, *, check_max_varpi: bool = True) -> list[str]:
                                             (isinstance(claimed, int) and claimed >= varpi)):
             problems.append(f"max_varpi = {claimed!r} contradicts verdict 'not_observable' at varpi = {varpi}")
     if check_max_varpi and claimed is not None:
-        problems += _max_varpi_problems(A, C, mode, L, claimed)
+        try:
+            problems += _max_varpi_problems(A, C, mode, L, claimed)
+        except BudgetExhausted:
+            if notes is not None:
+                notes.append(f"max_varpi not re-checked: period L = {L} exceeds {MAX_CHECK_PERIOD}")
     return problems

@@ -10,7 +10,8 @@ recomputed: n, outputs, period, unobservable_dim_AL and (unless
 Exit 0 valid, 1 rejected (each reason is printed), 2 bad input (not a decide
 document), 3 period too large for the independent check.
 
-JSON keys (--json): file, valid, verdict, problems (list of strings).
+JSON keys (--json): file, valid, verdict, problems, notes (lists of strings;
+notes name checks skipped because L is too large).
 """
 
 from __future__ import annotations
@@ -30,16 +31,19 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     doc = load_document(args.document)
-    problems = check_document(doc, check_max_varpi=not args.no_max_varpi)
+    notes: list[str] = []
+    problems = check_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes)
     valid = not problems
     if args.json:
         print_json({"file": args.document, "valid": valid, "verdict": doc.get("verdict"),
-                    "problems": problems})
+                    "problems": problems, "notes": notes})
     elif valid:
         what = ("certificate valid" if doc.get("verdict") == "not_observable"
                 else "observable claim verified")
         print(f"{args.document}: {what} ({doc.get('system')}, mode {doc.get('mode')}, "
               f"varpi = {doc.get('varpi')}, max_varpi = {doc.get('max_varpi')})")
+        for note in notes:
+            print(f"  note: {note}")
     else:
         print(f"{args.document}: REJECTED")
         for problem in problems:
