@@ -251,6 +251,8 @@ def _parse_design(table: Any, source: str) -> dict:
         raise SystemFileError(f"{where}: zoom_out must be true or false")
     if out["E0"] <= 0 or out["kappa"] <= 0:
         raise SystemFileError(f"{where}: E0 and kappa must be > 0")
+    if out["zoom_out"] and out["N"] % 2 == 0:
+        raise SystemFileError(f"{where}: zoom_out = true needs an odd N (assump:odd), got {out['N']}")
     return out
 
 

@@ -78,6 +78,8 @@ BAD = [
      "claims\\[1\\]: at_least: expected a number"),
     ('system = "no_such_system"\n[[claims]]\nkind = "observable"\nvarpi = 1\n', "no_such_system"),
     ('system = = 1\n', "invalid TOML"),
+    ('system = "batch_reactor"\n[design]\nscheme = "estimate-general"\nN = 70\nzoom_out = true\n'
+     '[[claims]]\nkind = "min_N"\nat_most = 3\nnu_d = 0.1\n', "needs an odd N"),
 ]
 
 

@@ -116,6 +116,16 @@ def test_corner_start_on_the_scalar_plant_exposes_float_rounding():
     assert v.step == 7
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SCHEMES)
+@settings(max_examples=400)
+@given(scenario=scenarios(length=200), zoom_out=st.booleans())
+def test_lemmas_hold_on_long_runs_slow(name, scenario, zoom_out):
+    """The heavy version: 200-step runs, 400 examples per scheme (``pytest -m slow``)."""
+    duration, frequency, sigma, x0 = scenario
+    assert run_checks(name, zoom_out, x0, sigma, duration, frequency) == []
+
+
 @pytest.mark.parametrize("name", SCHEMES)
 def test_lemmas_hold_in_batch_mode(name):
     """simulate_batch over 100 random admissible patterns and corner initial states."""
