@@ -260,6 +260,18 @@ def _state_slack(t: Trajectory, k: int, norm: float | None) -> float:
     return 4 * (t.x.shape[-1] + 2) * _EPS * float(norm) * scale
 
 
+def _state_slacks(t: Trajectory, norm: float | None):
+    """:func:`_state_slack` for every step at once (an array, or 0.0)."""
+    if norm is None or t.x is None:
+        return 0.0
+    with np.errstate(invalid="ignore"):
+        scale = np.max(np.abs(t.x), axis=-1)
+        if t.xhat is not None:
+            scale = scale + np.max(np.abs(t.xhat), axis=-1)
+    scale = np.where(np.isfinite(scale), scale, 0.0)
+    return 4 * (t.x.shape[-1] + 2) * _EPS * float(norm) * scale
+
+
 def _exceeds(lhs: float, rhs: float, rtol: float) -> bool:
     return not lhs <= rhs * (1 + rtol) if rhs >= 0 else not lhs <= rhs * (1 - rtol)
 
@@ -301,12 +313,18 @@ def check_error_bound(record: Any, *, rtol: float = RTOL, name: str = "eq:eRk<ER
     """
     out = []
     for t in trajectories(record):
-        for k in np.flatnonzero(t.zoom_in):
-            e, E = float(t.e_R_norm[k]), float(t.E_R[k])
-            if not (math.isfinite(e) and math.isfinite(E)) or _exceeds(
-                    e - _state_slack(t, int(k), R_norm), E, rtol):
-                out.append(Violation(name, int(k), t.tag({"e_R_norm": e, "E_R": E})))
-                break
+        idx = np.flatnonzero(t.zoom_in)
+        if not idx.size:
+            continue
+        e, E = t.e_R_norm[idx], t.E_R[idx]
+        slack = _state_slacks(t, R_norm)
+        slack = 0.0 if np.isscalar(slack) else slack[idx]
+        with np.errstate(invalid="ignore"):
+            bad = ~(np.isfinite(e) & np.isfinite(E)) | ~(e - slack <= E * (1 + rtol))
+        if bad.any():
+            k = int(idx[np.argmax(bad)])
+            out.append(Violation(name, k, t.tag({"e_R_norm": float(t.e_R_norm[k]),
+                                                 "E_R": float(t.E_R[k])})))
     return out
 
 
@@ -485,18 +503,18 @@ def check_geometric_decay(record: Any, constants: GrowthConstants, *, duration: 
         shifted_f = None if c.frequency is None else (c.frequency[0] + c.frequency[1] * start,
                                                       c.frequency[1])
         omega, gamma = convergence_constants(constants, shifted_d, shifted_f)
-        E = _bounds(t)
-        E0 = float(E[start])
-        for k in range(start, len(E)):
-            if not math.isfinite(E[k]):
-                if k < len(t.sigma) and t.zoom_in[k]:
-                    out.append(Violation("eq:ERk_conv", k, t.tag({"E_R": float(E[k])})))
-                break
-            bound = omega * E0 * gamma ** (k - start)
-            if _exceeds(float(E[k]), bound, rtol):
-                out.append(Violation("eq:ERk_conv", k, t.tag(
-                    {"E_R": float(E[k]), "bound": bound, "Omega": omega, "gamma": gamma})))
-                break
+        E = _bounds(t)[start:]
+        finite = np.isfinite(E)
+        stop = int(np.argmin(finite)) if not finite.all() else len(E)
+        bounds = omega * float(E[0]) * gamma ** np.arange(stop)
+        with np.errstate(invalid="ignore"):
+            bad = ~(E[:stop] <= bounds * (1 + rtol))
+        if bad.any():
+            j = int(np.argmax(bad))
+            out.append(Violation("eq:ERk_conv", start + j, t.tag(
+                {"E_R": float(E[j]), "bound": float(bounds[j]), "Omega": omega, "gamma": gamma})))
+        elif stop < len(E) and start + stop < len(t.sigma) and t.zoom_in[start + stop]:
+            out.append(Violation("eq:ERk_conv", start + stop, t.tag({"E_R": float(E[stop])})))
     return out
 
 
