@@ -305,7 +305,9 @@ def _sup_spectral(Xs, R, Y, rtol, max_terms, name) -> NormSup:
             if best <= limit * (1 + 1e-12) and below_while_far and terms[0] < limit * (1 - 1e-9):
                 return NormSup(value=value, ell=None, limit=limit, terms=ell + 1,
                                tail_bound=tail, method="spectral")
-            first = next(k for k, v in enumerate(terms) if v >= value * (1 - 1e-12))
+            first = next((k for k, v in enumerate(terms) if v >= value * (1 - 1e-12)), None)
+            # first is None when the limit exceeds every term seen by a margin below the
+            # 1e-9 gap required above: the sup is then approached, not attained.
             return NormSup(value=value, ell=first, limit=limit, terms=ell + 1, tail_bound=tail,
                            method="spectral")
         Z = Xs @ Z

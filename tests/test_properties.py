@@ -158,10 +158,8 @@ def test_lemmas_hold_on_random_designed_plants(dp, name, data):
 
     d = dp.design
     try:
-        # estimate-general with R = eig(A - LC) can hit the norm_sup bug of
-        # test_norm_sup_stopiteration_regression; the default R = eig(A) is used for it.
         sc = scheme_constants(name, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L,
-                              R=dp.transform if name == "estimate-contractive" else None)
+                              R=dp.transform if name.startswith("estimate") else None)
         Nmin = int(sc.N_lower_bound) + 2
         cfg = make_coders(d, name, Nmin, zoom_out=False,
                           constants=ZoomInConstants.from_scheme_constants(sc, Nmin))
@@ -176,17 +174,23 @@ def test_lemmas_hold_on_random_designed_plants(dp, name, data):
                                   N=Nmin, R_norm=sc.norms["R"]) == []
 
 
-@pytest.mark.xfail(strict=True, raises=StopIteration,
-                   reason="model.conditions.norm_sup: StopIteration when the sup equals the "
-                          "dominant limit but is neither attained nor 'approached' (found by "
-                          "properties.strategies.designed_plants; model/ is not ours to fix)")
 def test_norm_sup_stopiteration_regression():
     from model.conditions import scheme_constants
 
     A, B, C = np.array([[2.0, -2.0], [0.0, 1.0]]), np.array([[0.0], [1.0]]), np.array([[1.0, 0.0]])
     K, L = np.array([[-1.48235506, 2.42384888]]), np.array([[2.73239739], [-0.38069128]])
     sc = scheme_constants("estimate-general", A=A, B=B, C=C, K=K, L=L, R="eig-ALC")
+    # found by properties.strategies.designed_plants: norm_sup raised StopIteration when the
+    # sup was the dominant limit but neither attained within 1e-12 nor flagged as approached
     assert sc.M0.value >= 1
+    # the reported sup bounds every term of eq:normcond1 (up to the sampled limit's rounding)
+    R, R_inv = sc.transform.R, sc.transform.R_inv
+    X = A - L @ C
+    P = np.eye(2)
+    for ell in range(300):
+        term = np.abs(R @ P @ R_inv).sum(axis=1).max() / sc.rho ** ell
+        assert term <= sc.M0.value * (1 + 1e-9)
+        P = X @ P
 
 
 def test_convergence_constants_match_the_proof_by_hand():
