@@ -17,7 +17,7 @@ from verify.automata import averaged, bounded_runs, is_admissible, periodic, sli
 from verify.cli import main
 from verify.errors import BudgetExhausted, InputError
 from verify.explore import (averaged_worst_case_time, consecutive_worst_time, paper_consecutive_bounds,
-                            worst_case_time)
+                            unresolved_certificate, worst_case_time)
 from verify.matrices import exact_matrix, matrix_to_strings
 from verify.systems import load_system
 
@@ -74,7 +74,7 @@ def runs_ok(varpi):
 
 
 def check_against_naive(A, C, model, admissible, mode, horizon=9):
-    r = worst_case_time(A, C, model, mode=mode)
+    r = worst_case_time(A, C, model, mode=mode, max_states=20000)
     if r.resolved:
         T = r.worst_case_time
         assert naive_worst_time(A, C, admissible, mode, T) == (T, None)
@@ -115,6 +115,39 @@ def test_bounded_runs_agree_with_naive_enumeration(sys_, varpi, mode):
     check_against_naive(A, C, bounded_runs(varpi), runs_ok(varpi), mode)
 
 
+@given(sys_=small_systems(), varpi=st.integers(0, 3), mode=st.sampled_from(["observability",
+                                                                             "reconstructability"]))
+def test_unresolved_verdicts_carry_independently_checked_certificates(sys_, varpi, mode):
+    # verify.decide (Skolem-Mahler-Lech periods) and verify.certificates are other developers'
+    # code: the verdicts must agree, and our lasso must pass the independent certificate check.
+    from verify.certificates import check_certificate
+    from verify.decide import decide
+
+    A, C = sys_
+    r = worst_case_time(A, C, bounded_runs(varpi), mode=mode, max_states=20000)
+    assert decide(A, C, varpi, mode).observable == r.resolved
+    if not r.resolved:
+        prefix, cycle, x0 = unresolved_certificate(A, C, r)
+        assert check_certificate(A, C, varpi, mode, prefix, cycle, x0) == []
+
+
+@settings(max_examples=40)
+@given(plant=__import__("properties.strategies", fromlist=["cycle_plants"]).cycle_plants(
+           max_blocks=2, max_n=4, max_cycle=4, outputs=1),
+       varpi=st.integers(0, 3), mode=st.sampled_from(["observability", "reconstructability"]))
+def test_cycle_plants_agree_with_decide_and_naive(plant, varpi, mode):
+    # plants with eigenvalue cycles (properties.strategies.cycle_plants): the hard case
+    from verify.certificates import check_certificate
+    from verify.decide import decide
+
+    A, C = plant.A, plant.C
+    r = check_against_naive(A, C, bounded_runs(varpi), runs_ok(varpi), mode, horizon=10)
+    assert decide(A, C, varpi, mode).observable == r.resolved
+    if not r.resolved:
+        prefix, cycle, x0 = unresolved_certificate(A, C, r)
+        assert check_certificate(A, C, varpi, mode, prefix, cycle, x0) == []
+
+
 @pytest.mark.skipif(brute_force_worst_time is None, reason="shared oracle not present yet")
 @given(sys_=small_systems(), varpi=st.integers(0, 3), mode=st.sampled_from(["observability",
                                                                              "reconstructability"]))
@@ -142,7 +175,8 @@ def test_sliding_window_agrees_with_naive_enumeration(sys_, dw, mode):
        mode=st.sampled_from(["observability", "reconstructability"]))
 def test_periodic_agrees_with_naive_enumeration(sys_, pattern, mode):
     A, C = sys_
-    r = worst_case_time(A, C, periodic(pattern), mode=mode)
+    # termination without a horizon is only claimed for bounded runs
+    r = worst_case_time(A, C, periodic(pattern), mode=mode, horizon=30)
     # along a periodic word the kernels stop changing after p (n + 1) <= 16 steps
     word = (pattern * 30)[:24]
     expected = next((k for k in range(25) if naive_resolved(A, C, word[:k], mode)), None)

@@ -120,6 +120,7 @@ __all__ = [
     "consecutive_worst_time",
     "paper_consecutive_bounds",
     "averaged_worst_case_time",
+    "unresolved_certificate",
 ]
 
 MODES = ("observability", "reconstructability")
@@ -260,6 +261,7 @@ class _Explorer:
         self.first_depth: list[int] = []
         self.t0 = time.monotonic()
         self.depth = 0
+        self.expanded = 0
 
     def stats(self) -> dict:
         return {"states": len(self.qstate), "depth": self.depth,
@@ -304,6 +306,7 @@ class _Explorer:
                 out.append((bit, self.node(cache[bit], q2)))
             out = tuple(out)
             self.succ[i] = out
+            self.expanded += 1
             if not self.prune:
                 self.space[i] = None
             if self.timeout is not None:
@@ -411,7 +414,6 @@ class _Explorer:
             if self.horizon is not None and self.depth >= self.horizon:
                 i = next(iter(layer))
                 return dict(resolved=False, reason="horizon", upattern=self.path(parents, i, self.depth))
-            before = len(self.qstate)
             nxt: dict[int, tuple] = {}
             all_old = True
             for i in layer:
@@ -437,13 +439,22 @@ class _Explorer:
             self.depth += 1
             parents.append(self._frozen_layer(nxt))
             layer = nxt
-            expanded = len(self.qstate)
+            # Look for a cycle when the expanded graph has doubled since the last look, and
+            # when a layer holds only expanded states (then everything reachable from it is
+            # expanded: a cycle is there now or never).  A layer deeper than the number of
+            # states also proves a cycle (a path repeats a state), so the search cannot loop.
+            expanded = self.expanded
+            if self.timeout is not None:
+                self._budget()
+            all_old = all_old and all(self.succ[j] is not None for j in nxt)
             if expanded >= 2 * max(checked_size, 8) or (all_old and expanded > checked_size) \
-                    or (len(self.qstate) == before and expanded > checked_size):
+                    or self.depth > len(self.qstate):
                 checked_size = expanded
                 found = self.find_cycle()
                 if found is not None:
                     return dict(resolved=False, reason="cycle", upattern=found[0], cycle=found[1])
+                if self.depth > len(self.qstate):  # pragma: no cover - would contradict the above
+                    raise AssertionError("a layer deeper than the state count without a cycle")
 
     def export_graph(self) -> nx.DiGraph:
         G = nx.DiGraph(mode=self.enc_mode, model=self.model_name)
@@ -545,6 +556,52 @@ def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str 
         unresolved_reason=out.get("reason"), cycle_length=out.get("cycle"),
         states=len(ex.qstate), depth=ex.depth, seconds=time.monotonic() - ex.t0,
         mode=mode, model=m.describe(), horizon=horizon, graph=graph)
+
+
+def unresolved_certificate(A: flint.fmpq_mat, C: flint.fmpq_mat, result: WorstCaseResult
+                           ) -> tuple[str, str, list[Fraction]] | None:
+    """``(prefix, cycle, x0)`` for an unresolved result: ``σ = prefix · cycle^ω`` and an initial
+    state whose received outputs all vanish (``x0 ≠ 0``; for reconstructability ``A^k x0 ≠ 0``
+    for every ``k``).
+
+    For ``"cycle"`` the lasso is the result's; for ``"doomed"`` the continuation is ``cycle = "1"``
+    (every packet received), admissible after any prefix for bounded runs and sliding windows.
+    ``x0`` is found from scratch, not from the exploration: the kernel of the received rows
+    ``C A^j`` for ``j < |prefix| + (n + 1) |cycle|`` (after that the rows
+    ``C A^{p + o} (A^{|cycle|})^t`` add nothing: Cayley-Hamilton), so the certificate can be
+    checked independently (:func:`verify.certificates.check_certificate`).  None for resolved
+    results or the ``"horizon"`` case.
+
+    Examples
+    --------
+    >>> from verify.matrices import exact_matrix
+    >>> from verify.automata import bounded_runs
+    >>> A = exact_matrix([[0, 1, 0], [0, 0, 1], [1, 0, 0]]); C = exact_matrix([[1, 0, 0]])
+    >>> unresolved_certificate(A, C, worst_case_time(A, C, bounded_runs(1)))
+    ('11', '011', [Fraction(0, 1), Fraction(0, 1), Fraction(-1, 1)])
+    """
+    if result.resolved or result.unresolved_reason not in ("cycle", "doomed"):
+        return None
+    if result.unresolved_reason == "cycle":
+        prefix = result.unresolved_pattern[:-result.cycle_length]
+        cycle = result.unresolved_pattern[-result.cycle_length:]
+    else:
+        prefix, cycle = result.unresolved_pattern, "1"
+    n = check_pair(A, C)
+    word = prefix + cycle * (n + 1)
+    rows, CAj = [], flint.fmpq_mat(C)
+    for j, ch in enumerate(word):
+        if j:
+            CAj = CAj * A
+        if ch == "1":
+            rows.append(CAj)
+    K = nullspace(vstack(rows, cols=n)) if rows else identity(n)
+    An = matrix_power(A, n)
+    for c in range(K.ncols()):
+        x = flint.fmpq_mat(n, 1, [K[i, c] for i in range(n)])
+        if result.mode == "observability" or any(e != 0 for e in (An * x).entries()):
+            return prefix, cycle, [Fraction(int(e.p), int(e.q)) for e in x.entries()]
+    return None
 
 
 # -- η consecutive received data under the averaged model ---------------------------------
