@@ -494,16 +494,20 @@ def vandermonde_rank(m: int, a: Sequence[int], b: Sequence[int], **kwargs: Any) 
     return cyclotomic_rank(generalized_vandermonde(m, a, b), m, **kwargs)
 
 
-def format_cyclotomic(coeffs: Sequence[int], symbol: str = "w") -> str:
-    """Human-readable ``Σ c_i w^i``.
+def format_cyclotomic(coeffs: Sequence[int], symbol: str = "w", descending: bool = False) -> str:
+    """Human-readable ``Σ c_i w^i`` (lowest power first, or highest first with ``descending``).
 
     Examples
     --------
     >>> format_cyclotomic((1, 0, -2)), format_cyclotomic((0,)), format_cyclotomic((0, -1))
     ('1 - 2*w^2', '0', '-w')
+    >>> format_cyclotomic((-2, 0, 1), symbol="x", descending=True)
+    'x^2 - 2'
     """
+    order = range(len(coeffs) - 1, -1, -1) if descending else range(len(coeffs))
     terms = []
-    for i, c in enumerate(coeffs):
+    for i in order:
+        c = int(coeffs[i])
         if c == 0:
             continue
         mono = "" if i == 0 else (symbol if i == 1 else f"{symbol}^{i}")
@@ -513,12 +517,10 @@ def format_cyclotomic(coeffs: Sequence[int], symbol: str = "w") -> str:
             body = mono
         else:
             body = f"{abs(c)}*{mono}"
-        sign = "-" if c < 0 else "+"
-        terms.append((sign, body))
+        terms.append(("-" if c < 0 else "+", body))
     if not terms:
         return "0"
-    first_sign, first = terms[0]
-    out = ("-" if first_sign == "-" else "") + first
+    out = ("-" if terms[0][0] == "-" else "") + terms[0][1]
     for sign, body in terms[1:]:
         out += f" {sign} {body}"
     return out

@@ -86,6 +86,7 @@ from typing import Any
 
 import flint
 
+from verify.cyclotomic import format_cyclotomic
 from verify.errors import DimensionError, InputError
 from verify.matrices import matrix_power
 from verify.observability import is_observable
@@ -128,25 +129,7 @@ def format_polynomial(coeffs: tuple[int, ...] | list[int], var: str = "x") -> st
     >>> format_polynomial((-2, 0, 1)), format_polynomial((1, 1)), format_polynomial((0, -3))
     ('x^2 - 2', 'x + 1', '-3*x')
     """
-    terms = []
-    for i in range(len(coeffs) - 1, -1, -1):
-        c = int(coeffs[i])
-        if c == 0:
-            continue
-        mono = "" if i == 0 else (var if i == 1 else f"{var}^{i}")
-        if mono == "":
-            body = str(abs(c))
-        elif abs(c) == 1:
-            body = mono
-        else:
-            body = f"{abs(c)}*{mono}"
-        terms.append(("-" if c < 0 else "+", body))
-    if not terms:
-        return "0"
-    out = ("-" if terms[0][0] == "-" else "") + terms[0][1]
-    for sign, body in terms[1:]:
-        out += f" {sign} {body}"
-    return out
+    return format_cyclotomic(coeffs, symbol=var, descending=True)
 
 
 @dataclass(frozen=True)
