@@ -80,7 +80,6 @@ from typing import Any
 
 import numpy as np
 
-from model.dos import Observation
 from model.plant import Design
 from model.quantizer import box_centre, check_levels, quantize_index
 from verify.errors import DesignError, InputError

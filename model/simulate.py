@@ -58,13 +58,13 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import Sequence
 
 import numpy as np
 
 from model.coders import CoderConfig, Decoder, Encoder, mv
 from model.dos import Attacker, DosConstraints, Observation, PatternAttacker
-from model.quantizer import cells_centre, cells_to_index, quantize_cells
+from model.quantizer import cells_centre, quantize_cells
 from verify.errors import DimensionError, InputError
 
 __all__ = [

@@ -43,7 +43,6 @@ def test_update_rules_by_hand_scalar(scalar, scheme):
     #   origin: A_cl = [[.5, 1.5], [0, .5]], A_op = [[.5, 1.5], [0, 2]],
     #     phi_a = varphi_a = ||A_op|| = 2, ||A_cl|| = 2, ||R_cl L_cl|| = 1.5, ||C_cl|| = 1,
     #     varphi = 2 + 1.5/5 = 2.3; general: rho_cl = 0.5 (double, defective eigenvalue)
-    origin = scheme.startswith("origin")
     if scheme == "estimate-general":
         c = ZoomInConstants(scheme=scheme, a=2.0, first=0.8, plain=0.8, CR_inv_norm=1.0, R=np.eye(1))
         computed = zoom_in_constants(scalar, scheme, 5, R="eig-A")

@@ -54,7 +54,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any, Hashable, Iterable, Protocol, Sequence
+from typing import Any, Hashable, Protocol, Sequence
 
 import networkx as nx
 

@@ -107,7 +107,7 @@ import networkx as nx
 from verify.automata import AveragedModel, as_model, averaged
 from verify.errors import BudgetExhausted, InputError, InvalidArgument, NotObservableError
 from verify.matrices import hstack, identity, matrix_power, nullspace, rank, vstack, zero_matrix
-from verify.numbers import format_rational, parse_rational
+from verify.numbers import format_rational
 from verify.observability import check_pair, observability_index, unobservable_subspace
 from verify.subspaces import Subspace, image
 

@@ -25,7 +25,6 @@ import argparse
 import json
 import random
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -34,6 +33,7 @@ import flint
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # tests/ (for oracles)
 
+from _timing import heavy_imports, process_seconds  # noqa: E402
 from oracles.brute_force import brute_force_worst_time  # noqa: E402
 from verify.decide import decide  # noqa: E402
 from verify.periods import eigenvalue_ratio_period  # noqa: E402
@@ -125,27 +125,13 @@ def bench_verdicts(rng, plants):
             "verdicts": verdicts, "oracle_compared": compared, "oracle_agree": agree}
 
 
-def _median_seconds(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
-
-
 def bench_process(repeat):
-    cmd = [sys.executable, "-m", "verify.cli", "decide", "circulant5", "--varpi", "1", "--json"]
-    base = [sys.executable, "-c", "pass"]
-    t_cmd = _median_seconds(lambda: subprocess.run(cmd, capture_output=True), repeat)
-    t_base = _median_seconds(lambda: subprocess.run(base, capture_output=True), repeat)
-    trace = subprocess.run([sys.executable, "-X", "importtime", *cmd[1:]], capture_output=True, text=True)
-    imported = {line.split("|")[-1].strip().split(".")[0] for line in trace.stderr.splitlines()
-                if line.startswith("import time:")}
-    heavy = sorted(m for m in ("control", "matplotlib", "scipy") if m in imported)
+    args = ["-m", "verify.cli", "decide", "circulant5", "--varpi", "1", "--json"]
+    t_cmd = process_seconds(args, repeat)
+    t_base = process_seconds(["-c", "pass"], repeat)
     return {"name": "dosbench decide (process)", "ours_ms": 1e3 * t_cmd, "baseline": "python -c pass",
             "baseline_ms": 1e3 * t_base, "speedup": t_base / t_cmd, "target_ms": 1000.0,
-            "heavy_imports": heavy}
+            "heavy_imports": heavy_imports(args)}
 
 
 def main(argv=None) -> int:

@@ -18,23 +18,11 @@ from __future__ import annotations
 import argparse
 import json
 import random
-import statistics
-import subprocess
-import sys
-import time
 
 import flint
+from _timing import heavy_imports, median_seconds, process_seconds
 
 __all__ = ["main"]
-
-
-def _median_seconds(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def random_rational_rows(rng, rows, cols):
@@ -53,8 +41,8 @@ def bench_rank(rng, repeat):
     r1 = F.rank()
     r2 = D.rank()
     assert r1 == r2
-    t_flint = _median_seconds(F.rank, repeat)
-    t_sympy = _median_seconds(D.rank, max(1, repeat // 5))
+    t_flint = median_seconds(F.rank, repeat)
+    t_sympy = median_seconds(D.rank, max(1, repeat // 5))
     return {"name": "rank 80x80 rational", "ours_ms": 1e3 * t_flint, "baseline": "sympy DomainMatrix",
             "baseline_ms": 1e3 * t_sympy, "speedup": t_sympy / t_flint, "target_ms": 5.0, "rank": r1}
 
@@ -94,28 +82,19 @@ def bench_update(rng, repeat):
     result = ours()
     img = baseline()
     assert result.dim == img.rank()
-    t_ours = _median_seconds(ours, repeat * 10)
-    t_base = _median_seconds(baseline, repeat)
+    t_ours = median_seconds(ours, repeat * 10)
+    t_base = median_seconds(baseline, repeat)
     return {"name": "W <- A(W ∩ ker C), n=10", "ours_ms": 1e3 * t_ours, "baseline": "sympy DomainMatrix",
             "baseline_ms": 1e3 * t_base, "speedup": t_base / t_ours, "target_ms": 1.0, "dim": result.dim}
 
 
 def bench_process(repeat):
-    cmd = [sys.executable, "-m", "verify.cli", "obsv", "batch_reactor", "--times", "0,2,3,7"]
-    base = [sys.executable, "-c", "pass"]
-
-    def run(c):
-        subprocess.run(c, check=False, capture_output=True)
-
-    t_cmd = _median_seconds(lambda: run(cmd), repeat)
-    t_base = _median_seconds(lambda: run(base), repeat)
-    trace = subprocess.run([sys.executable, "-X", "importtime", *cmd[1:]], capture_output=True, text=True)
-    imported = {line.split("|")[-1].strip().split(".")[0] for line in trace.stderr.splitlines()
-                if line.startswith("import time:")}
-    heavy = sorted(m for m in ("control", "matplotlib", "scipy") if m in imported)
+    args = ["-m", "verify.cli", "obsv", "batch_reactor", "--times", "0,2,3,7"]
+    t_cmd = process_seconds(args, repeat)
+    t_base = process_seconds(["-c", "pass"], repeat)
     return {"name": "dosbench obsv (process)", "ours_ms": 1e3 * t_cmd, "baseline": "python -c pass",
             "baseline_ms": 1e3 * t_base, "speedup": t_base / t_cmd, "target_ms": 800.0,
-            "heavy_imports": heavy}
+            "heavy_imports": heavy_imports(args)}
 
 
 def main(argv=None) -> int:

@@ -19,21 +19,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import statistics
 import subprocess
 import sys
 import time
 
+from _timing import median_seconds
+
 __all__ = ["main"]
-
-
-def _median(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def main(argv=None) -> int:
@@ -66,15 +58,15 @@ def main(argv=None) -> int:
     kw = dict(duration=duration, C=d.C, CR_inv_norm=sc.norms["CR_inv"], N=N, R_norm=sc.norms["R"])
 
     record = simulate(cfg, x0, pattern, steps=steps)
-    t_sim = _median(lambda: simulate(cfg, x0, pattern, steps=steps), args.repeat)
-    t_chk = _median(lambda: check_lemma_invariants(record, g, **kw), args.repeat)
+    t_sim = median_seconds(lambda: simulate(cfg, x0, pattern, steps=steps), args.repeat)
+    t_chk = median_seconds(lambda: check_lemma_invariants(record, g, **kw), args.repeat)
 
     count = 200
     pats = random_admissible_patterns(c, steps, count, seed=2)
     x0s = 0.01 * np.random.default_rng(0).choice([-1.0, 1.0], size=(count, 4))
     batch = simulate_batch(cfg, x0s, pats)
-    t_bsim = _median(lambda: simulate_batch(cfg, x0s, pats), args.repeat)
-    t_bchk = _median(lambda: check_lemma_invariants(batch, g, **kw), max(1, args.repeat // 2))
+    t_bsim = median_seconds(lambda: simulate_batch(cfg, x0s, pats), args.repeat)
+    t_bchk = median_seconds(lambda: check_lemma_invariants(batch, g, **kw), max(1, args.repeat // 2))
 
     draws = 100
     drawn = []
@@ -88,10 +80,10 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     collect()
     t_draw = (time.perf_counter() - t0) / max(1, len(drawn))
-    t_np = _median(lambda: random_admissible_patterns(c, steps, draws, seed=3), args.repeat) / draws
+    t_np = median_seconds(lambda: random_admissible_patterns(c, steps, draws, seed=3), args.repeat) / draws
 
     def process(cmd):
-        return _median(lambda: subprocess.run(cmd, capture_output=True, check=False),
+        return median_seconds(lambda: subprocess.run(cmd, capture_output=True, check=False),
                        max(1, args.repeat // 2))
 
     t_check = process([sys.executable, "-m", "verify.cli", "check", "batch_reactor_pass"])

@@ -22,7 +22,6 @@ from __future__ import annotations
 import argparse
 import json
 import random
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -30,6 +29,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 import flint  # noqa: E402
+from _timing import median_seconds  # noqa: E402
 
 from verify.cyclotomic import cyclotomic_rank, exact_rank, generalized_vandermonde  # noqa: E402
 from verify.matrices import exact_matrix, matrix_to_numpy  # noqa: E402
@@ -39,15 +39,6 @@ from verify.structure import eigenvalue_structure  # noqa: E402
 __all__ = ["main"]
 
 
-def _median_seconds(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
-
-
 def bench_vandermonde(repeat):
     V = generalized_vandermonde(13, list(range(12)), list(range(12)))
     t0 = time.perf_counter()
@@ -55,8 +46,8 @@ def bench_vandermonde(repeat):
     cold = time.perf_counter() - t0
     exact = exact_rank(V, 13)
     assert first.method == "modular" and first.rank == exact.rank == 12
-    t_mod = _median_seconds(lambda: cyclotomic_rank(V, 13), repeat * 10)
-    t_exact = _median_seconds(lambda: exact_rank(V, 13), repeat)
+    t_mod = median_seconds(lambda: cyclotomic_rank(V, 13), repeat * 10)
+    t_exact = median_seconds(lambda: exact_rank(V, 13), repeat)
     return [
         {"name": "vandermonde 12x12 Q(w13) modular", "ours_ms": 1e3 * t_mod, "target_ms": 1.0,
          "baseline": "exact Q[x]/Phi_13", "baseline_ms": 1e3 * t_exact, "speedup": t_exact / t_mod,
@@ -106,9 +97,9 @@ def bench_structure(rng, repeat):
     for label, A in plants.items():
         s = eigenvalue_structure(A)
         An = matrix_to_numpy(A)
-        t_struct = _median_seconds(lambda: eigenvalue_structure(A), repeat)
-        t_period = _median_seconds(lambda: eigenvalue_ratio_period(A), repeat)
-        t_numpy = _median_seconds(lambda: np.linalg.eigvals(An), repeat * 10)
+        t_struct = median_seconds(lambda: eigenvalue_structure(A), repeat)
+        t_period = median_seconds(lambda: eigenvalue_ratio_period(A), repeat)
+        t_numpy = median_seconds(lambda: np.linalg.eigvals(An), repeat * 10)
         rows.append({"name": f"structure n=10, {label}", "ours_ms": 1e3 * t_struct, "target_ms": 200.0,
                      "baseline": "eigenvalue_ratio_period", "baseline_ms": 1e3 * t_period,
                      "speedup": t_period / t_struct, "numpy_eigvals_ms": 1e3 * t_numpy,

@@ -20,7 +20,6 @@ q, index, E_R, e_R_norm, attacks, converged, diverged, diverged_step, final_E_R.
 
 from __future__ import annotations
 
-import argparse
 import math
 from pathlib import Path
 
