@@ -17,6 +17,7 @@ from verify.cli import main
 from verify.decide import Decision, decide, decision_document, max_varpi
 from verify.errors import BudgetExhausted, DimensionError, InputError, InvalidArgument
 from verify.systems import load_system
+from oracles.plants import block_diag
 
 MODES = ("observability", "reconstructability")
 
@@ -26,18 +27,6 @@ def circulant(n):
     A = [[1 if j == i + 1 else 0 for j in range(n)] for i in range(n)]
     A[n - 1][0] = 1
     return A, [[1] + [0] * (n - 1)]
-
-
-def block_diag(*blocks):
-    n = sum(len(b) for b in blocks)
-    M = [[0] * n for _ in range(n)]
-    at = 0
-    for b in blocks:
-        for i, row in enumerate(b):
-            for j, v in enumerate(row):
-                M[at + i][at + j] = v
-        at += len(b)
-    return M
 
 
 def assert_certificate(A, C, d: Decision):

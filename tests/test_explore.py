@@ -12,6 +12,7 @@ import networkx as nx
 import pytest
 from hypothesis import assume, given, settings, strategies as st
 
+from oracles.prefixes import naive_resolved, naive_worst_time
 from verify.automata import averaged, bounded_runs, is_admissible, periodic, sliding_window
 from verify.cli import main
 from verify.errors import BudgetExhausted, InputError
@@ -24,48 +25,6 @@ try:  # the shared oracle of issue 3 (naive prefix layers over row spaces)
     from oracles.brute_force import brute_force_worst_time
 except ImportError:  # pragma: no cover - until it lands
     brute_force_worst_time = None
-
-
-# -- a fully naive oracle: every admissible prefix, ranks recomputed from scratch ---------------
-
-
-def _rows(A, C, word):
-    n = A.nrows()
-    blocks, CAj = [], flint.fmpq_mat(C)
-    for j, ch in enumerate(word):
-        if j:
-            CAj = CAj * A
-        if ch == "1":
-            blocks.extend(CAj.entries())
-    return flint.fmpq_mat(len(blocks) // n, n, blocks) if blocks else flint.fmpq_mat(0, n)
-
-
-def naive_resolved(A, C, word, mode):
-    n = A.nrows()
-    O = _rows(A, C, word)
-    r = O.rank() if O.nrows() else 0
-    if mode == "observability":
-        return r == n
-    if r == n:
-        return True
-    numer, _ = (O if O.nrows() else flint.fmpq_mat(1, n)).numer_denom()
-    K, nullity = numer.nullspace()
-    K = flint.fmpq_mat(n, nullity, [K[i, j] for i in range(n) for j in range(nullity)])
-    Ak = A ** len(word) if word else flint.fmpq_mat([[int(i == j) for j in range(n)] for i in range(n)])
-    return all(e == 0 for e in (Ak * K).entries())
-
-
-def naive_worst_time(A, C, admissible, mode, horizon):
-    """(worst, None) when every admissible prefix resolves by ``horizon``, else (None, prefix)."""
-    frontier = [""]
-    for k in range(horizon + 1):
-        if not frontier:
-            return k, None
-        if k == horizon:
-            return None, frontier[0]
-        frontier = [w + b for w in frontier for b in "01"
-                    if admissible(w + b) and not naive_resolved(A, C, w + b, mode)]
-    raise AssertionError("unreachable")
 
 
 def runs_ok(varpi):

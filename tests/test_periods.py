@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from verify.matrices import exact_matrix, matrix_power
+from oracles.plants import block_diag
 from verify.periods import (distinct_nonzero_eigenvalue_polynomial, eigenvalue_ratio_period,
                             ratio_orders)
 
@@ -26,18 +27,6 @@ def oracle_period(A, kmax=60):
     counts = {k: distinct_nonzero(matrix_power(A, k)) for k in range(1, kmax + 1)}
     best = min(counts.values())
     return min(k for k, c in counts.items() if c == best)
-
-
-def block_diag(*blocks):
-    n = sum(len(b) for b in blocks)
-    M = [[0] * n for _ in range(n)]
-    at = 0
-    for b in blocks:
-        for i, row in enumerate(b):
-            for j, v in enumerate(row):
-                M[at + i][at + j] = v
-        at += len(b)
-    return M
 
 
 ROT90 = [[0, -1], [1, 0]]

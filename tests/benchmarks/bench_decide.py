@@ -35,24 +35,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # tests/ (for ora
 
 from _timing import heavy_imports, process_seconds  # noqa: E402
 from oracles.brute_force import brute_force_worst_time  # noqa: E402
+from oracles.plants import block_diag  # noqa: E402
 from verify.decide import decide  # noqa: E402
 from verify.periods import eigenvalue_ratio_period  # noqa: E402
 
 __all__ = ["main", "random_cycle_plant"]
 
 ORACLE_MAX_N = 6
-
-
-def _block_diag(blocks):
-    n = sum(len(b) for b in blocks)
-    M = [[0] * n for _ in range(n)]
-    at = 0
-    for b in blocks:
-        for i, row in enumerate(b):
-            for j, v in enumerate(row):
-                M[at + i][at + j] = v
-        at += len(b)
-    return M
 
 
 def random_cycle_plant(rng: random.Random, n: int):
@@ -76,11 +65,11 @@ def random_cycle_plant(rng: random.Random, n: int):
             b = [[lam]]
         blocks.append(b)
         room -= len(b)
-    A = flint.fmpq_mat(_block_diag(blocks))
-    U = flint.fmpq_mat(_block_diag([[[1]]] * n))
+    A = flint.fmpq_mat(block_diag(*blocks))
+    U = flint.fmpq_mat(block_diag(*[[[1]]] * n))
     for _ in range(n):
         i, j = rng.sample(range(n), 2)
-        E = flint.fmpq_mat(_block_diag([[[1]]] * n))
+        E = flint.fmpq_mat(block_diag(*[[[1]]] * n))
         E[i, j] = rng.choice([-1, 1])
         U = U * E
     A = U * A * U.inv()

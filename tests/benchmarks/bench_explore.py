@@ -33,6 +33,7 @@ import flint
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))          # tests/ (for oracles.brute_force)
 
+from oracles.prefixes import naive_worst_time as _naive_worst_time  # noqa: E402
 from verify.automata import as_model, bounded_runs  # noqa: E402
 from verify.explore import _Encoding, _Explorer, worst_case_time  # noqa: E402
 from verify.matrices import exact_matrix, matrix_to_strings  # noqa: E402
@@ -46,41 +47,11 @@ except ImportError:  # pragma: no cover
 __all__ = ["main", "naive_worst_time"]
 
 
-def _rows(A, C, word):
-    n = A.nrows()
-    entries, CAj = [], flint.fmpq_mat(C)
-    for j, ch in enumerate(word):
-        if j:
-            CAj = CAj * A
-        if ch == "1":
-            entries.extend(CAj.entries())
-    return flint.fmpq_mat(len(entries) // n, n, entries) if entries else flint.fmpq_mat(0, n)
-
-
-def _resolved(A, C, word, mode):
-    n = A.nrows()
-    O = _rows(A, C, word)
-    r = O.rank() if O.nrows() else 0
-    if mode == "observability" or r == n:
-        return r == n
-    numer, _ = (O if O.nrows() else flint.fmpq_mat(1, n)).numer_denom()
-    K, nullity = numer.nullspace()
-    K = flint.fmpq_mat(n, nullity, [K[i, j] for i in range(n) for j in range(nullity)])
-    return all(e == 0 for e in ((A ** len(word)) * K).entries())
-
-
 def naive_worst_time(A, C, varpi, mode, horizon):
-    """Naive prefix enumeration: ``(worst, None)`` or ``(None, unresolved prefix of length horizon)``."""
-    frontier = [""]
+    """Naive prefix enumeration (``tests/oracles/prefixes.py``) under at most ``varpi`` losses in a row."""
     forbidden = "0" * (varpi + 1)
-    for k in range(horizon + 1):
-        if not frontier:
-            return k, None
-        if k == horizon:
-            return None, frontier[0]
-        frontier = [w + b for w in frontier for b in "01"
-                    if forbidden not in (w + b)[-(varpi + 1):] and not _resolved(A, C, w + b, mode)]
-    raise AssertionError
+    # prefixes grow one bit at a time from admissible ones, so only the last varpi + 1 bits can break it
+    return _naive_worst_time(A, C, lambda w: forbidden not in w[-(varpi + 1):], mode, horizon)
 
 
 def _conjugate(D, seed):
