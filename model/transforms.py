@@ -356,12 +356,10 @@ def load_user_transform(path: str | Path, *, n: int | None = None) -> Transform:
     import tomllib
 
     from verify.matrices import exact_matrix, matrix_to_numpy
+    from verify.systems import read_text_file
 
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise SystemFileError(f"cannot read R file {path}: {exc.strerror}") from None
+    text = read_text_file(path, "R file (.toml or .json)")
     try:
         data = json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
     except (ValueError, tomllib.TOMLDecodeError) as exc:

@@ -76,6 +76,7 @@ from typing import Any
 
 from verify.errors import DosbenchError, InputError, SystemFileError
 from verify.numbers import format_rational, parse_rational
+from verify.systems import read_text_file
 
 __all__ = [
     "SPEC_KEYS",
@@ -181,10 +182,7 @@ def load_spec(spec: str | Path) -> Spec:
     """
     path = Path(spec)
     if path.is_file():
-        try:
-            text = path.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise SystemFileError(f"{path}: cannot read spec: {exc.strerror}") from None
+        text = read_text_file(path, "dosbench check spec (TOML)")
         source, base = str(path), path.parent
     else:
         names = embedded_specs()

@@ -79,3 +79,17 @@ def test_obsv_does_not_import_heavy_packages():
             "print('HEAVY:' + ','.join(heavy))")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.stdout.strip().splitlines()[-1] == "HEAVY:"
+
+
+@pytest.mark.parametrize("command", [
+    ["obsv", "{f}", "--times", "0"],
+    ["decide", "{f}", "--varpi", "1"],
+    ["certify", "{f}"],
+    ["check", "{f}"],
+    ["thresholds", "batch_reactor", "--scheme", "estimate-general", "--N", "71", "--R", "{f}"],
+])
+def test_binary_files_are_bad_input(tmp_path, command):
+    binary = tmp_path / "image.json"
+    binary.write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00")
+    code, _, err = run(*[part.format(f=binary) for part in command])
+    assert code == 2 and err.count("\n") == 1 and "not a text file" in err, err

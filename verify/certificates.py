@@ -293,11 +293,11 @@ def load_document(path: str) -> dict:
     """Read a ``dosbench decide --json`` document (InputError when it is not one)."""
     import json
 
+    from verify.systems import read_text_file
+
+    text = read_text_file(path, "dosbench decide JSON document")
     try:
-        with open(path, encoding="utf-8") as handle:
-            doc = json.load(handle)
-    except OSError as exc:
-        raise InputError(f"cannot read {path}: {exc.strerror}") from None
+        doc = json.loads(text)
     except json.JSONDecodeError as exc:
         raise InputError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
     if not isinstance(doc, dict):

@@ -62,6 +62,7 @@ __all__ = [
     "parse_system",
     "embedded_systems",
     "zoh_discretize",
+    "read_text_file",
     "SYSTEM_KEYS",
     "DESIGN_KEYS",
 ]
@@ -150,6 +151,20 @@ def embedded_systems() -> dict[str, str]:
     return out
 
 
+def read_text_file(path: str | Path, what: str = "file") -> str:
+    """Read a UTF-8 text file; unreadable or binary files raise :class:`SystemFileError`.
+
+    The one place where user files are read, so that every command reports a directory,
+    a missing file or a binary file the same way: one line naming the file.
+    """
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise SystemFileError(f"{path}: not a text file (expected a {what})") from None
+    except OSError as exc:
+        raise SystemFileError(f"{path}: cannot read {what} ({exc.strerror or exc})") from None
+
+
 def _reject_constant(text: str) -> Any:
     raise SystemFileError(f"non-finite number {text} is not allowed")
 
@@ -198,10 +213,7 @@ def load_system(spec: str | Path) -> System:
     if path.suffix.lower() in (".toml", ".json") or path.exists():
         if not path.is_file():
             raise SystemFileError(f"{spec_text}: no such file")
-        try:
-            text = path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise SystemFileError(f"{spec_text}: cannot read ({exc})") from None
+        text = read_text_file(path, "system file (.toml or .json)")
         source = spec_text
         data = _read_json(text, source) if path.suffix.lower() == ".json" else _read_toml(text, source)
         return parse_system(data, source=source, default_name=path.stem)
