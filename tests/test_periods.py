@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from verify.matrices import exact_matrix, matrix_power
-from oracles.plants import block_diag
+from oracles.plants import block_diag, unimodular
 from verify.periods import (distinct_nonzero_eigenvalue_polynomial, eigenvalue_ratio_period,
                             ratio_orders)
 
@@ -63,19 +63,8 @@ unimodular_steps = st.lists(st.tuples(st.integers(0, 3), st.integers(0, 3), st.i
 
 
 def conjugate(M, steps):
-    """U M U^{-1} for a product U of elementary integer row operations (det 1)."""
-    n = M.nrows()
-    U = flint.fmpq_mat(n, n)
-    for i in range(n):
-        U[i, i] = 1
-    for i, j, c in steps:
-        i, j = i % n, j % n
-        if i != j:
-            E = flint.fmpq_mat(n, n)
-            for k in range(n):
-                E[k, k] = 1
-            E[i, j] = c
-            U = E * U
+    """U M U^{-1} for a product U of elementary integer matrices (det 1)."""
+    U = unimodular(M.nrows(), steps)
     return U * M * U.inv()
 
 

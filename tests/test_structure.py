@@ -26,6 +26,7 @@ import flint
 import pytest
 from hypothesis import assume, given, settings, strategies as st
 
+from oracles.plants import block_diag, unimodular
 from verify.cli import main
 from verify.errors import DimensionError, InputError
 from verify.matrices import exact_matrix, matrix_power
@@ -65,33 +66,6 @@ def scaled_companion_phi(zeta, lam=1):
 def radical_companion(zeta, beta):
     """companion(x^zeta - beta): eigenvalues beta^(1/zeta) w^a, a = 0..zeta-1 (lambda irrational)."""
     return companion_rows([-beta] + [0] * (zeta - 1) + [1])
-
-
-def block_diag(*blocks):
-    n = sum(len(b) for b in blocks)
-    M = [[Fraction(0)] * n for _ in range(n)]
-    at = 0
-    for b in blocks:
-        for i, row in enumerate(b):
-            for j, v in enumerate(row):
-                M[at + i][at + j] = Fraction(v)
-        at += len(b)
-    return M
-
-
-def unimodular(n, ops):
-    """Product of elementary integer matrices I + k e_i e_j^T (det 1, integer inverse)."""
-    U = flint.fmpq_mat(n, n)
-    for i in range(n):
-        U[i, i] = 1
-    for i, j, k in ops:
-        if i % n != j % n:
-            E = flint.fmpq_mat(n, n)
-            for t in range(n):
-                E[t, t] = 1
-            E[i % n, j % n] = k
-            U = U * E
-    return U
 
 
 def conjugate(M, U):
