@@ -72,7 +72,7 @@ def test_conversions_roundtrip():
 
 
 def test_statespace_conversion():
-    control = pytest.importorskip("control")
+    import control  # a runtime dependency: a missing install must fail, not skip
     sys = control.ss([[1.5, 0], [0, -2]], [[1], [0]], [[1, 1]], [[0]], 0.1)
     A, B, C, D = statespace_matrices(sys)
     assert A == exact_matrix([["3/2", 0], [0, -2]])

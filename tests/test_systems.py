@@ -98,7 +98,7 @@ def test_batch_reactor_sign_fix_and_zoh():
     assert s.A_c[3, 2] == flint.fmpq(1343, 1000)  # +1.343, see DESIGN.md (paper prints -1.343)
     A = matrix_to_numpy(s.A)
     assert abs(max(abs(np.linalg.eigvals(A))) - 1.4891) < 5e-5   # theta_a = rho(A) of Section V
-    control = pytest.importorskip("control")
+    import control  # a runtime dependency: a missing install must fail, not skip
     d = control.c2d(control.ss(matrix_to_numpy(s.A_c), matrix_to_numpy(s.B_c), matrix_to_numpy(s.C), 0), 0.2)
     assert np.allclose(A, d.A, rtol=0, atol=1e-13)
     assert np.allclose(matrix_to_numpy(s.B), d.B, rtol=0, atol=1e-13)
