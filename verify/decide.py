@@ -95,6 +95,7 @@ losses*, IEEE TAC 63(10), 2018.
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
 from dataclasses import dataclass
@@ -370,6 +371,38 @@ class _Search:
         return None
 
 
+@dataclass(frozen=True)
+class _Prepared:
+    """What ``decide`` and ``max_varpi`` both need: ``L``, invertibility, the invertible part."""
+
+    L: int
+    invertible: bool
+    part: _Part
+
+    @functools.cached_property
+    def search(self) -> _Search:
+        return _Search(self.part.A, self.part.C, self.L)
+
+
+@functools.lru_cache(maxsize=16)
+def _prepared_from_key(key: tuple) -> _Prepared:
+    n, p, a_entries, c_entries = key
+    A, C = flint.fmpq_mat(n, n, list(a_entries)), flint.fmpq_mat(p, n, list(c_entries))
+    invertible = A.det() != 0
+    part = _Part(identity(n), A, C) if invertible else _invertible_part(A, C)
+    return _Prepared(eigenvalue_ratio_period(A), invertible, part)
+
+
+def _prepare(A: flint.fmpq_mat, C: flint.fmpq_mat) -> _Prepared:
+    """Period, invertibility, Fitting restriction and search of ``(C, A)``, computed once.
+
+    ``dosbench decide`` asks for ``max_varpi`` and then for the verdict on the same pair;
+    the cache (keyed by the exact entries) makes the second call reuse the period and the
+    subspaces ``U_a`` instead of recomputing them.
+    """
+    return _prepared_from_key((A.nrows(), C.nrows(), tuple(A.entries()), tuple(C.entries())))
+
+
 def _certificate_from(part: _Part, L: int, R: list[int], V: Subspace) -> Certificate:
     s = V.basis_columns()
     x = part.T * flint.fmpq_mat(s.nrows(), 1, [s[i, 0] for i in range(s.nrows())])
@@ -425,8 +458,8 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
     if isinstance(budget, bool) or not isinstance(budget, int) or budget < 1:
         raise InvalidArgument(f"budget must be a positive integer, got {budget!r}")
     n, p = A.nrows(), C.nrows()
-    L = eigenvalue_ratio_period(A)
-    invertible = A.det() != 0
+    prepared = _prepare(A, C)
+    L, invertible = prepared.L, prepared.invertible
     common = dict(mode=mode, varpi=varpi, n=n, outputs=p, period=L, modes_coincide=invertible)
 
     if mode == "observability" and not invertible:
@@ -447,15 +480,17 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
                         reason=(f"varpi = 0 and (C, A) is not observable: x0 in its {N.dim}-dimensional "
                                 "unobservable subspace gives zero outputs at every time"), **common)
 
-    part = _invertible_part(A, C) if not invertible else _Part(identity(n), A, C)
+    part = prepared.part
     r = part.A.nrows()
     if r == 0:
         return Decision("observable", unobservable_dim_AL=0, certificate=None,
                         reason=("A is nilpotent: W_n = A^n(...) = {0}, the state is determined "
                                 "by time n under every loss pattern"), **common)
-    search = _Search(part.A, part.C, L)
+    search = prepared.search
     where = "" if invertible else f" on the invertible part Im A^n (dim {r}, Fitting decomposition)"
+    before = search.explored
     found = search.find(varpi, budget)
+    explored = search.explored - before
     dim_AL = search.N_L.dim
     if found is None:
         if dim_AL == 0:
@@ -465,16 +500,16 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
             why = (f"L = {L}, the unobservable subspace N_L of (C, A^L){where} has dimension {dim_AL}, "
                    f"and no R in Z_L containing 0 with cyclic gaps <= varpi + 1 = {varpi + 1} "
                    "has a nonzero intersection of the U_a = {x : A^a x in N_L} "
-                   f"(exhaustive search, {search.explored} states)")
+                   f"(exhaustive search, {explored} states)")
         return Decision("observable", unobservable_dim_AL=dim_AL, certificate=None, reason=why,
-                        states_explored=search.explored, **common)
+                        states_explored=explored, **common)
     R, V = found
     cert = _certificate_from(part, L, R, V)
     why = (f"L = {L}; x0 satisfies A^a x0 in N_L (unobservable subspace of (C, A^L){where}, "
            f"dimension {dim_AL}) for a in R = {R}, whose cyclic gaps are <= varpi + 1 = {varpi + 1}; "
            f"receiving exactly at times = R (mod L) keeps every received output of x0 zero forever")
     return Decision("not_observable", unobservable_dim_AL=dim_AL, certificate=cert, reason=why,
-                    states_explored=search.explored, **common)
+                    states_explored=explored, **common)
 
 
 def max_varpi(A: Any, C: Any, mode: Mode = "observability", *,
@@ -501,15 +536,13 @@ def max_varpi(A: Any, C: Any, mode: Mode = "observability", *,
     """
     A, C = _pair(A, C)
     mode = validate_mode(mode)
-    n = A.nrows()
-    invertible = A.det() != 0
-    if mode == "observability" and not invertible:
+    prepared = _prepare(A, C)
+    if mode == "observability" and not prepared.invertible:
         return 0 if unobservable_subspace(A, C).is_zero() else -1
-    part = _invertible_part(A, C) if not invertible else _Part(identity(n), A, C)
-    if part.A.nrows() == 0:
+    if prepared.part.A.nrows() == 0:
         return "unbounded"
-    L = eigenvalue_ratio_period(A)
-    search = _Search(part.A, part.C, L)
+    L = prepared.L
+    search = prepared.search
     if search.N_L.is_zero():
         return "unbounded"
     if search.find(0, budget) is not None:

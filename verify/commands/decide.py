@@ -27,8 +27,8 @@ import time
 
 from verify.commands._common import (add_json_argument, add_system_argument,
                                      parse_nonnegative_int, print_json, write_atomic)
-from verify.decide import DEFAULT_BUDGET, MAX_VARPI, MODES, decide, decision_document, max_varpi
-from verify.periods import eigenvalue_ratio_period
+from verify.decide import (DEFAULT_BUDGET, MAX_VARPI, MODES, _prepare, decide, decision_document,
+                            max_varpi)
 from verify.systems import load_system
 
 __all__ = ["add_arguments", "run"]
@@ -85,7 +85,8 @@ def run(args) -> int:
     best = max_varpi(A, C, args.mode, budget=max(budget, 1))
     if args.max_varpi:
         if best == "unbounded":
-            d = decide(A, C, max(eigenvalue_ratio_period(A) - 1, 1), args.mode, budget=max(budget, 1))
+            # the period was computed (and cached) by max_varpi above
+            d = decide(A, C, max(_prepare(A, C).L - 1, 1), args.mode, budget=max(budget, 1))
         else:
             d = decide(A, C, best + 1, args.mode, budget=max(budget, 1))
         code = 1 if best == -1 else 0
