@@ -4,7 +4,7 @@ Layer: ``model`` (float side).  May import ``verify`` for exact helpers and syst
 files.  Heavy packages (python-control, matplotlib, scipy) are imported lazily
 inside the functions that need them, so importing :mod:`model` stays cheap.
 
-The embedded example systems live in :mod:`model.systems` as package data.
+The embedded example systems live in :mod:`verify.data`, next to their loader.
 """
 
 __all__: list[str] = []

@@ -80,7 +80,7 @@ def plot_run(result, path: str | Path | None = None, *, title: str = "") -> byte
     plt.close(fig)
     data = buf.getvalue()
     if path is not None:
-        from verify.commands._common import write_atomic
+        from verify.io import write_atomic
 
         write_atomic(path, data)
     return data

@@ -356,7 +356,7 @@ def load_user_transform(path: str | Path, *, n: int | None = None) -> Transform:
     import tomllib
 
     from verify.matrices import exact_matrix, matrix_to_numpy
-    from verify.systems import read_text_file
+    from verify.io import read_text_file
 
     path = Path(path)
     text = read_text_file(path, "R file (.toml or .json)")

@@ -76,7 +76,7 @@ from typing import Any
 
 from verify.errors import DosbenchError, InputError, SystemFileError
 from verify.numbers import format_rational, parse_rational
-from verify.systems import read_text_file
+from verify.io import read_text_file
 
 __all__ = [
     "SPEC_KEYS",

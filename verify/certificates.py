@@ -293,7 +293,7 @@ def load_document(path: str) -> dict:
     """Read a ``dosbench decide --json`` document (InputError when it is not one)."""
     import json
 
-    from verify.systems import read_text_file
+    from verify.io import read_text_file
 
     text = read_text_file(path, "dosbench decide JSON document")
     try:

@@ -1,7 +1,7 @@
 """System files (TOML / JSON) and the embedded example systems.
 
-Layer: ``verify``, above :mod:`verify.matrices`; reads the package data of
-``model.systems`` (the only ``verify -> model`` dependency the design allows).
+Layer: ``verify``, above :mod:`verify.matrices`; the embedded systems are the
+package data of :mod:`verify.data`, next to this loader.
 
 A system file has the keys
 
@@ -53,6 +53,7 @@ from typing import Any
 import flint
 
 from verify.errors import SystemFileError
+from verify.io import read_text_file
 from verify.matrices import exact_matrix, matrix_to_strings
 from verify.numbers import Location, format_rational, parse_rational
 
@@ -62,7 +63,6 @@ __all__ = [
     "parse_system",
     "embedded_systems",
     "zoh_discretize",
-    "read_text_file",
     "SYSTEM_KEYS",
     "DESIGN_KEYS",
 ]
@@ -144,25 +144,11 @@ def embedded_systems() -> dict[str, str]:
     ['batch_reactor', 'circulant3']
     """
     out = {}
-    for entry in sorted(resources.files("model.systems").iterdir(), key=lambda p: p.name):
+    for entry in sorted(resources.files("verify.data").iterdir(), key=lambda p: p.name):
         if entry.name.endswith(".toml"):
             data = _read_toml(entry.read_text(encoding="utf-8"), entry.name)
             out[entry.name[:-5]] = str(data.get("description", ""))
     return out
-
-
-def read_text_file(path: str | Path, what: str = "file") -> str:
-    """Read a UTF-8 text file; unreadable or binary files raise :class:`SystemFileError`.
-
-    The one place where user files are read, so that every command reports a directory,
-    a missing file or a binary file the same way: one line naming the file.
-    """
-    try:
-        return Path(path).read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        raise SystemFileError(f"{path}: not a text file (expected a {what})") from None
-    except OSError as exc:
-        raise SystemFileError(f"{path}: cannot read {what} ({exc.strerror or exc})") from None
 
 
 def _reject_constant(text: str) -> Any:
@@ -221,7 +207,7 @@ def load_system(spec: str | Path) -> System:
     if spec_text not in names:
         raise SystemFileError(f"no file and no embedded system named {spec_text!r} "
                               f"(embedded: {', '.join(names)})")
-    entry = resources.files("model.systems").joinpath(spec_text + ".toml")
+    entry = resources.files("verify.data").joinpath(spec_text + ".toml")
     data = _read_toml(entry.read_text(encoding="utf-8"), spec_text + ".toml")
     return parse_system(data, source=f"embedded:{spec_text}", default_name=spec_text)
 

@@ -7,17 +7,17 @@ other packages register).
 from __future__ import annotations
 
 import json
-import os
 import sys
-import tempfile
 from fractions import Fraction
-from pathlib import Path
 from typing import Any
 
 from verify.errors import InputError
 from verify.numbers import parse_rational
 
 __all__ = [
+    "add_budget_arguments",
+    "parse_budgets",
+    "parse_timeout",
     "add_system_argument",
     "add_json_argument",
     "parse_int_list",
@@ -25,7 +25,6 @@ __all__ = [
     "parse_rational_pair",
     "parse_nonnegative_int",
     "print_json",
-    "write_atomic",
 ]
 
 MAX_REASONABLE_INT = 10**6
@@ -83,25 +82,28 @@ def print_json(data: Any) -> None:
     sys.stdout.write(json.dumps(data, indent=2) + "\n")
 
 
-def write_atomic(path: str | Path, data: str | bytes) -> None:
-    """Write a file completely or not at all (temporary file, then rename)."""
-    path = Path(path)
-    directory = path.parent if str(path.parent) else Path(".")
-    if not directory.is_dir():
-        raise InputError(f"cannot write {path}: directory {directory} does not exist")
-    mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, mode) as handle:
-            handle.write(data)
-        # mkstemp creates 0600; give the file the permissions a plain open() would
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+def add_budget_arguments(parser) -> None:
+    """``--max-states N``, ``--timeout SECONDS`` and ``--progress`` (exit 3 when a budget runs out)."""
+    parser.add_argument("--max-states", metavar="N", help="stop with exit 3 after N states")
+    parser.add_argument("--timeout", metavar="SECONDS", help="stop with exit 3 after SECONDS")
+    parser.add_argument("--progress", action="store_true",
+                        help="show a progress bar on stderr (default: only when stderr is a terminal)")
+
+
+def parse_timeout(text: str | None, name: str = "argument --timeout") -> float | None:
+    """``None`` or a positive exact number of seconds (``"2"``, ``"0.5"``, ``"1/4"``)."""
+    if text is None:
+        return None
+    from verify.budget import MAX_TIMEOUT
+
+    t = parse_rational(text, name)
+    if t <= 0 or t > MAX_TIMEOUT:
+        raise InputError(f"{name} must be a number of seconds in (0, {MAX_TIMEOUT:.0f}], got {text!r}")
+    return float(t)
+
+
+def parse_budgets(args) -> tuple[int | None, float | None]:
+    """``(max_states, timeout)`` from :func:`add_budget_arguments`'s flags."""
+    max_states = None if args.max_states is None else parse_nonnegative_int(
+        args.max_states, "argument --max-states", maximum=10**9)
+    return max_states, parse_timeout(args.timeout)

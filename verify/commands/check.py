@@ -18,7 +18,8 @@ import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from verify.commands._common import add_json_argument, print_json, write_atomic
+from verify.commands._common import add_json_argument, print_json
+from verify.io import write_atomic
 from verify.errors import InputError
 
 __all__ = ["add_arguments", "run", "junit_xml"]

@@ -21,8 +21,9 @@ ratio_exact, bounds, states, depth, seconds.
 
 from __future__ import annotations
 
-from verify.commands._common import add_json_argument, parse_nonnegative_int, parse_rational_pair, print_json
-from verify.commands.worst_time import ProgressBar, add_budget_arguments, parse_budgets, progress_enabled
+from verify.commands._common import (add_budget_arguments, add_json_argument, parse_budgets,
+                                     parse_nonnegative_int, parse_rational_pair, print_json)
+from verify.progress import ProgressBar, progress_enabled
 from verify.errors import InputError
 from verify.numbers import format_rational
 
@@ -48,7 +49,7 @@ def run(args) -> int:
     duration = parse_rational_pair(args.duration, "argument --duration")
     frequency = None if args.frequency is None else parse_rational_pair(args.frequency, "argument --frequency")
     max_states, timeout = parse_budgets(args)
-    bar = ProgressBar("dosbench consecutive", progress_enabled(args))
+    bar = ProgressBar("dosbench consecutive", progress_enabled(args.progress))
     try:
         r = consecutive_worst_time(eta, duration, frequency, max_states=max_states, timeout=timeout,
                                    progress=bar)

@@ -26,7 +26,8 @@ import json
 import time
 
 from verify.commands._common import (add_json_argument, add_system_argument,
-                                     parse_nonnegative_int, print_json, write_atomic)
+                                     parse_nonnegative_int, print_json)
+from verify.io import write_atomic
 from verify.decide import (DEFAULT_BUDGET, MAX_VARPI, MODES, _prepare, decide, decision_document,
                             max_varpi)
 from verify.systems import load_system

@@ -44,7 +44,8 @@ import time
 from fractions import Fraction
 from pathlib import Path
 
-from verify.commands._common import add_json_argument, print_json, write_atomic
+from verify.commands._common import add_json_argument, print_json
+from verify.io import write_atomic
 from verify.errors import InputError
 
 __all__ = ["add_arguments", "run", "paper_rows", "TOLERANCE", "PAPER_VALUES"]

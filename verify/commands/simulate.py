@@ -24,7 +24,8 @@ import math
 from pathlib import Path
 
 from verify.commands._common import (add_json_argument, add_system_argument, parse_rational_pair,
-                                     print_json, write_atomic)
+                                     print_json)
+from verify.io import write_atomic
 from verify.errors import InputError
 from verify.numbers import parse_rational
 

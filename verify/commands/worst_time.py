@@ -30,19 +30,14 @@ from __future__ import annotations
 import sys
 import time
 
-from verify.commands._common import (add_json_argument, add_system_argument, parse_int_list,
-                                     parse_nonnegative_int, parse_rational_pair, print_json,
-                                     write_atomic)
+from verify.commands._common import (add_budget_arguments, add_json_argument, add_system_argument,
+                                     parse_budgets, parse_int_list, parse_nonnegative_int,
+                                     parse_rational_pair, print_json)
 from verify.errors import InputError
+from verify.io import write_atomic
+from verify.progress import ProgressBar, progress_enabled
 
-__all__ = ["add_arguments", "run", "ProgressBar", "graph_to_dot", "write_graph", "add_budget_arguments"]
-
-
-def add_budget_arguments(parser) -> None:
-    parser.add_argument("--max-states", metavar="N", help="stop with exit 3 after N states")
-    parser.add_argument("--timeout", metavar="SECONDS", help="stop with exit 3 after SECONDS")
-    parser.add_argument("--progress", action="store_true",
-                        help="show a progress bar on stderr (default: only when stderr is a terminal)")
+__all__ = ["add_arguments", "run", "graph_to_dot", "write_graph"]
 
 
 def add_arguments(parser) -> None:
@@ -60,49 +55,6 @@ def add_arguments(parser) -> None:
     parser.add_argument("--graph", metavar="FILE",
                         help="write the explored state graph (.graphml, or .dot for Graphviz)")
     add_json_argument(parser)
-
-
-class ProgressBar:
-    """``progress(depth, states, layer)`` callback drawing one line on stderr."""
-
-    def __init__(self, label: str, enabled: bool):
-        self.label, self.enabled = label, enabled
-        self.last = 0.0
-        self.drawn = False
-
-    def __call__(self, depth: int, states: int, layer: int) -> None:
-        if not self.enabled:
-            return
-        now = time.monotonic()
-        if now - self.last < 0.1:
-            return
-        self.last = now
-        sys.stderr.write(f"\r{self.label}: depth {depth}  states {states}  layer {layer}   ")
-        sys.stderr.flush()
-        self.drawn = True
-
-    def close(self) -> None:
-        if self.drawn:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
-
-
-def progress_enabled(args) -> bool:
-    return bool(args.progress) or sys.stderr.isatty()
-
-
-def parse_budgets(args) -> tuple[int | None, float | None]:
-    max_states = None if args.max_states is None else parse_nonnegative_int(
-        args.max_states, "argument --max-states", maximum=10**9)
-    timeout = None
-    if args.timeout is not None:
-        from verify.numbers import parse_rational
-
-        t = parse_rational(args.timeout, "argument --timeout")
-        if t <= 0:
-            raise InputError(f"argument --timeout must be > 0 seconds, got {args.timeout!r}")
-        timeout = float(t)
-    return max_states, timeout
 
 
 def _dot_quote(text: object) -> str:
@@ -190,7 +142,7 @@ def run(args) -> int:
     if args.graph is not None and not (args.graph.endswith((".graphml", ".dot", ".gv"))):
         raise InputError(f"argument --graph: expected a .graphml or .dot file name, got {args.graph!r}")
     system = load_system(args.system)
-    bar = ProgressBar("dosbench worst-time", progress_enabled(args))
+    bar = ProgressBar("dosbench worst-time", progress_enabled(args.progress))
     consecutive = None
     try:
         if model is None:

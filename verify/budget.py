@@ -1,0 +1,158 @@
+"""Time limits for long exact work: one deadline, checked inside every long loop.
+
+Layer: bottom of ``verify`` (imports :mod:`verify.errors` only).
+
+A command sets a limit once, around all of its work::
+
+    with time_limit(seconds, stats=lambda: {"states": len(seen)}):
+        ...                      # period search, factorizations, exploration, ...
+
+and every long loop anywhere below calls :func:`checkpoint` (cheap: a context
+variable lookup and a clock read).  When the limit has passed, ``checkpoint``
+raises :class:`verify.errors.BudgetExhausted` (exit code 3) carrying the partial
+statistics given to it, merged with those of the enclosing :func:`time_limit`.
+Nested limits keep the earliest deadline.  Without an active limit
+``checkpoint`` does nothing, so library calls from Python are unlimited unless
+the caller asks for a limit.
+
+Work inside a single C call of python-flint (one factorization, one rank) is not
+interrupted; loops call :func:`checkpoint` between such calls.
+
+Examples
+--------
+>>> from verify.budget import time_limit, checkpoint, remaining
+>>> with time_limit(60):
+...     checkpoint()                       # far from the deadline: nothing happens
+...     remaining() > 0
+True
+>>> remaining() is None                    # no active limit
+True
+>>> import time
+>>> with time_limit(1e-9, what="period search"):
+...     time.sleep(0.001)
+...     checkpoint({"factors": 3})
+Traceback (most recent call last):
+...
+verify.errors.BudgetExhausted: time limit of 1e-09 s exhausted (period search)
+"""
+
+from __future__ import annotations
+
+import contextlib
+import contextvars
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable, Iterator
+
+from verify.errors import BudgetExhausted, InputError
+
+__all__ = ["Deadline", "time_limit", "checkpoint", "remaining", "validate_timeout", "MAX_TIMEOUT"]
+
+#: Largest accepted limit in seconds (one year): beyond it a limit means "none".
+MAX_TIMEOUT = 365 * 24 * 3600.0
+
+Stats = dict | Callable[[], dict] | None
+
+
+@dataclass
+class Deadline:
+    """An absolute deadline on :func:`time.monotonic` and what to report when it passes."""
+
+    seconds: float
+    end: float
+    what: str = ""
+    stats: Stats = None
+    started: float = field(default_factory=time.monotonic)
+
+    def expired(self) -> bool:
+        """True once the deadline has passed."""
+        return time.monotonic() > self.end
+
+
+_current: contextvars.ContextVar[Deadline | None] = contextvars.ContextVar("dosbench_deadline",
+                                                                           default=None)
+
+
+def validate_timeout(seconds: Any, name: str = "timeout") -> float | None:
+    """``None`` or a finite number of seconds in ``(0, MAX_TIMEOUT]``.
+
+    Examples
+    --------
+    >>> validate_timeout(2), validate_timeout(None)
+    (2.0, None)
+    >>> validate_timeout(0)
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: timeout must be a number of seconds in (0, 31536000], got 0
+    """
+    if seconds is None:
+        return None
+    if isinstance(seconds, bool) or not isinstance(seconds, (int, float)):
+        raise InputError(f"{name} must be a number of seconds, got {seconds!r}")
+    value = float(seconds)
+    if not (math.isfinite(value) and 0 < value <= MAX_TIMEOUT):
+        raise InputError(f"{name} must be a number of seconds in (0, {MAX_TIMEOUT:.0f}], got {seconds!r}")
+    return value
+
+
+def _stats_of(stats: Stats) -> dict:
+    if stats is None:
+        return {}
+    return dict(stats() if callable(stats) else stats)
+
+
+@contextlib.contextmanager
+def time_limit(seconds: float | None, *, what: str = "", stats: Stats = None) -> Iterator[Deadline | None]:
+    """Run the enclosed work under a deadline of ``seconds`` from now (``None``: no new limit).
+
+    Parameters
+    ----------
+    seconds : float or None
+        Validated by :func:`validate_timeout`.
+    what : str
+        Name of the work, for the message.
+    stats : dict or callable returning a dict, optional
+        Partial statistics added to the :class:`BudgetExhausted` raised inside.
+    """
+    seconds = validate_timeout(seconds)
+    outer = _current.get()
+    if seconds is None:
+        yield outer
+        return
+    now = time.monotonic()
+    end = now + seconds
+    if outer is not None and outer.end <= end:
+        deadline = Deadline(outer.seconds, outer.end, outer.what or what, stats or outer.stats, outer.started)
+    else:
+        deadline = Deadline(seconds, end, what, stats, now)
+    token = _current.set(deadline)
+    try:
+        yield deadline
+    finally:
+        _current.reset(token)
+
+
+def remaining() -> float | None:
+    """Seconds left before the active deadline (``None`` without one; may be negative)."""
+    deadline = _current.get()
+    return None if deadline is None else deadline.end - time.monotonic()
+
+
+def checkpoint(stats: Stats = None) -> None:
+    """Raise :class:`BudgetExhausted` if the active deadline has passed.
+
+    Parameters
+    ----------
+    stats : dict or callable returning a dict, optional
+        Partial statistics of the loop that calls (evaluated only when raising);
+        merged over those given to :func:`time_limit`, plus ``seconds``.
+    """
+    deadline = _current.get()
+    if deadline is None or time.monotonic() <= deadline.end:
+        return
+    merged = _stats_of(deadline.stats)
+    merged.update(_stats_of(stats))
+    merged["seconds"] = round(time.monotonic() - deadline.started, 6)
+    where = f" ({deadline.what})" if deadline.what else ""
+    raise BudgetExhausted(f"time limit of {deadline.seconds:g} s exhausted{where}", merged)
