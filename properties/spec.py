@@ -77,6 +77,7 @@ from typing import Any
 from verify.errors import DosbenchError, InputError, SystemFileError
 from verify.numbers import format_rational, parse_rational
 from verify.io import read_text_file
+from verify.observability import MODES
 
 __all__ = [
     "SPEC_KEYS",
@@ -106,7 +107,6 @@ _REQUIRED = {"observable": ("varpi",), "max_varpi": ("at_least",), "nu_d_bound":
              "lemma_invariants": ("duration",)}
 _NEEDS_DESIGN = ("nu_d_bound", "min_N", "lemma_invariants")
 _SCHEMES = ("estimate-general", "estimate-contractive", "origin-general", "origin-contractive")
-_MODES = ("observability", "reconstructability")
 
 
 @dataclass(frozen=True)
@@ -288,8 +288,8 @@ def _parse_claim(table: Any, index: int, source: str) -> Claim:
         elif key == "at_most":
             p[key] = _int(value, w, 0)
         elif key == "mode":
-            if value not in _MODES:
-                raise SystemFileError(f"{w} must be one of {', '.join(_MODES)}, got {value!r}")
+            if value not in MODES:
+                raise SystemFileError(f"{w} must be one of {', '.join(MODES)}, got {value!r}")
             p[key] = value
         elif key in ("duration", "frequency"):
             p[key] = _pair(value, w)

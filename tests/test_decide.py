@@ -19,7 +19,7 @@ from verify.errors import BudgetExhausted, DimensionError, InputError, InvalidAr
 from verify.systems import load_system
 from oracles.plants import block_diag
 
-MODES = ("observability", "reconstructability")
+from verify.observability import MODES
 
 
 def circulant(n):

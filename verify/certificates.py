@@ -61,6 +61,7 @@ import flint
 from verify.errors import BudgetExhausted, InputError, InvalidArgument
 from verify.matrices import exact_matrix
 from verify.numbers import format_rational, parse_rational
+from verify.observability import validate_mode
 from verify.periods import eigenvalue_ratio_period
 
 __all__ = [
@@ -73,7 +74,6 @@ __all__ = [
 ]
 
 MAX_CHECK_PERIOD = 16
-_MODES = ("observability", "reconstructability")
 _REQUIRED_KEYS = ("system", "n", "outputs", "mode", "varpi", "verdict", "period",
                   "unobservable_dim_AL", "max_varpi", "certificate", "seconds", "A", "C")
 
@@ -90,12 +90,6 @@ def _varpi(varpi: Any) -> int:
     if varpi < 0:
         raise InputError(f"varpi must be >= 0, got {varpi}")
     return varpi
-
-
-def _mode(mode: Any) -> str:
-    if mode not in _MODES:
-        raise InputError(f"mode must be 'observability' or 'reconstructability', got {mode!r}")
-    return mode
 
 
 def _show(v: flint.fmpq_mat) -> str:
@@ -150,7 +144,7 @@ def check_certificate(A: Any, C: Any, varpi: int, mode: str, prefix: str, cycle:
     ``assump:consecutiveDOS``; Section IV-B3.
     """
     A, C = _matrices(A, C)
-    varpi, mode = _varpi(varpi), _mode(mode)
+    varpi, mode = _varpi(varpi), validate_mode(mode)
     n = A.nrows()
     problems: list[str] = []
     if not isinstance(prefix, str) or not isinstance(cycle, str):
@@ -263,7 +257,7 @@ def check_observable_claim(A: Any, C: Any, varpi: int, mode: str) -> list[str]:
     ['receiving only at times = [0] (mod L = 2) leaves x0 = [0, -1] with zero outputs forever']
     """
     A, C = _matrices(A, C)
-    varpi, mode = _varpi(varpi), _mode(mode)
+    varpi, mode = _varpi(varpi), validate_mode(mode)
     n, p = A.nrows(), C.nrows()
     An = A ** n
     if mode == "observability" and A.det() == 0:
@@ -350,7 +344,7 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
         raise InputError(f"document lacks the key(s) {', '.join(missing)} "
                          "(expected the output of 'dosbench decide --json')")
     A, C = _matrices(doc["A"], doc["C"])
-    mode = _mode(doc["mode"])
+    mode = validate_mode(doc["mode"])
     problems: list[str] = []
     if doc["n"] != A.nrows():
         problems.append(f"n = {doc['n']!r} but A is {A.nrows()}x{A.nrows()}")

@@ -100,19 +100,18 @@ import math
 import numbers
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any, Literal
+from typing import Any
 
 import flint
 
 from verify.errors import BudgetExhausted, InputError, InvalidArgument
 from verify.matrices import exact_matrix, identity, matrix_to_strings
 from verify.numbers import format_rational
-from verify.observability import check_pair, unobservable_subspace
+from verify.observability import Mode, check_pair, unobservable_subspace, validate_mode
 from verify.periods import eigenvalue_ratio_period
 from verify.subspaces import Subspace, image, kernel
 
 __all__ = [
-    "MODES",
     "MAX_VARPI",
     "DEFAULT_BUDGET",
     "Certificate",
@@ -120,16 +119,11 @@ __all__ = [
     "decide",
     "max_varpi",
     "validate_varpi",
-    "validate_mode",
     "decision_document",
 ]
 
-MODES = ("observability", "reconstructability")
 MAX_VARPI = 10**6
 DEFAULT_BUDGET = 200_000
-
-Mode = Literal["observability", "reconstructability"]
-
 
 @dataclass(frozen=True)
 class Certificate:
@@ -228,13 +222,6 @@ def validate_varpi(varpi: Any, name: str = "varpi") -> int:
     if value > MAX_VARPI:
         raise InputError(f"{name} = {value} is absurdly large (at most {MAX_VARPI})")
     return value
-
-
-def validate_mode(mode: Any) -> str:
-    """``"observability"`` or ``"reconstructability"``."""
-    if not isinstance(mode, str) or mode not in MODES:
-        raise InputError(f"mode must be 'observability' or 'reconstructability', got {mode!r}")
-    return mode
 
 
 def _pair(A: Any, C: Any) -> tuple[flint.fmpq_mat, flint.fmpq_mat]:

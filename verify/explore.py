@@ -108,11 +108,10 @@ from verify.automata import AveragedModel, as_model, averaged
 from verify.errors import BudgetExhausted, InputError, InvalidArgument, NotObservableError
 from verify.matrices import hstack, identity, matrix_power, nullspace, rank, vstack, zero_matrix
 from verify.numbers import format_rational
-from verify.observability import check_pair, observability_index, unobservable_subspace
+from verify.observability import MODES, check_pair, observability_index, unobservable_subspace
 from verify.subspaces import Subspace, image
 
 __all__ = [
-    "MODES",
     "WorstCaseResult",
     "PaperBound",
     "ConsecutiveResult",
@@ -123,7 +122,6 @@ __all__ = [
     "unresolved_certificate",
 ]
 
-MODES = ("observability", "reconstructability")
 
 ProgressCallback = Callable[[int, int, int], None]
 """``progress(depth, states, layer_size)``, called once per layer."""

@@ -27,7 +27,7 @@ True
 
 from __future__ import annotations
 
-from typing import Iterable, Sequence
+from typing import Any, Iterable, Literal, Sequence
 
 import flint
 
@@ -36,6 +36,9 @@ from verify.matrices import rank, vstack
 from verify.subspaces import Subspace, kernel
 
 __all__ = [
+    "MODES",
+    "Mode",
+    "validate_mode",
     "check_pair",
     "observability_matrix",
     "generalized_observability_matrix",
@@ -46,6 +49,28 @@ __all__ = [
     "is_observable",
     "parse_times",
 ]
+
+
+#: The two properties the bench decides (DESIGN, "Decision under at most ϖ consecutive losses"):
+#: every admissible σ makes ``O_σ(k)`` full column rank (observability), or makes the current
+#: state determined, ``W_k = {0}`` (reconstructability).  The one definition; import it.
+MODES = ("observability", "reconstructability")
+Mode = Literal["observability", "reconstructability"]
+
+
+def validate_mode(mode: Any) -> str:
+    """``"observability"`` or ``"reconstructability"`` (anything else is an :class:`InputError`).
+
+    >>> validate_mode("reconstructability")
+    'reconstructability'
+    >>> validate_mode("obs")
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: mode must be 'observability' or 'reconstructability', got 'obs'
+    """
+    if not isinstance(mode, str) or mode not in MODES:
+        raise InputError(f"mode must be 'observability' or 'reconstructability', got {mode!r}")
+    return mode
 
 
 def check_pair(A: flint.fmpq_mat, C: flint.fmpq_mat) -> int:

@@ -28,8 +28,9 @@ import time
 from verify.commands._common import (add_json_argument, add_system_argument,
                                      parse_nonnegative_int, print_json)
 from verify.io import write_atomic
-from verify.decide import (DEFAULT_BUDGET, MAX_VARPI, MODES, _prepare, decide, decision_document,
+from verify.decide import (DEFAULT_BUDGET, MAX_VARPI, _prepare, decide, decision_document,
                             max_varpi)
+from verify.observability import MODES
 from verify.systems import load_system
 
 __all__ = ["add_arguments", "run"]

@@ -35,6 +35,7 @@ from verify.commands._common import (add_budget_arguments, add_json_argument, ad
                                      parse_rational_pair, print_json)
 from verify.errors import InputError
 from verify.io import write_atomic
+from verify.observability import MODES
 from verify.progress import ProgressBar, progress_enabled
 
 __all__ = ["add_arguments", "run", "graph_to_dot", "write_graph"]
@@ -48,7 +49,7 @@ def add_arguments(parser) -> None:
     group.add_argument("--periodic", metavar="PATTERN", help="one periodic 0/1 pattern")
     group.add_argument("--duration", metavar="PI_D,NU_D", help="averaged duration bound (exact numbers)")
     parser.add_argument("--frequency", metavar="PI_F,NU_F", help="averaged frequency bound (with --duration)")
-    parser.add_argument("--mode", choices=("observability", "reconstructability"), default="observability",
+    parser.add_argument("--mode", choices=MODES, default="observability",
                         help="property to reach (default: observability)")
     parser.add_argument("--horizon", metavar="H", help="explore at most H steps")
     add_budget_arguments(parser)
