@@ -74,6 +74,8 @@ __all__ = [
     "jordan_transform",
     "user_transform",
     "load_user_transform",
+    "read_transform_file",
+    "DESIGN_FILE_TABLES",
     "closed_loop_matrices",
     "make_transform",
 ]
@@ -341,11 +343,18 @@ def user_transform(R: Any, *, n: int | None = None, R_imag: Any = None) -> Trans
     return _finish(full, "user", "user", note="user-given R")
 
 
-def load_user_transform(path: str | Path, *, n: int | None = None) -> Transform:
-    """``R`` from a TOML or JSON file with key ``R`` (and optional ``R_imag``).
+#: Tables a design file (:mod:`model.design`) adds to an R file; the R reader ignores them.
+DESIGN_FILE_TABLES = ("design", "certificate")
 
-    Entries are read exactly by :func:`verify.matrices.exact_matrix` (so
-    ``"1/3"`` and decimal strings work) and then converted to floats.
+
+def read_transform_file(path: str | Path):
+    """The exact ``R`` (and ``R_imag``) of an R file or design file, and its other tables.
+
+    Returns
+    -------
+    tuple
+        ``(R, R_imag, tables)``: ``flint.fmpq_mat``, ``fmpq_mat`` or None, and a dict
+        with the tables of :data:`DESIGN_FILE_TABLES` that the file has.
 
     Raises
     ------
@@ -355,7 +364,7 @@ def load_user_transform(path: str | Path, *, n: int | None = None) -> Transform:
     import json
     import tomllib
 
-    from verify.matrices import exact_matrix, matrix_to_numpy
+    from verify.matrices import exact_matrix
     from verify.io import read_text_file
 
     path = Path(path)
@@ -367,15 +376,34 @@ def load_user_transform(path: str | Path, *, n: int | None = None) -> Transform:
                               f"{exc}") from None
     if not isinstance(data, dict) or "R" not in data:
         raise SystemFileError(f"R file {path} must have a key 'R' (and optionally 'R_imag')")
-    extra = sorted(set(data) - {"R", "R_imag"})
+    extra = sorted(set(data) - {"R", "R_imag", *DESIGN_FILE_TABLES})
     if extra:
-        raise SystemFileError(f"R file {path}: unknown key(s) {', '.join(extra)}; valid: R, R_imag")
-    Rr = np.array(matrix_to_numpy(exact_matrix(data["R"], name="R", source=str(path), square=True)),
-                  dtype=float)
-    Ri = None
+        raise SystemFileError(f"R file {path}: unknown key(s) {', '.join(extra)}; valid: R, R_imag "
+                              f"(and the [design], [certificate] tables of a design file)")
+    R = exact_matrix(data["R"], name="R", source=str(path), square=True)
+    R_imag = None
     if "R_imag" in data:
-        Ri = np.array(matrix_to_numpy(exact_matrix(data["R_imag"], name="R_imag", source=str(path))),
-                      dtype=float)
+        R_imag = exact_matrix(data["R_imag"], name="R_imag", source=str(path))
+    return R, R_imag, {k: data[k] for k in DESIGN_FILE_TABLES if k in data}
+
+
+def load_user_transform(path: str | Path, *, n: int | None = None) -> Transform:
+    """``R`` from a TOML or JSON file with key ``R`` (and optional ``R_imag``).
+
+    Entries are read exactly by :func:`verify.matrices.exact_matrix` (so
+    ``"1/3"`` and decimal strings work) and then converted to floats.  A design
+    file of ``dosbench design`` is an R file with two more tables.
+
+    Raises
+    ------
+    SystemFileError
+        The file cannot be read, is not TOML/JSON, or has other keys.
+    """
+    from verify.matrices import matrix_to_numpy
+
+    R, R_imag, _tables = read_transform_file(path)
+    Rr = np.array(matrix_to_numpy(R), dtype=float)
+    Ri = None if R_imag is None else np.array(matrix_to_numpy(R_imag), dtype=float)
     return user_transform(Rr, n=n, R_imag=Ri)
 
 

@@ -46,6 +46,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
                     "exact worst time to eta consecutive data vs thm:DoS_frequency_duration / thm:DoS_duration"),
     "check": ("verify.commands.check",
               "check a spec's claims about a design (CI gate): table, --json, --junit"),
+    "design": ("verify.commands.design",
+               "design R (and L) that tolerate the most DoS, with certified bounds (sec:Choice_of_R)"),
 }
 
 _DESCRIPTION = """\

@@ -1,0 +1,1406 @@
+"""Coder design: the ``R`` (and observer gain ``L``) that tolerates the most DoS, certified.
+
+Layer: ``model`` (float search), above :mod:`model.conditions`,
+:mod:`model.transforms`, :mod:`model.plant`; the verdict comes from
+:mod:`model.certified_bounds` (exact rationals and ``arb`` balls).  SciPy is
+imported inside the search functions only.
+
+The paper leaves the choice of ``R`` open (remark after ``coro:simle_case``:
+"it is difficult to design the matrix R ... without employing metaheuristics
+... We leave this issue for future investigation") and uses ``R = V^-1``
+(eigenvectors, ``eq:R_choice_ex1``, ``eq:R_choice_ex2``).  This module searches
+``R`` directly.
+
+Problem (:func:`design_problem`)
+--------------------------------
+For one scheme (``estimate-general`` = ``thm:state_conv``,
+``estimate-contractive`` = ``coro:simle_case``, ``origin-general`` =
+``thm:state_conv_origin``, ``origin-contractive`` = ``coro:simle_case_origin``)
+the constants ``a``, ``P_0``, ``P``, ``D`` of :class:`model.conditions.SchemeConstants`
+are functions of ``R`` (``R_cl``, ``2n x 2n``, for the origin schemes) and, with
+``free="R,L"``, of ``L``.  Objectives:
+
+``nu_d``
+    maximise the ``nu_d`` bound at the given ``N`` (and ``nu_f``, general schemes):
+    ``log(1/theta)/log(a/theta) - log(theta_0/theta)/log(a/theta) nu_f``;
+``N``
+    minimise the quantization level ``N`` that meets given ``(nu_d, nu_f)``; the
+    search minimises the real critical level ``N*`` (the condition holds exactly for
+    ``N > N*``) and the result is the least integer (odd with zoom-out) proven to work;
+``nu_f``
+    maximise the ``nu_f`` bound at given ``N`` and ``nu_d`` (general schemes):
+    ``(intercept - nu_d) / (-slope)``, at most ``min(0.5, 1 - nu_d)``.
+
+Each scheme's constraint is part of the objective: ``eq:R_ALC_cond``
+(``||R X R^-1|| < 1``) for the contractive schemes, ``eq:N_cond`` always; an
+infeasible ``R`` gets a penalty that measures the violation (continuous at the
+boundary), so a local search walks into the feasible set.  For the general schemes
+``rho = varrho(X)`` (the paper's choice) and ``M_0``, ``M`` are the sups of
+``eq:normcond_all`` (from the eigendecomposition of ``X``, like
+:func:`model.conditions.norm_sup`).
+
+Search (:func:`run_search`)
+---------------------------
+Multi-start local optimisation.  ``R`` is parametrised with its scale removed:
+every constant is invariant under ``R -> c R``, so the entry of largest modulus is
+fixed to 1 and the other ``n^2 - 1`` entries (plus the ``n p`` entries of ``L``)
+are the coordinates; the chart is re-centred at every restart.  Starts: the
+paper's ``R`` (always the first; a complex ``R = V^-1`` is replaced by its real
+form, rows ``Re v``, ``Im v`` for a conjugate pair, and the complex ``R`` itself is
+kept as a candidate), then alternately the paper's ``R`` times ``I + 0.5 G`` and a
+Gaussian matrix ``G`` (seeded).  Methods (measured in
+``tests/benchmarks/bench_design.py``):
+
+``nelder-mead`` (default)
+    adaptive Nelder--Mead on the exact (nonsmooth) objective, restarted from its
+    own optimum until a restart gains less than ``1e-7``;
+``lbfgsb-smooth``
+    L-BFGS-B on a smooth surrogate (``|x| -> sqrt(x^2 + delta^2)``, the max over
+    rows (and over ``l`` in the sups) replaced by a log-sum-exp with temperature
+    ``tau``, continued over ``tau = 0.1 ... 0.001``), finite-difference gradients;
+``differential-evolution``
+    SciPy's differential evolution in a box around the paper's start (which is in
+    the initial population).
+
+Every candidate (the best of each start, the paper's own ``R``) is re-evaluated by
+the independent :func:`model.conditions.scheme_constants` and the best is kept, so
+the design is never below the paper's choice.
+
+Verdict (:func:`finish_design`)
+-------------------------------
+The floats are rounded to rationals through their shortest repr (the decimal
+``repr(x)`` read exactly, so the float of the rational is the float found), and
+:func:`model.certified_bounds.certify_constants` proves the constants; the
+reported bound is the lower end of an ``arb`` ball (for ``N``: the least ``N``
+at which the condition is proven).  With ``free="R,L"``, ``A - LC`` Schur is proven
+(spectral-radius enclosure; for the contractive schemes ``||R(A-LC)R^-1|| < 1``
+already proves it).
+
+The design file (:func:`design_file_text`, :func:`load_design_file`) is TOML::
+
+    R = [["0.51916736", ...], ...]          # exact decimals (R_imag too if complex)
+    [design]                                  # the keys of a system file's [design]
+    K = [[...]]                               # table: the gains the design is certified with
+    L = [[...]]
+    [certificate]                             # what was proven (informational)
+    scheme = "estimate-contractive" ...
+
+``load_user_transform`` (``--R FILE``) reads its ``R``.
+
+References
+----------
+``eq:normcond_all``, ``eq:theta_def_all``, ``thm:state_conv`` (``eq:N_cond``,
+``eq:DoS_cond``), ``sec:Choice_of_R``, ``eq:R_ALC_cond``, ``coro:simle_case``
+(``eq:N_cond_coro``, ``eq:DoS_cond_coro``) and the remarks after it,
+``thm:state_conv_origin``, ``coro:simle_case_origin``, ``assump:odd``,
+``eq:R_choice_ex1``, ``eq:R_choice_ex2``, Section V.
+
+Examples
+--------
+>>> from verify.systems import load_system
+>>> p = design_problem(load_system("batch_reactor"), "estimate-contractive", N=71)
+>>> p.objective, p.size, p.free, round(paper_value(p), 4)
+('nu_d', 4, 'R', 0.1064)
+>>> round(data_rate_limit(p.exact["A"], 2, N=71).nu_d_limit, 4)
+0.9518
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from dataclasses import dataclass, field, replace
+from fractions import Fraction
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from model.conditions import SCHEMES, SCHEME_LABELS, NormSup, SchemeConstants, check_dos_bounds
+from model.conditions import scheme_constants
+from model.plant import Design, design_gains
+from model.transforms import Transform, closed_loop_matrices, user_transform
+from verify.budget import checkpoint
+from verify.errors import BudgetExhausted, DesignError, DimensionError, InputError, SystemFileError
+
+__all__ = [
+    "OBJECTIVES",
+    "FREE_CHOICES",
+    "SEARCH_METHODS",
+    "DesignProblem",
+    "design_problem",
+    "DataRateLimit",
+    "data_rate_limit",
+    "spectral_ceiling",
+    "paper_constants",
+    "paper_value",
+    "objective_value",
+    "StartRecord",
+    "SearchResult",
+    "run_search",
+    "CoderDesign",
+    "NoDesign",
+    "finish_design",
+    "design_coder",
+    "design_file_text",
+    "write_design_file",
+    "DesignFile",
+    "load_design_file",
+]
+
+OBJECTIVES = ("nu_d", "N", "nu_f")
+FREE_CHOICES = ("R", "R,L")
+SEARCH_METHODS = ("nelder-mead", "lbfgsb-smooth", "differential-evolution")
+
+# A restart of Nelder--Mead that gains less than this ends a start.
+_RESTART_GAIN = 1e-7
+_MAX_RESTARTS = 40
+_SUP_RTOL = 1e-13
+_MAX_SUP_TERMS = 400
+_SMOOTH_TAUS = (0.1, 0.03, 0.01, 0.003, 0.001)
+_INFEASIBLE = -100.0
+
+
+# -- the problem ---------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class DesignProblem:
+    """What to design: scheme, objective, the fixed data, and the exact plant.
+
+    Attributes
+    ----------
+    system : str
+        System name.
+    scheme : str
+        One of :data:`model.conditions.SCHEMES`.
+    objective : str
+        ``"nu_d"``, ``"N"`` or ``"nu_f"`` (:data:`OBJECTIVES`).
+    N : int or None
+        Quantization level (None for ``objective="N"``).
+    nu_d : Fraction or None
+        DoS duration bound (objectives ``N`` and ``nu_f``).
+    nu_f : Fraction
+        DoS frequency bound (general schemes; 0 otherwise).
+    free : str
+        ``"R"`` or ``"R,L"``.
+    zoom_out : bool
+        The coder starts with the zoom-out stage (``N`` odd, ``assump:odd``).
+    gains : model.plant.Design
+        Plant and default gains (floats).
+    exact : dict
+        ``A``, ``B``, ``C``, ``K``, ``L`` as ``flint.fmpq_mat`` (``K``, ``L`` read through
+        their shortest repr).
+    """
+
+    system: str
+    scheme: str
+    objective: str
+    N: int | None
+    nu_d: Fraction | None
+    nu_f: Fraction
+    free: str
+    zoom_out: bool
+    gains: Design
+    exact: dict = field(repr=False)
+
+    @property
+    def label(self) -> str:
+        return SCHEME_LABELS[self.scheme]
+
+    @property
+    def general(self) -> bool:
+        return self.scheme.endswith("general")
+
+    @property
+    def origin(self) -> bool:
+        return self.scheme.startswith("origin")
+
+    @property
+    def free_L(self) -> bool:
+        return self.free == "R,L"
+
+    @property
+    def size(self) -> int:
+        return 2 * self.gains.n if self.origin else self.gains.n
+
+
+def _gains_exact(d: Design) -> dict:
+    from verify.matrices import exact_matrix
+
+    if d.exact is None:
+        raise DesignError("the design needs the exact system (build the gains with design_gains)")
+    return {"A": d.exact.A, "B": d.exact.B, "C": d.exact.C,
+            "K": exact_matrix(d.K, name="K"), "L": exact_matrix(d.L, name="L")}
+
+
+def spectral_ceiling(problem: DesignProblem):
+    """``(varrho(X), varrho(X_a))`` enclosures when ``L`` is fixed, else None.
+
+    Every ``R`` has ``||R X R^-1|| >= varrho(X)``, ``a >= varrho(X_a)`` (``X_a = A`` or
+    ``A_op``) and ``theta_0 >= theta > varrho(X)``, so the DoS condition fails for every
+    ``R`` and ``N`` when ``(1 - nu_d) log varrho(X) + nu_d log varrho(X_a) >= 0``.
+    """
+    if problem.free_L:
+        return None
+    from model.certified_bounds import exact_closed_loop, spectral_radius_enclosure
+
+    e = problem.exact
+    if problem.origin:
+        cl = exact_closed_loop(e["A"], e["B"], e["C"], e["K"], e["L"])
+        X, Xa = cl["A_cl"], cl["A_op"]
+    else:
+        X, Xa = e["A"] - e["L"] * e["C"], e["A"]
+    return spectral_radius_enclosure(X), spectral_radius_enclosure(Xa)
+
+
+def _spectrally_infeasible(problem: DesignProblem, nu_d: Fraction) -> bool:
+    import flint
+
+    ceil = spectral_ceiling(problem)
+    if ceil is None:
+        return False
+    rX, ra = ceil
+    if not (rX.lower() > 0 and ra.lower() > 0):
+        return False
+    with flint.ctx.workprec(128):
+        q = flint.fmpq(nu_d.numerator, nu_d.denominator)
+        h = (1 - q) * rX.log() + q * ra.log()
+        return bool(h.lower() >= 0)
+
+
+def design_problem(system, scheme: str, *, objective: str = "nu_d", N: int | None = None,
+                   nu_d=None, nu_f=None, free: str = "R", zoom_out: bool = True,
+                   gains: Design | None = None) -> DesignProblem:
+    """Validate a design problem (bad input and provably infeasible objectives raise).
+
+    Parameters
+    ----------
+    system : verify.systems.System
+        Exact system.
+    scheme : str
+        Encoding scheme.
+    objective : str
+        ``"nu_d"`` (needs ``N``), ``"N"`` (needs ``nu_d``, no ``N``) or ``"nu_f"``
+        (general schemes; needs ``N`` and ``nu_d``).
+    N : int, optional
+        Quantization level.
+    nu_d, nu_f : number, optional
+        DoS bounds, read exactly (``nu_f`` only for the general schemes).
+    free : str
+        ``"R"`` or ``"R,L"``.
+    zoom_out : bool
+        Design for the combined zoom-out/zoom-in coder (``N`` odd).
+    gains : model.plant.Design, optional
+        Default: :func:`model.plant.design_gains` (Section V gains).
+
+    Raises
+    ------
+    InputError
+        Unknown scheme/objective, missing or superfluous arguments, ``N`` even with
+        zoom-out (``assump:odd``), bounds out of range, or an objective that no coder
+        can meet: ``N`` at or below the data-rate limit (:func:`data_rate_limit`), or
+        ``nu_d`` beyond the spectral ceiling of every ``R`` (fixed ``L``,
+        :func:`spectral_ceiling`).
+
+    Examples
+    --------
+    >>> from verify.systems import load_system
+    >>> s = load_system("batch_reactor")
+    >>> design_problem(s, "estimate-contractive", N=70)
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: the combined zoom-out/zoom-in coder needs an odd N (assump:odd), got 70; design a zoom-in-only coder (zoom_out=False, --zoom-in-only) for an even N
+    >>> design_problem(s, "estimate-contractive", objective="N", nu_d="0.35")
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: infeasible objective: nu_d = 0.35 is beyond the spectral ceiling of coro:simle_case with this L (every R has ||R(A-LC)R^-1|| >= varrho(A-LC), ||RAR^-1|| >= varrho(A), so no N works); let L move (--free R,L) or lower nu_d
+    """
+    if scheme not in SCHEMES:
+        raise InputError(f"unknown scheme {scheme!r}: expected one of {', '.join(SCHEMES)}")
+    if objective not in OBJECTIVES:
+        raise InputError(f"unknown objective {objective!r}: expected one of {', '.join(OBJECTIVES)}")
+    if free not in FREE_CHOICES:
+        raise InputError(f"--free must be R or R,L, got {free!r}")
+    from verify.numbers import parse_rational
+
+    label = SCHEME_LABELS[scheme]
+    general = scheme.endswith("general")
+    nu_d_q = None if nu_d is None else parse_rational(nu_d, "nu_d")
+    nu_f_q = None if nu_f is None else parse_rational(nu_f, "nu_f")
+    if nu_f_q is not None and not general:
+        raise InputError(f"{scheme} ({label}) has no frequency assumption: drop --nu-f")
+    if objective == "nu_d":
+        if N is None:
+            raise InputError("objective nu_d needs --N")
+        if nu_d_q is not None:
+            raise InputError("objective nu_d maximises the nu_d bound: drop --nu-d")
+    elif objective == "N":
+        if N is not None:
+            raise InputError("objective N searches the quantization level: drop --N")
+        if nu_d_q is None:
+            raise InputError("objective N needs --nu-d (and --nu-f for the general schemes)")
+    else:
+        if not general:
+            raise InputError(f"objective nu_f needs a general scheme (estimate-general, origin-general): "
+                             f"{scheme} ({label}) has no frequency assumption")
+        if N is None or nu_d_q is None:
+            raise InputError("objective nu_f needs --N and --nu-d")
+    nu_f_q = Fraction(0) if nu_f_q is None else nu_f_q
+    check_dos_bounds(0 if nu_d_q is None else nu_d_q, nu_f_q)
+    if nu_d_q is not None and nu_d_q + nu_f_q > 1:
+        raise InputError(f"nu_d + nu_f = {float(nu_d_q + nu_f_q):g} > 1: no DoS pattern has that "
+                         f"many attacked steps plus attack onsets per step")
+    if nu_d_q is not None and nu_d_q >= 1:
+        raise InputError("nu_d must be < 1: with nu_d = 1 every packet may be lost")
+    if N is not None:
+        if isinstance(N, bool) or int(N) != N or int(N) < 1:
+            raise InputError(f"N must be a positive integer, got {N!r}")
+        N = int(N)
+        if zoom_out and N % 2 == 0:
+            raise InputError(f"the combined zoom-out/zoom-in coder needs an odd N (assump:odd), got {N}; "
+                             f"design a zoom-in-only coder (zoom_out=False, --zoom-in-only) for an even N")
+    d = design_gains(system) if gains is None else gains
+    exact = _gains_exact(d)
+    problem = DesignProblem(system=getattr(system, "name", "system"), scheme=scheme, objective=objective,
+                            N=N, nu_d=nu_d_q, nu_f=nu_f_q, free=free, zoom_out=bool(zoom_out),
+                            gains=d, exact=exact)
+    rate = data_rate_limit(exact["A"], d.outputs, N=N, nu_d=nu_d_q)
+    if N is not None and rate.nu_d_limit <= 0:
+        raise InputError(f"infeasible objective: N = {N} is at or below the data-rate limit: "
+                         f"{d.outputs} log2 N = {rate.bits_per_step:.4g} bits per step <= "
+                         f"{rate.unstable_bits:.4g} = sum log2|lambda_i(A)| over unstable "
+                         f"eigenvalues; no coder stabilises even without DoS")
+    if objective == "nu_f" and rate.nu_d_limit <= float(nu_d_q):
+        raise InputError(f"infeasible objective: nu_d = {float(nu_d_q):g} >= the data-rate limit "
+                         f"{rate.nu_d_limit:.4g} at N = {N}: no coder stabilises")
+    if objective in ("N", "nu_f") and _spectrally_infeasible(problem, nu_d_q):
+        xn = "A_cl" if problem.origin else "A-LC"
+        an = "A_op" if problem.origin else "A"
+        raise InputError(f"infeasible objective: nu_d = {float(nu_d_q):g} is beyond the spectral "
+                         f"ceiling of {label} with this L (every R has ||R({xn})R^-1|| >= "
+                         f"varrho({xn}), ||R{an}R^-1|| >= varrho({an}), so no N works); let L move "
+                         f"(--free R,L) or lower nu_d")
+    return problem
+
+
+# -- the data-rate limit -------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class DataRateLimit:
+    """The data-rate limit under DoS (a physical reference, not the paper's bound).
+
+    Attributes
+    ----------
+    unstable_bits : float
+        ``sum_{|lambda_i| >= 1} log2 |lambda_i(A)|`` (upper end of its enclosure).
+    unstable_bits_interval : tuple of float
+    outputs : int
+        ``p``: the coder sends ``p log2 N`` bits per received step (``N^p`` boxes).
+    N : int or None
+    bits_per_step : float or None
+        ``p log2 N``.
+    nu_d_limit : float or None
+        ``1 - unstable_bits / (p log2 N)`` (upper end): no coder stabilises at a DoS
+        duration ratio ``nu_d >= nu_d_limit``.
+    nu_d : float or None
+    N_min : float or None
+        ``2^(unstable_bits / ((1 - nu_d) p))``: no coder with ``N`` at or below it
+        stabilises at ``nu_d``.
+    """
+
+    unstable_bits: float
+    unstable_bits_interval: tuple[float, float]
+    outputs: int
+    N: int | None = None
+    bits_per_step: float | None = None
+    nu_d_limit: float | None = None
+    nu_d: float | None = None
+    N_min: float | None = None
+
+    def to_json(self) -> dict:
+        return {"unstable_bits": self.unstable_bits,
+                "unstable_bits_interval": list(self.unstable_bits_interval),
+                "outputs": self.outputs, "N": self.N, "bits_per_step": self.bits_per_step,
+                "nu_d_limit": self.nu_d_limit, "nu_d": self.nu_d, "N_min": self.N_min,
+                "reference": "data-rate theorem (Nair and Evans, SIAM J. Control Optim. 2004; "
+                             "Tatikonda and Mitter, IEEE TAC 2004); DoS: Feng, Cetinkaya, Ishii, "
+                             "Tesi, De Persis, IEEE TAC 2021"}
+
+
+def data_rate_limit(A, outputs: int, *, N: int | None = None, nu_d=None) -> DataRateLimit:
+    """The data-rate limit for DoS with duration ratio ``nu_d``.
+
+    The data-rate theorem (Nair and Evans, "Stabilizability of stochastic linear
+    systems with finite feedback data rates", SIAM J. Control Optim. 43(2), 2004;
+    Tatikonda and Mitter, "Control under communication constraints", IEEE TAC
+    49(7), 2004): a plant is stabilizable over a channel of average rate ``R_c``
+    bits per step only if ``R_c > sum_{|lambda_i| >= 1} log2 |lambda_i(A)|``.  Under
+    DoS with duration ratio ``nu_d`` a coder that sends ``p log2 N`` bits per received
+    step (the ``N^p`` boxes of ``eq:quantization``) delivers on average at most
+    ``(1 - nu_d) p log2 N`` bits per step, so no such coder stabilises when
+    ``(1 - nu_d) p log2 N <= sum log2 |lambda_i(A)|`` (the DoS trade-off between
+    data rate and duration: Feng, Cetinkaya, Ishii, Tesi, De Persis, "Resilient
+    quantized control under denial-of-service: co-designing a deadbeat controller
+    and transmission protocol", IEEE TAC 66(8), 2021).  Batch reactor, ``N = 71``:
+    ``nu_d < 0.952``.
+
+    Parameters
+    ----------
+    A : flint.fmpq_mat
+        Exact plant matrix (its eigenvalues are enclosed rigorously).
+    outputs : int
+        Number of outputs ``p``.
+    N : int, optional
+        Quantization level: gives ``nu_d_limit``.
+    nu_d : number, optional
+        Gives ``N_min``.
+
+    Examples
+    --------
+    ``A = diag(4, 1/2)``, one output: 2 bits per step are needed.
+
+    >>> from flint import fmpq_mat
+    >>> r = data_rate_limit(fmpq_mat([[4, 0], [0, "1/2"]]), 1, N=16, nu_d="1/4")
+    >>> round(r.unstable_bits, 12), round(r.nu_d_limit, 12), round(r.N_min, 9)
+    (2.0, 0.5, 6.349604208)
+    """
+    import flint
+
+    from model.certified_bounds import PREC, float_down, float_up, unstable_log2_sum
+
+    ball = unstable_log2_sum(A)
+    lo, hi = float_down(ball), float_up(ball)
+    out: dict[str, Any] = {"unstable_bits": hi, "unstable_bits_interval": (lo, hi),
+                           "outputs": int(outputs)}
+    p = int(outputs)
+    with flint.ctx.workprec(PREC):
+        if N is not None:
+            # upper end: no coder stabilises at nu_d >= nu_d_limit (proven)
+            bits = p * flint.arb(int(N)).log() / flint.arb(2).log()
+            out.update(N=int(N), bits_per_step=float(bits.mid()),
+                       nu_d_limit=float_up(1 - ball / bits) if int(N) > 1 else -math.inf)
+        if nu_d is not None:
+            from verify.numbers import parse_rational
+
+            q = parse_rational(nu_d, "nu_d")
+            v = flint.fmpq(q.numerator, q.denominator)
+            # lower end: no coder with N <= N_min stabilises at nu_d (proven)
+            out.update(nu_d=float(q), N_min=(float_down((ball / ((1 - v) * p) * flint.arb(2).log()).exp())
+                                             if q < 1 else math.inf))
+    return DataRateLimit(**out)
+
+
+# -- float evaluation ----------------------------------------------------------------------
+
+def _norm_exact(M: np.ndarray) -> float:
+    return float(np.abs(M).sum(axis=1).max()) if M.size else 0.0
+
+
+def _smooth_max(v: np.ndarray, tau: float) -> float:
+    s = tau * max(float(np.mean(np.abs(v))), 1e-300)
+    m = float(np.max(v))
+    return m + s * math.log(float(np.sum(np.exp((v - m) / s))))
+
+
+def _norm_smooth(M: np.ndarray, tau: float, delta: float) -> float:
+    r = np.sqrt(np.abs(M) ** 2 + delta ** 2).sum(axis=1)
+    return _smooth_max(r, tau)
+
+
+class _Spectral:
+    """Eigendecomposition of ``X`` for the sups ``sup_l ||R X^l Y|| / rho^l`` (floats)."""
+
+    def __init__(self, X: np.ndarray):
+        mu, V = np.linalg.eig(X)
+        if not np.all(np.isfinite(mu)) or np.linalg.cond(V) > 1e12:
+            raise DesignError("X has no well-conditioned eigenvector basis")
+        self.rho = float(np.max(np.abs(mu)))
+        if not self.rho > 0:
+            raise DesignError("varrho(X) = 0: choose rho explicitly")
+        self.V, self.W = V, np.linalg.inv(V)
+        mus = mu / self.rho
+        a = np.abs(mus)
+        self.dom = [i for i in range(len(mu)) if a[i] > 1 - 1e-9]
+        sub = [a[i] for i in range(len(mu)) if i not in self.dom]
+        r2 = max(sub) if sub else 0.0
+        m = 1 if r2 == 0 else int(math.ceil(math.log(_SUP_RTOL) / math.log(r2)))
+        self.m = max(1, min(m, _MAX_SUP_TERMS))
+        self.powers = mus[None, :] ** np.arange(self.m)[:, None]
+        self.pair = (len(self.dom) == 2 and abs(mus[self.dom[0]].imag) > 1e-12)
+
+    def sup(self, R: np.ndarray, Y: np.ndarray, smooth: tuple[float, float] | None) -> float:
+        RV = R @ self.V
+        WY = self.W @ Y
+        T = np.einsum("ik,lk,kj->lij", RV, self.powers, WY)
+        if smooth is None:
+            terms = np.abs(T).sum(axis=2).max(axis=1)
+        else:
+            tau, delta = smooth
+            terms = np.array([_norm_smooth(T[l], tau, delta) for l in range(T.shape[0])])
+        if len(self.dom) == 1:
+            i = self.dom[0]
+            limit = _norm_exact(np.outer(RV[:, i], WY[i]))
+        elif self.pair and WY.shape[1] <= 12:
+            # sup over the phase of ||2 Re(e^{i psi} G)||, G = u w^T: max_s |sum_k s_k 2 w_k| max|u|
+            i = self.dom[0]
+            k = WY.shape[1]
+            signs = np.array(list(itertools.product((1.0, -1.0), repeat=k - 1))).reshape(-1, k - 1)
+            S = 2 * WY[i, 0] + signs @ (2 * WY[i, 1:])
+            limit = float(np.max(np.abs(RV[:, i]))) * float(np.max(np.abs(S)))
+        else:
+            limit = sum(_norm_exact(np.outer(RV[:, i], WY[i])) for i in self.dom)
+        if smooth is None:
+            return max(float(terms.max()), limit)
+        return _smooth_max(np.append(terms, limit), smooth[0])
+
+
+class _Evaluator:
+    """The constants of a candidate ``(R, L)`` as a :class:`SchemeConstants` (floats, fast)."""
+
+    def __init__(self, problem: DesignProblem):
+        self.p = problem
+        self._fixed = None if problem.free_L else self._matrices(problem.gains.L)
+
+    def _matrices(self, L: np.ndarray):
+        g = self.p.gains
+        if self.p.origin:
+            cl = closed_loop_matrices(g.A, g.B, g.C, g.K, L)
+            X, Xa, Lx, Cx = cl["A_cl"], cl["A_op"], cl["L_cl"], cl["C_cl"]
+        else:
+            X, Xa, Lx, Cx = g.A - L @ g.C, g.A, L, g.C
+        spectral = None
+        if self.p.general:
+            spectral = _Spectral(X)
+        return X, Xa, Lx, Cx, spectral
+
+    def constants(self, R: np.ndarray, L: np.ndarray | None = None,
+                  smooth: tuple[float, float] | None = None) -> SchemeConstants | None:
+        """None when ``R`` is (numerically) singular or ``X`` is not usable."""
+        if not np.all(np.isfinite(R)):
+            return None
+        try:
+            mats = self._fixed if self._fixed is not None else self._matrices(L)
+        except (DesignError, np.linalg.LinAlgError):
+            return None
+        X, Xa, Lx, Cx, spectral = mats
+        try:
+            Ri = np.linalg.inv(R)
+        except np.linalg.LinAlgError:
+            return None
+        if not np.all(np.isfinite(Ri)) or np.abs(Ri).max() * np.abs(R).max() > 1e13:
+            return None
+        nrm = _norm_exact if smooth is None else (lambda M: _norm_smooth(M, *smooth))
+        a = nrm(R @ Xa @ Ri)
+        cr = nrm(Cx @ Ri)
+        rl = nrm(R @ Lx)
+        rxr = nrm(R @ X @ Ri)
+        norms = {"CR_inv": cr, "RL": rl, "RXR_inv": rxr}
+        T = Transform(R=R, R_inv=Ri, kind="user", target="design")
+        if not self.p.general:
+            return SchemeConstants(scheme=self.p.scheme, label=self.p.label, attack_rate=a,
+                                   base_first=rxr, base=rxr, coupling=rl * cr, transform=T,
+                                   norms=norms)
+        rho = spectral.rho
+        if not rho < 1:
+            return None
+        M0 = spectral.sup(R, Ri, smooth)
+        M = spectral.sup(R, Lx, smooth)
+        sup = lambda v: NormSup(value=v, ell=None, limit=v, terms=spectral.m, tail_bound=0.0,
+                                method="design")
+        return SchemeConstants(scheme=self.p.scheme, label=self.p.label, attack_rate=a,
+                               base_first=M0 * rho, base=rho, coupling=M * cr, transform=T,
+                               rho=rho, M0=sup(M0), M=sup(M), norms=norms)
+
+
+def _critical_N(sc: SchemeConstants, nu_d: float, nu_f: float) -> float | None:
+    """The real ``N*`` with the DoS condition holding exactly for ``N > N*`` (None: no ``N``)."""
+    a, P0, P, D = sc.attack_rate, sc.base_first, sc.base, sc.coupling
+    if not sc.general:
+        nu_f = 0.0
+    if not (P < 1 and D > 0):
+        return None
+
+    def F(t: float) -> float:
+        return (1 - nu_d - nu_f) * math.log(P + t) + nu_f * math.log(P0 + t) + nu_d * math.log(a)
+
+    if F(0.0) >= 0:
+        return None
+    if not sc.general or nu_f == 0:
+        if nu_d >= 1:
+            return None
+        t_star = a ** (-nu_d / (1 - nu_d)) - P
+    else:
+        lo, hi = 0.0, 1.0 - P
+        if F(hi) < 0:
+            t_star = hi
+        else:
+            for _ in range(200):
+                mid = 0.5 * (lo + hi)
+                if F(mid) < 0:
+                    lo = mid
+                else:
+                    hi = mid
+            t_star = lo
+    t_star = min(t_star, 1.0 - P)
+    if not t_star > 0:
+        return None
+    return D / t_star
+
+
+def objective_value(sc: SchemeConstants | None, problem: DesignProblem) -> float:
+    """The objective of a candidate, to be maximised; infeasible candidates score below 0.
+
+    ``nu_d``: the ``nu_d`` bound at ``(N, nu_f)`` (at most 1); ``nu_f``: the ``nu_f``
+    bound at ``(N, nu_d)`` (at most ``min(0.5, 1 - nu_d)``); ``N``: ``-log N*``.
+    Infeasible: ``-(theta - 1)`` when ``theta >= 1`` (``eq:N_cond`` / ``eq:R_ALC_cond``
+    violated), ``bound - nu_d`` for ``nu_f``, ``-100 - h_inf`` for ``N``.
+    """
+    if sc is None:
+        return _INFEASIBLE * 10
+    nu_f = float(problem.nu_f) if problem.general else 0.0
+    if problem.objective == "N":
+        if not sc.base < 1:
+            return _INFEASIBLE - (sc.base - 1)
+        n_star = _critical_N(sc, float(problem.nu_d), nu_f)
+        if n_star is None:
+            a, P0, P = sc.attack_rate, sc.base_first, sc.base
+            h = ((1 - float(problem.nu_d) - nu_f) * math.log(P) + nu_f * math.log(P0)
+                 + float(problem.nu_d) * math.log(a))
+            return _INFEASIBLE - max(h, 0.0)
+        return -math.log(n_star)
+    a, t0, t = sc.rates(problem.N)
+    if not sc.base < 1:
+        return -(sc.base - 1) - 1.0
+    if not t < 1:
+        return -(t - 1)
+    line = sc.dos_line(problem.N)
+    if line is None:  # a <= theta < 1: nu_d does not hurt; the condition at nu_d = 0 decides
+        bound = 1.0 if (1 - nu_f) * math.log(t) + nu_f * math.log(t0) < 0 else 0.0
+    else:
+        bound = min(line[0] + line[1] * nu_f, 1.0)
+    if problem.objective == "nu_d":
+        return bound
+    nu_d = float(problem.nu_d)
+    cap = min(0.5, 1 - nu_d)
+    if line is None:
+        return cap if bound > nu_d else bound - nu_d
+    b, s = line
+    if b <= nu_d:
+        return b - nu_d
+    if s >= 0:
+        return cap
+    return min((b - nu_d) / -s, cap)
+
+
+def paper_constants(problem: DesignProblem) -> SchemeConstants:
+    """The paper's choice: the Section V ``R`` of the scheme with the default gains."""
+    g = problem.gains
+    return scheme_constants(problem.scheme, A=g.A, B=g.B, C=g.C, K=g.K, L=g.L)
+
+
+def paper_value(problem: DesignProblem) -> float:
+    """:func:`objective_value` of the paper's choice (independent float evaluation)."""
+    return objective_value(paper_constants(problem), problem)
+
+
+def _independent(problem: DesignProblem, R: np.ndarray, L: np.ndarray) -> SchemeConstants | None:
+    g = problem.gains
+    try:
+        T = user_transform(np.real(R), n=problem.size,
+                           R_imag=np.imag(R) if np.iscomplexobj(R) and np.any(np.imag(R)) else None)
+        return scheme_constants(problem.scheme, A=g.A, B=g.B, C=g.C, K=g.K, L=L, R=T)
+    except (DesignError, BudgetExhausted, np.linalg.LinAlgError):
+        return None
+
+
+# -- search --------------------------------------------------------------------------------
+
+class _EvalBudget(Exception):
+    pass
+
+
+@dataclass
+class StartRecord:
+    """One start of the search: where it began and what it reached."""
+
+    index: int
+    kind: str
+    value_start: float
+    value: float
+    evaluations: int
+    seconds: float
+    restarts: int = 0
+
+    def to_json(self) -> dict:
+        def clean(v):
+            return v if math.isfinite(v) else None
+
+        return {"index": self.index, "kind": self.kind, "value_start": clean(self.value_start),
+                "value": clean(self.value), "evaluations": self.evaluations,
+                "restarts": self.restarts, "seconds": round(self.seconds, 4)}
+
+
+@dataclass
+class SearchResult:
+    """Best candidates of a search (floats) and how it went."""
+
+    problem: DesignProblem
+    method: str
+    candidates: list  # (value, R, L, origin) sorted best first
+    starts: list[StartRecord]
+    evaluations: int
+    seconds: float
+    complete: bool = True
+    stop_reason: str = ""
+
+
+class _Tracker:
+    """Counts evaluations, keeps the best point, enforces budgets, draws progress."""
+
+    def __init__(self, ev: _Evaluator, problem: DesignProblem, max_evals: int | None, progress):
+        self.ev, self.p, self.max_evals, self.progress = ev, problem, max_evals, progress
+        self.evals = 0
+        self.best = (-math.inf, None, None)
+        self.start_best = (-math.inf, None, None)
+        self.start_index = 0
+
+    def __call__(self, R: np.ndarray, L: np.ndarray, smooth=None) -> float:
+        if self.max_evals is not None and self.evals >= self.max_evals:
+            raise _EvalBudget()
+        self.evals += 1
+        if self.evals % 64 == 0:
+            checkpoint({"evaluations": self.evals})
+            if self.progress is not None:
+                self.progress.update(0, start=self.start_index + 1, best=f"{self.best[0]:.6g}",
+                                     evals=self.evals)
+        v = objective_value(self.ev.constants(R, L, smooth), self.p)
+        if smooth is not None:
+            return v
+        if v > self.start_best[0]:
+            self.start_best = (v, R.copy(), L.copy())
+            if v > self.best[0]:
+                self.best = self.start_best
+        return v
+
+
+class _Chart:
+    """Coordinates with the scale of ``R`` removed: the largest entry is fixed to 1."""
+
+    def __init__(self, R: np.ndarray, L: np.ndarray, free_L: bool):
+        R = np.asarray(R, dtype=float)
+        self.shape_R, self.shape_L, self.free_L = R.shape, L.shape, free_L
+        self.pivot = int(np.argmax(np.abs(R)))
+        self.R0 = R / R.flat[self.pivot]
+        self.L0 = np.asarray(L, dtype=float).copy()
+        self.keep = np.array([i for i in range(R.size) if i != self.pivot])
+
+    def encode(self) -> np.ndarray:
+        x = self.R0.ravel()[self.keep]
+        return np.concatenate([x, self.L0.ravel()]) if self.free_L else x.copy()
+
+    def decode(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        k = self.keep.size
+        R = np.empty(self.R0.size)
+        R[self.pivot] = 1.0
+        R[self.keep] = x[:k]
+        L = x[k:].reshape(self.shape_L) if self.free_L else self.L0
+        return R.reshape(self.shape_R), L
+
+
+def _realify(R: np.ndarray) -> np.ndarray:
+    """A real ``R`` from a complex one: rows ``Re v``, ``Im v`` in place of a conjugate pair ``v``, ``conj(v)``.
+
+    >>> _realify(np.array([[1 + 2j, 3], [1 - 2j, 3]])).tolist()
+    [[1.0, 3.0], [2.0, 0.0]]
+    """
+    if not np.iscomplexobj(R) or not np.any(np.imag(R)):
+        return np.real(R).astype(float)
+    out = np.real(R).astype(float)
+    done: set[int] = set()
+    for i in range(R.shape[0]):
+        if i in done or not np.any(R[i].imag):
+            continue
+        scale = max(1.0, float(np.abs(R[i]).max()))
+        j = next((j for j in range(i + 1, R.shape[0]) if j not in done
+                  and np.allclose(R[j], np.conj(R[i]), rtol=0, atol=1e-10 * scale)), None)
+        if j is not None:
+            out[j] = R[i].imag
+            done.add(j)
+        done.add(i)
+    if np.linalg.matrix_rank(out) < R.shape[0]:
+        out = out + 1e-3 * np.abs(out).max() * np.eye(R.shape[0])
+    return out
+
+
+def _start_points(problem: DesignProblem, starts: int, seed: int, R_paper: np.ndarray,
+                  extra: list) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    rng = np.random.default_rng(seed)
+    L0 = problem.gains.L
+    R0 = _realify(R_paper)
+    n = R0.shape[0]
+    points = [("paper", R0, L0)]
+    points.extend(extra)
+    k = 0
+    while len(points) < max(starts, 1) + len(extra):
+        k += 1
+        if k % 2 == 1:
+            R = R0 @ (np.eye(n) + 0.5 * rng.standard_normal((n, n)))
+            points.append(("perturbed paper", R, L0))
+        else:
+            points.append(("random", rng.standard_normal((n, n)), L0))
+    return points
+
+
+def _nelder_mead(track: _Tracker, R, L, free_L: bool, maxfev: int | None,
+                 max_restarts: int) -> tuple[int]:
+    from scipy.optimize import minimize
+
+    v = track(R, L)
+    restarts = 0
+    for restarts in range(1, max_restarts + 1):
+        chart = _Chart(R, L, free_L)
+        x0 = chart.encode()
+        fev = maxfev or 200 * x0.size
+        res = minimize(lambda x: -track(*chart.decode(x)), x0, method="Nelder-Mead",
+                       options={"maxfev": fev, "xatol": 1e-12, "fatol": 1e-14, "adaptive": True})
+        R, L = chart.decode(res.x)
+        gain = -res.fun - v
+        v = max(v, -res.fun)
+        if gain < _RESTART_GAIN and restarts >= 3:
+            break
+    return restarts
+
+
+def _lbfgsb_smooth(track: _Tracker, R, L, free_L: bool) -> int:
+    from scipy.optimize import minimize
+
+    track(R, L)
+    chart = _Chart(R, L, free_L)
+    x = chart.encode()
+    for tau in _SMOOTH_TAUS:
+        smooth = (tau, 1e-3 * tau)
+        res = minimize(lambda z: -track(*chart.decode(z), smooth=smooth), x, method="L-BFGS-B",
+                       options={"maxiter": 400})
+        x = res.x
+        track(*chart.decode(x))
+    return len(_SMOOTH_TAUS)
+
+
+def _differential_evolution(track: _Tracker, R, L, free_L: bool, seed: int, maxiter: int) -> int:
+    from scipy.optimize import differential_evolution
+
+    chart = _Chart(R, L, free_L)
+    x0 = chart.encode()
+    width = 2.0 * max(1.0, float(np.abs(x0).max()))
+    bounds = [(xi - width, xi + width) for xi in x0]
+    differential_evolution(lambda z: -track(*chart.decode(z)), bounds, x0=x0, seed=seed,
+                           maxiter=maxiter, popsize=15, tol=1e-12, polish=False)
+    return 1
+
+
+def run_search(problem: DesignProblem, *, starts: int = 4, seed: int = 0,
+               method: str = "nelder-mead", max_evals: int | None = None,
+               max_restarts: int = _MAX_RESTARTS, maxfev: int | None = None,
+               de_maxiter: int = 200, extra_starts: list | None = None,
+               progress=None) -> SearchResult:
+    """Multi-start local search (floats); stops early, keeping the best, on a budget.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+    starts : int
+        Number of starts (>= 1); the first is the paper's ``R``.
+    seed : int
+        Seed of the random starts.
+    method : str
+        One of :data:`SEARCH_METHODS`.
+    max_evals : int, optional
+        Budget of objective evaluations over all starts.
+    max_restarts : int
+        Nelder--Mead restarts per start.
+    maxfev : int, optional
+        Evaluations per Nelder--Mead run (default ``200 * dimension``).
+    de_maxiter : int
+        Generations of differential evolution.
+    extra_starts : list of (kind, R, L), optional
+        Further starts (e.g. from a design file), after the paper's.
+    progress : verify.progress.ProgressBar, optional
+
+    Returns
+    -------
+    SearchResult
+        ``complete`` is False when the evaluation budget or the time limit
+        (:func:`verify.budget.time_limit`) stopped the search; the best point seen so
+        far is among the candidates either way.
+    """
+    if method not in SEARCH_METHODS:
+        raise InputError(f"unknown method {method!r}: expected one of {', '.join(SEARCH_METHODS)}")
+    if int(starts) < 1:
+        raise InputError(f"starts must be >= 1, got {starts}")
+    t_all = time.perf_counter()
+    ev = _Evaluator(problem)
+    track = _Tracker(ev, problem, max_evals, progress)
+    paper = paper_constants(problem)
+    R_paper = paper.transform.R
+    points = _start_points(problem, int(starts), int(seed), R_paper, list(extra_starts or []))
+    records: list[StartRecord] = []
+    candidates: list = []
+    complete, reason = True, ""
+    for index, (kind, R, L) in enumerate(points):
+        track.start_index = index
+        track.start_best = (-math.inf, None, None)
+        t = time.perf_counter()
+        e0 = track.evals
+        v0 = objective_value(ev.constants(R, L), problem)
+        restarts = 0
+        try:
+            if method == "nelder-mead":
+                restarts = _nelder_mead(track, R, L, problem.free_L, maxfev, max_restarts)
+            elif method == "lbfgsb-smooth":
+                restarts = _lbfgsb_smooth(track, R, L, problem.free_L)
+            else:
+                restarts = _differential_evolution(track, R, L, problem.free_L, int(seed) + index,
+                                                   de_maxiter)
+        except _EvalBudget:
+            complete, reason = False, f"evaluation budget of {max_evals} exhausted"
+        except BudgetExhausted as exc:
+            complete, reason = False, str(exc)
+        best_v, best_R, best_L = track.start_best
+        records.append(StartRecord(index=index, kind=kind, value_start=v0, value=best_v,
+                                   evaluations=track.evals - e0, seconds=time.perf_counter() - t,
+                                   restarts=restarts))
+        if best_R is not None:
+            candidates.append((best_v, best_R, best_L, kind))
+        if progress is not None:
+            progress.update(1, best=f"{track.best[0]:.6g}", evals=track.evals)
+        if not complete:
+            break
+    candidates.append((objective_value(paper, problem), np.asarray(R_paper), problem.gains.L,
+                       "paper (as published)"))
+    candidates.sort(key=lambda c: -c[0])
+    return SearchResult(problem=problem, method=method, candidates=candidates, starts=records,
+                        evaluations=track.evals, seconds=time.perf_counter() - t_all,
+                        complete=complete, stop_reason=reason)
+
+
+# -- verdict -------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class CoderDesign:
+    """A designed coder: exact ``R`` and ``L``, its float and certified constants, the comparison.
+
+    Attributes
+    ----------
+    problem : DesignProblem
+    R : model.certified_bounds.GaussianMatrix
+        Exact ``R`` (``R_cl`` for the origin schemes).
+    L : flint.fmpq_mat
+        Exact observer gain (the default one unless ``free="R,L"``).
+    R_float, L_float : numpy.ndarray
+        Their floats (equal to the floats the search found).
+    float_constants : SchemeConstants
+        Independent float evaluation (:func:`model.conditions.scheme_constants`).
+    certified : model.certified_bounds.CertifiedConstants
+    N : int
+        Quantization level (given, or found for ``objective="N"``).
+    value : float
+        The objective's float value (``nu_d`` bound, ``nu_f`` bound, or ``N``).
+    certified_interval : tuple of float
+        Proven enclosure of the objective at the rational design (for ``N``: ``(N, N)``).
+    nu_d_interval : tuple of float or None
+        Enclosure of the ``nu_d`` bound at ``(N, nu_f)``.
+    paper : dict
+        The paper's choice: ``value`` and ``constants``.
+    search : SearchResult
+    data_rate : DataRateLimit
+    origin : str
+        Which candidate won (``"paper"``, ``"random"``, ...).
+    schur_proven : bool
+        ``varrho(A - LC) < 1`` proven for the design's ``L``.
+    seconds : float
+    """
+
+    problem: DesignProblem
+    R: Any
+    L: Any
+    R_float: np.ndarray
+    L_float: np.ndarray
+    float_constants: SchemeConstants
+    certified: Any
+    N: int
+    value: float
+    certified_interval: tuple[float, float]
+    nu_d_interval: tuple[float, float] | None
+    paper: dict
+    search: SearchResult
+    data_rate: DataRateLimit
+    origin: str
+    schur_proven: bool
+    seconds: float
+
+    @property
+    def improvement(self) -> float | None:
+        """Designed over paper (``paper / designed`` for ``objective="N"``); None without a paper value."""
+        pv = self.paper["value"]
+        if pv is None or pv <= 0:
+            return None
+        if self.problem.objective == "N":
+            return pv / self.value
+        return self.value / pv
+
+    def gains(self) -> Design:
+        """The plant and gains with the designed ``L`` (for :func:`model.coders.make_coders`)."""
+        return replace(self.problem.gains, L=self.L_float, gain_source="dosbench design")
+
+    def zoom_in_constants(self, N: int | None = None):
+        """:class:`model.coders.ZoomInConstants` of the certified coder (floats rounded up)."""
+        from model.certified_bounds import exact_rates, float_up
+        from model.coders import ZoomInConstants
+
+        a, t0, t = exact_rates(self.certified, self.N if N is None else N)
+        return ZoomInConstants(scheme=self.problem.scheme, a=float_up(a), first=float_up(t0),
+                               plain=float_up(t), CR_inv_norm=float_up(self.certified.CR_inv),
+                               R=self.R_float)
+
+    def to_json(self) -> dict:
+        p = self.problem
+        return {
+            "system": p.system, "scheme": p.scheme, "theorem": p.label, "N": self.N,
+            "objective": p.objective,
+            "nu_d": None if p.nu_d is None else float(p.nu_d),
+            "nu_f": float(p.nu_f) if p.general else None,
+            "free": p.free, "zoom_out": p.zoom_out,
+            "paper": self.paper,
+            "designed": {
+                "bound": self.value,
+                "certified_interval": list(self.certified_interval),
+                "certified_lower": self.certified_interval[0],
+                "nu_d_interval": None if self.nu_d_interval is None else list(self.nu_d_interval),
+                "constants": _float_constants_json(self.float_constants, self.N),
+                "certified_constants": self.certified.to_json(),
+                "R": _matrix_json(self.R_float),
+                "L": _matrix_json(self.L_float),
+                "from_start": self.origin,
+                "exact_norms": self.certified.exact_norms,
+                "schur_A_LC_proven": self.schur_proven,
+            },
+            "improvement": self.improvement,
+            "data_rate_limit": self.data_rate.to_json(),
+            "method": self.search.method,
+            "starts": [s.to_json() for s in self.search.starts],
+            "evaluations": self.search.evaluations,
+            "complete": self.search.complete,
+            "stop_reason": self.search.stop_reason or None,
+            "seconds": round(self.seconds, 4),
+        }
+
+
+def _matrix_json(M: np.ndarray):
+    if np.iscomplexobj(M) and np.any(np.imag(M)):
+        return {"re": [[repr(float(v)) for v in row] for row in np.real(M)],
+                "im": [[repr(float(v)) for v in row] for row in np.imag(M)]}
+    return [[repr(float(v)) for v in row] for row in np.real(M)]
+
+
+def _float_constants_json(sc: SchemeConstants, N: int | None) -> dict:
+    out = {"attack_rate": sc.attack_rate, "base_first": sc.base_first, "base": sc.base,
+           "coupling": sc.coupling, "CR_inv_norm": sc.norms.get("CR_inv"),
+           "RL_norm": sc.norms.get("RL"), "norm_RXR_inv": sc.norms.get("RXR_inv"),
+           "N_lower_bound": sc.N_lower_bound}
+    if sc.general:
+        out.update(rho=sc.rho, M0=sc.M0.value, M=sc.M.value)
+    if N is not None:
+        a, t0, t = sc.rates(N)
+        line = sc.dos_line(N)
+        out.update(theta_0=t0, theta=t, nu_d_intercept=None if line is None else line[0],
+                   nu_d_slope=None if line is None else line[1])
+    lim = sc.limit_line()
+    out.update(nu_d_limit_intercept=lim[0], nu_d_limit_slope=lim[1])
+    return out
+
+
+def _paper_json(problem: DesignProblem) -> dict:
+    sc = paper_constants(problem)
+    v = objective_value(sc, problem)
+    value: float | None = v
+    N = problem.N
+    if problem.objective == "N":
+        m = sc.min_N(float(problem.nu_d), float(problem.nu_f) if problem.general else None)
+        if m is not None and problem.zoom_out and m % 2 == 0:
+            m += 1
+        value, N = m, m
+    elif v <= 0:
+        value = None
+    return {"R": sc.transform.kind + "-" + sc.transform.target, "value": value,
+            "constants": _float_constants_json(sc, N)}
+
+
+def _exact_R(R: np.ndarray):
+    from model.certified_bounds import GaussianMatrix
+    from verify.matrices import exact_matrix
+
+    im = np.imag(R) if np.iscomplexobj(R) else None
+    return GaussianMatrix(exact_matrix(np.real(R).astype(float), name="R"),
+                          None if im is None or not np.any(im) else exact_matrix(im.astype(float),
+                                                                                  name="R_imag"))
+
+
+def finish_design(result: SearchResult) -> "CoderDesign | NoDesign":
+    """Round the best candidate to rationals and certify it (exact norms, ``arb`` logarithms).
+
+    Candidates are re-ranked by the independent float evaluation; the first one that
+    certifies is the design.  :class:`NoDesign` when no candidate meets the scheme's
+    conditions (e.g. ``N`` too small for every ``R`` found) or none is proven to.
+    """
+    from model.certified_bounds import (certify_constants, float_down, float_up, least_certified_N,
+                                        nu_d_bound_enclosure, nu_f_bound_enclosure,
+                                        spectral_radius_enclosure)
+    from verify.matrices import exact_matrix
+
+    t0 = time.perf_counter()
+    p = result.problem
+    ranked = []
+    for v, R, L, kind in result.candidates:
+        sc = _independent(p, R, L)
+        if sc is None:
+            continue
+        ranked.append((objective_value(sc, p), sc, R, L, kind))
+    ranked.sort(key=lambda c: -c[0])
+    failures = []
+    for v, sc, R, L, kind in ranked:
+        if v <= (_INFEASIBLE if p.objective == "N" else 0.0):
+            break
+        Rq = _exact_R(R)
+        Lq = exact_matrix(np.asarray(L, dtype=float), name="L") if p.free_L else p.exact["L"]
+        e = p.exact
+        try:
+            cc = certify_constants(p.scheme, A=e["A"], B=e["B"], C=e["C"], K=e["K"], L=Lq, R=Rq)
+        except DesignError as exc:
+            failures.append(f"{kind}: {exc}")
+            continue
+        nu_f = p.nu_f if p.general else 0
+        if p.objective == "N":
+            n_star = _critical_N(sc, float(p.nu_d), float(nu_f))
+            start = max(1, int(math.floor(n_star)) - 2) if n_star is not None else 1
+            N = least_certified_N(cc, p.nu_d, nu_f, start=start, odd=p.zoom_out)
+            if N is None:
+                failures.append(f"{kind}: no N proven")
+                continue
+            interval = (float(N), float(N))
+            value = float(N)
+        else:
+            N = p.N
+            ball = (nu_d_bound_enclosure(cc, N, nu_f) if p.objective == "nu_d"
+                    else nu_f_bound_enclosure(cc, N, p.nu_d))
+            if ball is None:
+                failures.append(f"{kind}: conditions not proven at N = {N}")
+                continue
+            cap = 1.0 if p.objective == "nu_d" else min(0.5, 1 - float(p.nu_d))
+            interval = (min(float_down(ball), cap), min(float_up(ball), cap))
+            if not interval[0] > 0:
+                failures.append(f"{kind}: certified bound {interval[0]:.6g} <= 0")
+                continue
+            value = v
+        nb = nu_d_bound_enclosure(cc, N, nu_f)
+        nu_interval = None if nb is None else (float_down(nb), float_up(nb))
+        X = e["A"] - Lq * e["C"]
+        schur = bool(spectral_radius_enclosure(X).upper() < 1)
+        if not schur:
+            failures.append(f"{kind}: A - LC not proven Schur")
+            continue
+        Lf = np.asarray(L, dtype=float)
+        return CoderDesign(problem=p, R=Rq, L=Lq, R_float=np.asarray(R), L_float=Lf,
+                           float_constants=sc,
+                           certified=cc, N=int(N), value=value, certified_interval=interval,
+                           nu_d_interval=nu_interval, paper=_paper_json(p), search=result,
+                           data_rate=data_rate_limit(e["A"], p.gains.outputs, N=N, nu_d=p.nu_d),
+                           origin=kind, schur_proven=schur,
+                           seconds=result.seconds + time.perf_counter() - t0)
+    what = {"nu_d": f"a positive nu_d bound at N = {p.N}", "nu_f": f"a positive nu_f bound at "
+            f"N = {p.N}, nu_d = {float(p.nu_d or 0):g}", "N": f"any N for nu_d = {float(p.nu_d or 0):g}"}
+    best = ranked[0][0] if ranked else None
+    return NoDesign(problem=p, search=result, reason=f"no candidate R gives {what[p.objective]} "
+                    f"under {p.label}", failures=failures, best_value=best, paper=_paper_json(p),
+                    data_rate=data_rate_limit(p.exact["A"], p.gains.outputs, N=p.N, nu_d=p.nu_d),
+                    seconds=result.seconds + time.perf_counter() - t0)
+
+
+@dataclass(frozen=True)
+class NoDesign:
+    """The outcome when no candidate meets (or is proven to meet) the scheme's conditions.
+
+    Attributes
+    ----------
+    reason : str
+        One line.
+    failures : list of str
+        Why each feasible-looking candidate failed certification.
+    best_value : float or None
+        The best (infeasible) objective value seen, a measure of the violation.
+    """
+
+    problem: DesignProblem
+    search: SearchResult
+    reason: str
+    failures: list
+    best_value: float | None
+    paper: dict
+    data_rate: DataRateLimit
+    seconds: float
+
+    def to_json(self) -> dict:
+        p = self.problem
+        return {"system": p.system, "scheme": p.scheme, "theorem": p.label, "N": p.N,
+                "objective": p.objective, "nu_d": None if p.nu_d is None else float(p.nu_d),
+                "nu_f": float(p.nu_f) if p.general else None, "free": p.free,
+                "zoom_out": p.zoom_out, "paper": self.paper, "designed": None,
+                "improvement": None, "data_rate_limit": self.data_rate.to_json(),
+                "reason": self.reason, "failures": self.failures, "best_value": self.best_value,
+                "method": self.search.method, "starts": [s.to_json() for s in self.search.starts],
+                "evaluations": self.search.evaluations, "complete": self.search.complete,
+                "stop_reason": self.search.stop_reason or None, "seconds": round(self.seconds, 4)}
+
+
+def design_coder(problem: DesignProblem, **search_options) -> "CoderDesign | NoDesign":
+    """:func:`run_search` then :func:`finish_design` (no time limit).
+
+    Examples
+    --------
+    >>> from verify.systems import load_system
+    >>> p = design_problem(load_system("batch_reactor"), "estimate-contractive", N=71)
+    >>> d = design_coder(p, starts=1, max_restarts=2)
+    >>> d.value > 0.2 and d.certified_interval[0] > 0.2 and d.improvement > 2
+    True
+    """
+    return finish_design(run_search(problem, **search_options))
+
+
+# -- the design file -----------------------------------------------------------------------
+
+def _toml_matrix(M: np.ndarray) -> str:
+    rows = ",\n".join("  [" + ", ".join(f'"{repr(float(v))}"' for v in row) + "]" for row in M)
+    return "[\n" + rows + ",\n]"
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return f'"{repr(v)}"'
+    return '"' + str(v).replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def design_file_text(d: CoderDesign) -> str:
+    """The TOML design file: exact ``R`` (``R_imag``), ``[design]`` gains, ``[certificate]``."""
+    p = d.problem
+    R = d.R_float
+    lines = ["# dosbench design file, written by `dosbench design` (model/design.py).",
+             "# Every matrix entry is a decimal string read exactly (verify.numbers).",
+             f"# {p.label} ({p.scheme}) for system {p.system!r}.",
+             "R = " + _toml_matrix(np.real(R))]
+    if np.iscomplexobj(R) and np.any(np.imag(R)):
+        lines.append("R_imag = " + _toml_matrix(np.imag(R)))
+    lines += ["", "[design]", "# the gains the design is certified with (keys of a system file's [design])",
+              "K = " + _toml_matrix(p.gains.K), "L = " + _toml_matrix(d.L_float), "", "[certificate]"]
+    cert = {"system": p.system, "scheme": p.scheme, "theorem": p.label, "objective": p.objective,
+            "N": d.N, "nu_d": None if p.nu_d is None else str(p.nu_d),
+            "nu_f": str(p.nu_f) if p.general else None, "free": p.free, "zoom_out": p.zoom_out,
+            "value": d.value, "certified_lower": d.certified_interval[0],
+            "certified_upper": d.certified_interval[1],
+            "nu_d_bound_lower": None if d.nu_d_interval is None else d.nu_d_interval[0],
+            "rho": d.certified.to_json()["rho_exact"], "method": d.search.method,
+            "complete": d.search.complete}
+    for k, v in cert.items():
+        if v is not None:
+            lines.append(f"{k} = {_toml_value(v)}")
+    return "\n".join(lines) + "\n"
+
+
+def write_design_file(d: CoderDesign, path: str | Path) -> None:
+    """Write :func:`design_file_text` atomically (:func:`verify.io.write_atomic`)."""
+    from verify.io import write_atomic
+
+    write_atomic(path, design_file_text(d))
+
+
+@dataclass(frozen=True)
+class DesignFile:
+    """A design file read back: exact ``R`` and gains, and the certificate table.
+
+    Attributes
+    ----------
+    R : model.certified_bounds.GaussianMatrix
+    K, L : flint.fmpq_mat or None
+        From the ``[design]`` table (None when absent, e.g. a plain ``R`` file).
+    certificate : dict
+    path : str
+    """
+
+    R: Any
+    K: Any
+    L: Any
+    certificate: dict
+    path: str
+
+    @property
+    def R_float(self) -> np.ndarray:
+        from verify.matrices import matrix_to_numpy
+
+        re = np.array(matrix_to_numpy(self.R.re), dtype=float)
+        return re if self.R.im is None else re + 1j * np.array(matrix_to_numpy(self.R.im), dtype=float)
+
+    @property
+    def L_float(self) -> np.ndarray | None:
+        from verify.matrices import matrix_to_numpy
+
+        return None if self.L is None else np.array(matrix_to_numpy(self.L), dtype=float)
+
+
+def load_design_file(path: str | Path, *, n: int | None = None) -> DesignFile:
+    """Read a design file (or any ``R`` file with key ``R``) exactly.
+
+    Raises
+    ------
+    SystemFileError
+        Unreadable, not TOML/JSON, unknown keys, wrong shapes.
+    DesignError
+        ``R`` is singular (exact determinant 0).
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     f = os.path.join(tmp, "r.toml")
+    ...     _ = open(f, "w").write('R = [["1", "2"], ["2", "4"]]\\n')
+    ...     load_design_file(f)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    verify.errors.DesignError: R in ... is singular (exact determinant 0)
+    """
+    from model.certified_bounds import GaussianMatrix
+    from model.transforms import read_transform_file
+    from verify.matrices import exact_matrix
+
+    path = Path(path)
+    Rr, Ri, tables = read_transform_file(path)
+    if Ri is not None and (Ri.nrows(), Ri.ncols()) != (Rr.nrows(), Rr.ncols()):
+        raise DimensionError(f"R_imag in {path} must have the shape of R")
+    if n is not None and Rr.nrows() != n:
+        raise DimensionError(f"R in {path} must be {n}x{n}, got {Rr.nrows()}x{Rr.ncols()}")
+    R = GaussianMatrix(Rr, Ri)
+    try:
+        R.inv()
+    except DesignError:
+        raise DesignError(f"R in {path} is singular (exact determinant 0)") from None
+    table = tables.get("design", {})
+    if not isinstance(table, dict) or sorted(set(table) - {"K", "L"}):
+        raise SystemFileError(f"design file {path}: [design] may hold K and L only")
+    K = exact_matrix(table["K"], name="design.K", source=str(path)) if "K" in table else None
+    L = exact_matrix(table["L"], name="design.L", source=str(path)) if "L" in table else None
+    cert = tables.get("certificate", {})
+    if not isinstance(cert, dict):
+        raise SystemFileError(f"design file {path}: [certificate] must be a table")
+    return DesignFile(R=R, K=K, L=L, certificate=dict(cert), path=str(path))

@@ -1,0 +1,327 @@
+"""Coder design (``model.design``) and its certificates (``model.certified_bounds``).
+
+The designs are computed once per module with small search budgets (a few seconds in
+total); they must still beat the paper's choice, so the search itself is exercised.
+"""
+
+from __future__ import annotations
+
+import json
+from fractions import Fraction
+
+import flint
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from model.certified_bounds import (GaussianMatrix, certify_constants, exact_closed_loop, float_down,
+                                    nu_d_bound_enclosure, spectral_radius_enclosure, sup_upper_bound)
+from model.conditions import scheme_constants
+from model.design import (data_rate_limit, design_coder, design_file_text, design_problem,
+                          load_design_file, paper_value, run_search, finish_design, write_design_file)
+from model.transforms import closed_loop_matrices, load_user_transform, user_transform
+from tests.oracles.sups import brute_force_sup, frac_matrix, inf_norm_fractions, mat_mul
+from verify.cli import main
+from verify.errors import DesignError, InputError
+from verify.systems import load_system
+
+N71 = 71
+
+
+@pytest.fixture(scope="module")
+def reactor():
+    return load_system("batch_reactor")
+
+
+@pytest.fixture(scope="module")
+def coro(reactor):
+    p = design_problem(reactor, "estimate-contractive", N=N71)
+    return design_coder(p, starts=1, max_restarts=4)
+
+
+@pytest.fixture(scope="module")
+def coro_RL(reactor):
+    p = design_problem(reactor, "estimate-contractive", N=N71, free="R,L")
+    return design_coder(p, starts=1, max_restarts=3)
+
+
+@pytest.fixture(scope="module")
+def general(reactor):
+    p = design_problem(reactor, "estimate-general", N=N71)
+    return design_coder(p, starts=1, max_restarts=2)
+
+
+def _independent_bound(d) -> float:
+    """The nu_d bound of the rational design recomputed by model.conditions (floats)."""
+    p = d.problem
+    g = p.gains
+    R = d.R_float
+    T = user_transform(np.real(R), R_imag=np.imag(R) if np.iscomplexobj(R) else None)
+    sc = scheme_constants(p.scheme, A=g.A, B=g.B, C=g.C, K=g.K, L=d.L_float, R=T)
+    b, s = sc.dos_line(d.N)
+    return b + s * float(p.nu_f)
+
+
+# -- the headline numbers --------------------------------------------------------------------
+
+def test_design_beats_the_paper_on_the_batch_reactor(coro, coro_RL, general):
+    assert coro.paper["value"] == pytest.approx(0.1064, abs=1e-4)
+    assert coro.certified_interval[0] >= 0.24 > coro.paper["value"]
+    assert coro_RL.certified_interval[0] >= 0.28
+    assert general.paper["value"] == pytest.approx(0.2306, abs=1e-4)
+    assert general.certified_interval[0] > 0.2306
+    assert coro.improvement > 2
+
+
+@pytest.mark.parametrize("which", ["coro", "coro_RL", "general"])
+def test_certified_bound_equals_an_independent_float_recomputation(which, request):
+    d = request.getfixturevalue(which)
+    lo, hi = d.certified_interval
+    f = _independent_bound(d)
+    assert lo <= hi
+    assert abs(lo - f) <= 1e-9 and abs(hi - f) <= 1e-9
+    assert abs(d.value - f) <= 1e-12
+
+
+def test_the_certifier_reproduces_the_papers_numbers(reactor):
+    # the paper's own R = V^-1, rounded through repr: certified bound = printed 0.106 / 0.2306
+    d = load_system("batch_reactor")
+    from model.plant import design_gains
+    from verify.matrices import exact_matrix
+
+    g = design_gains(d)
+    for scheme, paper in (("estimate-contractive", 0.10638465813200121),
+                          ("estimate-general", 0.23055567204679603)):
+        sc = scheme_constants(scheme, A=g.A, B=g.B, C=g.C, K=g.K, L=g.L)
+        R = GaussianMatrix(exact_matrix(np.real(sc.transform.R)))
+        cc = certify_constants(scheme, A=d.A, B=d.B, C=d.C, K=exact_matrix(g.K), L=exact_matrix(g.L), R=R)
+        ball = nu_d_bound_enclosure(cc, N71, 0)
+        assert abs(float_down(ball) - paper) < 1e-9
+    # thm:state_conv's M_0 = 2.9725 is only approached (l -> infinity): the tail bound matters
+    assert cc.M0.approached and abs(float(cc.M0.value) - 2.9724527910137475) < 1e-9
+    assert not cc.M.approached and cc.M.ell == 0
+
+
+def test_complex_paper_R_is_certified_with_arb_norms(reactor):
+    # origin scheme: the paper's R_cl = V^-1 of A_cl is complex; with a budget of a few
+    # evaluations the design is the paper's own R, certified through Gaussian rationals.
+    p = design_problem(reactor, "origin-contractive", N=3001)
+    d = design_coder(p, starts=1, max_evals=5)
+    assert not d.search.complete
+    assert d.value >= d.paper["value"]
+    assert d.R_float.dtype.kind in "fc"
+    f = _independent_bound(d)
+    assert abs(d.certified_interval[0] - f) <= 1e-9
+
+
+# -- exactness of the result ---------------------------------------------------------------
+
+def test_rational_R_is_invertible_and_satisfies_the_constraint_exactly(coro, coro_RL, reactor):
+    for d in (coro, coro_RL):
+        R = frac_matrix(d.R.re)
+        assert d.R.im is None
+        Rq = flint.fmpq_mat([[flint.fmpq(v.numerator, v.denominator) for v in row] for row in R])
+        assert Rq.det() != 0
+        Ri = frac_matrix(Rq.inv())
+        A, C, L = frac_matrix(reactor.A), frac_matrix(reactor.C), frac_matrix(d.L)
+        ALC = [[A[i][j] - sum(L[i][k] * C[k][j] for k in range(len(C))) for j in range(4)]
+               for i in range(4)]
+        rxr = inf_norm_fractions(mat_mul(mat_mul(R, ALC), Ri))
+        assert rxr < 1                                      # eq:R_ALC_cond, exactly
+        assert Fraction(int(d.certified.RXR_inv.p), int(d.certified.RXR_inv.q)) == rxr
+        # the rational R is the float the search found (shortest repr read exactly)
+        assert np.array_equal(np.array([[float(v) for v in row] for row in R]), d.R_float)
+    assert coro_RL.schur_proven and not np.array_equal(coro_RL.L_float, coro.L_float)
+
+
+def test_design_is_never_below_the_paper(reactor):
+    # even a search stopped after one evaluation reports at least the paper's value
+    for scheme in ("estimate-contractive", "estimate-general"):
+        p = design_problem(reactor, scheme, N=N71)
+        d = design_coder(p, starts=2, max_evals=1)
+        assert d.value >= paper_value(p)
+
+
+# -- the designed coder in the closed loop ----------------------------------------------------
+
+@pytest.mark.parametrize("which", ["coro", "coro_RL"])
+def test_designed_coder_converges_at_nine_tenths_of_its_bound(which, request):
+    from model.coders import make_coders
+    from model.dos import DosConstraints, make_attacker
+    from model.simulate import simulate
+
+    d = request.getfixturevalue(which)
+    nu = Fraction(0.9 * d.certified_interval[0]).limit_denominator(10**6)
+    cfg = make_coders(d.gains(), d.problem.scheme, d.N, E0=0.01, constants=d.zoom_in_constants())
+    att = make_attacker("rule18", DosConstraints(duration=(2, str(nu))))
+    r = simulate(cfg, [0, 0.5, 0.5, 1], att, steps=1500)
+    assert r.converged and not r.diverged
+    assert int((r.sigma == 0).sum()) > 0.8 * float(nu) * 1500     # the attacker did attack
+    if which == "coro":
+        # the paper's coder does not survive that attacker (so the test can fail)
+        paper = make_coders(d.problem.gains, d.problem.scheme, d.N, E0=0.01)
+        rp = simulate(paper, [0, 0.5, 0.5, 1], make_attacker("rule18", DosConstraints(duration=(2, str(nu)))),
+                      steps=1500)
+        assert not rp.converged
+
+
+# -- the design file -------------------------------------------------------------------------
+
+def test_design_file_round_trip_and_R_file_compatibility(coro_RL, tmp_path):
+    path = tmp_path / "design.toml"
+    write_design_file(coro_RL, path)
+    f = load_design_file(path, n=4)
+    assert f.R.re == coro_RL.R.re and f.R.im is None
+    assert f.L == coro_RL.L
+    assert f.certificate["scheme"] == "estimate-contractive" and f.certificate["N"] == N71
+    assert float(f.certificate["certified_lower"]) == coro_RL.certified_interval[0]
+    T = load_user_transform(path, n=4)                   # what --R FILE reads
+    assert np.array_equal(T.R.real, coro_RL.R_float)
+    assert np.array_equal(f.L_float, coro_RL.L_float)
+    assert design_file_text(coro_RL).startswith("# dosbench design file")
+
+
+def test_singular_R_file_is_rejected_exactly(tmp_path):
+    path = tmp_path / "r.toml"
+    path.write_text('R = [["1", "1/3"], ["3", "1"]]\n')
+    with pytest.raises(DesignError, match="singular"):
+        load_design_file(path)
+
+
+# -- the data-rate limit ---------------------------------------------------------------------
+
+def test_data_rate_limit_matches_the_eigenvalues(reactor):
+    r = data_rate_limit(reactor.A, 2, N=N71, nu_d="0.5")
+    lam = np.abs(np.linalg.eigvals(np.array([[float(v) for v in row] for row in frac_matrix(reactor.A)])))
+    bits = float(np.sum(np.log2(lam[lam >= 1])))
+    assert abs(r.unstable_bits - bits) < 1e-12
+    assert abs(r.nu_d_limit - (1 - bits / (2 * np.log2(71)))) < 1e-12
+    assert r.nu_d_limit == pytest.approx(0.9518, abs=1e-4)
+    assert abs(r.N_min - 2 ** (bits / (0.5 * 2))) < 1e-9
+
+
+# -- the sup certificate against brute force ---------------------------------------------------
+
+_small = st.integers(min_value=-4, max_value=4)
+
+
+@settings(max_examples=25)
+@given(st.lists(_small, min_size=4, max_size=4), st.lists(_small, min_size=4, max_size=4),
+       st.lists(_small, min_size=2, max_size=2))
+def test_sup_upper_bound_is_sound_and_tight(x, r, y):
+    # X = entries/8 (2x2), R integer, Y a column; rho from the rigorous enclosure
+    X = flint.fmpq_mat(2, 2, [flint.fmpq(v, 8) for v in x])
+    R = flint.fmpq_mat(2, 2, r)
+    assume(R.det() != 0 and any(y))
+    sr = spectral_radius_enclosure(X)
+    assume(0.05 < float(sr.mid()) < 0.99)
+    ev = np.linalg.eigvals(np.array([[float(v) for v in row] for row in frac_matrix(X)]))
+    assume(abs(abs(ev[0]) - abs(ev[1])) > 0.05 or abs(ev[0].imag) > 1e-9)   # simple eigenvalues
+    rho = flint.fmpq(int((sr.upper() * 2**40).ceil().unique_fmpz()) + 1, 2**40)
+    Y = GaussianMatrix(flint.fmpq_mat(2, 1, y))
+    s = sup_upper_bound(GaussianMatrix(R), X, Y, rho)
+    terms = 400
+    brute = brute_force_sup(R, X, Y.re, Fraction(int(rho.p), int(rho.q)), terms)
+    value = Fraction(int(s.value.p), int(s.value.q))
+    assert value >= brute                                             # sound
+    ratio = sorted(abs(ev))
+    if abs(ev[0].imag) < 1e-9 and ratio[0] / ratio[1] < 0.8:
+        assert value - brute <= Fraction(1, 10**9) * max(value, 1)   # tight (real dominant)
+    else:
+        assert float(value) <= 1.05 * float(brute) + 1e-12            # conjugate pair: phases dense
+
+
+def test_exact_closed_loop_agrees_with_the_float_one(reactor):
+    from model.plant import design_gains
+    from verify.matrices import exact_matrix
+
+    g = design_gains(reactor)
+    exact = exact_closed_loop(reactor.A, reactor.B, reactor.C, exact_matrix(g.K), exact_matrix(g.L))
+    floats = closed_loop_matrices(g.A, g.B, g.C, g.K, g.L)
+    for key in ("A_cl", "A_op", "L_cl", "C_cl"):
+        E = np.array([[float(v) for v in row] for row in frac_matrix(exact[key])])
+        assert np.allclose(E, floats[key], rtol=0, atol=1e-14), key
+
+
+# -- the other objectives -----------------------------------------------------------------------
+
+def test_objective_N_and_nu_f(reactor):
+    p = design_problem(reactor, "estimate-contractive", objective="N", nu_d="0.1")
+    d = design_coder(p, starts=1, max_restarts=2)
+    assert d.paper["value"] == 61 and d.N <= 21 and d.N % 2 == 1
+    assert d.nu_d_interval[0] > 0.1                                 # proven at that N
+    p = design_problem(reactor, "estimate-general", objective="nu_f", N=N71, nu_d="0.15")
+    d = design_coder(p, starts=1, max_restarts=2)
+    assert d.paper["value"] == pytest.approx(0.0396, abs=1e-4)
+    assert d.certified_interval[0] > 0.1
+
+
+def test_no_design_found_when_N_is_too_small(reactor):
+    p = design_problem(reactor, "estimate-contractive", N=3)
+    out = design_coder(p, starts=1, max_restarts=1)
+    assert not hasattr(out, "certified") and out.to_json()["designed"] is None
+    assert "no candidate R" in out.reason
+
+
+# -- the command line ----------------------------------------------------------------------------
+
+BAD = [
+    (["--scheme", "estimate-contractive", "--N", "70"], "needs an odd N (assump:odd)"),
+    (["--scheme", "estimate-contractive", "--objective", "N", "--nu-d", "0.35"], "spectral ceiling"),
+    (["--scheme", "estimate-contractive", "--N", "1", "--zoom-in-only"], "data-rate limit"),
+    (["--scheme", "estimate-contractive", "--N", "71", "--nu-f", "0.1"], "no frequency assumption"),
+    (["--scheme", "estimate-contractive", "--N", "71", "--objective", "nu_f", "--nu-d", "0.1"],
+     "needs a general scheme"),
+    (["--scheme", "estimate-general", "--objective", "N"], "needs --nu-d"),
+    (["--scheme", "estimate-general", "--N", "71", "--nu-d", "0.1"], "drop --nu-d"),
+    (["--scheme", "estimate-contractive", "--N", "71", "--starts", "0"], "positive integer"),
+    (["--scheme", "estimate-contractive", "--N", "71", "-o", "/nonexistent/dir/d.toml"], "does not exist"),
+]
+
+
+@pytest.mark.parametrize("argv, message", BAD)
+def test_bad_input_is_one_line_and_exit_2(argv, message, capsys):
+    assert main(["design", "batch_reactor", *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err, err
+
+
+def test_singular_R_file_on_the_command_line(tmp_path, capsys):
+    path = tmp_path / "r.toml"
+    path.write_text('R = [["1", "2", "3", "4"], ["2", "4", "6", "8"], ["0", "0", "1", "0"], '
+                    '["0", "0", "0", "1"]]\n')
+    out = tmp_path / "out.toml"
+    rc = main(["design", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+               "--R", str(path), "-o", str(out)])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "singular" in err
+    assert not out.exists()
+
+
+def test_budget_exhausted_reports_the_best_design_so_far(tmp_path, capsys):
+    out = tmp_path / "d.toml"
+    rc = main(["design", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+               "--budget", "300", "--json", "-o", str(out)])
+    captured = capsys.readouterr()
+    assert rc == 3
+    doc = json.loads(captured.out)
+    assert doc["budget_exhausted"] and not doc["complete"]
+    assert doc["designed"]["certified_lower"] >= doc["paper"]["value"]
+    assert out.exists() and load_design_file(out).certificate["complete"] is False
+
+
+def test_command_json_schema(tmp_path, capsys):
+    out = tmp_path / "d.toml"
+    rc = main(["design", "batch_reactor", "--scheme", "estimate-general", "--N", "71", "--starts", "1",
+               "--restarts", "2", "--json", "-o", str(out)])
+    doc = json.loads(capsys.readouterr().out)
+    assert rc == 0, doc
+    for key in ("scheme", "N", "objective", "paper", "designed", "improvement", "data_rate_limit",
+                "starts", "seconds"):
+        assert key in doc
+    for key in ("bound", "certified_interval", "constants", "R", "L"):
+        assert key in doc["designed"]
+    assert doc["designed"]["certified_interval"][0] > 0.2306 and doc["improvement"] > 1
+    assert doc["starts"][0]["kind"] == "paper"
+    assert doc["design_file"] == str(out)

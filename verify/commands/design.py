@@ -1,0 +1,215 @@
+"""Design the coder: the R (and observer gain L) that tolerates the most DoS, certified.
+
+The paper leaves the choice of R open (remark after coro:simle_case) and uses
+R = V^-1 of A - LC, A or A_cl (eq:R_choice_ex1, eq:R_choice_ex2).  This command
+searches R (with --free R,L also L) by multi-start local optimisation for one
+scheme (estimate-general = thm:state_conv, estimate-contractive =
+coro:simle_case, origin-general = thm:state_conv_origin, origin-contractive =
+coro:simle_case_origin) and objective:
+
+  nu_d  maximise the nu_d bound at --N (and --nu-f, general schemes; default 0)
+  N     minimise the quantization level N that meets --nu-d (and --nu-f)
+  nu_f  maximise the nu_f bound at --N and --nu-d (general schemes)
+
+The paper's R is always the first start, so the design is never below it.  The
+result is rounded to rationals (each float through its shortest repr), every
+norm is then computed exactly over Q, the sups M0, M of eq:normcond_all with a
+rigorous tail bound, the logarithms of the bound in arb interval arithmetic:
+the certified value is the proven lower end of that interval.  Beside it: the
+data-rate limit (no coder sending p log2 N bits per received step stabilises
+at a larger nu_d).  -o FILE writes the design file (TOML: exact R, [design] K
+and L, [certificate]); its R is read by --R FILE of thresholds and simulate.
+
+The coder is for the combined zoom-out/zoom-in scheme (N odd, assump:odd)
+unless --zoom-in-only.  --R FILE adds a start (an R file or a design file).
+
+Exit codes: 0 = a design meets the theorem's conditions and is certified, 1 =
+no design found (no candidate meets them), 2 = bad input or an objective no
+coder can meet (N at or below the data-rate limit, nu_d beyond the spectral
+ceiling of every R with this L), 3 = --budget/--timeout exhausted (the best
+design so far is reported, with --json inside the error document, and written
+to -o FILE).
+
+JSON keys: system, scheme, theorem, N, objective, nu_d, nu_f, free, zoom_out,
+paper {R, value, constants}, designed {bound, certified_interval,
+certified_lower, nu_d_interval, constants, certified_constants, R, L,
+from_start, exact_norms, schur_A_LC_proven} (null when no design is found,
+then also reason, failures, best_value), improvement, data_rate_limit,
+method, starts, evaluations, complete, stop_reason, seconds, design_file.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from verify.commands._common import (add_json_argument, add_system_argument, parse_nonnegative_int,
+                                     parse_rational_arg, parse_timeout, print_json)
+from verify.errors import BudgetExhausted, InputError
+
+__all__ = ["add_arguments", "run"]
+
+
+def add_arguments(parser) -> None:
+    from model.conditions import SCHEMES
+
+    add_system_argument(parser)
+    parser.add_argument("--scheme", required=True, choices=SCHEMES,
+                        help="encoding scheme (theorem): estimate-general=thm:state_conv, "
+                             "estimate-contractive=coro:simle_case, origin-general="
+                             "thm:state_conv_origin, origin-contractive=coro:simle_case_origin")
+    parser.add_argument("--N", dest="N", metavar="N", default=None,
+                        help="quantization level (objectives nu_d and nu_f)")
+    parser.add_argument("--objective", default="nu_d", choices=("nu_d", "N", "nu_f"),
+                        help="maximise the nu_d bound (default), minimise N, or maximise the nu_f bound")
+    parser.add_argument("--nu-d", dest="nu_d", default=None, metavar="NU_D",
+                        help="DoS duration bound (objectives N and nu_f)")
+    parser.add_argument("--nu-f", dest="nu_f", default=None, metavar="NU_F",
+                        help="DoS frequency bound (general schemes; default 0)")
+    parser.add_argument("--free", default="R", choices=("R", "R,L"),
+                        help="what moves: R (default) or R and the observer gain L")
+    parser.add_argument("--starts", default="4", metavar="K",
+                        help="number of starts, the paper's R first (default 4)")
+    parser.add_argument("--seed", default="0", metavar="S", help="seed of the random starts (default 0)")
+    parser.add_argument("--method", default="nelder-mead",
+                        choices=("nelder-mead", "lbfgsb-smooth", "differential-evolution"),
+                        help="local optimiser (default nelder-mead; see README for the comparison)")
+    parser.add_argument("--restarts", default="40", metavar="K",
+                        help="Nelder-Mead restarts per start, at most (default 40; a start also ends "
+                             "when a restart gains less than 1e-7)")
+    parser.add_argument("--R", dest="R_file", default=None, metavar="FILE",
+                        help="an extra start: R from a .toml/.json file (an R file or a design file)")
+    parser.add_argument("--zoom-in-only", dest="zoom_in_only", action="store_true",
+                        help="design a zoom-in-only coder (then N may be even)")
+    parser.add_argument("-o", "--output", default=None, metavar="FILE",
+                        help="write the design file (TOML) here")
+    parser.add_argument("--budget", default=None, metavar="EVALS",
+                        help="stop with exit 3 after EVALS objective evaluations (best design so far)")
+    parser.add_argument("--timeout", default=None, metavar="SECONDS",
+                        help="stop with exit 3 after SECONDS (best design so far)")
+    parser.add_argument("--progress", action="store_true",
+                        help="show a progress line on stderr (default: only when stderr is a terminal)")
+    add_json_argument(parser)
+
+
+def _positive_int(text, name: str, maximum: int = 10**12) -> int:
+    value = parse_nonnegative_int(text, name, maximum=maximum)
+    if value < 1:
+        raise InputError(f"{name} must be a positive integer, got {text!r}")
+    return value
+
+
+def _check_output(path: str | None) -> None:
+    if path is None:
+        return
+    p = Path(path)
+    if p.is_dir():
+        raise InputError(f"-o {path} is a directory")
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"-o {path}: directory {parent} does not exist")
+
+
+def _fmt(x, digits: int = 6) -> str:
+    return "-" if x is None else f"{x:.{digits}g}"
+
+
+def _text(out: dict) -> str:
+    obj = out["objective"]
+    what = {"nu_d": "nu_d <", "nu_f": "nu_f <", "N": "N ="}[obj]
+    head = (f"{out['system']}: {out['scheme']} ({out['theorem']}), objective {obj}"
+            + (f", N = {out['N']}" if obj != "N" else "")
+            + (f", nu_d = {out['nu_d']:g}" if out["nu_d"] is not None else "")
+            + (f", nu_f = {out['nu_f']:g}" if out["nu_f"] is not None else "")
+            + f", free {out['free']}")
+    paper = out["paper"]
+    lines = [head, f"  paper (R = {paper['R']}): "
+             + (f"{what} {_fmt(paper['value'])}" if paper["value"] is not None
+                else "the theorem's conditions do not hold")]
+    d = out["designed"]
+    if d is None:
+        lines.append(f"  designed: none ({out['reason']})")
+    else:
+        lo, hi = d["certified_interval"]
+        if obj == "N":
+            lines.append(f"  designed: N = {int(d['bound'])} (proven at that N; nu_d bound there "
+                         f"[{d['nu_d_interval'][0]:.10g}, {d['nu_d_interval'][1]:.10g}])")
+        else:
+            lines.append(f"  designed: {what} {_fmt(d['bound'], 8)} (float), certified "
+                         f"[{lo:.12g}, {hi:.12g}] (proven lower end {lo:.12g})")
+        if out["improvement"] is not None:
+            lines.append(f"  improvement over the paper: x{out['improvement']:.4g}")
+        c = d["certified_constants"]
+        lines.append(f"  constants: a = {_fmt(c['attack_rate'])}, P0 = {_fmt(c['base_first'])}, "
+                     f"P = {_fmt(c['base'])}, D = {_fmt(c['coupling'])}"
+                     + (f", rho = {_fmt(c['rho'])}" if c["rho"] is not None else "")
+                     + ("" if c["exact_norms"] else " (complex R: norms enclosed by arb)"))
+    rate = out["data_rate_limit"]
+    if rate["nu_d_limit"] is not None:
+        lines.append(f"  data-rate limit: nu_d < {rate['nu_d_limit']:.4g} for any coder "
+                     f"({rate['bits_per_step']:.4g} bits per received step, "
+                     f"{rate['unstable_bits']:.4g} needed)")
+    if rate["N_min"] is not None:
+        lines.append(f"  data-rate limit: N > {rate['N_min']:.4g} for any coder at nu_d = {rate['nu_d']:g}")
+    lines.append(f"  search: {len(out['starts'])} start(s), {out['method']}, {out['evaluations']} "
+                 f"evaluations, {out['seconds']:.1f} s"
+                 + ("" if out["complete"] else f" -- STOPPED: {out['stop_reason']}"))
+    if out.get("design_file"):
+        lines.append(f"  design file: {out['design_file']}")
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    from verify.budget import time_limit
+    from verify.progress import ProgressBar, progress_enabled
+    from verify.systems import load_system
+
+    N = None if args.N is None else _positive_int(args.N, "argument --N")
+    nu_d = None if args.nu_d is None else parse_rational_arg(args.nu_d, "argument --nu-d")
+    nu_f = None if args.nu_f is None else parse_rational_arg(args.nu_f, "argument --nu-f")
+    starts = _positive_int(args.starts, "argument --starts", maximum=10_000)
+    seed = parse_nonnegative_int(args.seed, "argument --seed", maximum=2**32 - 1)
+    restarts = _positive_int(args.restarts, "argument --restarts", maximum=10_000)
+    budget = None if args.budget is None else _positive_int(args.budget, "argument --budget",
+                                                             maximum=10**10)
+    timeout = parse_timeout(args.timeout)
+    _check_output(args.output)
+    from model.design import (design_problem, finish_design, load_design_file, run_search,
+                              write_design_file)
+
+    system = load_system(args.system)
+    problem = design_problem(system, args.scheme, objective=args.objective, N=N, nu_d=nu_d,
+                             nu_f=nu_f, free=args.free, zoom_out=not args.zoom_in_only)
+    extra = []
+    if args.R_file is not None:
+        f = load_design_file(args.R_file, n=problem.size)
+        L0 = f.L_float if (problem.free_L and f.L_float is not None
+                           and f.L_float.shape == problem.gains.L.shape) else problem.gains.L
+        extra.append((f"file {args.R_file}", f.R_float, L0))
+    bar = ProgressBar("dosbench design", progress_enabled(args.progress), total=starts + len(extra))
+    try:
+        with time_limit(timeout, what="design search"):
+            result = run_search(problem, starts=starts, seed=seed, method=args.method,
+                                max_evals=budget, max_restarts=restarts, extra_starts=extra,
+                                progress=bar)
+    finally:
+        bar.close()
+    design = finish_design(result)
+    found = hasattr(design, "certified")
+    if found and args.output is not None:
+        write_design_file(design, args.output)
+    out = design.to_json()
+    out["design_file"] = args.output if found and args.output is not None else None
+    if not result.complete:
+        if not args.json:
+            print(_text(out))
+        raise BudgetExhausted(f"design search stopped ({result.stop_reason}); best design so far "
+                              f"reported" + (f" and written to {args.output}" if out["design_file"] else ""),
+                              out)
+    if args.json:
+        print_json(out)
+    else:
+        print(_text(out))
+    if not found and not args.json:
+        sys.stderr.write(f"dosbench design: no design found: {out['reason']}\n")
+    return 0 if found else 1
