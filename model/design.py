@@ -51,16 +51,21 @@ kept as a candidate), then alternately the paper's ``R`` times ``I + 0.5 G`` and
 Gaussian matrix ``G`` (seeded).  Methods (measured in
 ``tests/benchmarks/bench_design.py``):
 
-``nelder-mead`` (default)
+``nelder-mead``
     adaptive Nelder--Mead on the exact (nonsmooth) objective, restarted from its
     own optimum until a restart gains less than ``1e-7``;
 ``lbfgsb-smooth``
     L-BFGS-B on a smooth surrogate (``|x| -> sqrt(x^2 + delta^2)``, the max over
     rows (and over ``l`` in the sups) replaced by a log-sum-exp with temperature
-    ``tau``, continued over ``tau = 0.1 ... 0.001``), finite-difference gradients;
+    ``tau``, continued over ``tau = 0.1 ... 0.001``); analytic gradients for the
+    contractive schemes (objectives ``nu_d``, ``N``, :func:`_smooth_gradient`),
+    finite differences otherwise;
+``hybrid`` (default)
+    ``lbfgsb-smooth``, then at most 5 ``nelder-mead`` restarts from its result on
+    the exact objective;
 ``differential-evolution``
-    SciPy's differential evolution in a box around the paper's start (which is in
-    the initial population).
+    SciPy's differential evolution in a box of half-width 0.3 (in the chart's scale)
+    around the start, which is in the initial population.
 
 Every candidate (the best of each start, the paper's own ``R``) is re-evaluated by
 the independent :func:`model.conditions.scheme_constants` and the best is kept, so
@@ -107,6 +112,7 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import math
 import time
@@ -133,6 +139,7 @@ __all__ = [
     "DataRateLimit",
     "data_rate_limit",
     "spectral_ceiling",
+    "zoom_out_limits",
     "paper_constants",
     "paper_value",
     "objective_value",
@@ -151,7 +158,7 @@ __all__ = [
 
 OBJECTIVES = ("nu_d", "N", "nu_f")
 FREE_CHOICES = ("R", "R,L")
-SEARCH_METHODS = ("nelder-mead", "lbfgsb-smooth", "differential-evolution")
+SEARCH_METHODS = ("nelder-mead", "lbfgsb-smooth", "hybrid", "differential-evolution")
 
 # A restart of Nelder--Mead that gains less than this ends a start.
 _RESTART_GAIN = 1e-7
@@ -160,6 +167,9 @@ _SUP_RTOL = 1e-13
 _MAX_SUP_TERMS = 400
 _SMOOTH_TAUS = (0.1, 0.03, 0.01, 0.003, 0.001)
 _INFEASIBLE = -100.0
+_DE_WIDTH = 0.3
+# Nelder--Mead restarts that polish the L-BFGS-B result in the hybrid method.
+_HYBRID_POLISH = 5
 
 
 # -- the problem ---------------------------------------------------------------------------
@@ -362,6 +372,16 @@ def design_problem(system, scheme: str, *, objective: str = "nu_d", N: int | Non
                              f"design a zoom-in-only coder (zoom_out=False, --zoom-in-only) for an even N")
     d = design_gains(system) if gains is None else gains
     exact = _gains_exact(d)
+    if zoom_out:
+        from verify.errors import NotObservableError
+        from verify.observability import observability_index
+
+        try:
+            observability_index(exact["A"], exact["C"])
+        except NotObservableError as exc:
+            raise NotObservableError(f"the zoom-out stage needs (C, A) observable "
+                                     f"(assump:observability): {exc}; design a zoom-in-only "
+                                     f"coder (zoom_out=False, --zoom-in-only)") from None
     problem = DesignProblem(system=getattr(system, "name", "system"), scheme=scheme, objective=objective,
                             N=N, nu_d=nu_d_q, nu_f=nu_f_q, free=free, zoom_out=bool(zoom_out),
                             gains=d, exact=exact)
@@ -491,6 +511,28 @@ def data_rate_limit(A, outputs: int, *, N: int | None = None, nu_d=None) -> Data
     return DataRateLimit(**out)
 
 
+def zoom_out_limits(problem: DesignProblem) -> dict | None:
+    """The zoom-out conditions the combined coder needs besides the zoom-in bound (None without zoom-out).
+
+    ``thm:DoS_duration``: ``nu_d < 1/eta``; ``thm:DoS_frequency_duration``:
+    ``nu_d < 1 - (eta - 1) nu_f`` (``eta`` = exact observability index).  The designed
+    bound is the zoom-in bound (``assum:initial_bound``); with zoom-out the coder is
+    guaranteed only where one of these holds too.
+    """
+    if not problem.zoom_out:
+        return None
+    from model.conditions import duration_condition, frequency_duration_condition
+    from verify.observability import observability_index
+
+    eta = observability_index(problem.exact["A"], problem.exact["C"])
+    d = duration_condition(eta)
+    f = frequency_duration_condition(eta)
+    nu_f = float(problem.nu_f) if problem.general else None
+    return {"eta": eta, "thm:DoS_duration": float(d.nu_d_intercept),
+            "thm:DoS_frequency_duration": (None if nu_f is None else
+                                           float(f.nu_d_intercept + f.nu_d_slope * problem.nu_f))}
+
+
 # -- float evaluation ----------------------------------------------------------------------
 
 def _norm_exact(M: np.ndarray) -> float:
@@ -513,12 +555,16 @@ class _Spectral:
 
     def __init__(self, X: np.ndarray):
         mu, V = np.linalg.eig(X)
-        if not np.all(np.isfinite(mu)) or np.linalg.cond(V) > 1e12:
-            raise DesignError("X has no well-conditioned eigenvector basis")
+        if not np.all(np.isfinite(mu)):
+            raise DesignError("X has non-finite eigenvalues")
         self.rho = float(np.max(np.abs(mu)))
         if not self.rho > 0:
             raise DesignError("varrho(X) = 0: choose rho explicitly")
-        self.V, self.W = V, np.linalg.inv(V)
+        W = np.linalg.inv(V)
+        # unit-norm columns: |V| <= 1, so a huge V^-1 means no well-conditioned eigenbasis
+        if not np.all(np.isfinite(W)) or np.abs(W).max() > 1e12:
+            raise DesignError("X has no well-conditioned eigenvector basis")
+        self.V, self.W = V, W
         mus = mu / self.rho
         a = np.abs(mus)
         self.dom = [i for i in range(len(mu)) if a[i] > 1 - 1e-9]
@@ -535,9 +581,12 @@ class _Spectral:
         T = np.einsum("ik,lk,kj->lij", RV, self.powers, WY)
         if smooth is None:
             terms = np.abs(T).sum(axis=2).max(axis=1)
-        else:
+        else:  # _norm_smooth of every T[l] at once
             tau, delta = smooth
-            terms = np.array([_norm_smooth(T[l], tau, delta) for l in range(T.shape[0])])
+            rows = np.sqrt(np.abs(T) ** 2 + delta ** 2).sum(axis=2)
+            scale = tau * np.maximum(rows.mean(axis=1), 1e-300)
+            top = rows.max(axis=1)
+            terms = top + scale * np.log(np.exp((rows - top[:, None]) / scale[:, None]).sum(axis=1))
         if len(self.dom) == 1:
             i = self.dom[0]
             limit = _norm_exact(np.outer(RV[:, i], WY[i]))
@@ -611,6 +660,89 @@ class _Evaluator:
         return SchemeConstants(scheme=self.p.scheme, label=self.p.label, attack_rate=a,
                                base_first=M0 * rho, base=rho, coupling=M * cr, transform=T,
                                rho=rho, M0=sup(M0), M=sup(M), norms=norms)
+
+
+def _smooth_norm_grad(M: np.ndarray, tau: float, delta: float) -> tuple[float, np.ndarray]:
+    """:func:`_norm_smooth` of a real matrix and its gradient with respect to ``M``."""
+    A = np.sqrt(M * M + delta ** 2)
+    r = A.sum(axis=1)
+    S = tau * max(float(np.mean(r)), 1e-300)
+    m = float(np.max(r))
+    e = np.exp((r - m) / S)
+    Z = float(e.sum())
+    w = e / Z
+    value = m + S * math.log(Z)
+    # d/dr_i: softmax weight, plus the temperature's dependence on mean(r)
+    c = (tau / r.size) * (math.log(Z) - float(np.dot(w, (r - m) / S)))
+    return value, (w + c)[:, None] * (M / A)
+
+
+def _smooth_gradient(ev: "_Evaluator", R: np.ndarray, L: np.ndarray,
+                     smooth: tuple[float, float]) -> tuple[float, np.ndarray, np.ndarray] | None:
+    """Objective of the smooth surrogate and its gradient in ``(R, L)`` (contractive schemes).
+
+    ``nu_d`` and ``N`` objectives of ``estimate-contractive`` / ``origin-contractive``
+    only (None otherwise: the caller falls back to finite differences).  With ``M =
+    R X R^-1``: ``dM = dR X R^-1 - M dR R^-1``, so a gradient ``G`` of a norm in ``M``
+    pulls back to ``G R^-T X^T - M^T G R^-T``; ``d(R L) = dR L + R dL``;
+    ``d(C R^-1) = -C R^-1 dR R^-1``; ``d(A - LC) = -dL C``.
+    """
+    p = ev.p
+    if p.general or p.objective == "nu_f" or np.iscomplexobj(R):
+        return None
+    try:
+        X, Xa, Lx, Cx, _spectral = ev._fixed if ev._fixed is not None else ev._matrices(L)
+        Ri = np.linalg.inv(R)
+    except (DesignError, np.linalg.LinAlgError):
+        return None
+    if not np.all(np.isfinite(Ri)):
+        return None
+    tau, delta = smooth
+    M1, M2, M3, M4 = R @ Xa @ Ri, Cx @ Ri, R @ Lx, R @ X @ Ri
+    a, G1 = _smooth_norm_grad(M1, tau, delta)
+    cr, G2 = _smooth_norm_grad(M2, tau, delta)
+    rl, G3 = _smooth_norm_grad(M3, tau, delta)
+    rr, G4 = _smooth_norm_grad(M4, tau, delta)
+    if p.objective == "nu_d":
+        N = float(p.N)
+        theta = rr + rl * cr / N
+        if rr >= 1:  # the penalties of objective_value
+            v, ga, gt = -(rr - 1) - 1.0, 0.0, 0.0
+            g_rr, g_rl, g_cr = -1.0, 0.0, 0.0
+        elif theta >= 1:
+            v, ga, gt = -(theta - 1), 0.0, -1.0
+        elif a <= theta:
+            return None
+        else:
+            lu, lv = math.log(a), math.log(theta)
+            v = -lv / (lu - lv)
+            ga, gt = lv / (lu - lv) ** 2 / a, -lu / (lu - lv) ** 2 / theta
+        if rr < 1:
+            g_rr, g_rl, g_cr = gt, gt * cr / N, gt * rl / N
+    else:
+        nu = float(p.nu_d)
+        q = nu / (1 - nu)
+        D = rl * cr
+        t_star = a ** (-q) - rr
+        if rr >= 1:
+            v, ga, g_rr, g_rl, g_cr = _INFEASIBLE - (rr - 1), 0.0, -1.0, 0.0, 0.0
+        elif t_star <= 0:
+            h = (1 - nu) * math.log(rr) + nu * math.log(a)
+            v = _INFEASIBLE - h
+            ga, g_rr, g_rl, g_cr = -nu / a, -(1 - nu) / rr, 0.0, 0.0
+        else:
+            v = -math.log(D) + math.log(t_star)
+            ga, g_rr = -q * a ** (-q - 1) / t_star, -1.0 / t_star
+            g_rl, g_cr = -1.0 / rl, -1.0 / cr
+    RiT = Ri.T
+    gR = (ga * (G1 @ RiT @ Xa.T - M1.T @ G1 @ RiT)
+          + g_rr * (G4 @ RiT @ X.T - M4.T @ G4 @ RiT)
+          + g_rl * (G3 @ Lx.T)
+          - g_cr * (RiT @ Cx.T @ G2 @ RiT))
+    off = p.gains.n if p.origin else 0
+    H = R.T @ G4 @ RiT
+    gL = g_rr * (-H[off:, off:] @ p.gains.C.T) + g_rl * (R.T @ G3)[off:, :]
+    return v, gR, gL
 
 
 def _critical_N(sc: SchemeConstants, nu_d: float, nu_f: float) -> float | None:
@@ -783,6 +915,25 @@ class _Tracker:
                 self.best = self.start_best
         return v
 
+    def smooth_with_gradient(self, chart: "_Chart", x: np.ndarray, smooth) -> tuple[float, np.ndarray]:
+        """``(-surrogate, -gradient)`` at chart coordinates ``x`` (one counted evaluation)."""
+        if self.max_evals is not None and self.evals >= self.max_evals:
+            raise _EvalBudget()
+        self.evals += 1
+        if self.evals % 64 == 0:
+            checkpoint({"evaluations": self.evals})
+        R, L = chart.decode(x)
+        out = _smooth_gradient(self.ev, R, L, smooth)
+        if out is None:
+            return 1e3, np.zeros_like(x)
+        v, gR, gL = out
+        return -v, -_chart_gradient(chart, gR, gL)
+
+
+def _chart_gradient(chart: "_Chart", gR: np.ndarray, gL: np.ndarray) -> np.ndarray:
+    gx = gR.ravel()[chart.keep]
+    return np.concatenate([gx, gL.ravel()]) if chart.free_L else gx
+
 
 class _Chart:
     """Coordinates with the scale of ``R`` removed: the largest entry is fixed to 1."""
@@ -878,10 +1029,15 @@ def _lbfgsb_smooth(track: _Tracker, R, L, free_L: bool) -> int:
     track(R, L)
     chart = _Chart(R, L, free_L)
     x = chart.encode()
+    analytic = _smooth_gradient(track.ev, R, L, (_SMOOTH_TAUS[0], 1e-3)) is not None
     for tau in _SMOOTH_TAUS:
         smooth = (tau, 1e-3 * tau)
-        res = minimize(lambda z: -track(*chart.decode(z), smooth=smooth), x, method="L-BFGS-B",
-                       options={"maxiter": 400})
+        if analytic:
+            res = minimize(lambda z: track.smooth_with_gradient(chart, z, smooth), x, jac=True,
+                           method="L-BFGS-B", options={"maxiter": 1000})
+        else:
+            res = minimize(lambda z: -track(*chart.decode(z), smooth=smooth), x, method="L-BFGS-B",
+                           options={"maxiter": 400})
         x = res.x
         track(*chart.decode(x))
     return len(_SMOOTH_TAUS)
@@ -892,17 +1048,62 @@ def _differential_evolution(track: _Tracker, R, L, free_L: bool, seed: int, maxi
 
     chart = _Chart(R, L, free_L)
     x0 = chart.encode()
-    width = 2.0 * max(1.0, float(np.abs(x0).max()))
+    # a box of +-0.3 (the chart's scale: the largest entry of R is 1) around the start;
+    # measured on the batch reactor: +-0.1 is too narrow (0.186), +-1 and +-2 too wide
+    width = _DE_WIDTH * max(1.0, float(np.abs(x0).max()))
     bounds = [(xi - width, xi + width) for xi in x0]
     differential_evolution(lambda z: -track(*chart.decode(z)), bounds, x0=x0, seed=seed,
                            maxiter=maxiter, popsize=15, tol=1e-12, polish=False)
     return 1
 
 
+@contextlib.contextmanager
+def _single_threaded_blas():
+    """Run the enclosed code with one OpenBLAS thread, restoring the previous count after.
+
+    The search evaluates 4x4 to 8x8 matrices some 10^5 times and L-BFGS-B calls BLAS on
+    vectors of 15 to 70 entries; extra BLAS threads only add wake-ups (measured: L-BFGS-B
+    20x slower with two threads on a loaded 2-core machine).  The OpenBLAS libraries that
+    numpy and SciPy load are found in ``/proc/self/maps`` (Linux; elsewhere nothing is
+    changed), as threadpoolctl does.
+    """
+    import ctypes
+
+    calls = []
+    try:
+        with open("/proc/self/maps", encoding="utf-8") as fh:
+            libs = sorted({line.split()[-1] for line in fh if "openblas" in line.lower()
+                           and line.split()[-1].startswith("/")})
+    except OSError:
+        libs = []
+    for path in libs:
+        try:
+            lib = ctypes.CDLL(path)
+        except OSError:
+            continue
+        for suffix in ("64_", ""):
+            for prefix in ("scipy_openblas", "openblas"):
+                get = getattr(lib, f"{prefix}_get_num_threads{suffix}", None)
+                put = getattr(lib, f"{prefix}_set_num_threads{suffix}", None)
+                if get is not None and put is not None:
+                    calls.append((put, int(get())))
+                    break
+            else:
+                continue
+            break
+    for put, _ in calls:
+        put(1)
+    try:
+        yield
+    finally:
+        for put, previous in calls:
+            put(previous)
+
+
 def run_search(problem: DesignProblem, *, starts: int = 4, seed: int = 0,
-               method: str = "nelder-mead", max_evals: int | None = None,
+               method: str = "hybrid", max_evals: int | None = None,
                max_restarts: int = _MAX_RESTARTS, maxfev: int | None = None,
-               de_maxiter: int = 200, extra_starts: list | None = None,
+               de_maxiter: int = 300, extra_starts: list | None = None,
                progress=None) -> SearchResult:
     """Multi-start local search (floats); stops early, keeping the best, on a budget.
 
@@ -914,7 +1115,7 @@ def run_search(problem: DesignProblem, *, starts: int = 4, seed: int = 0,
     seed : int
         Seed of the random starts.
     method : str
-        One of :data:`SEARCH_METHODS`.
+        One of :data:`SEARCH_METHODS` (default ``hybrid``).
     max_evals : int, optional
         Budget of objective evaluations over all starts.
     max_restarts : int
@@ -946,6 +1147,19 @@ def run_search(problem: DesignProblem, *, starts: int = 4, seed: int = 0,
     points = _start_points(problem, int(starts), int(seed), R_paper, list(extra_starts or []))
     records: list[StartRecord] = []
     candidates: list = []
+    with _single_threaded_blas():
+        complete, reason = _run_starts(problem, method, points, ev, track, records, candidates,
+                                       int(seed), maxfev, max_restarts, de_maxiter, progress)
+    candidates.append((objective_value(paper, problem), np.asarray(R_paper), problem.gains.L,
+                       "paper (as published)"))
+    candidates.sort(key=lambda c: -c[0])
+    return SearchResult(problem=problem, method=method, candidates=candidates, starts=records,
+                        evaluations=track.evals, seconds=time.perf_counter() - t_all,
+                        complete=complete, stop_reason=reason)
+
+
+def _run_starts(problem, method, points, ev, track, records, candidates, seed, maxfev,
+                max_restarts, de_maxiter, progress) -> tuple[bool, str]:
     complete, reason = True, ""
     for index, (kind, R, L) in enumerate(points):
         track.start_index = index
@@ -959,11 +1173,16 @@ def run_search(problem: DesignProblem, *, starts: int = 4, seed: int = 0,
                 restarts = _nelder_mead(track, R, L, problem.free_L, maxfev, max_restarts)
             elif method == "lbfgsb-smooth":
                 restarts = _lbfgsb_smooth(track, R, L, problem.free_L)
+            elif method == "hybrid":
+                restarts = _lbfgsb_smooth(track, R, L, problem.free_L)
+                _, R1, L1 = track.start_best
+                restarts += _nelder_mead(track, R1, L1, problem.free_L, maxfev,
+                                         min(max_restarts, _HYBRID_POLISH))
             else:
                 restarts = _differential_evolution(track, R, L, problem.free_L, int(seed) + index,
                                                    de_maxiter)
         except _EvalBudget:
-            complete, reason = False, f"evaluation budget of {max_evals} exhausted"
+            complete, reason = False, f"evaluation budget of {track.max_evals} exhausted"
         except BudgetExhausted as exc:
             complete, reason = False, str(exc)
         best_v, best_R, best_L = track.start_best
@@ -976,12 +1195,7 @@ def run_search(problem: DesignProblem, *, starts: int = 4, seed: int = 0,
             progress.update(1, best=f"{track.best[0]:.6g}", evals=track.evals)
         if not complete:
             break
-    candidates.append((objective_value(paper, problem), np.asarray(R_paper), problem.gains.L,
-                       "paper (as published)"))
-    candidates.sort(key=lambda c: -c[0])
-    return SearchResult(problem=problem, method=method, candidates=candidates, starts=records,
-                        evaluations=track.evals, seconds=time.perf_counter() - t_all,
-                        complete=complete, stop_reason=reason)
+    return complete, reason
 
 
 # -- verdict -------------------------------------------------------------------------------
@@ -1087,6 +1301,7 @@ class CoderDesign:
             },
             "improvement": self.improvement,
             "data_rate_limit": self.data_rate.to_json(),
+            "zoom_out_limits": zoom_out_limits(p),
             "method": self.search.method,
             "starts": [s.to_json() for s in self.search.starts],
             "evaluations": self.search.evaluations,
@@ -1256,6 +1471,7 @@ class NoDesign:
                 "nu_f": float(p.nu_f) if p.general else None, "free": p.free,
                 "zoom_out": p.zoom_out, "paper": self.paper, "designed": None,
                 "improvement": None, "data_rate_limit": self.data_rate.to_json(),
+                "zoom_out_limits": zoom_out_limits(p),
                 "reason": self.reason, "failures": self.failures, "best_value": self.best_value,
                 "method": self.search.method, "starts": [s.to_json() for s in self.search.starts],
                 "evaluations": self.search.evaluations, "complete": self.search.complete,

@@ -37,19 +37,19 @@ def reactor():
 @pytest.fixture(scope="module")
 def coro(reactor):
     p = design_problem(reactor, "estimate-contractive", N=N71)
-    return design_coder(p, starts=1, max_restarts=4)
+    return design_coder(p, starts=1, method="nelder-mead", max_restarts=4)
 
 
 @pytest.fixture(scope="module")
 def coro_RL(reactor):
     p = design_problem(reactor, "estimate-contractive", N=N71, free="R,L")
-    return design_coder(p, starts=1, max_restarts=3)
+    return design_coder(p, starts=1, method="nelder-mead", max_restarts=3)
 
 
 @pytest.fixture(scope="module")
 def general(reactor):
     p = design_problem(reactor, "estimate-general", N=N71)
-    return design_coder(p, starts=1, max_restarts=2)
+    return design_coder(p, starts=1, method="nelder-mead", max_restarts=2)
 
 
 def _independent_bound(d) -> float:
@@ -153,9 +153,14 @@ def test_designed_coder_converges_at_nine_tenths_of_its_bound(which, request):
 
     d = request.getfixturevalue(which)
     nu = Fraction(0.9 * d.certified_interval[0]).limit_denominator(10**6)
-    cfg = make_coders(d.gains(), d.problem.scheme, d.N, E0=0.01, constants=d.zoom_in_constants())
+    # with zoom-out the coder also needs thm:DoS_duration (nu_d < 1/eta = 1/2); beyond it the
+    # zoom-in bound is checked from a known initial bound (assum:initial_bound)
+    zoom_out = float(nu) < d.to_json()["zoom_out_limits"]["thm:DoS_duration"]
+    cfg = make_coders(d.gains(), d.problem.scheme, d.N, E0=0.01, constants=d.zoom_in_constants(),
+                      zoom_out=zoom_out)
     att = make_attacker("rule18", DosConstraints(duration=(2, str(nu))))
-    r = simulate(cfg, [0, 0.5, 0.5, 1], att, steps=1500)
+    x0 = [0, 0.5, 0.5, 1] if zoom_out else [0, 0.005, 0.005, 0.01]
+    r = simulate(cfg, x0, att, steps=1500)
     assert r.converged and not r.diverged
     assert int((r.sigma == 0).sum()) > 0.8 * float(nu) * 1500     # the attacker did attack
     if which == "coro":
@@ -164,6 +169,39 @@ def test_designed_coder_converges_at_nine_tenths_of_its_bound(which, request):
         rp = simulate(paper, [0, 0.5, 0.5, 1], make_attacker("rule18", DosConstraints(duration=(2, str(nu)))),
                       steps=1500)
         assert not rp.converged
+
+
+# -- the smooth surrogate and the optimizers ---------------------------------------------------
+
+@pytest.mark.parametrize("scheme, kw", [("estimate-contractive", {"N": 71}),
+                                         ("estimate-contractive", {"objective": "N", "nu_d": "0.05"}),
+                                         ("origin-contractive", {"N": 3001})])
+def test_analytic_gradient_of_the_surrogate_matches_finite_differences(reactor, scheme, kw):
+    from model.design import _Chart, _Evaluator, _chart_gradient, _realify, _smooth_gradient
+    from model.design import objective_value, paper_constants
+
+    p = design_problem(reactor, scheme, free="R,L", **kw)
+    ev = _Evaluator(p)
+    rng = np.random.default_rng(0)
+    R = _realify(paper_constants(p).transform.R) @ (np.eye(p.size) + 0.05 * rng.standard_normal((p.size,) * 2))
+    chart = _Chart(R, p.gains.L, True)
+    x = chart.encode()
+    smooth = (0.01, 1e-5)
+    v, gR, gL = _smooth_gradient(ev, *chart.decode(x), smooth)
+    # the surrogate is the objective of the smoothed constants
+    assert v == pytest.approx(objective_value(ev.constants(*chart.decode(x), smooth), p), abs=1e-12)
+    g = _chart_gradient(chart, gR, gL)
+    f = lambda z: _smooth_gradient(ev, *chart.decode(z), smooth)[0]
+    fd = np.array([(f(x + 1e-6 * e) - f(x - 1e-6 * e)) / 2e-6 for e in np.eye(x.size)])
+    assert np.max(np.abs(fd - g)) <= 1e-5 * np.max(np.abs(g))
+
+
+@pytest.mark.parametrize("method", ["hybrid", "lbfgsb-smooth", "differential-evolution"])
+def test_every_method_runs_and_keeps_the_paper(reactor, method):
+    p = design_problem(reactor, "estimate-contractive", N=N71)
+    r = run_search(p, starts=1, method=method, max_evals=200)
+    assert not r.complete and r.evaluations == 200
+    assert r.candidates[0][0] >= paper_value(p)
 
 
 # -- the design file -------------------------------------------------------------------------
@@ -248,18 +286,18 @@ def test_exact_closed_loop_agrees_with_the_float_one(reactor):
 
 def test_objective_N_and_nu_f(reactor):
     p = design_problem(reactor, "estimate-contractive", objective="N", nu_d="0.1")
-    d = design_coder(p, starts=1, max_restarts=2)
+    d = design_coder(p, starts=1, method="nelder-mead", max_restarts=2)
     assert d.paper["value"] == 61 and d.N <= 21 and d.N % 2 == 1
     assert d.nu_d_interval[0] > 0.1                                 # proven at that N
     p = design_problem(reactor, "estimate-general", objective="nu_f", N=N71, nu_d="0.15")
-    d = design_coder(p, starts=1, max_restarts=2)
+    d = design_coder(p, starts=1, method="nelder-mead", max_restarts=2)
     assert d.paper["value"] == pytest.approx(0.0396, abs=1e-4)
     assert d.certified_interval[0] > 0.1
 
 
 def test_no_design_found_when_N_is_too_small(reactor):
     p = design_problem(reactor, "estimate-contractive", N=3)
-    out = design_coder(p, starts=1, max_restarts=1)
+    out = design_coder(p, starts=1, method="nelder-mead", max_restarts=1)
     assert not hasattr(out, "certified") and out.to_json()["designed"] is None
     assert "no candidate R" in out.reason
 
@@ -287,6 +325,14 @@ def test_bad_input_is_one_line_and_exit_2(argv, message, capsys):
     assert err.count("\n") == 1 and message in err, err
 
 
+def test_zoom_out_needs_an_observable_pair(tmp_path, capsys):
+    path = tmp_path / "unobs.toml"
+    path.write_text('time = "discrete"\nA = [[2, 0], [0, "1/2"]]\nB = [[1], [1]]\nC = [[1, 0]]\n')
+    assert main(["design", str(path), "--scheme", "estimate-contractive", "--N", "31"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "observable" in err and "--zoom-in-only" in err
+
+
 def test_singular_R_file_on_the_command_line(tmp_path, capsys):
     path = tmp_path / "r.toml"
     path.write_text('R = [["1", "2", "3", "4"], ["2", "4", "6", "8"], ["0", "0", "1", "0"], '
@@ -302,23 +348,24 @@ def test_singular_R_file_on_the_command_line(tmp_path, capsys):
 def test_budget_exhausted_reports_the_best_design_so_far(tmp_path, capsys):
     out = tmp_path / "d.toml"
     rc = main(["design", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
-               "--budget", "300", "--json", "-o", str(out)])
+               "--method", "nelder-mead", "--budget", "300", "--json", "-o", str(out)])
     captured = capsys.readouterr()
     assert rc == 3
     doc = json.loads(captured.out)
     assert doc["budget_exhausted"] and not doc["complete"]
-    assert doc["designed"]["certified_lower"] >= doc["paper"]["value"]
+    assert doc["designed"]["bound"] >= doc["paper"]["value"]               # never below the paper
+    assert doc["designed"]["certified_lower"] >= doc["paper"]["value"] - 1e-12
     assert out.exists() and load_design_file(out).certificate["complete"] is False
 
 
 def test_command_json_schema(tmp_path, capsys):
     out = tmp_path / "d.toml"
     rc = main(["design", "batch_reactor", "--scheme", "estimate-general", "--N", "71", "--starts", "1",
-               "--restarts", "2", "--json", "-o", str(out)])
+               "--method", "nelder-mead", "--restarts", "2", "--json", "-o", str(out)])
     doc = json.loads(capsys.readouterr().out)
     assert rc == 0, doc
     for key in ("scheme", "N", "objective", "paper", "designed", "improvement", "data_rate_limit",
-                "starts", "seconds"):
+                "zoom_out_limits", "starts", "seconds"):
         assert key in doc
     for key in ("bound", "certified_interval", "constants", "R", "L"):
         assert key in doc["designed"]

@@ -23,6 +23,10 @@ and L, [certificate]); its R is read by --R FILE of thresholds and simulate.
 The coder is for the combined zoom-out/zoom-in scheme (N odd, assump:odd)
 unless --zoom-in-only.  --R FILE adds a start (an R file or a design file).
 
+With zoom-out the coder also needs the zoom-out conditions (thm:DoS_duration:
+nu_d < 1/eta; thm:DoS_frequency_duration): they are reported beside the
+designed zoom-in bound (zoom_out_limits), which assumes a known initial bound.
+
 Exit codes: 0 = a design meets the theorem's conditions and is certified, 1 =
 no design found (no candidate meets them), 2 = bad input or an objective no
 coder can meet (N at or below the data-rate limit, nu_d beyond the spectral
@@ -35,7 +39,7 @@ paper {R, value, constants}, designed {bound, certified_interval,
 certified_lower, nu_d_interval, constants, certified_constants, R, L,
 from_start, exact_norms, schur_A_LC_proven} (null when no design is found,
 then also reason, failures, best_value), improvement, data_rate_limit,
-method, starts, evaluations, complete, stop_reason, seconds, design_file.
+zoom_out_limits, method, starts, evaluations, complete, stop_reason, seconds, design_file.
 """
 
 from __future__ import annotations
@@ -52,6 +56,7 @@ __all__ = ["add_arguments", "run"]
 
 def add_arguments(parser) -> None:
     from model.conditions import SCHEMES
+    from model.design import SEARCH_METHODS
 
     add_system_argument(parser)
     parser.add_argument("--scheme", required=True, choices=SCHEMES,
@@ -71,12 +76,12 @@ def add_arguments(parser) -> None:
     parser.add_argument("--starts", default="4", metavar="K",
                         help="number of starts, the paper's R first (default 4)")
     parser.add_argument("--seed", default="0", metavar="S", help="seed of the random starts (default 0)")
-    parser.add_argument("--method", default="nelder-mead",
-                        choices=("nelder-mead", "lbfgsb-smooth", "differential-evolution"),
-                        help="local optimiser (default nelder-mead; see README for the comparison)")
+    parser.add_argument("--method", default="hybrid", choices=SEARCH_METHODS,
+                        help="local optimiser (default hybrid: L-BFGS-B on a smooth surrogate, then "
+                             "Nelder-Mead; see README for the comparison)")
     parser.add_argument("--restarts", default="40", metavar="K",
-                        help="Nelder-Mead restarts per start, at most (default 40; a start also ends "
-                             "when a restart gains less than 1e-7)")
+                        help="Nelder-Mead restarts per start, at most (default 40, 5 in the hybrid "
+                             "method; a start also ends when a restart gains less than 1e-7)")
     parser.add_argument("--R", dest="R_file", default=None, metavar="FILE",
                         help="an extra start: R from a .toml/.json file (an R file or a design file)")
     parser.add_argument("--zoom-in-only", dest="zoom_in_only", action="store_true",
@@ -151,6 +156,18 @@ def _text(out: dict) -> str:
                      f"{rate['unstable_bits']:.4g} needed)")
     if rate["N_min"] is not None:
         lines.append(f"  data-rate limit: N > {rate['N_min']:.4g} for any coder at nu_d = {rate['nu_d']:g}")
+    zo = out.get("zoom_out_limits")
+    if zo is not None:
+        limit = zo["thm:DoS_duration"] if zo["thm:DoS_frequency_duration"] is None else max(
+            zo["thm:DoS_duration"], zo["thm:DoS_frequency_duration"])
+        note = ""
+        if d is not None and obj != "N" and out["nu_d"] is None and d["certified_interval"][0] > limit:
+            note = (" (below the designed zoom-in bound: with zoom-out the coder is guaranteed "
+                    f"for nu_d < {limit:.4g}; the zoom-in bound needs a known |x0| <= E0, --zoom-in-only)")
+        lines.append(f"  zoom-out (eta = {zo['eta']}): thm:DoS_duration nu_d < {zo['thm:DoS_duration']:.4g}"
+                     + ("" if zo["thm:DoS_frequency_duration"] is None else
+                        f", thm:DoS_frequency_duration nu_d < {zo['thm:DoS_frequency_duration']:.4g}")
+                     + note)
     lines.append(f"  search: {len(out['starts'])} start(s), {out['method']}, {out['evaluations']} "
                  f"evaluations, {out['seconds']:.1f} s"
                  + ("" if out["complete"] else f" -- STOPPED: {out['stop_reason']}"))
