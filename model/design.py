@@ -1256,7 +1256,7 @@ class CoderDesign:
     @property
     def improvement(self) -> float | None:
         """Designed over paper (``paper / designed`` for ``objective="N"``); None without a paper value."""
-        pv = self.paper["value"]
+        pv = self.paper["bound"]
         if pv is None or pv <= 0:
             return None
         if self.problem.objective == "N":
@@ -1283,7 +1283,7 @@ class CoderDesign:
             "system": p.system, "scheme": p.scheme, "theorem": p.label, "N": self.N,
             "objective": p.objective,
             "nu_d": None if p.nu_d is None else float(p.nu_d),
-            "nu_f": float(p.nu_f) if p.general else None,
+            "nu_f": float(p.nu_f) if p.general and p.objective != "nu_f" else None,
             "free": p.free, "zoom_out": p.zoom_out,
             "paper": self.paper,
             "designed": {
@@ -1347,7 +1347,7 @@ def _paper_json(problem: DesignProblem) -> dict:
         value, N = m, m
     elif v <= 0:
         value = None
-    return {"R": sc.transform.kind + "-" + sc.transform.target, "value": value,
+    return {"R": sc.transform.kind + "-" + sc.transform.target, "bound": value,
             "constants": _float_constants_json(sc, N)}
 
 
@@ -1468,7 +1468,7 @@ class NoDesign:
         p = self.problem
         return {"system": p.system, "scheme": p.scheme, "theorem": p.label, "N": p.N,
                 "objective": p.objective, "nu_d": None if p.nu_d is None else float(p.nu_d),
-                "nu_f": float(p.nu_f) if p.general else None, "free": p.free,
+                "nu_f": float(p.nu_f) if p.general and p.objective != "nu_f" else None, "free": p.free,
                 "zoom_out": p.zoom_out, "paper": self.paper, "designed": None,
                 "improvement": None, "data_rate_limit": self.data_rate.to_json(),
                 "zoom_out_limits": zoom_out_limits(p),
@@ -1523,7 +1523,7 @@ def design_file_text(d: CoderDesign) -> str:
               "K = " + _toml_matrix(p.gains.K), "L = " + _toml_matrix(d.L_float), "", "[certificate]"]
     cert = {"system": p.system, "scheme": p.scheme, "theorem": p.label, "objective": p.objective,
             "N": d.N, "nu_d": None if p.nu_d is None else str(p.nu_d),
-            "nu_f": str(p.nu_f) if p.general else None, "free": p.free, "zoom_out": p.zoom_out,
+            "nu_f": str(p.nu_f) if p.general and p.objective != "nu_f" else None, "free": p.free, "zoom_out": p.zoom_out,
             "value": d.value, "certified_lower": d.certified_interval[0],
             "certified_upper": d.certified_interval[1],
             "nu_d_bound_lower": None if d.nu_d_interval is None else d.nu_d_interval[0],

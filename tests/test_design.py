@@ -66,10 +66,10 @@ def _independent_bound(d) -> float:
 # -- the headline numbers --------------------------------------------------------------------
 
 def test_design_beats_the_paper_on_the_batch_reactor(coro, coro_RL, general):
-    assert coro.paper["value"] == pytest.approx(0.1064, abs=1e-4)
-    assert coro.certified_interval[0] >= 0.24 > coro.paper["value"]
+    assert coro.paper["bound"] == pytest.approx(0.1064, abs=1e-4)
+    assert coro.certified_interval[0] >= 0.24 > coro.paper["bound"]
     assert coro_RL.certified_interval[0] >= 0.28
-    assert general.paper["value"] == pytest.approx(0.2306, abs=1e-4)
+    assert general.paper["bound"] == pytest.approx(0.2306, abs=1e-4)
     assert general.certified_interval[0] > 0.2306
     assert coro.improvement > 2
 
@@ -109,7 +109,7 @@ def test_complex_paper_R_is_certified_with_arb_norms(reactor):
     p = design_problem(reactor, "origin-contractive", N=3001)
     d = design_coder(p, starts=1, max_evals=5)
     assert not d.search.complete
-    assert d.value >= d.paper["value"]
+    assert d.value >= d.paper["bound"]
     assert d.R_float.dtype.kind in "fc"
     f = _independent_bound(d)
     assert abs(d.certified_interval[0] - f) <= 1e-9
@@ -287,11 +287,11 @@ def test_exact_closed_loop_agrees_with_the_float_one(reactor):
 def test_objective_N_and_nu_f(reactor):
     p = design_problem(reactor, "estimate-contractive", objective="N", nu_d="0.1")
     d = design_coder(p, starts=1, method="nelder-mead", max_restarts=2)
-    assert d.paper["value"] == 61 and d.N <= 21 and d.N % 2 == 1
+    assert d.paper["bound"] == 61 and d.N <= 21 and d.N % 2 == 1
     assert d.nu_d_interval[0] > 0.1                                 # proven at that N
     p = design_problem(reactor, "estimate-general", objective="nu_f", N=N71, nu_d="0.15")
     d = design_coder(p, starts=1, method="nelder-mead", max_restarts=2)
-    assert d.paper["value"] == pytest.approx(0.0396, abs=1e-4)
+    assert d.paper["bound"] == pytest.approx(0.0396, abs=1e-4)
     assert d.certified_interval[0] > 0.1
 
 
@@ -353,8 +353,8 @@ def test_budget_exhausted_reports_the_best_design_so_far(tmp_path, capsys):
     assert rc == 3
     doc = json.loads(captured.out)
     assert doc["budget_exhausted"] and not doc["complete"]
-    assert doc["designed"]["bound"] >= doc["paper"]["value"]               # never below the paper
-    assert doc["designed"]["certified_lower"] >= doc["paper"]["value"] - 1e-12
+    assert doc["designed"]["bound"] >= doc["paper"]["bound"]               # never below the paper
+    assert doc["designed"]["certified_lower"] >= doc["paper"]["bound"] - 1e-12
     assert out.exists() and load_design_file(out).certificate["complete"] is False
 
 

@@ -60,7 +60,7 @@ def headline() -> tuple[float, list[dict]]:
         doc = json.loads(out)
         lower = doc["designed"]["certified_interval"][0]
         rows.append({"run": name, "wall_s": wall, "ratio_to_baseline": wall / base,
-                     "paper": doc["paper"]["value"], "designed_float": doc["designed"]["bound"],
+                     "paper": doc["paper"]["bound"], "designed_float": doc["designed"]["bound"],
                      "certified_lower": lower, "certified_upper": doc["designed"]["certified_interval"][1],
                      "improvement": doc["improvement"],
                      "data_rate_limit": doc["data_rate_limit"]["nu_d_limit"],

@@ -128,9 +128,10 @@ def _text(out: dict) -> str:
             + (f", nu_f = {out['nu_f']:g}" if out["nu_f"] is not None else "")
             + f", free {out['free']}")
     paper = out["paper"]
+    none = {"nu_d": f"the theorem's conditions do not hold at N = {out['N']}",
+            "nu_f": "no nu_f works at this nu_d", "N": "no N works (nu_d beyond its N -> inf limit)"}
     lines = [head, f"  paper (R = {paper['R']}): "
-             + (f"{what} {_fmt(paper['value'])}" if paper["value"] is not None
-                else "the theorem's conditions do not hold")]
+             + (f"{what} {_fmt(paper['bound'])}" if paper["bound"] is not None else none[obj])]
     d = out["designed"]
     if d is None:
         lines.append(f"  designed: none ({out['reason']})")
@@ -140,8 +141,10 @@ def _text(out: dict) -> str:
             lines.append(f"  designed: N = {int(d['bound'])} (proven at that N; nu_d bound there "
                          f"[{d['nu_d_interval'][0]:.10g}, {d['nu_d_interval'][1]:.10g}])")
         else:
+            cap = obj == "nu_f" and lo >= min(0.5, 1 - out["nu_d"])
             lines.append(f"  designed: {what} {_fmt(d['bound'], 8)} (float), certified "
-                         f"[{lo:.12g}, {hi:.12g}] (proven lower end {lo:.12g})")
+                         f"[{lo:.12g}, {hi:.12g}] (proven lower end {lo:.12g})"
+                         + (" = the cap min(0.5, 1 - nu_d) of assump:freq" if cap else ""))
         if out["improvement"] is not None:
             lines.append(f"  improvement over the paper: x{out['improvement']:.4g}")
         c = d["certified_constants"]
