@@ -67,9 +67,19 @@ Gaussian matrix ``G`` (seeded).  Methods (measured in
     SciPy's differential evolution in a box of half-width 0.3 (in the chart's scale)
     around the start, which is in the initial population.
 
+Measured on the batch reactor at ``N = 71`` (``coro:simle_case``, one start from the
+paper's ``R``, bound reached and seconds; ``--free R`` / ``--free R,L``): hybrid
+0.2600 in 1.8 s / 0.668 in 4.5 s; lbfgsb-smooth 0.2599 in 0.6 s / 0.667 in 2.0 s;
+nelder-mead 0.2590 in 7.7 s / 0.444 in 19.7 s; differential-evolution 0.2575 in
+9.0 s / 0.323 in 16.3 s.  The search runs with one OpenBLAS thread
+(:func:`_single_threaded_blas`): with two, L-BFGS-B was 20x slower on a loaded
+2-core machine.
+
 Every candidate (the best of each start, the paper's own ``R``) is re-evaluated by
 the independent :func:`model.conditions.scheme_constants` and the best is kept, so
-the design is never below the paper's choice.
+the design is never below the paper's choice.  With zoom-out the coder also needs
+the zoom-out conditions (:func:`zoom_out_limits`, ``thm:DoS_duration``,
+``thm:DoS_frequency_duration``); they are reported beside the zoom-in bound.
 
 Verdict (:func:`finish_design`)
 -------------------------------
@@ -119,7 +129,7 @@ import time
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
