@@ -13,16 +13,13 @@ controller estimate ``xhat``), driven by ``(message, received)`` only; the
 encoder additionally reads ``y_k`` to choose the message.  The decoder
 therefore never sees the plant state (tested in ``tests/test_coders.py``).
 
-Zoom-in (``eq:E_diff_equation`` and its variants).  With constants
-``(a, first, plain)`` =
-
-* ``(theta_a, theta_0, theta)`` for ``estimate-general`` (``thm:state_conv``),
-* ``(vartheta_a, vartheta, vartheta)`` for ``estimate-contractive`` (``coro:simle_case``),
-* ``(phi_a, phi_0, phi)`` for ``origin-general`` (``thm:state_conv_origin``),
-* ``(varphi_a, varphi, varphi)`` for ``origin-contractive`` (``coro:simle_case_origin``),
-
-``E_{R,k+1} = a E_{R,k}`` if DoS at ``k``; ``first E_{R,k}`` else if ``k`` is the
-first zoom-in step or DoS occurred at ``k-1``; ``plain E_{R,k}`` otherwise.  The
+Zoom-in (``eq:E_diff_equation`` and its variants).  With the rates
+``(θ_a, θ_0, θ)`` of :class:`ZoomInConstants` (the paper's names for all four
+schemes, :mod:`model.conditions`: ``(ϑ_a, ϑ, ϑ)`` for ``estimate-contractive``,
+``(φ_a, φ_0, φ)`` for ``origin-general``, ``(ϕ_a, ϕ, ϕ)`` for
+``origin-contractive``), ``E_{R,k+1} = θ_a E_{R,k}`` if DoS at ``k``;
+``θ_0 E_{R,k}`` else if ``k`` is the first zoom-in step or DoS occurred at
+``k-1``; ``θ E_{R,k}`` otherwise.  The
 quantizer box is ``|y - c| <= ||C R^{-1}|| E_{R,k}`` with ``c = C xhat_k``
 (estimate schemes) or ``c = 0`` and ``||C_cl R_cl^{-1}||`` (origin schemes).
 The controller is ``eq:controller`` with ``L_k = 0`` under DoS (``eq:L_def``) and
@@ -65,8 +62,10 @@ References
 Examples
 --------
 >>> import numpy as np
->>> c = ZoomInConstants(scheme="estimate-contractive", a=2.0, first=0.75, plain=0.75,
-...                     CR_inv_norm=1.0, R=np.eye(1))
+>>> c = ZoomInConstants(scheme="estimate-contractive", theta_a=2.0, M0=1.0, rho=0.5,
+...                     Delta=0.25, CR_inv_norm=1.0, R=np.eye(1))
+>>> c.rates
+(2.0, 0.75, 0.75)
 >>> [float(next_bound(1.0, attacked, first, c)) for attacked, first in [(True, False), (False, True)]]
 [2.0, 0.75]
 """
@@ -80,12 +79,13 @@ from typing import Any
 
 import numpy as np
 
+from model.conditions import check_scheme
 from model.plant import Design
 from model.quantizer import box_centre, check_levels, quantize_index
+from model.transforms import inf_norm
 from verify.errors import DesignError, InputError
 
 __all__ = [
-    "SCHEMES",
     "ZOOM_OUT_MODES",
     "ZoomInConstants",
     "zoom_in_constants",
@@ -97,11 +97,9 @@ __all__ = [
     "Decoder",
     "DecoderOutput",
     "make_coders",
-    "inf_norm",
     "mv",
 ]
 
-SCHEMES = ("estimate-general", "estimate-contractive", "origin-general", "origin-contractive")
 ZOOM_OUT_MODES = ("consecutive", "general", "redundant")
 
 
@@ -119,26 +117,22 @@ def mv(M: np.ndarray, X: np.ndarray) -> np.ndarray:
     return np.einsum("...j,ij->...i", X, M)
 
 
-def inf_norm(M: Any) -> float:
-    """Induced maximum norm (largest absolute row sum; complex entries allowed).
-
-    >>> inf_norm([[1 + 1j, 0], [0, -3]])
-    3.0
-    """
-    M = np.atleast_2d(np.asarray(M))
-    return float(np.max(np.sum(np.abs(M), axis=1))) if M.size else 0.0
-
-
 @dataclass(frozen=True)
 class ZoomInConstants:
-    """Growth constants of one zoom-in update rule (computed by :mod:`model.conditions`).
+    """The zoom-in update rule of one scheme at one quantization level ``N``.
+
+    The paper's numbers (:mod:`model.conditions`): ``θ_0 = M_0 ρ + Δ``, ``θ = ρ + Δ``
+    (``eq:theta0_def``, ``eq:theta_def``) with ``Δ = M ||CR^-1|| / N``; the rule
+    ``eq:E_diff_equation`` multiplies ``E_{R,k}`` by ``θ_a`` under DoS, by ``θ_0``
+    at the first step (start of zoom-in, or DoS at ``k - 1``) and by ``θ`` otherwise.
+    The contractive schemes have ``M_0 = 1`` and ``ρ = ||R X R^-1||``.
 
     Attributes
     ----------
     scheme : str
-        One of :data:`SCHEMES`.
-    a, first, plain : float
-        Growth under DoS, at the first step after DoS (or of zoom-in), otherwise.
+        One of :data:`model.conditions.SCHEMES`.
+    theta_a, M0, rho, Delta : float
+        ``θ_a``, ``M_0``, ``ρ``, ``Δ``.
     CR_inv_norm : float
         ``||C R^{-1}||_inf`` (``||C_cl R_cl^{-1}||_inf`` for the origin schemes).
     R : numpy.ndarray
@@ -147,16 +141,29 @@ class ZoomInConstants:
     """
 
     scheme: str
-    a: float
-    first: float
-    plain: float
+    theta_a: float
+    M0: float
+    rho: float
+    Delta: float
     CR_inv_norm: float
     R: Any
 
     def __post_init__(self):
-        if self.scheme not in SCHEMES:
-            raise InputError(f"unknown scheme {self.scheme!r}: expected one of {', '.join(SCHEMES)}")
+        check_scheme(self.scheme)
         object.__setattr__(self, "R", np.atleast_2d(np.asarray(self.R, dtype=complex)))
+
+    @property
+    def theta_0(self) -> float:
+        return self.M0 * self.rho + self.Delta
+
+    @property
+    def theta(self) -> float:
+        return self.rho + self.Delta
+
+    @property
+    def rates(self) -> tuple[float, float, float]:
+        """``(θ_a, θ_0, θ)``."""
+        return (self.theta_a, self.theta_0, self.theta)
 
     @property
     def origin(self) -> bool:
@@ -166,16 +173,11 @@ class ZoomInConstants:
     def R_norm(self) -> float:
         return inf_norm(self.R)
 
-    @property
-    def growth(self) -> tuple[float, float, float]:
-        return (self.a, self.first, self.plain)
-
     @classmethod
     def from_scheme_constants(cls, sc, N: int) -> "ZoomInConstants":
         """From :class:`model.conditions.SchemeConstants` at quantization level ``N``."""
-        a, first, plain = sc.rates(N)
-        return cls(scheme=sc.scheme, a=a, first=first, plain=plain,
-                   CR_inv_norm=sc.norms["CR_inv"], R=sc.transform.R)
+        return cls(scheme=sc.scheme, theta_a=sc.theta_a, M0=sc.M0, rho=sc.rho, Delta=sc.Delta(N),
+                   CR_inv_norm=sc.CR_inv_norm, R=sc.transform.R)
 
 
 def zoom_in_constants(design: Design, scheme: str, N: int, *, R=None, rho=None) -> ZoomInConstants:
@@ -193,7 +195,7 @@ def next_bound(E, attacked, first, c: ZoomInConstants):
     ``attacked``: DoS at ``k``; ``first``: ``k`` is the first zoom-in step or DoS
     occurred at ``k-1``.
     """
-    return E * np.where(attacked, c.a, np.where(first, c.first, c.plain))
+    return E * np.where(attacked, c.theta_a, np.where(first, c.theta_0, c.theta))
 
 
 @dataclass(frozen=True)
@@ -371,11 +373,11 @@ def _advance(cfg: CoderConfig, s: CoderState, message, received: bool):
         centre, half = _centre_and_half(cfg, s)
         q = box_centre(message, centre, half, cfg.N, cfg.n_y)
         s.xhat = mv(d.A, s.xhat) + mv(d.B, u) + mv(d.L, q - mv(d.C, s.xhat))
-        s.E_R = s.E_R * (cfg.constants.first if s.first else cfg.constants.plain)
+        s.E_R = s.E_R * (cfg.constants.theta_0 if s.first else cfg.constants.theta)
         s.first = False
     else:
         s.xhat = mv(d.A, s.xhat) + mv(d.B, u)
-        s.E_R = s.E_R * cfg.constants.a
+        s.E_R = s.E_R * cfg.constants.theta_a
         s.first = True
     s.k += 1
     return q, u
@@ -459,7 +461,7 @@ def make_coders(design: Design, scheme: str, N: int, *, E0: float = 0.01,
     ----------
     design : Design
     scheme : str
-        One of :data:`SCHEMES`.
+        One of :data:`model.conditions.SCHEMES`.
     N : int
         Quantization level (odd when ``zoom_out`` is used, ``assump:odd``).
     E0 : float
@@ -479,8 +481,7 @@ def make_coders(design: Design, scheme: str, N: int, *, E0: float = 0.01,
     """
     from verify.observability import observability_index
 
-    if scheme not in SCHEMES:
-        raise InputError(f"unknown scheme {scheme!r}: expected one of {', '.join(SCHEMES)}")
+    check_scheme(scheme)
     check_levels(N, design.outputs)
     if not (np.isfinite(E0) and E0 > 0):
         raise InputError(f"E0 must be a finite number > 0, got {E0!r}")

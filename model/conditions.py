@@ -1,30 +1,62 @@
-"""The paper's growth constants and sufficient conditions (Sections III and IV).
+"""The paper's growth constants and zoom-in sufficient conditions (Section III).
 
-Layer: ``model`` (float side), above :mod:`model.transforms`.  numpy only;
-the zoom-out conditions (``thm:DoS_frequency_duration``, ``thm:DoS_duration``)
-are exact (``Fraction``) and take ``eta`` from
-:func:`verify.observability.observability_index` on the exact system.
+Layer: ``model`` (float side), above :mod:`model.transforms`.  numpy only.  The
+zooming-out conditions (``thm:DoS_frequency_duration``, ``thm:DoS_duration``)
+are exact and live in :func:`verify.consecutive.zoom_out_bounds`; the one
+definition of the DoS constraints is :class:`verify.dos.DosConstraints`, which
+also validates the rates ``ν_d``, ``ν_f`` taken here.
 
-Zooming-in (Section III).  Every scheme updates its error bound by
-``E_{k+1} = a E_k`` under DoS, ``b_0(N) E_k`` at the first step after DoS and
-``b(N) E_k`` otherwise, with ``b_0(N) = P_0 + D/N`` and ``b(N) = P + D/N``:
+One vocabulary: the paper's symbols
+-----------------------------------
+Every scheme updates its error bound by ``E_{R,k+1} = θ_a E_{R,k}`` under DoS,
+``θ_0 E_{R,k}`` at the first step after DoS (or of zoom-in) and ``θ E_{R,k}``
+otherwise (``eq:E_diff_equation`` and its three variants), with
+``θ_0 = M_0 ρ + M ||CR^-1|| / N`` and ``θ = ρ + M ||CR^-1|| / N``
+(``eq:theta_def_all``).  The code uses these names for all four schemes
+(:class:`SchemeConstants`, :class:`model.coders.ZoomInConstants`,
+:class:`model.dos.Observation`, :mod:`properties.checks`):
 
-==========================  ===================  =================  ==============  ===================
-scheme                      ``a``                ``P_0``            ``P``           ``D``
-==========================  ===================  =================  ==============  ===================
-``estimate-general``        ``theta_a``          ``M_0 rho``        ``rho``         ``M ||CR^-1||``
-``estimate-contractive``    ``vartheta_a``       ``||R(A-LC)R^-1||`` (both)         ``||RL|| ||CR^-1||``
-``origin-general``          ``phi_a``            ``M_0^z rho_cl``   ``rho_cl``      ``M^z ||C_cl R^-1||``
-``origin-contractive``      ``varphi_a``         ``||R A_cl R^-1||`` (both)         ``||R L_cl|| ||C_cl R^-1||``
-==========================  ===================  =================  ==============  ===================
+===============  ==================  ==========================================  ==================================
+code name        symbol              meaning                                     paper label
+===============  ==================  ==========================================  ==================================
+``theta_a``      ``θ_a``             growth under DoS, ``||R A R^-1||``          ``eq:thetaa_def``
+``theta_0``      ``θ_0``             first step after DoS, ``M_0 ρ + Δ``         ``eq:theta0_def``
+``theta``        ``θ``               other steps, ``ρ + Δ``                      ``eq:theta_def``
+``rates(N)``     ``(θ_a, θ_0, θ)``   the three factors at level ``N``            ``eq:E_diff_equation``
+``M0``           ``M_0``             ``sup_l ||R X^l R^-1|| / ρ^l``              ``eq:normcond1``
+``M``            ``M``               ``sup_l ||R X^l L|| / ρ^l``                 ``eq:normcond2``
+``rho``          ``ρ``               decay rate, ``ϱ(X) <= ρ < 1``               ``eq:normcond_all``
+``CR_inv_norm``  ``||C R^-1||``      quantizer box scale                         ``eq:qe_y``
+``Delta``        ``Δ = M ||CR^-1||/N``  the quantization part of ``θ_0``, ``θ``  ``eq:theta_def_all``
+``N_lower_bound``  ``M ||CR^-1||/(1-ρ)``  ``N`` must exceed it                   ``eq:N_cond``
+``period``       ``L`` (DESIGN.md)   eigenvalue-ratio period (not the gain L)    DESIGN.md fact 1
+===============  ==================  ==========================================  ==================================
 
-(``thm:state_conv``, ``coro:simle_case``, ``thm:state_conv_origin``,
-``coro:simle_case_origin``.)  Then the quantization condition is
-``N > D / (1 - P)`` and, with ``theta = b(N)``, ``theta_0 = b_0(N)``, the DoS
-condition ``theta (theta_0/theta)^nu_f (a/theta)^nu_d < 1`` reads
-``nu_d < log(1/theta)/log(a/theta) - log(theta_0/theta)/log(a/theta) nu_f``
-(slope 0 for the contractive schemes, where ``theta_0 = theta``).  As
-``N -> infinity``: ``nu_d < -log P/(log a - log P) - log(P_0/P)/(log a - log P) nu_f``.
+The schemes instantiate the symbols as follows (``X = A - LC`` or ``A_cl``):
+
+==========================  =====================  ==========================  ================  ====================
+scheme (theorem)            ``θ_a`` is             ``ρ`` is                    ``M_0``           ``M`` is
+==========================  =====================  ==========================  ================  ====================
+``estimate-general``        ``θ_a``                ``ρ``                       ``M_0``           ``M``
+(``thm:state_conv``)
+``estimate-contractive``    ``ϑ_a``                ``||R(A-LC)R^-1||``         1                 ``||RL||``
+(``coro:simle_case``)       (``eq:thetaa_def_coro``)  (``eq:R_ALC_cond``)      (``θ_0 = θ = ϑ``)
+``origin-general``          ``φ_a``                ``ρ_cl``                    ``M_0^z``         ``M^z``
+(``thm:state_conv_origin``)
+``origin-contractive``      ``ϕ_a``                ``||R_cl A_cl R_cl^-1||``   1                 ``||R_cl L_cl||``
+(``coro:simle_case_origin``)                                                   (``θ_0 = θ = ϕ``)
+==========================  =====================  ==========================  ================  ====================
+
+(For the origin schemes ``C``, ``R``, ``L`` are ``C_cl``, ``R_cl``, ``L_cl``.)  The
+JSON of ``dosbench thresholds`` keeps the paper's per-scheme names
+(``theta_a``/``vartheta_a``/``phi_a``/``varphi_a``, ...); ``dosbench simulate``
+reports ``θ_a, θ_0, θ`` under its documented keys ``a``, ``first``, ``plain``.
+
+The quantization condition is ``N > M ||CR^-1|| / (1 - ρ)`` and the DoS
+condition ``θ (θ_0/θ)^ν_f (θ_a/θ)^ν_d < 1`` reads
+``ν_d < log(1/θ)/log(θ_a/θ) - log(θ_0/θ)/log(θ_a/θ) ν_f`` (slope 0 for the
+contractive schemes, where ``θ_0 = θ``).  As ``N -> infinity``:
+``ν_d < -log ρ/(log θ_a - log ρ) - log M_0/(log θ_a - log ρ) ν_f``.
 
 How ``rho``, ``M_0``, ``M`` are chosen (``eq:normcond_all``).  By default
 ``rho = varrho(A - LC)`` (``varrho(A_cl)`` for the origin scheme), the
@@ -50,13 +82,6 @@ certified by submultiplicativity: once ``q = ||R X^m R^-1||/rho^m < 1``, every
 later term is at most ``q`` times one ``m`` steps earlier, so the sup is the
 maximum of the first ``m`` terms.
 
-Zooming-out (Section IV-B): :func:`frequency_duration_condition`
-(``thm:DoS_frequency_duration``) and :func:`duration_condition`
-(``thm:DoS_duration``), exact.  The paper prints the denominator of
-``eq:T_cond`` as ``1 - nu_d + (eta-1) nu_f``; its proof (``eqT_cond``) gives
-``1 - nu_d - (eta-1) nu_f``, which is what is used here (it is positive exactly
-when ``eq:duration_frequency_cond`` holds).
-
 References
 ----------
 ``eq:normcond_all``, ``eq:theta_def_all``, ``eq:E_diff_equation``,
@@ -64,9 +89,7 @@ References
 (``eq:theta_def_coro``, ``eq:N_cond_coro``, ``eq:DoS_cond_coro``),
 ``eq:normcond_all_origin``, ``thm:state_conv_origin`` (``eq:N_cond_origin``,
 ``eq:DoS_cond_origin``), ``coro:simle_case_origin`` (``eq:N_cond_coro_origin``,
-``eq:DoS_cond_coro_origin``), ``thm:DoS_frequency_duration``
-(``eq:duration_frequency_cond``, ``eq:T_cond``), ``thm:DoS_duration``
-(``eq:duration_cond``, ``eq:T_cond_duration_only``), Section V.
+``eq:DoS_cond_coro_origin``), Section V.
 
 Examples
 --------
@@ -76,8 +99,8 @@ norm is a number, ``A - LC = 0.5``, ``theta_a = 2``.
 >>> import numpy as np
 >>> c = scheme_constants("estimate-contractive", A=[[2.0]], B=[[1.0]], C=[[1.0]],
 ...                      K=[[1.5]], L=[[1.5]], R="eig-ALC")
->>> c.attack_rate, c.base, c.coupling, c.N_lower_bound
-(2.0, 0.5, 1.5, 3.0)
+>>> c.theta_a, c.rho, c.M0, c.M, c.N_lower_bound
+(2.0, 0.5, 1.0, 1.5, 3.0)
 >>> round(c.limit_line()[0], 12)  # log 2 / (log 2 + log 2)
 0.5
 """
@@ -86,25 +109,23 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
+from verify.dos import DosConstraints
 from verify.errors import BudgetExhausted, DesignError, DimensionError, InputError
 from model.transforms import Transform, closed_loop_matrices, inf_norm, make_transform
 
 __all__ = [
     "SCHEMES",
     "SCHEME_LABELS",
+    "check_scheme",
     "NormSup",
     "SchemeConstants",
     "norm_sup",
     "scheme_constants",
     "check_dos_bounds",
-    "ZoomOutCondition",
-    "frequency_duration_condition",
-    "duration_condition",
 ]
 
 SCHEMES = ("estimate-general", "estimate-contractive", "origin-general", "origin-contractive")
@@ -116,6 +137,21 @@ SCHEME_LABELS = {
     "origin-general": "thm:state_conv_origin",
     "origin-contractive": "coro:simle_case_origin",
 }
+
+
+
+def check_scheme(scheme: Any) -> str:
+    """``scheme`` if it is one of :data:`SCHEMES`, else :class:`~verify.errors.InputError`.
+
+    >>> check_scheme("estimate-fast")
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: unknown scheme 'estimate-fast': expected one of estimate-general, estimate-contractive, origin-general, origin-contractive
+    """
+    if scheme not in SCHEMES:
+        raise InputError(f"unknown scheme {scheme!r}: expected one of {', '.join(SCHEMES)}")
+    return scheme
+
 
 #: Default R of each scheme (Section V).
 DEFAULT_R = {
@@ -316,28 +352,28 @@ def _sup_spectral(Xs, R, Y, rtol, max_terms, name) -> NormSup:
                           {"terms": max_terms})
 
 
-def check_dos_bounds(nu_d: float, nu_f: float | None = None) -> tuple[float, float]:
-    """Validate ``nu_d in [0, 1]`` (``assump:duration``) and ``nu_f in [0, 0.5]`` (``assump:freq``).
+def check_dos_bounds(nu_d: Any, nu_f: Any = None) -> tuple[float, float]:
+    """``(ν_d, ν_f)`` as floats after validation by :class:`verify.dos.DosConstraints`
+    (``ν_d ∈ [0, 1]``, ``assump:duration``; ``ν_f ∈ [0, 1/2]``, ``assump:freq``; ``ν_f``
+    absent = 0, no frequency term).
 
     >>> check_dos_bounds(0.1, None)
     (0.1, 0.0)
     >>> check_dos_bounds(0.1, 0.6)
     Traceback (most recent call last):
     ...
-    verify.errors.InputError: nu_f must be in [0, 0.5] (assump:freq), got 0.6
+    verify.errors.InputError: frequency: nu must lie in [0, 1/2], got 3/5
     """
-    nu_d = float(nu_d)
-    nu_f = 0.0 if nu_f is None else float(nu_f)
-    if not 0 <= nu_d <= 1:
-        raise InputError(f"nu_d must be in [0, 1] (assump:duration), got {nu_d:g}")
-    if not 0 <= nu_f <= 0.5:
-        raise InputError(f"nu_f must be in [0, 0.5] (assump:freq), got {nu_f:g}")
-    return nu_d, nu_f
+    c = DosConstraints(duration=(0, nu_d), frequency=None if nu_f is None else (0, nu_f))
+    return float(c.duration[1]), 0.0 if c.frequency is None else float(c.frequency[1])
 
 
 @dataclass(frozen=True)
 class SchemeConstants:
     """The N-independent constants of one scheme, and the conditions as functions of N.
+
+    Names follow the paper (module docstring table): the rule is ``θ_a``,
+    ``θ_0 = M_0 ρ + M ||CR^-1||/N``, ``θ = ρ + M ||CR^-1||/N`` for every scheme.
 
     Attributes
     ----------
@@ -345,18 +381,17 @@ class SchemeConstants:
         One of :data:`SCHEMES`.
     label : str
         The theorem (``thm:state_conv``, ...).
-    attack_rate : float
-        ``a`` = ``theta_a``, ``vartheta_a``, ``phi_a`` or ``varphi_a``.
-    base_first, base : float
-        ``P_0`` and ``P`` (``theta_0 = P_0 + D/N``, ``theta = P + D/N``).
-    coupling : float
-        ``D``.
+    theta_a : float
+        ``θ_a`` (``ϑ_a``, ``φ_a``, ``ϕ_a``), ``eq:thetaa_def``.
+    M0, rho, M : float
+        ``M_0``, ``ρ``, ``M`` of ``eq:normcond_all`` (contractive schemes: ``M_0 = 1``,
+        ``ρ = ||R X R^-1||``, ``M = ||RL||``).
+    CR_inv_norm : float
+        ``||C R^-1||_inf`` (``||C_cl R_cl^-1||_inf`` for the origin schemes).
     transform : Transform
         The ``R`` (or ``R_cl``) used.
-    rho : float or None
-        Decay rate of the general schemes (None for contractive).
-    M0, M : NormSup or None
-        The sups of the general schemes.
+    M0_sup, M_sup : NormSup or None
+        How ``M_0`` and ``M`` were computed (general schemes; None for contractive).
     norms : dict
         ``CR_inv`` (``||CR^-1||``), ``RL`` (``||RL||``), ``R`` (``||R||``, for
         ``E_{R,0} = ||R|| E_0``), ``RXR_inv`` (``||R(A-LC)R^-1||`` or ``||R A_cl R^-1||``),
@@ -365,14 +400,14 @@ class SchemeConstants:
 
     scheme: str
     label: str
-    attack_rate: float
-    base_first: float
-    base: float
-    coupling: float
+    theta_a: float
+    M0: float
+    rho: float
+    M: float
+    CR_inv_norm: float
     transform: Transform
-    rho: float | None = None
-    M0: NormSup | None = None
-    M: NormSup | None = None
+    M0_sup: NormSup | None = None
+    M_sup: NormSup | None = None
     norms: dict = field(default_factory=dict)
 
     @property
@@ -380,17 +415,25 @@ class SchemeConstants:
         return self.scheme.endswith("general")
 
     @property
-    def N_lower_bound(self) -> float:
-        """``D / (1 - P)`` (``eq:N_cond`` and its three counterparts)."""
-        return self.coupling / (1 - self.base)
+    def origin(self) -> bool:
+        return self.scheme.startswith("origin")
 
-    def rates(self, N: float) -> tuple[float, float, float]:
-        """``(a, theta_0, theta)`` at quantization level ``N``."""
+    @property
+    def N_lower_bound(self) -> float:
+        """``M ||CR^-1|| / (1 - ρ)`` (``eq:N_cond`` and its three counterparts)."""
+        return self.M * self.CR_inv_norm / (1 - self.rho)
+
+    def Delta(self, N: float) -> float:
+        """``Δ = M ||CR^-1|| / N``, the quantization part of ``θ_0`` and ``θ``."""
         N = float(N)
         if not N > 0:
             raise InputError(f"N must be a positive integer, got {N:g}")
-        return (self.attack_rate, self.base_first + self.coupling / N,
-                self.base + self.coupling / N)
+        return self.M * self.CR_inv_norm / N
+
+    def rates(self, N: float) -> tuple[float, float, float]:
+        """``(θ_a, θ_0, θ)`` at quantization level ``N`` (``eq:theta_def_all``)."""
+        Delta = self.Delta(N)
+        return (self.theta_a, self.M0 * self.rho + Delta, self.rho + Delta)
 
     def dos_line(self, N: float) -> tuple[float, float] | None:
         """``(intercept, slope)`` of ``nu_d < intercept + slope nu_f`` at ``N``; None if ``N`` is too small.
@@ -405,7 +448,7 @@ class SchemeConstants:
 
     def limit_line(self) -> tuple[float, float]:
         """``(intercept, slope)`` of the ``N -> infinity`` limit of :meth:`dos_line`."""
-        a, P0, P = self.attack_rate, self.base_first, self.base
+        a, P0, P = self.theta_a, self.M0 * self.rho, self.rho
         denom = math.log(a) - math.log(P)
         return -math.log(P) / denom, -math.log(P0 / P) / denom + 0.0
 
@@ -420,10 +463,10 @@ class SchemeConstants:
 
         ``nu_f`` is ignored by the contractive schemes (no frequency assumption).
         """
-        nu_d, nu_f = check_dos_bounds(nu_d, nu_f)
-        if not float(N) > self.N_lower_bound:
-            return False
-        return self._h(N, nu_d, nu_f) < 0
+        return self._holds(N, *check_dos_bounds(nu_d, nu_f))
+
+    def _holds(self, N: float, nu_d: float, nu_f: float) -> bool:
+        return float(N) > self.N_lower_bound and self._h(N, nu_d, nu_f) < 0
 
     def min_N(self, nu_d: float, nu_f: float | None = None) -> int | None:
         """The least integer ``N`` satisfying the conditions, or None if no ``N`` does.
@@ -438,20 +481,20 @@ class SchemeConstants:
         if nu_d + nu_f > 1:
             raise InputError(f"nu_d + nu_f = {nu_d + nu_f:g} > 1: no DoS pattern has that many "
                              f"attacked steps plus attack onsets per step")
-        a, P0, P = self.attack_rate, self.base_first, self.base
+        a, P0, P = self.theta_a, self.M0 * self.rho, self.rho
         if (1 - nu_d - nu_f) * math.log(P) + nu_f * math.log(P0) + nu_d * math.log(a) >= 0:
             return None
         lo = math.floor(self.N_lower_bound) + 1
-        if self.holds(lo, nu_d, nu_f):
+        if self._holds(lo, nu_d, nu_f):
             return lo
         hi = lo
-        while not self.holds(hi, nu_d, nu_f):
+        while not self._holds(hi, nu_d, nu_f):
             hi *= 2
             if hi > _N_SEARCH_MAX:
                 return None
         while hi - lo > 1:  # holds(hi), not holds(lo)
             mid = (lo + hi) // 2
-            if self.holds(mid, nu_d, nu_f):
+            if self._holds(mid, nu_d, nu_f):
                 hi = mid
             else:
                 lo = mid
@@ -463,14 +506,14 @@ class SchemeConstants:
         out: dict[str, Any] = {"scheme": self.scheme, "theorem": self.label, "N": N}
         origin = self.scheme.startswith("origin")
         if self.general:
-            a, t0, t = self.rates(N) if N is not None else (self.attack_rate, None, None)
-            out.update(theta_a=a, theta_0=t0, theta=t, rho=self.rho, M0=self.M0.value,
-                       M=self.M.value, M0_ell=self.M0.ell, M_ell=self.M.ell)
+            a, t0, t = self.rates(N) if N is not None else (self.theta_a, None, None)
+            out.update(theta_a=a, theta_0=t0, theta=t, rho=self.rho, M0=self.M0,
+                       M=self.M, M0_ell=self.M0_sup.ell, M_ell=self.M_sup.ell)
             if origin:
                 out.update(phi_a=a, phi_0=t0, phi=t)
         else:
-            a, _, t = self.rates(N) if N is not None else (self.attack_rate, None, None)
-            out.update(vartheta_a=a, vartheta=t, norm_RXR_inv=self.base)
+            a, _, t = self.rates(N) if N is not None else (self.theta_a, None, None)
+            out.update(vartheta_a=a, vartheta=t, norm_RXR_inv=self.rho)
             if origin:
                 out.update(varphi_a=a, varphi=t)
         out.update(CR_inv_norm=self.norms["CR_inv"], RL_norm=self.norms["RL"],
@@ -492,7 +535,7 @@ class SchemeConstants:
                     "condition_number": self.transform.condition_number,
                     "note": self.transform.note}
         if self.general:
-            out["sups"] = {"M0": self.M0.to_json(), "M": self.M.to_json()}
+            out["sups"] = {"M0": self.M0_sup.to_json(), "M": self.M_sup.to_json()}
         return out
 
 
@@ -541,8 +584,7 @@ def scheme_constants(scheme: str, *, A, B, C, K, L, R: Transform | str | None = 
     ...
     verify.errors.DesignError: A - LC is not Schur stable (spectral radius 1.5): thm:state_conv needs a stabilizing observer gain L (assump:stabilizability_detectability)
     """
-    if scheme not in SCHEMES:
-        raise InputError(f"unknown scheme {scheme!r}: expected one of {', '.join(SCHEMES)}")
+    check_scheme(scheme)
     A, B, C, K, L = (np.atleast_2d(np.asarray(M, dtype=float)) for M in (A, B, C, K, L))
     n, p = A.shape[0], C.shape[0]
     if A.shape != (n, n) or C.shape[1] != n or L.shape != (n, p) or K.shape[1] != n \
@@ -587,8 +629,8 @@ def scheme_constants(scheme: str, *, A, B, C, K, L, R: Transform | str | None = 
             raise DesignError(f"{label} needs ||R {xname} R^-1||_inf < 1 (eq:R_ALC_cond), got "
                               f"{rxr:.6g} with R = {T.kind} of {T.target}; choose R = eig-"
                               f"{'Acl' if origin else 'ALC'} or jordan-{'Acl' if origin else 'ALC'}")
-        return SchemeConstants(scheme=scheme, label=label, attack_rate=a, base_first=rxr, base=rxr,
-                               coupling=rl * cr, transform=T, norms=norms)
+        return SchemeConstants(scheme=scheme, label=label, theta_a=a, M0=1.0, rho=rxr, M=rl,
+                               CR_inv_norm=cr, transform=T, norms=norms)
     if rho is None:
         rho_v = sr
     else:
@@ -597,118 +639,6 @@ def scheme_constants(scheme: str, *, A, B, C, K, L, R: Transform | str | None = 
             raise DesignError(f"rho must satisfy varrho({xname}) = {sr:.6g} <= rho < 1, got {rho_v:g}")
     M0 = norm_sup(X, Rm, Ri, Ri, rho_v, rtol=rtol, name=xname)
     M = norm_sup(X, Rm, Ri, Lx, rho_v, rtol=rtol, name=xname)
-    return SchemeConstants(scheme=scheme, label=label, attack_rate=a, base_first=M0.value * rho_v,
-                           base=rho_v, coupling=M.value * cr, transform=T, rho=rho_v, M0=M0, M=M,
+    return SchemeConstants(scheme=scheme, label=label, theta_a=a, M0=M0.value, rho=rho_v,
+                           M=M.value, CR_inv_norm=cr, transform=T, M0_sup=M0, M_sup=M,
                            norms=norms)
-
-
-@dataclass(frozen=True)
-class ZoomOutCondition:
-    """A zooming-out condition (Section IV-B) and its time bound, exact.
-
-    Attributes
-    ----------
-    theorem : str
-        ``thm:DoS_frequency_duration`` or ``thm:DoS_duration``.
-    eta : int
-        Observability index of ``(C, A)``.
-    nu_d_intercept, nu_d_slope : Fraction
-        The condition is ``nu_d < intercept + slope * nu_f`` (slope 0 for ``thm:DoS_duration``).
-    holds : bool or None
-        Whether the given ``(nu_d, nu_f)`` satisfy it (None without bounds).
-    k_e : int or None
-        The largest integer satisfying ``eq:T_cond`` / ``eq:T_cond_duration_only``.
-    time_bound : int or None
-        ``k_e + 1``: the decoder has ``eta`` consecutive outputs by then.
-    """
-
-    theorem: str
-    eta: int
-    nu_d_intercept: Fraction
-    nu_d_slope: Fraction
-    holds: bool | None = None
-    k_e: int | None = None
-    time_bound: int | None = None
-
-    def to_json(self) -> dict:
-        return {"theorem": self.theorem, "eta": self.eta,
-                "nu_d_intercept": float(self.nu_d_intercept), "nu_d_slope": float(self.nu_d_slope),
-                "nu_d_intercept_exact": str(self.nu_d_intercept),
-                "nu_d_slope_exact": str(self.nu_d_slope),
-                "holds": self.holds, "k_e": self.k_e, "time_bound": self.time_bound}
-
-
-def _frac(x, name: str) -> Fraction:
-    from verify.numbers import parse_rational
-
-    return parse_rational(x, name)
-
-
-def frequency_duration_condition(eta: int, Pi_d=None, nu_d=None, Pi_f=None,
-                                 nu_f=None) -> ZoomOutCondition:
-    """``thm:DoS_frequency_duration``: ``nu_d < 1 - (eta-1) nu_f`` and the time bound ``eq:T_cond``.
-
-    Parameters
-    ----------
-    eta : int
-        Observability index (:func:`verify.observability.observability_index`).
-    Pi_d, nu_d, Pi_f, nu_f : number, optional
-        DoS duration and frequency constants, read exactly; without them only the
-        line is returned.
-
-    Notes
-    -----
-    The paper prints ``1 - nu_d + (eta-1) nu_f`` in the denominator of
-    ``eq:T_cond``; its proof (``eqT_cond``) gives ``1 - nu_d - (eta-1) nu_f``,
-    used here.
-
-    Examples
-    --------
-    >>> c = frequency_duration_condition(2, 2, "0.15", 1, "0.035")
-    >>> c.nu_d_intercept, c.nu_d_slope, c.holds, c.k_e, c.time_bound
-    (Fraction(1, 1), Fraction(-1, 1), True, 4, 5)
-    """
-    eta = int(eta)
-    if eta < 1:
-        raise InputError(f"eta must be >= 1, got {eta}")
-    c = ZoomOutCondition("thm:DoS_frequency_duration", eta, Fraction(1), Fraction(-(eta - 1)))
-    if nu_d is None:
-        return c
-    Pi_d, nu_d = _frac(Pi_d or 0, "Pi_d"), _frac(nu_d, "nu_d")
-    Pi_f, nu_f = _frac(Pi_f or 0, "Pi_f"), _frac(nu_f or 0, "nu_f")
-    check_dos_bounds(nu_d, nu_f)
-    if Pi_d < 0 or Pi_f < 0:
-        raise InputError("Pi_d and Pi_f must be >= 0")
-    denom = 1 - nu_d - (eta - 1) * nu_f
-    if denom <= 0:
-        return ZoomOutCondition(c.theorem, eta, c.nu_d_intercept, c.nu_d_slope, holds=False)
-    k_e = math.floor((Pi_d + (Pi_f + 1) * (eta - 1)) / denom)
-    return ZoomOutCondition(c.theorem, eta, c.nu_d_intercept, c.nu_d_slope, holds=True,
-                            k_e=k_e, time_bound=k_e + 1)
-
-
-def duration_condition(eta: int, Pi_d=None, nu_d=None) -> ZoomOutCondition:
-    """``thm:DoS_duration``: ``nu_d < 1/eta`` and the time bound ``eq:T_cond_duration_only``.
-
-    Examples
-    --------
-    >>> c = duration_condition(2, 2, "0.1")
-    >>> c.nu_d_intercept, c.holds, c.k_e, c.time_bound
-    (Fraction(1, 2), True, 6, 7)
-    """
-    eta = int(eta)
-    if eta < 1:
-        raise InputError(f"eta must be >= 1, got {eta}")
-    c = ZoomOutCondition("thm:DoS_duration", eta, Fraction(1, eta), Fraction(0))
-    if nu_d is None:
-        return c
-    Pi_d, nu_d = _frac(Pi_d or 0, "Pi_d"), _frac(nu_d, "nu_d")
-    check_dos_bounds(nu_d, None)
-    if Pi_d < 0:
-        raise InputError("Pi_d must be >= 0")
-    denom = 1 - eta * nu_d
-    if denom <= 0:
-        return ZoomOutCondition(c.theorem, eta, c.nu_d_intercept, c.nu_d_slope, holds=False)
-    k_e = math.floor(((Pi_d + 1) * eta - 1) / denom)
-    return ZoomOutCondition(c.theorem, eta, c.nu_d_intercept, c.nu_d_slope, holds=True,
-                            k_e=k_e, time_bound=k_e + 1)

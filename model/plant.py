@@ -8,7 +8,8 @@ The paper's controller (``eq:controller``) needs a feedback gain ``K`` with
 ``A - BK`` Schur and an observer gain ``L`` with ``A - LC`` Schur
 (``assump:stabilizability_detectability``).  Section V uses
 
-* ``K = dlqr(A, B, I, I)`` (state weight ``Q = I_n``, input weight ``R = I_m``);
+* ``K = dlqr(A, B, I, I)`` (state weight ``Q_lqr = I_n``, input weight ``R_lqr = I_m``;
+  named so in code because ``R`` is the coders' transform and ``L`` the observer gain);
 * ``L`` = the steady-state Kalman gain in **predictor form**
   ``L = A P C^T (C P C^T + R_n)^{-1}`` where ``P`` solves the filter DARE
   ``P = A P A^T - A P C^T (C P C^T + R_n)^{-1} C P A^T + W`` with process noise
@@ -16,9 +17,10 @@ The paper's controller (``eq:controller``) needs a feedback gain ``K`` with
   This is what python-control's ``dlqe`` returns and it is the form that goes
   into ``xhat_{k+1} = A xhat_k + B u_k + L (q_k - C xhat_k)``.
 
-A system file may override the defaults in its ``[design]`` table (``Q``, ``R``,
-``process_noise``, ``measurement_noise``) or give ``K`` and ``L`` directly.
-Keyword arguments of :func:`design_gains` override the table.
+A system file may override the defaults in its ``[design]`` table (``Q``, ``R`` -- the
+file keys keep the paper's short names -- ``process_noise``, ``measurement_noise``) or
+give ``K`` and ``L`` directly.  Keyword arguments of :func:`design_gains` (``Q_lqr``,
+``R_lqr``, ...) override the table.
 
 Continuous plants: :mod:`verify.systems` already holds the exact,
 reproducible ZOH matrices in ``system.A``/``system.B``; :func:`c2d_zoh` does the
@@ -82,7 +84,7 @@ class Design:
     gain_source : str
         Where ``K``/``L`` came from (defaults, design table, keywords).
     weights : dict
-        The weights actually used (``Q``, ``R``, ``process_noise``,
+        The weights actually used (``Q_lqr``, ``R_lqr``, ``process_noise``,
         ``measurement_noise``); empty entries when a gain was given directly.
     exact : object or None
         The exact :class:`verify.systems.System` when the design was built from one.
@@ -224,7 +226,7 @@ def _check_psd(M: np.ndarray, name: str, strict: bool) -> None:
                           f"(smallest eigenvalue {w.min():.3g})")
 
 
-def design_gains(system, *, Q=None, R=None, process_noise=None, measurement_noise=None,
+def design_gains(system, *, Q_lqr=None, R_lqr=None, process_noise=None, measurement_noise=None,
                  K=None, L=None, controller_poles=None, observer_poles=None) -> Design:
     """Gains ``K`` (dlqr) and ``L`` (predictor-form Kalman) for a system, checked Schur.
 
@@ -232,8 +234,8 @@ def design_gains(system, *, Q=None, R=None, process_noise=None, measurement_nois
     ----------
     system : verify.systems.System
         Exact system (discrete-time matrices; continuous plants already ZOH'd).
-    Q, R : array_like, optional
-        LQR weights (default ``I_n``, ``I_m``; or the ``[design]`` table's).
+    Q_lqr, R_lqr : array_like, optional
+        LQR weights (default ``I_n``, ``I_m``; or the ``[design]`` table's ``Q``, ``R``).
     process_noise, measurement_noise : array_like, optional
         Kalman covariances ``W`` (default ``I_n``) and ``R_n`` (default ``0.1 I_p``).
     K, L : array_like, optional
@@ -275,14 +277,14 @@ def design_gains(system, *, Q=None, R=None, process_noise=None, measurement_nois
         # A plant without input: only K = 0 (m = 0) makes sense.
         B = np.zeros((n, 0))
     m = B.shape[1]
-    explicit = any(v is not None for v in (Q, R, process_noise, measurement_noise, K, L,
+    explicit = any(v is not None for v in (Q_lqr, R_lqr, process_noise, measurement_noise, K, L,
                                            controller_poles, observer_poles))
     used_table = False
 
-    def pick(kw, key, shape):
+    def pick(kw, key, shape, name=None):
         nonlocal used_table
         if kw is not None:
-            return _as_float(kw, key, shape)
+            return _as_float(kw, name or key, shape)
         if key in table:
             used_table = True
             return _as_float(table[key], f"design.{key}", shape)
@@ -296,21 +298,21 @@ def design_gains(system, *, Q=None, R=None, process_noise=None, measurement_nois
         Lg = _place(A.T, C.T, observer_poles, "observer_poles", system.name).T
     weights: dict[str, Any] = {}
     if Kg is None:
-        Qw = pick(Q, "Q", (n, n))
-        Rw = pick(R, "R", (m, m))
+        Qw = pick(Q_lqr, "Q", (n, n), "Q_lqr")
+        Rw = pick(R_lqr, "R", (m, m), "R_lqr")
         Qw = np.eye(n) if Qw is None else Qw
         Rw = np.eye(m) if Rw is None else Rw
-        _check_psd(Qw, "Q", strict=False)
-        _check_psd(Rw, "R", strict=True)
+        _check_psd(Qw, "the LQR weight Q", strict=False)
+        _check_psd(Rw, "the LQR weight R", strict=True)
         if m == 0:
             Kg = np.zeros((0, n))
         else:
             try:
                 Kg, _, _ = control.dlqr(A, B, Qw, Rw)
-            except Exception as exc:  # python-control raises several kinds
-                raise DesignError(f"dlqr failed for system {system.name!r}: {exc}") from None
+            except Exception as exc:  # python-control raises several kinds; keep the cause
+                raise DesignError(f"dlqr failed for system {system.name!r}: {exc}") from exc
             Kg = np.asarray(Kg, dtype=float)
-        weights.update(Q=Qw, R=Rw)
+        weights.update(Q_lqr=Qw, R_lqr=Rw)
     if Lg is None:
         W = pick(process_noise, "process_noise", (n, n))
         V = pick(measurement_noise, "measurement_noise", (p, p))
@@ -320,8 +322,8 @@ def design_gains(system, *, Q=None, R=None, process_noise=None, measurement_nois
         _check_psd(V, "measurement_noise", strict=True)
         try:
             Lg, _, _ = control.dlqe(A, np.eye(n), C, W, V)
-        except Exception as exc:
-            raise DesignError(f"dlqe failed for system {system.name!r}: {exc}") from None
+        except Exception as exc:  # python-control raises several kinds; keep the cause
+            raise DesignError(f"dlqe failed for system {system.name!r}: {exc}") from exc
         Lg = np.asarray(Lg, dtype=float)
         weights.update(process_noise=W, measurement_noise=V)
     source = ("keywords" if explicit else "design table" if used_table
@@ -349,8 +351,8 @@ def _place(A: np.ndarray, B: np.ndarray, poles, name: str, system_name: str) -> 
         raise DesignError(f"{name} has non-finite entries")
     try:
         return np.asarray(control.place(A, B, poles), dtype=float)
-    except Exception as exc:  # python-control / scipy raise several kinds
-        raise DesignError(f"pole placement ({name}) failed for system {system_name!r}: {exc}") from None
+    except Exception as exc:  # python-control / scipy raise several kinds; keep the cause
+        raise DesignError(f"pole placement ({name}) failed for system {system_name!r}: {exc}") from exc
 
 
 def c2d_zoh(A_c, B_c, C, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

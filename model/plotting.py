@@ -1,16 +1,22 @@
-"""Plots of a simulation run like ``fig:stable`` / ``fig:unstable`` of Section V.
+"""Figures of Section V: time responses and least-N plots, as PNG bytes.
 
 Layer: ``model`` (float side), top.  matplotlib is imported lazily with the
 non-interactive Agg backend, so importing this module is cheap and works
-without a display.
+without a display.  Everything returns PNG bytes (written atomically through
+:func:`verify.io.write_atomic` when a path is given).
 
-Two panels sharing the time axis: (a) ``x^1`` and ``xhat^1``; (b) ``E_R`` (and
-``|e_R|_inf`` dashed) on a log scale.  DoS time steps are shaded grey in both
-panels, the zoom-out stage is shaded light blue in panel (b).
+* :func:`plot_run` -- a simulation run like ``fig:stable`` / ``fig:unstable``: two
+  panels sharing the time axis, (a) ``x^1`` and ``xhat^1``; (b) ``E_R`` (and
+  ``|e_R|_inf`` dashed) on a log scale.  DoS time steps are shaded grey in both
+  panels, the zoom-out stage light blue in panel (b).
+* :func:`least_N_data` -- the data of ``fig:Nnud``, ``fig:Nnudf``, ``fig:Nnud_origin``
+  (the least integer ``N`` over grids of DoS bounds, :meth:`SchemeConstants.min_N`);
+  :func:`plot_least_N` and :func:`plot_least_N_surface` draw them.
 
 References
 ----------
-``fig:stable``, ``fig:unstable``, ``fig:stable_freq``, ``fig:unstable_freq``.
+``fig:stable``, ``fig:unstable``, ``fig:stable_freq``, ``fig:unstable_freq``,
+``fig:Nnud``, ``fig:Nnudf`` (``fig:3d_plot``, ``fig:cont_plot``), ``fig:Nnud_origin``.
 """
 
 from __future__ import annotations
@@ -19,40 +25,44 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["plot_run", "dos_intervals"]
+__all__ = ["plot_run", "least_N_data", "plot_least_N", "plot_least_N_surface", "png_bytes"]
 
 
-def dos_intervals(sigma) -> list[tuple[int, int]]:
-    """Maximal DoS intervals ``[start, end)`` of a reception sequence (0 = DoS).
-
-    >>> dos_intervals([1, 0, 0, 1, 0])
-    [(1, 3), (4, 5)]
-    """
-    out, start = [], None
-    for k, s in enumerate(list(sigma) + [1]):
-        if s == 0 and start is None:
-            start = k
-        elif s != 0 and start is not None:
-            out.append((start, k))
-            start = None
-    return out
-
-
-def plot_run(result, path: str | Path | None = None, *, title: str = "") -> bytes:
-    """Draw a :class:`model.simulate.SimulationResult`; return PNG bytes (and write
-    them to ``path`` atomically when given)."""
-    import io
-
+def _pyplot():
     import matplotlib
 
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
 
+    return plt
+
+
+def png_bytes(fig, path: str | Path | None = None) -> bytes:
+    """The figure as PNG bytes (110 dpi), closed afterwards; written to ``path`` when given."""
+    import io
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    _pyplot().close(fig)
+    data = buf.getvalue()
+    if path is not None:
+        from verify.io import write_atomic
+
+        write_atomic(path, data)
+    return data
+
+
+def plot_run(result, path: str | Path | None = None, *, title: str = "") -> bytes:
+    """Draw a :class:`model.simulate.SimulationResult`; return PNG bytes (and write
+    them to ``path`` atomically when given)."""
+    from verify.dos import dos_intervals
+
+    plt = _pyplot()
     k = np.arange(result.steps)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for a, b in dos_intervals(result.sigma):
+    for a, length in dos_intervals(result.sigma):
         for ax in (ax1, ax2):
-            ax.axvspan(a - 0.5, b - 0.5, color="0.8", lw=0)
+            ax.axvspan(a - 0.5, a + length - 0.5, color="0.8", lw=0)
     zoom_out = [i for i, s in enumerate(result.stage) if s == "zoom-out"]
     if zoom_out:
         ax2.axvspan(-0.5, max(zoom_out) + 0.5, color="#d8e8f8", lw=0, label="zoom-out")
@@ -75,12 +85,86 @@ def plot_run(result, path: str | Path | None = None, *, title: str = "") -> byte
     verdict = "converged" if result.converged else ("diverged" if result.diverged else "not converged")
     fig.suptitle((title + ": " if title else "") + verdict)
     fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    plt.close(fig)
-    data = buf.getvalue()
-    if path is not None:
-        from verify.io import write_atomic
+    return png_bytes(fig, path)
 
-        write_atomic(path, data)
-    return data
+
+def least_N_data(coro, thm, origin, *, quick: bool = False) -> dict:
+    """Least-N data of ``fig:Nnud`` (``coro``), ``fig:Nnudf`` (``thm``) and ``fig:Nnud_origin``
+    (``origin``): lists over the grids of Section V, ``None`` where no ``N`` works.
+
+    ``coro``, ``thm``, ``origin`` are :class:`model.conditions.SchemeConstants` of
+    ``coro:simle_case``, ``thm:state_conv`` and ``coro:simle_case_origin``; ``quick``
+    halves the surface grid.
+    """
+    nu_d_coro = [round(v, 4) for v in np.arange(0.0, 0.1401, 0.005)]
+    nu_d_origin = [round(v, 4) for v in np.arange(0.0, 0.0736, 0.0025)]
+    step = 0.01 if quick else 0.005
+    nu_d_grid = [round(v, 4) for v in np.arange(0.0, 0.3001, step)]
+    nu_f_grid = [round(v, 4) for v in np.arange(0.0, 0.1501, step)]
+    surface = [[thm.min_N(d, f) if d + f <= 1 else None for f in nu_f_grid] for d in nu_d_grid]
+    return {
+        "fig:Nnud": {"nu_d": nu_d_coro, "min_N": [coro.min_N(v) for v in nu_d_coro],
+                     "limit": coro.limit_line()[0]},
+        "fig:Nnud_origin": {"nu_d": nu_d_origin, "min_N": [origin.min_N(v) for v in nu_d_origin],
+                            "limit": origin.limit_line()[0]},
+        "fig:Nnudf": {"nu_d": nu_d_grid, "nu_f": nu_f_grid, "min_N": surface,
+                      "limit_intercept": thm.limit_line()[0], "limit_slope": thm.limit_line()[1]},
+    }
+
+
+def plot_least_N(data: dict, title: str, label: str) -> bytes:
+    """``fig:Nnud`` / ``fig:Nnud_origin``: least integer ``N`` against ``ν_d`` (log scale)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    pts = [(d, n) for d, n in zip(data["nu_d"], data["min_N"]) if n is not None]
+    ax.plot([p[0] for p in pts], [p[1] for p in pts], "o", mfc="none", mec="b", ms=6,
+            label="least integer N")
+    ax.axvline(data["limit"], color="r", ls="--", lw=1,
+               label=f"N -> inf limit nu_d = {data['limit']:.4f}")
+    ax.set_yscale("log")
+    ax.set_xlabel("DoS duration bound $\\nu_d$")
+    ax.set_ylabel("quantization level N")
+    ax.set_title(f"{label}: {title}", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="upper left", fontsize=8)
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def plot_least_N_surface(data: dict) -> tuple[bytes, bytes]:
+    """``fig:Nnudf``: the least-N surface over ``(ν_f, ν_d)`` (``fig:3d_plot``) and its
+    contours with the ``N -> infinity`` line (``fig:cont_plot``)."""
+    plt = _pyplot()
+    D, F = np.meshgrid(data["nu_d"], data["nu_f"], indexing="ij")
+    Z = np.array([[np.nan if v is None else float(v) for v in row] for row in data["min_N"]])
+    cap = 300.0
+    Zc = np.where(Z <= cap, Z, np.nan)
+    fig = plt.figure(figsize=(6.8, 5.2))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot_surface(F, D, Zc, cmap="viridis", edgecolor="none", vmin=np.nanmin(Zc), vmax=cap)
+    ax.set_xlabel("$\\nu_f$")
+    ax.set_ylabel("$\\nu_d$")
+    ax.set_zlabel("least N")
+    ax.set_zlim(0, cap)
+    ax.view_init(elev=28, azim=-135)
+    ax.set_title(f"fig:3d_plot (thm:state_conv, R = V^-1 of A): least N (shown up to {cap:.0f})",
+                 fontsize=9)
+    fig.tight_layout()
+    surface = png_bytes(fig)
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    levels = [25, 30, 40, 50, 71, 100, 150, 300, 1000]
+    cs = ax.contour(F, D, Z, levels=levels, cmap="viridis")
+    ax.clabel(cs, fmt="%d", fontsize=7)
+    f = np.linspace(0, max(data["nu_f"]), 50)
+    line = data["limit_intercept"] + data["limit_slope"] * f
+    ax.plot(f, line, "r--", lw=1.2, label=f"N -> inf: $\\nu_d$ = {data['limit_slope']:.4f} $\\nu_f$"
+                                           f" + {data['limit_intercept']:.4f}")
+    ax.set_xlim(0, max(data["nu_f"]))
+    ax.set_ylim(0, max(data["nu_d"]))
+    ax.set_xlabel("DoS frequency bound $\\nu_f$")
+    ax.set_ylabel("DoS duration bound $\\nu_d$")
+    ax.set_title("fig:cont_plot (thm:state_conv): contours of the least N", fontsize=10)
+    ax.legend(loc="upper right", fontsize=8)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    return surface, png_bytes(fig)

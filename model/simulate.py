@@ -11,9 +11,13 @@ Two entry points:
     (which observes everything, :class:`~model.dos.Observation`).
 :func:`simulate_batch`
     many trajectories at once (numpy over the trajectory axis, no Python loop
-    over trajectories) for given initial states and given attack patterns
+    over trajectories) for given initial states and given patterns ``σ``
     (e.g. :func:`model.dos.random_admissible_patterns`); zoom-out modes
     ``consecutive`` and ``redundant``.  Agrees with :func:`simulate` (tested).
+
+Patterns follow the one convention of :mod:`verify.dos`: ``σ(k) = 1`` received,
+``0`` lost.  An explicit pattern is passed as ``sigma=`` (keyword only), so a
+caller cannot hand over an attack pattern by mistake.
 
 Per step ``k = 0, ..., steps-1`` both record ``x_k``, ``xhat_k``, ``u_k``,
 ``q_k`` (NaN when nothing was decoded: DoS or zoom-out), the message index
@@ -47,12 +51,15 @@ Examples
 >>> from verify.systems import load_system
 >>> from model.plant import design_gains
 >>> from model.coders import make_coders
->>> from model.dos import DosConstraints, make_attacker
+>>> from model.dos import make_attacker
+>>> from verify.dos import DosConstraints
 >>> cfg = make_coders(design_gains(load_system("batch_reactor")), "estimate-contractive", 71)
 >>> att = make_attacker("rule18", DosConstraints(duration=(2, "0.1")))
 >>> r = simulate(cfg, [0, 0.5, 0.5, 1], att, steps=150)
 >>> r.T1, r.converged, r.diverged
 (4, True, False)
+>>> simulate(cfg, [0, 0.5, 0.5, 1], sigma="0011", steps=4).sigma.tolist()
+[0, 0, 1, 1]
 """
 
 from __future__ import annotations
@@ -63,9 +70,9 @@ from typing import Sequence
 import numpy as np
 
 from model.coders import CoderConfig, Decoder, Encoder, mv
-from model.dos import Attacker, DosConstraints, Observation, PatternAttacker
+from model.dos import Attacker, Observation, PatternAttacker
 from model.quantizer import cells_centre, quantize_cells
-from verify.errors import DimensionError, InputError
+from verify.errors import DimensionError, InputError, InvalidArgument
 
 __all__ = [
     "SimulationResult",
@@ -217,8 +224,8 @@ def _e_R_norm(cfg: CoderConfig, x: np.ndarray, xhat: np.ndarray) -> float:
     return float(_R_norms(_R_parts(cfg.constants.R), v))
 
 
-def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | Sequence[int],
-             steps: int = 150) -> SimulationResult:
+def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | None = None,
+             steps: int = 150, *, sigma: Sequence[int] | str | None = None) -> SimulationResult:
     """Run one closed-loop trajectory.
 
     Parameters
@@ -227,9 +234,12 @@ def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | Sequenc
         From :func:`model.coders.make_coders`.
     x0 : sequence of float
         Initial plant state (``xhat_0 = 0``).
-    attacker : Attacker or 0/1 sequence
-        An online attacker (reset first) or an explicit pattern (1 = DoS).
+    attacker : Attacker, optional
+        An online attacker (reset first).
     steps : int
+    sigma : 0/1 sequence or string, optional (keyword only)
+        Instead of ``attacker``: an explicit pattern, ``1`` = received, ``0`` = lost
+        (every packet after its end is received).
 
     Returns
     -------
@@ -243,8 +253,14 @@ def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | Sequenc
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
         raise InputError(f"steps must be an integer >= 1, got {steps!r}")
     x = _check_x0(cfg, x0).copy()
-    if not isinstance(attacker, Attacker):
-        attacker = PatternAttacker(attacker, DosConstraints())
+    if (attacker is None) == (sigma is None):
+        raise InvalidArgument("simulate needs exactly one of attacker (an Attacker) and "
+                              "sigma= (an explicit pattern, 1 = received)")
+    if sigma is not None:
+        attacker = PatternAttacker(sigma)
+    elif not isinstance(attacker, Attacker):
+        raise InvalidArgument(f"attacker must be a model.dos.Attacker, got {type(attacker).__name__}; "
+                              "pass an explicit pattern as sigma= (1 = received)")
     attacker.reset()
     d, c = cfg.design, cfg.constants
     n, m, p = d.n, d.inputs, d.outputs
@@ -266,7 +282,7 @@ def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | Sequenc
                               q=enc.candidate_q(msg) if zoom_in else None,
                               q_error_bound=c.CR_inv_norm * s.E_R / cfg.N if zoom_in else None,
                               E_R=s.E_R if zoom_in else None,
-                              growth=c.growth if zoom_in else None, first_next=s.first)
+                              rates=c.rates if zoom_in else None, first_next=s.first)
             attack = attacker.decide(obs)
             X[k], STAGE[k], SIG[k] = x, s.stage, 0 if attack else 1
             if zoom_in:
@@ -300,8 +316,9 @@ def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | Sequenc
                             diverged_step=diverged_step, x_final=x)
 
 
-def simulate_batch(cfg: CoderConfig, x0s, attacks, *, record_states: bool = True) -> BatchResult:
-    """Vectorized runs: ``x0s`` shape ``(count, n)``, ``attacks`` shape ``(count, steps)`` (1 = DoS).
+def simulate_batch(cfg: CoderConfig, x0s, *, sigma, record_states: bool = True) -> BatchResult:
+    """Vectorized runs: ``x0s`` shape ``(count, n)``, ``sigma`` shape ``(count, steps)``
+    (``1`` = received; keyword only).
 
     ``record_states=False`` keeps only the bounds, ``sigma`` and the verdicts
     (less memory for large Monte Carlo runs).
@@ -315,7 +332,10 @@ def simulate_batch(cfg: CoderConfig, x0s, attacks, *, record_states: bool = True
     d, c = cfg.design, cfg.constants
     n, p = d.n, d.outputs
     x0s = np.atleast_2d(np.asarray(x0s, dtype=float))
-    attacks = np.atleast_2d(np.asarray(attacks)).astype(bool)
+    sig = np.atleast_2d(np.asarray(sigma))
+    if sig.size and not np.all((sig == 0) | (sig == 1)):
+        raise InputError("sigma must contain only 0 (lost) and 1 (received)")
+    attacks = sig == 0   # the attack pattern: the complement of sigma, internal
     if x0s.shape[1] != n:
         raise DimensionError(f"x0s must have n = {n} columns, got shape {x0s.shape}")
     if attacks.shape[0] != x0s.shape[0]:
@@ -382,7 +402,7 @@ def simulate_batch(cfg: CoderConfig, x0s, attacks, *, record_states: bool = True
             Bu = mv(d.B, u)
             innov = np.where(got[:, None], mv(d.L, q - Cxhat), 0.0)
             xhat_next = np.where(zoom_in[:, None], mv(d.A, xhat) + Bu + innov, 0.0)
-            growth = np.where(got, np.where(first, c.first, c.plain), c.a)
+            growth = np.where(got, np.where(first, c.theta_0, c.theta), c.theta_a)
             E_R_next = np.where(zoom_in, E_R * growth, nan)
             first_next = np.where(zoom_in, ~got, True)
             # ---- zoom-out

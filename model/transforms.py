@@ -94,7 +94,7 @@ def inf_norm(M: Any) -> float:
     >>> inf_norm(np.array([[3 + 4j]]))
     5.0
     """
-    M = np.asarray(M)
+    M = np.atleast_2d(np.asarray(M))
     if M.size == 0:
         return 0.0
     return float(np.max(np.sum(np.abs(M), axis=1)))

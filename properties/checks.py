@@ -1,15 +1,23 @@
 """Property checks of the paper's lemmas: plain functions that return violations.
 
-Layer: ``properties`` (top).  Imports :mod:`properties.patterns`, numpy and
-:mod:`verify` (exact side); the simulation records come from
-:mod:`model.simulate` but any object or mapping with the same fields works, and
-nothing from :mod:`model` is imported at module level.
+Layer: ``properties`` (top).  Imports numpy and :mod:`verify` (exact side:
+:class:`verify.dos.DosConstraints`, :class:`verify.dos.Violation`); the
+simulation records come from :mod:`model.simulate` but any object or mapping
+with the same fields works, and nothing from :mod:`model` is imported at module
+level.
 
-Every check returns a list of :class:`~properties.patterns.Violation` (empty =
-the property holds) naming the property by its label in the paper, the time
-step and the numbers, so it can be used from any pytest test::
+Every check returns a list of :class:`~verify.dos.Violation` (empty = the
+property holds) naming the property by its label in the paper, the time step
+and the numbers, so it can be used from any pytest test.  A check takes the
+record and what the coders were built from -- the coder configuration
+(:class:`model.coders.CoderConfig`, from :func:`model.coders.make_coders`) or
+its zoom-in rule (:class:`model.coders.ZoomInConstants`) -- and derives
+everything else (``θ_a, θ_0, θ``, ``M_0, ρ, Δ``, ``||R||``, ``C``,
+``||CR^-1||``, ``N``, whether the scheme is an origin scheme)::
 
-    assert check_error_bound(result) == []
+    cfg = make_coders(design, "estimate-contractive", 71, zoom_out=False)
+    r = simulate(cfg, x0, sigma=sigma, steps=80)
+    assert check_lemma_invariants(r, cfg, duration=(2, "1/10")) == []
 
 Two kinds of check:
 
@@ -32,7 +40,7 @@ relative amounts of ``1e-3`` or more.  Pass ``rtol=0`` to compare exactly.
 Relative slack is not enough once the bound is far below the state: ``e_{R,k}``
 and ``y_k - q_k`` are differences of float vectors of size ``|x_k|``, exact only
 to ``(n + 2) u |x_k|``.  When the record holds ``x`` and ``xhat`` and the norm of
-the matrix involved is known (``R_norm``; ``C`` for ``eq:qe_y``) the checks add
+the matrix involved is known (``||R||`` from the coders; ``C`` for ``eq:qe_y``) the checks add
 ``4 (n + 2) u ||M|| (|x_k| + |x̂_k|)`` to the right side.
 
 *Exact checks* (verdicts, ranks, time bounds): no tolerance at all.
@@ -52,7 +60,7 @@ Checks and their labels
 :func:`check_zoom_out_bound`      ``eq:Ek1_eta_bound``
 :func:`check_time_bound`          ``thm:DoS_frequency_duration`` / ``thm:DoS_duration``: the
                                   bound is never below the exact worst case
-                                  (:func:`verify.explore.consecutive_worst_time`)
+                                  (:func:`verify.consecutive.consecutive_worst_time`)
 :func:`check_decision`            ``dosbench decide`` verdict against the independent
                                   certificate checks of :mod:`verify.certificates`
 :func:`check_cyclotomic_rank`     modular rank certificate against exact elimination
@@ -70,9 +78,12 @@ Examples
 >>> record = {"sigma": [1, 0, 1], "E_R": [1.0, 0.5, 1.0], "e_R_norm": [0.9, 0.6, 0.1]}
 >>> check_error_bound(record)
 [Violation(name='eq:eRk<ERk', step=1, values={'e_R_norm': 0.6, 'E_R': 0.5})]
->>> g = GrowthConstants(a=2.0, M0=1.5, rho=0.5, Delta=0.25)
->>> g.theta0, g.theta
-(1.0, 0.75)
+>>> import numpy as np
+>>> from model.coders import ZoomInConstants
+>>> g = ZoomInConstants("estimate-general", theta_a=2.0, M0=1.5, rho=0.5, Delta=0.25,
+...                     CR_inv_norm=1.0, R=np.eye(1))
+>>> g.rates
+(2.0, 1.0, 0.75)
 >>> check_update_rule({"sigma": [1, 0, 1], "E_R": [1.0, 1.0, 2.0], "e_R_norm": [0, 0, 0]}, g)
 []
 """
@@ -85,13 +96,12 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from properties.patterns import DosConstraints, Violation
-from verify.errors import InvalidArgument
+from verify.dos import DosConstraints, Violation
+from verify.errors import BudgetExhausted, InvalidArgument
 
 __all__ = [
     "RTOL",
     "Violation",
-    "GrowthConstants",
     "Trajectory",
     "trajectories",
     "check_error_bound",
@@ -115,40 +125,19 @@ RTOL = 1e-9
 
 # --------------------------------------------------------------------------- constants
 
-@dataclass(frozen=True)
-class GrowthConstants:
-    """The numbers of one zoom-in update rule: ``a``, ``M_0``, ``ρ`` and ``Δ = M ||CR^{-1}|| / N``.
+def _rule(constants: Any) -> Any:
+    """The zoom-in rule (:class:`model.coders.ZoomInConstants`) of a coder configuration, or
+    the rule itself; anything with ``theta_a``, ``theta_0``, ``theta``, ``M0``, ``rho``,
+    ``Delta`` works."""
+    rule = getattr(constants, "constants", constants)
+    if not all(hasattr(rule, a) for a in ("theta_a", "theta_0", "theta")):
+        raise InvalidArgument(f"expected a model.coders.CoderConfig or ZoomInConstants, got "
+                              f"{type(constants).__name__}")
+    return rule
 
-    Then ``θ_0 = M_0 ρ + Δ`` and ``θ = ρ + Δ`` (``eq:theta0_def``, ``eq:theta_def``) and the
-    rule ``eq:E_diff_equation`` multiplies ``E_{R,k}`` by ``a`` under DoS, by ``θ_0`` at the
-    first step (``k = 0``, or DoS at ``k - 1``) and by ``θ`` otherwise.  The contractive
-    schemes (``coro:simle_case``, ``coro:simle_case_origin``) have ``M_0 = 1``,
-    ``ρ = ||R(A-LC)R^{-1}||`` and ``Δ = ||RL|| ||CR^{-1}|| / N``.
 
-    Attributes
-    ----------
-    a, M0, rho, Delta : float
-        ``a`` is ``θ_a`` (``ϑ_a``, ``φ_a``, ``ϕ_a`` for the other schemes).
-    """
-
-    a: float
-    M0: float
-    rho: float
-    Delta: float
-
-    @property
-    def theta0(self) -> float:
-        return self.M0 * self.rho + self.Delta
-
-    @property
-    def theta(self) -> float:
-        return self.rho + self.Delta
-
-    @classmethod
-    def from_scheme_constants(cls, sc: Any, N: int) -> "GrowthConstants":
-        """From :class:`model.conditions.SchemeConstants` at quantization level ``N``."""
-        return cls(a=float(sc.attack_rate), M0=float(sc.base_first) / float(sc.base),
-                   rho=float(sc.base), Delta=float(sc.coupling) / float(N))
+def _R_norm(constants: Any) -> float | None:
+    return None if constants is None else getattr(_rule(constants), "R_norm", None)
 
 
 # --------------------------------------------------------------------------- records
@@ -285,31 +274,41 @@ def _bounds(t: Trajectory) -> np.ndarray:
     return np.concatenate([t.E_R, [tail]])
 
 
+def _zoom_in_runs(record: Any):
+    """``(trajectory, T_1, E_{R,0..steps})`` for each trajectory that reached zoom-in."""
+    for t in trajectories(record):
+        start = _zoom_start(t)
+        if start is not None:
+            yield t, start, _bounds(t)
+
+
 # --------------------------------------------------------------------------- lemma checks
 
-def check_error_bound(record: Any, *, rtol: float = RTOL, name: str = "eq:eRk<ERk",
-                      R_norm: float | None = None) -> list[Violation]:
+def check_error_bound(record: Any, coders: Any = None, *, rtol: float = RTOL) -> list[Violation]:
     """``lem:ERk_bound`` (``eq:eRk<ERk``): ``|e_{R,k}|_inf <= E_{R,k}`` at every zoom-in step.
 
-    For an origin-scheme record (``e_R_norm`` is ``|R_cl z_k|``) this is the bound
-    ``|z_{R,k}|_inf <= E^z_{R,k}`` of ``thm:state_conv_origin``; pass
-    ``name="thm:state_conv_origin"`` to label it so.  A non-finite value in zoom-in
-    (a diverged run) is a violation too.
+    For an origin-scheme run (``e_R_norm`` is ``|R_cl z_k|``) this is the bound
+    ``|z_{R,k}|_inf <= E^z_{R,k}`` of ``thm:state_conv_origin``, and the violation is
+    labelled so.  A non-finite value in zoom-in (a diverged run) is a violation too.
 
     Parameters
     ----------
     record
         See the module docstring.
+    coders : CoderConfig or ZoomInConstants, optional
+        The coders of the run: with a record holding ``x`` and ``xhat`` their ``||R||``
+        adds the absolute float slack of computing ``R (x_k - x̂_k)`` (module
+        docstring), and an origin scheme names the bound ``thm:state_conv_origin``.
     rtol : float, default RTOL
         Relative tolerance (module docstring).
-    R_norm : float, optional
-        ``||R||_inf``: with a record holding ``x`` and ``xhat`` it adds the absolute float
-        slack of computing ``R (x_k - x̂_k)`` (module docstring).
 
     References
     ----------
     ``lem:ERk_bound``, ``eq:eRk<ERk``, ``thm:state_conv_origin``.
     """
+    R_norm = _R_norm(coders)
+    origin = coders is not None and getattr(_rule(coders), "origin", False)
+    name = "thm:state_conv_origin" if origin else "eq:eRk<ERk"
     out = []
     for t in trajectories(record):
         idx = np.flatnonzero(t.zoom_in)
@@ -327,21 +326,22 @@ def check_error_bound(record: Any, *, rtol: float = RTOL, name: str = "eq:eRk<ER
     return out
 
 
-def check_dos_error_growth(record: Any, constants: GrowthConstants, *, rtol: float = RTOL,
-                           R_norm: float | None = None) -> list[Violation]:
-    """``lem:Ek_design_DoS`` (``eq:error_dynamics_DoS``): under DoS the error grows by at most ``a``.
+def check_dos_error_growth(record: Any, constants: Any, *, rtol: float = RTOL) -> list[Violation]:
+    """``lem:Ek_design_DoS`` (``eq:error_dynamics_DoS``): under DoS the error grows by at most ``θ_a``.
 
     With ``L_k = 0`` the error obeys ``e_{R,k+1} = R A R^{-1} e_{R,k}``, so
     ``|e_{R,k+1}|_inf <= θ_a |e_{R,k}|_inf`` at every zoom-in step ``k`` with DoS (for the
     origin schemes ``z_{R,k+1} = R_cl A_op R_cl^{-1} z_{R,k}`` and ``φ_a``).  Float slack:
     ``rtol (θ_a |e_{R,k}| + E_{R,k+1})``, i.e. rounding relative to the error and to its
-    bound (module docstring), plus the state slack of :func:`check_error_bound` when
-    ``R_norm`` is given.
+    bound (module docstring), plus the state slack of :func:`check_error_bound` with the
+    coders' ``||R||``.  ``constants``: the :class:`~model.coders.CoderConfig` or its
+    :class:`~model.coders.ZoomInConstants`.
 
     References
     ----------
     ``lem:Ek_design_DoS``, ``eq:error_dynamics_DoS``, ``eq:L_def``.
     """
+    theta_a, R_norm = _rule(constants).theta_a, _R_norm(constants)
     out = []
     for t in trajectories(record):
         for k in range(len(t.sigma) - 1):
@@ -350,9 +350,9 @@ def check_dos_error_growth(record: Any, constants: GrowthConstants, *, rtol: flo
             e0, e1, E1 = float(t.e_R_norm[k]), float(t.e_R_norm[k + 1]), float(t.E_R[k + 1])
             if not all(math.isfinite(v) for v in (e0, e1, E1)):
                 continue
-            bound = constants.a * e0
+            bound = theta_a * e0
             slack = rtol * (bound + E1) + _state_slack(t, k + 1, R_norm) \
-                + constants.a * _state_slack(t, k, R_norm)
+                + theta_a * _state_slack(t, k, R_norm)
             if e1 > bound + slack:
                 out.append(Violation("eq:error_dynamics_DoS", k + 1, t.tag(
                     {"e_R_norm": e1, "bound": bound, "previous": e0})))
@@ -360,11 +360,10 @@ def check_dos_error_growth(record: Any, constants: GrowthConstants, *, rtol: flo
     return out
 
 
-def check_update_rule(record: Any, constants: GrowthConstants, *,
-                      rtol: float = RTOL) -> list[Violation]:
-    """``eq:E_diff_equation``: each zoom-in step multiplies ``E_{R,k}`` by ``a``, ``θ_0`` or ``θ``.
+def check_update_rule(record: Any, constants: Any, *, rtol: float = RTOL) -> list[Violation]:
+    """``eq:E_diff_equation``: each zoom-in step multiplies ``E_{R,k}`` by ``θ_a``, ``θ_0`` or ``θ``.
 
-    ``a`` under DoS at ``k``; ``θ_0`` when ``k`` is the first zoom-in step or DoS
+    ``θ_a`` under DoS at ``k``; ``θ_0`` when ``k`` is the first zoom-in step or DoS
     occurred at ``k - 1``; ``θ`` otherwise.  Also the ``eq:E_diff_equation_coro``,
     ``eq:E_diff_equation_origin``, ``eq:E_diff_equation_coro_origin`` variants, with
     their constants.
@@ -375,18 +374,14 @@ def check_update_rule(record: Any, constants: GrowthConstants, *,
     ``lem:E_representation`` (``eq:E_update_without_attack``).
     """
     out = []
-    g = constants
-    for t in trajectories(record):
-        start = _zoom_start(t)
-        if start is None:
-            continue
-        E = _bounds(t)
+    g = _rule(constants)
+    for t, start, E in _zoom_in_runs(record):
         for k in range(start, len(t.sigma)):
             if not t.zoom_in[k] or not math.isfinite(E[k + 1]):
                 break
             first = k == start or not t.sigma[k - 1]
-            factor, which = ((g.a, "a") if not t.sigma[k] else
-                             (g.theta0, "theta_0") if first else (g.theta, "theta"))
+            factor, which = ((g.theta_a, "theta_a") if not t.sigma[k] else
+                             (g.theta_0, "theta_0") if first else (g.theta, "theta"))
             if _differs(float(E[k + 1]), float(E[k]) * factor, rtol):
                 out.append(Violation("eq:E_diff_equation", k + 1, t.tag(
                     {"E_R": float(E[k + 1]), "expected": float(E[k]) * factor, "rule": which})))
@@ -394,8 +389,7 @@ def check_update_rule(record: Any, constants: GrowthConstants, *,
     return out
 
 
-def check_representation(record: Any, constants: GrowthConstants, *,
-                         rtol: float = RTOL) -> list[Violation]:
+def check_representation(record: Any, constants: Any, *, rtol: float = RTOL) -> list[Violation]:
     """``lem:E_representation`` (``eq:Ek_def_naive``) on every DoS-free stretch.
 
     For each ``k`` that starts a stretch (first zoom-in step or DoS at ``k - 1``,
@@ -408,12 +402,8 @@ def check_representation(record: Any, constants: GrowthConstants, *,
     ``lem:E_representation``, ``eq:E_update_without_attack``, ``eq:Ek_def_naive``.
     """
     out = []
-    g = constants
-    for t in trajectories(record):
-        start = _zoom_start(t)
-        if start is None:
-            continue
-        E = _bounds(t)
+    g = _rule(constants)
+    for t, start, E in _zoom_in_runs(record):
         steps = len(t.sigma)
         found = False
         for k in range(start, steps):
@@ -442,7 +432,7 @@ def _pair_floats(pair: Any) -> tuple[float, float] | None:
     return float(c.duration[0]), float(c.duration[1])
 
 
-def convergence_constants(constants: GrowthConstants, duration: Any,
+def convergence_constants(constants: Any, duration: Any,
                           frequency: Any = None) -> tuple[float, float]:
     """``(Ω, γ)`` of the proof of ``lem:ERk_conv``.
 
@@ -457,7 +447,10 @@ def convergence_constants(constants: GrowthConstants, duration: Any,
 
     Examples
     --------
-    >>> g = GrowthConstants(a=2.0, M0=1.0, rho=0.5, Delta=0.0)
+    >>> import numpy as np
+    >>> from model.coders import ZoomInConstants
+    >>> g = ZoomInConstants("estimate-general", theta_a=2.0, M0=1.0, rho=0.5, Delta=0.0,
+    ...                     CR_inv_norm=1.0, R=np.eye(1))
     >>> convergence_constants(g, (0, "1/4"))     # θ = θ_0 = 1/2: γ = 4^(1/4) / 2
     (1.0, 0.7071067811865476)
     """
@@ -465,14 +458,15 @@ def convergence_constants(constants: GrowthConstants, duration: Any,
     if d is None:
         raise InvalidArgument("convergence_constants needs the duration bound (Pi_d, nu_d)")
     f = _pair_floats(frequency) if frequency is not None else d
-    th, th0, tha = constants.theta, constants.theta0, constants.a
+    g = _rule(constants)
+    th, th0, tha = g.theta, g.theta_0, g.theta_a
     r0, ra = max(th0 / th, 1.0), max(tha / th, 1.0)
     omega = r0 ** (f[0] + 1) * ra ** d[0]
     gamma = th * r0 ** f[1] * ra ** d[1]
     return omega, gamma
 
 
-def check_geometric_decay(record: Any, constants: GrowthConstants, *, duration: Any,
+def check_geometric_decay(record: Any, constants: Any, *, duration: Any,
                           frequency: Any = None, rtol: float = RTOL) -> list[Violation]:
     """``lem:ERk_conv`` (``eq:ERk_conv``): ``E_{R,k} <= Ω E_{R,0} γ^k`` with the proof's ``Ω, γ``.
 
@@ -491,8 +485,7 @@ def check_geometric_decay(record: Any, constants: GrowthConstants, *, duration: 
     for t in trajectories(record):
         v = c.first_violation(t.sigma)
         if v is not None:
-            label = "assump:duration" if v.name == "duration" else "assump:freq"
-            out.append(Violation(label, v.step, t.tag(dict(v.values, note="hypothesis of lem:ERk_conv"))))
+            out.append(Violation(v.name, v.step, t.tag(dict(v.values, note="hypothesis of lem:ERk_conv"))))
             continue
         start = _zoom_start(t)
         if start is None:
@@ -517,12 +510,12 @@ def check_geometric_decay(record: Any, constants: GrowthConstants, *, duration: 
     return out
 
 
-def check_quantizer_bound(record: Any, *, C: Any, CR_inv_norm: float, N: int,
-                          rtol: float = RTOL) -> list[Violation]:
+def check_quantizer_bound(record: Any, coders: Any, *, rtol: float = RTOL) -> list[Violation]:
     """``eq:qe_y``: ``|y_k - q_k|_inf <= ||C R^{-1}||_inf E_{R,k} / N`` at received zoom-in steps.
 
-    ``y_k = C x_k`` from the recorded state; ``q_k`` is the decoded value.  For the
-    origin schemes pass ``||C_cl R_cl^{-1}||`` as ``CR_inv_norm``.  Besides ``rtol``
+    ``y_k = C x_k`` from the recorded state; ``q_k`` is the decoded value; ``C``, ``N``
+    and ``||C R^{-1}||`` (``||C_cl R_cl^{-1}||`` for the origin schemes) come from the
+    coder configuration ``coders`` (:class:`model.coders.CoderConfig`).  Besides ``rtol``
     the comparison allows the absolute float error of ``y_k - q_k`` (both are computed
     from ``x_k``, ``x̂_k`` through ``C``): ``4 (n + 2) u ||C|| (|x_k| + |x̂_k|)``.  Measured
     need: on ``x+ = 2x + u`` the bound ``E_{R,k}/N`` falls to ``1e-31`` while
@@ -532,7 +525,11 @@ def check_quantizer_bound(record: Any, *, C: Any, CR_inv_norm: float, N: int,
     ----------
     ``eq:quantization``, ``eq:qe_y``.
     """
-    C = np.atleast_2d(np.asarray(C, dtype=float))
+    if not all(hasattr(coders, a) for a in ("design", "N", "constants")):
+        raise InvalidArgument(f"check_quantizer_bound needs the coder configuration "
+                              f"(model.coders.CoderConfig), got {type(coders).__name__}")
+    C = np.atleast_2d(np.asarray(coders.design.C, dtype=float))
+    CR_inv_norm, N = coders.constants.CR_inv_norm, coders.N
     out = []
     for t in trajectories(record):
         if t.x is None or t.q is None:
@@ -579,7 +576,7 @@ def check_time_bound(time_bound: int | None, eta: int, duration: Any, frequency:
     The worst case is the largest first time by which ``η`` consecutive packets have
     been received, over all patterns with ``Φ_d(k) <= Π_d + ν_d k`` (and
     ``Φ_f(k) <= Π_f + ν_f k``) for every ``k``, computed exactly by
-    :func:`verify.explore.consecutive_worst_time` (or ``worst_time_function(eta,
+    :func:`verify.consecutive.consecutive_worst_time` (or ``worst_time_function(eta,
     duration, frequency)`` returning an object with ``worst_case_time``,
     ``worst_case_pattern``, ``unresolved_pattern``).  ``time_bound=None`` means
     "the theorem gives no bound" (its condition fails): nothing to check.  The
@@ -600,7 +597,7 @@ def check_time_bound(time_bound: int | None, eta: int, duration: Any, frequency:
     if time_bound is None:
         return []
     if worst_time_function is None:
-        from verify.explore import consecutive_worst_time as worst_time_function
+        from verify.consecutive import consecutive_worst_time as worst_time_function
     r = worst_time_function(eta, duration, frequency)
     if r.worst_case_time is None:
         return [Violation(theorem, None, {"time_bound": int(time_bound), "worst_time": "infinite",
@@ -635,7 +632,7 @@ def check_decision(A: Any, C: Any, varpi: int, mode: str = "observability", *,
     if d.observable:
         try:
             problems = certificates.check_observable_claim(A, C, varpi, mode)
-        except Exception as exc:  # the independent check refuses large periods
+        except BudgetExhausted as exc:  # the independent check refuses large periods
             return [Violation("unchecked", None, {"verdict": d.verdict, "reason": str(exc)})]
         return [Violation("decision", None, {"verdict": d.verdict, "problem": p}) for p in problems]
     cert = d.certificate
@@ -718,27 +715,52 @@ def check_evans_isaacs(zeta: int, a: Sequence[int], b: Sequence[int], *,
 
 # --------------------------------------------------------------------------- all at once
 
-def check_lemma_invariants(record: Any, constants: GrowthConstants, *, duration: Any = None,
-                           frequency: Any = None, C: Any = None, CR_inv_norm: float | None = None,
-                           N: int | None = None, origin: bool = False, R_norm: float | None = None,
-                           rtol: float = RTOL) -> list[Violation]:
-    """Every record check that applies: ``eq:eRk<ERk`` (or the origin bound),
-    ``eq:error_dynamics_DoS``, ``eq:E_diff_equation``, ``eq:Ek_def_naive``, ``eq:ERk_conv`` (when ``duration`` is
-    given), ``eq:qe_y`` (when ``C``, ``CR_inv_norm``, ``N`` are given and the record has
-    ``x``, ``q``), ``eq:Ek1_eta_bound``.
+def check_lemma_invariants(record: Any, coders: Any, *, duration: Any = None,
+                           frequency: Any = None, rtol: float = RTOL) -> list[Violation]:
+    """Every record check that applies, with what it needs derived from the coders.
+
+    ``eq:eRk<ERk`` (or the origin bound of ``thm:state_conv_origin``),
+    ``eq:error_dynamics_DoS``, ``eq:E_diff_equation``, ``eq:Ek_def_naive``,
+    ``eq:ERk_conv`` (when the hypothesis ``duration`` -- and optionally
+    ``frequency`` -- is given: it is an assumption about the attacker, not a
+    property of the record), ``eq:qe_y`` (when the record has ``x`` and ``q``),
+    ``eq:Ek1_eta_bound`` (when it has ``x``).
+
+    Parameters
+    ----------
+    record
+        A simulation record (module docstring).
+    coders : model.coders.CoderConfig
+        The configuration the run implements, or claims to (:func:`model.coders.make_coders`):
+        the rule ``θ_a, θ_0, θ``, ``||R||``, ``C``, ``||CR^-1||``, ``N`` and the scheme.
+    duration, frequency : (Pi, nu), optional
+        ``assump:duration`` / ``assump:freq`` the attacker obeyed (for ``lem:ERk_conv``).
+    rtol : float, default RTOL
+
+    Examples
+    --------
+    >>> from verify.systems import load_system
+    >>> from model.plant import design_gains
+    >>> from model.coders import make_coders
+    >>> from model.simulate import simulate
+    >>> cfg = make_coders(design_gains(load_system("batch_reactor")), "estimate-contractive", 71,
+    ...                   zoom_out=False)
+    >>> r = simulate(cfg, [0.01, 0, 0, 0], sigma="1101100111", steps=10)
+    >>> check_lemma_invariants(r, cfg, duration=(2, "1/4"))
+    []
     """
-    out = check_error_bound(record, rtol=rtol, R_norm=R_norm,
-                            name="thm:state_conv_origin" if origin else "eq:eRk<ERk")
-    out += check_dos_error_growth(record, constants, rtol=rtol, R_norm=R_norm)
-    out += check_update_rule(record, constants, rtol=rtol)
-    out += check_representation(record, constants, rtol=rtol)
+    if not all(hasattr(coders, a) for a in ("design", "N", "constants")):
+        raise InvalidArgument(f"check_lemma_invariants needs the coder configuration "
+                              f"(model.coders.CoderConfig), got {type(coders).__name__}")
+    out = check_error_bound(record, coders, rtol=rtol)
+    out += check_dos_error_growth(record, coders, rtol=rtol)
+    out += check_update_rule(record, coders, rtol=rtol)
+    out += check_representation(record, coders, rtol=rtol)
     if duration is not None:
-        out += check_geometric_decay(record, constants, duration=duration, frequency=frequency,
+        out += check_geometric_decay(record, coders, duration=duration, frequency=frequency,
                                      rtol=rtol)
-    if C is not None and CR_inv_norm is not None and N is not None \
-            and _get(record, "x") is not None and _get(record, "q") is not None:
-        out += check_quantizer_bound(record, C=C, CR_inv_norm=CR_inv_norm, N=N, rtol=rtol)
+    if _get(record, "x") is not None and _get(record, "q") is not None:
+        out += check_quantizer_bound(record, coders, rtol=rtol)
     if _get(record, "x") is not None:
         out += check_zoom_out_bound(record, rtol=rtol)
     return out
-

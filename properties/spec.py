@@ -43,7 +43,8 @@ kind                   keys (defaults)                               holds when
 
 ``lemma_invariants`` simulates ``examples`` runs: the greedy attacker's pattern
 and random admissible patterns (:func:`model.dos.random_admissible_patterns`,
-seeded), with initial states in ``|x0| <= E0`` (corners first).  A failing
+seeded), with initial states in ``|x0| <= E0`` (corners first), each checked by
+:func:`properties.checks.check_lemma_invariants` against its coder configuration.  A failing
 claim carries its counterexample: the pattern (``1`` = received), the initial
 state, the step and the numbers.
 
@@ -74,7 +75,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from verify.errors import DosbenchError, InputError, SystemFileError
+from model.conditions import SCHEMES
+from verify.errors import DosbenchError, SystemFileError
 from verify.numbers import format_rational, parse_rational
 from verify.io import read_text_file
 from verify.observability import MODES
@@ -106,7 +108,6 @@ _REQUIRED = {"observable": ("varpi",), "max_varpi": ("at_least",), "nu_d_bound":
              "min_N": ("at_most", "nu_d"), "worst_time": ("at_most", "varpi"),
              "lemma_invariants": ("duration",)}
 _NEEDS_DESIGN = ("nu_d_bound", "min_N", "lemma_invariants")
-_SCHEMES = ("estimate-general", "estimate-contractive", "origin-general", "origin-contractive")
 
 
 @dataclass(frozen=True)
@@ -235,8 +236,8 @@ def _parse_design(table: Any, source: str) -> dict:
     for key in ("scheme", "N"):
         if key not in table:
             raise SystemFileError(f"{where}: missing key {key!r}")
-    if table["scheme"] not in _SCHEMES:
-        raise SystemFileError(f"{where}: scheme must be one of {', '.join(_SCHEMES)}, "
+    if table["scheme"] not in SCHEMES:
+        raise SystemFileError(f"{where}: scheme must be one of {', '.join(SCHEMES)}, "
                               f"got {table['scheme']!r}")
     out = {"scheme": table["scheme"], "N": _int(table["N"], f"{where}: N", 1),
            "R": table.get("R"), "K": table.get("K"), "L": table.get("L"),
@@ -382,7 +383,7 @@ def _observable(ctx: _Context, c: Claim) -> ClaimResult:
     s, p = ctx.spec.system, c.params
     d = decide.decide(s.A, s.C, p["varpi"], p["mode"])
     if d.observable:
-        return ClaimResult(c, "holds", f"observable under varpi = {p['varpi']} (L = {d.period})",
+        return ClaimResult(c, "holds", f"observable under varpi = {p['varpi']} (period {d.period})",
                            value=d.verdict)
     cert = d.certificate
     cex = {"pattern": f"{cert.prefix}({cert.cycle})^w", "step": None,
@@ -411,9 +412,9 @@ def _max_varpi(ctx: _Context, c: Claim) -> ClaimResult:
 
 def _worst_time(ctx: _Context, c: Claim) -> ClaimResult:
     explore = _need("verify.explore", c.kind)
-    automata = _need("verify.automata", c.kind)
+    dos = _need("verify.dos", c.kind)
     s, p = ctx.spec.system, c.params
-    r = explore.worst_case_time(s.A, s.C, automata.bounded_runs(p["varpi"]), p["mode"])
+    r = explore.worst_case_time(s.A, s.C, dos.bounded_runs(p["varpi"]), p["mode"])
     if not r.resolved:
         cex = {"pattern": r.unresolved_pattern, "step": None, "reason": r.unresolved_reason}
         return ClaimResult(c, "fails", f"worst time is infinite under varpi = {p['varpi']} "
@@ -462,14 +463,15 @@ def _lemma_invariants(ctx: _Context, c: Claim) -> ClaimResult:
     dos = _need("model.dos", c.kind)
     simulate = _need("model.simulate", c.kind)
     checks = _need("properties.checks", c.kind)
+    from verify.dos import DosConstraints
+
     p, d = c.params, ctx.spec.design
     g = ctx.design()
     sc = ctx.scheme_constants(c.kind)
     zo = coders.ZoomOutSettings(E0x=d["E0"], kappa=d["kappa"]) if d["zoom_out"] else None
     cfg = coders.make_coders(g, d["scheme"], d["N"], E0=d["E0"], zoom_out=zo,
                              constants=coders.ZoomInConstants.from_scheme_constants(sc, d["N"]))
-    growth = checks.GrowthConstants.from_scheme_constants(sc, d["N"])
-    constraints = dos.DosConstraints(duration=p["duration"], frequency=p.get("frequency"))
+    constraints = DosConstraints(duration=p["duration"], frequency=p.get("frequency"))
     k, steps = p["examples"], p["steps"]
     patterns = [dos.greedy_pattern(constraints, steps)]
     if k > 1:
@@ -483,17 +485,14 @@ def _lemma_invariants(ctx: _Context, c: Claim) -> ClaimResult:
             x0s.append(d["E0"] * np.array(signs))
         else:
             x0s.append(rng.uniform(-d["E0"], d["E0"], n))
-    origin = d["scheme"].startswith("origin")
-    for i, (attacks, x0) in enumerate(zip(patterns, x0s)):
-        r = simulate.simulate(cfg, x0, attacks, steps=steps)
-        v = checks.check_lemma_invariants(r, growth, duration=p["duration"],
-                                          frequency=p.get("frequency"), C=g.C,
-                                          CR_inv_norm=sc.norms["CR_inv"], N=d["N"],
-                                          origin=origin, R_norm=sc.norms["R"])
+    for i, (sigma, x0) in enumerate(zip(patterns, x0s)):
+        r = simulate.simulate(cfg, x0, sigma=sigma, steps=steps)
+        v = checks.check_lemma_invariants(r, cfg, duration=p["duration"],
+                                          frequency=p.get("frequency"))
         if v:
             first = v[0]
-            sigma = "".join("0" if a else "1" for a in attacks)
-            cex = {"pattern": sigma, "step": first.step, "x0": [float(x) for x in x0],
+            cex = {"pattern": "".join(map(str, sigma)), "step": first.step,
+                   "x0": [float(x) for x in x0],
                    "example": i, "violation": first.name,
                    "values": {key: (val if isinstance(val, (int, float, str)) else str(val))
                               for key, val in first.values.items()}}
@@ -507,8 +506,11 @@ _EVALUATORS = {"observable": _observable, "max_varpi": _max_varpi, "worst_time":
 
 
 def evaluate(spec: Spec, progress=None) -> list[ClaimResult]:
-    """Evaluate every claim; never raises for a claim (errors become ``status="error"``).
+    """Evaluate every claim; an error the bench raises on purpose (bad design, missing
+    module, budget) becomes ``status="error"``.
 
+    Only :class:`~verify.errors.DosbenchError` is caught: anything else is a bug in
+    the bench and propagates, so it cannot pass for an unmet claim.
     ``progress(i, total, claim)`` is called before each claim when given.
     """
     ctx = _Context(spec)
@@ -522,8 +524,6 @@ def evaluate(spec: Spec, progress=None) -> list[ClaimResult]:
         except _Unavailable as exc:
             result = ClaimResult(claim, "error", str(exc))
         except DosbenchError as exc:
-            result = ClaimResult(claim, "error", f"{type(exc).__name__}: {exc}")
-        except (InputError, ValueError, ArithmeticError) as exc:
             result = ClaimResult(claim, "error", f"{type(exc).__name__}: {exc}")
         result.seconds = time.perf_counter() - t0
         out.append(result)

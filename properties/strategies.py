@@ -1,7 +1,7 @@
 """Public Hypothesis strategies for plants, spectra, DoS patterns and initial states.
 
-Layer: ``properties`` (top).  Imports Hypothesis, :mod:`verify` (exact matrices)
-and :mod:`properties.patterns`; :func:`designed_plants` imports :mod:`model`
+Layer: ``properties`` (top).  Imports Hypothesis and :mod:`verify` (exact matrices,
+the DoS constraints of :mod:`verify.dos`); :func:`designed_plants` imports :mod:`model`
 lazily (python-control), so importing this module stays cheap.
 
 Written like ``hypothesis.extra.numpy``: every public function returns a
@@ -10,7 +10,7 @@ documented defaults, and bad arguments raise
 :class:`verify.errors.InvalidArgument` (a ``TypeError``) when the strategy is
 *built*, not when it is drawn from.  Exact objects are ``flint.fmpq_mat`` and
 :class:`fractions.Fraction`; DoS patterns are tuples ``sigma`` of 0/1 with
-``1 = received`` (see :mod:`properties.patterns`).
+``1 = received`` (the one convention of :mod:`verify.dos`).
 
 Use them in your own tests::
 
@@ -53,8 +53,8 @@ from hypothesis import assume
 from hypothesis import strategies as st
 from hypothesis.strategies import SearchStrategy
 
-from properties.patterns import DosConstraints
-from verify.errors import InvalidArgument
+from verify.dos import DosConstraints
+from verify.errors import InputError, InvalidArgument
 from verify.numbers import parse_rational
 
 __all__ = [
@@ -491,8 +491,12 @@ def cycle_plants(*, kinds: Sequence[str] = CYCLE_KINDS, min_blocks: int = 1, max
 
 # --------------------------------------------------------------------------- DoS patterns
 
-def _constraints(duration, frequency, max_consecutive) -> DosConstraints:
-    return DosConstraints(duration=duration, frequency=frequency, max_consecutive=max_consecutive)
+def _constraints(duration, frequency, varpi) -> DosConstraints:
+    # a bad bound is a bad strategy argument: InvalidArgument, as Hypothesis does
+    try:
+        return DosConstraints(duration=duration, frequency=frequency, varpi=varpi)
+    except InputError as exc:
+        raise InvalidArgument(str(exc)) from exc
 
 
 def _lengths(length, min_length, max_length) -> tuple[int, int]:
@@ -506,15 +510,21 @@ def _lengths(length, min_length, max_length) -> tuple[int, int]:
 
 
 def _greedy_fill(c: DosConstraints, wants: Sequence[bool], prefix=()) -> tuple[int, ...]:
+    """Lose the packet whenever wanted and allowed (the slack automaton of :mod:`verify.dos`)."""
+    state = c.start
+    for bit in prefix:
+        state = c.step(state, bit)
     sigma = list(prefix)
     for want in wants:
-        sigma.append(0 if want and c.allows_attack(sigma) else 1)
+        lost = c.step(state, 0) if want else None
+        sigma.append(1 if lost is None else 0)
+        state = c.step(state, 1) if lost is None else lost
     return tuple(sigma)
 
 
 def dos_patterns(*, length: int | None = None, min_length: int = 1, max_length: int = 60,
                  duration: Any = None, frequency: Any = None,
-                 max_consecutive: int | None = None) -> SearchStrategy[tuple[int, ...]]:
+                 varpi: int | None = None) -> SearchStrategy[tuple[int, ...]]:
     """Finite DoS patterns ``sigma`` (``1`` received, ``0`` lost) satisfying the constraints.
 
     At each step the attacker *wants* to attack or not (drawn as runs of wishes
@@ -533,8 +543,8 @@ def dos_patterns(*, length: int | None = None, min_length: int = 1, max_length: 
         ``assump:duration`` with ``Π_d >= 0``, ``ν_d ∈ [0, 1]``.
     frequency : (Pi_f, nu_f), optional
         ``assump:freq`` with ``Π_f >= 0``, ``ν_f ∈ [0, 1/2]``.
-    max_consecutive : int, optional
-        ``ϖ`` of ``assump:consecutiveDOS``.
+    varpi : int, optional
+        ``ϖ`` of ``assump:consecutiveDOS``: at most this many consecutive losses.
 
     With no constraint at all every 0/1 sequence is admissible.
 
@@ -547,9 +557,9 @@ def dos_patterns(*, length: int | None = None, min_length: int = 1, max_length: 
     >>> dos_patterns(length=5, duration=(1, 2))
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: duration: nu must be in [0, 1], got 2
+    verify.errors.InvalidArgument: duration: nu must lie in [0, 1], got 2
     """
-    c = _constraints(duration, frequency, max_consecutive)
+    c = _constraints(duration, frequency, varpi)
     lo, hi = _lengths(length, min_length, max_length)
     return st.integers(lo, hi).flatmap(lambda n: _wants(n).map(lambda w: _greedy_fill(c, w)))
 
@@ -577,7 +587,7 @@ def _violating_tail(kind: str, start: int, length: int, prefix: Sequence[int]) -
 
 def violating_dos_patterns(*, length: int | None = None, min_length: int = 1,
                            max_length: int = 60, duration: Any = None, frequency: Any = None,
-                           max_consecutive: int | None = None) -> SearchStrategy[tuple[int, ...]]:
+                           varpi: int | None = None) -> SearchStrategy[tuple[int, ...]]:
     """Patterns that VIOLATE at least one of the given constraints (for negative tests).
 
     An admissible prefix (as in :func:`dos_patterns`) is followed by an attack
@@ -595,18 +605,18 @@ def violating_dos_patterns(*, length: int | None = None, min_length: int = 1,
     >>> violating_dos_patterns(length=10, duration=(0, 1))
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: no pattern of length 10 violates duration=(0, 1), frequency=None, max_consecutive=None
+    verify.errors.InvalidArgument: no pattern of length 10 violates duration=(0, 1), frequency=None, varpi=None
     """
-    c = _constraints(duration, frequency, max_consecutive)
+    c = _constraints(duration, frequency, varpi)
     lo, hi = _lengths(length, min_length, max_length)
     kinds = [k for k, v in (("duration", c.duration), ("frequency", c.frequency),
-                            ("consecutive", c.max_consecutive)) if v is not None]
+                            ("consecutive", c.varpi)) if v is not None]
     if not kinds:
         raise InvalidArgument("violating_dos_patterns needs at least one constraint")
     usable = [k for k in kinds if not c.admits(_violating_tail(k, 0, lo, ()))]
     if not usable:
         raise InvalidArgument(f"no pattern of length {lo} violates duration={duration!r}, "
-                              f"frequency={frequency!r}, max_consecutive={max_consecutive!r}")
+                              f"frequency={frequency!r}, varpi={varpi!r}")
 
     @st.composite
     def build(draw):

@@ -1,4 +1,5 @@
-"""DoS automata and the averaged model against brute-force counting of admissible words."""
+"""verify.dos: DoS automata and the constraints (slack automaton, counting) against
+brute-force counting of admissible words (tests/oracles/admissibility.py)."""
 
 from __future__ import annotations
 
@@ -10,42 +11,15 @@ import networkx as nx
 import pytest
 from hypothesis import given, strategies as st
 
-from verify.automata import (AutomatonModel, AveragedModel, averaged, bounded_runs, count_admissible,
-                             duration_count, frequency_count, is_admissible, parse_pattern, periodic,
-                             sliding_window, trim)
+from oracles.admissibility import naive_admissible, naive_periodic, naive_window
+from verify.dos import (AutomatonModel, DosConstraints, as_sigma, bounded_runs, count_admissible,
+                        dos_intervals, duration_count, frequency_count, is_admissible,
+                        longest_loss_run, parse_pattern, periodic, sliding_window, trim)
 from verify.errors import InputError, InvalidArgument
 
 
 def words(length: int):
     return ("".join(bits) for bits in itertools.product("01", repeat=length))
-
-
-# -- naive predicates, written from the definitions ----------------------------------
-
-
-def naive_bounded_runs(word: str, varpi: int) -> bool:
-    return "0" * (varpi + 1) not in word
-
-
-def naive_window(word: str, d: int, w: int) -> bool:
-    return all(word[i:i + w].count("0") <= d for i in range(len(word)))
-
-
-def naive_periodic(word: str, pattern: str) -> bool:
-    return all(ch == pattern[i % len(pattern)] for i, ch in enumerate(word))
-
-
-def naive_averaged(word: str, Pi_d, nu_d, freq=None) -> bool:
-    for k in range(len(word) + 1):
-        prefix = word[:k]
-        lost = sum(1 for ch in prefix if ch == "0")
-        if lost > Pi_d + nu_d * k:
-            return False
-        if freq is not None:
-            runs = len([r for r in prefix.split("1") if r])     # maximal runs of zeros
-            if runs > freq[0] + freq[1] * k:
-                return False
-    return True
 
 
 # -- builders ---------------------------------------------------------------------------
@@ -55,10 +29,10 @@ def naive_averaged(word: str, Pi_d, nu_d, freq=None) -> bool:
 def test_bounded_runs_counts_and_membership(varpi):
     G = bounded_runs(varpi)
     for length in range(0, 9):
-        admissible = [w for w in words(length) if naive_bounded_runs(w, varpi)]
+        admissible = [w for w in words(length) if naive_admissible(w, varpi=varpi)]
         assert count_admissible(G, length) == len(admissible)
         for w in words(length):
-            assert is_admissible(G, w) == naive_bounded_runs(w, varpi)
+            assert is_admissible(G, w) == naive_admissible(w, varpi=varpi)
 
 
 @pytest.mark.parametrize("d,w", [(0, 1), (1, 1), (0, 3), (1, 3), (2, 3), (2, 5), (3, 4), (5, 4)])
@@ -113,7 +87,7 @@ def test_nondeterministic_automaton_counts_words_not_paths():
     assert count_admissible(G, 2) == sum(is_admissible(G, x) for x in words(2))
 
 
-# -- averaged model -------------------------------------------------------------------
+# -- DosConstraints: the slack automaton against counting -------------------------------------------------------------------
 
 
 rationals = st.fractions(min_value=0, max_value=3, max_denominator=6)
@@ -123,30 +97,12 @@ nu_f_st = st.fractions(min_value=0, max_value=Fraction(1, 2), max_denominator=6)
 
 @given(Pi_d=rationals, nu_d=nu_d_st, freq=st.none() | st.tuples(rationals, nu_f_st))
 def test_averaged_slack_recursion_matches_counting_from_scratch(Pi_d, nu_d, freq):
-    M = averaged((Pi_d, nu_d), freq)
+    M = DosConstraints(duration=(Pi_d, nu_d), frequency=freq)
     length = 7
-    assert count_admissible(M, length) == sum(naive_averaged(x, Pi_d, nu_d, freq) for x in words(length))
+    assert count_admissible(M, length) == sum(naive_admissible(x, (Pi_d, nu_d), freq)
+                                              for x in words(length))
     for x in words(length):
-        assert is_admissible(M, x) == naive_averaged(x, Pi_d, nu_d, freq)
-
-
-@given(Pi_d=rationals, nu_d=nu_d_st, freq=st.none() | st.tuples(rationals, nu_f_st))
-def test_averaged_dominance_is_a_simulation(Pi_d, nu_d, freq):
-    M = averaged((Pi_d, nu_d), freq)
-    # collect the states reached in 5 steps, then check the simulation property pairwise
-    layer = {M.start}
-    states = set(layer)
-    for _ in range(5):
-        layer = {v for u in layer for _, v in M.successors(u)}
-        states |= layer
-    for a in states:
-        for b in states:
-            if not M.dominates(a, b):
-                continue
-            succ_a = dict(M.successors(a))
-            for bit, vb in M.successors(b):
-                assert bit in succ_a
-                assert M.dominates(succ_a[bit], vb)
+        assert is_admissible(M, x) == naive_admissible(x, (Pi_d, nu_d), freq)
 
 
 def test_phi_counts():
@@ -160,8 +116,8 @@ def test_paper_attack_at_every_ell_n_is_admissible_for_matching_bounds():
     # ex:cycle: attacks at 0, n, 2n, ...: Phi_d(k) = ceil(k/n) <= 1 + k/n
     n = 4
     word = "".join("0" if k % n == 0 else "1" for k in range(40))
-    assert is_admissible(averaged((1, Fraction(1, n))), word)
-    assert not is_admissible(averaged((0, Fraction(1, n))), word)
+    assert is_admissible(DosConstraints(duration=(1, Fraction(1, n))), word)
+    assert not is_admissible(DosConstraints(duration=(0, Fraction(1, n))), word)
 
 
 # -- invalid arguments, one table -------------------------------------------------------
@@ -175,12 +131,19 @@ def test_paper_attack_at_every_ell_n_is_admissible_for_matching_bounds():
     (lambda: periodic("012"), InputError, "string over"),
     (lambda: sliding_window(1, 0), InputError, "w must be >= 1"),
     (lambda: sliding_window(1, 99), InputError, "w must be <= 20"),
-    (lambda: averaged((-1, 0)), InputError, "Pi must be >= 0"),
-    (lambda: averaged((1, "3/2")), InputError, r"nu must lie in \[0, 1\]"),
-    (lambda: averaged((1, 0), (1, "0.6")), InputError, r"nu must lie in \[0, 1/2\]"),
-    (lambda: averaged((1, "nan")), InputError, "finite number"),
-    (lambda: averaged("1,2"), InvalidArgument, "pair"),
-    (lambda: parse_pattern([0, 2]), InputError, "0 or 1"),
+    (lambda: DosConstraints(duration=(-1, 0)), InputError, "Pi must be >= 0"),
+    (lambda: DosConstraints(duration=(1, "3/2")), InputError, r"nu must lie in \[0, 1\]"),
+    (lambda: DosConstraints(duration=(1, 0), frequency=(1, "0.6")), InputError,
+     r"nu must lie in \[0, 1/2\]"),
+    (lambda: DosConstraints(duration=(1, "nan")), InputError, "finite number"),
+    (lambda: DosConstraints(duration="1,2"), InvalidArgument, "pair"),
+    (lambda: DosConstraints(duration=(1,)), InvalidArgument, "pair"),
+    (lambda: DosConstraints(varpi=-1), InputError, "varpi must be an integer in"),
+    (lambda: DosConstraints(varpi=1.5), InvalidArgument, "varpi must be an int"),
+    (lambda: DosConstraints(varpi=True), InvalidArgument, "varpi must be an int"),
+    (lambda: parse_pattern([0, 2]), InputError, "0 .lost. or 1"),
+    (lambda: as_sigma([0, 0.5]), InputError, "entry 1 must be 0"),
+    (lambda: as_sigma(3), InvalidArgument, "0/1 string or sequence"),
     (lambda: AutomatonModel(nx.MultiDiGraph(start=0)), InvalidArgument, "DiGraph"),
     (lambda: AutomatonModel(nx.DiGraph()), InputError, "start"),
 ])
@@ -198,6 +161,70 @@ def test_edge_labels_checked():
 
 def test_models_describe_themselves():
     assert AutomatonModel(sliding_window(1, 3)).describe() == "sliding_window(d=1, w=3)"
-    assert isinstance(averaged((1, 0)), AveragedModel)
-    assert "nu_f=1/4" in averaged((1, 0), (0, "0.25")).describe()
-    assert math.isfinite(float(averaged((1, "0.1")).duration[1]))
+    assert "nu_f=1/4" in DosConstraints(duration=(1, 0), frequency=(0, "0.25")).describe()
+    assert DosConstraints(varpi=2).describe() == "bounded_runs(varpi=2)"
+    assert DosConstraints().describe() == "unconstrained" and not DosConstraints().constrained
+    assert math.isfinite(float(DosConstraints(duration=(1, "0.1")).duration[1]))
+
+
+# -- all three constraints at once --------------------------------------------------------
+
+bounds_d = st.none() | st.tuples(st.integers(0, 3), st.fractions(0, 1, max_denominator=8))
+bounds_f = st.none() | st.tuples(st.integers(0, 2), st.fractions(0, Fraction(1, 2), max_denominator=8))
+varpis = st.none() | st.integers(0, 4)
+
+
+@given(st.lists(st.integers(0, 1), max_size=30), bounds_d, bounds_f, varpis)
+def test_first_violation_matches_brute_force(sigma, duration, frequency, varpi):
+    c = DosConstraints(duration, frequency, varpi)
+    v = c.first_violation(sigma)
+    assert (v is None) == naive_admissible(sigma, duration, frequency, varpi)
+    if v is not None:   # the first failing prefix: shorter prefixes pass, this one does not
+        assert naive_admissible(sigma[:v.step - 1], duration, frequency, varpi)
+        assert not naive_admissible(sigma[:v.step], duration, frequency, varpi)
+        assert v.name in ("assump:duration", "assump:freq", "assump:consecutiveDOS")
+
+
+@given(bounds_d, bounds_f, varpis)
+def test_slack_automaton_with_every_constraint_matches_counting(duration, frequency, varpi):
+    c = DosConstraints(duration, frequency, varpi)
+    for length in (0, 3, 6):
+        assert count_admissible(c, length) == sum(naive_admissible(x, duration, frequency, varpi)
+                                                  for x in words(length))
+    # walking the automaton accepts exactly the admissible words
+    for x in words(6):
+        state = c.start
+        for ch in x:
+            state = None if state is None else c.step(state, int(ch))
+        assert (state is not None) == c.admits(x)
+
+
+@given(bounds_d, bounds_f, varpis)
+def test_dominance_with_every_constraint_is_a_simulation(duration, frequency, varpi):
+    c = DosConstraints(duration, frequency, varpi)
+    layer = {c.start}
+    states = set(layer)
+    for _ in range(5):
+        layer = {v for u in layer for _, v in c.successors(u)}
+        states |= layer
+    for a in states:
+        for b in states:
+            if c.dominates(a, b):
+                succ_a = dict(c.successors(a))
+                for bit, vb in c.successors(b):
+                    assert bit in succ_a and c.dominates(succ_a[bit], vb)
+
+
+def test_bounded_runs_is_the_slack_automaton_of_varpi():
+    for varpi in range(4):
+        c, G = DosConstraints(varpi=varpi), bounded_runs(varpi)
+        for length in range(8):
+            assert count_admissible(G, length) == count_admissible(c, length)
+
+
+@given(st.lists(st.integers(0, 1), max_size=30))
+def test_counts_agree_with_intervals(sigma):
+    intervals = dos_intervals(sigma)
+    assert duration_count(sigma) == sum(t for _, t in intervals)
+    assert frequency_count(sigma) == len(intervals)
+    assert longest_loss_run(sigma) == max((t for _, t in intervals), default=0)

@@ -6,9 +6,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from model.coders import (SCHEMES, Decoder, Encoder, ZoomInConstants, ZoomOutSettings,
-                          make_coders, zoom_in_constants)
-from model.dos import DosConstraints, random_admissible_patterns
+from model.coders import (Decoder, Encoder, ZoomInConstants, ZoomOutSettings, make_coders,
+                          zoom_in_constants)
+from model.conditions import SCHEMES
+from model.dos import random_admissible_patterns
+from verify.dos import DosConstraints
 from model.plant import design_gains
 from model.simulate import simulate
 from verify.errors import DesignError, InputError
@@ -27,7 +29,7 @@ def scalar():
                                       "design": {"K": [["1.5"]], "L": [["1.5"]]}}))
 
 
-PATTERN = [0, 1, 1, 0, 0, 1, 0, 0]
+SIGMA = [1, 0, 0, 1, 1, 0, 1, 1]      # 1 = received
 
 
 def _ratios(result):
@@ -44,20 +46,24 @@ def test_update_rules_by_hand_scalar(scalar, scheme):
     #     phi_a = varphi_a = ||A_op|| = 2, ||A_cl|| = 2, ||R_cl L_cl|| = 1.5, ||C_cl|| = 1,
     #     varphi = 2 + 1.5/5 = 2.3; general: rho_cl = 0.5 (double, defective eigenvalue)
     if scheme == "estimate-general":
-        c = ZoomInConstants(scheme=scheme, a=2.0, first=0.8, plain=0.8, CR_inv_norm=1.0, R=np.eye(1))
+        c = ZoomInConstants(scheme=scheme, theta_a=2.0, M0=1.0, rho=0.5, Delta=0.3,
+                            CR_inv_norm=1.0, R=np.eye(1))
         computed = zoom_in_constants(scalar, scheme, 5, R="eig-A")
-        assert (computed.a, computed.first, computed.plain) == pytest.approx((2.0, 0.8, 0.8))
+        assert computed.rates == pytest.approx((2.0, 0.8, 0.8))
     elif scheme == "estimate-contractive":
         c = zoom_in_constants(scalar, scheme, 5)
-        assert (c.a, c.first, c.plain, c.CR_inv_norm, c.R_norm) == pytest.approx((2, 0.8, 0.8, 1, 1))
+        assert (*c.rates, c.CR_inv_norm, c.R_norm) == pytest.approx((2, 0.8, 0.8, 1, 1))
+        assert (c.M0, c.rho, c.Delta) == pytest.approx((1, 0.5, 0.3))
     elif scheme == "origin-contractive":
-        c = ZoomInConstants(scheme=scheme, a=2.0, first=2.3, plain=2.3, CR_inv_norm=1.0, R=np.eye(2))
+        c = ZoomInConstants(scheme=scheme, theta_a=2.0, M0=1.0, rho=2.0, Delta=0.3,
+                            CR_inv_norm=1.0, R=np.eye(2))
     else:   # a general rule with theta_0 != theta, constants given directly
-        c = ZoomInConstants(scheme=scheme, a=2.0, first=1.25, plain=0.75, CR_inv_norm=1.0, R=np.eye(2))
+        c = ZoomInConstants(scheme=scheme, theta_a=2.0, M0=2.0, rho=0.5, Delta=0.25,
+                            CR_inv_norm=1.0, R=np.eye(2))
     cfg = make_coders(scalar, scheme, 5, E0=1.0, zoom_out=None, constants=c)
-    r = simulate(cfg, [0.5], PATTERN, steps=len(PATTERN))
+    r = simulate(cfg, [0.5], sigma=SIGMA, steps=len(SIGMA))
     assert r.E_R[0] == c.R_norm * 1.0
-    a, f, p = c.a, c.first, c.plain
+    a, f, p = c.rates
     # k=0 first step, DoS at 1, 2, first after DoS at 3, plain at 4, DoS 5, first 6, plain 7
     expected = [f, a, a, f, p, a, f, p]
     assert _ratios(r) == pytest.approx(expected, rel=1e-14)
@@ -68,9 +74,9 @@ def test_general_and_contractive_constants_on_reactor(reactor):
     g = zoom_in_constants(reactor, "estimate-general", 71)
     k = zoom_in_constants(reactor, "estimate-contractive", 71)
     # Section V: theta_a = rho(A) = 1.489, vartheta_a = 2.901
-    assert g.a == pytest.approx(1.4891, abs=1e-4)
-    assert k.a == pytest.approx(2.901, abs=1e-3)
-    assert g.first > g.plain and k.first == k.plain
+    assert g.theta_a == pytest.approx(1.4891, abs=1e-4)
+    assert k.theta_a == pytest.approx(2.901, abs=1e-3)
+    assert g.theta_0 > g.theta and k.theta_0 == k.theta and k.M0 == 1
 
 
 def _replay(cfg, messages):
@@ -132,7 +138,7 @@ def test_zoom_out_bound_eq_Ek1_eta_bound(reactor, seed, mode, nu):
                       zoom_out=ZoomOutSettings(E0x=0.01, kappa=float(rng.uniform(0.01, 0.5)), mode=mode))
     pattern = random_admissible_patterns(DosConstraints(duration=(2, nu)), 80, 1, p=0.6,
                                          seed=seed)[0]
-    r = simulate(cfg, x0, pattern.tolist(), steps=80)
+    r = simulate(cfg, x0, sigma=pattern, steps=80)
     assert r.T1 is not None, "no state bound within 80 steps"
     # |x_{T_1}| <= E_{T_1} = ||A^{s_chi - s_0 + 1} O^+|| E^y_{s_chi}
     assert np.max(np.abs(r.x[r.T1])) <= r.E_T1 * (1 + 1e-9)
@@ -149,12 +155,12 @@ def test_general_mode_on_ex_cycle_needs_redundancy():
     # neither the general nor the consecutive zoom-out ever gets a bound; the redundant
     # transmission (remark after thm:DoS_duration) does.
     d = design_gains(load_system("circulant3"))
-    pattern = [1 if k % 3 == 0 else 0 for k in range(40)]
+    sigma = [0 if k % 3 == 0 else 1 for k in range(40)]     # lost at 0, 3, 6, ...
     results = {}
     for mode in ("general", "consecutive", "redundant"):
         cfg = make_coders(d, "estimate-contractive", 101, E0=1.0,
                           zoom_out=ZoomOutSettings(E0x=1.0, mode=mode))
-        results[mode] = simulate(cfg, [0.2, -0.1, 0.3], pattern, steps=40)
+        results[mode] = simulate(cfg, [0.2, -0.1, 0.3], sigma=sigma, steps=40)
     assert results["general"].T1 is None and results["consecutive"].T1 is None
     r = results["redundant"]
     assert r.T1 is not None and np.max(np.abs(r.x[r.T1])) <= r.E_T1 * (1 + 1e-9)
@@ -164,7 +170,7 @@ def test_general_mode_uses_non_consecutive_times(reactor):
     # alternate losses: no two consecutive receptions, but O({0, 2}) has full rank
     cfg = make_coders(reactor, "estimate-contractive", 71, E0=10.0,
                       zoom_out=ZoomOutSettings(E0x=10.0, mode="general"))
-    r = simulate(cfg, [0.01, 0, 0, 0], [0, 1] * 20, steps=40)
+    r = simulate(cfg, [0.01, 0, 0, 0], sigma=[1, 0] * 20, steps=40)
     assert r.bound_times == (0, 2) and r.T1 == 3
     assert np.max(np.abs(r.x[3])) <= r.E_T1
 
@@ -175,8 +181,9 @@ def test_general_mode_uses_non_consecutive_times(reactor):
     ({"scheme": "estimate-contractive", "N": 70}, InputError, r"needs an odd N \(assump:odd\)"),
     ({"scheme": "estimate-contractive", "N": 71, "E0": float("nan")}, InputError, r"E0 must be"),
     ({"scheme": "origin-contractive", "N": 71,
-      "constants": ZoomInConstants(scheme="origin-contractive", a=1, first=1, plain=1,
-                                   CR_inv_norm=1, R=np.eye(4))}, DesignError, r"R must be 8x8"),
+      "constants": ZoomInConstants(scheme="origin-contractive", theta_a=1, M0=1, rho=0.5,
+                                   Delta=0.5, CR_inv_norm=1, R=np.eye(4))}, DesignError,
+     r"R must be 8x8"),
 ])
 def test_make_coders_errors(reactor, kwargs, err, match):
     with pytest.raises(err, match=match):

@@ -15,9 +15,10 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from verify.cli import main
-from verify.errors import BudgetExhausted, DesignError, InputError
-from model.conditions import (SCHEMES, check_dos_bounds, duration_condition,
-                              frequency_duration_condition, norm_sup, scheme_constants)
+from verify.errors import BudgetExhausted, DesignError, InputError, InvalidArgument
+from model.conditions import SCHEMES, check_dos_bounds, norm_sup, scheme_constants
+from oracles.admissibility import naive_admissible
+from verify.consecutive import zoom_out_bounds
 from model.transforms import inf_norm, user_transform
 
 # Hand plant: A = diag(2, 3), C = I, B = I, K = diag(3/2, 5/2) (A - BK = I/2),
@@ -31,10 +32,10 @@ HAND = dict(A=[[2.0, 0.0], [0.0, 3.0]], B=np.eye(2), C=np.eye(2),
 
 def test_hand_plant_general_scheme():
     c = scheme_constants("estimate-general", R=user_transform(np.eye(2)), **HAND)
-    assert c.attack_rate == pytest.approx(3.0)
+    assert c.theta_a == pytest.approx(3.0)
     assert c.rho == pytest.approx(0.5)
-    assert c.M0.value == pytest.approx(4.0, rel=1e-10) and c.M0.approached
-    assert c.M.value == pytest.approx(6.0, rel=1e-10) and c.M.approached
+    assert c.M0 == pytest.approx(4.0, rel=1e-10) and c.M0_sup.approached
+    assert c.M == pytest.approx(6.0, rel=1e-10) and c.M_sup.approached
     assert c.norms["CR_inv"] == pytest.approx(1.0)
     assert c.N_lower_bound == pytest.approx(12.0)       # M ||CR^-1|| / (1 - rho) = 6 / (1/2)
     N = 24                                              # theta = 3/4, theta_0 = 9/4
@@ -54,19 +55,20 @@ def test_hand_plant_contractive_scheme():
     c = scheme_constants("estimate-contractive", **HAND)
     R, Ri = c.transform.R, c.transform.R_inv
     A, L, C = (np.asarray(HAND[k]) for k in "ALC")
-    assert c.base == pytest.approx(0.5)
-    assert c.attack_rate == pytest.approx(inf_norm(R @ A @ Ri))
-    assert c.coupling == pytest.approx(inf_norm(R @ L) * inf_norm(C @ Ri))
+    assert c.rho == pytest.approx(0.5) and c.M0 == 1.0
+    assert c.theta_a == pytest.approx(inf_norm(R @ A @ Ri))
+    assert c.M * c.CR_inv_norm == pytest.approx(inf_norm(R @ L) * inf_norm(C @ Ri))
     N = 100
-    v = 0.5 + c.coupling / N
-    assert c.dos_line(N) == (pytest.approx(math.log(1 / v) / math.log(c.attack_rate / v)), 0.0)
+    v = 0.5 + c.M * c.CR_inv_norm / N
+    assert c.rates(N) == (c.theta_a, pytest.approx(v), pytest.approx(v))
+    assert c.dos_line(N) == (pytest.approx(math.log(1 / v) / math.log(c.theta_a / v)), 0.0)
 
 
 def test_scalar_plant_every_number_by_hand():
     # x+ = 2x + u, y = x, K = L = 3/2: A - LC = A - BK = 1/2, R = 1.
     kw = dict(A=[[2.0]], B=[[1.0]], C=[[1.0]], K=[[1.5]], L=[[1.5]])
     c = scheme_constants("estimate-contractive", **kw)
-    assert (c.attack_rate, c.base, c.coupling, c.N_lower_bound) == (2.0, 0.5, 1.5, 3.0)
+    assert (c.theta_a, c.rho, c.M * c.CR_inv_norm, c.N_lower_bound) == (2.0, 0.5, 1.5, 3.0)
     # nu_d < log(1/v)/log(2/v) with v = 1/2 + 3/(2N); N = 6: v = 3/4
     assert c.dos_line(6)[0] == pytest.approx(math.log(4 / 3) / math.log(8 / 3))
     # least N for nu_d = 0.3: need (1 - 0.3) log v + 0.3 log 2 < 0
@@ -75,7 +77,7 @@ def test_scalar_plant_every_number_by_hand():
     assert c.min_N(0.3) == want
     assert c.min_N(0.5) is None                         # limit is exactly 1/2
     g = scheme_constants("estimate-general", **kw)      # R = eig-A = 1, M0 = 1, M = 3/2
-    assert (g.M0.value, g.M.value, g.M0.ell, g.M.ell) == (1.0, 1.5, 0, 0)
+    assert (g.M0, g.M, g.M0_sup.ell, g.M_sup.ell) == (1.0, 1.5, 0, 0)
 
 
 def test_origin_scheme_defective_closed_loop_needs_jordan():
@@ -84,11 +86,11 @@ def test_origin_scheme_defective_closed_loop_needs_jordan():
     with pytest.raises(DesignError, match="eigenvector basis"):
         scheme_constants("origin-contractive", R="eig-Acl", **kw)
     c = scheme_constants("origin-contractive", R="jordan-Acl", epsilon=0.1, **kw)
-    assert c.base == pytest.approx(0.6)                 # varrho(A_cl) + eps, eq:max_norm_prop
+    assert c.rho == pytest.approx(0.6)                  # varrho(A_cl) + eps, eq:max_norm_prop
     with pytest.raises(DesignError, match="eigenvector basis"):
         scheme_constants("origin-general", R="jordan-Acl", epsilon=0.1, **kw)
     g = scheme_constants("origin-general", R="jordan-Acl", epsilon=0.1, rho=0.6, **kw)
-    assert g.M0.method == "submultiplicative" and g.M0.value >= 1
+    assert g.M0_sup.method == "submultiplicative" and g.M0 >= 1
 
 
 def _naive_sup(X, R, Ri, Y, rho, terms=3000):
@@ -152,7 +154,7 @@ def test_min_N_agrees_with_linear_scan(nu_d, nu_f):
 
 
 def test_check_dos_bounds():
-    with pytest.raises(InputError, match="nu_d must be in"):
+    with pytest.raises(InputError, match=r"duration: nu must lie in \[0, 1\]"):
         check_dos_bounds(1.5)
     assert check_dos_bounds(Fraction(1, 10), Fraction(1, 20)) == (0.1, 0.05)
 
@@ -166,28 +168,17 @@ def _has_window(received, eta, upto):
     return False
 
 
-def _admissible(pattern, Pi_d, nu_d, Pi_f=None, nu_f=None):
-    d = f = 0
-    for k in range(len(pattern) + 1):
-        if d > Pi_d + nu_d * k or (Pi_f is not None and f > Pi_f + nu_f * k):
-            return False
-        if k < len(pattern) and pattern[k]:
-            d += 1
-            f += 1 if (k == 0 or not pattern[k - 1]) else 0
-    return True
-
-
 @pytest.mark.parametrize("eta, Pi_d, nu_d", [(2, 1, Fraction(1, 4)), (3, 0, Fraction(1, 5)),
                                              (2, 2, Fraction(1, 10)), (1, 1, Fraction(1, 2))])
 def test_duration_time_bound_by_brute_force(eta, Pi_d, nu_d):
     """thm:DoS_duration: every admissible pattern leaves eta consecutive receptions in [0, k_e]."""
-    c = duration_condition(eta, Pi_d, nu_d)
-    assert c.holds and c.time_bound == c.k_e + 1
+    _, c = zoom_out_bounds(eta, Pi_d=Pi_d, nu_d=nu_d)
+    assert c.condition_holds and c.bound == c.k_e + 1
     length = c.k_e + 1
     assert length <= 16
-    for pattern in itertools.product((0, 1), repeat=length):
-        if _admissible(pattern, Pi_d, nu_d):
-            assert _has_window([1 - a for a in pattern], eta, c.k_e), pattern
+    for sigma in itertools.product((0, 1), repeat=length):
+        if naive_admissible(sigma, (Pi_d, nu_d)):
+            assert _has_window(sigma, eta, c.k_e), sigma
 
 
 @pytest.mark.parametrize("eta, Pi_d, nu_d, Pi_f, nu_f", [(2, 1, Fraction(3, 10), 0, Fraction(1, 10)),
@@ -195,19 +186,29 @@ def test_duration_time_bound_by_brute_force(eta, Pi_d, nu_d):
                                                          (2, 2, Fraction(15, 100), 1, Fraction(35, 1000))])
 def test_frequency_duration_time_bound_by_brute_force(eta, Pi_d, nu_d, Pi_f, nu_f):
     """thm:DoS_frequency_duration with the proof's denominator 1 - nu_d - (eta-1) nu_f."""
-    c = frequency_duration_condition(eta, Pi_d, nu_d, Pi_f, nu_f)
-    assert c.holds
+    c, _ = zoom_out_bounds(eta, Pi_d=Pi_d, nu_d=nu_d, Pi_f=Pi_f, nu_f=nu_f)
+    assert c.condition_holds
     length = c.k_e + 1
     assert length <= 16
-    for pattern in itertools.product((0, 1), repeat=length):
-        if _admissible(pattern, Pi_d, nu_d, Pi_f, nu_f):
-            assert _has_window([1 - a for a in pattern], eta, c.k_e), pattern
+    for sigma in itertools.product((0, 1), repeat=length):
+        if naive_admissible(sigma, (Pi_d, nu_d), (Pi_f, nu_f)):
+            assert _has_window(sigma, eta, c.k_e), sigma
 
 
 def test_zoom_out_conditions_fail_beyond_the_line():
-    assert duration_condition(2, 0, Fraction(1, 2)).holds is False
-    assert frequency_duration_condition(3, 0, Fraction(1, 2), 0, Fraction(1, 4)).holds is False
-    assert frequency_duration_condition(3).nu_d_slope == -2
+    assert zoom_out_bounds(2, Pi_d=0, nu_d=Fraction(1, 2))[1].condition_holds is False
+    fd, _ = zoom_out_bounds(3, Pi_d=0, nu_d=Fraction(1, 2), Pi_f=0, nu_f=Fraction(1, 4))
+    assert fd.condition_holds is False and fd.bound is None
+    assert zoom_out_bounds(3)[0].nu_d_slope == -2
+
+
+def test_no_silent_defaults_in_the_zoom_out_verdicts():
+    # a theorem without its inputs is not evaluated (no Pi_d = 0 or nu_f = 0 filled in)
+    fd, d = zoom_out_bounds(2, nu_d="0.1")
+    assert fd.condition_holds is None and fd.k_e is None and "nu_f" in fd.missing
+    assert d.condition_holds and d.k_e is None and d.missing == ("Pi_d",)
+    with pytest.raises(InvalidArgument, match="eta must be an int"):
+        zoom_out_bounds(2.7, Pi_d=2, nu_d="0.1")          # no int() truncation
 
 
 def _write_system(tmp_path, L):
@@ -250,7 +251,10 @@ def test_cli_thresholds_unstable_observer_exit_2(tmp_path, capsys):
     (["--scheme", "estimate-general", "--N", "0"], "--N must be a positive integer"),
     (["--scheme", "estimate-general", "--N", "7.5"], "non-negative integer"),
     (["--scheme", "estimate-general", "--min-N"], "--min-N needs --nu-d"),
-    (["--scheme", "estimate-general", "--N", "71", "--nu-d", "1.5"], "nu_d must be in"),
+    (["--scheme", "estimate-general", "--N", "71", "--nu-d", "1.5"], "nu must lie in [0, 1]"),
+    (["--scheme", "estimate-general", "--N", "71", "--Pi-d", "2"], "--Pi-d needs --nu-d"),
+    (["--scheme", "estimate-general", "--N", "71", "--nu-d", "0.1", "--Pi-f", "1"],
+     "--Pi-f needs --nu-f"),
     (["--scheme", "estimate-general", "--N", "71", "--R", "eig-X"], "unknown R choice"),
     (["--scheme", "estimate-contractive", "--N", "71", "--R", "eig-A"], "eq:R_ALC_cond"),
     (["--scheme", "estimate-general", "--N", "71", "--rho", "0.5"], "rho must satisfy"),
@@ -279,6 +283,29 @@ def test_cli_thresholds_text_batch_reactor(capsys):
     rc = main(["thresholds", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
                "--nu-d", "0.11"])
     assert rc == 1 and "does NOT hold" in capsys.readouterr().out
+
+
+def test_cli_thresholds_verdicts_state_their_assumptions(capsys):
+    # issue 12: no Pi_d and no frequency bound given -> no "holds ... by k = 2"
+    main(["thresholds", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+          "--nu-d", "0.1"])
+    out = capsys.readouterr().out
+    assert "by k =" not in out
+    assert ("thm:DoS_duration (nu_d = 1/10): eq:duration_cond holds; time bound not evaluated "
+            "(give --Pi-d)") in out
+    assert "thm:DoS_frequency_duration (nu_d = 1/10): not evaluated (give --nu-f)" in out
+    main(["thresholds", "batch_reactor", "--scheme", "estimate-general", "--N", "71", "--nu-d",
+          "0.15", "--nu-f", "0.035", "--Pi-d", "2", "--Pi-f", "1", "--json"])
+    zo = json.loads(capsys.readouterr().out)["zoom_out"]
+    fd, d = zo["thm:DoS_frequency_duration"], zo["thm:DoS_duration"]
+    assert fd["assumptions"] == {"Pi_d": "2", "nu_d": "3/20", "Pi_f": "1", "nu_f": "7/200"}
+    assert (fd["holds"], fd["k_e"], fd["time_bound"], fd["missing"]) == (True, 4, 5, [])
+    assert (d["holds"], d["time_bound"], d["assumptions"]) == (True, 8, {"Pi_d": "2", "nu_d": "3/20"})
+    main(["thresholds", "batch_reactor", "--scheme", "estimate-general", "--N", "71", "--nu-d",
+          "0.15", "--nu-f", "0.035", "--Pi-d", "2", "--Pi-f", "1"])
+    out = capsys.readouterr().out
+    assert ("thm:DoS_frequency_duration (Pi_d = 2, nu_d = 3/20, Pi_f = 1, nu_f = 7/200): holds, "
+            "eta consecutive outputs by k = 5") in out
 
 
 @pytest.mark.parametrize("scheme", SCHEMES)

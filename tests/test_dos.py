@@ -1,4 +1,5 @@
-"""DoS constraints and attackers (model/dos.py) against brute-force counting."""
+"""Attackers (model/dos.py): admissible by construction, checked against brute-force
+counting (tests/oracles/admissibility.py) and against verify.dos.DosConstraints."""
 
 from __future__ import annotations
 
@@ -9,33 +10,17 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from model.dos import (AdmissibilityTracker, DosConstraints, LookaheadAttacker, Observation,
-                       PatternAttacker, RandomAttacker, RuleAttacker, check_pattern,
-                       greedy_pattern, make_attacker, random_admissible_patterns)
 from model.coders import ZoomInConstants, next_bound
+from model.dos import (AdmissibilityTracker, LookaheadAttacker, Observation, PatternAttacker,
+                       RandomAttacker, RuleAttacker, greedy_pattern, make_attacker,
+                       random_admissible_patterns)
+from oracles.admissibility import naive_admissible
+from verify.dos import DosConstraints
 from verify.errors import InputError
 
 
-def _brute_admissible(pattern, c: DosConstraints) -> bool:
-    """Oracle: recount every prefix from scratch."""
-    K = len(pattern)
-    for k in range(K + 1):
-        prefix = pattern[:k]
-        if c.duration is not None:
-            Pi, nu = c.duration
-            if sum(prefix) > Pi + nu * k:
-                return False
-        if c.frequency is not None:
-            Pi, nu = c.frequency
-            starts = sum(1 for t in range(k) if prefix[t] == 1 and (t == 0 or prefix[t - 1] == 0))
-            if starts > Pi + nu * k:
-                return False
-    if c.varpi is not None:
-        for i in range(K):
-            for j in range(i, K):
-                if all(pattern[i:j + 1]) and j - i + 1 > c.varpi:
-                    return False
-    return True
+def _brute_admissible(sigma, c: DosConstraints) -> bool:
+    return naive_admissible(sigma, c.duration, c.frequency, c.varpi)
 
 
 fractions = st.fractions(min_value=0, max_value=3, max_denominator=12)
@@ -51,34 +36,43 @@ def constraints(draw):
         varpi=draw(st.one_of(st.none(), st.integers(0, 4))))
 
 
-@given(st.lists(st.integers(0, 1), max_size=30), constraints())
-def test_checker_matches_brute_force(pattern, c):
-    assert check_pattern(pattern, c).admissible == _brute_admissible(pattern, c)
-
-
 @given(constraints(), st.integers(1, 40))
 def test_greedy_and_random_patterns_are_admissible(c, steps):
-    assert check_pattern(greedy_pattern(c, steps).tolist(), c).admissible
+    sigma = greedy_pattern(c, steps)
+    assert set(sigma.tolist()) <= {0, 1} and _brute_admissible(sigma, c)
     for row in random_admissible_patterns(c, steps, 5, p=0.7, seed=3):
-        assert check_pattern(row.tolist(), c).admissible
+        assert _brute_admissible(row, c) and c.admits(row)
 
 
 @given(st.tuples(fractions, nu_d), st.integers(1, 11))
-def test_greedy_maximizes_duration_under_duration_only(dur, K):
+def test_greedy_maximizes_losses_under_duration_only(dur, K):
     c = DosConstraints(duration=dur)
-    best = max(sum(p) for p in itertools.product((0, 1), repeat=K)
-               if _brute_admissible(list(p), c))
-    assert int(greedy_pattern(c, K).sum()) == best
+    most = max(p.count(0) for p in itertools.product((0, 1), repeat=K) if _brute_admissible(p, c))
+    assert int((greedy_pattern(c, K) == 0).sum()) == most
 
 
 @given(constraints(), st.lists(st.integers(0, 1), max_size=12), st.integers(1, 5))
 def test_sequences_allowed_matches_checker(c, history, h):
     t = AdmissibilityTracker(c)
-    realized = [int(t.step(bool(a))) for a in history]
-    seqs = np.array(list(itertools.product((0, 1), repeat=h)))
-    ok = t.sequences_allowed(seqs)
-    for s, flag in zip(seqs, ok):
-        assert flag == check_pattern(realized + s.tolist(), c).admissible
+    realized = [0 if t.step(bool(a)) else 1 for a in history]       # sigma so far
+    attacks = np.array(list(itertools.product((0, 1), repeat=h)))
+    ok = t.sequences_allowed(attacks)
+    for a, flag in zip(attacks, ok):
+        assert flag == _brute_admissible(realized + [1 - x for x in a.tolist()], c)
+
+
+def test_integer_checks_stay_exact_for_huge_constants():
+    # numerators beyond int64: the vectorized checks switch to exact Python integers
+    c = DosConstraints(duration=("100000000000000000000001/3", "1/99999999999999999999999"),
+                       frequency=(1, "1/3"), varpi=3)
+    assert all(c.admits(row) for row in random_admissible_patterns(c, 40, 6, seed=1))
+    t = AdmissibilityTracker(c)
+    for _ in range(5):
+        t.step(True)
+    attacks = np.array(list(itertools.product((0, 1), repeat=4)))
+    realized = [0, 0, 0, 1, 0]
+    assert t.sequences_allowed(attacks).tolist() == [
+        c.admits(realized + [1 - x for x in a]) for a in attacks.tolist()]
 
 
 def test_random_attacker_is_seeded():
@@ -95,7 +89,7 @@ def test_random_attacker_is_seeded():
     a.reset()
     assert [a.decide(Observation(k=k, stage="zoom-in", x=None, xhat=None, y=None))
             for k in range(50)] == runs[0]
-    assert check_pattern([int(v) for v in runs[0]], c).admissible
+    assert c.admits([0 if v else 1 for v in runs[0]])
 
 
 def test_rule18_conditions():
@@ -113,9 +107,11 @@ def test_rule18_conditions():
 @given(st.integers(1, 8), st.booleans(), st.floats(1.1, 3), st.floats(0.3, 1.5), st.floats(0.2, 0.99))
 def test_lookahead_prediction_matches_update_rule(h, first_next, a, first, plain):
     att = LookaheadAttacker(DosConstraints(), horizon=h)
-    pred = att.predicted_log_E((a, first, plain), first_next)
-    c = ZoomInConstants(scheme="estimate-general", a=a, first=first, plain=plain,
-                        CR_inv_norm=1.0, R=np.eye(1))
+    # theta = rho + Delta = plain, theta_0 = M0 rho + Delta = first
+    rho = Delta = plain / 2
+    c = ZoomInConstants(scheme="estimate-general", theta_a=a, M0=(first - Delta) / rho, rho=rho,
+                        Delta=Delta, CR_inv_norm=1.0, R=np.eye(1))
+    pred = att.predicted_log_E(c.rates, first_next)
     for seq, value in zip(att._seqs, pred):
         E, f = 1.0, first_next
         for s in list(seq) + [0]:          # the sequence, then one reception
@@ -129,37 +125,28 @@ def test_lookahead_prefers_contiguous_attacks_when_first_step_costs():
     # budget of two attacks in the horizon the attacker takes them apart
     c = DosConstraints(duration=(2, 0))
     att = LookaheadAttacker(c, horizon=4)
-    growth = (2.0, 1.5, 0.5)
-    pred = att.predicted_log_E(growth, False)
+    rates = (2.0, 1.5, 0.5)
+    pred = att.predicted_log_E(rates, False)
     ok = att.tracker.sequences_allowed(att._seqs)
     best = att._seqs[int(np.argmax(np.where(ok, pred, -np.inf)))].tolist()
     assert sum(best) == 2 and best != [1, 1, 0, 0]
     pattern, last = [], False
     for k in range(8):
         last = att.decide(Observation(k=k, stage="zoom-in", x=None, xhat=None, y=None,
-                                      growth=growth, first_next=last or k == 0))
-        pattern.append(int(last))
+                                      rates=rates, first_next=last or k == 0))
+        pattern.append(0 if last else 1)
     # uses its whole budget, never two attacks in a row
-    assert check_pattern(pattern, c).admissible and sum(pattern) == 2
-    assert "11" not in "".join(map(str, pattern))
+    assert c.admits(pattern) and pattern.count(0) == 2
+    assert "00" not in "".join(map(str, pattern))
 
 
-def test_pattern_attacker_rejects_inadmissible_pattern():
-    with pytest.raises(InputError, match=r"violates the duration constraint at k = 2"):
-        PatternAttacker([1, 1, 0], DosConstraints(duration=(1, 0)))
-
-
-@pytest.mark.parametrize("kwargs, match", [
-    ({"duration": (-1, 0)}, r"duration: Pi must be >= 0"),
-    ({"duration": (1, "1.5")}, r"duration: nu must lie in \[0, 1\]"),
-    ({"frequency": (1, "0.51")}, r"frequency: nu must lie in \[0, 1/2\]"),
-    ({"duration": (1,)}, r"duration must be a pair"),
-    ({"duration": ("nan", 0)}, r"nan|NaN|not a"),
-    ({"varpi": -1}, r"varpi must be an integer >= 0"),
-])
-def test_bad_constraints(kwargs, match):
-    with pytest.raises(InputError, match=match):
-        DosConstraints(**kwargs)
+def test_pattern_attacker_replays_sigma_and_rejects_inadmissible_patterns():
+    with pytest.raises(InputError, match=r"violates assump:duration at k = 2"):
+        PatternAttacker([0, 0, 1], DosConstraints(duration=(1, 0)))
+    att = PatternAttacker("0110", DosConstraints(varpi=1))
+    decisions = [att.decide(Observation(k=k, stage="zoom-in", x=None, xhat=None, y=None))
+                 for k in range(6)]
+    assert decisions == [True, False, False, True, False, False]   # then everything received
 
 
 @pytest.mark.parametrize("kind, options, match", [

@@ -12,23 +12,19 @@ import networkx as nx
 import pytest
 from hypothesis import assume, given, settings, strategies as st
 
+from oracles.admissibility import naive_admissible, naive_consecutive_time, naive_window
+from oracles.brute_force import brute_force_worst_time
 from oracles.prefixes import naive_resolved, naive_worst_time
-from verify.automata import averaged, bounded_runs, is_admissible, periodic, sliding_window
 from verify.cli import main
-from verify.errors import BudgetExhausted, InputError
-from verify.explore import (averaged_worst_case_time, consecutive_worst_time, paper_consecutive_bounds,
-                            unresolved_certificate, worst_case_time)
+from verify.consecutive import consecutive_worst_time, zoom_out_bounds
+from verify.dos import DosConstraints, bounded_runs, is_admissible, periodic, sliding_window
+from verify.errors import BudgetExhausted, InputError, InvalidArgument
+from verify.explore import averaged_worst_case_time, unresolved_certificate, worst_case_time
 from verify.matrices import exact_matrix, matrix_to_strings
 from verify.systems import load_system
 
-try:  # the shared oracle of issue 3 (naive prefix layers over row spaces)
-    from oracles.brute_force import brute_force_worst_time
-except ImportError:  # pragma: no cover - until it lands
-    brute_force_worst_time = None
-
-
 def runs_ok(varpi):
-    return lambda w: "0" * (varpi + 1) not in w
+    return lambda w: naive_admissible(w, varpi=varpi)
 
 
 def check_against_naive(A, C, model, admissible, mode, horizon=9):
@@ -106,7 +102,6 @@ def test_cycle_plants_agree_with_decide_and_naive(plant, varpi, mode):
         assert check_certificate(A, C, varpi, mode, prefix, cycle, x0) == []
 
 
-@pytest.mark.skipif(brute_force_worst_time is None, reason="shared oracle not present yet")
 @given(sys_=small_systems(), varpi=st.integers(0, 3), mode=st.sampled_from(["observability",
                                                                              "reconstructability"]))
 def test_bounded_runs_agree_with_shared_brute_force_oracle(sys_, varpi, mode):
@@ -124,7 +119,7 @@ def test_sliding_window_agrees_with_naive_enumeration(sys_, dw, mode):
     d, w = dw
     model = sliding_window(d, w)
     r = worst_case_time(A, C, model, mode=mode, horizon=10)
-    expected = naive_worst_time(A, C, lambda x: all(x[i:i + w].count("0") <= d for i in range(len(x))),
+    expected = naive_worst_time(A, C, lambda x: naive_window(x, d, w),
                                 mode, 10)
     assert (r.worst_case_time if r.resolved else None) == expected[0]
 
@@ -150,9 +145,9 @@ def test_periodic_agrees_with_naive_enumeration(sys_, pattern, mode):
        mode=st.sampled_from(["observability", "reconstructability"]))
 def test_averaged_model_agrees_with_naive_enumeration(sys_, Pi_d, nu_d, freq, mode):
     A, C = sys_
-    M = averaged((Pi_d, nu_d), freq)
+    M = DosConstraints(duration=(Pi_d, nu_d), frequency=freq)
     r = worst_case_time(A, C, M, mode=mode, horizon=9)
-    expected = naive_worst_time(A, C, lambda x: is_admissible(M, x), mode, 9)
+    expected = naive_worst_time(A, C, lambda x: naive_admissible(x, (Pi_d, nu_d), freq), mode, 9)
     assert (r.worst_case_time if r.resolved else None) == expected[0]
     if r.resolved:
         assert is_admissible(M, r.worst_case_pattern)
@@ -256,25 +251,14 @@ def test_graph_is_the_explored_dag():
 # -- consecutive data: exact vs the paper -----------------------------------------------------
 
 
-def naive_consecutive(eta, M, limit=14):
-    """Least T such that every admissible word of length T contains 1^eta (None if > limit)."""
-    frontier = [""]
-    for k in range(limit + 1):
-        if not frontier:
-            return k
-        frontier = [w + b for w in frontier for b in "01"
-                    if is_admissible(M, w + b) and "1" * eta not in w + b]
-    return None
-
-
 @given(eta=st.integers(1, 3), Pi_d=st.fractions(0, 2, max_denominator=3),
        nu_d=st.fractions(0, Fraction(1, 2), max_denominator=5),
        freq=st.none() | st.tuples(st.fractions(0, 2, max_denominator=3),
                                   st.fractions(0, Fraction(1, 2), max_denominator=5)))
 def test_consecutive_agrees_with_naive_enumeration(eta, Pi_d, nu_d, freq):
-    M = averaged((Pi_d, nu_d), freq)
+    M = DosConstraints(duration=(Pi_d, nu_d), frequency=freq)
     r = consecutive_worst_time(eta, (Pi_d, nu_d), freq)
-    expected = naive_consecutive(eta, M)
+    expected = naive_consecutive_time(eta, lambda w: naive_admissible(w, (Pi_d, nu_d), freq))
     if r.resolved and r.worst_case_time <= 14:
         assert r.worst_case_time == expected
         p = r.worst_case_pattern
@@ -292,7 +276,8 @@ def test_consecutive_agrees_with_naive_enumeration(eta, Pi_d, nu_d, freq):
        use_freq=st.booleans())
 def test_exact_consecutive_time_never_exceeds_the_paper_bounds(eta, Pi_d, nu_d, Pi_f, nu_f, use_freq):
     freq = (Pi_f, nu_f) if use_freq else None
-    fd, d = paper_consecutive_bounds(eta, (Pi_d, nu_d), freq)
+    fd, d = zoom_out_bounds(eta, Pi_d=Pi_d, nu_d=nu_d, Pi_f=Pi_f if use_freq else None,
+                            nu_f=nu_f if use_freq else None)
     assume(fd.bound is not None or d.bound is not None)
     assume(min(b.bound for b in (fd, d) if b.bound is not None) < 400)
     r = consecutive_worst_time(eta, (Pi_d, nu_d), freq)
@@ -320,7 +305,7 @@ def test_conditions_failing_give_no_bound_but_exact_times_may_still_be_finite():
     # neither condition: nu_d = 1/3 = 1/eta, and 110110... is admissible forever
     s = consecutive_worst_time(3, (1, "1/3"), (1, "1/2"))
     assert s.paper_bound is None and s.ratio is None and not s.resolved
-    assert is_admissible(averaged((1, "1/3"), (1, "1/2")), s.unresolved_pattern)
+    assert is_admissible(DosConstraints(duration=(1, "1/3"), frequency=(1, "1/2")), s.unresolved_pattern)
     # nu_d = 0.35 > 1/3 but still finite? no: 110 repeated has loss density 1/3 < 0.35
     assert not consecutive_worst_time(3, (0, "0.35")).resolved
 
@@ -419,15 +404,29 @@ def test_console_script_runs():
     assert proc.returncode == 0 and "worst-case time 8" in proc.stdout
 
 
-@given(eta=st.integers(1, 6), Pi_d=st.fractions(0, 5, max_denominator=7),
-       nu_d=st.fractions(0, 1, max_denominator=9), Pi_f=st.fractions(0, 5, max_denominator=7),
-       nu_f=st.fractions(0, Fraction(1, 2), max_denominator=9))
-def test_paper_bounds_agree_with_model_conditions(eta, Pi_d, nu_d, Pi_f, nu_f):
-    # model.conditions implements the same two theorems independently (float side's exact helpers)
-    from model.conditions import duration_condition, frequency_duration_condition
+def test_zoom_out_bounds_evaluate_only_what_is_given():
+    fd, d = zoom_out_bounds(2)
+    assert not fd.evaluated and not d.evaluated and fd.missing == ("nu_d", "nu_f", "Pi_d", "Pi_f")
+    assert (fd.nu_d_intercept, fd.nu_d_slope, d.nu_d_intercept) == (1, -1, Fraction(1, 2))
+    fd, d = zoom_out_bounds(2, nu_d="1/10")            # no Pi_d: a verdict, no time bound
+    assert d.condition_holds and d.k_e is None and d.missing == ("Pi_d",)
+    assert not fd.evaluated and not fd.applicable and fd.k_e is None
+    fd, d = zoom_out_bounds(2, nu_d="1/10", nu_f="1/20")
+    assert fd.condition_holds and fd.k_e is None and fd.missing == ("Pi_d", "Pi_f")
+    fd, d = zoom_out_bounds(2, Pi_d=2, nu_d="0.6", Pi_f=0, nu_f="0.45")
+    assert fd.condition_holds is False and d.condition_holds is False and fd.bound is d.bound is None
+    assert fd.assumptions == {"Pi_d": 2, "nu_d": Fraction(3, 5), "Pi_f": 0, "nu_f": Fraction(9, 20)}
+    assert fd.describe_assumptions() == "Pi_d = 2, nu_d = 3/5, Pi_f = 0, nu_f = 9/20"
 
-    fd, d = paper_consecutive_bounds(eta, (Pi_d, nu_d), (Pi_f, nu_f))
-    other_fd = frequency_duration_condition(eta, Pi_d=Pi_d, nu_d=nu_d, Pi_f=Pi_f, nu_f=nu_f)
-    other_d = duration_condition(eta, Pi_d=Pi_d, nu_d=nu_d)
-    assert (fd.condition_holds, fd.k_e, fd.bound) == (other_fd.holds, other_fd.k_e, other_fd.time_bound)
-    assert (d.condition_holds, d.k_e, d.bound) == (other_d.holds, other_d.k_e, other_d.time_bound)
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda: zoom_out_bounds(2.7), InvalidArgument, "eta must be an int"),
+    (lambda: zoom_out_bounds(0), InputError, "eta must be in"),
+    (lambda: zoom_out_bounds(2, Pi_d=1), InputError, "Pi_d needs nu_d"),
+    (lambda: zoom_out_bounds(2, nu_d="0.1", Pi_f=1), InputError, "Pi_f needs nu_f"),
+    (lambda: zoom_out_bounds(2, nu_d="1.1"), InputError, r"nu must lie in \[0, 1\]"),
+    (lambda: zoom_out_bounds(2, nu_d="0.1", nu_f="0.6"), InputError, r"nu must lie in \[0, 1/2\]"),
+])
+def test_zoom_out_bounds_bad_input(call, error, match):
+    with pytest.raises(error, match=match):
+        call()

@@ -98,15 +98,8 @@ def design(plant):
 
 
 @functools.lru_cache(maxsize=None)
-def constants(plant, name):
-    from model.conditions import scheme_constants
-
-    d = design(plant)
-    sc = scheme_constants(name, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L)
-    return sc, checks.GrowthConstants.from_scheme_constants(sc, N)
-
-
 def real_config(plant, name, zoom_out):
+    """The real coders: also the reference every check compares a (mutant) record with."""
     from model.coders import make_coders
 
     return make_coders(design(plant), name, N, zoom_out=zoom_out)
@@ -115,13 +108,13 @@ def real_config(plant, name, zoom_out):
 def mutant_theta_a(monkeypatch, plant, name, zoom_out):
     cfg = real_config(plant, name, zoom_out)
     return dataclasses.replace(cfg, constants=dataclasses.replace(cfg.constants,
-                                                                  a=0.9 * cfg.constants.a))
+                                                                  theta_a=0.9 * cfg.constants.theta_a))
 
 
 def mutant_no_range_increase(monkeypatch, plant, name, zoom_out):
     cfg = real_config(plant, name, zoom_out)
-    return dataclasses.replace(cfg, constants=dataclasses.replace(cfg.constants,
-                                                                  first=cfg.constants.plain))
+    # theta_0 = M0 rho + Delta becomes theta = rho + Delta
+    return dataclasses.replace(cfg, constants=dataclasses.replace(cfg.constants, M0=1.0))
 
 
 def mutant_first_never_reset(monkeypatch, plant, name, zoom_out):
@@ -183,7 +176,7 @@ def mutant_L_during_dos(monkeypatch, plant, name, zoom_out):
 
 
 def mutant_zoom_out_power(monkeypatch, plant, name, zoom_out):
-    from model.coders import inf_norm
+    from model.transforms import inf_norm
 
     cfg = real_config(plant, name, True)
     A, C, eta = cfg.design.A, cfg.design.C, cfg.eta
@@ -229,15 +222,15 @@ def stress_scenarios(draw, n):
     return duration, frequency, sigma, x0
 
 
-def violations(cfg, plant, name, scenario):
+def violations(cfg, plant, name, scenario, zoom_out):
+    """Simulate with ``cfg`` (maybe a mutant) and check the record against the REAL design:
+    the checks take the coder configuration the run claims to implement."""
     from model.simulate import simulate
 
     duration, frequency, sigma, x0 = scenario
-    sc, g = constants(plant, name)
-    r = simulate(cfg, x0, [1 - s for s in sigma], steps=len(sigma))
-    return checks.check_lemma_invariants(r, g, duration=duration, frequency=frequency,
-                                         C=design(plant).C, CR_inv_norm=sc.norms["CR_inv"], N=N,
-                                         origin=name.startswith("origin"), R_norm=sc.norms["R"])
+    r = simulate(cfg, x0, sigma=sigma, steps=len(sigma))
+    reference = real_config(plant, name, zoom_out or cfg.zoom_out is not None)
+    return checks.check_lemma_invariants(r, reference, duration=duration, frequency=frequency)
 
 
 @pytest.mark.parametrize("mutant, plant, name, zoom_out, check", CAUGHT,
@@ -245,12 +238,12 @@ def violations(cfg, plant, name, scenario):
 def test_mutant_is_caught(monkeypatch, mutant, plant, name, zoom_out, check):
     cfg = MUTANTS[mutant](monkeypatch, plant, name, zoom_out)
     n = design(plant).n
-    found = search(stress_scenarios(n),
-                   lambda sc: any(v.name == check for v in violations(cfg, plant, name, sc)))
+    found = search(stress_scenarios(n), lambda sc: any(
+        v.name == check for v in violations(cfg, plant, name, sc, zoom_out)))
     assert found, f"{check} did not catch the {mutant} mutant of {name} on {plant}"
     # and the real coder passes the same scenario (the check blames the mutant, not the data)
     monkeypatch.undo()
-    assert violations(real_config(plant, name, zoom_out), plant, name, found[0]) == []
+    assert violations(real_config(plant, name, zoom_out), plant, name, found[0], zoom_out) == []
 
 
 # --------------------------------------------------------------------------- exact mutants
@@ -276,18 +269,18 @@ def test_time_bound_check_catches_the_printed_T_cond():
         printed_T_cond(*b), b[0], (b[1], b[2]), (b[3], b[4]))))
     assert found
     eta, Pi_d, nu_d, Pi_f, nu_f = found[0]
-    from model.conditions import frequency_duration_condition
+    from verify.consecutive import zoom_out_bounds
 
-    corrected = frequency_duration_condition(eta, Pi_d, nu_d, Pi_f, nu_f).time_bound
+    corrected = zoom_out_bounds(eta, Pi_d=Pi_d, nu_d=nu_d, Pi_f=Pi_f, nu_f=nu_f)[0].bound
     assert checks.check_time_bound(corrected, eta, (Pi_d, nu_d), (Pi_f, nu_f)) == []
 
 
 def test_time_bound_check_catches_a_bound_without_the_plus_one():
-    from model.conditions import duration_condition
+    from verify.consecutive import zoom_out_bounds
 
     def off_by_one(b):
         eta, Pi_d, nu_d = b[0], b[1], b[2]
-        c = duration_condition(eta, Pi_d, nu_d)
+        c = zoom_out_bounds(eta, Pi_d=Pi_d, nu_d=nu_d)[1]
         return c.k_e is not None and bool(checks.check_time_bound(
             c.k_e, eta, (Pi_d, nu_d), theorem="thm:DoS_duration"))
 

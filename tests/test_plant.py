@@ -84,16 +84,16 @@ def test_design_table_overrides_defaults():
     s = parse_system(data)
     d = design_gains(s)
     assert d.gain_source == "design table"
-    np.testing.assert_array_equal(d.weights["Q"], [[10, 0], [0, 1]])
+    np.testing.assert_array_equal(d.weights["Q_lqr"], [[10, 0], [0, 1]])
     A, B, C = float_matrices(s)
     np.testing.assert_allclose(d.K, _lqr_by_iteration(A, B, np.diag([10.0, 1.0]), np.eye(1)),
                                rtol=1e-9)
     np.testing.assert_allclose(d.L, _kalman_by_iteration(A, C, np.eye(2), np.eye(1))[0], atol=1e-12,
                                rtol=1e-9)
     # keywords win over the table
-    d2 = design_gains(s, Q=np.eye(2))
+    d2 = design_gains(s, Q_lqr=np.eye(2))
     assert d2.gain_source == "keywords"
-    np.testing.assert_array_equal(d2.weights["Q"], np.eye(2))
+    np.testing.assert_array_equal(d2.weights["Q_lqr"], np.eye(2))
 
 
 def test_gains_given_directly_in_table():
@@ -106,8 +106,8 @@ def test_gains_given_directly_in_table():
     ({"K": [[0.0]], "L": [[1.75]]}, r"A - BK is not Schur stable"),
     ({"K": [[1.5]], "L": [[1.0]]}, r"A - LC is not Schur stable"),
     ({"K": [[3.0]], "L": [[1.5]]}, r"A - BK is not Schur stable"),   # eigenvalue exactly -1
-    ({"R": [[0.0]]}, r"R must be positive definite"),
-    ({"Q": [[-1.0]]}, r"Q must be positive semidefinite"),
+    ({"R_lqr": [[0.0]]}, r"LQR weight R must be positive definite"),
+    ({"Q_lqr": [[-1.0]]}, r"LQR weight Q must be positive semidefinite"),
     ({"K": [[1.0, 2.0]]}, r"K must be 1x1"),
 ])
 def test_design_errors(kwargs, match):
@@ -120,8 +120,10 @@ def test_design_errors(kwargs, match):
 def test_unstabilizable_plant_rejected():
     # (A, B) not stabilizable: dlqr fails or the Schur check catches it
     s = parse_system({"A": [[2, 0], [0, 3]], "B": [[1], [0]], "C": [[1, 1]]})
-    with pytest.raises(DesignError):
+    with pytest.raises(DesignError) as info:
         design_gains(s)
+    # the failure inside python-control is kept as the cause (raise ... from exc)
+    assert str(info.value).startswith("dlqr failed") and info.value.__cause__ is not None
 
 
 @given(hnp.arrays(np.float64, (3, 3), elements=st.floats(-1.5, 1.5, allow_subnormal=False)))

@@ -9,7 +9,6 @@ tests/test_mutations.py shows that the same checks fail on broken coders.
 from __future__ import annotations
 
 import functools
-import sys
 from fractions import Fraction
 
 import numpy as np
@@ -17,14 +16,22 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from model.conditions import SCHEMES
+from oracles.admissibility import naive_admissible, naive_consecutive_time
 from properties import strategies as S
-from properties.checks import (GrowthConstants, check_cyclotomic_rank, check_decision,
-                               check_evans_isaacs, check_geometric_decay, check_lemma_invariants,
-                               check_time_bound, convergence_constants)
-from properties.patterns import DosConstraints
+from properties.checks import (check_cyclotomic_rank, check_decision, check_evans_isaacs,
+                               check_geometric_decay, check_lemma_invariants, check_time_bound,
+                               convergence_constants)
+from verify.consecutive import zoom_out_bounds
 
-SCHEMES = ("estimate-general", "estimate-contractive", "origin-general", "origin-contractive")
 N = 71
+
+
+def _rule(**numbers):
+    """A zoom-in rule given by its numbers (model.coders.ZoomInConstants)."""
+    from model.coders import ZoomInConstants
+
+    return ZoomInConstants("estimate-general", CR_inv_norm=1.0, R=np.eye(1), **numbers)
 
 
 @functools.lru_cache(maxsize=None)
@@ -43,26 +50,21 @@ def reactor(plant: str = "batch_reactor"):
 
 @functools.lru_cache(maxsize=None)
 def scheme(name: str, plant: str = "batch_reactor"):
-    """(SchemeConstants, GrowthConstants at N, zoom-in-only config, zoom-out config)."""
+    """(zoom-in-only config, zoom-out config) at N."""
     from model.coders import make_coders
-    from model.conditions import scheme_constants
 
     d = reactor(plant)
-    sc = scheme_constants(name, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L)
-    return (sc, GrowthConstants.from_scheme_constants(sc, N),
-            make_coders(d, name, N, zoom_out=False), make_coders(d, name, N, zoom_out=True))
+    return make_coders(d, name, N, zoom_out=False), make_coders(d, name, N, zoom_out=True)
 
 
 def run_checks(name: str, zoom_out: bool, x0, sigma, duration, frequency,
                plant: str = "batch_reactor"):
     from model.simulate import simulate
 
-    sc, g, cfg_in, cfg_out = scheme(name, plant)
-    attacks = [1 - s for s in sigma]
-    r = simulate(cfg_out if zoom_out else cfg_in, x0, attacks, steps=len(sigma))
-    return check_lemma_invariants(r, g, duration=duration, frequency=frequency,
-                                  C=reactor(plant).C, CR_inv_norm=sc.norms["CR_inv"], N=N,
-                                  origin=name.startswith("origin"), R_norm=sc.norms["R"])
+    cfg_in, cfg_out = scheme(name, plant)
+    cfg = cfg_out if zoom_out else cfg_in
+    r = simulate(cfg, x0, sigma=sigma, steps=len(sigma))
+    return check_lemma_invariants(r, cfg, duration=duration, frequency=frequency)
 
 
 dos_bounds = st.tuples(st.integers(0, 6), st.fractions(0, Fraction(3, 10), max_denominator=20))
@@ -106,13 +108,13 @@ def test_corner_start_on_the_scalar_plant_exposes_float_rounding():
     violate eq:eRk<ERk; the exact closed loop does not."""
     from model.simulate import simulate
 
-    sc, g, cfg, _ = scheme("estimate-general", "scalar")
-    r = simulate(cfg, [-0.01], [0] * 12, steps=12)
+    cfg, _ = scheme("estimate-general", "scalar")
+    r = simulate(cfg, [-0.01], sigma=[1] * 12, steps=12)
     excess = r.e_R_norm / r.E_R - 1
     assert excess[0] == 0.0 and np.all(np.abs(excess[:4]) < 1e-12)
     growth = excess[5:10] / excess[4:9]
     assert np.all((growth > 10) & (growth < 14))      # (|A| / θ) = 12.3
-    (v,) = [v for v in check_lemma_invariants(r, g, R_norm=1.0) if v.name == "eq:eRk<ERk"]
+    (v,) = [v for v in check_lemma_invariants(r, cfg) if v.name == "eq:eRk<ERk"]
     assert v.step == 7
 
 
@@ -129,20 +131,18 @@ def test_lemmas_hold_on_long_runs_slow(name, scenario, zoom_out):
 @pytest.mark.parametrize("name", SCHEMES)
 def test_lemmas_hold_in_batch_mode(name):
     """simulate_batch over 100 random admissible patterns and corner initial states."""
-    from model.dos import DosConstraints as ModelConstraints
     from model.dos import random_admissible_patterns
     from model.simulate import simulate_batch
+    from verify.dos import DosConstraints
 
-    sc, g, cfg, _ = scheme(name)
+    cfg, _ = scheme(name)
     duration, frequency = (3, "3/20"), (1, "1/20")
-    attacks = random_admissible_patterns(ModelConstraints(duration=duration, frequency=frequency),
-                                         100, 100, seed=7)
+    sigma = random_admissible_patterns(DosConstraints(duration=duration, frequency=frequency),
+                                       100, 100, seed=7)
     rng = np.random.default_rng(3)
     x0s = 0.01 * rng.choice([-1.0, 1.0], size=(100, 4))
-    r = simulate_batch(cfg, x0s, attacks)
-    assert check_lemma_invariants(r, g, duration=duration, frequency=frequency, C=reactor().C,
-                                  CR_inv_norm=sc.norms["CR_inv"], N=N, R_norm=sc.norms["R"],
-                                  origin=name.startswith("origin")) == []
+    r = simulate_batch(cfg, x0s, sigma=sigma)
+    assert check_lemma_invariants(r, cfg, duration=duration, frequency=frequency) == []
 
 
 @settings(max_examples=10)
@@ -165,13 +165,11 @@ def test_lemmas_hold_on_random_designed_plants(dp, name, data):
                           constants=ZoomInConstants.from_scheme_constants(sc, Nmin))
     except DesignError:
         assume(False)
-    g = GrowthConstants.from_scheme_constants(sc, Nmin)
     duration = (2, "1/10")
     sigma = data.draw(S.dos_patterns(length=60, duration=duration))
     x0 = data.draw(S.initial_states(d.n, E0=0.01))
-    r = simulate(cfg, x0, [1 - s for s in sigma], steps=60)
-    assert check_lemma_invariants(r, g, duration=duration, C=d.C, CR_inv_norm=sc.norms["CR_inv"],
-                                  N=Nmin, R_norm=sc.norms["R"]) == []
+    r = simulate(cfg, x0, sigma=sigma, steps=60)
+    assert check_lemma_invariants(r, cfg, duration=duration) == []
 
 
 def test_norm_sup_stopiteration_regression():
@@ -182,20 +180,20 @@ def test_norm_sup_stopiteration_regression():
     sc = scheme_constants("estimate-general", A=A, B=B, C=C, K=K, L=L, R="eig-ALC")
     # found by properties.strategies.designed_plants: norm_sup raised StopIteration when the
     # sup was the dominant limit but neither attained within 1e-12 nor flagged as approached
-    assert sc.M0.value >= 1
+    assert sc.M0 >= 1
     # the reported sup bounds every term of eq:normcond1 (up to the sampled limit's rounding)
     R, R_inv = sc.transform.R, sc.transform.R_inv
     X = A - L @ C
     P = np.eye(2)
     for ell in range(300):
         term = np.abs(R @ P @ R_inv).sum(axis=1).max() / sc.rho ** ell
-        assert term <= sc.M0.value * (1 + 1e-9)
+        assert term <= sc.M0 * (1 + 1e-9)
         P = X @ P
 
 
 def test_convergence_constants_match_the_proof_by_hand():
     # θ_a = 2, θ_0 = 3/4 + 1/4 = 1, θ = 1/2 + 1/4 = 3/4; (Π_d, ν_d) = (1, 1/10), (Π_f, ν_f) = (1, 1/20)
-    g = GrowthConstants(a=2.0, M0=1.5, rho=0.5, Delta=0.25)
+    g = _rule(theta_a=2.0, M0=1.5, rho=0.5, Delta=0.25)
     omega, gamma = convergence_constants(g, (1, "1/10"), (1, "1/20"))
     assert omega == pytest.approx(1.0 ** 2 * 2.0 ** 1 / 0.75 ** 3, rel=1e-15)
     assert gamma == pytest.approx(0.75 * (1 / 0.75) ** 0.05 * (2 / 0.75) ** 0.1, rel=1e-15)
@@ -203,7 +201,7 @@ def test_convergence_constants_match_the_proof_by_hand():
 
 def test_geometric_decay_is_attained_by_the_extreme_pattern():
     """E_{R,k} of eq:ET for a pattern that uses the whole duration budget at once equals the bound."""
-    g = GrowthConstants(a=2.0, M0=1.0, rho=0.5, Delta=0.0)       # θ_0 = θ = 1/2
+    g = _rule(theta_a=2.0, M0=1.0, rho=0.5, Delta=0.0)           # θ_0 = θ = 1/2
     sigma = [0, 0, 1, 1, 1]                                       # Φ_d(k) <= 2 + 0 k
     E = [1.0]
     for k, s in enumerate(sigma):
@@ -217,24 +215,6 @@ def test_geometric_decay_is_attained_by_the_extreme_pattern():
 
 # --------------------------------------------------------------------------- exact checks
 
-def dfs_worst_time(eta: int, duration, frequency=None, limit: int = 200) -> int:
-    """Naive oracle: depth-first search over explicit admissible prefixes (no dominance)."""
-    c = DosConstraints(duration=duration, frequency=frequency)
-    sys.setrecursionlimit(max(sys.getrecursionlimit(), 10 * limit))
-
-    def worst(prefix: list[int], ones: int) -> int:
-        if ones >= eta:
-            return len(prefix)
-        if len(prefix) > limit:
-            raise RuntimeError("unbounded")
-        best = worst(prefix + [1], ones + 1)
-        if c.allows_attack(prefix):
-            best = max(best, worst(prefix + [0], 0))
-        return best
-
-    return worst([], 0)
-
-
 small_duration = st.tuples(st.integers(0, 3), st.fractions(0, Fraction(2, 5), max_denominator=10))
 small_frequency = st.none() | st.tuples(st.integers(0, 2), st.fractions(0, Fraction(1, 5),
                                                                           max_denominator=10))
@@ -242,25 +222,22 @@ small_frequency = st.none() | st.tuples(st.integers(0, 2), st.fractions(0, Fract
 
 @given(st.integers(1, 3), small_duration, small_frequency)
 def test_exact_worst_time_agrees_with_naive_search(eta, duration, frequency):
-    from verify.explore import consecutive_worst_time
+    from verify.consecutive import consecutive_worst_time
 
     r = consecutive_worst_time(eta, duration, frequency)
     if r.worst_case_time is None:
         return
-    assert dfs_worst_time(eta, duration, frequency) == r.worst_case_time
+    admissible = (lambda w: naive_admissible(w, duration, frequency))
+    assert naive_consecutive_time(eta, admissible, limit=200) == r.worst_case_time
 
 
 @given(st.integers(1, 4), small_duration, small_frequency)
 def test_paper_time_bounds_are_never_below_the_exact_worst_case(eta, duration, frequency):
-    from model.conditions import duration_condition, frequency_duration_condition
-
-    fd = frequency_duration_condition(eta, duration[0], duration[1],
-                                      *(frequency if frequency is not None else (0, 0)))
-    if frequency is not None:
-        assert check_time_bound(fd.time_bound, eta, duration, frequency) == []
-    d = duration_condition(eta, *duration)
-    assert check_time_bound(d.time_bound, eta, duration, frequency,
-                            theorem="thm:DoS_duration") == []
+    Pi_f, nu_f = frequency if frequency is not None else (None, None)
+    fd, d = zoom_out_bounds(eta, Pi_d=duration[0], nu_d=duration[1], Pi_f=Pi_f, nu_f=nu_f)
+    assert (fd.bound is None) or frequency is not None      # no frequency bound, no verdict
+    assert check_time_bound(fd.bound, eta, duration, frequency) == []
+    assert check_time_bound(d.bound, eta, duration, frequency, theorem="thm:DoS_duration") == []
 
 
 @settings(max_examples=30)

@@ -1,14 +1,31 @@
-"""Section V reproduction: every printed number within 2 % (the paper's numbers as test data),
-the statements of Section V, and ``dosbench reproduce --quick`` end to end."""
+"""Section V reproduction: every printed number within 2 % (the paper's numbers typed here
+as test data, independently of model.section_v), the statements of Section V, the
+tightness API (model.tightness), and ``dosbench reproduce --quick`` end to end."""
 
 import base64
 import json
 
+import numpy as np
 import pytest
 
+from model import report, section_v
+from model.section_v import PAPER_VALUES, paper_claims, paper_rows, section_v_constants
+from model.tightness import TightnessResult, tightness_threshold, with_observer_gain
 from verify.cli import main
 from verify.commands import reproduce
-from verify.commands.reproduce import PAPER_VALUES, paper_claims, paper_rows, section_v_constants
+from verify.errors import DesignError, DimensionError, InputError
+
+# Typed from Section V of the paper (line numbers of ../shared/seed/000_9c9740ca427bd78e.txt):
+# theta_a = 1.489, vartheta_a = 2.901 (2134-2135), limits 0.1405 (1910), -1.9080 nu_f + 0.3042
+# (1940), 0.0736 (1972), at N = 71: nu_d < 0.106 (1997), nu_d < 0.230 - 2.041 nu_f (2014),
+# nu_f < 0.0392 at nu_d = 0.15 (2126), nu_f < 0.063 at nu_d = 0.1 (2030); the zoom-out
+# conditions with eta = 2: nu_d < 1/2 (thm:DoS_duration) and nu_d < 1 - nu_f.
+PRINTED = {
+    "theta_a": 1.489, "vartheta_a": 2.901, "limit_coro": 0.1405, "limit_thm_intercept": 0.3042,
+    "limit_thm_slope": -1.9080, "limit_origin": 0.0736, "N71_coro": 0.106,
+    "N71_thm_intercept": 0.230, "N71_thm_slope": -2.041, "nu_f_at_015": 0.0392,
+    "nu_f_at_010": 0.063, "zoom_duration": 0.5, "zoom_freq_intercept": 1.0, "zoom_freq_slope": -1.0,
+}
 
 
 @pytest.fixture(scope="module")
@@ -21,25 +38,29 @@ def rows(consts):
     return {r["key"]: r for r in paper_rows(consts)}
 
 
-@pytest.mark.parametrize("key, quantity, label, paper", PAPER_VALUES, ids=[v[0] for v in PAPER_VALUES])
-def test_section_v_number_within_two_percent(rows, key, quantity, label, paper):
-    r = rows[key]
-    assert r["paper"] == paper
-    assert abs(r["ours"] - paper) <= 0.02 * abs(paper), r
-    assert r["ok"] and r["rel_diff"] == pytest.approx(abs(r["ours"] - paper) / abs(paper))
+def test_the_table_is_the_printed_numbers():
+    assert {key: paper for key, _, _, paper in PAPER_VALUES} == PRINTED
 
 
-def test_a_wrong_paper_number_is_reported_as_mismatch(consts, monkeypatch):
+@pytest.mark.parametrize("key", sorted(PRINTED))
+def test_section_v_number_within_two_percent(rows, key):
+    r, printed = rows[key], PRINTED[key]
+    assert abs(r["ours"] - printed) <= 0.02 * abs(printed), r
+    assert r["ok"] and r["rel_diff"] == pytest.approx(abs(r["ours"] - printed) / abs(printed))
+
+
+def test_a_wrong_paper_number_is_reported_as_mismatch(consts):
     changed = tuple((k, q, l, 1.6 if k == "theta_a" else p) for k, q, l, p in PAPER_VALUES)
-    monkeypatch.setattr(reproduce, "PAPER_VALUES", changed)
-    bad = [r for r in paper_rows(consts) if not r["ok"]]
+    bad = [r for r in paper_rows(consts, changed) if not r["ok"]]
     assert [r["key"] for r in bad] == ["theta_a"]
     assert "MISMATCH" in bad[0]["note"]
-    assert "MISMATCH" in reproduce.text_table(paper_rows(consts))
+    assert "MISMATCH" in report.text_table(paper_rows(consts, changed))
 
 
 def test_section_v_statements(consts):
-    for c in paper_claims(consts):
+    claims = paper_claims(consts)
+    assert len(claims) == 8
+    for c in claims:
         assert c["ok"], c
 
 
@@ -47,10 +68,58 @@ def test_section_v_sup_choice(consts):
     # DESIGN.md: rho = varrho(A - LC); with R = V^-1 of A the sup M0 is only approached (l -> inf)
     thm = consts["thm"]
     assert thm.rho == pytest.approx(0.840228, abs=1e-6)
-    assert thm.M0.approached and thm.M0.value == pytest.approx(2.97245, rel=1e-5)
-    assert thm.M.ell == 0 and thm.M.value == pytest.approx(thm.norms["RL"])
+    assert thm.M0_sup.approached and thm.M0 == pytest.approx(2.97245, rel=1e-5)
+    assert thm.M_sup.ell == 0 and thm.M == pytest.approx(thm.norms["RL"])
     assert consts["eta"] == 2
 
+
+def test_decision_facts_of_the_batch_reactor(consts):
+    # invertible A with (C, A^L) observable: observable for every varpi (DESIGN.md fact 3);
+    # the exact worst detection times are the ones the README prints
+    facts = section_v.decision_facts(consts)
+    assert facts["max_varpi"] == "unbounded"
+    assert facts["worst_time"] == {"1": 4, "2": 6, "3": 8}
+
+
+# -- model.tightness -----------------------------------------------------------------------
+
+def test_tightness_brackets_and_takes_R_and_L(consts):
+    d = consts["design"]
+    kw = dict(variable="nu_d", bracket=("0.05", "0.2"), Pi_d=2, steps=200, iterations=2)
+    t = tightness_threshold(d, "estimate-contractive", 71, **kw)
+    assert isinstance(t, TightnessResult) and t.bracketed and t.monotone
+    assert t.last_converging < t.first_not_converging and len(t.evaluations) == 4
+    assert [e["nu_d"] for e in t.evaluations[:2]] == [0.05, 0.2]
+    data = t.to_json()
+    assert data["empirical_threshold"] == t.threshold and "bisection on nu_d" in data["note"]
+    # giving the design's own R and L changes nothing; the result is a function of (R, L)
+    same = tightness_threshold(d, "estimate-contractive", 71, R="eig-ALC", L=d.L, **kw)
+    assert same.evaluations == t.evaluations
+    # a bracket that does not enclose a switch claims nothing
+    none = tightness_threshold(d, "estimate-contractive", 71, variable="nu_d",
+                               bracket=("0.01", "0.02"), Pi_d=2, steps=200, iterations=2)
+    assert not none.bracketed and none.threshold is None and "no bracket" in none.to_json()["note"]
+
+
+@pytest.mark.parametrize("kwargs, error, match", [
+    (dict(variable="Pi_d", bracket=(0, 1)), InputError, "variable must be one of"),
+    (dict(variable="nu_d", bracket=("0.2", "0.1")), InputError, "lo < hi"),
+    (dict(variable="nu_f", bracket=(0, "0.1")), InputError, "needs a fixed nu_d"),
+    (dict(variable="nu_d", bracket=(0, "1.5")), InputError, r"nu must lie in \[0, 1\]"),
+    (dict(variable="nu_d", bracket=(0, "0.1"), L=np.zeros((4, 2))), DesignError, "A - LC"),
+    (dict(variable="nu_d", bracket=(0, "0.1"), L=np.zeros((2, 2))), DimensionError, "4x2"),
+])
+def test_tightness_bad_input(consts, kwargs, error, match):
+    with pytest.raises(error, match=match):
+        tightness_threshold(consts["design"], "estimate-contractive", 71, steps=10, **kwargs)
+
+
+def test_with_observer_gain_checks_schur_exactly(consts):
+    d = consts["design"]
+    assert np.array_equal(with_observer_gain(d, d.L).L, d.L)
+
+
+# -- the command ----------------------------------------------------------------------------
 
 def test_reproduce_quick_end_to_end(tmp_path, capsys):
     out = tmp_path / "rep"
@@ -62,19 +131,18 @@ def test_reproduce_quick_end_to_end(tmp_path, capsys):
     for name in reproduce.FIGURES:
         data = (out / name).read_bytes()
         assert data.startswith(b"\x89PNG"), name
-    report = json.loads((out / "report.json").read_text())
-    assert report["all_ok"] and len(report["rows"]) == len(PAPER_VALUES)
-    for r in report["rows"]:
+    doc = json.loads((out / "report.json").read_text())
+    assert doc["all_ok"] and len(doc["rows"]) == len(PAPER_VALUES)
+    for r in doc["rows"]:
         assert set(r) >= {"quantity", "paper", "ours", "rel_diff", "ok"}
-    assert set(report["timing"]) >= {"constants", "figures", "simulations", "tightness", "total"}
+    assert set(doc["timing"]) >= {"constants", "figures", "simulations", "tightness", "total"}
     # the four time responses behave as the captions say
-    assert [s["verdict"]["converging"] for s in report["simulations"]] == [True, False, True, False]
-    assert len(report["tightness"]) == 4
-    for t in report["tightness"]:
+    assert [s["verdict"]["converging"] for s in doc["simulations"]] == [True, False, True, False]
+    assert len(doc["tightness"]) == 4
+    for t in doc["tightness"]:
         assert t["bracketed"], t
         assert abs(t["empirical_threshold"] - t["bound_ours"]) <= 0.15 * t["bound_ours"], t
-    assert report["decision"]["max_varpi"] in ("unbounded", "not available") or \
-        isinstance(report["decision"]["max_varpi"], int)
+    assert doc["decision"]["max_varpi"] == "unbounded"
     html = (out / "report.html").read_text()
     assert html.count("data:image/png;base64,") == len(reproduce.FIGURES)
     first = html.split("data:image/png;base64,")[1].split("'")[0]

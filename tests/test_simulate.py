@@ -8,10 +8,13 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from model.coders import SCHEMES, ZoomOutSettings, make_coders
-from model.dos import DosConstraints, check_pattern, make_attacker, random_admissible_patterns
+from model.coders import ZoomOutSettings, make_coders
+from model.conditions import SCHEMES
+from model.dos import make_attacker, random_admissible_patterns
 from model.plant import design_gains
-from model.plotting import dos_intervals, plot_run
+from model.plotting import plot_run
+from verify.dos import DosConstraints
+from verify.errors import InvalidArgument
 from model.simulate import converged_from_bounds, simulate, simulate_batch
 from verify.cli import main
 from verify.systems import load_system
@@ -47,7 +50,7 @@ def test_lem_ERk_bound_on_random_runs(configs, scheme, stage, attacker, seed):
     assert zi.any()
     # |e_{R,k}| <= E_{R,k} (lem:ERk_bound; |z_{R,k}| <= E^z_{R,k} for the origin schemes)
     assert np.all(r.e_R_norm[zi] <= r.E_R[zi] * (1 + 1e-9))
-    assert check_pattern((1 - r.sigma).tolist(), c).admissible
+    assert c.admits(r.sigma)
 
 
 def test_paper_stable_and_unstable_cases(reactor):
@@ -74,9 +77,9 @@ def test_batch_equals_loop(reactor):
                 x0s = rng.uniform(-1, 1, size=(count, 4))
                 pats = random_admissible_patterns(c, steps, count, p=0.5,
                                                   seed=int(rng.integers(1000)))
-                b = simulate_batch(cfg, x0s, pats)
+                b = simulate_batch(cfg, x0s, sigma=pats)
                 for i in range(count):
-                    r = simulate(cfg, x0s[i], pats[i].tolist(), steps=steps)
+                    r = simulate(cfg, x0s[i], sigma=pats[i], steps=steps)
                     for name in ("x", "xhat", "u", "E_R", "e_R_norm", "q", "sigma"):
                         np.testing.assert_array_equal(getattr(b, name)[i][:r.steps],
                                                       getattr(r, name), err_msg=name)
@@ -89,7 +92,7 @@ def test_batch_equals_loop(reactor):
 def test_batch_without_states_and_broadcasting(reactor):
     cfg = make_coders(reactor, "estimate-contractive", 71)
     pats = random_admissible_patterns(DosConstraints(duration=(2, "0.1")), 50, 7, seed=1)
-    b = simulate_batch(cfg, [[0, 0.5, 0.5, 1]], pats, record_states=False)
+    b = simulate_batch(cfg, [[0, 0.5, 0.5, 1]], sigma=pats, record_states=False)
     assert b.x is None and b.E_R.shape == (7, 50) and b.converged.shape == (7,)
 
 
@@ -110,7 +113,7 @@ def test_divergence_is_a_result(reactor):
     r = simulate(cfg, [1.0, 1.0, 1.0, 1.0], make_attacker("greedy", always), steps=400)
     assert r.diverged and not r.converged and r.diverged_step is not None
     assert r.diverged_step < 399 and r.steps == r.diverged_step + 1 == len(r.stage)
-    b = simulate_batch(cfg, [[1.0, 1.0, 1.0, 1.0]], np.ones((1, 400)))
+    b = simulate_batch(cfg, [[1.0, 1.0, 1.0, 1.0]], sigma=np.zeros((1, 400)))   # every packet lost
     assert b.diverged[0] and b.diverged_step[0] == r.diverged_step and not b.converged[0]
     assert np.all(np.isnan(b.x[0, r.diverged_step + 1:]))
 
@@ -123,8 +126,22 @@ def test_convergence_definition():
     assert not converged_from_bounds(E[:1], [1], [0.5], [True])[0]
 
 
+def test_explicit_patterns_are_sigma_and_keyword_only(reactor):
+    cfg = make_coders(reactor, "estimate-contractive", 71, E0=0.01)
+    r = simulate(cfg, [0, 0.5, 0.5, 1], sigma="0011011", steps=10)
+    assert r.sigma.tolist() == [0, 0, 1, 1, 0, 1, 1, 1, 1, 1]      # 1 = received; then all received
+    with pytest.raises(InvalidArgument, match="sigma="):
+        simulate(cfg, [0, 0.5, 0.5, 1], [0, 0, 1], steps=3)        # a bare list is refused
+    with pytest.raises(InvalidArgument, match="exactly one"):
+        simulate(cfg, [0, 0.5, 0.5, 1], steps=3)
+    with pytest.raises(TypeError):
+        simulate_batch(cfg, [[0, 0.5, 0.5, 1]], np.ones((1, 3)))   # sigma is keyword only
+    b = simulate_batch(cfg, [[0, 0.5, 0.5, 1]], sigma=[[0, 0, 1, 1, 0, 1, 1, 1, 1, 1]])
+    assert b.sigma[0].tolist() == r.sigma.tolist()
+    np.testing.assert_array_equal(b.E_R[0], r.E_R)
+
+
 def test_plot(reactor, tmp_path):
-    assert dos_intervals([0, 0, 1, 0]) == [(0, 2), (3, 4)]
     cfg = make_coders(reactor, "estimate-contractive", 71)
     r = simulate(cfg, [0, 0.5, 0.5, 1], make_attacker("rule18", DosConstraints(duration=(2, "0.1"))), 40)
     data = plot_run(r, tmp_path / "run.png", title="test")
@@ -170,7 +187,7 @@ def test_cli_exit_codes(capsys):
     (["--dos", "duration=2,1.5"], "nu must lie in"),
     (["--E0", "-1"], "--E0 must be a number > 0"),
     (["--attacker", "lookahead", "--horizon", "13"], "horizon must lie in 1..12"),
-    (["--attacker", "pattern", "--pattern", "111"], "violates the duration constraint"),
+    (["--attacker", "pattern", "--pattern", "111"], "violates assump:duration at k = 3 (count 3 > bound 23/10)"),
     (["--zoom-out", "none"], "assum:initial_bound"),
 ])
 def test_cli_bad_input(capsys, tmp_path, extra, match):
@@ -206,8 +223,7 @@ def test_cli_frequency_and_varpi_constraints(capsys):
     assert code in (0, 1)
     assert out["dos"] == {"duration": ["2", "1/10"], "frequency": ["1", "1/20"], "varpi": 2}
     c = DosConstraints(duration=(2, "0.1"), frequency=(1, "0.05"), varpi=2)
-    pattern = [1 - s for s in out["sigma"]]
-    assert check_pattern(pattern, c).admissible and sum(pattern) > 0
+    assert c.admits(out["sigma"]) and 0 in out["sigma"]
 
 
 def test_cli_reports_divergence(capsys):

@@ -1,7 +1,7 @@
-"""Tests of properties.strategies and properties.patterns.
+"""Tests of properties.strategies (DoS patterns, exact plants, initial states, designs).
 
 Each strategy is checked against an independent statement of what it promises:
-patterns against a brute-force prefix counter written here, spectra against the
+patterns against the brute-force prefix counter of tests/oracles/admissibility.py, spectra against the
 characteristic polynomial, cycle plants against verify.periods (differential test
 of the eigenvalue-ratio period), and every invalid argument in one table.
 """
@@ -16,36 +16,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from oracles.admissibility import naive_admissible
 from properties import strategies as S
-from properties.patterns import (DosConstraints, Violation, as_sigma, attack_intervals,
-                                 dos_duration, dos_frequency, longest_attack_run)
+from verify.dos import DosConstraints, Violation
 from verify.errors import InvalidArgument
 from verify.periods import eigenvalue_ratio_period
-
-
-# ----------------------------------------------------------------- brute-force oracle
-
-def brute_force_admissible(sigma, duration=None, frequency=None, max_consecutive=None) -> bool:
-    """Recount everything from scratch for every k (no incremental state)."""
-    sigma = list(sigma)
-    for k in range(len(sigma) + 1):
-        window = sigma[:k]
-        attacked = [j for j in range(k) if window[j] == 0]
-        if duration is not None:
-            pi, nu = (Fraction(x) for x in duration)
-            if len(attacked) > pi + nu * k:
-                return False
-        if frequency is not None:
-            pi, nu = (Fraction(x) for x in frequency)
-            begun = [j for j in attacked if j == 0 or window[j - 1] == 1]
-            if len(begun) > pi + nu * k:
-                return False
-        if max_consecutive is not None:
-            for start in range(k):
-                if all(window[j] == 0 for j in range(start, min(k, start + max_consecutive + 1))) \
-                        and start + max_consecutive + 1 <= k:
-                    return False
-    return True
 
 
 bounds_d = st.tuples(st.integers(0, 3), st.fractions(0, 1, max_denominator=8))
@@ -56,9 +31,9 @@ consecutive = st.none() | st.integers(0, 4)
 @given(st.none() | bounds_d, st.none() | bounds_f, consecutive, st.data())
 def test_dos_patterns_are_admissible(duration, frequency, varpi, data):
     sigma = data.draw(S.dos_patterns(max_length=40, duration=duration, frequency=frequency,
-                                     max_consecutive=varpi))
+                                     varpi=varpi))
     assert set(sigma) <= {0, 1} and 1 <= len(sigma) <= 40
-    assert brute_force_admissible(sigma, duration, frequency, varpi)
+    assert naive_admissible(sigma, duration, frequency, varpi)
     assert DosConstraints(duration, frequency, varpi).admits(sigma)
 
 
@@ -67,7 +42,7 @@ def test_violating_patterns_violate(duration, frequency, varpi, data):
     c = DosConstraints(duration, frequency, varpi)
     try:
         strategy = S.violating_dos_patterns(length=30, duration=duration, frequency=frequency,
-                                            max_consecutive=varpi)
+                                            varpi=varpi)
     except InvalidArgument:
         # only allowed when no length-30 pattern can violate: the all-loss and the
         # alternating patterns are the extreme ones.
@@ -75,23 +50,8 @@ def test_violating_patterns_violate(duration, frequency, varpi, data):
         return
     sigma = data.draw(strategy)
     assert len(sigma) == 30
-    assert not brute_force_admissible(sigma, duration, frequency, varpi)
+    assert not naive_admissible(sigma, duration, frequency, varpi)
     assert not c.admits(sigma)
-
-
-@given(st.lists(st.integers(0, 1), max_size=30), st.none() | bounds_d, st.none() | bounds_f,
-       consecutive)
-def test_checker_matches_brute_force_on_any_sequence(sigma, duration, frequency, varpi):
-    c = DosConstraints(duration, frequency, varpi)
-    assert c.admits(sigma) == brute_force_admissible(sigma, duration, frequency, varpi)
-
-
-@given(st.lists(st.integers(0, 1), max_size=30))
-def test_counts_agree_with_intervals(sigma):
-    intervals = attack_intervals(sigma)
-    assert dos_duration(sigma, len(sigma)) == sum(t for _, t in intervals)
-    assert dos_frequency(sigma, len(sigma)) == len(intervals)
-    assert longest_attack_run(sigma) == max((t for _, t in intervals), default=0)
 
 
 def test_greedy_draw_is_the_greedy_attacker():
@@ -99,27 +59,8 @@ def test_greedy_draw_is_the_greedy_attacker():
     c = DosConstraints(duration=(1, "1/3"))
     sigma = S._greedy_fill(c, [True] * 9)
     assert sigma == (0, 1, 0, 1, 1, 0, 1, 1, 0)   # Φ_d(k+1) <= 1 + (k+1)/3 decides each step
-    assert c.first_violation(sigma + (0,)) == Violation("duration", 10, {"count": 5, "bound": "13/3"})
-
-
-@given(st.lists(st.integers(0, 1), max_size=30), st.none() | bounds_d, st.none() | bounds_f,
-       consecutive)
-def test_checker_agrees_with_model_dos(sigma, duration, frequency, varpi):
-    """properties.patterns (σ, 1 = received) against model.dos (attacks, 1 = DoS)."""
-    from model.dos import DosConstraints as ModelConstraints
-    from model.dos import check_pattern
-
-    ours = DosConstraints(duration, frequency, varpi)
-    theirs = check_pattern([1 - s for s in sigma], ModelConstraints(duration, frequency, varpi))
-    assert ours.admits(sigma) == theirs.admissible
-    if not theirs.admissible:
-        assert ours.first_violation(sigma).step == min(
-            v["k"] + (1 if v["constraint"] == "varpi" else 0) for v in theirs.violations)
-
-
-def test_as_sigma_rejects_other_values():
-    with pytest.raises(InvalidArgument, match="pattern entry 1 must be 0"):
-        as_sigma([1, 2])
+    assert c.first_violation(sigma + (0,)) == Violation("assump:duration", 10,
+                                                        {"count": 5, "bound": "13/3"})
 
 
 # ----------------------------------------------------------------- exact matrices
@@ -233,14 +174,15 @@ INVALID = [
     (S.cycle_plants, dict(kinds=("rotation90",), max_n=1), "too small"),
     (S.dos_patterns, dict(length=0), "length must be an int >= 1"),
     (S.dos_patterns, dict(min_length=5, max_length=4), "must not exceed"),
-    (S.dos_patterns, dict(duration=(1, 2)), r"nu must be in \[0, 1\]"),
+    (S.dos_patterns, dict(duration=(1, 2)), r"nu must lie in \[0, 1\]"),
     (S.dos_patterns, dict(duration=(-1, "1/2")), "Pi must be >= 0"),
     (S.dos_patterns, dict(duration=1), "must be a pair"),
-    (S.dos_patterns, dict(frequency=(0, "0.6")), r"nu must be in \[0, 1/2\]"),
-    (S.dos_patterns, dict(max_consecutive=-1), "max_consecutive"),
+    (S.dos_patterns, dict(frequency=(0, "0.6")), r"nu must lie in \[0, 1/2\]"),
+    (S.dos_patterns, dict(varpi=-1), "varpi"),
+    (S.dos_patterns, dict(varpi=1.5), "varpi must be an int"),
     (S.violating_dos_patterns, dict(length=10), "needs at least one constraint"),
     (S.violating_dos_patterns, dict(length=10, duration=(0, 1)), "no pattern of length 10"),
-    (S.violating_dos_patterns, dict(length=3, max_consecutive=3), "no pattern of length 3"),
+    (S.violating_dos_patterns, dict(length=3, varpi=3), "no pattern of length 3"),
     (S.initial_states, dict(n=0), "n must be an int >= 1"),
     (S.initial_states, dict(n=2, E0=0), "E0 must be a finite number > 0"),
     (S.initial_states, dict(n=2, E0=float("inf")), "E0 must be a finite"),

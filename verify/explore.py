@@ -1,8 +1,10 @@
 """Worst-case detection time under DoS: exact exploration of DoS automata.
 
-Layer: ``verify``, above :mod:`verify.subspaces`, :mod:`verify.observability` and
-:mod:`verify.automata`.  Imports python-flint and networkx; nothing heavy, and
-nothing from :mod:`verify.decide` (the exploration terminates on its own).
+Layer: ``verify``, above :mod:`verify.subspaces`, :mod:`verify.observability`,
+:mod:`verify.dos` (the DoS models) and :mod:`verify.consecutive` (η consecutive
+data, which bound the time under the averaged model).  Imports python-flint and
+networkx; nothing heavy, and nothing from :mod:`verify.decide` (the exploration
+terminates on its own).
 
 Time convention
 ---------------
@@ -47,7 +49,7 @@ Termination
 prefix of length exactly ``d``; ``layer_{d+1}`` is the set of unresolved
 successors.  If ``layer_d`` is nonempty and ``layer_{d+1}`` empty, the worst-case
 time is ``d + 1`` (every admissible prefix extends to an admissible pattern:
-:func:`verify.automata.trim`, or "append ones" for the averaged model).
+:func:`verify.dos.trim`, or "append ones" for :class:`~verify.dos.DosConstraints`).
 
 *Observable case: a finite DAG.*  If every admissible σ resolves, the tree of
 unresolved admissible prefixes is finitely branching without infinite branch,
@@ -60,10 +62,10 @@ infinite unresolved admissible σ, so they form a DAG and the layers empty at
 bounded runs the converse holds too, so the exploration also stops in the
 unobservable case: by the DESIGN facts 3-4 (``verify.decide``), an unresolved
 plant has an unresolved admissible σ periodic from time 0 with some period
-``L'`` (a multiple of the period ``L``).  Along it ``N_k`` stabilizes to
-``N_∞ = {x : C A^j x = 0 for every received j}``, and ``A^{L'} N_∞ ⊆ N_∞``
-(shift the received times), so ``W_{k+L'} ⊆ W_k``: the decreasing chain stops at
-a nonzero ``W`` with ``W_{k+L'} = W_k`` -- a reachable cycle.  (For singular
+``p'`` (a multiple of the eigenvalue-ratio period).  Along it ``N_k`` stabilizes to
+``N_∞ = {x : C A^j x = 0 for every received j}``, and ``A^{p'} N_∞ ⊆ N_∞``
+(shift the received times), so ``W_{k+p'} ⊆ W_k``: the decreasing chain stops at
+a nonzero ``W`` with ``W_{k+p'} = W_k`` -- a reachable cycle.  (For singular
 ``A`` in observability mode with ``ϖ >= 1`` the doom test below fires at depth
 1.)  Cycles are looked for each time the explored graph has doubled and when a
 layer brings no new state, so the extra work is linear in the graph.
@@ -81,7 +83,7 @@ exploration then reports a prefix still unresolved after ``H`` steps.
 Examples
 --------
 >>> from verify.matrices import exact_matrix
->>> from verify.automata import bounded_runs
+>>> from verify.dos import bounded_runs
 >>> R = exact_matrix([["3/5", "-4/5"], ["4/5", "3/5"]]); C = exact_matrix([[1, 0]])
 >>> r = worst_case_time(R, C, bounded_runs(3))
 >>> r.worst_case_time, r.worst_case_pattern, r.resolved
@@ -94,37 +96,29 @@ Examples
 
 from __future__ import annotations
 
-import math
 import time
 from array import array
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any, Callable, Hashable, Sequence
+from typing import Any, Hashable, Sequence
 
 import flint
 import networkx as nx
 
-from verify.automata import AveragedModel, as_model, averaged
-from verify.errors import BudgetExhausted, InputError, InvalidArgument, NotObservableError
+from verify.consecutive import (ConsecutiveResult, ProgressCallback, check_budget_args,
+                                consecutive_worst_time)
+from verify.dos import DosConstraints, as_model
+from verify.errors import BudgetExhausted, InputError, NotObservableError
 from verify.matrices import hstack, identity, matrix_power, nullspace, rank, vstack, zero_matrix
-from verify.numbers import format_rational
 from verify.observability import MODES, check_pair, observability_index, unobservable_subspace
 from verify.subspaces import Subspace, image
 
 __all__ = [
     "WorstCaseResult",
-    "PaperBound",
-    "ConsecutiveResult",
     "worst_case_time",
-    "consecutive_worst_time",
-    "paper_consecutive_bounds",
     "averaged_worst_case_time",
     "unresolved_certificate",
 ]
-
-
-ProgressCallback = Callable[[int, int, int], None]
-"""``progress(depth, states, layer_size)``, called once per layer."""
 
 
 @dataclass(frozen=True)
@@ -480,15 +474,6 @@ def _label(model: Any, q: Hashable) -> str:
     return f(q) if f is not None else str(q)
 
 
-def _check_budget_args(horizon, max_states, timeout) -> None:
-    for name, value in (("horizon", horizon), ("max_states", max_states)):
-        if value is not None and (isinstance(value, bool) or not isinstance(value, int) or value < 0):
-            raise InputError(f"{name} must be a non-negative int or None, got {value!r}")
-    if timeout is not None and (isinstance(timeout, bool) or not isinstance(timeout, (int, float))
-                                or not timeout > 0):
-        raise InputError(f"timeout must be a positive number of seconds or None, got {timeout!r}")
-
-
 def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str = "observability",
                     horizon: int | None = None, max_states: int | None = None,
                     timeout: float | None = None, progress: ProgressCallback | None = None,
@@ -499,8 +484,9 @@ def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str 
     ----------
     A, C : flint.fmpq_mat
         The plant (``n x n``, ``p x n``), exact.
-    model : networkx.DiGraph or AveragedModel
-        A DoS automaton (:mod:`verify.automata`) or the averaged counter model.
+    model : networkx.DiGraph or DosConstraints
+        A DoS automaton or the slack automaton of :class:`~verify.dos.DosConstraints`
+        (duration, frequency and consecutive bounds).
     mode : {"observability", "reconstructability"}
         Observability: ``O_σ(k)`` of full column rank.  Reconstructability:
         ``W_k = {0}`` (the current state is determined).
@@ -516,7 +502,8 @@ def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str 
         Return the explored state graph in ``result.graph``.
     prune : bool, optional
         Drop, in each layer, states dominated by another (smaller subspace and a
-        model state with less budget).  Default: on for the averaged model.
+        model state with less budget).  Default: on for :class:`~verify.dos.DosConstraints`
+        with a duration or frequency bound (infinitely many slack states).
 
     Returns
     -------
@@ -531,18 +518,19 @@ def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str 
     Examples
     --------
     >>> from verify.matrices import exact_matrix
-    >>> from verify.automata import bounded_runs, periodic
+    >>> from verify.dos import bounded_runs, periodic
     >>> A = exact_matrix([[2, 0], [0, 3]]); C = exact_matrix([[1, 1]])
     >>> worst_case_time(A, C, bounded_runs(2)).worst_case_time      # generic: n (ϖ + 1)
     6
     >>> worst_case_time(A, C, periodic("01")).worst_case_pattern
     '0101'
     """
-    _check_budget_args(horizon, max_states, timeout)
+    check_budget_args(horizon, max_states, timeout)
     enc = _Encoding(A, C, mode)
     m = as_model(model)
     if prune is None:
-        prune = isinstance(m, AveragedModel)
+        prune = isinstance(m, DosConstraints) and (m.duration is not None
+                                                   or m.frequency is not None)
     ex = _Explorer(enc, m, horizon=horizon, max_states=max_states, timeout=timeout,
                    progress=progress, prune=prune)
     ex.enc_mode, ex.model_name = mode, m.describe()
@@ -573,7 +561,7 @@ def unresolved_certificate(A: flint.fmpq_mat, C: flint.fmpq_mat, result: WorstCa
     Examples
     --------
     >>> from verify.matrices import exact_matrix
-    >>> from verify.automata import bounded_runs
+    >>> from verify.dos import bounded_runs
     >>> A = exact_matrix([[0, 1, 0], [0, 0, 1], [1, 0, 0]]); C = exact_matrix([[1, 0, 0]])
     >>> unresolved_certificate(A, C, worst_case_time(A, C, bounded_runs(1)))
     ('11', '011', [Fraction(0, 1), Fraction(0, 1), Fraction(-1, 1)])
@@ -602,261 +590,7 @@ def unresolved_certificate(A: flint.fmpq_mat, C: flint.fmpq_mat, result: WorstCa
     return None
 
 
-# -- η consecutive received data under the averaged model ---------------------------------
-
-
-@dataclass(frozen=True)
-class PaperBound:
-    """One of the paper's bounds on the first time η consecutive data are received.
-
-    ``bound = k_e + 1`` in this module's convention (prefix length).  ``printed_bound``
-    is the value of ``eq:T_cond`` with its printed denominator when that differs
-    from the proof's (see :func:`paper_consecutive_bounds`).
-    """
-
-    label: str
-    equation: str
-    condition: str
-    applicable: bool
-    condition_holds: bool
-    k_e: int | None
-    bound: int | None
-    printed_bound: int | None = None
-
-    def to_dict(self) -> dict:
-        return {"label": self.label, "equation": self.equation, "condition": self.condition,
-                "applicable": self.applicable, "condition_holds": self.condition_holds,
-                "k_e": self.k_e, "bound": self.bound, "printed_bound": self.printed_bound}
-
-
-def paper_consecutive_bounds(eta: int, duration: Sequence[Any],
-                             frequency: Sequence[Any] | None = None) -> tuple[PaperBound, PaperBound]:
-    """``thm:DoS_frequency_duration`` and ``thm:DoS_duration`` bounds, exact.
-
-    * ``thm:DoS_frequency_duration`` (needs the frequency bound): if
-      ``ν_d < 1 - (η - 1) ν_f`` (``eq:duration_frequency_cond``), η consecutive data
-      arrive by time ``k_e + 1`` with ``k_e`` the largest integer
-      ``<= (Π_d + (Π_f + 1)(η - 1)) / (1 - ν_d - (η - 1) ν_f)``.  That is the
-      denominator the proof derives (``eqT_cond``); the statement ``eq:T_cond``
-      prints ``1 - ν_d + (η - 1) ν_f``, which is a sign typo: its value is
-      returned as ``printed_bound`` and is exceeded by exact worst cases (e.g.
-      ``η = 3``, ``(Π_d, ν_d) = (2, 1/10)``, ``(Π_f, ν_f) = (1, 1/10)``: printed 6,
-      exact 7).
-    * ``thm:DoS_duration``: if ``ν_d < 1/η`` (``eq:duration_cond``), by time
-      ``k_e + 1`` with ``k_e <= ((Π_d + 1) η - 1) / (1 - η ν_d)``
-      (``eq:T_cond_duration_only``).
-
-    When a condition fails, ``bound`` is None (no number is invented).
-
-    References
-    ----------
-    ``thm:DoS_frequency_duration`` (``eq:duration_frequency_cond``, ``eq:T_cond``,
-    ``eqT_cond``), ``thm:DoS_duration`` (``eq:duration_cond``,
-    ``eq:T_cond_duration_only``).
-
-    Examples
-    --------
-    >>> fd, d = paper_consecutive_bounds(2, (2, "1/10"))
-    >>> fd.applicable, d.condition_holds, d.k_e, d.bound
-    (False, True, 6, 7)
-    >>> fd, d = paper_consecutive_bounds(3, (2, "1/10"), (1, "1/10"))
-    >>> fd.k_e, fd.bound, fd.printed_bound
-    (8, 9, 6)
-    """
-    M = averaged(duration, frequency)
-    eta = _eta(eta)
-    Pi_d, nu_d = M.duration
-    if M.frequency is None:
-        fd = PaperBound("thm:DoS_frequency_duration", "eq:T_cond", "eq:duration_frequency_cond",
-                        False, False, None, None)
-    else:
-        Pi_f, nu_f = M.frequency
-        holds = nu_d < 1 - (eta - 1) * nu_f
-        numer = Pi_d + (Pi_f + 1) * (eta - 1)
-        printed_den = 1 - nu_d + (eta - 1) * nu_f
-        printed = math.floor(numer / printed_den) + 1 if printed_den > 0 else None
-        if holds:
-            k_e = math.floor(numer / (1 - nu_d - (eta - 1) * nu_f))
-            fd = PaperBound("thm:DoS_frequency_duration", "eq:T_cond", "eq:duration_frequency_cond",
-                            True, True, k_e, k_e + 1, printed)
-        else:
-            fd = PaperBound("thm:DoS_frequency_duration", "eq:T_cond", "eq:duration_frequency_cond",
-                            True, False, None, None, None)
-    if nu_d < Fraction(1, eta):
-        k_e = math.floor(((Pi_d + 1) * eta - 1) / (1 - eta * nu_d))
-        d = PaperBound("thm:DoS_duration", "eq:T_cond_duration_only", "eq:duration_cond",
-                       True, True, k_e, k_e + 1)
-    else:
-        d = PaperBound("thm:DoS_duration", "eq:T_cond_duration_only", "eq:duration_cond",
-                       True, False, None, None)
-    return fd, d
-
-
-def _eta(eta: Any) -> int:
-    if isinstance(eta, bool) or not isinstance(eta, int):
-        raise InvalidArgument(f"eta must be an int, got {eta!r}")
-    if not 1 <= eta <= 10**4:
-        raise InputError(f"eta must be in [1, 10000], got {eta}")
-    return eta
-
-
-@dataclass(frozen=True)
-class ConsecutiveResult:
-    """Outcome of :func:`consecutive_worst_time`.
-
-    ``worst_case_time`` (prefix-length convention) is the largest ``T`` such that
-    some admissible σ has no η consecutive ones in ``σ(0) .. σ(T-2)``; None when
-    some admissible σ never has η consecutive ones (``unresolved_pattern`` is then
-    an admissible prefix without them, of length ``depth``).  ``paper_bound`` is
-    the smallest applicable bound of :func:`paper_consecutive_bounds` (None when
-    no condition holds), ``ratio = worst_case_time / paper_bound``.
-    """
-
-    eta: int
-    duration: tuple[Fraction, Fraction]
-    frequency: tuple[Fraction, Fraction] | None
-    worst_case_time: int | None
-    worst_case_pattern: str | None
-    resolved: bool
-    unresolved_pattern: str | None
-    states: int
-    depth: int
-    seconds: float
-    bounds: tuple[PaperBound, PaperBound]
-    paper_bound: int | None
-    paper_bound_source: str | None
-    ratio: Fraction | None
-
-    def to_dict(self) -> dict:
-        fr = None if self.frequency is None else [format_rational(x) for x in self.frequency]
-        return {
-            "eta": self.eta, "duration": [format_rational(x) for x in self.duration], "frequency": fr,
-            "worst_case_time": self.worst_case_time, "worst_case_pattern": self.worst_case_pattern,
-            "resolved": self.resolved, "unresolved_pattern": self.unresolved_pattern,
-            "paper_bound": self.paper_bound, "paper_bound_source": self.paper_bound_source,
-            "ratio": None if self.ratio is None else float(self.ratio),
-            "ratio_exact": None if self.ratio is None else format_rational(self.ratio),
-            "bounds": {b.label: b.to_dict() for b in self.bounds},
-            "states": self.states, "depth": self.depth, "seconds": round(self.seconds, 6),
-        }
-
-
-def _hoare_le(lower: list, upper: list, dom: Callable[[Any, Any], bool]) -> bool:
-    return all(any(dom(y, x) for y in upper) for x in lower)
-
-
-def consecutive_worst_time(eta: int, duration: Sequence[Any], frequency: Sequence[Any] | None = None,
-                           max_states: int | None = None, timeout: float | None = None,
-                           progress: ProgressCallback | None = None) -> ConsecutiveResult:
-    """Exact worst-case first time at which η consecutive data have been received.
-
-    Pure combinatorics over patterns admissible for ``Φ_d(k) <= Π_d + ν_d k`` (and
-    ``Φ_f(k) <= Π_f + ν_f k``) for every ``k``.  State: the slacks of
-    :class:`~verify.automata.AveragedModel`, the "last lost" bit and the current
-    run ``r < η`` of received data.  Each layer keeps only its maximal states
-    (more slack, shorter run, last-lost dominates), which preserves the answer
-    since dominance is a simulation.
-
-    Termination.  If every admissible σ contains η consecutive ones, the layers
-    empty (König's lemma).  Otherwise the search stops when a layer dominates an
-    earlier one in the Hoare order (every state of layer ``k`` is dominated by one
-    of layer ``k' > k``): by simulation layer ``k' + t`` dominates ``k + t`` for all
-    ``t``, so no layer is ever empty.  The slack states form a well-quasi-order
-    (``N^2`` times a finite set, the slacks having bounded denominators), and so do
-    finite sets of them under the Hoare order (Higman), so one of the two happens.
-
-    References
-    ----------
-    ``thm:DoS_frequency_duration``, ``thm:DoS_duration`` (the bounds compared in
-    :func:`paper_consecutive_bounds`); ``assump:duration``, ``assump:freq``.
-
-    Examples
-    --------
-    >>> r = consecutive_worst_time(2, (2, "1/10"))
-    >>> r.worst_case_time, r.worst_case_pattern, r.paper_bound, r.ratio
-    (6, '101011', 7, Fraction(6, 7))
-    >>> consecutive_worst_time(2, (1, "1/2")).resolved        # 0101... is admissible forever
-    False
-    """
-    _check_budget_args(None, max_states, timeout)
-    eta = _eta(eta)
-    M = averaged(duration, frequency)
-    bounds = paper_consecutive_bounds(eta, M.duration, M.frequency)
-    t0 = time.monotonic()
-
-    def dom(a: tuple, b: tuple) -> bool:
-        return a[1] <= b[1] and M.dominates(a[0], b[0])
-
-    start = (M.start, 0)
-    layer: dict[tuple, tuple] = {start: ()}
-    parents = [layer]
-    history: list[list] = [[start]]
-    states = 1
-    depth = 0
-    result: dict = {}
-    while True:
-        if progress is not None:
-            progress(depth, states, len(layer))
-        nxt: dict[tuple, tuple] = {}
-        for u in layer:
-            q, r = u
-            for bit, q2 in M.successors(q):
-                r2 = r + 1 if bit else 0
-                if r2 >= eta:
-                    continue
-                v = (q2, r2)
-                if v not in nxt:
-                    nxt[v] = (u, bit)
-        if not nxt:
-            u = next(iter(layer))
-            result = dict(worst=depth + 1, pattern=_path(parents, u, depth) + "1")
-            break
-        keep = sorted(nxt, key=lambda v: (v[1], -v[0][0], -(v[0][1] or 0)))
-        kept: list = []
-        for v in keep:
-            if not any(dom(w, v) for w in kept):
-                kept.append(v)
-        nxt = {v: nxt[v] for v in kept}
-        states += len(nxt)
-        depth += 1
-        parents.append(nxt)
-        layer = nxt
-        if max_states is not None and states > max_states:
-            raise BudgetExhausted(f"state budget exhausted: more than {max_states} states (depth {depth})",
-                                  {"states": states, "depth": depth,
-                                   "seconds": round(time.monotonic() - t0, 6)})
-        if timeout is not None and time.monotonic() - t0 > timeout:
-            raise BudgetExhausted(f"time budget exhausted after {timeout} s (depth {depth})",
-                                  {"states": states, "depth": depth,
-                                   "seconds": round(time.monotonic() - t0, 6)})
-        if any(_hoare_le(old, kept, dom) for old in history):
-            u = next(iter(layer))
-            result = dict(upattern=_path(parents, u, depth))
-            break
-        history.append(kept)
-    worst = result.get("worst")
-    valid = [b for b in bounds if b.bound is not None]
-    best = min(valid, key=lambda b: b.bound) if valid else None
-    ratio = Fraction(worst, best.bound) if (best is not None and worst is not None) else None
-    return ConsecutiveResult(
-        eta=eta, duration=M.duration, frequency=M.frequency, worst_case_time=worst,
-        worst_case_pattern=result.get("pattern"), resolved=worst is not None,
-        unresolved_pattern=result.get("upattern"), states=states, depth=depth,
-        seconds=time.monotonic() - t0, bounds=bounds,
-        paper_bound=None if best is None else best.bound,
-        paper_bound_source=None if best is None else best.label, ratio=ratio)
-
-
-def _path(parents: list[dict], u: Any, d: int) -> str:
-    bits = []
-    while d > 0:
-        w, bit = parents[d][u]
-        bits.append(str(bit))
-        u, d = w, d - 1
-    return "".join(reversed(bits))
-
-
-# -- full rank under the averaged model --------------------------------------------------
+# -- full rank under the duration/frequency constraints --------------------------------------------------
 
 
 def averaged_worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, duration: Sequence[Any],
@@ -864,7 +598,7 @@ def averaged_worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, duration: Seq
                              horizon: int | None = None, max_states: int | None = None,
                              timeout: float | None = None, progress: ProgressCallback | None = None,
                              keep_graph: bool = False) -> tuple[WorstCaseResult, ConsecutiveResult | None]:
-    """Worst-case time to full rank (or to ``W = {0}``) under the averaged model.
+    """Worst-case time to full rank (or to ``W = {0}``) under duration (and frequency) bounds.
 
     Returns the exploration result and the η-consecutive-data result beside it
     (``η`` = observability index of ``(C, A)``; None when ``(C, A)`` is not
@@ -887,7 +621,7 @@ def averaged_worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, duration: Seq
     >>> r.worst_case_time, c.worst_case_time, c.paper_bound
     (4, 6, 7)
     """
-    model = averaged(duration, frequency)
+    model = DosConstraints(duration=duration, frequency=frequency)
     try:
         eta = observability_index(A, C)
     except NotObservableError:

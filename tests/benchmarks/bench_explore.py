@@ -34,7 +34,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))          # tests/ (for oracles.brute_force)
 
 from oracles.prefixes import naive_worst_time as _naive_worst_time  # noqa: E402
-from verify.automata import as_model, bounded_runs  # noqa: E402
+from verify.dos import as_model, bounded_runs  # noqa: E402
 from verify.explore import _Encoding, _Explorer, worst_case_time  # noqa: E402
 from verify.matrices import exact_matrix, matrix_to_strings  # noqa: E402
 from verify.systems import load_system  # noqa: E402

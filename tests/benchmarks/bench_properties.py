@@ -38,35 +38,33 @@ def main(argv=None) -> int:
     from hypothesis import HealthCheck, given, settings
 
     from model.coders import make_coders
-    from model.conditions import scheme_constants
-    from model.dos import DosConstraints, random_admissible_patterns
+    from model.dos import random_admissible_patterns
     from model.plant import design_gains
     from model.simulate import simulate, simulate_batch
-    from properties.checks import GrowthConstants, check_lemma_invariants
+    from properties.checks import check_lemma_invariants
     from properties.strategies import dos_patterns
+    from verify.dos import DosConstraints
     from verify.systems import load_system
 
     d = design_gains(load_system("batch_reactor"))
     scheme, N, steps = "estimate-contractive", 71, 150
-    sc = scheme_constants(scheme, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L)
-    g = GrowthConstants.from_scheme_constants(sc, N)
     cfg = make_coders(d, scheme, N, zoom_out=False)
     duration = (2, "1/10")
     c = DosConstraints(duration=duration)
     pattern = random_admissible_patterns(c, steps, 1, seed=1)[0]
     x0 = [0.0, 0.005, 0.005, 0.01]
-    kw = dict(duration=duration, C=d.C, CR_inv_norm=sc.norms["CR_inv"], N=N, R_norm=sc.norms["R"])
+    kw = dict(duration=duration)
 
-    record = simulate(cfg, x0, pattern, steps=steps)
-    t_sim = median_seconds(lambda: simulate(cfg, x0, pattern, steps=steps), args.repeat)
-    t_chk = median_seconds(lambda: check_lemma_invariants(record, g, **kw), args.repeat)
+    record = simulate(cfg, x0, sigma=pattern, steps=steps)
+    t_sim = median_seconds(lambda: simulate(cfg, x0, sigma=pattern, steps=steps), args.repeat)
+    t_chk = median_seconds(lambda: check_lemma_invariants(record, cfg, **kw), args.repeat)
 
     count = 200
     pats = random_admissible_patterns(c, steps, count, seed=2)
     x0s = 0.01 * np.random.default_rng(0).choice([-1.0, 1.0], size=(count, 4))
-    batch = simulate_batch(cfg, x0s, pats)
-    t_bsim = median_seconds(lambda: simulate_batch(cfg, x0s, pats), args.repeat)
-    t_bchk = median_seconds(lambda: check_lemma_invariants(batch, g, **kw), max(1, args.repeat // 2))
+    batch = simulate_batch(cfg, x0s, sigma=pats)
+    t_bsim = median_seconds(lambda: simulate_batch(cfg, x0s, sigma=pats), args.repeat)
+    t_bchk = median_seconds(lambda: check_lemma_invariants(batch, cfg, **kw), max(1, args.repeat // 2))
 
     draws = 100
     drawn = []

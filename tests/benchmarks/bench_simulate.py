@@ -30,7 +30,8 @@ import time
 import numpy as np
 
 from model.coders import make_coders
-from model.dos import DosConstraints, random_admissible_patterns
+from model.dos import random_admissible_patterns
+from verify.dos import DosConstraints
 from model.plant import design_gains
 from model.simulate import simulate, simulate_batch
 from verify.systems import load_system
@@ -59,15 +60,15 @@ def main(argv=None) -> int:
     t_patterns = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    full = simulate_batch(cfg, x0s, pats, record_states=True)
+    full = simulate_batch(cfg, x0s, sigma=pats, record_states=True)
     t_batch = time.perf_counter() - t0
     t0 = time.perf_counter()
-    lean = simulate_batch(cfg, x0s, pats, record_states=False)
+    lean = simulate_batch(cfg, x0s, sigma=pats, record_states=False)
     t_lean = time.perf_counter() - t0
 
     sub = min(args.subset, args.count)
     t0 = time.perf_counter()
-    loops = [simulate(cfg, x0s[i], pats[i].tolist(), steps=args.steps) for i in range(sub)]
+    loops = [simulate(cfg, x0s[i], sigma=pats[i], steps=args.steps) for i in range(sub)]
     t_loop_sub = time.perf_counter() - t0
     t_loop = t_loop_sub * args.count / sub
     identical = all(np.array_equal(full.x[i], r.x, equal_nan=True)

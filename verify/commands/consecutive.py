@@ -41,7 +41,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from verify.explore import consecutive_worst_time
+    from verify.consecutive import consecutive_worst_time
 
     eta = parse_nonnegative_int(args.eta, "argument --eta", maximum=10**4)
     if eta < 1:

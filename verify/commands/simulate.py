@@ -23,21 +23,21 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from model.conditions import SCHEMES
 from verify.commands._common import (add_json_argument, add_system_argument, parse_rational_pair,
                                      print_json)
 from verify.io import write_atomic
 from verify.errors import InputError
 from verify.numbers import parse_rational
 
-__all__ = ["add_arguments", "run", "SCHEME_CHOICES", "ATTACKER_CHOICES"]
+__all__ = ["add_arguments", "run", "ATTACKER_CHOICES"]
 
-SCHEME_CHOICES = ("estimate-general", "estimate-contractive", "origin-general", "origin-contractive")
 ATTACKER_CHOICES = ("greedy", "periodic", "random", "rule18", "lookahead", "pattern", "none")
 
 
 def add_arguments(parser) -> None:
     add_system_argument(parser)
-    parser.add_argument("--scheme", required=True, choices=SCHEME_CHOICES,
+    parser.add_argument("--scheme", required=True, choices=SCHEMES,
                         help="encoding scheme (zoom-in update rule)")
     parser.add_argument("--N", type=int, required=True, help="quantization level N (odd with zoom-out)")
     parser.add_argument("--dos", action="append", default=[], metavar="KIND=VALUES",
@@ -77,7 +77,7 @@ def _positive(text: str, name: str) -> float:
 
 
 def _constraints(args):
-    from model.dos import DosConstraints
+    from verify.dos import DosConstraints
 
     duration = frequency = varpi = None
     items = list(args.dos)
@@ -177,9 +177,10 @@ def run(args) -> int:
     elif kind == "pattern":
         if not args.pattern or set(args.pattern) - {"0", "1"}:
             raise InputError("--attacker pattern needs --pattern BITS of 0 and 1 (1 = DoS)")
-        options = {"pattern": [int(c) for c in args.pattern]}
+        # the documented flag is an attack pattern (1 = DoS); everything inside is sigma
+        options = {"sigma": [1 - int(c) for c in args.pattern]}
     elif kind == "none":
-        kind, options = "pattern", {"pattern": []}
+        kind, options = "pattern", {"sigma": []}
     elif args.pattern is not None:
         raise InputError("--pattern is only used with --attacker pattern")
     attacker = make_attacker(kind, constraints, **options)
@@ -208,10 +209,11 @@ def run(args) -> int:
     if args.json:
         print_json({
             "system": system.name, "scheme": args.scheme, "theorem": SCHEME_LABELS[args.scheme],
-            "N": args.N, "dos": constraints.to_dict(), "attacker": attacker.name,
+            "N": args.N, "dos": constraints.to_json(), "attacker": attacker.name,
             "steps": args.steps, "steps_simulated": result.steps, "x0": x0, "E0": E0, "kappa": kappa,
             "zoom_out": args.zoom_out, "seed": args.seed,
-            "constants": {"a": c.a, "first": c.first, "plain": c.plain,
+            # documented keys: a = theta_a, first = theta_0, plain = theta
+            "constants": {"a": c.theta_a, "first": c.theta_0, "plain": c.theta,
                           "CR_inv_norm": c.CR_inv_norm, "R_norm": c.R_norm},
             "eta": cfg.eta, "T1": result.T1, "E_T1": result.E_T1,
             "bound_times": None if result.bound_times is None else list(result.bound_times),
@@ -229,7 +231,7 @@ def run(args) -> int:
                    f"DIVERGED at step {result.diverged_step}" if result.diverged else "NOT converged")
         print(f"{system.name}: {args.scheme} ({SCHEME_LABELS[args.scheme]}), N = {args.N}, "
               f"attacker {attacker.name}, {attacks} DoS steps in {args.steps}")
-        print(f"  growth a = {c.a:.6g}, first = {c.first:.6g}, plain = {c.plain:.6g}")
+        print(f"  growth a = {c.theta_a:.6g}, first = {c.theta_0:.6g}, plain = {c.theta:.6g}")
         if result.T1 is None:
             print("  no state bound obtained (still zooming out)")
         else:

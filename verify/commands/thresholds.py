@@ -5,7 +5,11 @@ constants, the lower bound on the quantization level N, the tolerated DoS
 duration bound nu_d as a line in the frequency bound nu_f at the given N and in
 the limit N -> infinity, and (with --min-N) the least integer N for given
 (nu_d, nu_f).  The zooming-out conditions thm:DoS_duration and
-thm:DoS_frequency_duration use the exact observability index eta of (C, A).
+thm:DoS_frequency_duration use the exact observability index eta of (C, A)
+(verify.consecutive.zoom_out_bounds).  A zoom-out verdict is given only for the
+inputs given, and each verdict line names them: thm:DoS_duration needs --nu-d
+(and --Pi-d for its time bound), thm:DoS_frequency_duration needs --nu-d and
+--nu-f (and --Pi-d, --Pi-f for its time bound); no input defaults silently.
 
 Schemes: estimate-general = thm:state_conv, estimate-contractive =
 coro:simle_case, origin-general = thm:state_conv_origin, origin-contractive =
@@ -21,24 +25,28 @@ M0, M, M0_ell, M_ell (general schemes; for origin-general also phi_a, phi_0,
 phi) or vartheta_a, vartheta, norm_RXR_inv (contractive; origin-contractive
 also varphi_a, varphi), CR_inv_norm, RL_norm, N_lower_bound, N_ok,
 nu_d_intercept, nu_d_slope, nu_d_limit_intercept, nu_d_limit_slope, [nu_d,
-nu_f, holds, min_N], R, sups, zoom_out.
+nu_f, holds, min_N], R, sups, zoom_out (eta and per theorem: theorem,
+nu_d_intercept(_exact), nu_d_slope(_exact), holds, k_e, time_bound,
+printed_time_bound, assumptions, missing).
 """
 
 from __future__ import annotations
 
 import sys
 
+from model.conditions import SCHEMES
 from verify.commands._common import add_json_argument, add_system_argument, print_json
 from verify.errors import InputError, NotObservableError
 
-__all__ = ["add_arguments", "run", "SCHEME_NAMES"]
+__all__ = ["add_arguments", "run", "zoom_out_lines"]
 
-SCHEME_NAMES = ("estimate-general", "estimate-contractive", "origin-general", "origin-contractive")
+#: the command-line flag of each zoom-out input
+_FLAGS = {"Pi_d": "--Pi-d", "nu_d": "--nu-d", "Pi_f": "--Pi-f", "nu_f": "--nu-f"}
 
 
 def add_arguments(parser) -> None:
     add_system_argument(parser)
-    parser.add_argument("--scheme", required=True, choices=SCHEME_NAMES,
+    parser.add_argument("--scheme", required=True, choices=SCHEMES,
                         help="encoding scheme (theorem): estimate-general=thm:state_conv, "
                              "estimate-contractive=coro:simle_case, origin-general="
                              "thm:state_conv_origin, origin-contractive=coro:simle_case_origin")
@@ -59,10 +67,12 @@ def add_arguments(parser) -> None:
                         help="DoS duration bound nu_d in [0, 1]")
     parser.add_argument("--nu-f", dest="nu_f", default=None, metavar="NU_F",
                         help="DoS frequency bound nu_f in [0, 0.5] (general schemes)")
-    parser.add_argument("--Pi-d", dest="Pi_d", default="0", metavar="PI_D",
-                        help="Pi_d of assump:duration for the zooming-out time bounds (default 0)")
-    parser.add_argument("--Pi-f", dest="Pi_f", default="0", metavar="PI_F",
-                        help="Pi_f of assump:freq for the zooming-out time bound (default 0)")
+    parser.add_argument("--Pi-d", dest="Pi_d", default=None, metavar="PI_D",
+                        help="Pi_d of assump:duration for the zooming-out time bounds "
+                             "(with --nu-d; no default: without it no time bound is given)")
+    parser.add_argument("--Pi-f", dest="Pi_f", default=None, metavar="PI_F",
+                        help="Pi_f of assump:freq for the zooming-out time bound of "
+                             "thm:DoS_frequency_duration (with --nu-f; no default)")
     add_json_argument(parser)
 
 
@@ -95,8 +105,12 @@ def run(args) -> int:
     nu_f = None if args.nu_f is None else parse_rational_arg(args.nu_f, "argument --nu-f")
     eps = None if args.epsilon is None else float(parse_rational_arg(args.epsilon, "argument --epsilon"))
     rho = None if args.rho is None else float(parse_rational_arg(args.rho, "argument --rho"))
-    Pi_d = parse_rational_arg(args.Pi_d, "argument --Pi-d")
-    Pi_f = parse_rational_arg(args.Pi_f, "argument --Pi-f")
+    Pi_d = None if args.Pi_d is None else parse_rational_arg(args.Pi_d, "argument --Pi-d")
+    Pi_f = None if args.Pi_f is None else parse_rational_arg(args.Pi_f, "argument --Pi-f")
+    if Pi_d is not None and nu_d is None:
+        raise InputError("--Pi-d needs --nu-d")
+    if Pi_f is not None and nu_f is None:
+        raise InputError("--Pi-f needs --nu-f")
     if args.min_N and nu_d is None:
         raise InputError("--min-N needs --nu-d (and optionally --nu-f)")
     if nu_f is not None and nu_d is None:
@@ -105,13 +119,14 @@ def run(args) -> int:
         raise InputError("--nu-d needs --N (check the condition at N) or --min-N")
     if args.scheme.endswith("contractive") and nu_f is not None and not args.json:
         sys.stderr.write(f"dosbench thresholds: note: {args.scheme} has no frequency assumption; "
-                         f"--nu-f is ignored\n")
-    from model.conditions import check_dos_bounds, duration_condition, frequency_duration_condition
-    from model.conditions import scheme_constants
+                         f"--nu-f is used by the zooming-out conditions only\n")
+    from model.conditions import check_dos_bounds, scheme_constants
     from model.plant import design_gains
+    from verify.consecutive import zoom_out_bounds
 
     if nu_d is not None:
         check_dos_bounds(nu_d, nu_f)
+        zoom_out_bounds(1, Pi_d=Pi_d, nu_d=nu_d, Pi_f=Pi_f, nu_f=nu_f)   # validate before loading
     system = load_system(args.system)
     d = design_gains(system)
     c = scheme_constants(args.scheme, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L, R=args.R, rho=rho,
@@ -121,12 +136,12 @@ def run(args) -> int:
                          nu_f=None if nu_f is None else float(nu_f), min_N=args.min_N))
     try:
         eta = observability_index(system.A, system.C)
-        zo_d = duration_condition(eta, Pi_d if nu_d is not None else None, nu_d)
-        zo_f = frequency_duration_condition(eta, Pi_d, nu_d, Pi_f, nu_f)
-        out["zoom_out"] = {"eta": eta, "thm:DoS_duration": zo_d.to_json(),
-                           "thm:DoS_frequency_duration": zo_f.to_json()}
     except NotObservableError as exc:
         out["zoom_out"] = {"eta": None, "reason": str(exc)}
+        zo_bounds = ()
+    else:
+        zo_bounds = zoom_out_bounds(eta, Pi_d=Pi_d, nu_d=nu_d, Pi_f=Pi_f, nu_f=nu_f)
+        out["zoom_out"] = {"eta": eta, **{b.label: _zoom_out_json(b) for b in zo_bounds}}
     if args.min_N:
         ok = out.get("min_N") is not None
     elif nu_d is not None:
@@ -144,8 +159,8 @@ def run(args) -> int:
     if general:
         a = "phi" if args.scheme.startswith("origin") else "theta"
         lines.append(f"  {a}_a = {_fmt(out['theta_a'])}   rho = {_fmt(out['rho'])}   "
-                     f"M0 = {_fmt(out['M0'])} ({'approached as l -> inf' if c.M0.approached else f'at l = {c.M0.ell}'})"
-                     f"   M = {_fmt(out['M'])} ({'approached as l -> inf' if c.M.approached else f'at l = {c.M.ell}'})")
+                     f"M0 = {_fmt(out['M0'])} ({'approached as l -> inf' if c.M0_sup.approached else f'at l = {c.M0_sup.ell}'})"
+                     f"   M = {_fmt(out['M'])} ({'approached as l -> inf' if c.M_sup.approached else f'at l = {c.M_sup.ell}'})")
         if N is not None:
             lines.append(f"  at N = {N}: {a}_0 = {_fmt(out['theta_0'])}   {a} = {_fmt(out['theta'])}")
     else:
@@ -171,11 +186,55 @@ def run(args) -> int:
     if zo["eta"] is None:
         lines.append(f"  zooming-out: not applicable ({zo['reason']})")
     else:
-        zd, zf = zo["thm:DoS_duration"], zo["thm:DoS_frequency_duration"]
-        lines.append(f"  zooming-out (eta = {zo['eta']}): thm:DoS_duration nu_d < {zd['nu_d_intercept_exact']}"
-                     f"; thm:DoS_frequency_duration nu_d < 1 - {zo['eta'] - 1} nu_f")
+        fd, dur = zo_bounds
+        lines.append(f"  zooming-out (eta = {zo['eta']}): thm:DoS_duration nu_d < "
+                     f"{zo['thm:DoS_duration']['nu_d_intercept_exact']}; thm:DoS_frequency_duration "
+                     f"nu_d < 1 - {zo['eta'] - 1} nu_f")
         if nu_d is not None:
-            for key, z in (("thm:DoS_duration", zd), ("thm:DoS_frequency_duration", zf)):
-                lines.append(f"    {key}: {'holds, eta consecutive outputs by k = ' + str(z['time_bound']) if z['holds'] else 'does NOT hold'}")
+            lines += ["    " + line for line in zoom_out_lines((dur, fd))]
     print("\n".join(lines))
     return 0 if ok else 1
+
+
+def _zoom_out_json(b) -> dict:
+    """The ``zoom_out`` entry of one theorem (README: keys kept, ``printed_time_bound``,
+    ``assumptions`` and ``missing`` added)."""
+    d = b.to_dict()
+    return {"theorem": b.label, "eta": b.eta, "nu_d_intercept": d["nu_d_intercept"],
+            "nu_d_slope": d["nu_d_slope"], "nu_d_intercept_exact": d["nu_d_intercept_exact"],
+            "nu_d_slope_exact": d["nu_d_slope_exact"], "holds": b.condition_holds, "k_e": b.k_e,
+            "time_bound": b.bound, "printed_time_bound": b.printed_bound,
+            "assumptions": d["assumptions"], "missing": d["missing"]}
+
+
+def _give(names) -> str:
+    return " and ".join(_FLAGS[n] for n in names)
+
+
+def zoom_out_lines(bounds) -> list[str]:
+    """One verdict line per zoom-out theorem, each naming the assumptions it used.
+
+    >>> from verify.consecutive import zoom_out_bounds
+    >>> fd, d = zoom_out_bounds(2, nu_d="1/10")
+    >>> print("\\n".join(zoom_out_lines((d, fd))))
+    thm:DoS_duration (nu_d = 1/10): eq:duration_cond holds; time bound not evaluated (give --Pi-d)
+    thm:DoS_frequency_duration (nu_d = 1/10): not evaluated (give --nu-f)
+    """
+    lines = []
+    for b in bounds:
+        used = b.describe_assumptions()
+        head = f"{b.label} ({used})" if used else b.label
+        rates = [n for n in b.missing if n.startswith("nu")]
+        if rates:
+            lines.append(f"{head}: not evaluated (give {_give(rates)})")
+        elif not b.condition_holds:
+            lines.append(f"{head}: does NOT hold ({b.condition}: nu_d < "
+                         f"{b.nu_d_intercept}" + (f" {b.nu_d_slope:+} nu_f" if b.nu_d_slope else "")
+                         + ")")
+        elif b.missing:
+            lines.append(f"{head}: {b.condition} holds; time bound not evaluated "
+                         f"(give {_give(b.missing)})")
+        else:
+            lines.append(f"{head}: holds, eta consecutive outputs by k = {b.bound} "
+                         f"({b.equation}: k_e = {b.k_e})")
+    return lines

@@ -109,7 +109,7 @@ def write_graph(G, path: str) -> None:
 
 
 def _model(args):
-    from verify.automata import bounded_runs, periodic, sliding_window
+    from verify.dos import bounded_runs, periodic, sliding_window
 
     if args.frequency is not None and args.duration is None:
         raise InputError("argument --frequency needs --duration")
@@ -137,9 +137,9 @@ def run(args) -> int:
         duration = parse_rational_pair(args.duration, "argument --duration")
         if args.frequency is not None:
             frequency = parse_rational_pair(args.frequency, "argument --frequency")
-        from verify.automata import averaged
+        from verify.dos import DosConstraints
 
-        averaged(duration, frequency)          # validate before loading the system
+        DosConstraints(duration=duration, frequency=frequency)   # validate before loading the system
     if args.graph is not None and not (args.graph.endswith((".graphml", ".dot", ".gv"))):
         raise InputError(f"argument --graph: expected a .graphml or .dot file name, got {args.graph!r}")
     system = load_system(args.system)

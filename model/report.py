@@ -1,0 +1,119 @@
+"""The Section V report: the text table, the JSON document and the HTML page.
+
+Layer: ``model`` (float side), top; rendering only -- the numbers come from
+:mod:`model.section_v`, the figures from :mod:`model.plotting`.  Writes nothing:
+``dosbench reproduce`` writes the returned texts through :func:`verify.io.write_atomic`.
+
+``report.json`` keys (README): ``system``, ``setup``, ``rows`` (list of
+``{quantity, label, paper, ours, rel_diff, ok, note}``), ``claims``,
+``constants``, ``figures``, ``simulations``, ``tightness``, ``decision``,
+``timing``, ``all_ok``.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+
+from model.section_v import N_PAPER, TOLERANCE
+
+__all__ = ["text_table", "html_report", "report_document"]
+
+
+def report_document(consts: dict, rows: list[dict], claims: list[dict], figure_data: dict,
+                    figure_files: list[str], simulations: list[dict], tightness: list[dict],
+                    decision: dict, timing: dict) -> dict:
+    """The ``report.json`` document (module docstring)."""
+    coro, thm, origin = consts["coro"], consts["thm"], consts["origin"]
+    return {
+        "system": "batch_reactor",
+        "setup": ("Batch reactor, A_c[4,3] = +1.343 (the paper's -1.343 is a typo), ZOH h = 0.2; "
+                  "K = dlqr(A, B, I4, I2); L = predictor-form Kalman gain (noise I4, 0.1 I2); "
+                  "R = V^-1 with unit-2-norm eigenvector columns of A-LC (coro:simle_case), "
+                  "A (thm:state_conv), A_cl (coro:simle_case_origin); rho = varrho(A-LC); "
+                  "M0, M = sups of eq:normcond_all "
+                  f"(M0 = {thm.M0:.6g} "
+                  + ("approached as l -> inf" if thm.M0_sup.approached
+                     else f"attained at l = {thm.M0_sup.ell}")
+                  + f", M = {thm.M:.6g} "
+                  + ("approached as l -> inf" if thm.M_sup.approached
+                     else f"attained at l = {thm.M_sup.ell}")
+                  + f"); eta = {consts['eta']}."),
+        "rows": [{k: r[k] for k in ("quantity", "label", "paper", "ours", "rel_diff", "ok", "note")}
+                 for r in rows],
+        "claims": claims,
+        "constants": {"coro:simle_case": coro.to_json(N_PAPER),
+                      "thm:state_conv": thm.to_json(N_PAPER),
+                      "coro:simle_case_origin": origin.to_json(N_PAPER), "eta": consts["eta"]},
+        "figures": {"files": list(figure_files), "data": figure_data},
+        "simulations": simulations,
+        "tightness": tightness,
+        "decision": decision,
+        "timing": timing,
+        "all_ok": all(r["ok"] for r in rows),
+    }
+
+
+def text_table(rows: list[dict]) -> str:
+    """The table *quantity | label | paper | ours | rel.diff | ok* as text, reasons under mismatches."""
+    head = f"{'quantity':58s} {'label':27s} {'paper':>9s} {'ours':>10s} {'rel.diff':>9s}  ok"
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        lines.append(f"{r['quantity'][:58]:58s} {r['label'][:27]:27s} {r['paper']:>9g} "
+                     f"{r['ours']:>10.5g} {r['rel_diff']:>8.2%}  {'ok' if r['ok'] else 'MISMATCH'}")
+        if not r["ok"]:
+            lines.append(f"    reason: {r['note']}")
+    return "\n".join(lines)
+
+
+def html_report(report: dict, images: dict[str, bytes]) -> str:
+    """A self-contained HTML page: the table, the statements, the runs, the figures (base64)."""
+    esc = html.escape
+    rows = "".join(
+        f"<tr class='{'ok' if r['ok'] else 'bad'}'><td>{esc(r['quantity'])}</td>"
+        f"<td><code>{esc(r['label'])}</code></td><td>{r['paper']:g}</td><td>{r['ours']:.5g}</td>"
+        f"<td>{r['rel_diff']:.2%}</td><td>{'ok' if r['ok'] else 'MISMATCH'}</td>"
+        f"<td>{esc(r['note'])}</td></tr>" for r in report["rows"])
+    claims = "".join(
+        f"<tr class='{'ok' if c['ok'] else 'bad'}'><td>{esc(c['claim'])}</td>"
+        f"<td><code>{esc(c['label'])}</code></td><td>{c['paper']}</td><td>{c['ours']}</td></tr>"
+        for c in report["claims"])
+    tight = "".join(
+        f"<tr><td><code>{esc(t['theorem'])}</code></td><td>{esc(t['attacker'])}</td>"
+        f"<td>{esc(t['variable'])}</td><td>{t['bound_paper']:g}</td><td>{t['bound_ours']:.4f}</td>"
+        f"<td>{'-' if t['empirical_threshold'] is None else format(t['empirical_threshold'], '.4f')}"
+        f"</td><td>{esc(t['note'])}</td></tr>" for t in report["tightness"])
+    sims = "".join(
+        f"<tr><td><code>{esc(s['label'])}</code></td><td>{esc(s['caption'])}</td>"
+        f"<td>{'converging' if s['verdict']['converging'] else 'NOT converging'}</td>"
+        f"<td>{s['paper_says']}</td></tr>" for s in report["simulations"])
+    dec = esc(json.dumps(report["decision"]))
+    timing = esc(json.dumps({k: round(v, 2) for k, v in report["timing"].items()}))
+    figs = "".join(
+        f"<figure><img alt='{esc(name)}' src='data:image/png;base64,"
+        f"{base64.b64encode(data).decode()}'><figcaption>{esc(name)}</figcaption></figure>"
+        for name, data in images.items())
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>dosbench reproduce: Section V</title>
+<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto}}table{{border-collapse:collapse}}
+td,th{{border:1px solid #bbb;padding:3px 6px;font-size:13px}}tr.bad{{background:#fdd}}
+tr.ok td:nth-child(6){{color:#070}}figure{{display:inline-block;margin:6px}}img{{max-width:520px}}</style>
+</head><body>
+<h1>Section V of Wakaiki, Cetinkaya, Ishii, reproduced</h1>
+<p>{esc(report['setup'])}</p>
+<h2>Numbers printed in Section V (ok = within {TOLERANCE:.0%})</h2>
+<table><tr><th>quantity</th><th>label</th><th>paper</th><th>ours</th><th>relative difference</th>
+<th>ok</th><th>note</th></tr>{rows}</table>
+<h2>Statements of Section V</h2>
+<table><tr><th>claim</th><th>label</th><th>paper</th><th>ours</th></tr>{claims}</table>
+<h2>Time responses (N = 71, x0 = (0, 0.5, 0.5, 1), E0 = 0.01, kappa = 0.01, attacker eq:DoS_rule)</h2>
+<table><tr><th>figure</th><th>case</th><th>our run</th><th>paper</th></tr>{sims}</table>
+<h2>Empirical tightness (bisection on the closed loop)</h2>
+<table><tr><th>theorem</th><th>attacker</th><th>variable</th><th>paper bound</th><th>our bound</th>
+<th>empirical threshold</th><th>note</th></tr>{tight}</table>
+<h2>Decision procedure facts</h2><pre>{dec}</pre>
+<h2>Timing (s)</h2><pre>{timing}</pre>
+<h2>Figures</h2>{figs}
+</body></html>
+"""
