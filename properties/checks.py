@@ -616,7 +616,7 @@ def check_decision(A: Any, C: Any, varpi: int, mode: str = "observability", *,
     *not observable*: the certificate ``σ = prefix·cycle^ω, x0`` must pass
     :func:`verify.certificates.check_certificate`; *observable*: the claim must pass
     :func:`verify.certificates.check_observable_claim` (exhaustive over the minimal
-    residue sets; it refuses periods ``L > 16``, reported as a violation named
+    residue sets; it refuses eigenvalue-ratio periods above 16, reported as a violation named
     ``unchecked``).  ``decide_function`` defaults to :func:`verify.decide.decide`
     (the mutation tests pass broken ones).
 

@@ -252,8 +252,9 @@ class ExactPlant:
         return self.A.nrows()
 
     def known_ratio_period(self) -> int:
-        """``L`` from the known spectrum: lcm of the orders of root-of-unity ratios of
-        distinct nonzero eigenvalues (``1`` if none).  Independent of :mod:`verify.periods`.
+        """The eigenvalue-ratio period (``L`` of DESIGN.md fact 1) from the known spectrum:
+        lcm of the orders of root-of-unity ratios of distinct nonzero eigenvalues (``1`` if
+        none).  Independent of :mod:`verify.periods`.
 
         Two eigenvalues ``r e^{2πi s}``, ``r' e^{2πi t}`` with rational turns have a
         root-of-unity ratio exactly when ``r = r'``; its order is the denominator of
@@ -420,7 +421,7 @@ def cycle_plants(*, kinds: Sequence[str] = CYCLE_KINDS, min_blocks: int = 1, max
 
     with ``λ`` drawn from ``±moduli``.  The spectrum (:class:`ExactPlant`) is known
     exactly, so :meth:`ExactPlant.known_ratio_period` is an independent value of
-    the eigenvalue-ratio period ``L``.
+    the eigenvalue-ratio period (``L`` in DESIGN.md; ``period`` in code).
 
     Parameters
     ----------

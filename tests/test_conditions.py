@@ -293,7 +293,8 @@ def test_cli_thresholds_verdicts_state_their_assumptions(capsys):
     assert "by k =" not in out
     assert ("thm:DoS_duration (nu_d = 1/10): eq:duration_cond holds; time bound not evaluated "
             "(give --Pi-d)") in out
-    assert "thm:DoS_frequency_duration (nu_d = 1/10): not evaluated (give --nu-f)" in out
+    assert ("thm:DoS_frequency_duration (nu_d = 1/10): not evaluated (give --nu-f; its time bound "
+            "also needs --Pi-d and --Pi-f)") in out
     main(["thresholds", "batch_reactor", "--scheme", "estimate-general", "--N", "71", "--nu-d",
           "0.15", "--nu-f", "0.035", "--Pi-d", "2", "--Pi-f", "1", "--json"])
     zo = json.loads(capsys.readouterr().out)["zoom_out"]

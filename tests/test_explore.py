@@ -258,7 +258,7 @@ def test_graph_is_the_explored_dag():
 def test_consecutive_agrees_with_naive_enumeration(eta, Pi_d, nu_d, freq):
     M = DosConstraints(duration=(Pi_d, nu_d), frequency=freq)
     r = consecutive_worst_time(eta, (Pi_d, nu_d), freq)
-    expected = naive_consecutive_time(eta, lambda w: naive_admissible(w, (Pi_d, nu_d), freq))
+    expected = naive_consecutive_time(eta, (Pi_d, nu_d), freq)
     if r.resolved and r.worst_case_time <= 14:
         assert r.worst_case_time == expected
         p = r.worst_case_pattern

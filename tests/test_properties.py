@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from model.conditions import SCHEMES
-from oracles.admissibility import naive_admissible, naive_consecutive_time
+from oracles.admissibility import naive_consecutive_time
 from properties import strategies as S
 from properties.checks import (check_cyclotomic_rank, check_decision, check_evans_isaacs,
                                check_geometric_decay, check_lemma_invariants, check_time_bound,
@@ -227,8 +227,7 @@ def test_exact_worst_time_agrees_with_naive_search(eta, duration, frequency):
     r = consecutive_worst_time(eta, duration, frequency)
     if r.worst_case_time is None:
         return
-    admissible = (lambda w: naive_admissible(w, duration, frequency))
-    assert naive_consecutive_time(eta, admissible, limit=200) == r.worst_case_time
+    assert naive_consecutive_time(eta, duration, frequency, limit=200) == r.worst_case_time
 
 
 @given(st.integers(1, 4), small_duration, small_frequency)

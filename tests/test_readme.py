@@ -26,3 +26,32 @@ def test_python_api_snippet_runs():
     namespace: dict = {}
     exec(compile(code, "README.md", "exec"), namespace)   # our own README, not user input
     assert namespace["s"].name == "circulant4"
+
+
+def test_property_check_example_runs_and_can_fail():
+    """The 'Using the strategies' example: the user's test, run as written (with a few
+    examples), then against a coder that claims the wrong rule, where it must fail."""
+    import dataclasses
+
+    from hypothesis import Phase, settings
+
+    section = README.split("## Using the strategies in your tests", 1)[1].split("\n## ", 1)[0]
+    code = re.search(r"<!-- property-example -->\n```python\n(.*?)```", section, flags=re.S).group(1)
+    assert "1 - s" not in code and "GrowthConstants" not in code and len(code.splitlines()) <= 16
+    def load():
+        namespace: dict = {}
+        exec(compile(code, "README.md", "exec"), namespace)   # our own README, not user input
+        return namespace
+
+    settings(max_examples=5)(load()["test_my_coder"])()
+    # the same test against a configuration that claims a wrong theta_a finds a violation
+    wrong = load()
+    cfg = wrong["cfg"]
+    wrong["cfg"] = dataclasses.replace(cfg, constants=dataclasses.replace(
+        cfg.constants, theta_a=0.5 * cfg.constants.theta_a))
+    try:
+        settings(max_examples=20, phases=[Phase.generate])(wrong["test_my_coder"])()
+    except AssertionError:
+        pass
+    else:
+        raise AssertionError("the README property test did not catch a wrong theta_a")

@@ -1,8 +1,21 @@
 """dosbench exact side: rationals, exact matrices and subspaces, observability,
-the decision procedure, DoS automata, certificates, and the ``dosbench`` CLI.
+the decision procedure, the DoS constraints and automata, certificates, and the
+``dosbench`` CLI.
 
-Layer: ``verify`` (exact).  Imports python-flint eagerly; sympy, numpy and
-python-control only lazily, inside the functions that convert to them.
+Layer: ``verify`` (exact), the bottom of ``verify`` <- ``model`` (float) <-
+``properties``.  Imports python-flint eagerly; sympy, numpy and python-control
+only lazily, inside the functions that convert to them.
+
+**The CLI is the only part of verify that imports upward.**  ``verify/cli.py`` and
+``verify/commands/`` are the front door: a command may import :mod:`model` and
+:mod:`properties`.  No other module of ``verify`` imports either of them, at module
+level or inside a function (checked by ``tests/test_layers.py``, which also checks
+that :mod:`model` never imports :mod:`properties`).
+
+One definition per idea lives here for the whole bench: the DoS constraints and
+their convention (``σ = 1`` received, :mod:`verify.dos`), the zoom-out bounds of
+``thm:DoS_frequency_duration`` / ``thm:DoS_duration`` (:mod:`verify.consecutive`),
+the modes (:mod:`verify.observability`).
 
 References
 ----------
@@ -24,6 +37,7 @@ from verify.systems import System, load_system
 # importable with ``from verify.decide import ...`` (avoid ``import verify.decide as m``).
 from verify.certificates import check_certificate
 from verify.decide import Certificate, Decision, decide, max_varpi
+from verify.dos import DosConstraints, Violation
 
 __version__ = "0.1.0"
 
@@ -34,4 +48,5 @@ __all__ = [
     "generalized_observability_matrix", "sigma_observability_matrix", "is_observable",
     "observability_index", "unobservable_subspace",
     "decide", "max_varpi", "Decision", "Certificate", "check_certificate",
+    "DosConstraints", "Violation",
 ]

@@ -1,7 +1,8 @@
 """DoS constraints, admissibility and DoS automata: the one definition in dosbench.
 
 Layer: ``verify`` exact primitives, beside :mod:`verify.observability`; imports
-networkx, the standard library and :mod:`verify.numbers` (no matrices, no numpy).
+the standard library and :mod:`verify.numbers` (no matrices, no numpy), and
+networkx lazily, only where a finite automaton is built or read.
 Used by :mod:`verify.explore` and :mod:`verify.consecutive` (exploration),
 :mod:`model.dos` (attackers), :mod:`model.simulate` and :mod:`properties`
 (strategies and checks): none of them defines a constraint of its own.
@@ -95,12 +96,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any, Hashable, Iterable, Protocol, Sequence
-
-import networkx as nx
+from typing import TYPE_CHECKING, Any, Hashable, Iterable, Protocol, Sequence
 
 from verify.errors import InputError, InvalidArgument
 from verify.numbers import format_rational, parse_rational
+
+if TYPE_CHECKING:  # pragma: no cover
+    import networkx as nx
 
 __all__ = [
     "Violation",
@@ -549,6 +551,8 @@ def bounded_runs(varpi: int) -> nx.DiGraph:
     >>> G.graph["start"], G.graph["model"]
     (0, 'bounded_runs(varpi=1)')
     """
+    import networkx as nx
+
     varpi = _int_arg(varpi, "varpi", 0, MAX_VARPI)
     c = DosConstraints(varpi=varpi)
     G = nx.DiGraph(start=0, model=f"bounded_runs(varpi={varpi})", kind="bounded_runs", varpi=varpi)
@@ -575,6 +579,8 @@ def periodic(pattern: str | Sequence[int]) -> nx.DiGraph:
     >>> sorted(G.edges(data="sigma"))
     [(0, 1, 1), (1, 2, 1), (2, 0, 0)]
     """
+    import networkx as nx
+
     word = parse_pattern(pattern)
     if not word:
         raise InputError("periodic pattern must not be empty")
@@ -608,6 +614,8 @@ def sliding_window(d: int, w: int) -> nx.DiGraph:
     >>> G.graph["start"], sorted(G.nodes)
     ('11', ['01', '10', '11'])
     """
+    import networkx as nx
+
     w = _int_arg(w, "w", 1, MAX_WINDOW)
     d = _int_arg(d, "d", 0, MAX_VARPI)
     m = max(w - 1, 1)
@@ -648,6 +656,8 @@ def trim(graph: nx.DiGraph) -> nx.DiGraph:
     >>> sorted(trim(G).nodes)
     ['a']
     """
+    import networkx as nx
+
     _check_automaton(graph)
     start = graph.graph["start"]
     reach = nx.descendants(graph, start) | {start}
@@ -667,6 +677,8 @@ def trim(graph: nx.DiGraph) -> nx.DiGraph:
 
 
 def _check_automaton(graph: Any) -> None:
+    import networkx as nx
+
     if not isinstance(graph, nx.DiGraph) or graph.is_multigraph():
         raise InvalidArgument(f"a DoS automaton must be a networkx.DiGraph, got {type(graph).__name__}")
     if "start" not in graph.graph or graph.graph["start"] not in graph:
@@ -708,6 +720,8 @@ class AutomatonModel:
 
 def as_model(model: Any) -> Any:
     """A :class:`DosModel` from a DiGraph (trimmed), :class:`DosConstraints` or a model."""
+    import networkx as nx
+
     if isinstance(model, nx.DiGraph):
         return AutomatonModel(model)
     if isinstance(model, (DosConstraints, AutomatonModel)):

@@ -25,24 +25,28 @@ def _bits(sigma) -> list[int]:
     return [int(ch) for ch in sigma] if isinstance(sigma, str) else [int(s) for s in sigma]
 
 
+def _holds_at(s: list[int], k: int, duration, frequency, varpi) -> bool:
+    """Every given bound at the single prefix length ``k``, counted from scratch."""
+    prefix = s[:k]
+    lost = [j for j in range(k) if prefix[j] == 0]
+    if duration is not None:
+        Pi, nu = (Fraction(str(x)) for x in duration)
+        if len(lost) > Pi + nu * k:
+            return False
+    if frequency is not None:
+        Pi, nu = (Fraction(str(x)) for x in frequency)
+        begun = [j for j in lost if j == 0 or prefix[j - 1] == 1]
+        if len(begun) > Pi + nu * k:
+            return False
+    if varpi is not None and "0" * (varpi + 1) in "".join(map(str, prefix)):
+        return False
+    return True
+
+
 def naive_admissible(sigma, duration=None, frequency=None, varpi=None) -> bool:
     """Whether ``σ`` satisfies the given bounds on every prefix (``None`` = no bound)."""
     s = _bits(sigma)
-    for k in range(len(s) + 1):
-        prefix = s[:k]
-        lost = [j for j in range(k) if prefix[j] == 0]
-        if duration is not None:
-            Pi, nu = (Fraction(str(x)) for x in duration)
-            if len(lost) > Pi + nu * k:
-                return False
-        if frequency is not None:
-            Pi, nu = (Fraction(str(x)) for x in frequency)
-            begun = [j for j in lost if j == 0 or prefix[j - 1] == 1]
-            if len(begun) > Pi + nu * k:
-                return False
-        if varpi is not None and "0" * (varpi + 1) in "".join(map(str, prefix)):
-            return False
-    return True
+    return all(_holds_at(s, k, duration, frequency, varpi) for k in range(len(s) + 1))
 
 
 def naive_window(sigma, d: int, w: int) -> bool:
@@ -56,13 +60,17 @@ def naive_periodic(sigma, pattern: str) -> bool:
     return all(str(ch) == pattern[i % len(pattern)] for i, ch in enumerate(_bits(sigma)))
 
 
-def naive_consecutive_time(eta: int, admissible, limit: int = 14) -> int | None:
+def naive_consecutive_time(eta: int, duration=None, frequency=None, varpi=None,
+                           limit: int = 14) -> int | None:
     """Least ``T`` such that every admissible word of length ``T`` contains ``1^eta``
-    (None if it exceeds ``limit``): breadth-first over explicit words."""
+    (None if it exceeds ``limit``): breadth-first over explicit words.  A word joins the
+    frontier when its parent did and the bounds hold at its own length (so every
+    prefix bound is checked once, from scratch)."""
     frontier = [""]
     for k in range(limit + 1):
         if not frontier:
             return k
         frontier = [w + b for w in frontier for b in "01"
-                    if admissible(w + b) and "1" * eta not in w + b]
+                    if "1" * eta not in w + b
+                    and _holds_at(_bits(w + b), k + 1, duration, frequency, varpi)]
     return None

@@ -218,15 +218,17 @@ def zoom_out_lines(bounds) -> list[str]:
     >>> fd, d = zoom_out_bounds(2, nu_d="1/10")
     >>> print("\\n".join(zoom_out_lines((d, fd))))
     thm:DoS_duration (nu_d = 1/10): eq:duration_cond holds; time bound not evaluated (give --Pi-d)
-    thm:DoS_frequency_duration (nu_d = 1/10): not evaluated (give --nu-f)
+    thm:DoS_frequency_duration (nu_d = 1/10): not evaluated (give --nu-f; its time bound also needs --Pi-d and --Pi-f)
     """
     lines = []
     for b in bounds:
         used = b.describe_assumptions()
         head = f"{b.label} ({used})" if used else b.label
         rates = [n for n in b.missing if n.startswith("nu")]
+        pis = [n for n in b.missing if n.startswith("Pi")]
         if rates:
-            lines.append(f"{head}: not evaluated (give {_give(rates)})")
+            lines.append(f"{head}: not evaluated (give {_give(rates)}"
+                         + (f"; its time bound also needs {_give(pis)}" if pis else "") + ")")
         elif not b.condition_holds:
             lines.append(f"{head}: does NOT hold ({b.condition}: nu_d < "
                          f"{b.nu_d_intercept}" + (f" {b.nu_d_slope:+} nu_f" if b.nu_d_slope else "")

@@ -27,8 +27,6 @@ depth, seconds (and eta, consecutive, paper_bound for --duration).
 
 from __future__ import annotations
 
-import sys
-import time
 
 from verify.commands._common import (add_budget_arguments, add_json_argument, add_system_argument,
                                      parse_budgets, parse_int_list, parse_nonnegative_int,
