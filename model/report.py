@@ -67,27 +67,32 @@ def text_table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def _tr(cells: list[str], ok: bool | None = None) -> str:
+    """One table row of already escaped cells; ``ok`` colours it (class ok / bad)."""
+    cls = "" if ok is None else f" class='{'ok' if ok else 'bad'}'"
+    return f"<tr{cls}>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>"
+
+
+def _code(text: str) -> str:
+    return f"<code>{html.escape(text)}</code>"
+
+
 def html_report(report: dict, images: dict[str, bytes]) -> str:
     """A self-contained HTML page: the table, the statements, the runs, the figures (base64)."""
     esc = html.escape
-    rows = "".join(
-        f"<tr class='{'ok' if r['ok'] else 'bad'}'><td>{esc(r['quantity'])}</td>"
-        f"<td><code>{esc(r['label'])}</code></td><td>{r['paper']:g}</td><td>{r['ours']:.5g}</td>"
-        f"<td>{r['rel_diff']:.2%}</td><td>{'ok' if r['ok'] else 'MISMATCH'}</td>"
-        f"<td>{esc(r['note'])}</td></tr>" for r in report["rows"])
-    claims = "".join(
-        f"<tr class='{'ok' if c['ok'] else 'bad'}'><td>{esc(c['claim'])}</td>"
-        f"<td><code>{esc(c['label'])}</code></td><td>{c['paper']}</td><td>{c['ours']}</td></tr>"
-        for c in report["claims"])
-    tight = "".join(
-        f"<tr><td><code>{esc(t['theorem'])}</code></td><td>{esc(t['attacker'])}</td>"
-        f"<td>{esc(t['variable'])}</td><td>{t['bound_paper']:g}</td><td>{t['bound_ours']:.4f}</td>"
-        f"<td>{'-' if t['empirical_threshold'] is None else format(t['empirical_threshold'], '.4f')}"
-        f"</td><td>{esc(t['note'])}</td></tr>" for t in report["tightness"])
-    sims = "".join(
-        f"<tr><td><code>{esc(s['label'])}</code></td><td>{esc(s['caption'])}</td>"
-        f"<td>{'converging' if s['verdict']['converging'] else 'NOT converging'}</td>"
-        f"<td>{s['paper_says']}</td></tr>" for s in report["simulations"])
+    rows = "".join(_tr([esc(r["quantity"]), _code(r["label"]), f"{r['paper']:g}", f"{r['ours']:.5g}",
+                        f"{r['rel_diff']:.2%}", "ok" if r["ok"] else "MISMATCH", esc(r["note"])],
+                       r["ok"]) for r in report["rows"])
+    claims = "".join(_tr([esc(c["claim"]), _code(c["label"]), str(c["paper"]), str(c["ours"])],
+                         c["ok"]) for c in report["claims"])
+    tight = "".join(_tr([_code(t["theorem"]), esc(t["attacker"]), esc(t["variable"]),
+                         f"{t['bound_paper']:g}", f"{t['bound_ours']:.4f}",
+                         "-" if t["empirical_threshold"] is None
+                         else format(t["empirical_threshold"], ".4f"), esc(t["note"])])
+                    for t in report["tightness"])
+    sims = "".join(_tr([_code(s["label"]), esc(s["caption"]),
+                        "converging" if s["verdict"]["converging"] else "NOT converging",
+                        str(s["paper_says"])]) for s in report["simulations"])
     dec = esc(json.dumps(report["decision"]))
     timing = esc(json.dumps({k: round(v, 2) for k, v in report["timing"].items()}))
     figs = "".join(

@@ -425,13 +425,6 @@ def check_representation(record: Any, constants: Any, *, rtol: float = RTOL) -> 
     return out
 
 
-def _pair_floats(pair: Any) -> tuple[float, float] | None:
-    if pair is None:
-        return None
-    c = DosConstraints(duration=pair)
-    return float(c.duration[0]), float(c.duration[1])
-
-
 def convergence_constants(constants: Any, duration: Any,
                           frequency: Any = None) -> tuple[float, float]:
     """``(Ω, γ)`` of the proof of ``lem:ERk_conv``.
@@ -454,10 +447,11 @@ def convergence_constants(constants: Any, duration: Any,
     >>> convergence_constants(g, (0, "1/4"))     # θ = θ_0 = 1/2: γ = 4^(1/4) / 2
     (1.0, 0.7071067811865476)
     """
-    d = _pair_floats(duration)
-    if d is None:
+    if duration is None:
         raise InvalidArgument("convergence_constants needs the duration bound (Pi_d, nu_d)")
-    f = _pair_floats(frequency) if frequency is not None else d
+    c = DosConstraints(duration=duration, frequency=frequency)
+    d = tuple(map(float, c.duration))
+    f = d if c.frequency is None else tuple(map(float, c.frequency))
     g = _rule(constants)
     th, th0, tha = g.theta, g.theta_0, g.theta_a
     r0, ra = max(th0 / th, 1.0), max(tha / th, 1.0)
@@ -739,13 +733,12 @@ def check_lemma_invariants(record: Any, coders: Any, *, duration: Any = None,
 
     Examples
     --------
-    >>> from verify.systems import load_system
-    >>> from model.plant import design_gains
-    >>> from model.coders import make_coders
-    >>> from model.simulate import simulate
-    >>> cfg = make_coders(design_gains(load_system("batch_reactor")), "estimate-contractive", 71,
-    ...                   zoom_out=False)
-    >>> r = simulate(cfg, [0.01, 0, 0, 0], sigma="1101100111", steps=10)
+    A zoom-in-only run of the Section V coders under ``σ = 1101100111``:
+
+    >>> import verify.systems, model.plant, model.coders, model.simulate
+    >>> design = model.plant.design_gains(verify.systems.load_system("batch_reactor"))
+    >>> cfg = model.coders.make_coders(design, "estimate-contractive", 71, zoom_out=False)
+    >>> r = model.simulate.simulate(cfg, [0.01, 0, 0, 0], sigma="1101100111", steps=10)
     >>> check_lemma_invariants(r, cfg, duration=(2, "1/4"))
     []
     """

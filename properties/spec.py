@@ -222,10 +222,17 @@ def _number(value: Any, where: str) -> Fraction:
         raise SystemFileError(str(exc)) from None
 
 
-def _pair(value: Any, where: str) -> tuple[Fraction, Fraction]:
-    if not isinstance(value, list) or len(value) != 2:
+def _dos_bound(value: Any, where: str, kind: str) -> tuple[Fraction, Fraction]:
+    """A ``[Pi, nu]`` pair of ``kind`` ("duration" or "frequency"), validated by the one
+    definition of the constraints (:class:`verify.dos.DosConstraints`)."""
+    from verify.dos import DosConstraints
+
+    if not isinstance(value, list) or len(value) != 2 or any(isinstance(v, bool) for v in value):
         raise SystemFileError(f"{where} must be a pair [Pi, nu], got {value!r}")
-    return _number(value[0], where), _number(value[1], where)
+    try:
+        return getattr(DosConstraints(**{kind: value}), kind)
+    except DosbenchError as exc:
+        raise SystemFileError(f"{where}: {exc}") from None
 
 
 def _parse_design(table: Any, source: str) -> dict:
@@ -293,7 +300,7 @@ def _parse_claim(table: Any, index: int, source: str) -> Claim:
                 raise SystemFileError(f"{w} must be one of {', '.join(MODES)}, got {value!r}")
             p[key] = value
         elif key in ("duration", "frequency"):
-            p[key] = _pair(value, w)
+            p[key] = _dos_bound(value, w, key)
         else:
             p[key] = _number(value, w)
     if kind in ("observable", "max_varpi", "worst_time"):

@@ -74,6 +74,10 @@ BAD = [
      '[[claims]]\nkind = "min_N"\nat_most = 3\nnu_d = 0.1\n', "valid keys are scheme, N, R"),
     ('system = "batch_reactor"\n[[claims]]\nkind = "lemma_invariants"\nduration = 2\n',
      "duration must be a pair"),
+    ('system = "batch_reactor"\n[[claims]]\nkind = "lemma_invariants"\nduration = [2, "1.5"]\n',
+     "claims\\[1\\]: duration: duration: nu must lie in \\[0, 1\\]"),
+    ('system = "batch_reactor"\n[[claims]]\nkind = "lemma_invariants"\nduration = [2, 0.1]\n'
+     'frequency = [1, 0.7]\n', "frequency: nu must lie in \\[0, 1/2\\]"),
     ('system = "batch_reactor"\n[[claims]]\nkind = "nu_d_bound"\nat_least = "x"\n',
      "claims\\[1\\]: at_least: expected a number"),
     ('system = "no_such_system"\n[[claims]]\nkind = "observable"\nvarpi = 1\n', "no_such_system"),
@@ -112,6 +116,17 @@ def test_missing_backing_module_is_an_error_not_a_pass(monkeypatch):
     assert results["worst_time"].status == "error"
     assert results["worst_time"].summary == ("claim kind worst_time unavailable: module "
                                              "verify.explore is missing")
+
+
+def test_a_bug_in_an_evaluator_raises_instead_of_becoming_a_claim_error(monkeypatch):
+    import properties.spec as spec_module
+
+    def buggy(ctx, claim):
+        raise ValueError("a bug, not a bad design")
+
+    monkeypatch.setitem(spec_module._EVALUATORS, "observable", buggy)
+    with pytest.raises(ValueError, match="a bug"):
+        evaluate(load_spec("batch_reactor_fail"))
 
 
 def test_system_path_is_relative_to_the_spec(tmp_path):

@@ -5,6 +5,7 @@ of eq:normcond_all and for the least N, and a brute-force check of the
 zooming-out time bounds over all DoS patterns.
 """
 
+import contextlib
 import itertools
 import json
 import math
@@ -260,19 +261,11 @@ def test_cli_thresholds_unstable_observer_exit_2(tmp_path, capsys):
     (["--scheme", "estimate-general", "--N", "71", "--rho", "0.5"], "rho must satisfy"),
 ])
 def test_cli_thresholds_bad_input(argv, message, capsys):
-    with pytest.raises(SystemExit) if "invalid choice" in message else _nullcontext():
+    with pytest.raises(SystemExit) if "invalid choice" in message else contextlib.nullcontext():
         rc = main(["thresholds", "batch_reactor", *argv])
         assert rc == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1 and "Traceback" not in err
-
-
-class _nullcontext:
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return False
 
 
 def test_cli_thresholds_text_batch_reactor(capsys):

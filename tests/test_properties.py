@@ -286,3 +286,27 @@ def test_evans_isaacs_rejects_inputs_outside_the_theorem(zeta, a, b, message):
 
     with pytest.raises(InvalidArgument, match=message):
         check_evans_isaacs(zeta, a, b)
+
+
+def test_check_decision_reports_only_a_refused_check_as_unchecked(monkeypatch):
+    """The independent check refusing a large period (BudgetExhausted) is "unchecked"; a bug
+    in it (any other exception) propagates instead of passing for a verdict."""
+    import verify.certificates as certificates
+    from verify.errors import BudgetExhausted
+    from verify.systems import load_system
+
+    s = load_system("batch_reactor")
+
+    def refuses(*args):
+        raise BudgetExhausted("period L = 20 is too large for the independent exhaustive check")
+
+    monkeypatch.setattr(certificates, "check_observable_claim", refuses)
+    (v,) = check_decision(s.A, s.C, 1)
+    assert v.name == "unchecked" and "too large" in v.values["reason"]
+
+    def buggy(*args):
+        raise ZeroDivisionError("a bug in the checker")
+
+    monkeypatch.setattr(certificates, "check_observable_claim", buggy)
+    with pytest.raises(ZeroDivisionError):
+        check_decision(s.A, s.C, 1)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 
 import numpy as np
@@ -192,7 +193,7 @@ def test_cli_exit_codes(capsys):
 ])
 def test_cli_bad_input(capsys, tmp_path, extra, match):
     plot = tmp_path / "p.png"
-    with pytest.raises(SystemExit) if "invalid" in match else _nullcontext() as ctx:
+    with pytest.raises(SystemExit) if "invalid" in match else contextlib.nullcontext() as ctx:
         code = main(BASE + extra + ["--plot", str(plot)])
     if ctx is None:
         assert code == 2
@@ -207,14 +208,6 @@ def test_cli_bad_output_directory(capsys, tmp_path):
     csv = tmp_path / "ok.csv"
     code = main(BASE + ["--csv", str(csv), "--plot", str(tmp_path / "missing" / "p.png")])
     assert code == 2 and "does not exist" in capsys.readouterr().err and not csv.exists()
-
-
-class _nullcontext:
-    def __enter__(self):
-        return None
-
-    def __exit__(self, *exc):
-        return False
 
 
 def test_cli_frequency_and_varpi_constraints(capsys):
