@@ -16,38 +16,35 @@ otherwise (``eq:E_diff_equation`` and its three variants), with
 (:class:`SchemeConstants`, :class:`model.coders.ZoomInConstants`,
 :class:`model.dos.Observation`, :mod:`properties.checks`):
 
-===============  ==================  ==========================================  ==================================
-code name        symbol              meaning                                     paper label
-===============  ==================  ==========================================  ==================================
-``theta_a``      ``θ_a``             growth under DoS, ``||R A R^-1||``          ``eq:thetaa_def``
-``theta_0``      ``θ_0``             first step after DoS, ``M_0 ρ + Δ``         ``eq:theta0_def``
-``theta``        ``θ``               other steps, ``ρ + Δ``                      ``eq:theta_def``
-``rates(N)``     ``(θ_a, θ_0, θ)``   the three factors at level ``N``            ``eq:E_diff_equation``
-``M0``           ``M_0``             ``sup_l ||R X^l R^-1|| / ρ^l``              ``eq:normcond1``
-``M``            ``M``               ``sup_l ||R X^l L|| / ρ^l``                 ``eq:normcond2``
-``rho``          ``ρ``               decay rate, ``ϱ(X) <= ρ < 1``               ``eq:normcond_all``
-``CR_inv_norm``  ``||C R^-1||``      quantizer box scale                         ``eq:qe_y``
-``Delta``        ``Δ = M ||CR^-1||/N``  the quantization part of ``θ_0``, ``θ``  ``eq:theta_def_all``
-``N_lower_bound``  ``M ||CR^-1||/(1-ρ)``  ``N`` must exceed it                   ``eq:N_cond``
-``period``       ``L`` (DESIGN.md)   eigenvalue-ratio period (not the gain L)    DESIGN.md fact 1
-===============  ==================  ==========================================  ==================================
+=================  =========================  ============================================  ======================
+code name          symbol                     meaning                                       paper label
+=================  =========================  ============================================  ======================
+``theta_a``        ``θ_a``                    growth under DoS, ``||R A R^-1||``            ``eq:thetaa_def``
+``theta_0``        ``θ_0``                    first step after DoS, ``M_0 ρ + Δ``           ``eq:theta0_def``
+``theta``          ``θ``                      other steps, ``ρ + Δ``                        ``eq:theta_def``
+``rates(N)``       ``(θ_a, θ_0, θ)``          the three factors at level ``N``              ``eq:E_diff_equation``
+``M0``             ``M_0``                    ``sup_l ||R X^l R^-1|| / ρ^l``                ``eq:normcond1``
+``M``              ``M``                      ``sup_l ||R X^l L|| / ρ^l``                   ``eq:normcond2``
+``rho``            ``ρ``                      decay rate, ``ϱ(X) <= ρ < 1``                 ``eq:normcond_all``
+``CR_inv_norm``    ``||C R^-1||``             quantizer box scale                           ``eq:qe_y``
+``Delta(N)``       ``Δ = M ||CR^-1|| / N``    quantization part of ``θ_0``, ``θ``           ``eq:theta_def_all``
+``N_lower_bound``  ``M ||CR^-1|| / (1 - ρ)``  ``N`` must exceed it                          ``eq:N_cond``
+``period``         ``L`` of DESIGN.md         eigenvalue-ratio period (not the gain ``L``)  DESIGN.md fact 1
+=================  =========================  ============================================  ======================
 
 The schemes instantiate the symbols as follows (``X = A - LC`` or ``A_cl``):
 
-==========================  =====================  ==========================  ================  ====================
-scheme (theorem)            ``θ_a`` is             ``ρ`` is                    ``M_0``           ``M`` is
-==========================  =====================  ==========================  ================  ====================
-``estimate-general``        ``θ_a``                ``ρ``                       ``M_0``           ``M``
-(``thm:state_conv``)
-``estimate-contractive``    ``ϑ_a``                ``||R(A-LC)R^-1||``         1                 ``||RL||``
-(``coro:simle_case``)       (``eq:thetaa_def_coro``)  (``eq:R_ALC_cond``)      (``θ_0 = θ = ϑ``)
-``origin-general``          ``φ_a``                ``ρ_cl``                    ``M_0^z``         ``M^z``
-(``thm:state_conv_origin``)
-``origin-contractive``      ``ϕ_a``                ``||R_cl A_cl R_cl^-1||``   1                 ``||R_cl L_cl||``
-(``coro:simle_case_origin``)                                                   (``θ_0 = θ = ϕ``)
-==========================  =====================  ==========================  ================  ====================
+========================  ==========================  ==========  =========================  =========  =================
+scheme                    theorem                     ``θ_a`` is  ``ρ`` is                   ``M_0``    ``M`` is
+========================  ==========================  ==========  =========================  =========  =================
+``estimate-general``      ``thm:state_conv``          ``θ_a``     ``ρ``                      ``M_0``    ``M``
+``estimate-contractive``  ``coro:simle_case``         ``ϑ_a``     ``||R(A-LC)R^-1||``        1          ``||RL||``
+``origin-general``        ``thm:state_conv_origin``   ``φ_a``     ``ρ_cl``                   ``M_0^z``  ``M^z``
+``origin-contractive``    ``coro:simle_case_origin``  ``ϕ_a``     ``||R_cl A_cl R_cl^-1||``  1          ``||R_cl L_cl||``
+========================  ==========================  ==========  =========================  =========  =================
 
-(For the origin schemes ``C``, ``R``, ``L`` are ``C_cl``, ``R_cl``, ``L_cl``.)  The
+With ``M_0 = 1`` the contractive rules have ``θ_0 = θ`` (``ϑ``, ``ϕ``; ``eq:theta_def_coro``,
+``eq:R_ALC_cond``).  For the origin schemes ``C``, ``R``, ``L`` are ``C_cl``, ``R_cl``, ``L_cl``.  The
 JSON of ``dosbench thresholds`` keeps the paper's per-scheme names
 (``theta_a``/``vartheta_a``/``phi_a``/``varphi_a``, ...); ``dosbench simulate``
 reports ``θ_a, θ_0, θ`` under its documented keys ``a``, ``first``, ``plain``.

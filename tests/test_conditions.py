@@ -328,3 +328,22 @@ def test_norm_sup_complex_dominant_pair_agrees_with_naive_oracle(angle, seed):
     want = _naive_sup(X, R, Ri, Ri, 0.8, terms=4000)
     # both sample the quasi-periodic limit; they agree up to the sampling of the torus
     assert got.value == pytest.approx(want, rel=1e-5)
+
+
+def test_the_vocabulary_table_names_real_attributes():
+    """Every code name of the symbol table in the model.conditions docstring exists on
+    SchemeConstants (or, for the per-N rule, on model.coders.ZoomInConstants)."""
+    import re as _re
+
+    import model.conditions as mc
+    from model.coders import ZoomInConstants
+
+    table = mc.__doc__.split("One vocabulary", 1)[1].split("The schemes instantiate", 1)[0]
+    names = _re.findall(r"^``(\w+)(?:\(N\))?``", table, flags=_re.M)
+    assert {"theta_a", "theta_0", "theta", "M0", "M", "rho", "Delta"} <= set(names)
+    c = scheme_constants("estimate-contractive", A=[[2.0]], B=[[1.0]], C=[[1.0]], K=[[1.5]], L=[[1.5]])
+    z = ZoomInConstants.from_scheme_constants(c, 5)
+    for name in names:
+        if name != "period":
+            assert hasattr(c, name) or hasattr(z, name), name
+    assert (z.theta_a, z.theta_0, z.theta) == c.rates(5) == z.rates
