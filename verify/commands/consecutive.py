@@ -65,9 +65,10 @@ def run(args) -> int:
                   f"(admissible prefix {r.unresolved_pattern} can be continued)")
         for b in r.bounds:
             if not b.applicable:
-                print(f"  {b.label}: needs --frequency")
+                print(f"  {b.label}: not evaluated (give --frequency)")
             elif not b.condition_holds:
-                print(f"  {b.label}: condition {b.condition} fails, no bound")
+                print(f"  {b.label} ({b.describe_assumptions()}): condition {b.condition} fails, "
+                      "no bound")
             else:
                 extra = ""
                 if b.printed_bound is not None and b.printed_bound != b.bound:
@@ -75,7 +76,8 @@ def run(args) -> int:
                     if r.worst_case_time is not None and r.worst_case_time > b.printed_bound:
                         extra += ", exceeded by the exact time: sign typo, see the proof"
                     extra += ")"
-                print(f"  {b.label} ({b.equation}): k_e = {b.k_e}, bound k_e + 1 = {b.bound}{extra}")
+                print(f"  {b.label} ({b.describe_assumptions()}; {b.equation}): k_e = {b.k_e}, "
+                      f"bound k_e + 1 = {b.bound}{extra}")
         if r.ratio is not None:
             print(f"  ratio worst/paper_bound = {format_rational(r.ratio)} = {float(r.ratio):.4f}")
     return 0 if r.resolved else 1
