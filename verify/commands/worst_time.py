@@ -27,8 +27,6 @@ depth, seconds (and eta, consecutive, paper_bound for --duration).
 
 from __future__ import annotations
 
-import sys
-import time
 
 from verify.commands._common import (add_budget_arguments, add_json_argument, add_system_argument,
                                      parse_budgets, parse_int_list, parse_nonnegative_int,
@@ -109,7 +107,7 @@ def write_graph(G, path: str) -> None:
 
 
 def _model(args):
-    from verify.automata import bounded_runs, periodic, sliding_window
+    from verify.dos import bounded_runs, periodic, sliding_window
 
     if args.frequency is not None and args.duration is None:
         raise InputError("argument --frequency needs --duration")
@@ -137,9 +135,9 @@ def run(args) -> int:
         duration = parse_rational_pair(args.duration, "argument --duration")
         if args.frequency is not None:
             frequency = parse_rational_pair(args.frequency, "argument --frequency")
-        from verify.automata import averaged
+        from verify.dos import DosConstraints
 
-        averaged(duration, frequency)          # validate before loading the system
+        DosConstraints(duration=duration, frequency=frequency)   # validate before loading the system
     if args.graph is not None and not (args.graph.endswith((".graphml", ".dot", ".gv"))):
         raise InputError(f"argument --graph: expected a .graphml or .dot file name, got {args.graph!r}")
     system = load_system(args.system)
