@@ -56,6 +56,16 @@ BAD = [
     ("sqrt(2)", "expected a number"),
     ("__import__('os').system('true')", "expected a number"),
     ("1e99999", "exponent out of range"),
+    ("1e10000", "exponent out of range"),
+    ("1" * 5000, "more than 4300 digits"),
+    ("1/" + "3" * 5000, "more than 4300 digits"),
+    ("0." + "1" * 5000, "more than 4300 digits"),
+    pytest.param(10 ** 5000, "more than 4300 digits", id="int-5000-digits"),
+    (Decimal("1e-9000"), "exponent out of range|more than 4300 digits"),
+    ("\u0661", "expected a number"),                # Arabic-Indic one
+    ("\uff11/\uff12", "expected a number"),        # fullwidth 1/2
+    ("\u00b2", "expected a number"),                # superscript two
+    ("1\u00a0", "expected a number"),               # no-break space is not ASCII whitespace
     (None, "expected a number, got NoneType"),
     ([1], "expected a number, got list"),
     (1j, "expected a number, got complex"),
@@ -98,3 +108,23 @@ def test_floats_through_shortest_repr(x):
     q = parse_rational(x)
     assert float(q) == x
     assert q == Fraction(repr(x))
+
+
+def test_exact_beyond_floats():
+    # the forged certificate of issue 11: a float would make these -1 and 0
+    assert parse_rational("-1.00000000000000000001") == Fraction(-100000000000000000001, 10**20)
+    assert parse_rational("1e-400") == Fraction(1, 10**400)
+    assert parse_rational(Decimal("1e-400")) == Fraction(1, 10**400)
+
+
+def test_primitive_integers():
+    from verify.numbers import primitive_integers
+
+    assert primitive_integers([Fraction(1, 2), Fraction(-1, 3)]) == [3, -2]
+    assert primitive_integers([0, -2, 4], sign="first") == [0, 1, -2]
+    assert primitive_integers([flint.fmpq(2, 3), flint.fmpz(-4)], sign="last") == [-1, 6]
+
+
+def test_format_rational_of_long_results():
+    # computed results may be longer than any accepted input: no ValueError from int -> str
+    assert format_rational(Fraction(10**5000, 3)).startswith("1000")

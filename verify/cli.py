@@ -19,7 +19,7 @@ from typing import Sequence
 
 from verify.errors import DosbenchError
 
-__all__ = ["main", "COMMANDS", "build_parser"]
+__all__ = ["main", "COMMANDS", "build_parser", "StdoutError"]
 
 # name -> (module, one-line help).  Keep the order: it is the order of --help.
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -105,6 +105,53 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+class StdoutError(DosbenchError):
+    """Standard output cannot be written (``> /dev/full``, a closed terminal): exit 2."""
+
+
+class _GuardedStdout:
+    """``sys.stdout`` during a command: a failed write becomes :class:`StdoutError`.
+
+    Only writes to standard output are translated; an ``OSError`` anywhere else is still a
+    bug (or a condition its own code reports) and keeps its traceback.  A broken pipe
+    (``dosbench systems | head -1``) stays a :class:`BrokenPipeError`: quiet, by convention.
+    """
+
+    def __init__(self, stream):
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        try:
+            return self._stream.write(text)
+        except BrokenPipeError:
+            raise
+        except OSError as exc:
+            raise StdoutError(f"cannot write to standard output ({exc.strerror or exc})") from None
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except BrokenPipeError:
+            raise
+        except OSError as exc:
+            raise StdoutError(f"cannot write to standard output ({exc.strerror or exc})") from None
+
+    def __getattr__(self, name: str):
+        return getattr(self._stream, name)
+
+
+def _silence_stdout() -> None:
+    """Point file descriptor 1 at /dev/null so that Python's final flush cannot fail again."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.__stdout__.fileno() if sys.__stdout__ else 1)
+        os.close(devnull)
+    except (OSError, ValueError):   # no real file descriptor (tests capture stdout)
+        pass
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``dosbench`` console script; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -113,22 +160,38 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help(sys.stderr)
         return 2
+    real_stdout = sys.stdout
+    sys.stdout = _GuardedStdout(real_stdout)
     try:
-        return int(args._run(args))
-    except DosbenchError as exc:
-        message = str(exc).replace("\n", " ")
-        sys.stderr.write(f"dosbench {args.command}: error: {message}\n")
-        stats = getattr(exc, "stats", None)
-        if stats and getattr(args, "json", False):
-            import json
+        try:
+            code = int(args._run(args))
+            sys.stdout.flush()
+            return code
+        except DosbenchError as exc:
+            message = str(exc).replace("\n", " ")
+            sys.stderr.write(f"dosbench {args.command}: error: {message}\n")
+            stats = getattr(exc, "stats", None)
+            if stats and getattr(args, "json", False):
+                import json
 
-            sys.stdout.write(json.dumps({"error": message, "budget_exhausted": True, **stats}) + "\n")
+                sys.stdout.write(json.dumps({"error": message, "budget_exhausted": True, **stats},
+                                            default=str) + "\n")
+                sys.stdout.flush()
+            return exc.exit_code
+    except StdoutError as exc:
+        sys.stderr.write(f"dosbench {args.command}: error: {exc}\n")
+        if real_stdout is sys.__stdout__:
+            _silence_stdout()
         return exc.exit_code
     except KeyboardInterrupt:
         sys.stderr.write(f"dosbench {args.command}: interrupted\n")
         return 130
     except BrokenPipeError:
+        if real_stdout is sys.__stdout__:
+            _silence_stdout()
         return 0
+    finally:
+        sys.stdout = real_stdout
 
 
 if __name__ == "__main__":  # pragma: no cover

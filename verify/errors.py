@@ -26,6 +26,7 @@ __all__ = [
     "InputError",
     "ParseError",
     "DimensionError",
+    "DocumentError",
     "SystemFileError",
     "InvalidArgument",
     "NotObservableError",
@@ -52,7 +53,11 @@ class DimensionError(InputError):
     """Matrix shapes do not fit (``A`` not square, ``C`` with the wrong width, ...)."""
 
 
-class SystemFileError(InputError):
+class DocumentError(InputError):
+    """A JSON or TOML document is malformed: syntax, duplicate keys, nesting, schema."""
+
+
+class SystemFileError(DocumentError):
     """A system or spec file is malformed (unknown keys, wrong types, unreadable)."""
 
 

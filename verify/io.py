@@ -1,15 +1,36 @@
 """Reading user files and writing output files: the one place for both.
 
-Layer: bottom of ``verify`` (imports :mod:`verify.errors` only).  Every command,
-and the ``model`` / ``properties`` packages, read user text files with
-:func:`read_text_file` and write results with :func:`write_atomic`, so that a
-directory, a missing file or a binary file is reported the same way everywhere
-(one line naming the file) and an output file is written completely or not at all.
+Layer: bottom of ``verify`` (imports :mod:`verify.errors` and :mod:`verify.numbers`).
+Every command, and the ``model`` / ``properties`` packages, read user text files with
+:func:`read_text_file`, parse JSON and TOML documents with :func:`parse_json` /
+:func:`parse_toml` and write results with :func:`write_atomic` after checking the target
+with :func:`check_output_path` *before* any work, so that a directory, a device, a missing
+file, a binary file or a hostile document is reported the same way everywhere (one line
+naming the file) and an output file is written completely or not at all.
+
+The strict document readers
+---------------------------
+Both readers return plain ``dict`` / ``list`` / ``str`` / ``int`` / ``bool`` values, except
+that a number literal with a fraction or an exponent becomes a :class:`decimal.Decimal`
+holding exactly the digits written (``-1.00000000000000000001`` and ``1e-400`` stay what
+they say; a binary float would make them ``-1`` and ``0``).  :func:`verify.numbers.parse_rational`
+reads a ``Decimal`` exactly, and a schema can tell ``4.0`` (a ``Decimal``) from ``4``.
+They reject, each with one message naming the source:
+
+* syntax errors (with line and column);
+* duplicate keys in a JSON object (TOML rejects them itself; JSON's default keeps the last);
+* ``NaN``, ``Infinity`` and ``-Infinity`` in JSON;
+* integers with more than :data:`verify.numbers.MAX_DIGITS` digits (Python's ``int()``
+  would raise a bare ``ValueError``);
+* nesting deeper than :data:`MAX_DEPTH` containers (a ``RecursionError`` of the parser is
+  caught here and reported the same way);
+* strings with lone surrogates (``"\\ud800"``), which cannot be printed;
+* texts too large for memory (``MemoryError`` of the parser).
 
 Examples
 --------
 >>> import os, tempfile
->>> from verify.io import read_text_file, write_atomic
+>>> from verify.io import read_text_file, write_atomic, parse_json
 >>> folder = tempfile.mkdtemp()
 >>> path = os.path.join(folder, "out.txt")
 >>> write_atomic(path, "hello\\n")
@@ -18,22 +39,67 @@ Examples
 >>> read_text_file(os.path.join(folder, "missing.toml"), "system file")  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
-verify.errors.SystemFileError: .../missing.toml: cannot read system file (No such file or directory)
+verify.errors.SystemFileError: .../missing.toml: cannot read system file: no such file
+>>> read_text_file(folder, "system file")  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+verify.errors.SystemFileError: ...: is a directory, not a system file
+>>> parse_json('{"a": [1, -1.00000000000000000001, 1e-400]}', "doc.json")
+{'a': [1, Decimal('-1.00000000000000000001'), Decimal('1E-400')]}
+>>> parse_json('{"n": 1, "n": 2}', "doc.json")
+Traceback (most recent call last):
+...
+verify.errors.DocumentError: doc.json: duplicate key 'n' in a JSON object
 """
 
 from __future__ import annotations
 
+import json
 import os
+import stat
 import tempfile
+import tomllib
+from decimal import Decimal
 from pathlib import Path
+from typing import Any
 
-from verify.errors import InputError, SystemFileError
+from verify.errors import DocumentError, InputError, SystemFileError
+from verify.numbers import MAX_DIGITS
 
-__all__ = ["read_text_file", "write_atomic"]
+__all__ = [
+    "MAX_DEPTH",
+    "MAX_FILE_BYTES",
+    "read_text_file",
+    "parse_json",
+    "parse_toml",
+    "check_output_path",
+    "write_atomic",
+]
+
+#: Deepest nesting of arrays / objects / tables accepted in a document (a decide document
+#: needs 3, a system file 4).
+MAX_DEPTH = 64
+#: Largest file read as a document (bigger files are refused before reading them).
+MAX_FILE_BYTES = 64 * 2**20
+
+_KINDS = ((stat.S_ISCHR, "character device"), (stat.S_ISBLK, "block device"),
+          (stat.S_ISSOCK, "socket"), (stat.S_ISDIR, "directory"))
+
+
+def _kind(mode: int) -> str:
+    for test, name in _KINDS:
+        if test(mode):
+            return name
+    return "special file"
 
 
 def read_text_file(path: str | Path, what: str = "file") -> str:
-    """Read a UTF-8 text file; unreadable or binary files raise :class:`SystemFileError`.
+    """Read a UTF-8 text file; anything else raises :class:`SystemFileError` naming it.
+
+    Regular files and pipes (``<(...)``, ``/dev/stdin`` from a pipe) are read; a
+    directory, a device (``/dev/null``, ``/dev/zero``), a socket, a missing, unreadable,
+    binary or too large file (more than :data:`MAX_FILE_BYTES`) is refused with a message
+    saying what it is.
 
     Parameters
     ----------
@@ -44,43 +110,246 @@ def read_text_file(path: str | Path, what: str = "file") -> str:
     Raises
     ------
     SystemFileError
-        The file is missing, a directory, unreadable or not UTF-8 text.
     """
     try:
-        return Path(path).read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        raise SystemFileError(f"{path}: not a text file (expected a {what})") from None
+        info = os.stat(path)
+    except FileNotFoundError:
+        raise SystemFileError(f"{path}: cannot read {what}: no such file") from None
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise SystemFileError(f"{path}: cannot read {what} ({reason})") from None
+    if not (stat.S_ISREG(info.st_mode) or stat.S_ISFIFO(info.st_mode)):
+        kind = _kind(info.st_mode)
+        article = "an" if kind[0] in "aeiou" else "a"
+        raise SystemFileError(f"{path}: is {article} {kind}, not a {what}")
+    if info.st_size > MAX_FILE_BYTES:
+        raise SystemFileError(f"{path}: is too large for a {what} ({info.st_size} bytes, "
+                              f"at most {MAX_FILE_BYTES})")
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_FILE_BYTES + 1)
     except OSError as exc:
         raise SystemFileError(f"{path}: cannot read {what} ({exc.strerror or exc})") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise SystemFileError(f"{path}: is too large for a {what} (more than {MAX_FILE_BYTES} bytes)")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise SystemFileError(f"{path}: not a text file (expected a {what})") from None
 
 
-def write_atomic(path: str | Path, data: str | bytes) -> None:
+# -- strict documents ----------------------------------------------------------------------
+
+class _Reject(Exception):
+    """Raised inside the parser hooks; turned into the caller's error class with the source."""
+
+
+def _json_int(text: str) -> int:
+    if len(text.lstrip("-")) > MAX_DIGITS:
+        raise _Reject(f"number with more than {MAX_DIGITS} digits")
+    return int(text)
+
+
+def _json_constant(text: str) -> Any:
+    raise _Reject(f"non-finite number {text} is not allowed")
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict:
+    out: dict = {}
+    for key, value in pairs:
+        if key in out:
+            shown = key if len(key) <= 40 else key[:37] + "..."
+            raise _Reject(f"duplicate key {shown!r} in a JSON object")
+        out[key] = value
+    return out
+
+
+def _check_tree(data: Any, source: str, error: type[InputError]) -> None:
+    """Depth at most :data:`MAX_DEPTH`, and only printable strings (iterative: no recursion)."""
+    stack = [(data, 0)]
+    while stack:
+        value, depth = stack.pop()
+        if isinstance(value, str):
+            _check_string(value, source, error)
+        elif isinstance(value, (dict, list)):
+            if depth >= MAX_DEPTH:
+                raise error(f"{source}: nested more than {MAX_DEPTH} levels deep")
+            if isinstance(value, dict):
+                for key, item in value.items():
+                    _check_string(key, source, error)
+                    stack.append((item, depth + 1))
+            else:
+                stack.extend((item, depth + 1) for item in value)
+
+
+def _check_string(text: str, source: str, error: type[InputError]) -> None:
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        raise error(f"{source}: a string contains a lone surrogate (\\ud800-\\udfff)") from None
+
+
+def parse_json(text: str, source: str = "<json>", error: type[InputError] = DocumentError) -> Any:
+    """Parse a JSON document strictly (see the module docstring); numbers stay exact.
+
+    Parameters
+    ----------
+    text : str
+    source : str
+        File name, for the messages.
+    error : subclass of InputError
+        The class raised (:class:`verify.errors.SystemFileError` for system files).
+
+    Examples
+    --------
+    >>> parse_json("[" * 100 + "]" * 100, "deep.json")
+    Traceback (most recent call last):
+    ...
+    verify.errors.DocumentError: deep.json: nested more than 64 levels deep
+    >>> parse_json("[NaN]", "x.json")
+    Traceback (most recent call last):
+    ...
+    verify.errors.DocumentError: x.json: non-finite number NaN is not allowed
+    """
+    try:
+        data = json.loads(text, parse_float=Decimal, parse_int=_json_int,
+                          parse_constant=_json_constant, object_pairs_hook=_unique_keys)
+    except _Reject as exc:
+        raise error(f"{source}: {exc}") from None
+    except json.JSONDecodeError as exc:
+        raise error(f"{source}: not valid JSON ({exc.msg} at line {exc.lineno}, "
+                    f"column {exc.colno})") from None
+    except RecursionError:
+        raise error(f"{source}: nested more than {MAX_DEPTH} levels deep") from None
+    except MemoryError:
+        raise error(f"{source}: too large to parse") from None
+    _check_tree(data, source, error)
+    return data
+
+
+def parse_toml(text: str, source: str = "<toml>", error: type[InputError] = DocumentError) -> dict:
+    """Parse a TOML document strictly (see the module docstring); floats become exact ``Decimal``.
+
+    Examples
+    --------
+    >>> parse_toml('h = 0.1\\nA = [[1_000, 2.5e-3]]', "plant.toml")
+    {'h': Decimal('0.1'), 'A': [[1000, Decimal('0.0025')]]}
+    >>> parse_toml("a = 1\\na = 2", "plant.toml")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    verify.errors.DocumentError: plant.toml: not valid TOML (Cannot overwrite a value ...)
+    """
+    try:
+        data = tomllib.loads(text, parse_float=Decimal)
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{source}: not valid TOML ({exc})") from None
+    except RecursionError:
+        raise error(f"{source}: nested more than {MAX_DEPTH} levels deep") from None
+    except MemoryError:
+        raise error(f"{source}: too large to parse") from None
+    except ValueError as exc:
+        # tomllib builds integers with int(), which refuses more than 4300 digits
+        if "digits" in str(exc):
+            raise error(f"{source}: number with more than {MAX_DIGITS} digits") from None
+        raise
+    _check_tree(data, source, error)
+    return data
+
+
+# -- outputs -------------------------------------------------------------------------------
+
+def _output_target(path: str | Path, what: str) -> Path:
+    """The file that writing ``path`` would replace (symlinks resolved), validated."""
+    text = str(path)
+    if not text:
+        raise InputError(f"the {what} path is empty")
+    try:
+        p = Path(text)
+        target = Path(os.path.realpath(p)) if p.is_symlink() else p
+        try:
+            info = os.stat(target)
+        except FileNotFoundError:
+            info = None
+        except NotADirectoryError:
+            info = None
+        if info is not None:
+            if stat.S_ISDIR(info.st_mode):
+                raise InputError(f"cannot write {what} {text}: it is a directory")
+            if not stat.S_ISREG(info.st_mode):
+                raise InputError(f"cannot write {what} {text}: it is a {_kind(info.st_mode)}, "
+                                 "not a regular file")
+        directory = target.parent if str(target.parent) else Path(".")
+        if not directory.exists():
+            raise InputError(f"cannot write {what} {text}: directory {directory} does not exist")
+        if not directory.is_dir():
+            raise InputError(f"cannot write {what} {text}: {directory} is not a directory")
+    except OSError as exc:
+        raise InputError(f"cannot write {what} {text} ({exc.strerror or exc})") from None
+    except ValueError as exc:     # embedded NUL byte
+        raise InputError(f"cannot write {what} {text!r} ({exc})") from None
+    return target
+
+
+def check_output_path(path: str | Path, what: str = "output file") -> None:
+    """Check, before any work, that :func:`write_atomic` can write ``path``.
+
+    Refused with an :class:`InputError` naming the path: a directory, an existing file that
+    is not a regular file (a device: replacing ``/dev/null`` by a file would be a disaster),
+    a missing folder, a file used as a folder (``plant.toml/out.json``) and a folder where no
+    file can be created (``/proc``, read-only file systems).  The last check creates and
+    removes a temporary file in the folder, exactly as :func:`write_atomic` will.
+
+    Examples
+    --------
+    >>> check_output_path("/proc/out.json")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: cannot write output file /proc/out.json: cannot create files in /proc (...)
+    """
+    target = _output_target(path, what)
+    directory = target.parent if str(target.parent) else Path(".")
+    try:
+        fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=".check")
+    except OSError as exc:
+        raise InputError(f"cannot write {what} {path}: cannot create files in {directory} "
+                         f"({exc.strerror or exc})") from None
+    os.close(fd)
+    os.unlink(tmp)
+
+
+def write_atomic(path: str | Path, data: str | bytes, what: str = "output file") -> None:
     """Write a file completely or not at all (temporary file in the same folder, then rename).
 
     The file gets the permissions a plain ``open()`` would give it (the umask),
-    not the ``0600`` of :func:`tempfile.mkstemp`.
+    not the ``0600`` of :func:`tempfile.mkstemp`.  A symbolic link is followed (its target
+    is replaced, not the link).
 
     Raises
     ------
     InputError
-        The folder of ``path`` does not exist.
+        The target is a directory or a device, or its folder does not exist or is not
+        writable (see :func:`check_output_path`, which commands call before their work).
     """
-    path = Path(path)
-    directory = path.parent if str(path.parent) else Path(".")
-    if not directory.is_dir():
-        raise InputError(f"cannot write {path}: directory {directory} does not exist")
+    target = _output_target(path, what)
+    directory = target.parent if str(target.parent) else Path(".")
     mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=".tmp")
+    except OSError as exc:
+        raise InputError(f"cannot write {what} {path}: cannot create files in {directory} "
+                         f"({exc.strerror or exc})") from None
     try:
         with os.fdopen(fd, mode) as handle:
             handle.write(data)
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
+        os.replace(tmp, target)
+    except BaseException as exc:
         try:
             os.unlink(tmp)
         except OSError:
             pass
+        if isinstance(exc, OSError):      # disk full, quota, I/O error: bad environment, not a bug
+            raise InputError(f"cannot write {what} {path} ({exc.strerror or exc})") from None
         raise

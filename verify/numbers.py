@@ -1,6 +1,6 @@
 """Exact rational numbers from user input.
 
-Layer: bottom of ``verify`` (imports :mod:`verify.errors` only).
+Layer: bottom of ``verify`` (imports :mod:`verify.errors` and flint only).
 
 Every number a user gives us (in a system file, on the command line, from
 Python) becomes a :class:`fractions.Fraction` here, exactly:
@@ -15,7 +15,12 @@ Python) becomes a :class:`fractions.Fraction` here, exactly:
 
 Rejected, with a message naming where the value was found: ``bool``, NaN, +-inf,
 empty strings, and every other string.  Input text is matched against a strict
-regular expression; it is never passed to ``eval`` or ``sympify``.
+regular expression of ASCII digits (``"١"``, fullwidth ``"１/２"`` and superscripts are
+rejected, although Python's ``int()`` and ``\\d`` accept them); it is never passed to
+``eval`` or ``sympify``.  Numbers whose numerator or denominator would have more than
+:data:`MAX_DIGITS` decimal digits are rejected with one message (Python's own
+``int()`` limit would raise a bare ``ValueError`` there), and so are exponents beyond
+``±MAX_DIGITS``, before any big integer is built.
 
 Examples
 --------
@@ -28,6 +33,10 @@ Fraction(69, 50)
 Traceback (most recent call last):
 ...
 verify.errors.ParseError: expected a number (integer, 'p/q' or decimal), got '3/-4'
+>>> parse_rational("１/２")
+Traceback (most recent call last):
+...
+verify.errors.ParseError: expected a number (integer, 'p/q' or decimal), got '１/２'
 """
 
 from __future__ import annotations
@@ -37,17 +46,24 @@ import numbers
 import re
 from decimal import Decimal
 from fractions import Fraction
-from typing import Any
+from typing import Any, Iterable
+
+import flint
 
 from verify.errors import ParseError
 
-__all__ = ["parse_rational", "format_rational", "Location"]
+__all__ = ["parse_rational", "format_rational", "primitive_integers", "Location", "MAX_DIGITS",
+           "ASCII_SPACE"]
 
-_DECIMAL = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
-_RATIO = re.compile(r"([+-]?\d+)/(\d+)")
-# Exponents beyond this are almost certainly typos, and Fraction('1e999999999')
-# would try to build a gigantic integer.
-_MAX_EXPONENT = 10_000
+#: Largest number of decimal digits of a numerator or denominator read from input (the
+#: limit of Python's ``int(str)``, ``sys.get_int_max_str_digits()``'s default).
+MAX_DIGITS = 4300
+#: The whitespace allowed around a number (ASCII only, like the digits).
+ASCII_SPACE = " \t\r\n\f\v"
+# ASCII digits only: Python's \d (and int()) also accept Arabic-Indic, fullwidth, ... digits.
+_DECIMAL = re.compile(r"([+-]?)([0-9]*)(?:\.([0-9]*))?(?:[eE]([+-]?[0-9]+))?")
+_RATIO = re.compile(r"([+-]?[0-9]+)/([0-9]+)")
+_LIMIT = 10 ** MAX_DIGITS
 
 
 class Location:
@@ -142,48 +158,78 @@ def parse_rational(value: Any, where: Location | str | None = None) -> Fraction:
     if isinstance(value, bool):
         raise _fail(where, f"expected a number, got the boolean {value!r}")
     if isinstance(value, Fraction):
-        return value
+        return _checked(value, where, None)
     if isinstance(value, numbers.Integral):
-        return Fraction(int(value))
+        return _checked(Fraction(int(value)), where, None)
     if isinstance(value, float):
         if not math.isfinite(value):
             raise _fail(where, f"expected a finite number, got {value!r}")
         return Fraction(repr(float(value)))  # float(): numpy.float64 reprs as np.float64(...)
     if isinstance(value, Decimal):
+        # Decimal is what the strict JSON/TOML readers of verify.io give for a number literal
+        # with a fraction or an exponent; check its size before Fraction builds the integer.
         if not value.is_finite():
-            raise _fail(where, f"expected a finite number, got {value!r}")
-        return Fraction(value)
+            raise _fail(where, f"expected a finite number, got {_shown(value)}")
+        _, digits, exponent = value.as_tuple()
+        if len(digits) > MAX_DIGITS:
+            raise _too_long(where, str(value))
+        if abs(exponent) > 2 * MAX_DIGITS:
+            raise _fail(where, f"exponent out of range in {_shown(str(value))} (|e| <= {MAX_DIGITS})")
+        return _checked(Fraction(value), where, str(value))
     if isinstance(value, str):
         return _parse_text(value, where)
     kind = type(value).__name__
     if kind == "fmpq":
-        return Fraction(int(value.p), int(value.q))
+        return _checked(Fraction(int(value.p), int(value.q)), where, None)
     if kind == "fmpz":
-        return Fraction(int(value))
+        return _checked(Fraction(int(value)), where, None)
     if isinstance(value, numbers.Real) and hasattr(value, "__float__"):
         # numpy.float32 and friends: go through the float's shortest repr.
         return parse_rational(float(value), where)
     raise _fail(where, f"expected a number, got {kind} {_shown(value)}")
 
 
+def _too_long(where: Location | str | None, text: str | None) -> ParseError:
+    shown = f" in {_shown(text)}" if text is not None else ""
+    return _fail(where, f"number with more than {MAX_DIGITS} digits{shown}")
+
+
+def _checked(value: Fraction, where: Location | str | None, text: str | None) -> Fraction:
+    """``value`` unless its numerator or denominator has more than :data:`MAX_DIGITS` digits."""
+    if abs(value.numerator) >= _LIMIT or value.denominator >= _LIMIT:
+        raise _too_long(where, text)
+    return value
+
+
 def _parse_text(text: str, where: Location | str | None) -> Fraction:
-    stripped = text.strip()
+    stripped = text.strip(ASCII_SPACE)
     if not stripped:
         raise _fail(where, "expected a number, got an empty string")
     match = _RATIO.fullmatch(stripped)
     if match:
+        if len(match.group(1).lstrip("+-")) > MAX_DIGITS or len(match.group(2)) > MAX_DIGITS:
+            raise _too_long(where, text)
         numerator, denominator = int(match.group(1)), int(match.group(2))
         if denominator == 0:
-            raise _fail(where, f"zero denominator in {text!r}")
+            raise _fail(where, f"zero denominator in {_shown(text)}")
         return Fraction(numerator, denominator)
-    if _DECIMAL.fullmatch(stripped):
-        mantissa, _, exponent = stripped.lower().partition("e")
-        if exponent and abs(int(exponent)) > _MAX_EXPONENT:
-            raise _fail(where, f"exponent out of range in {text!r} (|e| <= {_MAX_EXPONENT})")
-        return Fraction(stripped)
+    match = _DECIMAL.fullmatch(stripped)
+    if match and (match.group(2) or match.group(3)):
+        sign, whole, frac, exponent = match.groups()
+        frac = frac or ""
+        if len(whole) + len(frac) > MAX_DIGITS:
+            raise _too_long(where, text)
+        if exponent:
+            digits = exponent.lstrip("+-")
+            if len(digits) > len(str(MAX_DIGITS)) or int(digits) > MAX_DIGITS:
+                raise _fail(where, f"exponent out of range in {_shown(text)} (|e| <= {MAX_DIGITS})")
+        e = int(exponent or 0) - len(frac)
+        mantissa = int(whole + frac or "0")
+        value = Fraction(mantissa * 10 ** e) if e >= 0 else Fraction(mantissa, 10 ** -e)
+        return _checked(-value if sign == "-" else value, where, text)
     lowered = stripped.lower().lstrip("+-")
     if lowered in {"nan", "inf", "infinity"}:
-        raise _fail(where, f"expected a finite number, got {text!r}")
+        raise _fail(where, f"expected a finite number, got {_shown(text)}")
     raise _fail(where, f"expected a number (integer, 'p/q' or decimal), got {_shown(text)}")
 
 
@@ -195,7 +241,51 @@ def format_rational(value: Fraction | Any) -> str:
     >>> format_rational(Fraction(-3, 4)), format_rational(Fraction(5))
     ('-3/4', '5')
     """
-    value = parse_rational(value)
+    if not isinstance(value, Fraction):
+        value = parse_rational(value)
+    # flint's conversion has no digit limit: a computed result (an x0 of a certificate) may
+    # be longer than any number accepted as input.
+    numerator = str(flint.fmpz(value.numerator))
     if value.denominator == 1:
-        return str(value.numerator)
-    return f"{value.numerator}/{value.denominator}"
+        return numerator
+    return f"{numerator}/{flint.fmpz(value.denominator)}"
+
+
+def primitive_integers(values: Iterable[Any], sign: str = "none") -> list[int]:
+    """Scale exact numbers to coprime integers (the same ratios); all zeros stay zeros.
+
+    The one definition behind the primitive polynomial of :mod:`verify.periods` (``sign="last"``:
+    leading coefficient positive), the primitive certificate vector of :mod:`verify.decide`
+    and the kernel witnesses of :mod:`verify.cyclotomic` (``sign="first"``: first nonzero
+    entry positive).
+
+    Parameters
+    ----------
+    values : iterable of exact numbers (int, Fraction, flint.fmpq, flint.fmpz)
+    sign : {"none", "first", "last"}
+        Which nonzero entry is made positive (``"none"``: keep the signs).
+
+    Examples
+    --------
+    >>> primitive_integers([Fraction(-1, 2), 0, Fraction(3, 4)], sign="first")
+    [2, 0, -3]
+    >>> primitive_integers([6, -4], sign="last"), primitive_integers([0, 0])
+    ([-3, 2], [0, 0])
+    """
+    fractions = [v if isinstance(v, Fraction) else
+                 Fraction(int(v.p), int(v.q)) if type(v).__name__ == "fmpq" else Fraction(int(v))
+                 for v in values]
+    den = 1
+    for c in fractions:
+        den = den * c.denominator // math.gcd(den, c.denominator)
+    ints = [int(c * den) for c in fractions]
+    g = 0
+    for c in ints:
+        g = math.gcd(g, c)
+    if g == 0:
+        return ints
+    nonzero = [c for c in ints if c != 0]
+    pivot = {"none": 1, "first": nonzero[0], "last": nonzero[-1]}[sign]
+    if pivot < 0:
+        g = -g
+    return [c // g for c in ints]

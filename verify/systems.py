@@ -42,8 +42,7 @@ Examples
 
 from __future__ import annotations
 
-import json
-import tomllib
+import math
 from dataclasses import dataclass, field
 from fractions import Fraction
 from importlib import resources
@@ -52,8 +51,8 @@ from typing import Any
 
 import flint
 
-from verify.errors import SystemFileError
-from verify.io import read_text_file
+from verify.errors import InputError, SystemFileError
+from verify.io import parse_json, parse_toml, read_text_file
 from verify.matrices import exact_matrix, matrix_to_strings
 from verify.numbers import Location, format_rational, parse_rational
 
@@ -151,25 +150,13 @@ def embedded_systems() -> dict[str, str]:
     return out
 
 
-def _reject_constant(text: str) -> Any:
-    raise SystemFileError(f"non-finite number {text} is not allowed")
-
-
 def _read_toml(text: str, source: str) -> dict:
-    try:
-        # parse_float keeps the decimal text, so 1.38 is read as 69/50 exactly.
-        return tomllib.loads(text, parse_float=str)
-    except tomllib.TOMLDecodeError as exc:
-        raise SystemFileError(f"{source}: not valid TOML ({exc})") from None
+    # the strict reader keeps float literals as exact Decimals, so 1.38 is read as 69/50
+    return parse_toml(text, source, error=SystemFileError)
 
 
 def _read_json(text: str, source: str) -> dict:
-    try:
-        return json.loads(text, parse_float=str, parse_constant=_reject_constant)
-    except SystemFileError as exc:
-        raise SystemFileError(f"{source}: {exc}") from None
-    except json.JSONDecodeError as exc:
-        raise SystemFileError(f"{source}: not valid JSON ({exc})") from None
+    return parse_json(text, source, error=SystemFileError)
 
 
 def load_system(spec: str | Path) -> System:
@@ -197,8 +184,7 @@ def load_system(spec: str | Path) -> System:
     spec_text = str(spec)
     path = Path(spec_text)
     if path.suffix.lower() in (".toml", ".json") or path.exists():
-        if not path.is_file():
-            raise SystemFileError(f"{spec_text}: no such file")
+        # read_text_file says what the path is when it is not a file (directory, device)
         text = read_text_file(path, "system file (.toml or .json)")
         source = spec_text
         data = _read_json(text, source) if path.suffix.lower() == ".json" else _read_toml(text, source)
@@ -245,7 +231,10 @@ def parse_system(data: Any, *, source: str = "<system>", default_name: str = "sy
         h = parse_rational(data["sampling_period"], Location(source, "sampling_period"))
         if h <= 0:
             raise SystemFileError(f"{source}: 'sampling_period' must be > 0, got {format_rational(h)}")
-        Ad, Bd = zoh_discretize(A, B, h)
+        try:
+            Ad, Bd = zoh_discretize(A, B, h)
+        except InputError as exc:
+            raise SystemFileError(f"{source}: {exc}") from None
         return System(name=name, time=time, A=Ad, B=Bd, C=C, sampling_period=h, A_c=A, B_c=B,
                       description=description, design=design, source=source)
     if "sampling_period" in data:
@@ -265,8 +254,12 @@ def _parse_design(table: Any, source: str) -> dict:
             for key, value in table.items()}
 
 
-def _nearest_float(x: flint.arb) -> Fraction:
-    return Fraction(repr(float(x.mid())))
+def _nearest_float(x: flint.arb, name: str) -> Fraction:
+    value = float(x.mid())
+    if not (x.is_finite() and math.isfinite(value)):
+        raise InputError(f"zero-order hold overflows float64: an entry of {name} is about "
+                         f"{x.mid().str(3, radius=False)} (is sampling_period too large?)")
+    return Fraction(repr(value))
 
 
 def zoh_discretize(A_c: flint.fmpq_mat, B_c: flint.fmpq_mat | None,
@@ -276,6 +269,11 @@ def zoh_discretize(A_c: flint.fmpq_mat, B_c: flint.fmpq_mat | None,
     Returns ``(A, B)`` as exact rationals: the float64 nearest to each entry of
     ``exp(A_c h)`` and ``int_0^h exp(A_c s) ds B_c`` (computed with rigorous
     256-bit ball arithmetic), read through the shortest repr.
+
+    Raises
+    ------
+    InputError
+        An entry does not fit in a float64 (``exp(1000)`` for ``A_c = [[1]]``, ``h = 1000``).
 
     Examples
     --------
@@ -301,14 +299,11 @@ def zoh_discretize(A_c: flint.fmpq_mat, B_c: flint.fmpq_mat | None,
                 entries.append(B_c[i, j - n] * hq)
             else:
                 entries.append(flint.fmpq(0))
-    old = flint.ctx.prec
-    flint.ctx.prec = _ZOH_BITS
-    try:
+    with flint.ctx.workprec(_ZOH_BITS):
         E = flint.arb_mat(flint.fmpq_mat(size, size, entries)).exp()
-        Ad = [[_nearest_float(E[i, j]) for j in range(n)] for i in range(n)]
-        Bd = [[_nearest_float(E[i, j]) for j in range(n, size)] for i in range(n)] if m else None
-    finally:
-        flint.ctx.prec = old
+        Ad = [[_nearest_float(E[i, j], "exp(A_c h)") for j in range(n)] for i in range(n)]
+        Bd = ([[_nearest_float(E[i, j], "the discretized B") for j in range(n, size)]
+               for i in range(n)] if m else None)
     A = exact_matrix(Ad, name="A")
     B = exact_matrix(Bd, name="B") if Bd is not None else None
     return A, B

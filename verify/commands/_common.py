@@ -7,12 +7,13 @@ other packages register).
 from __future__ import annotations
 
 import json
+import re
 import sys
 from fractions import Fraction
 from typing import Any
 
-from verify.errors import InputError
-from verify.numbers import parse_rational
+from verify.errors import InputError, ParseError
+from verify.numbers import ASCII_SPACE, parse_rational
 
 __all__ = [
     "add_budget_arguments",
@@ -24,10 +25,17 @@ __all__ = [
     "parse_rational_arg",
     "parse_rational_pair",
     "parse_nonnegative_int",
+    "parse_positive_int",
+    "add_timeout_argument",
+    "add_progress_argument",
+    "DEFAULT_TIMEOUT",
     "print_json",
 ]
 
 MAX_REASONABLE_INT = 10**6
+#: Default ``--timeout`` of the exact commands (decide, certify, structure, vandermonde): long
+#: enough for every embedded system, short enough that a hopeless input stops within a minute.
+DEFAULT_TIMEOUT = 60.0
 
 
 def add_system_argument(parser) -> None:
@@ -40,28 +48,66 @@ def add_json_argument(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
 
 
-def parse_nonnegative_int(text: str | int, name: str, maximum: int = MAX_REASONABLE_INT) -> int:
-    """An integer in ``[0, maximum]``, from text like ``"3"`` (not ``"3.5"`` or ``"-1"``)."""
+# ASCII only: str.isdigit() accepts superscripts and int() accepts Arabic-Indic or fullwidth digits.
+_INTEGER = re.compile(r"([+-]?)([0-9]+)")
+
+
+def _shown(text: Any) -> str:
+    shown = repr(text)
+    return shown if len(shown) <= 40 else shown[:37] + "..."
+
+
+def parse_nonnegative_int(text: str | int, name: str, maximum: int = MAX_REASONABLE_INT,
+                          minimum: int = 0) -> int:
+    """An integer in ``[minimum, maximum]`` from ASCII text like ``"3"`` or ``"+3"``.
+
+    Rejected with one line naming ``name``: ``"3.5"``, ``"-1"``, ``"++1"``, ``"١"``,
+    ``"¹"``, ``"１"``, and values beyond ``maximum`` (checked on the digit count first, so a
+    5,000-digit value never reaches ``int()``).
+
+    Examples
+    --------
+    >>> parse_nonnegative_int("+7", "argument --varpi")
+    7
+    >>> parse_nonnegative_int("\u0661", "argument --varpi")
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: argument --varpi must be a non-negative integer (ASCII digits), got '١'
+    """
     if isinstance(text, int) and not isinstance(text, bool):
         value = text
     else:
-        s = str(text).strip()
-        if not s.lstrip("+").isdigit() and not (s.startswith("-") and s[1:].isdigit()):
-            raise InputError(f"{name} must be a non-negative integer, got {text!r}")
-        value = int(s)
+        s = str(text).strip(ASCII_SPACE)
+        match = _INTEGER.fullmatch(s)
+        if not match:
+            raise InputError(f"{name} must be a non-negative integer (ASCII digits), got {_shown(text)}")
+        sign, digits = match.groups()
+        digits = digits.lstrip("0") or "0"
+        if len(digits) > len(str(maximum)):
+            if sign == "-":
+                raise InputError(f"{name} must be a non-negative integer, got {_shown(text)}")
+            raise InputError(f"{name} = {_shown(s)} is absurdly large (at most {maximum})")
+        value = -int(digits) if sign == "-" else int(digits)
     if value < 0:
         raise InputError(f"{name} must be a non-negative integer, got {value}")
+    if value < minimum:
+        raise InputError(f"{name} must be at least {minimum}, got {value}")
     if value > maximum:
         raise InputError(f"{name} = {value} is absurdly large (at most {maximum})")
     return value
 
 
-def parse_int_list(text: str, name: str) -> list[int]:
+def parse_positive_int(text: str | int, name: str, maximum: int = MAX_REASONABLE_INT) -> int:
+    """An integer in ``[1, maximum]`` (``--budget 0`` is refused, not silently made 1)."""
+    return parse_nonnegative_int(text, name, maximum, minimum=1)
+
+
+def parse_int_list(text: str, name: str, maximum: int = MAX_REASONABLE_INT) -> list[int]:
     """Comma-separated non-negative integers, e.g. ``"0,2,3,7"``."""
-    parts = [p.strip() for p in str(text).split(",")]
+    parts = [p.strip(ASCII_SPACE) for p in str(text).split(",")]
     if not parts or any(p == "" for p in parts):
-        raise InputError(f"{name} must be a comma-separated list of integers, got {text!r}")
-    return [parse_nonnegative_int(p, name) for p in parts]
+        raise InputError(f"{name} must be a comma-separated list of integers, got {_shown(text)}")
+    return [parse_nonnegative_int(p, name, maximum) for p in parts]
 
 
 def parse_rational_arg(text: str, name: str) -> Fraction:
@@ -90,16 +136,44 @@ def add_budget_arguments(parser) -> None:
                         help="show a progress bar on stderr (default: only when stderr is a terminal)")
 
 
-def parse_timeout(text: str | None, name: str = "argument --timeout") -> float | None:
-    """``None`` or a positive exact number of seconds (``"2"``, ``"0.5"``, ``"1/4"``)."""
+def parse_timeout(text: str | float | None, name: str = "argument --timeout") -> float | None:
+    """``None`` or a positive exact number of seconds (``"2"``, ``"0.5"``, ``"1/4"``).
+
+    Examples
+    --------
+    >>> parse_timeout("1/4"), parse_timeout(None)
+    (0.25, None)
+    >>> parse_timeout("1e10000")
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: argument --timeout must be a number of seconds in (0, 31536000], got '1e10000'
+    """
     if text is None:
         return None
     from verify.budget import MAX_TIMEOUT
 
-    t = parse_rational(text, name)
+    message = f"{name} must be a number of seconds in (0, {MAX_TIMEOUT:.0f}], got {_shown(text)}"
+    try:
+        t = parse_rational(text, name)
+    except ParseError:
+        raise InputError(message) from None
     if t <= 0 or t > MAX_TIMEOUT:
-        raise InputError(f"{name} must be a number of seconds in (0, {MAX_TIMEOUT:.0f}], got {text!r}")
+        raise InputError(message)
     return float(t)
+
+
+def add_timeout_argument(parser, default: float | None = DEFAULT_TIMEOUT) -> None:
+    """``--timeout SECONDS``: one limit on all the work of the command (exit 3 when it runs out)."""
+    shown = "none" if default is None else f"{default:g}"
+    parser.add_argument("--timeout", metavar="SECONDS", default=None if default is None else str(default),
+                        help=f"stop with exit 3 after SECONDS of work (default {shown}); with --json "
+                             "the partial statistics are printed")
+
+
+def add_progress_argument(parser) -> None:
+    """``--progress``: a progress line on stderr (default: only when stderr is a terminal)."""
+    parser.add_argument("--progress", action="store_true",
+                        help="show a progress line on stderr (default: only when stderr is a terminal)")
 
 
 def parse_budgets(args) -> tuple[int | None, float | None]:
