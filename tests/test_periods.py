@@ -10,6 +10,7 @@ from verify.matrices import exact_matrix, matrix_power
 from oracles.plants import block_diag, unimodular
 from verify.periods import (distinct_nonzero_eigenvalue_polynomial, eigenvalue_ratio_period,
                             ratio_orders)
+from oracles.ratio_polynomial import ratio_orders_naive, ratio_orders_series
 
 
 def distinct_nonzero(A):
@@ -84,20 +85,62 @@ def test_against_oracle(blocks, steps):
 
 
 @given(st.lists(st.lists(st.integers(-4, 4), min_size=4, max_size=4), min_size=4, max_size=4),
-       st.lists(st.sampled_from([[[1]], [[-1]], [[2]], ROT90, CYCLE3, [[0, 2], [-2, -2]]]), max_size=2))
-def test_factor_pair_series_agrees_with_whole_kronecker(rows, blocks):
-    """ratio_orders (factor pairs, power series) == ratio_orders_naive (one Kronecker charpoly)."""
-    from verify.periods import ratio_orders_naive
+       st.lists(st.sampled_from([[[1]], [[-1]], [[2]], ROT90, CYCLE3, [[0, 2], [-2, -2]],
+                                 [["3/5", "-4/5"], ["4/5", "3/5"]], COMP_PHI5]), max_size=2),
+       unimodular_steps)
+def test_enclosure_candidates_agree_with_ratio_polynomial_oracles(rows, blocks, steps):
+    """ratio_orders (enclosure candidates + exact pair counts) == both ratio-polynomial oracles."""
+    A = conjugate(exact_matrix(block_diag(rows, *blocks)), steps)
+    expected = ratio_orders_naive(A)
+    assert ratio_orders(A) == expected == ratio_orders_series(A)
 
-    A = exact_matrix(block_diag(rows, *blocks))
-    assert ratio_orders(A) == ratio_orders_naive(A)
+
+@pytest.mark.parametrize("blocks", [
+    [CYCLE3, [[0, 1, 0, 0, 0], [0, 0, 1, 0, 0], [0, 0, 0, 1, 0], [0, 0, 0, 0, 1], [1, 0, 0, 0, 0]]],
+    [COMP_PHI5, [[3]], [[-3]], [[0, -3], [3, 0]]],
+    [[[2, 1], [0, 2]], [[-2]], [["3/5", "-4/5"], ["4/5", "3/5"]]],
+])
+def test_candidates_contain_every_order_and_counts_are_exact(blocks):
+    from verify.periods import candidate_orders, distinct_nonzero_eigenvalue_polynomial, pairs_of_order
+
+    A = exact_matrix(block_diag(*blocks))
+    f = distinct_nonzero_eigenvalue_polynomial(A)
+    orders = ratio_orders_naive(A)
+    assert set(orders) <= candidate_orders(f)
+    roots = [z for z, _ in f.complex_roots()]
+    for m in range(2, 31):
+        # count pairs whose ratio has order exactly m, by enclosures of the powers (oracle)
+        naive = sum(1 for i in range(len(roots)) for j in range(i + 1, len(roots))
+                    if ((roots[i] / roots[j]) ** m).overlaps(flint.acb(1))
+                    and not any(((roots[i] / roots[j]) ** d).overlaps(flint.acb(1))
+                                for d in range(1, m) if m % d == 0))
+        assert pairs_of_order(f, m) == naive, m
+        assert (naive > 0) == (m in orders)
+
+
+def test_random_integer_matrices_have_period_one_quickly():
+    import random
+
+    random.seed(11)
+    A = flint.fmpq_mat(40, 40, [random.randint(-9, 9) for _ in range(1600)])
+    assert eigenvalue_ratio_period(A) == 1            # the former ratio polynomial took 43 s
 
 
 def test_series_ratio_polynomial_matches_kronecker():
-    from verify.periods import _ratio_poly_series, companion_matrix, _kron, _primitive
+    from oracles.ratio_polynomial import companion, kron, primitive, ratio_poly_series
 
     g = flint.fmpz_poly([-28, -123, 43, 2, 1])
     h = flint.fmpz_poly([3, 0, 1])
     for a, b in [(g, g), (g, h), (h, g), (h, h)]:
-        K = _kron(companion_matrix(a), companion_matrix(b).inv())
-        assert _ratio_poly_series(a, b) == _primitive(K.charpoly())
+        K = kron(companion(a), companion(b).inv())
+        assert ratio_poly_series(a, b) == primitive(K.charpoly())
+
+
+def test_period_search_honours_the_time_limit():
+    from verify.budget import time_limit
+    from verify.errors import BudgetExhausted
+
+    A = exact_matrix(block_diag(CYCLE3, COMP_PHI5))
+    with pytest.raises(BudgetExhausted, match="period"):
+        with time_limit(1e-9, what="period"):
+            eigenvalue_ratio_period(A)

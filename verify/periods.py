@@ -1,27 +1,48 @@
-"""Eigenvalue-ratio period ``L`` of a rational matrix, exactly.
+"""Eigenvalue-ratio period of a rational matrix, exactly, in time that scales.
 
-Layer: ``verify`` exact primitives (flint polynomials and matrices only).  The
-single implementation shared by the decision procedure and by the structure
-analysis (``thm:prime``, ``assump:diagonal``).
+Layer: ``verify`` exact primitives (flint polynomials, matrices and balls; :mod:`verify.numbers`,
+:mod:`verify.budget`).  The single implementation shared by the decision procedure, the
+certificate checks and the structure analysis (``thm:prime``, ``assump:diagonal``).
 
-Definition.  Let ``λ_1, ..., λ_r`` be the *distinct nonzero* eigenvalues of ``A``.
-A ratio ``λ_i / λ_j`` (``i != j``) that is a root of unity has a finite order
-``m >= 2``; ``L`` is the least common multiple of these orders (``L = 1`` when
-there are none).  ``A^L`` then has no two distinct nonzero eigenvalues with a
-root-of-unity ratio (it is *non-degenerate*), and ``L`` is the least such power.
-Zero eigenvalues are ignored.
+Definition.  Let ``λ_1, ..., λ_r`` be the *distinct nonzero* eigenvalues of ``A``.  A ratio
+``λ_i / λ_j`` (``i != j``) that is a root of unity has a finite order ``m >= 2``; the
+*period* is the least common multiple of these orders (1 when there are none).  ``A^period``
+then has no two distinct nonzero eigenvalues with a root-of-unity ratio (it is
+*non-degenerate*), and ``period`` is the least such power.  Zero eigenvalues are ignored.
 
-Algorithm (no float eigenvalue is ever computed).  Let ``f`` be the squarefree
-part of the characteristic polynomial with the factor ``x`` removed, so the roots
-of ``f`` are exactly ``λ_1, ..., λ_r``, each once.  With ``F`` the companion
-matrix of ``f``, the eigenvalues of the Kronecker product ``F ⊗ F^{-1}`` are all
-the ratios ``λ_i / λ_j`` (``r`` of them equal to 1, from ``i = j``; none other,
-since the roots are distinct).  Its characteristic polynomial ``P`` is factored
-over Q; an irreducible factor whose roots are roots of unity is a cyclotomic
-polynomial ``Φ_m`` (flint's ``fmpz_poly.is_cyclotomic`` returns ``m``), and the
-orders are exactly the ``m >= 2`` found.  This is why the mixed-order trap
-``2, 2i, -2i`` (ratios ``±i`` of order 4 and ``-1`` of order 2) gives ``L = 4``:
-every order is read off, none is inferred from divisibility.
+Algorithm and proof
+-------------------
+Let ``f`` be the squarefree part of the characteristic polynomial with the factor ``x``
+removed: its roots are exactly ``λ_1, ..., λ_r``, each once.
+
+*Step 1, candidates (rigorous enclosures).*  For roots ``α, β`` of irreducible factors ``g, h``
+of ``f`` the ratio ``ρ = α/β`` lies in ``Q(α, β)``, of degree at most
+``D = deg g · deg h`` (``deg g · (deg g - 1)`` when ``g = h``: ``β`` is a root of
+``g(x)/(x - α)`` over ``Q(α)``).  A primitive ``m``-th root of unity has degree ``φ(m)``, so
+an order ``m`` of such a ratio has ``φ(m) <= D``, and since ``φ(m) >= sqrt(m/2)`` for every
+``m`` (for each prime power, ``p^(k-1)(p-1) >= p^(k/2)`` when ``p >= 3`` and
+``2^(k-1) >= 2^(k/2)/sqrt 2``), ``m <= M = 2 D^2``.  Every root is enclosed in a ball
+(flint's ``complex_roots``); for each pair whose moduli enclosures overlap (a root of unity has
+modulus 1), an interval ``I`` of width ``< 1/M^2`` is computed that contains
+``θ = arg(ρ)/2π`` (up to an integer).  If ``ρ = e^{2πi k/m}`` with ``gcd(k, m) = 1``, then
+``k/m`` (shifted) lies in ``I`` and ``m <= M``; two distinct fractions with denominators
+``<= M`` differ by at least ``1/M^2 > |I|``, so ``k/m`` is *the* fraction of least
+denominator in ``I``, which a continued-fraction walk finds exactly.  Hence the set ``S`` of
+least denominators ``m`` with ``2 <= m <= M`` and ``φ(m) <= D`` found over all pairs contains
+every order.  (It may contain spurious values: a ratio that is not a root of unity but lies
+closer than ``1/M^2`` to one.)  Precision is doubled until every interval is narrow enough.
+
+*Step 2, exact verification (no floats).*  For ``d >= 1`` let ``π(d)`` be the number of pairs
+``{i, j}`` with ``λ_i^d = λ_j^d``, i.e. whose ratio is a root of unity of order dividing ``d``.
+The companion matrix ``F`` of ``f`` is diagonalizable with eigenvalues ``λ_i``, so
+``charpoly(F^d) = ∏ (y - λ_i^d)``; its squarefree factorization gives the multiplicity ``k``
+of every value, and ``π(d) = Σ k(k-1)/2``.  With ``ν(e)`` the number of pairs of order exactly
+``e``, ``π(d) = Σ_{e | d} ν(e)``, so by Möbius inversion ``ν(m) = Σ_{d | m} μ(m/d) π(d)``.
+The orders are exactly the candidates ``m ∈ S`` with ``ν(m) > 0``.  ∎
+
+This replaces the power-series ratio polynomial (degree ``r^2``; 43 s for a random integer
+40x40 matrix, far longer at 200x200), which lives on as the oracle of the tests
+(``tests/oracles/ratio_polynomial.py``).  Every loop calls :func:`verify.budget.checkpoint`.
 
 Examples
 --------
@@ -37,39 +58,50 @@ Examples
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import flint
 
+from verify.budget import checkpoint
 from verify.errors import DimensionError
+from verify.numbers import primitive_integers
 
 __all__ = [
+    "primitive_polynomial",
     "distinct_nonzero_eigenvalue_polynomial",
     "companion_matrix",
-    "ratio_polynomial",
+    "candidate_orders",
+    "pairs_of_order",
     "ratio_orders",
-    "ratio_orders_naive",
     "eigenvalue_ratio_period",
 ]
 
+_MAX_PREC = 1 << 16
 
-def _primitive(poly: flint.fmpq_poly) -> flint.fmpz_poly:
-    """Integer primitive polynomial with the same roots, positive leading coefficient."""
+
+def primitive_polynomial(poly: flint.fmpq_poly | flint.fmpz_poly) -> flint.fmpz_poly:
+    """Integer polynomial with the same roots: coprime coefficients, positive leading one.
+
+    The one definition (structure analysis and periods both use it).
+
+    Examples
+    --------
+    >>> primitive_polynomial(flint.fmpq_poly([1, flint.fmpq(-1, 2)]))     # 1 - x/2
+    x + (-2)
+    >>> primitive_polynomial(flint.fmpz_poly([-4, 0, -2]))
+    x^2 + 2
+    """
     coeffs = poly.coeffs()
-    den = 1
-    for c in coeffs:
-        den = den * int(c.q) // math.gcd(den, int(c.q))
-    ints = [int(c.p) * (den // int(c.q)) for c in coeffs]
-    g = 0
-    for c in ints:
-        g = math.gcd(g, c)
-    ints = [c // g for c in ints] if g else ints
-    if ints and ints[-1] < 0:
-        ints = [-c for c in ints]
-    return flint.fmpz_poly(ints)
+    if not coeffs:
+        return flint.fmpz_poly([])
+    return flint.fmpz_poly(primitive_integers(coeffs, sign="last"))
 
 
 def distinct_nonzero_eigenvalue_polynomial(A: flint.fmpq_mat) -> flint.fmpz_poly:
     """Squarefree integer polynomial whose roots are the distinct nonzero eigenvalues of ``A``.
+
+    The product of the squarefree factors of ``χ_A`` (pairwise coprime, so every root once),
+    divided by ``x`` when ``0`` is an eigenvalue.
 
     Examples
     --------
@@ -79,18 +111,14 @@ def distinct_nonzero_eigenvalue_polynomial(A: flint.fmpq_mat) -> flint.fmpz_poly
     """
     if A.nrows() != A.ncols():
         raise DimensionError(f"A must be square, got {A.nrows()}x{A.ncols()}")
-    chi = _primitive(A.charpoly())
-    coeffs = [int(c) for c in chi.coeffs()]
-    shift = 0
-    while shift < len(coeffs) and coeffs[shift] == 0:
-        shift += 1
-    f = flint.fmpz_poly(coeffs[shift:])
-    if f.degree() <= 0:
-        return flint.fmpz_poly([1])
-    g = f.gcd(f.derivative())
-    q, r = divmod(f, g)
-    assert r == 0
-    return _primitive(flint.fmpq_poly(q))
+    chi = primitive_polynomial(A.charpoly())
+    _, parts = chi.factor_squarefree()
+    f = flint.fmpz_poly([1])
+    for g, _ in parts:
+        f *= g
+    coeffs = f.coeffs()
+    zeros = next(i for i, c in enumerate(coeffs) if c != 0)    # f squarefree: x divides it once
+    return primitive_polynomial(flint.fmpz_poly(coeffs[zeros:]))
 
 
 def companion_matrix(f: flint.fmpz_poly | flint.fmpq_poly) -> flint.fmpq_mat:
@@ -108,125 +136,203 @@ def companion_matrix(f: flint.fmpz_poly | flint.fmpq_poly) -> flint.fmpq_mat:
     return M
 
 
-def _kron(X: flint.fmpq_mat, Y: flint.fmpq_mat) -> flint.fmpq_mat:
-    a, b = X.nrows(), Y.nrows()
-    K = flint.fmpq_mat(a * b, a * b)
-    for i in range(a):
-        for j in range(a):
-            x = X[i, j]
-            if x == 0:
-                continue
-            for k in range(b):
-                for l in range(b):
-                    y = Y[k, l]
-                    if y != 0:
-                        K[i * b + k, j * b + l] = x * y
-    return K
+# -- step 1: candidates from rigorous enclosures -------------------------------------------
+
+def _fraction(x: flint.arb) -> Fraction:
+    man, exp = x.man_exp()
+    man, exp = int(man), int(exp)
+    return Fraction(man * 2**exp) if exp >= 0 else Fraction(man, 2**-exp)
 
 
-def ratio_polynomial(A: flint.fmpq_mat) -> flint.fmpz_poly:
-    """Integer polynomial whose roots are all ratios ``λ_i/λ_j`` of distinct nonzero eigenvalues.
+def _bounds(x: flint.arb) -> tuple[Fraction, Fraction]:
+    """Exact rational endpoints of the ball ``x``."""
+    mid, rad = _fraction(x.mid()), _fraction(x.rad())
+    return mid - rad, mid + rad
 
-    Includes the ``r`` trivial ratios ``λ_i/λ_i = 1``.  (:func:`ratio_orders` does not build
-    this whole polynomial: it works factor pair by factor pair, which is much cheaper when the
-    characteristic polynomial splits.)
+
+def _least_denominator(lo: Fraction, hi: Fraction, bound: int) -> int | None:
+    """Least denominator of a fraction in ``[lo, hi]`` when it is ``<= bound``, else None.
+
+    The simplest fraction of an interval is read off the continued fractions of its ends
+    (Stern-Brocot descent): ``floor(lo)`` or ``floor(lo) + 1`` when an integer lies in the
+    interval, else ``floor(lo) + 1/y`` with ``y`` the simplest fraction of
+    ``[1/(hi - floor(lo)), 1/(lo - floor(lo))]``.  Denominators of the convergents only grow,
+    so the walk stops as soon as one exceeds ``bound``.
+
+    Examples
+    --------
+    >>> _least_denominator(Fraction(33, 100), Fraction(34, 100), 10)
+    3
+    >>> _least_denominator(Fraction(1, 3) + Fraction(1, 10**9), Fraction(1, 3) + Fraction(2, 10**9), 100)
     """
-    f = distinct_nonzero_eigenvalue_polynomial(A)
-    if f.degree() < 1:
-        return flint.fmpz_poly([1])
+    terms: list[int] = []
+    q_prev, q = 0, 1           # denominators of the last two convergents
+    while True:
+        checkpoint()
+        fl = math.floor(lo)
+        if fl == lo or fl + 1 <= hi:
+            terms.append(fl if fl == lo else fl + 1)
+            break
+        terms.append(fl)
+        if len(terms) > 1:
+            q_prev, q = q, fl * q + q_prev
+            if q > bound:
+                return None
+        lo, hi = 1 / (hi - fl), 1 / (lo - fl)
+    value = Fraction(terms[-1])
+    for t in reversed(terms[:-1]):
+        value = t + 1 / value
+    return value.denominator if value.denominator <= bound else None
+
+
+def _turns(rho: flint.acb) -> flint.arb | None:
+    """An enclosure of ``arg(ρ)/2π`` modulo 1, or None when ``ρ`` is too imprecise."""
+    if rho.real > 0 or rho.imag > 0 or rho.imag < 0:
+        angle = rho.arg()                     # the cut of arg (negative reals) is not met
+    elif rho.real < 0:
+        angle = (-rho).arg() + flint.arb.pi()
+    else:
+        return None
+    return angle / (2 * flint.arb.pi())
+
+
+def _degree_bound(dg: int, dh: int, same: bool) -> int:
+    return dg * (dg - 1) if same else dg * dh
+
+
+def candidate_orders(f: flint.fmpz_poly) -> set[int]:
+    """A finite set of integers ``m >= 2`` containing every order of a root-of-unity ratio.
+
+    Step 1 of the module docstring: ``f`` squarefree with ``f(0) != 0``.
+
+    Examples
+    --------
+    >>> sorted(candidate_orders(flint.fmpz_poly([-1, 0, 0, 0, 1])))    # x^4 - 1: ±1, ±i
+    [2, 4]
+    >>> candidate_orders(flint.fmpz_poly([-2, 0, 1]))                  # ±sqrt 2: ratio -1
+    {2}
+    >>> candidate_orders(flint.fmpz_poly([5, -6, 5]))                  # (3 ± 4i)/5: irrational angle
+    set()
+    """
+    _, factors = f.factor()
+    irreducible = [g for g, _ in factors if g.degree() >= 1]
+    if sum(g.degree() for g in irreducible) < 2:
+        return set()
+    dmax = max(_degree_bound(g.degree(), h.degree(), g == h)
+               for g in irreducible for h in irreducible)
+    prec = 2 * (2 * dmax * dmax).bit_length() + 32
+    while True:
+        found = _candidates_at(irreducible, prec)
+        if found is not None:
+            return found
+        prec *= 2
+        if prec > _MAX_PREC:  # pragma: no cover (isolated roots always refine)
+            raise ArithmeticError(f"eigenvalue ratios not resolved at {_MAX_PREC} bits")
+
+
+def _candidates_at(irreducible: list[flint.fmpz_poly], prec: int) -> set[int] | None:
+    """The candidate set at working precision ``prec``, or None if some interval is too wide."""
+    with flint.ctx.workprec(prec):
+        roots: list[tuple[flint.acb, int]] = []
+        for index, g in enumerate(irreducible):
+            checkpoint()
+            roots.extend((z, index) for z, _ in g.complex_roots())
+        moduli = [abs(z) for z, _ in roots]
+        found: set[int] = set()
+        for i in range(len(roots)):
+            checkpoint({"stage": "period: eigenvalue ratios", "roots": len(roots)})
+            zi, gi = roots[i]
+            for j in range(i + 1, len(roots)):
+                if not moduli[i].overlaps(moduli[j]):
+                    continue
+                zj, gj = roots[j]
+                D = _degree_bound(irreducible[gi].degree(), irreducible[gj].degree(), gi == gj)
+                M = 2 * D * D
+                theta = _turns(zi / zj)
+                if theta is None:
+                    return None
+                lo, hi = _bounds(theta)
+                if (hi - lo) * M * M >= 1:
+                    return None
+                m = _least_denominator(lo, hi, M)
+                if m is not None and m >= 2 and int(flint.fmpz(m).euler_phi()) <= D:
+                    found.add(m)
+        return found
+
+
+# -- step 2: exact verification -------------------------------------------------------------
+
+def _power(F: flint.fmpq_mat, d: int) -> flint.fmpq_mat:
+    """``F^d`` by repeated squaring, with a checkpoint between products."""
+    result = None
+    base = F
+    while d:
+        checkpoint({"stage": "period: exact verification"})
+        if d & 1:
+            result = base if result is None else result * base
+        d >>= 1
+        if d:
+            base = base * base
+    return result
+
+
+def _merged_pairs(F: flint.fmpq_mat, d: int) -> int:
+    """``π(d)``: pairs of eigenvalues of ``F`` (all simple) with ``λ_i^d = λ_j^d``."""
+    if d == 1:
+        return 0
+    G = primitive_polynomial(_power(F, d).charpoly())
+    _, parts = G.factor_squarefree()
+    return sum(g.degree() * e * (e - 1) // 2 for g, e in parts)
+
+
+def _prime_factors(m: int) -> list[int]:
+    return [int(p) for p, _ in flint.fmpz(m).factor()] if m > 1 else []
+
+
+def pairs_of_order(f: flint.fmpz_poly, m: int, _cache: dict | None = None) -> int:
+    """``ν(m)``: the number of pairs of roots of ``f`` whose ratio has order exactly ``m``.
+
+    Exact (step 2 of the module docstring): ``Σ_{d | m, m/d squarefree} μ(m/d) π(d)``.
+
+    Examples
+    --------
+    >>> f = flint.fmpz_poly([-1, 0, 0, 0, 1])      # x^4 - 1: pairs {1,-1}, {i,-i} of order 2
+    >>> pairs_of_order(f, 2), pairs_of_order(f, 4), pairs_of_order(f, 3)
+    (2, 4, 0)
+    """
     F = companion_matrix(f)
-    return _primitive(_kron(F, F.inv()).charpoly())
-
-
-def _log_power_sums(coeffs: list, D: int) -> list:
-    """Power sums ``s_1..s_D`` of the ``ρ`` with ``c_0 + c_1 t + ... = c_0 ∏ (1 - ρ t)``.
-
-    ``log(F/c_0) = -Σ_k s_k t^k / k``; computed with flint's exact power series.
-    """
-    c0 = flint.fmpq(coeffs[0])
-    series = flint.fmpq_series([flint.fmpq(c) / c0 for c in coeffs], prec=D + 1).log().coeffs()
-    series = series + [flint.fmpq(0)] * (D + 1 - len(series))
-    return [-k * series[k] for k in range(1, D + 1)]
-
-
-def _ratio_poly_series(g: flint.fmpz_poly, h: flint.fmpz_poly) -> flint.fmpz_poly:
-    """Primitive polynomial with roots ``α/β`` (``g(α) = 0 = h(β)``, ``h(0) != 0``), by power sums.
-
-    The ratios have power sums ``p_k = s_k(α) s_{-k}(β)``; ``∏(1 - ρ t) = exp(-Σ p_k t^k / k)``.
-    Same polynomial as the characteristic polynomial of ``G ⊗ H^{-1}`` (tested), about 10x
-    cheaper at degree 100.
-    """
-    D = g.degree() * h.degree()
-    old = flint.ctx.cap
-    flint.ctx.cap = max(old, D + 2)   # fmpq_series truncates at ctx.cap
-    try:
-        s_alpha = _log_power_sums(list(reversed(g.coeffs())), D)   # t^deg g(1/t) = lc ∏(1 - α t)
-        s_inv_beta = _log_power_sums(list(h.coeffs()), D)          # h(t) = h(0) ∏(1 - t/β)
-        logs = [flint.fmpq(0)] + [-(a * b) / k for k, (a, b) in enumerate(zip(s_alpha, s_inv_beta), 1)]
-        E = flint.fmpq_series(logs, prec=D + 1).exp().coeffs()
-    finally:
-        flint.ctx.cap = old
-    E = E + [flint.fmpq(0)] * (D + 1 - len(E))
-    return _primitive(flint.fmpq_poly(list(reversed(E))))
-
-
-def _pair_orders(g: flint.fmpz_poly, h: flint.fmpz_poly) -> set[int]:
-    """Orders ``m >= 2`` of roots of unity ``α/β`` with ``g(α) = 0 = h(β)`` (``g``, ``h`` irreducible)."""
-    if g.degree() == 1 and h.degree() == 1:
-        # rational eigenvalues a != b: a/b is a root of unity only as a/b = -1
-        a = flint.fmpq(-g.coeffs()[0], g.coeffs()[1])
-        b = flint.fmpq(-h.coeffs()[0], h.coeffs()[1])
-        return {2} if a == -b else set()
-    if g != h:
-        # α/β a root of unity forces α^m = β^m, hence equal geometric means of |roots|:
-        # |N(g)|^(1/deg g) = |N(h)|^(1/deg h), i.e. |c0(g)/lc(g)|^deg h = |c0(h)/lc(h)|^deg g.
-        ng = abs(flint.fmpq(g.coeffs()[0], g.coeffs()[-1]))
-        nh = abs(flint.fmpq(h.coeffs()[0], h.coeffs()[-1]))
-        if ng ** h.degree() != nh ** g.degree():
-            return set()
-    _, factors = _ratio_poly_series(g, h).factor()
-    return {int(m) for m in (factor.is_cyclotomic() for factor, _ in factors) if m >= 2}
+    cache = {} if _cache is None else _cache
+    primes = _prime_factors(m)
+    total = 0
+    for mask in range(1 << len(primes)):
+        d, sign = m, 1
+        for k, p in enumerate(primes):
+            if mask >> k & 1:
+                d //= p
+                sign = -sign
+        if d not in cache:
+            cache[d] = _merged_pairs(F, d)
+        total += sign * cache[d]
+    return total
 
 
 def ratio_orders(A: flint.fmpq_mat) -> list[int]:
     """Sorted orders ``m >= 2`` of the roots of unity among eigenvalue ratios of ``A``.
-
-    The squarefree nonzero part ``f`` is factored into irreducibles; for each pair of factors
-    ``(g, h)`` the polynomial whose roots are the ratios of their roots (the characteristic
-    polynomial of ``G ⊗ H^{-1}``, computed from power sums with exact power series) is
-    factored, and its cyclotomic factors give the orders.
-    Pairs of distinct factors whose roots have different geometric mean modulus are skipped
-    (exact test on the constant coefficients).  Splitting by factors returns exactly the orders
-    of the whole ratio polynomial (:func:`ratio_polynomial`), which the tests check.
 
     References
     ----------
     ``assump:diagonal`` (eigenvalue cycles ``λ_j e^{i 2π a/ζ_j}``) and Section IV-B3.
     """
     f = distinct_nonzero_eigenvalue_polynomial(A)
-    if f.degree() < 1:
+    if f.degree() < 2:
         return []
-    _, factors = f.factor()
-    # f is squarefree, so its irreducible factors are distinct
-    irreducible = [_primitive(flint.fmpq_poly(g)) for g, _ in factors if g.degree() >= 1]
-    orders: set[int] = set()
-    for i, g in enumerate(irreducible):
-        for h in irreducible[i:]:
-            orders |= _pair_orders(g, h)
-    return sorted(orders)
-
-
-def ratio_orders_naive(A: flint.fmpq_mat) -> list[int]:
-    """The same orders from the whole ratio polynomial (reference for :func:`ratio_orders`)."""
-    P = ratio_polynomial(A)
-    if P.degree() < 1:
-        return []
-    _, factors = P.factor()
-    return sorted({int(m) for m in (factor.is_cyclotomic() for factor, _ in factors) if m >= 2})
+    candidates = candidate_orders(f)
+    cache: dict = {}
+    return sorted(m for m in candidates if pairs_of_order(f, m, cache) > 0)
 
 
 def eigenvalue_ratio_period(A: flint.fmpq_mat) -> int:
-    """``L``: lcm of the orders of root-of-unity ratios of distinct nonzero eigenvalues (1 if none).
+    """The lcm of the orders of root-of-unity ratios of distinct nonzero eigenvalues (1 if none).
 
     Examples
     --------
@@ -238,7 +344,7 @@ def eigenvalue_ratio_period(A: flint.fmpq_mat) -> int:
     >>> eigenvalue_ratio_period(exact_matrix([[0, 1], [0, 0]]))   # nilpotent: no nonzero eigenvalue
     1
     """
-    L = 1
+    period = 1
     for m in ratio_orders(A):
-        L = L * m // math.gcd(L, m)
-    return L
+        period = period * m // math.gcd(period, m)
+    return period

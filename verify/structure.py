@@ -90,8 +90,9 @@ from verify.cyclotomic import format_cyclotomic
 from verify.errors import DimensionError, InputError
 from verify.matrices import matrix_power
 from verify.observability import is_observable
+from verify.budget import checkpoint
 from verify.periods import (companion_matrix, distinct_nonzero_eigenvalue_polynomial,
-                            eigenvalue_ratio_period)
+                            eigenvalue_ratio_period, primitive_polynomial)
 
 __all__ = [
     "EigenvalueClass",
@@ -280,34 +281,19 @@ def _int_coeffs(p: flint.fmpz_poly) -> tuple[int, ...]:
 
 
 def _primitive_charpoly(A: flint.fmpq_mat) -> flint.fmpz_poly:
-    return _primitive(A.charpoly())
-
-
-def _primitive(chi: flint.fmpq_poly) -> flint.fmpz_poly:
-    """Integer multiple of ``chi`` with coprime coefficients and positive leading coefficient."""
-    den = 1
-    for c in chi.coeffs():
-        den = den * int(c.q) // math.gcd(den, int(c.q))
-    ints = [int(c.p) * (den // int(c.q)) for c in chi.coeffs()]
-    g = 0
-    for c in ints:
-        g = math.gcd(g, c)
-    g = g or 1
-    if ints and ints[-1] < 0:
-        g = -g
-    return flint.fmpz_poly([c // g for c in ints])
+    return primitive_polynomial(A.charpoly())
 
 
 def _is_squarefree(p: flint.fmpq_poly) -> bool:
     return p.gcd(p.derivative()).degree() == 0
 
 
-def _count_classes(A: flint.fmpq_mat, L: int) -> int:
+def _count_classes(A: flint.fmpq_mat, period: int) -> int:
     """Exact number of distinct values ``μ^L`` over the distinct nonzero eigenvalues ``μ``."""
     f = distinct_nonzero_eigenvalue_polynomial(A)
     if f.degree() < 1:
         return 0
-    chi = _primitive_charpoly(matrix_power(companion_matrix(f), L))
+    chi = _primitive_charpoly(matrix_power(companion_matrix(f), period))
     return chi.degree() - chi.gcd(chi.derivative()).degree()
 
 
@@ -318,23 +304,26 @@ def _uf_find(parent: list[int], i: int) -> int:
     return i
 
 
-def _analyse(factors: list[tuple[flint.fmpz_poly, int]], L: int,
+def _analyse(factors: list[tuple[flint.fmpz_poly, int]], period: int,
              K: int) -> list[tuple[tuple[float, float, float], EigenvalueClass]]:
     """The classes, at the current ``flint.ctx.prec``; raises :class:`_NeedPrecision`."""
     roots: list[flint.acb] = []
     owner: list[int] = []
     for idx, (p, _) in enumerate(factors):
+        checkpoint()
         for z, _mult in p.complex_roots():
             roots.append(z)
             owner.append(idx)
     r = len(roots)
     for i in range(r):
+        checkpoint()
         for j in range(i + 1, r):
             if roots[i].overlaps(roots[j]):
                 raise _NeedPrecision
-    powers = [z ** L for z in roots]
+    powers = [z ** period for z in roots]
     parent = list(range(r))
     for i in range(r):
+        checkpoint()
         for j in range(i + 1, r):
             if powers[i].overlaps(powers[j]):
                 parent[_uf_find(parent, i)] = _uf_find(parent, j)
@@ -343,10 +332,10 @@ def _analyse(factors: list[tuple[flint.fmpz_poly, int]], L: int,
         groups.setdefault(_uf_find(parent, i), []).append(i)
     if len(groups) != K:
         raise _NeedPrecision
-    unity = [flint.acb(flint.arb(2 * a) / L).exp_pi_i() for a in range(L)]
+    unity = [flint.acb(flint.arb(2 * a) / period).exp_pi_i() for a in range(period)]
 
     def unity_index(z: flint.acb) -> int:
-        hits = [a for a in range(L) if z.overlaps(unity[a])]
+        hits = [a for a in range(period) if z.overlaps(unity[a])]
         if len(hits) != 1:
             raise _NeedPrecision
         return hits[0]
@@ -360,13 +349,14 @@ def _analyse(factors: list[tuple[flint.fmpz_poly, int]], L: int,
 
     classes = []
     for members in groups.values():
+        checkpoint()
         ref = members[0]
         exps = {i: unity_index(roots[i] / roots[ref]) for i in members}
         zeta = 1
         for a in exps.values():
-            order = L // math.gcd(a, L)
+            order = period // math.gcd(a, period)
             zeta = zeta * order // math.gcd(zeta, order)
-        res = {i: (a * zeta) // L for i, a in exps.items()}
+        res = {i: (a * zeta) // period for i, a in exps.items()}
         best: list[tuple[tuple[int, ...], int]] = []
         for t in members:
             tup = tuple(sorted((res[i] - res[t]) % zeta for i in members))
@@ -406,22 +396,20 @@ def _analyse(factors: list[tuple[flint.fmpz_poly, int]], L: int,
     return classes
 
 
-def _eigenvalue_classes(factors: list[tuple[flint.fmpz_poly, int]], L: int, K: int) -> list[EigenvalueClass]:
+def _eigenvalue_classes(factors: list[tuple[flint.fmpz_poly, int]], period: int,
+                        K: int) -> list[EigenvalueClass]:
     prec = _START_PREC
-    saved = flint.ctx.prec
-    try:
-        while True:
-            flint.ctx.prec = prec
-            try:
-                keyed = _analyse(factors, L, K)
-                break
-            except _NeedPrecision:
-                if prec >= _MAX_PREC:  # pragma: no cover (would need astronomically close roots)
-                    raise InputError("eigenvalue enclosures could not be separated within "
-                                     f"{_MAX_PREC} bits of precision")
-                prec *= 2
-    finally:
-        flint.ctx.prec = saved
+    while True:
+        checkpoint({"stage": "structure: eigenvalue classes", "precision_bits": prec})
+        try:
+            with flint.ctx.workprec(prec):
+                keyed = _analyse(factors, period, K)
+            break
+        except _NeedPrecision:
+            if prec >= _MAX_PREC:  # pragma: no cover (would need astronomically close roots)
+                raise InputError("eigenvalue enclosures could not be separated within "
+                                 f"{_MAX_PREC} bits of precision")
+            prec *= 2
     keyed.sort(key=lambda kc: kc[0])
     return [c for _, c in keyed]
 
@@ -568,15 +556,15 @@ def eigenvalue_structure(A: flint.fmpq_mat, C: flint.fmpq_mat | None = None) -> 
     minpoly = A.minpoly()
     diagonalizable = _is_squarefree(minpoly)
     simple = all(e == 1 for _, e in all_factors)
-    L = eigenvalue_ratio_period(A)
-    K = _count_classes(A, L)
-    classes = tuple(_eigenvalue_classes(factors, L, K)) if factors else ()
+    period = eigenvalue_ratio_period(A)
+    K = _count_classes(A, period)
+    classes = tuple(_eigenvalue_classes(factors, period, K)) if factors else ()
 
     reasons = []
     if has_zero:
         reasons.append("A has the eigenvalue 0 (assump:diagonal needs nonzero eigenvalues)")
     if not diagonalizable:
-        mp = _primitive(minpoly)
+        mp = primitive_polynomial(minpoly)
         reasons.append(f"A is not diagonalizable (its minimal polynomial {format_polynomial(_int_coeffs(mp))}"
                        " is not squarefree)")
     for p, e in all_factors:
@@ -597,7 +585,7 @@ def eigenvalue_structure(A: flint.fmpq_mat, C: flint.fmpq_mat | None = None) -> 
         zeta = zeta * c.zeta // math.gcd(zeta, c.zeta)
     bounds = structure_bounds(classes, assumption_diagonal=holds, single_output=single_output,
                               observable=observable)
-    return Structure(n=n, period=L, diagonalizable=diagonalizable, has_zero_eigenvalue=has_zero,
+    return Structure(n=n, period=period, diagonalizable=diagonalizable, has_zero_eigenvalue=has_zero,
                      simple=simple, classes=classes, assumption_diagonal=holds,
                      reasons=tuple(reasons), single_output=single_output, observable=observable,
                      zeta=zeta, bounds=bounds)
