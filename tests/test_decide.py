@@ -167,8 +167,10 @@ def test_bad_mode_and_shapes():
         decide([[1, 2]], [[1, 0]], 0)
     with pytest.raises(DimensionError, match="columns"):
         decide([[1, 0], [0, 1]], [[1, 0, 0]], 0)
-    with pytest.raises(InvalidArgument, match="budget"):
+    with pytest.raises(InputError, match="budget must be a positive number"):
         decide([[1]], [[1]], 0, budget=0)
+    with pytest.raises(InvalidArgument, match="budget"):
+        decide([[1]], [[1]], 0, budget="3")
 
 
 def test_accepts_fmpq_mat_and_strings():
@@ -181,7 +183,7 @@ def test_budget_exhausted():
     A, C = circulant(7)
     with pytest.raises(BudgetExhausted) as info:
         decide(A, C, 0, budget=1)
-    assert info.value.stats["states_explored"] == 2
+    assert info.value.stats["states_explored"] == 1
 
 
 def test_decision_is_frozen():

@@ -96,7 +96,6 @@ losses*, IEEE TAC 63(10), 2018.
 from __future__ import annotations
 
 import functools
-import math
 import numbers
 from dataclasses import dataclass
 from fractions import Fraction
@@ -104,9 +103,10 @@ from typing import Any
 
 import flint
 
+from verify.budget import checkpoint
 from verify.errors import BudgetExhausted, InputError, InvalidArgument
 from verify.matrices import exact_matrix, identity, matrix_to_strings
-from verify.numbers import format_rational
+from verify.numbers import format_rational, primitive_integers
 from verify.observability import Mode, check_pair, unobservable_subspace, validate_mode
 from verify.periods import eigenvalue_ratio_period
 from verify.subspaces import Subspace, image, kernel
@@ -118,11 +118,14 @@ __all__ = [
     "Decision",
     "decide",
     "max_varpi",
+    "decide_with_max_varpi",
     "validate_varpi",
+    "validate_budget",
     "decision_document",
 ]
 
 MAX_VARPI = 10**6
+#: Search states one call (or one ``dosbench decide`` run, binary search included) may expand.
 DEFAULT_BUDGET = 200_000
 
 @dataclass(frozen=True)
@@ -167,7 +170,7 @@ class Decision:
     varpi : int
     n, outputs : int
     period : int
-        The eigenvalue-ratio period ``L`` of ``A``.
+        The eigenvalue-ratio period ``L`` of ``A`` (:func:`verify.periods.eigenvalue_ratio_period`).
     unobservable_dim_AL : int
         Dimension of the unobservable subspace of ``(C, A^L)`` on the space the
         verdict is about: ``Q^n`` in observability mode, the invertible part
@@ -224,6 +227,21 @@ def validate_varpi(varpi: Any, name: str = "varpi") -> int:
     return value
 
 
+def validate_budget(budget: Any, name: str = "budget") -> int:
+    """A positive integer number of search states (0 is refused, not silently made 1).
+
+    >>> validate_budget(0)
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: budget must be a positive number of search states, got 0
+    """
+    if isinstance(budget, bool) or not isinstance(budget, numbers.Integral):
+        raise InvalidArgument(f"{name} must be a positive integer, got {budget!r}")
+    if budget < 1:
+        raise InputError(f"{name} must be a positive number of search states, got {budget}")
+    return int(budget)
+
+
 def _pair(A: Any, C: Any) -> tuple[flint.fmpq_mat, flint.fmpq_mat]:
     A = exact_matrix(A, name="A", square=True)
     C = exact_matrix(C, name="C")
@@ -238,19 +256,8 @@ def _vector(M: flint.fmpq_mat, column: int = 0) -> list[Fraction]:
 
 
 def _primitive_vector(v: list[Fraction]) -> tuple[Fraction, ...]:
-    """Scale a nonzero rational vector to coprime integers, first nonzero entry positive."""
-    den = 1
-    for c in v:
-        den = den * c.denominator // math.gcd(den, c.denominator)
-    ints = [int(c * den) for c in v]
-    g = 0
-    for c in ints:
-        g = math.gcd(g, c)
-    ints = [c // g for c in ints]
-    first = next(c for c in ints if c != 0)
-    if first < 0:
-        ints = [-c for c in ints]
-    return tuple(Fraction(c) for c in ints)
+    """A nonzero rational vector as coprime integers, first nonzero entry positive."""
+    return tuple(Fraction(c) for c in primitive_integers(v, sign="first"))
 
 
 def _some_vector(U: Subspace) -> list[Fraction]:
@@ -305,38 +312,59 @@ def _invertible_part(A: flint.fmpq_mat, C: flint.fmpq_mat) -> _Part:
     return _Part(T, A_S, C * T)
 
 
+class _StateBudget:
+    """Search states left for one call or one command run (all searches share it)."""
+
+    def __init__(self, limit: int, progress: Any = None):
+        self.limit = validate_budget(limit)
+        self.used = 0
+        self.progress = progress
+
+    def spend(self, period: int, varpi: int) -> None:
+        self.used += 1
+        if self.used > self.limit:
+            raise BudgetExhausted(
+                f"decision search exceeded its budget of {self.limit} states "
+                f"(period {period}, varpi = {varpi})",
+                {"stage": "search", "states_explored": self.used - 1, "period": period,
+                 "varpi": varpi})
+        if self.progress is not None and self.used % 64 == 0:
+            self.progress.update(0, states=self.used, varpi=varpi, period=period)
+        checkpoint({"stage": "search", "states_explored": self.used, "period": period,
+                    "varpi": varpi})
+
+
 class _Search:
     """Fact-3 search on an invertible pair, with ``U_a`` computed once."""
 
-    def __init__(self, A: flint.fmpq_mat, C: flint.fmpq_mat, L: int):
-        self.L = L
+    def __init__(self, A: flint.fmpq_mat, C: flint.fmpq_mat, period: int):
+        self.period = period
         self.r = A.nrows()
-        self.N_L = unobservable_subspace(A ** L, C)
+        checkpoint({"stage": "unobservable subspace of (C, A^period)", "period": period})
+        self.N_L = unobservable_subspace(A ** period, C)
         self.U: list[Subspace] = [self.N_L]
         if not self.N_L.is_zero():
             power = identity(self.r)
-            for _ in range(1, L):
+            for a in range(1, period):
+                checkpoint({"stage": "subspaces U_a", "period": period, "a": a})
                 power = power * A
                 self.U.append(self.N_L.preimage(power))
-        self.explored = 0
 
-    def find(self, varpi: int, budget: int) -> tuple[list[int], Subspace] | None:
+    def find(self, varpi: int, states: _StateBudget) -> tuple[list[int], Subspace] | None:
         """``(R, ∩ U_a)`` with ``0 ∈ R``, cyclic gaps ``<= varpi + 1``, nonzero intersection; or None."""
-        L, step = self.L, varpi + 1
+        period, step = self.period, varpi + 1
         if self.N_L.is_zero():
             return None
-        if step >= L:
+        if step >= period:
             return [0], self.N_L
         failed: set[tuple[int, tuple]] = set()
         path = [0]
         spaces = [self.N_L]
         # next candidates for each frame, largest jump first (fewer constraints)
-        todo = [list(range(1, min(step, L - 1) + 1))]
-        explored = 0
+        todo = [list(range(1, min(step, period - 1) + 1))]
         while todo:
             a, V = path[-1], spaces[-1]
-            if L - a <= step:
-                self.explored += explored
+            if period - a <= step:
                 return list(path), V
             if not todo[-1]:
                 failed.add((a, V.key))
@@ -346,38 +374,35 @@ class _Search:
             W = V & self.U[b]
             if W.is_zero() or (b, W.key) in failed:
                 continue
-            explored += 1
-            if explored > budget:
-                self.explored += explored
-                raise BudgetExhausted(
-                    f"decision search exceeded its budget of {budget} states (L = {L}, varpi = {varpi})",
-                    {"states_explored": explored, "period": L, "varpi": varpi})
+            states.spend(period, varpi)
             path.append(b); spaces.append(W)
-            todo.append(list(range(b + 1, min(b + step, L - 1) + 1)))
-        self.explored += explored
+            todo.append(list(range(b + 1, min(b + step, period - 1) + 1)))
         return None
 
 
 @dataclass(frozen=True)
 class _Prepared:
-    """What ``decide`` and ``max_varpi`` both need: ``L``, invertibility, the invertible part."""
+    """What ``decide`` and ``max_varpi`` both need: the period, invertibility, the invertible part."""
 
-    L: int
+    period: int
     invertible: bool
     part: _Part
 
     @functools.cached_property
     def search(self) -> _Search:
-        return _Search(self.part.A, self.part.C, self.L)
+        return _Search(self.part.A, self.part.C, self.period)
 
 
 @functools.lru_cache(maxsize=16)
 def _prepared_from_key(key: tuple) -> _Prepared:
     n, p, a_entries, c_entries = key
     A, C = flint.fmpq_mat(n, n, list(a_entries)), flint.fmpq_mat(p, n, list(c_entries))
+    checkpoint({"stage": "period"})
+    period = eigenvalue_ratio_period(A)
+    checkpoint({"stage": "invertible part", "period": period})
     invertible = A.det() != 0
     part = _Part(identity(n), A, C) if invertible else _invertible_part(A, C)
-    return _Prepared(eigenvalue_ratio_period(A), invertible, part)
+    return _Prepared(period, invertible, part)
 
 
 def _prepare(A: flint.fmpq_mat, C: flint.fmpq_mat) -> _Prepared:
@@ -385,22 +410,24 @@ def _prepare(A: flint.fmpq_mat, C: flint.fmpq_mat) -> _Prepared:
 
     ``dosbench decide`` asks for ``max_varpi`` and then for the verdict on the same pair;
     the cache (keyed by the exact entries) makes the second call reuse the period and the
-    subspaces ``U_a`` instead of recomputing them.
+    subspaces ``U_a`` instead of recomputing them.  An interrupted computation (time limit)
+    is not cached.
     """
     return _prepared_from_key((A.nrows(), C.nrows(), tuple(A.entries()), tuple(C.entries())))
 
 
-def _certificate_from(part: _Part, L: int, R: list[int], V: Subspace) -> Certificate:
+def _certificate_from(part: _Part, period: int, R: list[int], V: Subspace) -> Certificate:
     s = V.basis_columns()
     x = part.T * flint.fmpq_mat(s.nrows(), 1, [s[i, 0] for i in range(s.nrows())])
-    bits = "".join("1" if a in set(R) else "0" for a in range(L))
+    members = set(R)
+    bits = "".join("1" if a in members else "0" for a in range(period))
     return Certificate("", _primitive_cycle(bits), _primitive_vector(_vector(x)))
 
 
 # -- public API ---------------------------------------------------------------
 
 def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
-           budget: int = DEFAULT_BUDGET) -> Decision:
+           budget: int = DEFAULT_BUDGET, progress: Any = None) -> Decision:
     """Decide observability (or reconstructability) under at most ``varpi`` consecutive losses.
 
     Parameters
@@ -411,7 +438,9 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
         ``ϖ >= 0``, the largest number of consecutive lost packets.
     mode : {"observability", "reconstructability"}
     budget : int, keyword-only
-        Largest number of search states to expand before giving up.
+        Largest number of search states to expand before giving up (``>= 1``).
+    progress : object with ``update(advance, **fields)``, optional
+        A :class:`verify.progress.ProgressBar` (states, varpi, period).
 
     Returns
     -------
@@ -421,9 +450,10 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
     Raises
     ------
     InputError, InvalidArgument, DimensionError, ParseError
-        Bad ``varpi``, ``mode`` or matrices.
+        Bad ``varpi``, ``mode``, ``budget`` or matrices.
     BudgetExhausted
-        The search expanded more than ``budget`` states.
+        The search expanded more than ``budget`` states, or the time limit of an enclosing
+        :func:`verify.budget.time_limit` passed (period search and search included).
 
     References
     ----------
@@ -442,15 +472,18 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
     A, C = _pair(A, C)
     varpi = validate_varpi(varpi)
     mode = validate_mode(mode)
-    if isinstance(budget, bool) or not isinstance(budget, int) or budget < 1:
-        raise InvalidArgument(f"budget must be a positive integer, got {budget!r}")
+    return _decide(A, C, varpi, mode, _StateBudget(budget, progress))
+
+
+def _decide(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int, mode: str,
+            states: _StateBudget) -> Decision:
     n, p = A.nrows(), C.nrows()
     prepared = _prepare(A, C)
-    L, invertible = prepared.L, prepared.invertible
-    common = dict(mode=mode, varpi=varpi, n=n, outputs=p, period=L, modes_coincide=invertible)
+    period, invertible = prepared.period, prepared.invertible
+    common = dict(mode=mode, varpi=varpi, n=n, outputs=p, period=period, modes_coincide=invertible)
 
     if mode == "observability" and not invertible:
-        dim_AL = unobservable_subspace(A ** L, C).dim
+        dim_AL = unobservable_subspace(A ** period, C).dim
         if varpi >= 1:
             x0 = _primitive_vector(_some_vector(kernel(A)))
             return Decision("not_observable", unobservable_dim_AL=dim_AL,
@@ -475,24 +508,24 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
                                 "by time n under every loss pattern"), **common)
     search = prepared.search
     where = "" if invertible else f" on the invertible part Im A^n (dim {r}, Fitting decomposition)"
-    before = search.explored
-    found = search.find(varpi, budget)
-    explored = search.explored - before
+    before = states.used
+    found = search.find(varpi, states)
+    explored = states.used - before
     dim_AL = search.N_L.dim
     if found is None:
         if dim_AL == 0:
-            why = (f"the unobservable subspace of (C, A^L) with L = {L} is {{0}}{where}, so the pair "
-                   "is observable under every finite number of consecutive losses")
+            why = (f"the unobservable subspace of (C, A^L) with L = {period} is {{0}}{where}, so the "
+                   "pair is observable under every finite number of consecutive losses")
         else:
-            why = (f"L = {L}, the unobservable subspace N_L of (C, A^L){where} has dimension {dim_AL}, "
-                   f"and no R in Z_L containing 0 with cyclic gaps <= varpi + 1 = {varpi + 1} "
+            why = (f"L = {period}, the unobservable subspace N_L of (C, A^L){where} has dimension "
+                   f"{dim_AL}, and no R in Z_L containing 0 with cyclic gaps <= varpi + 1 = {varpi + 1} "
                    "has a nonzero intersection of the U_a = {x : A^a x in N_L} "
                    f"(exhaustive search, {explored} states)")
         return Decision("observable", unobservable_dim_AL=dim_AL, certificate=None, reason=why,
                         states_explored=explored, **common)
     R, V = found
-    cert = _certificate_from(part, L, R, V)
-    why = (f"L = {L}; x0 satisfies A^a x0 in N_L (unobservable subspace of (C, A^L){where}, "
+    cert = _certificate_from(part, period, R, V)
+    why = (f"L = {period}; x0 satisfies A^a x0 in N_L (unobservable subspace of (C, A^L){where}, "
            f"dimension {dim_AL}) for a in R = {R}, whose cyclic gaps are <= varpi + 1 = {varpi + 1}; "
            f"receiving exactly at times = R (mod L) keeps every received output of x0 zero forever")
     return Decision("not_observable", unobservable_dim_AL=dim_AL, certificate=cert, reason=why,
@@ -500,7 +533,7 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
 
 
 def max_varpi(A: Any, C: Any, mode: Mode = "observability", *,
-              budget: int = DEFAULT_BUDGET) -> int | str:
+              budget: int = DEFAULT_BUDGET, progress: Any = None) -> int | str:
     """The largest ``ϖ`` under which the verdict is observable.
 
     Returns ``"unbounded"`` when every ``ϖ`` is (the unobservable subspace of
@@ -508,7 +541,8 @@ def max_varpi(A: Any, C: Any, mode: Mode = "observability", *,
     observability mode), and ``-1`` when the pair is not observable (not
     reconstructable) even without losses.  The verdict is monotone in ``ϖ``
     (more losses allowed, more admissible ``σ``), and ``ϖ >= L - 1`` fails when
-    ``N_L ≠ {0}``, so a binary search over ``[0, L - 2]`` is exact.
+    ``N_L ≠ {0}``, so a binary search over ``[0, L - 2]`` is exact.  ``budget`` bounds the
+    states of the *whole* binary search, not of each of its searches.
 
     References
     ----------
@@ -523,39 +557,75 @@ def max_varpi(A: Any, C: Any, mode: Mode = "observability", *,
     """
     A, C = _pair(A, C)
     mode = validate_mode(mode)
+    return _max_varpi(A, C, mode, _StateBudget(budget, progress))
+
+
+def _max_varpi(A: flint.fmpq_mat, C: flint.fmpq_mat, mode: str, states: _StateBudget) -> int | str:
     prepared = _prepare(A, C)
     if mode == "observability" and not prepared.invertible:
         return 0 if unobservable_subspace(A, C).is_zero() else -1
     if prepared.part.A.nrows() == 0:
         return "unbounded"
-    L = prepared.L
+    period = prepared.period
     search = prepared.search
     if search.N_L.is_zero():
         return "unbounded"
-    if search.find(0, budget) is not None:
+    if search.find(0, states) is not None:
         return -1
-    lo, hi = 0, L - 1          # observable at lo, not observable at hi
+    lo, hi = 0, period - 1          # observable at lo, not observable at hi
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if search.find(mid, budget) is None:
+        if search.find(mid, states) is None:
             lo = mid
         else:
             hi = mid
     return lo
 
 
+def decide_with_max_varpi(A: Any, C: Any, varpi: int | None = None, mode: Mode = "observability", *,
+                          budget: int = DEFAULT_BUDGET, progress: Any = None
+                          ) -> tuple[Decision, int | str]:
+    """``max_varpi`` and a decision, all under *one* state budget (what ``dosbench decide`` runs).
+
+    With ``varpi`` given: the decision at ``varpi``.  Without: the decision at
+    ``max_varpi + 1`` (verdict ``not_observable``, its certificate shows that ``max_varpi``
+    is not larger), or at ``max(L - 1, 1)`` (verdict ``observable``) when ``max_varpi`` is
+    ``"unbounded"``.
+
+    Examples
+    --------
+    >>> d, best = decide_with_max_varpi([[0, 1], [1, 0]], [[1, 0]])
+    >>> best, d.varpi, d.verdict, d.certificate.cycle
+    (0, 1, 'not_observable', '10')
+    """
+    A, C = _pair(A, C)
+    mode = validate_mode(mode)
+    if varpi is not None:
+        varpi = validate_varpi(varpi)
+    states = _StateBudget(budget, progress)
+    best = _max_varpi(A, C, mode, states)
+    if varpi is None:
+        varpi = max(_prepare(A, C).period - 1, 1) if best == "unbounded" else best + 1
+    return _decide(A, C, varpi, mode, states), best
+
+
 def decision_document(decision: Decision, A: Any, C: Any, *, system: str | None = None,
                       max_varpi: int | str | None = None, seconds: float | None = None) -> dict:
     """The self-contained JSON document of ``dosbench decide --json`` (keys in documented order).
 
+    ``max_varpi`` is computed (:func:`max_varpi`) when not given, so that every document
+    carries the claim that ``dosbench certify`` checks.
+
     Examples
     --------
     >>> d = decide([[0, 1], [1, 0]], [[1, 0]], 1)
-    >>> doc = decision_document(d, [[0, 1], [1, 0]], [[1, 0]], system="swap", max_varpi=0, seconds=0.0)
-    >>> doc["verdict"], doc["certificate"], doc["A"]
-    ('not_observable', {'prefix': '', 'cycle': '10', 'x0': ['0', '1']}, [['0', '1'], ['1', '0']])
+    >>> doc = decision_document(d, [[0, 1], [1, 0]], [[1, 0]], system="swap", seconds=0.0)
+    >>> doc["verdict"], doc["max_varpi"], doc["certificate"], doc["A"]
+    ('not_observable', 0, {'prefix': '', 'cycle': '10', 'x0': ['0', '1']}, [['0', '1'], ['1', '0']])
     """
     A, C = _pair(A, C)
+    if max_varpi is None:
+        max_varpi = _max_varpi(A, C, decision.mode, _StateBudget(DEFAULT_BUDGET))
     return {
         "system": system,
         "n": decision.n,

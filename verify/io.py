@@ -267,26 +267,25 @@ def _output_target(path: str | Path, what: str) -> Path:
         p = Path(text)
         target = Path(os.path.realpath(p)) if p.is_symlink() else p
         try:
-            info = os.stat(target)
-        except FileNotFoundError:
+            info: os.stat_result | None = os.stat(target)
+        except (FileNotFoundError, NotADirectoryError):
             info = None
-        except NotADirectoryError:
-            info = None
-        if info is not None:
-            if stat.S_ISDIR(info.st_mode):
-                raise InputError(f"cannot write {what} {text}: it is a directory")
-            if not stat.S_ISREG(info.st_mode):
-                raise InputError(f"cannot write {what} {text}: it is a {_kind(info.st_mode)}, "
-                                 "not a regular file")
         directory = target.parent if str(target.parent) else Path(".")
-        if not directory.exists():
-            raise InputError(f"cannot write {what} {text}: directory {directory} does not exist")
-        if not directory.is_dir():
-            raise InputError(f"cannot write {what} {text}: {directory} is not a directory")
+        folder = os.stat(directory) if info is None and directory.exists() else None
     except OSError as exc:
         raise InputError(f"cannot write {what} {text} ({exc.strerror or exc})") from None
     except ValueError as exc:     # embedded NUL byte
         raise InputError(f"cannot write {what} {text!r} ({exc})") from None
+    if info is not None:
+        if stat.S_ISDIR(info.st_mode):
+            raise InputError(f"cannot write {what} {text}: it is a directory")
+        if not stat.S_ISREG(info.st_mode):
+            raise InputError(f"cannot write {what} {text}: it is a {_kind(info.st_mode)}, "
+                             "not a regular file")
+    elif folder is None:
+        raise InputError(f"cannot write {what} {text}: directory {directory} does not exist")
+    elif not stat.S_ISDIR(folder.st_mode):
+        raise InputError(f"cannot write {what} {text}: {directory} is not a directory")
     return target
 
 

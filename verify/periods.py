@@ -168,7 +168,7 @@ def _least_denominator(lo: Fraction, hi: Fraction, bound: int) -> int | None:
     terms: list[int] = []
     q_prev, q = 0, 1           # denominators of the last two convergents
     while True:
-        checkpoint()
+        checkpoint({"stage": "period: eigenvalue ratios"})
         fl = math.floor(lo)
         if fl == lo or fl + 1 <= hi:
             terms.append(fl if fl == lo else fl + 1)
@@ -235,7 +235,7 @@ def _candidates_at(irreducible: list[flint.fmpz_poly], prec: int) -> set[int] | 
     with flint.ctx.workprec(prec):
         roots: list[tuple[flint.acb, int]] = []
         for index, g in enumerate(irreducible):
-            checkpoint()
+            checkpoint({"stage": "period: eigenvalue enclosures", "precision_bits": prec})
             roots.extend((z, index) for z, _ in g.complex_roots())
         moduli = [abs(z) for z, _ in roots]
         found: set[int] = set()

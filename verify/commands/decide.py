@@ -10,6 +10,14 @@ determined.  Both coincide for invertible A.
 certificate sigma = prefix.cycle^omega and x0 with zero received outputs forever
 is printed), 2 bad input, 3 budget exhausted.  'max_varpi' is computed too.
 
+Limits: --budget STATES bounds the search states of the whole run (the max_varpi
+binary search and the final verdict together; at least 1); --timeout SECONDS
+(default 60) bounds all the work: reading the system (zero-order hold), the
+period, the subspaces and the searches.  Either gives exit 3 and, with --json,
+{"error", "budget_exhausted": true, "stage", "seconds", ...partial statistics}.
+--progress draws a progress line on stderr.  -o FILE is checked for writability
+before any work.
+
 --max-varpi: the largest VARPI that is observable ('unbounded', or -1 when not
 observable even without losses).  The JSON then describes VARPI = max_varpi + 1
 with its certificate (proof that max_varpi is not larger), or varpi null when
@@ -25,12 +33,14 @@ from __future__ import annotations
 import json
 import time
 
-from verify.commands._common import (add_json_argument, add_system_argument,
-                                     parse_nonnegative_int, print_json)
-from verify.io import write_atomic
-from verify.decide import (DEFAULT_BUDGET, MAX_VARPI, _prepare, decide, decision_document,
-                            max_varpi)
+from verify.budget import time_limit
+from verify.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
+                                     add_timeout_argument, parse_nonnegative_int, parse_positive_int,
+                                     parse_timeout, print_json)
+from verify.decide import DEFAULT_BUDGET, MAX_VARPI, decide_with_max_varpi, decision_document
+from verify.io import check_output_path, write_atomic
 from verify.observability import MODES
+from verify.progress import ProgressBar, progress_enabled
 from verify.systems import load_system
 
 __all__ = ["add_arguments", "run"]
@@ -46,7 +56,10 @@ def add_arguments(parser) -> None:
     parser.add_argument("--mode", choices=MODES, default="observability",
                         help="observability (default) or reconstructability")
     parser.add_argument("--budget", metavar="STATES", default=str(DEFAULT_BUDGET),
-                        help=f"search states to expand before giving up (default {DEFAULT_BUDGET}; exit 3)")
+                        help=f"search states of the whole run, max_varpi binary search included "
+                             f"(default {DEFAULT_BUDGET}, at least 1; exit 3)")
+    add_timeout_argument(parser)
+    add_progress_argument(parser)
     parser.add_argument("--output", "-o", metavar="FILE",
                         help="also write the JSON document to FILE (written atomically)")
     add_json_argument(parser)
@@ -78,25 +91,28 @@ def _describe(doc: dict, max_run: bool = False) -> str:
 
 
 def run(args) -> int:
-    budget = parse_nonnegative_int(args.budget, "argument --budget", maximum=10**9)
+    budget = parse_positive_int(args.budget, "argument --budget", maximum=10**9)
+    timeout = parse_timeout(args.timeout)
     varpi = None if args.max_varpi else parse_nonnegative_int(args.varpi, "argument --varpi",
                                                               maximum=MAX_VARPI)
-    system = load_system(args.system)
-    A, C = system.A, system.C
+    if args.output:
+        check_output_path(args.output)
+    bar = ProgressBar("dosbench decide", progress_enabled(args.progress))
     start = time.perf_counter()
-    best = max_varpi(A, C, args.mode, budget=max(budget, 1))
-    if args.max_varpi:
-        if best == "unbounded":
-            # the period was computed (and cached) by max_varpi above
-            d = decide(A, C, max(_prepare(A, C).L - 1, 1), args.mode, budget=max(budget, 1))
-        else:
-            d = decide(A, C, best + 1, args.mode, budget=max(budget, 1))
-        code = 1 if best == -1 else 0
-    else:
-        d = decide(A, C, varpi, args.mode, budget=max(budget, 1))
-        code = 0 if d.observable else 1
-    seconds = time.perf_counter() - start
-    doc = decision_document(d, A, C, system=system.name, max_varpi=best, seconds=round(seconds, 6))
+    stats = {"stage": "reading the system"}
+    try:
+        with time_limit(timeout, what="decide", stats=lambda: dict(stats)):
+            system = load_system(args.system)
+            stats["stage"] = "period and search"
+            stats["n"] = system.n
+            d, best = decide_with_max_varpi(system.A, system.C, varpi, args.mode, budget=budget,
+                                            progress=bar)
+            code = (1 if best == -1 else 0) if args.max_varpi else (0 if d.observable else 1)
+            seconds = time.perf_counter() - start
+            doc = decision_document(d, system.A, system.C, system=system.name, max_varpi=best,
+                                    seconds=round(seconds, 6))
+    finally:
+        bar.close()
     if args.max_varpi and best == "unbounded":
         doc["varpi"] = None
     if args.output:
