@@ -10,10 +10,14 @@ import flint
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from verify.certificates import (MAX_CHECK_PERIOD, check_certificate, check_document,
-                                 check_observable_claim, load_document)
+from verify.certificates import (check_certificate, check_document, check_observable_claim,
+                                 load_document)
 from verify.decide import decide, decision_document, max_varpi
 from verify.errors import BudgetExhausted, DimensionError, InputError, ParseError
+from verify.observability import MODES
+from oracles.brute_force import brute_force_worst_time
+from oracles.plants import small_plants
+from oracles.residue_sets import observable_by_masks
 
 CIRC4 = [[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [1, 0, 0, 0]]
 E1 = [[1, 0, 0, 0]]
@@ -171,11 +175,44 @@ def test_observable_claim():
     assert check_observable_claim([["3/5", "-4/5"], ["4/5", "3/5"]], [[1, 0]], 50, "observability") == []
 
 
-def test_observable_claim_period_limit():
-    n = MAX_CHECK_PERIOD + 1
-    A = [[1 if j == (i + 1) % n else 0 for j in range(n)] for i in range(n)]
-    with pytest.raises(BudgetExhausted, match="too large"):
-        check_observable_claim(A, [[1] + [0] * (n - 1)], 0, "observability")
+def cycle(n):
+    return [[1 if j == (i + 1) % n else 0 for j in range(n)] for i in range(n)], [[1] + [0] * (n - 1)]
+
+
+@pytest.mark.parametrize("n", [17, 23, 30])
+def test_observable_claim_has_no_period_limit(n):
+    A, C = cycle(n)
+    assert check_observable_claim(A, C, 0, "observability") == []
+    problems = check_observable_claim(A, C, 1, "observability")
+    assert problems and "zero outputs forever" in problems[0]
+
+
+@settings(max_examples=max(150, settings().max_examples))
+@given(small_plants(), st.integers(0, 4), st.sampled_from(MODES), st.booleans())
+def test_residue_layers_agree_with_the_oracles(plant, varpi, mode, probe):
+    """The promoted enumeration (with and without its probe) vs the mask and brute-force oracles."""
+    from verify.certificates import hidden_state
+
+    A, C = plant
+    n = A.nrows()
+    found = hidden_state(A, C, varpi, mode, probe=probe)
+    assert (found is None) == observable_by_masks(A, C, varpi, mode)
+    worst = brute_force_worst_time(A, C, varpi, mode, 3 * (n + 1) * (varpi + 1))
+    assert (found is None) == (worst is not None)
+    if found is not None:
+        assert naive_certificate_ok(A, C, varpi, mode, *found, horizon=3 * len(found[1]) * (n + 2) + 5)
+
+
+def test_hidden_state_is_a_checked_certificate():
+    from verify.certificates import hidden_state
+
+    A = [[2, 0, 0], [0, 0, -2], [0, 2, 0]]     # 2, 2i, -2i: period 4
+    C = [[1, 1, 0]]
+    for varpi in range(4):
+        found = hidden_state(A, C, varpi, "observability")
+        assert (found is None) == (decide(A, C, varpi).observable)
+        if found is not None:
+            assert check_certificate(A, C, varpi, "observability", *found) == []
 
 
 def _doc(A, C, varpi, mode="observability"):
@@ -191,7 +228,7 @@ def _doc(A, C, varpi, mode="observability"):
     ("outputs", 2, "outputs = 2"),
     ("max_varpi", 1, "max_varpi = 1"),
     ("max_varpi", "unbounded", "max_varpi"),
-    ("verdict", "observable", "observable claim"),
+    ("modes_coincide", False, "modes_coincide = False but A is invertible"),
 ])
 def test_document_tampering(field, value, match):
     doc = _doc(CIRC4, E1, 1)
@@ -205,7 +242,14 @@ def test_document_observable_with_false_claims():
     doc = _doc(CIRC4, E1, 0)
     assert doc["verdict"] == "observable" and check_document(doc) == []
     doc["varpi"] = 2
-    assert any("observable claim" in p for p in check_document(doc))
+    assert any("observable claim" in p or "contradicts" in p for p in check_document(doc))
+    doc = _doc(CIRC4, E1, 1)
+    doc.update(verdict="observable", certificate=None)
+    assert any("observable claim" in p for p in check_document(doc, check_max_varpi=False))
+    doc = _doc(CIRC4, E1, 1)
+    doc["verdict"] = "observable"              # with a certificate: not a decide document
+    with pytest.raises(InputError, match="certificate null"):
+        check_document(doc)
 
 
 def test_document_malformed(tmp_path):
@@ -254,20 +298,25 @@ def test_every_decide_document_certifies(plant, varpi, mode):
     assert check_document(_doc(A, C, varpi, mode)) == []
 
 
-def test_large_period_certificate_still_checked(tmp_path, capsys):
+def test_large_period_max_varpi_is_checked(tmp_path, capsys):
+    """issue 11: a 17-cycle document with max_varpi edited 0 -> 4 must not exit 0."""
     from verify.cli import main
 
-    n = MAX_CHECK_PERIOD + 1
-    A = [[1 if j == (i + 1) % n else 0 for j in range(n)] for i in range(n)]
-    C = [[1] + [0] * (n - 1)]
+    A, C = cycle(17)
     d = decide(A, C, 1)
     doc = json.loads(json.dumps(decision_document(d, A, C, system="big", max_varpi=0, seconds=0.0)))
     notes: list = []
-    assert check_document(doc, notes=notes) == [] and "not re-checked" in notes[0]
+    assert check_document(doc, notes=notes) == [] and notes == []
     path = tmp_path / "big.json"
     path.write_text(json.dumps(doc))
     assert main(["certify", str(path)]) == 0
-    assert "note: max_varpi not re-checked" in capsys.readouterr().out
+    assert "note" not in capsys.readouterr().out
+    doc["max_varpi"] = 4
+    doc["varpi"] = 5
+    path.write_text(json.dumps(doc))
+    assert main(["certify", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert "max_varpi = 4 is wrong: not observable under varpi = 4" in out
     doc["certificate"]["x0"][0] = "5"
     path.write_text(json.dumps(doc))
     assert main(["certify", str(path)]) == 1

@@ -17,7 +17,7 @@ from verify.cli import main
 from verify.decide import Decision, decide, decision_document, max_varpi
 from verify.errors import BudgetExhausted, DimensionError, InputError, InvalidArgument
 from verify.systems import load_system
-from oracles.plants import block_diag
+from oracles.plants import block_diag, small_plants
 
 from verify.observability import MODES
 
@@ -193,52 +193,6 @@ def test_decision_is_frozen():
 
 
 # -- differential: decide vs the brute-force oracle ------------------------------------
-
-def _blocks(draw, n):
-    blocks, room = [], n
-    while room > 0:
-        lam = draw(st.sampled_from([1, -1, 2, -2, 3]))
-        kinds = ["scalar", "random", "zero"] + (["rot90", "perm", "pm", "nilpotent"] if room >= 2 else [])
-        kind = draw(st.sampled_from(kinds))
-        if kind == "scalar":
-            b = [[lam]]
-        elif kind == "zero":
-            b = [[0]]
-        elif kind == "random":
-            k = draw(st.integers(1, min(room, 2)))
-            b = [[draw(st.integers(-2, 2)) for _ in range(k)] for _ in range(k)]
-        elif kind == "rot90":
-            b = [[0, -lam], [lam, 0]]
-        elif kind == "perm":
-            k = draw(st.integers(2, room))
-            b = [[lam if j == (i + 1) % k else 0 for j in range(k)] for i in range(k)]
-        elif kind == "pm":
-            b = [[lam, 0], [0, -lam]]
-        else:
-            b = [[0, 1], [0, 0]]
-        blocks.append(b)
-        room -= len(b)
-    return blocks
-
-
-@st.composite
-def small_plants(draw):
-    """(A, C): block-diagonal eigenvalue cycles conjugated by a unimodular integer matrix."""
-    n = draw(st.integers(1, 4))
-    A = flint.fmpq_mat(block_diag(*_blocks(draw, n)))
-    U = flint.fmpq_mat(block_diag(*[[[1]]] * n))
-    for _ in range(draw(st.integers(0, 3))):
-        if n < 2:
-            break
-        i, j = draw(st.permutations(range(n)))[:2]
-        E = flint.fmpq_mat(block_diag(*[[[1]]] * n))
-        E[i, j] = draw(st.sampled_from([-1, 1]))
-        U = U * E
-    A = U * A * U.inv()
-    p = draw(st.integers(1, 2))
-    C = flint.fmpq_mat([[draw(st.integers(-1, 1)) for _ in range(n)] for _ in range(p)])
-    return A, C
-
 
 @settings(max_examples=max(300, settings().max_examples))
 @given(small_plants(), st.integers(0, 3), st.sampled_from(MODES))

@@ -1,9 +1,9 @@
 """Independent checks of ``dosbench decide`` results: certificates and whole JSON documents.
 
-Layer: ``verify``, beside :mod:`verify.decide` (not above it: nothing of the
-decision search is imported).  Uses flint's exact arithmetic directly, the
-parsers of :mod:`verify.numbers` / :mod:`verify.matrices` and the shared period
-:func:`verify.periods.eigenvalue_ratio_period`.
+Layer: ``verify``, beside :mod:`verify.decide` (not above it: nothing of the decision search
+is imported).  Uses flint's exact arithmetic with the matrix primitives of
+:mod:`verify.matrices`, the strict reader of :mod:`verify.io`, the parsers of
+:mod:`verify.numbers` and the shared period :func:`verify.periods.eigenvalue_ratio_period`.
 
 *Not observable* certificate (:func:`check_certificate`).  ``σ = prefix · cycle^ω``
 (``1`` = received) and ``x0`` prove that the pair is not observable under ``ϖ``
@@ -22,18 +22,56 @@ consecutive losses when
    ``C A^{p+o+ct} x0 = 0`` for *every* ``t >= 0`` (Cayley-Hamilton: ``A^{cn}`` is a
    combination of ``I, A^c, ..., A^{c(n-1)}``).
 
-Then every received output of ``x0`` vanishes forever, so ``O_σ(k)`` never has
-full column rank (``x0 ∈ ker O_σ(k)`` for all ``k``).
+Then every received output of ``x0`` vanishes forever, so ``O_σ(k)`` never has full column
+rank (``x0 ∈ ker O_σ(k)`` for all ``k``).  This check uses no theory beyond
+Cayley-Hamilton: not even the period.
 
-*Observable* claim (:func:`check_observable_claim`), independent of the search
-in :mod:`verify.decide`: by DESIGN facts 3-4 (proved in :mod:`verify.decide`)
-the pair is not observable (not reconstructable) under ``ϖ`` iff some non-empty
-``R ⊆ Z_L`` with cyclic gaps ``<= ϖ + 1`` has an ``x`` with
-``C A^{a+Li} x = 0`` (``a ∈ R``, ``i < n``) and ``A^n x ≠ 0``; the check
-enumerates every inclusion-minimal such ``R`` as a bit mask (plain enumeration,
-no memo, no pruning by subspaces), so it is limited to ``L <= 16``.  For singular
-``A`` in observability mode, only ``ϖ = 0`` with classical observability is an
-observable claim.
+*Observable* claim (:func:`check_observable_claim`, :func:`hidden_state`): the residue-layer
+enumeration, a second method that shares nothing with the depth-first search of
+:mod:`verify.decide` but the theorem (DESIGN facts 3-4, proved in :mod:`verify.decide`) and
+the period ``L``.
+
+* *Singular A, observability mode*: for ``ϖ >= 1`` the pattern ``0 1 1 1 ...`` and any
+  ``x0 ∈ ker A`` hide a state (a certificate, checked by :func:`check_certificate`); for
+  ``ϖ = 0`` the claim is classical observability (rank of ``[C; CA; ...; CA^{n-1}]``).
+* *Otherwise*: let ``T`` be a basis (columns) of ``S = Im A^n`` (all of ``Q^n`` for
+  invertible ``A``), ``E`` a row basis of the observability matrix of ``(C, A^L)`` (so
+  ``ker E = N_L``) and ``F_a = E A^a T``.  *Claim*: the pair is not observable (not
+  reconstructable) under ``ϖ`` iff some chain ``0 = r_0 < r_1 < ... < r_m < L`` with
+  ``r_{i+1} - r_i <= s`` and ``L - r_m <= s`` (``s = min(ϖ + 1, L)``: all cyclic gaps
+  ``<= ϖ + 1``) has ``∩_i ker F_{r_i} ≠ {0}``.  (⇐) ``x0 = T y`` for ``y`` in the
+  intersection is nonzero in ``S`` (so ``A^n x0 ≠ 0``, ``A`` being invertible on ``S``)
+  and ``A^{r_i} x0 ∈ N_L``, so receiving exactly at the times ``≡ r_i (mod L)`` gives the
+  certificate ``("", cycle, x0)``, which is then checked by :func:`check_certificate`
+  (a found witness never rests on the theory).  (⇒) By the theorem of :mod:`verify.decide`
+  some ``x`` with ``A^n x ≠ 0`` has ``R(x) = {a : A^a x ∈ N_L}`` with all cyclic gaps
+  ``<= ϖ + 1``; ``s' = A^{n + a_0} x`` for ``a_0 ∈ R(x)`` lies in ``S \\ {0}`` and
+  ``R(s') = R(x) - n - a_0 (mod L)`` contains 0 with the same gaps (``C A^{a+Lt}`` for
+  ``t >= 0`` covers every exponent ``>= a``, Cayley-Hamilton), so its residues form such a
+  chain with ``T^{-1} s'`` in every ``ker F_{r_i}``.
+* *The enumeration*: layer ``a`` (``a = 0, 1, ..., L - 1``, in this order) holds the
+  distinct nonzero subspaces ``∩_i ker F_{r_i}`` over chains ending at ``a`` (canonical
+  RREF keys), each with one chain that produced it.  Layer 0 is ``{ker F_0}`` (if nonzero);
+  a subspace ``K`` of layer ``a`` goes to layer ``b`` (``a < b <= min(a + s, L - 1)``) as
+  ``K ∩ ker F_b`` when that is nonzero.  *Exact*: by induction on ``a``, layer ``a`` is the
+  set of all such intersections (every chain ending at ``b`` extends a chain ending at its
+  previous element ``a < b``, whose layer was complete when ``b``'s was built), and a chain
+  closes iff ``L - a <= s``.  *Terminates*: ``L`` layers, each a finite set of subspaces,
+  each subspace expanded once; every loop calls :func:`verify.budget.checkpoint`, so a
+  time limit turns an enumeration too large to finish into exit 3 ("not checked"), never
+  into a verdict.  There is no limit on ``L``.
+* *The probe*: before the layers, a depth-first walk over the same chains (largest jump
+  first, at most ``_PROBE_EXPANSIONS`` steps, no memo) looks for a witness.  It can only
+  make *not observable* faster (what it finds is a chain of the same kind, checked as a
+  certificate); *observable* is concluded by the exhaustive layers alone.
+
+Documents (:func:`check_document`, :func:`load_document`).  A ``dosbench decide --json``
+document is read by the strict reader (:func:`verify.io.parse_json`: numbers exactly as
+written, duplicate keys and deep nesting rejected), validated against :data:`SCHEMA` (every
+key required, no other key, each of one type; a binary float anywhere but ``seconds`` is
+refused, since its decimal meaning is lost) and every derived field is recomputed: ``n``,
+``outputs``, ``modes_coincide``, ``period``, ``unobservable_dim_AL``, the verdict and the
+``max_varpi`` claim.  ``system``, ``seconds`` and ``reason`` are informational.
 
 Examples
 --------
@@ -53,29 +91,55 @@ References
 
 from __future__ import annotations
 
+import numbers
+from decimal import Decimal
 from fractions import Fraction
 from typing import Any, Iterable
 
 import flint
 
-from verify.errors import BudgetExhausted, InputError, InvalidArgument
-from verify.matrices import exact_matrix
-from verify.numbers import format_rational, parse_rational
-from verify.observability import validate_mode
+from verify.budget import checkpoint
+from verify.errors import BudgetExhausted, DocumentError, InputError, InvalidArgument
+from verify.matrices import exact_matrix, identity, nullspace
+from verify.numbers import format_rational, parse_rational, primitive_integers
+from verify.observability import MODES, validate_mode
 from verify.periods import eigenvalue_ratio_period
 
 __all__ = [
-    "MAX_CHECK_PERIOD",
+    "SCHEMA",
+    "MAX_DOCUMENT_VARPI",
     "check_certificate",
+    "hidden_state",
     "check_observable_claim",
+    "validate_document",
     "check_document",
     "load_document",
     "unobservable_dim_on",
 ]
 
-MAX_CHECK_PERIOD = 16
-_REQUIRED_KEYS = ("system", "n", "outputs", "mode", "varpi", "verdict", "period",
-                  "unobservable_dim_AL", "max_varpi", "certificate", "seconds", "A", "C")
+#: Largest ``varpi`` a document may name (the limit of ``dosbench decide``).
+MAX_DOCUMENT_VARPI = 10**6
+
+#: The keys of a ``dosbench decide --json`` document, in their documented order, with the
+#: value each must have.  Every key is required and no other key is allowed.
+SCHEMA: dict[str, str] = {
+    "system": "string or null (informational)",
+    "n": "integer >= 1 (recomputed)",
+    "outputs": "integer >= 1 (recomputed)",
+    "mode": "'observability' or 'reconstructability'",
+    "varpi": "integer in [0, 10^6], or null only with verdict 'observable' and max_varpi 'unbounded'",
+    "verdict": "'observable' or 'not_observable' (checked)",
+    "period": "integer >= 1 (recomputed)",
+    "unobservable_dim_AL": "integer >= 0 (recomputed)",
+    "max_varpi": "integer >= -1 or 'unbounded' (checked)",
+    "certificate": "null, or an object with exactly prefix, cycle (strings) and x0 (list of exact numbers)",
+    "seconds": "number >= 0 or null (informational)",
+    "A": "square matrix: list of rows of exact numbers (strings, integers, decimal literals)",
+    "C": "matrix with n columns",
+    "modes_coincide": "boolean (recomputed: A invertible)",
+    "reason": "string (informational)",
+}
+_CERTIFICATE_KEYS = ("prefix", "cycle", "x0")
 
 
 def _matrices(A: Any, C: Any) -> tuple[flint.fmpq_mat, flint.fmpq_mat]:
@@ -138,6 +202,8 @@ def check_certificate(A: Any, C: Any, varpi: int, mode: str, prefix: str, cycle:
     ------
     InputError, DimensionError, ParseError
         Malformed matrices, ``varpi``, ``mode`` or entries of ``x0``.
+    BudgetExhausted
+        The time limit of an enclosing :func:`verify.budget.time_limit` passed.
 
     References
     ----------
@@ -181,6 +247,7 @@ def check_certificate(A: Any, C: Any, varpi: int, mode: str, prefix: str, cycle:
     cycle_times = {p + o + c * i: o for o in range(c) if cycle[o] == "1" for i in range(n)}
     v = x
     for j in range(last + 1):
+        checkpoint({"stage": "certificate: received outputs", "time": j, "of": last + 1})
         if j in received or j in cycle_times:
             y = C * v
             if not _is_zero(y):
@@ -199,6 +266,15 @@ def _column_space_basis(M: flint.fmpq_mat) -> flint.fmpq_mat:
     return flint.fmpq_mat(r, n, R.entries()[: r * n]).transpose()
 
 
+def _row_basis(M: flint.fmpq_mat) -> flint.fmpq_mat:
+    """The nonzero rows of the RREF of ``M`` (same row space, hence same kernel)."""
+    n = M.ncols()
+    if M.nrows() == 0:
+        return flint.fmpq_mat(0, n)
+    R, r = M.rref()
+    return flint.fmpq_mat(r, n, R.entries()[: r * n])
+
+
 def _nullity(M: flint.fmpq_mat) -> int:
     return M.ncols() - (M.rank() if M.nrows() else 0)
 
@@ -209,15 +285,16 @@ def _obs_rows(A: flint.fmpq_mat, C: flint.fmpq_mat, start: int, step: int, count
     v = A ** start
     Astep = A ** step
     for _ in range(count):
+        checkpoint({"stage": "observability matrix"})
         entries.extend((C * v).entries())
         v = v * Astep
     return entries
 
 
-def unobservable_dim_on(A: flint.fmpq_mat, C: flint.fmpq_mat, L: int, mode: str) -> int:
-    """dim of the unobservable subspace of ``(C, A^L)`` on ``Q^n`` (observability) or ``Im A^n``."""
+def unobservable_dim_on(A: flint.fmpq_mat, C: flint.fmpq_mat, period: int, mode: str) -> int:
+    """dim of the unobservable subspace of ``(C, A^period)`` on ``Q^n`` (observability) or ``Im A^n``."""
     n, p = A.nrows(), C.nrows()
-    O = flint.fmpq_mat(p * n, n, _obs_rows(A, C, 0, L, n))
+    O = flint.fmpq_mat(p * n, n, _obs_rows(A, C, 0, period, n))
     if mode == "observability":
         return _nullity(O)
     T = _column_space_basis(A ** n)
@@ -226,167 +303,429 @@ def unobservable_dim_on(A: flint.fmpq_mat, C: flint.fmpq_mat, L: int, mode: str)
     return _nullity(O * T)
 
 
-def _minimal_gap_sets(L: int, step: int) -> Iterable[list[int]]:
-    """Inclusion-minimal non-empty ``R ⊆ Z_L`` whose cyclic gaps are all ``<= step``."""
-    def gaps_ok(mask: int) -> bool:
-        elems = [a for a in range(L) if mask >> a & 1]
-        if not elems:
-            return False
-        gaps = [b - a for a, b in zip(elems, elems[1:])] + [elems[0] + L - elems[-1]]
-        return max(gaps) <= step
+def _kernel_within(F: flint.fmpq_mat, Y: flint.fmpq_mat) -> flint.fmpq_mat:
+    """Basis (columns) of ``{Y z : F Y z = 0}``, a subspace of the column space of ``Y``."""
+    if F.nrows() == 0:
+        return Y
+    Z = nullspace(F * Y)
+    return Y * Z if Z.ncols() else flint.fmpq_mat(Y.nrows(), 0)
 
-    for mask in range(1, 1 << L):
-        if gaps_ok(mask) and not any(mask >> a & 1 and gaps_ok(mask & ~(1 << a))
-                                     for a in range(L)):
-            yield [a for a in range(L) if mask >> a & 1]
+
+def _key(Y: flint.fmpq_mat) -> tuple:
+    return tuple(_row_basis(Y.transpose()).entries())
+
+
+def hidden_state(A: Any, C: Any, varpi: int, mode: str, *,
+                 probe: bool = True) -> tuple[str, str, tuple[Fraction, ...]] | None:
+    """A certificate ``(prefix, cycle, x0)`` that the pair is not observable under ``varpi``, or None.
+
+    None *proves* "observable (reconstructable) under ``varpi``": the residue-layer
+    enumeration of the module docstring is exhaustive.  A returned certificate has passed
+    :func:`check_certificate`.  ``probe=False`` skips the quick depth-first probe (the
+    exhaustive layers alone; the tests compare both with the oracles).
+
+    Raises
+    ------
+    BudgetExhausted
+        The time limit of an enclosing :func:`verify.budget.time_limit` passed.
+
+    Examples
+    --------
+    >>> hidden_state([[0, 1], [1, 0]], [[1, 0]], 0, "observability") is None
+    True
+    >>> hidden_state([[0, 1], [1, 0]], [[1, 0]], 1, "observability")
+    ('', '10', (Fraction(0, 1), Fraction(1, 1)))
+    """
+    A, C = _matrices(A, C)
+    varpi, mode = _varpi(varpi), validate_mode(mode)
+    found = _hidden(A, C, varpi, mode, probe)
+    if found is None:
+        return None
+    prefix, cycle, x0 = found
+    problems = check_certificate(A, C, varpi, mode, prefix, cycle, x0)
+    if problems:  # pragma: no cover (would be a bug in the enumeration)
+        raise AssertionError(f"residue-layer witness failed its certificate check: {problems}")
+    return found
+
+
+def _primitive(column: flint.fmpq_mat) -> tuple[Fraction, ...]:
+    return tuple(Fraction(c) for c in primitive_integers(column.entries(), sign="first"))
+
+
+def _hidden(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int, mode: str,
+            probe: bool = True) -> tuple[str, str, tuple[Fraction, ...]] | None:
+    n, p = A.nrows(), C.nrows()
+    if mode == "observability" and A.det() == 0:
+        if varpi >= 1:
+            K = nullspace(A)
+            return "0", "1", _primitive(flint.fmpq_mat(n, 1, [K[i, 0] for i in range(n)]))
+        K = nullspace(flint.fmpq_mat(p * n, n, _obs_rows(A, C, 0, 1, n)))
+        if K.ncols() == 0:
+            return None
+        return "", "1", _primitive(flint.fmpq_mat(n, 1, [K[i, 0] for i in range(n)]))
+    T = _column_space_basis(A ** n)
+    r = T.ncols()
+    if r == 0:
+        return None             # nilpotent: W_n = {0} under every pattern
+    period = eigenvalue_ratio_period(A)
+    step = min(varpi + 1, period)
+    E = _row_basis(flint.fmpq_mat(p * n, n, _obs_rows(A, C, 0, period, n)))
+    F: list[flint.fmpq_mat] = []
+    AT = T
+    for a in range(period):
+        checkpoint({"stage": "observable claim: F_a", "a": a, "period": period})
+        F.append(E * AT)
+        AT = A * AT
+    start = _kernel_within(F[0], identity(r))
+    if start.ncols() == 0:
+        return None
+    found = (probe and _probe(F, period, step, start)) or _layers(F, period, step, start, varpi)
+    if found is None:
+        return None
+    chain, Y = found
+    members = set(chain)
+    bits = "".join("1" if b in members else "0" for b in range(period))
+    y = flint.fmpq_mat(r, 1, [Y[i, 0] for i in range(r)])
+    return "", bits, _primitive(T * y)
+
+
+#: Expansions of the greedy probe before the exhaustive layers take over.
+_PROBE_EXPANSIONS = 2000
+
+
+def _probe(F: list, period: int, step: int, start: flint.fmpq_mat) -> tuple[list[int], Any] | None:
+    """A quick witness: depth first, largest jump first, at most :data:`_PROBE_EXPANSIONS` steps.
+
+    Only an accelerator for *not observable*: what it finds is a chain like any other (and is
+    checked as a certificate); when it finds nothing the exhaustive layers decide.
+    """
+    stack = [([0], start, iter(range(min(step, period - 1), 0, -1)))]
+    expansions = 0
+    while stack:
+        chain, Y, options = stack[-1]
+        a = chain[-1]
+        if period - a <= step:
+            return chain, Y
+        b = next(options, None)
+        if b is None:
+            stack.pop()
+            continue
+        expansions += 1
+        if expansions > _PROBE_EXPANSIONS:
+            return None
+        checkpoint({"stage": "observable claim: probe", "period": period})
+        W = _kernel_within(F[b], Y)
+        if W.ncols():
+            stack.append((chain + [b], W, iter(range(min(b + step, period - 1), b, -1))))
+    return None
+
+
+def _layers(F: list, period: int, step: int, start: flint.fmpq_mat,
+            varpi: int) -> tuple[list[int], Any] | None:
+    """The exhaustive residue-layer enumeration of the module docstring."""
+    layers: list[dict[tuple, tuple[flint.fmpq_mat, list[int]]]] = [{} for _ in range(period)]
+    layers[0][_key(start)] = (start, [0])
+    states = 0
+    for a in range(period):
+        for Y, chain in layers[a].values():
+            states += 1
+            checkpoint({"stage": "observable claim: residue layers", "layer": a, "period": period,
+                        "varpi": varpi, "states": states})
+            if period - a <= step:
+                return chain, Y
+            for b in range(a + 1, min(a + step, period - 1) + 1):
+                W = _kernel_within(F[b], Y)
+                if W.ncols():
+                    key = _key(W)
+                    if key not in layers[b]:
+                        layers[b][key] = (W, chain + [b])
+        layers[a] = {}          # expanded: free the memory
+    return None
 
 
 def check_observable_claim(A: Any, C: Any, varpi: int, mode: str) -> list[str]:
     """Problems with the claim "observable (reconstructable) under ``varpi``" (empty = it holds).
 
+    Exhaustive for every period (:func:`hidden_state`); a problem names a checked
+    certificate that refutes the claim.
+
     Raises
     ------
     BudgetExhausted
-        ``L > MAX_CHECK_PERIOD``: the plain enumeration of ``2^L`` sets is too large.
+        The time limit of an enclosing :func:`verify.budget.time_limit` passed.
 
     Examples
     --------
     >>> check_observable_claim([[0, 1], [1, 0]], [[1, 0]], 0, "observability")
     []
     >>> check_observable_claim([[0, 1], [1, 0]], [[1, 0]], 1, "observability")
-    ['receiving only at times = [0] (mod L = 2) leaves x0 = [0, -1] with zero outputs forever']
+    ["receiving only at sigma = '' then '10' repeated leaves x0 = [0, 1] with zero outputs forever"]
     """
-    A, C = _matrices(A, C)
-    varpi, mode = _varpi(varpi), validate_mode(mode)
-    n, p = A.nrows(), C.nrows()
-    An = A ** n
-    if mode == "observability" and A.det() == 0:
-        if varpi >= 1:
-            return ["A is singular and varpi >= 1: losing time 0 leaves any x0 in ker A unseen"]
-        O = flint.fmpq_mat(p * n, n, _obs_rows(A, C, 0, 1, n))
-        return [] if _nullity(O) == 0 else ["(C, A) is not observable (classical rank test)"]
-    L = eigenvalue_ratio_period(A)
-    if L > MAX_CHECK_PERIOD:
-        raise BudgetExhausted(f"period L = {L} is too large for the independent exhaustive check "
-                              f"(at most {MAX_CHECK_PERIOD})", {"period": L})
-    blocks = {a: _obs_rows(A, C, a, L, n) for a in range(L)}
-    for R in _minimal_gap_sets(L, min(varpi + 1, L)):
-        entries = [e for a in R for e in blocks[a]]
-        O = flint.fmpq_mat(len(R) * p * n, n, entries)
-        numer, _ = O.numer_denom()
-        K, nullity = numer.nullspace()
-        for j in range(nullity):
-            k = flint.fmpq_mat(n, 1, [K[i, j] for i in range(n)])
-            if not _is_zero(An * k):
-                return [f"receiving only at times = {R} (mod L = {L}) leaves x0 = {_show(k)} "
-                        "with zero outputs forever"]
-    return []
+    found = hidden_state(A, C, varpi, mode)
+    if found is None:
+        return []
+    prefix, cycle, x0 = found
+    shown = "[" + ", ".join(format_rational(v) for v in x0) + "]"
+    return [f"receiving only at sigma = '{prefix}' then '{cycle}' repeated leaves x0 = {shown} "
+            "with zero outputs forever"]
 
+
+# -- documents ------------------------------------------------------------------------------
 
 def load_document(path: str) -> dict:
-    """Read a ``dosbench decide --json`` document (InputError when it is not one)."""
-    import json
-
-    from verify.io import read_text_file
+    """Read a ``dosbench decide --json`` document with the strict reader (DocumentError if not one)."""
+    from verify.io import parse_json, read_text_file
 
     text = read_text_file(path, "dosbench decide JSON document")
-    try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
+    doc = parse_json(text, str(path))
     if not isinstance(doc, dict):
-        raise InputError(f"{path}: expected a JSON object, got {type(doc).__name__}")
+        raise DocumentError(f"{path}: expected a JSON object, got {_json_type(doc)}")
     return doc
 
 
-def _max_varpi_problems(A, C, mode, L, claimed) -> list[str]:
+def _json_type(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, (int, Decimal, float)):
+        return f"the number {value}"
+    if isinstance(value, str):
+        return "a string"
+    if isinstance(value, list):
+        return "an array"
+    if isinstance(value, dict):
+        return "an object"
+    return type(value).__name__
+
+
+def _bad(key: str, value: Any) -> DocumentError:
+    shown = repr(value) if isinstance(value, (str, bool, int)) or value is None else _json_type(value)
+    if len(shown) > 60:
+        shown = shown[:57] + "..."
+    return DocumentError(f"key {key!r} must be {SCHEMA[key].split(' (')[0]}, got {shown}")
+
+
+def _integer(doc: dict, key: str, low: int, high: int | None = None) -> int:
+    value = doc[key]
+    if isinstance(value, bool) or not isinstance(value, int) or value < low or (
+            high is not None and value > high):
+        raise _bad(key, value)
+    return value
+
+
+def _no_floats(value: Any, where: str) -> None:
+    stack = [(value, where)]
+    while stack:
+        item, at = stack.pop()
+        if isinstance(item, float):
+            raise DocumentError(f"{at} is a binary float ({item!r}): its decimal meaning is lost; "
+                                "write exact numbers and read documents with load_document")
+        if isinstance(item, list):
+            stack.extend((v, f"{at}[{i}]") for i, v in enumerate(item))
+
+
+def validate_document(doc: Any) -> dict:
+    """Check a decide document against :data:`SCHEMA`; return it with ``A``, ``C`` exact.
+
+    Raises
+    ------
+    DocumentError, ParseError, DimensionError
+        Not a decide document: a missing, unknown or mistyped key (``n: 4.0``,
+        ``outputs: true``, ``max_varpi: null``), a matrix that is not one, a binary float.
+        The CLI turns these into exit 2; a false *claim* is a problem (exit 1) instead.
+
+    Examples
+    --------
+    >>> validate_document({"n": 4})  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    verify.errors.DocumentError: document lacks the key(s) system, outputs, ... (expected the output of 'dosbench decide --json')
+    """
+    if not isinstance(doc, dict):
+        raise DocumentError(f"expected a JSON object, got {_json_type(doc)}")
+    missing = [k for k in SCHEMA if k not in doc]
+    if missing:
+        raise DocumentError(f"document lacks the key(s) {', '.join(missing)} "
+                            "(expected the output of 'dosbench decide --json')")
+    unknown = sorted(str(k) for k in doc if k not in SCHEMA)
+    if unknown:
+        shown = ", ".join(repr(k if len(k) <= 30 else k[:27] + "...") for k in unknown[:5])
+        raise DocumentError(f"unknown key(s) {shown}; a decide document has exactly the keys "
+                            f"{', '.join(SCHEMA)}")
+    out = dict(doc)
+    for key in ("system",):
+        if doc[key] is not None and not isinstance(doc[key], str):
+            raise _bad(key, doc[key])
+    if not isinstance(doc["reason"], str):
+        raise _bad("reason", doc["reason"])
+    _integer(doc, "n", 1)
+    _integer(doc, "outputs", 1)
+    _integer(doc, "period", 1)
+    _integer(doc, "unobservable_dim_AL", 0)
+    if not isinstance(doc["mode"], str) or doc["mode"] not in MODES:
+        raise _bad("mode", doc["mode"])
+    if doc["verdict"] not in ("observable", "not_observable") or not isinstance(doc["verdict"], str):
+        raise _bad("verdict", doc["verdict"])
+    if not isinstance(doc["modes_coincide"], bool):
+        raise _bad("modes_coincide", doc["modes_coincide"])
+    mv = doc["max_varpi"]
+    if not (mv == "unbounded" and isinstance(mv, str)):
+        _integer(doc, "max_varpi", -1, MAX_DOCUMENT_VARPI)
+    if doc["varpi"] is None:
+        if not (doc["verdict"] == "observable" and mv == "unbounded"):
+            raise DocumentError("key 'varpi' may be null only with verdict 'observable' and "
+                                "max_varpi 'unbounded'")
+    else:
+        _integer(doc, "varpi", 0, MAX_DOCUMENT_VARPI)
+    seconds = doc["seconds"]
+    if seconds is not None and (isinstance(seconds, bool) or not isinstance(seconds, (int, float, Decimal))
+                                or not seconds >= 0):
+        raise _bad("seconds", seconds)
+    cert = doc["certificate"]
+    if doc["verdict"] == "not_observable":
+        if not isinstance(cert, dict) or sorted(cert) != sorted(_CERTIFICATE_KEYS):
+            raise DocumentError("verdict 'not_observable' needs a certificate with exactly the keys "
+                                f"prefix, cycle, x0, got {_json_type(cert)}"
+                                + (f" with keys {', '.join(map(repr, sorted(cert)))}"
+                                   if isinstance(cert, dict) else ""))
+        if not isinstance(cert["prefix"], str) or not isinstance(cert["cycle"], str):
+            raise DocumentError("certificate prefix and cycle must be strings over {0, 1}")
+        if len(cert["prefix"]) > 10**6 or len(cert["cycle"]) > 10**6:
+            raise DocumentError("certificate prefix and cycle must have at most 10^6 symbols")
+        if not isinstance(cert["x0"], list):
+            raise DocumentError(f"certificate x0 must be a list of exact numbers, got {_json_type(cert['x0'])}")
+        _no_floats(cert["x0"], "certificate x0")
+    elif cert is not None:
+        raise DocumentError(f"verdict 'observable' must come with certificate null, got {_json_type(cert)}")
+    for key in ("A", "C"):
+        if not isinstance(doc[key], list):
+            raise DocumentError(f"key {key!r} must be a matrix (a list of rows), got {_json_type(doc[key])}")
+        _no_floats(doc[key], key)
+    out["A"], out["C"] = _matrices(doc["A"], doc["C"])
+    return out
+
+
+class _Verdicts:
+    """Verdicts at several ``varpi`` for one pair, each computed once, inferred when possible.
+
+    The verdict is monotone in ``varpi`` (more losses allowed, more admissible patterns), so
+    "observable at ``w >= v``" implies observable at ``v`` and "not observable at ``w <= v``"
+    implies not observable at ``v``; and it is constant for ``v >= max(L - 1, 1)`` (the
+    enumeration's step ``min(v + 1, L)`` no longer changes; singular ``A`` in observability
+    mode fails for every ``v >= 1``).
+    """
+
+    def __init__(self, A: flint.fmpq_mat, C: flint.fmpq_mat, mode: str, period: int):
+        self.A, self.C, self.mode = A, C, mode
+        self.top = max(period - 1, 1)
+        self.known: dict[int, bool] = {}
+
+    def refuted(self, varpi: int) -> None:
+        """Record a checked certificate at ``varpi``."""
+        self.known[min(varpi, self.top)] = False
+
+    def observable(self, varpi: int) -> bool:
+        v = min(varpi, self.top)
+        for w, ok in self.known.items():
+            if ok and w >= v:
+                return True
+            if not ok and w <= v:
+                return False
+        self.known[v] = hidden_state(self.A, self.C, v, self.mode) is None
+        return self.known[v]
+
+
+def _max_varpi_problems(verdicts: _Verdicts, claimed: int | str) -> list[str]:
+    """Problems with a ``max_varpi`` claim."""
     if claimed == "unbounded":
-        if check_observable_claim(A, C, max(L - 1, 1), mode):
+        if not verdicts.observable(verdicts.top):
             return ["max_varpi 'unbounded' is wrong: the pair is not observable under "
-                    f"varpi = {max(L - 1, 1)}"]
+                    f"varpi = {verdicts.top}"]
         return []
-    if isinstance(claimed, bool) or not isinstance(claimed, int) or claimed < -1:
-        return [f"max_varpi must be an integer >= -1 or 'unbounded', got {claimed!r}"]
     problems = []
-    if claimed >= 0 and check_observable_claim(A, C, claimed, mode):
+    if claimed >= 0 and not verdicts.observable(claimed):
         problems.append(f"max_varpi = {claimed} is wrong: not observable under varpi = {claimed}")
-    if not check_observable_claim(A, C, claimed + 1, mode):
+    if verdicts.observable(claimed + 1):
         problems.append(f"max_varpi = {claimed} is wrong: observable under varpi = {claimed + 1}")
     return problems
 
 
 def check_document(doc: dict, *, check_max_varpi: bool = True,
                    notes: list[str] | None = None) -> list[str]:
-    """Problems with a ``dosbench decide --json`` document (empty list = everything checks).
+    """Problems with a ``dosbench decide --json`` document (empty list = every claim checks).
 
-    Checks, independently of the decision search: shapes (``n``, ``outputs``),
-    ``period`` (recomputed), ``unobservable_dim_AL`` (recomputed), the verdict (the
-    certificate with :func:`check_certificate` for *not observable*, the exhaustive
-    :func:`check_observable_claim` for *observable*) and, unless
-    ``check_max_varpi`` is false, the ``max_varpi`` claim (observable at it, not
+    The document is validated (:func:`validate_document`); then, independently of the
+    decision search and cheapest first: ``n``, ``outputs``, ``modes_coincide``, ``period``
+    and ``unobservable_dim_AL`` are recomputed, ``max_varpi`` is compared with the verdict,
+    the verdict is checked (the certificate with :func:`check_certificate` for
+    *not observable*, the exhaustive :func:`check_observable_claim` for *observable*) and,
+    unless ``check_max_varpi`` is false, the ``max_varpi`` claim (observable at it, not
     observable one above it; ``"unbounded"``: observable under ``max(L - 1, 1)``).
 
-    ``notes``, when given, receives one line per check that was skipped (the
-    ``max_varpi`` claim of a *not observable* document whose ``L`` exceeds
-    :data:`MAX_CHECK_PERIOD`; the certificate itself is still checked).
+    ``notes``, when given, receives one line per check that was not made.
 
     Raises
     ------
-    InputError
-        The document lacks keys or has values of the wrong kind.
+    DocumentError, ParseError, DimensionError
+        Not a decide document (see :func:`validate_document`).
     BudgetExhausted
-        An *observable* claim with ``L > MAX_CHECK_PERIOD``.
+        The time limit of an enclosing :func:`verify.budget.time_limit` passed before any
+        problem was found: the document is *not checked* (never "valid").  When a problem
+        was found first, the problems are returned and the unfinished checks are noted.
     """
-    if not isinstance(doc, dict):
-        raise InputError(f"expected a JSON object, got {type(doc).__name__}")
-    missing = [k for k in _REQUIRED_KEYS if k not in doc]
-    if missing:
-        raise InputError(f"document lacks the key(s) {', '.join(missing)} "
-                         "(expected the output of 'dosbench decide --json')")
-    A, C = _matrices(doc["A"], doc["C"])
-    mode = validate_mode(doc["mode"])
+    doc = validate_document(doc)
+    A, C = doc["A"], doc["C"]
+    mode = doc["mode"]
     problems: list[str] = []
-    if doc["n"] != A.nrows():
-        problems.append(f"n = {doc['n']!r} but A is {A.nrows()}x{A.nrows()}")
+    notes = [] if notes is None else notes
+    try:
+        _check_claims(doc, A, C, mode, problems, check_max_varpi)
+    except BudgetExhausted as exc:
+        if not problems:
+            raise
+        notes.append(f"not all claims were checked: {exc}")
+    if not check_max_varpi:
+        notes.append("max_varpi claim not checked (--no-max-varpi)")
+    return problems
+
+
+def _check_claims(doc: dict, A, C, mode: str, problems: list[str], check_max_varpi: bool) -> None:
+    n = A.nrows()
+    if doc["n"] != n:
+        problems.append(f"n = {doc['n']!r} but A is {n}x{n}")
     if doc["outputs"] != C.nrows():
         problems.append(f"outputs = {doc['outputs']!r} but C has {C.nrows()} rows")
-    L = eigenvalue_ratio_period(A)
-    if doc["period"] != L:
-        problems.append(f"period = {doc['period']!r} but the eigenvalue-ratio period of A is {L}")
-    dim = unobservable_dim_on(A, C, L, mode)
+    checkpoint({"stage": "certify: invertibility"})
+    invertible = A.det() != 0
+    if doc["modes_coincide"] != invertible:
+        problems.append(f"modes_coincide = {doc['modes_coincide']} but A is "
+                        f"{'invertible' if invertible else 'singular'}")
+    claimed, varpi, verdict = doc["max_varpi"], doc["varpi"], doc["verdict"]
+    if varpi is not None:
+        if verdict == "observable" and claimed != "unbounded" and claimed < varpi:
+            problems.append(f"max_varpi = {claimed} contradicts verdict 'observable' at varpi = {varpi}")
+        if verdict == "not_observable" and (claimed == "unbounded" or claimed >= varpi):
+            problems.append(f"max_varpi = {claimed!r} contradicts verdict 'not_observable' "
+                            f"at varpi = {varpi}")
+    checkpoint({"stage": "certify: period"})
+    period = eigenvalue_ratio_period(A)
+    if doc["period"] != period:
+        problems.append(f"period = {doc['period']!r} but the eigenvalue-ratio period of A is {period}")
+    dim = unobservable_dim_on(A, C, period, mode)
     if doc["unobservable_dim_AL"] != dim:
         problems.append(f"unobservable_dim_AL = {doc['unobservable_dim_AL']!r} but recomputed {dim}")
-    verdict, cert, varpi = doc["verdict"], doc["certificate"], doc["varpi"]
-    if verdict not in ("observable", "not_observable"):
-        raise InputError(f"verdict must be 'observable' or 'not_observable', got {verdict!r}")
-    if varpi is None:
-        if not (verdict == "observable" and doc["max_varpi"] == "unbounded"):
-            raise InputError("varpi may be null only with verdict 'observable' and max_varpi 'unbounded'")
-        check_varpi = max(L - 1, 1)
-    else:
-        check_varpi = _varpi(varpi)
+    check_varpi = max(period - 1, 1) if varpi is None else varpi
+    verdicts = _Verdicts(A, C, mode, period)
     if verdict == "not_observable":
-        if not isinstance(cert, dict) or not all(k in cert for k in ("prefix", "cycle", "x0")):
-            raise InputError("verdict 'not_observable' needs a certificate {prefix, cycle, x0}")
-        if not isinstance(cert["x0"], list):
-            raise InputError(f"certificate x0 must be a list of exact rationals, got {cert['x0']!r}")
-        problems += [f"certificate: {m}" for m in
-                     check_certificate(A, C, check_varpi, mode, cert["prefix"], cert["cycle"], cert["x0"])]
-    else:
-        if cert is not None:
-            problems.append("verdict 'observable' must come with certificate null")
-        problems += [f"observable claim: {m}" for m in check_observable_claim(A, C, check_varpi, mode)]
-    claimed = doc["max_varpi"]
-    if claimed is not None and varpi is not None:
-        if verdict == "observable" and claimed != "unbounded" and isinstance(claimed, int) and claimed < varpi:
-            problems.append(f"max_varpi = {claimed} contradicts verdict 'observable' at varpi = {varpi}")
-        if verdict == "not_observable" and (claimed == "unbounded" or
-                                            (isinstance(claimed, int) and claimed >= varpi)):
-            problems.append(f"max_varpi = {claimed!r} contradicts verdict 'not_observable' at varpi = {varpi}")
-    if check_max_varpi and claimed is not None:
-        try:
-            problems += _max_varpi_problems(A, C, mode, L, claimed)
-        except BudgetExhausted:
-            if notes is not None:
-                notes.append(f"max_varpi not re-checked: period L = {L} exceeds {MAX_CHECK_PERIOD}")
-    return problems
+        cert = doc["certificate"]
+        found = check_certificate(A, C, check_varpi, mode, cert["prefix"], cert["cycle"], cert["x0"])
+        problems += [f"certificate: {m}" for m in found]
+        if not found:
+            verdicts.refuted(check_varpi)
+    if check_max_varpi:
+        # before the observable verdict: observable at max_varpi >= varpi implies it
+        problems += _max_varpi_problems(verdicts, claimed)
+    if verdict == "observable" and not verdicts.observable(check_varpi):
+        problems += [f"observable claim: {m}"
+                     for m in check_observable_claim(A, C, check_varpi, mode)]

@@ -1,8 +1,9 @@
-"""Small plant builders shared by the tests and benchmarks (plain integer lists)."""
+"""Small plant builders shared by the tests and benchmarks (plain integer lists, a strategy)."""
 
 import flint
+from hypothesis import strategies as st
 
-__all__ = ["block_diag", "unimodular"]
+__all__ = ["block_diag", "unimodular", "small_plants"]
 
 
 def block_diag(*blocks):
@@ -34,3 +35,49 @@ def unimodular(n, ops):
             E[i % n, j % n] = k
             U = U * E
     return U
+
+
+def _blocks(draw, n):
+    blocks, room = [], n
+    while room > 0:
+        lam = draw(st.sampled_from([1, -1, 2, -2, 3]))
+        kinds = ["scalar", "random", "zero"] + (["rot90", "perm", "pm", "nilpotent"] if room >= 2 else [])
+        kind = draw(st.sampled_from(kinds))
+        if kind == "scalar":
+            b = [[lam]]
+        elif kind == "zero":
+            b = [[0]]
+        elif kind == "random":
+            k = draw(st.integers(1, min(room, 2)))
+            b = [[draw(st.integers(-2, 2)) for _ in range(k)] for _ in range(k)]
+        elif kind == "rot90":
+            b = [[0, -lam], [lam, 0]]
+        elif kind == "perm":
+            k = draw(st.integers(2, room))
+            b = [[lam if j == (i + 1) % k else 0 for j in range(k)] for i in range(k)]
+        elif kind == "pm":
+            b = [[lam, 0], [0, -lam]]
+        else:
+            b = [[0, 1], [0, 0]]
+        blocks.append(b)
+        room -= len(b)
+    return blocks
+
+
+@st.composite
+def small_plants(draw):
+    """(A, C): block-diagonal eigenvalue cycles conjugated by a unimodular integer matrix."""
+    n = draw(st.integers(1, 4))
+    A = flint.fmpq_mat(block_diag(*_blocks(draw, n)))
+    U = flint.fmpq_mat(block_diag(*[[[1]]] * n))
+    for _ in range(draw(st.integers(0, 3))):
+        if n < 2:
+            break
+        i, j = draw(st.permutations(range(n)))[:2]
+        E = flint.fmpq_mat(block_diag(*[[[1]]] * n))
+        E[i, j] = draw(st.sampled_from([-1, 1]))
+        U = U * E
+    A = U * A * U.inv()
+    p = draw(st.integers(1, 2))
+    C = flint.fmpq_mat([[draw(st.integers(-1, 1)) for _ in range(n)] for _ in range(p)])
+    return A, C

@@ -1,23 +1,34 @@
 """Re-check a 'dosbench decide --json' document exactly, without the decision search.
 
+The document is read strictly (numbers exactly as written, so -1.00000000000000000001
+and 1e-400 are not -1 and 0; duplicate keys, deep nesting and binary floats refused) and
+validated against one schema: every key of the decide document is required, no other
+key is allowed, each has one type (n: 4.0, outputs: true, max_varpi: null are
+refused).  Then every derived field is recomputed: n, outputs, modes_coincide,
+period, unobservable_dim_AL.
+
 Not observable: the certificate sigma = prefix.cycle^omega, x0 is checked
 (admissibility including runs across the wrap, zero received outputs forever by a
 finite Cayley-Hamilton test, x0 != 0, A^n x0 != 0 in reconstructability mode).
-Observable: an exhaustive enumeration over the sets of residues mod L.  Also
-recomputed: n, outputs, period, unobservable_dim_AL and (unless
---no-max-varpi) the max_varpi claim.
+Observable: an exhaustive enumeration of the residue sets mod L in layers (any
+period L; not the search of 'dosbench decide').  The max_varpi claim (unless
+--no-max-varpi): observable at max_varpi and not observable one above it.
 
-Exit 0 valid, 1 rejected (each reason is printed), 2 bad input (not a decide
-document), 3 period too large for the independent check.
+Exit 0 every claim holds, 1 rejected (each reason is printed), 2 not a decide
+document (malformed JSON, schema violation), 3 not checked: the --timeout (default
+60 s) ran out before a verdict; nothing is ever reported valid that was not checked.
 
 JSON keys (--json): file, valid, verdict, problems, notes (lists of strings;
-notes name checks skipped because L is too large).
+notes name checks that were not made).  Exit 3 with --json prints {"error",
+"budget_exhausted": true, "stage", "seconds", ...} instead.
 """
 
 from __future__ import annotations
 
+from verify.budget import time_limit
 from verify.certificates import check_document, load_document
-from verify.commands._common import add_json_argument, print_json
+from verify.commands._common import add_json_argument, add_timeout_argument, parse_timeout, print_json
+from verify.errors import BudgetExhausted
 
 __all__ = ["add_arguments", "run"]
 
@@ -26,13 +37,21 @@ def add_arguments(parser) -> None:
     parser.add_argument("document", metavar="CERT.json", help="output of 'dosbench decide --json'")
     parser.add_argument("--no-max-varpi", action="store_true",
                         help="do not re-check the max_varpi claim (only the verdict)")
+    add_timeout_argument(parser)
     add_json_argument(parser)
 
 
 def run(args) -> int:
-    doc = load_document(args.document)
+    timeout = parse_timeout(args.timeout)
+    stats = {"stage": "reading the document"}
     notes: list[str] = []
-    problems = check_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes)
+    try:
+        with time_limit(timeout, what="certify", stats=lambda: dict(stats)):
+            doc = load_document(args.document)
+            stats["stage"] = "checking"
+            problems = check_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes)
+    except BudgetExhausted as exc:
+        raise BudgetExhausted(f"{args.document}: NOT CHECKED: {exc}", exc.stats) from None
     valid = not problems
     if args.json:
         print_json({"file": args.document, "valid": valid, "verdict": doc.get("verdict"),
@@ -48,4 +67,6 @@ def run(args) -> int:
         print(f"{args.document}: REJECTED")
         for problem in problems:
             print(f"  - {problem}")
+        for note in notes:
+            print(f"  note: {note}")
     return 0 if valid else 1
