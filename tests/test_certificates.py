@@ -320,3 +320,79 @@ def test_large_period_max_varpi_is_checked(tmp_path, capsys):
     doc["certificate"]["x0"][0] = "5"
     path.write_text(json.dumps(doc))
     assert main(["certify", str(path)]) == 1
+
+
+# -- forged documents of issue 11 (read from text, through the CLI) ----------------------------
+
+def _doc_text(plant_A, plant_C, plant_varpi, changes):
+    """A decide document as JSON text; ``changes`` replace keys with raw JSON text."""
+    d = decide(plant_A, plant_C, plant_varpi)
+    doc = decision_document(d, plant_A, plant_C, system="forged", seconds=0.0)
+    raw = {k: json.dumps(v) for k, v in doc.items()}
+    raw.update(changes)
+    return "{" + ", ".join(f"{json.dumps(k)}: {v}" for k, v in raw.items()) + "}"
+
+
+FLIP = ([[1, 0], [0, -1]], [[1, 1]])          # eigenvalues 1, -1: not observable under varpi = 1
+SWAP = ([[0, 1], [1, 0]], [[1, 0]])
+
+
+@pytest.mark.parametrize("name, plant, varpi, changes, code, message", [
+    # a JSON number just below -1: a float reader makes it -1 and accepts the certificate
+    ("A entry -1.00000000000000000001", FLIP, 1,
+     {"A": '[["1", "0"], ["0", -1.00000000000000000001]]'}, 1, "certificate: received output"),
+    ("A entry 1e-400", SWAP, 1, {"A": '[[1e-400, "1"], ["1", "0"]]'}, 1, "certificate: received output"),
+    ("max_varpi null", SWAP, 1, {"max_varpi": "null"}, 2, "key 'max_varpi' must be"),
+    ("n 4.0", SWAP, 1, {"n": "2.0"}, 2, "key 'n' must be an integer"),
+    ("outputs true", SWAP, 1, {"outputs": "true"}, 2, "key 'outputs' must be an integer"),
+    ("unknown key", SWAP, 1, {"trusted": "true"}, 2, "unknown key\\(s\\) 'trusted'"),
+    ("wrong modes_coincide", SWAP, 1, {"modes_coincide": "false"}, 1, "modes_coincide = False"),
+    ("wrong period", SWAP, 1, {"period": "4"}, 1, "period = 4 but"),
+    ("wrong dimension", SWAP, 1, {"unobservable_dim_AL": "0"}, 1, "unobservable_dim_AL = 0"),
+    ("duplicate key", SWAP, 1, {"verdict": '"not_observable", "verdict": "observable"'}, 2,
+     "duplicate key 'verdict'"),
+    ("varpi as text", SWAP, 1, {"varpi": '"1"'}, 2, "key 'varpi' must be"),
+    ("x0 as binary-float-free number", SWAP, 1,
+     {"certificate": '{"prefix": "", "cycle": "10", "x0": [0, 1.0]}'}, 0, None),
+    ("certificate with extra key", SWAP, 1,
+     {"certificate": '{"prefix": "", "cycle": "10", "x0": ["0", "1"], "ok": true}'}, 2, "exactly the keys"),
+    ("deep nesting", SWAP, 1, {"reason": "[" * 5000 + "]" * 5000}, 2, "nested more than"),
+    ("huge integer", SWAP, 1, {"n": "1" * 5000}, 2, "more than 4300 digits"),
+    ("NaN", SWAP, 1, {"seconds": "NaN"}, 2, "non-finite"),
+])
+def test_forged_documents(tmp_path, capsys, name, plant, varpi, changes, code, message):
+    from verify.cli import main
+
+    path = tmp_path / "forged.json"
+    path.write_text(_doc_text(*plant, varpi, changes))
+    assert main(["certify", str(path)]) == code, name
+    captured = capsys.readouterr()
+    if code == 2:
+        assert len(captured.err.strip().splitlines()) == 1 and re.search(message, captured.err)
+    elif code == 1:
+        assert "REJECTED" in captured.out and re.search(message, captured.out), captured.out
+    else:
+        assert "certificate valid" in captured.out
+
+
+def test_forged_17_cycle_is_not_checked_or_rejected_never_valid(tmp_path, capsys):
+    """max_varpi 0 -> 4 on a 17-cycle: rejected; with a tiny timeout: exit 3, not 0."""
+    from verify.cli import main
+
+    A, C = cycle(17)
+    path = tmp_path / "c17.json"
+    path.write_text(_doc_text(A, C, 5, {"max_varpi": "4"}))
+    assert main(["certify", str(path)]) == 1
+    assert "max_varpi = 4 is wrong" in capsys.readouterr().out
+    assert main(["certify", str(path), "--timeout", "1e-6", "--json"]) == 3
+    captured = capsys.readouterr()
+    assert "NOT CHECKED" in captured.err and len(captured.err.strip().splitlines()) == 1
+    stats = json.loads(captured.out)
+    assert stats["budget_exhausted"] is True and "stage" in stats
+
+
+def test_python_floats_are_refused_by_the_schema():
+    doc = _doc(*SWAP, 1)
+    doc["A"] = [[0.0, 1], [1, 0]]
+    with pytest.raises(InputError, match="binary float"):
+        check_document(doc)

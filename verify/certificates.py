@@ -91,7 +91,7 @@ References
 
 from __future__ import annotations
 
-import numbers
+import json
 from decimal import Decimal
 from fractions import Fraction
 from typing import Any, Iterable
@@ -123,21 +123,21 @@ MAX_DOCUMENT_VARPI = 10**6
 #: The keys of a ``dosbench decide --json`` document, in their documented order, with the
 #: value each must have.  Every key is required and no other key is allowed.
 SCHEMA: dict[str, str] = {
-    "system": "string or null (informational)",
-    "n": "integer >= 1 (recomputed)",
-    "outputs": "integer >= 1 (recomputed)",
+    "system": "a string or null (informational)",
+    "n": "an integer >= 1 (recomputed)",
+    "outputs": "an integer >= 1 (recomputed)",
     "mode": "'observability' or 'reconstructability'",
-    "varpi": "integer in [0, 10^6], or null only with verdict 'observable' and max_varpi 'unbounded'",
+    "varpi": "an integer in [0, 10^6], or null only with verdict 'observable' and max_varpi 'unbounded'",
     "verdict": "'observable' or 'not_observable' (checked)",
-    "period": "integer >= 1 (recomputed)",
-    "unobservable_dim_AL": "integer >= 0 (recomputed)",
-    "max_varpi": "integer >= -1 or 'unbounded' (checked)",
+    "period": "an integer >= 1 (recomputed)",
+    "unobservable_dim_AL": "an integer >= 0 (recomputed)",
+    "max_varpi": "an integer in [-1, 10^6] or 'unbounded' (checked)",
     "certificate": "null, or an object with exactly prefix, cycle (strings) and x0 (list of exact numbers)",
-    "seconds": "number >= 0 or null (informational)",
-    "A": "square matrix: list of rows of exact numbers (strings, integers, decimal literals)",
-    "C": "matrix with n columns",
-    "modes_coincide": "boolean (recomputed: A invertible)",
-    "reason": "string (informational)",
+    "seconds": "a number >= 0 or null (informational)",
+    "A": "a square matrix: a list of rows of exact numbers (strings, integers, decimal literals)",
+    "C": "a matrix with n columns",
+    "modes_coincide": "a boolean (recomputed: A invertible)",
+    "reason": "a string (informational)",
 }
 _CERTIFICATE_KEYS = ("prefix", "cycle", "x0")
 
@@ -500,7 +500,14 @@ def _json_type(value: Any) -> str:
 
 
 def _bad(key: str, value: Any) -> DocumentError:
-    shown = repr(value) if isinstance(value, (str, bool, int)) or value is None else _json_type(value)
+    if isinstance(value, int) and not isinstance(value, bool):
+        shown = str(flint.fmpz(value))           # no int -> str digit limit
+    elif value is None or isinstance(value, (str, bool)):
+        shown = json.dumps(value)
+    elif isinstance(value, Decimal):
+        shown = str(value)
+    else:
+        shown = _json_type(value)
     if len(shown) > 60:
         shown = shown[:57] + "..."
     return DocumentError(f"key {key!r} must be {SCHEMA[key].split(' (')[0]}, got {shown}")

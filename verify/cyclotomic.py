@@ -1,7 +1,9 @@
 """Exact rank of matrices over the cyclotomic integers ``Z[ω_m]``, ``ω_m = e^{2πi/m}``.
 
 Layer: ``verify`` exact primitives (python-flint only: ``nmod_mat``, ``fmpq_poly``,
-``fmpz_poly``); imports nothing from the project except :mod:`verify.errors`.
+``fmpz_poly``); imports nothing from the project except :mod:`verify.errors`,
+:mod:`verify.numbers` and :mod:`verify.budget` (every elimination loop calls
+:func:`verify.budget.checkpoint`).
 
 Used for the generalized Vandermonde matrices ``V = [ω^{a_l b_k}]`` of
 ``thm:evans`` (Evans & Isaacs 1976, Theorem 6) that appear in the proof of
@@ -53,13 +55,14 @@ References
 from __future__ import annotations
 
 import functools
-import math
 from dataclasses import dataclass
 from typing import Any, Sequence
 
 import flint
 
+from verify.budget import checkpoint
 from verify.errors import DimensionError, InputError, InvalidArgument
+from verify.numbers import primitive_integers
 
 __all__ = [
     "CyclotomicRank",
@@ -291,6 +294,7 @@ def _nmod_matrix(coeffs: list[list[list[int]]], rows: int, cols: int, m: int, q:
     powers = [pow(h, i, q) for i in range(m)]
     values = []
     for row in coeffs:
+        checkpoint({"stage": "reduction modulo q", "prime": q})
         for c in row:
             s = 0
             for i, ci in enumerate(c):
@@ -320,7 +324,8 @@ def modular_rank(entries: Sequence[Sequence[Any]], m: int, q: int) -> int:
 def _inverse(a: flint.fmpq_poly, phi: flint.fmpq_poly) -> flint.fmpq_poly:
     g, s, _ = a.xgcd(phi)
     # Φ_m irreducible and a ≠ 0 of smaller degree: gcd is 1 (xgcd returns it monic).
-    assert g.degree() == 0 and g != 0
+    if g.degree() != 0 or g == 0:  # pragma: no cover (would be a bug: a not reduced, or zero)
+        raise ArithmeticError(f"{a} is not invertible modulo {phi}")
     return (s / g) % phi
 
 
@@ -332,6 +337,7 @@ def _rref(rows: list[list[flint.fmpq_poly]], phi: flint.fmpq_poly) -> tuple[list
     pivots: list[int] = []
     r = 0
     for c in range(ncols):
+        checkpoint({"stage": "exact elimination in Q[x]/Phi_m", "column": c, "of": ncols})
         if r == nrows:
             break
         p = next((i for i in range(r, nrows) if M[i][c] != 0), None)
@@ -342,6 +348,7 @@ def _rref(rows: list[list[flint.fmpq_poly]], phi: flint.fmpq_poly) -> tuple[list
         M[r] = [(v * inv) % phi if v != 0 else v for v in M[r]]
         for i in range(nrows):
             if i != r and M[i][c] != 0:
+                checkpoint({"stage": "exact elimination in Q[x]/Phi_m", "column": c, "of": ncols})
                 f = M[i][c]
                 pr = M[r]
                 M[i] = [(vi - f * vr) % phi if vr != 0 else vi for vi, vr in zip(M[i], pr)]
@@ -361,36 +368,24 @@ def _kernel_vector(R: list[list[flint.fmpq_poly]], pivots: list[int], ncols: int
 
 
 def _integer_vector(v: list[flint.fmpq_poly], deg: int) -> tuple[tuple[int, ...], ...]:
-    """Scale by the lcm of denominators, divide by the content, fix the sign: integer coefficients."""
-    den = 1
-    for e in v:
-        for c in e.coeffs():
-            den = den * int(c.q) // math.gcd(den, int(c.q))
-    ints = []
-    for e in v:
-        cs = [flint.fmpq(c) * den for c in e.coeffs()]
-        ints.append([int(c.p) for c in cs])
-    g = 0
-    for e in ints:
-        for c in e:
-            g = math.gcd(g, c)
-    g = g or 1
-    # Canonical sign: the first nonzero coefficient of the first nonzero entry is positive.
-    lead = next((c for e in ints for c in e if c != 0), 1)
-    if lead < 0:
-        g = -g
-    out = []
-    for e in ints:
-        e = [c // g for c in e]
-        while e and e[-1] == 0:
-            e.pop()
-        out.append(tuple(e) if e else (0,))
+    """Integer coefficients with content 1, the first nonzero coefficient of the first nonzero
+    entry positive (:func:`verify.numbers.primitive_integers` over all coefficients)."""
+    coeffs = [list(e.coeffs()) for e in v]
+    flat = primitive_integers([c for e in coeffs for c in e], sign="first")
+    out, at = [], 0
+    for e in coeffs:
+        part = flat[at:at + len(e)]
+        at += len(e)
+        while part and part[-1] == 0:
+            part.pop()
+        out.append(tuple(part) if part else (0,))
     return tuple(out)
 
 
 def _check_kernel(rows: list[list[flint.fmpq_poly]], v: Sequence[Sequence[int]], phi: flint.fmpq_poly) -> None:
     vp = [flint.fmpq_poly(list(c)) for c in v]
     for row in rows:
+        checkpoint({"stage": "checking the kernel vector"})
         s = flint.fmpq_poly(0)
         for x, y in zip(row, vp):
             s += x * y

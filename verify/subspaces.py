@@ -34,7 +34,7 @@ from typing import Any, Iterable
 
 import flint
 
-from verify.errors import DimensionError
+from verify.errors import DimensionError, InvalidArgument
 from verify.matrices import exact_matrix, identity, nullspace, vstack
 
 __all__ = ["Subspace", "kernel", "image"]
@@ -152,7 +152,7 @@ class Subspace:
     # -- algebra ------------------------------------------------------------
     def _check(self, other: "Subspace") -> None:
         if not isinstance(other, Subspace):
-            raise TypeError(f"expected a Subspace, got {type(other).__name__}")
+            raise InvalidArgument(f"expected a Subspace, got {type(other).__name__}")
         if other._n != self._n:
             raise DimensionError(f"subspaces of Q^{self._n} and Q^{other._n} do not combine")
 

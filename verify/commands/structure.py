@@ -9,7 +9,9 @@ thm:prime (nu_d < 1/zeta) and, for a single class, of lem:one_cycle
 Z(A,C) that the paper does not give; it is reported as unknown.  With --duration PI,NU
 the lem:one_cycle time (ell_e + 1) * zeta_1 is computed exactly.
 
-Exit 0 when assump:diagonal holds, 1 when it does not, 2 on bad input.
+Exit 0 when assump:diagonal holds, 1 when it does not, 2 on bad input, 3 when the
+--timeout (default 60 s; it covers reading the system, the factorizations, the period
+and the enclosures) runs out; with --json the partial statistics are printed then.
 
 JSON keys: system, n, period, diagonalizable, classes (each: size, zeta, residues,
 lambda_minpoly, lambda_minpoly_coeffs, lambda, eigenvalues), assumption_diagonal, reason,
@@ -20,8 +22,9 @@ from __future__ import annotations
 
 from fractions import Fraction
 
-from verify.commands._common import (add_json_argument, add_system_argument, parse_rational_pair,
-                                     print_json)
+from verify.budget import time_limit
+from verify.commands._common import (add_json_argument, add_system_argument, add_timeout_argument,
+                                     parse_rational_pair, parse_timeout, print_json)
 from verify.errors import InputError
 from verify.structure import (eigenvalue_structure, format_polynomial, one_cycle_max_varpi,
                               one_cycle_time_bound)
@@ -35,6 +38,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--duration", metavar="PI,NU",
                         help="DoS duration bound (assump:duration) Pi_d,nu_d, e.g. 2,1/10: "
                              "evaluate the lem:one_cycle time bound")
+    add_timeout_argument(parser)
     add_json_argument(parser)
 
 
@@ -49,8 +53,12 @@ def run(args) -> int:
         if Pi_d < 0 or not 0 <= nu_d <= 1:
             raise InputError(f"argument --duration: need Pi_d >= 0 and 0 <= nu_d <= 1, got {args.duration!r}")
         duration = (Pi_d, nu_d)
-    system = load_system(args.system)
-    s = eigenvalue_structure(system.A, system.C)
+    timeout = parse_timeout(args.timeout)
+    stats = {"stage": "reading the system"}
+    with time_limit(timeout, what="structure", stats=lambda: dict(stats)):
+        system = load_system(args.system)
+        stats.update(stage="eigenvalue structure", n=system.n)
+        s = eigenvalue_structure(system.A, system.C)
     b = s.bounds
     dur_json = None
     if duration is not None:

@@ -8,7 +8,9 @@ deficient.  For prime zeta and residues distinct mod zeta on both sides, thm:eva
 every square such matrix is invertible; for composite zeta it can fail
 (--zeta 4 --a 0,2 --b 0,2 has rank 1).
 
-Exit 0 when the matrix has full rank, 1 when it is rank deficient, 2 on bad input.
+Exit 0 when the matrix has full rank, 1 when it is rank deficient, 2 on bad input, 3
+when the --timeout (default 60 s) runs out (the exact elimination of a large matrix
+at a large zeta can take much longer); with --json the partial statistics are printed.
 
 JSON keys: zeta, a, b, shape, rank, full_rank, method ('modular' | 'exact'), prime (only
 when modular), witness (list of entries, each the integer coefficients of
@@ -17,7 +19,9 @@ when modular), witness (list of entries, each the integer coefficients of
 
 from __future__ import annotations
 
-from verify.commands._common import add_json_argument, parse_int_list, parse_nonnegative_int, print_json
+from verify.budget import time_limit
+from verify.commands._common import (add_json_argument, add_timeout_argument, parse_int_list,
+                                     parse_nonnegative_int, parse_timeout, print_json)
 from verify.cyclotomic import MAX_ORDER, format_cyclotomic, vandermonde_rank
 from verify.errors import InputError
 
@@ -32,6 +36,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--b", required=True, metavar="B1,B2,...", help="row exponents b_k, e.g. 0,2,5")
     parser.add_argument("--exact", action="store_true",
                         help="skip the modular certificate and eliminate exactly in Q[x]/Phi_zeta")
+    add_timeout_argument(parser)
     add_json_argument(parser)
 
 
@@ -44,7 +49,10 @@ def run(args) -> int:
     for name, seq in (("--a", a), ("--b", b)):
         if len(seq) > MAX_SIZE:
             raise InputError(f"argument {name} has {len(seq)} entries (at most {MAX_SIZE})")
-    r = vandermonde_rank(zeta, a, b, method="exact" if args.exact else "auto")
+    timeout = parse_timeout(args.timeout)
+    stats = {"zeta": zeta, "shape": [len(b), len(a)]}
+    with time_limit(timeout, what="vandermonde", stats=stats):
+        r = vandermonde_rank(zeta, a, b, method="exact" if args.exact else "auto")
     if args.json:
         print_json({"zeta": zeta, "a": a, "b": b, "shape": list(r.shape), **r.to_json()})
         return 0 if r.full_rank else 1
