@@ -324,3 +324,35 @@ def test_package_level_api():
 
     assert verify.decide([[0, 1], [1, 0]], [[1, 0]], 1).verdict == "not_observable"
     assert importlib.import_module("verify.decide").max_varpi([[0, 1], [1, 0]], [[1, 0]]) == 0
+
+
+def test_one_state_budget_covers_the_binary_search_and_progress_is_reported():
+    from verify.decide import decide_with_max_varpi
+
+    A, C = circulant(20)
+
+    class Recorder:
+        def __init__(self):
+            self.calls = []
+
+        def update(self, advance, **fields):
+            self.calls.append(fields)
+
+    bar = Recorder()
+    d, best = decide_with_max_varpi(A, C, None, budget=10**6, progress=bar)
+    assert best == 0 and d.varpi == 1 and d.verdict == "not_observable"
+    assert bar.calls and {"states", "varpi", "period"} <= set(bar.calls[-1])
+    total = bar.calls[-1]["states"]
+    # the same run with a budget just below what the whole run needs stops (exit 3)
+    with pytest.raises(BudgetExhausted):
+        decide_with_max_varpi(A, C, None, budget=total - 1)
+    # while each search alone would fit
+    assert decide(A, C, 0, budget=total - 1).observable
+
+
+def test_cli_timeout_partial_statistics(capsys):
+    assert main(["decide", "circulant5", "--varpi", "1", "--timeout", "1e-9", "--json"]) == 3
+    captured = capsys.readouterr()
+    stats = json.loads(captured.out)
+    assert stats["budget_exhausted"] is True and stats["stage"] and "seconds" in stats
+    assert "time limit" in captured.err and len(captured.err.strip().splitlines()) == 1

@@ -328,7 +328,7 @@ class _StateBudget:
                 f"(period {period}, varpi = {varpi})",
                 {"stage": "search", "states_explored": self.used - 1, "period": period,
                  "varpi": varpi})
-        if self.progress is not None and self.used % 64 == 0:
+        if self.progress is not None and self.used % 16 == 0:
             self.progress.update(0, states=self.used, varpi=varpi, period=period)
         checkpoint({"stage": "search", "states_explored": self.used, "period": period,
                     "varpi": varpi})

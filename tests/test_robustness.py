@@ -1,0 +1,331 @@
+"""Robustness: every bad input is one line on stderr with exit 2 (3 for limits), never a traceback.
+
+Issue 11.  The table :data:`CASES` holds one row per hostile input and command; each row is
+run through :func:`verify.cli.main` in this process (a traceback would fail the test with
+the exception) or, for stdout redirections, in a subprocess.  Each row asserts:
+
+* the exit code (2 bad input, 3 limit exhausted; 0/1 only for verdicts);
+* exactly one line on stderr, matching the row's regular expression, and no ``Traceback``;
+* that the files named in ``absent`` were not written.
+
+Adding rows (other commands: simulate, thresholds, reproduce, worst-time, check): append
+``Case(...)`` entries to :data:`CASES` (or a list of your own passed to the same test);
+``{tmp}`` in an argument is the test's temporary folder, ``files`` are created there first
+(``str`` written as UTF-8 text, ``bytes`` as is).
+
+The Hypothesis tests feed random JSON/TOML documents (deep nesting, huge numbers, unicode
+digits, wrong types, duplicate keys) to the loaders and to ``certify``; the last test checks
+that whatever ``certify`` accepts is true by brute force on small plants.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+from dataclasses import dataclass, field
+
+import pytest
+from hypothesis import HealthCheck, event, given, settings, strategies as st
+
+from verify.certificates import check_document
+from verify.cli import main
+from verify.decide import decide, decision_document
+from verify.errors import DosbenchError
+from verify.observability import MODES
+from oracles.brute_force import brute_force_worst_time
+from oracles.plants import small_plants
+
+
+@dataclass(frozen=True)
+class Case:
+    """One hostile input: ``dosbench COMMAND ARGV...`` and what it must do."""
+
+    id: str
+    argv: tuple[str, ...]
+    exit: int
+    stderr: str                                # regex for the single stderr line
+    files: dict = field(default_factory=dict)  # name -> text (str) or bytes, created in {tmp}
+    absent: tuple[str, ...] = ()               # paths under {tmp} that must not exist afterwards
+    stdout: str | None = None                  # run in a subprocess with stdout sent there
+
+
+def _nested(depth: int) -> str:
+    return "[" * depth + "1" + "]" * depth
+
+
+BIG = "1" * 5000
+GOOD_TOML = 'A = [[0, 1], [1, 0]]\nC = [[1, 0]]\n'
+CYCLE60 = json.dumps({"A": [[int(j == (i + 1) % 60) for j in range(60)] for i in range(60)],
+                      "C": [[1] + [0] * 59]})
+
+# bad system files: every command that takes SYSTEM reads them through verify.systems
+SYSTEM_FILES = [
+    ("deep-toml", "s.toml", f"A = {_nested(3000)}\nC = [[1]]\n", r"nested more than 64 levels"),
+    ("deep-json", "s.json", '{"A": ' + _nested(3000) + ', "C": [[1]]}', r"nested more than 64 levels"),
+    ("huge-int-toml", "s.toml", f"A = [[{BIG}]]\nC = [[1]]\n", r"more than 4300 digits"),
+    ("huge-int-json", "s.json", f'{{"A": [[{BIG}]], "C": [[1]]}}', r"more than 4300 digits"),
+    ("huge-string", "s.toml", f'A = [["{BIG}"]]\nC = [[1]]\n', r"more than 4300 digits"),
+    ("exponent", "s.toml", 'A = [["1e10000"]]\nC = [[1]]\n', r"exponent out of range"),
+    ("json-exponent", "s.json", '{"A": [[1e10000]], "C": [[1]]}', r"exponent out of range"),
+    ("duplicate-key", "s.json", '{"A": [[1]], "A": [[2]], "C": [[1]]}', r"duplicate key 'A'"),
+    ("arabic-indic", "s.toml", 'A = [["\u0661"]]\nC = [[1]]\n', r"expected a number"),
+    ("fullwidth", "s.toml", 'A = [["\uff11/\uff12"]]\nC = [[1]]\n', r"expected a number"),
+    ("superscript", "s.json", '{"A": [["\u00b2"]], "C": [[1]]}', r"expected a number"),
+    ("zoh-overflow", "s.toml", 'time = "continuous"\nsampling_period = 1000\nA = [[1]]\nC = [[1]]\n',
+     r"overflows float64"),
+    ("zoh-huge-h", "s.toml", 'time = "continuous"\nsampling_period = "1e300"\nA = [[1]]\nC = [[1]]\n',
+     r"overflows float64"),
+    ("nan", "s.json", '{"A": [[NaN]], "C": [[1]]}', r"non-finite number NaN"),
+    ("surrogate", "s.json", '{"name": "\\ud800", "A": [[1]], "C": [[1]]}', r"lone surrogate"),
+    ("binary", "s.toml", b"\xff\xfe\x00A = 1", r"not a text file"),
+    ("not-an-object", "s.json", "[1, 2]", r"expected a table of keys"),
+]
+
+CASES: list[Case] = []
+for _name, _file, _text, _message in SYSTEM_FILES:
+    CASES.append(Case(f"decide-{_name}", ("decide", f"{{tmp}}/{_file}", "--varpi", "0"), 2, _message,
+                      {_file: _text}))
+for _command, _extra in (("structure", ()), ("obsv", ("--times", "0,1"))):
+    for _name, _file, _text, _message in SYSTEM_FILES[:3] + SYSTEM_FILES[7:9]:
+        CASES.append(Case(f"{_command}-{_name}", (_command, f"{{tmp}}/{_file}", *_extra), 2, _message,
+                          {_file: _text}))
+
+CASES += [
+    # what the path is, not "no such file"
+    Case("decide-dev-null", ("decide", "/dev/null", "--varpi", "0"), 2, r"/dev/null: is a character device"),
+    Case("decide-directory", ("decide", "{tmp}", "--varpi", "0"), 2, r"is a directory, not a system file"),
+    Case("decide-missing", ("decide", "{tmp}/none.toml", "--varpi", "0"), 2, r"no such file"),
+    Case("structure-dev-null", ("structure", "/dev/null"), 2, r"character device"),
+    # integer arguments: ASCII digits only, no 5,000-digit values
+    Case("decide-varpi-arabic", ("decide", "circulant4", "--varpi", "\u0661"), 2, r"ASCII digits"),
+    Case("decide-varpi-superscript", ("decide", "circulant4", "--varpi", "\u00b9"), 2, r"ASCII digits"),
+    Case("decide-varpi-fullwidth", ("decide", "circulant4", "--varpi", "\uff11"), 2, r"ASCII digits"),
+    Case("decide-varpi-plusplus", ("decide", "circulant4", "--varpi", "++1"), 2, r"ASCII digits"),
+    Case("decide-varpi-5000-digits", ("decide", "circulant4", "--varpi", BIG), 2, r"absurdly large"),
+    Case("decide-varpi-negative", ("decide", "circulant4", "--varpi", "-1"), 2, r"non-negative"),
+    Case("decide-varpi-decimal", ("decide", "circulant4", "--varpi", "1.5"), 2, r"non-negative integer"),
+    Case("decide-budget-zero", ("decide", "circulant4", "--varpi", "1", "--budget", "0"), 2, r"at least 1"),
+    Case("decide-budget-huge", ("decide", "circulant4", "--varpi", "1", "--budget", BIG), 2, r"absurdly large"),
+    Case("decide-timeout-1e10000", ("decide", "circulant4", "--varpi", "1", "--timeout", "1e10000"), 2,
+         r"--timeout must be a number of seconds"),
+    Case("decide-timeout-zero", ("decide", "circulant4", "--varpi", "1", "--timeout", "0"), 2,
+         r"--timeout must be a number of seconds"),
+    Case("decide-timeout-text", ("decide", "circulant4", "--varpi", "1", "--timeout", "soon"), 2,
+         r"--timeout must be a number of seconds"),
+    # output paths are checked before any work, and nothing is written
+    Case("decide-output-directory", ("decide", "circulant4", "--varpi", "1", "-o", "{tmp}"), 2,
+         r"it is a directory"),
+    Case("decide-output-proc", ("decide", "circulant4", "--varpi", "1", "-o", "/proc/dosbench.json"), 2,
+         r"cannot create files in /proc"),
+    Case("decide-output-file-as-directory", ("decide", "circulant4", "--varpi", "1", "-o", "{tmp}/f.txt/out.json"),
+         2, r"is not a directory", {"f.txt": "x"}),
+    Case("decide-output-missing-folder", ("decide", "circulant4", "--varpi", "1", "-o", "{tmp}/no/out.json"),
+         2, r"does not exist", absent=("no",)),
+    Case("decide-output-device", ("decide", "circulant4", "--varpi", "1", "-o", "/dev/null"), 2,
+         r"not a regular file"),
+    Case("decide-output-before-work", ("decide", "{tmp}/s.toml", "--varpi", "1", "-o", "{tmp}"), 2,
+         r"it is a directory", {"s.toml": "not toml ["}),
+    # limits: exit 3, one line
+    Case("decide-timeout", ("decide", "{tmp}/c60.json", "--varpi", "1", "--timeout", "1e-6"), 3,
+         r"time limit of 1e-06 s exhausted", {"c60.json": CYCLE60}, absent=("out.json",)),
+    Case("decide-timeout-json", ("decide", "{tmp}/c60.json", "--varpi", "1", "--timeout", "1e-6", "--json",
+                                 "-o", "{tmp}/out.json"), 3, r"time limit", {"c60.json": CYCLE60},
+         absent=("out.json",)),
+    Case("decide-state-budget", ("decide", "circulant5", "--varpi", "1", "--budget", "1"), 3,
+         r"exceeded its budget of 1 states"),
+    # certify: not a decide document (exit 2), not checked (exit 3)
+    Case("certify-missing", ("certify", "{tmp}/none.json"), 2, r"no such file"),
+    Case("certify-directory", ("certify", "{tmp}"), 2, r"is a directory"),
+    Case("certify-dev-null", ("certify", "/dev/null"), 2, r"character device"),
+    Case("certify-empty", ("certify", "{tmp}/e.json"), 2, r"not valid JSON", {"e.json": ""}),
+    Case("certify-deep", ("certify", "{tmp}/d.json"), 2, r"nested more than", {"d.json": _nested(100000)}),
+    Case("certify-huge-int", ("certify", "{tmp}/h.json"), 2, r"more than 4300 digits", {"h.json": f"[{BIG}]"}),
+    Case("certify-duplicate", ("certify", "{tmp}/k.json"), 2, r"duplicate key", {"k.json": '{"n": 1, "n": 1}'}),
+    Case("certify-array", ("certify", "{tmp}/a.json"), 2, r"expected a JSON object", {"a.json": "[]"}),
+    Case("certify-not-decide", ("certify", "{tmp}/o.json"), 2, r"lacks the key", {"o.json": '{"A": [[1]]}'}),
+    Case("certify-timeout-bad", ("certify", "{tmp}/o.json", "--timeout", "1e10000"), 2, r"--timeout",
+         {"o.json": "{}"}),
+    # structure and vandermonde
+    Case("structure-timeout", ("structure", "{tmp}/c60.json", "--timeout", "1e-6"), 3, r"time limit",
+         {"c60.json": CYCLE60}),
+    Case("structure-duration-unicode", ("structure", "circulant5", "--duration", "\u0662,1/10"), 2,
+         r"expected a number"),
+    Case("structure-timeout-bad", ("structure", "circulant5", "--timeout", "-1"), 2, r"--timeout"),
+    Case("vandermonde-zeta-fullwidth", ("vandermonde", "--zeta", "\uff17", "--a", "0,1", "--b", "0,1"), 2,
+         r"ASCII digits"),
+    Case("vandermonde-a-arabic", ("vandermonde", "--zeta", "7", "--a", "\u0660,1", "--b", "0,1"), 2,
+         r"ASCII digits"),
+    Case("vandermonde-b-plusplus", ("vandermonde", "--zeta", "7", "--a", "0,1", "--b", "++1"), 2,
+         r"ASCII digits"),
+    Case("vandermonde-zeta-5000-digits", ("vandermonde", "--zeta", BIG, "--a", "0", "--b", "0"), 2,
+         r"absurdly large"),
+    Case("vandermonde-timeout-bad", ("vandermonde", "--zeta", "7", "--a", "0", "--b", "0", "--timeout",
+                                     "1e10000"), 2, r"--timeout"),
+    Case("vandermonde-exact-timeout", ("vandermonde", "--zeta", "9973", "--a", ",".join(map(str, range(40))),
+                                       "--b", ",".join(map(str, range(40))), "--exact", "--timeout", "0.2"),
+         3, r"time limit of 0.2 s exhausted"),
+    Case("obsv-times-superscript", ("obsv", "circulant4", "--times", "0,\u00b9"), 2, r"ASCII digits"),
+    # standard output that fails
+    Case("systems-dev-full", ("systems",), 2, r"cannot write to standard output", stdout="/dev/full"),
+    Case("decide-dev-full", ("decide", "circulant4", "--varpi", "1", "--json"), 2,
+         r"cannot write to standard output", stdout="/dev/full"),
+]
+
+
+def _fill(arg: str, tmp) -> str:
+    return arg.replace("{tmp}", str(tmp))
+
+
+def run_case(case: Case, tmp_path, capsys) -> tuple[int, str, str]:
+    for name, content in case.files.items():
+        path = tmp_path / name
+        path.write_bytes(content) if isinstance(content, bytes) else path.write_text(content, encoding="utf-8")
+    argv = [_fill(a, tmp_path) for a in case.argv]
+    if case.stdout is None:
+        code = main(argv)
+        captured = capsys.readouterr()
+        return code, captured.out, captured.err
+    with open(case.stdout, "w") as sink:
+        proc = subprocess.run([sys.executable, "-m", "verify.cli", *argv], stdout=sink,
+                              stderr=subprocess.PIPE, text=True, timeout=60)
+    return proc.returncode, "", proc.stderr
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])
+def test_bad_input_is_one_line(case, tmp_path, capsys):
+    before = set(os.listdir(tmp_path))
+    code, out, err = run_case(case, tmp_path, capsys)
+    lines = err.strip().splitlines()
+    assert "Traceback" not in err
+    assert code == case.exit, (code, err)
+    assert len(lines) == 1, err
+    assert re.search(case.stderr, lines[0]), lines[0]
+    for name in case.absent:
+        assert not (tmp_path / name).exists()
+    # no file written besides the inputs (and no temporary file left behind)
+    assert set(os.listdir(tmp_path)) - before <= set(case.files), os.listdir(tmp_path)
+    if case.exit == 3 and "--json" in case.argv:
+        stats = json.loads(out)
+        assert stats["budget_exhausted"] is True and "seconds" in stats
+
+
+def test_broken_pipe_is_quiet():
+    proc = subprocess.run(f"{sys.executable} -m verify.cli systems | head -c 1", shell=True,
+                          capture_output=True, text=True, timeout=60)
+    assert proc.stderr == "" and len(proc.stdout) == 1
+
+
+# -- random documents -------------------------------------------------------------------------
+
+_scalars = st.one_of(
+    st.none(), st.booleans(), st.integers(-10**6, 10**6),
+    st.sampled_from(["1", "-1/2", "0.25", "1e-400", "\u0661", "\uff11/\uff12", "\u00b2", "nan", "1e10000",
+                     BIG, "x", "", "observable", "not_observable", "unbounded", "reconstructability"]),
+    st.text(max_size=5),
+)
+_values = st.recursive(_scalars, lambda inner: st.one_of(
+    st.lists(inner, max_size=4), st.dictionaries(st.sampled_from(["A", "C", "n", "x0", "cycle", "k"]),
+                                                 inner, max_size=4)), max_leaves=20)
+
+_RAW = st.sampled_from([_nested(2000), BIG, "-1.00000000000000000001", "1e-400", "1e400", "4.0", "true",
+                        "NaN", "-Infinity", '"\\ud800"', "[]", "{}", '{"a": 1, "a": 2}'])
+
+
+def _json_text(data, raw: str | None) -> str:
+    text = json.dumps(data)
+    if raw is not None and "null" in text:
+        text = text.replace("null", raw, 1)
+    return text
+
+
+def _toml_text(data: dict, raw: str | None) -> str:
+    def value(v) -> str:
+        if v is None:
+            return raw or '"none"'
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, int):
+            return str(v)
+        if isinstance(v, str):
+            return json.dumps(v)
+        if isinstance(v, list):
+            return "[" + ", ".join(value(x) for x in v) + "]"
+        return "{" + ", ".join(f"{json.dumps(k)} = {value(x)}" for k, x in v.items()) + "}"
+
+    return "".join(f"{json.dumps(k)} = {value(v)}\n" for k, v in data.items())
+
+
+def _no_traceback(code: int, err: str) -> None:
+    assert "Traceback" not in err
+    if code == 2:
+        assert len(err.strip().splitlines()) == 1, err
+    else:
+        assert code in (0, 1, 3), (code, err)
+
+
+@settings(max_examples=max(60, settings().max_examples), suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.dictionaries(st.sampled_from(["A", "B", "C", "name", "time", "sampling_period", "design", "x"]),
+                       _values, max_size=5), st.one_of(st.none(), _RAW), st.sampled_from(["json", "toml"]))
+def test_random_system_files_never_crash(tmp_path, capsys, data, raw, kind):
+    path = tmp_path / f"plant.{kind}"
+    path.write_text(_json_text(data, raw) if kind == "json" else _toml_text(data, raw), encoding="utf-8")
+    code = main(["decide", str(path), "--varpi", "1", "--timeout", "5"])
+    _no_traceback(code, capsys.readouterr().err)
+
+
+def _valid_doc_dict():
+    A, C = [[0, 1], [1, 0]], [[1, 0]]
+    return decision_document(decide(A, C, 1), A, C, system="swap", seconds=0.0)
+
+
+@settings(max_examples=max(60, settings().max_examples), suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.data(), st.one_of(st.none(), _RAW))
+def test_random_documents_never_crash_certify(tmp_path, capsys, data, raw):
+    doc = _valid_doc_dict()
+    for _ in range(data.draw(st.integers(0, 3))):
+        key = data.draw(st.sampled_from(sorted(doc) + ["extra"]))
+        doc[key] = data.draw(_values)
+    if data.draw(st.booleans()):
+        doc = data.draw(_values)
+    path = tmp_path / "doc.json"
+    path.write_text(_json_text(doc, raw), encoding="utf-8")
+    code = main(["certify", str(path), "--timeout", "5"])
+    _no_traceback(code, capsys.readouterr().err)
+
+
+@settings(max_examples=max(100, settings().max_examples))
+@given(small_plants(), st.integers(0, 3), st.sampled_from(MODES), st.data())
+def test_what_certify_accepts_holds_by_brute_force(plant, varpi, mode, data):
+    """Forge claims at random; every document certify calls valid is true by brute force."""
+    A, C = plant
+    n = A.nrows()
+    doc = json.loads(json.dumps(decision_document(decide(A, C, varpi, mode), A, C, seconds=0.0)))
+    if data.draw(st.booleans()):
+        doc["max_varpi"] = data.draw(st.one_of(st.integers(-1, 4), st.just("unbounded")))
+    if data.draw(st.booleans()):
+        doc["varpi"] = data.draw(st.integers(0, 4))
+    if data.draw(st.booleans()) and doc["certificate"] is not None:
+        doc.update(verdict="observable", certificate=None)
+    try:
+        problems = check_document(doc)
+    except DosbenchError:
+        event("malformed")
+        return                          # a malformed forgery (exit 2), not a verdict
+    if problems:
+        event("rejected")
+        return
+    event("accepted: checked by brute force")
+
+    def observable(v: int) -> bool:
+        return brute_force_worst_time(A, C, v, mode, 3 * (n + 1) * (v + 1)) is not None
+
+    assert observable(doc["varpi"]) == (doc["verdict"] == "observable")
+    claimed = doc["max_varpi"]
+    if claimed == "unbounded":
+        assert all(observable(v) for v in range(4))
+    else:
+        assert claimed == -1 or observable(claimed)
+        assert not observable(claimed + 1)
