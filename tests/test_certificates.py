@@ -13,7 +13,7 @@ from hypothesis import given, settings, strategies as st
 from verify.certificates import (check_certificate, check_document, check_observable_claim,
                                  load_document)
 from verify.decide import decide, decision_document, max_varpi
-from verify.errors import BudgetExhausted, DimensionError, InputError, ParseError
+from verify.errors import DimensionError, InputError, ParseError
 from verify.observability import MODES
 from oracles.brute_force import brute_force_worst_time
 from oracles.plants import small_plants
@@ -352,13 +352,17 @@ SWAP = ([[0, 1], [1, 0]], [[1, 0]])
     ("duplicate key", SWAP, 1, {"verdict": '"not_observable", "verdict": "observable"'}, 2,
      "duplicate key 'verdict'"),
     ("varpi as text", SWAP, 1, {"varpi": '"1"'}, 2, "key 'varpi' must be"),
-    ("x0 as binary-float-free number", SWAP, 1,
+    ("x0 as exact JSON numbers", SWAP, 1,
      {"certificate": '{"prefix": "", "cycle": "10", "x0": [0, 1.0]}'}, 0, None),
     ("certificate with extra key", SWAP, 1,
      {"certificate": '{"prefix": "", "cycle": "10", "x0": ["0", "1"], "ok": true}'}, 2, "exactly the keys"),
     ("deep nesting", SWAP, 1, {"reason": "[" * 5000 + "]" * 5000}, 2, "nested more than"),
     ("huge integer", SWAP, 1, {"n": "1" * 5000}, 2, "more than 4300 digits"),
     ("NaN", SWAP, 1, {"seconds": "NaN"}, 2, "non-finite"),
+    ("x0 entry a list", SWAP, 1, {"certificate": '{"prefix": "", "cycle": "10", "x0": [[0], 1]}'}, 2,
+     "x0\\[0\\]: expected a number"),
+    ("x0 entry unicode", SWAP, 1, {"certificate": '{"prefix": "", "cycle": "10", "x0": ["0", "\u0661"]}'},
+     2, "x0\\[1\\]: expected a number"),
 ])
 def test_forged_documents(tmp_path, capsys, name, plant, varpi, changes, code, message):
     from verify.cli import main

@@ -603,6 +603,8 @@ def validate_document(doc: Any) -> dict:
         if not isinstance(cert["x0"], list):
             raise DocumentError(f"certificate x0 must be a list of exact numbers, got {_json_type(cert['x0'])}")
         _no_floats(cert["x0"], "certificate x0")
+        for i, value in enumerate(cert["x0"]):
+            parse_rational(value, f"certificate x0[{i}]")
     elif cert is not None:
         raise DocumentError(f"verdict 'observable' must come with certificate null, got {_json_type(cert)}")
     for key in ("A", "C"):
