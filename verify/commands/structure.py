@@ -26,6 +26,7 @@ from verify.budget import time_limit
 from verify.commands._common import (add_json_argument, add_system_argument, add_timeout_argument,
                                      parse_rational_pair, parse_timeout, print_json)
 from verify.errors import InputError
+from verify.numbers import MAX_DIGITS, format_rational
 from verify.structure import (eigenvalue_structure, format_polynomial, one_cycle_max_varpi,
                               one_cycle_time_bound)
 from verify.systems import load_system
@@ -42,8 +43,12 @@ def add_arguments(parser) -> None:
     add_json_argument(parser)
 
 
+#: Largest DoS duration offset Pi_d accepted (time steps): the bounds stay printable numbers.
+MAX_PI_D = 10**12
+
+
 def _fr(x: Fraction) -> str:
-    return str(x.numerator) if x.denominator == 1 else str(x)
+    return format_rational(x)
 
 
 def run(args) -> int:
@@ -52,6 +57,8 @@ def run(args) -> int:
         Pi_d, nu_d = parse_rational_pair(args.duration, "argument --duration")
         if Pi_d < 0 or not 0 <= nu_d <= 1:
             raise InputError(f"argument --duration: need Pi_d >= 0 and 0 <= nu_d <= 1, got {args.duration!r}")
+        if Pi_d > MAX_PI_D:
+            raise InputError(f"argument --duration: Pi_d is absurdly large (at most {MAX_PI_D} time steps)")
         duration = (Pi_d, nu_d)
     timeout = parse_timeout(args.timeout)
     stats = {"stage": "reading the system"}
@@ -69,6 +76,9 @@ def run(args) -> int:
         if b.one_cycle_nu_d is not None:
             c = s.classes[0]
             res = one_cycle_time_bound(c.zeta, c.size, Pi_d, nu_d)
+            if res is not None and res[1] >= 10 ** MAX_DIGITS:
+                raise InputError(f"argument --duration: the lem:one_cycle time bound has more than "
+                                 f"{MAX_DIGITS} digits (nu_d is too close to the bound)")
             dur_json["one_cycle"] = None if res is None else {"ell_e": res[0], "time": res[1]}
     if args.json:
         data = {"system": system.name, **s.to_json()}
