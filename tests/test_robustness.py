@@ -334,3 +334,14 @@ def test_what_certify_accepts_holds_by_brute_force(plant, varpi, mode, data):
     else:
         assert claimed == -1 or observable(claimed)
         assert not observable(claimed + 1)
+
+
+def test_long_computed_integers_are_printed(tmp_path, capsys):
+    """Inputs within 4300 digits can give longer results (a characteristic polynomial): printed."""
+    path = tmp_path / "long.toml"
+    path.write_text('A = [["1e4000", 1, 2], [1, "3e4000", 5], [7, 1, "-1e4000"]]\nC = [[1, 0, 0]]\n')
+    for argv in (["structure", str(path)], ["structure", str(path), "--json"],
+                 ["decide", str(path), "--varpi", "1", "--json"]):
+        assert main(argv) in (0, 1)
+        captured = capsys.readouterr()
+        assert captured.err == "" and len(captured.out) > 4300

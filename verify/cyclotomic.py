@@ -506,12 +506,13 @@ def format_cyclotomic(coeffs: Sequence[int], symbol: str = "w", descending: bool
         if c == 0:
             continue
         mono = "" if i == 0 else (symbol if i == 1 else f"{symbol}^{i}")
+        digits = str(flint.fmpz(abs(c)))        # no int -> str digit limit on computed values
         if mono == "":
-            body = str(abs(c))
+            body = digits
         elif abs(c) == 1:
             body = mono
         else:
-            body = f"{abs(c)}*{mono}"
+            body = f"{digits}*{mono}"
         terms.append(("-" if c < 0 else "+", body))
     if not terms:
         return "0"

@@ -124,8 +124,19 @@ def parse_rational_pair(text: str, name: str) -> tuple[Fraction, Fraction]:
 
 
 def print_json(data: Any) -> None:
-    """JSON on stdout, one document, sorted keys off (the documented order is kept)."""
-    sys.stdout.write(json.dumps(data, indent=2) + "\n")
+    """JSON on stdout, one document, sorted keys off (the documented order is kept).
+
+    Computed integers may be longer than the 4300 digits Python converts to text by default
+    (a characteristic polynomial of a matrix with long entries): the limit protects *parsing*
+    of untrusted text, so it is lifted here, for the output only.
+    """
+    limit = sys.get_int_max_str_digits()
+    sys.set_int_max_str_digits(0)
+    try:
+        text = json.dumps(data, indent=2)
+    finally:
+        sys.set_int_max_str_digits(limit)
+    sys.stdout.write(text + "\n")
 
 
 def add_budget_arguments(parser) -> None:
