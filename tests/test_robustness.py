@@ -340,8 +340,10 @@ def test_long_computed_integers_are_printed(tmp_path, capsys):
     """Inputs within 4300 digits can give longer results (a characteristic polynomial): printed."""
     path = tmp_path / "long.toml"
     path.write_text('A = [["1e4000", 1, 2], [1, "3e4000", 5], [7, 1, "-1e4000"]]\nC = [[1, 0, 0]]\n')
-    for argv in (["structure", str(path)], ["structure", str(path), "--json"],
-                 ["decide", str(path), "--varpi", "1", "--json"]):
+    assert main(["structure", str(path)]) in (0, 1)
+    captured = capsys.readouterr()
+    assert captured.err == "" and "characters: see --json" in captured.out
+    for argv in (["structure", str(path), "--json"], ["decide", str(path), "--varpi", "1", "--json"]):
         assert main(argv) in (0, 1)
         captured = capsys.readouterr()
         assert captured.err == "" and len(captured.out) > 4300
