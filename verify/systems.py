@@ -259,6 +259,9 @@ def _nearest_float(x: flint.arb, name: str) -> Fraction:
     if not (x.is_finite() and math.isfinite(value)):
         raise InputError(f"zero-order hold overflows float64: an entry of {name} is about "
                          f"{x.mid().str(3, radius=False)} (is sampling_period too large?)")
+    if not x.is_exact() and x.rel_accuracy_bits() < 53:
+        raise InputError(f"zero-order hold: an entry of {name} ({x.str(5)}) is not determined to "
+                         f"float64 accuracy at {_ZOH_BITS} bits")
     return Fraction(repr(value))
 
 
