@@ -44,11 +44,15 @@ the period ``L``.
   and ``A^{r_i} x0 ∈ N_L``, so receiving exactly at the times ``≡ r_i (mod L)`` gives the
   certificate ``("", cycle, x0)``, which is then checked by :func:`check_certificate`
   (a found witness never rests on the theory).  (⇒) By the theorem of :mod:`verify.decide`
-  some ``x`` with ``A^n x ≠ 0`` has ``R(x) = {a : A^a x ∈ N_L}`` with all cyclic gaps
-  ``<= ϖ + 1``; ``s' = A^{n + a_0} x`` for ``a_0 ∈ R(x)`` lies in ``S \\ {0}`` and
-  ``R(s') = R(x) - n - a_0 (mod L)`` contains 0 with the same gaps (``C A^{a+Lt}`` for
-  ``t >= 0`` covers every exponent ``>= a``, Cayley-Hamilton), so its residues form such a
-  chain with ``T^{-1} s'`` in every ``ker F_{r_i}``.
+  some ``x`` with ``A^n x ≠ 0`` has ``R(x) = {a ∈ Z_L : A^a x ∈ N_L}`` with all cyclic gaps
+  ``<= ϖ + 1``.  Take ``a_0 ∈ R(x)``, ``k`` with ``c_0 = a_0 + kL >= n`` and
+  ``s' = A^{c_0} x = A^{c_0 - n}(A^n x)``, nonzero in ``S`` (``A`` is invertible on ``S``).
+  For ``a ∈ R(x)``, ``A^{(a - a_0) mod L} s' = A^c x`` with ``c ≡ a (mod L)`` and ``c >= a``;
+  ``A^a x ∈ N_L`` means ``C A^{a+Lt} x = 0`` for every ``t >= 0`` (Cayley-Hamilton on
+  ``A^L``), hence ``C A^{c+Lt} x = 0`` too: ``A^c x ∈ N_L``.  So
+  ``R(s') ⊇ R(x) - a_0 (mod L)``, which contains 0 and has all cyclic gaps ``<= ϖ + 1``;
+  the elements of ``R(s')`` in increasing order form such a chain, and ``T^{-1} s'`` lies in
+  every ``ker F_r``, ``r ∈ R(s')`` (``F_r y = E A^r T y`` and ``ker E = N_L``).
 * *The enumeration*: layer ``a`` (``a = 0, 1, ..., L - 1``, in this order) holds the
   distinct nonzero subspaces ``∩_i ker F_{r_i}`` over chains ending at ``a`` (canonical
   RREF keys), each with one chain that produced it.  Layer 0 is ``{ker F_0}`` (if nonzero);
