@@ -86,9 +86,10 @@ def test_missing_file_and_unknown_name(tmp_path):
 
 def test_embedded_systems():
     names = embedded_systems()
-    assert set(names) == {"batch_reactor", "circulant3", "circulant4", "circulant5", "rotation"}
+    assert set(names) == {"batch_reactor", "circulant3", "circulant4", "circulant5", "rotation",
+                          "oscillator_k", "diag_ab", "consensus_path4"}
     for name in names:
-        s = load_system(name)
+        s = load_system(name, allow_parameters=True)
         assert s.A.nrows() == s.n and s.C.ncols() == s.n and s.B.nrows() == s.n
 
 

@@ -15,6 +15,8 @@ A system file has the keys
 ``description``    string, optional
 ``[design]``       optional table: ``Q``, ``R``, ``process_noise``,
                    ``measurement_noise``, ``K``, ``L`` (matrices, used by ``model``)
+``parameters``     optional: a parametric family (:mod:`verify.symbolic`),
+                   loaded only with ``allow_parameters=True``
 =================  =========================================================
 
 Numbers are read exactly (:func:`verify.numbers.parse_rational`): TOML and JSON
@@ -67,7 +69,7 @@ __all__ = [
     "DESIGN_KEYS",
 ]
 
-SYSTEM_KEYS = ("name", "description", "time", "sampling_period", "A", "B", "C", "design")
+SYSTEM_KEYS = ("name", "description", "time", "sampling_period", "A", "B", "C", "design", "parameters")
 DESIGN_KEYS = ("Q", "R", "process_noise", "measurement_noise", "K", "L")
 _ZOH_BITS = 256
 
@@ -172,8 +174,12 @@ def _read_json(text: str, source: str) -> dict:
         raise SystemFileError(f"{source}: not valid JSON ({exc})") from None
 
 
-def load_system(spec: str | Path) -> System:
+def load_system(spec: str | Path, *, allow_parameters: bool = False) -> System:
     """Load a system from a path (``.toml`` or ``.json``) or an embedded name.
+
+    A file with the key ``parameters`` is a family: it is returned as a
+    :class:`verify.symbolic.ParametricSystem` when ``allow_parameters`` is true and
+    rejected otherwise (commands that need numbers evaluate it with ``--at``).
 
     Raises
     ------
@@ -192,7 +198,7 @@ def load_system(spec: str | Path) -> System:
     >>> load_system("no_such_plant")
     Traceback (most recent call last):
     ...
-    verify.errors.SystemFileError: no file and no embedded system named 'no_such_plant' (embedded: batch_reactor, circulant3, circulant4, circulant5, rotation)
+    verify.errors.SystemFileError: no file and no embedded system named 'no_such_plant' (embedded: batch_reactor, circulant3, circulant4, circulant5, consensus_path4, diag_ab, oscillator_k, rotation)
     """
     spec_text = str(spec)
     path = Path(spec_text)
@@ -202,20 +208,25 @@ def load_system(spec: str | Path) -> System:
         text = read_text_file(path, "system file (.toml or .json)")
         source = spec_text
         data = _read_json(text, source) if path.suffix.lower() == ".json" else _read_toml(text, source)
-        return parse_system(data, source=source, default_name=path.stem)
+        return parse_system(data, source=source, default_name=path.stem,
+                            allow_parameters=allow_parameters)
     names = embedded_systems()
     if spec_text not in names:
         raise SystemFileError(f"no file and no embedded system named {spec_text!r} "
                               f"(embedded: {', '.join(names)})")
     entry = resources.files("verify.data").joinpath(spec_text + ".toml")
     data = _read_toml(entry.read_text(encoding="utf-8"), spec_text + ".toml")
-    return parse_system(data, source=f"embedded:{spec_text}", default_name=spec_text)
+    return parse_system(data, source=f"embedded:{spec_text}", default_name=spec_text,
+                        allow_parameters=allow_parameters)
 
 
-def parse_system(data: Any, *, source: str = "<system>", default_name: str = "system") -> System:
+def parse_system(data: Any, *, source: str = "<system>", default_name: str = "system",
+                 allow_parameters: bool = False) -> System:
     """Build a :class:`System` from a parsed TOML/JSON mapping (see the module docstring)."""
     if not isinstance(data, dict):
         raise SystemFileError(f"{source}: expected a table of keys, got {type(data).__name__}")
+    if "parameters" in data:
+        return _parametric(data, source, default_name, allow_parameters)
     unknown = sorted(set(data) - set(SYSTEM_KEYS))
     if unknown:
         raise SystemFileError(f"{source}: unknown key(s) {', '.join(map(repr, unknown))}; "
@@ -252,6 +263,19 @@ def parse_system(data: Any, *, source: str = "<system>", default_name: str = "sy
         raise SystemFileError(f"{source}: 'sampling_period' is only for continuous systems")
     return System(name=name, time=time, A=A, B=B, C=C, description=description,
                   design=design, source=source)
+
+
+def _parametric(data: dict, source: str, default_name: str, allow: bool):
+    """A family (key ``parameters``): :func:`verify.symbolic.parse_parametric_system`, if allowed."""
+    raw = data["parameters"]
+    names = ", ".join(map(str, raw)) if isinstance(raw, (list, dict)) else repr(raw)
+    if not allow:
+        raise SystemFileError(f"{source}: is a parametric system (parameters: {names}); this command "
+                              "needs numeric matrices (give a point with --at NAME=VALUE where the "
+                              "command offers it)")
+    from verify.symbolic import parse_parametric_system
+
+    return parse_parametric_system(data, source=source, default_name=default_name)
 
 
 def _parse_design(table: Any, source: str) -> dict:

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from verify.certificates import check_document, load_document
 from verify.commands._common import add_json_argument, print_json
+from verify.commands._params import add_at_argument, document_system_problems
 
 __all__ = ["add_arguments", "run"]
 
@@ -26,6 +27,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("document", metavar="CERT.json", help="output of 'dosbench decide --json'")
     parser.add_argument("--no-max-varpi", action="store_true",
                         help="do not re-check the max_varpi claim (only the verdict)")
+    add_at_argument(parser, system_option=True)
     add_json_argument(parser)
 
 
@@ -33,6 +35,7 @@ def run(args) -> int:
     doc = load_document(args.document)
     notes: list[str] = []
     problems = check_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes)
+    problems += document_system_problems(args, doc)
     valid = not problems
     if args.json:
         print_json({"file": args.document, "valid": valid, "verdict": doc.get("verdict"),

@@ -31,13 +31,14 @@ from verify.io import write_atomic
 from verify.decide import (DEFAULT_BUDGET, MAX_VARPI, _prepare, decide, decision_document,
                             max_varpi)
 from verify.observability import MODES
-from verify.systems import load_system
+from verify.commands._params import add_at_argument, load_system_arg
 
 __all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser) -> None:
     add_system_argument(parser)
+    add_at_argument(parser)
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--varpi", metavar="K",
                        help="largest number of consecutive lost packets (integer >= 0)")
@@ -81,7 +82,7 @@ def run(args) -> int:
     budget = parse_nonnegative_int(args.budget, "argument --budget", maximum=10**9)
     varpi = None if args.max_varpi else parse_nonnegative_int(args.varpi, "argument --varpi",
                                                               maximum=MAX_VARPI)
-    system = load_system(args.system)
+    system = load_system_arg(args)
     A, C = system.A, system.C
     start = time.perf_counter()
     best = max_varpi(A, C, args.mode, budget=max(budget, 1))

@@ -25,13 +25,14 @@ from verify.commands._common import (add_json_argument, add_system_argument, par
 from verify.errors import InputError
 from verify.structure import (eigenvalue_structure, format_polynomial, one_cycle_max_varpi,
                               one_cycle_time_bound)
-from verify.systems import load_system
+from verify.commands._params import add_at_argument, load_system_arg
 
 __all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser) -> None:
     add_system_argument(parser)
+    add_at_argument(parser)
     parser.add_argument("--duration", metavar="PI,NU",
                         help="DoS duration bound (assump:duration) Pi_d,nu_d, e.g. 2,1/10: "
                              "evaluate the lem:one_cycle time bound")
@@ -49,7 +50,7 @@ def run(args) -> int:
         if Pi_d < 0 or not 0 <= nu_d <= 1:
             raise InputError(f"argument --duration: need Pi_d >= 0 and 0 <= nu_d <= 1, got {args.duration!r}")
         duration = (Pi_d, nu_d)
-    system = load_system(args.system)
+    system = load_system_arg(args, allow_irrational=False)
     s = eigenvalue_structure(system.A, system.C)
     b = s.bounds
     dur_json = None

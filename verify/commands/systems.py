@@ -18,7 +18,7 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     rows = []
     for name in embedded_systems():
-        s = load_system(name)
+        s = load_system(name, allow_parameters=True)
         rows.append({"name": name, "time": s.time, "n": s.n, "inputs": s.inputs,
                      "outputs": s.outputs, "description": s.description})
     if args.json:

@@ -30,6 +30,7 @@ from __future__ import annotations
 import sys
 import time
 
+from verify.commands._params import add_at_argument, load_system_arg
 from verify.commands._common import (add_budget_arguments, add_json_argument, add_system_argument,
                                      parse_budgets, parse_int_list, parse_nonnegative_int,
                                      parse_rational_pair, print_json)
@@ -43,6 +44,7 @@ __all__ = ["add_arguments", "run", "graph_to_dot", "write_graph"]
 
 def add_arguments(parser) -> None:
     add_system_argument(parser)
+    add_at_argument(parser)
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--varpi", metavar="K", help="at most K consecutive losses")
     group.add_argument("--window", metavar="D,W", help="at most D losses in any W consecutive steps")
@@ -127,7 +129,6 @@ def _model(args):
 
 def run(args) -> int:
     from verify.explore import averaged_worst_case_time, worst_case_time
-    from verify.systems import load_system
 
     model = _model(args)
     horizon = None if args.horizon is None else parse_nonnegative_int(args.horizon, "argument --horizon")
@@ -142,7 +143,7 @@ def run(args) -> int:
         averaged(duration, frequency)          # validate before loading the system
     if args.graph is not None and not (args.graph.endswith((".graphml", ".dot", ".gv"))):
         raise InputError(f"argument --graph: expected a .graphml or .dot file name, got {args.graph!r}")
-    system = load_system(args.system)
+    system = load_system_arg(args)
     bar = ProgressBar("dosbench worst-time", progress_enabled(args.progress))
     consecutive = None
     try:
