@@ -752,3 +752,240 @@ def designed_plants(*, min_n: int = 2, max_n: int = 3, outputs: int = 1, inputs:
 
     return build()
 
+
+
+# --------------------------------------------------------------------------- parametric families
+# (issue: symbolic systems) Families over Q(p) for verify.symbolic: polynomial texts in the
+# grammar of verify.expressions, matrices over Q(p), parametric plants, and exact points.
+
+__all__ += [
+    "parametric_polynomials",
+    "parametric_matrices",
+    "parametric_plants",
+    "parameter_points",
+]
+
+
+def _check_parameters(parameters: Any) -> tuple[str, ...]:
+    from verify.expressions import validate_parameter_names
+
+    if isinstance(parameters, str):
+        parameters = (parameters,)
+    try:
+        return validate_parameter_names(list(parameters))
+    except (ValueError, TypeError) as exc:
+        raise InvalidArgument(str(exc)) from None
+
+
+def _poly_dicts(names: Sequence[str], max_degree: int, lo: int, hi: int):
+    """Integer polynomials of total degree <= max_degree as ``{monomial: coefficient}``."""
+    import itertools
+
+    monomials = [m for m in itertools.product(range(max_degree + 1), repeat=len(names))
+                 if sum(m) <= max_degree]
+    return st.lists(st.integers(lo, hi), min_size=len(monomials), max_size=len(monomials)).map(
+        lambda cs: {m: c for m, c in zip(monomials, cs) if c != 0})
+
+
+def _rational_function(names: Sequence[str], num: dict, den: dict | None = None):
+    from verify.expressions import RationalFunction, parameter_context
+
+    ctx = parameter_context(names)
+    n = ctx.from_dict({m: flint.fmpq(c) for m, c in num.items()}) if num else ctx.constant(0)
+    d = ctx.from_dict({m: flint.fmpq(c) for m, c in den.items()}) if den else ctx.constant(1)
+    return RationalFunction(n, d)
+
+
+def _coefficient_bounds(min_coefficient: Any, max_coefficient: Any) -> tuple[int, int]:
+    lo = _check_int(min_coefficient, "min_coefficient", -10**6)
+    hi = _check_int(max_coefficient, "max_coefficient", -10**6)
+    _check_order(lo, hi, "min_coefficient", "max_coefficient")
+    return lo, hi
+
+
+def parametric_polynomials(parameters: Sequence[str] = ("k",), *, max_degree: int = 2,
+                           min_coefficient: int = -3, max_coefficient: int = 3) -> SearchStrategy[str]:
+    """Polynomial texts such as ``"2*k^2 - k + 3"`` in the grammar of :mod:`verify.expressions`.
+
+    Parameters
+    ----------
+    parameters : sequence of str, default ("k",)
+        Parameter names (validated like a system file's ``parameters``).
+    max_degree : int, default 2
+        Largest total degree.
+    min_coefficient, max_coefficient : int, default -3, 3
+        Integer coefficients.  Shrinks towards the zero polynomial ``"0"``.
+
+    Examples
+    --------
+    >>> parametric_polynomials(("lambda",))
+    Traceback (most recent call last):
+    ...
+    verify.errors.InvalidArgument: parameter name 'lambda' clashes with a keyword (reserved: Python keywords and 'root')
+    """
+    from verify.expressions import format_polynomial
+
+    names = _check_parameters(parameters)
+    deg = _check_int(max_degree, "max_degree", 0, 8)
+    lo, hi = _coefficient_bounds(min_coefficient, max_coefficient)
+    return _poly_dicts(names, deg, lo, hi).map(
+        lambda d: format_polynomial(_rational_function(names, d).numerator))
+
+
+def parametric_matrices(rows: int, cols: int | None = None, *, parameters: Sequence[str] = ("k",),
+                        max_degree: int = 2, min_coefficient: int = -3, max_coefficient: int = 3,
+                        max_rank: int | None = None, denominators: bool = False):
+    """``rows x cols`` matrices over ``Q(p)`` (:class:`verify.symbolic.SymbolicMatrix`).
+
+    Parameters
+    ----------
+    rows, cols : int
+        Shape (``cols`` defaults to ``rows``).
+    parameters : sequence of str, default ("k",)
+    max_degree, min_coefficient, max_coefficient
+        Entries are integer polynomials of total degree ``<= max_degree`` (default 2) with
+        coefficients in ``[min_coefficient, max_coefficient]`` (default ``[-3, 3]``).
+    max_rank : int, optional
+        Draw ``X Y`` with ``X`` a ``rows x max_rank`` polynomial matrix and ``Y`` an integer
+        ``max_rank x cols`` one, so the generic rank is at most ``max_rank`` (rank-deficient
+        families, where the gcd of the minors is interesting).
+    denominators : bool, default False
+        Divide some entries by ``p_1 - c`` (``c`` an integer in ``[-2, 2]``): families with poles.
+
+    Examples
+    --------
+    >>> from hypothesis import given, settings
+    >>> from verify.symbolic import generic_rank
+    >>> @settings(max_examples=5, derandomize=True)
+    ... @given(parametric_matrices(3, 2, max_rank=1))
+    ... def check(M):
+    ...     assert generic_rank(M) <= 1
+    >>> check()
+    """
+    from verify.symbolic import SymbolicMatrix
+
+    r = _check_int(rows, "rows", 1)
+    c = r if cols is None else _check_int(cols, "cols", 1)
+    names = _check_parameters(parameters)
+    deg = _check_int(max_degree, "max_degree", 0, 8)
+    lo, hi = _coefficient_bounds(min_coefficient, max_coefficient)
+    rank = None if max_rank is None else _check_int(max_rank, "max_rank", 0)
+    linear = tuple(1 if t == 0 else 0 for t in range(len(names)))
+    zero = tuple(0 for _ in names)
+
+    @st.composite
+    def build(draw):
+        if rank is None:
+            entries = [_rational_function(names, draw(_poly_dicts(names, deg, lo, hi))) for _ in range(r * c)]
+        else:
+            X = [_rational_function(names, draw(_poly_dicts(names, deg, lo, hi))) for _ in range(r * rank)]
+            Y = [draw(st.integers(lo, hi)) for _ in range(rank * c)]
+            entries = []
+            for i in range(r):
+                for j in range(c):
+                    acc = _rational_function(names, {})
+                    for t in range(rank):
+                        acc = acc + X[i * rank + t] * Y[t * c + j]
+                    entries.append(acc)
+        if denominators:
+            out = []
+            for e in entries:
+                if draw(st.booleans()):
+                    shift = draw(st.integers(-2, 2))
+                    den = {linear: 1, **({zero: -shift} if shift else {})}
+                    e = e / _rational_function(names, den)
+                out.append(e)
+            entries = out
+        return SymbolicMatrix(entries, r, c, names)
+
+    return build()
+
+
+def parametric_plants(*, min_n: int = 1, max_n: int = 3, outputs: int = 1,
+                      parameters: Sequence[str] = ("k",), max_degree: int = 2,
+                      min_coefficient: int = -3, max_coefficient: int = 3, denominators: bool = False):
+    """Discrete-time families (:class:`verify.symbolic.ParametricSystem`) with polynomial ``A(p)``.
+
+    ``A`` is drawn by :func:`parametric_matrices` (``n x n``, ``min_n <= n <= max_n``), ``C`` is
+    an integer ``outputs x n`` matrix (constant, so every exceptional value comes from ``A``),
+    ``B`` the last unit vector.  Parameters are unbounded.
+
+    Examples
+    --------
+    >>> parametric_plants(min_n=3, max_n=2)
+    Traceback (most recent call last):
+    ...
+    verify.errors.InvalidArgument: min_n=3 must not exceed max_n=2
+    """
+    from verify.symbolic import Parameter, ParametricSystem, SymbolicMatrix
+
+    lo_n = _check_int(min_n, "min_n", 1)
+    hi_n = _check_int(max_n, "max_n", 1)
+    _check_order(lo_n, hi_n, "min_n", "max_n")
+    p = _check_int(outputs, "outputs", 1)
+    names = _check_parameters(parameters)
+    lo, hi = _coefficient_bounds(min_coefficient, max_coefficient)
+
+    @st.composite
+    def build(draw):
+        n = draw(st.integers(lo_n, hi_n))
+        A = draw(parametric_matrices(n, parameters=names, max_degree=max_degree, min_coefficient=lo,
+                                     max_coefficient=hi, denominators=denominators))
+        C_entries = [_rational_function(names, {tuple(0 for _ in names): draw(st.integers(lo, hi))})
+                     for _ in range(p * n)]
+        B_entries = [_rational_function(names, {tuple(0 for _ in names): int(i == n - 1)}) for i in range(n)]
+        return ParametricSystem(name="drawn", parameters=tuple(Parameter(x) for x in names), A=A,
+                                C=SymbolicMatrix(C_entries, p, n, names),
+                                B=SymbolicMatrix(B_entries, n, 1, names))
+
+    return build()
+
+
+def parameter_points(parameters: Sequence[str] = ("k",), *, min_value: Any = -3, max_value: Any = 3,
+                     max_denominator: int = 4, irrational: bool = True):
+    """Exact points ``{name: verify.algebraic.RealAlgebraic}`` of the parameter space.
+
+    Coordinates are rationals from :func:`rationals`; with ``irrational`` (default) the first
+    coordinate may instead be a quadratic irrational ``q + s sqrt(c)`` (``c`` in 2, 3, 5), the
+    kind of point ``--at NAME=root:...`` accepts.  Every coordinate lies in
+    ``[min_value, max_value]``.
+
+    Examples
+    --------
+    >>> parameter_points(("a", "a"))
+    Traceback (most recent call last):
+    ...
+    verify.errors.InvalidArgument: parameter 'a' is declared twice
+    """
+    from verify.algebraic import RealAlgebraic, real_roots
+
+    names = _check_parameters(parameters)
+    lo, hi = _exact(min_value, "min_value"), _exact(max_value, "max_value")
+    _check_order(lo, hi, "min_value", "max_value")
+    coord = rationals(min_value=lo, max_value=hi, max_denominator=max_denominator)
+
+    @st.composite
+    def quadratic(draw):
+        q = draw(coord)
+        s = draw(rationals(min_value=Fraction(1, 4), max_value=2, max_denominator=max_denominator))
+        c = draw(st.sampled_from((2, 3, 5)))
+        # (x - q)^2 - s^2 c, irreducible: c is not a square
+        a = q * q - s * s * c
+        den = math.lcm(a.denominator, q.denominator)
+        poly = flint.fmpz_poly([int(a * den), int(-2 * q * den), den])
+        roots = real_roots(poly)
+        root = roots[draw(st.integers(0, 1))]
+        assume(root.compare(lo) >= 0 and root.compare(hi) <= 0)
+        return root
+
+    @st.composite
+    def build(draw):
+        out = {}
+        for t, name in enumerate(names):
+            if t == 0 and irrational and draw(st.booleans()):
+                out[name] = draw(quadratic())
+            else:
+                out[name] = RealAlgebraic.from_rational(draw(coord))
+        return out
+
+    return build()

@@ -13,9 +13,11 @@ that ``μ`` has exactly one real root in ``[lo, hi]``; a rational number ``q`` i
 with Sturm sequence ``s_0 = μ, s_1 = μ', s_{i+1} = -rem(s_{i-1}, s_i)`` and rationals
 ``a < b`` that are not roots, the number of roots in ``(a, b)`` is ``V(a) - V(b)`` (sign
 variations).  An irreducible ``μ`` of degree ``>= 2`` has no rational root, so every rational
-endpoint qualifies.  Isolation (:func:`real_roots`) bisects ``(-B, B)``, ``B`` Cauchy's bound
-``1 + max |a_i/a_d|``, until each interval holds one root; refinement bisects with the exact
-sign of ``μ`` at the midpoint.  No float is used anywhere; the 20-digit decimal
+endpoint qualifies.  Isolation (:func:`real_roots`) takes arb's rigorous complex root
+isolation (disjoint balls, one root each), keeps the balls on the real axis and confirms each
+by an exact sign change of ``μ`` at the rational ends; when the balls do not separate, it
+bisects ``(-B, B)`` (``B`` Cauchy's bound ``1 + max |a_i/a_d|``) with Sturm counts until each
+interval holds one root.  Refinement bisects with the exact sign of ``μ`` at the midpoint.  No float is used anywhere; the 20-digit decimal
 (:meth:`RealAlgebraic.decimal`) is the correctly rounded value, obtained by refining until
 both ends round to the same decimal (rounding is monotone and an irrational root is never a
 rounding boundary).
@@ -483,11 +485,46 @@ def real_roots(poly: Any) -> list[RealAlgebraic]:
     return roots
 
 
-def _isolate_irreducible(p: flint.fmpz_poly) -> list[RealAlgebraic]:
-    if p.degree() == 1:
-        c = p.coeffs()
-        q = Fraction(-int(c[0]), int(c[1]))
-        return [RealAlgebraic(p, q, q)]
+def _arb_fraction(x: flint.arb) -> Fraction:
+    man, exp = x.mid().man_exp()
+    man, exp = int(man), int(exp)
+    return Fraction(man * 2 ** exp) if exp >= 0 else Fraction(man, 2 ** -exp)
+
+
+def _isolate_with_arb(p: flint.fmpz_poly) -> list[tuple[Fraction, Fraction]] | None:
+    """Isolating intervals of the real roots of a squarefree ``p`` (degree >= 2), or None.
+
+    ``fmpz_poly.complex_roots`` (arb's ``arb_fmpz_poly_complex_roots``) returns ``deg p``
+    pairwise disjoint balls, each containing exactly one root (rigorous: validated
+    enclosures).  Accepted only when every ball either has an imaginary part that excludes
+    0 (no real root inside) or is real, with an exact sign change of ``p`` at the rational
+    ends of its real interval, all real intervals disjoint.  Then each real interval holds
+    exactly one real root and there are no others.
+    """
+    roots = p.complex_roots()
+    if sum(m for _c, m in roots) != p.degree() or any(m != 1 for _c, m in roots):
+        return None
+    intervals = []
+    for c, _m in roots:
+        if not c.imag.contains(0):
+            continue                                   # certainly not real
+        if not c.imag.is_zero():
+            return None                                # a ball touching the real axis: undecided
+        lo, hi = _arb_fraction(c.real.lower()), _arb_fraction(c.real.upper())
+        if not lo < hi:
+            return None
+        a, b = p(_q(lo)), p(_q(hi))
+        if a == 0 or b == 0 or (a > 0) == (b > 0):
+            return None
+        intervals.append((lo, hi))
+    intervals.sort()
+    if any(intervals[i][1] >= intervals[i + 1][0] for i in range(len(intervals) - 1)):
+        return None
+    return intervals
+
+
+def _isolate_with_sturm(p: flint.fmpz_poly) -> list[tuple[Fraction, Fraction]]:
+    """Isolating intervals by Sturm sequences and bisection of ``(-B, B)`` (exact, slower)."""
     seq = _sturm(p)
     B = _cauchy_bound(p)
     out = []
@@ -498,12 +535,40 @@ def _isolate_irreducible(p: flint.fmpz_poly) -> list[RealAlgebraic]:
         if count == 0:
             continue
         if count == 1:
-            out.append(RealAlgebraic(p, lo, hi).tidy())
+            out.append((lo, hi))
             continue
         mid = (lo + hi) / 2
         vmid = _variations(seq, _q(mid))
         stack.append((lo, mid, vlo, vmid))
         stack.append((mid, hi, vmid, vhi))
+    return sorted(out)
+
+
+def _tidy_between(r: RealAlgebraic, left: Fraction | None, right: Fraction | None) -> RealAlgebraic:
+    """A short decimal isolating interval inside ``(left, right)``, a gap holding only this root."""
+    r = r.refined(Fraction(1, 100))
+    for j in range(2, 40):
+        scale = 10 ** j
+        lo = Fraction((r.lo * scale).__floor__(), scale)
+        hi = Fraction(-((-r.hi * scale).__floor__()), scale)
+        if lo < hi and (left is None or left < lo) and (right is None or hi < right):
+            return RealAlgebraic(r.minimal_polynomial, lo, hi)
+    return r
+
+
+def _isolate_irreducible(p: flint.fmpz_poly) -> list[RealAlgebraic]:
+    if p.degree() == 1:
+        c = p.coeffs()
+        q = Fraction(-int(c[0]), int(c[1]))
+        return [RealAlgebraic(p, q, q)]
+    intervals = _isolate_with_arb(p)
+    if intervals is None:
+        intervals = _isolate_with_sturm(p)
+    out: list[RealAlgebraic] = []
+    for i, (lo, hi) in enumerate(intervals):
+        left = out[-1].hi if out else None
+        right = intervals[i + 1][0] if i + 1 < len(intervals) else None
+        out.append(_tidy_between(RealAlgebraic(p, lo, hi), left, right))
     return out
 
 

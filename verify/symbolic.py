@@ -1025,8 +1025,8 @@ def _divides(pi: flint.fmpq_mpoly, f: flint.fmpq_mpoly) -> bool:
 
 
 def exceptional_set(M: Any, parameters: Any = None, *, undefined: Iterable[Any] = (),
-                    max_minors: int = MAX_MINORS, groebner_limits: tuple[int, int, int] = GROEBNER_LIMITS
-                    ) -> ExceptionalSet:
+                    max_minors: int = MAX_MINORS, groebner_limits: tuple[int, int, int] = GROEBNER_LIMITS,
+                    check_ranks: bool = False) -> ExceptionalSet:
     """Generic rank ``r`` and ``E = {p real in the box : M(p) defined, rank M(p) < r}``, exactly.
 
     Parameters
@@ -1039,6 +1039,9 @@ def exceptional_set(M: Any, parameters: Any = None, *, undefined: Iterable[Any] 
         of ``A`` and ``C`` when ``M = O``).
     max_minors, groebner_limits
         Limits for the Gröbner basis of several parameters (exceeded: BudgetExhausted).
+    check_ranks : bool
+        Also recompute the rank at one root of each factor by restriction of scalars
+        (an independent check of Theorem 2's rank; ArithmeticError on disagreement).
 
     Returns
     -------
@@ -1074,12 +1077,12 @@ def exceptional_set(M: Any, parameters: Any = None, *, undefined: Iterable[Any] 
         notes.append("factors of the gcd that vanish only at poles of the family (excluded): "
                      + ", ".join(f"{format_polynomial(f)} = 0" for f in excluded))
     if len(params) == 1:
-        components = _one_parameter(M, params[0], kept)
+        components = _one_parameter(M, params[0], kept, check_ranks)
         box = params[0].min is not None or params[0].max is not None
         reason = (f"generic rank {D.rank} over Q({params[0].name}); E = real roots"
                   f"{' with ' + params[0].bounds_text() if box else ''}"
                   f" of the gcd of the {D.rank}x{D.rank} minors, {D.text()} (Theorem 3 of verify.symbolic: "
-                  "complete); ranks by exact evaluation")
+                  "complete); exact ranks over Q(root) (Theorem 2)")
         if D.rank == 0:
             reason = "generic rank 0: the rank cannot drop"
     else:
@@ -1098,22 +1101,21 @@ def exceptional_set(M: Any, parameters: Any = None, *, undefined: Iterable[Any] 
     return ExceptionalSet(params, M.rows, M.cols, D.rank, D, tuple(components), tuple(poles), True, reason)
 
 
-def _one_parameter(M: SymbolicMatrix, param: Parameter, kept) -> list[ExceptionalComponent]:
+def _one_parameter(M: SymbolicMatrix, param: Parameter, kept, check_ranks: bool) -> list[ExceptionalComponent]:
     name = param.name
     points = []
     for q, e, rho in kept:
         checkpoint({"stage": "real roots", "points": len(points)})
-        poly = _univariate(q, 0)
-        roots = [a for a in real_roots(poly) if param.contains(a)]
-        if not roots:
-            continue
-        rank = rank_at(M, {name: roots[0]})
-        if rank != rho:       # two independent computations of the same number (Theorem 2 / restriction)
-            raise ArithmeticError(f"internal error: rank at a root of {q} is {rank} by evaluation and "
-                                  f"{rho} by the local elimination")
+        roots = [a for a in real_roots(_univariate(q, 0)) if param.contains(a)]
+        if roots and check_ranks:
+            # an independent second computation (restriction of scalars) of Theorem 2's rank
+            rank = rank_at(M, {name: roots[0]})
+            if rank != rho:
+                raise ArithmeticError(f"internal error: rank at a root of {q} is {rank} by evaluation and "
+                                      f"{rho} by the local elimination")
         for a in roots:
             eq = (_to_q_univariate(a.minimal_polynomial, M.context),)
-            points.append(ExceptionalComponent("point", eq, rank, {name: a}, e))
+            points.append(ExceptionalComponent("point", eq, rho, {name: a}, e))
     points.sort(key=lambda c: _SortKey(c.point[name]))
     return points
 
