@@ -213,6 +213,16 @@ def test_box_bounds_are_exact():
     assert none.components == () and none.complete
 
 
+def test_sigma_matrices_of_a_family():
+    s = load_system("oscillator_k", allow_parameters=True)
+    same = s.exceptional_set(sigma="101")              # O_sigma(3) = [C; 0; C A^2]: as O({0, 2})
+    assert [c.point["k"].rational for c in same.components] == [0] and same.generic_rank == 2
+    shifted = s.exceptional_set(sigma="011")           # [0; C A; C A^2] = [0; [0, 1]; [-1, k]]
+    assert shifted.generic_rank == 2 and shifted.components == ()
+    with pytest.raises(InputError, match="exactly one of times"):
+        s.observability_matrix(times=[0], sigma="1")
+
+
 def test_poles_are_excluded_and_reported():
     # det = (k^2 - 1)/(k - 1) * ... : k = 1 is a pole of A, not a point of E
     s = parse_parametric_system({"parameters": ["k"], "A": [[0, "1/(k - 1)"], [-1, "k"]], "C": [[0, 1]]})

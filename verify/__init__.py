@@ -24,6 +24,7 @@ from verify.systems import System, load_system
 # importable with ``from verify.decide import ...`` (avoid ``import verify.decide as m``).
 from verify.certificates import check_certificate
 from verify.decide import Certificate, Decision, decide, max_varpi
+from verify.symbolic import ParametricSystem, exceptional_set, symbolic_matrix
 
 __version__ = "0.1.0"
 
@@ -34,4 +35,5 @@ __all__ = [
     "generalized_observability_matrix", "sigma_observability_matrix", "is_observable",
     "observability_index", "unobservable_subspace",
     "decide", "max_varpi", "Decision", "Certificate", "check_certificate",
+    "ParametricSystem", "symbolic_matrix", "exceptional_set",
 ]

@@ -25,7 +25,8 @@ __all__ = ["main", "COMMANDS", "build_parser"]
 COMMANDS: dict[str, tuple[str, str]] = {
     "systems": ("verify.commands.systems", "list the embedded example systems"),
     "obsv": ("verify.commands.obsv",
-             "exact rank of the generalized observability matrix O({s_m}) (eq:Obs_matrix_DoS)"),
+             "exact rank of the generalized observability matrix O({s_m}) (eq:Obs_matrix_DoS); "
+             "generic rank and exceptional parameter values of a family"),
     "decide": ("verify.commands.decide",
                "exact verdict under at most varpi consecutive losses, with a certificate (assump:consecutiveDOS)"),
     "certify": ("verify.commands.certify",

@@ -16,8 +16,11 @@ A family of plants has matrices whose entries are rational functions of real par
 * the rank at any given point, rational or real algebraic.
 
 Back end (chosen by measurement, ``tests/benchmarks/bench_symbolic.py``): python-flint
-``fmpz_mpoly`` with fraction-free (Bareiss) elimination; SymPy's ``DomainMatrix`` over
-``ZZ[p]`` computes the same rank and determinant 10-100x slower there.
+``fmpz_mpoly`` with fraction-free (Bareiss) elimination.  On the polynomial forms of
+``O({0..5})`` (one parameter, ``6 x 6``, degree <= 2) and ``O({0..3})`` (two parameters,
+``4 x 4``) SymPy's ``DomainMatrix`` over ``ZZ[p]`` takes 500-3000 times longer for rank and
+determinant; ``fmpq_mpoly`` is as fast as ``fmpz_mpoly`` (integer entries keep the exact
+divisions of Bareiss and the valuations of Theorem 2 in ``Z[p]``, by Gauss's lemma).
 
 Polynomial form
 ---------------
@@ -974,7 +977,9 @@ class ExceptionalSet:
     poles : tuple of flint.fmpq_mpoly
         Irreducible factors of the denominators: the family is undefined where one vanishes.
     complete : bool
-        True when ``components`` describe ``E`` exactly (always, unless a limit cut it short).
+        True when ``components`` describe ``E`` exactly (Theorems 3 and 4).  It always is: a
+        computation cut short by a limit raises :class:`~verify.errors.BudgetExhausted`
+        instead of returning a partial set.
     reason : str
     """
 
