@@ -910,6 +910,15 @@ def parametric_plants(*, min_n: int = 1, max_n: int = 3, outputs: int = 1,
     an integer ``outputs x n`` matrix (constant, so every exceptional value comes from ``A``),
     ``B`` the last unit vector.  Parameters are unbounded.
 
+    Parameters
+    ----------
+    min_n, max_n : int, default 1, 3
+        State dimension range.
+    outputs : int, default 1
+        Rows of ``C``.
+    parameters, max_degree, min_coefficient, max_coefficient, denominators
+        As in :func:`parametric_matrices` (defaults ``("k",)``, 2, -3, 3, False).
+
     Examples
     --------
     >>> parametric_plants(min_n=3, max_n=2)

@@ -101,6 +101,8 @@ BAD = [
     ("(" * 70 + "k" + ")" * 70, ("k",), "nesting deeper than", 65),
     ("-" * 70 + "k", ("k",), "nesting deeper than", 65),
     ("k + " * 1001 + "k", ("k",), f"longer than {MAX_TEXT}", None),
+    ("(a+b+c+d+e+f+g+h)^64", tuple("abcdefgh"), "expression too large", 18),
+    ("(a+b+c+d+e+f+g+h)^8*(a+b+c+d+e+f+g+h)^8", tuple("abcdefgh"), "expression too large", 18),
 ]
 
 

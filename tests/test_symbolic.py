@@ -430,6 +430,11 @@ def test_obsv_diag_ab_text(capsys):
     assert main(["obsv", "diag_ab", "--times", "0,1"]) == 0
     out = capsys.readouterr().out
     assert "a - b = 0" in out and "generic rank 2" in out
+    assert main(["obsv", "diag_ab", "--times", "0,1", "--json"]) == 0
+    (entry,) = json.loads(capsys.readouterr().out)["exceptional"]
+    assert entry["equations"] == ["a - b = 0"] and entry["rank"] == 1
+    assert [p["name"] for p in entry["points"]] == ["a", "b"]
+    assert entry["points"][0]["value"] == entry["points"][1]["value"]
 
 
 def test_obsv_at_points_and_latex(capsys):

@@ -25,8 +25,9 @@ attributes, no indexing, no other characters.  The text is never given to ``eval
 Every error is a :class:`verify.errors.ParseError` whose one-line message names the place
 (file, matrix, row, column) and the 1-based character position in the text.  Resource
 limits keep hostile text cheap: at most :data:`MAX_TEXT` characters, nesting depth
-:data:`MAX_DEPTH`, total degree :data:`MAX_DEGREE` and coefficient size
-:data:`MAX_COEFFICIENT_BITS` (checked *before* a power is computed).
+:data:`MAX_DEPTH`, total degree :data:`MAX_DEGREE`, coefficient size
+:data:`MAX_COEFFICIENT_BITS` and number of terms :data:`MAX_TERMS` (the last three bounded
+*before* a product or a power is computed).
 
 Examples
 --------
@@ -67,6 +68,7 @@ __all__ = [
     "MAX_EXPONENT",
     "MAX_DEGREE",
     "MAX_COEFFICIENT_BITS",
+    "MAX_TERMS",
     "MAX_TEXT",
     "MAX_DEPTH",
     "MAX_PARAMETERS",
@@ -85,6 +87,9 @@ MAX_EXPONENT = 64
 MAX_DEGREE = 512
 #: Largest coefficient (numerator or denominator) in bits while parsing one entry.
 MAX_COEFFICIENT_BITS = 65_536
+#: Most terms of a numerator or denominator while parsing one entry (bounded *before* each
+#: product or power is computed, so ``(a+b+c+d+e+f+g+h)^64`` is rejected without expanding it).
+MAX_TERMS = 10_000
 #: Longest accepted expression text.
 MAX_TEXT = 4_000
 #: Deepest accepted nesting of parentheses and signs.
@@ -354,6 +359,15 @@ def polynomial_to_sympy(f: flint.fmpq_mpoly, gens: Sequence[Any]) -> Any:
     return sympy.Add(*terms)
 
 
+def _variables_used(*polys: flint.fmpq_mpoly) -> int:
+    """How many variables occur in at least one of the polynomials."""
+    used = set()
+    for f in polys:
+        if not f.is_zero():
+            used.update(i for i, d in enumerate(f.degrees()) if d)
+    return len(used)
+
+
 def _degree(f: flint.fmpq_mpoly) -> int:
     return 0 if f.is_zero() else int(f.total_degree())
 
@@ -462,6 +476,26 @@ class _Parser:
             raise self.fail(f"coefficients exceed {MAX_COEFFICIENT_BITS} bits", pos)
         return value
 
+    def _terms_bound(self, pairs, degree: int) -> int:
+        """Upper bound on the terms of a sum of products ``f g`` of total degree ``<= degree``."""
+        import math
+
+        s = _variables_used(*(h for pair in pairs for h in pair))
+        return min(sum(len(f) * len(g) for f, g in pairs), math.comb(degree + s, s))
+
+    def guard(self, op: str, left: RationalFunction, right: RationalFunction, pos: int) -> None:
+        """Refuse an operation whose result could exceed :data:`MAX_TERMS` (checked before it runs)."""
+        n1, d1, n2, d2 = left.numerator, left.denominator, right.numerator, right.denominator
+        deg = left.degree() + right.degree()
+        if op in "+-":
+            bounds = [self._terms_bound([(n1, d2), (n2, d1)], deg), self._terms_bound([(d1, d2)], deg)]
+        elif op == "*":
+            bounds = [self._terms_bound([(n1, n2)], deg), self._terms_bound([(d1, d2)], deg)]
+        else:
+            bounds = [self._terms_bound([(n1, d2)], deg), self._terms_bound([(d1, n2)], deg)]
+        if max(bounds) > MAX_TERMS:
+            raise self.fail(f"expression too large (could exceed {MAX_TERMS} terms)", pos)
+
     def enter(self, pos: int) -> None:
         self.depth += 1
         if self.depth > MAX_DEPTH:
@@ -487,6 +521,7 @@ class _Parser:
         while self.token.kind == "op" and self.token.text in "+-":
             op = self.take()
             right = self.term()
+            self.guard(op.text, value, right, op.pos)
             value = self.check(value + right if op.text == "+" else value - right, op.pos)
         return value
 
@@ -495,6 +530,8 @@ class _Parser:
         while self.token.kind == "op" and self.token.text in ("*", "/"):
             op = self.take()
             right = self.factor()
+            if not right.is_zero():
+                self.guard(op.text, value, right, op.pos)
             if op.text == "*":
                 value = self.check(value * right, op.pos)
             else:
@@ -527,6 +564,13 @@ class _Parser:
                 raise self.fail(f"degree {base.degree() * abs(e)} exceeds the limit {MAX_DEGREE}", t.pos)
             if base.height() * abs(e) > MAX_COEFFICIENT_BITS:
                 raise self.fail(f"coefficients would exceed {MAX_COEFFICIENT_BITS} bits", t.pos)
+            import math
+
+            s = _variables_used(base.numerator, base.denominator)
+            monomials = math.comb(base.degree() * abs(e) + s, s)
+            longest = max(len(base.numerator), len(base.denominator))
+            if longest > 1 and monomials > MAX_TERMS:
+                raise self.fail(f"expression too large (could exceed {MAX_TERMS} terms)", t.pos)
             base = self.check(base ** e, t.pos)
             nxt = self.token
             if nxt.kind == "op" and nxt.text in ("^", "**"):
