@@ -512,3 +512,31 @@ def test_systems_lists_the_families(capsys):
     assert main(["systems", "--json"]) == 0
     names = {r["name"] for r in json.loads(capsys.readouterr().out)["systems"]}
     assert {"oscillator_k", "diag_ab", "consensus_path4"} <= names
+
+
+# ---------------------------------------------------------------- the parametric strategies
+
+@pytest.mark.parametrize("build, fragment", [
+    (lambda: parametric_matrices(0), "rows must be an int >= 1"),
+    (lambda: parametric_matrices(2, parameters=("lambda",)), "clashes with a keyword"),
+    (lambda: parametric_matrices(2, max_degree=9), "max_degree must be an int >= 0 and <= 8"),
+    (lambda: parametric_matrices(2, min_coefficient=3, max_coefficient=1), "must not exceed"),
+    (lambda: parametric_matrices(2, max_rank=-1), "max_rank must be an int >= 0"),
+    (lambda: parametric_plants(min_n=0), "min_n must be an int >= 1"),
+    (lambda: parametric_plants(outputs=0), "outputs must be an int >= 1"),
+    (lambda: parameter_points(("a", "a")), "declared twice"),
+    (lambda: parameter_points(min_value=2, max_value=1), "must not exceed"),
+])
+def test_parametric_strategies_reject_bad_arguments_when_built(build, fragment):
+    from verify.errors import InvalidArgument
+
+    with pytest.raises(InvalidArgument, match=re.escape(fragment)):
+        build()
+
+
+@given(parameter_points(("a", "b"), min_value=-1, max_value=1))
+def test_parameter_points_are_exact_points_in_the_box(point):
+    assert list(point) == ["a", "b"] and point["b"].is_rational
+    for v in point.values():
+        assert v.compare(-1) >= 0 and v.compare(1) <= 0
+    assert parse_point(point_text(point), ["a", "b"]) == point
