@@ -24,7 +24,7 @@ def test_python_api_snippet_runs():
     api = README.split("## Python API", 1)[1]
     code = re.search(r"```python\n(.*?)```", api, flags=re.S).group(1)
     namespace: dict = {}
-    exec(compile(code, "README.md", "exec"), namespace)   # our own README, not user input
+    exec(compile(code, "<README.md>", "exec"), namespace)   # our own README, not user input
     assert namespace["s"].name == "circulant4"
 
 
@@ -40,7 +40,7 @@ def test_property_check_example_runs_and_can_fail():
     assert "1 - s" not in code and "GrowthConstants" not in code and len(code.splitlines()) <= 16
     def load():
         namespace: dict = {}
-        exec(compile(code, "README.md", "exec"), namespace)   # our own README, not user input
+        exec(compile(code, "<README.md>", "exec"), namespace)   # our own README, not user input
         return namespace
 
     settings(max_examples=5)(load()["test_my_coder"])()

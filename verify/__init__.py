@@ -38,6 +38,7 @@ from verify.systems import System, load_system
 from verify.certificates import check_certificate
 from verify.decide import Certificate, Decision, decide, max_varpi
 from verify.dos import DosConstraints, Violation
+from verify.symbolic import ParametricSystem, exceptional_set, symbolic_matrix
 
 __version__ = "0.1.0"
 
@@ -49,4 +50,5 @@ __all__ = [
     "observability_index", "unobservable_subspace",
     "decide", "max_varpi", "Decision", "Certificate", "check_certificate",
     "DosConstraints", "Violation",
+    "ParametricSystem", "symbolic_matrix", "exceptional_set",
 ]

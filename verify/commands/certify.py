@@ -28,6 +28,7 @@ from __future__ import annotations
 from verify.budget import time_limit
 from verify.certificates import check_document, load_document
 from verify.commands._common import add_json_argument, add_timeout_argument, parse_timeout, print_json
+from verify.commands._params import add_at_argument, document_system_problems
 from verify.errors import BudgetExhausted
 
 __all__ = ["add_arguments", "run"]
@@ -38,6 +39,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--no-max-varpi", action="store_true",
                         help="do not re-check the max_varpi claim (only the verdict)")
     add_timeout_argument(parser)
+    add_at_argument(parser, system_option=True)
     add_json_argument(parser)
 
 
@@ -50,6 +52,7 @@ def run(args) -> int:
             doc = load_document(args.document)
             stats["stage"] = "checking"
             problems = check_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes)
+            problems += document_system_problems(args, doc)
     except BudgetExhausted as exc:
         raise BudgetExhausted(f"{args.document}: NOT CHECKED: {exc}", exc.stats) from None
     valid = not problems

@@ -40,14 +40,15 @@ from verify.commands._common import (add_json_argument, add_progress_argument, a
 from verify.decide import DEFAULT_BUDGET, MAX_VARPI, decide_with_max_varpi, decision_document
 from verify.io import check_output_path, write_atomic
 from verify.observability import MODES
+from verify.commands._params import add_at_argument, load_system_arg
 from verify.progress import ProgressBar, progress_enabled
-from verify.systems import load_system
 
 __all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser) -> None:
     add_system_argument(parser)
+    add_at_argument(parser)
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--varpi", metavar="K",
                        help="largest number of consecutive lost packets (integer >= 0)")
@@ -102,7 +103,7 @@ def run(args) -> int:
     stats = {"stage": "reading the system"}
     try:
         with time_limit(timeout, what="decide", stats=lambda: dict(stats)):
-            system = load_system(args.system)
+            system = load_system_arg(args)
             stats["stage"] = "period and search"
             stats["n"] = system.n
             d, best = decide_with_max_varpi(system.A, system.C, varpi, args.mode, budget=budget,

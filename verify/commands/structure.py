@@ -29,13 +29,14 @@ from verify.errors import InputError
 from verify.numbers import MAX_DIGITS, format_rational
 from verify.structure import (eigenvalue_structure, format_polynomial, one_cycle_max_varpi,
                               one_cycle_time_bound)
-from verify.systems import load_system
+from verify.commands._params import add_at_argument, load_system_arg
 
 __all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser) -> None:
     add_system_argument(parser)
+    add_at_argument(parser)
     parser.add_argument("--duration", metavar="PI,NU",
                         help="DoS duration bound (assump:duration) Pi_d,nu_d, e.g. 2,1/10: "
                              "evaluate the lem:one_cycle time bound")
@@ -63,7 +64,7 @@ def run(args) -> int:
     timeout = parse_timeout(args.timeout)
     stats = {"stage": "reading the system"}
     with time_limit(timeout, what="structure", stats=lambda: dict(stats)):
-        system = load_system(args.system)
+        system = load_system_arg(args, allow_irrational=False)
         stats.update(stage="eigenvalue structure", n=system.n)
         s = eigenvalue_structure(system.A, system.C)
     b = s.bounds
