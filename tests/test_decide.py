@@ -17,7 +17,7 @@ from verify.cli import main
 from verify.decide import Decision, decide, decision_document, max_varpi
 from verify.errors import BudgetExhausted, DimensionError, InputError, InvalidArgument
 from verify.systems import load_system
-from oracles.plants import block_diag
+from oracles.plants import block_diag, small_plants
 
 from verify.observability import MODES
 
@@ -167,8 +167,10 @@ def test_bad_mode_and_shapes():
         decide([[1, 2]], [[1, 0]], 0)
     with pytest.raises(DimensionError, match="columns"):
         decide([[1, 0], [0, 1]], [[1, 0, 0]], 0)
-    with pytest.raises(InvalidArgument, match="budget"):
+    with pytest.raises(InputError, match="budget must be a positive number"):
         decide([[1]], [[1]], 0, budget=0)
+    with pytest.raises(InvalidArgument, match="budget"):
+        decide([[1]], [[1]], 0, budget="3")
 
 
 def test_accepts_fmpq_mat_and_strings():
@@ -181,7 +183,7 @@ def test_budget_exhausted():
     A, C = circulant(7)
     with pytest.raises(BudgetExhausted) as info:
         decide(A, C, 0, budget=1)
-    assert info.value.stats["states_explored"] == 2
+    assert info.value.stats["states_explored"] == 1
 
 
 def test_decision_is_frozen():
@@ -191,52 +193,6 @@ def test_decision_is_frozen():
 
 
 # -- differential: decide vs the brute-force oracle ------------------------------------
-
-def _blocks(draw, n):
-    blocks, room = [], n
-    while room > 0:
-        lam = draw(st.sampled_from([1, -1, 2, -2, 3]))
-        kinds = ["scalar", "random", "zero"] + (["rot90", "perm", "pm", "nilpotent"] if room >= 2 else [])
-        kind = draw(st.sampled_from(kinds))
-        if kind == "scalar":
-            b = [[lam]]
-        elif kind == "zero":
-            b = [[0]]
-        elif kind == "random":
-            k = draw(st.integers(1, min(room, 2)))
-            b = [[draw(st.integers(-2, 2)) for _ in range(k)] for _ in range(k)]
-        elif kind == "rot90":
-            b = [[0, -lam], [lam, 0]]
-        elif kind == "perm":
-            k = draw(st.integers(2, room))
-            b = [[lam if j == (i + 1) % k else 0 for j in range(k)] for i in range(k)]
-        elif kind == "pm":
-            b = [[lam, 0], [0, -lam]]
-        else:
-            b = [[0, 1], [0, 0]]
-        blocks.append(b)
-        room -= len(b)
-    return blocks
-
-
-@st.composite
-def small_plants(draw):
-    """(A, C): block-diagonal eigenvalue cycles conjugated by a unimodular integer matrix."""
-    n = draw(st.integers(1, 4))
-    A = flint.fmpq_mat(block_diag(*_blocks(draw, n)))
-    U = flint.fmpq_mat(block_diag(*[[[1]]] * n))
-    for _ in range(draw(st.integers(0, 3))):
-        if n < 2:
-            break
-        i, j = draw(st.permutations(range(n)))[:2]
-        E = flint.fmpq_mat(block_diag(*[[[1]]] * n))
-        E[i, j] = draw(st.sampled_from([-1, 1]))
-        U = U * E
-    A = U * A * U.inv()
-    p = draw(st.integers(1, 2))
-    C = flint.fmpq_mat([[draw(st.integers(-1, 1)) for _ in range(n)] for _ in range(p)])
-    return A, C
-
 
 @settings(max_examples=max(300, settings().max_examples))
 @given(small_plants(), st.integers(0, 3), st.sampled_from(MODES))
@@ -368,3 +324,35 @@ def test_package_level_api():
 
     assert verify.decide([[0, 1], [1, 0]], [[1, 0]], 1).verdict == "not_observable"
     assert importlib.import_module("verify.decide").max_varpi([[0, 1], [1, 0]], [[1, 0]]) == 0
+
+
+def test_one_state_budget_covers_the_binary_search_and_progress_is_reported():
+    from verify.decide import decide_with_max_varpi
+
+    A, C = circulant(20)
+
+    class Recorder:
+        def __init__(self):
+            self.calls = []
+
+        def update(self, advance, **fields):
+            self.calls.append(fields)
+
+    bar = Recorder()
+    d, best = decide_with_max_varpi(A, C, None, budget=10**6, progress=bar)
+    assert best == 0 and d.varpi == 1 and d.verdict == "not_observable"
+    assert bar.calls and {"states", "varpi", "period"} <= set(bar.calls[-1])
+    total = bar.calls[-1]["states"]
+    # the same run with a budget just below what the whole run needs stops (exit 3)
+    with pytest.raises(BudgetExhausted):
+        decide_with_max_varpi(A, C, None, budget=total - 1)
+    # while each search alone would fit
+    assert decide(A, C, 0, budget=total - 1).observable
+
+
+def test_cli_timeout_partial_statistics(capsys):
+    assert main(["decide", "circulant5", "--varpi", "1", "--timeout", "1e-9", "--json"]) == 3
+    captured = capsys.readouterr()
+    stats = json.loads(captured.out)
+    assert stats["budget_exhausted"] is True and stats["stage"] and "seconds" in stats
+    assert "time limit" in captured.err and len(captured.err.strip().splitlines()) == 1
