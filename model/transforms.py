@@ -350,6 +350,11 @@ DESIGN_FILE_TABLES = ("design", "certificate")
 def read_transform_file(path: str | Path):
     """The exact ``R`` (and ``R_imag``) of an R file or design file, and its other tables.
 
+    The document is parsed by the strict readers :func:`verify.io.parse_toml` /
+    :func:`verify.io.parse_json` (float literals arrive as exact ``Decimal``; duplicate
+    keys, ``NaN``, huge integers and deep nesting are refused) and every entry is read
+    exactly by :func:`verify.matrices.exact_matrix`.
+
     Returns
     -------
     tuple
@@ -360,20 +365,27 @@ def read_transform_file(path: str | Path):
     ------
     SystemFileError
         The file cannot be read, is not TOML/JSON, or has other keys.
-    """
-    import json
-    import tomllib
 
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     f = os.path.join(tmp, "r.toml")
+    ...     _ = open(f, "w").write('R = [[0.1, "1/3"], [0, 1]]\\n[design]\\nL = [[1], [0]]\\n')
+    ...     R, R_imag, tables = read_transform_file(f)
+    >>> R, R_imag, tables
+    ([1/10, 1/3]
+    [   0,   1], None, {'design': {'L': [[1], [0]]}})
+    """
+    from verify.io import parse_json, parse_toml, read_text_file
     from verify.matrices import exact_matrix
-    from verify.io import read_text_file
 
     path = Path(path)
     text = read_text_file(path, "R file (.toml or .json)")
-    try:
-        data = json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
-    except (ValueError, tomllib.TOMLDecodeError) as exc:
-        raise SystemFileError(f"R file {path} is not valid {'JSON' if path.suffix == '.json' else 'TOML'}: "
-                              f"{exc}") from None
+    if path.suffix == ".json":
+        data = parse_json(text, str(path), error=SystemFileError)
+    else:
+        data = parse_toml(text, str(path), error=SystemFileError)
     if not isinstance(data, dict) or "R" not in data:
         raise SystemFileError(f"R file {path} must have a key 'R' (and optionally 'R_imag')")
     extra = sorted(set(data) - {"R", "R_imag", *DESIGN_FILE_TABLES})
