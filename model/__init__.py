@@ -5,7 +5,8 @@ The DoS constraints and their one convention (``σ = 1`` received) are defined i
 :mod:`model.transforms`, :mod:`model.conditions` (the symbol table of the paper's
 growth constants), :mod:`model.quantizer`, :mod:`model.coders`, :mod:`model.dos`,
 :mod:`model.simulate`, :mod:`model.tightness`, :mod:`model.section_v`,
-:mod:`model.plotting`, :mod:`model.report`.
+:mod:`model.plotting`, :mod:`model.report`, :mod:`model.design` (coder design search) and
+:mod:`model.certified_bounds` (its rigorous certification).
 
 Layer: ``model`` (float side).  May import ``verify`` (exact helpers, system files,
 the DoS constraints, the zoom-out bounds); never :mod:`properties`.  Heavy packages

@@ -1,9 +1,10 @@
 """Rigorous evaluation of the zoom-in bounds of Section III for an exact coder.
 
-Layer: ``model``, exact side.  Imports python-flint (``fmpq_mat`` for exact
-rational linear algebra, ``arb``/``acb`` balls for logarithms, square roots and
-eigenvalue enclosures) and :mod:`verify`; no numpy.  :mod:`model.design` finds a
-coder with floats; this module proves what that coder guarantees.
+Layer: ``model``, exact side.  Computes with python-flint only (``fmpq_mat`` for
+exact rational linear algebra, ``arb``/``acb`` balls for logarithms, square roots
+and eigenvalue enclosures); imports :mod:`verify` and, for the one list of schemes,
+:func:`model.conditions.check_scheme`.  :mod:`model.design` finds a coder with
+floats; this module proves what that coder guarantees.
 
 What is proven
 --------------
@@ -12,21 +13,22 @@ The data are exact: ``A``, ``B``, ``C`` from the system file, the gains ``K``,
 matrices, ``R`` possibly with a rational imaginary part (Gaussian rationals).
 For every scheme of ``thm:state_conv``, ``coro:simle_case``,
 ``thm:state_conv_origin`` and ``coro:simle_case_origin`` this module returns
-rational numbers ``a, P_0, P, D`` (:class:`CertifiedConstants`) such that the
-coder whose error bound grows by ``a`` under DoS, by ``P_0 + D/N`` at the first
-step after DoS and by ``P + D/N`` otherwise (``eq:E_diff_equation`` and its
-three counterparts), with the quantizer box ``||C R^-1|| E_{R,k}``, satisfies the
-hypotheses of the theorem:
+rational numbers ``θ_a, M_0, ρ, M, ||CR^-1||`` (:class:`CertifiedConstants`; the
+names of the symbol table in :mod:`model.conditions`) such that the coder whose
+error bound grows by ``θ_a`` under DoS, by ``θ_0 = M_0 ρ + Δ`` at the first step
+after DoS and by ``θ = ρ + Δ`` otherwise, ``Δ = M ||CR^-1|| / N``
+(``eq:E_diff_equation`` and its three counterparts), with the quantizer box
+``||C R^-1|| E_{R,k}``, satisfies the hypotheses of the theorem:
 
-* real ``R``: ``a = ||R A R^-1||_inf``, ``||R L||``, ``||C R^-1||``,
+* real ``R``: ``θ_a = ||R A R^-1||_inf``, ``||R L||``, ``||C R^-1||``,
   ``||R (A-LC) R^-1||`` (and their origin counterparts) are computed **exactly**
   over Q (max of absolute row sums of a rational matrix).  Complex ``R``: each
   ``|z| = sqrt(re^2 + im^2)`` is enclosed in an ``arb`` ball and the rational
   upper end is used.  The proofs of ``lem:ERk_bound`` and ``lem:ERk_conv`` only
-  use these numbers as upper bounds (``|R A R^-1 e| <= a |e|``, quantization
+  use these numbers as upper bounds (``|R A R^-1 e| <= θ_a |e|``, quantization
   error ``<= ||C R^-1|| E / N``), so upper bounds are admissible constants.
 * contractive schemes: ``eq:R_ALC_cond`` (``||R X R^-1|| < 1``) is decided
-  exactly; ``P_0 = P = ||R X R^-1||``, ``D = ||R L|| ||C R^-1||``.
+  exactly; ``M_0 = 1``, ``ρ = ||R X R^-1||``, ``M = ||R L||`` (so ``θ_0 = θ``).
 * general schemes: ``rho`` is a rational number proven to be at least the
   spectral radius of ``X = A - LC`` (``A_cl``) and below 1 (the eigenvalues of
   the exact ``X`` are enclosed by flint's rigorous ``acb_mat.eig`` and, as a
@@ -35,12 +37,12 @@ hypotheses of the theorem:
   ``eq:normcond_all`` (:func:`sup_upper_bound`), which the theorem allows (it asks
   for ``M_0 >= sup``, ``M >= sup``).
 
-The DoS bound ``nu_d < log(1/theta)/log(a/theta) - log(theta_0/theta)/log(a/theta) nu_f``
+The DoS bound ``nu_d < log(1/θ)/log(θ_a/θ) - log(θ_0/θ)/log(θ_a/θ) nu_f``
 (``eq:DoS_cond``, ``eq:DoS_cond_coro``, ...) is then evaluated with these
 rationals in ``arb`` interval arithmetic (:func:`nu_d_bound_enclosure`): the
 lower end of the returned ball is a proven bound, every ``nu_d`` below it
-satisfies the theorem's condition.  ``N > D/(1 - P)`` (``eq:N_cond``) is an
-exact rational comparison.
+satisfies the theorem's condition.  ``N > M ||CR^-1|| / (1 - ρ)`` (``eq:N_cond``)
+is an exact rational comparison.
 
 The sup and its tail (:func:`sup_upper_bound`)
 ---------------------------------------------
@@ -90,8 +92,10 @@ A scalar plant ``x+ = 2x + u``, ``y = x``, ``L = 3/2``, ``R = 1``: ``A - LC = 1/
 >>> one = fmpq_mat([[1]])
 >>> c = certify_constants("estimate-contractive", A=fmpq_mat([[2]]), B=one, C=one,
 ...                       K=fmpq_mat([["3/2"]]), L=fmpq_mat([["3/2"]]), R=GaussianMatrix(one))
->>> c.attack_rate, c.base, c.coupling
-(2, 1/2, 3/2)
+>>> c.theta_a, c.M0, c.rho, c.M, c.CR_inv_norm
+(2, 1, 1/2, 3/2, 1)
+>>> c.Delta(30), c.rates(30)
+(1/20, (2, 11/20, 11/20))
 >>> b = nu_d_bound_enclosure(c, 30, 0)
 >>> round(float(b.mid()), 11), float_up(b) - float_down(b) < 1e-15
 (0.46308623251, True)
@@ -108,8 +112,9 @@ from typing import Any
 import flint
 from flint import acb, acb_mat, arb, arb_mat, fmpq, fmpq_mat
 
+from model.conditions import check_scheme
 from verify.budget import checkpoint
-from verify.errors import DesignError, DimensionError, InputError
+from verify.errors import DesignError, DimensionError
 
 __all__ = [
     "EXACT_TERMS",
@@ -123,7 +128,6 @@ __all__ = [
     "spectral_radius_enclosure",
     "sup_upper_bound",
     "certify_constants",
-    "exact_rates",
     "N_condition_holds",
     "dos_line_enclosure",
     "nu_d_bound_enclosure",
@@ -581,65 +585,94 @@ def exact_closed_loop(A: fmpq_mat, B: fmpq_mat, C: fmpq_mat, K: fmpq_mat,
 class CertifiedConstants:
     """Rational constants of one scheme with which its theorem's hypotheses are proven.
 
+    The names are those of :class:`model.conditions.SchemeConstants` (the symbol table
+    of :mod:`model.conditions`); here every number is an exact rational.
+
     Attributes
     ----------
     scheme : str
-        One of ``estimate-general``, ``estimate-contractive``, ``origin-general``,
-        ``origin-contractive``.
-    attack_rate : fmpq
-        ``a`` (``theta_a``, ``vartheta_a``, ``phi_a``, ``varphi_a``).
-    base_first, base : fmpq
-        ``P_0``, ``P``: ``theta_0 = P_0 + D/N``, ``theta = P + D/N``.
-    coupling : fmpq
-        ``D``.
-    CR_inv, RL, RXR_inv, R_norm : fmpq
-        ``||C R^-1||``, ``||R L||``, ``||R X R^-1||``, ``||R||`` (``_cl`` versions for
-        the origin schemes): exact for a real ``R``, upper bounds otherwise.
-    rho : fmpq or None
-        Decay rate of the general schemes.
+        One of :data:`model.conditions.SCHEMES`.
+    theta_a : fmpq
+        ``θ_a`` (``ϑ_a``, ``φ_a``, ``ϕ_a``): ``||R A R^-1||`` (``||R_cl A_op R_cl^-1||``),
+        ``eq:thetaa_def``.
+    M0, rho, M : fmpq
+        ``M_0``, ``ρ``, ``M`` of ``eq:normcond_all`` (contractive schemes: ``M_0 = 1``,
+        ``ρ = ||R X R^-1||``, ``M = ||R L||``); for the general schemes ``M_0``, ``M``
+        are upper bounds of the sups and ``ρ`` is proven ``>= varrho(X)``.
+    CR_inv_norm : fmpq
+        ``||C R^-1||`` (``||C_cl R_cl^-1||`` for the origin schemes).
+    RL_norm, RXR_inv_norm, R_norm : fmpq
+        ``||R L||``, ``||R X R^-1||``, ``||R||`` (``_cl`` versions for the origin
+        schemes).  Every norm is exact for a real ``R`` and an upper bound otherwise.
     spectral_radius : arb
         Enclosure of ``varrho(X)``.
-    M0, M : SupBound or None
-        The sups of the general schemes.
+    M0_sup, M_sup : SupBound or None
+        How ``M_0`` and ``M`` were bounded (general schemes; None for contractive).
     exact_norms : bool
         True when ``R`` is real (every norm exact).
     """
 
     scheme: str
-    attack_rate: fmpq
-    base_first: fmpq
-    base: fmpq
-    coupling: fmpq
-    CR_inv: fmpq
-    RL: fmpq
-    RXR_inv: fmpq
+    theta_a: fmpq
+    M0: fmpq
+    rho: fmpq
+    M: fmpq
+    CR_inv_norm: fmpq
+    RL_norm: fmpq
+    RXR_inv_norm: fmpq
     R_norm: fmpq
     spectral_radius: arb
-    rho: fmpq | None = None
-    M0: SupBound | None = None
-    M: SupBound | None = None
+    M0_sup: SupBound | None = None
+    M_sup: SupBound | None = None
     exact_norms: bool = True
 
     @property
     def general(self) -> bool:
         return self.scheme.endswith("general")
 
-    def to_json(self) -> dict:
-        """Floats rounded upwards (every constant is used as an upper bound); ``rho`` also exactly."""
-        out = {"attack_rate": float_up(self.attack_rate), "base_first": float_up(self.base_first),
-               "base": float_up(self.base), "coupling": float_up(self.coupling),
-               "CR_inv_norm": float_up(self.CR_inv), "RL_norm": float_up(self.RL),
-               "norm_RXR_inv": float_up(self.RXR_inv), "R_norm": float_up(self.R_norm),
-               "spectral_radius": [float_down(self.spectral_radius), float_up(self.spectral_radius)],
-               "rho": None if self.rho is None else float_up(self.rho),
-               "rho_exact": None if self.rho is None else _fmt(self.rho),
-               "exact_norms": self.exact_norms}
+    @property
+    def origin(self) -> bool:
+        return self.scheme.startswith("origin")
+
+    @property
+    def N_lower_bound(self) -> fmpq:
+        """``M ||CR^-1|| / (1 - ρ)`` (``eq:N_cond``; ``ρ < 1`` for every certified scheme), exactly."""
+        return self.M * self.CR_inv_norm / (1 - self.rho)
+
+    def Delta(self, N: int) -> fmpq:
+        """``Δ = M ||CR^-1|| / N``, exactly."""
+        return self.M * self.CR_inv_norm / int(N)
+
+    def rates(self, N: int) -> tuple[fmpq, fmpq, fmpq]:
+        """``(θ_a, θ_0, θ) = (θ_a, M_0 ρ + Δ, ρ + Δ)`` at ``N``, exactly (``eq:theta_def_all``).
+
+        >>> one = fmpq_mat([[1]])
+        >>> c = certify_constants("estimate-contractive", A=fmpq_mat([[2]]), B=one, C=one,
+        ...                       K=one, L=fmpq_mat([["3/2"]]), R=GaussianMatrix(one))
+        >>> c.rates(3)
+        (2, 1, 1)
+        """
+        Delta = self.Delta(N)
+        return self.theta_a, self.M0 * self.rho + Delta, self.rho + Delta
+
+    def to_json(self, N: int | None = None) -> dict:
+        """Floats rounded upwards (every constant is used as an upper bound); ``ρ`` also exactly.
+
+        With ``N``: also ``Delta``, ``theta_0``, ``theta`` at that level (rounded upwards).
+        """
+        out = {"theta_a": float_up(self.theta_a), "M0": float_up(self.M0), "rho": float_up(self.rho),
+               "rho_exact": _fmt(self.rho), "M": float_up(self.M),
+               "CR_inv_norm": float_up(self.CR_inv_norm)}
+        if N is not None:
+            _theta_a, theta_0, theta = self.rates(N)
+            out.update(Delta=float_up(self.Delta(N)), theta_0=float_up(theta_0), theta=float_up(theta))
+        out.update(N_lower_bound=float_up(self.N_lower_bound), RL_norm=float_up(self.RL_norm),
+                   norm_RXR_inv=float_up(self.RXR_inv_norm), R_norm=float_up(self.R_norm),
+                   spectral_radius=[float_down(self.spectral_radius), float_up(self.spectral_radius)],
+                   exact_norms=self.exact_norms)
         if self.general:
-            out["sups"] = {"M0": self.M0.to_json(), "M": self.M.to_json()}
+            out["sups"] = {"M0": self.M0_sup.to_json(), "M": self.M_sup.to_json()}
         return out
-
-
-_SCHEMES = ("estimate-general", "estimate-contractive", "origin-general", "origin-contractive")
 
 
 def certify_constants(scheme: str, *, A: fmpq_mat, B: fmpq_mat, C: fmpq_mat, K: fmpq_mat,
@@ -669,8 +702,7 @@ def certify_constants(scheme: str, *, A: fmpq_mat, B: fmpq_mat, C: fmpq_mat, K: 
     ``eq:normcond_all``, ``eq:theta_def_all``, ``eq:theta_def_coro``,
     ``eq:normcond_all_origin``, ``eq:R_ALC_cond``.
     """
-    if scheme not in _SCHEMES:
-        raise InputError(f"unknown scheme {scheme!r}: expected one of {', '.join(_SCHEMES)}")
+    check_scheme(scheme)
     n = A.nrows()
     origin = scheme.startswith("origin")
     if origin:
@@ -682,20 +714,19 @@ def certify_constants(scheme: str, *, A: fmpq_mat, B: fmpq_mat, C: fmpq_mat, K: 
         raise DimensionError(f"{scheme} needs R of size {size}x{size}, got {R.shape[0]}x{R.shape[1]}")
     Ri = R.inv()
     checkpoint()
-    a = (R @ Xa @ Ri).inf_norm_upper()
+    theta_a = (R @ Xa @ Ri).inf_norm_upper()
     c = (GaussianMatrix(Cx) @ Ri).inf_norm_upper()
     rl = (R @ Lx).inf_norm_upper()
     rxr = (R @ X @ Ri).inf_norm_upper()
     r_norm = R.inf_norm_upper()
     sr = spectral_radius_enclosure(X)
-    common = dict(CR_inv=c, RL=rl, RXR_inv=rxr, R_norm=r_norm, spectral_radius=sr,
-                  exact_norms=R.real)
+    common = dict(scheme=scheme, theta_a=theta_a, CR_inv_norm=c, RL_norm=rl, RXR_inv_norm=rxr,
+                  R_norm=r_norm, spectral_radius=sr, exact_norms=R.real)
     if scheme.endswith("contractive"):
         if not rxr < 1:
             raise DesignError(f"eq:R_ALC_cond fails exactly: ||R {xname} R^-1||_inf = "
                               f"{float_down(rxr):.17g} >= 1")
-        return CertifiedConstants(scheme=scheme, attack_rate=a, base_first=rxr, base=rxr,
-                                  coupling=rl * c, **common)
+        return CertifiedConstants(M0=fmpq(1), rho=rxr, M=rl, **common)
     if not sr.upper() < 1:
         raise DesignError(f"{xname} is not proven Schur stable (spectral radius enclosure "
                           f"{sr.str(10)})")
@@ -709,28 +740,15 @@ def certify_constants(scheme: str, *, A: fmpq_mat, B: fmpq_mat, C: fmpq_mat, K: 
             rho = fmpq(int((top.upper() * 2**RHO_BITS).ceil().unique_fmpz()) + 1, 2**RHO_BITS)
     if not rho < 1:
         raise DesignError(f"rho must be < 1, got {float(rho):.17g}")
-    M0 = sup_upper_bound(R, X, Ri, rho, name=xname)
-    M = sup_upper_bound(R, X, GaussianMatrix(Lx), rho, name=xname)
-    return CertifiedConstants(scheme=scheme, attack_rate=a, base_first=M0.value * rho, base=rho,
-                              coupling=M.value * c, rho=rho, M0=M0, M=M, **common)
-
-
-def exact_rates(cc: CertifiedConstants, N: int) -> tuple[fmpq, fmpq, fmpq]:
-    """``(a, theta_0, theta)`` at ``N``, exact rationals.
-
-    >>> one = fmpq_mat([[1]])
-    >>> c = certify_constants("estimate-contractive", A=fmpq_mat([[2]]), B=one, C=one,
-    ...                       K=one, L=fmpq_mat([["3/2"]]), R=GaussianMatrix(one))
-    >>> exact_rates(c, 3)
-    (2, 1, 1)
-    """
-    t = cc.coupling / int(N)
-    return cc.attack_rate, cc.base_first + t, cc.base + t
+    M0_sup = sup_upper_bound(R, X, Ri, rho, name=xname)
+    M_sup = sup_upper_bound(R, X, GaussianMatrix(Lx), rho, name=xname)
+    return CertifiedConstants(M0=M0_sup.value, rho=rho, M=M_sup.value, M0_sup=M0_sup, M_sup=M_sup,
+                              **common)
 
 
 def N_condition_holds(cc: CertifiedConstants, N: int) -> bool:
-    """``N > D / (1 - P)`` (``eq:N_cond`` and its counterparts), decided exactly."""
-    return cc.base < 1 and int(N) * (1 - cc.base) > cc.coupling
+    """``N > M ||CR^-1|| / (1 - ρ)`` (``eq:N_cond`` and its counterparts), decided exactly."""
+    return cc.rho < 1 and int(N) * (1 - cc.rho) > cc.M * cc.CR_inv_norm
 
 
 def _q(x) -> fmpq:
@@ -742,17 +760,17 @@ def _q(x) -> fmpq:
 def dos_line_enclosure(cc: CertifiedConstants, N: int) -> tuple[arb, arb] | None:
     """Balls around ``(intercept, slope)`` of the DoS condition at ``N``; None if ``N`` fails.
 
-    ``nu_d < intercept + slope nu_f`` with ``intercept = log(1/theta)/log(a/theta)``,
-    ``slope = -log(theta_0/theta)/log(a/theta)`` (``eq:DoS_cond``; slope 0 for the
-    contractive schemes).  None also when ``a <= theta`` (then the line form does not apply).
+    ``nu_d < intercept + slope nu_f`` with ``intercept = log(1/θ)/log(θ_a/θ)``,
+    ``slope = -log(θ_0/θ)/log(θ_a/θ)`` (``eq:DoS_cond``; slope 0 for the
+    contractive schemes).  None also when ``θ_a <= θ`` (then the line form does not apply).
     """
     if not N_condition_holds(cc, N):
         return None
-    a, t0, t = exact_rates(cc, N)
-    if not a > t:
+    theta_a, t0, t = cc.rates(N)
+    if not theta_a > t:
         return None
     with flint.ctx.workprec(PREC):
-        denom = arb(a / t).log()
+        denom = arb(theta_a / t).log()
         intercept = -arb(t).log() / denom
         slope = -arb(t0 / t).log() / denom if t0 != t else arb(0)
     return intercept, slope
@@ -762,7 +780,7 @@ def nu_d_bound_enclosure(cc: CertifiedConstants, N: int, nu_f=0) -> arb | None:
     """Ball around the ``nu_d`` bound at ``(N, nu_f)``: every ``nu_d`` below its lower end works.
 
     ``nu_f`` is read exactly (ignored by the contractive schemes).  None when ``N``
-    fails ``eq:N_cond`` or ``a <= theta``.
+    fails ``eq:N_cond`` or ``θ_a <= θ``.
     """
     line = dos_line_enclosure(cc, N)
     if line is None:
@@ -788,7 +806,7 @@ def nu_f_bound_enclosure(cc: CertifiedConstants, N: int, nu_d) -> arb | None:
     with flint.ctx.workprec(PREC):
         if not (intercept - arb(nu_d)).lower() > 0:
             return None
-        _a, t0, t = exact_rates(cc, N)
+        _a, t0, t = cc.rates(N)
         if t0 == t:
             return arb(1)
         if not slope.upper() < 0:
@@ -799,16 +817,17 @@ def nu_f_bound_enclosure(cc: CertifiedConstants, N: int, nu_d) -> arb | None:
 def condition_proven(cc: CertifiedConstants, N: int, nu_d, nu_f=0) -> bool:
     """Both conditions of the theorem proven at ``(N, nu_d, nu_f)``.
 
-    ``N > D/(1-P)`` exactly and ``(1-nu_d-nu_f) log theta + nu_f log theta_0 + nu_d log a < 0``
+    ``N > M ||CR^-1|| / (1 - ρ)`` exactly and
+    ``(1-nu_d-nu_f) log θ + nu_f log θ_0 + nu_d log θ_a < 0``
     with the upper end of its ball below 0.
     """
     if not N_condition_holds(cc, N):
         return False
     nu_d = _q(nu_d)
     nu_f = _q(nu_f) if cc.general else fmpq(0)
-    a, t0, t = exact_rates(cc, N)
+    theta_a, t0, t = cc.rates(N)
     with flint.ctx.workprec(PREC):
-        h = (1 - nu_d - nu_f) * arb(t).log() + nu_f * arb(t0).log() + nu_d * arb(a).log()
+        h = (1 - nu_d - nu_f) * arb(t).log() + nu_f * arb(t0).log() + nu_d * arb(theta_a).log()
         return bool(h.upper() < 0)
 
 

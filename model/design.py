@@ -16,13 +16,15 @@ Problem (:func:`design_problem`)
 For one scheme (``estimate-general`` = ``thm:state_conv``,
 ``estimate-contractive`` = ``coro:simle_case``, ``origin-general`` =
 ``thm:state_conv_origin``, ``origin-contractive`` = ``coro:simle_case_origin``)
-the constants ``a``, ``P_0``, ``P``, ``D`` of :class:`model.conditions.SchemeConstants`
-are functions of ``R`` (``R_cl``, ``2n x 2n``, for the origin schemes) and, with
-``free="R,L"``, of ``L``.  Objectives:
+the constants ``θ_a``, ``M_0``, ``ρ``, ``M``, ``||CR^-1||`` of
+:class:`model.conditions.SchemeConstants` (the symbol table of :mod:`model.conditions`;
+``θ_0 = M_0 ρ + Δ``, ``θ = ρ + Δ``, ``Δ = M ||CR^-1|| / N``) are functions of ``R``
+(``R_cl``, ``2n x 2n``, for the origin schemes) and, with ``free="R,L"``, of ``L``.
+Objectives:
 
 ``nu_d``
     maximise the ``nu_d`` bound at the given ``N`` (and ``nu_f``, general schemes):
-    ``log(1/theta)/log(a/theta) - log(theta_0/theta)/log(a/theta) nu_f``;
+    ``log(1/θ)/log(θ_a/θ) - log(θ_0/θ)/log(θ_a/θ) nu_f``;
 ``N``
     minimise the quantization level ``N`` that meets given ``(nu_d, nu_f)``; the
     search minimises the real critical level ``N*`` (the condition holds exactly for
@@ -79,7 +81,8 @@ Every candidate (the best of each start, the paper's own ``R``) is re-evaluated 
 the independent :func:`model.conditions.scheme_constants` and the best is kept, so
 the design is never below the paper's choice.  With zoom-out the coder also needs
 the zoom-out conditions (:func:`zoom_out_limits`, ``thm:DoS_duration``,
-``thm:DoS_frequency_duration``); they are reported beside the zoom-in bound.
+``thm:DoS_frequency_duration``, from the exact :func:`verify.consecutive.zoom_out_bounds`);
+they are reported beside the zoom-in bound.
 
 Verdict (:func:`finish_design`)
 -------------------------------
@@ -133,10 +136,10 @@ from typing import Any
 
 import numpy as np
 
-from model.conditions import SCHEMES, SCHEME_LABELS, NormSup, SchemeConstants, check_dos_bounds
-from model.conditions import scheme_constants
+from model.conditions import (SCHEME_LABELS, NormSup, SchemeConstants, check_dos_bounds, check_scheme,
+                              scheme_constants)
 from model.plant import Design, design_gains
-from model.transforms import Transform, closed_loop_matrices, user_transform
+from model.transforms import Transform, closed_loop_matrices, inf_norm, user_transform
 from verify.budget import checkpoint
 from verify.errors import BudgetExhausted, DesignError, DimensionError, InputError, SystemFileError
 
@@ -257,7 +260,7 @@ def _gains_exact(d: Design) -> dict:
 def spectral_ceiling(problem: DesignProblem):
     """``(varrho(X), varrho(X_a))`` enclosures when ``L`` is fixed, else None.
 
-    Every ``R`` has ``||R X R^-1|| >= varrho(X)``, ``a >= varrho(X_a)`` (``X_a = A`` or
+    Every ``R`` has ``||R X R^-1|| >= varrho(X)``, ``θ_a >= varrho(X_a)`` (``X_a = A`` or
     ``A_op``) and ``theta_0 >= theta > varrho(X)``, so the DoS condition fails for every
     ``R`` and ``N`` when ``(1 - nu_d) log varrho(X) + nu_d log varrho(X_a) >= 0``.
     """
@@ -336,8 +339,7 @@ def design_problem(system, scheme: str, *, objective: str = "nu_d", N: int | Non
     ...
     verify.errors.InputError: infeasible objective: nu_d = 0.35 is beyond the spectral ceiling of coro:simle_case with this L (every R has ||R(A-LC)R^-1|| >= varrho(A-LC), ||RAR^-1|| >= varrho(A), so no N works); let L move (--free R,L) or lower nu_d
     """
-    if scheme not in SCHEMES:
-        raise InputError(f"unknown scheme {scheme!r}: expected one of {', '.join(SCHEMES)}")
+    check_scheme(scheme)
     if objective not in OBJECTIVES:
         raise InputError(f"unknown objective {objective!r}: expected one of {', '.join(OBJECTIVES)}")
     if free not in FREE_CHOICES:
@@ -525,29 +527,26 @@ def zoom_out_limits(problem: DesignProblem) -> dict | None:
     """The zoom-out conditions the combined coder needs besides the zoom-in bound (None without zoom-out).
 
     ``thm:DoS_duration``: ``nu_d < 1/eta``; ``thm:DoS_frequency_duration``:
-    ``nu_d < 1 - (eta - 1) nu_f`` (``eta`` = exact observability index).  The designed
-    bound is the zoom-in bound (``assum:initial_bound``); with zoom-out the coder is
-    guaranteed only where one of these holds too.
+    ``nu_d < 1 - (eta - 1) nu_f`` (``eta`` = exact observability index), the ``ν_d``
+    limits of :func:`verify.consecutive.zoom_out_bounds` at the problem's ``ν_f``
+    (general schemes).  The designed bound is the zoom-in bound (``assum:initial_bound``);
+    with zoom-out the coder is guaranteed only where one of these holds too.
     """
     if not problem.zoom_out:
         return None
-    from model.conditions import duration_condition, frequency_duration_condition
+    from verify.consecutive import zoom_out_bounds
     from verify.observability import observability_index
 
     eta = observability_index(problem.exact["A"], problem.exact["C"])
-    d = duration_condition(eta)
-    f = frequency_duration_condition(eta)
-    nu_f = float(problem.nu_f) if problem.general else None
-    return {"eta": eta, "thm:DoS_duration": float(d.nu_d_intercept),
-            "thm:DoS_frequency_duration": (None if nu_f is None else
-                                           float(f.nu_d_intercept + f.nu_d_slope * problem.nu_f))}
+    frequency_duration, duration = zoom_out_bounds(eta)
+    fd = None
+    if problem.general:
+        fd = float(frequency_duration.nu_d_intercept + frequency_duration.nu_d_slope * problem.nu_f)
+    return {"eta": eta, "thm:DoS_duration": float(duration.nu_d_intercept),
+            "thm:DoS_frequency_duration": fd}
 
 
 # -- float evaluation ----------------------------------------------------------------------
-
-def _norm_exact(M: np.ndarray) -> float:
-    return float(np.abs(M).sum(axis=1).max()) if M.size else 0.0
-
 
 def _smooth_max(v: np.ndarray, tau: float) -> float:
     s = tau * max(float(np.mean(np.abs(v))), 1e-300)
@@ -599,7 +598,7 @@ class _Spectral:
             terms = top + scale * np.log(np.exp((rows - top[:, None]) / scale[:, None]).sum(axis=1))
         if len(self.dom) == 1:
             i = self.dom[0]
-            limit = _norm_exact(np.outer(RV[:, i], WY[i]))
+            limit = inf_norm(np.outer(RV[:, i], WY[i]))
         elif self.pair and WY.shape[1] <= 12:
             # sup over the phase of ||2 Re(e^{i psi} G)||, G = u w^T: max_s |sum_k s_k 2 w_k| max|u|
             i = self.dom[0]
@@ -608,7 +607,7 @@ class _Spectral:
             S = 2 * WY[i, 0] + signs @ (2 * WY[i, 1:])
             limit = float(np.max(np.abs(RV[:, i]))) * float(np.max(np.abs(S)))
         else:
-            limit = sum(_norm_exact(np.outer(RV[:, i], WY[i])) for i in self.dom)
+            limit = sum(inf_norm(np.outer(RV[:, i], WY[i])) for i in self.dom)
         if smooth is None:
             return max(float(terms.max()), limit)
         return _smooth_max(np.append(terms, limit), smooth[0])
@@ -649,17 +648,17 @@ class _Evaluator:
             return None
         if not np.all(np.isfinite(Ri)) or np.abs(Ri).max() * np.abs(R).max() > 1e13:
             return None
-        nrm = _norm_exact if smooth is None else (lambda M: _norm_smooth(M, *smooth))
-        a = nrm(R @ Xa @ Ri)
+        nrm = inf_norm if smooth is None else (lambda M: _norm_smooth(M, *smooth))
+        theta_a = nrm(R @ Xa @ Ri)
         cr = nrm(Cx @ Ri)
         rl = nrm(R @ Lx)
         rxr = nrm(R @ X @ Ri)
         norms = {"CR_inv": cr, "RL": rl, "RXR_inv": rxr}
         T = Transform(R=R, R_inv=Ri, kind="user", target="design")
+        common = dict(scheme=self.p.scheme, label=self.p.label, theta_a=theta_a, CR_inv_norm=cr,
+                      transform=T, norms=norms)
         if not self.p.general:
-            return SchemeConstants(scheme=self.p.scheme, label=self.p.label, attack_rate=a,
-                                   base_first=rxr, base=rxr, coupling=rl * cr, transform=T,
-                                   norms=norms)
+            return SchemeConstants(M0=1.0, rho=rxr, M=rl, **common)
         rho = spectral.rho
         if not rho < 1:
             return None
@@ -667,9 +666,7 @@ class _Evaluator:
         M = spectral.sup(R, Lx, smooth)
         sup = lambda v: NormSup(value=v, ell=None, limit=v, terms=spectral.m, tail_bound=0.0,
                                 method="design")
-        return SchemeConstants(scheme=self.p.scheme, label=self.p.label, attack_rate=a,
-                               base_first=M0 * rho, base=rho, coupling=M * cr, transform=T,
-                               rho=rho, M0=sup(M0), M=sup(M), norms=norms)
+        return SchemeConstants(M0=M0, rho=rho, M=M, M0_sup=sup(M0), M_sup=sup(M), **common)
 
 
 def _smooth_norm_grad(M: np.ndarray, tau: float, delta: float) -> tuple[float, np.ndarray]:
@@ -709,7 +706,7 @@ def _smooth_gradient(ev: "_Evaluator", R: np.ndarray, L: np.ndarray,
         return None
     tau, delta = smooth
     M1, M2, M3, M4 = R @ Xa @ Ri, Cx @ Ri, R @ Lx, R @ X @ Ri
-    a, G1 = _smooth_norm_grad(M1, tau, delta)
+    theta_a, G1 = _smooth_norm_grad(M1, tau, delta)
     cr, G2 = _smooth_norm_grad(M2, tau, delta)
     rl, G3 = _smooth_norm_grad(M3, tau, delta)
     rr, G4 = _smooth_norm_grad(M4, tau, delta)
@@ -721,28 +718,28 @@ def _smooth_gradient(ev: "_Evaluator", R: np.ndarray, L: np.ndarray,
             g_rr, g_rl, g_cr = -1.0, 0.0, 0.0
         elif theta >= 1:
             v, ga, gt = -(theta - 1), 0.0, -1.0
-        elif a <= theta:
+        elif theta_a <= theta:
             return None
         else:
-            lu, lv = math.log(a), math.log(theta)
+            lu, lv = math.log(theta_a), math.log(theta)
             v = -lv / (lu - lv)
-            ga, gt = lv / (lu - lv) ** 2 / a, -lu / (lu - lv) ** 2 / theta
+            ga, gt = lv / (lu - lv) ** 2 / theta_a, -lu / (lu - lv) ** 2 / theta
         if rr < 1:
             g_rr, g_rl, g_cr = gt, gt * cr / N, gt * rl / N
     else:
+        # -log N* = log Delta* - log(M ||CR^-1||), Delta* = theta_a^(-q) - rho (_critical_N)
         nu = float(p.nu_d)
         q = nu / (1 - nu)
-        D = rl * cr
-        t_star = a ** (-q) - rr
+        Delta_star = theta_a ** (-q) - rr
         if rr >= 1:
             v, ga, g_rr, g_rl, g_cr = _INFEASIBLE - (rr - 1), 0.0, -1.0, 0.0, 0.0
-        elif t_star <= 0:
-            h = (1 - nu) * math.log(rr) + nu * math.log(a)
+        elif Delta_star <= 0:
+            h = (1 - nu) * math.log(rr) + nu * math.log(theta_a)
             v = _INFEASIBLE - h
-            ga, g_rr, g_rl, g_cr = -nu / a, -(1 - nu) / rr, 0.0, 0.0
+            ga, g_rr, g_rl, g_cr = -nu / theta_a, -(1 - nu) / rr, 0.0, 0.0
         else:
-            v = -math.log(D) + math.log(t_star)
-            ga, g_rr = -q * a ** (-q - 1) / t_star, -1.0 / t_star
+            v = -math.log(rl * cr) + math.log(Delta_star)
+            ga, g_rr = -q * theta_a ** (-q - 1) / Delta_star, -1.0 / Delta_star
             g_rl, g_cr = -1.0 / rl, -1.0 / cr
     RiT = Ri.T
     gR = (ga * (G1 @ RiT @ Xa.T - M1.T @ G1 @ RiT)
@@ -756,26 +753,32 @@ def _smooth_gradient(ev: "_Evaluator", R: np.ndarray, L: np.ndarray,
 
 
 def _critical_N(sc: SchemeConstants, nu_d: float, nu_f: float) -> float | None:
-    """The real ``N*`` with the DoS condition holding exactly for ``N > N*`` (None: no ``N``)."""
-    a, P0, P, D = sc.attack_rate, sc.base_first, sc.base, sc.coupling
+    """The real ``N*`` with the DoS condition holding exactly for ``N > N*`` (None: no ``N``).
+
+    The condition ``(1 - ν_d - ν_f) log(ρ + Δ) + ν_f log(M_0 ρ + Δ) + ν_d log θ_a < 0``
+    (and ``ρ + Δ < 1``, ``eq:N_cond``) holds exactly for ``Δ < Δ*``; ``N* = M ||CR^-1|| / Δ*``.
+    """
+    theta_a, rho = sc.theta_a, sc.rho
+    M0rho, MC = sc.M0 * sc.rho, sc.M * sc.CR_inv_norm
     if not sc.general:
         nu_f = 0.0
-    if not (P < 1 and D > 0):
+    if not (rho < 1 and MC > 0):
         return None
 
-    def F(t: float) -> float:
-        return (1 - nu_d - nu_f) * math.log(P + t) + nu_f * math.log(P0 + t) + nu_d * math.log(a)
+    def F(Delta: float) -> float:
+        return ((1 - nu_d - nu_f) * math.log(rho + Delta) + nu_f * math.log(M0rho + Delta)
+                + nu_d * math.log(theta_a))
 
     if F(0.0) >= 0:
         return None
     if not sc.general or nu_f == 0:
         if nu_d >= 1:
             return None
-        t_star = a ** (-nu_d / (1 - nu_d)) - P
+        Delta_star = theta_a ** (-nu_d / (1 - nu_d)) - rho
     else:
-        lo, hi = 0.0, 1.0 - P
+        lo, hi = 0.0, 1.0 - rho
         if F(hi) < 0:
-            t_star = hi
+            Delta_star = hi
         else:
             for _ in range(200):
                 mid = 0.5 * (lo + hi)
@@ -783,11 +786,11 @@ def _critical_N(sc: SchemeConstants, nu_d: float, nu_f: float) -> float | None:
                     lo = mid
                 else:
                     hi = mid
-            t_star = lo
-    t_star = min(t_star, 1.0 - P)
-    if not t_star > 0:
+            Delta_star = lo
+    Delta_star = min(Delta_star, 1.0 - rho)
+    if not Delta_star > 0:
         return None
-    return D / t_star
+    return MC / Delta_star
 
 
 def objective_value(sc: SchemeConstants | None, problem: DesignProblem) -> float:
@@ -795,29 +798,31 @@ def objective_value(sc: SchemeConstants | None, problem: DesignProblem) -> float
 
     ``nu_d``: the ``nu_d`` bound at ``(N, nu_f)`` (at most 1); ``nu_f``: the ``nu_f``
     bound at ``(N, nu_d)`` (at most ``min(0.5, 1 - nu_d)``); ``N``: ``-log N*``.
-    Infeasible: ``-(theta - 1)`` when ``theta >= 1`` (``eq:N_cond`` / ``eq:R_ALC_cond``
-    violated), ``bound - nu_d`` for ``nu_f``, ``-100 - h_inf`` for ``N``.
+    Infeasible: ``-(θ - 1)`` when ``θ >= 1`` (``eq:N_cond`` violated),
+    ``-(ρ - 1) - 1`` when ``ρ >= 1`` (``eq:R_ALC_cond`` violated), ``bound - nu_d``
+    for ``nu_f``, ``-100 - h_inf`` for ``N`` (``h_inf``: the DoS condition's left side
+    as ``N -> infinity``).
     """
     if sc is None:
         return _INFEASIBLE * 10
     nu_f = float(problem.nu_f) if problem.general else 0.0
     if problem.objective == "N":
-        if not sc.base < 1:
-            return _INFEASIBLE - (sc.base - 1)
+        if not sc.rho < 1:
+            return _INFEASIBLE - (sc.rho - 1)
         n_star = _critical_N(sc, float(problem.nu_d), nu_f)
         if n_star is None:
-            a, P0, P = sc.attack_rate, sc.base_first, sc.base
-            h = ((1 - float(problem.nu_d) - nu_f) * math.log(P) + nu_f * math.log(P0)
-                 + float(problem.nu_d) * math.log(a))
+            nu_d = float(problem.nu_d)
+            h = ((1 - nu_d - nu_f) * math.log(sc.rho) + nu_f * math.log(sc.M0 * sc.rho)
+                 + nu_d * math.log(sc.theta_a))
             return _INFEASIBLE - max(h, 0.0)
         return -math.log(n_star)
-    a, t0, t = sc.rates(problem.N)
-    if not sc.base < 1:
-        return -(sc.base - 1) - 1.0
+    _theta_a, t0, t = sc.rates(problem.N)
+    if not sc.rho < 1:
+        return -(sc.rho - 1) - 1.0
     if not t < 1:
         return -(t - 1)
     line = sc.dos_line(problem.N)
-    if line is None:  # a <= theta < 1: nu_d does not hurt; the condition at nu_d = 0 decides
+    if line is None:  # theta_a <= theta < 1: nu_d does not hurt; the condition at nu_d = 0 decides
         bound = 1.0 if (1 - nu_f) * math.log(t) + nu_f * math.log(t0) < 0 else 0.0
     else:
         bound = min(line[0] + line[1] * nu_f, 1.0)
@@ -1278,14 +1283,20 @@ class CoderDesign:
         return replace(self.problem.gains, L=self.L_float, gain_source="dosbench design")
 
     def zoom_in_constants(self, N: int | None = None):
-        """:class:`model.coders.ZoomInConstants` of the certified coder (floats rounded up)."""
-        from model.certified_bounds import exact_rates, float_up
+        """:class:`model.coders.ZoomInConstants` of the certified coder.
+
+        ``θ_a``, ``M_0``, ``ρ``, ``Δ`` and ``||CR^-1||`` are the certified rationals rounded
+        up to floats (every one is used as an upper bound); ``θ_0 = M_0 ρ + Δ`` and
+        ``θ = ρ + Δ`` are then formed in floats by ``ZoomInConstants``.
+        """
+        from model.certified_bounds import float_up
         from model.coders import ZoomInConstants
 
-        a, t0, t = exact_rates(self.certified, self.N if N is None else N)
-        return ZoomInConstants(scheme=self.problem.scheme, a=float_up(a), first=float_up(t0),
-                               plain=float_up(t), CR_inv_norm=float_up(self.certified.CR_inv),
-                               R=self.R_float)
+        c = self.certified
+        return ZoomInConstants(scheme=self.problem.scheme, theta_a=float_up(c.theta_a),
+                               M0=float_up(c.M0), rho=float_up(c.rho),
+                               Delta=float_up(c.Delta(self.N if N is None else N)),
+                               CR_inv_norm=float_up(c.CR_inv_norm), R=self.R_float)
 
     def to_json(self) -> dict:
         p = self.problem
@@ -1302,7 +1313,7 @@ class CoderDesign:
                 "certified_lower": self.certified_interval[0],
                 "nu_d_interval": None if self.nu_d_interval is None else list(self.nu_d_interval),
                 "constants": _float_constants_json(self.float_constants, self.N),
-                "certified_constants": self.certified.to_json(),
+                "certified_constants": self.certified.to_json(self.N),
                 "R": _matrix_json(self.R_float),
                 "L": _matrix_json(self.L_float),
                 "from_start": self.origin,
@@ -1329,16 +1340,16 @@ def _matrix_json(M: np.ndarray):
 
 
 def _float_constants_json(sc: SchemeConstants, N: int | None) -> dict:
-    out = {"attack_rate": sc.attack_rate, "base_first": sc.base_first, "base": sc.base,
-           "coupling": sc.coupling, "CR_inv_norm": sc.norms.get("CR_inv"),
-           "RL_norm": sc.norms.get("RL"), "norm_RXR_inv": sc.norms.get("RXR_inv"),
-           "N_lower_bound": sc.N_lower_bound}
-    if sc.general:
-        out.update(rho=sc.rho, M0=sc.M0.value, M=sc.M.value)
+    """The paper's symbols (:mod:`model.conditions` table) as floats; at ``N`` also ``Δ``, ``θ_0``, ``θ``."""
+    out = {"theta_a": sc.theta_a, "M0": sc.M0, "rho": sc.rho, "M": sc.M, "CR_inv_norm": sc.CR_inv_norm}
     if N is not None:
-        a, t0, t = sc.rates(N)
+        _theta_a, t0, t = sc.rates(N)
+        out.update(Delta=sc.Delta(N), theta_0=t0, theta=t)
+    out.update(N_lower_bound=sc.N_lower_bound, RL_norm=sc.norms.get("RL"),
+               norm_RXR_inv=sc.norms.get("RXR_inv"))
+    if N is not None:
         line = sc.dos_line(N)
-        out.update(theta_0=t0, theta=t, nu_d_intercept=None if line is None else line[0],
+        out.update(nu_d_intercept=None if line is None else line[0],
                    nu_d_slope=None if line is None else line[1])
     lim = sc.limit_line()
     out.update(nu_d_limit_intercept=lim[0], nu_d_limit_slope=lim[1])

@@ -16,7 +16,8 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from model.certified_bounds import (GaussianMatrix, certify_constants, exact_closed_loop, float_down,
-                                    nu_d_bound_enclosure, spectral_radius_enclosure, sup_upper_bound)
+                                    float_up, nu_d_bound_enclosure, spectral_radius_enclosure,
+                                    sup_upper_bound)
 from model.conditions import scheme_constants
 from model.design import (data_rate_limit, design_coder, design_file_text, design_problem,
                           load_design_file, paper_value, run_search, write_design_file)
@@ -98,9 +99,18 @@ def test_the_certifier_reproduces_the_papers_numbers(reactor):
         cc = certify_constants(scheme, A=d.A, B=d.B, C=d.C, K=exact_matrix(g.K), L=exact_matrix(g.L), R=R)
         ball = nu_d_bound_enclosure(cc, N71, 0)
         assert abs(float_down(ball) - paper) < 1e-9
+        # the exact constants are the float ones of model.conditions, symbol by symbol
+        for exact, flt in zip((*cc.rates(N71), cc.M0, cc.rho, cc.M, cc.CR_inv_norm, cc.Delta(N71),
+                               cc.N_lower_bound),
+                              (*sc.rates(N71), sc.M0, sc.rho, sc.M, sc.CR_inv_norm, sc.Delta(N71),
+                               sc.N_lower_bound)):
+            assert float(exact) == pytest.approx(flt, rel=1e-12, abs=0), scheme
+        assert cc.rates(N71)[1] == cc.M0 * cc.rho + cc.Delta(N71)          # exactly
+        assert cc.rates(N71)[2] == cc.rho + cc.Delta(N71)
     # thm:state_conv's M_0 = 2.9725 is only approached (l -> infinity): the tail bound matters
-    assert cc.M0.approached and abs(float(cc.M0.value) - 2.9724527910137475) < 1e-9
-    assert not cc.M.approached and cc.M.ell == 0
+    assert cc.M0_sup.approached and abs(float(cc.M0) - 2.9724527910137475) < 1e-9
+    assert cc.M0 == cc.M0_sup.value and cc.M == cc.M_sup.value
+    assert not cc.M_sup.approached and cc.M_sup.ell == 0
 
 
 def test_complex_paper_R_is_certified_with_arb_norms(reactor):
@@ -129,7 +139,7 @@ def test_rational_R_is_invertible_and_satisfies_the_constraint_exactly(coro, cor
                for i in range(4)]
         rxr = inf_norm_fractions(mat_mul(mat_mul(R, ALC), Ri))
         assert rxr < 1                                      # eq:R_ALC_cond, exactly
-        assert Fraction(int(d.certified.RXR_inv.p), int(d.certified.RXR_inv.q)) == rxr
+        assert Fraction(int(d.certified.RXR_inv_norm.p), int(d.certified.RXR_inv_norm.q)) == rxr
         # the rational R is the float the search found (shortest repr read exactly)
         assert np.array_equal(np.array([[float(v) for v in row] for row in R]), d.R_float)
     assert coro_RL.schur_proven and not np.array_equal(coro_RL.L_float, coro.L_float)
@@ -148,8 +158,9 @@ def test_design_is_never_below_the_paper(reactor):
 @pytest.mark.parametrize("which", ["coro", "coro_RL"])
 def test_designed_coder_converges_at_nine_tenths_of_its_bound(which, request):
     from model.coders import make_coders
-    from model.dos import DosConstraints, make_attacker
+    from model.dos import make_attacker
     from model.simulate import simulate
+    from verify.dos import DosConstraints
 
     d = request.getfixturevalue(which)
     nu = Fraction(0.9 * d.certified_interval[0]).limit_denominator(10**6)
@@ -313,7 +324,7 @@ BAD = [
      "needs a general scheme"),
     (["--scheme", "estimate-general", "--objective", "N"], "needs --nu-d"),
     (["--scheme", "estimate-general", "--N", "71", "--nu-d", "0.1"], "drop --nu-d"),
-    (["--scheme", "estimate-contractive", "--N", "71", "--starts", "0"], "positive integer"),
+    (["--scheme", "estimate-contractive", "--N", "71", "--starts", "0"], "argument --starts must be at least 1"),
     (["--scheme", "estimate-contractive", "--N", "71", "-o", "/nonexistent/dir/d.toml"], "does not exist"),
 ]
 
@@ -372,3 +383,76 @@ def test_command_json_schema(tmp_path, capsys):
     assert doc["designed"]["certified_interval"][0] > 0.2306 and doc["improvement"] > 1
     assert doc["starts"][0]["kind"] == "paper"
     assert doc["design_file"] == str(out)
+    # the constants are named by the paper's symbols (model.conditions' table), nothing else
+    symbols = {"theta_a", "M0", "rho", "M", "CR_inv_norm", "Delta", "theta_0", "theta"}
+    old_names = {"attack_rate", "base_first", "base", "coupling", "a", "first", "plain"}
+    for c in (doc["paper"]["constants"], doc["designed"]["constants"],
+              doc["designed"]["certified_constants"]):
+        assert symbols <= set(c) and not old_names & set(c), sorted(c)
+        assert c["theta_0"] == pytest.approx(c["M0"] * c["rho"] + c["Delta"], rel=1e-12)
+        assert c["theta"] == pytest.approx(c["rho"] + c["Delta"], rel=1e-12)
+        assert c["Delta"] == pytest.approx(c["M"] * c["CR_inv_norm"] / 71, rel=1e-12)
+        assert c["M0"] > 1                                    # thm:state_conv: a real sup
+    cc = doc["designed"]["certified_constants"]
+    assert set(cc["sups"]) == {"M0", "M"} and cc["sups"]["M0"]["value"] == cc["M0"]
+
+
+def test_contractive_constants_are_the_corollary_s(coro):
+    # coro:simle_case: M_0 = 1, rho = ||R(A-LC)R^-1||, M = ||RL||, so theta_0 = theta
+    c = coro.certified
+    assert c.M0 == 1 and c.rho == c.RXR_inv_norm and c.M == c.RL_norm
+    assert c.M0_sup is None and c.M_sup is None
+    _theta_a, theta_0, theta = c.rates(N71)
+    assert theta_0 == theta
+    z = coro.zoom_in_constants()
+    assert (z.theta_a, z.M0, z.rho) == (float_up(c.theta_a), 1.0, float_up(c.rho))
+    assert z.theta >= float(theta) and z.Delta >= float(c.Delta(N71))
+
+
+def test_zoom_out_limits_are_the_exact_theorems(coro, general):
+    from verify.consecutive import zoom_out_bounds
+
+    fd, d = zoom_out_bounds(2)
+    assert coro.to_json()["zoom_out_limits"] == {"eta": 2, "thm:DoS_duration": float(d.nu_d_intercept),
+                                                 "thm:DoS_frequency_duration": None}
+    limits = general.to_json()["zoom_out_limits"]        # estimate-general at nu_f = 0
+    assert limits["thm:DoS_frequency_duration"] == float(fd.nu_d_intercept) == 1.0
+
+
+def test_output_path_is_checked_before_the_search(tmp_path, capsys, monkeypatch):
+    import model.design
+
+    def no_search(*args, **kwargs):
+        raise AssertionError("the search ran before -o was checked")
+
+    monkeypatch.setattr(model.design, "run_search", no_search)
+    for target, message in ((tmp_path, "is a directory"), (tmp_path / "no" / "d.toml", "does not exist")):
+        rc = main(["design", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+                   "-o", str(target)])
+        err = capsys.readouterr().err
+        assert rc == 2 and err.count("\n") == 1 and message in err, err
+
+
+@pytest.mark.parametrize("name, text, message", [
+    ("dup.json", '{"R": [[1, 0], [0, 1]], "R": [[2, 0], [0, 1]]}', "duplicate key 'R'"),
+    ("nan.json", '{"R": [[NaN, 0], [0, 1]]}', "non-finite number NaN"),
+    ("dup.toml", 'R = [[1, 0], [0, 1]]\n[design]\nL = [[1], [0]]\n[design]\nK = [[1, 0]]\n',
+     "not valid TOML"),
+    ("extra.toml", 'R = [[1, 0], [0, 1]]\n[design]\nQ = [[1]]\n', "may hold K and L only"),
+])
+def test_design_files_are_read_strictly(tmp_path, name, text, message):
+    from verify.errors import SystemFileError
+
+    path = tmp_path / name
+    path.write_text(text)
+    with pytest.raises(SystemFileError, match=message):
+        load_design_file(path)
+
+
+def test_design_file_float_literals_are_read_exactly(tmp_path):
+    # a TOML float literal is the decimal it spells (verify.io.parse_toml), not a binary float
+    path = tmp_path / "r.toml"
+    path.write_text('R = [[0.1, 0], [0, 1.00000000000000000001]]\n[design]\nL = [[0.3], [0]]\n')
+    f = load_design_file(path, n=2)
+    assert f.R.re[0, 0] == flint.fmpq(1, 10) and f.R.re[1, 1] == flint.fmpq(10**20 + 1, 10**20)
+    assert f.L[0, 0] == flint.fmpq(3, 10)

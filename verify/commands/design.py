@@ -19,6 +19,7 @@ the certified value is the proven lower end of that interval.  Beside it: the
 data-rate limit (no coder sending p log2 N bits per received step stabilises
 at a larger nu_d).  -o FILE writes the design file (TOML: exact R, [design] K
 and L, [certificate]); its R is read by --R FILE of thresholds and simulate.
+-o is checked before the search and written atomically.
 
 The coder is for the combined zoom-out/zoom-in scheme (N odd, assump:odd)
 unless --zoom-in-only.  --R FILE adds a start (an R file or a design file).
@@ -35,43 +36,45 @@ design so far is reported, with --json inside the error document, and written
 to -o FILE).
 
 JSON keys: system, scheme, theorem, N, objective, nu_d, nu_f, free, zoom_out,
-paper {R, value, constants}, designed {bound, certified_interval,
+paper {R, bound, constants}, designed {bound, certified_interval,
 certified_lower, nu_d_interval, constants, certified_constants, R, L,
 from_start, exact_norms, schur_A_LC_proven} (null when no design is found,
 then also reason, failures, best_value), improvement, data_rate_limit,
-zoom_out_limits, method, starts, evaluations, complete, stop_reason, seconds, design_file.
+zoom_out_limits, method, starts, evaluations, complete, stop_reason, seconds,
+design_file.  The constants follow the paper's symbols (model.conditions):
+theta_a, M0, rho, M, CR_inv_norm, and at N also Delta = M ||CR^-1|| / N,
+theta_0 = M0 rho + Delta, theta = rho + Delta.
 """
 
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
-from verify.commands._common import (add_json_argument, add_system_argument, parse_nonnegative_int,
+from verify.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
+                                     add_timeout_argument, parse_nonnegative_int, parse_positive_int,
                                      parse_rational_arg, parse_timeout, print_json)
-from verify.errors import BudgetExhausted, InputError
+from verify.errors import BudgetExhausted
 
 __all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser) -> None:
-    from model.conditions import SCHEMES
-    from model.design import SEARCH_METHODS
+    from model.conditions import SCHEME_LABELS, SCHEMES
+    from model.design import FREE_CHOICES, OBJECTIVES, SEARCH_METHODS
 
     add_system_argument(parser)
     parser.add_argument("--scheme", required=True, choices=SCHEMES,
-                        help="encoding scheme (theorem): estimate-general=thm:state_conv, "
-                             "estimate-contractive=coro:simle_case, origin-general="
-                             "thm:state_conv_origin, origin-contractive=coro:simle_case_origin")
+                        help="encoding scheme (theorem): "
+                             + ", ".join(f"{s}={SCHEME_LABELS[s]}" for s in SCHEMES))
     parser.add_argument("--N", dest="N", metavar="N", default=None,
                         help="quantization level (objectives nu_d and nu_f)")
-    parser.add_argument("--objective", default="nu_d", choices=("nu_d", "N", "nu_f"),
+    parser.add_argument("--objective", default="nu_d", choices=OBJECTIVES,
                         help="maximise the nu_d bound (default), minimise N, or maximise the nu_f bound")
     parser.add_argument("--nu-d", dest="nu_d", default=None, metavar="NU_D",
                         help="DoS duration bound (objectives N and nu_f)")
     parser.add_argument("--nu-f", dest="nu_f", default=None, metavar="NU_F",
                         help="DoS frequency bound (general schemes; default 0)")
-    parser.add_argument("--free", default="R", choices=("R", "R,L"),
+    parser.add_argument("--free", default="R", choices=FREE_CHOICES,
                         help="what moves: R (default) or R and the observer gain L")
     parser.add_argument("--starts", default="4", metavar="K",
                         help="number of starts, the paper's R first (default 4)")
@@ -90,29 +93,11 @@ def add_arguments(parser) -> None:
                         help="write the design file (TOML) here")
     parser.add_argument("--budget", default=None, metavar="EVALS",
                         help="stop with exit 3 after EVALS objective evaluations (best design so far)")
-    parser.add_argument("--timeout", default=None, metavar="SECONDS",
-                        help="stop with exit 3 after SECONDS (best design so far)")
-    parser.add_argument("--progress", action="store_true",
-                        help="show a progress line on stderr (default: only when stderr is a terminal)")
+    # no default limit: the search is bounded by --starts and --restarts; with --timeout the
+    # search stops, the best design so far is certified and reported (exit 3)
+    add_timeout_argument(parser, default=None)
+    add_progress_argument(parser)
     add_json_argument(parser)
-
-
-def _positive_int(text, name: str, maximum: int = 10**12) -> int:
-    value = parse_nonnegative_int(text, name, maximum=maximum)
-    if value < 1:
-        raise InputError(f"{name} must be a positive integer, got {text!r}")
-    return value
-
-
-def _check_output(path: str | None) -> None:
-    if path is None:
-        return
-    p = Path(path)
-    if p.is_dir():
-        raise InputError(f"-o {path} is a directory")
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError(f"-o {path}: directory {parent} does not exist")
 
 
 def _fmt(x, digits: int = 6) -> str:
@@ -148,9 +133,10 @@ def _text(out: dict) -> str:
         if out["improvement"] is not None:
             lines.append(f"  improvement over the paper: x{out['improvement']:.4g}")
         c = d["certified_constants"]
-        lines.append(f"  constants: a = {_fmt(c['attack_rate'])}, P0 = {_fmt(c['base_first'])}, "
-                     f"P = {_fmt(c['base'])}, D = {_fmt(c['coupling'])}"
-                     + (f", rho = {_fmt(c['rho'])}" if c["rho"] is not None else "")
+        lines.append(f"  constants: theta_a = {_fmt(c['theta_a'])}, M0 = {_fmt(c['M0'])}, "
+                     f"rho = {_fmt(c['rho'])}, M = {_fmt(c['M'])}, ||CR^-1|| = {_fmt(c['CR_inv_norm'])}; "
+                     f"at N: Delta = {_fmt(c['Delta'])}, theta_0 = {_fmt(c['theta_0'])}, "
+                     f"theta = {_fmt(c['theta'])}"
                      + ("" if c["exact_norms"] else " (complex R: norms enclosed by arb)"))
     rate = out["data_rate_limit"]
     if rate["nu_d_limit"] is not None:
@@ -181,19 +167,21 @@ def _text(out: dict) -> str:
 
 def run(args) -> int:
     from verify.budget import time_limit
+    from verify.io import check_output_path
     from verify.progress import ProgressBar, progress_enabled
     from verify.systems import load_system
 
-    N = None if args.N is None else _positive_int(args.N, "argument --N")
+    N = None if args.N is None else parse_positive_int(args.N, "argument --N", maximum=10**12)
     nu_d = None if args.nu_d is None else parse_rational_arg(args.nu_d, "argument --nu-d")
     nu_f = None if args.nu_f is None else parse_rational_arg(args.nu_f, "argument --nu-f")
-    starts = _positive_int(args.starts, "argument --starts", maximum=10_000)
+    starts = parse_positive_int(args.starts, "argument --starts", maximum=10_000)
     seed = parse_nonnegative_int(args.seed, "argument --seed", maximum=2**32 - 1)
-    restarts = _positive_int(args.restarts, "argument --restarts", maximum=10_000)
-    budget = None if args.budget is None else _positive_int(args.budget, "argument --budget",
-                                                             maximum=10**10)
+    restarts = parse_positive_int(args.restarts, "argument --restarts", maximum=10_000)
+    budget = None if args.budget is None else parse_positive_int(args.budget, "argument --budget",
+                                                                 maximum=10**10)
     timeout = parse_timeout(args.timeout)
-    _check_output(args.output)
+    if args.output is not None:
+        check_output_path(args.output, "design file")
     from model.design import (design_problem, finish_design, load_design_file, run_search,
                               write_design_file)
 
