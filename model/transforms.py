@@ -74,6 +74,8 @@ __all__ = [
     "jordan_transform",
     "user_transform",
     "load_user_transform",
+    "read_transform_file",
+    "DESIGN_FILE_TABLES",
     "closed_loop_matrices",
     "make_transform",
 ]
@@ -94,10 +96,14 @@ def inf_norm(M: Any) -> float:
     >>> inf_norm(np.array([[3 + 4j]]))
     5.0
     """
-    M = np.atleast_2d(np.asarray(M))
+    M = np.asarray(M)
+    if M.ndim != 2:
+        M = np.atleast_2d(M)
     if M.size == 0:
         return 0.0
-    return float(np.max(np.sum(np.abs(M), axis=1)))
+    # method calls, not np.max(np.sum(...)): 3 us instead of 7 us on a 4x4 array, and the
+    # coder design (model.design) calls this four times per candidate
+    return float(np.abs(M).sum(axis=1).max())
 
 
 @dataclass(frozen=True)
@@ -341,41 +347,79 @@ def user_transform(R: Any, *, n: int | None = None, R_imag: Any = None) -> Trans
     return _finish(full, "user", "user", note="user-given R")
 
 
+#: Tables a design file (:mod:`model.design`) adds to an R file; the R reader ignores them.
+DESIGN_FILE_TABLES = ("design", "certificate")
+
+
+def read_transform_file(path: str | Path):
+    """The exact ``R`` (and ``R_imag``) of an R file or design file, and its other tables.
+
+    The document is parsed by the strict readers :func:`verify.io.parse_toml` /
+    :func:`verify.io.parse_json` (float literals arrive as exact ``Decimal``; duplicate
+    keys, ``NaN``, huge integers and deep nesting are refused) and every entry is read
+    exactly by :func:`verify.matrices.exact_matrix`.
+
+    Returns
+    -------
+    tuple
+        ``(R, R_imag, tables)``: ``flint.fmpq_mat``, ``fmpq_mat`` or None, and a dict
+        with the tables of :data:`DESIGN_FILE_TABLES` that the file has.
+
+    Raises
+    ------
+    SystemFileError
+        The file cannot be read, is not TOML/JSON, or has other keys.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     f = os.path.join(tmp, "r.toml")
+    ...     _ = open(f, "w").write('R = [[0.1, "1/3"], [0, 1]]\\n[design]\\nL = [[1], [0]]\\n')
+    ...     R, R_imag, tables = read_transform_file(f)
+    >>> R, R_imag, tables
+    ([1/10, 1/3]
+    [   0,   1], None, {'design': {'L': [[1], [0]]}})
+    """
+    from verify.io import parse_json, parse_toml, read_text_file
+    from verify.matrices import exact_matrix
+
+    path = Path(path)
+    text = read_text_file(path, "R file (.toml or .json)")
+    if path.suffix == ".json":
+        data = parse_json(text, str(path), error=SystemFileError)
+    else:
+        data = parse_toml(text, str(path), error=SystemFileError)
+    if not isinstance(data, dict) or "R" not in data:
+        raise SystemFileError(f"R file {path} must have a key 'R' (and optionally 'R_imag')")
+    extra = sorted(set(data) - {"R", "R_imag", *DESIGN_FILE_TABLES})
+    if extra:
+        raise SystemFileError(f"R file {path}: unknown key(s) {', '.join(extra)}; valid: R, R_imag "
+                              f"(and the [design], [certificate] tables of a design file)")
+    R = exact_matrix(data["R"], name="R", source=str(path), square=True)
+    R_imag = None
+    if "R_imag" in data:
+        R_imag = exact_matrix(data["R_imag"], name="R_imag", source=str(path))
+    return R, R_imag, {k: data[k] for k in DESIGN_FILE_TABLES if k in data}
+
+
 def load_user_transform(path: str | Path, *, n: int | None = None) -> Transform:
     """``R`` from a TOML or JSON file with key ``R`` (and optional ``R_imag``).
 
     Entries are read exactly by :func:`verify.matrices.exact_matrix` (so
-    ``"1/3"`` and decimal strings work) and then converted to floats.
+    ``"1/3"`` and decimal strings work) and then converted to floats.  A design
+    file of ``dosbench design`` is an R file with two more tables.
 
     Raises
     ------
     SystemFileError
         The file cannot be read, is not TOML/JSON, or has other keys.
     """
-    import json
-    import tomllib
+    from verify.matrices import matrix_to_numpy
 
-    from verify.matrices import exact_matrix, matrix_to_numpy
-    from verify.io import read_text_file
-
-    path = Path(path)
-    text = read_text_file(path, "R file (.toml or .json)")
-    try:
-        data = json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
-    except (ValueError, tomllib.TOMLDecodeError) as exc:
-        raise SystemFileError(f"R file {path} is not valid {'JSON' if path.suffix == '.json' else 'TOML'}: "
-                              f"{exc}") from None
-    if not isinstance(data, dict) or "R" not in data:
-        raise SystemFileError(f"R file {path} must have a key 'R' (and optionally 'R_imag')")
-    extra = sorted(set(data) - {"R", "R_imag"})
-    if extra:
-        raise SystemFileError(f"R file {path}: unknown key(s) {', '.join(extra)}; valid: R, R_imag")
-    Rr = np.array(matrix_to_numpy(exact_matrix(data["R"], name="R", source=str(path), square=True)),
-                  dtype=float)
-    Ri = None
-    if "R_imag" in data:
-        Ri = np.array(matrix_to_numpy(exact_matrix(data["R_imag"], name="R_imag", source=str(path))),
-                      dtype=float)
+    R, R_imag, _tables = read_transform_file(path)
+    Rr = np.array(matrix_to_numpy(R), dtype=float)
+    Ri = None if R_imag is None else np.array(matrix_to_numpy(R_imag), dtype=float)
     return user_transform(Rr, n=n, R_imag=Ri)
 
 
