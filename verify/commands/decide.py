@@ -41,6 +41,7 @@ from verify.decide import DEFAULT_BUDGET, MAX_VARPI, decide_with_max_varpi, deci
 from verify.io import check_output_path, write_atomic
 from verify.observability import MODES
 from verify.commands._params import add_at_argument, load_system_arg
+from verify.commands._family import add_degree_argument, is_family, run_family_decide
 from verify.progress import ProgressBar, progress_enabled
 
 __all__ = ["add_arguments", "run"]
@@ -49,6 +50,7 @@ __all__ = ["add_arguments", "run"]
 def add_arguments(parser) -> None:
     add_system_argument(parser)
     add_at_argument(parser)
+    add_degree_argument(parser)
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--varpi", metavar="K",
                        help="largest number of consecutive lost packets (integer >= 0)")
@@ -92,6 +94,8 @@ def _describe(doc: dict, max_run: bool = False) -> str:
 
 
 def run(args) -> int:
+    if is_family(args):
+        return run_family_decide(args)
     budget = parse_positive_int(args.budget, "argument --budget", maximum=10**9)
     timeout = parse_timeout(args.timeout)
     varpi = None if args.max_varpi else parse_nonnegative_int(args.varpi, "argument --varpi",

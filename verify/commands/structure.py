@@ -30,6 +30,7 @@ from verify.numbers import MAX_DIGITS, format_rational
 from verify.structure import (eigenvalue_structure, format_polynomial, one_cycle_max_varpi,
                               one_cycle_time_bound)
 from verify.commands._params import add_at_argument, load_system_arg
+from verify.commands._family import add_degree_argument, is_family, run_family_structure
 
 __all__ = ["add_arguments", "run"]
 
@@ -37,6 +38,7 @@ __all__ = ["add_arguments", "run"]
 def add_arguments(parser) -> None:
     add_system_argument(parser)
     add_at_argument(parser)
+    add_degree_argument(parser)
     parser.add_argument("--duration", metavar="PI,NU",
                         help="DoS duration bound (assump:duration) Pi_d,nu_d, e.g. 2,1/10: "
                              "evaluate the lem:one_cycle time bound")
@@ -53,6 +55,8 @@ def _fr(x: Fraction) -> str:
 
 
 def run(args) -> int:
+    if is_family(args):
+        return run_family_structure(args)
     duration = None
     if args.duration is not None:
         Pi_d, nu_d = parse_rational_pair(args.duration, "argument --duration")
