@@ -98,7 +98,7 @@ from __future__ import annotations
 import json
 from decimal import Decimal
 from fractions import Fraction
-from typing import Any, Iterable
+from typing import Any, Iterable, Sequence
 
 import flint
 
@@ -111,6 +111,8 @@ from verify.periods import eigenvalue_ratio_period
 
 __all__ = [
     "SCHEMA",
+    "FAMILY_SCHEMA",
+    "validate_family_document",
     "MAX_DOCUMENT_VARPI",
     "check_certificate",
     "hidden_state",
@@ -144,6 +146,40 @@ SCHEMA: dict[str, str] = {
     "reason": "a string (informational)",
 }
 _CERTIFICATE_KEYS = ("prefix", "cycle", "x0")
+
+#: The keys of a ``dosbench decide FAMILY --json`` document (a parametric system without ``--at``;
+#: recognised by the key ``parameters``), in their documented order.  Every key is required and no
+#: other key is allowed; ``generic``, the points and the candidates have exactly the keys of
+#: :data:`FAMILY_GENERIC_KEYS`, :data:`FAMILY_POINT_KEYS` and :data:`FAMILY_CANDIDATE_KEYS`, and
+#: every ``certificate`` is a complete decide document (:data:`SCHEMA`).
+FAMILY_SCHEMA: dict[str, str] = {
+    "system": "a string or null (informational)",
+    "parameters": "a non-empty list of distinct parameter names",
+    "box": "an object with, for each parameter, exactly min and max (exact number strings or null)",
+    "n": "an integer >= 1 (recomputed)",
+    "outputs": "an integer >= 1 (recomputed)",
+    "mode": "'observability' or 'reconstructability'",
+    "varpi": "an integer in [0, 10^6] (the verdict under varpi) or null (the max_varpi question)",
+    "degree": "an integer in [1, 8]",
+    "A": "a square matrix of entries (expression strings in the parameters, or exact numbers)",
+    "B": "null or a matrix of entries with n rows",
+    "C": "a matrix of entries with n columns",
+    "generic": "an object with exactly verdict, max_varpi, period, point, certificate (checked)",
+    "exceptional_points": "a list of objects with exactly name, value, minimal_polynomial, interval, "
+                          "decimal, degree, verdict, max_varpi, cause, certificate (checked)",
+    "higher_degree_candidates": "a list of objects with exactly name, value, minimal_polynomial, interval, "
+                                "decimal, degree, cause (informational)",
+    "exceptional_conditions": "a list of objects with exactly polynomial (a string) and cause (informational)",
+    "statistics": "an object (informational)",
+    "complete": "a boolean (checked)",
+    "reason": "a string (informational)",
+    "seconds": "a number >= 0 or null (informational)",
+}
+FAMILY_GENERIC_KEYS = ("verdict", "max_varpi", "period", "point", "certificate")
+FAMILY_POINT_KEYS = ("name", "value", "minimal_polynomial", "interval", "decimal", "degree", "verdict",
+                     "max_varpi", "cause", "certificate")
+FAMILY_CANDIDATE_KEYS = ("name", "value", "minimal_polynomial", "interval", "decimal", "degree", "cause")
+_COORDINATE_KEYS = ("name", "value", "minimal_polynomial", "interval", "decimal")
 
 
 def _matrices(A: Any, C: Any) -> tuple[flint.fmpq_mat, flint.fmpq_mat]:
@@ -687,6 +723,10 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
         problem was found: the document is *not checked* (never "valid").  When a problem
         was found first, the problems are returned and the unfinished checks are noted.
     """
+    if isinstance(doc, dict) and "parameters" in doc:
+        from verify.family_check import check_family_document
+
+        return check_family_document(doc, notes=notes, check_max_varpi=check_max_varpi)
     doc = validate_document(doc)
     A, C = doc["A"], doc["C"]
     mode = doc["mode"]
@@ -742,3 +782,199 @@ def _check_claims(doc: dict, A, C, mode: str, problems: list[str], check_max_var
     if verdict == "observable" and not verdicts.observable(check_varpi):
         problems += [f"observable claim: {m}"
                      for m in check_observable_claim(A, C, check_varpi, mode)]
+
+
+# -- family documents ---------------------------------------------------------------------------
+
+def _bad_family(key: str, value: Any, schema: dict | None = None) -> DocumentError:
+    schema = FAMILY_SCHEMA if schema is None else schema
+    return DocumentError(f"key {key!r} must be {schema[key].split(' (')[0]}, got {_shown_value(value)}")
+
+
+def _shown_value(value: Any) -> str:
+    if isinstance(value, int) and not isinstance(value, bool):
+        shown = str(flint.fmpz(value))
+    elif value is None or isinstance(value, (str, bool)):
+        shown = json.dumps(value)
+    elif isinstance(value, Decimal):
+        shown = str(value)
+    else:
+        shown = _json_type(value)
+    return shown if len(shown) <= 60 else shown[:57] + "..."
+
+
+def _exact_keys(obj: Any, keys: Sequence[str], where: str) -> dict:
+    if not isinstance(obj, dict):
+        raise DocumentError(f"{where} must be an object with the keys {', '.join(keys)}, got {_json_type(obj)}")
+    missing = [k for k in keys if k not in obj]
+    unknown = sorted(str(k) for k in obj if k not in keys)
+    if missing or unknown:
+        raise DocumentError(f"{where} must have exactly the keys {', '.join(keys)}"
+                            + (f"; missing {', '.join(missing)}" if missing else "")
+                            + (f"; unknown {', '.join(repr(k[:30]) for k in unknown[:5])}" if unknown else ""))
+    return obj
+
+
+def _string_list(value: Any, where: str) -> list[str]:
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise DocumentError(f"{where} must be a list of strings, got {_json_type(value)}")
+    return value
+
+
+def _max_varpi_value(value: Any, where: str) -> None:
+    if isinstance(value, str) and value == "unbounded":
+        return
+    if isinstance(value, bool) or not isinstance(value, int) or not -1 <= value <= MAX_DOCUMENT_VARPI:
+        raise DocumentError(f"{where} must be an integer in [-1, 10^6] or 'unbounded', got {_shown_value(value)}")
+
+
+def _coordinate(obj: dict, where: str) -> None:
+    for key in ("name", "value", "decimal"):
+        if not isinstance(obj[key], str):
+            raise DocumentError(f"{where}: {key} must be a string, got {_json_type(obj[key])}")
+    if obj["minimal_polynomial"] is not None and not isinstance(obj["minimal_polynomial"], str):
+        raise DocumentError(f"{where}: minimal_polynomial must be a string or null")
+    interval = obj["interval"]
+    if interval is not None and (not isinstance(interval, list) or len(interval) != 2
+                                 or not all(isinstance(v, str) for v in interval)):
+        raise DocumentError(f"{where}: interval must be null or a list of two exact number strings")
+    if (obj["minimal_polynomial"] is None) != (interval is None):
+        raise DocumentError(f"{where}: minimal_polynomial and interval are both null (rational) or both given")
+
+
+def _family_matrix(value: Any, key: str, rows: int | None = None, cols: int | None = None,
+                   square: bool = False) -> tuple[int, int]:
+    if not isinstance(value, list) or not value or not all(isinstance(r, list) and r for r in value):
+        raise DocumentError(f"key {key!r} must be a matrix (a non-empty list of non-empty rows), "
+                            f"got {_json_type(value)}")
+    width = len(value[0])
+    if any(len(r) != width for r in value):
+        raise DocumentError(f"key {key!r}: rows of different lengths")
+    _no_floats(value, key)
+    for row in value:
+        for entry in row:
+            if isinstance(entry, bool) or not isinstance(entry, (str, int, Decimal)):
+                raise DocumentError(f"key {key!r}: entries must be expression strings or exact numbers, "
+                                    f"got {_json_type(entry)}")
+    shape = (len(value), width)
+    if square and shape[0] != shape[1]:
+        raise DocumentError(f"key {key!r} must be square, got {shape[0]}x{shape[1]}")
+    if rows is not None and shape[0] != rows:
+        raise DocumentError(f"key {key!r} must have {rows} rows, got {shape[0]}")
+    if cols is not None and shape[1] != cols:
+        raise DocumentError(f"key {key!r} must have {cols} columns, got {shape[1]}")
+    return shape
+
+
+def validate_family_document(doc: Any) -> dict:
+    """Check a family document against :data:`FAMILY_SCHEMA` (every nested certificate too).
+
+    Returns the document unchanged (the matrices stay text: they are parsed, with the parameters,
+    by :func:`verify.family_check.family_from_document`).
+
+    Raises
+    ------
+    DocumentError, ParseError, DimensionError
+        A missing, unknown or mistyped key, anywhere (the CLI: exit 2).
+
+    Examples
+    --------
+    >>> validate_family_document({"parameters": ["k"]})  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    verify.errors.DocumentError: family document lacks the key(s) system, box, n, ... (expected the output of 'dosbench decide FAMILY --json')
+    """
+    if not isinstance(doc, dict):
+        raise DocumentError(f"expected a JSON object, got {_json_type(doc)}")
+    missing = [k for k in FAMILY_SCHEMA if k not in doc]
+    if missing:
+        shown = ", ".join(missing[:3]) + (", ..." if len(missing) > 3 else "")
+        raise DocumentError(f"family document lacks the key(s) {shown} "
+                            "(expected the output of 'dosbench decide FAMILY --json')")
+    unknown = sorted(str(k) for k in doc if k not in FAMILY_SCHEMA)
+    if unknown:
+        shown = ", ".join(repr(k if len(k) <= 30 else k[:27] + "...") for k in unknown[:5])
+        raise DocumentError(f"unknown key(s) {shown}; a family document has exactly the keys "
+                            f"{', '.join(FAMILY_SCHEMA)}")
+    if doc["system"] is not None and not isinstance(doc["system"], str):
+        raise _bad_family("system", doc["system"])
+    for key in ("reason",):
+        if not isinstance(doc[key], str):
+            raise _bad_family(key, doc[key])
+    names = doc["parameters"]
+    if (not isinstance(names, list) or not names or not all(isinstance(v, str) for v in names)
+            or len(set(names)) != len(names)):
+        raise _bad_family("parameters", names)
+    box = _exact_keys(doc["box"], names, "key 'box'")
+    for name in names:
+        bounds = _exact_keys(box[name], ("min", "max"), f"box of {name!r}")
+        for key in ("min", "max"):
+            if bounds[key] is not None:
+                if not isinstance(bounds[key], str):
+                    raise DocumentError(f"box of {name!r}: {key} must be an exact number string or null")
+                parse_rational(bounds[key], f"box of {name!r}, {key}")
+    for key, low, high in (("n", 1, None), ("outputs", 1, None), ("degree", 1, 8)):
+        value = doc[key]
+        if isinstance(value, bool) or not isinstance(value, int) or value < low or (high is not None and value > high):
+            raise _bad_family(key, value)
+    if not isinstance(doc["mode"], str) or doc["mode"] not in MODES:
+        raise _bad_family("mode", doc["mode"])
+    varpi = doc["varpi"]
+    if varpi is not None and (isinstance(varpi, bool) or not isinstance(varpi, int)
+                              or not 0 <= varpi <= MAX_DOCUMENT_VARPI):
+        raise _bad_family("varpi", varpi)
+    if not isinstance(doc["complete"], bool):
+        raise _bad_family("complete", doc["complete"])
+    if not isinstance(doc["statistics"], dict):
+        raise _bad_family("statistics", doc["statistics"])
+    seconds = doc["seconds"]
+    if seconds is not None and (isinstance(seconds, bool) or not isinstance(seconds, (int, float, Decimal))
+                                or not seconds >= 0):
+        raise _bad_family("seconds", seconds)
+    n, _ = _family_matrix(doc["A"], "A", square=True)
+    if doc["B"] is not None:
+        _family_matrix(doc["B"], "B", rows=n)
+    _family_matrix(doc["C"], "C", cols=n)
+    generic = _exact_keys(doc["generic"], FAMILY_GENERIC_KEYS, "key 'generic'")
+    if generic["verdict"] not in ("observable", "not_observable") or not isinstance(generic["verdict"], str):
+        raise DocumentError(f"generic verdict must be 'observable' or 'not_observable', got "
+                            f"{_shown_value(generic['verdict'])}")
+    _max_varpi_value(generic["max_varpi"], "generic max_varpi")
+    period = generic["period"]
+    if isinstance(period, bool) or not isinstance(period, int) or period < 1:
+        raise DocumentError(f"generic period must be an integer >= 1, got {_shown_value(period)}")
+    if not isinstance(generic["point"], list) or len(generic["point"]) != len(names):
+        raise DocumentError("generic point must be a list with one coordinate per parameter")
+    for i, coord in enumerate(generic["point"]):
+        _coordinate(_exact_keys(coord, _COORDINATE_KEYS, f"generic point coordinate {i + 1}"),
+                    f"generic point coordinate {i + 1}")
+        if coord["name"] != names[i]:
+            raise DocumentError(f"generic point coordinate {i + 1} must be the parameter {names[i]!r}")
+    validate_document(generic["certificate"])
+    for key, keys in (("exceptional_points", FAMILY_POINT_KEYS),
+                      ("higher_degree_candidates", FAMILY_CANDIDATE_KEYS)):
+        items = doc[key]
+        if not isinstance(items, list):
+            raise _bad_family(key, items)
+        for i, item in enumerate(items):
+            where = f"{key}[{i}]"
+            _exact_keys(item, keys, where)
+            _coordinate(item, where)
+            deg = item["degree"]
+            if isinstance(deg, bool) or not isinstance(deg, int) or deg < 1:
+                raise DocumentError(f"{where}: degree must be an integer >= 1")
+            _string_list(item["cause"], f"{where}: cause")
+            if key == "exceptional_points":
+                if item["verdict"] not in ("observable", "not_observable") or not isinstance(item["verdict"], str):
+                    raise DocumentError(f"{where}: verdict must be 'observable' or 'not_observable'")
+                _max_varpi_value(item["max_varpi"], f"{where}: max_varpi")
+                validate_document(item["certificate"])
+    conditions = doc["exceptional_conditions"]
+    if not isinstance(conditions, list):
+        raise _bad_family("exceptional_conditions", conditions)
+    for i, item in enumerate(conditions):
+        _exact_keys(item, ("polynomial", "cause"), f"exceptional_conditions[{i}]")
+        if not isinstance(item["polynomial"], str):
+            raise DocumentError(f"exceptional_conditions[{i}]: polynomial must be a string")
+        _string_list(item["cause"], f"exceptional_conditions[{i}]: cause")
+    return doc

@@ -325,25 +325,30 @@ def orders_up_to(bound: int) -> list[int]:
     return [m for m in range(1, 2 * bound * bound + 3) if int(flint.fmpz(m).euler_phi()) <= bound]
 
 
-def _newton(xs: list[int], ys: list[Any]) -> flint.fmpz_poly:
-    """The integer polynomial of degree ``< len(xs)`` through ``(xs[i], ys[i])`` (exact)."""
-    n = len(xs)
-    c = [flint.fmpq(int(y)) for y in ys]
-    for j in range(1, n):
+def _interpolate(x0: int, ys: list[Any]) -> flint.fmpz_poly:
+    """The integer polynomial of degree ``< len(ys)`` with values ``ys`` at ``x0, x0 + 1, ...`` (exact).
+
+    Forward differences ``Δ_j`` (integers), then the Newton form
+    ``p(x) = Σ_j Δ_j binom(x - x0, j)`` expanded from the top with one common denominator.
+
+    >>> _interpolate(0, [1, 2, 5, 10])       # x^2 + 1
+    x^2 + 1
+    """
+    d = [int(y) for y in ys]
+    diffs = []
+    while d:
         checkpoint({"stage": "interpolation"})
-        for i in range(n - 1, j - 1, -1):
-            c[i] = (c[i] - c[i - 1]) / (xs[i] - xs[i - j])
-    p = flint.fmpq_poly([c[-1]])
-    for i in range(n - 2, -1, -1):
-        p = p * flint.fmpq_poly([-xs[i], 1]) + c[i]
-    if p.denom() != 1:
+        diffs.append(d[0])
+        d = [d[i + 1] - d[i] for i in range(len(d) - 1)]
+    p = flint.fmpz_poly([diffs[-1]])
+    scale = 1
+    for j in range(len(diffs) - 2, -1, -1):
+        p = p * flint.fmpz_poly([-(x0 + j), 1]) + diffs[j] * scale * (j + 1)
+        scale *= j + 1
+    q = flint.fmpq_poly(p) / scale
+    if q.denom() != 1:
         raise ArithmeticError("internal error: interpolated resultant is not an integer polynomial")
-    return p.numer()
-
-
-def _points(count: int) -> list[int]:
-    """``0, 1, -1, 2, -2, ...`` (``count`` of them): small values keep the resultants small."""
-    return [(i + 1) // 2 * (1 if i % 2 else -1) for i in range(count)]
+    return q.numer()
 
 
 # ----------------------------------------------------------------------------- structure
@@ -590,13 +595,12 @@ def _resultant_one_parameter(fixed: flint.fmpz_poly, coeffs: list[flint.fmpz_pol
     """
     dk = max((c.degree() for c in coeffs if not c.is_zero()), default=0)
     N = fixed.degree() * max(dk, 0) + 1
-    xs = _points(N)
     ys = []
-    for x in xs:
+    for x in range(N):
         checkpoint({"stage": "ratio conditions: evaluation"})
         g = flint.fmpz_poly([c(x) for c in coeffs])
         ys.append(fixed.resultant(g) if not g.is_zero() else 0)
-    return _newton(xs, ys)
+    return _interpolate(0, ys)
 
 
 def ratio_conditions(structure: FamilyStructure, degree: int) -> list[RatioCondition]:
@@ -1245,7 +1249,7 @@ def family_document(result: FamilyDecision, *, seconds: float | None = None) -> 
     g = result.generic
     where = point_text(g.point)
     generic = {"verdict": g.verdict, "max_varpi": g.max_varpi, "period": g.period,
-               "point": [_point_json(n, v) for n, v in g.point.items()],
+               "point": [v.to_json(n) for n, v in g.point.items()],
                "certificate": _certificate(g.decision, g.max_varpi, g.A, g.C, f"{fam.name} at {where}",
                                            result.varpi)}
     points = []

@@ -1,0 +1,818 @@
+"""Independent re-check of a ``dosbench decide FAMILY --json`` document (``dosbench certify``).
+
+Layer: ``verify``, beside :mod:`verify.certificates` (which validates the schema and checks the
+single-plant certificates embedded in the document).  Nothing of :mod:`verify.family` or of the
+decision search of :mod:`verify.decide` is imported: this module recomputes what it needs with
+*other algorithms*, sharing only the exact primitives (the expression parser and polynomial
+forms of :mod:`verify.symbolic`, restriction of scalars and real roots of
+:mod:`verify.algebraic`, the period of :mod:`verify.periods`, the residue-layer enumeration
+and certificate checks of :mod:`verify.certificates`).
+
+What a document that passes has been shown to satisfy
+------------------------------------------------------
+Write ``K = Q(p)``, ``P_A, P_C`` the polynomial forms, ``χ = det(λI - P_A) = λ^z χ̃``,
+``n' = n - z``, ``L`` the eigenvalue-ratio period over ``K``, and (as in
+:mod:`verify.family`) ``M_R`` the chain matrices of the subsets ``0 ∈ R ⊆ Z_L`` (rows
+``P_C P_A^{a + L t} T``, ``a ∈ R``, ``t < n``; ``T`` a basis of ``Im A^n`` over ``K`` in
+reconstructability mode when ``z > 0``, else ``I``).  A point is *regular* when (i) its zero
+eigenvalue has multiplicity ``z``, (ii) every root-of-unity ratio of its nonzero eigenvalues has
+an order dividing ``L``, (iii) every ``M_R`` (and ``T``; ``O(C, A)`` in observability mode with
+``z > 0``) has its rank over ``K``.  Theorem B of :mod:`verify.family` (whose proof applies
+verbatim to *all* ``2^{L-1}`` chains, without its memoisation) says that at a regular point the
+answer is the one over ``K``.  Here every generic quantity is established without that module:
+
+* *identically zero* is decided by evaluation: a polynomial of degree ``<= D`` in each variable
+  vanishing on a grid ``{0, ..., D}^s`` is zero (induction on ``s``).  The generic rank of a
+  matrix whose entries have degree ``<= e`` is the largest rank on the grid ``{0, ..., c e}^s``
+  (``c`` its number of columns): a larger rank would give a nonzero minor of degree ``<= c e``
+  vanishing on the grid.  ``z``: the first coefficient of ``χ`` not identically zero.
+* *orders*: ``Q_m = ∏_{i,j} λ_j^{φ(m)} Φ_m(λ_i/λ_j)`` over the roots of ``χ̃`` is a polynomial in
+  ``p`` (symmetric in the roots) of degree ``<= n'^2 φ(m) e`` in each variable (``|λ| = O(|p|^e)``
+  by Fujiwara's bound, ``e`` the largest degree of an entry of ``P_A``), and ``Q_m ≡ 0`` iff some
+  ratio over ``K`` is a primitive ``m``-th root of unity.  Its value at a point is computed from
+  the companion matrix ``F`` of ``χ̃``: ``F ⊗ F^{-1}`` has the eigenvalues ``λ_i/λ_j``, so
+  ``Q_m = ± Res(Φ_m, charpoly(F ⊗ F^{-1})) · χ̃(0)^{n' φ(m)}`` (a fixed sign), and, where
+  ``χ̃(0) = 0``, ``Q_m = det Σ_t h_t (F ⊗ I)^t (I ⊗ F)^{φ - t}`` (``Φ_m = Σ h_t ω^t``; the two
+  factors commute with joint eigenvalues ``(λ_i, λ_j)``).  The generic orders are the orders at
+  the document's generic point ``p*`` with ``Q_m ≡ 0`` (generic orders persist at every point
+  with ``c_z ≠ 0``), and (ii) holds at a point iff its orders are generic ones.
+
+**Claims checked.**  (1) The schema (:func:`verify.certificates.validate_family_document`; exit
+2 when malformed).  (2) The generic answer: ``p*`` is regular by the tests above, the embedded
+certificate is the plant of the family at ``p*`` and passes
+:func:`verify.certificates.check_document` (its verdict and ``max_varpi`` recomputed by the
+residue-layer enumeration, its period recomputed), and ``generic`` repeats it, with ``L`` as
+period; by Theorem B this is the answer over ``K``.  (3) Every exceptional point: exact value of
+degree ``<= d`` in the box, off the poles, listed once; its certificate is the realization of the
+family at the point (restriction of scalars, recomputed) and passes ``check_document``; its
+answer differs from the generic one.  (4) One parameter, *completeness*: a candidate set
+containing every irregular point of degree ``<= d`` is recomputed by interpolation -- ``c_z``;
+``Q_m`` for every ``m >= 2`` with ``φ(m) <= d n'(n' - 1)`` (the coarse bound of Theorem C) that is
+not identically zero; ``g_M = det(U M V)`` for *every* chain matrix (no memoisation), ``T``, or
+``O(C, A)``, with random integer ``U, V`` such that ``g_M ≢ 0`` (by Cauchy-Binet ``g_M`` is a
+combination of the ``r x r`` minors, so the gcd ``D`` of Theorem C (c) divides it) -- and every
+real root of degree ``<= d`` in the box off the poles is either listed or shown, by the
+residue-layer enumeration at the point, to have the generic answer.  A document that drops an
+exceptional point is rejected.  (5) A few random rational points (seeded by the document): not
+listed (one parameter) or off the listed hypersurfaces (several), their answer is the generic
+one, or (several parameters) they are shown irregular.  ``higher_degree_candidates``,
+``exceptional_conditions``, ``statistics``, ``reason``, ``seconds`` are informational (noted).
+A document with several parameters must say ``complete: false``.
+
+Examples
+--------
+>>> from verify.systems import load_system
+>>> from verify.family import decide_family, family_document
+>>> doc = family_document(decide_family(load_system("oscillator_k", allow_parameters=True), degree=1))
+>>> check_family_document(doc)
+[]
+>>> del doc["exceptional_points"][1]                     # drop k = 0
+>>> check_family_document(doc)
+['the document omits the exceptional value k = 0 (max_varpi = 0 there, generic max_varpi = unbounded; cause: eigenvalue ratio of order 2)']
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import random
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any, Callable, Sequence
+
+import flint
+
+from verify.budget import checkpoint
+from verify.errors import InputError
+
+__all__ = ["check_family_document", "family_from_document", "RANDOM_POINTS", "MAX_CERTIFY_CHAINS"]
+
+#: Random rational points at which the generic claim is re-checked.
+RANDOM_POINTS = 3
+#: Most chains ``2^{L-1}`` the completeness check enumerates (beyond: not checked, exit 3).
+MAX_CERTIFY_CHAINS = 4096
+
+
+# ----------------------------------------------------------------------------- the family
+
+def family_from_document(doc: dict):
+    """The :class:`verify.symbolic.ParametricSystem` a family document describes (parsed strictly)."""
+    from verify.symbolic import parse_parametric_system
+
+    params = {}
+    for name in doc["parameters"]:
+        bounds = doc["box"][name]
+        params[name] = {k: v for k, v in bounds.items() if v is not None}
+    data = {"name": doc["system"] or "family", "parameters": params, "A": doc["A"], "C": doc["C"]}
+    if doc["B"] is not None:
+        data["B"] = doc["B"]
+    return parse_parametric_system(data, source="document")
+
+
+def _q(v: Fraction) -> flint.fmpq:
+    return flint.fmpq(v.numerator, v.denominator)
+
+
+class _Evaluator:
+    """The polynomial forms ``P_A``, ``P_C`` at rational points (exact, cached conversions)."""
+
+    def __init__(self, family):
+        from verify.symbolic import polynomial_form
+
+        self.names = tuple(family.parameter_names)
+        self.n = family.n
+        self.p = family.outputs
+        PA, _ = polynomial_form(family.A)
+        PC, _ = polynomial_form(family.C)
+        qctx = flint.fmpq_mpoly_ctx.get(self.names, "lex")
+        self._A = [[qctx.from_dict({m: int(c) for m, c in f.to_dict().items()}) for f in row] for row in PA]
+        self._C = [[qctx.from_dict({m: int(c) for m, c in f.to_dict().items()}) for f in row] for row in PC]
+        self.eA = max((int(f.total_degree()) for row in PA for f in row if not f.is_zero()), default=0)
+        self.eC = max((int(f.total_degree()) for row in PC for f in row if not f.is_zero()), default=0)
+
+    def at(self, point: Sequence[Fraction]) -> tuple[flint.fmpq_mat, flint.fmpq_mat]:
+        vals = [_q(Fraction(v)) for v in point]
+
+        def ev(f):
+            return f(*vals) if not f.is_zero() else flint.fmpq(0)
+
+        A = flint.fmpq_mat(self.n, self.n, [ev(f) for row in self._A for f in row])
+        C = flint.fmpq_mat(self.p, self.n, [ev(f) for row in self._C for f in row])
+        return A, C
+
+
+def _grid(D: int, s: int) -> list[tuple[int, ...]]:
+    import itertools
+
+    return list(itertools.product(range(D + 1), repeat=s))
+
+
+def _charpoly_coeffs(A: flint.fmpq_mat) -> list[flint.fmpq]:
+    return list(A.charpoly().coeffs())
+
+
+def _interpolate(x0: int, ys: list[Any]) -> flint.fmpq_poly:
+    """The polynomial of degree ``< len(ys)`` with the values ``ys`` at ``x0, x0 + 1, ...``.
+
+    Newton's forward differences: ``p(x) = Σ_j Δ^j y_0 binom(x - x0, j)``, expanded exactly.
+
+    >>> _interpolate(3, [1, 1, 1])
+    1
+    """
+    d = [flint.fmpq(y) for y in ys]
+    diffs = []
+    while d:
+        checkpoint({"stage": "certify: interpolation"})
+        diffs.append(d[0])
+        d = [d[i + 1] - d[i] for i in range(len(d) - 1)]
+    p = flint.fmpq_poly([diffs[-1]])
+    for j in range(len(diffs) - 2, -1, -1):
+        p = p * flint.fmpq_poly([-(x0 + j), 1]) / (j + 1) + diffs[j]
+    return p
+
+
+def _companion(coeffs: list[flint.fmpq]) -> flint.fmpq_mat:
+    """Companion matrix of the monic polynomial with low-to-high ``coeffs``."""
+    d = len(coeffs) - 1
+    M = flint.fmpq_mat(d, d)
+    for i in range(1, d):
+        M[i, i - 1] = 1
+    for i in range(d):
+        M[i, d - 1] = -coeffs[i]
+    return M
+
+
+def _kron(X: flint.fmpq_mat, Y: flint.fmpq_mat) -> flint.fmpq_mat:
+    a, b = X.nrows(), Y.nrows()
+    out = flint.fmpq_mat(a * b, a * b)
+    for i in range(a):
+        for j in range(a):
+            x = X[i, j]
+            if x == 0:
+                continue
+            for k in range(b):
+                for l in range(b):
+                    out[i * b + k, j * b + l] = x * Y[k, l]
+    return out
+
+
+def _q_values(reduced: list[flint.fmpq], orders: Sequence[int]) -> dict[int, flint.fmpq]:
+    """``Q_m`` at one point (up to a fixed sign) for each ``m``, from ``χ̃`` (low-to-high coefficients)."""
+    nr = len(reduced) - 1
+    if nr == 0:
+        return {m: flint.fmpq(1) for m in orders}
+    F = _companion(reduced)
+    c0 = reduced[0]
+    out = {}
+    if c0 != 0:
+        # ((-1)^n' c0)^n' charpoly(F ⊗ F^-1) = ∏_{i,j} (λ_j ω - λ_i): integer coefficients when χ̃ is
+        W = _kron(F, F.inv())
+        P = flint.fmpq_poly(W.charpoly().coeffs()) * ((-1) ** nr * c0) ** nr
+        Pz = P.numer() if P.denom() == 1 else None
+        for m in orders:
+            if Pz is not None:
+                out[m] = flint.fmpq(flint.fmpz_poly.cyclotomic(m).resultant(Pz))
+            else:
+                out[m] = flint.fmpq_poly(flint.fmpz_poly.cyclotomic(m)).resultant(P)
+        return out
+    I = flint.fmpq_mat(nr, nr)
+    for i in range(nr):
+        I[i, i] = 1
+    X, Y = _kron(F, I), _kron(I, F)
+    for m in orders:
+        h = flint.fmpz_poly.cyclotomic(m).coeffs()
+        phi = len(h) - 1
+        Xp = [None] * (phi + 1)
+        Yp = [None] * (phi + 1)
+        Xp[0] = Yp[0] = _kron(I, I)
+        for t in range(1, phi + 1):
+            Xp[t] = Xp[t - 1] * X
+            Yp[t] = Yp[t - 1] * Y
+        H = flint.fmpq_mat(nr * nr, nr * nr)
+        for t, c in enumerate(h):
+            if c != 0:
+                H = H + (Xp[t] * Yp[phi - t]) * flint.fmpq(int(c))
+        out[m] = H.det()
+    return out
+
+
+def _orders_up_to(bound: int) -> list[int]:
+    return [m for m in range(2, 2 * bound * bound + 3) if int(flint.fmpz(m).euler_phi()) <= bound]
+
+
+# ----------------------------------------------------------------------------- generic data
+
+@dataclass
+class _Matrix:
+    """A matrix of the family 𝓜: a builder at rational points, an entry-degree bound, its generic rank."""
+
+    label: str
+    build: Callable[[Any, Any], flint.fmpq_mat]      # (A(x), C(x)) of the polynomial forms -> matrix
+    degree: int
+    columns: int
+    rank: int = -1
+
+
+@dataclass
+class _Generic:
+    z: int
+    nred: int
+    orders: set
+    period: int
+    matrices: list = field(default_factory=list)
+
+
+def _powers_rows(A, C, exponents, T=None):
+    rows = []
+    cache = {}
+    P = None
+    top = max(exponents)
+    cur = flint.fmpq_mat(A.nrows(), A.nrows())
+    for i in range(A.nrows()):
+        cur[i, i] = 1
+    for j in range(top + 1):
+        cache[j] = cur
+        cur = cur * A
+    for j in exponents:
+        M = C * cache[j]
+        if T is not None:
+            M = M * T
+        rows.append(M)
+    out = flint.fmpq_mat(sum(M.nrows() for M in rows), rows[0].ncols())
+    r = 0
+    for M in rows:
+        for i in range(M.nrows()):
+            for k in range(M.ncols()):
+                out[r, k] = M[i, k]
+            r += 1
+    return out
+
+
+def _select_columns(M: flint.fmpq_mat, cols: list[int]) -> flint.fmpq_mat:
+    out = flint.fmpq_mat(M.nrows(), len(cols))
+    for i in range(M.nrows()):
+        for k, j in enumerate(cols):
+            out[i, k] = M[i, j]
+    return out
+
+
+def _pivot_columns(M: flint.fmpq_mat) -> list[int]:
+    R, r = M.rref()
+    cols = []
+    for i in range(r):
+        j = 0
+        while R[i, j] == 0:
+            j += 1
+        cols.append(j)
+    return cols
+
+
+class _Checker:
+    """The generic data of a family (identically-zero tests on grids / by interpolation)."""
+
+    def __init__(self, family, mode: str):
+        self.family = family
+        self.mode = mode
+        self.ev = _Evaluator(family)
+        self.names = self.ev.names
+        self.s = len(self.names)
+        self.n = family.n
+
+    # -- (i) zero eigenvalues
+    def zero_multiplicity(self) -> int:
+        """``z``: the first coefficient of ``χ`` not identically zero (grid of degree ``n e``)."""
+        D = self.n * self.ev.eA
+        pts = _grid(D, self.s)
+        nonzero = [False] * (self.n + 1)
+        for x in pts:
+            checkpoint({"stage": "certify: characteristic polynomial"})
+            A, _ = self.ev.at(x)
+            for j, c in enumerate(_charpoly_coeffs(A)):
+                if c != 0:
+                    nonzero[j] = True
+        return next(j for j, v in enumerate(nonzero) if v)
+
+    # -- (iii) the matrices
+    def matrices(self, z: int, period: int, at_point: Sequence[Fraction]) -> list[_Matrix]:
+        n = self.n
+        eA, eC = self.ev.eA, self.ev.eC
+        if self.mode == "observability" and z > 0:
+            return [_Matrix("observability matrix of (C, A)",
+                            lambda A, C: _powers_rows(A, C, list(range(n))), eC + (n - 1) * eA, n)]
+        nred = n - z
+        if nred == 0:
+            return []
+        out: list[_Matrix] = []
+        cols = None
+        if z > 0:
+            A0, _ = self.ev.at(at_point)
+            cols = _pivot_columns(A0 ** n)
+            if len(cols) != nred:
+                raise _Irregular(f"A^n has rank {len(cols)} at the generic point, not n - z = {nred}")
+            out.append(_Matrix("basis of Im A^n", lambda A, C, cols=cols: _select_columns(A ** n, cols),
+                               n * eA, nred))
+        count = 1 << (period - 1)
+        if count > MAX_CERTIFY_CHAINS:
+            raise _TooLarge(f"the period L = {period} gives {count} chains (certify enumerates at most "
+                            f"{MAX_CERTIFY_CHAINS})")
+        for mask in range(count):
+            R = [0] + [a for a in range(1, period) if mask >> (a - 1) & 1]
+            exps = [a + period * t for a in R for t in range(n)]
+            top = max(exps)
+
+            def build(A, C, exps=exps, cols=cols):
+                T = None if cols is None else _select_columns(A ** n, cols)
+                return _powers_rows(A, C, exps, T)
+
+            deg = eC + top * eA + (n * eA if cols is not None else 0)
+            out.append(_Matrix(f"chain R = {{{', '.join(map(str, R))}}}", build, deg,
+                               nred if cols is not None else n))
+        return out
+
+    def generic_rank(self, M: _Matrix) -> int:
+        """The largest rank on the grid ``{0..c e}^s``: the rank over ``K``."""
+        D = M.columns * M.degree
+        best = 0
+        for x in _grid(D, self.s):
+            checkpoint({"stage": "certify: generic ranks", "matrix": M.label})
+            A, C = self.ev.at(x)
+            best = max(best, M.build(A, C).rank())
+            if best == M.columns:
+                break
+        return best
+
+    # -- (ii) orders
+    def reduced_charpoly_at(self, x, z: int) -> list[flint.fmpq]:
+        A, _ = self.ev.at(x)
+        return _charpoly_coeffs(A)[z:]
+
+    def identically_zero_order(self, m: int, z: int) -> bool:
+        """``Q_m ≡ 0`` (grid of degree ``n'^2 φ(m) e``)."""
+        nred = self.n - z
+        D = nred * nred * int(flint.fmpz(m).euler_phi()) * self.ev.eA
+        for x in _grid(D, self.s):
+            checkpoint({"stage": "certify: generic orders", "order": m})
+            if _q_values(self.reduced_charpoly_at(x, z), [m])[m] != 0:
+                return False
+        return True
+
+
+class _Irregular(Exception):
+    pass
+
+
+class _TooLarge(Exception):
+    pass
+
+
+# ----------------------------------------------------------------------------- answers at points
+
+def _answer(A: flint.fmpq_mat, C: flint.fmpq_mat, mode: str, varpi: int | None) -> Any:
+    """The verdict under ``varpi`` or ``max_varpi``, by the residue-layer enumeration (not the search)."""
+    from verify.certificates import _Verdicts
+    from verify.periods import eigenvalue_ratio_period
+
+    period = eigenvalue_ratio_period(A)
+    verdicts = _Verdicts(A, C, mode, period)
+    if varpi is not None:
+        return "observable" if verdicts.observable(varpi) else "not_observable"
+    top = verdicts.top
+    if verdicts.observable(top):
+        return "unbounded"
+    if not verdicts.observable(0):
+        return -1
+    lo, hi = 0, top
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if verdicts.observable(mid):
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def _key(entry: dict, varpi: int | None) -> Any:
+    return entry["max_varpi"] if varpi is None else entry["verdict"]
+
+
+def _realization(family, point: dict):
+    from verify.algebraic import restrict_scalars
+    from verify.symbolic import evaluate_at
+
+    for M in family.matrices():
+        evaluate_at(M, point)                      # InputError at a pole
+    rowsA, alpha, _ = evaluate_at(family.A, point)
+    rowsC, _, _ = evaluate_at(family.C, point)
+    if alpha is None:
+        return (flint.fmpq_mat(family.n, family.n, [v for r in rowsA for v in r]),
+                flint.fmpq_mat(family.outputs, family.n, [v for r in rowsC for v in r]))
+    mu = flint.fmpq_poly(alpha.minimal_polynomial)
+    return restrict_scalars(rowsA, mu), restrict_scalars(rowsC, mu)
+
+
+def _same_plant(cert: dict, A, C) -> bool:
+    from verify.matrices import exact_matrix
+
+    try:
+        return exact_matrix(cert["A"]) == A and exact_matrix(cert["C"]) == C
+    except ValueError:
+        return False
+
+
+# ----------------------------------------------------------------------------- the check
+
+def check_family_document(doc: dict, *, notes: list[str] | None = None,
+                          check_max_varpi: bool = True) -> list[str]:
+    """Problems with a family document (empty list = every checked claim holds).
+
+    See the module docstring for what is established.  ``notes`` receives the claims that are
+    informational or were not checked.
+
+    Raises
+    ------
+    DocumentError, ParseError, DimensionError
+        Not a family document (:func:`verify.certificates.validate_family_document`).
+    BudgetExhausted
+        The time limit passed before a problem was found (the document is *not checked*), or
+        the completeness check needs more than :data:`MAX_CERTIFY_CHAINS` chains.
+    """
+    from verify.certificates import check_document, validate_family_document
+    from verify.errors import BudgetExhausted
+
+    doc = validate_family_document(doc)
+    notes = [] if notes is None else notes
+    problems: list[str] = []
+
+    def check_cert(cert: dict) -> list[str]:
+        return check_document(cert, check_max_varpi=check_max_varpi)
+
+    if not check_max_varpi:
+        notes.append("max_varpi claims of the embedded certificates not checked (--no-max-varpi)")
+    try:
+        _check(doc, problems, notes, check_cert)
+    except BudgetExhausted as exc:
+        if not problems:
+            raise
+        notes.append(f"not all claims were checked: {exc}")
+    notes.append("higher_degree_candidates, exceptional_conditions, statistics, reason and seconds are "
+                 "informational (not checked)")
+    return problems
+
+
+def _check(doc: dict, problems: list[str], notes: list[str], check_document) -> None:
+    from verify.errors import BudgetExhausted
+    from verify.symbolic import parse_point
+
+    family = family_from_document(doc)
+    names = list(family.parameter_names)
+    one = len(names) == 1
+    mode, varpi, degree = doc["mode"], doc["varpi"], doc["degree"]
+    if doc["n"] != family.n:
+        problems.append(f"n = {doc['n']} but A is {family.n}x{family.n}")
+    if doc["outputs"] != family.outputs:
+        problems.append(f"outputs = {doc['outputs']} but C has {family.outputs} rows")
+    if not one and doc["complete"]:
+        problems.append("complete = true, but with several parameters the exceptional points are not "
+                        "enumerated")
+    if not one and doc["exceptional_points"]:
+        problems.append("exceptional_points must be empty with several parameters")
+    if one and not doc["complete"]:
+        notes.append("the document does not claim completeness: the exceptional list was not "
+                     "checked for omissions")
+
+    # (2) the generic answer
+    g = doc["generic"]
+    gcert = g["certificate"]
+    gpoint = parse_point(",".join(f"{p['name']}={p['value']}" for p in g["point"]), family.parameters,
+                         where="generic point")
+    if any(not v.is_rational for v in gpoint.values()):
+        problems.append("the generic point must be rational")
+        return
+    pt = [gpoint[n].rational for n in names]
+    try:
+        Ag, Cg = _realization(family, gpoint)
+    except InputError as exc:
+        problems.append(f"the generic point is not a point of the family: {exc}")
+        return
+    if not _same_plant(gcert, Ag, Cg):
+        problems.append("the generic certificate is not the plant of the family at the generic point")
+    sub = check_document(gcert)
+    problems += [f"generic certificate: {m}" for m in sub]
+    if gcert["mode"] != mode or gcert["varpi"] != (varpi if varpi is not None else gcert["varpi"]):
+        problems.append("the generic certificate answers another question (mode or varpi)")
+    if (g["verdict"], g["max_varpi"]) != (gcert["verdict"], gcert["max_varpi"]):
+        problems.append(f"generic verdict/max_varpi {g['verdict']}/{g['max_varpi']} differ from the "
+                        f"certificate's {gcert['verdict']}/{gcert['max_varpi']}")
+    checker = _Checker(family, mode)
+    z = checker.zero_multiplicity()
+    A0, _C0 = checker.ev.at(pt)
+    coeffs = _charpoly_coeffs(A0)
+    zp = next(j for j, c in enumerate(coeffs) if c != 0)
+    if zp != z:
+        problems.append(f"the generic point is not regular: A has a zero eigenvalue of multiplicity {zp} "
+                        f"there, {z} over Q(p)")
+        return
+    from verify.periods import ratio_orders
+
+    generic_orders = {m for m in ratio_orders(A0) if checker.identically_zero_order(m, z)}
+    if set(ratio_orders(A0)) != generic_orders:
+        problems.append(f"the generic point is not regular: eigenvalue ratios of order "
+                        f"{sorted(set(ratio_orders(A0)) - generic_orders)} there, not over Q(p)")
+        return
+    period = 1
+    for m in generic_orders:
+        period = period * m // math.gcd(period, m)
+    if g["period"] != period:
+        problems.append(f"generic period = {g['period']} but the eigenvalue-ratio period over Q(p) is {period}")
+    try:
+        mats = checker.matrices(z, period, pt)
+    except _Irregular as exc:
+        problems.append(f"the generic point is not regular: {exc}")
+        return
+    except _TooLarge as exc:
+        raise BudgetExhausted(f"not checked: {exc}", {"stage": "certify: chains"}) from None
+    for M in mats:
+        M.rank = checker.generic_rank(M)
+        Ax, Cx = checker.ev.at(pt)
+        r = M.build(Ax, Cx).rank()
+        if r != M.rank:
+            problems.append(f"the generic point is not regular: the rank of the {M.label} matrix is {r} "
+                            f"there, {M.rank} over Q(p)")
+            return
+    generic_key = _key(g, varpi)
+
+    # (3) the exceptional points
+    listed: dict[str, dict] = {}
+    for i, p in enumerate(doc["exceptional_points"]):
+        where = f"exceptional point {i + 1} ({p['name']} = {p['value']})"
+        if p["name"] != names[0]:
+            problems.append(f"{where}: unknown parameter {p['name']!r}")
+            continue
+        try:
+            value = parse_point(f"{p['name']}={p['value']}", family.parameters, where=where)[names[0]]
+        except InputError as exc:
+            problems.append(f"{where}: {exc}")
+            continue
+        text = value.value_text(names[0])
+        if text in listed:
+            problems.append(f"{where}: listed twice")
+            continue
+        expected = value.to_json(names[0])
+        for key in ("minimal_polynomial", "interval", "decimal"):
+            if p[key] != expected[key]:
+                problems.append(f"{where}: {key} = {p[key]!r} but the value has {expected[key]!r}")
+        if p["degree"] != value.degree:
+            problems.append(f"{where}: degree = {p['degree']} but the value has degree {value.degree}")
+        if value.degree > degree:
+            problems.append(f"{where}: degree {value.degree} > {degree}")
+        try:
+            Ap, Cp = _realization(family, {names[0]: value})
+        except InputError as exc:
+            problems.append(f"{where}: not a point of the family: {exc}")
+            continue
+        cert = p["certificate"]
+        if not _same_plant(cert, Ap, Cp):
+            problems.append(f"{where}: the certificate is not the plant of the family at the point "
+                            "(restriction of scalars recomputed)")
+        sub = check_document(cert)
+        problems += [f"{where}: certificate: {m}" for m in sub]
+        if cert["mode"] != mode:
+            problems.append(f"{where}: the certificate is in mode {cert['mode']}")
+        if varpi is not None and cert["varpi"] != varpi:
+            problems.append(f"{where}: the certificate is about varpi = {cert['varpi']}, not {varpi}")
+        if (p["verdict"], p["max_varpi"]) != (cert["verdict"], cert["max_varpi"]):
+            problems.append(f"{where}: verdict/max_varpi differ from the certificate's")
+        if _key(p, varpi) == generic_key:
+            problems.append(f"{where}: its answer ({_key(p, varpi)}) is the generic one: not exceptional")
+        listed[text] = p
+
+    # (4) completeness, one parameter
+    if one and doc["complete"]:
+        _completeness(doc, family, checker, z, period, generic_orders, mats, listed, generic_key,
+                      problems, pt)
+
+    # (5) random points
+    _random_points(doc, family, checker, z, generic_orders, mats, listed, generic_key, problems, notes)
+
+
+def _block(count: int, avoid: Callable[[int], bool] = lambda x: False) -> list[int]:
+    """``count`` consecutive integers ``x0, x0 + 1, ...`` (``x0 >= 0``) none of which is avoided."""
+    x0, xs = 0, []
+    while len(xs) < count:
+        x = x0 + len(xs)
+        if avoid(x):
+            x0, xs = x + 1, []
+        else:
+            xs.append(x)
+    return xs
+
+
+def _completeness(doc, family, checker, z, period, generic_orders, mats, listed, generic_key,
+                  problems, gpt) -> None:
+    """Every real root of degree <= d of certify's own candidate polynomials is listed or generic."""
+    from verify.algebraic import real_roots
+
+    names = list(family.parameter_names)
+    name = names[0]
+    mode, varpi, d = doc["mode"], doc["varpi"], doc["degree"]
+    ev = checker.ev
+    n = family.n
+    nred = n - z
+    polys: list[tuple[flint.fmpq_poly, str]] = []
+    # c_z by interpolation of the characteristic polynomial (degree <= n e)
+    if not (mode == "observability" and z > 0):
+        N = n * ev.eA + 1
+        xs = _block(N)
+        vals = [_charpoly_coeffs(ev.at([x])[0])[z] for x in xs]
+        polys.append((_interpolate(xs[0], vals), "singular A"))
+        # Q_m for m >= 2, phi(m) <= d n'(n' - 1)
+        if nred >= 2:
+            orders = _orders_up_to(d * nred * (nred - 1))
+            top = max(int(flint.fmpz(m).euler_phi()) for m in orders)
+            N = nred * nred * top * ev.eA + 1
+
+            def bad(x):
+                return checker.reduced_charpoly_at([x], z)[0] == 0
+
+            xs = _block(N, bad)
+            need = {m: nred * nred * int(flint.fmpz(m).euler_phi()) * ev.eA + 1 for m in orders}
+            table = {}
+            for i, x in enumerate(xs):
+                checkpoint({"stage": "certify: order conditions"})
+                table[x] = _q_values(checker.reduced_charpoly_at([x], z), [m for m in orders if need[m] > i])
+            for m in orders:
+                Q = _interpolate(xs[0], [table[x][m] for x in xs[:need[m]]])
+                if Q.is_zero():
+                    if m not in generic_orders:
+                        problems.append(f"internal inconsistency: Q_{m} vanishes identically but {m} is not "
+                                        "an order at the generic point")
+                    continue
+                polys.append((Q, f"eigenvalue ratio of order {m}"))
+    # rank conditions g_M = det(U M V)
+    rng = random.Random(1234)
+    for M in mats:
+        r = M.rank
+        if r == 0:
+            continue
+        N = r * M.degree + 1
+        xs = _block(N)
+        built = [(x, M.build(*ev.at([x]))) for x in xs]
+        for _attempt in range(8):
+            U = flint.fmpq_mat(r, built[0][1].nrows(), [rng.randint(-9, 9) for _ in range(r * built[0][1].nrows())])
+            V = flint.fmpq_mat(built[0][1].ncols(), r, [rng.randint(-9, 9) for _ in range(r * built[0][1].ncols())])
+            vals = []
+            for x, B in built:
+                checkpoint({"stage": "certify: rank conditions", "matrix": M.label})
+                vals.append((U * B * V).det())
+            g = _interpolate(xs[0], vals)
+            if not g.is_zero():
+                polys.append((g, f"rank drop of the {M.label} matrix"))
+                break
+        else:  # pragma: no cover (probability ~ 0)
+            from verify.errors import BudgetExhausted
+
+            raise BudgetExhausted(f"not checked: no compression of the {M.label} matrix was nonzero",
+                                  {"stage": "certify: rank conditions"})
+    # the candidates
+    candidates: dict[str, tuple[Any, list[str]]] = {}
+    for poly, cause in polys:
+        if poly.degree() < 1:
+            continue
+        _, factors = poly.numer().factor()
+        for f, _e in factors:
+            if f.degree() > d:
+                continue
+            for a in real_roots(f):
+                if not family.parameters[0].contains(a):
+                    continue
+                entry = candidates.setdefault(a.value_text(name), (a, []))
+                if cause not in entry[1]:
+                    entry[1].append(cause)
+    for text, (a, causes) in sorted(candidates.items()):
+        checkpoint({"stage": "certify: candidates", "candidate": text})
+        try:
+            Ap, Cp = _realization(family, {name: a})
+        except InputError:
+            continue                                   # a pole: not a point of the family
+        if text in listed:
+            continue
+        key = _answer(Ap, Cp, mode, varpi)
+        if key != generic_key:
+            what = "max_varpi" if varpi is None else f"verdict under varpi = {varpi}"
+            shown = text if a.is_rational else f"{a.decimal()} ({text})"
+            problems.append(f"the document omits the exceptional value {name} = {shown} ({what} = {key} there, "
+                            f"generic {what} = {generic_key}; cause: {' or '.join(causes)})")
+    for text in listed:
+        if text not in candidates:
+            problems.append(f"internal inconsistency: the listed value {name} = {text} is exceptional but not "
+                            "a root of certify's candidate polynomials")
+
+
+def _random_points(doc, family, checker, z, generic_orders, mats, listed, generic_key, problems, notes):
+    from verify.algebraic import RealAlgebraic
+    from verify.periods import ratio_orders
+
+    names = list(family.parameter_names)
+    seed = hashlib.sha256(json.dumps({k: doc[k] for k in ("A", "C", "parameters", "box", "mode")},
+                                     sort_keys=True, default=str).encode()).hexdigest()
+    rng = random.Random(seed)
+    conditions = []
+    if len(names) > 1:
+        from verify.expressions import parameter_context, parse_polynomial
+
+        ctx = parameter_context(names)
+        for c in doc["exceptional_conditions"]:
+            try:
+                conditions.append(parse_polynomial(c["polynomial"], ctx))
+            except ValueError:
+                notes.append(f"exceptional condition {c['polynomial'][:40]!r} is not a polynomial in "
+                             f"{', '.join(names)} (ignored)")
+    done = 0
+    tries = 0
+    while done < RANDOM_POINTS and tries < 50:
+        tries += 1
+        point = {}
+        for p in family.parameters:
+            u = Fraction(rng.randint(1, 996), 997)
+            if p.min is not None and p.max is not None:
+                v = p.min + (p.max - p.min) * u
+            elif p.min is not None:
+                v = p.min + Fraction(rng.randint(0, 999), rng.randint(1, 97))
+            elif p.max is not None:
+                v = p.max - Fraction(rng.randint(0, 999), rng.randint(1, 97))
+            else:
+                v = Fraction(rng.randint(-999, 999), rng.randint(1, 97))
+            point[p.name] = RealAlgebraic.from_rational(v)
+        if len(names) == 1 and point[names[0]].value_text(names[0]) in listed:
+            continue
+        vals = [flint.fmpq(point[n].rational.numerator, point[n].rational.denominator) for n in names]
+        if conditions and any(c(*vals) == 0 for c in conditions):
+            continue
+        try:
+            A, C = _realization(family, point)
+        except InputError:
+            continue
+        done += 1
+        key = _answer(A, C, doc["mode"], doc["varpi"])
+        if key == generic_key:
+            continue
+        where = ",".join(f"{n}={point[n].value_text(n)}" for n in names)
+        if len(names) == 1:
+            problems.append(f"at the random point {where} the answer is {key}, not the generic {generic_key}, "
+                            "and the point is not listed")
+            continue
+        pt = [point[n].rational for n in names]
+        A0, _ = checker.ev.at(pt)
+        coeffs = _charpoly_coeffs(A0)
+        regular = next(j for j, c in enumerate(coeffs) if c != 0) == z
+        regular = regular and set(ratio_orders(A0)) == set(generic_orders)
+        if regular:
+            Ax, Cx = checker.ev.at(pt)
+            regular = all(M.build(Ax, Cx).rank() == M.rank for M in mats)
+        if regular:
+            problems.append(f"at the random regular point {where} the answer is {key}, not the generic "
+                            f"{generic_key}")
+        else:
+            notes.append(f"the random point {where} is irregular (answer {key}): on an exceptional set of "
+                         "codimension >= 2 that is not listed")
