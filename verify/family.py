@@ -1166,8 +1166,9 @@ def decide_family(family: ParametricSystem, varpi: int | None = None, mode: str 
         return FamilyDecision(family, mode, varpi, degree, structure, generic, points, higher,
                               kept_conditions, stats, one, reason)
     except BudgetExhausted as exc:
-        merged = {**{k: v for k, v in partial.items()}, **exc.stats}
-        merged["stage"] = exc.stats.get("stage", partial.get("stage"))
+        merged = {**partial, **exc.stats}
+        inner, outer = exc.stats.get("stage"), partial.get("stage")
+        merged["stage"] = f"{outer}: {inner}" if inner and outer and inner != outer else (inner or outer)
         raise BudgetExhausted(str(exc), merged) from None
 
 

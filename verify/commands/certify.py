@@ -18,6 +18,14 @@ Exit 0 every claim holds, 1 rejected (each reason is printed), 2 not a decide
 document (malformed JSON, schema violation), 3 not checked: the --timeout (default
 60 s) ran out before a verdict; nothing is ever reported valid that was not checked.
 
+A family document (the output of 'dosbench decide FAMILY --json', recognised by its key
+'parameters') is checked by verify.family_check: its own schema, the generic answer at a
+regular point (regularity proven by exact identities), every exceptional point's certificate
+(the realization by restriction of scalars is recomputed), completeness with one parameter
+(certify recomputes a candidate set with other algorithms and rejects a document that omits
+an exceptional value), and random rational points.  --system SYSTEM then checks that the
+family is SYSTEM's (--at is refused for a family document).
+
 JSON keys (--json): file, valid, verdict, problems, notes (lists of strings;
 notes name checks that were not made).  Exit 3 with --json prints {"error",
 "budget_exhausted": true, "stage", "seconds", ...} instead.
@@ -29,7 +37,7 @@ from verify.budget import time_limit
 from verify.certificates import check_document, load_document
 from verify.commands._common import add_json_argument, add_timeout_argument, parse_timeout, print_json
 from verify.commands._params import add_at_argument, document_system_problems
-from verify.errors import BudgetExhausted
+from verify.errors import BudgetExhausted, InputError
 
 __all__ = ["add_arguments", "run"]
 
@@ -52,13 +60,26 @@ def run(args) -> int:
             doc = load_document(args.document)
             stats["stage"] = "checking"
             problems = check_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes)
-            problems += document_system_problems(args, doc)
+            family = isinstance(doc, dict) and "parameters" in doc
+            problems += (_family_system_problems(args, doc) if family
+                         else document_system_problems(args, doc))
     except BudgetExhausted as exc:
         raise BudgetExhausted(f"{args.document}: NOT CHECKED: {exc}", exc.stats) from None
     valid = not problems
+    family = "parameters" in doc
+    verdict = doc["generic"]["verdict"] if family else doc.get("verdict")
     if args.json:
-        print_json({"file": args.document, "valid": valid, "verdict": doc.get("verdict"),
+        print_json({"file": args.document, "valid": valid, "verdict": verdict,
                     "problems": problems, "notes": notes})
+    elif valid and family:
+        g = doc["generic"]
+        print(f"{args.document}: family claims verified ({doc.get('system')}, mode {doc.get('mode')}, "
+              f"{'max_varpi' if doc['varpi'] is None else 'varpi = ' + str(doc['varpi'])}: generic "
+              f"{g['verdict'] if doc['varpi'] is not None else 'max_varpi = ' + str(g['max_varpi'])}, "
+              f"{len(doc['exceptional_points'])} exceptional value(s) of degree <= {doc['degree']}"
+              f"{', complete' if doc['complete'] else ''})")
+        for note in notes:
+            print(f"  note: {note}")
     elif valid:
         what = ("certificate valid" if doc.get("verdict") == "not_observable"
                 else "observable claim verified")
@@ -73,3 +94,30 @@ def run(args) -> int:
         for note in notes:
             print(f"  note: {note}")
     return 0 if valid else 1
+
+
+def _family_system_problems(args, doc: dict) -> list[str]:
+    """With ``--system``: problems if the family document's A, B, C are not SYSTEM's family."""
+    if getattr(args, "at", None) is not None:
+        raise InputError("argument --at: a family document describes the whole family (give --system only)")
+    if getattr(args, "system", None) is None:
+        return []
+    from verify.family_check import family_from_document
+    from verify.systems import load_system
+
+    system = load_system(args.system, allow_parameters=True)
+    if not hasattr(system, "parameters"):
+        return [f"{system.name} is not a parametric system, the document describes a family"]
+    mine = family_from_document(doc)
+    problems = []
+    if list(mine.parameter_names) != list(system.parameter_names):
+        problems.append(f"the document's parameters {list(mine.parameter_names)} are not those of "
+                        f"{system.name} {list(system.parameter_names)}")
+        return problems
+    for key in ("A", "B", "C"):
+        a, b = getattr(mine, key), getattr(system, key)
+        if (a is None) != (b is None) or (a is not None and a != b):
+            problems.append(f"document matrix {key} is not the matrix {key} of {system.name}")
+    if [(p.min, p.max) for p in mine.parameters] != [(p.min, p.max) for p in system.parameters]:
+        problems.append(f"the document's box is not the box of {system.name}")
+    return problems
