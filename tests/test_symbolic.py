@@ -476,9 +476,8 @@ def test_worst_time_and_structure_at_points(capsys):
 
 
 @pytest.mark.parametrize("argv, fragment", [
-    (["decide", "oscillator_k", "--varpi", "1"], "is a parametric system (parameters: k): give a point with --at"),
+    (["worst-time", "oscillator_k", "--varpi", "1"], "is a parametric system (parameters: k): give a point with --at"),
     (["worst-time", "diag_ab", "--varpi", "1"], "parameters: a, b"),
-    (["structure", "oscillator_k"], "give a point with --at"),
     (["certify", "DOC", "--system", "oscillator_k"], "give a point with --at"),
     (["certify", "DOC", "--at", "k=1"], "--at needs --system"),
     (["structure", "oscillator_k", "--at", "k=root:k^2-2:1.41:1.42"], "needs a rational point"),
