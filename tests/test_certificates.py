@@ -400,3 +400,32 @@ def test_python_floats_are_refused_by_the_schema():
     doc["A"] = [[0.0, 1], [1, 0]]
     with pytest.raises(InputError, match="binary float"):
         check_document(doc)
+
+
+# -- family documents (the second document kind) -------------------------------------------
+
+def test_family_schema_is_a_second_kind_and_single_documents_are_unchanged():
+    from verify.certificates import FAMILY_SCHEMA, SCHEMA, validate_family_document
+    from verify.errors import DocumentError
+
+    assert "parameters" in FAMILY_SCHEMA and "parameters" not in SCHEMA
+    d = decide(CIRC4, E1, 1)
+    doc = decision_document(d, CIRC4, E1, system="circulant4", seconds=0.0)
+    assert check_document(dict(doc)) == []                    # a single-plant document as before
+    with pytest.raises(DocumentError, match="family document lacks the key"):
+        check_document({**doc, "parameters": ["k"]})          # the key 'parameters' selects the family kind
+    with pytest.raises(DocumentError, match="expected a JSON object"):
+        validate_family_document([])
+
+
+def test_family_document_with_a_certificate_for_another_plant_is_rejected():
+    from verify.family import decide_family, family_document
+    from verify.family_check import check_family_document
+    from verify.systems import load_system
+
+    fam = load_system("oscillator_k", allow_parameters=True)
+    doc = family_document(decide_family(fam, 1, degree=1))
+    other = decision_document(decide(CIRC4, E1, 1), CIRC4, E1, max_varpi=0)
+    doc["exceptional_points"][0]["certificate"] = other
+    problems = check_family_document(doc)
+    assert any("not the plant of the family at the point" in p for p in problems), problems
