@@ -233,6 +233,19 @@ def test_poles_are_not_points():
     assert check_family_document(_doc(res)) == []
 
 
+def test_boxes(tmp_path, capsys):
+    single = tmp_path / "single.toml"
+    single.write_text('parameters = { k = { min = "1000", max = "1000" } }\nA = [[0, 1], [-1, "k"]]\nC = [[1, 0]]\n')
+    code, out, err = _run(capsys, "decide", str(single), "--max-varpi")
+    assert code == 2 and "single point k = 1000: decide it with --at k=1000" in err
+    far = tmp_path / "far.toml"
+    far.write_text('parameters = { k = { min = "1000" } }\nA = [[0, 1], [-1, "k"]]\nC = [[1, 0]]\n')
+    code, out, err = _run(capsys, "decide", str(far), "--max-varpi", "--mode", "reconstructability", "--json")
+    doc = json.loads(out)
+    assert code == 0 and doc["exceptional_points"] == [] and doc["box"] == {"k": {"min": "1000", "max": None}}
+    assert Fraction(doc["generic"]["point"][0]["value"]) >= 1000
+
+
 def test_chain_limit_is_exit_3(monkeypatch):
     import verify.family as family
 

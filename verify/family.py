@@ -207,11 +207,11 @@ from typing import Any, Callable, Sequence
 
 import flint
 
-from verify.algebraic import RealAlgebraic, real_roots, restrict_scalars
+from verify.algebraic import RealAlgebraic, real_roots
 from verify.budget import checkpoint
 from verify.errors import BudgetExhausted, InputError, InvalidArgument
-from verify.symbolic import (ParametricSystem, _bareiss, _determinantal_divisor, _to_z, evaluate_at,
-                             point_text, polynomial_form)
+from verify.symbolic import (ParametricSystem, _bareiss, _determinantal_divisor, _to_z, point_text,
+                             polynomial_form)
 
 __all__ = [
     "DEFAULT_DEGREE",
@@ -898,7 +898,8 @@ class FamilyDecision:
 
 
 def realization_at(family: ParametricSystem, point: dict) -> tuple[flint.fmpq_mat, flint.fmpq_mat]:
-    """``(A, C)`` of the rational realization at a point (restriction of scalars; poles rejected).
+    """``(A, C)`` of the rational realization at a point: :meth:`ParametricSystem.at` (restriction of
+    scalars at an algebraic point; InputError at a pole).
 
     >>> from verify.systems import load_system
     >>> fam = load_system("oscillator_k", allow_parameters=True)
@@ -906,15 +907,8 @@ def realization_at(family: ParametricSystem, point: dict) -> tuple[flint.fmpq_ma
     >>> A.nrows(), C.nrows()
     (4, 2)
     """
-    for M in family.matrices():
-        evaluate_at(M, point)                # InputError at a pole of A, B or C
-    rowsA, alpha, _ = evaluate_at(family.A, point)
-    rowsC, _, _ = evaluate_at(family.C, point)
-    if alpha is None:
-        return (flint.fmpq_mat(family.n, family.n, [v for r in rowsA for v in r]),
-                flint.fmpq_mat(family.outputs, family.n, [v for r in rowsC for v in r]))
-    mu = flint.fmpq_poly(alpha.minimal_polynomial)
-    return restrict_scalars(rowsA, mu), restrict_scalars(rowsC, mu)
+    system = family.at(point)               # InputError at a pole of A, B or C
+    return system.A, system.C
 
 
 def _validate_degree(degree: Any) -> int:
@@ -968,15 +962,18 @@ def _decide_point(A, C, varpi, mode, budget, progress):
 
 
 def _sample_rationals(param) -> list[Fraction]:
+    """Rationals of the parameter's box to try as the generic point (simple ones first)."""
     values = []
-    if param.min is not None and param.max is not None:
-        values.append((param.min + param.max) / 2)
+    lo, hi = param.min, param.max
+    if lo is not None and hi is not None:
+        values.append((lo + hi) / 2)
+        values.extend(lo + (hi - lo) * Fraction(j, 37) for j in range(1, 37))
     base = [Fraction(1, 3), Fraction(2, 7), Fraction(-3, 5), Fraction(5, 11), Fraction(7, 3),
             Fraction(-11, 13), Fraction(13, 17), Fraction(1, 2), Fraction(0), Fraction(1)]
-    for b in base + [Fraction(j, 97) for j in range(-300, 301, 7)]:
-        values.append(b)
-    for bound in (param.min, param.max):
+    values.extend(base + [Fraction(j, 97) for j in range(-300, 301, 7)])
+    for bound, sign in ((lo, 1), (hi, -1)):
         if bound is not None:
+            values.extend(bound + sign * Fraction(j, 7) for j in range(1, 30))
             values.append(bound)
     out = []
     for v in values:
@@ -1084,6 +1081,10 @@ def decide_family(family: ParametricSystem, varpi: int | None = None, mode: str 
     partial = {} if partial is None else partial
     names = tuple(family.parameter_names)
     one = len(names) == 1
+    for p in family.parameters:
+        if p.min is not None and p.min == p.max:
+            raise InputError(f"the box of {p.name} is the single point {p.name} = {p.min}: decide it with "
+                             f"--at {p.name}={p.min}")
 
     def stage(text: str, **more: Any) -> None:
         partial["stage"] = text

@@ -437,18 +437,10 @@ def _key(entry: dict, varpi: int | None) -> Any:
 
 
 def _realization(family, point: dict):
-    from verify.algebraic import restrict_scalars
-    from verify.symbolic import evaluate_at
-
-    for M in family.matrices():
-        evaluate_at(M, point)                      # InputError at a pole
-    rowsA, alpha, _ = evaluate_at(family.A, point)
-    rowsC, _, _ = evaluate_at(family.C, point)
-    if alpha is None:
-        return (flint.fmpq_mat(family.n, family.n, [v for r in rowsA for v in r]),
-                flint.fmpq_mat(family.outputs, family.n, [v for r in rowsC for v in r]))
-    mu = flint.fmpq_poly(alpha.minimal_polynomial)
-    return restrict_scalars(rowsA, mu), restrict_scalars(rowsC, mu)
+    """The rational plant of the family at ``point`` (:meth:`ParametricSystem.at`: restriction of
+    scalars at an algebraic point, InputError at a pole)."""
+    system = family.at(point)
+    return system.A, system.C
 
 
 def _same_plant(cert: dict, A, C) -> bool:
