@@ -114,8 +114,9 @@ def _describe(doc: dict) -> str:
         lines.append(f"  exceptional values of {names[0]} (degree <= {doc['degree']}, where {what} differs; "
                      f"complete): {len(pts) if pts else 'none'}")
         for p in pts:
+            verdict = word.lower() if p["verdict"] == "observable" else f"not {word.lower()}"
             lines.append(f"    {_value_line(names[0], p)}: max_varpi = {p['max_varpi']}, "
-                         f"{p['verdict'].replace('_', ' ')} [{'; '.join(p['cause'])}]")
+                         f"{verdict} [{'; '.join(p['cause'])}]")
         higher = doc["higher_degree_candidates"]
         if higher:
             degrees = sorted({h["degree"] for h in higher})
