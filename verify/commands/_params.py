@@ -5,8 +5,9 @@ Layer: top of ``verify`` (command helpers).  A parametric system file (key ``par
 ``worst-time``, ``structure``, ``certify --system``) evaluate it at the point given by
 ``--at``, exactly: a rational point substitutes, a real algebraic point gives the rational
 realization by restriction of scalars (:mod:`verify.algebraic`), on which every exact
-routine applies unchanged.  Without ``--at`` a parametric system is one line of bad input
-(exit 2).
+routine applies unchanged.  Without ``--at``, ``decide`` and ``structure`` analyse the whole family
+(:mod:`verify.commands._family`); for the other commands a parametric system is one line of bad
+input (exit 2).
 
 Examples
 --------

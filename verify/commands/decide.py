@@ -26,6 +26,9 @@ unbounded.  Exit 0 when max_varpi >= 0 or unbounded, 1 when -1.
 JSON keys: system, n, outputs, mode, varpi, verdict, period, unobservable_dim_AL,
 max_varpi, certificate (null or {prefix, cycle, x0}), seconds, A, C,
 modes_coincide, reason.  'dosbench certify' re-checks the document.
+
+A parametric system without --at is decided as a family (verify.commands._family): the
+generic answer and every exceptional value of degree <= --degree D (default 2).
 """
 
 from __future__ import annotations

@@ -16,6 +16,9 @@ and the enclosures) runs out; with --json the partial statistics are printed the
 JSON keys: system, n, period, diagonalizable, classes (each: size, zeta, residues,
 lambda_minpoly, lambda_minpoly_coeffs, lambda, eigenvalues), assumption_diagonal, reason,
 single_output, observable, zeta, bounds (applies, thm_prime, one_cycle, duration).
+
+A parametric system without --at: the generic structure and the conditions R_m(p) for
+parameter values of degree <= --degree D (verify.commands._family).
 """
 
 from __future__ import annotations
