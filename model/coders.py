@@ -80,6 +80,7 @@ from typing import Any
 import numpy as np
 
 from model.conditions import check_scheme
+from model.floats import to_float
 from model.plant import Design
 from model.quantizer import box_centre, check_levels, quantize_index
 from model.transforms import inf_norm
@@ -219,9 +220,13 @@ class ZoomOutSettings:
     general_window: int = 64
 
     def __post_init__(self):
-        if not (np.isfinite(self.E0x) and self.E0x > 0):
+        # exact numbers (Fraction, "1/100") become floats here, with a clear error if they
+        # have none (model.floats)
+        object.__setattr__(self, "E0x", to_float(self.E0x, "E0"))
+        object.__setattr__(self, "kappa", to_float(self.kappa, "kappa"))
+        if not self.E0x > 0:
             raise InputError(f"E0 must be a finite number > 0, got {self.E0x!r}")
-        if not (np.isfinite(self.kappa) and self.kappa > 0):
+        if not self.kappa > 0:
             raise InputError(f"kappa must be a finite number > 0, got {self.kappa!r}")
         if self.mode not in ZOOM_OUT_MODES:
             raise InputError(f"unknown zoom-out mode {self.mode!r} "
@@ -483,10 +488,11 @@ def make_coders(design: Design, scheme: str, N: int, *, E0: float = 0.01,
 
     check_scheme(scheme)
     check_levels(N, design.outputs)
-    if not (np.isfinite(E0) and E0 > 0):
+    E0 = to_float(E0, "E0")
+    if not E0 > 0:
         raise InputError(f"E0 must be a finite number > 0, got {E0!r}")
     if zoom_out is True:
-        zoom_out = ZoomOutSettings(E0x=float(E0))
+        zoom_out = ZoomOutSettings(E0x=E0)
     elif zoom_out is False:
         zoom_out = None
     if zoom_out is not None and N % 2 == 0:
@@ -506,6 +512,6 @@ def make_coders(design: Design, scheme: str, N: int, *, E0: float = 0.01,
     else:
         factor = float("nan")
     return CoderConfig(design=design, N=int(N), constants=constants, zoom_out=zoom_out,
-                       E0=float(E0), eta=eta, A_norm=inf_norm(design.A),
+                       E0=E0, eta=eta, A_norm=inf_norm(design.A),
                        C_norm=inf_norm(design.C), bound_factor_eta=factor,
                        exact_A=exact_A, exact_C=exact_C)

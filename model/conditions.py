@@ -110,8 +110,10 @@ from typing import Any
 
 import numpy as np
 
+from verify.budget import checkpoint
 from verify.dos import DosConstraints
 from verify.errors import BudgetExhausted, DesignError, DimensionError, InputError
+from model.floats import float_array, to_float
 from model.transforms import Transform, closed_loop_matrices, inf_norm, make_transform
 
 __all__ = [
@@ -283,6 +285,7 @@ def _sup_submultiplicative(Xs, R, R_inv, Y, rtol, max_terms, name) -> NormSup:
     W = np.eye(Xs.shape[0], dtype=complex)  # Xs^l
     best, best_ell = -1.0, 0
     for ell in range(max_terms):
+        checkpoint({"stage": f"sup over l for {name}", "terms": ell})
         f = inf_norm(R @ Z)
         if f > best:
             best, best_ell = f, ell
@@ -325,6 +328,7 @@ def _sup_spectral(Xs, R, Y, rtol, max_terms, name) -> NormSup:
     terms: list[float] = []
     below_while_far = True  # every term clearly below the limit while the tail is still large
     for ell in range(max_terms):
+        checkpoint({"stage": f"sup over l for {name}", "terms": ell})
         f = inf_norm(R @ Z)
         terms.append(f)
         tail = float(np.sum(sub_norm * sub_abs ** ell)) if len(sub) else 0.0
@@ -582,7 +586,7 @@ def scheme_constants(scheme: str, *, A, B, C, K, L, R: Transform | str | None = 
     verify.errors.DesignError: A - LC is not Schur stable (spectral radius 1.5): thm:state_conv needs a stabilizing observer gain L (assump:stabilizability_detectability)
     """
     check_scheme(scheme)
-    A, B, C, K, L = (np.atleast_2d(np.asarray(M, dtype=float)) for M in (A, B, C, K, L))
+    A, B, C, K, L = (float_array(M, name) for M, name in zip((A, B, C, K, L), "ABCKL"))
     n, p = A.shape[0], C.shape[0]
     if A.shape != (n, n) or C.shape[1] != n or L.shape != (n, p) or K.shape[1] != n \
             or B.shape[0] != n or K.shape[0] != B.shape[1]:
@@ -631,7 +635,7 @@ def scheme_constants(scheme: str, *, A, B, C, K, L, R: Transform | str | None = 
     if rho is None:
         rho_v = sr
     else:
-        rho_v = float(rho)
+        rho_v = to_float(rho, "rho")
         if not (sr * (1 - _DOMINANT_RTOL) <= rho_v < 1):
             raise DesignError(f"rho must satisfy varrho({xname}) = {sr:.6g} <= rho < 1, got {rho_v:g}")
     M0 = norm_sup(X, Rm, Ri, Ri, rho_v, rtol=rtol, name=xname)

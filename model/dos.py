@@ -46,6 +46,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from model.floats import to_float
 from verify.dos import DosConstraints, as_sigma
 from verify.errors import InputError
 
@@ -70,6 +71,20 @@ MAX_LOOKAHEAD = 12
 ATTACKERS = ("greedy", "periodic", "random", "rule18", "lookahead", "pattern")
 
 _INT64_SAFE = 2**62
+
+
+def _seed(seed) -> int:
+    """A seed of numpy's generator: an int in ``[0, 2^128)`` (numpy refuses negative seeds
+    with a bare ``ValueError``).
+
+    >>> _seed(-1)
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: seed must be an integer in [0, 2^128), got -1
+    """
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2**128:
+        raise InputError(f"seed must be an integer in [0, 2^128), got {seed!r}")
+    return int(seed)
 
 
 def _ints(values: list[int]):
@@ -257,9 +272,10 @@ class RandomAttacker(Attacker):
     def __init__(self, constraints: DosConstraints | None = None, *, p: float = 0.5,
                  seed: int = 0):
         super().__init__(constraints)
+        p = to_float(p, "attack probability p")
         if not 0 <= p <= 1:
             raise InputError(f"attack probability must lie in [0, 1], got {p}")
-        self.p, self.seed = p, seed
+        self.p, self.seed = p, _seed(seed)
         self.rng = np.random.default_rng(seed)
 
     def reset(self) -> None:
@@ -391,7 +407,7 @@ def random_admissible_patterns(constraints: DosConstraints, steps: int, count: i
     :class:`RandomAttacker`, exact integer checks of the bounds of
     :class:`~verify.dos.DosConstraints`).
     """
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(_seed(seed))
     lines = [None if pair is None else _integer_line(pair)
              for pair in (constraints.duration, constraints.frequency)]
     dtype = _ints([v * (steps + 1) for line in lines if line for v in line] + [steps + 1])

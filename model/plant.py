@@ -50,8 +50,8 @@ from typing import Any
 
 import numpy as np
 
+from model.floats import float_array, to_float
 from verify.errors import DesignError, DimensionError
-from verify.matrices import matrix_to_numpy
 
 __all__ = [
     "Design",
@@ -193,23 +193,26 @@ def float_matrices(system) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ------
     DesignError
         The system has no ``B`` matrix (no input to design a controller for).
+    InputError
+        An entry has no float64 (:func:`model.floats.to_float`: ``1e400``).
     """
     if system.B is None:
-        raise DesignError(f"system {system.name!r} has no B matrix: cannot design a controller")
-    return (np.array(matrix_to_numpy(system.A), dtype=float),
-            np.array(matrix_to_numpy(system.B), dtype=float),
-            np.array(matrix_to_numpy(system.C), dtype=float))
+        raise DesignError(f"system {system.name!r} has no B matrix: the controller u = -K xhat "
+                          "(eq:controller) acts through B; add B to the system file")
+    return tuple(float_array(getattr(system, key), f"{system.name}: {key}")  # type: ignore[return-value]
+                 for key in ("A", "B", "C"))
 
 
 def _as_float(value, name: str, shape: tuple[int, int]) -> np.ndarray:
     if value is None:
         return None
-    if hasattr(value, "nrows") and hasattr(value, "ncols"):
-        arr = np.array(matrix_to_numpy(value), dtype=float)
+    if np.ndim(value) == 0 and not hasattr(value, "nrows"):
+        arr = to_float(value, name) * np.eye(shape[0])
     else:
-        arr = np.array(value, dtype=float)
-    if arr.ndim == 0:
-        arr = arr * np.eye(shape[0])
+        try:
+            arr = float_array(value, name)
+        except TypeError:
+            raise DesignError(f"{name} must be a numeric matrix, got {type(value).__name__}") from None
     if arr.shape != shape:
         raise DimensionError(f"{name} must be {shape[0]}x{shape[1]}, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
@@ -251,8 +254,10 @@ def design_gains(system, *, Q_lqr=None, R_lqr=None, process_noise=None, measurem
     Raises
     ------
     DesignError
-        A weight is not symmetric/definite, python-control cannot solve the
-        Riccati equation, or ``A - BK`` / ``A - LC`` is not Schur.
+        The system has no ``B``, a weight is not symmetric/definite, python-control
+        cannot solve the Riccati equation, or ``A - BK`` / ``A - LC`` is not Schur.
+    InputError
+        A matrix entry has no float64 (``1e400``; :mod:`model.floats`).
 
     References
     ----------
@@ -269,13 +274,8 @@ def design_gains(system, *, Q_lqr=None, R_lqr=None, process_noise=None, measurem
     import control
 
     table = dict(system.design or {})
-    A, B, C = (float_matrices(system) if system.B is not None else
-               (np.array(matrix_to_numpy(system.A), dtype=float), None,
-                np.array(matrix_to_numpy(system.C), dtype=float)))
+    A, B, C = float_matrices(system)
     n, p = A.shape[0], C.shape[0]
-    if B is None:
-        # A plant without input: only K = 0 (m = 0) makes sense.
-        B = np.zeros((n, 0))
     m = B.shape[1]
     explicit = any(v is not None for v in (Q_lqr, R_lqr, process_noise, measurement_noise, K, L,
                                            controller_poles, observer_poles))
@@ -304,14 +304,11 @@ def design_gains(system, *, Q_lqr=None, R_lqr=None, process_noise=None, measurem
         Rw = np.eye(m) if Rw is None else Rw
         _check_psd(Qw, "the LQR weight Q", strict=False)
         _check_psd(Rw, "the LQR weight R", strict=True)
-        if m == 0:
-            Kg = np.zeros((0, n))
-        else:
-            try:
-                Kg, _, _ = control.dlqr(A, B, Qw, Rw)
-            except Exception as exc:  # python-control raises several kinds; keep the cause
-                raise DesignError(f"dlqr failed for system {system.name!r}: {exc}") from exc
-            Kg = np.asarray(Kg, dtype=float)
+        try:
+            Kg, _, _ = control.dlqr(A, B, Qw, Rw)
+        except Exception as exc:  # python-control raises several kinds; keep the cause
+            raise DesignError(f"dlqr failed for system {system.name!r}: {exc}") from exc
+        Kg = np.asarray(Kg, dtype=float)
         weights.update(Q_lqr=Qw, R_lqr=Rw)
     if Lg is None:
         W = pick(process_noise, "process_noise", (n, n))
@@ -330,11 +327,9 @@ def design_gains(system, *, Q_lqr=None, R_lqr=None, process_noise=None, measurem
               else "dlqr/dlqe defaults (Section V)")
     d = Design(A=A, B=B, C=C, K=Kg, L=Lg, name=system.name, gain_source=source,
                weights=weights, exact=system)
-    if m and not is_schur(d.A_BK):
+    if not is_schur(d.A_BK):
         raise DesignError(f"A - BK is not Schur stable for system {system.name!r} "
                           f"(spectral radius {d.spectral_radius_ABK:.6g}); choose another K")
-    if m == 0 and not is_schur(A):
-        raise DesignError(f"system {system.name!r} has no input and A is not Schur stable")
     if not is_schur(d.A_LC):
         raise DesignError(f"A - LC is not Schur stable for system {system.name!r} "
                           f"(spectral radius {d.spectral_radius_ALC:.6g}); choose another L")

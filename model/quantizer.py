@@ -79,8 +79,11 @@ def check_levels(N: int, n_y: int) -> None:
         raise InputError(f"quantization level N must be an integer >= 1, got {N!r}")
     if n_y < 1:
         raise InputError(f"the output dimension must be >= 1, got {n_y}")
-    if float(N) ** n_y >= 2.0**62:
-        raise InputError(f"N^n_y = {N}^{n_y} indices do not fit a 63-bit integer")
+    count = 1
+    for _ in range(n_y):          # exact, stops as soon as the product is too large
+        count *= int(N)
+        if count >= 2**62:
+            raise InputError(f"N^n_y = {N}^{n_y} indices do not fit a 63-bit integer")
 
 
 def quantize_cells(y, center, half_width, N: int) -> np.ndarray:

@@ -65,13 +65,15 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
 from model.coders import CoderConfig, Decoder, Encoder, mv
 from model.dos import Attacker, Observation, PatternAttacker
+from model.floats import float_vector
 from model.quantizer import cells_centre, quantize_cells
+from verify.budget import checkpoint
 from verify.errors import DimensionError, InputError, InvalidArgument
 
 __all__ = [
@@ -195,7 +197,7 @@ def _diverging(*values) -> bool:
 
 
 def _check_x0(cfg: CoderConfig, x0) -> np.ndarray:
-    x0 = np.asarray(x0, dtype=float)
+    x0 = np.asarray(x0, dtype=float) if isinstance(x0, np.ndarray) else float_vector(x0, "x0")
     if x0.ndim != 1 or x0.shape[0] != cfg.design.n:
         raise DimensionError(f"x0 must have n = {cfg.design.n} entries, got shape {x0.shape}")
     if not np.all(np.isfinite(x0)):
@@ -225,7 +227,8 @@ def _e_R_norm(cfg: CoderConfig, x: np.ndarray, xhat: np.ndarray) -> float:
 
 
 def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | None = None,
-             steps: int = 150, *, sigma: Sequence[int] | str | None = None) -> SimulationResult:
+             steps: int = 150, *, sigma: Sequence[int] | str | None = None,
+             progress: Callable[[int, int], None] | None = None) -> SimulationResult:
     """Run one closed-loop trajectory.
 
     Parameters
@@ -240,11 +243,20 @@ def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | None = 
     sigma : 0/1 sequence or string, optional (keyword only)
         Instead of ``attacker``: an explicit pattern, ``1`` = received, ``0`` = lost
         (every packet after its end is received).
+    progress : callable, optional (keyword only)
+        ``progress(k, steps)`` after each step (e.g. a :class:`verify.progress.ProgressBar`
+        update).
 
     Returns
     -------
     SimulationResult
         Records of length ``steps`` (shorter after a divergence).
+
+    Raises
+    ------
+    BudgetExhausted
+        The time limit of an enclosing :func:`verify.budget.time_limit` passed (checked
+        every step; the partial statistics name the step).
 
     References
     ----------
@@ -274,6 +286,7 @@ def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | None = 
     diverged_step = None
     with np.errstate(over="ignore", invalid="ignore"):
         for k in range(steps):
+            checkpoint({"stage": "simulation", "step": k, "steps": steps})
             s = dec.state
             y = mv(d.C, x)
             msg = enc.encode(y)
@@ -296,6 +309,8 @@ def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | None = 
             if out.q is not None:
                 Q[k] = out.q
             x = mv(d.A, x) + mv(d.B, out.u)
+            if progress is not None:
+                progress(k + 1, steps)
             if _diverging(x, dec.state.xhat, dec.state.E_R if dec.state.stage == "zoom-in" else 0.0):
                 diverged_step = k
                 break
@@ -376,6 +391,7 @@ def simulate_batch(cfg: CoderConfig, x0s, *, sigma, record_states: bool = True) 
     R_parts = _R_parts(c.R)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         for k in range(steps):
+            checkpoint({"stage": "batch simulation", "step": k, "steps": steps})
             got = ~attacks[:, k]
             y = mv(d.C, x)
             # ---- zoom-in quantities

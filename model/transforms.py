@@ -64,7 +64,8 @@ from typing import Any
 
 import numpy as np
 
-from verify.errors import DesignError, DimensionError, SystemFileError
+from model.floats import float_array, to_float
+from verify.errors import DesignError, DimensionError, InputError, SystemFileError
 
 __all__ = [
     "Transform",
@@ -270,10 +271,10 @@ def jordan_transform(X: Any, *, epsilon: float, target: str = "X") -> Transform:
     """
     X = _square(X, target)
     try:
-        eps = float(epsilon)
-    except (TypeError, ValueError):
-        raise DesignError(f"epsilon must be a positive number, got {epsilon!r}") from None
-    if not (eps > 0 and np.isfinite(eps)):
+        eps = to_float(epsilon, "epsilon")
+    except InputError as exc:
+        raise DesignError(f"epsilon must be a positive number: {exc}") from None
+    if not eps > 0:
         raise DesignError(f"epsilon must be a positive number, got {epsilon!r}")
     exact, rows = _rational_matrix(X)
     charpoly = exact.charpoly()
@@ -344,38 +345,39 @@ def user_transform(R: Any, *, n: int | None = None, R_imag: Any = None) -> Trans
 def load_user_transform(path: str | Path, *, n: int | None = None) -> Transform:
     """``R`` from a TOML or JSON file with key ``R`` (and optional ``R_imag``).
 
-    Entries are read exactly by :func:`verify.matrices.exact_matrix` (so
-    ``"1/3"`` and decimal strings work) and then converted to floats.
+    The document is parsed by the strict readers :func:`verify.io.parse_json` /
+    :func:`verify.io.parse_toml` (numbers stay exact, duplicate keys and deep nesting are
+    refused), entries are read exactly by :func:`verify.matrices.exact_matrix` (so
+    ``"1/3"`` and decimal strings work; ASCII digits only) and then converted to floats by
+    :func:`model.floats.float_array` (``1e400`` is refused, it has no float64).
 
     Raises
     ------
     SystemFileError
         The file cannot be read, is not TOML/JSON, or has other keys.
+    InputError
+        An entry is not a number or has no float64.
     """
-    import json
-    import tomllib
-
-    from verify.matrices import exact_matrix, matrix_to_numpy
-    from verify.io import read_text_file
+    from verify.io import parse_json, parse_toml, read_text_file
+    from verify.matrices import exact_matrix
 
     path = Path(path)
     text = read_text_file(path, "R file (.toml or .json)")
-    try:
-        data = json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
-    except (ValueError, tomllib.TOMLDecodeError) as exc:
-        raise SystemFileError(f"R file {path} is not valid {'JSON' if path.suffix == '.json' else 'TOML'}: "
-                              f"{exc}") from None
+    source = f"R file {path}"
+    if path.suffix == ".json":
+        data = parse_json(text, source, error=SystemFileError)
+    else:
+        data = parse_toml(text, source, error=SystemFileError)
     if not isinstance(data, dict) or "R" not in data:
-        raise SystemFileError(f"R file {path} must have a key 'R' (and optionally 'R_imag')")
+        raise SystemFileError(f"{source} must have a key 'R' (and optionally 'R_imag')")
     extra = sorted(set(data) - {"R", "R_imag"})
     if extra:
-        raise SystemFileError(f"R file {path}: unknown key(s) {', '.join(extra)}; valid: R, R_imag")
-    Rr = np.array(matrix_to_numpy(exact_matrix(data["R"], name="R", source=str(path), square=True)),
-                  dtype=float)
+        raise SystemFileError(f"{source}: unknown key(s) {', '.join(map(repr, extra))}; valid: R, R_imag")
+    Rr = float_array(exact_matrix(data["R"], name="R", source=str(path), square=True), f"{source}: R")
     Ri = None
     if "R_imag" in data:
-        Ri = np.array(matrix_to_numpy(exact_matrix(data["R_imag"], name="R_imag", source=str(path))),
-                      dtype=float)
+        Ri = float_array(exact_matrix(data["R_imag"], name="R_imag", source=str(path)),
+                         f"{source}: R_imag")
     return user_transform(Rr, n=n, R_imag=Ri)
 
 

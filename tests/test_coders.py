@@ -179,7 +179,7 @@ def test_general_mode_uses_non_consecutive_times(reactor):
     ({"scheme": "nope", "N": 71}, InputError, r"unknown scheme 'nope'"),
     ({"scheme": "estimate-contractive", "N": 0}, InputError, r"N must be an integer >= 1"),
     ({"scheme": "estimate-contractive", "N": 70}, InputError, r"needs an odd N \(assump:odd\)"),
-    ({"scheme": "estimate-contractive", "N": 71, "E0": float("nan")}, InputError, r"E0 must be"),
+    ({"scheme": "estimate-contractive", "N": 71, "E0": float("nan")}, InputError, r"E0: expected a finite number"),
     ({"scheme": "origin-contractive", "N": 71,
       "constants": ZoomInConstants(scheme="origin-contractive", theta_a=1, M0=1, rho=0.5,
                                    Delta=0.5, CR_inv_norm=1, R=np.eye(4))}, DesignError,

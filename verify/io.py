@@ -73,7 +73,9 @@ __all__ = [
     "parse_json",
     "parse_toml",
     "check_output_path",
+    "check_output_paths",
     "write_atomic",
+    "write_all",
 ]
 
 #: Deepest nesting of arrays / objects / tables accepted in a document (a decide document
@@ -314,6 +316,72 @@ def check_output_path(path: str | Path, what: str = "output file") -> None:
                          f"({exc.strerror or exc})") from None
     os.close(fd)
     os.unlink(tmp)
+
+
+def check_output_paths(targets: list[tuple[str | Path | None, str]]) -> None:
+    """:func:`check_output_path` for every ``(path, what)`` given (``None`` paths skipped),
+    and no two of them naming the same file (the second would overwrite the first).
+
+    Examples
+    --------
+    >>> check_output_paths([("/tmp/a.csv", "--csv file"), ("/tmp/a.csv", "--plot file")])
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: the --csv file and the --plot file are the same file /tmp/a.csv
+    """
+    seen: dict[str, str] = {}
+    for path, what in targets:
+        if path is None:
+            continue
+        check_output_path(path, what)
+        key = os.path.realpath(str(path))
+        if key in seen:
+            raise InputError(f"the {seen[key]} and the {what} are the same file {path}")
+        seen[key] = what
+
+
+def write_all(files: list[tuple[str | Path, str | bytes, str]]) -> None:
+    """Write several output files all or nothing: ``[(path, data, what), ...]``.
+
+    Every file is first written to a temporary file next to its target; only when all
+    are written are they renamed into place (one ``os.replace`` each, which does not fail
+    on a checked target).  If a temporary file cannot be written (disk full, a folder that
+    became read-only), every temporary file is removed and no target is touched.
+
+    Raises
+    ------
+    InputError
+        A target cannot be written (see :func:`check_output_path`).
+    """
+    staged: list[tuple[str, Path]] = []
+    try:
+        for path, data, what in files:
+            target = _output_target(path, what)
+            directory = target.parent if str(target.parent) else Path(".")
+            try:
+                fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=".tmp")
+            except OSError as exc:
+                raise InputError(f"cannot write {what} {path}: cannot create files in {directory} "
+                                 f"({exc.strerror or exc})") from None
+            staged.append((tmp, target))
+            try:
+                with os.fdopen(fd, "wb" if isinstance(data, bytes) else "w") as handle:
+                    handle.write(data)
+            except OSError as exc:
+                raise InputError(f"cannot write {what} {path} ({exc.strerror or exc})") from None
+        umask = os.umask(0)
+        os.umask(umask)
+        for tmp, target in staged:
+            os.chmod(tmp, 0o666 & ~umask)
+        for tmp, target in staged:
+            os.replace(tmp, target)
+        staged = []
+    finally:
+        for tmp, _ in staged:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
 
 
 def write_atomic(path: str | Path, data: str | bytes, what: str = "output file") -> None:

@@ -21,14 +21,17 @@ q, index, E_R, e_R_norm, attacks, converged, diverged, diverged_step, final_E_R.
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 from model.conditions import SCHEMES
-from verify.commands._common import (add_json_argument, add_system_argument, parse_rational_pair,
-                                     print_json)
-from verify.io import write_atomic
+from model.dos import MAX_LOOKAHEAD
+from model.floats import to_float
+from verify.budget import time_limit
+from verify.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
+                                     add_timeout_argument, parse_nonnegative_int, parse_positive_int,
+                                     parse_rational_pair, parse_timeout, print_json)
 from verify.errors import InputError
-from verify.numbers import parse_rational
+from verify.io import check_output_paths, write_all
+from verify.progress import ProgressBar, progress_enabled
 
 __all__ = ["add_arguments", "run", "ATTACKER_CHOICES"]
 
@@ -39,7 +42,8 @@ def add_arguments(parser) -> None:
     add_system_argument(parser)
     parser.add_argument("--scheme", required=True, choices=SCHEMES,
                         help="encoding scheme (zoom-in update rule)")
-    parser.add_argument("--N", type=int, required=True, help="quantization level N (odd with zoom-out)")
+    parser.add_argument("--N", required=True, metavar="N",
+                        help="quantization level N (odd with zoom-out)")
     parser.add_argument("--dos", action="append", default=[], metavar="KIND=VALUES",
                         help="DoS constraint: duration=PI,NU (assump:duration), frequency=PI,NU "
                              "(assump:freq) or varpi=K (assump:consecutiveDOS); repeatable")
@@ -50,10 +54,11 @@ def add_arguments(parser) -> None:
     parser.add_argument("--pattern", metavar="BITS",
                         help="explicit attack pattern for --attacker pattern, e.g. 0010011 (1 = DoS)")
     parser.add_argument("--p", default="0.5", help="attack probability of --attacker random")
-    parser.add_argument("--period", type=int, default=10, help="period of --attacker periodic")
-    parser.add_argument("--width", type=int, default=1, help="attacks per period (periodic)")
-    parser.add_argument("--horizon", type=int, default=8, help="look-ahead horizon h <= 12")
-    parser.add_argument("--steps", type=int, default=150, help="time steps (default 150)")
+    parser.add_argument("--period", default="10", metavar="P", help="period of --attacker periodic")
+    parser.add_argument("--width", default="1", metavar="W", help="attacks per period (periodic)")
+    parser.add_argument("--horizon", default="8", metavar="H",
+                        help=f"look-ahead horizon h <= {MAX_LOOKAHEAD}")
+    parser.add_argument("--steps", default="150", metavar="K", help="time steps (default 150)")
     parser.add_argument("--x0", default="0,0.5,0.5,1", help="initial state, comma-separated")
     parser.add_argument("--E0", default="0.01", help="E^x_0 of the zoom-out (or |x0| bound)")
     parser.add_argument("--kappa", default="0.01", help="kappa of eq:E_zoomout_update")
@@ -63,21 +68,24 @@ def add_arguments(parser) -> None:
     parser.add_argument("--R", default=None,
                         help="R choice (eig-A, eig-ALC, eig-Acl, jordan-..., or a file); "
                              "default the Section V choice of the scheme")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the random attacker")
+    parser.add_argument("--seed", default="0", metavar="S",
+                        help="seed of the random attacker (integer >= 0)")
     parser.add_argument("--plot", metavar="PNG", help="write a plot like fig:stable")
     parser.add_argument("--csv", metavar="CSV", help="write the per-step records as CSV")
+    add_timeout_argument(parser)
+    add_progress_argument(parser)
     add_json_argument(parser)
 
 
 def _positive(text: str, name: str) -> float:
-    value = float(parse_rational(text, name))
-    if not (math.isfinite(value) and value > 0):
+    value = to_float(text, name)
+    if not value > 0:
         raise InputError(f"{name} must be a number > 0, got {text!r}")
     return value
 
 
 def _constraints(args):
-    from verify.dos import DosConstraints
+    from verify.dos import MAX_VARPI, DosConstraints
 
     duration = frequency = varpi = None
     items = list(args.dos)
@@ -95,20 +103,10 @@ def _constraints(args):
         elif kind == "frequency":
             frequency = parse_rational_pair(value, "--dos frequency")
         elif kind == "varpi":
-            if not value.strip().isdigit():
-                raise InputError(f"varpi must be a non-negative integer, got {value!r}")
-            varpi = int(value)
+            varpi = parse_nonnegative_int(value, "--dos varpi", maximum=MAX_VARPI)
         else:
             raise InputError(f"unknown DoS constraint {kind!r} (duration, frequency, varpi)")
     return DosConstraints(duration=duration, frequency=frequency, varpi=varpi)
-
-
-def _check_output(path: str | None, flag: str) -> None:
-    if path is None:
-        return
-    directory = Path(path).parent if str(Path(path).parent) else Path(".")
-    if not directory.is_dir():
-        raise InputError(f"{flag} {path}: directory {directory} does not exist")
 
 
 def _clean(values):
@@ -154,26 +152,27 @@ def run(args) -> int:
     from verify.systems import load_system
 
     # ---- validate everything before computing or writing anything
-    if args.N < 1:
-        raise InputError(f"--N must be an integer >= 1, got {args.N}")
-    if args.steps < 1 or args.steps > 10**6:
-        raise InputError(f"--steps must lie in 1..1000000, got {args.steps}")
+    N = parse_positive_int(args.N, "argument --N", maximum=10**18)
+    steps = parse_positive_int(args.steps, "argument --steps", maximum=10**6)
+    timeout = parse_timeout(args.timeout)
     constraints = _constraints(args)
-    x0 = [float(parse_rational(v.strip(), "--x0")) for v in str(args.x0).split(",")]
+    x0 = [to_float(v, f"--x0 entry {i + 1}") for i, v in enumerate(str(args.x0).split(","))]
     E0 = _positive(args.E0, "--E0")
     kappa = _positive(args.kappa, "--kappa")
-    _check_output(args.plot, "--plot")
-    _check_output(args.csv, "--csv")
+    seed = parse_nonnegative_int(args.seed, "argument --seed", maximum=2**64 - 1)
+    check_output_paths([(args.csv, "--csv file"), (args.plot, "--plot file")])
     zoom_out = None if args.zoom_out == "none" else ZoomOutSettings(E0x=E0, kappa=kappa,
                                                                    mode=args.zoom_out)
     options: dict = {}
     kind = args.attacker
     if kind == "random":
-        options = {"p": float(parse_rational(args.p, "--p")), "seed": args.seed}
+        options = {"p": to_float(args.p, "--p"), "seed": seed}
     elif kind == "periodic":
-        options = {"period": args.period, "width": args.width}
+        options = {"period": parse_positive_int(args.period, "argument --period", maximum=10**9),
+                   "width": parse_nonnegative_int(args.width, "argument --width", maximum=10**9)}
     elif kind == "lookahead":
-        options = {"horizon": args.horizon}
+        # the attacker says "must lie in 1..12" for 0 and 13
+        options = {"horizon": parse_nonnegative_int(args.horizon, "argument --horizon")}
     elif kind == "pattern":
         if not args.pattern or set(args.pattern) - {"0", "1"}:
             raise InputError("--attacker pattern needs --pattern BITS of 0 and 1 (1 = DoS)")
@@ -185,33 +184,45 @@ def run(args) -> int:
         raise InputError("--pattern is only used with --attacker pattern")
     attacker = make_attacker(kind, constraints, **options)
 
-    system = load_system(args.system)
-    if len(x0) != system.n:
-        raise InputError(f"--x0 has {len(x0)} entries but {system.name} has n = {system.n}")
-    if args.N % 2 == 0 and zoom_out is not None:
-        raise InputError(f"--N {args.N} is even; the zoom-out/zoom-in scheme needs an odd N "
-                         f"(assump:odd); use an odd N or --zoom-out none")
-    design = design_gains(system)
-    constants = zoom_in_constants(design, args.scheme, args.N, R=args.R)
-    cfg = make_coders(design, args.scheme, args.N, E0=E0, zoom_out=zoom_out if zoom_out else False,
-                      constants=constants)
-    result = simulate(cfg, x0, attacker, steps=args.steps)
+    stats: dict = {"stage": "reading the system"}
+    bar = ProgressBar("dosbench simulate", progress_enabled(args.progress), total=steps)
+    try:
+        with time_limit(timeout, what="simulate", stats=lambda: dict(stats)):
+            system = load_system(args.system)
+            if len(x0) != system.n:
+                raise InputError(f"--x0 has {len(x0)} entries but {system.name} has n = {system.n}")
+            if N % 2 == 0 and zoom_out is not None:
+                raise InputError(f"--N {N} is even; the zoom-out/zoom-in scheme needs an odd N "
+                                 f"(assump:odd); use an odd N or --zoom-out none")
+            stats["stage"] = "design and growth constants"
+            design = design_gains(system)
+            constants = zoom_in_constants(design, args.scheme, N, R=args.R)
+            cfg = make_coders(design, args.scheme, N, E0=E0, zoom_out=zoom_out if zoom_out else False,
+                              constants=constants)
+            stats["stage"] = "simulation"
+            result = simulate(cfg, x0, attacker, steps=steps,
+                              progress=lambda k, total: bar.update(1))
+            files = []
+            if args.csv:
+                files.append((args.csv, _csv_text(result), "--csv file"))
+            if args.plot:
+                from model.plotting import plot_run
 
-    if args.csv:
-        write_atomic(args.csv, _csv_text(result))
-    if args.plot:
-        from model.plotting import plot_run
-
-        plot_run(result, args.plot, title=f"{system.name}, {args.scheme}, N = {args.N}")
+                stats["stage"] = "plot"
+                files.append((args.plot, plot_run(result, title=f"{system.name}, {args.scheme}, N = {N}"),
+                              "--plot file"))
+    finally:
+        bar.close()
+    write_all(files)      # all or nothing: both files, or neither
 
     c = cfg.constants
     final = result.final_E_R if math.isfinite(result.final_E_R) else None
     if args.json:
         print_json({
             "system": system.name, "scheme": args.scheme, "theorem": SCHEME_LABELS[args.scheme],
-            "N": args.N, "dos": constraints.to_json(), "attacker": attacker.name,
-            "steps": args.steps, "steps_simulated": result.steps, "x0": x0, "E0": E0, "kappa": kappa,
-            "zoom_out": args.zoom_out, "seed": args.seed,
+            "N": N, "dos": constraints.to_json(), "attacker": attacker.name,
+            "steps": steps, "steps_simulated": result.steps, "x0": x0, "E0": E0, "kappa": kappa,
+            "zoom_out": args.zoom_out, "seed": seed,
             # documented keys: a = theta_a, first = theta_0, plain = theta
             "constants": {"a": c.theta_a, "first": c.theta_0, "plain": c.theta,
                           "CR_inv_norm": c.CR_inv_norm, "R_norm": c.R_norm},
@@ -229,8 +240,8 @@ def run(args) -> int:
         attacks = int(np.sum(1 - result.sigma))
         verdict = ("converged" if result.converged else
                    f"DIVERGED at step {result.diverged_step}" if result.diverged else "NOT converged")
-        print(f"{system.name}: {args.scheme} ({SCHEME_LABELS[args.scheme]}), N = {args.N}, "
-              f"attacker {attacker.name}, {attacks} DoS steps in {args.steps}")
+        print(f"{system.name}: {args.scheme} ({SCHEME_LABELS[args.scheme]}), N = {N}, "
+              f"attacker {attacker.name}, {attacks} DoS steps in {steps}")
         print(f"  growth a = {c.theta_a:.6g}, first = {c.theta_0:.6g}, plain = {c.theta:.6g}")
         if result.T1 is None:
             print("  no state bound obtained (still zooming out)")

@@ -35,7 +35,9 @@ from __future__ import annotations
 import sys
 
 from model.conditions import SCHEMES
-from verify.commands._common import add_json_argument, add_system_argument, print_json
+from verify.budget import time_limit
+from verify.commands._common import (add_json_argument, add_system_argument, add_timeout_argument,
+                                     parse_timeout, print_json)
 from verify.errors import InputError, NotObservableError
 
 __all__ = ["add_arguments", "run", "zoom_out_lines"]
@@ -73,6 +75,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--Pi-f", dest="Pi_f", default=None, metavar="PI_F",
                         help="Pi_f of assump:freq for the zooming-out time bound of "
                              "thm:DoS_frequency_duration (with --nu-f; no default)")
+    add_timeout_argument(parser)
     add_json_argument(parser)
 
 
@@ -96,15 +99,15 @@ def _fmt(x) -> str:
 
 
 def run(args) -> int:
+    from model.floats import to_float
     from verify.commands._common import parse_rational_arg
-    from verify.observability import observability_index
-    from verify.systems import load_system
 
     N = None if args.N is None else _positive_int(args.N, "argument --N")
     nu_d = None if args.nu_d is None else parse_rational_arg(args.nu_d, "argument --nu-d")
     nu_f = None if args.nu_f is None else parse_rational_arg(args.nu_f, "argument --nu-f")
-    eps = None if args.epsilon is None else float(parse_rational_arg(args.epsilon, "argument --epsilon"))
-    rho = None if args.rho is None else float(parse_rational_arg(args.rho, "argument --rho"))
+    eps = None if args.epsilon is None else to_float(args.epsilon, "argument --epsilon")
+    rho = None if args.rho is None else to_float(args.rho, "argument --rho")
+    timeout = parse_timeout(args.timeout)
     Pi_d = None if args.Pi_d is None else parse_rational_arg(args.Pi_d, "argument --Pi-d")
     Pi_f = None if args.Pi_f is None else parse_rational_arg(args.Pi_f, "argument --Pi-f")
     if Pi_d is not None and nu_d is None:
@@ -120,28 +123,15 @@ def run(args) -> int:
     if args.scheme.endswith("contractive") and nu_f is not None and not args.json:
         sys.stderr.write(f"dosbench thresholds: note: {args.scheme} has no frequency assumption; "
                          f"--nu-f is used by the zooming-out conditions only\n")
-    from model.conditions import check_dos_bounds, scheme_constants
-    from model.plant import design_gains
+    from model.conditions import check_dos_bounds
     from verify.consecutive import zoom_out_bounds
 
     if nu_d is not None:
         check_dos_bounds(nu_d, nu_f)
         zoom_out_bounds(1, Pi_d=Pi_d, nu_d=nu_d, Pi_f=Pi_f, nu_f=nu_f)   # validate before loading
-    system = load_system(args.system)
-    d = design_gains(system)
-    c = scheme_constants(args.scheme, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L, R=args.R, rho=rho,
-                         epsilon=eps)
-    out = {"system": system.name}
-    out.update(c.to_json(N, nu_d=None if nu_d is None else float(nu_d),
-                         nu_f=None if nu_f is None else float(nu_f), min_N=args.min_N))
-    try:
-        eta = observability_index(system.A, system.C)
-    except NotObservableError as exc:
-        out["zoom_out"] = {"eta": None, "reason": str(exc)}
-        zo_bounds = ()
-    else:
-        zo_bounds = zoom_out_bounds(eta, Pi_d=Pi_d, nu_d=nu_d, Pi_f=Pi_f, nu_f=nu_f)
-        out["zoom_out"] = {"eta": eta, **{b.label: _zoom_out_json(b) for b in zo_bounds}}
+    stats = {"stage": "reading the system"}
+    with time_limit(timeout, what="thresholds", stats=lambda: dict(stats)):
+        c, system, out, zo_bounds = _compute(args, stats, N, nu_d, nu_f, Pi_d, Pi_f, rho, eps)
     if args.min_N:
         ok = out.get("min_N") is not None
     elif nu_d is not None:
@@ -194,6 +184,36 @@ def run(args) -> int:
             lines += ["    " + line for line in zoom_out_lines((dur, fd))]
     print("\n".join(lines))
     return 0 if ok else 1
+
+
+def _compute(args, stats, N, nu_d, nu_f, Pi_d, Pi_f, rho, eps):
+    """The work of the command, under its time limit: system, gains, constants, eta."""
+    from model.conditions import scheme_constants
+    from model.plant import design_gains
+    from verify.consecutive import zoom_out_bounds
+    from verify.observability import observability_index
+    from verify.systems import load_system
+
+    system = load_system(args.system)
+    stats["stage"] = "design (dlqr, Kalman gain)"
+    d = design_gains(system)
+    stats["stage"] = "growth constants (sups of eq:normcond_all)"
+    c = scheme_constants(args.scheme, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L, R=args.R, rho=rho,
+                         epsilon=eps)
+    out = {"system": system.name}
+    stats["stage"] = "conditions" + (" and least N" if args.min_N else "")
+    out.update(c.to_json(N, nu_d=None if nu_d is None else float(nu_d),
+                         nu_f=None if nu_f is None else float(nu_f), min_N=args.min_N))
+    stats["stage"] = "observability index and zooming-out bounds"
+    try:
+        eta = observability_index(system.A, system.C)
+    except NotObservableError as exc:
+        out["zoom_out"] = {"eta": None, "reason": str(exc)}
+        zo_bounds = ()
+    else:
+        zo_bounds = zoom_out_bounds(eta, Pi_d=Pi_d, nu_d=nu_d, Pi_f=Pi_f, nu_f=nu_f)
+        out["zoom_out"] = {"eta": eta, **{b.label: _zoom_out_json(b) for b in zo_bounds}}
+    return c, system, out, zo_bounds
 
 
 def _zoom_out_json(b) -> dict:
