@@ -56,6 +56,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, Callable, Sequence
 
+from verify.budget import checkpoint, time_limit
 from verify.dos import DosConstraints
 from verify.errors import BudgetExhausted, InputError, InvalidArgument
 from verify.numbers import format_rational
@@ -358,46 +359,55 @@ def consecutive_worst_time(eta: int, duration: Sequence[Any], frequency: Sequenc
     states = 1
     depth = 0
     result: dict = {}
-    while True:
-        if progress is not None:
-            progress(depth, states, len(layer))
-        nxt: dict[tuple, tuple] = {}
-        for u in layer:
-            q, r = u
-            for bit, q2 in M.successors(q):
-                r2 = r + 1 if bit else 0
-                if r2 >= eta:
-                    continue
-                v = (q2, r2)
-                if v not in nxt:
-                    nxt[v] = (u, bit)
-        if not nxt:
-            u = next(iter(layer))
-            result = dict(worst=depth + 1, pattern=_path(parents, u, depth) + "1")
-            break
-        keep = sorted(nxt, key=lambda v: (v[1], -v[0][0], -(v[0][1] or 0)))
-        kept: list = []
-        for v in keep:
-            if not any(dom(w, v) for w in kept):
-                kept.append(v)
-        nxt = {v: nxt[v] for v in kept}
-        states += len(nxt)
-        depth += 1
-        parents.append(nxt)
-        layer = nxt
-        if max_states is not None and states > max_states:
-            raise BudgetExhausted(f"state budget exhausted: more than {max_states} states (depth {depth})",
-                                  {"states": states, "depth": depth,
-                                   "seconds": round(time.monotonic() - t0, 6)})
-        if timeout is not None and time.monotonic() - t0 > timeout:
-            raise BudgetExhausted(f"time budget exhausted after {timeout} s (depth {depth})",
-                                  {"states": states, "depth": depth,
-                                   "seconds": round(time.monotonic() - t0, 6)})
-        if any(_hoare_le(old, kept, dom) for old in history):
-            u = next(iter(layer))
-            result = dict(upattern=_path(parents, u, depth))
-            break
-        history.append(kept)
+
+    def stats() -> dict:
+        return {"stage": "consecutive-data search", "states": states, "depth": depth}
+
+    with time_limit(timeout, what="consecutive-data search", stats=stats):
+        while True:
+            checkpoint(stats)
+            if progress is not None:
+                progress(depth, states, len(layer))
+            nxt: dict[tuple, tuple] = {}
+            for u in layer:
+                q, r = u
+                for bit, q2 in M.successors(q):
+                    r2 = r + 1 if bit else 0
+                    if r2 >= eta:
+                        continue
+                    v = (q2, r2)
+                    if v not in nxt:
+                        nxt[v] = (u, bit)
+            if not nxt:
+                u = next(iter(layer))
+                result = dict(worst=depth + 1, pattern=_path(parents, u, depth) + "1")
+                break
+            keep = sorted(nxt, key=lambda v: (v[1], -v[0][0], -(v[0][1] or 0)))
+            kept: list = []
+            for v in keep:
+                checkpoint(stats)
+                if not any(dom(w, v) for w in kept):
+                    kept.append(v)
+            nxt = {v: nxt[v] for v in kept}
+            states += len(nxt)
+            depth += 1
+            parents.append(nxt)
+            layer = nxt
+            if max_states is not None and states > max_states:
+                raise BudgetExhausted(f"state budget exhausted: more than {max_states} states (depth {depth})",
+                                      {"states": states, "depth": depth,
+                                       "seconds": round(time.monotonic() - t0, 6)})
+            found = False
+            for old in history:
+                checkpoint(stats)
+                if _hoare_le(old, kept, dom):
+                    found = True
+                    break
+            if found:
+                u = next(iter(layer))
+                result = dict(upattern=_path(parents, u, depth))
+                break
+            history.append(kept)
     worst = result.get("worst")
     valid = [b for b in bounds if b.bound is not None]
     best = min(valid, key=lambda b: b.bound) if valid else None

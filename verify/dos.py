@@ -1,7 +1,7 @@
 """DoS constraints, admissibility and DoS automata: the one definition in dosbench.
 
 Layer: ``verify`` exact primitives, beside :mod:`verify.observability`; imports
-the standard library and :mod:`verify.numbers` (no matrices, no numpy), and
+the standard library, :mod:`verify.numbers` and :mod:`verify.budget` (no matrices, no numpy), and
 networkx lazily, only where a finite automaton is built or read.
 Used by :mod:`verify.explore` and :mod:`verify.consecutive` (exploration),
 :mod:`model.dos` (attackers), :mod:`model.simulate` and :mod:`properties`
@@ -98,6 +98,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any, Hashable, Iterable, Protocol, Sequence
 
+from verify.budget import checkpoint
 from verify.errors import InputError, InvalidArgument
 from verify.numbers import format_rational, parse_rational
 
@@ -558,6 +559,7 @@ def bounded_runs(varpi: int) -> nx.DiGraph:
     G = nx.DiGraph(start=0, model=f"bounded_runs(varpi={varpi})", kind="bounded_runs", varpi=varpi)
     stack, seen = [c.start], {c.start}
     while stack:
+        checkpoint(lambda: {"stage": "building the DoS automaton", "nodes": len(G)})
         u = stack.pop()
         G.add_node(u[2], run=u[2])
         for bit, v in c.successors(u):
@@ -586,9 +588,9 @@ def periodic(pattern: str | Sequence[int]) -> nx.DiGraph:
         raise InputError("periodic pattern must not be empty")
     p = len(word)
     G = nx.DiGraph(start=0, model=f"periodic({word})", kind="periodic", pattern=word)
-    for i in range(p):
-        G.add_node(i, phase=i)
     for i, ch in enumerate(word):
+        checkpoint(lambda: {"stage": "building the DoS automaton", "nodes": len(G)})
+        G.add_node(i, phase=i)
         G.add_edge(i, (i + 1) % p, sigma=int(ch))
     return G
 
@@ -625,6 +627,7 @@ def sliding_window(d: int, w: int) -> nx.DiGraph:
     G.add_node(start)
     stack = [start]
     while stack:
+        checkpoint(lambda: {"stage": "building the DoS automaton", "nodes": len(G)})
         u = stack.pop()
         for bit in "10":
             window = (u + bit)[-w:]
@@ -642,7 +645,13 @@ def trim(graph: nx.DiGraph) -> nx.DiGraph:
     """The sub-automaton of nodes reachable from the start that have an infinite future.
 
     A node is kept when some path from it reaches a cycle, so every word read on
-    the trimmed graph continues forever (an *admissible prefix*).
+    the trimmed graph continues forever (an *admissible prefix*).  Linear in the size of
+    the graph: one search forward from the start, then sinks are removed repeatedly (a node
+    goes when all its successors have gone).  In a finite graph the nodes that remain are
+    exactly those with an infinite path: a remaining node has a remaining successor, so
+    it starts an infinite path; a removed node has only removed successors, so by induction
+    on the removal order every path from it is finite.  Every loop calls
+    :func:`verify.budget.checkpoint`, so a long automaton honours a time limit.
 
     Raises
     ------
@@ -656,22 +665,35 @@ def trim(graph: nx.DiGraph) -> nx.DiGraph:
     >>> sorted(trim(G).nodes)
     ['a']
     """
-    import networkx as nx
-
     _check_automaton(graph)
     start = graph.graph["start"]
-    reach = nx.descendants(graph, start) | {start}
-    H = graph.subgraph(reach)
-    cyclic = set()
-    for comp in nx.strongly_connected_components(H):
-        if len(comp) > 1 or any(H.has_edge(u, u) for u in comp):
-            cyclic |= comp
-    live = set(cyclic)
-    for u in cyclic:
-        live |= nx.ancestors(H, u)
+
+    def stats():
+        return {"stage": "trimming the DoS automaton", "nodes": graph.number_of_nodes()}
+
+    succ, pred = graph.succ, graph.pred
+    reach, stack = {start}, [start]
+    while stack:
+        checkpoint(stats)
+        for v in succ[stack.pop()]:
+            if v not in reach:
+                reach.add(v)
+                stack.append(v)
+    out_degree = {u: len(succ[u]) for u in reach}      # every successor of a reached node is reached
+    sinks = [u for u, d in out_degree.items() if d == 0]
+    live = set(reach)
+    while sinks:
+        checkpoint(stats)
+        u = sinks.pop()
+        live.discard(u)
+        for w in pred[u]:
+            if w in live:
+                out_degree[w] -= 1
+                if out_degree[w] == 0:
+                    sinks.append(w)
     if start not in live:
         raise InputError(f"DoS model {graph.graph.get('model', '?')}: no admissible infinite pattern")
-    out = graph.subgraph(live).copy()
+    out = graph.copy() if len(live) == graph.number_of_nodes() else graph.subgraph(live).copy()
     out.graph.update(graph.graph)
     return out
 
@@ -701,9 +723,11 @@ class AutomatonModel:
     def __init__(self, graph: nx.DiGraph):
         self.graph = trim(graph)
         self.start = self.graph.graph["start"]
-        self._succ = {u: tuple(sorted(((bit, v) for _, v, bit in self.graph.out_edges(u, data="sigma")),
-                                      key=lambda e: (e[0], str(e[1]))))
-                      for u in self.graph}
+        self._succ = {}
+        for u in self.graph:
+            checkpoint(lambda: {"stage": "indexing the DoS automaton", "nodes": len(self._succ)})
+            self._succ[u] = tuple(sorted(((bit, v) for _, v, bit in self.graph.out_edges(u, data="sigma")),
+                                         key=lambda e: (e[0], str(e[1]))))
 
     def successors(self, state: Hashable) -> tuple[tuple[int, Hashable], ...]:
         return self._succ[state]

@@ -12,6 +12,8 @@ import sys
 from fractions import Fraction
 from typing import Any
 
+import flint
+
 from verify.errors import InputError, ParseError
 from verify.numbers import ASCII_SPACE, parse_rational
 
@@ -29,6 +31,7 @@ __all__ = [
     "add_timeout_argument",
     "add_progress_argument",
     "DEFAULT_TIMEOUT",
+    "format_integer",
     "print_json",
 ]
 
@@ -123,6 +126,26 @@ def parse_rational_pair(text: str, name: str) -> tuple[Fraction, Fraction]:
     return parse_rational(parts[0], name), parse_rational(parts[1], name)
 
 
+def format_integer(value: Any, width: int = 60) -> str:
+    """A computed integer for a text line: in full up to ``width`` digits, else shortened.
+
+    Python refuses ``str()`` of integers beyond 4300 digits; flint does not, and the text
+    output only needs the leading and trailing digits (``--json`` has the exact value).
+
+    >>> format_integer(7), format_integer(10**100 + 7)
+    ('7', '10000000000000000000...00000007 (101 digits; exact value in --json)')
+    """
+    if value is None or isinstance(value, bool) or not isinstance(value, int):
+        return str(value)
+    text = str(flint.fmpz(value))
+    digits = len(text.lstrip("-"))
+    if digits <= width:
+        return text
+    sign = "-" if text.startswith("-") else ""
+    body = text.lstrip("-")
+    return f"{sign}{body[:20]}...{body[-8:]} ({digits} digits; exact value in --json)"
+
+
 def print_json(data: Any) -> None:
     """JSON on stdout, one document, sorted keys off (the documented order is kept).
 
@@ -139,10 +162,17 @@ def print_json(data: Any) -> None:
     sys.stdout.write(text + "\n")
 
 
-def add_budget_arguments(parser) -> None:
-    """``--max-states N``, ``--timeout SECONDS`` and ``--progress`` (exit 3 when a budget runs out)."""
+def add_budget_arguments(parser, default_timeout: float | None = None) -> None:
+    """``--max-states N``, ``--timeout SECONDS`` and ``--progress`` (exit 3 when a budget runs out).
+
+    ``default_timeout``: the ``--timeout`` used when the flag is not given (``None``: no limit).
+    """
     parser.add_argument("--max-states", metavar="N", help="stop with exit 3 after N states")
-    parser.add_argument("--timeout", metavar="SECONDS", help="stop with exit 3 after SECONDS")
+    shown = "none" if default_timeout is None else f"{default_timeout:g}"
+    parser.add_argument("--timeout", metavar="SECONDS",
+                        default=None if default_timeout is None else str(default_timeout),
+                        help=f"stop with exit 3 after SECONDS of work (default {shown}); with --json "
+                             "the partial statistics are printed")
     parser.add_argument("--progress", action="store_true",
                         help="show a progress bar on stderr (default: only when stderr is a terminal)")
 

@@ -21,8 +21,9 @@ ratio_exact, bounds, states, depth, seconds.
 
 from __future__ import annotations
 
-from verify.commands._common import (add_budget_arguments, add_json_argument, parse_budgets,
-                                     parse_nonnegative_int, parse_rational_pair, print_json)
+from verify.commands._common import (DEFAULT_TIMEOUT, add_budget_arguments, add_json_argument,
+                                     format_integer, parse_budgets, parse_nonnegative_int,
+                                     parse_rational_pair, print_json)
 from verify.progress import ProgressBar, progress_enabled
 from verify.errors import InputError
 from verify.numbers import format_rational
@@ -36,14 +37,16 @@ def add_arguments(parser) -> None:
     parser.add_argument("--duration", required=True, metavar="PI_D,NU_D",
                         help="Phi_d(k) <= PI_D + NU_D k, exact numbers (e.g. 2,1/10)")
     parser.add_argument("--frequency", metavar="PI_F,NU_F", help="Phi_f(k) <= PI_F + NU_F k")
-    add_budget_arguments(parser)
+    add_budget_arguments(parser, default_timeout=DEFAULT_TIMEOUT)
     add_json_argument(parser)
 
 
 def run(args) -> int:
     from verify.consecutive import consecutive_worst_time
 
-    eta = parse_nonnegative_int(args.eta, "argument --eta", maximum=10**4)
+    from verify.consecutive import MAX_ETA
+
+    eta = parse_nonnegative_int(args.eta, "argument --eta", maximum=MAX_ETA)
     if eta < 1:
         raise InputError("argument --eta must be >= 1")
     duration = parse_rational_pair(args.duration, "argument --duration")
@@ -72,12 +75,12 @@ def run(args) -> int:
             else:
                 extra = ""
                 if b.printed_bound is not None and b.printed_bound != b.bound:
-                    extra = f" (printed {b.equation} gives {b.printed_bound}"
+                    extra = f" (printed {b.equation} gives {format_integer(b.printed_bound)}"
                     if r.worst_case_time is not None and r.worst_case_time > b.printed_bound:
                         extra += ", exceeded by the exact time: sign typo, see the proof"
                     extra += ")"
-                print(f"  {b.label} ({b.describe_assumptions()}; {b.equation}): k_e = {b.k_e}, "
-                      f"bound k_e + 1 = {b.bound}{extra}")
+                print(f"  {b.label} ({b.describe_assumptions()}; {b.equation}): k_e = "
+                      f"{format_integer(b.k_e)}, bound k_e + 1 = {format_integer(b.bound)}{extra}")
         if r.ratio is not None:
             print(f"  ratio worst/paper_bound = {format_rational(r.ratio)} = {float(r.ratio):.4f}")
     return 0 if r.resolved else 1

@@ -37,7 +37,7 @@ import sys
 from model.conditions import SCHEMES
 from verify.budget import time_limit
 from verify.commands._common import (add_json_argument, add_system_argument, add_timeout_argument,
-                                     parse_timeout, print_json)
+                                     format_integer, parse_timeout, print_json)
 from verify.errors import InputError, NotObservableError
 
 __all__ = ["add_arguments", "run", "zoom_out_lines"]
@@ -257,6 +257,6 @@ def zoom_out_lines(bounds) -> list[str]:
             lines.append(f"{head}: {b.condition} holds; time bound not evaluated "
                          f"(give {_give(b.missing)})")
         else:
-            lines.append(f"{head}: holds, eta consecutive outputs by k = {b.bound} "
-                         f"({b.equation}: k_e = {b.k_e})")
+            lines.append(f"{head}: holds, eta consecutive outputs by k = {format_integer(b.bound)} "
+                         f"({b.equation}: k_e = {format_integer(b.k_e)})")
     return lines

@@ -28,15 +28,16 @@ depth, seconds (and eta, consecutive, paper_bound for --duration).
 from __future__ import annotations
 
 
-from verify.commands._common import (add_budget_arguments, add_json_argument, add_system_argument,
-                                     parse_budgets, parse_int_list, parse_nonnegative_int,
-                                     parse_rational_pair, print_json)
+from verify.budget import checkpoint, remaining, time_limit
+from verify.commands._common import (DEFAULT_TIMEOUT, add_budget_arguments, add_json_argument,
+                                     add_system_argument, format_integer, parse_budgets, parse_int_list,
+                                     parse_nonnegative_int, parse_rational_pair, print_json)
 from verify.errors import InputError
-from verify.io import write_atomic
+from verify.io import check_output_path, write_atomic
 from verify.observability import MODES
 from verify.progress import ProgressBar, progress_enabled
 
-__all__ = ["add_arguments", "run", "graph_to_dot", "write_graph"]
+__all__ = ["add_arguments", "run", "graph_to_dot", "graph_text", "write_graph"]
 
 
 def add_arguments(parser) -> None:
@@ -50,7 +51,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--mode", choices=MODES, default="observability",
                         help="property to reach (default: observability)")
     parser.add_argument("--horizon", metavar="H", help="explore at most H steps")
-    add_budget_arguments(parser)
+    add_budget_arguments(parser, default_timeout=DEFAULT_TIMEOUT)
     parser.add_argument("--graph", metavar="FILE",
                         help="write the explored state graph (.graphml, or .dot for Graphviz)")
     add_json_argument(parser)
@@ -89,11 +90,15 @@ def graph_to_dot(G) -> str:
 
 def write_graph(G, path: str) -> None:
     """GraphML (networkx, attributes as str/int/bool) or DOT by the file suffix, atomically."""
+    write_atomic(path, graph_text(G, path), "--graph file")
+
+
+def graph_text(G, path: str) -> str:
+    """The text of :func:`write_graph`: DOT for ``.dot``/``.gv``, GraphML for ``.graphml``."""
     import networkx as nx
 
     if path.endswith(".dot") or path.endswith(".gv"):
-        write_atomic(path, graph_to_dot(G) + "\n")
-        return
+        return graph_to_dot(G) + "\n"
     if not path.endswith(".graphml"):
         raise InputError(f"argument --graph: expected a .graphml or .dot file name, got {path!r}")
     H = nx.DiGraph()
@@ -103,23 +108,30 @@ def write_graph(G, path: str) -> None:
     for u, v, data in G.edges(data=True):
         H.add_edge(str(u), str(v), **{k: (v2 if isinstance(v2, (bool, int, float)) else str(v2))
                                       for k, v2 in data.items()})
-    write_atomic(path, "\n".join(nx.generate_graphml(H)) + "\n")
+    return "\n".join(nx.generate_graphml(H)) + "\n"
 
 
 def _model(args):
-    from verify.dos import bounded_runs, periodic, sliding_window
+    """Validate the DoS-model flags; return a function building the model (None: averaged)."""
+    from verify.dos import MAX_WINDOW, bounded_runs, parse_pattern, periodic, sliding_window
 
     if args.frequency is not None and args.duration is None:
         raise InputError("argument --frequency needs --duration")
     if args.varpi is not None:
-        return bounded_runs(parse_nonnegative_int(args.varpi, "argument --varpi", maximum=10**4))
+        varpi = parse_nonnegative_int(args.varpi, "argument --varpi", maximum=10**4)
+        return lambda: bounded_runs(varpi)
     if args.window is not None:
         parts = parse_int_list(args.window, "argument --window")
         if len(parts) != 2:
             raise InputError(f"argument --window expects two integers 'D,W', got {args.window!r}")
-        return sliding_window(parts[0], parts[1])
+        if not 1 <= parts[1] <= MAX_WINDOW:
+            raise InputError(f"argument --window: W must lie in 1..{MAX_WINDOW}, got {parts[1]}")
+        return lambda: sliding_window(parts[0], parts[1])
     if args.periodic is not None:
-        return periodic(args.periodic)
+        word = parse_pattern(args.periodic, "the --periodic pattern")
+        if not word:
+            raise InputError("argument --periodic: the pattern must not be empty")
+        return lambda: periodic(word)
     return None
 
 
@@ -127,37 +139,51 @@ def run(args) -> int:
     from verify.explore import averaged_worst_case_time, worst_case_time
     from verify.systems import load_system
 
-    model = _model(args)
+    build = _model(args)
     horizon = None if args.horizon is None else parse_nonnegative_int(args.horizon, "argument --horizon")
     max_states, timeout = parse_budgets(args)
     duration = frequency = None
-    if model is None:
+    if build is None:
         duration = parse_rational_pair(args.duration, "argument --duration")
         if args.frequency is not None:
             frequency = parse_rational_pair(args.frequency, "argument --frequency")
         from verify.dos import DosConstraints
 
         DosConstraints(duration=duration, frequency=frequency)   # validate before loading the system
-    if args.graph is not None and not (args.graph.endswith((".graphml", ".dot", ".gv"))):
-        raise InputError(f"argument --graph: expected a .graphml or .dot file name, got {args.graph!r}")
-    system = load_system(args.system)
+    if args.graph is not None:
+        if not args.graph.endswith((".graphml", ".dot", ".gv")):
+            raise InputError(f"argument --graph: expected a .graphml or .dot file name, got {args.graph!r}")
+        check_output_path(args.graph, "--graph file")
     bar = ProgressBar("dosbench worst-time", progress_enabled(args.progress))
     consecutive = None
+    stats: dict = {"stage": "reading the system"}
     try:
-        if model is None:
-            result, consecutive = averaged_worst_case_time(
-                system.A, system.C, duration, frequency, mode=args.mode, horizon=horizon,
-                max_states=max_states, timeout=timeout, progress=bar, keep_graph=args.graph is not None)
-        else:
-            result = worst_case_time(system.A, system.C, model, mode=args.mode, horizon=horizon,
-                                     max_states=max_states, timeout=timeout, progress=bar,
-                                     keep_graph=args.graph is not None)
+        with time_limit(timeout, what="worst-time", stats=lambda: dict(stats)):
+            system = load_system(args.system)
+            stats.update(stage="building the DoS model", n=system.n)
+            model = None if build is None else build()
+            stats["stage"] = "exploration"
+            checkpoint()
+            left = remaining()        # the explorer keeps its own clock: give it what is left
+            left = None if left is None else max(left, 1e-3)
+            if model is None:
+                result, consecutive = averaged_worst_case_time(
+                    system.A, system.C, duration, frequency, mode=args.mode, horizon=horizon,
+                    max_states=max_states, timeout=left, progress=bar,
+                    keep_graph=args.graph is not None)
+            else:
+                result = worst_case_time(system.A, system.C, model, mode=args.mode, horizon=horizon,
+                                         max_states=max_states, timeout=left, progress=bar,
+                                         keep_graph=args.graph is not None)
+            if args.graph is not None:
+                stats["stage"] = "writing the graph"
+                text = graph_text(result.graph, args.graph)
     finally:
         bar.close()
     if args.graph is not None:
-        write_graph(result.graph, args.graph)
+        write_atomic(args.graph, text, "--graph file")
     data = {"system": system.name, "n": system.n, **result.to_dict()}
-    if model is None:
+    if build is None:
         invertible = system.A.det() != 0
         applies = args.mode == "reconstructability" or invertible
         data["eta"] = None if consecutive is None else consecutive.eta
@@ -187,6 +213,7 @@ def _print_text(data: dict, result) -> None:
         c = data["consecutive"]
         when = (f"by time {c['worst_case_time']} (exact)" if c["resolved"]
                 else "never guaranteed (the attacker can avoid them forever)")
-        bound = data["paper_bound"] if data["paper_bound"] is not None else "none (condition fails or n/a)"
+        bound = (format_integer(data["paper_bound"]) if data["paper_bound"] is not None
+                 else "none (condition fails or n/a)")
         print(f"  eta = {data['eta']}: eta consecutive data {when}; paper bound {bound}")
     print(f"  states {result.states}, depth {result.depth}, {result.seconds:.3f} s")
