@@ -609,10 +609,12 @@ def check_decision(A: Any, C: Any, varpi: int, mode: str = "observability", *,
 
     *not observable*: the certificate ``σ = prefix·cycle^ω, x0`` must pass
     :func:`verify.certificates.check_certificate`; *observable*: the claim must pass
-    :func:`verify.certificates.check_observable_claim` (exhaustive over the minimal
-    residue sets; it refuses eigenvalue-ratio periods above 16, reported as a violation named
-    ``unchecked``).  ``decide_function`` defaults to :func:`verify.decide.decide`
-    (the mutation tests pass broken ones).
+    :func:`verify.certificates.check_observable_claim` (the layered enumeration of the
+    residue sets, exact for every eigenvalue-ratio period).  Only when the time limit of an
+    enclosing :func:`verify.budget.time_limit` passes before that check ends is the
+    claim reported as a violation named ``unchecked`` (with the reason): never as passing.
+    ``decide_function`` defaults to :func:`verify.decide.decide` (the mutation tests pass
+    broken ones).
 
     References
     ----------
@@ -626,7 +628,7 @@ def check_decision(A: Any, C: Any, varpi: int, mode: str = "observability", *,
     if d.observable:
         try:
             problems = certificates.check_observable_claim(A, C, varpi, mode)
-        except BudgetExhausted as exc:  # the independent check refuses large periods
+        except BudgetExhausted as exc:  # the time limit ran out before the independent check ended
             return [Violation("unchecked", None, {"verdict": d.verdict, "reason": str(exc)})]
         return [Violation("decision", None, {"verdict": d.verdict, "problem": p}) for p in problems]
     cert = d.certificate

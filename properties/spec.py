@@ -68,7 +68,6 @@ verify.errors.SystemFileError: s.toml: claims[1]: unknown kind 'obs'; valid kind
 from __future__ import annotations
 
 import time
-import tomllib
 from dataclasses import dataclass, field
 from fractions import Fraction
 from importlib import resources
@@ -76,9 +75,10 @@ from pathlib import Path
 from typing import Any
 
 from model.conditions import SCHEMES
-from verify.errors import DosbenchError, SystemFileError
+from model.floats import to_float
+from verify.errors import BudgetExhausted, DosbenchError, SystemFileError
+from verify.io import parse_toml, read_text_file
 from verify.numbers import format_rational, parse_rational
-from verify.io import read_text_file
 from verify.observability import MODES
 
 __all__ = [
@@ -108,6 +108,9 @@ _REQUIRED = {"observable": ("varpi",), "max_varpi": ("at_least",), "nu_d_bound":
              "min_N": ("at_most", "nu_d"), "worst_time": ("at_most", "varpi"),
              "lemma_invariants": ("duration",)}
 _NEEDS_DESIGN = ("nu_d_bound", "min_N", "lemma_invariants")
+#: Largest values of the integer keys (a spec is run by a CI gate: 10^100 examples would never
+#: finish; the limits are far beyond any useful value).
+LIMITS = {"varpi": 10**6, "seed": 2**128 - 1, "examples": 10**5, "steps": 10**6}
 
 
 @dataclass(frozen=True)
@@ -138,7 +141,8 @@ class ClaimResult:
     Attributes
     ----------
     claim : Claim
-    status : {"holds", "fails", "error"}
+    status : {"holds", "fails", "error", "unchecked"}
+        ``unchecked``: a budget ran out before a verdict (never counted as holding).
     summary : str
         One line, e.g. ``"max_varpi = unbounded >= 2"``.
     value : Any
@@ -168,7 +172,8 @@ def embedded_specs() -> dict[str, str]:
     out = {}
     for entry in sorted(resources.files("properties.specs").iterdir(), key=lambda p: p.name):
         if entry.name.endswith(".toml"):
-            data = tomllib.loads(entry.read_text(encoding="utf-8"))
+            data = parse_toml(entry.read_text(encoding="utf-8"), f"embedded:{entry.name[:-5]}",
+                              error=SystemFileError)
             out[entry.name[:-5]] = str(data.get("description", ""))
     return out
 
@@ -176,28 +181,33 @@ def embedded_specs() -> dict[str, str]:
 def load_spec(spec: str | Path) -> Spec:
     """Read a spec from a TOML file or by embedded name (``batch_reactor_pass``, ...).
 
+    A path that exists is read as a file (a directory or a device is reported as what it is,
+    :func:`verify.io.read_text_file`); so is a name ending in ``.toml``.  The TOML text is
+    parsed by the strict reader :func:`verify.io.parse_toml` (floats stay exact decimals,
+    nesting is limited, huge integers are refused with one message).
+
     Raises
     ------
     SystemFileError
         No such file or embedded spec, invalid TOML, unknown keys, bad values.
     """
     path = Path(spec)
-    if path.is_file():
+    try:
+        exists = path.exists()
+    except (OSError, ValueError):
+        exists = False
+    if exists or path.suffix.lower() == ".toml":
         text = read_text_file(path, "dosbench check spec (TOML)")
-        source, base = str(path), path.parent
+        source, base, default = str(path), path.parent, path.stem
     else:
         names = embedded_specs()
         if str(spec) not in names:
             raise SystemFileError(f"no spec file {str(spec)!r} and no embedded spec of that name; "
                                   f"embedded specs: {', '.join(names)}")
         text = resources.files("properties.specs").joinpath(f"{spec}.toml").read_text(encoding="utf-8")
-        source, base = f"embedded:{spec}", None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SystemFileError(f"{source}: invalid TOML: {exc}") from None
-    return parse_spec(data, source=source, base=base,
-                      default_name=path.stem if path.is_file() else str(spec))
+        source, base, default = f"embedded:{spec}", None, str(spec)
+    data = parse_toml(text, source, error=SystemFileError)
+    return parse_spec(data, source=source, base=base, default_name=default)
 
 
 def _unknown(table: dict, valid: tuple[str, ...], where: str) -> None:
@@ -207,10 +217,19 @@ def _unknown(table: dict, valid: tuple[str, ...], where: str) -> None:
                               f"valid keys are {', '.join(valid)}")
 
 
-def _int(value: Any, where: str, minimum: int = 0) -> int:
+def _int(value: Any, where: str, minimum: int = 0, maximum: int | None = None) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-        raise SystemFileError(f"{where} must be an integer >= {minimum}, got {value!r}")
+        raise SystemFileError(f"{where} must be an integer >= {minimum}, got {_shown(value)}")
+    if maximum is not None and value > maximum:
+        raise SystemFileError(f"{where} must be at most {maximum}, got {_shown(value)}")
     return value
+
+
+def _shown(value: Any) -> str:
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 128:
+        return f"an integer of about {round(value.bit_length() * 0.30103)} digits"
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _number(value: Any, where: str) -> Fraction:
@@ -220,6 +239,19 @@ def _number(value: Any, where: str) -> Fraction:
         return parse_rational(value, where)
     except ValueError as exc:
         raise SystemFileError(str(exc)) from None
+
+
+def _rate(value: Any, where: str, kind: str) -> Fraction:
+    """A rate ``nu_d`` (``kind="duration"``, in ``[0, 1]``) or ``nu_f`` (``"frequency"``, in
+    ``[0, 1/2]``), validated by :class:`verify.dos.DosConstraints`."""
+    from verify.dos import DosConstraints
+
+    nu = _number(value, where)
+    try:
+        DosConstraints(**{kind: (0, nu)})
+    except DosbenchError as exc:
+        raise SystemFileError(f"{where}: {exc}") from None
+    return nu
 
 
 def _dos_bound(value: Any, where: str, kind: str) -> tuple[Fraction, Fraction]:
@@ -246,11 +278,11 @@ def _parse_design(table: Any, source: str) -> dict:
     if table["scheme"] not in SCHEMES:
         raise SystemFileError(f"{where}: scheme must be one of {', '.join(SCHEMES)}, "
                               f"got {table['scheme']!r}")
-    out = {"scheme": table["scheme"], "N": _int(table["N"], f"{where}: N", 1),
+    out = {"scheme": table["scheme"], "N": _int(table["N"], f"{where}: N", 1, 10**18),
            "R": table.get("R"), "K": table.get("K"), "L": table.get("L"),
-           "E0": float(_number(table.get("E0", "0.01"), f"{where}: E0")),
+           "E0": _float(table.get("E0", "0.01"), f"{where}: E0"),
            "zoom_out": table.get("zoom_out", False),
-           "kappa": float(_number(table.get("kappa", "0.01"), f"{where}: kappa"))}
+           "kappa": _float(table.get("kappa", "0.01"), f"{where}: kappa")}
     if out["R"] is not None and not isinstance(out["R"], str):
         raise SystemFileError(f"{where}: R must be a string (a choice name or a file)")
     if not isinstance(out["zoom_out"], bool):
@@ -260,6 +292,16 @@ def _parse_design(table: Any, source: str) -> dict:
     if out["zoom_out"] and out["N"] % 2 == 0:
         raise SystemFileError(f"{where}: zoom_out = true needs an odd N (assump:odd), got {out['N']}")
     return out
+
+
+def _float(value: Any, where: str) -> float:
+    """An exact number of the spec as a float (:func:`model.floats.to_float`: ``1e400`` has none)."""
+    if isinstance(value, bool):
+        raise SystemFileError(f"{where} must be a number, got {value!r}")
+    try:
+        return to_float(value, where)
+    except DosbenchError as exc:
+        raise SystemFileError(str(exc)) from None
 
 
 def _claim_name(kind: str, p: dict) -> str:
@@ -288,9 +330,9 @@ def _parse_claim(table: Any, index: int, source: str) -> Claim:
         if key in ("kind", "name"):
             continue
         if key in ("varpi", "seed"):
-            p[key] = _int(value, w, 0)
+            p[key] = _int(value, w, 0, LIMITS[key])
         elif key in ("examples", "steps"):
-            p[key] = _int(value, w, 1)
+            p[key] = _int(value, w, 1, LIMITS[key])
         elif key == "at_least" and kind == "max_varpi":
             p[key] = _int(value, w, 0)
         elif key == "at_most":
@@ -301,6 +343,8 @@ def _parse_claim(table: Any, index: int, source: str) -> Claim:
             p[key] = value
         elif key in ("duration", "frequency"):
             p[key] = _dos_bound(value, w, key)
+        elif key in ("nu_d", "nu_f"):
+            p[key] = _rate(value, w, "duration" if key == "nu_d" else "frequency")
         else:
             p[key] = _number(value, w)
     if kind in ("observable", "max_varpi", "worst_time"):
@@ -445,7 +489,7 @@ def _nu_d_bound(ctx: _Context, c: Claim) -> ClaimResult:
         return ClaimResult(c, "fails", f"N = {N} does not satisfy the quantization condition "
                            f"(N > {sc.N_lower_bound:.6g}): no nu_d is tolerated", value=None)
     value = line[0] + line[1] * float(p["nu_f"])
-    ok = value >= float(p["at_least"])
+    ok = value >= p["at_least"]         # float against the exact number: compared exactly
     return ClaimResult(c, "holds" if ok else "fails",
                        f"nu_d < {value:.6g} at nu_f = {format_rational(p['nu_f'])}, N = {N} "
                        f"({'>=' if ok else '<'} {format_rational(p['at_least'])})", value=value)
@@ -470,6 +514,7 @@ def _lemma_invariants(ctx: _Context, c: Claim) -> ClaimResult:
     dos = _need("model.dos", c.kind)
     simulate = _need("model.simulate", c.kind)
     checks = _need("properties.checks", c.kind)
+    from verify.budget import checkpoint
     from verify.dos import DosConstraints
 
     p, d = c.params, ctx.spec.design
@@ -493,6 +538,7 @@ def _lemma_invariants(ctx: _Context, c: Claim) -> ClaimResult:
         else:
             x0s.append(rng.uniform(-d["E0"], d["E0"], n))
     for i, (sigma, x0) in enumerate(zip(patterns, x0s)):
+        checkpoint({"stage": f"lemma_invariants run {i + 1} of {k}"})
         r = simulate.simulate(cfg, x0, sigma=sigma, steps=steps)
         v = checks.check_lemma_invariants(r, cfg, duration=p["duration"],
                                           frequency=p.get("frequency"))
@@ -514,14 +560,21 @@ _EVALUATORS = {"observable": _observable, "max_varpi": _max_varpi, "worst_time":
 
 def evaluate(spec: Spec, progress=None) -> list[ClaimResult]:
     """Evaluate every claim; an error the bench raises on purpose (bad design, missing
-    module, budget) becomes ``status="error"``.
+    module) becomes ``status="error"``, a budget that runs out ``status="unchecked"``.
 
     Only :class:`~verify.errors.DosbenchError` is caught: anything else is a bug in
-    the bench and propagates, so it cannot pass for an unmet claim.
+    the bench and propagates, so it cannot pass for an unmet claim.  A claim whose own
+    budget runs out (the state budget of :func:`verify.decide.decide`, a sup that does not
+    converge) is ``unchecked`` -- never ``holds`` -- and the next claim is evaluated; when
+    the time limit of an enclosing :func:`verify.budget.time_limit` has passed, the
+    :class:`~verify.errors.BudgetExhausted` propagates instead, its statistics naming the
+    claim and carrying the results of the claims done (``claims_done``, ``claims``).
     ``progress(i, total, claim)`` is called before each claim when given.
     """
+    from verify.budget import remaining
+
     ctx = _Context(spec)
-    out = []
+    out: list[ClaimResult] = []
     for i, claim in enumerate(spec.claims):
         if progress is not None:
             progress(i, len(spec.claims), claim)
@@ -530,6 +583,13 @@ def evaluate(spec: Spec, progress=None) -> list[ClaimResult]:
             result = _EVALUATORS[claim.kind](ctx, claim)
         except _Unavailable as exc:
             result = ClaimResult(claim, "error", str(exc))
+        except BudgetExhausted as exc:
+            left = remaining()
+            if left is not None and left <= 0:     # the time limit of the whole check
+                raise BudgetExhausted(str(exc), {**exc.stats, "claim": claim.name,
+                                                 "claims_done": len(out),
+                                                 "claims": [r.to_json() for r in out]}) from None
+            result = ClaimResult(claim, "unchecked", f"not checked: {exc}")
         except DosbenchError as exc:
             result = ClaimResult(claim, "error", f"{type(exc).__name__}: {exc}")
         result.seconds = time.perf_counter() - t0

@@ -49,7 +49,7 @@ def test_json_schema(capsys):
     doc = json.loads(out)
     assert code == 1
     assert list(doc) == ["spec", "source", "system", "all_hold", "counts", "claims"]
-    assert doc["counts"] == {"holds": 2, "fails": 2, "error": 0} and doc["all_hold"] is False
+    assert doc["counts"] == {"holds": 2, "fails": 2, "error": 0, "unchecked": 0} and doc["all_hold"] is False
     claim = doc["claims"][1]
     assert set(claim) == {"name", "kind", "status", "summary", "value", "counterexample", "seconds"}
     assert claim["counterexample"] == {"pattern": "001001", "step": 6} and claim["value"] == 6
@@ -81,7 +81,7 @@ BAD = [
     ('system = "batch_reactor"\n[[claims]]\nkind = "nu_d_bound"\nat_least = "x"\n',
      "claims\\[1\\]: at_least: expected a number"),
     ('system = "no_such_system"\n[[claims]]\nkind = "observable"\nvarpi = 1\n', "no_such_system"),
-    ('system = = 1\n', "invalid TOML"),
+    ('system = = 1\n', "not valid TOML"),
     ('system = "batch_reactor"\n[design]\nscheme = "estimate-general"\nN = 70\nzoom_out = true\n'
      '[[claims]]\nkind = "min_N"\nat_most = 3\nnu_d = 0.1\n', "needs an odd N"),
 ]
@@ -161,3 +161,56 @@ def test_readme_example_spec_runs(tmp_path, capsys):
 def test_parse_errors_are_system_file_errors():
     with pytest.raises(SystemFileError, match="claims\\[1\\]: unknown kind 'obs'"):
         parse_spec({"system": "rotation", "claims": [{"kind": "obs"}]}, source="s.toml")
+
+
+SMALL_SPEC = 'system = "batch_reactor"\n[[claims]]\nkind = "observable"\nvarpi = 1\n'
+
+
+def test_a_claim_out_of_budget_is_unchecked_and_exit_3(tmp_path, capsys, monkeypatch):
+    """A claim whose own budget runs out is 'unchecked' (never 'holds', never exit 1), JUnit
+    'skipped'; the check goes on and exits 3 when nothing failed."""
+    import importlib
+
+    from verify.errors import BudgetExhausted
+
+    def out_of_budget(*args, **kwargs):
+        raise BudgetExhausted("search exceeded its budget of 1 states", {"states": 1})
+
+    monkeypatch.setattr(importlib.import_module("verify.decide"), "decide", out_of_budget)
+    spec = tmp_path / "s.toml"
+    spec.write_text(SMALL_SPEC + '[[claims]]\nkind = "worst_time"\nvarpi = 1\nat_most = 100\n')
+    junit = tmp_path / "j.xml"
+    code, out, err = run([str(spec), "--json", "--junit", str(junit)], capsys)
+    doc = json.loads(out)
+    assert code == 3 and err == ""
+    assert [c["status"] for c in doc["claims"]] == ["unchecked", "holds"]
+    assert doc["counts"] == {"holds": 1, "fails": 0, "error": 0, "unchecked": 1}
+    assert "not checked: search exceeded its budget" in doc["claims"][0]["summary"]
+    suite = ET.parse(junit).getroot().find("testsuite")
+    assert suite.get("skipped") == "1" and len(suite.findall("testcase/skipped")) == 1
+
+
+def test_time_limit_of_the_check_stops_it_with_the_claims_done(tmp_path, capsys, monkeypatch):
+    """The --timeout of the whole check is exit 3, nothing written, and the partial statistics
+    carry the claims already evaluated."""
+    import time
+
+    import properties.spec as spec_module
+
+    def slow(ctx, claim):
+        time.sleep(0.05)
+        from verify.budget import checkpoint
+
+        checkpoint({"stage": "slow claim"})
+        return spec_module.ClaimResult(claim, "holds", "ok")
+
+    monkeypatch.setitem(spec_module._EVALUATORS, "observable", slow)
+    spec = tmp_path / "s.toml"
+    spec.write_text(SMALL_SPEC * 1 + '[[claims]]\nkind = "observable"\nvarpi = 2\n' * 40)
+    junit = tmp_path / "j.xml"
+    code, out, err = run([str(spec), "--json", "--junit", str(junit), "--timeout", "0.5"], capsys)
+    stats = json.loads(out)
+    assert code == 3 and len(err.strip().splitlines()) == 1 and "time limit of 0.5 s" in err
+    assert stats["budget_exhausted"] is True and 0 < stats["claims_done"] < 41
+    assert len(stats["claims"]) == stats["claims_done"] and stats["claims"][0]["status"] == "holds"
+    assert not junit.exists()

@@ -288,8 +288,21 @@ def test_evans_isaacs_rejects_inputs_outside_the_theorem(zeta, a, b, message):
         check_evans_isaacs(zeta, a, b)
 
 
+def test_check_decision_checks_periods_above_16():
+    """The independent check of an observable verdict covers every period (issue 11: it once
+    refused L > 16): on a 17-cycle it checks the verdicts instead of reporting 'unchecked'."""
+    from verify.decide import decide
+
+    n = 17
+    A = [[int(j == (i + 1) % n) for j in range(n)] for i in range(n)]
+    C = [[1] + [0] * (n - 1)]
+    assert decide(A, C, 1).period == 17
+    for varpi in (0, 1, 2):
+        assert check_decision(A, C, varpi) == []
+
+
 def test_check_decision_reports_only_a_refused_check_as_unchecked(monkeypatch):
-    """The independent check refusing a large period (BudgetExhausted) is "unchecked"; a bug
+    """The independent check running out of time (BudgetExhausted) is "unchecked"; a bug
     in it (any other exception) propagates instead of passing for a verdict."""
     import verify.certificates as certificates
     from verify.errors import BudgetExhausted
@@ -298,11 +311,11 @@ def test_check_decision_reports_only_a_refused_check_as_unchecked(monkeypatch):
     s = load_system("batch_reactor")
 
     def refuses(*args):
-        raise BudgetExhausted("period L = 20 is too large for the independent exhaustive check")
+        raise BudgetExhausted("time limit of 1 s exhausted (certificate check)")
 
     monkeypatch.setattr(certificates, "check_observable_claim", refuses)
     (v,) = check_decision(s.A, s.C, 1)
-    assert v.name == "unchecked" and "too large" in v.values["reason"]
+    assert v.name == "unchecked" and "time limit" in v.values["reason"]
 
     def buggy(*args):
         raise ZeroDivisionError("a bug in the checker")

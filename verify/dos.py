@@ -282,11 +282,21 @@ def _pair(value: Any, name: str, nu_max: Fraction) -> tuple[Fraction, Fraction] 
     Pi = parse_rational(value[0], f"{name} Pi")
     nu = parse_rational(value[1], f"{name} nu")
     if Pi < 0:
-        raise InputError(f"{name}: Pi must be >= 0, got {format_rational(Pi)}")
+        raise InputError(f"{name}: Pi must be >= 0, got {_short(Pi)}")
     if not 0 <= nu <= nu_max:
         raise InputError(f"{name}: nu must lie in [0, {format_rational(nu_max)}], "
-                         f"got {format_rational(nu)}")
+                         f"got {_short(nu)}")
     return Pi, nu
+
+
+def _short(value: Fraction) -> str:
+    """An exact number for a message: in full when short, else its sign and size."""
+    text = format_rational(value)
+    if len(text) <= 40:
+        return text
+    p, q = abs(value.numerator), value.denominator
+    exponent = round((p.bit_length() - q.bit_length()) * 0.30103)
+    return f"{'-' if value < 0 else ''}about 1e{exponent}"
 
 
 def _varpi(value: Any) -> int | None:

@@ -3,24 +3,33 @@
 SPEC is a TOML spec file or the name of an embedded spec (batch_reactor_pass,
 batch_reactor_fail); its format is documented in properties.spec and in the
 README.  Prints a table (claim | status | result), or JSON with --json, and
-writes JUnit XML with --junit FILE.  A failing claim prints its counterexample
-(the DoS pattern, 1 = received, and the step).  Exit 0 when every claim holds,
-1 when some claim fails or could not be evaluated (status "error", e.g. "claim
-kind X unavailable"), 2 for a bad spec (one line on stderr).
+writes JUnit XML with --junit FILE (checked for writability before any work,
+written atomically).  A failing claim prints its counterexample (the DoS
+pattern, 1 = received, and the step).  Exit 0 when every claim holds, 1 when
+some claim fails or could not be evaluated (status "error", e.g. "claim kind X
+unavailable"), 2 for a bad spec (one line on stderr, nothing written), 3 when a
+claim's budget ran out (status "unchecked", e.g. the state budget of decide; no
+claim failed) or when --timeout SECONDS (default 60, all the work: the spec, its
+system, every claim) ran out: then nothing is written and, with --json, the
+partial statistics name the claim and carry the results of the claims done.
+--progress draws a progress line on stderr.
 
-JSON keys: spec, source, system, all_hold, counts {holds, fails, error},
-claims [{name, kind, status, summary, value, counterexample, seconds}].
+JSON keys: spec, source, system, all_hold, counts {holds, fails, error,
+unchecked}, claims [{name, kind, status, summary, value, counterexample,
+seconds}].
 """
 
 from __future__ import annotations
 
-import sys
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
-from verify.commands._common import add_json_argument, print_json
-from verify.io import write_atomic
-from verify.errors import InputError
+from verify.budget import time_limit
+from verify.commands._common import (add_json_argument, add_progress_argument, add_timeout_argument,
+                                     parse_timeout, print_json)
+from verify.io import check_output_path, write_atomic
+from verify.progress import ProgressBar, progress_enabled
+
+STATUSES = ("holds", "fails", "error", "unchecked")
 
 __all__ = ["add_arguments", "run", "junit_xml"]
 
@@ -32,20 +41,22 @@ def add_arguments(parser) -> None:
     add_json_argument(parser)
     parser.add_argument("--junit", metavar="FILE",
                         help="also write the results as JUnit XML to FILE")
-    parser.add_argument("--progress", action="store_true",
-                        help="show progress on stderr (default: only when stderr is a terminal)")
+    add_timeout_argument(parser)
+    add_progress_argument(parser)
 
 
 def junit_xml(spec, results) -> str:
     """JUnit XML (one ``testsuite``, one ``testcase`` per claim) as a string."""
     failures = sum(r.status == "fails" for r in results)
     errors = sum(r.status == "error" for r in results)
+    skipped = sum(r.status == "unchecked" for r in results)
     total = sum(r.seconds for r in results)
     suites = ET.Element("testsuites", name="dosbench check", tests=str(len(results)),
-                        failures=str(failures), errors=str(errors), time=f"{total:.3f}")
+                        failures=str(failures), errors=str(errors), skipped=str(skipped),
+                        time=f"{total:.3f}")
     suite = ET.SubElement(suites, "testsuite", name=f"dosbench check {spec.name}",
                           tests=str(len(results)), failures=str(failures), errors=str(errors),
-                          time=f"{total:.3f}")
+                          skipped=str(skipped), time=f"{total:.3f}")
     props = ET.SubElement(suite, "properties")
     ET.SubElement(props, "property", name="system", value=spec.system.name)
     ET.SubElement(props, "property", name="source", value=spec.source)
@@ -58,6 +69,8 @@ def junit_xml(spec, results) -> str:
         elif r.status == "error":
             node = ET.SubElement(case, "error", message=r.summary, type=r.claim.kind)
             node.text = r.summary
+        elif r.status == "unchecked":
+            ET.SubElement(case, "skipped", message=r.summary)
         else:
             ET.SubElement(case, "system-out").text = r.summary
     ET.indent(suites)
@@ -98,30 +111,36 @@ def _table(spec, results) -> str:
 def run(args) -> int:
     from properties.spec import evaluate, load_spec
 
+    timeout = parse_timeout(args.timeout)
     if args.junit:
-        directory = Path(args.junit).parent
-        if str(directory) and not directory.is_dir():
-            raise InputError(f"cannot write {args.junit}: directory {directory} does not exist")
-    spec = load_spec(args.spec)
-    show = args.progress or sys.stderr.isatty()
+        check_output_path(args.junit, "--junit file")
+    stats: dict = {"stage": "reading the spec"}
+    bar = ProgressBar("dosbench check", progress_enabled(args.progress))
 
     def progress(i, total, claim):
-        if show:
-            sys.stderr.write(f"\r[{i + 1}/{total}] {claim.name[:60]:<60}")
-            sys.stderr.flush()
+        stats["stage"] = f"claim {i + 1} of {total}: {claim.name}"
+        bar.total = total
+        bar.update(0 if i == 0 else 1, claim=claim.name[:40])
 
-    results = evaluate(spec, progress=progress)
-    if show:
-        sys.stderr.write("\r" + " " * 72 + "\r")
+    try:
+        with time_limit(timeout, what="check", stats=lambda: dict(stats)):
+            spec = load_spec(args.spec)
+            results = evaluate(spec, progress=progress)
+            bar.update(1)
+    finally:
+        bar.close()
     all_hold = all(r.status == "holds" for r in results)
     if args.junit:
-        write_atomic(args.junit, junit_xml(spec, results))
+        write_atomic(args.junit, junit_xml(spec, results), "--junit file")
     if args.json:
         print_json({"spec": spec.name, "source": spec.source, "system": spec.system.name,
                     "all_hold": all_hold,
-                    "counts": {s: sum(r.status == s for r in results)
-                               for s in ("holds", "fails", "error")},
+                    "counts": {s: sum(r.status == s for r in results) for s in STATUSES},
                     "claims": [r.to_json() for r in results]})
     else:
         print(_table(spec, results))
-    return 0 if all_hold else 1
+    if all_hold:
+        return 0
+    if all(r.status in ("holds", "unchecked") for r in results):
+        return 3                 # nothing failed, but some claim was not checked
+    return 1
