@@ -101,7 +101,12 @@ def least_N_data(coro, thm, origin, *, quick: bool = False) -> dict:
     step = 0.01 if quick else 0.005
     nu_d_grid = [round(v, 4) for v in np.arange(0.0, 0.3001, step)]
     nu_f_grid = [round(v, 4) for v in np.arange(0.0, 0.1501, step)]
-    surface = [[thm.min_N(d, f) if d + f <= 1 else None for f in nu_f_grid] for d in nu_d_grid]
+    from verify.budget import checkpoint
+
+    surface = []
+    for d in nu_d_grid:
+        checkpoint({"stage": "least-N surface (fig:Nnudf)", "rows": len(surface)})
+        surface.append([thm.min_N(d, f) if d + f <= 1 else None for f in nu_f_grid])
     return {
         "fig:Nnud": {"nu_d": nu_d_coro, "min_N": [coro.min_N(v) for v in nu_d_coro],
                      "limit": coro.limit_line()[0]},

@@ -238,9 +238,11 @@ def section_v_tightness(consts: dict, *, quick: bool = False,
     out = []
     for label, var, scheme, bound, paper_bound, bracket, fixed in searches:
         for attacker in ("rule18", "lookahead"):
+            step = None if progress is None else (
+                lambda line, label=label, attacker=attacker: progress(f"  {label} {attacker}: {line}"))
             t = tightness_threshold(consts["design"], scheme, N_PAPER, variable=var, bracket=bracket,
                                     attacker=attacker, x0s=(X0,), steps=steps, iterations=iterations,
-                                    E0=E0, kappa=KAPPA, **fixed)
+                                    E0=E0, kappa=KAPPA, progress=step, **fixed)
             out.append({"theorem": label, "bound_ours": bound, "bound_paper": paper_bound,
                         **t.to_json()})
             if progress is not None:

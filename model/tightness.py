@@ -41,7 +41,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -194,7 +194,8 @@ def tightness_threshold(design: Design, scheme: str, N: int, *, variable: str = 
                         Pi_f: Any = 0, nu_f: Any = None, attacker: str = "rule18",
                         x0s: Sequence[Sequence[float]] = ((0, 0.5, 0.5, 1),), steps: int = 2500,
                         iterations: int = 9, R: Any = None, L: Any = None, E0: float = 0.01,
-                        kappa: float = 0.01, zoom_out: bool = True) -> TightnessResult:
+                        kappa: float = 0.01, zoom_out: bool = True,
+                        progress: Callable[[str], None] | None = None) -> TightnessResult:
     """The largest ``ν_d`` (or ``ν_f``) at which every trajectory converges, by bisection.
 
     Parameters
@@ -226,6 +227,8 @@ def tightness_threshold(design: Design, scheme: str, N: int, *, variable: str = 
         An observer gain replacing the design's (:func:`with_observer_gain`).
     E0, kappa, zoom_out
         Coder settings (:func:`model.coders.make_coders`).
+    progress : callable, optional
+        ``progress(line)`` after each value tried (``"nu_d = 0.125: converges (3 of 11)"``).
 
     Returns
     -------
@@ -265,6 +268,9 @@ def tightness_threshold(design: Design, scheme: str, N: int, *, variable: str = 
                                              zoom_out=zoom_out)
         shown = next((x for x in verdicts if not x["converging"]), verdicts[0])
         evaluations.append({variable: float(v), **shown, "converging": ok})
+        if progress is not None:
+            progress(f"{variable} = {float(v):.4f}: {'converges' if ok else 'does not converge'} "
+                     f"({len(evaluations)} of at most {iterations + 2})")
         return ok
 
     ok_lo, ok_hi = converges(lo), converges(hi)

@@ -123,11 +123,13 @@ def test_with_observer_gain_checks_schur_exactly(consts):
 
 def test_reproduce_quick_end_to_end(tmp_path, capsys):
     out = tmp_path / "rep"
-    rc = main(["reproduce", "--quick", "--out", str(out)])
+    rc = main(["reproduce", "--quick", "--out", str(out), "--progress"])
     captured = capsys.readouterr()
     assert rc == 0
     assert "14 of 14 rows within 2% of the paper" in captured.out
     assert "[1/5]" in captured.err and "[5/5]" in captured.err
+    assert "coro:simle_case rule18: nu_d = 0.0500: converges (1 of at most 7)" in captured.err
+    assert sorted(p.name for p in out.iterdir()) == sorted(reproduce.OUTPUTS)
     for name in reproduce.FIGURES:
         data = (out / name).read_bytes()
         assert data.startswith(b"\x89PNG"), name
@@ -156,3 +158,28 @@ def test_reproduce_out_is_a_file_exit_2(tmp_path, capsys):
     rc = main(["reproduce", "--out", str(f)])
     err = capsys.readouterr().err
     assert rc == 2 and "is not a directory" in err and err.strip().count("\n") == 0
+
+
+def test_reproduce_checks_out_before_any_work(tmp_path, capsys, monkeypatch):
+    """--out is checked before the work (it once failed after 7 s of it): the work is never
+    started for a bad --out, and a run stopped by --timeout leaves no directory behind."""
+    def no_work(*args, **kwargs):
+        raise AssertionError("the work started before --out was checked")
+
+    monkeypatch.setattr(section_v, "section_v_constants", no_work)
+    (tmp_path / "f").write_text("x")
+    (tmp_path / "rep").mkdir()
+    (tmp_path / "rep" / "report.json").mkdir()         # a directory where a file goes
+    for out, message in ((tmp_path / "f" / "deeper", "is not a directory"),
+                         ("/proc/dosbench-report", "cannot create folders in /proc"),
+                         (tmp_path / "rep", "it is a directory")):
+        assert main(["reproduce", "--quick", "--out", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert message in err and len(err.strip().splitlines()) == 1, err
+    monkeypatch.undo()
+    out = tmp_path / "new" / "rep"
+    assert main(["reproduce", "--quick", "--out", str(out), "--timeout", "0.05", "--json"]) == 3
+    captured = capsys.readouterr()
+    stats = json.loads(captured.out)
+    assert stats["budget_exhausted"] is True and stats["stage"] and "timing" in stats
+    assert not (tmp_path / "new").exists() and len(captured.err.strip().splitlines()) == 1

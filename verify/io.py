@@ -74,8 +74,10 @@ __all__ = [
     "parse_toml",
     "check_output_path",
     "check_output_paths",
+    "check_output_directory",
     "write_atomic",
     "write_all",
+    "write_directory",
 ]
 
 #: Deepest nesting of arrays / objects / tables accepted in a document (a decide document
@@ -380,6 +382,85 @@ def write_all(files: list[tuple[str | Path, str | bytes, str]]) -> None:
         for tmp, _ in staged:
             try:
                 os.unlink(tmp)
+            except OSError:
+                pass
+
+
+def _missing_directories(path: Path, what: str) -> list[Path]:
+    """The folders that creating directory ``path`` would make (outermost first), checked."""
+    missing: list[Path] = []
+    current = path
+    while True:
+        try:
+            info = os.stat(current)
+        except (FileNotFoundError, NotADirectoryError):   # the file parent is found further up
+            missing.append(current)
+            if current.parent == current:
+                raise InputError(f"cannot create {what} {path}") from None
+            current = current.parent
+            continue
+        except (OSError, ValueError) as exc:
+            raise InputError(f"cannot create {what} {path} ({getattr(exc, 'strerror', None) or exc})") from None
+        if not stat.S_ISDIR(info.st_mode):
+            if current == path:
+                raise InputError(f"{what} {path} exists and is not a directory")
+            raise InputError(f"cannot create {what} {path}: {current} is not a directory")
+        return list(reversed(missing))
+
+
+def check_output_directory(path: str | Path, names: list[str], what: str = "output directory") -> None:
+    """Check, before any work, that the files ``names`` can be written in directory ``path``.
+
+    ``path`` is either an existing directory (each ``path/name`` then passes
+    :func:`check_output_path`) or can be created: its nearest existing ancestor is a
+    directory in which a folder can be made (tried, then removed).  Refused with one
+    :class:`InputError`: ``path`` is a file, a parent is a file, ``/proc/...``, a read-only
+    folder, an existing ``path/name`` that is a directory or a device.
+
+    Examples
+    --------
+    >>> check_output_directory("/proc/dosbench-report", ["report.json"])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: cannot create output directory /proc/dosbench-report: cannot create folders in /proc (...)
+    """
+    target = Path(path)
+    missing = _missing_directories(target, what)
+    if not missing:
+        for name in names:
+            check_output_path(target / name, f"file in the {what}")
+        return
+    parent = missing[0].parent
+    try:
+        probe = tempfile.mkdtemp(dir=parent, prefix=".dosbench-", suffix=".check")
+    except OSError as exc:
+        raise InputError(f"cannot create {what} {path}: cannot create folders in {parent} "
+                         f"({exc.strerror or exc})") from None
+    os.rmdir(probe)
+
+
+def write_directory(path: str | Path, files: dict[str, str | bytes], what: str = "output directory") -> None:
+    """Create directory ``path`` if needed and write ``files`` (name -> data) all or nothing.
+
+    The files are written by :func:`write_all`; if that fails, the folders this call
+    created are removed again, so a failing run leaves nothing behind.
+    """
+    target = Path(path)
+    missing = _missing_directories(target, what)
+    created: list[Path] = []
+    try:
+        for folder in missing:
+            try:
+                folder.mkdir()
+            except OSError as exc:
+                raise InputError(f"cannot create {what} {path} ({exc.strerror or exc})") from None
+            created.append(folder)
+        write_all([(target / name, data, f"file in the {what}") for name, data in files.items()])
+        created = []
+    finally:
+        for folder in reversed(created):
+            try:
+                folder.rmdir()
             except OSError:
                 pass
 

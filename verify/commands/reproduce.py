@@ -25,10 +25,16 @@ eq:normcond_all.
 
 A row is ok when |ours - paper| <= 2 % of |paper|; a row that is not is shown
 as a MISMATCH with its reason.  Exit codes: 0 = every row within 2 %, 1 = some
-row is not, 2 = bad input (e.g. --out is a file).
+row is not, 2 = bad input (e.g. --out is a file, a file is a parent of it, or
+it is under /proc: checked before any work, and nothing is written), 3 = the
+--timeout (default 600 s, over all the work) ran out: nothing is written and,
+with --json, the partial statistics (stage, timing) are printed.
 
 --quick limits the tightness search (fewer bisection steps, shorter horizon)
-for tests.  Progress lines go to stderr.
+for tests.  Progress lines go to stderr with --progress (or when stderr is a
+terminal): the five stages and each bisection step of the tightness search.
+The figures, report.json and report.html are written together at the end, all or
+nothing.
 
 report.json keys: system, setup, rows (list of {quantity, label, paper, ours,
 rel_diff, ok, note}), claims, constants, figures, simulations, tightness,
@@ -41,16 +47,22 @@ from __future__ import annotations
 import json
 import sys
 import time
-from pathlib import Path
 
-from verify.commands._common import add_json_argument, print_json
-from verify.errors import InputError
-from verify.io import write_atomic
+from verify.budget import time_limit
+from verify.commands._common import (add_json_argument, add_progress_argument, add_timeout_argument,
+                                     parse_timeout, print_json)
+from verify.io import check_output_directory, write_directory
+from verify.progress import progress_enabled
 
-__all__ = ["add_arguments", "run", "FIGURES"]
+__all__ = ["add_arguments", "run", "FIGURES", "DEFAULT_TIMEOUT", "OUTPUTS"]
 
 FIGURES = ("fig_Nnud.png", "fig_Nnudf_3d.png", "fig_Nnudf_contour.png", "fig_Nnud_origin.png",
            "fig_stable.png", "fig_unstable.png", "fig_stable_freq.png", "fig_unstable_freq.png")
+#: Every file written into --out.
+OUTPUTS = FIGURES + ("report.json", "report.html")
+#: Default --timeout: the full run takes about 35 s of CPU on the reference 2-core machine
+#: (--quick about 10 s); ten minutes leave room for a loaded machine and stop a hopeless one.
+DEFAULT_TIMEOUT = 600.0
 
 
 def add_arguments(parser) -> None:
@@ -58,30 +70,57 @@ def add_arguments(parser) -> None:
                         help="output directory (created; default ./dosbench-report)")
     parser.add_argument("--quick", action="store_true",
                         help="limit the tightness search (fewer bisection steps, shorter runs)")
+    add_timeout_argument(parser, default=DEFAULT_TIMEOUT)
+    add_progress_argument(parser)
     add_json_argument(parser)
 
 
-def _progress(message: str) -> None:
-    sys.stderr.write(f"dosbench reproduce: {message}\n")
-    sys.stderr.flush()
-
-
 def run(args) -> int:
+    timeout = parse_timeout(args.timeout)
+    # the output directory is checked before the work (it once failed only after 7 s of it)
+    check_output_directory(args.out, list(OUTPUTS), "--out directory")
+    show = progress_enabled(args.progress)
+
+    def progress(message: str) -> None:
+        if show:
+            sys.stderr.write(f"dosbench reproduce: {message}\n")
+            sys.stderr.flush()
+
+    timing: dict[str, float] = {}
+    stats: dict = {"stage": "[1/5] constants", "timing": timing}
+    with time_limit(timeout, what="reproduce", stats=lambda: {**stats, "timing": dict(timing)}):
+        doc, images, rows, sims, tight, decision = _work(args, progress, stats, timing)
+    write_directory(args.out, {**images, "report.json": json.dumps(doc, indent=2) + "\n",
+                               "report.html": _html(doc, images)}, "--out directory")
+    progress(f"wrote {len(images)} figures, report.html and report.json to {args.out} "
+             f"({timing['total']:.1f} s)")
+    if args.json:
+        print_json(doc)
+    else:
+        _print_text(args, rows, sims, tight, decision)
+    return 0 if doc["all_ok"] else 1
+
+
+def _html(doc, images) -> str:
+    from model import report
+
+    return report.html_report(doc, images)
+
+
+def _work(args, progress, stats, timing):
+    """The five stages, under the command's time limit."""
     from model import plotting, report, section_v
 
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out {out} exists and is not a directory")
-    timing: dict[str, float] = {}
     t_all = time.perf_counter()
-    _progress("[1/5] constants (design, three schemes, eta)")
+    progress("[1/5] constants (design, three schemes, eta)")
     t = time.perf_counter()
     consts = section_v.section_v_constants()
     rows = section_v.paper_rows(consts)
     claims = section_v.paper_claims(consts)
     timing["constants"] = time.perf_counter() - t
 
-    _progress("[2/5] figures fig:Nnud, fig:Nnudf, fig:Nnud_origin")
+    stats["stage"] = "[2/5] figures"
+    progress("[2/5] figures fig:Nnud, fig:Nnudf, fig:Nnud_origin")
     t = time.perf_counter()
     data = plotting.least_N_data(consts["coro"], consts["thm"], consts["origin"], quick=args.quick)
     images: dict[str, bytes] = {}
@@ -94,7 +133,8 @@ def run(args) -> int:
         "fig:Nnud_origin")
     timing["figures"] = time.perf_counter() - t
 
-    _progress("[3/5] time responses fig:stable, fig:unstable, fig:stable_freq, fig:unstable_freq")
+    stats["stage"] = "[3/5] time responses"
+    progress("[3/5] time responses fig:stable, fig:unstable, fig:stable_freq, fig:unstable_freq")
     t = time.perf_counter()
     sims = []
     for name, title, result, record in section_v.section_v_simulations(consts):
@@ -102,41 +142,40 @@ def run(args) -> int:
         sims.append(record)
     timing["simulations"] = time.perf_counter() - t
 
-    _progress("[4/5] empirical tightness (bisection" + (", quick" if args.quick else "") + ")")
+    stats["stage"] = "[4/5] empirical tightness (bisection)"
+    progress("[4/5] empirical tightness (bisection" + (", quick" if args.quick else "") + ")")
     t = time.perf_counter()
-    tight = section_v.section_v_tightness(consts, quick=args.quick, progress=_progress)
+    tight = section_v.section_v_tightness(consts, quick=args.quick, progress=progress)
     timing["tightness"] = time.perf_counter() - t
 
-    _progress("[5/5] decision-procedure facts and report")
+    stats["stage"] = "[5/5] decision-procedure facts"
+    progress("[5/5] decision-procedure facts and report")
     t = time.perf_counter()
     decision = section_v.decision_facts(consts)
     timing["decision"] = time.perf_counter() - t
     timing["total"] = time.perf_counter() - t_all
     doc = report.report_document(consts, rows, claims, data, list(images), sims, tight, decision,
                                  timing)
-    out.mkdir(parents=True, exist_ok=True)
-    for name, png in images.items():
-        write_atomic(out / name, png)
-    write_atomic(out / "report.json", json.dumps(doc, indent=2) + "\n")
-    write_atomic(out / "report.html", report.html_report(doc, images))
-    _progress(f"wrote {len(images)} figures, report.html and report.json to {out} "
-              f"({timing['total']:.1f} s)")
-    if args.json:
-        print_json(doc)
-    else:
-        print(report.text_table(rows))
-        bad = sum(not r["ok"] for r in rows)
-        print(f"\n{len(rows) - bad} of {len(rows)} rows within {section_v.TOLERANCE:.0%} of the paper"
-              + ("" if not bad else f"; {bad} MISMATCH(ES)"))
-        for s in sims:
-            print(f"{s['label']}: our run {'converges' if s['verdict']['converging'] else 'does not converge'}"
-                  f" (paper: {s['paper_says']})")
-        for tt in tight:
-            thr = tt["empirical_threshold"]
-            print(f"tightness {tt['theorem']} ({tt['attacker']}): {tt['variable']} bound {tt['bound_ours']:.4f}"
-                  f" (paper {tt['bound_paper']}), closed loop stops converging at "
-                  + ("no bracket" if thr is None else f"~{thr:.4f}"))
-        print(f"decision: max_varpi = {decision['max_varpi']}, worst time varpi=1..3: "
-              f"{decision['worst_time']}")
-        print(f"report: {out / 'report.html'}")
-    return 0 if doc["all_ok"] else 1
+    return doc, images, rows, sims, tight, decision
+
+
+def _print_text(args, rows, sims, tight, decision) -> None:
+    from pathlib import Path
+
+    from model import report, section_v
+
+    print(report.text_table(rows))
+    bad = sum(not r["ok"] for r in rows)
+    print(f"\n{len(rows) - bad} of {len(rows)} rows within {section_v.TOLERANCE:.0%} of the paper"
+          + ("" if not bad else f"; {bad} MISMATCH(ES)"))
+    for s in sims:
+        print(f"{s['label']}: our run {'converges' if s['verdict']['converging'] else 'does not converge'}"
+              f" (paper: {s['paper_says']})")
+    for tt in tight:
+        thr = tt["empirical_threshold"]
+        print(f"tightness {tt['theorem']} ({tt['attacker']}): {tt['variable']} bound {tt['bound_ours']:.4f}"
+              f" (paper {tt['bound_paper']}), closed loop stops converging at "
+              + ("no bracket" if thr is None else f"~{thr:.4f}"))
+    print(f"decision: max_varpi = {decision['max_varpi']}, worst time varpi=1..3: "
+          f"{decision['worst_time']}")
+    print(f"report: {Path(args.out) / 'report.html'}")
