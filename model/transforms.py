@@ -362,7 +362,7 @@ def load_user_transform(path: str | Path, *, n: int | None = None) -> Transform:
     from verify.matrices import exact_matrix
 
     path = Path(path)
-    text = read_text_file(path, "R file (.toml or .json)")
+    text = read_text_file(path, "matrix file for R (.toml or .json)")
     source = f"R file {path}"
     if path.suffix == ".json":
         data = parse_json(text, source, error=SystemFileError)
@@ -436,7 +436,12 @@ def make_transform(choice: str, *, A, B=None, C=None, K=None, L=None,
     """
     if choice not in TRANSFORM_CHOICES:
         p = Path(choice)
-        if p.suffix in (".toml", ".json") and p.is_file():
+        try:
+            exists = p.exists()
+        except (OSError, ValueError):
+            exists = False
+        if p.suffix in (".toml", ".json") or exists:
+            # read_text_file says what it is: no such file, a directory, a device
             return load_user_transform(p, n=n)
         raise DesignError(f"unknown R choice {choice!r}: expected one of {', '.join(TRANSFORM_CHOICES)} "
                           f"or an existing .toml/.json file")

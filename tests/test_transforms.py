@@ -111,8 +111,13 @@ def test_user_transform_file_errors(tmp_path, text, message):
 
 
 def test_user_transform_missing_file(tmp_path):
-    with pytest.raises(DesignError, match="unknown R choice"):
+    # a file name is read as a file: "no such file", not "unknown R choice"
+    with pytest.raises(SystemFileError, match="no such file"):
         make_transform(str(tmp_path / "absent.toml"), A=np.eye(2))
+    with pytest.raises(SystemFileError, match="is a directory"):
+        make_transform(str(tmp_path), A=np.eye(2))
+    with pytest.raises(DesignError, match="unknown R choice"):
+        make_transform("absent", A=np.eye(2))
     with pytest.raises(SystemFileError, match="cannot read"):
         load_user_transform(tmp_path / "absent.toml")
 
