@@ -27,6 +27,7 @@ import subprocess
 import sys
 from dataclasses import dataclass, field
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, event, given, settings, strategies as st
 
@@ -50,6 +51,7 @@ class Case:
     files: dict = field(default_factory=dict)  # name -> text (str) or bytes, created in {tmp}
     absent: tuple[str, ...] = ()               # paths under {tmp} that must not exist afterwards
     stdout: str | None = None                  # run in a subprocess with stdout sent there
+    dirs: tuple[str, ...] = ()                 # folders created in {tmp} first
 
 
 def _nested(depth: int) -> str:
@@ -180,11 +182,213 @@ CASES += [
 ]
 
 
+# -- the model side and the other commands: simulate, thresholds, reproduce, worst-time,
+# consecutive, check (issue 11, second part) ---------------------------------------------------
+
+SIM = ("simulate", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71")
+THR = ("thresholds", "batch_reactor", "--scheme", "estimate-general")
+NO_B = 'A = [[0.5, 1], [0, 0.25]]\nC = [[1, 0]]\n'
+HUGE_A = 'A = [["1e400", 1], [0, 0.25]]\nB = [[0], [1]]\nC = [[1, 0]]\n'
+TINY_A = 'A = [["1e-400", 1], [0, 0.25]]\nB = [[0], [1]]\nC = [[1, 0]]\n'
+# ASCII-only integers: every integer flag of these commands is read by the strict parsers
+BAD_INTEGERS = [("arabic", "\u0661", r"ASCII digits"), ("superscript", "\u00b9", r"ASCII digits"),
+                ("fullwidth", "\uff11", r"ASCII digits"), ("plusplus", "++1", r"ASCII digits"),
+                ("5000-digits", BIG, r"absurdly large"), ("decimal", "1.5", r"ASCII digits")]
+INTEGER_FLAGS = [("simulate", SIM, "--N"), ("simulate", SIM, "--steps"), ("simulate", SIM, "--seed"),
+                 ("simulate", SIM, "--period"), ("simulate", SIM, "--width"),
+                 ("simulate", SIM, "--horizon"),
+                 ("thresholds", THR, "--N"),
+                 ("worst-time", ("worst-time", "batch_reactor"), "--varpi"),
+                 ("worst-time", ("worst-time", "batch_reactor", "--varpi", "1"), "--horizon"),
+                 ("worst-time", ("worst-time", "batch_reactor", "--varpi", "1"), "--max-states"),
+                 ("consecutive", ("consecutive", "--duration", "2,1/10"), "--eta"),
+                 ("consecutive", ("consecutive", "--eta", "2", "--duration", "2,1/10"), "--max-states")]
+for _command, _base, _flag in INTEGER_FLAGS:
+    for _name, _value, _message in BAD_INTEGERS:
+        CASES.append(Case(f"{_command}{_flag}-{_name}", (*_base, _flag, _value), 2, _message))
+CASES += [Case("worst-time-window-arabic", ("worst-time", "batch_reactor", "--window", "1,\u0662"), 2,
+               r"ASCII digits"),
+          Case("simulate-dos-varpi-arabic", (*SIM, "--dos", "varpi=\u0661"), 2, r"ASCII digits"),
+          Case("simulate-seed-negative", (*SIM, "--seed", "-1"), 2, r"--seed must be a non-negative"),
+          Case("simulate-seed-negative-random", (*SIM, "--attacker", "random", "--seed", "-1"), 2,
+               r"--seed must be a non-negative")]
+
+# huge exact numbers have no float64: one line naming the value, not an OverflowError
+CASES += [
+    Case("simulate-x0-1e400", (*SIM, "--x0", "1e400,0,0,0"), 2, r"--x0 entry 1 = '1e400' does not fit"),
+    Case("simulate-E0-1e10000", (*SIM, "--E0", "1e10000"), 2, r"--E0: exponent out of range"),
+    Case("simulate-E0-1e400", (*SIM, "--E0", "1e400"), 2, r"--E0 = '1e400' does not fit in a float64"),
+    Case("simulate-E0-1e-400", (*SIM, "--E0", "1e-400"), 2, r"below the float64 range"),
+    Case("simulate-kappa-1e400", (*SIM, "--kappa", "1e400"), 2, r"--kappa = '1e400' does not fit"),
+    Case("simulate-p-1e400", (*SIM, "--attacker", "random", "--p", "1e400"), 2, r"--p = '1e400'"),
+    Case("simulate-x0-unicode", (*SIM, "--x0", "\u0661,0,0,0"), 2, r"expected a number"),
+    Case("simulate-timeout-1e10000", (*SIM, "--timeout", "1e10000"), 2, r"--timeout must be a number"),
+    Case("thresholds-rho-1e400", (*THR, "--rho", "1e400"), 2, r"--rho = '1e400' does not fit in a float64"),
+    Case("thresholds-rho-1e10000", (*THR, "--rho", "1e10000"), 2, r"--rho: exponent out of range"),
+    Case("thresholds-epsilon-1e400", (*THR, "--R", "jordan-A", "--epsilon", "1e400"), 2,
+         r"--epsilon = '1e400' does not fit"),
+    Case("thresholds-nu-d-unicode", (*THR, "--N", "71", "--nu-d", "\u0660.1"), 2, r"expected a number"),
+    Case("thresholds-timeout-1e10000", (*THR, "--timeout", "1e10000"), 2, r"--timeout must be a number"),
+]
+# system files the model side reads: no B, entries without a float64, hostile documents
+for _command, _base in (("simulate", ("simulate", "{tmp}/s.toml", "--scheme", "estimate-contractive",
+                                      "--N", "71", "--x0", "0,1")),
+                        ("thresholds", ("thresholds", "{tmp}/s.toml", "--scheme", "estimate-general"))):
+    CASES += [Case(f"{_command}-no-B", _base, 2, r"has no B matrix", {"s.toml": NO_B}),
+              Case(f"{_command}-A-1e400", _base, 2, r"A\[1, 1\] = about 1e400 does not fit",
+                   {"s.toml": HUGE_A}),
+              Case(f"{_command}-A-1e-400", _base, 2, r"below the float64 range", {"s.toml": TINY_A}),
+              Case(f"{_command}-zoh-overflow", _base, 2, r"overflows float64",
+                   {"s.toml": 'time = "continuous"\nsampling_period = 1000\nA = [[1]]\nB = [[1]]\n'
+                              'C = [[1]]\n'})]
+    for _name, _file, _text, _message in SYSTEM_FILES[:3] + SYSTEM_FILES[7:9]:
+        CASES.append(Case(f"{_command}-{_name}", (_base[0], f"{{tmp}}/{_file}", *_base[2:]), 2, _message,
+                          {_file: _text}))
+for _name, _file, _text, _message in SYSTEM_FILES[:3] + SYSTEM_FILES[7:9]:
+    CASES.append(Case(f"worst-time-{_name}", ("worst-time", f"{{tmp}}/{_file}", "--varpi", "1"), 2,
+                      _message, {_file: _text}))
+
+# R files (thresholds/simulate --R FILE): the strict readers and model.floats
+R_FILES = [
+    ("duplicate", "r.json", '{"R": [[1, 0], [0, 1]], "R": [[2, 0], [0, 1]]}', r"duplicate key 'R'"),
+    ("deep", "r.json", '{"R": ' + _nested(3000) + '}', r"nested more than 64 levels"),
+    ("huge-int", "r.toml", f"R = [[{BIG}, 0], [0, 1]]\n", r"more than 4300 digits"),
+    ("1e400", "r.toml", 'R = [["1e400", 0], [0, 1]]\n', r"R\[1, 1\] = about 1e400 does not fit"),
+    ("unicode", "r.toml", 'R = [["\u0661", 0], [0, 1]]\n', r"expected a number"),
+    ("nan", "r.json", '{"R": [[NaN]]}', r"non-finite number NaN"),
+    ("unknown-key", "r.json", '{"R": [[1]], "S": 1}', r"unknown key\(s\) 'S'"),
+]
+for _name, _file, _text, _message in R_FILES:
+    CASES.append(Case(f"thresholds-R-{_name}", (*THR, "--R", f"{{tmp}}/{_file}"), 2, _message,
+                      {_file: _text}))
+CASES += [Case("thresholds-R-directory", (*THR, "--R", "{tmp}"), 2, r"is a directory, not a matrix file"),
+          Case("thresholds-R-missing", (*THR, "--R", "{tmp}/none.toml"), 2, r"no such file"),
+          Case("simulate-R-duplicate", (*SIM, "--R", "{tmp}/r.json"), 2, r"duplicate key 'R'",
+               {"r.json": R_FILES[0][2]})]
+
+# output paths: checked before any work, and nothing written (all or nothing)
+CASES += [
+    Case("simulate-csv-directory", (*SIM, "--csv", "{tmp}"), 2, r"--csv file .*: it is a directory"),
+    Case("simulate-plot-proc", (*SIM, "--plot", "/proc/dosbench.png"), 2, r"cannot create files in /proc"),
+    Case("simulate-csv-file-as-directory", (*SIM, "--csv", "{tmp}/f.txt/a.csv"), 2, r"is not a directory",
+         {"f.txt": "x"}),
+    Case("simulate-csv-ok-plot-bad", (*SIM, "--csv", "{tmp}/a.csv", "--plot", "{tmp}"), 2,
+         r"--plot file .*: it is a directory", absent=("a.csv",)),
+    Case("simulate-csv-ok-plot-proc", (*SIM, "--csv", "{tmp}/a.csv", "--plot", "/proc/p.png"), 2,
+         r"cannot create files in /proc", absent=("a.csv",)),
+    Case("simulate-csv-and-plot-same", (*SIM, "--csv", "{tmp}/a", "--plot", "{tmp}/a"), 2,
+         r"are the same file", absent=("a",)),
+    Case("simulate-plot-before-work", ("simulate", "{tmp}/s.toml", "--scheme", "estimate-general", "--N",
+                                       "71", "--plot", "{tmp}"), 2, r"it is a directory",
+         {"s.toml": "not toml ["}),
+    Case("worst-time-graph-directory", ("worst-time", "batch_reactor", "--varpi", "1", "--graph",
+                                        "{tmp}/d.dot"), 2, r"--graph file .*: it is a directory",
+         dirs=("d.dot",)),
+    Case("worst-time-graph-proc", ("worst-time", "batch_reactor", "--varpi", "1", "--graph",
+                                   "/proc/g.dot"), 2, r"cannot create files in /proc"),
+    Case("worst-time-graph-file-as-directory", ("worst-time", "batch_reactor", "--varpi", "1", "--graph",
+                                                "{tmp}/f.txt/g.dot"), 2, r"is not a directory",
+         {"f.txt": "x"}),
+    Case("worst-time-graph-before-work", ("worst-time", "{tmp}/s.toml", "--varpi", "1", "--graph",
+                                          "/proc/g.dot"), 2, r"/proc", {"s.toml": "not toml ["}),
+    Case("worst-time-graph-suffix", ("worst-time", "batch_reactor", "--varpi", "1", "--graph", "{tmp}/g.png"),
+         2, r"expected a .graphml or .dot file name"),
+    Case("worst-time-periodic-not-binary", ("worst-time", "batch_reactor", "--periodic", "012"), 2,
+         r"--periodic pattern must be a string over"),
+    Case("reproduce-out-file", ("reproduce", "--quick", "--out", "{tmp}/f.txt"), 2,
+         r"exists and is not a directory", {"f.txt": "x"}),
+    Case("reproduce-out-under-a-file", ("reproduce", "--quick", "--out", "{tmp}/f.txt/rep/x"), 2,
+         r"f.txt is not a directory", {"f.txt": "x"}),
+    Case("reproduce-out-proc", ("reproduce", "--quick", "--out", "/proc/dosbench-report"), 2,
+         r"cannot create folders in /proc"),
+    Case("reproduce-out-dev-null", ("reproduce", "--quick", "--out", "/dev/null"), 2,
+         r"exists and is not a directory"),
+    Case("reproduce-out-holds-a-directory-for-a-file", ("reproduce", "--quick", "--out", "{tmp}/rep"), 2,
+         r"file in the --out directory .*report.json: it is a directory", dirs=("rep/report.json",)),
+    Case("reproduce-timeout-1e10000", ("reproduce", "--quick", "--out", "{tmp}/rep", "--timeout", "1e10000"),
+         2, r"--timeout must be a number", absent=("rep",)),
+    Case("reproduce-timeout-arabic", ("reproduce", "--quick", "--out", "{tmp}/rep", "--timeout", "\u0661"),
+         2, r"--timeout must be a number", absent=("rep",)),
+    Case("check-junit-directory", ("check", "batch_reactor_pass", "--junit", "{tmp}"), 2,
+         r"--junit file .*: it is a directory"),
+    Case("check-junit-proc", ("check", "batch_reactor_pass", "--junit", "/proc/j.xml"), 2,
+         r"cannot create files in /proc"),
+    Case("check-junit-file-as-directory", ("check", "batch_reactor_pass", "--junit", "{tmp}/f.txt/j.xml"), 2,
+         r"is not a directory", {"f.txt": "x"}),
+    Case("check-junit-before-work", ("check", "{tmp}/s.toml", "--junit", "{tmp}"), 2,
+         r"it is a directory", {"s.toml": "not toml ["}),
+    Case("check-timeout-1e10000", ("check", "batch_reactor_pass", "--timeout", "1e10000"), 2,
+         r"--timeout must be a number"),
+]
+
+# spec files (dosbench check): the strict TOML reader, what a path is, bounded keys
+SPEC_HEAD = 'system = "batch_reactor"\n'
+SPEC_DESIGN = SPEC_HEAD + '[design]\nscheme = "estimate-contractive"\nN = 71\n'
+SPEC_FILES = [
+    ("deep", f"{SPEC_HEAD}x = {_nested(3000)}\n", r"nested more than 64 levels"),
+    ("huge-int", f'{SPEC_HEAD}[[claims]]\nkind = "observable"\nvarpi = {BIG}\n', r"more than 4300 digits"),
+    ("duplicate-key", f'{SPEC_HEAD}[[claims]]\nkind = "observable"\nvarpi = 1\nvarpi = 2\n',
+     r"not valid TOML \(Cannot overwrite a value"),
+    ("unicode-number", f'{SPEC_DESIGN}[[claims]]\nkind = "nu_d_bound"\nat_least = "\u0660.1"\n',
+     r"at_least: expected a number"),
+    ("E0-1e400", SPEC_DESIGN + 'E0 = "1e400"\n[[claims]]\nkind = "min_N"\nnu_d = 0.1\nat_most = 3\n',
+     r"E0 = '1e400' does not fit in a float64"),
+    ("nu-d-1e400", f'{SPEC_DESIGN}[[claims]]\nkind = "min_N"\nnu_d = "1e400"\nat_most = 3\n',
+     r"nu_d: duration: nu must lie in \[0, 1\], got about 1e400"),
+    ("examples-huge", f'{SPEC_DESIGN}[[claims]]\nkind = "lemma_invariants"\nduration = [2, 0.1]\n'
+                      f'examples = {10**100}\n', r"examples must be at most 100000"),
+    ("varpi-huge", f'{SPEC_HEAD}[[claims]]\nkind = "observable"\nvarpi = {10**30}\n',
+     r"varpi must be at most"),
+    ("binary", b"\xff\xfe\x00system = 1", r"not a text file"),
+]
+for _name, _text, _message in SPEC_FILES:
+    CASES.append(Case(f"check-spec-{_name}", ("check", "{tmp}/spec.toml", "--junit", "{tmp}/j.xml"), 2,
+                      _message, {"spec.toml": _text}, absent=("j.xml",)))
+CASES += [
+    Case("check-spec-missing", ("check", "{tmp}/none.toml"), 2, r"no such file"),
+    Case("check-spec-directory", ("check", "{tmp}"), 2, r"is a directory, not a dosbench check spec"),
+    Case("check-spec-dev-null", ("check", "/dev/null"), 2, r"is a character device"),
+    Case("check-spec-unknown-name", ("check", "no_such_spec"), 2, r"no embedded spec of that name"),
+]
+
+# limits: exit 3, one line, partial statistics with --json, no file written
+LONG = "1" * 20000
+CASES += [
+    Case("simulate-timeout", (*SIM, "--attacker", "lookahead", "--horizon", "12", "--steps", "1000000",
+                              "--timeout", "0.5", "--json", "--csv", "{tmp}/a.csv"), 3,
+         r"time limit of 0.5 s exhausted \(simulate\)", absent=("a.csv",)),
+    Case("thresholds-timeout", (*THR, "--rho", "0.84023", "--timeout", "0.3", "--json"), 3,
+         r"time limit of 0.3 s exhausted \(thresholds\)"),
+    Case("worst-time-window-timeout", ("worst-time", "batch_reactor", "--window", "10,20", "--timeout", "0.5",
+                                       "--json", "--graph", "{tmp}/g.dot"), 3,
+         r"time limit of 0.5 s exhausted \(worst-time\)", absent=("g.dot",)),
+    Case("worst-time-periodic-timeout", ("worst-time", "batch_reactor", "--periodic", LONG * 5,
+                                         "--timeout", "0.3", "--json"), 3, r"time limit of 0.3 s"),
+    Case("worst-time-duration-timeout", ("worst-time", "batch_reactor", "--duration", "1e4299,1/10",
+                                         "--timeout", "0.5", "--json"), 3, r"time limit of 0.5 s"),
+    Case("consecutive-timeout", ("consecutive", "--eta", "2", "--duration", "1e4299,1/10", "--timeout", "0.3",
+                                 "--json"), 3, r"time limit of 0.3 s exhausted \(consecutive-data search\)"),
+    Case("consecutive-timeout-1e10000", ("consecutive", "--eta", "2", "--duration", "2,1/10", "--timeout",
+                                         "1e10000"), 2, r"--timeout must be a number"),
+    Case("consecutive-duration-unicode", ("consecutive", "--eta", "2", "--duration", "\u0662,1/10"), 2,
+         r"expected a number"),
+    Case("check-timeout", ("check", "batch_reactor_pass", "--timeout", "0.05", "--json", "--junit",
+                           "{tmp}/j.xml"), 3, r"time limit of 0.05 s exhausted \(check\)", absent=("j.xml",)),
+    Case("reproduce-timeout", ("reproduce", "--quick", "--out", "{tmp}/rep", "--timeout", "0.05", "--json"),
+         3, r"time limit of 0.05 s exhausted \(reproduce\)", absent=("rep",)),
+    # long computed integers in text output (Pi_d of 4300 digits): shortened, no int->str error
+    Case("consecutive-dev-full", ("consecutive", "--eta", "2", "--duration", "2,1/10"), 2,
+         r"cannot write to standard output", stdout="/dev/full"),
+]
+
+
 def _fill(arg: str, tmp) -> str:
     return arg.replace("{tmp}", str(tmp))
 
 
 def run_case(case: Case, tmp_path, capsys) -> tuple[int, str, str]:
+    for name in case.dirs:
+        (tmp_path / name).mkdir(parents=True)
     for name, content in case.files.items():
         path = tmp_path / name
         path.write_bytes(content) if isinstance(content, bytes) else path.write_text(content, encoding="utf-8")
@@ -211,7 +415,10 @@ def test_bad_input_is_one_line(case, tmp_path, capsys):
     for name in case.absent:
         assert not (tmp_path / name).exists()
     # no file written besides the inputs (and no temporary file left behind)
-    assert set(os.listdir(tmp_path)) - before <= set(case.files), os.listdir(tmp_path)
+    assert set(os.listdir(tmp_path)) - before <= set(case.files) | {d.split("/")[0] for d in case.dirs}, \
+        os.listdir(tmp_path)
+    for d in case.dirs:
+        assert not set(os.listdir(tmp_path / d)), os.listdir(tmp_path / d)
     if case.exit == 3 and "--json" in case.argv:
         stats = json.loads(out)
         assert stats["budget_exhausted"] is True and "seconds" in stats
@@ -279,6 +486,74 @@ def test_random_system_files_never_crash(tmp_path, capsys, data, raw, kind):
     path.write_text(_json_text(data, raw) if kind == "json" else _toml_text(data, raw), encoding="utf-8")
     code = main(["decide", str(path), "--varpi", "1", "--timeout", "5"])
     _no_traceback(code, capsys.readouterr().err)
+
+
+
+_numbers = st.one_of(st.integers(-3, 3), st.integers(-3, 3), st.sampled_from(
+    ["1/2", "0.1", "1e400", "1e-400", "\u0661", "nan", BIG, "x", ""]), st.booleans())
+_matrices = st.one_of(st.lists(st.lists(_numbers, min_size=1, max_size=3), min_size=1, max_size=3),
+                      _values)
+
+
+_square2 = st.lists(st.lists(st.one_of(st.integers(-3, 3), st.sampled_from(["1/2", "0.5", "1e-3"])),
+                            min_size=2, max_size=2), min_size=2, max_size=2)
+
+
+@settings(max_examples=max(60, settings().max_examples), suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.fixed_dictionaries({"R": st.one_of(_square2, _matrices)},
+                             optional={"R_imag": st.one_of(_square2, _matrices), "S": _values}),
+       st.one_of(st.none(), _RAW), st.sampled_from(["json", "toml"]))
+def test_random_R_files_never_crash(tmp_path, data, raw, kind):
+    """R files (--R FILE): anything but a valid invertible 2x2 R is one DosbenchError."""
+    from model.transforms import load_user_transform
+
+    path = tmp_path / f"r.{kind}"
+    path.write_text(_json_text(data, raw) if kind == "json" else _toml_text(data, raw), encoding="utf-8")
+    try:
+        T = load_user_transform(path, n=2)
+    except DosbenchError as exc:
+        event(type(exc).__name__)
+        assert "\n" not in str(exc)
+    else:
+        event("accepted")
+        assert T.R.shape == (2, 2) and bool((abs(T.R @ T.R_inv - np.eye(2)) < 1e-6).all())
+
+
+_VALID_SPEC = {"system": "batch_reactor",
+               "design": {"scheme": "estimate-contractive", "N": 71, "E0": "0.01"},
+               "claims": [{"kind": "observable", "varpi": 1}, {"kind": "min_N", "nu_d": "0.1", "at_most": 71},
+                          {"kind": "lemma_invariants", "duration": [2, "0.1"], "examples": 2, "steps": 10}]}
+_SPEC_KEYS = ["system", "name", "design", "claims", "x", "scheme", "N", "R", "K", "L", "E0", "zoom_out",
+              "kappa", "kind", "varpi", "mode", "at_least", "at_most", "nu_d", "nu_f", "duration", "examples",
+              "steps", "seed"]
+
+
+@settings(max_examples=max(60, settings().max_examples), suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.data(), st.one_of(st.none(), _RAW))
+def test_random_spec_files_never_crash(tmp_path, capsys, data, raw):
+    """Spec files (dosbench check): a valid spec edited at random (any table, any key, values
+    nested, huge, unicode, of the wrong type); the loader accepts it or raises one DosbenchError,
+    and the command then says so in one line with exit 2 (the claims are not evaluated here)."""
+    import copy
+
+    from properties.spec import load_spec
+
+    spec = copy.deepcopy(_VALID_SPEC)
+    tables = [spec, spec["design"], *spec["claims"]]
+    for _ in range(data.draw(st.integers(0, 3))):
+        table = data.draw(st.sampled_from(tables))
+        table[data.draw(st.sampled_from(_SPEC_KEYS))] = data.draw(st.one_of(_numbers, _matrices))
+    path = tmp_path / "spec.toml"
+    path.write_text(_toml_text(spec, raw), encoding="utf-8")
+    try:
+        load_spec(path)
+    except DosbenchError as exc:
+        event(type(exc).__name__)
+        code = main(["check", str(path)])
+        err = capsys.readouterr().err
+        assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    else:
+        event("accepted")
 
 
 def _valid_doc_dict():

@@ -159,20 +159,23 @@ def run(args) -> int:
     x0 = [to_float(v, f"--x0 entry {i + 1}") for i, v in enumerate(str(args.x0).split(","))]
     E0 = _positive(args.E0, "--E0")
     kappa = _positive(args.kappa, "--kappa")
+    # every numeric flag is read strictly, also those the chosen attacker ignores
     seed = parse_nonnegative_int(args.seed, "argument --seed", maximum=2**64 - 1)
+    p = to_float(args.p, "--p")
+    period = parse_positive_int(args.period, "argument --period", maximum=10**9)
+    width = parse_nonnegative_int(args.width, "argument --width", maximum=10**9)
+    horizon = parse_nonnegative_int(args.horizon, "argument --horizon")  # the attacker checks 1..12
     check_output_paths([(args.csv, "--csv file"), (args.plot, "--plot file")])
     zoom_out = None if args.zoom_out == "none" else ZoomOutSettings(E0x=E0, kappa=kappa,
                                                                    mode=args.zoom_out)
     options: dict = {}
     kind = args.attacker
     if kind == "random":
-        options = {"p": to_float(args.p, "--p"), "seed": seed}
+        options = {"p": p, "seed": seed}
     elif kind == "periodic":
-        options = {"period": parse_positive_int(args.period, "argument --period", maximum=10**9),
-                   "width": parse_nonnegative_int(args.width, "argument --width", maximum=10**9)}
+        options = {"period": period, "width": width}
     elif kind == "lookahead":
-        # the attacker says "must lie in 1..12" for 0 and 13
-        options = {"horizon": parse_nonnegative_int(args.horizon, "argument --horizon")}
+        options = {"horizon": horizon}
     elif kind == "pattern":
         if not args.pattern or set(args.pattern) - {"0", "1"}:
             raise InputError("--attacker pattern needs --pattern BITS of 0 and 1 (1 = DoS)")
