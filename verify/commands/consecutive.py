@@ -12,7 +12,9 @@ smaller; null when neither condition (eq:duration_frequency_cond,
 eq:duration_cond) holds.
 
 Exit codes: 0 eta consecutive data always arrive (finite worst case); 1 some
-admissible pattern never delivers them; 2 bad input; 3 budget exhausted.
+admissible pattern never delivers them; 2 bad input; 3 budget exhausted
+(--max-states, or --timeout SECONDS, default 60, checked inside the search;
+with --json the partial statistics: states, depth, seconds).
 
 JSON keys: eta, duration, frequency, worst_case_time, worst_case_pattern,
 resolved, unresolved_pattern, paper_bound, paper_bound_source, ratio,

@@ -10,7 +10,15 @@ zoom-in-only run with |x0| <= E0) needs an odd N.
 A run "converged" when it did not diverge, reached the zoom-in stage, ended with
 E_R below its value at the start of zoom-in, and the least-squares slope of
 log E_R over the zoom-in steps is negative.  Exit 0 converged, 1 not converged
-(or diverged), 2 bad input (nothing written).
+(or diverged), 2 bad input (one line on stderr, nothing written), 3 the --timeout
+(default 60 s, over all the work: system, gains, constants, simulation, plot) ran
+out (nothing written; with --json the partial statistics: stage, step).
+
+Every flag is read exactly and strictly before any work: integers of ASCII digits
+only (--N, --steps, --seed >= 0, --period, --width, --horizon, --dos varpi=K),
+numbers through model.floats (1e400 has no float64: one line naming it).  --csv
+and --plot are checked before the work and written together at the end, all or
+nothing.  --progress draws a progress line on stderr.
 
 JSON keys: system, scheme, theorem, N, dos, attacker, steps, steps_simulated
 (shorter than steps after a divergence), x0, E0, kappa,

@@ -18,7 +18,10 @@ gain (noise I, 0.1 I) unless the system file's [design] table says otherwise.
 
 Exit codes: 0 = the conditions hold (N > the bound; with --nu-d also the DoS
 condition; with --min-N some N exists), 1 = they do not, 2 = bad input (unknown
-scheme, A - LC not Schur, ...).
+scheme, A - LC not Schur, no B, a number without a float64 such as --rho 1e400,
+...), 3 = the --timeout (default 60 s, over all the work: system, gains, the sups
+of eq:normcond_all, least N) ran out, or a sup did not converge within its terms
+(with --json the partial statistics).
 
 JSON keys (stable): scheme, theorem, system, N, theta_a, theta_0, theta, rho,
 M0, M, M0_ell, M_ell (general schemes; for origin-general also phi_a, phi_0,

@@ -19,6 +19,9 @@ DoS models (choose one):
 Exit codes: 0 every admissible pattern is resolved; 1 some pattern is not
 (cycle, doomed state, or still unresolved at the horizon); 2 bad input;
 3 budget (--max-states, --timeout) exhausted, with partial statistics.
+--timeout SECONDS (default 60) covers all the work: reading the system, building
+the DoS automaton (--periodic, --window: checked inside the construction) and
+the exploration.  --graph FILE is checked before any work, written atomically.
 
 JSON keys: system, n, mode, model, worst_case_time, worst_case_pattern,
 resolved, unresolved_pattern, unresolved_reason, cycle_length, horizon, states,
