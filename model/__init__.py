@@ -1,7 +1,8 @@
 """dosbench model side: plant, gains, attackers, coders, simulator, Section V.
 
 The DoS constraints and their one convention (``σ = 1`` received) are defined in
-:mod:`verify.dos`; :mod:`model.dos` holds the attackers.  Modules: :mod:`model.plant`,
+:mod:`verify.dos`; :mod:`model.dos` holds the attackers.  Modules: :mod:`model.floats` (the one door from
+exact numbers to float64), :mod:`model.plant`,
 :mod:`model.transforms`, :mod:`model.conditions` (the symbol table of the paper's
 growth constants), :mod:`model.quantizer`, :mod:`model.coders`, :mod:`model.dos`,
 :mod:`model.simulate`, :mod:`model.tightness`, :mod:`model.section_v`,

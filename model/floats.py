@@ -145,6 +145,8 @@ def float_array(M: Any, name: str) -> np.ndarray:
         raise InputError(f"{name} must be a matrix (rows of equal length)") from None
     if cells.ndim != 2:
         raise InputError(f"{name} must be a matrix, got {cells.ndim} dimensions")
+    if any(isinstance(v, (list, tuple, np.ndarray)) for v in cells.flat):
+        raise InputError(f"{name} must be a matrix (rows of equal length)")
     out = np.empty(cells.shape, dtype=float)
     for (i, j), v in np.ndenumerate(cells):
         out[i, j] = to_float(v, f"{name}[{i + 1}, {j + 1}]")

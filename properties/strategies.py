@@ -660,11 +660,17 @@ def initial_states(n: int, *, E0: float = 1.0, allow_boundary: bool = True):
     """
     import numpy as np
 
+    from model.floats import to_float
+
     n = _check_int(n, "n", 1)
-    if isinstance(E0, bool) or not isinstance(E0, (int, float, Fraction)) or not (
-            math.isfinite(float(E0)) and float(E0) > 0):
+    if isinstance(E0, bool) or not isinstance(E0, (int, float, Fraction)):
         raise InvalidArgument(f"E0 must be a finite number > 0, got {E0!r}")
-    bound = float(E0)
+    try:
+        bound = to_float(E0, "E0")              # 10**400 has no float64: one clear error
+    except InputError:
+        raise InvalidArgument(f"E0 must be a finite number > 0, got {E0!r}") from None
+    if not bound > 0:
+        raise InvalidArgument(f"E0 must be a finite number > 0, got {E0!r}")
     inner = st.floats(min_value=-bound, max_value=bound, allow_nan=False, allow_infinity=False)
     entry = st.one_of(inner, st.sampled_from([-bound, bound])) if allow_boundary else inner
     return st.lists(entry, min_size=n, max_size=n).map(lambda xs: np.array(xs, dtype=float))

@@ -12,6 +12,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from oracles.admissibility import naive_admissible, naive_periodic, naive_window
+from oracles.trim import live_nodes
 from verify.dos import (AutomatonModel, DosConstraints, as_sigma, bounded_runs, count_admissible,
                         dos_intervals, duration_count, frequency_count, is_admissible,
                         longest_loss_run, parse_pattern, periodic, sliding_window, trim)
@@ -74,6 +75,42 @@ def test_trim_removes_dead_ends_and_rejects_empty_models():
     H.add_edge("a", "b", sigma=1)
     with pytest.raises(InputError, match="no admissible infinite pattern"):
         trim(H)
+
+
+@given(st.integers(1, 12).flatmap(lambda n: st.tuples(
+    st.just(n), st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1), st.integers(0, 1)),
+                         max_size=3 * n))))
+def test_trim_agrees_with_the_replaced_quadratic_trim(graph):
+    """The linear trim (sinks removed repeatedly) keeps exactly the nodes of the old definition
+    (tests/oracles/trim.py: reachable, with a path into a cycle), or refuses the same models."""
+    n, edges = graph
+    G = nx.DiGraph(start=0)
+    G.add_nodes_from(range(n))
+    for u, v, bit in edges:
+        G.add_edge(u, v, sigma=bit)
+    expected = live_nodes(G)
+    if expected is None:
+        with pytest.raises(InputError, match="no admissible infinite pattern"):
+            trim(G)
+    else:
+        T = trim(G)
+        assert set(T.nodes) == expected
+        assert set(T.edges) == {(u, v) for u, v in G.edges if u in expected and v in expected}
+
+
+def test_trim_honours_a_time_limit():
+    from verify.budget import time_limit
+    from verify.errors import BudgetExhausted
+
+    G = periodic("1" * 20000)
+    with pytest.raises(BudgetExhausted, match="time limit") as info:
+        with time_limit(1e-9, what="trim"):
+            trim(G)
+    assert info.value.stats["stage"] == "trimming the DoS automaton"
+    with pytest.raises(BudgetExhausted) as info:
+        with time_limit(1e-9):
+            sliding_window(5, 12)
+    assert info.value.stats["stage"] == "building the DoS automaton"
 
 
 def test_nondeterministic_automaton_counts_words_not_paths():
