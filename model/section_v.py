@@ -255,6 +255,7 @@ def section_v_tightness(consts: dict, *, quick: bool = False,
 def decision_facts(consts: dict) -> dict:
     """``max_varpi`` (:func:`verify.decide.max_varpi`) and the worst detection times for
     ``ϖ = 1..3`` (:func:`verify.explore.worst_case_time`)."""
+    from verify.budget import remaining
     from verify.decide import max_varpi
     from verify.dos import bounded_runs
     from verify.explore import worst_case_time
@@ -262,7 +263,9 @@ def decision_facts(consts: dict) -> dict:
     system = consts["system"]
     times, patterns = {}, {}
     for varpi in (1, 2, 3):
-        r = worst_case_time(system.A, system.C, bounded_runs(varpi))
+        left = remaining()      # the explorer keeps its own clock: give it what is left
+        r = worst_case_time(system.A, system.C, bounded_runs(varpi),
+                            timeout=None if left is None else max(left, 1e-3))
         times[str(varpi)] = r.worst_case_time if r.resolved else "unresolved"
         patterns[str(varpi)] = r.worst_case_pattern
     return {"max_varpi": max_varpi(system.A, system.C), "worst_time": times,

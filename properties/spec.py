@@ -398,6 +398,15 @@ class _Unavailable(Exception):
     pass
 
 
+def _time_left() -> float | None:
+    """What is left of an enclosing :func:`verify.budget.time_limit`, for the explorer (it keeps
+    its own clock instead of calling :func:`verify.budget.checkpoint`)."""
+    from verify.budget import remaining
+
+    left = remaining()
+    return None if left is None else max(left, 1e-3)
+
+
 def _need(module: str, kind: str):
     import importlib
 
@@ -465,7 +474,8 @@ def _worst_time(ctx: _Context, c: Claim) -> ClaimResult:
     explore = _need("verify.explore", c.kind)
     dos = _need("verify.dos", c.kind)
     s, p = ctx.spec.system, c.params
-    r = explore.worst_case_time(s.A, s.C, dos.bounded_runs(p["varpi"]), p["mode"])
+    r = explore.worst_case_time(s.A, s.C, dos.bounded_runs(p["varpi"]), p["mode"],
+                                timeout=_time_left())
     if not r.resolved:
         cex = {"pattern": r.unresolved_pattern, "step": None, "reason": r.unresolved_reason}
         return ClaimResult(c, "fails", f"worst time is infinite under varpi = {p['varpi']} "

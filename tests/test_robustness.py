@@ -354,7 +354,7 @@ CASES += [
 # limits: exit 3, one line, partial statistics with --json, no file written
 LONG = "1" * 20000
 CASES += [
-    Case("simulate-timeout", (*SIM, "--attacker", "lookahead", "--horizon", "12", "--steps", "1000000",
+    Case("simulate-timeout", (*SIM, "--attacker", "none", "--steps", "1000000",     # converges: never stops
                               "--timeout", "0.5", "--json", "--csv", "{tmp}/a.csv"), 3,
          r"time limit of 0.5 s exhausted \(simulate\)", absent=("a.csv",)),
     Case("thresholds-timeout", (*THR, "--rho", "0.84023", "--timeout", "0.3", "--json"), 3,

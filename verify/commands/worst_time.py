@@ -35,7 +35,7 @@ from verify.budget import checkpoint, remaining, time_limit
 from verify.commands._common import (DEFAULT_TIMEOUT, add_budget_arguments, add_json_argument,
                                      add_system_argument, format_integer, parse_budgets, parse_int_list,
                                      parse_nonnegative_int, parse_rational_pair, print_json)
-from verify.errors import InputError
+from verify.errors import BudgetExhausted, InputError
 from verify.io import check_output_path, write_atomic
 from verify.observability import MODES
 from verify.progress import ProgressBar, progress_enabled
@@ -169,15 +169,23 @@ def run(args) -> int:
             checkpoint()
             left = remaining()        # the explorer keeps its own clock: give it what is left
             left = None if left is None else max(left, 1e-3)
-            if model is None:
-                result, consecutive = averaged_worst_case_time(
-                    system.A, system.C, duration, frequency, mode=args.mode, horizon=horizon,
-                    max_states=max_states, timeout=left, progress=bar,
-                    keep_graph=args.graph is not None)
-            else:
-                result = worst_case_time(system.A, system.C, model, mode=args.mode, horizon=horizon,
-                                         max_states=max_states, timeout=left, progress=bar,
-                                         keep_graph=args.graph is not None)
+            try:
+                if model is None:
+                    result, consecutive = averaged_worst_case_time(
+                        system.A, system.C, duration, frequency, mode=args.mode, horizon=horizon,
+                        max_states=max_states, timeout=left, progress=bar,
+                        keep_graph=args.graph is not None)
+                else:
+                    result = worst_case_time(system.A, system.C, model, mode=args.mode,
+                                             horizon=horizon, max_states=max_states, timeout=left,
+                                             progress=bar, keep_graph=args.graph is not None)
+            except BudgetExhausted as exc:
+                over = remaining()
+                if over is None or over > 0:        # the state budget, not the time limit
+                    raise
+                # the explorer's clock ran out with the command's: one message for one limit
+                raise BudgetExhausted(f"time limit of {timeout:g} s exhausted (worst-time)",
+                                      {**stats, **exc.stats}) from None
             if args.graph is not None:
                 stats["stage"] = "writing the graph"
                 text = graph_text(result.graph, args.graph)
