@@ -47,6 +47,7 @@ import numpy as np
 
 from model.coders import ZoomOutSettings, make_coders, zoom_in_constants
 from model.dos import make_attacker
+from model.floats import float_array
 from model.plant import Design, is_schur
 from model.simulate import simulate
 from verify.dos import DosConstraints
@@ -101,7 +102,7 @@ def with_observer_gain(design: Design, L: Any) -> Design:
     DimensionError, DesignError
         ``L`` is not ``n x p`` or ``A - LC`` is not Schur stable.
     """
-    L = np.atleast_2d(np.asarray(L, dtype=float))
+    L = float_array(L, "observer gain L")
     if L.shape != (design.n, design.outputs):
         raise DimensionError(f"observer gain L must be {design.n}x{design.outputs}, got {L.shape}")
     if not np.all(np.isfinite(L)):

@@ -328,9 +328,9 @@ def user_transform(R: Any, *, n: int | None = None, R_imag: Any = None) -> Trans
     verify.errors.DesignError: R (user of user) is singular or numerically singular (condition number ...)
     """
     try:
-        Rr = np.asarray(R, dtype=float)
-        Ri = None if R_imag is None else np.asarray(R_imag, dtype=float)
-    except (TypeError, ValueError) as exc:
+        Rr = float_array(R, "R")
+        Ri = None if R_imag is None else float_array(R_imag, "R_imag")
+    except (TypeError, ValueError) as exc:   # InputError (a ValueError) names the entry
         raise DesignError(f"R must be a numeric matrix: {exc}") from None
     if Ri is not None and Ri.shape != Rr.shape:
         raise DimensionError(f"R_imag must have the shape of R {Rr.shape}, got {Ri.shape}")
