@@ -64,7 +64,8 @@ from typing import Any
 
 import numpy as np
 
-from verify.errors import DesignError, DimensionError, SystemFileError
+from model.floats import float_array, to_float
+from verify.errors import DesignError, DimensionError, InputError, SystemFileError
 
 __all__ = [
     "Transform",
@@ -276,10 +277,10 @@ def jordan_transform(X: Any, *, epsilon: float, target: str = "X") -> Transform:
     """
     X = _square(X, target)
     try:
-        eps = float(epsilon)
-    except (TypeError, ValueError):
-        raise DesignError(f"epsilon must be a positive number, got {epsilon!r}") from None
-    if not (eps > 0 and np.isfinite(eps)):
+        eps = to_float(epsilon, "epsilon")
+    except InputError as exc:
+        raise DesignError(f"epsilon must be a positive number: {exc}") from None
+    if not eps > 0:
         raise DesignError(f"epsilon must be a positive number, got {epsilon!r}")
     exact, rows = _rational_matrix(X)
     charpoly = exact.charpoly()
@@ -333,9 +334,9 @@ def user_transform(R: Any, *, n: int | None = None, R_imag: Any = None) -> Trans
     verify.errors.DesignError: R (user of user) is singular or numerically singular (condition number ...)
     """
     try:
-        Rr = np.asarray(R, dtype=float)
-        Ri = None if R_imag is None else np.asarray(R_imag, dtype=float)
-    except (TypeError, ValueError) as exc:
+        Rr = float_array(R, "R")
+        Ri = None if R_imag is None else float_array(R_imag, "R_imag")
+    except (TypeError, ValueError) as exc:   # InputError (a ValueError) names the entry
         raise DesignError(f"R must be a numeric matrix: {exc}") from None
     if Ri is not None and Ri.shape != Rr.shape:
         raise DimensionError(f"R_imag must have the shape of R {Rr.shape}, got {Ri.shape}")
@@ -385,7 +386,7 @@ def read_transform_file(path: str | Path):
     from verify.matrices import exact_matrix
 
     path = Path(path)
-    text = read_text_file(path, "R file (.toml or .json)")
+    text = read_text_file(path, "matrix file for R (an R or design file, .toml or .json)")
     if path.suffix == ".json":
         data = parse_json(text, str(path), error=SystemFileError)
     else:
@@ -394,7 +395,7 @@ def read_transform_file(path: str | Path):
         raise SystemFileError(f"R file {path} must have a key 'R' (and optionally 'R_imag')")
     extra = sorted(set(data) - {"R", "R_imag", *DESIGN_FILE_TABLES})
     if extra:
-        raise SystemFileError(f"R file {path}: unknown key(s) {', '.join(extra)}; valid: R, R_imag "
+        raise SystemFileError(f"R file {path}: unknown key(s) {', '.join(map(repr, extra))}; valid: R, R_imag "
                               f"(and the [design], [certificate] tables of a design file)")
     R = exact_matrix(data["R"], name="R", source=str(path), square=True)
     R_imag = None
@@ -406,20 +407,23 @@ def read_transform_file(path: str | Path):
 def load_user_transform(path: str | Path, *, n: int | None = None) -> Transform:
     """``R`` from a TOML or JSON file with key ``R`` (and optional ``R_imag``).
 
-    Entries are read exactly by :func:`verify.matrices.exact_matrix` (so
-    ``"1/3"`` and decimal strings work) and then converted to floats.  A design
-    file of ``dosbench design`` is an R file with two more tables.
+    The document is read by :func:`read_transform_file` (the strict readers of
+    :mod:`verify.io`; a design file of ``dosbench design`` is an R file with two more
+    tables), entries exactly by :func:`verify.matrices.exact_matrix` (``"1/3"`` and
+    decimal strings work; ASCII digits only), then converted to floats by
+    :func:`model.floats.float_array` (``1e400`` is refused, it has no float64).
 
     Raises
     ------
     SystemFileError
         The file cannot be read, is not TOML/JSON, or has other keys.
+    InputError
+        An entry is not a number or has no float64.
     """
-    from verify.matrices import matrix_to_numpy
-
     R, R_imag, _tables = read_transform_file(path)
-    Rr = np.array(matrix_to_numpy(R), dtype=float)
-    Ri = None if R_imag is None else np.array(matrix_to_numpy(R_imag), dtype=float)
+    source = f"R file {path}"
+    Rr = float_array(R, f"{source}: R")
+    Ri = None if R_imag is None else float_array(R_imag, f"{source}: R_imag")
     return user_transform(Rr, n=n, R_imag=Ri)
 
 
@@ -478,7 +482,12 @@ def make_transform(choice: str, *, A, B=None, C=None, K=None, L=None,
     """
     if choice not in TRANSFORM_CHOICES:
         p = Path(choice)
-        if p.suffix in (".toml", ".json") and p.is_file():
+        try:
+            exists = p.exists()
+        except (OSError, ValueError):
+            exists = False
+        if p.suffix in (".toml", ".json") or exists:
+            # read_text_file says what it is: no such file, a directory, a device
             return load_user_transform(p, n=n)
         raise DesignError(f"unknown R choice {choice!r}: expected one of {', '.join(TRANSFORM_CHOICES)} "
                           f"or an existing .toml/.json file")

@@ -73,7 +73,11 @@ __all__ = [
     "parse_json",
     "parse_toml",
     "check_output_path",
+    "check_output_paths",
+    "check_output_directory",
     "write_atomic",
+    "write_all",
+    "write_directory",
 ]
 
 #: Deepest nesting of arrays / objects / tables accepted in a document (a decide document
@@ -314,6 +318,151 @@ def check_output_path(path: str | Path, what: str = "output file") -> None:
                          f"({exc.strerror or exc})") from None
     os.close(fd)
     os.unlink(tmp)
+
+
+def check_output_paths(targets: list[tuple[str | Path | None, str]]) -> None:
+    """:func:`check_output_path` for every ``(path, what)`` given (``None`` paths skipped),
+    and no two of them naming the same file (the second would overwrite the first).
+
+    Examples
+    --------
+    >>> check_output_paths([("/tmp/a.csv", "--csv file"), ("/tmp/a.csv", "--plot file")])
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: the --csv file and the --plot file are the same file /tmp/a.csv
+    """
+    seen: dict[str, str] = {}
+    for path, what in targets:
+        if path is None:
+            continue
+        check_output_path(path, what)
+        key = os.path.realpath(str(path))
+        if key in seen:
+            raise InputError(f"the {seen[key]} and the {what} are the same file {path}")
+        seen[key] = what
+
+
+def write_all(files: list[tuple[str | Path, str | bytes, str]]) -> None:
+    """Write several output files all or nothing: ``[(path, data, what), ...]``.
+
+    Every file is first written to a temporary file next to its target; only when all
+    are written are they renamed into place (one ``os.replace`` each, which does not fail
+    on a checked target).  If a temporary file cannot be written (disk full, a folder that
+    became read-only), every temporary file is removed and no target is touched.
+
+    Raises
+    ------
+    InputError
+        A target cannot be written (see :func:`check_output_path`).
+    """
+    staged: list[tuple[str, Path]] = []
+    try:
+        for path, data, what in files:
+            target = _output_target(path, what)
+            directory = target.parent if str(target.parent) else Path(".")
+            try:
+                fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=".tmp")
+            except OSError as exc:
+                raise InputError(f"cannot write {what} {path}: cannot create files in {directory} "
+                                 f"({exc.strerror or exc})") from None
+            staged.append((tmp, target))
+            try:
+                with os.fdopen(fd, "wb" if isinstance(data, bytes) else "w") as handle:
+                    handle.write(data)
+            except OSError as exc:
+                raise InputError(f"cannot write {what} {path} ({exc.strerror or exc})") from None
+        umask = os.umask(0)
+        os.umask(umask)
+        for tmp, target in staged:
+            os.chmod(tmp, 0o666 & ~umask)
+        for tmp, target in staged:
+            os.replace(tmp, target)
+        staged = []
+    finally:
+        for tmp, _ in staged:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+
+
+def _missing_directories(path: Path, what: str) -> list[Path]:
+    """The folders that creating directory ``path`` would make (outermost first), checked."""
+    missing: list[Path] = []
+    current = path
+    while True:
+        try:
+            info = os.stat(current)
+        except (FileNotFoundError, NotADirectoryError):   # the file parent is found further up
+            missing.append(current)
+            if current.parent == current:
+                raise InputError(f"cannot create {what} {path}") from None
+            current = current.parent
+            continue
+        except (OSError, ValueError) as exc:
+            raise InputError(f"cannot create {what} {path} ({getattr(exc, 'strerror', None) or exc})") from None
+        if not stat.S_ISDIR(info.st_mode):
+            if current == path:
+                raise InputError(f"{what} {path} exists and is not a directory")
+            raise InputError(f"cannot create {what} {path}: {current} is not a directory")
+        return list(reversed(missing))
+
+
+def check_output_directory(path: str | Path, names: list[str], what: str = "output directory") -> None:
+    """Check, before any work, that the files ``names`` can be written in directory ``path``.
+
+    ``path`` is either an existing directory (each ``path/name`` then passes
+    :func:`check_output_path`) or can be created: its nearest existing ancestor is a
+    directory in which a folder can be made (tried, then removed).  Refused with one
+    :class:`InputError`: ``path`` is a file, a parent is a file, ``/proc/...``, a read-only
+    folder, an existing ``path/name`` that is a directory or a device.
+
+    Examples
+    --------
+    >>> check_output_directory("/proc/dosbench-report", ["report.json"])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: cannot create output directory /proc/dosbench-report: cannot create folders in /proc (...)
+    """
+    target = Path(path)
+    missing = _missing_directories(target, what)
+    if not missing:
+        for name in names:
+            check_output_path(target / name, f"file in the {what}")
+        return
+    parent = missing[0].parent
+    try:
+        probe = tempfile.mkdtemp(dir=parent, prefix=".dosbench-", suffix=".check")
+    except OSError as exc:
+        raise InputError(f"cannot create {what} {path}: cannot create folders in {parent} "
+                         f"({exc.strerror or exc})") from None
+    os.rmdir(probe)
+
+
+def write_directory(path: str | Path, files: dict[str, str | bytes], what: str = "output directory") -> None:
+    """Create directory ``path`` if needed and write ``files`` (name -> data) all or nothing.
+
+    The files are written by :func:`write_all`; if that fails, the folders this call
+    created are removed again, so a failing run leaves nothing behind.
+    """
+    target = Path(path)
+    missing = _missing_directories(target, what)
+    created: list[Path] = []
+    try:
+        for folder in missing:
+            try:
+                folder.mkdir()
+            except OSError as exc:
+                raise InputError(f"cannot create {what} {path} ({exc.strerror or exc})") from None
+            created.append(folder)
+        write_all([(target / name, data, f"file in the {what}") for name, data in files.items()])
+        created = []
+    finally:
+        for folder in reversed(created):
+            try:
+                folder.rmdir()
+            except OSError:
+                pass
 
 
 def write_atomic(path: str | Path, data: str | bytes, what: str = "output file") -> None:
