@@ -22,7 +22,7 @@ from model.conditions import scheme_constants
 from model.design import (data_rate_limit, design_coder, design_file_text, design_problem,
                           load_design_file, paper_value, run_search, write_design_file)
 from model.transforms import closed_loop_matrices, load_user_transform, user_transform
-from tests.oracles.sups import brute_force_sup, frac_matrix, inf_norm_fractions, mat_mul
+from oracles.sups import brute_force_sup, frac_matrix, inf_norm_fractions, mat_mul
 from verify.cli import main
 from verify.errors import DesignError
 from verify.systems import load_system
