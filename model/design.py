@@ -167,6 +167,9 @@ __all__ = [
     "write_design_file",
     "DesignFile",
     "load_design_file",
+    "load_observer_gain",
+    "Coder",
+    "resolve_coder",
 ]
 
 OBJECTIVES = ("nu_d", "N", "nu_f")
@@ -294,7 +297,7 @@ def _spectrally_infeasible(problem: DesignProblem, nu_d: Fraction) -> bool:
 
 def design_problem(system, scheme: str, *, objective: str = "nu_d", N: int | None = None,
                    nu_d=None, nu_f=None, free: str = "R", zoom_out: bool = True,
-                   gains: Design | None = None) -> DesignProblem:
+                   gains: Design | None = None, exact_gains: dict | None = None) -> DesignProblem:
     """Validate a design problem (bad input and provably infeasible objectives raise).
 
     Parameters
@@ -316,6 +319,10 @@ def design_problem(system, scheme: str, *, objective: str = "nu_d", N: int | Non
         Design for the combined zoom-out/zoom-in coder (``N`` odd).
     gains : model.plant.Design, optional
         Default: :func:`model.plant.design_gains` (Section V gains).
+    exact_gains : dict, optional
+        ``{"K": fmpq_mat, "L": fmpq_mat}``: the gains exactly (e.g. :attr:`Coder.K_exact`,
+        :attr:`Coder.L_exact` of a design file); default: ``gains``' floats read through
+        their shortest repr.
 
     Raises
     ------
@@ -384,6 +391,8 @@ def design_problem(system, scheme: str, *, objective: str = "nu_d", N: int | Non
                              f"design a zoom-in-only coder (zoom_out=False, --zoom-in-only) for an even N")
     d = design_gains(system) if gains is None else gains
     exact = _gains_exact(d)
+    if exact_gains:
+        exact.update({k: v for k, v in exact_gains.items() if k in ("K", "L") and v is not None})
     if zoom_out:
         from verify.errors import NotObservableError
         from verify.observability import observability_index
@@ -1520,6 +1529,31 @@ def _toml_matrix(M: np.ndarray) -> str:
     return "[\n" + rows + ",\n]"
 
 
+def _exact_text(q) -> str:
+    """An exact rational as text: a terminating decimal when it is one, else ``p/q``."""
+    num, den = int(q.p), int(q.q)
+    twos = fives = 0
+    d = den
+    while d % 2 == 0:
+        d //= 2
+        twos += 1
+    while d % 5 == 0:
+        d //= 5
+        fives += 1
+    if d != 1:
+        return f"{num}/{den}"
+    k = max(twos, fives)
+    digits = str(abs(num) * 10**k // den).rjust(k + 1, "0")
+    body = digits if k == 0 else (digits[:-k] + "." + digits[-k:]).rstrip("0").rstrip(".")
+    return ("-" if num < 0 else "") + body
+
+
+def _toml_exact_matrix(M) -> str:
+    rows = ",\n".join("  [" + ", ".join(f'"{_exact_text(M[i, j])}"' for j in range(M.ncols())) + "]"
+                      for i in range(M.nrows()))
+    return "[\n" + rows + ",\n]"
+
+
 def _toml_value(v) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
@@ -1541,7 +1575,8 @@ def design_file_text(d: CoderDesign) -> str:
     if np.iscomplexobj(R) and np.any(np.imag(R)):
         lines.append("R_imag = " + _toml_matrix(np.imag(R)))
     lines += ["", "[design]", "# the gains the design is certified with (keys of a system file's [design])",
-              "K = " + _toml_matrix(p.gains.K), "L = " + _toml_matrix(d.L_float), "", "[certificate]"]
+              "K = " + _toml_exact_matrix(p.exact["K"]), "L = " + _toml_exact_matrix(d.L), "",
+              "[certificate]"]
     cert = {"system": p.system, "scheme": p.scheme, "theorem": p.label, "objective": p.objective,
             "N": d.N, "nu_d": None if p.nu_d is None else str(p.nu_d),
             "nu_f": str(p.nu_f) if p.general and p.objective != "nu_f" else None, "free": p.free, "zoom_out": p.zoom_out,
@@ -1641,3 +1676,207 @@ def load_design_file(path: str | Path, *, n: int | None = None) -> DesignFile:
     if not isinstance(cert, dict):
         raise SystemFileError(f"design file {path}: [certificate] must be a table")
     return DesignFile(R=R, K=K, L=L, certificate=dict(cert), path=str(path))
+
+
+# -- the coder a command runs: R and the gains, from the system or a design file ----------------
+
+def load_observer_gain(path: str | Path, *, n: int | None = None, p: int | None = None):
+    """The observer gain ``L`` of ``--L FILE``: a design file's ``[design].L`` or an ``L`` file.
+
+    An ``L`` file is TOML/JSON with the one key ``L`` (an ``n x p`` matrix, entries read
+    exactly); a design file (it has a key ``R``) must have ``[design].L``.
+
+    Returns
+    -------
+    flint.fmpq_mat
+
+    Raises
+    ------
+    SystemFileError
+        Unreadable, not TOML/JSON, other keys, a design file without ``[design].L``.
+    DimensionError
+        ``L`` is not ``n x p``.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     f = os.path.join(tmp, "l.toml")
+    ...     _ = open(f, "w").write('L = [["1/2"], [0.25]]\\n')
+    ...     load_observer_gain(f, n=2, p=1)
+    [1/2]
+    [1/4]
+    """
+    from verify.io import parse_json, parse_toml, read_text_file
+    from verify.matrices import exact_matrix
+
+    path = Path(path)
+    text = read_text_file(path, "L file (.toml or .json)")
+    if path.suffix == ".json":
+        data = parse_json(text, str(path), error=SystemFileError)
+    else:
+        data = parse_toml(text, str(path), error=SystemFileError)
+    if isinstance(data, dict) and "R" in data:            # a design file
+        f = load_design_file(path)
+        if f.L is None:
+            raise SystemFileError(f"design file {path} has no [design].L table entry to take L from")
+        L = f.L
+    elif isinstance(data, dict) and set(data) == {"L"}:
+        L = exact_matrix(data["L"], name="L", source=str(path))
+    else:
+        raise SystemFileError(f"L file {path} must have the one key 'L' (or be a design file with "
+                              f"[design].L)")
+    if n is not None and p is not None and (L.nrows(), L.ncols()) != (n, p):
+        raise DimensionError(f"L in {path} must be {n}x{p}, got {L.nrows()}x{L.ncols()}")
+    return L
+
+
+@dataclass(frozen=True)
+class Coder:
+    """The coder a command runs: the plant with its gains, and the transform ``R``.
+
+    Attributes
+    ----------
+    design : model.plant.Design
+        Float plant and the gains ``K``, ``L`` in use (``A - LC`` Schur, decided exactly).
+    R : Transform, str or None
+        What to pass as ``R=`` to :func:`model.conditions.scheme_constants` /
+        :func:`model.coders.zoom_in_constants`: a :class:`model.transforms.Transform` read
+        from a file, a choice name, or None (the scheme's Section V choice).
+    K_exact, L_exact : flint.fmpq_mat
+        The gains exactly (a file's rationals, or the floats' shortest repr).
+    design_file : DesignFile or None
+        The file ``--R FILE`` named, when it was one.
+    sources : dict
+        ``{"R": ..., "K": ..., "L": ...}``: where each came from (one line each).
+    """
+
+    design: Design
+    R: Any
+    K_exact: Any
+    L_exact: Any
+    design_file: "DesignFile | None"
+    sources: dict
+
+    def to_json(self) -> dict:
+        """``{R, K, L}`` sources, ``design_file`` (path or null), ``certificate`` (its table or null)."""
+        f = self.design_file
+        cert = None if f is None else {k: (str(v) if isinstance(v, Fraction) else v)
+                                       for k, v in f.certificate.items()}
+        return {**self.sources, "design_file": None if f is None else f.path, "certificate": cert}
+
+
+def _agree(given: list, what: str):
+    """The one exact matrix of ``given`` (``[(source, fmpq_mat or None), ...]``) or None."""
+    present = [(s, M) for s, M in given if M is not None]
+    if not present:
+        return None, None
+    (s0, M0), rest = present[0], present[1:]
+    for s, M in rest:
+        if (M.nrows(), M.ncols()) != (M0.nrows(), M0.ncols()) or M != M0:
+            raise InputError(f"conflicting {what}: {s0} and {s} differ; give one of them "
+                             f"(a design file's R is certified with its own [design] gains)")
+    return s0, M0
+
+
+def resolve_coder(system, scheme: str, *, R: Any = None, L_file: str | Path | None = None,
+                  K: Any = None, L: Any = None) -> Coder:
+    """The coder of ``--R CHOICE|FILE`` and ``--L FILE``: never a designed ``R`` with another ``L``.
+
+    A design file (``dosbench design -o``) is an ``R`` file with a ``[design]`` table:
+    its ``K`` and ``L`` are the gains its ``R`` is certified with, so they come with it.
+    ``--L FILE`` (:func:`load_observer_gain`) or an explicit ``L`` (a spec's ``[design].L``)
+    may give the same ``L`` again; a different one is refused.  Without any, the gains are
+    the system's (Section V defaults or its ``[design]`` table).
+
+    Parameters
+    ----------
+    system : verify.systems.System
+    scheme : str
+        Encoding scheme (fixes the size of ``R``: ``n``, or ``2n`` for the origin schemes).
+    R : str, Path or None
+        A choice name (:data:`model.transforms.TRANSFORM_CHOICES`), an ``R``/design file
+        (``.toml``/``.json``), or None.
+    L_file : str or Path, optional
+        ``--L FILE``.
+    K, L : array_like, optional
+        Explicit gains (e.g. a spec's ``[design]`` table), read exactly.
+
+    Raises
+    ------
+    InputError
+        Conflicting gains (the design file's ``L`` or ``K`` and another one).
+    DesignError
+        ``R`` singular; ``A - LC`` (with the given ``L``, decided exactly over Q) or ``A - BK``
+        not Schur.
+    SystemFileError, DimensionError
+        Unreadable files, wrong shapes.
+
+    Examples
+    --------
+    >>> from verify.systems import load_system
+    >>> c = resolve_coder(load_system("batch_reactor"), "estimate-contractive")
+    >>> c.R, c.sources["L"]
+    (None, 'system (dlqr/dlqe defaults (Section V))')
+    """
+    from model.conditions import check_scheme
+    from model.plant import design_gains, float_matrices, is_schur
+    from model.transforms import TRANSFORM_CHOICES
+    from verify.matrices import exact_matrix, matrix_to_numpy
+
+    check_scheme(scheme)
+    n, p = system.n, system.C.nrows()
+    size = 2 * n if scheme.startswith("origin") else n
+    design_file = None
+    R_value: Any = R
+    sources = {"R": "the scheme's Section V choice" if R is None else f"--R {R}"}
+    if R is not None and not isinstance(R, Transform) and str(R) not in TRANSFORM_CHOICES:
+        path = Path(R)
+        if path.suffix in (".toml", ".json") and path.is_file():
+            design_file = load_design_file(path, n=size)
+            R_value = replace(user_transform(np.real(design_file.R_float), n=size,
+                                             R_imag=(np.imag(design_file.R_float)
+                                                     if np.iscomplexobj(design_file.R_float) else None)),
+                              target=f"file {path.name}", note=f"R of {path}")
+            sources["R"] = (f"design file {path}" if design_file.L is not None or design_file.K is not None
+                            else f"R file {path}")
+    m = system.B.ncols() if system.B is not None else 0
+    Lx = None if L is None else exact_matrix(L, name="L", rows=n, cols=p)
+    Kx = None if K is None else exact_matrix(K, name="K", rows=m, cols=n)
+    Lf = None if L_file is None else load_observer_gain(L_file, n=n, p=p)
+    fileL = fileK = None
+    if design_file is not None:
+        fileL, fileK = design_file.L, design_file.K
+        for M, name, shape in ((fileL, "L", (n, p)), (fileK, "K", (m, n))):
+            if M is not None and (M.nrows(), M.ncols()) != shape:
+                raise DimensionError(f"[design].{name} of {design_file.path} must be "
+                                     f"{shape[0]}x{shape[1]}, got {M.nrows()}x{M.ncols()} "
+                                     f"(a design file for another system?)")
+    src_L, L_q = _agree([(f"design file {design_file.path if design_file else ''} ([design].L)", fileL),
+                         (f"--L {L_file}", Lf), ("the given L", Lx)], "observer gains L")
+    src_K, K_q = _agree([(f"design file {design_file.path if design_file else ''} ([design].K)", fileK),
+                         ("the given K", Kx)], "feedback gains K")
+    if L_q is not None:
+        A_q, C_q = system.A, system.C
+        if not is_schur(A_q - L_q * C_q):
+            from model.plant import spectral_radius
+
+            X = np.array(matrix_to_numpy(A_q - L_q * C_q), dtype=float)
+            raise DesignError(f"A - LC is not Schur stable with the observer gain L of {src_L} "
+                              f"(spectral radius {spectral_radius(X):.6g}, decided exactly over Q); "
+                              f"assump:stabilizability_detectability needs a stabilizing L")
+    to_float = (lambda M: None if M is None else np.array(matrix_to_numpy(M), dtype=float))
+    if system.B is None:
+        float_matrices(system)               # the one message for a plant without input
+    base = design_gains(system)                  # the system's own gains (defaults or [design])
+    design = base if K_q is None and L_q is None else design_gains(
+        system, K=to_float(K_q) if K_q is not None else base.K,
+        L=to_float(L_q) if L_q is not None else base.L)
+    sources["K"] = src_K or f"system ({base.gain_source})"
+    sources["L"] = src_L or f"system ({base.gain_source})"
+    if K_q is not None or L_q is not None:
+        design = replace(design, gain_source=f"K from {sources['K']}; L from {sources['L']}")
+    return Coder(design=design, R=R_value,
+                 K_exact=K_q if K_q is not None else exact_matrix(design.K, name="K"),
+                 L_exact=L_q if L_q is not None else exact_matrix(design.L, name="L"),
+                 design_file=design_file, sources=sources)

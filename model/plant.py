@@ -155,7 +155,8 @@ def _schur_cohn(coeffs: list[Fraction]) -> bool:
 def is_schur(M) -> bool:
     """Exact test that every eigenvalue of the float matrix ``M`` has modulus < 1.
 
-    The float entries are read as the exact rationals they are; the
+    ``M`` may also be an exact ``flint.fmpq_mat`` (e.g. ``A - LC`` with a designed ``L``
+    read exactly from a design file).  The float entries are read as the exact rationals they are; the
     characteristic polynomial is computed exactly (python-flint) and decided by
     the Schur-Cohn recursion in exact rational arithmetic, so borderline cases
     (an eigenvalue exactly on the unit circle) are never decided by rounding.
@@ -170,17 +171,25 @@ def is_schur(M) -> bool:
     False
     >>> is_schur(np.array([[0.5, 10.0], [0.0, -0.9]]))
     True
+    >>> import flint
+    >>> is_schur(flint.fmpq_mat([[0, 1], [-1, 0]])), is_schur(flint.fmpq_mat([["1/2", 3], [0, "-99/100"]]))
+    (False, True)
     """
     import flint
 
-    M = np.atleast_2d(np.asarray(M, dtype=float))
-    n = M.shape[0]
-    if n == 0:
-        return True
-    if not np.all(np.isfinite(M)):
-        return False
-    exact = flint.fmpq_mat(n, n, [flint.fmpq(*Fraction(float(v)).as_integer_ratio())
-                                  for v in M.ravel()])
+    if isinstance(M, flint.fmpq_mat):      # an exact matrix: decided as it is
+        if M.nrows() == 0:
+            return True
+        exact = M
+    else:
+        M = np.atleast_2d(np.asarray(M, dtype=float))
+        n = M.shape[0]
+        if n == 0:
+            return True
+        if not np.all(np.isfinite(M)):
+            return False
+        exact = flint.fmpq_mat(n, n, [flint.fmpq(*Fraction(float(v)).as_integer_ratio())
+                                      for v in M.ravel()])
     poly = exact.charpoly()
     coeffs = [Fraction(int(c.p), int(c.q)) for c in poly.coeffs()]
     return _schur_cohn(coeffs)

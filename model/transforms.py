@@ -423,6 +423,32 @@ def load_user_transform(path: str | Path, *, n: int | None = None) -> Transform:
     return user_transform(Rr, n=n, R_imag=Ri)
 
 
+def _check_design_gains(path: Path, *, K=None, L=None) -> None:
+    """Refuse a design file's ``R`` with gains other than its ``[design]`` ``K``, ``L``.
+
+    A design file's ``R`` is certified with its own gains; :func:`model.design.resolve_coder`
+    (the commands' ``--R FILE``) takes them from the file.  Here, where only ``R`` is read,
+    a caller's ``K`` or ``L`` that differs from the file's (as floats) is an error, never a
+    silent mix.
+    """
+    from verify.matrices import exact_matrix, matrix_to_numpy
+
+    _R, _R_imag, tables = read_transform_file(path)
+    table = tables.get("design")
+    if not isinstance(table, dict):
+        return
+    for key, given in (("K", K), ("L", L)):
+        if given is None or key not in table:
+            continue
+        mine = np.array(matrix_to_numpy(exact_matrix(table[key], name=f"design.{key}",
+                                                      source=str(path))), dtype=float)
+        given = np.atleast_2d(np.asarray(given, dtype=float))
+        if mine.shape != given.shape or not np.array_equal(mine, given):
+            raise DesignError(f"{path} is a design file certified with its own [design].{key}, "
+                              f"which differs from the {key} in use; take its gains too "
+                              f"(model.design.resolve_coder; the commands' --R FILE do)")
+
+
 def closed_loop_matrices(A, B, C, K, L) -> dict[str, np.ndarray]:
     """``A_cl``, ``A_op``, ``L_cl``, ``C_cl`` of the origin schemes (Section III-E).
 
@@ -479,6 +505,7 @@ def make_transform(choice: str, *, A, B=None, C=None, K=None, L=None,
     if choice not in TRANSFORM_CHOICES:
         p = Path(choice)
         if p.suffix in (".toml", ".json") and p.is_file():
+            _check_design_gains(p, K=K, L=L)
             return load_user_transform(p, n=n)
         raise DesignError(f"unknown R choice {choice!r}: expected one of {', '.join(TRANSFORM_CHOICES)} "
                           f"or an existing .toml/.json file")

@@ -17,7 +17,9 @@ Top level (other keys are rejected, listing the valid ones):
     ``scheme`` (``estimate-general`` | ``estimate-contractive`` | ``origin-general``
     | ``origin-contractive``, required), ``N`` (int >= 1, required), ``R``
     (``eig-ALC`` | ``eig-A`` | ``eig-Acl`` | ``jordan-ALC`` | ``jordan-A`` |
-    ``jordan-Acl`` | a file; default: the scheme's Section V choice), ``K``, ``L``
+    ``jordan-Acl`` | a file; default: the scheme's Section V choice; a design file of
+    ``dosbench design`` brings its ``[design]`` ``K`` and ``L``, and a different ``K`` or
+    ``L`` here is refused), ``K``, ``L``
     (matrices; default: ``dlqr``/``dlqe`` as in Section V, or the system's
     ``[design]`` table), ``E0`` (number > 0, default 0.01), ``zoom_out`` (bool,
     default false: zoom-in from ``|x0| <= E0``; true: zoom-out first, ``N`` odd),
@@ -368,12 +370,18 @@ class _Context:
     spec: Spec
     cache: dict = field(default_factory=dict)
 
-    def design(self):
-        if "design" not in self.cache:
-            plant = _need("model.plant", "design")
+    def coder(self):
+        # model.design.resolve_coder: a design file given as R brings its [design] K and L
+        # (a different K or L in the spec is refused); otherwise the spec's or the system's gains
+        if "coder" not in self.cache:
+            design = _need("model.design", "design")
             d = self.spec.design
-            self.cache["design"] = plant.design_gains(self.spec.system, K=d["K"], L=d["L"])
-        return self.cache["design"]
+            self.cache["coder"] = design.resolve_coder(self.spec.system, d["scheme"], R=d["R"],
+                                                       K=d["K"], L=d["L"])
+        return self.cache["coder"]
+
+    def design(self):
+        return self.coder().design
 
     def scheme_constants(self, kind: str):
         if "sc" not in self.cache:
@@ -381,7 +389,7 @@ class _Context:
             g = self.design()
             self.cache["sc"] = conditions.scheme_constants(
                 self.spec.design["scheme"], A=g.A, B=g.B, C=g.C, K=g.K, L=g.L,
-                R=self.spec.design["R"])
+                R=self.coder().R)
         return self.cache["sc"]
 
 

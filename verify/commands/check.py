@@ -3,7 +3,9 @@
 SPEC is a TOML spec file or the name of an embedded spec (batch_reactor_pass,
 batch_reactor_fail); its format is documented in properties.spec and in the
 README.  Prints a table (claim | status | result), or JSON with --json, and
-writes JUnit XML with --junit FILE.  A failing claim prints its counterexample
+writes JUnit XML with --junit FILE.  A [design] R that is a design file
+(dosbench design -o) brings its [design] K and L; a different K or L in the
+spec is a bad spec (exit 2).  A failing claim prints its counterexample
 (the DoS pattern, 1 = received, and the step).  Exit 0 when every claim holds,
 1 when some claim fails or could not be evaluated (status "error", e.g. "claim
 kind X unavailable"), 2 for a bad spec (one line on stderr).
@@ -95,6 +97,19 @@ def _table(spec, results) -> str:
     return "\n".join(lines)
 
 
+def _check_design_file(spec) -> None:
+    """A ``[design]`` R that is a design file: its gains against the spec's, before any claim
+    (a conflict is a bad spec, exit 2, not a claim error)."""
+    d = spec.design
+    if not d or d.get("R") is None:
+        return
+    path = Path(d["R"])
+    if path.suffix in (".toml", ".json") and path.is_file():
+        from model.design import resolve_coder
+
+        resolve_coder(spec.system, d["scheme"], R=d["R"], K=d["K"], L=d["L"])
+
+
 def run(args) -> int:
     from properties.spec import evaluate, load_spec
 
@@ -103,6 +118,7 @@ def run(args) -> int:
         if str(directory) and not directory.is_dir():
             raise InputError(f"cannot write {args.junit}: directory {directory} does not exist")
     spec = load_spec(args.spec)
+    _check_design_file(spec)
     show = args.progress or sys.stderr.isatty()
 
     def progress(i, total, claim):

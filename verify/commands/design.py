@@ -21,6 +21,12 @@ at a larger nu_d).  -o FILE writes the design file (TOML: exact R, [design] K
 and L, [certificate]); its R is read by --R FILE of thresholds and simulate.
 -o is checked before the search and written atomically.
 
+Gains: the system's (Section V defaults or its [design] table), or those of a
+design file given to --R (its [design] K and L: the file's R is a start and
+the paper's reference R is built for those gains), or --L FILE (a design
+file's [design].L or a file with key L).  A --L that differs from the L of
+the --R design file is refused (exit 2); A - LC must be Schur (exact).
+
 The coder is for the combined zoom-out/zoom-in scheme (N odd, assump:odd)
 unless --zoom-in-only.  --R FILE adds a start (an R file or a design file).
 
@@ -41,7 +47,7 @@ certified_lower, nu_d_interval, constants, certified_constants, R, L,
 from_start, exact_norms, schur_A_LC_proven} (null when no design is found,
 then also reason, failures, best_value), improvement, data_rate_limit,
 zoom_out_limits, method, starts, evaluations, complete, stop_reason, seconds,
-design_file.  The constants follow the paper's symbols (model.conditions):
+gains (where R, K, L came from), design_file.  The constants follow the paper's symbols (model.conditions):
 theta_a, M0, rho, M, CR_inv_norm, and at N also Delta = M ||CR^-1|| / N,
 theta_0 = M0 rho + Delta, theta = rho + Delta.
 """
@@ -86,7 +92,11 @@ def add_arguments(parser) -> None:
                         help="Nelder-Mead restarts per start, at most (default 40, 5 in the hybrid "
                              "method; a start also ends when a restart gains less than 1e-7)")
     parser.add_argument("--R", dest="R_file", default=None, metavar="FILE",
-                        help="an extra start: R from a .toml/.json file (an R file or a design file)")
+                        help="an extra start: R from a .toml/.json file (an R file or a design file; "
+                             "a design file's [design] K and L become the gains the design uses)")
+    parser.add_argument("--L", dest="L_file", default=None, metavar="FILE",
+                        help="the observer gain to design for (--free R) or to start from "
+                             "(--free R,L): a design file's [design].L or a file with key L")
     parser.add_argument("--zoom-in-only", dest="zoom_in_only", action="store_true",
                         help="design a zoom-in-only coder (then N may be even)")
     parser.add_argument("-o", "--output", default=None, metavar="FILE",
@@ -182,18 +192,21 @@ def run(args) -> int:
     timeout = parse_timeout(args.timeout)
     if args.output is not None:
         check_output_path(args.output, "design file")
-    from model.design import (design_problem, finish_design, load_design_file, run_search,
-                              write_design_file)
+    from model.design import (design_problem, finish_design, load_design_file, resolve_coder,
+                              run_search, write_design_file)
 
     system = load_system(args.system)
-    problem = design_problem(system, args.scheme, objective=args.objective, N=N, nu_d=nu_d,
-                             nu_f=nu_f, free=args.free, zoom_out=not args.zoom_in_only)
-    extra = []
     if args.R_file is not None:
-        f = load_design_file(args.R_file, n=problem.size)
-        L0 = f.L_float if (problem.free_L and f.L_float is not None
-                           and f.L_float.shape == problem.gains.L.shape) else problem.gains.L
-        extra.append((f"file {args.R_file}", f.R_float, L0))
+        load_design_file(args.R_file)               # --R is a file here (strict reader's errors)
+    coder = resolve_coder(system, args.scheme, R=args.R_file, L_file=args.L_file)
+    problem = design_problem(system, args.scheme, objective=args.objective, N=N, nu_d=nu_d,
+                             nu_f=nu_f, free=args.free, zoom_out=not args.zoom_in_only,
+                             gains=coder.design,
+                             exact_gains={"K": coder.K_exact, "L": coder.L_exact})
+    extra = []
+    if coder.design_file is not None:
+        # the file's R with the gains it came with (they are the problem's gains now)
+        extra.append((f"file {args.R_file}", coder.design_file.R_float, problem.gains.L))
     bar = ProgressBar("dosbench design", progress_enabled(args.progress), total=starts + len(extra))
     try:
         with time_limit(timeout, what="design search"):
@@ -207,6 +220,7 @@ def run(args) -> int:
     if found and args.output is not None:
         write_design_file(design, args.output)
     out = design.to_json()
+    out["gains"] = coder.to_json()
     out["design_file"] = args.output if found and args.output is not None else None
     if not result.complete:
         if not args.json:

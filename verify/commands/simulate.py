@@ -12,9 +12,15 @@ E_R below its value at the start of zoom-in, and the least-squares slope of
 log E_R over the zoom-in steps is negative.  Exit 0 converged, 1 not converged
 (or diverged), 2 bad input (nothing written).
 
+--R FILE with a design file (dosbench design -o) uses its [design] K and L
+with its R (never the default gains); --L FILE gives L explicitly (a design
+file's [design].L or a file with key L); a --L that differs from the design
+file's L is refused (exit 2).  A - LC must be Schur (decided exactly).
+
 JSON keys: system, scheme, theorem, N, dos, attacker, steps, steps_simulated
 (shorter than steps after a divergence), x0, E0, kappa,
-zoom_out, seed, constants, eta, T1, E_T1, bound_times, sigma, stage, x, xhat, u,
+zoom_out, seed, constants, coder (where R, K, L came from: R, K, L,
+design_file, certificate), eta, T1, E_T1, bound_times, sigma, stage, x, xhat, u,
 q, index, E_R, e_R_norm, attacks, converged, diverged, diverged_step, final_E_R.
 """
 
@@ -62,7 +68,11 @@ def add_arguments(parser) -> None:
                         help="how the state bound is obtained (Section IV); none = zoom-in only")
     parser.add_argument("--R", default=None,
                         help="R choice (eig-A, eig-ALC, eig-Acl, jordan-..., or a file); "
-                             "default the Section V choice of the scheme")
+                             "default the Section V choice of the scheme; a design file "
+                             "(dosbench design -o) brings its [design] K and L")
+    parser.add_argument("--L", dest="L_file", default=None, metavar="FILE",
+                        help="observer gain L from FILE (a design file's [design].L or a file "
+                             "with key L); must agree with the L of a design file given to --R")
     parser.add_argument("--seed", type=int, default=0, help="seed of the random attacker")
     parser.add_argument("--plot", metavar="PNG", help="write a plot like fig:stable")
     parser.add_argument("--csv", metavar="CSV", help="write the per-step records as CSV")
@@ -149,7 +159,6 @@ def run(args) -> int:
     from model.coders import ZoomOutSettings, make_coders, zoom_in_constants
     from model.conditions import SCHEME_LABELS
     from model.dos import make_attacker
-    from model.plant import design_gains
     from model.simulate import simulate
     from verify.systems import load_system
 
@@ -191,8 +200,11 @@ def run(args) -> int:
     if args.N % 2 == 0 and zoom_out is not None:
         raise InputError(f"--N {args.N} is even; the zoom-out/zoom-in scheme needs an odd N "
                          f"(assump:odd); use an odd N or --zoom-out none")
-    design = design_gains(system)
-    constants = zoom_in_constants(design, args.scheme, args.N, R=args.R)
+    from model.design import resolve_coder
+
+    coder = resolve_coder(system, args.scheme, R=args.R, L_file=args.L_file)
+    design = coder.design
+    constants = zoom_in_constants(design, args.scheme, args.N, R=coder.R)
     cfg = make_coders(design, args.scheme, args.N, E0=E0, zoom_out=zoom_out if zoom_out else False,
                       constants=constants)
     result = simulate(cfg, x0, attacker, steps=args.steps)
@@ -215,6 +227,7 @@ def run(args) -> int:
             # documented keys: a = theta_a, first = theta_0, plain = theta
             "constants": {"a": c.theta_a, "first": c.theta_0, "plain": c.theta,
                           "CR_inv_norm": c.CR_inv_norm, "R_norm": c.R_norm},
+            "coder": coder.to_json(),
             "eta": cfg.eta, "T1": result.T1, "E_T1": result.E_T1,
             "bound_times": None if result.bound_times is None else list(result.bound_times),
             "sigma": [int(v) for v in result.sigma], "stage": list(result.stage),
@@ -232,6 +245,9 @@ def run(args) -> int:
         print(f"{system.name}: {args.scheme} ({SCHEME_LABELS[args.scheme]}), N = {args.N}, "
               f"attacker {attacker.name}, {attacks} DoS steps in {args.steps}")
         print(f"  growth a = {c.theta_a:.6g}, first = {c.theta_0:.6g}, plain = {c.theta:.6g}")
+        if coder.design_file is not None or args.L_file is not None:
+            print(f"  coder: R from {coder.sources['R']}; K from {coder.sources['K']}; "
+                  f"L from {coder.sources['L']}")
         if result.T1 is None:
             print("  no state bound obtained (still zooming out)")
         else:

@@ -16,6 +16,10 @@ coro:simle_case, origin-general = thm:state_conv_origin, origin-contractive =
 coro:simle_case_origin.  Gains: dlqr(Q=I, R=I) and the predictor-form Kalman
 gain (noise I, 0.1 I) unless the system file's [design] table says otherwise.
 
+--R FILE with a design file (dosbench design -o) uses its [design] K and L with
+its R; --L FILE gives L explicitly (a design file's [design].L or a file with key
+L); a --L that differs from the design file's L is refused (exit 2).
+
 Exit codes: 0 = the conditions hold (N > the bound; with --nu-d also the DoS
 condition; with --min-N some N exists), 1 = they do not, 2 = bad input (unknown
 scheme, A - LC not Schur, ...).
@@ -25,7 +29,8 @@ M0, M, M0_ell, M_ell (general schemes; for origin-general also phi_a, phi_0,
 phi) or vartheta_a, vartheta, norm_RXR_inv (contractive; origin-contractive
 also varphi_a, varphi), CR_inv_norm, RL_norm, N_lower_bound, N_ok,
 nu_d_intercept, nu_d_slope, nu_d_limit_intercept, nu_d_limit_slope, [nu_d,
-nu_f, holds, min_N], R, sups, zoom_out (eta and per theorem: theorem,
+nu_f, holds, min_N], R, sups, coder (where R, K, L came from: R, K, L,
+design_file, certificate), zoom_out (eta and per theorem: theorem,
 nu_d_intercept(_exact), nu_d_slope(_exact), holds, k_e, time_bound,
 printed_time_bound, assumptions, missing).
 """
@@ -54,8 +59,12 @@ def add_arguments(parser) -> None:
                         help="quantization level N (positive integer)")
     parser.add_argument("--R", dest="R", metavar="CHOICE", default=None,
                         help="eig-ALC | eig-A | eig-Acl | jordan-ALC | jordan-A | jordan-Acl | FILE "
-                             "(.toml/.json with key R, optional R_imag); default: eig-A "
+                             "(.toml/.json with key R, optional R_imag; a design file brings its "
+                             "[design] K and L); default: eig-A "
                              "(estimate-general), eig-ALC (estimate-contractive), eig-Acl (origin)")
+    parser.add_argument("--L", dest="L_file", default=None, metavar="FILE",
+                        help="observer gain L from FILE (a design file's [design].L or a file "
+                             "with key L); must agree with the L of a design file given to --R")
     parser.add_argument("--epsilon", default=None, metavar="E",
                         help="epsilon of prop:Rc_existence for the jordan-* choices (default 1e-3)")
     parser.add_argument("--rho", default=None, metavar="RHO",
@@ -121,19 +130,21 @@ def run(args) -> int:
         sys.stderr.write(f"dosbench thresholds: note: {args.scheme} has no frequency assumption; "
                          f"--nu-f is used by the zooming-out conditions only\n")
     from model.conditions import check_dos_bounds, scheme_constants
-    from model.plant import design_gains
+    from model.design import resolve_coder
     from verify.consecutive import zoom_out_bounds
 
     if nu_d is not None:
         check_dos_bounds(nu_d, nu_f)
         zoom_out_bounds(1, Pi_d=Pi_d, nu_d=nu_d, Pi_f=Pi_f, nu_f=nu_f)   # validate before loading
     system = load_system(args.system)
-    d = design_gains(system)
-    c = scheme_constants(args.scheme, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L, R=args.R, rho=rho,
+    coder = resolve_coder(system, args.scheme, R=args.R, L_file=args.L_file)
+    d = coder.design
+    c = scheme_constants(args.scheme, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L, R=coder.R, rho=rho,
                          epsilon=eps)
     out = {"system": system.name}
     out.update(c.to_json(N, nu_d=None if nu_d is None else float(nu_d),
                          nu_f=None if nu_f is None else float(nu_f), min_N=args.min_N))
+    out["coder"] = coder.to_json()
     try:
         eta = observability_index(system.A, system.C)
     except NotObservableError as exc:
@@ -156,6 +167,9 @@ def run(args) -> int:
     general = c.general
     lines = [f"{system.name}: {args.scheme} ({c.label}), R = {c.transform.kind} of {c.transform.target}"
              + (f" (eps = {c.transform.epsilon:g})" if c.transform.kind == 'jordan' else "")]
+    if coder.design_file is not None or args.L_file is not None:
+        lines.append(f"  coder: R from {coder.sources['R']}; K from {coder.sources['K']}; "
+                     f"L from {coder.sources['L']}")
     if general:
         a = "phi" if args.scheme.startswith("origin") else "theta"
         lines.append(f"  {a}_a = {_fmt(out['theta_a'])}   rho = {_fmt(out['rho'])}   "
