@@ -49,6 +49,7 @@ from model.coders import ZoomOutSettings, make_coders, zoom_in_constants
 from model.dos import make_attacker
 from model.plant import Design, is_schur
 from model.simulate import simulate
+from verify.budget import checkpoint
 from verify.dos import DosConstraints
 from verify.errors import DesignError, DimensionError, InputError
 from verify.numbers import parse_rational
@@ -260,6 +261,7 @@ def tightness_threshold(design: Design, scheme: str, N: int, *, variable: str = 
     evaluations: list[dict] = []
 
     def converges(v: Fraction) -> bool:
+        checkpoint({"evaluations": len(evaluations)})     # honours an active --timeout
         ok, verdicts = closed_loop_converges(design, scheme, N, constraints(v), attacker=attacker,
                                              x0s=x0s, steps=steps, R=R, E0=E0, kappa=kappa,
                                              zoom_out=zoom_out)

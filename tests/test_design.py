@@ -43,8 +43,10 @@ def coro(reactor):
 
 @pytest.fixture(scope="module")
 def coro_RL(reactor):
+    # L-BFGS-B reaches a bound above the zoom-out cap 1/eta = 1/2 in ~2 s (the tightness test
+    # needs one); Nelder-Mead stays near 0.35
     p = design_problem(reactor, "estimate-contractive", N=N71, free="R,L")
-    return design_coder(p, starts=1, method="nelder-mead", max_restarts=3)
+    return design_coder(p, starts=1, method="lbfgsb-smooth")
 
 
 @pytest.fixture(scope="module")
@@ -562,3 +564,25 @@ def test_check_spec_takes_the_design_files_gains(rl_file, coro_RL, tmp_path, cap
     assert main(["check", str(spec)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "conflicting observer gains L" in err, err
+
+
+# -- tightness of the designed coder ----------------------------------------------------------
+
+def test_tightness_of_the_designed_coder_with_the_zoom_out_cap(coro_RL):
+    from model.design import design_tightness
+
+    assert coro_RL.certified_interval[0] > 0.6          # above the zoom-out cap 1/eta = 1/2
+    runs = design_tightness(coro_RL, attackers=("lookahead",), steps=800, iterations=4)
+    by_mode = {r["zoom_out"]: r for r in runs}
+    out, inside = by_mode[True], by_mode[False]
+    bound = coro_RL.certified_interval[0]
+    # zoom-out on: guaranteed only below thm:DoS_duration's 1/2, and it stops near there
+    assert out["capped"] and out["zoom_out_cap"] == 0.5 and out["guaranteed"] == 0.5
+    assert out["bracketed"] and 0.4 < out["empirical_threshold"] < 0.56 < bound
+    assert "zoom-out" in out["note"]
+    # zoom-in only (|x0| <= E0 = 1): the zoom-in bound is (nearly) tight
+    assert not inside["capped"] and inside["E0"] == 1.0
+    assert inside["bracketed"] and 0.85 * bound < inside["empirical_threshold"] < 1.15 * bound
+    for r in runs:
+        assert r["steps"] == 800 and r["attacker"] == "lookahead" and r["variable"] == "nu_d"
+        assert r["ratio"] == pytest.approx(r["empirical_threshold"] / r["guaranteed"])

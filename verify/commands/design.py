@@ -41,13 +41,25 @@ ceiling of every R with this L), 3 = --budget/--timeout exhausted (the best
 design so far is reported, with --json inside the error document, and written
 to -o FILE).
 
+--tightness bisects, on the closed loop with the designed R and L, where it
+stops converging (model.design.design_tightness, through model.tightness):
+under eq:DoS_rule (rule18) and the look-ahead attacker, with zoom-out on (the
+combined coder: above the zoom-out cap, nu_d < 1/eta of thm:DoS_duration, it
+is not guaranteed, and the runs say where it really stops) and zoom-in only
+(from |x0| <= E0, what the zoom-in bound assumes).  It is skipped when the
+search was stopped.
+
 JSON keys: system, scheme, theorem, N, objective, nu_d, nu_f, free, zoom_out,
 paper {R, bound, constants}, designed {bound, certified_interval,
 certified_lower, nu_d_interval, constants, certified_constants, R, L,
 from_start, exact_norms, schur_A_LC_proven} (null when no design is found,
 then also reason, failures, best_value), improvement, data_rate_limit,
 zoom_out_limits, method, starts, evaluations, complete, stop_reason, seconds,
-gains (where R, K, L came from), design_file.  The constants follow the paper's symbols (model.conditions):
+gains (where R, K, L came from), design_file, and with --tightness: tightness
+(list per mode and attacker: attacker, zoom_out, variable, bound, zoom_out_cap,
+capped, guaranteed, E0, x0, bracket, bracketed, empirical_threshold,
+last_converging, first_not_converging, monotone, steps, evaluations, note,
+ratio; null when the search stopped or no design was found).  The constants follow the paper's symbols (model.conditions):
 theta_a, M0, rho, M, CR_inv_norm, and at N also Delta = M ||CR^-1|| / N,
 theta_0 = M0 rho + Delta, theta = rho + Delta.
 """
@@ -55,11 +67,12 @@ theta_0 = M0 rho + Delta, theta = rho + Delta.
 from __future__ import annotations
 
 import sys
+import time
 
 from verify.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
                                      add_timeout_argument, parse_nonnegative_int, parse_positive_int,
                                      parse_rational_arg, parse_timeout, print_json)
-from verify.errors import BudgetExhausted
+from verify.errors import BudgetExhausted, InputError
 
 __all__ = ["add_arguments", "run"]
 
@@ -101,6 +114,17 @@ def add_arguments(parser) -> None:
                         help="design a zoom-in-only coder (then N may be even)")
     parser.add_argument("-o", "--output", default=None, metavar="FILE",
                         help="write the design file (TOML) here")
+    parser.add_argument("--tightness", action="store_true",
+                        help="also bisect, on the closed loop with the designed coder, where it stops "
+                             "converging (eq:DoS_rule and look-ahead attackers; zoom-out on and "
+                             "zoom-in only)")
+    parser.add_argument("--tightness-steps", dest="tightness_steps", default="2500", metavar="S",
+                        help="horizon of each tightness run (default 2500)")
+    parser.add_argument("--tightness-iterations", dest="tightness_iterations", default="6",
+                        metavar="K", help="bisection steps per tightness search (default 6)")
+    parser.add_argument("--x0", default=None, metavar="X0",
+                        help="initial state of the tightness runs, comma-separated (default "
+                             "0,0.5,0.5,1 for n = 4, else ones)")
     parser.add_argument("--budget", default=None, metavar="EVALS",
                         help="stop with exit 3 after EVALS objective evaluations (best design so far)")
     # no default limit: the search is bounded by --starts and --restarts; with --timeout the
@@ -170,6 +194,15 @@ def _text(out: dict) -> str:
     lines.append(f"  search: {len(out['starts'])} start(s), {out['method']}, {out['evaluations']} "
                  f"evaluations, {out['seconds']:.1f} s"
                  + ("" if out["complete"] else f" -- STOPPED: {out['stop_reason']}"))
+    for t in out.get("tightness") or []:
+        mode = "zoom-out on" if t["zoom_out"] else "zoom-in only"
+        thr = t["empirical_threshold"]
+        lines.append(f"  tightness ({t['attacker']}, {mode}): closed loop "
+                     + (f"stops converging at {t['variable']} ~ {thr:.4f} ({thr / t['guaranteed']:.3f} "
+                        f"x the guaranteed {t['guaranteed']:.4f})" if thr is not None else
+                        f"no bracket in [{t['bracket'][0]:.4g}, {t['bracket'][1]:.4g}]: {t['note']}")
+                     + (f"; zoom-out cap {t['zoom_out_cap']:.4g} < bound {t['bound']:.4g}"
+                        if t["capped"] else ""))
     if out.get("design_file"):
         lines.append(f"  design file: {out['design_file']}")
     return "\n".join(lines)
@@ -190,12 +223,24 @@ def run(args) -> int:
     budget = None if args.budget is None else parse_positive_int(args.budget, "argument --budget",
                                                                  maximum=10**10)
     timeout = parse_timeout(args.timeout)
+    t_steps = parse_positive_int(args.tightness_steps, "argument --tightness-steps", maximum=10**6)
+    t_iter = parse_nonnegative_int(args.tightness_iterations, "argument --tightness-iterations",
+                                   maximum=40)
+    x0 = None
+    if args.x0 is not None:
+        import math
+
+        x0 = [float(parse_rational_arg(v.strip(), "argument --x0")) for v in str(args.x0).split(",")]
+        if not all(math.isfinite(v) for v in x0):
+            raise InputError("argument --x0 must have finite entries")
     if args.output is not None:
         check_output_path(args.output, "design file")
     from model.design import (design_problem, finish_design, load_design_file, resolve_coder,
                               run_search, write_design_file)
 
     system = load_system(args.system)
+    if x0 is not None and len(x0) != system.n:
+        raise InputError(f"argument --x0 has {len(x0)} entries but {system.name} has n = {system.n}")
     if args.R_file is not None:
         load_design_file(args.R_file)               # --R is a file here (strict reader's errors)
     coder = resolve_coder(system, args.scheme, R=args.R_file, L_file=args.L_file)
@@ -208,6 +253,7 @@ def run(args) -> int:
         # the file's R with the gains it came with (they are the problem's gains now)
         extra.append((f"file {args.R_file}", coder.design_file.R_float, problem.gains.L))
     bar = ProgressBar("dosbench design", progress_enabled(args.progress), total=starts + len(extra))
+    t_start = time.monotonic()
     try:
         with time_limit(timeout, what="design search"):
             result = run_search(problem, starts=starts, seed=seed, method=args.method,
@@ -222,6 +268,26 @@ def run(args) -> int:
     out = design.to_json()
     out["gains"] = coder.to_json()
     out["design_file"] = args.output if found and args.output is not None else None
+    stopped = None
+    if args.tightness:
+        out["tightness"] = None
+        if found and result.complete:
+            from model.design import design_tightness
+
+            left = None if timeout is None else max(timeout - (time.monotonic() - t_start), 1e-6)
+            say = (lambda line: sys.stderr.write(f"dosbench design: {line}\n")) \
+                if progress_enabled(args.progress) else None
+            try:
+                with time_limit(left, what="design tightness"):
+                    out["tightness"] = design_tightness(design, steps=t_steps, iterations=t_iter,
+                                                        x0=x0, progress=say)
+            except BudgetExhausted as exc:
+                stopped = str(exc)
+    if stopped is not None:
+        if not args.json:
+            print(_text(out))
+        raise BudgetExhausted(f"{stopped}; the design is reported without its tightness"
+                              + (f" and written to {args.output}" if out["design_file"] else ""), out)
     if not result.complete:
         if not args.json:
             print(_text(out))
