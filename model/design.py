@@ -103,7 +103,19 @@ The design file (:func:`design_file_text`, :func:`load_design_file`) is TOML::
     [certificate]                             # what was proven (informational)
     scheme = "estimate-contractive" ...
 
-``load_user_transform`` (``--R FILE``) reads its ``R``.
+:func:`resolve_coder` is the one place that turns ``--R CHOICE|FILE`` and ``--L FILE``
+into a coder (used by ``simulate``, ``thresholds``, ``design`` and ``check`` specs): a
+design file's ``[design]`` ``K`` and ``L`` come with its ``R`` (a designed ``R`` with another
+``L`` is another coder, so that mix is refused, never made silently), and ``A - LC`` is
+decided Schur exactly over Q.  :func:`load_design_file` and :func:`load_observer_gain` read
+the files strictly.
+
+Tightness (:func:`design_tightness`)
+------------------------------------
+:func:`model.tightness.tightness_threshold` with the designed ``R`` and ``L``: per attacker
+(``eq:DoS_rule``, look-ahead), with zoom-out on (the combined coder, guaranteed only below
+the zoom-out cap ``nu_d < 1/eta`` of ``thm:DoS_duration``) and zoom-in only (from
+``|x0| <= E0``).  :func:`certify_design` certifies a given coder without a search.
 
 References
 ----------
@@ -163,6 +175,7 @@ __all__ = [
     "NoDesign",
     "finish_design",
     "design_coder",
+    "certify_design",
     "design_file_text",
     "write_design_file",
     "DesignFile",
@@ -1524,6 +1537,37 @@ def design_coder(problem: DesignProblem, **search_options) -> "CoderDesign | NoD
     return finish_design(run_search(problem, **search_options))
 
 
+def certify_design(problem: DesignProblem, R, L=None, *, kind: str = "given") -> "CoderDesign | NoDesign":
+    """Certify a given coder ``(R, L)`` without a search (e.g. a committed design file).
+
+    The paper's own ``R`` is a candidate too, so the result is never below it (as for
+    :func:`design_coder`).  ``L`` defaults to the problem's (it must be the problem's
+    unless ``free="R,L"``).
+
+    Examples
+    --------
+    >>> from verify.systems import load_system
+    >>> p = design_problem(load_system("batch_reactor"), "estimate-contractive", N=71)
+    >>> d = certify_design(p, paper_constants(p).transform.R.real, kind="paper")
+    >>> round(d.certified_interval[0], 4), d.search.method
+    (0.1064, 'none (a given coder, certified)')
+    """
+    t0 = time.perf_counter()
+    L = problem.gains.L if L is None else np.asarray(L, dtype=float)
+    if not problem.free_L and not np.array_equal(L, problem.gains.L):
+        raise InputError("certify_design: with free = R the coder's L must be the problem's")
+    R = np.asarray(R)
+    paper = paper_constants(problem)
+    candidates = [(objective_value(_independent(problem, R, L), problem), R, L, kind),
+                  (objective_value(paper, problem), np.asarray(paper.transform.R), problem.gains.L,
+                   "paper (as published)")]
+    candidates.sort(key=lambda c: -c[0])
+    result = SearchResult(problem=problem, method="none (a given coder, certified)",
+                          candidates=candidates, starts=[], evaluations=0,
+                          seconds=time.perf_counter() - t0)
+    return finish_design(result)
+
+
 # -- the design file -----------------------------------------------------------------------
 
 def _toml_matrix(M: np.ndarray) -> str:
@@ -1893,7 +1937,7 @@ _TIGHT_PI_D, _TIGHT_PI_F = 2, 1
 _SECTION_V_X0 = (0.0, 0.5, 0.5, 1.0)
 
 
-def _zoom_out_cap(d: "CoderDesign", variable: str) -> float | None:
+def _zoom_out_cap(d: "CoderDesign", variable: str, nu_d=None) -> float | None:
     """The largest value of ``variable`` for which a zoom-out theorem holds (None: no cap).
 
     ``thm:DoS_duration``: ``nu_d < 1/eta``; ``thm:DoS_frequency_duration`` (only when the
@@ -1908,7 +1952,7 @@ def _zoom_out_cap(d: "CoderDesign", variable: str) -> float | None:
     if variable == "nu_d":
         fd = limits["thm:DoS_frequency_duration"] if p.general else None
         return dur if fd is None else max(dur, fd)
-    nu_d = float(p.nu_d)
+    nu_d = float(p.nu_d if nu_d is None else nu_d)
     if nu_d < dur:
         return None
     eta = limits["eta"]
@@ -1917,7 +1961,7 @@ def _zoom_out_cap(d: "CoderDesign", variable: str) -> float | None:
 
 def design_tightness(d: "CoderDesign", *, attackers=TIGHTNESS_ATTACKERS, modes=("zoom-out", "zoom-in"),
                      steps: int = 2500, iterations: int = 6, x0=None, E0: float = 0.01,
-                     kappa: float = 0.01, progress=None) -> list[dict]:
+                     kappa: float = 0.01, nu_d=None, progress=None) -> list[dict]:
     """Where the closed loop with the designed coder stops converging (bisection, per attacker).
 
     :func:`model.tightness.tightness_threshold` with the designed ``R`` and ``L`` (and the
@@ -1948,6 +1992,10 @@ def design_tightness(d: "CoderDesign", *, attackers=TIGHTNESS_ATTACKERS, modes=(
         Initial state (default: Section V's ``(0, 0.5, 0.5, 1)`` for ``n = 4``, else ones).
     E0, kappa : float
         Zoom-out settings.
+    nu_d : number, optional
+        General schemes: bisect ``nu_f`` at this ``nu_d`` instead (the bound is then the
+        certified ``nu_f`` bound at ``(N, nu_d)``, :func:`model.certified_bounds.nu_f_bound_enclosure`),
+        as Section V does for ``thm:state_conv`` at ``nu_d = 0.15``.
     progress : callable, optional
         Called with one line per finished search.
 
@@ -1964,14 +2012,26 @@ def design_tightness(d: "CoderDesign", *, attackers=TIGHTNESS_ATTACKERS, modes=(
     from model.tightness import tightness_threshold
     from model.transforms import user_transform
 
+    from model.certified_bounds import float_down, nu_f_bound_enclosure
+    from verify.numbers import parse_rational
+
     p = d.problem
     variable = "nu_f" if p.objective == "nu_f" else "nu_d"
-    if p.objective == "N":
+    at_nu_d = None
+    if nu_d is not None:
+        if not p.general:
+            raise InputError(f"{p.scheme} has no frequency bound to bisect: drop nu_d")
+        at_nu_d = parse_rational(nu_d, "nu_d")
+        variable = "nu_f"
+        ball = nu_f_bound_enclosure(d.certified, d.N, at_nu_d)
+        bound = None if ball is None else min(float_down(ball), 0.5, 1 - float(at_nu_d))
+    elif p.objective == "N":
         bound = d.nu_d_interval[0] if d.nu_d_interval else None
     else:
         bound = d.certified_interval[0]
     if bound is None or not bound > 0:
         return []
+    fixed_nu_d = at_nu_d if at_nu_d is not None else p.nu_d
     n = p.gains.n
     x0 = tuple(float(v) for v in (x0 if x0 is not None else
                                    (_SECTION_V_X0 if n == len(_SECTION_V_X0) else (1.0,) * n)))
@@ -1985,9 +2045,9 @@ def design_tightness(d: "CoderDesign", *, attackers=TIGHTNESS_ATTACKERS, modes=(
             fixed.update(Pi_f=_TIGHT_PI_F, nu_f=p.nu_f)
         upper = 0.99
     else:
-        fixed = dict(Pi_d=_TIGHT_PI_D, nu_d=p.nu_d, Pi_f=_TIGHT_PI_F)
-        upper = min(0.5, 1 - float(p.nu_d))
-    cap = _zoom_out_cap(d, variable)
+        fixed = dict(Pi_d=_TIGHT_PI_D, nu_d=fixed_nu_d, Pi_f=_TIGHT_PI_F)
+        upper = min(0.5, 1 - float(fixed_nu_d))
+    cap = _zoom_out_cap(d, variable, fixed_nu_d)
     gains = d.gains()
     out = []
     for mode in modes:
@@ -2007,6 +2067,7 @@ def design_tightness(d: "CoderDesign", *, attackers=TIGHTNESS_ATTACKERS, modes=(
             doc = t.to_json()
             thr = doc["empirical_threshold"]
             rec = {"attacker": attacker, "zoom_out": zoom_out, "variable": variable, "bound": bound,
+                   "nu_d": None if variable == "nu_d" else float(fixed_nu_d),
                    "zoom_out_cap": cap if zoom_out else None,
                    "capped": bool(zoom_out and cap is not None and cap < bound),
                    "guaranteed": guaranteed, "E0": e0, "x0": list(x0), **doc,

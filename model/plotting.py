@@ -12,6 +12,8 @@ without a display.  Everything returns PNG bytes (written atomically through
 * :func:`least_N_data` -- the data of ``fig:Nnud``, ``fig:Nnudf``, ``fig:Nnud_origin``
   (the least integer ``N`` over grids of DoS bounds, :meth:`SchemeConstants.min_N`);
   :func:`plot_least_N` and :func:`plot_least_N_surface` draw them.
+* :func:`plot_least_N_designed` -- ``fig:Nnud`` with the coders designed by :mod:`model.design`
+  (issue 15), the data-rate limit and the zoom-out cap.
 
 References
 ----------
@@ -25,7 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["plot_run", "least_N_data", "plot_least_N", "plot_least_N_surface", "png_bytes"]
+__all__ = ["plot_run", "least_N_data", "plot_least_N", "plot_least_N_surface", "png_bytes",
+           "plot_least_N_designed"]
 
 
 def _pyplot():
@@ -168,3 +171,39 @@ def plot_least_N_surface(data: dict) -> tuple[bytes, bytes]:
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     return surface, png_bytes(fig)
+
+
+def plot_least_N_designed(data: dict) -> bytes:
+    """``fig:Nnud`` with the designed coders (issue 15): least ``N`` against ``ν_d`` per ``R``.
+
+    ``data`` is :func:`model.section_v.beyond_figure_data`: one curve per coder (the
+    paper's ``R = V^-1`` and the designed ones, each a fixed ``R`` designed at ``N = 71``),
+    their ``N -> inf`` limits, the data-rate limit (no coder with ``N`` at or below it
+    stabilises) and the zoom-out cap ``ν_d < 1/η`` (``thm:DoS_duration``).
+    """
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7.0, 4.6))
+    styles = [("o", "b"), ("s", "g"), ("^", "m"), ("d", "c")]
+    nu = data["nu_d"]
+    for (marker, colour), curve in zip(styles, data["curves"]):
+        pts = [(d, n) for d, n in zip(nu, curve["min_N"]) if n is not None]
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], marker, mfc="none", mec=colour, ms=5,
+                label=f"{curve['label']}: least N")
+        ax.axvline(curve["limit"], color=colour, ls=":", lw=1)
+        if curve.get("certified_at_N71") is not None:
+            ax.plot([curve["certified_at_N71"]], [data["N"]], "*", color=colour, ms=11,
+                    label=f"certified at N = {data['N']}: nu_d < {curve['certified_at_N71']:.4f}")
+    ax.plot(nu, data["data_rate_N_min"], "k-", lw=1.2, label="data-rate limit (any coder)")
+    ax.axvline(data["zoom_out_cap"], color="r", ls="--", lw=1,
+               label=f"zoom-out cap nu_d < 1/eta = {data['zoom_out_cap']:.3g}")
+    ax.axhline(data["N"], color="0.5", lw=0.8)
+    ax.set_yscale("log")
+    ax.set_xlim(0, max(nu))
+    ax.set_xlabel("DoS duration bound $\\nu_d$")
+    ax.set_ylabel("quantization level N")
+    ax.set_title("fig:Nnud beyond the paper (coro:simle_case): paper's R vs designed R",
+                 fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="upper left", fontsize=7)
+    fig.tight_layout()
+    return png_bytes(fig)

@@ -6,8 +6,8 @@ Layer: ``model`` (float side), top; rendering only -- the numbers come from
 
 ``report.json`` keys (README): ``system``, ``setup``, ``rows`` (list of
 ``{quantity, label, paper, ours, rel_diff, ok, note}``), ``claims``,
-``constants``, ``figures``, ``simulations``, ``tightness``, ``decision``,
-``timing``, ``all_ok``.
+``constants``, ``figures``, ``simulations``, ``tightness``, ``beyond_paper``
+(:func:`model.section_v.beyond_the_paper`), ``decision``, ``timing``, ``all_ok``.
 """
 
 from __future__ import annotations
@@ -18,12 +18,12 @@ import json
 
 from model.section_v import N_PAPER, TOLERANCE
 
-__all__ = ["text_table", "html_report", "report_document"]
+__all__ = ["text_table", "html_report", "report_document", "beyond_text"]
 
 
 def report_document(consts: dict, rows: list[dict], claims: list[dict], figure_data: dict,
                     figure_files: list[str], simulations: list[dict], tightness: list[dict],
-                    decision: dict, timing: dict) -> dict:
+                    decision: dict, timing: dict, beyond: dict | None = None) -> dict:
     """The ``report.json`` document (module docstring)."""
     coro, thm, origin = consts["coro"], consts["thm"], consts["origin"]
     return {
@@ -49,6 +49,7 @@ def report_document(consts: dict, rows: list[dict], claims: list[dict], figure_d
         "figures": {"files": list(figure_files), "data": figure_data},
         "simulations": simulations,
         "tightness": tightness,
+        "beyond_paper": beyond,
         "decision": decision,
         "timing": timing,
         "all_ok": all(r["ok"] for r in rows),
@@ -64,6 +65,37 @@ def text_table(rows: list[dict]) -> str:
                      f"{r['ours']:>10.5g} {r['rel_diff']:>8.2%}  {'ok' if r['ok'] else 'MISMATCH'}")
         if not r["ok"]:
             lines.append(f"    reason: {r['note']}")
+    return "\n".join(lines)
+
+
+def _tight_cell(t: dict) -> str:
+    thr = t["empirical_threshold"]
+    if thr is None:
+        return f"no bracket in [{t['bracket'][0]:.4g}, {t['bracket'][1]:.4g}]"
+    return f"~{thr:.4f} ({thr / t['guaranteed']:.3f} x {t['guaranteed']:.4f})"
+
+
+def beyond_text(beyond: dict) -> str:
+    """The "beyond the paper" section as text: designed vs paper bounds, limits, tightness."""
+    lines = [f"beyond the paper (designed coders, model.design; N = {beyond['N']}, "
+             f"{beyond['search']['source']}):"]
+    head = f"  {'theorem, free':26s} {'paper':>8s} {'ours(paper R)':>13s} {'designed, certified':>22s} " \
+           f"{'x paper':>8s} {'with zoom-out':>13s}"
+    lines += [head, "  " + "-" * (len(head) - 2)]
+    for r in beyond["designs"]:
+        lines.append(f"  {r['theorem'] + ', ' + r['free']:26s} {r['paper_printed']:>8g} "
+                     f"{r['paper_bound']:>13.4f} {r['certified_lower']:>22.10f} "
+                     f"{r['improvement']:>8.3f} {r['guaranteed_with_zoom_out']:>13.4f}")
+    rate, zo = beyond["data_rate_limit"], beyond["zoom_out_limits"]
+    lines.append(f"  data-rate limit: nu_d < {rate['nu_d_limit']:.4f} for any coder at N = {beyond['N']}; "
+                 f"zoom-out cap (thm:DoS_duration, eta = {zo['eta']}): nu_d < {zo['thm:DoS_duration']:.4g}")
+    for t in beyond["tightness"]:
+        mode = "zoom-out on" if t["zoom_out"] else "zoom-in only"
+        at = "" if t.get("nu_d") is None else f" at nu_d = {t['nu_d']:g}"
+        lines.append(f"  tightness {t['theorem']} free {t['free']} ({t['attacker']}, {mode}): "
+                     f"{t['variable']}{at} bound {t['bound']:.4f}, closed loop stops converging at "
+                     + _tight_cell(t) + (f" [zoom-out cap {t['zoom_out_cap']:.4g}]" if t["capped"] else ""))
+    lines.append(f"  design files: {', '.join(beyond['design_files'])} (simulate/thresholds --R FILE)")
     return "\n".join(lines)
 
 
@@ -93,6 +125,30 @@ def html_report(report: dict, images: dict[str, bytes]) -> str:
     sims = "".join(_tr([_code(s["label"]), esc(s["caption"]),
                         "converging" if s["verdict"]["converging"] else "NOT converging",
                         str(s["paper_says"])]) for s in report["simulations"])
+    beyond = report.get("beyond_paper")
+    beyond_html = ""
+    if beyond:
+        designs = "".join(_tr([_code(r["theorem"]), esc(r["free"]), f"{r['paper_printed']:g}",
+                               f"{r['paper_bound']:.4f}", f"{r['certified_lower']:.10f}",
+                               f"{r['improvement']:.3f}", f"{r['guaranteed_with_zoom_out']:.4f}",
+                               f"{r['limit_N_inf']:.4f}", esc(r["design_file"])])
+                          for r in beyond["designs"])
+        btight = "".join(_tr([_code(t["theorem"]), esc(t["free"]), esc(t["attacker"]),
+                              "zoom-out on" if t["zoom_out"] else "zoom-in only",
+                              esc(t["variable"] + ("" if t.get("nu_d") is None else f" at nu_d = {t['nu_d']:g}")),
+                              f"{t['bound']:.4f}", esc(_tight_cell(t)), esc(t["note"])])
+                         for t in beyond["tightness"])
+        rate, zo = beyond["data_rate_limit"], beyond["zoom_out_limits"]
+        beyond_html = f"""<h2>Beyond the paper: the designed coder (N = {beyond['N']})</h2>
+<p>{esc(beyond['note'])} Search: {esc(json.dumps(beyond['search']))}.</p>
+<table><tr><th>theorem</th><th>free</th><th>paper (printed)</th><th>paper R (ours)</th>
+<th>designed: certified lower end</th><th>x paper</th><th>with zoom-out</th><th>N -&gt; inf limit</th>
+<th>design file</th></tr>{designs}</table>
+<p>Data-rate limit: no coder stabilises at nu_d &ge; {rate['nu_d_limit']:.4f} (N = {beyond['N']});
+zoom-out cap (thm:DoS_duration, eta = {zo['eta']}): nu_d &lt; {zo['thm:DoS_duration']:.4g}.</p>
+<table><tr><th>theorem</th><th>free</th><th>attacker</th><th>coder</th><th>variable</th><th>bound</th>
+<th>closed loop stops converging at</th><th>note</th></tr>{btight}</table>
+"""
     dec = esc(json.dumps(report["decision"]))
     timing = esc(json.dumps({k: round(v, 2) for k, v in report["timing"].items()}))
     figs = "".join(
@@ -117,7 +173,7 @@ tr.ok td:nth-child(6){{color:#070}}figure{{display:inline-block;margin:6px}}img{
 <h2>Empirical tightness (bisection on the closed loop)</h2>
 <table><tr><th>theorem</th><th>attacker</th><th>variable</th><th>paper bound</th><th>our bound</th>
 <th>empirical threshold</th><th>note</th></tr>{tight}</table>
-<h2>Decision procedure facts</h2><pre>{dec}</pre>
+{beyond_html}<h2>Decision procedure facts</h2><pre>{dec}</pre>
 <h2>Timing (s)</h2><pre>{timing}</pre>
 <h2>Figures</h2>{figs}
 </body></html>

@@ -13,6 +13,13 @@ unit-2-norm eigenvector columns of ``A - LC`` (``coro:simle_case``), ``A``
 (``thm:state_conv``), ``A_cl`` (``coro:simle_case_origin``), ``ρ = ϱ(A - LC)``,
 ``M_0`` and ``M`` the sups of ``eq:normcond_all``.
 
+Beyond the paper (issue 15, :func:`beyond_the_paper`): the ``R`` (and ``L``) designed by
+:mod:`model.design` for ``coro:simle_case`` and ``thm:state_conv`` at ``N = 71``, certified,
+beside the paper's choice, with the data-rate limit, the zoom-out cap, ``fig:Nnud`` with the
+designed coders (:func:`beyond_figure_data`) and the tightness of each designed coder.  The
+full run searches (:data:`BEYOND_SEARCH`); ``quick`` certifies the committed fixtures
+``model/data/beyond_*.toml`` (:func:`write_beyond_fixtures`, the same search).
+
 A row of :func:`paper_rows` is ok when ``|ours - paper| <= 2 %`` of ``|paper|``
 (:data:`TOLERANCE`); a row that is not carries ``MISMATCH`` and its reason.
 
@@ -29,9 +36,16 @@ from __future__ import annotations
 import math
 from typing import Callable
 
+import numpy as np
+
+from verify.errors import DesignError
+
 __all__ = ["TOLERANCE", "N_PAPER", "X0", "E0", "KAPPA", "SIM_STEPS", "PAPER_VALUES", "SIMULATIONS",
            "section_v_constants", "paper_rows", "paper_claims", "simulate_case",
-           "section_v_simulations", "section_v_tightness", "decision_facts"]
+           "section_v_simulations", "section_v_tightness", "decision_facts",
+           "BEYOND_CASES", "BEYOND_SEARCH", "BEYOND_FIXTURES", "BEYOND_TIGHTNESS", "BEYOND_THM_NU_D",
+           "beyond_designs", "write_beyond_fixtures", "beyond_the_paper", "beyond_figure_data",
+           "zoom_cap"]
 
 TOLERANCE = 0.02
 N_PAPER = 71
@@ -265,3 +279,198 @@ def decision_facts(consts: dict) -> dict:
         patterns[str(varpi)] = r.worst_case_pattern
     return {"max_varpi": max_varpi(system.A, system.C), "worst_time": times,
             "worst_time_pattern": patterns}
+
+
+# -- beyond the paper: the designed coder (issue 15) ------------------------------------------
+
+#: The designs of the "beyond the paper" section: (key, theorem, scheme, free).  All at
+#: N = 71 (and nu_f = 0 for thm:state_conv), objective nu_d, zoom-out/zoom-in coder.
+BEYOND_CASES = (
+    ("coro_R", "coro:simle_case", "estimate-contractive", "R"),
+    ("coro_RL", "coro:simle_case", "estimate-contractive", "R,L"),
+    ("thm_R", "thm:state_conv", "estimate-general", "R"),
+)
+#: The search of the full run: the paper's R as the one start (seeded anyway), the default
+#: method.  ``dosbench design`` with its default 4 starts goes further (0.6933 for R,L).
+BEYOND_SEARCH = {"method": "hybrid", "starts": 1, "seed": 0}
+#: ``--quick`` certifies these committed design files (written by :func:`write_beyond_fixtures`
+#: with :data:`BEYOND_SEARCH`, so they are what the full run finds) instead of searching.
+BEYOND_FIXTURES = {key: f"beyond_{key}.toml" for key, *_ in BEYOND_CASES}
+#: Bisection of the designed coders: full and quick (horizon, bisection steps).
+BEYOND_TIGHTNESS = {"full": (2000, 5), "quick": (600, 4)}
+#: thm:state_conv's designed coder is bisected on nu_f at this nu_d, as Section V does.
+BEYOND_THM_NU_D = "0.15"
+
+
+def _fixture_path(key: str):
+    from pathlib import Path
+
+    return Path(__file__).resolve().parent / "data" / BEYOND_FIXTURES[key]
+
+
+def _beyond_problem(consts: dict, scheme: str, free: str):
+    from model.design import design_problem
+
+    return design_problem(consts["system"], scheme, N=N_PAPER, free=free, gains=consts["design"])
+
+
+def beyond_designs(consts: dict, *, quick: bool = False,
+                   progress: Callable[[str], None] | None = None) -> dict:
+    """The designed coders of :data:`BEYOND_CASES`: ``{key: CoderDesign}``.
+
+    Full run: :func:`model.design.design_coder` with :data:`BEYOND_SEARCH` (a real search).
+    ``quick``: the committed fixtures, certified here by :func:`model.design.certify_design`
+    (exact norms and ``arb`` logarithms in this run; only the search is skipped).
+    """
+    from model.design import certify_design, design_coder, load_design_file
+
+    out = {}
+    for key, label, scheme, free in BEYOND_CASES:
+        problem = _beyond_problem(consts, scheme, free)
+        if quick:
+            f = load_design_file(_fixture_path(key), n=problem.size)
+            L = f.L_float if free == "R,L" else None
+            if free == "R" and f.L is not None and not np.array_equal(f.L_float, problem.gains.L):
+                raise DesignError(f"fixture {f.path} was designed for another L")
+            d = certify_design(problem, f.R_float, L, kind=f"fixture {BEYOND_FIXTURES[key]}")
+        else:
+            d = design_coder(problem, **BEYOND_SEARCH)
+        if not hasattr(d, "certified"):
+            raise DesignError(f"beyond the paper: no design for {label} free {free}: {d.reason}")
+        out[key] = d
+        if progress is not None:
+            progress(f"  designed {label} free {free}: nu_d < {d.certified_interval[0]:.6f} "
+                     f"(paper {d.paper['bound']:.4f})" + (" [fixture]" if quick else ""))
+    return out
+
+
+def write_beyond_fixtures(directory=None) -> list[str]:
+    """Run the full search of :func:`beyond_designs` and write the fixtures ``--quick`` uses.
+
+    ``python -m model.section_v --write-fixtures`` calls this (into ``model/data``).
+    """
+    from pathlib import Path
+
+    from model.design import write_design_file
+
+    consts = section_v_constants()
+    designs = beyond_designs(consts, quick=False)
+    base = Path(directory) if directory is not None else Path(__file__).resolve().parent / "data"
+    written = []
+    for key, d in designs.items():
+        path = base / BEYOND_FIXTURES[key]
+        write_design_file(d, path)
+        written.append(str(path))
+    return written
+
+
+def _design_record(key: str, label: str, d, paper_printed: float, source: str) -> dict:
+    from model.design import _matrix_json, zoom_out_limits
+
+    doc = d.to_json()
+    zo = zoom_out_limits(d.problem)
+    cap = None if zo is None else zo["thm:DoS_duration"]
+    if zo is not None and zo["thm:DoS_frequency_duration"] is not None:
+        cap = max(cap, zo["thm:DoS_frequency_duration"])
+    lo = d.certified_interval[0]
+    limit = d.float_constants.limit_line()
+    return {"key": key, "theorem": label, "scheme": d.problem.scheme, "free": d.problem.free,
+            "N": d.N, "nu_f": 0.0 if d.problem.general else None,
+            "paper_printed": paper_printed, "paper_bound": d.paper["bound"],
+            "designed_float": d.value, "certified_interval": list(d.certified_interval),
+            "certified_lower": lo, "improvement": d.improvement,
+            "zoom_out_cap": cap, "guaranteed_with_zoom_out": lo if cap is None else min(lo, cap),
+            "limit_N_inf": limit[0], "constants": doc["designed"]["certified_constants"],
+            "R": _matrix_json(d.R_float), "L": _matrix_json(d.L_float),
+            "from_start": d.origin, "source": source, "design_file": f"design_{key}.toml"}
+
+
+def beyond_the_paper(consts: dict, *, quick: bool = False,
+                     progress: Callable[[str], None] | None = None) -> tuple[dict, dict]:
+    """The "beyond the paper" section: designed coders, certified bounds, tightness.
+
+    Returns ``(section, designs)``: the ``beyond_paper`` entry of report.json (keys
+    ``N``, ``search``, ``designs``, ``data_rate_limit``, ``zoom_out_limits``,
+    ``tightness``, ``figure``, ``design_files``, ``note``) and ``{key: CoderDesign}``.
+
+    Tightness (:func:`model.design.design_tightness`, horizon and bisection steps of
+    :data:`BEYOND_TIGHTNESS`): ``coro:simle_case`` free ``R`` with zoom-out on (its bound is
+    below the zoom-out cap, so zoom-in only would bisect the same thing); free ``R,L`` with
+    zoom-out on and zoom-in only (its bound is above the cap ``1/eta``); ``thm:state_conv``
+    on ``nu_f`` at ``nu_d = 0.15`` (Section V's bisection), zoom-out on; each under
+    ``eq:DoS_rule`` and the look-ahead attacker.
+    """
+    import time
+
+    from model.design import design_tightness, zoom_out_limits
+
+    t0 = time.perf_counter()
+    designs = beyond_designs(consts, quick=quick, progress=progress)
+    search_s = time.perf_counter() - t0
+    printed = {"coro:simle_case": 0.106, "thm:state_conv": 0.230}
+    source = "fixture" if quick else "search"
+    records = [_design_record(key, label, designs[key], printed[label], source)
+               for key, label, _s, _f in BEYOND_CASES]
+    steps, iterations = BEYOND_TIGHTNESS["quick" if quick else "full"]
+    tight = []
+    plans = (("coro_R", ("zoom-out",), None), ("coro_RL", ("zoom-out", "zoom-in"), None),
+             ("thm_R", ("zoom-out",), BEYOND_THM_NU_D))
+    for key, modes, nu_d in plans:
+        d = designs[key]
+        for r in design_tightness(d, modes=modes, steps=steps, iterations=iterations, x0=X0, E0=E0,
+                                  kappa=KAPPA, nu_d=nu_d, progress=progress):
+            tight.append({"key": key, "theorem": d.problem.label, "free": d.problem.free, **r})
+    first = designs["coro_R"]
+    section = {
+        "N": N_PAPER,
+        "search": {**BEYOND_SEARCH, "source": source,
+                   "fixtures": [f"model/data/{BEYOND_FIXTURES[k]}" for k, *_ in BEYOND_CASES]
+                   if quick else None, "seconds": search_s},
+        "designs": records,
+        "data_rate_limit": first.data_rate.to_json(),
+        "zoom_out_limits": zoom_out_limits(first.problem),
+        "tightness": tight,
+        "tightness_settings": {"steps": steps, "iterations": iterations, "x0": list(X0), "E0": E0,
+                               "kappa": KAPPA, "E0_zoom_in_only": max(abs(v) for v in X0)},
+        "figure": "fig_Nnud_designed.png",
+        "design_files": [r["design_file"] for r in records],
+        "note": ("The paper leaves R open (remark after coro:simle_case); model.design searches it "
+                 "(and L), certifies the bound exactly (rational R, L; exact norms; arb logs). The "
+                 "designed bound is the zoom-in bound; with zoom-out the combined coder also needs "
+                 "nu_d < 1/eta (thm:DoS_duration), which binds for the R,L design."),
+    }
+    return section, designs
+
+
+def beyond_figure_data(consts: dict, designs: dict, *, quick: bool = False) -> dict:
+    """Data of ``fig:Nnud`` with the designed coders: least ``N`` vs ``nu_d`` per ``R``."""
+    step = 0.02 if quick else 0.01
+    grid = [round(v, 4) for v in np.arange(0.0, 0.9501, step)]
+    curves = [("paper R = V^-1 of A-LC", consts["coro"], None)]
+    for key, title in (("coro_R", "designed R (at N = 71)"), ("coro_RL", "designed R, L (at N = 71)")):
+        d = designs[key]
+        curves.append((title, d.float_constants, d.certified_interval[0]))
+    rate = designs["coro_R"].data_rate
+    bits, p = rate.unstable_bits, rate.outputs
+    return {
+        "nu_d": grid,
+        "curves": [{"label": t, "min_N": [sc.min_N(v) for v in grid], "limit": sc.limit_line()[0],
+                    "certified_at_N71": c} for t, sc, c in curves],
+        "data_rate_N_min": [2 ** (bits / ((1 - v) * p)) for v in grid],
+        "zoom_out_cap": zoom_cap(consts),
+        "N": N_PAPER,
+    }
+
+
+def zoom_cap(consts: dict) -> float:
+    """``1/eta`` (``thm:DoS_duration``) of the batch reactor."""
+    return 1.0 / consts["eta"]
+
+
+if __name__ == "__main__":     # python -m model.section_v --write-fixtures
+    import sys
+
+    if sys.argv[1:] != ["--write-fixtures"]:
+        raise SystemExit("usage: python -m model.section_v --write-fixtures")
+    for written in write_beyond_fixtures():
+        print(written)

@@ -525,7 +525,7 @@ BAD_CODERS = [
 ]
 
 
-@pytest.mark.parametrize("command", ["simulate", "thresholds"])
+@pytest.mark.parametrize("command", ["simulate", "thresholds", "design"])
 @pytest.mark.parametrize("text, extra, message", BAD_CODERS)
 def test_bad_design_files_exit_2_with_one_line(command, text, extra, message, tmp_path, capsys):
     path = tmp_path / "bad.toml"
@@ -586,3 +586,54 @@ def test_tightness_of_the_designed_coder_with_the_zoom_out_cap(coro_RL):
     for r in runs:
         assert r["steps"] == 800 and r["attacker"] == "lookahead" and r["variable"] == "nu_d"
         assert r["ratio"] == pytest.approx(r["empirical_threshold"] / r["guaranteed"])
+
+
+# -- done when (issue 15): the command's design, used by simulate --R FILE ------------------------
+
+def test_done_when_design_json_then_simulate_with_the_file(tmp_path, capsys):
+    # `dosbench design batch_reactor --scheme estimate-contractive --N 71 --json` (one start and
+    # L-BFGS-B here: the default 4 starts reach the same 0.2600 in ~12 s) reports a certified
+    # bound >= 0.24 with an exact R; `simulate --R FILE` uses it and converges at nu_d = 0.22
+    # under eq:DoS_rule, where the paper's R does not
+    path = tmp_path / "coro71.toml"
+    rc, doc, _ = _json_of(["design", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+                           "--starts", "1", "--method", "lbfgsb-smooth", "--json", "-o", str(path),
+                           "--tightness", "--tightness-steps", "400", "--tightness-iterations", "2"],
+                          capsys)
+    assert rc == 0 and doc["design_file"] == str(path)
+    assert doc["designed"]["certified_lower"] >= 0.24 > doc["paper"]["bound"]
+    f = load_design_file(path, n=4)
+    assert f.R.re.det() != 0 and f.certificate["certified_lower"] == repr(doc["designed"]["certified_lower"])
+    assert [(t["zoom_out"], t["attacker"]) for t in doc["tightness"]] == [
+        (True, "rule18"), (True, "lookahead"), (False, "rule18"), (False, "lookahead")]
+    for t in doc["tightness"]:
+        assert not t["capped"] and t["steps"] == 400 and t["bound"] == doc["designed"]["certified_lower"]
+    argv = ["simulate", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+            "--dos", "duration=2,0.22", "--steps", "1500", "--json"]
+    rc, sim, _ = _json_of(argv + ["--R", str(path)], capsys)
+    assert rc == 0 and sim["converged"] and not sim["diverged"] and sim["attacks"] > 250
+    assert sim["coder"]["design_file"] == str(path) and sim["attacker"] == "rule18"
+    rc, paper, _ = _json_of(argv, capsys)
+    assert rc == 1 and not paper["converged"]
+
+
+def test_certify_design_of_a_file_is_the_search_result(coro, reactor):
+    from model.design import certify_design
+
+    p = design_problem(reactor, "estimate-contractive", N=N71)
+    again = certify_design(p, coro.R_float, kind="file")
+    assert again.R.re == coro.R.re and again.certified_interval == coro.certified_interval
+    worse = certify_design(p, np.eye(4), kind="identity")       # eq:R_ALC_cond fails for I
+    assert worse.origin == "paper (as published)"              # never below the paper
+
+
+@pytest.mark.slow
+def test_committed_fixtures_are_what_the_full_search_finds(tmp_path):
+    # model/data/beyond_*.toml (used by `reproduce --quick`) = write_beyond_fixtures' output
+    from model import section_v
+
+    for written in section_v.write_beyond_fixtures(tmp_path):
+        name = written.rsplit("/", 1)[-1]
+        new = load_design_file(written)
+        old = load_design_file(section_v._fixture_path(name[len("beyond_"):-len(".toml")]))
+        assert new.R.re == old.R.re and new.L == old.L and new.K == old.K, name

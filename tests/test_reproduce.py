@@ -127,7 +127,7 @@ def test_reproduce_quick_end_to_end(tmp_path, capsys):
     captured = capsys.readouterr()
     assert rc == 0
     assert "14 of 14 rows within 2% of the paper" in captured.out
-    assert "[1/5]" in captured.err and "[5/5]" in captured.err
+    assert "[1/6]" in captured.err and "[6/6]" in captured.err
     for name in reproduce.FIGURES:
         data = (out / name).read_bytes()
         assert data.startswith(b"\x89PNG"), name
@@ -148,6 +148,57 @@ def test_reproduce_quick_end_to_end(tmp_path, capsys):
     first = html.split("data:image/png;base64,")[1].split("'")[0]
     assert base64.b64decode(first).startswith(b"\x89PNG")
     assert "thm:state_conv" in html and "MISMATCH" not in html.split("<h2>Statements")[0]
+    _check_beyond_the_paper(doc, out, captured.out, html)
+
+
+def _check_beyond_the_paper(doc, out, text, html):
+    """The "beyond the paper" section (issue 15) of the quick run: fixtures certified here."""
+    from model.design import load_design_file
+
+    b = doc["beyond_paper"]
+    assert set(b) >= {"N", "search", "designs", "data_rate_limit", "zoom_out_limits", "tightness",
+                      "figure", "design_files"}
+    assert b["N"] == 71 and b["search"]["source"] == "fixture"
+    assert "beyond_paper" in doc["timing"] and b["figure"] in doc["figures"]["files"]
+    designs = {d["key"]: d for d in b["designs"]}
+    assert set(designs) == {"coro_R", "coro_RL", "thm_R"}
+    # certified bounds beside the paper's, never below it, and the phase-1 targets
+    assert designs["coro_R"]["paper_bound"] == pytest.approx(0.1064, abs=1e-4)
+    assert designs["thm_R"]["paper_bound"] == pytest.approx(0.2306, abs=1e-4)
+    assert designs["coro_R"]["certified_lower"] >= 0.24
+    assert designs["coro_RL"]["certified_lower"] >= 0.28
+    assert designs["thm_R"]["certified_lower"] > 0.2306
+    for d in designs.values():
+        lo, hi = d["certified_interval"]
+        assert d["paper_bound"] <= lo <= hi and lo <= d["designed_float"] + 1e-12
+        assert d["guaranteed_with_zoom_out"] == min(lo, 0.5)
+    # the committed fixture's certificate is what this run proves again
+    for key, d in designs.items():
+        fixture = load_design_file(section_v._fixture_path(key))
+        assert float(fixture.certificate["certified_lower"]) == pytest.approx(d["certified_lower"], abs=1e-12)
+        written = load_design_file(out / d["design_file"])
+        assert written.R.re == fixture.R.re and written.L == fixture.L
+    assert b["data_rate_limit"]["nu_d_limit"] == pytest.approx(0.9518, abs=1e-4)
+    assert b["zoom_out_limits"]["thm:DoS_duration"] == 0.5
+    # tightness: every search bracketed except eq:DoS_rule on the zoom-in-only R,L coder (it
+    # attacks only when |Ae| > |e| and the error is coarse: it converges on the whole bracket)
+    tight = {(t["key"], t["attacker"], t["zoom_out"]): t for t in b["tightness"]}
+    assert len(tight) == 8
+    for k, t in tight.items():
+        if k == ("coro_RL", "rule18", False):
+            assert not t["bracketed"] and all(e["converging"] for e in t["evaluations"])
+            continue
+        assert t["bracketed"], k
+        assert 0.85 < t["ratio"] < 1.15, (k, t["ratio"])
+    capped = tight[("coro_RL", "lookahead", True)]
+    assert capped["capped"] and capped["empirical_threshold"] < 0.56 < capped["bound"]
+    assert "beyond the paper" in text and "design_coro_RL.toml" in text
+    assert "Beyond the paper" in html
+    fig = doc["figures"]["data"]["fig:Nnud_designed"]
+    assert [c["label"].split(" ")[0] for c in fig["curves"]] == ["paper", "designed", "designed"]
+    # at N = 71 the designed R needs no more levels than the paper's at every nu_d
+    paper, designed = fig["curves"][0]["min_N"], fig["curves"][1]["min_N"]
+    assert all(q is not None and q <= p for p, q in zip(paper, designed) if p is not None)
 
 
 def test_reproduce_out_is_a_file_exit_2(tmp_path, capsys):

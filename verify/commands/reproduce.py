@@ -27,13 +27,26 @@ A row is ok when |ours - paper| <= 2 % of |paper|; a row that is not is shown
 as a MISMATCH with its reason.  Exit codes: 0 = every row within 2 %, 1 = some
 row is not, 2 = bad input (e.g. --out is a file).
 
---quick limits the tightness search (fewer bisection steps, shorter horizon)
+Beyond the paper (issue 15): the designed R (model.design) for coro:simle_case
+(free R and free R,L) and thm:state_conv (nu_f = 0) at N = 71, their
+certified bounds beside the paper's, the data-rate limit, the zoom-out cap,
+fig_Nnud_designed.png (fig:Nnud with the designed coders' curves), the design
+files design_coro_R.toml, design_coro_RL.toml, design_thm_R.toml (usable with
+simulate/thresholds --R FILE), and where the closed loop with each designed
+coder stops converging (eq:DoS_rule and look-ahead attackers).  The full run
+searches (model.section_v.BEYOND_SEARCH: the paper's R as the one start,
+hybrid method, seed 0); --quick certifies the committed fixtures
+model/data/beyond_*.toml (written by that same search) instead.
+
+--quick limits the tightness searches (fewer bisection steps, shorter horizon)
 for tests.  Progress lines go to stderr.
 
 report.json keys: system, setup, rows (list of {quantity, label, paper, ours,
 rel_diff, ok, note}), claims, constants, figures, simulations, tightness,
-decision, timing ({constants, figures, simulations, tightness, decision,
-total} in seconds), all_ok.
+beyond_paper (N, search, designs, data_rate_limit, zoom_out_limits,
+tightness, tightness_settings, figure, design_files, note), decision, timing
+({constants, figures, simulations, tightness, beyond_paper, decision, total}
+in seconds), all_ok.
 """
 
 from __future__ import annotations
@@ -50,7 +63,8 @@ from verify.io import write_atomic
 __all__ = ["add_arguments", "run", "FIGURES"]
 
 FIGURES = ("fig_Nnud.png", "fig_Nnudf_3d.png", "fig_Nnudf_contour.png", "fig_Nnud_origin.png",
-           "fig_stable.png", "fig_unstable.png", "fig_stable_freq.png", "fig_unstable_freq.png")
+           "fig_stable.png", "fig_unstable.png", "fig_stable_freq.png", "fig_unstable_freq.png",
+           "fig_Nnud_designed.png")
 
 
 def add_arguments(parser) -> None:
@@ -74,14 +88,14 @@ def run(args) -> int:
         raise InputError(f"--out {out} exists and is not a directory")
     timing: dict[str, float] = {}
     t_all = time.perf_counter()
-    _progress("[1/5] constants (design, three schemes, eta)")
+    _progress("[1/6] constants (design, three schemes, eta)")
     t = time.perf_counter()
     consts = section_v.section_v_constants()
     rows = section_v.paper_rows(consts)
     claims = section_v.paper_claims(consts)
     timing["constants"] = time.perf_counter() - t
 
-    _progress("[2/5] figures fig:Nnud, fig:Nnudf, fig:Nnud_origin")
+    _progress("[2/6] figures fig:Nnud, fig:Nnudf, fig:Nnud_origin")
     t = time.perf_counter()
     data = plotting.least_N_data(consts["coro"], consts["thm"], consts["origin"], quick=args.quick)
     images: dict[str, bytes] = {}
@@ -94,7 +108,7 @@ def run(args) -> int:
         "fig:Nnud_origin")
     timing["figures"] = time.perf_counter() - t
 
-    _progress("[3/5] time responses fig:stable, fig:unstable, fig:stable_freq, fig:unstable_freq")
+    _progress("[3/6] time responses fig:stable, fig:unstable, fig:stable_freq, fig:unstable_freq")
     t = time.perf_counter()
     sims = []
     for name, title, result, record in section_v.section_v_simulations(consts):
@@ -102,21 +116,33 @@ def run(args) -> int:
         sims.append(record)
     timing["simulations"] = time.perf_counter() - t
 
-    _progress("[4/5] empirical tightness (bisection" + (", quick" if args.quick else "") + ")")
+    _progress("[4/6] empirical tightness (bisection" + (", quick" if args.quick else "") + ")")
     t = time.perf_counter()
     tight = section_v.section_v_tightness(consts, quick=args.quick, progress=_progress)
     timing["tightness"] = time.perf_counter() - t
 
-    _progress("[5/5] decision-procedure facts and report")
+    _progress("[5/6] beyond the paper: designed coders (model.design"
+              + (", committed fixtures certified" if args.quick else ", search") + "), tightness")
+    t = time.perf_counter()
+    beyond, designs = section_v.beyond_the_paper(consts, quick=args.quick, progress=_progress)
+    data["fig:Nnud_designed"] = section_v.beyond_figure_data(consts, designs, quick=args.quick)
+    images["fig_Nnud_designed.png"] = plotting.plot_least_N_designed(data["fig:Nnud_designed"])
+    timing["beyond_paper"] = time.perf_counter() - t
+
+    _progress("[6/6] decision-procedure facts and report")
     t = time.perf_counter()
     decision = section_v.decision_facts(consts)
     timing["decision"] = time.perf_counter() - t
     timing["total"] = time.perf_counter() - t_all
     doc = report.report_document(consts, rows, claims, data, list(images), sims, tight, decision,
-                                 timing)
+                                 timing, beyond=beyond)
     out.mkdir(parents=True, exist_ok=True)
     for name, png in images.items():
         write_atomic(out / name, png)
+    from model.design import write_design_file
+
+    for key, d in designs.items():
+        write_design_file(d, out / f"design_{key}.toml")
     write_atomic(out / "report.json", json.dumps(doc, indent=2) + "\n")
     write_atomic(out / "report.html", report.html_report(doc, images))
     _progress(f"wrote {len(images)} figures, report.html and report.json to {out} "
@@ -138,5 +164,7 @@ def run(args) -> int:
                   + ("no bracket" if thr is None else f"~{thr:.4f}"))
         print(f"decision: max_varpi = {decision['max_varpi']}, worst time varpi=1..3: "
               f"{decision['worst_time']}")
+        print()
+        print(report.beyond_text(beyond))
         print(f"report: {out / 'report.html'}")
     return 0 if doc["all_ok"] else 1
