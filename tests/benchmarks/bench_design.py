@@ -11,6 +11,9 @@ Runs, in the same run:
   and ``--free R,L`` (target >= 0.28), each within 60 s on 2 cores, and
   ``thm:state_conv`` (``estimate-general``) at ``nu_f = 0`` (target: intercept above the
   paper's 0.2306);
+* tightness (``--tightness``, issue 15 phase 2): ``--free R`` and ``--free R,L`` with one
+  L-BFGS-B start, each as a whole process with and without ``--tightness`` (the difference
+  is the bisection's cost), with the thresholds found per attacker and coder run;
 * the optimizer comparison: one start (the paper's R), each method of
   ``model.design.SEARCH_METHODS`` to its own stopping rule, for ``--free R`` and
   ``--free R,L``: bound reached, evaluations, seconds.
@@ -70,6 +73,26 @@ def headline() -> tuple[float, list[dict]]:
     return base, rows
 
 
+def tightness() -> list[dict]:
+    rows = []
+    for free in ("R", "R,L"):
+        argv = ["design", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71", "--free", free,
+                "--starts", "1", "--method", "lbfgsb-smooth", "--json"]
+        plain, rc0, _ = _process(argv)
+        wall, rc, out = _process(argv + ["--tightness"])
+        if rc0 != 0 or rc != 0:
+            raise SystemExit(f"design --free {free} --tightness failed with exit {rc0}/{rc}")
+        doc = json.loads(out)
+        rows.append({"free": free, "bound": doc["designed"]["certified_lower"], "wall_s": wall,
+                     "tightness_s": wall - plain,
+                     "runs": [{"attacker": t["attacker"], "zoom_out": t["zoom_out"],
+                               "threshold": t["empirical_threshold"], "interval":
+                               [t["last_converging"], t["first_not_converging"]],
+                               "guaranteed": t["guaranteed"], "capped": t["capped"]}
+                              for t in doc["tightness"]]})
+    return rows
+
+
 def comparison(frees: tuple[str, ...]) -> list[dict]:
     from model.design import SEARCH_METHODS, design_problem, run_search
     from verify.systems import load_system
@@ -93,9 +116,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="compare the optimizers on --free R only")
     args = parser.parse_args(argv)
     base, rows = headline()
+    tight_rows = tightness()
     cmp_rows = comparison(("R",) if args.quick else ("R", "R,L"))
     result = {"baseline": "thresholds batch_reactor --scheme estimate-contractive --N 71",
-              "baseline_s": base, "target_s": TARGET_SECONDS, "runs": rows, "optimizers": cmp_rows}
+              "baseline_s": base, "target_s": TARGET_SECONDS, "runs": rows, "tightness": tight_rows,
+              "optimizers": cmp_rows}
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
@@ -107,6 +132,15 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['improvement']:8.3f} {r['data_rate_limit']:10.4f} {r['wall_s']:7.1f} "
               f"{r['ratio_to_baseline']:6.1f}  {r['target']}: {'met' if r['target_met'] else 'NOT MET'}"
               f"{'' if r['within_time'] else f', OVER {TARGET_SECONDS:.0f} s'}")
+    print("\ntightness (--tightness, coro:simle_case, N = 71, one L-BFGS-B start; 2500 steps, 6 bisections)")
+    for r in tight_rows:
+        print(f"--free {r['free']:4s} bound {r['bound']:.6f}: tightness {r['tightness_s']:.1f} s "
+              f"({r['tightness_s'] / base:.1f} x baseline)")
+        for t in r["runs"]:
+            where = ("no bracket" if t["threshold"] is None else
+                     f"[{t['interval'][0]:.4f}, {t['interval'][1]:.4f}]")
+            print(f"    {t['attacker']:9s} {'zoom-out on ' if t['zoom_out'] else 'zoom-in only'}: stops in "
+                  f"{where} (guaranteed {t['guaranteed']:.4f}{', zoom-out cap' if t['capped'] else ''})")
     print("\noptimizers (coro:simle_case, N = 71, one start = the paper's R, each to its stopping rule)")
     print(f"{'free':6s} {'method':24s} {'nu_d bound':>11s} {'evaluations':>12s} {'seconds':>8s} {'us/eval':>8s}")
     for r in cmp_rows:
