@@ -103,7 +103,19 @@ The design file (:func:`design_file_text`, :func:`load_design_file`) is TOML::
     [certificate]                             # what was proven (informational)
     scheme = "estimate-contractive" ...
 
-``load_user_transform`` (``--R FILE``) reads its ``R``.
+:func:`resolve_coder` is the one place that turns ``--R CHOICE|FILE`` and ``--L FILE``
+into a coder (used by ``simulate``, ``thresholds``, ``design`` and ``check`` specs): a
+design file's ``[design]`` ``K`` and ``L`` come with its ``R`` (a designed ``R`` with another
+``L`` is another coder, so that mix is refused, never made silently), and ``A - LC`` is
+decided Schur exactly over Q.  :func:`load_design_file` and :func:`load_observer_gain` read
+the files strictly.
+
+Tightness (:func:`design_tightness`)
+------------------------------------
+:func:`model.tightness.tightness_threshold` with the designed ``R`` and ``L``: per attacker
+(``eq:DoS_rule``, look-ahead), with zoom-out on (the combined coder, guaranteed only below
+the zoom-out cap ``nu_d < 1/eta`` of ``thm:DoS_duration``) and zoom-in only (from
+``|x0| <= E0``).  :func:`certify_design` certifies a given coder without a search.
 
 References
 ----------
@@ -138,6 +150,7 @@ import numpy as np
 
 from model.conditions import (SCHEME_LABELS, NormSup, SchemeConstants, check_dos_bounds, check_scheme,
                               scheme_constants)
+from model.floats import float_array
 from model.plant import Design, design_gains
 from model.transforms import Transform, closed_loop_matrices, inf_norm, user_transform
 from verify.budget import checkpoint
@@ -163,10 +176,16 @@ __all__ = [
     "NoDesign",
     "finish_design",
     "design_coder",
+    "certify_design",
     "design_file_text",
     "write_design_file",
     "DesignFile",
     "load_design_file",
+    "load_observer_gain",
+    "Coder",
+    "resolve_coder",
+    "TIGHTNESS_ATTACKERS",
+    "design_tightness",
 ]
 
 OBJECTIVES = ("nu_d", "N", "nu_f")
@@ -294,7 +313,7 @@ def _spectrally_infeasible(problem: DesignProblem, nu_d: Fraction) -> bool:
 
 def design_problem(system, scheme: str, *, objective: str = "nu_d", N: int | None = None,
                    nu_d=None, nu_f=None, free: str = "R", zoom_out: bool = True,
-                   gains: Design | None = None) -> DesignProblem:
+                   gains: Design | None = None, exact_gains: dict | None = None) -> DesignProblem:
     """Validate a design problem (bad input and provably infeasible objectives raise).
 
     Parameters
@@ -316,6 +335,10 @@ def design_problem(system, scheme: str, *, objective: str = "nu_d", N: int | Non
         Design for the combined zoom-out/zoom-in coder (``N`` odd).
     gains : model.plant.Design, optional
         Default: :func:`model.plant.design_gains` (Section V gains).
+    exact_gains : dict, optional
+        ``{"K": fmpq_mat, "L": fmpq_mat}``: the gains exactly (e.g. :attr:`Coder.K_exact`,
+        :attr:`Coder.L_exact` of a design file); default: ``gains``' floats read through
+        their shortest repr.
 
     Raises
     ------
@@ -384,6 +407,8 @@ def design_problem(system, scheme: str, *, objective: str = "nu_d", N: int | Non
                              f"design a zoom-in-only coder (zoom_out=False, --zoom-in-only) for an even N")
     d = design_gains(system) if gains is None else gains
     exact = _gains_exact(d)
+    if exact_gains:
+        exact.update({k: v for k, v in exact_gains.items() if k in ("K", "L") and v is not None})
     if zoom_out:
         from verify.errors import NotObservableError
         from verify.observability import observability_index
@@ -1513,10 +1538,66 @@ def design_coder(problem: DesignProblem, **search_options) -> "CoderDesign | NoD
     return finish_design(run_search(problem, **search_options))
 
 
+def certify_design(problem: DesignProblem, R, L=None, *, kind: str = "given") -> "CoderDesign | NoDesign":
+    """Certify a given coder ``(R, L)`` without a search (e.g. a committed design file).
+
+    The paper's own ``R`` is a candidate too, so the result is never below it (as for
+    :func:`design_coder`).  ``L`` defaults to the problem's (it must be the problem's
+    unless ``free="R,L"``).
+
+    Examples
+    --------
+    >>> from verify.systems import load_system
+    >>> p = design_problem(load_system("batch_reactor"), "estimate-contractive", N=71)
+    >>> d = certify_design(p, paper_constants(p).transform.R.real, kind="paper")
+    >>> round(d.certified_interval[0], 4), d.search.method
+    (0.1064, 'none (a given coder, certified)')
+    """
+    t0 = time.perf_counter()
+    L = problem.gains.L if L is None else np.asarray(L, dtype=float)
+    if not problem.free_L and not np.array_equal(L, problem.gains.L):
+        raise InputError("certify_design: with free = R the coder's L must be the problem's")
+    R = np.asarray(R)
+    paper = paper_constants(problem)
+    candidates = [(objective_value(_independent(problem, R, L), problem), R, L, kind),
+                  (objective_value(paper, problem), np.asarray(paper.transform.R), problem.gains.L,
+                   "paper (as published)")]
+    candidates.sort(key=lambda c: -c[0])
+    result = SearchResult(problem=problem, method="none (a given coder, certified)",
+                          candidates=candidates, starts=[], evaluations=0,
+                          seconds=time.perf_counter() - t0)
+    return finish_design(result)
+
+
 # -- the design file -----------------------------------------------------------------------
 
 def _toml_matrix(M: np.ndarray) -> str:
     rows = ",\n".join("  [" + ", ".join(f'"{repr(float(v))}"' for v in row) + "]" for row in M)
+    return "[\n" + rows + ",\n]"
+
+
+def _exact_text(q) -> str:
+    """An exact rational as text: a terminating decimal when it is one, else ``p/q``."""
+    num, den = int(q.p), int(q.q)
+    twos = fives = 0
+    d = den
+    while d % 2 == 0:
+        d //= 2
+        twos += 1
+    while d % 5 == 0:
+        d //= 5
+        fives += 1
+    if d != 1:
+        return f"{num}/{den}"
+    k = max(twos, fives)
+    digits = str(abs(num) * 10**k // den).rjust(k + 1, "0")
+    body = digits if k == 0 else (digits[:-k] + "." + digits[-k:]).rstrip("0").rstrip(".")
+    return ("-" if num < 0 else "") + body
+
+
+def _toml_exact_matrix(M) -> str:
+    rows = ",\n".join("  [" + ", ".join(f'"{_exact_text(M[i, j])}"' for j in range(M.ncols())) + "]"
+                      for i in range(M.nrows()))
     return "[\n" + rows + ",\n]"
 
 
@@ -1541,7 +1622,8 @@ def design_file_text(d: CoderDesign) -> str:
     if np.iscomplexobj(R) and np.any(np.imag(R)):
         lines.append("R_imag = " + _toml_matrix(np.imag(R)))
     lines += ["", "[design]", "# the gains the design is certified with (keys of a system file's [design])",
-              "K = " + _toml_matrix(p.gains.K), "L = " + _toml_matrix(d.L_float), "", "[certificate]"]
+              "K = " + _toml_exact_matrix(p.exact["K"]), "L = " + _toml_exact_matrix(d.L), "",
+              "[certificate]"]
     cert = {"system": p.system, "scheme": p.scheme, "theorem": p.label, "objective": p.objective,
             "N": d.N, "nu_d": None if p.nu_d is None else str(p.nu_d),
             "nu_f": str(p.nu_f) if p.general and p.objective != "nu_f" else None, "free": p.free, "zoom_out": p.zoom_out,
@@ -1584,16 +1666,15 @@ class DesignFile:
 
     @property
     def R_float(self) -> np.ndarray:
-        from verify.matrices import matrix_to_numpy
-
-        re = np.array(matrix_to_numpy(self.R.re), dtype=float)
-        return re if self.R.im is None else re + 1j * np.array(matrix_to_numpy(self.R.im), dtype=float)
+        """``R`` in float64 (:func:`model.floats.float_array`: an entry without a float64 is one
+        :class:`InputError`)."""
+        re = float_array(self.R.re, f"R in {self.path}: R")
+        return re if self.R.im is None else re + 1j * float_array(self.R.im, f"R in {self.path}: R_imag")
 
     @property
     def L_float(self) -> np.ndarray | None:
-        from verify.matrices import matrix_to_numpy
-
-        return None if self.L is None else np.array(matrix_to_numpy(self.L), dtype=float)
+        """``[design].L`` in float64 (None without one)."""
+        return None if self.L is None else float_array(self.L, f"{self.path}: design.L")
 
 
 def load_design_file(path: str | Path, *, n: int | None = None) -> DesignFile:
@@ -1641,3 +1722,364 @@ def load_design_file(path: str | Path, *, n: int | None = None) -> DesignFile:
     if not isinstance(cert, dict):
         raise SystemFileError(f"design file {path}: [certificate] must be a table")
     return DesignFile(R=R, K=K, L=L, certificate=dict(cert), path=str(path))
+
+
+# -- the coder a command runs: R and the gains, from the system or a design file ----------------
+
+def load_observer_gain(path: str | Path, *, n: int | None = None, p: int | None = None):
+    """The observer gain ``L`` of ``--L FILE``: a design file's ``[design].L`` or an ``L`` file.
+
+    An ``L`` file is TOML/JSON with the one key ``L`` (an ``n x p`` matrix, entries read
+    exactly); a design file (it has a key ``R``) must have ``[design].L``.
+
+    Returns
+    -------
+    flint.fmpq_mat
+
+    Raises
+    ------
+    SystemFileError
+        Unreadable, not TOML/JSON, other keys, a design file without ``[design].L``.
+    DimensionError
+        ``L`` is not ``n x p``.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     f = os.path.join(tmp, "l.toml")
+    ...     _ = open(f, "w").write('L = [["1/2"], [0.25]]\\n')
+    ...     load_observer_gain(f, n=2, p=1)
+    [1/2]
+    [1/4]
+    """
+    from verify.io import parse_json, parse_toml, read_text_file
+    from verify.matrices import exact_matrix
+
+    path = Path(path)
+    text = read_text_file(path, "L file (.toml or .json)")
+    if path.suffix == ".json":
+        data = parse_json(text, str(path), error=SystemFileError)
+    else:
+        data = parse_toml(text, str(path), error=SystemFileError)
+    if isinstance(data, dict) and "R" in data:            # a design file
+        f = load_design_file(path)
+        if f.L is None:
+            raise SystemFileError(f"design file {path} has no [design].L table entry to take L from")
+        L = f.L
+    elif isinstance(data, dict) and set(data) == {"L"}:
+        L = exact_matrix(data["L"], name="L", source=str(path))
+    else:
+        raise SystemFileError(f"L file {path} must have the one key 'L' (or be a design file with "
+                              f"[design].L)")
+    if n is not None and p is not None and (L.nrows(), L.ncols()) != (n, p):
+        raise DimensionError(f"L in {path} must be {n}x{p}, got {L.nrows()}x{L.ncols()}")
+    return L
+
+
+@dataclass(frozen=True)
+class Coder:
+    """The coder a command runs: the plant with its gains, and the transform ``R``.
+
+    Attributes
+    ----------
+    design : model.plant.Design
+        Float plant and the gains ``K``, ``L`` in use (``A - LC`` Schur, decided exactly).
+    R : Transform, str or None
+        What to pass as ``R=`` to :func:`model.conditions.scheme_constants` /
+        :func:`model.coders.zoom_in_constants`: a :class:`model.transforms.Transform` read
+        from a file, a choice name, or None (the scheme's Section V choice).
+    K_exact, L_exact : flint.fmpq_mat
+        The gains exactly (a file's rationals, or the floats' shortest repr).
+    design_file : DesignFile or None
+        The file ``--R FILE`` named, when it was one.
+    sources : dict
+        ``{"R": ..., "K": ..., "L": ...}``: where each came from (one line each).
+    """
+
+    design: Design
+    R: Any
+    K_exact: Any
+    L_exact: Any
+    design_file: "DesignFile | None"
+    sources: dict
+
+    def to_json(self) -> dict:
+        """``{R, K, L}`` sources, ``design_file`` (path or null), ``certificate`` (its table or null)."""
+        f = self.design_file
+        cert = None if f is None else {k: (str(v) if isinstance(v, Fraction) else v)
+                                       for k, v in f.certificate.items()}
+        return {**self.sources, "design_file": None if f is None else f.path, "certificate": cert}
+
+
+def _agree(given: list, what: str):
+    """The one exact matrix of ``given`` (``[(source, fmpq_mat or None), ...]``) or None."""
+    present = [(s, M) for s, M in given if M is not None]
+    if not present:
+        return None, None
+    (s0, M0), rest = present[0], present[1:]
+    for s, M in rest:
+        if (M.nrows(), M.ncols()) != (M0.nrows(), M0.ncols()) or M != M0:
+            raise InputError(f"conflicting {what}: {s0} and {s} differ; give one of them "
+                             f"(a design file's R is certified with its own [design] gains)")
+    return s0, M0
+
+
+def resolve_coder(system, scheme: str, *, R: Any = None, L_file: str | Path | None = None,
+                  K: Any = None, L: Any = None) -> Coder:
+    """The coder of ``--R CHOICE|FILE`` and ``--L FILE``: never a designed ``R`` with another ``L``.
+
+    A design file (``dosbench design -o``) is an ``R`` file with a ``[design]`` table:
+    its ``K`` and ``L`` are the gains its ``R`` is certified with, so they come with it.
+    ``--L FILE`` (:func:`load_observer_gain`) or an explicit ``L`` (a spec's ``[design].L``)
+    may give the same ``L`` again; a different one is refused.  Without any, the gains are
+    the system's (Section V defaults or its ``[design]`` table).
+
+    Parameters
+    ----------
+    system : verify.systems.System
+    scheme : str
+        Encoding scheme (fixes the size of ``R``: ``n``, or ``2n`` for the origin schemes).
+    R : str, Path or None
+        A choice name (:data:`model.transforms.TRANSFORM_CHOICES`), an ``R``/design file
+        (``.toml``/``.json``), or None.
+    L_file : str or Path, optional
+        ``--L FILE``.
+    K, L : array_like, optional
+        Explicit gains (e.g. a spec's ``[design]`` table), read exactly.
+
+    Raises
+    ------
+    InputError
+        Conflicting gains (the design file's ``L`` or ``K`` and another one).
+    DesignError
+        ``R`` singular; ``A - LC`` (with the given ``L``, decided exactly over Q) or ``A - BK``
+        not Schur.
+    SystemFileError, DimensionError
+        Unreadable files, wrong shapes.
+
+    Examples
+    --------
+    >>> from verify.systems import load_system
+    >>> c = resolve_coder(load_system("batch_reactor"), "estimate-contractive")
+    >>> c.R, c.sources["L"]
+    (None, 'system (dlqr/dlqe defaults (Section V))')
+    """
+    from model.conditions import check_scheme
+    from model.plant import design_gains, float_matrices, is_schur
+    from model.transforms import TRANSFORM_CHOICES
+    from verify.matrices import exact_matrix
+
+    check_scheme(scheme)
+    n, p = system.n, system.C.nrows()
+    size = 2 * n if scheme.startswith("origin") else n
+    design_file = None
+    R_value: Any = R
+    sources = {"R": "the scheme's Section V choice" if R is None else f"--R {R}"}
+    if R is not None and not isinstance(R, Transform) and str(R) not in TRANSFORM_CHOICES:
+        path = Path(R)
+        if path.suffix in (".toml", ".json") and path.is_file():
+            design_file = load_design_file(path, n=size)
+            R_value = replace(user_transform(np.real(design_file.R_float), n=size,
+                                             R_imag=(np.imag(design_file.R_float)
+                                                     if np.iscomplexobj(design_file.R_float) else None)),
+                              target=f"file {path.name}", note=f"R of {path}")
+            sources["R"] = (f"design file {path}" if design_file.L is not None or design_file.K is not None
+                            else f"R file {path}")
+    m = system.B.ncols() if system.B is not None else 0
+    Lx = None if L is None else exact_matrix(L, name="L", rows=n, cols=p)
+    Kx = None if K is None else exact_matrix(K, name="K", rows=m, cols=n)
+    Lf = None if L_file is None else load_observer_gain(L_file, n=n, p=p)
+    fileL = fileK = None
+    if design_file is not None:
+        fileL, fileK = design_file.L, design_file.K
+        for M, name, shape in ((fileL, "L", (n, p)), (fileK, "K", (m, n))):
+            if M is not None and (M.nrows(), M.ncols()) != shape:
+                raise DimensionError(f"[design].{name} of {design_file.path} must be "
+                                     f"{shape[0]}x{shape[1]}, got {M.nrows()}x{M.ncols()} "
+                                     f"(a design file for another system?)")
+    src_L, L_q = _agree([(f"design file {design_file.path if design_file else ''} ([design].L)", fileL),
+                         (f"--L {L_file}", Lf), ("the given L", Lx)], "observer gains L")
+    src_K, K_q = _agree([(f"design file {design_file.path if design_file else ''} ([design].K)", fileK),
+                         ("the given K", Kx)], "feedback gains K")
+    if L_q is not None:
+        A_q, C_q = system.A, system.C
+        if not is_schur(A_q - L_q * C_q):
+            from model.plant import spectral_radius
+
+            X = float_array(A_q - L_q * C_q, "A - LC")
+            raise DesignError(f"A - LC is not Schur stable with the observer gain L of {src_L} "
+                              f"(spectral radius {spectral_radius(X):.6g}, decided exactly over Q); "
+                              f"assump:stabilizability_detectability needs a stabilizing L")
+    to_float = (lambda M: None if M is None else float_array(M, "gain"))
+    if system.B is None:
+        float_matrices(system)               # the one message for a plant without input
+    base = design_gains(system)                  # the system's own gains (defaults or [design])
+    design = base if K_q is None and L_q is None else design_gains(
+        system, K=to_float(K_q) if K_q is not None else base.K,
+        L=to_float(L_q) if L_q is not None else base.L)
+    sources["K"] = src_K or f"system ({base.gain_source})"
+    sources["L"] = src_L or f"system ({base.gain_source})"
+    if K_q is not None or L_q is not None:
+        design = replace(design, gain_source=f"K from {sources['K']}; L from {sources['L']}")
+    return Coder(design=design, R=R_value,
+                 K_exact=K_q if K_q is not None else exact_matrix(design.K, name="K"),
+                 L_exact=L_q if L_q is not None else exact_matrix(design.L, name="L"),
+                 design_file=design_file, sources=sources)
+
+
+# -- tightness of a designed coder ---------------------------------------------------------------
+
+#: The attackers of the tightness runs (``eq:DoS_rule`` and the look-ahead attacker).
+TIGHTNESS_ATTACKERS = ("rule18", "lookahead")
+#: Section V's DoS constants ``Pi_d`` (``eq:nu_d_cond_example``) and ``Pi_f``.
+_TIGHT_PI_D, _TIGHT_PI_F = 2, 1
+_SECTION_V_X0 = (0.0, 0.5, 0.5, 1.0)
+
+
+def _zoom_out_cap(d: "CoderDesign", variable: str, nu_d=None) -> float | None:
+    """The largest value of ``variable`` for which a zoom-out theorem holds (None: no cap).
+
+    ``thm:DoS_duration``: ``nu_d < 1/eta``; ``thm:DoS_frequency_duration`` (only when the
+    attacker also obeys a frequency bound, i.e. the general schemes):
+    ``nu_d < 1 - (eta - 1) nu_f``.  Either suffices for the zoom-out stage.
+    """
+    limits = zoom_out_limits(d.problem)
+    if limits is None:
+        return None
+    p = d.problem
+    dur = limits["thm:DoS_duration"]
+    if variable == "nu_d":
+        fd = limits["thm:DoS_frequency_duration"] if p.general else None
+        return dur if fd is None else max(dur, fd)
+    nu_d = float(p.nu_d if nu_d is None else nu_d)
+    if nu_d < dur:
+        return None
+    eta = limits["eta"]
+    return (1 - nu_d) / (eta - 1) if eta > 1 else None
+
+
+def design_tightness(d: "CoderDesign", *, attackers=TIGHTNESS_ATTACKERS, modes=("zoom-out", "zoom-in"),
+                     steps: int = 2500, iterations: int = 6, x0=None, E0: float = 0.01,
+                     kappa: float = 0.01, nu_d=None, progress=None) -> list[dict]:
+    """Where the closed loop with the designed coder stops converging (bisection, per attacker).
+
+    :func:`model.tightness.tightness_threshold` with the designed ``R`` and ``L`` (and the
+    plant's ``K``), under ``eq:DoS_rule`` (``rule18``) and the look-ahead attacker, on the
+    objective's variable: ``nu_d`` (objectives ``nu_d`` and ``N``; the general schemes with
+    the frequency bound ``(Pi_f, nu_f) = (1, nu_f)`` of the problem) or ``nu_f`` (objective
+    ``nu_f``, at the problem's ``nu_d``); ``Pi_d = 2`` as in Section V.
+
+    ``modes``: ``"zoom-out"`` runs the combined coder (zoom-out first, ``E0 = kappa = 0.01``,
+    Section V); ``"zoom-in"`` runs zoom-in only from ``|x0| <= E0`` with ``E0 = |x0|_inf``
+    (``assum:initial_bound``, what the zoom-in bound assumes).  The bound the combined coder
+    is guaranteed for is ``min(bound, cap)``, ``cap`` from :func:`zoom_out_limits`
+    (``thm:DoS_duration``: ``nu_d < 1/eta``): above the cap the greedy zoom-out attacker can
+    deny the ``eta`` consecutive outputs the state bound needs, so the zoom-out runs are
+    expected to stop there, not at the zoom-in bound.  The bracket is
+    ``[0.8 min(bound, cap), min(1.25 bound, 0.99)]`` (``nu_f``: at most ``min(0.5, 1 - nu_d)``);
+    no threshold is claimed unless ``lo`` converges and ``hi`` does not.
+
+    Parameters
+    ----------
+    d : CoderDesign
+    attackers : sequence of str
+    modes : sequence of {"zoom-out", "zoom-in"}
+        ``"zoom-out"`` is skipped for a zoom-in-only design.
+    steps, iterations : int
+        Horizon of each run and bisection steps.
+    x0 : sequence of float, optional
+        Initial state (default: Section V's ``(0, 0.5, 0.5, 1)`` for ``n = 4``, else ones).
+    E0, kappa : float
+        Zoom-out settings.
+    nu_d : number, optional
+        General schemes: bisect ``nu_f`` at this ``nu_d`` instead (the bound is then the
+        certified ``nu_f`` bound at ``(N, nu_d)``, :func:`model.certified_bounds.nu_f_bound_enclosure`),
+        as Section V does for ``thm:state_conv`` at ``nu_d = 0.15``.
+    progress : callable, optional
+        Called with one line per finished search.
+
+    Returns
+    -------
+    list of dict
+        Per (mode, attacker): ``attacker``, ``zoom_out`` (bool), ``variable``, ``bound`` (the
+        certified lower end), ``zoom_out_cap`` (null when none applies), ``capped`` (the cap
+        is below the bound), ``E0``, ``x0``, the :meth:`TightnessResult.to_json` keys
+        (``bracket``, ``bracketed``, ``empirical_threshold``, ``last_converging``,
+        ``first_not_converging``, ``monotone``, ``steps``, ``evaluations``, ``note``), and
+        ``ratio`` (threshold / the bound the mode is guaranteed for).
+    """
+    from model.tightness import tightness_threshold
+    from model.transforms import user_transform
+
+    from model.certified_bounds import float_down, nu_f_bound_enclosure
+    from verify.numbers import parse_rational
+
+    p = d.problem
+    variable = "nu_f" if p.objective == "nu_f" else "nu_d"
+    at_nu_d = None
+    if nu_d is not None:
+        if not p.general:
+            raise InputError(f"{p.scheme} has no frequency bound to bisect: drop nu_d")
+        at_nu_d = parse_rational(nu_d, "nu_d")
+        variable = "nu_f"
+        ball = nu_f_bound_enclosure(d.certified, d.N, at_nu_d)
+        bound = None if ball is None else min(float_down(ball), 0.5, 1 - float(at_nu_d))
+    elif p.objective == "N":
+        bound = d.nu_d_interval[0] if d.nu_d_interval else None
+    else:
+        bound = d.certified_interval[0]
+    if bound is None or not bound > 0:
+        return []
+    fixed_nu_d = at_nu_d if at_nu_d is not None else p.nu_d
+    n = p.gains.n
+    x0 = tuple(float(v) for v in (x0 if x0 is not None else
+                                   (_SECTION_V_X0 if n == len(_SECTION_V_X0) else (1.0,) * n)))
+    if len(x0) != n:
+        raise DimensionError(f"x0 must have n = {n} entries, got {len(x0)}")
+    R = d.R_float
+    T = user_transform(np.real(R), R_imag=np.imag(R) if np.iscomplexobj(R) else None)
+    if variable == "nu_d":
+        fixed = dict(Pi_d=_TIGHT_PI_D)
+        if p.general:
+            fixed.update(Pi_f=_TIGHT_PI_F, nu_f=p.nu_f)
+        upper = 0.99
+    else:
+        fixed = dict(Pi_d=_TIGHT_PI_D, nu_d=fixed_nu_d, Pi_f=_TIGHT_PI_F)
+        upper = min(0.5, 1 - float(fixed_nu_d))
+    cap = _zoom_out_cap(d, variable, fixed_nu_d)
+    gains = d.gains()
+    out = []
+    for mode in modes:
+        if mode not in ("zoom-out", "zoom-in"):
+            raise InputError(f"tightness mode must be zoom-out or zoom-in, got {mode!r}")
+        zoom_out = mode == "zoom-out"
+        if zoom_out and not p.zoom_out:
+            continue
+        guaranteed = min(bound, cap) if (zoom_out and cap is not None) else bound
+        lo = Fraction(0.8 * guaranteed).limit_denominator(10**6)
+        hi = Fraction(min(1.25 * bound, upper)).limit_denominator(10**6)
+        e0 = E0 if zoom_out else max(E0, max(abs(v) for v in x0))
+        for attacker in attackers:
+            t = tightness_threshold(gains, p.scheme, d.N, variable=variable, bracket=(lo, hi),
+                                    attacker=attacker, x0s=(x0,), steps=steps, iterations=iterations,
+                                    R=T, E0=e0, kappa=kappa, zoom_out=zoom_out, **fixed)
+            doc = t.to_json()
+            thr = doc["empirical_threshold"]
+            rec = {"attacker": attacker, "zoom_out": zoom_out, "variable": variable, "bound": bound,
+                   "nu_d": None if variable == "nu_d" else float(fixed_nu_d),
+                   "zoom_out_cap": cap if zoom_out else None,
+                   "capped": bool(zoom_out and cap is not None and cap < bound),
+                   "guaranteed": guaranteed, "E0": e0, "x0": list(x0), **doc,
+                   "ratio": None if thr is None else thr / guaranteed}
+            if rec["capped"]:
+                rec["note"] += (f"; with zoom-out the coder is guaranteed only for {variable} < "
+                                f"{cap:.4g} (zoom-out conditions, thm:DoS_duration: the greedy zoom-out "
+                                f"attacker denies the eta consecutive outputs beyond it), below the "
+                                f"zoom-in bound {bound:.4g}")
+            out.append(rec)
+            if progress is not None:
+                progress(f"tightness {p.label} free {p.free} {mode} {attacker}: "
+                         + (f"{variable} ~ {thr:.4f} (guaranteed {guaranteed:.4f}, bound {bound:.4f})"
+                            if thr is not None else "no bracket"))
+    return out

@@ -43,8 +43,10 @@ def coro(reactor):
 
 @pytest.fixture(scope="module")
 def coro_RL(reactor):
+    # L-BFGS-B reaches a bound above the zoom-out cap 1/eta = 1/2 in ~2 s (the tightness test
+    # needs one); Nelder-Mead stays near 0.35
     p = design_problem(reactor, "estimate-contractive", N=N71, free="R,L")
-    return design_coder(p, starts=1, method="nelder-mead", max_restarts=3)
+    return design_coder(p, starts=1, method="lbfgsb-smooth")
 
 
 @pytest.fixture(scope="module")
@@ -456,3 +458,182 @@ def test_design_file_float_literals_are_read_exactly(tmp_path):
     f = load_design_file(path, n=2)
     assert f.R.re[0, 0] == flint.fmpq(1, 10) and f.R.re[1, 1] == flint.fmpq(10**20 + 1, 10**20)
     assert f.L[0, 0] == flint.fmpq(3, 10)
+
+
+# -- a design file's gains come with its R (--R FILE, --L FILE) --------------------------------
+
+@pytest.fixture(scope="module")
+def rl_file(coro_RL, tmp_path_factory):
+    path = tmp_path_factory.mktemp("designs") / "coro_RL.toml"
+    write_design_file(coro_RL, path)
+    return path
+
+
+def _json_of(argv, capsys):
+    rc = main(argv)
+    captured = capsys.readouterr()
+    return rc, (json.loads(captured.out) if captured.out.strip().startswith("{") else None), captured.err
+
+
+def test_thresholds_R_file_uses_the_design_files_L(coro_RL, rl_file, capsys, reactor):
+    rc, doc, _ = _json_of(["thresholds", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+                           "--R", str(rl_file), "--json"], capsys)
+    assert rc == 0
+    assert doc["nu_d_intercept"] == pytest.approx(coro_RL.value, abs=1e-12)      # the certified coder
+    assert doc["coder"]["L"].startswith("design file") and doc["coder"]["design_file"] == str(rl_file)
+    assert doc["coder"]["certificate"]["free"] == "R,L"
+    # the same R with the default L (the phase-1 bug) is another, much worse coder
+    from model.plant import design_gains
+
+    g = design_gains(reactor)
+    T = load_user_transform(rl_file, n=4)
+    try:
+        mixed = scheme_constants("estimate-contractive", A=g.A, B=g.B, C=g.C, K=g.K, L=g.L, R=T)
+        mixed_bound = (mixed.dos_line(71) or (0.0,))[0]
+    except DesignError:                                   # eq:R_ALC_cond fails for the mix
+        mixed_bound = None
+    assert mixed_bound is None or mixed_bound < coro_RL.value - 0.05
+    # --L with the same file agrees; the library refuses the file's R with another L
+    rc, doc2, _ = _json_of(["thresholds", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+                            "--R", str(rl_file), "--L", str(rl_file), "--json"], capsys)
+    assert rc == 0 and doc2["nu_d_intercept"] == doc["nu_d_intercept"]
+    with pytest.raises(DesignError, match=r"its own \[design\]\.L"):
+        scheme_constants("estimate-contractive", A=g.A, B=g.B, C=g.C, K=g.K, L=g.L, R=str(rl_file))
+
+
+def test_L_file_alone_and_its_schur_check(coro_RL, tmp_path, capsys):
+    from model.design import load_observer_gain
+
+    lfile = tmp_path / "l.json"
+    rows = [[repr(float(v)) for v in row] for row in coro_RL.L_float]
+    lfile.write_text(json.dumps({"L": rows}))
+    assert load_observer_gain(lfile, n=4, p=2) == coro_RL.L
+    rc, doc, _ = _json_of(["thresholds", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+                           "--L", str(lfile), "--json"], capsys)
+    assert rc == 0 and doc["coder"]["L"] == f"--L {lfile}" and doc["coder"]["design_file"] is None
+    assert doc["R"]["target"] == "A-LC"                    # the paper's R, built for this L
+
+
+BAD_CODERS = [
+    # (file text, extra flags, message)
+    ('R = [["1", "0", "0", "0"], ["0", "1", "0", "0"], ["0", "0", "1", "0"], ["0", "0", "0", "1"]]\n'
+     '[design]\nL = [["0.5", "0"], ["0", "0"], ["0", "0"], ["0", "0"]]\n', [], "not Schur stable"),
+    ('R = [["1", "0", "0", "0"], ["0", "1", "0", "0"], ["0", "0", "1", "0"], ["0", "0", "0", "1"]]\n'
+     '[design]\nL = [["0.5", "0"], ["0", "0"]]\n', [], "must be 4x2"),
+    ('R = [["1", "2", "0", "0"], ["2", "4", "0", "0"], ["0", "0", "1", "0"], ["0", "0", "0", "1"]]\n',
+     [], "singular"),
+]
+
+
+@pytest.mark.parametrize("command", ["simulate", "thresholds", "design"])
+@pytest.mark.parametrize("text, extra, message", BAD_CODERS)
+def test_bad_design_files_exit_2_with_one_line(command, text, extra, message, tmp_path, capsys):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    plot = tmp_path / "p.png"
+    argv = [command, "batch_reactor", "--scheme", "estimate-contractive", "--N", "71", "--R", str(path),
+            *extra]
+    if command == "simulate":
+        argv += ["--plot", str(plot)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err, err
+    assert not plot.exists()
+
+
+@pytest.mark.parametrize("command", ["simulate", "thresholds", "design"])
+def test_conflicting_L_exits_2_with_one_line(command, rl_file, tmp_path, capsys):
+    other = tmp_path / "other.toml"
+    other.write_text('L = [["1", "0"], ["0", "1"], ["0", "0"], ["0", "0"]]\n')
+    argv = [command, "batch_reactor", "--scheme", "estimate-contractive", "--N", "71", "--R", str(rl_file),
+            "--L", str(other)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "conflicting observer gains L" in err, err
+
+
+def test_check_spec_takes_the_design_files_gains(rl_file, coro_RL, tmp_path, capsys):
+    spec = tmp_path / "spec.toml"
+    base = (f'system = "batch_reactor"\n[design]\nscheme = "estimate-contractive"\nN = 71\n'
+            f'R = "{rl_file}"\n')
+    claims = f'[[claims]]\nkind = "nu_d_bound"\nat_least = {0.99 * coro_RL.value}\n'
+    spec.write_text(base + claims)
+    assert main(["check", str(spec), "--json"]) == 0            # holds only with the file's L
+    capsys.readouterr()
+    spec.write_text(base + 'L = [[1, 0], [0, 1], [0, 0], [0, 0]]\n' + claims)
+    assert main(["check", str(spec)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "conflicting observer gains L" in err, err
+
+
+# -- tightness of the designed coder ----------------------------------------------------------
+
+def test_tightness_of_the_designed_coder_with_the_zoom_out_cap(coro_RL):
+    from model.design import design_tightness
+
+    assert coro_RL.certified_interval[0] > 0.6          # above the zoom-out cap 1/eta = 1/2
+    runs = design_tightness(coro_RL, attackers=("lookahead",), steps=800, iterations=4)
+    by_mode = {r["zoom_out"]: r for r in runs}
+    out, inside = by_mode[True], by_mode[False]
+    bound = coro_RL.certified_interval[0]
+    # zoom-out on: guaranteed only below thm:DoS_duration's 1/2, and it stops near there
+    assert out["capped"] and out["zoom_out_cap"] == 0.5 and out["guaranteed"] == 0.5
+    assert out["bracketed"] and 0.4 < out["empirical_threshold"] < 0.56 < bound
+    assert "zoom-out" in out["note"]
+    # zoom-in only (|x0| <= E0 = 1): the zoom-in bound is (nearly) tight
+    assert not inside["capped"] and inside["E0"] == 1.0
+    assert inside["bracketed"] and 0.85 * bound < inside["empirical_threshold"] < 1.15 * bound
+    for r in runs:
+        assert r["steps"] == 800 and r["attacker"] == "lookahead" and r["variable"] == "nu_d"
+        assert r["ratio"] == pytest.approx(r["empirical_threshold"] / r["guaranteed"])
+
+
+# -- done when (issue 15): the command's design, used by simulate --R FILE ------------------------
+
+def test_done_when_design_json_then_simulate_with_the_file(tmp_path, capsys):
+    # `dosbench design batch_reactor --scheme estimate-contractive --N 71 --json` (one start and
+    # L-BFGS-B here: the default 4 starts reach the same 0.2600 in ~12 s) reports a certified
+    # bound >= 0.24 with an exact R; `simulate --R FILE` uses it and converges at nu_d = 0.22
+    # under eq:DoS_rule, where the paper's R does not
+    path = tmp_path / "coro71.toml"
+    rc, doc, _ = _json_of(["design", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+                           "--starts", "1", "--method", "lbfgsb-smooth", "--json", "-o", str(path),
+                           "--tightness", "--tightness-steps", "400", "--tightness-iterations", "2"],
+                          capsys)
+    assert rc == 0 and doc["design_file"] == str(path)
+    assert doc["designed"]["certified_lower"] >= 0.24 > doc["paper"]["bound"]
+    f = load_design_file(path, n=4)
+    assert f.R.re.det() != 0 and f.certificate["certified_lower"] == repr(doc["designed"]["certified_lower"])
+    assert [(t["zoom_out"], t["attacker"]) for t in doc["tightness"]] == [
+        (True, "rule18"), (True, "lookahead"), (False, "rule18"), (False, "lookahead")]
+    for t in doc["tightness"]:
+        assert not t["capped"] and t["steps"] == 400 and t["bound"] == doc["designed"]["certified_lower"]
+    argv = ["simulate", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+            "--dos", "duration=2,0.22", "--steps", "1500", "--json"]
+    rc, sim, _ = _json_of(argv + ["--R", str(path)], capsys)
+    assert rc == 0 and sim["converged"] and not sim["diverged"] and sim["attacks"] > 250
+    assert sim["coder"]["design_file"] == str(path) and sim["attacker"] == "rule18"
+    rc, paper, _ = _json_of(argv, capsys)
+    assert rc == 1 and not paper["converged"]
+
+
+def test_certify_design_of_a_file_is_the_search_result(coro, reactor):
+    from model.design import certify_design
+
+    p = design_problem(reactor, "estimate-contractive", N=N71)
+    again = certify_design(p, coro.R_float, kind="file")
+    assert again.R.re == coro.R.re and again.certified_interval == coro.certified_interval
+    worse = certify_design(p, np.eye(4), kind="identity")       # eq:R_ALC_cond fails for I
+    assert worse.origin == "paper (as published)"              # never below the paper
+
+
+@pytest.mark.slow
+def test_committed_fixtures_are_what_the_full_search_finds(tmp_path):
+    # model/data/beyond_*.toml (used by `reproduce --quick`) = write_beyond_fixtures' output
+    from model import section_v
+
+    for written in section_v.write_beyond_fixtures(tmp_path):
+        name = written.rsplit("/", 1)[-1]
+        new = load_design_file(written)
+        old = load_design_file(section_v._fixture_path(name[len("beyond_"):-len(".toml")]))
+        assert new.R.re == old.R.re and new.L == old.L and new.K == old.K, name

@@ -253,7 +253,9 @@ R_FILES = [
     ("duplicate", "r.json", '{"R": [[1, 0], [0, 1]], "R": [[2, 0], [0, 1]]}', r"duplicate key 'R'"),
     ("deep", "r.json", '{"R": ' + _nested(3000) + '}', r"nested more than 64 levels"),
     ("huge-int", "r.toml", f"R = [[{BIG}, 0], [0, 1]]\n", r"more than 4300 digits"),
-    ("1e400", "r.toml", 'R = [["1e400", 0], [0, 1]]\n', r"R\[1, 1\] = about 1e400 does not fit"),
+    # 4x4 (the batch reactor's n): the shape is checked before the float conversion
+    ("1e400", "r.toml", 'R = [["1e400", 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n',
+     r"R\[1, 1\] = about 1e400 does not fit"),
     ("unicode", "r.toml", 'R = [["\u0661", 0], [0, 1]]\n', r"expected a number"),
     ("nan", "r.json", '{"R": [[NaN]]}', r"non-finite number NaN"),
     ("unknown-key", "r.json", '{"R": [[1]], "S": 1}', r"unknown key\(s\) 'S'"),

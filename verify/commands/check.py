@@ -4,15 +4,17 @@ SPEC is a TOML spec file or the name of an embedded spec (batch_reactor_pass,
 batch_reactor_fail); its format is documented in properties.spec and in the
 README.  Prints a table (claim | status | result), or JSON with --json, and
 writes JUnit XML with --junit FILE (checked for writability before any work,
-written atomically).  A failing claim prints its counterexample (the DoS
-pattern, 1 = received, and the step).  Exit 0 when every claim holds, 1 when
-some claim fails or could not be evaluated (status "error", e.g. "claim kind X
-unavailable"), 2 for a bad spec (one line on stderr, nothing written), 3 when a
-claim's budget ran out (status "unchecked", e.g. the state budget of decide; no
-claim failed) or when --timeout SECONDS (default 60, all the work: the spec, its
-system, every claim) ran out: then nothing is written and, with --json, the
-partial statistics name the claim and carry the results of the claims done.
---progress draws a progress line on stderr.
+written atomically).  A [design] R that is a design file (dosbench design -o)
+brings its [design] K and L; a different K or L in the spec is a bad spec (exit
+2).  A failing claim prints its counterexample (the DoS pattern, 1 = received,
+and the step).  Exit 0 when every claim holds, 1 when some claim fails or could
+not be evaluated (status "error", e.g. "claim kind X unavailable"), 2 for a bad
+spec (one line on stderr, nothing written), 3 when a claim's budget ran out
+(status "unchecked", e.g. the state budget of decide; no claim failed) or when
+--timeout SECONDS (default 60, all the work: the spec, its system, every claim)
+ran out: then nothing is written and, with --json, the partial statistics name
+the claim and carry the results of the claims done.  --progress draws a
+progress line on stderr.
 
 JSON keys: spec, source, system, all_hold, counts {holds, fails, error,
 unchecked}, claims [{name, kind, status, summary, value, counterexample,
@@ -22,6 +24,7 @@ seconds}].
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 from verify.budget import time_limit
 from verify.commands._common import (add_json_argument, add_progress_argument, add_timeout_argument,
@@ -108,6 +111,19 @@ def _table(spec, results) -> str:
     return "\n".join(lines)
 
 
+def _check_design_file(spec) -> None:
+    """A ``[design]`` R that is a design file: its gains against the spec's, before any claim
+    (a conflict is a bad spec, exit 2, not a claim error)."""
+    d = spec.design
+    if not d or d.get("R") is None:
+        return
+    path = Path(d["R"])
+    if path.suffix in (".toml", ".json") and path.is_file():
+        from model.design import resolve_coder
+
+        resolve_coder(spec.system, d["scheme"], R=d["R"], K=d["K"], L=d["L"])
+
+
 def run(args) -> int:
     from properties.spec import evaluate, load_spec
 
@@ -125,6 +141,7 @@ def run(args) -> int:
     try:
         with time_limit(timeout, what="check", stats=lambda: dict(stats)):
             spec = load_spec(args.spec)
+            _check_design_file(spec)
             results = evaluate(spec, progress=progress)
             bar.update(1)
     finally:

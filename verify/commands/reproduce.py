@@ -30,16 +30,29 @@ it is under /proc: checked before any work, and nothing is written), 3 = the
 --timeout (default 600 s, over all the work) ran out: nothing is written and,
 with --json, the partial statistics (stage, timing) are printed.
 
+Beyond the paper (issue 15): the designed R (model.design) for coro:simle_case
+(free R and free R,L) and thm:state_conv (nu_f = 0) at N = 71, their
+certified bounds beside the paper's, the data-rate limit, the zoom-out cap,
+fig_Nnud_designed.png (fig:Nnud with the designed coders' curves), the design
+files design_coro_R.toml, design_coro_RL.toml, design_thm_R.toml (usable with
+simulate/thresholds --R FILE), and where the closed loop with each designed
+coder stops converging (eq:DoS_rule and look-ahead attackers).  The full run
+searches (model.section_v.BEYOND_SEARCH: the paper's R as the one start,
+hybrid method, seed 0); --quick certifies the committed fixtures
+model/data/beyond_*.toml (written by that same search) instead.
+
 --quick limits the tightness search (fewer bisection steps, shorter horizon)
 for tests.  Progress lines go to stderr with --progress (or when stderr is a
-terminal): the five stages and each bisection step of the tightness search.
-The figures, report.json and report.html are written together at the end, all or
-nothing.
+terminal): the six stages and each bisection step of the tightness search.
+The figures, the design files, report.json and report.html are written together at
+the end, all or nothing.
 
 report.json keys: system, setup, rows (list of {quantity, label, paper, ours,
 rel_diff, ok, note}), claims, constants, figures, simulations, tightness,
-decision, timing ({constants, figures, simulations, tightness, decision,
-total} in seconds), all_ok.
+beyond_paper (N, search, designs, data_rate_limit, zoom_out_limits,
+tightness, tightness_settings, figure, design_files, note), decision, timing
+({constants, figures, simulations, tightness, beyond_paper, decision, total}
+in seconds), all_ok.
 """
 
 from __future__ import annotations
@@ -54,14 +67,17 @@ from verify.commands._common import (add_json_argument, add_progress_argument, a
 from verify.io import check_output_directory, write_directory
 from verify.progress import progress_enabled
 
-__all__ = ["add_arguments", "run", "FIGURES", "DEFAULT_TIMEOUT", "OUTPUTS"]
+__all__ = ["add_arguments", "run", "FIGURES", "DESIGN_FILES", "DEFAULT_TIMEOUT", "OUTPUTS"]
 
 FIGURES = ("fig_Nnud.png", "fig_Nnudf_3d.png", "fig_Nnudf_contour.png", "fig_Nnud_origin.png",
-           "fig_stable.png", "fig_unstable.png", "fig_stable_freq.png", "fig_unstable_freq.png")
+           "fig_stable.png", "fig_unstable.png", "fig_stable_freq.png", "fig_unstable_freq.png",
+           "fig_Nnud_designed.png")
+#: Design files of the "beyond the paper" section (``model.section_v.beyond_the_paper`` keys).
+DESIGN_FILES = ("design_coro_R.toml", "design_coro_RL.toml", "design_thm_R.toml")
 #: Every file written into --out.
-OUTPUTS = FIGURES + ("report.json", "report.html")
-#: Default --timeout: the full run takes about 35 s of CPU on the reference 2-core machine
-#: (--quick about 10 s); ten minutes leave room for a loaded machine and stop a hopeless one.
+OUTPUTS = FIGURES + DESIGN_FILES + ("report.json", "report.html")
+#: Default --timeout: the full run takes about 55 s of CPU on the reference 2-core machine
+#: (--quick about 15 s); ten minutes leave room for a loaded machine and stop a hopeless one.
 DEFAULT_TIMEOUT = 600.0
 
 
@@ -87,17 +103,17 @@ def run(args) -> int:
             sys.stderr.flush()
 
     timing: dict[str, float] = {}
-    stats: dict = {"stage": "[1/5] constants", "timing": timing}
+    stats: dict = {"stage": "[1/6] constants", "timing": timing}
     with time_limit(timeout, what="reproduce", stats=lambda: {**stats, "timing": dict(timing)}):
-        doc, images, rows, sims, tight, decision = _work(args, progress, stats, timing)
-    write_directory(args.out, {**images, "report.json": json.dumps(doc, indent=2) + "\n",
+        doc, images, designs, rows, sims, tight, decision, beyond = _work(args, progress, stats, timing)
+    write_directory(args.out, {**images, **designs, "report.json": json.dumps(doc, indent=2) + "\n",
                                "report.html": _html(doc, images)}, "--out directory")
     progress(f"wrote {len(images)} figures, report.html and report.json to {args.out} "
              f"({timing['total']:.1f} s)")
     if args.json:
         print_json(doc)
     else:
-        _print_text(args, rows, sims, tight, decision)
+        _print_text(args, rows, sims, tight, decision, beyond)
     return 0 if doc["all_ok"] else 1
 
 
@@ -108,19 +124,19 @@ def _html(doc, images) -> str:
 
 
 def _work(args, progress, stats, timing):
-    """The five stages, under the command's time limit."""
+    """The six stages, under the command's time limit."""
     from model import plotting, report, section_v
 
     t_all = time.perf_counter()
-    progress("[1/5] constants (design, three schemes, eta)")
+    progress("[1/6] constants (design, three schemes, eta)")
     t = time.perf_counter()
     consts = section_v.section_v_constants()
     rows = section_v.paper_rows(consts)
     claims = section_v.paper_claims(consts)
     timing["constants"] = time.perf_counter() - t
 
-    stats["stage"] = "[2/5] figures"
-    progress("[2/5] figures fig:Nnud, fig:Nnudf, fig:Nnud_origin")
+    stats["stage"] = "[2/6] figures"
+    progress("[2/6] figures fig:Nnud, fig:Nnudf, fig:Nnud_origin")
     t = time.perf_counter()
     data = plotting.least_N_data(consts["coro"], consts["thm"], consts["origin"], quick=args.quick)
     images: dict[str, bytes] = {}
@@ -133,8 +149,8 @@ def _work(args, progress, stats, timing):
         "fig:Nnud_origin")
     timing["figures"] = time.perf_counter() - t
 
-    stats["stage"] = "[3/5] time responses"
-    progress("[3/5] time responses fig:stable, fig:unstable, fig:stable_freq, fig:unstable_freq")
+    stats["stage"] = "[3/6] time responses"
+    progress("[3/6] time responses fig:stable, fig:unstable, fig:stable_freq, fig:unstable_freq")
     t = time.perf_counter()
     sims = []
     for name, title, result, record in section_v.section_v_simulations(consts):
@@ -142,24 +158,36 @@ def _work(args, progress, stats, timing):
         sims.append(record)
     timing["simulations"] = time.perf_counter() - t
 
-    stats["stage"] = "[4/5] empirical tightness (bisection)"
-    progress("[4/5] empirical tightness (bisection" + (", quick" if args.quick else "") + ")")
+    stats["stage"] = "[4/6] empirical tightness (bisection)"
+    progress("[4/6] empirical tightness (bisection" + (", quick" if args.quick else "") + ")")
     t = time.perf_counter()
     tight = section_v.section_v_tightness(consts, quick=args.quick, progress=progress)
     timing["tightness"] = time.perf_counter() - t
 
-    stats["stage"] = "[5/5] decision-procedure facts"
-    progress("[5/5] decision-procedure facts and report")
+    stats["stage"] = "[5/6] beyond the paper"
+    progress("[5/6] beyond the paper: designed coders (model.design"
+             + (", committed fixtures certified" if args.quick else ", search") + "), tightness")
+    t = time.perf_counter()
+    beyond, found = section_v.beyond_the_paper(consts, quick=args.quick, progress=progress)
+    data["fig:Nnud_designed"] = section_v.beyond_figure_data(consts, found, quick=args.quick)
+    images["fig_Nnud_designed.png"] = plotting.plot_least_N_designed(data["fig:Nnud_designed"])
+    from model.design import design_file_text
+
+    designs = {f"design_{key}.toml": design_file_text(d) for key, d in found.items()}
+    timing["beyond_paper"] = time.perf_counter() - t
+
+    stats["stage"] = "[6/6] decision-procedure facts"
+    progress("[6/6] decision-procedure facts and report")
     t = time.perf_counter()
     decision = section_v.decision_facts(consts)
     timing["decision"] = time.perf_counter() - t
     timing["total"] = time.perf_counter() - t_all
     doc = report.report_document(consts, rows, claims, data, list(images), sims, tight, decision,
-                                 timing)
-    return doc, images, rows, sims, tight, decision
+                                 timing, beyond=beyond)
+    return doc, images, designs, rows, sims, tight, decision, beyond
 
 
-def _print_text(args, rows, sims, tight, decision) -> None:
+def _print_text(args, rows, sims, tight, decision, beyond) -> None:
     from pathlib import Path
 
     from model import report, section_v
@@ -178,4 +206,6 @@ def _print_text(args, rows, sims, tight, decision) -> None:
               + ("no bracket" if thr is None else f"~{thr:.4f}"))
     print(f"decision: max_varpi = {decision['max_varpi']}, worst time varpi=1..3: "
           f"{decision['worst_time']}")
+    print()
+    print(report.beyond_text(beyond))
     print(f"report: {Path(args.out) / 'report.html'}")
