@@ -69,6 +69,7 @@ from typing import Sequence
 
 import numpy as np
 
+from model.batch_attack import BatchObservation
 from model.coders import CoderConfig, Decoder, Encoder, mv
 from model.dos import Attacker, Observation, PatternAttacker
 from model.quantizer import cells_centre, quantize_cells
@@ -316,9 +317,15 @@ def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | None = 
                             diverged_step=diverged_step, x_final=x)
 
 
-def simulate_batch(cfg: CoderConfig, x0s, *, sigma, record_states: bool = True) -> BatchResult:
+def simulate_batch(cfg: CoderConfig, x0s, *, sigma=None, attacker=None, steps: int | None = None,
+                   record_states: bool = True) -> BatchResult:
     """Vectorized runs: ``x0s`` shape ``(count, n)``, ``sigma`` shape ``(count, steps)``
     (``1`` = received; keyword only).
+
+    Instead of ``sigma``, an online attacker: ``attacker=`` a
+    :class:`model.batch_attack.BatchAttacker` (e.g. ``eq:DoS_rule`` for every
+    trajectory, each with its own constraints) and ``steps=``; per trajectory the run
+    is the one :func:`simulate` gives with the matching :class:`~model.dos.Attacker`.
 
     ``record_states=False`` keeps only the bounds, ``sigma`` and the verdicts
     (less memory for large Monte Carlo runs).
@@ -332,6 +339,13 @@ def simulate_batch(cfg: CoderConfig, x0s, *, sigma, record_states: bool = True) 
     d, c = cfg.design, cfg.constants
     n, p = d.n, d.outputs
     x0s = np.atleast_2d(np.asarray(x0s, dtype=float))
+    if (attacker is None) == (sigma is None):
+        raise InvalidArgument("simulate_batch needs exactly one of sigma= (patterns, 1 = received) "
+                              "and attacker= (a model.batch_attack.BatchAttacker, with steps=)")
+    if attacker is not None:
+        if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
+            raise InputError(f"steps must be an integer >= 1 with attacker=, got {steps!r}")
+        sigma = np.ones((x0s.shape[0], int(steps)), dtype=np.int8)   # filled in online
     sig = np.atleast_2d(np.asarray(sigma))
     if sig.size and not np.all((sig == 0) | (sig == 1)):
         raise InputError("sigma must contain only 0 (lost) and 1 (received)")
@@ -374,9 +388,10 @@ def simulate_batch(cfg: CoderConfig, x0s, *, sigma, record_states: bool = True) 
         rec.update(x=np.empty((steps, T, n)), xhat=np.empty((steps, T, n)),
                    q=np.empty((steps, T, p)), u=np.empty((steps, T, d.inputs)))
     R_parts = _R_parts(c.R)
+    if attacker is not None:
+        attacker.start(T, steps)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         for k in range(steps):
-            got = ~attacks[:, k]
             y = mv(d.C, x)
             # ---- zoom-in quantities
             Cxhat = mv(d.C, xhat)
@@ -384,6 +399,11 @@ def simulate_batch(cfg: CoderConfig, x0s, *, sigma, record_states: bool = True) 
             half = c.CR_inv_norm * E_R
             cells = quantize_cells(y, centre, half, N)
             q = cells_centre(cells, centre, half, N)
+            if attacker is not None:   # online: decides from what simulate's Observation holds
+                attacks[:, k] = attacker.decide(BatchObservation(
+                    k=k, zoom_in=zoom_in, x=x, xhat=xhat, y=y, q=q, q_error_bound=half / N,
+                    E_R=E_R, first_next=first, A=d.A, rates=c.rates))
+            got = ~attacks[:, k]
             u = np.where(zoom_in[:, None], -mv(d.K, xhat), 0.0)
             e = x - xhat
             v = np.concatenate([x, e], axis=1) if c.origin else e
