@@ -49,6 +49,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
               "check a spec's claims about a design (CI gate): table, --json, --junit"),
     "design": ("verify.commands.design",
                "design R (and L) that tolerate the most DoS, with certified bounds (sec:Choice_of_R)"),
+    "map": ("verify.commands.map",
+            "conservatism map over N and nu_f: sufficient bounds vs the closed loop vs the data-rate limit (Dask)"),
 }
 
 _DESCRIPTION = """\
