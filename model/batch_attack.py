@@ -221,33 +221,57 @@ class BatchAdmissibility:
         ``k..k+h-1``) keep each trajectory's pattern admissible.
 
         The unrolled recursion of :meth:`model.dos.AdmissibilityTracker.sequences_allowed`:
-        a loss at ``k + t`` needs ``D s + D ν (t + 1) − D (losses on k..k+t) >= 0``, and the
-        same with interval starts for the frequency slack and with the run for ``ϖ``.
+        a loss at ``k + t`` needs ``D s + D ν (t + 1) − D (losses on k..k+t) >= 0`` for every
+        ``t``, i.e. ``D s >= max_t (D (losses on k..k+t) − D ν (t + 1))``; the right side
+        depends on the sequence and on ``ν`` only, so it is computed once per distinct
+        ``ν`` (and, for the frequency slack, per "the last step was lost"), in the same
+        exact integers.  ``ϖ``: the run at ``t`` is ``r + t + 1`` while the sequence opens
+        with attacks and its own run length afterwards, so the condition is
+        ``r + (leading attacks) <= ϖ`` and ``(longest later run) <= ϖ``.
         """
         seqs = np.asarray(seqs, dtype=np.int64)
         S, h = seqs.shape
         ok = np.ones((self.count, S), dtype=bool)
         t1 = np.arange(1, h + 1)
-        lost_before = self.run > 0
         d, f = self.duration, self.frequency
         if d is not None:
-            cum = np.cumsum(seqs, axis=1).astype(d.dtype) * d.D                     # (S, h)
-            rhs = d.s[:, None] + d.nu[:, None] * t1.astype(d.dtype)[None, :]        # (T, h)
-            ok &= np.asarray(np.all(cum[None, :, :] <= rhs[:, None, :], axis=2), dtype=bool)
+            cum = np.cumsum(seqs, axis=1).astype(d.dtype) * d.D                        # (S, h)
+            ok &= _slack_suffices(d, cum, t1, np.zeros(self.count, dtype=np.int64))
         if f is not None:
-            prev0 = np.concatenate([np.zeros((S, 1), dtype=np.int64), seqs[:, :-1]], axis=1)
-            prev1 = np.concatenate([np.ones((S, 1), dtype=np.int64), seqs[:, :-1]], axis=1)
-            cum0 = np.cumsum(seqs * (1 - prev0), axis=1).astype(f.dtype) * f.D
-            cum1 = np.cumsum(seqs * (1 - prev1), axis=1).astype(f.dtype) * f.D
-            cum = np.where(lost_before[:, None, None], cum1[None], cum0[None])      # (T, S, h)
-            rhs = f.s[:, None] + f.nu[:, None] * t1.astype(f.dtype)[None, :]
-            ok &= np.asarray(np.all(cum <= rhs[:, None, :], axis=2), dtype=bool)
+            prev = [np.concatenate([np.full((S, 1), flag, dtype=np.int64), seqs[:, :-1]], axis=1)
+                    for flag in (0, 1)]
+            cum = np.stack([np.cumsum(seqs * (1 - p), axis=1) for p in prev]).astype(f.dtype) * f.D
+            ok &= _slack_suffices(f, cum, t1, (self.run > 0).astype(np.int64))
         if self.varpi is not None:
-            r = np.broadcast_to(self.run[:, None], (self.count, S)).copy()
+            lead = np.argmin(np.concatenate([seqs, np.zeros((S, 1), dtype=np.int64)], axis=1), axis=1)
+            later = np.zeros(S, dtype=np.int64)
+            r = np.zeros(S, dtype=np.int64)
             for t in range(h):
-                r = np.where(seqs[None, :, t] == 1, r + 1, 0)
-                ok &= r <= self.varpi[:, None]
+                r = np.where(seqs[:, t] == 1, r + 1, 0)
+                later = np.where(t >= lead, np.maximum(later, r), later)
+            ok &= (self.run[:, None] + lead[None, :] <= self.varpi[:, None]) & \
+                (later[None, :] <= self.varpi[:, None])
         return ok
+
+
+def _slack_suffices(slack: _Slack, cum: np.ndarray, t1: np.ndarray, variant: np.ndarray) -> np.ndarray:
+    """``(count, S)``: ``s >= max_t (cum[variant, :, t] − ν t1[t])`` per trajectory.
+
+    ``cum`` is ``(S, h)`` or ``(variants, S, h)`` (chosen per trajectory by ``variant``).
+    """
+    cums = cum if cum.ndim == 3 else cum[None]
+    values, inverse = np.unique(slack.nu, return_inverse=True) if slack.dtype is not object \
+        else _unique_objects(slack.nu)
+    steps = t1.astype(slack.dtype)
+    need = np.stack([np.max(cums - v * steps[None, None, :], axis=2) for v in values])  # (V, var, S)
+    rows = need[np.asarray(inverse).reshape(-1), variant]                                # (count, S)
+    return np.asarray(slack.s[:, None] >= rows, dtype=bool)
+
+
+def _unique_objects(values: np.ndarray):
+    distinct = sorted(set(values.tolist()))
+    index = {v: i for i, v in enumerate(distinct)}
+    return distinct, np.array([index[v] for v in values.tolist()], dtype=np.int64)
 
 
 class BatchAttacker:
