@@ -89,7 +89,12 @@ def plot_bounds_vs_N(rows: list[dict], plan) -> bytes:
                 ax.set_xlabel("quantization level N")
             if j == 0:
                 ax.set_ylabel("DoS duration bound nu_d")
-    handles, labels = axes[0][0].get_legend_handles_labels()
+    handles, labels = [], []
+    for ax in axes.ravel():          # every line that appears in some panel, once
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
     fig.legend(handles, labels, loc="outside lower center", ncol=min(len(labels), 2), fontsize=9,
                frameon=False)
     fig.suptitle(f"{plan.system}: where the guarantee ends (sufficient), where the closed loop stops "
@@ -170,6 +175,7 @@ def plot_gap_heatmap(rows: list[dict], plan) -> bytes:
     cbar = fig.colorbar(image, ax=[axes[0][j] for j in range(len(schemes))], shrink=0.95, pad=0.02)
     ticks = [0.0] + [t for t in (0.01, 0.1, 1.0) if t <= span * 1.0001]
     ticks = sorted({-t for t in ticks} | set(ticks))
+    cbar.minorticks_off()
     cbar.set_ticks(ticks)
     cbar.set_ticklabels([f"{t:+g}" if t else "0" for t in ticks])
     cbar.set_label("empirical threshold - sufficient bound (nu_d)", fontsize=9)
