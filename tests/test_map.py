@@ -337,10 +337,26 @@ def test_timeout_exit_3_keeps_finished_points(tmp_path):
     assert len(list((out / "points").glob("*.json"))) == stats["entries_computed"]
 
 
-def test_grid_parser_and_address_doctests_hold():
+def test_grid_parser_forms():
     from verify.commands.map import parse_grid, parse_scheduler_address
 
     assert parse_grid("none,0.05,0", "--nu-f", integer=False, allow_none=True) == [None, 0, Fraction(1, 20)]
     assert parse_grid("11:201:10", "--N", integer=True)[-1] == 201
     assert parse_grid("11:200:10", "--N", integer=True)[-1] == 191
     assert parse_scheduler_address("tcp://[::1]:8786") == "tcp://[::1]:8786"
+
+
+def test_zoom_in_only_even_N_and_no_frequency_bound(tmp_path):
+    """--zoom-out none allows even N (initial states in [-E0, E0]^n); --nu-f none drops the
+    frequency constraint, so a general scheme has no sufficient bound there."""
+    out = tmp_path / "zi"
+    code, text, err = _run(["map", "batch_reactor", "--N", "70", "--nu-f", "none", "--zoom-out", "none",
+                            "--trajectories", "2", "--steps", "200", "--iterations", "2",
+                            "--out", str(out), "--json"])
+    assert code == 0, err
+    doc = json.loads(text)
+    assert doc["grid"]["nu_f"] == [None] and doc["eta"] is None and doc["settings"]["zoom_out"] is False
+    rows = {r["scheme"]: r for r in _rows(out)}
+    assert rows["estimate-general"]["nu_d_sufficient"] == "" and rows["estimate-general"]["nu_f_exact"] == "none"
+    assert float(rows["estimate-contractive"]["nu_d_sufficient"]) > 0
+    assert rows["estimate-contractive"]["nu_d_zoom_out"] == ""
