@@ -328,12 +328,13 @@ def test_out_must_be_a_writable_directory(tmp_path):
 
 def test_timeout_exit_3_keeps_finished_points(tmp_path):
     out = tmp_path / "t"
-    code, text, err = _run(["map", "batch_reactor", "--N", "31:131:20", "--nu-f", "0", "--trajectories",
+    # 30 points of at least two 300-step batches each: far more than the 0.5 s allowed
+    code, text, err = _run(["map", "batch_reactor", "--N", "31:611:20", "--nu-f", "0", "--trajectories",
                             "2", "--steps", "300", "--iterations", "3", "--schemes",
-                            "estimate-contractive", "--timeout", "0.6", "--out", str(out), "--json"])
+                            "estimate-contractive", "--timeout", "0.5", "--out", str(out), "--json"])
     assert code == 3 and "rerun to resume" in err
     stats = json.loads(text)
-    assert stats["budget_exhausted"] and stats["points_total"] == 6
+    assert stats["budget_exhausted"] and stats["points_total"] == 30 and stats["points_done"] < 30
     assert len(list((out / "points").glob("*.json"))) == stats["entries_computed"]
 
 
