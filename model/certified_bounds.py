@@ -112,7 +112,7 @@ from typing import Any
 import flint
 from flint import acb, acb_mat, arb, arb_mat, fmpq, fmpq_mat
 
-from model.conditions import check_scheme
+from model.conditions import SchemeKind, check_scheme
 from verify.budget import checkpoint
 from verify.errors import DesignError, DimensionError
 
@@ -582,7 +582,7 @@ def exact_closed_loop(A: fmpq_mat, B: fmpq_mat, C: fmpq_mat, K: fmpq_mat,
 
 
 @dataclass(frozen=True)
-class CertifiedConstants:
+class CertifiedConstants(SchemeKind):
     """Rational constants of one scheme with which its theorem's hypotheses are proven.
 
     The names are those of :class:`model.conditions.SchemeConstants` (the symbol table
@@ -625,14 +625,6 @@ class CertifiedConstants:
     M0_sup: SupBound | None = None
     M_sup: SupBound | None = None
     exact_norms: bool = True
-
-    @property
-    def general(self) -> bool:
-        return self.scheme.endswith("general")
-
-    @property
-    def origin(self) -> bool:
-        return self.scheme.startswith("origin")
 
     @property
     def N_lower_bound(self) -> fmpq:

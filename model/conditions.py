@@ -120,6 +120,7 @@ __all__ = [
     "SCHEMES",
     "SCHEME_LABELS",
     "check_scheme",
+    "SchemeKind",
     "NormSup",
     "SchemeConstants",
     "norm_sup",
@@ -150,6 +151,36 @@ def check_scheme(scheme: Any) -> str:
     if scheme not in SCHEMES:
         raise InputError(f"unknown scheme {scheme!r}: expected one of {', '.join(SCHEMES)}")
     return scheme
+
+
+class SchemeKind:
+    """Mixin for anything with a ``scheme`` attribute: which family of theorems it belongs to.
+
+    ``general``: ``thm:state_conv`` / ``thm:state_conv_origin`` (``M_0``, a frequency
+    term); otherwise the contractive corollaries.  ``origin``: the coder centred at the
+    origin (``thm:state_conv_origin``, closed-loop ``A_cl``) instead of the output estimate.
+    The one definition, used by :class:`SchemeConstants`,
+    :class:`model.certified_bounds.CertifiedConstants` and :class:`model.design.DesignProblem`.
+
+    >>> from dataclasses import dataclass
+    >>> @dataclass
+    ... class S(SchemeKind):
+    ...     scheme: str
+    >>> S("origin-general").general, S("origin-general").origin, S("estimate-contractive").general
+    (True, True, False)
+    """
+
+    scheme: str
+
+    @property
+    def general(self) -> bool:
+        """The scheme of a theorem (not of a contractive corollary)."""
+        return self.scheme.endswith("general")
+
+    @property
+    def origin(self) -> bool:
+        """The coder centred at the origin."""
+        return self.scheme.startswith("origin")
 
 
 #: Default R of each scheme (Section V).
@@ -370,7 +401,7 @@ def check_dos_bounds(nu_d: Any, nu_f: Any = None) -> tuple[float, float]:
 
 
 @dataclass(frozen=True)
-class SchemeConstants:
+class SchemeConstants(SchemeKind):
     """The N-independent constants of one scheme, and the conditions as functions of N.
 
     Names follow the paper (module docstring table): the rule is ``θ_a``,
@@ -410,14 +441,6 @@ class SchemeConstants:
     M0_sup: NormSup | None = None
     M_sup: NormSup | None = None
     norms: dict = field(default_factory=dict)
-
-    @property
-    def general(self) -> bool:
-        return self.scheme.endswith("general")
-
-    @property
-    def origin(self) -> bool:
-        return self.scheme.startswith("origin")
 
     @property
     def N_lower_bound(self) -> float:

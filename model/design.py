@@ -148,13 +148,14 @@ from typing import Any
 
 import numpy as np
 
-from model.conditions import (SCHEME_LABELS, NormSup, SchemeConstants, check_dos_bounds, check_scheme,
-                              scheme_constants)
+from model.conditions import (SCHEME_LABELS, NormSup, SchemeConstants, SchemeKind, check_dos_bounds,
+                              check_scheme, scheme_constants)
 from model.floats import float_array
 from model.plant import Design, design_gains
 from model.transforms import Transform, closed_loop_matrices, inf_norm, user_transform
 from verify.budget import checkpoint
 from verify.errors import BudgetExhausted, DesignError, DimensionError, InputError, SystemFileError
+from verify.numbers import format_exact
 
 __all__ = [
     "OBJECTIVES",
@@ -207,7 +208,7 @@ _HYBRID_POLISH = 5
 # -- the problem ---------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class DesignProblem:
+class DesignProblem(SchemeKind):
     """What to design: scheme, objective, the fixed data, and the exact plant.
 
     Attributes
@@ -249,14 +250,6 @@ class DesignProblem:
     @property
     def label(self) -> str:
         return SCHEME_LABELS[self.scheme]
-
-    @property
-    def general(self) -> bool:
-        return self.scheme.endswith("general")
-
-    @property
-    def origin(self) -> bool:
-        return self.scheme.startswith("origin")
 
     @property
     def free_L(self) -> bool:
@@ -1576,27 +1569,8 @@ def _toml_matrix(M: np.ndarray) -> str:
     return "[\n" + rows + ",\n]"
 
 
-def _exact_text(q) -> str:
-    """An exact rational as text: a terminating decimal when it is one, else ``p/q``."""
-    num, den = int(q.p), int(q.q)
-    twos = fives = 0
-    d = den
-    while d % 2 == 0:
-        d //= 2
-        twos += 1
-    while d % 5 == 0:
-        d //= 5
-        fives += 1
-    if d != 1:
-        return f"{num}/{den}"
-    k = max(twos, fives)
-    digits = str(abs(num) * 10**k // den).rjust(k + 1, "0")
-    body = digits if k == 0 else (digits[:-k] + "." + digits[-k:]).rstrip("0").rstrip(".")
-    return ("-" if num < 0 else "") + body
-
-
 def _toml_exact_matrix(M) -> str:
-    rows = ",\n".join("  [" + ", ".join(f'"{_exact_text(M[i, j])}"' for j in range(M.ncols())) + "]"
+    rows = ",\n".join("  [" + ", ".join(f'"{format_exact(Fraction(int(M[i, j].p), int(M[i, j].q)))}"' for j in range(M.ncols())) + "]"
                       for i in range(M.nrows()))
     return "[\n" + rows + ",\n]"
 

@@ -15,11 +15,12 @@ from fractions import Fraction
 import flint
 import pytest
 import sympy
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import given, settings, strategies as st
 from sympy import QQ
 from sympy.polys.matrices import DomainMatrix
 
-from verify.algebraic import (RealAlgebraic, field_rank, format_exact, inverse_mod, parse_root,
+from verify.numbers import format_exact
+from verify.algebraic import (RealAlgebraic, field_rank, inverse_mod, parse_root,
                               real_roots, regular_representation, restrict_scalars, root_count)
 from verify.errors import InputError, ParseError
 

@@ -25,7 +25,7 @@ from properties.strategies import parametric_plants
 from verify.algebraic import RealAlgebraic
 from verify.cli import main
 from verify.decide import decide_with_max_varpi
-from verify.errors import BudgetExhausted, DocumentError, InputError
+from verify.errors import BudgetExhausted, InputError
 from verify.family import (MAX_CHAINS, decide_family, family_document, family_structure, orders_up_to,
                            ratio_conditions, realization_at, structure_document)
 from verify.family_check import check_family_document

@@ -86,14 +86,13 @@ from typing import Any, Sequence
 import flint
 
 from verify.errors import InputError, ParseError
-from verify.numbers import parse_rational
+from verify.numbers import format_exact, parse_rational
 
 __all__ = [
     "RealAlgebraic",
     "real_roots",
     "root_count",
     "parse_root",
-    "format_exact",
     "reduce_mod",
     "inverse_mod",
     "regular_representation",
@@ -188,32 +187,6 @@ def _cauchy_bound(p: flint.fmpz_poly) -> Fraction:
     coeffs = p.coeffs()
     lead = abs(int(coeffs[-1]))
     return 1 + max((Fraction(abs(int(c)), lead) for c in coeffs[:-1]), default=Fraction(0))
-
-
-def format_exact(x: Fraction) -> str:
-    """An exact rational as short text: a terminating decimal when one exists, else ``p/q``.
-
-    >>> format_exact(Fraction(71, 50)), format_exact(Fraction(1, 3)), format_exact(Fraction(-4))
-    ('1.42', '1/3', '-4')
-    """
-    x = Fraction(x)
-    if x.denominator == 1:
-        return str(x.numerator)
-    d = x.denominator
-    twos = fives = 0
-    while d % 2 == 0:
-        d //= 2
-        twos += 1
-    while d % 5 == 0:
-        d //= 5
-        fives += 1
-    digits = max(twos, fives)
-    if d == 1 and digits <= 30:
-        scaled = x * 10 ** digits
-        sign = "-" if scaled < 0 else ""
-        text = str(abs(scaled.numerator)).rjust(digits + 1, "0")
-        return f"{sign}{text[:-digits]}.{text[-digits:]}"
-    return f"{x.numerator}/{x.denominator}"
 
 
 def _poly_text(p: Any, name: str) -> str:

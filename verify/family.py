@@ -203,7 +203,7 @@ import functools
 import math
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any, Callable, Sequence
+from typing import Any, Sequence
 
 import flint
 
@@ -1180,7 +1180,6 @@ def _sort_key(c):
 
 
 def _reason(family, structure, generic, varpi, degree, one, poles, stats, mode) -> str:
-    names = structure.names
     q = "max_varpi" if varpi is None else f"verdict under varpi = {varpi}"
     parts = [f"generic eigenvalue-ratio period L = {structure.period}"
              + (f" (generic orders {', '.join(map(str, structure.orders))})" if structure.orders else "")

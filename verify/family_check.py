@@ -85,6 +85,7 @@ import flint
 
 from verify.budget import checkpoint
 from verify.errors import InputError
+from verify.matrices import companion_matrix, kronecker
 
 __all__ = ["check_family_document", "family_from_document", "RANDOM_POINTS", "MAX_CERTIFY_CHAINS"]
 
@@ -172,42 +173,17 @@ def _interpolate(x0: int, ys: list[Any]) -> flint.fmpq_poly:
     return p
 
 
-def _companion(coeffs: list[flint.fmpq]) -> flint.fmpq_mat:
-    """Companion matrix of the monic polynomial with low-to-high ``coeffs``."""
-    d = len(coeffs) - 1
-    M = flint.fmpq_mat(d, d)
-    for i in range(1, d):
-        M[i, i - 1] = 1
-    for i in range(d):
-        M[i, d - 1] = -coeffs[i]
-    return M
-
-
-def _kron(X: flint.fmpq_mat, Y: flint.fmpq_mat) -> flint.fmpq_mat:
-    a, b = X.nrows(), Y.nrows()
-    out = flint.fmpq_mat(a * b, a * b)
-    for i in range(a):
-        for j in range(a):
-            x = X[i, j]
-            if x == 0:
-                continue
-            for k in range(b):
-                for l in range(b):
-                    out[i * b + k, j * b + l] = x * Y[k, l]
-    return out
-
-
 def _q_values(reduced: list[flint.fmpq], orders: Sequence[int]) -> dict[int, flint.fmpq]:
     """``Q_m`` at one point (up to a fixed sign) for each ``m``, from ``χ̃`` (low-to-high coefficients)."""
     nr = len(reduced) - 1
     if nr == 0:
         return {m: flint.fmpq(1) for m in orders}
-    F = _companion(reduced)
+    F = companion_matrix(flint.fmpq_poly(reduced))
     c0 = reduced[0]
     out = {}
     if c0 != 0:
         # ((-1)^n' c0)^n' charpoly(F ⊗ F^-1) = ∏_{i,j} (λ_j ω - λ_i): integer coefficients when χ̃ is
-        W = _kron(F, F.inv())
+        W = kronecker(F, F.inv())
         P = flint.fmpq_poly(W.charpoly().coeffs()) * ((-1) ** nr * c0) ** nr
         Pz = P.numer() if P.denom() == 1 else None
         for m in orders:
@@ -219,13 +195,13 @@ def _q_values(reduced: list[flint.fmpq], orders: Sequence[int]) -> dict[int, fli
     I = flint.fmpq_mat(nr, nr)
     for i in range(nr):
         I[i, i] = 1
-    X, Y = _kron(F, I), _kron(I, F)
+    X, Y = kronecker(F, I), kronecker(I, F)
     for m in orders:
         h = flint.fmpz_poly.cyclotomic(m).coeffs()
         phi = len(h) - 1
         Xp = [None] * (phi + 1)
         Yp = [None] * (phi + 1)
-        Xp[0] = Yp[0] = _kron(I, I)
+        Xp[0] = Yp[0] = kronecker(I, I)
         for t in range(1, phi + 1):
             Xp[t] = Xp[t - 1] * X
             Yp[t] = Yp[t - 1] * Y
@@ -266,7 +242,6 @@ class _Generic:
 def _powers_rows(A, C, exponents, T=None):
     rows = []
     cache = {}
-    P = None
     top = max(exponents)
     cur = flint.fmpq_mat(A.nrows(), A.nrows())
     for i in range(A.nrows()):

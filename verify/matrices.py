@@ -35,6 +35,8 @@ from verify.errors import DimensionError, ParseError
 from verify.numbers import Location, format_rational, parse_rational
 
 __all__ = [
+    "companion_matrix",
+    "kronecker",
     "exact_matrix",
     "identity",
     "zero_matrix",
@@ -207,6 +209,46 @@ def hstack(blocks: Iterable[flint.fmpq_mat]) -> flint.fmpq_mat:
     """Put matrices with equal row counts side by side."""
     blocks = list(blocks)
     return vstack([b.transpose() for b in blocks]).transpose()
+
+
+def companion_matrix(f: flint.fmpz_poly | flint.fmpq_poly) -> flint.fmpq_mat:
+    """Companion matrix of a polynomial of degree >= 1 (eigenvalues = roots of ``f``).
+
+    >>> import flint
+    >>> companion_matrix(flint.fmpz_poly([2, 0, 1]))          # x^2 + 2
+    [0, -2]
+    [1,  0]
+    """
+    coeffs = [flint.fmpq(c) for c in f.coeffs()]
+    d = len(coeffs) - 1
+    if d < 1:
+        raise DimensionError("companion_matrix needs a polynomial of degree >= 1")
+    lead = coeffs[-1]
+    M = flint.fmpq_mat(d, d)
+    for i in range(1, d):
+        M[i, i - 1] = 1
+    for i in range(d):
+        M[i, d - 1] = -coeffs[i] / lead
+    return M
+
+
+def kronecker(X: flint.fmpq_mat, Y: flint.fmpq_mat) -> flint.fmpq_mat:
+    """The Kronecker product ``X ⊗ Y`` of two square matrices (eigenvalues ``λ_i μ_j``).
+
+    >>> kronecker(identity(2), exact_matrix([[0, 1], [1, 0]])).rank()
+    4
+    """
+    a, b = X.nrows(), Y.nrows()
+    out = flint.fmpq_mat(a * b, a * b)
+    for i in range(a):
+        for j in range(a):
+            x = X[i, j]
+            if x == 0:
+                continue
+            for k in range(b):
+                for l in range(b):
+                    out[i * b + k, j * b + l] = x * Y[k, l]
+    return out
 
 
 def matrix_power(M: flint.fmpq_mat, k: int) -> flint.fmpq_mat:

@@ -52,8 +52,8 @@ import flint
 
 from verify.errors import ParseError
 
-__all__ = ["parse_rational", "format_rational", "primitive_integers", "Location", "MAX_DIGITS",
-           "ASCII_SPACE"]
+__all__ = ["parse_rational", "format_rational", "format_exact", "primitive_integers", "Location",
+           "MAX_DIGITS", "ASCII_SPACE"]
 
 #: Largest number of decimal digits of a numerator or denominator read from input (the
 #: limit of Python's ``int(str)``, ``sys.get_int_max_str_digits()``'s default).
@@ -249,6 +249,35 @@ def format_rational(value: Fraction | Any) -> str:
     if value.denominator == 1:
         return numerator
     return f"{numerator}/{flint.fmpz(value.denominator)}"
+
+
+def format_exact(x: Fraction) -> str:
+    """An exact rational as short text: a terminating decimal when one exists, else ``p/q``.
+
+    Exact either way (the decimal is used up to 30 digits after the point); the one text form
+    of system, design and ``--at`` output that people read.
+
+    >>> format_exact(Fraction(71, 50)), format_exact(Fraction(1, 3)), format_exact(Fraction(-4))
+    ('1.42', '1/3', '-4')
+    """
+    x = Fraction(x)
+    if x.denominator == 1:
+        return str(x.numerator)
+    d = x.denominator
+    twos = fives = 0
+    while d % 2 == 0:
+        d //= 2
+        twos += 1
+    while d % 5 == 0:
+        d //= 5
+        fives += 1
+    digits = max(twos, fives)
+    if d == 1 and digits <= 30:
+        scaled = x * 10 ** digits
+        sign = "-" if scaled < 0 else ""
+        text = str(abs(scaled.numerator)).rjust(digits + 1, "0")
+        return f"{sign}{text[:-digits]}.{text[-digits:]}"
+    return f"{x.numerator}/{x.denominator}"
 
 
 def primitive_integers(values: Iterable[Any], sign: str = "none") -> list[int]:

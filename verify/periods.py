@@ -46,7 +46,7 @@ This replaces the power-series ratio polynomial (degree ``r^2``; 43 s for a rand
 
 Examples
 --------
->>> from verify.matrices import exact_matrix
+>>> from verify.matrices import companion_matrix, exact_matrix
 >>> from verify.periods import eigenvalue_ratio_period, ratio_orders
 >>> A = exact_matrix([[2, 0, 0], [0, 0, -2], [0, 2, 0]])   # eigenvalues 2, 2i, -2i
 >>> ratio_orders(A), eigenvalue_ratio_period(A)
@@ -64,12 +64,12 @@ import flint
 
 from verify.budget import checkpoint
 from verify.errors import DimensionError
+from verify.matrices import companion_matrix
 from verify.numbers import primitive_integers
 
 __all__ = [
     "primitive_polynomial",
     "distinct_nonzero_eigenvalue_polynomial",
-    "companion_matrix",
     "candidate_orders",
     "pairs_of_order",
     "ratio_orders",
@@ -119,21 +119,6 @@ def distinct_nonzero_eigenvalue_polynomial(A: flint.fmpq_mat) -> flint.fmpz_poly
     coeffs = f.coeffs()
     zeros = next(i for i, c in enumerate(coeffs) if c != 0)    # f squarefree: x divides it once
     return primitive_polynomial(flint.fmpz_poly(coeffs[zeros:]))
-
-
-def companion_matrix(f: flint.fmpz_poly | flint.fmpq_poly) -> flint.fmpq_mat:
-    """Companion matrix of a polynomial of degree >= 1 (eigenvalues = roots of ``f``)."""
-    coeffs = [flint.fmpq(c) for c in f.coeffs()]
-    d = len(coeffs) - 1
-    if d < 1:
-        raise DimensionError("companion_matrix needs a polynomial of degree >= 1")
-    lead = coeffs[-1]
-    M = flint.fmpq_mat(d, d)
-    for i in range(1, d):
-        M[i, i - 1] = 1
-    for i in range(d):
-        M[i, d - 1] = -coeffs[i] / lead
-    return M
 
 
 # -- step 1: candidates from rigorous enclosures -------------------------------------------

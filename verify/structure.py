@@ -88,10 +88,10 @@ import flint
 
 from verify.cyclotomic import format_cyclotomic
 from verify.errors import DimensionError, InputError
-from verify.matrices import matrix_power
+from verify.matrices import companion_matrix, matrix_power
 from verify.observability import is_observable
 from verify.budget import checkpoint
-from verify.periods import (companion_matrix, distinct_nonzero_eigenvalue_polynomial,
+from verify.periods import (distinct_nonzero_eigenvalue_polynomial,
                             eigenvalue_ratio_period, primitive_polynomial)
 
 __all__ = [

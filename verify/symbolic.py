@@ -118,7 +118,7 @@ under unimodular equivalence (Smith normal form over a PID or, here, a DVR).
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, Callable, Iterable, Mapping, Sequence
 

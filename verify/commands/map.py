@@ -40,7 +40,6 @@ from __future__ import annotations
 import json
 import os
 import re
-import sys
 import time
 from fractions import Fraction
 from pathlib import Path
@@ -286,12 +285,10 @@ def _store_entry(path: Path, key: dict, entry: dict) -> None:
 
 def _need_dask():
     try:
-        import distributed  # noqa: F401
+        import distributed
     except ImportError:
         raise InputError("--workers and --scheduler need dask[distributed]: install the extra "
                          "with pip install -e '.[scale]' (or pip install 'dask[distributed]')") from None
-    import distributed
-
     return distributed
 
 
