@@ -1,0 +1,725 @@
+"""The decision under at most ϖ consecutive losses at scale: fast exact paths.
+
+Layer: ``verify`` decision procedure, beside :mod:`verify.decide` (it returns that
+module's :class:`~verify.decide.Decision` and :class:`~verify.decide.Certificate`),
+above :mod:`verify.primary`, :mod:`verify.subspaces`, :mod:`verify.periods` (flint
+only: ``dosbench decide`` stays free of heavy imports).
+
+The problem (DESIGN fact 3, proved in :mod:`verify.decide`).  ``A`` invertible,
+``L`` a valid period (``A^L`` non-degenerate), ``N_L`` the unobservable subspace of
+``(C, A^L)``, ``U_a = {x : A^a x ∈ N_L}`` for ``a ∈ Z_L``, ``s = ϖ + 1``.  *The pair
+is not observable under ϖ iff some residue set ``R ∋ 0`` with every cyclic gap
+``<= s`` has ``V_R = ∩_{a ∈ R} U_a ≠ {0}``.*  :meth:`ScaleSearch.find` has the
+contract of the memoised search of :mod:`verify.decide`: it returns such an ``R``
+(as a subset of ``Z_L``) with a nonzero ``x ∈ V_R``, or ``None``, which is a proof
+that there is none.  It decides in three stages, each proved here.
+
+Stage 1: progression certificates
+---------------------------------
+For ``d | L``, ``∩_{t} U_{td} = {x : C A^{td + Lu} x = 0 for all t, u >= 0}`` is the
+unobservable subspace of ``(C, A^d)`` (``td + Lu`` runs over all multiples of
+``d``, as ``d | L``).  If it is nonzero and ``d <= s``, ``R = dZ_L`` (cyclic gaps
+exactly ``d``) is a certificate.  Only the divisibility-maximal ``d`` among the
+divisors ``<= s`` need a test: ``d | d'`` makes every ``A^d``-invariant subspace
+``A^{d'}``-invariant, so ``unobs(C, A^d) ⊆ unobs(C, A^{d'})``.  ``d = L`` (when
+``s >= L``) is the corollary "``ϖ >= L - 1`` and ``N_L ≠ 0``", ``d = 1`` the classical
+unobservable subspace.  Each test is one exact Krylov row-space computation.
+
+Stage 2: primary components (:mod:`verify.primary`)
+---------------------------------------------------
+A certificate exists iff one exists inside some primary component ``E_f`` of
+``A^L``, decided on the restricted pair ``(C T_f, A_f)`` of dimension
+``dim E_f`` with its own period ``L_f | L`` (Claims 1-4 there); its residue set
+``R_f ⊆ Z_{L_f}`` lifts to ``{a ∈ Z_L : a mod L_f ∈ R_f}`` (same gaps, same ``x``).
+``dim N_L = Σ_f dim unobs(C T_f, A_f^{L_f})`` (Lemma there).
+
+Stage 3: the gap search, modulo a prime, on one component
+---------------------------------------------------------
+*Equations.*  With ``E_N`` an integer matrix whose rows span the annihilator of
+``N`` (the row space of ``[C; C M; C M^2; ...]``, ``M = A^L``) and ``A = A'/D``
+(``A'`` integer), ``U_a = ker E_a`` with the integer matrix ``E_a = E_N A'^a``
+(``x ∈ U_a ⇔ E_N A^a x = 0``, and ``D^a`` does not change a kernel).  So
+``V_R = ker E_R``, ``E_R`` the stack of the ``E_a``, ``a ∈ R``: no preimage is
+ever computed.
+
+*Reduction mod p.*  For a prime ``p`` let ``V_R^{(p)} = ker(E_R mod p) ⊆ F_p^n``.
+``rank_{F_p}(E_R mod p) <= rank_Q(E_R)`` (a nonzero minor mod p is a nonzero
+integer minor), so ``dim_Q V_R <= dim V_R^{(p)}``.  *Hence if no admissible ``R``
+has ``V_R^{(p)} ≠ 0``, none has ``V_R ≠ 0``: observable.*  This is a proof, not a
+probability; only the other answer needs confirming: an ``R`` with
+``V_R^{(p)} ≠ 0`` is checked by one exact kernel of ``E_R`` over Q.  If that
+kernel is ``{0}`` (``p`` divides a minor: a *bad prime*, about ``n / p`` likely for
+the ``p ≈ 2^62`` used) the search is repeated with the next prime, and after
+:data:`PRIMES` with the same search over Q, which is exact by construction.  The
+search over ``F_p`` is the same combinatorial procedure for any field.
+
+*The search* (over a field ``F``; arrangement ``{ker E_a}``).  States are
+``(a, V)`` with ``a`` the last residue chosen and ``V = V_R`` for the chosen
+prefix ``R ⊆ [0, a]``, kept as a canonical basis (RREF), so equal subspaces are
+equal keys.  Four rules, each sound and complete:
+
+1. *Rotation* (fact 3: ``V_{R - r} = A^r V_R``): every admissible ``R`` with
+   ``|R| >= 2`` has a rotation that contains ``0`` and whose *first* gap
+   ``r_1 - 0`` is its largest gap ``G``.  So for ``G = min(s, L - 1), ..., 1`` the
+   search takes ``r_1 = G`` and then only gaps ``<= G``, the closing gap
+   ``L - r_m`` included.  (``|R| = 1`` is ``s >= L``, i.e. Stage 1 with ``d = L``;
+   it is also handled here.)  Over ``F_p`` no rotation property is needed: the
+   family of candidate ``R`` is fixed by the Q-side argument, and the bound
+   ``dim V_R <= dim V_R^{(p)}`` is applied to each member.
+2. *Closing*: a state with ``V ≠ 0`` and ``L - a <= G`` is a certificate.
+3. *Free moves* (dominance): if some ``b ∈ (a, min(a + G, L - 1)]`` has
+   ``V ⊆ U_b``, only the largest such ``b`` is followed, to ``(b, V)``.  Any
+   completion ``c_1 < c_2 < ...`` of ``(a, V)`` gives one of ``(b, V)``: drop the
+   ``c_i <= b``; the first kept ``c_i`` is within ``G`` of ``b`` (``c_i - b <=
+   c_i - c_{i-1}``, or ``c_1 - b < c_1 - a``), the closing gap only shrinks, and
+   the intersection only grows.  Every other child ``(b', V ∩ U_{b'})`` is
+   reachable from ``(b, V)`` too (``b' > b``: ``b' - b < G``; ``b' < b``:
+   dominated as just shown).
+4. *Memo*: a failed state ``(b, V)`` makes every ``(a, V)`` with ``a <= b`` fail
+   (rule 3's argument), under the same ``G`` and every smaller ``G`` (fewer
+   completions); the memo keeps, per canonical ``V``, the largest failed ``a``.
+
+The state space is finite, so the search terminates; it is exhaustive over the
+candidate family of rule 1, so ``None`` is a proof (over Q, or over ``F_p`` with
+the reduction lemma).
+
+Why not enumerate minimal flats: every nonzero flat contains a minimal nonzero
+one whose closure ``{a : F ⊆ U_a}`` is at least as large, so searching the atoms of
+the flat lattice is complete too, but generic plants have far more atoms than
+admissible prefixes (a cyclic ``P_20`` with two outputs: ``C(20, 9) / 20 = 8398``
+rotation classes of 2-dimensional atoms against 76 search states), so the gap
+search with rules 1-4 is used (``tests/benchmarks/bench_scale.py`` counts both).
+
+Examples
+--------
+>>> from verify.scale import ScaleSearch, decide
+>>> P = [[1 if j == (i + 1) % 6 else 0 for j in range(6)] for i in range(6)]   # ex:cycle, n = 6
+>>> found = ScaleSearch(P, [[1, 0, 0, 0, 0, 0]], 6).find(1)
+>>> found.residues, found.method                      # 2Z_6 hides x0: a progression certificate
+((0, 2, 4), 'progression d = 2')
+>>> d = decide(P, [[1, 2, 0, 0, 0, 0]], 1)
+>>> d.verdict, d.certificate.cycle
+('not_observable', '10')
+>>> decide(P, [[1, 2, 0, 0, 0, 0], [0, 0, 1, 0, 3, 0]], 1).verdict
+'observable'
+
+References
+----------
+``assump:consecutiveDOS``, Section IV-B3 (``O_σ(k)``), ``ex:cycle``; DESIGN facts
+1-4 and the wave-2 notes "Primary decomposition" and "Progression certificates".
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import random
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any, Callable
+
+import flint
+
+from verify.budget import checkpoint
+from verify.errors import BudgetExhausted, InvalidArgument
+from verify.matrices import exact_matrix, identity, nullspace
+from verify.observability import Mode, check_pair, validate_mode
+from verify.periods import eigenvalue_ratio_period
+from verify.primary import PrimaryComponent, primary_components
+from verify.subspaces import Subspace, kernel
+
+__all__ = [
+    "PRIMES",
+    "ResidueSet",
+    "ScaleSearch",
+    "observed_rows",
+    "progression_divisors",
+    "gap_search",
+    "decide",
+    "max_varpi",
+]
+
+#: Primes (the three largest below 2^62) for the modular search; tried in order.
+PRIMES = (2**62 - 57, 2**62 - 87, 2**62 - 117)
+
+
+@dataclass(frozen=True)
+class ResidueSet:
+    """A certificate of *not observable* in residue form (the contract of the search).
+
+    Attributes
+    ----------
+    residues : tuple of int
+        ``R ⊆ Z_period``, sorted, ``0 ∈ R``, every cyclic gap ``<= ϖ + 1``.
+    period : int
+        The period ``L`` the residues live in.
+    cycle_length : int
+        ``R`` is periodic with this period (it divides ``period``): ``d`` for a
+        progression, the component's ``L_f`` for a component search.
+    x : tuple of Fraction
+        A nonzero integer vector with ``A^a x ∈ N_L`` for every ``a ∈ R``.
+    method : str
+        ``"progression d = ..."`` or ``"search in component i/m ..."``.
+    """
+
+    residues: tuple[int, ...]
+    period: int
+    cycle_length: int
+    x: tuple[Fraction, ...]
+    method: str
+
+    def cycle(self) -> str:
+        """The received/lost cycle over ``Z_cycle_length`` (``1`` = received)."""
+        inside = {a % self.cycle_length for a in self.residues}
+        return "".join("1" if a in inside else "0" for a in range(self.cycle_length))
+
+
+# -- exact helpers --------------------------------------------------------------------
+
+def observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
+    """Integer rows spanning the row space of ``[C; C M; C M^2; ...]`` (exact, by doubling).
+
+    Its annihilator ``{x : W x = 0}`` is the unobservable subspace of ``(C, M)``.  With
+    ``S_t`` the span of ``C M^i``, ``i < t``: ``S_{2t} = S_t + S_t M^t``, and
+    ``S_1 ⊆ S_2 ⊆ ...`` is constant from the first ``t`` with ``S_{t+1} = S_t`` on
+    (then ``S_t`` is ``M``-invariant), which happens for some ``t <= k``; since
+    ``S_t ⊆ S_{t+1} ⊆ S_{2t}``, ``S_{2t} = S_t`` already proves it.  So at most
+    ``log2 k + 1`` fraction-free row reductions are needed (``M`` is scaled to an integer
+    matrix, which changes no span).
+
+    Examples
+    --------
+    >>> from verify.matrices import exact_matrix
+    >>> observed_rows(exact_matrix([[1, 0, 0]]), exact_matrix([[0, 1, 0], [0, 0, 0], [0, 0, 5]]))
+    [1, 0, 0]
+    [0, 1, 0]
+    """
+    k = M.ncols()
+    rows, rank = _integer_row_basis(C.numer_denom()[0], k)
+    power = M.numer_denom()[0]
+    while 0 < rank < k:
+        checkpoint()
+        stacked = flint.fmpz_mat(2 * rank, k, rows.entries() + (rows * power).entries())
+        new_rows, new_rank = _integer_row_basis(stacked, k)
+        if new_rank == rank:
+            break
+        rows, rank = new_rows, new_rank
+        power = power * power
+    return rows
+
+
+def _integer_row_basis(M: flint.fmpz_mat, k: int) -> tuple[flint.fmpz_mat, int]:
+    """The RREF rows of ``M`` over Q scaled by one common denominator (same row space), and their number.
+
+    (The fraction-free form of ``fmpz_mat.rref`` carries a huge common factor that would
+    grow at every doubling step; the RREF over Q has small entries.)
+    """
+    if M.nrows() == 0:
+        return flint.fmpz_mat(0, k), 0
+    R, den, rank = M.rref()
+    if rank == 0:
+        return flint.fmpz_mat(0, k), 0
+    top = flint.fmpq_mat(flint.fmpz_mat(rank, k, R.entries()[: rank * k])) / den
+    return top.numer_denom()[0], rank
+
+
+def _annihilated(rows: flint.fmpz_mat, k: int) -> flint.fmpq_mat:
+    """Basis (columns) of ``{x : rows x = 0}``."""
+    if rows.nrows() == 0:
+        return identity(k)
+    return nullspace(flint.fmpq_mat(rows))
+
+
+def progression_divisors(L: int, step: int) -> list[int]:
+    """The divisibility-maximal divisors ``d`` of ``L`` with ``d <= step`` (Stage 1).
+
+    >>> progression_divisors(12, 5), progression_divisors(210, 2), progression_divisors(7, 9)
+    ([3, 4], [2], [7])
+    """
+    ds = [d for d in range(1, min(L, step) + 1) if L % d == 0]
+    return [d for d in ds if not any(e != d and e % d == 0 for e in ds)]
+
+
+def _primitive(v: list[Fraction]) -> tuple[Fraction, ...]:
+    den = 1
+    for c in v:
+        den = den * c.denominator // math.gcd(den, c.denominator)
+    ints = [int(c * den) for c in v]
+    g = 0
+    for c in ints:
+        g = math.gcd(g, c)
+    ints = [c // g for c in ints]
+    if next(c for c in ints if c != 0) < 0:
+        ints = [-c for c in ints]
+    return tuple(Fraction(c) for c in ints)
+
+
+def _column(M: flint.fmpq_mat | flint.fmpz_mat, j: int = 0) -> list[Fraction]:
+    out = []
+    for i in range(M.nrows()):
+        e = M[i, j]
+        out.append(Fraction(int(e.p), int(e.q)) if isinstance(e, flint.fmpq) else Fraction(int(e)))
+    return out
+
+
+def _fmpq_column(v) -> flint.fmpq_mat:
+    return flint.fmpq_mat(len(v), 1, [flint.fmpq(c.numerator, c.denominator) for c in v])
+
+
+def _kernel_vector(M: flint.fmpq_mat) -> list[Fraction] | None:
+    K = nullspace(M)
+    return None if K.ncols() == 0 else _column(K)
+
+
+# -- Stage 3: the gap search over a field ------------------------------------------------
+
+class _Counter:
+    """States expanded by every search of one :class:`ScaleSearch` call, against a budget."""
+
+    def __init__(self, budget: int | None, info: Callable[[], dict]):
+        self.states, self.budget, self.info = 0, budget, info
+
+    def tick(self) -> None:
+        self.states += 1
+        if self.budget is not None and self.states > self.budget:
+            raise BudgetExhausted(f"decision search exceeded its budget of {self.budget} states",
+                                  dict(self.info(), states_explored=self.states))
+        checkpoint(lambda: dict(self.info(), states_explored=self.states))
+
+
+class _ModArrangement:
+    """``{ker(E_a mod p)}``: states are canonical bases (RREF columns, ``k x k`` with zero columns)."""
+
+    def __init__(self, EN: flint.fmpz_mat, A_int: flint.fmpz_mat, L: int, p: int):
+        k = A_int.nrows()
+        Ap = flint.nmod_mat(A_int, p)
+        self.E = [flint.nmod_mat(EN, p)]
+        for _ in range(1, L):
+            self.E.append(self.E[-1] * Ap)
+        rng = random.Random(20261215)
+        self._w = flint.nmod_mat(1, k, [rng.randrange(p) for _ in range(k)], p)
+        self._r = flint.nmod_mat(k, 1, [rng.randrange(p) for _ in range(k)], p)
+        self.field = f"F_p, p = {p}"
+
+    def _canonical(self, B):
+        R, rank = B.transpose().rref()
+        return R.transpose(), rank, R
+
+    def start(self):
+        X, nullity = self.E[0].nullspace()
+        if nullity == 0:
+            return None, 0, None
+        return self._canonical(X)
+
+    def rank_with(self, B, b):
+        M = self.E[b] * B
+        return M, M.rank()
+
+    def meet(self, B, M):
+        X, _ = M.nullspace()
+        return self._canonical(B * X)
+
+    def fingerprint(self, key) -> int:
+        return int((self._w * key * self._r)[0, 0])
+
+
+class _RationalArrangement:
+    """``{ker E_a}`` over Q (the fallback after bad primes): bases with exactly ``dim`` columns."""
+
+    def __init__(self, EN: flint.fmpz_mat, A_int: flint.fmpz_mat, L: int):
+        A = flint.fmpq_mat(A_int)
+        self.E = [flint.fmpq_mat(EN)]
+        for _ in range(1, L):
+            self.E.append(self.E[-1] * A)
+        self.field = "Q"
+
+    @staticmethod
+    def _canonical(B):
+        S = Subspace.from_columns(B)
+        return S.basis_columns(), S.dim, S.basis
+
+    def start(self):
+        K = nullspace(self.E[0])
+        if K.ncols() == 0:
+            return None, 0, None
+        return self._canonical(K)
+
+    def rank_with(self, B, b):
+        M = self.E[b] * B
+        return M, M.rank()
+
+    def meet(self, B, M):
+        return self._canonical(B * nullspace(M))
+
+    @staticmethod
+    def fingerprint(key) -> int:
+        return hash(tuple(key.entries()))
+
+
+def gap_search(arrangement, L: int, step: int, counter: _Counter) -> list[int] | None:
+    """Stage-3 search: ``R ∋ 0`` with cyclic gaps ``<= step`` and ``V_R ≠ 0`` in the arrangement.
+
+    ``arrangement`` provides ``start()``, ``rank_with(B, b)``, ``meet(B, M)`` and
+    ``fingerprint(key)`` over one field (rules 1-4 of the module docstring).
+    """
+    B0, d0, K0 = arrangement.start()
+    if d0 == 0:
+        return None
+    if step >= L:
+        return [0]
+    memo: dict[tuple[int, int], list[list]] = {}
+
+    def failed(a, dim, key) -> bool:
+        for entry in memo.get((dim, arrangement.fingerprint(key)), ()):
+            if a <= entry[1] and entry[0] == key:
+                return True
+        return False
+
+    def mark(a, dim, key) -> None:
+        bucket = memo.setdefault((dim, arrangement.fingerprint(key)), [])
+        for entry in bucket:
+            if entry[0] == key:
+                entry[1] = max(entry[1], a)
+                return
+        bucket.append([key, a])
+
+    def children(a, B, dim, G):
+        kids = []
+        for b in range(min(a + G, L - 1), a, -1):
+            M, r = arrangement.rank_with(B, b)
+            if r == 0:
+                return [(b, None)]          # rule 3: the largest free move dominates
+            if r < dim:
+                kids.append((b, M))
+        return kids
+
+    for G in range(min(step, L - 1), 0, -1):       # rule 1: the first gap is the largest
+        M, r = arrangement.rank_with(B0, G)
+        if r == d0:
+            continue
+        B1, d1, K1 = (B0, d0, K0) if r == 0 else arrangement.meet(B0, M)
+        path = [0, G]
+        stack = [[G, B1, d1, K1, None, 0]]
+        while stack:
+            frame = stack[-1]
+            a, B, dim, key, kids, at = frame
+            if kids is None:
+                counter.tick()
+                if L - a <= G:                    # rule 2
+                    return path
+                if failed(a, dim, key):           # rule 4
+                    stack.pop()
+                    path.pop()
+                    continue
+                kids = frame[4] = children(a, B, dim, G)
+            if at == len(kids):
+                mark(a, dim, key)
+                stack.pop()
+                path.pop()
+                continue
+            frame[5] = at + 1
+            b, Mb = kids[at]
+            if Mb is None:
+                stack.append([b, B, dim, key, None, 0])
+            else:
+                B2, d2, K2 = arrangement.meet(B, Mb)
+                stack.append([b, B2, d2, K2, None, 0])
+            path.append(b)
+    return None
+
+
+# -- one component ---------------------------------------------------------------------
+
+@dataclass
+class _Component:
+    """A pair ``(C_f, A_f)`` with its period, integer equations and basis in the full space."""
+
+    index: int
+    count: int
+    T: flint.fmpq_mat
+    A: flint.fmpq_mat
+    C: flint.fmpq_mat
+    period: int
+    EN: flint.fmpz_mat = field(init=False)
+    A_int: flint.fmpz_mat = field(init=False)
+
+    def __post_init__(self):
+        self.EN = observed_rows(self.C, self.A ** self.period)
+        self.A_int = self.A.numer_denom()[0]
+
+    @property
+    def dim(self) -> int:
+        return self.A.nrows()
+
+    @property
+    def unobservable_dim(self) -> int:
+        return self.dim - self.EN.nrows()
+
+    def describe(self) -> str:
+        return f"component {self.index}/{self.count} (dim {self.dim}, period {self.period})"
+
+    def exact_vector(self, residues: list[int]) -> list[Fraction] | None:
+        """A nonzero ``y`` with ``E_a y = 0`` for all ``a ∈ residues`` (over Q), or None."""
+        rows, power, at = [], identity(self.dim).numer_denom()[0], 0
+        for a in sorted(residues):
+            while at < a:
+                power, at = power * self.A_int, at + 1
+            rows.extend((self.EN * power).entries())
+        k = self.dim
+        return _kernel_vector(flint.fmpq_mat(len(rows) // k, k, rows))
+
+
+# -- the search object ---------------------------------------------------------------------
+
+class ScaleSearch:
+    """Fast exact search of the invertible pair ``(C, A)`` with period ``L``, reusable over ϖ.
+
+    Parameters
+    ----------
+    A, C : matrices (anything :func:`verify.matrices.exact_matrix` accepts)
+        ``A`` invertible ``n x n``, ``C`` ``p x n``.
+    period : int
+        A valid period of ``A`` (normally :func:`verify.periods.eigenvalue_ratio_period`).
+    primes : sequence of int, keyword-only
+        Primes for Stage 3 (default :data:`PRIMES`); an empty sequence searches over Q.
+
+    Attributes
+    ----------
+    explored : int
+        Search states expanded by all :meth:`find` calls so far.
+    last_stats : dict
+        What the last :meth:`find` did (stage, components, primes, fallbacks, states).
+    """
+
+    def __init__(self, A: Any, C: Any, period: int, *, primes=PRIMES):
+        A = exact_matrix(A, name="A", square=True)
+        C = exact_matrix(C, name="C")
+        check_pair(A, C)
+        if isinstance(period, bool) or not isinstance(period, int) or period < 1:
+            raise InvalidArgument(f"period must be a positive integer, got {period!r}")
+        if A.det() == 0:
+            raise InvalidArgument("ScaleSearch needs an invertible A (restrict to Im A^n first)")
+        self.A, self.C, self.period = A, C, period
+        self.primes = tuple(primes)
+        self.explored = 0
+        self.last_stats: dict = {}
+        self._progression: dict[int, flint.fmpq_mat] = {}
+        self._components: list[_Component] | None = None
+
+    # -- lazily computed data
+    def unobservable_after(self, d: int) -> flint.fmpq_mat:
+        """A basis (columns) of ``unobs(C, A^d)`` (cached): the annihilator of :func:`observed_rows`."""
+        if d not in self._progression:
+            n = self.A.nrows()
+            self._progression[d] = _annihilated(observed_rows(self.C, self.A ** d), n)
+        return self._progression[d]
+
+    @property
+    def components(self) -> list[_Component]:
+        """Primary components of ``A^L`` as restricted pairs (Stage 2), computed once."""
+        if self._components is None:
+            parts: list[PrimaryComponent] = primary_components(self.A, self.period)
+            self._components = [_Component(i + 1, len(parts), c.basis, c.A, self.C * c.basis, c.period)
+                                for i, c in enumerate(parts)]
+        return self._components
+
+    @property
+    def unobservable_dim(self) -> int:
+        """``dim N_L``: from the components when they are known (Lemma of :mod:`verify.primary`)."""
+        if self._components is not None:
+            return sum(c.unobservable_dim for c in self._components)
+        return self.unobservable_after(self.period).ncols()
+
+    # -- the decision
+    def find(self, varpi: int, budget: int | None = None) -> ResidueSet | None:
+        """A residue certificate for ``varpi``, or None (a proof that none exists).
+
+        Parameters
+        ----------
+        varpi : int
+            ``ϖ >= 0``.
+        budget : int, optional
+            Largest number of search states (Stage 3) before :class:`BudgetExhausted`.
+        """
+        if isinstance(varpi, bool) or not isinstance(varpi, int) or varpi < 0:
+            raise InvalidArgument(f"varpi must be an integer >= 0, got {varpi!r}")
+        step, L = varpi + 1, self.period
+        stats: dict = {"period": L, "varpi": varpi}
+        self.last_stats = stats
+        counter = _Counter(budget, lambda: dict(stats))
+        try:
+            return self._find(step, L, stats, counter)
+        finally:
+            stats["states"] = counter.states
+            self.explored += counter.states
+
+    def _find(self, step, L, stats, counter) -> ResidueSet | None:
+        for d in progression_divisors(L, step):                 # Stage 1
+            checkpoint()
+            U = self.unobservable_after(d)
+            if U.ncols():
+                stats["stage"] = "progression"
+                x = _primitive(_column(U))
+                return ResidueSet(tuple(range(0, L, d)), L, d, x, f"progression d = {d}")
+        if self.unobservable_after(L).ncols() == 0:             # N_L = {0}: every varpi
+            stats["stage"] = "N_L = 0"
+            return None
+        stats["stage"] = "components"
+        stats["components"] = [c.dim for c in self.components]
+        for comp in self.components:                             # Stage 2
+            if comp.unobservable_dim == 0:
+                continue
+            found = self._search_component(comp, step, stats, counter)
+            if found is not None:
+                R_f, y = found
+                x = _primitive(_column(comp.T * _fmpq_column(y)))
+                inside = set(R_f)
+                lifted = tuple(a for a in range(L) if a % comp.period in inside)
+                return ResidueSet(lifted, L, comp.period, x,
+                                  f"search in {comp.describe()}, R = {sorted(R_f)}")
+        return None
+
+    def _search_component(self, comp: _Component, step, stats, counter):
+        """Stage 3 on one component: modular searches, then the rational one."""
+        Lf = comp.period
+        for p in self.primes:
+            R = gap_search(_ModArrangement(comp.EN, comp.A_int, Lf, p), Lf, step, counter)
+            if R is None:
+                stats.setdefault("proved_modulo", []).append(p)
+                return None
+            y = comp.exact_vector(R)
+            if y is not None:
+                return R, y
+            stats.setdefault("bad_primes", []).append(p)
+        stats["rational_search"] = True
+        R = gap_search(_RationalArrangement(comp.EN, comp.A_int, Lf), Lf, step, counter)
+        if R is None:
+            return None
+        y = comp.exact_vector(R)
+        if y is None:
+            raise AssertionError("the rational gap search returned a residue set with V_R = {0}")
+        return R, y
+
+
+# -- decide-shaped entries -----------------------------------------------------------------
+
+@functools.lru_cache(maxsize=16)
+def _prepared(key: tuple):
+    from verify.decide import _invertible_part, _Part
+
+    n, p, a_entries, c_entries = key
+    A, C = flint.fmpq_mat(n, n, list(a_entries)), flint.fmpq_mat(p, n, list(c_entries))
+    invertible = A.det() != 0
+    part = _Part(identity(n), A, C) if invertible else _invertible_part(A, C)
+    L = eigenvalue_ratio_period(A)
+    search = ScaleSearch(part.A, part.C, L) if part.A.nrows() else None
+    return L, invertible, part, search
+
+
+def _prepare(A: flint.fmpq_mat, C: flint.fmpq_mat):
+    return _prepared((A.nrows(), C.nrows(), tuple(A.entries()), tuple(C.entries())))
+
+
+def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
+           budget: int | None = None):
+    """:func:`verify.decide.decide` through the fast paths (same arguments, same :class:`Decision`).
+
+    Singular ``A`` in observability mode and nilpotent ``A`` need no search and are
+    answered by :func:`verify.decide.decide` itself; otherwise the invertible part
+    (``Im A^n``, Fitting decomposition) is decided by :meth:`ScaleSearch.find`.
+
+    Parameters
+    ----------
+    A, C : matrices
+    varpi : int
+    mode : {"observability", "reconstructability"}
+    budget : int, optional, keyword-only
+        Largest number of Stage-3 search states (default: unlimited).
+
+    Returns
+    -------
+    verify.decide.Decision
+
+    References
+    ----------
+    ``assump:consecutiveDOS``; Section IV-B3; ``ex:cycle``.
+
+    Examples
+    --------
+    >>> decide([[0, 1], [1, 0]], [[1, 0]], 1).certificate.cycle
+    '10'
+    >>> decide([[0, 1], [0, 0]], [[1, 0]], 1, mode="reconstructability").verdict
+    'observable'
+    """
+    from verify.decide import Certificate, Decision, validate_varpi
+    from verify.decide import decide as decide_without_search
+
+    A = exact_matrix(A, name="A", square=True)
+    C = exact_matrix(C, name="C")
+    check_pair(A, C)
+    varpi = validate_varpi(varpi)
+    mode = validate_mode(mode)
+    if budget is not None and (isinstance(budget, bool) or not isinstance(budget, int) or budget < 1):
+        raise InvalidArgument(f"budget must be a positive integer, got {budget!r}")
+    L, invertible, part, search = _prepare(A, C)
+    if search is None or (mode == "observability" and not invertible):
+        return decide_without_search(A, C, varpi, mode)
+    common = dict(mode=mode, varpi=varpi, n=A.nrows(), outputs=C.nrows(), period=L,
+                  modes_coincide=invertible)
+    where = "" if invertible else f" on the invertible part Im A^n (dim {part.A.nrows()}, Fitting decomposition)"
+    found = search.find(varpi, budget)
+    stats = search.last_stats
+    states = stats.get("states", 0)
+    if found is None:
+        dim = search.unobservable_dim
+        if dim == 0:
+            why = (f"the unobservable subspace of (C, A^L) with L = {L} is {{0}}{where}, so the pair "
+                   "is observable under every finite number of consecutive losses")
+        else:
+            comps = stats.get("components", [])
+            why = (f"L = {L}, the unobservable subspace N_L of (C, A^L){where} has dimension {dim}; "
+                   f"no progression dZ_L with d <= varpi + 1 = {varpi + 1} hides a state, and in each of "
+                   f"the {len(comps)} primary component(s) of A^L (dimensions {comps}) no R containing 0 "
+                   f"with cyclic gaps <= {varpi + 1} has a nonzero intersection of the U_a (exhaustive "
+                   f"gap search, {states} states, full rank modulo p implies full rank over Q)")
+        return Decision("observable", unobservable_dim_AL=dim, certificate=None, reason=why,
+                        states_explored=states, **common)
+    x = part.T * _fmpq_column(found.x)
+    cert = Certificate("", found.cycle(), _primitive(_column(x)))
+    why = (f"L = {L}; {found.method}{where}: x0 satisfies A^a x0 in N_L for every a in "
+           f"R = {list(found.residues) if len(found.residues) <= 40 else 'the residues of the cycle'} "
+           f"(cyclic gaps <= varpi + 1 = {varpi + 1}); receiving exactly at the times of the cycle "
+           "keeps every received output of x0 zero forever")
+    return Decision("not_observable", unobservable_dim_AL=search.unobservable_dim, certificate=cert,
+                    reason=why, states_explored=states, **common)
+
+
+def max_varpi(A: Any, C: Any, mode: Mode = "observability", *, budget: int | None = None) -> int | str:
+    """:func:`verify.decide.max_varpi` through the fast paths (same answer).
+
+    Examples
+    --------
+    >>> max_varpi([["3/5", "-4/5"], ["4/5", "3/5"]], [[1, 0]]), max_varpi([[0, 1], [1, 0]], [[1, 0]])
+    ('unbounded', 0)
+    """
+    from verify.decide import max_varpi as max_varpi_without_search
+
+    A = exact_matrix(A, name="A", square=True)
+    C = exact_matrix(C, name="C")
+    check_pair(A, C)
+    mode = validate_mode(mode)
+    L, invertible, part, search = _prepare(A, C)
+    if search is None or (mode == "observability" and not invertible):
+        return max_varpi_without_search(A, C, mode)
+    if search.find(L - 1, budget) is None:          # d = L: N_L = {0}
+        return "unbounded"
+    if search.find(0, budget) is not None:
+        return -1
+    lo, hi = 0, L - 1                                # observable at lo, not at hi
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if search.find(mid, budget) is None:
+            lo = mid
+        else:
+            hi = mid
+    return lo
