@@ -75,9 +75,16 @@ equal keys.  Four rules, each sound and complete:
    the intersection only grows.  Every other child ``(b', V ∩ U_{b'})`` is
    reachable from ``(b, V)`` too (``b' > b``: ``b' - b < G``; ``b' < b``:
    dominated as just shown).
-4. *Memo*: a failed state ``(b, V)`` makes every ``(a, V)`` with ``a <= b`` fail
-   (rule 3's argument), under the same ``G`` and every smaller ``G`` (fewer
-   completions); the memo keeps, per canonical ``V``, the largest failed ``a``.
+4. *Memo: success depends on ``V`` only.*  Let ``(a, V)`` and ``(b, V)`` be two
+   states, ``V = V_{R_1} = V_{R_2}`` for prefixes ``R_1`` (ending at ``b``) and
+   ``R_2`` (ending at ``a``), both starting ``0, G`` with gaps ``<= G``.  If ``R'``
+   completes ``(a, V)``, then ``S = R_2 ∪ R'`` is admissible with first gap ``G``
+   and ``V_S ≠ 0``, and ``S ∩ (b, L)`` completes ``(b, V)``: its first element is
+   within ``G`` of ``b`` (``S`` has gaps ``<= G`` and ``0 ∈ S``), the closing gap
+   is that of ``S`` (or ``L - b <= L - max S`` if nothing is left), and
+   ``V ∩ V_{S ∩ (b, L)} ⊇ V_S ≠ 0``.  So a failed ``V`` fails at every position;
+   it also fails for every smaller ``G`` (fewer completions), and the memo is a set
+   of canonical ``V``.
 
 The state space is finite, so the search terminates; it is exhaustive over the
 candidate family of rule 1, so ``None`` is a proof (over Q, or over ``F_p`` with
@@ -112,7 +119,6 @@ References
 from __future__ import annotations
 
 import functools
-import math
 import random
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -121,12 +127,18 @@ from typing import Any, Callable
 import flint
 
 from verify.budget import checkpoint
+# Phase 2 wires ScaleSearch into verify.decide; until then the decide-shaped entries below
+# return verify.decide's Decision/Certificate and reuse its normal forms (no copies).
+from verify.decide import (DEFAULT_BUDGET, Certificate, Decision, _invertible_part, _Part,
+                           _primitive_cycle, _primitive_vector, validate_varpi)
+from verify.decide import decide as _decide_without_search
+from verify.decide import max_varpi as _max_varpi_without_search
 from verify.errors import BudgetExhausted, InvalidArgument
 from verify.matrices import exact_matrix, identity, nullspace
 from verify.observability import Mode, check_pair, validate_mode
 from verify.periods import eigenvalue_ratio_period
 from verify.primary import PrimaryComponent, primary_components
-from verify.subspaces import Subspace, kernel
+from verify.subspaces import Subspace
 
 __all__ = [
     "PRIMES",
@@ -135,6 +147,9 @@ __all__ = [
     "observed_rows",
     "progression_divisors",
     "gap_search",
+    "ModularArrangement",
+    "RationalArrangement",
+    "SearchCounter",
     "decide",
     "max_varpi",
 ]
@@ -241,17 +256,8 @@ def progression_divisors(L: int, step: int) -> list[int]:
 
 
 def _primitive(v: list[Fraction]) -> tuple[Fraction, ...]:
-    den = 1
-    for c in v:
-        den = den * c.denominator // math.gcd(den, c.denominator)
-    ints = [int(c * den) for c in v]
-    g = 0
-    for c in ints:
-        g = math.gcd(g, c)
-    ints = [c // g for c in ints]
-    if next(c for c in ints if c != 0) < 0:
-        ints = [-c for c in ints]
-    return tuple(Fraction(c) for c in ints)
+    """Coprime integers, first nonzero entry positive (:mod:`verify.decide`'s normal form)."""
+    return _primitive_vector(v)
 
 
 def _column(M: flint.fmpq_mat | flint.fmpz_mat, j: int = 0) -> list[Fraction]:
@@ -273,11 +279,12 @@ def _kernel_vector(M: flint.fmpq_mat) -> list[Fraction] | None:
 
 # -- Stage 3: the gap search over a field ------------------------------------------------
 
-class _Counter:
-    """States expanded by every search of one :class:`ScaleSearch` call, against a budget."""
+class SearchCounter:
+    """States expanded (and memo hits, free moves) by the searches of one call, against a budget."""
 
-    def __init__(self, budget: int | None, info: Callable[[], dict]):
+    def __init__(self, budget: int | None = None, info: Callable[[], dict] = dict):
         self.states, self.budget, self.info = 0, budget, info
+        self.memo_hits = self.free_moves = 0
 
     def tick(self) -> None:
         self.states += 1
@@ -287,21 +294,39 @@ class _Counter:
         checkpoint(lambda: dict(self.info(), states_explored=self.states))
 
 
-class _ModArrangement:
-    """``{ker(E_a mod p)}``: states are canonical bases (RREF columns, ``k x k`` with zero columns)."""
+class ModularArrangement:
+    """The arrangement ``{ker(E_a mod p)}`` for :func:`gap_search` (Stage 3 over ``F_p``).
 
-    def __init__(self, EN: flint.fmpz_mat, A_int: flint.fmpz_mat, L: int, p: int):
-        k = A_int.nrows()
-        Ap = flint.nmod_mat(A_int, p)
-        self.E = [flint.nmod_mat(EN, p)]
-        for _ in range(1, L):
-            self.E.append(self.E[-1] * Ap)
+    States are canonical bases: the transposed RREF of a spanning set, a ``k x k`` matrix
+    whose first ``dim`` columns are the basis and the rest zero.
+
+    Parameters
+    ----------
+    equations : sequence of flint.fmpz_mat or flint.nmod_mat
+        ``E_a`` for ``a = 0..L-1``, each ``c_a x k``.
+    p : int
+        A prime.
+    """
+
+    def __init__(self, equations, p: int):
+        self.E = [E if isinstance(E, flint.nmod_mat) else flint.nmod_mat(E, p) for E in equations]
+        k = self.E[0].ncols()
         rng = random.Random(20261215)
         self._w = flint.nmod_mat(1, k, [rng.randrange(p) for _ in range(k)], p)
         self._r = flint.nmod_mat(k, 1, [rng.randrange(p) for _ in range(k)], p)
         self.field = f"F_p, p = {p}"
 
-    def _canonical(self, B):
+    @classmethod
+    def of_plant(cls, EN: flint.fmpz_mat, A_int: flint.fmpz_mat, L: int, p: int) -> "ModularArrangement":
+        """``E_a = E_N A'^a mod p`` (powers taken mod p: no integer growth)."""
+        Ap = flint.nmod_mat(A_int, p)
+        E = [flint.nmod_mat(EN, p)]
+        for _ in range(1, L):
+            E.append(E[-1] * Ap)
+        return cls(E, p)
+
+    @staticmethod
+    def _canonical(B):
         R, rank = B.transpose().rref()
         return R.transpose(), rank, R
 
@@ -323,15 +348,29 @@ class _ModArrangement:
         return int((self._w * key * self._r)[0, 0])
 
 
-class _RationalArrangement:
-    """``{ker E_a}`` over Q (the fallback after bad primes): bases with exactly ``dim`` columns."""
+class RationalArrangement:
+    """The arrangement ``{ker E_a}`` over Q for :func:`gap_search` (the fallback after bad primes).
 
-    def __init__(self, EN: flint.fmpz_mat, A_int: flint.fmpz_mat, L: int):
-        A = flint.fmpq_mat(A_int)
-        self.E = [flint.fmpq_mat(EN)]
-        for _ in range(1, L):
-            self.E.append(self.E[-1] * A)
+    States are canonical bases with exactly ``dim`` columns (from :class:`Subspace`).
+
+    Parameters
+    ----------
+    equations : sequence of flint.fmpz_mat or flint.fmpq_mat
+        ``E_a`` for ``a = 0..L-1``.
+    """
+
+    def __init__(self, equations):
+        self.E = [flint.fmpq_mat(E) for E in equations]
         self.field = "Q"
+
+    @classmethod
+    def of_plant(cls, EN: flint.fmpz_mat, A_int: flint.fmpz_mat, L: int) -> "RationalArrangement":
+        """``E_a = E_N A'^a``."""
+        A = flint.fmpq_mat(A_int)
+        E = [flint.fmpq_mat(EN)]
+        for _ in range(1, L):
+            E.append(E[-1] * A)
+        return cls(E)
 
     @staticmethod
     def _canonical(B):
@@ -356,38 +395,54 @@ class _RationalArrangement:
         return hash(tuple(key.entries()))
 
 
-def gap_search(arrangement, L: int, step: int, counter: _Counter) -> list[int] | None:
-    """Stage-3 search: ``R ∋ 0`` with cyclic gaps ``<= step`` and ``V_R ≠ 0`` in the arrangement.
+def gap_search(arrangement, L: int, step: int, counter: SearchCounter | None = None) -> list[int] | None:
+    """Stage-3 search (rules 1-4 of the module docstring) in any arrangement ``{U_a = ker E_a}``.
 
-    ``arrangement`` provides ``start()``, ``rank_with(B, b)``, ``meet(B, M)`` and
-    ``fingerprint(key)`` over one field (rules 1-4 of the module docstring).
+    Contract, for an *arbitrary* arrangement of ``L`` subspaces (rules 2-4 use no
+    rotation property): the result is a residue set ``R ∋ 0`` whose first gap
+    ``r_1 - 0`` is its largest cyclic gap, that gap ``<= step``, with
+    ``V_R = ∩_{a ∈ R} U_a ≠ {0}``, or ``[0]`` when ``step >= L`` and ``U_0 ≠ {0}``;
+    ``None`` when no such set exists.  For the arrangement of a plant (rotation
+    invariant, rule 1) that is every admissible ``R`` up to rotation.
+
+    Parameters
+    ----------
+    arrangement : ModularArrangement or RationalArrangement
+        Provides ``start()``, ``rank_with(B, b)``, ``meet(B, M)``, ``fingerprint(key)``.
+    L, step : int
+        Number of residues, largest allowed gap.
+    counter : SearchCounter, optional
+        Counts states against a budget (default: unlimited).
+
+    Examples
+    --------
+    >>> E = [flint.fmpz_mat([[1, 0]]), flint.fmpz_mat([[0, 1]]), flint.fmpz_mat([[1, 0]])]
+    >>> gap_search(RationalArrangement(E), 3, 2), gap_search(ModularArrangement(E, 7), 3, 1)
+    ([0, 2], None)
     """
+    counter = SearchCounter() if counter is None else counter
     B0, d0, K0 = arrangement.start()
     if d0 == 0:
         return None
     if step >= L:
         return [0]
-    memo: dict[tuple[int, int], list[list]] = {}
+    memo: dict[tuple[int, int], list] = {}        # (dim, fingerprint) -> failed canonical keys
 
-    def failed(a, dim, key) -> bool:
-        for entry in memo.get((dim, arrangement.fingerprint(key)), ()):
-            if a <= entry[1] and entry[0] == key:
-                return True
+    def failed(dim, key) -> bool:
+        if any(other == key for other in memo.get((dim, arrangement.fingerprint(key)), ())):
+            counter.memo_hits += 1
+            return True
         return False
 
-    def mark(a, dim, key) -> None:
-        bucket = memo.setdefault((dim, arrangement.fingerprint(key)), [])
-        for entry in bucket:
-            if entry[0] == key:
-                entry[1] = max(entry[1], a)
-                return
-        bucket.append([key, a])
+    def mark(dim, key) -> None:
+        memo.setdefault((dim, arrangement.fingerprint(key)), []).append(key)
 
     def children(a, B, dim, G):
         kids = []
         for b in range(min(a + G, L - 1), a, -1):
             M, r = arrangement.rank_with(B, b)
             if r == 0:
+                counter.free_moves += 1
                 return [(b, None)]          # rule 3: the largest free move dominates
             if r < dim:
                 kids.append((b, M))
@@ -407,13 +462,13 @@ def gap_search(arrangement, L: int, step: int, counter: _Counter) -> list[int] |
                 counter.tick()
                 if L - a <= G:                    # rule 2
                     return path
-                if failed(a, dim, key):           # rule 4
+                if failed(dim, key):              # rule 4
                     stack.pop()
                     path.pop()
                     continue
                 kids = frame[4] = children(a, B, dim, G)
             if at == len(kids):
-                mark(a, dim, key)
+                mark(dim, key)
                 stack.pop()
                 path.pop()
                 continue
@@ -546,11 +601,11 @@ class ScaleSearch:
         step, L = varpi + 1, self.period
         stats: dict = {"period": L, "varpi": varpi}
         self.last_stats = stats
-        counter = _Counter(budget, lambda: dict(stats))
+        counter = SearchCounter(budget, lambda: dict(stats))
         try:
             return self._find(step, L, stats, counter)
         finally:
-            stats["states"] = counter.states
+            stats.update(states=counter.states, memo_hits=counter.memo_hits, free_moves=counter.free_moves)
             self.explored += counter.states
 
     def _find(self, step, L, stats, counter) -> ResidueSet | None:
@@ -583,7 +638,7 @@ class ScaleSearch:
         """Stage 3 on one component: modular searches, then the rational one."""
         Lf = comp.period
         for p in self.primes:
-            R = gap_search(_ModArrangement(comp.EN, comp.A_int, Lf, p), Lf, step, counter)
+            R = gap_search(ModularArrangement.of_plant(comp.EN, comp.A_int, Lf, p), Lf, step, counter)
             if R is None:
                 stats.setdefault("proved_modulo", []).append(p)
                 return None
@@ -592,7 +647,7 @@ class ScaleSearch:
                 return R, y
             stats.setdefault("bad_primes", []).append(p)
         stats["rational_search"] = True
-        R = gap_search(_RationalArrangement(comp.EN, comp.A_int, Lf), Lf, step, counter)
+        R = gap_search(RationalArrangement.of_plant(comp.EN, comp.A_int, Lf), Lf, step, counter)
         if R is None:
             return None
         y = comp.exact_vector(R)
@@ -605,8 +660,6 @@ class ScaleSearch:
 
 @functools.lru_cache(maxsize=16)
 def _prepared(key: tuple):
-    from verify.decide import _invertible_part, _Part
-
     n, p, a_entries, c_entries = key
     A, C = flint.fmpq_mat(n, n, list(a_entries)), flint.fmpq_mat(p, n, list(c_entries))
     invertible = A.det() != 0
@@ -621,7 +674,7 @@ def _prepare(A: flint.fmpq_mat, C: flint.fmpq_mat):
 
 
 def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
-           budget: int | None = None):
+           budget: int | None = DEFAULT_BUDGET):
     """:func:`verify.decide.decide` through the fast paths (same arguments, same :class:`Decision`).
 
     Singular ``A`` in observability mode and nilpotent ``A`` need no search and are
@@ -633,8 +686,9 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
     A, C : matrices
     varpi : int
     mode : {"observability", "reconstructability"}
-    budget : int, optional, keyword-only
-        Largest number of Stage-3 search states (default: unlimited).
+    budget : int or None, keyword-only
+        Largest number of Stage-3 search states (default that of
+        :func:`verify.decide.decide`; ``None``: no limit).
 
     Returns
     -------
@@ -651,19 +705,15 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
     >>> decide([[0, 1], [0, 0]], [[1, 0]], 1, mode="reconstructability").verdict
     'observable'
     """
-    from verify.decide import Certificate, Decision, validate_varpi
-    from verify.decide import decide as decide_without_search
-
     A = exact_matrix(A, name="A", square=True)
     C = exact_matrix(C, name="C")
     check_pair(A, C)
     varpi = validate_varpi(varpi)
     mode = validate_mode(mode)
-    if budget is not None and (isinstance(budget, bool) or not isinstance(budget, int) or budget < 1):
-        raise InvalidArgument(f"budget must be a positive integer, got {budget!r}")
+    budget = _budget(budget)
     L, invertible, part, search = _prepare(A, C)
     if search is None or (mode == "observability" and not invertible):
-        return decide_without_search(A, C, varpi, mode)
+        return _decide_without_search(A, C, varpi, mode)
     common = dict(mode=mode, varpi=varpi, n=A.nrows(), outputs=C.nrows(), period=L,
                   modes_coincide=invertible)
     where = "" if invertible else f" on the invertible part Im A^n (dim {part.A.nrows()}, Fitting decomposition)"
@@ -685,7 +735,7 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
         return Decision("observable", unobservable_dim_AL=dim, certificate=None, reason=why,
                         states_explored=states, **common)
     x = part.T * _fmpq_column(found.x)
-    cert = Certificate("", found.cycle(), _primitive(_column(x)))
+    cert = Certificate("", _primitive_cycle(found.cycle()), _primitive(_column(x)))
     why = (f"L = {L}; {found.method}{where}: x0 satisfies A^a x0 in N_L for every a in "
            f"R = {list(found.residues) if len(found.residues) <= 40 else 'the residues of the cycle'} "
            f"(cyclic gaps <= varpi + 1 = {varpi + 1}); receiving exactly at the times of the cycle "
@@ -694,7 +744,13 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
                     reason=why, states_explored=states, **common)
 
 
-def max_varpi(A: Any, C: Any, mode: Mode = "observability", *, budget: int | None = None) -> int | str:
+def _budget(budget: Any) -> int | None:
+    if budget is not None and (isinstance(budget, bool) or not isinstance(budget, int) or budget < 1):
+        raise InvalidArgument(f"budget must be a positive integer or None, got {budget!r}")
+    return budget
+
+
+def max_varpi(A: Any, C: Any, mode: Mode = "observability", *, budget: int | None = DEFAULT_BUDGET) -> int | str:
     """:func:`verify.decide.max_varpi` through the fast paths (same answer).
 
     Examples
@@ -702,15 +758,14 @@ def max_varpi(A: Any, C: Any, mode: Mode = "observability", *, budget: int | Non
     >>> max_varpi([["3/5", "-4/5"], ["4/5", "3/5"]], [[1, 0]]), max_varpi([[0, 1], [1, 0]], [[1, 0]])
     ('unbounded', 0)
     """
-    from verify.decide import max_varpi as max_varpi_without_search
-
     A = exact_matrix(A, name="A", square=True)
     C = exact_matrix(C, name="C")
     check_pair(A, C)
     mode = validate_mode(mode)
+    budget = _budget(budget)
     L, invertible, part, search = _prepare(A, C)
     if search is None or (mode == "observability" and not invertible):
-        return max_varpi_without_search(A, C, mode)
+        return _max_varpi_without_search(A, C, mode)
     if search.find(L - 1, budget) is None:          # d = L: N_L = {0}
         return "unbounded"
     if search.find(0, budget) is not None:

@@ -24,8 +24,6 @@ Examples
 
 from __future__ import annotations
 
-import flint
-
 from verify.errors import BudgetExhausted
 from verify.matrices import exact_matrix, identity
 from verify.observability import unobservable_subspace
