@@ -18,7 +18,7 @@ from hypothesis import given, settings, strategies as st
 from oracles.brute_force import brute_force_worst_time
 from oracles.memo_search import MemoSearch
 from oracles.plants import block_diag, unimodular
-from properties.strategies import cycle_plants
+from properties.strategies import cycle_plants, rational_matrices
 from verify.budget import time_limit
 from verify.certificates import check_certificate
 from verify.decide import decide as slow_decide
@@ -29,6 +29,7 @@ from verify.matrices import identity
 from verify.observability import MODES, unobservable_subspace
 from verify.periods import eigenvalue_ratio_period
 from verify.primary import power_minimal_polynomial, primary_components, restriction
+from verify.real_periods import ratio_period, real_ratio_period, real_root_count
 from verify.scale import (PRIMES, ModularArrangement, RationalArrangement, ResidueSet, ScaleSearch,
                           SearchCounter, decide, gap_search, max_varpi, observed_rows,
                           progression_divisors)
@@ -113,6 +114,48 @@ def test_observed_rows_annihilate_the_unobservable_subspace(plant, d):
     N = unobservable_subspace(A ** d, C)
     assert rows.nrows() == plant.n - N.dim
     assert kernel(flint.fmpq_mat(rows)) == N if rows.nrows() else N.is_full()
+
+
+# -- the period of a real spectrum ---------------------------------------------------------
+
+@settings(max_examples=60)
+@given(st.integers(1, 6).flatmap(lambda n: rational_matrices(n, min_value=-3, max_value=3, max_denominator=2)),
+       st.booleans())
+def test_real_ratio_period_agrees(M, symmetric):
+    A = M + M.transpose() if symmetric else M
+    L = real_ratio_period(A)
+    if symmetric:
+        assert L is not None                                     # symmetric: real spectrum
+    if L is not None:
+        assert L == eigenvalue_ratio_period(A)
+    assert ratio_period(A) == eigenvalue_ratio_period(A)
+
+
+@settings(max_examples=40)
+@given(plants)
+def test_ratio_period_on_cycle_plants(plant):
+    assert ratio_period(plant.A) == plant.known_ratio_period() == eigenvalue_ratio_period(plant.A)
+
+
+def test_real_root_count():
+    x = flint.fmpq_poly([0, 1])
+    assert real_root_count((x - 1) * (x + 2) * (x**2 + 1)) == 2
+    assert real_root_count((x - 1) ** 3 * (x - 3)) == 2
+    assert real_root_count(x**2 - 2) == 2 and real_root_count(x**4 + 1) == 0
+    assert real_root_count(flint.fmpq_poly([5])) == 0
+    with pytest.raises(ValueError):
+        real_root_count(flint.fmpq_poly([]))
+
+
+def test_real_ratio_period_cases():
+    assert real_ratio_period(flint.fmpq_mat([[3, 0, 0], [0, -3, 0], [0, 0, 5]])) == 2
+    assert real_ratio_period(flint.fmpq_mat([[0, 2], [1, 0]])) == 2                 # ±√2
+    assert real_ratio_period(flint.fmpq_mat([[0, 2], [1, 1]])) == 1                 # 2, -1
+    assert real_ratio_period(flint.fmpq_mat([[0, 0], [0, 0]])) == 1
+    assert real_ratio_period(flint.fmpq_mat([[0, -1], [1, 0]])) is None
+    for n, eps in ((8, "1/3"), (9, "1/5"), (12, "-1/7"), (16, "1/2")):
+        A = ring_consensus(n, eps, (0,)).A
+        assert real_ratio_period(A) == eigenvalue_ratio_period(A)
 
 
 # -- Stage 2: primary components ---------------------------------------------------------

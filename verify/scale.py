@@ -136,7 +136,7 @@ from verify.decide import max_varpi as _max_varpi_without_search
 from verify.errors import BudgetExhausted, InvalidArgument
 from verify.matrices import exact_matrix, identity, nullspace
 from verify.observability import Mode, check_pair, validate_mode
-from verify.periods import eigenvalue_ratio_period
+from verify.real_periods import ratio_period
 from verify.primary import PrimaryComponent, primary_components
 from verify.subspaces import Subspace
 
@@ -664,7 +664,7 @@ def _prepared(key: tuple):
     A, C = flint.fmpq_mat(n, n, list(a_entries)), flint.fmpq_mat(p, n, list(c_entries))
     invertible = A.det() != 0
     part = _Part(identity(n), A, C) if invertible else _invertible_part(A, C)
-    L = eigenvalue_ratio_period(A)
+    L = ratio_period(A)
     search = ScaleSearch(part.A, part.C, L) if part.A.nrows() else None
     return L, invertible, part, search
 

@@ -1,0 +1,292 @@
+"""Benchmark of the decision at scale (issue 16): ``verify.scale`` against the current search.
+
+Every row of issue 16's table, timed in one run with the baseline measured in the same
+run (ratio = baseline / ours):
+
+* **ours**: :func:`verify.scale.decide` (progression certificates, primary components,
+  gap search modulo p), in-process, caches cleared, median of ``--repeat`` calls;
+* **baseline**: :func:`verify.decide.decide` (the memoised search of ``tests/oracles/
+  memo_search.py``, as on main), each call in a fresh child process so that its caches
+  are cold too, cut off after ``--limit`` seconds (reported as ``> limit``).
+
+Rows (issue 16; the random rows are fixed by seeds, and the "observable" rows take the
+first seed whose verdict is observable):
+
+=====================  ===================================================  ========
+row                    plant                                                target
+=====================  ===================================================  ========
+perm24_01              cyclic permutation n = 24, one random 0/1 row, ϖ=1     0.1 s
+perm30_01              the same, n = 30                                      0.1 s
+blocks_6_10_7          P_6 ⊕ P_10 ⊕ P_7 (L = 210), unimodular conjugate, ϖ=1  0.1 s
+blocks_6_10_7_moduli   2·P_6 ⊕ 3·P_10 ⊕ P_7 (three primary components), ϖ=1   0.1 s
+perm20_p2              P_20, two random integer outputs, ϖ=1 (observable)    0.5 s
+perm20_p3              P_20, three outputs, ϖ=2 (observable)                 0.5 s
+perm30_p3              P_30, three outputs, ϖ=2 (observable)                 5 s
+ring64_*               ring consensus n = 64 (verify.families), decide ϖ=1     1 s
+                       and max_varpi
+=====================  ===================================================  ========
+
+Then the growth (time per n) of cyclic permutations with three outputs at ϖ = 2 and of
+ring consensus, the eigenvalue-ratio period alone at n = 64 (is it the bottleneck?),
+and, for the design choice of Stage 3, the number of atoms (minimal nonzero flats) of
+the arrangement ``{U_a}`` against the states of the gap search.
+
+Run ``python tests/benchmarks/bench_scale.py [--json] [--limit S] [--repeat K]``.
+Not a test: nothing here asserts a time; verdicts of ours and of the baseline are
+compared and disagreements reported.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import random
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import flint
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # tests/ (for oracles)
+
+from oracles.plants import block_diag, unimodular  # noqa: E402
+from verify.families import ring_consensus  # noqa: E402
+from verify.matrices import matrix_to_strings  # noqa: E402
+from verify.observability import unobservable_subspace  # noqa: E402
+from verify.periods import eigenvalue_ratio_period  # noqa: E402
+import verify.scale as scale  # noqa: E402
+
+__all__ = ["main", "cases", "cyclic_permutation"]
+
+_CHILD = r"""
+import json, sys, time
+from verify.decide import decide, max_varpi
+from verify.matrices import exact_matrix
+job = json.loads(sys.stdin.read())
+A, C = exact_matrix(job["A"]), exact_matrix(job["C"])
+t0 = time.perf_counter()
+if job["what"] == "max_varpi":
+    out = {"answer": max_varpi(A, C)}
+else:
+    d = decide(A, C, job["varpi"], budget=10**9)
+    out = {"answer": d.verdict, "states": d.states_explored}
+out["seconds"] = time.perf_counter() - t0
+print(json.dumps(out))
+"""
+
+
+def cyclic_permutation(n: int) -> flint.fmpq_mat:
+    """``P_n`` of ``ex:cycle`` (``e_{i+1} -> e_i``)."""
+    return flint.fmpq_mat([[1 if j == (i + 1) % n else 0 for j in range(n)] for i in range(n)])
+
+
+def _rows(rng, p, n, entries):
+    return flint.fmpq_mat([[rng.choice(entries) for _ in range(n)] for _ in range(p)])
+
+
+def _first_observable_row(n, entries):
+    """The first seed's 0/1 row that makes (C, P_n) observable (so varpi = 0 is not trivial)."""
+    A = cyclic_permutation(n)
+    for seed in itertools.count():
+        C = _rows(random.Random(seed), 1, n, entries)
+        if unobservable_subspace(A, C).is_zero():
+            return A, C, seed
+
+
+def _first_observable_verdict(n, p, varpi):
+    """The first seed whose p random integer outputs make P_n observable under varpi (fast path)."""
+    A = cyclic_permutation(n)
+    for seed in itertools.count():
+        C = _rows(random.Random(1000 + seed), p, n, range(-2, 3))
+        if scale.decide(A, C, varpi).observable:
+            return A, C, seed
+
+
+def _blocks(lams):
+    rng = random.Random(210)
+    perm = [[[lam if j == (i + 1) % k else 0 for j in range(k)] for i in range(k)]
+            for k, lam in zip((6, 10, 7), lams)]
+    U = unimodular(23, [(rng.randrange(23), rng.randrange(23), rng.choice((-1, 1))) for _ in range(40)])
+    A = U * flint.fmpq_mat(block_diag(*perm)) * U.inv()
+    return A, _rows(rng, 1, 23, range(-2, 3))
+
+
+def cases():
+    """The table's rows: (name, A, C, what, varpi, target seconds, note)."""
+    out = []
+    for n in (24, 30):
+        A, C, seed = _first_observable_row(n, (0, 1))
+        out.append((f"perm{n}_01", A, C, "decide", 1, 0.1, f"seed {seed}"))
+    A, C = _blocks((1, 1, 1))
+    out.append(("blocks_6_10_7", A, C, "decide", 1, 0.1, "L = 210, one primary component"))
+    A, C = _blocks((2, 3, 1))
+    out.append(("blocks_6_10_7_moduli", A, C, "decide", 1, 0.1, "moduli 2, 3, 1: three components"))
+    for n, p, varpi, target in ((20, 2, 1, 0.5), (20, 3, 2, 0.5), (30, 3, 2, 5.0)):
+        A, C, seed = _first_observable_verdict(n, p, varpi)
+        out.append((f"perm{n}_p{p}", A, C, "decide", varpi, target, f"seed {1000 + seed}"))
+    for eps, agents in (("1/3", (0,)), ("1/3", (0, 1)), ("1/5", (0, 1))):
+        s = ring_consensus(64, eps, agents)
+        tag = f"ring64_eps{eps.replace('/', '_')}_a{''.join(map(str, agents))}"
+        out.append((tag, s.A, s.C, "decide", 1, 1.0, f"eps {eps}, agents {list(agents)}"))
+        out.append((tag + "_max", s.A, s.C, "max_varpi", None, 1.0, "max_varpi"))
+    return out
+
+
+def _clear_caches():
+    scale._prepared.cache_clear()     # (no row is singular: verify.decide's own cache is not used)
+
+
+def ours(A, C, what, varpi, repeat):
+    times, answer = [], None
+    for _ in range(max(1, repeat)):
+        _clear_caches()
+        t0 = time.perf_counter()
+        if what == "max_varpi":
+            answer, states = scale.max_varpi(A, C, budget=None), None
+        else:
+            d = scale.decide(A, C, varpi, budget=None)
+            answer, states = d.verdict, d.states_explored
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), answer, states
+
+
+def baseline(A, C, what, varpi, limit):
+    job = json.dumps({"A": matrix_to_strings(A), "C": matrix_to_strings(C), "what": what, "varpi": varpi})
+    try:
+        r = subprocess.run([sys.executable, "-c", _CHILD], input=job, capture_output=True, text=True,
+                           timeout=limit)
+    except subprocess.TimeoutExpired:
+        return None, None, None
+    if r.returncode != 0:
+        raise RuntimeError(f"baseline child failed: {r.stderr.strip().splitlines()[-1:]}")
+    out = json.loads(r.stdout)
+    return out["seconds"], out["answer"], out.get("states")
+
+
+def _fmt(seconds, limit):
+    return f"> {limit:g}" if seconds is None else f"{seconds:.4f}"
+
+
+def bench_rows(limit, repeat):
+    rows = []
+    for name, A, C, what, varpi, target, note in cases():
+        t, answer, states = ours(A, C, what, varpi, repeat)
+        tb, answer_b, states_b = baseline(A, C, what, varpi, limit)
+        rows.append({"name": name, "n": A.nrows(), "outputs": C.nrows(), "varpi": varpi, "what": what,
+                     "period": eigenvalue_ratio_period(A), "note": note, "ours_s": t, "answer": answer,
+                     "states": states, "baseline_s": tb, "baseline_answer": answer_b,
+                     "baseline_states": states_b, "target_s": target,
+                     "ratio": None if tb is None else tb / t, "ratio_at_least": limit / t if tb is None else None,
+                     "agree": None if tb is None else answer == answer_b, "within_target": t <= target})
+    return rows
+
+
+def growth_cycles(limit, repeat, sizes):
+    """P_n, three outputs, varpi = 2 (first observable seed): time per n, ours and baseline."""
+    out, baseline_dead = [], False
+    for n in sizes:
+        A, C, seed = _first_observable_verdict(n, 3, 2)
+        t, answer, states = ours(A, C, "decide", 2, repeat)
+        tb = answer_b = None
+        if not baseline_dead:
+            tb, answer_b, _ = baseline(A, C, "decide", 2, limit)
+            baseline_dead = tb is None
+        out.append({"n": n, "ours_s": t, "states": states, "baseline_s": tb,
+                    "agree": None if tb is None else answer == answer_b})
+    return out
+
+
+def growth_rings(limit, repeat, sizes):
+    """Ring consensus eps = 1/3, agents (0, 1): decide at varpi = 1 plus max_varpi."""
+    out = []
+    for n in sizes:
+        s = ring_consensus(n, "1/3", (0, 1))
+        t_d, v, _ = ours(s.A, s.C, "decide", 1, repeat)
+        t_m, m, _ = ours(s.A, s.C, "max_varpi", None, repeat)
+        tb, mb, _ = baseline(s.A, s.C, "max_varpi", None, limit)
+        t0 = time.perf_counter()
+        L = eigenvalue_ratio_period(s.A)
+        t_period = time.perf_counter() - t0
+        out.append({"n": n, "period": L, "period_s": t_period, "decide_s": t_d, "max_varpi_s": t_m,
+                    "max_varpi": m, "baseline_max_varpi_s": tb, "agree": None if tb is None else m == mb})
+    return out
+
+
+def atoms_vs_states(sizes):
+    """Generic P_n with two outputs: atoms of {U_a} (minimal nonzero flats) vs gap-search states.
+
+    With ``U_a`` of codimension 2 in general position every ``m``-subset of residues
+    (``m = ceil(n/2) - 1``) meets in a 2- or 1-dimensional atom; the atoms are counted by
+    enumerating those subsets exactly and keeping the distinct nonzero minimal flats.
+    """
+    out = []
+    for n in sizes:
+        A, C, _ = _first_observable_verdict(n, 2, 1)
+        search = scale.ScaleSearch(A, C, n)
+        search.find(1)
+        states = search.last_stats["states"]
+        E = [C * (A ** a) for a in range(n)]
+        m = (n - 1) // 2
+        t0 = time.perf_counter()
+        atoms = set()
+        for S in itertools.combinations(range(n), m):
+            rows = [e for a in S for e in E[a].entries()]
+            M = flint.fmpq_mat(len(rows) // n, n, rows)
+            R, rank = M.rref()
+            if rank < n:
+                atoms.add(tuple(R.entries()[: rank * n]))
+        out.append({"n": n, "atoms": len(atoms), "atoms_up_to_rotation": len(atoms) // n,
+                    "search_states": states, "atom_enumeration_s": time.perf_counter() - t0})
+    return out
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    parser.add_argument("--limit", type=float, default=60.0, help="seconds before the baseline is cut off")
+    parser.add_argument("--growth-limit", type=float, default=20.0,
+                        help="cut-off of the baseline in the growth tables")
+    parser.add_argument("--repeat", type=int, default=3, help="repetitions of ours (median)")
+    args = parser.parse_args(argv)
+    rows = bench_rows(args.limit, args.repeat)
+    cycles = growth_cycles(args.growth_limit, args.repeat, range(12, 31, 2))
+    rings = growth_rings(args.growth_limit, args.repeat, (8, 16, 32, 64, 96))
+    atoms = atoms_vs_states((10, 12, 14, 16))
+    if args.json:
+        print(json.dumps({"benchmark": "scale", "rows": rows, "growth_cycles": cycles,
+                          "growth_rings": rings, "atoms_vs_states": atoms}, indent=2))
+        return 0
+    print(f"{'row':<26} {'n':>3} {'p':>2} {'ϖ':>2} {'L':>4} {'verdict':<15} {'states':>6} {'ours s':>8} "
+          f"{'target':>6} {'baseline s':>10} {'ratio':>9} agree")
+    for r in rows:
+        ratio = f"{r['ratio']:.0f}x" if r["ratio"] is not None else f">{r['ratio_at_least']:.0f}x"
+        states = "" if r["states"] is None else str(r["states"])
+        print(f"{r['name']:<26} {r['n']:>3} {r['outputs']:>2} {r['varpi'] if r['varpi'] is not None else '-':>2} "
+              f"{r['period']:>4} {str(r['answer']):<15} {states:>6} {r['ours_s']:>8.4f} {r['target_s']:>6g} "
+              f"{_fmt(r['baseline_s'], args.limit):>10} {ratio:>9} {r['agree']}")
+    print(f"\nall within target: {all(r['within_target'] for r in rows)}; "
+          f"disagreements: {[r['name'] for r in rows if r['agree'] is False] or 'none'}")
+    print("\ngrowth: P_n, three outputs, varpi = 2 (observable seeds)")
+    print(f"{'n':>3} {'states':>7} {'ours s':>8} {'baseline s':>11} agree")
+    for r in cycles:
+        print(f"{r['n']:>3} {r['states']:>7} {r['ours_s']:>8.4f} {_fmt(r['baseline_s'], args.growth_limit):>11} "
+              f"{r['agree']}")
+    print("\ngrowth: ring consensus eps = 1/3, agents (0, 1)")
+    print(f"{'n':>3} {'L':>2} {'period s':>9} {'decide s':>9} {'max_varpi s':>11} {'max_varpi':>9} "
+          f"{'baseline mv s':>13} agree")
+    for r in rings:
+        print(f"{r['n']:>3} {r['period']:>2} {r['period_s']:>9.4f} {r['decide_s']:>9.4f} {r['max_varpi_s']:>11.4f} "
+              f"{str(r['max_varpi']):>9} {_fmt(r['baseline_max_varpi_s'], args.growth_limit):>13} {r['agree']}")
+    print("\nStage 3 design: atoms of {U_a} vs gap-search states (P_n, two generic outputs, varpi = 1)")
+    print(f"{'n':>3} {'atoms':>7} {'/rotation':>9} {'states':>7} {'enumeration s':>13}")
+    for r in atoms:
+        print(f"{r['n']:>3} {r['atoms']:>7} {r['atoms_up_to_rotation']:>9} {r['search_states']:>7} "
+              f"{r['atom_enumeration_s']:>13.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
