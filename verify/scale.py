@@ -90,12 +90,22 @@ The state space is finite, so the search terminates; it is exhaustive over the
 candidate family of rule 1, so ``None`` is a proof (over Q, or over ``F_p`` with
 the reduction lemma).
 
-Why not enumerate minimal flats: every nonzero flat contains a minimal nonzero
+Why not enumerate minimal flats.  Every nonzero flat contains a minimal nonzero
 one whose closure ``{a : F ⊆ U_a}`` is at least as large, so searching the atoms of
-the flat lattice is complete too, but generic plants have far more atoms than
-admissible prefixes (a cyclic ``P_20`` with two outputs: ``C(20, 9) / 20 = 8398``
-rotation classes of 2-dimensional atoms against 76 search states), so the gap
-search with rules 1-4 is used (``tests/benchmarks/bench_scale.py`` counts both).
+the flat lattice is complete too; but measured on ``P_n`` with two generic outputs
+(``tests/benchmarks/bench_scale.py``) the atoms are all ``C(n, ⌈n/2⌉ - 1)``
+intersections (``n = 16``: 11440, 715 up to rotation) and grow about ×3.8 per two
+more states, while the gap search at ``ϖ = 1`` expands 69 states growing ×1.9.
+
+Why plant automorphisms do not prune it.  An invertible ``M`` with ``M A = A M`` and
+``M N_L = N_L`` has ``M U_a = A^{-a} M N_L = U_a``, so it *fixes* every flat
+``V_R``: it never identifies two search states (it would only merge atoms into
+orbits).  A circulant commutes with the shift ``P``, but ``P N_L = N_L`` only for
+shift-invariant outputs.  Automorphisms that move residues are rotations (``A``
+itself: rule 1) or, for circulants, multipliers ``M A M^{-1} = A^u`` with
+``M U_a = U_{ua}``; ``a ↦ ua`` does not preserve cyclic gaps unless ``u = ±1``, so
+only a reflection (``u = -1``, at most a factor 2) would shrink the family; it is
+not used.
 
 Examples
 --------
@@ -322,6 +332,7 @@ class ModularArrangement:
         Ap = flint.nmod_mat(A_int, p)
         E = [flint.nmod_mat(EN, p)]
         for _ in range(1, L):
+            checkpoint()
             E.append(E[-1] * Ap)
         return cls(E, p)
 
@@ -369,6 +380,7 @@ class RationalArrangement:
         A = flint.fmpq_mat(A_int)
         E = [flint.fmpq_mat(EN)]
         for _ in range(1, L):
+            checkpoint()
             E.append(E[-1] * A)
         return cls(E)
 
@@ -517,6 +529,7 @@ class _Component:
         """A nonzero ``y`` with ``E_a y = 0`` for all ``a ∈ residues`` (over Q), or None."""
         rows, power, at = [], identity(self.dim).numer_denom()[0], 0
         for a in sorted(residues):
+            checkpoint()
             while at < a:
                 power, at = power * self.A_int, at + 1
             rows.extend((self.EN * power).entries())
