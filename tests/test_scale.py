@@ -330,15 +330,17 @@ def test_bad_primes_and_the_rational_search_agree(pair, varpi, primes):
 
 
 def test_a_bad_prime_is_detected_and_recovered():
-    A = flint.fmpq_mat(perm(3, 2))            # 2 P_3: A = 0 mod 2, every U_a = F_2^3 for a >= 1
-    C = flint.fmpq_mat([[1, 0, 0]])
-    search = ScaleSearch(A, C, 3, primes=(2,))
-    assert search.find(0) is None
+    """2 P_5 is 0 mod 2: every U_a with a >= 1 is all of F_2^5, so mod 2 'finds' sets that fail over Q."""
+    A = flint.fmpq_mat(perm(5, 2))
+    C = flint.fmpq_mat([[1, 2, 0, 1, 3], [0, 1, 1, 2, 0]])
+    search = ScaleSearch(A, C, 5, primes=(2,))
+    assert search.find(1) is None and MemoSearch(A, C, 5).find(1) is None
     assert search.last_stats["bad_primes"] == [2] and search.last_stats["rational_search"]
-    assert ScaleSearch(A, C, 3, primes=(2, PRIMES[0])).find(0) is None
-    found = ScaleSearch(A, C, 3, primes=(2,)).find(1)
+    search = ScaleSearch(A, C, 5, primes=(2, PRIMES[0]))
+    assert search.find(1) is None and search.last_stats["proved_modulo"] == [PRIMES[0]]
+    found = ScaleSearch(A, C, 5, primes=(2,)).find(2)
     assert found is not None and found.method.startswith("search")
-    assert_residue_certificate(A, C, 3, 1, found)
+    assert_residue_certificate(A, C, 5, 2, found)
 
 
 def test_primes_are_prime():

@@ -12,7 +12,9 @@ valid), ``N_L`` the unobservable subspace of ``(C, A^L)`` and
 
 The decomposition (what :func:`primary_components` computes)
 -----------------------------------------------------------
-Factor ``χ_A = ∏_g g^{k_g}`` over Q into distinct monic irreducibles.  For a factor
+Factor the minimal polynomial ``μ_A = ∏_g g^{k_g}`` over Q into distinct monic
+irreducibles (the same ``g`` as in ``χ_A``; ``ker g(A)^k`` is the same for every
+``k >= k_g``, and the smaller exponent keeps ``g(A)^k`` cheap).  For a factor
 ``g`` with a root ``α`` let ``f_g`` be the minimal polynomial of ``α^L`` (the same
 for every root: the roots of ``g`` are Galois conjugate, and so are their ``L``-th
 powers); it is the squarefree part of ``charpoly(F_g^L)``, ``F_g`` the companion
@@ -117,7 +119,7 @@ class PrimaryComponent:
         The monic irreducible ``f`` with ``A^L|E_f`` having characteristic
         polynomial ``f^m``.
     factors_of_A : tuple of flint.fmpq_poly
-        The irreducible factors ``g`` of ``χ_A`` grouped into this component.
+        The irreducible factors ``g`` of ``χ_A`` (and ``μ_A``) grouped into this component.
     period : int
         Eigenvalue-ratio period ``L_f`` of the restriction (divides ``L``).
     """
@@ -159,7 +161,7 @@ def power_minimal_polynomial(g: flint.fmpq_poly, L: int) -> flint.fmpq_poly:
 
 
 def _poly_at(g: flint.fmpq_poly, A: flint.fmpq_mat) -> flint.fmpq_mat:
-    """``g(A)`` by Horner's rule."""
+    """``g(A)`` by Horner's rule (over Q: reduced fractions stay smaller than a scaled integer form)."""
     coeffs = g.coeffs()
     n = A.nrows()
     G = identity(n) * coeffs[-1]
@@ -234,7 +236,7 @@ def primary_components(A: flint.fmpq_mat, L: int) -> list[PrimaryComponent]:
         return []
     if A.det() == 0:
         raise InvalidArgument("primary_components needs an invertible A (restrict to Im A^n first)")
-    _, factors = A.charpoly().factor()
+    _, factors = A.minpoly().factor()       # exponents: the smallest with the same kernels
     groups: dict[tuple, list[tuple[flint.fmpq_poly, int]]] = {}
     minimal: dict[tuple, flint.fmpq_poly] = {}
     for g, k in factors:

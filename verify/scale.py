@@ -24,6 +24,9 @@ divisors ``<= s`` need a test: ``d | d'`` makes every ``A^d``-invariant subspace
 ``A^{d'}``-invariant, so ``unobs(C, A^d) ⊆ unobs(C, A^{d'})``.  ``d = L`` (when
 ``s >= L``) is the corollary "``ϖ >= L - 1`` and ``N_L ≠ 0``", ``d = 1`` the classical
 unobservable subspace.  Each test is one exact Krylov row-space computation.
+Stage 1 is complete for ``s = 1`` (the only admissible ``R`` is ``Z_L``: ``d = 1``)
+and for ``s >= L`` (``R = {0}`` is admissible: ``d = L``), so Stages 2-3 run only for
+``2 <= s < L`` and ``N_L ≠ 0``.
 
 Stage 2: primary components (:mod:`verify.primary`)
 ---------------------------------------------------
@@ -629,6 +632,9 @@ class ScaleSearch:
                 stats["stage"] = "progression"
                 x = _primitive(_column(U))
                 return ResidueSet(tuple(range(0, L, d)), L, d, x, f"progression d = {d}")
+        if step == 1:                                          # R = Z_L: the progression d = 1
+            stats["stage"] = "varpi = 0"
+            return None
         if self.unobservable_after(L).ncols() == 0:             # N_L = {0}: every varpi
             stats["stage"] = "N_L = 0"
             return None
@@ -671,10 +677,34 @@ class ScaleSearch:
 
 # -- decide-shaped entries -----------------------------------------------------------------
 
+class _PairKey:
+    """Cache key of a pair: exact equality, a cheap hash (shape, diagonal, first row of C).
+
+    Hashing every entry of a 128 x 128 rational matrix costs more than the decision of a
+    ring network; equal pairs have equal hashes, and collisions are resolved by ``==``.
+    """
+
+    __slots__ = ("A", "C", "_hash")
+
+    def __init__(self, A: flint.fmpq_mat, C: flint.fmpq_mat):
+        self.A, self.C = flint.fmpq_mat(A), flint.fmpq_mat(C)
+        n = A.nrows()
+        probe = [A[i, i] for i in range(n)] + [A[i, (i + 1) % n] for i in range(n)]
+        probe += [C[0, j] for j in range(n)] if C.nrows() else []
+        self._hash = hash((n, C.nrows(), tuple(str(x) for x in probe)))
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __eq__(self, other) -> bool:
+        return (isinstance(other, _PairKey) and self.A.nrows() == other.A.nrows()
+                and self.C.nrows() == other.C.nrows() and self.A == other.A and self.C == other.C)
+
+
 @functools.lru_cache(maxsize=16)
-def _prepared(key: tuple):
-    n, p, a_entries, c_entries = key
-    A, C = flint.fmpq_mat(n, n, list(a_entries)), flint.fmpq_mat(p, n, list(c_entries))
+def _prepared(key: _PairKey):
+    A, C = key.A, key.C
+    n = A.nrows()
     invertible = A.det() != 0
     part = _Part(identity(n), A, C) if invertible else _invertible_part(A, C)
     L = ratio_period(A)
@@ -683,7 +713,7 @@ def _prepared(key: tuple):
 
 
 def _prepare(A: flint.fmpq_mat, C: flint.fmpq_mat):
-    return _prepared((A.nrows(), C.nrows(), tuple(A.entries()), tuple(C.entries())))
+    return _prepared(_PairKey(A, C))
 
 
 def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,

@@ -51,12 +51,14 @@ from pathlib import Path
 import flint
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # tests/ (for oracles)
+sys.path.insert(0, str(Path(__file__).resolve().parent))       # bench_decide's plant generator
 
 from oracles.plants import block_diag, unimodular  # noqa: E402
 from verify.families import ring_consensus  # noqa: E402
 from verify.matrices import matrix_to_strings  # noqa: E402
 from verify.observability import unobservable_subspace  # noqa: E402
 from verify.periods import eigenvalue_ratio_period  # noqa: E402
+from verify.real_periods import ratio_period  # noqa: E402
 import verify.scale as scale  # noqa: E402
 
 __all__ = ["main", "cases", "cyclic_permutation"]
@@ -139,8 +141,16 @@ def _clear_caches():
     scale._prepared.cache_clear()     # (no row is singular: verify.decide's own cache is not used)
 
 
-def ours(A, C, what, varpi, repeat):
-    times, answer = [], None
+def _path(reason: str) -> str:
+    if "progression d =" in reason:
+        return "progression"
+    if "is {0}" in reason:
+        return "N_L = 0"
+    return "search"
+
+
+def ours(A, C, what, varpi, repeat, with_path=False):
+    times, answer, path = [], None, "max_varpi"
     for _ in range(max(1, repeat)):
         _clear_caches()
         t0 = time.perf_counter()
@@ -148,8 +158,10 @@ def ours(A, C, what, varpi, repeat):
             answer, states = scale.max_varpi(A, C, budget=None), None
         else:
             d = scale.decide(A, C, varpi, budget=None)
-            answer, states = d.verdict, d.states_explored
+            answer, states, path = d.verdict, d.states_explored, _path(d.reason)
         times.append(time.perf_counter() - t0)
+    if with_path:
+        return statistics.median(times), answer, states, path
     return statistics.median(times), answer, states
 
 
@@ -173,9 +185,10 @@ def _fmt(seconds, limit):
 def bench_rows(limit, repeat):
     rows = []
     for name, A, C, what, varpi, target, note in cases():
-        t, answer, states = ours(A, C, what, varpi, repeat)
+        t, answer, states, path = ours(A, C, what, varpi, repeat, with_path=True)
         tb, answer_b, states_b = baseline(A, C, what, varpi, limit)
         rows.append({"name": name, "n": A.nrows(), "outputs": C.nrows(), "varpi": varpi, "what": what,
+                     "path": path,
                      "period": eigenvalue_ratio_period(A), "note": note, "ours_s": t, "answer": answer,
                      "states": states, "baseline_s": tb, "baseline_answer": answer_b,
                      "baseline_states": states_b, "target_s": target,
@@ -209,10 +222,45 @@ def growth_rings(limit, repeat, sizes):
         tb, mb, _ = baseline(s.A, s.C, "max_varpi", None, limit)
         t0 = time.perf_counter()
         L = eigenvalue_ratio_period(s.A)
-        t_period = time.perf_counter() - t0
-        out.append({"n": n, "period": L, "period_s": t_period, "decide_s": t_d, "max_varpi_s": t_m,
+        t1 = time.perf_counter()
+        L_fast = ratio_period(s.A)
+        t2 = time.perf_counter()
+        assert L == L_fast
+        out.append({"n": n, "period": L, "period_s": t1 - t0, "real_period_s": t2 - t1,
+                    "decide_s": t_d, "max_varpi_s": t_m,
                     "max_varpi": m, "baseline_max_varpi_s": tb, "agree": None if tb is None else m == mb})
     return out
+
+
+def small_plants(count):
+    """bench_decide's random cycle plants (n <= 10, L <= 12): medians, ours and verify.decide in-process."""
+    import importlib
+
+    from bench_decide import random_cycle_plant
+
+    old = importlib.import_module("verify.decide")
+    old_cache = getattr(old, "_prepared_from_key", None)
+    rng = random.Random(2026)
+    ours_t, base_t, agree, cases = [], [], 0, 0
+    while cases < count:
+        A, C = random_cycle_plant(rng, rng.randint(2, 10))
+        if eigenvalue_ratio_period(A) > 12:
+            continue
+        cases += 1
+        varpi, mode = rng.randint(0, 3), rng.choice(["observability", "reconstructability"])
+        for clear in (_clear_caches, getattr(old_cache, "cache_clear", lambda: None)):
+            clear()
+        t0 = time.perf_counter()
+        fast = scale.decide(A, C, varpi, mode)
+        t1 = time.perf_counter()
+        slow = old.decide(A, C, varpi, mode)
+        t2 = time.perf_counter()
+        ours_t.append(t1 - t0)
+        base_t.append(t2 - t1)
+        agree += fast.verdict == slow.verdict
+    return {"plants": cases, "ours_median_ms": 1e3 * statistics.median(ours_t),
+            "baseline_median_ms": 1e3 * statistics.median(base_t),
+            "ours_max_ms": 1e3 * max(ours_t), "baseline_max_ms": 1e3 * max(base_t), "agree": agree}
 
 
 def atoms_vs_states(sizes):
@@ -250,22 +298,24 @@ def main(argv=None) -> int:
     parser.add_argument("--growth-limit", type=float, default=20.0,
                         help="cut-off of the baseline in the growth tables")
     parser.add_argument("--repeat", type=int, default=3, help="repetitions of ours (median)")
+    parser.add_argument("--plants", type=int, default=200, help="random small plants (bench_decide's)")
     args = parser.parse_args(argv)
     rows = bench_rows(args.limit, args.repeat)
     cycles = growth_cycles(args.growth_limit, args.repeat, range(12, 31, 2))
-    rings = growth_rings(args.growth_limit, args.repeat, (8, 16, 32, 64, 96))
+    rings = growth_rings(args.growth_limit, args.repeat, (8, 16, 32, 64, 96, 128))
     atoms = atoms_vs_states((10, 12, 14, 16))
+    small = small_plants(args.plants)
     if args.json:
         print(json.dumps({"benchmark": "scale", "rows": rows, "growth_cycles": cycles,
-                          "growth_rings": rings, "atoms_vs_states": atoms}, indent=2))
+                          "growth_rings": rings, "atoms_vs_states": atoms, "small_plants": small}, indent=2))
         return 0
-    print(f"{'row':<26} {'n':>3} {'p':>2} {'ϖ':>2} {'L':>4} {'verdict':<15} {'states':>6} {'ours s':>8} "
-          f"{'target':>6} {'baseline s':>10} {'ratio':>9} agree")
+    print(f"{'row':<26} {'n':>3} {'p':>2} {'ϖ':>2} {'L':>4} {'verdict':<15} {'path':<12} {'states':>6} "
+          f"{'ours s':>8} {'target':>6} {'baseline s':>10} {'ratio':>9} agree")
     for r in rows:
         ratio = f"{r['ratio']:.0f}x" if r["ratio"] is not None else f">{r['ratio_at_least']:.0f}x"
         states = "" if r["states"] is None else str(r["states"])
         print(f"{r['name']:<26} {r['n']:>3} {r['outputs']:>2} {r['varpi'] if r['varpi'] is not None else '-':>2} "
-              f"{r['period']:>4} {str(r['answer']):<15} {states:>6} {r['ours_s']:>8.4f} {r['target_s']:>6g} "
+              f"{r['period']:>4} {str(r['answer']):<15} {r['path']:<12} {states:>6} {r['ours_s']:>8.4f} {r['target_s']:>6g} "
               f"{_fmt(r['baseline_s'], args.limit):>10} {ratio:>9} {r['agree']}")
     print(f"\nall within target: {all(r['within_target'] for r in rows)}; "
           f"disagreements: {[r['name'] for r in rows if r['agree'] is False] or 'none'}")
@@ -275,16 +325,21 @@ def main(argv=None) -> int:
         print(f"{r['n']:>3} {r['states']:>7} {r['ours_s']:>8.4f} {_fmt(r['baseline_s'], args.growth_limit):>11} "
               f"{r['agree']}")
     print("\ngrowth: ring consensus eps = 1/3, agents (0, 1)")
-    print(f"{'n':>3} {'L':>2} {'period s':>9} {'decide s':>9} {'max_varpi s':>11} {'max_varpi':>9} "
-          f"{'baseline mv s':>13} agree")
+    print(f"{'n':>3} {'L':>2} {'periods.py s':>12} {'real_periods s':>14} {'decide s':>9} {'max_varpi s':>11} "
+          f"{'max_varpi':>9} {'baseline mv s':>13} agree")
     for r in rings:
-        print(f"{r['n']:>3} {r['period']:>2} {r['period_s']:>9.4f} {r['decide_s']:>9.4f} {r['max_varpi_s']:>11.4f} "
+        print(f"{r['n']:>3} {r['period']:>2} {r['period_s']:>12.4f} {r['real_period_s']:>14.4f} {r['decide_s']:>9.4f} "
+              f"{r['max_varpi_s']:>11.4f} "
               f"{str(r['max_varpi']):>9} {_fmt(r['baseline_max_varpi_s'], args.growth_limit):>13} {r['agree']}")
     print("\nStage 3 design: atoms of {U_a} vs gap-search states (P_n, two generic outputs, varpi = 1)")
     print(f"{'n':>3} {'atoms':>7} {'/rotation':>9} {'states':>7} {'enumeration s':>13}")
     for r in atoms:
         print(f"{r['n']:>3} {r['atoms']:>7} {r['atoms_up_to_rotation']:>9} {r['search_states']:>7} "
               f"{r['atom_enumeration_s']:>13.3f}")
+    print(f"\nsmall plants (bench_decide's generator, {small['plants']} plants): median ours "
+          f"{small['ours_median_ms']:.2f} ms vs verify.decide {small['baseline_median_ms']:.2f} ms, max "
+          f"{small['ours_max_ms']:.1f} vs {small['baseline_max_ms']:.1f} ms, verdicts agree on "
+          f"{small['agree']}/{small['plants']}")
     return 0
 
 
