@@ -16,7 +16,8 @@ is seen iff ``sin(2πkj/n) ≠ 0``, so agents ``(0, 1)`` make ``(C, A)`` observa
 Eigenvalue ratios are real, so the only root-of-unity ratio is ``-1`` (two
 eigenvalues summing to 0, e.g. ``1 - 4ε`` and ``1 - 2ε`` for ``ε = 1/3`` when
 ``4 | n``): the period is 1 or 2, and with ``ε = 1/5`` every eigenvalue is positive.
-``ε = 1/4`` (``n`` even) or ``ε = 1/2`` (``4 | n``) make ``A`` singular.
+``ε = 1/4`` (``n`` even), ``ε = 1/3`` (``3 | n``) or ``ε = 1/2`` (``4 | n``) make ``A``
+singular (the decision then works on the invertible part).
 
 These are the plants with many root-of-unity structures that networked users
 bring (circulant couplings): the decision at ``n = 64`` is timed in
