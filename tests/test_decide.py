@@ -180,10 +180,11 @@ def test_accepts_fmpq_mat_and_strings():
 
 
 def test_budget_exhausted():
-    A, C = circulant(7)
+    A, C = circulant(7)          # varpi = 1 needs a gap search (7 is prime: no progression)
     with pytest.raises(BudgetExhausted) as info:
-        decide(A, C, 0, budget=1)
-    assert info.value.stats["states_explored"] == 1
+        decide(A, C, 1, budget=1)
+    assert info.value.stats["states_explored"] == 1 and info.value.stats["stage"] == "search"
+    assert decide(A, C, 0, budget=1).observable       # varpi = 0: a progression test, no state
 
 
 def test_decision_is_frozen():
@@ -329,7 +330,7 @@ def test_package_level_api():
 def test_one_state_budget_covers_the_binary_search_and_progress_is_reported():
     from verify.decide import decide_with_max_varpi
 
-    A, C = circulant(20)
+    A, C = circulant(23)          # prime: every varpi of the binary search needs a gap search
 
     class Recorder:
         def __init__(self):
@@ -341,7 +342,7 @@ def test_one_state_budget_covers_the_binary_search_and_progress_is_reported():
     bar = Recorder()
     d, best = decide_with_max_varpi(A, C, None, budget=10**6, progress=bar)
     assert best == 0 and d.varpi == 1 and d.verdict == "not_observable"
-    assert bar.calls and {"states", "varpi", "period"} <= set(bar.calls[-1])
+    assert bar.calls and {"states", "depth", "varpi", "period"} <= set(bar.calls[-1])
     total = bar.calls[-1]["states"]
     # the same run with a budget just below what the whole run needs stops (exit 3)
     with pytest.raises(BudgetExhausted):

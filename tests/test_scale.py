@@ -1,9 +1,10 @@
 """verify.scale / verify.primary / verify.families: the fast decision paths against the oracles.
 
 Oracles: ``tests/oracles/memo_search.py`` (the memoised search of verify.decide before
-issue 16, frozen), ``tests/oracles/brute_force.py`` (the definitions, prefix by prefix),
-``verify.certificates.check_certificate`` (independent certificate check) and the current
-``verify.decide.decide``.
+issue 16, frozen; ``memo_decide`` is the whole decision as it was), ``tests/oracles/brute_force.py``
+(the definitions, prefix by prefix), ``tests/oracles/real_periods.py`` (Sturm chains: the
+period of a real spectrum) and ``verify.certificates.check_certificate`` (independent
+certificate check).  ``verify.decide.decide`` runs through ``verify.scale`` since issue 16.
 """
 
 from __future__ import annotations
@@ -16,23 +17,21 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from oracles.brute_force import brute_force_worst_time
-from oracles.memo_search import MemoSearch
+from oracles.memo_search import MemoSearch, memo_decide, memo_max_varpi
+from oracles.real_periods import ratio_period, real_ratio_period, real_root_count
 from oracles.plants import block_diag, unimodular
 from properties.strategies import cycle_plants, rational_matrices
 from verify.budget import time_limit
 from verify.certificates import check_certificate
-from verify.decide import decide as slow_decide
-from verify.decide import max_varpi as slow_max_varpi
+from verify.decide import decide, max_varpi
 from verify.errors import BudgetExhausted, DimensionError, InputError, InvalidArgument
 from verify.families import ring_consensus, ring_laplacian, system_toml, write_system_file
 from verify.matrices import identity
 from verify.observability import MODES, unobservable_subspace
 from verify.periods import eigenvalue_ratio_period
 from verify.primary import power_minimal_polynomial, primary_components, restriction
-from verify.real_periods import ratio_period, real_ratio_period, real_root_count
 from verify.scale import (PRIMES, ModularArrangement, RationalArrangement, ResidueSet, ScaleSearch,
-                          SearchCounter, decide, gap_search, max_varpi, observed_rows,
-                          progression_divisors)
+                          SearchCounter, gap_search, observed_rows, progression_divisors)
 from verify.subspaces import Subspace, kernel
 from verify.systems import load_system
 
@@ -360,7 +359,7 @@ def test_search_inputs_and_budget():
     search = ScaleSearch(A, C, 16)
     with pytest.raises(BudgetExhausted) as info:
         search.find(1, budget=3)
-    assert info.value.stats["states_explored"] == 4 and info.value.stats["period"] == 16
+    assert info.value.stats["states_explored"] == 3 and info.value.stats["period"] == 16
     with pytest.raises(BudgetExhausted, match="time limit"):
         with time_limit(1e-9):
             ScaleSearch(A, C, 16).find(1)
@@ -407,7 +406,7 @@ def test_components_decide_separately():
     assert L == 12 and [c.dim for c in search.components] == [3, 4]
     for varpi in range(4):
         _check_against_oracle(A, C, varpi, ScaleSearch(A, C, L))
-    assert max_varpi(A, C) == slow_max_varpi(A, C)
+    assert max_varpi(A, C) == memo_max_varpi(A, C)
 
 
 # -- the decide-shaped entry against verify.decide and the brute force ------------------------
@@ -448,24 +447,24 @@ def test_decide_agrees_with_brute_force(pair, varpi, mode):
 @given(with_singular_part(st.one_of(plants, plants2)), st.integers(0, 4), st.sampled_from(MODES))
 def test_decide_agrees_with_verify_decide(pair, varpi, mode):
     A, C = pair
-    fast, slow = decide(A, C, varpi, mode), slow_decide(A, C, varpi, mode)
+    fast, slow = decide(A, C, varpi, mode), memo_decide(A, C, varpi, mode)
     assert (fast.verdict, fast.period, fast.unobservable_dim_AL, fast.modes_coincide) == \
         (slow.verdict, slow.period, slow.unobservable_dim_AL, slow.modes_coincide)
     assert (fast.certificate is None) == fast.observable
     if not fast.observable:
         assert_certificate(A, C, fast)
     if varpi == 0:
-        assert max_varpi(A, C, mode) == slow_max_varpi(A, C, mode)
+        assert max_varpi(A, C, mode) == memo_max_varpi(A, C, mode)
 
 
-def test_decide_validation_matches_verify_decide():
+def test_decide_validation():
     with pytest.raises(InputError, match="varpi must be >= 0"):
         decide([[1]], [[1]], -1)
     with pytest.raises(InputError, match="mode must be"):
         decide([[1]], [[1]], 0, mode="detectability")
     with pytest.raises(DimensionError, match="columns"):
         decide([[1, 0], [0, 1]], [[1, 0, 0]], 0)
-    with pytest.raises(InvalidArgument, match="budget"):
+    with pytest.raises(InputError, match="budget"):
         decide([[1]], [[1]], 0, budget=0)
     d = decide([["3/5", "-4/5"], ["4/5", "3/5"]], [[1, 0]], 10**6)
     assert d.verdict == "observable" and d.unobservable_dim_AL == 0
@@ -498,13 +497,13 @@ def test_ring_consensus_structure():
 @pytest.mark.parametrize("n", [3, 4, 8, 12])
 def test_ring_consensus_verdicts(n):
     one = ring_consensus(n, "1/3", (0,))
-    assert max_varpi(one.A, one.C) == slow_max_varpi(one.A, one.C) == -1
+    assert max_varpi(one.A, one.C) == memo_max_varpi(one.A, one.C) == -1
     two = ring_consensus(n, "1/5", (0, 1))
     assert eigenvalue_ratio_period(two.A) == 1
-    assert max_varpi(two.A, two.C) == "unbounded" == slow_max_varpi(two.A, two.C)
+    assert max_varpi(two.A, two.C) == "unbounded" == memo_max_varpi(two.A, two.C)
     third = ring_consensus(n, "1/3", (0, 1))
     for varpi in (0, 1, 2):
-        fast, slow = decide(third.A, third.C, varpi), slow_decide(third.A, third.C, varpi)
+        fast, slow = decide(third.A, third.C, varpi), memo_decide(third.A, third.C, varpi)
         assert fast.verdict == slow.verdict
         if not fast.observable:
             assert_certificate(third.A, third.C, fast)
@@ -516,7 +515,7 @@ def test_ring_consensus_singular():
     s = ring_consensus(8, "1/2", (0, 1))                     # eigenvalue cos(2 pi 2/8) = 0
     assert s.A.det() == 0
     for mode in MODES:
-        fast, slow = decide(s.A, s.C, 1, mode), slow_decide(s.A, s.C, 1, mode)
+        fast, slow = decide(s.A, s.C, 1, mode), memo_decide(s.A, s.C, 1, mode)
         assert fast.verdict == slow.verdict
         if not fast.observable:
             assert_certificate(s.A, s.C, fast)

@@ -1,8 +1,9 @@
 """Exact decision of observability under at most ϖ consecutive losses, with certificates.
 
-Layer: ``verify`` decision procedure, above :mod:`verify.observability`,
-:mod:`verify.subspaces` and :mod:`verify.periods` (flint only; no numpy, scipy,
-python-control or matplotlib, so ``dosbench decide`` starts fast).
+Layer: ``verify`` decision procedure, above :mod:`verify.scale` (the search),
+:mod:`verify.primary`, :mod:`verify.observability`, :mod:`verify.subspaces` and
+:mod:`verify.periods` (flint only; no numpy, scipy, python-control or matplotlib, so
+``dosbench decide`` starts fast).
 
 Semantics (``assump:consecutiveDOS``, Section IV-B3).  ``σ(k) = 1`` means the
 packet at time ``k`` is received, ``0`` lost; ``σ`` is *admissible* when it has no
@@ -50,11 +51,16 @@ observable* (``R = {0}``); ``ϖ = 0`` forces ``R = Z_L`` and
 ``∩_a U_a`` is the unobservable subspace of ``(C, A)``: classical observability.
 For invertible ``A`` both modes coincide (``A^n x_0 ≠ 0`` for every ``x_0 ≠ 0``).
 
-The search: a depth-first search over ``R = {0 = r_0 < r_1 < ... < r_m}`` with
-``r_{i+1} - r_i <= ϖ + 1`` that closes when ``L - r_m <= ϖ + 1``, carrying
-``V = ∩ U_{r_i}`` (pruned when ``V = {0}``).  What can follow depends only on
-``(r_m, V)``, so failed states (keyed by the canonical RREF key of ``V``) are
-memoised; the state space is finite, hence the search terminates.
+The search (:mod:`verify.scale`, proved there): progression certificates
+``R = dZ_L`` for the divisors ``d <= ϖ + 1`` of ``L`` first (one exact Krylov
+computation each; complete for ``ϖ = 0`` and ``ϖ >= L - 1``), then, inside each
+primary component of ``A^L`` (:mod:`verify.primary`: a certificate lives in one),
+a gap search over residue sets with the largest gap first, free moves and a memo of
+failed intersections, run modulo a prime (full rank mod ``p`` implies full rank over
+Q, so "none" is a proof; a found set is confirmed by one exact kernel, with the
+search over Q as the fallback).  The state space is finite, so the search terminates.
+The memoised search over ``(r_m, V)`` it replaced is the differential oracle
+``tests/oracles/memo_search.py``.
 
 **Singular A, observability.**  For ``ϖ >= 1`` the pair is never observable:
 ``σ = 0 1 1 1 ...`` is admissible and any ``x_0 ∈ ker A \\ {0}`` has
@@ -104,11 +110,13 @@ from typing import Any
 import flint
 
 from verify.budget import checkpoint
-from verify.errors import BudgetExhausted, InputError, InvalidArgument
+from verify.errors import InputError, InvalidArgument
 from verify.matrices import exact_matrix, identity, matrix_to_strings
 from verify.numbers import format_rational, primitive_integers
 from verify.observability import Mode, check_pair, unobservable_subspace, validate_mode
 from verify.periods import eigenvalue_ratio_period
+from verify.primary import restriction
+from verify.scale import ResidueSet, ScaleSearch, SearchCounter
 from verify.subspaces import Subspace, image, kernel
 
 __all__ = [
@@ -274,16 +282,6 @@ def _primitive_cycle(cycle: str) -> str:
     return cycle
 
 
-def _pivots(basis_rows: flint.fmpq_mat) -> list[int]:
-    pivots = []
-    for i in range(basis_rows.nrows()):
-        j = 0
-        while basis_rows[i, j] == 0:
-            j += 1
-        pivots.append(j)
-    return pivots
-
-
 @dataclass(frozen=True)
 class _Part:
     """The invertible restriction ``(C_S, A_S)`` on ``S`` with basis ``T`` (columns)."""
@@ -294,90 +292,18 @@ class _Part:
 
 
 def _invertible_part(A: flint.fmpq_mat, C: flint.fmpq_mat) -> _Part:
-    """Restriction to ``S = Im A^n`` (Fitting decomposition).
+    """Restriction to ``S = Im A^n`` (Fitting decomposition), by :func:`verify.primary.restriction`.
 
-    ``T`` is the canonical (RREF) basis of ``S`` as columns, so its rows at the
-    pivot positions form the identity and ``A_S = (A T)[pivots, :]`` solves
-    ``A T = T A_S`` exactly.
+    ``T`` is the canonical (RREF) basis of ``S`` as columns and ``A T = T A_S`` exactly.
     """
     n = A.nrows()
-    S = image(A ** n)
-    T = S.basis_columns()
-    r = S.dim
-    if r == 0:
-        return _Part(T, flint.fmpq_mat(0, 0), flint.fmpq_mat(C.nrows(), 0))
-    AT = A * T
-    piv = _pivots(S.basis)
-    A_S = flint.fmpq_mat(r, r, [AT[i, j] for i in piv for j in range(r)])
+    T, A_S = restriction(A, image(A ** n))
     return _Part(T, A_S, C * T)
 
 
-class _StateBudget:
-    """Search states left for one call or one command run (all searches share it)."""
-
-    def __init__(self, limit: int, progress: Any = None):
-        self.limit = validate_budget(limit)
-        self.used = 0
-        self.progress = progress
-
-    def spend(self, period: int, varpi: int) -> None:
-        self.used += 1
-        if self.used > self.limit:
-            raise BudgetExhausted(
-                f"decision search exceeded its budget of {self.limit} states "
-                f"(period {period}, varpi = {varpi})",
-                {"stage": "search", "states_explored": self.used - 1, "period": period,
-                 "varpi": varpi})
-        if self.progress is not None and self.used % 16 == 0:
-            self.progress.update(0, states=self.used, varpi=varpi, period=period)
-        checkpoint({"stage": "search", "states_explored": self.used, "period": period,
-                    "varpi": varpi})
-
-
-class _Search:
-    """Fact-3 search on an invertible pair, with ``U_a`` computed once."""
-
-    def __init__(self, A: flint.fmpq_mat, C: flint.fmpq_mat, period: int):
-        self.period = period
-        self.r = A.nrows()
-        checkpoint({"stage": "unobservable subspace of (C, A^period)", "period": period})
-        self.N_L = unobservable_subspace(A ** period, C)
-        self.U: list[Subspace] = [self.N_L]
-        if not self.N_L.is_zero():
-            power = identity(self.r)
-            for a in range(1, period):
-                checkpoint({"stage": "subspaces U_a", "period": period, "a": a})
-                power = power * A
-                self.U.append(self.N_L.preimage(power))
-
-    def find(self, varpi: int, states: _StateBudget) -> tuple[list[int], Subspace] | None:
-        """``(R, ∩ U_a)`` with ``0 ∈ R``, cyclic gaps ``<= varpi + 1``, nonzero intersection; or None."""
-        period, step = self.period, varpi + 1
-        if self.N_L.is_zero():
-            return None
-        if step >= period:
-            return [0], self.N_L
-        failed: set[tuple[int, tuple]] = set()
-        path = [0]
-        spaces = [self.N_L]
-        # next candidates for each frame, largest jump first (fewer constraints)
-        todo = [list(range(1, min(step, period - 1) + 1))]
-        while todo:
-            a, V = path[-1], spaces[-1]
-            if period - a <= step:
-                return list(path), V
-            if not todo[-1]:
-                failed.add((a, V.key))
-                path.pop(); spaces.pop(); todo.pop()
-                continue
-            b = todo[-1].pop()
-            W = V & self.U[b]
-            if W.is_zero() or (b, W.key) in failed:
-                continue
-            states.spend(period, varpi)
-            path.append(b); spaces.append(W)
-            todo.append(list(range(b + 1, min(b + step, period - 1) + 1)))
-        return None
+def _state_budget(budget: Any, progress: Any = None) -> SearchCounter:
+    """Search states left for one call or one command run (all searches share the counter)."""
+    return SearchCounter(validate_budget(budget), progress=progress)
 
 
 @dataclass(frozen=True)
@@ -389,14 +315,39 @@ class _Prepared:
     part: _Part
 
     @functools.cached_property
-    def search(self) -> _Search:
-        return _Search(self.part.A, self.part.C, self.period)
+    def search(self) -> ScaleSearch:
+        return ScaleSearch(self.part.A, self.part.C, self.period)
+
+
+class _PairKey:
+    """Cache key of a pair: exact equality, a cheap hash (shape, two diagonals, first row of C).
+
+    Hashing every entry of a 64 x 64 rational matrix (flint hashes an ``fmpq`` through
+    ``fractions.Fraction``) costs more than deciding a ring network; equal pairs have
+    equal hashes, and collisions are resolved by the exact ``==`` of flint matrices.
+    """
+
+    __slots__ = ("A", "C", "_hash")
+
+    def __init__(self, A: flint.fmpq_mat, C: flint.fmpq_mat):
+        self.A, self.C = flint.fmpq_mat(A), flint.fmpq_mat(C)
+        n = A.nrows()
+        probe = [A[i, i] for i in range(n)] + [A[i, (i + 1) % n] for i in range(n)]
+        probe += [C[0, j] for j in range(n)] if C.nrows() else []
+        self._hash = hash((n, C.nrows(), tuple(str(x) for x in probe)))
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __eq__(self, other) -> bool:
+        return (isinstance(other, _PairKey) and self.A.nrows() == other.A.nrows()
+                and self.C.nrows() == other.C.nrows() and self.A == other.A and self.C == other.C)
 
 
 @functools.lru_cache(maxsize=16)
-def _prepared_from_key(key: tuple) -> _Prepared:
-    n, p, a_entries, c_entries = key
-    A, C = flint.fmpq_mat(n, n, list(a_entries)), flint.fmpq_mat(p, n, list(c_entries))
+def _prepared_from_key(key: _PairKey) -> _Prepared:
+    A, C = key.A, key.C
+    n = A.nrows()
     checkpoint({"stage": "period"})
     period = eigenvalue_ratio_period(A)
     checkpoint({"stage": "invertible part", "period": period})
@@ -409,19 +360,17 @@ def _prepare(A: flint.fmpq_mat, C: flint.fmpq_mat) -> _Prepared:
     """Period, invertibility, Fitting restriction and search of ``(C, A)``, computed once.
 
     ``dosbench decide`` asks for ``max_varpi`` and then for the verdict on the same pair;
-    the cache (keyed by the exact entries) makes the second call reuse the period and the
-    subspaces ``U_a`` instead of recomputing them.  An interrupted computation (time limit)
-    is not cached.
+    the cache (keyed by the exact entries, :class:`_PairKey`) makes the second call reuse
+    the period, the Krylov spaces and the primary components instead of recomputing
+    them.  An interrupted computation (time limit) is not cached.
     """
-    return _prepared_from_key((A.nrows(), C.nrows(), tuple(A.entries()), tuple(C.entries())))
+    return _prepared_from_key(_PairKey(A, C))
 
 
-def _certificate_from(part: _Part, period: int, R: list[int], V: Subspace) -> Certificate:
-    s = V.basis_columns()
-    x = part.T * flint.fmpq_mat(s.nrows(), 1, [s[i, 0] for i in range(s.nrows())])
-    members = set(R)
-    bits = "".join("1" if a in members else "0" for a in range(period))
-    return Certificate("", _primitive_cycle(bits), _primitive_vector(_vector(x)))
+def _certificate_from(part: _Part, found: ResidueSet) -> Certificate:
+    """``σ`` = the residue set's cycle from time 0, ``x0 = T x`` (back from ``Im A^n``)."""
+    x = part.T * flint.fmpq_mat(len(found.x), 1, [flint.fmpq(v.numerator, v.denominator) for v in found.x])
+    return Certificate("", _primitive_cycle(found.cycle()), _primitive_vector(_vector(x)))
 
 
 # -- public API ---------------------------------------------------------------
@@ -472,11 +421,11 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
     A, C = _pair(A, C)
     varpi = validate_varpi(varpi)
     mode = validate_mode(mode)
-    return _decide(A, C, varpi, mode, _StateBudget(budget, progress))
+    return _decide(A, C, varpi, mode, _state_budget(budget, progress))
 
 
 def _decide(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int, mode: str,
-            states: _StateBudget) -> Decision:
+            states: SearchCounter) -> Decision:
     n, p = A.nrows(), C.nrows()
     prepared = _prepare(A, C)
     period, invertible = prepared.period, prepared.invertible
@@ -508,26 +457,34 @@ def _decide(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int, mode: str,
                                 "by time n under every loss pattern"), **common)
     search = prepared.search
     where = "" if invertible else f" on the invertible part Im A^n (dim {r}, Fitting decomposition)"
-    before = states.used
-    found = search.find(varpi, states)
-    explored = states.used - before
-    dim_AL = search.N_L.dim
+    found = search.find(varpi, counter=states)
+    stats = search.last_stats
+    explored = stats["states"]
+    dim_AL = search.unobservable_dim
     if found is None:
         if dim_AL == 0:
             why = (f"the unobservable subspace of (C, A^L) with L = {period} is {{0}}{where}, so the "
                    "pair is observable under every finite number of consecutive losses")
+        elif varpi == 0:
+            why = (f"varpi = 0: every packet is received, and (C, A){where} is observable "
+                   f"(L = {period}, dim N_L = {dim_AL})")
         else:
+            comps = stats.get("components", [])
+            how = (f"proved modulo the prime(s) {stats['proved_modulo']}: full rank modulo p implies "
+                   "full rank over Q" if stats.get("proved_modulo") else "exact search over Q")
             why = (f"L = {period}, the unobservable subspace N_L of (C, A^L){where} has dimension "
-                   f"{dim_AL}, and no R in Z_L containing 0 with cyclic gaps <= varpi + 1 = {varpi + 1} "
-                   "has a nonzero intersection of the U_a = {x : A^a x in N_L} "
-                   f"(exhaustive search, {explored} states)")
+                   f"{dim_AL}; no progression dZ_L with d <= varpi + 1 = {varpi + 1} hides a state, and "
+                   f"in each of the {len(comps)} primary component(s) of A^L (dimensions {comps}) no R "
+                   f"containing 0 with cyclic gaps <= {varpi + 1} has a nonzero intersection of the "
+                   f"U_a = {{x : A^a x in N_L}} (exhaustive gap search, {explored} states, {how})")
         return Decision("observable", unobservable_dim_AL=dim_AL, certificate=None, reason=why,
                         states_explored=explored, **common)
-    R, V = found
-    cert = _certificate_from(part, period, R, V)
-    why = (f"L = {period}; x0 satisfies A^a x0 in N_L (unobservable subspace of (C, A^L){where}, "
-           f"dimension {dim_AL}) for a in R = {R}, whose cyclic gaps are <= varpi + 1 = {varpi + 1}; "
-           f"receiving exactly at times = R (mod L) keeps every received output of x0 zero forever")
+    cert = _certificate_from(part, found)
+    shown = list(found.residues) if len(found.residues) <= 40 else "the residues of the cycle"
+    why = (f"L = {period}; {found.method}{where}: x0 satisfies A^a x0 in N_L (unobservable subspace "
+           f"of (C, A^L), dimension {dim_AL}) for every a in R = {shown}, whose cyclic gaps are "
+           f"<= varpi + 1 = {varpi + 1}; receiving exactly at the times of the cycle keeps every "
+           "received output of x0 zero forever")
     return Decision("not_observable", unobservable_dim_AL=dim_AL, certificate=cert, reason=why,
                     states_explored=explored, **common)
 
@@ -557,10 +514,10 @@ def max_varpi(A: Any, C: Any, mode: Mode = "observability", *,
     """
     A, C = _pair(A, C)
     mode = validate_mode(mode)
-    return _max_varpi(A, C, mode, _StateBudget(budget, progress))
+    return _max_varpi(A, C, mode, _state_budget(budget, progress))
 
 
-def _max_varpi(A: flint.fmpq_mat, C: flint.fmpq_mat, mode: str, states: _StateBudget) -> int | str:
+def _max_varpi(A: flint.fmpq_mat, C: flint.fmpq_mat, mode: str, states: SearchCounter) -> int | str:
     prepared = _prepare(A, C)
     if mode == "observability" and not prepared.invertible:
         return 0 if unobservable_subspace(A, C).is_zero() else -1
@@ -568,14 +525,14 @@ def _max_varpi(A: flint.fmpq_mat, C: flint.fmpq_mat, mode: str, states: _StateBu
         return "unbounded"
     period = prepared.period
     search = prepared.search
-    if search.N_L.is_zero():
+    if search.find(period - 1, counter=states) is None:     # R = {0} fails: N_L = {0}
         return "unbounded"
-    if search.find(0, states) is not None:
+    if search.find(0, counter=states) is not None:
         return -1
     lo, hi = 0, period - 1          # observable at lo, not observable at hi
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if search.find(mid, states) is None:
+        if search.find(mid, counter=states) is None:
             lo = mid
         else:
             hi = mid
@@ -602,7 +559,7 @@ def decide_with_max_varpi(A: Any, C: Any, varpi: int | None = None, mode: Mode =
     mode = validate_mode(mode)
     if varpi is not None:
         varpi = validate_varpi(varpi)
-    states = _StateBudget(budget, progress)
+    states = _state_budget(budget, progress)
     best = _max_varpi(A, C, mode, states)
     if varpi is None:
         varpi = max(_prepare(A, C).period - 1, 1) if best == "unbounded" else best + 1
@@ -625,7 +582,7 @@ def decision_document(decision: Decision, A: Any, C: Any, *, system: str | None 
     """
     A, C = _pair(A, C)
     if max_varpi is None:
-        max_varpi = _max_varpi(A, C, decision.mode, _StateBudget(DEFAULT_BUDGET))
+        max_varpi = _max_varpi(A, C, decision.mode, _state_budget(DEFAULT_BUDGET))
     return {
         "system": system,
         "n": decision.n,

@@ -93,8 +93,7 @@ import flint
 from verify.budget import checkpoint
 from verify.errors import DimensionError, InvalidArgument
 from verify.matrices import identity
-from verify.periods import companion_matrix
-from verify.real_periods import ratio_period
+from verify.periods import companion_matrix, eigenvalue_ratio_period
 from verify.subspaces import Subspace, kernel
 
 __all__ = [
@@ -257,7 +256,7 @@ def primary_components(A: flint.fmpq_mat, L: int) -> list[PrimaryComponent]:
             space = space + kernel(_poly_at(g, A) ** k)
         T, A_f = restriction(A, space)
         out.append(PrimaryComponent(T, A_f, minimal[key], tuple(g for g, _ in members),
-                                    ratio_period(A_f)))
+                                    eigenvalue_ratio_period(A_f)))
     if sum(c.dim for c in out) != n:
         raise AssertionError("primary components do not add up to the whole space")
     out.sort(key=lambda c: (c.dim, [str(x) for x in c.factor.coeffs()]))

@@ -1,16 +1,16 @@
 """The decision under at most ϖ consecutive losses at scale: fast exact paths.
 
-Layer: ``verify`` decision procedure, beside :mod:`verify.decide` (it returns that
-module's :class:`~verify.decide.Decision` and :class:`~verify.decide.Certificate`),
-above :mod:`verify.primary`, :mod:`verify.subspaces`, :mod:`verify.periods` (flint
-only: ``dosbench decide`` stays free of heavy imports).
+Layer: ``verify`` decision procedure, below :mod:`verify.decide` (which builds its
+:class:`~verify.decide.Decision` and :class:`~verify.decide.Certificate` from a
+:class:`ResidueSet`), above :mod:`verify.primary`, :mod:`verify.subspaces`,
+:mod:`verify.observability` (flint only: ``dosbench decide`` stays free of heavy imports).
 
 The problem (DESIGN fact 3, proved in :mod:`verify.decide`).  ``A`` invertible,
 ``L`` a valid period (``A^L`` non-degenerate), ``N_L`` the unobservable subspace of
 ``(C, A^L)``, ``U_a = {x : A^a x ∈ N_L}`` for ``a ∈ Z_L``, ``s = ϖ + 1``.  *The pair
 is not observable under ϖ iff some residue set ``R ∋ 0`` with every cyclic gap
 ``<= s`` has ``V_R = ∩_{a ∈ R} U_a ≠ {0}``.*  :meth:`ScaleSearch.find` has the
-contract of the memoised search of :mod:`verify.decide`: it returns such an ``R``
+contract of the memoised search it replaced (``tests/oracles/memo_search.py``): it returns such an ``R``
 (as a subset of ``Z_L``) with a nonzero ``x ∈ V_R``, or ``None``, which is a proof
 that there is none.  It decides in three stages, each proved here.
 
@@ -112,16 +112,19 @@ not used.
 
 Examples
 --------
->>> from verify.scale import ScaleSearch, decide
+>>> from verify.scale import ScaleSearch
 >>> P = [[1 if j == (i + 1) % 6 else 0 for j in range(6)] for i in range(6)]   # ex:cycle, n = 6
 >>> found = ScaleSearch(P, [[1, 0, 0, 0, 0, 0]], 6).find(1)
 >>> found.residues, found.method                      # 2Z_6 hides x0: a progression certificate
 ((0, 2, 4), 'progression d = 2')
->>> d = decide(P, [[1, 2, 0, 0, 0, 0]], 1)
->>> d.verdict, d.certificate.cycle
-('not_observable', '10')
->>> decide(P, [[1, 2, 0, 0, 0, 0], [0, 0, 1, 0, 3, 0]], 1).verdict
-'observable'
+>>> found.cycle()
+'10'
+>>> ScaleSearch(P, [[1, 2, 0, 0, 0, 0], [0, 0, 1, 0, 3, 0]], 6).find(1) is None    # observable
+True
+
+:func:`verify.decide.decide` and :func:`verify.decide.max_varpi` run every decision through
+:class:`ScaleSearch` (on the invertible part ``Im A^n``); the memoised search it replaced is
+the oracle ``tests/oracles/memo_search.py``.
 
 References
 ----------
@@ -131,7 +134,6 @@ References
 
 from __future__ import annotations
 
-import functools
 import random
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -140,16 +142,10 @@ from typing import Any, Callable
 import flint
 
 from verify.budget import checkpoint
-# Phase 2 wires ScaleSearch into verify.decide; until then the decide-shaped entries below
-# return verify.decide's Decision/Certificate and reuse its normal forms (no copies).
-from verify.decide import (DEFAULT_BUDGET, Certificate, Decision, _invertible_part, _Part,
-                           _primitive_cycle, _primitive_vector, validate_varpi)
-from verify.decide import decide as _decide_without_search
-from verify.decide import max_varpi as _max_varpi_without_search
 from verify.errors import BudgetExhausted, InvalidArgument
 from verify.matrices import exact_matrix, identity, nullspace
-from verify.observability import Mode, check_pair, validate_mode
-from verify.real_periods import ratio_period
+from verify.numbers import primitive_integers
+from verify.observability import check_pair
 from verify.primary import PrimaryComponent, primary_components
 from verify.subspaces import Subspace
 
@@ -163,8 +159,6 @@ __all__ = [
     "ModularArrangement",
     "RationalArrangement",
     "SearchCounter",
-    "decide",
-    "max_varpi",
 ]
 
 #: Primes (the three largest below 2^62) for the modular search; tried in order.
@@ -215,16 +209,28 @@ def observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
     ``log2 k + 1`` fraction-free row reductions are needed (``M`` is scaled to an integer
     matrix, which changes no span).
 
+    *Observable shortcut.*  The same doubling modulo the prime ``PRIMES[0]`` first: the
+    rank modulo ``p`` of integer rows is at most their rank over Q, so a Krylov space of
+    full rank ``k`` modulo ``p`` proves ``S = Q^k`` (the identity rows are returned) without
+    the rational reductions, whose entries grow with the powers of ``M`` (ring networks:
+    ``n = 128`` took 5 s).  Otherwise the exact doubling decides.
+
     Examples
     --------
     >>> from verify.matrices import exact_matrix
     >>> observed_rows(exact_matrix([[1, 0, 0]]), exact_matrix([[0, 1, 0], [0, 0, 0], [0, 0, 5]]))
     [1, 0, 0]
     [0, 1, 0]
+    >>> observed_rows(exact_matrix([[1, 1]]), exact_matrix([[2, 0], [0, 3]]))    # full rank mod p
+    [1, 0]
+    [0, 1]
     """
     k = M.ncols()
-    rows, rank = _integer_row_basis(C.numer_denom()[0], k)
-    power = M.numer_denom()[0]
+    C_int, M_int = C.numer_denom()[0], M.numer_denom()[0]
+    if k and _krylov_rank_modulo(C_int, M_int, PRIMES[0]) == k:
+        return flint.fmpz_mat([[int(i == j) for j in range(k)] for i in range(k)])
+    rows, rank = _integer_row_basis(C_int, k)
+    power = M_int
     while 0 < rank < k:
         checkpoint()
         stacked = flint.fmpz_mat(2 * rank, k, rows.entries() + (rows * power).entries())
@@ -234,6 +240,26 @@ def observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
         rows, rank = new_rows, new_rank
         power = power * power
     return rows
+
+
+def _krylov_rank_modulo(C: flint.fmpz_mat, M: flint.fmpz_mat, p: int) -> int:
+    """Rank modulo ``p`` of the rows ``C M^i`` (``i >= 0``), by the doubling of :func:`observed_rows`."""
+    k = M.ncols()
+    if C.nrows() == 0:
+        return 0
+    power = flint.nmod_mat(M, p)
+    rows = flint.nmod_mat(C, p).rref()[0]
+    rank = rows.rank()
+    while 0 < rank < k:
+        checkpoint()
+        top = flint.nmod_mat(rank, k, rows.entries()[: rank * k], p)
+        stacked = flint.nmod_mat(2 * rank, k, top.entries() + (top * power).entries(), p)
+        rows, new_rank = stacked.rref()
+        if new_rank == rank:
+            break
+        rank = new_rank
+        power = power * power
+    return rank
 
 
 def _integer_row_basis(M: flint.fmpz_mat, k: int) -> tuple[flint.fmpz_mat, int]:
@@ -269,8 +295,8 @@ def progression_divisors(L: int, step: int) -> list[int]:
 
 
 def _primitive(v: list[Fraction]) -> tuple[Fraction, ...]:
-    """Coprime integers, first nonzero entry positive (:mod:`verify.decide`'s normal form)."""
-    return _primitive_vector(v)
+    """Coprime integers, first nonzero entry positive (the normal form of certificate vectors)."""
+    return tuple(Fraction(c) for c in primitive_integers(v, sign="first"))
 
 
 def _column(M: flint.fmpq_mat | flint.fmpz_mat, j: int = 0) -> list[Fraction]:
@@ -293,18 +319,51 @@ def _kernel_vector(M: flint.fmpq_mat) -> list[Fraction] | None:
 # -- Stage 3: the gap search over a field ------------------------------------------------
 
 class SearchCounter:
-    """States expanded (and memo hits, free moves) by the searches of one call, against a budget."""
+    """Search states expanded (and memo hits, free moves) against one budget, shared by many searches.
 
-    def __init__(self, budget: int | None = None, info: Callable[[], dict] = dict):
-        self.states, self.budget, self.info = 0, budget, info
+    ``dosbench decide`` runs the whole ``max_varpi`` binary search and the final verdict
+    through one counter, so ``--budget`` bounds the run, not each search.
+
+    Parameters
+    ----------
+    budget : int, optional
+        Largest number of states; the next one raises :class:`BudgetExhausted` whose
+        ``stats["states_explored"]`` is the number expanded (``budget``).
+    info : callable returning a dict
+        Partial statistics of the current search (period, varpi, stage), evaluated only
+        when reporting.
+    progress : object with ``update(advance, **fields)``, optional
+        A :class:`verify.progress.ProgressBar`: ``states``, ``depth`` (residues chosen),
+        ``varpi`` and ``period`` every 16 states.
+
+    Examples
+    --------
+    >>> c = SearchCounter(2)
+    >>> c.tick(); c.tick(); c.tick()
+    Traceback (most recent call last):
+    ...
+    verify.errors.BudgetExhausted: decision search exceeded its budget of 2 states
+    """
+
+    def __init__(self, budget: int | None = None, info: Callable[[], dict] = dict, progress: Any = None):
+        self.states, self.budget, self.info, self.progress = 0, budget, info, progress
         self.memo_hits = self.free_moves = 0
 
-    def tick(self) -> None:
+    def _stats(self) -> dict:
+        return dict(self.info(), stage="search", states_explored=self.states)
+
+    def tick(self, depth: int = 0) -> None:
+        """Count one state (``depth``: residues chosen so far, for the progress line)."""
         self.states += 1
         if self.budget is not None and self.states > self.budget:
+            self.states -= 1
             raise BudgetExhausted(f"decision search exceeded its budget of {self.budget} states",
-                                  dict(self.info(), states_explored=self.states))
-        checkpoint(lambda: dict(self.info(), states_explored=self.states))
+                                  self._stats())
+        if self.progress is not None and self.states % 16 == 0:
+            info = self.info()
+            self.progress.update(0, states=self.states, depth=depth, varpi=info.get("varpi"),
+                                 period=info.get("period"))
+        checkpoint(self._stats)
 
 
 class ModularArrangement:
@@ -474,7 +533,7 @@ def gap_search(arrangement, L: int, step: int, counter: SearchCounter | None = N
             frame = stack[-1]
             a, B, dim, key, kids, at = frame
             if kids is None:
-                counter.tick()
+                counter.tick(len(path))
                 if L - a <= G:                    # rule 2
                     return path
                 if failed(dim, key):              # rule 4
@@ -602,7 +661,8 @@ class ScaleSearch:
         return self.unobservable_after(self.period).ncols()
 
     # -- the decision
-    def find(self, varpi: int, budget: int | None = None) -> ResidueSet | None:
+    def find(self, varpi: int, budget: int | None = None, *,
+             counter: SearchCounter | None = None) -> ResidueSet | None:
         """A residue certificate for ``varpi``, or None (a proof that none exists).
 
         Parameters
@@ -610,19 +670,27 @@ class ScaleSearch:
         varpi : int
             ``ϖ >= 0``.
         budget : int, optional
-            Largest number of search states (Stage 3) before :class:`BudgetExhausted`.
+            Largest number of search states (Stage 3) of this call before
+            :class:`BudgetExhausted`.
+        counter : SearchCounter, keyword-only, optional
+            A counter shared with other calls (its budget and progress line); ``budget``
+            is then ignored.  ``last_stats["states"]`` counts this call's states only.
         """
         if isinstance(varpi, bool) or not isinstance(varpi, int) or varpi < 0:
             raise InvalidArgument(f"varpi must be an integer >= 0, got {varpi!r}")
         step, L = varpi + 1, self.period
         stats: dict = {"period": L, "varpi": varpi}
         self.last_stats = stats
-        counter = SearchCounter(budget, lambda: dict(stats))
+        if counter is None:
+            counter = SearchCounter(budget)
+        counter.info = lambda: {k: v for k, v in stats.items() if k in ("period", "varpi", "components")}
+        before = (counter.states, counter.memo_hits, counter.free_moves)
         try:
             return self._find(step, L, stats, counter)
         finally:
-            stats.update(states=counter.states, memo_hits=counter.memo_hits, free_moves=counter.free_moves)
-            self.explored += counter.states
+            stats.update(states=counter.states - before[0], memo_hits=counter.memo_hits - before[1],
+                         free_moves=counter.free_moves - before[2])
+            self.explored += stats["states"]
 
     def _find(self, step, L, stats, counter) -> ResidueSet | None:
         for d in progression_divisors(L, step):                 # Stage 1
@@ -673,151 +741,3 @@ class ScaleSearch:
         if y is None:
             raise AssertionError("the rational gap search returned a residue set with V_R = {0}")
         return R, y
-
-
-# -- decide-shaped entries -----------------------------------------------------------------
-
-class _PairKey:
-    """Cache key of a pair: exact equality, a cheap hash (shape, diagonal, first row of C).
-
-    Hashing every entry of a 128 x 128 rational matrix costs more than the decision of a
-    ring network; equal pairs have equal hashes, and collisions are resolved by ``==``.
-    """
-
-    __slots__ = ("A", "C", "_hash")
-
-    def __init__(self, A: flint.fmpq_mat, C: flint.fmpq_mat):
-        self.A, self.C = flint.fmpq_mat(A), flint.fmpq_mat(C)
-        n = A.nrows()
-        probe = [A[i, i] for i in range(n)] + [A[i, (i + 1) % n] for i in range(n)]
-        probe += [C[0, j] for j in range(n)] if C.nrows() else []
-        self._hash = hash((n, C.nrows(), tuple(str(x) for x in probe)))
-
-    def __hash__(self) -> int:
-        return self._hash
-
-    def __eq__(self, other) -> bool:
-        return (isinstance(other, _PairKey) and self.A.nrows() == other.A.nrows()
-                and self.C.nrows() == other.C.nrows() and self.A == other.A and self.C == other.C)
-
-
-@functools.lru_cache(maxsize=16)
-def _prepared(key: _PairKey):
-    A, C = key.A, key.C
-    n = A.nrows()
-    invertible = A.det() != 0
-    part = _Part(identity(n), A, C) if invertible else _invertible_part(A, C)
-    L = ratio_period(A)
-    search = ScaleSearch(part.A, part.C, L) if part.A.nrows() else None
-    return L, invertible, part, search
-
-
-def _prepare(A: flint.fmpq_mat, C: flint.fmpq_mat):
-    return _prepared(_PairKey(A, C))
-
-
-def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
-           budget: int | None = DEFAULT_BUDGET):
-    """:func:`verify.decide.decide` through the fast paths (same arguments, same :class:`Decision`).
-
-    Singular ``A`` in observability mode and nilpotent ``A`` need no search and are
-    answered by :func:`verify.decide.decide` itself; otherwise the invertible part
-    (``Im A^n``, Fitting decomposition) is decided by :meth:`ScaleSearch.find`.
-
-    Parameters
-    ----------
-    A, C : matrices
-    varpi : int
-    mode : {"observability", "reconstructability"}
-    budget : int or None, keyword-only
-        Largest number of Stage-3 search states (default that of
-        :func:`verify.decide.decide`; ``None``: no limit).
-
-    Returns
-    -------
-    verify.decide.Decision
-
-    References
-    ----------
-    ``assump:consecutiveDOS``; Section IV-B3; ``ex:cycle``.
-
-    Examples
-    --------
-    >>> decide([[0, 1], [1, 0]], [[1, 0]], 1).certificate.cycle
-    '10'
-    >>> decide([[0, 1], [0, 0]], [[1, 0]], 1, mode="reconstructability").verdict
-    'observable'
-    """
-    A = exact_matrix(A, name="A", square=True)
-    C = exact_matrix(C, name="C")
-    check_pair(A, C)
-    varpi = validate_varpi(varpi)
-    mode = validate_mode(mode)
-    budget = _budget(budget)
-    L, invertible, part, search = _prepare(A, C)
-    if search is None or (mode == "observability" and not invertible):
-        return _decide_without_search(A, C, varpi, mode)
-    common = dict(mode=mode, varpi=varpi, n=A.nrows(), outputs=C.nrows(), period=L,
-                  modes_coincide=invertible)
-    where = "" if invertible else f" on the invertible part Im A^n (dim {part.A.nrows()}, Fitting decomposition)"
-    found = search.find(varpi, budget)
-    stats = search.last_stats
-    states = stats.get("states", 0)
-    if found is None:
-        dim = search.unobservable_dim
-        if dim == 0:
-            why = (f"the unobservable subspace of (C, A^L) with L = {L} is {{0}}{where}, so the pair "
-                   "is observable under every finite number of consecutive losses")
-        else:
-            comps = stats.get("components", [])
-            why = (f"L = {L}, the unobservable subspace N_L of (C, A^L){where} has dimension {dim}; "
-                   f"no progression dZ_L with d <= varpi + 1 = {varpi + 1} hides a state, and in each of "
-                   f"the {len(comps)} primary component(s) of A^L (dimensions {comps}) no R containing 0 "
-                   f"with cyclic gaps <= {varpi + 1} has a nonzero intersection of the U_a (exhaustive "
-                   f"gap search, {states} states, full rank modulo p implies full rank over Q)")
-        return Decision("observable", unobservable_dim_AL=dim, certificate=None, reason=why,
-                        states_explored=states, **common)
-    x = part.T * _fmpq_column(found.x)
-    cert = Certificate("", _primitive_cycle(found.cycle()), _primitive(_column(x)))
-    why = (f"L = {L}; {found.method}{where}: x0 satisfies A^a x0 in N_L for every a in "
-           f"R = {list(found.residues) if len(found.residues) <= 40 else 'the residues of the cycle'} "
-           f"(cyclic gaps <= varpi + 1 = {varpi + 1}); receiving exactly at the times of the cycle "
-           "keeps every received output of x0 zero forever")
-    return Decision("not_observable", unobservable_dim_AL=search.unobservable_dim, certificate=cert,
-                    reason=why, states_explored=states, **common)
-
-
-def _budget(budget: Any) -> int | None:
-    if budget is not None and (isinstance(budget, bool) or not isinstance(budget, int) or budget < 1):
-        raise InvalidArgument(f"budget must be a positive integer or None, got {budget!r}")
-    return budget
-
-
-def max_varpi(A: Any, C: Any, mode: Mode = "observability", *, budget: int | None = DEFAULT_BUDGET) -> int | str:
-    """:func:`verify.decide.max_varpi` through the fast paths (same answer).
-
-    Examples
-    --------
-    >>> max_varpi([["3/5", "-4/5"], ["4/5", "3/5"]], [[1, 0]]), max_varpi([[0, 1], [1, 0]], [[1, 0]])
-    ('unbounded', 0)
-    """
-    A = exact_matrix(A, name="A", square=True)
-    C = exact_matrix(C, name="C")
-    check_pair(A, C)
-    mode = validate_mode(mode)
-    budget = _budget(budget)
-    L, invertible, part, search = _prepare(A, C)
-    if search is None or (mode == "observability" and not invertible):
-        return _max_varpi_without_search(A, C, mode)
-    if search.find(L - 1, budget) is None:          # d = L: N_L = {0}
-        return "unbounded"
-    if search.find(0, budget) is not None:
-        return -1
-    lo, hi = 0, L - 1                                # observable at lo, not at hi
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if search.find(mid, budget) is None:
-            lo = mid
-        else:
-            hi = mid
-    return lo

@@ -3,11 +3,13 @@
 Every row of issue 16's table, timed in one run with the baseline measured in the same
 run (ratio = baseline / ours):
 
-* **ours**: :func:`verify.scale.decide` (progression certificates, primary components,
-  gap search modulo p), in-process, caches cleared, median of ``--repeat`` calls;
-* **baseline**: :func:`verify.decide.decide` (the memoised search of ``tests/oracles/
-  memo_search.py``, as on main), each call in a fresh child process so that its caches
-  are cold too, cut off after ``--limit`` seconds (reported as ``> limit``).
+* **ours**: :func:`verify.decide.decide` / :func:`verify.decide.max_varpi`, which run
+  :mod:`verify.scale` (progression certificates, primary components, gap search modulo
+  p), in-process, caches cleared, median of ``--repeat`` calls;
+* **baseline**: the decision as it was before issue 16 (``tests/oracles/memo_search.py``:
+  ``memo_decide`` / ``memo_max_varpi``, the memoised search over Q), each call in a fresh
+  child process so that nothing is cached, cut off after ``--limit`` seconds (reported as
+  ``> limit``).
 
 Rows (issue 16; the random rows are fixed by seeds, and the "observable" rows take the
 first seed whose verdict is observable):
@@ -57,23 +59,27 @@ from oracles.plants import block_diag, unimodular  # noqa: E402
 from verify.families import ring_consensus  # noqa: E402
 from verify.matrices import matrix_to_strings  # noqa: E402
 from verify.observability import unobservable_subspace  # noqa: E402
+from oracles.real_periods import ratio_period  # noqa: E402
+from verify.decide import _prepared_from_key, decide, max_varpi  # noqa: E402
 from verify.periods import eigenvalue_ratio_period  # noqa: E402
-from verify.real_periods import ratio_period  # noqa: E402
 import verify.scale as scale  # noqa: E402
+
+TESTS = str(Path(__file__).resolve().parents[1])
 
 __all__ = ["main", "cases", "cyclic_permutation"]
 
 _CHILD = r"""
 import json, sys, time
-from verify.decide import decide, max_varpi
+sys.path.insert(0, sys.argv[1])
+from oracles.memo_search import memo_decide, memo_max_varpi
 from verify.matrices import exact_matrix
 job = json.loads(sys.stdin.read())
 A, C = exact_matrix(job["A"]), exact_matrix(job["C"])
 t0 = time.perf_counter()
 if job["what"] == "max_varpi":
-    out = {"answer": max_varpi(A, C)}
+    out = {"answer": memo_max_varpi(A, C)}
 else:
-    d = decide(A, C, job["varpi"], budget=10**9)
+    d = memo_decide(A, C, job["varpi"])
     out = {"answer": d.verdict, "states": d.states_explored}
 out["seconds"] = time.perf_counter() - t0
 print(json.dumps(out))
@@ -103,7 +109,7 @@ def _first_observable_verdict(n, p, varpi):
     A = cyclic_permutation(n)
     for seed in itertools.count():
         C = _rows(random.Random(1000 + seed), p, n, range(-2, 3))
-        if scale.decide(A, C, varpi).observable:
+        if decide(A, C, varpi).observable:
             return A, C, seed
 
 
@@ -138,7 +144,7 @@ def cases():
 
 
 def _clear_caches():
-    scale._prepared.cache_clear()     # (no row is singular: verify.decide's own cache is not used)
+    _prepared_from_key.cache_clear()
 
 
 def _path(reason: str) -> str:
@@ -155,9 +161,9 @@ def ours(A, C, what, varpi, repeat, with_path=False):
         _clear_caches()
         t0 = time.perf_counter()
         if what == "max_varpi":
-            answer, states = scale.max_varpi(A, C, budget=None), None
+            answer, states = max_varpi(A, C, budget=10**9), None
         else:
-            d = scale.decide(A, C, varpi, budget=None)
+            d = decide(A, C, varpi, budget=10**9)
             answer, states, path = d.verdict, d.states_explored, _path(d.reason)
         times.append(time.perf_counter() - t0)
     if with_path:
@@ -168,7 +174,7 @@ def ours(A, C, what, varpi, repeat, with_path=False):
 def baseline(A, C, what, varpi, limit):
     job = json.dumps({"A": matrix_to_strings(A), "C": matrix_to_strings(C), "what": what, "varpi": varpi})
     try:
-        r = subprocess.run([sys.executable, "-c", _CHILD], input=job, capture_output=True, text=True,
+        r = subprocess.run([sys.executable, "-c", _CHILD, TESTS], input=job, capture_output=True, text=True,
                            timeout=limit)
     except subprocess.TimeoutExpired:
         return None, None, None
@@ -233,13 +239,10 @@ def growth_rings(limit, repeat, sizes):
 
 
 def small_plants(count):
-    """bench_decide's random cycle plants (n <= 10, L <= 12): medians, ours and verify.decide in-process."""
-    import importlib
-
+    """bench_decide's random cycle plants (n <= 10, L <= 12): medians, ours and the old decision in-process."""
     from bench_decide import random_cycle_plant
+    from oracles.memo_search import memo_decide
 
-    old = importlib.import_module("verify.decide")
-    old_cache = getattr(old, "_prepared_from_key", None)
     rng = random.Random(2026)
     ours_t, base_t, agree, cases = [], [], 0, 0
     while cases < count:
@@ -248,12 +251,11 @@ def small_plants(count):
             continue
         cases += 1
         varpi, mode = rng.randint(0, 3), rng.choice(["observability", "reconstructability"])
-        for clear in (_clear_caches, getattr(old_cache, "cache_clear", lambda: None)):
-            clear()
+        _clear_caches()
         t0 = time.perf_counter()
-        fast = scale.decide(A, C, varpi, mode)
+        fast = decide(A, C, varpi, mode)
         t1 = time.perf_counter()
-        slow = old.decide(A, C, varpi, mode)
+        slow = memo_decide(A, C, varpi, mode)
         t2 = time.perf_counter()
         ours_t.append(t1 - t0)
         base_t.append(t2 - t1)

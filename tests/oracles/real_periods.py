@@ -1,9 +1,13 @@
-"""The eigenvalue-ratio period of a matrix with real spectrum, without ratio polynomials.
+"""Oracle: the eigenvalue-ratio period of a matrix with real spectrum, by Sturm chains.
 
-Layer: ``verify`` exact primitives (flint polynomials only), beside
-:mod:`verify.periods`, whose definition of the period ``L`` it computes faster in one
-case: every eigenvalue of ``A`` real (symmetric matrices: consensus and diffusion
-networks on undirected graphs, the ring consensus family of :mod:`verify.families`).
+Layer: tests only (flint polynomials; from :mod:`verify.periods` only the squarefree
+eigenvalue polynomial, not its period algorithm).  Written for issue 16 as a fast path
+for real spectra (symmetric matrices: consensus and diffusion networks on undirected
+graphs, the ring consensus family of :mod:`verify.families`); once
+:func:`verify.periods.eigenvalue_ratio_period` used root enclosures it was within a few
+milliseconds on rings (n = 64: 13-17 ms against 6-7 ms; n = 128: 54-133 ms against 15-29 ms),
+so it lives on as an independent oracle of that function (``tests/test_scale.py``):
+one definition of the period in ``verify``.
 
 *Claim.*  If every eigenvalue of ``A`` is real, ``L ∈ {1, 2}``, and ``L = 2`` exactly
 when two distinct nonzero eigenvalues satisfy ``α = -β``, i.e. when some irreducible
@@ -22,7 +26,7 @@ real roots iff that count is ``deg g``.
 Examples
 --------
 >>> from verify.matrices import exact_matrix
->>> from verify.real_periods import real_ratio_period
+>>> from oracles.real_periods import real_ratio_period
 >>> real_ratio_period(exact_matrix([[2, 0], [0, -2]])), real_ratio_period(exact_matrix([[1, 1], [1, 1]]))
 (2, 1)
 >>> real_ratio_period(exact_matrix([[0, -1], [1, 0]])) is None       # ±i: not a real spectrum
@@ -101,8 +105,7 @@ def real_ratio_period(A: flint.fmpq_mat) -> int | None:
 def ratio_period(A: flint.fmpq_mat) -> int:
     """The eigenvalue-ratio period: :func:`real_ratio_period` when it applies, else :mod:`verify.periods`.
 
-    Same value as :func:`verify.periods.eigenvalue_ratio_period` (tested); measured on ring
-    consensus ``n = 128``: 0.03 s instead of up to 20 s (``tests/benchmarks/bench_scale.py``).
+    Same value as :func:`verify.periods.eigenvalue_ratio_period` (tested).
 
     Examples
     --------
