@@ -357,3 +357,83 @@ def test_cli_timeout_partial_statistics(capsys):
     stats = json.loads(captured.out)
     assert stats["budget_exhausted"] is True and stats["stage"] and "seconds" in stats
     assert "time limit" in captured.err and len(captured.err.strip().splitlines()) == 1
+
+
+# -- every decision path of verify.scale yields documents that dosbench certify accepts ----
+
+def _perm(k, lam=1):
+    return [[lam if j == (i + 1) % k else 0 for j in range(k)] for i in range(k)]
+
+
+PATHS = [
+    # (id, A, C, varpi, mode, expected verdict, a word of the reason)
+    ("progression", _perm(6), [[1, 0, 0, 0, 0, 0]], 1, "observability", "not_observable", "progression d = 2"),
+    ("component-search", _perm(7), [[1, 0, 0, 0, 0, 0, 0]], 1, "observability", "not_observable",
+     "search in component"),
+    ("search-observable", _perm(6), [[1, 2, 0, 0, 0, 0], [0, 0, 1, 0, 3, 0]], 1, "observability",
+     "observable", "exhaustive gap search"),
+    ("N_L-zero", [["3/5", "-4/5"], ["4/5", "3/5"]], [[1, 0]], 3, "observability", "observable", "is {0}"),
+    ("varpi-zero", _perm(5), [[1, 0, 0, 0, 0]], 0, "observability", "observable", "varpi = 0"),
+    ("singular-drop-first", [[0, 1], [0, 0]], [[1, 0]], 1, "observability", "not_observable",
+     "lose the packet at time 0"),
+    ("singular-varpi-zero", [[1, 0], [0, 0]], [[1, 0]], 0, "observability", "not_observable",
+     "unobservable subspace gives zero"),
+    ("fitting-search", block_diag(_perm(5), [[0, 1], [0, 0]]), [[1, 0, 0, 0, 0, 1, 0]], 1,
+     "reconstructability", "not_observable", "invertible part"),
+    ("nilpotent", [[0, 1], [0, 0]], [[1, 0]], 1, "reconstructability", "observable", "nilpotent"),
+    ("components", block_diag(_perm(3, 2), _perm(4)), [[1, 0, 0, 1, 2, 0, 0], [0, 1, 0, 0, 1, 0, 3]],
+     2, "observability", None, "L = 12"),
+]
+
+
+@pytest.mark.parametrize("case", PATHS, ids=[c[0] for c in PATHS])
+def test_every_path_certifies(case, tmp_path, capsys):
+    _, A, C, varpi, mode, verdict, word = case
+    d = decide(A, C, varpi, mode)
+    if verdict is not None:
+        assert d.verdict == verdict
+    assert word in d.reason, d.reason
+    if not d.observable:
+        assert_certificate(A, C, d)
+    doc = decision_document(d, A, C, system=case[0], seconds=0.0)
+    assert check_document(json.loads(json.dumps(doc))) == []
+    path = tmp_path / "doc.json"
+    path.write_text(json.dumps(doc))
+    assert main(["certify", str(path)]) == 0, capsys.readouterr()
+
+
+def test_rational_fallback_path_certifies(monkeypatch):
+    """2 P_5 is 0 mod 2: with the prime 2 alone the search falls back to Q; the documents still check."""
+    from verify.scale import ScaleSearch
+
+    vd = sys.modules["verify.decide"]      # (the package attribute verify.decide is the function)
+
+    monkeypatch.setattr(vd, "ScaleSearch", lambda A, C, period: ScaleSearch(A, C, period, primes=(2,)))
+    vd._prepared_from_key.cache_clear()
+    A, C = _perm(5, 2), [[1, 2, 0, 1, 3], [0, 1, 1, 2, 0]]
+    try:
+        for varpi in (1, 2):
+            d = vd.decide(A, C, varpi)
+            search = vd._prepare(flint.fmpq_mat(A), flint.fmpq_mat(C)).search
+            if varpi == 1:      # mod 2 'finds' a set that fails over Q; Q proves observable
+                assert d.observable and search.last_stats["rational_search"]
+            doc = decision_document(d, A, C, system="2P5", seconds=0.0)
+            assert check_document(json.loads(json.dumps(doc))) == []
+    finally:
+        vd._prepared_from_key.cache_clear()
+
+
+@settings(max_examples=60)
+@given(small_plants(), st.integers(0, 3), st.sampled_from(MODES))
+def test_agrees_with_the_frozen_memoised_decision(plant, varpi, mode):
+    """verify.decide (through verify.scale) against the pre-issue-16 decision (tests/oracles/memo_search)."""
+    from oracles.memo_search import memo_decide, memo_max_varpi
+
+    A, C = plant
+    d, old = decide(A, C, varpi, mode), memo_decide(A, C, varpi, mode)
+    assert (d.verdict, d.period, d.unobservable_dim_AL, d.modes_coincide) == \
+        (old.verdict, old.period, old.unobservable_dim_AL, old.modes_coincide)
+    if not d.observable:
+        assert_certificate(A, C, d)
+    if varpi == 0:
+        assert max_varpi(A, C, mode) == memo_max_varpi(A, C, mode)

@@ -445,7 +445,7 @@ def test_decide_agrees_with_brute_force(pair, varpi, mode):
 
 @settings(max_examples=80)
 @given(with_singular_part(st.one_of(plants, plants2)), st.integers(0, 4), st.sampled_from(MODES))
-def test_decide_agrees_with_verify_decide(pair, varpi, mode):
+def test_decide_agrees_with_the_frozen_decision(pair, varpi, mode):
     A, C = pair
     fast, slow = decide(A, C, varpi, mode), memo_decide(A, C, varpi, mode)
     assert (fast.verdict, fast.period, fast.unobservable_dim_AL, fast.modes_coincide) == \
