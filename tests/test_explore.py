@@ -430,3 +430,164 @@ def test_zoom_out_bounds_evaluate_only_what_is_given():
 def test_zoom_out_bounds_bad_input(call, error, match):
     with pytest.raises(error, match=match):
         call()
+
+
+# -- issue 16: essential receptions, post-reception states modulo p, against the frozen exploration --
+
+from oracles.layered_explore import layered_worst_case_time  # noqa: E402
+from verify.explore import EssentialReceptions, bounded_runs_varpi  # noqa: E402
+
+explore_module = sys.modules["verify.explore"]
+
+
+def assert_same_as_layered(A, C, varpi, mode, r=None):
+    """Same verdict and worst time as the pre-issue-16 exploration; patterns checked from scratch."""
+    from verify.certificates import check_certificate
+
+    r = worst_case_time(A, C, bounded_runs(varpi), mode=mode) if r is None else r
+    old = layered_worst_case_time(A, C, bounded_runs(varpi), mode=mode)
+    assert (r.resolved, r.worst_case_time) == (old.resolved, old.worst_case_time), (r, old)
+    if r.resolved:
+        p = r.worst_case_pattern
+        assert len(p) == r.worst_case_time and naive_admissible(p, varpi=varpi)
+        assert naive_resolved(A, C, p, mode) and (not p or not naive_resolved(A, C, p[:-1], mode))
+    else:
+        prefix, cycle, x0 = unresolved_certificate(A, C, r)
+        assert check_certificate(A, C, varpi, mode, prefix, cycle, x0) == []
+    return r
+
+
+@settings(max_examples=80)
+@given(sys_=small_systems(max_n=3), varpi=st.integers(0, 3),
+       mode=st.sampled_from(["observability", "reconstructability"]))
+def test_small_plants_agree_with_the_layered_exploration(sys_, varpi, mode):
+    A, C = sys_
+    assert_same_as_layered(A, C, varpi, mode)
+    plain = worst_case_time(A, C, bounded_runs(varpi), mode=mode, prune=False)
+    assert plain.method == "layers over Q"
+    assert_same_as_layered(A, C, varpi, mode, plain)
+
+
+@settings(max_examples=40)
+@given(plant=__import__("properties.strategies", fromlist=["cycle_plants"]).cycle_plants(
+           max_blocks=2, max_n=5, max_cycle=5, outputs=2),
+       varpi=st.integers(0, 3), mode=st.sampled_from(["observability", "reconstructability"]))
+def test_cycle_plants_agree_with_the_layered_exploration(plant, varpi, mode):
+    assert_same_as_layered(plant.A, plant.C, varpi, mode)
+
+
+@st.composite
+def generic_plants(draw, min_n=3, max_n=5):
+    """Random integer plants: mostly invertible and observable, so the modular path runs."""
+    n = draw(st.integers(min_n, max_n))
+    entries = st.integers(-3, 3)
+    A = exact_matrix(draw(st.lists(st.lists(entries, min_size=n, max_size=n), min_size=n, max_size=n)))
+    p = draw(st.integers(1, 2))
+    C = exact_matrix(draw(st.lists(st.lists(entries, min_size=n, max_size=n), min_size=p, max_size=p)))
+    return A, C
+
+
+@settings(max_examples=30)
+@given(sys_=generic_plants(), varpi=st.integers(1, 3))
+def test_modular_post_reception_exploration_agrees(sys_, varpi):
+    A, C = sys_
+    r = assert_same_as_layered(A, C, varpi, "observability")
+    if A.det() != 0 and r.resolved:
+        assert r.method.startswith("essential receptions, post-reception states modulo p")
+
+
+@pytest.mark.parametrize("primes", [(2,), (3,), (5, 7), (3, 2**61 - 1)])
+def test_bad_primes_fall_back_and_stay_exact(primes, monkeypatch):
+    """Tiny primes divide many minors: confirmation failures, cycles over F_p and det A = 0 mod p
+    all occur here; every answer must still be the exact one."""
+    import random
+
+    monkeypatch.setattr(explore_module, "PRIMES", primes)
+    rng = random.Random(sum(primes))
+    methods = set()
+    for _ in range(25):
+        n = rng.randint(2, 4)
+        A = exact_matrix([[rng.randint(-3, 3) for _ in range(n)] for _ in range(n)])
+        C = exact_matrix([[rng.randint(-2, 2) for _ in range(n)]])
+        varpi = rng.randint(1, 3)
+        r = assert_same_as_layered(A, C, varpi, "observability")
+        methods.add(r.method.split(",")[0] if r.method.startswith("layers") else "modular")
+    assert "modular" in methods or primes == (2,)
+
+
+def test_a_bad_prime_is_rejected_by_the_exact_confirmation(monkeypatch):
+    """diag(2, 3), C = [1 1]: the rows C, C A^2 have the minor 9 - 4 = 5, so modulo 5 the prefix
+    '101' looks unresolved and the worst time modulo 5 is too large; the check over Q refuses it."""
+    A, C = exact_matrix([[2, 0], [0, 3]]), exact_matrix([[1, 1]])
+    monkeypatch.setattr(explore_module, "PRIMES", (5,))
+    r = worst_case_time(A, C, bounded_runs(1))
+    assert r.method == "layers over Q, essential receptions" and r.worst_case_time == 4
+    monkeypatch.setattr(explore_module, "PRIMES", (5, 7))
+    r = worst_case_time(A, C, bounded_runs(1))
+    assert r.method.endswith("modulo p = 7, confirmed over Q") and r.worst_case_time == 4
+
+
+def test_modular_path_budgets():
+    A, C = exact_matrix([[2, 1, 0], [0, 3, 1], [1, 0, 5]]), exact_matrix([[1, 2, 1]])
+    assert worst_case_time(A, C, bounded_runs(3)).method.startswith("essential receptions, post")
+    with pytest.raises(BudgetExhausted, match="state budget") as info:
+        worst_case_time(A, C, bounded_runs(3), max_states=2)
+    assert info.value.stats["states"] == 3 and "prime" in info.value.stats
+    with pytest.raises(BudgetExhausted, match="time limit"):
+        worst_case_time(A, C, bounded_runs(3), timeout=1e-9)
+
+
+def _essential_definition(word, varpi):
+    """Admissible, and every reception but the last is essential (the module docstring's E)."""
+    if not naive_admissible(word, varpi=varpi):
+        return False
+    ones = [k for k, b in enumerate(word) if b == "1"]
+    for k in ones[:-1]:
+        merged = word[:k] + "0" + word[k + 1:]
+        if naive_admissible(merged, varpi=varpi):
+            return False
+    return True
+
+
+@pytest.mark.parametrize("varpi", [0, 1, 2, 3])
+def test_essential_receptions_automaton_recognises_its_definition(varpi):
+    E = EssentialReceptions(varpi)
+    for length in range(10):
+        for bits in range(1 << length):
+            word = format(bits, f"0{length}b") if length else ""
+            assert is_admissible(E, word) == _essential_definition(word, varpi), word
+    assert E.describe() == bounded_runs(varpi).graph["model"]
+    assert bounded_runs_varpi(E) == bounded_runs_varpi(bounded_runs(varpi)) == varpi
+    assert bounded_runs_varpi(DosConstraints(varpi=varpi)) == varpi
+    assert bounded_runs_varpi(DosConstraints(duration=(1, "1/2"), varpi=varpi)) is None
+    with pytest.raises(InvalidArgument):
+        EssentialReceptions(-1)
+
+
+def test_removing_removable_receptions_never_shortens_the_worst_prefix():
+    """Lemma 1 by brute force: for every admissible prefix there is one of E, as long, with a
+    kernel at least as large (here: every admissible word reduces into E by removing receptions)."""
+    for varpi in (1, 2):
+        for length in range(1, 10):
+            for bits in range(1 << length):
+                w = format(bits, f"0{length}b")
+                if not naive_admissible(w, varpi=varpi):
+                    continue
+                while not _essential_definition(w, varpi):
+                    ones = [k for k, b in enumerate(w) if b == "1"][:-1]
+                    k = next(k for k in ones if naive_admissible(w[:k] + "0" + w[k + 1:], varpi=varpi))
+                    w = w[:k] + "0" + w[k + 1:]
+                assert len(w) == length and _essential_definition(w, varpi)
+
+
+def test_cli_progress_shows_states_and_depth(capsys):
+    code, out, err = run_cli(capsys, "worst-time", "rotation", "--varpi", "2", "--progress", "--json")
+    assert code == 0 and "states" in err and "depth" in err
+    assert json.loads(out)["method"].startswith("essential receptions")
+
+
+def test_cli_timeout_exit_3_with_statistics(capsys):
+    code, out, err = run_cli(capsys, "worst-time", "rotation", "--varpi", "2", "--timeout", "1e-9", "--json")
+    assert code == 3 and "time limit" in err and len(err.strip().splitlines()) == 1
+    data = json.loads(out)
+    assert data["budget_exhausted"] and "seconds" in data

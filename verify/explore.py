@@ -1,10 +1,11 @@
 """Worst-case detection time under DoS: exact exploration of DoS automata.
 
 Layer: ``verify``, above :mod:`verify.subspaces`, :mod:`verify.observability`,
-:mod:`verify.dos` (the DoS models) and :mod:`verify.consecutive` (η consecutive
-data, which bound the time under the averaged model).  Imports python-flint and
-networkx; nothing heavy, and nothing from :mod:`verify.decide` (the exploration
-terminates on its own).
+:mod:`verify.dos` (the DoS models), :mod:`verify.consecutive` (η consecutive data,
+which bound the time under the averaged model) and :mod:`verify.budget` (every long
+loop calls :func:`~verify.budget.checkpoint`).  Imports python-flint and networkx;
+nothing heavy, and nothing from :mod:`verify.decide` (the exploration terminates on
+its own).
 
 Time convention
 ---------------
@@ -80,6 +81,99 @@ For other models (sliding windows, periodic patterns, the averaged counter
 model) a horizon may be needed when the answer is "not resolved"; the
 exploration then reports a prefix still unresolved after ``H`` steps.
 
+Dominance for bounded runs: essential receptions
+-------------------------------------------------
+The updates ``W ↦ A(W ∩ ker C)`` and ``W ↦ A W`` (and their Fitting versions) are
+monotone, so a state ``(W, r)`` dominates ``(W', r')`` when ``W ⊇ W'`` and
+``r <= r'`` (``r`` the current run of losses): every admissible continuation of
+``(W', r')`` is admissible from ``(W, r)``, and along it the subspaces stay nested,
+so ``(W, r)`` stays unresolved at least as long.  The exploration uses the rule in
+the form that needs no comparison of subspaces.  Call a reception of an admissible
+prefix *removable* when turning it into a loss leaves every run of losses
+``<= ϖ`` (the trailing run included), and *essential* otherwise.
+
+*Lemma 1 (dominated prefixes).*  If ``w'`` is ``w`` with a removable reception
+turned into a loss, then ``w'`` is admissible, reaches ``(W', r')`` with
+``W' ⊇ W`` (fewer rows in ``O_σ(k)``: ``ker O_{w'} ⊇ ker O_w``), and ``r' = r``
+unless the removed reception was the last one.  So ``w`` is unresolved only if
+``w'`` is, and the longest unresolved admissible prefixes include one, ``w*``,
+without removable receptions (remove them one at a time: the length stays the
+same and every step keeps it unresolved).  ∎
+
+*The automaton.*  Let ``E`` be the set of admissible prefixes in which every
+reception **except the last** is essential.  ``E`` is closed under prefixes (a
+reception that is not the last of a prefix has the same runs before and after it
+in the prefix as in the whole word) and contains ``w*``.  A reception followed by
+another is essential iff its run before, ``a``, and its run after, ``b``, satisfy
+``a + b + 1 > ϖ`` (the merged run would be ``a + 1 + b``; for the first
+reception ``a`` is the run of leading losses).  So ``E`` is recognised by
+:class:`EssentialReceptions`, with states ``(a, r)``: a loss is allowed when
+``r < ϖ`` (to ``(a, r + 1)``), a reception when ``a + r + 1 > ϖ`` (to ``(r, 0)``:
+the reception just made becomes the last); the start ``(ϖ, 0)`` allows the first
+reception after any leading run.  Every state can continue forever (lose up to
+``ϖ`` times, then receive: ``a + ϖ + 1 > ϖ``).
+
+*Theorem 1.*  Exploring the product of the plant with :class:`EssentialReceptions`
+instead of the bounded-runs automaton gives the same verdict and the same worst
+time, and every reported pattern is an admissible pattern of the plant with the
+stated property.  Proof: the explored prefixes are admissible prefixes, so a
+pattern reported as attaining ``T``, a lasso or a doomed prefix is one of the plant
+(the doom and cycle tests are properties of the plant's states ``(G, r)``, and a
+cycle of ``(G, a, r)`` states is a cycle of ``(G, r)`` states).  By Lemma 1 the
+longest unresolved admissible prefix has the same length in ``E``, so the layers
+empty at the same depth, and an unresolved plant has unresolved prefixes of every
+length in ``E``.  Termination when unresolved (the layers never empty): by DESIGN
+facts 3-4 some residue set ``R ∋ 0`` with cyclic gaps ``<= ϖ + 1`` hides a nonzero
+``x`` (of ``Im A^n`` in reconstructability mode).  Remove residues while the cyclic
+gaps stay ``<= ϖ + 1``: the hidden subspace only grows, so a *cyclically minimal*
+``R`` hides ``x`` too, and every reception of ``σ_R`` (receive at the times
+``≡ R mod L``) is essential for the cyclic runs.  Start ``σ_R`` right after one of
+its receptions, i.e. use ``σ'(k) = σ_R(k + a_0 + 1)`` and ``x' = A^{a_0 + 1} x``
+(``A`` is invertible on the space ``x`` lives in, so ``x' ≠ 0`` is hidden by
+``σ'``): its leading run is a whole cyclic run, so ``σ'`` lies in ``E``; it is
+periodic, so its states ``(a, r)`` are periodic after the first reception and the
+chain ``W_{k + L} ⊆ W_k`` (see *Termination*) stops at a nonzero ``W``: a reachable
+cycle of the explored graph.  (Singular ``A`` in observability mode with ``ϖ >= 1``
+is doomed at depth 1 as before: the first loss is allowed in ``E``.)  ∎
+
+In a generic single-output plant ``E`` keeps exactly the maximal states of every
+layer of the bounded-runs exploration (measured in ``tests/benchmarks/bench_explore.py``
+with a pairwise filter: the same counts for ``n = 4, 6``); for ``n = 8``, ``ϖ = 4`` it
+has 16,475 states instead of 97,660.
+
+Post-reception states modulo a prime (bounded runs, invertible ``A``)
+---------------------------------------------------------------------
+For invertible ``A`` a loss never resolves (``W ↦ A W`` keeps the dimension), so
+only the states right after a reception, and the start, need to be stored: from
+``(W, a)`` (``a`` the run before that reception; ``ϖ`` at the start) the next
+reception after ``j`` losses (``max(0, ϖ - a) <= j <= ϖ``, essential receptions)
+gives ``(A^{j+1}(W ∩ A^{-j} ker C), j)``, an edge of length ``j + 1``.  Let
+``t_max`` be the largest time at which an unresolved such state is reached (0 for
+the start).  *Claim:* the worst time is ``t_max + ϖ + 1``, attained by the path to
+that state followed by ``ϖ`` losses and a reception.  The longest unresolved
+prefix of ``E`` ends with its last reception at some reached state, followed by at
+most ``ϖ`` losses, and ``ϖ`` losses are always allowed; the reception after them
+resolves, since otherwise it would reach an unresolved state later than ``t_max``.
+∎  The reached states are processed in increasing time (edges have length
+``>= 1``), equal ``(W, a)`` merged; a cycle of them (found as in *Termination*)
+means unresolved.
+
+*Arithmetic modulo a prime, with an exact confirmation.*  Scale ``A = A'/D`` and
+``C = C'/E`` to integer matrices (same subspaces) and run the recursion over
+``F_p`` with ``A' mod p`` invertible.  Over any field ``W_k = A'^k N_k`` with
+``N_k = ker O'_σ(k)`` (the proof of *Time-invariant state* uses no property of Q),
+so ``W_k^{(p)} = {0}`` iff ``rank_p O'_σ(k) = n``, which implies ``rank_Q = n``:
+*every pattern resolves over Q no later than over F_p*, so the worst time over Q
+is at most the one over F_p, ``T_p``.  The pattern ``w`` attaining ``T_p`` is then
+checked over Q: if ``O_{w[:T_p - 1]}`` has rank ``< n`` over Q, the worst time over
+Q is ``T_p`` and ``w`` attains it (it resolves by ``T_p`` over Q as every pattern
+does).  Otherwise (``p`` divides some minor: a *bad prime*), or when the run over
+``F_p`` finds a cycle, the next prime is tried and then the exact layered
+exploration over Q decides.  Subspaces are kept as ``n x n`` canonical reduced row
+echelon forms (zero rows below), hashed by a fixed random linear form and compared
+exactly.  Used when ``A`` is invertible, ``(C, A)`` is observable (otherwise the
+start is doomed), and no horizon, graph or ``prune=False`` is asked for.
+
 Examples
 --------
 >>> from verify.matrices import exact_matrix
@@ -91,11 +185,12 @@ Examples
 >>> A = exact_matrix([[0, 1, 0], [0, 0, 1], [1, 0, 0]]); C3 = exact_matrix([[1, 0, 0]])
 >>> s = worst_case_time(A, C3, bounded_runs(1))       # ex:cycle: attack at 0, 3, 6, ...
 >>> s.resolved, s.unresolved_reason, s.unresolved_pattern, s.cycle_length
-(False, 'cycle', '11011', 3)
+(False, 'cycle', '011011', 3)
 """
 
 from __future__ import annotations
 
+import random
 import time
 from array import array
 from dataclasses import dataclass, field
@@ -105,16 +200,21 @@ from typing import Any, Hashable, Sequence
 import flint
 import networkx as nx
 
+from verify.budget import checkpoint, time_limit
 from verify.consecutive import (ConsecutiveResult, ProgressCallback, check_budget_args,
                                 consecutive_worst_time)
 from verify.dos import DosConstraints, as_model
-from verify.errors import BudgetExhausted, InputError, NotObservableError
+from verify.errors import BudgetExhausted, InputError, InvalidArgument, NotObservableError
 from verify.matrices import hstack, identity, matrix_power, nullspace, rank, vstack, zero_matrix
-from verify.observability import MODES, check_pair, observability_index, unobservable_subspace
+from verify.observability import (MODES, check_pair, observability_index, sigma_observability_matrix,
+                                  unobservable_subspace)
 from verify.subspaces import Subspace, image
 
 __all__ = [
+    "PRIMES",
     "WorstCaseResult",
+    "EssentialReceptions",
+    "bounded_runs_varpi",
     "worst_case_time",
     "averaged_worst_case_time",
     "unresolved_certificate",
@@ -142,12 +242,17 @@ class WorstCaseResult:
     unresolved_reason : {"cycle", "doomed", "horizon"} or None
     cycle_length : int or None
     states : int
-        Distinct ``(G, q)`` states created.
+        Distinct states created: ``(G, q)`` of the layered exploration, or the
+        post-reception states ``(W, a)`` of the exploration modulo a prime.
     depth : int
-        Layers explored.
+        Layers explored (the last time at which an unresolved prefix was seen).
     seconds : float
     mode, model : str
     horizon : int or None
+    method : str
+        How it was computed: ``"layers over Q"`` (with ``", essential receptions"``
+        for bounded runs, ``", dominance"`` when layers were pruned) or
+        ``"post-reception states modulo p = ..., confirmed over Q"``.
     graph : networkx.DiGraph or None
         The explored state graph when requested (``keep_graph=True``).
     """
@@ -164,6 +269,7 @@ class WorstCaseResult:
     mode: str
     model: str
     horizon: int | None
+    method: str = "layers over Q"
     graph: nx.DiGraph | None = field(default=None, compare=False, repr=False)
 
     def to_dict(self) -> dict:
@@ -174,8 +280,77 @@ class WorstCaseResult:
             "resolved": self.resolved, "unresolved_pattern": self.unresolved_pattern,
             "unresolved_reason": self.unresolved_reason, "cycle_length": self.cycle_length,
             "horizon": self.horizon, "states": self.states, "depth": self.depth,
-            "seconds": round(self.seconds, 6),
+            "method": self.method, "seconds": round(self.seconds, 6),
         }
+
+
+# -- the essential-receptions automaton (dominance for bounded runs) -------------------
+
+
+class EssentialReceptions:
+    """At most ``ϖ`` consecutive losses, every reception but the last essential (module docstring).
+
+    The sub-automaton of the bounded-runs automaton that :func:`worst_case_time`
+    explores (Theorem 1): state ``(a, r)`` with ``r`` the current run of losses and
+    ``a`` the run before the last reception (``ϖ`` before the first one).  It has the
+    :class:`verify.dos.DosModel` interface, and its :meth:`describe` is that of
+    :func:`verify.dos.bounded_runs`: the admissible patterns are the same.
+
+    Examples
+    --------
+    >>> E = EssentialReceptions(2)
+    >>> E.start, E.successors((2, 0)), E.successors((0, 1))    # after 1 0: receive again? no
+    ((2, 0), ((0, (2, 1)), (1, (0, 0))), ((0, (0, 2)),))
+    >>> E.dominates((2, 1), (1, 1)), E.dominates((2, 0), (2, 1))
+    (True, False)
+    """
+
+    def __init__(self, varpi: int):
+        if isinstance(varpi, bool) or not isinstance(varpi, int) or varpi < 0:
+            raise InvalidArgument(f"varpi must be an int >= 0, got {varpi!r}")
+        self.varpi = varpi
+        self.start = (varpi, 0)
+
+    def successors(self, state: tuple[int, int]) -> tuple[tuple[int, tuple[int, int]], ...]:
+        """``((bit, next_state), ...)``, losses first."""
+        a, r = state
+        out = []
+        if r < self.varpi:
+            out.append((0, (a, r + 1)))
+        if a + r + 1 > self.varpi:
+            out.append((1, (r, 0)))
+        return tuple(out)
+
+    def dominates(self, s: tuple[int, int], t: tuple[int, int]) -> bool:
+        """Same run, a run before the last reception at least as long: every continuation of ``t`` is one of ``s``."""
+        return s[1] == t[1] and s[0] >= t[0]
+
+    def describe(self) -> str:
+        return f"bounded_runs(varpi={self.varpi})"
+
+    def state_label(self, state: tuple[int, int]) -> str:
+        return f"run {state[1]} (before the last reception {state[0]})"
+
+
+def bounded_runs_varpi(model: Any) -> int | None:
+    """``ϖ`` when ``model`` is the bounded-runs model (:func:`verify.dos.bounded_runs`, or
+    :class:`~verify.dos.DosConstraints` with ``varpi`` only), else None.
+
+    >>> from verify.dos import bounded_runs, sliding_window
+    >>> bounded_runs_varpi(bounded_runs(3)), bounded_runs_varpi(DosConstraints(varpi=2))
+    (3, 2)
+    >>> bounded_runs_varpi(sliding_window(1, 3)) is None
+    True
+    """
+    m = as_model(model)
+    if isinstance(m, DosConstraints):
+        return m.varpi if (m.duration is None and m.frequency is None) else None
+    if isinstance(m, EssentialReceptions):
+        return m.varpi
+    graph = getattr(m, "graph", None)
+    if graph is not None and graph.graph.get("kind") == "bounded_runs":
+        return int(graph.graph["varpi"])
+    return None
 
 
 # -- encoding ------------------------------------------------------------------------
@@ -196,6 +371,7 @@ class _Encoding:
         s = ker_An.ncols() if mode == "observability" else 0
         N_uo = unobservable_subspace(A, C)
         Z = N_uo & im_An
+        self.invertible = ker_An.ncols() == 0
         if s == 0:
             self.T, self.Cx, self.m = A, C, n
             G0 = identity(n)
@@ -233,16 +409,16 @@ class _Encoding:
         return rank(hstack([G.basis_columns(), self.Z])) < G.dim + self.zdim
 
 
-# -- the explorer ----------------------------------------------------------------------
+# -- the layered explorer ---------------------------------------------------------------
 
 _RESOLVED = -1
 
 
 class _Explorer:
     def __init__(self, enc: _Encoding, model: Any, *, horizon: int | None, max_states: int | None,
-                 timeout: float | None, progress: ProgressCallback | None, prune: bool):
+                 progress: ProgressCallback | None, prune: bool):
         self.enc, self.model = enc, model
-        self.horizon, self.max_states, self.timeout = horizon, max_states, timeout
+        self.horizon, self.max_states = horizon, max_states
         self.progress, self.prune = progress, prune
         self.ids: dict[tuple, int] = {}
         self.space: list[Any] = []   # basis (or Subspace when pruning); dropped once expanded
@@ -263,9 +439,6 @@ class _Explorer:
         if self.max_states is not None and len(self.qstate) > self.max_states:
             raise BudgetExhausted(f"state budget exhausted: more than {self.max_states} states "
                                   f"(depth {self.depth})", self.stats())
-        if self.timeout is not None and time.monotonic() - self.t0 > self.timeout:
-            raise BudgetExhausted(f"time budget exhausted after {self.timeout} s "
-                                  f"({len(self.qstate)} states, depth {self.depth})", self.stats())
 
     def node(self, G: Subspace, q: Hashable) -> int:
         if G.dim == 0:
@@ -288,6 +461,7 @@ class _Explorer:
     def expand(self, i: int) -> tuple:
         out = self.succ[i]
         if out is None:
+            checkpoint(self.stats)
             G, q = self.space[i], self.qstate[i]
             B = G.basis_columns() if isinstance(G, Subspace) else G
             cache: dict[int, Subspace] = {}
@@ -301,8 +475,6 @@ class _Explorer:
             self.expanded += 1
             if not self.prune:
                 self.space[i] = None
-            if self.timeout is not None:
-                self._budget()
         return out
 
     def _subspace(self, i: int) -> Subspace:
@@ -311,9 +483,11 @@ class _Explorer:
         return G
 
     def prune_layer(self, layer: dict[int, tuple]) -> dict[int, tuple]:
+        """Drop the states dominated by a kept one (larger or equal subspace, dominating model state)."""
         ids = sorted(layer, key=lambda i: -self.dims[i])
         kept: list[int] = []
         for i in ids:
+            checkpoint(self.stats)
             q = self.qstate[i]
             dominated = False
             for j in kept:
@@ -344,35 +518,13 @@ class _Explorer:
         return array("q", layer.keys()), array("q", (u for u, _ in layer.values()))
 
     def find_cycle(self) -> tuple[str, int] | None:
-        # dim G never increases along an edge, so a cycle uses dimension-preserving edges only;
-        # iterative three-colour DFS over the stored successor lists (no graph copy).
-        succ, dims = self.succ, self.dims
-        colour = bytearray(len(succ))          # 0 new, 1 on the stack, 2 done
-        for root in range(len(succ)):
-            if colour[root] or succ[root] is None:
-                continue
-            colour[root] = 1
-            stack = [(root, 0)]
-            while stack:
-                u, k = stack[-1]
-                out = succ[u] or ()
-                if k == len(out):
-                    colour[u] = 2
-                    stack.pop()
-                    continue
-                stack[-1] = (u, k + 1)
-                bit, v = out[k]
-                if v == _RESOLVED or dims[v] != dims[u] or succ[v] is None:
-                    continue
-                if colour[v] == 1:
-                    nodes = [w for w, _ in stack]
-                    at = nodes.index(v)
-                    loop = "".join(str(succ[w][kk - 1][0]) for w, kk in stack[at:])
-                    return self._route(v) + loop, len(loop)
-                if colour[v] == 0:
-                    colour[v] = 1
-                    stack.append((v, 0))
-        return None
+        # dim G never increases along an edge, so a cycle uses dimension-preserving edges only
+        found = _find_cycle(self.succ, self.dims, self.stats)
+        if found is None:
+            return None
+        start, loop = found
+        bits = "".join(str(b) for b in loop)
+        return self._route(start) + bits, len(bits)
 
     def _route(self, target: int) -> str:
         """Bits of a shortest path from the start (node 0) to ``target`` in the explored graph."""
@@ -381,6 +533,7 @@ class _Explorer:
         for u in queue:
             if u == target:
                 break
+            checkpoint(self.stats)
             for bit, v in self.succ[u] or ():
                 if v != _RESOLVED and v not in back:
                     back[v] = (u, bit)
@@ -401,6 +554,7 @@ class _Explorer:
         parents: list = [(array("q", [start]), array("q", [-1]))]
         checked_size = 0
         while True:
+            checkpoint(self.stats)
             if self.progress is not None:
                 self.progress(self.depth, len(self.qstate), len(layer))
             if self.horizon is not None and self.depth >= self.horizon:
@@ -436,8 +590,6 @@ class _Explorer:
             # expanded: a cycle is there now or never).  A layer deeper than the number of
             # states also proves a cycle (a path repeats a state), so the search cannot loop.
             expanded = self.expanded
-            if self.timeout is not None:
-                self._budget()
             all_old = all_old and all(self.succ[j] is not None for j in nxt)
             if expanded >= 2 * max(checked_size, 8) or (all_old and expanded > checked_size) \
                     or self.depth > len(self.qstate):
@@ -462,6 +614,40 @@ class _Explorer:
         return G
 
 
+def _find_cycle(succ: list, dims: Sequence[int], stats) -> tuple[int, list] | None:
+    """A cycle of expanded states along dimension-preserving edges: ``(first state, edge labels)``.
+
+    Iterative three-colour depth-first search over the stored successor lists
+    ``succ[u] = ((label, v), ...)`` (no graph copy).
+    """
+    colour = bytearray(len(succ))          # 0 new, 1 on the stack, 2 done
+    for root in range(len(succ)):
+        if colour[root] or succ[root] is None:
+            continue
+        checkpoint(stats)
+        colour[root] = 1
+        stack = [(root, 0)]
+        while stack:
+            u, k = stack[-1]
+            out = succ[u] or ()
+            if k == len(out):
+                colour[u] = 2
+                stack.pop()
+                continue
+            stack[-1] = (u, k + 1)
+            _, v = out[k]
+            if v == _RESOLVED or dims[v] != dims[u] or succ[v] is None:
+                continue
+            if colour[v] == 1:
+                nodes = [w for w, _ in stack]
+                at = nodes.index(v)
+                return v, [succ[w][kk - 1][0] for w, kk in stack[at:]]
+            if colour[v] == 0:
+                colour[v] = 1
+                stack.append((v, 0))
+    return None
+
+
 def _compact_key(G: Subspace) -> tuple:
     """The RREF basis as ``(denominator, integer entries)``: canonical like ``G.key``, cheaper to
     hash and about a quarter of its memory (small Python ints are shared)."""
@@ -472,6 +658,154 @@ def _compact_key(G: Subspace) -> tuple:
 def _label(model: Any, q: Hashable) -> str:
     f = getattr(model, "state_label", None)
     return f(q) if f is not None else str(q)
+
+
+# -- post-reception states modulo a prime (bounded runs, invertible A) ----------------------
+
+#: Primes for the modular exploration, tried in order (then the layered exploration over Q).
+PRIMES = (2**61 - 1, 2**62 - 57)
+
+
+class _BadPrime(Exception):
+    """The prime divides ``det A'`` (or the run over F_p is not conclusive)."""
+
+
+class _RunsModP:
+    """The post-reception exploration of the module docstring over ``F_p``.
+
+    A state is ``(W, a)``: ``W`` as an ``n x n`` reduced row echelon form over ``F_p``
+    (its rows span ``W``, zero rows below), ``a`` the run before its last reception.
+    """
+
+    def __init__(self, A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int, p: int, *,
+                 max_states: int | None, progress: ProgressCallback | None):
+        n = A.nrows()
+        Tt = flint.nmod_mat(A.numer_denom()[0].transpose(), p)        # rows: v ↦ v A'^T
+        if Tt.det() == 0:
+            raise _BadPrime(p)
+        Ct = flint.nmod_mat(C.numer_denom()[0].transpose(), p)
+        self.n, self.p, self.varpi = n, p, varpi
+        self.CT, self.P = [], []        # (C' A'^j)^T and (A'^{j+1})^T for j = 0..varpi
+        power = flint.nmod_mat(n, n, [int(i == j) for i in range(n) for j in range(n)], p)
+        for _ in range(varpi + 1):
+            checkpoint()
+            self.CT.append(power * Ct)
+            power = power * Tt
+            self.P.append(power)
+        rng = random.Random(20261216)
+        self.u = flint.nmod_mat(1, n, [rng.randrange(1, p) for _ in range(n)], p)
+        self.v = flint.nmod_mat(n, 1, [rng.randrange(1, p) for _ in range(n)], p)
+        self.max_states, self.progress = max_states, progress
+        self.ids: dict[tuple[int, int], list[int]] = {}
+        self.mats: list[flint.nmod_mat] = []
+        self.before: array = array("b")
+        self.dims: array = array("h")
+        self.succ: list[tuple | None] = []
+        self.t0 = time.monotonic()
+        self.time = 0
+        self.expanded = 0
+
+    def stats(self) -> dict:
+        return {"states": len(self.mats), "depth": self.time, "prime": self.p,
+                "seconds": round(time.monotonic() - self.t0, 6)}
+
+    def node(self, R: flint.nmod_mat, dim: int, a: int) -> int:
+        h = int((self.u * R * self.v)[0, 0])
+        bucket = self.ids.setdefault((a, h), [])
+        for i in bucket:
+            if self.mats[i] == R:
+                return i
+        i = len(self.mats)
+        bucket.append(i)
+        self.mats.append(R)
+        self.before.append(a)
+        self.dims.append(dim)
+        self.succ.append(None)
+        if self.max_states is not None and i + 1 > self.max_states:
+            raise BudgetExhausted(f"state budget exhausted: more than {self.max_states} states "
+                                  f"(depth {self.time})", self.stats())
+        return i
+
+    def expand(self, i: int) -> tuple:
+        out = self.succ[i]
+        if out is None:
+            checkpoint(self.stats)
+            R, a = self.mats[i], self.before[i]
+            kids = []
+            for j in range(max(0, self.varpi - a), self.varpi + 1):
+                # W ∩ A^{-j} ker C: combinations y R with y (R (C A^j)^T) = 0, then apply A^{j+1}
+                X, nullity = (R * self.CT[j]).transpose().nullspace()
+                S, dim = ((X.transpose() * R) * self.P[j]).rref()
+                kids.append((j, _RESOLVED if dim == 0 else self.node(S, dim, j)))
+            out = self.succ[i] = tuple(kids)
+            self.expanded += 1
+        return out
+
+    def run(self) -> tuple[int, str] | None:
+        """``(worst time, attaining pattern)`` over ``F_p``, or None when a cycle was found."""
+        n, varpi = self.n, self.varpi
+        start = self.node(flint.nmod_mat(n, n, [int(i == j) for i in range(n) for j in range(n)], self.p),
+                          n, varpi)
+        pending: dict[int, dict[int, tuple[int, int]]] = {0: {start: (-1, 0)}}
+        done: dict[int, tuple[array, array, array]] = {}
+        last = (0, start)
+        checked = 0
+        while pending:
+            bucket = pending.pop(self.time, None)
+            if bucket is not None:
+                checkpoint(self.stats)
+                if self.progress is not None:
+                    self.progress(self.time, len(self.mats), len(bucket))
+                last = (self.time, next(iter(bucket)))
+                for i in bucket:
+                    for j, child in self.expand(i):
+                        if child != _RESOLVED:
+                            pending.setdefault(self.time + j + 1, {}).setdefault(child, (i, j))
+                done[self.time] = (array("q", bucket.keys()), array("q", (u for u, _ in bucket.values())),
+                                   array("b", (j for _, j in bucket.values())))
+                fresh = len(self.mats) - self.expanded
+                if self.expanded >= 2 * max(checked, 8) or (fresh == 0 and self.expanded > checked) \
+                        or self.time > (varpi + 1) * (len(self.mats) + 1):
+                    checked = self.expanded
+                    if _find_cycle(self.succ, self.dims, self.stats) is not None:
+                        return None
+                    if self.time > (varpi + 1) * (len(self.mats) + 1):  # pragma: no cover
+                        raise AssertionError("a path longer than the state count without a cycle")
+            self.time += 1
+        t, i = last
+        bits = []
+        while t > 0:
+            nodes, parents, runs = done[t]
+            k = nodes.index(i)
+            bits.append("0" * runs[k] + "1")
+            i, t = parents[k], t - runs[k] - 1
+        return last[0] + varpi + 1, "".join(reversed(bits)) + "0" * varpi + "1"
+
+
+def _runs_modulo_primes(A, C, varpi, mode, model_name, *, max_states, progress, holder) -> WorstCaseResult | None:
+    """The modular post-reception exploration, confirmed over Q; None when no prime was conclusive."""
+    n = A.nrows()
+    for p in PRIMES:
+        try:
+            ex = _RunsModP(A, C, varpi, p, max_states=max_states, progress=progress)
+        except _BadPrime:
+            continue
+        holder["stats"] = ex.stats
+        out = ex.run()
+        if out is None:
+            continue
+        worst, pattern = out
+        checkpoint(ex.stats)
+        # exact confirmation: the prefix of length worst - 1 is unresolved over Q
+        prefix = pattern[:worst - 1]
+        if prefix and rank(sigma_observability_matrix(A, C, prefix)) >= n:
+            continue
+        return WorstCaseResult(
+            worst_case_time=worst, worst_case_pattern=pattern, resolved=True, unresolved_pattern=None,
+            unresolved_reason=None, cycle_length=None, states=len(ex.mats), depth=worst - 1,
+            seconds=time.monotonic() - ex.t0, mode=mode, model=model_name, horizon=None,
+            method=f"essential receptions, post-reception states modulo p = {p}, confirmed over Q")
+    return None
 
 
 def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str = "observability",
@@ -495,15 +829,22 @@ def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str 
         outside bounded runs (see the module docstring).
     max_states, timeout : optional
         Budgets; exceeding one raises :class:`~verify.errors.BudgetExhausted`
-        with ``stats`` = states seen, depth reached, seconds.
+        with ``stats`` = states seen, depth reached, seconds.  ``timeout`` runs the
+        whole exploration under :func:`verify.budget.time_limit` (an enclosing
+        limit also applies).
     progress : callable, optional
-        ``progress(depth, states, layer_size)`` once per layer.
+        ``progress(depth, states, layer_size)`` once per layer (a
+        :class:`verify.progress.ProgressBar` is such a callable).
     keep_graph : bool
-        Return the explored state graph in ``result.graph``.
+        Return the explored state graph in ``result.graph`` (layered exploration).
     prune : bool, optional
-        Drop, in each layer, states dominated by another (smaller subspace and a
-        model state with less budget).  Default: on for :class:`~verify.dos.DosConstraints`
-        with a duration or frequency bound (infinitely many slack states).
+        Dominance.  Default (None): bounded runs explore the essential-receptions
+        automaton (Theorem 1; post-reception states modulo a prime when ``A`` is
+        invertible and ``(C, A)`` observable), :class:`~verify.dos.DosConstraints`
+        with a duration or frequency bound drop, in each layer, the states dominated
+        by another (smaller subspace and a model state with less budget).  ``True``
+        also prunes the layers of the other models; ``False`` explores every
+        admissible state (the layered exploration of ``tests/oracles/layered_explore.py``).
 
     Returns
     -------
@@ -520,28 +861,48 @@ def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str 
     >>> from verify.matrices import exact_matrix
     >>> from verify.dos import bounded_runs, periodic
     >>> A = exact_matrix([[2, 0], [0, 3]]); C = exact_matrix([[1, 1]])
-    >>> worst_case_time(A, C, bounded_runs(2)).worst_case_time      # generic: n (ϖ + 1)
-    6
+    >>> r = worst_case_time(A, C, bounded_runs(2))
+    >>> r.worst_case_time, r.worst_case_pattern, r.method        # generic: n (ϖ + 1)
+    (6, '001001', 'essential receptions, post-reception states modulo p = 2305843009213693951, confirmed over Q')
+    >>> r.states, worst_case_time(A, C, bounded_runs(2), prune=False).states   # post-reception vs all
+    (4, 6)
     >>> worst_case_time(A, C, periodic("01")).worst_case_pattern
     '0101'
     """
     check_budget_args(horizon, max_states, timeout)
-    enc = _Encoding(A, C, mode)
     m = as_model(model)
-    if prune is None:
-        prune = isinstance(m, DosConstraints) and (m.duration is not None
-                                                   or m.frequency is not None)
-    ex = _Explorer(enc, m, horizon=horizon, max_states=max_states, timeout=timeout,
-                   progress=progress, prune=prune)
-    ex.enc_mode, ex.model_name = mode, m.describe()
-    out = ex.run()
-    graph = ex.export_graph() if keep_graph else None
+    varpi = bounded_runs_varpi(m)
+    holder: dict = {}
+
+    def stats() -> dict:
+        return holder["stats"]() if "stats" in holder else {"states": 0, "depth": 0}
+
+    with time_limit(timeout, what="worst-time exploration", stats=stats):
+        enc = _Encoding(A, C, mode)
+        essential = varpi is not None and prune is not False
+        if essential and horizon is None and not keep_graph and enc.invertible and enc.Z is None \
+                and enc.n > 0:
+            fast = _runs_modulo_primes(A, C, varpi, mode, m.describe(), max_states=max_states,
+                                       progress=progress, holder=holder)
+            if fast is not None:
+                return fast
+        explored = EssentialReceptions(varpi) if essential else m
+        prune_layers = bool(prune) or (prune is None and isinstance(m, DosConstraints)
+                                       and (m.duration is not None or m.frequency is not None))
+        ex = _Explorer(enc, explored, horizon=horizon, max_states=max_states,
+                       progress=progress, prune=prune_layers)
+        holder["stats"] = ex.stats
+        ex.enc_mode, ex.model_name = mode, m.describe()
+        out = ex.run()
+        graph = ex.export_graph() if keep_graph else None
+    method = "layers over Q" + (", essential receptions" if essential else "") + \
+        (", dominance" if prune_layers else "")
     return WorstCaseResult(
         worst_case_time=out.get("worst"), worst_case_pattern=out.get("pattern"),
         resolved=out["resolved"], unresolved_pattern=out.get("upattern"),
         unresolved_reason=out.get("reason"), cycle_length=out.get("cycle"),
         states=len(ex.qstate), depth=ex.depth, seconds=time.monotonic() - ex.t0,
-        mode=mode, model=m.describe(), horizon=horizon, graph=graph)
+        mode=mode, model=m.describe(), horizon=horizon, method=method, graph=graph)
 
 
 def unresolved_certificate(A: flint.fmpq_mat, C: flint.fmpq_mat, result: WorstCaseResult
@@ -564,7 +925,7 @@ def unresolved_certificate(A: flint.fmpq_mat, C: flint.fmpq_mat, result: WorstCa
     >>> from verify.dos import bounded_runs
     >>> A = exact_matrix([[0, 1, 0], [0, 0, 1], [1, 0, 0]]); C = exact_matrix([[1, 0, 0]])
     >>> unresolved_certificate(A, C, worst_case_time(A, C, bounded_runs(1)))
-    ('11', '011', [Fraction(0, 1), Fraction(0, 1), Fraction(-1, 1)])
+    ('011', '011', [Fraction(-1, 1), Fraction(0, 1), Fraction(0, 1)])
     """
     if result.resolved or result.unresolved_reason not in ("cycle", "doomed"):
         return None

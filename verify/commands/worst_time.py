@@ -16,18 +16,26 @@ DoS models (choose one):
                           --horizon H, or by default the exact time by which eta
                           consecutive data arrive (which bounds it)
 
+Bounded runs (--varpi) explore only patterns whose receptions are essential
+(dominance: a prefix with a removable reception is dominated by the prefix without
+it) and, for invertible A with (C, A) observable, only the states right after a
+reception, modulo a prime, with the worst pattern confirmed over Q (exact; see
+verify/explore.py).
+
 Exit codes: 0 every admissible pattern is resolved; 1 some pattern is not
 (cycle, doomed state, or still unresolved at the horizon); 2 bad input;
-3 budget (--max-states, --timeout) exhausted, with partial statistics.
+3 budget (--max-states, --timeout: one limit on all the work, reading the system
+included) exhausted, with partial statistics.  --progress: states, depth and rate
+on stderr.
 
 JSON keys: system, n, mode, model, worst_case_time, worst_case_pattern,
 resolved, unresolved_pattern, unresolved_reason, cycle_length, horizon, states,
-depth, seconds (and eta, consecutive, paper_bound for --duration).
+depth, method, seconds (and eta, consecutive, paper_bound for --duration).
 """
 
 from __future__ import annotations
 
-
+from verify.budget import time_limit
 from verify.commands._common import (add_budget_arguments, add_json_argument, add_system_argument,
                                      parse_budgets, parse_int_list, parse_nonnegative_int,
                                      parse_rational_pair, print_json)
@@ -140,18 +148,22 @@ def run(args) -> int:
         DosConstraints(duration=duration, frequency=frequency)   # validate before loading the system
     if args.graph is not None and not (args.graph.endswith((".graphml", ".dot", ".gv"))):
         raise InputError(f"argument --graph: expected a .graphml or .dot file name, got {args.graph!r}")
-    system = load_system(args.system)
     bar = ProgressBar("dosbench worst-time", progress_enabled(args.progress))
+    stage = {"stage": "reading the system"}
     consecutive = None
     try:
-        if model is None:
-            result, consecutive = averaged_worst_case_time(
-                system.A, system.C, duration, frequency, mode=args.mode, horizon=horizon,
-                max_states=max_states, timeout=timeout, progress=bar, keep_graph=args.graph is not None)
-        else:
-            result = worst_case_time(system.A, system.C, model, mode=args.mode, horizon=horizon,
-                                     max_states=max_states, timeout=timeout, progress=bar,
-                                     keep_graph=args.graph is not None)
+        with time_limit(timeout, what="worst-time", stats=lambda: dict(stage)):
+            system = load_system(args.system)
+            stage["stage"] = "exploration"
+            if model is None:
+                result, consecutive = averaged_worst_case_time(
+                    system.A, system.C, duration, frequency, mode=args.mode, horizon=horizon,
+                    max_states=max_states, timeout=timeout, progress=bar,
+                    keep_graph=args.graph is not None)
+            else:
+                result = worst_case_time(system.A, system.C, model, mode=args.mode, horizon=horizon,
+                                         max_states=max_states, timeout=timeout, progress=bar,
+                                         keep_graph=args.graph is not None)
     finally:
         bar.close()
     if args.graph is not None:
