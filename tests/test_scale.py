@@ -115,6 +115,17 @@ def test_observed_rows_annihilate_the_unobservable_subspace(plant, d):
     assert kernel(flint.fmpq_mat(rows)) == N if rows.nrows() else N.is_full()
 
 
+@pytest.mark.parametrize("eps, agents", [("1/5", (0, 1)), ("1/3", (0,)), ("1/3", (0, 5))])
+def test_observed_rows_at_the_modular_shortcut_size(eps, agents):
+    """n = 20 >= 16: the full-rank test modulo p runs first; the row space is the exact one either way."""
+    s = ring_consensus(20, eps, agents)
+    for M in (s.A, s.A ** 2):
+        rows = observed_rows(s.C, M)
+        N = unobservable_subspace(M, s.C)
+        assert rows.nrows() == 20 - N.dim
+        assert (kernel(flint.fmpq_mat(rows)) == N) if rows.nrows() else N.is_full()
+
+
 # -- the period of a real spectrum ---------------------------------------------------------
 
 @settings(max_examples=60)
@@ -545,3 +556,71 @@ def test_system_file_roundtrip(tmp_path, suffix):
     with pytest.raises(InputError, match="must end in"):
         write_system_file(s, tmp_path / "ring.txt")
     assert "time = \"discrete\"" in system_toml(s)
+
+
+# -- dosbench systems --ring ------------------------------------------------------------------
+
+def test_cli_ring_prints_writes_and_decides(tmp_path, capsys):
+    from verify.cli import main
+
+    assert main(["systems", "--ring", "8,1/3,0+1"]) == 0
+    text = capsys.readouterr().out
+    import tomllib
+    from verify.systems import parse_system
+
+    s = parse_system(tomllib.loads(text))
+    ref = ring_consensus(8, "1/3", (0, 1))
+    assert s.A == ref.A and s.C == ref.C and s.name == ref.name
+    assert main(["systems", "--ring", "8,-0.25,3", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["name"] == "ring8_epsm1_4_agents3" and data["A"][0][1] == "-1/4"        # A = I - eps Lap: eps off the diagonal
+    for suffix in (".toml", ".json"):
+        out = tmp_path / f"ring{suffix}"
+        assert main(["systems", "--ring", "64,1/3,0+1", "-o", str(out)]) == 0
+        assert "written to" in capsys.readouterr().out
+        back = load_system(str(out))
+        assert back.n == 64 and back.C.nrows() == 2
+    assert main(["decide", str(tmp_path / "ring.toml"), "--max-varpi", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["max_varpi"] == 0 and doc["period"] == 2 and doc["verdict"] == "not_observable"
+
+
+@pytest.mark.parametrize("value, match", [
+    ("64,1/3", "three fields"),
+    ("64,1/3,0,1", "three fields"),
+    (" 64,1/3,0", "three fields"),
+    ("64,,0", "three fields"),
+    ("2,1/3,0", "between 3"),
+    ("2000,1/3,0", "between 3"),
+    ("x,1/3,0", "N must be an integer"),
+    ("-5,1/3,0", "N must be an integer"),
+    ("\u0661\u0662,1/3,0", "N must be an integer"),
+    ("64,0,0", "nonzero"),
+    ("64,abc,0", "eps"),
+    ("64,1/0,0", "eps"),
+    ("64,1/3,64", "distinct"),
+    ("64,1/3,0+0", "distinct"),
+    ("64,1/3,0+", "AGENTS"),
+    ("64,1/3,a", "AGENTS"),
+    ("64,1/3,-1", "AGENTS"),
+])
+def test_cli_ring_bad_input_one_line_exit_2(value, match, tmp_path, capsys):
+    from verify.cli import main
+
+    out = tmp_path / "r.toml"
+    assert main(["systems", f"--ring={value}", "-o", str(out)]) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and match in lines[0] and "Traceback" not in captured.err
+    assert "argument --ring" in lines[0] and not out.exists() and captured.out == ""
+
+
+def test_cli_ring_output_checked_first(tmp_path, capsys):
+    from verify.cli import main
+
+    assert main(["systems", "--ring", "6,1/3,0", "-o", str(tmp_path / "r.txt")]) == 2
+    assert main(["systems", "--ring", "6,1/3,0", "-o", str(tmp_path / "no" / "r.toml")]) == 2
+    assert main(["systems", "-o", str(tmp_path / "r.toml")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 3 and "--ring" in err[2]
+    assert list(tmp_path.iterdir()) == []

@@ -21,7 +21,9 @@ singular (the decision then works on the invertible part).
 
 These are the plants with many root-of-unity structures that networked users
 bring (circulant couplings): the decision at ``n = 64`` is timed in
-``tests/benchmarks/bench_scale.py``.
+``tests/benchmarks/bench_scale.py``.  ``dosbench systems --ring N,EPS,AGENTS [-o FILE]``
+prints or writes the system file of :func:`ring_consensus` (:func:`system_toml`,
+:func:`write_system_file`).
 
 Examples
 --------

@@ -163,6 +163,8 @@ __all__ = [
 
 #: Primes (the three largest below 2^62) for the modular search; tried in order.
 PRIMES = (2**62 - 57, 2**62 - 87, 2**62 - 117)
+#: Smallest dimension at which :func:`observed_rows` first tries the full-rank test modulo p.
+_MODULAR_KRYLOV_FROM = 16
 
 
 @dataclass(frozen=True)
@@ -213,7 +215,8 @@ def observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
     rank modulo ``p`` of integer rows is at most their rank over Q, so a Krylov space of
     full rank ``k`` modulo ``p`` proves ``S = Q^k`` (the identity rows are returned) without
     the rational reductions, whose entries grow with the powers of ``M`` (ring networks:
-    ``n = 128`` took 5 s).  Otherwise the exact doubling decides.
+    ``n = 128`` took 5 s).  Otherwise the exact doubling decides.  Below ``k = 16`` the
+    rational doubling is cheaper than the test and runs alone.
 
     Examples
     --------
@@ -221,13 +224,13 @@ def observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
     >>> observed_rows(exact_matrix([[1, 0, 0]]), exact_matrix([[0, 1, 0], [0, 0, 0], [0, 0, 5]]))
     [1, 0, 0]
     [0, 1, 0]
-    >>> observed_rows(exact_matrix([[1, 1]]), exact_matrix([[2, 0], [0, 3]]))    # full rank mod p
+    >>> observed_rows(exact_matrix([[1, 1]]), exact_matrix([[2, 0], [0, 3]]))
     [1, 0]
     [0, 1]
     """
     k = M.ncols()
     C_int, M_int = C.numer_denom()[0], M.numer_denom()[0]
-    if k and _krylov_rank_modulo(C_int, M_int, PRIMES[0]) == k:
+    if k >= _MODULAR_KRYLOV_FROM and _krylov_rank_modulo(C_int, M_int, PRIMES[0]) == k:
         return flint.fmpz_mat([[int(i == j) for j in range(k)] for i in range(k)])
     rows, rank = _integer_row_basis(C_int, k)
     power = M_int

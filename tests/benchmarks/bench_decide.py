@@ -1,4 +1,4 @@
-"""Benchmark of the exact decision under at most ϖ consecutive losses (issue 3).
+"""Benchmark of the exact decision under at most ϖ consecutive losses (issues 3 and 16).
 
 Measures, in one run and against baselines measured in the same run:
 
@@ -12,10 +12,15 @@ Measures, in one run and against baselines measured in the same run:
   on unresolved plants of size 8-10).  The oracle runs with horizon
   ``n (ϖ + 1) + 2`` (a speed baseline here; where it resolves, or where decide
   says not observable, the verdicts are compared);
+  and, on the same instances, the decision as it was before issue 16 (the memoised
+  search, ``tests/oracles/memo_search.py``: ``memo_decide``) as a second ratio;
 * ``dosbench decide`` as a whole process (target 1 s) beside ``python -c pass``,
-  and whether python-control, matplotlib or scipy were imported on that path.
+  and whether python-control, matplotlib or scipy were imported on that path;
+* issue 16's table (``bench_scale.cases``: cyclic permutations n = 24, 30, blocks of cycles
+  6, 10, 7 with L = 210, P_20 / P_30 with two or three outputs, ring consensus n = 64), each
+  row beside the pre-issue-16 decision in a fresh child process (``--limit`` seconds).
 
-Run ``python tests/benchmarks/bench_decide.py [--json] [--plants K] [--seed S]``.
+Run ``python tests/benchmarks/bench_decide.py [--json] [--plants K] [--seed S] [--limit S]``.
 Not a test: nothing here asserts a time.
 """
 
@@ -35,8 +40,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # tests/ (for ora
 
 from _timing import heavy_imports, process_seconds  # noqa: E402
 from oracles.brute_force import brute_force_worst_time  # noqa: E402
+from oracles.memo_search import memo_decide  # noqa: E402
 from oracles.plants import block_diag  # noqa: E402
-from verify.decide import decide  # noqa: E402
+from verify.decide import _prepared_from_key, decide  # noqa: E402
 from verify.periods import eigenvalue_ratio_period  # noqa: E402
 
 __all__ = ["main", "random_cycle_plant"]
@@ -87,13 +93,18 @@ def bench_verdicts(rng, plants):
         if L > 12:
             continue
         cases.append((A, C, rng.randint(0, 3), rng.choice(["observability", "reconstructability"]), L))
-    ours, ours_small, oracle = [], [], []
-    agree, compared, verdicts = 0, 0, {"observable": 0, "not_observable": 0}
+    ours, ours_small, oracle, memo = [], [], [], []
+    agree, compared, verdicts, memo_agree = 0, 0, {"observable": 0, "not_observable": 0}, 0
     for A, C, varpi, mode, L in cases:
+        _prepared_from_key.cache_clear()
         t0 = time.perf_counter()
         d = decide(A, C, varpi, mode)
         ours.append(time.perf_counter() - t0)
         verdicts[d.verdict] += 1
+        t0 = time.perf_counter()
+        old = memo_decide(A, C, varpi, mode)
+        memo.append(time.perf_counter() - t0)
+        memo_agree += old.verdict == d.verdict
         n = A.nrows()
         if n > ORACLE_MAX_N:       # the layered enumeration blows up on unresolved n >= 8 plants
             continue
@@ -111,7 +122,9 @@ def bench_verdicts(rng, plants):
             "ours_same_subset_ms": 1e3 * med_s, "speedup": med_o / med_s, "oracle_plants": len(oracle),
             "oracle_total_s": sum(oracle), "ours_total_s": sum(ours),
             "target_ms": 50.0, "plants": len(cases), "periods": sorted({c[4] for c in cases}),
-            "verdicts": verdicts, "oracle_compared": compared, "oracle_agree": agree}
+            "verdicts": verdicts, "oracle_compared": compared, "oracle_agree": agree,
+            "memo_ms": 1e3 * statistics.median(memo), "speedup_vs_memo": statistics.median(memo) / med,
+            "memo_agree": memo_agree}
 
 
 def bench_process(repeat):
@@ -129,13 +142,18 @@ def main(argv=None) -> int:
     parser.add_argument("--plants", type=int, default=200, help="random plants for the verdict timing")
     parser.add_argument("--repeat", type=int, default=7, help="process repetitions (median)")
     parser.add_argument("--seed", type=int, default=2026)
+    parser.add_argument("--limit", type=float, default=60.0,
+                        help="seconds before the pre-issue-16 decision is cut off (issue-16 table)")
     args = parser.parse_args(argv)
     rng = random.Random(args.seed)
     rows = [bench_verdicts(rng, args.plants), bench_process(args.repeat)]
     for row in rows:
         row["within_target"] = row["ours_ms"] <= row["target_ms"]
+    from bench_scale import bench_rows, print_rows
+
+    scale_rows = bench_rows(args.limit, 3)
     if args.json:
-        print(json.dumps({"benchmark": "decide", "rows": rows}, indent=2))
+        print(json.dumps({"benchmark": "decide", "rows": rows, "issue16": scale_rows}, indent=2))
         return 0
     print(f"{'measurement':<28} {'ours ms':>9} {'target':>7} {'baseline':<20} {'base ms':>9} {'ratio':>8}")
     for r in rows:
@@ -147,7 +165,12 @@ def main(argv=None) -> int:
           f"ratio over the {v['oracle_plants']} plants with n <= {ORACLE_MAX_N} "
           f"(decide median there {v['ours_same_subset_ms']:.3f} ms); "
           f"oracle agreed on {v['oracle_agree']}/{v['oracle_compared']} comparable cases")
+    print(f"pre-issue-16 decision (memoised search) on the same {v['plants']} plants: median "
+          f"{v['memo_ms']:.3f} ms, ratio {v['speedup_vs_memo']:.2f}x, verdicts agree on "
+          f"{v['memo_agree']}/{v['plants']}")
     print(f"heavy imports on the decide path: {rows[1]['heavy_imports'] or 'none'}")
+    print("\nissue 16: decisions at scale (baseline: the pre-issue-16 decision, fresh process)")
+    print_rows(scale_rows, args.limit)
     return 0
 
 

@@ -1,4 +1,4 @@
-"""Benchmark of the exact exploration of DoS automata (issue 4).
+"""Benchmark of the exact exploration of DoS automata (issues 4 and 16).
 
 Measures, in one run and against baselines measured in the same run:
 
@@ -9,12 +9,21 @@ Measures, in one run and against baselines measured in the same run:
   (prefix layers merged by row space) when present.  Same answers are checked:
   the exact worst time, or "unresolved" (our cycle / doomed state, the baselines'
   unresolved prefix at the horizon).  Target: at least 20x faster than naive.
-* a generic n = 6, ϖ = 4 single-output plant (worst time n (ϖ + 1) = 30; target 10 s).
+* issue 16: generic single-output plants (random integer entries in [-3, 3], seed 3),
+  ϖ = 4, n = 4 .. 10 (worst time n (ϖ + 1)): :func:`verify.explore.worst_case_time`
+  (essential receptions, post-reception states modulo p, confirmed over Q) beside the
+  exploration it replaced (``tests/oracles/layered_explore.py``, every admissible state
+  over Q) in a child process cut off after ``--limit`` seconds; targets n = 8 ≤ 1 s
+  (baseline 5.9 s, 97,630 states) and n = 10 ≤ 10 s; the growth (time per n) as a table;
+* the layers of the essential-receptions exploration against the maximal states of the
+  full layers (pairwise filter "larger subspace, run not longer"), n = 4 and 6: the
+  claim of the module docstring that they coincide on generic plants;
 * memory per stored state, with tracemalloc: retained by the explorer after the run,
-  and the peak during the run, divided by the number of states (target < 1 KB).
+  and the peak during the run, divided by the number of states (target < 1 KB), for the
+  modular post-reception explorer and for the layered one.
 
-Run ``python tests/benchmarks/bench_explore.py [--json] [--horizon H]``.  Not a test:
-nothing here asserts a time.
+Run ``python tests/benchmarks/bench_explore.py [--json] [--horizon H] [--limit S]
+[--max-n N]``.  Not a test: nothing here asserts a time.
 """
 
 from __future__ import annotations
@@ -24,6 +33,7 @@ import gc
 import json
 import os
 import random
+import subprocess
 import sys
 import time
 import tracemalloc
@@ -33,9 +43,11 @@ import flint
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))          # tests/ (for oracles.brute_force)
 
+from oracles.layered_explore import _Encoding as _OldEncoding  # noqa: E402
+from oracles.layered_explore import _Explorer as _OldExplorer  # noqa: E402
 from oracles.prefixes import naive_worst_time as _naive_worst_time  # noqa: E402
 from verify.dos import as_model, bounded_runs  # noqa: E402
-from verify.explore import _Encoding, _Explorer, worst_case_time  # noqa: E402
+from verify.explore import PRIMES, EssentialReceptions, _Encoding, _Explorer, _RunsModP, worst_case_time  # noqa: E402
 from verify.matrices import exact_matrix, matrix_to_strings  # noqa: E402
 from verify.systems import load_system  # noqa: E402
 
@@ -159,12 +171,40 @@ def generic_plant(n, seed=3):
     return A, C
 
 
+_CHILD = r"""
+import json, sys, time
+sys.path.insert(0, sys.argv[1])
+from oracles.layered_explore import layered_worst_case_time
+from verify.dos import bounded_runs
+from verify.matrices import exact_matrix
+job = json.loads(sys.stdin.read())
+A, C = exact_matrix(job["A"]), exact_matrix(job["C"])
+t0 = time.perf_counter()
+r = layered_worst_case_time(A, C, bounded_runs(job["varpi"]))
+print(json.dumps({"seconds": time.perf_counter() - t0, "worst": r.worst_case_time, "states": r.states}))
+"""
+
+
+def layered_baseline(A, C, varpi, limit):
+    """The pre-issue-16 exploration in a child process: (seconds, worst time, states) or Nones."""
+    job = json.dumps({"A": matrix_to_strings(A), "C": matrix_to_strings(C), "varpi": varpi})
+    try:
+        r = subprocess.run([sys.executable, "-c", _CHILD, os.path.dirname(HERE)], input=job,
+                           capture_output=True, text=True, timeout=limit)
+    except subprocess.TimeoutExpired:
+        return None, None, None
+    if r.returncode != 0:
+        raise RuntimeError(f"baseline child failed: {r.stderr.strip().splitlines()[-1:]}")
+    out = json.loads(r.stdout)
+    return out["seconds"], out["worst"], out["states"]
+
+
 def bench_generic(n, varpi, with_naive):
     A, C = generic_plant(n)
     ours, t_ours = _time(lambda: worst_case_time(A, C, bounded_runs(varpi)))
     row = {"plant": f"generic n={n}, p=1 (seed 3)", "n": n, "varpi": varpi,
            "worst_case_time": ours.worst_case_time, "expected_n_varpi_plus_1": n * (varpi + 1),
-           "states": ours.states, "ours_s": t_ours, "target_s": 10.0}
+           "states": ours.states, "ours_s": t_ours, "target_s": 10.0, "method": ours.method}
     if with_naive:
         (naive, _), t_naive = _time(lambda: naive_worst_time(A, C, varpi, "observability",
                                                              ours.worst_case_time))
@@ -172,23 +212,119 @@ def bench_generic(n, varpi, with_naive):
     return row
 
 
+TARGETS = {8: 1.0, 10: 10.0}
+
+
+def bench_growth(varpi, sizes, limit):
+    """Generic plants, time per n: ours and the layered exploration it replaced (same run)."""
+    rows, baseline_dead = [], False
+    for n in sizes:
+        A, C = generic_plant(n)
+        ours, t = _time(lambda: worst_case_time(A, C, bounded_runs(varpi)))
+        tb = worst_b = states_b = None
+        if not baseline_dead:
+            tb, worst_b, states_b = layered_baseline(A, C, varpi, limit)
+            baseline_dead = tb is None
+        rows.append({"n": n, "varpi": varpi, "worst_case_time": ours.worst_case_time,
+                     "n_varpi_plus_1": n * (varpi + 1), "states": ours.states, "ours_s": t,
+                     "baseline_s": tb, "baseline_states": states_b,
+                     "ratio": None if tb is None else tb / t, "ratio_at_least": limit / t if tb is None else None,
+                     "agree": None if tb is None else worst_b == ours.worst_case_time,
+                     "target_s": TARGETS.get(n), "within_target": None if n not in TARGETS else t <= TARGETS[n],
+                     "method": ours.method})
+    return rows
+
+
+def _full_layers(A, C, varpi, depth_limit=200):
+    """Every admissible state, layer by layer (subspace key, run), as Subspaces over Q."""
+    enc = _OldEncoding(A, C, "observability")
+    layer = {(enc.start.key, 0): (enc.start, 0)}
+    sizes = []
+    while layer and len(sizes) < depth_limit:
+        sizes.append(len(layer))
+        nxt = {}
+        for W, r in layer.values():
+            B = W.basis_columns()
+            for bit, r2 in ((0, r + 1), (1, 0)):
+                if bit == 0 and r >= varpi:
+                    continue
+                G = enc.step(B, bit)
+                if G.dim:
+                    nxt.setdefault((G.key, r2), (G, r2))
+        layer = nxt
+    return sizes, layer
+
+
+def bench_maximal_layers(varpi, sizes):
+    """Per layer: maximal states of the full exploration vs states of the essential-receptions one."""
+    out = []
+    for n in sizes:
+        A, C = generic_plant(n)
+        enc = _OldEncoding(A, C, "observability")
+        full = {(enc.start.key, 0): (enc.start, 0)}
+        ess = {(enc.start.key, (varpi, 0)): (enc.start, (varpi, 0))}
+        E = EssentialReceptions(varpi)
+        maximal_sizes, ess_sizes, full_sizes = [], [], []
+        while full:
+            items = sorted(full.values(), key=lambda s: (-s[0].dim, s[1]))
+            kept = []
+            for W, r in items:
+                if not any(r2 <= r and W2.dim >= W.dim and W <= W2 for W2, r2 in kept):
+                    kept.append((W, r))
+            full_sizes.append(len(full))
+            maximal_sizes.append(len(kept))
+            ess_sizes.append(len({(W.key, q[1]) for W, q in ess.values()}))
+            nxt = {}
+            for W, r in full.values():
+                B = W.basis_columns()
+                for bit, r2 in ((0, r + 1), (1, 0)):
+                    if bit == 0 and r >= varpi:
+                        continue
+                    G = enc.step(B, bit)
+                    if G.dim:
+                        nxt.setdefault((G.key, r2), (G, r2))
+            full = nxt
+            nxt = {}
+            for W, q in ess.values():
+                B = W.basis_columns()
+                for bit, q2 in E.successors(q):
+                    G = enc.step(B, bit)
+                    if G.dim:
+                        nxt.setdefault((G.key, q2), (G, q2))
+            ess = nxt
+        out.append({"n": n, "varpi": varpi, "layers": len(full_sizes), "full_states": sum(full_sizes),
+                    "maximal_states": sum(maximal_sizes), "essential_states": sum(ess_sizes),
+                    "same_every_layer": maximal_sizes == ess_sizes})
+    return out
+
+
 def bench_memory(n, varpi):
+    """Bytes per state: the modular post-reception explorer and the layered one (tracemalloc)."""
     A, C = generic_plant(n)
-    enc = _Encoding(A, C, "observability")
-    model = as_model(bounded_runs(varpi))
-    gc.collect()
-    tracemalloc.start()
-    base, _ = tracemalloc.get_traced_memory()
-    ex = _Explorer(enc, model, horizon=None, max_states=None, timeout=None, progress=None, prune=False)
-    ex.enc_mode, ex.model_name = "observability", model.describe()
-    ex.run()
-    gc.collect()
-    current, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    states = len(ex.qstate)
-    return {"plant": f"generic n={n}, varpi={varpi}", "states": states,
-            "retained_bytes_per_state": (current - base) / states,
-            "peak_bytes_per_state": (peak - base) / states, "target_bytes": 1024}
+    rows = []
+    for name in ("post-reception mod p (ours)", "layered over Q (issue-4 explorer)"):
+        gc.collect()
+        tracemalloc.start()
+        base, _ = tracemalloc.get_traced_memory()
+        if name.startswith("post"):
+            ex = _RunsModP(A, C, varpi, PRIMES[0], max_states=None, progress=None)
+            ex.run()
+            states = len(ex.mats)
+        else:
+            enc = _OldEncoding(A, C, "observability")
+            ex = _OldExplorer(enc, as_model(bounded_runs(varpi)), horizon=None, max_states=None, timeout=None,
+                              progress=None, prune=False)
+            ex.enc_mode, ex.model_name = "observability", "bounded runs"
+            ex.run()
+            states = len(ex.qstate)
+        gc.collect()
+        current, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        rows.append({"plant": f"generic n={n}, varpi={varpi}", "explorer": name, "states": states,
+                     "retained_bytes_per_state": (current - base) / states,
+                     "peak_bytes_per_state": (peak - base) / states, "target_bytes": 1024})
+        del ex
+    return rows
 
 
 def main(argv=None) -> int:
@@ -198,13 +334,19 @@ def main(argv=None) -> int:
                         help="horizon of the baselines on unresolved plants (default 18)")
     parser.add_argument("--family", type=int, default=8, help="random cycle plants in the aggregate row")
     parser.add_argument("--no-naive-generic", action="store_true", help="skip the naive run on n = 6")
+    parser.add_argument("--limit", type=float, default=120.0,
+                        help="seconds before the layered baseline is cut off (growth table)")
+    parser.add_argument("--max-n", type=int, default=11, help="largest n of the growth table")
     args = parser.parse_args(argv)
     cycles = bench_cycles(5, args.horizon, "observability")
     family = bench_family(args.family, 5, args.horizon, "observability")
     generic = bench_generic(6, 4, not args.no_naive_generic)
-    memory = bench_memory(6, 4)
+    growth = bench_growth(4, range(4, args.max_n + 1), args.limit)
+    maximal = bench_maximal_layers(4, (4, 6))
+    memory = bench_memory(8, 4)
     if args.json:
-        print(json.dumps({"cycles": cycles, "family": family, "generic": generic, "memory": memory}, indent=2))
+        print(json.dumps({"cycles": cycles, "family": family, "generic": generic, "growth": growth,
+                          "maximal_layers": maximal, "memory": memory}, indent=2))
         return 0
     print("n = 4, varpi = 5, plants with eigenvalue cycles (observability)")
     head = f"{'plant':34} {'answer':22} {'states':>6} {'ours s':>8} {'naive s':>9} {'H':>3} {'same':>5} {'x naive':>8}"
@@ -222,12 +364,32 @@ def main(argv=None) -> int:
           f"(H = {f['naive_horizon']} when unresolved), same {f['same_answer']}, x{f['speedup_vs_naive']:.0f}")
     g = generic
     print(f"\n{g['plant']}, varpi = {g['varpi']}: worst time {g['worst_case_time']} "
-          f"(n (varpi+1) = {g['expected_n_varpi_plus_1']}), {g['states']} states, {g['ours_s']:.2f} s "
+          f"(n (varpi+1) = {g['expected_n_varpi_plus_1']}), {g['states']} states, {g['ours_s']:.3f} s "
           f"(target {g['target_s']:.0f} s)" + (f"; naive {g['naive_s']:.2f} s, same {g['same_answer']}, "
                                               f"x{g['speedup_vs_naive']:.1f}" if "naive_s" in g else ""))
-    m = memory
-    print(f"memory ({m['plant']}, {m['states']} states): retained {m['retained_bytes_per_state']:.0f} B/state, "
-          f"peak {m['peak_bytes_per_state']:.0f} B/state (target < {m['target_bytes']} B)")
+    print("\ngrowth: generic single-output plants, varpi = 4 (issue 16; baseline = the layered exploration "
+          "it replaced, same run)")
+    print(f"{'n':>3} {'worst':>5} {'n(v+1)':>6} {'states':>7} {'ours s':>8} {'target':>6} {'base states':>11} "
+          f"{'baseline s':>10} {'ratio':>8} agree")
+    for r in growth:
+        ratio = f"{r['ratio']:.0f}x" if r["ratio"] is not None else f">{r['ratio_at_least']:.0f}x"
+        base = f"{r['baseline_s']:.3f}" if r["baseline_s"] is not None else f"> {args.limit:g}"
+        print(f"{r['n']:>3} {r['worst_case_time']:>5} {r['n_varpi_plus_1']:>6} {r['states']:>7} "
+              f"{r['ours_s']:>8.3f} {r['target_s'] if r['target_s'] else '':>6} "
+              f"{r['baseline_states'] if r['baseline_states'] is not None else '':>11} {base:>10} {ratio:>8} "
+              f"{r['agree']}")
+    targets = [r for r in growth if r["target_s"]]
+    shown = ", ".join("n = %d: %.3f s" % (r["n"], r["ours_s"]) for r in targets)
+    print(f"targets met: {all(r['within_target'] for r in targets)} ({shown})")
+    print("\nessential receptions vs the maximal states of every full layer (generic, varpi = 4)")
+    for r in maximal:
+        print(f"  n = {r['n']}: {r['layers']} layers, full {r['full_states']}, maximal {r['maximal_states']}, "
+              f"essential {r['essential_states']}, the same in every layer: {r['same_every_layer']}")
+    print()
+    for m in memory:
+        print(f"memory ({m['plant']}, {m['explorer']}, {m['states']} states): retained "
+              f"{m['retained_bytes_per_state']:.0f} B/state, peak {m['peak_bytes_per_state']:.0f} B/state "
+              f"(target < {m['target_bytes']} B)")
     return 0
 
 

@@ -66,7 +66,7 @@ import verify.scale as scale  # noqa: E402
 
 TESTS = str(Path(__file__).resolve().parents[1])
 
-__all__ = ["main", "cases", "cyclic_permutation"]
+__all__ = ["main", "cases", "cyclic_permutation", "bench_rows", "print_rows"]
 
 _CHILD = r"""
 import json, sys, time
@@ -203,6 +203,20 @@ def bench_rows(limit, repeat):
     return rows
 
 
+def print_rows(rows, limit):
+    """The issue-16 table as text (shared with ``bench_decide.py``)."""
+    print(f"{'row':<26} {'n':>3} {'p':>2} {'ϖ':>2} {'L':>4} {'verdict':<15} {'path':<12} {'states':>6} "
+          f"{'ours s':>8} {'target':>6} {'baseline s':>10} {'ratio':>9} agree")
+    for r in rows:
+        ratio = f"{r['ratio']:.0f}x" if r["ratio"] is not None else f">{r['ratio_at_least']:.0f}x"
+        states = "" if r["states"] is None else str(r["states"])
+        print(f"{r['name']:<26} {r['n']:>3} {r['outputs']:>2} {r['varpi'] if r['varpi'] is not None else '-':>2} "
+              f"{r['period']:>4} {str(r['answer']):<15} {r['path']:<12} {states:>6} {r['ours_s']:>8.4f} "
+              f"{r['target_s']:>6g} {_fmt(r['baseline_s'], limit):>10} {ratio:>9} {r['agree']}")
+    print(f"\nall within target: {all(r['within_target'] for r in rows)}; "
+          f"disagreements: {[r['name'] for r in rows if r['agree'] is False] or 'none'}")
+
+
 def growth_cycles(limit, repeat, sizes):
     """P_n, three outputs, varpi = 2 (first observable seed): time per n, ours and baseline."""
     out, baseline_dead = [], False
@@ -236,6 +250,24 @@ def growth_rings(limit, repeat, sizes):
                     "decide_s": t_d, "max_varpi_s": t_m,
                     "max_varpi": m, "baseline_max_varpi_s": tb, "agree": None if tb is None else m == mb})
     return out
+
+
+def cli_ring(n, eps="1/3", agents="0+1", repeat=3):
+    """``dosbench systems --ring`` then ``dosbench decide FILE --max-varpi`` as processes (the user's path)."""
+    import tempfile
+
+    from _timing import process_seconds
+
+    folder = tempfile.mkdtemp(prefix="bench_ring")
+    path = str(Path(folder) / f"ring{n}.toml")
+    t_gen = process_seconds(["-m", "verify.cli", "systems", "--ring", f"{n},{eps},{agents}", "-o", path], repeat)
+    t_dec = process_seconds(["-m", "verify.cli", "decide", path, "--max-varpi", "--json"], repeat)
+    out = subprocess.run([sys.executable, "-m", "verify.cli", "decide", path, "--max-varpi", "--json"],
+                         capture_output=True, text=True)
+    doc = json.loads(out.stdout)
+    t_pass = process_seconds(["-c", "pass"], repeat)
+    return {"n": n, "eps": eps, "agents": agents, "systems_s": t_gen, "decide_max_varpi_s": t_dec,
+            "python_startup_s": t_pass, "max_varpi": doc["max_varpi"], "period": doc["period"]}
 
 
 def small_plants(count):
@@ -307,20 +339,13 @@ def main(argv=None) -> int:
     rings = growth_rings(args.growth_limit, args.repeat, (8, 16, 32, 64, 96, 128))
     atoms = atoms_vs_states((10, 12, 14, 16))
     small = small_plants(args.plants)
+    cli = cli_ring(64)
     if args.json:
         print(json.dumps({"benchmark": "scale", "rows": rows, "growth_cycles": cycles,
-                          "growth_rings": rings, "atoms_vs_states": atoms, "small_plants": small}, indent=2))
+                          "growth_rings": rings, "atoms_vs_states": atoms, "small_plants": small,
+                          "cli_ring": cli}, indent=2))
         return 0
-    print(f"{'row':<26} {'n':>3} {'p':>2} {'ϖ':>2} {'L':>4} {'verdict':<15} {'path':<12} {'states':>6} "
-          f"{'ours s':>8} {'target':>6} {'baseline s':>10} {'ratio':>9} agree")
-    for r in rows:
-        ratio = f"{r['ratio']:.0f}x" if r["ratio"] is not None else f">{r['ratio_at_least']:.0f}x"
-        states = "" if r["states"] is None else str(r["states"])
-        print(f"{r['name']:<26} {r['n']:>3} {r['outputs']:>2} {r['varpi'] if r['varpi'] is not None else '-':>2} "
-              f"{r['period']:>4} {str(r['answer']):<15} {r['path']:<12} {states:>6} {r['ours_s']:>8.4f} {r['target_s']:>6g} "
-              f"{_fmt(r['baseline_s'], args.limit):>10} {ratio:>9} {r['agree']}")
-    print(f"\nall within target: {all(r['within_target'] for r in rows)}; "
-          f"disagreements: {[r['name'] for r in rows if r['agree'] is False] or 'none'}")
+    print_rows(rows, args.limit)
     print("\ngrowth: P_n, three outputs, varpi = 2 (observable seeds)")
     print(f"{'n':>3} {'states':>7} {'ours s':>8} {'baseline s':>11} agree")
     for r in cycles:
@@ -338,8 +363,11 @@ def main(argv=None) -> int:
     for r in atoms:
         print(f"{r['n']:>3} {r['atoms']:>7} {r['atoms_up_to_rotation']:>9} {r['search_states']:>7} "
               f"{r['atom_enumeration_s']:>13.3f}")
+    print(f"\ndosbench systems --ring {cli['n']},{cli['eps']},{cli['agents']} -o FILE: {cli['systems_s']:.3f} s; "
+          f"dosbench decide FILE --max-varpi: {cli['decide_max_varpi_s']:.3f} s (max_varpi {cli['max_varpi']}, "
+          f"L = {cli['period']}); python -c pass: {cli['python_startup_s']:.3f} s (whole processes, medians)")
     print(f"\nsmall plants (bench_decide's generator, {small['plants']} plants): median ours "
-          f"{small['ours_median_ms']:.2f} ms vs verify.decide {small['baseline_median_ms']:.2f} ms, max "
+          f"{small['ours_median_ms']:.2f} ms vs the pre-issue-16 decision {small['baseline_median_ms']:.2f} ms, max "
           f"{small['ours_max_ms']:.1f} vs {small['baseline_max_ms']:.1f} ms, verdicts agree on "
           f"{small['agree']}/{small['plants']}")
     return 0

@@ -45,7 +45,7 @@ __all__ = ["MemoSearch", "memo_search_find", "MemoDecision", "memo_decide", "mem
 
 
 class MemoSearch:
-    """Fact-3 search on an invertible pair, with ``U_a`` computed once (copy of ``verify.decide._Search``)."""
+    """Fact-3 search on an invertible pair, with ``U_a`` computed once (the ``_Search`` of verify.decide before issue 16)."""
 
     def __init__(self, A, C, L: int):
         A = exact_matrix(A, name="A", square=True)
