@@ -466,6 +466,12 @@ def test_small_plants_agree_with_the_layered_exploration(sys_, varpi, mode):
     plain = worst_case_time(A, C, bounded_runs(varpi), mode=mode, prune=False)
     assert plain.method == "layers over Q"
     assert_same_as_layered(A, C, varpi, mode, plain)
+    forced = worst_case_time(A, C, bounded_runs(varpi), mode=mode, prune=True)   # bounded runs: as None
+    assert "dominance" not in forced.method
+    assert_same_as_layered(A, C, varpi, mode, forced)
+    graph = worst_case_time(A, C, bounded_runs(varpi), mode=mode, keep_graph=True)
+    assert graph.method == "layers over Q, essential receptions"
+    assert_same_as_layered(A, C, varpi, mode, graph)
 
 
 @settings(max_examples=40)

@@ -137,9 +137,10 @@ cycle of the explored graph.  (Singular ``A`` in observability mode with ``ϖ >=
 is doomed at depth 1 as before: the first loss is allowed in ``E``.)  ∎
 
 In a generic single-output plant ``E`` keeps exactly the maximal states of every
-layer of the bounded-runs exploration (measured in ``tests/benchmarks/bench_explore.py``
-with a pairwise filter: the same counts for ``n = 4, 6``); for ``n = 8``, ``ϖ = 4`` it
-has 16,475 states instead of 97,660.
+layer of the bounded-runs exploration (``tests/benchmarks/bench_explore.py`` compares with
+the pairwise filter "larger subspace, run not longer" on the full layers: the same states
+in every layer for ``n = 4, 6``); for ``n = 8``, ``ϖ = 4`` the layered exploration of
+``E`` has 16,475 states instead of 97,660, and the post-reception states below are 3,295.
 
 Post-reception states modulo a prime (bounded runs, invertible ``A``)
 ---------------------------------------------------------------------
@@ -151,10 +152,11 @@ gives ``(A^{j+1}(W ∩ A^{-j} ker C), j)``, an edge of length ``j + 1``.  Let
 ``t_max`` be the largest time at which an unresolved such state is reached (0 for
 the start).  *Claim:* the worst time is ``t_max + ϖ + 1``, attained by the path to
 that state followed by ``ϖ`` losses and a reception.  The longest unresolved
-prefix of ``E`` ends with its last reception at some reached state, followed by at
-most ``ϖ`` losses, and ``ϖ`` losses are always allowed; the reception after them
-resolves, since otherwise it would reach an unresolved state later than ``t_max``.
-∎  The reached states are processed in increasing time (edges have length
+prefix of ``E`` (by Theorem 1, of any admissible prefix) is the path to some
+reached state (its last reception, or the start) followed by at most ``ϖ`` losses; from
+every state ``ϖ`` losses and then a reception are allowed (``a + ϖ + 1 > ϖ``), and that
+reception resolves, since otherwise it would reach an unresolved state later than
+``t_max``.  ∎  The reached states are processed in increasing time (edges have length
 ``>= 1``), equal ``(W, a)`` merged; a cycle of them (found as in *Termination*)
 means unresolved.
 
@@ -303,6 +305,10 @@ class EssentialReceptions:
     ((2, 0), ((0, (2, 1)), (1, (0, 0))), ((0, (0, 2)),))
     >>> E.dominates((2, 1), (1, 1)), E.dominates((2, 0), (2, 1))
     (True, False)
+
+    References
+    ----------
+    ``assump:consecutiveDOS``; DESIGN wave-2 note "Dominance in worst-time exploration".
     """
 
     def __init__(self, varpi: int):
@@ -698,8 +704,8 @@ class _RunsModP:
         self.max_states, self.progress = max_states, progress
         self.ids: dict[tuple[int, int], list[int]] = {}
         self.mats: list[flint.nmod_mat] = []
-        self.before: array = array("b")
-        self.dims: array = array("h")
+        self.before: array = array("i")       # runs are at most varpi <= 10**6
+        self.dims: array = array("i")
         self.succ: list[tuple | None] = []
         self.t0 = time.monotonic()
         self.time = 0
@@ -762,7 +768,7 @@ class _RunsModP:
                         if child != _RESOLVED:
                             pending.setdefault(self.time + j + 1, {}).setdefault(child, (i, j))
                 done[self.time] = (array("q", bucket.keys()), array("q", (u for u, _ in bucket.values())),
-                                   array("b", (j for _, j in bucket.values())))
+                                   array("i", (j for _, j in bucket.values())))
                 fresh = len(self.mats) - self.expanded
                 if self.expanded >= 2 * max(checked, 8) or (fresh == 0 and self.expanded > checked) \
                         or self.time > (varpi + 1) * (len(self.mats) + 1):
@@ -843,8 +849,10 @@ def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str 
         invertible and ``(C, A)`` observable), :class:`~verify.dos.DosConstraints`
         with a duration or frequency bound drop, in each layer, the states dominated
         by another (smaller subspace and a model state with less budget).  ``True``
-        also prunes the layers of the other models; ``False`` explores every
-        admissible state (the layered exploration of ``tests/oracles/layered_explore.py``).
+        also prunes the layers of the other models (bounded runs: as None; a pairwise
+        filter there would void the termination proof of Theorem 1); ``False``
+        explores every admissible state (the layered exploration of
+        ``tests/oracles/layered_explore.py``).
 
     Returns
     -------
@@ -887,8 +895,9 @@ def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str 
             if fast is not None:
                 return fast
         explored = EssentialReceptions(varpi) if essential else m
-        prune_layers = bool(prune) or (prune is None and isinstance(m, DosConstraints)
-                                       and (m.duration is not None or m.frequency is not None))
+        prune_layers = varpi is None and (prune is True or (
+            prune is None and isinstance(m, DosConstraints)
+            and (m.duration is not None or m.frequency is not None)))
         ex = _Explorer(enc, explored, horizon=horizon, max_states=max_states,
                        progress=progress, prune=prune_layers)
         holder["stats"] = ex.stats

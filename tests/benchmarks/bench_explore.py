@@ -235,24 +235,16 @@ def bench_growth(varpi, sizes, limit):
     return rows
 
 
-def _full_layers(A, C, varpi, depth_limit=200):
-    """Every admissible state, layer by layer (subspace key, run), as Subspaces over Q."""
-    enc = _OldEncoding(A, C, "observability")
-    layer = {(enc.start.key, 0): (enc.start, 0)}
-    sizes = []
-    while layer and len(sizes) < depth_limit:
-        sizes.append(len(layer))
-        nxt = {}
-        for W, r in layer.values():
-            B = W.basis_columns()
-            for bit, r2 in ((0, r + 1), (1, 0)):
-                if bit == 0 and r >= varpi:
-                    continue
-                G = enc.step(B, bit)
-                if G.dim:
-                    nxt.setdefault((G.key, r2), (G, r2))
-        layer = nxt
-    return sizes, layer
+def _next_layer(enc, layer, successors):
+    """Every unresolved successor ``(G, q)`` of a layer, merged by (subspace key, model state)."""
+    nxt = {}
+    for W, q in layer.values():
+        B = W.basis_columns()
+        for bit, q2 in successors(q):
+            G = enc.step(B, bit)
+            if G.dim:
+                nxt.setdefault((G.key, q2), (G, q2))
+    return nxt
 
 
 def bench_maximal_layers(varpi, sizes):
@@ -274,24 +266,8 @@ def bench_maximal_layers(varpi, sizes):
             full_sizes.append(len(full))
             maximal_sizes.append(len(kept))
             ess_sizes.append(len({(W.key, q[1]) for W, q in ess.values()}))
-            nxt = {}
-            for W, r in full.values():
-                B = W.basis_columns()
-                for bit, r2 in ((0, r + 1), (1, 0)):
-                    if bit == 0 and r >= varpi:
-                        continue
-                    G = enc.step(B, bit)
-                    if G.dim:
-                        nxt.setdefault((G.key, r2), (G, r2))
-            full = nxt
-            nxt = {}
-            for W, q in ess.values():
-                B = W.basis_columns()
-                for bit, q2 in E.successors(q):
-                    G = enc.step(B, bit)
-                    if G.dim:
-                        nxt.setdefault((G.key, q2), (G, q2))
-            ess = nxt
+            full = _next_layer(enc, full, lambda r: ((0, r + 1), (1, 0)) if r < varpi else ((1, 0),))
+            ess = _next_layer(enc, ess, E.successors)
         out.append({"n": n, "varpi": varpi, "layers": len(full_sizes), "full_states": sum(full_sizes),
                     "maximal_states": sum(maximal_sizes), "essential_states": sum(ess_sizes),
                     "same_every_layer": maximal_sizes == ess_sizes})
