@@ -947,6 +947,7 @@ def unresolved_certificate(A: flint.fmpq_mat, C: flint.fmpq_mat, result: WorstCa
     word = prefix + cycle * (n + 1)
     rows, CAj = [], flint.fmpq_mat(C)
     for j, ch in enumerate(word):
+        checkpoint()
         if j:
             CAj = CAj * A
         if ch == "1":

@@ -47,7 +47,7 @@ from oracles.layered_explore import _Encoding as _OldEncoding  # noqa: E402
 from oracles.layered_explore import _Explorer as _OldExplorer  # noqa: E402
 from oracles.prefixes import naive_worst_time as _naive_worst_time  # noqa: E402
 from verify.dos import as_model, bounded_runs  # noqa: E402
-from verify.explore import PRIMES, EssentialReceptions, _Encoding, _Explorer, _RunsModP, worst_case_time  # noqa: E402
+from verify.explore import PRIMES, EssentialReceptions, _RunsModP, worst_case_time  # noqa: E402
 from verify.matrices import exact_matrix, matrix_to_strings  # noqa: E402
 from verify.systems import load_system  # noqa: E402
 
