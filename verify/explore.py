@@ -124,16 +124,20 @@ longest unresolved admissible prefix has the same length in ``E``, so the layers
 empty at the same depth, and an unresolved plant has unresolved prefixes of every
 length in ``E``.  Termination when unresolved (the layers never empty): by DESIGN
 facts 3-4 some residue set ``R ∋ 0`` with cyclic gaps ``<= ϖ + 1`` hides a nonzero
-``x`` (of ``Im A^n`` in reconstructability mode).  Remove residues while the cyclic
-gaps stay ``<= ϖ + 1``: the hidden subspace only grows, so a *cyclically minimal*
-``R`` hides ``x`` too, and every reception of ``σ_R`` (receive at the times
-``≡ R mod L``) is essential for the cyclic runs.  Start ``σ_R`` right after one of
-its receptions, i.e. use ``σ'(k) = σ_R(k + a_0 + 1)`` and ``x' = A^{a_0 + 1} x``
-(``A`` is invertible on the space ``x`` lives in, so ``x' ≠ 0`` is hidden by
-``σ'``): its leading run is a whole cyclic run, so ``σ'`` lies in ``E``; it is
-periodic, so its states ``(a, r)`` are periodic after the first reception and the
-chain ``W_{k + L} ⊆ W_k`` (see *Termination*) stops at a nonzero ``W``: a reachable
-cycle of the explored graph.  (Singular ``A`` in observability mode with ``ϖ >= 1``
+``x`` (of ``Im A^n`` in reconstructability mode): ``C A^{a + Lt} x = 0`` for
+``a ∈ R``, ``t >= 0``.  Take a multiple ``L'`` of ``L`` with ``L' > ϖ + 1`` and
+``R' = {a ∈ Z_{L'} : a mod L ∈ R}``, and remove residues from ``R'`` while its
+cyclic gaps stay ``<= ϖ + 1``: ``x`` stays hidden (``C A^{a + L't} x = 0`` for every
+remaining ``a``), a minimal set has at least two residues (one residue would leave
+a gap ``L' > ϖ + 1``), and in it every residue is essential: removing it would merge
+two gaps with ``g_1 + g_2 > ϖ + 1``, i.e. runs ``(g_1 - 1) + (g_2 - 1) + 1 > ϖ``.
+Let ``σ_R`` receive at the times ``≡ R' mod L'`` and start it right after one of its
+receptions ``a_0``: ``σ'(k) = σ_R(k + a_0 + 1)`` hides ``x' = A^{a_0 + 1} x ≠ 0``
+(``A`` is invertible on the space ``x`` lives in).  Its leading run is a whole
+cyclic run, so every reception of ``σ'`` that is followed by another is essential:
+``σ'`` lies in ``E``.  It is periodic, so its states ``(a, r)`` are periodic after
+the first reception, and the chain ``W_{k + L'} ⊆ W_k`` (see *Termination*) stops at
+a nonzero ``W``: a reachable cycle of the explored graph.  (Singular ``A`` in observability mode with ``ϖ >= 1``
 is doomed at depth 1 as before: the first loss is allowed in ``E``.)  ∎
 
 In a generic single-output plant ``E`` keeps exactly the maximal states of every
@@ -158,7 +162,8 @@ every state ``ϖ`` losses and then a reception are allowed (``a + ϖ + 1 > ϖ``)
 reception resolves, since otherwise it would reach an unresolved state later than
 ``t_max``.  ∎  The reached states are processed in increasing time (edges have length
 ``>= 1``), equal ``(W, a)`` merged; a cycle of them (found as in *Termination*)
-means unresolved.
+means unresolved.  Over ``F_p`` below there are finitely many states, so the run
+ends, with no state left to process or with a cycle.
 
 *Arithmetic modulo a prime, with an exact confirmation.*  Scale ``A = A'/D`` and
 ``C = C'/E`` to integer matrices (same subspaces) and run the recursion over
