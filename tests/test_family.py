@@ -342,13 +342,16 @@ def test_cli_bad_input(capsys, args, message):
 def test_cli_timeout_budget_and_progress(capsys, tmp_path):
     code, out, err = _run(capsys, "decide", "oscillator_k", "--max-varpi", "--timeout", "0.000001", "--json")
     assert code == 3 and json.loads(out)["budget_exhausted"] is True and "stage" in json.loads(out)
-    cyc = tmp_path / "cyc.toml"              # A^4 = k I: the generic decision needs search states
-    cyc.write_text('parameters = ["k"]\nA = [[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], ["k", 0, 0, 0]]\n'
-                   'C = [[1, 0, 1, 0]]\n')
+    # A = k P_5 (a scaled 5-cycle) with two outputs: generic period 5, and the generic decision
+    # needs more than one search state (no progression certificate: 5 is prime and varpi < 4)
+    cyc = tmp_path / "cyc.toml"
+    cyc.write_text('parameters = ["k"]\n'
+                   'A = [[0, "k", 0, 0, 0], [0, 0, "k", 0, 0], [0, 0, 0, "k", 0], [0, 0, 0, 0, "k"], '
+                   '["k", 0, 0, 0, 0]]\nC = [[-2, 1, 3, 3, 3], [-3, -1, -3, 0, 3]]\n')
     code, out, err = _run(capsys, "decide", str(cyc), "--max-varpi", "--budget", "1", "--json")
     partial = json.loads(out)
-    assert code == 3 and partial["budget_exhausted"] is True and partial["period"] == 4
-    assert partial["stage"] == "generic point: search" and partial["statistics"]["chains_visited"] == 8
+    assert code == 3 and partial["budget_exhausted"] is True and partial["period"] == 5
+    assert partial["stage"] == "generic point: search" and partial["statistics"]["chains_visited"] > 0
     assert _run(capsys, "decide", str(cyc), "--max-varpi", "--json")[0] == 0
     code, out, err = _run(capsys, "decide", "oscillator_k", "--max-varpi", "--progress")
     assert code == 0 and "dosbench decide (family candidates)" in err

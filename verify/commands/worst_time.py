@@ -16,16 +16,23 @@ DoS models (choose one):
                           --horizon H, or by default the exact time by which eta
                           consecutive data arrive (which bounds it)
 
+Bounded runs (--varpi) explore only patterns whose receptions are essential
+(dominance: a prefix with a removable reception is dominated by the prefix without
+it) and, for invertible A with (C, A) observable, only the states right after a
+reception, modulo a prime, with the worst pattern confirmed over Q (exact; see
+verify/explore.py).
+
 Exit codes: 0 every admissible pattern is resolved; 1 some pattern is not
 (cycle, doomed state, or still unresolved at the horizon); 2 bad input;
 3 budget (--max-states, --timeout) exhausted, with partial statistics.
 --timeout SECONDS (default 60) covers all the work: reading the system, building
 the DoS automaton (--periodic, --window: checked inside the construction) and
 the exploration.  --graph FILE is checked before any work, written atomically.
+--progress: states, depth and rate on stderr.
 
 JSON keys: system, n, mode, model, worst_case_time, worst_case_pattern,
 resolved, unresolved_pattern, unresolved_reason, cycle_length, horizon, states,
-depth, seconds (and eta, consecutive, paper_bound for --duration).
+depth, method, seconds (and eta, consecutive, paper_bound for --duration).
 """
 
 from __future__ import annotations
