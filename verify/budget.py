@@ -16,7 +16,10 @@ Nested limits keep the earliest deadline.  Without an active limit
 the caller asks for a limit.
 
 Work inside a single C call of python-flint (one factorization, one rank) is not
-interrupted; loops call :func:`checkpoint` between such calls.
+interrupted; loops call :func:`checkpoint` between such calls.  The ``dosbench``
+console script adds a hard limit on top (:mod:`verify.watchdog`: the command runs in a
+forked child that is killed when one such call overruns); :func:`set_stage_relay` tells
+that parent the stage reached.
 
 Examples
 --------
@@ -47,7 +50,8 @@ from typing import Any, Callable, Iterator
 
 from verify.errors import BudgetExhausted, InputError
 
-__all__ = ["Deadline", "time_limit", "checkpoint", "remaining", "validate_timeout", "MAX_TIMEOUT"]
+__all__ = ["Deadline", "time_limit", "checkpoint", "remaining", "validate_timeout", "MAX_TIMEOUT",
+           "set_stage_relay"]
 
 #: Largest accepted limit in seconds (one year): beyond it a limit means "none".
 MAX_TIMEOUT = 365 * 24 * 3600.0
@@ -139,6 +143,33 @@ def remaining() -> float | None:
     return None if deadline is None else deadline.end - time.monotonic()
 
 
+#: Called with the statistics of a checkpoint whose ``stage`` differs from the last one
+#: (see :func:`set_stage_relay`); None: nothing relayed.
+_relay: Callable[[dict], None] | None = None
+_relayed_stage: Any = None
+
+
+def set_stage_relay(relay: Callable[[dict], None] | None) -> None:
+    """Announce every change of ``stage`` seen by :func:`checkpoint` to ``relay`` (None: stop).
+
+    Used by :mod:`verify.watchdog`: a command running in a watched child process tells
+    the parent where it is, so that a parent that has to kill it (one C call overran the
+    limit) can still say which stage was reached.  Only checkpoints inside an active
+    :func:`time_limit` that pass a dict with a ``"stage"`` key are relayed, merged over the
+    statistics of the enclosing limit (as :class:`BudgetExhausted` merges them).
+
+    >>> seen = []
+    >>> set_stage_relay(seen.append)
+    >>> with time_limit(60):
+    ...     checkpoint({"stage": "period"}); checkpoint({"stage": "period"}); checkpoint({"stage": "search"})
+    >>> set_stage_relay(None)
+    >>> [s["stage"] for s in seen]
+    ['period', 'search']
+    """
+    global _relay, _relayed_stage
+    _relay, _relayed_stage = relay, None
+
+
 def checkpoint(stats: Stats = None) -> None:
     """Raise :class:`BudgetExhausted` if the active deadline has passed.
 
@@ -148,8 +179,18 @@ def checkpoint(stats: Stats = None) -> None:
         Partial statistics of the loop that calls (evaluated only when raising);
         merged over those given to :func:`time_limit`, plus ``seconds``.
     """
+    global _relayed_stage
     deadline = _current.get()
-    if deadline is None or time.monotonic() <= deadline.end:
+    if deadline is None:
+        return
+    if _relay is not None and type(stats) is dict:
+        stage = stats.get("stage")
+        if stage is not None and stage != _relayed_stage:
+            _relayed_stage = stage
+            merged = _stats_of(deadline.stats)
+            merged.update(stats)
+            _relay(merged)
+    if time.monotonic() <= deadline.end:
         return
     merged = _stats_of(deadline.stats)
     merged.update(_stats_of(stats))

@@ -19,7 +19,7 @@ from typing import Sequence
 
 from verify.errors import DosbenchError
 
-__all__ = ["main", "COMMANDS", "build_parser", "StdoutError"]
+__all__ = ["main", "console_main", "COMMANDS", "build_parser", "StdoutError"]
 
 # name -> (module, one-line help).  Keep the order: it is the order of --help.
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -157,14 +157,78 @@ def _silence_stdout() -> None:
         pass
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``dosbench`` console script; returns the exit code."""
+#: Commands never run in a watched child: ``map`` starts Dask worker processes of its own
+#: and keeps every finished point, so its checkpoints between points are the limit.
+_UNWATCHED = frozenset({"map"})
+
+
+def _hard_timeout(args) -> float | None:
+    """The command's ``--timeout`` in seconds, if it has a valid one (else None)."""
+    from verify.commands._common import parse_timeout
+
+    if args.command in _UNWATCHED:
+        return None
+    try:
+        return parse_timeout(getattr(args, "timeout", None))
+    except DosbenchError:          # the command itself reports the bad value
+        return None
+
+
+def _run_watched(args, timeout: float) -> int:
+    """Run the command in a watched child (:mod:`verify.watchdog`); report a kill as exit 3."""
+    from verify.watchdog import grace_seconds, killed_document, run_watched
+
+    result = run_watched(lambda: _run_command(args), timeout + grace_seconds(timeout))
+    if not result.killed:
+        return result.code
+    message, stats = killed_document(result, timeout, args.command)
+    sys.stderr.write(f"dosbench {args.command}: error: {message}\n")
+    if getattr(args, "json", False):
+        import json
+
+        try:
+            sys.stdout.write(json.dumps({"error": message, "budget_exhausted": True, **stats},
+                                        default=str) + "\n")
+            sys.stdout.flush()
+        except OSError:
+            _silence_stdout()
+    return 3
+
+
+def console_main() -> int:
+    """Entry point of the ``dosbench`` console script: :func:`main` with the hard time limit.
+
+    A command with a time limit (``--timeout``, or its default) runs in a forked child
+    process that the parent kills when one uninterruptible computation overruns the
+    limit (:mod:`verify.watchdog`); set ``DOSBENCH_NO_FORK=1`` to run in-process.
+    """
+    return main(watch=True)
+
+
+def main(argv: Sequence[str] | None = None, *, watch: bool = False) -> int:
+    """Run ``dosbench`` with ``argv`` (default ``sys.argv[1:]``); returns the exit code.
+
+    ``watch=True`` (the console script, :func:`console_main`) runs a command that has a
+    time limit in a watched child process (:mod:`verify.watchdog`); library and test
+    calls run in-process.
+    """
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser(_selected(argv))
     args = parser.parse_args(argv)
     if args.command is None:
         parser.print_help(sys.stderr)
         return 2
+    if watch:
+        from verify.watchdog import fork_available
+
+        timeout = _hard_timeout(args)
+        if timeout is not None and fork_available():
+            return _run_watched(args, timeout)
+    return _run_command(args)
+
+
+def _run_command(args) -> int:
+    """Run the parsed command in this process: exit codes, one-line errors, guarded stdout."""
     real_stdout = sys.stdout
     sys.stdout = _GuardedStdout(real_stdout)
     try:
@@ -200,4 +264,4 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    raise SystemExit(main())
+    raise SystemExit(console_main())

@@ -31,6 +31,7 @@ from typing import Any, Iterable, Sequence
 
 import flint
 
+from verify.budget import checkpoint
 from verify.errors import DimensionError, ParseError
 from verify.numbers import Location, format_rational, parse_rational
 
@@ -144,8 +145,14 @@ def exact_matrix(data: Any, *, name: str | None = None, source: str | None = Non
         result = flint.fmpq_mat(data)
     else:
         table = _rows_of(data, where)
-        entries = [_fmpq(value, where.at(i, j))
-                   for i, row in enumerate(table) for j, value in enumerate(row)]
+        if len(table) * len(table[0]) <= 4096:
+            entries = [_fmpq(value, where.at(i, j))
+                       for i, row in enumerate(table) for j, value in enumerate(row)]
+        else:                                   # large: honour a time limit between rows
+            entries = []
+            for i, row in enumerate(table):
+                checkpoint({"stage": "reading matrix entries", "matrix": name, "row": i})
+                entries.extend(_fmpq(value, where.at(i, j)) for j, value in enumerate(row))
         result = flint.fmpq_mat(len(table), len(table[0]), entries)
     r, c = result.nrows(), result.ncols()
     label = str(where) or "matrix"

@@ -111,7 +111,9 @@ def distinct_nonzero_eigenvalue_polynomial(A: flint.fmpq_mat) -> flint.fmpz_poly
     """
     if A.nrows() != A.ncols():
         raise DimensionError(f"A must be square, got {A.nrows()}x{A.ncols()}")
+    checkpoint({"stage": "period: characteristic polynomial", "n": A.nrows()})
     chi = primitive_polynomial(A.charpoly())
+    checkpoint({"stage": "period: squarefree factorization", "degree": chi.degree()})
     _, parts = chi.factor_squarefree()
     f = flint.fmpz_poly([1])
     for g, _ in parts:
@@ -199,6 +201,7 @@ def candidate_orders(f: flint.fmpz_poly) -> set[int]:
     >>> candidate_orders(flint.fmpz_poly([5, -6, 5]))                  # (3 ± 4i)/5: irrational angle
     set()
     """
+    checkpoint({"stage": "period: factorization", "degree": f.degree()})
     _, factors = f.factor()
     irreducible = [g for g, _ in factors if g.degree() >= 1]
     if sum(g.degree() for g in irreducible) < 2:

@@ -53,6 +53,7 @@ from typing import Any
 
 import flint
 
+from verify.budget import checkpoint
 from verify.errors import InputError, SystemFileError
 from verify.io import parse_json, parse_toml, read_text_file
 from verify.matrices import exact_matrix, matrix_to_strings
@@ -193,6 +194,7 @@ def load_system(spec: str | Path, *, allow_parameters: bool = False) -> System:
         # read_text_file says what the path is when it is not a file (directory, device)
         text = read_text_file(path, "system file (.toml or .json)")
         source = spec_text
+        checkpoint({"stage": "reading the system file", "bytes": len(text)})
         data = _read_json(text, source) if path.suffix.lower() == ".json" else _read_toml(text, source)
         return parse_system(data, source=source, default_name=path.stem,
                             allow_parameters=allow_parameters)

@@ -61,6 +61,10 @@ def _declares_parameters(spec: str) -> bool:
         path = Path(str(spec))
         if path.suffix.lower() in (".toml", ".json") or path.exists():
             text = read_text_file(path, "system file (.toml or .json)")
+            if "parameters" not in text and "\\u" not in text and "\\U" not in text:
+                # the key cannot be there, not even escaped: skip the parse (a 5 MB file
+                # takes seconds to parse, and the loader parses it again)
+                return False
             data = _read_json(text, str(spec)) if path.suffix.lower() == ".json" else _read_toml(text, str(spec))
         elif str(spec) in embedded_systems():
             entry = resources.files("verify.data").joinpath(f"{spec}.toml")

@@ -1,0 +1,132 @@
+"""The hard time limit of the console script (verify/watchdog.py).
+
+The mechanism in-process (:func:`verify.watchdog.run_watched`: exit codes pass through,
+an overrunning child is killed, the last stage is relayed), and end to end on a command
+whose one long computation has no checkpoint inside (parsing a 5 MB system file).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+
+import pytest
+
+from verify.budget import checkpoint, set_stage_relay, time_limit
+from verify.watchdog import fork_available, grace_seconds, killed_document, run_watched
+
+pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="os.fork is POSIX only")
+
+
+@pytest.mark.parametrize("code", [0, 1, 2, 3])
+def test_exit_codes_pass_through(code):
+    result = run_watched(lambda: code, hard_seconds=30)
+    assert (result.code, result.killed) == (code, False)
+
+
+def test_an_exception_in_the_child_is_exit_1_with_its_traceback(capfd):
+    def boom():
+        raise ValueError("bug")
+
+    result = run_watched(boom, hard_seconds=30)
+    assert (result.code, result.killed) == (1, False)
+    assert "ValueError: bug" in capfd.readouterr().err
+
+
+def test_an_overrunning_child_is_killed_and_its_last_stage_is_known():
+    def work():
+        with time_limit(60, stats={"n": 7}):
+            checkpoint({"stage": "first", "k": 1})
+            checkpoint({"stage": "first", "k": 2})            # same stage: not relayed again
+            checkpoint({"stage": "one long call", "degree": 256})
+            time.sleep(60)                                    # no checkpoint inside
+        return 0
+
+    started = time.monotonic()
+    result = run_watched(work, hard_seconds=0.5)
+    assert result.killed and result.code == 3
+    assert result.stage == {"n": 7, "stage": "one long call", "degree": 256}
+    assert time.monotonic() - started < 30                   # killed, not waited for
+    message, stats = killed_document(result, 0.25, "decide")
+    assert message.startswith("time limit of 0.25 s exhausted (decide)") and "'one long call'" in message
+    assert stats["stage"] == "one long call" and stats["stopped_by"].startswith("hard time limit")
+
+
+def test_relay_is_off_outside_a_limit_and_after_reset():
+    seen = []
+    set_stage_relay(seen.append)
+    try:
+        checkpoint({"stage": "no limit active"})
+        with time_limit(60):
+            checkpoint({"stage": "a"})
+            checkpoint(lambda: {"stage": "callables are not evaluated"})
+    finally:
+        set_stage_relay(None)
+    with time_limit(60):
+        checkpoint({"stage": "after reset"})
+    assert [s["stage"] for s in seen] == ["a"]
+
+
+def test_grace():
+    assert grace_seconds(0.1) == 1.0 and grace_seconds(100) == 5.0
+
+
+def test_fork_can_be_disabled(monkeypatch):
+    monkeypatch.setenv("DOSBENCH_NO_FORK", "1")
+    assert not fork_available()
+    monkeypatch.setenv("DOSBENCH_NO_FORK", "")
+    assert fork_available()
+
+
+def _dosbench(*args, env=None):
+    return subprocess.run([sys.executable, "-m", "verify.cli", *args], capture_output=True, text=True,
+                          timeout=120, env=env)
+
+
+@pytest.fixture(scope="module")
+def big_system(tmp_path_factory):
+    """A 1024-agent ring: a 5 MB TOML file whose parsing alone takes seconds."""
+    path = tmp_path_factory.mktemp("watchdog") / "ring1024.toml"
+    proc = _dosbench("systems", "--ring", "1024,1/3,0", "-o", str(path))
+    assert proc.returncode == 0, proc.stderr
+    return path
+
+
+def test_cli_hard_limit_stops_one_long_computation(big_system, tmp_path):
+    out = tmp_path / "decision.json"
+    proc = _dosbench("decide", str(big_system), "--varpi", "1", "--timeout", "0.2", "--json", "-o", str(out))
+    assert proc.returncode == 3
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in proc.stderr
+    assert lines[0].startswith("dosbench decide: error: time limit of 0.2 s exhausted")
+    doc = json.loads(proc.stdout)
+    assert doc["budget_exhausted"] is True and doc["stage"] == "reading the system file"
+    assert doc["stopped_by"].startswith("hard time limit") and doc["seconds"] >= 0.2
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_cli_soft_limit_is_the_childs_own_answer():
+    proc = _dosbench("decide", "oscillator_k", "--max-varpi", "--timeout", "0.000001", "--json")
+    assert proc.returncode == 3 and len(proc.stderr.strip().splitlines()) == 1
+    doc = json.loads(proc.stdout)
+    assert doc["budget_exhausted"] is True and "stopped_by" not in doc
+
+
+def test_cli_verdicts_and_bad_stdout_through_the_child():
+    assert _dosbench("decide", "circulant4", "--varpi", "1").returncode == 1
+    assert _dosbench("decide", "circulant4", "--varpi", "0").returncode == 0
+    if os.path.exists("/dev/full"):
+        with open("/dev/full", "w") as full:
+            proc = subprocess.run([sys.executable, "-m", "verify.cli", "decide", "circulant4", "--varpi", "1"],
+                                  stdout=full, stderr=subprocess.PIPE, text=True, timeout=120)
+        assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+        assert "cannot write to standard output" in proc.stderr
+
+
+def test_cli_without_fork_is_unchanged():
+    env = dict(os.environ, DOSBENCH_NO_FORK="1")
+    proc = _dosbench("decide", "circulant4", "--varpi", "1", "--json", env=env)
+    assert proc.returncode == 1 and json.loads(proc.stdout)["verdict"] == "not_observable"
