@@ -238,24 +238,26 @@ def run(args) -> int:
     from model.design import (design_problem, finish_design, load_design_file, resolve_coder,
                               run_search, write_design_file)
 
-    system = load_system(args.system)
-    if x0 is not None and len(x0) != system.n:
-        raise InputError(f"argument --x0 has {len(x0)} entries but {system.name} has n = {system.n}")
-    if args.R_file is not None:
-        load_design_file(args.R_file)               # --R is a file here (strict reader's errors)
-    coder = resolve_coder(system, args.scheme, R=args.R_file, L_file=args.L_file)
-    problem = design_problem(system, args.scheme, objective=args.objective, N=N, nu_d=nu_d,
-                             nu_f=nu_f, free=args.free, zoom_out=not args.zoom_in_only,
-                             gains=coder.design,
-                             exact_gains={"K": coder.K_exact, "L": coder.L_exact})
+    t_start = time.monotonic()
+    with time_limit(timeout, what="design (reading the system, gains and constants)"):
+        system = load_system(args.system)
+        if x0 is not None and len(x0) != system.n:
+            raise InputError(f"argument --x0 has {len(x0)} entries but {system.name} has n = {system.n}")
+        if args.R_file is not None:
+            load_design_file(args.R_file)               # --R is a file here (strict reader's errors)
+        coder = resolve_coder(system, args.scheme, R=args.R_file, L_file=args.L_file)
+        problem = design_problem(system, args.scheme, objective=args.objective, N=N, nu_d=nu_d,
+                                 nu_f=nu_f, free=args.free, zoom_out=not args.zoom_in_only,
+                                 gains=coder.design,
+                                 exact_gains={"K": coder.K_exact, "L": coder.L_exact})
     extra = []
     if coder.design_file is not None:
         # the file's R with the gains it came with (they are the problem's gains now)
         extra.append((f"file {args.R_file}", coder.design_file.R_float, problem.gains.L))
     bar = ProgressBar("dosbench design", progress_enabled(args.progress), total=starts + len(extra))
-    t_start = time.monotonic()
+    search_limit = None if timeout is None else max(timeout - (time.monotonic() - t_start), 1e-6)
     try:
-        with time_limit(timeout, what="design search"):
+        with time_limit(search_limit, what="design search"):
             result = run_search(problem, starts=starts, seed=seed, method=args.method,
                                 max_evals=budget, max_restarts=restarts, extra_starts=extra,
                                 progress=bar)

@@ -165,8 +165,10 @@ def _family(family, times, args) -> int:
 def run(args) -> int:
     times = parse_times(parse_int_list(args.times, "argument --times"))
     timeout = parse_timeout(args.timeout)
-    system = load_family_arg(args)
-    with time_limit(timeout, what="dosbench obsv", stats={"system": system.name}):
+    stats = {"system": args.system}
+    with time_limit(timeout, what="dosbench obsv", stats=stats):
+        system = load_family_arg(args)
+        stats["system"] = system.name
         if not hasattr(system, "parameters"):
             return _numeric(system, times, args)
         if args.at is not None:
