@@ -24,7 +24,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from model.plotting import _pyplot, png_bytes
+from model.plotting import png_bytes, pyplot
 
 __all__ = ["plot_bounds_vs_N", "plot_gap_heatmap", "shown_nu_f"]
 
@@ -50,7 +50,7 @@ def _label(nu_f) -> str:
 
 def plot_bounds_vs_N(rows: list[dict], plan) -> bytes:
     """``ν_d`` bounds against ``N`` per scheme and selected ``ν_f`` (module docstring); PNG bytes."""
-    plt = _pyplot()
+    plt = pyplot()
     nus = shown_nu_f(plan.nu_f_values)
     schemes = list(plan.schemes)
     fig, axes = plt.subplots(len(nus), len(schemes), figsize=(5.6 * len(schemes), 3.3 * len(nus) + 1.2),
@@ -119,7 +119,7 @@ def plot_gap_heatmap(rows: list[dict], plan) -> bytes:
     """
     from matplotlib.colors import SymLogNorm
 
-    plt = _pyplot()
+    plt = pyplot()
     schemes = list(plan.schemes)
     Ns, nus = list(plan.N_values), list(plan.nu_f_values)
     grids = {}

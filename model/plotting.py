@@ -28,10 +28,11 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["plot_run", "least_N_data", "plot_least_N", "plot_least_N_surface", "png_bytes",
-           "plot_least_N_designed"]
+           "plot_least_N_designed", "pyplot"]
 
 
-def _pyplot():
+def pyplot():
+    """``matplotlib.pyplot`` with the non-interactive Agg backend (imported on first use)."""
     import matplotlib
 
     matplotlib.use("Agg", force=True)
@@ -46,7 +47,7 @@ def png_bytes(fig, path: str | Path | None = None) -> bytes:
 
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
-    _pyplot().close(fig)
+    pyplot().close(fig)
     data = buf.getvalue()
     if path is not None:
         from verify.io import write_atomic
@@ -60,7 +61,7 @@ def plot_run(result, path: str | Path | None = None, *, title: str = "") -> byte
     them to ``path`` atomically when given)."""
     from verify.dos import dos_intervals
 
-    plt = _pyplot()
+    plt = pyplot()
     k = np.arange(result.steps)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     for a, length in dos_intervals(result.sigma):
@@ -122,7 +123,7 @@ def least_N_data(coro, thm, origin, *, quick: bool = False) -> dict:
 
 def plot_least_N(data: dict, title: str, label: str) -> bytes:
     """``fig:Nnud`` / ``fig:Nnud_origin``: least integer ``N`` against ``ν_d`` (log scale)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     pts = [(d, n) for d, n in zip(data["nu_d"], data["min_N"]) if n is not None]
     ax.plot([p[0] for p in pts], [p[1] for p in pts], "o", mfc="none", mec="b", ms=6,
@@ -142,7 +143,7 @@ def plot_least_N(data: dict, title: str, label: str) -> bytes:
 def plot_least_N_surface(data: dict) -> tuple[bytes, bytes]:
     """``fig:Nnudf``: the least-N surface over ``(ν_f, ν_d)`` (``fig:3d_plot``) and its
     contours with the ``N -> infinity`` line (``fig:cont_plot``)."""
-    plt = _pyplot()
+    plt = pyplot()
     D, F = np.meshgrid(data["nu_d"], data["nu_f"], indexing="ij")
     Z = np.array([[np.nan if v is None else float(v) for v in row] for row in data["min_N"]])
     cap = 300.0
@@ -186,7 +187,7 @@ def plot_least_N_designed(data: dict) -> bytes:
     their ``N -> inf`` limits, the data-rate limit (no coder with ``N`` at or below it
     stabilises) and the zoom-out cap ``ν_d < 1/η`` (``thm:DoS_duration``).
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.0, 4.6))
     styles = [("o", "b"), ("s", "g"), ("^", "m"), ("d", "c")]
     nu = data["nu_d"]
