@@ -130,3 +130,48 @@ def test_cli_without_fork_is_unchanged():
     env = dict(os.environ, DOSBENCH_NO_FORK="1")
     proc = _dosbench("decide", "circulant4", "--varpi", "1", "--json", env=env)
     assert proc.returncode == 1 and json.loads(proc.stdout)["verdict"] == "not_observable"
+
+
+def _children(pid: int) -> list[int]:
+    path = f"/proc/{pid}/task/{pid}/children"
+    with open(path) as handle:
+        return [int(x) for x in handle.read().split()]
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as handle:
+            return handle.read().split(") ", 1)[1][0] != "Z"      # a zombie has finished
+    except FileNotFoundError:
+        return False
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/task"), reason="needs Linux /proc")
+@pytest.mark.parametrize("how", ["SIGTERM", "SIGKILL"])
+def test_killing_the_parent_kills_the_child(big_system, tmp_path, how):
+    """`timeout 5 dosbench ...`: the child must not run on (and write its file) alone."""
+    import signal
+
+    out = tmp_path / "decision.json"
+    proc = subprocess.Popen([sys.executable, "-m", "verify.cli", "decide", str(big_system), "--varpi", "1",
+                             "--timeout", "60", "-o", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        child = None
+        for _ in range(200):                                       # wait for the fork
+            time.sleep(0.05)
+            kids = _children(proc.pid) if _alive(proc.pid) else []
+            if kids:
+                child = kids[0]
+                break
+        assert child is not None, "the command did not fork"
+        proc.send_signal(getattr(signal, how))
+        proc.wait(timeout=30)
+        for _ in range(200):
+            if not _alive(child):
+                break
+            time.sleep(0.05)
+        assert not _alive(child)
+        assert not out.exists()
+    finally:
+        if proc.poll() is None:
+            proc.kill()

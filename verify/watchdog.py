@@ -27,6 +27,10 @@ What the parent guarantees
   inside the rename's few microseconds may leave its temporary ``.NAME.*.tmp``.)
 * **Ctrl-C** reaches both processes (same process group): the child reports
   ``interrupted`` (exit 130); the parent ignores the signal and returns the child's code.
+* **No orphan.**  ``SIGTERM`` or ``SIGHUP`` to the parent (``timeout 5 dosbench ...``, a CI
+  job cancelled) kills the child first; on Linux the child also dies with a parent that
+  is killed outright (``prctl(PR_SET_PDEATHSIG)``), so it never writes its output after
+  the parent is gone.
 
 Library calls from Python are never forked: :func:`verify.cli.main` forks only when
 called as the ``dosbench`` console script (:func:`verify.cli.console_main`), and not when
@@ -118,10 +122,25 @@ def _announcer(fd: int) -> Callable[[dict], None]:
     return announce
 
 
-def _child(target: Callable[[], int], fd: int) -> None:
+def _die_with_parent(parent: int) -> None:
+    """Linux: have the kernel send ``SIGKILL`` to this process when its parent dies."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG = 1
+    except (OSError, AttributeError):      # no prctl: SIGTERM/SIGHUP are still forwarded
+        return
+    if os.getppid() != parent:             # the parent died before prctl took effect
+        os._exit(3)
+
+
+def _child(target: Callable[[], int], fd: int, parent: int) -> None:
     """Run ``target`` in the forked child and leave through ``os._exit`` with its code."""
     code = 1
     try:
+        _die_with_parent(parent)
         budget.set_stage_relay(_announcer(fd))
         code = int(target())
     except SystemExit as exc:                      # argparse-style exits
@@ -162,12 +181,23 @@ def run_watched(target: Callable[[], int], hard_seconds: float) -> WatchResult:
     sys.stderr.flush()
     read_fd, write_fd = os.pipe()
     started = time.monotonic()
+    parent = os.getpid()
     pid = os.fork()
     if pid == 0:                                   # pragma: no cover (runs in the child)
         os.close(read_fd)
-        _child(target, write_fd)
+        _child(target, write_fd, parent)
     os.close(write_fd)
+
+    def forward(signum, frame):                    # kill the child, then die of the signal
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        signal.signal(signum, signal.SIG_DFL)
+        os.kill(os.getpid(), signum)
+
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    forwarded = {sig: signal.signal(sig, forward) for sig in (signal.SIGTERM, signal.SIGHUP)}
     stage: dict | None = None
     buffer = b""
     killed = False
@@ -200,6 +230,8 @@ def run_watched(target: Callable[[], int], hard_seconds: float) -> WatchResult:
     finally:
         os.close(read_fd)
         signal.signal(signal.SIGINT, previous)
+        for sig, handler in forwarded.items():
+            signal.signal(sig, handler)
     seconds = time.monotonic() - started
     if killed:
         return WatchResult(3, True, stage, seconds)
