@@ -72,13 +72,17 @@ def _slope(values) -> float:
 
 
 def run_verdict(result) -> dict:
-    """Convergence of one run: the averaged exponential rates over the zoom-in stage.
+    """Convergence of one run: the verdict of :mod:`model.simulate`, and the state's too.
 
-    ``E_R`` and ``|x_k|_inf`` must both have a negative least-squares slope of
-    their logarithm over the zoom-in steps ``k >= T_1`` (and the run must not
-    diverge).  An averaged rate is used because DoS bursts make both jump by
-    orders of magnitude; near a threshold the rates are of order ``1e-3`` per
-    step, so the verdict there is only as good as the horizon is long.
+    ``result.converged`` is the one definition of a converged run
+    (:func:`model.simulate.converged_from_bounds`: not diverged, zoom-in reached,
+    ``E_{R,T} < E_{R,T_1}`` and a negative least-squares slope of ``log E_R`` over the
+    zoom-in steps); on top of it ``|x_k|_inf`` must have a negative least-squares slope
+    of its logarithm over the zoom-in steps as well (the state follows ``E_R`` by the
+    proof of ``thm:state_conv``; checking it catches a coder that breaks that link).
+    Averaged rates are used because DoS bursts make both jump by orders of magnitude;
+    near a threshold the rates are of order ``1e-3`` per step, so the verdict there is
+    only as good as the horizon is long.
 
     Returns
     -------
@@ -89,7 +93,7 @@ def run_verdict(result) -> dict:
     start = result.T1 if result.T1 is not None else result.steps
     er = _slope(result.E_R[start:])
     xs = _slope(np.max(np.abs(result.x[start:]), axis=1)) if not result.diverged else math.nan
-    converging = (not result.diverged) and er < 0 and xs < 0
+    converging = bool(result.converged) and xs < 0
     return {"converging": bool(converging), "E_R_log_slope": er, "x_log_slope": xs,
             "diverged": bool(result.diverged), "T1": result.T1,
             "attacks": int((result.sigma == 0).sum()), "final_E_R": float(result.final_E_R)}
