@@ -289,6 +289,7 @@ def test_csv_only_without_pyarrow(inproc, tmp_path, monkeypatch):
     (["--trajectories", "0"], "at least 1"),
     (["--split", "5"], "split must be one of"),
     (["--workers", "0"], "at least 1"),
+    (["--workers", "1000"], "absurdly large"),           # 1,000 processes on a small machine hang
     (["--scheduler", "127.0.0.1:8786"], "expected tcp://HOST:PORT"),
     (["--scheduler", "tcp://127.0.0.1:70000"], "expected tcp://HOST:PORT"),
     (["--designed", "origin-general=" + str(DESIGN)], "not mapped|size"),

@@ -49,7 +49,7 @@ from verify.commands._common import (add_json_argument, add_system_argument, par
 from verify.errors import InputError, ParseError
 from verify.numbers import format_rational, parse_rational
 
-__all__ = ["add_arguments", "run", "parse_grid", "parse_scheduler_address", "QUICK", "DEFAULTS",
+__all__ = ["add_arguments", "run", "parse_grid", "parse_scheduler_address", "max_local_workers", "QUICK", "DEFAULTS",
            "FIGURES", "MAX_POINTS"]
 
 #: Defaults of the grid and the search (README).
@@ -104,7 +104,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--seed", metavar="S", default="0", help="base seed of the initial states")
     backend = parser.add_mutually_exclusive_group()
     backend.add_argument("--workers", metavar="W", nargs="?", const="cores", default=None,
-                         help="run on a dask LocalCluster of W processes (default W = cores)")
+                         help="run on a dask LocalCluster of W processes (default W = cores; at most 4 per core, at least 8)")
     backend.add_argument("--scheduler", metavar="ADDRESS", default=None,
                          help="run on a running dask cluster, tcp://HOST:PORT")
     parser.add_argument("--out", default="dosbench-map", metavar="DIR",
@@ -416,6 +416,16 @@ def _fmt(v, digits: int = 4) -> str:
     return "-" if v is None else f"{v:.{digits}f}"
 
 
+def max_local_workers() -> int:
+    """Most processes ``--workers`` may start here: 4 per core, at least 8.
+
+    Each worker is a Python process of about 100 MB that imports numpy and the model; a
+    thousand of them on a small machine is not a map but a hang (measured: 1,000 on 2
+    cores did not start within a minute).  A larger cluster is a ``--scheduler``.
+    """
+    return max(8, 4 * (os.cpu_count() or 1))
+
+
 def run(args) -> int:
     from verify.budget import remaining, time_limit
     from verify.progress import ProgressBar, progress_enabled
@@ -434,7 +444,7 @@ def run(args) -> int:
     workers = None
     if args.workers is not None:
         workers = ((os.cpu_count() or 1) if args.workers == "cores" else
-                   parse_positive_int(args.workers, "argument --workers", maximum=1024))
+                   parse_positive_int(args.workers, "argument --workers", maximum=max_local_workers()))
     address = None if args.scheduler is None else parse_scheduler_address(args.scheduler)
     timeout = parse_timeout(args.timeout)
     designed_args = _designed_args(args.designed)
