@@ -107,7 +107,8 @@ def _stats_of(stats: Stats) -> dict:
 
 
 @contextlib.contextmanager
-def time_limit(seconds: float | None, *, what: str = "", stats: Stats = None) -> Iterator[Deadline | None]:
+def time_limit(seconds: float | None = None, *, what: str = "", stats: Stats = None,
+               until: Deadline | None = None) -> Iterator[Deadline | None]:
     """Run the enclosed work under a deadline of ``seconds`` from now (``None``: no new limit).
 
     Parameters
@@ -118,7 +119,29 @@ def time_limit(seconds: float | None, *, what: str = "", stats: Stats = None) ->
         Name of the work, for the message.
     stats : dict or callable returning a dict, optional
         Partial statistics added to the :class:`BudgetExhausted` raised inside.
+    until : Deadline, optional
+        Instead of ``seconds``: the deadline an earlier ``time_limit`` yielded, active
+        again (the same end and the same message, e.g. "time limit of 60 s exhausted
+        (design)"), for work that must run between two parts of one limit.
+
+    Examples
+    --------
+    >>> with time_limit(60, what="design") as whole:
+    ...     pass                                   # first part
+    >>> with time_limit(until=whole) as again:      # later part, same limit
+    ...     again is whole
+    True
     """
+    if until is not None:
+        seconds = None
+        outer = _current.get()
+        deadline = until if outer is None or until.end <= outer.end else outer
+        token = _current.set(deadline)
+        try:
+            yield deadline
+        finally:
+            _current.reset(token)
+        return
     seconds = validate_timeout(seconds)
     outer = _current.get()
     if seconds is None:

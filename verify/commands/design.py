@@ -67,7 +67,6 @@ theta_0 = M0 rho + Delta, theta = rho + Delta.
 from __future__ import annotations
 
 import sys
-import time
 
 from verify.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
                                      add_timeout_argument, parse_nonnegative_int, parse_positive_int,
@@ -238,8 +237,10 @@ def run(args) -> int:
     from model.design import (design_problem, finish_design, load_design_file, resolve_coder,
                               run_search, write_design_file)
 
-    t_start = time.monotonic()
-    with time_limit(timeout, what="design (reading the system, gains and constants)"):
+    # one limit on the setup, the search and the tightness; the certification of the best
+    # design (finish_design) runs outside it, so a search stopped by the limit still
+    # reports its best design, certified
+    with time_limit(timeout, what="design") as whole:
         system = load_system(args.system)
         if x0 is not None and len(x0) != system.n:
             raise InputError(f"argument --x0 has {len(x0)} entries but {system.name} has n = {system.n}")
@@ -250,19 +251,17 @@ def run(args) -> int:
                                  nu_f=nu_f, free=args.free, zoom_out=not args.zoom_in_only,
                                  gains=coder.design,
                                  exact_gains={"K": coder.K_exact, "L": coder.L_exact})
-    extra = []
-    if coder.design_file is not None:
-        # the file's R with the gains it came with (they are the problem's gains now)
-        extra.append((f"file {args.R_file}", coder.design_file.R_float, problem.gains.L))
-    bar = ProgressBar("dosbench design", progress_enabled(args.progress), total=starts + len(extra))
-    search_limit = None if timeout is None else max(timeout - (time.monotonic() - t_start), 1e-6)
-    try:
-        with time_limit(search_limit, what="design search"):
+        extra = []
+        if coder.design_file is not None:
+            # the file's R with the gains it came with (they are the problem's gains now)
+            extra.append((f"file {args.R_file}", coder.design_file.R_float, problem.gains.L))
+        bar = ProgressBar("dosbench design", progress_enabled(args.progress), total=starts + len(extra))
+        try:
             result = run_search(problem, starts=starts, seed=seed, method=args.method,
                                 max_evals=budget, max_restarts=restarts, extra_starts=extra,
                                 progress=bar)
-    finally:
-        bar.close()
+        finally:
+            bar.close()
     design = finish_design(result)
     found = hasattr(design, "certified")
     if found and args.output is not None:
@@ -276,11 +275,10 @@ def run(args) -> int:
         if found and result.complete:
             from model.design import design_tightness
 
-            left = None if timeout is None else max(timeout - (time.monotonic() - t_start), 1e-6)
             say = (lambda line: sys.stderr.write(f"dosbench design: {line}\n")) \
                 if progress_enabled(args.progress) else None
             try:
-                with time_limit(left, what="design tightness"):
+                with time_limit(until=whole):
                     out["tightness"] = design_tightness(design, steps=t_steps, iterations=t_iter,
                                                         x0=x0, progress=say)
             except BudgetExhausted as exc:
