@@ -290,6 +290,7 @@ def test_csv_only_without_pyarrow(inproc, tmp_path, monkeypatch):
     (["--split", "5"], "split must be one of"),
     (["--workers", "0"], "at least 1"),
     (["--workers", "1000"], "absurdly large"),           # 1,000 processes on a small machine hang
+    (["--N", "1e400"], "absurdly large"),                 # was a 400-digit number in the message
     (["--scheduler", "127.0.0.1:8786"], "expected tcp://HOST:PORT"),
     (["--scheduler", "tcp://127.0.0.1:70000"], "expected tcp://HOST:PORT"),
     (["--designed", "origin-general=" + str(DESIGN)], "not mapped|size"),

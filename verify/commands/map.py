@@ -44,8 +44,9 @@ import time
 from fractions import Fraction
 from pathlib import Path
 
-from verify.commands._common import (add_json_argument, add_system_argument, parse_nonnegative_int,
-                                     parse_positive_int, parse_timeout, print_json)
+from verify.commands._common import (_shown, add_json_argument, add_system_argument,
+                                     parse_nonnegative_int, parse_positive_int, parse_timeout,
+                                     print_json)
 from verify.errors import InputError, ParseError
 from verify.numbers import format_rational, parse_rational
 
@@ -173,6 +174,10 @@ def parse_grid(text: str, name: str, *, integer: bool, allow_none: bool = False)
     return [int(v) for v in values] if integer else values
 
 
+#: Largest quantization level of a grid (as ``dosbench design --N``).
+_MAX_LEVEL = 10**12
+
+
 def _number(text: str, where: str, integer: bool) -> Fraction:
     try:
         v = parse_rational(text.strip(), where)
@@ -180,7 +185,9 @@ def _number(text: str, where: str, integer: bool) -> Fraction:
         raise InputError(f"{where}: expected START:STOP:STEP, a comma-separated list or one value, "
                          f"got {text.strip()!r} where a number belongs") from None
     if integer and v.denominator != 1:
-        raise InputError(f"{where}: {text.strip()!r} is not an integer")
+        raise InputError(f"{where}: {_shown(text.strip())} is not an integer")
+    if integer and abs(v) > _MAX_LEVEL:
+        raise InputError(f"{where}: {_shown(text.strip())} is absurdly large (at most 10^12)")
     return v
 
 
