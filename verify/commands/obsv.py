@@ -24,7 +24,7 @@ from __future__ import annotations
 
 from verify.budget import time_limit
 from verify.commands._common import (add_json_argument, add_system_argument, parse_int_list,
-                                     parse_timeout, print_json)
+                                     add_timeout_argument, parse_timeout, print_json)
 from verify.commands._params import add_at_argument, load_family_arg
 from verify.matrices import rank
 from verify.observability import generalized_observability_matrix, parse_times
@@ -38,7 +38,7 @@ def add_arguments(parser) -> None:
                         help="received time steps, strictly increasing, e.g. 0,2,3,7")
     add_at_argument(parser)
     parser.add_argument("--latex", action="store_true", help="also print O({s_m}) as LaTeX (SymPy)")
-    parser.add_argument("--timeout", metavar="SECONDS", help="stop with exit 3 after SECONDS")
+    add_timeout_argument(parser)
     add_json_argument(parser)
 
 
