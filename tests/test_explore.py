@@ -597,3 +597,24 @@ def test_cli_timeout_exit_3_with_statistics(capsys):
     assert code == 3 and "time limit" in err and len(err.strip().splitlines()) == 1
     data = json.loads(out)
     assert data["budget_exhausted"] and "seconds" in data
+
+
+def test_memory_budget_stops_the_exploration(monkeypatch):
+    """A peak above DOSBENCH_MAX_MEMORY is exit 3 with the statistics, not the OOM killer."""
+    import verify.explore as explore_module
+    from verify.errors import BudgetExhausted, InputError
+    from verify.families import ring_consensus
+
+    ring = ring_consensus(24, "1/5", (0, 1))                 # 377 post-reception states
+    monkeypatch.setattr(explore_module, "_MEMORY_EVERY", 16)
+    monkeypatch.setenv("DOSBENCH_MAX_MEMORY", "1K")           # below any process's peak
+    with pytest.raises(BudgetExhausted, match="memory budget") as info:
+        worst_case_time(ring.A, ring.C, bounded_runs(1))
+    assert info.value.stats["states"] >= 16 and info.value.stats["peak_memory_bytes"] > 1024
+    with pytest.raises(BudgetExhausted, match="memory budget"):      # the layered explorer over Q
+        worst_case_time(ring.A, ring.C, sliding_window(1, 3))
+    monkeypatch.setenv("DOSBENCH_MAX_MEMORY", "none")
+    assert worst_case_time(ring.A, ring.C, bounded_runs(1)).worst_case_time == 24
+    monkeypatch.setenv("DOSBENCH_MAX_MEMORY", "lots")
+    with pytest.raises(InputError, match="DOSBENCH_MAX_MEMORY"):
+        worst_case_time(ring.A, ring.C, bounded_runs(1))

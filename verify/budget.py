@@ -51,7 +51,7 @@ from typing import Any, Callable, Iterator
 from verify.errors import BudgetExhausted, InputError
 
 __all__ = ["Deadline", "time_limit", "checkpoint", "remaining", "validate_timeout", "MAX_TIMEOUT",
-           "set_stage_relay"]
+           "set_stage_relay", "memory_limit_bytes", "check_memory"]
 
 #: Largest accepted limit in seconds (one year): beyond it a limit means "none".
 MAX_TIMEOUT = 365 * 24 * 3600.0
@@ -220,3 +220,61 @@ def checkpoint(stats: Stats = None) -> None:
     merged["seconds"] = round(time.monotonic() - deadline.started, 6)
     where = f" ({deadline.what})" if deadline.what else ""
     raise BudgetExhausted(f"time limit of {deadline.seconds:g} s exhausted{where}", merged)
+
+
+# -- memory ---------------------------------------------------------------------------------
+
+def memory_limit_bytes() -> int | None:
+    """The memory budget of explorations: ``DOSBENCH_MAX_MEMORY`` or half the physical memory.
+
+    ``DOSBENCH_MAX_MEMORY`` takes bytes with an optional suffix ``K``, ``M``, ``G`` (powers of
+    1024), or ``none``.  Without it the budget is half of the machine's physical memory, so
+    an exploration stops with exit 3 before the kernel's out-of-memory killer ends it
+    without a word.  None: no budget (or the memory size is unknown).
+
+    >>> import os
+    >>> os.environ["DOSBENCH_MAX_MEMORY"] = "2G"; memory_limit_bytes()
+    2147483648
+    >>> os.environ["DOSBENCH_MAX_MEMORY"] = "none"; memory_limit_bytes() is None
+    True
+    >>> del os.environ["DOSBENCH_MAX_MEMORY"]
+    """
+    import os
+
+    text = os.environ.get("DOSBENCH_MAX_MEMORY", "").strip()
+    if text:
+        if text.lower() == "none":
+            return None
+        scale = {"K": 1 << 10, "M": 1 << 20, "G": 1 << 30}.get(text[-1].upper(), 1)
+        digits = text[:-1] if scale != 1 else text
+        if not (digits.isascii() and digits.isdigit()) or int(digits) <= 0:
+            raise InputError(f"DOSBENCH_MAX_MEMORY must be a positive number of bytes with an optional "
+                             f"K, M or G suffix, or 'none', got {text[:40]!r}")
+        return int(digits) * scale
+    try:
+        return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE") // 2
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def check_memory(stats: Stats = None) -> None:
+    """Raise :class:`BudgetExhausted` when this process's peak memory passed :func:`memory_limit_bytes`.
+
+    A system call (``getrusage``): call it every few thousand new states, not per step.
+    """
+    limit = memory_limit_bytes()
+    if limit is None:
+        return
+    try:
+        import resource
+        import sys
+
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        peak *= 1 if sys.platform == "darwin" else 1024      # bytes on macOS, KiB on Linux
+    except (ImportError, OSError):
+        return
+    if peak > limit:
+        merged = _stats_of(stats)
+        merged["peak_memory_bytes"] = int(peak)
+        raise BudgetExhausted(f"memory budget of {limit / 2**30:.3g} GiB exhausted (peak "
+                              f"{peak / 2**30:.3g} GiB; set DOSBENCH_MAX_MEMORY to change it)", merged)

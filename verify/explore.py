@@ -207,7 +207,7 @@ from typing import Any, Hashable, Sequence
 import flint
 import networkx as nx
 
-from verify.budget import checkpoint, time_limit
+from verify.budget import check_memory, checkpoint, memory_limit_bytes, time_limit
 from verify.consecutive import (ConsecutiveResult, ProgressCallback, check_budget_args,
                                 consecutive_worst_time)
 from verify.dos import DosConstraints, as_model
@@ -424,6 +424,9 @@ class _Encoding:
 
 _RESOLVED = -1
 
+#: New states between two checks of the memory budget (:func:`verify.budget.check_memory`).
+_MEMORY_EVERY = 1024
+
 
 class _Explorer:
     def __init__(self, enc: _Encoding, model: Any, *, horizon: int | None, max_states: int | None,
@@ -450,6 +453,8 @@ class _Explorer:
         if self.max_states is not None and len(self.qstate) > self.max_states:
             raise BudgetExhausted(f"state budget exhausted: more than {self.max_states} states "
                                   f"(depth {self.depth})", self.stats())
+        if len(self.qstate) % _MEMORY_EVERY == 0:
+            check_memory(self.stats)
 
     def node(self, G: Subspace, q: Hashable) -> int:
         if G.dim == 0:
@@ -735,6 +740,8 @@ class _RunsModP:
         if self.max_states is not None and i + 1 > self.max_states:
             raise BudgetExhausted(f"state budget exhausted: more than {self.max_states} states "
                                   f"(depth {self.time})", self.stats())
+        if (i + 1) % _MEMORY_EVERY == 0:
+            check_memory(self.stats)
         return i
 
     def expand(self, i: int) -> tuple:
@@ -883,6 +890,7 @@ def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str 
     '0101'
     """
     check_budget_args(horizon, max_states, timeout)
+    memory_limit_bytes()                         # a bad DOSBENCH_MAX_MEMORY is bad input now
     m = as_model(model)
     varpi = bounded_runs_varpi(m)
     holder: dict = {}
