@@ -95,7 +95,31 @@ def big_system(tmp_path_factory):
     return path
 
 
-def test_cli_hard_limit_stops_one_long_computation(big_system, tmp_path):
+def test_cli_kill_is_reported_as_exit_3(capsys):
+    """The parent's report when the command sits in one call without checkpoints."""
+    import argparse
+
+    from verify.cli import _run_watched
+
+    def stuck(args):
+        with time_limit(0.1, what="decide", stats={"n": 3}):
+            checkpoint({"stage": "period: characteristic polynomial"})
+            time.sleep(60)                                     # one long call: no checkpoint
+        return 0
+
+    args = argparse.Namespace(command="decide", json=True, _run=stuck)
+    assert _run_watched(args, 0.1) == 3
+    out, err = capsys.readouterr()
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("dosbench decide: error: time limit of 0.1 s exhausted")
+    assert "'period: characteristic polynomial'" in lines[0]
+    doc = json.loads(out)
+    assert doc["budget_exhausted"] is True and doc["stage"] == "period: characteristic polynomial"
+    assert doc["n"] == 3 and doc["stopped_by"].startswith("hard time limit") and doc["seconds"] >= 1.0
+
+
+def test_cli_limit_on_a_large_file_is_exit_3_and_writes_nothing(big_system, tmp_path):
+    """End to end: the soft limit (between rows) or the hard one (inside the parse) stops it."""
     out = tmp_path / "decision.json"
     proc = _dosbench("decide", str(big_system), "--varpi", "1", "--timeout", "0.2", "--json", "-o", str(out))
     assert proc.returncode == 3
@@ -103,8 +127,8 @@ def test_cli_hard_limit_stops_one_long_computation(big_system, tmp_path):
     assert len(lines) == 1 and "Traceback" not in proc.stderr
     assert lines[0].startswith("dosbench decide: error: time limit of 0.2 s exhausted")
     doc = json.loads(proc.stdout)
-    assert doc["budget_exhausted"] is True and doc["stage"] == "reading the system file"
-    assert doc["stopped_by"].startswith("hard time limit") and doc["seconds"] >= 0.2
+    assert doc["budget_exhausted"] is True and doc["stage"] in ("reading the system file",
+                                                                 "reading matrix entries")
     assert not out.exists() and list(tmp_path.iterdir()) == []
 
 
