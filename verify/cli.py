@@ -182,6 +182,10 @@ def _run_watched(args, timeout: float) -> int:
     if not result.killed:
         return result.code
     message, stats = killed_document(result, timeout, args.command)
+    from verify.progress import progress_enabled
+
+    if progress_enabled(getattr(args, "progress", False)):
+        sys.stderr.write("\n")               # end the killed child's progress line
     sys.stderr.write(f"dosbench {args.command}: error: {message}\n")
     if getattr(args, "json", False):
         import json
