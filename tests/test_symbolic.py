@@ -479,7 +479,7 @@ def test_worst_time_and_structure_at_points(capsys):
     (["worst-time", "diag_ab", "--varpi", "1"], "parameters: a, b"),
     (["certify", "DOC", "--system", "oscillator_k"], "give a point with --at"),
     (["certify", "DOC", "--at", "k=1"], "--at needs --system"),
-    (["structure", "oscillator_k", "--at", "k=root:k^2-2:1.41:1.42"], "needs a rational point"),
+    (["structure", "diag_ab", "--at", "a=root:a^2-2:1.41:1.42,b=root:b^2-3:1.7:1.8"], "irrational"),
     (["decide", "rotation", "--at", "k=1", "--varpi", "1"], "rotation is not a parametric system"),
     (["decide", "oscillator_k", "--at", "k=root:k^2-4:1:3", "--varpi", "1"], "not irreducible"),
     (["decide", "oscillator_k", "--at", "k=root:k^2-2:1.5:1.6", "--varpi", "1"], "contains 0 real roots"),

@@ -99,6 +99,7 @@ __all__ = [
     "StructureBounds",
     "Structure",
     "eigenvalue_structure",
+    "eigenvalue_structure_at",
     "structure_bounds",
     "one_cycle_time_bound",
     "one_cycle_max_varpi",
@@ -304,9 +305,16 @@ def _uf_find(parent: list[int], i: int) -> int:
     return i
 
 
-def _analyse(factors: list[tuple[flint.fmpz_poly, int]], period: int,
-             K: int) -> list[tuple[tuple[float, float, float], EigenvalueClass]]:
-    """The classes, at the current ``flint.ctx.prec``; raises :class:`_NeedPrecision`."""
+def _root_groups(factors: list[tuple[flint.fmpz_poly, int]], period: int, K: int):
+    """All distinct nonzero roots, grouped into classes, with exact unity indices.
+
+    At the current ``flint.ctx.prec``; raises :class:`_NeedPrecision`.  Returns
+    ``(roots, owner, groups)``: ``roots[i]`` an enclosure of the ``i``-th root (the roots of
+    ``factors[0]`` first, in ``complex_roots`` order, then those of ``factors[1]``, ...),
+    ``owner[i]`` the index of its factor, and ``groups`` a list of ``(members, exps)``, one
+    per class, with ``roots[i] / roots[members[0]] = e^{2πi exps[i]/period}`` exactly (the
+    argument of the module docstring).
+    """
     roots: list[flint.acb] = []
     owner: list[int] = []
     for idx, (p, _) in enumerate(factors):
@@ -340,6 +348,25 @@ def _analyse(factors: list[tuple[flint.fmpz_poly, int]], period: int,
             raise _NeedPrecision
         return hits[0]
 
+    out = []
+    for members in groups.values():
+        checkpoint()
+        ref = members[0]
+        out.append((members, {i: unity_index(roots[i] / roots[ref]) for i in members}))
+    return roots, owner, out
+
+
+def _class_of(members: list[int], exps: dict[int, int], roots: list, owner: list[int],
+              factors: list[tuple[flint.fmpz_poly, int]],
+              period: int) -> tuple[tuple[float, float, float], EigenvalueClass]:
+    """The class made of the roots ``members`` (``exps``: unity indices against any one root).
+
+    Raises :class:`_NeedPrecision` when a tie-break needs tighter enclosures.
+    """
+    r = len(roots)
+    base = exps[members[0]]
+    exps = {i: (exps[i] - base) % period for i in members}
+
     def conjugate_index(i: int) -> int:
         zc = roots[i].conjugate()
         hits = [j for j in range(r) if zc.overlaps(roots[j])]
@@ -347,53 +374,54 @@ def _analyse(factors: list[tuple[flint.fmpz_poly, int]], period: int,
             raise _NeedPrecision
         return hits[0]
 
-    classes = []
-    for members in groups.values():
-        checkpoint()
-        ref = members[0]
-        exps = {i: unity_index(roots[i] / roots[ref]) for i in members}
-        zeta = 1
-        for a in exps.values():
-            order = period // math.gcd(a, period)
-            zeta = zeta * order // math.gcd(zeta, order)
-        res = {i: (a * zeta) // period for i, a in exps.items()}
-        best: list[tuple[tuple[int, ...], int]] = []
-        for t in members:
-            tup = tuple(sorted((res[i] - res[t]) % zeta for i in members))
-            best.append((tup, t))
-        least = min(tup for tup, _ in best)
-        tied = [t for tup, t in best if tup == least]
-        deg = min(factors[owner[t]][0].degree() for t in tied)
-        tied = [t for t in tied if factors[owner[t]][0].degree() == deg]
+    zeta = 1
+    for a in exps.values():
+        order = period // math.gcd(a, period)
+        zeta = zeta * order // math.gcd(zeta, order)
+    res = {i: (a * zeta) // period for i, a in exps.items()}
+    best: list[tuple[tuple[int, ...], int]] = []
+    for t in members:
+        tup = tuple(sorted((res[i] - res[t]) % zeta for i in members))
+        best.append((tup, t))
+    least = min(tup for tup, _ in best)
+    tied = [t for tup, t in best if tup == least]
+    deg = min(factors[owner[t]][0].degree() for t in tied)
+    tied = [t for t in tied if factors[owner[t]][0].degree() == deg]
 
-        def better(u: int, v: int) -> int:
-            ru, rv = roots[u].real, roots[v].real
-            if ru > rv:
+    def better(u: int, v: int) -> int:
+        ru, rv = roots[u].real, roots[v].real
+        if ru > rv:
+            return u
+        if rv > ru:
+            return v
+        if conjugate_index(u) == v:  # same modulus, equal real parts: a conjugate pair
+            if roots[u].imag > 0:
                 return u
-            if rv > ru:
+            if roots[v].imag > 0:
                 return v
-            if conjugate_index(u) == v:  # same modulus, equal real parts: a conjugate pair
-                if roots[u].imag > 0:
-                    return u
-                if roots[v].imag > 0:
-                    return v
-            raise _NeedPrecision
+        raise _NeedPrecision
 
-        lam = tied[0]
-        for t in tied[1:]:
-            lam = better(lam, t)
-        ordered = sorted(members, key=lambda i: (res[i] - res[lam]) % zeta)
-        cls = EigenvalueClass(
-            size=len(members), zeta=zeta, residues=least,
-            lambda_minpoly=_int_coeffs(factors[owner[lam]][0]),
-            lambda_enclosure=roots[lam].str(_DISPLAY_DIGITS),
-            eigenvalue_enclosures=tuple(roots[i].str(_DISPLAY_DIGITS) for i in ordered),
-            lambda_value=roots[lam])
-        # Display order only (midpoints): never used for a verdict.
-        key = (-float(abs(roots[lam]).mid()), -float(roots[lam].real.mid()),
-               -float(roots[lam].imag.mid()))
-        classes.append((key, cls))
-    return classes
+    lam = tied[0]
+    for t in tied[1:]:
+        lam = better(lam, t)
+    ordered = sorted(members, key=lambda i: (res[i] - res[lam]) % zeta)
+    cls = EigenvalueClass(
+        size=len(members), zeta=zeta, residues=least,
+        lambda_minpoly=_int_coeffs(factors[owner[lam]][0]),
+        lambda_enclosure=roots[lam].str(_DISPLAY_DIGITS),
+        eigenvalue_enclosures=tuple(roots[i].str(_DISPLAY_DIGITS) for i in ordered),
+        lambda_value=roots[lam])
+    # Display order only (midpoints): never used for a verdict.
+    key = (-float(abs(roots[lam]).mid()), -float(roots[lam].real.mid()),
+           -float(roots[lam].imag.mid()))
+    return key, cls
+
+
+def _analyse(factors: list[tuple[flint.fmpz_poly, int]], period: int,
+             K: int) -> list[tuple[tuple[float, float, float], EigenvalueClass]]:
+    """The classes, at the current ``flint.ctx.prec``; raises :class:`_NeedPrecision`."""
+    roots, owner, groups = _root_groups(factors, period, K)
+    return [_class_of(members, exps, roots, owner, factors, period) for members, exps in groups]
 
 
 def _eigenvalue_classes(factors: list[tuple[flint.fmpz_poly, int]], period: int,
@@ -586,6 +614,244 @@ def eigenvalue_structure(A: flint.fmpq_mat, C: flint.fmpq_mat | None = None) -> 
     bounds = structure_bounds(classes, assumption_diagonal=holds, single_output=single_output,
                               observable=observable)
     return Structure(n=n, period=period, diagonalizable=diagonalizable, has_zero_eigenvalue=has_zero,
+                     simple=simple, classes=classes, assumption_diagonal=holds,
+                     reasons=tuple(reasons), single_output=single_output, observable=observable,
+                     zeta=zeta, bounds=bounds)
+
+
+# -- at a real algebraic point: A over K = Q(α) ----------------------------------------------
+#
+# Theorem (structure at a point).  Let ``K = Q(α)``, ``μ`` the minimal polynomial of the
+# real algebraic ``α`` (degree ``d``), ``A`` an ``n x n`` matrix over ``K`` and ``Ã`` its
+# rational realization (:func:`verify.algebraic.restrict_scalars`, ``nd x nd``).
+# (a) Over C, ``Ã`` is similar to ``⊕_σ A^σ`` over the ``d`` embeddings ``σ: K → C``
+#     (``K ⊗_Q C ≅ C^d``), so the eigenvalues of ``A`` (the embedding ``α ↦ α``) are among
+#     those of ``Ã``: every one is a root of an irreducible factor ``g ∈ Q[x]`` of ``χ_Ã``.
+# (b) ``A`` is diagonalizable iff ``Ã`` is, and ``0`` is an eigenvalue of ``A`` iff of ``Ã``:
+#     an automorphism of ``Q̄`` extending ``σ`` maps a Jordan form of ``A`` to one of ``A^σ``
+#     with the same block sizes, and ``det A^σ = σ(det A)``.
+# (c) The multiplicity of a root ``z`` of ``g`` as an eigenvalue of ``A`` is the number of
+#     ``k >= 1`` with ``h_k(z) = 0``, where ``χ_A ∈ K[x]`` is computed exactly
+#     (Faddeev–LeVerrier over ``K``), ``f_0 = χ_A``, ``h_k = gcd_K(g, f_{k-1})``,
+#     ``f_k = f_{k-1}/h_k``: ``h_k`` is the product of ``(x − z)`` over the roots of ``g``
+#     of multiplicity ``>= k`` in ``χ_A`` (``g`` is squarefree).  ``h_k`` divides ``g``, so
+#     exactly ``deg h_k`` roots of ``g`` are its roots; they are found with enclosures:
+#     ``h_k(z)`` is evaluated in ball arithmetic at an enclosure of ``α``, a ball that
+#     excludes 0 proves ``h_k(z) ≠ 0``, and once exactly ``deg h_k`` balls contain 0 those
+#     are the roots (the others are proven not to be).  Precision doubles until then.
+# (d) Two eigenvalues of ``A`` are in one class iff they are in one class of ``Ã`` (the
+#     same relation, restricted), and their ratio is the exact unity ``e^{2πi a/L̃}``
+#     found for ``Ã`` (``L̃`` the period of ``Ã``; every order of a ratio of ``A`` is one of
+#     ``Ã``).  So the classes of ``A`` are the nonempty intersections of the classes of
+#     ``Ã`` with the eigenvalues of ``A``, ``ζ_j`` and the residues follow exactly, and the
+#     eigenvalue-ratio period of ``A`` is ``lcm ζ_j`` (a divisor of ``L̃``).
+# (e) ``(C, A)`` is observable iff ``(C̃, Ã)`` is (:mod:`verify.algebraic`, Theorem (b)).
+# ∎
+
+def _k_inverse(a: flint.fmpq_poly, mu: flint.fmpq_poly) -> flint.fmpq_poly:
+    g, s, _ = a.xgcd(mu)
+    if g.degree() != 0:                            # pragma: no cover (μ irreducible, a ≠ 0)
+        raise ZeroDivisionError("not invertible in Q(alpha)")
+    return (s * (1 / g.coeffs()[0])) % mu
+
+
+def _kpoly_trim(f: list) -> list:
+    while f and f[-1].is_zero():
+        f.pop()
+    return f
+
+
+def _kpoly_divmod(f: list, g: list, mu: flint.fmpq_poly) -> tuple[list, list]:
+    """``(q, r)`` with ``f = q g + r``, ``deg r < deg g``, over ``K = Q[x]/(μ)``."""
+    f = [c % mu for c in f]
+    dg = len(g) - 1
+    if len(f) <= dg:
+        return [], _kpoly_trim(f)
+    inv = _k_inverse(g[-1], mu)
+    q = [flint.fmpq_poly(0)] * (len(f) - dg)
+    for k in range(len(f) - 1 - dg, -1, -1):
+        c = (f[k + dg] * inv) % mu
+        q[k] = c
+        if not c.is_zero():
+            for j in range(dg + 1):
+                f[k + j] = (f[k + j] - c * g[j]) % mu
+    return _kpoly_trim(q), _kpoly_trim(f[:dg])
+
+
+def _kpoly_gcd(f: list, g: list, mu: flint.fmpq_poly) -> list:
+    """The monic gcd over ``K``."""
+    f, g = _kpoly_trim([c % mu for c in f]), _kpoly_trim([c % mu for c in g])
+    while g:
+        checkpoint()
+        f, g = g, _kpoly_divmod(f, g, mu)[1]
+    inv = _k_inverse(f[-1], mu)
+    return [(c * inv) % mu for c in f]
+
+
+def _k_charpoly(rows: list[list[flint.fmpq_poly]], mu: flint.fmpq_poly) -> list:
+    """``χ_A`` over ``K`` (Faddeev–LeVerrier: ``M_k = A M_{k-1} + c_{n-k+1} I``,
+    ``c_{n-k} = -tr(A M_k)/k``), coefficients low to high."""
+    n = len(rows)
+    zero = flint.fmpq_poly(0)
+    A = [[c % mu for c in row] for row in rows]
+    c = [zero] * (n + 1)
+    c[n] = flint.fmpq_poly(1)
+    M = [[zero] * n for _ in range(n)]
+    for k in range(1, n + 1):
+        checkpoint({"stage": "structure: characteristic polynomial over Q(alpha)", "n": n})
+        AM = [[sum((A[i][t] * M[t][j] for t in range(n)), zero) % mu for j in range(n)] for i in range(n)]
+        M = [[(AM[i][j] + (c[n - k + 1] if i == j else zero)) % mu for j in range(n)] for i in range(n)]
+        trace = sum((sum((A[i][t] * M[t][i] for t in range(n)), zero) for i in range(n)), zero) % mu
+        c[n - k] = (trace * flint.fmpq(-1, k)) % mu
+    return c
+
+
+def _arb_of(alpha) -> flint.arb:
+    lo, hi = alpha.interval
+    return flint.arb(flint.fmpq(lo.numerator, lo.denominator)).union(
+        flint.arb(flint.fmpq(hi.numerator, hi.denominator)))
+
+
+def _k_eval(c: flint.fmpq_poly, a: flint.arb) -> flint.arb:
+    value = flint.arb(0)
+    for coef in reversed(c.coeffs()):
+        value = value * a + flint.arb(coef)
+    return value
+
+
+def _multiplicities_at(factors, levels, alpha, prec: int) -> dict[int, int] | None:
+    """Root index -> multiplicity in ``χ_A`` (roots numbered as in :func:`_root_groups`)."""
+    a = _arb_of(alpha.refined(Fraction(1, 2 ** prec)))
+    mult: dict[int, int] = {}
+    index = 0
+    for (g, _), hs in zip(factors, levels):
+        zs = [z for z, _ in g.complex_roots()]
+        for h in hs:
+            coeffs = [flint.acb(_k_eval(c, a)) for c in h]
+            zero_at = []
+            for t, z in enumerate(zs):
+                value = flint.acb(0)
+                for coef in reversed(coeffs):
+                    value = value * z + coef
+                if value.contains(0):
+                    zero_at.append(t)
+            if len(zero_at) != len(h) - 1:
+                return None
+            for t in zero_at:
+                mult[index + t] = mult.get(index + t, 0) + 1
+        index += len(zs)
+    return mult
+
+
+def eigenvalue_structure_at(A_rows: list[list[flint.fmpq_poly]], alpha: Any,
+                            C_rows: list[list[flint.fmpq_poly]] | None = None) -> Structure:
+    """The structure of a matrix over ``Q(α)`` (a real algebraic point of a family).
+
+    ``A_rows`` (and ``C_rows``): entries in ``K = Q(α)`` as ``fmpq_poly`` in ``α``
+    (:func:`verify.symbolic.evaluate_at`); ``alpha`` a :class:`verify.algebraic.RealAlgebraic`.
+    The eigenvalues are those of ``A`` itself, not of its rational realization (whose
+    eigenvalues are all the Galois conjugates): the theorem in the comment above this
+    function, parts (a)-(e).
+
+    Examples
+    --------
+    >>> import flint
+    >>> from verify.algebraic import real_roots
+    >>> sqrt2 = real_roots(flint.fmpz_poly([-2, 0, 1]))[1]
+    >>> x, one, zero = flint.fmpq_poly([0, 1]), flint.fmpq_poly(1), flint.fmpq_poly(0)
+    >>> s = eigenvalue_structure_at([[x, zero], [zero, -x]], sqrt2, [[one, one]])   # diag(√2, -√2)
+    >>> s.period, s.simple, s.assumption_diagonal, [(c.size, c.zeta) for c in s.classes]
+    (2, True, True, [(2, 2)])
+    """
+    from verify.algebraic import restrict_scalars
+
+    mu = flint.fmpq_poly(alpha.minimal_polynomial)
+    n = len(A_rows)
+    if any(len(r) != n for r in A_rows):
+        raise DimensionError(f"A must be square, got {n} rows of lengths {sorted({len(r) for r in A_rows})}")
+    At = restrict_scalars(A_rows, mu)
+    Ct = restrict_scalars(C_rows, mu) if C_rows is not None else None
+    chi_t = _primitive_charpoly(At)
+    _, all_factors = chi_t.factor()
+    all_factors = sorted(all_factors, key=lambda pe: (pe[0].degree(), _int_coeffs(pe[0])))
+    x = flint.fmpz_poly([0, 1])
+    has_zero = any(p == x for p, _ in all_factors)                         # (b)
+    factors = [(p, e) for p, e in all_factors if p != x]
+    minpoly = At.minpoly()
+    diagonalizable = _is_squarefree(minpoly)                                  # (b)
+    period_t = eigenvalue_ratio_period(At)
+    K_t = _count_classes(At, period_t)
+
+    chi = _k_charpoly(A_rows, mu)                                             # (c)
+    levels = []
+    for g, _ in factors:
+        cur, hs = chi, []
+        gk = [flint.fmpq_poly(int(c)) for c in g.coeffs()]
+        while True:
+            h = _kpoly_gcd(gk, cur, mu)
+            if len(h) <= 1:
+                break
+            hs.append(h)
+            cur = _kpoly_divmod(cur, h, mu)[0]
+        levels.append(hs)
+
+    prec = _START_PREC
+    while True:
+        checkpoint({"stage": "structure: eigenvalues at the point", "precision_bits": prec})
+        try:
+            with flint.ctx.workprec(prec):
+                mult = _multiplicities_at(factors, levels, alpha, prec) if factors else {}
+                if mult is None:
+                    raise _NeedPrecision
+                roots, owner, groups = _root_groups(factors, period_t, K_t) if factors else ([], [], [])
+                keyed = []
+                for members, exps in groups:                                  # (d)
+                    mine = [i for i in members if i in mult]
+                    if mine:
+                        keyed.append(_class_of(mine, exps, roots, owner, factors, period_t))
+            break
+        except _NeedPrecision:
+            if prec >= _MAX_PREC:  # pragma: no cover
+                raise InputError("eigenvalue enclosures could not be separated within "
+                                 f"{_MAX_PREC} bits of precision")
+            prec *= 2
+    keyed.sort(key=lambda kc: kc[0])
+    classes = tuple(c for _, c in keyed)
+    zero_mult = n - sum(mult.values())
+    simple = all(m == 1 for m in mult.values()) and zero_mult <= 1
+
+    reasons = []
+    if has_zero:
+        reasons.append("A has the eigenvalue 0 (assump:diagonal needs nonzero eigenvalues)")
+    if not diagonalizable:
+        mp = primitive_polynomial(minpoly)
+        reasons.append("A is not diagonalizable (the minimal polynomial of its rational realization, "
+                       f"{format_polynomial(_int_coeffs(mp))}, is not squarefree)")
+    if diagonalizable and zero_mult > 1:
+        reasons.append(f"the eigenvalue 0 has multiplicity {zero_mult} (assump:diagonal needs distinct "
+                       "residues, hence simple eigenvalues)")
+    if diagonalizable:
+        with flint.ctx.workprec(prec):
+            for i, m in sorted(mult.items()):
+                if m > 1:
+                    reasons.append(f"the eigenvalue {roots[i].str(_DISPLAY_DIGITS)} (minimal polynomial "
+                                   f"{format_polynomial(_int_coeffs(factors[owner[i]][0]))}) has "
+                                   f"multiplicity {m} (assump:diagonal needs distinct residues, hence "
+                                   "simple eigenvalues)")
+    for c in classes:
+        if not c.prime_or_one:
+            reasons.append(f"the class of lambda = {c.lambda_enclosure} (minimal polynomial "
+                           f"{format_polynomial(c.lambda_minpoly)}) has eigenvalue ratios of order "
+                           f"{c.zeta}, which is neither 1 nor a prime")
+    holds = not reasons
+    single_output = None if C_rows is None else len(C_rows) == 1
+    observable = None if Ct is None else is_observable(At, Ct)               # (e)
+    zeta = 1
+    for c in classes:
+        zeta = zeta * c.zeta // math.gcd(zeta, c.zeta)
+    bounds = structure_bounds(classes, assumption_diagonal=holds, single_output=single_output,
+                              observable=observable)
+    return Structure(n=n, period=zeta, diagonalizable=diagonalizable, has_zero_eigenvalue=has_zero,
                      simple=simple, classes=classes, assumption_diagonal=holds,
                      reasons=tuple(reasons), single_output=single_output, observable=observable,
                      zeta=zeta, bounds=bounds)

@@ -18,7 +18,10 @@ lambda_minpoly, lambda_minpoly_coeffs, lambda, eigenvalues), assumption_diagonal
 single_output, observable, zeta, bounds (applies, thm_prime, one_cycle, duration).
 
 A parametric system without --at: the generic structure and the conditions R_m(p) for
-parameter values of degree <= --degree D (verify.commands._family).
+parameter values of degree <= --degree D (verify.commands._family).  With --at at a real
+algebraic point (root:...) the structure is that of A(alpha) over Q(alpha) itself, not of
+its rational realization (whose eigenvalues are all the Galois conjugates; the proof is in
+verify.structure, eigenvalue_structure_at).
 """
 
 from __future__ import annotations
@@ -30,9 +33,9 @@ from verify.commands._common import (add_json_argument, add_system_argument, add
                                      parse_rational_pair, parse_timeout, print_json)
 from verify.errors import InputError
 from verify.numbers import MAX_DIGITS, format_rational
-from verify.structure import (eigenvalue_structure, format_polynomial, one_cycle_max_varpi,
-                              one_cycle_time_bound)
-from verify.commands._params import add_at_argument, load_system_arg
+from verify.structure import (eigenvalue_structure, eigenvalue_structure_at, format_polynomial,
+                              one_cycle_max_varpi, one_cycle_time_bound)
+from verify.commands._params import add_at_argument, load_family_arg, load_system_arg
 from verify.commands._family import add_degree_argument, is_family, run_family_structure
 
 __all__ = ["add_arguments", "run"]
@@ -57,6 +60,31 @@ def _fr(x: Fraction) -> str:
     return format_rational(x)
 
 
+def _structure(args, stats: dict):
+    """``(system-like, Structure)``: at an irrational point of a family, over ``Q(α)`` itself.
+
+    At a real algebraic point of degree ``d >= 2`` the rational realization (``nd x nd``)
+    has the eigenvalues of every Galois conjugate, so the structure is computed for the
+    matrix over ``Q(α)`` (:func:`verify.structure.eigenvalue_structure_at`).
+    """
+    from types import SimpleNamespace
+
+    family = load_family_arg(args)
+    if hasattr(family, "parameters") and args.at is not None:
+        from verify.symbolic import evaluate_at, point_text
+
+        point = family.point(args.at)
+        if any(not v.is_rational for v in point.values()):
+            rows_A, alpha, _ = evaluate_at(family.A, point)
+            rows_C = evaluate_at(family.C, point)[0]
+            stats.update(stage="eigenvalue structure over Q(alpha)", n=family.n, degree=alpha.degree)
+            s = eigenvalue_structure_at(rows_A, alpha, rows_C)
+            return SimpleNamespace(name=f"{family.name} at {point_text(point)}", outputs=family.C.rows), s
+    system = load_system_arg(args)
+    stats.update(stage="eigenvalue structure", n=system.n)
+    return system, eigenvalue_structure(system.A, system.C)
+
+
 def run(args) -> int:
     if is_family(args):
         return run_family_structure(args)
@@ -71,9 +99,7 @@ def run(args) -> int:
     timeout = parse_timeout(args.timeout)
     stats = {"stage": "reading the system"}
     with time_limit(timeout, what="structure", stats=lambda: dict(stats)):
-        system = load_system_arg(args, allow_irrational=False)
-        stats.update(stage="eigenvalue structure", n=system.n)
-        s = eigenvalue_structure(system.A, system.C)
+        system, s = _structure(args, stats)
     b = s.bounds
     dur_json = None
     if duration is not None:
