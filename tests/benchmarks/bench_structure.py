@@ -8,6 +8,9 @@ Measures, in one run, with ratios against baselines measured in the same run:
   measurement of its own;
 * the first (cold) modular call, which includes finding the prime q = 1 (mod 13) and an
   element of order 13 (cached afterwards);
+* ``eigenvalue_structure_at`` at ``k = √2`` (n = 6 over ``Q(√2)``) against
+  ``eigenvalue_structure`` of its 12 × 12 rational realization (which answers another
+  question: the period of all Galois conjugates);
 * ``eigenvalue_structure`` at n = 10 (target 200 ms) on a unimodularly conjugated block
   plant (P_5 + 2 companion(Phi_5) + 3) and on a random integer matrix, against
   ``eigenvalue_ratio_period`` alone (the shared exact part it builds on) and against
@@ -108,6 +111,51 @@ def bench_structure(rng, repeat):
     return rows
 
 
+def _unimodular(rng, n):
+    U = flint.fmpq_mat(n, n)
+    for i in range(n):
+        U[i, i] = 1
+    for _ in range(12):
+        i, j = rng.randrange(n), rng.randrange(n)
+        if i != j:
+            E = flint.fmpq_mat(n, n)
+            for t in range(n):
+                E[t, t] = 1
+            E[i, j] = rng.choice([-1, 1])
+            U = U * E
+    return U
+
+
+def bench_structure_at(rng, repeat):
+    """``eigenvalue_structure_at`` at k = sqrt 2 (n = 6) against the structure of the realization."""
+    from verify.algebraic import real_roots, restrict_scalars
+    from verify.structure import eigenvalue_structure_at
+
+    sqrt2 = real_roots(flint.fmpz_poly([-2, 0, 1]))[1]
+    mu = flint.fmpq_poly(sqrt2.minimal_polynomial)
+    x, zero = flint.fmpq_poly([0, 1]), flint.fmpq_poly(0)
+    n = 6
+    # sqrt2 P_3 (+) (1 + sqrt2) P_2 (+) [1], unimodular conjugate
+    K = [[zero] * n for _ in range(n)]
+    for i in range(3):
+        K[i][(i + 1) % 3] = x
+    K[3][4] = K[4][3] = 1 + x
+    K[5][5] = flint.fmpq_poly(1)
+    U = _unimodular(rng, n)
+    Ui = U.inv()
+    rows = [[sum((flint.fmpq(U[i, a]) * K[a][b] * flint.fmpq(Ui[b, j]) for a in range(n) for b in range(n)),
+                 zero) % mu for j in range(n)] for i in range(n)]
+    realization = restrict_scalars(rows, mu)
+    s = eigenvalue_structure_at(rows, sqrt2)
+    r = eigenvalue_structure(realization)
+    t_at = median_seconds(lambda: eigenvalue_structure_at(rows, sqrt2), repeat)
+    t_real = median_seconds(lambda: eigenvalue_structure(realization), repeat)
+    return [{"name": "structure at k=sqrt2, n=6 (d=2)", "ours_ms": 1e3 * t_at, "target_ms": None,
+             "baseline": "structure of realization", "baseline_ms": 1e3 * t_real,
+             "speedup": t_real / t_at, "period": s.period, "realization_period": r.period,
+             "classes": len(s.classes), "realization_classes": len(r.classes)}]
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
@@ -115,7 +163,7 @@ def main(argv=None) -> int:
     parser.add_argument("--seed", type=int, default=2026)
     args = parser.parse_args(argv)
     rng = random.Random(args.seed)
-    rows = bench_vandermonde(args.repeat) + bench_structure(rng, args.repeat)
+    rows = bench_vandermonde(args.repeat) + bench_structure(rng, args.repeat) + bench_structure_at(rng, args.repeat)
     for row in rows:
         row["within_target"] = None if row["target_ms"] is None else row["ours_ms"] <= row["target_ms"]
     if args.json:
@@ -127,6 +175,9 @@ def main(argv=None) -> int:
         print(f"{r['name']:<36} {r['ours_ms']:>9.3f} {target:>7} {r['baseline']:<24} "
               f"{r['baseline_ms']:>9.3f} {r['speedup']:>7.2f}x")
     for r in rows:
+        if "realization_period" in r:
+            print(f"  {r['name']}: period {r['period']} with {r['classes']} classes (the realization: period "
+                  f"{r['realization_period']}, {r['realization_classes']} classes)")
         if "numpy_eigvals_ms" in r:
             print(f"  {r['name']}: numpy.linalg.eigvals (floats, no verdict) {r['numpy_eigvals_ms']:.3f} ms; "
                   f"{r['classes']} classes, L = {r['period']}, assump:diagonal {r['assumption_diagonal']}")
