@@ -98,6 +98,11 @@ __all__ = [
     "regular_representation",
     "restrict_scalars",
     "field_rank",
+    "field_poly_trim",
+    "field_poly_mul",
+    "field_poly_divmod",
+    "field_poly_gcd",
+    "primitive_element",
     "MAX_ROOT_DEGREE",
 ]
 
@@ -661,3 +666,179 @@ def field_rank(rows: Sequence[Sequence[Any]], mu: Any) -> int:
     r = restrict_scalars(rows, mu).rank()
     assert r % d == 0, "restriction of scalars gave a rank that is not a multiple of d"
     return r // d
+
+
+# -- polynomials over K = Q[x]/(μ), and primitive elements ------------------------------------
+
+def field_poly_trim(f: list) -> list:
+    """Drop zero leading coefficients of a polynomial over ``K`` (a list, low to high)."""
+    while f and f[-1].is_zero():
+        f.pop()
+    return f
+
+
+def field_poly_mul(f: list, g: list, mu: Any) -> list:
+    """The product of two polynomials over ``K = Q[x]/(μ)`` (coefficient lists, low to high)."""
+    mu = flint.fmpq_poly(mu)
+    if not f or not g:
+        return []
+    out = [flint.fmpq_poly(0)] * (len(f) + len(g) - 1)
+    for i, a in enumerate(f):
+        for j, b in enumerate(g):
+            out[i + j] = out[i + j] + a * b
+    return field_poly_trim([c % mu for c in out])
+
+
+def field_poly_divmod(f: list, g: list, mu: Any) -> tuple[list, list]:
+    """``(q, r)`` with ``f = q g + r`` and ``deg r < deg g`` over ``K = Q[x]/(μ)`` (``g ≠ 0``)."""
+    mu = flint.fmpq_poly(mu)
+    f = [flint.fmpq_poly(c) % mu for c in f]
+    dg = len(g) - 1
+    if len(f) <= dg:
+        return [], field_poly_trim(f)
+    inv = inverse_mod(g[-1], mu)
+    q = [flint.fmpq_poly(0)] * (len(f) - dg)
+    for k in range(len(f) - 1 - dg, -1, -1):
+        c = (f[k + dg] * inv) % mu
+        q[k] = c
+        if not c.is_zero():
+            for j in range(dg + 1):
+                f[k + j] = (f[k + j] - c * g[j]) % mu
+    return field_poly_trim(q), field_poly_trim(f[:dg])
+
+
+def field_poly_gcd(f: list, g: list, mu: Any) -> list:
+    """The monic gcd of two polynomials over the field ``K = Q[x]/(μ)`` (``μ`` irreducible).
+
+    >>> x = flint.fmpq_poly([0, 1])                     # K = Q(sqrt 2)
+    >>> mu = flint.fmpq_poly([-2, 0, 1])
+    >>> one = flint.fmpq_poly(1)
+    >>> # gcd(y^2 - 2, y - sqrt 2) = y - sqrt 2
+    >>> field_poly_gcd([-2 * one, 0 * one, one], [-x, one], mu)
+    [(-1)*x, 1]
+    """
+    mu = flint.fmpq_poly(mu)
+    f = field_poly_trim([flint.fmpq_poly(c) % mu for c in f])
+    g = field_poly_trim([flint.fmpq_poly(c) % mu for c in g])
+    while g:
+        f, g = g, field_poly_divmod(f, g, mu)[1]
+    if not f:
+        return []
+    inv = inverse_mod(f[-1], mu)
+    return [(c * inv) % mu for c in f]
+
+
+def _interval_sum(parts: list[tuple[int, "RealAlgebraic"]]) -> tuple[Fraction, Fraction]:
+    lo = hi = Fraction(0)
+    for t, a in parts:
+        a_lo, a_hi = a.interval
+        lo += min(t * a_lo, t * a_hi)
+        hi += max(t * a_lo, t * a_hi)
+    return lo, hi
+
+
+def primitive_element(values: Sequence["RealAlgebraic"], *, max_degree: int = MAX_ROOT_DEGREE
+                      ) -> tuple["RealAlgebraic", list[flint.fmpq_poly]]:
+    """``(γ, images)``: one real algebraic ``γ`` with ``Q(γ) = Q(α_1, ..., α_r)``, and each ``α_i``
+    as a polynomial in ``γ`` of degree ``< deg γ``.
+
+    *Theorem (primitive element, constructive).*  Let ``α`` (minimal polynomial ``μ``) and ``β``
+    (minimal polynomial ``ν``) be real algebraic, ``t`` a nonzero integer, ``γ = α + tβ`` and
+    ``g`` its minimal polynomial: the irreducible factor of ``R_t(x) = Res_y(μ(x − ty), ν(y))``
+    (whose roots are the ``α_i + tβ_j``) that has ``γ`` as a root.  In ``Q(γ)[y]`` let
+    ``h = gcd(ν(y), μ(γ − ty))``.  Its roots are the conjugates ``β_j`` with
+    ``γ − tβ_j`` a root of ``μ``; ``β`` is one.  If ``deg h = 1`` then ``h = y − β``, so ``β ∈ Q(γ)``
+    (the coefficients of ``h`` lie in ``Q(γ)``), ``α = γ − tβ ∈ Q(γ)`` and ``Q(γ) = Q(α, β)``.
+    Only finitely many ``t`` make ``deg h > 1`` (those with ``α_i + tβ_j = α + tβ`` for some
+    ``β_j ≠ β``), so trying ``t = 1, −1, 2, −2, ...`` ends.  Several values are combined one
+    at a time.  ``g`` is identified exactly: its roots are isolated (:func:`real_roots`) and
+    the one whose interval meets the (refined) interval of ``α + tβ`` is ``γ`` once exactly one
+    does.  ∎
+
+    Raises
+    ------
+    InputError
+        The field has degree above ``max_degree``.
+
+    Examples
+    --------
+    >>> sqrt2 = real_roots(flint.fmpz_poly([-2, 0, 1]))[1]
+    >>> sqrt3 = real_roots(flint.fmpz_poly([-3, 0, 1]))[1]
+    >>> gamma, (a, b) = primitive_element([sqrt2, sqrt3])
+    >>> gamma.minimal_polynomial, gamma.decimal(8)
+    (x^4 + (-10)*x^2 + 1, '3.1462644')
+    >>> a, b                                           # sqrt 2 and sqrt 3 in gamma = sqrt 2 + sqrt 3
+    (1/2*x^3 + (-9/2)*x, (-1/2)*x^3 + 11/2*x)
+    """
+    from verify.errors import InputError
+
+    values = list(values)
+    gamma = values[0]
+    images = [flint.fmpq_poly([0, 1])]
+    for beta in values[1:]:
+        if beta.is_rational:
+            images.append(flint.fmpq_poly([_q(beta.rational)]))
+            continue
+        if gamma.is_rational:                        # Q(rational, beta) = Q(beta)
+            c = gamma.rational
+            images = [flint.fmpq_poly([_q(c)]) for _ in images] + [flint.fmpq_poly([0, 1])]
+            gamma = beta
+            continue
+        mu = flint.fmpq_poly(gamma.minimal_polynomial)
+        nu = flint.fmpq_poly(beta.minimal_polynomial)
+        for t in (1, -1, 2, -2, 3, -3, 5, -5, 7, -7, 11, -11, 13, -13):
+            # R_t(x) = Res_y(mu(x - t y), nu(y)) via fmpq_mpoly in (x, y)
+            ctx = flint.fmpq_mpoly_ctx.get(("x", "y"), "lex")
+            X, Y = ctx.gens()
+            mu_xy = sum((c * (X - t * Y) ** k for k, c in enumerate(mu.coeffs())), ctx.from_dict({}))
+            nu_y = sum((c * Y ** k for k, c in enumerate(nu.coeffs())), ctx.from_dict({}))
+            R = mu_xy.resultant(nu_y, "y")
+            coeffs = [flint.fmpq(0)] * (int(R.degrees()[0]) + 1)
+            for monom, c in zip(R.monoms(), R.coeffs()):
+                coeffs[monom[0]] = c
+            R_x = flint.fmpq_poly(coeffs)
+            _, factors = R_x.factor()
+            candidates = [r for f, _ in factors for r in real_roots(flint.fmpq_poly(f))]
+            width = Fraction(1, 2 ** 20)
+            while True:
+                a_r, b_r = gamma.refined(width), beta.refined(width)
+                lo, hi = _interval_sum([(1, a_r), (t, b_r)])
+                hits = [r for r in candidates if r.interval[0] <= hi and lo <= r.interval[1]]
+                if len(hits) == 1:
+                    new = hits[0]
+                    break
+                candidates = [r.refined(width) for r in (hits or candidates)]
+                width /= 2 ** 8
+            g = flint.fmpq_poly(new.minimal_polynomial)
+            if g.degree() > max_degree:
+                raise InputError(f"the field generated by the point's coordinates has degree {g.degree()}, "
+                                 f"more than {max_degree}")
+            # h = gcd(nu(y), mu(new - t y)) over Q(new)
+            x = flint.fmpq_poly([0, 1])
+            lin = [x % g, flint.fmpq_poly([-t])]            # new - t y
+            acc: list = []
+            for c in reversed(mu.coeffs()):
+                acc = field_poly_mul(acc, lin, g) if acc else []
+                if acc:
+                    acc[0] = (acc[0] + c) % g
+                else:
+                    acc = [flint.fmpq_poly([c])] if c != 0 else []
+            h = field_poly_gcd([flint.fmpq_poly([c]) for c in nu.coeffs()], acc, g)
+            if len(h) == 2:
+                beta_img = (-h[0]) % g
+                alpha_img = (x - t * beta_img) % g
+                images = [_compose_mod(img, alpha_img, g) for img in images]
+                images.append(beta_img)
+                gamma = new
+                break
+        else:  # pragma: no cover (finitely many bad t)
+            raise InputError("no primitive element found for the point's coordinates")
+    return gamma, images
+
+
+def _compose_mod(f: flint.fmpq_poly, a: flint.fmpq_poly, g: flint.fmpq_poly) -> flint.fmpq_poly:
+    """``f(a) mod g`` (Horner)."""
+    acc = flint.fmpq_poly(0)
+    for c in reversed(f.coeffs()):
+        acc = (acc * a + c) % g
+    return acc

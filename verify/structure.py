@@ -648,46 +648,6 @@ def eigenvalue_structure(A: flint.fmpq_mat, C: flint.fmpq_mat | None = None) -> 
 # (e) ``(C, A)`` is observable iff ``(C̃, Ã)`` is (:mod:`verify.algebraic`, Theorem (b)).
 # ∎
 
-def _k_inverse(a: flint.fmpq_poly, mu: flint.fmpq_poly) -> flint.fmpq_poly:
-    g, s, _ = a.xgcd(mu)
-    if g.degree() != 0:                            # pragma: no cover (μ irreducible, a ≠ 0)
-        raise ZeroDivisionError("not invertible in Q(alpha)")
-    return (s * (1 / g.coeffs()[0])) % mu
-
-
-def _kpoly_trim(f: list) -> list:
-    while f and f[-1].is_zero():
-        f.pop()
-    return f
-
-
-def _kpoly_divmod(f: list, g: list, mu: flint.fmpq_poly) -> tuple[list, list]:
-    """``(q, r)`` with ``f = q g + r``, ``deg r < deg g``, over ``K = Q[x]/(μ)``."""
-    f = [c % mu for c in f]
-    dg = len(g) - 1
-    if len(f) <= dg:
-        return [], _kpoly_trim(f)
-    inv = _k_inverse(g[-1], mu)
-    q = [flint.fmpq_poly(0)] * (len(f) - dg)
-    for k in range(len(f) - 1 - dg, -1, -1):
-        c = (f[k + dg] * inv) % mu
-        q[k] = c
-        if not c.is_zero():
-            for j in range(dg + 1):
-                f[k + j] = (f[k + j] - c * g[j]) % mu
-    return _kpoly_trim(q), _kpoly_trim(f[:dg])
-
-
-def _kpoly_gcd(f: list, g: list, mu: flint.fmpq_poly) -> list:
-    """The monic gcd over ``K``."""
-    f, g = _kpoly_trim([c % mu for c in f]), _kpoly_trim([c % mu for c in g])
-    while g:
-        checkpoint()
-        f, g = g, _kpoly_divmod(f, g, mu)[1]
-    inv = _k_inverse(f[-1], mu)
-    return [(c * inv) % mu for c in f]
-
-
 def _k_charpoly(rows: list[list[flint.fmpq_poly]], mu: flint.fmpq_poly) -> list:
     """``χ_A`` over ``K`` (Faddeev–LeVerrier: ``M_k = A M_{k-1} + c_{n-k+1} I``,
     ``c_{n-k} = -tr(A M_k)/k``), coefficients low to high."""
@@ -763,7 +723,7 @@ def eigenvalue_structure_at(A_rows: list[list[flint.fmpq_poly]], alpha: Any,
     >>> s.period, s.simple, s.assumption_diagonal, [(c.size, c.zeta) for c in s.classes]
     (2, True, True, [(2, 2)])
     """
-    from verify.algebraic import restrict_scalars
+    from verify.algebraic import field_poly_divmod, field_poly_gcd, restrict_scalars
 
     mu = flint.fmpq_poly(alpha.minimal_polynomial)
     n = len(A_rows)
@@ -788,11 +748,11 @@ def eigenvalue_structure_at(A_rows: list[list[flint.fmpq_poly]], alpha: Any,
         cur, hs = chi, []
         gk = [flint.fmpq_poly(int(c)) for c in g.coeffs()]
         while True:
-            h = _kpoly_gcd(gk, cur, mu)
+            h = field_poly_gcd(gk, cur, mu)
             if len(h) <= 1:
                 break
             hs.append(h)
-            cur = _kpoly_divmod(cur, h, mu)[0]
+            cur = field_poly_divmod(cur, h, mu)[0]
         levels.append(hs)
 
     prec = _START_PREC

@@ -780,8 +780,10 @@ def parse_point(point: Any, parameters: Any, *, where: str = "argument --at") ->
     ``point`` is text ``"a=1/3,b=root:b^2-2:1.41:1.42"`` (``NAME=VALUE`` separated by commas; a
     value is an exact number or ``root:POLY:LO:HI``), or a mapping ``{name: value}`` (values:
     numbers, such strings, :class:`RealAlgebraic`).  Every parameter must be given exactly once,
-    no other name; the value must lie in the parameter's bounds; at most one coordinate may be
-    irrational (the tensor product of two number fields need not be a field).
+    no other name; the value must lie in the parameter's bounds.  Several irrational
+    coordinates are evaluated in the field they generate, through one primitive element
+    (:func:`verify.algebraic.primitive_element`; the tensor product of two number fields
+    need not be a field, their compositum inside R is).
 
     Examples
     --------
@@ -825,9 +827,6 @@ def parse_point(point: Any, parameters: Any, *, where: str = "argument --at") ->
         if not p.contains(out[p.name]):
             raise InputError(f"{where}: {p.name} = {out[p.name].value_text(p.name)} is outside the bounds "
                              f"{p.bounds_text()}")
-    irrational = [n for n in names if not out[n].is_rational]
-    if len(irrational) > 1:
-        raise InputError(f"{where}: at most one parameter may be irrational, got {', '.join(irrational)}")
     return {n: out[n] for n in names}
 
 
@@ -836,10 +835,45 @@ def point_text(point: Mapping[str, RealAlgebraic]) -> str:
     return ",".join(f"{name}={value.value_text(name)}" for name, value in point.items())
 
 
-def _split_point(point: Mapping[str, RealAlgebraic]) -> tuple[dict[str, Fraction], str | None]:
+def _split_point(point: Mapping[str, RealAlgebraic]) -> tuple[dict[str, Fraction], list[str]]:
     rational = {n: v.rational for n, v in point.items() if v.is_rational}
     irrational = [n for n, v in point.items() if not v.is_rational]
-    return rational, (irrational[0] if irrational else None)
+    return rational, irrational
+
+
+_PRIMITIVE_CACHE: dict[tuple, tuple[RealAlgebraic, list]] = {}
+
+
+def _primitive_of(point: Mapping[str, RealAlgebraic], names: list[str]) -> tuple[RealAlgebraic, list]:
+    """``(γ, images)`` of :func:`verify.algebraic.primitive_element` for the irrational ``names``."""
+    from verify.algebraic import primitive_element
+
+    key = tuple((tuple(int(c) for c in point[n].minimal_polynomial.coeffs()), point[n].interval)
+                for n in names)
+    if key not in _PRIMITIVE_CACHE:
+        if len(_PRIMITIVE_CACHE) > 64:
+            _PRIMITIVE_CACHE.clear()
+        _PRIMITIVE_CACHE[key] = primitive_element([point[n] for n in names])
+    return _PRIMITIVE_CACHE[key]
+
+
+def _value_in_field(f: flint.fmpq_mpoly, indices: list[int], images: list, g: flint.fmpq_poly) -> flint.fmpq_poly:
+    """``f`` at the point: the irrational variables ``indices`` replaced by ``images`` (in ``Q(γ)``)."""
+    total = flint.fmpq_poly(0)
+    powers: dict[tuple[int, int], flint.fmpq_poly] = {}
+    for monom, c in zip(f.monoms(), f.coeffs()):
+        term = flint.fmpq_poly([c])
+        for k, idx in enumerate(indices):
+            e = int(monom[idx])
+            if e:
+                if (k, e) not in powers:
+                    p = flint.fmpq_poly(1)
+                    for _ in range(e):
+                        p = (p * images[k]) % g
+                    powers[(k, e)] = p
+                term = (term * powers[(k, e)]) % g
+        total = (total + term) % g
+    return total
 
 
 def _univariate(f: flint.fmpq_mpoly, index: int) -> flint.fmpq_poly:
@@ -855,13 +889,17 @@ def evaluate_at(M: SymbolicMatrix, point: Any) -> tuple[list[list[Any]], RealAlg
 
     At a rational point ``rows`` holds ``flint.fmpq`` and ``α`` is None; with one irrational
     coordinate ``name = α`` the entries are elements of ``Q(α)`` as ``flint.fmpq_poly`` in ``α``
-    of degree ``< deg α``.  Raises :class:`InputError` at a pole (an entry's denominator
+    of degree ``< deg α``; with several, ``α`` is a primitive element ``γ`` of the field
+    they generate, the entries are in ``Q(γ)`` and ``name`` joins the names with ``+``.  Raises :class:`InputError` at a pole (an entry's denominator
     vanishes there).
     """
     point = parse_point(point, M.parameters) if not _is_point(point, M.parameters) else point
-    rational, alg = _split_point(point)
+    rational, irrational = _split_point(point)
     names = M.parameters
     subs = {n: flint.fmpq(q.numerator, q.denominator) for n, q in rational.items()}
+    if len(irrational) > 1:
+        return _evaluate_at_compositum(M, point, subs, irrational)
+    alg = irrational[0] if irrational else None
     rows = []
     for i, row in enumerate(M.row_lists()):
         out = []
@@ -886,6 +924,29 @@ def evaluate_at(M: SymbolicMatrix, point: Any) -> tuple[list[list[Any]], RealAlg
                                      "vanishes") from None
         rows.append(out)
     return rows, (point[alg] if alg is not None else None), alg
+
+
+def _evaluate_at_compositum(M: SymbolicMatrix, point, subs: dict, irrational: list[str]):
+    """:func:`evaluate_at` with several irrational coordinates: entries in ``Q(γ)``, ``γ`` a
+    primitive element of the field they generate (:func:`verify.algebraic.primitive_element`)."""
+    from verify.algebraic import inverse_mod
+
+    gamma, images = _primitive_of(point, irrational)
+    g = flint.fmpq_poly(gamma.minimal_polynomial)
+    indices = [M.parameters.index(n) for n in irrational]
+    rows = []
+    for i, row in enumerate(M.row_lists()):
+        out = []
+        for j, e in enumerate(row):
+            num = e.numerator.subs(subs) if subs else e.numerator
+            den = e.denominator.subs(subs) if subs else e.denominator
+            dv = _value_in_field(den, indices, images, g)
+            if dv.is_zero():
+                raise InputError(f"the family is undefined at {point_text(point)}: the denominator "
+                                 f"{format_polynomial(e.denominator)} of entry ({i + 1}, {j + 1}) vanishes")
+            out.append((_value_in_field(num, indices, images, g) * inverse_mod(dv, g)) % g)
+        rows.append(out)
+    return rows, gamma, "+".join(irrational)
 
 
 def _is_point(point: Any, names: Sequence[str]) -> bool:

@@ -37,7 +37,8 @@ __all__ = ["add_at_argument", "load_system_arg", "load_family_arg", "at_help", "
 AT_HELP = ("evaluate a parametric system exactly at a point: NAME=VALUE[,NAME=VALUE...], a value "
            "being an exact number (k=1/3) or a real algebraic number root:POLY:LO:HI "
            "(k=root:k^2-2:1.41:1.42: the root of the irreducible POLY in [LO, HI]; handled by "
-           "restriction of scalars); at most one irrational coordinate")
+           "restriction of scalars; several irrational coordinates through a primitive element "
+           "of the field they generate)")
 
 
 def at_help() -> str:
