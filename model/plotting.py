@@ -42,7 +42,14 @@ def pyplot():
 
 
 def png_bytes(fig, path: str | Path | None = None) -> bytes:
-    """The figure as PNG bytes (110 dpi), closed afterwards; written to ``path`` when given."""
+    """The figure as PNG bytes (110 dpi), closed afterwards; written to ``path`` when given.
+
+    Examples
+    --------
+    >>> fig = pyplot().figure(figsize=(1, 1))
+    >>> png_bytes(fig).startswith(b"\\x89PNG")
+    True
+    """
     import io
 
     buf = io.BytesIO()

@@ -57,7 +57,15 @@ def report_document(consts: dict, rows: list[dict], claims: list[dict], figure_d
 
 
 def text_table(rows: list[dict]) -> str:
-    """The table *quantity | label | paper | ours | rel.diff | ok* as text, reasons under mismatches."""
+    """The table *quantity | label | paper | ours | rel.diff | ok* as text, reasons under mismatches.
+
+    Examples
+    --------
+    >>> row = {"quantity": "q", "label": "eq:x", "paper": 0.5, "ours": 0.6, "rel_diff": 0.2,
+    ...        "ok": False, "note": "MISMATCH: 20.00% > 2%"}
+    >>> print(text_table([row]).splitlines()[-1])
+        reason: MISMATCH: 20.00% > 2%
+    """
     head = f"{'quantity':58s} {'label':27s} {'paper':>9s} {'ours':>10s} {'rel.diff':>9s}  ok"
     lines = [head, "-" * len(head)]
     for r in rows:

@@ -128,6 +128,15 @@ def paper_rows(consts: dict, paper_values=PAPER_VALUES) -> list[dict]:
 
     ``paper_values`` defaults to :data:`PAPER_VALUES` (a test passes a wrong table to
     see the ``MISMATCH``).
+
+    Examples
+    --------
+    >>> rows = paper_rows(section_v_constants())
+    >>> len(rows), all(r["ok"] for r in rows)                  # the 14 rows, within 2 %
+    (14, True)
+    >>> r = next(r for r in rows if r["key"] == "N71_coro")
+    >>> r["label"], r["paper"], round(r["ours"], 4)            # nu_d < 0.106 at N = 71
+    ('coro:simle_case', 0.106, 0.1064)
     """
     from verify.consecutive import zoom_out_bounds
 
