@@ -758,7 +758,8 @@ def primitive_element(values: Sequence["RealAlgebraic"], *, max_degree: int = MA
     Raises
     ------
     InputError
-        The field has degree above ``max_degree``.
+        The field has degree above ``max_degree`` (or two coordinates have degrees whose
+        product exceeds ``4 max_degree``, checked before the resultant).
 
     Examples
     --------
@@ -786,6 +787,10 @@ def primitive_element(values: Sequence["RealAlgebraic"], *, max_degree: int = MA
             continue
         mu = flint.fmpq_poly(gamma.minimal_polynomial)
         nu = flint.fmpq_poly(beta.minimal_polynomial)
+        if mu.degree() * nu.degree() > 4 * max_degree:
+            raise InputError(f"the point's irrational coordinates have degrees whose product "
+                             f"{mu.degree() * nu.degree()} exceeds {4 * max_degree} (the field they "
+                             f"generate would be too large)")
         for t in (1, -1, 2, -2, 3, -3, 5, -5, 7, -7, 11, -11, 13, -13):
             # R_t(x) = Res_y(mu(x - t y), nu(y)) via fmpq_mpoly in (x, y)
             ctx = flint.fmpq_mpoly_ctx.get(("x", "y"), "lex")
