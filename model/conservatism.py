@@ -137,6 +137,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from model.simulate import VERDICTS
 from verify.dos import DosConstraints
 from verify.errors import InputError
 from verify.numbers import format_rational
@@ -172,8 +173,6 @@ __all__ = [
 MAP_FORMAT = 1
 """Version of the stored per-point results; part of every key (a change recomputes)."""
 
-VERDICTS = ("endpoint", "trend")
-"""Convergence verdicts of a trajectory (module docstring, "The verdict")."""
 
 _BREACH_RTOL = 1e-9
 
@@ -359,17 +358,13 @@ def converged_runs(b, verdict: str = "endpoint") -> np.ndarray:
     :func:`model.simulate.converged_from_bounds` on the two points ``E_{R,T_1}``,
     ``E_{R,T}``.
     """
-    from model.simulate import converged_from_bounds
+    from model.simulate import verdict_converged
 
     if verdict not in VERDICTS:
         raise InputError(f"verdict must be one of {', '.join(VERDICTS)}, got {verdict!r}")
     if verdict == "trend":
         return np.asarray(b.converged, dtype=bool)
-    T1 = np.asarray(b.T1)
-    steps = b.E_R.shape[1]
-    inside = (T1 >= 0) & (T1 < steps)
-    start = np.where(inside, b.E_R[np.arange(len(T1)), np.clip(T1, 0, steps - 1)], np.nan)
-    return converged_from_bounds(start[:, None], np.where(inside, 0, -1), b.final_E_R, b.diverged)
+    return verdict_converged(b.E_R, b.T1, b.final_E_R, b.diverged, "endpoint")
 
 
 def _constraints(nu_d: Fraction, nu_f: Fraction | None, Pi_d, Pi_f) -> DosConstraints:

@@ -29,7 +29,12 @@ during zoom-out) and the stage.  ``final_E_R`` is ``E_{R,steps}``.
 **Convergence (definition).**  A run *converged* when it did not diverge, the
 zoom-in stage was reached at ``T_1 < steps``, the final bound is below the
 bound at the start of zoom-in (``E_{R,steps} < E_{R,T_1}``) and the
-least-squares slope of ``log E_R`` over the zoom-in steps is negative.  Since
+least-squares slope of ``log E_R`` over the zoom-in steps is negative (the ``trend``
+verdict, the default); the ``endpoint`` verdict drops the slope and keeps the two points
+``E_{R,T_1}``, ``E_{R,steps}`` (:func:`verdict_converged`: an attacker that saves its
+slack and spends it in one late burst can make the slope positive while ``E_R`` fell by
+orders of magnitude; :mod:`model.conservatism` explains why only ``endpoint`` is
+guaranteed below the theorem's bound).  Since
 ``|e_{R,k}| <= E_{R,k}`` (``lem:ERk_bound``), a decreasing ``E_R`` certifies that the
 estimation error decreases; the state then follows (proof of ``thm:state_conv``).
 A run *diverged* when ``x``, ``xhat`` or ``E_R`` became non-finite or exceeded
@@ -83,8 +88,14 @@ __all__ = [
     "simulate",
     "simulate_batch",
     "converged_from_bounds",
+    "verdict_converged",
+    "VERDICTS",
     "DIVERGENCE_LIMIT",
 ]
+
+VERDICTS = ("endpoint", "trend")
+"""Convergence verdicts of a trajectory: ``trend`` (:func:`converged_from_bounds` on the
+whole zoom-in record) and ``endpoint`` (on its two ends); see the module docstring."""
 
 DIVERGENCE_LIMIT = 1e100
 
@@ -187,6 +198,33 @@ def converged_from_bounds(E_R: np.ndarray, T1, final_E_R, diverged) -> np.ndarra
         start = np.where(inside, E_R[np.arange(runs), np.clip(T1, 0, steps - 1)], np.nan)
         ok = (~diverged) & (T1 >= 0) & (T1 < steps) & (cnt >= 2) & (cov < 0) & (final < start)
     return ok
+
+
+def verdict_converged(E_R: np.ndarray, T1, final_E_R, diverged, verdict: str = "trend") -> np.ndarray:
+    """Per-run verdict ``verdict`` (one of :data:`VERDICTS`), vectorized like :func:`converged_from_bounds`.
+
+    ``"trend"`` is :func:`converged_from_bounds` itself; ``"endpoint"`` applies it to the
+    two points ``E_{R,T_1}`` and ``E_{R,T}`` (so only ``E_{R,T} < E_{R,T_1}``, zoom-in
+    reached and no divergence count).
+
+    >>> E = np.array([[np.nan, 4.0, 1e-3, 1e-3, 1e-3, 1e-3, 1.0, 2.0, 3.0]])  # a late burst
+    >>> bool(verdict_converged(E, [1], [3.5], [False], "trend")[0])         # slope > 0
+    False
+    >>> bool(verdict_converged(E, [1], [3.5], [False], "endpoint")[0])      # 3.5 < 4
+    True
+    """
+    from verify.errors import InputError
+
+    if verdict not in VERDICTS:
+        raise InputError(f"verdict must be one of {', '.join(VERDICTS)}, got {verdict!r}")
+    if verdict == "trend":
+        return converged_from_bounds(E_R, T1, final_E_R, diverged)
+    E_R = np.atleast_2d(np.asarray(E_R, dtype=float))
+    runs, steps = E_R.shape
+    T1 = np.atleast_1d(np.asarray([-1 if t is None else t for t in np.atleast_1d(T1)], dtype=np.int64))
+    inside = (T1 >= 0) & (T1 < steps)
+    start = np.where(inside, E_R[np.arange(runs), np.clip(T1, 0, steps - 1)], np.nan)
+    return converged_from_bounds(start[:, None], np.where(inside, 0, -1), final_E_R, diverged)
 
 
 def _diverging(*values) -> bool:

@@ -226,3 +226,41 @@ def test_cli_reports_divergence(capsys):
     out = json.loads(capsys.readouterr().out)
     assert code == 1 and out["diverged"] and not out["converged"] and out["final_E_R"] is None
     assert out["steps_simulated"] == out["diverged_step"] + 1 == len(out["sigma"]) < 400
+
+
+def test_cli_verdict_option(capsys):
+    """--verdict names the verdict in the JSON; the exit code follows it; trend is the default."""
+    import json
+
+    from verify.cli import main
+
+    base = ["simulate", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+            "--dos", "duration=0,0.1", "--steps", "120", "--json"]
+    code = main(base)
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["verdict"] == "trend" and code == (0 if doc["converged"] else 1)
+    code = main([*base, "--verdict", "endpoint"])
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["verdict"] == "endpoint" and code == (0 if doc["converged"] else 1)
+    with pytest.raises(SystemExit) as info:
+        main([*base, "--verdict", "slope"])
+    assert info.value.code == 2
+
+
+def test_endpoint_verdict_accepts_a_late_burst_that_the_trend_rejects():
+    import numpy as np
+
+    from model.simulate import converged_from_bounds, verdict_converged
+
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        steps = int(rng.integers(5, 40))
+        T1 = int(rng.integers(0, steps - 1))
+        E = np.full((1, steps), np.nan)
+        E[0, T1:] = np.exp(rng.normal(0, 3, steps - T1))
+        final = float(np.exp(rng.normal(0, 3)))
+        trend = verdict_converged(E, [T1], [final], [False], "trend")[0]
+        endpoint = verdict_converged(E, [T1], [final], [False], "endpoint")[0]
+        assert trend == converged_from_bounds(E, [T1], [final], [False])[0]
+        assert endpoint == (final < E[0, T1])            # the definition, independently
+        assert not trend or endpoint                     # trend implies endpoint

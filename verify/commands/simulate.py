@@ -8,8 +8,11 @@ the Section V choice of R (override with --R).  The zoom-out stage
 zoom-in-only run with |x0| <= E0) needs an odd N.
 
 A run "converged" when it did not diverge, reached the zoom-in stage, ended with
-E_R below its value at the start of zoom-in, and the least-squares slope of
-log E_R over the zoom-in steps is negative.  Exit 0 converged, 1 not converged
+E_R below its value at the start of zoom-in, and (--verdict trend, the default) the
+least-squares slope of log E_R over the zoom-in steps is negative; --verdict endpoint
+drops the slope (an attacker that spends its slack in one late burst can make the
+slope positive while E_R fell by orders of magnitude; model.conservatism shows why
+only endpoint is guaranteed below the theorem's bound).  Exit 0 converged, 1 not converged
 (or diverged), 2 bad input (one line on stderr, nothing written), 3 the --timeout
 (default 60 s, over all the work: system, gains, constants, simulation, plot) ran
 out (nothing written; with --json the partial statistics: stage, step).
@@ -29,7 +32,7 @@ JSON keys: system, scheme, theorem, N, dos, attacker, steps, steps_simulated
 (shorter than steps after a divergence), x0, E0, kappa,
 zoom_out, seed, constants, coder (where R, K, L came from: R, K, L,
 design_file, certificate), eta, T1, E_T1, bound_times, sigma, stage, x, xhat, u,
-q, index, E_R, e_R_norm, attacks, converged, diverged, diverged_step, final_E_R.
+q, index, E_R, e_R_norm, attacks, verdict, converged, diverged, diverged_step, final_E_R.
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ import math
 from model.conditions import SCHEMES
 from model.dos import MAX_LOOKAHEAD
 from model.floats import to_float
+from model.simulate import VERDICTS, verdict_converged
 from verify.budget import time_limit
 from verify.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
                                      add_timeout_argument, parse_nonnegative_int, parse_positive_int,
@@ -88,6 +92,9 @@ def add_arguments(parser) -> None:
                              "with key L); must agree with the L of a design file given to --R")
     parser.add_argument("--seed", default="0", metavar="S",
                         help="seed of the random attacker (integer >= 0)")
+    parser.add_argument("--verdict", choices=VERDICTS[::-1], default="trend",
+                        help="convergence verdict: trend (default: E_R fell and its log-slope is "
+                             "negative) or endpoint (E_R fell: as dosbench map)")
     parser.add_argument("--plot", metavar="PNG", help="write a plot like fig:stable")
     parser.add_argument("--csv", metavar="CSV", help="write the per-step records as CSV")
     add_timeout_argument(parser)
@@ -240,6 +247,8 @@ def run(args) -> int:
 
     c = cfg.constants
     final = result.final_E_R if math.isfinite(result.final_E_R) else None
+    converged = bool(verdict_converged(result.E_R[None, :], [-1 if result.T1 is None else result.T1],
+                                       [result.final_E_R], [result.diverged], args.verdict)[0])
     if args.json:
         print_json({
             "system": system.name, "scheme": args.scheme, "theorem": SCHEME_LABELS[args.scheme],
@@ -257,12 +266,12 @@ def run(args) -> int:
             "q": _clean(result.q), "index": [int(v) for v in result.index],
             "E_R": _clean(result.E_R), "e_R_norm": _clean(result.e_R_norm),
             "attacks": int(np.sum(1 - result.sigma[:len(result.stage)])),
-            "converged": result.converged, "diverged": result.diverged,
+            "verdict": args.verdict, "converged": converged, "diverged": result.diverged,
             "diverged_step": result.diverged_step, "final_E_R": final,
         })
     else:
         attacks = int(np.sum(1 - result.sigma))
-        verdict = ("converged" if result.converged else
+        verdict = ("converged" if converged else
                    f"DIVERGED at step {result.diverged_step}" if result.diverged else "NOT converged")
         print(f"{system.name}: {args.scheme} ({SCHEME_LABELS[args.scheme]}), N = {N}, "
               f"attacker {attacker.name}, {attacks} DoS steps in {steps}")
@@ -276,5 +285,6 @@ def run(args) -> int:
             print(f"  zoom-in from T1 = {result.T1}" +
                   (f" (state bound E_T1 = {result.E_T1:.6g} from times {list(result.bound_times)})"
                    if result.E_T1 is not None else ""))
-        print(f"  final E_R = {final if final is None else format(final, '.6g')}: {verdict}")
-    return 0 if result.converged else 1
+        print(f"  final E_R = {final if final is None else format(final, '.6g')}: {verdict} "
+              f"({args.verdict} verdict)")
+    return 0 if converged else 1
