@@ -199,3 +199,15 @@ def test_killing_the_parent_kills_the_child(big_system, tmp_path, how):
     finally:
         if proc.poll() is None:
             proc.kill()
+
+
+def test_a_failed_fork_runs_the_command_in_process(monkeypatch, capsys):
+    import verify.watchdog as watchdog
+    from verify.cli import main
+
+    def no_fork():
+        raise BlockingIOError(11, "Resource temporarily unavailable")
+
+    monkeypatch.setattr(watchdog.os, "fork", no_fork)
+    assert main(["decide", "circulant4", "--varpi", "1", "--json"], watch=True) == 1
+    assert json.loads(capsys.readouterr().out)["verdict"] == "not_observable"

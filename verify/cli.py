@@ -178,7 +178,10 @@ def _run_watched(args, timeout: float) -> int:
     """Run the command in a watched child (:mod:`verify.watchdog`); report a kill as exit 3."""
     from verify.watchdog import grace_seconds, killed_document, run_watched
 
-    result = run_watched(lambda: _run_command(args), timeout + grace_seconds(timeout))
+    try:
+        result = run_watched(lambda: _run_command(args), timeout + grace_seconds(timeout))
+    except OSError:                 # no fork possible (process limit, no memory): in-process
+        return _run_command(args)
     if not result.killed:
         return result.code
     message, stats = killed_document(result, timeout, args.command)

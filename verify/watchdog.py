@@ -176,13 +176,24 @@ def run_watched(target: Callable[[], int], hard_seconds: float) -> WatchResult:
     WatchResult
         ``code`` is the child's exit code (``128 + signal`` if a signal ended it), or 3
         with ``killed=True``.
+
+    Raises
+    ------
+    OSError
+        The fork failed (process limit, memory); nothing ran.  :func:`verify.cli.main` then
+        runs the command in-process.
     """
     sys.stdout.flush()
     sys.stderr.flush()
     read_fd, write_fd = os.pipe()
     started = time.monotonic()
     parent = os.getpid()
-    pid = os.fork()
+    try:
+        pid = os.fork()
+    except OSError:                                # EAGAIN, ENOMEM: the caller runs in-process
+        os.close(read_fd)
+        os.close(write_fd)
+        raise
     if pid == 0:                                   # pragma: no cover (runs in the child)
         os.close(read_fd)
         _child(target, write_fd, parent)
