@@ -170,7 +170,8 @@ def _alive(pid: int) -> bool:
         return False
 
 
-@pytest.mark.skipif(not os.path.exists("/proc/self/task"), reason="needs Linux /proc")
+@pytest.mark.skipif(not os.path.exists(f"/proc/{os.getpid()}/task/{os.getpid()}/children"),
+                    reason="needs Linux /proc/PID/task/TID/children")
 @pytest.mark.parametrize("how", ["SIGTERM", "SIGKILL"])
 def test_killing_the_parent_kills_the_child(big_system, tmp_path, how):
     """`timeout 5 dosbench ...`: the child must not run on (and write its file) alone."""
