@@ -56,7 +56,23 @@ __all__ = [
 ]
 
 
+#: Exact values of short entry texts already parsed ("0", "1", "1/3", ...): a system file of a
+#: 1024-agent network repeats a handful of texts a million times.  Only texts that parsed are
+#: kept, so an error still names its matrix, row and column.
+_TEXT_CACHE: dict[str, flint.fmpq] = {}
+_TEXT_CACHE_MAX = 4096
+
+
 def _fmpq(value: Any, where: Location) -> flint.fmpq:
+    if type(value) is str and len(value) <= 24:
+        hit = _TEXT_CACHE.get(value)
+        if hit is not None:
+            return hit
+        q = parse_rational(value, where)
+        result = flint.fmpq(q.numerator, q.denominator)
+        if len(_TEXT_CACHE) < _TEXT_CACHE_MAX:
+            _TEXT_CACHE[value] = result
+        return result
     q = parse_rational(_sympy_scalar(value, where), where)
     return flint.fmpq(q.numerator, q.denominator)
 
