@@ -4,7 +4,7 @@ import math
 
 import flint
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given, settings, strategies as st
 
 from verify.matrices import exact_matrix, matrix_power
 from oracles.plants import block_diag, unimodular
@@ -144,3 +144,29 @@ def test_period_search_honours_the_time_limit():
     with pytest.raises(BudgetExhausted, match="period"):
         with time_limit(1e-9, what="period"):
             eigenvalue_ratio_period(A)
+
+
+# -- power_polynomial (power sums) against the replaced charpoly(F^d) ------------------------
+
+from oracles.power_charpoly import power_charpoly  # noqa: E402
+from verify.periods import power_polynomial  # noqa: E402
+
+
+@given(st.lists(st.integers(-6, 6), min_size=2, max_size=9).filter(lambda c: c[0] != 0 and c[-1] != 0),
+       st.integers(1, 13))
+@settings(max_examples=150)
+def test_power_polynomial_is_the_charpoly_of_the_power(coeffs, d):
+    f = flint.fmpz_poly(coeffs)
+    assert power_polynomial(f, d) == power_charpoly(f, d)
+
+
+def test_power_polynomial_large_degree_and_power():
+    """Degree 40, power 30: exact, far beyond the series cap of flint.ctx (10 terms)."""
+    f = flint.fmpz_poly([3] + [(-1) ** k * (k % 5) for k in range(1, 40)] + [1])
+    assert power_polynomial(f, 30) == power_charpoly(f, 30)
+    assert flint.ctx.cap == 10                            # restored
+
+
+def test_power_polynomial_rejects_zero_roots():
+    with pytest.raises(ValueError):
+        power_polynomial(flint.fmpz_poly([0, 1, 1]), 2)

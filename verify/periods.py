@@ -34,9 +34,10 @@ closer than ``1/M^2`` to one.)  Precision is doubled until every interval is nar
 
 *Step 2, exact verification (no floats).*  For ``d >= 1`` let ``π(d)`` be the number of pairs
 ``{i, j}`` with ``λ_i^d = λ_j^d``, i.e. whose ratio is a root of unity of order dividing ``d``.
-The companion matrix ``F`` of ``f`` is diagonalizable with eigenvalues ``λ_i``, so
-``charpoly(F^d) = ∏ (y - λ_i^d)``; its squarefree factorization gives the multiplicity ``k``
-of every value, and ``π(d) = Σ k(k-1)/2``.  With ``ν(e)`` the number of pairs of order exactly
+The polynomial ``f^{[d]} = ∏ (y - λ_i^d)`` (:func:`power_polynomial`, by power sums; it is
+``charpoly(F^d)`` for the companion matrix ``F`` of ``f``, which the tests keep as the oracle);
+its squarefree factorization gives the multiplicity ``k`` of every value, and
+``π(d) = Σ k(k-1)/2``.  With ``ν(e)`` the number of pairs of order exactly
 ``e``, ``π(d) = Σ_{e | d} ν(e)``, so by Möbius inversion ``ν(m) = Σ_{d | m} μ(m/d) π(d)``.
 The orders are exactly the candidates ``m ∈ S`` with ``ν(m) > 0``.  ∎
 
@@ -46,7 +47,7 @@ This replaces the power-series ratio polynomial (degree ``r^2``; 43 s for a rand
 
 Examples
 --------
->>> from verify.matrices import companion_matrix, exact_matrix
+>>> from verify.matrices import exact_matrix
 >>> from verify.periods import eigenvalue_ratio_period, ratio_orders
 >>> A = exact_matrix([[2, 0, 0], [0, 0, -2], [0, 2, 0]])   # eigenvalues 2, 2i, -2i
 >>> ratio_orders(A), eigenvalue_ratio_period(A)
@@ -64,7 +65,6 @@ import flint
 
 from verify.budget import checkpoint
 from verify.errors import DimensionError
-from verify.matrices import companion_matrix
 from verify.numbers import primitive_integers
 
 __all__ = [
@@ -72,6 +72,7 @@ __all__ = [
     "distinct_nonzero_eigenvalue_polynomial",
     "candidate_orders",
     "pairs_of_order",
+    "power_polynomial",
     "ratio_orders",
     "eigenvalue_ratio_period",
 ]
@@ -250,25 +251,65 @@ def _candidates_at(irreducible: list[flint.fmpz_poly], prec: int) -> set[int] | 
 
 # -- step 2: exact verification -------------------------------------------------------------
 
-def _power(F: flint.fmpq_mat, d: int) -> flint.fmpq_mat:
-    """``F^d`` by repeated squaring, with a checkpoint between products."""
-    result = None
-    base = F
-    while d:
-        checkpoint({"stage": "period: exact verification"})
-        if d & 1:
-            result = base if result is None else result * base
-        d >>= 1
-        if d:
-            base = base * base
-    return result
+def power_polynomial(f, d: int) -> flint.fmpq_poly:
+    """The monic ``∏ (y - λ_i^d)`` over the roots ``λ_i`` of ``f`` (with multiplicity).
+
+    Exact, by power sums: with ``f = c ∏ (y - λ_i)`` (``f(0) ≠ 0``) and
+    ``r(x) = x^n f(1/x)/c = ∏ (1 - λ_i x)``, ``log r(x) = -Σ_{m>=1} p_m x^m / m`` where
+    ``p_m = Σ λ_i^m``.  The polynomial with roots ``λ_i^d`` has ``r_d(x) = ∏ (1 - λ_i^d x)``
+    and ``log r_d(x) = -Σ_k p_{kd} x^k / k``, whose ``k``-th coefficient is ``d`` times the
+    ``kd``-th coefficient of ``log r``.  So ``r_d = exp(d · (every d-th coefficient of
+    log r))`` as a power series to order ``n + 1`` (``log r`` to order ``nd + 1``), computed
+    in exact rational series arithmetic (``flint.fmpq_series``); reversing ``r_d`` gives the
+    polynomial.  Cost ``Õ(nd)`` rational coefficient operations instead of the characteristic
+    polynomial of the ``n × n`` matrix ``F^d`` (a 257 × 257 companion matrix squared took
+    about a minute).
+
+    Examples
+    --------
+    >>> power_polynomial(flint.fmpz_poly([-1, 0, 0, 0, 1]), 2)      # ±1, ±i squared: 1, 1, -1, -1
+    x^4 + (-2)*x^2 + 1
+    >>> power_polynomial(flint.fmpz_poly([1, 1, 1]), 3)             # primitive cube roots cubed
+    x^2 + (-2)*x + 1
+    >>> power_polynomial(flint.fmpz_poly([-2, 3]), 5)               # (2/3)^5
+    x + (-32/243)
+    """
+    f = flint.fmpq_poly(f)
+    n = int(f.degree())
+    if d < 1:
+        raise ValueError(f"the power must be >= 1, got {d!r}")
+    coeffs = f.coeffs()
+    if n < 1 or coeffs[0] == 0:
+        raise ValueError("power_polynomial needs a nonconstant f with f(0) != 0")
+    if d == 1:
+        return f / coeffs[-1]
+    lead = coeffs[-1]
+    checkpoint({"stage": "period: exact verification", "degree": n, "power": d})
+    cap = flint.ctx.cap                    # series are truncated at ctx.cap terms: raise it
+    flint.ctx.cap = max(cap, n * d + 1)
+    try:
+        r = flint.fmpq_series([c / lead for c in reversed(coeffs)], prec=n * d + 1)
+        L = r.log()
+        if L.prec < n * d + 1:             # pragma: no cover (the cap was raised above)
+            raise ArithmeticError("power series truncated")
+        L = L.coeffs()
+        L = L + [flint.fmpq(0)] * (n * d + 1 - len(L))
+        Ld = [flint.fmpq(0)] + [d * L[k * d] for k in range(1, n + 1)]
+        rd = flint.fmpq_series(Ld, prec=n + 1).exp()
+        if rd.prec < n + 1:                # pragma: no cover
+            raise ArithmeticError("power series truncated")
+        rd = rd.coeffs()
+    finally:
+        flint.ctx.cap = cap
+    rd = rd + [flint.fmpq(0)] * (n + 1 - len(rd))
+    return flint.fmpq_poly(list(reversed(rd)))
 
 
-def _merged_pairs(F: flint.fmpq_mat, d: int) -> int:
-    """``π(d)``: pairs of eigenvalues of ``F`` (all simple) with ``λ_i^d = λ_j^d``."""
+def _merged_pairs(f, d: int) -> int:
+    """``π(d)``: pairs of roots of ``f`` (all simple) with ``λ_i^d = λ_j^d``."""
     if d == 1:
         return 0
-    G = primitive_polynomial(_power(F, d).charpoly())
+    G = primitive_polynomial(power_polynomial(f, d))
     _, parts = G.factor_squarefree()
     return sum(g.degree() * e * (e - 1) // 2 for g, e in parts)
 
@@ -288,7 +329,6 @@ def pairs_of_order(f: flint.fmpz_poly, m: int, _cache: dict | None = None) -> in
     >>> pairs_of_order(f, 2), pairs_of_order(f, 4), pairs_of_order(f, 3)
     (2, 4, 0)
     """
-    F = companion_matrix(f)
     cache = {} if _cache is None else _cache
     primes = _prime_factors(m)
     total = 0
@@ -299,7 +339,7 @@ def pairs_of_order(f: flint.fmpz_poly, m: int, _cache: dict | None = None) -> in
                 d //= p
                 sign = -sign
         if d not in cache:
-            cache[d] = _merged_pairs(F, d)
+            cache[d] = _merged_pairs(f, d)
         total += sign * cache[d]
     return total
 

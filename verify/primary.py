@@ -93,7 +93,7 @@ import flint
 from verify.budget import checkpoint
 from verify.errors import DimensionError, InvalidArgument
 from verify.matrices import identity
-from verify.periods import companion_matrix, eigenvalue_ratio_period
+from verify.periods import eigenvalue_ratio_period, power_polynomial
 from verify.subspaces import Subspace, kernel
 
 __all__ = [
@@ -142,8 +142,9 @@ def _monic(f: flint.fmpq_poly) -> flint.fmpq_poly:
 def power_minimal_polynomial(g: flint.fmpq_poly, L: int) -> flint.fmpq_poly:
     """Monic minimal polynomial of ``α^L`` for a root ``α`` of the irreducible ``g``.
 
-    The squarefree part of ``charpoly(F^L)`` with ``F`` the companion matrix of ``g``:
-    its roots are the ``α_i^L``, and ``charpoly`` is a power of the minimal polynomial.
+    The squarefree part of ``∏ (y - α_i^L)`` (:func:`verify.periods.power_polynomial`, which
+    is ``charpoly(F^L)`` for the companion matrix ``F`` of ``g``): its roots are the ``α_i^L``,
+    and it is a power of the minimal polynomial.
 
     Examples
     --------
@@ -154,7 +155,7 @@ def power_minimal_polynomial(g: flint.fmpq_poly, L: int) -> flint.fmpq_poly:
     """
     if L < 1:
         raise InvalidArgument(f"the power must be >= 1, got {L!r}")
-    chi = (companion_matrix(g) ** L).charpoly()
+    chi = power_polynomial(g, L)
     squarefree = chi / chi.gcd(chi.derivative())
     return _monic(squarefree)
 

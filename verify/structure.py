@@ -88,11 +88,10 @@ import flint
 
 from verify.cyclotomic import format_cyclotomic
 from verify.errors import DimensionError, InputError
-from verify.matrices import companion_matrix, matrix_power
 from verify.observability import is_observable
 from verify.budget import checkpoint
 from verify.periods import (distinct_nonzero_eigenvalue_polynomial,
-                            eigenvalue_ratio_period, primitive_polynomial)
+                            eigenvalue_ratio_period, power_polynomial, primitive_polynomial)
 
 __all__ = [
     "EigenvalueClass",
@@ -294,7 +293,7 @@ def _count_classes(A: flint.fmpq_mat, period: int) -> int:
     f = distinct_nonzero_eigenvalue_polynomial(A)
     if f.degree() < 1:
         return 0
-    chi = _primitive_charpoly(matrix_power(companion_matrix(f), period))
+    chi = primitive_polynomial(power_polynomial(f, period))
     return chi.degree() - chi.gcd(chi.derivative()).degree()
 
 

@@ -325,6 +325,26 @@ def atoms_vs_states(sizes):
     return out
 
 
+def power_polynomials(sizes) -> list[dict]:
+    """``verify.periods.power_polynomial`` (power sums) against ``charpoly(F^2)`` (the replaced
+    step 2, ``tests/oracles/power_charpoly.py``) on the distinct-eigenvalue polynomial of rings."""
+    from oracles.power_charpoly import power_charpoly
+    from verify.periods import distinct_nonzero_eigenvalue_polynomial, power_polynomial
+
+    out = []
+    for n in sizes:
+        f = distinct_nonzero_eigenvalue_polynomial(ring_consensus(n, "1/3", (0, 1)).A)
+        t = time.perf_counter()
+        ours = power_polynomial(f, 2)
+        t_ours = time.perf_counter() - t
+        t = time.perf_counter()
+        base = power_charpoly(f, 2)
+        t_base = time.perf_counter() - t
+        out.append({"n": n, "degree": int(f.degree()), "ours_s": t_ours, "baseline_s": t_base,
+                    "same": ours == base})
+    return out
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print JSON instead of tables")
@@ -340,10 +360,11 @@ def main(argv=None) -> int:
     atoms = atoms_vs_states((10, 12, 14, 16))
     small = small_plants(args.plants)
     cli = cli_ring(64)
+    powers = power_polynomials((128, 256, 512))
     if args.json:
         print(json.dumps({"benchmark": "scale", "rows": rows, "growth_cycles": cycles,
                           "growth_rings": rings, "atoms_vs_states": atoms, "small_plants": small,
-                          "cli_ring": cli}, indent=2))
+                          "cli_ring": cli, "power_polynomials": powers}, indent=2))
         return 0
     print_rows(rows, args.limit)
     print("\ngrowth: P_n, three outputs, varpi = 2 (observable seeds)")
@@ -370,6 +391,11 @@ def main(argv=None) -> int:
           f"{small['ours_median_ms']:.2f} ms vs the pre-issue-16 decision {small['baseline_median_ms']:.2f} ms, max "
           f"{small['ours_max_ms']:.1f} vs {small['baseline_max_ms']:.1f} ms, verdicts agree on "
           f"{small['agree']}/{small['plants']}")
+    print("\nperiod, step 2: prod (y - l_i^2) by power sums vs charpoly(F^2) (rings, eps = 1/3)")
+    print(f"{'n':>4} {'degree':>6} {'ours s':>8} {'charpoly s':>11} {'ratio':>8} same")
+    for r in powers:
+        print(f"{r['n']:>4} {r['degree']:>6} {r['ours_s']:>8.4f} {r['baseline_s']:>11.3f} "
+              f"{r['baseline_s'] / max(r['ours_s'], 1e-9):>7.0f}x {r['same']}")
     return 0
 
 
