@@ -126,6 +126,57 @@ def test_observed_rows_at_the_modular_shortcut_size(eps, agents):
         assert (kernel(flint.fmpq_mat(rows)) == N) if rows.nrows() else N.is_full()
 
 
+@settings(max_examples=30)
+@given(st.integers(8, 14), st.integers(2, 8), st.integers(1, 2), st.integers(1, 6),
+       st.lists(st.tuples(st.integers(0, 30), st.integers(0, 30), st.integers(-2, 2)), max_size=40),
+       st.randoms(use_true_random=False))
+def test_observed_rows_lifted_modulo_p_is_the_exact_row_space(n_obs, n_hidden, p, scale, ops, rnd):
+    """k >= 16 with a hidden part: the lifted RREF (proved by invariance) or, when the lift
+    fails (large entries, scale up to 6^k), the exact doubling; against the unobservable subspace."""
+    k = n_obs + n_hidden
+    if k < 16:
+        n_hidden += 16 - k
+        k = 16
+    def entry():
+        return flint.fmpq(rnd.randint(-3, 3) * (scale if rnd.random() < 0.3 else 1), rnd.randint(1, 3))
+    A = flint.fmpq_mat(k, k)
+    for i in range(k):
+        for j in range(k):
+            if (i < n_obs) == (j < n_obs) or (i >= n_obs and j < n_obs):
+                A[i, j] = entry()                  # block lower triangular: hidden part invisible
+    C = flint.fmpq_mat(p, k)
+    for i in range(p):
+        for j in range(n_obs):
+            C[i, j] = entry()
+    U = unimodular(k, ops)
+    A, C = U * A * U.inv(), C * U.inv()
+    rows = observed_rows(C, A)
+    N = unobservable_subspace(A, C)
+    assert rows.nrows() == k - N.dim
+    assert (kernel(flint.fmpq_mat(rows)) == N) if rows.nrows() else N.is_full()
+
+
+def test_observed_rows_lift_is_proved_not_trusted(monkeypatch):
+    """A wrong lift (forced here: pivots kept, other entries + 1) fails the invariance proof
+    and the doubling decides."""
+    import verify.scale as scale_module
+
+    calls = []
+    real_lift = scale_module._lifted_row_space
+    monkeypatch.setattr(scale_module, "_lifted_row_space",
+                        lambda *a: calls.append(real_lift(*a)) or calls[-1])
+
+    s = ring_consensus(24, "1/3", (0, 1))
+    M = s.A ** 2
+    N = unobservable_subspace(M, s.C)
+    real = scale_module._rational_reconstruction
+    monkeypatch.setattr(scale_module, "_rational_reconstruction",
+                        lambda a, m: (lambda q: q if q is None or q == 1 else q + 1)(real(a, m)))
+    rows = observed_rows(s.C, M)
+    assert kernel(flint.fmpq_mat(rows)) == N
+    assert calls == [None]                         # the lift was tried and refused
+
+
 # -- the period of a real spectrum ---------------------------------------------------------
 
 @settings(max_examples=60)

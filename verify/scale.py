@@ -230,8 +230,13 @@ def observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
     """
     k = M.ncols()
     C_int, M_int = C.numer_denom()[0], M.numer_denom()[0]
-    if k >= _MODULAR_KRYLOV_FROM and _krylov_rank_modulo(C_int, M_int, PRIMES[0]) == k:
-        return flint.fmpz_mat([[int(i == j) for j in range(k)] for i in range(k)])
+    if k >= _MODULAR_KRYLOV_FROM:
+        rows_p, rank_p = _krylov_rref_modulo(C_int, M_int, PRIMES[0])
+        if rank_p == k:
+            return flint.fmpz_mat([[int(i == j) for j in range(k)] for i in range(k)])
+        lifted = _lifted_row_space(C, M, rows_p, rank_p, PRIMES[0])
+        if lifted is not None:
+            return lifted
     rows, rank = _integer_row_basis(C_int, k)
     power = M_int
     while 0 < rank < k:
@@ -245,24 +250,95 @@ def observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
     return rows
 
 
-def _krylov_rank_modulo(C: flint.fmpz_mat, M: flint.fmpz_mat, p: int) -> int:
-    """Rank modulo ``p`` of the rows ``C M^i`` (``i >= 0``), by the doubling of :func:`observed_rows`."""
+def _rational_reconstruction(a: int, m: int) -> Fraction | None:
+    """The fraction ``r/s`` with ``r ≡ a s (mod m)``, ``|r|, s <= sqrt(m/2)``, or None (Wang)."""
+    bound = _isqrt(m // 2)
+    r0, r1, s0, s1 = m, a % m, 0, 1
+    while r1 > bound:
+        q = r0 // r1
+        r0, r1, s0, s1 = r1, r0 - q * r1, s1, s0 - q * s1
+    if s1 == 0 or abs(s1) > bound:
+        return None
+    if s1 < 0:
+        r1, s1 = -r1, -s1
+    value = Fraction(r1, s1)
+    return value if value.denominator == s1 else None
+
+
+def _isqrt(x: int) -> int:
+    import math
+
+    return math.isqrt(x)
+
+
+def _lifted_row_space(C: flint.fmpq_mat, M: flint.fmpq_mat, rows: flint.nmod_mat, rank: int,
+                      p: int) -> flint.fmpz_mat | None:
+    """The Krylov row space of :func:`observed_rows` from its RREF modulo ``p``, or None.
+
+    The RREF ``R`` (rank ``r``) of the rows ``C M^i`` modulo ``p`` is lifted entrywise by
+    rational reconstruction and then *proved*: with ``N`` the kernel of ``R`` (read off its
+    free columns), ``C N = 0`` puts the rows of ``C`` in ``rowspace(R)`` and ``R M N = 0``
+    makes ``rowspace(R)`` invariant under right multiplication by ``M``, so it contains the
+    Krylov row space ``S``; and ``dim S >= r`` because the rank modulo ``p`` of integer rows
+    is at most their rank over Q.  So ``rowspace(R) = S``.  When a lift fails or a check
+    fails (a bad prime, or entries too large for one prime), None: the caller's exact
+    doubling decides.  Ring networks: their RREF has entries ``0, ±1`` while the doubling's
+    powers of ``M`` grow (n = 512: 29 s).
+    """
+    k = M.ncols()
+    if rank == 0:
+        return flint.fmpz_mat(0, k)
+    entries = rows.entries()[: rank * k]
+    lifted = []
+    for e in entries:
+        v = int(e)
+        if v == 0:
+            lifted.append(flint.fmpq(0))
+            continue
+        q = _rational_reconstruction(v, p)
+        if q is None:
+            return None
+        lifted.append(flint.fmpq(q.numerator, q.denominator))
+    checkpoint({"stage": "unobservable subspace: proving the lifted row space", "rank": rank})
+    R = flint.fmpq_mat(rank, k, lifted)
+    pivots = []
+    for i in range(rank):
+        j = next((j for j in range(k) if R[i, j] != 0), None)
+        if j is None or R[i, j] != 1 or (pivots and j <= pivots[-1]):
+            return None
+        pivots.append(j)
+    free = [j for j in range(k) if j not in set(pivots)]
+    N = flint.fmpq_mat(k, len(free))
+    for t, f in enumerate(free):
+        N[f, t] = 1
+        for i, j in enumerate(pivots):
+            N[j, t] = -R[i, f]
+    if N.ncols():
+        if C * N != flint.fmpq_mat(C.nrows(), N.ncols()) or \
+                (R * M) * N != flint.fmpq_mat(rank, N.ncols()):
+            return None
+    return R.numer_denom()[0] if rank else flint.fmpz_mat(0, k)
+
+
+def _krylov_rref_modulo(C: flint.fmpz_mat, M: flint.fmpz_mat, p: int) -> tuple[flint.nmod_mat, int]:
+    """RREF modulo ``p`` (rank rows first) of the rows ``C M^i``, ``i >= 0``, and the rank,
+    by the doubling of :func:`observed_rows`."""
     k = M.ncols()
     if C.nrows() == 0:
-        return 0
+        return flint.nmod_mat(0, k, p), 0
     power = flint.nmod_mat(M, p)
-    rows = flint.nmod_mat(C, p).rref()[0]
-    rank = rows.rank()
+    rows, rank = flint.nmod_mat(C, p).rref()
     while 0 < rank < k:
         checkpoint()
         top = flint.nmod_mat(rank, k, rows.entries()[: rank * k], p)
         stacked = flint.nmod_mat(2 * rank, k, top.entries() + (top * power).entries(), p)
-        rows, new_rank = stacked.rref()
+        new_rows, new_rank = stacked.rref()
         if new_rank == rank:
             break
-        rank = new_rank
+        rows, rank = new_rows, new_rank
         power = power * power
-    return rank
+    return rows, rank
+
 
 
 def _integer_row_basis(M: flint.fmpz_mat, k: int) -> tuple[flint.fmpz_mat, int]:
