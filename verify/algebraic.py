@@ -820,14 +820,12 @@ def primitive_element(values: Sequence["RealAlgebraic"], *, max_degree: int = MA
                                  f"more than {max_degree}")
             # h = gcd(nu(y), mu(new - t y)) over Q(new)
             x = flint.fmpq_poly([0, 1])
-            lin = [x % g, flint.fmpq_poly([-t])]            # new - t y
-            acc: list = []
-            for c in reversed(mu.coeffs()):
-                acc = field_poly_mul(acc, lin, g) if acc else []
-                if acc:
-                    acc[0] = (acc[0] + c) % g
-                else:
-                    acc = [flint.fmpq_poly([c])] if c != 0 else []
+            lin = [x % g, flint.fmpq_poly([-t])]            # new - t y, a polynomial in y
+            coeffs = mu.coeffs()
+            acc = [flint.fmpq_poly([coeffs[-1]])]          # mu(new - t y) by Horner over Q(new)
+            for c in reversed(coeffs[:-1]):
+                acc = field_poly_mul(acc, lin, g)
+                acc[0] = (acc[0] + c) % g
             h = field_poly_gcd([flint.fmpq_poly([c]) for c in nu.coeffs()], acc, g)
             if len(h) == 2:
                 beta_img = (-h[0]) % g

@@ -134,6 +134,7 @@ References
 
 from __future__ import annotations
 
+import math
 import random
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -252,7 +253,7 @@ def observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
 
 def _rational_reconstruction(a: int, m: int) -> Fraction | None:
     """The fraction ``r/s`` with ``r ≡ a s (mod m)``, ``|r|, s <= sqrt(m/2)``, or None (Wang)."""
-    bound = _isqrt(m // 2)
+    bound = math.isqrt(m // 2)
     r0, r1, s0, s1 = m, a % m, 0, 1
     while r1 > bound:
         q = r0 // r1
@@ -263,12 +264,6 @@ def _rational_reconstruction(a: int, m: int) -> Fraction | None:
         r1, s1 = -r1, -s1
     value = Fraction(r1, s1)
     return value if value.denominator == s1 else None
-
-
-def _isqrt(x: int) -> int:
-    import math
-
-    return math.isqrt(x)
 
 
 def _lifted_row_space(C: flint.fmpq_mat, M: flint.fmpq_mat, rows: flint.nmod_mat, rank: int,

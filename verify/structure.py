@@ -573,49 +573,73 @@ def eigenvalue_structure(A: flint.fmpq_mat, C: flint.fmpq_mat | None = None) -> 
         raise DimensionError(f"A must be square, got {A.nrows()}x{A.ncols()}")
     if C is not None and C.ncols() != A.nrows():
         raise DimensionError(f"C must have {A.nrows()} columns, got {C.ncols()}")
-    n = A.nrows()
-    chi = _primitive_charpoly(A)
-    _, all_factors = chi.factor()
-    all_factors = sorted(all_factors, key=lambda pe: (pe[0].degree(), _int_coeffs(pe[0])))
-    x = flint.fmpz_poly([0, 1])
-    has_zero = any(p == x for p, _ in all_factors)
-    factors = [(p, e) for p, e in all_factors if p != x]
-    minpoly = A.minpoly()
-    diagonalizable = _is_squarefree(minpoly)
-    simple = all(e == 1 for _, e in all_factors)
-    period = eigenvalue_ratio_period(A)
-    K = _count_classes(A, period)
-    classes = tuple(_eigenvalue_classes(factors, period, K)) if factors else ()
-
-    reasons = []
-    if has_zero:
-        reasons.append("A has the eigenvalue 0 (assump:diagonal needs nonzero eigenvalues)")
-    if not diagonalizable:
-        mp = primitive_polynomial(minpoly)
-        reasons.append(f"A is not diagonalizable (its minimal polynomial {format_polynomial(_int_coeffs(mp))}"
-                       " is not squarefree)")
-    for p, e in all_factors:
-        if e > 1 and diagonalizable:
+    sp = _spectral_data(A)
+    classes = tuple(_eigenvalue_classes(sp.factors, sp.period, sp.K)) if sp.factors else ()
+    reasons = _head_reasons(sp, "its minimal polynomial")
+    for p, e in sp.all_factors:
+        if e > 1 and sp.diagonalizable:
             reasons.append(f"the eigenvalues with minimal polynomial {format_polynomial(_int_coeffs(p))} "
                            f"have multiplicity {e} (assump:diagonal needs distinct residues, "
                            "hence simple eigenvalues)")
+    return _finished(A.nrows(), sp.period, sp, all(e == 1 for _, e in sp.all_factors), classes, reasons,
+                     single_output=None if C is None else C.nrows() == 1,
+                     observable=None if C is None else is_observable(A, C))
+
+
+@dataclass(frozen=True)
+class _Spectral:
+    """The exact spectral facts of a rational matrix that :func:`eigenvalue_structure` and
+    :func:`eigenvalue_structure_at` (for the realization) both start from."""
+
+    all_factors: list
+    factors: list                  # without the factor x
+    has_zero: bool
+    minpoly: flint.fmpq_poly
+    diagonalizable: bool
+    period: int
+    K: int                         # number of classes
+
+
+def _spectral_data(A: flint.fmpq_mat) -> _Spectral:
+    _, all_factors = _primitive_charpoly(A).factor()
+    all_factors = sorted(all_factors, key=lambda pe: (pe[0].degree(), _int_coeffs(pe[0])))
+    x = flint.fmpz_poly([0, 1])
+    minpoly = A.minpoly()
+    period = eigenvalue_ratio_period(A)
+    return _Spectral(all_factors=all_factors, factors=[(p, e) for p, e in all_factors if p != x],
+                     has_zero=any(p == x for p, _ in all_factors), minpoly=minpoly,
+                     diagonalizable=_is_squarefree(minpoly), period=period, K=_count_classes(A, period))
+
+
+def _head_reasons(sp: _Spectral, whose_minpoly: str) -> list[str]:
+    reasons = []
+    if sp.has_zero:
+        reasons.append("A has the eigenvalue 0 (assump:diagonal needs nonzero eigenvalues)")
+    if not sp.diagonalizable:
+        mp = primitive_polynomial(sp.minpoly)
+        reasons.append(f"A is not diagonalizable ({whose_minpoly} {format_polynomial(_int_coeffs(mp))}"
+                       " is not squarefree)")
+    return reasons
+
+
+def _finished(n: int, period: int | None, sp: _Spectral, simple: bool, classes: tuple,
+              reasons: list[str], *, single_output: bool | None, observable: bool | None) -> Structure:
+    """The :class:`Structure`: class reasons, ``ζ`` (``period`` None: ``ζ``), bounds."""
     for c in classes:
         if not c.prime_or_one:
             reasons.append(f"the class of lambda = {c.lambda_enclosure} (minimal polynomial "
                            f"{format_polynomial(c.lambda_minpoly)}) has eigenvalue ratios of order "
                            f"{c.zeta}, which is neither 1 nor a prime")
     holds = not reasons
-    single_output = None if C is None else C.nrows() == 1
-    observable = None if C is None else is_observable(A, C)
     zeta = 1
     for c in classes:
         zeta = zeta * c.zeta // math.gcd(zeta, c.zeta)
     bounds = structure_bounds(classes, assumption_diagonal=holds, single_output=single_output,
                               observable=observable)
-    return Structure(n=n, period=period, diagonalizable=diagonalizable, has_zero_eigenvalue=has_zero,
-                     simple=simple, classes=classes, assumption_diagonal=holds,
-                     reasons=tuple(reasons), single_output=single_output, observable=observable,
-                     zeta=zeta, bounds=bounds)
+    return Structure(n=n, period=zeta if period is None else period, diagonalizable=sp.diagonalizable,
+                     has_zero_eigenvalue=sp.has_zero, simple=simple, classes=classes,
+                     assumption_diagonal=holds, reasons=tuple(reasons), single_output=single_output,
+                     observable=observable, zeta=zeta, bounds=bounds)
 
 
 # -- at a real algebraic point: A over K = Q(α) ----------------------------------------------
@@ -730,17 +754,8 @@ def eigenvalue_structure_at(A_rows: list[list[flint.fmpq_poly]], alpha: Any,
         raise DimensionError(f"A must be square, got {n} rows of lengths {sorted({len(r) for r in A_rows})}")
     At = restrict_scalars(A_rows, mu)
     Ct = restrict_scalars(C_rows, mu) if C_rows is not None else None
-    chi_t = _primitive_charpoly(At)
-    _, all_factors = chi_t.factor()
-    all_factors = sorted(all_factors, key=lambda pe: (pe[0].degree(), _int_coeffs(pe[0])))
-    x = flint.fmpz_poly([0, 1])
-    has_zero = any(p == x for p, _ in all_factors)                         # (b)
-    factors = [(p, e) for p, e in all_factors if p != x]
-    minpoly = At.minpoly()
-    diagonalizable = _is_squarefree(minpoly)                                  # (b)
-    period_t = eigenvalue_ratio_period(At)
-    K_t = _count_classes(At, period_t)
-
+    sp = _spectral_data(At)                                                  # (a), (b)
+    factors, period_t, K_t = sp.factors, sp.period, sp.K
     chi = _k_charpoly(A_rows, mu)                                             # (c)
     levels = []
     for g, _ in factors:
@@ -779,17 +794,11 @@ def eigenvalue_structure_at(A_rows: list[list[flint.fmpq_poly]], alpha: Any,
     zero_mult = n - sum(mult.values())
     simple = all(m == 1 for m in mult.values()) and zero_mult <= 1
 
-    reasons = []
-    if has_zero:
-        reasons.append("A has the eigenvalue 0 (assump:diagonal needs nonzero eigenvalues)")
-    if not diagonalizable:
-        mp = primitive_polynomial(minpoly)
-        reasons.append("A is not diagonalizable (the minimal polynomial of its rational realization, "
-                       f"{format_polynomial(_int_coeffs(mp))}, is not squarefree)")
-    if diagonalizable and zero_mult > 1:
+    reasons = _head_reasons(sp, "the minimal polynomial of its rational realization")
+    if sp.diagonalizable and zero_mult > 1:
         reasons.append(f"the eigenvalue 0 has multiplicity {zero_mult} (assump:diagonal needs distinct "
                        "residues, hence simple eigenvalues)")
-    if diagonalizable:
+    if sp.diagonalizable:
         with flint.ctx.workprec(prec):
             for i, m in sorted(mult.items()):
                 if m > 1:
@@ -797,20 +806,6 @@ def eigenvalue_structure_at(A_rows: list[list[flint.fmpq_poly]], alpha: Any,
                                    f"{format_polynomial(_int_coeffs(factors[owner[i]][0]))}) has "
                                    f"multiplicity {m} (assump:diagonal needs distinct residues, hence "
                                    "simple eigenvalues)")
-    for c in classes:
-        if not c.prime_or_one:
-            reasons.append(f"the class of lambda = {c.lambda_enclosure} (minimal polynomial "
-                           f"{format_polynomial(c.lambda_minpoly)}) has eigenvalue ratios of order "
-                           f"{c.zeta}, which is neither 1 nor a prime")
-    holds = not reasons
-    single_output = None if C_rows is None else len(C_rows) == 1
-    observable = None if Ct is None else is_observable(At, Ct)               # (e)
-    zeta = 1
-    for c in classes:
-        zeta = zeta * c.zeta // math.gcd(zeta, c.zeta)
-    bounds = structure_bounds(classes, assumption_diagonal=holds, single_output=single_output,
-                              observable=observable)
-    return Structure(n=n, period=zeta, diagonalizable=diagonalizable, has_zero_eigenvalue=has_zero,
-                     simple=simple, classes=classes, assumption_diagonal=holds,
-                     reasons=tuple(reasons), single_output=single_output, observable=observable,
-                     zeta=zeta, bounds=bounds)
+    return _finished(n, None, sp, simple, classes, reasons,                      # (d), (e)
+                     single_output=None if C_rows is None else len(C_rows) == 1,
+                     observable=None if Ct is None else is_observable(At, Ct))

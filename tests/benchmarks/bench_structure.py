@@ -75,17 +75,7 @@ def _block_plant(rng):
         for j in range(4):
             M[5 + i, 5 + j] = phi5[i][j]
     M[9, 9] = 3
-    U = flint.fmpq_mat(n, n)
-    for i in range(n):
-        U[i, i] = 1
-    for _ in range(12):
-        i, j = rng.randrange(n), rng.randrange(n)
-        if i != j:
-            E = flint.fmpq_mat(n, n)
-            for t in range(n):
-                E[t, t] = 1
-            E[i, j] = rng.choice([-1, 1])
-            U = U * E
+    U = _unimodular(rng, n)
     return U * M * U.inv()
 
 
