@@ -98,11 +98,12 @@ def primitive_polynomial(poly: flint.fmpq_poly | flint.fmpz_poly) -> flint.fmpz_
     return flint.fmpz_poly(primitive_integers(coeffs, sign="last"))
 
 
-def distinct_nonzero_eigenvalue_polynomial(A: flint.fmpq_mat) -> flint.fmpz_poly:
+def distinct_nonzero_eigenvalue_polynomial(A: flint.fmpq_mat, *, chi=None) -> flint.fmpz_poly:
     """Squarefree integer polynomial whose roots are the distinct nonzero eigenvalues of ``A``.
 
     The product of the squarefree factors of ``χ_A`` (pairwise coprime, so every root once),
-    divided by ``x`` when ``0`` is an eigenvalue.
+    divided by ``x`` when ``0`` is an eigenvalue.  ``chi``: ``χ_A`` when the caller has it
+    already (the characteristic polynomial of a 512 × 512 matrix takes over a second).
 
     Examples
     --------
@@ -113,7 +114,7 @@ def distinct_nonzero_eigenvalue_polynomial(A: flint.fmpq_mat) -> flint.fmpz_poly
     if A.nrows() != A.ncols():
         raise DimensionError(f"A must be square, got {A.nrows()}x{A.ncols()}")
     checkpoint({"stage": "period: characteristic polynomial", "n": A.nrows()})
-    chi = primitive_polynomial(A.charpoly())
+    chi = primitive_polynomial(A.charpoly() if chi is None else chi)
     checkpoint({"stage": "period: squarefree factorization", "degree": chi.degree()})
     _, parts = chi.factor_squarefree()
     f = flint.fmpz_poly([1])
@@ -344,14 +345,16 @@ def pairs_of_order(f: flint.fmpz_poly, m: int, _cache: dict | None = None) -> in
     return total
 
 
-def ratio_orders(A: flint.fmpq_mat) -> list[int]:
+def ratio_orders(A: flint.fmpq_mat, *, f=None) -> list[int]:
     """Sorted orders ``m >= 2`` of the roots of unity among eigenvalue ratios of ``A``.
+
+    ``f``: :func:`distinct_nonzero_eigenvalue_polynomial` of ``A`` when the caller has it.
 
     References
     ----------
     ``assump:diagonal`` (eigenvalue cycles ``λ_j e^{i 2π a/ζ_j}``) and Section IV-B3.
     """
-    f = distinct_nonzero_eigenvalue_polynomial(A)
+    f = distinct_nonzero_eigenvalue_polynomial(A) if f is None else f
     if f.degree() < 2:
         return []
     candidates = candidate_orders(f)
@@ -359,8 +362,10 @@ def ratio_orders(A: flint.fmpq_mat) -> list[int]:
     return sorted(m for m in candidates if pairs_of_order(f, m, cache) > 0)
 
 
-def eigenvalue_ratio_period(A: flint.fmpq_mat) -> int:
+def eigenvalue_ratio_period(A: flint.fmpq_mat, *, f=None) -> int:
     """The lcm of the orders of root-of-unity ratios of distinct nonzero eigenvalues (1 if none).
+
+    ``f``: :func:`distinct_nonzero_eigenvalue_polynomial` of ``A`` when the caller has it.
 
     Examples
     --------
@@ -373,6 +378,6 @@ def eigenvalue_ratio_period(A: flint.fmpq_mat) -> int:
     1
     """
     period = 1
-    for m in ratio_orders(A):
+    for m in ratio_orders(A, f=f):
         period = period * m // math.gcd(period, m)
     return period

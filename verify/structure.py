@@ -288,9 +288,9 @@ def _is_squarefree(p: flint.fmpq_poly) -> bool:
     return p.gcd(p.derivative()).degree() == 0
 
 
-def _count_classes(A: flint.fmpq_mat, period: int) -> int:
-    """Exact number of distinct values ``μ^L`` over the distinct nonzero eigenvalues ``μ``."""
-    f = distinct_nonzero_eigenvalue_polynomial(A)
+def _count_classes(f: flint.fmpz_poly, period: int) -> int:
+    """Exact number of distinct values ``μ^L`` over the roots ``μ`` of ``f`` (the distinct
+    nonzero eigenvalues, :func:`verify.periods.distinct_nonzero_eigenvalue_polynomial`)."""
     if f.degree() < 1:
         return 0
     chi = primitive_polynomial(power_polynomial(f, period))
@@ -601,14 +601,17 @@ class _Spectral:
 
 
 def _spectral_data(A: flint.fmpq_mat) -> _Spectral:
-    _, all_factors = _primitive_charpoly(A).factor()
+    """One characteristic polynomial for the factors, the period and the class count."""
+    chi = _primitive_charpoly(A)
+    _, all_factors = chi.factor()
     all_factors = sorted(all_factors, key=lambda pe: (pe[0].degree(), _int_coeffs(pe[0])))
     x = flint.fmpz_poly([0, 1])
     minpoly = A.minpoly()
-    period = eigenvalue_ratio_period(A)
+    f = distinct_nonzero_eigenvalue_polynomial(A, chi=chi)
+    period = eigenvalue_ratio_period(A, f=f)
     return _Spectral(all_factors=all_factors, factors=[(p, e) for p, e in all_factors if p != x],
                      has_zero=any(p == x for p, _ in all_factors), minpoly=minpoly,
-                     diagonalizable=_is_squarefree(minpoly), period=period, K=_count_classes(A, period))
+                     diagonalizable=_is_squarefree(minpoly), period=period, K=_count_classes(f, period))
 
 
 def _head_reasons(sp: _Spectral, whose_minpoly: str) -> list[str]:
