@@ -73,7 +73,7 @@ def load_family_arg(args: Any):
     return system
 
 
-def load_system_arg(args: Any, *, allow_irrational: bool = True) -> System:
+def load_system_arg(args: Any) -> System:
     """The numeric :class:`System` of ``args.system``, evaluated at ``args.at`` for a family.
 
     Raises
@@ -81,8 +81,7 @@ def load_system_arg(args: Any, *, allow_irrational: bool = True) -> System:
     InputError
         A parametric system without ``--at``, ``--at`` for a numeric system, a bad point
         (unknown or missing name, outside the bounds, reducible polynomial, an interval
-        without exactly one root, a pole), or an irrational point where the command needs a
-        rational one (``allow_irrational=False``).
+        without exactly one root, a pole).
     """
     system = load_family_arg(args)
     at = getattr(args, "at", None)
@@ -91,12 +90,7 @@ def load_system_arg(args: Any, *, allow_irrational: bool = True) -> System:
     if at is None:
         raise InputError(f"{system.name} is a parametric system (parameters: "
                          f"{', '.join(system.parameter_names)}): give a point with {_example(system)}")
-    point = system.point(at)
-    if not allow_irrational and any(not v.is_rational for v in point.values()):
-        raise InputError("argument --at: this command needs a rational point (at an irrational point it "
-                         "would describe the rational realization by restriction of scalars, whose "
-                         "eigenvalues are all the Galois conjugates, not the plant itself)")
-    return system.at(point)
+    return system.at(system.point(at))
 
 
 def document_system_problems(args: Any, doc: dict) -> list[str]:

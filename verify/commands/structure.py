@@ -80,7 +80,9 @@ def _structure(args, stats: dict):
             stats.update(stage="eigenvalue structure over Q(alpha)", n=family.n, degree=alpha.degree)
             s = eigenvalue_structure_at(rows_A, alpha, rows_C)
             return SimpleNamespace(name=f"{family.name} at {point_text(point)}", outputs=family.C.rows), s
-    system = load_system_arg(args)
+        system = family.at(point)
+    else:
+        system = load_system_arg(args) if hasattr(family, "parameters") else family
     stats.update(stage="eigenvalue structure", n=system.n)
     return system, eigenvalue_structure(system.A, system.C)
 
