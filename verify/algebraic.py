@@ -750,7 +750,8 @@ def primitive_element(values: Sequence["RealAlgebraic"], *, max_degree: int = MA
     ``γ − tβ_j`` a root of ``μ``; ``β`` is one.  If ``deg h = 1`` then ``h = y − β``, so ``β ∈ Q(γ)``
     (the coefficients of ``h`` lie in ``Q(γ)``), ``α = γ − tβ ∈ Q(γ)`` and ``Q(γ) = Q(α, β)``.
     Only finitely many ``t`` make ``deg h > 1`` (those with ``α_i + tβ_j = α + tβ`` for some
-    ``β_j ≠ β``), so trying ``t = 1, −1, 2, −2, ...`` ends.  Several values are combined one
+    ``β_j ≠ β``: one ``t`` per pair ``(i, j)``, at most ``deg μ (deg ν − 1)``), so the first
+    ``deg μ (deg ν − 1) + 1`` of ``t = 1, −1, 2, −2, ...`` contain a good one.  Several values are combined one
     at a time.  ``g`` is identified exactly: its roots are isolated (:func:`real_roots`) and
     the one whose interval meets the (refined) interval of ``α + tβ`` is ``γ`` once exactly one
     does.  ∎
@@ -791,7 +792,10 @@ def primitive_element(values: Sequence["RealAlgebraic"], *, max_degree: int = MA
             raise InputError(f"the point's irrational coordinates have degrees whose product "
                              f"{mu.degree() * nu.degree()} exceeds {4 * max_degree} (the field they "
                              f"generate would be too large)")
-        for t in (1, -1, 2, -2, 3, -3, 5, -5, 7, -7, 11, -11, 13, -13):
+        # a bad t solves alpha_i + t beta_j = alpha + t beta with beta_j != beta: at most
+        # deg mu (deg nu - 1) values, so that many + 1 distinct integers contain a good one
+        tries = int(mu.degree()) * (int(nu.degree()) - 1) + 1
+        for t in (k // 2 + 1 if k % 2 == 0 else -(k // 2 + 1) for k in range(2 * tries)):
             # R_t(x) = Res_y(mu(x - t y), nu(y)) via fmpq_mpoly in (x, y)
             ctx = flint.fmpq_mpoly_ctx.get(("x", "y"), "lex")
             X, Y = ctx.gens()
@@ -834,8 +838,8 @@ def primitive_element(values: Sequence["RealAlgebraic"], *, max_degree: int = MA
                 images.append(beta_img)
                 gamma = new
                 break
-        else:  # pragma: no cover (finitely many bad t)
-            raise InputError("no primitive element found for the point's coordinates")
+        else:  # pragma: no cover (impossible: more candidates than bad values of t)
+            raise AssertionError("no primitive element among the candidates: the bound is wrong")
     return gamma, images
 
 
