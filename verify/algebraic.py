@@ -751,8 +751,8 @@ def primitive_element(values: Sequence["RealAlgebraic"], *, max_degree: int = MA
     (the coefficients of ``h`` lie in ``Q(γ)``), ``α = γ − tβ ∈ Q(γ)`` and ``Q(γ) = Q(α, β)``.
     Only finitely many ``t`` make ``deg h > 1`` (those with ``α_i + tβ_j = α + tβ`` for some
     ``β_j ≠ β``: one ``t`` per pair ``(i, j)``, at most ``deg μ (deg ν − 1)``), so the first
-    ``deg μ (deg ν − 1) + 1`` of ``t = 1, −1, 2, −2, ...`` contain a good one.  Several values are combined one
-    at a time.  ``g`` is identified exactly: its roots are isolated (:func:`real_roots`) and
+    ``deg μ (deg ν − 1) + 1`` of ``t = 1, −1, 2, −2, ...`` contain a good one.  Several values
+    are combined one at a time.  ``g`` is identified exactly: its roots are isolated (:func:`real_roots`) and
     the one whose interval meets the (refined) interval of ``α + tβ`` is ``γ`` once exactly one
     does.  ∎
 
