@@ -542,13 +542,7 @@ def _point_plants(draw):
         blocks.append(B)
         n += len(B)
     assume(n >= 1)
-    rows = [[[0] for _ in range(n)] for _ in range(n)]
-    o = 0
-    for B in blocks:
-        for i, r in enumerate(B):
-            for j, v in enumerate(r):
-                rows[o + i][o + j] = v
-        o += len(B)
+    rows = [[v if isinstance(v, list) else [v] for v in r] for r in block_diag(*blocks)]
     U = unimodular(n, draw(st.lists(st.tuples(st.integers(0, 5), st.integers(0, 5), st.integers(-2, 2)),
                                     max_size=6)))
     Uinv = U.inv()

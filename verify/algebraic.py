@@ -434,16 +434,6 @@ class RealAlgebraic:
         # radicals for quadratics (sqrt 2); CRootOf beyond, where radicals get unwieldy
         return sympy.rootof(poly, index, radicals=self.degree <= 2)
 
-    # -- number field element of this root
-    def field_element(self, numerator: flint.fmpq_poly, denominator: flint.fmpq_poly | None = None
-                      ) -> flint.fmpq_poly:
-        """``numerator(α)/denominator(α)`` as a polynomial of degree ``< d`` in ``α``."""
-        mu = flint.fmpq_poly(self.minimal_polynomial)
-        value = reduce_mod(numerator, mu)
-        if denominator is not None:
-            value = reduce_mod(value * inverse_mod(denominator, mu), mu)
-        return value
-
 
 def real_roots(poly: Any) -> list[RealAlgebraic]:
     """The distinct real roots of a nonzero polynomial, ascending, each with its minimal polynomial.

@@ -895,40 +895,29 @@ def evaluate_at(M: SymbolicMatrix, point: Any) -> tuple[list[list[Any]], RealAlg
     """
     point = parse_point(point, M.parameters) if not _is_point(point, M.parameters) else point
     rational, irrational = _split_point(point)
-    names = M.parameters
     subs = {n: flint.fmpq(q.numerator, q.denominator) for n, q in rational.items()}
-    if len(irrational) > 1:
-        return _evaluate_at_compositum(M, point, subs, irrational)
-    alg = irrational[0] if irrational else None
+    if irrational:
+        return _evaluate_in_field(M, point, subs, irrational)
     rows = []
     for i, row in enumerate(M.row_lists()):
         out = []
         for j, e in enumerate(row):
             num = e.numerator.subs(subs) if subs else e.numerator
             den = e.denominator.subs(subs) if subs else e.denominator
-            if alg is None:
-                dv = den.coeffs()[0] if not den.is_zero() else flint.fmpq(0)
-                if den.is_zero() or dv == 0:
-                    raise InputError(f"the family is undefined at {point_text(point)}: the denominator "
-                                     f"{format_polynomial(e.denominator)} of entry ({i + 1}, {j + 1}) vanishes")
-                nv = num.coeffs()[0] if not num.is_zero() else flint.fmpq(0)
-                out.append(nv / dv)
-            else:
-                index = names.index(alg)
-                alpha = point[alg]
-                try:
-                    out.append(alpha.field_element(_univariate(num, index), _univariate(den, index)))
-                except ZeroDivisionError:
-                    raise InputError(f"the family is undefined at {point_text(point)}: the denominator "
-                                     f"{format_polynomial(e.denominator)} of entry ({i + 1}, {j + 1}) "
-                                     "vanishes") from None
+            dv = den.coeffs()[0] if not den.is_zero() else flint.fmpq(0)
+            if den.is_zero() or dv == 0:
+                raise InputError(f"the family is undefined at {point_text(point)}: the denominator "
+                                 f"{format_polynomial(e.denominator)} of entry ({i + 1}, {j + 1}) vanishes")
+            nv = num.coeffs()[0] if not num.is_zero() else flint.fmpq(0)
+            out.append(nv / dv)
         rows.append(out)
-    return rows, (point[alg] if alg is not None else None), alg
+    return rows, None, None
 
 
-def _evaluate_at_compositum(M: SymbolicMatrix, point, subs: dict, irrational: list[str]):
-    """:func:`evaluate_at` with several irrational coordinates: entries in ``Q(γ)``, ``γ`` a
-    primitive element of the field they generate (:func:`verify.algebraic.primitive_element`)."""
+def _evaluate_in_field(M: SymbolicMatrix, point, subs: dict, irrational: list[str]):
+    """:func:`evaluate_at` at an irrational point: entries in ``Q(γ)``, ``γ`` the coordinate
+    itself or, for several, a primitive element of the field they generate
+    (:func:`verify.algebraic.primitive_element`, which returns ``(α, [x])`` for one)."""
     from verify.algebraic import inverse_mod
 
     gamma, images = _primitive_of(point, irrational)
