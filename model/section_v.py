@@ -34,18 +34,21 @@ Section V (``eq:nu_d_cond_example``, ``eq:nu_df_cond_example``, ``fig:Nnud``,
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 
 from verify.errors import DesignError
 
-__all__ = ["TOLERANCE", "N_PAPER", "X0", "E0", "KAPPA", "SIM_STEPS", "PAPER_VALUES", "SIMULATIONS",
-           "section_v_constants", "paper_rows", "paper_claims", "simulate_case",
-           "section_v_simulations", "section_v_tightness", "decision_facts",
+__all__ = ["TOLERANCE", "N_PAPER", "X0", "E0", "KAPPA", "SIM_STEPS", "TIGHTNESS", "PAPER_VALUES",
+           "SIMULATIONS", "section_v_constants", "paper_rows", "paper_claims", "simulate_case",
+           "simulation_case", "section_v_simulations", "section_v_tightness", "tightness_tasks",
+           "decision_facts", "ReproduceTask", "run_tasks",
            "BEYOND_CASES", "BEYOND_SEARCH", "BEYOND_FIXTURES", "BEYOND_TIGHTNESS", "BEYOND_THM_NU_D",
-           "beyond_designs", "write_beyond_fixtures", "beyond_the_paper", "beyond_figure_data",
-           "zoom_cap"]
+           "BEYOND_PLANS", "GAIN_TOLERANCE", "fixture_design", "beyond_designs",
+           "beyond_tightness_tasks", "beyond_section", "write_beyond_fixtures", "beyond_the_paper",
+           "beyond_figure_data", "zoom_cap"]
 
 TOLERANCE = 0.02
 N_PAPER = 71
@@ -53,6 +56,8 @@ X0 = (0.0, 0.5, 0.5, 1.0)
 E0 = 0.01
 KAPPA = 0.01
 SIM_STEPS = 1000
+#: Section V's tightness bisections: (horizon, bisection steps), full and ``--quick``.
+TIGHTNESS = {"full": (2500, 9), "quick": (600, 5)}
 
 #: (key, quantity, label, paper value) for every number Section V prints.
 PAPER_VALUES = (
@@ -216,63 +221,127 @@ def simulate_case(consts: dict, scheme: str, duration, frequency, attacker: str,
     return simulate(cfg, list(X0), att, steps=steps)
 
 
-def section_v_simulations(consts: dict) -> list[tuple[str, str, object, dict]]:
-    """The four time responses of :data:`SIMULATIONS` under ``eq:DoS_rule``, 1000 steps.
+def simulation_case(consts: dict, spec: tuple) -> tuple[str, str, object, dict]:
+    """One time response of :data:`SIMULATIONS` under ``eq:DoS_rule``, 1000 steps.
 
-    Returns ``(figure file, plot title, SimulationResult, record)`` per run; the record
-    is the ``simulations`` entry of report.json (``label``, ``caption``, ``scheme``,
-    ``duration``, ``frequency``, ``steps``, ``verdict``, ``paper_says``, ``agrees``).
+    Returns ``(figure file, plot title, SimulationResult, record)``; the record is the
+    ``simulations`` entry of report.json (``label``, ``caption``, ``scheme``, ``duration``,
+    ``frequency``, ``steps``, ``verdict``, ``paper_says``, ``agrees``).
     """
     from model.tightness import run_verdict
 
     scheme_label = {"estimate-contractive": "coro:simle_case", "estimate-general": "thm:state_conv"}
-    out = []
-    for name, label, scheme, dur, fr, caption in SIMULATIONS:
-        result = simulate_case(consts, scheme, dur, fr, "rule18", SIM_STEPS)
-        verdict = run_verdict(result)
-        short = f"nu_d = {dur[1]}" + ("" if fr is None else f", nu_f = {fr[1]}")
-        unstable = label.startswith("fig:unstable")
-        out.append((name, f"{label} ({scheme_label[scheme]}, {short})", result,
-                    {"figure": name, "label": label, "caption": caption, "scheme": scheme,
-                     "duration": list(dur), "frequency": None if fr is None else list(fr),
-                     "steps": SIM_STEPS, "verdict": verdict,
-                     "paper_says": "diverges" if unstable else "converges",
-                     "agrees": verdict["converging"] == (not unstable)}))
+    name, label, scheme, dur, fr, caption = spec
+    result = simulate_case(consts, scheme, dur, fr, "rule18", SIM_STEPS)
+    verdict = run_verdict(result)
+    short = f"nu_d = {dur[1]}" + ("" if fr is None else f", nu_f = {fr[1]}")
+    unstable = label.startswith("fig:unstable")
+    return (name, f"{label} ({scheme_label[scheme]}, {short})", result,
+            {"figure": name, "label": label, "caption": caption, "scheme": scheme,
+             "duration": list(dur), "frequency": None if fr is None else list(fr),
+             "steps": SIM_STEPS, "verdict": verdict,
+             "paper_says": "diverges" if unstable else "converges",
+             "agrees": verdict["converging"] == (not unstable)})
+
+
+def section_v_simulations(consts: dict) -> list[tuple[str, str, object, dict]]:
+    """The four time responses of :data:`SIMULATIONS` (:func:`simulation_case` each)."""
+    return [simulation_case(consts, spec) for spec in SIMULATIONS]
+
+
+@dataclass(frozen=True)
+class ReproduceTask:
+    """One independent piece of ``dosbench reproduce``: a closure and what it is for.
+
+    ``run()`` returns a dict whose ``lines`` (if any) are its progress lines; ``cost``
+    orders the work (longest first) so that the cores finish together.
+    """
+
+    stage: str
+    name: str
+    cost: float
+    run: Callable[[], dict]
+
+
+def _timed(task: ReproduceTask) -> dict:
+    import time
+
+    t0 = time.perf_counter()
+    out = task.run()
+    return {**out, "seconds": time.perf_counter() - t0}
+
+
+def run_tasks(tasks: list[ReproduceTask], *, progress: Callable[[str], None] | None = None,
+              workers=None) -> list[dict]:
+    """Run ``tasks`` on ``workers`` processes (:func:`verify.parallel.process_map`), longest
+    first; results in the order of ``tasks``, each with its ``seconds``.  The progress lines of
+    a task are printed when it finishes."""
+    from verify.parallel import process_map
+
+    order = sorted(range(len(tasks)), key=lambda i: -tasks[i].cost)
+
+    def finished(_i, result):
+        if progress is not None:
+            for line in result.get("lines", ()):
+                progress(line)
+
+    results = process_map(_timed, [tasks[i] for i in order], workers=workers, done=finished)
+    out: list = [None] * len(tasks)
+    for i, r in zip(order, results):
+        out[i] = r
     return out
 
 
-def section_v_tightness(consts: dict, *, quick: bool = False,
-                        progress: Callable[[str], None] | None = None) -> list[dict]:
-    """Bisection (:func:`model.tightness.tightness_threshold`) on ``ν_d`` (``coro:simle_case``,
-    ``N = 71``) and on ``ν_f`` (``thm:state_conv``, ``ν_d = 0.15``) under ``eq:DoS_rule`` and
-    the look-ahead attacker; one dict per search (the ``tightness`` entries of report.json)."""
-    from model.tightness import tightness_threshold
-
-    steps = 600 if quick else 2500
-    iterations = 5 if quick else 9
+def _paper_searches(consts: dict) -> list[tuple]:
+    """Section V's two bisections: ``(label, variable, scheme, bound, paper bound, bracket, fixed)``."""
     coro, thm = consts["coro"], consts["thm"]
     b, s = thm.dos_line(N_PAPER)
-    searches = [
+    return [
         ("coro:simle_case", "nu_d", "estimate-contractive", coro.dos_line(N_PAPER)[0], 0.106,
          (0.05, 0.2), dict(Pi_d=2)),
         ("thm:state_conv", "nu_f", "estimate-general", (b - 0.15) / -s, 0.0392,
          (0.0, 0.12), dict(Pi_d=2, nu_d="0.15", Pi_f=1)),
     ]
-    out = []
-    for label, var, scheme, bound, paper_bound, bracket, fixed in searches:
-        for attacker in ("rule18", "lookahead"):
-            step = None if progress is None else (
-                lambda line, label=label, attacker=attacker: progress(f"  {label} {attacker}: {line}"))
-            t = tightness_threshold(consts["design"], scheme, N_PAPER, variable=var, bracket=bracket,
-                                    attacker=attacker, x0s=(X0,), steps=steps, iterations=iterations,
-                                    E0=E0, kappa=KAPPA, progress=step, **fixed)
-            out.append({"theorem": label, "bound_ours": bound, "bound_paper": paper_bound,
-                        **t.to_json()})
-            if progress is not None:
-                progress(f"  tightness {label} {attacker}: "
-                         + (f"{var} ~ {t.threshold:.4f} (bound {bound:.4f})" if t.bracketed
-                            else "no bracket"))
-    return out
+
+
+def _paper_tightness(consts: dict, search: tuple, attacker: str, quick: bool) -> dict:
+    """One search of :func:`section_v_tightness`: ``{"record", "lines"}``."""
+    from model.tightness import tightness_threshold
+
+    label, var, scheme, bound, paper_bound, bracket, fixed = search
+    steps, iterations = TIGHTNESS["quick" if quick else "full"]
+    lines: list[str] = []
+    t = tightness_threshold(consts["design"], scheme, N_PAPER, variable=var, bracket=bracket,
+                            attacker=attacker, x0s=(X0,), steps=steps, iterations=iterations,
+                            E0=E0, kappa=KAPPA, progress=lambda line: lines.append(
+                                f"  {label} {attacker}: {line}"), **fixed)
+    lines.append(f"  tightness {label} {attacker}: "
+                 + (f"{var} ~ {t.threshold:.4f} (bound {bound:.4f})" if t.bracketed else "no bracket"))
+    return {"record": {"theorem": label, "bound_ours": bound, "bound_paper": paper_bound,
+                       **t.to_json()}, "lines": lines}
+
+
+def tightness_tasks(consts: dict, quick: bool) -> list["ReproduceTask"]:
+    """The searches of :func:`section_v_tightness` as :class:`ReproduceTask` (``record``, ``lines``)."""
+    from model.design import TIGHTNESS_ATTACKERS
+
+    steps = TIGHTNESS["quick" if quick else "full"][0]
+    return [ReproduceTask("tightness", f"{search[0]} {attacker}", steps * (1.5 if attacker == "lookahead" else 1),
+                          lambda search=search, attacker=attacker: _paper_tightness(
+                              consts, search, attacker, quick))
+            for search in _paper_searches(consts) for attacker in TIGHTNESS_ATTACKERS]
+
+
+def section_v_tightness(consts: dict, *, quick: bool = False,
+                        progress: Callable[[str], None] | None = None, workers=None) -> list[dict]:
+    """Bisection (:func:`model.tightness.tightness_threshold`) on ``ν_d`` (``coro:simle_case``,
+    ``N = 71``) and on ``ν_f`` (``thm:state_conv``, ``ν_d = 0.15``) under ``eq:DoS_rule`` and
+    the look-ahead attacker; one dict per search (the ``tightness`` entries of report.json).
+
+    The four searches run side by side (:func:`verify.parallel.process_map`, ``workers``).
+    """
+    done = run_tasks(tightness_tasks(consts, quick), progress=progress, workers=workers)
+    return [r["record"] for r in done]
 
 
 def decision_facts(consts: dict) -> dict:
@@ -328,33 +397,81 @@ def _beyond_problem(consts: dict, scheme: str, free: str):
     return design_problem(consts["system"], scheme, N=N_PAPER, free=free, gains=consts["design"])
 
 
-def beyond_designs(consts: dict, *, quick: bool = False,
-                   progress: Callable[[str], None] | None = None) -> dict:
+#: Largest relative difference between a fixture's gains and the plant's recomputed ones that
+#: passes without a note (the gains come from Riccati solvers whose last bits follow the BLAS
+#: kernels of the machine; the fixture's own gains are used either way).
+GAIN_TOLERANCE = 1e-9
+
+
+def _gain_difference(fixture, gains, names=("K", "L")) -> float:
+    """Largest relative entrywise difference of the fixture's gains ``names`` and ``gains``'."""
+    worst = 0.0
+    for name in names:
+        exact = getattr(fixture, name)
+        if exact is None:
+            continue
+        mine = np.asarray(getattr(gains, name), dtype=float)
+        theirs = np.array([[float(exact[i, j]) for j in range(exact.ncols())]
+                           for i in range(exact.nrows())])
+        if theirs.shape != mine.shape:
+            return math.inf
+        scale = max(float(np.max(np.abs(mine))), 1e-300)
+        worst = max(worst, float(np.max(np.abs(theirs - mine))) / scale)
+    return worst
+
+
+def fixture_design(consts: dict, key: str, *, notes: list | None = None):
+    """The committed design ``model/data/beyond_<key>.toml``, certified again, with its own gains.
+
+    The fixture holds the exact ``R``, ``K`` and ``L`` it was designed and certified with;
+    the certificate (exact norms, ``arb`` logarithms, :func:`model.design.certify_design`)
+    is recomputed here for exactly those matrices, so it is the same on every machine.  The
+    plant's own gains (recomputed by this machine's Riccati solvers) are only compared: a
+    relative difference above :data:`GAIN_TOLERANCE` adds one line to ``notes``.
+    """
+    from model.design import certify_design, design_problem, load_design_file
+    from model.plant import design_gains
+
+    _, label, scheme, free = next(c for c in BEYOND_CASES if c[0] == key)
+    f = load_design_file(_fixture_path(key), n=consts["design"].n)
+    if f.K is None or f.L is None:
+        raise DesignError(f"fixture {f.path} has no [design] K and L")
+    # a free-L design moved L on purpose: only the gains it kept are compared
+    gap = _gain_difference(f, consts["design"], ("K", "L") if free == "R" else ("K",))
+    if gap > GAIN_TOLERANCE and notes is not None:
+        notes.append(f"fixture {BEYOND_FIXTURES[key]}: its gains differ from the ones recomputed "
+                     f"here by {gap:.2g} (relative) > {GAIN_TOLERANCE:g}; the fixture's own K, L are "
+                     f"used and certified")
+    gains = design_gains(consts["system"], K=f.K, L=f.L)
+    problem = design_problem(consts["system"], scheme, N=N_PAPER, free=free, gains=gains,
+                             exact_gains={"K": f.K, "L": f.L})
+    return certify_design(problem, f.R_float, f.L_float if free == "R,L" else None,
+                          kind=f"fixture {BEYOND_FIXTURES[key]}")
+
+
+def beyond_designs(consts: dict, *, search: bool = False, quick: bool = False,
+                   progress: Callable[[str], None] | None = None, notes: list | None = None) -> dict:
     """The designed coders of :data:`BEYOND_CASES`: ``{key: CoderDesign}``.
 
-    Full run: :func:`model.design.design_coder` with :data:`BEYOND_SEARCH` (a real search).
-    ``quick``: the committed fixtures, certified here by :func:`model.design.certify_design`
-    (exact norms and ``arb`` logarithms in this run; only the search is skipped).
+    Default: the committed fixtures (:func:`fixture_design`: certified here, the search
+    skipped).  ``search=True``: :func:`model.design.design_coder` with
+    :data:`BEYOND_SEARCH` (the search that wrote the fixtures, on this machine's floats).
+    ``quick`` is accepted for the callers of earlier releases and changes nothing here.
     """
-    from model.design import certify_design, design_coder, load_design_file
+    from model.design import design_coder
 
     out = {}
     for key, label, scheme, free in BEYOND_CASES:
-        problem = _beyond_problem(consts, scheme, free)
-        if quick:
-            f = load_design_file(_fixture_path(key), n=problem.size)
-            L = f.L_float if free == "R,L" else None
-            if free == "R" and f.L is not None and not np.array_equal(f.L_float, problem.gains.L):
-                raise DesignError(f"fixture {f.path} was designed for another L")
-            d = certify_design(problem, f.R_float, L, kind=f"fixture {BEYOND_FIXTURES[key]}")
+        if search:
+            d = design_coder(_beyond_problem(consts, scheme, free), **BEYOND_SEARCH)
         else:
-            d = design_coder(problem, **BEYOND_SEARCH)
+            d = fixture_design(consts, key, notes=notes)
         if not hasattr(d, "certified"):
             raise DesignError(f"beyond the paper: no design for {label} free {free}: {d.reason}")
         out[key] = d
         if progress is not None:
             progress(f"  designed {label} free {free}: nu_d < {d.certified_interval[0]:.6f} "
-                     f"(paper {d.paper['bound']:.4f})" + (" [fixture]" if quick else ""))
+                     f"(paper {d.paper['bound']:.4f})" + ("" if search else " [fixture]"))
     return out
 
 
@@ -368,7 +485,7 @@ def write_beyond_fixtures(directory=None) -> list[str]:
     from model.design import write_design_file
 
     consts = section_v_constants()
-    designs = beyond_designs(consts, quick=False)
+    designs = beyond_designs(consts, search=True)
     base = Path(directory) if directory is not None else Path(__file__).resolve().parent / "data"
     written = []
     for key, d in designs.items():
@@ -399,51 +516,54 @@ def _design_record(key: str, label: str, d, paper_printed: float, source: str) -
             "from_start": d.origin, "source": source, "design_file": f"design_{key}.toml"}
 
 
-def beyond_the_paper(consts: dict, *, quick: bool = False,
-                     progress: Callable[[str], None] | None = None) -> tuple[dict, dict]:
-    """The "beyond the paper" section: designed coders, certified bounds, tightness.
+#: The tightness searches of the designed coders: (key, modes, nu_d of a nu_f bisection).
+BEYOND_PLANS = (("coro_R", ("zoom-out",), None), ("coro_RL", ("zoom-out", "zoom-in"), None),
+                ("thm_R", ("zoom-out",), BEYOND_THM_NU_D))
 
-    Returns ``(section, designs)``: the ``beyond_paper`` entry of report.json (keys
-    ``N``, ``search``, ``designs``, ``data_rate_limit``, ``zoom_out_limits``,
-    ``tightness``, ``figure``, ``design_files``, ``note``) and ``{key: CoderDesign}``.
 
-    Tightness (:func:`model.design.design_tightness`, horizon and bisection steps of
-    :data:`BEYOND_TIGHTNESS`): ``coro:simle_case`` free ``R`` with zoom-out on (its bound is
-    below the zoom-out cap, so zoom-in only would bisect the same thing); free ``R,L`` with
-    zoom-out on and zoom-in only (its bound is above the cap ``1/eta``); ``thm:state_conv``
-    on ``nu_f`` at ``nu_d = 0.15`` (Section V's bisection), zoom-out on; each under
-    ``eq:DoS_rule`` and the look-ahead attacker.
-    """
-    import time
+def beyond_tightness_tasks(designs: dict, quick: bool) -> list["ReproduceTask"]:
+    """One task per (design, mode, attacker) of :data:`BEYOND_PLANS`, in report order
+    (``records``: the :func:`model.design.design_tightness` records, ``lines``)."""
+    from model.design import TIGHTNESS_ATTACKERS, design_tightness
 
-    from model.design import design_tightness, zoom_out_limits
+    steps, iterations = BEYOND_TIGHTNESS["quick" if quick else "full"]
 
-    t0 = time.perf_counter()
-    designs = beyond_designs(consts, quick=quick, progress=progress)
-    search_s = time.perf_counter() - t0
+    def run(key, mode, attacker, nu_d):
+        d = designs[key]
+        lines: list[str] = []
+        records = [{"key": key, "theorem": d.problem.label, "free": d.problem.free, **r}
+                   for r in design_tightness(d, attackers=(attacker,), modes=(mode,), steps=steps,
+                                             iterations=iterations, x0=X0, E0=E0, kappa=KAPPA,
+                                             nu_d=nu_d, progress=lambda line: lines.append("  " + line))]
+        return {"records": records, "lines": lines}
+
+    return [ReproduceTask("beyond_paper", f"{key} {mode} {attacker}",
+                          steps * (1.5 if attacker == "lookahead" else 1),
+                          lambda key=key, mode=mode, attacker=attacker, nu_d=nu_d: run(key, mode, attacker, nu_d))
+            for key, modes, nu_d in BEYOND_PLANS for mode in modes for attacker in TIGHTNESS_ATTACKERS]
+
+
+def beyond_section(consts: dict, designs: dict, tightness: list[dict], *, quick: bool, search: bool,
+                   seconds: float, notes: list | None = None) -> dict:
+    """The ``beyond_paper`` entry of report.json from the designs and their tightness records."""
+    from model.design import zoom_out_limits
+
     printed = {"coro:simle_case": 0.106, "thm:state_conv": 0.230}
-    source = "fixture" if quick else "search"
+    source = "search" if search else "fixture"
     records = [_design_record(key, label, designs[key], printed[label], source)
                for key, label, _s, _f in BEYOND_CASES]
     steps, iterations = BEYOND_TIGHTNESS["quick" if quick else "full"]
-    tight = []
-    plans = (("coro_R", ("zoom-out",), None), ("coro_RL", ("zoom-out", "zoom-in"), None),
-             ("thm_R", ("zoom-out",), BEYOND_THM_NU_D))
-    for key, modes, nu_d in plans:
-        d = designs[key]
-        for r in design_tightness(d, modes=modes, steps=steps, iterations=iterations, x0=X0, E0=E0,
-                                  kappa=KAPPA, nu_d=nu_d, progress=progress):
-            tight.append({"key": key, "theorem": d.problem.label, "free": d.problem.free, **r})
     first = designs["coro_R"]
-    section = {
+    return {
         "N": N_PAPER,
         "search": {**BEYOND_SEARCH, "source": source,
-                   "fixtures": [f"model/data/{BEYOND_FIXTURES[k]}" for k, *_ in BEYOND_CASES]
-                   if quick else None, "seconds": search_s},
+                   "fixtures": None if search else
+                   [f"model/data/{BEYOND_FIXTURES[k]}" for k, *_ in BEYOND_CASES],
+                   "seconds": seconds, "notes": list(notes or [])},
         "designs": records,
         "data_rate_limit": first.data_rate.to_json(),
         "zoom_out_limits": zoom_out_limits(first.problem),
-        "tightness": tight,
+        "tightness": tightness,
         "tightness_settings": {"steps": steps, "iterations": iterations, "x0": list(X0), "E0": E0,
                                "kappa": KAPPA, "E0_zoom_in_only": max(abs(v) for v in X0)},
         "figure": "fig_Nnud_designed.png",
@@ -453,7 +573,35 @@ def beyond_the_paper(consts: dict, *, quick: bool = False,
                  "designed bound is the zoom-in bound; with zoom-out the combined coder also needs "
                  "nu_d < 1/eta (thm:DoS_duration), which binds for the R,L design."),
     }
-    return section, designs
+
+
+def beyond_the_paper(consts: dict, *, quick: bool = False, search: bool = False,
+                     progress: Callable[[str], None] | None = None, workers=None) -> tuple[dict, dict]:
+    """The "beyond the paper" section: designed coders, certified bounds, tightness.
+
+    Returns ``(section, designs)``: the ``beyond_paper`` entry of report.json (keys
+    ``N``, ``search``, ``designs``, ``data_rate_limit``, ``zoom_out_limits``,
+    ``tightness``, ``figure``, ``design_files``, ``note``) and ``{key: CoderDesign}``.
+
+    The designs are the committed fixtures, certified here (:func:`beyond_designs`), or
+    with ``search=True`` a new search.  Tightness (:func:`model.design.design_tightness`,
+    horizon and bisection steps of :data:`BEYOND_TIGHTNESS`, searches :data:`BEYOND_PLANS`,
+    side by side on ``workers`` processes): ``coro:simle_case`` free ``R`` with zoom-out on
+    (its bound is below the zoom-out cap, so zoom-in only would bisect the same thing); free
+    ``R,L`` with zoom-out on and zoom-in only (its bound is above the cap ``1/eta``);
+    ``thm:state_conv`` on ``nu_f`` at ``nu_d = 0.15`` (Section V's bisection), zoom-out on;
+    each under ``eq:DoS_rule`` and the look-ahead attacker.
+    """
+    import time
+
+    t0 = time.perf_counter()
+    notes: list[str] = []
+    designs = beyond_designs(consts, search=search, progress=progress, notes=notes)
+    seconds = time.perf_counter() - t0
+    done = run_tasks(beyond_tightness_tasks(designs, quick), progress=progress, workers=workers)
+    tight = [r for d in done for r in d["records"]]
+    return beyond_section(consts, designs, tight, quick=quick, search=search, seconds=seconds,
+                          notes=notes), designs
 
 
 def beyond_figure_data(consts: dict, designs: dict, *, quick: bool = False) -> dict:

@@ -8,7 +8,8 @@ A theorem gives a sufficient bound on ``ν_d`` (``coro:simle_case``,
 close is it?  :func:`tightness_threshold` bisects, inside a bracket
 ``[lo, hi]``, the largest value of the variable at which **every** trajectory
 (from the given initial states, under the given attacker, for ``steps`` steps)
-converges, in the sense of :func:`run_verdict`.  The design is a plant with its
+converges, in the sense of :func:`run_verdict`, evaluating several values per batch run
+(:func:`multisection`).  The design is a plant with its
 gains (:class:`model.plant.Design`); the transform ``R`` and the observer gain
 ``L`` are parameters, so a designed coder (another ``R``, another ``L``) can be
 measured the same way.
@@ -27,13 +28,20 @@ References
 
 Examples
 --------
+>>> from fractions import Fraction
 >>> from verify.systems import load_system
 >>> from model.plant import design_gains
 >>> d = design_gains(load_system("batch_reactor"))
 >>> t = tightness_threshold(d, "estimate-contractive", 71, variable="nu_d", bracket=("0.05", "0.2"),
 ...                         Pi_d=2, steps=300, iterations=3)
->>> t.bracketed, round(t.threshold, 4), len(t.evaluations)   # short runs: a rough threshold
-(True, 0.1156, 5)
+>>> t.bracketed, t.first_not_converging - t.last_converging, len(t.evaluations)
+(True, Fraction(3, 160), 9)
+>>> 0.09 < t.threshold < 0.14          # short runs: a rough threshold (the bound is 0.1064)
+True
+
+The threshold is asserted in a range, not to its digits: a run at a value that lies
+within a few ulps of a switch can end on either side on another machine (other BLAS
+kernels, other SIMD loops), which moves the bracket by one step of the bisection.
 """
 
 from __future__ import annotations
@@ -55,11 +63,15 @@ from verify.dos import DosConstraints
 from verify.errors import DesignError, DimensionError, InputError
 from verify.numbers import parse_rational
 
-__all__ = ["run_verdict", "TightnessResult", "closed_loop_converges", "tightness_threshold",
-           "with_observer_gain", "VARIABLES"]
+__all__ = ["run_verdict", "batch_verdicts", "TightnessResult", "closed_loop_converges",
+           "tightness_threshold", "with_observer_gain", "multisection", "round_levels", "VARIABLES",
+           "SPLITS"]
 
 VARIABLES = ("nu_d", "nu_f")
 """The bisection variables: the duration rate ``ν_d`` or the frequency rate ``ν_f``."""
+
+SPLITS = (1, 3, 7, 15)
+"""Values per round of :func:`multisection` (``split + 1`` a power of two: dyadic points)."""
 
 
 def _slope(values) -> float:
@@ -69,6 +81,17 @@ def _slope(values) -> float:
         return math.nan
     k = np.arange(len(v))[ok]
     return float(np.polyfit(k, np.log(v[ok]), 1)[0])
+
+
+def _verdict(E_R, x, T1, steps: int, converged: bool, diverged: bool, attacks: int,
+             final_E_R: float) -> dict:
+    start = T1 if T1 is not None else steps
+    er = _slope(E_R[start:])
+    xs = _slope(np.max(np.abs(x[start:]), axis=1)) if not diverged else math.nan
+    converging = bool(converged) and xs < 0
+    return {"converging": bool(converging), "E_R_log_slope": er, "x_log_slope": xs,
+            "diverged": bool(diverged), "T1": T1, "attacks": int(attacks),
+            "final_E_R": float(final_E_R)}
 
 
 def run_verdict(result) -> dict:
@@ -90,13 +113,25 @@ def run_verdict(result) -> dict:
         ``converging``, ``E_R_log_slope``, ``x_log_slope``, ``diverged``, ``T1``,
         ``attacks`` (lost steps), ``final_E_R``.
     """
-    start = result.T1 if result.T1 is not None else result.steps
-    er = _slope(result.E_R[start:])
-    xs = _slope(np.max(np.abs(result.x[start:]), axis=1)) if not result.diverged else math.nan
-    converging = bool(result.converged) and xs < 0
-    return {"converging": bool(converging), "E_R_log_slope": er, "x_log_slope": xs,
-            "diverged": bool(result.diverged), "T1": result.T1,
-            "attacks": int((result.sigma == 0).sum()), "final_E_R": float(result.final_E_R)}
+    return _verdict(result.E_R, result.x, result.T1, result.steps, result.converged,
+                    result.diverged, (result.sigma == 0).sum(), result.final_E_R)
+
+
+def batch_verdicts(b) -> list[dict]:
+    """:func:`run_verdict` of every trajectory of a :class:`model.simulate.BatchResult`.
+
+    The batch records a diverged trajectory as NaN after its last step where
+    :func:`model.simulate.simulate` stops; the slopes skip non-finite values, so each
+    verdict is the one :func:`run_verdict` gives for the same run (tested).
+    """
+    out = []
+    steps = b.E_R.shape[1]
+    for i in range(b.E_R.shape[0]):
+        T1 = int(b.T1[i]) if b.T1[i] >= 0 else None
+        end = int(b.diverged_step[i]) + 1 if b.diverged[i] else steps   # simulate stops there
+        out.append(_verdict(b.E_R[i], b.x[i], T1, steps, bool(b.converged[i]), bool(b.diverged[i]),
+                            (b.sigma[i][:end] == 0).sum(), b.final_E_R[i]))
+    return out
 
 
 def with_observer_gain(design: Design, L: Any) -> Design:
@@ -119,6 +154,35 @@ def with_observer_gain(design: Design, L: Any) -> Design:
     return d
 
 
+def _coder(design: Design, scheme: str, N: int, *, R: Any, E0: float, kappa: float,
+           zoom_out: bool):
+    constants = zoom_in_constants(design, scheme, N, R=R)
+    return make_coders(design, scheme, N, E0=E0, constants=constants,
+                       zoom_out=ZoomOutSettings(E0x=E0, kappa=kappa) if zoom_out else False)
+
+
+def _verdicts(cfg, constraints: Sequence[DosConstraints], attacker: str, x0s, steps: int) -> list[list[dict]]:
+    """:func:`run_verdict` of every ``(constraints[j], x0s[i])`` run, as ``[j][i]``.
+
+    The attackers of :mod:`model.batch_attack` run every pair in one
+    :func:`~model.simulate.simulate_batch` call (per trajectory the run :func:`simulate`
+    gives, bit for bit: :mod:`model.batch_attack`); any other attacker runs the loop.
+    """
+    from model.batch_attack import BATCH_ATTACKERS, make_batch_attacker
+    from model.simulate import simulate_batch
+
+    x0s = [list(x0) for x0 in x0s]
+    K = len(x0s)
+    if attacker not in BATCH_ATTACKERS or (cfg.zoom_out is not None and cfg.zoom_out.mode == "general"):
+        return [[run_verdict(simulate(cfg, x0, make_attacker(attacker, c), steps)) for x0 in x0s]
+                for c in constraints]
+    rows = [c for c in constraints for _ in range(K)]
+    b = simulate_batch(cfg, np.array(x0s * len(constraints), dtype=float), steps=steps,
+                       attacker=make_batch_attacker(attacker, rows))
+    flat = batch_verdicts(b)
+    return [flat[j * K:(j + 1) * K] for j in range(len(constraints))]
+
+
 def closed_loop_converges(design: Design, scheme: str, N: int, constraints: DosConstraints, *,
                           attacker: str = "rule18", x0s: Sequence[Sequence[float]] = ((0, 0.5, 0.5, 1),),
                           steps: int = 2500, R: Any = None, E0: float = 0.01, kappa: float = 0.01,
@@ -127,12 +191,67 @@ def closed_loop_converges(design: Design, scheme: str, N: int, constraints: DosC
 
     Returns ``(all converge, verdicts)`` with one verdict per initial state.
     """
-    constants = zoom_in_constants(design, scheme, N, R=R)
-    cfg = make_coders(design, scheme, N, E0=E0, constants=constants,
-                      zoom_out=ZoomOutSettings(E0x=E0, kappa=kappa) if zoom_out else False)
-    verdicts = [run_verdict(simulate(cfg, list(x0), make_attacker(attacker, constraints), steps))
-                for x0 in x0s]
+    cfg = _coder(design, scheme, N, R=R, E0=E0, kappa=kappa, zoom_out=zoom_out)
+    verdicts = _verdicts(cfg, [constraints], attacker, x0s, steps)[0]
     return all(v["converging"] for v in verdicts), verdicts
+
+
+def round_levels(iterations: int, split: int) -> list[int]:
+    """Bisection levels per round of :func:`multisection`: ``log2(split + 1)`` each, the rest last.
+
+    >>> round_levels(9, 7), round_levels(5, 7), round_levels(4, 3), round_levels(0, 7)
+    ([3, 3, 3], [3, 2], [2, 2], [])
+    """
+    per = int(math.log2(split + 1))
+    return [min(per, iterations - i) for i in range(0, iterations, per)]
+
+
+def multisection(ok: Callable[[Sequence[Fraction]], Sequence[bool]], lo: Fraction, hi: Fraction,
+                 iterations: int, split: int = 7) -> tuple[bool, Fraction, Fraction, dict]:
+    """Bisection of ``[lo, hi]`` evaluated ``split`` values at a time.
+
+    ``ok(values)`` gives the verdict of every value at once (one batch).  The first batch
+    holds both ends and the first round's points (run together whether or not the ends
+    bracket a switch: a batch costs about as much as one run); each round then evaluates
+    the ``2^j - 1`` dyadic points inside the current bracket (:func:`round_levels`), which
+    contain every midpoint ``j`` steps of bisection can visit from it, and takes those
+    ``j`` steps on the verdicts already known.  So the final bracket is, for any verdicts,
+    monotone or not, exactly the one plain bisection ends on (width
+    ``(hi - lo) 2^-iterations``); the other points seen only tell whether the verdicts are
+    consistent with one switch.
+
+    Returns ``(bracketed, a, b, seen)`` with ``seen`` the verdict of every value tried,
+    in the order tried.
+
+    >>> bracketed, a, b, seen = multisection(lambda vs: [v <= Fraction(1, 3) for v in vs],
+    ...                                      Fraction(0), Fraction(1), 5)
+    >>> bracketed, a, b, len(seen)
+    (True, Fraction(5, 16), Fraction(11, 32), 12)
+    """
+    if split not in SPLITS:
+        raise InputError(f"split must be one of {', '.join(map(str, SPLITS))}, got {split!r}")
+    levels = round_levels(iterations, split)
+    seen: dict[Fraction, bool] = {}
+
+    def points(a: Fraction, b: Fraction, j: int) -> list[Fraction]:
+        return [a + (b - a) * i / 2 ** j for i in range(1, 2 ** j)]
+
+    def run(values: list[Fraction]) -> None:
+        for v, verdict in zip(values, ok(values)):
+            seen[v] = bool(verdict)
+
+    first = points(lo, hi, levels[0]) if levels else []
+    run([lo, hi] + first)
+    bracketed = seen[lo] and not seen[hi]
+    a, b = lo, hi
+    if bracketed:
+        for r, j in enumerate(levels):
+            if r > 0:
+                run(points(a, b, j))
+            for _ in range(j):            # bisection, on verdicts of this round's batch
+                mid = (a + b) / 2
+                a, b = (mid, b) if seen[mid] else (a, mid)
+    return bracketed, a, b, seen
 
 
 @dataclass(frozen=True)
@@ -200,7 +319,7 @@ def tightness_threshold(design: Design, scheme: str, N: int, *, variable: str = 
                         Pi_f: Any = 0, nu_f: Any = None, attacker: str = "rule18",
                         x0s: Sequence[Sequence[float]] = ((0, 0.5, 0.5, 1),), steps: int = 2500,
                         iterations: int = 9, R: Any = None, L: Any = None, E0: float = 0.01,
-                        kappa: float = 0.01, zoom_out: bool = True,
+                        kappa: float = 0.01, zoom_out: bool = True, split: int = 7,
                         progress: Callable[[str], None] | None = None) -> TightnessResult:
     """The largest ``ν_d`` (or ``ν_f``) at which every trajectory converges, by bisection.
 
@@ -233,8 +352,13 @@ def tightness_threshold(design: Design, scheme: str, N: int, *, variable: str = 
         An observer gain replacing the design's (:func:`with_observer_gain`).
     E0, kappa, zoom_out
         Coder settings (:func:`model.coders.make_coders`).
+    split : int
+        Values per round (:func:`multisection`; one of :data:`SPLITS`): the ends and the
+        first round run as one batch, then one batch per round, so ``iterations = 9``
+        takes three batch runs instead of eleven runs, and ends on the bracket plain
+        bisection ends on whenever the verdict is monotone.
     progress : callable, optional
-        ``progress(line)`` after each value tried (``"nu_d = 0.125: converges (3 of 11)"``).
+        ``progress(line)`` after each value tried (``"nu_d = 0.125: converges (3 of 23)"``).
 
     Returns
     -------
@@ -266,30 +390,25 @@ def tightness_threshold(design: Design, scheme: str, N: int, *, variable: str = 
 
     for v in (lo, hi):          # validate both ends before simulating anything
         constraints(v)
+    cfg = _coder(design, scheme, N, R=R, E0=E0, kappa=kappa, zoom_out=zoom_out)
     evaluations: list[dict] = []
+    at_most = 2 + sum(2 ** j - 1 for j in round_levels(iterations, split))
 
-    def converges(v: Fraction) -> bool:
+    def converge(values: Sequence[Fraction]) -> list[bool]:
         checkpoint({"evaluations": len(evaluations)})     # honours an active --timeout
-        ok, verdicts = closed_loop_converges(design, scheme, N, constraints(v), attacker=attacker,
-                                             x0s=x0s, steps=steps, R=R, E0=E0, kappa=kappa,
-                                             zoom_out=zoom_out)
-        shown = next((x for x in verdicts if not x["converging"]), verdicts[0])
-        evaluations.append({variable: float(v), **shown, "converging": ok})
-        if progress is not None:
-            progress(f"{variable} = {float(v):.4f}: {'converges' if ok else 'does not converge'} "
-                     f"({len(evaluations)} of at most {iterations + 2})")
-        return ok
+        out = []
+        for v, verdicts in zip(values, _verdicts(cfg, [constraints(v) for v in values], attacker,
+                                                 x0s, steps)):
+            ok = all(x["converging"] for x in verdicts)
+            shown = next((x for x in verdicts if not x["converging"]), verdicts[0])
+            evaluations.append({variable: float(v), **shown, "converging": ok})
+            out.append(ok)
+            if progress is not None:
+                progress(f"{variable} = {float(v):.4f}: {'converges' if ok else 'does not converge'} "
+                         f"({len(evaluations)} of at most {at_most})")
+        return out
 
-    ok_lo, ok_hi = converges(lo), converges(hi)
-    bracketed = ok_lo and not ok_hi
-    a, b = lo, hi
-    if bracketed:
-        for _ in range(iterations):
-            mid = (a + b) / 2
-            if converges(mid):
-                a = mid
-            else:
-                b = mid
+    bracketed, a, b, _ = multisection(converge, lo, hi, iterations, split)
     monotone = bracketed and all(e["converging"] == (e[variable] <= float(a)) for e in evaluations)
     return TightnessResult(variable=variable, attacker=attacker, steps=steps, bracket=(lo, hi),
                            bracketed=bracketed, threshold=float((a + b) / 2) if bracketed else None,

@@ -88,8 +88,9 @@ def test_tightness_brackets_and_takes_R_and_L(consts):
     kw = dict(variable="nu_d", bracket=("0.05", "0.2"), Pi_d=2, steps=200, iterations=2)
     t = tightness_threshold(d, "estimate-contractive", 71, **kw)
     assert isinstance(t, TightnessResult) and t.bracketed and t.monotone
-    assert t.last_converging < t.first_not_converging and len(t.evaluations) == 4
-    assert [e["nu_d"] for e in t.evaluations[:2]] == [0.05, 0.2]
+    # two bisection steps in one round: the ends and the three quarter points, one batch
+    assert t.first_not_converging - t.last_converging == (t.bracket[1] - t.bracket[0]) / 4
+    assert [e["nu_d"] for e in t.evaluations] == [0.05, 0.2, 0.0875, 0.125, 0.1625]
     data = t.to_json()
     assert data["empirical_threshold"] == t.threshold and "bisection on nu_d" in data["note"]
     # giving the design's own R and L changes nothing; the result is a function of (R, L)
@@ -114,6 +115,68 @@ def test_tightness_bad_input(consts, kwargs, error, match):
         tightness_threshold(consts["design"], "estimate-contractive", 71, steps=10, **kwargs)
 
 
+def test_multisection_ends_on_the_bisection_bracket():
+    """For any verdicts (monotone or not) and every split, the multisection ends on the bracket
+    plain bisection ends on (an independent bisection is the oracle), and each round is one
+    call of ``ok``."""
+    import random
+    from fractions import Fraction
+
+    from model.tightness import SPLITS, multisection
+
+    def bisection(verdict, lo, hi, iterations):
+        for _ in range(iterations):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if verdict(mid) else (lo, mid)
+        return lo, hi
+
+    rng = random.Random(7)
+    verdicts = [lambda v, t=t: v <= t for t in (Fraction(0), Fraction(1, 3), Fraction(255, 256))]
+    for _ in range(20):           # non-monotone: a fixed random verdict per dyadic value
+        table: dict = {}
+        verdicts.append(lambda v, table=table: v == 0 or (v != 1 and table.setdefault(v, rng.random() < 0.6)))
+    for verdict in verdicts:
+        for split in SPLITS:
+            for iterations in range(0, 10):
+                calls = []
+
+                def ok(values):
+                    calls.append(len(values))
+                    return [verdict(v) for v in values]
+
+                bracketed, a, b, seen = multisection(ok, Fraction(0), Fraction(1), iterations, split)
+                assert bracketed == (verdict(Fraction(0)) and not verdict(Fraction(1)))
+                if bracketed:
+                    assert (a, b) == bisection(verdict, Fraction(0), Fraction(1), iterations)
+                    assert seen[a] and not seen[b]
+                    assert len(calls) == max(1, -(-iterations // split.bit_length()))
+    with pytest.raises(InputError, match="split must be one of"):
+        multisection(lambda vs: [True] * len(vs), Fraction(0), Fraction(1), 3, split=5)
+
+
+def test_batch_verdicts_are_the_loop_verdicts(consts):
+    """tightness runs a bisection round as one batch: each trajectory's verdict is the one
+    the single-trajectory loop gives (same machine, same floats), diverged runs included."""
+    from model.coders import ZoomOutSettings, make_coders
+    from model.batch_attack import make_batch_attacker
+    from model.dos import make_attacker
+    from model.simulate import simulate, simulate_batch
+    from model.tightness import batch_verdicts, run_verdict
+    from verify.dos import DosConstraints
+
+    cfg = make_coders(consts["design"], "estimate-contractive", 71, E0=0.01,
+                      zoom_out=ZoomOutSettings(E0x=0.01, kappa=0.01))
+    rows = [DosConstraints(duration=(2, v)) for v in ("0.05", "0.12", "0.6")]
+    x0s = np.array([[0, 0.5, 0.5, 1.0], [1, -1, 0.5, 0.2], [0.3, 0.3, -0.9, 0.0]])
+    for attacker in ("rule18", "lookahead"):
+        b = simulate_batch(cfg, x0s, steps=700, attacker=make_batch_attacker(attacker, rows))
+        got = batch_verdicts(b)
+        want = [run_verdict(simulate(cfg, list(x0), make_attacker(attacker, c), 700))
+                for x0, c in zip(x0s, rows)]
+        assert repr(got) == repr(want)          # repr: NaN slopes compare equal
+        assert any(v["diverged"] for v in want) and any(v["converging"] for v in want)
+
+
 def test_with_observer_gain_checks_schur_exactly(consts):
     d = consts["design"]
     assert np.array_equal(with_observer_gain(d, d.L).L, d.L)
@@ -128,7 +191,7 @@ def test_reproduce_quick_end_to_end(tmp_path, capsys):
     assert rc == 0
     assert "14 of 14 rows within 2% of the paper" in captured.out
     assert "[1/6]" in captured.err and "[6/6]" in captured.err
-    assert "coro:simle_case rule18: nu_d = 0.0500: converges (1 of at most 7)" in captured.err
+    assert "coro:simle_case rule18: nu_d = 0.0500: converges (1 of at most 12)" in captured.err
     assert sorted(p.name for p in out.iterdir()) == sorted(reproduce.OUTPUTS)
     for name in reproduce.FIGURES:
         data = (out / name).read_bytes()
@@ -183,12 +246,13 @@ def _check_beyond_the_paper(doc, out, text, html):
     assert b["data_rate_limit"]["nu_d_limit"] == pytest.approx(0.9518, abs=1e-4)
     assert b["zoom_out_limits"]["thm:DoS_duration"] == 0.5
     # tightness: every search bracketed except eq:DoS_rule on the zoom-in-only R,L coder (it
-    # attacks only when |Ae| > |e| and the error is coarse: it converges on the whole bracket)
+    # attacks only when |Ae| > |e| and the error is coarse: both ends of the bracket converge;
+    # the first round's points, run in the same batch, need not)
     tight = {(t["key"], t["attacker"], t["zoom_out"]): t for t in b["tightness"]}
     assert len(tight) == 8
     for k, t in tight.items():
         if k == ("coro_RL", "rule18", False):
-            assert not t["bracketed"] and all(e["converging"] for e in t["evaluations"])
+            assert not t["bracketed"] and all(e["converging"] for e in t["evaluations"][:2])
             continue
         assert t["bracketed"], k
         assert 0.85 < t["ratio"] < 1.15, (k, t["ratio"])
@@ -201,6 +265,27 @@ def _check_beyond_the_paper(doc, out, text, html):
     # at N = 71 the designed R needs no more levels than the paper's at every nu_d
     paper, designed = fig["curves"][0]["min_N"], fig["curves"][1]["min_N"]
     assert all(q is not None and q <= p for p, q in zip(paper, designed) if p is not None)
+
+
+def test_a_fixture_is_certified_with_its_own_gains_on_any_machine(consts):
+    """Issue 21: another machine's Riccati solvers give gains that differ in their last bits;
+    the committed design is certified for the gains it holds, so its certificate is the one
+    the file records, exactly, and only a difference beyond GAIN_TOLERANCE is noted."""
+    from dataclasses import replace
+
+    from model.design import load_design_file
+
+    plant = consts["design"]
+    for key in ("coro_R", "coro_RL"):
+        fixture = load_design_file(section_v._fixture_path(key))
+        for L, noted in ((np.nextafter(plant.L, np.inf), False), (plant.L * (1 + 1e-6), key == "coro_R")):
+            notes = []
+            d = section_v.fixture_design({**consts, "design": replace(plant, L=L)}, key, notes=notes)
+            assert float(fixture.certificate["certified_lower"]) == d.certified_interval[0]
+            assert d.L == fixture.L and d.problem.exact["K"] == fixture.K
+            assert len(notes) == noted, notes
+            if noted:
+                assert "the fixture's own K, L are used and certified" in notes[0]
 
 
 def test_reproduce_out_is_a_file_exit_2(tmp_path, capsys):

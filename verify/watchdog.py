@@ -60,7 +60,8 @@ from typing import Any, Callable
 
 from verify import budget
 
-__all__ = ["WatchResult", "run_watched", "grace_seconds", "fork_available", "killed_document"]
+__all__ = ["WatchResult", "run_watched", "grace_seconds", "fork_available", "killed_document",
+           "die_with_parent"]
 
 
 def fork_available() -> bool:
@@ -122,7 +123,7 @@ def _announcer(fd: int) -> Callable[[dict], None]:
     return announce
 
 
-def _die_with_parent(parent: int) -> None:
+def die_with_parent(parent: int) -> None:
     """Linux: have the kernel send ``SIGKILL`` to this process when its parent dies."""
     if not sys.platform.startswith("linux"):
         return
@@ -140,7 +141,7 @@ def _child(target: Callable[[], int], fd: int, parent: int) -> None:
     """Run ``target`` in the forked child and leave through ``os._exit`` with its code."""
     code = 1
     try:
-        _die_with_parent(parent)
+        die_with_parent(parent)
         budget.set_stage_relay(_announcer(fd))
         code = int(target())
     except SystemExit as exc:                      # argparse-style exits

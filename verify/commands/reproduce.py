@@ -86,6 +86,13 @@ def add_arguments(parser) -> None:
                         help="output directory (created; default ./dosbench-report)")
     parser.add_argument("--quick", action="store_true",
                         help="limit the tightness search (fewer bisection steps, shorter runs)")
+    parser.add_argument("--search", action="store_true",
+                        help="search the designed coders of 'beyond the paper' again (model.design, "
+                             "about 20 s) instead of certifying the committed designs "
+                             "model/data/beyond_*.toml")
+    parser.add_argument("--workers", default=None, metavar="W",
+                        help="processes for the independent stages (default: DOSBENCH_WORKERS, or "
+                             "every core this process may use; 1 runs everything in this process)")
     add_timeout_argument(parser, default=DEFAULT_TIMEOUT)
     add_progress_argument(parser)
     add_json_argument(parser)
@@ -93,6 +100,9 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     timeout = parse_timeout(args.timeout)
+    from verify.parallel import worker_count
+
+    worker_count(args.workers)          # a bad --workers is bad input before any work
     # the output directory is checked before the work (it once failed only after 7 s of it)
     check_output_directory(args.out, list(OUTPUTS), "--out directory")
     show = progress_enabled(args.progress)
@@ -123,9 +133,52 @@ def _html(doc, images) -> str:
     return report.html_report(doc, images)
 
 
+def _figure_task(consts, quick):
+    from model import plotting
+
+    data = plotting.least_N_data(consts["coro"], consts["thm"], consts["origin"], quick=quick)
+    images = {
+        "fig_Nnud.png": plotting.plot_least_N(
+            data["fig:Nnud"], "least N vs nu_d, centre at output estimate (coro:simle_case)", "fig:Nnud"),
+        "fig_Nnud_origin.png": plotting.plot_least_N(
+            data["fig:Nnud_origin"], "least N vs nu_d, centre at origin (coro:simle_case_origin)",
+            "fig:Nnud_origin")}
+    images["fig_Nnudf_3d.png"], images["fig_Nnudf_contour.png"] = \
+        plotting.plot_least_N_surface(data["fig:Nnudf"])
+    return {"data": data, "images": images,
+            "lines": ["  [2/6] figures fig:Nnud, fig:Nnudf, fig:Nnud_origin drawn"]}
+
+
+def _simulation_task(consts, spec):
+    from model import plotting, section_v
+
+    name, title, result, record = section_v.simulation_case(consts, spec)
+    return {"image": plotting.plot_run(result, title=title), "record": record,
+            "lines": [f"  [3/6] {record['label']}: "
+                      + ("converges" if record["verdict"]["converging"] else "does not converge")]}
+
+
+def _designed_figure_task(consts, designs, quick):
+    from model import plotting, section_v
+
+    data = section_v.beyond_figure_data(consts, designs, quick=quick)
+    return {"data": data, "image": plotting.plot_least_N_designed(data),
+            "lines": ["  [5/6] fig:Nnud with the designed coders drawn"]}
+
+
 def _work(args, progress, stats, timing):
-    """The six stages, under the command's time limit."""
-    from model import plotting, report, section_v
+    """The six stages, under the command's time limit.
+
+    Stage 1 (constants) and the designs of stage 5 run here; the figures, the time
+    responses, the tightness bisections and the designed coders' bisections are
+    independent tasks, run side by side on ``--workers`` processes
+    (:func:`model.section_v.run_tasks`); stage 6 runs here again.  ``timing`` holds the
+    seconds of work of each stage (its tasks added up) and ``total``, the wall-clock time.
+    """
+    from model import report, section_v
+    from model.design import design_file_text
+    from model.section_v import ReproduceTask
+    from verify.parallel import worker_count
 
     t_all = time.perf_counter()
     progress("[1/6] constants (design, three schemes, eta)")
@@ -135,46 +188,51 @@ def _work(args, progress, stats, timing):
     claims = section_v.paper_claims(consts)
     timing["constants"] = time.perf_counter() - t
 
-    stats["stage"] = "[2/6] figures"
-    progress("[2/6] figures fig:Nnud, fig:Nnudf, fig:Nnud_origin")
+    stats["stage"] = "[5/6] beyond the paper: designs"
+    progress("[5/6] beyond the paper: designed coders (model.design, "
+             + ("search" if args.search else "committed fixtures certified") + ")")
     t = time.perf_counter()
-    data = plotting.least_N_data(consts["coro"], consts["thm"], consts["origin"], quick=args.quick)
-    images: dict[str, bytes] = {}
-    images["fig_Nnud.png"] = plotting.plot_least_N(
-        data["fig:Nnud"], "least N vs nu_d, centre at output estimate (coro:simle_case)", "fig:Nnud")
-    images["fig_Nnudf_3d.png"], images["fig_Nnudf_contour.png"] = \
-        plotting.plot_least_N_surface(data["fig:Nnudf"])
-    images["fig_Nnud_origin.png"] = plotting.plot_least_N(
-        data["fig:Nnud_origin"], "least N vs nu_d, centre at origin (coro:simle_case_origin)",
-        "fig:Nnud_origin")
-    timing["figures"] = time.perf_counter() - t
+    notes: list[str] = []
+    designs = section_v.beyond_designs(consts, search=args.search, progress=progress, notes=notes)
+    for note in notes:
+        sys.stderr.write(f"dosbench reproduce: note: {note}\n")
+    design_seconds = time.perf_counter() - t
 
-    stats["stage"] = "[3/6] time responses"
-    progress("[3/6] time responses fig:stable, fig:unstable, fig:stable_freq, fig:unstable_freq")
-    t = time.perf_counter()
+    tasks = ([ReproduceTask("figures", "least N", 1000, lambda: _figure_task(consts, args.quick))]
+             + [ReproduceTask("simulations", spec[1], 900, lambda spec=spec: _simulation_task(consts, spec))
+                for spec in section_v.SIMULATIONS]
+             + section_v.tightness_tasks(consts, args.quick)
+             + section_v.beyond_tightness_tasks(designs, args.quick)
+             + [ReproduceTask("beyond_paper", "figure", 500,
+                              lambda: _designed_figure_task(consts, designs, args.quick))])
+    workers = worker_count(args.workers, len(tasks))
+    stats["stage"] = "[2/6]-[5/6] figures, time responses, tightness, beyond the paper"
+    progress(f"[2/6] figures, [3/6] time responses, [4/6] empirical tightness (bisection"
+             + (", quick" if args.quick else "") + "), [5/6] designed coders' tightness: "
+             f"{len(tasks)} tasks on {workers} process{'es' if workers > 1 else ''}")
+    done = section_v.run_tasks(tasks, progress=progress, workers=workers)
+    for stage in ("figures", "simulations", "tightness"):
+        timing[stage] = sum(r["seconds"] for task, r in zip(tasks, done) if task.stage == stage)
+    timing["beyond_paper"] = design_seconds + sum(r["seconds"] for task, r in zip(tasks, done)
+                                                  if task.stage == "beyond_paper")
+    by_stage = {}
+    for task, r in zip(tasks, done):
+        by_stage.setdefault(task.stage, []).append(r)
+    fig = by_stage["figures"][0]
+    data, images = dict(fig["data"]), dict(fig["images"])
     sims = []
-    for name, title, result, record in section_v.section_v_simulations(consts):
-        images[name] = plotting.plot_run(result, title=title)
-        sims.append(record)
-    timing["simulations"] = time.perf_counter() - t
-
-    stats["stage"] = "[4/6] empirical tightness (bisection)"
-    progress("[4/6] empirical tightness (bisection" + (", quick" if args.quick else "") + ")")
-    t = time.perf_counter()
-    tight = section_v.section_v_tightness(consts, quick=args.quick, progress=progress)
-    timing["tightness"] = time.perf_counter() - t
-
-    stats["stage"] = "[5/6] beyond the paper"
-    progress("[5/6] beyond the paper: designed coders (model.design"
-             + (", committed fixtures certified" if args.quick else ", search") + "), tightness")
-    t = time.perf_counter()
-    beyond, found = section_v.beyond_the_paper(consts, quick=args.quick, progress=progress)
-    data["fig:Nnud_designed"] = section_v.beyond_figure_data(consts, found, quick=args.quick)
-    images["fig_Nnud_designed.png"] = plotting.plot_least_N_designed(data["fig:Nnud_designed"])
-    from model.design import design_file_text
-
-    designs = {f"design_{key}.toml": design_file_text(d) for key, d in found.items()}
-    timing["beyond_paper"] = time.perf_counter() - t
+    for spec, r in zip(section_v.SIMULATIONS, by_stage["simulations"]):
+        images[spec[0]] = r["image"]
+        sims.append(r["record"])
+    tight = [r["record"] for r in by_stage["tightness"]]
+    *beyond_runs, designed_fig = by_stage["beyond_paper"]
+    data["fig:Nnud_designed"] = designed_fig["data"]
+    images = {name: images[name] for name in FIGURES[:-1]}
+    images["fig_Nnud_designed.png"] = designed_fig["image"]
+    beyond = section_v.beyond_section(consts, designs, [x for r in beyond_runs for x in r["records"]],
+                                      quick=args.quick, search=args.search, seconds=design_seconds,
+                                      notes=notes)
+    designs_text = {f"design_{key}.toml": design_file_text(d) for key, d in designs.items()}
 
     stats["stage"] = "[6/6] decision-procedure facts"
     progress("[6/6] decision-procedure facts and report")
@@ -182,9 +240,10 @@ def _work(args, progress, stats, timing):
     decision = section_v.decision_facts(consts)
     timing["decision"] = time.perf_counter() - t
     timing["total"] = time.perf_counter() - t_all
+    timing["workers"] = workers
     doc = report.report_document(consts, rows, claims, data, list(images), sims, tight, decision,
                                  timing, beyond=beyond)
-    return doc, images, designs, rows, sims, tight, decision, beyond
+    return doc, images, designs_text, rows, sims, tight, decision, beyond
 
 
 def _print_text(args, rows, sims, tight, decision, beyond) -> None:
