@@ -121,8 +121,14 @@ Examples
 >>> cfg = make_coders(design_gains(load_system("batch_reactor")), "estimate-contractive", 71)
 >>> x0s = initial_states(point_seed("doc", 71, None, 0), 4, 4)
 >>> t = empirical_threshold(cfg, x0s, "rule18", nu_f=None, Pi_d=2, steps=300, iterations=6)
->>> t.bracketed, t.last_converging, t.first_not_converging, t.simulations   # bound: 0.1064
-(True, Fraction(3, 32), Fraction(7, 64), 64)
+>>> t.bracketed, t.first_not_converging - t.last_converging, t.simulations
+(True, Fraction(1, 64), 64)
+>>> Fraction(1, 16) <= t.last_converging < t.first_not_converging <= Fraction(1, 8)   # bound 0.1064
+True
+
+(Here ``[3/32, 7/64]``.  The bracket is asserted within a range, not to the dyadic: a run
+at a value within rounding of a switch may end on either side on a machine with other BLAS
+kernels or SIMD loops, which moves the bracket by one step.)
 """
 
 from __future__ import annotations
