@@ -176,8 +176,9 @@ __all__ = [
     "assemble",
 ]
 
-MAP_FORMAT = 1
-"""Version of the stored per-point results; part of every key (a change recomputes)."""
+MAP_FORMAT = 2
+"""Version of the stored per-point results; part of every key (a change recomputes).
+2: the endpoint verdict counts a bound that underflowed to 0 as converged (issue 25)."""
 
 
 _BREACH_RTOL = 1e-9
@@ -358,19 +359,14 @@ class EmpiricalThreshold:
 
 
 def converged_runs(b, verdict: str = "endpoint") -> np.ndarray:
-    """Per-trajectory verdict of a :class:`model.simulate.BatchResult` (module docstring).
-
-    ``"trend"`` is ``b.converged``; ``"endpoint"`` is
-    :func:`model.simulate.converged_from_bounds` on the two points ``E_{R,T_1}``,
-    ``E_{R,T}``.
-    """
+    """Per-trajectory verdict of a :class:`model.simulate.BatchResult` (module docstring):
+    :func:`model.simulate.verdict_converged` on its bounds (``b.converged`` is the
+    ``endpoint`` one)."""
     from model.simulate import verdict_converged
 
     if verdict not in VERDICTS:
         raise InputError(f"verdict must be one of {', '.join(VERDICTS)}, got {verdict!r}")
-    if verdict == "trend":
-        return np.asarray(b.converged, dtype=bool)
-    return verdict_converged(b.E_R, b.T1, b.final_E_R, b.diverged, "endpoint")
+    return verdict_converged(b.E_R, b.T1, b.final_E_R, b.diverged, verdict)
 
 
 def _constraints(nu_d: Fraction, nu_f: Fraction | None, Pi_d, Pi_f) -> DosConstraints:

@@ -27,14 +27,17 @@ estimate schemes, ``|R_cl z_k|`` with ``z = [x; e]`` for the origin schemes; NaN
 during zoom-out) and the stage.  ``final_E_R`` is ``E_{R,steps}``.
 
 **Convergence (definition).**  A run *converged* when it did not diverge, the
-zoom-in stage was reached at ``T_1 < steps``, the final bound is below the
-bound at the start of zoom-in (``E_{R,steps} < E_{R,T_1}``) and the
-least-squares slope of ``log E_R`` over the zoom-in steps is negative (the ``trend``
-verdict, the default); the ``endpoint`` verdict drops the slope and keeps the two points
-``E_{R,T_1}``, ``E_{R,steps}`` (:func:`verdict_converged`: an attacker that saves its
-slack and spends it in one late burst can make the slope positive while ``E_R`` fell by
-orders of magnitude; :mod:`model.conservatism` explains why only ``endpoint`` is
-guaranteed below the theorem's bound).  Since
+zoom-in stage was reached at ``T_1 < steps`` and the final bound is below the
+bound at the start of zoom-in (``E_{R,steps} < E_{R,T_1}``): the ``endpoint`` verdict,
+:data:`DEFAULT_VERDICT`, the one every command and the tightness searches use.  It is the
+verdict a theorem's condition guarantees: ``E_R`` follows ``eq:E_diff_equation``, so its
+growth over ``[T_1, T)`` depends only on the counts of the DoS pattern, and below the
+theorem's bound (less a finite-horizon margin, :func:`model.conservatism.finite_horizon_margin`)
+``E_{R,T} < E_{R,T_1}`` holds for every admissible pattern.  The ``trend`` verdict also asks
+for a negative least-squares slope of ``log E_R`` over the zoom-in steps
+(:func:`converged_from_bounds`); it has no such guarantee: an attacker that saves its slack
+and spends it in one late burst can make the slope positive while ``E_R`` fell by orders of
+magnitude (:func:`verdict_converged`, :mod:`model.conservatism`).  Since
 ``|e_{R,k}| <= E_{R,k}`` (``lem:ERk_bound``), a decreasing ``E_R`` certifies that the
 estimation error decreases; the state then follows (proof of ``thm:state_conv``).
 A run *diverged* when ``x``, ``xhat`` or ``E_R`` became non-finite or exceeded
@@ -90,12 +93,18 @@ __all__ = [
     "converged_from_bounds",
     "verdict_converged",
     "VERDICTS",
+    "DEFAULT_VERDICT",
     "DIVERGENCE_LIMIT",
 ]
 
 VERDICTS = ("endpoint", "trend")
 """Convergence verdicts of a trajectory: ``trend`` (:func:`converged_from_bounds` on the
 whole zoom-in record) and ``endpoint`` (on its two ends); see the module docstring."""
+
+DEFAULT_VERDICT = "endpoint"
+"""The verdict of ``SimulationResult.converged``, ``BatchResult.converged``, ``dosbench
+simulate``, ``dosbench map`` and the tightness searches (module docstring: the one a
+theorem's condition guarantees)."""
 
 DIVERGENCE_LIMIT = 1e100
 
@@ -124,6 +133,7 @@ class SimulationResult:
     final_E_R : float
         ``E_{R,steps}``.
     converged, diverged : bool
+        ``converged`` by :data:`DEFAULT_VERDICT` (module docstring).
     diverged_step : int or None
     x_final : numpy.ndarray
         ``x_steps``.
@@ -176,7 +186,7 @@ class BatchResult:
 
 
 def converged_from_bounds(E_R: np.ndarray, T1, final_E_R, diverged) -> np.ndarray:
-    """The convergence verdict of the module docstring (vectorized over runs).
+    """The ``trend`` verdict of the module docstring (vectorized over runs).
 
     ``E_R`` has shape ``(runs, steps)`` (NaN outside zoom-in), ``T1`` shape
     ``(runs,)`` with ``-1`` or ``None`` when zoom-in was never reached.
@@ -200,7 +210,7 @@ def converged_from_bounds(E_R: np.ndarray, T1, final_E_R, diverged) -> np.ndarra
     return ok
 
 
-def verdict_converged(E_R: np.ndarray, T1, final_E_R, diverged, verdict: str = "trend") -> np.ndarray:
+def verdict_converged(E_R: np.ndarray, T1, final_E_R, diverged, verdict: str = DEFAULT_VERDICT) -> np.ndarray:
     """Per-run verdict ``verdict`` (one of :data:`VERDICTS`), vectorized like :func:`converged_from_bounds`.
 
     ``"trend"`` is :func:`converged_from_bounds` itself; ``"endpoint"`` applies it to the
@@ -212,6 +222,8 @@ def verdict_converged(E_R: np.ndarray, T1, final_E_R, diverged, verdict: str = "
     False
     >>> bool(verdict_converged(E, [1], [3.5], [False], "endpoint")[0])      # 3.5 < 4
     True
+    >>> bool(verdict_converged(E, [1], [0.0], [False], "endpoint")[0])      # underflowed to 0
+    True
     """
     from verify.errors import InputError
 
@@ -222,9 +234,13 @@ def verdict_converged(E_R: np.ndarray, T1, final_E_R, diverged, verdict: str = "
     E_R = np.atleast_2d(np.asarray(E_R, dtype=float))
     runs, steps = E_R.shape
     T1 = np.atleast_1d(np.asarray([-1 if t is None else t for t in np.atleast_1d(T1)], dtype=np.int64))
+    final = np.atleast_1d(np.asarray(final_E_R, dtype=float))
+    diverged = np.atleast_1d(np.asarray(diverged, dtype=bool))
     inside = (T1 >= 0) & (T1 < steps)
     start = np.where(inside, E_R[np.arange(runs), np.clip(T1, 0, steps - 1)], np.nan)
-    return converged_from_bounds(start[:, None], np.where(inside, 0, -1), final_E_R, diverged)
+    with np.errstate(invalid="ignore"):
+        # a bound that underflowed to 0 fell as far as a float can: converged (NaN compares False)
+        return (~diverged) & inside & (final < start)
 
 
 def _diverging(*values) -> bool:
@@ -362,8 +378,8 @@ def simulate(cfg: CoderConfig, x0: Sequence[float], attacker: Attacker | None = 
         X, XH, U, Q, IDX, SIG, ER, ERN, EX = (a[:end] for a in (X, XH, U, Q, IDX, SIG, ER, ERN, EX))
         STAGE = STAGE[:end]
     T1 = s.T1 if cfg.zoom_out is not None else 0
-    conv = bool(converged_from_bounds(ER[None, :], [T1 if T1 is not None else -1], [final],
-                                      [diverged])[0])
+    conv = bool(verdict_converged(ER[None, :], [T1 if T1 is not None else -1], [final],
+                                  [diverged])[0])
     return SimulationResult(x=X, xhat=XH, u=U, q=Q, index=IDX, sigma=SIG, E_R=ER, e_R_norm=ERN,
                             stage=STAGE, E_x=EX, T1=T1, E_T1=s.E_T1, bound_times=s.bound_times,
                             final_E_R=float(final), converged=conv, diverged=diverged,
@@ -508,7 +524,7 @@ def simulate_batch(cfg: CoderConfig, x0s, *, sigma=None, attacker=None, steps: i
     final = np.where(diverged, np.inf, np.where(zoom_in, E_R, nan))
     # back to trajectory-major views
     rec = {key: np.swapaxes(val, 0, 1) for key, val in rec.items()}
-    conv = converged_from_bounds(rec["E_R"], T1, final, diverged)
+    conv = verdict_converged(rec["E_R"], T1, final, diverged)
     return BatchResult(x=rec.get("x"), xhat=rec.get("xhat"), q=rec.get("q"), u=rec.get("u"),
                        sigma=(~attacks).astype(np.int8), zoom_in=rec["zoom_in"], E_R=rec["E_R"],
                        e_R_norm=rec["e_R_norm"], T1=T1, E_T1=E_T1, final_E_R=final,

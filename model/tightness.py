@@ -88,24 +88,22 @@ def _verdict(E_R, x, T1, steps: int, converged: bool, diverged: bool, attacks: i
     start = T1 if T1 is not None else steps
     er = _slope(E_R[start:])
     xs = _slope(np.max(np.abs(x[start:]), axis=1)) if not diverged else math.nan
-    converging = bool(converged) and xs < 0
-    return {"converging": bool(converging), "E_R_log_slope": er, "x_log_slope": xs,
+    return {"converging": bool(converged), "E_R_log_slope": er, "x_log_slope": xs,
             "diverged": bool(diverged), "T1": T1, "attacks": int(attacks),
             "final_E_R": float(final_E_R)}
 
 
 def run_verdict(result) -> dict:
-    """Convergence of one run: the verdict of :mod:`model.simulate`, and the state's too.
+    """Convergence of one run: the verdict of :mod:`model.simulate`, with the averaged rates.
 
-    ``result.converged`` is the one definition of a converged run
-    (:func:`model.simulate.converged_from_bounds`: not diverged, zoom-in reached,
-    ``E_{R,T} < E_{R,T_1}`` and a negative least-squares slope of ``log E_R`` over the
-    zoom-in steps); on top of it ``|x_k|_inf`` must have a negative least-squares slope
-    of its logarithm over the zoom-in steps as well (the state follows ``E_R`` by the
-    proof of ``thm:state_conv``; checking it catches a coder that breaks that link).
-    Averaged rates are used because DoS bursts make both jump by orders of magnitude;
-    near a threshold the rates are of order ``1e-3`` per step, so the verdict there is
-    only as good as the horizon is long.
+    ``converging`` is ``result.converged``, the one definition of a converged run
+    (:data:`model.simulate.DEFAULT_VERDICT`, the ``endpoint`` verdict: not diverged, zoom-in
+    reached, ``E_{R,T} < E_{R,T_1}``), the verdict a theorem's condition guarantees for
+    every admissible pattern (:mod:`model.conservatism`).  The least-squares slopes of
+    ``log E_R`` and of ``log |x_k|_inf`` over the zoom-in steps are reported beside it; they
+    decide nothing (an attacker that spends its slack in one late burst makes them positive
+    while ``E_R`` fell by orders of magnitude).  Until issue 25 the verdict also asked for
+    both slopes to be negative (the ``trend`` verdict and the state's slope).
 
     Returns
     -------
@@ -295,8 +293,8 @@ class TightnessResult:
             lo, hi = (float(v) for v in self.bracket)
             return (f"no bracket: the endpoints {lo:g} (converging={ends.get(lo)}) and {hi:g} "
                     f"(converging={ends.get(hi)}) do not enclose a switch")
-        return (f"bisection on {self.variable}; verdict = averaged log-rates of E_R and |x| over "
-                f"the zoom-in part of {self.steps} steps"
+        return (f"bisection on {self.variable}; verdict = E_R at step {self.steps} below its "
+                f"value at the start of zoom-in (endpoint verdict)"
                 + ("" if self.monotone else f"; the verdicts seen are NOT monotone in "
                    f"{self.variable} (see evaluations)"))
 

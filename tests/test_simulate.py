@@ -229,7 +229,8 @@ def test_cli_reports_divergence(capsys):
 
 
 def test_cli_verdict_option(capsys):
-    """--verdict names the verdict in the JSON; the exit code follows it; trend is the default."""
+    """--verdict names the verdict in the JSON; the exit code follows it; endpoint is the
+    default (issue 25: the one verdict a theorem's condition guarantees)."""
     import json
 
     from verify.cli import main
@@ -238,10 +239,10 @@ def test_cli_verdict_option(capsys):
             "--dos", "duration=0,0.1", "--steps", "120", "--json"]
     code = main(base)
     doc = json.loads(capsys.readouterr().out)
-    assert doc["verdict"] == "trend" and code == (0 if doc["converged"] else 1)
-    code = main([*base, "--verdict", "endpoint"])
-    doc = json.loads(capsys.readouterr().out)
     assert doc["verdict"] == "endpoint" and code == (0 if doc["converged"] else 1)
+    code = main([*base, "--verdict", "trend"])
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["verdict"] == "trend" and code == (0 if doc["converged"] else 1)
     with pytest.raises(SystemExit) as info:
         main([*base, "--verdict", "slope"])
     assert info.value.code == 2
@@ -264,3 +265,27 @@ def test_endpoint_verdict_accepts_a_late_burst_that_the_trend_rejects():
         assert trend == converged_from_bounds(E, [T1], [final], [False])[0]
         assert endpoint == (final < E[0, T1])            # the definition, independently
         assert not trend or endpoint                     # trend implies endpoint
+        # a bound that underflowed to 0 fell as far as a float can (it once counted as
+        # not converged: log 0 was dropped with the non-finite values)
+        assert verdict_converged(E, [T1], [0.0], [False], "endpoint")[0]
+
+
+def test_every_result_carries_the_default_verdict():
+    """SimulationResult.converged and BatchResult.converged are the endpoint verdict: a run whose
+    E_R fell counts as converged although its record ends on a burst of losses."""
+    import numpy as np
+
+    from model.coders import make_coders
+    from model.plant import design_gains
+    from model.simulate import DEFAULT_VERDICT, simulate, simulate_batch, verdict_converged
+    from verify.systems import load_system
+
+    assert DEFAULT_VERDICT == "endpoint"
+    cfg = make_coders(design_gains(load_system("batch_reactor")), "estimate-contractive", 71)
+    # received for 150 steps, then lost for 12: E_R falls by orders of magnitude, then grows
+    sigma = "1" * 150 + "0" * 12
+    r = simulate(cfg, [0, 0.5, 0.5, 1], sigma=sigma, steps=len(sigma))
+    b = simulate_batch(cfg, [[0, 0.5, 0.5, 1]], sigma=[[int(c) for c in sigma]])
+    end = verdict_converged(r.E_R[None, :], [r.T1], [r.final_E_R], [r.diverged], "endpoint")[0]
+    assert r.converged == b.converged[0] == end
+    assert r.final_E_R < r.E_R[r.T1] and r.converged and np.isfinite(r.final_E_R)

@@ -7,12 +7,12 @@ the Section V choice of R (override with --R).  The zoom-out stage
 (Section IV-A; --zoom-out consecutive|general|redundant, or none for a
 zoom-in-only run with |x0| <= E0) needs an odd N.
 
-A run "converged" when it did not diverge, reached the zoom-in stage, ended with
-E_R below its value at the start of zoom-in, and (--verdict trend, the default) the
-least-squares slope of log E_R over the zoom-in steps is negative; --verdict endpoint
-drops the slope (an attacker that spends its slack in one late burst can make the
-slope positive while E_R fell by orders of magnitude; model.conservatism shows why
-only endpoint is guaranteed below the theorem's bound).  Exit 0 converged, 1 not converged
+A run "converged" when it did not diverge, reached the zoom-in stage and ended with
+E_R below its value at the start of zoom-in (--verdict endpoint, the default, as
+dosbench map, reproduce and design --tightness: the verdict a theorem's condition
+guarantees, model.simulate); --verdict trend also asks for a negative least-squares
+slope of log E_R over the zoom-in steps (an attacker that spends its slack in one
+late burst can make the slope positive while E_R fell by orders of magnitude).  Exit 0 converged, 1 not converged
 (or diverged), 2 bad input (one line on stderr, nothing written), 3 the --timeout
 (default 60 s, over all the work: system, gains, constants, simulation, plot) ran
 out (nothing written; with --json the partial statistics: stage, step).
@@ -42,7 +42,7 @@ import math
 from model.conditions import SCHEMES
 from model.dos import MAX_LOOKAHEAD
 from model.floats import to_float
-from model.simulate import VERDICTS, verdict_converged
+from model.simulate import DEFAULT_VERDICT, VERDICTS, verdict_converged
 from verify.budget import time_limit
 from verify.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
                                      add_timeout_argument, parse_nonnegative_int, parse_positive_int,
@@ -92,9 +92,10 @@ def add_arguments(parser) -> None:
                              "with key L); must agree with the L of a design file given to --R")
     parser.add_argument("--seed", default="0", metavar="S",
                         help="seed of the random attacker (integer >= 0)")
-    parser.add_argument("--verdict", choices=VERDICTS[::-1], default="trend",
-                        help="convergence verdict: trend (default: E_R fell and its log-slope is "
-                             "negative) or endpoint (E_R fell: as dosbench map)")
+    parser.add_argument("--verdict", choices=VERDICTS, default=DEFAULT_VERDICT,
+                        help="convergence verdict: endpoint (default: E_R ended below its value at "
+                             "the start of zoom-in, the verdict a theorem guarantees; as map and "
+                             "reproduce) or trend (also a negative log-slope of E_R)")
     parser.add_argument("--plot", metavar="PNG", help="write a plot like fig:stable")
     parser.add_argument("--csv", metavar="CSV", help="write the per-step records as CSV")
     add_timeout_argument(parser)
