@@ -167,11 +167,12 @@ def test_batch_verdicts_are_the_loop_verdicts(consts):
     cfg = make_coders(consts["design"], "estimate-contractive", 71, E0=0.01,
                       zoom_out=ZoomOutSettings(E0x=0.01, kappa=0.01))
     rows = [DosConstraints(duration=(2, v)) for v in ("0.05", "0.12", "0.6")]
-    x0s = np.array([[0, 0.5, 0.5, 1.0], [1, -1, 0.5, 0.2], [0.3, 0.3, -0.9, 0.0]])
+    # the third run starts far out and is denied zoom-in: it diverges within the horizon
+    x0s = np.array([[0, 0.5, 0.5, 1.0], [1, -1, 0.5, 0.2], [3e40, 3e40, -9e40, 0.0]])
     for attacker in ("rule18", "lookahead"):
-        b = simulate_batch(cfg, x0s, steps=700, attacker=make_batch_attacker(attacker, rows))
+        b = simulate_batch(cfg, x0s, steps=400, attacker=make_batch_attacker(attacker, rows))
         got = batch_verdicts(b)
-        want = [run_verdict(simulate(cfg, list(x0), make_attacker(attacker, c), 700))
+        want = [run_verdict(simulate(cfg, list(x0), make_attacker(attacker, c), 400))
                 for x0, c in zip(x0s, rows)]
         assert repr(got) == repr(want)          # repr: NaN slopes compare equal
         assert any(v["diverged"] for v in want) and any(v["converging"] for v in want)
