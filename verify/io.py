@@ -310,14 +310,19 @@ def check_output_path(path: str | Path, what: str = "output file") -> None:
     verify.errors.InputError: cannot write output file /proc/out.json: cannot create files in /proc (...)
     """
     target = _output_target(path, what)
+    fd, tmp = _temporary(target, path, what, ".check")
+    os.close(fd)
+    os.unlink(tmp)
+
+
+def _temporary(target: Path, path: str | Path, what: str, suffix: str) -> tuple[int, str]:
+    """A new temporary file next to ``target`` (the one place dosbench makes one)."""
     directory = target.parent if str(target.parent) else Path(".")
     try:
-        fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=".check")
+        return tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=suffix)
     except OSError as exc:
         raise InputError(f"cannot write {what} {path}: cannot create files in {directory} "
                          f"({exc.strerror or exc})") from None
-    os.close(fd)
-    os.unlink(tmp)
 
 
 def check_output_paths(targets: list[tuple[str | Path | None, str]]) -> None:
@@ -345,45 +350,68 @@ def check_output_paths(targets: list[tuple[str | Path | None, str]]) -> None:
 def write_all(files: list[tuple[str | Path, str | bytes, str]]) -> None:
     """Write several output files all or nothing: ``[(path, data, what), ...]``.
 
-    Every file is first written to a temporary file next to its target; only when all
-    are written are they renamed into place (one ``os.replace`` each, which does not fail
-    on a checked target).  If a temporary file cannot be written (disk full, a folder that
-    became read-only), every temporary file is removed and no target is touched.
+    The one writer of dosbench (:func:`write_atomic` and :func:`write_directory` are this
+    function).  Every file is first written to a temporary file next to its target (text
+    as UTF-8), flushed to the disk (``fsync``) and given the permissions a plain ``open()``
+    would give it (the umask, not the ``0600`` of :func:`tempfile.mkstemp`); only when all
+    are written are they renamed into place (one ``os.replace`` each, which does not fail on
+    a checked target), and the folders are synced so that the renames survive a crash.  If
+    a temporary file cannot be written (disk full, a folder that became read-only), every
+    temporary file is removed and no target is touched.  A symbolic link is followed (its
+    target is replaced, not the link).
 
     Raises
     ------
     InputError
-        A target cannot be written (see :func:`check_output_path`).
+        A target cannot be written (see :func:`check_output_path`), or the disk refused
+        the data (full, quota, I/O error).
     """
     staged: list[tuple[str, Path]] = []
     try:
         for path, data, what in files:
             target = _output_target(path, what)
-            directory = target.parent if str(target.parent) else Path(".")
-            try:
-                fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=".tmp")
-            except OSError as exc:
-                raise InputError(f"cannot write {what} {path}: cannot create files in {directory} "
-                                 f"({exc.strerror or exc})") from None
+            fd, tmp = _temporary(target, path, what, ".tmp")
             staged.append((tmp, target))
             try:
-                with os.fdopen(fd, "wb" if isinstance(data, bytes) else "w") as handle:
-                    handle.write(data)
+                with os.fdopen(fd, "wb") as handle:
+                    handle.write(data if isinstance(data, bytes) else data.encode("utf-8"))
+                    handle.flush()
+                    os.fsync(handle.fileno())
             except OSError as exc:
                 raise InputError(f"cannot write {what} {path} ({exc.strerror or exc})") from None
         umask = os.umask(0)
         os.umask(umask)
-        for tmp, target in staged:
-            os.chmod(tmp, 0o666 & ~umask)
-        for tmp, target in staged:
-            os.replace(tmp, target)
+        try:
+            for tmp, target in staged:
+                os.chmod(tmp, 0o666 & ~umask)
+            for tmp, target in staged:
+                os.replace(tmp, target)
+        except OSError as exc:
+            raise InputError(f"cannot write {target} ({exc.strerror or exc})") from None
+        folders = {str(target.parent if str(target.parent) else Path(".")) for _, target in staged}
         staged = []
+        for folder in folders:
+            _sync_folder(folder)
     finally:
         for tmp, _ in staged:
             try:
                 os.unlink(tmp)
             except OSError:
                 pass
+
+
+def _sync_folder(folder: str) -> None:
+    """``fsync`` a folder (its new entries); a file system that cannot is left as it is."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
 
 
 def _missing_directories(path: Path, what: str) -> list[Path]:
@@ -466,11 +494,7 @@ def write_directory(path: str | Path, files: dict[str, str | bytes], what: str =
 
 
 def write_atomic(path: str | Path, data: str | bytes, what: str = "output file") -> None:
-    """Write a file completely or not at all (temporary file in the same folder, then rename).
-
-    The file gets the permissions a plain ``open()`` would give it (the umask),
-    not the ``0600`` of :func:`tempfile.mkstemp`.  A symbolic link is followed (its target
-    is replaced, not the link).
+    """Write a file completely or not at all: :func:`write_all` of one file.
 
     Raises
     ------
@@ -478,26 +502,4 @@ def write_atomic(path: str | Path, data: str | bytes, what: str = "output file")
         The target is a directory or a device, or its folder does not exist or is not
         writable (see :func:`check_output_path`, which commands call before their work).
     """
-    target = _output_target(path, what)
-    directory = target.parent if str(target.parent) else Path(".")
-    mode = "wb" if isinstance(data, bytes) else "w"
-    try:
-        fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=".tmp")
-    except OSError as exc:
-        raise InputError(f"cannot write {what} {path}: cannot create files in {directory} "
-                         f"({exc.strerror or exc})") from None
-    try:
-        with os.fdopen(fd, mode) as handle:
-            handle.write(data)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, target)
-    except BaseException as exc:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        if isinstance(exc, OSError):      # disk full, quota, I/O error: bad environment, not a bug
-            raise InputError(f"cannot write {what} {path} ({exc.strerror or exc})") from None
-        raise
+    write_all([(path, data, what)])
