@@ -1564,40 +1564,39 @@ def certify_design(problem: DesignProblem, R, L=None, *, kind: str = "given") ->
 
 # -- the design file -----------------------------------------------------------------------
 
-def _toml_matrix(M: np.ndarray) -> str:
-    rows = ",\n".join("  [" + ", ".join(f'"{repr(float(v))}"' for v in row) + "]" for row in M)
-    return "[\n" + rows + ",\n]"
+def _float_rows(M: np.ndarray) -> list[list[str]]:
+    """Float entries as their shortest repr, which :mod:`verify.numbers` reads back exactly."""
+    return [[repr(float(v)) for v in row] for row in M]
 
 
-def _toml_exact_matrix(M) -> str:
-    rows = ",\n".join("  [" + ", ".join(f'"{format_exact(Fraction(int(M[i, j].p), int(M[i, j].q)))}"' for j in range(M.ncols())) + "]"
-                      for i in range(M.nrows()))
-    return "[\n" + rows + ",\n]"
+def _toml_scalar(v):
+    """A certificate value for TOML: booleans and integers as such, floats as their repr strings
+    (read back exactly), anything else as its text."""
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    return str(v)
 
 
-def _toml_value(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        return f'"{repr(v)}"'
-    return '"' + str(v).replace("\\", "\\\\").replace('"', '\\"') + '"'
+def _exact_rows(M) -> list[list[str]]:
+    return [[format_exact(Fraction(int(M[i, j].p), int(M[i, j].q))) for j in range(M.ncols())]
+            for i in range(M.nrows())]
 
 
 def design_file_text(d: CoderDesign) -> str:
     """The TOML design file: exact ``R`` (``R_imag``), ``[design]`` gains, ``[certificate]``."""
+    from verify.io import toml_text
+
     p = d.problem
     R = d.R_float
-    lines = ["# dosbench design file, written by `dosbench design` (model/design.py).",
-             "# Every matrix entry is a decimal string read exactly (verify.numbers).",
-             f"# {p.label} ({p.scheme}) for system {p.system!r}.",
-             "R = " + _toml_matrix(np.real(R))]
+    doc: dict = {"R": _float_rows(np.real(R))}
     if np.iscomplexobj(R) and np.any(np.imag(R)):
-        lines.append("R_imag = " + _toml_matrix(np.imag(R)))
-    lines += ["", "[design]", "# the gains the design is certified with (keys of a system file's [design])",
-              "K = " + _toml_exact_matrix(p.exact["K"]), "L = " + _toml_exact_matrix(d.L), "",
-              "[certificate]"]
+        doc["R_imag"] = _float_rows(np.imag(R))
+    # the gains the design is certified with (keys of a system file's [design])
+    doc["design"] = {"K": _exact_rows(p.exact["K"]), "L": _exact_rows(d.L)}
     cert = {"system": p.system, "scheme": p.scheme, "theorem": p.label, "objective": p.objective,
             "N": d.N, "nu_d": None if p.nu_d is None else str(p.nu_d),
             "nu_f": str(p.nu_f) if p.general and p.objective != "nu_f" else None, "free": p.free, "zoom_out": p.zoom_out,
@@ -1606,10 +1605,10 @@ def design_file_text(d: CoderDesign) -> str:
             "nu_d_bound_lower": None if d.nu_d_interval is None else d.nu_d_interval[0],
             "rho": d.certified.to_json()["rho_exact"], "method": d.search.method,
             "complete": d.search.complete}
-    for k, v in cert.items():
-        if v is not None:
-            lines.append(f"{k} = {_toml_value(v)}")
-    return "\n".join(lines) + "\n"
+    doc["certificate"] = {k: _toml_scalar(v) for k, v in cert.items() if v is not None}
+    return toml_text(doc, ["dosbench design file, written by `dosbench design` (model/design.py).",
+                           "Every matrix entry is a decimal string read exactly (verify.numbers);",
+                           "[design] holds the gains K, L the design is certified with."])
 
 
 def write_design_file(d: CoderDesign, path: str | Path) -> None:

@@ -146,11 +146,6 @@ def ring_consensus(n: int, eps: Any, agents: Iterable[int] = (0,)) -> System:
                   source="verify.families.ring_consensus")
 
 
-def _toml_matrix(M: flint.fmpq_mat) -> str:
-    rows = ["  [" + ", ".join(json.dumps(v) for v in row) + "]," for row in matrix_to_strings(M)]
-    return "[\n" + "\n".join(rows) + "\n]"
-
-
 def system_toml(system: System) -> str:
     """A discrete-time system as the text of a TOML system file (read back by :func:`verify.systems.load_system`).
 
@@ -164,17 +159,19 @@ def system_toml(system: System) -> str:
     >>> parse_system(tomllib.loads(system_toml(s))).A == s.A
     True
     """
+    from verify.io import toml_text
+
     if system.time != "discrete":
         raise InvalidArgument("system_toml writes discrete-time systems only")
-    lines = [f"name = {json.dumps(system.name)}"]
+    doc: dict = {"name": system.name}
     if system.description:
-        lines.append(f"description = {json.dumps(system.description)}")
-    lines.append('time = "discrete"')
-    lines.append(f"A = {_toml_matrix(system.A)}")
+        doc["description"] = system.description
+    doc["time"] = "discrete"
+    doc["A"] = matrix_to_strings(system.A)
     if system.B is not None:
-        lines.append(f"B = {_toml_matrix(system.B)}")
-    lines.append(f"C = {_toml_matrix(system.C)}")
-    return "\n".join(lines) + "\n"
+        doc["B"] = matrix_to_strings(system.B)
+    doc["C"] = matrix_to_strings(system.C)
+    return toml_text(doc)
 
 
 def write_system_file(system: System, path: str | Path) -> Path:

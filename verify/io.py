@@ -67,6 +67,7 @@ from verify.errors import DocumentError, InputError, SystemFileError
 from verify.numbers import MAX_DIGITS
 
 __all__ = [
+    "toml_text",
     "MAX_DEPTH",
     "MAX_FILE_BYTES",
     "read_text_file",
@@ -291,6 +292,30 @@ def _output_target(path: str | Path, what: str) -> Path:
     elif not stat.S_ISDIR(folder.st_mode):
         raise InputError(f"cannot write {what} {text}: {directory} is not a directory")
     return target
+
+
+def toml_text(document: dict, header: tuple[str, ...] | list[str] = ()) -> str:
+    r"""A TOML document as text, written by ``tomli_w`` (every TOML file dosbench writes).
+
+    ``tomli_w`` escapes every string (names, descriptions, notes), so whatever a system
+    file may name itself reads back as itself; ``header`` lines become ``#`` comments (our
+    own text: a line with a line break is refused).
+
+    Examples
+    --------
+    >>> text = toml_text({"name": 'a "ring"\nwith\ttabs 😀', "A": [["1/3"]]}, ["a system"])
+    >>> print(text.splitlines()[0])
+    # a system
+    >>> tomllib.loads(text)["name"] == 'a "ring"\nwith\ttabs 😀'
+    True
+    """
+    import tomli_w
+
+    for line in header:
+        if "\n" in line or "\r" in line:
+            raise ValueError(f"a TOML comment line must be one line: {line!r}")
+    comments = "".join(f"# {line}\n" for line in header)
+    return comments + tomli_w.dumps(document)
 
 
 def check_output_path(path: str | Path, what: str = "output file") -> None:
