@@ -21,11 +21,16 @@ def test_setup_commands_are_the_two_documented_ones():
 
 
 def test_python_api_snippet_runs():
-    api = README.split("## Python API", 1)[1]
-    code = re.search(r"```python\n(.*?)```", api, flags=re.S).group(1)
+    api = README.split("## Python API", 1)[1].split("\n## ", 1)[0]
+    first, front = re.findall(r"```python\n(.*?)```", api, flags=re.S)[:2]
     namespace: dict = {}
-    exec(compile(code, "<README.md>", "exec"), namespace)   # our own README, not user input
+    exec(compile(first, "<README.md>", "exec"), namespace)   # our own README, not user input
     assert namespace["s"].name == "circulant4"
+    namespace = {}
+    exec(compile(front, "<README.md>", "exec"), namespace)   # the front door snippet
+    E = namespace["E"]
+    assert repr(E) == "ExceptionalSet(generic rank 2 of 2x2 over Q(k); exceptional: k = 0 (rank 1))"
+    assert namespace["verify"].decide(namespace["plant"], varpi=2).verdict == "observable"
 
 
 def test_property_check_example_runs_and_can_fail():

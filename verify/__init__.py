@@ -17,6 +17,22 @@ their convention (``σ = 1`` received, :mod:`verify.dos`), the zoom-out bounds o
 ``thm:DoS_frequency_duration`` / ``thm:DoS_duration`` (:mod:`verify.consecutive`),
 the modes (:mod:`verify.observability`).
 
+The Python front door: the queries a user makes are exported here (``load_system``,
+``decide``, ``max_varpi``, ``worst_case_time``, ``structure``, ``generic_rank``,
+``symbolic_observability_matrix``, ``exceptional_set``, ``decide_family``), each taking
+lists, numpy arrays, SymPy matrices (symbols for parameters), a ``verify.System`` or a
+discrete-time ``control.StateSpace`` (:mod:`verify.inputs`).
+
+>>> import sympy, verify
+>>> k = sympy.Symbol("k")
+>>> A, C = sympy.Matrix([[0, 1], [-1, k]]), sympy.Matrix([[1, 0]])
+>>> verify.exceptional_set(verify.symbolic_observability_matrix(A, C, [0, 2]))
+ExceptionalSet(generic rank 2 of 2x2 over Q(k); exceptional: k = 0 (rank 1))
+>>> verify.decide(verify.load_system("circulant4"), varpi=1).verdict
+'not_observable'
+>>> verify.worst_case_time(verify.load_system("batch_reactor"), 1).worst_case_time
+4
+
 References
 ----------
 M. Wakaiki, A. Cetinkaya, H. Ishii, *Stabilization of networked control systems
@@ -38,9 +54,35 @@ from verify.systems import System, load_system
 from verify.certificates import check_certificate
 from verify.decide import Certificate, Decision, decide, max_varpi
 from verify.dos import DosConstraints, Violation
-from verify.symbolic import ParametricSystem, exceptional_set, symbolic_matrix
+from verify.symbolic import (ParametricSystem, exceptional_set, generic_rank, symbolic_matrix,
+                             symbolic_observability_matrix)
+# as for ``decide``: the module ``verify.structure`` is loaded first, then the name is the
+# function (``structure(A, C)`` is ``verify.structure.eigenvalue_structure``)
+import verify.structure  # noqa: E402  (binds the submodule before the function replaces it)
+from verify.structure import eigenvalue_structure as structure  # noqa: E402
 
 __version__ = "0.1.0"
+
+# The front door's heavier queries load their modules (networkx among them) on first use, so
+# ``import verify`` and the ``dosbench`` command stay light (PEP 562).
+_LAZY = {
+    "worst_case_time": ("verify.explore", "worst_case_time"),
+    "WorstCaseResult": ("verify.explore", "WorstCaseResult"),
+    "decide_family": ("verify.family", "decide_family"),
+    "FamilyDecision": ("verify.family", "FamilyDecision"),
+    "family_of": ("verify.inputs", "family_of"),
+}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        module, attribute = _LAZY[name]
+        value = getattr(importlib.import_module(module), attribute)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'verify' has no attribute {name!r}")
 
 __all__ = [
     "BudgetExhausted", "DimensionError", "DosbenchError", "InputError", "InvalidArgument",
@@ -50,5 +92,7 @@ __all__ = [
     "observability_index", "unobservable_subspace",
     "decide", "max_varpi", "Decision", "Certificate", "check_certificate",
     "DosConstraints", "Violation",
-    "ParametricSystem", "symbolic_matrix", "exceptional_set",
+    "ParametricSystem", "symbolic_matrix", "exceptional_set", "generic_rank",
+    "symbolic_observability_matrix", "family_of", "decide_family", "FamilyDecision",
+    "worst_case_time", "WorstCaseResult", "structure",
 ]

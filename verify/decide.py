@@ -210,6 +210,12 @@ class Decision:
         """True for the verdict ``"observable"``."""
         return self.verdict == "observable"
 
+    def __repr__(self) -> str:
+        cert = "" if self.certificate is None else \
+            f", certificate sigma = {self.certificate.prefix}({self.certificate.cycle})^w"
+        return (f"Decision({self.verdict} under varpi = {self.varpi}, {self.mode}, n = {self.n}, "
+                f"period L = {self.period}{cert})")
+
 
 # -- validation ---------------------------------------------------------------
 
@@ -375,14 +381,16 @@ def _certificate_from(part: _Part, found: ResidueSet) -> Certificate:
 
 # -- public API ---------------------------------------------------------------
 
-def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
+def decide(A: Any, C: Any = None, varpi: int | None = None, mode: Mode = "observability", *,
            budget: int = DEFAULT_BUDGET, progress: Any = None) -> Decision:
     """Decide observability (or reconstructability) under at most ``varpi`` consecutive losses.
 
     Parameters
     ----------
     A, C : flint.fmpq_mat or anything :func:`verify.matrices.exact_matrix` accepts
-        ``n x n`` and ``p x n``, rational.
+        ``n x n`` and ``p x n``, rational.  Or one system in the place of ``A``
+        (:mod:`verify.inputs`: a :class:`verify.systems.System`, a discrete-time
+        ``control.StateSpace``), then ``decide(system, varpi)``.
     varpi : int
         ``ϖ >= 0``, the largest number of consecutive lost packets.
     mode : {"observability", "reconstructability"}
@@ -417,8 +425,13 @@ def decide(A: Any, C: Any, varpi: int, mode: Mode = "observability", *,
     'observable'
     >>> decide([["3/5", "-4/5"], ["4/5", "3/5"]], [[1, 0]], 1000).verdict   # irrational rotation
     'observable'
+    >>> from verify.systems import load_system
+    >>> decide(load_system("circulant4"), varpi=1)
+    Decision(not_observable under varpi = 1, observability, n = 4, period L = 4, certificate sigma = (10)^w)
     """
-    A, C = _pair(A, C)
+    from verify.inputs import system_question
+
+    A, C, varpi = system_question(A, C, varpi)
     varpi = validate_varpi(varpi)
     mode = validate_mode(mode)
     return _decide(A, C, varpi, mode, _state_budget(budget, progress))
@@ -489,7 +502,7 @@ def _decide(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int, mode: str,
                     states_explored=explored, **common)
 
 
-def max_varpi(A: Any, C: Any, mode: Mode = "observability", *,
+def max_varpi(A: Any, C: Any = None, mode: Mode = "observability", *,
               budget: int = DEFAULT_BUDGET, progress: Any = None) -> int | str:
     """The largest ``ϖ`` under which the verdict is observable.
 
@@ -511,8 +524,13 @@ def max_varpi(A: Any, C: Any, mode: Mode = "observability", *,
     'unbounded'
     >>> max_varpi([[1, 0], [0, 0]], [[1, 1]]), max_varpi([[1, 0], [0, 0]], [[1, 1]], "reconstructability")
     (0, 'unbounded')
+    >>> from verify.systems import load_system
+    >>> max_varpi(load_system("batch_reactor"))                   # one system: A, C from it
+    'unbounded'
     """
-    A, C = _pair(A, C)
+    from verify.inputs import system_question
+
+    A, C, mode = system_question(A, C, mode, "observability", name="mode")
     mode = validate_mode(mode)
     return _max_varpi(A, C, mode, _state_budget(budget, progress))
 

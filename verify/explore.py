@@ -279,6 +279,13 @@ class WorstCaseResult:
     method: str = "layers over Q"
     graph: nx.DiGraph | None = field(default=None, compare=False, repr=False)
 
+    def __repr__(self) -> str:
+        if self.resolved:
+            what = f"worst time {self.worst_case_time} by {self.worst_case_pattern}"
+        else:
+            what = f"unresolved ({self.unresolved_reason}: {self.unresolved_pattern})"
+        return f"WorstCaseResult({what}, {self.mode}, {self.model})"
+
     def to_dict(self) -> dict:
         """JSON-ready dict (without the graph)."""
         return {
@@ -826,7 +833,7 @@ def _runs_modulo_primes(A, C, varpi, mode, model_name, *, max_states, progress, 
     return None
 
 
-def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str = "observability",
+def worst_case_time(A: Any, C: Any = None, model: Any = None, mode: str = "observability",
                     horizon: int | None = None, max_states: int | None = None,
                     timeout: float | None = None, progress: ProgressCallback | None = None,
                     keep_graph: bool = False, prune: bool | None = None) -> WorstCaseResult:
@@ -834,11 +841,13 @@ def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str 
 
     Parameters
     ----------
-    A, C : flint.fmpq_mat
-        The plant (``n x n``, ``p x n``), exact.
-    model : networkx.DiGraph or DosConstraints
+    A, C : flint.fmpq_mat or anything :func:`verify.matrices.exact_matrix` accepts
+        The plant (``n x n``, ``p x n``), exact; or one system in the place of ``A``
+        (:mod:`verify.inputs`), then ``worst_case_time(system, model)``.
+    model : networkx.DiGraph, DosConstraints or int
         A DoS automaton or the slack automaton of :class:`~verify.dos.DosConstraints`
-        (duration, frequency and consecutive bounds).
+        (duration, frequency and consecutive bounds); an integer ``ϖ`` means
+        :func:`verify.dos.bounded_runs` ``(ϖ)``.
     mode : {"observability", "reconstructability"}
         Observability: ``O_σ(k)`` of full column rank.  Reconstructability:
         ``W_k = {0}`` (the current state is determined).
@@ -888,7 +897,19 @@ def worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mode: str 
     (4, 6)
     >>> worst_case_time(A, C, periodic("01")).worst_case_pattern
     '0101'
+    >>> from verify.systems import load_system
+    >>> worst_case_time(load_system("batch_reactor"), 3)          # one system, at most 3 losses
+    WorstCaseResult(worst time 8 by 00010001, observability, bounded_runs(varpi=3))
     """
+    from verify.dos import bounded_runs
+    from verify.inputs import system_question
+
+    A, C, model = system_question(A, C, model, name="model")
+    if model is None:
+        raise InvalidArgument("worst_case_time needs a DoS model (an automaton, DosConstraints or "
+                              "an integer varpi)")
+    if isinstance(model, int) and not isinstance(model, bool):
+        model = bounded_runs(model)
     check_budget_args(horizon, max_states, timeout)
     memory_limit_bytes()                         # a bad DOSBENCH_MAX_MEMORY is bad input now
     m = as_model(model)

@@ -896,6 +896,36 @@ class FamilyDecision:
     complete: bool
     reason: str
 
+    def _question(self) -> str:
+        return "max_varpi" if self.varpi is None else f"varpi = {self.varpi}"
+
+    def __repr__(self) -> str:
+        g = self.generic
+        answer = f"max_varpi {g.max_varpi}" if self.varpi is None else g.verdict
+        points = ", ".join(f"{self.family.parameter_names[0]} = {p.value}: "
+                           + (f"max_varpi {p.max_varpi}" if self.varpi is None else p.verdict)
+                           for p in self.points)
+        rest = f"; exceptional {points}" if self.points else (
+            f"; {len(self.conditions)} candidate condition(s)" if self.conditions else "; no exceptional value")
+        return (f"FamilyDecision({self.family.name!r}, {self.mode}, {self._question()}: generic "
+                f"{answer}{rest}{'' if self.complete else '; NOT complete'})")
+
+    def _repr_html_(self) -> str:
+        import html
+
+        g = self.generic
+        name = self.family.parameter_names[0] if self.family.parameter_names else "p"
+        head = (f"<p><b>{html.escape(self.family.name)}</b>, {self.mode}, {self._question()}: generic "
+                f"answer <b>{html.escape(str(g.verdict if self.varpi is not None else g.max_varpi))}"
+                f"</b> (period L = {g.period}){'' if self.complete else ', <b>not complete</b>'}</p>")
+        rows = "".join(f"<tr><td>{html.escape(name)} = {html.escape(str(p.value))}</td>"
+                       f"<td>{html.escape(str(p.verdict if self.varpi is not None else p.max_varpi))}</td>"
+                       f"<td>{html.escape(', '.join(map(str, p.causes)))}</td></tr>" for p in self.points)
+        table = (f"<table><tr><th>exceptional value</th><th>answer</th><th>causes</th></tr>{rows}</table>"
+                 if rows else "<p>no exceptional value of degree &le; "
+                 f"{self.degree}</p>")
+        return head + table
+
 
 def realization_at(family: ParametricSystem, point: dict) -> tuple[flint.fmpq_mat, flint.fmpq_mat]:
     """``(A, C)`` of the rational realization at a point: :meth:`ParametricSystem.at` (restriction of
@@ -1037,7 +1067,9 @@ def decide_family(family: ParametricSystem, varpi: int | None = None, mode: str 
 
     Parameters
     ----------
-    family : ParametricSystem
+    family : ParametricSystem or (A, C)
+        The family, or a pair of matrices over ``Q(p)`` (SymPy matrices whose free symbols
+        are the parameters; :func:`verify.inputs.family_of`).
     varpi : int or None
         The question: the verdict under at most ``varpi`` consecutive losses, or (None) ``max_varpi``.
     mode : {"observability", "reconstructability"}
@@ -1068,11 +1100,14 @@ def decide_family(family: ParametricSystem, varpi: int | None = None, mode: str 
     ----------
     ``assump:consecutiveDOS``; Theorems A-C of this module.
     """
+    if not isinstance(family, ParametricSystem):
+        from verify.inputs import family_of
+
+        family = family_of(*family) if isinstance(family, tuple) and len(family) == 2 \
+            else family_of(family)
     from verify.decide import DEFAULT_BUDGET, validate_varpi
     from verify.observability import validate_mode
 
-    if not isinstance(family, ParametricSystem):
-        raise InvalidArgument(f"decide_family needs a ParametricSystem, got {type(family).__name__}")
     if varpi is not None:
         varpi = validate_varpi(varpi)
     mode = validate_mode(mode)

@@ -540,14 +540,15 @@ def one_cycle_max_varpi(zeta1: int, n1: int) -> int | str:
     return -(-zeta1 // (n1 - 1)) - 2
 
 
-def eigenvalue_structure(A: flint.fmpq_mat, C: flint.fmpq_mat | None = None) -> Structure:
+def eigenvalue_structure(A: Any, C: Any = None) -> Structure:
     """Eigenvalue classes of ``A``, ``assump:diagonal``, ``assump:single_output`` and the bounds.
 
     Parameters
     ----------
-    A : flint.fmpq_mat
-        Square rational matrix (the discrete-time plant matrix).
-    C : flint.fmpq_mat, optional
+    A : flint.fmpq_mat or anything :func:`verify.matrices.exact_matrix` accepts
+        Square rational matrix (the discrete-time plant matrix); or one system
+        (:mod:`verify.inputs`: its ``A`` and ``C``).
+    C : flint.fmpq_mat or matrix, optional
         Output matrix; needed for ``single_output`` / ``observable`` and ``bounds.applies``.
 
     Returns
@@ -569,6 +570,14 @@ def eigenvalue_structure(A: flint.fmpq_mat, C: flint.fmpq_mat | None = None) -> 
     ----------
     ``assump:diagonal``, ``assump:single_output``, ``thm:prime``, ``lem:one_cycle``.
     """
+    from verify.inputs import is_system, plant_pair
+    from verify.matrices import exact_matrix
+
+    if is_system(A) and C is None:
+        A, C = plant_pair(A)
+    else:
+        A = exact_matrix(A, name="A")
+        C = None if C is None else exact_matrix(C, name="C")
     if A.nrows() != A.ncols():
         raise DimensionError(f"A must be square, got {A.nrows()}x{A.ncols()}")
     if C is not None and C.ncols() != A.nrows():

@@ -322,6 +322,10 @@ class SymbolicMatrix:
 
         return sympy.latex(self.to_sympy())
 
+    def _repr_latex_(self) -> str:
+        """The matrix as LaTeX in a notebook (:meth:`latex`)."""
+        return f"${self.latex()}$"
+
     def to_strings(self) -> list[list[str]]:
         """Entries as strings in the grammar of :mod:`verify.expressions` (the file format)."""
         return [[_entry_text(e) for e in row] for row in self.row_lists()]
@@ -525,24 +529,35 @@ def _from_polynomial(P: list[list[flint.fmpz_mpoly]], den: flint.fmpz_mpoly,
     return SymbolicMatrix(entries, len(P), len(P[0]), parameters)
 
 
-def symbolic_observability_matrix(A: SymbolicMatrix, C: SymbolicMatrix, *,
-                                  times: Iterable[int] | None = None,
+def symbolic_observability_matrix(A: Any, C: Any = None, times: Iterable[int] | None = None, *,
                                   sigma: Sequence[int] | str | None = None) -> SymbolicMatrix:
     """``O({s_m})`` (``times``) or ``O_σ(k)`` (``sigma``) over ``Q(p)``.
 
     ``O({s_m}) = [C; C A^{s_1 - s_0}; ...]`` (``eq:Obs_matrix_DoS``) and
     ``O_σ(k) = [σ(0) C; σ(1) C A; ...; σ(k-1) C A^{k-1}]`` (lost steps give zero rows).
+    ``A`` and ``C`` are :class:`SymbolicMatrix` objects, SymPy matrices whose free symbols
+    are the parameters (both together), or ``A`` is a :class:`ParametricSystem` and ``C``
+    is omitted (:func:`verify.inputs.family_of`).
 
     Examples
     --------
     >>> A = symbolic_matrix([["a", 0], [0, "b"]], ["a", "b"]); C = symbolic_matrix([[1, 1]], ["a", "b"])
     >>> symbolic_observability_matrix(A, C, sigma="011").to_strings()
     [['0', '0'], ['a', 'b'], ['a^2', 'b^2']]
+    >>> import sympy
+    >>> k = sympy.Symbol("k")
+    >>> O = symbolic_observability_matrix(sympy.Matrix([[0, 1], [-1, k]]), sympy.Matrix([[1, 0]]), [0, 2])
+    >>> O.to_strings()
+    [['1', '0'], ['-1', 'k']]
     """
+    from verify.inputs import family_of
     from verify.observability import _bits, parse_times
 
     if (times is None) == (sigma is None):
         raise InputError("give exactly one of times (O({s_m})) or sigma (O_sigma(k))")
+    if not (isinstance(A, SymbolicMatrix) and isinstance(C, SymbolicMatrix)):
+        family = family_of(A, C)
+        A, C = family.A, family.C
     if A.parameters != C.parameters:
         raise InputError(f"A and C have different parameters: {A.parameters} and {C.parameters}")
     n = A.nrows()
@@ -1056,6 +1071,29 @@ class ExceptionalSet:
                 "exceptional": [c.to_json() for c in self.components],
                 "complete": self.complete, "reason": self.reason}
 
+    def _component_text(self, c) -> str:
+        if c.point is not None and c.kind == "point":
+            where = ", ".join(f"{n} = {v}" for n, v in c.point.items())
+        else:
+            where = " and ".join(c.equations_text())
+        return where + ("" if c.rank is None else f" (rank {c.rank})")
+
+    def __repr__(self) -> str:
+        names = ", ".join(self.parameter_names())
+        parts = "; ".join(self._component_text(c) for c in self.components) or "empty"
+        return (f"ExceptionalSet(generic rank {self.generic_rank} of {self.rows}x{self.cols} over "
+                f"Q({names}); exceptional: {parts}{'' if self.complete else '; NOT complete'})")
+
+    def _repr_html_(self) -> str:
+        import html
+
+        rows = "".join(f"<tr><td>{html.escape(c.kind)}</td><td>{html.escape(self._component_text(c))}"
+                       f"</td></tr>" for c in self.components)
+        return (f"<p>generic rank <b>{self.generic_rank}</b> of a {self.rows}&times;{self.cols} matrix "
+                f"over Q({html.escape(', '.join(self.parameter_names()))})"
+                f"{'' if self.complete else ', <b>not complete</b>'}</p>"
+                f"<table><tr><th>component</th><th>where the rank drops</th></tr>{rows}</table>")
+
 
 def _poles(M: SymbolicMatrix, extra: Iterable[Any] = ()) -> list[flint.fmpq_mpoly]:
     qctx = M.context
@@ -1412,6 +1450,32 @@ class ParametricSystem:
     description: str = ""
     source: str = ""
     time: str = "discrete"
+
+    def __post_init__(self):
+        """Validate at construction: names or :class:`Parameter` objects become ``Parameter``
+        objects, the matrices (SymPy, lists of expression strings, :class:`SymbolicMatrix`)
+        become matrices over ``Q(p)`` in those parameters, shapes are checked.
+
+        >>> ParametricSystem("f", ("k",), [["k"]], [["1", "2"]])
+        Traceback (most recent call last):
+        ...
+        verify.errors.DimensionError: matrix C: expected 1 columns, got 2
+        """
+        if not isinstance(self.name, str):
+            raise InputError(f"the name of a family must be a string, got {self.name!r}")
+        if self.time != "discrete":
+            raise InputError(f"a family is discrete-time, got time = {self.time!r}")
+        params = _parameters(self.parameters)
+        names = [p.name for p in params]
+        A = symbolic_matrix(self.A, names, name="A", square=True)
+        C = symbolic_matrix(self.C, names, name="C", cols=A.nrows())
+        B = None if self.B is None else symbolic_matrix(self.B, names, name="B", rows=A.nrows())
+        for key, value in (("parameters", params), ("A", A), ("C", C), ("B", B)):
+            object.__setattr__(self, key, value)
+
+    def __repr__(self) -> str:
+        return (f"ParametricSystem({self.name!r}, parameters={self.parameter_names}, n={self.n}, "
+                f"outputs={self.outputs})")
 
     @property
     def parameter_names(self) -> tuple[str, ...]:
