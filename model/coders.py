@@ -72,6 +72,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
@@ -92,6 +93,7 @@ __all__ = [
     "zoom_in_constants",
     "next_bound",
     "ZoomOutSettings",
+    "capture_time_bound",
     "CoderConfig",
     "CoderState",
     "Encoder",
@@ -231,6 +233,43 @@ class ZoomOutSettings:
         if self.mode not in ZOOM_OUT_MODES:
             raise InputError(f"unknown zoom-out mode {self.mode!r} "
                              f"(choose from {', '.join(ZOOM_OUT_MODES)})")
+
+
+def capture_time_bound(x0_norm: float, E0x: float, kappa: float) -> int:
+    """A time ``T`` from which the zoom-out bound captures the output: ``Q_k(y_k) = 0``, ``k >= T``.
+
+    Section IV-A (``sec:basic_zooming_out``, ``eq:E_zoomout_update``, ``eq:y_bound_zo``):
+    during zoom-out ``u_k = 0``, so ``x_k = A^k x_0`` and ``|y_k| <= ||C|| ||A||^k |x_0|``,
+    while ``E^y_k = ||C|| E^x_k = ||C|| ((1 + κ) ||A||)^k E^x_0``.  Hence ``|y_k| <= E^y_k``
+    for every ``k`` with ``(1 + κ)^k E^x_0 >= |x_0|``, that is for every
+    ``k >= ceil(log(|x_0| / E^x_0) / log(1 + κ))`` (0 when ``|x_0| <= E^x_0``), whatever
+    ``A`` and ``C`` are.  The value returned is one step more: the simulator computes
+    ``E^x_k``, ``||A||`` and ``y_k`` in floats, with relative errors of order
+    ``k n 2^-52``, far below the factor ``1 + κ`` one step adds (for the horizons the
+    bench runs, ``κ = 0.01``).  The paper shifts the time origin to ``T`` and replaces
+    ``Π_d, Π_f`` by ``Π_d + ν_d T``, ``Π_f + ν_f T``; the zoom-out theorems'
+    time bounds count from there (:func:`model.conservatism.classify_failures`).
+
+    Parameters
+    ----------
+    x0_norm : float
+        ``|x_0|_∞``.
+    E0x, kappa : float
+        ``E^x_0 > 0`` and ``κ > 0`` (:class:`ZoomOutSettings`).
+
+    Examples
+    --------
+    >>> capture_time_bound(1.0, 0.01, 0.01)        # log(100) / log(1.01) = 462.8
+    464
+    >>> capture_time_bound(0.005, 0.01, 0.01)
+    1
+    """
+    if not (E0x > 0 and kappa > 0 and x0_norm >= 0):
+        raise InputError(f"capture_time_bound needs E0x > 0, kappa > 0, |x0| >= 0, got "
+                         f"{E0x!r}, {kappa!r}, {x0_norm!r}")
+    if x0_norm <= E0x:
+        return 1
+    return int(math.ceil(math.log(x0_norm / E0x) / math.log1p(kappa))) + 1
 
 
 def _exact_pair(design: Design):

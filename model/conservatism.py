@@ -84,7 +84,9 @@ there (:func:`classify_failures`, column ``violations``) is a counterexample -- 
 the theorem, or to the implementation (an attacker breaking its constraints, a coder
 using other rates); so is a breach of ``|e_R| <= E_R`` at any ``ν_d``
 (``bound_breaches``), and a run that never reaches zoom-in although the zoom-out
-theorem's time bound lies inside the horizon.  Failures inside the band
+stage's time bound -- the time the growing range ``E^x_k`` needs to capture ``x_0``
+plus the zoom-out theorem's bound from there (:func:`classify_failures`) -- lies inside
+the horizon.  Failures inside the band
 ``[b − δ, b)`` are finite-horizon effects and are counted separately
 (``failures_below_bound``).  The ``trend`` verdict has no such guarantee: an
 attacker that saves its slack while ``E_R`` falls fast and then spends it in one burst
@@ -170,8 +172,9 @@ __all__ = [
     "assemble",
 ]
 
-MAP_FORMAT = 1
-"""Version of the stored per-point results; part of every key (a change recomputes)."""
+MAP_FORMAT = 2
+"""Version of the stored per-point results; part of every key (a change recomputes).
+2: evaluations carry ``never_zoom_in_capture``."""
 
 
 _BREACH_RTOL = 1e-9
@@ -311,7 +314,8 @@ class EmpiricalThreshold:
     evaluations : list of dict
         Per value tried, in increasing ``ν_d``: ``nu_d`` (``"p/q"``), ``converged``,
         ``diverged``, ``never_zoom_in`` (non-converging trajectories that never reached
-        zoom-in), ``latest_T1`` (the largest ``T_1`` among the other non-converging
+        zoom-in), ``never_zoom_in_capture`` (the least
+        :func:`model.coders.capture_time_bound` among those, or None), ``latest_T1`` (the largest ``T_1`` among the other non-converging
         ones, or None), ``bound_breaches`` (trajectories with ``|e_R| > E_R`` at some
         step, ``lem:ERk_bound``).
     trajectories, steps, simulations : int
@@ -405,6 +409,7 @@ def empirical_threshold(cfg, x0s, attacker: str, *, nu_f: Fraction | None, Pi_d:
     ``eq:DoS_rule``, ``assump:duration``, ``assump:freq``, Section V.
     """
     from model.batch_attack import make_batch_attacker
+    from model.coders import capture_time_bound
     from model.simulate import simulate_batch
 
     if split not in SPLITS:
@@ -414,6 +419,9 @@ def empirical_threshold(cfg, x0s, attacker: str, *, nu_f: Fraction | None, Pi_d:
     x0s = np.atleast_2d(np.asarray(x0s, dtype=float))
     K = x0s.shape[0]
     options = {"horizon": horizon} if attacker == "lookahead" else {}
+    zo = cfg.zoom_out
+    capture = (None if zo is None else
+               np.array([capture_time_bound(float(np.max(np.abs(x))), zo.E0x, zo.kappa) for x in x0s]))
     seen: dict[Fraction, dict] = {}
 
     def evaluate(values: Sequence[Fraction]) -> None:
@@ -427,9 +435,12 @@ def empirical_threshold(cfg, x0s, attacker: str, *, nu_f: Fraction | None, Pi_d:
             part = slice(j * K, (j + 1) * K)
             fail = ~conv[part]
             t1 = b.T1[part][fail]
+            never = t1 < 0
             seen[v] = {"nu_d": format_rational(v), "converged": int(conv[part].sum()),
                        "diverged": int(b.diverged[part].sum()),
-                       "never_zoom_in": int((t1 < 0).sum()),
+                       "never_zoom_in": int(never.sum()),
+                       "never_zoom_in_capture": (int(capture[fail][never].min())
+                                                 if capture is not None and never.any() else None),
                        "latest_T1": int(t1.max()) if (t1 >= 0).any() else None,
                        "bound_breaches": int(breach[part].sum())}
         if checkpoint is not None:
@@ -576,10 +587,39 @@ def classify_failures(r: EmpiricalThreshold, sc, N: int, nu_f: Fraction | None, 
     Returns ``{"failures_below_bound": int, "violations": [dict], "bound_breaches": int}``:
     evaluations at ``ν_d < guaranteed`` (``min(sufficient, zoom-out bound)``) with a
     non-converging trajectory; among them those below ``min(guaranteed, sufficient − δ)``
-    or without a state bound within the zoom-out theorem's time (each with its reason);
+    or without a state bound within the zoom-out stage's time (each with its reason);
     and trajectories breaching
     ``|e_R| <= E_R`` at any ``ν_d``.  Only the ``endpoint`` verdict is guaranteed below
     ``b − δ``; for ``trend`` the caller reports failures without calling them violations.
+
+    The zoom-out stage's time (``sec:basic_zooming_out``).  The zoom-out theorems
+    (``thm:DoS_duration``, ``thm:DoS_frequency_duration``) assume
+    ``assump:initial_time`` (``Q_k(y_k) = 0`` for every ``k``); the paper gets it by
+    moving the time origin to a ``T`` with ``|y_k| <= ||C|| E^x_k`` for ``k >= T``
+    (``eq:y_bound_zo``) and using ``Π_d + ν_d T``, ``Π_f + ν_f T`` as the budgets from
+    there.  With ``E^x_k = ((1 + κ) ||A||)^k E^x_0`` and ``u = 0`` during zoom-out,
+    ``T <= ceil(log(|x_0| / E^x_0) / log(1 + κ))`` whatever ``A`` is
+    (:func:`model.coders.capture_time_bound`, which adds one step for float rounding):
+    e.g. 464 steps for ``|x_0| = 1``, ``E^x_0 = κ = 0.01``.  So a trajectory that never
+    zooms in contradicts the paper only when ``T + B <= steps``, ``B`` the theorem's
+    bound (η consecutive received data by ``B``) computed with the shifted budgets;
+    since ``B`` does not decrease with ``T``, the trajectory with the least ``T``
+    (``never_zoom_in_capture`` of the evaluation) decides.  Evaluations without that
+    key (stored by an older version) are never called violations for it.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> e = {"nu_d": "0", "converged": 0, "never_zoom_in": 1, "never_zoom_in_capture": 464,
+    ...      "latest_T1": None, "bound_breaches": 0}
+    >>> r = SimpleNamespace(evaluations=[e], trajectories=1, steps=50)
+    >>> classify_failures(r, None, 71, Fraction(0), sufficient=0.15, guaranteed=0.15, eta=4,
+    ...                   Pi_d=2, Pi_f=1)["violations"]          # capture alone needs 464 steps
+    []
+    >>> r = SimpleNamespace(evaluations=[e], trajectories=1, steps=1000)
+    >>> classify_failures(r, None, 71, Fraction(0), sufficient=0.15, guaranteed=0.15, eta=4,
+    ...                   Pi_d=2, Pi_f=1)["violations"][0]["reason"]
+    'no state bound within 1000 steps, zoom-out bound 473 (capture by 464, then eta = 4 consecutive data within 9)'
     """
     from verify.consecutive import zoom_out_bounds
 
@@ -602,12 +642,17 @@ def classify_failures(r: EmpiricalThreshold, sc, N: int, nu_f: Fraction | None, 
             if v < band:
                 violations.append({"nu_d": e["nu_d"], "reason": f"E_R(T) >= E_R(T1) below "
                                    f"b - delta = {band:.6g} (T1 = {e['latest_T1']})"})
-        if e["never_zoom_in"] and eta is not None:
-            bounds = [bd.bound for bd in zoom_out_bounds(eta, Pi_d=Pi_d, nu_d=v, Pi_f=Pi_f, nu_f=nu_f)
-                      if bd.bound is not None]
-            if bounds and min(bounds) <= r.steps:
+        capture = e.get("never_zoom_in_capture")
+        if e["never_zoom_in"] and eta is not None and capture is not None:
+            T = int(capture)
+            shifted = zoom_out_bounds(eta, Pi_d=Fraction(Pi_d) + v * T, nu_d=v,
+                                      Pi_f=None if nu_f is None else Fraction(Pi_f) + nu_f * T,
+                                      nu_f=nu_f)
+            bounds = [bd.bound for bd in shifted if bd.bound is not None]
+            if bounds and T + min(bounds) <= r.steps:
                 violations.append({"nu_d": e["nu_d"], "reason": f"no state bound within "
-                                   f"{r.steps} steps, zoom-out theorem bound {min(bounds)}"})
+                                   f"{r.steps} steps, zoom-out bound {T + min(bounds)} (capture by "
+                                   f"{T}, then eta = {eta} consecutive data within {min(bounds)})"})
     return {"failures_below_bound": below, "violations": violations, "bound_breaches": breaches}
 
 

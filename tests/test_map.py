@@ -206,7 +206,17 @@ def test_the_violation_check_can_fail():
     sc = scheme_constants("estimate-contractive", A=g.A, B=g.B, C=g.C, K=g.K, L=g.L)
     cls = classify_failures(r, sc, 71, None, sufficient=0.1064, guaranteed=0.1064, eta=2, Pi_d=2, Pi_f=1)
     reached = [e for e in r.evaluations if Fraction(e["nu_d"]) < Fraction(1, 2)]   # zoom-in reached
-    assert len(reached) >= 3 and all(e["bound_breaches"] == 4 for e in reached)
+    assert len(reached) >= 3
+    # Machine-independent form.  The claimed E_R shrinks by an extra factor of about 2 on
+    # every received zoom-in step, so any trajectory in zoom-in with a nonzero error
+    # breaches within a few steps: at every evaluated nu_d where zoom-in starts at least one
+    # trajectory does, and at nu_d = 0 (the attacker's whole budget is Pi_d = 2 losses, ~290
+    # zoom-in steps per run) all four do.  How many of the four breach at a larger nu_d
+    # depends on when each one zooms in under the attacker, which follows the last bits of
+    # the float run (measured: 4 at nu_d = 3/8 with this machine's kernels, 3 with others),
+    # so the count there is not asserted.
+    assert all(e["bound_breaches"] >= 1 for e in reached)
+    assert next(e for e in reached if e["nu_d"] == "0")["bound_breaches"] == 4
     assert {v["nu_d"] for v in cls["violations"] if "lem:ERk_bound" in v["reason"]} >= \
         {e["nu_d"] for e in reached}
     # and a non-converging run far below the bound is a violation too
@@ -216,6 +226,58 @@ def test_the_violation_check_can_fail():
     cls = classify_failures(fake, sc, 71, None, sufficient=0.1064, guaranteed=0.1064, eta=2,
                             Pi_d=2, Pi_f=1)
     assert cls["failures_below_bound"] == 1 and "b - delta" in cls["violations"][0]["reason"]
+
+
+def test_no_counterexample_before_the_zoom_out_range_captures_x0(tmp_path):
+    """issue 25: at nu_d = 0 nothing is attacked; with ||A|| = 1 the range E^x_k grows 1.01x a
+    step and needs ~400 steps to capture x0, so 50 steps without zoom-in contradict nothing."""
+    code, text, err = _run(["map", "circulant4", "--trajectories", "1", "--steps", "50",
+                            "--schemes", "estimate-contractive", "--iterations", "1", "--split", "1",
+                            "--N", "71", "--nu-f", "0", "--out", str(tmp_path / "m"), "--timeout", "20"])
+    assert code == 0, (text, err)
+    assert "COUNTEREXAMPLE" not in text and "violations 0" in text
+
+
+def test_capture_time_check_still_finds_real_violations():
+    """The mutants on the same plant (circulant4, rule18, N = 71): a coder whose rho is halved
+    breaches |e_R| <= E_R once it zooms in, and a coder that never zooms in (it waits for
+    10^6 consecutive data instead of eta = 4) is a violation once the horizon covers the
+    capture time plus the zoom-out theorem's bound; the true coder is neither."""
+    import dataclasses
+
+    from model.coders import capture_time_bound, make_coders
+    from model.conditions import scheme_constants
+    from model.conservatism import classify_failures, empirical_threshold, initial_states
+    from model.plant import design_gains
+    from verify.systems import load_system
+
+    g = design_gains(load_system("circulant4"))
+    cfg = make_coders(g, "estimate-contractive", 71)
+    assert cfg.eta == 4
+    sc = scheme_constants("estimate-contractive", A=g.A, B=g.B, C=g.C, K=g.K, L=g.L)
+    x0s = initial_states(1, 2, 4)
+    T = min(capture_time_bound(float(np.max(np.abs(x))), 0.01, 0.01) for x in x0s)
+    assert 400 < T < 470
+    kw = dict(sufficient=0.1459, guaranteed=0.1459, eta=4, Pi_d=2, Pi_f=1)
+
+    def run(c, steps):
+        r = empirical_threshold(c, x0s, "rule18", nu_f=None, steps=steps, iterations=2, split=3)
+        return r, classify_failures(r, sc, 71, None, **kw)
+
+    r, cls = run(cfg, 600)
+    assert cls["violations"] == [] and r.evaluations[0]["converged"] == 2
+    halved = dataclasses.replace(cfg, constants=dataclasses.replace(cfg.constants, rho=0.5 * cfg.constants.rho))
+    _, cls = run(halved, 600)
+    assert any(v["nu_d"] == "0" and "lem:ERk_bound" in v["reason"] for v in cls["violations"])
+    stuck = dataclasses.replace(cfg, eta=10**6)
+    # duration only (nu_f None): eta = 4 consecutive data within ((2 + 1) 4 - 1) + 1 = 12 steps
+    r, cls = run(stuck, T + 12)
+    assert r.evaluations[0]["never_zoom_in_capture"] == T
+    assert [v["nu_d"] for v in cls["violations"]] == ["0"]
+    assert f"zoom-out bound {T + 12} (capture by {T}," in cls["violations"][0]["reason"]
+    # one step less and the stuck coder contradicts nothing
+    _, cls = run(stuck, T + 11)
+    assert cls["violations"] == []
 
 
 def test_designed_coder_bound_at_every_N(inproc):
