@@ -380,6 +380,116 @@ def test_unreachable_scheduler_and_missing_dask_exit_2(tmp_path, monkeypatch):
     assert code == 2 and "pip install -e '.[scale]'" in err and not out.exists()
 
 
+class _Peer:
+    """A loopback TCP peer on 127.0.0.1 that is not a Dask scheduler (issue 25).
+
+    ``behaviour(conn)`` handles each accepted connection; the listener stops when the
+    ``with`` block ends (every socket has a timeout, the thread is a daemon and serves at
+    most 16 connections), so nothing outlives the test.
+    """
+
+    def __init__(self, behaviour):
+        import threading
+
+        self.behaviour = behaviour
+        self.sock = socket.socket()
+        self.sock.bind(("127.0.0.1", 0))
+        self.sock.listen(8)
+        self.sock.settimeout(0.2)
+        self.port = self.sock.getsockname()[1]
+        self.stop = threading.Event()
+        self.conns: list = []
+        self.thread = threading.Thread(target=self._serve, daemon=True)
+
+    def _serve(self):
+        served = 0
+        while not self.stop.is_set() and served < 16:
+            try:
+                conn, _ = self.sock.accept()
+            except (socket.timeout, OSError):
+                continue
+            served += 1
+            conn.settimeout(5)
+            self.conns.append(conn)
+            try:
+                self.behaviour(conn)
+            except OSError:
+                pass
+
+    def __enter__(self):
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self.stop.set()
+        self.thread.join(timeout=5)
+        for c in self.conns:
+            with contextlib.suppress(OSError):
+                c.close()
+        self.sock.close()
+
+
+def _silent(conn):
+    pass                                       # accepted, kept open, never answers
+
+
+def _http(conn):
+    conn.sendall(b"HTTP/1.1 200 OK\r\nContent-Type: text/html\r\nContent-Length: 13\r\n\r\n"
+                 b"<html></html>")
+
+
+def _huge_prefix(conn):
+    import struct
+
+    conn.sendall(struct.pack("<Q", 2**62) + b"\x00" * 64)
+
+
+def _garbage_frames(conn):
+    import struct
+
+    # a 16-byte length prefix (two frames announced) and garbage where the frames belong
+    conn.sendall(struct.pack("<QQ", 2, 2**61) + bytes(range(256)) * 4)
+
+
+def _closes(conn):
+    conn.close()
+
+
+@pytest.mark.parametrize("behaviour", [_silent, _http, _huge_prefix, _garbage_frames, _closes],
+                         ids=["silent", "http", "huge-length-prefix", "garbage-frames", "closes"])
+def test_a_peer_that_is_not_a_scheduler_is_exit_2_in_bounded_time(behaviour, tmp_path):
+    """issue 25: connect *and* handshake within the limit (min(--timeout, 10 s)); any peer
+    that is not a Dask scheduler is exit 2 with one line, no traceback, nothing written.
+    The peers listen on 127.0.0.1 only, started and stopped by this test."""
+    out = tmp_path / "never"
+    with _Peer(behaviour) as peer:
+        t0 = time.monotonic()
+        code, text, err = _run(["map", "batch_reactor", "--N", "71", "--nu-f", "0", "--trajectories",
+                                "1", "--steps", "50", "--iterations", "1", "--split", "1",
+                                "--schemes", "estimate-contractive", "--out", str(out),
+                                "--timeout", "3", "--scheduler", f"tcp://127.0.0.1:{peer.port}"])
+        elapsed = time.monotonic() - t0
+    assert code == 2, (code, text, err)
+    assert len(err.strip().splitlines()) == 1 and "cannot connect to scheduler" in err, err
+    assert "Traceback" not in err and text == "" and not out.exists()
+    assert elapsed < 30          # bounded: the limit is 3 s (the hang was > 170 s)
+
+
+def test_a_silent_peer_does_not_hang_the_command_line(tmp_path):
+    """The same through the real command line, in a child process: it exits by itself."""
+    out = tmp_path / "never"
+    with _Peer(_silent) as peer:
+        proc = subprocess.run([sys.executable, "-m", "verify.cli", "map", "batch_reactor", "--N", "71",
+                               "--nu-f", "0", "--trajectories", "1", "--steps", "50", "--iterations",
+                               "1", "--split", "1", "--schemes", "estimate-contractive", "--out",
+                               str(out), "--timeout", "2", "--scheduler",
+                               f"tcp://127.0.0.1:{peer.port}"],
+                              capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and "no Dask handshake within 2 s" in proc.stderr
+    assert not out.exists()
+
+
 def test_out_must_be_a_writable_directory(tmp_path):
     f = tmp_path / "file"
     f.write_text("x")

@@ -107,7 +107,8 @@ def add_arguments(parser) -> None:
     backend.add_argument("--workers", metavar="W", nargs="?", const="cores", default=None,
                          help="run on a dask LocalCluster of W processes (default W = cores; at most 4 per core, at least 8)")
     backend.add_argument("--scheduler", metavar="ADDRESS", default=None,
-                         help="run on a running dask cluster, tcp://HOST:PORT")
+                         help="run on a running dask cluster, tcp://HOST:PORT (connect and handshake "
+                              f"within min(--timeout, {_CONNECT_TIMEOUT:g} s), else exit 2)")
     parser.add_argument("--out", default="dosbench-map", metavar="DIR",
                         help="output directory (created; default ./dosbench-map); reruns resume")
     parser.add_argument("--quick", action="store_true",
@@ -299,6 +300,68 @@ def _need_dask():
     return distributed
 
 
+def _connect_scheduler(distributed, address: str, limit: float):
+    """``(client, address, workers)`` of the scheduler at ``address``, connected *and* talked to
+    within ``limit`` seconds, or InputError (one line).
+
+    The connection, Dask's handshake and the first request (``scheduler_info``) run in a
+    daemon thread that this one waits for at most ``limit`` seconds: a peer that accepts the
+    TCP connection and never answers would otherwise block the handshake for good (Dask's
+    own ``timeout`` covers the connection only), and a peer that is not a Dask scheduler
+    makes the client fail in arbitrary ways (an HTTP server's first bytes read as a frame
+    length of exabytes: ``MemoryError``; garbage frames: ``struct.error``, ``TypeError``,
+    ...).  Every such failure is "not a scheduler": exit 2.  A connection that completes
+    after the limit is closed by the thread itself.
+    """
+    import threading
+
+    state: dict = {}
+    lock = threading.Lock()
+
+    def attempt():
+        client = None
+        try:
+            client = distributed.Client(address, timeout=f"{limit}s", set_as_default=False)
+            info = client.scheduler_info()
+            result = (client, client.scheduler.address, len(info.get("workers", {})))
+        except BaseException as exc:          # noqa: BLE001 - any failure means "no scheduler"
+            if client is not None:
+                _close_quietly(client)
+            with lock:
+                state["error"] = exc
+            return
+        with lock:
+            if state.get("abandoned"):
+                _close_quietly(client)
+            else:
+                state["result"] = result
+
+    thread = threading.Thread(target=attempt, name="dosbench-scheduler-connect", daemon=True)
+    thread.start()
+    thread.join(limit)
+    with lock:
+        if "result" in state:
+            return state["result"]
+        exc = state.get("error")
+        if exc is None:
+            state["abandoned"] = True
+    if exc is None:
+        raise InputError(f"cannot connect to scheduler {address} (no Dask handshake within "
+                         f"{limit:g} s: not a Dask scheduler, or not answering)")
+    text = str(exc).splitlines()[0].strip() if str(exc).strip() else "no answer"
+    if len(text) > 120:
+        text = text[:117] + "..."
+    kind = "connection" if isinstance(exc, (OSError, TimeoutError)) else "not a Dask scheduler"
+    raise InputError(f"cannot connect to scheduler {address} ({kind}: {type(exc).__name__}: {text})")
+
+
+def _close_quietly(client) -> None:
+    try:
+        client.close(timeout=2)
+    except Exception:   # pragma: no cover - the connection is broken anyway
+        pass
+
+
 class _Dask:
     """A dask.distributed client on a LocalCluster we start or a scheduler we connect to."""
 
@@ -311,17 +374,18 @@ class _Dask:
             logging.getLogger(name).setLevel(logging.CRITICAL)
         self.cluster = None
         self.kind = "scheduler" if address else "local-cluster"
+        if address:
+            self.client, self.address, self.workers = _connect_scheduler(distributed, address,
+                                                                         connect_timeout)
+            return
         try:
-            if address:
-                self.client = distributed.Client(address, timeout=f"{connect_timeout}s")
-            else:
-                self.cluster = distributed.LocalCluster(
-                    n_workers=workers, threads_per_worker=1, processes=True,
-                    dashboard_address=None, silence_logs=logging.CRITICAL)
-                self.client = distributed.Client(self.cluster, timeout=f"{connect_timeout}s")
+            self.cluster = distributed.LocalCluster(
+                n_workers=workers, threads_per_worker=1, processes=True,
+                dashboard_address=None, silence_logs=logging.CRITICAL)
+            self.client = distributed.Client(self.cluster, timeout=f"{connect_timeout}s")
         except (OSError, TimeoutError, ValueError) as exc:
             self.close()
-            what = f"scheduler {address}" if address else f"a LocalCluster of {workers} workers"
+            what = f"a LocalCluster of {workers} workers"
             raise InputError(f"cannot connect to {what} ({type(exc).__name__}: "
                              f"{str(exc).splitlines()[0] if str(exc) else 'no answer'})") from None
         self.address = self.client.scheduler.address
