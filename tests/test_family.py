@@ -482,3 +482,83 @@ def test_slow_consensus_path4_degree_two_certified(mode):
 def test_slow_periodic_families_degree_two_certified(fam, mode, varpi):
     res = decide_family(fam, varpi, mode, degree=2)
     assert check_family_document(_doc(res)) == []
+
+
+# ----------------------------------------------------------------------------- --degree up to MAX_DEGREE
+
+_FAMILIES = ("consensus_path4", "diag_ab", "oscillator_k")
+
+
+@pytest.mark.parametrize("name", _FAMILIES)
+def test_every_embedded_family_works_up_to_the_maximum_degree(name):
+    """issue 25: --degree 6..8 raised OverflowError inside python-flint's factor (its sort of
+    the factors converts coefficients to C longs).  Every degree 1..MAX_DEGREE now gives an
+    answer, and a larger degree lists a superset of the smaller degree's exceptional values
+    (each one of degree <= d) with the same generic answer."""
+    from verify.family import MAX_DEGREE
+
+    fam = load_system(name, allow_parameters=True)
+    for varpi in (None, 1):
+        previous = None
+        for degree in range(1, MAX_DEGREE + 1):
+            res = decide_family(fam, varpi, degree=degree)
+            points = {p.value.value_text(fam.parameter_names[0]) for p in res.points}
+            assert all(p.value.degree <= degree for p in res.points)
+            if previous is not None:
+                assert (res.generic.verdict, res.generic.max_varpi) == previous[0]
+                assert points >= previous[1], (name, varpi, degree)
+            previous = ((res.generic.verdict, res.generic.max_varpi), points)
+
+
+def test_structure_at_the_maximum_degree_is_an_answer(capsys):
+    code, out, err = _run(capsys, "structure", "consensus_path4", "--degree", "8", "--json")
+    assert code == 0, err
+    assert json.loads(out) and "Traceback" not in err
+
+
+_big = st.integers(min_value=-(2**90), max_value=2**90)
+
+
+@st.composite
+def _factored(draw):
+    """A product of 2..4 random non-constant polynomials in x, y (coefficients up to 2^90)."""
+    from verify.expressions import parameter_context
+
+    ctx = parameter_context(["x", "y"])
+    two = draw(st.booleans())
+    parts = []
+    for _ in range(draw(st.integers(2, 4))):
+        terms = {}
+        for _ in range(draw(st.integers(1, 3))):
+            e = (draw(st.integers(0, 2)), draw(st.integers(0, 2)) if two else 0)
+            terms[e] = draw(_big.filter(lambda v: v != 0))
+        terms[(1, 0)] = terms.get((1, 0)) or 1      # non-constant
+        parts.append(ctx.from_dict(terms))
+    f = ctx.constant(draw(st.integers(1, 5)))
+    for g in parts:
+        f = f * g
+    return f
+
+
+@settings(max_examples=25, deadline=None)
+@given(_factored())
+def test_factor_polynomial_is_a_factorization_into_irreducibles(f):
+    """factor_polynomial against python-flint itself: the product of the factors is f, and each
+    factor is irreducible by flint's own factor() (one factor: nothing to sort, no overflow).
+    Where python-flint's factor() works, both give the same factors."""
+    from verify.expressions import factor_polynomial
+
+    content, factors = factor_polynomial(f)
+    prod = f.context().constant(1) * content
+    for g, e in factors:
+        assert not g.is_constant() and e >= 1
+        (c1, single) = g.factor()
+        assert len(single) == 1 and single[0][1] == 1 and abs(int(c1)) == 1
+        prod = prod * g**e
+    assert prod == f
+    try:
+        c2, flint_factors = f.factor()
+    except OverflowError:
+        return
+    assert c2 == content and sorted((str(g), e) for g, e in flint_factors) == \
+        sorted((str(g), e) for g, e in factors)

@@ -79,6 +79,7 @@ __all__ = [
     "parse_expression",
     "parse_polynomial",
     "format_polynomial",
+    "factor_polynomial",
 ]
 
 #: Largest ``|e|`` in ``x^e`` (the issue's limit).
@@ -698,3 +699,64 @@ def parse_polynomial(text: Any, names: Sequence[str] | flint.fmpq_mpoly_ctx, *,
         raise ParseError(f"{_where_prefix(where)}expected a polynomial, got the rational function "
                          f"{value} in {text!r}")
     return value.numerator
+
+
+def factor_polynomial(f: Any) -> tuple[Any, list]:
+    """``f.factor()`` for a python-flint ``fmpz_mpoly`` or ``fmpq_mpoly``, whatever its coefficients.
+
+    python-flint 0.9 sorts the irreducible factors it returns with a key that converts
+    their coefficients to C longs, so factoring any polynomial with two factors one of
+    which has a coefficient beyond 64 bits raises ``OverflowError`` after FLINT has done
+    the factoring (``(x - 10^30)(x - 3)``; measured on ``consensus_path4 --degree 6``).
+    Then the same factorization is computed another way, exactly: with ``fmpz_poly`` /
+    ``fmpq_poly`` when at most one variable occurs, else with sympy's factorization over
+    ``ZZ`` / ``QQ`` (a polynomial built from the coefficient dictionary, never from text).
+    Either way the result is ``(content, [(factor, exponent), ...])`` in the polynomial's
+    context, every factor irreducible and non-constant, ``content * prod factor^exponent
+    == f``; the order of the fallback's factors is by degree, then text.
+
+    Examples
+    --------
+    >>> ctx = parameter_context(["x", "y"])
+    >>> x, y = ctx.gens()
+    >>> c, fs = factor_polynomial(3 * (x - 10**30) * (x * y - 3)**2)
+    >>> c, sorted((str(g), e) for g, e in fs)
+    (3, [('x - 1000000000000000000000000000000', 1), ('x*y - 3', 2)])
+    """
+    try:
+        return f.factor()
+    except OverflowError:
+        pass
+    ctx = f.context()
+    rational = isinstance(f, flint.fmpq_mpoly)
+    terms = f.to_dict()
+    used = [i for i in range(ctx.nvars()) if any(m[i] for m in terms)]
+    nv = ctx.nvars()
+
+    def monomial(i: int, k: int) -> tuple:
+        return tuple(k if j == i else 0 for j in range(nv))
+
+    if len(used) <= 1:
+        i = used[0] if used else 0
+        coeffs = [0] * (1 + max((m[i] for m in terms), default=0))
+        for m, c in terms.items():
+            coeffs[m[i]] = c
+        poly = (flint.fmpq_poly if rational else flint.fmpz_poly)(coeffs)
+        content, parts = poly.factor()
+        factors = []
+        for g, e in parts:
+            gd = g.coeffs() if not rational else [g[k] for k in range(g.degree() + 1)]
+            factors.append((ctx.from_dict({monomial(i, k): c for k, c in enumerate(gd) if c != 0}), int(e)))
+    else:
+        import sympy
+
+        gens = sympy.symbols(f"x0:{nv}")
+        domain = sympy.QQ if rational else sympy.ZZ
+        rep = {m: (sympy.Rational(int(c.p), int(c.q)) if rational else int(c)) for m, c in terms.items()}
+        content, parts = sympy.Poly.from_dict(rep, *gens, domain=domain).factor_list()
+        conv = ((lambda v: flint.fmpq(int(v.p), int(v.q))) if rational else (lambda v: flint.fmpz(int(v))))
+        content = conv(sympy.Rational(content))
+        factors = [(ctx.from_dict({m: conv(sympy.Rational(c)) for m, c in g.as_dict().items()}), int(e))
+                   for g, e in parts]
+    factors.sort(key=lambda fe: (fe[0].total_degree(), str(fe[0]), fe[1]))
+    return content, factors

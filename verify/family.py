@@ -210,6 +210,7 @@ import flint
 from verify.algebraic import RealAlgebraic, real_roots
 from verify.budget import checkpoint
 from verify.errors import BudgetExhausted, InputError, InvalidArgument
+from verify.expressions import factor_polynomial
 from verify.symbolic import (ParametricSystem, _bareiss, _determinantal_divisor, _to_z, point_text,
                              polynomial_form)
 
@@ -444,7 +445,7 @@ class FamilyStructure:
         chi = _reduced_charpoly(self.charpoly, self.zero_multiplicity, ctx, len(self.names))
         if chi.degrees()[len(self.names)] == 0:
             return 0
-        _, factors = chi.factor()
+        _, factors = factor_polynomial(chi)
         return sum(int(f.degrees()[len(self.names)]) for f, _ in factors)
 
 
@@ -517,7 +518,7 @@ def family_structure(family: ParametricSystem) -> FamilyStructure:
         checkpoint({"stage": "ratio polynomial (resultant)"})
         R = _move(chi_t.resultant(scaled, _L), ctxW, list(range(s)) + [None, s])
         checkpoint({"stage": "ratio polynomial (factorization)"})
-        _, factors = R.factor()
+        _, factors = factor_polynomial(R)
         seen: set[str] = set()
         for f, e in factors:
             f = _normalized(f)
@@ -658,7 +659,7 @@ def ratio_conditions(structure: FamilyStructure, degree: int) -> list[RatioCondi
 
 def _squarefree(f: flint.fmpz_mpoly) -> flint.fmpz_mpoly:
     """The product of the distinct irreducible factors (normalized)."""
-    _, factors = f.factor()
+    _, factors = factor_polynomial(f)
     out = f.context().constant(1)
     for g, _ in factors:
         out = out * _normalized(g)
@@ -928,7 +929,7 @@ def _factor_table(conditions: Sequence[Condition], names: tuple) -> list[Conditi
         f = cond.polynomial
         if f.is_constant():
             continue
-        _, factors = f.factor()
+        _, factors = factor_polynomial(f)
         for g, _ in factors:
             g = _normalized(g)
             if g.is_constant():
@@ -1323,7 +1324,7 @@ def structure_document(family: ParametricSystem, degree: int = DEFAULT_DEGREE) -
     out_conditions = []
     for c in conds:
         checkpoint({"stage": "structure: conditions"})
-        _, factors = c.polynomial.factor()
+        _, factors = factor_polynomial(c.polynomial)
         facs = [_normalized(g) for g, _ in factors if not g.is_constant()]
         entry = {"cause": c.cause, "order": c.order, "polynomial": str(c.polynomial),
                  "factors": [str(g) for g in facs]}

@@ -128,7 +128,7 @@ from flint.utils.flint_exceptions import DomainError
 from verify.algebraic import RealAlgebraic, field_rank, parse_root, real_roots, restrict_scalars
 from verify.budget import checkpoint
 from verify.errors import BudgetExhausted, DimensionError, InputError, ParseError, SystemFileError
-from verify.expressions import (RationalFunction, format_polynomial, parameter_context,
+from verify.expressions import (RationalFunction, factor_polynomial, format_polynomial, parameter_context,
                                 parse_expression, validate_parameter_names)
 from verify.numbers import Location, format_rational, parse_rational
 
@@ -733,7 +733,7 @@ def _determinantal_divisor(P: list[list[flint.fmpz_mpoly]]) -> DeterminantalDivi
         one = P[0][0] * 0 + 1
         return DeterminantalDivisor(0, one, (), (), 0)
     delta = pivots[-1][2]
-    _, candidates = delta.factor()
+    _, candidates = factor_polynomial(delta)
     factors, local = [], []
     for pi, _e in candidates:
         pi = _normalized(pi)
@@ -1065,7 +1065,7 @@ def _poles(M: SymbolicMatrix, extra: Iterable[Any] = ()) -> list[flint.fmpq_mpol
     for d in polys:
         if d.is_constant():
             continue
-        _, factors = d.factor()
+        _, factors = factor_polynomial(d)
         for f, _e in factors:
             out.setdefault(str(f), f)
     return [out[k] for k in sorted(out)]
