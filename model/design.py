@@ -150,7 +150,7 @@ import numpy as np
 
 from model.conditions import (SCHEME_LABELS, NormSup, SchemeConstants, SchemeKind, check_dos_bounds,
                               check_scheme, scheme_constants)
-from model.floats import float_array
+from model.floats import float_array, float_vector, to_float
 from model.plant import Design, design_gains
 from model.transforms import Transform, closed_loop_matrices, inf_norm, user_transform
 from verify.budget import checkpoint
@@ -366,6 +366,9 @@ def design_problem(system, scheme: str, *, objective: str = "nu_d", N: int | Non
     general = scheme.endswith("general")
     nu_d_q = None if nu_d is None else parse_rational(nu_d, "nu_d")
     nu_f_q = None if nu_f is None else parse_rational(nu_f, "nu_f")
+    for value, name in ((nu_d_q, "nu_d"), (nu_f_q, "nu_f")):
+        if value is not None:
+            to_float(value, name)           # the search computes with float(nu): 1e-400 would be 0
     if nu_f_q is not None and not general:
         raise InputError(f"{scheme} ({label}) has no frequency assumption: drop --nu-f")
     if objective == "nu_d":
@@ -2007,8 +2010,8 @@ def design_tightness(d: "CoderDesign", *, attackers=TIGHTNESS_ATTACKERS, modes=(
         return []
     fixed_nu_d = at_nu_d if at_nu_d is not None else p.nu_d
     n = p.gains.n
-    x0 = tuple(float(v) for v in (x0 if x0 is not None else
-                                   (_SECTION_V_X0 if n == len(_SECTION_V_X0) else (1.0,) * n)))
+    x0 = tuple(float_vector(x0 if x0 is not None else
+                            (_SECTION_V_X0 if n == len(_SECTION_V_X0) else (1.0,) * n), "x0"))
     if len(x0) != n:
         raise DimensionError(f"x0 must have n = {n} entries, got {len(x0)}")
     R = d.R_float

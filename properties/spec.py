@@ -253,6 +253,7 @@ def _rate(value: Any, where: str, kind: str) -> Fraction:
         DosConstraints(**{kind: (0, nu)})
     except DosbenchError as exc:
         raise SystemFileError(f"{where}: {exc}") from None
+    _float(nu, where)           # claims compute with float(nu): a rate that rounds to 0 is refused
     return nu
 
 

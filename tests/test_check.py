@@ -84,6 +84,10 @@ BAD = [
     ('system = = 1\n', "not valid TOML"),
     ('system = "batch_reactor"\n[design]\nscheme = "estimate-general"\nN = 70\nzoom_out = true\n'
      '[[claims]]\nkind = "min_N"\nat_most = 3\nnu_d = 0.1\n', "needs an odd N"),
+    # issue 25: a rate the claims compute with as a float must have one (1e-400 would be 0)
+    ('system = "batch_reactor"\n[design]\nscheme = "estimate-general"\nN = 71\n'
+     '[[claims]]\nkind = "min_N"\nat_most = 300\nnu_d = 0.1\nnu_f = "1e-400"\n',
+     "nu_f = about 1e-400 is nonzero but below the float64 range"),
 ]
 
 

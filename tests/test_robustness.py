@@ -230,6 +230,35 @@ CASES += [
     Case("thresholds-nu-d-unicode", (*THR, "--N", "71", "--nu-d", "\u0660.1"), 2, r"expected a number"),
     Case("thresholds-timeout-1e10000", (*THR, "--timeout", "1e10000"), 2, r"--timeout must be a number"),
 ]
+# issue 25: exact values that round to 0 or overflow on the float side are refused everywhere
+# (model.floats.to_float through verify.commands._common.parse_real_arg), nothing written
+MAP = ("map", "batch_reactor", "--N", "71", "--trajectories", "1", "--steps", "50", "--iterations", "1",
+       "--split", "1", "--schemes", "estimate-contractive", "--out", "{tmp}/m")
+DES = ("design", "batch_reactor", "--scheme", "estimate-contractive", "--starts", "1",
+       "--method", "lbfgsb-smooth", "--timeout", "20", "-o", "{tmp}/d.toml")
+CASES += [
+    Case("map-nu-f-1e-400", (*MAP, "--nu-f", "1e-400"), 2, r"--nu-f = about 1e-400 is nonzero but below the "
+         r"float64 range", absent=("m",)),
+    Case("map-nu-f-list-1e-400", (*MAP, "--nu-f", "0,1e-400"), 2, r"--nu-f = about 1e-400 is nonzero",
+         absent=("m",)),
+    Case("map-Pi-d-1e400", (*MAP, "--nu-f", "0", "--Pi-d", "1e400"), 2, r"--Pi-d = '1e400' does not fit",
+         absent=("m",)),
+    Case("map-Pi-f-1e-400", (*MAP, "--nu-f", "0", "--Pi-f", "1e-400"), 2, r"--Pi-f = '1e-400' is nonzero",
+         absent=("m",)),
+    Case("design-objective-N-nu-d-1e-400", (*DES, "--objective", "N", "--nu-d", "1e-400"), 2,
+         r"--nu-d = '1e-400' is nonzero but below the float64 range", absent=("d.toml",)),
+    Case("design-nu-f-1e-400", ("design", "batch_reactor", "--scheme", "estimate-general", "--objective", "N",
+                                "--nu-d", "0.1", "--nu-f", "1e-400", "-o", "{tmp}/d.toml"), 2,
+         r"--nu-f = '1e-400' is nonzero", absent=("d.toml",)),
+    Case("design-x0-1e-400", (*DES, "--N", "71", "--tightness", "--x0", "1e-400,0,0,0"), 2,
+         r"--x0 entry 1 = '1e-400' is nonzero but below the float64 range", absent=("d.toml",)),
+    Case("design-x0-1e400", (*DES, "--N", "71", "--tightness", "--x0", "0,1e400,0,0"), 2,
+         r"--x0 entry 2 = '1e400' does not fit in a float64", absent=("d.toml",)),
+    Case("thresholds-nu-d-1e-400", (*THR, "--N", "71", "--nu-d", "1e-400"), 2,
+         r"--nu-d = '1e-400' is nonzero but below"),
+    Case("thresholds-nu-f-1e-400", (*THR, "--N", "71", "--nu-d", "0.1", "--nu-f", "1e-400"), 2,
+         r"--nu-f = '1e-400' is nonzero but below"),
+]
 # system files the model side reads: no B, entries without a float64, hostile documents
 for _command, _base in (("simulate", ("simulate", "{tmp}/s.toml", "--scheme", "estimate-contractive",
                                       "--N", "71", "--x0", "0,1")),

@@ -25,6 +25,7 @@ __all__ = [
     "add_json_argument",
     "parse_int_list",
     "parse_rational_arg",
+    "parse_real_arg",
     "parse_rational_pair",
     "parse_nonnegative_int",
     "parse_positive_int",
@@ -116,6 +117,27 @@ def parse_int_list(text: str, name: str, maximum: int = MAX_REASONABLE_INT) -> l
 def parse_rational_arg(text: str, name: str) -> Fraction:
     """One exact number from the command line (``"1/10"``, ``"0.1"``, ``"2"``)."""
     return parse_rational(text, f"{name}")
+
+
+def parse_real_arg(text: str, name: str) -> Fraction:
+    """One exact number from the command line that the float side computes with.
+
+    Read exactly, then refused (exit 2, one line) when it has no float64 -- ``|x| >=
+    2^1024`` (``1e400``) or nonzero and rounding to 0 (``1e-400``) -- by the one door into
+    the float side, :func:`model.floats.to_float` (README: "values that round to zero or
+    overflow are refused").
+
+    >>> parse_real_arg("1/8", "argument --nu-d")
+    Fraction(1, 8)
+    >>> parse_real_arg("1e-400", "argument --nu-d")
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: argument --nu-d = '1e-400' is nonzero but below the float64 range (it would become 0)
+    """
+    from model.floats import to_float
+
+    to_float(text, name)
+    return parse_rational(text, name)
 
 
 def parse_rational_pair(text: str, name: str) -> tuple[Fraction, Fraction]:

@@ -70,7 +70,7 @@ import sys
 
 from verify.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
                                      add_timeout_argument, parse_nonnegative_int, parse_positive_int,
-                                     parse_rational_arg, parse_timeout, print_json)
+                                     parse_rational_arg, parse_real_arg, parse_timeout, print_json)
 from verify.errors import BudgetExhausted, InputError
 
 __all__ = ["add_arguments", "run"]
@@ -214,8 +214,8 @@ def run(args) -> int:
     from verify.systems import load_system
 
     N = None if args.N is None else parse_positive_int(args.N, "argument --N", maximum=10**12)
-    nu_d = None if args.nu_d is None else parse_rational_arg(args.nu_d, "argument --nu-d")
-    nu_f = None if args.nu_f is None else parse_rational_arg(args.nu_f, "argument --nu-f")
+    nu_d = None if args.nu_d is None else parse_real_arg(args.nu_d, "argument --nu-d")
+    nu_f = None if args.nu_f is None else parse_real_arg(args.nu_f, "argument --nu-f")
     starts = parse_positive_int(args.starts, "argument --starts", maximum=10_000)
     seed = parse_nonnegative_int(args.seed, "argument --seed", maximum=2**32 - 1)
     restarts = parse_positive_int(args.restarts, "argument --restarts", maximum=10_000)
@@ -227,11 +227,9 @@ def run(args) -> int:
                                    maximum=40)
     x0 = None
     if args.x0 is not None:
-        import math
+        from model.floats import to_float
 
-        x0 = [float(parse_rational_arg(v.strip(), "argument --x0")) for v in str(args.x0).split(",")]
-        if not all(math.isfinite(v) for v in x0):
-            raise InputError("argument --x0 must have finite entries")
+        x0 = [to_float(v.strip(), f"argument --x0 entry {i + 1}") for i, v in enumerate(str(args.x0).split(","))]
     if args.output is not None:
         check_output_path(args.output, "design file")
     from model.design import (design_problem, finish_design, load_design_file, resolve_coder,

@@ -45,7 +45,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from verify.commands._common import (_shown, add_json_argument, add_system_argument,
-                                     parse_nonnegative_int, parse_positive_int, parse_timeout,
+                                     parse_nonnegative_int, parse_positive_int, parse_real_arg, parse_timeout,
                                      print_json)
 from verify.errors import InputError, ParseError
 from verify.numbers import format_rational, parse_rational
@@ -249,7 +249,7 @@ def _settings(args):
         steps=parse_positive_int(pick("steps"), "argument --steps", maximum=10**7),
         iterations=parse_nonnegative_int(pick("iterations"), "argument --iterations", maximum=40),
         split=parse_positive_int(pick("split"), "argument --split", maximum=15),
-        Pi_d=parse_rational(args.Pi_d, "argument --Pi-d"), Pi_f=parse_rational(args.Pi_f, "argument --Pi-f"),
+        Pi_d=parse_real_arg(args.Pi_d, "argument --Pi-d"), Pi_f=parse_real_arg(args.Pi_f, "argument --Pi-f"),
         seed=parse_nonnegative_int(args.seed, "argument --seed", maximum=2**63 - 1),
         horizon=parse_positive_int(args.horizon, "argument --horizon", maximum=12),
         zoom_out=args.zoom_out == "consecutive", verdict=args.verdict)
@@ -321,7 +321,7 @@ def _connect_scheduler(distributed, address: str, limit: float):
     def attempt():
         client = None
         try:
-            client = distributed.Client(address, timeout=f"{limit}s", set_as_default=False)
+            client = distributed.Client(address, timeout=f"{limit}s")
             info = client.scheduler_info()
             result = (client, client.scheduler.address, len(info.get("workers", {})))
         except BaseException as exc:          # noqa: BLE001 - any failure means "no scheduler"
@@ -510,6 +510,11 @@ def run(args) -> int:
     attackers = _list(pick("attackers"), "--attackers", BATCH_ATTACKERS)
     N_values = parse_grid(pick("N"), "--N", integer=True)
     nu_f_values = parse_grid(pick("nu_f"), "--nu-f", integer=False, allow_none=True)
+    from model.floats import to_float
+
+    for v in nu_f_values:               # the map computes with float(nu_f): 1e-400 would be 0
+        if v is not None:
+            to_float(v, "argument --nu-f")
     if len(N_values) * len(nu_f_values) > MAX_POINTS:
         raise InputError(f"the grid has {len(N_values) * len(nu_f_values)} points (at most {MAX_POINTS})")
     workers = None

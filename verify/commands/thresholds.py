@@ -112,11 +112,11 @@ def _fmt(x) -> str:
 
 def run(args) -> int:
     from model.floats import to_float
-    from verify.commands._common import parse_rational_arg
+    from verify.commands._common import parse_rational_arg, parse_real_arg
 
     N = None if args.N is None else _positive_int(args.N, "argument --N")
-    nu_d = None if args.nu_d is None else parse_rational_arg(args.nu_d, "argument --nu-d")
-    nu_f = None if args.nu_f is None else parse_rational_arg(args.nu_f, "argument --nu-f")
+    nu_d = None if args.nu_d is None else parse_real_arg(args.nu_d, "argument --nu-d")
+    nu_f = None if args.nu_f is None else parse_real_arg(args.nu_f, "argument --nu-f")
     eps = None if args.epsilon is None else to_float(args.epsilon, "argument --epsilon")
     rho = None if args.rho is None else to_float(args.rho, "argument --rho")
     timeout = parse_timeout(args.timeout)
