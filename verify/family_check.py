@@ -56,8 +56,43 @@ residue-layer enumeration at the point, to have the generic answer.  A document 
 exceptional point is rejected.  (5) A few random rational points (seeded by the document): not
 listed (one parameter) or off the listed hypersurfaces (several), their answer is the generic
 one, or (several parameters) they are shown irregular.  ``higher_degree_candidates``,
-``exceptional_conditions``, ``statistics``, ``reason``, ``seconds`` are informational (noted).
-A document with several parameters must say ``complete: false``.
+``statistics``, ``reason``, ``seconds`` are informational (noted), and so is
+``exceptional_conditions`` with one parameter.  A document with several parameters must say
+``complete: false`` (its points are not enumerated); its ``exceptional_conditions`` are checked
+by (6).
+
+**(6) Several parameters: completeness of the exceptional conditions.**  Claim (what certify's
+``complete: true`` means for ``s >= 2`` parameters): *every real point of degree ``<= d`` in the
+box, off the poles, where the answer differs from the generic one lies on a listed hypersurface
+or in a real algebraic set of dimension ``<= s - 2``.*  Certify recomputes a set of candidate
+hypersurfaces by exact tensor interpolation on grids ``{0..D}^s`` (a polynomial of degree
+``<= D`` in each variable is determined by its values there): ``c_z``; ``Q_m`` for every
+``m >= 2`` with ``φ(m) <= d n'(n' - 1)`` that is not identically zero (at points with
+``χ̃(0) != 0`` the companion formula of (2) gives ``(-1)^{φ(m) n'^2} Q_m``, corrected); and
+``g_M = det(U M V)`` for every matrix ``M`` of (2) (random integer ``U, V`` with ``g_M ≢ 0``).
+*Proof of the claim when every irreducible factor ``f`` of these polynomials (poles and listed
+factors aside) passes one of the tests below.*  Let ``p`` be such a real point.  If ``p`` is
+regular (i)-(iii) its answer is generic (Theorem B).  Otherwise: (i) fails, so ``c_z(p) = 0``;
+or (ii) fails with a ratio of order ``m``, ``m`` not generic, and ``φ(m) <= d n'(n' - 1)`` (the
+ratio lies in a field of degree ``<= d n'(n' - 1)`` over ``Q``), so ``Q_m(p) = 0``, where
+``Q_m ≢ 0``; or (iii) fails for some ``M`` of rank ``r``: every ``r x r`` minor vanishes at ``p``,
+so ``g_M(p) = 0`` (Cauchy-Binet).  In each case ``p`` lies on ``V(f)`` for a candidate factor
+``f``.  If ``f`` is listed, done.  Test 1 (``s = 2``): the real zeros of ``f`` are finite
+(:func:`_real_curve_is_finite`: a one-level cylindrical decomposition by the real roots of
+``lc_y(f) Res_y(f, ∂f/∂y)``), a set of dimension ``0 = s - 2``.  Test 2: ``f = h p_j + g`` is of
+degree 1 in some ``p_j``; on ``V(f)`` minus ``V(h)`` the family is the family ``F_f`` in the
+other ``s - 1`` parameters with forms ``h^{e} P(p', -g/h)`` (nonzero scalar multiples: same ratios,
+kernels and ranks); certify finds a rational point of ``V(f)`` in the box, off the poles, that is
+regular for ``F_f`` by the tests of (2), so by Theorem B applied to ``F_f`` its answer is the
+answer at every regular point of ``F_f``, and if that is the generic answer of the family the
+points of ``V(f)`` where the answer differs lie in ``V(f) ∩ V(h)`` or among the irregular points
+of ``F_f``: proper algebraic subsets of the irreducible ``V(f)``, of dimension ``<= s - 2``.  If
+instead the answer differs there, it differs on the nonempty Zariski-open set of regular points of
+``F_f`` in ``V(f)``, a set of dimension ``s - 1`` that the document does not list: the document
+is **rejected** (``diag_ab`` without ``a + b``: ``max_varpi = 0`` on it).  A factor that passes
+neither test leaves the claim unproven: ``complete: false`` with the reason (as when the grids
+exceed :data:`MAX_SEVERAL_EVALUATIONS` evaluations or the time limit runs out first).  The
+brute-force check is ``tests/test_family.py::test_several_parameter_completeness_against_brute_force``.
 
 Examples
 --------
@@ -87,12 +122,16 @@ from verify.budget import checkpoint
 from verify.errors import InputError
 from verify.matrices import companion_matrix, kronecker
 
-__all__ = ["check_family_document", "family_from_document", "RANDOM_POINTS", "MAX_CERTIFY_CHAINS"]
+__all__ = ["check_family_document", "family_from_document", "RANDOM_POINTS", "MAX_CERTIFY_CHAINS",
+           "MAX_SEVERAL_EVALUATIONS"]
 
 #: Random rational points at which the generic claim is re-checked.
 RANDOM_POINTS = 3
 #: Most chains ``2^{L-1}`` the completeness check enumerates (beyond: not checked, exit 3).
 MAX_CERTIFY_CHAINS = 4096
+#: Most grid evaluations of the several-parameter completeness check (beyond: not made,
+#: ``complete`` false).
+MAX_SEVERAL_EVALUATIONS = 60_000
 
 
 # ----------------------------------------------------------------------------- the family
@@ -141,6 +180,54 @@ class _Evaluator:
         A = flint.fmpq_mat(self.n, self.n, [ev(f) for row in self._A for f in row])
         C = flint.fmpq_mat(self.p, self.n, [ev(f) for row in self._C for f in row])
         return A, C
+
+
+class _OnHypersurface(_Evaluator):
+    """The family on ``f = h p_j + g = 0`` (``h, g`` free of ``p_j``), parametrized by the other
+    parameters ``p'``: ``p_j = -g/h``.  Its polynomial forms are ``h^{e_A} P_A(p', -g/h)`` and
+    ``h^{e_C} P_C(p', -g/h)``, polynomials in ``p'``; where ``h(p') != 0`` they are the family's
+    forms at the point times the nonzero scalars ``h^{e_A}``, ``h^{e_C}``, which change no
+    eigenvalue ratio, zero multiplicity, kernel or rank, hence no answer."""
+
+    def __init__(self, base: _Evaluator, j: int, h, g):
+        self.base, self.j = base, j
+        self.names = tuple(nm for i, nm in enumerate(base.names) if i != j)
+        self.n, self.p = base.n, base.p
+        self.ctx = flint.fmpq_mpoly_ctx.get(self.names, "lex")
+        self.h = self._drop(h)
+        self.g = self._drop(g)
+        eA = max((int(f.degrees()[j]) for row in base._A for f in row if not f.is_zero()), default=0)
+        eC = max((int(f.degrees()[j]) for row in base._C for f in row if not f.is_zero()), default=0)
+        self._A = [[self._substitute(f, max(eA, 0)) for f in row] for row in base._A]
+        self._C = [[self._substitute(f, max(eC, 0)) for f in row] for row in base._C]
+        self.eA = max((int(f.total_degree()) for row in self._A for f in row if not f.is_zero()), default=0)
+        self.eC = max((int(f.total_degree()) for row in self._C for f in row if not f.is_zero()), default=0)
+
+    def _drop(self, f):
+        return self.ctx.from_dict({tuple(e for i, e in enumerate(m) if i != self.j): c
+                                   for m, c in f.to_dict().items()})
+
+    def _substitute(self, f, E: int):
+        out = self.ctx.from_dict({})
+        if f.is_zero():
+            return out
+        minus_g = -self.g
+        for m, c in f.to_dict().items():
+            k = m[self.j]
+            rest = self.ctx.from_dict({tuple(e for i, e in enumerate(m) if i != self.j): c})
+            out = out + rest * minus_g ** k * self.h ** (E - k)
+        return out
+
+    def point(self, q: Sequence[Fraction]) -> list[Fraction] | None:
+        """The family's parameter point over ``q`` (None where ``h(q) = 0``)."""
+        vals = [_q(Fraction(v)) for v in q]
+        hv = self.h(*vals)
+        if hv == 0:
+            return None
+        pj = -(self.g(*vals) if not self.g.is_zero() else flint.fmpq(0)) / hv
+        out = [Fraction(v) for v in q]
+        out.insert(self.j, Fraction(int(pj.p), int(pj.q)))
+        return out
 
 
 def _grid(D: int, s: int) -> list[tuple[int, ...]]:
@@ -286,10 +373,10 @@ def _pivot_columns(M: flint.fmpq_mat) -> list[int]:
 class _Checker:
     """The generic data of a family (identically-zero tests on grids / by interpolation)."""
 
-    def __init__(self, family, mode: str):
+    def __init__(self, family, mode: str, ev: "_Evaluator | None" = None):
         self.family = family
         self.mode = mode
-        self.ev = _Evaluator(family)
+        self.ev = _Evaluator(family) if ev is None else ev
         self.names = self.ev.names
         self.s = len(self.names)
         self.n = family.n
@@ -430,11 +517,14 @@ def _same_plant(cert: dict, A, C) -> bool:
 # ----------------------------------------------------------------------------- the check
 
 def check_family_document(doc: dict, *, notes: list[str] | None = None,
-                          check_max_varpi: bool = True) -> list[str]:
+                          check_max_varpi: bool = True, status: dict | None = None) -> list[str]:
     """Problems with a family document (empty list = every checked claim holds).
 
     See the module docstring for what is established.  ``notes`` receives the claims that are
-    informational or were not checked.
+    informational or were not checked.  ``status`` (a dict) receives ``complete``: True when
+    the exceptional set was shown complete -- one parameter: the document claims it and (4)
+    checked it; several: (6) -- and ``complete_reason`` (why not, else None),
+    ``complete_budget`` (True when only the time limit stopped (6)).
 
     Raises
     ------
@@ -449,6 +539,8 @@ def check_family_document(doc: dict, *, notes: list[str] | None = None,
 
     doc = validate_family_document(doc)
     notes = [] if notes is None else notes
+    status = {} if status is None else status
+    status.update(complete=False, complete_reason="not checked", complete_budget=False)
     problems: list[str] = []
 
     def check_cert(cert: dict) -> list[str]:
@@ -457,17 +549,20 @@ def check_family_document(doc: dict, *, notes: list[str] | None = None,
     if not check_max_varpi:
         notes.append("max_varpi claims of the embedded certificates not checked (--no-max-varpi)")
     try:
-        _check(doc, problems, notes, check_cert)
+        _check(doc, problems, notes, check_cert, status)
     except BudgetExhausted as exc:
         if not problems:
             raise
         notes.append(f"not all claims were checked: {exc}")
-    notes.append("higher_degree_candidates, exceptional_conditions, statistics, reason and seconds are "
-                 "informational (not checked)")
+    several = len(doc["parameters"]) > 1
+    notes.append(f"higher_degree_candidates, {'' if several else 'exceptional_conditions, '}statistics, "
+                 "reason and seconds are informational (not checked)")
+    if problems:
+        status.update(complete=False, complete_reason="the document was rejected")
     return problems
 
 
-def _check(doc: dict, problems: list[str], notes: list[str], check_document) -> None:
+def _check(doc: dict, problems: list[str], notes: list[str], check_document, status: dict) -> None:
     from verify.errors import BudgetExhausted
     from verify.symbolic import parse_point
 
@@ -596,11 +691,28 @@ def _check(doc: dict, problems: list[str], notes: list[str], check_document) -> 
 
     # (4) completeness, one parameter
     if one and doc["complete"]:
+        before = len(problems)
         _completeness(doc, family, checker, z, period, generic_orders, mats, listed, generic_key,
                       problems, pt)
+        if len(problems) == before:
+            status.update(complete=True, complete_reason=None)
+    elif one:
+        status.update(complete=False, complete_reason="the document does not claim completeness")
 
     # (5) random points
     _random_points(doc, family, checker, z, generic_orders, mats, listed, generic_key, problems, notes)
+
+    # (6) completeness of the exceptional conditions, several parameters
+    if not one:
+        try:
+            reason = _several_completeness(doc, family, checker, z, generic_orders, mats, generic_key,
+                                           problems, notes)
+        except BudgetExhausted as exc:
+            if problems:
+                raise
+            reason = f"the time limit ran out first ({exc})"
+            status["complete_budget"] = True
+        status.update(complete=reason is None, complete_reason=reason)
 
 
 def _block(count: int, avoid: Callable[[int], bool] = lambda x: False) -> list[int]:
@@ -783,3 +895,312 @@ def _random_points(doc, family, checker, z, generic_orders, mats, listed, generi
         else:
             notes.append(f"the random point {where} is irregular (answer {key}): on an exceptional set of "
                          "codimension >= 2 that is not listed")
+
+
+# ----------------------------------------------------------------------------- (6) several parameters
+
+def _interpolate_grid(values: Callable[[tuple], Any], D: int, s: int, ctx) -> Any:
+    """The polynomial of degree ``<= D`` in each of ``s`` variables with the given values on
+    ``{0, ..., D}^s`` (tensor Newton interpolation, exact), in ``ctx``."""
+
+    def rec(prefix: tuple) -> dict:
+        depth = len(prefix)
+        if depth == s:
+            v = flint.fmpq(values(prefix))
+            return {(0,) * s: v} if v != 0 else {}
+        parts = [rec(prefix + (x,)) for x in range(D + 1)]
+        monos = set().union(*parts)
+        out: dict = {}
+        for mono in monos:
+            u = _interpolate(0, [part.get(mono, flint.fmpq(0)) for part in parts])
+            for k in range(u.degree() + 1):
+                c = u[k]
+                if c != 0:
+                    key = list(mono)
+                    key[depth] = k
+                    out[tuple(key)] = c
+        return out
+
+    return ctx.from_dict(rec(()))
+
+
+def _normalized(f) -> Any:
+    """``f`` (an ``fmpq_mpoly``) as a primitive integer polynomial with a positive leading coefficient."""
+    terms = f.to_dict()
+    den = 1
+    for c in terms.values():
+        den = den * int(c.q) // math.gcd(den, int(c.q))
+    nums = {m: int(c.p) * (den // int(c.q)) for m, c in terms.items()}
+    g = 0
+    for v in nums.values():
+        g = math.gcd(g, v)
+    g = g or 1
+    out = f.context().from_dict({m: v // g for m, v in nums.items()})
+    if out.leading_coefficient() < 0:
+        out = -out
+    return out
+
+
+def _irreducible_factors(f) -> list:
+    from verify.expressions import factor_polynomial
+
+    if f.is_zero() or f.is_constant():
+        return []
+    _, factors = factor_polynomial(f)
+    return [_normalized(g) for g, _e in factors if not g.is_constant()]
+
+
+def _several_completeness(doc, family, checker, z, generic_orders, mats, generic_key, problems,
+                          notes) -> str | None:
+    """(6): None when every point of degree <= d where the answer differs is shown to lie on a
+    listed hypersurface or in a set of codimension >= 2 (module docstring), else why not.
+    Appends a problem for every unlisted hypersurface on which the answer differs."""
+    from verify.expressions import parameter_context, parse_polynomial
+    from verify.symbolic import polynomial_form
+
+    names = list(family.parameter_names)
+    s = len(names)
+    mode, varpi, d = doc["mode"], doc["varpi"], doc["degree"]
+    ev = checker.ev
+    n = family.n
+    nred = n - z
+    ctx = parameter_context(names)
+    observability_singular = mode == "observability" and z > 0
+
+    # the kinds of candidates and their grids (checked against the limit before any work)
+    orders = ([m for m in _orders_up_to(d * nred * (nred - 1)) if m not in generic_orders]
+              if nred >= 2 and not observability_singular else [])
+    Dm = {m: nred * nred * int(flint.fmpz(m).euler_phi()) * ev.eA for m in orders}
+    sizes = [] if observability_singular else [(n * ev.eA + 1) ** s]
+    if orders:
+        sizes.append((max(Dm.values()) + 1) ** s)
+    sizes += [(M.rank * M.degree + 1) ** s for M in mats if M.rank > 0]
+    if sum(sizes) > MAX_SEVERAL_EVALUATIONS:
+        return (f"the candidate hypersurfaces need {sum(sizes)} exact evaluations (certify makes at "
+                f"most {MAX_SEVERAL_EVALUATIONS})")
+
+    candidates: list[tuple[Any, str]] = []
+    if not observability_singular:
+        D = n * ev.eA
+        candidates.append((_interpolate_grid(lambda x: _charpoly_coeffs(ev.at(x)[0])[z], D, s, ctx),
+                           "singular A"))
+    if orders:
+        table: dict = {}
+
+        def q_at(x, m):
+            if x not in table:
+                checkpoint({"stage": "certify: order conditions (several parameters)"})
+                reduced = checker.reduced_charpoly_at(x, z)
+                want = [k for k in orders if Dm[k] >= max(x)]
+                vals = _q_values(reduced, want)
+                if reduced[0] != 0:      # that formula is (-1)^(phi n'^2) Q_m: make it Q_m everywhere
+                    vals = {k: v * (-1) ** (int(flint.fmpz(k).euler_phi()) * nred * nred)
+                            for k, v in vals.items()}
+                table[x] = vals
+            return table[x][m]
+
+        for m in orders:
+            Q = _interpolate_grid(lambda x, m=m: q_at(x, m), Dm[m], s, ctx)
+            if Q.is_zero():      # then m is an order at the generic point: it is in generic_orders
+                return f"internal inconsistency: Q_{m} vanishes identically but {m} is not a generic order"
+            candidates.append((Q, f"eigenvalue ratio of order {m}"))
+    rng = random.Random(4321)
+    for M in mats:
+        r = M.rank
+        if r == 0:
+            continue
+        D = r * M.degree
+        built: dict = {}
+
+        def at(x, M=M):
+            if x not in built:
+                checkpoint({"stage": "certify: rank conditions (several parameters)", "matrix": M.label})
+                built[x] = M.build(*ev.at(x))
+            return built[x]
+
+        rows, cols = at((0,) * s).nrows(), at((0,) * s).ncols()
+        for _attempt in range(8):
+            U = flint.fmpq_mat(r, rows, [rng.randint(-9, 9) for _ in range(r * rows)])
+            V = flint.fmpq_mat(cols, r, [rng.randint(-9, 9) for _ in range(r * cols)])
+            g = _interpolate_grid(lambda x: (U * at(x) * V).det(), D, s, ctx)
+            if not g.is_zero():
+                candidates.append((g, f"rank drop of the {M.label} matrix"))
+                break
+        else:  # pragma: no cover (probability ~ 0)
+            return f"no compression of the {M.label} matrix was nonzero"
+
+    # what the document lists, and the poles (no points of the family there)
+    listed: set[str] = set()
+    for c in doc["exceptional_conditions"]:
+        try:
+            listed.update(str(f) for f in _irreducible_factors(parse_polynomial(c["polynomial"], ctx)))
+        except ValueError:
+            pass                                   # noted by (5)
+    poles: set[str] = set()
+    for M in (family.A, family.B, family.C):
+        if M is not None:
+            den = polynomial_form(M)[1]
+            poles.update(str(f) for f in _irreducible_factors(
+                ctx.from_dict({m: int(c) for m, c in den.to_dict().items()})))
+
+    causes: dict[str, tuple[Any, list[str]]] = {}
+    for poly, cause in candidates:
+        for f in _irreducible_factors(poly):
+            entry = causes.setdefault(str(f), (f, []))
+            if cause not in entry[1]:
+                entry[1].append(cause)
+    undecided = []
+    rng = random.Random(1234)
+    for text, (f, why) in sorted(causes.items()):
+        if text in listed or text in poles:
+            continue
+        checkpoint({"stage": "certify: unlisted candidate hypersurfaces", "candidate": text})
+        if s == 2 and _real_curve_is_finite(f):
+            continue                       # finitely many real points: a set of dimension 0 = s - 2
+        j = next((i for i in range(s) if f.degrees()[i] == 1), None)
+        if j is None:
+            undecided.append(text)
+            continue
+        terms = f.to_dict()
+        h = ctx.from_dict({tuple(0 if i == j else e for i, e in enumerate(m)): c
+                           for m, c in terms.items() if m[j] == 1})
+        g = ctx.from_dict({m: c for m, c in terms.items() if m[j] == 0})
+        found = _generic_on_hypersurface(family, mode, varpi, _OnHypersurface(ev, j, h, g), rng)
+        if found is None:
+            undecided.append(text)
+            continue
+        key, point = found
+        if key != generic_key:
+            what = "max_varpi" if varpi is None else f"verdict under varpi = {varpi}"
+            where = ",".join(f"{nm}={format_value(v)}" for nm, v in zip(names, point))
+            cause = " or ".join(why[:3]) + (f" (and {len(why) - 3} more)" if len(why) > 3 else "")
+            problems.append(f"the document omits the exceptional condition {text} = 0 ({what} = {key} on it, "
+                            f"at its regular point {where}; generic {what} = {generic_key}; cause: {cause})")
+    if undecided:
+        shown = ", ".join(undecided[:4]) + (f" and {len(undecided) - 4} more" if len(undecided) > 4 else "")
+        return (f"the unlisted candidate hypersurface(s) {shown} = 0 were not decided (certify decides "
+                "those of degree 1 in some parameter)")
+    return None
+
+
+def _univariate(coeffs: dict[int, Any]) -> flint.fmpz_poly:
+    """The primitive integer polynomial with these (rational) coefficients, by degree."""
+    top = max(coeffs, default=0)
+    q = flint.fmpq_poly([coeffs.get(k, 0) for k in range(top + 1)])
+    return q.numer()
+
+
+def _real_roots_count(f, x: Fraction) -> int:
+    """Number of distinct real roots ``y`` of ``f(x, y)`` (``f`` in two variables, ``x`` rational)."""
+    from verify.algebraic import real_roots
+
+    xv = flint.fmpq(x.numerator, x.denominator)
+    coeffs: dict[int, Any] = {}
+    for (ex, ey), c in f.to_dict().items():
+        coeffs[ey] = coeffs.get(ey, flint.fmpq(0)) + c * xv ** ex
+    u = _univariate(coeffs)
+    return len(real_roots(u)) if u.degree() >= 1 else (0 if not u.is_zero() else -1)
+
+
+def _real_curve_is_finite(f) -> bool:
+    """True when the irreducible ``f(x, y)`` has finitely many real zeros (proof in (6)).
+
+    Let ``P(x) = lc_y(f) Res_y(f, ∂f/∂y)`` (nonzero: ``f`` is irreducible with ``deg_y f >= 1``,
+    so it shares no factor with its derivative).  Over an open interval free of real roots of
+    ``P`` the real roots ``y`` of ``f(x, y)`` are distinct and move continuously, so their
+    number is constant: one rational sample per interval decides it.  On a vertical line
+    ``x = r`` (``P(r) = 0``) ``f(r, y)`` is not identically zero (else the minimal polynomial of
+    ``r`` would divide every ``y``-coefficient, hence ``f``), so it has finitely many roots.
+    When ``f`` does not involve ``y`` (or ``x``), its real zeros are the lines ``x = r``: finite
+    only without real roots ``r``.
+    """
+    from verify.algebraic import real_roots
+
+    dx, dy = (int(v) for v in f.degrees())
+    if dy == 0 or dx == 0:
+        var = 0 if dy == 0 else 1
+        u = _univariate({m[var]: c for m, c in f.to_dict().items()})
+        return not real_roots(u)
+    ctx = f.context()
+    lc = ctx.from_dict({(ex, 0): c for (ex, ey), c in f.to_dict().items() if ey == dy})
+    res = f.resultant(f.derivative(1), 1) * lc
+    P = _univariate({m[0]: c for m, c in res.to_dict().items()})
+    roots = real_roots(P) if P.degree() >= 1 else []
+    # rational samples: one left of all roots, one between each pair, one right of all
+    for _ in range(200):
+        if all(roots[i].interval[1] < roots[i + 1].interval[0] for i in range(len(roots) - 1)):
+            break
+        roots = [r.refined(Fraction(r.interval[1] - r.interval[0]) / 4) for r in roots]
+    else:  # pragma: no cover - distinct real roots separate
+        return False
+    if not roots:
+        samples = [Fraction(0)]
+    else:
+        samples = ([roots[0].interval[0] - 1]
+                   + [(roots[i].interval[1] + roots[i + 1].interval[0]) / 2 for i in range(len(roots) - 1)]
+                   + [roots[-1].interval[1] + 1])
+    return all(_real_roots_count(f, x) == 0 for x in samples)
+
+
+def format_value(v: Fraction) -> str:
+    from verify.numbers import format_rational
+
+    return format_rational(v)
+
+
+def _generic_on_hypersurface(family, mode, varpi, sub: _OnHypersurface, rng) -> tuple[Any, list] | None:
+    """``(answer, point)``: the answer at a point of the hypersurface regular for the family
+    restricted to it (the tests of (2) on ``sub``), which by Theorem B is the answer at every
+    regular point of the hypersurface; None when no such point was found in a few tries."""
+    from verify.algebraic import RealAlgebraic
+    from verify.periods import ratio_orders
+
+    chk = _Checker(family, mode, ev=sub)
+    zH = chk.zero_multiplicity()
+    params = [p for p in family.parameters if p.name != family.parameter_names[sub.j]]
+    for _ in range(16):
+        q = []
+        for p in params:
+            u = Fraction(rng.randint(1, 996), 997)
+            if p.min is not None and p.max is not None:
+                q.append(p.min + (p.max - p.min) * u)
+            elif p.min is not None:
+                q.append(p.min + Fraction(rng.randint(0, 999), rng.randint(1, 97)))
+            elif p.max is not None:
+                q.append(p.max - Fraction(rng.randint(0, 999), rng.randint(1, 97)))
+            else:
+                q.append(Fraction(rng.randint(-999, 999), rng.randint(1, 97)))
+        pt = sub.point(q)
+        if pt is None or not family.parameters[sub.j].contains(pt[sub.j]):
+            continue
+        try:
+            Ap, Cp = _realization(family, {nm: RealAlgebraic.from_rational(v)
+                                           for nm, v in zip(family.parameter_names, pt)})
+        except InputError:
+            continue                                   # a pole
+        A0, C0 = sub.at(q)
+        coeffs = _charpoly_coeffs(A0)
+        if next(k for k, c in enumerate(coeffs) if c != 0) != zH:
+            continue
+        ro = set(ratio_orders(A0))
+        gen = {m for m in ro if chk.identically_zero_order(m, zH)}
+        if gen != ro:
+            continue
+        period = 1
+        for m in gen:
+            period = period * m // math.gcd(period, m)
+        try:
+            mats = chk.matrices(zH, period, q)
+        except _Irregular:
+            continue
+        except _TooLarge:
+            return None
+        regular = True
+        for M in mats:
+            M.rank = chk.generic_rank(M)
+            if M.build(A0, C0).rank() != M.rank:
+                regular = False
+                break
+        if regular:
+            return _answer(Ap, Cp, mode, varpi), pt
+    return None

@@ -17,17 +17,23 @@ period L; not the search of 'dosbench decide').  The max_varpi claim (unless
 Exit 0 every claim holds, 1 rejected (each reason is printed), 2 not a decide
 document (malformed JSON, schema violation), 3 not checked: the --timeout (default
 60 s) ran out before a verdict; nothing is ever reported valid that was not checked.
+With --require-complete a valid family document whose exceptional set was not shown
+complete is exit 1 too (3 when the time limit stopped that check).
 
 A family document (the output of 'dosbench decide FAMILY --json', recognised by its key
 'parameters') is checked by verify.family_check: its own schema, the generic answer at a
 regular point (regularity proven by exact identities), every exceptional point's certificate
 (the realization by restriction of scalars is recomputed), completeness with one parameter
 (certify recomputes a candidate set with other algorithms and rejects a document that omits
-an exceptional value), and random rational points.  --system SYSTEM then checks that the
+an exceptional value), with several parameters the exceptional conditions (certify's own
+candidate hypersurfaces: an unlisted one on which the answer differs rejects the document;
+"complete" says whether every one was shown listed or harmless, see verify.family_check),
+and random rational points.  --system SYSTEM then checks that the
 family is SYSTEM's (--at is refused for a family document).
 
-JSON keys (--json): file, valid, verdict, problems, notes (lists of strings;
-notes name checks that were not made).  Exit 3 with --json prints {"error",
+JSON keys (--json): file, valid, verdict, complete (family documents: the exceptional set
+was shown complete; null for a single plant), complete_reason (why not, else null),
+problems, notes (lists of strings; notes name checks that were not made).  Exit 3 with --json prints {"error",
 "budget_exhausted": true, "stage", "seconds", ...} instead.
 """
 
@@ -46,6 +52,10 @@ def add_arguments(parser) -> None:
     parser.add_argument("document", metavar="CERT.json", help="output of 'dosbench decide --json'")
     parser.add_argument("--no-max-varpi", action="store_true",
                         help="do not re-check the max_varpi claim (only the verdict)")
+    parser.add_argument("--require-complete", action="store_true",
+                        help="family document: exit 1 unless the exceptional set (one parameter: the "
+                             "values; several: the conditions) was shown complete (3 if the time "
+                             "limit stopped that check)")
     add_timeout_argument(parser)
     add_at_argument(parser, system_option=True)
     add_json_argument(parser)
@@ -55,12 +65,19 @@ def run(args) -> int:
     timeout = parse_timeout(args.timeout)
     stats = {"stage": "reading the document"}
     notes: list[str] = []
+    status: dict = {}
     try:
         with time_limit(timeout, what="certify", stats=lambda: dict(stats)):
             doc = load_document(args.document)
             stats["stage"] = "checking"
-            problems = check_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes)
             family = isinstance(doc, dict) and "parameters" in doc
+            if family:
+                from verify.family_check import check_family_document
+
+                problems = check_family_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes,
+                                                 status=status)
+            else:
+                problems = check_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes)
             problems += (_family_system_problems(args, doc) if family
                          else document_system_problems(args, doc))
     except BudgetExhausted as exc:
@@ -68,16 +85,22 @@ def run(args) -> int:
     valid = not problems
     family = "parameters" in doc
     verdict = doc["generic"]["verdict"] if family else doc.get("verdict")
+    complete = (status.get("complete", False) and valid) if family else None
+    reason = None if not family or complete else (status.get("complete_reason") or "not checked")
     if args.json:
-        print_json({"file": args.document, "valid": valid, "verdict": verdict,
-                    "problems": problems, "notes": notes})
+        print_json({"file": args.document, "valid": valid, "verdict": verdict, "complete": complete,
+                    "complete_reason": reason, "problems": problems, "notes": notes})
     elif valid and family:
         g = doc["generic"]
+        several = len(doc["parameters"]) > 1
+        shown = (("exceptional conditions complete" if several else "complete") if complete else
+                 f"NOT shown complete: {reason}")
         print(f"{args.document}: family claims verified ({doc.get('system')}, mode {doc.get('mode')}, "
               f"{'max_varpi' if doc['varpi'] is None else 'varpi = ' + str(doc['varpi'])}: generic "
               f"{g['verdict'] if doc['varpi'] is not None else 'max_varpi = ' + str(g['max_varpi'])}, "
-              f"{len(doc['exceptional_points'])} exceptional value(s) of degree <= {doc['degree']}"
-              f"{', complete' if doc['complete'] else ''})")
+              + (f"{len(doc['exceptional_conditions'])} exceptional condition(s)" if several else
+                 f"{len(doc['exceptional_points'])} exceptional value(s)")
+              + f" of degree <= {doc['degree']}; {shown})")
         for note in notes:
             print(f"  note: {note}")
     elif valid:
@@ -93,7 +116,14 @@ def run(args) -> int:
             print(f"  - {problem}")
         for note in notes:
             print(f"  note: {note}")
-    return 0 if valid else 1
+    if not valid:
+        return 1
+    if args.require_complete and family and not complete:
+        if status.get("complete_budget"):
+            raise BudgetExhausted(f"{args.document}: completeness NOT CHECKED (--require-complete): "
+                                  f"{reason}", {"stage": "certify: completeness"})
+        return 1
+    return 0
 
 
 def _family_system_problems(args, doc: dict) -> list[str]:
