@@ -222,7 +222,9 @@ def parse_timeout(text: str | float | None, name: str = "argument --timeout") ->
         raise InputError(message) from None
     if t <= 0 or t > MAX_TIMEOUT:
         raise InputError(message)
-    return float(t)
+    from model.floats import to_float
+
+    return to_float(text, name)          # 1e-400 is in range exactly but would become 0 s
 
 
 def add_timeout_argument(parser, default: float | None = DEFAULT_TIMEOUT) -> None:
