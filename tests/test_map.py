@@ -458,7 +458,7 @@ def _closes(conn):
 @pytest.mark.parametrize("behaviour", [_silent, _http, _huge_prefix, _garbage_frames, _closes],
                          ids=["silent", "http", "huge-length-prefix", "garbage-frames", "closes"])
 def test_a_peer_that_is_not_a_scheduler_is_exit_2_in_bounded_time(behaviour, tmp_path):
-    """issue 25: connect *and* handshake within the limit (min(--timeout, 10 s)); any peer
+    """issue 25: connect *and* handshake within the limit (min(--timeout, 10 s), here 1 s); any peer
     that is not a Dask scheduler is exit 2 with one line, no traceback, nothing written.
     The peers listen on 127.0.0.1 only, started and stopped by this test."""
     out = tmp_path / "never"
@@ -467,12 +467,12 @@ def test_a_peer_that_is_not_a_scheduler_is_exit_2_in_bounded_time(behaviour, tmp
         code, text, err = _run(["map", "batch_reactor", "--N", "71", "--nu-f", "0", "--trajectories",
                                 "1", "--steps", "50", "--iterations", "1", "--split", "1",
                                 "--schemes", "estimate-contractive", "--out", str(out),
-                                "--timeout", "3", "--scheduler", f"tcp://127.0.0.1:{peer.port}"])
+                                "--timeout", "1", "--scheduler", f"tcp://127.0.0.1:{peer.port}"])
         elapsed = time.monotonic() - t0
     assert code == 2, (code, text, err)
     assert len(err.strip().splitlines()) == 1 and "cannot connect to scheduler" in err, err
     assert "Traceback" not in err and text == "" and not out.exists()
-    assert elapsed < 30          # bounded: the limit is 3 s (the hang was > 170 s)
+    assert elapsed < 30          # bounded: the limit is 1 s (the hang was > 170 s)
 
 
 def test_a_silent_peer_does_not_hang_the_command_line(tmp_path):
@@ -482,11 +482,11 @@ def test_a_silent_peer_does_not_hang_the_command_line(tmp_path):
         proc = subprocess.run([sys.executable, "-m", "verify.cli", "map", "batch_reactor", "--N", "71",
                                "--nu-f", "0", "--trajectories", "1", "--steps", "50", "--iterations",
                                "1", "--split", "1", "--schemes", "estimate-contractive", "--out",
-                               str(out), "--timeout", "2", "--scheduler",
+                               str(out), "--timeout", "1", "--scheduler",
                                f"tcp://127.0.0.1:{peer.port}"],
                               capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2, proc.stderr
-    assert len(proc.stderr.strip().splitlines()) == 1 and "no Dask handshake within 2 s" in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and "no Dask handshake within 1 s" in proc.stderr
     assert not out.exists()
 
 
