@@ -1072,7 +1072,7 @@ def _several_completeness(doc, family, checker, z, generic_orders, mats, generic
         key, point = found
         if key != generic_key:
             what = "max_varpi" if varpi is None else f"verdict under varpi = {varpi}"
-            where = ",".join(f"{nm}={format_value(v)}" for nm, v in zip(names, point))
+            where = ",".join(f"{nm}={_format_value(v)}" for nm, v in zip(names, point))
             cause = " or ".join(why[:3]) + (f" (and {len(why) - 3} more)" if len(why) > 3 else "")
             problems.append(f"the document omits the exceptional condition {text} = 0 ({what} = {key} on it, "
                             f"at its regular point {where}; generic {what} = {generic_key}; cause: {cause})")
@@ -1142,7 +1142,7 @@ def _real_curve_is_finite(f) -> bool:
     return all(_real_roots_count(f, x) == 0 for x in samples)
 
 
-def format_value(v: Fraction) -> str:
+def _format_value(v: Fraction) -> str:
     from verify.numbers import format_rational
 
     return format_rational(v)
