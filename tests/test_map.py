@@ -206,7 +206,17 @@ def test_the_violation_check_can_fail():
     sc = scheme_constants("estimate-contractive", A=g.A, B=g.B, C=g.C, K=g.K, L=g.L)
     cls = classify_failures(r, sc, 71, None, sufficient=0.1064, guaranteed=0.1064, eta=2, Pi_d=2, Pi_f=1)
     reached = [e for e in r.evaluations if Fraction(e["nu_d"]) < Fraction(1, 2)]   # zoom-in reached
-    assert len(reached) >= 3 and all(e["bound_breaches"] == 4 for e in reached)
+    assert len(reached) >= 3
+    # Machine-independent form.  The claimed E_R shrinks by an extra factor of about 2 on
+    # every received zoom-in step, so any trajectory in zoom-in with a nonzero error
+    # breaches within a few steps: at every evaluated nu_d where zoom-in starts at least one
+    # trajectory does, and at nu_d = 0 (the attacker's whole budget is Pi_d = 2 losses, ~290
+    # zoom-in steps per run) all four do.  How many of the four breach at a larger nu_d
+    # depends on when each one zooms in under the attacker, which follows the last bits of
+    # the float run (measured: 4 at nu_d = 3/8 with this machine's kernels, 3 with others),
+    # so the count there is not asserted.
+    assert all(e["bound_breaches"] >= 1 for e in reached)
+    assert next(e for e in reached if e["nu_d"] == "0")["bound_breaches"] == 4
     assert {v["nu_d"] for v in cls["violations"] if "lem:ERk_bound" in v["reason"]} >= \
         {e["nu_d"] for e in reached}
     # and a non-converging run far below the bound is a violation too
@@ -216,6 +226,58 @@ def test_the_violation_check_can_fail():
     cls = classify_failures(fake, sc, 71, None, sufficient=0.1064, guaranteed=0.1064, eta=2,
                             Pi_d=2, Pi_f=1)
     assert cls["failures_below_bound"] == 1 and "b - delta" in cls["violations"][0]["reason"]
+
+
+def test_no_counterexample_before_the_zoom_out_range_captures_x0(tmp_path):
+    """issue 25: at nu_d = 0 nothing is attacked; with ||A|| = 1 the range E^x_k grows 1.01x a
+    step and needs ~400 steps to capture x0, so 50 steps without zoom-in contradict nothing."""
+    code, text, err = _run(["map", "circulant4", "--trajectories", "1", "--steps", "50",
+                            "--schemes", "estimate-contractive", "--iterations", "1", "--split", "1",
+                            "--N", "71", "--nu-f", "0", "--out", str(tmp_path / "m"), "--timeout", "20"])
+    assert code == 0, (text, err)
+    assert "COUNTEREXAMPLE" not in text and "violations 0" in text
+
+
+def test_capture_time_check_still_finds_real_violations():
+    """The mutants on the same plant (circulant4, rule18, N = 71): a coder whose rho is halved
+    breaches |e_R| <= E_R once it zooms in, and a coder that never zooms in (it waits for
+    10^6 consecutive data instead of eta = 4) is a violation once the horizon covers the
+    capture time plus the zoom-out theorem's bound; the true coder is neither."""
+    import dataclasses
+
+    from model.coders import capture_time_bound, make_coders
+    from model.conditions import scheme_constants
+    from model.conservatism import classify_failures, empirical_threshold, initial_states
+    from model.plant import design_gains
+    from verify.systems import load_system
+
+    g = design_gains(load_system("circulant4"))
+    cfg = make_coders(g, "estimate-contractive", 71)
+    assert cfg.eta == 4
+    sc = scheme_constants("estimate-contractive", A=g.A, B=g.B, C=g.C, K=g.K, L=g.L)
+    x0s = initial_states(1, 2, 4)
+    T = min(capture_time_bound(float(np.max(np.abs(x))), 0.01, 0.01) for x in x0s)
+    assert 400 < T < 470
+    kw = dict(sufficient=0.1459, guaranteed=0.1459, eta=4, Pi_d=2, Pi_f=1)
+
+    def run(c, steps):
+        r = empirical_threshold(c, x0s, "rule18", nu_f=None, steps=steps, iterations=2, split=3)
+        return r, classify_failures(r, sc, 71, None, **kw)
+
+    r, cls = run(cfg, 600)
+    assert cls["violations"] == [] and r.evaluations[0]["converged"] == 2
+    halved = dataclasses.replace(cfg, constants=dataclasses.replace(cfg.constants, rho=0.5 * cfg.constants.rho))
+    _, cls = run(halved, 600)
+    assert any(v["nu_d"] == "0" and "lem:ERk_bound" in v["reason"] for v in cls["violations"])
+    stuck = dataclasses.replace(cfg, eta=10**6)
+    # duration only (nu_f None): eta = 4 consecutive data within ((2 + 1) 4 - 1) + 1 = 12 steps
+    r, cls = run(stuck, T + 12)
+    assert r.evaluations[0]["never_zoom_in_capture"] == T
+    assert [v["nu_d"] for v in cls["violations"]] == ["0"]
+    assert f"zoom-out bound {T + 12} (capture by {T}," in cls["violations"][0]["reason"]
+    # one step less and the stuck coder contradicts nothing
+    _, cls = run(stuck, T + 11)
+    assert cls["violations"] == []
 
 
 def test_designed_coder_bound_at_every_N(inproc):
@@ -316,6 +378,116 @@ def test_unreachable_scheduler_and_missing_dask_exit_2(tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "distributed", None)      # import distributed -> ImportError
     code, _, err = _run([*args, "--workers", "2"])
     assert code == 2 and "pip install -e '.[scale]'" in err and not out.exists()
+
+
+class _Peer:
+    """A loopback TCP peer on 127.0.0.1 that is not a Dask scheduler (issue 25).
+
+    ``behaviour(conn)`` handles each accepted connection; the listener stops when the
+    ``with`` block ends (every socket has a timeout, the thread is a daemon and serves at
+    most 16 connections), so nothing outlives the test.
+    """
+
+    def __init__(self, behaviour):
+        import threading
+
+        self.behaviour = behaviour
+        self.sock = socket.socket()
+        self.sock.bind(("127.0.0.1", 0))
+        self.sock.listen(8)
+        self.sock.settimeout(0.2)
+        self.port = self.sock.getsockname()[1]
+        self.stop = threading.Event()
+        self.conns: list = []
+        self.thread = threading.Thread(target=self._serve, daemon=True)
+
+    def _serve(self):
+        served = 0
+        while not self.stop.is_set() and served < 16:
+            try:
+                conn, _ = self.sock.accept()
+            except (socket.timeout, OSError):
+                continue
+            served += 1
+            conn.settimeout(5)
+            self.conns.append(conn)
+            try:
+                self.behaviour(conn)
+            except OSError:
+                pass
+
+    def __enter__(self):
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self.stop.set()
+        self.thread.join(timeout=5)
+        for c in self.conns:
+            with contextlib.suppress(OSError):
+                c.close()
+        self.sock.close()
+
+
+def _silent(conn):
+    pass                                       # accepted, kept open, never answers
+
+
+def _http(conn):
+    conn.sendall(b"HTTP/1.1 200 OK\r\nContent-Type: text/html\r\nContent-Length: 13\r\n\r\n"
+                 b"<html></html>")
+
+
+def _huge_prefix(conn):
+    import struct
+
+    conn.sendall(struct.pack("<Q", 2**62) + b"\x00" * 64)
+
+
+def _garbage_frames(conn):
+    import struct
+
+    # a 16-byte length prefix (two frames announced) and garbage where the frames belong
+    conn.sendall(struct.pack("<QQ", 2, 2**61) + bytes(range(256)) * 4)
+
+
+def _closes(conn):
+    conn.close()
+
+
+@pytest.mark.parametrize("behaviour", [_silent, _http, _huge_prefix, _garbage_frames, _closes],
+                         ids=["silent", "http", "huge-length-prefix", "garbage-frames", "closes"])
+def test_a_peer_that_is_not_a_scheduler_is_exit_2_in_bounded_time(behaviour, tmp_path):
+    """issue 25: connect *and* handshake within the limit (min(--timeout, 10 s), here 1 s); any peer
+    that is not a Dask scheduler is exit 2 with one line, no traceback, nothing written.
+    The peers listen on 127.0.0.1 only, started and stopped by this test."""
+    out = tmp_path / "never"
+    with _Peer(behaviour) as peer:
+        t0 = time.monotonic()
+        code, text, err = _run(["map", "batch_reactor", "--N", "71", "--nu-f", "0", "--trajectories",
+                                "1", "--steps", "50", "--iterations", "1", "--split", "1",
+                                "--schemes", "estimate-contractive", "--out", str(out),
+                                "--timeout", "1", "--scheduler", f"tcp://127.0.0.1:{peer.port}"])
+        elapsed = time.monotonic() - t0
+    assert code == 2, (code, text, err)
+    assert len(err.strip().splitlines()) == 1 and "cannot connect to scheduler" in err, err
+    assert "Traceback" not in err and text == "" and not out.exists()
+    assert elapsed < 30          # bounded: the limit is 1 s (the hang was > 170 s)
+
+
+def test_a_silent_peer_does_not_hang_the_command_line(tmp_path):
+    """The same through the real command line, in a child process: it exits by itself."""
+    out = tmp_path / "never"
+    with _Peer(_silent) as peer:
+        proc = subprocess.run([sys.executable, "-m", "verify.cli", "map", "batch_reactor", "--N", "71",
+                               "--nu-f", "0", "--trajectories", "1", "--steps", "50", "--iterations",
+                               "1", "--split", "1", "--schemes", "estimate-contractive", "--out",
+                               str(out), "--timeout", "1", "--scheduler",
+                               f"tcp://127.0.0.1:{peer.port}"],
+                              capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and "no Dask handshake within 1 s" in proc.stderr
+    assert not out.exists()
 
 
 def test_out_must_be_a_writable_directory(tmp_path):

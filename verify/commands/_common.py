@@ -25,6 +25,7 @@ __all__ = [
     "add_json_argument",
     "parse_int_list",
     "parse_rational_arg",
+    "parse_real_arg",
     "parse_rational_pair",
     "parse_nonnegative_int",
     "parse_positive_int",
@@ -118,6 +119,27 @@ def parse_rational_arg(text: str, name: str) -> Fraction:
     return parse_rational(text, f"{name}")
 
 
+def parse_real_arg(text: str, name: str) -> Fraction:
+    """One exact number from the command line that the float side computes with.
+
+    Read exactly, then refused (exit 2, one line) when it has no float64 -- ``|x| >=
+    2^1024`` (``1e400``) or nonzero and rounding to 0 (``1e-400``) -- by the one door into
+    the float side, :func:`model.floats.to_float` (README: "values that round to zero or
+    overflow are refused").
+
+    >>> parse_real_arg("1/8", "argument --nu-d")
+    Fraction(1, 8)
+    >>> parse_real_arg("1e-400", "argument --nu-d")
+    Traceback (most recent call last):
+    ...
+    verify.errors.InputError: argument --nu-d = '1e-400' is nonzero but below the float64 range (it would become 0)
+    """
+    from model.floats import to_float
+
+    to_float(text, name)
+    return parse_rational(text, name)
+
+
 def parse_rational_pair(text: str, name: str) -> tuple[Fraction, Fraction]:
     """``"PI,NU"`` as two exact numbers (e.g. ``--duration 2,1/10``)."""
     parts = str(text).split(",")
@@ -200,7 +222,9 @@ def parse_timeout(text: str | float | None, name: str = "argument --timeout") ->
         raise InputError(message) from None
     if t <= 0 or t > MAX_TIMEOUT:
         raise InputError(message)
-    return float(t)
+    from model.floats import to_float
+
+    return to_float(text, name)          # 1e-400 is in range exactly but would become 0 s
 
 
 def add_timeout_argument(parser, default: float | None = DEFAULT_TIMEOUT) -> None:
