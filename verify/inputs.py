@@ -157,23 +157,12 @@ def family_of(A: Any, C: Any = None, *, name: str = "family"):
     >>> f.parameter_names, f.n
     (('k',), 2)
     """
-    from verify.symbolic import ParametricSystem, SymbolicMatrix, symbolic_matrix
+    from verify.symbolic import ParametricSystem, symbolic_pair
 
     if C is None:
         if isinstance(A, ParametricSystem):
             return A
         raise InputError("give a ParametricSystem, or the matrices A and C over Q(p) (SymPy "
                          f"matrices whose symbols are the parameters); got A alone, {_kind(A)}")
-    names: set[str] = set()
-    for M in (A, C):
-        if isinstance(M, SymbolicMatrix):
-            names.update(M.parameters)
-        else:
-            names.update(str(s) for s in getattr(M, "free_symbols", ()))
-    if not names:
-        raise InputError("the matrices have no parameters (no free symbols): use decide, "
-                         "max_varpi or structure for one plant")
-    params = sorted(names)
-    return ParametricSystem(name=name, parameters=tuple(params),
-                            A=symbolic_matrix(A, params, name="A", square=True),
-                            C=symbolic_matrix(C, params, name="C"))
+    A, C = symbolic_pair(A, C)
+    return ParametricSystem(name=name, parameters=A.parameters, A=A, C=C)

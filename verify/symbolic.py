@@ -136,6 +136,7 @@ __all__ = [
     "Parameter",
     "SymbolicMatrix",
     "symbolic_matrix",
+    "symbolic_pair",
     "symbolic_observability_matrix",
     "polynomial_form",
     "generic_rank",
@@ -529,6 +530,30 @@ def _from_polynomial(P: list[list[flint.fmpz_mpoly]], den: flint.fmpz_mpoly,
     return SymbolicMatrix(entries, len(P), len(P[0]), parameters)
 
 
+def symbolic_pair(A: Any, C: Any) -> tuple[SymbolicMatrix, SymbolicMatrix]:
+    """``A`` (square) and ``C`` over ``Q(p)`` in the same parameters: the free symbols of both
+    (SymPy), or the parameters of :class:`SymbolicMatrix` arguments, sorted by name.
+
+    >>> import sympy
+    >>> a, b = sympy.symbols("a b")
+    >>> A, C = symbolic_pair(sympy.Matrix([[a, 0], [0, 1]]), sympy.Matrix([[1, b]]))
+    >>> A.parameters == C.parameters == ("a", "b")
+    True
+    """
+    names: set[str] = set()
+    for M in (A, C):
+        if isinstance(M, SymbolicMatrix):
+            names.update(M.parameters)
+        else:
+            names.update(str(s) for s in getattr(M, "free_symbols", ()))
+    if not names:
+        raise InputError("the matrices have no parameters (no free symbols): use decide, "
+                         "max_varpi or structure for one plant")
+    params = sorted(names)
+    return (symbolic_matrix(A, params, name="A", square=True),
+            symbolic_matrix(C, params, name="C"))
+
+
 def symbolic_observability_matrix(A: Any, C: Any = None, times: Iterable[int] | None = None, *,
                                   sigma: Sequence[int] | str | None = None) -> SymbolicMatrix:
     """``O({s_m})`` (``times``) or ``O_σ(k)`` (``sigma``) over ``Q(p)``.
@@ -550,14 +575,14 @@ def symbolic_observability_matrix(A: Any, C: Any = None, times: Iterable[int] | 
     >>> O.to_strings()
     [['1', '0'], ['-1', 'k']]
     """
-    from verify.inputs import family_of
     from verify.observability import _bits, parse_times
 
     if (times is None) == (sigma is None):
         raise InputError("give exactly one of times (O({s_m})) or sigma (O_sigma(k))")
-    if not (isinstance(A, SymbolicMatrix) and isinstance(C, SymbolicMatrix)):
-        family = family_of(A, C)
-        A, C = family.A, family.C
+    if C is None and isinstance(A, ParametricSystem):
+        A, C = A.A, A.C
+    elif not (isinstance(A, SymbolicMatrix) and isinstance(C, SymbolicMatrix)):
+        A, C = symbolic_pair(A, C)
     if A.parameters != C.parameters:
         raise InputError(f"A and C have different parameters: {A.parameters} and {C.parameters}")
     n = A.nrows()
