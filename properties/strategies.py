@@ -921,7 +921,7 @@ def parametric_matrices(rows: int, cols: int | None = None, *, parameters: Seque
 def parametric_plants(*, min_n: int = 1, max_n: int = 3, outputs: int = 1,
                       parameters: Sequence[str] = ("k",), max_degree: int = 2,
                       min_coefficient: int = -3, max_coefficient: int = 3, denominators: bool = False):
-    """Discrete-time families (:class:`verify.symbolic.ParametricSystem`) with polynomial ``A(p)``.
+    """Discrete-time families (:class:`verify.parametric.ParametricSystem`) with polynomial ``A(p)``.
 
     ``A`` is drawn by :func:`parametric_matrices` (``n x n``, ``min_n <= n <= max_n``), ``C`` is
     an integer ``outputs x n`` matrix (constant, so every exceptional value comes from ``A``),
@@ -943,7 +943,8 @@ def parametric_plants(*, min_n: int = 1, max_n: int = 3, outputs: int = 1,
     ...
     verify.errors.InvalidArgument: min_n=3 must not exceed max_n=2
     """
-    from verify.symbolic import Parameter, ParametricSystem, SymbolicMatrix
+    from verify.symbolic import Parameter, SymbolicMatrix
+    from verify.parametric import ParametricSystem
 
     lo_n = _check_int(min_n, "min_n", 1)
     hi_n = _check_int(max_n, "max_n", 1)

@@ -31,7 +31,8 @@ from verify.family import (MAX_CHAINS, decide_family, family_document, family_st
                            ratio_conditions, realization_at, structure_document)
 from verify.family_check import check_family_document
 from verify.io import parse_json
-from verify.symbolic import Parameter, ParametricSystem, parse_parametric_system, symbolic_matrix
+from verify.symbolic import Parameter, symbolic_matrix
+from verify.parametric import ParametricSystem, parse_parametric_system
 from verify.systems import load_system
 
 OSC = load_system("oscillator_k", allow_parameters=True)

@@ -25,9 +25,9 @@ from verify.algebraic import RealAlgebraic
 from verify.cli import main
 from verify.errors import BudgetExhausted, DimensionError, InputError, ParseError, SystemFileError
 from verify.observability import generalized_observability_matrix, sigma_observability_matrix
-from verify.symbolic import (Parameter, ParametricSystem, determinantal_divisor, exceptional_set,
-                             generic_rank, parse_parametric_system, parse_point, point_text, rank_at,
-                             realize_at, symbolic_matrix)
+from verify.symbolic import (Parameter, determinantal_divisor, exceptional_set, generic_rank, parse_point,
+                             point_text, rank_at, realize_at, symbolic_matrix)
+from verify.parametric import ParametricSystem, parse_parametric_system
 from verify.systems import load_system
 
 k_, a_, b_ = sympy.symbols("k a b", real=True)

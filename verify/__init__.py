@@ -54,8 +54,8 @@ from verify.systems import System, load_system
 from verify.certificates import check_certificate
 from verify.decide import Certificate, Decision, decide, max_varpi
 from verify.dos import DosConstraints, Violation
-from verify.symbolic import (ParametricSystem, exceptional_set, generic_rank, symbolic_matrix,
-                             symbolic_observability_matrix)
+from verify.symbolic import exceptional_set, generic_rank, symbolic_matrix, symbolic_observability_matrix
+from verify.parametric import ParametricSystem
 # as for ``decide``: the module ``verify.structure`` is loaded first, then the name is the
 # function (``structure(A, C)`` is ``verify.structure.eigenvalue_structure``)
 import verify.structure  # noqa: E402  (binds the submodule before the function replaces it)

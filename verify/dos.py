@@ -111,6 +111,7 @@ __all__ = [
     "DosModel",
     "AutomatonModel",
     "as_sigma",
+    "parse_times",
     "parse_pattern",
     "duration_count",
     "frequency_count",
@@ -174,6 +175,23 @@ def as_sigma(pattern: Iterable[Any] | str, name: str = "pattern") -> tuple[int, 
             raise InputError(f"{name} entry {k} must be 0 (lost) or 1 (received), got {s!r}")
         out.append(int(s))
     return tuple(out)
+
+
+def parse_times(times: Iterable[int]) -> list[int]:
+    """Validate received times ``s_0 < s_1 < ...``: non-negative integers, strictly increasing, at
+    least one (the receptions of ``O({s_m})``, ``eq:Obs_matrix_DoS``)."""
+    result = []
+    for t in times:
+        if isinstance(t, bool) or not isinstance(t, int):
+            raise InputError(f"times must be integers, got {t!r}")
+        if t < 0:
+            raise InputError(f"times must be >= 0, got {t}")
+        if result and t <= result[-1]:
+            raise InputError(f"times must be strictly increasing, got {result[-1]} then {t}")
+        result.append(t)
+    if not result:
+        raise InputError("times must name at least one received time step")
+    return result
 
 
 def parse_pattern(pattern: str | Sequence[int], name: str = "pattern") -> str:

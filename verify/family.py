@@ -5,7 +5,7 @@ elimination, the gcd of minors), :mod:`verify.algebraic` (real algebraic numbers
 of scalars) and :mod:`verify.decide` (the decision at one rational plant, called unchanged on
 rational realizations).  Flint only: no SymPy, numpy or python-control.
 
-For a family ``(C(p), A(p))`` over ``K = Q(p)`` (a :class:`verify.symbolic.ParametricSystem`)
+For a family ``(C(p), A(p))`` over ``K = Q(p)`` (a :class:`verify.parametric.ParametricSystem`)
 and a question (observable under at most ϖ consecutive losses, ``assump:consecutiveDOS``, or the
 largest such ϖ), this module computes
 
@@ -211,8 +211,8 @@ from verify.algebraic import RealAlgebraic, real_roots
 from verify.budget import checkpoint
 from verify.errors import BudgetExhausted, InputError, InvalidArgument
 from verify.expressions import factor_polynomial
-from verify.symbolic import (ParametricSystem, _bareiss, _determinantal_divisor, _to_z, point_text,
-                             polynomial_form)
+from verify.symbolic import _bareiss, _determinantal_divisor, _to_z, point_text, polynomial_form
+from verify.parametric import ParametricSystem
 
 __all__ = [
     "DEFAULT_DEGREE",

@@ -137,8 +137,8 @@ MAX_SEVERAL_EVALUATIONS = 60_000
 # ----------------------------------------------------------------------------- the family
 
 def family_from_document(doc: dict):
-    """The :class:`verify.symbolic.ParametricSystem` a family document describes (parsed strictly)."""
-    from verify.symbolic import parse_parametric_system
+    """The :class:`verify.parametric.ParametricSystem` a family document describes (parsed strictly)."""
+    from verify.parametric import parse_parametric_system
 
     params = {}
     for name in doc["parameters"]:

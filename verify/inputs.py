@@ -1,8 +1,7 @@
 """What the Python API accepts as a plant: one door from user objects to exact matrices.
 
-Layer: ``verify`` exact primitives, beside :mod:`verify.matrices` (imports it,
-:mod:`verify.observability` and :mod:`verify.errors`; :mod:`verify.systems` and
-:mod:`verify.symbolic` lazily).  python-control is never imported here: a
+Layer: ``verify`` systems, beside :mod:`verify.systems` (imports :mod:`verify.matrices` and
+:mod:`verify.errors`; :mod:`verify.systems` and :mod:`verify.symbolic` lazily).  python-control is never imported here: a
 ``control.StateSpace`` is recognised by its attributes.
 
 The queries of :mod:`verify` (``decide``, ``max_varpi``, ``worst_case_time``,
@@ -20,7 +19,7 @@ object in the place of ``A``:
 
 The family queries (``symbolic_observability_matrix``, ``exceptional_set``,
 ``decide_family``) take matrices over ``Q(p)``: SymPy matrices whose free symbols are the
-parameters, or a :class:`verify.symbolic.ParametricSystem` (:func:`family_of`).
+parameters, or a :class:`verify.parametric.ParametricSystem` (:func:`family_of`).
 
 Examples
 --------
@@ -44,8 +43,7 @@ from typing import Any
 import flint
 
 from verify.errors import InputError
-from verify.matrices import exact_matrix
-from verify.observability import check_pair
+from verify.matrices import check_pair, exact_matrix
 
 __all__ = ["is_system", "plant_pair", "system_question", "family_of"]
 
@@ -85,11 +83,11 @@ def plant_pair(A: Any, C: Any = None) -> tuple[flint.fmpq_mat, flint.fmpq_mat]:
     ------
     InputError
         ``A`` alone that is no system; a continuous-time ``StateSpace``; a family
-        (:class:`verify.symbolic.ParametricSystem`: use the family queries or ``.at(point)``).
+        (:class:`verify.parametric.ParametricSystem`: use the family queries or ``.at(point)``).
     ParseError, DimensionError
         An entry that is no exact number; shapes that do not fit.
     """
-    from verify.symbolic import ParametricSystem
+    from verify.parametric import ParametricSystem
     from verify.systems import System
 
     if C is None:
@@ -146,7 +144,7 @@ def system_question(A: Any, C: Any, question: Any, default: Any = None, *,
 
 
 def family_of(A: Any, C: Any = None, *, name: str = "family"):
-    """A :class:`verify.symbolic.ParametricSystem` from one, or from matrices ``A, C`` over ``Q(p)``.
+    """A :class:`verify.parametric.ParametricSystem` from one, or from matrices ``A, C`` over ``Q(p)``.
 
     The parameters are the free symbols of ``A`` and ``C`` together (SymPy), sorted by name,
     or the parameters of :class:`verify.symbolic.SymbolicMatrix` arguments.
@@ -157,7 +155,8 @@ def family_of(A: Any, C: Any = None, *, name: str = "family"):
     >>> f.parameter_names, f.n
     (('k',), 2)
     """
-    from verify.symbolic import ParametricSystem, symbolic_pair
+    from verify.symbolic import symbolic_pair
+    from verify.parametric import ParametricSystem
 
     if C is None:
         if isinstance(A, ParametricSystem):

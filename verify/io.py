@@ -20,7 +20,7 @@ They reject, each with one message naming the source:
 * syntax errors (with line and column);
 * duplicate keys in a JSON object (TOML rejects them itself; JSON's default keeps the last);
 * ``NaN``, ``Infinity`` and ``-Infinity`` in JSON;
-* integers with more than :data:`verify.numbers.MAX_DIGITS` digits (Python's ``int()``
+* integers with more than :data:`MAX_DIGITS` digits (Python's ``int()``
   would raise a bare ``ValueError``);
 * nesting deeper than :data:`MAX_DEPTH` containers (a ``RecursionError`` of the parser is
   caught here and reported the same way);
@@ -64,12 +64,12 @@ from pathlib import Path
 from typing import Any
 
 from verify.errors import DocumentError, InputError, SystemFileError
-from verify.numbers import MAX_DIGITS
 
 __all__ = [
     "toml_text",
     "MAX_DEPTH",
     "MAX_FILE_BYTES",
+    "MAX_DIGITS",
     "read_text_file",
     "parse_json",
     "parse_toml",
@@ -86,6 +86,10 @@ __all__ = [
 MAX_DEPTH = 64
 #: Largest file read as a document (bigger files are refused before reading them).
 MAX_FILE_BYTES = 64 * 2**20
+#: Largest number of decimal digits of a numerator or denominator read from input (the
+#: limit of Python's ``int(str)``, ``sys.get_int_max_str_digits()``'s default); the number
+#: parser (:mod:`verify.numbers`) and the document readers here share it.
+MAX_DIGITS = 4300
 
 _KINDS = ((stat.S_ISCHR, "character device"), (stat.S_ISBLK, "block device"),
           (stat.S_ISSOCK, "socket"), (stat.S_ISDIR, "directory"))

@@ -36,6 +36,7 @@ from verify.errors import DimensionError, ParseError
 from verify.numbers import Location, format_rational, parse_rational
 
 __all__ = [
+    "check_pair",
     "companion_matrix",
     "kronecker",
     "exact_matrix",
@@ -365,3 +366,13 @@ def statespace_matrices(system: Any) -> tuple[flint.fmpq_mat, flint.fmpq_mat,
             raise ParseError(f"expected a StateSpace with A, B, C, D, got {type(system).__name__}")
     return tuple(exact_matrix(getattr(system, attr), name=attr)
                  for attr in ("A", "B", "C", "D"))  # type: ignore[return-value]
+
+
+def check_pair(A: flint.fmpq_mat, C: flint.fmpq_mat) -> int:
+    """Check that ``A`` is square and ``C`` has as many columns; return ``n``."""
+    n = A.nrows()
+    if A.ncols() != n:
+        raise DimensionError(f"A must be square, got {A.nrows()}x{A.ncols()}")
+    if C.ncols() != n:
+        raise DimensionError(f"C must have n = {n} columns, got {C.ncols()}")
+    return n

@@ -51,13 +51,11 @@ from typing import Any, Iterable
 import flint
 
 from verify.errors import ParseError
+from verify.io import MAX_DIGITS
 
 __all__ = ["parse_rational", "format_rational", "format_exact", "primitive_integers", "Location",
            "MAX_DIGITS", "ASCII_SPACE"]
 
-#: Largest number of decimal digits of a numerator or denominator read from input (the
-#: limit of Python's ``int(str)``, ``sys.get_int_max_str_digits()``'s default).
-MAX_DIGITS = 4300
 #: The whitespace allowed around a number (ASCII only, like the digits).
 ASCII_SPACE = " \t\r\n\f\v"
 # ASCII digits only: Python's \d (and int()) also accept Arabic-Indic, fullwidth, ... digits.

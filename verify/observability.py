@@ -31,8 +31,9 @@ from typing import Any, Iterable, Literal, Sequence
 
 import flint
 
+from verify.dos import as_sigma, parse_times
 from verify.errors import DimensionError, InputError, NotObservableError
-from verify.matrices import rank, vstack
+from verify.matrices import check_pair, rank, vstack
 from verify.subspaces import Subspace, kernel
 
 __all__ = [
@@ -73,16 +74,6 @@ def validate_mode(mode: Any) -> str:
     return mode
 
 
-def check_pair(A: flint.fmpq_mat, C: flint.fmpq_mat) -> int:
-    """Check that ``A`` is square and ``C`` has as many columns; return ``n``."""
-    n = A.nrows()
-    if A.ncols() != n:
-        raise DimensionError(f"A must be square, got {A.nrows()}x{A.ncols()}")
-    if C.ncols() != n:
-        raise DimensionError(f"C must have n = {n} columns, got {C.ncols()}")
-    return n
-
-
 def _powers_rows(A: flint.fmpq_mat, C: flint.fmpq_mat, exponents: Sequence[int]) -> flint.fmpq_mat:
     """Stack ``C A^e`` for the given non-decreasing exponents, reusing powers."""
     n = check_pair(A, C)
@@ -94,22 +85,6 @@ def _powers_rows(A: flint.fmpq_mat, C: flint.fmpq_mat, exponents: Sequence[int])
             at += 1
         blocks.append(current)
     return vstack(blocks, cols=n)
-
-
-def parse_times(times: Iterable[int]) -> list[int]:
-    """Validate received times: non-negative integers, strictly increasing, at least one."""
-    result = []
-    for t in times:
-        if isinstance(t, bool) or not isinstance(t, int):
-            raise InputError(f"times must be integers, got {t!r}")
-        if t < 0:
-            raise InputError(f"times must be >= 0, got {t}")
-        if result and t <= result[-1]:
-            raise InputError(f"times must be strictly increasing, got {result[-1]} then {t}")
-        result.append(t)
-    if not result:
-        raise InputError("times must name at least one received time step")
-    return result
 
 
 def generalized_observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat,
@@ -164,7 +139,7 @@ def sigma_observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat,
     [2, 3]
     [4, 9]
     """
-    bits = _bits(sigma)
+    bits = as_sigma(sigma, "sigma")
     n = check_pair(A, C)
     p = C.nrows()
     blocks, current = [], flint.fmpq_mat(C)
@@ -173,18 +148,6 @@ def sigma_observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat,
             current = current * A
         blocks.append(current if bit else flint.fmpq_mat(p, n))
     return vstack(blocks, cols=n)
-
-
-def _bits(sigma: Sequence[int] | str) -> list[int]:
-    if isinstance(sigma, str):
-        if any(ch not in "01" for ch in sigma):
-            raise InputError(f"sigma must be a string over {{0, 1}}, got {sigma!r}")
-        return [int(ch) for ch in sigma]
-    bits = list(sigma)
-    for b in bits:
-        if b not in (0, 1) or isinstance(b, float):
-            raise InputError(f"sigma entries must be 0 or 1, got {b!r}")
-    return [int(b) for b in bits]
 
 
 def observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat, k: int | None = None) -> flint.fmpq_mat:

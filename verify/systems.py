@@ -45,7 +45,6 @@ Examples
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from fractions import Fraction
 from importlib import resources
 from pathlib import Path
@@ -58,6 +57,7 @@ from verify.errors import InputError, SystemFileError
 from verify.io import parse_json, parse_toml, read_text_file
 from verify.matrices import exact_matrix, matrix_to_strings
 from verify.numbers import Location, format_rational, parse_rational
+from verify.system import System
 
 __all__ = [
     "System",
@@ -72,71 +72,6 @@ __all__ = [
 SYSTEM_KEYS = ("name", "description", "time", "sampling_period", "A", "B", "C", "design", "parameters")
 DESIGN_KEYS = ("Q", "R", "process_noise", "measurement_noise", "K", "L")
 _ZOH_BITS = 256
-
-
-@dataclass(frozen=True)
-class System:
-    """A plant ``x_{k+1} = A x_k + B u_k``, ``y_k = C x_k`` with exact matrices.
-
-    ``A``, ``B``, ``C`` are always the discrete-time matrices the bench works with;
-    for a continuous plant they come from zero-order hold and the file's matrices
-    are kept in ``A_c``, ``B_c``.
-
-    Attributes
-    ----------
-    name, description : str
-    time : {"discrete", "continuous"}
-    sampling_period : Fraction or None
-    A, B, C : flint.fmpq_mat (``B`` may be None)
-    A_c, B_c : flint.fmpq_mat or None
-        Continuous-time matrices of a continuous plant.
-    design : dict
-        The ``[design]`` table, values as exact matrices.
-    source : str
-        File path or ``"embedded:NAME"``.
-    """
-
-    name: str
-    time: str
-    A: flint.fmpq_mat
-    C: flint.fmpq_mat
-    B: flint.fmpq_mat | None = None
-    sampling_period: Fraction | None = None
-    A_c: flint.fmpq_mat | None = None
-    B_c: flint.fmpq_mat | None = None
-    description: str = ""
-    design: dict = field(default_factory=dict)
-    source: str = ""
-
-    @property
-    def n(self) -> int:
-        """State dimension ``n_x``."""
-        return self.A.nrows()
-
-    @property
-    def outputs(self) -> int:
-        """Output dimension ``n_y``."""
-        return self.C.nrows()
-
-    @property
-    def inputs(self) -> int:
-        """Input dimension ``n_u`` (0 without ``B``)."""
-        return 0 if self.B is None else self.B.ncols()
-
-    def to_dict(self) -> dict:
-        """The system as a JSON-ready dict of exact strings (the file format)."""
-        out: dict[str, Any] = {"name": self.name, "time": self.time}
-        if self.time == "continuous":
-            out["sampling_period"] = format_rational(self.sampling_period)
-            out["A"] = matrix_to_strings(self.A_c)
-            if self.B_c is not None:
-                out["B"] = matrix_to_strings(self.B_c)
-        else:
-            out["A"] = matrix_to_strings(self.A)
-            if self.B is not None:
-                out["B"] = matrix_to_strings(self.B)
-        out["C"] = matrix_to_strings(self.C)
-        return out
 
 
 def embedded_systems() -> dict[str, str]:
@@ -166,7 +101,7 @@ def load_system(spec: str | Path, *, allow_parameters: bool = False) -> System:
     """Load a system from a path (``.toml`` or ``.json``) or an embedded name.
 
     A file with the key ``parameters`` is a family: it is returned as a
-    :class:`verify.symbolic.ParametricSystem` when ``allow_parameters`` is true and
+    :class:`verify.parametric.ParametricSystem` when ``allow_parameters`` is true and
     rejected otherwise (commands that need numbers evaluate it with ``--at``).
 
     Raises
@@ -257,14 +192,14 @@ def parse_system(data: Any, *, source: str = "<system>", default_name: str = "sy
 
 
 def _parametric(data: dict, source: str, default_name: str, allow: bool):
-    """A family (key ``parameters``): :func:`verify.symbolic.parse_parametric_system`, if allowed."""
+    """A family (key ``parameters``): :func:`verify.parametric.parse_parametric_system`, if allowed."""
     raw = data["parameters"]
     names = ", ".join(map(str, raw)) if isinstance(raw, (list, dict)) else repr(raw)
     if not allow:
         raise SystemFileError(f"{source}: is a parametric system (parameters: {names}); this command "
                               "needs numeric matrices (give a point with --at NAME=VALUE where the "
                               "command offers it)")
-    from verify.symbolic import parse_parametric_system
+    from verify.parametric import parse_parametric_system
 
     return parse_parametric_system(data, source=source, default_name=default_name)
 

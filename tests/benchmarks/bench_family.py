@@ -36,7 +36,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))      # tests/ 
 def _families(seed: int):
     import sympy
 
-    from verify.symbolic import Parameter, ParametricSystem, symbolic_matrix
+    from verify.symbolic import Parameter, symbolic_matrix
+    from verify.parametric import ParametricSystem
     from verify.systems import load_system
 
     k = sympy.Symbol("k")

@@ -62,7 +62,7 @@ def _example(family) -> str:
 
 
 def load_family_arg(args: Any):
-    """The system of ``args.system``: a :class:`System` or a :class:`~verify.symbolic.ParametricSystem`.
+    """The system of ``args.system``: a :class:`System` or a :class:`~verify.parametric.ParametricSystem`.
 
     ``--at`` is then validated but not applied (``dosbench obsv`` analyses the family itself).
     """
