@@ -18,6 +18,12 @@ Exit 0 every claim holds, 1 rejected (each reason is printed), 2 not a decide
 document (malformed JSON, schema violation), 3 not checked: the --timeout (default
 60 s) ran out before a verdict; nothing is ever reported valid that was not checked.
 
+A duration document ('dosbench decide --duration/--nu-d-threshold --json', recognised by
+its key 'kind') is checked by verify.duration_check: the threshold (witness vectors in V_R,
+every larger residue mask refuted), the certificate (admissible for every k by the periodic
+argument, zero received outputs by Cayley-Hamilton) or the worst time (attained, and no
+admissible unresolved prefix of that length: closed received sets).
+
 A family document (the output of 'dosbench decide FAMILY --json', recognised by its key
 'parameters') is checked by verify.family_check: its own schema, the generic answer at a
 regular point (regularity proven by exact identities), every exceptional point's certificate
@@ -78,6 +84,14 @@ def run(args) -> int:
               f"{g['verdict'] if doc['varpi'] is not None else 'max_varpi = ' + str(g['max_varpi'])}, "
               f"{len(doc['exceptional_points'])} exceptional value(s) of degree <= {doc['degree']}"
               f"{', complete' if doc['complete'] else ''})")
+        for note in notes:
+            print(f"  note: {note}")
+    elif valid and doc.get("kind") in ("duration", "nu_d_threshold"):
+        claim = (f"nu_d* = {doc['nu_d_threshold']}" if doc["kind"] == "nu_d_threshold" else
+                 f"duration = {','.join(doc['duration'])}: {doc['verdict']}"
+                 + (f", worst time {doc['worst_case_time']}" if doc["verdict"] == "observable" else ""))
+        print(f"{args.document}: {doc['kind']} claims verified ({doc.get('system')}, mode "
+              f"{doc.get('mode')}, {claim})")
         for note in notes:
             print(f"  note: {note}")
     elif valid:

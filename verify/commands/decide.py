@@ -27,6 +27,10 @@ JSON keys: system, n, outputs, mode, varpi, verdict, period, unobservable_dim_AL
 max_varpi, certificate (null or {prefix, cycle, x0}), seconds, A, C,
 modes_coincide, reason.  'dosbench certify' re-checks the document.
 
+--duration PI_D,NU_D and --nu-d-threshold: the duration-bound queries of
+verify.commands._duration (verify/duration.py has the theorems): exit 0 observable
+(or the threshold), 1 not observable (certificate), 2, 3 as above.
+
 A parametric system without --at is decided as a family (verify.commands._family): the
 generic answer and every exceptional value of degree <= --degree D (default 2).
 """
@@ -40,6 +44,7 @@ from verify.budget import time_limit
 from verify.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
                                      add_timeout_argument, parse_nonnegative_int, parse_positive_int,
                                      parse_timeout, print_json)
+from verify.errors import InputError
 from verify.decide import DEFAULT_BUDGET, MAX_VARPI, decide_with_max_varpi, decision_document
 from verify.io import check_output_path, write_atomic
 from verify.observability import MODES
@@ -59,6 +64,11 @@ def add_arguments(parser) -> None:
                        help="largest number of consecutive lost packets (integer >= 0)")
     group.add_argument("--max-varpi", action="store_true",
                        help="compute the largest varpi that is still observable")
+    group.add_argument("--duration", metavar="PI_D,NU_D",
+                       help="decide under Phi_d(k) <= PI_D + NU_D k for every k (assump:duration, "
+                            "exact numbers): worst time or certificate")
+    group.add_argument("--nu-d-threshold", action="store_true",
+                       help="the exact nu_d* below which (C2) holds for every Pi_d")
     parser.add_argument("--mode", choices=MODES, default="observability",
                         help="observability (default) or reconstructability")
     parser.add_argument("--budget", metavar="STATES", default=str(DEFAULT_BUDGET),
@@ -97,6 +107,13 @@ def _describe(doc: dict, max_run: bool = False) -> str:
 
 
 def run(args) -> int:
+    if args.duration is not None or args.nu_d_threshold:
+        if is_family(args):
+            raise InputError("arguments --duration and --nu-d-threshold need a system without "
+                             "parameters (or --at)")
+        from verify.commands._duration import run_decide
+
+        return run_decide(args)
     if is_family(args):
         return run_family_decide(args)
     budget = parse_positive_int(args.budget, "argument --budget", maximum=10**9)

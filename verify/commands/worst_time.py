@@ -12,9 +12,14 @@ DoS models (choose one):
   --periodic PATTERN      the periodic pattern PATTERN PATTERN ... (e.g. 110)
   --duration PI_D,NU_D [--frequency PI_F,NU_F]
                           Phi_d(k) <= PI_D + NU_D k (assump:duration), optionally
-                          Phi_f(k) <= PI_F + NU_F k (assump:freq), for every k;
-                          --horizon H, or by default the exact time by which eta
-                          consecutive data arrive (which bounds it)
+                          Phi_f(k) <= PI_F + NU_F k (assump:freq), for every k.
+                          Duration only, no --horizon: exact for every nu_d in
+                          [0, 1] (the reception-tree search of verify/duration.py:
+                          the worst time, or a certificate prefix.cycle^omega, x0).
+                          With --frequency: no horizon needed when nu_d < nu_d*
+                          (every pattern resolves), else the exact time by which
+                          eta consecutive data arrive bounds it; --horizon H caps
+                          the layered exploration as before
 
 Bounded runs (--varpi) explore only patterns whose receptions are essential
 (dominance: a prefix with a removable reception is dominated by the prefix without
@@ -32,7 +37,8 @@ the exploration.  --graph FILE is checked before any work, written atomically.
 
 JSON keys: system, n, mode, model, worst_case_time, worst_case_pattern,
 resolved, unresolved_pattern, unresolved_reason, cycle_length, horizon, states,
-depth, method, seconds (and eta, consecutive, paper_bound for --duration).
+depth, method, seconds (and eta, consecutive, paper_bound for --duration; without
+--horizon also nu_d_threshold and certificate: null or {prefix, cycle, x0}).
 """
 
 from __future__ import annotations
@@ -166,7 +172,7 @@ def run(args) -> int:
             raise InputError(f"argument --graph: expected a .graphml or .dot file name, got {args.graph!r}")
         check_output_path(args.graph, "--graph file")
     bar = ProgressBar("dosbench worst-time", progress_enabled(args.progress))
-    consecutive = None
+    consecutive = exact = None
     stats: dict = {"stage": "reading the system"}
     try:
         with time_limit(timeout, what="worst-time", stats=lambda: dict(stats)):
@@ -178,7 +184,11 @@ def run(args) -> int:
             left = remaining()        # the explorer keeps its own clock: give it what is left
             left = None if left is None else max(left, 1e-3)
             try:
-                if model is None:
+                if model is None and horizon is None:
+                    result, consecutive, exact = _duration_without_horizon(
+                        system, duration, frequency, args.mode, max_states, left, bar,
+                        args.graph is not None)
+                elif model is None:
                     result, consecutive = averaged_worst_case_time(
                         system.A, system.C, duration, frequency, mode=args.mode, horizon=horizon,
                         max_states=max_states, timeout=left, progress=bar,
@@ -208,11 +218,59 @@ def run(args) -> int:
         data["eta"] = None if consecutive is None else consecutive.eta
         data["consecutive"] = None if consecutive is None else consecutive.to_dict()
         data["paper_bound"] = consecutive.paper_bound if (consecutive is not None and applies) else None
+    if exact is not None:
+        data.update(exact)
     if args.json:
         print_json(data)
     else:
         _print_text(data, result)
+        if exact is not None and exact.get("certificate") is not None:
+            c = exact["certificate"]
+            print(f"  certificate: x0 = [{', '.join(c['x0'])}] has zero received outputs forever")
     return 0 if result.resolved else 1
+
+
+def _duration_without_horizon(system, duration, frequency, mode, max_states, timeout, bar, graph):
+    """Duration (and frequency) bounds without --horizon: exact, terminating (verify/duration.py).
+
+    Duration only: the reception-tree search (Theorem 4), whatever nu_d.  With a frequency
+    bound and nu_d < nu_d*: every admissible pattern (a subset of the duration-only ones) is
+    resolved by Theorem 2, so the layered exploration terminates (König); otherwise the
+    consecutive-data horizon of verify.explore.averaged_worst_case_time is used as before.
+    """
+    from verify.commands._duration import run_worst_time
+    from verify.consecutive import consecutive_worst_time
+    from verify.duration import nu_d_threshold
+    from verify.dos import DosConstraints
+    from verify.errors import NotObservableError
+    from verify.explore import averaged_worst_case_time, worst_case_time
+    from verify.numbers import format_rational
+    from verify.observability import observability_index
+
+    try:
+        eta = observability_index(system.A, system.C)
+    except NotObservableError:
+        eta = None
+    consecutive = None if eta is None else consecutive_worst_time(eta, duration, frequency,
+                                                                  max_states=max_states)
+    if frequency is None and not graph:
+        result, r = run_worst_time(system, duration, mode, max_states, timeout)
+        cert = r.certificate
+        return result, consecutive, {
+            "nu_d_threshold": format_rational(r.threshold.value),
+            "certificate": None if cert is None else {"prefix": cert[0], "cycle": cert[1],
+                                                      "x0": [format_rational(v) for v in cert[2]]}}
+    th = nu_d_threshold(system.A, system.C, mode)
+    extra = {"nu_d_threshold": format_rational(th.value), "certificate": None}
+    if th.included or duration[1] < th.value:
+        model = DosConstraints(duration=duration, frequency=frequency)
+        return worst_case_time(system.A, system.C, model, mode=mode, horizon=None,
+                               max_states=max_states, timeout=timeout, progress=bar,
+                               keep_graph=graph), consecutive, extra
+    result, consecutive = averaged_worst_case_time(
+        system.A, system.C, duration, frequency, mode=mode, horizon=None, max_states=max_states,
+        timeout=timeout, progress=bar, keep_graph=graph)
+    return result, consecutive, extra
 
 
 def _print_text(data: dict, result) -> None:

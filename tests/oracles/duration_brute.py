@@ -1,0 +1,62 @@
+"""Brute-force oracles for verify.duration: every residue mask, every admissible prefix.
+
+Layer: tests only.  Nothing of :mod:`verify.duration` is used: the threshold oracle tries
+all ``2^L`` residue sets ``R ⊆ Z_L`` (a ``V_R ≠ {0}`` test by the rank of the stacked rows
+``C A^{a + L i}``, ``a ∈ R``, ``i < n``, restricted to ``S = Im A^n`` in
+reconstructability mode), the worst-time oracle enumerates every admissible 0/1 prefix
+(:func:`tests.oracles.prefixes.naive_worst_time` with the definition-level admissibility
+of :func:`tests.oracles.admissibility.naive_admissible`).  Only the period ``L`` is shared.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import flint
+
+from tests.oracles.admissibility import naive_admissible
+from tests.oracles.prefixes import naive_worst_time
+from verify.periods import eigenvalue_ratio_period
+
+__all__ = ["brute_threshold", "brute_duration_worst_time"]
+
+
+def _column_space(M):
+    """Columns spanning the column space of M (pivot columns of its RREF)."""
+    R, rank = M.rref()
+    piv, row = [], 0
+    for j in range(M.ncols()):
+        if row < rank and R[row, j] != 0:
+            piv.append(j)
+            row += 1
+    return flint.fmpq_mat(M.nrows(), len(piv), [M[i, j] for i in range(M.nrows()) for j in piv])
+
+
+def brute_threshold(A, C, mode="observability"):
+    """``(nu_d*, included)`` by all residue masks (the theorem's formula, evaluated naively)."""
+    n = A.nrows()
+    if mode == "observability" and A.det() == 0:
+        return Fraction(0), False
+    T = _column_space(A ** n)
+    r = T.ncols()
+    if r == 0:
+        return Fraction(1), True
+    L = eigenvalue_ratio_period(A)
+    best = 0
+    for mask in range(1, 2 ** L):
+        R = [a for a in range(L) if mask >> a & 1]
+        if len(R) <= best:
+            continue
+        rows = []
+        for a in R:
+            for i in range(n):
+                rows.extend((C * A ** (a + L * i) * T).entries())
+        M = flint.fmpq_mat(len(rows) // r, r, rows)
+        if M.rank() < r:
+            best = len(R)
+    return 1 - Fraction(best, L), False
+
+
+def brute_duration_worst_time(A, C, Pi_d, nu_d, mode, horizon):
+    """``(worst, None)`` or ``(None, unresolved prefix of length horizon)`` over all prefixes."""
+    return naive_worst_time(A, C, lambda w: naive_admissible(w, duration=(Pi_d, nu_d)), mode, horizon)
