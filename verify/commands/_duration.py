@@ -28,8 +28,8 @@ from verify.io import check_output_path, write_atomic
 from verify.matrices import matrix_to_strings
 from verify.numbers import format_rational
 
-__all__ = ["parse_duration_arg", "paper_bounds", "threshold_document", "duration_document",
-           "run_decide", "run_worst_time", "describe_threshold"]
+__all__ = ["exact_beside", "parse_duration_arg", "paper_bounds", "threshold_document", "duration_document",
+           "run_decide", "run_worst_time", "describe_threshold", "exact_lines"]
 
 #: Largest Pi_d accepted on the command line (time steps).
 MAX_PI_D = 10**6
@@ -195,3 +195,49 @@ def run_worst_time(system, duration, mode, max_states, timeout):
         method="reception tree with deadlines b_j = floor((Pi_d + j)/(1 - nu_d)), dominance, "
                "periodic certificate test (verify/duration.py, Theorem 4)")
     return res, r
+
+
+def exact_beside(A, C, duration=None, mode: str = "observability", max_states: int | None = None) -> dict:
+    """The exact answers printed beside the paper's conditions (``structure``, ``thresholds``).
+
+    ``{"nu_d_threshold", "threshold_included", "witness_residues", "period"}`` and, with
+    ``duration = (Pi_d, nu_d)``, ``"duration": {"verdict", "worst_case_time",
+    "worst_case_pattern", "certificate"}`` (verify.duration, Theorems 2 and 4).
+    """
+    from verify.duration import duration_worst_time, nu_d_threshold
+
+    th = nu_d_threshold(A, C, mode)
+    out = {"nu_d_threshold": format_rational(th.value), "threshold_included": th.included,
+           "witness_residues": None if th.witness_residues is None else list(th.witness_residues),
+           "period": th.period, "duration": None}
+    if duration is not None:
+        r = duration_worst_time(A, C, duration[0], duration[1], mode, max_states=max_states, threshold=th)
+        cert = r.certificate
+        out["duration"] = {
+            "verdict": "observable" if r.resolved else "not_observable",
+            "worst_case_time": r.worst_case_time, "worst_case_pattern": r.worst_case_pattern,
+            "certificate": None if cert is None else {"prefix": cert[0], "cycle": cert[1],
+                                                      "x0": [format_rational(v) for v in cert[2]]}}
+    return out
+
+
+def exact_lines(exact: dict) -> list[str]:
+    """Text lines for :func:`exact_beside`."""
+    if exact["threshold_included"]:
+        head = "exact (verify/duration.py): (C2) holds for every Pi_d and every nu_d in [0, 1]"
+    elif exact["nu_d_threshold"] == "0":
+        head = "exact (verify/duration.py): nu_d* = 0, no nu_d guarantees (C2) for every Pi_d"
+    else:
+        head = (f"exact (verify/duration.py): (C2) holds for every Pi_d iff nu_d < nu_d* = "
+                f"{exact['nu_d_threshold']} (L = {exact['period']}, R = {exact['witness_residues']})")
+    lines = [head]
+    d = exact["duration"]
+    if d is not None:
+        if d["verdict"] == "observable":
+            lines.append(f"  exact with these budgets: (C2) holds for every admissible pattern, worst "
+                         f"time {d['worst_case_time']} (attained by {d['worst_case_pattern'] or '(empty)'})")
+        else:
+            c = d["certificate"]
+            lines.append(f"  exact with these budgets: (C2) FAILS: sigma = '{c['prefix']}' then "
+                         f"'{c['cycle']}' repeated hides x0 = [{', '.join(c['x0'])}]")
+    return lines

@@ -15,7 +15,10 @@ and the enclosures) runs out; with --json the partial statistics are printed the
 
 JSON keys: system, n, period, diagonalizable, classes (each: size, zeta, residues,
 lambda_minpoly, lambda_minpoly_coeffs, lambda, eigenvalues), assumption_diagonal, reason,
-single_output, observable, zeta, bounds (applies, thm_prime, one_cycle, duration).
+single_output, observable, zeta, bounds (applies, thm_prime, one_cycle, duration, exact).
+bounds.exact (numeric plants): the exact nu_d* of verify/duration.py beside the paper's
+conditions ({nu_d_threshold, threshold_included, witness_residues, period, duration}: with
+--duration the exact verdict, worst time and pattern, or a certificate).
 
 A parametric system without --at: the generic structure and the conditions R_m(p) for
 parameter values of degree <= --degree D (verify.commands._family).  With --at at a real
@@ -116,9 +119,17 @@ def run(args) -> int:
                 raise InputError(f"argument --duration: the lem:one_cycle time bound has more than "
                                  f"{MAX_DIGITS} digits (nu_d is too close to the bound)")
             dur_json["one_cycle"] = None if res is None else {"ell_e": res[0], "time": res[1]}
+    exact = None
+    if getattr(system, "A", None) is not None and not hasattr(system, "parameters"):
+        from verify.commands._duration import exact_beside
+
+        with time_limit(timeout, what="structure", stats=lambda: dict(stats)):
+            stats["stage"] = "exact duration threshold"
+            exact = exact_beside(system.A, system.C, duration)
     if args.json:
         data = {"system": system.name, **s.to_json()}
         data["bounds"]["duration"] = dur_json
+        data["bounds"]["exact"] = exact
         print_json(data)
         return 0 if s.assumption_diagonal else 1
 
@@ -165,4 +176,8 @@ def run(args) -> int:
             line += (" lem:one_cycle condition fails" if oc is None else
                      f" lem:one_cycle: ell_e = {oc['ell_e']}, full column rank by k = {oc['time']}")
         print(line)
+    if exact is not None:
+        from verify.commands._duration import exact_lines
+
+        print("\n".join(exact_lines(exact)))
     return 0 if s.assumption_diagonal else 1

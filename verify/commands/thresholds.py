@@ -35,7 +35,9 @@ nu_d_intercept, nu_d_slope, nu_d_limit_intercept, nu_d_limit_slope, [nu_d,
 nu_f, holds, min_N], R, sups, coder (where R, K, L came from: R, K, L,
 design_file, certificate), zoom_out (eta and per theorem: theorem,
 nu_d_intercept(_exact), nu_d_slope(_exact), holds, k_e, time_bound,
-printed_time_bound, assumptions, missing).
+printed_time_bound, assumptions, missing; and exact: the exact nu_d* of
+verify/duration.py, {nu_d_threshold, threshold_included, witness_residues, period,
+duration}, with --Pi-d and --nu-d the exact verdict and worst time in duration).
 """
 
 from __future__ import annotations
@@ -197,6 +199,9 @@ def run(args) -> int:
                      f"nu_d < 1 - {zo['eta'] - 1} nu_f")
         if nu_d is not None:
             lines += ["    " + line for line in zoom_out_lines((dur, fd))]
+    from verify.commands._duration import exact_lines
+
+    lines += ["  " + line for line in exact_lines(zo["exact"])]
     print("\n".join(lines))
     return 0 if ok else 1
 
@@ -230,6 +235,11 @@ def _compute(args, stats, N, nu_d, nu_f, Pi_d, Pi_f, rho, eps):
     else:
         zo_bounds = zoom_out_bounds(eta, Pi_d=Pi_d, nu_d=nu_d, Pi_f=Pi_f, nu_f=nu_f)
         out["zoom_out"] = {"eta": eta, **{b.label: _zoom_out_json(b) for b in zo_bounds}}
+    from verify.commands._duration import exact_beside
+
+    stats["stage"] = "exact duration threshold (verify/duration.py)"
+    both = Pi_d is not None and nu_d is not None
+    out["zoom_out"]["exact"] = exact_beside(system.A, system.C, (Pi_d, nu_d) if both else None)
     return c, system, out, zo_bounds, coder
 
 
