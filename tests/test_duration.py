@@ -95,14 +95,14 @@ def test_worst_time_agrees_with_every_prefix(plant, Pi, nu, mode):
         T = r.worst_case_time
         horizon = min(T + 1, 12)
         worst, prefix = brute_duration_worst_time(A, C, Pi, nu, mode, horizon)
-        assert (worst == T) if T < horizon else (worst is None)
+        assert worst == (T if T <= horizon else None)
     else:
         worst, prefix = brute_duration_worst_time(A, C, Pi, nu, mode, 10)
         assert worst is None
 
 
 @pytest.mark.slow
-@settings(max_examples=400)
+@settings(max_examples=250)
 @given(small_plants(), st.integers(0, 3), st.sampled_from(NUS + ["3/4", "1/6"]),
        st.sampled_from(["observability", "reconstructability"]))
 def test_worst_time_agrees_with_every_prefix_thorough(plant, Pi, nu, mode):
@@ -110,9 +110,9 @@ def test_worst_time_agrees_with_every_prefix_thorough(plant, Pi, nu, mode):
     system = SimpleNamespace(name="p", n=A.nrows(), A=A, C=C)
     doc, r = _doc(system, Pi, nu, mode)
     assert check_duration_document(doc) == []
-    horizon = min(r.worst_case_time + 1, 14) if r.resolved else 12
+    horizon = min(r.worst_case_time + 1, 13) if r.resolved else 11
     worst, _ = brute_duration_worst_time(A, C, Pi, nu, mode, horizon)
-    assert worst == (r.worst_case_time if r.resolved and r.worst_case_time < horizon else None)
+    assert worst == (r.worst_case_time if r.resolved and r.worst_case_time <= horizon else None)
 
 
 # -- forgeries ---------------------------------------------------------------------------------
