@@ -13,7 +13,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from tests.oracles.duration_brute import brute_duration_worst_time, brute_threshold
+from tests.oracles.duration_brute import brute_duration_worst_time, brute_region_bad, brute_threshold
 from tests.oracles.plants import small_plants
 from verify.commands._duration import duration_document, threshold_document
 from verify.duration import deadline, duration_worst_time, nu_d_threshold
@@ -113,6 +113,72 @@ def test_worst_time_agrees_with_every_prefix_thorough(plant, Pi, nu, mode):
     horizon = min(r.worst_case_time + 1, 13) if r.resolved else 11
     worst, _ = brute_duration_worst_time(A, C, Pi, nu, mode, horizon)
     assert worst == (r.worst_case_time if r.resolved and r.worst_case_time <= horizon else None)
+
+
+@st.composite
+def cycle_plants(draw):
+    """Invertible plants with root-of-unity eigenvalue ratios (cycles, rotations), conjugated."""
+    from tests.oracles.plants import block_diag, unimodular
+
+    blocks, scales = [], iter([1, 2, 3, 5])
+    for _ in range(draw(st.integers(1, 2))):
+        lam = next(scales)
+        kind = draw(st.sampled_from(["cycle", "rot", "scalar"]))
+        if kind == "cycle":
+            k = draw(st.integers(2, 4))
+            blocks.append([[lam if j == (i + 1) % k else 0 for j in range(k)] for i in range(k)])
+        elif kind == "rot":
+            blocks.append([[0, -lam], [lam, 0]])
+        else:
+            blocks.append([[lam]])
+    D = flint.fmpq_mat(block_diag(*blocks))
+    n = D.nrows()
+    U = unimodular(n, [(draw(st.integers(0, n - 1)), draw(st.integers(0, n - 1)), draw(st.sampled_from([-1, 1])))
+                       for _ in range(draw(st.integers(0, 3)))])
+    C = flint.fmpq_mat([[draw(st.integers(-1, 2)) for _ in range(n)] for _ in range(draw(st.integers(1, 2)))])
+    return U * D * U.inv(), C
+
+
+@settings(max_examples=60)
+@given(st.one_of(small_plants(), cycle_plants(), cycle_plants()))
+def test_frequency_region_agrees_with_every_pair_of_periodic_patterns(plant):
+    from verify.observability import unobservable_subspace
+    from verify.region import frequency_region
+
+    A, C = plant
+    region = frequency_region(A, C)
+    t = nu_d_threshold(A, C)
+    if A.det() == 0 or not unobservable_subspace(A, C).is_zero():
+        assert region.vertices == [] and not region.all_pairs
+        return
+    assert region.nu_d_at(Fraction(1, 2)) == t.value          # nu_f = 1/2 constrains nothing
+    assert region.nu_d_at(Fraction(0)) == 1
+    for nu_f in [Fraction(0), Fraction(1, 8), Fraction(1, 6), Fraction(1, 4), Fraction(1, 3), Fraction(1, 2)]:
+        star = region.nu_d_at(nu_f)
+        for k in range(13):
+            nu_d = Fraction(k, 12)
+            assert (nu_d < star) == (not brute_region_bad(A, C, nu_d, nu_f)), (nu_d, nu_f, star)
+        assert brute_region_bad(A, C, star, nu_f)
+    system = SimpleNamespace(name="p", n=A.nrows(), A=A, C=C)
+    doc = json.loads(json.dumps(threshold_document(system, t, "observability", 0.0,
+                                                   (Fraction(1), Fraction(1, 8)), region)))
+    assert check_duration_document(doc) == []
+
+
+def test_certify_rejects_a_forged_region():
+    from verify.region import frequency_region
+
+    s = _system("circulant4")
+    region = frequency_region(s.A, s.C)
+    t = nu_d_threshold(s.A, s.C)
+    good = json.loads(json.dumps(threshold_document(s, t, "observability", 0.0,
+                                                    (Fraction(1), Fraction(1, 8)), region)))
+    assert good["region"] == [["0", "0"], ["1", "0"], ["1/4", "1/4"], ["1/4", "1/2"], ["0", "1/2"]]
+    assert good["nu_d_threshold_at_nu_f"] == "5/8" and check_duration_document(good) == []
+    for forged in [_forged(good, region=[["0", "0"], ["1", "0"], ["1/3", "1/4"], ["1/4", "1/2"], ["0", "1/2"]]),
+                   _forged(good, region=[["0", "0"], ["1", "0"], ["1", "1/2"], ["0", "1/2"]]),
+                   _forged(good, nu_d_threshold_at_nu_f="3/4")]:
+        assert check_duration_document(forged), forged
 
 
 # -- forgeries ---------------------------------------------------------------------------------

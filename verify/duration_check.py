@@ -13,6 +13,11 @@ Checks (every derived key is recomputed: ``n``, ``outputs``, ``modes_coincide``,
   Maximality: every residue mask with more than ``|R|`` elements is tried (``L <= 16``),
   a second method beside the closed-set search.  Singular ``A`` in observability mode
   must claim ``0``; a nilpotent ``A`` in reconstructability mode ``1`` and included.
+* *Region* (``--frequency``): ``ν_d*(ν_f)`` recomputed exactly at every vertex of the curved
+  side and at the midpoints of its edges, by every residue mask and every pair of points of
+  the periodic loss patterns (in 2-D two points of ``conv P_R`` suffice for a corner
+  ``q <= ν``), for ``L <= 8``; and ``nu_d_threshold_at_nu_f``.  The midpoints are a check,
+  not a proof that each edge is straight (noted in ``notes``).
 * *Not observable* (``certificate`` ``σ = prefix · cycle^ω``, ``x0``): ``x0 ≠ 0``
   (``A^n x0 ≠ 0`` in reconstructability mode); ``C A^j x0 = 0`` at the received prefix
   times; for each received offset ``o`` of the cycle (length ``c``), ``C A^{p+o+ci} x0 = 0``
@@ -43,11 +48,12 @@ from verify.periods import eigenvalue_ratio_period
 
 __all__ = ["DURATION_KEYS", "THRESHOLD_KEYS", "MAX_MASK_PERIOD", "check_duration_document"]
 
-THRESHOLD_KEYS = ("system", "kind", "n", "outputs", "mode", "period", "unobservable_dim_AL",
-                  "nu_d_threshold", "threshold_included", "witness_residues", "witness_basis",
-                  "paper", "seconds", "A", "C", "modes_coincide", "reason")
-DURATION_KEYS = THRESHOLD_KEYS[:11] + ("duration", "verdict", "worst_case_time",
-                                       "worst_case_pattern", "certificate", "states") + THRESHOLD_KEYS[11:]
+_HEAD = ("system", "kind", "n", "outputs", "mode", "period", "unobservable_dim_AL",
+         "nu_d_threshold", "threshold_included", "witness_residues", "witness_basis")
+_TAIL = ("paper", "seconds", "A", "C", "modes_coincide", "reason")
+THRESHOLD_KEYS = _HEAD + ("frequency", "region", "region_all_pairs", "nu_d_threshold_at_nu_f") + _TAIL
+DURATION_KEYS = _HEAD + ("duration", "verdict", "worst_case_time", "worst_case_pattern",
+                         "certificate", "states") + _TAIL
 MAX_MASK_PERIOD = 16
 
 
@@ -214,6 +220,98 @@ def _threshold_problems(d: dict, A, C, mode: str, problems: list, notes: list) -
             return
 
 
+def _points(R, L):
+    forced = {a for a in range(L) if a not in R}
+    out = set()
+    for mask in range(2 ** L):
+        P = {a for a in range(L) if mask >> a & 1}
+        if forced <= P:
+            starts = sum(1 for j in P if (j - 1) % L not in P)
+            out.add((Fraction(len(P), L), Fraction(starts, L)))
+    return out
+
+
+def _nu_d_star(masks_points, f: Fraction) -> Fraction:
+    """``min d`` over convex combinations of two points of one ``P_R`` with frequency ``<= f``."""
+    best = Fraction(1)
+    for pts in masks_points:
+        for p in pts:
+            for q in pts:
+                lo, hi = Fraction(0), Fraction(1)        # lambda p + (1 - lambda) q, f-coordinate <= f
+                slope, rest = p[1] - q[1], f - q[1]
+                if slope > 0:
+                    hi = min(hi, rest / slope)
+                elif slope < 0:
+                    lo = max(lo, rest / slope)
+                elif rest < 0:
+                    continue
+                if lo <= hi:
+                    best = min(best, q[0] + lo * (p[0] - q[0]), q[0] + hi * (p[0] - q[0]))
+    return best
+
+
+def _region_problems(d: dict, A, C, mode, problems: list, notes: list) -> None:
+    """The region claim: its vertices and the midpoints of its curved edges, recomputed."""
+    region, freq = d["region"], d["frequency"]
+    if region is None:
+        if freq is not None or d["region_all_pairs"] is not None or d["nu_d_threshold_at_nu_f"] is not None:
+            problems.append("region null but frequency, region_all_pairs or nu_d_threshold_at_nu_f set")
+        return
+    if not isinstance(freq, list) or len(freq) != 2 or not isinstance(region, list) \
+            or not isinstance(d["region_all_pairs"], bool):
+        raise DocumentError("a region needs frequency [Pi_f, nu_f], region (list), region_all_pairs")
+    nu_f = parse_rational(freq[1], "frequency")
+    if not 0 <= nu_f <= Fraction(1, 2):
+        raise DocumentError("frequency nu_f must lie in [0, 1/2]")
+    verts = [(parse_rational(v[0], "region"), parse_rational(v[1], "region")) for v in region]
+    n = A.nrows()
+    from verify.observability import unobservable_subspace
+
+    invertible = A.det() != 0
+    T = _image_basis(A ** n)
+    if (mode == "observability" and not invertible) or (T.ncols() and not unobservable_subspace(A, C).is_zero()
+                                                         and mode == "observability"):
+        if verts or d["region_all_pairs"]:
+            problems.append("no (nu_d, nu_f) works here (singular or unobservable), but a region is claimed")
+        return
+    if T.ncols() == 0:
+        if not d["region_all_pairs"]:
+            problems.append("A is nilpotent: every pair works (region_all_pairs)")
+        return
+    if not invertible:
+        notes.append("region of a singular plant in reconstructability mode not re-checked")
+        return
+    L = d["period"]
+    if L > 8:
+        problems.append(f"region not checked: L = {L} > 8")
+        return
+    masks = []
+    for mask in range(2 ** L):
+        checkpoint()
+        R = {a for a in range(L) if mask >> a & 1}
+        if R:
+            M = vstack([C * (A ** (a + L * i)) for a in sorted(R) for i in range(n)], cols=n)
+            if rank(M) == n:
+                continue
+        masks.append(_points(R, L))
+    curve = [v for v in verts if v[0] != 0]
+    if len(verts) < 4 or verts[0] != (0, 0) or verts[-1] != (0, Fraction(1, 2)) or not curve \
+            or curve[0][1] != 0 or curve[-1][1] != Fraction(1, 2):
+        problems.append("region must run (0, 0), the curve from nu_f = 0 to nu_f = 1/2, (0, 1/2)")
+        return
+    checks = list(curve) + [((a[0] + b[0]) / 2, (a[1] + b[1]) / 2) for a, b in zip(curve, curve[1:])]
+    for dd, ff in checks:
+        checkpoint()
+        star = _nu_d_star(masks, ff)
+        if star != dd:
+            problems.append(f"region: nu_d*({ff}) = {star}, the polygon says {dd}")
+            return
+    at = _nu_d_star(masks, nu_f)
+    if d["nu_d_threshold_at_nu_f"] != str(at) and parse_rational(d["nu_d_threshold_at_nu_f"], "at") != at:
+        problems.append(f"nu_d_threshold_at_nu_f = {d['nu_d_threshold_at_nu_f']}, recomputed {at}")
+    notes.append("region: vertices and midpoints of the curved edges recomputed (pairs of periodic patterns)")
+
+
 def _certificate_problems(d: dict, A, C, mode, problems: list) -> None:
     n = A.nrows()
     cert = d["certificate"]
@@ -340,6 +438,8 @@ def check_duration_document(doc: Any, notes: list | None = None) -> list[str]:
                         f"{eigenvalue_ratio_period(A)}")
         return problems
     _threshold_problems(d, A, C, mode, problems, notes)
+    if d.get("kind") == "nu_d_threshold":
+        _region_problems(d, A, C, mode, problems, notes)
     if d.get("kind") == "duration":
         if d["verdict"] == "not_observable":
             _certificate_problems(d, A, C, mode, problems)

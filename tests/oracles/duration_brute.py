@@ -60,3 +60,51 @@ def brute_threshold(A, C, mode="observability"):
 def brute_duration_worst_time(A, C, Pi_d, nu_d, mode, horizon):
     """``(worst, None)`` or ``(None, unresolved prefix of length horizon)`` over all prefixes."""
     return naive_worst_time(A, C, lambda w: naive_admissible(w, duration=(Pi_d, nu_d)), mode, horizon)
+
+
+def _patterns(R, L):
+    forced = [a for a in range(L) if a not in R]
+    out = set()
+    for mask in range(2 ** L):
+        P = {a for a in range(L) if mask >> a & 1}
+        if not set(forced) <= P:
+            continue
+        starts = 0 if len(P) == L else sum(1 for j in range(L) if j in P and (j - 1) % L not in P)
+        out.add((Fraction(len(P), L), Fraction(starts, L)))
+    return out
+
+
+def _pair_reaches(p, q, nu_d, nu_f):
+    """Some lambda in [0, 1] with lambda p + (1 - lambda) q <= (nu_d, nu_f)."""
+    lo, hi = Fraction(0), Fraction(1)
+    for a, b, bound in ((p[0], q[0], nu_d), (p[1], q[1], nu_f)):
+        slope, rest = a - b, bound - b               # lambda * slope <= rest
+        if slope > 0:
+            hi = min(hi, rest / slope)
+        elif slope < 0:
+            lo = max(lo, rest / slope)
+        elif rest < 0:
+            return False
+    return lo <= hi
+
+
+def brute_region_bad(A, C, nu_d, nu_f):
+    """Whether some admissible sigma hides a state for large Pi_d, Pi_f (Theorem 5's set B),
+    for invertible observable A: every residue mask with V_R != {0}, every L-periodic loss set
+    containing its complement, every pair of their points (2-D: pairs suffice)."""
+    n = A.nrows()
+    L = eigenvalue_ratio_period(A)
+    nu_d, nu_f = Fraction(nu_d), Fraction(nu_f)
+    for mask in range(2 ** L):
+        R = [a for a in range(L) if mask >> a & 1]
+        if R:
+            rows = []
+            for a in R:
+                for i in range(n):
+                    rows.extend((C * A ** (a + L * i)).entries())
+            if flint.fmpq_mat(len(rows) // n, n, rows).rank() == n:
+                continue
+        pts = sorted(_patterns(set(R), L))
+        if any(_pair_reaches(p, q, nu_d, nu_f) for p in pts for q in pts):
+            return True
+    return False

@@ -8,11 +8,16 @@ maximizing residue set R, a basis of V_R and the period L.  Exit 0.
 certificate sigma = prefix.cycle^omega, x0 (exit 1).  ``worst-time SYSTEM --duration ...``
 without --horizon runs the same search (Theorem 4: no horizon needed).
 
+``decide SYSTEM --nu-d-threshold --frequency PI_F,NU_F``: also the exact asymptotic
+(nu_d, nu_f) region (Theorem 5 of verify/region.py; PI_F does not matter asymptotically) and
+nu_d*(NU_F).
+
 JSON keys of both decide documents: system, kind ("nu_d_threshold" or "duration"), n, outputs,
 mode, period, unobservable_dim_AL, nu_d_threshold, threshold_included, witness_residues,
-witness_basis, paper, seconds, A, C, modes_coincide, reason; the "duration" kind adds duration
-([PI_D, NU_D]), verdict, worst_case_time, worst_case_pattern, certificate (null or
-{prefix, cycle, x0}) and states.  'dosbench certify' re-checks both (verify.duration_check).
+witness_basis, then for "nu_d_threshold": frequency ([PI_F, NU_F] or null), region (null, or the
+polygon's vertices [[nu_d, nu_f], ...]), region_all_pairs, nu_d_threshold_at_nu_f; for
+"duration": duration ([PI_D, NU_D]), verdict, worst_case_time, worst_case_pattern, certificate
+(null or {prefix, cycle, x0}) and states; then paper, seconds, A, C, modes_coincide, reason.  'dosbench certify' re-checks both (verify.duration_check).
 """
 
 from __future__ import annotations
@@ -28,7 +33,7 @@ from verify.io import check_output_path, write_atomic
 from verify.matrices import matrix_to_strings
 from verify.numbers import format_rational
 
-__all__ = ["exact_beside", "parse_duration_arg", "paper_bounds", "threshold_document", "duration_document",
+__all__ = ["region_lines", "exact_beside", "parse_duration_arg", "paper_bounds", "threshold_document", "duration_document",
            "run_decide", "run_worst_time", "describe_threshold", "exact_lines"]
 
 #: Largest Pi_d accepted on the command line (time steps).
@@ -74,10 +79,16 @@ def _common(system, th, mode, seconds) -> dict:
     }
 
 
-def threshold_document(system, th, mode, seconds) -> dict:
+def threshold_document(system, th, mode, seconds, frequency=None, region=None) -> dict:
     doc = {"system": system.name, "kind": "nu_d_threshold"}
     doc.update(_common(system, th, mode, seconds))
-    doc.update({"paper": paper_bounds(system.A, system.C, th), "seconds": seconds,
+    at = None if region is None or frequency is None else region.nu_d_at(frequency[1])
+    doc.update({"frequency": None if frequency is None else [format_rational(v) for v in frequency],
+                "region": None if region is None else [[format_rational(d), format_rational(f)]
+                                                       for d, f in region.vertices],
+                "region_all_pairs": None if region is None else region.all_pairs,
+                "nu_d_threshold_at_nu_f": None if at is None else format_rational(at),
+                "paper": paper_bounds(system.A, system.C, th), "seconds": seconds,
                 "A": matrix_to_strings(system.A), "C": matrix_to_strings(system.C),
                 "modes_coincide": system.A.det() != 0, "reason": th.reason})
     return doc
@@ -119,6 +130,21 @@ def describe_threshold(doc: dict) -> list[str]:
     return lines
 
 
+def region_lines(doc: dict) -> list[str]:
+    """Text lines for the frequency region of a threshold document (verify/region.py)."""
+    if doc.get("region") is None:
+        return []
+    if doc["region_all_pairs"]:
+        return ["  exact with a frequency bound: (C2) holds for every (nu_d, nu_f)"]
+    if not doc["region"]:
+        return ["  exact with a frequency bound: no (nu_d, nu_f) guarantees (C2) for every Pi_d, Pi_f"]
+    shown = ", ".join(f"({d}, {f})" for d, f in doc["region"])
+    nu_f = doc["frequency"][1]
+    return [f"  exact with a frequency bound (Theorem 5, verify/region.py): (C2) holds for every Pi_d, "
+            f"Pi_f iff (nu_d, nu_f) lies in the polygon {shown} off its side nu_d = nu_d*(nu_f)",
+            f"  at nu_f = {nu_f}: nu_d < nu_d*(nu_f) = {doc['nu_d_threshold_at_nu_f']}"]
+
+
 def _describe(doc: dict) -> str:
     word = "OBSERVABLE" if doc["verdict"] == "observable" else "NOT OBSERVABLE"
     if doc["mode"] == "reconstructability":
@@ -154,6 +180,14 @@ def run_decide(args) -> int:
     from verify.duration import duration_worst_time, nu_d_threshold
 
     duration = None if args.duration is None else parse_duration_arg(args.duration)
+    frequency = None
+    if args.frequency is not None:
+        if duration is not None:
+            raise InputError("argument --frequency goes with --nu-d-threshold (the exact region); "
+                             "decide --duration takes the duration bound only (worst-time takes both)")
+        from verify.dos import DosConstraints
+
+        frequency = DosConstraints(frequency=parse_rational_pair(args.frequency, "argument --frequency")).frequency
     budget = parse_positive_int(args.budget, "argument --budget", maximum=10**9)
     timeout = parse_timeout(args.timeout)
     if args.output:
@@ -165,9 +199,16 @@ def run_decide(args) -> int:
         stats.update(stage="threshold", n=system.n)
         th = nu_d_threshold(system.A, system.C, args.mode)
         if duration is None:
-            doc = threshold_document(system, th, args.mode, round(time.perf_counter() - start, 6))
+            region = None
+            if frequency is not None:
+                from verify.region import frequency_region
+
+                stats["stage"] = "frequency region"
+                region = frequency_region(system.A, system.C, args.mode)
+            doc = threshold_document(system, th, args.mode, round(time.perf_counter() - start, 6),
+                                     frequency, region)
             text = "\n".join([f"{system.name}: n = {system.n}, mode {args.mode}, period L = {th.period}"]
-                             + describe_threshold(doc) + [f"  reason: {th.reason}"])
+                             + describe_threshold(doc) + region_lines(doc) + [f"  reason: {th.reason}"])
             return _finish(args, doc, text, 0)
         stats["stage"] = "reception-tree search"
         result = duration_worst_time(system.A, system.C, duration[0], duration[1], args.mode,

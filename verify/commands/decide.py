@@ -69,6 +69,9 @@ def add_arguments(parser) -> None:
                             "exact numbers): worst time or certificate")
     group.add_argument("--nu-d-threshold", action="store_true",
                        help="the exact nu_d* below which (C2) holds for every Pi_d")
+    parser.add_argument("--frequency", metavar="PI_F,NU_F",
+                        help="with --nu-d-threshold: also the exact asymptotic (nu_d, nu_f) region "
+                             "and nu_d*(NU_F) (assump:freq)")
     parser.add_argument("--mode", choices=MODES, default="observability",
                         help="observability (default) or reconstructability")
     parser.add_argument("--budget", metavar="STATES", default=str(DEFAULT_BUDGET),
@@ -107,6 +110,8 @@ def _describe(doc: dict, max_run: bool = False) -> str:
 
 
 def run(args) -> int:
+    if args.frequency is not None and not (args.duration is not None or args.nu_d_threshold):
+        raise InputError("argument --frequency needs --nu-d-threshold")
     if args.duration is not None or args.nu_d_threshold:
         if is_family(args):
             raise InputError("arguments --duration and --nu-d-threshold need a system without "
