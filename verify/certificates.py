@@ -723,6 +723,10 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
         problem was found: the document is *not checked* (never "valid").  When a problem
         was found first, the problems are returned and the unfinished checks are noted.
     """
+    if isinstance(doc, dict) and doc.get("kind") == "automaton":
+        from verify.automaton_check import check_automaton_document
+
+        return check_automaton_document(doc, notes=notes)
     if isinstance(doc, dict) and doc.get("kind") in ("duration", "nu_d_threshold"):
         from verify.duration_check import check_duration_document
 

@@ -108,3 +108,23 @@ def brute_region_bad(A, C, nu_d, nu_f):
         if any(_pair_reaches(p, q, nu_d, nu_f) for p in pts for q in pts):
             return True
     return False
+
+
+def automaton_admissible(automaton_json):
+    """``w ↦`` whether ``w`` labels a path from the start that continues forever (naive)."""
+    succ = {s: set() for s in automaton_json["states"]}
+    for u, b, v in automaton_json["transitions"]:
+        succ[u].add((b, v))
+    live = set(succ)
+    while True:
+        dead = {u for u in live if not any(v in live for _, v in succ[u])}
+        if not dead:
+            break
+        live -= dead
+
+    def admissible(w):
+        states = {automaton_json["start"]} & live
+        for ch in w:
+            states = {v for u in states for b, v in succ[u] if b == int(ch) and v in live}
+        return bool(states)
+    return admissible

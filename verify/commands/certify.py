@@ -24,6 +24,10 @@ every larger residue mask refuted), the certificate (admissible for every k by t
 argument, zero received outputs by Cayley-Hamilton) or the worst time (attained, and no
 admissible unresolved prefix of that length: closed received sets).
 
+An automaton document ('decide --automaton FILE --json', key 'kind' = "automaton") is checked
+by verify.automaton_check: the lasso is an infinite path of the (re-trimmed) automaton and hides
+x0, or no admissible prefix of the claimed worst time is unresolved (layers of kernels).
+
 A family document (the output of 'dosbench decide FAMILY --json', recognised by its key
 'parameters') is checked by verify.family_check: its own schema, the generic answer at a
 regular point (regularity proven by exact identities), every exceptional point's certificate
@@ -86,8 +90,11 @@ def run(args) -> int:
               f"{', complete' if doc['complete'] else ''})")
         for note in notes:
             print(f"  note: {note}")
-    elif valid and doc.get("kind") in ("duration", "nu_d_threshold"):
+    elif valid and doc.get("kind") in ("duration", "nu_d_threshold", "automaton"):
         claim = (f"nu_d* = {doc['nu_d_threshold']}" if doc["kind"] == "nu_d_threshold" else
+                 f"{doc['verdict']}" + (f", worst time {doc['worst_case_time']}"
+                                         if doc["verdict"] == "observable" else "")
+                 if doc["kind"] == "automaton" else
                  f"duration = {','.join(doc['duration'])}: {doc['verdict']}"
                  + (f", worst time {doc['worst_case_time']}" if doc["verdict"] == "observable" else ""))
         print(f"{args.document}: {doc['kind']} claims verified ({doc.get('system')}, mode "

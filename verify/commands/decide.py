@@ -27,6 +27,7 @@ JSON keys: system, n, outputs, mode, varpi, verdict, period, unobservable_dim_AL
 max_varpi, certificate (null or {prefix, cycle, x0}), seconds, A, C,
 modes_coincide, reason.  'dosbench certify' re-checks the document.
 
+--automaton FILE: any finite DoS automaton (verify.commands._automaton, verify/automaton.py).
 --duration PI_D,NU_D and --nu-d-threshold: the duration-bound queries of
 verify.commands._duration (verify/duration.py has the theorems): exit 0 observable
 (or the threshold), 1 not observable (certificate), 2, 3 as above.
@@ -67,6 +68,9 @@ def add_arguments(parser) -> None:
     group.add_argument("--duration", metavar="PI_D,NU_D",
                        help="decide under Phi_d(k) <= PI_D + NU_D k for every k (assump:duration, "
                             "exact numbers): worst time or certificate")
+    group.add_argument("--automaton", metavar="FILE",
+                       help="decide under a finite DoS automaton (JSON or GraphML): worst time or "
+                            "a lasso certificate")
     group.add_argument("--nu-d-threshold", action="store_true",
                        help="the exact nu_d* below which (C2) holds for every Pi_d")
     parser.add_argument("--frequency", metavar="PI_F,NU_F",
@@ -112,6 +116,14 @@ def _describe(doc: dict, max_run: bool = False) -> str:
 def run(args) -> int:
     if args.frequency is not None and not (args.duration is not None or args.nu_d_threshold):
         raise InputError("argument --frequency needs --nu-d-threshold")
+    if args.automaton is not None:
+        if args.frequency is not None:
+            raise InputError("argument --frequency needs --nu-d-threshold")
+        if is_family(args):
+            raise InputError("argument --automaton needs a system without parameters (or --at)")
+        from verify.commands._automaton import run_decide_automaton
+
+        return run_decide_automaton(args)
     if args.duration is not None or args.nu_d_threshold:
         if is_family(args):
             raise InputError("arguments --duration and --nu-d-threshold need a system without "

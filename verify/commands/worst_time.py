@@ -10,6 +10,8 @@ DoS models (choose one):
                           terminates without a horizon, also when not observable
   --window D,W            at most D losses in any W consecutive steps
   --periodic PATTERN      the periodic pattern PATTERN PATTERN ... (e.g. 110)
+  --automaton FILE        any finite DoS automaton (JSON or GraphML, verify/automaton.py):
+                          exact without a horizon (worst time, or a lasso certificate)
   --duration PI_D,NU_D [--frequency PI_F,NU_F]
                           Phi_d(k) <= PI_D + NU_D k (assump:duration), optionally
                           Phi_f(k) <= PI_F + NU_F k (assump:freq), for every k.
@@ -65,6 +67,8 @@ def add_arguments(parser) -> None:
     group.add_argument("--window", metavar="D,W", help="at most D losses in any W consecutive steps")
     group.add_argument("--periodic", metavar="PATTERN", help="one periodic 0/1 pattern")
     group.add_argument("--duration", metavar="PI_D,NU_D", help="averaged duration bound (exact numbers)")
+    group.add_argument("--automaton", metavar="FILE",
+                       help="a finite DoS automaton file (JSON or GraphML; verify/automaton.py)")
     parser.add_argument("--frequency", metavar="PI_F,NU_F", help="averaged frequency bound (with --duration)")
     parser.add_argument("--mode", choices=MODES, default="observability",
                         help="property to reach (default: observability)")
@@ -135,6 +139,11 @@ def _model(args):
 
     if args.frequency is not None and args.duration is None:
         raise InputError("argument --frequency needs --duration")
+    if args.automaton is not None:
+        if args.horizon is not None or args.graph is not None:
+            raise InputError("argument --automaton: --horizon and --graph are not used (the search "
+                             "terminates on its own)")
+        return "automaton"
     if args.varpi is not None:
         varpi = parse_nonnegative_int(args.varpi, "argument --varpi", maximum=10**4)
         return lambda: bounded_runs(varpi)
@@ -160,6 +169,8 @@ def run(args) -> int:
     horizon = None if args.horizon is None else parse_nonnegative_int(args.horizon, "argument --horizon")
     max_states, timeout = parse_budgets(args)
     duration = frequency = None
+    if build == "automaton":
+        return _run_automaton(args, max_states, timeout)
     if build is None:
         duration = parse_rational_pair(args.duration, "argument --duration")
         if args.frequency is not None:
@@ -227,6 +238,26 @@ def run(args) -> int:
         if exact is not None and exact.get("certificate") is not None:
             c = exact["certificate"]
             print(f"  certificate: x0 = [{', '.join(c['x0'])}] has zero received outputs forever")
+    return 0 if result.resolved else 1
+
+
+def _run_automaton(args, max_states, timeout) -> int:
+    """``worst-time --automaton FILE`` (verify.commands._automaton)."""
+    from verify.commands._automaton import worst_time_automaton
+
+    stats: dict = {"stage": "reading the system"}
+    with time_limit(timeout, what="worst-time", stats=lambda: dict(stats)):
+        system = load_system_arg(args)
+        stats.update(stage="automaton search", n=system.n)
+        result, extra = worst_time_automaton(system, args.automaton, args.mode, max_states, None)
+    data = {"system": system.name, "n": system.n, **result.to_dict(), **extra}
+    if args.json:
+        print_json(data)
+    else:
+        _print_text(data, result)
+        if extra["certificate"] is not None:
+            print(f"  certificate: x0 = [{', '.join(extra['certificate']['x0'])}] has zero received "
+                  "outputs forever")
     return 0 if result.resolved else 1
 
 
