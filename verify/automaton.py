@@ -41,7 +41,7 @@ Examples
 >>> A = [[0, 1, 0], [0, 0, 1], [1, 0, 0]]; C = [[1, 0, 0]]
 >>> r = automaton_worst_time(A, C, aut)
 >>> r.resolved, r.certificate[:2]
-(False, ('', '011'))
+(False, ('01', '011'))
 >>> automaton_worst_time([[2, 0], [0, 3]], [[1, 1]], aut).worst_case_time
 4
 """
