@@ -133,6 +133,9 @@ from verify.subspaces import Subspace
 __all__ = ["Threshold", "DurationResult", "nu_d_threshold", "duration_worst_time",
            "validate_duration", "deadline", "closed_residue_sets"]
 
+#: Child computations remembered per (kernel, time) (memory bound).
+_CACHE_ENTRIES = 2_000_000
+
 #: A prime for the filters modulo p (full rank modulo p implies full rank over Q).
 PRIME = 2**61 - 1
 
@@ -402,6 +405,9 @@ class _Search:
         self.Ap = flint.nmod_mat(An_, PRIME)
         self.rows_p.append(flint.nmod_mat(Cn, PRIME))
         self.nodes: list = []          # (s, parent index, i)
+        self.cache: dict = {}          # id of a canonical kernel -> {t: child kernel or None}
+        self.canonical: dict = {}      # subspace key -> the one Subspace object kept for it
+        self.cached = 0
         self.L = threshold.period
         self.family = self._family(threshold)
 
@@ -418,6 +424,11 @@ class _Search:
             H.append(N * (self.A ** e))
         sets = closed_residue_sets(H, n, L, minimum=need)
         return [(R, Subspace.from_columns(V)) for R, V in sets]
+
+    def canon(self, N: Subspace) -> Subspace:
+        """The one object kept for ``N``'s subspace (so dictionaries key on ``id``, not on the
+        exact key, whose hash Python recomputes from its rational entries each time)."""
+        return self.canonical.setdefault(N.key, N)
 
     def row(self, t: int):
         while len(self.rows) <= t:
@@ -487,25 +498,34 @@ class _Search:
         return None
 
     def children(self, N: Subspace, s: int, hi: int):
-        B = N.basis_columns()
-        Bp = _mod_p(B.transpose()).transpose()
-        d = N.dim
+        """``(t, N ∩ ker CA^t)`` for ``s < t <= hi`` that stay unresolved (cached per kernel:
+        the same kernel recurs in many layers with other last receptions)."""
+        cache = self.cache.get(id(N))
+        if cache is None:
+            B = N.basis_columns()
+            cache = self.cache[id(N)] = {"B": B, "Bp": _mod_p(B.transpose()).transpose()}
+        B, Bp, d = cache["B"], cache["Bp"], N.dim
         for t in range(s + 1, hi + 1):
-            checkpoint()
-            row, row_p = self.row(t)
-            if (row_p * Bp).rank() == d:
-                continue                                    # full rank modulo p: resolved over Q
-            X = nullspace(row * B)
-            if X.ncols() == 0:
-                continue
-            N2 = N if X.ncols() == d else Subspace.from_columns(B * X)
-            if self.r(N2) <= t + 1:
-                continue
-            yield t, N2
+            N2 = cache.get(t, False)
+            if N2 is False:
+                checkpoint()
+                row, row_p = self.row(t)
+                N2 = None
+                if (row_p * Bp).rank() < d:                 # full rank modulo p: resolved over Q
+                    X = nullspace(row * B)
+                    if X.ncols():
+                        N2 = N if X.ncols() == d else self.canon(Subspace.from_columns(B * X))
+                        if self.r(N2) <= t + 1:
+                            N2 = None
+                if self.cached < _CACHE_ENTRIES:
+                    cache[t] = N2
+                    self.cached += 1
+            if N2 is not None:
+                yield t, N2
 
     def run(self):
         Pi, nu = self.Pi, self.nu
-        start = Subspace.full(self.n)
+        start = self.canon(Subspace.full(self.n))
         layer = [(start, -1, self.node(-1, -1, 0))]
         best = (min(deadline(Pi, nu, 0), self.r(start) - 1), 0, 0)
         i = 0
@@ -522,9 +542,9 @@ class _Search:
                         x, cycle = hit
                         return ("cycle", self.pattern(k, s + 1), cycle, x, i)
                 for t, N2 in self.children(N, s, int(min(b, self.r(N) - 1))):
-                    old = nxt.get(N2.key)
+                    old = nxt.get(id(N2))
                     if old is None or old[1] > t:
-                        nxt[N2.key] = (N2, t, k)
+                        nxt[id(N2)] = (N2, t, k)
             # dominance: drop (N, t) when a kept (N', t') has N' ⊋ N and t' <= t
             kept: list = []
             for N2, t, k in sorted(nxt.values(), key=lambda e: (-e[0].dim, e[1])):
