@@ -273,3 +273,46 @@ def test_validate_duration_messages():
         validate_duration(-1, 0)
     with pytest.raises(InputError, match=r"nu_d must lie in \[0, 1\]"):
         validate_duration(0, "-1/5")
+
+
+# -- duration and frequency (verify/frequency.py) ---------------------------------------------
+
+def _freq_doc(system, d, f, mode="observability"):
+    from verify.frequency import frequency_worst_time
+
+    r = frequency_worst_time(system.A, system.C, d, f, mode)
+    t = nu_d_threshold(system.A, system.C, mode)
+    doc = duration_document(system, r, mode, tuple(Fraction(v) for v in d), 0.0, threshold=t,
+                            frequency=tuple(Fraction(v) for v in f))
+    return json.loads(json.dumps(doc)), r
+
+
+@settings(max_examples=80)
+@given(small_plants(), st.integers(0, 2), st.sampled_from(NUS), st.integers(0, 2),
+       st.sampled_from(["0", "1/6", "1/4", "1/3", "1/2"]),
+       st.sampled_from(["observability", "reconstructability"]))
+def test_frequency_worst_time_agrees_with_every_prefix(plant, Pi, nu, Pf, nf, mode):
+    from tests.oracles.admissibility import naive_admissible
+    from tests.oracles.prefixes import naive_worst_time
+
+    A, C = plant
+    assume(A.nrows() <= 3)
+    system = SimpleNamespace(name="p", n=A.nrows(), A=A, C=C)
+    doc, r = _freq_doc(system, (Pi, nu), (Pf, nf), mode)
+    assert check_duration_document(doc) == []
+    adm = lambda w: naive_admissible(w, duration=(Pi, nu), frequency=(Pf, nf))   # noqa: E731
+    horizon = min(r.worst_case_time + 1, 12) if r.resolved else 10
+    worst, _ = naive_worst_time(A, C, adm, mode, horizon)
+    assert worst == (r.worst_case_time if r.resolved and r.worst_case_time <= horizon else None)
+
+
+def test_frequency_values_and_forgeries():
+    c = _system("circulant4")
+    good, r = _freq_doc(c, (2, "1/5"), (1, "1/10"))
+    assert r.resolved and r.worst_case_time == 8 and check_duration_document(good) == []
+    assert check_duration_document(_forged(good, worst_case_time=7, worst_case_pattern=good["worst_case_pattern"][:7]))
+    assert check_duration_document(_forged(good, frequency=["1", "1/2"]))        # 8 is too small then
+    bad, r = _freq_doc(c, (3, "1/4"), (2, "1/3"))
+    assert not r.resolved and check_duration_document(bad) == []
+    assert check_duration_document(_forged(bad, frequency=["0", "1/10"]))
+    assert check_duration_document(_forged(bad, **{"certificate.cycle": "1010"}))

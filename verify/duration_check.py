@@ -52,7 +52,7 @@ _HEAD = ("system", "kind", "n", "outputs", "mode", "period", "unobservable_dim_A
          "nu_d_threshold", "threshold_included", "witness_residues", "witness_basis")
 _TAIL = ("paper", "seconds", "A", "C", "modes_coincide", "reason")
 THRESHOLD_KEYS = _HEAD + ("frequency", "region", "region_all_pairs", "nu_d_threshold_at_nu_f") + _TAIL
-DURATION_KEYS = _HEAD + ("duration", "verdict", "worst_case_time", "worst_case_pattern",
+DURATION_KEYS = _HEAD + ("duration", "frequency", "verdict", "worst_case_time", "worst_case_pattern",
                          "certificate", "states") + _TAIL
 MAX_MASK_PERIOD = 16
 
@@ -101,6 +101,14 @@ def _validate(doc: dict) -> dict:
         out["Pi"], out["nu_d"] = (parse_rational(v, "duration") for v in d)
         if out["Pi"] < 0 or not 0 <= out["nu_d"] <= 1:
             raise DocumentError("key 'duration' must have Pi_d >= 0 and 0 <= nu_d <= 1")
+        f = doc["frequency"]
+        out["freq"] = None
+        if f is not None:
+            if not isinstance(f, list) or len(f) != 2 or not all(isinstance(v, str) for v in f):
+                raise DocumentError("key 'frequency' must be null or [Pi_f, nu_f] as rational strings")
+            out["freq"] = tuple(parse_rational(v, "frequency") for v in f)
+            if out["freq"][0] < 0 or not 0 <= out["freq"][1] <= Fraction(1, 2):
+                raise DocumentError("key 'frequency' must have Pi_f >= 0 and 0 <= nu_f <= 1/2")
         if doc["verdict"] not in ("observable", "not_observable"):
             raise DocumentError("key 'verdict' must be 'observable' or 'not_observable'")
         cert = doc["certificate"]
@@ -152,13 +160,15 @@ def _unresolved(A, C, word: str, mode: str) -> bool:
     return mode == "observability" or not _zero((A ** len(word)) * K)
 
 
-def _admissible_prefix(word: str, Pi: Fraction, nu: Fraction) -> bool:
-    lost = 0
+def _admissible_prefix(word: str, Pi: Fraction, nu: Fraction, freq=None) -> bool:
+    """``Φ_d(k) <= Π_d + ν_d k`` (and ``Φ_f(k) <= Π_f + ν_f k``) for ``k = 0 .. len(word)``."""
+    lost = starts = 0
     for k in range(len(word) + 1):
-        if lost > Pi + nu * k:
+        if lost > Pi + nu * k or (freq is not None and starts > freq[0] + freq[1] * k):
             return False
         if k < len(word) and word[k] == "0":
             lost += 1
+            starts += k == 0 or word[k - 1] == "1"
     return True
 
 
@@ -342,24 +352,28 @@ def _certificate_problems(d: dict, A, C, mode, problems: list) -> None:
                     return
                 w = Ac * w
         P = P * A
-    Pi, nu = d["Pi"], d["nu_d"]
-    if not _admissible_prefix(prefix + cycle, Pi, nu):
-        problems.append("the certificate pattern violates Phi_d(k) <= Pi_d + nu_d k within prefix + cycle")
+    Pi, nu, freq = d["Pi"], d["nu_d"], d["freq"]
+    if not _admissible_prefix(prefix + cycle + cycle, Pi, nu, freq):
+        problems.append("the certificate pattern violates a bound within prefix + two cycles")
     if cycle.count("0") > nu * len(cycle):
         problems.append("one cycle loses more than nu_d |cycle| packets: the bound fails for large k")
+    c = len(cycle)
+    if freq is not None and sum(1 for j in range(c) if cycle[j] == "0" and cycle[j - 1] == "1") > freq[1] * c:
+        problems.append("one cycle starts more than nu_f |cycle| DoS intervals: the bound fails for large k")
 
 
 def _observable_problems(d: dict, A, C, mode, problems: list) -> None:
     T, w = d["worst_case_time"], d["worst_case_pattern"]
-    Pi, nu = d["Pi"], d["nu_d"]
+    Pi, nu, freq = d["Pi"], d["nu_d"], d["freq"]
     if len(w) != T:
         problems.append(f"worst_case_pattern has length {len(w)}, not worst_case_time = {T}")
         return
-    if not _admissible_prefix(w, Pi, nu):
+    if not _admissible_prefix(w, Pi, nu, freq):
         problems.append("worst_case_pattern is not admissible")
     if T > 0 and not _unresolved(A, C, w[:T - 1], mode):
         problems.append(f"worst_case_pattern is already resolved after {T - 1} steps")
-    found = _unresolved_prefix(A, C, mode, Pi, nu, T)
+    found = (_unresolved_prefix(A, C, mode, Pi, nu, T) if freq is None
+             else _unresolved_prefix_layers(A, C, mode, Pi, nu, freq, T))
     if found is not None:
         problems.append(f"the admissible prefix {found} of length {T} is still unresolved")
 
@@ -408,6 +422,36 @@ def _unresolved_prefix(A, C, mode, Pi, nu, T) -> str | None:
             if any(b < a and b not in members for b in S2):
                 continue
             stack.append((S2, K2, a))
+    return None
+
+
+def _unresolved_prefix_layers(A, C, mode, Pi, nu, freq, T) -> str | None:
+    """With a frequency bound (adding receptions may break it, so closed sets do not apply):
+    the layers of (kernel of the received rows at absolute times, losses, starts, last bit),
+    equal states merged, no dominance; an admissible unresolved prefix of length ``T`` or None."""
+    n = A.nrows()
+    AT = A ** T
+    P = identity(n)
+    layer = {(tuple(identity(n).entries()), 0, 0, 1): (identity(n), "")}
+    for k in range(T):
+        row = C * P
+        P = P * A
+        nxt = {}
+        for (key, lost, starts, last), (K, word) in layer.items():
+            checkpoint()
+            for bit in (0, 1):
+                lost2, starts2 = lost + (1 - bit), starts + (bit == 0 and last == 1)
+                if lost2 > Pi + nu * (k + 1) or starts2 > freq[0] + freq[1] * (k + 1):
+                    continue
+                K2 = K * nullspace(row * K) if bit and K.ncols() else K
+                if K2.ncols() == 0:
+                    continue
+                key2 = (tuple(K2.transpose().rref()[0].entries()), lost2, starts2, bit)
+                nxt.setdefault(key2, (K2, word + str(bit)))
+        layer = nxt
+    for K, word in layer.values():
+        if mode == "observability" or not _zero(AT * K):
+            return word
     return None
 
 

@@ -16,7 +16,8 @@ JSON keys of both decide documents: system, kind ("nu_d_threshold" or "duration"
 mode, period, unobservable_dim_AL, nu_d_threshold, threshold_included, witness_residues,
 witness_basis, then for "nu_d_threshold": frequency ([PI_F, NU_F] or null), region (null, or the
 polygon's vertices [[nu_d, nu_f], ...]), region_all_pairs, nu_d_threshold_at_nu_f; for
-"duration": duration ([PI_D, NU_D]), verdict, worst_case_time, worst_case_pattern, certificate
+"duration": duration ([PI_D, NU_D]), frequency ([PI_F, NU_F] or null: decide --duration
+--frequency runs verify/frequency.py, Theorem 7), verdict, worst_case_time, worst_case_pattern, certificate
 (null or {prefix, cycle, x0}) and states; then paper, seconds, A, C, modes_coincide, reason.  'dosbench certify' re-checks both (verify.duration_check).
 """
 
@@ -94,13 +95,14 @@ def threshold_document(system, th, mode, seconds, frequency=None, region=None) -
     return doc
 
 
-def duration_document(system, result, mode, duration, seconds) -> dict:
-    th = result.threshold
+def duration_document(system, result, mode, duration, seconds, threshold=None, frequency=None) -> dict:
+    th = result.threshold if threshold is None else threshold
     doc = {"system": system.name, "kind": "duration"}
     doc.update(_common(system, th, mode, seconds))
     cert = result.certificate
     doc.update({
         "duration": [format_rational(duration[0]), format_rational(duration[1])],
+        "frequency": None if frequency is None else [format_rational(v) for v in frequency],
         "verdict": "observable" if result.resolved else "not_observable",
         "worst_case_time": result.worst_case_time, "worst_case_pattern": result.worst_case_pattern,
         "certificate": None if cert is None else {"prefix": cert[0], "cycle": cert[1],
@@ -150,8 +152,9 @@ def _describe(doc: dict) -> str:
     if doc["mode"] == "reconstructability":
         word = word.replace("OBSERVABLE", "RECONSTRUCTABLE")
     Pi, nu = doc["duration"]
+    freq = "" if doc["frequency"] is None else f", Pi_f = {doc['frequency'][0]}, nu_f = {doc['frequency'][1]}"
     lines = [f"{doc['system']}: n = {doc['n']}, {doc['outputs']} output(s), mode {doc['mode']}",
-             f"  Pi_d = {Pi}, nu_d = {nu}: {word}"]
+             f"  Pi_d = {Pi}, nu_d = {nu}{freq}: {word}"]
     if doc["verdict"] == "observable":
         lines.append(f"  worst-case time {doc['worst_case_time']}, attained by "
                      f"{doc['worst_case_pattern'] or '(empty)'}")
@@ -182,9 +185,6 @@ def run_decide(args) -> int:
     duration = None if args.duration is None else parse_duration_arg(args.duration)
     frequency = None
     if args.frequency is not None:
-        if duration is not None:
-            raise InputError("argument --frequency goes with --nu-d-threshold (the exact region); "
-                             "decide --duration takes the duration bound only (worst-time takes both)")
         from verify.dos import DosConstraints
 
         frequency = DosConstraints(frequency=parse_rational_pair(args.frequency, "argument --frequency")).frequency
@@ -210,10 +210,18 @@ def run_decide(args) -> int:
             text = "\n".join([f"{system.name}: n = {system.n}, mode {args.mode}, period L = {th.period}"]
                              + describe_threshold(doc) + region_lines(doc) + [f"  reason: {th.reason}"])
             return _finish(args, doc, text, 0)
-        stats["stage"] = "reception-tree search"
-        result = duration_worst_time(system.A, system.C, duration[0], duration[1], args.mode,
-                                     max_states=budget, threshold=th)
-    doc = duration_document(system, result, args.mode, duration, round(time.perf_counter() - start, 6))
+        if frequency is None:
+            stats["stage"] = "reception-tree search"
+            result = duration_worst_time(system.A, system.C, duration[0], duration[1], args.mode,
+                                         max_states=budget, threshold=th)
+        else:
+            from verify.frequency import frequency_worst_time
+
+            stats["stage"] = "duration and frequency search"
+            result = frequency_worst_time(system.A, system.C, duration, frequency, args.mode,
+                                          max_states=budget)
+    doc = duration_document(system, result, args.mode, duration, round(time.perf_counter() - start, 6),
+                            threshold=th, frequency=frequency)
     return _finish(args, doc, _describe(doc), 0 if result.resolved else 1)
 
 

@@ -18,10 +18,9 @@ DoS models (choose one):
                           Duration only, no --horizon: exact for every nu_d in
                           [0, 1] (the reception-tree search of verify/duration.py:
                           the worst time, or a certificate prefix.cycle^omega, x0).
-                          With --frequency: no horizon needed when nu_d < nu_d*
-                          (every pattern resolves), else the exact time by which
-                          eta consecutive data arrive bounds it; --horizon H caps
-                          the layered exploration as before
+                          With --frequency, no --horizon: exact as well (the
+                          Karp-Miller pumping search of verify/frequency.py);
+                          --horizon H caps the layered exploration as before
 
 Bounded runs (--varpi) explore only patterns whose receptions are essential
 (dominance: a prefix with a removable reception is dominated by the prefix without
@@ -265,9 +264,10 @@ def _duration_without_horizon(system, duration, frequency, mode, max_states, tim
     """Duration (and frequency) bounds without --horizon: exact, terminating (verify/duration.py).
 
     Duration only: the reception-tree search (Theorem 4), whatever nu_d.  With a frequency
-    bound and nu_d < nu_d*: every admissible pattern (a subset of the duration-only ones) is
-    resolved by Theorem 2, so the layered exploration terminates (König); otherwise the
-    consecutive-data horizon of verify.explore.averaged_worst_case_time is used as before.
+    bound: verify.frequency (Theorem 7: layers with dominance and the pumping test).  With
+    --graph (the layered exploration's state graph): that exploration, which terminates when
+    nu_d < nu_d* (every admissible pattern resolves by Theorem 2, König), else the
+    consecutive-data horizon of verify.explore.averaged_worst_case_time as before.
     """
     from verify.commands._duration import run_worst_time
     from verify.consecutive import consecutive_worst_time
@@ -293,14 +293,33 @@ def _duration_without_horizon(system, duration, frequency, mode, max_states, tim
                                                       "x0": [format_rational(v) for v in cert[2]]}}
     th = nu_d_threshold(system.A, system.C, mode)
     extra = {"nu_d_threshold": format_rational(th.value), "certificate": None}
-    if th.included or duration[1] < th.value:
-        model = DosConstraints(duration=duration, frequency=frequency)
-        return worst_case_time(system.A, system.C, model, mode=mode, horizon=None,
-                               max_states=max_states, timeout=timeout, progress=bar,
-                               keep_graph=graph), consecutive, extra
-    result, consecutive = averaged_worst_case_time(
-        system.A, system.C, duration, frequency, mode=mode, horizon=None, max_states=max_states,
-        timeout=timeout, progress=bar, keep_graph=graph)
+    if graph:          # the state graph of the layered exploration: it terminates when nu_d < nu_d*
+        if th.included or duration[1] < th.value:
+            model = DosConstraints(duration=duration, frequency=frequency)
+            return worst_case_time(system.A, system.C, model, mode=mode, horizon=None,
+                                   max_states=max_states, timeout=timeout, progress=bar,
+                                   keep_graph=graph), consecutive, extra
+        result, consecutive = averaged_worst_case_time(
+            system.A, system.C, duration, frequency, mode=mode, horizon=None, max_states=max_states,
+            timeout=timeout, progress=bar, keep_graph=graph)
+        return result, consecutive, extra
+    from verify.explore import WorstCaseResult
+    from verify.frequency import frequency_worst_time
+
+    r = frequency_worst_time(system.A, system.C, duration, frequency, mode, max_states=max_states,
+                             timeout=timeout)
+    cert = r.certificate
+    result = WorstCaseResult(
+        worst_case_time=r.worst_case_time, worst_case_pattern=r.worst_case_pattern,
+        resolved=r.resolved, unresolved_pattern=None if cert is None else cert[0] + cert[1],
+        unresolved_reason=None if cert is None else "cycle",
+        cycle_length=None if cert is None else len(cert[1]), states=r.states, depth=r.depth,
+        seconds=r.seconds, mode=mode, model=DosConstraints(duration=duration, frequency=frequency).describe(),
+        horizon=None, method="layers over Q with dominance and the Karp-Miller pumping test "
+                             "(verify/frequency.py, Theorem 7)")
+    if cert is not None:
+        extra["certificate"] = {"prefix": cert[0], "cycle": cert[1],
+                                "x0": [format_rational(v) for v in cert[2]]}
     return result, consecutive, extra
 
 
