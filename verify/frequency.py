@@ -38,7 +38,7 @@ Examples
 >>> r.resolved, r.worst_case_time
 (True, 8)
 >>> frequency_worst_time(A, C, (2, "1/4"), (1, "1/4")).certificate[1]
-'1110'
+'0111'
 """
 
 from __future__ import annotations
