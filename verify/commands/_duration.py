@@ -249,16 +249,23 @@ def run_worst_time(system, duration, mode, max_states, timeout):
 def exact_beside(A, C, duration=None, mode: str = "observability", max_states: int | None = None) -> dict:
     """The exact answers printed beside the paper's conditions (``structure``, ``thresholds``).
 
-    ``{"nu_d_threshold", "threshold_included", "witness_residues", "period"}`` and, with
+    ``{"nu_d_threshold", "threshold_included", "witness_residues", "period", "region"}`` (the
+    vertices of Theorem 5's polygon, null when every pair works) and, with
     ``duration = (Pi_d, nu_d)``, ``"duration": {"verdict", "worst_case_time",
     "worst_case_pattern", "certificate"}`` (verify.duration, Theorems 2 and 4).
     """
     from verify.duration import duration_worst_time, nu_d_threshold
 
+    from verify.region import frequency_region
+
     th = nu_d_threshold(A, C, mode)
+    region = frequency_region(A, C, mode)
     out = {"nu_d_threshold": format_rational(th.value), "threshold_included": th.included,
            "witness_residues": None if th.witness_residues is None else list(th.witness_residues),
-           "period": th.period, "duration": None}
+           "period": th.period,
+           "region": None if region.all_pairs else [[format_rational(d), format_rational(f)]
+                                                   for d, f in region.vertices],
+           "duration": None}
     if duration is not None:
         r = duration_worst_time(A, C, duration[0], duration[1], mode, max_states=max_states, threshold=th)
         cert = r.certificate
@@ -280,6 +287,10 @@ def exact_lines(exact: dict) -> list[str]:
         head = (f"exact (verify/duration.py): (C2) holds for every Pi_d iff nu_d < nu_d* = "
                 f"{exact['nu_d_threshold']} (L = {exact['period']}, R = {exact['witness_residues']})")
     lines = [head]
+    if exact.get("region"):
+        lines.append("  exact with a frequency bound (Theorem 5): (nu_d, nu_f) in the polygon "
+                     + ", ".join(f"({d}, {f})" for d, f in exact["region"])
+                     + " off its side nu_d = nu_d*(nu_f)")
     d = exact["duration"]
     if d is not None:
         if d["verdict"] == "observable":

@@ -17,7 +17,7 @@ JSON keys: system, n, period, diagonalizable, classes (each: size, zeta, residue
 lambda_minpoly, lambda_minpoly_coeffs, lambda, eigenvalues), assumption_diagonal, reason,
 single_output, observable, zeta, bounds (applies, thm_prime, one_cycle, duration, exact).
 bounds.exact (numeric plants): the exact nu_d* of verify/duration.py beside the paper's
-conditions ({nu_d_threshold, threshold_included, witness_residues, period, duration}: with
+conditions ({nu_d_threshold, threshold_included, witness_residues, period, region, duration}: with
 --duration the exact verdict, worst time and pattern, or a certificate).
 
 A parametric system without --at: the generic structure and the conditions R_m(p) for

@@ -36,7 +36,7 @@ nu_f, holds, min_N], R, sups, coder (where R, K, L came from: R, K, L,
 design_file, certificate), zoom_out (eta and per theorem: theorem,
 nu_d_intercept(_exact), nu_d_slope(_exact), holds, k_e, time_bound,
 printed_time_bound, assumptions, missing; and exact: the exact nu_d* of
-verify/duration.py, {nu_d_threshold, threshold_included, witness_residues, period,
+verify/duration.py, {nu_d_threshold, threshold_included, witness_residues, period, region,
 duration}, with --Pi-d and --nu-d the exact verdict and worst time in duration).
 """
 
