@@ -87,10 +87,13 @@ k mod L ∈ R} - (1 - ν_d)(t + m) + Π_d``, ``g(m + L) - g(m) = |R| - (1 - ν_d
 with ``|cycle| = L``.  The test is monotone under dominance.
 *Termination.*  If every ``σ`` resolves, the tree of unresolved nodes is finite (König)
 and the layers empty.  Otherwise take a witness ``(σ, x)`` and ``σ_x`` = "receive exactly
-on ``Z(x)``", admissible by Theorem 3 (more receptions); let ``T >= n`` exceed the
-sporadic zeros (Theorem 1 for ``A^T x`` on the invertible part) and consider the node of
-``σ_x`` after its receptions before ``T``: its continuation is exactly the periodic one of
-``R(x)``, so the test fires there or at a node dominating it, at a finite depth.  The
+on ``Z(x)``", admissible by Theorem 3 (more receptions).  ``R(x) ≠ ∅`` (else ``σ_x``
+eventually loses everything, which needs ``ν_d = 1``, decided apart), so pick ``T >= n`` beyond
+the sporadic zeros (Theorem 1, for singular ``A`` on the invertible part) with ``T - 1 ∈ Z(x)``,
+and consider the node of ``σ_x`` after its receptions before ``T`` (so ``t = T``): its
+continuation is exactly the periodic one of ``R(x)`` (for ``x ∈ ker A^n``: the reception at
+every time, found by the ``ker A^t`` test), so the test fires there or at a node dominating
+it, at a finite depth.  The
 depth is not bounded a priori in general (bounding sporadic zeros is the Skolem problem);
 when ``|R| > (1 - ν_d) L`` for every candidate the margin grows linearly and the depth is
 at most the first ``i`` with ``b_i`` beyond the witness's last sporadic zero.

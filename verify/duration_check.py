@@ -288,9 +288,15 @@ def _region_problems(d: dict, A, C, mode, problems: list, notes: list) -> None:
         if not d["region_all_pairs"]:
             problems.append("A is nilpotent: every pair works (region_all_pairs)")
         return
-    if not invertible:
-        notes.append("region of a singular plant in reconstructability mode not re-checked")
-        return
+    if not invertible:                   # reconstructability: the invertible part Im A^n
+        G = T.transpose() * T
+        A = G.inv() * T.transpose() * A * T
+        C = C * T
+        n = A.nrows()
+        if not unobservable_subspace(A, C).is_zero():
+            if verts:
+                problems.append("the invertible part is not observable, but a region is claimed")
+            return
     L = d["period"]
     if L > 8:
         problems.append(f"region not checked: L = {L} > 8")
