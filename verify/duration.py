@@ -548,13 +548,25 @@ class _Search:
                     old = nxt.get(id(N2))
                     if old is None or old[1] > t:
                         nxt[id(N2)] = (N2, t, k)
-            # dominance: drop (N, t) when a kept (N', t') has N' ⊋ N and t' <= t
+                        if self.max_states is not None and len(self.nodes) + len(nxt) > self.max_states:
+                            raise BudgetExhausted(f"state budget exhausted: more than {self.max_states} "
+                                                  f"states (depth {i + 1})",
+                                                  {"states": len(self.nodes) + len(nxt), "depth": i + 1})
+            if self.max_states is not None and len(self.nodes) + len(nxt) > self.max_states:
+                raise BudgetExhausted(f"state budget exhausted: more than {self.max_states} states "
+                                      f"(depth {i + 1})", {"states": len(self.nodes) + len(nxt),
+                                                           "depth": i + 1})
+            # dominance: drop (N, t) when a kept (N', t') has N' ⊋ N and t' <= t (equal kernels
+            # were merged above, so only kept kernels of larger dimension can dominate)
             kept: list = []
+            by_dim: dict = {}
             for N2, t, k in sorted(nxt.values(), key=lambda e: (-e[0].dim, e[1])):
                 checkpoint()
-                if any(M.dim > N2.dim and tt <= t and N2 <= M for M, tt, _ in kept):
+                if any(tt <= t and N2 <= M for dim, group in by_dim.items() if dim > N2.dim
+                       for M, tt in group):
                     continue
                 kept.append((N2, t, k))
+                by_dim.setdefault(N2.dim, []).append((N2, t))
             layer = [(N2, t, self.node(t, k, i + 1)) for N2, t, k in kept]
             i += 1
         u, k, depth = best
