@@ -185,10 +185,14 @@ def frequency_worst_time(A: Any, C: Any, duration, frequency, mode: str = "obser
                                        time.monotonic() - t0,
                                        f"every admissible prefix of length {depth + 1} is resolved")
             kept: list = []
+
+            def contains(G, G2):          # equal dimensions: contained iff equal (cheap keys)
+                return G.key == G2.key if G.dim == G2.dim else G2 <= G
+
             for entry in sorted(nxt.values(), key=lambda e: -e[0].dim):
                 checkpoint()
                 G2, q2, _ = entry
-                if any(cons.dominates(k[1], q2) and G2 <= k[0] for k in kept):
+                if any(cons.dominates(k[1], q2) and contains(k[0], G2) for k in kept):
                     continue
                 kept.append(entry)
             states += len(kept)
