@@ -48,11 +48,8 @@ Examples
 
 from __future__ import annotations
 
-import json
-import math
 import time
 from dataclasses import dataclass
-from fractions import Fraction
 from typing import Any
 
 import flint
@@ -60,7 +57,7 @@ import flint
 from verify.budget import checkpoint, time_limit
 from verify.errors import BudgetExhausted, InputError
 from verify.matrices import exact_matrix, identity, matrix_power, nullspace, vstack
-from verify.observability import check_pair, unobservable_subspace, validate_mode
+from verify.observability import check_pair, validate_mode
 from verify.subspaces import Subspace
 
 __all__ = ["Automaton", "AutomatonResult", "read_automaton", "automaton_worst_time",

@@ -18,7 +18,6 @@ from the document and trimmed here (its own sink removal).
 
 from __future__ import annotations
 
-from fractions import Fraction
 from typing import Any
 
 import flint

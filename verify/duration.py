@@ -128,7 +128,7 @@ import flint
 
 from verify.budget import checkpoint, time_limit
 from verify.errors import BudgetExhausted, InputError
-from verify.matrices import exact_matrix, identity, nullspace, rank, vstack
+from verify.matrices import exact_matrix, identity, nullspace, vstack
 from verify.numbers import format_rational, parse_rational, primitive_integers
 from verify.observability import check_pair, unobservable_subspace, validate_mode
 from verify.subspaces import Subspace
