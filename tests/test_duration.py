@@ -10,7 +10,7 @@ from types import SimpleNamespace
 
 import flint
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from tests.oracles.duration_brute import brute_duration_worst_time, brute_region_bad, brute_threshold
@@ -316,3 +316,19 @@ def test_frequency_values_and_forgeries():
     assert not r.resolved and check_duration_document(bad) == []
     assert check_duration_document(_forged(bad, frequency=["0", "1/10"]))
     assert check_duration_document(_forged(bad, **{"certificate.cycle": "1010"}))
+
+
+@settings(max_examples=60, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@given(st.one_of(cycle_plants(), small_plants()), st.integers(0, 6),
+       st.sampled_from(NUS[:-1] + ["3/4", "9/10"]))
+def test_modular_fast_path_agrees_with_the_exact_search(plant, Pi, nu):
+    """Theorem 4' (verify/duration_modp.py) against the exact reception-tree search."""
+    from verify.duration import _modular, _Search
+
+    A, C = plant
+    assume(A.det() != 0)
+    t = nu_d_threshold(A, C)
+    fast = _modular(A, C, Fraction(Pi), Fraction(nu), t, None)
+    assume(fast is not None)
+    kind, worst, word, _, depth = _Search(A, C, Fraction(Pi), Fraction(nu), "observability", t, None).run()
+    assert kind == "resolved" and (fast[0], fast[2]) == (worst, depth)

@@ -606,6 +606,14 @@ def duration_worst_time(A: Any, C: Any, Pi_d: Any, nu_d: Any, mode: str = "obser
         th = threshold if threshold is not None else nu_d_threshold(A, C, mode)
         if nu == 1:
             return _all_lost(A, C, mode, th, t0)
+        fast = _modular(A, C, Pi, nu, th, max_states)
+        if fast is not None:
+            return DurationResult(True, fast[0], fast[1], None, th, fast[3], fast[2],
+                                  time.monotonic() - t0, mode,
+                                  f"every admissible pattern is resolved (nu_d < nu_d*, Theorem 2); the "
+                                  f"deepest layer of the reception tree is {fast[2]} (time-invariant "
+                                  f"search modulo p confirmed over Q, verify/duration_modp.py), so the "
+                                  f"worst pattern uses up the deadline b_{fast[2]}")
         search = _Search(A, C, Pi, nu, mode, th, max_states)
         kind, a, b, x, depth = search.run()
     seconds = time.monotonic() - t0
@@ -620,6 +628,32 @@ def duration_worst_time(A: Any, C: Any, Pi_d: Any, nu_d: Any, mode: str = "obser
                           f"after the prefix, receiving exactly at the times congruent to the "
                           f"cycle's receptions (period {len(b)}) is admissible for every k and "
                           f"keeps every received output of x0 zero forever")
+
+
+def _modular(A, C, Pi, nu, th, max_states):
+    """``(worst time, pattern, depth, nodes)`` by :func:`verify.duration_modp.modular_depth`
+    (Theorem 4' there), or None: only for invertible ``A`` with ``ν_d < ν_d*``, when the search
+    modulo p ends and its deepest reception set leaves a nonzero kernel over Q."""
+    from verify.duration_modp import modular_depth
+
+    if th.included or nu >= th.value or A.det() == 0:
+        return None
+    out = modular_depth(A, C, lambda i: deadline(Pi, nu, i),
+                        max_nodes=200_000 if max_states is None else max_states)
+    if out is None:
+        return None
+    depth, S, nodes = out
+    n = A.nrows()
+    if len(S) * C.nrows() >= n:                       # confirm K_Q(S) != {0} exactly
+        rows = vstack([C * (A ** s) for s in S], cols=n)
+        if nullspace(rows).ncols() == 0:
+            return None
+    b = deadline(Pi, nu, depth)
+    word = ["0"] * (b + 1)
+    for s in S:
+        word[s] = "1"
+    word[b] = "1"
+    return b + 1, "".join(word), depth, nodes
 
 
 def _all_lost(A, C, mode, th, t0) -> DurationResult:
