@@ -16,7 +16,7 @@ and the enclosures) runs out; with --json the partial statistics are printed the
 JSON keys: system, n, period, diagonalizable, classes (each: size, zeta, residues,
 lambda_minpoly, lambda_minpoly_coeffs, lambda, eigenvalues), assumption_diagonal, reason,
 single_output, observable, zeta, bounds (applies, thm_prime, one_cycle, duration, exact).
-bounds.exact (numeric plants): the exact nu_d* of verify/duration.py beside the paper's
+bounds.exact (numeric plants with n <= 64, or any n with --duration; else null): the exact nu_d* of verify/duration.py beside the paper's
 conditions ({nu_d_threshold, threshold_included, witness_residues, period, region, duration}: with
 --duration the exact verdict, worst time and pattern, or a certificate).
 
@@ -54,6 +54,10 @@ def add_arguments(parser) -> None:
     add_timeout_argument(parser)
     add_json_argument(parser)
 
+
+#: Largest n for which the exact nu_d* is printed without --duration (it is cheap below; a
+#: 512-agent ring would triple the structure time).
+EXACT_MAX_N = 64
 
 #: Largest DoS duration offset Pi_d accepted (time steps): the bounds stay printable numbers.
 MAX_PI_D = 10**12
@@ -120,7 +124,8 @@ def run(args) -> int:
                                  f"{MAX_DIGITS} digits (nu_d is too close to the bound)")
             dur_json["one_cycle"] = None if res is None else {"ell_e": res[0], "time": res[1]}
     exact = None
-    if getattr(system, "A", None) is not None and not hasattr(system, "parameters"):
+    if getattr(system, "A", None) is not None and not hasattr(system, "parameters") \
+            and (duration is not None or system.n <= EXACT_MAX_N):
         from verify.commands._duration import exact_beside
 
         with time_limit(timeout, what="structure", stats=lambda: dict(stats)):
@@ -180,4 +185,7 @@ def run(args) -> int:
         from verify.commands._duration import exact_lines
 
         print("\n".join(exact_lines(exact)))
+    elif getattr(system, "A", None) is not None and not hasattr(system, "parameters"):
+        print(f"exact nu_d*: not computed for n > {EXACT_MAX_N} without --duration "
+              f"(dosbench decide {args.system} --nu-d-threshold)")
     return 0 if s.assumption_diagonal else 1
