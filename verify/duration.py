@@ -342,8 +342,9 @@ def nu_d_threshold(A: Any, C: Any, mode: str = "observability") -> Threshold:
     if r == 0:
         return Threshold(Fraction(1), True, L, None, [], 0,
                          "A is nilpotent: W_n = {0} under every loss pattern, every nu_d in [0, 1] works")
-    E = _equations(part.A, part.C, L)
-    dim_NL = r - E.nrows()
+    N_L = prepared.search.unobservable_after(L)      # modular Krylov proved exact (verify.scale)
+    E = Subspace.from_columns(N_L).equations() if N_L.ncols() else identity(r)
+    dim_NL = N_L.ncols()
     where = "" if prepared.invertible else " on the invertible part Im A^n"
     if dim_NL == 0:
         basis = [_primitive(_col(part.T, j)) for j in range(r)]

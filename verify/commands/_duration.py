@@ -60,10 +60,12 @@ def paper_bounds(A, C, th) -> dict:
     """
     from verify.observability import observability_index
 
-    try:
-        eta = observability_index(A, C)
-    except NotObservableError:
-        eta = None
+    eta = None
+    if not (th.value == 0 and A.det() != 0):      # nu_d* = 0 with A invertible: (C, A) unobservable
+        try:
+            eta = observability_index(A, C)
+        except NotObservableError:
+            eta = None
     out = {"eta": eta,
            "thm_DoS_duration": None if eta is None else format_rational(Fraction(1, eta)),
            "thm_DoS_frequency_duration": None if eta is None else f"nu_d < 1 - {eta - 1} nu_f"}
