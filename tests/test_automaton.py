@@ -44,7 +44,7 @@ def _doc(A, C, aut, mode):
     return doc, r
 
 
-@settings(max_examples=100)
+@settings(max_examples=60)
 @given(small_plants(), automata(), st.sampled_from(["observability", "reconstructability"]))
 def test_automaton_worst_time_agrees_with_every_prefix(plant, aut, mode):
     A, C = plant

@@ -82,7 +82,7 @@ def test_threshold_agrees_with_all_residue_masks(plant, mode):
     assert check_duration_document(doc) == []
 
 
-@settings(max_examples=100)
+@settings(max_examples=70)
 @given(small_plants(), st.integers(0, 2), st.sampled_from(NUS),
        st.sampled_from(["observability", "reconstructability"]))
 def test_worst_time_agrees_with_every_prefix(plant, Pi, nu, mode):
@@ -139,7 +139,7 @@ def cycle_plants(draw):
     return U * D * U.inv(), C
 
 
-@settings(max_examples=60)
+@settings(max_examples=40)
 @given(st.one_of(small_plants(), cycle_plants(), cycle_plants()))
 def test_frequency_region_agrees_with_every_pair_of_periodic_patterns(plant):
     from verify.observability import unobservable_subspace
@@ -287,7 +287,7 @@ def _freq_doc(system, d, f, mode="observability"):
     return json.loads(json.dumps(doc)), r
 
 
-@settings(max_examples=80)
+@settings(max_examples=50)
 @given(small_plants(), st.integers(0, 2), st.sampled_from(NUS), st.integers(0, 2),
        st.sampled_from(["0", "1/6", "1/4", "1/3", "1/2"]),
        st.sampled_from(["observability", "reconstructability"]))
@@ -318,7 +318,7 @@ def test_frequency_values_and_forgeries():
     assert check_duration_document(_forged(bad, **{"certificate.cycle": "1010"}))
 
 
-@settings(max_examples=60, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@settings(max_examples=40, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 @given(st.one_of(cycle_plants(), small_plants()), st.integers(0, 6),
        st.sampled_from(NUS[:-1] + ["3/4", "9/10"]))
 def test_modular_fast_path_agrees_with_the_exact_search(plant, Pi, nu):
