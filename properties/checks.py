@@ -1,17 +1,17 @@
 """Property checks of the paper's lemmas: plain functions that return violations.
 
 Layer: ``properties`` (top).  Imports numpy and :mod:`verify` (exact side:
-:class:`verify.dos.DosConstraints`, :class:`verify.dos.Violation`); the
-simulation records come from :mod:`model.simulate` but any object or mapping
+:class:`verify.dos.models.DosConstraints`, :class:`verify.dos.models.Violation`); the
+simulation records come from :mod:`model.control.simulate` but any object or mapping
 with the same fields works, and nothing from :mod:`model` is imported at module
 level.
 
-Every check returns a list of :class:`~verify.dos.Violation` (empty = the
+Every check returns a list of :class:`~verify.dos.models.Violation` (empty = the
 property holds) naming the property by its label in the paper, the time step
 and the numbers, so it can be used from any pytest test.  A check takes the
 record and what the coders were built from -- the coder configuration
-(:class:`model.coders.CoderConfig`, from :func:`model.coders.make_coders`) or
-its zoom-in rule (:class:`model.coders.ZoomInConstants`) -- and derives
+(:class:`model.control.coders.CoderConfig`, from :func:`model.control.coders.make_coders`) or
+its zoom-in rule (:class:`model.control.coders.ZoomInConstants`) -- and derives
 everything else (``θ_a, θ_0, θ``, ``M_0, ρ, Δ``, ``||R||``, ``C``,
 ``||CR^-1||``, ``N``, whether the scheme is an origin scheme)::
 
@@ -22,8 +22,8 @@ everything else (``θ_a, θ_0, θ``, ``M_0, ρ, Δ``, ``||R||``, ``C``,
 Two kinds of check:
 
 *Float checks on simulation records* (the paper computes these with reals).  A
-record is a :class:`model.simulate.SimulationResult`, a
-:class:`model.simulate.BatchResult` (every trajectory is checked; the values
+record is a :class:`model.control.simulate.SimulationResult`, a
+:class:`model.control.simulate.BatchResult` (every trajectory is checked; the values
 name the trajectory) or a mapping with the keys ``sigma`` (1 = received),
 ``E_R``, ``e_R_norm`` and optionally ``stage``/``zoom_in``, ``x``, ``q``,
 ``T1``, ``E_T1``, ``final_E_R``.
@@ -35,7 +35,7 @@ is a product of ``k`` float factors and ``e_{R,k} = R e_k`` a float matrix
 product, each with relative rounding error below ``(k + n) u`` with
 ``u = 1.1e-16``; for runs of up to ``10^4`` steps and ``n <= 100`` that is below
 ``1.2e-12``, so ``1e-9`` leaves a margin of about 1000 against false alarms,
-while the broken coders of ``tests/test_mutations.py`` violate the bounds by
+while the broken coders of ``tests/properties/test_mutations.py`` violate the bounds by
 relative amounts of ``1e-3`` or more.  Pass ``rtol=0`` to compare exactly.
 Relative slack is not enough once the bound is far below the state: ``e_{R,k}``
 and ``y_k - q_k`` are differences of float vectors of size ``|x_k|``, exact only
@@ -60,9 +60,9 @@ Checks and their labels
 :func:`check_zoom_out_bound`      ``eq:Ek1_eta_bound``
 :func:`check_time_bound`          ``thm:DoS_frequency_duration`` / ``thm:DoS_duration``: the
                                   bound is never below the exact worst case
-                                  (:func:`verify.consecutive.consecutive_worst_time`)
+                                  (:func:`verify.dos.consecutive.consecutive_worst_time`)
 :func:`check_decision`            ``dosbench decide`` verdict against the independent
-                                  certificate checks of :mod:`verify.certificates`
+                                  certificate checks of :mod:`verify.certify.point`
 :func:`check_cyclotomic_rank`     modular rank certificate against exact elimination
 :func:`check_evans_isaacs`        ``thm:evans`` (Evans and Isaacs, Theorem 6)
 ================================  ==========================================================
@@ -79,7 +79,7 @@ Examples
 >>> check_error_bound(record)
 [Violation(name='eq:eRk<ERk', step=1, values={'e_R_norm': 0.6, 'E_R': 0.5})]
 >>> import numpy as np
->>> from model.coders import ZoomInConstants
+>>> from model.control.coders import ZoomInConstants
 >>> g = ZoomInConstants("estimate-general", theta_a=2.0, M0=1.5, rho=0.5, Delta=0.25,
 ...                     CR_inv_norm=1.0, R=np.eye(1))
 >>> g.rates
@@ -96,8 +96,8 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from verify.dos import DosConstraints, Violation
-from verify.errors import BudgetExhausted, InvalidArgument
+from verify.dos.models import DosConstraints, Violation
+from verify.runtime.errors import BudgetExhausted, InvalidArgument
 
 __all__ = [
     "RTOL",
@@ -126,12 +126,12 @@ RTOL = 1e-9
 # --------------------------------------------------------------------------- constants
 
 def _rule(constants: Any) -> Any:
-    """The zoom-in rule (:class:`model.coders.ZoomInConstants`) of a coder configuration, or
+    """The zoom-in rule (:class:`model.control.coders.ZoomInConstants`) of a coder configuration, or
     the rule itself; anything with ``theta_a``, ``theta_0``, ``theta``, ``M0``, ``rho``,
     ``Delta`` works."""
     rule = getattr(constants, "constants", constants)
     if not all(hasattr(rule, a) for a in ("theta_a", "theta_0", "theta")):
-        raise InvalidArgument(f"expected a model.coders.CoderConfig or ZoomInConstants, got "
+        raise InvalidArgument(f"expected a model.control.coders.CoderConfig or ZoomInConstants, got "
                               f"{type(constants).__name__}")
     return rule
 
@@ -187,7 +187,7 @@ def trajectories(record: Any) -> list[Trajectory]:
 
     Raises
     ------
-    verify.errors.InvalidArgument
+    verify.runtime.errors.InvalidArgument
         A required field (``sigma``, ``E_R``, ``e_R_norm``) is missing or the shapes differ.
     """
     for key in ("sigma", "E_R", "e_R_norm"):
@@ -334,8 +334,8 @@ def check_dos_error_growth(record: Any, constants: Any, *, rtol: float = RTOL) -
     origin schemes ``z_{R,k+1} = R_cl A_op R_cl^{-1} z_{R,k}`` and ``φ_a``).  Float slack:
     ``rtol (θ_a |e_{R,k}| + E_{R,k+1})``, i.e. rounding relative to the error and to its
     bound (module docstring), plus the state slack of :func:`check_error_bound` with the
-    coders' ``||R||``.  ``constants``: the :class:`~model.coders.CoderConfig` or its
-    :class:`~model.coders.ZoomInConstants`.
+    coders' ``||R||``.  ``constants``: the :class:`~model.control.coders.CoderConfig` or its
+    :class:`~model.control.coders.ZoomInConstants`.
 
     References
     ----------
@@ -441,7 +441,7 @@ def convergence_constants(constants: Any, duration: Any,
     Examples
     --------
     >>> import numpy as np
-    >>> from model.coders import ZoomInConstants
+    >>> from model.control.coders import ZoomInConstants
     >>> g = ZoomInConstants("estimate-general", theta_a=2.0, M0=1.0, rho=0.5, Delta=0.0,
     ...                     CR_inv_norm=1.0, R=np.eye(1))
     >>> convergence_constants(g, (0, "1/4"))     # θ = θ_0 = 1/2: γ = 4^(1/4) / 2
@@ -509,7 +509,7 @@ def check_quantizer_bound(record: Any, coders: Any, *, rtol: float = RTOL) -> li
 
     ``y_k = C x_k`` from the recorded state; ``q_k`` is the decoded value; ``C``, ``N``
     and ``||C R^{-1}||`` (``||C_cl R_cl^{-1}||`` for the origin schemes) come from the
-    coder configuration ``coders`` (:class:`model.coders.CoderConfig`).  Besides ``rtol``
+    coder configuration ``coders`` (:class:`model.control.coders.CoderConfig`).  Besides ``rtol``
     the comparison allows the absolute float error of ``y_k - q_k`` (both are computed
     from ``x_k``, ``x̂_k`` through ``C``): ``4 (n + 2) u ||C|| (|x_k| + |x̂_k|)``.  Measured
     need: on ``x+ = 2x + u`` the bound ``E_{R,k}/N`` falls to ``1e-31`` while
@@ -521,7 +521,7 @@ def check_quantizer_bound(record: Any, coders: Any, *, rtol: float = RTOL) -> li
     """
     if not all(hasattr(coders, a) for a in ("design", "N", "constants")):
         raise InvalidArgument(f"check_quantizer_bound needs the coder configuration "
-                              f"(model.coders.CoderConfig), got {type(coders).__name__}")
+                              f"(model.control.coders.CoderConfig), got {type(coders).__name__}")
     C = np.atleast_2d(np.asarray(coders.design.C, dtype=float))
     CR_inv_norm, N = coders.constants.CR_inv_norm, coders.N
     out = []
@@ -570,7 +570,7 @@ def check_time_bound(time_bound: int | None, eta: int, duration: Any, frequency:
     The worst case is the largest first time by which ``η`` consecutive packets have
     been received, over all patterns with ``Φ_d(k) <= Π_d + ν_d k`` (and
     ``Φ_f(k) <= Π_f + ν_f k``) for every ``k``, computed exactly by
-    :func:`verify.consecutive.consecutive_worst_time` (or ``worst_time_function(eta,
+    :func:`verify.dos.consecutive.consecutive_worst_time` (or ``worst_time_function(eta,
     duration, frequency)`` returning an object with ``worst_case_time``,
     ``worst_case_pattern``, ``unresolved_pattern``).  ``time_bound=None`` means
     "the theorem gives no bound" (its condition fails): nothing to check.  The
@@ -591,7 +591,7 @@ def check_time_bound(time_bound: int | None, eta: int, duration: Any, frequency:
     if time_bound is None:
         return []
     if worst_time_function is None:
-        from verify.consecutive import consecutive_worst_time as worst_time_function
+        from verify.dos.consecutive import consecutive_worst_time as worst_time_function
     r = worst_time_function(eta, duration, frequency)
     if r.worst_case_time is None:
         return [Violation(theorem, None, {"time_bound": int(time_bound), "worst_time": "infinite",
@@ -605,25 +605,25 @@ def check_time_bound(time_bound: int | None, eta: int, duration: Any, frequency:
 
 def check_decision(A: Any, C: Any, varpi: int, mode: str = "observability", *,
                    decide_function: Callable | None = None) -> list[Violation]:
-    """The decision verdict against the independent checks of :mod:`verify.certificates`.
+    """The decision verdict against the independent checks of :mod:`verify.certify.point`.
 
     *not observable*: the certificate ``σ = prefix·cycle^ω, x0`` must pass
-    :func:`verify.certificates.check_certificate`; *observable*: the claim must pass
-    :func:`verify.certificates.check_observable_claim` (the layered enumeration of the
+    :func:`verify.certify.point.check_certificate`; *observable*: the claim must pass
+    :func:`verify.certify.point.check_observable_claim` (the layered enumeration of the
     residue sets, exact for every eigenvalue-ratio period).  Only when the time limit of an
-    enclosing :func:`verify.budget.time_limit` passes before that check ends is the
+    enclosing :func:`verify.runtime.budget.time_limit` passes before that check ends is the
     claim reported as a violation named ``unchecked`` (with the reason): never as passing.
-    ``decide_function`` defaults to :func:`verify.decide.decide` (the mutation tests pass
+    ``decide_function`` defaults to :func:`verify.observability.decide.decide` (the mutation tests pass
     broken ones).
 
     References
     ----------
     ``assump:consecutiveDOS``; DESIGN.md facts 1-4.
     """
-    from verify import certificates
+    from verify.certify import point as certificates
 
     if decide_function is None:
-        from verify.decide import decide as decide_function
+        from verify.observability.decide import decide as decide_function
     d = decide_function(A, C, varpi, mode)
     if d.observable:
         try:
@@ -643,7 +643,7 @@ def check_decision(A: Any, C: Any, varpi: int, mode: str = "observability", *,
 def check_cyclotomic_rank(entries: Sequence[Sequence[Any]], m: int, *,
                           fast: Callable | None = None, exact: Callable | None = None
                           ) -> list[Violation]:
-    """The modular fast path of :func:`verify.cyclotomic.cyclotomic_rank` against exact elimination.
+    """The modular fast path of :func:`verify.exact.cyclotomic.cyclotomic_rank` against exact elimination.
 
     Also checks that the rank modulo every prime ``q ≡ 1 (mod m)`` the fast path may
     use is at most the exact rank (reduction can only lose rank).  ``fast`` and
@@ -654,7 +654,7 @@ def check_cyclotomic_rank(entries: Sequence[Sequence[Any]], m: int, *,
     ----------
     ``thm:evans``, ``lem:one_cycle``.
     """
-    from verify import cyclotomic as cy
+    from verify.exact import cyclotomic as cy
 
     fast = fast or (lambda e, mm: cy.cyclotomic_rank(e, mm))
     exact = exact or (lambda e, mm: cy.cyclotomic_rank(e, mm, method="exact"))
@@ -679,12 +679,12 @@ def _is_prime(p: int) -> bool:
 def check_evans_isaacs(zeta: int, a: Sequence[int], b: Sequence[int], *,
                        rank_function: Callable | None = None) -> list[Violation]:
     """``thm:evans``: for prime ``ζ`` and ``a``'s, ``b``'s distinct mod ``ζ``, ``[ω_ζ^{a_l b_k}]``
-    is invertible.  The rank comes from :func:`verify.cyclotomic.vandermonde_rank`
+    is invertible.  The rank comes from :func:`verify.exact.cyclotomic.vandermonde_rank`
     (or ``rank_function(zeta, a, b)``).
 
     Raises
     ------
-    verify.errors.InvalidArgument
+    verify.runtime.errors.InvalidArgument
         The hypotheses of the theorem fail (``ζ`` not prime, residues repeated,
         ``len(a) != len(b)``): there is nothing to check.
 
@@ -701,7 +701,7 @@ def check_evans_isaacs(zeta: int, a: Sequence[int], b: Sequence[int], *,
         if len({x % zeta for x in xs}) != len(xs):
             raise InvalidArgument(f"thm:evans needs the {name}'s distinct mod {zeta}, got {list(xs)}")
     if rank_function is None:
-        from verify.cyclotomic import vandermonde_rank as rank_function
+        from verify.exact.cyclotomic import vandermonde_rank as rank_function
     r = rank_function(zeta, list(a), list(b))
     if r.rank != len(a):
         return [Violation("thm:evans", None, {"zeta": zeta, "a": list(a), "b": list(b),
@@ -726,8 +726,8 @@ def check_lemma_invariants(record: Any, coders: Any, *, duration: Any = None,
     ----------
     record
         A simulation record (module docstring).
-    coders : model.coders.CoderConfig
-        The configuration the run implements, or claims to (:func:`model.coders.make_coders`):
+    coders : model.control.coders.CoderConfig
+        The configuration the run implements, or claims to (:func:`model.control.coders.make_coders`):
         the rule ``θ_a, θ_0, θ``, ``||R||``, ``C``, ``||CR^-1||``, ``N`` and the scheme.
     duration, frequency : (Pi, nu), optional
         ``assump:duration`` / ``assump:freq`` the attacker obeyed (for ``lem:ERk_conv``).
@@ -737,16 +737,16 @@ def check_lemma_invariants(record: Any, coders: Any, *, duration: Any = None,
     --------
     A zoom-in-only run of the Section V coders under ``σ = 1101100111``:
 
-    >>> import verify.systems, model.plant, model.coders, model.simulate
-    >>> design = model.plant.design_gains(verify.systems.load_system("batch_reactor"))
-    >>> cfg = model.coders.make_coders(design, "estimate-contractive", 71, zoom_out=False)
-    >>> r = model.simulate.simulate(cfg, [0.01, 0, 0, 0], sigma="1101100111", steps=10)
+    >>> import verify.systems.files, model.control.plant, model.control.coders, model.control.simulate
+    >>> design = model.control.plant.design_gains(verify.systems.files.load_system("batch_reactor"))
+    >>> cfg = model.control.coders.make_coders(design, "estimate-contractive", 71, zoom_out=False)
+    >>> r = model.control.simulate.simulate(cfg, [0.01, 0, 0, 0], sigma="1101100111", steps=10)
     >>> check_lemma_invariants(r, cfg, duration=(2, "1/4"))
     []
     """
     if not all(hasattr(coders, a) for a in ("design", "N", "constants")):
         raise InvalidArgument(f"check_lemma_invariants needs the coder configuration "
-                              f"(model.coders.CoderConfig), got {type(coders).__name__}")
+                              f"(model.control.coders.CoderConfig), got {type(coders).__name__}")
     out = check_error_bound(record, coders, rtol=rtol)
     out += check_dos_error_growth(record, coders, rtol=rtol)
     out += check_update_rule(record, coders, rtol=rtol)

@@ -1,8 +1,8 @@
 """Claim specs for ``dosbench check``: read a TOML spec, evaluate its claims.
 
 Layer: ``properties`` (top).  Parsing uses only :mod:`verify` (system files,
-exact numbers); every claim imports its backing module (``verify.decide``,
-``verify.explore``, ``model.*``) when it is evaluated, so a missing module turns
+exact numbers); every claim imports its backing module (``verify.observability.decide``,
+``verify.observability.explore``, ``model.*``) when it is evaluated, so a missing module turns
 into an ``error`` result ("claim kind X unavailable"), never into a pass.
 
 Spec format (TOML)
@@ -44,7 +44,7 @@ kind                   keys (defaults)                               holds when
 =====================  ============================================  =========================
 
 ``lemma_invariants`` simulates ``examples`` runs: the greedy attacker's pattern
-and random admissible patterns (:func:`model.dos.random_admissible_patterns`,
+and random admissible patterns (:func:`model.control.attackers.random_admissible_patterns`,
 seeded), with initial states in ``|x0| <= E0`` (corners first), each checked by
 :func:`properties.checks.check_lemma_invariants` against its coder configuration.  A failing
 claim carries its counterexample: the pattern (``1`` = received), the initial
@@ -64,7 +64,7 @@ Examples
 >>> parse_spec({"system": "rotation", "claims": [{"kind": "obs"}]}, source="s.toml")
 Traceback (most recent call last):
 ...
-verify.errors.SystemFileError: s.toml: claims[1]: unknown kind 'obs'; valid kinds are observable, max_varpi, nu_d_bound, min_N, worst_time, lemma_invariants
+verify.runtime.errors.SystemFileError: s.toml: claims[1]: unknown kind 'obs'; valid kinds are observable, max_varpi, nu_d_bound, min_N, worst_time, lemma_invariants
 """
 
 from __future__ import annotations
@@ -76,12 +76,12 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from model.conditions import SCHEMES
-from model.floats import to_float
-from verify.errors import BudgetExhausted, DosbenchError, SystemFileError
-from verify.io import parse_toml, read_text_file
-from verify.numbers import format_rational, parse_rational
-from verify.observability import MODES
+from model.control.conditions import SCHEMES
+from model.control.floats import to_float
+from verify.runtime.errors import BudgetExhausted, DosbenchError, SystemFileError
+from verify.runtime.io import parse_toml, read_text_file
+from verify.exact.numbers import format_rational, parse_rational
+from verify.observability.primitives import MODES
 
 __all__ = [
     "SPEC_KEYS",
@@ -184,8 +184,8 @@ def load_spec(spec: str | Path) -> Spec:
     """Read a spec from a TOML file or by embedded name (``batch_reactor_pass``, ...).
 
     A path that exists is read as a file (a directory or a device is reported as what it is,
-    :func:`verify.io.read_text_file`); so is a name ending in ``.toml``.  The TOML text is
-    parsed by the strict reader :func:`verify.io.parse_toml` (floats stay exact decimals,
+    :func:`verify.runtime.io.read_text_file`); so is a name ending in ``.toml``.  The TOML text is
+    parsed by the strict reader :func:`verify.runtime.io.parse_toml` (floats stay exact decimals,
     nesting is limited, huge integers are refused with one message).
 
     Raises
@@ -245,8 +245,8 @@ def _number(value: Any, where: str) -> Fraction:
 
 def _rate(value: Any, where: str, kind: str) -> Fraction:
     """A rate ``nu_d`` (``kind="duration"``, in ``[0, 1]``) or ``nu_f`` (``"frequency"``, in
-    ``[0, 1/2]``), validated by :class:`verify.dos.DosConstraints`."""
-    from verify.dos import DosConstraints
+    ``[0, 1/2]``), validated by :class:`verify.dos.models.DosConstraints`."""
+    from verify.dos.models import DosConstraints
 
     nu = _number(value, where)
     try:
@@ -259,8 +259,8 @@ def _rate(value: Any, where: str, kind: str) -> Fraction:
 
 def _dos_bound(value: Any, where: str, kind: str) -> tuple[Fraction, Fraction]:
     """A ``[Pi, nu]`` pair of ``kind`` ("duration" or "frequency"), validated by the one
-    definition of the constraints (:class:`verify.dos.DosConstraints`)."""
-    from verify.dos import DosConstraints
+    definition of the constraints (:class:`verify.dos.models.DosConstraints`)."""
+    from verify.dos.models import DosConstraints
 
     if not isinstance(value, list) or len(value) != 2 or any(isinstance(v, bool) for v in value):
         raise SystemFileError(f"{where} must be a pair [Pi, nu], got {value!r}")
@@ -298,7 +298,7 @@ def _parse_design(table: Any, source: str) -> dict:
 
 
 def _float(value: Any, where: str) -> float:
-    """An exact number of the spec as a float (:func:`model.floats.to_float`: ``1e400`` has none)."""
+    """An exact number of the spec as a float (:func:`model.control.floats.to_float`: ``1e400`` has none)."""
     if isinstance(value, bool):
         raise SystemFileError(f"{where} must be a number, got {value!r}")
     try:
@@ -367,7 +367,7 @@ def _parse_claim(table: Any, index: int, source: str) -> Claim:
 def parse_spec(data: Any, *, source: str = "<spec>", base: Path | None = None,
                default_name: str = "spec") -> Spec:
     """Validate a parsed TOML mapping (see the module docstring) and load its system."""
-    from verify.systems import load_system
+    from verify.systems.files import load_system
 
     if not isinstance(data, dict):
         raise SystemFileError(f"{source}: expected a table of keys")
@@ -402,9 +402,9 @@ class _Unavailable(Exception):
 
 
 def _time_left() -> float | None:
-    """What is left of an enclosing :func:`verify.budget.time_limit`, for the explorer (it keeps
-    its own clock instead of calling :func:`verify.budget.checkpoint`)."""
-    from verify.budget import remaining
+    """What is left of an enclosing :func:`verify.runtime.budget.time_limit`, for the explorer (it keeps
+    its own clock instead of calling :func:`verify.runtime.budget.checkpoint`)."""
+    from verify.runtime.budget import remaining
 
     left = remaining()
     return None if left is None else max(left, 1e-3)
@@ -425,10 +425,10 @@ class _Context:
     cache: dict = field(default_factory=dict)
 
     def coder(self):
-        # model.design.resolve_coder: a design file given as R brings its [design] K and L
+        # model.design.coder.resolve_coder: a design file given as R brings its [design] K and L
         # (a different K or L in the spec is refused); otherwise the spec's or the system's gains
         if "coder" not in self.cache:
-            design = _need("model.design", "design")
+            design = _need("model.design.coder", "design")
             d = self.spec.design
             self.cache["coder"] = design.resolve_coder(self.spec.system, d["scheme"], R=d["R"],
                                                        K=d["K"], L=d["L"])
@@ -439,7 +439,7 @@ class _Context:
 
     def scheme_constants(self, kind: str):
         if "sc" not in self.cache:
-            conditions = _need("model.conditions", kind)
+            conditions = _need("model.control.conditions", kind)
             g = self.design()
             self.cache["sc"] = conditions.scheme_constants(
                 self.spec.design["scheme"], A=g.A, B=g.B, C=g.C, K=g.K, L=g.L,
@@ -448,7 +448,7 @@ class _Context:
 
 
 def _observable(ctx: _Context, c: Claim) -> ClaimResult:
-    decide = _need("verify.decide", c.kind)
+    decide = _need("verify.observability.decide", c.kind)
     s, p = ctx.spec.system, c.params
     d = decide.decide(s.A, s.C, p["varpi"], p["mode"])
     if d.observable:
@@ -464,7 +464,7 @@ def _observable(ctx: _Context, c: Claim) -> ClaimResult:
 
 
 def _max_varpi(ctx: _Context, c: Claim) -> ClaimResult:
-    decide = _need("verify.decide", c.kind)
+    decide = _need("verify.observability.decide", c.kind)
     s, p = ctx.spec.system, c.params
     m = decide.max_varpi(s.A, s.C, p["mode"])
     ok = m == "unbounded" or m >= p["at_least"]
@@ -480,8 +480,8 @@ def _max_varpi(ctx: _Context, c: Claim) -> ClaimResult:
 
 
 def _worst_time(ctx: _Context, c: Claim) -> ClaimResult:
-    explore = _need("verify.explore", c.kind)
-    dos = _need("verify.dos", c.kind)
+    explore = _need("verify.observability.explore", c.kind)
+    dos = _need("verify.dos.models", c.kind)
     s, p = ctx.spec.system, c.params
     r = explore.worst_case_time(s.A, s.C, dos.bounded_runs(p["varpi"]), p["mode"],
                                 timeout=_time_left())
@@ -529,12 +529,12 @@ def _min_N(ctx: _Context, c: Claim) -> ClaimResult:
 def _lemma_invariants(ctx: _Context, c: Claim) -> ClaimResult:
     import numpy as np
 
-    coders = _need("model.coders", c.kind)
-    dos = _need("model.dos", c.kind)
-    simulate = _need("model.simulate", c.kind)
+    coders = _need("model.control.coders", c.kind)
+    dos = _need("model.control.attackers", c.kind)
+    simulate = _need("model.control.simulate", c.kind)
     checks = _need("properties.checks", c.kind)
-    from verify.budget import checkpoint
-    from verify.dos import DosConstraints
+    from verify.runtime.budget import checkpoint
+    from verify.dos.models import DosConstraints
 
     p, d = c.params, ctx.spec.design
     g = ctx.design()
@@ -581,16 +581,16 @@ def evaluate(spec: Spec, progress=None) -> list[ClaimResult]:
     """Evaluate every claim; an error the bench raises on purpose (bad design, missing
     module) becomes ``status="error"``, a budget that runs out ``status="unchecked"``.
 
-    Only :class:`~verify.errors.DosbenchError` is caught: anything else is a bug in
+    Only :class:`~verify.runtime.errors.DosbenchError` is caught: anything else is a bug in
     the bench and propagates, so it cannot pass for an unmet claim.  A claim whose own
-    budget runs out (the state budget of :func:`verify.decide.decide`, a sup that does not
+    budget runs out (the state budget of :func:`verify.observability.decide.decide`, a sup that does not
     converge) is ``unchecked`` -- never ``holds`` -- and the next claim is evaluated; when
-    the time limit of an enclosing :func:`verify.budget.time_limit` has passed, the
-    :class:`~verify.errors.BudgetExhausted` propagates instead, its statistics naming the
+    the time limit of an enclosing :func:`verify.runtime.budget.time_limit` has passed, the
+    :class:`~verify.runtime.errors.BudgetExhausted` propagates instead, its statistics naming the
     claim and carrying the results of the claims done (``claims_done``, ``claims``).
     ``progress(i, total, claim)`` is called before each claim when given.
     """
-    from verify.budget import remaining
+    from verify.runtime.budget import remaining
 
     ctx = _Context(spec)
     out: list[ClaimResult] = []

@@ -1,16 +1,16 @@
 """Public Hypothesis strategies for plants, spectra, DoS patterns and initial states.
 
 Layer: ``properties`` (top).  Imports Hypothesis and :mod:`verify` (exact matrices,
-the DoS constraints of :mod:`verify.dos`); :func:`designed_plants` imports :mod:`model`
+the DoS constraints of :mod:`verify.dos.models`); :func:`designed_plants` imports :mod:`model`
 lazily (python-control), so importing this module stays cheap.
 
 Written like ``hypothesis.extra.numpy``: every public function returns a
 ``SearchStrategy``, bounds are keyword-only ``min_*``/``max_*`` arguments with
 documented defaults, and bad arguments raise
-:class:`verify.errors.InvalidArgument` (a ``TypeError``) when the strategy is
+:class:`verify.runtime.errors.InvalidArgument` (a ``TypeError``) when the strategy is
 *built*, not when it is drawn from.  Exact objects are ``flint.fmpq_mat`` and
 :class:`fractions.Fraction`; DoS patterns are tuples ``sigma`` of 0/1 with
-``1 = received`` (the one convention of :mod:`verify.dos`).
+``1 = received`` (the one convention of :mod:`verify.dos.models`).
 
 Use them in your own tests::
 
@@ -38,7 +38,7 @@ Examples
 >>> dos_patterns(length=0)
 Traceback (most recent call last):
 ...
-verify.errors.InvalidArgument: length must be an int >= 1, got 0
+verify.runtime.errors.InvalidArgument: length must be an int >= 1, got 0
 """
 
 from __future__ import annotations
@@ -53,9 +53,9 @@ from hypothesis import assume
 from hypothesis import strategies as st
 from hypothesis.strategies import SearchStrategy
 
-from verify.dos import DosConstraints
-from verify.errors import InputError, InvalidArgument
-from verify.numbers import parse_rational
+from verify.dos.models import DosConstraints
+from verify.runtime.errors import InputError, InvalidArgument
+from verify.exact.numbers import parse_rational
 
 __all__ = [
     "ExactPlant",
@@ -117,7 +117,7 @@ def rationals(*, min_value: Any = -5, max_value: Any = 5,
 
     Raises
     ------
-    verify.errors.InvalidArgument
+    verify.runtime.errors.InvalidArgument
         ``min_value > max_value``, a bound that is not a number, ``max_denominator < 1``,
         or no rational with these denominators in the interval.
 
@@ -126,7 +126,7 @@ def rationals(*, min_value: Any = -5, max_value: Any = 5,
     >>> rationals(min_value=1, max_value=0)
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: min_value=Fraction(1, 1) must not exceed max_value=Fraction(0, 1)
+    verify.runtime.errors.InvalidArgument: min_value=Fraction(1, 1) must not exceed max_value=Fraction(0, 1)
     """
     lo, hi = _exact(min_value, "min_value"), _exact(max_value, "max_value")
     _check_order(lo, hi, "min_value", "max_value")
@@ -159,7 +159,7 @@ def rational_matrices(rows: int, cols: int | None = None, *, min_value: Any = -5
 
     Raises
     ------
-    verify.errors.InvalidArgument
+    verify.runtime.errors.InvalidArgument
         A dimension is not a positive int, or the entry bounds are invalid.
 
     Examples
@@ -167,7 +167,7 @@ def rational_matrices(rows: int, cols: int | None = None, *, min_value: Any = -5
     >>> rational_matrices(2, 0)
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: cols must be an int >= 1, got 0
+    verify.runtime.errors.InvalidArgument: cols must be an int >= 1, got 0
     """
     r = _check_int(rows, "rows", 1)
     c = r if cols is None else _check_int(cols, "cols", 1)
@@ -208,7 +208,7 @@ def unimodular_matrices(n: int, *, max_multiplier: int = 2,
     >>> unimodular_matrices(2, max_multiplier=-1)
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: max_multiplier must be an int >= 0, got -1
+    verify.runtime.errors.InvalidArgument: max_multiplier must be an int >= 0, got -1
     """
     n = _check_int(n, "n", 1)
     m = _check_int(max_multiplier, "max_multiplier", 0)
@@ -254,7 +254,7 @@ class ExactPlant:
     def known_ratio_period(self) -> int:
         """The eigenvalue-ratio period (``L`` of DESIGN.md fact 1) from the known spectrum:
         lcm of the orders of root-of-unity ratios of distinct nonzero eigenvalues (``1`` if
-        none).  Independent of :mod:`verify.periods`.
+        none).  Independent of :mod:`verify.exact.periods`.
 
         Two eigenvalues ``r e^{2πi s}``, ``r' e^{2πi t}`` with rational turns have a
         root-of-unity ratio exactly when ``r = r'``; its order is the denominator of
@@ -343,7 +343,7 @@ def exact_spectrum_plants(*, eigenvalues: Sequence[Any] | None = None, min_n: in
     >>> exact_spectrum_plants(min_n=3, max_n=2)
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: min_n=3 must not exceed max_n=2
+    verify.runtime.errors.InvalidArgument: min_n=3 must not exceed max_n=2
     """
     p = _check_int(outputs, "outputs", 1)
     m = _check_int(inputs, "inputs", 1)
@@ -444,7 +444,7 @@ def cycle_plants(*, kinds: Sequence[str] = CYCLE_KINDS, min_blocks: int = 1, max
     >>> cycle_plants(kinds=("spiral",))
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: unknown cycle kind 'spiral'; valid kinds are rotation90, permutation, plusminus, cyclotomic, scalar
+    verify.runtime.errors.InvalidArgument: unknown cycle kind 'spiral'; valid kinds are rotation90, permutation, plusminus, cyclotomic, scalar
     """
     kinds = tuple(kinds)
     if not kinds:
@@ -511,7 +511,7 @@ def _lengths(length, min_length, max_length) -> tuple[int, int]:
 
 
 def _greedy_fill(c: DosConstraints, wants: Sequence[bool], prefix=()) -> tuple[int, ...]:
-    """Lose the packet whenever wanted and allowed (the slack automaton of :mod:`verify.dos`)."""
+    """Lose the packet whenever wanted and allowed (the slack automaton of :mod:`verify.dos.models`)."""
     state = c.start
     for bit in prefix:
         state = c.step(state, bit)
@@ -558,7 +558,7 @@ def dos_patterns(*, length: int | None = None, min_length: int = 1, max_length: 
     >>> dos_patterns(length=5, duration=(1, 2))
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: duration: nu must lie in [0, 1], got 2
+    verify.runtime.errors.InvalidArgument: duration: nu must lie in [0, 1], got 2
     """
     c = _constraints(duration, frequency, varpi)
     lo, hi = _lengths(length, min_length, max_length)
@@ -597,7 +597,7 @@ def violating_dos_patterns(*, length: int | None = None, min_length: int = 1,
 
     Raises
     ------
-    verify.errors.InvalidArgument
+    verify.runtime.errors.InvalidArgument
         No constraint is given, or no pattern of length ``min_length`` can violate
         them (e.g. only ``ν_d = 1``: ``Φ_d(k) <= k`` always holds).
 
@@ -606,7 +606,7 @@ def violating_dos_patterns(*, length: int | None = None, min_length: int = 1,
     >>> violating_dos_patterns(length=10, duration=(0, 1))
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: no pattern of length 10 violates duration=(0, 1), frequency=None, varpi=None
+    verify.runtime.errors.InvalidArgument: no pattern of length 10 violates duration=(0, 1), frequency=None, varpi=None
     """
     c = _constraints(duration, frequency, varpi)
     lo, hi = _lengths(length, min_length, max_length)
@@ -656,11 +656,11 @@ def initial_states(n: int, *, E0: float = 1.0, allow_boundary: bool = True):
     >>> initial_states(2, E0=0)
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: E0 must be a finite number > 0, got 0
+    verify.runtime.errors.InvalidArgument: E0 must be a finite number > 0, got 0
     """
     import numpy as np
 
-    from model.floats import to_float
+    from model.control.floats import to_float
 
     n = _check_int(n, "n", 1)
     if isinstance(E0, bool) or not isinstance(E0, (int, float, Fraction)):
@@ -686,11 +686,11 @@ class DesignedPlant:
     ----------
     plant : ExactPlant
         The exact plant (``A`` has an eigenvalue of modulus ``>= 1``).
-    system : verify.systems.System
-        The same plant as a discrete-time :class:`~verify.systems.System`.
-    design : model.plant.Design
+    system : verify.systems.files.System
+        The same plant as a discrete-time :class:`~verify.systems.files.System`.
+    design : model.control.plant.Design
         ``K`` (dlqr) and ``L`` (predictor-form Kalman), both Schur-checked.
-    transform : model.transforms.Transform
+    transform : model.control.transforms.Transform
         The ``R`` of the chosen kind.
     """
 
@@ -703,7 +703,7 @@ class DesignedPlant:
 def designed_plants(*, min_n: int = 2, max_n: int = 3, outputs: int = 1, inputs: int = 1,
                     min_unstable: Any = "11/10", max_unstable: Any = 2,
                     transform: str = "eig-ALC") -> SearchStrategy[DesignedPlant]:
-    """Schur-unstable plants with ``K``, ``L`` (``model.plant.design_gains``) and an ``R``.
+    """Schur-unstable plants with ``K``, ``L`` (``model.control.plant.design_gains``) and an ``R``.
 
     The spectrum is drawn exactly (:func:`exact_spectrum_plants`) with at least
     one eigenvalue in ``[min_unstable, max_unstable]`` (so ``A`` is not Schur) and
@@ -719,7 +719,7 @@ def designed_plants(*, min_n: int = 2, max_n: int = 3, outputs: int = 1, inputs:
     min_unstable, max_unstable : number, default 11/10, 2
         Range of the unstable eigenvalue (``min_unstable >= 1``).
     transform : str, default "eig-ALC"
-        ``R`` choice passed to ``model.transforms.make_transform``: ``eig-ALC``,
+        ``R`` choice passed to ``model.control.transforms.make_transform``: ``eig-ALC``,
         ``eig-A``, ``eig-Acl``.
 
     Examples
@@ -727,7 +727,7 @@ def designed_plants(*, min_n: int = 2, max_n: int = 3, outputs: int = 1, inputs:
     >>> designed_plants(min_unstable="1/2")
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: min_unstable must be >= 1 (an unstable eigenvalue), got 1/2
+    verify.runtime.errors.InvalidArgument: min_unstable must be >= 1 (an unstable eigenvalue), got 1/2
     """
     lo_n = _check_int(min_n, "min_n", 1)
     hi_n = _check_int(max_n, "max_n", 1)
@@ -743,11 +743,11 @@ def designed_plants(*, min_n: int = 2, max_n: int = 3, outputs: int = 1, inputs:
 
     @st.composite
     def build(draw):
-        from model.plant import design_gains
-        from model.transforms import make_transform
-        from verify.errors import DesignError
-        from verify.observability import is_observable
-        from verify.systems import System
+        from model.control.plant import design_gains
+        from model.control.transforms import make_transform
+        from verify.runtime.errors import DesignError
+        from verify.observability.primitives import is_observable
+        from verify.systems.files import System
 
         n = draw(st.integers(lo_n, hi_n))
         unstable = draw(rationals(min_value=lo_u, max_value=hi_u, max_denominator=4))
@@ -772,8 +772,8 @@ def designed_plants(*, min_n: int = 2, max_n: int = 3, outputs: int = 1, inputs:
 
 
 # --------------------------------------------------------------------------- parametric families
-# (issue: symbolic systems) Families over Q(p) for verify.symbolic: polynomial texts in the
-# grammar of verify.expressions, matrices over Q(p), parametric plants, and exact points.
+# (issue: symbolic systems) Families over Q(p) for verify.symbolic.exceptional: polynomial texts in the
+# grammar of verify.exact.expressions, matrices over Q(p), parametric plants, and exact points.
 
 __all__ += [
     "parametric_polynomials",
@@ -784,7 +784,7 @@ __all__ += [
 
 
 def _check_parameters(parameters: Any) -> tuple[str, ...]:
-    from verify.expressions import validate_parameter_names
+    from verify.exact.expressions import validate_parameter_names
 
     if isinstance(parameters, str):
         parameters = (parameters,)
@@ -805,7 +805,7 @@ def _poly_dicts(names: Sequence[str], max_degree: int, lo: int, hi: int):
 
 
 def _rational_function(names: Sequence[str], num: dict, den: dict | None = None):
-    from verify.expressions import RationalFunction, parameter_context
+    from verify.exact.expressions import RationalFunction, parameter_context
 
     ctx = parameter_context(names)
     n = ctx.from_dict({m: flint.fmpq(c) for m, c in num.items()}) if num else ctx.constant(0)
@@ -822,7 +822,7 @@ def _coefficient_bounds(min_coefficient: Any, max_coefficient: Any) -> tuple[int
 
 def parametric_polynomials(parameters: Sequence[str] = ("k",), *, max_degree: int = 2,
                            min_coefficient: int = -3, max_coefficient: int = 3) -> SearchStrategy[str]:
-    """Polynomial texts such as ``"2*k^2 - k + 3"`` in the grammar of :mod:`verify.expressions`.
+    """Polynomial texts such as ``"2*k^2 - k + 3"`` in the grammar of :mod:`verify.exact.expressions`.
 
     Parameters
     ----------
@@ -838,9 +838,9 @@ def parametric_polynomials(parameters: Sequence[str] = ("k",), *, max_degree: in
     >>> parametric_polynomials(("lambda",))
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: parameter name 'lambda' clashes with a keyword (reserved: Python keywords and 'root')
+    verify.runtime.errors.InvalidArgument: parameter name 'lambda' clashes with a keyword (reserved: Python keywords and 'root')
     """
-    from verify.expressions import format_polynomial
+    from verify.exact.expressions import format_polynomial
 
     names = _check_parameters(parameters)
     deg = _check_int(max_degree, "max_degree", 0, 8)
@@ -852,7 +852,7 @@ def parametric_polynomials(parameters: Sequence[str] = ("k",), *, max_degree: in
 def parametric_matrices(rows: int, cols: int | None = None, *, parameters: Sequence[str] = ("k",),
                         max_degree: int = 2, min_coefficient: int = -3, max_coefficient: int = 3,
                         max_rank: int | None = None, denominators: bool = False):
-    """``rows x cols`` matrices over ``Q(p)`` (:class:`verify.symbolic.SymbolicMatrix`).
+    """``rows x cols`` matrices over ``Q(p)`` (:class:`verify.symbolic.exceptional.SymbolicMatrix`).
 
     Parameters
     ----------
@@ -872,14 +872,14 @@ def parametric_matrices(rows: int, cols: int | None = None, *, parameters: Seque
     Examples
     --------
     >>> from hypothesis import given, settings
-    >>> from verify.symbolic import generic_rank
+    >>> from verify.symbolic.exceptional import generic_rank
     >>> @settings(max_examples=5, derandomize=True)
     ... @given(parametric_matrices(3, 2, max_rank=1))
     ... def check(M):
     ...     assert generic_rank(M) <= 1
     >>> check()
     """
-    from verify.symbolic import SymbolicMatrix
+    from verify.symbolic.exceptional import SymbolicMatrix
 
     r = _check_int(rows, "rows", 1)
     c = r if cols is None else _check_int(cols, "cols", 1)
@@ -921,7 +921,7 @@ def parametric_matrices(rows: int, cols: int | None = None, *, parameters: Seque
 def parametric_plants(*, min_n: int = 1, max_n: int = 3, outputs: int = 1,
                       parameters: Sequence[str] = ("k",), max_degree: int = 2,
                       min_coefficient: int = -3, max_coefficient: int = 3, denominators: bool = False):
-    """Discrete-time families (:class:`verify.parametric.ParametricSystem`) with polynomial ``A(p)``.
+    """Discrete-time families (:class:`verify.systems.parametric.ParametricSystem`) with polynomial ``A(p)``.
 
     ``A`` is drawn by :func:`parametric_matrices` (``n x n``, ``min_n <= n <= max_n``), ``C`` is
     an integer ``outputs x n`` matrix (constant, so every exceptional value comes from ``A``),
@@ -941,10 +941,10 @@ def parametric_plants(*, min_n: int = 1, max_n: int = 3, outputs: int = 1,
     >>> parametric_plants(min_n=3, max_n=2)
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: min_n=3 must not exceed max_n=2
+    verify.runtime.errors.InvalidArgument: min_n=3 must not exceed max_n=2
     """
-    from verify.symbolic import Parameter, SymbolicMatrix
-    from verify.parametric import ParametricSystem
+    from verify.symbolic.exceptional import Parameter, SymbolicMatrix
+    from verify.systems.parametric import ParametricSystem
 
     lo_n = _check_int(min_n, "min_n", 1)
     hi_n = _check_int(max_n, "max_n", 1)
@@ -970,7 +970,7 @@ def parametric_plants(*, min_n: int = 1, max_n: int = 3, outputs: int = 1,
 
 def parameter_points(parameters: Sequence[str] = ("k",), *, min_value: Any = -3, max_value: Any = 3,
                      max_denominator: int = 4, irrational: bool = True):
-    """Exact points ``{name: verify.algebraic.RealAlgebraic}`` of the parameter space.
+    """Exact points ``{name: verify.exact.algebraic.RealAlgebraic}`` of the parameter space.
 
     Coordinates are rationals from :func:`rationals`; with ``irrational`` (default) the first
     coordinate may instead be a quadratic irrational ``q + s sqrt(c)`` (``c`` in 2, 3, 5), the
@@ -982,9 +982,9 @@ def parameter_points(parameters: Sequence[str] = ("k",), *, min_value: Any = -3,
     >>> parameter_points(("a", "a"))
     Traceback (most recent call last):
     ...
-    verify.errors.InvalidArgument: parameter 'a' is declared twice
+    verify.runtime.errors.InvalidArgument: parameter 'a' is declared twice
     """
-    from verify.algebraic import RealAlgebraic, real_roots
+    from verify.exact.algebraic import RealAlgebraic, real_roots
 
     names = _check_parameters(parameters)
     lo, hi = _exact(min_value, "min_value"), _exact(max_value, "max_value")

@@ -10,8 +10,14 @@ Profiles
 """
 
 import os
+import sys
+from pathlib import Path
 
 from hypothesis import HealthCheck, settings
+
+# the tests mirror the packages (tests/verify/exact/...); the oracles are imported as
+# ``oracles.*`` from every folder
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 settings.register_profile(
     "ci",

@@ -6,22 +6,22 @@ Layer: ``verify`` (exact), the bottom of ``verify`` <- ``model`` (float) <-
 ``properties``.  Imports python-flint eagerly; sympy, numpy and python-control
 only lazily, inside the functions that convert to them.
 
-**The CLI is the only part of verify that imports upward.**  ``verify/cli.py`` and
-``verify/commands/`` are the front door: a command may import :mod:`model` and
+**The CLI is the only part of verify that imports upward.**  ``verify/cli/app.py`` and
+``verify/cli/commands/`` are the front door: a command may import :mod:`model` and
 :mod:`properties`.  No other module of ``verify`` imports either of them, at module
 level or inside a function (checked by ``tests/test_layers.py``, which also checks
 that :mod:`model` never imports :mod:`properties`).
 
 One definition per idea lives here for the whole bench: the DoS constraints and
-their convention (``σ = 1`` received, :mod:`verify.dos`), the zoom-out bounds of
-``thm:DoS_frequency_duration`` / ``thm:DoS_duration`` (:mod:`verify.consecutive`),
-the modes (:mod:`verify.observability`).
+their convention (``σ = 1`` received, :mod:`verify.dos.models`), the zoom-out bounds of
+``thm:DoS_frequency_duration`` / ``thm:DoS_duration`` (:mod:`verify.dos.consecutive`),
+the modes (:mod:`verify.observability.primitives`).
 
 The Python front door: the queries a user makes are exported here (``load_system``,
 ``decide``, ``max_varpi``, ``worst_case_time``, ``structure``, ``generic_rank``,
 ``symbolic_observability_matrix``, ``exceptional_set``, ``decide_family``), each taking
 lists, numpy arrays, SymPy matrices (symbols for parameters), a ``verify.System`` or a
-discrete-time ``control.StateSpace`` (:mod:`verify.inputs`).
+discrete-time ``control.StateSpace`` (:mod:`verify.systems.inputs`).
 
 >>> import sympy, verify
 >>> k = sympy.Symbol("k")
@@ -40,38 +40,54 @@ under DoS attacks and output quantization* (labels such as ``eq:Obs_matrix_DoS``
 refer to that paper's source).
 """
 
-from verify.errors import (BudgetExhausted, DimensionError, DosbenchError, InputError,
-                           InvalidArgument, NotObservableError, ParseError, SystemFileError)
-from verify.matrices import exact_matrix
-from verify.numbers import parse_rational
-from verify.observability import (generalized_observability_matrix, is_observable,
-                                  observability_index, sigma_observability_matrix,
-                                  unobservable_subspace)
-from verify.subspaces import Subspace
-from verify.systems import System, load_system
-# ``verify.decide`` is the function (as the issue's API names it); the module stays
-# importable with ``from verify.decide import ...`` (avoid ``import verify.decide as m``).
-from verify.certificates import check_certificate
-from verify.decide import Certificate, Decision, decide, max_varpi
-from verify.dos import DosConstraints, Violation
-from verify.symbolic import exceptional_set, generic_rank, symbolic_matrix, symbolic_observability_matrix
-from verify.parametric import ParametricSystem
-# as for ``decide``: the module ``verify.structure`` is loaded first, then the name is the
-# function (``structure(A, C)`` is ``verify.structure.eigenvalue_structure``)
-import verify.structure  # noqa: E402  (binds the submodule before the function replaces it)
-from verify.structure import eigenvalue_structure as structure  # noqa: E402
+from verify.certify.point import check_certificate
+from verify.dos.models import DosConstraints, Violation
+from verify.exact.matrices import exact_matrix
+from verify.exact.numbers import parse_rational
+from verify.exact.subspaces import Subspace
+from verify.observability.decide import Certificate, Decision, decide, max_varpi
+from verify.observability.primitives import (generalized_observability_matrix, is_observable,
+                                             observability_index, sigma_observability_matrix,
+                                             unobservable_subspace)
+from verify.observability.structure import eigenvalue_structure as structure
+from verify.runtime.errors import (BudgetExhausted, DimensionError, DosbenchError, InputError,
+                                   InvalidArgument, NotObservableError, ParseError, SystemFileError)
+from verify.symbolic.exceptional import (exceptional_set, generic_rank, symbolic_matrix,
+                                         symbolic_observability_matrix)
+from verify.systems.files import System, load_system
+from verify.systems.parametric import ParametricSystem
+from verify.runtime._moved import install as _install_moved
 
 __version__ = "0.1.0"
 
 # The front door's heavier queries load their modules (networkx among them) on first use, so
 # ``import verify`` and the ``dosbench`` command stay light (PEP 562).
 _LAZY = {
-    "worst_case_time": ("verify.explore", "worst_case_time"),
-    "WorstCaseResult": ("verify.explore", "WorstCaseResult"),
-    "decide_family": ("verify.family", "decide_family"),
-    "FamilyDecision": ("verify.family", "FamilyDecision"),
-    "family_of": ("verify.inputs", "family_of"),
+    "worst_case_time": ("verify.observability.explore", "worst_case_time"),
+    "WorstCaseResult": ("verify.observability.explore", "WorstCaseResult"),
+    "decide_family": ("verify.family.decide", "decide_family"),
+    "FamilyDecision": ("verify.family.decide", "FamilyDecision"),
+    "family_of": ("verify.systems.inputs", "family_of"),
 }
+
+
+#: Modules of the flat layout before the subpackages (issue 23), importable by their old
+#: names for one release, with a DeprecationWarning (:mod:`verify.runtime._moved`).
+MOVED = {
+    "verify.errors": "verify.runtime.errors", "verify.budget": "verify.runtime.budget",
+    "verify.watchdog": "verify.runtime.watchdog", "verify.progress": "verify.runtime.progress",
+    "verify.io": "verify.runtime.io", "verify.parallel": "verify.runtime.parallel",
+    "verify.numbers": "verify.exact.numbers", "verify.matrices": "verify.exact.matrices",
+    "verify.subspaces": "verify.exact.subspaces", "verify.algebraic": "verify.exact.algebraic",
+    "verify.cyclotomic": "verify.exact.cyclotomic", "verify.periods": "verify.exact.periods",
+    "verify.primary": "verify.exact.primary", "verify.expressions": "verify.exact.expressions",
+    "verify.families": "verify.systems.examples", "verify.inputs": "verify.systems.inputs",
+    "verify.consecutive": "verify.dos.consecutive", "verify.scale": "verify.observability.scale",
+    "verify.explore": "verify.observability.explore",
+    "verify.certificates": "verify.certify.point", "verify.family_check": "verify.certify.family",
+    "verify.commands": "verify.cli.commands", "verify.data": "verify.systems.data",
+}
+_install_moved(MOVED)
 
 
 def __getattr__(name: str):

@@ -2,7 +2,7 @@
 
 Measures, in one run and against baselines measured in the same run:
 
-* ``verify.periods.eigenvalue_ratio_period`` (rigorous enclosures + exact verification) beside
+* ``verify.exact.periods.eigenvalue_ratio_period`` (rigorous enclosures + exact verification) beside
   the former algorithm, the ratio polynomial of ``tests/oracles/ratio_polynomial.py``, on random
   integer matrices (``n`` = 8, 12, 16; the oracle takes 43 s at n = 40) and on cycle plants;
 * ``dosbench decide --budget 1`` as a whole process on random integer 40x40, 60x60 and 200x200
@@ -31,9 +31,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # tests/ (for ora
 from _timing import median_seconds, process_seconds  # noqa: E402
 from oracles.plants import block_diag  # noqa: E402
 from oracles.ratio_polynomial import ratio_orders_naive  # noqa: E402
-from verify.certificates import check_document  # noqa: E402
-from verify.decide import decide_with_max_varpi, decision_document  # noqa: E402
-from verify.periods import eigenvalue_ratio_period, ratio_orders  # noqa: E402
+from verify.certify.documents import check_document  # noqa: E402
+from verify.observability.decide import decide_with_max_varpi, decision_document  # noqa: E402
+from verify.exact.periods import eigenvalue_ratio_period, ratio_orders  # noqa: E402
 
 __all__ = ["main"]
 

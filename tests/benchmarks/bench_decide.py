@@ -2,7 +2,7 @@
 
 Measures, in one run and against baselines measured in the same run:
 
-* ``verify.decide.decide`` on random integer plants with eigenvalue cycles
+* ``verify.observability.decide.decide`` on random integer plants with eigenvalue cycles
   (block-diagonal ``λ·P_k`` cyclic permutations, ``λ·rot90``, ``diag(λ, -λ)``,
   scalars and random 2x2 blocks, conjugated by a unimodular integer matrix;
   ``n <= 10``, period ``L <= 12``, ``p in {1, 2}``, ``ϖ in 0..3``, both modes):
@@ -42,8 +42,8 @@ from _timing import heavy_imports, process_seconds  # noqa: E402
 from oracles.brute_force import brute_force_worst_time  # noqa: E402
 from oracles.memo_search import memo_decide  # noqa: E402
 from oracles.plants import block_diag  # noqa: E402
-from verify.decide import _prepared_from_key, decide  # noqa: E402
-from verify.periods import eigenvalue_ratio_period  # noqa: E402
+from verify.observability.decide import _prepared_from_key, decide  # noqa: E402
+from verify.exact.periods import eigenvalue_ratio_period  # noqa: E402
 
 __all__ = ["main", "random_cycle_plant"]
 

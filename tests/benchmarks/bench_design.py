@@ -15,7 +15,7 @@ Runs, in the same run:
   L-BFGS-B start, each as a whole process with and without ``--tightness`` (the difference
   is the bisection's cost), with the thresholds found per attacker and coder run;
 * the optimizer comparison: one start (the paper's R), each method of
-  ``model.design.SEARCH_METHODS`` to its own stopping rule, for ``--free R`` and
+  ``model.design.coder.SEARCH_METHODS`` to its own stopping rule, for ``--free R`` and
   ``--free R,L``: bound reached, evaluations, seconds.
 
 Run ``python tests/benchmarks/bench_design.py [--json] [--quick]`` (``--quick``: skip the
@@ -94,8 +94,8 @@ def tightness() -> list[dict]:
 
 
 def comparison(frees: tuple[str, ...]) -> list[dict]:
-    from model.design import SEARCH_METHODS, design_problem, run_search
-    from verify.systems import load_system
+    from model.design.coder import SEARCH_METHODS, design_problem, run_search
+    from verify.systems.files import load_system
 
     system = load_system("batch_reactor")
     rows = []

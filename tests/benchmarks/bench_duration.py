@@ -1,12 +1,12 @@
-"""Benchmark of verify.duration (issue 22), against baselines measured in the same run.
+"""Benchmark of verify.observability.duration (issue 22), against baselines measured in the same run.
 
-* The threshold ``nu_d*`` (:func:`verify.duration.nu_d_threshold`, closed residue sets
+* The threshold ``nu_d*`` (:func:`verify.observability.duration.nu_d_threshold`, closed residue sets
   modulo p confirmed over Q) for plants with ``n <= 10`` and ``L <= 12`` (targets: <= 50 ms
   each), beside the brute force over every residue mask (``tests/oracles/duration_brute.py``);
   the caches of the period are cleared before every call, so each time includes the period,
   ``N_L`` and the search.  Same answers checked.
 * ``worst-time batch_reactor --duration 5,9/10``: the reception-tree search (no horizon)
-  beside the layered exploration of :func:`verify.explore.worst_case_time` with
+  beside the layered exploration of :func:`verify.observability.explore.worst_case_time` with
   ``--horizon 80`` (what the command needed before; 7.6 s, 1,836 states), in process and
   as whole ``dosbench`` processes.  Target: <= 1 s.  Same worst time checked.
 
@@ -30,10 +30,10 @@ from _timing import median_seconds, process_seconds  # noqa: E402
 
 from tests.oracles.duration_brute import brute_threshold  # noqa: E402
 from tests.oracles.plants import block_diag, unimodular  # noqa: E402
-from verify.dos import DosConstraints  # noqa: E402
-from verify.duration import duration_worst_time, nu_d_threshold  # noqa: E402
-from verify.explore import worst_case_time  # noqa: E402
-from verify.systems import load_system  # noqa: E402
+from verify.dos.models import DosConstraints  # noqa: E402
+from verify.observability.duration import duration_worst_time, nu_d_threshold  # noqa: E402
+from verify.observability.explore import worst_case_time  # noqa: E402
+from verify.systems.files import load_system  # noqa: E402
 
 __all__ = ["main", "threshold_plants"]
 
@@ -66,7 +66,7 @@ def threshold_plants():
 
 
 def _clear():
-    from verify.decide import _prepared_from_key
+    from verify.observability.decide import _prepared_from_key
 
     _prepared_from_key.cache_clear()
 

@@ -4,7 +4,7 @@ Measures, in one run and against baselines measured in the same run:
 
 * exact rank of a random 80x80 rational matrix (entries p/q, |p| <= 5, 1 <= q <= 5):
   python-flint ``fmpq_mat.rank`` (target 5 ms) beside SymPy's ``DomainMatrix.rank`` over QQ;
-* one update ``W <- A (W ∩ ker C)`` at n = 10 (target 1 ms) with :class:`verify.subspaces.Subspace`
+* one update ``W <- A (W ∩ ker C)`` at n = 10 (target 1 ms) with :class:`verify.exact.subspaces.Subspace`
   beside the same computation with SymPy ``DomainMatrix`` (nullspace, rref);
 * ``dosbench obsv`` as a whole process (target 0.8 s) beside ``python -c pass``, and whether
   python-control, matplotlib or scipy were imported on that path (``python -X importtime``).
@@ -51,8 +51,8 @@ def bench_update(rng, repeat):
     from sympy import QQ
     from sympy.polys.matrices import DomainMatrix
 
-    from verify.matrices import exact_matrix
-    from verify.subspaces import Subspace, kernel
+    from verify.exact.matrices import exact_matrix
+    from verify.exact.subspaces import Subspace, kernel
 
     n, p, d = 10, 2, 7
     A_rows = [[rng.randint(-3, 3) for _ in range(n)] for _ in range(n)]

@@ -2,7 +2,7 @@
 
 Measures, in one run and against baselines measured in the same run:
 
-* ``dosbench decide oscillator_k --max-varpi --degree 2`` in process (:func:`verify.family.decide_family`,
+* ``dosbench decide oscillator_k --max-varpi --degree 2`` in process (:func:`verify.family.decide.decide_family`,
   target 2 s) beside the brute-force oracle of the tests (every ``k = 2 cos(2πa/N)`` of degree
   <= 2 decided one by one: it *knows* the candidates, the family decision has to find them);
 * one-parameter ``n = 4`` families with a generic eigenvalue-ratio period ``L > 1`` (target 10 s):
@@ -36,9 +36,9 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))      # tests/ 
 def _families(seed: int):
     import sympy
 
-    from verify.symbolic import Parameter, symbolic_matrix
-    from verify.parametric import ParametricSystem
-    from verify.systems import load_system
+    from verify.symbolic.exceptional import Parameter, symbolic_matrix
+    from verify.systems.parametric import ParametricSystem
+    from verify.systems.files import load_system
 
     k = sympy.Symbol("k")
 
@@ -60,8 +60,8 @@ def _families(seed: int):
 
 
 def _fresh() -> None:
-    """Forget verify.decide's per-plant cache, so that every run pays for its decisions."""
-    import verify.decide as decide
+    """Forget verify.observability.decide's per-plant cache, so that every run pays for its decisions."""
+    import verify.observability.decide as decide
 
     cache = getattr(getattr(decide, "_prepared_from_key", None), "cache_clear", None)
     if cache is not None:
@@ -69,9 +69,9 @@ def _fresh() -> None:
 
 
 def bench(name, family, target_ms, repeat, degree):
-    from verify.decide import decide_with_max_varpi
-    from verify.family import decide_family, family_document, realization_at
-    from verify.family_check import check_family_document
+    from verify.observability.decide import decide_with_max_varpi
+    from verify.family.decide import decide_family, family_document, realization_at
+    from verify.certify.family import check_family_document
 
     res = decide_family(family, None, degree=degree)
 

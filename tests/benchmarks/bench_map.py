@@ -36,15 +36,15 @@ from pathlib import Path
 
 import numpy as np
 
-from model.batch_attack import make_batch_attacker
-from model.coders import make_coders
-from model.conservatism import initial_states
-from model.dos import make_attacker
-from model.plant import design_gains
-from model.simulate import simulate, simulate_batch
+from model.control.batch_attackers import make_batch_attacker
+from model.control.coders import make_coders
+from model.map.conservatism import initial_states
+from model.control.attackers import make_attacker
+from model.control.plant import design_gains
+from model.control.simulate import simulate, simulate_batch
 from verify.cli import main as dosbench
-from verify.dos import DosConstraints
-from verify.systems import load_system
+from verify.dos.models import DosConstraints
+from verify.systems.files import load_system
 
 __all__ = ["main"]
 

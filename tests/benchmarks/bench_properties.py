@@ -8,7 +8,7 @@ Measures, in one run, each against a baseline measured in the same run (ratios):
   simulation itself;
 * drawing one 150-step admissible DoS pattern from ``properties.strategies.dos_patterns``
   (inside a Hypothesis ``@given`` run, 100 examples) beside
-  ``model.dos.random_admissible_patterns`` (vectorized numpy) per pattern;
+  ``model.control.attackers.random_admissible_patterns`` (vectorized numpy) per pattern;
 * ``dosbench check batch_reactor_pass`` as a whole process beside ``python -c pass``.
 
 Run ``python tests/benchmarks/bench_properties.py [--json] [--repeat K]``.  Not a test:
@@ -37,14 +37,14 @@ def main(argv=None) -> int:
     import numpy as np
     from hypothesis import HealthCheck, given, settings
 
-    from model.coders import make_coders
-    from model.dos import random_admissible_patterns
-    from model.plant import design_gains
-    from model.simulate import simulate, simulate_batch
+    from model.control.coders import make_coders
+    from model.control.attackers import random_admissible_patterns
+    from model.control.plant import design_gains
+    from model.control.simulate import simulate, simulate_batch
     from properties.checks import check_lemma_invariants
     from properties.strategies import dos_patterns
-    from verify.dos import DosConstraints
-    from verify.systems import load_system
+    from verify.dos.models import DosConstraints
+    from verify.systems.files import load_system
 
     d = design_gains(load_system("batch_reactor"))
     scheme, N, steps = "estimate-contractive", 71, 150

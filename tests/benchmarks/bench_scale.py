@@ -1,10 +1,10 @@
-"""Benchmark of the decision at scale (issue 16): ``verify.scale`` against the current search.
+"""Benchmark of the decision at scale (issue 16): ``verify.observability.scale`` against the current search.
 
 Every row of issue 16's table, timed in one run with the baseline measured in the same
 run (ratio = baseline / ours):
 
-* **ours**: :func:`verify.decide.decide` / :func:`verify.decide.max_varpi`, which run
-  :mod:`verify.scale` (progression certificates, primary components, gap search modulo
+* **ours**: :func:`verify.observability.decide.decide` / :func:`verify.observability.decide.max_varpi`, which run
+  :mod:`verify.observability.scale` (progression certificates, primary components, gap search modulo
   p), in-process, caches cleared, median of ``--repeat`` calls;
 * **baseline**: the decision as it was before issue 16 (``tests/oracles/memo_search.py``:
   ``memo_decide`` / ``memo_max_varpi``, the memoised search over Q), each call in a fresh
@@ -24,7 +24,7 @@ blocks_6_10_7_moduli   2·P_6 ⊕ 3·P_10 ⊕ P_7 (three primary components), ϖ
 perm20_p2              P_20, two random integer outputs, ϖ=1 (observable)    0.5 s
 perm20_p3              P_20, three outputs, ϖ=2 (observable)                 0.5 s
 perm30_p3              P_30, three outputs, ϖ=2 (observable)                 5 s
-ring64_*               ring consensus n = 64 (verify.families), decide ϖ=1     1 s
+ring64_*               ring consensus n = 64 (verify.systems.examples), decide ϖ=1     1 s
                        and max_varpi
 =====================  ===================================================  ========
 
@@ -56,13 +56,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # tests/ (for ora
 sys.path.insert(0, str(Path(__file__).resolve().parent))       # bench_decide's plant generator
 
 from oracles.plants import block_diag, unimodular  # noqa: E402
-from verify.families import ring_consensus  # noqa: E402
-from verify.matrices import matrix_to_strings  # noqa: E402
-from verify.observability import unobservable_subspace  # noqa: E402
+from verify.systems.examples import ring_consensus  # noqa: E402
+from verify.exact.matrices import matrix_to_strings  # noqa: E402
+from verify.observability.primitives import unobservable_subspace  # noqa: E402
 from oracles.real_periods import ratio_period  # noqa: E402
-from verify.decide import _prepared_from_key, decide, max_varpi  # noqa: E402
-from verify.periods import eigenvalue_ratio_period  # noqa: E402
-import verify.scale as scale  # noqa: E402
+from verify.observability.decide import _prepared_from_key, decide, max_varpi  # noqa: E402
+from verify.exact.periods import eigenvalue_ratio_period  # noqa: E402
+import verify.observability.scale as scale  # noqa: E402
 
 TESTS = str(Path(__file__).resolve().parents[1])
 
@@ -72,7 +72,7 @@ _CHILD = r"""
 import json, sys, time
 sys.path.insert(0, sys.argv[1])
 from oracles.memo_search import memo_decide, memo_max_varpi
-from verify.matrices import exact_matrix
+from verify.exact.matrices import exact_matrix
 job = json.loads(sys.stdin.read())
 A, C = exact_matrix(job["A"]), exact_matrix(job["C"])
 t0 = time.perf_counter()
@@ -326,10 +326,10 @@ def atoms_vs_states(sizes):
 
 
 def power_polynomials(sizes) -> list[dict]:
-    """``verify.periods.power_polynomial`` (power sums) against ``charpoly(F^2)`` (the replaced
+    """``verify.exact.periods.power_polynomial`` (power sums) against ``charpoly(F^2)`` (the replaced
     step 2, ``tests/oracles/power_charpoly.py``) on the distinct-eigenvalue polynomial of rings."""
     from oracles.power_charpoly import power_charpoly
-    from verify.periods import distinct_nonzero_eigenvalue_polynomial, power_polynomial
+    from verify.exact.periods import distinct_nonzero_eigenvalue_polynomial, power_polynomial
 
     out = []
     for n in sizes:

@@ -10,7 +10,7 @@ Measured in one run:
 
 * ``simulate_batch`` on the whole workload (target 2 s), including or excluding
   the per-step recording of ``x``, ``xhat``, ``q``;
-* the baseline: the per-trajectory Python loop :func:`model.simulate.simulate`
+* the baseline: the per-trajectory Python loop :func:`model.control.simulate.simulate`
   (separate encoder/decoder objects) on a subset of the same trajectories,
   extrapolated linearly to the full count; the ratio loop/batch is the speed-up
   (target >= 30x).  The batch and loop results on the subset are compared bit
@@ -29,12 +29,12 @@ import time
 
 import numpy as np
 
-from model.coders import make_coders
-from model.dos import random_admissible_patterns
-from verify.dos import DosConstraints
-from model.plant import design_gains
-from model.simulate import simulate, simulate_batch
-from verify.systems import load_system
+from model.control.coders import make_coders
+from model.control.attackers import random_admissible_patterns
+from verify.dos.models import DosConstraints
+from model.control.plant import design_gains
+from model.control.simulate import simulate, simulate_batch
+from verify.systems.files import load_system
 
 __all__ = ["main"]
 

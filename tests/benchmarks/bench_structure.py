@@ -34,10 +34,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 import flint  # noqa: E402
 from _timing import median_seconds  # noqa: E402
 
-from verify.cyclotomic import cyclotomic_rank, exact_rank, generalized_vandermonde  # noqa: E402
-from verify.matrices import exact_matrix, matrix_to_numpy  # noqa: E402
-from verify.periods import eigenvalue_ratio_period  # noqa: E402
-from verify.structure import eigenvalue_structure  # noqa: E402
+from verify.exact.cyclotomic import cyclotomic_rank, exact_rank, generalized_vandermonde  # noqa: E402
+from verify.exact.matrices import exact_matrix, matrix_to_numpy  # noqa: E402
+from verify.exact.periods import eigenvalue_ratio_period  # noqa: E402
+from verify.observability.structure import eigenvalue_structure  # noqa: E402
 
 __all__ = ["main"]
 
@@ -118,8 +118,8 @@ def _unimodular(rng, n):
 
 def bench_structure_at(rng, repeat):
     """``eigenvalue_structure_at`` at k = sqrt 2 (n = 6) against the structure of the realization."""
-    from verify.algebraic import real_roots, restrict_scalars
-    from verify.structure import eigenvalue_structure_at
+    from verify.exact.algebraic import real_roots, restrict_scalars
+    from verify.observability.structure import eigenvalue_structure_at
 
     sqrt2 = real_roots(flint.fmpz_poly([-2, 0, 1]))[1]
     mu = flint.fmpq_poly(sqrt2.minimal_polynomial)

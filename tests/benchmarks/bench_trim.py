@@ -19,7 +19,7 @@ sys.path.insert(0, HERE)
 
 from _timing import median_seconds  # noqa: E402
 from oracles.trim import live_nodes  # noqa: E402
-from verify.dos import periodic, sliding_window, trim  # noqa: E402
+from verify.dos.models import periodic, sliding_window, trim  # noqa: E402
 
 
 def main() -> None:

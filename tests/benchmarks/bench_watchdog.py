@@ -1,4 +1,4 @@
-"""Benchmark of the hard time limit (verify/watchdog.py): its cost and how soon it stops.
+"""Benchmark of the hard time limit (verify/runtime/watchdog.py): its cost and how soon it stops.
 
 * **Cost**: ``dosbench decide circulant4 --varpi 1`` as a whole process, watched (the
   default of the console script) against ``DOSBENCH_NO_FORK=1`` (in-process), in the same
@@ -26,7 +26,7 @@ import sys
 import tempfile
 import time
 
-from verify.watchdog import grace_seconds
+from verify.runtime.watchdog import grace_seconds
 
 CLI = [sys.executable, "-m", "verify.cli"]
 

@@ -19,12 +19,9 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 
 # the tests whose outcome is computed in floats: simulations, gains, designs, maps, the report
-FLOAT_TESTS=(model properties
-  tests/test_batch_attack.py tests/test_check.py tests/test_coders.py tests/test_conditions.py
-  tests/test_design.py tests/test_map.py tests/test_model_floats.py tests/test_mutations.py
-  tests/test_plant.py tests/test_properties.py tests/test_quantizer.py tests/test_readme.py
-  tests/test_reproduce.py tests/test_robustness.py tests/test_simulate.py tests/test_strategies.py
-  tests/test_structure.py tests/test_transforms.py tests/test_cli_foundation.py)
+# (the tests mirror the packages: every model test, the properties, the CLI, the structure numerics)
+FLOAT_TESTS=(model properties tests/model tests/properties tests/test_readme.py tests/verify/cli
+  tests/verify/observability/test_structure.py)
 
 declare -A CORETYPE=([Sandybridge]=Sandybridge [Haswell]=Haswell)
 declare -A DISABLE=([Sandybridge]="X86_V3 X86_V4 AVX512_ICL AVX512_SPR" [Haswell]="X86_V4 AVX512_ICL AVX512_SPR")

@@ -1,10 +1,10 @@
 """Naive admissibility of DoS patterns, recounted from the definitions for every prefix.
 
-Independent of :mod:`verify.dos` (no slack recursion, no online state, no shared
+Independent of :mod:`verify.dos.models` (no slack recursion, no online state, no shared
 parser): every bound is recomputed from scratch for ``k = 0, ..., len(σ)`` with
 plain :class:`fractions.Fraction` arithmetic.  Convention: ``σ(k) = 1`` received,
-``0`` lost.  Shared by ``tests/test_automata.py``, ``tests/test_dos.py``,
-``tests/test_strategies.py`` and ``tests/test_explore.py``.
+``0`` lost.  Shared by ``tests/verify/dos/test_automata.py``, ``tests/verify/dos/test_dos.py``,
+``tests/properties/test_strategies.py`` and ``tests/verify/observability/test_explore.py``.
 
 * ``assump:duration``: ``#{j < k : σ(j) = 0} <= Π_d + ν_d k``;
 * ``assump:freq``: the number of maximal runs of zeros that start before ``k``

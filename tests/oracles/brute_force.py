@@ -1,8 +1,8 @@
 """Brute-force oracle for observability / reconstructability under at most ϖ consecutive losses.
 
-Layer: tests only.  Imports flint and :func:`verify.matrices.exact_matrix` (input
-conversion); nothing from :mod:`verify.decide`, :mod:`verify.periods` or
-:mod:`verify.subspaces`.
+Layer: tests only.  Imports flint and :func:`verify.exact.matrices.exact_matrix` (input
+conversion); nothing from :mod:`verify.observability.decide`, :mod:`verify.exact.periods` or
+:mod:`verify.exact.subspaces`.
 
 It follows the definitions literally (Section IV-B3, ``assump:consecutiveDOS``):
 for every admissible prefix ``σ(0..k-1)`` (no run of more than ϖ zeros) it keeps
@@ -45,7 +45,7 @@ from typing import Any
 
 import flint
 
-from verify.matrices import exact_matrix
+from verify.exact.matrices import exact_matrix
 
 __all__ = ["brute_force_decide", "brute_force_worst_time", "brute_force_unresolved_prefix"]
 

@@ -1,7 +1,7 @@
 """Brute-force oracle for generic ranks, gcds of minors and exceptional sets of matrix families.
 
-Layer: tests only.  Imports SymPy and nothing from :mod:`verify.symbolic` or
-:mod:`verify.algebraic`: matrices come in as ``sympy.Matrix`` of rational functions.
+Layer: tests only.  Imports SymPy and nothing from :mod:`verify.symbolic.exceptional` or
+:mod:`verify.exact.algebraic`: matrices come in as ``sympy.Matrix`` of rational functions.
 
 It follows the definitions literally:
 

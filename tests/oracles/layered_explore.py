@@ -1,17 +1,17 @@
-"""Oracle: the layered exploration of ``verify.explore`` before issue 16 (a frozen copy).
+"""Oracle: the layered exploration of ``verify.observability.explore`` before issue 16 (a frozen copy).
 
 Layer: tests only.  The state graph ``(G, q)`` explored layer by layer with canonical
 subspace keys over Q, every admissible successor kept (no dominance between states of
 a layer for bounded runs, no modular arithmetic); the termination proof is the one of
-:mod:`verify.explore` ("Termination").  Kept as the differential oracle of
-``tests/test_explore.py`` (worst time, verdict) and as the baseline of
+:mod:`verify.observability.explore` ("Termination").  Kept as the differential oracle of
+``tests/verify/observability/test_explore.py`` (worst time, verdict) and as the baseline of
 ``tests/benchmarks/bench_explore.py``.  Imports the exact primitives and the DoS models of
-:mod:`verify`, nothing of :mod:`verify.explore`.
+:mod:`verify`, nothing of :mod:`verify.observability.explore`.
 
 Examples
 --------
->>> from verify.matrices import exact_matrix
->>> from verify.dos import bounded_runs
+>>> from verify.exact.matrices import exact_matrix
+>>> from verify.dos.models import bounded_runs
 >>> R = exact_matrix([["3/5", "-4/5"], ["4/5", "3/5"]]); C = exact_matrix([[1, 0]])
 >>> r = layered_worst_case_time(R, C, bounded_runs(3))
 >>> r.worst_case_time, r.worst_case_pattern, r.resolved, r.states
@@ -28,12 +28,12 @@ from typing import Any, Hashable
 import flint
 import networkx as nx
 
-from verify.consecutive import ProgressCallback, check_budget_args
-from verify.dos import DosConstraints, as_model
-from verify.errors import BudgetExhausted, InputError
-from verify.matrices import hstack, identity, matrix_power, nullspace, rank, vstack, zero_matrix
-from verify.observability import MODES, check_pair, unobservable_subspace
-from verify.subspaces import Subspace, image
+from verify.dos.consecutive import ProgressCallback, check_budget_args
+from verify.dos.models import DosConstraints, as_model
+from verify.runtime.errors import BudgetExhausted, InputError
+from verify.exact.matrices import hstack, identity, matrix_power, nullspace, rank, vstack, zero_matrix
+from verify.observability.primitives import MODES, check_pair, unobservable_subspace
+from verify.exact.subspaces import Subspace, image
 
 __all__ = ["WorstCaseResult", "layered_worst_case_time"]
 
@@ -395,7 +395,7 @@ def layered_worst_case_time(A: flint.fmpq_mat, C: flint.fmpq_mat, model: Any, mo
                     horizon: int | None = None, max_states: int | None = None,
                     timeout: float | None = None, progress: ProgressCallback | None = None,
                     keep_graph: bool = False, prune: bool | None = None) -> WorstCaseResult:
-    """The pre-issue-16 ``verify.explore.worst_case_time`` (same parameters and result)."""
+    """The pre-issue-16 ``verify.observability.explore.worst_case_time`` (same parameters and result)."""
     check_budget_args(horizon, max_states, timeout)
     enc = _Encoding(A, C, mode)
     m = as_model(model)

@@ -1,6 +1,6 @@
 """Oracle: the root-of-unity structure of a matrix over Q(α) from high-precision numerics.
 
-Layer: tests only; shares nothing with :mod:`verify.structure` (no flint, no
+Layer: tests only; shares nothing with :mod:`verify.observability.structure` (no flint, no
 restriction of scalars, no exact factorization).  The entries ``Σ c_t α^t`` are
 evaluated at a 120-digit value of the real algebraic ``α`` (mpmath), the eigenvalues
 are the roots of the characteristic polynomial (mpmath ``polyroots``), eigenvalues that

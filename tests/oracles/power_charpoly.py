@@ -2,7 +2,7 @@
 
 Layer: tests only.  ``F`` is the companion matrix of ``f``; its eigenvalues are the roots of
 ``f`` (with multiplicity), so ``charpoly(F^d)`` has the roots ``λ_i^d``.  This was
-``verify.periods``' step 2 before :func:`verify.periods.power_polynomial` (power sums):
+``verify.exact.periods``' step 2 before :func:`verify.exact.periods.power_polynomial` (power sums):
 exact, but the characteristic polynomial of a dense 257 × 257 rational matrix took about a
 minute.  Imports flint only.
 """

@@ -1,9 +1,9 @@
 """Oracles for the eigenvalue-ratio orders: the ratio polynomial, built two ways.
 
-Layer: tests only.  This was the production algorithm of :mod:`verify.periods` until the
+Layer: tests only.  This was the production algorithm of :mod:`verify.exact.periods` until the
 enclosure-candidate method replaced it (the polynomial has degree ``r^2`` and took 43 s for a
 random integer 40x40 matrix); replaced algorithms become oracles.  It imports nothing from
-:mod:`verify.periods`: its own squarefree part (gcd with the derivative), companion matrix
+:mod:`verify.exact.periods`: its own squarefree part (gcd with the derivative), companion matrix
 and primitive polynomial.
 
 * :func:`ratio_orders_naive`: factor the characteristic polynomial of ``F ⊗ F^{-1}``
@@ -125,7 +125,7 @@ def ratio_poly_series(g: flint.fmpz_poly, h: flint.fmpz_poly) -> flint.fmpz_poly
 
 
 def ratio_orders_series(A: flint.fmpq_mat) -> list[int]:
-    """Orders factor pair by factor pair (the former ``verify.periods.ratio_orders``)."""
+    """Orders factor pair by factor pair (the former ``verify.exact.periods.ratio_orders``)."""
     f = distinct_nonzero(A)
     if f.degree() < 1:
         return []

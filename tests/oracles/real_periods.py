@@ -1,12 +1,12 @@
 """Oracle: the eigenvalue-ratio period of a matrix with real spectrum, by Sturm chains.
 
-Layer: tests only (flint polynomials; from :mod:`verify.periods` only the squarefree
+Layer: tests only (flint polynomials; from :mod:`verify.exact.periods` only the squarefree
 eigenvalue polynomial, not its period algorithm).  Written for issue 16 as a fast path
 for real spectra (symmetric matrices: consensus and diffusion networks on undirected
-graphs, the ring consensus family of :mod:`verify.families`); once
-:func:`verify.periods.eigenvalue_ratio_period` used root enclosures it was within a few
+graphs, the ring consensus family of :mod:`verify.systems.examples`); once
+:func:`verify.exact.periods.eigenvalue_ratio_period` used root enclosures it was within a few
 milliseconds on rings (n = 64: 13-17 ms against 6-7 ms; n = 128: 54-133 ms against 15-29 ms),
-so it lives on as an independent oracle of that function (``tests/test_scale.py``):
+so it lives on as an independent oracle of that function (``tests/verify/observability/test_scale.py``):
 one definition of the period in ``verify``.
 
 *Claim.*  If every eigenvalue of ``A`` is real, ``L ∈ {1, 2}``, and ``L = 2`` exactly
@@ -25,7 +25,7 @@ real roots iff that count is ``deg g``.
 
 Examples
 --------
->>> from verify.matrices import exact_matrix
+>>> from verify.exact.matrices import exact_matrix
 >>> from oracles.real_periods import real_ratio_period
 >>> real_ratio_period(exact_matrix([[2, 0], [0, -2]])), real_ratio_period(exact_matrix([[1, 1], [1, 1]]))
 (2, 1)
@@ -37,8 +37,8 @@ from __future__ import annotations
 
 import flint
 
-from verify.budget import checkpoint
-from verify.periods import distinct_nonzero_eigenvalue_polynomial, eigenvalue_ratio_period
+from verify.runtime.budget import checkpoint
+from verify.exact.periods import distinct_nonzero_eigenvalue_polynomial, eigenvalue_ratio_period
 
 __all__ = ["real_root_count", "real_ratio_period", "ratio_period"]
 
@@ -78,13 +78,13 @@ def _reflect(h: flint.fmpq_poly) -> flint.fmpq_poly:
 
 
 def real_ratio_period(A: flint.fmpq_mat) -> int | None:
-    """``L`` of :func:`verify.periods.eigenvalue_ratio_period` when the spectrum is real, else None.
+    """``L`` of :func:`verify.exact.periods.eigenvalue_ratio_period` when the spectrum is real, else None.
 
     Returns
     -------
     int or None
         ``1`` or ``2`` (module docstring), or ``None`` when some eigenvalue is not
-        real (then use :func:`verify.periods.eigenvalue_ratio_period`).
+        real (then use :func:`verify.exact.periods.eigenvalue_ratio_period`).
 
     References
     ----------
@@ -103,13 +103,13 @@ def real_ratio_period(A: flint.fmpq_mat) -> int | None:
 
 
 def ratio_period(A: flint.fmpq_mat) -> int:
-    """The eigenvalue-ratio period: :func:`real_ratio_period` when it applies, else :mod:`verify.periods`.
+    """The eigenvalue-ratio period: :func:`real_ratio_period` when it applies, else :mod:`verify.exact.periods`.
 
-    Same value as :func:`verify.periods.eigenvalue_ratio_period` (tested).
+    Same value as :func:`verify.exact.periods.eigenvalue_ratio_period` (tested).
 
     Examples
     --------
-    >>> from verify.matrices import exact_matrix
+    >>> from verify.exact.matrices import exact_matrix
     >>> ratio_period(exact_matrix([[2, 0, 0], [0, 0, -2], [0, 2, 0]]))     # 2, 2i, -2i (not real)
     4
     """

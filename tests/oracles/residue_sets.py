@@ -1,11 +1,11 @@
 """Oracle for observable claims: every minimal residue set mod L, as a bit mask.
 
-Layer: tests only.  This was ``verify.certificates.check_observable_claim`` before the
+Layer: tests only.  This was ``verify.certify.point.check_observable_claim`` before the
 residue-layer enumeration replaced it (it enumerates ``2^L`` masks, so it refuses
 ``L > 16``); replaced algorithms become oracles.  It uses flint directly and the shared
-period; nothing of :mod:`verify.decide` or of the residue layers.
+period; nothing of :mod:`verify.observability.decide` or of the residue layers.
 
-By the theorem of :mod:`verify.decide` the pair is not observable (not reconstructable)
+By the theorem of :mod:`verify.observability.decide` the pair is not observable (not reconstructable)
 under ``ϖ`` iff some non-empty ``R ⊆ Z_L`` with cyclic gaps ``<= ϖ + 1`` has an ``x`` with
 ``C A^{a+Li} x = 0`` (``a ∈ R``, ``i < n``) and ``A^n x ≠ 0``.
 """
@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import flint
 
-from verify.matrices import exact_matrix
-from verify.periods import eigenvalue_ratio_period
+from verify.exact.matrices import exact_matrix
+from verify.exact.periods import eigenvalue_ratio_period
 
 __all__ = ["MAX_MASK_PERIOD", "minimal_gap_sets", "observable_by_masks"]
 

@@ -1,4 +1,4 @@
-"""Naive oracles for the coder-design certificates (``model.certified_bounds``).
+"""Naive oracles for the coder-design certificates (``model.design.certified_bounds``).
 
 Layer: tests only.  Plain :class:`fractions.Fraction` arithmetic on lists of rows, from
 the definitions: the induced maximum norm is the largest absolute row sum (Notation of

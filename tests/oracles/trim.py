@@ -1,10 +1,10 @@
-"""The replaced trim of DoS automata (quadratic), kept as the oracle of :func:`verify.dos.trim`.
+"""The replaced trim of DoS automata (quadratic), kept as the oracle of :func:`verify.dos.models.trim`.
 
-Issue 11: ``verify.dos.trim`` computed the live nodes as the union of ``nx.ancestors`` of every
+Issue 11: ``verify.dos.models.trim`` computed the live nodes as the union of ``nx.ancestors`` of every
 node on a cycle, quadratic in the size of the automaton (a 130,000-node ``--periodic`` pattern
 took 12 minutes and ignored ``--timeout``).  The new trim removes sinks repeatedly (linear).
 This is the old definition, written with networkx only: reachable from the start, and some path
-into a strongly connected component with a cycle.  Shared by ``tests/test_dos.py`` and
+into a strongly connected component with a cycle.  Shared by ``tests/verify/dos/test_dos.py`` and
 ``tests/benchmarks/bench_trim.py``.
 """
 

@@ -1,0 +1,188 @@
+"""The Section V report: the text table, the JSON document and the HTML page.
+
+Layer: ``model`` (float side), top; rendering only -- the numbers come from
+:mod:`model.paper.section_v`, the figures from :mod:`model.paper.plotting`.  Writes nothing:
+``dosbench reproduce`` writes the returned texts through :func:`verify.runtime.io.write_atomic`.
+
+``report.json`` keys (README): ``system``, ``setup``, ``rows`` (list of
+``{quantity, label, paper, ours, rel_diff, ok, note}``), ``claims``,
+``constants``, ``figures``, ``simulations``, ``tightness``, ``beyond_paper``
+(:func:`model.paper.section_v.beyond_the_paper`), ``decision``, ``timing``, ``all_ok``.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+
+from model.paper.section_v import N_PAPER, TOLERANCE
+
+__all__ = ["text_table", "html_report", "report_document", "beyond_text"]
+
+
+def report_document(consts: dict, rows: list[dict], claims: list[dict], figure_data: dict,
+                    figure_files: list[str], simulations: list[dict], tightness: list[dict],
+                    decision: dict, timing: dict, beyond: dict | None = None) -> dict:
+    """The ``report.json`` document (module docstring)."""
+    coro, thm, origin = consts["coro"], consts["thm"], consts["origin"]
+    return {
+        "system": "batch_reactor",
+        "setup": ("Batch reactor, A_c[4,3] = +1.343 (the paper's -1.343 is a typo), ZOH h = 0.2; "
+                  "K = dlqr(A, B, I4, I2); L = predictor-form Kalman gain (noise I4, 0.1 I2); "
+                  "R = V^-1 with unit-2-norm eigenvector columns of A-LC (coro:simle_case), "
+                  "A (thm:state_conv), A_cl (coro:simle_case_origin); rho = varrho(A-LC); "
+                  "M0, M = sups of eq:normcond_all "
+                  f"(M0 = {thm.M0:.6g} "
+                  + ("approached as l -> inf" if thm.M0_sup.approached
+                     else f"attained at l = {thm.M0_sup.ell}")
+                  + f", M = {thm.M:.6g} "
+                  + ("approached as l -> inf" if thm.M_sup.approached
+                     else f"attained at l = {thm.M_sup.ell}")
+                  + f"); eta = {consts['eta']}."),
+        "rows": [{k: r[k] for k in ("quantity", "label", "paper", "ours", "rel_diff", "ok", "note")}
+                 for r in rows],
+        "claims": claims,
+        "constants": {"coro:simle_case": coro.to_json(N_PAPER),
+                      "thm:state_conv": thm.to_json(N_PAPER),
+                      "coro:simle_case_origin": origin.to_json(N_PAPER), "eta": consts["eta"]},
+        "figures": {"files": list(figure_files), "data": figure_data},
+        "simulations": simulations,
+        "tightness": tightness,
+        "beyond_paper": beyond,
+        "decision": decision,
+        "timing": timing,
+        "all_ok": all(r["ok"] for r in rows),
+    }
+
+
+def text_table(rows: list[dict]) -> str:
+    """The table *quantity | label | paper | ours | rel.diff | ok* as text, reasons under mismatches.
+
+    Examples
+    --------
+    >>> row = {"quantity": "q", "label": "eq:x", "paper": 0.5, "ours": 0.6, "rel_diff": 0.2,
+    ...        "ok": False, "note": "MISMATCH: 20.00% > 2%"}
+    >>> print(text_table([row]).splitlines()[-1])
+        reason: MISMATCH: 20.00% > 2%
+    """
+    head = f"{'quantity':58s} {'label':27s} {'paper':>9s} {'ours':>10s} {'rel.diff':>9s}  ok"
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        lines.append(f"{r['quantity'][:58]:58s} {r['label'][:27]:27s} {r['paper']:>9g} "
+                     f"{r['ours']:>10.5g} {r['rel_diff']:>8.2%}  {'ok' if r['ok'] else 'MISMATCH'}")
+        if not r["ok"]:
+            lines.append(f"    reason: {r['note']}")
+    return "\n".join(lines)
+
+
+def _tight_cell(t: dict) -> str:
+    thr = t["empirical_threshold"]
+    if thr is None:
+        return f"no bracket in [{t['bracket'][0]:.4g}, {t['bracket'][1]:.4g}]"
+    return f"~{thr:.4f} ({thr / t['guaranteed']:.3f} x {t['guaranteed']:.4f})"
+
+
+def beyond_text(beyond: dict) -> str:
+    """The "beyond the paper" section as text: designed vs paper bounds, limits, tightness."""
+    lines = [f"beyond the paper (designed coders, model.design.coder; N = {beyond['N']}, "
+             f"{beyond['search']['source']}):"]
+    head = f"  {'theorem, free':26s} {'paper':>8s} {'ours(paper R)':>13s} {'designed, certified':>22s} " \
+           f"{'x paper':>8s} {'with zoom-out':>13s}"
+    lines += [head, "  " + "-" * (len(head) - 2)]
+    for r in beyond["designs"]:
+        lines.append(f"  {r['theorem'] + ', ' + r['free']:26s} {r['paper_printed']:>8g} "
+                     f"{r['paper_bound']:>13.4f} {r['certified_lower']:>22.10f} "
+                     f"{r['improvement']:>8.3f} {r['guaranteed_with_zoom_out']:>13.4f}")
+    rate, zo = beyond["data_rate_limit"], beyond["zoom_out_limits"]
+    lines.append(f"  data-rate limit: nu_d < {rate['nu_d_limit']:.4f} for any coder at N = {beyond['N']}; "
+                 f"zoom-out cap (thm:DoS_duration, eta = {zo['eta']}): nu_d < {zo['thm:DoS_duration']:.4g}")
+    for t in beyond["tightness"]:
+        mode = "zoom-out on" if t["zoom_out"] else "zoom-in only"
+        at = "" if t.get("nu_d") is None else f" at nu_d = {t['nu_d']:g}"
+        lines.append(f"  tightness {t['theorem']} free {t['free']} ({t['attacker']}, {mode}): "
+                     f"{t['variable']}{at} bound {t['bound']:.4f}, closed loop stops converging at "
+                     + _tight_cell(t) + (f" [zoom-out cap {t['zoom_out_cap']:.4g}]" if t["capped"] else ""))
+    lines.append(f"  design files: {', '.join(beyond['design_files'])} (simulate/thresholds --R FILE)")
+    return "\n".join(lines)
+
+
+def _tr(cells: list[str], ok: bool | None = None) -> str:
+    """One table row of already escaped cells; ``ok`` colours it (class ok / bad)."""
+    cls = "" if ok is None else f" class='{'ok' if ok else 'bad'}'"
+    return f"<tr{cls}>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>"
+
+
+def _code(text: str) -> str:
+    return f"<code>{html.escape(text)}</code>"
+
+
+def html_report(report: dict, images: dict[str, bytes]) -> str:
+    """A self-contained HTML page: the table, the statements, the runs, the figures (base64)."""
+    esc = html.escape
+    rows = "".join(_tr([esc(r["quantity"]), _code(r["label"]), f"{r['paper']:g}", f"{r['ours']:.5g}",
+                        f"{r['rel_diff']:.2%}", "ok" if r["ok"] else "MISMATCH", esc(r["note"])],
+                       r["ok"]) for r in report["rows"])
+    claims = "".join(_tr([esc(c["claim"]), _code(c["label"]), str(c["paper"]), str(c["ours"])],
+                         c["ok"]) for c in report["claims"])
+    tight = "".join(_tr([_code(t["theorem"]), esc(t["attacker"]), esc(t["variable"]),
+                         f"{t['bound_paper']:g}", f"{t['bound_ours']:.4f}",
+                         "-" if t["empirical_threshold"] is None
+                         else format(t["empirical_threshold"], ".4f"), esc(t["note"])])
+                    for t in report["tightness"])
+    sims = "".join(_tr([_code(s["label"]), esc(s["caption"]),
+                        "converging" if s["verdict"]["converging"] else "NOT converging",
+                        str(s["paper_says"])]) for s in report["simulations"])
+    beyond = report.get("beyond_paper")
+    beyond_html = ""
+    if beyond:
+        designs = "".join(_tr([_code(r["theorem"]), esc(r["free"]), f"{r['paper_printed']:g}",
+                               f"{r['paper_bound']:.4f}", f"{r['certified_lower']:.10f}",
+                               f"{r['improvement']:.3f}", f"{r['guaranteed_with_zoom_out']:.4f}",
+                               f"{r['limit_N_inf']:.4f}", esc(r["design_file"])])
+                          for r in beyond["designs"])
+        btight = "".join(_tr([_code(t["theorem"]), esc(t["free"]), esc(t["attacker"]),
+                              "zoom-out on" if t["zoom_out"] else "zoom-in only",
+                              esc(t["variable"] + ("" if t.get("nu_d") is None else f" at nu_d = {t['nu_d']:g}")),
+                              f"{t['bound']:.4f}", esc(_tight_cell(t)), esc(t["note"])])
+                         for t in beyond["tightness"])
+        rate, zo = beyond["data_rate_limit"], beyond["zoom_out_limits"]
+        beyond_html = f"""<h2>Beyond the paper: the designed coder (N = {beyond['N']})</h2>
+<p>{esc(beyond['note'])} Search: {esc(json.dumps(beyond['search']))}.</p>
+<table><tr><th>theorem</th><th>free</th><th>paper (printed)</th><th>paper R (ours)</th>
+<th>designed: certified lower end</th><th>x paper</th><th>with zoom-out</th><th>N -&gt; inf limit</th>
+<th>design file</th></tr>{designs}</table>
+<p>Data-rate limit: no coder stabilises at nu_d &ge; {rate['nu_d_limit']:.4f} (N = {beyond['N']});
+zoom-out cap (thm:DoS_duration, eta = {zo['eta']}): nu_d &lt; {zo['thm:DoS_duration']:.4g}.</p>
+<table><tr><th>theorem</th><th>free</th><th>attacker</th><th>coder</th><th>variable</th><th>bound</th>
+<th>closed loop stops converging at</th><th>note</th></tr>{btight}</table>
+"""
+    dec = esc(json.dumps(report["decision"]))
+    timing = esc(json.dumps({k: round(v, 2) for k, v in report["timing"].items()}))
+    figs = "".join(
+        f"<figure><img alt='{esc(name)}' src='data:image/png;base64,"
+        f"{base64.b64encode(data).decode()}'><figcaption>{esc(name)}</figcaption></figure>"
+        for name, data in images.items())
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>dosbench reproduce: Section V</title>
+<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto}}table{{border-collapse:collapse}}
+td,th{{border:1px solid #bbb;padding:3px 6px;font-size:13px}}tr.bad{{background:#fdd}}
+tr.ok td:nth-child(6){{color:#070}}figure{{display:inline-block;margin:6px}}img{{max-width:520px}}</style>
+</head><body>
+<h1>Section V of Wakaiki, Cetinkaya, Ishii, reproduced</h1>
+<p>{esc(report['setup'])}</p>
+<h2>Numbers printed in Section V (ok = within {TOLERANCE:.0%})</h2>
+<table><tr><th>quantity</th><th>label</th><th>paper</th><th>ours</th><th>relative difference</th>
+<th>ok</th><th>note</th></tr>{rows}</table>
+<h2>Statements of Section V</h2>
+<table><tr><th>claim</th><th>label</th><th>paper</th><th>ours</th></tr>{claims}</table>
+<h2>Time responses (N = 71, x0 = (0, 0.5, 0.5, 1), E0 = 0.01, kappa = 0.01, attacker eq:DoS_rule)</h2>
+<table><tr><th>figure</th><th>case</th><th>our run</th><th>paper</th></tr>{sims}</table>
+<h2>Empirical tightness (bisection on the closed loop)</h2>
+<table><tr><th>theorem</th><th>attacker</th><th>variable</th><th>paper bound</th><th>our bound</th>
+<th>empirical threshold</th><th>note</th></tr>{tight}</table>
+{beyond_html}<h2>Decision procedure facts</h2><pre>{dec}</pre>
+<h2>Timing (s)</h2><pre>{timing}</pre>
+<h2>Figures</h2>{figs}
+</body></html>
+"""

@@ -1,0 +1,498 @@
+"""Independent checks of the duration-bound documents of ``dosbench decide`` (verify.observability.duration).
+
+Layer: ``verify``, beside :mod:`verify.certify.point` (nothing of :mod:`verify.observability.duration`
+is imported: only flint, the shared period and the strict parsers).  ``dosbench certify``
+dispatches here on the document's ``kind``: ``"duration"`` or ``"nu_d_threshold"``.
+
+Checks (every derived key is recomputed: ``n``, ``outputs``, ``modes_coincide``, ``period``):
+
+* *Threshold claim* ``nu_d_threshold = 1 - |R|/L`` with ``R = witness_residues``: every
+  ``witness_basis`` vector ``x`` is nonzero, the vectors are independent, and
+  ``C A^{a + L i} x = 0`` for ``a ∈ R``, ``i < n`` (Cayley-Hamilton on ``A^L``: then for
+  every ``i``), with ``A^n x ≠ 0`` in reconstructability mode; so ``m* >= |R|``.
+  Maximality: every residue mask with more than ``|R|`` elements is tried (``L <= 16``),
+  a second method beside the closed-set search.  Singular ``A`` in observability mode
+  must claim ``0``; a nilpotent ``A`` in reconstructability mode ``1`` and included.
+* *Region* (``--frequency``): ``ν_d*(ν_f)`` recomputed exactly at every vertex of the curved
+  side and at the midpoints of its edges, by every residue mask and every pair of points of
+  the periodic loss patterns (in 2-D two points of ``conv P_R`` suffice for a corner
+  ``q <= ν``), for ``L <= 8``; and ``nu_d_threshold_at_nu_f``.  The midpoints are a check,
+  not a proof that each edge is straight (noted in ``notes``).
+* *Not observable* (``certificate`` ``σ = prefix · cycle^ω``, ``x0``): ``x0 ≠ 0``
+  (``A^n x0 ≠ 0`` in reconstructability mode); ``C A^j x0 = 0`` at the received prefix
+  times; for each received offset ``o`` of the cycle (length ``c``), ``C A^{p+o+ci} x0 = 0``
+  for ``i < n`` (Cayley-Hamilton: then for every ``i``); admissibility for *every* ``k`` by
+  the periodic argument: the bound holds for ``k <= p + c`` and one cycle loses
+  ``ℓ <= ν_d c`` packets, so ``Φ_d(p + r + mc) = Φ_d(p + r) + mℓ <= Π_d + ν_d (p + r + mc)``.
+* *Observable* with ``worst_case_time = T`` and ``worst_case_pattern = w``: ``w`` has
+  length ``T`` and is admissible, its prefix of length ``T - 1`` is unresolved (so the worst
+  time is ``>= T``), and no admissible prefix of length ``T`` is unresolved: an
+  enumeration of the *closed* received sets ``S ⊆ [0, T)`` with a nonzero kernel (see
+  :func:`_unresolved_prefix`: another algorithm than the reception-tree search, and no
+  deadline theorem), each tested for admissibility by counting.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any
+
+import flint
+
+from verify.runtime.budget import checkpoint
+from verify.runtime.errors import DocumentError
+from verify.exact.matrices import exact_matrix, identity, nullspace, rank, vstack
+from verify.exact.numbers import parse_rational
+from verify.observability.primitives import MODES
+from verify.exact.periods import eigenvalue_ratio_period
+
+__all__ = ["DURATION_KEYS", "THRESHOLD_KEYS", "MAX_MASK_PERIOD", "check_duration_document"]
+
+_HEAD = ("system", "kind", "n", "outputs", "mode", "period", "unobservable_dim_AL",
+         "nu_d_threshold", "threshold_included", "witness_residues", "witness_basis")
+_TAIL = ("paper", "seconds", "A", "C", "modes_coincide", "reason")
+THRESHOLD_KEYS = _HEAD + ("frequency", "region", "region_all_pairs", "nu_d_threshold_at_nu_f") + _TAIL
+DURATION_KEYS = _HEAD + ("duration", "frequency", "verdict", "worst_case_time", "worst_case_pattern",
+                         "certificate", "states") + _TAIL
+MAX_MASK_PERIOD = 16
+
+
+def _validate(doc: dict) -> dict:
+    keys = DURATION_KEYS if doc.get("kind") == "duration" else THRESHOLD_KEYS
+    missing = [k for k in keys if k not in doc]
+    unknown = sorted(str(k) for k in doc if k not in keys)
+    if missing or unknown:
+        raise DocumentError(f"a {doc.get('kind')} document has exactly the keys {', '.join(keys)}"
+                            + (f"; missing {', '.join(missing)}" if missing else "")
+                            + (f"; unknown {', '.join(unknown)}" if unknown else ""))
+    for key in ("n", "outputs", "period", "unobservable_dim_AL"):
+        v = doc[key]
+        if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+            raise DocumentError(f"key {key!r} must be a non-negative integer, got {v!r}")
+    if doc["mode"] not in MODES:
+        raise DocumentError(f"key 'mode' must be one of {', '.join(MODES)}")
+    if not isinstance(doc["threshold_included"], bool) or not isinstance(doc["modes_coincide"], bool):
+        raise DocumentError("keys 'threshold_included' and 'modes_coincide' must be booleans")
+    out = dict(doc)
+    for key in ("A", "C"):
+        if not isinstance(doc[key], list) or any(isinstance(v, float) for row in doc[key]
+                                                 for v in (row if isinstance(row, list) else [row])):
+            raise DocumentError(f"key {key!r} must be a matrix of exact numbers")
+    out["A"] = exact_matrix(doc["A"], name="A", square=True)
+    out["C"] = exact_matrix(doc["C"], name="C")
+    if out["C"].ncols() != out["A"].nrows():
+        raise DocumentError("C and A have different numbers of columns")
+    if not isinstance(doc["nu_d_threshold"], str):
+        raise DocumentError("key 'nu_d_threshold' must be a rational string")
+    out["nu"] = parse_rational(doc["nu_d_threshold"], "nu_d_threshold")
+    R = doc["witness_residues"]
+    if R is not None and (not isinstance(R, list) or any(isinstance(a, bool) or not isinstance(a, int)
+                                                         for a in R)):
+        raise DocumentError("key 'witness_residues' must be null or a list of integers")
+    basis = doc["witness_basis"]
+    if not isinstance(basis, list) or any(not isinstance(x, list) or any(not isinstance(v, str) for v in x)
+                                          for x in basis):
+        raise DocumentError("key 'witness_basis' must be a list of vectors of rational strings")
+    out["basis"] = [[parse_rational(v, "witness_basis") for v in x] for x in basis]
+    if doc.get("kind") == "duration":
+        d = doc["duration"]
+        if not isinstance(d, list) or len(d) != 2 or not all(isinstance(v, str) for v in d):
+            raise DocumentError("key 'duration' must be [Pi_d, nu_d] as rational strings")
+        out["Pi"], out["nu_d"] = (parse_rational(v, "duration") for v in d)
+        if out["Pi"] < 0 or not 0 <= out["nu_d"] <= 1:
+            raise DocumentError("key 'duration' must have Pi_d >= 0 and 0 <= nu_d <= 1")
+        f = doc["frequency"]
+        out["freq"] = None
+        if f is not None:
+            if not isinstance(f, list) or len(f) != 2 or not all(isinstance(v, str) for v in f):
+                raise DocumentError("key 'frequency' must be null or [Pi_f, nu_f] as rational strings")
+            out["freq"] = tuple(parse_rational(v, "frequency") for v in f)
+            if out["freq"][0] < 0 or not 0 <= out["freq"][1] <= Fraction(1, 2):
+                raise DocumentError("key 'frequency' must have Pi_f >= 0 and 0 <= nu_f <= 1/2")
+        if doc["verdict"] not in ("observable", "not_observable"):
+            raise DocumentError("key 'verdict' must be 'observable' or 'not_observable'")
+        cert = doc["certificate"]
+        if doc["verdict"] == "not_observable":
+            if not isinstance(cert, dict) or sorted(cert) != ["cycle", "prefix", "x0"]:
+                raise DocumentError("verdict 'not_observable' needs a certificate {prefix, cycle, x0}")
+            for key in ("prefix", "cycle"):
+                if not isinstance(cert[key], str) or any(ch not in "01" for ch in cert[key]):
+                    raise DocumentError(f"certificate {key} must be a string over {{0, 1}}")
+            if not cert["cycle"]:
+                raise DocumentError("certificate cycle must not be empty")
+            if not isinstance(cert["x0"], list) or not all(isinstance(v, str) for v in cert["x0"]):
+                raise DocumentError("certificate x0 must be a list of rational strings")
+            out["x0"] = [parse_rational(v, "certificate x0") for v in cert["x0"]]
+        else:
+            if cert is not None:
+                raise DocumentError("verdict 'observable' must come with certificate null")
+            T, w = doc["worst_case_time"], doc["worst_case_pattern"]
+            if isinstance(T, bool) or not isinstance(T, int) or T < 0 or not isinstance(w, str) \
+                    or any(ch not in "01" for ch in w):
+                raise DocumentError("verdict 'observable' needs worst_case_time (integer) and "
+                                    "worst_case_pattern (0/1 string)")
+    return out
+
+
+def _vec(values, n) -> flint.fmpq_mat:
+    return flint.fmpq_mat(n, 1, [flint.fmpq(v.numerator, v.denominator) for v in values])
+
+
+def _zero(M) -> bool:
+    return all(e == 0 for e in M.entries())
+
+
+def _rows(A, C, word: str) -> flint.fmpq_mat:
+    n, blocks, P = A.nrows(), [], identity(A.nrows())
+    for j, ch in enumerate(word):
+        if ch == "1":
+            blocks.append(C * P)
+        P = P * A
+    return vstack(blocks, cols=n) if blocks else flint.fmpq_mat(0, n)
+
+
+def _unresolved(A, C, word: str, mode: str) -> bool:
+    n = A.nrows()
+    O = _rows(A, C, word)
+    K = nullspace(O) if O.nrows() else identity(n)
+    if K.ncols() == 0:
+        return False
+    return mode == "observability" or not _zero((A ** len(word)) * K)
+
+
+def _admissible_prefix(word: str, Pi: Fraction, nu: Fraction, freq=None) -> bool:
+    """``Φ_d(k) <= Π_d + ν_d k`` (and ``Φ_f(k) <= Π_f + ν_f k``) for ``k = 0 .. len(word)``."""
+    lost = starts = 0
+    for k in range(len(word) + 1):
+        if lost > Pi + nu * k or (freq is not None and starts > freq[0] + freq[1] * k):
+            return False
+        if k < len(word) and word[k] == "0":
+            lost += 1
+            starts += k == 0 or word[k - 1] == "1"
+    return True
+
+
+def _image_basis(M) -> flint.fmpq_mat:
+    R, r = M.transpose().rref()
+    return flint.fmpq_mat(M.nrows(), r, [R[j, i] for i in range(M.nrows()) for j in range(r)])
+
+
+def _threshold_problems(d: dict, A, C, mode: str, problems: list, notes: list) -> None:
+    n = A.nrows()
+    invertible = A.det() != 0
+    nu, R, basis = d["nu"], d["witness_residues"], d["basis"]
+    if mode == "observability" and not invertible:
+        if nu != 0 or d["threshold_included"]:
+            problems.append("A is singular in observability mode: nu_d_threshold must be 0, not included")
+        return
+    T = _image_basis(A ** n)
+    r = T.ncols()
+    if r == 0:
+        if nu != 1 or not d["threshold_included"]:
+            problems.append("A is nilpotent: every nu_d works (nu_d_threshold 1, included)")
+        return
+    if d["threshold_included"]:
+        problems.append("threshold_included is true but A is not nilpotent (nu_d = nu_d* admits a witness)")
+    L = d["period"]
+    if R is None or any(not 0 <= a < L for a in R) or len(set(R)) != len(R):
+        problems.append(f"witness_residues must be distinct residues modulo L = {L}")
+        return
+    if nu != 1 - Fraction(len(R), L):
+        problems.append(f"nu_d_threshold = {d['nu_d_threshold']} is not 1 - |R|/L = "
+                        f"{1 - Fraction(len(R), L)}")
+    if not basis or any(len(x) != n for x in basis):
+        problems.append("witness_basis must hold at least one vector of length n")
+        return
+    X = flint.fmpq_mat(n, len(basis), [flint.fmpq(x[i].numerator, x[i].denominator)
+                                       for i in range(n) for x in basis])
+    if rank(X) != len(basis):
+        problems.append("witness_basis vectors are not independent (or one is zero)")
+    for j, x in enumerate(basis):
+        v = _vec(x, n)
+        if mode == "reconstructability" and _zero((A ** n) * v):
+            problems.append(f"witness_basis[{j}] has A^n x = 0 (not in the invertible part)")
+        for a in R:
+            checkpoint()
+            if any(not _zero(C * (A ** (a + L * i)) * v) for i in range(n)):
+                problems.append(f"witness_basis[{j}] is not in V_R: C A^(a + L i) x != 0 for a = {a}")
+                break
+    if L > MAX_MASK_PERIOD:
+        problems.append(f"maximality of R not checked: L = {L} > {MAX_MASK_PERIOD}")
+        return
+    for mask in range(2 ** L):
+        Rm = [a for a in range(L) if mask >> a & 1]
+        if len(Rm) <= len(R):
+            continue
+        checkpoint()
+        M = vstack([C * (A ** (a + L * i)) * T for a in Rm for i in range(n)], cols=r)
+        if rank(M) < r:
+            problems.append(f"R = {Rm} is larger than witness_residues and has V_R != {{0}}")
+            return
+
+
+def _points(R, L):
+    forced = {a for a in range(L) if a not in R}
+    out = set()
+    for mask in range(2 ** L):
+        P = {a for a in range(L) if mask >> a & 1}
+        if forced <= P:
+            starts = sum(1 for j in P if (j - 1) % L not in P)
+            out.add((Fraction(len(P), L), Fraction(starts, L)))
+    return out
+
+
+def _nu_d_star(masks_points, f: Fraction) -> Fraction:
+    """``min d`` over convex combinations of two points of one ``P_R`` with frequency ``<= f``."""
+    best = Fraction(1)
+    for pts in masks_points:
+        for p in pts:
+            for q in pts:
+                lo, hi = Fraction(0), Fraction(1)        # lambda p + (1 - lambda) q, f-coordinate <= f
+                slope, rest = p[1] - q[1], f - q[1]
+                if slope > 0:
+                    hi = min(hi, rest / slope)
+                elif slope < 0:
+                    lo = max(lo, rest / slope)
+                elif rest < 0:
+                    continue
+                if lo <= hi:
+                    best = min(best, q[0] + lo * (p[0] - q[0]), q[0] + hi * (p[0] - q[0]))
+    return best
+
+
+def _region_problems(d: dict, A, C, mode, problems: list, notes: list) -> None:
+    """The region claim: its vertices and the midpoints of its curved edges, recomputed."""
+    region, freq = d["region"], d["frequency"]
+    if region is None:
+        if freq is not None or d["region_all_pairs"] is not None or d["nu_d_threshold_at_nu_f"] is not None:
+            problems.append("region null but frequency, region_all_pairs or nu_d_threshold_at_nu_f set")
+        return
+    if not isinstance(freq, list) or len(freq) != 2 or not isinstance(region, list) \
+            or not isinstance(d["region_all_pairs"], bool):
+        raise DocumentError("a region needs frequency [Pi_f, nu_f], region (list), region_all_pairs")
+    nu_f = parse_rational(freq[1], "frequency")
+    if not 0 <= nu_f <= Fraction(1, 2):
+        raise DocumentError("frequency nu_f must lie in [0, 1/2]")
+    verts = [(parse_rational(v[0], "region"), parse_rational(v[1], "region")) for v in region]
+    n = A.nrows()
+    from verify.observability.primitives import unobservable_subspace
+
+    invertible = A.det() != 0
+    T = _image_basis(A ** n)
+    if (mode == "observability" and not invertible) or (T.ncols() and not unobservable_subspace(A, C).is_zero()
+                                                         and mode == "observability"):
+        if verts or d["region_all_pairs"]:
+            problems.append("no (nu_d, nu_f) works here (singular or unobservable), but a region is claimed")
+        return
+    if T.ncols() == 0:
+        if not d["region_all_pairs"]:
+            problems.append("A is nilpotent: every pair works (region_all_pairs)")
+        return
+    if not invertible:                   # reconstructability: the invertible part Im A^n
+        G = T.transpose() * T
+        A = G.inv() * T.transpose() * A * T
+        C = C * T
+        n = A.nrows()
+        if not unobservable_subspace(A, C).is_zero():
+            if verts:
+                problems.append("the invertible part is not observable, but a region is claimed")
+            return
+    L = d["period"]
+    if L > 8:
+        problems.append(f"region not checked: L = {L} > 8")
+        return
+    masks = []
+    for mask in range(2 ** L):
+        checkpoint()
+        R = {a for a in range(L) if mask >> a & 1}
+        if R:
+            M = vstack([C * (A ** (a + L * i)) for a in sorted(R) for i in range(n)], cols=n)
+            if rank(M) == n:
+                continue
+        masks.append(_points(R, L))
+    curve = [v for v in verts if v[0] != 0]
+    if len(verts) < 4 or verts[0] != (0, 0) or verts[-1] != (0, Fraction(1, 2)) or not curve \
+            or curve[0][1] != 0 or curve[-1][1] != Fraction(1, 2):
+        problems.append("region must run (0, 0), the curve from nu_f = 0 to nu_f = 1/2, (0, 1/2)")
+        return
+    checks = list(curve) + [((a[0] + b[0]) / 2, (a[1] + b[1]) / 2) for a, b in zip(curve, curve[1:])]
+    for dd, ff in checks:
+        checkpoint()
+        star = _nu_d_star(masks, ff)
+        if star != dd:
+            problems.append(f"region: nu_d*({ff}) = {star}, the polygon says {dd}")
+            return
+    at = _nu_d_star(masks, nu_f)
+    if d["nu_d_threshold_at_nu_f"] != str(at) and parse_rational(d["nu_d_threshold_at_nu_f"], "at") != at:
+        problems.append(f"nu_d_threshold_at_nu_f = {d['nu_d_threshold_at_nu_f']}, recomputed {at}")
+    notes.append("region: vertices and midpoints of the curved edges recomputed (pairs of periodic patterns)")
+
+
+def _certificate_problems(d: dict, A, C, mode, problems: list) -> None:
+    n = A.nrows()
+    cert = d["certificate"]
+    prefix, cycle, x = cert["prefix"], cert["cycle"], d["x0"]
+    if len(x) != n:
+        problems.append(f"certificate x0 has {len(x)} entries, expected {n}")
+        return
+    v = _vec(x, n)
+    if _zero(v):
+        problems.append("certificate x0 is zero")
+    if mode == "reconstructability" and _zero((A ** n) * v):
+        problems.append("certificate x0 has A^n x0 = 0: the state is determined by time n")
+    P = identity(n)
+    for j, ch in enumerate(prefix):
+        checkpoint()
+        if ch == "1" and not _zero(C * P * v):
+            problems.append(f"C A^{j} x0 != 0 at the received prefix time {j}")
+            return
+        P = P * A
+    Ac = A ** len(cycle)
+    for o, ch in enumerate(cycle):
+        checkpoint()
+        if ch == "1":
+            w = P * v
+            for i in range(n):
+                if not _zero(C * w):
+                    problems.append(f"a received output of x0 is nonzero (cycle offset {o}, period {i})")
+                    return
+                w = Ac * w
+        P = P * A
+    Pi, nu, freq = d["Pi"], d["nu_d"], d["freq"]
+    if not _admissible_prefix(prefix + cycle + cycle, Pi, nu, freq):
+        problems.append("the certificate pattern violates a bound within prefix + two cycles")
+    if cycle.count("0") > nu * len(cycle):
+        problems.append("one cycle loses more than nu_d |cycle| packets: the bound fails for large k")
+    c = len(cycle)
+    if freq is not None and sum(1 for j in range(c) if cycle[j] == "0" and cycle[j - 1] == "1") > freq[1] * c:
+        problems.append("one cycle starts more than nu_f |cycle| DoS intervals: the bound fails for large k")
+
+
+def _observable_problems(d: dict, A, C, mode, problems: list) -> None:
+    T, w = d["worst_case_time"], d["worst_case_pattern"]
+    Pi, nu, freq = d["Pi"], d["nu_d"], d["freq"]
+    if len(w) != T:
+        problems.append(f"worst_case_pattern has length {len(w)}, not worst_case_time = {T}")
+        return
+    if not _admissible_prefix(w, Pi, nu, freq):
+        problems.append("worst_case_pattern is not admissible")
+    if T > 0 and not _unresolved(A, C, w[:T - 1], mode):
+        problems.append(f"worst_case_pattern is already resolved after {T - 1} steps")
+    found = (_unresolved_prefix(A, C, mode, Pi, nu, T) if freq is None
+             else _unresolved_prefix_layers(A, C, mode, Pi, nu, freq, T))
+    if found is not None:
+        problems.append(f"the admissible prefix {found} of length {T} is still unresolved")
+
+
+def _unresolved_prefix(A, C, mode, Pi, nu, T) -> str | None:
+    """An admissible unresolved prefix of length ``T``, by enumerating closed received sets.
+
+    Such a prefix exists iff some *closed* ``S ⊆ [0, T)`` (``S = {t < T : C A^t K(S) = 0}``)
+    has ``K(S) ≠ {0}`` (``A^T K(S) ≠ {0}`` in reconstructability mode) and ``1_S``
+    admissible: from an unresolved prefix with received set ``S_0`` and a hidden ``x``, the
+    closure of ``S_0`` in ``K(S_0)`` still hides ``x`` and only adds receptions (admissibility
+    under a duration bound is kept).  The closed sets are listed once each by
+    prefix-preserving closure extension (Uno et al.).
+    """
+    n = A.nrows()
+    rows, P = [], identity(n)
+    for _ in range(T):
+        rows.append(C * P)
+        P = P * A
+    AT = A ** T
+
+    def alive(K):
+        return K.ncols() > 0 and (mode == "observability" or not _zero(AT * K))
+
+    def closure(K):
+        return tuple(t for t in range(T) if _zero(rows[t] * K))
+
+    K0 = identity(n)
+    stack = [(closure(K0), K0, -1)]
+    while stack:
+        checkpoint()
+        S, K, core = stack.pop()
+        if not alive(K):
+            continue
+        word = "".join("1" if t in S else "0" for t in range(T))
+        if _admissible_prefix(word, Pi, nu):
+            return word
+        members = set(S)
+        for a in range(core + 1, T):
+            if a in members:
+                continue
+            K2 = K * nullspace(rows[a] * K)
+            if not alive(K2):
+                continue
+            S2 = closure(K2)
+            if any(b < a and b not in members for b in S2):
+                continue
+            stack.append((S2, K2, a))
+    return None
+
+
+def _unresolved_prefix_layers(A, C, mode, Pi, nu, freq, T) -> str | None:
+    """With a frequency bound (adding receptions may break it, so closed sets do not apply):
+    the layers of (kernel of the received rows at absolute times, losses, starts, last bit),
+    equal states merged, no dominance; an admissible unresolved prefix of length ``T`` or None."""
+    n = A.nrows()
+    AT = A ** T
+    P = identity(n)
+    layer = {(tuple(identity(n).entries()), 0, 0, 1): (identity(n), "")}
+    for k in range(T):
+        row = C * P
+        P = P * A
+        nxt = {}
+        for (key, lost, starts, last), (K, word) in layer.items():
+            checkpoint()
+            for bit in (0, 1):
+                lost2, starts2 = lost + (1 - bit), starts + (bit == 0 and last == 1)
+                if lost2 > Pi + nu * (k + 1) or starts2 > freq[0] + freq[1] * (k + 1):
+                    continue
+                K2 = K * nullspace(row * K) if bit and K.ncols() else K
+                if K2.ncols() == 0:
+                    continue
+                key2 = (tuple(K2.transpose().rref()[0].entries()), lost2, starts2, bit)
+                nxt.setdefault(key2, (K2, word + str(bit)))
+        layer = nxt
+    for K, word in layer.values():
+        if mode == "observability" or not _zero(AT * K):
+            return word
+    return None
+
+
+def check_duration_document(doc: Any, notes: list | None = None) -> list[str]:
+    """Problems with a duration or threshold document (empty list: every claim checks).
+
+    Raises
+    ------
+    DocumentError, ParseError, DimensionError
+        Not such a document (exit 2 in ``dosbench certify``).
+    """
+    if not isinstance(doc, dict):
+        raise DocumentError("expected a JSON object")
+    d = _validate(doc)
+    A, C, mode = d["A"], d["C"], d["mode"]
+    problems: list[str] = []
+    notes = [] if notes is None else notes
+    n = A.nrows()
+    if d["n"] != n:
+        problems.append(f"n = {d['n']} but A is {n}x{n}")
+    if d["outputs"] != C.nrows():
+        problems.append(f"outputs = {d['outputs']} but C has {C.nrows()} rows")
+    if d["modes_coincide"] != (A.det() != 0):
+        problems.append("modes_coincide does not match the invertibility of A")
+    checkpoint({"stage": "certify: period"})
+    if d["period"] != eigenvalue_ratio_period(A):
+        problems.append(f"period = {d['period']} but the eigenvalue-ratio period of A is "
+                        f"{eigenvalue_ratio_period(A)}")
+        return problems
+    _threshold_problems(d, A, C, mode, problems, notes)
+    if d.get("kind") == "nu_d_threshold":
+        _region_problems(d, A, C, mode, problems, notes)
+    if d.get("kind") == "duration":
+        if d["verdict"] == "not_observable":
+            _certificate_problems(d, A, C, mode, problems)
+        else:
+            _observable_problems(d, A, C, mode, problems)
+    return problems

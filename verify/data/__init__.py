@@ -1,7 +1,0 @@
-"""Embedded example systems (package data: one TOML file per system).
-
-Layer: data of ``verify``, next to the loader :mod:`verify.systems`; load them by
-name with :func:`verify.systems.load_system` (``dosbench systems`` lists them).
-"""
-
-__all__: list[str] = []

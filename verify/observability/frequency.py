@@ -1,0 +1,203 @@
+"""(C2) decided exactly under duration *and* frequency bounds (finite ``Π_d``, ``Π_f``).
+
+Layer: ``verify`` decision procedure beside :mod:`verify.observability.duration` (Theorem 1 there) and
+:mod:`verify.observability.region` (Theorem 5, used to skip residue sets that cannot be pumped); it uses the
+time-invariant encoding of :mod:`verify.observability.explore` and the slack automaton of
+:class:`verify.dos.models.DosConstraints`.
+
+Theorem 7 (exact and terminating).  Explore, time step by time step, the states ``(G, q)``:
+``G`` the subspace of :mod:`verify.observability.explore` (states still consistent with zero received
+outputs, time-invariant coordinates), ``q = (s_d, s_f, run)`` the slack state (exact
+rationals).  Each layer keeps its non-dominated states (``G' ⊇ G`` and ``q'`` dominates ``q``
+in the sense of :meth:`~verify.dos.models.DosConstraints.dominates`: every continuation of the
+dominated state is one of the other, with nested subspaces).  At every state two tests:
+*doom* (some nonzero direction is never seen: then receive forever, always admissible) and
+the *pumping test*: at time ``t`` (``t >= n`` for singular ``A``) some closed residue set ``R``
+(relative to ``t``) has ``y ≠ 0`` in ``Y ∩ V_R`` (``A^n y ≠ 0`` in reconstructability mode) and
+there is an infinite admissible continuation from ``q`` that receives only at the times
+``t + j``, ``j mod L ∈ R``.  The latter is decided by a Karp-Miller search over
+``(j mod L, q)``: a branch stops when its slack becomes negative (inadmissible) or when it
+reaches a state with the same phase and run bit whose slacks dominate those of an ancestor on
+the branch (then the segment between them can be repeated forever: each repetition starts with
+at least the slack of the previous one); by Dickson's lemma on the slacks (in ``(1/q) N^2``)
+every infinite branch has such a pair, so by König the search tree is finite.  It returns a
+lasso ``stem · cycle^ω`` (``|cycle|`` a multiple of ``L``).
+*Sound*: the lasso receives only at phases of ``R`` and ``y ∈ V_R``.  *Complete*: if every
+admissible pattern resolves, the unresolved admissible prefixes form a finite tree (König),
+so the layers empty and the worst time is the last depth plus one.  Otherwise take a witness
+``(σ, x)`` and ``T >= n`` beyond the sporadic zeros of ``A^T x`` (Theorem 1); from ``T`` on ``σ``
+receives only at phases of ``R(A^T x)`` and its suffix is an infinite admissible continuation,
+so the test (monotone under dominance) fires at ``σ``'s state at time ``T`` or at a state of
+that layer dominating it.  ∎  Residue sets whose asymptotic region (Theorem 5) excludes
+``(ν_d, ν_f)`` are skipped: no infinite continuation with bounded slack exists for them.
+
+Examples
+--------
+>>> A = [[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [1, 0, 0, 0]]; C = [[1, 0, 0, 0]]
+>>> r = frequency_worst_time(A, C, (2, "1/5"), (1, "1/10"))
+>>> r.resolved, r.worst_case_time
+(True, 8)
+>>> frequency_worst_time(A, C, (2, "1/4"), (1, "1/4")).certificate[1]
+'0111'
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import flint
+
+from verify.runtime.budget import checkpoint, time_limit
+from verify.runtime.errors import BudgetExhausted
+from verify.exact.matrices import exact_matrix, matrix_power
+from verify.observability.primitives import check_pair, validate_mode
+from verify.exact.subspaces import Subspace
+
+__all__ = ["frequency_worst_time", "pumping_lasso"]
+
+
+def pumping_lasso(constraints, q, R: frozenset, L: int, *, limit: int = 200_000):
+    """``(stem, cycle)``: an infinite admissible continuation from slack state ``q`` receiving
+    only at relative phases in ``R``, or None (Karp-Miller search, Theorem 7).
+
+    >>> from verify.dos.models import DosConstraints
+    >>> c = DosConstraints(duration=(0, "1/4"), frequency=(0, "1/4"))
+    >>> pumping_lasso(c, c.start, frozenset({0, 1, 2}), 4)
+    ('1', '1101')
+    >>> pumping_lasso(c, c.start, frozenset({0}), 4) is None
+    True
+    """
+    failed: dict = {}                   # (phase, run bit) -> slack states known to fail
+    path: list = []                     # [(phase, q)] on the current branch
+    bits: list = []
+    count = [0]
+
+    def dominated_by_failure(ph, st):
+        return any(constraints.dominates(f, st) for f in failed.get((ph, st[2] > 0), ()))
+
+    def visit(ph, st):
+        count[0] += 1
+        if count[0] > limit:
+            raise BudgetExhausted(f"pumping search: more than {limit} states", {"states": count[0]})
+        checkpoint()
+        for k, (ph0, st0) in enumerate(path):
+            if ph0 == ph and (st0[2] > 0) == (st[2] > 0) and constraints.dominates(st, st0):
+                word = "".join(bits)
+                return word[:k], word[k:]
+        if dominated_by_failure(ph, st):
+            return None
+        path.append((ph, st))
+        for bit, nxt in constraints.successors(st):
+            if bit == 1 and ph not in R:
+                continue
+            bits.append(str(bit))
+            found = visit((ph + 1) % L, nxt)
+            bits.pop()
+            if found is not None:
+                return found
+        path.pop()
+        failed.setdefault((ph, st[2] > 0), []).append(st)
+        return None
+
+    return visit(0, q)
+
+
+def frequency_worst_time(A: Any, C: Any, duration, frequency, mode: str = "observability", *,
+                         max_states: int | None = None, timeout: float | None = None):
+    """Exact worst time under ``(Π_d, ν_d)`` and ``(Π_f, ν_f)``, or a lasso certificate.
+
+    Returns a :class:`verify.observability.automaton.AutomatonResult` (``certificate = (prefix, cycle, x0)``).
+    """
+    from verify.observability.automaton import AutomatonResult, _hidden_x0
+    from verify.observability.decide import _prepare
+    from verify.dos.models import DosConstraints
+    from verify.observability.duration import _equations, closed_residue_sets
+    from verify.observability.explore import _Encoding
+    from verify.observability.region import lower_chain, pattern_points, _phi
+
+    A = exact_matrix(A, name="A", square=True)
+    C = exact_matrix(C, name="C")
+    n = check_pair(A, C)
+    mode = validate_mode(mode)
+    cons = DosConstraints(duration=duration, frequency=frequency)
+    nu_d, nu_f = cons.duration[1], cons.frequency[1]
+    t0 = time.monotonic()
+    with time_limit(timeout, what="duration and frequency search"):
+        enc = _Encoding(A, C, mode)
+        L = _prepare(A, C).period
+        invertible = A.det() != 0
+        E = _equations(A, C, L)
+        H = [E * (A ** a) for a in range(L)]
+        family = []
+        for R, V in closed_residue_sets(H, n, L):
+            if len(R) < L and _phi(lower_chain(pattern_points(R, L)), nu_f) > nu_d:
+                continue                 # Theorem 5: R cannot be pumped at (nu_d, nu_f)
+            family.append((frozenset(R), Subspace.from_columns(V)))
+        An = matrix_power(A, n)
+
+        def certificate(G, q, t):
+            if enc.doomed(G):
+                return "", "1"
+            if not family or (not invertible and t < n):
+                return None
+            B = G.basis_columns()
+            Y = Subspace.from_columns(flint.fmpq_mat(n, B.ncols(), [B[i, j] for i in range(n)
+                                                                    for j in range(B.ncols())]))
+            for R, V in family:
+                X = (Y & V).basis_columns()
+                if X.ncols() == 0 or (mode == "reconstructability"
+                                      and all(e == 0 for e in (An * X).entries())):
+                    continue
+                found = pumping_lasso(cons, q, R, L)
+                if found is not None:
+                    return found
+            return None
+
+        layer = {(enc.start.key, cons.start): (enc.start, cons.start, "")}
+        depth, states = 0, 1
+        while True:
+            for G, q, word in layer.values():
+                checkpoint()
+                found = certificate(G, q, depth)
+                if found is not None:
+                    stem, cycle = found
+                    x0 = _hidden_x0(A, C, word + stem, cycle, mode)
+                    if x0 is None:                                   # pragma: no cover - soundness
+                        raise AssertionError("pumping test without a hidden state")
+                    return AutomatonResult(False, None, None, (word + stem, cycle, x0), states, depth,
+                                           time.monotonic() - t0,
+                                           "the lasso prefix.cycle^omega is admissible for every k "
+                                           "(the cycle does not lose slack) and keeps every received "
+                                           "output of x0 zero forever")
+            nxt: dict = {}
+            for G, q, word in layer.values():
+                B = G.basis_columns()
+                for bit, q2 in cons.successors(q):
+                    G2 = enc.step(B, bit)
+                    if G2.dim == 0:
+                        continue
+                    nxt.setdefault((G2.key, q2), (G2, q2, word + str(bit)))
+            if not nxt:
+                G, q, word = next(iter(layer.values()))
+                bit = cons.successors(q)[0][0]
+                return AutomatonResult(True, depth + 1, word + str(bit), None, states, depth,
+                                       time.monotonic() - t0,
+                                       f"every admissible prefix of length {depth + 1} is resolved")
+            kept: list = []
+
+            def contains(G, G2):          # equal dimensions: contained iff equal (cheap keys)
+                return G.key == G2.key if G.dim == G2.dim else G2 <= G
+
+            for entry in sorted(nxt.values(), key=lambda e: -e[0].dim):
+                checkpoint()
+                G2, q2, _ = entry
+                if any(cons.dominates(k[1], q2) and contains(k[0], G2) for k in kept):
+                    continue
+                kept.append(entry)
+            states += len(kept)
+            if max_states is not None and states > max_states:
+                raise BudgetExhausted(f"state budget exhausted: more than {max_states} states "
+                                      f"(depth {depth})", {"states": states, "depth": depth})
+            layer = {(e[0].key, e[1]): e for e in kept}
+            depth += 1

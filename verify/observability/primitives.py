@@ -1,0 +1,216 @@
+"""Observability primitives, exact.
+
+Layer: ``verify``, above :mod:`verify.exact.matrices` and :mod:`verify.exact.subspaces`.
+
+* :func:`generalized_observability_matrix` -- ``O({s_m})`` of ``eq:Obs_matrix_DoS``:
+  rows ``C A^{s_m - s_0}`` for received times ``s_0 < s_1 < ... < s_chi``;
+* :func:`sigma_observability_matrix` -- ``O_sigma(k)`` of Section IV-B3: rows
+  ``sigma(j) C A^j``, ``j = 0..k-1`` (``sigma(j) = 1`` received, ``0`` lost);
+* :func:`observability_matrix`, :func:`observability_index` (``eta`` of
+  ``eq:O_def``), :func:`unobservable_subspace`, :func:`is_observable`.
+
+All ranks are exact (python-flint).  The case that motivates this: the
+observability matrix of ``A = diag(1..16)``, ``C = ones`` has rank 16, while
+``numpy.linalg.matrix_rank`` says 8.
+
+Examples
+--------
+>>> from verify.exact.matrices import exact_matrix
+>>> from verify.observability.primitives import generalized_observability_matrix, is_observable
+>>> A = exact_matrix([[0, 1, 0], [0, 0, 1], [1, 0, 0]])   # ex:cycle, n = 3
+>>> C = exact_matrix([[1, 0, 0]])
+>>> is_observable(A, C)
+True
+>>> generalized_observability_matrix(A, C, [1, 2, 4, 5]).rank()   # attack at 0, 3, 6, ...
+2
+"""
+
+from __future__ import annotations
+
+from typing import Any, Iterable, Literal, Sequence
+
+import flint
+
+from verify.dos.models import as_sigma, parse_times
+from verify.runtime.errors import DimensionError, InputError, NotObservableError
+from verify.exact.matrices import check_pair, rank, vstack
+from verify.exact.subspaces import Subspace, kernel
+
+__all__ = [
+    "MODES",
+    "Mode",
+    "validate_mode",
+    "check_pair",
+    "observability_matrix",
+    "generalized_observability_matrix",
+    "sigma_observability_matrix",
+    "observability_rank",
+    "observability_index",
+    "unobservable_subspace",
+    "is_observable",
+    "parse_times",
+]
+
+
+#: The two properties the bench decides (DESIGN, "Decision under at most ϖ consecutive losses"):
+#: every admissible σ makes ``O_σ(k)`` full column rank (observability), or makes the current
+#: state determined, ``W_k = {0}`` (reconstructability).  The one definition; import it.
+MODES = ("observability", "reconstructability")
+Mode = Literal["observability", "reconstructability"]
+
+
+def validate_mode(mode: Any) -> str:
+    """``"observability"`` or ``"reconstructability"`` (anything else is an :class:`InputError`).
+
+    >>> validate_mode("reconstructability")
+    'reconstructability'
+    >>> validate_mode("obs")
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.InputError: mode must be 'observability' or 'reconstructability', got 'obs'
+    """
+    if not isinstance(mode, str) or mode not in MODES:
+        raise InputError(f"mode must be 'observability' or 'reconstructability', got {mode!r}")
+    return mode
+
+
+def _powers_rows(A: flint.fmpq_mat, C: flint.fmpq_mat, exponents: Sequence[int]) -> flint.fmpq_mat:
+    """Stack ``C A^e`` for the given non-decreasing exponents, reusing powers."""
+    n = check_pair(A, C)
+    blocks = []
+    current, at = flint.fmpq_mat(C), 0
+    for e in exponents:
+        while at < e:
+            current = current * A
+            at += 1
+        blocks.append(current)
+    return vstack(blocks, cols=n)
+
+
+def generalized_observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat,
+                                     times: Iterable[int]) -> flint.fmpq_mat:
+    """``O({s_m}) = [C; C A^{s_1 - s_0}; ...; C A^{s_chi - s_0}]``.
+
+    Parameters
+    ----------
+    A, C : flint.fmpq_mat
+        ``n x n`` and ``p x n``.
+    times : iterable of int
+        Received time steps ``s_0 < s_1 < ... < s_chi`` (non-negative).
+
+    Returns
+    -------
+    flint.fmpq_mat
+        ``p (chi + 1) x n``.
+
+    References
+    ----------
+    ``eq:Obs_matrix_DoS`` (condition (C2) asks for full column rank).
+
+    Examples
+    --------
+    >>> from verify.exact.matrices import exact_matrix
+    >>> A = exact_matrix([[2, 0], [0, 3]]); C = exact_matrix([[1, 1]])
+    >>> generalized_observability_matrix(A, C, [3, 5])
+    [1, 1]
+    [4, 9]
+    """
+    s = parse_times(times)
+    return _powers_rows(A, C, [t - s[0] for t in s])
+
+
+def sigma_observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat,
+                               sigma: Sequence[int] | str) -> flint.fmpq_mat:
+    """``O_sigma(k) = [sigma(0) C; sigma(1) C A; ...; sigma(k-1) C A^{k-1}]``, ``k = len(sigma)``.
+
+    Lost steps give zero rows, as in the paper.  ``sigma`` is a sequence of 0/1 or a
+    string over ``{0, 1}`` (1 = received).
+
+    References
+    ----------
+    Section IV-B3 (``assump:consecutiveDOS``); Jungers, Kundu, Heemels (2018).
+
+    Examples
+    --------
+    >>> from verify.exact.matrices import exact_matrix
+    >>> A = exact_matrix([[2, 0], [0, 3]]); C = exact_matrix([[1, 1]])
+    >>> sigma_observability_matrix(A, C, "011")
+    [0, 0]
+    [2, 3]
+    [4, 9]
+    """
+    bits = as_sigma(sigma, "sigma")
+    n = check_pair(A, C)
+    p = C.nrows()
+    blocks, current = [], flint.fmpq_mat(C)
+    for j, bit in enumerate(bits):
+        if j:
+            current = current * A
+        blocks.append(current if bit else flint.fmpq_mat(p, n))
+    return vstack(blocks, cols=n)
+
+
+def observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat, k: int | None = None) -> flint.fmpq_mat:
+    """Classical ``[C; C A; ...; C A^{k-1}]`` (``k = n`` by default)."""
+    n = check_pair(A, C)
+    k = n if k is None else k
+    if k < 1:
+        raise InputError(f"k must be >= 1, got {k}")
+    return _powers_rows(A, C, range(k))
+
+
+def observability_rank(A: flint.fmpq_mat, C: flint.fmpq_mat) -> int:
+    """Exact rank of the classical observability matrix."""
+    return rank(observability_matrix(A, C))
+
+
+def is_observable(A: flint.fmpq_mat, C: flint.fmpq_mat) -> bool:
+    """True when ``(C, A)`` is observable (exact rank test).
+
+    Examples
+    --------
+    >>> from verify.exact.matrices import exact_matrix
+    >>> is_observable(exact_matrix([[1, 0], [0, 1]]), exact_matrix([[1, 1]]))
+    False
+    """
+    return observability_rank(A, C) == A.nrows()
+
+
+def unobservable_subspace(A: flint.fmpq_mat, C: flint.fmpq_mat) -> Subspace:
+    """``ker [C; CA; ...; CA^{n-1}]``, the largest ``A``-invariant subspace in ``ker C``."""
+    return kernel(observability_matrix(A, C))
+
+
+def observability_index(A: flint.fmpq_mat, C: flint.fmpq_mat) -> int:
+    """The observability index ``eta``: least ``k`` with ``[C; ...; CA^{k-1}]`` of rank ``n``.
+
+    Raises
+    ------
+    NotObservableError
+        When ``(C, A)`` is not observable (``eta`` is then undefined).
+
+    References
+    ----------
+    ``eq:O_def``; ``thm:DoS_frequency_duration`` and ``thm:DoS_duration`` use it.
+
+    Examples
+    --------
+    >>> from verify.exact.matrices import exact_matrix
+    >>> A = exact_matrix([[1, 1, 0], [0, 1, 0], [0, 0, 2]])
+    >>> observability_index(A, exact_matrix([[1, 0, 0], [0, 0, 1]]))
+    2
+    """
+    n = check_pair(A, C)
+    current, blocks, previous = flint.fmpq_mat(C), [], -1
+    for k in range(1, n + 1):
+        if k > 1:
+            current = current * A
+        blocks.append(current)
+        r = rank(vstack(blocks, cols=n))
+        if r == n:
+            return k
+        if r == previous:
+            break
+        previous = r
+    raise NotObservableError(f"(C, A) is not observable (rank {r} < n = {n}); "
+                             "the observability index is undefined")

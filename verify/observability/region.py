@@ -1,0 +1,212 @@
+"""The exact asymptotic (ν_d, ν_f) region where (C2) holds under duration and frequency bounds.
+
+Layer: ``verify``, beside :mod:`verify.observability.duration` (whose closed residue sets and notation it
+uses: ``L``, ``N_L``, ``V_R``).  Exact rationals only.
+
+Setting: ``σ`` admissible under ``Φ_d(k) <= Π_d + ν_d k`` (``assump:duration``) and
+``Φ_f(k) <= Π_f + ν_f k`` (``assump:freq``, ``Φ_f`` = DoS intervals started on ``[0, k)``)
+for every ``k``, ``ν_f ∈ [0, 1/2]``.  For ``R ⊆ Z_L`` let ``P_R`` be the points
+``(|P|/L, runs(P)/L)`` of the ``L``-periodic loss sets ``Z_L ∖ R ⊆ P ⊆ Z_L``, with
+``runs(P) = #{j ∈ P : j - 1 ∉ P}`` (cyclic; 0 for ``P = Z_L``), and ``U(X)`` the upward
+closure ``{ν : ν >= q`` componentwise for some ``q ∈ X}``.
+
+Theorem 5.  Let ``A`` be invertible and ``(C, A)`` observable.  (C2) holds for every
+admissible ``σ`` and **every** ``Π_d, Π_f >= 0`` iff
+``(ν_d, ν_f) ∉ B = ∪_{R : V_R ≠ {0}} U(conv P_R)``.  Equivalently ``ν_d < ν_d*(ν_f) =
+min_R φ_R(ν_f)`` with ``φ_R(f) = min{d : (d, f') ∈ conv P_R, f' <= f}``: convex,
+non-increasing, piecewise linear with rational vertices, ``φ_R(0) = 1``; the good region
+is a polygon with rational vertices (its curved side excluded), and
+``ν_d*(1/2) = ν_d*`` of Theorem 2 (``ν_f = 1/2`` constrains nothing once ``Π_f >= 1``).
+
+*Proof.*  (Only-if) Let ``q ∈ conv P_R`` be rational with ``q <= ν`` (the polytope
+``conv P_R ∩ (ν - Q_+^2)`` is rational and nonempty, so it has a rational vertex):
+``q = Σ_i (|P_i|, runs(P_i))/(mL)`` for patterns ``P_1 .. P_m`` (repetitions allowed).
+``R ≠ Z_L`` (observability), so pick a forced-loss phase ``c - 1 ∉ R``.  Let ``w`` be the
+word of length ``mL`` whose ``i``-th block is ``P_i`` read from phase ``c`` and
+``σ = 0^c w^ω``.  Every block boundary is preceded by the loss at phase ``c - 1``, so
+an interval starts at a block's first bit iff it does in ``P_i`` read cyclically: one period
+of ``w`` has exactly ``Σ |P_i|`` losses and ``Σ runs(P_i)`` starts, i.e. mean ``q <= ν``,
+and ``σ`` is admissible for large ``Π_d, Π_f``.  It receives only at phases in ``R``, so
+``x ∈ V_R ∖ {0}`` is never seen.  (If) Let ``σ, x`` be a witness with ``Π_d, Π_f``.  By
+Theorem 1 (``verify/observability/duration.py``), after some ``T`` every reception lies at a phase in
+``R = R(x)`` (``V_R ∋ x``, and ``R ≠ Z_L``).  Along ``σ`` after ``T`` the states
+(phase, last bit lost?, ``e_d = Π_d + ν_d k - Φ_d(k)``, ``e_f = Π_f + ν_f k - Φ_f(k)``)
+have slacks in ``(1/q) N`` (``q`` the common denominator); by Dickson's lemma two of them,
+at ``i < j``, have the same phase and last bit and ``e(j) >= e(i)``: the segment ``[i, j)``
+(length ``mL``) has at most ``ν_d mL`` losses and ``ν_f mL`` starts, and read cyclically it
+has the same starts (same last bit before ``i`` and ``j``).  Cut it into blocks at a
+forced-loss phase as above: its losses and starts are the sums over ``m`` patterns
+``P_i ⊇ Z_L ∖ R``, so ``ν >=`` their mean ``∈ conv P_R``.  ∎
+Larger ``R`` have more patterns, so only the maximal closed ``R`` matter.  Singular ``A``
+(observability): ``0 1 1 ...`` is admissible for ``Π_d, Π_f >= 1`` and hides ``ker A``: the
+region is empty.  ``(C, A)`` not observable: empty.  Reconstructability: the invertible part
+(the suffix argument of :mod:`verify.observability.duration`, with both offsets shifted); nilpotent
+``A``: every pair.
+
+Examples
+--------
+>>> A = [[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [1, 0, 0, 0]]; C = [[1, 0, 0, 0]]
+>>> r = frequency_region(A, C)
+>>> [[str(d), str(f)] for d, f in r.vertices]
+[['0', '0'], ['1', '0'], ['1/4', '1/4'], ['1/4', '1/2'], ['0', '1/2']]
+>>> str(r.nu_d_at(Fraction(1, 8)))
+'5/8'
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+from verify.exact.matrices import exact_matrix
+from verify.observability.primitives import check_pair, unobservable_subspace, validate_mode
+
+__all__ = ["Region", "frequency_region", "pattern_points", "lower_chain"]
+
+HALF = Fraction(1, 2)
+
+
+def pattern_points(R: tuple[int, ...], L: int) -> set[tuple[Fraction, Fraction]]:
+    """``P_R``: ``(|P|/L, runs(P)/L)`` for every loss set ``Z_L ∖ R ⊆ P ⊆ Z_L``.
+
+    >>> sorted(pattern_points((0, 2), 3))
+    [(Fraction(1, 3), Fraction(1, 3)), (Fraction(2, 3), Fraction(1, 3)), (Fraction(1, 1), Fraction(0, 1))]
+    """
+    free = list(R)
+    forced = [a for a in range(L) if a not in set(R)]
+    out = set()
+    for mask in range(2 ** len(free)):
+        P = set(forced) | {a for i, a in enumerate(free) if mask >> i & 1}
+        runs = sum(1 for j in P if (j - 1) % L not in P)
+        out.add((Fraction(len(P), L), Fraction(runs, L)))
+    return out
+
+
+def lower_chain(points) -> list[tuple[Fraction, Fraction]]:
+    """Vertices ``(f, d)`` of ``φ(f) = min{d : (d, f') ∈ conv, f' <= f}``, ``f`` increasing,
+    from the least ``f`` to the point where ``d`` is least (``φ`` is constant after it).
+
+    >>> lower_chain(pattern_points((0, 2), 3))
+    [(Fraction(0, 1), Fraction(1, 1)), (Fraction(1, 3), Fraction(1, 3))]
+    """
+    pts = sorted({(f, d) for d, f in points})
+    hull: list = []
+    for p in pts:                                   # Andrew's lower hull in the (f, d) plane
+        while len(hull) >= 2 and _cross(hull[-2], hull[-1], p) <= 0:
+            hull.pop()
+        hull.append(p)
+    best = min(range(len(hull)), key=lambda i: (hull[i][1], hull[i][0]))
+    return hull[:best + 1]
+
+
+def _cross(o, a, b) -> Fraction:
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
+def _phi(chain, f: Fraction) -> Fraction:
+    if f < chain[0][0]:
+        return Fraction(10**9)                      # pragma: no cover - chain starts at f = 0
+    for (f0, d0), (f1, d1) in zip(chain, chain[1:]):
+        if f0 <= f <= f1:
+            return d0 + (d1 - d0) * (f - f0) / (f1 - f0)
+    return chain[-1][1]
+
+
+@dataclass(frozen=True)
+class Region:
+    """Result of :func:`frequency_region` (Theorem 5).
+
+    ``vertices`` is the closed polygon ``[(ν_d, ν_f), ...]`` (counter-clockwise from
+    ``(0, 0)``) whose interior together with its edges on ``ν_d = 0``, ``ν_f = 0`` and
+    ``ν_f = 1/2`` (but not the edges on the curve ``ν_d = ν_d*(ν_f)``) is the good region;
+    empty (``[]``) when no pair works; ``all_pairs`` when every pair works (nilpotent
+    ``A``, reconstructability).  ``chains`` maps each maximal ``R`` to its ``φ_R`` vertices.
+    """
+
+    vertices: list
+    all_pairs: bool
+    chains: dict
+    period: int
+    reason: str
+
+    def nu_d_at(self, nu_f: Fraction) -> Fraction:
+        """``ν_d*(ν_f)``: (C2) holds for every ``Π_d, Π_f`` iff ``ν_d`` is below it."""
+        if self.all_pairs:
+            return Fraction(1)
+        if not self.chains:
+            return Fraction(0)
+        return min(_phi(c, Fraction(nu_f)) for c in self.chains.values())
+
+
+def frequency_region(A: Any, C: Any, mode: str = "observability") -> Region:
+    """The exact asymptotic region of Theorem 5 (vertices as exact rationals).
+
+    Examples
+    --------
+    >>> frequency_region([[2, 0], [0, 3]], [[1, 1]]).vertices        # N_L = {0}: nu_d < 1
+    [(Fraction(0, 1), Fraction(0, 1)), (Fraction(1, 1), Fraction(0, 1)), (Fraction(1, 1), Fraction(1, 2)), (Fraction(0, 1), Fraction(1, 2))]
+    """
+    from verify.observability.decide import _prepare
+    from verify.observability.duration import _equations, closed_residue_sets
+
+    A = exact_matrix(A, name="A", square=True)
+    C = exact_matrix(C, name="C")
+    check_pair(A, C)
+    mode = validate_mode(mode)
+    prepared = _prepare(A, C)
+    L = prepared.period
+    if mode == "observability" and not prepared.invertible:
+        return Region([], False, {}, L, "A is singular: 0 1 1 ... hides ker A for Pi_d, Pi_f >= 1")
+    part = prepared.part
+    r = part.A.nrows()
+    if r == 0:
+        return Region([], True, {}, L, "A is nilpotent: every pair (nu_d, nu_f) works")
+    if not unobservable_subspace(part.A, part.C).is_zero():
+        return Region([], False, {}, L, "(C, A) is not observable: nothing is ever resolved")
+    E = _equations(part.A, part.C, L)
+    H = [E * (part.A ** a) for a in range(L)]
+    sets = [R for R, _ in closed_residue_sets(H, r, L)]
+    maximal = [R for R in sets if not any(set(R) < set(S) for S in sets)]
+    chains = {R: lower_chain(pattern_points(R, L)) for R in maximal}
+    region = Region([], False, chains, L, "")
+    cuts = {Fraction(0), HALF}
+    for c in chains.values():
+        cuts |= {f for f, _ in c if 0 <= f <= HALF}
+    segs = [(p, q) for c in chains.values() for p, q in zip(c, c[1:])] + \
+        [((c[-1][0], c[-1][1]), (HALF + 1, c[-1][1])) for c in chains.values()]
+    for i, (p, q) in enumerate(segs):
+        for p2, q2 in segs[i + 1:]:
+            f = _intersection(p, q, p2, q2)
+            if f is not None and 0 <= f <= HALF:
+                cuts.add(f)
+    curve = [(region.nu_d_at(f), f) for f in sorted(cuts)]
+    curve = [v for i, v in enumerate(curve)
+             if 0 < i < len(curve) - 1 and _cross2(curve[i - 1], v, curve[i + 1]) != 0
+             or i in (0, len(curve) - 1)]
+    vertices = [(Fraction(0), Fraction(0))] + curve + [(Fraction(0), HALF)]
+    out = []
+    for v in vertices:
+        if not out or out[-1] != v:
+            out.append(v)
+    reason = (f"L = {L}; maximal residue sets R with V_R != {{0}}: {[list(R) for R in maximal]}; "
+              f"the good region is nu_d < nu_d*(nu_f) = min_R phi_R(nu_f) (Theorem 5, verify/observability/region.py)")
+    return Region(out, False, chains, L, reason)
+
+
+def _cross2(a, b, c) -> Fraction:
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def _intersection(p, q, p2, q2):
+    """``f`` where the segments ``p q`` and ``p2 q2`` (points ``(f, d)``) cross, or None."""
+    (f1, d1), (g1, e1) = p, q
+    (f2, d2), (g2, e2) = p2, q2
+    s1 = (e1 - d1) / (g1 - f1) if g1 != f1 else None
+    s2 = (e2 - d2) / (g2 - f2) if g2 != f2 else None
+    if s1 is None or s2 is None or s1 == s2:
+        return None
+    f = (d2 - d1 + s1 * f1 - s2 * f2) / (s1 - s2)
+    if max(f1, f2) <= f <= min(g1, g2):
+        return f
+    return None

@@ -1,0 +1,534 @@
+"""Reading user files and writing output files: the one place for both.
+
+Layer: bottom of ``verify`` (imports :mod:`verify.runtime.errors` and :mod:`verify.exact.numbers`).
+Every command, and the ``model`` / ``properties`` packages, read user text files with
+:func:`read_text_file`, parse JSON and TOML documents with :func:`parse_json` /
+:func:`parse_toml` and write results with :func:`write_atomic` after checking the target
+with :func:`check_output_path` *before* any work, so that a directory, a device, a missing
+file, a binary file or a hostile document is reported the same way everywhere (one line
+naming the file) and an output file is written completely or not at all.
+
+The strict document readers
+---------------------------
+Both readers return plain ``dict`` / ``list`` / ``str`` / ``int`` / ``bool`` values, except
+that a number literal with a fraction or an exponent becomes a :class:`decimal.Decimal`
+holding exactly the digits written (``-1.00000000000000000001`` and ``1e-400`` stay what
+they say; a binary float would make them ``-1`` and ``0``).  :func:`verify.exact.numbers.parse_rational`
+reads a ``Decimal`` exactly, and a schema can tell ``4.0`` (a ``Decimal``) from ``4``.
+They reject, each with one message naming the source:
+
+* syntax errors (with line and column);
+* duplicate keys in a JSON object (TOML rejects them itself; JSON's default keeps the last);
+* ``NaN``, ``Infinity`` and ``-Infinity`` in JSON;
+* integers with more than :data:`MAX_DIGITS` digits (Python's ``int()``
+  would raise a bare ``ValueError``);
+* nesting deeper than :data:`MAX_DEPTH` containers (a ``RecursionError`` of the parser is
+  caught here and reported the same way);
+* strings with lone surrogates (``"\\ud800"``), which cannot be printed;
+* texts too large for memory (``MemoryError`` of the parser).
+
+Examples
+--------
+>>> import os, tempfile
+>>> from verify.runtime.io import read_text_file, write_atomic, parse_json
+>>> folder = tempfile.mkdtemp()
+>>> path = os.path.join(folder, "out.txt")
+>>> write_atomic(path, "hello\\n")
+>>> read_text_file(path)
+'hello\\n'
+>>> read_text_file(os.path.join(folder, "missing.toml"), "system file")  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+verify.runtime.errors.SystemFileError: .../missing.toml: cannot read system file: no such file
+>>> read_text_file(folder, "system file")  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+verify.runtime.errors.SystemFileError: ...: is a directory, not a system file
+>>> parse_json('{"a": [1, -1.00000000000000000001, 1e-400]}', "doc.json")
+{'a': [1, Decimal('-1.00000000000000000001'), Decimal('1E-400')]}
+>>> parse_json('{"n": 1, "n": 2}', "doc.json")
+Traceback (most recent call last):
+...
+verify.runtime.errors.DocumentError: doc.json: duplicate key 'n' in a JSON object
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import stat
+import tempfile
+import tomllib
+from decimal import Decimal
+from pathlib import Path
+from typing import Any
+
+from verify.runtime.errors import DocumentError, InputError, SystemFileError
+
+__all__ = [
+    "toml_text",
+    "MAX_DEPTH",
+    "MAX_FILE_BYTES",
+    "MAX_DIGITS",
+    "read_text_file",
+    "parse_json",
+    "parse_toml",
+    "check_output_path",
+    "check_output_paths",
+    "check_output_directory",
+    "write_atomic",
+    "write_all",
+    "write_directory",
+]
+
+#: Deepest nesting of arrays / objects / tables accepted in a document (a decide document
+#: needs 3, a system file 4).
+MAX_DEPTH = 64
+#: Largest file read as a document (bigger files are refused before reading them).
+MAX_FILE_BYTES = 64 * 2**20
+#: Largest number of decimal digits of a numerator or denominator read from input (the
+#: limit of Python's ``int(str)``, ``sys.get_int_max_str_digits()``'s default); the number
+#: parser (:mod:`verify.exact.numbers`) and the document readers here share it.
+MAX_DIGITS = 4300
+
+_KINDS = ((stat.S_ISCHR, "character device"), (stat.S_ISBLK, "block device"),
+          (stat.S_ISSOCK, "socket"), (stat.S_ISDIR, "directory"))
+
+
+def _kind(mode: int) -> str:
+    for test, name in _KINDS:
+        if test(mode):
+            return name
+    return "special file"
+
+
+def read_text_file(path: str | Path, what: str = "file") -> str:
+    """Read a UTF-8 text file; anything else raises :class:`SystemFileError` naming it.
+
+    Regular files and pipes (``<(...)``, ``/dev/stdin`` from a pipe) are read; a
+    directory, a device (``/dev/null``, ``/dev/zero``), a socket, a missing, unreadable,
+    binary or too large file (more than :data:`MAX_FILE_BYTES`) is refused with a message
+    saying what it is.
+
+    Parameters
+    ----------
+    path : str or Path
+    what : str
+        What the file should be, for the message (``"system file (.toml or .json)"``).
+
+    Raises
+    ------
+    SystemFileError
+    """
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        raise SystemFileError(f"{path}: cannot read {what}: no such file") from None
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise SystemFileError(f"{path}: cannot read {what} ({reason})") from None
+    if not (stat.S_ISREG(info.st_mode) or stat.S_ISFIFO(info.st_mode)):
+        kind = _kind(info.st_mode)
+        article = "an" if kind[0] in "aeiou" else "a"
+        raise SystemFileError(f"{path}: is {article} {kind}, not a {what}")
+    if info.st_size > MAX_FILE_BYTES:
+        raise SystemFileError(f"{path}: is too large for a {what} ({info.st_size} bytes, "
+                              f"at most {MAX_FILE_BYTES})")
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise SystemFileError(f"{path}: cannot read {what} ({exc.strerror or exc})") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise SystemFileError(f"{path}: is too large for a {what} (more than {MAX_FILE_BYTES} bytes)")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise SystemFileError(f"{path}: not a text file (expected a {what})") from None
+
+
+# -- strict documents ----------------------------------------------------------------------
+
+class _Reject(Exception):
+    """Raised inside the parser hooks; turned into the caller's error class with the source."""
+
+
+def _json_int(text: str) -> int:
+    if len(text.lstrip("-")) > MAX_DIGITS:
+        raise _Reject(f"number with more than {MAX_DIGITS} digits")
+    return int(text)
+
+
+def _json_constant(text: str) -> Any:
+    raise _Reject(f"non-finite number {text} is not allowed")
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict:
+    out: dict = {}
+    for key, value in pairs:
+        if key in out:
+            shown = key if len(key) <= 40 else key[:37] + "..."
+            raise _Reject(f"duplicate key {shown!r} in a JSON object")
+        out[key] = value
+    return out
+
+
+def _check_tree(data: Any, source: str, error: type[InputError]) -> None:
+    """Depth at most :data:`MAX_DEPTH`, and only printable strings (iterative: no recursion)."""
+    stack = [(data, 0)]
+    while stack:
+        value, depth = stack.pop()
+        if isinstance(value, str):
+            _check_string(value, source, error)
+        elif isinstance(value, (dict, list)):
+            if depth >= MAX_DEPTH:
+                raise error(f"{source}: nested more than {MAX_DEPTH} levels deep")
+            if isinstance(value, dict):
+                for key, item in value.items():
+                    _check_string(key, source, error)
+                    stack.append((item, depth + 1))
+            else:
+                stack.extend((item, depth + 1) for item in value)
+
+
+def _check_string(text: str, source: str, error: type[InputError]) -> None:
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        raise error(f"{source}: a string contains a lone surrogate (\\ud800-\\udfff)") from None
+
+
+def parse_json(text: str, source: str = "<json>", error: type[InputError] = DocumentError) -> Any:
+    """Parse a JSON document strictly (see the module docstring); numbers stay exact.
+
+    Parameters
+    ----------
+    text : str
+    source : str
+        File name, for the messages.
+    error : subclass of InputError
+        The class raised (:class:`verify.runtime.errors.SystemFileError` for system files).
+
+    Examples
+    --------
+    >>> parse_json("[" * 100 + "]" * 100, "deep.json")
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.DocumentError: deep.json: nested more than 64 levels deep
+    >>> parse_json("[NaN]", "x.json")
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.DocumentError: x.json: non-finite number NaN is not allowed
+    """
+    try:
+        data = json.loads(text, parse_float=Decimal, parse_int=_json_int,
+                          parse_constant=_json_constant, object_pairs_hook=_unique_keys)
+    except _Reject as exc:
+        raise error(f"{source}: {exc}") from None
+    except json.JSONDecodeError as exc:
+        raise error(f"{source}: not valid JSON ({exc.msg} at line {exc.lineno}, "
+                    f"column {exc.colno})") from None
+    except RecursionError:
+        raise error(f"{source}: nested more than {MAX_DEPTH} levels deep") from None
+    except MemoryError:
+        raise error(f"{source}: too large to parse") from None
+    _check_tree(data, source, error)
+    return data
+
+
+def parse_toml(text: str, source: str = "<toml>", error: type[InputError] = DocumentError) -> dict:
+    """Parse a TOML document strictly (see the module docstring); floats become exact ``Decimal``.
+
+    Examples
+    --------
+    >>> parse_toml('h = 0.1\\nA = [[1_000, 2.5e-3]]', "plant.toml")
+    {'h': Decimal('0.1'), 'A': [[1000, Decimal('0.0025')]]}
+    >>> parse_toml("a = 1\\na = 2", "plant.toml")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.DocumentError: plant.toml: not valid TOML (Cannot overwrite a value ...)
+    """
+    try:
+        data = tomllib.loads(text, parse_float=Decimal)
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{source}: not valid TOML ({exc})") from None
+    except RecursionError:
+        raise error(f"{source}: nested more than {MAX_DEPTH} levels deep") from None
+    except MemoryError:
+        raise error(f"{source}: too large to parse") from None
+    except ValueError as exc:
+        # tomllib builds integers with int(), which refuses more than 4300 digits
+        if "digits" in str(exc):
+            raise error(f"{source}: number with more than {MAX_DIGITS} digits") from None
+        raise
+    _check_tree(data, source, error)
+    return data
+
+
+# -- outputs -------------------------------------------------------------------------------
+
+def _output_target(path: str | Path, what: str) -> Path:
+    """The file that writing ``path`` would replace (symlinks resolved), validated."""
+    text = str(path)
+    if not text:
+        raise InputError(f"the {what} path is empty")
+    try:
+        p = Path(text)
+        target = Path(os.path.realpath(p)) if p.is_symlink() else p
+        try:
+            info: os.stat_result | None = os.stat(target)
+        except (FileNotFoundError, NotADirectoryError):
+            info = None
+        directory = target.parent if str(target.parent) else Path(".")
+        folder = os.stat(directory) if info is None and directory.exists() else None
+    except OSError as exc:
+        raise InputError(f"cannot write {what} {text} ({exc.strerror or exc})") from None
+    except ValueError as exc:     # embedded NUL byte
+        raise InputError(f"cannot write {what} {text!r} ({exc})") from None
+    if info is not None:
+        if stat.S_ISDIR(info.st_mode):
+            raise InputError(f"cannot write {what} {text}: it is a directory")
+        if not stat.S_ISREG(info.st_mode):
+            raise InputError(f"cannot write {what} {text}: it is a {_kind(info.st_mode)}, "
+                             "not a regular file")
+    elif folder is None:
+        raise InputError(f"cannot write {what} {text}: directory {directory} does not exist")
+    elif not stat.S_ISDIR(folder.st_mode):
+        raise InputError(f"cannot write {what} {text}: {directory} is not a directory")
+    return target
+
+
+def toml_text(document: dict, header: tuple[str, ...] | list[str] = ()) -> str:
+    r"""A TOML document as text, written by ``tomli_w`` (every TOML file dosbench writes).
+
+    ``tomli_w`` escapes every string (names, descriptions, notes), so whatever a system
+    file may name itself reads back as itself; ``header`` lines become ``#`` comments (our
+    own text: a line with a line break is refused).
+
+    Examples
+    --------
+    >>> text = toml_text({"name": 'a "ring"\nwith\ttabs 😀', "A": [["1/3"]]}, ["a system"])
+    >>> print(text.splitlines()[0])
+    # a system
+    >>> tomllib.loads(text)["name"] == 'a "ring"\nwith\ttabs 😀'
+    True
+    """
+    import tomli_w
+
+    for line in header:
+        if "\n" in line or "\r" in line:
+            raise ValueError(f"a TOML comment line must be one line: {line!r}")
+    comments = "".join(f"# {line}\n" for line in header)
+    return comments + tomli_w.dumps(document)
+
+
+def check_output_path(path: str | Path, what: str = "output file") -> None:
+    """Check, before any work, that :func:`write_atomic` can write ``path``.
+
+    Refused with an :class:`InputError` naming the path: a directory, an existing file that
+    is not a regular file (a device: replacing ``/dev/null`` by a file would be a disaster),
+    a missing folder, a file used as a folder (``plant.toml/out.json``) and a folder where no
+    file can be created (``/proc``, read-only file systems).  The last check creates and
+    removes a temporary file in the folder, exactly as :func:`write_atomic` will.
+
+    Examples
+    --------
+    >>> check_output_path("/proc/out.json")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.InputError: cannot write output file /proc/out.json: cannot create files in /proc (...)
+    """
+    target = _output_target(path, what)
+    fd, tmp = _temporary(target, path, what, ".check")
+    os.close(fd)
+    os.unlink(tmp)
+
+
+def _temporary(target: Path, path: str | Path, what: str, suffix: str) -> tuple[int, str]:
+    """A new temporary file next to ``target`` (the one place dosbench makes one)."""
+    directory = target.parent if str(target.parent) else Path(".")
+    try:
+        return tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=suffix)
+    except OSError as exc:
+        raise InputError(f"cannot write {what} {path}: cannot create files in {directory} "
+                         f"({exc.strerror or exc})") from None
+
+
+def check_output_paths(targets: list[tuple[str | Path | None, str]]) -> None:
+    """:func:`check_output_path` for every ``(path, what)`` given (``None`` paths skipped),
+    and no two of them naming the same file (the second would overwrite the first).
+
+    Examples
+    --------
+    >>> check_output_paths([("/tmp/a.csv", "--csv file"), ("/tmp/a.csv", "--plot file")])
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.InputError: the --csv file and the --plot file are the same file /tmp/a.csv
+    """
+    seen: dict[str, str] = {}
+    for path, what in targets:
+        if path is None:
+            continue
+        check_output_path(path, what)
+        key = os.path.realpath(str(path))
+        if key in seen:
+            raise InputError(f"the {seen[key]} and the {what} are the same file {path}")
+        seen[key] = what
+
+
+def write_all(files: list[tuple[str | Path, str | bytes, str]]) -> None:
+    """Write several output files all or nothing: ``[(path, data, what), ...]``.
+
+    The one writer of dosbench (:func:`write_atomic` and :func:`write_directory` are this
+    function).  Every file is first written to a temporary file next to its target (text
+    as UTF-8), flushed to the disk (``fsync``) and given the permissions a plain ``open()``
+    would give it (the umask, not the ``0600`` of :func:`tempfile.mkstemp`); only when all
+    are written are they renamed into place (one ``os.replace`` each, which does not fail on
+    a checked target), and the folders are synced so that the renames survive a crash.  If
+    a temporary file cannot be written (disk full, a folder that became read-only), every
+    temporary file is removed and no target is touched.  A symbolic link is followed (its
+    target is replaced, not the link).
+
+    Raises
+    ------
+    InputError
+        A target cannot be written (see :func:`check_output_path`), or the disk refused
+        the data (full, quota, I/O error).
+    """
+    staged: list[tuple[str, Path]] = []
+    try:
+        for path, data, what in files:
+            target = _output_target(path, what)
+            fd, tmp = _temporary(target, path, what, ".tmp")
+            staged.append((tmp, target))
+            try:
+                with os.fdopen(fd, "wb") as handle:
+                    handle.write(data if isinstance(data, bytes) else data.encode("utf-8"))
+                    handle.flush()
+                    os.fsync(handle.fileno())
+            except OSError as exc:
+                raise InputError(f"cannot write {what} {path} ({exc.strerror or exc})") from None
+        umask = os.umask(0)
+        os.umask(umask)
+        try:
+            for tmp, target in staged:
+                os.chmod(tmp, 0o666 & ~umask)
+            for tmp, target in staged:
+                os.replace(tmp, target)
+        except OSError as exc:
+            raise InputError(f"cannot write {target} ({exc.strerror or exc})") from None
+        folders = {str(target.parent if str(target.parent) else Path(".")) for _, target in staged}
+        staged = []
+        for folder in folders:
+            _sync_folder(folder)
+    finally:
+        for tmp, _ in staged:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+
+
+def _sync_folder(folder: str) -> None:
+    """``fsync`` a folder (its new entries); a file system that cannot is left as it is."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def _missing_directories(path: Path, what: str) -> list[Path]:
+    """The folders that creating directory ``path`` would make (outermost first), checked."""
+    missing: list[Path] = []
+    current = path
+    while True:
+        try:
+            info = os.stat(current)
+        except (FileNotFoundError, NotADirectoryError):   # the file parent is found further up
+            missing.append(current)
+            if current.parent == current:
+                raise InputError(f"cannot create {what} {path}") from None
+            current = current.parent
+            continue
+        except (OSError, ValueError) as exc:
+            raise InputError(f"cannot create {what} {path} ({getattr(exc, 'strerror', None) or exc})") from None
+        if not stat.S_ISDIR(info.st_mode):
+            if current == path:
+                raise InputError(f"{what} {path} exists and is not a directory")
+            raise InputError(f"cannot create {what} {path}: {current} is not a directory")
+        return list(reversed(missing))
+
+
+def check_output_directory(path: str | Path, names: list[str], what: str = "output directory") -> None:
+    """Check, before any work, that the files ``names`` can be written in directory ``path``.
+
+    ``path`` is either an existing directory (each ``path/name`` then passes
+    :func:`check_output_path`) or can be created: its nearest existing ancestor is a
+    directory in which a folder can be made (tried, then removed).  Refused with one
+    :class:`InputError`: ``path`` is a file, a parent is a file, ``/proc/...``, a read-only
+    folder, an existing ``path/name`` that is a directory or a device.
+
+    Examples
+    --------
+    >>> check_output_directory("/proc/dosbench-report", ["report.json"])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.InputError: cannot create output directory /proc/dosbench-report: cannot create folders in /proc (...)
+    """
+    target = Path(path)
+    missing = _missing_directories(target, what)
+    if not missing:
+        for name in names:
+            check_output_path(target / name, f"file in the {what}")
+        return
+    parent = missing[0].parent
+    try:
+        probe = tempfile.mkdtemp(dir=parent, prefix=".dosbench-", suffix=".check")
+    except OSError as exc:
+        raise InputError(f"cannot create {what} {path}: cannot create folders in {parent} "
+                         f"({exc.strerror or exc})") from None
+    os.rmdir(probe)
+
+
+def write_directory(path: str | Path, files: dict[str, str | bytes], what: str = "output directory") -> None:
+    """Create directory ``path`` if needed and write ``files`` (name -> data) all or nothing.
+
+    The files are written by :func:`write_all`; if that fails, the folders this call
+    created are removed again, so a failing run leaves nothing behind.
+    """
+    target = Path(path)
+    missing = _missing_directories(target, what)
+    created: list[Path] = []
+    try:
+        for folder in missing:
+            try:
+                folder.mkdir()
+            except OSError as exc:
+                raise InputError(f"cannot create {what} {path} ({exc.strerror or exc})") from None
+            created.append(folder)
+        write_all([(target / name, data, f"file in the {what}") for name, data in files.items()])
+        created = []
+    finally:
+        for folder in reversed(created):
+            try:
+                folder.rmdir()
+            except OSError:
+                pass
+
+
+def write_atomic(path: str | Path, data: str | bytes, what: str = "output file") -> None:
+    """Write a file completely or not at all: :func:`write_all` of one file.
+
+    Raises
+    ------
+    InputError
+        The target is a directory or a device, or its folder does not exist or is not
+        writable (see :func:`check_output_path`, which commands call before their work).
+    """
+    write_all([(path, data, what)])

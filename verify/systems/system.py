@@ -1,0 +1,92 @@
+"""The exact plant: :class:`System`, the leaf every query and file format builds on.
+
+Layer: ``verify`` systems, the bottom of them (imports :mod:`verify.exact.matrices` and
+:mod:`verify.exact.numbers` only).  :mod:`verify.systems.files` reads system files into it,
+:mod:`verify.systems.parametric` gives one at each point of a family.
+
+Examples
+--------
+>>> import flint
+>>> s = System("double integrator", "discrete", flint.fmpq_mat([[1, 1], [0, 1]]),
+...            flint.fmpq_mat([[1, 0]]))
+>>> s.n, s.outputs, s.inputs
+(2, 1, 0)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+import flint
+
+from verify.exact.matrices import matrix_to_strings
+from verify.exact.numbers import format_rational
+
+__all__ = ["System"]
+
+
+@dataclass(frozen=True)
+class System:
+    """A plant ``x_{k+1} = A x_k + B u_k``, ``y_k = C x_k`` with exact matrices.
+
+    ``A``, ``B``, ``C`` are always the discrete-time matrices the bench works with;
+    for a continuous plant they come from zero-order hold and the file's matrices
+    are kept in ``A_c``, ``B_c``.
+
+    Attributes
+    ----------
+    name, description : str
+    time : {"discrete", "continuous"}
+    sampling_period : Fraction or None
+    A, B, C : flint.fmpq_mat (``B`` may be None)
+    A_c, B_c : flint.fmpq_mat or None
+        Continuous-time matrices of a continuous plant.
+    design : dict
+        The ``[design]`` table, values as exact matrices.
+    source : str
+        File path or ``"embedded:NAME"``.
+    """
+
+    name: str
+    time: str
+    A: flint.fmpq_mat
+    C: flint.fmpq_mat
+    B: flint.fmpq_mat | None = None
+    sampling_period: Fraction | None = None
+    A_c: flint.fmpq_mat | None = None
+    B_c: flint.fmpq_mat | None = None
+    description: str = ""
+    design: dict = field(default_factory=dict)
+    source: str = ""
+
+    @property
+    def n(self) -> int:
+        """State dimension ``n_x``."""
+        return self.A.nrows()
+
+    @property
+    def outputs(self) -> int:
+        """Output dimension ``n_y``."""
+        return self.C.nrows()
+
+    @property
+    def inputs(self) -> int:
+        """Input dimension ``n_u`` (0 without ``B``)."""
+        return 0 if self.B is None else self.B.ncols()
+
+    def to_dict(self) -> dict:
+        """The system as a JSON-ready dict of exact strings (the file format)."""
+        out: dict[str, Any] = {"name": self.name, "time": self.time}
+        if self.time == "continuous":
+            out["sampling_period"] = format_rational(self.sampling_period)
+            out["A"] = matrix_to_strings(self.A_c)
+            if self.B_c is not None:
+                out["B"] = matrix_to_strings(self.B_c)
+        else:
+            out["A"] = matrix_to_strings(self.A)
+            if self.B is not None:
+                out["B"] = matrix_to_strings(self.B)
+        out["C"] = matrix_to_strings(self.C)
+        return out
