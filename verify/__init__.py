@@ -4,13 +4,14 @@ the decision procedure, the DoS constraints and automata, certificates, and the
 
 Layer: ``verify`` (exact), the bottom of ``verify`` <- ``model`` (float) <-
 ``properties``.  Imports python-flint eagerly; sympy, numpy and python-control
-only lazily, inside the functions that convert to them.
+only lazily, inside the functions that convert to them.  Subpackages, top to bottom:
+:mod:`verify.cli`, :mod:`verify.family` and :mod:`verify.certify`,
+:mod:`verify.observability`, :mod:`verify.systems`, :mod:`verify.symbolic`, :mod:`verify.dos`,
+:mod:`verify.exact`, :mod:`verify.runtime` (import-linter contracts in ``pyproject.toml``).
 
-**The CLI is the only part of verify that imports upward.**  ``verify/cli/app.py`` and
-``verify/cli/commands/`` are the front door: a command may import :mod:`model` and
-:mod:`properties`.  No other module of ``verify`` imports either of them, at module
-level or inside a function (checked by ``tests/test_layers.py``, which also checks
-that :mod:`model` never imports :mod:`properties`).
+**The CLI is the only part of verify that imports upward.**  :mod:`verify.cli` is the front
+door: a command may import :mod:`model` and :mod:`properties`.  No other module of ``verify``
+imports either of them, at module level or inside a function.
 
 One definition per idea lives here for the whole bench: the DoS constraints and
 their convention (``σ = 1`` received, :mod:`verify.dos.models`), the zoom-out bounds of
