@@ -9,15 +9,27 @@ Profiles
     many more examples, random seeds; select with ``HYPOTHESIS_PROFILE=thorough``.
 """
 
+import importlib.util
 import os
 import sys
 from pathlib import Path
 
 from hypothesis import HealthCheck, settings
 
-# the tests mirror the packages (tests/verify/exact/...); the oracles are imported as
-# ``oracles.*`` from every folder
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+# The tests mirror the packages (tests/verify/exact/...) and pytest imports them with
+# --import-mode=importlib (pyproject.toml), which leaves sys.path alone: a folder tests/verify
+# on sys.path would shadow the package verify.  The oracles are a package of their own,
+# imported as ``oracles.*`` from every folder: registered here, from this folder.
+_ORACLES = Path(__file__).resolve().parent / "oracles"
+if "oracles" not in sys.modules:
+    _spec = importlib.util.spec_from_file_location("oracles", _ORACLES / "__init__.py",
+                                                   submodule_search_locations=[str(_ORACLES)])
+    _module = importlib.util.module_from_spec(_spec)
+    sys.modules["oracles"] = _module
+    _spec.loader.exec_module(_module)
+
+# the benchmarks are scripts (python tests/benchmarks/bench_x.py), not test modules
+collect_ignore = ["benchmarks"]
 
 settings.register_profile(
     "ci",
