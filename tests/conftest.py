@@ -3,8 +3,8 @@
 Profiles
 --------
 ``ci`` (default)
-    derandomized, sized so that the whole ``pytest`` run stays well within 5 minutes
-    on a 2-core machine.
+    derandomized, 40 examples unless a test says otherwise: sized so that the whole
+    ``pytest`` run (on both cores, pytest-xdist) stays within 150 s on a 2-core machine.
 ``thorough``
     many more examples, random seeds; select with ``HYPOTHESIS_PROFILE=thorough``.
 """
@@ -33,7 +33,7 @@ collect_ignore = ["benchmarks"]
 
 settings.register_profile(
     "ci",
-    max_examples=60,
+    max_examples=40,
     derandomize=True,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow],

@@ -49,7 +49,7 @@ __cpu_features__ as f; print('   numpy SIMD dispatch found:', [k for k in d if f
   "${run[@]}" pytest "${FLOAT_TESTS[@]}" || status=1
   out=$(mktemp -d)
   if "${run[@]}" dosbench reproduce --quick --out "$out/report" > "$out/log" 2>&1; then
-    echo "   dosbench reproduce --quick: exit 0 ($(grep -c ' ok$' "$out/log") rows ok)"
+    echo "   dosbench reproduce --quick: exit 0 ($(grep -m1 'rows within' "$out/log"))"
   else
     echo "   dosbench reproduce --quick: FAILED" >&2
     tail -n 5 "$out/log" >&2

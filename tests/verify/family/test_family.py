@@ -491,7 +491,8 @@ def test_slow_periodic_families_degree_two_certified(fam, mode, varpi):
 _FAMILIES = ("consensus_path4", "diag_ab", "oscillator_k")
 
 
-@pytest.mark.parametrize("name", _FAMILIES)
+@pytest.mark.parametrize("name", [pytest.param(n, marks=() if n == "consensus_path4" else pytest.mark.slow)
+                                  for n in _FAMILIES])
 def test_every_embedded_family_works_up_to_the_maximum_degree(name):
     """issue 25: --degree 6..8 raised OverflowError inside python-flint's factor (its sort of
     the factors converts coefficients to C longs).  Every degree 1..MAX_DEGREE now gives an

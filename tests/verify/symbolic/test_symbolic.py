@@ -159,8 +159,15 @@ TIMES = st.sampled_from([[0, 1], [0, 2], [0, 1, 2], [0, 2, 3], [1, 2, 4, 5]])
 
 
 @given(parametric_plants(max_n=3, max_degree=1, denominators=True), TIMES)
-@settings(max_examples=20, deadline=None)
+@settings(max_examples=12, deadline=None)
 def test_exceptional_set_one_parameter_against_brute_force(plant, times):
+    _against_brute_force(plant, times)
+
+
+@pytest.mark.slow
+@given(parametric_plants(max_n=3, max_degree=1, denominators=True), TIMES)
+@settings(max_examples=60, deadline=None)
+def test_exceptional_set_one_parameter_against_brute_force_thoroughly(plant, times):
     _against_brute_force(plant, times)
 
 
