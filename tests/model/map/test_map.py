@@ -76,8 +76,8 @@ def scheduler():
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)]
     try:
         procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address,
-                                       "--nthreads", "1", "--nworkers", "1", "--no-dashboard",
-                                       "--death-timeout", "60s"],
+                                       "--nthreads", "1", "--nworkers", "1", "--no-nanny",
+                                       "--no-dashboard", "--death-timeout", "60s"],
                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env))
         from distributed import Client
 
@@ -93,14 +93,11 @@ def scheduler():
                 time.sleep(0.3)
         yield address
     finally:
+        # one process each (the worker runs without a nanny): killed at once, nothing left
         for p in reversed(procs):
-            p.terminate()
+            p.kill()
         for p in procs:
-            try:
-                p.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait(timeout=5)
+            p.wait(timeout=10)
 
 
 def _rows(out: Path) -> list[dict]:

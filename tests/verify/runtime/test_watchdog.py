@@ -88,8 +88,9 @@ def _dosbench(*args, env=None):
 
 @pytest.fixture(scope="module")
 def big_system(tmp_path_factory):
-    """A 1024-agent ring: a 5 MB TOML file whose parsing alone takes seconds."""
-    path = tmp_path_factory.mktemp("watchdog") / "ring1024.toml"
+    """A 1024-agent ring: a 5 MB JSON file whose parsing alone takes about a second (JSON: the
+    TOML that tomli_w writes is 2.6 times larger and slower to write than this test needs)."""
+    path = tmp_path_factory.mktemp("watchdog") / "ring1024.json"
     proc = _dosbench("systems", "--ring", "1024,1/3,0", "-o", str(path))
     assert proc.returncode == 0, proc.stderr
     return path
