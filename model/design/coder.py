@@ -550,8 +550,17 @@ def zoom_out_limits(problem: DesignProblem) -> dict | None:
     ``thm:DoS_duration``: ``nu_d < 1/eta``; ``thm:DoS_frequency_duration``:
     ``nu_d < 1 - (eta - 1) nu_f`` (``eta`` = exact observability index), the ``ν_d``
     limits of :func:`verify.dos.consecutive.zoom_out_bounds` at the problem's ``ν_f``
-    (general schemes).  The designed bound is the zoom-in bound (``assum:initial_bound``);
+    (general schemes): what the ``consecutive`` zoom-out mode (``eta`` consecutive received
+    outputs) needs.  The designed bound is the zoom-in bound (``assum:initial_bound``);
     with zoom-out the coder is guaranteed only where one of these holds too.
+
+    ``general`` (issue 22): the ``general`` zoom-out mode ends with any received times whose
+    ``O({s_m})`` has full column rank (condition (C2)).  Under ``assump:duration`` that holds
+    for every admissible pattern and every ``Π_d`` exactly when ``ν_d < ν_d*``
+    (:func:`verify.observability.duration.nu_d_threshold`, Theorem 2 there; from the time the
+    zoom-out range has captured the state on, the pattern is admissible with the shifted
+    budget ``Π_d + ν_d T``, and the same ``ν_d``), so that mode's limit is the exact
+    ``ν_d*`` instead of ``1/eta``: ``nu_d`` (float) and ``nu_d_threshold`` (exact, ``"p/q"``).
     """
     if not problem.zoom_out:
         return None
@@ -563,8 +572,13 @@ def zoom_out_limits(problem: DesignProblem) -> dict | None:
     fd = None
     if problem.general:
         fd = float(frequency_duration.nu_d_intercept + frequency_duration.nu_d_slope * problem.nu_f)
+    from verify.exact.numbers import format_rational
+    from verify.observability.duration import nu_d_threshold
+
+    star = nu_d_threshold(problem.exact["A"], problem.exact["C"]).value
     return {"eta": eta, "thm:DoS_duration": float(duration.nu_d_intercept),
-            "thm:DoS_frequency_duration": fd}
+            "thm:DoS_frequency_duration": fd,
+            "general": {"nu_d": float(star), "nu_d_threshold": format_rational(star)}}
 
 
 # -- float evaluation ----------------------------------------------------------------------
@@ -1344,6 +1358,7 @@ class CoderDesign:
             "improvement": self.improvement,
             "data_rate_limit": self.data_rate.to_json(),
             "zoom_out_limits": zoom_out_limits(p),
+            **_guarantees(self),
             "method": self.search.method,
             "starts": [s.to_json() for s in self.search.starts],
             "evaluations": self.search.evaluations,
@@ -1351,6 +1366,31 @@ class CoderDesign:
             "stop_reason": self.search.stop_reason or None,
             "seconds": round(self.seconds, 4),
         }
+
+
+def _guarantees(d: "CoderDesign") -> dict:
+    """``guaranteed`` (the combined coder with the ``consecutive`` zoom-out: the certified
+    ``ν_d`` bound capped by the zoom-out theorems) and ``guaranteed_general`` (with the
+    ``general`` zoom-out: capped by the exact ``ν_d*``); both None without a ``ν_d`` bound or
+    without zoom-out.
+
+    >>> from verify.systems.files import load_system
+    >>> p = design_problem(load_system("batch_reactor"), "estimate-contractive", N=71, free="R,L")
+    >>> d = certify_design(p, paper_constants(p).transform.R.real)
+    >>> g, lo = _guarantees(d), d.certified_interval[0]
+    >>> g["guaranteed"] == min(lo, 0.5), g["guaranteed_general"] == lo   # 1/eta = 1/2, nu_d* = 1
+    (True, True)
+    """
+    p = d.problem
+    limits = zoom_out_limits(p)
+    bound = d.certified_interval[0] if p.objective == "nu_d" else (
+        d.nu_d_interval[0] if d.nu_d_interval else None)
+    if limits is None or bound is None or p.objective == "nu_f":
+        return {"guaranteed": None, "guaranteed_general": None}
+    cap = limits["thm:DoS_duration"]
+    if limits["thm:DoS_frequency_duration"] is not None:
+        cap = max(cap, limits["thm:DoS_frequency_duration"])
+    return {"guaranteed": min(bound, cap), "guaranteed_general": min(bound, limits["general"]["nu_d"])}
 
 
 def _matrix_json(M: np.ndarray):

@@ -416,7 +416,8 @@ def test_zoom_out_limits_are_the_exact_theorems(coro, general):
 
     fd, d = zoom_out_bounds(2)
     assert coro.to_json()["zoom_out_limits"] == {"eta": 2, "thm:DoS_duration": float(d.nu_d_intercept),
-                                                 "thm:DoS_frequency_duration": None}
+                                                 "thm:DoS_frequency_duration": None,
+                                                 "general": {"nu_d": 1.0, "nu_d_threshold": "1"}}
     limits = general.to_json()["zoom_out_limits"]        # estimate-general at nu_f = 0
     assert limits["thm:DoS_frequency_duration"] == float(fd.nu_d_intercept) == 1.0
 
@@ -637,3 +638,33 @@ def test_committed_fixtures_are_what_the_full_search_finds(tmp_path):
         new = load_design_file(written)
         old = load_design_file(section_v._fixture_path(name[len("beyond_"):-len(".toml")]))
         assert new.R.re == old.R.re and new.L == old.L and new.K == old.K, name
+
+
+def test_the_general_zoom_out_is_guaranteed_up_to_the_exact_threshold():
+    """Issue 22: with the general zoom-out the combined coder is guaranteed below
+    min(zoom-in bound, nu_d*) -- the batch reactor has nu_d* = 1 (L = 1, N_1 = {0}), so the
+    designed R, L coder keeps its zoom-in bound 0.668 where the consecutive zoom-out caps it at
+    1/eta = 0.5 -- and the simulation at nu_d = 0.6 converges with it under eq:DoS_rule and the
+    look-ahead attacker, while the consecutive zoom-out never gets its state bound."""
+    from model.control.coders import ZoomOutSettings, make_coders
+    from model.control.attackers import make_attacker
+    from model.control.simulate import simulate
+    from model.paper import section_v
+    from verify.dos import DosConstraints
+
+    consts = section_v.section_v_constants()
+    d = section_v.fixture_design(consts, "coro_RL")
+    doc = d.to_json()
+    lo = d.certified_interval[0]
+    assert doc["zoom_out_limits"]["general"] == {"nu_d": 1.0, "nu_d_threshold": "1"}
+    assert doc["guaranteed"] == 0.5 and doc["guaranteed_general"] == lo > 0.6
+    constants = d.zoom_in_constants()
+    dos = DosConstraints(duration=(2, "0.6"))
+    for mode, converges in (("general", True), ("consecutive", False)):
+        cfg = make_coders(d.gains(), "estimate-contractive", 71, E0=0.01, constants=constants,
+                          zoom_out=ZoomOutSettings(E0x=0.01, kappa=0.01, mode=mode))
+        for attacker in ("rule18", "lookahead"):
+            r = simulate(cfg, [0, 0.5, 0.5, 1], make_attacker(attacker, dos), 600)
+            assert r.converged == converges, (mode, attacker, r.T1)
+            if converges:
+                assert r.T1 is not None and r.final_E_R < 1e-20 * r.E_R[r.T1]

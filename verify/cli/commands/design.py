@@ -54,7 +54,8 @@ paper {R, bound, constants}, designed {bound, certified_interval,
 certified_lower, nu_d_interval, constants, certified_constants, R, L,
 from_start, exact_norms, schur_A_LC_proven} (null when no design is found,
 then also reason, failures, best_value), improvement, data_rate_limit,
-zoom_out_limits, method, starts, evaluations, complete, stop_reason, seconds,
+zoom_out_limits (with general: the exact nu_d* of the general zoom-out), guaranteed, guaranteed_general
+(the certified nu_d bound capped by the consecutive zoom-out conditions, and by nu_d*), method, starts, evaluations, complete, stop_reason, seconds,
 gains (where R, K, L came from), design_file, and with --tightness: tightness
 (list per mode and attacker: attacker, zoom_out, variable, bound, zoom_out_cap,
 capped, guaranteed, E0, x0, bracket, bracketed, empirical_threshold,
@@ -190,6 +191,13 @@ def _text(out: dict) -> str:
                      + ("" if zo["thm:DoS_frequency_duration"] is None else
                         f", thm:DoS_frequency_duration nu_d < {zo['thm:DoS_frequency_duration']:.4g}")
                      + note)
+        general = zo.get("general")
+        if general is not None:
+            lines.append(f"  general zoom-out (--zoom-out general, condition (C2) decided exactly): "
+                         f"nu_d < nu_d* = {general['nu_d_threshold']}"
+                         + ("" if out.get("guaranteed_general") is None else
+                            f"; guaranteed with it for nu_d < {out['guaranteed_general']:.6g}"
+                            f" (with the consecutive zoom-out: {out['guaranteed']:.6g})"))
     lines.append(f"  search: {len(out['starts'])} start(s), {out['method']}, {out['evaluations']} "
                  f"evaluations, {out['seconds']:.1f} s"
                  + ("" if out["complete"] else f" -- STOPPED: {out['stop_reason']}"))
