@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["plot_run", "least_N_data", "plot_least_N", "plot_least_N_surface", "png_bytes",
-           "plot_least_N_designed", "pyplot"]
+           "plot_least_N_designed", "plot_exact_region", "pyplot"]
 
 
 def pyplot():
@@ -218,5 +218,35 @@ def plot_least_N_designed(data: dict) -> bytes:
                  fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="upper left", fontsize=7)
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def plot_exact_region(facts: list[dict]) -> bytes:
+    """Condition (C2) exactly (:func:`model.paper.section_v.exact_region_facts`): the region
+    ``ν_d < ν_d*(ν_f)`` of Theorem 5 against the paper's ``thm:DoS_duration`` and
+    ``thm:DoS_frequency_duration``, one panel per plant."""
+    from fractions import Fraction
+
+    plt = pyplot()
+    fig, axes = plt.subplots(1, len(facts), figsize=(5.2 * len(facts), 4.0), squeeze=False)
+    for ax, f in zip(axes[0], facts):
+        vertices = [(float(Fraction(d)), float(Fraction(nf))) for d, nf in f["region"]]
+        if vertices:
+            ax.fill([v[1] for v in vertices], [v[0] for v in vertices], color="tab:green", alpha=0.25,
+                    label=f"exact: (C2) for every admissible pattern, nu_d* = {f['nu_d_threshold']}")
+        eta = f["eta"]
+        nu_f = np.linspace(0, 0.5, 101)
+        ax.plot(nu_f, np.full_like(nu_f, 1 / eta), "r--", lw=1.2, label=f"thm:DoS_duration: 1/eta = 1/{eta}")
+        ax.plot(nu_f, np.clip(1 - (eta - 1) * nu_f, 0, 1), "b:", lw=1.5,
+                label=f"thm:DoS_frequency_duration: 1 - {eta - 1} nu_f")
+        ax.set_xlim(0, 0.5)
+        ax.set_ylim(0, 1.02)
+        ax.set_xlabel("DoS frequency bound $\\nu_f$")
+        ax.set_ylabel("DoS duration bound $\\nu_d$")
+        ax.set_title(f"{f['system']} (eta = {eta}, L = {f['period']})"
+                     + (": the paper's conditions are exact" if f["paper_is_exact"] else ""), fontsize=10)
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper right", fontsize=7)
     fig.tight_layout()
     return png_bytes(fig)

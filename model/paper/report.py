@@ -18,12 +18,13 @@ import json
 
 from model.paper.section_v import N_PAPER, TOLERANCE
 
-__all__ = ["text_table", "html_report", "report_document", "beyond_text"]
+__all__ = ["text_table", "html_report", "report_document", "beyond_text", "region_text"]
 
 
 def report_document(consts: dict, rows: list[dict], claims: list[dict], figure_data: dict,
                     figure_files: list[str], simulations: list[dict], tightness: list[dict],
-                    decision: dict, timing: dict, beyond: dict | None = None) -> dict:
+                    decision: dict, timing: dict, beyond: dict | None = None,
+                    exact_region: list | None = None) -> dict:
     """The ``report.json`` document (module docstring)."""
     coro, thm, origin = consts["coro"], consts["thm"], consts["origin"]
     return {
@@ -50,6 +51,7 @@ def report_document(consts: dict, rows: list[dict], claims: list[dict], figure_d
         "simulations": simulations,
         "tightness": tightness,
         "beyond_paper": beyond,
+        "exact_region": exact_region,
         "decision": decision,
         "timing": timing,
         "all_ok": all(r["ok"] for r in rows),
@@ -107,6 +109,25 @@ def beyond_text(beyond: dict) -> str:
     return "\n".join(lines)
 
 
+def region_text(facts: list[dict]) -> str:
+    """Condition (C2) exactly against the paper's zoom-out conditions, as text (one block per plant).
+
+    >>> print(region_text([{"system": "p", "eta": 2, "nu_d_threshold": "1", "paper_is_exact": False,
+    ...                     "rows": [{"nu_f": "0", "exact_nu_d": "1", "paper_nu_d": "1", "agree": True}]}]))
+    condition (C2) exactly (verify/observability/region.py) vs thm:DoS_duration / thm:DoS_frequency_duration:
+      p (eta = 2): nu_d* = 1; nu_f = 0: exact nu_d < 1, paper nu_d < 1 [the paper's conditions are not exact]
+    """
+    lines = ["condition (C2) exactly (verify/observability/region.py) vs thm:DoS_duration / "
+             "thm:DoS_frequency_duration:"]
+    for f in facts:
+        cells = "; ".join(f"nu_f = {r['nu_f']}: exact nu_d < {r['exact_nu_d']}, paper nu_d < {r['paper_nu_d']}"
+                          for r in f["rows"])
+        lines.append(f"  {f['system']} (eta = {f['eta']}): nu_d* = {f['nu_d_threshold']}; {cells}"
+                     + (" [the paper's conditions are exact]" if f["paper_is_exact"] else
+                        " [the paper's conditions are not exact]"))
+    return "\n".join(lines)
+
+
 def _tr(cells: list[str], ok: bool | None = None) -> str:
     """One table row of already escaped cells; ``ok`` colours it (class ok / bad)."""
     cls = "" if ok is None else f" class='{'ok' if ok else 'bad'}'"
@@ -157,6 +178,17 @@ zoom-out cap (thm:DoS_duration, eta = {zo['eta']}): nu_d &lt; {zo['thm:DoS_durat
 <table><tr><th>theorem</th><th>free</th><th>attacker</th><th>coder</th><th>variable</th><th>bound</th>
 <th>closed loop stops converging at</th><th>note</th></tr>{btight}</table>
 """
+    region_rows = "".join(
+        _tr([esc(f["system"]), str(f["eta"]), _code(f["nu_d_threshold"]), esc(r["nu_f"]),
+             _code(r["exact_nu_d"]), _code(r["paper_nu_d"]), "yes" if r["agree"] else "no"], r["agree"])
+        for f in report.get("exact_region") or [] for r in f["rows"])
+    region_html = "" if not region_rows else f"""<h2>Condition (C2) exactly, against the paper's zoom-out conditions</h2>
+<p>The largest nu_d with (C2) for every admissible pattern, every Pi_d, Pi_f (Theorem 5 of
+verify/observability/region.py), beside max(1/eta, 1 - (eta - 1) nu_f) (thm:DoS_duration,
+thm:DoS_frequency_duration); figure fig_exact_region.png.</p>
+<table><tr><th>plant</th><th>eta</th><th>nu_d*</th><th>nu_f</th><th>exact: nu_d &lt;</th>
+<th>paper: nu_d &lt;</th><th>equal</th></tr>{region_rows}</table>
+"""
     dec = esc(json.dumps(report["decision"]))
     timing = esc(json.dumps({k: round(v, 2) for k, v in report["timing"].items()}))
     figs = "".join(
@@ -181,7 +213,7 @@ tr.ok td:nth-child(6){{color:#070}}figure{{display:inline-block;margin:6px}}img{
 <h2>Empirical tightness (bisection on the closed loop)</h2>
 <table><tr><th>theorem</th><th>attacker</th><th>variable</th><th>paper bound</th><th>our bound</th>
 <th>empirical threshold</th><th>note</th></tr>{tight}</table>
-{beyond_html}<h2>Decision procedure facts</h2><pre>{dec}</pre>
+{beyond_html}{region_html}<h2>Decision procedure facts</h2><pre>{dec}</pre>
 <h2>Timing (s)</h2><pre>{timing}</pre>
 <h2>Figures</h2>{figs}
 </body></html>

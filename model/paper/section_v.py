@@ -48,7 +48,7 @@ __all__ = ["TOLERANCE", "N_PAPER", "X0", "E0", "KAPPA", "SIM_STEPS", "TIGHTNESS"
            "BEYOND_CASES", "BEYOND_SEARCH", "BEYOND_FIXTURES", "BEYOND_TIGHTNESS", "BEYOND_THM_NU_D",
            "BEYOND_PLANS", "GAIN_TOLERANCE", "fixture_design", "beyond_designs",
            "beyond_tightness_tasks", "beyond_section", "write_beyond_fixtures", "beyond_the_paper",
-           "beyond_figure_data", "zoom_cap"]
+           "beyond_figure_data", "zoom_cap", "REGION_SYSTEMS", "REGION_NU_F", "exact_region_facts"]
 
 TOLERANCE = 0.02
 N_PAPER = 71
@@ -362,6 +362,64 @@ def decision_facts(consts: dict) -> dict:
         patterns[str(varpi)] = r.worst_case_pattern
     return {"max_varpi": max_varpi(system.A, system.C), "worst_time": times,
             "worst_time_pattern": patterns}
+
+
+# -- condition (C2) exactly, against the paper's zoom-out conditions (issue 22) ------------------
+
+#: The plants of the exact-region table: Section V's batch reactor and ``ex:cycle`` with n = 4.
+REGION_SYSTEMS = ("batch_reactor", "circulant4")
+#: The frequency rates of the table (exact).
+REGION_NU_F = ("0", "1/10", "1/5", "1/4", "3/10", "2/5", "1/2")
+
+
+def exact_region_facts() -> list[dict]:
+    """Condition (C2) under ``assump:duration`` and ``assump:freq``, exactly, beside the paper.
+
+    Per plant of :data:`REGION_SYSTEMS`: ``ν_d*`` (:func:`verify.observability.duration.nu_d_threshold`,
+    Theorem 2 there), the exact asymptotic region (:func:`verify.observability.region.frequency_region`,
+    Theorem 5: ``ν_d < ν_d*(ν_f)``), and the paper's sufficient conditions for (C2) through the
+    zoom-out stage, ``thm:DoS_duration`` (``ν_d < 1/η``) and ``thm:DoS_frequency_duration``
+    (``ν_d < 1 - (η - 1) ν_f``), either of which suffices.  ``rows`` compares
+    ``ν_d*(ν_f)`` with ``max(1/η, 1 - (η - 1) ν_f)`` at :data:`REGION_NU_F`, exactly;
+    ``paper_is_exact`` says whether they agree at every one.
+
+    Examples
+    --------
+    >>> facts = {f["system"]: f for f in exact_region_facts()}
+    >>> facts["circulant4"]["nu_d_threshold"], facts["circulant4"]["paper_is_exact"]
+    ('1/4', True)
+    >>> facts["batch_reactor"]["nu_d_threshold"], facts["batch_reactor"]["paper_is_exact"]
+    ('1', False)
+    """
+    from fractions import Fraction
+
+    from verify.exact.numbers import format_rational
+    from verify.observability.duration import nu_d_threshold
+    from verify.observability.primitives import observability_index
+    from verify.observability.region import frequency_region
+    from verify.systems.files import load_system
+
+    out = []
+    for name in REGION_SYSTEMS:
+        s = load_system(name)
+        eta = observability_index(s.A, s.C)
+        star = nu_d_threshold(s.A, s.C)
+        region = frequency_region(s.A, s.C)
+        rows = []
+        for text in REGION_NU_F:
+            f = Fraction(text)
+            exact = region.nu_d_at(f)
+            paper = max(Fraction(1, eta), 1 - (eta - 1) * f)
+            rows.append({"nu_f": text, "exact_nu_d": format_rational(exact),
+                         "paper_nu_d": format_rational(max(paper, Fraction(0))),
+                         "agree": exact == max(paper, Fraction(0))})
+        out.append({"system": name, "eta": eta, "period": star.period,
+                    "nu_d_threshold": format_rational(star.value),
+                    "region": [[format_rational(d), format_rational(f)] for d, f in region.vertices],
+                    "paper": {"thm:DoS_duration": format_rational(Fraction(1, eta)),
+                              "thm:DoS_frequency_duration": f"1 - {eta - 1} nu_f"},
+                    "rows": rows, "paper_is_exact": all(r["agree"] for r in rows)})
+    return out
 
 
 # -- beyond the paper: the designed coder (issue 15) ------------------------------------------

@@ -209,6 +209,13 @@ def test_reproduce_quick_end_to_end(tmp_path, capsys):
         assert t["bracketed"], t
         assert abs(t["empirical_threshold"] - t["bound_ours"]) <= 0.15 * t["bound_ours"], t
     assert doc["decision"]["max_varpi"] == "unbounded"
+    # issue 22: condition (C2) exactly beside the paper's zoom-out conditions (exact rationals)
+    region = {f["system"]: f for f in doc["exact_region"]}
+    assert region["batch_reactor"]["nu_d_threshold"] == "1" and not region["batch_reactor"]["paper_is_exact"]
+    assert region["circulant4"]["nu_d_threshold"] == "1/4" and region["circulant4"]["paper_is_exact"]
+    assert region["circulant4"]["region"] == [["0", "0"], ["1", "0"], ["1/4", "1/4"], ["1/4", "1/2"],
+                                              ["0", "1/2"]]
+    assert "Condition (C2) exactly" in (out / "report.html").read_text()
     html = (out / "report.html").read_text()
     assert html.count("data:image/png;base64,") == len(reproduce.FIGURES)
     first = html.split("data:image/png;base64,")[1].split("'")[0]

@@ -71,7 +71,7 @@ __all__ = ["add_arguments", "run", "FIGURES", "DESIGN_FILES", "DEFAULT_TIMEOUT",
 
 FIGURES = ("fig_Nnud.png", "fig_Nnudf_3d.png", "fig_Nnudf_contour.png", "fig_Nnud_origin.png",
            "fig_stable.png", "fig_unstable.png", "fig_stable_freq.png", "fig_unstable_freq.png",
-           "fig_Nnud_designed.png")
+           "fig_Nnud_designed.png", "fig_exact_region.png")
 #: Design files of the "beyond the paper" section (``model.paper.section_v.beyond_the_paper`` keys).
 DESIGN_FILES = ("design_coro_R.toml", "design_coro_RL.toml", "design_thm_R.toml")
 #: Every file written into --out.
@@ -123,7 +123,7 @@ def run(args) -> int:
     if args.json:
         print_json(doc)
     else:
-        _print_text(args, rows, sims, tight, decision, beyond)
+        _print_text(args, rows, sims, tight, decision, beyond, doc["exact_region"])
     return 0 if doc["all_ok"] else 1
 
 
@@ -166,6 +166,15 @@ def _designed_figure_task(consts, designs, quick):
             "lines": ["  [5/6] fig:Nnud with the designed coders drawn"]}
 
 
+def _exact_region_task():
+    from model.paper import plotting, section_v
+
+    facts = section_v.exact_region_facts()
+    return {"facts": facts, "image": plotting.plot_exact_region(facts),
+            "lines": [f"  exact (C2) region: {f['system']} nu_d* = {f['nu_d_threshold']}"
+                      for f in facts]}
+
+
 def _work(args, progress, stats, timing):
     """The six stages, under the command's time limit.
 
@@ -204,7 +213,8 @@ def _work(args, progress, stats, timing):
              + section_v.tightness_tasks(consts, args.quick)
              + section_v.beyond_tightness_tasks(designs, args.quick)
              + [ReproduceTask("beyond_paper", "figure", 500,
-                              lambda: _designed_figure_task(consts, designs, args.quick))])
+                              lambda: _designed_figure_task(consts, designs, args.quick)),
+                ReproduceTask("exact_region", "exact (C2) region", 300, _exact_region_task)])
     workers = worker_count(args.workers, len(tasks))
     stats["stage"] = "[2/6]-[5/6] figures, time responses, tightness, beyond the paper"
     progress(f"[2/6] figures, [3/6] time responses, [4/6] empirical tightness (bisection"
@@ -226,9 +236,12 @@ def _work(args, progress, stats, timing):
         sims.append(r["record"])
     tight = [r["record"] for r in by_stage["tightness"]]
     *beyond_runs, designed_fig = by_stage["beyond_paper"]
+    region = by_stage["exact_region"][0]
+    timing["exact_region"] = region["seconds"]
     data["fig:Nnud_designed"] = designed_fig["data"]
-    images = {name: images[name] for name in FIGURES[:-1]}
     images["fig_Nnud_designed.png"] = designed_fig["image"]
+    images["fig_exact_region.png"] = region["image"]
+    images = {name: images[name] for name in FIGURES}
     beyond = section_v.beyond_section(consts, designs, [x for r in beyond_runs for x in r["records"]],
                                       quick=args.quick, search=args.search, seconds=design_seconds,
                                       notes=notes)
@@ -242,11 +255,11 @@ def _work(args, progress, stats, timing):
     timing["total"] = time.perf_counter() - t_all
     timing["workers"] = workers
     doc = report.report_document(consts, rows, claims, data, list(images), sims, tight, decision,
-                                 timing, beyond=beyond)
+                                 timing, beyond=beyond, exact_region=region["facts"])
     return doc, images, designs_text, rows, sims, tight, decision, beyond
 
 
-def _print_text(args, rows, sims, tight, decision, beyond) -> None:
+def _print_text(args, rows, sims, tight, decision, beyond, region) -> None:
     from pathlib import Path
 
     from model.paper import report, section_v
@@ -267,4 +280,6 @@ def _print_text(args, rows, sims, tight, decision, beyond) -> None:
           f"{decision['worst_time']}")
     print()
     print(report.beyond_text(beyond))
+    print()
+    print(report.region_text(region))
     print(f"report: {Path(args.out) / 'report.html'}")
