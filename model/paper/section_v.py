@@ -569,6 +569,7 @@ def _design_record(key: str, label: str, d, paper_printed: float, source: str) -
             "designed_float": d.value, "certified_interval": list(d.certified_interval),
             "certified_lower": lo, "improvement": d.improvement,
             "zoom_out_cap": cap, "guaranteed_with_zoom_out": lo if cap is None else min(lo, cap),
+            "guaranteed_general": doc["guaranteed_general"],
             "limit_N_inf": limit[0], "constants": doc["designed"]["certified_constants"],
             "R": _matrix_json(d.R_float), "L": _matrix_json(d.L_float),
             "from_start": d.origin, "source": source, "design_file": f"design_{key}.toml"}

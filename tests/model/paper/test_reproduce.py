@@ -245,6 +245,7 @@ def _check_beyond_the_paper(doc, out, text, html):
         lo, hi = d["certified_interval"]
         assert d["paper_bound"] <= lo <= hi and lo <= d["designed_float"] + 1e-12
         assert d["guaranteed_with_zoom_out"] == min(lo, 0.5)
+        assert d["guaranteed_general"] == lo                 # nu_d* = 1: the zoom-in bound (issue 22)
     # the committed fixture's certificate is what this run proves again
     for key, d in designs.items():
         fixture = load_design_file(section_v._fixture_path(key))

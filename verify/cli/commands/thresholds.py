@@ -42,6 +42,8 @@ duration}, with --Pi-d and --nu-d the exact verdict and worst time in duration).
 
 from __future__ import annotations
 
+from fractions import Fraction
+
 import sys
 
 from model.control.conditions import SCHEMES
@@ -202,6 +204,16 @@ def run(args) -> int:
     from verify.cli.commands._duration import exact_lines
 
     lines += ["  " + line for line in exact_lines(zo["exact"])]
+    star = (zo.get("exact") or {}).get("nu_d_threshold")
+    if star is not None and N is not None and out["nu_d_intercept"] is not None and zo["eta"] is not None:
+        cap = float(Fraction(zo["thm:DoS_duration"]["nu_d_intercept_exact"]))
+        line = f"{out['nu_d_intercept']:.4f}" + (f" {out['nu_d_slope']:+.4f} nu_f" if general else "")
+        lines.append(f"  the combined coder at N = {N} is guaranteed for nu_d < min({line}, cap): "
+                     f"cap = 1/eta = {zo['thm:DoS_duration']['nu_d_intercept_exact']}"
+                     + (f" (or 1 - {zo['eta'] - 1} nu_f)" if general else "")
+                     + f" with the consecutive zoom-out, cap = nu_d* = {star} with --zoom-out general"
+                     + (" (the zoom-in bound binds either way)"
+                        if not general and out["nu_d_intercept"] <= min(cap, float(Fraction(star))) else ""))
     print("\n".join(lines))
     return 0 if ok else 1
 
