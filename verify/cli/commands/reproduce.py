@@ -36,23 +36,33 @@ certified bounds beside the paper's, the data-rate limit, the zoom-out cap,
 fig_Nnud_designed.png (fig:Nnud with the designed coders' curves), the design
 files design_coro_R.toml, design_coro_RL.toml, design_thm_R.toml (usable with
 simulate/thresholds --R FILE), and where the closed loop with each designed
-coder stops converging (eq:DoS_rule and look-ahead attackers).  The full run
-searches (model.paper.section_v.BEYOND_SEARCH: the paper's R as the one start,
-hybrid method, seed 0); --quick certifies the committed fixtures
-model/paper/data/beyond_*.toml (written by that same search) instead.
+coder stops converging (eq:DoS_rule and look-ahead attackers).  The designs are
+the committed fixtures model/paper/data/beyond_*.toml, certified again in every
+run for the exact R, K, L each holds (the same certificate on every machine; a
+gain that differs from the one recomputed here by more than 1e-9 is one note
+line); --search runs the search that wrote them instead
+(model.paper.section_v.BEYOND_SEARCH: the paper's R as the one start, hybrid
+method, seed 0).
+
+Condition (C2) exactly (issue 22): fig_exact_region.png and a table, the exact
+region of verify/observability/region.py beside thm:DoS_duration and
+thm:DoS_frequency_duration for the batch reactor and circulant4.
 
 --quick limits the tightness search (fewer bisection steps, shorter horizon)
-for tests.  Progress lines go to stderr with --progress (or when stderr is a
-terminal): the six stages and each bisection step of the tightness search.
-The figures, the design files, report.json and report.html are written together at
-the end, all or nothing.
+for tests.  The figures, the time responses and the twelve bisections run side by
+side on --workers processes (default DOSBENCH_WORKERS, else every core; 1 runs
+everything in this process, with the same report).  Progress lines go to stderr
+with --progress (or when stderr is a terminal): the stages, and each search's
+bisection steps when it finishes.  The figures, the design files, report.json and
+report.html are written together at the end, all or nothing.
 
 report.json keys: system, setup, rows (list of {quantity, label, paper, ours,
 rel_diff, ok, note}), claims, constants, figures, simulations, tightness,
 beyond_paper (N, search, designs, data_rate_limit, zoom_out_limits,
-tightness, tightness_settings, figure, design_files, note), decision, timing
-({constants, figures, simulations, tightness, beyond_paper, decision, total}
-in seconds), all_ok.
+tightness, tightness_settings, figure, design_files, note), exact_region,
+decision, timing ({constants, figures, simulations, tightness, beyond_paper,
+exact_region, decision: seconds of work per stage; total: wall-clock seconds;
+workers}), all_ok.
 """
 
 from __future__ import annotations
