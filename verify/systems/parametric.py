@@ -27,13 +27,13 @@ from verify.exact.numbers import format_rational
 from verify.symbolic.exceptional import (PARAMETRIC_KEYS, ExceptionalSet, SymbolicMatrix, _is_point, _parameters,
                              _poles, exceptional_set, parse_point, point_text, realize_at,
                              symbolic_matrix, symbolic_observability_matrix)
-from verify.systems.system import System
+from verify.systems.system import PlantShape, System
 
 __all__ = ["ParametricSystem", "parse_parametric_system"]
 
 
 @dataclass(frozen=True)
-class ParametricSystem:
+class ParametricSystem(PlantShape):
     """A discrete-time family ``x_{k+1} = A(p) x_k + B(p) u_k``, ``y_k = C(p) x_k`` over ``Q(p)``.
 
     Read from a system file with the key ``parameters`` (:func:`verify.systems.files.load_system`
@@ -89,18 +89,6 @@ class ParametricSystem:
     @property
     def parameter_names(self) -> tuple[str, ...]:
         return tuple(p.name for p in self.parameters)
-
-    @property
-    def n(self) -> int:
-        return self.A.nrows()
-
-    @property
-    def outputs(self) -> int:
-        return self.C.nrows()
-
-    @property
-    def inputs(self) -> int:
-        return 0 if self.B is None else self.B.ncols()
 
     def matrices(self) -> list[SymbolicMatrix]:
         return [M for M in (self.A, self.B, self.C) if M is not None]

@@ -24,11 +24,32 @@ import flint
 from verify.exact.matrices import matrix_to_strings
 from verify.exact.numbers import format_rational
 
-__all__ = ["System"]
+__all__ = ["System", "PlantShape"]
+
+
+class PlantShape:
+    """``n``, ``outputs`` and ``inputs`` of a plant with matrices ``A``, ``C`` and an optional
+    ``B`` (exact or over ``Q(p)``): :class:`System` and
+    :class:`verify.systems.parametric.ParametricSystem` share them."""
+
+    @property
+    def n(self) -> int:
+        """State dimension ``n_x``."""
+        return self.A.nrows()
+
+    @property
+    def outputs(self) -> int:
+        """Output dimension ``n_y``."""
+        return self.C.nrows()
+
+    @property
+    def inputs(self) -> int:
+        """Input dimension ``n_u`` (0 without ``B``)."""
+        return 0 if self.B is None else self.B.ncols()
 
 
 @dataclass(frozen=True)
-class System:
+class System(PlantShape):
     """A plant ``x_{k+1} = A x_k + B u_k``, ``y_k = C x_k`` with exact matrices.
 
     ``A``, ``B``, ``C`` are always the discrete-time matrices the bench works with;
@@ -60,21 +81,6 @@ class System:
     description: str = ""
     design: dict = field(default_factory=dict)
     source: str = ""
-
-    @property
-    def n(self) -> int:
-        """State dimension ``n_x``."""
-        return self.A.nrows()
-
-    @property
-    def outputs(self) -> int:
-        """Output dimension ``n_y``."""
-        return self.C.nrows()
-
-    @property
-    def inputs(self) -> int:
-        """Input dimension ``n_u`` (0 without ``B``)."""
-        return 0 if self.B is None else self.B.ncols()
 
     def to_dict(self) -> dict:
         """The system as a JSON-ready dict of exact strings (the file format)."""
