@@ -249,7 +249,7 @@ def automaton_worst_time(A: Any, C: Any, aut: Automaton, mode: str = "observabil
                          max_states: int | None = None, timeout: float | None = None) -> AutomatonResult:
     """The exact worst time under the automaton, or a lasso certificate (Theorem 6)."""
     from verify.observability.decide import _prepare
-    from verify.observability.duration import _equations, closed_residue_sets
+    from verify.observability.duration import closed_residue_sets, residue_equations
     from verify.observability.explore import _Encoding
 
     A = exact_matrix(A, name="A", square=True)
@@ -261,8 +261,7 @@ def automaton_worst_time(A: Any, C: Any, aut: Automaton, mode: str = "observabil
         enc = _Encoding(A, C, mode)
         L = _prepare(A, C).period
         invertible = A.det() != 0
-        E = _equations(A, C, L)
-        H = [E * (A ** a) for a in range(L)]
+        H = residue_equations(A, C, L)
         family = [(frozenset(R), Subspace.from_columns(V)) for R, V in closed_residue_sets(H, n, L)]
         An = matrix_power(A, n)
         lassos: dict = {}

@@ -134,7 +134,7 @@ from verify.observability.primitives import check_pair, unobservable_subspace, v
 from verify.exact.subspaces import Subspace
 
 __all__ = ["Threshold", "DurationResult", "nu_d_threshold", "duration_worst_time",
-           "validate_duration", "deadline", "closed_residue_sets"]
+           "validate_duration", "deadline", "closed_residue_sets", "residue_equations"]
 
 #: Child computations remembered per (kernel, time) (memory bound).
 _CACHE_ENTRIES = 2_000_000
@@ -189,6 +189,21 @@ def _is_zero(M: flint.fmpq_mat) -> bool:
 def _equations(A: flint.fmpq_mat, C: flint.fmpq_mat, L: int) -> flint.fmpq_mat:
     """Rows ``E`` with ``ker E = N_L``, the unobservable subspace of ``(C, A^L)``."""
     return unobservable_subspace(A ** L, C).equations()
+
+
+def residue_equations(A: flint.fmpq_mat, C: flint.fmpq_mat, L: int,
+                      E: flint.fmpq_mat | None = None) -> list:
+    """``H[a] = E A^a`` for ``a ∈ Z_L``: ``ker H[a] = U_a = {y : A^a y ∈ N_L}``, so
+    ``V_R = ∩_{a ∈ R} ker H[a]`` (the input of :func:`closed_residue_sets`).  ``E`` (rows with
+    ``ker E = N_L``) is computed unless the caller has it; the powers are built one by one.
+
+    >>> [h.tolist() for h in residue_equations(exact_matrix([[0, 1], [1, 0]]), exact_matrix([[1, 0]]), 2)]
+    [[[-1, 0]], [[0, -1]]]
+    """
+    H = [_equations(A, C, L) if E is None else E]
+    for _ in range(1, L):
+        H.append(H[-1] * A)
+    return H
 
 
 def closed_residue_sets(H: list, dim: int, L: int, *, minimum: int = 0, contain: int | None = None,
@@ -351,7 +366,7 @@ def nu_d_threshold(A: Any, C: Any, mode: str = "observability") -> Threshold:
         return Threshold(Fraction(1), False, L, (), basis, 0,
                          f"N_L = {{0}}{where} (L = {L}): every nonempty R has V_R = {{0}}, so "
                          "m* = 0 and nu_d* = 1 (nu_d = 1 admits losing everything)")
-    H = [E * (part.A ** a) for a in range(L)]
+    H = residue_equations(part.A, part.C, L, E)
     found = closed_residue_sets([_mod_p(h) for h in H], r, L, contain=0, best_only=True,
                                 nullspace_of=_nmod_nullspace)
     best = None

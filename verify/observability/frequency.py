@@ -112,7 +112,7 @@ def frequency_worst_time(A: Any, C: Any, duration, frequency, mode: str = "obser
     from verify.observability.automaton import AutomatonResult, _hidden_x0
     from verify.observability.decide import _prepare
     from verify.dos.models import DosConstraints
-    from verify.observability.duration import _equations, closed_residue_sets
+    from verify.observability.duration import closed_residue_sets, residue_equations
     from verify.observability.explore import _Encoding
     from verify.observability.region import lower_chain, pattern_points, _phi
 
@@ -127,8 +127,7 @@ def frequency_worst_time(A: Any, C: Any, duration, frequency, mode: str = "obser
         enc = _Encoding(A, C, mode)
         L = _prepare(A, C).period
         invertible = A.det() != 0
-        E = _equations(A, C, L)
-        H = [E * (A ** a) for a in range(L)]
+        H = residue_equations(A, C, L)
         family = []
         for R, V in closed_residue_sets(H, n, L):
             if len(R) < L and _phi(lower_chain(pattern_points(R, L)), nu_f) > nu_d:

@@ -148,7 +148,7 @@ def frequency_region(A: Any, C: Any, mode: str = "observability") -> Region:
     [(Fraction(0, 1), Fraction(0, 1)), (Fraction(1, 1), Fraction(0, 1)), (Fraction(1, 1), Fraction(1, 2)), (Fraction(0, 1), Fraction(1, 2))]
     """
     from verify.observability.decide import _prepare
-    from verify.observability.duration import _equations, closed_residue_sets
+    from verify.observability.duration import closed_residue_sets, residue_equations
 
     A = exact_matrix(A, name="A", square=True)
     C = exact_matrix(C, name="C")
@@ -164,8 +164,7 @@ def frequency_region(A: Any, C: Any, mode: str = "observability") -> Region:
         return Region([], True, {}, L, "A is nilpotent: every pair (nu_d, nu_f) works")
     if not unobservable_subspace(part.A, part.C).is_zero():
         return Region([], False, {}, L, "(C, A) is not observable: nothing is ever resolved")
-    E = _equations(part.A, part.C, L)
-    H = [E * (part.A ** a) for a in range(L)]
+    H = residue_equations(part.A, part.C, L)
     sets = [R for R, _ in closed_residue_sets(H, r, L)]
     maximal = [R for R in sets if not any(set(R) < set(S) for S in sets)]
     chains = {R: lower_chain(pattern_points(R, L)) for R in maximal}
