@@ -507,14 +507,13 @@ def fixture_design(consts: dict, key: str, *, notes: list | None = None):
                           kind=f"fixture {BEYOND_FIXTURES[key]}")
 
 
-def beyond_designs(consts: dict, *, search: bool = False, quick: bool = False,
+def beyond_designs(consts: dict, *, search: bool = False,
                    progress: Callable[[str], None] | None = None, notes: list | None = None) -> dict:
     """The designed coders of :data:`BEYOND_CASES`: ``{key: CoderDesign}``.
 
     Default: the committed fixtures (:func:`fixture_design`: certified here, the search
     skipped).  ``search=True``: :func:`model.design.coder.design_coder` with
     :data:`BEYOND_SEARCH` (the search that wrote the fixtures, on this machine's floats).
-    ``quick`` is accepted for the callers of earlier releases and changes nothing here.
     """
     from model.design.coder import design_coder
 

@@ -161,9 +161,11 @@ def process_map(fn: Callable[[Any], Any], tasks: Sequence[Any], *, workers: Any 
             for future in finished:
                 i = pending.pop(future)
                 status, value = future.result()
-                if status == "budget":
-                    raise BudgetExhausted(f"time limit of {deadline.seconds:g} s exhausted"
-                                          + (f" ({deadline.what})" if deadline.what else ""), value)
+                if status == "budget":      # the caller's deadline, or a limit the task set itself
+                    what = "a task's time limit" if deadline is None else (
+                        f"time limit of {deadline.seconds:g} s"
+                        + (f" ({deadline.what})" if deadline.what else ""))
+                    raise BudgetExhausted(f"{what} exhausted", value)
                 results[i] = value
                 if done is not None:
                     done(i, value)

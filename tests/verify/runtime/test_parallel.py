@@ -81,3 +81,16 @@ def test_reproduce_bad_workers_is_exit_2_before_any_work(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "workers must be an integer between 1 and" in err and len(err.strip().splitlines()) == 1
     assert not out.exists()
+
+
+def _own_limit(_):
+    from verify.runtime.budget import time_limit
+
+    with time_limit(1e-9, what="inner"):
+        time.sleep(0.001)
+        _stuck(None)
+
+
+def test_a_limit_a_task_sets_itself_comes_back_as_budget_exhausted():
+    with pytest.raises(BudgetExhausted, match="a task's time limit exhausted"):
+        process_map(_own_limit, [1, 2], workers=2)
