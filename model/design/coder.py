@@ -1335,6 +1335,7 @@ class CoderDesign:
 
     def to_json(self) -> dict:
         p = self.problem
+        limits = zoom_out_limits(p)
         return {
             "system": p.system, "scheme": p.scheme, "theorem": p.label, "N": self.N,
             "objective": p.objective,
@@ -1357,8 +1358,8 @@ class CoderDesign:
             },
             "improvement": self.improvement,
             "data_rate_limit": self.data_rate.to_json(),
-            "zoom_out_limits": zoom_out_limits(p),
-            **_guarantees(self),
+            "zoom_out_limits": limits,
+            **_guarantees(self, limits),
             "method": self.search.method,
             "starts": [s.to_json() for s in self.search.starts],
             "evaluations": self.search.evaluations,
@@ -1368,7 +1369,7 @@ class CoderDesign:
         }
 
 
-def _guarantees(d: "CoderDesign") -> dict:
+def _guarantees(d: "CoderDesign", limits: dict | None = None) -> dict:
     """``guaranteed`` (the combined coder with the ``consecutive`` zoom-out: the certified
     ``ν_d`` bound capped by the zoom-out theorems) and ``guaranteed_general`` (with the
     ``general`` zoom-out: capped by the exact ``ν_d*``); both None without a ``ν_d`` bound or
@@ -1382,7 +1383,7 @@ def _guarantees(d: "CoderDesign") -> dict:
     (True, True)
     """
     p = d.problem
-    limits = zoom_out_limits(p)
+    limits = zoom_out_limits(p) if limits is None else limits
     bound = d.certified_interval[0] if p.objective == "nu_d" else (
         d.nu_d_interval[0] if d.nu_d_interval else None)
     if limits is None or bound is None or p.objective == "nu_f":
