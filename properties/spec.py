@@ -299,10 +299,9 @@ def _parse_design(table: Any, source: str) -> dict:
 
 def _float(value: Any, where: str) -> float:
     """An exact number of the spec as a float (:func:`model.control.floats.to_float`: ``1e400`` has none)."""
-    if isinstance(value, bool):
-        raise SystemFileError(f"{where} must be a number, got {value!r}")
+    number = _number(value, where)
     try:
-        return to_float(value, where)
+        return to_float(number, where)
     except DosbenchError as exc:
         raise SystemFileError(str(exc)) from None
 

@@ -88,6 +88,14 @@ def _check_order(lo: Any, hi: Any, lo_name: str, hi_name: str) -> None:
         raise InvalidArgument(f"{lo_name}={lo!r} must not exceed {hi_name}={hi!r}")
 
 
+def _dimension_range(min_n: Any, max_n: Any) -> tuple[int, int]:
+    """``(min_n, max_n)`` checked: whole numbers at least 1, in order."""
+    lo_n = _check_int(min_n, "min_n", 1)
+    hi_n = _check_int(max_n, "max_n", 1)
+    _check_order(lo_n, hi_n, "min_n", "max_n")
+    return lo_n, hi_n
+
+
 def _exact(value: Any, name: str) -> Fraction:
     if isinstance(value, bool) or value is None:
         raise InvalidArgument(f"{name} must be a number, got {value!r}")
@@ -355,9 +363,7 @@ def exact_spectrum_plants(*, eigenvalues: Sequence[Any] | None = None, min_n: in
             raise InvalidArgument("eigenvalues must not be empty")
         spectrum_strategy: SearchStrategy[list[Fraction]] = st.just(fixed)
     else:
-        lo_n = _check_int(min_n, "min_n", 1)
-        hi_n = _check_int(max_n, "max_n", 1)
-        _check_order(lo_n, hi_n, "min_n", "max_n")
+        lo_n, hi_n = _dimension_range(min_n, max_n)
         values = rationals(min_value=min_eigenvalue, max_value=max_eigenvalue,
                            max_denominator=max_denominator)
         spectrum_strategy = st.lists(values, min_size=lo_n, max_size=hi_n)
@@ -729,9 +735,7 @@ def designed_plants(*, min_n: int = 2, max_n: int = 3, outputs: int = 1, inputs:
     ...
     verify.runtime.errors.InvalidArgument: min_unstable must be >= 1 (an unstable eigenvalue), got 1/2
     """
-    lo_n = _check_int(min_n, "min_n", 1)
-    hi_n = _check_int(max_n, "max_n", 1)
-    _check_order(lo_n, hi_n, "min_n", "max_n")
+    lo_n, hi_n = _dimension_range(min_n, max_n)
     p = _check_int(outputs, "outputs", 1)
     m = _check_int(inputs, "inputs", 1)
     lo_u, hi_u = _exact(min_unstable, "min_unstable"), _exact(max_unstable, "max_unstable")
@@ -946,9 +950,7 @@ def parametric_plants(*, min_n: int = 1, max_n: int = 3, outputs: int = 1,
     from verify.symbolic.exceptional import Parameter, SymbolicMatrix
     from verify.systems.parametric import ParametricSystem
 
-    lo_n = _check_int(min_n, "min_n", 1)
-    hi_n = _check_int(max_n, "max_n", 1)
-    _check_order(lo_n, hi_n, "min_n", "max_n")
+    lo_n, hi_n = _dimension_range(min_n, max_n)
     p = _check_int(outputs, "outputs", 1)
     names = _check_parameters(parameters)
     lo, hi = _coefficient_bounds(min_coefficient, max_coefficient)

@@ -107,6 +107,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = [
     "Violation",
+    "live_states",
     "DosConstraints",
     "DosModel",
     "AutomatonModel",
@@ -699,7 +700,43 @@ def trim(graph: nx.DiGraph) -> nx.DiGraph:
     def stats():
         return {"stage": "trimming the DoS automaton", "nodes": graph.number_of_nodes()}
 
-    succ, pred = graph.succ, graph.pred
+    live = live_states(start, graph.succ, stats)
+    if start not in live:
+        raise InputError(f"DoS model {graph.graph.get('model', '?')}: no admissible infinite pattern")
+    out = graph.copy() if len(live) == graph.number_of_nodes() else graph.subgraph(live).copy()
+    out.graph.update(graph.graph)
+    return out
+
+
+def live_states(start: Any, succ: Any, stats: Any = None) -> set:
+    """The states reachable from ``start`` that have an infinite future.
+
+    One search forward from ``start``, then sinks are removed repeatedly: a state goes when
+    all its successors have gone.  In a finite graph the states that remain are exactly those
+    with an infinite path (the argument is in :func:`trim`).  Every loop calls
+    :func:`verify.runtime.budget.checkpoint` (with ``stats`` for the progress line).
+
+    Parameters
+    ----------
+    start : hashable
+        The start state.
+    succ : mapping
+        ``succ[u]``: the successors of ``u`` (an iterable of states; repeats are allowed).
+    stats : callable, optional
+        Passed to :func:`~verify.runtime.budget.checkpoint`.
+
+    Returns
+    -------
+    set
+        The live states; ``start`` is among them exactly when some infinite path starts there.
+
+    Examples
+    --------
+    >>> sorted(live_states("a", {"a": ["a", "dead"], "dead": []}))
+    ['a']
+    >>> live_states("a", {"a": ["b"], "b": []})
+    set()
+    """
     reach, stack = {start}, [start]
     while stack:
         checkpoint(stats)
@@ -707,7 +744,13 @@ def trim(graph: nx.DiGraph) -> nx.DiGraph:
             if v not in reach:
                 reach.add(v)
                 stack.append(v)
-    out_degree = {u: len(succ[u]) for u in reach}      # every successor of a reached node is reached
+    pred: dict = {u: set() for u in reach}
+    out_degree = {}
+    for u in reach:
+        targets = set(succ[u])
+        out_degree[u] = len(targets)
+        for v in targets:
+            pred[v].add(u)
     sinks = [u for u, d in out_degree.items() if d == 0]
     live = set(reach)
     while sinks:
@@ -719,11 +762,7 @@ def trim(graph: nx.DiGraph) -> nx.DiGraph:
                 out_degree[w] -= 1
                 if out_degree[w] == 0:
                     sinks.append(w)
-    if start not in live:
-        raise InputError(f"DoS model {graph.graph.get('model', '?')}: no admissible infinite pattern")
-    out = graph.copy() if len(live) == graph.number_of_nodes() else graph.subgraph(live).copy()
-    out.graph.update(graph.graph)
-    return out
+    return live
 
 
 def _check_automaton(graph: Any) -> None:

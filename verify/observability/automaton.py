@@ -57,6 +57,7 @@ import flint
 from verify.runtime.budget import checkpoint, time_limit
 from verify.runtime.errors import BudgetExhausted, InputError
 from verify.exact.matrices import exact_matrix, identity, matrix_power, nullspace, vstack
+from verify.dos.models import live_states
 from verify.observability.primitives import check_pair, validate_mode
 from verify.exact.subspaces import Subspace
 
@@ -138,33 +139,30 @@ class Automaton:
                 "transitions": [[u, b, v] for u in states for b, v in self.succ[u]]}
 
 
+def residue_setup(A, C, mode: str):
+    """What the automaton and the duration/frequency searches start from.
+
+    Returns ``(enc, L, invertible, H)``: the exploration's state encoding, the period ``L``
+    of the decision (:func:`verify.observability.decide.decide`), whether ``A`` is
+    invertible, and the residue equations ``H[a] = C A^a``
+    (:func:`verify.observability.duration.residue_equations`).
+    """
+    from verify.observability.decide import _prepare
+    from verify.observability.duration import residue_equations
+    from verify.observability.explore import _Encoding
+
+    L = _prepare(A, C).period
+    return _Encoding(A, C, mode), L, A.det() != 0, residue_equations(A, C, L)
+
+
 def trim_automaton(start, succ: dict) -> set:
-    """States reachable from ``start`` with an infinite future (sinks removed repeatedly)."""
-    reach, stack = {start}, [start]
-    while stack:
-        checkpoint()
-        for _, v in succ[stack.pop()]:
-            if v not in reach:
-                reach.add(v)
-                stack.append(v)
-    pred: dict = {u: set() for u in reach}
-    out_deg = {}
-    for u in reach:
-        targets = {v for _, v in succ[u]}
-        out_deg[u] = len(targets)
-        for v in targets:
-            pred[v].add(u)
-    sinks = [u for u, d in out_deg.items() if d == 0]
-    live = set(reach)
-    while sinks:
-        u = sinks.pop()
-        live.discard(u)
-        for w in pred[u]:
-            if w in live:
-                out_deg[w] -= 1
-                if out_deg[w] == 0:
-                    sinks.append(w)
-    return live
+    """States reachable from ``start`` with an infinite future (:func:`verify.dos.models.live_states`)."""
+    targets: dict = {start: []}
+    for u, edges in succ.items():
+        targets.setdefault(u, []).extend(v for _, v in edges)
+        for _, v in edges:
+            targets.setdefault(v, [])
+    return live_states(start, targets)
 
 
 def read_automaton(path: str) -> Automaton:
@@ -248,9 +246,7 @@ def _hidden_x0(A, C, prefix: str, cycle: str, mode: str) -> tuple | None:
 def automaton_worst_time(A: Any, C: Any, aut: Automaton, mode: str = "observability", *,
                          max_states: int | None = None, timeout: float | None = None) -> AutomatonResult:
     """The exact worst time under the automaton, or a lasso certificate (Theorem 6)."""
-    from verify.observability.decide import _prepare
-    from verify.observability.duration import closed_residue_sets, residue_equations
-    from verify.observability.explore import _Encoding
+    from verify.observability.duration import closed_residue_sets
 
     A = exact_matrix(A, name="A", square=True)
     C = exact_matrix(C, name="C")
@@ -258,10 +254,7 @@ def automaton_worst_time(A: Any, C: Any, aut: Automaton, mode: str = "observabil
     mode = validate_mode(mode)
     t0 = time.monotonic()
     with time_limit(timeout, what="automaton search"):
-        enc = _Encoding(A, C, mode)
-        L = _prepare(A, C).period
-        invertible = A.det() != 0
-        H = residue_equations(A, C, L)
+        enc, L, invertible, H = residue_setup(A, C, mode)
         family = [(frozenset(R), Subspace.from_columns(V)) for R, V in closed_residue_sets(H, n, L)]
         An = matrix_power(A, n)
         lassos: dict = {}

@@ -109,11 +109,9 @@ def frequency_worst_time(A: Any, C: Any, duration, frequency, mode: str = "obser
 
     Returns a :class:`verify.observability.automaton.AutomatonResult` (``certificate = (prefix, cycle, x0)``).
     """
-    from verify.observability.automaton import AutomatonResult, _hidden_x0
-    from verify.observability.decide import _prepare
+    from verify.observability.automaton import AutomatonResult, _hidden_x0, residue_setup
     from verify.dos.models import DosConstraints
-    from verify.observability.duration import closed_residue_sets, residue_equations
-    from verify.observability.explore import _Encoding
+    from verify.observability.duration import closed_residue_sets
     from verify.observability.region import lower_chain, pattern_points, _phi
 
     A = exact_matrix(A, name="A", square=True)
@@ -124,10 +122,7 @@ def frequency_worst_time(A: Any, C: Any, duration, frequency, mode: str = "obser
     nu_d, nu_f = cons.duration[1], cons.frequency[1]
     t0 = time.monotonic()
     with time_limit(timeout, what="duration and frequency search"):
-        enc = _Encoding(A, C, mode)
-        L = _prepare(A, C).period
-        invertible = A.det() != 0
-        H = residue_equations(A, C, L)
+        enc, L, invertible, H = residue_setup(A, C, mode)
         family = []
         for R, V in closed_residue_sets(H, n, L):
             if len(R) < L and _phi(lower_chain(pattern_points(R, L)), nu_f) > nu_d:

@@ -55,9 +55,9 @@ import flint
 from verify.runtime.budget import checkpoint
 from verify.runtime.errors import InputError, SystemFileError
 from verify.runtime.io import parse_json, parse_toml, read_text_file
-from verify.exact.matrices import exact_matrix, matrix_to_strings
+from verify.exact.matrices import exact_matrix
 from verify.exact.numbers import Location, format_rational, parse_rational
-from verify.systems.system import System
+from verify.systems.system import System, name_and_description
 
 __all__ = [
     "System",
@@ -157,12 +157,7 @@ def parse_system(data: Any, *, source: str = "<system>", default_name: str = "sy
     for key in ("A", "C"):
         if key not in data:
             raise SystemFileError(f"{source}: missing key {key!r}")
-    name = data.get("name", default_name)
-    description = data.get("description", "")
-    if not isinstance(name, str) or not name:
-        raise SystemFileError(f"{source}: 'name' must be a non-empty string")
-    if not isinstance(description, str):
-        raise SystemFileError(f"{source}: 'description' must be a string")
+    name, description = name_and_description(data, source, default_name)
     time = data.get("time", "discrete")
     if time not in ("discrete", "continuous"):
         raise SystemFileError(f"{source}: 'time' must be \"discrete\" or \"continuous\", got {time!r}")

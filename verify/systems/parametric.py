@@ -27,7 +27,7 @@ from verify.exact.numbers import format_rational
 from verify.symbolic.exceptional import (PARAMETRIC_KEYS, ExceptionalSet, SymbolicMatrix, _is_point, _parameters,
                              _poles, exceptional_set, parse_point, point_text, realize_at,
                              symbolic_matrix, symbolic_observability_matrix)
-from verify.systems.system import PlantShape, System
+from verify.systems.system import PlantShape, System, name_and_description
 
 __all__ = ["ParametricSystem", "parse_parametric_system"]
 
@@ -183,12 +183,7 @@ def parse_parametric_system(data: Mapping[str, Any], *, source: str = "<system>"
                               "(zero-order hold of a symbolic matrix is not exact)")
     if time != "discrete":
         raise SystemFileError(f"{source}: 'time' must be \"discrete\" or \"continuous\", got {time!r}")
-    name = data.get("name", default_name)
-    description = data.get("description", "")
-    if not isinstance(name, str) or not name:
-        raise SystemFileError(f"{source}: 'name' must be a non-empty string")
-    if not isinstance(description, str):
-        raise SystemFileError(f"{source}: 'description' must be a string")
+    name, description = name_and_description(data, source, default_name)
     raw = data["parameters"]
     if isinstance(raw, Mapping):
         params = _parameters(raw, source)

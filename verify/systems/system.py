@@ -23,8 +23,9 @@ import flint
 
 from verify.exact.matrices import matrix_to_strings
 from verify.exact.numbers import format_rational
+from verify.runtime.errors import SystemFileError
 
-__all__ = ["System", "PlantShape"]
+__all__ = ["System", "PlantShape", "name_and_description"]
 
 
 class PlantShape:
@@ -96,3 +97,38 @@ class System(PlantShape):
                 out["B"] = matrix_to_strings(self.B)
         out["C"] = matrix_to_strings(self.C)
         return out
+
+
+def name_and_description(data: dict, source: str, default_name: str) -> tuple[str, str]:
+    """The ``name`` and ``description`` keys of a system file's table, checked.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed file.
+    source : str
+        The file, for the message.
+    default_name : str
+        The name when the file has none (its stem).
+
+    Raises
+    ------
+    SystemFileError
+        ``name`` is not a non-empty string, or ``description`` is not a string.
+
+    Examples
+    --------
+    >>> name_and_description({"description": "a plant"}, "f.toml", "f")
+    ('f', 'a plant')
+    >>> name_and_description({"name": ""}, "f.toml", "f")
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.SystemFileError: f.toml: 'name' must be a non-empty string
+    """
+    name = data.get("name", default_name)
+    description = data.get("description", "")
+    if not isinstance(name, str) or not name:
+        raise SystemFileError(f"{source}: 'name' must be a non-empty string")
+    if not isinstance(description, str):
+        raise SystemFileError(f"{source}: 'description' must be a string")
+    return name, description
