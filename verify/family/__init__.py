@@ -1,8 +1,12 @@
 """Families of plants: the structure of A(p), the conditions where answers can change, the
 decision of a whole family, its documents.
 
-Layer: above :mod:`verify.observability` and :mod:`verify.symbolic`.  Module:
-:mod:`verify.family.decide` (its names are handed on here).
+Layer: above :mod:`verify.observability` and :mod:`verify.symbolic`.  Modules, bottom to top:
+:mod:`~verify.family.polynomials` (flint contexts), :mod:`~verify.family.structure` (the generic
+structure, Theorem A), :mod:`~verify.family.conditions` (regular points and the conditions,
+Theorems B and C), :mod:`~verify.family.documents` (the JSON documents) and
+:mod:`~verify.family.decide` (the decision), which hands on the names of the others; they are all
+handed on here.
 """
 
 from verify.family.decide import *  # noqa: F401,F403

@@ -249,9 +249,9 @@ def test_boxes(tmp_path, capsys):
 
 
 def test_chain_limit_is_exit_3(monkeypatch):
-    import verify.family.decide as family
+    import verify.family.conditions as conditions
 
-    monkeypatch.setattr(family, "MAX_CHAINS", 1)
+    monkeypatch.setattr(conditions, "MAX_CHAINS", 1)
     c3 = sympy.Matrix([[0, 1, 0], [0, 0, 1], [k_, 0, 0]])
     with pytest.raises(BudgetExhausted) as info:
         decide_family(_family(c3, [[1, 0, 0]]), None)
