@@ -31,6 +31,7 @@ from __future__ import annotations
 import itertools
 from typing import Any, Sequence
 
+import flint
 import sympy
 from sympy import QQ
 from sympy.polys.matrices import DomainMatrix
@@ -40,7 +41,24 @@ __all__ = [
     "brute_force_minors_gcd",
     "brute_force_exceptional_points",
     "rank_over_number_field",
+    "flint_to_sympy",
 ]
+
+
+def flint_to_sympy(f: Any, symbols: Sequence[sympy.Symbol]) -> sympy.Expr:
+    """A python-flint polynomial (integer or rational coefficients) as a SymPy expression, from its
+    terms (not from text): how the tests hand our answers to the oracle.
+
+    >>> import flint, sympy
+    >>> a, b = sympy.symbols("a b")
+    >>> flint_to_sympy(flint.fmpz_mpoly_ctx.get(("a", "b"), "lex").from_dict({(2, 0): 3, (0, 1): -1}), [a, b])
+    3*a**2 - b
+    """
+    def coefficient(c):
+        return sympy.Rational(int(c.p), int(c.q)) if isinstance(c, flint.fmpq) else sympy.Integer(int(c))
+
+    return sympy.Add(*[coefficient(c) * sympy.Mul(*[s**int(e) for s, e in zip(symbols, m)])
+                       for m, c in zip(f.monoms(), f.coeffs())])
 
 
 def _cleared(M: sympy.Matrix) -> tuple[sympy.Matrix, sympy.Expr]:

@@ -3,12 +3,11 @@
 * ``oscillator_k`` for every ϖ <= 6 and for ``max_varpi``, degrees 1 and 2, against the
   brute-force oracle ``tests/oracles/oscillator_family.py`` (every ``k = 2 cos(2πa/N)`` of small
   degree, decided one by one on a realization built there);
-* the degree bound of Theorem C against brute force (orders at the exceptional values);
 * random one-parameter families (``n <= 4``) and families with a generic period ``L > 1``
   (Hypothesis) against :func:`verify.observability.decide.decide_with_max_varpi` at many rational points;
 * a family whose exceptional values all have degree 2 (``--degree 1`` finds none and says that
   higher-degree candidates exist); the two-parameter ``diag_ab``;
-* the CLI (done criteria, bad input, budgets, progress), ``structure FAMILY``, and ``certify`` on
+* the CLI (done criteria, bad input, budgets, progress), and ``certify`` on
   family documents: accepted, rejected with a point removed, forged fields, schema rows.
 """
 
@@ -21,14 +20,13 @@ import pytest
 import sympy
 from hypothesis import given, settings, strategies as st
 
-from oracles.oscillator_family import GENERIC_POINT, answers, half_angle_polynomial, oscillator_values
+from oracles.oscillator_family import GENERIC_POINT, answers, oscillator_values
 from properties.strategies import parametric_plants
 from verify.exact.algebraic import RealAlgebraic
 from verify.cli import main
 from verify.observability.decide import decide_with_max_varpi
 from verify.runtime.errors import BudgetExhausted, InputError
-from verify.family.decide import (MAX_CHAINS, decide_family, family_document, family_structure, orders_up_to,
-                           ratio_conditions, realization_at, structure_document)
+from verify.family.decide import decide_family, family_document, realization_at
 from verify.certify.family import check_family_document
 from verify.runtime.io import parse_json
 from verify.symbolic.exceptional import Parameter, symbolic_matrix
@@ -98,23 +96,6 @@ def test_oscillator_table_and_sanity_facts():
     assert all(h.value.degree == 4 for h in res.higher_degree) and len(res.higher_degree) == 12
 
 
-def test_degree_bound_against_brute_force():
-    """Values of degree <= d come only from orders with phi(m) <= d n (n - 1) (Theorem C)."""
-    from verify.exact.periods import ratio_orders
-
-    low = {N for N in range(1, 61) if half_angle_polynomial(N).degree() <= 2}   # brute force, N <= 60
-    assert low == {1, 2, 3, 4, 5, 6, 8, 10, 12}
-    for d in (1, 2):
-        bound = d * 2 * 1
-        res = decide_family(OSC, None, degree=d)
-        for p in res.points:
-            A, C = realization_at(OSC, {"k": p.value})
-            orders = ratio_orders(A)
-            # the realization has the Galois conjugates too; the order of e^{2i theta} is among them
-            assert any(int(__import__("flint").fmpz(m).euler_phi()) <= bound for m in orders)
-        assert max(orders_up_to(bound)) == {1: 6, 2: 12}[d]
-
-
 def test_degree_two_family_is_missed_by_degree_one():
     fam = _family([[0, 1], [-1, k_]], [[1, 0]], box=(Fraction(11, 10), Fraction(19, 10)))
     low = decide_family(fam, None, degree=1)
@@ -124,17 +105,6 @@ def test_degree_two_family_is_missed_by_degree_one():
     assert [(p.value.decimal(6), p.max_varpi) for p in high.points] == [("1.41421", 2), ("1.61803", 3),
                                                                           ("1.73205", 4)]
     assert {h.value.decimal(6) for h in low.higher_degree} >= {"1.41421", "1.73205"}
-
-
-def test_oscillator_structure_conditions():
-    st_ = family_structure(OSC)
-    assert st_.period == 1 and st_.orders == () and st_.zero_multiplicity == 0
-    conds = {c.cause: str(c.polynomial) for c in ratio_conditions(st_, 2)}
-    assert conds == {"eigenvalue collision": "k^2 - 4", "eigenvalue ratio of order 2": "k",
-                     "eigenvalue ratio of order 3": "k^2 - 1", "eigenvalue ratio of order 4": "k^2 - 2",
-                     "eigenvalue ratio of order 5": "k^4 - 3*k^2 + 1", "eigenvalue ratio of order 6": "k^2 - 3",
-                     "eigenvalue ratio of order 8": "k^4 - 4*k^2 + 2", "eigenvalue ratio of order 10": "k^4 - 5*k^2 + 5",
-                     "eigenvalue ratio of order 12": "k^4 - 4*k^2 + 1"}
 
 
 # ----------------------------------------------------------------------------- random families
@@ -248,17 +218,6 @@ def test_boxes(tmp_path, capsys):
     assert Fraction(doc["generic"]["point"][0]["value"]) >= 1000
 
 
-def test_chain_limit_is_exit_3(monkeypatch):
-    import verify.family.conditions as conditions
-
-    monkeypatch.setattr(conditions, "MAX_CHAINS", 1)
-    c3 = sympy.Matrix([[0, 1, 0], [0, 0, 1], [k_, 0, 0]])
-    with pytest.raises(BudgetExhausted) as info:
-        decide_family(_family(c3, [[1, 0, 0]]), None)
-    assert info.value.stats["stage"] == "rank conditions" and info.value.stats["period"] == 3
-    assert MAX_CHAINS == 4096
-
-
 # ----------------------------------------------------------------------------- two parameters
 
 def test_diag_ab_generic_answer_and_conditions():
@@ -357,19 +316,6 @@ def test_cli_timeout_budget_and_progress(capsys, tmp_path):
     assert _run(capsys, "decide", str(cyc), "--max-varpi", "--json")[0] == 0
     code, out, err = _run(capsys, "decide", "oscillator_k", "--max-varpi", "--progress")
     assert code == 0 and "dosbench decide (family candidates)" in err
-
-
-def test_cli_structure_family(capsys):
-    code, out, _ = _run(capsys, "structure", "oscillator_k", "--json")
-    doc = json.loads(out)
-    assert code == 0 and doc["period"] == 1 and doc["complete"] is True
-    orders = {c["cause"]: [p["decimal"][:6] for p in c["points"]] for c in doc["conditions"]}
-    assert orders["eigenvalue collision"] == ["-2", "2"] and orders["eigenvalue ratio of order 2"] == ["0"]
-    assert orders["eigenvalue ratio of order 8"] == []
-    code, out, _ = _run(capsys, "structure", "diag_ab", "--degree", "1")
-    assert code == 0 and "eigenvalue ratio of order 2: a + b = 0" in out and "singular A: a*b = 0" in out
-    doc = structure_document(_family(sympy.Matrix([[0, k_], [1, 0]]), [[1, 0]]))
-    assert doc["orders"] == [2] and doc["period"] == 2
 
 
 # ----------------------------------------------------------------------------- certify
@@ -511,12 +457,6 @@ def test_every_embedded_family_works_up_to_the_maximum_degree(name):
                 assert (res.generic.verdict, res.generic.max_varpi) == previous[0]
                 assert points >= previous[1], (name, varpi, degree)
             previous = ((res.generic.verdict, res.generic.max_varpi), points)
-
-
-def test_structure_at_the_maximum_degree_is_an_answer(capsys):
-    code, out, err = _run(capsys, "structure", "consensus_path4", "--degree", "8", "--json")
-    assert code == 0, err
-    assert json.loads(out) and "Traceback" not in err
 
 
 _big = st.integers(min_value=-(2**90), max_value=2**90)

@@ -1,8 +1,7 @@
-"""Matrices over Q(p), generic ranks, gcds of minors, exceptional sets (verify.symbolic.exceptional).
+"""Exceptional sets (verify.symbolic.exceptional).
 
 Differential tests against the brute-force oracle ``tests/oracles/exceptional.py`` (every
-minor expanded with SymPy, SymPy's root isolation and number fields), against SymPy's
-``Matrix.rank``, and against the numeric ``verify.observability.primitives`` at rational points.  Every
+minor expanded with SymPy, SymPy's root isolation and number fields).  Every
 exceptional point is re-checked by exact evaluation (restriction of scalars): the rank drops
 there, and at rational points strictly between consecutive points (and outside) it does not.
 Then the file format, the CLI (``obsv``, ``--at`` for decide/certify/structure/worst-time)
@@ -13,103 +12,20 @@ import json
 import re
 from fractions import Fraction
 
-import flint
 import pytest
 import sympy
 from hypothesis import given, settings, strategies as st
 
-from oracles.exceptional import (brute_force_exceptional_points, brute_force_generic_rank,
-                                 brute_force_minors_gcd)
+from oracles.exceptional import brute_force_exceptional_points, flint_to_sympy
 from properties.strategies import parameter_points, parametric_matrices, parametric_plants
 from verify.exact.algebraic import RealAlgebraic
 from verify.cli import main
-from verify.runtime.errors import BudgetExhausted, DimensionError, InputError, ParseError, SystemFileError
-from verify.observability.primitives import generalized_observability_matrix, sigma_observability_matrix
-from verify.symbolic.exceptional import (Parameter, determinantal_divisor, exceptional_set, generic_rank, parse_point,
-                             point_text, rank_at, realize_at, symbolic_matrix)
+from verify.runtime.errors import BudgetExhausted, InputError, SystemFileError
+from verify.symbolic.exceptional import Parameter, exceptional_set, parse_point, point_text, rank_at, symbolic_matrix
 from verify.systems.parametric import ParametricSystem, parse_parametric_system
 from verify.systems.files import load_system
 
 k_, a_, b_ = sympy.symbols("k a b", real=True)
-
-
-def _sympy_gcd_text(expr, symbols):
-    """The oracle's monic gcd, as the primitive integer polynomial we print."""
-    if expr == 1:
-        return "1"
-    poly = sympy.Poly(expr, *symbols, domain="QQ")
-    _, prim = poly.clear_denoms(convert=True)
-    prim = prim.primitive()[1]
-    if prim.LC() < 0:
-        prim = -prim
-    return prim
-
-
-def _poly_sympy(f, symbols):
-    """A flint integer polynomial as a SymPy expression (from its terms, not from text)."""
-    def coefficient(c):
-        return sympy.Rational(int(c.p), int(c.q)) if isinstance(c, flint.fmpq) else sympy.Integer(int(c))
-
-    return sympy.Add(*[coefficient(c) * sympy.Mul(*[s**int(e) for s, e in zip(symbols, m)])
-                       for m, c in zip(f.monoms(), f.coeffs())])
-
-
-def _ours_as_sympy(D, symbols):
-    expr = sympy.Integer(1)
-    for f, e in D.factors:
-        expr *= _poly_sympy(f, symbols) ** e
-    return sympy.Poly(expr, *symbols, domain="QQ")
-
-
-# ---------------------------------------------------------------- generic rank and D_r vs brute force
-
-@given(st.integers(1, 4), st.integers(1, 3), st.one_of(st.none(), st.integers(0, 2)), st.data())
-@settings(max_examples=40)
-def test_generic_rank_and_minors_gcd_one_parameter(rows, cols, rank, data):
-    M = data.draw(parametric_matrices(rows, cols, max_rank=rank, max_degree=2, denominators=True))
-    S = M.to_sympy()
-    assert generic_rank(M) == brute_force_generic_rank(S, [k_])
-    D = determinantal_divisor(M)
-    r, g = brute_force_minors_gcd(S, [k_])
-    assert D.rank == r
-    if r:
-        ours = _ours_as_sympy(D, [k_])
-        theirs = sympy.Poly(g, k_, domain="QQ")
-        assert ours.monic() == theirs.monic()
-
-
-@given(st.integers(1, 3), st.integers(1, 3), st.one_of(st.none(), st.integers(1, 2)), st.data())
-@settings(max_examples=25)
-def test_generic_rank_and_minors_gcd_two_parameters(rows, cols, rank, data):
-    M = data.draw(parametric_matrices(rows, cols, parameters=("a", "b"), max_rank=rank, max_degree=1))
-    S = M.to_sympy()
-    assert generic_rank(M) == brute_force_generic_rank(S, [a_, b_])
-    D = determinantal_divisor(M)
-    r, g = brute_force_minors_gcd(S, [a_, b_])
-    assert D.rank == r
-    if r:
-        assert _ours_as_sympy(D, [a_, b_]).monic() == sympy.Poly(g, a_, b_, domain="QQ").monic()
-
-
-@pytest.mark.parametrize("entries, expected", [
-    ([["k", 1], ["k^2", "k"]], 1),
-    ([["k", 1], ["k^2", "k + 1"]], 2),
-    ([["a", "b"], ["a^2", "a*b"]], 1),
-    ([["0", "0"]], 0),
-    ([["1/(k - 1)", "k"], ["1", "k^2 - k"]], 1),
-])
-def test_generic_rank_against_sympy_matrix_rank(entries, expected):
-    M = symbolic_matrix(entries, sorted({c for row in entries for e in row for c in str(e)
-                                         if c in "kab"}) or ["k"])
-    assert generic_rank(M) == expected == M.to_sympy().rank(simplify=True)
-
-
-def test_determinantal_divisor_is_not_a_single_minor():
-    """Minors k^2, k(k-1), -k^3 of a 3x2 matrix: the gcd is k, with rank 1 on k = 0."""
-    M = symbolic_matrix([["k", 0], [0, "k"], ["k^2", "k - 1"]], ["k"])
-    D = determinantal_divisor(M)
-    assert D.rank == 2 and D.text() == "k" and D.local_ranks == (1,)
-    assert str(D.pivot_minor) != "k"        # the elimination's minor has more factors than D_r
 
 
 # ---------------------------------------------------------------- exceptional sets vs brute force, exact checks
@@ -192,7 +108,7 @@ def _against_brute_force(plant, times):
             assert ours[i][1] == rank
             i += 1
         else:
-            assert any(sympy.simplify(_poly_sympy(f, [k_]).subs(k_, root)) == 0 for f in excluded), root
+            assert any(sympy.simplify(flint_to_sympy(f, [k_]).subs(k_, root)) == 0 for f in excluded), root
     assert i == len(ours)
     _check_exceptional_set(E, O)
     assert E.complete
@@ -271,7 +187,7 @@ def test_sympy_groebner_agrees_on_the_ideal_part():
     E = exceptional_set(symbolic_matrix([["a^2", "a*b", "b^2 - a"]], ["a", "b"]))
     (c,) = [c for c in E.components if c.kind == "ideal"]
     G = sympy.groebner([a_**2, a_ * b_, b_**2 - a_], a_, b_, order="lex")
-    ours = sympy.groebner([_poly_sympy(f, [a_, b_]) for f in c.equations], a_, b_, order="lex")
+    ours = sympy.groebner([flint_to_sympy(f, [a_, b_]) for f in c.equations], a_, b_, order="lex")
     assert ours == G
 
 
@@ -285,131 +201,7 @@ def test_groebner_and_minor_limits_raise_budget_exhausted():
                         groebner_limits=(2, 2, 8))
 
 
-# ---------------------------------------------------------------- observability matrices vs numeric
-
-@given(parametric_plants(max_n=3), st.lists(st.integers(0, 6), min_size=1, max_size=4, unique=True),
-       parameter_points(irrational=False))
-@settings(max_examples=30)
-def test_symbolic_observability_matrix_at_rational_points(plant, times, point):
-    times = sorted(times)
-    num = plant.at(point)
-    O = plant.observability_matrix(times=times)
-    R, d = realize_at(O, point)
-    assert d == 1 and R == generalized_observability_matrix(num.A, num.C, times)
-    sigma = [1 if t in times else 0 for t in range(max(times) + 1)]
-    Os = plant.observability_matrix(sigma=sigma)
-    assert realize_at(Os, point)[0] == sigma_observability_matrix(num.A, num.C, sigma)
-
-
-@given(parametric_plants(max_n=2), parameter_points())
-@settings(max_examples=20)
-def test_rank_at_points_matches_the_realization(plant, point):
-    """rank over C at the point = rank of the realized O / d (restriction of scalars)."""
-    O = plant.observability_matrix(times=[0, 1, 3])
-    R, d = realize_at(O, point)
-    assert R.rank() % d == 0 and rank_at(O, point) == R.rank() // d
-    system = plant.at(point)
-    assert system.n == plant.n * d
-    assert generalized_observability_matrix(system.A, system.C, [0, 1, 3]).rank() == R.rank()
-
-
 # ---------------------------------------------------------------- front end, points, files
-
-def test_sympy_front_end():
-    k = sympy.Symbol("k")
-    M = symbolic_matrix(sympy.Matrix([[k**2, 1], [0, 1 / (k - 1)]]))
-    assert M.parameters == ("k",) and M.to_strings() == [["k^2", "1"], ["0", "(1)/(k - 1)"]]
-    assert sympy.simplify(M.to_sympy() - sympy.Matrix([[k_**2, 1], [0, 1 / (k_ - 1)]])) == sympy.zeros(2)
-    assert "\\frac{1}{k - 1}" in M.latex()
-    for bad, fragment in ((sympy.sqrt(2) * k, "not a rational function over Q"),
-                          (sympy.pi, "not a rational function"),
-                          (sympy.Symbol("q") * k, "unknown symbol 'q'")):
-        with pytest.raises(ParseError, match=fragment):
-            symbolic_matrix(sympy.Matrix([[bad]]), ["k"])
-    with pytest.raises(DimensionError):
-        symbolic_matrix([["k", 1], ["k"]], ["k"])
-    A = symbolic_matrix([[1, "k"], [0, 1]], ["k"])
-    assert (A * A).to_strings() == [["1", "2*k"], ["0", "1"]]
-
-
-@pytest.mark.parametrize("text, fragment", [
-    ("k=1,k=2", "given twice"),
-    ("q=1", "unknown parameter 'q' (declared parameters: k)"),
-    ("k", "expected NAME=VALUE"),
-    ("k=", "expected NAME=VALUE"),
-    ("k=abc", "expected a number"),
-    ("k=root:k^2-1:0:2", "not irreducible"),
-    ("k=root:k^2-2:0:1", "contains 0 real roots"),
-    ("k=root:k^2-2:-2:2", "contains 2 real roots"),
-    ("k=root:k^2-2:2:1", "min > max"),
-    ("k=root:x^2-2:1:2", "unknown name 'x'"),
-    ("k=5", "outside the bounds k in [-3, 3]"),
-])
-def test_bad_points(text, fragment):
-    with pytest.raises((InputError, ParseError), match=re.escape(fragment)):
-        parse_point(text, [Parameter("k", Fraction(-3), Fraction(3))])
-
-
-def test_points_of_several_parameters():
-    p = parse_point("b=2,a=root:a^2-3:1.7:1.8", ["a", "b"])
-    assert list(p) == ["a", "b"] and point_text(p) == "a=root:a^2-3:1.7:1.8,b=2"
-    with pytest.raises(InputError, match="missing b"):
-        parse_point("a=1", ["a", "b"])
-    p = parse_point("a=root:a^2-3:1.7:1.8,b=root:b^2-2:1.4:1.5", ["a", "b"])   # several irrational
-    assert point_text(p) == "a=root:a^2-3:1.7:1.8,b=root:b^2-2:1.4:1.5"
-
-
-_QUADRATICS_AND_CUBICS = st.sampled_from([
-    ([-2, 0, 1], 1), ([-2, 0, 1], 0), ([-3, 0, 1], 1), ([-5, 0, 1], 0), ([-1, -1, 1], 1),
-    ([-2, 0, 0, 1], 0), ([-3, 0, 0, 1], 0), ([1, -3, 0, 1], 2), ([-6, 0, 1], 1)])
-
-
-@given(st.lists(_QUADRATICS_AND_CUBICS, min_size=2, max_size=3))
-@settings(max_examples=25)
-def test_primitive_element_generates_every_coordinate(specs):
-    """Each image satisfies its minimal polynomial in Q(gamma), and is the right root."""
-    from verify.exact.algebraic import primitive_element, real_roots
-
-    values = [real_roots(flint.fmpz_poly(c))[k] for c, k in specs]
-    gamma, images = primitive_element(values)
-    g = flint.fmpq_poly(gamma.minimal_polynomial)
-    fine = gamma.refined(Fraction(1, 2 ** 200))
-    lo, hi = fine.interval
-    G = flint.arb(flint.fmpq(lo.numerator, lo.denominator)).union(flint.arb(flint.fmpq(hi.numerator, hi.denominator)))
-    for value, img in zip(values, images):
-        mu = flint.fmpq_poly(value.minimal_polynomial)
-        acc = flint.fmpq_poly(0)                               # mu(img) mod g, exactly
-        for c in reversed(mu.coeffs()):
-            acc = (acc * img + c) % g
-        assert acc.is_zero()
-        num = flint.arb(0)                                     # img(gamma) is the given root
-        for c in reversed(img.coeffs()):
-            num = num * G + flint.arb(c)
-        vlo, vhi = value.refined(Fraction(1, 2 ** 100)).interval
-        assert num.overlaps(flint.arb(flint.fmpq(vlo.numerator, vlo.denominator)).union(
-            flint.arb(flint.fmpq(vhi.numerator, vhi.denominator))))
-    assert g.degree() <= 36
-
-
-def test_several_irrational_coordinates_end_to_end(capsys):
-    """diag(a, b) with C = [1, 1]: at (sqrt 2, -sqrt 2) the ratio -1 gives period 2 and
-    max_varpi 0; at (sqrt 2, cbrt 2) no ratio: observable under every varpi."""
-    from verify.cli import main
-
-    at = "a=root:a^2-2:1.41:1.42,b=root:b^2-2:-1.42:-1.41"
-    assert main(["decide", "diag_ab", "--at", at, "--max-varpi", "--json"]) == 0
-    doc = json.loads(capsys.readouterr().out)
-    assert doc["max_varpi"] == 0 and doc["period"] == 2 and doc["n"] == 4
-    assert main(["structure", "diag_ab", "--at", at, "--json"]) == 0
-    doc = json.loads(capsys.readouterr().out)
-    assert doc["period"] == 2 and [(c["size"], c["zeta"]) for c in doc["classes"]] == [(2, 2)]
-    at = "a=root:a^2-2:1.41:1.42,b=root:b^3-2:1.2:1.3"
-    assert main(["decide", "diag_ab", "--at", at, "--max-varpi", "--json"]) == 0
-    doc = json.loads(capsys.readouterr().out)
-    assert doc["max_varpi"] == "unbounded" and doc["n"] == 12
-    assert main(["structure", "diag_ab", "--at", at, "--json"]) == 0
-    doc = json.loads(capsys.readouterr().out)
-    assert doc["period"] == 1 and len(doc["classes"]) == 2
 
 
 GOOD_FILE = """
