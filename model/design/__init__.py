@@ -1,8 +1,13 @@
 """Coder design: search a transform R (and observer gain L) with a certified bound.
 
-Layer: above :mod:`model.control`.  Modules: :mod:`model.design.coder` (problem, objective,
-search, certificate, design files, coder resolution, tightness; its names are handed on
-here) and :mod:`model.design.certified_bounds` (the rigorous enclosures).
+Layer: above :mod:`model.control`.  Modules, one idea each: :mod:`model.design.problem`
+(the problem, the data-rate limit, the zoom-out limits), :mod:`model.design.objective`
+(a candidate's constants and score), :mod:`model.design.search` (the multi-start search),
+:mod:`model.design.certificate` (the certified verdict), :mod:`model.design.files` (the TOML
+design file), :mod:`model.design.resolve` (the coder a command runs),
+:mod:`model.design.tightness` (where a designed coder stops converging) and
+:mod:`model.design.certified_bounds` (the rigorous enclosures).  :mod:`model.design.coder`
+hands on the names of the first seven; they are handed on here.
 """
 
 from model.design.coder import *  # noqa: F401,F403
