@@ -34,6 +34,19 @@ __all__ = [
 ]
 
 
+def _agree(given: list, what: str):
+    """The one exact matrix of ``given`` (``[(source, fmpq_mat or None), ...]``) or None."""
+    present = [(s, M) for s, M in given if M is not None]
+    if not present:
+        return None, None
+    (s0, M0), rest = present[0], present[1:]
+    for s, M in rest:
+        if (M.nrows(), M.ncols()) != (M0.nrows(), M0.ncols()) or M != M0:
+            raise InputError(f"conflicting {what}: {s0} and {s} differ; give one of them "
+                             f"(a design file's R is certified with its own [design] gains)")
+    return s0, M0
+
+
 @dataclass(frozen=True)
 class Coder:
     """The coder a command runs: the plant with its gains, and the transform ``R``.
@@ -67,19 +80,6 @@ class Coder:
         cert = None if f is None else {k: (str(v) if isinstance(v, Fraction) else v)
                                        for k, v in f.certificate.items()}
         return {**self.sources, "design_file": None if f is None else f.path, "certificate": cert}
-
-
-def _agree(given: list, what: str):
-    """The one exact matrix of ``given`` (``[(source, fmpq_mat or None), ...]``) or None."""
-    present = [(s, M) for s, M in given if M is not None]
-    if not present:
-        return None, None
-    (s0, M0), rest = present[0], present[1:]
-    for s, M in rest:
-        if (M.nrows(), M.ncols()) != (M0.nrows(), M0.ncols()) or M != M0:
-            raise InputError(f"conflicting {what}: {s0} and {s} differ; give one of them "
-                             f"(a design file's R is certified with its own [design] gains)")
-    return s0, M0
 
 
 def resolve_coder(system, scheme: str, *, R: Any = None, L_file: str | Path | None = None,

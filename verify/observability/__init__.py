@@ -6,7 +6,10 @@ Layer: above :mod:`verify.dos`, :mod:`verify.systems` and :mod:`verify.exact`.  
 :mod:`verify.observability.primitives` (observability matrices, unobservable subspaces,
 modes; its names are handed on here), :mod:`verify.observability.decide`,
 :mod:`verify.observability.scale`, :mod:`verify.observability.structure`,
-:mod:`verify.observability.explore`, :mod:`verify.observability.duration`,
+:mod:`verify.observability.explore` (worst-case times; with
+:mod:`verify.observability.explore_state`, :mod:`verify.observability.essential`,
+:mod:`verify.observability.explore_layers`, :mod:`verify.observability.explore_modp`,
+:mod:`verify.observability.explore_result`), :mod:`verify.observability.duration`,
 :mod:`verify.observability.region`, :mod:`verify.observability.automaton`.
 """
 

@@ -1,7 +1,7 @@
 """(C2) decided exactly under any finite DoS automaton, with a lasso certificate.
 
 Layer: ``verify`` decision procedure beside :mod:`verify.observability.duration` (it uses the
-time-invariant encoding of :mod:`verify.observability.explore` and the closed residue sets of
+time-invariant encoding of :mod:`verify.observability.explore_state` and the closed residue sets of
 :mod:`verify.observability.duration`).  Files are read here; the independent checker is
 :mod:`verify.certify.automaton`.
 
@@ -16,9 +16,9 @@ infinite future are removed first (:func:`trim_automaton`).  File formats:
   ``sigma`` (one edge per ordered pair of nodes).
 
 Theorem 6 (exact and terminating).  Explore the layers of states ``(G, q)``
-(:mod:`verify.observability.explore`'s encoding: ``G = {(A^k x, P x) : x ∈ ker O_σ(k)}``, or
+(:mod:`verify.observability.explore_state`'s encoding: ``G = {(A^k x, P x) : x ∈ ker O_σ(k)}``, or
 ``W_k = A^k ker O_σ(k)`` in reconstructability mode) along the automaton.  At every state
-test (i) *doom* (a nonzero ``g ∈ G`` that no output ever sees, :mod:`verify.observability.explore`) and
+test (i) *doom* (a nonzero ``g ∈ G`` that no output ever sees, :mod:`verify.observability.explore_state`) and
 (ii) the *periodic test*: at time ``t`` (``t >= n`` when ``A`` is singular) some closed residue
 set ``R`` has ``y ≠ 0`` in ``Y ∩ V_R`` (``Y`` the first ``n`` coordinates of ``G``; ``A^n y ≠ 0`` in
 reconstructability mode; ``V_R = {y : A^a y ∈ N_L, a ∈ R}``, relative residues) and the
@@ -250,7 +250,7 @@ def automaton_worst_time(A: Any, C: Any, aut: Automaton, mode: str = "observabil
     """The exact worst time under the automaton, or a lasso certificate (Theorem 6)."""
     from verify.observability.decide import _prepare
     from verify.observability.duration import closed_residue_sets, residue_equations
-    from verify.observability.explore import _Encoding
+    from verify.observability.explore_state import StateEncoding
 
     A = exact_matrix(A, name="A", square=True)
     C = exact_matrix(C, name="C")
@@ -258,7 +258,7 @@ def automaton_worst_time(A: Any, C: Any, aut: Automaton, mode: str = "observabil
     mode = validate_mode(mode)
     t0 = time.monotonic()
     with time_limit(timeout, what="automaton search"):
-        enc = _Encoding(A, C, mode)
+        enc = StateEncoding(A, C, mode)
         L = _prepare(A, C).period
         invertible = A.det() != 0
         H = residue_equations(A, C, L)

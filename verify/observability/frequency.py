@@ -2,11 +2,11 @@
 
 Layer: ``verify`` decision procedure beside :mod:`verify.observability.duration` (Theorem 1 there) and
 :mod:`verify.observability.region` (Theorem 5, used to skip residue sets that cannot be pumped); it uses the
-time-invariant encoding of :mod:`verify.observability.explore` and the slack automaton of
+time-invariant encoding of :mod:`verify.observability.explore_state` and the slack automaton of
 :class:`verify.dos.models.DosConstraints`.
 
 Theorem 7 (exact and terminating).  Explore, time step by time step, the states ``(G, q)``:
-``G`` the subspace of :mod:`verify.observability.explore` (states still consistent with zero received
+``G`` the subspace of :mod:`verify.observability.explore_state` (states still consistent with zero received
 outputs, time-invariant coordinates), ``q = (s_d, s_f, run)`` the slack state (exact
 rationals).  Each layer keeps its non-dominated states (``G' ⊇ G`` and ``q'`` dominates ``q``
 in the sense of :meth:`~verify.dos.models.DosConstraints.dominates`: every continuation of the
@@ -113,7 +113,7 @@ def frequency_worst_time(A: Any, C: Any, duration, frequency, mode: str = "obser
     from verify.observability.decide import _prepare
     from verify.dos.models import DosConstraints
     from verify.observability.duration import closed_residue_sets, residue_equations
-    from verify.observability.explore import _Encoding
+    from verify.observability.explore_state import StateEncoding
     from verify.observability.region import lower_chain, pattern_points, _phi
 
     A = exact_matrix(A, name="A", square=True)
@@ -124,7 +124,7 @@ def frequency_worst_time(A: Any, C: Any, duration, frequency, mode: str = "obser
     nu_d, nu_f = cons.duration[1], cons.frequency[1]
     t0 = time.monotonic()
     with time_limit(timeout, what="duration and frequency search"):
-        enc = _Encoding(A, C, mode)
+        enc = StateEncoding(A, C, mode)
         L = _prepare(A, C).period
         invertible = A.det() != 0
         H = residue_equations(A, C, L)

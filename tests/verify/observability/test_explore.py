@@ -437,7 +437,7 @@ def test_zoom_out_bounds_bad_input(call, error, match):
 from oracles.layered_explore import layered_worst_case_time  # noqa: E402
 from verify.observability.explore import EssentialReceptions, bounded_runs_varpi  # noqa: E402
 
-explore_module = sys.modules["verify.observability.explore"]
+explore_modp = sys.modules["verify.observability.explore_modp"]       # where the primes are read
 
 
 def assert_same_as_layered(A, C, varpi, mode, r=None):
@@ -508,7 +508,7 @@ def test_bad_primes_fall_back_and_stay_exact(primes, monkeypatch):
     all occur here; every answer must still be the exact one."""
     import random
 
-    monkeypatch.setattr(explore_module, "PRIMES", primes)
+    monkeypatch.setattr(explore_modp, "PRIMES", primes)
     rng = random.Random(sum(primes))
     methods = set()
     for _ in range(25):
@@ -525,10 +525,10 @@ def test_a_bad_prime_is_rejected_by_the_exact_confirmation(monkeypatch):
     """diag(2, 3), C = [1 1]: the rows C, C A^2 have the minor 9 - 4 = 5, so modulo 5 the prefix
     '101' looks unresolved and the worst time modulo 5 is too large; the check over Q refuses it."""
     A, C = exact_matrix([[2, 0], [0, 3]]), exact_matrix([[1, 1]])
-    monkeypatch.setattr(explore_module, "PRIMES", (5,))
+    monkeypatch.setattr(explore_modp, "PRIMES", (5,))
     r = worst_case_time(A, C, bounded_runs(1))
     assert r.method == "layers over Q, essential receptions" and r.worst_case_time == 4
-    monkeypatch.setattr(explore_module, "PRIMES", (5, 7))
+    monkeypatch.setattr(explore_modp, "PRIMES", (5, 7))
     r = worst_case_time(A, C, bounded_runs(1))
     assert r.method.endswith("modulo p = 7, confirmed over Q") and r.worst_case_time == 4
 
@@ -601,12 +601,12 @@ def test_cli_timeout_exit_3_with_statistics(capsys):
 
 def test_memory_budget_stops_the_exploration(monkeypatch):
     """A peak above DOSBENCH_MAX_MEMORY is exit 3 with the statistics, not the OOM killer."""
-    import verify.observability.explore as explore_module
+    import verify.observability.explore_state as explore_state
     from verify.runtime.errors import BudgetExhausted, InputError
     from verify.systems.examples import ring_consensus
 
     ring = ring_consensus(24, "1/5", (0, 1))                 # 377 post-reception states
-    monkeypatch.setattr(explore_module, "_MEMORY_EVERY", 16)
+    monkeypatch.setattr(explore_state, "MEMORY_EVERY", 16)
     monkeypatch.setenv("DOSBENCH_MAX_MEMORY", "1K")           # below any process's peak
     with pytest.raises(BudgetExhausted, match="memory budget") as info:
         worst_case_time(ring.A, ring.C, bounded_runs(1))

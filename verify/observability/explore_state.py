@@ -1,0 +1,198 @@
+"""The state of the worst-time explorations: a time-invariant subspace recursion, and its graph.
+
+Layer: ``verify``, above :mod:`verify.exact.subspaces`, :mod:`verify.exact.matrices` and
+:mod:`verify.observability.primitives`.  Used by the layered exploration
+(:mod:`verify.observability.explore_layers`), the exploration modulo a prime
+(:mod:`verify.observability.explore_modp`, its cycle search and budgets),
+:mod:`verify.observability.automaton` and :mod:`verify.observability.frequency`.
+
+Time-invariant state (both modes)
+---------------------------------
+Let ``N_k = ker O_σ(k)`` (``O_σ(k) = [σ(0) C; ...; σ(k-1) C A^{k-1}]``), so
+``N_{k+1} = N_k ∩ ker(C A^k)`` when ``σ(k) = 1`` and ``N_k`` otherwise.
+
+*Reconstructability* (the current state is determined): ``W_k = A^k N_k``.  For
+**any** ``A`` (singular too), ``W_0 = Q^n`` and ``W_{k+1} = A (W_k ∩ ker C)`` when
+received, ``A W_k`` when lost.  Proof: if ``y = A^k x`` with ``x ∈ N_k`` and
+``C y = 0``, then ``x ∈ N_k ∩ ker(C A^k) = N_{k+1}``, so
+``W_k ∩ ker C = A^k N_{k+1}``.  Resolved when ``W_k = {0}``.
+
+*Observability* (``O_σ(k)`` of full column rank, i.e. ``N_k = {0}``): ``A^k N_k``
+forgets the part of ``N_k`` killed by ``A^k``, so it is wrong for singular ``A``.
+Take the Fitting decomposition ``Q^n = Im A^n ⊕ ker A^n`` (``A`` invertible on the
+first summand, nilpotent on the second), let ``P`` be the projection onto
+``ker A^n`` along ``Im A^n`` written in a basis of ``ker A^n`` (``s x n``,
+``s = dim ker A^n``), and ``Φ_k(x) = (A^k x, P x) ∈ Q^{n+s}``.  ``Φ_k`` is
+injective (``P x = 0`` puts ``x`` in ``Im A^n``, where ``A^k`` is injective), and
+``Φ_{k+1} = (A ⊕ I_s) Φ_k``.  Hence ``G_k = Φ_k(N_k)`` obeys the time-invariant
+recursion ``G_0 = Im [I_n; P]``, ``G_{k+1} = (A ⊕ I)(G_k ∩ ker [C 0])`` when
+received and ``(A ⊕ I) G_k`` when lost, and ``G_k = {0} ⇔ N_k = {0}``.  For
+invertible ``A`` (``s = 0``) this is ``W_k`` and the two modes coincide.
+
+The exploration state is ``(G, q)`` with ``q`` the DoS-model state, keyed by the
+canonical RREF basis of ``G`` (:attr:`verify.exact.subspaces.Subspace.key`), so equal
+states reached by different prefixes (or at different times) are merged.
+
+
+*Doomed states.*  With ``N_uo`` the unobservable subspace of ``(C, A)`` put
+``Z = N_uo ∩ Im A^n`` (reconstructability) or ``Z = (N_uo ∩ Im A^n) ⊕ Q^s``
+(observability).  A nonzero ``g ∈ G ∩ Z`` satisfies ``[C 0] g = 0`` and stays
+nonzero in ``Z`` under ``A ⊕ I``, so such a state is never resolved, whatever
+follows: the exploration stops there (:meth:`StateEncoding.doomed`).
+
+The explored graphs are stored as successor lists ``succ[u] = ((label, v), ...)`` with
+:data:`RESOLVED` for a resolved successor; :func:`find_cycle` looks for a cycle in them (a
+reachable cycle of unresolved states means "not resolved": pump it) and
+:func:`state_budget` enforces the state and memory budgets as states are created.
+
+References
+----------
+``assump:consecutiveDOS`` and Section IV-B3 (``O_σ(k)``; Jungers, Kundu, Heemels 2018).
+
+Examples
+--------
+>>> from verify.exact.matrices import exact_matrix
+>>> enc = StateEncoding(exact_matrix([[0, 1], [0, 0]]), exact_matrix([[1, 0]]), "observability")
+>>> enc.m, enc.invertible, enc.start.dim        # the Fitting encoding: n + s coordinates
+(4, False, 2)
+>>> enc.step(enc.start.basis_columns(), 1).dim, enc.step(enc.start.basis_columns(), 0).dim
+(1, 2)
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import flint
+
+from verify.exact.matrices import hstack, identity, matrix_power, nullspace, rank, vstack, zero_matrix
+from verify.exact.subspaces import Subspace, image
+from verify.observability.primitives import MODES, check_pair, unobservable_subspace
+from verify.runtime.budget import check_memory, checkpoint
+from verify.runtime.errors import BudgetExhausted, InputError
+
+__all__ = [
+    "StateEncoding",
+    "RESOLVED",
+    "MEMORY_EVERY",
+    "state_budget",
+    "find_cycle",
+    "compact_key",
+]
+
+#: The successor id of a resolved state in the stored successor lists.
+RESOLVED = -1
+
+#: New states between two checks of the memory budget (:func:`verify.runtime.budget.check_memory`).
+MEMORY_EVERY = 1024
+
+
+class StateEncoding:
+    """The time-invariant linear recursion of the module docstring for one mode."""
+
+    def __init__(self, A: flint.fmpq_mat, C: flint.fmpq_mat, mode: str):
+        if mode not in MODES:
+            raise InputError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+        n = check_pair(A, C)
+        p = C.nrows()
+        self.n = n
+        An = matrix_power(A, n)
+        im_An = image(An)
+        ker_An = nullspace(An)                       # n x s
+        s = ker_An.ncols() if mode == "observability" else 0
+        N_uo = unobservable_subspace(A, C)
+        Z = N_uo & im_An
+        self.invertible = ker_An.ncols() == 0
+        if s == 0:
+            self.T, self.Cx, self.m = A, C, n
+            G0 = identity(n)
+            Zcols = Z.basis_columns()
+        else:
+            U = im_An.basis_columns()                 # n x r
+            S = hstack([U, ker_An]) if U.ncols() else ker_An
+            P_full = S.inv()
+            r = U.ncols()
+            P = flint.fmpq_mat(s, n, [P_full[r + i, j] for i in range(s) for j in range(n)])
+            self.m = n + s
+            self.T = vstack([hstack([A, zero_matrix(n, s)]), hstack([zero_matrix(s, n), identity(s)])])
+            self.Cx = hstack([C, zero_matrix(p, s)])
+            G0 = vstack([identity(n), P])
+            zc = Z.basis_columns()
+            top = hstack([zc, zero_matrix(n, s)]) if zc.ncols() else zero_matrix(n, s)
+            bottom = hstack([zero_matrix(s, zc.ncols()), identity(s)]) if zc.ncols() else identity(s)
+            Zcols = vstack([top, bottom])
+        self.start = Subspace.from_columns(G0)
+        self.Z = Zcols if Zcols.ncols() else None
+        self.zdim = Zcols.ncols()
+
+    def step(self, B: flint.fmpq_mat, bit: int) -> Subspace:
+        """Successor of the subspace spanned by the columns of ``B``."""
+        if bit:
+            K = nullspace(self.Cx * B)
+            if K.ncols() == 0:
+                return Subspace.zero(self.m)
+            B = B * K
+        return Subspace.from_columns(self.T * B)
+
+    def doomed(self, G: Subspace) -> bool:
+        if self.Z is None or G.dim == 0:
+            return False
+        return rank(hstack([G.basis_columns(), self.Z])) < G.dim + self.zdim
+
+
+
+def state_budget(states: int, max_states: int | None, depth: int, stats) -> None:
+    """Called when the ``states``-th state is created: the state budget, and every
+    :data:`MEMORY_EVERY` states the memory budget (:func:`verify.runtime.budget.check_memory`).
+
+    Raises
+    ------
+    BudgetExhausted
+        More than ``max_states`` states (``stats()`` as its statistics), or the memory budget.
+    """
+    if max_states is not None and states > max_states:
+        raise BudgetExhausted(f"state budget exhausted: more than {max_states} states "
+                              f"(depth {depth})", stats())
+    if states % MEMORY_EVERY == 0:
+        check_memory(stats)
+
+
+def find_cycle(succ: list, dims: Sequence[int], stats) -> tuple[int, list] | None:
+    """A cycle of expanded states along dimension-preserving edges: ``(first state, edge labels)``.
+
+    Iterative three-colour depth-first search over the stored successor lists
+    ``succ[u] = ((label, v), ...)`` (no graph copy).
+    """
+    colour = bytearray(len(succ))          # 0 new, 1 on the stack, 2 done
+    for root in range(len(succ)):
+        if colour[root] or succ[root] is None:
+            continue
+        checkpoint(stats)
+        colour[root] = 1
+        stack = [(root, 0)]
+        while stack:
+            u, k = stack[-1]
+            out = succ[u] or ()
+            if k == len(out):
+                colour[u] = 2
+                stack.pop()
+                continue
+            stack[-1] = (u, k + 1)
+            _, v = out[k]
+            if v == RESOLVED or dims[v] != dims[u] or succ[v] is None:
+                continue
+            if colour[v] == 1:
+                nodes = [w for w, _ in stack]
+                at = nodes.index(v)
+                return v, [succ[w][kk - 1][0] for w, kk in stack[at:]]
+            if colour[v] == 0:
+                colour[v] = 1
+                stack.append((v, 0))
+    return None
+
+
+def compact_key(G: Subspace) -> tuple:
+    """The RREF basis as ``(denominator, integer entries)``: canonical like ``G.key``, cheaper to
+    hash and about a quarter of its memory (small Python ints are shared)."""
+    numer, den = G.basis.numer_denom()
+    return (int(den), tuple(map(int, numer.entries())))
