@@ -2,11 +2,11 @@
 
 Layer: ``verify`` decision procedure beside :mod:`verify.observability.duration` (Theorem 1 there) and
 :mod:`verify.observability.region` (Theorem 5, used to skip residue sets that cannot be pumped); it uses the
-time-invariant encoding of :mod:`verify.observability.explore` and the slack automaton of
+time-invariant encoding of :mod:`verify.observability.explore_state` and the slack automaton of
 :class:`verify.dos.models.DosConstraints`.
 
 Theorem 7 (exact and terminating).  Explore, time step by time step, the states ``(G, q)``:
-``G`` the subspace of :mod:`verify.observability.explore` (states still consistent with zero received
+``G`` the subspace of :mod:`verify.observability.explore_state` (states still consistent with zero received
 outputs, time-invariant coordinates), ``q = (s_d, s_f, run)`` the slack state (exact
 rationals).  Each layer keeps its non-dominated states (``G' ⊇ G`` and ``q'`` dominates ``q``
 in the sense of :meth:`~verify.dos.models.DosConstraints.dominates`: every continuation of the
