@@ -13,6 +13,7 @@ Top level (other keys are rejected, listing the valid ones):
     A system file path (``.toml``/``.json``, relative paths are relative to the
     spec file) or an embedded system name (``dosbench systems``).
 ``name`` (string, default: the file name), ``description`` (string, optional)
+    What the report calls the spec.
 ``[design]`` (table, needed by ``nu_d_bound``, ``min_N``, ``lemma_invariants``)
     ``scheme`` (``estimate-general`` | ``estimate-contractive`` | ``origin-general``
     | ``origin-contractive``, required), ``N`` (int >= 1, required), ``R``
@@ -24,8 +25,9 @@ Top level (other keys are rejected, listing the valid ones):
     ``[design]`` table), ``E0`` (number > 0, default 0.01), ``zoom_out`` (bool,
     default false: zoom-in from ``|x0| <= E0``; true: zoom-out first, ``N`` odd),
     ``kappa`` (number > 0, default 0.01).
-``[[claims]]`` (array of tables, at least one), each with ``kind`` and an
-optional ``name`` (default: made from the kind and its parameters):
+``[[claims]]`` (array of tables, at least one)
+    Each with ``kind`` and an optional ``name`` (default: made from the kind and its
+    parameters):
 
 =====================  ============================================  =========================
 kind                   keys (defaults)                               holds when
@@ -39,8 +41,8 @@ kind                   keys (defaults)                               holds when
 ``min_N``              ``at_most`` (int), ``nu_d``, ``nu_f`` (0)     least ``N`` <= ``at_most``
 ``worst_time``         ``at_most`` (int), ``varpi`` (int), ``mode``  exact worst case <= at_most
 ``lemma_invariants``   ``duration`` ([Pi_d, nu_d]), ``frequency``    no violation of
-                       (optional), ``examples`` (20), ``steps``      :func:`properties.checks.
-                       (100), ``seed`` (0)                           check_lemma_invariants`
+                       (optional), ``examples`` (20), ``steps``      the lemma invariants
+                       (100), ``seed`` (0)                           (below)
 =====================  ============================================  =========================
 
 ``lemma_invariants`` simulates ``examples`` runs: the greedy attacker's pattern

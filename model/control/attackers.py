@@ -197,7 +197,7 @@ class Observation:
 
 
 class Attacker:
-    """Base class: subclasses define :meth:`wants`; the tracker enforces the constraints."""
+    """Base class: subclasses define :meth:`Attacker.wants`; the tracker enforces the constraints."""
 
     name = "attacker"
 

@@ -275,7 +275,7 @@ def _unique_objects(values: np.ndarray):
 
 
 class BatchAttacker:
-    """Base class: :meth:`wants` per trajectory; :class:`BatchAdmissibility` enforces the bounds.
+    """Base class: :meth:`BatchAttacker.wants` per trajectory; :class:`BatchAdmissibility` enforces the bounds.
 
     ``constraints`` is one :class:`~verify.dos.models.DosConstraints` or one per trajectory;
     :func:`model.control.simulate.simulate_batch` calls :meth:`start` once and :meth:`decide` at

@@ -45,7 +45,7 @@ satisfies the theorem's condition.  ``N > M ||CR^-1|| / (1 - ρ)`` (``eq:N_cond`
 is an exact rational comparison.
 
 The sup and its tail (:func:`sup_upper_bound`)
----------------------------------------------
+----------------------------------------------
 For ``S = sup_{l >= 0} ||R X^l Y||_inf / rho^l`` let ``X = V diag(lambda) V^-1``
 (simple eigenvalues, enclosed rigorously: ``V`` is an ``acb_mat`` ball containing
 an eigenvector matrix ``V*`` and ``V^-1`` is computed in ball arithmetic, so it

@@ -11,7 +11,7 @@ valid), ``N_L`` the unobservable subspace of ``(C, A^L)`` and
 ``U_a = {x : A^a x ∈ N_L}``, ``R(x) = {a ∈ Z_L : x ∈ U_a}``.
 
 The decomposition (what :func:`primary_components` computes)
------------------------------------------------------------
+------------------------------------------------------------
 Factor the minimal polynomial ``μ_A = ∏_g g^{k_g}`` over Q into distinct monic
 irreducibles (the same ``g`` as in ``χ_A``; ``ker g(A)^k`` is the same for every
 ``k >= k_g``, and the smaller exponent keeps ``g(A)^k`` cheap).  For a factor

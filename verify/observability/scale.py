@@ -29,7 +29,7 @@ and for ``s >= L`` (``R = {0}`` is admissible: ``d = L``), so Stages 2-3 run onl
 ``2 <= s < L`` and ``N_L ≠ 0``.
 
 Stage 2: primary components (:mod:`verify.exact.primary`)
----------------------------------------------------
+---------------------------------------------------------
 A certificate exists iff one exists inside some primary component ``E_f`` of
 ``A^L``, decided on the restricted pair ``(C T_f, A_f)`` of dimension
 ``dim E_f`` with its own period ``L_f | L`` (Claims 1-4 there); its residue set

@@ -5,19 +5,19 @@ package data of :mod:`verify.systems.data`, next to this loader.
 
 A system file has the keys
 
-=================  =========================================================
-``name``           string (defaults to the file's stem)
-``time``           ``"discrete"`` or ``"continuous"``
-``sampling_period`` ``h > 0``, required for (and only for) continuous systems
-``A``              square matrix (``n x n``)
-``B``              ``n x m`` matrix, optional for decision queries
-``C``              ``p x n`` matrix (a flat list is one row)
-``description``    string, optional
-``[design]``       optional table: ``Q``, ``R``, ``process_noise``,
-                   ``measurement_noise``, ``K``, ``L`` (matrices, used by ``model``)
-``parameters``     optional: a parametric family (:mod:`verify.symbolic.exceptional`),
-                   loaded only with ``allow_parameters=True``
-=================  =========================================================
+===================  =========================================================
+``name``             string (defaults to the file's stem)
+``time``             ``"discrete"`` or ``"continuous"``
+``sampling_period``  ``h > 0``, required for (and only for) continuous systems
+``A``                square matrix (``n x n``)
+``B``                ``n x m`` matrix, optional for decision queries
+``C``                ``p x n`` matrix (a flat list is one row)
+``description``      string, optional
+``[design]``         optional table: ``Q``, ``R``, ``process_noise``,
+                     ``measurement_noise``, ``K``, ``L`` (matrices, used by ``model``)
+``parameters``       optional: a parametric family (:mod:`verify.symbolic.exceptional`),
+                     loaded only with ``allow_parameters=True``
+===================  =========================================================
 
 Numbers are read exactly (:func:`verify.exact.numbers.parse_rational`): TOML and JSON
 floats are taken from their decimal text, not through binary floats.  Unknown
