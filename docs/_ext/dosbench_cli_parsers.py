@@ -19,7 +19,11 @@ def command_parser(command: str) -> argparse.ArgumentParser:
     """The parser of ``command`` alone, with every argument its module adds."""
     parser = build_parser(command)
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    return sub.choices[command]
+    chosen = sub.choices[command]
+    for action in chosen._actions:      # help is terminal text: ``|x0|`` is no substitution
+        if action.help and action.help is not argparse.SUPPRESS:
+            action.help = action.help.replace("|", "\\|")
+    return chosen
 
 
 def function_name(command: str) -> str:

@@ -1,0 +1,162 @@
+"""The built documentation site in a real browser (run by tests/ci/docs.sh, not by pytest).
+
+``python tests/ci/docs_browser.py docs/_build/html`` serves the site on a free local port
+(``http.server``, loopback only) and opens it in headless Chromium through selenium. On the
+index, one tutorial page (the first under ``tutorials/``, else the index's first toctree link),
+the CLI reference, the API reference and the first page that has figures, it checks:
+
+* the page renders: HTTP 200, a ``<title>`` naming dosbench, an ``<h1>``, no "404";
+* every internal link resolves: its page answers 200 and its ``#fragment`` is an ``id`` there;
+* every ``<img>`` loaded: ``complete`` and ``naturalWidth > 0``.
+
+Exit status 1 with one line per problem; 0 with a summary otherwise.
+"""
+
+from __future__ import annotations
+
+import functools
+import http.server
+import re
+import shutil
+import sys
+import threading
+import urllib.error
+import urllib.parse
+import urllib.request
+from pathlib import Path
+
+from selenium import webdriver
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.support.ui import WebDriverWait
+
+__all__ = ["main"]
+
+
+class _Quiet(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+def serve(root: Path) -> tuple[http.server.ThreadingHTTPServer, str]:
+    handler = functools.partial(_Quiet, directory=str(root))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    return server, f"http://127.0.0.1:{server.server_address[1]}/"
+
+
+def browser() -> webdriver.Chrome:
+    options = webdriver.ChromeOptions()
+    for arg in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--disable-gpu",
+                "--window-size=1280,1024"):
+        options.add_argument(arg)
+    binary = shutil.which("chromium") or shutil.which("chromium-browser")
+    if binary:
+        options.binary_location = binary
+    driver = shutil.which("chromedriver")
+    return webdriver.Chrome(options=options, service=Service(driver) if driver else None)
+
+
+def fetch(url: str, cache: dict[str, tuple[int, str]]) -> tuple[int, str]:
+    if url not in cache:
+        try:
+            with urllib.request.urlopen(url, timeout=30) as response:
+                body = response.read()
+                text = body.decode("utf-8", "replace") if url.endswith((".html", "/")) else ""
+                cache[url] = (response.status, text)
+        except urllib.error.HTTPError as error:
+            cache[url] = (error.code, "")
+        except Exception as error:  # connection refused, ...
+            cache[url] = (0, str(error))
+    return cache[url]
+
+
+def pages_to_check(root: Path) -> dict[str, str]:
+    """role -> path relative to the site root."""
+    pages = {"index": "index.html"}
+    tutorials = sorted(p for p in (root / "tutorials").glob("*.html")) \
+        if (root / "tutorials").is_dir() else []
+    if tutorials:
+        pages["tutorial"] = tutorials[0].relative_to(root).as_posix()
+    else:
+        index = (root / "index.html").read_text(encoding="utf-8")
+        first = re.search(r'<li class="toctree-l1"><a class="reference internal" href="([^"#]+)',
+                          index)
+        if first:
+            pages["tutorial (first toctree link)"] = first.group(1)
+    pages["CLI reference"] = "reference/cli.html"
+    pages["API reference"] = "reference/api.html"
+    for path in sorted(root.rglob("*.html")):
+        rel = path.relative_to(root).as_posix()
+        if rel.startswith("_") or rel in pages.values() or \
+                rel in ("genindex.html", "py-modindex.html", "search.html"):
+            continue
+        if re.search(r"<img\b", path.read_text(encoding="utf-8", errors="replace")):
+            pages["page with figures"] = rel
+            break
+    return pages
+
+
+def check_page(driver, base: str, role: str, rel: str, cache: dict) -> tuple[list[str], int, int]:
+    problems = []
+    url = urllib.parse.urljoin(base, rel)
+    status, _ = fetch(url, cache)
+    if status != 200:
+        return [f"{role} {rel}: HTTP {status}"], 0, 0
+    driver.get(url)
+    WebDriverWait(driver, 30).until(
+        lambda d: d.execute_script("return document.readyState") == "complete")
+    title = driver.title
+    if "dosbench" not in title:
+        problems.append(f"{role} {rel}: title {title!r} does not name dosbench")
+    if not driver.find_elements("css selector", "article h1, h1"):
+        problems.append(f"{role} {rel}: no <h1>")
+    heading = " ".join(e.text for e in driver.find_elements("css selector", "h1"))
+    if "404" in title or "404" in heading or "Not Found" in heading:
+        problems.append(f"{role} {rel}: looks like a 404 page ({title!r})")
+    links = driver.execute_script(
+        "return Array.from(document.querySelectorAll('a[href]')).map(a => a.href)")
+    internal = sorted({h for h in links if h.startswith(base)})
+    for href in internal:
+        page, _, fragment = href.partition("#")
+        status, text = fetch(page, cache)
+        if status != 200:
+            problems.append(f"{role} {rel}: link {href} -> HTTP {status}")
+        elif fragment and text and not re.search(
+                r'\bid="' + re.escape(urllib.parse.unquote(fragment)) + '"', text):
+            problems.append(f"{role} {rel}: link {href}: no id {fragment!r} on that page")
+    images = driver.execute_script(
+        "return Array.from(document.images).map(i => [i.currentSrc || i.src, i.complete,"
+        " i.naturalWidth])")
+    for src, complete, width in images:
+        if not complete or not width:
+            problems.append(f"{role} {rel}: image {src} did not load (naturalWidth {width})")
+    return problems, len(internal), len(images)
+
+
+def main(argv: list[str]) -> int:
+    root = Path(argv[1] if len(argv) > 1 else "docs/_build/html").resolve()
+    if not (root / "index.html").exists():
+        print(f"docs_browser: no built site at {root} (run tests/ci/docs.sh)", file=sys.stderr)
+        return 1
+    server, base = serve(root)
+    driver = browser()
+    problems, cache, summary = [], {}, []
+    try:
+        pages = pages_to_check(root)
+        if "page with figures" not in pages:
+            summary.append("no page with figures yet")
+        for role, rel in pages.items():
+            found, links, images = check_page(driver, base, role, rel, cache)
+            problems += found
+            summary.append(f"{role} ({rel}): {links} internal links, {images} images")
+    finally:
+        driver.quit()
+        server.shutdown()
+    for problem in problems:
+        print("docs_browser:", problem, file=sys.stderr)
+    print("docs_browser: " + "; ".join(summary))
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
