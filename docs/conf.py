@@ -81,3 +81,4 @@ dosbench_verbatim_docstrings = [
 # sphinx -b doctest runs the pages' {doctest} blocks; the docstrings' >>> examples are run by
 # pytest (--doctest-modules, with their module's globals), not a second time here.
 doctest_test_doctest_blocks = ""
+smartquotes = False          # "--varpi" stays two hyphens, quotes stay straight

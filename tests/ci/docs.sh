@@ -22,12 +22,13 @@ start=$(date +%s.%N)
 built=$(date +%s.%N)
 "$PY" -m sphinx -W --keep-going -q -b doctest -d "$OUT/doctrees" docs "$OUT/doctest"
 tested=$(date +%s.%N)
-pages=$(find "$OUT/html" -name '*.html' -not -path '*/_*' | wc -l)
+pages=$(cd "$OUT/html" && find . -name '*.html' -not -path './_*' | wc -l)
 sources=$(find docs -path docs/_build -prune -o \( -name '*.md' -o -name '*.rst' \) -print \
           | grep -v -e '^docs/_' -e '/README.md$' -e '^docs/automata/' | wc -l)
 "$PY" -c "print(f'docs: html build {$built - $start:.1f} s, doctest {$tested - $built:.1f} s; \
 $pages HTML pages ($sources source pages)')"
-grep -h -E '^[0-9]+ tests?' "$OUT/doctest/output.txt" || true
+echo "docs: doctest builder: $(sed -n '/^Doctest summary/,$p' "$OUT/doctest/output.txt" \
+  | grep -E '^ +[0-9]+ (tests?|failures? in tests)' | xargs)"
 
 if [ "${DOCS_BROWSER:-1}" != 0 ]; then
   if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then
