@@ -301,9 +301,10 @@ def _parse_design(table: Any, source: str) -> dict:
 
 def _float(value: Any, where: str) -> float:
     """An exact number of the spec as a float (:func:`model.control.floats.to_float`: ``1e400`` has none)."""
-    number = _number(value, where)
+    if isinstance(value, bool):
+        raise SystemFileError(f"{where} must be a number, got {value!r}")
     try:
-        return to_float(number, where)
+        return to_float(value, where)
     except DosbenchError as exc:
         raise SystemFileError(str(exc)) from None
 
