@@ -2,7 +2,8 @@
 
 Layer: ``verify``, beside :mod:`verify.certify.point`; nothing of :mod:`verify.observability.automaton`,
 :mod:`verify.observability.explore` or :mod:`verify.observability.duration` is imported.  The automaton is re-read
-from the document and trimmed here (its own sink removal).
+from the document and trimmed here (its own sink removal); its shape is the JSON Schema
+``verify/schemas/decide-automaton.json``.
 
 * *Not observable* (``σ = prefix · cycle^ω``, ``x0``): ``σ`` labels an infinite path of the
   automaton from the start — the set ``S`` of states reachable by ``prefix`` is computed, then
@@ -22,33 +23,28 @@ from typing import Any
 
 import flint
 
+from verify.certify.shapes import no_floats
 from verify.runtime.budget import checkpoint
 from verify.runtime.errors import DocumentError
 from verify.exact.matrices import exact_matrix, identity, nullspace
 from verify.exact.numbers import parse_rational
-from verify.observability.primitives import MODES
 from verify.exact.periods import eigenvalue_ratio_period
+from verify.schemas import load_schema, validate
 
 __all__ = ["AUTOMATON_KEYS", "check_automaton_document"]
 
-AUTOMATON_KEYS = ("system", "kind", "n", "outputs", "mode", "automaton", "period", "verdict",
-                  "worst_case_time", "worst_case_pattern", "certificate", "states", "seconds", "A",
-                  "C", "modes_coincide", "reason")
+#: The keys of an automaton document, in order (its schema: ``verify/schemas/decide-automaton.json``).
+AUTOMATON_KEYS = tuple(load_schema("decide-automaton")["properties"])
 
 
-def _automaton(data: Any):
-    if not isinstance(data, dict) or sorted(data) != ["start", "states", "transitions"]:
-        raise DocumentError("key 'automaton' must be {states, start, transitions}")
-    states = data["states"]
-    if not isinstance(states, list) or any(isinstance(s, bool) or not isinstance(s, (str, int)) for s in states):
-        raise DocumentError("automaton states must be strings or integers")
-    succ = {s: set() for s in states}
+def _automaton(data: dict):
+    """The trimmed automaton (shape checked by the schema; the states named here)."""
+    succ = {s: set() for s in data["states"]}
     if data["start"] not in succ:
-        raise DocumentError("automaton start must be a state")
-    for t in data["transitions"] if isinstance(data["transitions"], list) else [None]:
-        if not isinstance(t, list) or len(t) != 3 or t[0] not in succ or t[2] not in succ \
-                or t[1] not in (0, 1) or isinstance(t[1], bool):
-            raise DocumentError(f"automaton transition {t!r} must be [state, 0 or 1, state]")
+        raise DocumentError("automaton document: $.automaton.start must be a state")
+    for i, t in enumerate(data["transitions"]):
+        if t[0] not in succ or t[2] not in succ:
+            raise DocumentError(f"automaton document: $.automaton.transitions[{i}] must join two states")
         succ[t[0]].add((t[1], t[2]))
     # keep the states with an infinite future (remove sinks until none is left)
     live = set(succ)
@@ -91,14 +87,9 @@ def _infinite(succ, S, cycle) -> bool:
 
 def check_automaton_document(doc: Any, notes: list | None = None) -> list[str]:
     """Problems with an automaton document (empty: every claim checks)."""
-    if not isinstance(doc, dict):
-        raise DocumentError("expected a JSON object")
-    missing = [k for k in AUTOMATON_KEYS if k not in doc]
-    unknown = sorted(str(k) for k in doc if k not in AUTOMATON_KEYS)
-    if missing or unknown:
-        raise DocumentError(f"an automaton document has exactly the keys {', '.join(AUTOMATON_KEYS)}")
-    if doc["mode"] not in MODES or doc["verdict"] not in ("observable", "not_observable"):
-        raise DocumentError("bad mode or verdict")
+    validate(doc, "decide-automaton")
+    for key in ("A", "C"):
+        no_floats(doc[key], key)
     start, succ = _automaton(doc["automaton"])
     A = exact_matrix(doc["A"], name="A", square=True)
     C = exact_matrix(doc["C"], name="C")
@@ -114,10 +105,7 @@ def check_automaton_document(doc: Any, notes: list | None = None) -> list[str]:
         problems.append("period is not the eigenvalue-ratio period of A")
     if doc["verdict"] == "not_observable":
         cert = doc["certificate"]
-        if not isinstance(cert, dict) or sorted(cert) != ["cycle", "prefix", "x0"] \
-                or not all(isinstance(cert[k], str) and set(cert[k]) <= {"0", "1"} for k in ("prefix", "cycle")) \
-                or not cert["cycle"] or not isinstance(cert["x0"], list):
-            raise DocumentError("verdict 'not_observable' needs a certificate {prefix, cycle, x0}")
+        no_floats(cert["x0"], "certificate x0")
         x = [parse_rational(v, "certificate x0") for v in cert["x0"]]
         if len(x) != n:
             return problems + [f"certificate x0 has {len(x)} entries, expected {n}"]
@@ -142,9 +130,9 @@ def check_automaton_document(doc: Any, notes: list | None = None) -> list[str]:
             P = P * A
         return problems
     T, word = doc["worst_case_time"], doc["worst_case_pattern"]
-    if isinstance(T, bool) or not isinstance(T, int) or T < 0 or not isinstance(word, str) or len(word) != T \
-            or not set(word) <= {"0", "1"}:
-        raise DocumentError("verdict 'observable' needs worst_case_time and a pattern of that length")
+    if len(word) != T:
+        raise DocumentError("automaton document: verdict 'observable' needs worst_case_time and a pattern "
+                            "of that length")
     if not _read(succ, {start}, word):
         problems.append("worst_case_pattern is not a path of the automaton")
     rows, P = [], identity(n)

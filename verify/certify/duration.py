@@ -4,7 +4,8 @@ Layer: ``verify``, beside :mod:`verify.certify.point` (nothing of :mod:`verify.o
 is imported: only flint, the shared period and the strict parsers).  ``dosbench certify``
 dispatches here on the document's ``kind``: ``"duration"`` or ``"nu_d_threshold"``.
 
-Checks (every derived key is recomputed: ``n``, ``outputs``, ``modes_coincide``, ``period``):
+The shape of a document is its JSON Schema (``verify/schemas/decide-duration.json``,
+``decide-threshold.json``); the exact numbers are parsed here.  Checks (every derived key is recomputed: ``n``, ``outputs``, ``modes_coincide``, ``period``):
 
 * *Threshold claim* ``nu_d_threshold = 1 - |R|/L`` with ``R = witness_residues``: every
   ``witness_basis`` vector ``x`` is nonzero, the vectors are independent, and
@@ -39,98 +40,46 @@ from typing import Any
 
 import flint
 
+from verify.certify.shapes import no_floats
 from verify.runtime.budget import checkpoint
 from verify.runtime.errors import DocumentError
 from verify.exact.matrices import exact_matrix, identity, nullspace, rank, vstack
 from verify.exact.numbers import parse_rational
-from verify.observability.primitives import MODES
 from verify.exact.periods import eigenvalue_ratio_period
+from verify.schemas import load_schema, validate
 
 __all__ = ["DURATION_KEYS", "THRESHOLD_KEYS", "MAX_MASK_PERIOD", "check_duration_document"]
 
-_HEAD = ("system", "kind", "n", "outputs", "mode", "period", "unobservable_dim_AL",
-         "nu_d_threshold", "threshold_included", "witness_residues", "witness_basis")
-_TAIL = ("paper", "seconds", "A", "C", "modes_coincide", "reason")
-THRESHOLD_KEYS = _HEAD + ("frequency", "region", "region_all_pairs", "nu_d_threshold_at_nu_f") + _TAIL
-DURATION_KEYS = _HEAD + ("duration", "frequency", "verdict", "worst_case_time", "worst_case_pattern",
-                         "certificate", "states") + _TAIL
+#: The keys of a ``--nu-d-threshold`` and a ``--duration`` document, in order (their schemas:
+#: ``verify/schemas/decide-threshold.json``, ``verify/schemas/decide-duration.json``).
+THRESHOLD_KEYS = tuple(load_schema("decide-threshold")["properties"])
+DURATION_KEYS = tuple(load_schema("decide-duration")["properties"])
 MAX_MASK_PERIOD = 16
 
 
 def _validate(doc: dict) -> dict:
-    keys = DURATION_KEYS if doc.get("kind") == "duration" else THRESHOLD_KEYS
-    missing = [k for k in keys if k not in doc]
-    unknown = sorted(str(k) for k in doc if k not in keys)
-    if missing or unknown:
-        raise DocumentError(f"a {doc.get('kind')} document has exactly the keys {', '.join(keys)}"
-                            + (f"; missing {', '.join(missing)}" if missing else "")
-                            + (f"; unknown {', '.join(unknown)}" if unknown else ""))
-    for key in ("n", "outputs", "period", "unobservable_dim_AL"):
-        v = doc[key]
-        if isinstance(v, bool) or not isinstance(v, int) or v < 0:
-            raise DocumentError(f"key {key!r} must be a non-negative integer, got {v!r}")
-    if doc["mode"] not in MODES:
-        raise DocumentError(f"key 'mode' must be one of {', '.join(MODES)}")
-    if not isinstance(doc["threshold_included"], bool) or not isinstance(doc["modes_coincide"], bool):
-        raise DocumentError("keys 'threshold_included' and 'modes_coincide' must be booleans")
+    """The shape by the schema (``decide-duration`` or ``decide-threshold``), then the exact numbers."""
+    validate(doc, "decide-duration" if doc.get("kind") == "duration" else "decide-threshold")
     out = dict(doc)
     for key in ("A", "C"):
-        if not isinstance(doc[key], list) or any(isinstance(v, float) for row in doc[key]
-                                                 for v in (row if isinstance(row, list) else [row])):
-            raise DocumentError(f"key {key!r} must be a matrix of exact numbers")
+        no_floats(doc[key], key)
     out["A"] = exact_matrix(doc["A"], name="A", square=True)
     out["C"] = exact_matrix(doc["C"], name="C")
     if out["C"].ncols() != out["A"].nrows():
         raise DocumentError("C and A have different numbers of columns")
-    if not isinstance(doc["nu_d_threshold"], str):
-        raise DocumentError("key 'nu_d_threshold' must be a rational string")
     out["nu"] = parse_rational(doc["nu_d_threshold"], "nu_d_threshold")
-    R = doc["witness_residues"]
-    if R is not None and (not isinstance(R, list) or any(isinstance(a, bool) or not isinstance(a, int)
-                                                         for a in R)):
-        raise DocumentError("key 'witness_residues' must be null or a list of integers")
-    basis = doc["witness_basis"]
-    if not isinstance(basis, list) or any(not isinstance(x, list) or any(not isinstance(v, str) for v in x)
-                                          for x in basis):
-        raise DocumentError("key 'witness_basis' must be a list of vectors of rational strings")
-    out["basis"] = [[parse_rational(v, "witness_basis") for v in x] for x in basis]
-    if doc.get("kind") == "duration":
-        d = doc["duration"]
-        if not isinstance(d, list) or len(d) != 2 or not all(isinstance(v, str) for v in d):
-            raise DocumentError("key 'duration' must be [Pi_d, nu_d] as rational strings")
-        out["Pi"], out["nu_d"] = (parse_rational(v, "duration") for v in d)
+    out["basis"] = [[parse_rational(v, "witness_basis") for v in x] for x in doc["witness_basis"]]
+    if doc["kind"] == "duration":
+        out["Pi"], out["nu_d"] = (parse_rational(v, "duration") for v in doc["duration"])
         if out["Pi"] < 0 or not 0 <= out["nu_d"] <= 1:
             raise DocumentError("key 'duration' must have Pi_d >= 0 and 0 <= nu_d <= 1")
         f = doc["frequency"]
-        out["freq"] = None
-        if f is not None:
-            if not isinstance(f, list) or len(f) != 2 or not all(isinstance(v, str) for v in f):
-                raise DocumentError("key 'frequency' must be null or [Pi_f, nu_f] as rational strings")
-            out["freq"] = tuple(parse_rational(v, "frequency") for v in f)
-            if out["freq"][0] < 0 or not 0 <= out["freq"][1] <= Fraction(1, 2):
-                raise DocumentError("key 'frequency' must have Pi_f >= 0 and 0 <= nu_f <= 1/2")
-        if doc["verdict"] not in ("observable", "not_observable"):
-            raise DocumentError("key 'verdict' must be 'observable' or 'not_observable'")
-        cert = doc["certificate"]
+        out["freq"] = None if f is None else tuple(parse_rational(v, "frequency") for v in f)
+        if f is not None and (out["freq"][0] < 0 or not 0 <= out["freq"][1] <= Fraction(1, 2)):
+            raise DocumentError("key 'frequency' must have Pi_f >= 0 and 0 <= nu_f <= 1/2")
         if doc["verdict"] == "not_observable":
-            if not isinstance(cert, dict) or sorted(cert) != ["cycle", "prefix", "x0"]:
-                raise DocumentError("verdict 'not_observable' needs a certificate {prefix, cycle, x0}")
-            for key in ("prefix", "cycle"):
-                if not isinstance(cert[key], str) or any(ch not in "01" for ch in cert[key]):
-                    raise DocumentError(f"certificate {key} must be a string over {{0, 1}}")
-            if not cert["cycle"]:
-                raise DocumentError("certificate cycle must not be empty")
-            if not isinstance(cert["x0"], list) or not all(isinstance(v, str) for v in cert["x0"]):
-                raise DocumentError("certificate x0 must be a list of rational strings")
-            out["x0"] = [parse_rational(v, "certificate x0") for v in cert["x0"]]
-        else:
-            if cert is not None:
-                raise DocumentError("verdict 'observable' must come with certificate null")
-            T, w = doc["worst_case_time"], doc["worst_case_pattern"]
-            if isinstance(T, bool) or not isinstance(T, int) or T < 0 or not isinstance(w, str) \
-                    or any(ch not in "01" for ch in w):
-                raise DocumentError("verdict 'observable' needs worst_case_time (integer) and "
-                                    "worst_case_pattern (0/1 string)")
+            no_floats(doc["certificate"]["x0"], "certificate x0")
+            out["x0"] = [parse_rational(v, "certificate x0") for v in doc["certificate"]["x0"]]
     return out
 
 
@@ -267,8 +216,7 @@ def _region_problems(d: dict, A, C, mode, problems: list, notes: list) -> None:
         if freq is not None or d["region_all_pairs"] is not None or d["nu_d_threshold_at_nu_f"] is not None:
             problems.append("region null but frequency, region_all_pairs or nu_d_threshold_at_nu_f set")
         return
-    if not isinstance(freq, list) or len(freq) != 2 or not isinstance(region, list) \
-            or not isinstance(d["region_all_pairs"], bool):
+    if freq is None or not isinstance(d["region_all_pairs"], bool):
         raise DocumentError("a region needs frequency [Pi_f, nu_f], region (list), region_all_pairs")
     nu_f = parse_rational(freq[1], "frequency")
     if not 0 <= nu_f <= Fraction(1, 2):

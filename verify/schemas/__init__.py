@@ -171,7 +171,7 @@ def _message(error, schema: dict) -> str:
     at = _path(error.absolute_path)
     custom = _custom(error)
     if custom is not None:
-        return f"{what}: {at}: {custom}"
+        return f"{what}: {at}{' ' if custom.startswith('must ') else ': '}{custom}"
     if error.validator == "required":
         missing = [k for k in error.validator_value if k not in error.instance]
         shown = ", ".join(missing[:3]) + (", ..." if len(missing) > 3 else "")
@@ -182,7 +182,7 @@ def _message(error, schema: dict) -> str:
     if error.validator in ("additionalProperties", "unevaluatedProperties"):
         allowed = set(error.schema.get("properties", {}))
         unknown = sorted(str(k) for k in error.instance if k not in allowed)
-        shown = ", ".join(_shown(k if len(k) <= 30 else k[:27] + "...") for k in unknown[:5])
+        shown = ", ".join(repr(k if len(k) <= 30 else k[:27] + "...") for k in unknown[:5])
         return f"{what}: {at}: unknown key(s) {shown}"
     if error.validator == "type":
         wanted = error.validator_value
@@ -203,8 +203,10 @@ def schema_errors(document: Any, name: str) -> str | None:
 
     Examples
     --------
-    >>> schema_errors({"kind": "automaton"}, "decide-automaton")[:40]
-    'automaton document lacks the key(s) syste'
+    >>> schema_errors({"kind": "automaton"}, "decide-automaton")
+    'automaton document lacks the key(s) system, n, outputs, ...'
+    >>> schema_errors({"kind": "automaton", "x\\n": 1}, "decide-automaton") is None
+    False
     """
     if not isinstance(document, dict):
         what = load_schema(name).get("x-document", name)

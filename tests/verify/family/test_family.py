@@ -418,9 +418,9 @@ def test_certify_rejects_an_irregular_generic_point(osc_doc):
 @pytest.mark.parametrize("change, message", [
     (lambda d: d.pop("degree"), "lacks the key"),
     (lambda d: d.update(extra=1), "unknown key"),
-    (lambda d: d.update(degree=0), "'degree'"),
-    (lambda d: d.update(parameters="k"), "'parameters'"),
-    (lambda d: d["generic"].pop("period"), "key 'generic' must have exactly"),
+    (lambda d: d.update(degree=0), "$.degree: 0 is less than the minimum of 1"),
+    (lambda d: d.update(parameters="k"), "$.parameters must be an array"),
+    (lambda d: d["generic"].pop("period"), "$.generic lacks the key(s) period"),
     (lambda d: d["exceptional_points"][0].pop("cause"), "exceptional_points[0]"),
     (lambda d: d["exceptional_points"][0]["certificate"].pop("period"), "lacks the key"),
     (lambda d: d["exceptional_points"][0].update(interval=None), "both null"),
