@@ -198,6 +198,9 @@ def test_reproduce_quick_end_to_end(tmp_path, capsys):
         data = (out / name).read_bytes()
         assert data.startswith(b"\x89PNG"), name
     doc = json.loads((out / "report.json").read_text())
+    from verify.schemas import validate
+
+    validate(doc, "report")          # the shape of verify/schemas/report.json (issue 23)
     assert doc["all_ok"] and len(doc["rows"]) == len(PAPER_VALUES)
     for r in doc["rows"]:
         assert set(r) >= {"quantity", "paper", "ours", "rel_diff", "ok"}
