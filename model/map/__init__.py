@@ -1,7 +1,10 @@
 """Conservatism maps: the paper's bounds, the closed loop's empirical thresholds and the
 data-rate limit over a grid of quantization levels and DoS frequencies.
 
-Layer: above :mod:`model.design`.  Modules: :mod:`model.map.conservatism` (plan, points,
+Layer: above :mod:`model.design`.  Modules: :mod:`model.map.run` (:func:`run_map`, what
+``dosbench map`` calls), :mod:`model.map.backends` (in-process, Dask), :mod:`model.map.cache`
+(the per-entry results on disk), :mod:`model.map.tables` (CSV, Parquet), :mod:`model.map.grid`
+(the axes), :mod:`model.map.conservatism` (plan, points,
 tables) and :mod:`model.map.plots`.
 """
 

@@ -37,33 +37,23 @@ resume).
 
 from __future__ import annotations
 
-import json
 import os
-import re
-import time
-from fractions import Fraction
 from pathlib import Path
 
-from verify.cli.commands._common import (_shown, add_json_argument, add_system_argument,
-                                     parse_nonnegative_int, parse_positive_int, parse_real_arg, parse_timeout,
-                                     print_json)
-from verify.runtime.errors import InputError, ParseError
-from verify.exact.numbers import format_rational, parse_rational
+from model.map.backends import CONNECT_TIMEOUT as _CONNECT_TIMEOUT
+from model.map.backends import max_local_workers, parse_scheduler_address
+from model.map.grid import parse_grid
+from model.map.run import DEFAULTS, FIGURES, MAX_POINTS
+from verify.cli.commands._common import (add_json_argument, add_system_argument, parse_nonnegative_int,
+                                         parse_positive_int, parse_real_arg, parse_timeout, print_json)
+from verify.exact.numbers import format_rational
+from verify.runtime.errors import InputError
 
 __all__ = ["add_arguments", "run", "parse_grid", "parse_scheduler_address", "max_local_workers", "QUICK", "DEFAULTS",
            "FIGURES", "MAX_POINTS"]
 
-#: Defaults of the grid and the search (README).
-DEFAULTS = {"N": "11:201:10", "nu_f": "0:0.1:0.01", "schemes": "estimate-general,estimate-contractive",
-            "attackers": "rule18", "trajectories": 16, "steps": 1000, "iterations": 9, "split": 7}
 #: --quick: a small grid (about 30 s on 2 cores in-process); explicit options still win.
 QUICK = {"N": "31:111:20", "nu_f": "0:0.1:0.025", "trajectories": 8, "steps": 600, "iterations": 7}
-FIGURES = ("map_nu_d.png", "map_gap.png")
-#: Largest number of grid points accepted.
-MAX_POINTS = 100_000
-_MAX_AXIS = 10_000
-_CONNECT_TIMEOUT = 10.0
-_ADDRESS = re.compile(r"tcp://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9](?:[A-Za-z0-9.-]*[A-Za-z0-9])?):([0-9]{1,5})")
 
 
 def add_arguments(parser) -> None:
@@ -123,91 +113,6 @@ def add_arguments(parser) -> None:
 
 # -- argument parsing ---------------------------------------------------------------------
 
-def parse_grid(text: str, name: str, *, integer: bool, allow_none: bool = False) -> list:
-    """A grid axis: ``START:STOP:STEP`` (inclusive), a comma list or one value; exact.
-
-    Values come out sorted; ``none`` (with ``allow_none``) is None and sorts first.
-
-    Examples
-    --------
-    >>> parse_grid("11:31:10", "--N", integer=True)
-    [11, 21, 31]
-    >>> [str(v) for v in parse_grid("0:0.1:0.05", "--nu-f", integer=False)]
-    ['0', '1/20', '1/10']
-    >>> parse_grid("11:5:1", "--N", integer=True)
-    Traceback (most recent call last):
-    ...
-    verify.runtime.errors.InputError: argument --N: 11:5:1 is empty (STOP 5 < START 11)
-    >>> parse_grid("a:b", "--N", integer=True)
-    Traceback (most recent call last):
-    ...
-    verify.runtime.errors.InputError: argument --N: expected START:STOP:STEP, a comma-separated list or one value, got 'a:b'
-    """
-    text = str(text).strip()
-    where = f"argument {name}"
-    if ":" in text:
-        parts = text.split(":")
-        if len(parts) != 3:
-            raise InputError(f"{where}: expected START:STOP:STEP, a comma-separated list or one "
-                             f"value, got {text!r}")
-        start, stop, step = (_number(p, where, integer) for p in parts)
-        if step <= 0:
-            raise InputError(f"{where}: STEP must be positive, got {format_rational(step)} in {text}")
-        if stop < start:
-            raise InputError(f"{where}: {text} is empty (STOP {format_rational(stop)} < START "
-                             f"{format_rational(start)})")
-        count = int((stop - start) // step) + 1
-        if count > _MAX_AXIS:
-            raise InputError(f"{where}: {text} has {count} values (at most {_MAX_AXIS})")
-        values = [start + i * step for i in range(count)]
-    else:
-        parts = [p.strip() for p in text.split(",")]
-        if not text or any(p == "" for p in parts):
-            raise InputError(f"{where}: expected START:STOP:STEP, a comma-separated list or one "
-                             f"value, got {text!r}")
-        if len(parts) > _MAX_AXIS:
-            raise InputError(f"{where}: {len(parts)} values (at most {_MAX_AXIS})")
-        values = [None if allow_none and p.lower() == "none" else _number(p, where, integer)
-                  for p in parts]
-    if len(set(values)) != len(values):
-        raise InputError(f"{where}: {text} repeats a value")
-    values.sort(key=lambda v: (v is not None, v if v is not None else 0))
-    return [int(v) for v in values] if integer else values
-
-
-#: Largest quantization level of a grid (as ``dosbench design --N``).
-_MAX_LEVEL = 10**12
-
-
-def _number(text: str, where: str, integer: bool) -> Fraction:
-    try:
-        v = parse_rational(text.strip(), where)
-    except (ParseError, InputError):
-        raise InputError(f"{where}: expected START:STOP:STEP, a comma-separated list or one value, "
-                         f"got {text.strip()!r} where a number belongs") from None
-    if integer and v.denominator != 1:
-        raise InputError(f"{where}: {_shown(text.strip())} is not an integer")
-    if integer and abs(v) > _MAX_LEVEL:
-        raise InputError(f"{where}: {_shown(text.strip())} is absurdly large (at most 10^12)")
-    return v
-
-
-def parse_scheduler_address(text: str) -> str:
-    """``tcp://HOST:PORT`` with a port in 1..65535 (checked before any connection).
-
-    >>> parse_scheduler_address("tcp://127.0.0.1:8786")
-    'tcp://127.0.0.1:8786'
-    >>> parse_scheduler_address("127.0.0.1:8786")
-    Traceback (most recent call last):
-    ...
-    verify.runtime.errors.InputError: argument --scheduler: expected tcp://HOST:PORT, got '127.0.0.1:8786'
-    """
-    m = _ADDRESS.fullmatch(str(text).strip())
-    if not m or not 1 <= int(m.group(2)) <= 65535:
-        raise InputError(f"argument --scheduler: expected tcp://HOST:PORT, got {text!r}")
-    return str(text).strip()
-
-
 def _list(text: str, name: str, choices) -> list[str]:
     items = [p.strip() for p in str(text).split(",")]
     if not items or any(not p for p in items):
@@ -256,398 +161,41 @@ def _settings(args):
     return settings, pick
 
 
-# -- results on disk ------------------------------------------------------------------------
-
-def _entry_path(folder: Path, key: dict) -> Path:
-    import hashlib
-
-    digest = hashlib.sha256(json.dumps(key, sort_keys=True).encode("utf-8")).hexdigest()[:24]
-    return folder / "points" / f"{digest}.json"
-
-
-def _load_entry(path: Path, key: dict):
-    """The stored result for ``key``, or None (missing, unreadable, or another key)."""
-    from model.map.conservatism import MAP_FORMAT, EmpiricalThreshold
-    from verify.runtime.io import parse_json, read_text_file
-
-    if not path.is_file():
-        return None, False
-    try:
-        doc = parse_json(read_text_file(path, "stored map entry"), str(path))
-        if doc.get("format") != MAP_FORMAT or doc.get("key") != json.loads(json.dumps(key)):
-            return None, True
-        return EmpiricalThreshold.from_json(doc["result"]), False
-    except Exception:       # a damaged or foreign file is recomputed, never trusted
-        return None, True
-
-
-def _store_entry(path: Path, key: dict, entry: dict) -> None:
-    from model.map.conservatism import MAP_FORMAT
-    from verify.runtime.io import write_atomic
-
-    doc = {"format": MAP_FORMAT, "key": key, "result": entry["result"], "seconds": entry["seconds"]}
-    write_atomic(path, json.dumps(doc, indent=1, sort_keys=True) + "\n")
-
-
-# -- backends ---------------------------------------------------------------------------------
-
-def _need_dask():
-    try:
-        import distributed
-    except ImportError:
-        raise InputError("--workers and --scheduler need dask[distributed]: install the extra "
-                         "with pip install -e '.[scale]' (or pip install 'dask[distributed]')") from None
-    return distributed
-
-
-def _connect_scheduler(distributed, address: str, limit: float):
-    """``(client, address, workers)`` of the scheduler at ``address``, connected *and* talked to
-    within ``limit`` seconds, or InputError (one line).
-
-    The connection, Dask's handshake and the first request (``scheduler_info``) run in a
-    daemon thread that this one waits for at most ``limit`` seconds: a peer that accepts the
-    TCP connection and never answers would otherwise block the handshake for good (Dask's
-    own ``timeout`` covers the connection only), and a peer that is not a Dask scheduler
-    makes the client fail in arbitrary ways (an HTTP server's first bytes read as a frame
-    length of exabytes: ``MemoryError``; garbage frames: ``struct.error``, ``TypeError``,
-    ...).  Every such failure is "not a scheduler": exit 2.  A connection that completes
-    after the limit is closed by the thread itself.
-    """
-    import threading
-
-    state: dict = {}
-    lock = threading.Lock()
-
-    def attempt():
-        client = None
-        try:
-            client = distributed.Client(address, timeout=f"{limit}s")
-            info = client.scheduler_info()
-            result = (client, client.scheduler.address, len(info.get("workers", {})))
-        except BaseException as exc:          # noqa: BLE001 - any failure means "no scheduler"
-            if client is not None:
-                _close_quietly(client)
-            with lock:
-                state["error"] = exc
-            return
-        with lock:
-            if state.get("abandoned"):
-                _close_quietly(client)
-            else:
-                state["result"] = result
-
-    thread = threading.Thread(target=attempt, name="dosbench-scheduler-connect", daemon=True)
-    thread.start()
-    thread.join(limit)
-    with lock:
-        if "result" in state:
-            return state["result"]
-        exc = state.get("error")
-        if exc is None:
-            state["abandoned"] = True
-    if exc is None:
-        raise InputError(f"cannot connect to scheduler {address} (no Dask handshake within "
-                         f"{limit:g} s: not a Dask scheduler, or not answering)")
-    text = str(exc).splitlines()[0].strip() if str(exc).strip() else "no answer"
-    if len(text) > 120:
-        text = text[:117] + "..."
-    kind = "connection" if isinstance(exc, (OSError, TimeoutError)) else "not a Dask scheduler"
-    raise InputError(f"cannot connect to scheduler {address} ({kind}: {type(exc).__name__}: {text})")
-
-
-def _close_quietly(client) -> None:
-    try:
-        client.close(timeout=2)
-    except Exception:   # pragma: no cover - the connection is broken anyway
-        pass
-
-
-class _Dask:
-    """A dask.distributed client on a LocalCluster we start or a scheduler we connect to."""
-
-    def __init__(self, *, workers: int | None = None, address: str | None = None,
-                 connect_timeout: float = _CONNECT_TIMEOUT):
-        import logging
-
-        distributed = _need_dask()
-        for name in ("distributed", "tornado", "asyncio"):
-            logging.getLogger(name).setLevel(logging.CRITICAL)
-        self.cluster = None
-        self.kind = "scheduler" if address else "local-cluster"
-        if address:
-            self.client, self.address, self.workers = _connect_scheduler(distributed, address,
-                                                                         connect_timeout)
-            return
-        try:
-            self.cluster = distributed.LocalCluster(
-                n_workers=workers, threads_per_worker=1, processes=True,
-                dashboard_address=None, silence_logs=logging.CRITICAL)
-            self.client = distributed.Client(self.cluster, timeout=f"{connect_timeout}s")
-        except (OSError, TimeoutError, ValueError) as exc:
-            self.close()
-            what = f"a LocalCluster of {workers} workers"
-            raise InputError(f"cannot connect to {what} ({type(exc).__name__}: "
-                             f"{str(exc).splitlines()[0] if str(exc) else 'no answer'})") from None
-        self.address = self.client.scheduler.address
-        self.workers = len(self.client.scheduler_info().get("workers", {}))
-
-    def run(self, tasks, timeout: float | None):
-        """Yield ``(index, result)`` as tasks finish; raise TimeoutError after ``timeout`` s."""
-        import distributed
-
-        from model.map.conservatism import compute_point
-
-        futures = {self.client.submit(compute_point, t, pure=False): i for i, t in enumerate(tasks)}
-        try:
-            for fut, result in distributed.as_completed(futures, with_results=True, timeout=timeout):
-                yield futures[fut], result
-        finally:
-            for fut in futures:
-                fut.cancel()
-
-    def close(self) -> None:
-        client = getattr(self, "client", None)
-        if client is not None:
-            try:
-                client.close()
-            except Exception:   # pragma: no cover - shutting down anyway
-                pass
-        if self.cluster is not None:
-            try:
-                self.cluster.close()
-            except Exception:   # pragma: no cover
-                pass
-
-
-def _in_process(tasks):
-    from model.map.conservatism import compute_point
-    from verify.runtime.budget import checkpoint
-
-    for i, t in enumerate(tasks):
-        yield i, compute_point(t, checkpoint=checkpoint)
-
-
-# -- the table files --------------------------------------------------------------------------
-
-def _csv_text(rows: list[dict], columns) -> str:
-    import csv
-    import io
-
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow([c for c, _ in columns])
-    for r in rows:
-        out = []
-        for c, kind in columns:
-            v = r[c]
-            if v is None:
-                out.append("")
-            elif kind == "bool":
-                out.append("true" if v else "false")
-            elif kind == "float":
-                out.append(repr(float(v)))
-            else:
-                out.append(str(v))
-        w.writerow(out)
-    return buf.getvalue()
-
-
-def _parquet_bytes(rows: list[dict], columns) -> bytes | None:
-    """The table as Parquet bytes, or None when pyarrow is not installed."""
-    try:
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-    except ImportError:
-        return None
-    import io
-
-    types = {"str": pa.string(), "int": pa.int64(), "float": pa.float64(), "bool": pa.bool_()}
-    table = pa.table({c: pa.array([r[c] for r in rows], type=types[k]) for c, k in columns})
-    buf = io.BytesIO()
-    pq.write_table(table, buf)
-    return buf.getvalue()
-
-
-# -- the command -------------------------------------------------------------------------------
-
-def _check_out(out: Path) -> None:
-    from verify.runtime.io import check_output_path
-
-    if out.exists():
-        if not out.is_dir():
-            raise InputError(f"--out {out} exists and is not a directory")
-        check_output_path(out / "map.json")
-        if (out / "points").exists() and not (out / "points").is_dir():
-            raise InputError(f"--out {out}: {out / 'points'} is not a directory")
-    else:
-        check_output_path(out, "output directory")
-
-
-def _fmt(v, digits: int = 4) -> str:
-    return "-" if v is None else f"{v:.{digits}f}"
-
-
-def max_local_workers() -> int:
-    """Most processes ``--workers`` may start here: 4 per core, at least 8.
-
-    Each worker is a Python process of about 100 MB that imports numpy and the model; a
-    thousand of them on a small machine is not a map but a hang (measured: 1,000 on 2
-    cores did not start within a minute).  A larger cluster is a ``--scheduler``.
-    """
-    return max(8, 4 * (os.cpu_count() or 1))
-
-
 def run(args) -> int:
-    from verify.runtime.budget import remaining, time_limit
-    from verify.runtime.progress import ProgressBar, progress_enabled
-
-    t_all = time.perf_counter()
     from model.control.batch_attackers import BATCH_ATTACKERS
     from model.control.conditions import SCHEMES
+    from model.control.floats import to_float
+    from model.map.run import run_map
+    from verify.runtime.progress import progress_enabled
 
     settings, pick = _settings(args)
     schemes = _list(pick("schemes"), "--schemes", SCHEMES)
     attackers = _list(pick("attackers"), "--attackers", BATCH_ATTACKERS)
     N_values = parse_grid(pick("N"), "--N", integer=True)
     nu_f_values = parse_grid(pick("nu_f"), "--nu-f", integer=False, allow_none=True)
-    from model.control.floats import to_float
-
     for v in nu_f_values:               # the map computes with float(nu_f): 1e-400 would be 0
         if v is not None:
             to_float(v, "argument --nu-f")
-    if len(N_values) * len(nu_f_values) > MAX_POINTS:
-        raise InputError(f"the grid has {len(N_values) * len(nu_f_values)} points (at most {MAX_POINTS})")
     workers = None
     if args.workers is not None:
         workers = ((os.cpu_count() or 1) if args.workers == "cores" else
                    parse_positive_int(args.workers, "argument --workers", maximum=max_local_workers()))
     address = None if args.scheduler is None else parse_scheduler_address(args.scheduler)
     timeout = parse_timeout(args.timeout)
-    designed_args = _designed_args(args.designed)
     out = Path(args.out)
-    _check_out(out)
-
-    from model.map.conservatism import MAP_FORMAT, TABLE_COLUMNS, assemble, designed_coder, plan_map
-    from model.design.coder import load_design_file
-    from model.control.plant import design_gains
-    from verify.systems.files import load_system
-
-    system = load_system(args.system)
-    gains = design_gains(system)
-    designed = []
-    for scheme, path in designed_args:
-        f = load_design_file(path)
-        designed.append(designed_coder(f, system, gains, scheme))
-    plan = plan_map(system, gains, schemes=schemes, attackers=attackers, N_values=N_values,
-                    nu_f_values=nu_f_values, settings=settings, designed=designed)
-    timing = {"setup": time.perf_counter() - t_all}
-
-    # what is stored already
-    results: dict = {}
-    todo: dict = {}
-    keys: dict = {}
-    stale = 0
-    for N, nf in plan.points:
-        for scheme, attacker in plan.entries:
-            key = plan.entry_key(N, nf, scheme, attacker)
-            keys[(N, nf, scheme, attacker)] = key
-            found, bad = _load_entry(_entry_path(out, key), key)
-            stale += bad
-            if found is None:
-                todo.setdefault((N, nf), []).append((scheme, attacker))
-            else:
-                results[(N, nf, scheme, attacker)] = found
-    reused = len(results)
-    tasks = [plan.task(N, nf, entries) for (N, nf), entries in todo.items()]
-
-    backend = None
-    if tasks and (workers is not None or address is not None):
-        backend = _Dask(workers=workers, address=address,
-                        connect_timeout=min(_CONNECT_TIMEOUT, timeout or _CONNECT_TIMEOUT))
-    kind = backend.kind if backend else "in-process"
-    (out / "points").mkdir(parents=True, exist_ok=True)
-    bar = ProgressBar("dosbench map", progress_enabled(args.progress), total=len(tasks))
-    computed = 0
-    cpu = 0.0
-    t0 = time.perf_counter()
-    stats = lambda: {"points_done": bar.done, "points_total": len(tasks),  # noqa: E731
-                     "entries_computed": computed, "entries_reused": reused, "out": str(out)}
-    try:
-        with time_limit(timeout, what="map (finished points are kept; rerun to resume)", stats=stats):
-            stream = backend.run(tasks, remaining()) if backend else _in_process(tasks)
-            try:
-                for i, entries in stream:
-                    t = tasks[i]
-                    from model.map.conservatism import EmpiricalThreshold
-
-                    for e in entries:
-                        k = (t.N, t.nu_f, e["scheme"], e["attacker"])
-                        _store_entry(_entry_path(out, keys[k]), keys[k], e)
-                        results[k] = EmpiricalThreshold.from_json(e["result"])
-                        computed += 1
-                        cpu += e["seconds"]
-                    bar.update(1, entries=computed, reused=reused)
-            except TimeoutError:
-                from verify.runtime.errors import BudgetExhausted
-
-                raise BudgetExhausted(f"time limit of {timeout:g} s exhausted (map; finished points "
-                                      f"are kept in {out}; rerun to resume)", stats()) from None
-    finally:
-        bar.close()
-        if backend is not None:
-            workers_seen = backend.workers
-            backend_address = backend.address
-            backend.close()
-    timing["empirical"] = time.perf_counter() - t0
-    timing["empirical_cpu"] = cpu
-
-    t0 = time.perf_counter()
-    rows, summary = assemble(plan, results)
-    csv_text = _csv_text(rows, TABLE_COLUMNS)
-    parquet = _parquet_bytes(rows, TABLE_COLUMNS)
-    from model.map import plots as map_plots
-
-    images = {"map_nu_d.png": map_plots.plot_bounds_vs_N(rows, plan),
-              "map_gap.png": map_plots.plot_gap_heatmap(rows, plan)}
-    timing["figures"] = time.perf_counter() - t0
-    timing["total"] = time.perf_counter() - t_all
-    doc = {
-        "system": plan.system, "format": MAP_FORMAT,
-        "spec_hash": plan.spec_hash,
-        "grid": {"N": list(plan.N_values),
-                 "nu_f": [None if v is None else format_rational(v) for v in plan.nu_f_values]},
-        "schemes": list(plan.schemes), "attackers": list(plan.attackers),
-        "settings": plan.settings.to_json(),
-        "backend": {"kind": kind, "workers": workers_seen if backend else None,
-                    "address": backend_address if backend and kind == "scheduler" else None},
-        "table": {"csv": "map.csv", "parquet": "map.parquet" if parquet is not None else None,
-                  "parquet_note": ("written with pyarrow" if parquet is not None else
-                                   "pyarrow is not installed: CSV only (pip install -e '.[scale]')"),
-                  "rows": len(rows), "columns": [c for c, _ in TABLE_COLUMNS]},
-        "points": {"total": len(plan.points), "entries": len(plan.points) * len(plan.entries),
-                   "computed": computed, "reused": reused, "recomputed_stale": stale},
-        "data_rate": {"unstable_bits": plan.unstable_bits, "outputs": system.outputs},
-        "designed": [d.to_json() for d in plan.designed.values()],
-        "eta": plan.eta,
-        "summary": summary["schemes"],
-        "violations": summary["violations"],
-        "figures": list(images),
-        "timing": {k: round(v, 4) for k, v in timing.items()},
-        "holds": not summary["violations"],
-    }
-    from verify.runtime.io import write_atomic
-
-    write_atomic(out / "map.csv", csv_text)
-    if parquet is not None:
-        write_atomic(out / "map.parquet", parquet)
-    for name, png in images.items():
-        write_atomic(out / name, png)
-    write_atomic(out / "map.json", json.dumps(doc, indent=2) + "\n")
+    result = run_map(args.system, N=N_values, nu_f=nu_f_values, schemes=schemes, attackers=attackers,
+                     settings=settings, designed=_designed_args(args.designed), out=out,
+                     workers=workers, scheduler=address, timeout=timeout,
+                     progress=progress_enabled(args.progress))
     if args.json:
-        print_json(doc)
+        print_json(result.doc)
     else:
-        _print_text(doc, rows, plan, out)
-    return 0 if doc["holds"] else 1
+        _print_text(result.doc, result.rows, result.plan, out)
+    return 0 if result.holds else 1
+
+
+def _fmt(v, digits: int = 4) -> str:
+    return "-" if v is None else f"{v:.{digits}f}"
 
 
 def _print_text(doc: dict, rows: list[dict], plan, out: Path) -> None:
