@@ -4,7 +4,9 @@ data-rate limit over a grid of quantization levels and DoS frequencies.
 Layer: above :mod:`model.design`.  Modules: :mod:`model.map.run` (:func:`run_map`, what
 ``dosbench map`` calls), :mod:`model.map.backends` (in-process, Dask), :mod:`model.map.cache`
 (the per-entry results on disk), :mod:`model.map.tables` (CSV, Parquet), :mod:`model.map.grid`
-(the axes), :mod:`model.map.conservatism` (plan, points,
+(the axes), :mod:`model.map.empirical` (settings, the empirical threshold, the unit of work),
+:mod:`model.map.bounds` (the closed-form columns, designed coders), :mod:`model.map.conservatism`
+(the table, plan and summary; hands on the names of the two before it,
 tables) and :mod:`model.map.plots`.
 """
 
