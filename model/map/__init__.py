@@ -6,8 +6,8 @@ Layer: above :mod:`model.design`.  Modules: :mod:`model.map.run` (:func:`run_map
 (the per-entry results on disk), :mod:`model.map.tables` (CSV, Parquet), :mod:`model.map.grid`
 (the axes), :mod:`model.map.empirical` (settings, the empirical threshold, the unit of work),
 :mod:`model.map.bounds` (the closed-form columns, designed coders), :mod:`model.map.conservatism`
-(the table, plan and summary; hands on the names of the two before it,
-tables) and :mod:`model.map.plots`.
+(the table, plan and summary; hands on the names of the two before it) and
+:mod:`model.map.plots`.
 """
 
 __all__: list[str] = []
