@@ -163,6 +163,12 @@ class SimulationResult:
     def steps(self) -> int:
         return len(self.sigma)
 
+    def __repr__(self) -> str:
+        verdict = (f"diverged at step {self.diverged_step}" if self.diverged else
+                   "converged" if self.converged else "not converged")
+        start = "still zooming out" if self.T1 is None else f"zoom-in from T1 = {self.T1}"
+        return f"SimulationResult({self.steps} steps, {start}, final E_R = {self.final_E_R:.3g}, {verdict})"
+
 
 @dataclass
 class BatchResult:
