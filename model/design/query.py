@@ -80,7 +80,8 @@ def prepare_design(system, scheme: str, *, objective: str = "nu_d", N: int | Non
     """
     from model.control.conditions import scheme_constants
     from model.control.transforms import TRANSFORM_CHOICES
-    from model.design.coder import design_problem, load_design_file, resolve_coder
+    # _realify: the real form of a complex R, as the paper's start gets it (the search moves real R)
+    from model.design.coder import _realify, design_problem, load_design_file, resolve_coder
 
     if R is not None and str(R) not in TRANSFORM_CHOICES:
         load_design_file(R)                 # a file here (the strict reader's errors)
@@ -95,7 +96,7 @@ def prepare_design(system, scheme: str, *, objective: str = "nu_d", N: int | Non
     elif R is not None:
         g = problem.gains
         T = scheme_constants(scheme, A=g.A, B=g.B, C=g.C, K=g.K, L=g.L, R=str(R)).transform
-        extra.append((f"choice {R}", T.R, g.L))
+        extra.append((f"choice {R}", _realify(T.R), g.L))
     return coder, problem, extra
 
 

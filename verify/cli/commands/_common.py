@@ -30,6 +30,8 @@ __all__ = [
     "parse_nonnegative_int",
     "parse_positive_int",
     "add_timeout_argument",
+    "JSON_HELP",
+    "TIMEOUT_HELP",
     "add_progress_argument",
     "DEFAULT_TIMEOUT",
     "format_integer",
@@ -48,8 +50,15 @@ def add_system_argument(parser) -> None:
                         help="system file (.toml or .json) or embedded name (see 'dosbench systems')")
 
 
+#: The help sentences of ``--json`` and ``--timeout``, the same in every command
+#: (:mod:`verify.cli.commands._options`).
+JSON_HELP = "print the result as JSON on stdout"
+TIMEOUT_HELP = "stop with exit 3 after SECONDS of work; with --json the partial statistics are printed"
+
+
 def add_json_argument(parser) -> None:
-    parser.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
+    """``--json``: the result as JSON on stdout."""
+    parser.add_argument("--json", action="store_true", help=JSON_HELP).shared = "--json"
 
 
 # ASCII only: str.isdigit() accepts superscripts and int() accepts Arabic-Indic or fullwidth digits.
@@ -190,11 +199,7 @@ def add_budget_arguments(parser, default_timeout: float | None = None) -> None:
     ``default_timeout``: the ``--timeout`` used when the flag is not given (``None``: no limit).
     """
     parser.add_argument("--max-states", metavar="N", help="stop with exit 3 after N states")
-    shown = "none" if default_timeout is None else f"{default_timeout:g}"
-    parser.add_argument("--timeout", metavar="SECONDS",
-                        default=None if default_timeout is None else str(default_timeout),
-                        help=f"stop with exit 3 after SECONDS of work (default {shown}); with --json "
-                             "the partial statistics are printed")
+    add_timeout_argument(parser, default=default_timeout)
     parser.add_argument("--progress", action="store_true",
                         help="show a progress bar on stderr (default: only when stderr is a terminal)")
 
@@ -227,12 +232,15 @@ def parse_timeout(text: str | float | None, name: str = "argument --timeout") ->
     return to_float(text, name)          # 1e-400 is in range exactly but would become 0 s
 
 
-def add_timeout_argument(parser, default: float | None = DEFAULT_TIMEOUT) -> None:
-    """``--timeout SECONDS``: one limit on all the work of the command (exit 3 when it runs out)."""
+def add_timeout_argument(parser, default: float | None = DEFAULT_TIMEOUT, note: str = "") -> None:
+    """``--timeout SECONDS``: one limit on all the work of the command (exit 3 when it runs out).
+
+    The help is :data:`TIMEOUT_HELP`, then the default and the command's ``note``.
+    """
     shown = "none" if default is None else f"{default:g}"
     parser.add_argument("--timeout", metavar="SECONDS", default=None if default is None else str(default),
-                        help=f"stop with exit 3 after SECONDS of work (default {shown}); with --json "
-                             "the partial statistics are printed")
+                        help=f"{TIMEOUT_HELP}; default {shown}" + (f"; {note}" if note else "")
+                        ).shared = "--timeout"
 
 
 def add_progress_argument(parser) -> None:

@@ -49,6 +49,7 @@ from verify.runtime.errors import InputError
 from verify.observability.decide import DEFAULT_BUDGET, MAX_VARPI, decide_with_max_varpi, decision_document
 from verify.runtime.io import check_output_path, write_atomic
 from verify.observability.primitives import MODES
+from verify.cli.commands._options import add_output
 from verify.cli.commands._params import add_at_argument, load_system_arg
 from verify.cli.commands._family import add_degree_argument, is_family, run_family_decide
 from verify.runtime.progress import ProgressBar, progress_enabled
@@ -83,8 +84,7 @@ def add_arguments(parser) -> None:
                              f"(default {DEFAULT_BUDGET}, at least 1; exit 3)")
     add_timeout_argument(parser)
     add_progress_argument(parser)
-    parser.add_argument("--output", "-o", metavar="FILE",
-                        help="also write the JSON document to FILE (written atomically)")
+    add_output(parser, note="also the JSON document")
     add_json_argument(parser)
 
 

@@ -28,7 +28,8 @@ file's [design].L or a file with key L).  A --L that differs from the L of
 the --R design file is refused (exit 2); A - LC must be Schur (exact).
 
 The coder is for the combined zoom-out/zoom-in scheme (N odd, assump:odd)
-unless --zoom-in-only.  --R FILE adds a start (an R file or a design file).
+unless --zoom-in-only.  --R CHOICE|FILE adds a start: R as every command reads it (a
+choice name such as eig-ALC, built for the design's gains, an R file or a design file).
 
 With zoom-out the coder also needs the zoom-out conditions (thm:DoS_duration:
 nu_d < 1/eta; thm:DoS_frequency_duration): they are reported beside the
@@ -71,7 +72,8 @@ import sys
 
 from verify.cli.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
                                      add_timeout_argument, parse_nonnegative_int, parse_positive_int,
-                                     parse_rational_arg, parse_real_arg, parse_timeout, print_json)
+                                     parse_timeout, print_json)
+from verify.cli.commands._options import SHARED, add_L, add_nu_d, add_nu_f, add_output, add_R, add_seed, read
 from verify.runtime.errors import BudgetExhausted, InputError
 
 __all__ = ["add_arguments", "run"]
@@ -89,31 +91,25 @@ def add_arguments(parser) -> None:
                         help="quantization level (objectives nu_d and nu_f)")
     parser.add_argument("--objective", default="nu_d", choices=OBJECTIVES,
                         help="maximise the nu_d bound (default), minimise N, or maximise the nu_f bound")
-    parser.add_argument("--nu-d", dest="nu_d", default=None, metavar="NU_D",
-                        help="DoS duration bound (objectives N and nu_f)")
-    parser.add_argument("--nu-f", dest="nu_f", default=None, metavar="NU_F",
-                        help="DoS frequency bound (general schemes; default 0)")
+    add_nu_d(parser, note="objectives N and nu_f")
+    add_nu_f(parser, note="general schemes; default 0")
     parser.add_argument("--free", default="R", choices=FREE_CHOICES,
                         help="what moves: R (default) or R and the observer gain L")
     parser.add_argument("--starts", default="4", metavar="K",
                         help="number of starts, the paper's R first (default 4)")
-    parser.add_argument("--seed", default="0", metavar="S", help="seed of the random starts (default 0)")
+    add_seed(parser, note="of the random starts; default 0")
     parser.add_argument("--method", default="hybrid", choices=SEARCH_METHODS,
                         help="local optimiser (default hybrid: L-BFGS-B on a smooth surrogate, then "
                              "Nelder-Mead; see README for the comparison)")
     parser.add_argument("--restarts", default="40", metavar="K",
                         help="Nelder-Mead restarts per start, at most (default 40, 5 in the hybrid "
                              "method; a start also ends when a restart gains less than 1e-7)")
-    parser.add_argument("--R", dest="R_file", default=None, metavar="FILE",
-                        help="an extra start: R from a .toml/.json file (an R file or a design file; "
-                             "a design file's [design] K and L become the gains the design uses)")
-    parser.add_argument("--L", dest="L_file", default=None, metavar="FILE",
-                        help="the observer gain to design for (--free R) or to start from "
-                             "(--free R,L): a design file's [design].L or a file with key L")
+    add_R(parser, note="here the R the search starts from, beside the paper's R (always the first "
+                       "start); a design file's [design] K and L become the gains the design uses")
+    add_L(parser, note="here the gain to design for (--free R) or to start from (--free R,L)")
     parser.add_argument("--zoom-in-only", dest="zoom_in_only", action="store_true",
                         help="design a zoom-in-only coder (then N may be even)")
-    parser.add_argument("-o", "--output", default=None, metavar="FILE",
-                        help="write the design file (TOML) here")
+    add_output(parser, note="here the design file (TOML)")
     parser.add_argument("--tightness", action="store_true",
                         help="also bisect, on the closed loop with the designed coder, where it stops "
                              "converging (eq:DoS_rule and look-ahead attackers; zoom-out on and "
@@ -222,10 +218,9 @@ def run(args) -> int:
     from verify.systems.files import load_system
 
     N = None if args.N is None else parse_positive_int(args.N, "argument --N", maximum=10**12)
-    nu_d = None if args.nu_d is None else parse_real_arg(args.nu_d, "argument --nu-d")
-    nu_f = None if args.nu_f is None else parse_real_arg(args.nu_f, "argument --nu-f")
+    nu_d, nu_f = read(SHARED["--nu-d"], args.nu_d), read(SHARED["--nu-f"], args.nu_f)
     starts = parse_positive_int(args.starts, "argument --starts", maximum=10_000)
-    seed = parse_nonnegative_int(args.seed, "argument --seed", maximum=2**32 - 1)
+    seed = read(SHARED["--seed"], args.seed, maximum=2**32 - 1)
     restarts = parse_positive_int(args.restarts, "argument --restarts", maximum=10_000)
     budget = None if args.budget is None else parse_positive_int(args.budget, "argument --budget",
                                                                  maximum=10**10)
@@ -240,8 +235,8 @@ def run(args) -> int:
         x0 = [to_float(v.strip(), f"argument --x0 entry {i + 1}") for i, v in enumerate(str(args.x0).split(","))]
     if args.output is not None:
         check_output_path(args.output, "design file")
-    from model.design.coder import (design_problem, finish_design, load_design_file, resolve_coder,
-                              run_search, write_design_file)
+    from model.design.coder import finish_design, run_search, write_design_file
+    from model.design.query import prepare_design
 
     # one limit on the setup, the search and the tightness; the certification of the best
     # design (finish_design) runs outside it, so a search stopped by the limit still
@@ -250,17 +245,9 @@ def run(args) -> int:
         system = load_system(args.system)
         if x0 is not None and len(x0) != system.n:
             raise InputError(f"argument --x0 has {len(x0)} entries but {system.name} has n = {system.n}")
-        if args.R_file is not None:
-            load_design_file(args.R_file)               # --R is a file here (strict reader's errors)
-        coder = resolve_coder(system, args.scheme, R=args.R_file, L_file=args.L_file)
-        problem = design_problem(system, args.scheme, objective=args.objective, N=N, nu_d=nu_d,
-                                 nu_f=nu_f, free=args.free, zoom_out=not args.zoom_in_only,
-                                 gains=coder.design,
-                                 exact_gains={"K": coder.K_exact, "L": coder.L_exact})
-        extra = []
-        if coder.design_file is not None:
-            # the file's R with the gains it came with (they are the problem's gains now)
-            extra.append((f"file {args.R_file}", coder.design_file.R_float, problem.gains.L))
+        coder, problem, extra = prepare_design(system, args.scheme, objective=args.objective, N=N,
+                                               nu_d=nu_d, nu_f=nu_f, free=args.free,
+                                               zoom_out=not args.zoom_in_only, R=args.R, L=args.L_file)
         bar = ProgressBar("dosbench design", progress_enabled(args.progress), total=starts + len(extra))
         try:
             result = run_search(problem, starts=starts, seed=seed, method=args.method,

@@ -44,8 +44,9 @@ from model.map.backends import CONNECT_TIMEOUT as _CONNECT_TIMEOUT
 from model.map.backends import max_local_workers, parse_scheduler_address
 from model.map.grid import parse_grid
 from model.map.run import DEFAULTS, FIGURES, MAX_POINTS
-from verify.cli.commands._common import (add_json_argument, add_system_argument, parse_nonnegative_int,
-                                         parse_positive_int, parse_real_arg, parse_timeout, print_json)
+from verify.cli.commands._common import (add_json_argument, add_system_argument, add_timeout_argument,
+                                         parse_nonnegative_int, parse_positive_int, parse_timeout, print_json)
+from verify.cli.commands._options import SHARED, add_nu_f, add_Pi_d, add_Pi_f, add_seed, read
 from verify.exact.numbers import format_rational
 from verify.runtime.errors import InputError
 
@@ -65,8 +66,7 @@ def add_arguments(parser) -> None:
                         help=f"encoding schemes (default {DEFAULTS['schemes']})")
     parser.add_argument("--N", dest="N", metavar="SPEC", default=None,
                         help=f"quantization levels: START:STOP:STEP, a list or a value (default {DEFAULTS['N']})")
-    parser.add_argument("--nu-f", dest="nu_f", metavar="SPEC", default=None,
-                        help=f"DoS frequency bounds nu_f, as --N, or 'none' (default {DEFAULTS['nu_f']})")
+    add_nu_f(parser, note=f"here a grid of them, as --N, or 'none' (default {DEFAULTS['nu_f']})")
     parser.add_argument("--attackers", metavar="A1,A2", default=None,
                         help=f"attackers, of {', '.join(BATCH_ATTACKERS)} (default rule18 = eq:DoS_rule)")
     parser.add_argument("--designed", nargs="+", metavar="FILE", default=(),
@@ -86,13 +86,11 @@ def add_arguments(parser) -> None:
     parser.add_argument("--zoom-out", dest="zoom_out", choices=("consecutive", "none"),
                         default="consecutive",
                         help="combined zoom-out/zoom-in coder (default; N odd) or zoom-in only")
-    parser.add_argument("--Pi-d", dest="Pi_d", metavar="PI_D", default="2",
-                        help="Pi_d of the attacker's duration bound (default 2, Section V)")
-    parser.add_argument("--Pi-f", dest="Pi_f", metavar="PI_F", default="1",
-                        help="Pi_f of the attacker's frequency bound (default 1, Section V)")
+    add_Pi_d(parser, default="2", note="the attacker's; default 2, Section V")
+    add_Pi_f(parser, default="1", note="the attacker's; default 1, Section V")
     parser.add_argument("--horizon", metavar="H", default="8",
                         help="look-ahead attacker's horizon (default 8)")
-    parser.add_argument("--seed", metavar="S", default="0", help="base seed of the initial states")
+    add_seed(parser, note="the base seed of the initial states; default 0")
     backend = parser.add_mutually_exclusive_group()
     backend.add_argument("--workers", metavar="W", nargs="?", const="cores", default=None,
                          help="run on a dask LocalCluster of W processes (default W = cores; at most 4 per core, at least 8)")
@@ -106,8 +104,7 @@ def add_arguments(parser) -> None:
                              f"{QUICK['trajectories']}, {QUICK['steps']} steps)")
     parser.add_argument("--progress", action="store_true",
                         help="show a progress line on stderr (default: only when stderr is a terminal)")
-    parser.add_argument("--timeout", metavar="SECONDS", default=None,
-                        help="stop with exit 3 after SECONDS (finished points are kept)")
+    add_timeout_argument(parser, default=None, note="finished points are kept")
     add_json_argument(parser)
 
 
@@ -154,8 +151,8 @@ def _settings(args):
         steps=parse_positive_int(pick("steps"), "argument --steps", maximum=10**7),
         iterations=parse_nonnegative_int(pick("iterations"), "argument --iterations", maximum=40),
         split=parse_positive_int(pick("split"), "argument --split", maximum=15),
-        Pi_d=parse_real_arg(args.Pi_d, "argument --Pi-d"), Pi_f=parse_real_arg(args.Pi_f, "argument --Pi-f"),
-        seed=parse_nonnegative_int(args.seed, "argument --seed", maximum=2**63 - 1),
+        Pi_d=read(SHARED["--Pi-d"], args.Pi_d), Pi_f=read(SHARED["--Pi-f"], args.Pi_f),
+        seed=read(SHARED["--seed"], args.seed, maximum=2**63 - 1),
         horizon=parse_positive_int(args.horizon, "argument --horizon", maximum=12),
         zoom_out=args.zoom_out == "consecutive", verdict=args.verdict)
     return settings, pick

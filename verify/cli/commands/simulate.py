@@ -47,6 +47,7 @@ from verify.runtime.budget import time_limit
 from verify.cli.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
                                      add_timeout_argument, parse_nonnegative_int, parse_positive_int,
                                      parse_rational_pair, parse_timeout, print_json)
+from verify.cli.commands._options import SHARED, add_L, add_R, add_seed, read
 from verify.runtime.errors import InputError
 from verify.runtime.io import check_output_paths, write_all
 from verify.runtime.progress import ProgressBar, progress_enabled
@@ -83,15 +84,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--zoom-out", dest="zoom_out", default="consecutive",
                         choices=("consecutive", "general", "redundant", "none"),
                         help="how the state bound is obtained (Section IV); none = zoom-in only")
-    parser.add_argument("--R", default=None,
-                        help="R choice (eig-A, eig-ALC, eig-Acl, jordan-..., or a file); "
-                             "default the Section V choice of the scheme; a design file "
-                             "(dosbench design -o) brings its [design] K and L")
-    parser.add_argument("--L", dest="L_file", default=None, metavar="FILE",
-                        help="observer gain L from FILE (a design file's [design].L or a file "
-                             "with key L); must agree with the L of a design file given to --R")
-    parser.add_argument("--seed", default="0", metavar="S",
-                        help="seed of the random attacker (integer >= 0)")
+    add_R(parser, note="default the Section V choice of the scheme")
+    add_L(parser)
+    add_seed(parser, note="of --attacker random; default 0")
     parser.add_argument("--verdict", choices=VERDICTS, default=DEFAULT_VERDICT,
                         help="convergence verdict: endpoint (default: E_R ended below its value at "
                              "the start of zoom-in, the verdict a theorem guarantees; as map and "
@@ -185,7 +180,7 @@ def run(args) -> int:
     E0 = _positive(args.E0, "--E0")
     kappa = _positive(args.kappa, "--kappa")
     # every numeric flag is read strictly, also those the chosen attacker ignores
-    seed = parse_nonnegative_int(args.seed, "argument --seed", maximum=2**64 - 1)
+    seed = read(SHARED["--seed"], args.seed, maximum=2**64 - 1)
     p = to_float(args.p, "--p")
     period = parse_positive_int(args.period, "argument --period", maximum=10**9)
     width = parse_nonnegative_int(args.width, "argument --width", maximum=10**9)

@@ -19,6 +19,7 @@ from __future__ import annotations
 import re
 
 from verify.cli.commands._common import add_json_argument, print_json
+from verify.cli.commands._options import add_output
 from verify.runtime.errors import InputError
 from verify.systems.files import embedded_systems, load_system
 
@@ -31,8 +32,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--ring", metavar="N,EPS,AGENTS",
                         help="generate the ring consensus network A = I - EPS Lap(C_N) measured at "
                              "AGENTS (e.g. 64,1/3,0+1)")
-    parser.add_argument("--output", "-o", metavar="FILE",
-                        help="with --ring: write the system file (.toml or .json) instead of printing it")
+    add_output(parser, note="with --ring: the system file (.toml or .json) instead of printing it")
     add_json_argument(parser)
 
 

@@ -50,6 +50,7 @@ from model.control.conditions import SCHEMES
 from verify.runtime.budget import time_limit
 from verify.cli.commands._common import (add_json_argument, add_system_argument, add_timeout_argument,
                                      format_integer, parse_timeout, print_json)
+from verify.cli.commands._options import SHARED, add_L, add_nu_d, add_nu_f, add_Pi_d, add_Pi_f, add_R, read
 from verify.runtime.errors import InputError, NotObservableError
 
 __all__ = ["add_arguments", "run", "zoom_out_lines"]
@@ -66,14 +67,8 @@ def add_arguments(parser) -> None:
                              "thm:state_conv_origin, origin-contractive=coro:simle_case_origin")
     parser.add_argument("--N", dest="N", metavar="N", default=None,
                         help="quantization level N (positive integer)")
-    parser.add_argument("--R", dest="R", metavar="CHOICE", default=None,
-                        help="eig-ALC | eig-A | eig-Acl | jordan-ALC | jordan-A | jordan-Acl | FILE "
-                             "(.toml/.json with key R, optional R_imag; a design file brings its "
-                             "[design] K and L); default: eig-A "
-                             "(estimate-general), eig-ALC (estimate-contractive), eig-Acl (origin)")
-    parser.add_argument("--L", dest="L_file", default=None, metavar="FILE",
-                        help="observer gain L from FILE (a design file's [design].L or a file "
-                             "with key L); must agree with the L of a design file given to --R")
+    add_R(parser, note="default: eig-A (estimate-general), eig-ALC (estimate-contractive), eig-Acl (origin)")
+    add_L(parser)
     parser.add_argument("--epsilon", default=None, metavar="E",
                         help="epsilon of prop:Rc_existence for the jordan-* choices (default 1e-3)")
     parser.add_argument("--rho", default=None, metavar="RHO",
@@ -81,16 +76,12 @@ def add_arguments(parser) -> None:
                              "varrho(A-LC), resp. varrho(A_cl))")
     parser.add_argument("--min-N", dest="min_N", action="store_true",
                         help="also compute the least integer N for --nu-d (and --nu-f)")
-    parser.add_argument("--nu-d", dest="nu_d", default=None, metavar="NU_D",
-                        help="DoS duration bound nu_d in [0, 1]")
-    parser.add_argument("--nu-f", dest="nu_f", default=None, metavar="NU_F",
-                        help="DoS frequency bound nu_f in [0, 0.5] (general schemes)")
-    parser.add_argument("--Pi-d", dest="Pi_d", default=None, metavar="PI_D",
-                        help="Pi_d of assump:duration for the zooming-out time bounds "
-                             "(with --nu-d; no default: without it no time bound is given)")
-    parser.add_argument("--Pi-f", dest="Pi_f", default=None, metavar="PI_F",
-                        help="Pi_f of assump:freq for the zooming-out time bound of "
-                             "thm:DoS_frequency_duration (with --nu-f; no default)")
+    add_nu_d(parser, note="checked at --N, or the least N with --min-N")
+    add_nu_f(parser, note="general schemes")
+    add_Pi_d(parser, note="for the zooming-out time bounds (with --nu-d; no default: without it no "
+                          "time bound is given)")
+    add_Pi_f(parser, note="for the zooming-out time bound of thm:DoS_frequency_duration (with --nu-f; "
+                          "no default)")
     add_timeout_argument(parser)
     add_json_argument(parser)
 
@@ -116,16 +107,12 @@ def _fmt(x) -> str:
 
 def run(args) -> int:
     from model.control.floats import to_float
-    from verify.cli.commands._common import parse_rational_arg, parse_real_arg
-
     N = None if args.N is None else _positive_int(args.N, "argument --N")
-    nu_d = None if args.nu_d is None else parse_real_arg(args.nu_d, "argument --nu-d")
-    nu_f = None if args.nu_f is None else parse_real_arg(args.nu_f, "argument --nu-f")
+    nu_d, nu_f = read(SHARED["--nu-d"], args.nu_d), read(SHARED["--nu-f"], args.nu_f)
     eps = None if args.epsilon is None else to_float(args.epsilon, "argument --epsilon")
     rho = None if args.rho is None else to_float(args.rho, "argument --rho")
     timeout = parse_timeout(args.timeout)
-    Pi_d = None if args.Pi_d is None else parse_rational_arg(args.Pi_d, "argument --Pi-d")
-    Pi_f = None if args.Pi_f is None else parse_rational_arg(args.Pi_f, "argument --Pi-f")
+    Pi_d, Pi_f = read(SHARED["--Pi-d"], args.Pi_d), read(SHARED["--Pi-f"], args.Pi_f)
     if Pi_d is not None and nu_d is None:
         raise InputError("--Pi-d needs --nu-d")
     if Pi_f is not None and nu_f is None:
