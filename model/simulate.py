@@ -53,11 +53,10 @@ def simulate_system(system: Any, scheme: str = "estimate-contractive", N: int = 
 
     Parameters
     ----------
-    system
-        A system name or file, a :class:`verify.System`, a discrete-time ``control.StateSpace``
-        (:func:`model.control.inputs.as_system`).
+    system : str, verify.System, control.StateSpace
+        The plant (:func:`model.control.inputs.as_system`).
     scheme : str
-        Encoding scheme (:data:`model.control.conditions.SCHEMES`).
+        The coder's zoom-in update rule (:data:`model.control.conditions.SCHEMES`).
     N : int
         Quantization level (odd with zoom-out, ``assump:odd``).
     attacker : str or model.control.attackers.Attacker

@@ -75,12 +75,11 @@ def thresholds(system: Any, scheme: str = "estimate-contractive", N: int | None 
 
     Parameters
     ----------
-    system
-        A system name or file, a :class:`verify.System`, a discrete-time ``control.StateSpace``
-        (:func:`model.control.inputs.as_system`).
+    system : str, verify.System, control.StateSpace or A
+        The plant, as :func:`model.control.inputs.as_system` takes it.
     scheme : str
-        ``estimate-general`` (``thm:state_conv``), ``estimate-contractive``
-        (``coro:simle_case``), ``origin-general``, ``origin-contractive``.
+        ``estimate-general`` = ``thm:state_conv``, ``estimate-contractive`` = ``coro:simle_case``,
+        ``origin-general``, ``origin-contractive``: whose conditions.
     N : int, optional
         Quantization level: the bound at ``N``.
     nu_d, nu_f : number, optional

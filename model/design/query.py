@@ -109,12 +109,9 @@ def run_design(system: Any, scheme: str = "estimate-contractive", *, N: int | No
 
     Parameters
     ----------
-    system
-        A system name or file, a :class:`verify.System`, a discrete-time ``control.StateSpace``
-        (:func:`model.control.inputs.as_system`).
-    scheme : str
-        ``estimate-general`` (``thm:state_conv``), ``estimate-contractive``
-        (``coro:simle_case``), ``origin-general``, ``origin-contractive``.
+    system, scheme
+        The plant (what :func:`model.control.inputs.as_system` takes) and the encoding scheme
+        whose theorem the design is certified against.
     N, objective, nu_d, nu_f, free, zoom_out
         As ``dosbench design`` (:func:`model.design.coder.design_problem`).
     R : str or path, optional
