@@ -1,8 +1,21 @@
 """Conservatism maps: the paper's bounds, the closed loop's empirical thresholds and the
 data-rate limit over a grid of quantization levels and DoS frequencies.
 
-Layer: above :mod:`model.design`.  Modules: :mod:`model.map.conservatism` (plan, points,
-tables) and :mod:`model.map.plots`.
+Layer: above :mod:`model.design`.  Modules: :mod:`model.map.run` (:func:`run_map`, what
+``dosbench map`` calls), :mod:`model.map.backends` (in-process, Dask), :mod:`model.map.cache`
+(the per-entry results on disk), :mod:`model.map.tables` (CSV, Parquet), :mod:`model.map.grid`
+(the axes), :mod:`model.map.empirical` (settings, the empirical threshold, the unit of work),
+:mod:`model.map.bounds` (the closed-form columns, designed coders), :mod:`model.map.conservatism`
+(the table, plan and summary; hands on the names of the two before it) and
+:mod:`model.map.plots`.
+
+The package is callable: ``model.map(system, N=..., nu_f=...)`` is :func:`model.map.run.run_map`
+(:mod:`model._callable`).
 """
 
-__all__: list[str] = []
+from model._callable import make_callable
+from model.map.run import MapRun, run_map
+
+__all__ = ["run_map", "MapRun"]
+
+make_callable(__name__, run_map)
