@@ -16,7 +16,6 @@ x + (-2)
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any, Callable, Sequence
