@@ -14,7 +14,7 @@ from properties.spec import evaluate, load_spec, parse_spec
 from verify.cli import main
 from verify.runtime.errors import SystemFileError
 
-README = Path(__file__).resolve().parents[2] / "README.md"
+README = Path(__file__).resolve().parents[2] / "docs" / "tutorials" / "04-property-tests.md"
 
 
 def run(argv, capsys):
@@ -151,10 +151,10 @@ def test_max_varpi_failure_names_a_pattern():
 
 
 def test_readme_example_spec_runs(tmp_path, capsys):
-    """The spec shown in the README is the one a new user copies: it must run and hold."""
+    """The spec shown in the tutorial is the one a new user copies: it must run and hold."""
     text = README.read_text(encoding="utf-8")
     block = re.search(r"<!-- check-example -->\s*```toml\n(.*?)```", text, re.S)
-    assert block, "README has no check example block"
+    assert block, "the tutorial has no check example block"
     spec = tmp_path / "my_design.toml"
     spec.write_text(block.group(1))
     code, out, err = run([str(spec), "--junit", str(tmp_path / "report.xml")], capsys)
