@@ -1,28 +1,62 @@
-"""The README stays true: every command is documented, and its first Python snippet runs."""
+"""The README stays short and true: its commands run with their documented exit codes, its
+Python snippets run, and every dosbench command is documented (in the README or the docs).
 
+What the long README used to hold (command options, JSON keys, proofs, measurements) lives in
+the documentation site now; ``tests/docs/test_pages.py`` runs the commands of those pages.
+"""
+
+import importlib.util
 import re
 from pathlib import Path
 
 from verify.cli import COMMANDS
 
-README = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text(encoding="utf-8")
+_spec = importlib.util.spec_from_file_location("docs_console_blocks",
+                                               ROOT / "tests" / "docs" / "console_blocks.py")
+console_blocks = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(console_blocks)
 
 
-def test_every_command_has_a_readme_section_and_vice_versa():
-    documented = set(re.findall(r"^### `dosbench ([a-z][a-z-]*)", README, flags=re.M))
-    assert documented == set(COMMANDS)
+def _section(title):
+    return README.split(f"\n## {title}\n", 1)[1].split("\n## ", 1)[0]
+
+
+def test_readme_is_short():
+    assert len(README.splitlines()) <= 250
 
 
 def test_setup_commands_are_the_two_documented_ones():
-    setup = README.split("## Set up on a fresh machine", 1)[1].split("## ", 1)[0]
-    blocks = re.findall(r"```sh\n(.*?)```", setup, flags=re.S)
+    blocks = re.findall(r"```sh\n(.*?)```", _section("Set up on a fresh machine"), flags=re.S)
     assert [b.strip() for b in blocks] == ["pip install -e . && dosbench reproduce",
                                            "pip install -e '.[test]' && pytest"]
 
 
-def test_python_api_snippet_runs():
-    api = README.split("## Python API", 1)[1].split("\n## ", 1)[0]
-    first, front = re.findall(r"```python\n(.*?)```", api, flags=re.S)[:2]
+def test_setup_extras_exist():
+    """The extras the README names are the ones pyproject.toml defines, and CI runs the test one."""
+    pyproject = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
+    for extra in ("test", "properties", "scale"):
+        assert re.search(rf"^{extra} = \[", pyproject, flags=re.M), extra
+    assert "pip install -e '.[test]' && pytest" in (ROOT / ".ci" / "run").read_text()
+
+
+def test_readme_commands_run_with_their_exit_codes(tmp_path):
+    ran, skipped = console_blocks.run_page(README, tmp_path)
+    assert len(ran) >= 9 and not skipped
+    assert (tmp_path / "c4.json").exists() and (tmp_path / "report.xml").exists()
+
+
+def test_every_command_is_documented():
+    """Each dosbench command appears in the README or a page of the docs (the reference of
+    every option is generated from the parser)."""
+    text = README + "".join(p.read_text(encoding="utf-8") for p in (ROOT / "docs").rglob("*.md"))
+    missing = [c for c in COMMANDS if not re.search(rf"dosbench {c}\b", text)]
+    assert not missing, missing
+
+
+def test_python_snippets_run():
+    first, front = re.findall(r"```python\n(.*?)```", _section("Python"), flags=re.S)[:2]
     namespace: dict = {}
     exec(compile(first, "<README.md>", "exec"), namespace)   # our own README, not user input
     assert namespace["s"].name == "circulant4"
@@ -30,19 +64,20 @@ def test_python_api_snippet_runs():
     exec(compile(front, "<README.md>", "exec"), namespace)   # the front door snippet
     E = namespace["E"]
     assert repr(E) == "ExceptionalSet(generic rank 2 of 2x2 over Q(k); exceptional: k = 0 (rank 1))"
-    assert namespace["verify"].decide(namespace["plant"], varpi=2).verdict == "observable"
+    assert namespace["verify"].decide(namespace["plant"], varpi=1).verdict == "observable"
 
 
 def test_property_check_example_runs_and_can_fail():
-    """The 'Using the strategies' example: the user's test, run as written (with a few
-    examples), then against a coder that claims the wrong rule, where it must fail."""
+    """The README's property test, run as written (with a few examples), then against a coder
+    that claims the wrong rule, where it must fail."""
     import dataclasses
 
     from hypothesis import Phase, settings
 
-    section = README.split("## Using the strategies in your tests", 1)[1].split("\n## ", 1)[0]
-    code = re.search(r"<!-- property-example -->\n```python\n(.*?)```", section, flags=re.S).group(1)
+    code = re.search(r"<!-- property-example -->\n```python\n(.*?)```", _section("Python"),
+                     flags=re.S).group(1)
     assert "1 - s" not in code and "GrowthConstants" not in code and len(code.splitlines()) <= 16
+
     def load():
         namespace: dict = {}
         exec(compile(code, "<README.md>", "exec"), namespace)   # our own README, not user input
