@@ -125,7 +125,9 @@ class _Spectral:
             # sup over the phase of ||2 Re(e^{i psi} G)||, G = u w^T: max_s |sum_k s_k 2 w_k| max|u|
             i = self.dom[0]
             k = WY.shape[1]
-            signs = np.array(list(itertools.product((1.0, -1.0), repeat=k - 1))).reshape(-1, k - 1)
+            # one output (k = 1): a single empty sign vector, S = [2 w_0]
+            signs = np.array(list(itertools.product((1.0, -1.0), repeat=k - 1)),
+                             dtype=float).reshape(2 ** (k - 1), k - 1)
             S = 2 * WY[i, 0] + signs @ (2 * WY[i, 1:])
             limit = float(np.max(np.abs(RV[:, i]))) * float(np.max(np.abs(S)))
         else:

@@ -29,3 +29,15 @@ def test_analytic_gradient_of_the_surrogate_matches_finite_differences(reactor, 
     f = lambda z: _smooth_gradient(ev, *chart.decode(z), smooth)[0]
     fd = np.array([(f(x + 1e-6 * e) - f(x - 1e-6 * e)) / 2e-6 for e in np.eye(x.size)])
     assert np.max(np.abs(fd - g)) <= 1e-5 * np.max(np.abs(g))
+
+
+def test_a_one_output_plant_with_a_dominant_pair_is_designed_not_crashed(capsys):
+    """``rotation`` (one output, eigenvalues e^{±iθ}): the phase supremum over a single
+    output column has one empty sign vector (it raised ``ValueError: cannot reshape``)."""
+    from verify.cli import main
+
+    code = main(["design", "rotation", "--scheme", "estimate-general", "--N", "9", "--starts", "1",
+                 "--budget", "300"])
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert code in (0, 1, 3), err
