@@ -23,7 +23,6 @@ MapRun(batch_reactor: 1 points x 1 entries, 1 computed, 0 reused, in-process; ho
 
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +30,7 @@ from typing import Any, Sequence
 
 from verify.exact.numbers import format_rational
 from verify.runtime.errors import InputError
+from verify.runtime.io import json_text, write_directory
 
 __all__ = ["run_map", "MapRun", "DEFAULTS", "DEFAULT_SCHEMES", "FIGURES", "MAX_POINTS"]
 
@@ -302,12 +302,9 @@ def _finish(plan, system, results, out, timing, t_all, kind, seen, counts) -> Ma
         "holds": not summary["violations"],
     }
     if out is not None:
-        from verify.runtime.io import write_atomic
-
-        write_atomic(out / "map.csv", csv)
+        # the tables, the figures and map.json all or nothing (the point cache is apart)
+        files = {"map.csv": csv, **images, "map.json": json_text(doc) + "\n"}
         if parquet is not None:
-            write_atomic(out / "map.parquet", parquet)
-        for name, png in images.items():
-            write_atomic(out / name, png)
-        write_atomic(out / "map.json", json.dumps(doc, indent=2) + "\n")
+            files["map.parquet"] = parquet
+        write_directory(out, files)
     return MapRun(doc=doc, rows=rows, plan=plan, out=out)

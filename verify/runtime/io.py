@@ -55,8 +55,10 @@ verify.runtime.errors.DocumentError: doc.json: duplicate key 'n' in a JSON objec
 from __future__ import annotations
 
 import json
+import math
 import os
 import stat
+import sys
 import tempfile
 import tomllib
 from decimal import Decimal
@@ -67,6 +69,7 @@ from verify.runtime.errors import DocumentError, InputError, SystemFileError
 
 __all__ = [
     "toml_text",
+    "json_text",
     "MAX_DEPTH",
     "MAX_FILE_BYTES",
     "MAX_DIGITS",
@@ -93,6 +96,41 @@ MAX_DIGITS = 4300
 
 _KINDS = ((stat.S_ISCHR, "character device"), (stat.S_ISBLK, "block device"),
           (stat.S_ISSOCK, "socket"), (stat.S_ISDIR, "directory"))
+
+
+def _finite(value: Any) -> Any:
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    return value
+
+
+def json_text(data: Any, indent: int | None = 2) -> str:
+    """``data`` as standard JSON text (RFC 8259): the one JSON writer of the bench.
+
+    A float that is not finite (NaN, ±inf: a slope or a bound that does not exist) is written
+    as ``null``, since JSON has no such numbers (``json.dumps`` would write ``NaN``, which
+    strict readers, our own :func:`parse_json` among them, refuse).  Integers longer than
+    Python's 4300-digit conversion limit are written in full: that limit protects the
+    *parsing* of untrusted text, so it is lifted here, for the output only.  The key order
+    is kept (the documented order).
+
+    Examples
+    --------
+    >>> json_text({"slope": float("nan"), "bound": float("inf"), "n": 3}, indent=None)
+    '{"slope": null, "bound": null, "n": 3}'
+    >>> len(json_text(10 ** 5000))
+    5001
+    """
+    limit = sys.get_int_max_str_digits()
+    sys.set_int_max_str_digits(0)
+    try:
+        return json.dumps(_finite(data), indent=indent, allow_nan=False)
+    finally:
+        sys.set_int_max_str_digits(limit)
 
 
 def _kind(mode: int) -> str:

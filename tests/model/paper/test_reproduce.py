@@ -197,8 +197,12 @@ def test_reproduce_quick_end_to_end(tmp_path, capsys):
     for name in reproduce.FIGURES:
         data = (out / name).read_bytes()
         assert data.startswith(b"\x89PNG"), name
-    doc = json.loads((out / "report.json").read_text())
+    text = (out / "report.json").read_text()
+    from verify.runtime.io import parse_json
     from verify.schemas import validate
+
+    parse_json(text, "report.json")  # standard JSON: the strict reader refuses NaN and Infinity
+    doc = json.loads(text)
 
     validate(doc, "report")          # the shape of verify/schemas/report.json (issue 23)
     assert doc["all_ok"] and len(doc["rows"]) == len(PAPER_VALUES)

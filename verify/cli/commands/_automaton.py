@@ -15,12 +15,11 @@ re-checks it (verify.certify.automaton).
 
 from __future__ import annotations
 
-import json
 import time
 
 from verify.runtime.budget import time_limit
 from verify.cli.commands._common import parse_positive_int, parse_timeout, print_json
-from verify.runtime.io import check_output_path, write_atomic
+from verify.runtime.io import check_output_path, json_text, write_atomic
 from verify.exact.matrices import matrix_to_strings
 from verify.exact.numbers import format_rational
 
@@ -60,7 +59,7 @@ def run_decide_automaton(args) -> int:
         period = eigenvalue_ratio_period(system.A)
     doc = automaton_document(system, aut, result, args.mode, period, round(time.perf_counter() - start, 6))
     if args.output:
-        write_atomic(args.output, json.dumps(doc, indent=2) + "\n")
+        write_atomic(args.output, json_text(doc) + "\n")
     if args.json:
         print_json(doc)
     else:

@@ -6,7 +6,6 @@ other packages register).
 
 from __future__ import annotations
 
-import json
 import re
 import sys
 from fractions import Fraction
@@ -15,6 +14,7 @@ from typing import Any
 import flint
 
 from verify.runtime.errors import InputError, ParseError
+from verify.runtime.io import json_text
 from verify.exact.numbers import ASCII_SPACE, parse_rational
 
 __all__ = [
@@ -180,16 +180,10 @@ def format_integer(value: Any, width: int = 60) -> str:
 def print_json(data: Any) -> None:
     """JSON on stdout, one document, sorted keys off (the documented order is kept).
 
-    Computed integers may be longer than the 4300 digits Python converts to text by default
-    (a characteristic polynomial of a matrix with long entries): the limit protects *parsing*
-    of untrusted text, so it is lifted here, for the output only.
+    Written by :func:`verify.runtime.io.json_text` (standard JSON: a non-finite float is
+    ``null``; integers of any length).
     """
-    limit = sys.get_int_max_str_digits()
-    sys.set_int_max_str_digits(0)
-    try:
-        text = json.dumps(data, indent=2)
-    finally:
-        sys.set_int_max_str_digits(limit)
+    text = json_text(data)
     sys.stdout.write(text + "\n")
 
 

@@ -23,14 +23,13 @@ polygon's vertices [[nu_d, nu_f], ...]), region_all_pairs, nu_d_threshold_at_nu_
 
 from __future__ import annotations
 
-import json
 import time
 from fractions import Fraction
 
 from verify.runtime.budget import time_limit
 from verify.cli.commands._common import parse_positive_int, parse_rational_pair, parse_timeout, print_json
 from verify.runtime.errors import InputError, NotObservableError
-from verify.runtime.io import check_output_path, write_atomic
+from verify.runtime.io import check_output_path, json_text, write_atomic
 from verify.exact.matrices import matrix_to_strings
 from verify.exact.numbers import format_rational
 
@@ -171,7 +170,7 @@ def _describe(doc: dict) -> str:
 
 def _finish(args, doc: dict, text: str, code: int) -> int:
     if args.output:
-        write_atomic(args.output, json.dumps(doc, indent=2) + "\n")
+        write_atomic(args.output, json_text(doc) + "\n")
     if args.json:
         print_json(doc)
     else:

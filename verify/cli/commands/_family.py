@@ -17,11 +17,11 @@ the exit code; 2 bad input; 3 ``--timeout`` (default 60 s) or ``--budget`` (sear
 
 from __future__ import annotations
 
-import json
 import time
 from typing import Any
 
 from verify.runtime.errors import InputError
+from verify.runtime.io import json_text
 
 __all__ = ["add_degree_argument", "is_family", "run_family_decide", "run_family_structure"]
 
@@ -163,7 +163,7 @@ def run_family_decide(args) -> int:
     finally:
         bar.close()
     if args.output:
-        write_atomic(args.output, json.dumps(doc, indent=2) + "\n")
+        write_atomic(args.output, json_text(doc) + "\n")
     if args.json:
         print_json(doc)
     else:

@@ -38,7 +38,6 @@ generic answer and every exceptional value of degree <= --degree D (default 2).
 
 from __future__ import annotations
 
-import json
 import time
 
 from verify.runtime.budget import time_limit
@@ -47,7 +46,7 @@ from verify.cli.commands._common import (add_json_argument, add_progress_argumen
                                      parse_timeout, print_json)
 from verify.runtime.errors import InputError
 from verify.observability.decide import DEFAULT_BUDGET, MAX_VARPI, decide_with_max_varpi, decision_document
-from verify.runtime.io import check_output_path, write_atomic
+from verify.runtime.io import check_output_path, json_text, write_atomic
 from verify.observability.primitives import MODES
 from verify.cli.commands._options import add_output
 from verify.cli.commands._params import add_at_argument, load_system_arg
@@ -158,7 +157,7 @@ def run(args) -> int:
     if args.max_varpi and best == "unbounded":
         doc["varpi"] = None
     if args.output:
-        write_atomic(args.output, json.dumps(doc, indent=2) + "\n")
+        write_atomic(args.output, json_text(doc) + "\n")
     if args.json:
         print_json(doc)
     else:

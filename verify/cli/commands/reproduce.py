@@ -67,14 +67,13 @@ workers}), all_ok.
 
 from __future__ import annotations
 
-import json
 import sys
 import time
 
 from verify.runtime.budget import time_limit
 from verify.cli.commands._common import (add_json_argument, add_progress_argument, add_timeout_argument,
                                      parse_timeout, print_json)
-from verify.runtime.io import check_output_directory, write_directory
+from verify.runtime.io import check_output_directory, json_text, write_directory
 from verify.runtime.progress import progress_enabled
 
 __all__ = ["add_arguments", "run", "FIGURES", "DESIGN_FILES", "DEFAULT_TIMEOUT", "OUTPUTS"]
@@ -126,7 +125,7 @@ def run(args) -> int:
     stats: dict = {"stage": "[1/6] constants", "timing": timing}
     with time_limit(timeout, what="reproduce", stats=lambda: {**stats, "timing": dict(timing)}):
         doc, images, designs, rows, sims, tight, decision, beyond = _work(args, progress, stats, timing)
-    write_directory(args.out, {**images, **designs, "report.json": json.dumps(doc, indent=2) + "\n",
+    write_directory(args.out, {**images, **designs, "report.json": json_text(doc) + "\n",
                                "report.html": _html(doc, images)}, "--out directory")
     progress(f"wrote {len(images)} figures, report.html and report.json to {args.out} "
              f"({timing['total']:.1f} s)")
