@@ -56,7 +56,7 @@ def test_every_command_is_documented():
 
 
 def test_python_snippets_run():
-    first, front = re.findall(r"```python\n(.*?)```", _section("Python"), flags=re.S)[:2]
+    first, front, floats = re.findall(r"```python\n(.*?)```", _section("Python"), flags=re.S)[:3]
     namespace: dict = {}
     exec(compile(first, "<README.md>", "exec"), namespace)   # our own README, not user input
     assert namespace["s"].name == "circulant4"
@@ -65,6 +65,34 @@ def test_python_snippets_run():
     E = namespace["E"]
     assert repr(E) == "ExceptionalSet(generic rank 2 of 2x2 over Q(k); exceptional: k = 0 (rank 1))"
     assert namespace["verify"].decide(namespace["plant"], varpi=1).verdict == "observable"
+    namespace = {}
+    exec(compile(floats, "<README.md>", "exec"), namespace)  # model's front door
+    assert "nu_d < 0.1064" in repr(namespace["model"].thresholds("batch_reactor", "estimate-contractive", 71))
+
+
+def test_property_example_needs_only_the_properties_extra(tmp_path):
+    """The README's property test runs with dask, distributed and pyarrow unimportable: what a
+    user's suite has with ``pip install 'dosbench[properties]'`` (Hypothesis, no ``scale``)."""
+    import subprocess
+    import sys
+
+    code = re.search(r"<!-- property-example -->\n```python\n(.*?)```", _section("Python"),
+                     flags=re.S).group(1)
+    script = tmp_path / "user_suite.py"
+    script.write_text(
+        "import sys\n"
+        "class _Blocked:\n"
+        "    def find_spec(self, name, path=None, target=None):\n"
+        "        if name.split('.')[0] in ('dask', 'distributed', 'pyarrow'):\n"
+        "            raise ImportError(f'{name} is not installed (the properties extra only)')\n"
+        "sys.meta_path.insert(0, _Blocked())\n"
+        "from hypothesis import settings\n"
+        + code +
+        "settings(max_examples=3, deadline=None)(test_my_coder)()\n"
+        "assert not any(m.split('.')[0] in ('dask', 'distributed', 'pyarrow') for m in sys.modules)\n"
+        "print('ok')\n")
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0 and done.stdout.strip() == "ok", done.stderr[-2000:]
 
 
 def test_property_check_example_runs_and_can_fail():
