@@ -82,3 +82,28 @@ def test_every_command_has_a_parser_page_function():
         parser = getattr(cli_parsers, cli_parsers.function_name(command))()
         assert parser.prog == f"dosbench {command}"
         assert any(a.option_strings == ["-h", "--help"] for a in parser._actions)
+
+
+def test_every_public_module_and_name_is_in_the_api_reference():
+    """Every public module has ``__all__`` (so the generator cannot skip one), and every name
+    in it is on its module's reference page: documented there, or listed as re-exported."""
+    import importlib
+    import pkgutil
+
+    import dosbench_docs as docs
+
+    modules = concordance.documented_modules()
+    documented = set(modules)
+    for top in concordance.PACKAGES:
+        pkg = importlib.import_module(top)
+        moved = set(getattr(pkg, "MOVED", {}))
+        for info in pkgutil.walk_packages(pkg.__path__, prefix=top + "."):
+            if any(p.startswith("_") for p in info.name.split(".")) or info.name in moved:
+                continue
+            assert info.name in documented, f"{info.name} has no __all__: not in the reference"
+    for name in modules:
+        page = docs.module_page(name, documented)
+        module = importlib.import_module(name)
+        for public in module.__all__:
+            assert re.search(rf"(?m)(^   {re.escape(public)}$|``{re.escape(public)}``|`{re.escape(public)} <)",
+                             page), f"{name}.{public} is not on its reference page"
