@@ -18,8 +18,9 @@ from __future__ import annotations
 import time
 
 from verify.runtime.budget import time_limit
-from verify.cli.commands._common import parse_positive_int, parse_timeout, print_json
-from verify.runtime.io import check_output_path, json_text, write_atomic
+from verify.cli.commands._common import (emit_document, parse_positive_int, parse_timeout, pattern_lines,
+                                         verdict_word)
+from verify.runtime.io import check_output_path
 from verify.exact.matrices import matrix_to_strings
 from verify.exact.numbers import format_rational
 
@@ -58,24 +59,15 @@ def run_decide_automaton(args) -> int:
         result = automaton_worst_time(system.A, system.C, aut, args.mode, max_states=budget)
         period = eigenvalue_ratio_period(system.A)
     doc = automaton_document(system, aut, result, args.mode, period, round(time.perf_counter() - start, 6))
-    if args.output:
-        write_atomic(args.output, json_text(doc) + "\n")
-    if args.json:
-        print_json(doc)
-    else:
-        word = "OBSERVABLE" if result.resolved else "NOT OBSERVABLE"
-        if args.mode == "reconstructability":
-            word = word.replace("OBSERVABLE", "RECONSTRUCTABLE")
-        print(f"{system.name}: n = {system.n}, mode {args.mode}, automaton {args.automaton} "
-              f"({len(aut.succ)} live states): {word}")
-        if result.resolved:
-            print(f"  worst-case time {result.worst_case_time}, attained by "
-                  f"{result.worst_case_pattern or '(empty)'}")
-        else:
-            c = doc["certificate"]
-            print(f"  certificate: sigma = '{c['prefix']}' then '{c['cycle']}' repeated (1 = received), "
-                  f"x0 = [{', '.join(c['x0'])}]")
-        print(f"  reason: {result.reason}")
+
+    def describe(doc: dict) -> str:
+        lines = [f"{system.name}: n = {system.n}, mode {args.mode}, automaton {args.automaton} "
+                 f"({len(aut.succ)} live states): {verdict_word(result.resolved, args.mode)}"]
+        lines += pattern_lines(result.resolved, result.worst_case_time, result.worst_case_pattern,
+                               doc["certificate"])
+        return "\n".join(lines + [f"  reason: {result.reason}"])
+
+    emit_document(args, doc, describe)
     return 0 if result.resolved else 1
 
 

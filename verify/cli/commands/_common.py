@@ -14,10 +14,11 @@ from typing import Any
 import flint
 
 from verify.runtime.errors import InputError, ParseError
-from verify.runtime.io import json_text
+from verify.runtime.io import json_text, write_atomic
 from verify.exact.numbers import ASCII_SPACE, parse_rational
 
 __all__ = [
+    "emit_document", "verdict_word", "pattern_lines",
     "add_budget_arguments",
     "parse_budgets",
     "parse_timeout",
@@ -185,6 +186,46 @@ def print_json(data: Any) -> None:
     """
     text = json_text(data)
     sys.stdout.write(text + "\n")
+
+
+def emit_document(args, doc: dict, describe) -> None:
+    """A command's result: ``doc`` to ``-o FILE`` (if given), then JSON or text on stdout.
+
+    ``describe`` is the text (a string, or a function of ``doc`` called only when the text
+    is printed).  The file is written by :func:`verify.runtime.io.write_atomic` with
+    :func:`verify.runtime.io.json_text`.
+    """
+    if getattr(args, "output", None):
+        write_atomic(args.output, json_text(doc) + "\n")
+    if args.json:
+        print_json(doc)
+    else:
+        print(describe(doc) if callable(describe) else describe)
+
+
+def verdict_word(observable: bool, mode: str) -> str:
+    """``OBSERVABLE`` / ``NOT OBSERVABLE`` (``RECONSTRUCTABLE`` in reconstructability mode).
+
+    >>> verdict_word(False, "reconstructability")
+    'NOT RECONSTRUCTABLE'
+    """
+    word = "RECONSTRUCTABLE" if mode == "reconstructability" else "OBSERVABLE"
+    return word if observable else f"NOT {word}"
+
+
+def pattern_lines(observable: bool, worst_time, worst_pattern, certificate) -> list[str]:
+    """The text lines of a pattern verdict: the worst time and its pattern, or the lasso.
+
+    >>> pattern_lines(True, 3, "", None)
+    ['  worst-case time 3, attained by (empty)']
+    >>> pattern_lines(False, None, None, {"prefix": "1", "cycle": "0", "x0": ["1", "0"]})[0]
+    "  certificate: sigma = '1' then '0' repeated (1 = received), x0 = [1, 0]"
+    """
+    if observable:
+        return [f"  worst-case time {worst_time}, attained by {worst_pattern or '(empty)'}"]
+    c = certificate
+    return [f"  certificate: sigma = '{c['prefix']}' then '{c['cycle']}' repeated "
+            f"(1 = received), x0 = [{', '.join(c['x0'])}]"]
 
 
 def add_budget_arguments(parser, default_timeout: float | None = None) -> None:

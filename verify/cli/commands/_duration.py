@@ -27,9 +27,10 @@ import time
 from fractions import Fraction
 
 from verify.runtime.budget import time_limit
-from verify.cli.commands._common import parse_positive_int, parse_rational_pair, parse_timeout, print_json
+from verify.cli.commands._common import (emit_document, parse_positive_int, parse_rational_pair, parse_timeout,
+                                         pattern_lines, verdict_word)
 from verify.runtime.errors import InputError, NotObservableError
-from verify.runtime.io import check_output_path, json_text, write_atomic
+from verify.runtime.io import check_output_path
 from verify.exact.matrices import matrix_to_strings
 from verify.exact.numbers import format_rational
 
@@ -149,32 +150,20 @@ def region_lines(doc: dict) -> list[str]:
 
 
 def _describe(doc: dict) -> str:
-    word = "OBSERVABLE" if doc["verdict"] == "observable" else "NOT OBSERVABLE"
-    if doc["mode"] == "reconstructability":
-        word = word.replace("OBSERVABLE", "RECONSTRUCTABLE")
+    word = verdict_word(doc["verdict"] == "observable", doc["mode"])
     Pi, nu = doc["duration"]
     freq = "" if doc["frequency"] is None else f", Pi_f = {doc['frequency'][0]}, nu_f = {doc['frequency'][1]}"
     lines = [f"{doc['system']}: n = {doc['n']}, {doc['outputs']} output(s), mode {doc['mode']}",
              f"  Pi_d = {Pi}, nu_d = {nu}{freq}: {word}"]
-    if doc["verdict"] == "observable":
-        lines.append(f"  worst-case time {doc['worst_case_time']}, attained by "
-                     f"{doc['worst_case_pattern'] or '(empty)'}")
-    else:
-        c = doc["certificate"]
-        lines.append(f"  certificate: sigma = '{c['prefix']}' then '{c['cycle']}' repeated "
-                     f"(1 = received), x0 = [{', '.join(c['x0'])}]")
+    lines += pattern_lines(doc["verdict"] == "observable", doc.get("worst_case_time"),
+                           doc.get("worst_case_pattern"), doc.get("certificate"))
     lines += describe_threshold(doc)
     lines.append(f"  reason: {doc['reason']}")
     return "\n".join(lines)
 
 
 def _finish(args, doc: dict, text: str, code: int) -> int:
-    if args.output:
-        write_atomic(args.output, json_text(doc) + "\n")
-    if args.json:
-        print_json(doc)
-    else:
-        print(text)
+    emit_document(args, doc, text)
     return code
 
 

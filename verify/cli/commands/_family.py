@@ -21,7 +21,6 @@ import time
 from typing import Any
 
 from verify.runtime.errors import InputError
-from verify.runtime.io import json_text
 
 __all__ = ["add_degree_argument", "is_family", "run_family_decide", "run_family_structure"]
 
@@ -137,11 +136,11 @@ def _describe(doc: dict) -> str:
 def run_family_decide(args) -> int:
     """``dosbench decide FAMILY ...`` without ``--at``."""
     from verify.runtime.budget import time_limit
-    from verify.cli.commands._common import (parse_nonnegative_int, parse_positive_int, parse_timeout,
-                                         print_json)
+    from verify.cli.commands._common import (emit_document, parse_nonnegative_int, parse_positive_int,
+                                             parse_timeout)
     from verify.observability.decide import MAX_VARPI
     from verify.family.decide import decide_family, family_document
-    from verify.runtime.io import check_output_path, write_atomic
+    from verify.runtime.io import check_output_path
     from verify.runtime.progress import ProgressBar, progress_enabled
 
     budget = parse_positive_int(args.budget, "argument --budget", maximum=10**9)
@@ -162,12 +161,7 @@ def run_family_decide(args) -> int:
             doc = family_document(result, seconds=round(time.perf_counter() - start, 6))
     finally:
         bar.close()
-    if args.output:
-        write_atomic(args.output, json_text(doc) + "\n")
-    if args.json:
-        print_json(doc)
-    else:
-        print(_describe(doc))
+    emit_document(args, doc, _describe)
     g = doc["generic"]
     if varpi is None:
         return 1 if g["max_varpi"] == -1 else 0

@@ -43,10 +43,10 @@ import time
 from verify.runtime.budget import time_limit
 from verify.cli.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
                                      add_timeout_argument, parse_nonnegative_int, parse_positive_int,
-                                     parse_timeout, print_json)
+                                     parse_timeout, emit_document, verdict_word)
 from verify.runtime.errors import InputError
 from verify.observability.decide import DEFAULT_BUDGET, MAX_VARPI, decide_with_max_varpi, decision_document
-from verify.runtime.io import check_output_path, json_text, write_atomic
+from verify.runtime.io import check_output_path
 from verify.observability.primitives import MODES
 from verify.cli.commands._options import add_output
 from verify.cli.commands._params import add_at_argument, load_system_arg
@@ -97,10 +97,7 @@ def _describe(doc: dict, max_run: bool = False) -> str:
     if doc["varpi"] is None:
         lines.append("  observable under every finite varpi (max_varpi: unbounded)")
     else:
-        word = "OBSERVABLE" if doc["verdict"] == "observable" else "NOT OBSERVABLE"
-        if doc["mode"] == "reconstructability":
-            word = word.replace("OBSERVABLE", "RECONSTRUCTABLE")
-        lines.append(f"  varpi = {doc['varpi']}: {word}")
+        lines.append(f"  varpi = {doc['varpi']}: {verdict_word(doc['verdict'] == 'observable', doc['mode'])}")
     lines.append(f"  period L = {doc['period']}, dim unobservable subspace of (C, A^L) = "
                  f"{doc['unobservable_dim_AL']}, max_varpi = {mv}, modes coincide: "
                  f"{'yes' if doc['modes_coincide'] else 'no (A singular)'}")
@@ -156,10 +153,5 @@ def run(args) -> int:
         bar.close()
     if args.max_varpi and best == "unbounded":
         doc["varpi"] = None
-    if args.output:
-        write_atomic(args.output, json_text(doc) + "\n")
-    if args.json:
-        print_json(doc)
-    else:
-        print(_describe(doc, max_run=args.max_varpi))
+    emit_document(args, doc, lambda d: _describe(d, max_run=args.max_varpi))
     return code
