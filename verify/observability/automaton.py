@@ -155,6 +155,26 @@ def residue_setup(A, C, mode: str):
     return StateEncoding(A, C, mode), L, A.det() != 0, residue_equations(A, C, L)
 
 
+def hidden_residue_sets(G, family, An, mode: str):
+    """The residue sets ``R`` of ``family`` whose subspace meets ``G`` in a hidden state.
+
+    ``family`` holds the pairs ``(R, V)`` of the closed residue sets (:func:`verify.observability.
+    duration.closed_residue_sets`); ``R`` is yielded when ``G ∩ V`` is not zero and, in
+    reconstructability mode, not killed by ``A^n`` (``An``): a pattern that pumps ``R`` keeps
+    such a state hidden.
+    """
+    n = An.nrows()
+    B = G.basis_columns()
+    Y = Subspace.from_columns(flint.fmpq_mat(n, B.ncols(), [B[i, j] for i in range(n)
+                                                            for j in range(B.ncols())]))
+    for R, V in family:
+        X = (Y & V).basis_columns()
+        if X.ncols() == 0 or (mode == "reconstructability"
+                              and all(e == 0 for e in (An * X).entries())):
+            continue
+        yield R
+
+
 def trim_automaton(start, succ: dict) -> set:
     """States reachable from ``start`` with an infinite future (:func:`verify.dos.models.live_states`)."""
     targets: dict = {start: []}
@@ -265,14 +285,7 @@ def automaton_worst_time(A: Any, C: Any, aut: Automaton, mode: str = "observabil
                 return prefix + stem, cycle
             if not invertible and t < n:
                 return None
-            B = G.basis_columns()
-            Y = Subspace.from_columns(flint.fmpq_mat(n, B.ncols(), [B[i, j] for i in range(n)
-                                                                    for j in range(B.ncols())]))
-            for R, V in family:
-                X = (Y & V).basis_columns()
-                if X.ncols() == 0 or (mode == "reconstructability" and all(
-                        e == 0 for e in (An * X).entries())):
-                    continue
+            for R in hidden_residue_sets(G, family, An, mode):
                 key = (q, R)
                 if key not in lassos:
                     lassos[key] = _lasso(aut, q, R, L)

@@ -46,8 +46,6 @@ from __future__ import annotations
 import time
 from typing import Any
 
-import flint
-
 from verify.runtime.budget import checkpoint, time_limit
 from verify.runtime.errors import BudgetExhausted
 from verify.exact.matrices import exact_matrix, matrix_power
@@ -109,7 +107,7 @@ def frequency_worst_time(A: Any, C: Any, duration, frequency, mode: str = "obser
 
     Returns a :class:`verify.observability.automaton.AutomatonResult` (``certificate = (prefix, cycle, x0)``).
     """
-    from verify.observability.automaton import AutomatonResult, _hidden_x0, residue_setup
+    from verify.observability.automaton import AutomatonResult, _hidden_x0, hidden_residue_sets, residue_setup
     from verify.dos.models import DosConstraints
     from verify.observability.duration import closed_residue_sets
     from verify.observability.region import lower_chain, pattern_points, _phi
@@ -135,14 +133,7 @@ def frequency_worst_time(A: Any, C: Any, duration, frequency, mode: str = "obser
                 return "", "1"
             if not family or (not invertible and t < n):
                 return None
-            B = G.basis_columns()
-            Y = Subspace.from_columns(flint.fmpq_mat(n, B.ncols(), [B[i, j] for i in range(n)
-                                                                    for j in range(B.ncols())]))
-            for R, V in family:
-                X = (Y & V).basis_columns()
-                if X.ncols() == 0 or (mode == "reconstructability"
-                                      and all(e == 0 for e in (An * X).entries())):
-                    continue
+            for R in hidden_residue_sets(G, family, An, mode):
                 found = pumping_lasso(cons, q, R, L)
                 if found is not None:
                     return found
