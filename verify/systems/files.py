@@ -57,7 +57,7 @@ from verify.runtime.errors import InputError, SystemFileError
 from verify.runtime.io import parse_json, parse_toml, read_text_file
 from verify.exact.matrices import exact_matrix
 from verify.exact.numbers import Location, format_rational, parse_rational
-from verify.systems.system import System, name_and_description
+from verify.systems.system import System, name_and_description, require_keys
 
 __all__ = [
     "System",
@@ -154,9 +154,7 @@ def parse_system(data: Any, *, source: str = "<system>", default_name: str = "sy
     if unknown:
         raise SystemFileError(f"{source}: unknown key(s) {', '.join(map(repr, unknown))}; "
                               f"valid keys are {', '.join(SYSTEM_KEYS)}")
-    for key in ("A", "C"):
-        if key not in data:
-            raise SystemFileError(f"{source}: missing key {key!r}")
+    require_keys(data, source, ("A", "C"))
     name, description = name_and_description(data, source, default_name)
     time = data.get("time", "discrete")
     if time not in ("discrete", "continuous"):

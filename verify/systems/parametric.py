@@ -27,7 +27,7 @@ from verify.exact.numbers import format_rational
 from verify.symbolic.exceptional import (PARAMETRIC_KEYS, ExceptionalSet, SymbolicMatrix, _is_point, _parameters,
                              _poles, exceptional_set, parse_point, point_text, realize_at,
                              symbolic_matrix, symbolic_observability_matrix)
-from verify.systems.system import PlantShape, System, name_and_description
+from verify.systems.system import PlantShape, System, name_and_description, require_keys
 
 __all__ = ["ParametricSystem", "parse_parametric_system"]
 
@@ -174,9 +174,7 @@ def parse_parametric_system(data: Mapping[str, Any], *, source: str = "<system>"
     if unknown:
         raise SystemFileError(f"{source}: unknown key(s) {', '.join(map(repr, unknown))}; "
                               f"valid keys of a parametric system are {', '.join(PARAMETRIC_KEYS)}")
-    for key in ("A", "C"):
-        if key not in data:
-            raise SystemFileError(f"{source}: missing key {key!r}")
+    require_keys(data, source, ("A", "C"))
     time = data.get("time", "discrete")
     if time == "continuous":
         raise SystemFileError(f"{source}: parameters are only supported for discrete-time systems "

@@ -25,7 +25,7 @@ from verify.exact.matrices import matrix_to_strings
 from verify.exact.numbers import format_rational
 from verify.runtime.errors import SystemFileError
 
-__all__ = ["System", "PlantShape", "name_and_description"]
+__all__ = ["System", "PlantShape", "name_and_description", "require_keys"]
 
 
 class PlantShape:
@@ -97,6 +97,19 @@ class System(PlantShape):
                 out["B"] = matrix_to_strings(self.B)
         out["C"] = matrix_to_strings(self.C)
         return out
+
+
+def require_keys(data: dict, source: str, keys: tuple[str, ...]) -> None:
+    """Refuse a system file's table that lacks one of ``keys`` (one line naming the first).
+
+    >>> require_keys({"A": [[1]]}, "f.toml", ("A", "C"))
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.SystemFileError: f.toml: missing key 'C'
+    """
+    for key in keys:
+        if key not in data:
+            raise SystemFileError(f"{source}: missing key {key!r}")
 
 
 def name_and_description(data: dict, source: str, default_name: str) -> tuple[str, str]:
