@@ -69,15 +69,6 @@ html_static_path = []
 dosbench_schema_dir = os.environ.get("DOSBENCH_DOCS_SCHEMAS", "")
 dosbench_paper = os.environ.get("DOSBENCH_DOCS_PAPER", "")
 
-# Docstrings shown verbatim for now: their modules are being edited elsewhere (issue 24's
-# other branches); the lead removes each entry once its reStructuredText is fixed.
-dosbench_verbatim_docstrings = [
-    "verify.cli.commands.design",       # |x0| (a substitution in reStructuredText)
-    "verify.cli.commands.reproduce",    # |paper|, |ours - paper|
-    "verify.cli.commands.simulate",     # |x0|
-    "verify.cli.commands.worst_time",   # an option list without blank lines
-]
-
 # sphinx -b doctest runs the pages' {doctest} blocks; the docstrings' >>> examples are run by
 # pytest (--doctest-modules, with their module's globals), not a second time here.
 doctest_test_doctest_blocks = ""

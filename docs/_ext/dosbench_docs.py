@@ -288,19 +288,6 @@ def _xref(app, env, node, contnode, name):
     return make_refnode(app.builder, node["refdoc"], entry.docname, entry.node_id, contnode, name)
 
 
-def pending_docstrings(app, what, name, obj, options, lines):
-    """Show verbatim the docstrings listed in ``dosbench_verbatim_docstrings``.
-
-    A temporary measure for modules other work is editing: their reStructuredText errors
-    are fixed there; until then the docstring is a literal block (no warning).
-    """
-    if name in app.config.dosbench_verbatim_docstrings and lines:
-        text = list(lines)
-        lines[:] = ["(shown verbatim until its reStructuredText is fixed)", "", "::", ""]
-        lines.extend("   " + line for line in text)
-        lines.append("")
-
-
 # ---------------------------------------------------------------------------------- all
 
 
@@ -340,8 +327,6 @@ def setup(app):
         _EmptyGlobFilter(Path(app.srcdir)))
     app.add_config_value("dosbench_schema_dir", "", "env")
     app.add_config_value("dosbench_paper", "", "env")
-    app.add_config_value("dosbench_verbatim_docstrings", [], "env")
     app.connect("builder-inited", generate, priority=100)
     app.connect("missing-reference", resolve_reference)
-    app.connect("autodoc-process-docstring", pending_docstrings, priority=900)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}

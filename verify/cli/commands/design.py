@@ -47,7 +47,7 @@ stops converging (model.design.coder.design_tightness, through model.control.tig
 under eq:DoS_rule (rule18) and the look-ahead attacker, with zoom-out on (the
 combined coder: above the zoom-out cap, nu_d < 1/eta of thm:DoS_duration, it
 is not guaranteed, and the runs say where it really stops) and zoom-in only
-(from |x0| <= E0, what the zoom-in bound assumes).  It is skipped when the
+(from ``|x0| <= E0``, what the zoom-in bound assumes).  It is skipped when the
 search was stopped.
 
 JSON keys: system, scheme, theorem, N, objective, nu_d, nu_f, free, zoom_out,

@@ -1,6 +1,6 @@
 """Rerun the paper's numerical example (Section V) on the embedded batch reactor.
 
-Prints the table  quantity | paper | ours | relative difference  for every
+Prints the table ``quantity | paper | ours | relative difference`` for every
 number Section V prints (theta_a, vartheta_a, the N -> infinity limits, the
 bounds at N = 71, the nu_f bounds, the zooming-out conditions), writes the
 figures fig:Nnud, fig:Nnudf (3-D surface and contour), fig:Nnud_origin and the
@@ -23,7 +23,7 @@ eigenvector columns of A - LC (coro:simle_case), A (thm:state_conv), A_cl
 (coro:simle_case_origin), rho = varrho(A - LC), M0 and M the sups of
 eq:normcond_all.
 
-A row is ok when |ours - paper| <= 2 % of |paper|; a row that is not is shown
+A row is ok when ``|ours - paper| <= 0.02 |paper|``; a row that is not is shown
 as a MISMATCH with its reason.  Exit codes: 0 = every row within 2 %, 1 = some
 row is not, 2 = bad input (e.g. --out is a file, a file is a parent of it, or
 it is under /proc: checked before any work, and nothing is written), 3 = the

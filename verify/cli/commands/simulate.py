@@ -5,7 +5,7 @@ coro:simle_case, origin-general = thm:state_conv_origin, origin-contractive =
 coro:simle_case_origin.  The growth constants come from model.control.conditions with
 the Section V choice of R (override with --R).  The zoom-out stage
 (Section IV-A; --zoom-out consecutive|general|redundant, or none for a
-zoom-in-only run with |x0| <= E0) needs an odd N.
+zoom-in-only run with ``|x0| <= E0``) needs an odd N.
 
 A run "converged" when it did not diverge, reached the zoom-in stage and ended with
 E_R below its value at the start of zoom-in (--verdict endpoint, the default, as

@@ -5,7 +5,8 @@ the property holds (observability: O_sigma(T) has full column rank;
 reconstructability: W_T = {0}), maximized over the admissible DoS patterns
 (1 = received, 0 = lost); worst_case_pattern attains it.
 
-DoS models (choose one):
+DoS models (choose one)::
+
   --varpi K               at most K consecutive losses (assump:consecutiveDOS);
                           terminates without a horizon, also when not observable
   --window D,W            at most D losses in any W consecutive steps
