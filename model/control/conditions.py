@@ -526,7 +526,7 @@ class SchemeConstants(SchemeKind):
 
     def to_json(self, N: float | None = None, *, nu_d: float | None = None,
                 nu_f: float | None = None, min_N: bool = False) -> dict:
-        """The stable JSON schema of ``dosbench thresholds`` (see README)."""
+        """The stable JSON document of ``dosbench thresholds`` (its keys: :doc:`/reference/cli`, ``thresholds``)."""
         out: dict[str, Any] = {"scheme": self.scheme, "theorem": self.label, "N": N}
         origin = self.scheme.startswith("origin")
         if self.general:

@@ -195,7 +195,8 @@ TABLE_COLUMNS = (
     ("failing_at_hi", "int"), ("diverged_at_hi", "int"), ("failures_below_bound", "int"),
     ("violations", "int"), ("bound_breaches", "int"), ("point_seed", "str"),
 )
-"""Columns of ``map.csv`` / ``map.parquet`` and their types (README: schema)."""
+"""Columns of ``map.csv`` / ``map.parquet`` and their types (what each means:
+:doc:`/howto/run-a-map-on-dask`, "The outputs")."""
 
 
 def table_rows(system: str, point: dict, closed: dict, results: dict) -> list[dict]:

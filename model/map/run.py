@@ -34,7 +34,7 @@ from verify.runtime.io import json_text, write_directory
 
 __all__ = ["run_map", "MapRun", "DEFAULTS", "DEFAULT_SCHEMES", "FIGURES", "MAX_POINTS"]
 
-#: Defaults of the grid and the search (README; ``dosbench map``).
+#: Defaults of the grid and the search (``dosbench map``; :doc:`/howto/run-a-map-on-dask`).
 DEFAULTS = {"N": "11:201:10", "nu_f": "0:0.1:0.01", "schemes": "estimate-general,estimate-contractive",
             "attackers": "rule18", "trajectories": 16, "steps": 1000, "iterations": 9, "split": 7}
 DEFAULT_SCHEMES = tuple(DEFAULTS["schemes"].split(","))

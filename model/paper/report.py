@@ -4,7 +4,8 @@ Layer: ``model`` (float side), top; rendering only -- the numbers come from
 :mod:`model.paper.section_v`, the figures from :mod:`model.paper.plotting`.  Writes nothing:
 ``dosbench reproduce`` writes the returned texts through :func:`verify.runtime.io.write_atomic`.
 
-``report.json`` keys (README): ``system``, ``setup``, ``rows`` (list of
+``report.json`` keys (its schema ``verify/schemas/report.json``, on
+:doc:`/reference/json-documents`): ``system``, ``setup``, ``rows`` (list of
 ``{quantity, label, paper, ours, rel_diff, ok, note}``), ``claims``,
 ``constants``, ``figures``, ``simulations``, ``tightness``, ``beyond_paper``
 (:func:`model.paper.section_v.beyond_the_paper`), ``decision``, ``timing``, ``all_ok``.

@@ -133,8 +133,7 @@ def parse_real_arg(text: str, name: str) -> Fraction:
 
     Read exactly, then refused (exit 2, one line) when it has no float64 -- ``|x| >=
     2^1024`` (``1e400``) or nonzero and rounding to 0 (``1e-400``) -- by the one door into
-    the float side, :func:`model.control.floats.to_float` (README: "values that round to zero or
-    overflow are refused").
+    the float side, :func:`model.control.floats.to_float`: values that round to zero or overflow are refused.
 
     >>> parse_real_arg("1/8", "argument --nu-d")
     Fraction(1, 8)

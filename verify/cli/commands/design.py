@@ -100,7 +100,7 @@ def add_arguments(parser) -> None:
     add_seed(parser, note="of the random starts; default 0")
     parser.add_argument("--method", default="hybrid", choices=SEARCH_METHODS,
                         help="local optimiser (default hybrid: L-BFGS-B on a smooth surrogate, then "
-                             "Nelder-Mead; see README for the comparison)")
+                             "Nelder-Mead; the docs' benchmarks page compares them)")
     parser.add_argument("--restarts", default="40", metavar="K",
                         help="Nelder-Mead restarts per start, at most (default 40, 5 in the hybrid "
                              "method; a start also ends when a restart gains less than 1e-7)")

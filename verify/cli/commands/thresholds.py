@@ -243,8 +243,8 @@ def _compute(args, stats, N, nu_d, nu_f, Pi_d, Pi_f, rho, eps):
 
 
 def _zoom_out_json(b) -> dict:
-    """The ``zoom_out`` entry of one theorem (README: keys kept, ``printed_time_bound``,
-    ``assumptions`` and ``missing`` added)."""
+    """The ``zoom_out`` entry of one theorem: the keys of earlier versions kept, ``printed_time_bound``
+    (``eq:T_cond`` with the printed denominator), ``assumptions`` and ``missing`` added."""
     d = b.to_dict()
     return {"theorem": b.label, "eta": b.eta, "nu_d_intercept": d["nu_d_intercept"],
             "nu_d_slope": d["nu_d_slope"], "nu_d_intercept_exact": d["nu_d_intercept_exact"],
