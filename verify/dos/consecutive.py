@@ -1,36 +1,20 @@
 """η consecutive received data under DoS: the paper's zoom-out bounds and the exact worst case.
 
+The zooming-out stage (Section IV-B) needs ``η`` consecutive received outputs (``η`` the
+observability index, ``eq:O_def``).  :func:`zoom_out_bounds` is the one implementation of the
+paper's two bounds on when they have arrived -- ``thm:DoS_frequency_duration`` (with the
+denominator ``1 - ν_d - (η - 1) ν_f`` its proof derives, ``eqT_cond``; the printed
+``eq:T_cond`` has a sign typo, reported as ``printed_bound`` and exceeded by exact worst
+cases) and ``thm:DoS_duration`` -- evaluating only what its inputs allow and saying what is
+missing.  Beside them, the exact worst case over admissible patterns (pure combinatorics on
+DoS patterns).
+
 Layer: ``verify``, above :mod:`verify.dos.models`; pure combinatorics over DoS patterns
 (standard library only, no matrices).  :mod:`verify.observability.explore` builds on it.
 
-The zooming-out stage (Section IV-B) needs ``η`` consecutive received outputs
-(``η`` = the observability index, ``eq:O_def``).  Two theorems bound the first
-time they have arrived:
-
-* ``thm:DoS_frequency_duration``: if ``ν_d < 1 - (η - 1) ν_f``
-  (``eq:duration_frequency_cond``), ``η`` consecutive data arrive by time
-  ``k_e + 1`` with ``k_e`` the largest integer
-  ``<= (Π_d + (Π_f + 1)(η - 1)) / (1 - ν_d - (η - 1) ν_f)``.  That is the
-  denominator the proof derives (``eqT_cond``); the statement ``eq:T_cond``
-  prints ``1 - ν_d + (η - 1) ν_f``, a sign typo: its value is reported as
-  ``printed_bound`` and is exceeded by exact worst cases (``η = 3``,
-  ``(Π_d, ν_d) = (2, 1/10)``, ``(Π_f, ν_f) = (1, 1/10)``: printed 6, exact 7).
-  The denominator of the proof is positive exactly when the condition holds.
-* ``thm:DoS_duration``: if ``ν_d < 1/η`` (``eq:duration_cond``), by time ``k_e + 1``
-  with ``k_e`` the largest integer ``<= ((Π_d + 1) η - 1) / (1 - η ν_d)``
-  (``eq:T_cond_duration_only``).
-
-:func:`zoom_out_bounds` is the one implementation (``dosbench thresholds``,
-``dosbench consecutive``, ``dosbench worst-time``, the Section V report and the
-property checks all call it).  It evaluates only what its inputs allow, and says
-what is missing, instead of filling in defaults: without ``ν_d`` no verdict,
-without ``Π_d`` (``Π_f``) no time bound, without the frequency bound no verdict
-of ``thm:DoS_frequency_duration``.
-
-Time convention: ``worst_case_time`` is **the length of the shortest prefix
-containing η consecutive ones, maximized over admissible σ**; the paper's "η
-consecutive data by time ``k = k_e + 1``" means they lie in ``σ(0) .. σ(k_e)``,
-the same quantity, so ``bound = k_e + 1`` compares with it directly.
+The bounds, the disagreement and the exact worst case: :doc:`/explanation/duration-frequency`
+(sections "The paper's η-consecutive bounds, and a disagreement" and "η consecutive received
+data under DoS").
 
 References
 ----------

@@ -1,5 +1,17 @@
 """DoS constraints, admissibility and DoS automata: the one definition in dosbench.
 
+The one convention of dosbench: a DoS pattern ``σ`` has ``σ(k) = 1`` when the packet of time
+``k`` is **received**, ``0`` when it is lost (attack patterns, ``attacks = 1 - σ``, appear
+only where an attacker decides).  This module holds the counts on a pattern
+(:func:`duration_count` ``Φ_d``, ``eq:DOSduration``; :func:`frequency_count` ``Φ_f``,
+``eq:DOSfrequency``; :func:`longest_loss_run`, :func:`dos_intervals`), the constraints
+:class:`DosConstraints` (bounded runs ``assump:consecutiveDOS``, duration
+``assump:duration``, frequency ``assump:freq``, windows, any subset) with admissibility,
+the slack automaton and its dominance (:meth:`DosConstraints.dominates`), and the finite DoS
+automata (networkx graphs with ``sigma`` edge labels: builders such as
+:func:`bounded_runs`, :func:`periodic`, :func:`trim`, reading and writing).  Every other
+module uses these; none defines a constraint of its own.
+
 Layer: ``verify`` exact primitives, beside :mod:`verify.observability.primitives`; imports
 the standard library, :mod:`verify.exact.numbers` and :mod:`verify.runtime.budget` (no matrices, no numpy), and
 networkx lazily, only where a finite automaton is built or read.
@@ -7,71 +19,8 @@ Used by :mod:`verify.observability.explore` and :mod:`verify.dos.consecutive` (e
 :mod:`model.control.attackers` (attackers), :mod:`model.control.simulate` and :mod:`properties`
 (strategies and checks): none of them defines a constraint of its own.
 
-Convention (the only one in dosbench)
--------------------------------------
-A DoS pattern is a word ``σ = σ(0) σ(1) ...`` over ``{0, 1}`` with ``σ(k) = 1``
-when the packet sent at time ``k`` is **received** and ``0`` when it is lost to
-DoS (the paper's ``σ`` of Section IV-B3).  Simulation records, Hypothesis
-strategies, counterexamples, automaton edges and :class:`DosConstraints` all use
-it.  An *attack pattern* (``1`` = DoS) is the complement ``attacks = 1 - σ``; it
-is always named ``attacks`` and appears only where an attacker's decisions are
-made (:mod:`model.control.attackers`) and in the documented ``dosbench simulate --pattern``
-flag, which converts at the command line.
-
-Counts on a pattern, for ``k = 0, ..., len(σ)``:
-
-* ``Φ_d(k)`` (:func:`duration_count`): lost steps on ``[0, k)`` (``eq:DOSduration``);
-* ``Φ_f(k)`` (:func:`frequency_count`): DoS intervals (maximal runs of losses)
-  that *start* on ``[0, k)`` (``eq:DOSfrequency``);
-* the longest run of losses (:func:`longest_loss_run`), the intervals
-  ``(k_m, τ_m)`` (:func:`dos_intervals`).
-
-Constraints (:class:`DosConstraints`, any subset)
--------------------------------------------------
-* duration ``(Π_d, ν_d)``: ``Φ_d(k) <= Π_d + ν_d k`` for every ``k >= 0``
-  (``assump:duration``), ``Π_d >= 0``, ``ν_d ∈ [0, 1]``;
-* frequency ``(Π_f, ν_f)``: ``Φ_f(k) <= Π_f + ν_f k`` for every ``k``
-  (``assump:freq``), ``Π_f >= 0``, ``ν_f ∈ [0, 1/2]``;
-* ``varpi`` ``ϖ``: no more than ``ϖ`` consecutive losses (``assump:consecutiveDOS``).
-
-Bounds are exact rationals (:func:`verify.exact.numbers.parse_rational`).  A finite
-pattern is *admissible* when every bound holds for ``k = 0, ..., len(σ)``
-(:meth:`DosConstraints.first_violation` counts from the definitions).  It then
-extends to an admissible infinite pattern by appending ones: a reception adds
-no loss and no interval, and the right-hand sides do not decrease in ``k``.
-
-The slack automaton
--------------------
-:class:`DosConstraints` is also a (generally infinite-state) automaton.  Its
-state at time ``k`` is ``(s_d, s_f, r)`` with the exact slacks
-``s_d(k) = Π_d + ν_d k - Φ_d(k)``, ``s_f(k) = Π_f + ν_f k - Φ_f(k)`` (``None``
-for an absent bound) and ``r`` the length of the current run of losses (capped
-at 1 without ``ϖ``: then only "the last step was lost" matters).  The start is
-``(Π_d, Π_f, 0)``; a reception leads to ``(s_d + ν_d, s_f + ν_f, 0)``; a loss to
-``(s_d + ν_d - 1, s_f + ν_f - [r = 0], r + 1)`` (a loss right after a loss starts
-no new interval), allowed when both slacks stay ``>= 0`` and ``r + 1 <= ϖ``.
-By induction on ``k`` the state after a prefix is the one defined by its counts,
-so a pattern labels a path from the start exactly when it is admissible.
-
-Dominance (:meth:`DosConstraints.dominates`): ``a`` dominates ``b`` when both
-slacks of ``a`` are at least those of ``b``, with ``ϖ`` its run is not longer,
-and with a frequency bound ``a`` was lost whenever ``b`` was (another loss then
-costs no interval).  Every bit allowed from ``b`` is allowed from ``a`` and leads
-to a state dominating ``b``'s successor, so ``a``'s futures contain ``b``'s.
-
-Finite automata
----------------
-:class:`networkx.DiGraph` objects whose edges carry ``sigma`` (0 or 1), with
-``graph.graph["start"]`` and ``graph.graph["model"]``.  A word is admissible
-when it labels a path from the start that can be continued forever
-(:func:`trim` removes the other nodes).  Builders:
-
-* :func:`bounded_runs` -- at most ``ϖ`` consecutive losses: the slack automaton
-  of ``DosConstraints(varpi=ϖ)``, node = run length;
-* :func:`periodic` -- one fixed periodic pattern;
-* :func:`sliding_window` -- at most ``d`` losses in any ``w`` consecutive steps.
-
-Both kinds expose the interface of :class:`DosModel` (:func:`as_model`).
+The definitions in full: :doc:`/explanation/decision` (section "DoS constraints, admissibility
+and DoS automata: the one definition in dosbench").
 
 References
 ----------

@@ -1,65 +1,21 @@
 """Real algebraic numbers and restriction of scalars, exactly.
 
+:class:`RealAlgebraic` is a real algebraic number ``(μ, lo, hi)`` (minimal polynomial and an
+isolating interval; root counts exact by Sturm's theorem), with exact arithmetic, comparison
+and refinement.  Restriction of scalars turns a matrix ``M`` over ``K = Q(α)`` into the
+rational block matrix ``R(M)`` of its regular representation.  *Theorem*: ``R`` is an
+injective ring homomorphism compatible with stacking, ``rank_Q R(M) = d · rank_K M`` (and
+``rank_K M = rank_C M``), and ``O_σ(k)`` of ``(R(C), R(A))`` is ``R(O_σ(k))``; so a pair over
+``Q(α)`` is observable (reconstructable) under any DoS model iff its rational realization
+is, with the same worst times and thresholds.  :mod:`verify.family.decide` decides a family
+at algebraic points through it.
+
 Layer: ``verify`` exact primitives, beside :mod:`verify.exact.matrices` (imports python-flint,
 :mod:`verify.runtime.errors`, :mod:`verify.exact.numbers` and the parser :mod:`verify.exact.expressions`;
 SymPy only lazily, in :meth:`RealAlgebraic.to_sympy`).
 
-Real algebraic numbers
-----------------------
-A :class:`RealAlgebraic` is ``(μ, lo, hi)``: ``μ ∈ Z[x]`` primitive, irreducible over Q,
-with positive leading coefficient (the minimal polynomial), and rationals ``lo < hi`` such
-that ``μ`` has exactly one real root in ``[lo, hi]``; a rational number ``q`` is
-``(den·x - num, q, q)``.  Root counts are exact, by Sturm's theorem: for a squarefree ``μ``
-with Sturm sequence ``s_0 = μ, s_1 = μ', s_{i+1} = -rem(s_{i-1}, s_i)`` and rationals
-``a < b`` that are not roots, the number of roots in ``(a, b)`` is ``V(a) - V(b)`` (sign
-variations).  An irreducible ``μ`` of degree ``>= 2`` has no rational root, so every rational
-endpoint qualifies.  Isolation (:func:`real_roots`) takes arb's rigorous complex root
-isolation (disjoint balls, one root each), keeps the balls on the real axis and confirms each
-by an exact sign change of ``μ`` at the rational ends; when the balls do not separate, it
-bisects ``(-B, B)`` (``B`` Cauchy's bound ``1 + max |a_i/a_d|``) with Sturm counts until each
-interval holds one root.  Refinement bisects with the exact sign of ``μ`` at the midpoint.  No float is used anywhere; the 20-digit decimal
-(:meth:`RealAlgebraic.decimal`) is the correctly rounded value, obtained by refining until
-both ends round to the same decimal (rounding is monotone and an irrational root is never a
-rounding boundary).
-
-Restriction of scalars
-----------------------
-Let ``K = Q(α) = Q[x]/(μ)`` with ``d = deg μ`` and basis ``1, α, ..., α^{d-1}``.  Multiplication
-by ``c ∈ K`` is the rational ``d x d`` matrix ``[c]`` (column ``t`` = coordinates of
-``c α^t``); ``c ↦ [c]`` is an injective ring homomorphism (the regular representation).
-For an ``m x n`` matrix ``M`` over ``K`` let ``R(M)`` be the ``md x nd`` rational block
-matrix ``([M_ij])`` and ``φ: K^n → Q^{nd}`` the coordinate map (entry ``i·d + t`` of
-``φ(v)`` is the coefficient of ``α^t`` in ``v_i``).
-
-*Theorem.*  (a) ``R(M) φ(v) = φ(M v)``, ``R(MN) = R(M) R(N)``, ``R(M + N) = R(M) + R(N)``,
-``R(I) = I`` and ``R`` commutes with stacking blocks.  (b) ``rank_Q R(M) = d · rank_K M``, and
-``rank_K M = rank_C M`` for every embedding ``K → C``.  (c) For a pair ``(C, A)`` over ``K``
-and every DoS pattern ``σ`` and ``k``, ``O_σ(k)`` of the rational pair ``(R(C), R(A))`` is
-``R(O_σ(k))``; so ``O_σ(k)`` has full column rank ``n`` over ``C`` iff the rational one has full
-column rank ``nd``, and ``dim_C A^k ker O_σ(k) = (1/d) dim_Q R(A)^k ker R(O_σ(k))``.
-Hence ``(C, A)`` is observable (reconstructable) under ``ϖ`` consecutive losses iff
-``(R(C), R(A))`` is, the worst-case first resolution times agree, and a certificate
-``(σ, x_0)`` of the rational pair gives the certificate ``(σ, φ^{-1}(x_0))`` over ``K``.
-
-*Proof.*  (a) Block row ``i`` of ``R(M) φ(v)`` is ``Σ_j [M_ij] coords(v_j) =
-coords(Σ_j M_ij v_j)`` because ``[·]`` is the matrix of multiplication; the rest follows
-from ``[·]`` being a ring homomorphism and ``R`` acting entrywise.  (b) By (a), ``φ`` maps
-``ker_K M`` onto ``ker_Q R(M)`` (a Q-linear bijection ``K^n → Q^{nd}``), so
-``dim_Q ker R(M) = d · dim_K ker M`` and ``rank R(M) = nd - d dim_K ker M = d rank_K M``.  Rank
-over a field is the size of the largest non-vanishing minor; a minor is an element of ``K``,
-and a field embedding ``K → C`` sends it to zero iff it is zero.  (c) ``R(C A^j) = R(C) R(A)^j``
-by (a), and zero rows map to zero rows, so the realized ``O_σ(k)`` is ``R(O_σ(k))``; apply
-(b) with ``n`` columns (full rank ``n`` over ``K`` iff rank ``nd``).  For reconstructability
-``φ(A^k ker_K O) = R(A)^k ker_Q R(O)`` by (a), and dimensions scale by ``d`` (a ``K``-basis of
-a subspace is a ``C``-basis of its extension, by (b)).  Both properties quantify over the
-same patterns ``σ`` and times ``k``, so they transfer; so does the least ``k`` at which a
-pattern is resolved.  ∎
-
-So :func:`verify.observability.decide.decide`, :func:`verify.observability.decide.max_varpi`, ``dosbench certify`` and the
-worst-time exploration apply unchanged to ``(R(C), R(A))``.  (Its eigenvalues are all the
-Galois conjugates of those of ``A``, so its eigenvalue-ratio period may be a multiple of
-the period over ``C``; the decision works with any valid period.)  The realization of a real
-point is real: ``α ∈ R`` and ``φ^{-1}(x_0) ∈ K^n ⊂ R^n``.
+The proofs: :doc:`/explanation/families` (section "Real algebraic numbers and restriction of
+scalars, exactly").
 
 Examples
 --------

@@ -1,40 +1,22 @@
 """Exact rank of matrices over the cyclotomic integers ``Z[ω_m]``, ``ω_m = e^{2πi/m}``.
 
+Exact rank of matrices over ``Z[ω_m]``, used for the generalized Vandermonde matrices
+``V = [ω^{a_l b_k}]`` of ``thm:evans`` (Evans & Isaacs 1976) in the proof of
+``lem:one_cycle``: for a single-output plant with eigenvalues ``λ ω_ζ^{a_1}, ...``, the
+matrix ``O({s_m})`` of ``eq:Obs_matrix_DoS`` has the rank of ``V``.  Entries are lists of
+integers ``[c_0, c_1, ...]`` (``Σ c_i ω_m^i``).  Two ways to the rank, both exact: a
+*modular certificate* (a prime ``q ≡ 1 (mod m)`` and an element of order ``m`` in ``F_q``
+give a ring homomorphism ``Z[ω_m] → F_q``: full rank mod ``q`` proves full rank), and
+exact elimination in ``Q(ω_m) = Q[x]/(Φ_m)`` as the fallback, with an integer kernel vector,
+checked, as the witness when the rank is deficient.
+
 Layer: ``verify`` exact primitives (python-flint only: ``nmod_mat``, ``fmpq_poly``,
 ``fmpz_poly``); imports nothing from the project except :mod:`verify.runtime.errors`,
 :mod:`verify.exact.numbers` and :mod:`verify.runtime.budget` (every elimination loop calls
 :func:`verify.runtime.budget.checkpoint`).
 
-Used for the generalized Vandermonde matrices ``V = [ω^{a_l b_k}]`` of
-``thm:evans`` (Evans & Isaacs 1976, Theorem 6) that appear in the proof of
-``lem:one_cycle``: for a single-output plant whose eigenvalues are
-``λ ω_ζ^{a_1}, ..., λ ω_ζ^{a_n}`` the generalized observability matrix
-``O({s_m})`` (``eq:Obs_matrix_DoS``) has the rank of ``V`` with ``b = s - s_0``.
-
-Input format.  An entry of ``Z[ω_m]`` is a list of integers ``[c_0, c_1, ...]``
-meaning ``Σ c_i ω_m^i`` (any length; a bare ``int`` means a constant).  A matrix
-is a list of rows of such entries.
-
-Two ways to the rank
---------------------
-*Modular certificate (fast path).*  Let ``q`` be a prime with ``q ≡ 1 (mod m)`` and
-``h ∈ F_q`` an element of multiplicative order exactly ``m``.  Since ``q ∤ m``,
-``x^m - 1 = Π_{d | m} Φ_d(x)`` has ``m`` distinct roots in ``F_q``; ``h`` is one of
-them and is not a root of any ``x^d - 1`` with ``d < m``, so ``Φ_m(h) = 0`` in
-``F_q``.  Hence ``x ↦ h`` induces a ring homomorphism
-``Z[ω_m] = Z[x]/(Φ_m) → F_q``.  A determinant is a polynomial in the entries, so
-the image of any minor of ``M`` is the same minor of the reduced matrix ``M mod q``.
-If ``M mod q`` has an ``r × r`` minor that is nonzero in ``F_q``, the corresponding
-minor of ``M`` is nonzero in ``Z[ω_m] ⊂ Q(ω_m)``: ``rank_{Q(ω_m)} M ≥ rank_{F_q} M̄``
-always.  So *full rank modulo q proves full rank over Q(ω_m)*; a smaller modular
-rank proves nothing (``q`` may divide the norm of every maximal minor).
-
-*Exact elimination (fallback and deficiency proof).*  Gaussian elimination in the
-field ``Q(ω_m) = Q[x]/(Φ_m)`` with ``fmpq_poly`` entries reduced modulo ``Φ_m``
-(inverses by the extended Euclidean algorithm; ``Φ_m`` is irreducible so every
-nonzero residue is invertible).  When the rank is deficient a kernel vector is
-returned as the witness, with integer coefficients, and it is checked
-(``M v = 0`` exactly in ``Q[x]/(Φ_m)``) before it is returned.
+The proofs: :doc:`/explanation/decision` (section "Exact rank of matrices over the cyclotomic
+integers", "Two ways to the rank").
 
 Examples
 --------

@@ -1,49 +1,20 @@
 """Eigenvalue-ratio period of a rational matrix, exactly, in time that scales.
 
+:func:`eigenvalue_ratio_period` computes, exactly, the least common multiple of the orders of
+the root-of-unity ratios ``λ_i / λ_j`` of distinct nonzero eigenvalues of a rational ``A``
+(1 when there are none): the least power ``L`` for which ``A^L`` is non-degenerate.  The
+algorithm takes the candidate orders from rigorous ball enclosures (``φ(m) <= D`` bounds
+them by ``m <= 2 D^2``), then proves exactly which occur: the pairs with ``λ_i^d = λ_j^d``
+are counted from the squarefree factorization of :func:`power_polynomial` ``∏ (y - λ_i^d)``,
+and Möbius inversion gives the pairs of order exactly ``m``.  The power-series ratio
+polynomial it replaced is the oracle ``tests/oracles/ratio_polynomial.py``.
+
 Layer: ``verify`` exact primitives (flint polynomials, matrices and balls; :mod:`verify.exact.numbers`,
 :mod:`verify.runtime.budget`).  The single implementation shared by the decision procedure, the
 certificate checks and the structure analysis (``thm:prime``, ``assump:diagonal``).
 
-Definition.  Let ``λ_1, ..., λ_r`` be the *distinct nonzero* eigenvalues of ``A``.  A ratio
-``λ_i / λ_j`` (``i != j``) that is a root of unity has a finite order ``m >= 2``; the
-*period* is the least common multiple of these orders (1 when there are none).  ``A^period``
-then has no two distinct nonzero eigenvalues with a root-of-unity ratio (it is
-*non-degenerate*), and ``period`` is the least such power.  Zero eigenvalues are ignored.
-
-Algorithm and proof
--------------------
-Let ``f`` be the squarefree part of the characteristic polynomial with the factor ``x``
-removed: its roots are exactly ``λ_1, ..., λ_r``, each once.
-
-*Step 1, candidates (rigorous enclosures).*  For roots ``α, β`` of irreducible factors ``g, h``
-of ``f`` the ratio ``ρ = α/β`` lies in ``Q(α, β)``, of degree at most
-``D = deg g · deg h`` (``deg g · (deg g - 1)`` when ``g = h``: ``β`` is a root of
-``g(x)/(x - α)`` over ``Q(α)``).  A primitive ``m``-th root of unity has degree ``φ(m)``, so
-an order ``m`` of such a ratio has ``φ(m) <= D``, and since ``φ(m) >= sqrt(m/2)`` for every
-``m`` (for each prime power, ``p^(k-1)(p-1) >= p^(k/2)`` when ``p >= 3`` and
-``2^(k-1) >= 2^(k/2)/sqrt 2``), ``m <= M = 2 D^2``.  Every root is enclosed in a ball
-(flint's ``complex_roots``); for each pair whose moduli enclosures overlap (a root of unity has
-modulus 1), an interval ``I`` of width ``< 1/M^2`` is computed that contains
-``θ = arg(ρ)/2π`` (up to an integer).  If ``ρ = e^{2πi k/m}`` with ``gcd(k, m) = 1``, then
-``k/m`` (shifted) lies in ``I`` and ``m <= M``; two distinct fractions with denominators
-``<= M`` differ by at least ``1/M^2 > |I|``, so ``k/m`` is *the* fraction of least
-denominator in ``I``, which a continued-fraction walk finds exactly.  Hence the set ``S`` of
-least denominators ``m`` with ``2 <= m <= M`` and ``φ(m) <= D`` found over all pairs contains
-every order.  (It may contain spurious values: a ratio that is not a root of unity but lies
-closer than ``1/M^2`` to one.)  Precision is doubled until every interval is narrow enough.
-
-*Step 2, exact verification (no floats).*  For ``d >= 1`` let ``π(d)`` be the number of pairs
-``{i, j}`` with ``λ_i^d = λ_j^d``, i.e. whose ratio is a root of unity of order dividing ``d``.
-The polynomial ``f^{[d]} = ∏ (y - λ_i^d)`` (:func:`power_polynomial`, by power sums; it is
-``charpoly(F^d)`` for the companion matrix ``F`` of ``f``, which the tests keep as the oracle);
-its squarefree factorization gives the multiplicity ``k`` of every value, and
-``π(d) = Σ k(k-1)/2``.  With ``ν(e)`` the number of pairs of order exactly
-``e``, ``π(d) = Σ_{e | d} ν(e)``, so by Möbius inversion ``ν(m) = Σ_{d | m} μ(m/d) π(d)``.
-The orders are exactly the candidates ``m ∈ S`` with ``ν(m) > 0``.  ∎
-
-This replaces the power-series ratio polynomial (degree ``r^2``; 43 s for a random integer
-40x40 matrix, far longer at 200x200), which lives on as the oracle of the tests
-(``tests/oracles/ratio_polynomial.py``).  Every loop calls :func:`verify.runtime.budget.checkpoint`.
+The algorithm and its proof: :doc:`/explanation/decision` (section "Eigenvalue-ratio period of a
+rational matrix, exactly, in time that scales", "Algorithm and proof").
 
 Examples
 --------

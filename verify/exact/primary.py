@@ -1,73 +1,20 @@
 """Primary decomposition of ``A^L`` over Q, and the splitting of the decision along it.
 
+:func:`primary_components` splits ``Q^n`` into the primary components ``E_f`` of ``A^L``
+over Q (one per irreducible factor ``f`` of the minimal polynomials of the ``α^L``, from the
+factorization of ``μ_A``), each ``A``-invariant, with the restricted pair ``(C T_f, A_f)``.
+What it gives the decision (notation of :mod:`verify.observability.decide`): Claim 1, the
+``E_f`` are exactly the primary components and ``Q^n = ⊕_f E_f``; Claim 2, every
+``A^L``-invariant subspace splits along them; Claim 3, a certificate ``x ≠ 0`` of the
+theorem lives in one component; Claim 4, each component may use its own, smaller period
+``L_f | L``; and the Lemma (non-degenerate powers) behind ``dim N_L = Σ_f dim
+unobs(C T_f, A_f^{L_f})``.
+
 Layer: ``verify`` exact primitives, above :mod:`verify.exact.matrices`,
 :mod:`verify.exact.subspaces` and :mod:`verify.exact.periods` (flint only).
 
-Notation as in :mod:`verify.observability.decide`: ``A`` is an invertible rational ``n x n``
-matrix, ``L`` a *valid period* (``A^L`` non-degenerate: no two distinct
-eigenvalues of ``A^L`` have a root-of-unity ratio; the eigenvalue-ratio period of
-:func:`verify.exact.periods.eigenvalue_ratio_period` and each of its multiples are
-valid), ``N_L`` the unobservable subspace of ``(C, A^L)`` and
-``U_a = {x : A^a x ∈ N_L}``, ``R(x) = {a ∈ Z_L : x ∈ U_a}``.
-
-The decomposition (what :func:`primary_components` computes)
-------------------------------------------------------------
-Factor the minimal polynomial ``μ_A = ∏_g g^{k_g}`` over Q into distinct monic
-irreducibles (the same ``g`` as in ``χ_A``; ``ker g(A)^k`` is the same for every
-``k >= k_g``, and the smaller exponent keeps ``g(A)^k`` cheap).  For a factor
-``g`` with a root ``α`` let ``f_g`` be the minimal polynomial of ``α^L`` (the same
-for every root: the roots of ``g`` are Galois conjugate, and so are their ``L``-th
-powers); it is the squarefree part of ``charpoly(F_g^L)``, ``F_g`` the companion
-matrix of ``g`` (whose eigenvalues are the roots of ``g``, each once).  Group the
-factors by ``f_g`` and put ``E_f = ⊕_{g : f_g = f} ker g(A)^{k_g}``.
-
-*Claim 1.*  The ``E_f`` are exactly the primary components ``ker f(A^L)^n`` of
-``A^L`` over Q, ``Q^n = ⊕_f E_f``, and each ``E_f`` is ``A``-invariant.
-Over C, ``ker g(A)^{k_g}`` is the sum of the generalized eigenspaces ``G_α`` of
-``A`` at the roots ``α`` of ``g``, and the generalized eigenspace of ``A^L`` at
-``ν`` is ``⊕_{α^L = ν} G_α`` (``A^L`` acts on ``G_α`` with the single eigenvalue
-``α^L``).  So ``E_f ⊗ C = ⊕_{α : f(α^L) = 0} G_α = ⊕_{ν : f(ν) = 0} (gen.
-eigenspace of A^L at ν) = ker f(A^L)^n ⊗ C``.  The primary decomposition of ``A``
-gives the direct sum; a kernel of a polynomial in ``A`` is ``A``-invariant.  ∎
-
-*Claim 2 (splitting).*  Every ``A^L``-invariant subspace ``W`` is
-``⊕_f (W ∩ E_f)``: the projection ``π_f`` onto ``E_f`` along the other components
-is a polynomial in ``A^L`` (Chinese remainder theorem on the coprime
-``f(x)^n``), so ``w = Σ_f π_f w`` with ``π_f w ∈ W ∩ E_f``.  ``N_L`` is
-``A^L``-invariant, and so is every ``U_a = A^{-a} N_L`` (``A^L`` commutes with
-``A^{-a}``).  Hence for ``x = Σ_f x_f`` (``x_f ∈ E_f``): ``x ∈ U_a`` iff every
-``x_f ∈ U_a``, that is ``R(x) = ∩_{f : x_f ≠ 0} R(x_f)``.  ∎
-
-*Claim 3 (a certificate lives in one component).*  If ``x ≠ 0`` has ``R(x)``
-non-empty with every cyclic gap ``<= ϖ + 1``, pick ``f`` with ``x_f ≠ 0``: by
-Claim 2 ``R(x_f) ⊇ R(x)``, and a superset of such a residue set has the same
-property.  So *the pair is not observable under ϖ iff some component is*, where
-component ``f`` is the pair ``(C T_f, A_f)`` with ``T_f`` a basis of ``E_f``
-(columns) and ``A T_f = T_f A_f``: for ``x = T_f y``, ``C A^k x = (C T_f) A_f^k y``,
-so ``U_a ∩ E_f`` is ``T_f`` times the ``U_a`` of the restricted pair, and its
-unobservable subspace of ``(C T_f, A_f^L)`` is ``T_f^{-1}(N_L ∩ E_f)``.  ∎
-
-*Claim 4 (each component may use its own, smaller period).*  ``A_f`` is invertible
-and its eigenvalues are some of those of ``A``, so its eigenvalue-ratio period
-``L_f`` divides ``L`` (every order it takes the lcm of divides ``L``).  The
-decision theorem of :mod:`verify.observability.decide` holds for any valid period, so the
-component can be decided with ``L_f``; a residue set ``R_f ⊆ Z_{L_f}`` lifts to
-``{a ∈ Z_L : a mod L_f ∈ R_f}`` with the same cyclic gaps and the same vector.
-Moreover ``unobs(C_f, A_f^L) = unobs(C_f, A_f^{L_f})`` (Lemma below), so ``dim N_L = Σ_f dim unobs(C T_f, A_f^{L_f})``.
-
-*Lemma (non-degenerate powers).*  If ``M`` is invertible and non-degenerate, then
-``M ∈ Q[M^k]`` for every ``k >= 1``; hence ``M^k``-invariant subspaces are
-``M``-invariant and ``unobs(C, M^k) = unobs(C, M)`` (each is the largest invariant
-subspace inside ``ker C``).  Proof: the eigenvalues ``μ_i`` of ``M`` have distinct
-``k``-th powers (``μ_i^k = μ_j^k`` makes ``μ_i/μ_j`` a root of unity), so the
-generalized eigenspaces ``G_i`` of ``M`` are those of ``M^k``.  On ``G_i``,
-``M = μ_i (I + N_i)`` with ``N_i`` nilpotent and ``M^k = μ_i^k (I + N_i')`` with
-``N_i' = (I + N_i)^k - I`` nilpotent; ``I + N_i = (I + N_i')^{1/k}`` is a finite
-binomial series, a polynomial in ``M^k|G_i``.  Hermite interpolation glues these
-into one complex polynomial ``q`` with ``q(M^k) = M``; the linear system
-"``q`` of degree ``< n`` with ``q(M^k) = M``" has rational coefficients and a
-complex solution, hence a rational one.  ∎  (Applied with ``M = A_f^{L_f}``, which
-is non-degenerate, and ``k = L / L_f``.)
+The proofs: :doc:`/explanation/decision` (section "Primary decomposition of A^L over Q, and the
+splitting of the decision along it").
 
 Examples
 --------

@@ -1,82 +1,24 @@
 """Exact decision of observability under at most ϖ consecutive losses, with certificates.
 
+Decides (C2) -- observability (every admissible ``σ`` makes ``O_σ(k)`` of full column rank) or
+reconstructability (``W_k = A^k ker O_σ(k)`` becomes ``{0}``) -- under at most ``ϖ``
+consecutive losses (``assump:consecutiveDOS``, Section IV-B3), exactly, with a periodic
+certificate when the answer is *not observable*: :func:`decide` (one ``ϖ``, a
+:class:`Decision` with its :class:`Certificate`) and :func:`max_varpi` (the largest ``ϖ``, or
+``"unbounded"``).  The theorem (DESIGN facts 1-4): for invertible ``A`` with
+eigenvalue-ratio period ``L``, the pair is not observable under ``ϖ`` iff some residue set
+``0 ∈ R ⊆ Z_L`` with every cyclic gap ``<= ϖ + 1`` has ``∩_{a ∈ R} U_a ≠ {0}``
+(``U_a = {x : A^a x ∈ N_L}``, ``N_L`` the unobservable subspace of ``(C, A^L)``; proof by
+Skolem-Mahler-Lech); a singular ``A`` is never observable for ``ϖ >= 1``, and it is
+reconstructable iff its invertible part on ``Im A^n`` (Fitting decomposition) is observable.
+The search over ``R`` is :mod:`verify.observability.scale`.
+
 Layer: ``verify`` decision procedure, above :mod:`verify.observability.scale` (the search),
 :mod:`verify.exact.primary`, :mod:`verify.observability.primitives`, :mod:`verify.exact.subspaces` and
 :mod:`verify.exact.periods` (flint only; no numpy, scipy, python-control or matplotlib, so
 ``dosbench decide`` starts fast).
 
-Semantics (``assump:consecutiveDOS``, Section IV-B3).  ``σ(k) = 1`` means the
-packet at time ``k`` is received, ``0`` lost; ``σ`` is *admissible* when it has no
-run of more than ``ϖ`` zeros (``σ(0)`` may be ``0``).
-
-* ``mode="observability"``: every admissible ``σ`` has a ``k`` with ``O_σ(k)`` of
-  full column rank (Jungers, Kundu, Heemels 2018, as used by the paper).
-* ``mode="reconstructability"``: the current state becomes determined, i.e. with
-  ``W_0 = Q^n``, ``W_{k+1} = A(W_k ∩ ker C)`` (received) or ``A W_k`` (lost), some
-  ``W_k = {0}``.  By induction ``W_k = A^k N_σ(k)`` with
-  ``N_σ(k) = ker O_σ(k)``.
-
-Theory implemented here (the proofs; ``../shared/DESIGN.md`` facts 1-4)
--------------------------------------------------------------------------
-Both notions fail exactly when some admissible ``σ`` and some ``x_0`` make every
-received output ``C A^j x_0`` zero *forever* with ``x_0 ≠ 0`` (observability) or
-``A^n x_0 ≠ 0`` (reconstructability): the decreasing subspaces ``N_σ(k)``
-stabilise at a finite ``k``, and ``A^k N = {0}`` for some ``k`` iff
-``A^n N = {0}``.
-
-**Invertible A.**  Let ``L`` be the eigenvalue-ratio period
-(:func:`verify.exact.periods.eigenvalue_ratio_period`).  ``A^L`` is non-degenerate: if
-``λ_i^L ≠ λ_j^L`` had a root-of-unity ratio, so would ``λ_i/λ_j``, of an order
-``m`` dividing ``L``, whence ``λ_i^L = λ_j^L``.  Let ``N_L`` be the unobservable
-subspace of ``(C, A^L)`` and ``U_a = {x : A^a x ∈ N_L}`` (``0 <= a < L``), so
-``x ∈ U_a`` iff ``C A^{a+Lt} x = 0`` for every ``t >= 0``.
-
-*Claim.*  Not observable under ``ϖ`` iff some ``R ⊆ Z_L`` with ``0 ∈ R`` and all
-cyclic gaps ``<= ϖ + 1`` has ``∩_{a ∈ R} U_a ≠ {0}``.
-
-(⇐) Take ``x`` in the intersection and ``σ(j) = 1`` iff ``j mod L ∈ R``: every
-received output vanishes, and a run of zeros is at most a cyclic gap minus one.
-(⇒) Let ``σ, x ≠ 0`` be a counterexample.  For each residue ``a`` each entry of
-``t ↦ C A^{a+Lt} x`` is a non-degenerate linear recurrence, so by
-Skolem-Mahler-Lech it is identically zero (``a ∈ R(x) = {a : x ∈ U_a}``) or has
-finitely many zeros.  After some time ``T`` every received time therefore lies in
-a residue of ``R(x)``; a cyclic gap of ``R(x)`` larger than ``ϖ + 1`` would give
-``ϖ + 1`` consecutive lost steps after ``T``, so ``R(x)`` has all gaps
-``<= ϖ + 1``.  Rotating by ``a_0 ∈ R(x)`` (``x' = A^{a_0} x ≠ 0``,
-``R(x') = R(x) - a_0``) puts ``0`` in the set.  ∎
-
-Corollaries: ``N_L = {0}`` gives observability for every finite ``ϖ``
-(``max_varpi = "unbounded"``); ``ϖ >= L - 1`` with ``N_L ≠ {0}`` gives *not
-observable* (``R = {0}``); ``ϖ = 0`` forces ``R = Z_L`` and
-``∩_a U_a`` is the unobservable subspace of ``(C, A)``: classical observability.
-For invertible ``A`` both modes coincide (``A^n x_0 ≠ 0`` for every ``x_0 ≠ 0``).
-
-The search (:mod:`verify.observability.scale`, proved there): progression certificates
-``R = dZ_L`` for the divisors ``d <= ϖ + 1`` of ``L`` first (one exact Krylov
-computation each; complete for ``ϖ = 0`` and ``ϖ >= L - 1``), then, inside each
-primary component of ``A^L`` (:mod:`verify.exact.primary`: a certificate lives in one),
-a gap search over residue sets with the largest gap first, free moves and a memo of
-failed intersections, run modulo a prime (full rank mod ``p`` implies full rank over
-Q, so "none" is a proof; a found set is confirmed by one exact kernel, with the
-search over Q as the fallback).  The state space is finite, so the search terminates.
-The memoised search over ``(r_m, V)`` it replaced is the differential oracle
-``tests/oracles/memo_search.py``.
-
-**Singular A, observability.**  For ``ϖ >= 1`` the pair is never observable:
-``σ = 0 1 1 1 ...`` is admissible and any ``x_0 ∈ ker A \\ {0}`` has
-``C A^j x_0 = 0`` for every ``j >= 1`` whatever ``C`` is (this is why
-``max_varpi`` is then ``0`` or ``-1``, never ``"unbounded"``, even when
-``(C, A^L)`` is observable: DESIGN fact 3's corollary needs invertible ``A``).
-For ``ϖ = 0`` the only admissible ``σ`` is all ones: classical observability.
-
-**Singular A, reconstructability** (Fitting decomposition).  ``S = Im A^n`` is
-``A``-invariant and ``A|_S`` is invertible.  *Claim*: ``(C, A)`` is
-reconstructable under ``ϖ`` iff ``(C|_S, A|_S)`` is observable under ``ϖ``.
-(⇐ contrapositive) a certificate ``σ, s ∈ S \\ {0}`` of the restriction is one of
-``(C, A)``: ``A^n s ≠ 0``.  (⇒ contrapositive) from ``σ, x_0`` with
-``A^n x_0 ≠ 0`` take ``s = A^n x_0 ∈ S \\ {0}`` and the suffix
-``σ'(j) = σ(j + n)``, still admissible.  ∎  A nilpotent ``A`` (``S = {0}``) is
-reconstructable under every ``ϖ`` (``W_n = {0}``).
+The proofs: :doc:`/explanation/decision` (sections "The theorem" and "Theory implemented here").
 
 Examples
 --------

@@ -1,114 +1,26 @@
 """The decision under at most ϖ consecutive losses at scale: fast exact paths.
 
+:class:`ScaleSearch` finds a residue set ``R ∋ 0`` of ``Z_L`` with every cyclic gap
+``<= ϖ + 1`` and ``V_R = ∩_{a ∈ R} U_a ≠ {0}`` (the certificate of the theorem of
+:mod:`verify.observability.decide`), or returns ``None``, which is a proof that there is none.
+It decides in three stages, each proved on the page: (1) *progression certificates*
+``R = dZ_L`` for the divisibility-maximal divisors ``d <= ϖ + 1`` of ``L`` (one Krylov
+computation each; complete for ``ϖ = 0`` and ``ϖ >= L - 1``); (2) the *primary
+components* of ``A^L`` (:mod:`verify.exact.primary`: a certificate lives in one); (3) the
+*gap search* over residue sets on one component, largest gap first, with free moves and a
+memo of failed intersections (rotation, closing, free moves and memo are each sound and
+complete), run modulo a prime (full rank mod ``p`` implies full rank over Q, so "none" is a
+proof; a found set is confirmed by one exact kernel, the search over Q the fallback).  The
+memoised search it replaced is the oracle ``tests/oracles/memo_search.py``.
+
 Layer: ``verify`` decision procedure, below :mod:`verify.observability.decide` (which builds its
 :class:`~verify.observability.decide.Decision` and :class:`~verify.observability.decide.Certificate` from a
 :class:`ResidueSet`), above :mod:`verify.exact.primary`, :mod:`verify.exact.subspaces`,
 :mod:`verify.observability.primitives` (flint only: ``dosbench decide`` stays free of heavy imports).
 
-The problem (DESIGN fact 3, proved in :mod:`verify.observability.decide`).  ``A`` invertible,
-``L`` a valid period (``A^L`` non-degenerate), ``N_L`` the unobservable subspace of
-``(C, A^L)``, ``U_a = {x : A^a x ∈ N_L}`` for ``a ∈ Z_L``, ``s = ϖ + 1``.  *The pair
-is not observable under ϖ iff some residue set ``R ∋ 0`` with every cyclic gap
-``<= s`` has ``V_R = ∩_{a ∈ R} U_a ≠ {0}``.*  :meth:`ScaleSearch.find` has the
-contract of the memoised search it replaced (``tests/oracles/memo_search.py``): it returns such an ``R``
-(as a subset of ``Z_L``) with a nonzero ``x ∈ V_R``, or ``None``, which is a proof
-that there is none.  It decides in three stages, each proved here.
-
-Stage 1: progression certificates
----------------------------------
-For ``d | L``, ``∩_{t} U_{td} = {x : C A^{td + Lu} x = 0 for all t, u >= 0}`` is the
-unobservable subspace of ``(C, A^d)`` (``td + Lu`` runs over all multiples of
-``d``, as ``d | L``).  If it is nonzero and ``d <= s``, ``R = dZ_L`` (cyclic gaps
-exactly ``d``) is a certificate.  Only the divisibility-maximal ``d`` among the
-divisors ``<= s`` need a test: ``d | d'`` makes every ``A^d``-invariant subspace
-``A^{d'}``-invariant, so ``unobs(C, A^d) ⊆ unobs(C, A^{d'})``.  ``d = L`` (when
-``s >= L``) is the corollary "``ϖ >= L - 1`` and ``N_L ≠ 0``", ``d = 1`` the classical
-unobservable subspace.  Each test is one exact Krylov row-space computation.
-Stage 1 is complete for ``s = 1`` (the only admissible ``R`` is ``Z_L``: ``d = 1``)
-and for ``s >= L`` (``R = {0}`` is admissible: ``d = L``), so Stages 2-3 run only for
-``2 <= s < L`` and ``N_L ≠ 0``.
-
-Stage 2: primary components (:mod:`verify.exact.primary`)
----------------------------------------------------------
-A certificate exists iff one exists inside some primary component ``E_f`` of
-``A^L``, decided on the restricted pair ``(C T_f, A_f)`` of dimension
-``dim E_f`` with its own period ``L_f | L`` (Claims 1-4 there); its residue set
-``R_f ⊆ Z_{L_f}`` lifts to ``{a ∈ Z_L : a mod L_f ∈ R_f}`` (same gaps, same ``x``).
-``dim N_L = Σ_f dim unobs(C T_f, A_f^{L_f})`` (Lemma there).
-
-Stage 3: the gap search, modulo a prime, on one component
----------------------------------------------------------
-*Equations.*  With ``E_N`` an integer matrix whose rows span the annihilator of
-``N`` (the row space of ``[C; C M; C M^2; ...]``, ``M = A^L``) and ``A = A'/D``
-(``A'`` integer), ``U_a = ker E_a`` with the integer matrix ``E_a = E_N A'^a``
-(``x ∈ U_a ⇔ E_N A^a x = 0``, and ``D^a`` does not change a kernel).  So
-``V_R = ker E_R``, ``E_R`` the stack of the ``E_a``, ``a ∈ R``: no preimage is
-ever computed.
-
-*Reduction mod p.*  For a prime ``p`` let ``V_R^{(p)} = ker(E_R mod p) ⊆ F_p^n``.
-``rank_{F_p}(E_R mod p) <= rank_Q(E_R)`` (a nonzero minor mod p is a nonzero
-integer minor), so ``dim_Q V_R <= dim V_R^{(p)}``.  *Hence if no admissible ``R``
-has ``V_R^{(p)} ≠ 0``, none has ``V_R ≠ 0``: observable.*  This is a proof, not a
-probability; only the other answer needs confirming: an ``R`` with
-``V_R^{(p)} ≠ 0`` is checked by one exact kernel of ``E_R`` over Q.  If that
-kernel is ``{0}`` (``p`` divides a minor: a *bad prime*, about ``n / p`` likely for
-the ``p ≈ 2^62`` used) the search is repeated with the next prime, and after
-:data:`PRIMES` with the same search over Q, which is exact by construction.  The
-search over ``F_p`` is the same combinatorial procedure for any field.
-
-*The search* (over a field ``F``; arrangement ``{ker E_a}``).  States are
-``(a, V)`` with ``a`` the last residue chosen and ``V = V_R`` for the chosen
-prefix ``R ⊆ [0, a]``, kept as a canonical basis (RREF), so equal subspaces are
-equal keys.  Four rules, each sound and complete:
-
-1. *Rotation* (fact 3: ``V_{R - r} = A^r V_R``): every admissible ``R`` with
-   ``|R| >= 2`` has a rotation that contains ``0`` and whose *first* gap
-   ``r_1 - 0`` is its largest gap ``G``.  So for ``G = min(s, L - 1), ..., 1`` the
-   search takes ``r_1 = G`` and then only gaps ``<= G``, the closing gap
-   ``L - r_m`` included.  (``|R| = 1`` is ``s >= L``, i.e. Stage 1 with ``d = L``;
-   it is also handled here.)  Over ``F_p`` no rotation property is needed: the
-   family of candidate ``R`` is fixed by the Q-side argument, and the bound
-   ``dim V_R <= dim V_R^{(p)}`` is applied to each member.
-2. *Closing*: a state with ``V ≠ 0`` and ``L - a <= G`` is a certificate.
-3. *Free moves* (dominance): if some ``b ∈ (a, min(a + G, L - 1)]`` has
-   ``V ⊆ U_b``, only the largest such ``b`` is followed, to ``(b, V)``.  Any
-   completion ``c_1 < c_2 < ...`` of ``(a, V)`` gives one of ``(b, V)``: drop the
-   ``c_i <= b``; the first kept ``c_i`` is within ``G`` of ``b`` (``c_i - b <=
-   c_i - c_{i-1}``, or ``c_1 - b < c_1 - a``), the closing gap only shrinks, and
-   the intersection only grows.  Every other child ``(b', V ∩ U_{b'})`` is
-   reachable from ``(b, V)`` too (``b' > b``: ``b' - b < G``; ``b' < b``:
-   dominated as just shown).
-4. *Memo: success depends on ``V`` only.*  Let ``(a, V)`` and ``(b, V)`` be two
-   states, ``V = V_{R_1} = V_{R_2}`` for prefixes ``R_1`` (ending at ``b``) and
-   ``R_2`` (ending at ``a``), both starting ``0, G`` with gaps ``<= G``.  If ``R'``
-   completes ``(a, V)``, then ``S = R_2 ∪ R'`` is admissible with first gap ``G``
-   and ``V_S ≠ 0``, and ``S ∩ (b, L)`` completes ``(b, V)``: its first element is
-   within ``G`` of ``b`` (``S`` has gaps ``<= G`` and ``0 ∈ S``), the closing gap
-   is that of ``S`` (or ``L - b <= L - max S`` if nothing is left), and
-   ``V ∩ V_{S ∩ (b, L)} ⊇ V_S ≠ 0``.  So a failed ``V`` fails at every position;
-   it also fails for every smaller ``G`` (fewer completions), and the memo is a set
-   of canonical ``V``.
-
-The state space is finite, so the search terminates; it is exhaustive over the
-candidate family of rule 1, so ``None`` is a proof (over Q, or over ``F_p`` with
-the reduction lemma).
-
-Why not enumerate minimal flats.  Every nonzero flat contains a minimal nonzero
-one whose closure ``{a : F ⊆ U_a}`` is at least as large, so searching the atoms of
-the flat lattice is complete too; but measured on ``P_n`` with two generic outputs
-(``tests/benchmarks/bench_scale.py``) the atoms are all ``C(n, ⌈n/2⌉ - 1)``
-intersections (``n = 16``: 11440, 715 up to rotation) and grow about ×3.8 per two
-more states, while the gap search at ``ϖ = 1`` expands 69 states growing ×1.9.
-
-Why plant automorphisms do not prune it.  An invertible ``M`` with ``M A = A M`` and
-``M N_L = N_L`` has ``M U_a = A^{-a} M N_L = U_a``, so it *fixes* every flat
-``V_R``: it never identifies two search states (it would only merge atoms into
-orbits).  A circulant commutes with the shift ``P``, but ``P N_L = N_L`` only for
-shift-invariant outputs.  Automorphisms that move residues are rotations (``A``
-itself: rule 1) or, for circulants, multipliers ``M A M^{-1} = A^u`` with
-``M U_a = U_{ua}``; ``a ↦ ua`` does not preserve cyclic gaps unless ``u = ±1``, so
-only a reflection (``u = -1``, at most a factor 2) would shrink the family; it is
-not used.
+The proofs, and why minimal flats and plant automorphisms are not used:
+:doc:`/explanation/scale` (section "The decision under at most ϖ consecutive losses at scale:
+fast exact paths").
 
 Examples
 --------
@@ -119,12 +31,6 @@ Examples
 ((0, 2, 4), 'progression d = 2')
 >>> found.cycle()
 '10'
->>> ScaleSearch(P, [[1, 2, 0, 0, 0, 0], [0, 0, 1, 0, 3, 0]], 6).find(1) is None    # observable
-True
-
-:func:`verify.observability.decide.decide` and :func:`verify.observability.decide.max_varpi` run every decision through
-:class:`ScaleSearch` (on the invertible part ``Im A^n``); the memoised search it replaced is
-the oracle ``tests/oracles/memo_search.py``.
 
 References
 ----------

@@ -1,63 +1,18 @@
 """Root-of-unity structure of the eigenvalues of a rational ``A``: ``assump:diagonal`` and bounds.
 
+Computes the root-of-unity structure of the eigenvalues of a rational ``A`` (``dosbench
+structure``): exactly, the factorization of ``χ_A`` over Q, diagonalizability (squarefree
+minimal polynomial), the eigenvalue-ratio period ``L`` and the number ``K`` of classes (two
+nonzero eigenvalues in one class when their ratio is a root of unity, i.e. ``μ^L = ν^L``),
+which decides ``assump:diagonal`` and the bounds built on it; rigorous ``acb`` enclosures are
+used only to tell apart finitely many candidates whose algebraic relation is already known
+exactly, and to choose the canonical ``ζ_j``, ``λ_j`` and residues of each class.
+
 Layer: ``verify`` exact primitives, above :mod:`verify.exact.periods` and
 :mod:`verify.observability.primitives` (python-flint only; no numpy, no floats in any verdict).
 
-What is computed, and how it is proved
---------------------------------------
-*Exact* (flint ``fmpz_poly`` / ``fmpq_mat``):
-
-* the factorization of the characteristic polynomial ``χ_A`` over Q (multiplicities,
-  the eigenvalue 0);
-* diagonalizability: the minimal polynomial of ``A`` is squarefree;
-* the eigenvalue-ratio period ``L`` (:func:`verify.exact.periods.eigenvalue_ratio_period`);
-* the number ``K`` of *classes*: two nonzero eigenvalues ``μ, ν`` are in one class
-  when ``μ/ν`` is a root of unity.  Every such ratio has an order dividing ``L``,
-  so ``μ ~ ν ⇔ μ^L = ν^L`` and ``K`` is the number of distinct values ``μ^L``:
-  the degree of the squarefree part of ``χ(F^L)``, ``F`` the companion matrix of
-  the distinct nonzero eigenvalue polynomial.
-
-*Rigorous enclosures* (flint ``acb``), used only to tell apart finitely many
-candidates whose algebraic relation is already known exactly:
-
-* the roots of every irreducible factor are isolated (``complex_roots``) and the
-  enclosures of all distinct nonzero eigenvalues are checked pairwise disjoint;
-* eigenvalues are grouped by overlapping enclosures of ``μ^L``.  The grouping is
-  accepted only when there are exactly ``K`` groups and enclosures of different
-  groups are disjoint: then each group holds at least one value of ``μ^L``, there are
-  ``K`` values, so each group is exactly one class;
-* inside a class ``ν/μ`` is known to be an ``L``-th root of unity; the unique
-  ``e^{2πi a/L}`` whose enclosure meets that of ``ν/μ`` gives ``a`` (the true value
-  lies in both enclosures, so a unique meeting candidate is the true one).
-
-Precision starts at 64 bits and doubles until every such test is conclusive.
-
-Classes, ``ζ_j``, ``λ_j`` and residues (the canonical choice)
--------------------------------------------------------------
-For a class ``{μ_1, ..., μ_s}`` its *exponent* ``ζ_j`` is the lcm of the orders of
-the ratios ``μ_k/μ_l`` (1 for a singleton).  ``assump:diagonal`` asks for
-``λ_j ≠ 0``, ``ζ_j`` one or a prime and residues distinct mod ``ζ_j`` with
-class = ``{λ_j e^{2πi a_{j,l}/ζ_j}}``.  If such ``λ_j, ζ'`` exist then all ratios
-are ``ζ'``-th roots of unity, so the exponent divides ``ζ'``: the assumption holds for
-the class exactly when its exponent is 1 or a prime, and then ``ζ_j`` *is* the
-exponent.  ``λ_j`` may be any member (the assumption does not require ``λ_j`` to be an
-eigenvalue, but some member always works); we take
-
-1. the member that makes the sorted residue tuple ``(a_{j,1} < ... < a_{j,n_j})``,
-   ``0 <= a < ζ_j``, lexicographically least (it always starts with 0);
-2. on ties (only when the residues are invariant under a shift, e.g. all of
-   ``Z_ζ`` for prime ``ζ``): the member whose minimal polynomial has the least degree,
-   then the largest real part, then positive imaginary part (conjugate pairs).
-
-So ``λ·P_ζ`` (cyclic permutation times a rational ``λ > 0``) gets ``λ_j = λ``,
-residues ``0..ζ-1``; ``λ·companion(Φ_ζ)`` (eigenvalues ``λω^a``, ``a = 1..ζ-1``,
-``λ`` itself *not* an eigenvalue) gets ``λ_j = λω``, residues ``0..ζ-2``.
-Residues are relative to ``ω = e^{2πi/ζ_j}`` (the embedding in C matters).
-
-The cross-class condition ``(λ_{j1}/λ_{j2})^k ≠ 1`` holds by construction (classes
-are the root-of-unity equivalence classes).  Distinct residues need simple
-eigenvalues, so a repeated eigenvalue violates the assumption even when ``A`` is
-diagonalizable (e.g. ``A = I``).
+What is computed and how it is proved: :doc:`/explanation/scale` (section "Root-of-unity
+structure of the eigenvalues of a rational A").
 
 Examples
 --------
