@@ -1,36 +1,21 @@
 """Independent checks of the duration-bound documents of ``dosbench decide`` (verify.observability.duration).
 
+Re-checks the duration-bound documents of ``dosbench decide`` (``dosbench certify``
+dispatches here), importing nothing of :mod:`verify.observability.duration`.  The threshold
+claim ``nu_d_threshold = 1 - |R|/L`` is checked on its witness vectors (nonzero, independent,
+``C A^{a + L i} x = 0`` for ``a ∈ R``) and its maximality by trying every larger residue mask;
+the region of ``--frequency`` at the vertices and edge midpoints of its curved side; a *not
+observable* certificate ``prefix · cycle^ω, x0`` for zero received outputs forever
+(Cayley-Hamilton) and admissibility at every ``k`` (the periodic argument); an *observable*
+worst time by its pattern and the absence of a longer unresolved admissible prefix; every
+derived key is recomputed.
+
 Layer: ``verify``, beside :mod:`verify.certify.point` (nothing of :mod:`verify.observability.duration`
 is imported: only flint, the shared period and the strict parsers).  ``dosbench certify``
 dispatches here on the document's ``kind``: ``"duration"`` or ``"nu_d_threshold"``.
 
-The shape of a document is its JSON Schema (``verify/schemas/decide-duration.json``,
-``decide-threshold.json``); the exact numbers are parsed here.  Checks (every derived key is recomputed: ``n``, ``outputs``, ``modes_coincide``, ``period``):
-
-* *Threshold claim* ``nu_d_threshold = 1 - |R|/L`` with ``R = witness_residues``: every
-  ``witness_basis`` vector ``x`` is nonzero, the vectors are independent, and
-  ``C A^{a + L i} x = 0`` for ``a ∈ R``, ``i < n`` (Cayley-Hamilton on ``A^L``: then for
-  every ``i``), with ``A^n x ≠ 0`` in reconstructability mode; so ``m* >= |R|``.
-  Maximality: every residue mask with more than ``|R|`` elements is tried (``L <= 16``),
-  a second method beside the closed-set search.  Singular ``A`` in observability mode
-  must claim ``0``; a nilpotent ``A`` in reconstructability mode ``1`` and included.
-* *Region* (``--frequency``): ``ν_d*(ν_f)`` recomputed exactly at every vertex of the curved
-  side and at the midpoints of its edges, by every residue mask and every pair of points of
-  the periodic loss patterns (in 2-D two points of ``conv P_R`` suffice for a corner
-  ``q <= ν``), for ``L <= 8``; and ``nu_d_threshold_at_nu_f``.  The midpoints are a check,
-  not a proof that each edge is straight (noted in ``notes``).
-* *Not observable* (``certificate`` ``σ = prefix · cycle^ω``, ``x0``): ``x0 ≠ 0``
-  (``A^n x0 ≠ 0`` in reconstructability mode); ``C A^j x0 = 0`` at the received prefix
-  times; for each received offset ``o`` of the cycle (length ``c``), ``C A^{p+o+ci} x0 = 0``
-  for ``i < n`` (Cayley-Hamilton: then for every ``i``); admissibility for *every* ``k`` by
-  the periodic argument: the bound holds for ``k <= p + c`` and one cycle loses
-  ``ℓ <= ν_d c`` packets, so ``Φ_d(p + r + mc) = Φ_d(p + r) + mℓ <= Π_d + ν_d (p + r + mc)``.
-* *Observable* with ``worst_case_time = T`` and ``worst_case_pattern = w``: ``w`` has
-  length ``T`` and is admissible, its prefix of length ``T - 1`` is unresolved (so the worst
-  time is ``>= T``), and no admissible prefix of length ``T`` is unresolved: an
-  enumeration of the *closed* received sets ``S ⊆ [0, T)`` with a nonzero kernel (see
-  :func:`_unresolved_prefix`: another algorithm than the reception-tree search, and no
-  deadline theorem), each tested for admissibility by counting.
+What a document that passes has been shown to satisfy: :doc:`/explanation/duration-frequency`
+(section "Independent checks of the duration-bound documents").
 """
 
 from __future__ import annotations

@@ -1,38 +1,22 @@
 """(C2) decided exactly under any finite DoS automaton, with a lasso certificate.
 
+Decides (C2) under any finite DoS automaton (Jungers, Kundu, Heemels 2018; JSON or GraphML
+files, trimmed by :func:`trim_automaton`): the worst-case time, or a lasso certificate (a
+prefix, a cycle of the automaton and ``x0`` whose received outputs vanish forever).
+Theorem 6 (exact and terminating): explore the layers of ``(G, q)`` along the automaton,
+testing at every state *doom* and the *periodic test* (a closed residue set ``R`` with
+``y ≠ 0`` in ``Y ∩ V_R`` and, from the automaton state, an infinite path that receives only
+at phases in ``R``: a reachable cycle of the graph of (state, phase mod ``L``)); sound, and
+complete by Theorem 1 of :mod:`verify.observability.duration` (the depth is finite but not
+bounded a priori: the Skolem problem).
+
 Layer: ``verify`` decision procedure beside :mod:`verify.observability.duration` (it uses the
 time-invariant encoding of :mod:`verify.observability.explore_state` and the closed residue sets of
 :mod:`verify.observability.duration`).  Files are read here; the independent checker is
 :mod:`verify.certify.automaton`.
 
-A DoS automaton (Jungers, Kundu, Heemels, IEEE TAC 2018): states, a start state and
-transitions ``(u, σ, v)`` with ``σ = 1`` received, ``0`` lost (nondeterminism allowed).  The
-admissible patterns are the labels of the infinite paths from the start; states without an
-infinite future are removed first (:func:`trim_automaton`).  File formats:
-
-* JSON ``{"states": [...], "start": s, "transitions": [[u, 0 or 1, v], ...]}`` (state names
-  are strings or integers; every state of a transition must be listed);
-* GraphML (networkx) with the graph attribute ``start`` and the integer edge attribute
-  ``sigma`` (one edge per ordered pair of nodes).
-
-Theorem 6 (exact and terminating).  Explore the layers of states ``(G, q)``
-(:mod:`verify.observability.explore_state`'s encoding: ``G = {(A^k x, P x) : x ∈ ker O_σ(k)}``, or
-``W_k = A^k ker O_σ(k)`` in reconstructability mode) along the automaton.  At every state
-test (i) *doom* (a nonzero ``g ∈ G`` that no output ever sees, :mod:`verify.observability.explore_state`) and
-(ii) the *periodic test*: at time ``t`` (``t >= n`` when ``A`` is singular) some closed residue
-set ``R`` has ``y ≠ 0`` in ``Y ∩ V_R`` (``Y`` the first ``n`` coordinates of ``G``; ``A^n y ≠ 0`` in
-reconstructability mode; ``V_R = {y : A^a y ∈ N_L, a ∈ R}``, relative residues) and the
-automaton has, from ``q``, an infinite path that receives only at the times ``t + j`` with
-``j mod L ∈ R``: a reachable cycle of the finite graph of (state, phase mod L).  Then
-``prefix · stem · cycle^ω`` is admissible and hides a state forever (*sound*: ``C A^{a + Lk} y =
-0`` for ``a ∈ R``, ``k >= 0``, and ``y = A^t x`` with ``x ∈ ker O_σ(t)``).  If every admissible
-``σ`` resolves, the tree of unresolved admissible prefixes is finite (König) and the layers
-empty: the worst time is the last depth plus one.  Otherwise take a witness ``(σ, x)`` and
-``T >= n`` beyond the sporadic zeros of ``A^n x`` (Theorem 1 of :mod:`verify.observability.duration` on the
-invertible part): from ``T`` on ``σ`` receives only at phases of ``R(A^T x)`` and its run is such a
-path, so the test fires at the state of ``σ``'s prefix of length ``T`` (states are merged only
-when equal, never by dominance).  ``A^T x = 0`` (observability, ``x ∈ ker A^n``) is a doomed
-state.  ∎  The depth ``T`` is finite but not bounded a priori (the Skolem problem).
+The proof and the file formats: :doc:`/explanation/worst-time` (section "(C2) decided exactly
+under any finite DoS automaton, with a lasso certificate").
 
 Examples
 --------

@@ -1,102 +1,24 @@
 """(C2) decided exactly under the duration bound: the threshold ``ν_d*`` and the worst time.
 
+Decides (C2) under the duration bound ``Φ_d(k) <= Π_d + ν_d k`` (``assump:duration``),
+exactly: the threshold ``ν_d*`` for every ``Π_d``, and for given ``(Π_d, ν_d)`` the verdict
+with the worst time or a certificate ``prefix.cycle^ω, x0``.  Theorem 1 (zero sets): for
+invertible ``A`` with period ``L`` the zeros of ``C A^k x`` are a finite set plus
+``R(x) + LN``, and ``x ∈ V_{R(x)}``.  Theorem 2 (the threshold): every admissible ``σ`` is
+resolved for every ``Π_d`` iff ``ν_d < ν_d* = 1 - m*/L``, ``m* = max{|R| : V_R ≠ {0}}``
+(singular and nilpotent ``A`` by the suffix argument).  Theorem 3 (deadlines): admissibility
+is a sequence of deadlines ``b_j`` for the ``j``-th reception.  Theorem 4: the
+reception-tree search is exact and terminates.  The search modulo a prime is
+:mod:`verify.observability.duration_modp`, both bounds together
+:mod:`verify.observability.frequency` and :mod:`verify.observability.region`.
+
 Layer: ``verify`` decision procedure beside :mod:`verify.observability.decide`, above
 :mod:`verify.exact.subspaces`, :mod:`verify.observability.primitives`, :mod:`verify.exact.periods` and
 :mod:`verify.runtime.budget` (flint only: ``dosbench decide`` stays light).  The independent
 checker of its documents is :mod:`verify.certify.duration` (it imports nothing from here).
 
-Setting.  ``σ(k) = 1`` received, ``0`` lost; ``Φ_d(k)`` = losses on ``[0, k)``;
-``σ`` is *admissible* under ``(Π_d, ν_d)`` when ``Φ_d(k) <= Π_d + ν_d k`` for every
-``k >= 0`` (``assump:duration``, counted from time 0).  *Resolved* at ``T``:
-``O_σ(T)`` has full column rank (observability; the paper's (C2) with ``s_0 = 0``) or
-``W_T = A^T ker O_σ(T) = {0}`` (reconstructability).  ``K(S) = {x : C A^s x = 0, s ∈ S}``.
-
-Theorem 1 (zero sets).  Let ``A`` be invertible, ``L`` its eigenvalue-ratio period
-(:func:`verify.exact.periods.eigenvalue_ratio_period`), ``N_L`` the unobservable subspace of
-``(C, A^L)``, ``U_a = {x : A^a x ∈ N_L}`` and ``V_R = ∩_{a ∈ R} U_a`` (``V_∅ = Q^n``).
-For ``x ≠ 0`` let ``Z(x) = {k : C A^k x = 0}`` and ``R(x) = {a ∈ Z_L : x ∈ U_a}``.
-Then ``Z(x) = F ∪ (R(x) + L N)`` with ``F`` finite, and ``x ∈ V_{R(x)}``.
-*Proof.*  ``A^L`` is non-degenerate (``verify.observability.decide``).  For a residue ``a``, each entry
-of ``t ↦ C A^{a+Lt} x`` is a linear recurrence whose characteristic roots are eigenvalues
-of ``A^L``, all nonzero, no ratio of two distinct ones a root of unity; by
-Skolem-Mahler-Lech it vanishes for all ``t`` or for finitely many.  So the vector vanishes
-for every ``t >= 0`` (exactly when ``A^a x ∈ N_L``, i.e. ``a ∈ R(x)``) or for finitely
-many ``t``.  ∎
-
-Theorem 2 (the threshold).  ``A`` invertible, ``n >= 1``, ``m* = max{|R| : V_R ≠ {0}}``,
-``ν_d* = 1 - m*/L``.  Every ``σ`` admissible under ``(Π_d, ν_d)`` is resolved, for every
-``Π_d >= 0``, iff ``ν_d < ν_d*``.
-*Proof.*  (⇐) Let ``σ`` be admissible and never resolved: some ``x ≠ 0`` has ``C A^k x = 0``
-at every reception, so every ``k ∉ Z(x)`` is a loss: ``Φ_d(k) >= k - #(Z(x) ∩ [0, k)) >=
-k - |F| - |R(x)|(k/L + 1)``.  As ``x ∈ V_{R(x)} ≠ {0}``, ``|R(x)| <= m*``, so
-``Φ_d(k) >= ν_d* k - |F| - L``, which exceeds ``Π_d + ν_d k`` for large ``k`` when
-``ν_d < ν_d*``.  (⇒) Take ``R`` with ``|R| = m*`` and ``0 ≠ x ∈ V_R``; receive exactly
-at the times ``≡ R (mod L)``.  Every received output of ``x`` vanishes, and
-``Φ_d(k) - ν_d* k`` is ``L``-periodic in ``k`` (one period adds ``L - m*`` losses and
-``ν_d* L``), so it is at most a constant ``c``: with ``Π_d >= c`` the pattern is admissible
-for every ``ν_d >= ν_d*``.  *Extra losses never help under a duration bound alone*: a
-witness ``x`` can always receive at every time of ``Z(x)`` (``Φ_d`` only drops), so the
-fewest losses a witness forces are the complement of ``Z(x)``, of density
-``1 - |R(x)|/L``: this is why ``m*`` alone decides.  ∎
-``N_L = {0}`` gives ``m* = 0`` and ``ν_d* = 1``; ``ν_d = 1`` admits "lose everything".
-
-Singular ``A``.  *Observability*: with ``Π_d + ν_d >= 1`` the pattern ``0 1 1 ...`` is
-admissible and ``x ∈ ker A`` is never seen, so no ``ν_d`` works for every ``Π_d``:
-``ν_d* = 0`` (reported with ``threshold_included = false``, i.e. the set of good ``ν_d``
-is empty).  *Reconstructability*: ``ν_d*`` is that of the invertible part
-``(C|_S, A|_S)``, ``S = Im A^n``: a witness of the restriction is one of ``(C, A)``; from a
-witness ``(σ, x_0)`` of ``(C, A)`` the suffix ``σ(n + ·)`` hides ``A^n x_0 ∈ S ∖ {0}`` and
-is admissible under ``(Π_d + ν_d n, ν_d)``: the same asymptotic statement.  A nilpotent
-``A`` is reconstructable under every budget (``W_n = {0}``): ``ν_d* = 1`` with
-``threshold_included = true``.
-
-Theorem 3 (deadlines).  Let ``ν_d < 1`` and ``b_j = ⌊(Π_d + j)/(1 - ν_d)⌋``.  ``σ`` is
-admissible iff its ``j``-th reception (``j = 0, 1, ...``) happens at a time ``s_j <= b_j``.
-*Proof.*  Between receptions ``Φ_d`` grows by 1 per step and the bound by ``ν_d < 1``, so
-the bound is tightest just before a reception and at ``k -> ∞``: at ``k = s_j`` there
-were ``j`` receptions, ``Φ_d(s_j) = s_j - j <= Π_d + ν_d s_j`` iff ``s_j <= b_j``; and a
-``j``-th reception must come (``Φ_d(k) = k - j`` eventually exceeds the bound).  ∎
-Receiving earlier never violates a deadline, the deadlines do not depend on the earlier
-choices, so the reception sequences form a finitely branching tree: node
-``(N, s, i)`` = ``i`` receptions, the last at ``s``, ``N = K(S)``; children
-``(N ∩ ker CA^t, t, i + 1)`` for ``s < t <= b_i``.
-
-Theorem 4 (the search: exact, terminating).  Call a node *unresolved* when
-``N ≠ {0}`` (observability) or ``A^{s+1} N ≠ {0}`` (reconstructability), and
-``u(N, s, i) = min(b_i, r(N) - 1)`` with ``r(N) = min{k : A^k N = 0}`` (``∞`` in
-observability mode, or when ``A^n N ≠ 0``).  Then the worst time (the length of the
-shortest resolving prefix, maximized over admissible ``σ``) is ``1 + max u`` over the
-unresolved nodes when they are finitely many; otherwise some admissible ``σ`` is never
-resolved.  *Proof.*  From a node, the prefixes of lengths ``s + 1 .. u`` (losses after
-``s``) are unresolved, and the next reception must come by ``b_i``; so every admissible
-``σ`` is resolved by ``1 + u`` of the last unresolved node it visits, and the node with
-the largest ``u`` followed by losses and a reception at ``b_i`` (or, when ``u = r - 1``,
-losses only) attains it.  Infinitely many unresolved nodes give an infinite branch
-(König), whose kernels decrease to a nonzero limit.  ∎
-*Dominance*: ``(N', s', i)`` dominates ``(N, s, i)`` when ``N' ⊇ N`` and ``s' <= s``: its
-children contain (dominate) those of the other and ``u`` is not smaller, so each layer
-``i`` keeps only its non-dominated nodes.
-*The periodic test* (when ``ν_d >= ν_d*``): at a node, with ``t = s + 1``, look for a
-closed residue set ``R`` (absolute residues) with ``|R| >= (1 - ν_d) L``, a vector
-``x ∈ N ∩ V'_R`` (``V'_R`` uses ``A^{c'}`` with ``c' >= n``, ``c' ≡ c``, for singular
-``A``; for invertible ``A`` it is ``V_R``) and the continuation "receive exactly at the
-times ``>= t`` congruent to ``R``" admissible: with ``g(m) = i + #{t <= k < t + m :
-k mod L ∈ R} - (1 - ν_d)(t + m) + Π_d``, ``g(m + L) - g(m) = |R| - (1 - ν_d) L >= 0``, so
-``g >= 0`` for every ``m >= 1`` iff for ``m = 1 .. L``.  Then ``x`` is never resolved
-(``x ≠ 0``; ``A^n x ≠ 0`` in reconstructability mode): a certificate ``prefix·cycle^ω``
-with ``|cycle| = L``.  The test is monotone under dominance.
-*Termination.*  If every ``σ`` resolves, the tree of unresolved nodes is finite (König)
-and the layers empty.  Otherwise take a witness ``(σ, x)`` and ``σ_x`` = "receive exactly
-on ``Z(x)``", admissible by Theorem 3 (more receptions).  ``R(x) ≠ ∅`` (else ``σ_x``
-eventually loses everything, which needs ``ν_d = 1``, decided apart), so pick ``T >= n`` beyond
-the sporadic zeros (Theorem 1, for singular ``A`` on the invertible part) with ``T - 1 ∈ Z(x)``,
-and consider the node of ``σ_x`` after its receptions before ``T`` (so ``t = T``): its
-continuation is exactly the periodic one of ``R(x)`` (for ``x ∈ ker A^n``: the reception at
-every time, found by the ``ker A^t`` test), so the test fires there or at a node dominating
-it, at a finite depth.  The
-depth is not bounded a priori in general (bounding sporadic zeros is the Skolem problem);
-when ``|R| > (1 - ν_d) L`` for every candidate the margin grows linearly and the depth is
-at most the first ``i`` with ``b_i`` beyond the witness's last sporadic zero.
+The proofs: :doc:`/explanation/duration-frequency` (section "(C2) decided exactly under the
+duration bound").
 
 Examples
 --------

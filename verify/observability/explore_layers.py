@@ -1,48 +1,18 @@
 """The layered exploration over Q of the states ``(G, q)``: plant subspace and DoS-model state.
 
+The layered exploration over Q of the states ``(G, q)`` (plant subspace, DoS-model state),
+merged by the canonical key of ``G``: layer ``d`` holds the unresolved states reached by an
+admissible prefix of length ``d``.  It terminates without a horizon: if every admissible
+``σ`` resolves, the unresolved states form a finite DAG (König's lemma) and the layers empty
+at the worst time; otherwise a doomed state or a reachable cycle of unresolved states (or,
+with a horizon, an unresolved last layer) proves *not resolved*.
+
 Layer: ``verify``, above :mod:`verify.observability.explore_state` (the states, their keys,
 the doom test, the cycle search, the budgets) and :mod:`verify.runtime.budget`.  Driven by
 :func:`verify.observability.explore.worst_case_time`, which picks the DoS model to explore
 (for bounded runs the essential receptions of :mod:`verify.observability.essential`).
 
-The exploration state is ``(G, q)`` with ``q`` the DoS-model state, keyed by the
-canonical RREF basis of ``G`` (:attr:`verify.exact.subspaces.Subspace.key`), so equal
-states reached by different prefixes (or at different times) are merged.
-
-Termination
------------
-*Layers.*  ``layer_d`` is the set of unresolved states reached by an admissible
-prefix of length exactly ``d``; ``layer_{d+1}`` is the set of unresolved
-successors.  If ``layer_d`` is nonempty and ``layer_{d+1}`` empty, the worst-case
-time is ``d + 1`` (every admissible prefix extends to an admissible pattern:
-:func:`verify.dos.models.trim`, or "append ones" for :class:`~verify.dos.models.DosConstraints`).
-
-*Observable case: a finite DAG.*  If every admissible σ resolves, the tree of
-unresolved admissible prefixes is finitely branching without infinite branch,
-hence finite by König's lemma, of depth ``k_e - 1``; the reachable unresolved
-states are therefore finitely many, and a cycle among them would give an
-infinite unresolved admissible σ, so they form a DAG and the layers empty at
-``d = k_e``.  No horizon is needed.
-
-*A reachable cycle of unresolved states means not resolved* (pump it).  For
-bounded runs the converse holds too, so the exploration also stops in the
-unobservable case: by the DESIGN facts 3-4 (``verify.observability.decide``), an unresolved
-plant has an unresolved admissible σ periodic from time 0 with some period
-``p'`` (a multiple of the eigenvalue-ratio period).  Along it ``N_k`` stabilizes to
-``N_∞ = {x : C A^j x = 0 for every received j}``, and ``A^{p'} N_∞ ⊆ N_∞``
-(shift the received times), so ``W_{k+p'} ⊆ W_k``: the decreasing chain stops at
-a nonzero ``W`` with ``W_{k+p'} = W_k`` -- a reachable cycle.  (For singular
-``A`` in observability mode with ``ϖ >= 1`` the doom test below fires at depth
-1.)  Cycles are looked for each time the explored graph has doubled and when a
-layer brings no new state, so the extra work is linear in the graph.
-
-*Doomed states* (:meth:`verify.observability.explore_state.StateEncoding.doomed`) are never
-resolved, whatever follows: the exploration stops there.
-
-
-For other models (sliding windows, periodic patterns, the averaged counter
-model) a horizon may be needed when the answer is "not resolved"; the
-exploration then reports a prefix still unresolved after ``H`` steps.
+The proofs: :doc:`/explanation/worst-time` (section "Termination").
 
 References
 ----------

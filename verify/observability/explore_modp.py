@@ -1,45 +1,19 @@
 """Post-reception states modulo a prime: the fast worst-time search for bounded runs, confirmed over Q.
 
+The fast worst-time search for bounded runs and invertible ``A``: only the states right after
+a reception (and the start) are stored, with edges of length ``j + 1`` for ``j`` losses, and
+the recursion runs modulo a prime.  Every pattern resolves over Q no later than over
+``F_p`` (rank mod ``p`` at most the rank over Q), so the worst time over ``F_p`` bounds the
+one over Q, and the pattern attaining it is confirmed over Q (the layered search over Q when
+the confirmation fails, a bad prime).
+
 Layer: ``verify``, above :mod:`verify.observability.explore_state` (the cycle search and
 the budgets), :mod:`verify.observability.explore_result` and
 :mod:`verify.observability.primitives`.  Driven by
 :func:`verify.observability.explore.worst_case_time`; it explores the essential receptions
 of :mod:`verify.observability.essential` (Theorem 1 there).
 
-Post-reception states modulo a prime (bounded runs, invertible ``A``)
----------------------------------------------------------------------
-For invertible ``A`` a loss never resolves (``W ↦ A W`` keeps the dimension), so
-only the states right after a reception, and the start, need to be stored: from
-``(W, a)`` (``a`` the run before that reception; ``ϖ`` at the start) the next
-reception after ``j`` losses (``max(0, ϖ - a) <= j <= ϖ``, essential receptions)
-gives ``(A^{j+1}(W ∩ A^{-j} ker C), j)``, an edge of length ``j + 1``.  Let
-``t_max`` be the largest time at which an unresolved such state is reached (0 for
-the start).  *Claim:* the worst time is ``t_max + ϖ + 1``, attained by the path to
-that state followed by ``ϖ`` losses and a reception.  The longest unresolved
-prefix of ``E`` (by Theorem 1, of any admissible prefix) is the path to some
-reached state (its last reception, or the start) followed by at most ``ϖ`` losses; from
-every state ``ϖ`` losses and then a reception are allowed (``a + ϖ + 1 > ϖ``), and that
-reception resolves, since otherwise it would reach an unresolved state later than
-``t_max``.  ∎  The reached states are processed in increasing time (edges have length
-``>= 1``), equal ``(W, a)`` merged; a cycle of them (found as in *Termination*)
-means unresolved.  Over ``F_p`` below there are finitely many states, so the run
-ends, with no state left to process or with a cycle.
-
-*Arithmetic modulo a prime, with an exact confirmation.*  Scale ``A = A'/D`` and
-``C = C'/E`` to integer matrices (same subspaces) and run the recursion over
-``F_p`` with ``A' mod p`` invertible.  Over any field ``W_k = A'^k N_k`` with
-``N_k = ker O'_σ(k)`` (the proof of *Time-invariant state* uses no property of Q),
-so ``W_k^{(p)} = {0}`` iff ``rank_p O'_σ(k) = n``, which implies ``rank_Q = n``:
-*every pattern resolves over Q no later than over F_p*, so the worst time over Q
-is at most the one over F_p, ``T_p``.  The pattern ``w`` attaining ``T_p`` is then
-checked over Q: if ``O_{w[:T_p - 1]}`` has rank ``< n`` over Q, the worst time over
-Q is ``T_p`` and ``w`` attains it (it resolves by ``T_p`` over Q as every pattern
-does).  Otherwise (``p`` divides some minor: a *bad prime*), or when the run over
-``F_p`` finds a cycle, the next prime is tried and then the exact layered
-exploration over Q decides.  Subspaces are kept as ``n x n`` canonical reduced row
-echelon forms (zero rows below), hashed by a fixed random linear form and compared
-exactly.  Used when ``A`` is invertible, ``(C, A)`` is observable (otherwise the
-start is doomed), and no horizon, graph or ``prune=False`` is asked for.
+The proofs: :doc:`/explanation/worst-time` (section "Post-reception states modulo a prime").
 
 References
 ----------

@@ -1,49 +1,21 @@
 """The state of the worst-time explorations: a time-invariant subspace recursion, and its graph.
 
+The time-invariant state of the worst-time explorations.  :class:`StateEncoding` encodes the
+subspace of states still consistent with zero received outputs so that it does not depend on
+the time: ``W_k = A^k ker O_σ(k)`` with the recursion ``W_{k+1} = A (W_k ∩ ker C)`` (received)
+or ``A W_k`` (lost) for reconstructability, and the Fitting encoding ``G_k = {(A^k x, P x)}``
+in ``Q^{n+s}`` for observability (exact for singular ``A`` too); a state is *doomed* when it
+contains a nonzero direction no output ever sees.  The explored graphs are successor lists;
+:func:`find_cycle` finds a reachable cycle of unresolved states ("not resolved": pump it) and
+:func:`state_budget` enforces the state and memory budgets.
+
 Layer: ``verify``, above :mod:`verify.exact.subspaces`, :mod:`verify.exact.matrices` and
 :mod:`verify.observability.primitives`.  Used by the layered exploration
 (:mod:`verify.observability.explore_layers`), the exploration modulo a prime
 (:mod:`verify.observability.explore_modp`, its cycle search and budgets),
 :mod:`verify.observability.automaton` and :mod:`verify.observability.frequency`.
 
-Time-invariant state (both modes)
----------------------------------
-Let ``N_k = ker O_σ(k)`` (``O_σ(k) = [σ(0) C; ...; σ(k-1) C A^{k-1}]``), so
-``N_{k+1} = N_k ∩ ker(C A^k)`` when ``σ(k) = 1`` and ``N_k`` otherwise.
-
-*Reconstructability* (the current state is determined): ``W_k = A^k N_k``.  For
-**any** ``A`` (singular too), ``W_0 = Q^n`` and ``W_{k+1} = A (W_k ∩ ker C)`` when
-received, ``A W_k`` when lost.  Proof: if ``y = A^k x`` with ``x ∈ N_k`` and
-``C y = 0``, then ``x ∈ N_k ∩ ker(C A^k) = N_{k+1}``, so
-``W_k ∩ ker C = A^k N_{k+1}``.  Resolved when ``W_k = {0}``.
-
-*Observability* (``O_σ(k)`` of full column rank, i.e. ``N_k = {0}``): ``A^k N_k``
-forgets the part of ``N_k`` killed by ``A^k``, so it is wrong for singular ``A``.
-Take the Fitting decomposition ``Q^n = Im A^n ⊕ ker A^n`` (``A`` invertible on the
-first summand, nilpotent on the second), let ``P`` be the projection onto
-``ker A^n`` along ``Im A^n`` written in a basis of ``ker A^n`` (``s x n``,
-``s = dim ker A^n``), and ``Φ_k(x) = (A^k x, P x) ∈ Q^{n+s}``.  ``Φ_k`` is
-injective (``P x = 0`` puts ``x`` in ``Im A^n``, where ``A^k`` is injective), and
-``Φ_{k+1} = (A ⊕ I_s) Φ_k``.  Hence ``G_k = Φ_k(N_k)`` obeys the time-invariant
-recursion ``G_0 = Im [I_n; P]``, ``G_{k+1} = (A ⊕ I)(G_k ∩ ker [C 0])`` when
-received and ``(A ⊕ I) G_k`` when lost, and ``G_k = {0} ⇔ N_k = {0}``.  For
-invertible ``A`` (``s = 0``) this is ``W_k`` and the two modes coincide.
-
-The exploration state is ``(G, q)`` with ``q`` the DoS-model state, keyed by the
-canonical RREF basis of ``G`` (:attr:`verify.exact.subspaces.Subspace.key`), so equal
-states reached by different prefixes (or at different times) are merged.
-
-
-*Doomed states.*  With ``N_uo`` the unobservable subspace of ``(C, A)`` put
-``Z = N_uo ∩ Im A^n`` (reconstructability) or ``Z = (N_uo ∩ Im A^n) ⊕ Q^s``
-(observability).  A nonzero ``g ∈ G ∩ Z`` satisfies ``[C 0] g = 0`` and stays
-nonzero in ``Z`` under ``A ⊕ I``, so such a state is never resolved, whatever
-follows: the exploration stops there (:meth:`StateEncoding.doomed`).
-
-The explored graphs are stored as successor lists ``succ[u] = ((label, v), ...)`` with
-:data:`RESOLVED` for a resolved successor; :func:`find_cycle` looks for a cycle in them (a
-reachable cycle of unresolved states means "not resolved": pump it) and
-:func:`state_budget` enforces the state and memory budgets as states are created.
+The proofs: :doc:`/explanation/worst-time` (section "Time-invariant state (both modes)").
 
 References
 ----------

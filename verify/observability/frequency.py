@@ -1,35 +1,23 @@
 """(C2) decided exactly under duration *and* frequency bounds (finite ``Π_d``, ``Π_f``).
 
+Decides (C2) under finite duration *and* frequency budgets ``(Π_d, ν_d)``, ``(Π_f, ν_f)``.
+Theorem 7 (exact and terminating): explore the states ``(G, q)`` (the subspace of
+:mod:`verify.observability.explore_state`, the exact slack state ``q`` of
+:class:`~verify.dos.models.DosConstraints`) layer by layer, keeping non-dominated states; a
+doomed state or the *pumping test* (a closed residue set ``R`` with ``y ≠ 0`` in ``Y ∩ V_R``
+and an infinite admissible continuation receiving only at phases of ``R``, decided by a
+Karp-Miller search over ``(j mod L, q)``, finite by Dickson's and König's lemmas; residue sets
+that cannot be pumped are skipped by Theorem 5 of :mod:`verify.observability.region`) proves
+*not observable* with a lasso ``stem · cycle^ω``; the layers emptying proves observable, with
+the worst time.
+
 Layer: ``verify`` decision procedure beside :mod:`verify.observability.duration` (Theorem 1 there) and
 :mod:`verify.observability.region` (Theorem 5, used to skip residue sets that cannot be pumped); it uses the
 time-invariant encoding of :mod:`verify.observability.explore_state` and the slack automaton of
 :class:`verify.dos.models.DosConstraints`.
 
-Theorem 7 (exact and terminating).  Explore, time step by time step, the states ``(G, q)``:
-``G`` the subspace of :mod:`verify.observability.explore_state` (states still consistent with zero received
-outputs, time-invariant coordinates), ``q = (s_d, s_f, run)`` the slack state (exact
-rationals).  Each layer keeps its non-dominated states (``G' ⊇ G`` and ``q'`` dominates ``q``
-in the sense of :meth:`~verify.dos.models.DosConstraints.dominates`: every continuation of the
-dominated state is one of the other, with nested subspaces).  At every state two tests:
-*doom* (some nonzero direction is never seen: then receive forever, always admissible) and
-the *pumping test*: at time ``t`` (``t >= n`` for singular ``A``) some closed residue set ``R``
-(relative to ``t``) has ``y ≠ 0`` in ``Y ∩ V_R`` (``A^n y ≠ 0`` in reconstructability mode) and
-there is an infinite admissible continuation from ``q`` that receives only at the times
-``t + j``, ``j mod L ∈ R``.  The latter is decided by a Karp-Miller search over
-``(j mod L, q)``: a branch stops when its slack becomes negative (inadmissible) or when it
-reaches a state with the same phase and run bit whose slacks dominate those of an ancestor on
-the branch (then the segment between them can be repeated forever: each repetition starts with
-at least the slack of the previous one); by Dickson's lemma on the slacks (in ``(1/q) N^2``)
-every infinite branch has such a pair, so by König the search tree is finite.  It returns a
-lasso ``stem · cycle^ω`` (``|cycle|`` a multiple of ``L``).
-*Sound*: the lasso receives only at phases of ``R`` and ``y ∈ V_R``.  *Complete*: if every
-admissible pattern resolves, the unresolved admissible prefixes form a finite tree (König),
-so the layers empty and the worst time is the last depth plus one.  Otherwise take a witness
-``(σ, x)`` and ``T >= n`` beyond the sporadic zeros of ``A^T x`` (Theorem 1); from ``T`` on ``σ``
-receives only at phases of ``R(A^T x)`` and its suffix is an infinite admissible continuation,
-so the test (monotone under dominance) fires at ``σ``'s state at time ``T`` or at a state of
-that layer dominating it.  ∎  Residue sets whose asymptotic region (Theorem 5) excludes
-``(ν_d, ν_f)`` are skipped: no infinite continuation with bounded slack exists for them.
+The proof: :doc:`/explanation/duration-frequency` (section "(C2) decided exactly under duration
+and frequency bounds").
 
 Examples
 --------

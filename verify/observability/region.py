@@ -1,47 +1,18 @@
 """The exact asymptotic (ν_d, ν_f) region where (C2) holds under duration and frequency bounds.
 
+The exact asymptotic region of ``(ν_d, ν_f)`` under both the duration (``assump:duration``)
+and the frequency (``assump:freq``) bound.  Theorem 5: for invertible ``A`` with ``(C, A)``
+observable, (C2) holds for every admissible ``σ`` and every ``Π_d, Π_f`` iff ``(ν_d, ν_f)``
+is outside ``B = ∪_{R : V_R ≠ {0}} U(conv P_R)``, i.e. ``ν_d < ν_d*(ν_f)``, a convex,
+non-increasing, piecewise linear function with rational vertices (``ν_d*(1/2)`` is the
+``ν_d*`` of Theorem 2 of :mod:`verify.observability.duration`).  Computed exactly over the
+closed residue sets, as a polygon with rational vertices.
+
 Layer: ``verify``, beside :mod:`verify.observability.duration` (whose closed residue sets and notation it
 uses: ``L``, ``N_L``, ``V_R``).  Exact rationals only.
 
-Setting: ``σ`` admissible under ``Φ_d(k) <= Π_d + ν_d k`` (``assump:duration``) and
-``Φ_f(k) <= Π_f + ν_f k`` (``assump:freq``, ``Φ_f`` = DoS intervals started on ``[0, k)``)
-for every ``k``, ``ν_f ∈ [0, 1/2]``.  For ``R ⊆ Z_L`` let ``P_R`` be the points
-``(|P|/L, runs(P)/L)`` of the ``L``-periodic loss sets ``Z_L ∖ R ⊆ P ⊆ Z_L``, with
-``runs(P) = #{j ∈ P : j - 1 ∉ P}`` (cyclic; 0 for ``P = Z_L``), and ``U(X)`` the upward
-closure ``{ν : ν >= q`` componentwise for some ``q ∈ X}``.
-
-Theorem 5.  Let ``A`` be invertible and ``(C, A)`` observable.  (C2) holds for every
-admissible ``σ`` and **every** ``Π_d, Π_f >= 0`` iff
-``(ν_d, ν_f) ∉ B = ∪_{R : V_R ≠ {0}} U(conv P_R)``.  Equivalently ``ν_d < ν_d*(ν_f) =
-min_R φ_R(ν_f)`` with ``φ_R(f) = min{d : (d, f') ∈ conv P_R, f' <= f}``: convex,
-non-increasing, piecewise linear with rational vertices, ``φ_R(0) = 1``; the good region
-is a polygon with rational vertices (its curved side excluded), and
-``ν_d*(1/2) = ν_d*`` of Theorem 2 (``ν_f = 1/2`` constrains nothing once ``Π_f >= 1``).
-
-*Proof.*  (Only-if) Let ``q ∈ conv P_R`` be rational with ``q <= ν`` (the polytope
-``conv P_R ∩ (ν - Q_+^2)`` is rational and nonempty, so it has a rational vertex):
-``q = Σ_i (|P_i|, runs(P_i))/(mL)`` for patterns ``P_1 .. P_m`` (repetitions allowed).
-``R ≠ Z_L`` (observability), so pick a forced-loss phase ``c - 1 ∉ R``.  Let ``w`` be the
-word of length ``mL`` whose ``i``-th block is ``P_i`` read from phase ``c`` and
-``σ = 0^c w^ω``.  Every block boundary is preceded by the loss at phase ``c - 1``, so
-an interval starts at a block's first bit iff it does in ``P_i`` read cyclically: one period
-of ``w`` has exactly ``Σ |P_i|`` losses and ``Σ runs(P_i)`` starts, i.e. mean ``q <= ν``,
-and ``σ`` is admissible for large ``Π_d, Π_f``.  It receives only at phases in ``R``, so
-``x ∈ V_R ∖ {0}`` is never seen.  (If) Let ``σ, x`` be a witness with ``Π_d, Π_f``.  By
-Theorem 1 (``verify/observability/duration.py``), after some ``T`` every reception lies at a phase in
-``R = R(x)`` (``V_R ∋ x``, and ``R ≠ Z_L``).  Along ``σ`` after ``T`` the states
-(phase, last bit lost?, ``e_d = Π_d + ν_d k - Φ_d(k)``, ``e_f = Π_f + ν_f k - Φ_f(k)``)
-have slacks in ``(1/q) N`` (``q`` the common denominator); by Dickson's lemma two of them,
-at ``i < j``, have the same phase and last bit and ``e(j) >= e(i)``: the segment ``[i, j)``
-(length ``mL``) has at most ``ν_d mL`` losses and ``ν_f mL`` starts, and read cyclically it
-has the same starts (same last bit before ``i`` and ``j``).  Cut it into blocks at a
-forced-loss phase as above: its losses and starts are the sums over ``m`` patterns
-``P_i ⊇ Z_L ∖ R``, so ``ν >=`` their mean ``∈ conv P_R``.  ∎
-Larger ``R`` have more patterns, so only the maximal closed ``R`` matter.  Singular ``A``
-(observability): ``0 1 1 ...`` is admissible for ``Π_d, Π_f >= 1`` and hides ``ker A``: the
-region is empty.  ``(C, A)`` not observable: empty.  Reconstructability: the invertible part
-(the suffix argument of :mod:`verify.observability.duration`, with both offsets shifted); nilpotent
-``A``: every pair.
+The proof: :doc:`/explanation/duration-frequency` (section "The exact asymptotic (ν_d, ν_f)
+region").
 
 Examples
 --------
