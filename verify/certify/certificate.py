@@ -1,5 +1,15 @@
 """Independent checks of the certificates and claims of ``dosbench decide``: one plant, one ``varpi``.
 
+Checks the certificates and claims of one plant and one ``varpi``, importing nothing of the
+decision search.  A *not observable* certificate ``σ = prefix · cycle^ω, x0``
+(:func:`check_certificate`) is valid when ``σ`` is admissible (checked on ``prefix + cycle +
+cycle``), ``x0 ≠ 0`` (``A^n x0 ≠ 0`` in reconstructability mode) and ``C A^j x0 = 0`` at the
+received prefix times and, for ``i < n``, at each received offset of the cycle: by
+Cayley-Hamilton every received output then vanishes forever (no theory beyond that, not even
+the period).  An *observable* claim (:func:`check_observable_claim`) is checked by the
+residue-layer enumeration, a second method that shares with :mod:`verify.observability.decide`
+only the theorem and the period: exact, terminating, with no limit on ``L``.
+
 Layer: ``verify.certify``, the bottom of it (nothing of the decision search of
 :mod:`verify.observability.decide` is imported).  Uses flint's exact arithmetic with the matrix
 primitives of :mod:`verify.exact.matrices`, the parsers of :mod:`verify.exact.numbers` and the
@@ -7,69 +17,8 @@ shared period :func:`verify.exact.periods.eigenvalue_ratio_period`.  The documen
 these certificates are checked by :mod:`verify.certify.point`; :mod:`verify.certify.family`
 answers its points with :class:`Verdicts`.
 
-*Not observable* certificate (:func:`check_certificate`).  ``σ = prefix · cycle^ω``
-(``1`` = received) and ``x0`` prove that the pair is not observable under ``ϖ``
-consecutive losses when
-
-1. ``σ`` is admissible: ``cycle`` contains a ``1`` and no run of zeros in
-   ``prefix + cycle + cycle`` is longer than ``ϖ`` (a run of ``σ`` either ends in
-   the first copy of the cycle or wraps once into the second, so this finite
-   string sees every run, including those across the wrap);
-2. ``x0 ≠ 0`` and, in reconstructability mode, ``A^n x0 ≠ 0`` (the state is
-   never determined: ``W_k ∋ A^k x0 ≠ 0`` for every ``k``);
-3. ``C A^j x0 = 0`` at every received prefix time ``j < p = |prefix|``;
-4. for each received offset ``o`` of the cycle (length ``c``),
-   ``C A^{p+o+ci} x0 = 0`` for ``i = 0, ..., n-1``.  That is
-   ``A^{p+o} x0 ∈`` unobservable subspace of ``(C, A^c)``, hence
-   ``C A^{p+o+ct} x0 = 0`` for *every* ``t >= 0`` (Cayley-Hamilton: ``A^{cn}`` is a
-   combination of ``I, A^c, ..., A^{c(n-1)}``).
-
-Then every received output of ``x0`` vanishes forever, so ``O_σ(k)`` never has full column
-rank (``x0 ∈ ker O_σ(k)`` for all ``k``).  This check uses no theory beyond
-Cayley-Hamilton: not even the period.
-
-*Observable* claim (:func:`check_observable_claim`, :func:`hidden_state`): the residue-layer
-enumeration, a second method that shares nothing with the depth-first search of
-:mod:`verify.observability.decide` but the theorem (DESIGN facts 3-4, proved in :mod:`verify.observability.decide`) and
-the period ``L``.
-
-* *Singular A, observability mode*: for ``ϖ >= 1`` the pattern ``0 1 1 1 ...`` and any
-  ``x0 ∈ ker A`` hide a state (a certificate, checked by :func:`check_certificate`); for
-  ``ϖ = 0`` the claim is classical observability (rank of ``[C; CA; ...; CA^{n-1}]``).
-* *Otherwise*: let ``T`` be a basis (columns) of ``S = Im A^n`` (all of ``Q^n`` for
-  invertible ``A``), ``E`` a row basis of the observability matrix of ``(C, A^L)`` (so
-  ``ker E = N_L``) and ``F_a = E A^a T``.  *Claim*: the pair is not observable (not
-  reconstructable) under ``ϖ`` iff some chain ``0 = r_0 < r_1 < ... < r_m < L`` with
-  ``r_{i+1} - r_i <= s`` and ``L - r_m <= s`` (``s = min(ϖ + 1, L)``: all cyclic gaps
-  ``<= ϖ + 1``) has ``∩_i ker F_{r_i} ≠ {0}``.  (⇐) ``x0 = T y`` for ``y`` in the
-  intersection is nonzero in ``S`` (so ``A^n x0 ≠ 0``, ``A`` being invertible on ``S``)
-  and ``A^{r_i} x0 ∈ N_L``, so receiving exactly at the times ``≡ r_i (mod L)`` gives the
-  certificate ``("", cycle, x0)``, which is then checked by :func:`check_certificate`
-  (a found witness never rests on the theory).  (⇒) By the theorem of :mod:`verify.observability.decide`
-  some ``x`` with ``A^n x ≠ 0`` has ``R(x) = {a ∈ Z_L : A^a x ∈ N_L}`` with all cyclic gaps
-  ``<= ϖ + 1``.  Take ``a_0 ∈ R(x)``, ``k`` with ``c_0 = a_0 + kL >= n`` and
-  ``s' = A^{c_0} x = A^{c_0 - n}(A^n x)``, nonzero in ``S`` (``A`` is invertible on ``S``).
-  For ``a ∈ R(x)``, ``A^{(a - a_0) mod L} s' = A^c x`` with ``c ≡ a (mod L)`` and ``c >= a``;
-  ``A^a x ∈ N_L`` means ``C A^{a+Lt} x = 0`` for every ``t >= 0`` (Cayley-Hamilton on
-  ``A^L``), hence ``C A^{c+Lt} x = 0`` too: ``A^c x ∈ N_L``.  So
-  ``R(s') ⊇ R(x) - a_0 (mod L)``, which contains 0 and has all cyclic gaps ``<= ϖ + 1``;
-  the elements of ``R(s')`` in increasing order form such a chain, and ``T^{-1} s'`` lies in
-  every ``ker F_r``, ``r ∈ R(s')`` (``F_r y = E A^r T y`` and ``ker E = N_L``).
-* *The enumeration*: layer ``a`` (``a = 0, 1, ..., L - 1``, in this order) holds the
-  distinct nonzero subspaces ``∩_i ker F_{r_i}`` over chains ending at ``a`` (canonical
-  RREF keys), each with one chain that produced it.  Layer 0 is ``{ker F_0}`` (if nonzero);
-  a subspace ``K`` of layer ``a`` goes to layer ``b`` (``a < b <= min(a + s, L - 1)``) as
-  ``K ∩ ker F_b`` when that is nonzero.  *Exact*: by induction on ``a``, layer ``a`` is the
-  set of all such intersections (every chain ending at ``b`` extends a chain ending at its
-  previous element ``a < b``, whose layer was complete when ``b``'s was built), and a chain
-  closes iff ``L - a <= s``.  *Terminates*: ``L`` layers, each a finite set of subspaces,
-  each subspace expanded once; every loop calls :func:`verify.runtime.budget.checkpoint`, so a
-  time limit turns an enumeration too large to finish into exit 3 ("not checked"), never
-  into a verdict.  There is no limit on ``L``.
-* *The probe*: before the layers, a depth-first walk over the same chains (largest jump
-  first, at most ``_PROBE_EXPANSIONS`` steps, no memo) looks for a witness.  It can only
-  make *not observable* faster (what it finds is a chain of the same kind, checked as a
-  certificate); *observable* is concluded by the exhaustive layers alone.
+Why these checks are enough: :doc:`/explanation/certificates` (section "Independent checks of
+dosbench decide results: certificates and whole JSON documents").
 
 Examples
 --------

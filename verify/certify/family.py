@@ -1,5 +1,17 @@
 """Independent re-check of a ``dosbench decide FAMILY --json`` document (``dosbench certify``).
 
+Re-checks a family document (``dosbench certify``) without :mod:`verify.family.decide`:
+(1) its schema (``verify/schemas/decide-family.json``); (2) the generic answer: the point
+``p*`` is regular by independent tests (identically zero polynomials decided by evaluation on
+a grid, the orders of root-of-unity ratios by the polynomials ``Q_m``, ranks by evaluation),
+its embedded certificate is the family's plant at ``p*`` and passes
+:func:`verify.certify.point.check_point_document`, so by Theorem B it is the answer over
+``K``; (3) every exceptional point passes the check of its realization at the point
+(restriction of scalars, recomputed) and differs from the generic answer; (4) with one
+parameter, a candidate set containing every irregular point is recomputed by interpolation
+and every root not listed is shown to have the generic answer, so a dropped point is
+rejected; (5) a few random rational points have the generic answer.
+
 Layer: ``verify.certify``, above :mod:`verify.certify.point` (which checks the single-plant
 certificates embedded in the document), :mod:`verify.certify.shapes` (the document's shape),
 :mod:`verify.certify.family_forms` (the generic data: evaluation, grids, ranks, orders, answers at
@@ -10,91 +22,8 @@ forms of :mod:`verify.symbolic.exceptional`, restriction of scalars and real roo
 :mod:`verify.exact.algebraic`, the period of :mod:`verify.exact.periods`, the residue-layer enumeration
 and certificate checks of :mod:`verify.certify.certificate`).
 
-What a document that passes has been shown to satisfy
-------------------------------------------------------
-Write ``K = Q(p)``, ``P_A, P_C`` the polynomial forms, ``χ = det(λI - P_A) = λ^z χ̃``,
-``n' = n - z``, ``L`` the eigenvalue-ratio period over ``K``, and (as in
-:mod:`verify.family.decide`) ``M_R`` the chain matrices of the subsets ``0 ∈ R ⊆ Z_L`` (rows
-``P_C P_A^{a + L t} T``, ``a ∈ R``, ``t < n``; ``T`` a basis of ``Im A^n`` over ``K`` in
-reconstructability mode when ``z > 0``, else ``I``).  A point is *regular* when (i) its zero
-eigenvalue has multiplicity ``z``, (ii) every root-of-unity ratio of its nonzero eigenvalues has
-an order dividing ``L``, (iii) every ``M_R`` (and ``T``; ``O(C, A)`` in observability mode with
-``z > 0``) has its rank over ``K``.  Theorem B of :mod:`verify.family.decide` (whose proof applies
-verbatim to *all* ``2^{L-1}`` chains, without its memoisation) says that at a regular point the
-answer is the one over ``K``.  Here every generic quantity is established without that module:
-
-* *identically zero* is decided by evaluation: a polynomial of degree ``<= D`` in each variable
-  vanishing on a grid ``{0, ..., D}^s`` is zero (induction on ``s``).  The generic rank of a
-  matrix whose entries have degree ``<= e`` is the largest rank on the grid ``{0, ..., c e}^s``
-  (``c`` its number of columns): a larger rank would give a nonzero minor of degree ``<= c e``
-  vanishing on the grid.  ``z``: the first coefficient of ``χ`` not identically zero.
-* *orders*: ``Q_m = ∏_{i,j} λ_j^{φ(m)} Φ_m(λ_i/λ_j)`` over the roots of ``χ̃`` is a polynomial in
-  ``p`` (symmetric in the roots) of degree ``<= n'^2 φ(m) e`` in each variable (``|λ| = O(|p|^e)``
-  by Fujiwara's bound, ``e`` the largest degree of an entry of ``P_A``), and ``Q_m ≡ 0`` iff some
-  ratio over ``K`` is a primitive ``m``-th root of unity.  Its value at a point is computed from
-  the companion matrix ``F`` of ``χ̃``: ``F ⊗ F^{-1}`` has the eigenvalues ``λ_i/λ_j``, so
-  ``Q_m = ± Res(Φ_m, charpoly(F ⊗ F^{-1})) · χ̃(0)^{n' φ(m)}`` (a fixed sign), and, where
-  ``χ̃(0) = 0``, ``Q_m = det Σ_t h_t (F ⊗ I)^t (I ⊗ F)^{φ - t}`` (``Φ_m = Σ h_t ω^t``; the two
-  factors commute with joint eigenvalues ``(λ_i, λ_j)``).  The generic orders are the orders at
-  the document's generic point ``p*`` with ``Q_m ≡ 0`` (generic orders persist at every point
-  with ``c_z ≠ 0``), and (ii) holds at a point iff its orders are generic ones.
-
-**Claims checked.**  (1) The schema (:func:`verify.certify.shapes.validate_family_document`, the JSON Schema ``verify/schemas/decide-family.json``; exit
-2 when malformed).  (2) The generic answer: ``p*`` is regular by the tests above, the embedded
-certificate is the plant of the family at ``p*`` and passes
-:func:`verify.certify.point.check_point_document` (its verdict and ``max_varpi`` recomputed by the
-residue-layer enumeration, its period recomputed), and ``generic`` repeats it, with ``L`` as
-period; by Theorem B this is the answer over ``K``.  (3) Every exceptional point: exact value of
-degree ``<= d`` in the box, off the poles, listed once; its certificate is the realization of the
-family at the point (restriction of scalars, recomputed) and passes ``check_document``; its
-answer differs from the generic one.  (4) One parameter, *completeness*: a candidate set
-containing every irregular point of degree ``<= d`` is recomputed by interpolation -- ``c_z``;
-``Q_m`` for every ``m >= 2`` with ``φ(m) <= d n'(n' - 1)`` (the coarse bound of Theorem C) that is
-not identically zero; ``g_M = det(U M V)`` for *every* chain matrix (no memoisation), ``T``, or
-``O(C, A)``, with random integer ``U, V`` such that ``g_M ≢ 0`` (by Cauchy-Binet ``g_M`` is a
-combination of the ``r x r`` minors, so the gcd ``D`` of Theorem C (c) divides it) -- and every
-real root of degree ``<= d`` in the box off the poles is either listed or shown, by the
-residue-layer enumeration at the point, to have the generic answer.  A document that drops an
-exceptional point is rejected.  (5) A few random rational points (seeded by the document): not
-listed (one parameter) or off the listed hypersurfaces (several), their answer is the generic
-one, or (several parameters) they are shown irregular.  ``higher_degree_candidates``,
-``statistics``, ``reason``, ``seconds`` are informational (noted), and so is
-``exceptional_conditions`` with one parameter.  A document with several parameters must say
-``complete: false`` (its points are not enumerated); its ``exceptional_conditions`` are checked
-by (6).
-
-**(6) Several parameters: completeness of the exceptional conditions.**  Claim (what certify's
-``complete: true`` means for ``s >= 2`` parameters): *every real point of degree ``<= d`` in the
-box, off the poles, where the answer differs from the generic one lies on a listed hypersurface
-or in a real algebraic set of dimension ``<= s - 2``.*  Certify recomputes a set of candidate
-hypersurfaces by exact tensor interpolation on grids ``{0..D}^s`` (a polynomial of degree
-``<= D`` in each variable is determined by its values there): ``c_z``; ``Q_m`` for every
-``m >= 2`` with ``φ(m) <= d n'(n' - 1)`` that is not identically zero (at points with
-``χ̃(0) != 0`` the companion formula of (2) gives ``(-1)^{φ(m) n'^2} Q_m``, corrected); and
-``g_M = det(U M V)`` for every matrix ``M`` of (2) (random integer ``U, V`` with ``g_M ≢ 0``).
-*Proof of the claim when every irreducible factor ``f`` of these polynomials (poles and listed
-factors aside) passes one of the tests below.*  Let ``p`` be such a real point.  If ``p`` is
-regular (i)-(iii) its answer is generic (Theorem B).  Otherwise: (i) fails, so ``c_z(p) = 0``;
-or (ii) fails with a ratio of order ``m``, ``m`` not generic, and ``φ(m) <= d n'(n' - 1)`` (the
-ratio lies in a field of degree ``<= d n'(n' - 1)`` over ``Q``), so ``Q_m(p) = 0``, where
-``Q_m ≢ 0``; or (iii) fails for some ``M`` of rank ``r``: every ``r x r`` minor vanishes at ``p``,
-so ``g_M(p) = 0`` (Cauchy-Binet).  In each case ``p`` lies on ``V(f)`` for a candidate factor
-``f``.  If ``f`` is listed, done.  Test 1 (``s = 2``): the real zeros of ``f`` are finite
-(:func:`verify.certify.family_several.real_curve_is_finite`: a one-level cylindrical decomposition by the real roots of
-``lc_y(f) Res_y(f, ∂f/∂y)``), a set of dimension ``0 = s - 2``.  Test 2: ``f = h p_j + g`` is of
-degree 1 in some ``p_j``; on ``V(f)`` minus ``V(h)`` the family is the family ``F_f`` in the
-other ``s - 1`` parameters with forms ``h^{e} P(p', -g/h)`` (nonzero scalar multiples: same ratios,
-kernels and ranks); certify finds a rational point of ``V(f)`` in the box, off the poles, that is
-regular for ``F_f`` by the tests of (2), so by Theorem B applied to ``F_f`` its answer is the
-answer at every regular point of ``F_f``, and if that is the generic answer of the family the
-points of ``V(f)`` where the answer differs lie in ``V(f) ∩ V(h)`` or among the irregular points
-of ``F_f``: proper algebraic subsets of the irreducible ``V(f)``, of dimension ``<= s - 2``.  If
-instead the answer differs there, it differs on the nonempty Zariski-open set of regular points of
-``F_f`` in ``V(f)``, a set of dimension ``s - 1`` that the document does not list: the document
-is **rejected** (``diag_ab`` without ``a + b``: ``max_varpi = 0`` on it).  A factor that passes
-neither test leaves the claim unproven: ``complete: false`` with the reason (as when the grids
-exceed :data:`MAX_SEVERAL_EVALUATIONS` evaluations or the time limit runs out first).  The
-brute-force check is ``tests/verify/family/test_family.py::test_several_parameter_completeness_against_brute_force``.
+What a document that passes has been shown to satisfy: :doc:`/explanation/certificates` (section
+"Independent re-check of a dosbench decide FAMILY --json document").
 
 Examples
 --------

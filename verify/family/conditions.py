@@ -1,115 +1,22 @@
 """The conditions where a family's answer can change: regular points (Theorem B), the ratio
 conditions ``S_{m,F}`` and the rank conditions of the chain matrices (Theorem C).
 
+The conditions where the answer of a family can change (notation and Theorem A of
+:mod:`verify.family.structure`).  A point is *regular* when (i) its zero eigenvalue has the
+generic multiplicity ``z``, (ii) its eigenvalue-ratio period is the generic ``L`` and (iii)
+the chain matrices ``M_R`` of the enumeration (:func:`rank_conditions`) keep their generic
+ranks.  **Theorem B**: at a regular point the verdict under every ϖ, hence ``max_varpi``,
+equals the generic one.  **Theorem C**: a real point of degree ``<= d`` that is not regular
+is a zero of ``c_z`` (singular ``A``), of a ratio condition ``S_{m,F} = Res_ω(Φ_m(ω), F(ω,
+p))`` (:func:`ratio_conditions`) for a mixed factor ``F`` and an ``m >= 2`` with ``φ(m)``
+bounded by ``d``, or of a rank condition ``D_R`` (a gcd of minors of ``M_R``).
+
 Layer: ``verify.family``, above :mod:`verify.family.structure` (the generic structure),
 :mod:`verify.symbolic` (fraction-free elimination, gcds of minors), :mod:`verify.exact.matrices`
 and :mod:`verify.systems.parametric`; python-flint only.
 
-The notation (``P_A``, ``P_C``, ``χ``, ``z``, ``n'``, ``c_z``, ``R``, ``L``, mixed factors ``F``) and
-Theorem A are those of :mod:`verify.family.structure`.
-
-Regular points
---------------
-The decision at a point involves three kinds of data, and each can only change on a
-polynomial condition.  The *chain matrices*: for ``R = {0 = r_0 < r_1 < ...} ⊆ Z_L``,
-``M_R`` stacks the rows ``P_C P_A^{a + L t}`` for ``a ∈ R`` and ``t < n``, times ``T``, where
-``T = I`` except in reconstructability mode with ``z > 0``, where ``T`` is ``n'`` columns of
-``P_A^n`` that are independent over ``K`` (a basis of ``Im A^n`` over ``K``).  By
-Cayley-Hamilton for ``A^L``, ``ker M_R`` is ``V_R`` (in the coordinates of ``T``).
-
-The **enumeration** (:func:`rank_conditions`) visits chains depth first (children of ``R``:
-``R ∪ {b}``, ``b > max R``), and for each visited ``R`` computes ``r_R = rank_K M_R`` and the
-gcd ``D_R`` of its ``r_R x r_R`` minors (:func:`verify.symbolic.exceptional.determinantal_divisor`).  It
-does not expand ``R`` when ``V_R = {0}`` over ``K``, nor when an earlier expanded chain
-``R_0`` with ``max R_0 = max R`` has the same subspace over ``K``: verified exactly as
-``rank_K [M_R; M_{R_0}] = r_R = r_{R_0}``, and then the gcd of the minors of the stacked matrix
-is recorded as well.  The family ``𝓜`` is: every visited ``M_R``, every such stacked matrix,
-``T``; in observability mode with ``z > 0`` it is ``{O(C, A)}`` alone.  It is finite and
-explicit: at most ``2^{L-1}`` chains (the enumeration stops with exit 3 beyond
-:data:`MAX_CHAINS`).
-
-A point ``p_0`` of the family is **regular** when
-
-(i)   ``c_z(p_0) ≠ 0``;
-(ii)  every root-of-unity ratio of two nonzero eigenvalues of ``A(p_0)`` has an order
-      dividing ``L``;
-(iii) ``rank M(p_0) = rank_K M`` for every ``M ∈ 𝓜``.
-
-(Under (i), the generic orders persist: ``Φ_m | R`` gives ``R(ζ_m, p_0) = 0``, a pair of
-nonzero eigenvalues with ratio ``ζ_m``; so (ii) says exactly that the period of ``A(p_0)`` is
-``L``.)
-
-**Theorem B (regular points have the generic answer).**  At a regular point the verdict under
-every ϖ, hence ``max_varpi``, equals the generic one.
-
-*Proof.*  *Observability mode, z > 0.*  ``det A ≡ 0``, so ``A(p_0)`` is singular at every point
-and over ``K``; by :mod:`verify.observability.decide` the pair is then not observable for ``ϖ >= 1`` and, for
-``ϖ = 0``, observable iff ``O(C, A)`` has rank ``n`` -- at ``p_0`` and over ``K`` alike by
-(iii).  *Otherwise.*  By (i) ``z(p_0) = z`` (the coefficients of ``λ^j``, ``j < z``, vanish
-identically): in observability mode (``z = 0``) ``A(p_0)`` is invertible; in reconstructability
-mode ``dim Im A(p_0)^n = n - z = n'``, the columns of ``T(p_0)`` lie in ``Im A(p_0)^n`` and are
-independent by (iii), so they span it; as over ``K``.  The restriction of ``A(p_0)`` to that
-space is invertible and has the nonzero eigenvalues of ``A(p_0)``, so by (ii) its power ``L``
-is non-degenerate (if ``μ_1 ≠ μ_2`` were eigenvalues of the ``L``-th power with a root-of-unity
-ratio, preimages ``λ_i, λ_j`` would have a root-of-unity ratio, of order ``m | L``, whence
-``μ_1 = μ_2``).  The theorem of :mod:`verify.observability.decide` (any ``L`` with a non-degenerate power
-works) decides at ``p_0`` with the subspaces ``V_R(p_0) = ker M_R(p_0)``, and over ``K`` with
-``V_R = ker_K M_R``.  It remains to show ``dim V_R(p_0) = dim_K V_R`` for *every* chain ``R``;
-then the chains with nonzero ``V_R`` are the same and so are the verdicts, for every ϖ.
-For a visited chain this is (iii).  Below a chain with ``V_R = {0}`` over ``K`` both sides are
-0 (``V_{R ∪ S}(p_0) ⊆ V_R(p_0) = {0}``).  If a chain ``R'`` was not expanded because of
-``R_0``: by (iii) ``M_{R'}(p_0)``, ``M_{R_0}(p_0)`` and the stack have the same rank, so the
-kernel of the stack, contained in both kernels, equals both: ``V_{R'}(p_0) = V_{R_0}(p_0)``;
-then for ``S ⊆ (max R', L)``, ``V_{R' ∪ S}(p_0) = V_{R_0 ∪ S}(p_0)`` and, over ``K``,
-``V_{R' ∪ S} = V_{R_0 ∪ S}``: the claim for ``R' ∪ S`` follows from the claim for
-``R_0 ∪ S``.  The depth-first order visits the whole subtree of ``R_0`` before ``R'`` (which is
-not in it: same maximum), so the first non-expanded prefix of ``R_0 ∪ S``, if any, was visited
-before ``R'``: induction on the visiting index of the first non-expanded prefix.  ∎
-
-**Theorem C (where the irregular points are).**  Let ``p_0`` be a real point of the family
-generating a number field of degree ``<= d``.  If ``p_0`` is not regular, it is a zero of
-
-(a) ``c_z`` (``det P_A`` when ``z = 0``: *singular A*); or
-(b) ``S_{m,F} = Res_ω(Φ_m(ω), F(ω, p))`` for a mixed factor ``F`` of ``R`` and an ``m >= 2``
-    with ``φ(m) <= d · deg_ω F`` (*eigenvalue ratio of order m*; in particular
-    ``φ(m) <= d n'(n' - 1)``); or
-(c) the gcd ``D`` of the ``r x r`` minors of some ``M ∈ 𝓜``, ``r = rank_K M`` (*rank drop*),
-    when there is one parameter; with several, the rank of ``M`` drops exactly on
-    ``V(D) ∪ V(J_M)`` with ``V(J_M)`` of codimension ``>= 2`` (Theorem 4 of
-    :mod:`verify.symbolic.exceptional`).
-
-*Proof.*  (c): Theorem 3 of :mod:`verify.symbolic.exceptional` (``Q[k]`` is a PID: the minors generate
-``(D)``), at any real algebraic point.  (b): assume (i) holds and (ii) fails: a ratio
-``ζ = λ_i/λ_j`` at ``p_0`` is a primitive ``m``-th root of unity with ``m ∤ L``.  Then
-``R(ζ, p_0) = 0`` and some irreducible factor ``f`` of ``R`` vanishes at ``(ζ, p_0)``.  It is
-not ``ω - 1`` nor a generic ``Φ_{m'}`` (``m' | L``; ``ζ`` is a root of ``Φ_m`` only), nor a
-``p``-free non-cyclotomic factor (its roots are not roots of unity), nor free of ``ω`` (then
-``R(ω, p_0) ≡ 0``, so some ``ω λ_i - λ_j ≡ 0``, ``λ_i = λ_j = 0`` and ``c_z(p_0) = 0``).  So
-``f = F`` is mixed.  With one parameter ``F(ω, p_0) ≢ 0`` (else the minimal polynomial of
-``p_0`` would divide every ``ω``-coefficient of the irreducible ``F``), so ``ζ`` has degree
-``<= deg_ω F`` over ``Q(p_0)`` and ``φ(m) = [Q(ζ):Q] <= [Q(p_0, ζ):Q] <= d deg_ω F``; and
-``S_{m,F}(p_0) = ∏_{ζ'} F(ζ', p_0) = 0`` (``Φ_m`` is monic, so the resultant specializes).
-(With several parameters ``F(ω, p_0) ≡ 0`` can happen on a set of codimension ``>= 2``: the
-``ω``-coefficients of ``F`` have no common factor.)  ∎
-
-*Collisions* (``m = 1``, ``S_{1,F} = F(1, p)``: two generically distinct eigenvalues become
-equal) never break regularity (``1 | L``); they are candidates anyway, as the issue asks.
-
-Computing ``S_{m,F}`` (:func:`ratio_conditions`)
-------------------------------------------------
-A mixed factor ``F`` is either *self-reciprocal* (``ω^D F(1/ω) = ±F``; then the sign is ``+``
-and ``D = 2e`` is even, else ``ω ∓ 1`` would divide ``F``) or its reciprocal is another factor
-with the same roots ``ζ`` replaced by ``ζ^{-1}`` (also primitive), whose conditions are the same
-and are computed once.  A self-reciprocal ``F`` is ``ω^e G(ω + 1/ω)`` (write
-``ω^j + ω^{-j} = D_j(u)``, ``D_0 = 2``, ``D_1 = u``, ``D_{j+1} = u D_j - D_{j-1}``), and for
-``m >= 1`` the primitive ``m``-th roots map onto the roots of ``ψ_m``, the monic minimal
-polynomial of ``2 cos(2π/m)`` (flint ``cos_minpoly``), so ``S_{m,F}`` has the roots of
-``Res_u(ψ_m, G)`` (degree ``φ(m)/2`` instead of ``φ(m)``).  With one parameter the
-resultant, a polynomial of degree ``<= deg ψ · deg_k G`` (Sylvester: the coefficients of
-``ψ`` are constants), is interpolated exactly from that many plus one integer points, each a
-univariate flint resultant (``ψ`` monic: ``Res(ψ, g) = ∏ g(u_i)`` whatever the degree of
-``g``); this is about ten times faster than the bivariate resultant.  Several parameters use
-flint's ``fmpz_mpoly.resultant``.
+The proofs: :doc:`/explanation/families` (section "Deciding a whole family", "Regular points"
+and "Computing S_{m,F}").
 
 Examples
 --------

@@ -1,5 +1,17 @@
 """Deciding a whole family: the generic verdict under ϖ and every exceptional parameter value.
 
+For a family ``(C(p), A(p))`` over ``K = Q(p)`` and a question (observable under at most ϖ
+consecutive losses, ``assump:consecutiveDOS``, or the largest such ϖ) this module computes the
+**generic** answer, as the verdict of :func:`verify.observability.decide.decide` at one
+*regular* rational point ``p*`` (Theorem B of :mod:`verify.family.conditions`; ``p*`` is
+checked regular, its period must be ``L``); with **one parameter**, the complete list of real
+values of algebraic degree ``<= d`` in the box where the answer differs, each decided exactly
+at the point (restriction of scalars, :mod:`verify.exact.algebraic`); with **several
+parameters**, the hypersurfaces on which it may differ.  **Corollary (completeness, one
+parameter)**: every real value of degree ``<= d`` in the box, off the poles, where the answer
+differs is a root of a candidate polynomial of Theorem C, so the list is exactly that set
+(higher degrees listed as ``higher_degree``).  :func:`decide_family` is the entry point.
+
 Layer: ``verify.family``, the top of the subpackage: above :mod:`verify.family.structure`,
 :mod:`verify.family.conditions` and :mod:`verify.family.documents`, whose names it hands on
 (``from verify.family.decide import family_document`` keeps working); :mod:`verify.symbolic`
@@ -7,41 +19,8 @@ Layer: ``verify.family``, the top of the subpackage: above :mod:`verify.family.s
 :mod:`verify.observability.decide` (the decision at one rational plant, called unchanged on
 rational realizations).  Flint only: no SymPy, numpy or python-control.
 
-For a family ``(C(p), A(p))`` over ``K = Q(p)`` (a :class:`verify.systems.parametric.ParametricSystem`)
-and a question (observable under at most ϖ consecutive losses, ``assump:consecutiveDOS``, or the
-largest such ϖ), this module computes
-
-* the **generic** answer: the verdict of the decision theorem of :mod:`verify.observability.decide` over the
-  field ``K`` (Theorem A), obtained, provably, as the verdict of :func:`verify.observability.decide.decide`
-  at one *regular* rational point (Theorem B);
-* with **one parameter**, the complete list of real values of algebraic degree ``<= d`` in the
-  box where the answer differs (Theorem C and the Corollary), each decided exactly at the point
-  (restriction of scalars, then :func:`verify.observability.decide.decide_with_max_varpi`);
-* with **several parameters**, the hypersurfaces on which the answer can differ, factored,
-  each with its cause (no enumeration of points).
-
-Theorem A (the generic structure) is stated and proved in :mod:`verify.family.structure`,
-Theorem B (regular points have the generic answer) and Theorem C (where the irregular points
-are) in :mod:`verify.family.conditions`, with the code they prove (the notation and the
-regularity conditions (i)-(iii) below are those of these modules); this module proves the
-Corollary and computes the answers.
-
-**Corollary (completeness, one parameter).**  Every real value of degree ``<= d`` in the box,
-off the poles, where the verdict (``--varpi``) or ``max_varpi`` differs from the generic one is
-a root of a candidate polynomial of Theorem C; every such root of degree ``<= d`` is decided
-exactly at the point (restriction of scalars, :mod:`verify.exact.algebraic`, then
-:func:`verify.observability.decide.decide_with_max_varpi`), so the list is *exactly* the set where the answer
-differs.  Roots of degree ``> d`` are candidates without a verdict (``higher_degree``; listed
-up to degree :data:`MAX_LISTED_DEGREE`).  Points of degree ``> d`` may be exceptional for orders
-``m`` beyond the bound: no claim is made about them.
-
-**The generic answer is computed** (:func:`decide_family`) as the answer of
-:func:`verify.observability.decide.decide_with_max_varpi` at a rational point ``p*`` in the box shown
-regular: one parameter, ``p*`` is no root of a candidate polynomial (then (i)-(iii) hold by
-Theorem C with ``d = 1``); several, (i) and (iii) are checked by exact evaluation and rank
-computations at ``p*``.  In both cases (ii) is checked directly: the period found by
-:func:`verify.observability.decide.decide` at ``p*`` must be ``L`` (a mismatch is an internal error).  By
-Theorem B that is the answer over ``K``.
+The proofs: :doc:`/explanation/families` (section "Deciding a whole family: the generic verdict
+under ϖ and every exceptional parameter value").
 
 Examples
 --------

@@ -1,51 +1,22 @@
 """The generic eigenvalue structure of a family: characteristic polynomial, zero eigenvalues, the
 ratio polynomial ``R`` and its factors, the generic period ``L`` (Theorem A), the poles.
 
+For a family ``(C(p), A(p))`` over ``K = Q(p)`` (a
+:class:`verify.systems.parametric.ParametricSystem`) this module computes the generic
+structure the decision of the whole family (:mod:`verify.family.decide`) starts from: the
+polynomial forms ``P_A, P_C``, the characteristic polynomial ``χ = λ^z χ̃``, the ratio
+polynomial ``R(ω) = Res_λ(χ̃(λ), χ̃(ωλ))`` and its mixed factors ``F``, the generic period ``L``
+and the poles.  **Theorem A (the generic structure)**: over the algebraic closure of ``K`` the
+eigenvalue-ratio period of ``A`` is ``L``, and the decision theorem of
+:mod:`verify.observability.decide` holds over ``K`` with this period.  The conditions where
+answers can change are in :mod:`verify.family.conditions`.
+
 Layer: ``verify.family``, above :mod:`verify.systems.parametric` (the families),
 :mod:`verify.symbolic` (polynomial forms over ``Z[p]``, fraction-free elimination) and
 :mod:`verify.exact.expressions` (factorization); python-flint only.
 
-For a family ``(C(p), A(p))`` over ``K = Q(p)`` (a :class:`verify.systems.parametric.ParametricSystem`)
-the decision of the whole family (:mod:`verify.family.decide`) starts from the structure computed
-here; the conditions where answers can change are in :mod:`verify.family.conditions`.
-
-Notation
---------
-Write ``A = P_A/δ_A`` and ``C = P_C/δ_C`` with ``P_A, P_C`` over ``Z[p]`` (polynomial forms,
-:func:`verify.symbolic.exceptional.polynomial_form`).  A point ``p_0`` is a point of the family when no
-denominator of ``A``, ``B`` or ``C`` vanishes there (the *poles* are not points of the family:
-they are excluded from every list, and the reason names them); there ``A(p_0)`` and
-``P_A(p_0)`` differ by the nonzero factor ``δ_A(p_0)``, so they have the same eigenvalue
-ratios, kernels and ranks, and the rows ``P_C P_A^j`` span, block by block, what the rows
-``C A^j`` span.  Let ``χ(λ) = det(λI - P_A) ∈ Z[p][λ]`` (monic), ``z`` the largest power of
-``λ`` dividing it, ``χ̃ = χ/λ^z``, ``n' = n - z`` and ``c_z = χ̃(0) ≢ 0``.  Let
-
-    ``R(ω) = Res_λ(χ̃(λ), χ̃(ωλ)) ∈ Z[p][ω]``.
-
-Since ``χ̃`` is monic, ``R = ∏_{i,j} (ω λ_i - λ_j)`` over its roots ``λ_i`` (in an algebraic
-closure of ``K``), and the same identity holds at every point ``p_0`` with the roots of
-``χ̃(λ, p_0)``: the Sylvester matrix specializes and ``χ̃`` stays monic.  Factor ``R`` over
-``Z[p, ω]``.  Its factors free of ``p`` that are cyclotomic, ``Φ_m`` with ``m >= 2``, are the
-*generic orders*; ``L`` is their least common multiple (1 if none).  The other factors are
-``ω - 1`` (the pairs ``i = j`` and generically equal eigenvalues), ``p``-free non-cyclotomic
-ones (a constant ratio such as 2: never a root of unity), factors free of ``ω``, and the
-*mixed* factors ``F`` (involving both).
-
-**Theorem A (the generic structure).**  Over the algebraic closure of ``K`` the
-eigenvalue-ratio period of ``A`` is ``L``, and the decision theorem of :mod:`verify.observability.decide`
-holds over ``K`` with this period: for invertible ``A`` (and, in reconstructability mode, on
-the invertible part ``S = Im A^n``) the pair is not observable under ϖ iff some
-``R ⊆ Z_L`` with ``0 ∈ R`` and cyclic gaps ``<= ϖ + 1`` has ``V_R = ∩_{a ∈ R} U_a ≠ {0}``.
-
-*Proof.*  A ratio ``λ_i/λ_j`` of nonzero eigenvalues that is a root of unity is a primitive
-``m``-th root ``ζ ∈ Q̄``.  ``Φ_m`` stays irreducible over ``K`` (``K`` is purely transcendental
-over ``Q``, so ``Q`` is algebraically closed in ``K``), so ``R(ζ) = 0`` gives ``Φ_m | R`` in
-``K[ω]``, and by Gauss's lemma ``Φ_m`` is an irreducible factor in ``Z[p, ω]``; conversely
-such a factor gives a pair with ratio ``ζ``, of distinct eigenvalues when ``m >= 2``.  The proof
-of the theorem in :mod:`verify.observability.decide` uses only that ``A^L`` is non-degenerate and
-Skolem-Mahler-Lech, which holds over every field of characteristic 0.  ∎
-
-The verdict over ``K`` for every ϖ, hence ``max_varpi`` over ``K``, is the *generic* answer.
+The notation and the proof: :doc:`/explanation/families` (section "Deciding a whole family",
+"Notation").
 
 Examples
 --------

@@ -1,47 +1,23 @@
 """Exceptional parameter sets: where the rank of a matrix over Q(p) drops below its generic rank.
 
+For the generalized observability matrix ``O({s_m})`` (``eq:Obs_matrix_DoS``) or ``O_σ(k)``
+(Section IV-B3) of a family (a :class:`ParametricSystem`), this module computes exactly the
+generic rank ``r = rank_{Q(p)} O``, the exceptional set ``E = {p real in the box : O(p)
+defined, rank O(p) < r}`` and the rank at any point, rational or real algebraic.  Generic ranks
+and the gcd ``D_r`` of the ``r x r`` minors are Theorems 1 and 2 of
+:mod:`verify.symbolic.elimination`; Theorem 3 (one parameter: ``E`` is complete; ``Q[k]``
+being a principal ideal domain, ``E`` is exactly the set of real roots of ``D_r`` in the box
+off the poles, each an exact :class:`verify.exact.algebraic.RealAlgebraic` with its rank);
+Theorem 4 (several parameters: ``{rank < r} = V(D_r) ∪ V(J)``, ``J`` the ideal of the
+cofactors ``g_i = f_i / D_r``, of codimension ``>= 2``, given by a Gröbner basis).
+
 Layer: ``verify.symbolic``, the top of the subpackage: above :mod:`verify.symbolic.parameters`,
 :mod:`verify.symbolic.matrices`, :mod:`verify.symbolic.elimination` and
 :mod:`verify.symbolic.points`, whose names it hands on (``from verify.symbolic.exceptional import
 symbolic_matrix`` keeps working); :mod:`verify.exact.algebraic` for real roots.
 
-A family of plants has matrices whose entries are rational functions of real parameters
-``p = (p_1, ..., p_s)`` (a :class:`ParametricSystem`, read from a system file with the key
-``parameters``).  For the generalized observability matrix ``O({s_m})``
-(``eq:Obs_matrix_DoS``) or ``O_σ(k)`` (Section IV-B3) this module computes, exactly,
-
-* the generic rank ``r = rank_{Q(p)} O``;
-* the exceptional set ``E = {p real in the box : O(p) defined, rank O(p) < r}``;
-* the rank at any given point, rational or real algebraic.
-
-Generic ranks and the gcd ``D_r`` of the ``r x r`` minors are Theorems 1 and 2 of
-:mod:`verify.symbolic.elimination`; the exceptional set follows from them.
-
-Theorem 3 (one parameter: ``E`` is complete).  ``Q[k]`` is a principal ideal domain, so the
-ideal of the ``r x r`` minors is ``(D_r)``: ``D_r`` is a ``Q[k]``-combination of the minors and
-divides each of them.  For a real ``k_0`` where ``O`` is defined, ``rank O(k_0) < r`` iff every
-``r x r`` minor vanishes at ``k_0`` iff ``D_r(k_0) = 0``.  Therefore ``E`` is exactly the set of
-real roots, inside the box and off the poles, of the irreducible factors of ``D_r``: each is
-listed as an exact :class:`verify.exact.algebraic.RealAlgebraic` (rational, or minimal polynomial
-with an isolating interval), with its exact rank, computed by substitution or by
-restriction of scalars (:mod:`verify.exact.algebraic`: ``rank over Q(α) = rank of the realization
-/ d``; all roots of one irreducible factor are Galois conjugate, so they share it, and it
-equals Theorem 2's rank over ``Q[k]/(π)``).  A factor of ``D_r`` that divides a denominator of
-the family has all its roots at poles; it is reported in ``reason`` and not in ``E``.  ∎
-
-Theorem 4 (several parameters).  Write every minor ``f_i = D_r g_i``.  Then
-``{rank < r} = V(D_r) ∪ V(J)`` with ``J = (g_1, g_2, ...)``, and ``V(J)`` has codimension
-``>= 2`` (the ``g_i`` have gcd 1: an irreducible ``h`` vanishing wherever every ``g_i`` does would
-divide each ``g_i``, by the Nullstellensatz and primality of ``(h)``).  So the codimension-1
-part of the exceptional set is ``V(D_r)``, given factored, and the rest is ``V(J)``, given by a
-Gröbner basis (python-flint ``buchberger_naive``, within limits: beyond them
-:class:`~verify.runtime.errors.BudgetExhausted`).  The generators are the ``r x r`` minors of ``P``
-after dropping rows, then columns, that are Q-linear combinations of the others (which does
-not change the ideal, by multilinearity of the determinant).  Each factor ``π`` is listed with
-its rank on a generic point of ``π = 0`` (Theorem 2), or with a rational sample point and the
-exact rank there when one is found by trying small rationals in the box.  The description
-of ``E`` is exact (``complete``); its real points inside the box are not enumerated (a
-factor such as ``a^2 + b^2 + 1`` has none).
+The proofs: :doc:`/explanation/families` (section "Matrices over Q(p), generic ranks,
+exceptional parameter sets, exact evaluation at points").
 
 Examples
 --------
@@ -53,10 +29,6 @@ SymbolicMatrix([['1', '0'], ['-1', 'k']], parameters=('k',))
 >>> E = exceptional_set(O)
 >>> E.generic_rank, [(str(c.point["k"]), c.rank) for c in E.components], E.complete
 (2, [('0', 1)], True)
->>> D = symbolic_matrix([["a", 0], [0, "b"]], ["a", "b"])
->>> E2 = exceptional_set(symbolic_observability_matrix(D, symbolic_matrix([[1, 1]], ["a", "b"]), times=[0, 1]))
->>> [c.equations_text() for c in E2.components]
-[['a - b = 0']]
 
 References
 ----------
