@@ -1,55 +1,20 @@
 """Encoders and decoders: zoom-out (Section IV) and zoom-in (Section III) coders.
 
+The encoder (plant side) and the decoder (controller side) are separate objects that exchange
+only the message (a zoom-out bit, a tuple of bits for the redundant scheme, or a box index)
+and the acknowledgment; both run the same deterministic transition on their own copy of the
+coder state, so the decoder never sees the plant state.  Zoom-in (Section III,
+``eq:E_diff_equation`` and its variants): the bound ``E_R`` grows by ``θ_a``, ``θ_0`` or ``θ``
+(:class:`ZoomInConstants`) and the box quantizer is centred at the output estimate or at the
+origin.  Zoom-out (Section IV-A, ``eq:E_zoomout_update``, ``eq:Ek1_eta_bound``): the bound
+grows until (C1) and (C2) hold on the received times, in the modes ``consecutive``,
+``general`` and ``redundant``.
+
 Layer: ``model`` (float side), above :mod:`model.control.plant`, :mod:`model.control.quantizer`,
 :mod:`model.control.attackers`; uses :mod:`model.control.conditions` (growth constants) and
 :mod:`verify.observability.primitives` (exact rank for condition (C2)).
 
-The encoder (plant side) and the decoder (controller side) are separate objects
-that exchange **only** the message (a zoom-out bit ``Q_k(y_k)``, a tuple of such
-bits for the redundant scheme, or a box index ``q_k^ind``) and the
-acknowledgment.  Both run the same deterministic transition
-:func:`_advance` on their own copy of the coder state (bounds, stage, the
-controller estimate ``xhat``), driven by ``(message, received)`` only; the
-encoder additionally reads ``y_k`` to choose the message.  The decoder
-therefore never sees the plant state (tested in ``tests/model/control/test_coders.py``).
-
-Zoom-in (``eq:E_diff_equation`` and its variants).  With the rates
-``(θ_a, θ_0, θ)`` of :class:`ZoomInConstants` (the paper's names for all four
-schemes, :mod:`model.control.conditions`: ``(ϑ_a, ϑ, ϑ)`` for ``estimate-contractive``,
-``(φ_a, φ_0, φ)`` for ``origin-general``, ``(ϕ_a, ϕ, ϕ)`` for
-``origin-contractive``), ``E_{R,k+1} = θ_a E_{R,k}`` if DoS at ``k``;
-``θ_0 E_{R,k}`` else if ``k`` is the first zoom-in step or DoS occurred at
-``k-1``; ``θ E_{R,k}`` otherwise.  The
-quantizer box is ``|y - c| <= ||C R^{-1}|| E_{R,k}`` with ``c = C xhat_k``
-(estimate schemes) or ``c = 0`` and ``||C_cl R_cl^{-1}||`` (origin schemes).
-The controller is ``eq:controller`` with ``L_k = 0`` under DoS (``eq:L_def``) and
-``u_k = -K xhat_k``.
-
-Zoom-out (Section IV-A).  ``u_k = 0``, ``xhat_k = 0``;
-``E^x_{k+1} = (1 + kappa) ||A|| E^x_k`` (``eq:E_zoomout_update``), ``E^y_k =
-||C|| E^x_k``, the encoder sends ``Q_k(y_k) = [|y_k| > E^y_k]``.  When the decoder
-holds received times ``s_0 < ... < s_chi`` with ``Q = 0`` (C1) and
-``O({s_m})`` of full column rank (C2), it sets (``eq:Ek1_eta_bound``)
-``E_{s_chi+1} = ||A^{s_chi - s_0 + 1} O({s_m})^+|| E^y_{s_chi}``.  Modes:
-
-``consecutive``
-    the ``eta`` most recent times must be consecutive received zeros
-    (``thm:DoS_frequency_duration``, ``thm:DoS_duration``);
-``general``
-    the shortest suffix of all received zero times whose ``O({s_m})`` has full
-    column rank, decided by exact rank (:mod:`verify.observability.primitives`) on the
-    exact matrices of the system (the float matrices read as rationals when no
-    exact system is attached) -- the ``thm:prime`` path; the search looks at
-    most ``general_window`` received times back;
-``redundant``
-    the remark after ``thm:DoS_duration``: at every ``k`` the encoder sends
-    ``(Q_{k-eta+1}, ..., Q_k)`` and one received all-zero packet gives the bound.
-
-Combined scheme (``sec:Lyap_stability``): zoom-out, then zoom-in from
-``T_1 = s_chi + 1`` with ``xhat_{T_1} = 0`` (so ``e_{T_1} = x_{T_1}``) and
-``E_{R,T_1} = ||R|| E_{T_1}`` (``||R_cl|| E_{T_1}`` for the origin schemes, since
-``|z_{T_1}| = |x_{T_1}|``); ``N`` must be odd (``assump:odd``).  Zoom-in-only
-runs start with ``E_{R,0} = ||R|| E_0`` (``assum:initial_bound``).
+The coders in full: :doc:`/explanation/zoom-out` (section "Encoders and decoders").
 
 References
 ----------

@@ -1,83 +1,22 @@
 """The paper's growth constants and zoom-in sufficient conditions (Section III).
 
+The growth constants ``θ_a, θ_0, θ`` (``eq:theta_def_all``) of the four schemes
+(:class:`SchemeConstants`, built by :func:`scheme_constants`) and the zoom-in sufficient
+conditions of Section III: the quantization condition ``N > M ||CR^-1|| / (1 - ρ)``
+(``eq:N_cond``) and the DoS line ``ν_d < intercept + slope ν_f`` (``eq:DoS_cond``,
+``eq:DoS_cond_coro`` and the origin variants, :meth:`SchemeConstants.dos_line`) of
+``thm:state_conv``, ``coro:simle_case``, ``thm:state_conv_origin`` and
+``coro:simle_case_origin``; the code of ``dosbench thresholds``.  The paper's symbols are the
+code's names in every module (the table on the page).
+
 Layer: ``model`` (float side), above :mod:`model.control.transforms`.  numpy only.  The
 zooming-out conditions (``thm:DoS_frequency_duration``, ``thm:DoS_duration``)
 are exact and live in :func:`verify.dos.consecutive.zoom_out_bounds`; the one
 definition of the DoS constraints is :class:`verify.dos.models.DosConstraints`, which
 also validates the rates ``ν_d``, ``ν_f`` taken here.
 
-One vocabulary: the paper's symbols
------------------------------------
-Every scheme updates its error bound by ``E_{R,k+1} = θ_a E_{R,k}`` under DoS,
-``θ_0 E_{R,k}`` at the first step after DoS (or of zoom-in) and ``θ E_{R,k}``
-otherwise (``eq:E_diff_equation`` and its three variants), with
-``θ_0 = M_0 ρ + M ||CR^-1|| / N`` and ``θ = ρ + M ||CR^-1|| / N``
-(``eq:theta_def_all``).  The code uses these names for all four schemes
-(:class:`SchemeConstants`, :class:`model.control.coders.ZoomInConstants`,
-:class:`model.control.attackers.Observation`, :mod:`properties.checks`):
-
-=================  =========================  ============================================  ======================
-code name          symbol                     meaning                                       paper label
-=================  =========================  ============================================  ======================
-``theta_a``        ``θ_a``                    growth under DoS, ``||R A R^-1||``            ``eq:thetaa_def``
-``theta_0``        ``θ_0``                    first step after DoS, ``M_0 ρ + Δ``           ``eq:theta0_def``
-``theta``          ``θ``                      other steps, ``ρ + Δ``                        ``eq:theta_def``
-``rates(N)``       ``(θ_a, θ_0, θ)``          the three factors at level ``N``              ``eq:E_diff_equation``
-``M0``             ``M_0``                    ``sup_l ||R X^l R^-1|| / ρ^l``                ``eq:normcond1``
-``M``              ``M``                      ``sup_l ||R X^l L|| / ρ^l``                   ``eq:normcond2``
-``rho``            ``ρ``                      decay rate, ``ϱ(X) <= ρ < 1``                 ``eq:normcond_all``
-``CR_inv_norm``    ``||C R^-1||``             quantizer box scale                           ``eq:qe_y``
-``Delta(N)``       ``Δ = M ||CR^-1|| / N``    quantization part of ``θ_0``, ``θ``           ``eq:theta_def_all``
-``N_lower_bound``  ``M ||CR^-1|| / (1 - ρ)``  ``N`` must exceed it                          ``eq:N_cond``
-``period``         ``L`` of DESIGN.md         eigenvalue-ratio period (not the gain ``L``)  DESIGN.md fact 1
-=================  =========================  ============================================  ======================
-
-The schemes instantiate the symbols as follows (``X = A - LC`` or ``A_cl``):
-
-========================  ==========================  ==========  =========================  =========  =================
-scheme                    theorem                     ``θ_a`` is  ``ρ`` is                   ``M_0``    ``M`` is
-========================  ==========================  ==========  =========================  =========  =================
-``estimate-general``      ``thm:state_conv``          ``θ_a``     ``ρ``                      ``M_0``    ``M``
-``estimate-contractive``  ``coro:simle_case``         ``ϑ_a``     ``||R(A-LC)R^-1||``        1          ``||RL||``
-``origin-general``        ``thm:state_conv_origin``   ``φ_a``     ``ρ_cl``                   ``M_0^z``  ``M^z``
-``origin-contractive``    ``coro:simle_case_origin``  ``ϕ_a``     ``||R_cl A_cl R_cl^-1||``  1          ``||R_cl L_cl||``
-========================  ==========================  ==========  =========================  =========  =================
-
-With ``M_0 = 1`` the contractive rules have ``θ_0 = θ`` (``ϑ``, ``ϕ``; ``eq:theta_def_coro``,
-``eq:R_ALC_cond``).  For the origin schemes ``C``, ``R``, ``L`` are ``C_cl``, ``R_cl``, ``L_cl``.  The
-JSON of ``dosbench thresholds`` keeps the paper's per-scheme names
-(``theta_a``/``vartheta_a``/``phi_a``/``varphi_a``, ...); ``dosbench simulate``
-reports ``θ_a, θ_0, θ`` under its documented keys ``a``, ``first``, ``plain``.
-
-The quantization condition is ``N > M ||CR^-1|| / (1 - ρ)`` and the DoS
-condition ``θ (θ_0/θ)^ν_f (θ_a/θ)^ν_d < 1`` reads
-``ν_d < log(1/θ)/log(θ_a/θ) - log(θ_0/θ)/log(θ_a/θ) ν_f`` (slope 0 for the
-contractive schemes, where ``θ_0 = θ``).  As ``N -> infinity``:
-``ν_d < -log ρ/(log θ_a - log ρ) - log M_0/(log θ_a - log ρ) ν_f``.
-
-How ``rho``, ``M_0``, ``M`` are chosen (``eq:normcond_all``).  By default
-``rho = varrho(A - LC)`` (``varrho(A_cl)`` for the origin scheme), the
-smallest admissible decay rate, which is the paper's choice in Section V, and
-``M_0 = sup_l ||R X^l R^-1||/rho^l``, ``M = sup_l ||R X^l L||/rho^l`` are the
-smallest admissible constants.  With ``rho = varrho`` a sup may not be
-attained: the terms converge to the norm of the dominant spectral part, and the
-sup can be that limit.  :func:`norm_sup` therefore splits
-``X^l/rho^l = sum_i (lambda_i/rho)^l G_i`` into the dominant part (``|lambda_i|
-= rho``) and a tail bounded by ``sum |lambda_i/rho|^l ||G_i||``, and iterates
-until the tail is below ``rtol`` relative to the sup; it reports the ``l``
-where the sup is attained, or that it is only approached (``l -> infinity``).
-For the Section V batch reactor with ``R = V^-1`` of ``A`` the terms of
-``M_0`` increase to the norm of the dominant spectral part, so
-``M_0 = 2.9725`` is only approached as ``l -> infinity`` (no finite ``l``
-attains it), while ``M = ||RL||`` is attained at ``l = 0``.  The printed numbers
-decide the choice of ``rho``: the limit intercept ``-log rho/(log theta_a - log
-rho)`` equals the printed ``0.3042`` to four digits only for ``rho =
-varrho(A - LC)``, and with these sups the printed ``0.230`` comes out too
-(slopes within 0.3 %).
-A user ``rho`` above ``varrho`` makes the terms decay; then the sup is
-certified by submultiplicativity: once ``q = ||R X^m R^-1||/rho^m < 1``, every
-later term is at most ``q`` times one ``m`` steps earlier, so the sup is the
-maximum of the first ``m`` terms.
+The symbol table and the schemes: :doc:`/explanation/zoom-out` (section "The paper's growth
+constants and zoom-in sufficient conditions").
 
 References
 ----------

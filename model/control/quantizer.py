@@ -1,36 +1,15 @@
 """The box quantizer of Section III-B: ``N^{n_y}`` equal boxes of a hypercube.
 
+The hypercube ``{y : |y - c|_inf <= h}`` of ``eq:quantization`` (centre at the output estimate
+or at the origin) cut into ``N`` equal intervals per output coordinate: cells
+``floor((y_i - c_i + h) / w)`` clipped to ``{0, ..., N-1}`` (ties to the upper cell, the top
+face to cell ``N-1``), the one-to-one index ``1 + Σ_i j_i N^i``, and the centre of each box
+as the decoder's reconstruction (error at most ``h/N`` per coordinate).
+
 Layer: ``model`` (float side), bottom; numpy only.
 
-The hypercube ``{y : |y - c|_inf <= h}`` (``eq:quantization``; ``c = yhat_k`` and
-``h = ||C R^{-1}||_inf E_{R,k}`` for the schemes with centre at the output
-estimate, ``c = 0`` and ``h = ||C_cl R_cl^{-1}||_inf E^z_{R,k}`` for the schemes
-with centre at the origin) is cut into ``N`` equal intervals of width
-``w = 2h/N`` along each output coordinate.
-
-**Cells.**  Along coordinate ``i`` the cell number is
-``j_i = floor((y_i - c_i + h) / w)`` clipped to ``{0, ..., N-1}``.  Ties: a point
-on the boundary between two cells goes to the upper cell, except on the top face
-``y_i = c_i + h`` which belongs to cell ``N-1`` (the paper allows any choice).
-
-**Index (one-to-one map).**  ``index = 1 + sum_i j_i N^i`` (mixed radix, the
-first output coordinate least significant), so indices run over
-``{1, ..., N^{n_y}}`` and every index names exactly one box.
-
-**Centre.**  ``q_i = c_i + (j_i - (N-1)/2) w``.  For odd ``N`` the middle cell
-``j_i = (N-1)/2`` has centre exactly ``c_i`` (in floats too), which the Lyapunov
-argument of ``sec:Lyap_stability`` uses (small outputs are quantized to the
-centre).
-
-**Bound** ``eq:qe_y``: for ``y`` in the hypercube, ``|y - q|_inf <= h/N``; in
-floats the computed cell can be off by one rounding at a cell boundary, so the
-bound holds up to a few ulps of ``h`` (the tests use a relative slack of 1e-12).
-Points outside the hypercube (which ``lem:ERk_bound`` rules out, but a float
-simulation of an unstable case can produce) are saturated to the nearest
-boundary cell and reported by :func:`overflow`.
-
-All functions broadcast over leading axes: ``y`` and ``center`` have shape
-``(..., n_y)``, ``half_width`` shape ``(...)``.
+Cells, index, reconstruction and the error bound: :doc:`/explanation/zoom-out` (section "The box
+quantizer of Section III-B").
 
 References
 ----------

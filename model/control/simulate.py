@@ -1,53 +1,19 @@
 """Closed-loop simulation: plant + encoder + channel (attacker) + decoder/controller.
 
+Two entry points: :func:`simulate`, one trajectory step by step with separate
+:class:`~model.control.coders.Encoder` and :class:`~model.control.coders.Decoder` objects and
+any online attacker (which observes everything); :func:`simulate_batch`, many trajectories at
+once (numpy over the trajectory axis) for given initial states and patterns, agreeing with
+:func:`simulate`.  Patterns follow the convention of :mod:`verify.dos.models` (``σ(k) = 1``
+received; ``sigma=`` keyword only).  A run *converged* by :func:`verdict_converged`
+(``endpoint``: ``E_R`` below its value at the start of zoom-in; ``trend``: also a negative
+slope of ``log E_R``).
+
 Layer: ``model`` (float side), top; uses :mod:`model.control.coders`, :mod:`model.control.attackers`,
 :mod:`model.control.quantizer`.
 
-Two entry points:
-
-:func:`simulate`
-    one trajectory, step by step with separate :class:`~model.control.coders.Encoder`
-    and :class:`~model.control.coders.Decoder` objects and any online attacker
-    (which observes everything, :class:`~model.control.attackers.Observation`).
-:func:`simulate_batch`
-    many trajectories at once (numpy over the trajectory axis, no Python loop
-    over trajectories) for given initial states and given patterns ``σ``
-    (e.g. :func:`model.control.attackers.random_admissible_patterns`); zoom-out modes
-    ``consecutive`` and ``redundant``.  Agrees with :func:`simulate` (tested).
-
-Patterns follow the one convention of :mod:`verify.dos.models`: ``σ(k) = 1`` received,
-``0`` lost.  An explicit pattern is passed as ``sigma=`` (keyword only), so a
-caller cannot hand over an attack pattern by mistake.
-
-Per step ``k = 0, ..., steps-1`` both record ``x_k``, ``xhat_k``, ``u_k``,
-``q_k`` (NaN when nothing was decoded: DoS or zoom-out), the message index
-(box index in zoom-in, the bit ``Q_k(y_k)`` in zoom-out), ``sigma_k`` (1 =
-received), ``E_{R,k}`` (NaN during zoom-out), ``|e_{R,k}|_inf`` (``|R e_k|`` for the
-estimate schemes, ``|R_cl z_k|`` with ``z = [x; e]`` for the origin schemes; NaN
-during zoom-out) and the stage.  ``final_E_R`` is ``E_{R,steps}``.
-
-**Convergence (definition).**  A run *converged* when it did not diverge, the
-zoom-in stage was reached at ``T_1 < steps`` and the final bound is below the
-bound at the start of zoom-in (``E_{R,steps} < E_{R,T_1}``): the ``endpoint`` verdict,
-:data:`DEFAULT_VERDICT`, the one every command and the tightness searches use.  It is the
-verdict a theorem's condition guarantees: ``E_R`` follows ``eq:E_diff_equation``, so its
-growth over ``[T_1, T)`` depends only on the counts of the DoS pattern, and below the
-theorem's bound (less a finite-horizon margin, :func:`model.map.conservatism.finite_horizon_margin`)
-``E_{R,T} < E_{R,T_1}`` holds for every admissible pattern.  The ``trend`` verdict also asks
-for a negative least-squares slope of ``log E_R`` over the zoom-in steps
-(:func:`converged_from_bounds`); it has no such guarantee: an attacker that saves its slack
-and spends it in one late burst can make the slope positive while ``E_R`` fell by orders of
-magnitude (:func:`verdict_converged`, :mod:`model.map.conservatism`).  Since
-``|e_{R,k}| <= E_{R,k}`` (``lem:ERk_bound``), a decreasing ``E_R`` certifies that the
-estimation error decreases; the state then follows (proof of ``thm:state_conv``).
-A run *diverged* when ``x``, ``xhat`` or ``E_R`` became non-finite or exceeded
-``1e100`` in absolute value; it stops there and the result says at which step
-(:func:`simulate` returns the records up to that step; :func:`simulate_batch`
-fills the rest of that trajectory with NaN).
-
-Conventions of the paper: ``xhat_0 = 0``; ``L_k = 0`` under DoS (``eq:L_def``);
-``u_k = -K xhat_k`` (``eq:controller``), ``u = 0`` during zoom-out;
-``E_{R,0} = ||R|| E_0`` in zoom-in-only runs.
+The loop, the verdicts and their limits: :doc:`/explanation/zoom-out` (section "Closed-loop
+simulation").
 
 References
 ----------

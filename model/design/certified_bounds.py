@@ -1,79 +1,23 @@
 """Rigorous evaluation of the zoom-in bounds of Section III for an exact coder.
 
+For an exact coder (rational ``A, B, C``, gains ``K, L`` and transform ``R``, possibly
+Gaussian rational) and each scheme of ``thm:state_conv``, ``coro:simle_case``,
+``thm:state_conv_origin`` and ``coro:simle_case_origin``, returns rational upper bounds
+``θ_a, M_0, ρ, M, ||CR^-1||`` (:class:`CertifiedConstants`) that the proofs of
+``lem:ERk_bound`` and ``lem:ERk_conv`` accept: norms exact over Q (or enclosed in ``arb``
+balls for complex ``R``), the sups ``M_0, M`` of ``eq:normcond_all`` with a rigorous tail
+bound (:func:`sup_upper_bound`).  The DoS bound is then evaluated in interval arithmetic
+(:func:`nu_d_bound_enclosure`): the lower end of the ball is a proven bound; ``eq:N_cond`` is
+an exact comparison.
+
 Layer: ``model``, exact side.  Computes with python-flint only (``fmpq_mat`` for
 exact rational linear algebra, ``arb``/``acb`` balls for logarithms, square roots
 and eigenvalue enclosures); imports :mod:`verify` and, for the one list of schemes,
 :func:`model.control.conditions.check_scheme`.  :mod:`model.design.coder` finds a coder with
 floats; this module proves what that coder guarantees.
 
-What is proven
---------------
-The data are exact: ``A``, ``B``, ``C`` from the system file, the gains ``K``,
-``L`` and the transform ``R`` (``R_cl`` for the origin schemes) as rational
-matrices, ``R`` possibly with a rational imaginary part (Gaussian rationals).
-For every scheme of ``thm:state_conv``, ``coro:simle_case``,
-``thm:state_conv_origin`` and ``coro:simle_case_origin`` this module returns
-rational numbers ``θ_a, M_0, ρ, M, ||CR^-1||`` (:class:`CertifiedConstants`; the
-names of the symbol table in :mod:`model.control.conditions`) such that the coder whose
-error bound grows by ``θ_a`` under DoS, by ``θ_0 = M_0 ρ + Δ`` at the first step
-after DoS and by ``θ = ρ + Δ`` otherwise, ``Δ = M ||CR^-1|| / N``
-(``eq:E_diff_equation`` and its three counterparts), with the quantizer box
-``||C R^-1|| E_{R,k}``, satisfies the hypotheses of the theorem:
-
-* real ``R``: ``θ_a = ||R A R^-1||_inf``, ``||R L||``, ``||C R^-1||``,
-  ``||R (A-LC) R^-1||`` (and their origin counterparts) are computed **exactly**
-  over Q (max of absolute row sums of a rational matrix).  Complex ``R``: each
-  ``|z| = sqrt(re^2 + im^2)`` is enclosed in an ``arb`` ball and the rational
-  upper end is used.  The proofs of ``lem:ERk_bound`` and ``lem:ERk_conv`` only
-  use these numbers as upper bounds (``|R A R^-1 e| <= θ_a |e|``, quantization
-  error ``<= ||C R^-1|| E / N``), so upper bounds are admissible constants.
-* contractive schemes: ``eq:R_ALC_cond`` (``||R X R^-1|| < 1``) is decided
-  exactly; ``M_0 = 1``, ``ρ = ||R X R^-1||``, ``M = ||R L||`` (so ``θ_0 = θ``).
-* general schemes: ``rho`` is a rational number proven to be at least the
-  spectral radius of ``X = A - LC`` (``A_cl``) and below 1 (the eigenvalues of
-  the exact ``X`` are enclosed by flint's rigorous ``acb_mat.eig`` and, as a
-  cross-check, by the roots of its exact characteristic polynomial), and
-  ``M_0``, ``M`` are rational **upper bounds** of the sups of
-  ``eq:normcond_all`` (:func:`sup_upper_bound`), which the theorem allows (it asks
-  for ``M_0 >= sup``, ``M >= sup``).
-
-The DoS bound ``nu_d < log(1/θ)/log(θ_a/θ) - log(θ_0/θ)/log(θ_a/θ) nu_f``
-(``eq:DoS_cond``, ``eq:DoS_cond_coro``, ...) is then evaluated with these
-rationals in ``arb`` interval arithmetic (:func:`nu_d_bound_enclosure`): the
-lower end of the returned ball is a proven bound, every ``nu_d`` below it
-satisfies the theorem's condition.  ``N > M ||CR^-1|| / (1 - ρ)`` (``eq:N_cond``)
-is an exact rational comparison.
-
-The sup and its tail (:func:`sup_upper_bound`)
-----------------------------------------------
-For ``S = sup_{l >= 0} ||R X^l Y||_inf / rho^l`` let ``X = V diag(lambda) V^-1``
-(simple eigenvalues, enclosed rigorously: ``V`` is an ``acb_mat`` ball containing
-an eigenvector matrix ``V*`` and ``V^-1`` is computed in ball arithmetic, so it
-contains ``V*^-1``).  With ``mu_i = lambda_i / rho`` (``|mu_i| <= 1`` proven) and
-the rank-one matrices ``G_i = (R v_i)(w_i Y)``,
-
-``R X^l Y / rho^l = sum_i mu_i^l G_i``.
-
-Split the indices into a *dominant* group (``|mu_i| > 0.9``) and the rest
-(``|mu_i| <= r < 1``).  For every ``l >= m``
-
-``||R X^l Y|| / rho^l <= B_dom + sum_{rest} r_i^m ||G_i||``
-
-where ``B_dom`` bounds ``||sum_dom mu_i^l G_i||`` for all ``l``: ``||G_1||`` for one
-real dominant eigenvalue (``|mu_1|^l <= 1``); for one conjugate pair
-``mu, conj(mu)`` the sum is ``|mu|^l 2 Re(e^{i psi} G)`` for some phase ``psi``,
-and ``sup_psi max_j sum_k |2 Re(e^{i psi} G_jk)| = max_j max_{s in {+-1}^k}
-|sum_k s_k 2 G_jk|`` (``|x| = max_s s x`` termwise, then ``sup_psi Re(e^{i psi} z)
-= |z|``), an exact finite maximum; otherwise ``sum_dom ||G_i||``.  The terms with
-``l < m`` are computed exactly over Q (in ``arb`` balls beyond
-:data:`EXACT_TERMS` terms), and ``S <= max(max_{l<m} term_l, B_dom + tail_m)``.
-``m`` is chosen so that ``tail_m`` is below ``1e-15`` of the sup, which makes the
-bound tight when the sup is attained and when it is only approached
-(``l -> infinity``, like ``M_0`` for the Section V batch reactor).
-
-The data-rate sum (:func:`unstable_log2_sum`) encloses
-``sum_{|lambda_i| >= 1} log2 |lambda_i(A)|`` from the roots of the exact
-characteristic polynomial (``fmpz_poly.complex_roots``, rigorous isolation).
+What is proven and the tail bound: :doc:`/explanation/certified-bounds` (section "Rigorous
+evaluation of the zoom-in bounds of Section III for an exact coder").
 
 References
 ----------
@@ -92,13 +36,6 @@ A scalar plant ``x+ = 2x + u``, ``y = x``, ``L = 3/2``, ``R = 1``: ``A - LC = 1/
 >>> one = fmpq_mat([[1]])
 >>> c = certify_constants("estimate-contractive", A=fmpq_mat([[2]]), B=one, C=one,
 ...                       K=fmpq_mat([["3/2"]]), L=fmpq_mat([["3/2"]]), R=GaussianMatrix(one))
->>> c.theta_a, c.M0, c.rho, c.M, c.CR_inv_norm
-(2, 1, 1/2, 3/2, 1)
->>> c.Delta(30), c.rates(30)
-(1/20, (2, 11/20, 11/20))
->>> b = nu_d_bound_enclosure(c, 30, 0)
->>> round(float(b.mid()), 11), float_up(b) - float_down(b) < 1e-15
-(0.46308623251, True)
 """
 
 from __future__ import annotations

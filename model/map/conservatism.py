@@ -1,5 +1,17 @@
 """Conservatism map: the paper's sufficient ν_d bounds, what the closed loop survives, the data-rate limit.
 
+Section V of the paper measures how conservative the sufficient conditions are with two
+simulated points per figure; a map does it over a grid of quantization levels ``N`` and
+frequency bounds ``ν_f``.  For every grid point, scheme and attacker
+(:func:`compute_point`, planned by :func:`plan_map`, gathered by :func:`assemble`) it reports the
+theorem's sufficient bound ``nu_d_sufficient`` (``eq:DoS_cond``, ``eq:DoS_cond_coro`` and the
+origin variants), the zoom-out conditions ``nu_d_zoom_out`` and ``nu_d_guaranteed``
+(``thm:DoS_duration``, ``thm:DoS_frequency_duration``), a designed coder's bound
+``nu_d_designed`` (certified), the data-rate limit ``nu_d_data_rate`` and the empirical
+threshold (:func:`empirical_threshold`: a bisection, ``split`` dyadic values at a time, for
+the largest ``ν_d`` at which every trajectory converges).  A failure below the bound, beyond
+the finite-horizon margin, is a counterexample to a theorem (:func:`classify_failures`).
+
 Layer: ``model`` (float side), top: uses :mod:`model.control.conditions` (the closed-form
 bounds, the code of ``dosbench thresholds``), :mod:`verify.dos.consecutive` (the
 zoom-out conditions), :mod:`model.design.certified_bounds` and :mod:`model.design.coder` (designed
@@ -9,103 +21,7 @@ No Dask here: :func:`compute_point` is a plain function on plain data, and the
 ``dosbench map`` command decides where it runs (in-process, a ``LocalCluster``, a
 remote scheduler).
 
-Section V of the paper: "through simulation results, we see how conservative the
-obtained sufficient conditions are", with two simulated points per figure.  A map
-does it over a grid of quantization levels ``N`` and DoS frequency bounds ``ν_f``.
-For every grid point, scheme and attacker it reports
-
-``nu_d_sufficient``
-    the theorem's bound ``ν_d < intercept + slope ν_f`` at ``N``
-    (:meth:`model.control.conditions.SchemeConstants.dos_line`, ``eq:DoS_cond`` /
-    ``eq:DoS_cond_coro`` and the origin variants; None when ``N`` fails the
-    quantization condition ``eq:N_cond``, or for a general scheme without a
-    frequency bound, which its theorem assumes; a value ``<= 0`` guarantees nothing,
-    and ``empirical_minus_sufficient`` is then None);
-``nu_d_zoom_out``, ``nu_d_guaranteed``
-    the zoom-out conditions the combined coder also needs (``thm:DoS_duration``:
-    ``ν_d < 1/η``; ``thm:DoS_frequency_duration``: ``ν_d < 1 − (η−1) ν_f``; either
-    suffices, :func:`verify.dos.consecutive.zoom_out_bounds`), and the smaller of the two
-    bounds: below ``nu_d_guaranteed`` the paper proves convergence;
-``nu_d_designed``, ``nu_d_designed_certified``
-    the same for a designed coder (a ``dosbench design`` file, :class:`DesignedCoder`):
-    its constants ``θ_a, M_0, ρ, M, ||CR^-1||`` do not depend on ``N`` (only
-    ``Δ = M ||CR^-1|| / N`` does), so the bound is recomputed at every grid ``N`` with
-    its ``R`` (and ``K``, ``L``): in floats by the same
-    :func:`model.control.conditions.scheme_constants` as the paper's coder, and proven
-    (:func:`model.design.certified_bounds.certify_constants` once per file, then the lower end
-    of :func:`model.design.certified_bounds.nu_d_bound_enclosure` at each ``(N, ν_f)``);
-``nu_d_data_rate``
-    ``1 − Σ log2|λ_u| / (p log2 N)`` (:func:`model.design.coder.data_rate_limit`): no coder
-    sending ``p log2 N`` bits per received step stabilises at a larger ``ν_d``;
-the empirical threshold
-    the largest ``ν_d`` at which every one of ``K`` trajectories converges under the
-    attacker, bracketed: ``[empirical_lo, empirical_hi]`` with ``empirical_lo``
-    converging and ``empirical_hi`` not (:func:`empirical_threshold`).
-
-The empirical threshold (:func:`empirical_threshold`)
------------------------------------------------------
-The attacker obeys ``Φ_d(k) <= Π_d + ν_d k`` and (unless ``ν_f`` is None)
-``Φ_f(k) <= Π_f + ν_f k`` (:class:`verify.dos.models.DosConstraints`).  The search starts from the bracket ``[0, 1]``
-(both ends evaluated) and is a bisection evaluated ``split`` values at a time: with
-``split + 1 = 2^j`` each round runs the ``split`` dyadic points inside the current
-bracket in one :func:`~model.control.simulate.simulate_batch` call (``K · split``
-trajectories, each with its own ``ν_d``), and the new bracket is the step from the
-last converging to the first non-converging value.  When the verdict is monotone in
-``ν_d`` this visits the points bisection would (and more) and ends on the same dyadic
-bracket of width ``2^-iterations`` whenever ``j`` divides ``iterations``; ``monotone``
-says whether every verdict seen is consistent with one switch.  Values are exact
-dyadic rationals; reports show them as floats and exactly (``"p/q"``).
-
-The verdict
------------
-A trajectory *converges* by one of two finite-horizon verdicts, both
-:func:`model.control.simulate.converged_from_bounds` (the definition of ``dosbench simulate``;
-``|e_R| <= E_R``, ``lem:ERk_bound``, makes ``E_R`` the quantity the theorems are about):
-
-``endpoint`` (default)
-    applied to the two points ``E_{R,T_1}``, ``E_{R,T}``: no divergence, zoom-in
-    reached, ``E_{R,T} < E_{R,T_1}``;
-``trend``
-    applied to the whole zoom-in record: also a negative least-squares slope of
-    ``log E_R``.
-
-Why ``endpoint``: ``E_R`` follows ``eq:E_diff_equation`` exactly, so its growth over
-``[T_1, T)`` depends only on the counts of the pattern, and the theorem's condition
-bounds it.  With ``M = T − T_1`` steps, at most ``Π_d + ν_d T`` attacks and at most
-``Π_f + ν_f T + 1`` steps paying ``θ_0`` (the first zoom-in step and one after each DoS
-interval), ``log(E_{R,T}/E_{R,T_1}) <= M log θ + (Π_d + ν_d T) log(θ_a/θ) + (Π_f + 1 +
-ν_f T) log(θ_0/θ)``.  Substituting the bound ``b`` (``log θ + b log(θ_a/θ) + ν_f
-log(θ_0/θ) = 0``) this is ``< 0`` whenever ``ν_d < b − δ`` with
-:func:`finite_horizon_margin`
-``δ = (Π_d log(θ_a/θ) + (Π_f + 1) log(θ_0/θ) + T_1 |log θ|) / (T log(θ_a/θ))``
-(the ``θ_0`` term vanishes for the contractive schemes).  So below ``b − δ`` the
-``endpoint`` verdict *must* say "converges" for every admissible pattern: a failure
-there (:func:`classify_failures`, column ``violations``) is a counterexample -- to
-the theorem, or to the implementation (an attacker breaking its constraints, a coder
-using other rates); so is a breach of ``|e_R| <= E_R`` at any ``ν_d``
-(``bound_breaches``), and a run that never reaches zoom-in although the zoom-out
-stage's time bound -- the time the growing range ``E^x_k`` needs to capture ``x_0``
-plus the zoom-out theorem's bound from there (:func:`classify_failures`) -- lies inside
-the horizon.  Failures inside the band
-``[b − δ, b)`` are finite-horizon effects and are counted separately
-(``failures_below_bound``).  The ``trend`` verdict has no such guarantee: an
-attacker that saves its slack while ``E_R`` falls fast and then spends it in one burst
-leaves a record whose least-squares slope is positive although ``E_{R,T}`` is far below
-``E_{R,T_1}`` (measured: batch reactor, ``estimate-general``, ``N = 71``,
-``ν_f = 0.02``, ``ν_d = 45/256 ≈ 0.176`` below the bound 0.190: ``E_R`` from 264 down
-to ``e^-24`` at ``k ≈ 400``, up to ``e^3`` after a 70-step burst, ``1.3e-5`` at
-``T = 1000``, slope ``+0.005``).
-
-Honest limits.  Both verdicts are finite-horizon ones, the attacker is one strategy
-(``eq:DoS_rule``, greedy during zoom-out, or the look-ahead attacker), and ``K``
-initial states are a sample.  So the empirical threshold is an upper estimate of what
-*this* attacker needs, not of what every admissible attacker achieves.
-
-Reproducibility.  The ``K`` initial states of a point are drawn uniformly from
-``[-1, 1]^n`` (``[-E_0, E_0]^n`` without zoom-out) by a generator seeded from the
-point's parameters (:func:`point_seed`), shared by all schemes and attackers of the
-point; everything else is deterministic, so a point's result does not depend on
-where or in which order it runs.
+The verdict, the threshold search and what the map shows: :doc:`/explanation/conservatism`.
 
 References
 ----------
