@@ -343,7 +343,7 @@ def check_dos_bounds(nu_d: Any, nu_f: Any = None) -> tuple[float, float]:
 class SchemeConstants(SchemeKind):
     """The N-independent constants of one scheme, and the conditions as functions of N.
 
-    Names follow the paper (module docstring table): the rule is ``θ_a``,
+    Names follow the paper (the table on :doc:`/explanation/zoom-out`): the rule is ``θ_a``,
     ``θ_0 = M_0 ρ + M ||CR^-1||/N``, ``θ = ρ + M ||CR^-1||/N`` for every scheme.
 
     Attributes

@@ -65,19 +65,20 @@ __all__ = [
 
 VERDICTS = ("endpoint", "trend")
 """Convergence verdicts of a trajectory: ``trend`` (:func:`converged_from_bounds` on the
-whole zoom-in record) and ``endpoint`` (on its two ends); see the module docstring."""
+whole zoom-in record) and ``endpoint`` (on its two ends); see
+:doc:`/explanation/zoom-out`."""
 
 DEFAULT_VERDICT = "endpoint"
 """The verdict of ``SimulationResult.converged``, ``BatchResult.converged``, ``dosbench
-simulate``, ``dosbench map`` and the tightness searches (module docstring: the one a
-theorem's condition guarantees)."""
+simulate``, ``dosbench map`` and the tightness searches (the one a theorem's condition
+guarantees: :doc:`/explanation/zoom-out`)."""
 
 DIVERGENCE_LIMIT = 1e100
 
 
 @dataclass
 class SimulationResult:
-    """Per-step records of one run (arrays of length ``steps``; see the module docstring).
+    """Per-step records of one run (arrays of length ``steps``).
 
     Attributes
     ----------
@@ -99,7 +100,7 @@ class SimulationResult:
     final_E_R : float
         ``E_{R,steps}``.
     converged, diverged : bool
-        ``converged`` by :data:`DEFAULT_VERDICT` (module docstring).
+        ``converged`` by :data:`DEFAULT_VERDICT`.
     diverged_step : int or None
     x_final : numpy.ndarray
         ``x_steps``.
@@ -158,7 +159,7 @@ class BatchResult:
 
 
 def converged_from_bounds(E_R: np.ndarray, T1, final_E_R, diverged) -> np.ndarray:
-    """The ``trend`` verdict of the module docstring (vectorized over runs).
+    """The ``trend`` verdict, vectorized over runs (:doc:`/explanation/zoom-out`).
 
     ``E_R`` has shape ``(runs, steps)`` (NaN outside zoom-in), ``T1`` shape
     ``(runs,)`` with ``-1`` or ``None`` when zoom-in was never reached.

@@ -67,7 +67,7 @@ def zoom_out_bound(eta: int | None, nu_f: Fraction | None) -> Fraction | None:
 def finite_horizon_margin(sc, N: int, nu_f: Fraction | None, *, Pi_d, Pi_f, steps: int,
                           T1: int) -> float:
     """``δ``: below ``b − δ`` a run of ``steps`` steps from zoom-in at ``T1`` must end with
-    ``E_{R,T} < E_{R,T_1}`` (module docstring, "The verdict").
+    ``E_{R,T} < E_{R,T_1}`` (:doc:`/explanation/conservatism`, "The verdict").
 
     >>> from model.control.conditions import scheme_constants
     >>> c = scheme_constants("estimate-contractive", A=[[2.0]], B=[[1.0]], C=[[1.0]],
@@ -84,7 +84,7 @@ def finite_horizon_margin(sc, N: int, nu_f: Fraction | None, *, Pi_d, Pi_f, step
 def classify_failures(r: EmpiricalThreshold, sc, N: int, nu_f: Fraction | None, *,
                       sufficient: float | None, guaranteed: float | None, eta: int | None,
                       Pi_d, Pi_f) -> dict:
-    """Which non-converging evaluations contradict the paper (module docstring, "The verdict").
+    """Which non-converging evaluations contradict the paper (:doc:`/explanation/conservatism`, "The verdict").
 
     Returns ``{"failures_below_bound": int, "violations": [dict], "bound_breaches": int}``:
     evaluations at ``ν_d < guaranteed`` (``min(sufficient, zoom-out bound)``) with a

@@ -267,7 +267,7 @@ class MapPlan:
                          settings=self.settings)
 
     def closed_form(self, N: int, nu_f: Fraction | None) -> dict:
-        """The closed-form columns of a grid point (module docstring)."""
+        """The closed-form columns of a grid point (:doc:`/explanation/conservatism`)."""
         out: dict[str, Any] = {"nu_d_data_rate": self.data_rate[N]}
         zo = zoom_out_bound(self.eta, nu_f) if self.settings.zoom_out else None
         for scheme in self.schemes:

@@ -239,7 +239,7 @@ def hidden_state(A: Any, C: Any, varpi: int, mode: str, *,
     """A certificate ``(prefix, cycle, x0)`` that the pair is not observable under ``varpi``, or None.
 
     None *proves* "observable (reconstructable) under ``varpi``": the residue-layer
-    enumeration of the module docstring is exhaustive.  A returned certificate has passed
+    enumeration (:doc:`/explanation/certificates`) is exhaustive.  A returned certificate has passed
     :func:`check_certificate`.  ``probe=False`` skips the quick depth-first probe (the
     exhaustive layers alone; the tests compare both with the oracles).
 
@@ -341,7 +341,7 @@ def _probe(F: list, period: int, step: int, start: flint.fmpq_mat) -> tuple[list
 
 def _layers(F: list, period: int, step: int, start: flint.fmpq_mat,
             varpi: int) -> tuple[list[int], Any] | None:
-    """The exhaustive residue-layer enumeration of the module docstring."""
+    """The exhaustive residue-layer enumeration (:doc:`/explanation/certificates`)."""
     layers: list[dict[tuple, tuple[flint.fmpq_mat, list[int]]]] = [{} for _ in range(period)]
     layers[0][_key(start)] = (start, [0])
     states = 0

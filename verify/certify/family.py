@@ -90,7 +90,7 @@ def check_family_document(doc: dict, *, notes: list[str] | None = None,
                           check_max_varpi: bool = True, status: dict | None = None) -> list[str]:
     """Problems with a family document (empty list = every checked claim holds).
 
-    See the module docstring for what is established.  ``notes`` receives the claims that are
+    What is established: :doc:`/explanation/certificates`.  ``notes`` receives the claims that are
     informational or were not checked.  ``status`` (a dict) receives ``complete``: True when
     the exceptional set was shown complete -- one parameter: the document claims it and (4)
     checked it; several: (6) -- and ``complete_reason`` (why not, else None),

@@ -4,7 +4,7 @@ and the answer at a point by the residue-layer enumeration.
 
 Layer: ``verify.certify`` (imports :mod:`verify.certify.certificate` and the exact primitives;
 nothing of :mod:`verify.family.decide`).  The proofs (grid tests, the ``Q_m`` formulas, the chain
-matrices of Theorem B) are in the docstring of :mod:`verify.certify.family`, claims (2)-(6).
+matrices of Theorem B) are on :doc:`/explanation/certificates` (the re-check of a family document, claims (2)-(6)).
 
 Examples
 --------

@@ -159,7 +159,8 @@ def _given(**values: Any) -> dict:
 
 def zoom_out_bounds(eta: int, *, Pi_d: Any = None, nu_d: Any = None, Pi_f: Any = None,
                     nu_f: Any = None) -> tuple[ZoomOutBound, ZoomOutBound]:
-    """``thm:DoS_frequency_duration`` and ``thm:DoS_duration`` for ``η``, exact (module docstring).
+    """``thm:DoS_frequency_duration`` and ``thm:DoS_duration`` for ``η``, exact
+    (:doc:`/explanation/duration-frequency`).
 
     Parameters
     ----------

@@ -283,7 +283,7 @@ State = tuple  # (s_d or None, s_f or None, run)
 
 @dataclass(frozen=True)
 class DosConstraints:
-    """Constraints on DoS patterns; ``None`` means "not constrained" (module docstring).
+    """Constraints on DoS patterns; ``None`` means "not constrained" (:doc:`/explanation/decision`).
 
     Parameters
     ----------
@@ -428,7 +428,7 @@ class DosConstraints:
         return ((0, lost), received) if lost is not None else (received,)
 
     def dominates(self, a: State, b: State) -> bool:
-        """Whether every continuation allowed from ``b`` is allowed from ``a`` (module docstring)."""
+        """Whether every continuation allowed from ``b`` is allowed from ``a`` (:doc:`/explanation/decision`)."""
         if a[0] is not None and a[0] < b[0]:
             return False
         if a[1] is not None and a[1] < b[1]:
@@ -504,7 +504,7 @@ def _int_arg(value: Any, name: str, minimum: int = 0, maximum: int | None = None
 def bounded_runs(varpi: int) -> nx.DiGraph:
     """At most ``varpi`` consecutive losses (``assump:consecutiveDOS``), as a finite automaton.
 
-    The slack automaton of ``DosConstraints(varpi=varpi)`` (module docstring):
+    The slack automaton of ``DosConstraints(varpi=varpi)`` (:doc:`/explanation/decision`):
     node ``r`` is the length of the current run of losses (``0 <= r <= varpi``);
     start ``0``.  ``σ(0)`` may be 0.
 

@@ -289,7 +289,7 @@ def _nmod_matrix(coeffs: list[list[list[int]]], rows: int, cols: int, m: int, q:
 def modular_rank(entries: Sequence[Sequence[Any]], m: int, q: int) -> int:
     """Rank over ``F_q`` of the image of ``M`` under ``ω ↦ h`` (``h`` of order ``m``).
 
-    A lower bound for the rank over ``Q(ω_m)`` (see the module docstring); equal to it
+    A lower bound for the rank over ``Q(ω_m)`` (:doc:`/explanation/decision`); equal to it
     for all but finitely many primes ``q``.
 
     Examples

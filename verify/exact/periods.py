@@ -163,7 +163,7 @@ def _degree_bound(dg: int, dh: int, same: bool) -> int:
 def candidate_orders(f: flint.fmpz_poly) -> set[int]:
     """A finite set of integers ``m >= 2`` containing every order of a root-of-unity ratio.
 
-    Step 1 of the module docstring: ``f`` squarefree with ``f(0) != 0``.
+    Step 1 of the proof (:doc:`/explanation/decision`): ``f`` squarefree with ``f(0) != 0``.
 
     Examples
     --------
@@ -293,7 +293,7 @@ def _prime_factors(m: int) -> list[int]:
 def pairs_of_order(f: flint.fmpz_poly, m: int, _cache: dict | None = None) -> int:
     """``ν(m)``: the number of pairs of roots of ``f`` whose ratio has order exactly ``m``.
 
-    Exact (step 2 of the module docstring): ``Σ_{d | m, m/d squarefree} μ(m/d) π(d)``.
+    Exact (step 2 of the proof, :doc:`/explanation/decision`): ``Σ_{d | m, m/d squarefree} μ(m/d) π(d)``.
 
     Examples
     --------

@@ -36,7 +36,8 @@ __all__ = [
 
 
 class EssentialReceptions:
-    """At most ``ϖ`` consecutive losses, every reception but the last essential (module docstring).
+    """At most ``ϖ`` consecutive losses, every reception but the last essential
+    (:doc:`/explanation/worst-time`).
 
     The sub-automaton of the bounded-runs automaton that :func:`worst_case_time`
     explores (Theorem 1): state ``(a, r)`` with ``r`` the current run of losses and

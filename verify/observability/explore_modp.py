@@ -50,7 +50,7 @@ class _BadPrime(Exception):
 
 
 class RunsModP:
-    """The post-reception exploration of the module docstring over ``F_p``.
+    """The post-reception exploration over ``F_p`` (:doc:`/explanation/worst-time`).
 
     A state is ``(W, a)``: ``W`` as an ``n x n`` reduced row echelon form over ``F_p``
     (its rows span ``W``, zero rows below), ``a`` the run before its last reception.

@@ -60,7 +60,7 @@ MEMORY_EVERY = 1024
 
 
 class StateEncoding:
-    """The time-invariant linear recursion of the module docstring for one mode."""
+    """The time-invariant linear recursion for one mode (:doc:`/explanation/worst-time`)."""
 
     def __init__(self, A: flint.fmpq_mat, C: flint.fmpq_mat, mode: str):
         if mode not in MODES:

@@ -450,7 +450,7 @@ class RationalArrangement:
 
 
 def gap_search(arrangement, L: int, step: int, counter: SearchCounter | None = None) -> list[int] | None:
-    """Stage-3 search (rules 1-4 of the module docstring) in any arrangement ``{U_a = ker E_a}``.
+    """Stage-3 search (rules 1-4 of :doc:`/explanation/scale`) in any arrangement ``{U_a = ker E_a}``.
 
     Contract, for an *arbitrary* arrangement of ``L`` subspaces (rules 2-4 use no
     rotation property): the result is a residue set ``R ∋ 0`` whose first gap

@@ -267,7 +267,7 @@ def _root_groups(factors: list[tuple[flint.fmpz_poly, int]], period: int, K: int
     ``factors[0]`` first, in ``complex_roots`` order, then those of ``factors[1]``, ...),
     ``owner[i]`` the index of its factor, and ``groups`` a list of ``(members, exps)``, one
     per class, with ``roots[i] / roots[members[0]] = e^{2πi exps[i]/period}`` exactly (the
-    argument of the module docstring).
+    argument of :doc:`/explanation/scale`).
     """
     roots: list[flint.acb] = []
     owner: list[int] = []

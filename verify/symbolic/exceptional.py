@@ -1,7 +1,7 @@
 """Exceptional parameter sets: where the rank of a matrix over Q(p) drops below its generic rank.
 
 For the generalized observability matrix ``O({s_m})`` (``eq:Obs_matrix_DoS``) or ``O_σ(k)``
-(Section IV-B3) of a family (a :class:`ParametricSystem`), this module computes exactly the
+(Section IV-B3) of a family (a :class:`~verify.systems.parametric.ParametricSystem`), this module computes exactly the
 generic rank ``r = rank_{Q(p)} O``, the exceptional set ``E = {p real in the box : O(p)
 defined, rank O(p) < r}`` and the rank at any point, rational or real algebraic.  Generic ranks
 and the gcd ``D_r`` of the ``r x r`` minors are Theorems 1 and 2 of
