@@ -47,7 +47,7 @@ stops converging (model.design.coder.design_tightness, through model.control.tig
 under eq:DoS_rule (rule18) and the look-ahead attacker, with zoom-out on (the
 combined coder: above the zoom-out cap, nu_d < 1/eta of thm:DoS_duration, it
 is not guaranteed, and the runs say where it really stops) and zoom-in only
-(from |x0| <= E0, what the zoom-in bound assumes).  It is skipped when the
+(from ``|x0| <= E0``, what the zoom-in bound assumes).  It is skipped when the
 search was stopped.
 
 JSON keys: system, scheme, theorem, N, objective, nu_d, nu_f, free, zoom_out,
@@ -100,7 +100,7 @@ def add_arguments(parser) -> None:
     add_seed(parser, note="of the random starts; default 0")
     parser.add_argument("--method", default="hybrid", choices=SEARCH_METHODS,
                         help="local optimiser (default hybrid: L-BFGS-B on a smooth surrogate, then "
-                             "Nelder-Mead; see README for the comparison)")
+                             "Nelder-Mead; the docs' benchmarks page compares them)")
     parser.add_argument("--restarts", default="40", metavar="K",
                         help="Nelder-Mead restarts per start, at most (default 40, 5 in the hybrid "
                              "method; a start also ends when a restart gains less than 1e-7)")
