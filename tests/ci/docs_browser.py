@@ -3,11 +3,14 @@
 ``python tests/ci/docs_browser.py docs/_build/html`` serves the site on a free local port
 (``http.server``, loopback only) and opens it in headless Chromium through selenium. On the
 index, one tutorial page (the first under ``tutorials/``, else the index's first toctree link),
-the CLI reference, the API reference and the first page that has figures, it checks:
+the CLI reference, the API reference and every page that has figures (an ``<img>`` in its
+HTML: the tutorials, how-tos and explanations that show ``docs/figures/*.png``), it checks:
 
 * the page renders: HTTP 200, a ``<title>`` naming dosbench, an ``<h1>``, no "404";
 * every internal link resolves: its page answers 200 and its ``#fragment`` is an ``id`` there;
-* every ``<img>`` loaded: ``complete`` and ``naturalWidth > 0``.
+* every ``<img>`` loaded: each is made eager and scrolled into view, and must then be
+  ``complete`` with ``naturalWidth > 0`` (a missing or corrupt PNG has ``naturalWidth`` 0);
+* some page has figures at all (the site shows figures since issue 24; none is a problem).
 
 Exit status 1 with one line per problem; 0 with a summary otherwise.
 """
@@ -26,10 +29,11 @@ import urllib.request
 from pathlib import Path
 
 from selenium import webdriver
+from selenium.common.exceptions import TimeoutException
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.support.ui import WebDriverWait
 
-__all__ = ["main"]
+__all__ = ["main", "pages_to_check", "figure_pages", "check_page"]
 
 
 class _Quiet(http.server.SimpleHTTPRequestHandler):
@@ -70,8 +74,20 @@ def fetch(url: str, cache: dict[str, tuple[int, str]]) -> tuple[int, str]:
     return cache[url]
 
 
+def figure_pages(root: Path) -> list[str]:
+    """The pages with an ``<img>`` in their HTML, relative to the site root, sorted."""
+    found = []
+    for path in sorted(root.rglob("*.html")):
+        rel = path.relative_to(root).as_posix()
+        if rel.startswith("_") or rel in ("genindex.html", "py-modindex.html", "search.html"):
+            continue
+        if re.search(r"<img\b", path.read_text(encoding="utf-8", errors="replace")):
+            found.append(rel)
+    return found
+
+
 def pages_to_check(root: Path) -> dict[str, str]:
-    """role -> path relative to the site root."""
+    """role -> path relative to the site root (every page with figures is a role of its own)."""
     pages = {"index": "index.html"}
     tutorials = sorted(p for p in (root / "tutorials").glob("*.html")) \
         if (root / "tutorials").is_dir() else []
@@ -85,14 +101,8 @@ def pages_to_check(root: Path) -> dict[str, str]:
             pages["tutorial (first toctree link)"] = first.group(1)
     pages["CLI reference"] = "reference/cli.html"
     pages["API reference"] = "reference/api.html"
-    for path in sorted(root.rglob("*.html")):
-        rel = path.relative_to(root).as_posix()
-        if rel.startswith("_") or rel in pages.values() or \
-                rel in ("genindex.html", "py-modindex.html", "search.html"):
-            continue
-        if re.search(r"<img\b", path.read_text(encoding="utf-8", errors="replace")):
-            pages["page with figures"] = rel
-            break
+    for number, rel in enumerate((r for r in figure_pages(root) if r not in pages.values()), 1):
+        pages[f"page with figures {number}"] = rel
     return pages
 
 
@@ -124,6 +134,14 @@ def check_page(driver, base: str, role: str, rel: str, cache: dict) -> tuple[lis
         elif fragment and text and not re.search(
                 r'\bid="' + re.escape(urllib.parse.unquote(fragment)) + '"', text):
             problems.append(f"{role} {rel}: link {href}: no id {fragment!r} on that page")
+    # lazy images load only near the viewport: make every image eager and visit it, then wait
+    driver.execute_script(
+        "for (const i of document.images) { i.loading = 'eager'; i.scrollIntoView(); }")
+    try:
+        WebDriverWait(driver, 30).until(lambda d: d.execute_script(
+            "return Array.from(document.images).every(i => i.complete)"))
+    except TimeoutException:
+        pass                            # reported below, image by image
     images = driver.execute_script(
         "return Array.from(document.images).map(i => [i.currentSrc || i.src, i.complete,"
         " i.naturalWidth])")
@@ -143,12 +161,18 @@ def main(argv: list[str]) -> int:
     problems, cache, summary = [], {}, []
     try:
         pages = pages_to_check(root)
-        if "page with figures" not in pages:
-            summary.append("no page with figures yet")
+        with_figures = figure_pages(root)
+        if not with_figures:
+            problems.append("no page has figures (an <img>): docs/figures/*.png are not shown")
+        images_checked = 0
         for role, rel in pages.items():
             found, links, images = check_page(driver, base, role, rel, cache)
             problems += found
-            summary.append(f"{role} ({rel}): {links} internal links, {images} images")
+            images_checked += images
+            if not role.startswith("page with figures"):
+                summary.append(f"{role} ({rel}): {links} internal links, {images} images")
+        summary.append(f"{len(with_figures)} pages with figures ({', '.join(with_figures)}), "
+                       f"{images_checked} images checked")
     finally:
         driver.quit()
         server.shutdown()
