@@ -331,15 +331,16 @@ def test_norm_sup_complex_dominant_pair_agrees_with_naive_oracle(angle, seed):
 
 
 def test_the_vocabulary_table_names_real_attributes():
-    """Every code name of the symbol table in the model.control.conditions docstring exists on
+    """Every code name of the symbol table (docs/explanation/zoom-out.md, "One vocabulary") exists on
     SchemeConstants (or, for the per-N rule, on model.control.coders.ZoomInConstants)."""
     import re as _re
-
-    import model.control.conditions as mc
     from model.control.coders import ZoomInConstants
 
-    table = mc.__doc__.split("One vocabulary", 1)[1].split("The schemes instantiate", 1)[0]
-    names = _re.findall(r"^``(\w+)(?:\(N\))?``", table, flags=_re.M)
+    from pathlib import Path
+
+    page = Path(__file__).resolve().parents[3] / "docs" / "explanation" / "zoom-out.md"
+    table = page.read_text().split("One vocabulary", 1)[1].split("The schemes instantiate", 1)[0]
+    names = _re.findall(r"^\| `(\w+)(?:\(N\))?` \|", table, flags=_re.M)
     assert {"theta_a", "theta_0", "theta", "M0", "M", "rho", "Delta"} <= set(names)
     c = scheme_constants("estimate-contractive", A=[[2.0]], B=[[1.0]], C=[[1.0]], K=[[1.5]], L=[[1.5]])
     z = ZoomInConstants.from_scheme_constants(c, 5)
