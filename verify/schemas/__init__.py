@@ -17,6 +17,17 @@ name                   document
 ``design``             ``dosbench design ... --json``
 ``map``                ``map.json`` of ``dosbench map`` (also its ``--json``)
 ``report``             ``report.json`` of ``dosbench reproduce`` (also its ``--json``)
+``obsv``               ``dosbench obsv SYSTEM --times ... --json`` (also a family, ``--at``)
+``structure``          ``dosbench structure SYSTEM --json`` (a plant, or a family ``--at``)
+``structure-family``   ``dosbench structure FAMILY --json`` (a parametric system, no --at)
+``certify``            ``dosbench certify CERT.json --json``
+``thresholds``         ``dosbench thresholds SYSTEM --scheme S --json``
+``simulate``           ``dosbench simulate SYSTEM --scheme S --N N --json``
+``check``              ``dosbench check SPEC --json``
+``systems``            ``dosbench systems --json``
+``system``             a JSON system file (``dosbench systems --ring ... --json`` / ``-o F.json``)
+``vandermonde``        ``dosbench vandermonde --zeta M --a ... --b ... --json``
+``budget``             any ``--json`` on exit 3: ``{"error", "budget_exhausted": true, ...}``
 =====================  ================================================================
 
 ``common.json`` holds the shared definitions (exact numbers, matrices, certificates).  Every
@@ -73,6 +84,17 @@ SCHEMAS: dict[str, str] = {
     "design": "design.json",
     "map": "map.json",
     "report": "report.json",
+    "obsv": "obsv.json",
+    "structure": "structure.json",
+    "structure-family": "structure-family.json",
+    "certify": "certify.json",
+    "thresholds": "thresholds.json",
+    "simulate": "simulate.json",
+    "check": "check.json",
+    "systems": "systems.json",
+    "system": "system.json",
+    "vandermonde": "vandermonde.json",
+    "budget": "budget.json",
 }
 _LIBRARY = ("common.json",)
 
