@@ -52,7 +52,7 @@ Traceback (most recent call last):
 ...
 verify.runtime.errors.DocumentError: decide document lacks the key(s) system, outputs, mode, ... (expected the output of 'dosbench decide --json')
 >>> sorted(SCHEMAS)[:3]
-['consecutive', 'decide', 'decide-automaton']
+['budget', 'certify', 'check']
 """
 
 from __future__ import annotations

@@ -82,7 +82,12 @@ def test_every_schema_is_a_draft_2020_12_schema_with_descriptions():
             assert sub.get("description"), (name, key)
 
 
-@pytest.mark.parametrize("name", [n for n in SCHEMAS if n != "report"])      # report: tests/model/paper
+# the documents of this module; report: tests/model/paper; the other commands: test_command_schemas.py
+HERE = ("decide", "decide-family", "decide-duration", "decide-threshold", "decide-automaton", "worst-time",
+        "consecutive", "design", "map")
+
+
+@pytest.mark.parametrize("name", HERE)
 def test_real_documents_have_the_shape_of_their_schema(documents, name):
     assert documents[name]
     for doc in documents[name]:
