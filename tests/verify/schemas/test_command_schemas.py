@@ -58,7 +58,10 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
                        _json("thresholds", "batch_reactor", "--scheme", "estimate-contractive",
                              "--min-N", "--nu-d", "1/100", "--json")],
         "simulate": [_json("simulate", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
-                           "--steps", "25", "--attacker", "periodic", "--json")],
+                           "--steps", "25", "--attacker", "periodic", "--json"),
+                     _json("simulate", "batch_reactor", "--scheme", "estimate-contractive", "--N", "71",
+                           "--steps", "300", "--attacker", "random", "--p", "0.9", "--zoom-out", "none",
+                           "--x0", "0,0,0,0.001", "--json")],
         "check": [_json("check", "batch_reactor_fail", "--json", code=1)],
         "systems": [_json("systems", "--json", code=0)],
         "system": [_json("systems", "--ring", "4,1/3,0", "--json", code=0),
@@ -98,6 +101,7 @@ def test_the_documents_cover_their_variants(documents):
     general, contractive = documents["thresholds"]
     assert "phi_a" in general and "sups" in general and "holds" in general
     assert "vartheta_a" in contractive and contractive["min_N"] >= 1
+    assert [(d["zoom_out"], d["eta"]) for d in documents["simulate"]] == [("consecutive", 2), ("none", 0)]
     assert documents["check"][0]["counts"]["fails"] >= 1
     assert [d["witness_side"] for d in documents["vandermonde"]] == [None, "right", "left"]
     assert all(d["budget_exhausted"] is True for d in documents["budget"])
