@@ -4,7 +4,8 @@ Pure Python (no Sphinx). :func:`render` gives the MyST text of
 ``docs/reference/json-documents.md``: one section per schema (its ``title`` and
 ``description``) with a table of keys: path, type, required, description. Paths are dotted;
 ``[]`` is an array's items, ``*`` the values of an object's ``additionalProperties``;
-``$ref`` to ``#/$defs/...`` (or ``definitions``) is followed, once per path.
+``$ref`` is followed once per path, within a file (``#/$defs/...``) and into the other
+schemas of the directory by their ``$id`` (``.../common.json#/$defs/...``).
 """
 
 from __future__ import annotations
@@ -15,16 +16,40 @@ from pathlib import Path
 __all__ = ["rows", "render"]
 
 
+#: The schemas of the directory being rendered, by ``$id`` (:func:`render` fills it), so a
+#: ``$ref`` into another file (``common.json#/$defs/...``) is followed too.
+_REGISTRY: dict[str, dict] = {}
+
+
+def _absolutize(node, base: str):
+    """``node`` with its relative ``#/...`` references made absolute against ``base``."""
+    if isinstance(node, dict):
+        return {k: (base + v if k == "$ref" and isinstance(v, str) and v.startswith("#") else
+                    _absolutize(v, base)) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_absolutize(v, base) for v in node]
+    return node
+
+
+def _target(ref: str, root: dict):
+    base, _, fragment = ref.partition("#")
+    doc = root if not base else _REGISTRY.get(base)
+    if doc is None:
+        return {}
+    target = doc
+    for part in fragment.lstrip("/").split("/") if fragment.strip("/") else []:
+        target = target.get(part, {}) if isinstance(target, dict) else {}
+    return target
+
+
 def _resolve(schema: dict, root: dict) -> dict:
     seen = set()
-    while isinstance(schema, dict) and "$ref" in schema and schema["$ref"].startswith("#/"):
+    while isinstance(schema, dict) and isinstance(schema.get("$ref"), str):
         ref = schema["$ref"]
         if ref in seen:
             break
         seen.add(ref)
-        target = root
-        for part in ref[2:].split("/"):
-            target = target.get(part, {}) if isinstance(target, dict) else {}
+        target = _target(ref, root)
         schema = {**target, **{k: v for k, v in schema.items() if k != "$ref"}}
     return schema if isinstance(schema, dict) else {}
 
@@ -83,6 +108,12 @@ def rows(schema: dict) -> list[tuple[str, str, bool, str]]:
                 walk(sub, prefix, depth + 1, refs)
 
     walk(schema, "", 0, frozenset())
+    if not schema.get("properties"):                 # a file of shared definitions
+        for name, sub in schema.get("$defs", {}).items():
+            path = f"$defs.{name}"
+            resolved = _resolve(sub, schema)
+            out.append((path, _type(sub, schema), False, _describe(resolved)))
+            walk(sub, path, 1, frozenset())
     seen, unique = set(), []
     for row in out:
         if row[0] not in seen:
@@ -105,8 +136,15 @@ def render(directory: Path, shown_as: str = "verify/schemas/") -> str:
     if not files:
         lines += ["No schemas found (`" + shown_as + "` has none in this checkout).", ""]
         return "\n".join(lines)
+    loaded = []
+    _REGISTRY.clear()
     for path in files:
         schema = json.loads(path.read_text(encoding="utf-8"))
+        if isinstance(schema.get("$id"), str):
+            schema = _absolutize(schema, schema["$id"])
+            _REGISTRY[schema["$id"]] = schema
+        loaded.append((path, schema))
+    for path, schema in loaded:
         title = schema.get("title") or path.stem
         lines += [f"## {title}", "", f"Schema: `{shown_as}{path.name}`", ""]
         if schema.get("description"):

@@ -28,7 +28,7 @@ in :func:`~model.control.simulate.simulate` -- so the whole run is bit-identical
   (a loss costs ``D_f`` only when it starts an interval, ``r = 0``) and for ``ϖ``
   (``r + 1 <= ϖ``).  ``r`` is kept as the full run length; without ``ϖ`` the exact
   automaton caps it at 1, and only ``r = 0`` versus ``r > 0`` is ever read then.
-* **Rule ``eq:DoS_rule``** (:class:`BatchRuleAttacker`).  The two comparisons of
+* **Rule** ``eq:DoS_rule`` (:class:`BatchRuleAttacker`).  The two comparisons of
   :class:`model.control.attackers.RuleAttacker` are made on the same floats: ``e = x − x̂``,
   ``|y − q|`` with the candidate ``q`` the batch simulator computes anyway (the same
   cells and centres as the encoder's ``candidate_q``), and the bound

@@ -18,6 +18,7 @@ import sys
 from typing import Sequence
 
 from verify.runtime.errors import DosbenchError
+from verify.runtime.io import json_text
 
 __all__ = ["main", "console_main", "COMMANDS", "build_parser", "StdoutError"]
 
@@ -191,11 +192,9 @@ def _run_watched(args, timeout: float) -> int:
         sys.stderr.write("\n")               # end the killed child's progress line
     sys.stderr.write(f"dosbench {args.command}: error: {message}\n")
     if getattr(args, "json", False):
-        import json
-
         try:
-            sys.stdout.write(json.dumps({"error": message, "budget_exhausted": True, **stats},
-                                        default=str) + "\n")
+            doc = {"error": message, "budget_exhausted": True, **stats}
+            sys.stdout.write(json_text(doc, indent=None, default=str) + "\n")
             sys.stdout.flush()
         except OSError:
             _silence_stdout()
@@ -248,10 +247,8 @@ def _run_command(args) -> int:
             sys.stderr.write(f"dosbench {args.command}: error: {message}\n")
             stats = getattr(exc, "stats", None)
             if stats and getattr(args, "json", False):
-                import json
-
-                sys.stdout.write(json.dumps({"error": message, "budget_exhausted": True, **stats},
-                                            default=str) + "\n")
+                doc = {"error": message, "budget_exhausted": True, **stats}
+                sys.stdout.write(json_text(doc, indent=None, default=str) + "\n")
                 sys.stdout.flush()
             return exc.exit_code
     except StdoutError as exc:

@@ -295,8 +295,8 @@ class DosConstraints:
         ``ν_f ∈ [0, 1/2]``.
     varpi : int, optional
         ``ϖ``: at most this many consecutive losses (``assump:consecutiveDOS``).
-
-    Numbers are read exactly (ints, ``"p/q"``, decimal strings, floats by shortest repr).
+        Every number above is read exactly (ints, ``"p/q"``, decimal strings, floats by
+        their shortest repr).
 
     Raises
     ------

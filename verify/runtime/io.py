@@ -108,7 +108,7 @@ def _finite(value: Any) -> Any:
     return value
 
 
-def json_text(data: Any, indent: int | None = 2) -> str:
+def json_text(data: Any, indent: int | None = 2, default: Any = None) -> str:
     """``data`` as standard JSON text (RFC 8259): the one JSON writer of the bench.
 
     A float that is not finite (NaN, ±inf: a slope or a bound that does not exist) is written
@@ -116,7 +116,8 @@ def json_text(data: Any, indent: int | None = 2) -> str:
     strict readers, our own :func:`parse_json` among them, refuse).  Integers longer than
     Python's 4300-digit conversion limit are written in full: that limit protects the
     *parsing* of untrusted text, so it is lifted here, for the output only.  The key order
-    is kept (the documented order).
+    is kept (the documented order).  ``default`` is :func:`json.dumps`'s (``str`` writes any
+    other object, e.g. a ``Fraction``, as its text).
 
     Examples
     --------
@@ -128,7 +129,7 @@ def json_text(data: Any, indent: int | None = 2) -> str:
     limit = sys.get_int_max_str_digits()
     sys.set_int_max_str_digits(0)
     try:
-        return json.dumps(_finite(data), indent=indent, allow_nan=False)
+        return json.dumps(_finite(data), indent=indent, allow_nan=False, default=default)
     finally:
         sys.set_int_max_str_digits(limit)
 
