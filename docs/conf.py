@@ -25,6 +25,7 @@ extensions = [
     "sphinx.ext.autosummary",
     "sphinx.ext.doctest",
     "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",          # MathJax 3 shipped with the site: the math renders offline
     "numpydoc",
     "sphinxarg.ext",
     "sphinx_copybutton",

@@ -151,6 +151,25 @@ def check_page(driver, base: str, role: str, rel: str, cache: dict) -> tuple[lis
     return problems, len(internal), len(images)
 
 
+#: A page with display and inline math: MathJax (shipped with the site) must typeset it.
+MATH_PAGE = "explanation/decision.html"
+
+
+def check_math(driver, base: str, rel: str) -> tuple[list[str], int]:
+    """The math of ``rel`` is typeset: MathJax made ``mjx-container`` elements and no raw
+    ``\\(`` / ``$$`` delimiter is left in the visible text."""
+    driver.get(urllib.parse.urljoin(base, rel))
+    try:
+        WebDriverWait(driver, 30).until(lambda d: d.execute_script(
+            "return document.querySelectorAll('mjx-container').length > 0"))
+    except TimeoutException:
+        return [f"math {rel}: MathJax typeset nothing (no mjx-container after 30 s)"], 0
+    count = driver.execute_script("return document.querySelectorAll('mjx-container').length")
+    text = driver.execute_script("return document.querySelector('article').innerText")
+    raw = [d for d in ("\\(", "\\[", "$$") if d in text]
+    return ([f"math {rel}: raw delimiters {raw} in the text"] if raw else []), count
+
+
 def main(argv: list[str]) -> int:
     root = Path(argv[1] if len(argv) > 1 else "docs/_build/html").resolve()
     if not (root / "index.html").exists():
@@ -173,6 +192,9 @@ def main(argv: list[str]) -> int:
                 summary.append(f"{role} ({rel}): {links} internal links, {images} images")
         summary.append(f"{len(with_figures)} pages with figures ({', '.join(with_figures)}), "
                        f"{images_checked} images checked")
+        found, formulas = check_math(driver, base, MATH_PAGE)
+        problems += found
+        summary.append(f"math ({MATH_PAGE}): {formulas} formulas typeset")
     finally:
         driver.quit()
         server.shutdown()
