@@ -248,10 +248,11 @@ def symbolic_matrix(data: Any, parameters: Any = None, *, name: str | None = Non
             raise InputError(f"matrix has parameters {data.parameters}, expected {tuple(_names(parameters))}")
     else:
         if parameters is None:
-            free = getattr(data, "free_symbols", None)
-            if free is None:
-                raise InputError("give the parameters (names) of the matrix")
-            parameters = sorted(str(s) for s in free)
+            free = _free_symbol_names(data)
+            if not free and not hasattr(data, "free_symbols"):
+                raise InputError("give the parameters (names) of the matrix: it has no SymPy "
+                                 "symbols to take them from")
+            parameters = sorted(free)
         names = validate_parameter_names(_names(parameters))
         ctx = parameter_context(names)
         where = Location(source, name)
@@ -347,6 +348,18 @@ def _from_polynomial(P: list[list[flint.fmpz_mpoly]], den: flint.fmpz_mpoly,
     return SymbolicMatrix(entries, len(P), len(P[0]), parameters)
 
 
+def _free_symbol_names(M: Any) -> set[str]:
+    """The names of the SymPy symbols in ``M``: a SymPy matrix, or (nested) lists or a numpy
+    object array of entries, some of them SymPy expressions (a plain number has none)."""
+    if hasattr(M, "free_symbols"):
+        return {str(s) for s in M.free_symbols}
+    if hasattr(M, "tolist") and not isinstance(M, (str, bytes)):
+        M = M.tolist()
+    if isinstance(M, (list, tuple)):
+        return set().union(*(_free_symbol_names(e) for e in M)) if M else set()
+    return set()
+
+
 def symbolic_pair(A: Any, C: Any) -> tuple[SymbolicMatrix, SymbolicMatrix]:
     """``A`` (square) and ``C`` over ``Q(p)`` in the same parameters: the free symbols of both
     (SymPy), or the parameters of :class:`SymbolicMatrix` arguments, sorted by name.
@@ -356,13 +369,15 @@ def symbolic_pair(A: Any, C: Any) -> tuple[SymbolicMatrix, SymbolicMatrix]:
     >>> A, C = symbolic_pair(sympy.Matrix([[a, 0], [0, 1]]), sympy.Matrix([[1, b]]))
     >>> A.parameters == C.parameters == ("a", "b")
     True
+    >>> symbolic_pair([[a, 0], [0, 1]], [[1, 0]])[0].parameters     # lists of SymPy entries too
+    ('a',)
     """
     names: set[str] = set()
     for M in (A, C):
         if isinstance(M, SymbolicMatrix):
             names.update(M.parameters)
         else:
-            names.update(str(s) for s in getattr(M, "free_symbols", ()))
+            names.update(_free_symbol_names(M))
     if not names:
         raise InputError("the matrices have no parameters (no free symbols): use decide, "
                          "max_varpi or structure for one plant")

@@ -21,9 +21,9 @@ from typing import Any
 
 import flint
 
-from verify.exact.matrices import matrix_to_strings
-from verify.exact.numbers import format_rational
-from verify.runtime.errors import SystemFileError
+from verify.exact.matrices import exact_matrix, matrix_to_strings
+from verify.exact.numbers import format_rational, parse_rational
+from verify.runtime.errors import InputError, SystemFileError
 
 __all__ = ["System", "PlantShape", "name_and_description", "require_keys"]
 
@@ -82,6 +82,41 @@ class System(PlantShape):
     description: str = ""
     design: dict = field(default_factory=dict)
     source: str = ""
+
+    def __post_init__(self) -> None:
+        """Check the arguments and read the matrices exactly (:func:`verify.exact.matrices.exact_matrix`:
+        lists, numpy arrays, SymPy matrices and flint matrices), so a wrong shape or kind is
+        one clear :class:`~verify.runtime.errors.InputError` here, never an error later.
+
+        >>> System("p", "discrete", [[1, "1/2"], [0, 1]], [[1, 0]]).A.entries()[1]
+        1/2
+        >>> System("p", "discrete", [[1, 1], [0, 1]], [[1, 0, 0]])
+        Traceback (most recent call last):
+        ...
+        verify.runtime.errors.DimensionError: matrix C: expected 2 columns, got 3
+        >>> System("p", "sometimes", [[1]], [[1]])
+        Traceback (most recent call last):
+        ...
+        verify.runtime.errors.InputError: System 'p': time must be "discrete" or "continuous", got 'sometimes'
+        """
+        if not isinstance(self.name, str) or not self.name:
+            raise InputError(f"System: name must be a non-empty string, got {self.name!r}")
+        if self.time not in ("discrete", "continuous"):
+            raise InputError(f"System {self.name!r}: time must be \"discrete\" or \"continuous\", "
+                             f"got {self.time!r}")
+        A = exact_matrix(self.A, name="A", square=True)
+        n = A.nrows()
+        set_ = object.__setattr__
+        set_(self, "A", A)
+        set_(self, "C", exact_matrix(self.C, name="C", cols=n))
+        for key in ("B", "A_c", "B_c"):
+            value = getattr(self, key)
+            if value is not None:
+                set_(self, key, exact_matrix(value, name=key, rows=n, square=key == "A_c"))
+        if self.sampling_period is not None and not isinstance(self.sampling_period, Fraction):
+            set_(self, "sampling_period", parse_rational(self.sampling_period, "sampling_period"))
+        if not isinstance(self.description, str):
+            raise InputError(f"System {self.name!r}: description must be a string")
 
     def to_dict(self) -> dict:
         """The system as a JSON-ready dict of exact strings (the file format)."""

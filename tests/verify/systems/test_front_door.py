@@ -59,6 +59,17 @@ def test_families_from_sympy_and_a_validated_parametric_system():
         verify.ParametricSystem("bad", (), A, C)
 
 
+def test_lists_of_sympy_entries_are_matrices_over_q_p():
+    k = sympy.Symbol("k")
+    O = verify.symbolic_observability_matrix([[0, 1], [-1, k]], [[1, 0]], [0, 2])
+    assert O.parameters == ("k",) and verify.generic_rank([[1, k]]) == 1
+    E = verify.exceptional_set(verify.symbolic_observability_matrix(
+        np.array([[0, 1], [-1, k]], dtype=object), [[1, 0]], [0, 2]))
+    assert repr(E) == "ExceptionalSet(generic rank 2 of 2x2 over Q(k); exceptional: k = 0 (rank 1))"
+    s = verify.System("p", "discrete", [[1, "1/2"], [0, 1]], np.array([[1, 0]]))
+    assert verify.decide(s, varpi=1).verdict == "observable"
+
+
 @pytest.mark.parametrize("call, error, match", [
     (lambda s: verify.decide(s), InvalidArgument, "varpi must be an integer, got None"),
     (lambda s: verify.decide(s, 1, varpi=2), InputError, "varpi given twice"),
@@ -67,6 +78,14 @@ def test_families_from_sympy_and_a_validated_parametric_system():
     (lambda s: verify.worst_case_time(s), InvalidArgument, "needs a DoS model"),
     (lambda s: verify.decide(verify.load_system("oscillator_k", allow_parameters=True), varpi=1),
      InputError, "is a family with parameters k"),
+    # a System checks its arguments when it is made, not when a query uses it
+    (lambda s: verify.System("x", "discrete", "foo", [[1]]), InputError, "matrix A: expected a matrix"),
+    (lambda s: verify.System("x", "discrete", [[1, 1], [0, 1]], [[1]]), DimensionError,
+     "matrix C: expected 2 columns"),
+    (lambda s: verify.System("x", "discrete", [[1]], [[1]], B=[[1], [2]]), DimensionError, "matrix B"),
+    (lambda s: verify.System("x", "sometimes", [[1]], [[1]]), InputError, "time must be"),
+    (lambda s: verify.System("", "discrete", [[1]], [[1]]), InputError, "name must be a non-empty"),
+    (lambda s: verify.generic_rank([[1, 2]]), InputError, "no SymPy symbols"),
 ])
 def test_bad_front_door_arguments(call, error, match):
     with pytest.raises(error, match=match):
