@@ -18,8 +18,7 @@ from __future__ import annotations
 import time
 
 from verify.runtime.budget import time_limit
-from verify.cli.commands._common import (emit_document, parse_positive_int, parse_timeout, pattern_lines,
-                                         verdict_word)
+from verify.cli.commands._common import decide_limits, emit_document, pattern_lines, verdict_word
 from verify.runtime.io import check_output_path
 from verify.exact.matrices import matrix_to_strings
 from verify.exact.numbers import format_rational
@@ -45,8 +44,7 @@ def run_decide_automaton(args) -> int:
     from verify.cli.commands._params import load_system_arg
     from verify.exact.periods import eigenvalue_ratio_period
 
-    budget = parse_positive_int(args.budget, "argument --budget", maximum=10**9)
-    timeout = parse_timeout(args.timeout)
+    budget, timeout = decide_limits(args)
     if args.output:
         check_output_path(args.output)
     start = time.perf_counter()

@@ -18,7 +18,7 @@ from verify.runtime.io import json_text, write_atomic
 from verify.exact.numbers import ASCII_SPACE, parse_rational
 
 __all__ = [
-    "emit_document", "verdict_word", "pattern_lines",
+    "decide_limits", "emit_document", "verdict_word", "pattern_lines",
     "add_budget_arguments",
     "parse_budgets",
     "parse_timeout",
@@ -185,6 +185,13 @@ def print_json(data: Any) -> None:
     """
     text = json_text(data)
     sys.stdout.write(text + "\n")
+
+
+def decide_limits(args) -> tuple[int, float | None]:
+    """``(budget, timeout)`` of a ``decide`` run: ``--budget STATES`` (1 to 10^9) and
+    ``--timeout``, read first, so bad limits are refused before any work."""
+    return (parse_positive_int(args.budget, "argument --budget", maximum=10**9),
+            parse_timeout(args.timeout))
 
 
 def emit_document(args, doc: dict, describe) -> None:

@@ -27,8 +27,8 @@ import time
 from fractions import Fraction
 
 from verify.runtime.budget import time_limit
-from verify.cli.commands._common import (emit_document, parse_positive_int, parse_rational_pair, parse_timeout,
-                                         pattern_lines, verdict_word)
+from verify.cli.commands._common import (decide_limits, emit_document, parse_rational_pair, pattern_lines,
+                                         verdict_word)
 from verify.runtime.errors import InputError, NotObservableError
 from verify.runtime.io import check_output_path
 from verify.exact.matrices import matrix_to_strings
@@ -178,8 +178,7 @@ def run_decide(args) -> int:
         from verify.dos.models import DosConstraints
 
         frequency = DosConstraints(frequency=parse_rational_pair(args.frequency, "argument --frequency")).frequency
-    budget = parse_positive_int(args.budget, "argument --budget", maximum=10**9)
-    timeout = parse_timeout(args.timeout)
+    budget, timeout = decide_limits(args)
     if args.output:
         check_output_path(args.output)
     start = time.perf_counter()

@@ -136,15 +136,13 @@ def _describe(doc: dict) -> str:
 def run_family_decide(args) -> int:
     """``dosbench decide FAMILY ...`` without ``--at``."""
     from verify.runtime.budget import time_limit
-    from verify.cli.commands._common import (emit_document, parse_nonnegative_int, parse_positive_int,
-                                             parse_timeout)
+    from verify.cli.commands._common import decide_limits, emit_document, parse_nonnegative_int
     from verify.observability.decide import MAX_VARPI
     from verify.family.decide import decide_family, family_document
     from verify.runtime.io import check_output_path
     from verify.runtime.progress import ProgressBar, progress_enabled
 
-    budget = parse_positive_int(args.budget, "argument --budget", maximum=10**9)
-    timeout = parse_timeout(args.timeout)
+    budget, timeout = decide_limits(args)
     varpi = None if args.max_varpi else parse_nonnegative_int(args.varpi, "argument --varpi",
                                                               maximum=MAX_VARPI)
     degree = _degree(args)

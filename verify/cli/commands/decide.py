@@ -42,8 +42,8 @@ import time
 
 from verify.runtime.budget import time_limit
 from verify.cli.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
-                                     add_timeout_argument, parse_nonnegative_int, parse_positive_int,
-                                     parse_timeout, emit_document, verdict_word)
+                                     add_timeout_argument, decide_limits, emit_document,
+                                     parse_nonnegative_int, verdict_word)
 from verify.runtime.errors import InputError
 from verify.observability.decide import DEFAULT_BUDGET, MAX_VARPI, decide_with_max_varpi, decision_document
 from verify.runtime.io import check_output_path
@@ -129,8 +129,7 @@ def run(args) -> int:
         return run_decide(args)
     if is_family(args):
         return run_family_decide(args)
-    budget = parse_positive_int(args.budget, "argument --budget", maximum=10**9)
-    timeout = parse_timeout(args.timeout)
+    budget, timeout = decide_limits(args)
     varpi = None if args.max_varpi else parse_nonnegative_int(args.varpi, "argument --varpi",
                                                               maximum=MAX_VARPI)
     if args.output:
