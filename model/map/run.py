@@ -19,6 +19,8 @@ MapRun(batch_reactor: 1 points x 1 entries, 1 computed, 0 reused, in-process; ho
 >>> row = m.rows[0]
 >>> row["N"], row["scheme"], round(row["nu_d_sufficient"], 4)
 (71, 'estimate-contractive', 0.1064)
+>>> m._repr_html_().count("<tr>")                  # in a notebook: a header and one row
+2
 """
 
 from __future__ import annotations
@@ -73,6 +75,28 @@ class MapRun:
         verdict = "holds" if self.holds else f"{len(self.doc['violations'])} violations"
         return (f"MapRun({self.doc['system']}: {p['total']} points x {len(self.plan.entries)} entries, "
                 f"{p['computed']} computed, {p['reused']} reused, {self.doc['backend']['kind']}; {verdict})")
+
+    #: The columns of the notebook table (:meth:`_repr_html_`).
+    HTML_COLUMNS = ("scheme", "attacker", "N", "nu_f", "nu_d_sufficient", "nu_d_guaranteed",
+                    "empirical_threshold", "nu_d_data_rate", "violations")
+
+    def _repr_html_(self, limit: int = 40) -> str:
+        """The map as a table in a notebook: the summary line, then the first ``limit`` rows
+        (sufficient bound, guarantee, empirical threshold and data-rate limit side by side)."""
+        from html import escape
+
+        def cell(value: Any) -> str:
+            if isinstance(value, float):
+                return f"{value:.4g}"
+            return escape("" if value is None else str(value))
+
+        head = "".join(f"<th>{escape(c)}</th>" for c in self.HTML_COLUMNS)
+        body = "".join("<tr>" + "".join(f"<td>{cell(r.get(c))}</td>" for c in self.HTML_COLUMNS)
+                       + "</tr>" for r in self.rows[:limit])
+        more = (f"<p>... {len(self.rows) - limit} more rows (<code>MapRun.rows</code>)</p>"
+                if len(self.rows) > limit else "")
+        return (f"<p>{escape(repr(self))}</p><table><thead><tr>{head}</tr></thead>"
+                f"<tbody>{body}</tbody></table>{more}")
 
 
 def _checked_names(values: Any, name: str, choices) -> list[str]:
