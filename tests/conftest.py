@@ -28,8 +28,9 @@ if "oracles" not in sys.modules:
     sys.modules["oracles"] = _module
     _spec.loader.exec_module(_module)
 
-# the benchmarks are scripts (python tests/benchmarks/bench_x.py), not test modules
-collect_ignore = ["benchmarks"]
+# the benchmarks and the CI scripts (python tests/benchmarks/bench_x.py, tests/ci/*) are not
+# test modules (tests/ci/docs_browser.py needs selenium, from the docs extra)
+collect_ignore = ["benchmarks", "ci"]
 
 settings.register_profile(
     "ci",

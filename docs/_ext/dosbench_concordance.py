@@ -41,10 +41,18 @@ KINDS = {"eq": "equation", "thm": "theorem", "lem": "lemma", "coro": "corollary"
          "fig": "figure", "prop": "proposition", "rem": "remark", "def": "definition"}
 
 
-def paper_labels(paper: Path) -> set[str]:
-    """Every ``\\label{...}`` of the paper's LaTeX source."""
-    return set(re.findall(r"\\label\{([^}]*)\}", paper.read_text(encoding="utf-8",
-                                                                   errors="replace")))
+#: The paper's labels, shipped beside this file (one a line; ``#`` comments), so the
+#: concordance does not need the paper's source; checked against the source by a test.
+PAPER_LABELS = Path(__file__).with_name("paper_labels.txt")
+
+
+def paper_labels(paper: Path = PAPER_LABELS) -> set[str]:
+    """Every ``\\label{...}`` of the paper: from its LaTeX source, or from the shipped list
+    :data:`PAPER_LABELS` (a ``.txt`` file of one label a line)."""
+    text = paper.read_text(encoding="utf-8", errors="replace")
+    if paper.name == PAPER_LABELS.name:
+        return {line.strip() for line in text.splitlines() if line.strip() and not line.startswith("#")}
+    return set(re.findall(r"\\label\{([^}]*)\}", text))
 
 
 def _py_files(root: Path, packages=PACKAGES) -> list[Path]:

@@ -33,10 +33,8 @@ import dosbench_schemas
 __all__ = ["setup", "generate"]
 
 ROOT = Path(__file__).resolve().parents[2]
-#: The paper's LaTeX source: ``shared/seed/`` beside the checkout (``/work/main``, CI's clone)
-#: or beside its parent (a worktree ``/work/wt/NAME``); ``dosbench_paper`` in conf.py overrides.
-PAPER_CANDIDATES = [base / "shared" / "seed" / "000_9c9740ca427bd78e.txt"
-                    for base in (ROOT.parent, ROOT.parent.parent)]
+#: The concordance sorts the cited labels by the paper's own (the list shipped in
+#: ``docs/_ext/paper_labels.txt``); ``dosbench_paper`` in conf.py may name the LaTeX source instead.
 
 
 def _write(path: Path, text: str) -> None:
@@ -300,7 +298,7 @@ def generate(app) -> None:
         else str(schema_dir)
     _write(srcdir / "reference" / "json-documents.md", dosbench_schemas.render(schema_dir, shown))
     paper = Path(app.config.dosbench_paper) if app.config.dosbench_paper else \
-        next((p for p in PAPER_CANDIDATES if p.exists()), PAPER_CANDIDATES[0])
+        dosbench_concordance.PAPER_LABELS
     _write(srcdir / "concordance.md", dosbench_concordance.render(ROOT, paper, modules))
 
 

@@ -44,11 +44,19 @@ def test_generator_and_grep_agree_on_every_kind_of_place(tmp_path):
     assert found["lem:two"] == [("pkg/__init__.py", 2)]
 
 
-@pytest.mark.skipif(PAPER is None, reason="the paper's source (shared/seed) is not beside the checkout")
+def test_the_shipped_label_list_is_the_papers():
+    """docs/_ext/paper_labels.txt holds the paper's labels: exactly those of its LaTeX source
+    where the source is beside the checkout (``shared/seed``), well-formed labels in any case."""
+    shipped = concordance.paper_labels()
+    assert len(shipped) > 100 and all(re.fullmatch(r"[^\s{}]+", x) for x in shipped)
+    if PAPER is not None:
+        assert shipped == concordance.paper_labels(PAPER)
+
+
 def test_concordance_page_lists_every_cited_label_once_in_the_right_section():
     cited = set(concordance.source_citations(ROOT))
-    in_paper = concordance.paper_labels(PAPER)
-    text = concordance.render(ROOT, PAPER)
+    in_paper = concordance.paper_labels()
+    text = concordance.render(ROOT, concordance.PAPER_LABELS)
     body, _, rest = text.partition("## Not in the paper")
     missing, _, _ = rest.partition("## Labels of the paper no code cites")
     rows = lambda part: {m.group(1).replace("\\|", "|")
