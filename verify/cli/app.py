@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 from typing import Sequence
 
@@ -101,7 +102,9 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     for name, (module_name, help_text) in COMMANDS.items():
         if name == command:
             module = importlib.import_module(module_name)
-            description = (module.__doc__ or help_text).strip()
+            # the module docstring is the --help text; a reStructuredText literal-block marker
+            # ("...::" ending a line, for the documentation) reads as one colon on a terminal
+            description = re.sub(r"::$", ":", (module.__doc__ or help_text).strip(), flags=re.M)
             p = sub.add_parser(name, help=help_text, description=description,
                                formatter_class=argparse.RawDescriptionHelpFormatter)
             module.add_arguments(p)
