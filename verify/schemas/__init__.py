@@ -42,8 +42,9 @@ replaces the generic message of a failing keyword.  Types are strict: ``integer`
 :class:`decimal.Decimal` of the strict reader (:func:`verify.runtime.io.parse_json`).
 
 From the shell: ``python -m verify.schemas NAME FILE.json`` (exit 0 valid, 2 not, with one line
-naming the JSON path of the first problem), or any draft 2020-12 validator, e.g.
-``jsonschema`` / ``check-jsonschema --schemafile verify/schemas/decide.json FILE.json``.
+naming the JSON path of the first problem), or any draft 2020-12 validator given every file of
+this folder: the ``$ref``s name the ``$id``s under ``https://dosbench.invalid/schemas/``,
+which are never fetched (the certify how-to shows a ``jsonschema`` + ``referencing`` registry).
 
 Examples
 --------
