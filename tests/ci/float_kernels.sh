@@ -19,8 +19,9 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 
 # the tests whose outcome is computed in floats: simulations, gains, designs, maps, the report
-# (the tests mirror the packages: every model test, the properties, the CLI, the structure numerics)
-FLOAT_TESTS=(model properties tests/model tests/properties tests/test_readme.py tests/verify/cli
+# (the tests mirror the packages: every model test, the properties, the CLI, the structure numerics,
+# the docs pages' commands, whose exit codes include simulations)
+FLOAT_TESTS=(model properties tests/model tests/properties tests/test_readme.py tests/docs tests/verify/cli
   tests/verify/observability/test_structure.py)
 
 declare -A CORETYPE=([Sandybridge]=Sandybridge [Haswell]=Haswell)
