@@ -11,6 +11,9 @@ HTML: the tutorials, how-tos and explanations that show ``docs/figures/*.png``),
 * every ``<img>`` loaded: each is made eager and scrolled into view, and must then be
   ``complete`` with ``naturalWidth > 0`` (a missing or corrupt PNG has ``naturalWidth`` 0);
 * some page has figures at all (the site shows figures since issue 24; none is a problem).
+* the math of every page under ``explanation/`` (and of ``MATH_PAGE``) is typeset by MathJax
+  with no error: no ``mjx-merror`` (reported with its message and formula), no undefined
+  macro, no raw ``\\(`` / ``$$`` delimiter left in the text.
 
 Exit status 1 with one line per problem; 0 with a summary otherwise.
 """
@@ -33,7 +36,7 @@ from selenium.common.exceptions import TimeoutException
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.support.ui import WebDriverWait
 
-__all__ = ["main", "pages_to_check", "figure_pages", "check_page"]
+__all__ = ["main", "pages_to_check", "figure_pages", "check_page", "check_math", "math_pages"]
 
 
 class _Quiet(http.server.SimpleHTTPRequestHandler):
@@ -154,20 +157,66 @@ def check_page(driver, base: str, role: str, rel: str, cache: dict) -> tuple[lis
 #: A page with display and inline math: MathJax (shipped with the site) must typeset it.
 MATH_PAGE = "explanation/decision.html"
 
+#: The pages whose proofs are written in math: every page under this folder is typeset and
+#: checked for MathJax errors: a TeX error (an ``mjx-merror`` in the page, an ``merror`` in the
+#: MathML of a formula) or an unknown macro (which MathJax's ``noundefined`` shows as red text),
+#: each reported with the formula's TeX.
+MATH_FOLDER = "explanation"
+
+_MATH_ERRORS = r"""
+const done = arguments[arguments.length - 1];
+const report = () => {
+  const bad = [];
+  try {
+    for (const item of MathJax.startup.document.math) {
+      const mml = MathJax.startup.toMML(item.root);
+      const error = mml.match(/<merror[^>]*data-mjx-error="([^"]*)"/);
+      if (error || mml.includes('<merror')) {
+        bad.push((error ? error[1] : 'error') + ' in: ' + item.math);
+      } else if (/<mtext mathcolor="red">\\[A-Za-z]+/.test(mml)) {
+        bad.push('undefined macro in: ' + item.math);
+      }
+    }
+  } catch (e) {
+    bad.push('the typeset math could not be inspected: ' + e);
+  }
+  const merrors = document.querySelectorAll('mjx-merror');
+  if (merrors.length > 0 && bad.length === 0) {
+    for (const e of merrors) bad.push(e.getAttribute('data-mjx-error') || e.textContent);
+  }
+  done([document.querySelectorAll('mjx-container').length, bad]);
+};
+if (window.MathJax && MathJax.startup && MathJax.startup.promise) {
+  MathJax.startup.promise.then(report, report);
+} else {
+  report();
+}
+"""
+
+
+def math_pages(root: Path) -> list[str]:
+    """Every built page under :data:`MATH_FOLDER` (relative to ``root``), sorted."""
+    return sorted(p.relative_to(root).as_posix() for p in (root / MATH_FOLDER).glob("*.html"))
+
 
 def check_math(driver, base: str, rel: str) -> tuple[list[str], int]:
-    """The math of ``rel`` is typeset: MathJax made ``mjx-container`` elements and no raw
-    ``\\(`` / ``$$`` delimiter is left in the visible text."""
+    """The math of ``rel`` is typeset without error: MathJax made ``mjx-container`` elements,
+    none holds an error (``mjx-merror``, reported with its message and TeX) or an undefined
+    macro, and no raw ``\\(`` / ``$$`` delimiter is left in the visible text."""
     driver.get(urllib.parse.urljoin(base, rel))
     try:
         WebDriverWait(driver, 30).until(lambda d: d.execute_script(
             "return document.querySelectorAll('mjx-container').length > 0"))
     except TimeoutException:
         return [f"math {rel}: MathJax typeset nothing (no mjx-container after 30 s)"], 0
-    count = driver.execute_script("return document.querySelectorAll('mjx-container').length")
+    driver.set_script_timeout(60)
+    count, errors = driver.execute_async_script(_MATH_ERRORS)
+    problems = [f"math {rel}: MathJax error: {e}" for e in errors]
     text = driver.execute_script("return document.querySelector('article').innerText")
     raw = [d for d in ("\\(", "\\[", "$$") if d in text]
-    return ([f"math {rel}: raw delimiters {raw} in the text"] if raw else []), count
+    if raw:
+        problems.append(f"math {rel}: raw delimiters {raw} in the text")
+    return problems, count
 
 
 def main(argv: list[str]) -> int:
@@ -192,9 +241,12 @@ def main(argv: list[str]) -> int:
                 summary.append(f"{role} ({rel}): {links} internal links, {images} images")
         summary.append(f"{len(with_figures)} pages with figures ({', '.join(with_figures)}), "
                        f"{images_checked} images checked")
-        found, formulas = check_math(driver, base, MATH_PAGE)
-        problems += found
-        summary.append(f"math ({MATH_PAGE}): {formulas} formulas typeset")
+        typeset = {}
+        for rel in dict.fromkeys([MATH_PAGE, *math_pages(root)]):
+            found, typeset[rel] = check_math(driver, base, rel)
+            problems += found
+        summary.append(f"math ({len(typeset)} pages, {MATH_FOLDER}/ and {MATH_PAGE}): "
+                       f"{sum(typeset.values())} formulas typeset")
     finally:
         driver.quit()
         server.shutdown()
