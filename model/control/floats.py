@@ -35,71 +35,17 @@ verify.runtime.errors.InputError: argument --E0 = '1e-400' is nonzero but below 
 
 from __future__ import annotations
 
-import math
-from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
 from verify.runtime.errors import InputError
-from verify.exact.numbers import parse_rational
+from verify.exact.numbers import to_float
 
 __all__ = ["to_float", "float_array", "float_vector", "FLOAT_MAX"]
 
 #: Largest finite float64.
 FLOAT_MAX = float(np.finfo(float).max)
-
-
-def _shown(value: Any, exact: Fraction) -> str:
-    if isinstance(value, str):
-        text = repr(value)
-        return text if len(text) <= 40 else text[:37] + "..."
-    # the exponent from bit lengths: str() of a long integer may exceed Python's digit limit
-    p, q = abs(exact.numerator), exact.denominator
-    if p == 0:
-        return "0"
-    exponent = round((p.bit_length() - q.bit_length()) * math.log10(2))
-    sign = "-" if exact < 0 else ""
-    return f"{sign}about 1e{exponent}"
-
-
-def to_float(value: Any, name: str) -> float:
-    """``value`` (anything :func:`verify.exact.numbers.parse_rational` reads) as a finite float64.
-
-    Parameters
-    ----------
-    value : int, str, Fraction, Decimal, flint.fmpq, float, ...
-    name : str
-        What the value is, for the message (``"argument --rho"``, ``"A[2, 1]"``).
-
-    Raises
-    ------
-    InputError
-        Not a number, too large for a float64, or nonzero and rounding to 0.
-
-    Examples
-    --------
-    >>> to_float(Fraction(1, 3), "x")
-    0.3333333333333333
-    >>> to_float(-10**400, "x")
-    Traceback (most recent call last):
-    ...
-    verify.runtime.errors.InputError: x = -about 1e400 does not fit in a float64 (|x| must be below 1.8e308)
-    """
-    if isinstance(value, float) and math.isfinite(value):
-        return value
-    exact = parse_rational(value, name)          # ParseError (an InputError) for non-numbers
-    try:
-        result = exact.numerator / exact.denominator     # correctly rounded, like float(Fraction)
-    except OverflowError:
-        result = math.inf
-    if math.isinf(result):
-        raise InputError(f"{name} = {_shown(value, exact)} does not fit in a float64 "
-                         f"(|x| must be below 1.8e308)")
-    if result == 0 and exact != 0:
-        raise InputError(f"{name} = {_shown(value, exact)} is nonzero but below the float64 "
-                         "range (it would become 0)")
-    return result
 
 
 def float_vector(values: Any, name: str) -> np.ndarray:

@@ -50,11 +50,11 @@ from typing import Any, Iterable
 
 import flint
 
-from verify.runtime.errors import ParseError
+from verify.runtime.errors import InputError, ParseError
 from verify.runtime.io import MAX_DIGITS
 
 __all__ = ["parse_rational", "format_rational", "format_exact", "primitive_integers", "Location",
-           "MAX_DIGITS", "ASCII_SPACE"]
+           "MAX_DIGITS", "ASCII_SPACE", "to_float"]
 
 #: The whitespace allowed around a number (ASCII only, like the digits).
 ASCII_SPACE = " \t\r\n\f\v"
@@ -316,3 +316,57 @@ def primitive_integers(values: Iterable[Any], sign: str = "none") -> list[int]:
     if pivot < 0:
         g = -g
     return [c // g for c in ints]
+
+
+def _shown_float(value: Any, exact: Fraction) -> str:
+    if isinstance(value, str):
+        text = repr(value)
+        return text if len(text) <= 40 else text[:37] + "..."
+    # the exponent from bit lengths: str() of a long integer may exceed Python's digit limit
+    p, q = abs(exact.numerator), exact.denominator
+    if p == 0:
+        return "0"
+    exponent = round((p.bit_length() - q.bit_length()) * math.log10(2))
+    sign = "-" if exact < 0 else ""
+    return f"{sign}about 1e{exponent}"
+
+
+def to_float(value: Any, name: str) -> float:
+    """``value`` (anything :func:`parse_rational` reads) as a finite float64: the one door from
+    an exact number into the float side (:mod:`model.control.floats`; pure Python, so the command
+    line reads a ``--timeout`` without importing numpy).
+
+    Parameters
+    ----------
+    value : int, str, Fraction, Decimal, flint.fmpq, float, ...
+    name : str
+        What the value is, for the message (``"argument --rho"``, ``"A[2, 1]"``).
+
+    Raises
+    ------
+    InputError
+        Not a number, too large for a float64, or nonzero and rounding to 0.
+
+    Examples
+    --------
+    >>> to_float(Fraction(1, 3), "x")
+    0.3333333333333333
+    >>> to_float(-10**400, "x")
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.InputError: x = -about 1e400 does not fit in a float64 (|x| must be below 1.8e308)
+    """
+    if isinstance(value, float) and math.isfinite(value):
+        return value
+    exact = parse_rational(value, name)          # ParseError (an InputError) for non-numbers
+    try:
+        result = exact.numerator / exact.denominator     # correctly rounded, like float(Fraction)
+    except OverflowError:
+        result = math.inf
+    if math.isinf(result):
+        raise InputError(f"{name} = {_shown_float(value, exact)} does not fit in a float64 "
+                         f"(|x| must be below 1.8e308)")
+    if result == 0 and exact != 0:
+        raise InputError(f"{name} = {_shown_float(value, exact)} is nonzero but below the float64 "
+                         "range (it would become 0)")
+    return result

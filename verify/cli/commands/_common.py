@@ -15,7 +15,7 @@ import flint
 
 from verify.runtime.errors import InputError, ParseError
 from verify.runtime.io import json_text, write_atomic
-from verify.exact.numbers import ASCII_SPACE, parse_rational
+from verify.exact.numbers import ASCII_SPACE, parse_rational, to_float
 
 __all__ = [
     "decide_limits", "emit_document", "verdict_word", "pattern_lines",
@@ -134,7 +134,7 @@ def parse_real_arg(text: str, name: str) -> Fraction:
 
     Read exactly, then refused (exit 2, one line) when it has no float64 -- ``|x| >=
     2^1024`` (``1e400``) or nonzero and rounding to 0 (``1e-400``) -- by the one door into
-    the float side, :func:`model.control.floats.to_float`: values that round to zero or overflow are refused.
+    the float side, :func:`verify.exact.numbers.to_float`: values that round to zero or overflow are refused.
 
     >>> parse_real_arg("1/8", "argument --nu-d")
     Fraction(1, 8)
@@ -143,8 +143,6 @@ def parse_real_arg(text: str, name: str) -> Fraction:
     ...
     verify.runtime.errors.InputError: argument --nu-d = '1e-400' is nonzero but below the float64 range (it would become 0)
     """
-    from model.control.floats import to_float
-
     to_float(text, name)
     return parse_rational(text, name)
 
@@ -268,8 +266,6 @@ def parse_timeout(text: str | float | None, name: str = "argument --timeout") ->
         raise InputError(message) from None
     if t <= 0 or t > MAX_TIMEOUT:
         raise InputError(message)
-    from model.control.floats import to_float
-
     return to_float(text, name)          # 1e-400 is in range exactly but would become 0 s
 
 
