@@ -38,7 +38,7 @@ __all__ = ["as_system"]
 
 def as_system(system: Any, B: Any = None, C: Any = None, *, name: str = "plant"):
     """The :class:`verify.System` of ``system`` (module docstring), or InputError (one line)."""
-    from verify.exact.matrices import check_pair, exact_matrix
+    from verify.exact.matrices import exact_matrix
     from verify.systems.files import System, load_system
     from verify.systems.inputs import is_system, plant_pair
 
@@ -56,8 +56,5 @@ def as_system(system: Any, B: Any = None, C: Any = None, *, name: str = "plant")
     if B is None or C is None or is_system(system):
         raise InputError("give the plant as one system (a name, a file, verify.System, a "
                          "discrete-time control.StateSpace) or as the matrices A, B and C")
-    A = exact_matrix(system, name="A", square=True)
-    Cx = exact_matrix(C, name="C")
-    check_pair(A, Cx)
-    Bx = exact_matrix(B, name="B", rows=A.nrows())
-    return System(name=name, time="discrete", A=A, B=Bx, C=Cx, source="matrices")
+    # System reads and checks A (square), B (n rows) and C (n columns) itself
+    return System(name=name, time="discrete", A=system, B=B, C=C, source="matrices")
