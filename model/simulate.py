@@ -81,11 +81,21 @@ def simulate_system(system: Any, scheme: str = "estimate-contractive", N: int = 
     from model.control.attackers import make_attacker
     from model.control.coders import ZoomOutSettings
     from model.control.inputs import as_system
+    from model.control.quantizer import check_levels
     from model.control.simulate import simulate
     from verify.dos.models import DosConstraints
+    from verify.runtime.errors import InputError
 
     system = as_system(system)
-    constraints = dos if isinstance(dos, DosConstraints) else DosConstraints(**(dos or {}))
+    check_levels(N, system.outputs)           # an integer N >= 1 (InputError, not a ValueError)
+    if isinstance(dos, DosConstraints):
+        constraints = dos
+    else:
+        unknown = sorted(set(dos or {}) - {"duration", "frequency", "varpi"})
+        if unknown:
+            raise InputError(f"dos: unknown constraint(s) {', '.join(map(repr, unknown))} "
+                             "(choose from duration, frequency, varpi)")
+        constraints = DosConstraints(**(dos or {}))
     if isinstance(attacker, str):
         attacker = make_attacker(attacker, constraints, **attacker_options)
     if x0 is None:

@@ -75,8 +75,8 @@ def thresholds(system: Any, scheme: str = "estimate-contractive", N: int | None 
 
     Parameters
     ----------
-    system : str, verify.System, control.StateSpace or A
-        The plant, as :func:`model.control.inputs.as_system` takes it.
+    system : str, verify.System or control.StateSpace
+        The plant (:func:`model.control.inputs.as_system`; a plant of matrices: ``as_system(A, B, C)``).
     scheme : str
         ``estimate-general`` = ``thm:state_conv``, ``estimate-contractive`` = ``coro:simle_case``,
         ``origin-general``, ``origin-contractive``: whose conditions.
@@ -94,15 +94,19 @@ def thresholds(system: Any, scheme: str = "estimate-contractive", N: int | None 
     Thresholds
     """
     from model.control.conditions import scheme_constants
+    from model.control.floats import to_float
     from model.control.inputs import as_system
+    from model.control.quantizer import check_levels
     from model.design.coder import resolve_coder
 
     system = as_system(system)
+    if N is not None:
+        check_levels(N, system.outputs)       # an integer N >= 1 (InputError)
     coder = resolve_coder(system, scheme, R=R, L_file=L)
     d = coder.design
     c = scheme_constants(scheme, A=d.A, B=d.B, C=d.C, K=d.K, L=d.L, R=coder.R, rho=rho, epsilon=epsilon)
-    table = c.to_json(N, nu_d=None if nu_d is None else float(nu_d),
-                      nu_f=None if nu_f is None else float(nu_f), min_N=min_N)
+    table = c.to_json(N, nu_d=None if nu_d is None else to_float(nu_d, "nu_d"),
+                      nu_f=None if nu_f is None else to_float(nu_f, "nu_f"), min_N=min_N)
     return Thresholds(system=system.name, constants=c, table=table, coder=coder)
 
 

@@ -259,7 +259,11 @@ def design_problem(system, scheme: str, *, objective: str = "nu_d", N: int | Non
     if nu_d_q is not None and nu_d_q >= 1:
         raise InputError("nu_d must be < 1: with nu_d = 1 every packet may be lost")
     if N is not None:
-        if isinstance(N, bool) or int(N) != N or int(N) < 1:
+        try:
+            whole = not isinstance(N, bool) and int(N) == N
+        except (TypeError, ValueError):                 # "x", None-like objects
+            whole = False
+        if not whole or int(N) < 1:
             raise InputError(f"N must be a positive integer, got {N!r}")
         N = int(N)
         if zoom_out and N % 2 == 0:

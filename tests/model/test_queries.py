@@ -1,0 +1,57 @@
+"""model's front door: ``model.simulate``, ``model.thresholds``, ``model.design``, ``model.map``
+take a plant in every form verify's front door takes, and refuse bad arguments with one
+InputError (never a ValueError or TypeError from deep inside)."""
+
+from __future__ import annotations
+
+import pytest
+
+import model
+import verify
+from verify.runtime.errors import InputError
+
+SCHEME = "estimate-contractive"
+
+
+def _plants():
+    import control
+
+    s = verify.load_system("batch_reactor")
+    A, B, C = ([[float(v) for v in M.entries()[i * M.ncols():(i + 1) * M.ncols()]]
+                for i in range(M.nrows())] for M in (s.A, s.B, s.C))
+    return {"name": "batch_reactor", "System": s, "StateSpace": control.ss(A, B, C, 0, dt=0.2)}
+
+
+@pytest.mark.parametrize("kind", ["name", "System", "StateSpace"])
+def test_thresholds_take_every_form_of_plant(kind):
+    assert "nu_d < 0.1064" in repr(model.thresholds(_plants()[kind], SCHEME, 71))
+
+
+def test_simulate_reads_the_dos_bounds_exactly():
+    r = model.simulate("batch_reactor", SCHEME, 71, dos={"duration": (2, "1/20")}, steps=60)
+    assert r.steps == 60 and len(r.sigma) == 60
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: model.simulate("batch_reactor", SCHEME, "x"), "quantization level N"),
+    (lambda: model.simulate("batch_reactor", SCHEME, 71.5), "quantization level N"),
+    (lambda: model.simulate("batch_reactor", SCHEME, 71, dos={"durat": (1, 0)}), "unknown constraint"),
+    (lambda: model.simulate("batch_reactor", "nope", 71), "unknown scheme"),
+    (lambda: model.simulate("batch_reactor", SCHEME, 71, attacker="nobody"), "unknown attacker"),
+    (lambda: model.thresholds("batch_reactor", SCHEME, "x"), "quantization level N"),
+    (lambda: model.thresholds("batch_reactor", SCHEME, 71, nu_d="abc"), "nu_d: expected a number"),
+    (lambda: model.thresholds("batch_reactor", SCHEME, 71, nu_d="1e400"), "does not fit"),
+    (lambda: model.design("batch_reactor", SCHEME, N="x"), "N must be a positive integer"),
+    (lambda: model.design("batch_reactor", SCHEME, N=71.5), "N must be a positive integer"),
+    (lambda: model.map("batch_reactor", N="x"), "argument N"),
+    (lambda: model.simulate([[1, 0], [0, 1]]), "give the plant as one system"),
+])
+def test_bad_arguments_are_one_input_error(call, match):
+    with pytest.raises(InputError, match=match):
+        call()
+
+
+def test_thresholds_read_nu_d_exactly():
+    """``"1/10"`` is the exact number (``float("1/10")`` would raise)."""
+    t = model.thresholds("batch_reactor", SCHEME, 71, nu_d="1/10")
+    assert t.table["nu_d"] == 0.1
