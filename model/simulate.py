@@ -25,11 +25,10 @@ import warnings
 from typing import Any
 
 from model._callable import make_callable
+from model.control.simulate import SECTION_V_X0
 
 __all__ = ["simulate_system", "closed_loop", "SECTION_V_X0"]
 
-#: The initial state of Section V (``dosbench simulate --x0``), for plants with ``n = 4``.
-SECTION_V_X0 = (0.0, 0.5, 0.5, 1.0)
 _OLD = "model.control.simulate"
 
 

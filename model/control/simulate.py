@@ -61,7 +61,12 @@ __all__ = [
     "VERDICTS",
     "DEFAULT_VERDICT",
     "DIVERGENCE_LIMIT",
+    "SECTION_V_X0",
 ]
+
+#: The initial state of the paper's Section V (``x0 = (0, 0.5, 0.5, 1)``, ``n = 4``): the default
+#: of ``dosbench simulate --x0``, :func:`model.simulate`, the design tightness and the figures.
+SECTION_V_X0 = (0.0, 0.5, 0.5, 1.0)
 
 VERDICTS = ("endpoint", "trend")
 """Convergence verdicts of a trajectory: ``trend`` (:func:`converged_from_bounds` on the

@@ -58,7 +58,8 @@ from model.design.search import (  # noqa: F401
     _DE_WIDTH, _HYBRID_POLISH, _MAX_RESTARTS, _RESTART_GAIN, _SMOOTH_TAUS, _Chart, _chart_gradient,
     _differential_evolution, _EvalBudget, _lbfgsb_smooth, _nelder_mead, _realify, _run_starts,
     _single_threaded_blas, _start_points, _Tracker)
-from model.design.tightness import _SECTION_V_X0, _TIGHT_PI_D, _TIGHT_PI_F, _zoom_out_cap  # noqa: F401
+from model.control.simulate import SECTION_V_X0 as _SECTION_V_X0  # noqa: F401
+from model.design.tightness import _TIGHT_PI_D, _TIGHT_PI_F, _zoom_out_cap  # noqa: F401
 
 __all__ = [*problem.__all__, *objective.__all__, *search.__all__, *certificate.__all__, *files.__all__,
            *resolve.__all__, *tightness.__all__]

@@ -23,6 +23,7 @@ from fractions import Fraction
 import numpy as np
 
 from model.control.floats import float_vector
+from model.control.simulate import SECTION_V_X0
 from model.design.certificate import CoderDesign
 from model.design.problem import zoom_out_limits
 from verify.runtime.errors import DimensionError, InputError
@@ -36,7 +37,6 @@ __all__ = [
 TIGHTNESS_ATTACKERS = ("rule18", "lookahead")
 #: Section V's DoS constants ``Pi_d`` (``eq:nu_d_cond_example``) and ``Pi_f``.
 _TIGHT_PI_D, _TIGHT_PI_F = 2, 1
-_SECTION_V_X0 = (0.0, 0.5, 0.5, 1.0)
 
 
 def _zoom_out_cap(d: "CoderDesign", variable: str, nu_d=None) -> float | None:
@@ -136,7 +136,7 @@ def design_tightness(d: "CoderDesign", *, attackers=TIGHTNESS_ATTACKERS, modes=(
     fixed_nu_d = at_nu_d if at_nu_d is not None else p.nu_d
     n = p.gains.n
     x0 = tuple(float_vector(x0 if x0 is not None else
-                            (_SECTION_V_X0 if n == len(_SECTION_V_X0) else (1.0,) * n), "x0"))
+                            (SECTION_V_X0 if n == len(SECTION_V_X0) else (1.0,) * n), "x0"))
     if len(x0) != n:
         raise DimensionError(f"x0 must have n = {n} entries, got {len(x0)}")
     R = d.R_float

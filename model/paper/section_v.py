@@ -40,6 +40,7 @@ from typing import Callable
 import numpy as np
 
 from verify.runtime.errors import DesignError
+from model.control.simulate import SECTION_V_X0
 
 __all__ = ["TOLERANCE", "N_PAPER", "X0", "E0", "KAPPA", "SIM_STEPS", "TIGHTNESS", "PAPER_VALUES",
            "SIMULATIONS", "section_v_constants", "paper_rows", "paper_claims", "simulate_case",
@@ -52,7 +53,7 @@ __all__ = ["TOLERANCE", "N_PAPER", "X0", "E0", "KAPPA", "SIM_STEPS", "TIGHTNESS"
 
 TOLERANCE = 0.02
 N_PAPER = 71
-X0 = (0.0, 0.5, 0.5, 1.0)
+X0 = SECTION_V_X0
 E0 = 0.01
 KAPPA = 0.01
 SIM_STEPS = 1000

@@ -42,7 +42,7 @@ import math
 from model.control.conditions import SCHEMES
 from model.control.attackers import MAX_LOOKAHEAD
 from model.control.floats import to_float
-from model.control.simulate import DEFAULT_VERDICT, VERDICTS, verdict_converged
+from model.control.simulate import DEFAULT_VERDICT, SECTION_V_X0, VERDICTS, verdict_converged
 from verify.runtime.budget import time_limit
 from verify.cli.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
                                      add_timeout_argument, parse_nonnegative_int, parse_positive_int,
@@ -78,7 +78,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--horizon", default="8", metavar="H",
                         help=f"look-ahead horizon h <= {MAX_LOOKAHEAD}")
     parser.add_argument("--steps", default="150", metavar="K", help="time steps (default 150)")
-    parser.add_argument("--x0", default="0,0.5,0.5,1", help="initial state, comma-separated")
+    parser.add_argument("--x0", default=",".join(f"{v:g}" for v in SECTION_V_X0),
+                        help="initial state, comma-separated (default: Section V's)")
     parser.add_argument("--E0", default="0.01", help="E^x_0 of the zoom-out (or |x0| bound)")
     parser.add_argument("--kappa", default="0.01", help="kappa of eq:E_zoomout_update")
     parser.add_argument("--zoom-out", dest="zoom_out", default="consecutive",
