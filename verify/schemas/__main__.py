@@ -32,7 +32,12 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     name, path = args
     try:
-        validate(parse_json(read_text_file(path, "JSON document"), path), name)
+        document = parse_json(read_text_file(path, "JSON document"), path)
+    except InputError as exc:                       # the message names the file already
+        sys.stderr.write(f"{exc}\n")
+        return 2
+    try:
+        validate(document, name)
     except InputError as exc:
         sys.stderr.write(f"{path}: {exc}\n")
         return 2

@@ -153,6 +153,12 @@ def test_python_m_verify_schemas(documents, tmp_path, capsys):
     assert err.count("\n") == 1 and "family document lacks the key(s)" in err
     assert schemas_main(["nonsense", str(path)]) == 2
     assert schemas_main(["--list"]) == 0 and "decide.json" in capsys.readouterr().out
+    # a file that cannot be read, or is not JSON: one line naming the file once
+    (tmp_path / "broken.json").write_text('{"n": 1,')
+    for missing in (tmp_path / "missing.json", tmp_path / "broken.json"):
+        assert schemas_main(["decide", str(missing)]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and err.count(str(missing)) == 1, err
 
 
 def test_hostile_system_names_survive_json_documents_and_the_design_toml(tmp_path):
