@@ -122,7 +122,9 @@ def _is_number(_checker, value) -> bool:
 
 
 @lru_cache(maxsize=None)
-def _validator(name: str):
+def _validator_class():
+    """The draft 2020-12 validator with our strict types, and the registry of every schema
+    by its ``$id`` (built once for all documents)."""
     import jsonschema
     from referencing import Registry, Resource
 
@@ -130,7 +132,12 @@ def _validator(name: str):
     registry = Registry().with_resources((s["$id"], Resource.from_contents(s)) for s in schemas)
     checker = jsonschema.Draft202012Validator.TYPE_CHECKER.redefine_many(
         {"integer": _is_integer, "number": _is_number})
-    cls = jsonschema.validators.extend(jsonschema.Draft202012Validator, type_checker=checker)
+    return jsonschema.validators.extend(jsonschema.Draft202012Validator, type_checker=checker), registry
+
+
+@lru_cache(maxsize=None)
+def _validator(name: str):
+    cls, registry = _validator_class()
     return cls(load_schema(name), registry=registry)
 
 
