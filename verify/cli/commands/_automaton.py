@@ -19,7 +19,6 @@ import time
 
 from verify.runtime.budget import time_limit
 from verify.cli.commands._common import decide_limits, emit_document, pattern_lines, verdict_word
-from verify.runtime.io import check_output_path
 from verify.exact.matrices import matrix_to_strings
 from verify.exact.numbers import format_rational
 
@@ -45,8 +44,6 @@ def run_decide_automaton(args) -> int:
     from verify.exact.periods import eigenvalue_ratio_period
 
     budget, timeout = decide_limits(args)
-    if args.output:
-        check_output_path(args.output)
     start = time.perf_counter()
     stats = {"stage": "reading the automaton"}
     with time_limit(timeout, what="decide", stats=lambda: dict(stats)):

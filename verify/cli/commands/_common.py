@@ -14,7 +14,7 @@ from typing import Any
 import flint
 
 from verify.runtime.errors import InputError, ParseError
-from verify.runtime.io import json_text, write_atomic
+from verify.runtime.io import check_output_path, json_text, write_atomic
 from verify.exact.numbers import ASCII_SPACE, parse_rational, to_float
 
 __all__ = [
@@ -187,9 +187,12 @@ def print_json(data: Any) -> None:
 
 def decide_limits(args) -> tuple[int, float | None]:
     """``(budget, timeout)`` of a ``decide`` run: ``--budget STATES`` (1 to 10^9) and
-    ``--timeout``, read first, so bad limits are refused before any work."""
-    return (parse_positive_int(args.budget, "argument --budget", maximum=10**9),
-            parse_timeout(args.timeout))
+    ``--timeout`` read, and ``-o FILE`` checked writable, before any work."""
+    limits = (parse_positive_int(args.budget, "argument --budget", maximum=10**9),
+              parse_timeout(args.timeout))
+    if getattr(args, "output", None):
+        check_output_path(args.output)
+    return limits
 
 
 def emit_document(args, doc: dict, describe) -> None:

@@ -30,7 +30,6 @@ from verify.runtime.budget import time_limit
 from verify.cli.commands._common import (decide_limits, emit_document, parse_rational_pair, pattern_lines,
                                          verdict_word)
 from verify.runtime.errors import InputError, NotObservableError
-from verify.runtime.io import check_output_path
 from verify.exact.matrices import matrix_to_strings
 from verify.exact.numbers import format_rational
 
@@ -179,8 +178,6 @@ def run_decide(args) -> int:
 
         frequency = DosConstraints(frequency=parse_rational_pair(args.frequency, "argument --frequency")).frequency
     budget, timeout = decide_limits(args)
-    if args.output:
-        check_output_path(args.output)
     start = time.perf_counter()
     stats = {"stage": "reading the system"}
     with time_limit(timeout, what="decide", stats=lambda: dict(stats)):

@@ -139,15 +139,12 @@ def run_family_decide(args) -> int:
     from verify.cli.commands._common import decide_limits, emit_document, parse_nonnegative_int
     from verify.observability.decide import MAX_VARPI
     from verify.family.decide import decide_family, family_document
-    from verify.runtime.io import check_output_path
     from verify.runtime.progress import ProgressBar, progress_enabled
 
     budget, timeout = decide_limits(args)
     varpi = None if args.max_varpi else parse_nonnegative_int(args.varpi, "argument --varpi",
                                                               maximum=MAX_VARPI)
     degree = _degree(args)
-    if args.output:
-        check_output_path(args.output)
     bar = ProgressBar("dosbench decide (family candidates)", progress_enabled(args.progress))
     partial: dict = {"stage": "reading the system"}
     start = time.perf_counter()

@@ -46,7 +46,6 @@ from verify.cli.commands._common import (add_json_argument, add_progress_argumen
                                      parse_nonnegative_int, verdict_word)
 from verify.runtime.errors import InputError
 from verify.observability.decide import DEFAULT_BUDGET, MAX_VARPI, decide_with_max_varpi, decision_document
-from verify.runtime.io import check_output_path
 from verify.observability.primitives import MODES
 from verify.cli.commands._options import add_output
 from verify.cli.commands._params import add_at_argument, load_system_arg
@@ -132,8 +131,6 @@ def run(args) -> int:
     budget, timeout = decide_limits(args)
     varpi = None if args.max_varpi else parse_nonnegative_int(args.varpi, "argument --varpi",
                                                               maximum=MAX_VARPI)
-    if args.output:
-        check_output_path(args.output)
     bar = ProgressBar("dosbench decide", progress_enabled(args.progress))
     start = time.perf_counter()
     stats = {"stage": "reading the system"}
