@@ -36,6 +36,7 @@ from verify.runtime.errors import DimensionError, ParseError
 from verify.exact.numbers import Location, format_rational, parse_rational
 
 __all__ = [
+    "check_shape",
     "check_pair",
     "companion_matrix",
     "kronecker",
@@ -171,15 +172,27 @@ def exact_matrix(data: Any, *, name: str | None = None, source: str | None = Non
                 checkpoint({"stage": "reading matrix entries", "matrix": name, "row": i})
                 entries.extend(_fmpq(value, where.at(i, j)) for j, value in enumerate(row))
         result = flint.fmpq_mat(len(table), len(table[0]), entries)
-    r, c = result.nrows(), result.ncols()
-    label = str(where) or "matrix"
+    check_shape(str(where) or "matrix", (result.nrows(), result.ncols()), rows=rows, cols=cols,
+                square=square)
+    return result
+
+
+def check_shape(label: str, shape: tuple[int, int], *, rows: int | None = None,
+                cols: int | None = None, square: bool = False) -> None:
+    """Refuse a matrix of the wrong shape, one line naming it (``exact_matrix``, ``symbolic_matrix``).
+
+    >>> check_shape("matrix C", (1, 3), cols=2)
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.DimensionError: matrix C: expected 2 columns, got 3
+    """
+    r, c = shape
     if square and r != c:
         raise DimensionError(f"{label}: expected a square matrix, got {r}x{c}")
     if rows is not None and r != rows:
         raise DimensionError(f"{label}: expected {rows} rows, got {r}")
     if cols is not None and c != cols:
         raise DimensionError(f"{label}: expected {cols} columns, got {c}")
-    return result
 
 
 def shape(M: flint.fmpq_mat) -> tuple[int, int]:

@@ -239,7 +239,7 @@ def symbolic_matrix(data: Any, parameters: Any = None, *, name: str | None = Non
     ...
     verify.runtime.errors.ParseError: matrix A, row 1, column 2: unknown name 'sqrt' at character 1 of 'sqrt(2)' (declared parameters: k)
     """
-    from verify.exact.matrices import _rows_of     # the one shape validator (shared with exact_matrix)
+    from verify.exact.matrices import _rows_of, check_shape   # the one shape validator (shared with exact_matrix)
 
     if isinstance(data, SymbolicMatrix):
         if parameters is None or tuple(_names(parameters)) == data.parameters:
@@ -259,14 +259,8 @@ def symbolic_matrix(data: Any, parameters: Any = None, *, name: str | None = Non
         table = _rows_of(data, where)
         entries = [_entry(v, ctx, where.at(i, j)) for i, row in enumerate(table) for j, v in enumerate(row)]
         result = SymbolicMatrix(entries, len(table), len(table[0]), names)
-    label = str(Location(source, name)) or "matrix"
-    r, c = result.shape
-    if square and r != c:
-        raise DimensionError(f"{label}: must be square, got {r}x{c}")
-    if rows is not None and r != rows:
-        raise DimensionError(f"{label}: expected {rows} rows, got {r}")
-    if cols is not None and c != cols:
-        raise DimensionError(f"{label}: expected {cols} columns, got {c}")
+    check_shape(str(Location(source, name)) or "matrix", result.shape, rows=rows, cols=cols,
+                square=square)
     return result
 
 

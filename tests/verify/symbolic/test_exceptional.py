@@ -247,7 +247,7 @@ BAD_FILES = [
      "only supported for discrete-time systems"),
     ('parameters = ["k"]\ntime = "continuous"\nA = [["k"]]\nC = [[1]]', "only supported for discrete-time"),
     ('parameters = ["k"]\nA = [["k"]]\nC = [[1]]\n[design]\nQ = [[1]]', "cannot have a [design] table"),
-    ('parameters = ["k"]\nA = [["k", "1"]]\nC = [[1]]', "matrix A: must be square"),
+    ('parameters = ["k"]\nA = [["k", "1"]]\nC = [[1]]', "matrix A: expected a square matrix"),
     ('parameters = ["k"]\nA = [["k"]]\nC = [[1, 2]]', "expected 1 columns"),
     ('parameters = ["k"]\nA = [["k"]]', "missing key 'C'"),
     ('parameters = ["k"]\nA = [["k"]]\nC = [[1]]\nfoo = 1', "unknown key(s) 'foo'"),
