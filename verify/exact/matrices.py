@@ -80,6 +80,22 @@ def _fmpq(value: Any, where: Location) -> flint.fmpq:
     return flint.fmpq(q.numerator, q.denominator)
 
 
+def _cached_row(row: list, i: int, where: Location) -> list:
+    """The entries of row ``i`` (0-based): one ``map`` over the text cache when every entry is a
+    cached text (no Python step per entry), else entry by entry as :func:`_fmpq` (which
+    names the row and column of a bad entry)."""
+    if set(map(type, row)) == {str}:
+        hits = list(map(_TEXT_CACHE.get, row))
+        if None not in hits:
+            return hits
+    cached = _TEXT_CACHE.get
+    out = []
+    for j, value in enumerate(row):              # a cached text needs no Location
+        hit = cached(value) if type(value) is str else None
+        out.append(hit if hit is not None else _fmpq(value, where.at(i, j)))
+    return out
+
+
 def _sympy_scalar(value: Any, where: Location) -> Any:
     """SymPy numbers become Fractions; other SymPy expressions are rejected."""
     module = type(value).__module__ or ""
@@ -175,12 +191,9 @@ def exact_matrix(data: Any, *, name: str | None = None, source: str | None = Non
                        for i, row in enumerate(table) for j, value in enumerate(row)]
         else:                                   # large: honour a time limit between rows
             entries = []
-            cached = _TEXT_CACHE.get
             for i, row in enumerate(table):
                 checkpoint({"stage": "reading matrix entries", "matrix": name, "row": i})
-                for j, value in enumerate(row):      # a cached text needs no Location
-                    hit = cached(value) if type(value) is str else None
-                    entries.append(hit if hit is not None else _fmpq(value, where.at(i, j)))
+                entries.extend(_cached_row(row, i, where))
         result = flint.fmpq_mat(len(table), len(table[0]), entries)
     check_shape(str(where) or "matrix", (result.nrows(), result.ncols()), rows=rows, cols=cols,
                 square=square)

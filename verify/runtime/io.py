@@ -286,24 +286,42 @@ def _unique_keys(pairs: list[tuple[str, Any]]) -> dict:
 
 
 def _check_tree(data: Any, source: str, error: type[InputError]) -> None:
-    """Depth at most :data:`MAX_DEPTH`, and only printable strings (iterative: no recursion)."""
+    """Depth at most :data:`MAX_DEPTH`, and only printable strings (iterative: no recursion).
+
+    A container is checked as a whole: the types of its items are collected by ``map`` and
+    its strings joined into one text for :func:`_check_string` (a lone surrogate stays a
+    surrogate in the join), so the million entries of a 1024-agent system file cost no
+    Python step each; only items that are containers (or subclasses of ``str``) are visited
+    one by one.
+    """
     stack = [(data, 0)]
     while stack:
         value, depth = stack.pop()
         if isinstance(value, str):
             _check_string(value, source, error)
-        elif isinstance(value, (dict, list)):
-            if depth >= MAX_DEPTH:
-                raise error(f"{source}: nested more than {MAX_DEPTH} levels deep")
-            if isinstance(value, dict):
-                for key, item in value.items():
-                    _check_string(key, source, error)
-                    stack.append((item, depth + 1))
-            else:
-                stack.extend((item, depth + 1) for item in value)
+            continue
+        if not isinstance(value, (dict, list)):
+            continue
+        if depth >= MAX_DEPTH:
+            raise error(f"{source}: nested more than {MAX_DEPTH} levels deep")
+        if isinstance(value, dict):
+            for key in value:
+                _check_string(key, source, error)
+            items: Any = list(value.values())
+        else:
+            items = value
+        kinds = set(map(type, items))
+        if str in kinds:
+            _check_string("".join(items if len(kinds) == 1 else [x for x in items if type(x) is str]),
+                          source, error)
+        if any(kind is not str and issubclass(kind, (str, dict, list)) for kind in kinds):
+            stack.extend((item, depth + 1) for item in items
+                         if type(item) is not str and isinstance(item, (str, dict, list)))
 
 
 def _check_string(text: str, source: str, error: type[InputError]) -> None:
+    if text.isascii():          # no surrogate in an ASCII text (and no copy to find that out)
+        return
     try:
         text.encode("utf-8")
     except UnicodeEncodeError:
