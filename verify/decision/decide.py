@@ -567,11 +567,15 @@ def decide_with_max_varpi(A: Any, C: Any, varpi: int | None = None, mode: Mode =
 
 
 def decision_document(decision: Decision, A: Any, C: Any, *, system: str | None = None,
-                      max_varpi: int | str | None = None, seconds: float | None = None) -> dict:
+                      max_varpi: int | str | None = None, seconds: float | None = None,
+                      matrices: bool = True) -> dict:
     """The self-contained JSON document of ``dosbench decide --json`` (keys in documented order).
 
     ``max_varpi`` is computed (:func:`max_varpi`) when not given, so that every document
-    carries the claim that ``dosbench certify`` checks.
+    carries the claim that ``dosbench certify`` checks.  ``matrices=False`` leaves out ``A``
+    and ``C`` (a summary for the text output, which does not show them: writing the
+    entries of a 1024-agent network costs about a second); only the full document is
+    self-contained and checkable.
 
     Examples
     --------
@@ -595,8 +599,7 @@ def decision_document(decision: Decision, A: Any, C: Any, *, system: str | None 
         "max_varpi": max_varpi,
         "certificate": None if decision.certificate is None else decision.certificate.to_json(),
         "seconds": seconds,
-        "A": matrix_to_strings(A),
-        "C": matrix_to_strings(C),
+        **({"A": matrix_to_strings(A), "C": matrix_to_strings(C)} if matrices else {}),
         "modes_coincide": decision.modes_coincide,
         "reason": decision.reason,
     }

@@ -57,6 +57,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import stat
 import sys
 import tempfile
@@ -102,14 +103,56 @@ _KINDS = ((stat.S_ISCHR, "character device"), (stat.S_ISBLK, "block device"),
           (stat.S_ISSOCK, "socket"), (stat.S_ISDIR, "directory"), (stat.S_ISFIFO, "named pipe (FIFO)"))
 
 
-def _finite(value: Any) -> Any:
+_PLAIN = frozenset({str, int, bool, type(None)})
+#: Lists of at least this many strings are written by one join (:func:`json_text`).
+_JOINED_LIST = 64
+
+
+def _finite(value: Any, runs: list | None = None, level: int = 0) -> Any:
+    """``value`` with non-finite floats as None; with ``runs``, long lists of strings are
+    replaced by placeholder texts and recorded in ``runs`` as ``(list, indent level)``."""
     if isinstance(value, float):
         return value if math.isfinite(value) else None
     if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
+        return {k: _finite(v, runs, level + 1) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_finite(v) for v in value]
+        kinds = set(map(type, value))
+        if kinds <= _PLAIN:
+            if runs is not None and kinds == {str} and len(value) >= _JOINED_LIST:
+                runs.append((value, level))
+                return f"\x00{len(runs) - 1}\x00"
+            return list(value)
+        return [_finite(v, runs, level + 1) for v in value]
     return value
+
+
+def _indented_json(data: Any, indent: int | str, default: Any) -> str:
+    """``json.dumps(data, indent=indent)``, the same text, with long lists of strings joined.
+
+    The standard library writes an indented document with its pure-Python encoder, one
+    call per item (a 1024 x 1024 matrix of strings: about a second).  Those lists are
+    replaced by placeholders, the rest is written by :func:`json.dumps`, and each
+    placeholder becomes its list as ``json.dumps`` would write it at that depth (one item a
+    line, ``,`` between).  A placeholder that does not occur exactly once in the text (a
+    string of the document that looks like one) falls back to the plain writer.
+    """
+    runs: list = []
+    shape = _finite(data, runs)
+    text = json.dumps(shape, indent=indent, allow_nan=False, default=default)
+    if not runs:
+        return text
+    unit = " " * indent if isinstance(indent, int) else indent
+    encode = json.encoder.encode_basestring_ascii
+    pieces = re.split(r'"\\u0000(\d+)\\u0000"', text)
+    order = [int(k) for k in pieces[1::2]]
+    if sorted(order) != list(range(len(runs))):
+        return json.dumps(_finite(data), indent=indent, allow_nan=False, default=default)
+    for slot, k in enumerate(order, start=0):
+        items, level = runs[k]
+        inner = "\n" + unit * (level + 1)
+        pieces[2 * slot + 1] = ("[" + inner + ("," + inner).join(map(encode, items))
+                                + "\n" + unit * level + "]")
+    return "".join(pieces)
 
 
 def json_text(data: Any, indent: int | None = 2, default: Any = None) -> str:
@@ -133,7 +176,9 @@ def json_text(data: Any, indent: int | None = 2, default: Any = None) -> str:
     limit = sys.get_int_max_str_digits()
     sys.set_int_max_str_digits(0)
     try:
-        return json.dumps(_finite(data), indent=indent, allow_nan=False, default=default)
+        if indent is None:
+            return json.dumps(_finite(data), indent=None, allow_nan=False, default=default)
+        return _indented_json(data, indent, default)
     finally:
         sys.set_int_max_str_digits(limit)
 

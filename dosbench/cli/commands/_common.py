@@ -193,10 +193,11 @@ def emit_document(args, doc: dict, describe) -> None:
     is printed).  The file is written by :func:`verify.runtime.io.write_atomic` with
     :func:`verify.runtime.io.json_text`.
     """
+    text = json_text(doc) if (args.json or getattr(args, "output", None)) else None
     if getattr(args, "output", None):
-        write_atomic(args.output, json_text(doc) + "\n")
+        write_atomic(args.output, text + "\n")
     if args.json:
-        print_json(doc)
+        sys.stdout.write(text + "\n")     # the same text as print_json's, written once
     else:
         print(describe(doc) if callable(describe) else describe)
 

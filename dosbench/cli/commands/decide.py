@@ -161,7 +161,8 @@ def run(args) -> int:
             code = (1 if best == -1 else 0) if args.max_varpi else (0 if d.observable else 1)
             seconds = time.perf_counter() - start
             doc = decision_document(d, system.A, system.C, system=system.name, max_varpi=best,
-                                    seconds=round(seconds, 6))
+                                    seconds=round(seconds, 6),
+                                    matrices=bool(args.json or getattr(args, "output", None)))
     finally:
         bar.close()
     if args.max_varpi and best == "unbounded":

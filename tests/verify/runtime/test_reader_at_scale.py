@@ -109,3 +109,39 @@ def test_a_ring_file_reads_back_to_the_same_system():
     doc = {"name": "r", "A": matrix_to_strings(plant.A), "C": matrix_to_strings(plant.C)}
     system = parse_system(parse_json(json.dumps(doc), "r.json", error=SystemFileError), source="r.json")
     assert system.A == plant.A and system.C == plant.C
+
+
+# -- the indented JSON writer: long lists of strings joined, the same text as json.dumps -------
+
+def _naive_finite(value):
+    if isinstance(value, float):
+        return value if value == value and abs(value) != float("inf") else None
+    if isinstance(value, dict):
+        return {k: _naive_finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_naive_finite(v) for v in value]
+    return value
+
+
+_texts = st.sampled_from(["0", "1/3", "é", "\x00", "\x000\x00", "\x007\x00", 'a"\x000\x00', "\\u0000"])
+_json_leaf = st.one_of(_texts, st.integers(-3, 3), st.floats(allow_nan=True), st.booleans(), st.none())
+_long = st.builds(lambda t, k: [t] * k, _texts, st.integers(60, 70))
+_doc = st.recursive(st.one_of(_json_leaf, _long), lambda inner: st.one_of(
+    st.lists(inner, max_size=3), st.tuples(inner, inner),
+    st.dictionaries(st.sampled_from(["A", "C", "x0"]), inner, max_size=3)), max_leaves=8)
+
+
+@given(_doc, st.sampled_from([2, 0, 4, "\t"]))
+def test_json_text_writes_what_json_dumps_writes(doc, indent):
+    from verify.runtime.io import json_text
+
+    assert json_text(doc, indent=indent) == json.dumps(_naive_finite(doc), indent=indent)
+    assert json_text(doc, indent=None) == json.dumps(_naive_finite(doc))
+
+
+def test_json_text_of_a_large_matrix_document():
+    from verify.runtime.io import json_text
+
+    doc = {"A": [["0"] * 300 for _ in range(300)], "n": 300, "seconds": float("nan")}
+    doc["A"][7][9] = "2/7"
+    assert json_text(doc) == json.dumps({**doc, "seconds": None}, indent=2)
