@@ -56,7 +56,8 @@ from verify.exact.matrices import exact_matrix, identity, is_invertible, matrix_
 from verify.exact.numbers import format_rational, primitive_integers
 from verify.observability.primitives import Mode, unobservable_subspace, validate_mode
 from verify.exact.matrices import check_pair
-from verify.exact.periods import eigenvalue_ratio_period
+from verify.exact.periods import (distinct_nonzero_eigenvalue_polynomial, eigenvalue_ratio_period,
+                                  symmetric_period_is_one)
 from verify.exact.primary import restriction
 from verify.decision.scale import ResidueSet, ScaleSearch, SearchCounter
 from verify.exact.subspaces import Subspace, image, kernel
@@ -236,7 +237,7 @@ class _Prepared:
 
     @functools.cached_property
     def search(self) -> ScaleSearch:
-        return ScaleSearch(self.part.A, self.part.C, self.period)
+        return ScaleSearch(self.part.A, self.part.C, self.period, known_invertible=True)
 
 
 class _PairKey:
@@ -269,9 +270,12 @@ def _prepared_from_key(key: _PairKey) -> _Prepared:
     A, C = key.A, key.C
     n = A.nrows()
     checkpoint({"stage": "period"})
-    period = eigenvalue_ratio_period(A)
-    checkpoint({"stage": "invertible part", "period": period})
-    invertible = is_invertible(A)
+    if symmetric_period_is_one(A):     # proves the period 1 and that A is invertible
+        period, invertible = 1, True
+    else:
+        period = eigenvalue_ratio_period(A, f=distinct_nonzero_eigenvalue_polynomial(A))
+        checkpoint({"stage": "invertible part", "period": period})
+        invertible = is_invertible(A)
     part = _Part(identity(n), A, C) if invertible else _invertible_part(A, C)
     return _Prepared(period, invertible, part)
 

@@ -142,7 +142,10 @@ def observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
     if k >= _MODULAR_KRYLOV_FROM:
         rows_p, rank_p = _krylov_rref_modulo(C_int, M_int, PRIMES[0])
         if rank_p == k:
-            return flint.fmpz_mat([[int(i == j) for j in range(k)] for i in range(k)])
+            rows = flint.fmpz_mat(k, k)
+            for i in range(k):
+                rows[i, i] = 1
+            return rows
         lifted = _lifted_row_space(C, M, rows_p, rank_p, PRIMES[0])
         if lifted is not None:
             return lifted
@@ -276,9 +279,12 @@ def _integer_row_basis(M: flint.fmpz_mat, k: int) -> tuple[flint.fmpz_mat, int]:
 
 
 def _annihilated(rows: flint.fmpz_mat, k: int) -> flint.fmpq_mat:
-    """Basis (columns) of ``{x : rows x = 0}``."""
+    """Basis (columns) of ``{x : rows x = 0}``; ``rows`` linearly independent (a basis, as
+    :func:`observed_rows` returns), so ``k`` of them leave ``{0}``."""
     if rows.nrows() == 0:
         return identity(k)
+    if rows.nrows() == k:
+        return flint.fmpq_mat(k, 0)
     return nullspace(flint.fmpq_mat(rows))
 
 
@@ -610,6 +616,9 @@ class ScaleSearch:
         A valid period of ``A`` (normally :func:`verify.exact.periods.eigenvalue_ratio_period`).
     primes : sequence of int, keyword-only
         Primes for Stage 3 (default :data:`PRIMES`); an empty sequence searches over Q.
+    known_invertible : bool, keyword-only, default False
+        The caller has proved ``A`` invertible (the decision's period test does): the
+        check, one determinant modulo a prime (n = 1024: about 0.3 s), is skipped.
 
     Attributes
     ----------
@@ -619,13 +628,13 @@ class ScaleSearch:
         What the last :meth:`find` did (stage, components, primes, fallbacks, states).
     """
 
-    def __init__(self, A: Any, C: Any, period: int, *, primes=PRIMES):
+    def __init__(self, A: Any, C: Any, period: int, *, primes=PRIMES, known_invertible: bool = False):
         A = exact_matrix(A, name="A", square=True)
         C = exact_matrix(C, name="C")
         check_pair(A, C)
         if isinstance(period, bool) or not isinstance(period, int) or period < 1:
             raise InvalidArgument(f"period must be a positive integer, got {period!r}")
-        if not is_invertible(A):
+        if not known_invertible and not is_invertible(A):
             raise InvalidArgument("ScaleSearch needs an invertible A (restrict to Im A^n first)")
         self.A, self.C, self.period = A, C, period
         self.primes = tuple(primes)

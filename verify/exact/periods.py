@@ -342,17 +342,21 @@ def symmetric_period_is_one(A: flint.fmpq_mat) -> bool:
     """True when ``A`` is symmetric and proved to have period 1 modulo a prime (no charpoly over Q).
 
     *Claim.*  Let ``A = Aᵀ`` be rational, ``Z = D A`` an integer matrix (``D`` a positive
-    integer) and ``χ`` the (monic, integer) characteristic polynomial of ``Z``.  If
-    ``χ(x)`` and ``χ(-x)`` are coprime modulo a prime ``p``, then ``A`` is invertible and its
-    eigenvalue-ratio period is ``1``.  *Proof.*  The eigenvalues of a real symmetric matrix
-    are real, so a root of unity ``λ/μ`` (``λ ≠ μ`` nonzero eigenvalues) is ``-1``: ``μ = -λ``.
-    Then ``Dλ`` is a common root of ``χ(x)`` and ``χ(-x)``, and so is ``0`` when ``A`` is
-    singular; either way their resultant (an integer: both are monic up to sign) is ``0``,
-    hence ``0`` modulo ``p``, and the reductions modulo ``p`` (the characteristic polynomial
-    of ``Z mod p``, monic, so the resultant reduces) have a common factor.  ∎  False means
-    nothing (not symmetric, a pair ``±λ``, or a bad prime): the exact computation decides.
-    Cost: one characteristic polynomial modulo ``p`` (ring networks, n = 512: about 0.5 s, where
-    the one over Q took 8 s).
+    integer), ``χ`` the (monic, integer) characteristic polynomial of ``Z`` and ``m_p`` the
+    minimal polynomial of ``Z mod p``.  If ``m_p(x)`` and ``m_p(-x)`` are coprime modulo a
+    prime ``p``, then ``A`` is invertible and its eigenvalue-ratio period is ``1``.
+    *Proof.*  The eigenvalues of a real symmetric matrix are real, so a root of unity
+    ``λ/μ`` (``λ ≠ μ`` nonzero eigenvalues) is ``-1``: ``μ = -λ``.  Then ``Dλ`` is a common
+    root of ``χ(x)`` and ``χ(-x)``, and so is ``0`` when ``A`` is singular; either way their
+    resultant (an integer: both are monic up to sign) is ``0``, hence ``0`` modulo ``p``, and
+    the reductions modulo ``p`` have a common root ``r`` in an extension of the field
+    ``F_p`` (the reduction of ``χ`` is the characteristic polynomial of ``Z mod p``, monic, so
+    the resultant reduces).  The minimal and the characteristic polynomial of a matrix
+    over a field have the same roots, so ``r`` and ``-r`` are roots of ``m_p``: ``r`` is a
+    common root of ``m_p(x)`` and ``m_p(-x)``.  ∎  False means nothing (not symmetric, a
+    pair ``±λ``, or a bad prime): the exact computation decides.  Cost: one minimal
+    polynomial modulo ``p`` (ring networks, n = 1024: about 0.9 s, half the time of the
+    characteristic polynomial modulo ``p``; the one over Q took minutes).
 
     Examples
     --------
@@ -365,13 +369,13 @@ def symmetric_period_is_one(A: flint.fmpq_mat) -> bool:
     n = A.nrows()
     if n == 0 or A != A.transpose():
         return False
-    checkpoint({"stage": "period: characteristic polynomial modulo p", "n": n})
+    checkpoint({"stage": "period: minimal polynomial modulo p", "n": n})
     Z, _ = A.numer_denom()
     p = SYMMETRIC_TEST_PRIME
-    chi = flint.nmod_mat(Z, p).charpoly()
-    coeffs = [int(c) for c in chi.coeffs()]
+    m = flint.nmod_mat(Z, p).minpoly()
+    coeffs = [int(c) for c in m.coeffs()]
     mirrored = flint.nmod_poly([c if k % 2 == 0 else (-c) % p for k, c in enumerate(coeffs)], p)
-    return chi.gcd(mirrored).degree() == 0
+    return m.gcd(mirrored).degree() == 0
 
 
 def eigenvalue_ratio_period(A: flint.fmpq_mat, *, f=None) -> int:

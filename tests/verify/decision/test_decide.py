@@ -409,7 +409,7 @@ def test_rational_fallback_path_certifies(monkeypatch):
 
     vd = sys.modules["verify.decision.decide"]      # (the package attribute verify.decision.decide is the function)
 
-    monkeypatch.setattr(vd, "ScaleSearch", lambda A, C, period: ScaleSearch(A, C, period, primes=(2,)))
+    monkeypatch.setattr(vd, "ScaleSearch", lambda A, C, period, **kw: ScaleSearch(A, C, period, primes=(2,), **kw))
     vd._prepared_from_key.cache_clear()
     A, C = _perm(5, 2), [[1, 2, 0, 1, 3], [0, 1, 1, 2, 0]]
     try:
