@@ -21,6 +21,7 @@ import argparse
 import importlib
 import os
 import re
+import time
 import sys
 from typing import Sequence
 
@@ -192,16 +193,44 @@ def _hard_timeout(args) -> float | None:
         return None
 
 
-def _run_watched(args, timeout: float) -> int:
+def _command_deadline(timeout: float, age: float):
+    """The ``--timeout`` deadline of the whole command, counted from ``age`` seconds ago.
+
+    The console script passes the age of its process (:func:`verify.runtime.watchdog.process_age`),
+    so the start-up and the imports before the command's own code count against the limit
+    too: ``--timeout 0.5`` is half a second of wall time for the whole command.  The
+    command's own :func:`verify.runtime.budget.time_limit` nests inside it and keeps this
+    earlier end, with its own message and statistics.
+    """
+    from verify.runtime.budget import Deadline
+
+    started = time.monotonic() - age
+    return Deadline(timeout, started + timeout, "", None, started)
+
+
+def _run_limited(args, deadline) -> int:
+    from verify.runtime.budget import time_limit
+
+    with time_limit(until=deadline):
+        return _run_command(args)
+
+
+def _run_watched(args, timeout: float, deadline=None) -> int:
     """Run the command in a watched child (:mod:`verify.runtime.watchdog`); report a kill as exit 3."""
+    import dataclasses
+
     from verify.runtime.watchdog import grace_seconds, killed_document, run_watched
 
+    deadline = deadline or _command_deadline(timeout, 0.0)
+    before = time.monotonic() - deadline.started        # spent before the fork
     try:
-        result = run_watched(lambda: _run_command(args), timeout + grace_seconds(timeout))
+        result = run_watched(lambda: _run_limited(args, deadline),
+                             max(0.0, deadline.end - time.monotonic()) + grace_seconds(timeout))
     except OSError:                 # no fork possible (process limit, no memory): in-process
-        return _run_command(args)
+        return _run_limited(args, deadline)
     if not result.killed:
         return result.code
+    result = dataclasses.replace(result, seconds=result.seconds + before)
     message, stats = killed_document(result, timeout, args.command)
     from verify.runtime.progress import progress_enabled
 
@@ -285,13 +314,15 @@ def main(argv: Sequence[str] | None = None, *, watch: bool = False) -> int:
     if _stdout_closed():
         _write_stderr(f"dosbench {args.command}: error: cannot write to standard output (it is closed)\n")
         return 2
-    if watch:
-        from verify.runtime.watchdog import fork_available
+    timeout = _hard_timeout(args)
+    if timeout is None:
+        return _run_command(args)
+    from verify.runtime.watchdog import fork_available, process_age
 
-        timeout = _hard_timeout(args)
-        if timeout is not None and fork_available():
-            return _run_watched(args, timeout)
-    return _run_command(args)
+    deadline = _command_deadline(timeout, process_age() if watch else 0.0)
+    if watch and fork_available():
+        return _run_watched(args, timeout, deadline)
+    return _run_limited(args, deadline)
 
 
 def _stdout_closed() -> bool:

@@ -62,7 +62,7 @@ from verify.runtime import budget
 from verify.runtime.errors import EXIT_INTERNAL_ERROR
 
 __all__ = ["WatchResult", "run_watched", "grace_seconds", "fork_available", "killed_document",
-           "die_with_parent"]
+           "die_with_parent", "process_age"]
 
 
 def fork_available() -> bool:
@@ -71,15 +71,37 @@ def fork_available() -> bool:
 
 
 def grace_seconds(timeout: float) -> float:
-    """How long after ``timeout`` the parent kills the child: ``max(1, timeout / 20)`` seconds.
+    """How long after ``timeout`` the parent kills the child: ``max(0.25, timeout / 100)`` seconds.
 
     The child stops by itself at its next checkpoint, usually within milliseconds of
-    the limit; the grace is for the checkpoint and for writing the document.
+    the limit; the grace is for the checkpoint and for writing the document.  It bounds
+    the overrun of a limit that one long C call holds up (``--timeout 0.5`` ends by
+    0.75 s).
 
     >>> grace_seconds(3), grace_seconds(60), grace_seconds(600)
-    (1.0, 3.0, 30.0)
+    (0.25, 0.6, 6.0)
     """
-    return max(1.0, timeout / 20.0)
+    return max(0.25, timeout / 100.0)
+
+
+def process_age() -> float:
+    """Seconds since this process was started (0.0 where that cannot be read).
+
+    Linux: from the start time in ``/proc/self/stat`` (clock ticks since boot) and the
+    boot-time clock, so a limit can count the interpreter's start-up and the imports
+    that run before any command code; elsewhere 0.0 (the limit counts from the call).
+
+    >>> 0.0 <= process_age() < 24 * 3600
+    True
+    """
+    try:
+        with open("/proc/self/stat", "rb") as handle:
+            fields = handle.read().rsplit(b")", 1)[1].split()
+        started = int(fields[19]) / os.sysconf("SC_CLK_TCK")      # field 22: starttime
+        age = time.clock_gettime(time.CLOCK_BOOTTIME) - started
+    except (OSError, ValueError, IndexError, AttributeError):
+        return 0.0
+    return age if 0.0 <= age < 3600.0 else 0.0
 
 
 @dataclass(frozen=True)

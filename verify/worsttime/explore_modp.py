@@ -45,6 +45,14 @@ __all__ = [
 PRIMES = (2**61 - 1, 2**62 - 57)
 
 
+
+def _identity_modulo(n: int, p: int) -> flint.nmod_mat:
+    """The ``n x n`` identity modulo ``p`` (set on the diagonal: no list of ``n^2`` entries)."""
+    one = flint.nmod_mat(n, n, p)
+    for i in range(n):
+        one[i, i] = 1
+    return one
+
 class _BadPrime(Exception):
     """The prime divides ``det A'`` (or the run over F_p is not conclusive)."""
 
@@ -68,10 +76,11 @@ class RunsModP:
         Ct = flint.nmod_mat(C.numer_denom()[0].transpose(), p)
         self.n, self.p, self.varpi = n, p, varpi
         self.CT, self.P = [], []        # (C' A'^j)^T and (A'^{j+1})^T for j = 0..varpi
-        power = flint.nmod_mat(n, n, [int(i == j) for i in range(n) for j in range(n)], p)
+        power = _identity_modulo(n, p)
         for _ in range(varpi + 1):
             checkpoint()
             self.CT.append(power * Ct)
+            checkpoint()                     # one n x n product modulo p (n = 1024: 0.5 s)
             power = power * Tt
             self.P.append(power)
         rng = random.Random(20261216)
@@ -114,6 +123,7 @@ class RunsModP:
             n = self.n
             kids = []
             for j in range(max(0, self.varpi - a), self.varpi + 1):
+                checkpoint(self.stats)       # each child: a few n x n products (n = 512: 0.1 s)
                 # W ∩ A^{-j} ker C: combinations y R with y (R (C A^j)^T) = 0, then apply A^{j+1}
                 X, nullity = (R * self.CT[j]).transpose().nullspace()
                 if nullity == 0:
@@ -135,8 +145,7 @@ class RunsModP:
     def run(self) -> tuple[int, str] | None:
         """``(worst time, attaining pattern)`` over ``F_p``, or None when a cycle was found."""
         n, varpi = self.n, self.varpi
-        start = self.node(flint.nmod_mat(n, n, [int(i == j) for i in range(n) for j in range(n)], self.p),
-                          n, varpi)
+        start = self.node(_identity_modulo(n, self.p), n, varpi)
         pending: dict[int, dict[int, tuple[int, int]]] = {0: {start: (-1, 0)}}
         done: dict[int, tuple[array, array, array]] = {}
         last = (0, start)

@@ -37,9 +37,11 @@ from typing import Sequence
 
 import flint
 
-from verify.exact.matrices import hstack, identity, matrix_power, nullspace, rank, vstack, zero_matrix
-from verify.exact.subspaces import Subspace, image
-from verify.observability.primitives import SENSOR_MODES as MODES, unobservable_subspace
+from verify.decision.scale import observed_rows
+from verify.exact.matrices import (hstack, identity, is_invertible, matrix_power, nullspace, rank, vstack,
+                                   zero_matrix)
+from verify.exact.subspaces import Subspace, image, kernel
+from verify.observability.primitives import SENSOR_MODES as MODES
 from verify.exact.matrices import check_pair
 from verify.runtime.budget import check_memory, checkpoint
 from verify.runtime.errors import BudgetExhausted, InputError
@@ -69,11 +71,16 @@ class StateEncoding:
         n = check_pair(A, C)
         p = C.nrows()
         self.n = n
-        An = matrix_power(A, n)
-        im_An = image(An)
-        ker_An = nullspace(An)                       # n x s
+        checkpoint({"stage": "time-invariant encoding", "n": n})
+        if is_invertible(A):        # one determinant modulo a prime: Im A^n = Q^n, no power of A
+            im_An, ker_An = Subspace.full(n), flint.fmpq_mat(n, 0)
+        else:
+            An = matrix_power(A, n)
+            im_An = image(An)
+            ker_An = nullspace(An)                   # n x s
         s = ker_An.ncols() if mode == "observability" else 0
-        N_uo = unobservable_subspace(A, C)
+        checkpoint({"stage": "time-invariant encoding: unobservable subspace", "n": n})
+        N_uo = _unobservable(A, C)
         Z = N_uo & im_An
         self.invertible = ker_An.ncols() == 0
         if s == 0:
@@ -112,6 +119,19 @@ class StateEncoding:
             return False
         return rank(hstack([G.basis_columns(), self.Z])) < G.dim + self.zdim
 
+
+
+def _unobservable(A: flint.fmpq_mat, C: flint.fmpq_mat) -> Subspace:
+    """The unobservable subspace of ``(C, A)`` as the annihilator of the Krylov rows of
+    :func:`verify.decision.scale.observed_rows` (full rank modulo a prime proves ``{0}``;
+    otherwise lifted and proved, or exact doubling), with checkpoints between its steps:
+    the same subspace as :func:`verify.observability.primitives.unobservable_subspace`,
+    whose ``n`` powers of ``A`` over Q took 14 s on a 512-agent ring."""
+    n = A.nrows()
+    rows = observed_rows(C, A)
+    if rows.nrows() == n:
+        return Subspace.zero(n)
+    return kernel(flint.fmpq_mat(rows)) if rows.nrows() else Subspace.full(n)
 
 
 def state_budget(states: int, max_states: int | None, depth: int, stats) -> None:

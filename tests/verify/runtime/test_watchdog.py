@@ -72,7 +72,7 @@ def test_relay_is_off_outside_a_limit_and_after_reset():
 
 
 def test_grace():
-    assert grace_seconds(0.1) == 1.0 and grace_seconds(100) == 5.0
+    assert grace_seconds(0.1) == 0.25 and grace_seconds(100) == 1.0
 
 
 def test_fork_can_be_disabled(monkeypatch):
@@ -117,7 +117,7 @@ def test_cli_kill_is_reported_as_exit_3(capsys):
     assert "'period: characteristic polynomial'" in lines[0]
     doc = json.loads(out)
     assert doc["budget_exhausted"] is True and doc["stage"] == "period: characteristic polynomial"
-    assert doc["n"] == 3 and doc["stopped_by"].startswith("hard time limit") and doc["seconds"] >= 1.0
+    assert doc["n"] == 3 and doc["stopped_by"].startswith("hard time limit") and doc["seconds"] >= 0.1 + grace_seconds(0.1)
 
 
 def test_cli_limit_on_a_large_file_is_exit_3_and_writes_nothing(big_system, tmp_path):
