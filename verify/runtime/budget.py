@@ -51,7 +51,7 @@ from typing import Any, Callable, Iterator
 from verify.runtime.errors import BudgetExhausted, InputError, InvalidArgument
 
 __all__ = ["Deadline", "time_limit", "checkpoint", "remaining", "validate_timeout", "validate_max_states", "MAX_TIMEOUT",
-           "set_stage_relay", "memory_limit_bytes", "check_memory"]
+           "set_stage_relay", "stage_listener", "memory_limit_bytes", "check_memory"]
 
 #: Largest accepted limit in seconds (one year): beyond it a limit means "none".
 MAX_TIMEOUT = 365 * 24 * 3600.0
@@ -211,6 +211,37 @@ def set_stage_relay(relay: Callable[[dict], None] | None) -> None:
     _relay, _relayed_stage = relay, None
 
 
+#: Further callbacks told of every change of stage (:func:`stage_listener`), after the relay.
+_listeners: list[Callable[[dict], None]] = []
+
+
+@contextlib.contextmanager
+def stage_listener(listener: Callable[[dict], None] | None) -> Iterator[None]:
+    """Tell ``listener`` every change of ``stage`` that :func:`set_stage_relay`'s relay sees.
+
+    For a progress line that names the stage a long exact computation is in (the period,
+    the Krylov rows modulo p, ...) before any search state exists.  Same rules as the relay:
+    checkpoints inside an active :func:`time_limit` with a dict carrying ``"stage"``; the
+    watchdog's relay (if any) is told as before.  ``None``: nothing added.
+
+    >>> seen = []
+    >>> with stage_listener(seen.append), time_limit(60):
+    ...     checkpoint({"stage": "period"}); checkpoint({"stage": "period"}); checkpoint({"stage": "search"})
+    >>> [s["stage"] for s in seen]
+    ['period', 'search']
+    """
+    global _relayed_stage
+    if listener is None:
+        yield
+        return
+    _listeners.append(listener)
+    _relayed_stage = None
+    try:
+        yield
+    finally:
+        _listeners.remove(listener)
+
+
 def checkpoint(stats: Stats = None) -> None:
     """Raise :class:`BudgetExhausted` if the active deadline has passed.
 
@@ -224,13 +255,16 @@ def checkpoint(stats: Stats = None) -> None:
     deadline = _current.get()
     if deadline is None:
         return
-    if _relay is not None and type(stats) is dict:
+    if (_relay is not None or _listeners) and type(stats) is dict:
         stage = stats.get("stage")
         if stage is not None and stage != _relayed_stage:
             _relayed_stage = stage
             merged = _stats_of(deadline.stats)
             merged.update(stats)
-            _relay(merged)
+            if _relay is not None:
+                _relay(merged)
+            for listener in _listeners:
+                listener(merged)
     if time.monotonic() <= deadline.end:
         return
     merged = _stats_of(deadline.stats)

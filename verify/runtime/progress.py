@@ -70,6 +70,10 @@ class ProgressBar:
         self.last = now
         self._draw(now)
 
+    def stage(self, stats: dict) -> None:
+        """Show the stage a long computation is in (a :func:`verify.runtime.budget.stage_listener`)."""
+        self.update(0, stage=stats.get("stage"))
+
     def __call__(self, depth: int, states: int, layer: int) -> None:
         self.update(0, depth=depth, states=states, layer=layer)
 

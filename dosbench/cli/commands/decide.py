@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import time
 
-from verify.runtime.budget import time_limit
+from verify.runtime.budget import stage_listener, time_limit
 from dosbench.cli.commands._common import (add_json_argument, add_progress_argument, add_system_argument,
                                      add_timeout_argument, decide_limits, emit_document,
                                      verdict_word)
@@ -149,10 +149,12 @@ def run(args) -> int:
     max_states, timeout = decide_limits(args)
     varpi = None if args.max_varpi else read_varpi(args.varpi, "argument --varpi")
     bar = ProgressBar("dosbench decide", progress_enabled(args.progress))
+    bar.update(0, stage="reading the system", states=0, depth=0)
     start = time.perf_counter()
     stats = {"stage": "reading the system"}
     try:
-        with time_limit(timeout, what="decide", stats=lambda: dict(stats)):
+        with stage_listener(bar.stage if bar.enabled else None), \
+                time_limit(timeout, what="decide", stats=lambda: dict(stats)):
             system = load_system_arg(args)
             stats["stage"] = "period and search"
             stats["n"] = system.n

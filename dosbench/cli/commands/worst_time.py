@@ -58,7 +58,7 @@ also when the decision answered first).
 from __future__ import annotations
 
 
-from verify.runtime.budget import checkpoint, remaining, time_limit
+from verify.runtime.budget import checkpoint, remaining, stage_listener, time_limit
 from dosbench.cli.commands._common import (DEFAULT_TIMEOUT, add_budget_arguments, add_json_argument,
                                      add_system_argument, format_integer, parse_budgets,
                                      parse_nonnegative_int, print_json)
@@ -201,10 +201,12 @@ def run(args) -> int:
             raise InputError(f"argument --graph: expected a .graphml or .dot file name, got {args.graph!r}")
         check_output_path(args.graph, "--graph file")
     bar = ProgressBar("dosbench worst-time", progress_enabled(args.progress))
+    bar.update(0, stage="reading the system", depth=0, states=0)
     consecutive = exact = None
     stats: dict = {"stage": "reading the system"}
     try:
-        with time_limit(timeout, what="worst-time", stats=lambda: dict(stats)):
+        with stage_listener(bar.stage if bar.enabled else None), \
+                time_limit(timeout, what="worst-time", stats=lambda: dict(stats)):
             system = load_system_arg(args)
             stats.update(stage="building the DoS model", n=system.n)
             model = None if build is None else build()
