@@ -145,3 +145,16 @@ def test_json_text_of_a_large_matrix_document():
     doc = {"A": [["0"] * 300 for _ in range(300)], "n": 300, "seconds": float("nan")}
     doc["A"][7][9] = "2/7"
     assert json_text(doc) == json.dumps({**doc, "seconds": None}, indent=2)
+
+
+@given(st.integers(1, 6), st.integers(1, 6), st.data())
+def test_matrix_to_strings_writes_every_entry_as_format_rational(rows, cols, data):
+    from fractions import Fraction
+
+    from verify.exact.matrices import matrix_to_strings
+    from verify.exact.numbers import format_rational
+
+    value = st.one_of(st.just(0), st.fractions(max_denominator=50), st.integers(-10**30, 10**30))
+    table = [[data.draw(value) for _ in range(cols)] for _ in range(rows)]
+    expected = [[format_rational(Fraction(v)) for v in row] for row in table]
+    assert matrix_to_strings(exact_matrix([[str(Fraction(v)) for v in row] for row in table])) == expected
