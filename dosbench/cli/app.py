@@ -257,7 +257,9 @@ def console_main() -> int:
     :data:`~verify.runtime.errors.EXIT_INTERNAL_ERROR`, never 1.
     """
     try:
-        return main(watch=True)
+        from verify.runtime.watchdog import process_age
+
+        return main(watch=True, startup=process_age())
     except (SystemExit, KeyboardInterrupt):
         raise
     except BaseException as exc:          # noqa: BLE001 - a bug: its own exit code
@@ -296,12 +298,13 @@ def _write_stderr(text: str) -> None:
         pass
 
 
-def main(argv: Sequence[str] | None = None, *, watch: bool = False) -> int:
+def main(argv: Sequence[str] | None = None, *, watch: bool = False, startup: float = 0.0) -> int:
     """Run ``dosbench`` with ``argv`` (default ``sys.argv[1:]``); returns the exit code.
 
     ``watch=True`` (the console script, :func:`console_main`) runs a command that has a
     time limit in a watched child process (:mod:`verify.runtime.watchdog`); library and test
-    calls run in-process.
+    calls run in-process.  ``startup``: seconds already spent before this call (the console
+    script's process age), counted against ``--timeout``.
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     if sys.stderr is None:          # started with standard error closed (2>&-): messages go nowhere,
@@ -317,9 +320,9 @@ def main(argv: Sequence[str] | None = None, *, watch: bool = False) -> int:
     timeout = _hard_timeout(args)
     if timeout is None:
         return _run_command(args)
-    from verify.runtime.watchdog import fork_available, process_age
+    from verify.runtime.watchdog import fork_available
 
-    deadline = _command_deadline(timeout, process_age() if watch else 0.0)
+    deadline = _command_deadline(timeout, startup)
     if watch and fork_available():
         return _run_watched(args, timeout, deadline)
     return _run_limited(args, deadline)
