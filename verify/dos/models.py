@@ -56,6 +56,7 @@ if TYPE_CHECKING:  # pragma: no cover
     import networkx as nx
 
 __all__ = [
+    "count_profile",
     "bounded_runs_varpi",
     "Violation",
     "live_states",
@@ -166,6 +167,31 @@ def frequency_count(sigma: str | Sequence[int], k: int | None = None) -> int:
     s = as_sigma(sigma)
     k = len(s) if k is None else min(k, len(s))
     return sum(1 for j in range(k) if s[j] == 0 and (j == 0 or s[j - 1] == 1))
+
+
+def count_profile(sigma: str | Sequence[int], count) -> list[int]:
+    """``[count(σ, 0), count(σ, 1), …, count(σ, len(σ))]`` in one pass over ``σ``.
+
+    ``count`` is :func:`duration_count` (``Φ_d``) or :func:`frequency_count` (``Φ_f``); any other
+    counting function is called once per prefix.  ``σ`` is validated once.
+
+    >>> count_profile("1001101", duration_count), count_profile("0010011", frequency_count)
+    ([0, 0, 1, 2, 2, 2, 3, 3], [0, 1, 1, 1, 2, 2, 2, 2])
+    """
+    s = as_sigma(sigma)
+    if count is duration_count:
+        out, c = [0], 0
+        for bit in s:
+            c += bit == 0
+            out.append(c)
+        return out
+    if count is frequency_count:
+        out, c = [0], 0
+        for j, bit in enumerate(s):
+            c += bit == 0 and (j == 0 or s[j - 1] == 1)
+            out.append(c)
+        return out
+    return [count(s, k) for k in range(len(s) + 1)]
 
 
 def longest_loss_run(sigma: str | Sequence[int]) -> int:

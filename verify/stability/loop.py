@@ -48,6 +48,7 @@ from typing import Any
 
 import flint
 
+from verify.dos.models import count_profile
 from verify.exact.matrices import exact_matrix, matrix_to_strings
 from verify.runtime.errors import DimensionError, DocumentError, InputError
 from verify.stability.lower import decimal_text
@@ -270,10 +271,10 @@ def periodic_budget(pattern: str, nu: Fraction, count) -> Fraction:
     True
     """
     p = len(pattern)
-    word = pattern * 3
-    if Fraction(count(word, 2 * p) - count(word, p)) > nu * p:
+    counts = count_profile(pattern * 3, count)
+    if Fraction(counts[2 * p] - counts[p]) > nu * p:
         return None
-    return max(Fraction(count(word, k)) - nu * k for k in range(2 * p + 1))
+    return max(Fraction(counts[k]) - nu * k for k in range(2 * p + 1))
 
 
 @dataclass(frozen=True)

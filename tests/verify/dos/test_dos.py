@@ -159,3 +159,12 @@ def test_pattern_attacker_replays_sigma_and_rejects_inadmissible_patterns():
 def test_bad_attackers(kind, options, match):
     with pytest.raises(InputError, match=match):
         make_attacker(kind, DosConstraints(), **options)
+
+
+@given(st.text("01", max_size=40))
+def test_count_profile_is_every_prefix_count(sigma):
+    from verify.dos.models import count_profile, duration_count, frequency_count
+
+    for count in (duration_count, frequency_count):
+        assert count_profile(sigma, count) == [count(sigma, k) for k in range(len(sigma) + 1)]
+    assert count_profile(sigma, lambda s, k: len(s[:k])) == list(range(len(sigma) + 1))
