@@ -756,12 +756,13 @@ class AutomatonModel:
 
 def as_model(model: Any) -> Any:
     """A :class:`DosModel` from a DiGraph (trimmed), :class:`DosConstraints` or a model."""
-    import networkx as nx
-
-    if isinstance(model, nx.DiGraph):
-        return AutomatonModel(model)
     if isinstance(model, (DosConstraints, AutomatonModel)):
         return model
+    if type(model).__module__.split(".")[0] == "networkx":     # networkx only when given a graph
+        import networkx as nx
+
+        if isinstance(model, nx.DiGraph):
+            return AutomatonModel(model)
     if all(hasattr(model, a) for a in ("start", "successors", "dominates")):
         return model
     raise InvalidArgument(f"expected a DoS model (networkx.DiGraph or DosConstraints), "
