@@ -35,6 +35,7 @@ from verify.dos.models import as_sigma, parse_times
 from verify.runtime.errors import InputError, NotObservableError
 from verify.exact.matrices import check_pair, rank, vstack
 from verify.exact.subspaces import Subspace, kernel
+from verify.systems.inputs import plant_pair
 
 __all__ = [
     "MODES",
@@ -81,6 +82,19 @@ def validate_mode(mode: Any) -> str:
     return mode
 
 
+def _exact_pair(A: Any, C: Any) -> tuple[flint.fmpq_mat, flint.fmpq_mat]:
+    """``(A, C)`` as exact matrices, read as every query of the bench reads a plant.
+
+    Two ``fmpq_mat`` (the searches' own calls) pass through; anything else -- lists, numpy
+    arrays, SymPy matrices, or one system in the place of ``A`` -- goes through the one door
+    :func:`verify.systems.inputs.plant_pair`, so a wrong input is an :class:`InputError`.
+    """
+    if type(A) is flint.fmpq_mat and type(C) is flint.fmpq_mat:
+        check_pair(A, C)
+        return A, C
+    return plant_pair(A, C)
+
+
 def _powers_rows(A: flint.fmpq_mat, C: flint.fmpq_mat, exponents: Sequence[int]) -> flint.fmpq_mat:
     """Stack ``C A^e`` for the given non-decreasing exponents, reusing powers."""
     n = check_pair(A, C)
@@ -94,14 +108,14 @@ def _powers_rows(A: flint.fmpq_mat, C: flint.fmpq_mat, exponents: Sequence[int])
     return vstack(blocks, cols=n)
 
 
-def generalized_observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat,
-                                     times: Iterable[int]) -> flint.fmpq_mat:
+def generalized_observability_matrix(A: Any, C: Any, times: Iterable[int]) -> flint.fmpq_mat:
     """``O({s_m}) = [C; C A^{s_1 - s_0}; ...; C A^{s_chi - s_0}]``.
 
     Parameters
     ----------
-    A, C : flint.fmpq_mat
-        ``n x n`` and ``p x n``.
+    A, C : matrices
+        ``n x n`` and ``p x n``: lists of rows, numpy arrays, SymPy matrices or python-flint
+        matrices, entries read exactly (:func:`verify.exact.matrices.exact_matrix`).
     times : iterable of int
         Received time steps ``s_0 < s_1 < ... < s_chi`` (non-negative).
 
@@ -113,7 +127,7 @@ def generalized_observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat,
     Raises
     ------
     InputError
-        ``times`` negative or not strictly increasing.
+        ``times`` negative or not strictly increasing; ``A`` or ``C`` not a matrix.
     DimensionError
         ``A`` not square, or ``C`` without ``n`` columns.
 
@@ -138,12 +152,12 @@ def generalized_observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat,
     [1, 1]
     [4, 9]
     """
+    A, C = _exact_pair(A, C)
     s = parse_times(times)
     return _powers_rows(A, C, [t - s[0] for t in s])
 
 
-def sigma_observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat,
-                               sigma: Sequence[int] | str) -> flint.fmpq_mat:
+def sigma_observability_matrix(A: Any, C: Any, sigma: Sequence[int] | str) -> flint.fmpq_mat:
     """``O_sigma(k) = [sigma(0) C; sigma(1) C A; ...; sigma(k-1) C A^{k-1}]``, ``k = len(sigma)``.
 
     Lost steps give zero rows, as in the paper.  ``sigma`` is a sequence of 0/1 or a
@@ -151,10 +165,9 @@ def sigma_observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat,
 
     Parameters
     ----------
-    A, C : flint.fmpq_mat
-        ``n x n`` and ``p x n``, exact (convert lists, numpy arrays or SymPy matrices with
-        :func:`verify.exact.matrices.exact_matrix`; a system file's ``System.A``, ``System.C``
-        already are).
+    A, C : matrices
+        ``n x n`` and ``p x n``: lists of rows, numpy arrays, SymPy matrices or python-flint
+        matrices, entries read exactly (:func:`verify.exact.matrices.exact_matrix`).
     sigma : str over {0, 1} or sequence of 0/1
         The pattern ``σ(0) ... σ(k-1)``, ``1`` = received, ``0`` = lost.
 
@@ -166,7 +179,7 @@ def sigma_observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat,
     Raises
     ------
     InputError
-        ``sigma`` is not a string or sequence over ``{0, 1}``.
+        ``sigma`` is not a string or sequence over ``{0, 1}``; ``A`` or ``C`` not a matrix.
     DimensionError
         ``A`` not square, or ``C`` without ``n`` columns.
 
@@ -194,6 +207,7 @@ def sigma_observability_matrix(A: flint.fmpq_mat, C: flint.fmpq_mat,
     [4, 9]
     """
     bits = as_sigma(sigma, "sigma")
+    A, C = _exact_pair(A, C)
     n = check_pair(A, C)
     p = C.nrows()
     blocks, current = [], flint.fmpq_mat(C)
@@ -218,15 +232,16 @@ def observability_rank(A: flint.fmpq_mat, C: flint.fmpq_mat) -> int:
     return rank(observability_matrix(A, C))
 
 
-def is_observable(A: flint.fmpq_mat, C: flint.fmpq_mat) -> bool:
+def is_observable(A: Any, C: Any = None) -> bool:
     """True when ``(C, A)`` is observable (exact rank test).
 
     Parameters
     ----------
-    A, C : flint.fmpq_mat
-        ``n x n`` and ``p x n``, exact (convert lists, numpy arrays or SymPy matrices with
-        :func:`verify.exact.matrices.exact_matrix`; a system file's ``System.A``, ``System.C``
-        already are).
+    A, C : matrices, or one system in the place of ``A``
+        ``n x n`` and ``p x n``: lists of rows, numpy arrays, SymPy matrices or python-flint
+        matrices, entries read exactly (:func:`verify.exact.matrices.exact_matrix`); or a
+        :class:`verify.systems.system.System` or discrete-time ``control.StateSpace`` alone
+        (:mod:`verify.systems.inputs`).
 
     Returns
     -------
@@ -235,6 +250,9 @@ def is_observable(A: flint.fmpq_mat, C: flint.fmpq_mat) -> bool:
 
     Raises
     ------
+    InputError
+        ``A`` or ``C`` is not a matrix (``ParseError``: an entry is no exact number), or ``A``
+        alone is no system.
     DimensionError
         ``A`` not square, or ``C`` without ``n`` columns.
 
@@ -253,22 +271,29 @@ def is_observable(A: flint.fmpq_mat, C: flint.fmpq_mat) -> bool:
 
     Examples
     --------
-    >>> from verify.exact.matrices import exact_matrix
-    >>> is_observable(exact_matrix([[1, 0], [0, 1]]), exact_matrix([[1, 1]]))
+    >>> is_observable([[1, 0], [0, 1]], [[1, 1]])
     False
+    >>> is_observable([[2, 0], [0, 3]], [[1, 1]])
+    True
+    >>> is_observable([[1, 0], [0, 1]], "1 1")
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.ParseError: matrix C: expected a matrix (a list of rows), got str
     """
+    A, C = _exact_pair(A, C)
     return observability_rank(A, C) == A.nrows()
 
 
-def unobservable_subspace(A: flint.fmpq_mat, C: flint.fmpq_mat) -> Subspace:
+def unobservable_subspace(A: Any, C: Any = None) -> Subspace:
     """``ker [C; CA; ...; CA^{n-1}]``, the largest ``A``-invariant subspace in ``ker C``.
 
     Parameters
     ----------
-    A, C : flint.fmpq_mat
-        ``n x n`` and ``p x n``, exact (convert lists, numpy arrays or SymPy matrices with
-        :func:`verify.exact.matrices.exact_matrix`; a system file's ``System.A``, ``System.C``
-        already are).
+    A, C : matrices, or one system in the place of ``A``
+        ``n x n`` and ``p x n``: lists of rows, numpy arrays, SymPy matrices or python-flint
+        matrices, entries read exactly (:func:`verify.exact.matrices.exact_matrix`); or a
+        :class:`verify.systems.system.System` or discrete-time ``control.StateSpace`` alone
+        (:mod:`verify.systems.inputs`).
 
     Returns
     -------
@@ -277,6 +302,9 @@ def unobservable_subspace(A: flint.fmpq_mat, C: flint.fmpq_mat) -> Subspace:
 
     Raises
     ------
+    InputError
+        ``A`` or ``C`` is not a matrix (``ParseError``: an entry is no exact number), or ``A``
+        alone is no system.
     DimensionError
         ``A`` not square, or ``C`` without ``n`` columns.
 
@@ -296,22 +324,26 @@ def unobservable_subspace(A: flint.fmpq_mat, C: flint.fmpq_mat) -> Subspace:
 
     Examples
     --------
-    >>> from verify.exact.matrices import exact_matrix
-    >>> unobservable_subspace(exact_matrix([[1, 0], [0, 1]]), exact_matrix([[1, 1]]))
+    >>> unobservable_subspace([[1, 0], [0, 1]], [[1, 1]])
     Subspace(n=2, dim=1, basis=[['1', '-1']])
+    >>> from verify.systems.files import load_system
+    >>> unobservable_subspace(load_system("circulant4")).is_zero()     # a system alone
+    True
     """
+    A, C = _exact_pair(A, C)
     return kernel(observability_matrix(A, C))
 
 
-def observability_index(A: flint.fmpq_mat, C: flint.fmpq_mat) -> int:
+def observability_index(A: Any, C: Any = None) -> int:
     """The observability index ``eta``: least ``k`` with ``[C; ...; CA^{k-1}]`` of rank ``n``.
 
     Parameters
     ----------
-    A, C : flint.fmpq_mat
-        ``n x n`` and ``p x n``, exact (convert lists, numpy arrays or SymPy matrices with
-        :func:`verify.exact.matrices.exact_matrix`; a system file's ``System.A``, ``System.C``
-        already are).
+    A, C : matrices, or one system in the place of ``A``
+        ``n x n`` and ``p x n``: lists of rows, numpy arrays, SymPy matrices or python-flint
+        matrices, entries read exactly (:func:`verify.exact.matrices.exact_matrix`); or a
+        :class:`verify.systems.system.System` or discrete-time ``control.StateSpace`` alone
+        (:mod:`verify.systems.inputs`).
 
     Returns
     -------
@@ -322,6 +354,9 @@ def observability_index(A: flint.fmpq_mat, C: flint.fmpq_mat) -> int:
     ------
     NotObservableError
         When ``(C, A)`` is not observable (``eta`` is then undefined).
+    InputError
+        ``A`` or ``C`` is not a matrix (``ParseError``: an entry is no exact number), or ``A``
+        alone is no system.
     DimensionError
         ``A`` not square, or ``C`` without ``n`` columns.
 
@@ -340,11 +375,14 @@ def observability_index(A: flint.fmpq_mat, C: flint.fmpq_mat) -> int:
 
     Examples
     --------
-    >>> from verify.exact.matrices import exact_matrix
-    >>> A = exact_matrix([[1, 1, 0], [0, 1, 0], [0, 0, 2]])
-    >>> observability_index(A, exact_matrix([[1, 0, 0], [0, 0, 1]]))
+    >>> observability_index([[1, 1, 0], [0, 1, 0], [0, 0, 2]], [[1, 0, 0], [0, 0, 1]])
     2
+    >>> observability_index([[1, 1], [0, 1]], None)
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.InputError: give the plant as A and C, or as one system (verify.System, a discrete-time control.StateSpace); got A alone, a list
     """
+    A, C = _exact_pair(A, C)
     n = check_pair(A, C)
     current, blocks, previous = flint.fmpq_mat(C), [], -1
     for k in range(1, n + 1):
