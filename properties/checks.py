@@ -81,6 +81,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from verify.dos.models import DosConstraints, Violation
+from verify.exact.numbers import check_tolerance
 from verify.runtime.errors import BudgetExhausted, InvalidArgument
 
 __all__ = [
@@ -288,6 +289,13 @@ def _state_slacks(t: Trajectory, norm: float | None):
     return 4 * (t.x.shape[-1] + 2) * _EPS * float(norm) * scale
 
 
+def _slack(rtol: Any) -> float:
+    """The ``rtol`` of a check, refused when negative or no finite number (the one check of a
+    tolerance, :func:`verify.exact.numbers.check_tolerance`): a negative slack reports
+    violations of a correct record, NaN makes every comparison fail."""
+    return float(check_tolerance(rtol, "rtol"))
+
+
 def _exceeds(lhs: float, rhs: float, rtol: float) -> bool:
     return not lhs <= rhs * (1 + rtol) if rhs >= 0 else not lhs <= rhs * (1 - rtol)
 
@@ -340,6 +348,8 @@ def check_error_bound(record: Any, coders: Any = None, *, rtol: float = RTOL) ->
     ------
     verify.runtime.errors.InvalidArgument
         ``record`` lacks ``sigma``, ``E_R`` or ``e_R_norm``, or its arrays differ in shape.
+    verify.runtime.errors.InputError
+        ``rtol`` negative or no finite number.
 
     See Also
     --------
@@ -358,6 +368,7 @@ def check_error_bound(record: Any, coders: Any = None, *, rtol: float = RTOL) ->
     >>> check_error_bound({"sigma": [1, 0, 1], "E_R": [1.0, 0.5, 1.0], "e_R_norm": [0.9, 0.6, 0.1]})
     [Violation(name='eq:eRk<ERk', step=1, values={'e_R_norm': 0.6, 'E_R': 0.5})]
     """
+    rtol = _slack(rtol)
     R_norm = _R_norm(coders)
     origin = coders is not None and getattr(_rule(coders), "origin", False)
     name = "thm:state_conv_origin" if origin else "eq:eRk<ERk"
@@ -414,6 +425,8 @@ def check_dos_error_growth(record: Any, constants: Any, *, rtol: float = RTOL) -
     verify.runtime.errors.InvalidArgument
         ``record`` lacks ``sigma``, ``E_R`` or ``e_R_norm``, or its arrays differ in shape, or
         ``constants`` is neither a ``CoderConfig`` nor a ``ZoomInConstants``.
+    verify.runtime.errors.InputError
+        ``rtol`` negative or no finite number.
 
     See Also
     --------
@@ -442,6 +455,7 @@ def check_dos_error_growth(record: Any, constants: Any, *, rtol: float = RTOL) -
     >>> check_dos_error_growth(dict(record, e_R_norm=[0.5, 0.5, 1.5, 0.25]), g)
     [Violation(name='eq:error_dynamics_DoS', step=2, values={'e_R_norm': 1.5, 'bound': 1.0, 'previous': 0.5})]
     """
+    rtol = _slack(rtol)
     theta_a, R_norm = _rule(constants).theta_a, _R_norm(constants)
     out = []
     for t in trajectories(record):
@@ -494,6 +508,8 @@ def check_update_rule(record: Any, constants: Any, *, rtol: float = RTOL) -> lis
     verify.runtime.errors.InvalidArgument
         ``record`` lacks ``sigma``, ``E_R`` or ``e_R_norm``, or its arrays differ in shape, or
         ``constants`` is neither a ``CoderConfig`` nor a ``ZoomInConstants``.
+    verify.runtime.errors.InputError
+        ``rtol`` negative or no finite number.
 
     See Also
     --------
@@ -523,6 +539,7 @@ def check_update_rule(record: Any, constants: Any, *, rtol: float = RTOL) -> lis
     >>> check_update_rule(dict(record, E_R=[1.0, 1.0, 2.0, 1.5]), g)
     [Violation(name='eq:E_diff_equation', step=3, values={'E_R': 1.5, 'expected': 2.0, 'rule': 'theta_0'})]
     """
+    rtol = _slack(rtol)
     out = []
     g = _rule(constants)
     for t, start, E in _zoom_in_runs(record):
@@ -572,6 +589,8 @@ def check_representation(record: Any, constants: Any, *, rtol: float = RTOL) -> 
     verify.runtime.errors.InvalidArgument
         ``record`` lacks ``sigma``, ``E_R`` or ``e_R_norm``, or its arrays differ in shape, or
         ``constants`` is neither a ``CoderConfig`` nor a ``ZoomInConstants``.
+    verify.runtime.errors.InputError
+        ``rtol`` negative or no finite number.
 
     See Also
     --------
@@ -600,6 +619,7 @@ def check_representation(record: Any, constants: Any, *, rtol: float = RTOL) -> 
     >>> check_representation(dict(record, E_R=[1.0, 1.0, 2.0, 1.5]), g)
     [Violation(name='eq:Ek_def_naive', step=3, values={'stretch_start': 2, 'ell': 1, 'E_R': 1.5, 'representation': 2.0})]
     """
+    rtol = _slack(rtol)
     out = []
     g = _rule(constants)
     for t, start, E in _zoom_in_runs(record):
@@ -730,7 +750,8 @@ def check_geometric_decay(record: Any, constants: Any, *, duration: Any,
         ``record`` lacks ``sigma``, ``E_R`` or ``e_R_norm``, or its arrays differ in shape, or
         ``constants`` is neither a ``CoderConfig`` nor a ``ZoomInConstants``.
     verify.runtime.errors.InputError
-        A DoS bound out of range (``ν_d`` outside ``[0, 1]``, ...).
+        A DoS bound out of range (``ν_d`` outside ``[0, 1]``, ...); ``rtol`` negative or no
+        finite number.
 
     See Also
     --------
@@ -759,6 +780,7 @@ def check_geometric_decay(record: Any, constants: Any, *, duration: Any,
     >>> check_geometric_decay(record, g, duration=(0, "1/4"))   # not the lemma's hypothesis
     [Violation(name='assump:duration', step=2, values={'count': 1, 'bound': '1/2', 'note': 'hypothesis of lem:ERk_conv'})]
     """
+    rtol = _slack(rtol)
     c = DosConstraints(duration=duration, frequency=frequency)
     out = []
     for t in trajectories(record):
@@ -824,6 +846,8 @@ def check_quantizer_bound(record: Any, coders: Any, *, rtol: float = RTOL) -> li
     ------
     verify.runtime.errors.InvalidArgument
         ``coders`` is not a ``CoderConfig``, or the record has no ``x`` and ``q``.
+    verify.runtime.errors.InputError
+        ``rtol`` negative or no finite number.
 
     See Also
     --------
@@ -848,6 +872,7 @@ def check_quantizer_bound(record: Any, coders: Any, *, rtol: float = RTOL) -> li
     >>> check_quantizer_bound(r, cfg)
     []
     """
+    rtol = _slack(rtol)
     if not all(hasattr(coders, a) for a in ("design", "N", "constants")):
         raise InvalidArgument(f"check_quantizer_bound needs the coder configuration "
                               f"(model.control.coders.CoderConfig), got {type(coders).__name__}")
@@ -895,6 +920,8 @@ def check_zoom_out_bound(record: Any, *, rtol: float = RTOL) -> list[Violation]:
     ------
     verify.runtime.errors.InvalidArgument
         ``record`` lacks ``sigma``, ``E_R`` or ``e_R_norm``, or its arrays differ in shape.
+    verify.runtime.errors.InputError
+        ``rtol`` negative or no finite number.
 
     See Also
     --------
@@ -916,6 +943,7 @@ def check_zoom_out_bound(record: Any, *, rtol: float = RTOL) -> list[Violation]:
     >>> check_zoom_out_bound(record)
     [Violation(name='eq:Ek1_eta_bound', step=1, values={'x_norm': 2.0, 'E_T1': 1.0})]
     """
+    rtol = _slack(rtol)
     out = []
     for t in trajectories(record):
         if t.T1 is None or t.E_T1 is None or t.x is None or t.T1 >= len(t.sigma) or t.T1 == 0:
@@ -1236,7 +1264,7 @@ def check_lemma_invariants(record: Any, coders: Any, *, duration: Any = None,
         ``record`` lacks ``sigma``, ``E_R`` or ``e_R_norm``, or its arrays differ in shape, or
         ``coders`` is not a ``CoderConfig``.
     verify.runtime.errors.InputError
-        A DoS bound out of range.
+        A DoS bound out of range; ``rtol`` negative or no finite number.
 
     See Also
     --------
@@ -1257,6 +1285,7 @@ def check_lemma_invariants(record: Any, coders: Any, *, duration: Any = None,
     >>> check_lemma_invariants(r, cfg, duration=(2, "1/4"))
     []
     """
+    rtol = _slack(rtol)
     if not all(hasattr(coders, a) for a in ("design", "N", "constants")):
         raise InvalidArgument(f"check_lemma_invariants needs the coder configuration "
                               f"(model.control.coders.CoderConfig), got {type(coders).__name__}")

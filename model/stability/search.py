@@ -34,6 +34,7 @@ from fractions import Fraction
 from model.stability.cycles import candidate_cycles
 from model.stability.polytope import polytope_bound
 from model.stability.quadratic import quadratic_bound, walk_count
+from verify.exact.numbers import check_tolerance
 from verify.runtime.budget import checkpoint, time_limit
 from verify.runtime.errors import BudgetExhausted
 from verify.stability.document import JsrResult, infinity_norm_bound
@@ -46,8 +47,6 @@ __all__ = ["certified_jsr", "DEFAULT_TOL"]
 DEFAULT_TOL = Fraction(1, 10 ** 6)
 
 
-def _as_fraction(tol) -> Fraction:
-    return tol if isinstance(tol, Fraction) else Fraction(str(tol))
 
 
 def certified_jsr(system: SwitchedSystem, tol: Fraction | float | str = DEFAULT_TOL,
@@ -102,7 +101,7 @@ def certified_jsr(system: SwitchedSystem, tol: Fraction | float | str = DEFAULT_
     >>> r.verdict, float(r.lower) < 1.6180339888 < float(r.upper), (r.upper - r.lower) / r.lower < 1e-6
     ('unstable', True, True)
     """
-    tol = _as_fraction(tol)
+    tol = check_tolerance(tol, "tol", target_width=True)
     stats: dict = {"seconds": {}}
     start = time.perf_counter()
     lower_bound = None

@@ -53,7 +53,8 @@ import flint
 from verify.runtime.errors import InputError, ParseError
 from verify.runtime.io import MAX_DIGITS
 
-__all__ = ["parse_rational", "format_rational", "format_exact", "primitive_integers", "Location", "ASCII_SPACE", "to_float"]
+__all__ = ["parse_rational", "check_tolerance", "format_rational", "format_exact", "primitive_integers",
+           "Location", "ASCII_SPACE", "to_float"]
 
 #: The whitespace allowed around a number (ASCII only, like the digits).
 ASCII_SPACE = " \t\r\n\f\v"
@@ -189,6 +190,67 @@ def parse_rational(value: Any, where: Location | str | None = None) -> Fraction:
         # numpy.float32 and friends: go through the float's shortest repr.
         return parse_rational(float(value), where)
     raise _fail(where, f"expected a number, got {kind} {_shown(value)}")
+
+
+def check_tolerance(value: Any, name: str = "rtol", *, target_width: bool = False) -> Fraction:
+    """A tolerance, read exactly and refused when it means nothing: the one check of a tolerance.
+
+    Two kinds exist in the bench.  A *slack* (``target_width=False``; the ``rtol`` of the
+    property checks of :mod:`properties.checks`) is how much rounding a float comparison
+    forgives: any finite number ``>= 0`` (``0`` compares exactly).  A *target width*
+    (``target_width=True``; ``tol`` of the certified joint spectral radius, ``--tol`` of
+    ``dosbench jsr`` and ``dosbench stability``) is the relative width an interval must reach:
+    in ``(0, 1)``.  A negative slack would turn every bound into a stricter one and report
+    violations of a correct record; NaN would make every comparison false.
+
+    Parameters
+    ----------
+    value : int, str, float, Fraction, ...
+        The tolerance, read by :func:`parse_rational` (floats through their shortest repr).
+    name : str
+        The argument's name in messages (``"rtol"``, ``"argument --tol"``).
+    target_width : bool
+        Require ``0 < value < 1`` instead of ``value >= 0``.
+
+    Returns
+    -------
+    Fraction
+        The value, exactly.
+
+    Raises
+    ------
+    ParseError
+        ``value`` is no finite number (NaN, inf, a bool, None, a string that is no number).
+    InputError
+        ``value`` out of range.
+
+    See Also
+    --------
+    parse_rational : how the value is read.
+
+    Examples
+    --------
+    >>> check_tolerance(1e-9)
+    Fraction(1, 1000000000)
+    >>> check_tolerance(-1e-9)
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.InputError: rtol must be >= 0, got -1e-09
+    >>> check_tolerance(float("nan"))
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.ParseError: rtol: expected a finite number, got nan
+    >>> check_tolerance("2", "argument --tol", target_width=True)
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.InputError: argument --tol must be in (0, 1), got '2'
+    """
+    tol = parse_rational(value, name)
+    if target_width and not 0 < tol < 1:
+        raise InputError(f"{name} must be in (0, 1), got {_shown(value)}")
+    if tol < 0:
+        raise InputError(f"{name} must be >= 0, got {_shown(value)}")
+    return tol
 
 
 def _too_long(where: Location | str | None, text: str | None) -> ParseError:

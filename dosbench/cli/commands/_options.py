@@ -167,13 +167,9 @@ def add_timeout(parser, default: float | None, note: str = "") -> None:
 
 def read_tol(text: str, name: str = "argument --tol"):
     """``--tol`` of ``jsr`` and ``stability``: a target relative width, exactly, in ``(0, 1)``."""
-    from dosbench.cli.commands._common import parse_rational_arg
-    from verify.runtime.errors import InputError
+    from verify.exact.numbers import check_tolerance
 
-    tol = parse_rational_arg(text, name)
-    if not 0 < tol < 1:
-        raise InputError(f"{name} must be in (0, 1), got {text!r}")
-    return tol
+    return check_tolerance(text, name, target_width=True)
 
 
 def add_json(parser) -> None:

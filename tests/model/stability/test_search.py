@@ -131,3 +131,15 @@ def test_a_time_limit_keeps_the_coarse_quadratic_bound():
     r = certified_jsr(parse_switched_system(data), timeout=4)
     assert r.verdict == "stable" and r.to_dict()["certificate"]["upper"]["kind"] == "quadratic"
     assert check_jsr_document(parse_json(json_text(r.to_dict()))) == []
+
+
+@pytest.mark.parametrize("tol, match", [(0, r"tol must be in \(0, 1\), got 0"),
+                                        (-1e-6, r"tol must be in \(0, 1\)"),
+                                        ("2", r"tol must be in \(0, 1\), got '2'"),
+                                        (float("nan"), r"tol: expected a finite number")])
+def test_a_target_width_outside_the_unit_interval_is_refused(tol, match):
+    from verify.runtime.errors import InputError
+
+    golden = parse_switched_system({"modes": {"a": [[1, 1], [0, 1]], "b": [[1, 0], [1, 1]]}})
+    with pytest.raises(InputError, match=match):
+        certified_jsr(golden, tol=tol)
