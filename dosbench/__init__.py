@@ -6,7 +6,8 @@ name of an example, a system file, a :class:`System`, the matrices (lists, numpy
 matrices whose symbols are parameters) or a discrete-time ``control.StateSpace``:
 
 * exact (from :mod:`verify`): :func:`load_system`, :func:`decide`, :func:`max_varpi`,
-  :func:`worst_case_time`, :func:`structure`, :func:`check_certificate`,
+  :func:`worst_case_time`, :func:`structure` (:func:`structure_document`: the dict that
+  ``dosbench structure --json`` prints), :func:`check_certificate`,
   :func:`symbolic_observability_matrix`, :func:`generic_rank`, :func:`exceptional_set`,
   :func:`decide_family`;
 * float (from :mod:`model`): :func:`simulate`, :func:`thresholds`, :func:`design`, :func:`map`,
@@ -52,6 +53,7 @@ _HOME = {
     "worst_case_time": ("verify.worsttime.explore", "worst_case_time"),
     "WorstCaseResult": ("verify.worsttime.explore_result", "WorstCaseResult"),
     "structure": ("verify.observability.structure", "eigenvalue_structure"),
+    "structure_document": ("verify.actuation.structure_document", "structure_document"),
     "check_certificate": ("verify.certify.certificate", "check_certificate"),
     "symbolic_observability_matrix": ("verify.symbolic.matrices", "symbolic_observability_matrix"),
     "generic_rank": ("verify.symbolic.elimination", "generic_rank"),

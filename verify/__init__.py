@@ -19,7 +19,8 @@ their convention (``σ = 1`` received, :mod:`verify.dos.models`), the zoom-out b
 the modes (:mod:`verify.observability.primitives`).
 
 The exact queries a user makes are exported here (``load_system``, ``decide``, ``max_varpi``,
-``worst_case_time``, ``structure``, ``generic_rank``, ``symbolic_observability_matrix``,
+``worst_case_time``, ``structure`` (and ``structure_document``, what ``dosbench structure --json``
+prints), ``generic_rank``, ``symbolic_observability_matrix``,
 ``exceptional_set``, ``decide_family``; :mod:`dosbench` exports them again with the float
 queries of :mod:`model`), each taking
 lists, numpy arrays, SymPy matrices (symbols for parameters), a ``verify.System`` or a
@@ -68,6 +69,7 @@ _LAZY = {
     "sigma_observability_matrix": ("verify.observability.primitives", "sigma_observability_matrix"),
     "unobservable_subspace": ("verify.observability.primitives", "unobservable_subspace"),
     "structure": ("verify.observability.structure", "eigenvalue_structure"),
+    "structure_document": ("verify.actuation.structure_document", "structure_document"),
     "BudgetExhausted": ("verify.runtime.errors", "BudgetExhausted"),
     "DimensionError": ("verify.runtime.errors", "DimensionError"),
     "DosbenchError": ("verify.runtime.errors", "DosbenchError"),
@@ -107,5 +109,5 @@ __all__ = [
     "DosConstraints", "Violation",
     "ParametricSystem", "symbolic_matrix", "exceptional_set", "generic_rank",
     "symbolic_observability_matrix", "family_of", "decide_family", "FamilyDecision",
-    "worst_case_time", "WorstCaseResult", "structure",
+    "worst_case_time", "WorstCaseResult", "structure", "structure_document",
 ]

@@ -73,3 +73,28 @@ def test_worst_time_duration_document(capsys, extra):
                                         extra=exact)
     assert code == (0 if result.resolved else 1)
     _same(doc, printed)
+
+
+@pytest.mark.parametrize("argv, kwargs", [
+    (["circulant4"], {}),
+    (["circulant4", "--duration", "2,1/10"], {"duration": (2, "1/10")}),
+    (["batch_reactor", "--duration", "2,3/5"], {"duration": ("2", "3/5")}),
+])
+def test_structure_document_is_the_printed_one(capsys, argv, kwargs):
+    import dosbench
+
+    code, printed = _printed(capsys, ["structure"] + argv)
+    built = dosbench.structure_document(load_system(argv[0]), **kwargs)
+    _same(built, printed)
+    assert code == (0 if built["assumption_diagonal"] else 1)
+    assert built["actuation"] is not None and built["bounds"]["exact"] is not None
+
+
+def test_structure_document_from_matrices_names_the_plant(capsys):
+    import verify
+
+    s = load_system("circulant4")
+    code, printed = _printed(capsys, ["structure", "circulant4"])
+    built = verify.structure_document(s.A, s.C, B=s.B, name="circulant4")
+    _same(built, printed)
+    assert verify.structure_document(s.A, s.C)["system"] == "plant"

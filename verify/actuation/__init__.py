@@ -5,7 +5,9 @@ Layer: above :mod:`verify.worsttime` and :mod:`verify.decision`; below :mod:`ver
 (which imports nothing of this package: its checks are independent).  Modules:
 :mod:`verify.actuation.decide` (the verdicts and ``max_varpi``, through the dual
 ``(A^{-T}, B^T)`` on the invertible part and an exact search on the nilpotent part) and
-:mod:`verify.actuation.worst_time` (the worst time to reach or to steer to zero).  The proofs:
+:mod:`verify.actuation.worst_time` (the worst time to reach or to steer to zero), and
+:mod:`verify.actuation.structure_document` (the document of ``dosbench structure``, which puts
+the actuation facts beside the sensor channel's).  The proofs:
 the explanation page *The actuation channel*.
 """
 

@@ -40,11 +40,10 @@ from fractions import Fraction
 from verify.runtime.budget import time_limit
 from dosbench.cli.commands._common import (add_json_argument, add_system_argument, add_timeout_argument,
                                      parse_timeout, print_json)
-from verify.runtime.errors import InputError
-from verify.runtime.io import MAX_DIGITS
+from verify.actuation.structure_document import EXACT_MAX_N, document_of_structure
 from verify.exact.numbers import format_rational
 from verify.observability.structure import (eigenvalue_structure, eigenvalue_structure_at, format_polynomial,
-                              one_cycle_max_varpi, one_cycle_time_bound)
+                              one_cycle_max_varpi)
 from dosbench.cli.commands._params import add_at_argument, load_family_arg, load_system_arg
 from dosbench.cli.commands._family import add_degree_argument, is_family, run_family_structure
 
@@ -60,11 +59,6 @@ def add_arguments(parser) -> None:
                              "evaluate the lem:one_cycle time bound")
     add_timeout_argument(parser)
     add_json_argument(parser)
-
-
-#: Largest n for which the exact nu_d* is printed without --duration (it is cheap below; a
-#: 512-agent ring would triple the structure time).
-EXACT_MAX_N = 64
 
 
 def _fr(x: Fraction) -> str:
@@ -110,44 +104,16 @@ def run(args) -> int:
     stats = {"stage": "reading the system"}
     with time_limit(timeout, what="structure", stats=lambda: dict(stats)):
         system, s = _structure(args, stats)
-    b = s.bounds
-    dur_json = None
-    if duration is not None:
-        Pi_d, nu_d = duration
-        dur_json = {"Pi_d": _fr(Pi_d), "nu_d": _fr(nu_d),
-                    "thm_prime_condition": None if b.thm_prime_nu_d is None else nu_d < b.thm_prime_nu_d,
-                    "one_cycle": None}
-        if b.one_cycle_nu_d is not None:
-            c = s.classes[0]
-            res = one_cycle_time_bound(c.zeta, c.size, Pi_d, nu_d)
-            if res is not None and res[1] >= 10 ** MAX_DIGITS:
-                raise InputError(f"argument --duration: the lem:one_cycle time bound has more than "
-                                 f"{MAX_DIGITS} digits (nu_d is too close to the bound)")
-            dur_json["one_cycle"] = None if res is None else {"ell_e": res[0], "time": res[1]}
-    exact = None
-    if getattr(system, "A", None) is not None and not hasattr(system, "parameters") \
-            and (duration is not None or system.n <= EXACT_MAX_N):
-        from verify.worsttime.documents import exact_beside
-
-        with time_limit(timeout, what="structure", stats=lambda: dict(stats)):
-            stats["stage"] = "exact duration threshold"
-            exact = exact_beside(system.A, system.C, duration)
-    actuation = None
-    if getattr(system, "A", None) is not None and not hasattr(system, "parameters") \
-            and system.n <= EXACT_MAX_N:
-        from verify.actuation.worst_time import actuation_facts
-
-        with time_limit(timeout, what="structure", stats=lambda: dict(stats)):
-            stats["stage"] = "actuation channel"
-            actuation = actuation_facts(system.A, system.B, system.C)
+        exact_plant = getattr(system, "A", None) is not None and not hasattr(system, "parameters")
+        plant = dict(A=system.A, B=system.B, C=system.C) if exact_plant else {}
+        data = document_of_structure(s, system.name, duration=duration, stats=stats,
+                                     where="argument --duration", **plant)
     if args.json:
-        data = {"system": system.name, **s.to_json()}
-        data["bounds"]["duration"] = dur_json
-        data["bounds"]["exact"] = exact
-        data["actuation"] = actuation
         print_json(data)
         return 0 if s.assumption_diagonal else 1
 
+    b = s.bounds
+    dur_json, exact, actuation = data["bounds"]["duration"], data["bounds"]["exact"], data["actuation"]
     flags = ["diagonalizable" if s.diagonalizable else "NOT diagonalizable",
              {True: "single output", False: f"{system.outputs} outputs", None: ""}[s.single_output],
              {True: "observable", False: "NOT observable", None: ""}[s.observable]]
@@ -195,7 +161,7 @@ def run(args) -> int:
         from dosbench.cli.commands._duration import exact_lines
 
         print("\n".join(exact_lines(exact)))
-    elif getattr(system, "A", None) is not None and not hasattr(system, "parameters"):
+    elif exact_plant:
         print(f"exact nu_d*: not computed for n > {EXACT_MAX_N} without --duration "
               f"(dosbench decide {args.system} --nu-d-threshold)")
     if actuation is not None:
