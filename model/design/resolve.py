@@ -15,6 +15,7 @@ References
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, replace
 from fractions import Fraction
 from pathlib import Path
@@ -26,7 +27,7 @@ from model.control.floats import float_array
 from model.control.plant import Design
 from model.control.transforms import Transform, user_transform
 from model.design.files import DesignFile, load_design_file, load_observer_gain
-from verify.runtime.errors import DesignError, DimensionError, InputError
+from verify.runtime.errors import DesignError, DimensionError, InputError, InvalidArgument
 from verify.runtime.io import is_regular_file
 
 __all__ = [
@@ -115,6 +116,8 @@ def resolve_coder(system, scheme: str, *, R: Any = None, L_file: str | Path | No
         not Schur.
     SystemFileError, DimensionError
         Unreadable files, wrong shapes.
+    InvalidArgument
+        ``R`` or ``L_file`` neither a name nor a path.
 
     Examples
     --------
@@ -129,6 +132,12 @@ def resolve_coder(system, scheme: str, *, R: Any = None, L_file: str | Path | No
     from verify.exact.matrices import exact_matrix
 
     check_scheme(scheme)
+    if R is not None and not isinstance(R, (str, os.PathLike, Transform)):
+        raise InvalidArgument(f"R must be a choice name ({', '.join(TRANSFORM_CHOICES)}) or the name "
+                              f"of an R or design file (.toml or .json), got {type(R).__name__}")
+    if L_file is not None and not isinstance(L_file, (str, os.PathLike)):
+        raise InvalidArgument("L must be the name of an L or design file (.toml or .json), "
+                              f"got {type(L_file).__name__}")
     n, p = system.n, system.C.nrows()
     size = 2 * n if scheme.startswith("origin") else n
     design_file = None

@@ -36,7 +36,7 @@ from model.stability.polytope import polytope_bound
 from model.stability.quadratic import quadratic_bound, walk_count
 from verify.exact.numbers import check_tolerance
 from verify.runtime.budget import checkpoint, time_limit
-from verify.runtime.errors import BudgetExhausted
+from verify.runtime.errors import BudgetExhausted, InvalidArgument
 from verify.stability.document import JsrResult, infinity_norm_bound
 from verify.stability.lower import cycle_lower_bound, decimal_up
 from verify.stability.problem import SwitchedSystem
@@ -84,6 +84,8 @@ def certified_jsr(system: SwitchedSystem, tol: Fraction | float | str = DEFAULT_
     ------
     verify.runtime.errors.InputError
         ``tol`` not in ``(0, 1)``, a bad ``timeout``.
+    verify.runtime.errors.InvalidArgument
+        ``system`` is no :class:`verify.stability.problem.SwitchedSystem`.
     verify.runtime.errors.BudgetExhausted
         Not raised for the time limit: when ``timeout`` passes, the best interval certified so
         far is returned (its verdict may be ``undecided``).
@@ -101,6 +103,11 @@ def certified_jsr(system: SwitchedSystem, tol: Fraction | float | str = DEFAULT_
     >>> r.verdict, float(r.lower) < 1.6180339888 < float(r.upper), (r.upper - r.lower) / r.lower < 1e-6
     ('unstable', True, True)
     """
+    if not isinstance(system, SwitchedSystem):
+        kind = type(system).__name__ if type(system).__module__ == "builtins" else \
+            f"{type(system).__module__.split('.')[0]}.{type(system).__name__}"
+        raise InvalidArgument("certified_jsr needs a switched system (verify.stability.problem."
+                              f"parse_switched_system of {{\"modes\": ...}}), got a {kind}")
     tol = check_tolerance(tol, "tol", target_width=True)
     stats: dict = {"seconds": {}}
     start = time.perf_counter()

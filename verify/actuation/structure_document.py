@@ -25,7 +25,7 @@ from __future__ import annotations
 from typing import Any
 
 from verify.exact.numbers import format_rational
-from verify.runtime.errors import InputError
+from verify.runtime.errors import InputError, InvalidArgument
 from verify.runtime.io import MAX_DIGITS
 from verify.observability.structure import Structure, eigenvalue_structure, one_cycle_time_bound
 
@@ -154,6 +154,8 @@ def structure_document(A: Any, C: Any = None, *, B: Any = None, duration: Any = 
     ------
     InputError
         Matrices that are not exact or do not fit, a duration bound out of range.
+    InvalidArgument
+        ``stats`` is no dict.
     BudgetExhausted
         An enclosing time limit (:func:`verify.runtime.budget.time_limit`) ran out.
 
@@ -186,6 +188,8 @@ def structure_document(A: Any, C: Any = None, *, B: Any = None, duration: Any = 
     from verify.exact.matrices import exact_matrix
     from verify.systems.inputs import is_system, plant_pair
 
+    if stats is not None and not isinstance(stats, dict):
+        raise InvalidArgument(f"stats must be a dict (the stage is written there), got {type(stats).__name__}")
     stats = {} if stats is None else stats
     if is_system(A) and C is None:
         system = A

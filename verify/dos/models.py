@@ -124,6 +124,8 @@ def as_sigma(pattern: Iterable[Any] | str, name: str = "pattern") -> tuple[int, 
 def parse_times(times: Iterable[int]) -> list[int]:
     """Validate received times ``s_0 < s_1 < ...``: non-negative integers, strictly increasing, at
     least one (the receptions of ``O({s_m})``, ``eq:Obs_matrix_DoS``)."""
+    if isinstance(times, (str, bytes)) or not isinstance(times, Iterable):
+        raise InputError(f"times must be a sequence of integers, got {type(times).__name__}")
     result = []
     for t in times:
         if isinstance(t, bool) or not isinstance(t, int):

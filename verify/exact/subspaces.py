@@ -30,11 +30,12 @@ True
 
 from __future__ import annotations
 
+import numbers
 from typing import Any, Iterable
 
 import flint
 
-from verify.runtime.errors import DimensionError, InvalidArgument
+from verify.runtime.errors import DimensionError, InputError, InvalidArgument
 from verify.exact.matrices import exact_matrix, identity, nullspace, vstack
 
 __all__ = ["Subspace", "kernel", "image"]
@@ -61,9 +62,10 @@ class Subspace:
     Parameters
     ----------
     n : int
-        Ambient dimension.
-    rows : flint.fmpq_mat, optional
-        ``k x n`` matrix whose rows span the subspace (need not be independent).
+        Ambient dimension, ``>= 0``.
+    rows : flint.fmpq_mat or matrix, optional
+        ``k x n`` matrix whose rows span the subspace (need not be independent); lists of rows,
+        numpy arrays or SymPy matrices are read exactly (:func:`verify.exact.matrices.exact_matrix`).
 
     Attributes
     ----------
@@ -99,8 +101,16 @@ class Subspace:
     __slots__ = ("_n", "_basis", "_key", "_equations")
 
     def __init__(self, n: int, rows: flint.fmpq_mat | None = None):
+        if type(n) is not int:
+            if isinstance(n, bool) or not isinstance(n, numbers.Integral):
+                raise InputError(f"Subspace: n must be an integer >= 0, got {n!r}")
+            n = int(n)
+        if n < 0:
+            raise InputError(f"Subspace: n must be an integer >= 0, got {n!r}")
         if rows is None:
             rows = flint.fmpq_mat(0, n)
+        elif type(rows) is not flint.fmpq_mat:
+            rows = exact_matrix(rows, name="rows")
         if rows.ncols() != n:
             raise DimensionError(f"Subspace of Q^{n}: spanning rows have {rows.ncols()} entries")
         self._n = n
