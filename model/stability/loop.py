@@ -28,13 +28,14 @@ Examples
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from verify.runtime.errors import BudgetExhausted, DesignError, InputError, SystemFileError
+from verify.runtime.errors import BudgetExhausted, DesignError, InputError, InvalidArgument, SystemFileError
 
 __all__ = ["stability", "stability_frontier", "loop_gains", "dos_model", "FrontierResult",
            "duration_instability", "ideal_loop_frontier",
@@ -86,6 +87,9 @@ def loop_gains(system, gains: Any = None) -> tuple:
     else:
         from verify.runtime.io import parse_json, parse_toml, read_text_file
 
+        if not isinstance(gains, (str, os.PathLike)):
+            raise InvalidArgument("gains must be a dict with the keys K and/or L or the name of a gains "
+                                  f"or design file (.toml or .json), got {type(gains).__name__}")
         path = Path(gains)
         text = read_text_file(path, "gains file (.toml or .json)")
         data = (parse_json if path.suffix == ".json" else parse_toml)(text, str(path), error=SystemFileError)
@@ -315,10 +319,12 @@ def stability(system: Any, *, channel: str = "sensor", varpi: Any = None, window
     """
     from model.control.inputs import as_system
     from model.stability.search import certified_jsr
+    from verify.runtime.budget import validate_limit
     from verify.stability.loop import CHANNELS, StabilityResult
 
     if channel not in CHANNELS:
         raise InputError(f"channel must be one of {', '.join(CHANNELS)}, got {channel!r}")
+    max_cycle_length = validate_limit(max_cycle_length, "max_cycle_length", "steps")
     system = as_system(system)
     K, L, source = loop_gains(system, gains)
     matrices = {"A": system.A, "B": system.B, "C": system.C, "K": K, "L": L}

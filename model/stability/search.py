@@ -35,7 +35,7 @@ from model.stability.cycles import candidate_cycles
 from model.stability.polytope import polytope_bound
 from model.stability.quadratic import quadratic_bound, walk_count
 from verify.exact.numbers import check_tolerance
-from verify.runtime.budget import checkpoint, time_limit
+from verify.runtime.budget import checkpoint, time_limit, validate_limit
 from verify.runtime.errors import BudgetExhausted, InvalidArgument
 from verify.stability.document import JsrResult, infinity_norm_bound
 from verify.stability.lower import cycle_lower_bound, decimal_up
@@ -85,7 +85,8 @@ def certified_jsr(system: SwitchedSystem, tol: Fraction | float | str = DEFAULT_
     verify.runtime.errors.InputError
         ``tol`` not in ``(0, 1)``, a bad ``timeout``.
     verify.runtime.errors.InvalidArgument
-        ``system`` is no :class:`verify.stability.problem.SwitchedSystem`.
+        ``system`` is no :class:`verify.stability.problem.SwitchedSystem`, a limit
+        (``max_cycle_length``, ...) no integer (a limit below 1: ``InputError``).
     verify.runtime.errors.BudgetExhausted
         Not raised for the time limit: when ``timeout`` passes, the best interval certified so
         far is returned (its verdict may be ``undecided``).
@@ -109,6 +110,10 @@ def certified_jsr(system: SwitchedSystem, tol: Fraction | float | str = DEFAULT_
         raise InvalidArgument("certified_jsr needs a switched system (verify.stability.problem."
                               f"parse_switched_system of {{\"modes\": ...}}), got a {kind}")
     tol = check_tolerance(tol, "tol", target_width=True)
+    max_cycle_length = validate_limit(max_cycle_length, "max_cycle_length", "steps")
+    max_steps = validate_limit(max_steps, "max_steps", "steps")
+    max_lift_walks = validate_limit(max_lift_walks, "max_lift_walks", "lifted edges")
+    max_vertices = validate_limit(max_vertices, "max_vertices", "vertices")
     stats: dict = {"seconds": {}}
     start = time.perf_counter()
     lower_bound = None

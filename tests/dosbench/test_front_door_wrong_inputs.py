@@ -63,3 +63,36 @@ def test_coder_files_that_are_no_file_names(plant, query, keyword, value, match)
 def test_structure_document_stats_must_be_a_dict(plant):
     with pytest.raises(InvalidArgument, match="stats must be a dict"):
         verify.structure_document(plant, stats=[])
+
+
+@pytest.mark.parametrize("limit, value, error, match", [
+    ("max_cycle_length", -1, verify.InputError, "max_cycle_length must be a positive number of steps, got -1"),
+    ("max_cycle_length", 0, verify.InputError, "positive number of steps"),
+    ("max_cycle_length", "8", InvalidArgument, "max_cycle_length must be a positive integer, got '8'"),
+    ("max_steps", 1.5, InvalidArgument, "max_steps must be a positive integer"),
+    ("max_lift_walks", -3, verify.InputError, "lifted edges"),
+    ("max_vertices", None, InvalidArgument, "max_vertices must be a positive integer"),
+])
+def test_jsr_search_limits(limit, value, error, match):
+    from verify.stability.problem import parse_switched_system
+
+    golden = parse_switched_system({"modes": {"a": [[1, 1], [0, 1]], "b": [[1, 0], [1, 1]]}})
+    with pytest.raises(error, match=match):
+        dosbench.jsr(golden, **{limit: value})
+
+
+@pytest.mark.parametrize("keyword, value, match", [
+    ("max_cycle_length", -1, "max_cycle_length must be a positive number of steps"),
+    ("gains", 1.5, "gains must be a dict with the keys K and/or L or the name of a gains"),
+    ("gains", [[1, 2]], "gains must be a dict"),
+])
+def test_stability_arguments(keyword, value, match):
+    with pytest.raises(DosbenchError, match=match):
+        dosbench.stability("batch_reactor", varpi=1, **{keyword: value})
+
+
+@pytest.mark.parametrize("parameters", [-1, 1.5, True])
+def test_exceptional_set_parameters_that_are_no_names(parameters):
+    family = verify.load_system("oscillator_k", allow_parameters=True)
+    with pytest.raises(InvalidArgument, match="parameters must be a name or a sequence of names"):
+        dosbench.exceptional_set(family, parameters=parameters)

@@ -50,7 +50,8 @@ from typing import Any, Callable, Iterator
 
 from verify.runtime.errors import BudgetExhausted, InputError, InvalidArgument
 
-__all__ = ["Deadline", "time_limit", "checkpoint", "remaining", "validate_timeout", "validate_max_states", "MAX_TIMEOUT",
+__all__ = ["Deadline", "time_limit", "checkpoint", "remaining", "validate_timeout", "validate_limit",
+           "validate_max_states", "MAX_TIMEOUT",
            "set_stage_relay", "memory_limit_bytes", "check_memory"]
 
 #: Largest accepted limit in seconds (one year): beyond it a limit means "none".
@@ -100,6 +101,28 @@ def validate_timeout(seconds: Any, name: str = "timeout") -> float | None:
     return value
 
 
+def validate_limit(value: Any, name: str, what: str) -> int:
+    """A positive integer limit of a search (at most so many ``what``); 0 is refused, not
+    silently made 1.
+
+    >>> validate_limit(8, "max_cycle_length", "steps")
+    8
+    >>> validate_limit(-1, "max_cycle_length", "steps")
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.InputError: max_cycle_length must be a positive number of steps, got -1
+    >>> validate_limit("8", "max_cycle_length", "steps")
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.InvalidArgument: max_cycle_length must be a positive integer, got '8'
+    """
+    if isinstance(value, bool) or not hasattr(value, "__index__"):
+        raise InvalidArgument(f"{name} must be a positive integer, got {value!r}")
+    if int(value.__index__()) < 1:
+        raise InputError(f"{name} must be a positive number of {what}, got {value}")
+    return int(value.__index__())
+
+
 def validate_max_states(value: Any, name: str = "max_states") -> int:
     """A positive integer number of search states, the state cap of every search (0 is
     refused, not silently made 1).
@@ -111,11 +134,7 @@ def validate_max_states(value: Any, name: str = "max_states") -> int:
     ...
     verify.runtime.errors.InputError: max_states must be a positive number of search states, got 0
     """
-    if isinstance(value, bool) or not hasattr(value, "__index__"):
-        raise InvalidArgument(f"{name} must be a positive integer, got {value!r}")
-    if int(value.__index__()) < 1:
-        raise InputError(f"{name} must be a positive number of search states, got {value}")
-    return int(value.__index__())
+    return validate_limit(value, name, "search states")
 
 
 def _stats_of(stats: Stats) -> dict:

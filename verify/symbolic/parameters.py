@@ -18,12 +18,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any, Mapping
+from typing import Any, Iterable, Mapping
 
 from verify.exact.algebraic import RealAlgebraic
 from verify.exact.expressions import validate_parameter_names
 from verify.exact.numbers import format_rational, parse_rational
-from verify.runtime.errors import SystemFileError
+from verify.runtime.errors import InvalidArgument, SystemFileError
 
 __all__ = ["Parameter", "PARAMETRIC_KEYS"]
 
@@ -98,4 +98,7 @@ def _bounded(name: str, table: Any, where: str) -> Parameter:
 def _names(parameters: Any) -> list[str]:
     if isinstance(parameters, str):
         return [parameters]
+    if isinstance(parameters, bytes) or not isinstance(parameters, Iterable):
+        raise InvalidArgument("parameters must be a name or a sequence of names, got "
+                              f"{type(parameters).__name__} {parameters!r}")
     return [p.name if isinstance(p, Parameter) else p for p in parameters]
