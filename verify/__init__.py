@@ -93,8 +93,8 @@ _LAZY = {
 }
 
 #: The subpackages, importable as attributes (``verify.exact.numbers`` after ``import verify``).
-_SUBPACKAGES = ("certify", "decision", "dos", "exact", "family", "observability", "runtime",
-                "schemas", "symbolic", "systems", "worsttime")
+_SUBPACKAGES = ("actuation", "certify", "decision", "dos", "exact", "family", "observability",
+                "runtime", "schemas", "stability", "symbolic", "systems", "worsttime")
 
 
 __getattr__, __dir__ = lazy_front_door(globals(), _LAZY, _SUBPACKAGES)
