@@ -11,6 +11,9 @@ conversion) and :func:`verify.exact.matrices.nullspace`; nothing of :mod:`verify
   exact RREF keys), and returns the largest first time at which ``S_σ(k) = Q^n``
   (reachability) or ``Im A^k ⊆ S_σ(k)`` (controllability), or ``None`` when some admissible
   prefix of length ``horizon`` has still not reached (evidence, not proof, of *fails*).
+* :func:`brute_worst_time_model` is the same recursion over the admissible prefixes of any DoS
+  model with ``start`` and ``successors(state)`` (a finite automaton, the duration and
+  frequency slack states): the layers are keyed by ``(S, model state)``.
 * :func:`brute_unstable_cycle` tries every admissible periodic pattern from time 0 of period
   ``<= max_period`` (runs counted across the wrap) and tests the one-period lifted pair with
   root enclosures (arb): the hidden subspace of ``(C, A)`` under the pattern, or the left
@@ -40,7 +43,8 @@ import flint
 
 from verify.exact.matrices import exact_matrix, nullspace
 
-__all__ = ["brute_worst_time", "brute_unstable_cycle", "admissible_cycles", "schur_by_enclosure"]
+__all__ = ["brute_worst_time", "brute_worst_time_model", "brute_unstable_cycle", "admissible_cycles",
+           "schur_by_enclosure"]
 
 
 def _rref_key(M: flint.fmpq_mat) -> tuple:
@@ -106,6 +110,43 @@ def brute_worst_time(A, B, varpi: int, mode: str, horizon: int) -> int | None:
                     worst = k + 1
                     continue
                 nxt[(_rref_key(T), nrun)] = T
+        layer = nxt
+        if not layer:
+            return worst
+    return None
+
+
+def brute_worst_time_model(A, B, model, mode: str, horizon: int) -> int | None:
+    """:func:`brute_worst_time` over the admissible prefixes of ``model`` (``start``,
+    ``successors(state) -> ((bit, next), ...)``): None if unresolved at ``horizon``.
+
+    >>> from verify.dos.models import DosConstraints
+    >>> brute_worst_time_model([[1, 0], [0, 0]], [[1], [1]], DosConstraints(varpi=1), "reachability", 12)
+    4
+    """
+    A = exact_matrix(A, name="A", square=True)
+    B = exact_matrix(B, name="B", rows=A.nrows())
+    n = A.nrows()
+    powers = [A ** k for k in range(n + 1)]
+
+    def reached(S: flint.fmpq_mat, k: int) -> bool:
+        if mode == "reachability":
+            return _rank(S) == n
+        target = powers[min(k, n)]
+        return _rank(_hcat(S, target)) == _rank(S) if _rank(target) else True
+
+    layer = {((), model.start): flint.fmpq_mat(n, 0)}
+    worst = 0
+    for k in range(horizon):
+        nxt: dict = {}
+        for (_, q), S in layer.items():
+            AS = A * S if S.ncols() else S
+            for bit, v in model.successors(q):
+                T = _basis(_hcat(AS, B)) if bit else _basis(AS)
+                if reached(T, k + 1):
+                    worst = max(worst, k + 1)
+                    continue
+                nxt[(_rref_key(T), v)] = T
         layer = nxt
         if not layer:
             return worst

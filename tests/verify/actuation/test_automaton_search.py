@@ -1,0 +1,92 @@
+"""verify.actuation.automaton: reachability and controllability under a finite DoS automaton
+(singular A included) against the brute-force recursion over admissible prefixes."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import assume, given, strategies as st
+
+from oracles.actuation_brute import brute_worst_time, brute_worst_time_model
+from oracles.plants import actuated_plants
+from verify.actuation.automaton import automaton_actuation
+from verify.certify.actuation import check_actuation_certificate, first_reaching_time
+from verify.runtime.errors import BudgetExhausted, InputError
+from verify.worsttime.automaton import Automaton
+
+MODES = ["reachability", "controllability"]
+N2, E2 = [[0, 1], [0, 0]], [[0], [1]]
+
+
+def varpi_automaton(varpi: int) -> Automaton:
+    """At most ``varpi`` consecutive losses, written as an automaton by hand."""
+    tr = [[r, 1, 0] for r in range(varpi + 1)] + [[r, 0, r + 1] for r in range(varpi)]
+    return Automaton.from_json({"states": list(range(varpi + 1)), "start": 0, "transitions": tr})
+
+
+@st.composite
+def small_automata(draw):
+    """Nondeterministic automata with 1-3 states and random 0/1 edges (trimmed; at least one
+    infinite path)."""
+    k = draw(st.integers(1, 3))
+    edges = draw(st.lists(st.tuples(st.integers(0, k - 1), st.integers(0, 1), st.integers(0, k - 1)),
+                          min_size=1, max_size=6, unique=True))
+    try:
+        return Automaton.from_json({"states": list(range(k)), "start": 0,
+                                    "transitions": [list(e) for e in edges]})
+    except InputError:
+        assume(False)
+
+
+def test_the_automaton_of_bounded_runs_gives_the_varpi_answers():
+    A, B = [[1, 0], [0, 0]], [[1], [1]]
+    for varpi in (0, 1, 2):
+        r = automaton_actuation(A, B, varpi_automaton(varpi), "reachability")
+        assert r.holds and r.worst_case_time == brute_worst_time(A, B, varpi, "reachability", 20)
+    r = automaton_actuation(N2, E2, varpi_automaton(1), "reachability")
+    assert not r.holds and r.certificate.kind == "lasso"
+    assert automaton_actuation(N2, E2, varpi_automaton(3), "controllability").worst_case_time == 2
+
+
+def test_invertible_part_failing_gives_a_functional_certificate_on_a_singular_plant():
+    # diag(P2 swap, 0): the swap loses half its packets under (10)^w
+    A = [[0, 1, 0], [1, 0, 0], [0, 0, 0]]
+    B = [[1], [0], [1]]
+    ring = Automaton.from_json({"states": [0, 1], "start": 0, "transitions": [[0, 1, 1], [1, 0, 0]]})
+    for mode in MODES:
+        r = automaton_actuation(A, B, ring, mode)
+        assert not r.holds and r.certificate.kind == "functional" and not r.invertible
+
+
+@given(actuated_plants(), small_automata(), st.sampled_from(MODES))
+def test_automaton_search_agrees_with_the_brute_force_recursion(plant, aut, mode):
+    A, B = plant
+    n = A.nrows()
+    try:
+        r = automaton_actuation(A, B, aut, mode, max_states=20_000)
+    except BudgetExhausted:
+        assume(False)
+    if r.holds:
+        assert r.certificate is None
+        assert brute_worst_time_model(A, B, aut, mode, r.worst_case_time + 1) == r.worst_case_time
+        assert first_reaching_time(A, B, r.worst_case_pattern, mode) == r.worst_case_time
+    else:
+        assert r.worst_case_time is None
+        assert brute_worst_time_model(A, B, aut, mode, 4 * n + 6) is None
+
+
+@given(actuated_plants(), st.integers(0, 2), st.sampled_from(MODES))
+def test_automaton_of_varpi_agrees_with_the_varpi_route(plant, varpi, mode):
+    from verify.actuation.worst_time import worst_case_time_actuation
+
+    A, B = plant
+    r = automaton_actuation(A, B, varpi_automaton(varpi), mode)
+    v = worst_case_time_actuation(A, B, varpi, mode)
+    assert r.holds == v.decision.holds
+    assert r.worst_case_time == v.worst_case_time
+    if r.certificate is not None and r.certificate.kind == "functional":
+        assert check_actuation_certificate(A, B, varpi, mode, r.certificate.to_dict()) == []
+
+
+def test_bad_mode_is_refused():
+    with pytest.raises(InputError, match="reachability and controllability"):
+        automaton_actuation(N2, E2, varpi_automaton(1), "detectability")
