@@ -65,8 +65,10 @@ class ActuationWorstTime:
         None when infinite (the property fails; ``decision`` then has a certificate).
     worst_case_pattern : str or None
         A pattern of that length whose first reaching time is the worst time.
-    decision : ActuationDecision or None
-        The verdict (under at most ϖ consecutive losses); None for other models.
+    decision : ActuationDecision, ActuationAutomatonResult or None
+        The verdict: under at most ϖ consecutive losses, or under a finite automaton
+        (:func:`verify.actuation.automaton.automaton_actuation`; a file's automaton, and every
+        automaton model for singular ``A``); None for the duration and frequency models.
     method : str
     states : int
     """
@@ -138,6 +140,37 @@ def _explore(A: flint.fmpq_mat, B: flint.fmpq_mat, varpi: int, mode: str,
     return t, bits, len(memo)
 
 
+def _is_automaton(model: Any) -> bool:
+    from verify.worsttime.automaton import Automaton
+
+    return isinstance(model, Automaton)
+
+
+def _as_automaton(model: Any) -> Any:
+    """The :class:`verify.worsttime.automaton.Automaton` of a finite automaton model (a file's
+    automaton, a networkx DoS automaton such as ``--window`` or ``--periodic`` builds), else None
+    (the duration and frequency constraints)."""
+    from verify.dos.models import AutomatonModel, DosConstraints
+    from verify.worsttime.automaton import Automaton
+
+    if isinstance(model, Automaton):
+        return model
+    if isinstance(model, DosConstraints):
+        return None
+    try:
+        import networkx as nx
+    except ImportError:  # pragma: no cover (networkx is a dependency)
+        return None
+    if isinstance(model, nx.DiGraph):
+        model = AutomatonModel(model)
+    if isinstance(model, AutomatonModel):
+        succ = {u: model.successors(u) for u in model.graph}
+        return Automaton.from_json({"states": list(succ), "start": model.start,
+                                    "transitions": [[u, b, v] for u in succ for b, v in succ[u]]},
+                                   model.describe())
+    return None
+
+
 def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controllability", *,
                               max_states: int | None = None) -> ActuationWorstTime:
     """Exact worst-case reachability (or controllability) time of ``(A, B)`` under a DoS model.
@@ -180,6 +213,13 @@ def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controlla
     A, B = _matrices(A, B, mode)
     bounded = isinstance(model, int) and not isinstance(model, bool)
     p = _prepare(A, B, mode)
+    aut = None if bounded or (p.F.m == 0 and not _is_automaton(model)) else _as_automaton(model)
+    if aut is not None:
+        from verify.actuation.automaton import automaton_actuation
+
+        r = automaton_actuation(A, B, aut, mode, max_states=max_states)
+        return ActuationWorstTime(mode, r.model, r.worst_case_time, r.worst_case_pattern, r,
+                                  r.method, r.states)
     if p.F.m == 0:
         from verify.worsttime.explore import worst_case_time
 
@@ -193,7 +233,8 @@ def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controlla
                                   f"dual (A^-T, B^T): {r.method}", r.states)
     if not bounded:
         raise InputError("for a singular A the actuation worst time is decided under at most varpi "
-                         "consecutive losses only (give an integer varpi)")
+                         "consecutive losses or a finite DoS automaton (not under the duration "
+                         "and frequency bounds)")
     decision = decide_actuation(A, B, model, mode)
     name = f"bounded_runs(varpi={model})"
     if not decision.holds:

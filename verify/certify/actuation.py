@@ -534,8 +534,11 @@ def check_worst_time_document(doc: dict, *, notes: list[str] | None = None) -> l
     notes = [] if notes is None else notes
     validate(doc, "reach-time")
     mode, varpi = doc["mode"], doc["varpi"]
+    if varpi is None and doc.get("automaton") is not None:
+        return _check_automaton_worst_time(doc, notes)
     if varpi is None:
-        raise DocumentError("certify checks actuation worst-time documents of --varpi K only "
+        raise DocumentError("certify checks actuation worst-time documents of --varpi K and "
+                            "--automaton FILE only "
                             "(this one is of the model " + repr(doc["model"]) + ")")
     A, B = _matrices(doc["A"], doc["B"], mode)
     problems: list[str] = []
@@ -612,3 +615,124 @@ def check_dual_document(doc: dict, inner_check, *, notes: list[str] | None = Non
         problems.append(f"verdict {doc['verdict']!r} is not the translation {expected!r} of the "
                         f"dual's verdict {inner.get('verdict')!r}")
     return problems + [f"dual: {m}" for m in inner_check(inner, notes=notes)]
+
+
+# -- worst-time documents under a finite automaton -------------------------------------------
+
+def _subspace_key(S: flint.fmpq_mat) -> tuple:
+    return tuple(S.transpose().rref()[0].entries()) if S.ncols() else ()
+
+
+def _functional_problems(A, B, prefix: str, cycle: str, w: Any) -> list[str]:
+    """``w ≠ 0``, ``w^T P = w^T`` and ``w^T D^t P B = 0`` at every received time of
+    ``prefix · cycle^ω`` (prefix times; ``n`` repetitions of each received cycle offset, by
+    Cayley-Hamilton for ``D^c``), whatever the DoS model."""
+    if not isinstance(w, list):
+        return [f"a functional certificate needs the vector w (a list of n numbers), got {w!r}"]
+    values = [parse_rational(v, f"w[{i}]") for i, v in enumerate(w)]
+    n = A.nrows()
+    if len(values) != n:
+        return [f"w has {len(values)} entries, the state has n = {n}"]
+    wv = flint.fmpq_mat(n, 1, [flint.fmpq(v.numerator, v.denominator) for v in values])
+    if all(e == 0 for e in wv.entries()):
+        return ["w is zero (a certificate needs a nonzero functional)"]
+    split = _Split(A)
+    if split.P.transpose() * wv != wv:
+        return ["w^T P != w^T: w does not vanish on ker A^n"]
+    row, PB = wv.transpose(), split.P * B
+    p, c = len(prefix), len(cycle)
+    times = [t for t in range(p) if prefix[t] == "1"]
+    times += [p + o + c * i for o in range(c) if cycle[o] == "1" for i in range(n)]
+    D, Dt, at = split.D, identity(n), 0
+    for t in sorted(times):
+        checkpoint({"stage": "certify actuation: functional", "time": t})
+        while at < t:
+            Dt, at = Dt * D, at + 1
+        if any(e != 0 for e in (row * Dt * PB).entries()):
+            return [f"w^T D^{t} P B is not zero: the packet received at time {t} reaches w"]
+    return []
+
+
+def _lasso_problems(A, B, prefix: str, cycle: str, mode: str) -> list[str]:
+    """``S_σ(k)`` has not reached for ``k <= p + c`` and ``S_σ(p + c) = S_σ(p)`` (``p >= n``
+    for controllability, where ``Im A^k = Im A^n``): then ``S_σ`` is periodic from ``p`` on and
+    never reaches."""
+    n, p = A.nrows(), len(prefix)
+    if mode == "controllability" and p < n:
+        return [f"a controllability lasso needs a prefix of at least n = {n} steps"]
+    S = flint.fmpq_mat(n, 0)
+    at_p = None
+    for k, bit in enumerate(prefix + cycle):
+        checkpoint({"stage": "certify actuation: lasso", "time": k})
+        if k == p:
+            at_p = _subspace_key(S)
+        S = _columns(hstack([A * S, B]) if bit == "1" else A * S)
+        if _reached(S, A ** min(k + 1, n), n, mode):
+            return [f"sigma reaches at time {k + 1}: S_sigma({k + 1}) "
+                    + ("= Q^n" if mode == "reachability" else "contains Im A^k")]
+    if _subspace_key(S) != at_p:
+        return [f"S_sigma({p + len(cycle)}) differs from S_sigma({p}): the lasso does not close"]
+    return []
+
+
+def _check_automaton_worst_time(doc: dict, notes: list[str]) -> list[str]:
+    """An automaton worst-time document: the automaton re-read and trimmed here
+    (:mod:`verify.certify.automaton`), patterns checked as infinite paths of it."""
+    from verify.certify.automaton import _automaton, _infinite, _read
+
+    mode = doc["mode"]
+    A, B = _matrices(doc["A"], doc["B"], mode)
+    start, succ = _automaton(doc["automaton"])
+    problems: list[str] = []
+    if start not in succ:
+        return ["the automaton has no infinite path from its start"]
+    if doc["n"] != A.nrows() or doc["inputs"] != B.ncols():
+        problems.append("n or inputs do not match A and B")
+    T, pattern = doc["worst_case_time"], doc["worst_case_pattern"]
+    holds_word, fails_word = _WORDS[mode]
+    cert = doc["certificate"]
+    if T is None:
+        if doc["verdict"] != fails_word or cert is None:
+            return problems + [f"an infinite worst time needs the verdict {fails_word} and its "
+                               "certificate"]
+        prefix, cycle = cert["prefix"], cert["cycle"]
+        if not _infinite(succ, _read(succ, {start}, prefix), cycle):
+            return problems + ["certificate: prefix.cycle^omega is not an infinite path of the automaton"]
+        if cert["kind"] == "functional":
+            found = _functional_problems(A, B, prefix, cycle, cert["w"])
+        elif cert["kind"] == "lasso":
+            found = ([] if cert["w"] is None else ["a lasso certificate has no vector w"]) \
+                or _lasso_problems(A, B, prefix, cycle, mode)
+        else:
+            found = [f"certificate kind {cert['kind']!r} cannot refute {mode} under an automaton "
+                     "(expected functional or lasso)"]
+        return problems + [f"certificate: {m}" for m in found]
+    if doc["verdict"] != holds_word or cert is not None:
+        problems.append(f"a finite worst time goes with the verdict {holds_word} and no certificate")
+    if pattern is None or len(pattern) != T:
+        return problems + [f"worst_case_pattern must have length the worst time {T}"]
+    if not _read(succ, {start}, pattern):
+        problems.append("worst_case_pattern is not a path of the automaton")
+    else:
+        first = first_reaching_time(A, B, pattern, mode)
+        if first != T:
+            problems.append(f"worst_case_pattern first reaches at {first}, not at {T}")
+    n = A.nrows()
+    layer = {((), start): flint.fmpq_mat(n, 0)}
+    for k in range(T):
+        checkpoint({"stage": "certify actuation: automaton layers", "time": k})
+        nxt: dict = {}
+        for (_, q), S in layer.items():
+            AS = A * S
+            for bit, v in succ[q]:
+                S2 = _columns(hstack([AS, B]) if bit else AS)
+                if not _reached(S2, A ** min(k + 1, n), n, mode):
+                    nxt[(_subspace_key(S2), v)] = S2
+        if len(nxt) > MAX_CHECKED_STATES:
+            notes.append(f"upper bound not checked: more than {MAX_CHECKED_STATES} states in a layer")
+            return problems
+        layer = nxt
+    if layer:
+        problems.append(f"some admissible pattern has not reached by time {T}: the worst time is "
+                        "larger")
+    return problems

@@ -143,14 +143,18 @@ def run_worst_time_actuation(args, build, max_states: int | None, timeout: float
                          f"'dosbench decide --mode {args.mode}' for its verdict")
     if args.horizon is not None or args.graph is not None:
         raise InputError("arguments --horizon and --graph are not used with an actuation mode")
-    if args.automaton is not None:
-        raise InputError("argument --automaton is not supported with an actuation mode yet "
-                         "(use --varpi, --window, --periodic or --duration)")
     start = time.perf_counter()
+    aut = None
     with time_limit(timeout, what="worst-time", stats=lambda: {"stage": f"mode {args.mode}"}):
+        if args.automaton is not None:
+            from verify.worsttime.automaton import read_automaton
+
+            aut = model = read_automaton(args.automaton)
         system = load_system_arg(args)
         B = system_matrix(system, args.mode)
-        if build is None:
+        if aut is not None:
+            pass
+        elif build is None:
             from verify.dos.models import DosConstraints
             from verify.dos.parameters import read_bound
 
@@ -170,6 +174,8 @@ def run_worst_time_actuation(args, build, max_states: int | None, timeout: float
            "inputs": B.ncols(), "varpi": model if isinstance(model, int) else None,
            **r.to_dict(), "seconds": round(time.perf_counter() - start, 6),
            "A": matrix_to_strings(system.A), "B": matrix_to_strings(B)}
+    if aut is not None:
+        doc["automaton"] = aut.to_json()
     if args.json:
         print_json(doc)
     else:

@@ -162,8 +162,10 @@ def run(args) -> int:
     elif valid and doc.get("kind") == "actuation_worst_time":
         claim = ("infinite (certificate valid)" if doc["worst_case_time"] is None
                  else str(doc["worst_case_time"]))
+        model = (f"varpi = {doc['varpi']}" if doc["varpi"] is not None
+                 else "under the document's automaton")
         print(f"{args.document}: worst-case {doc['mode']} time verified ({doc.get('system')}, "
-              f"varpi = {doc['varpi']}: {claim})")
+              f"{model}: {claim})")
         for note in notes:
             print(f"  note: {note}")
     elif valid:
