@@ -53,7 +53,7 @@ from verify.exact.subspaces import Subspace, image
 from verify.runtime.budget import checkpoint
 from verify.runtime.errors import BudgetExhausted, InputError
 
-__all__ = ["ActuationAutomatonResult", "automaton_actuation"]
+__all__ = ["ActuationAutomatonResult", "automaton_actuation", "duration_actuation"]
 
 
 @dataclass(frozen=True)
@@ -158,6 +158,121 @@ def _product_search(A, B, aut, mode: str, max_states: int | None) -> tuple[int, 
     return t, bits, len(memo)
 
 
+class _CappedDuration:
+    """The duration slack automaton with the slack capped at ``cap`` (``min(s, cap)`` after
+    every step): every word it admits the real bound admits (theorem 6 of
+    :doc:`/explanation/actuation`), and it has finitely many states."""
+
+    def __init__(self, constraints: Any, cap: Any):
+        self.constraints, self.cap = constraints, cap
+        sd, sf, run = constraints.start
+        self.start = (min(sd, cap), sf, run)
+
+    def successors(self, state: Any) -> tuple:
+        return tuple((bit, (min(nxt[0], self.cap),) + tuple(nxt[1:]))
+                     for bit, nxt in self.constraints.successors(state))
+
+
+def _search_route(A, B, mode: str, model: Any, capped: Any, max_states: int | None, common: dict,
+                  states: int, K: int, m: int) -> "ActuationAutomatonResult":
+    """The memoised search of step 2: on ``capped`` (the verdict), then on ``model`` (the
+    exact worst time; finite by König when the verdict holds)."""
+    holds, fails = VERDICTS[mode]
+    method = "memoised search over (S_k, DoS model state, min(k, n)) over Q"
+    try:
+        if capped is not None:
+            _, _, first = _product_search(A, B, capped, mode, max_states)
+            states += first
+        t, bits, more = _product_search(A, B, model, mode, max_states)
+    except _Lasso as lasso:
+        return ActuationAutomatonResult(
+            verdict=fails, worst_case_time=None, worst_case_pattern=None,
+            certificate=ActuationCertificate("lasso", lasso.prefix, lasso.cycle),
+            method=method, states=states, reason=(
+                f"A is singular (dim ker A^n = {m}): the pattern prefix.cycle^omega is admissible, "
+                "S_sigma never reaches along prefix and one cycle and returns to the same subspace "
+                "after it, so it never reaches"), **common)
+    return ActuationAutomatonResult(
+        verdict=holds, worst_case_time=t, worst_case_pattern=bits, certificate=None,
+        method=method, states=states + more, reason=(
+            f"A is singular (dim ker A^n = {m}); the invertible part is reached by time {K} on "
+            "every admissible pattern, and the search over (S_k, model state) has no repeated "
+            "state on any path: every admissible pattern reaches"), **common)
+
+
+def _invertible_part(p, mode: str, r, part_text: str, common: dict):
+    """The answer from the dual of the invertible part when it decides alone, else None."""
+    holds, fails = VERDICTS[mode]
+    F = p.F
+    part = "the dual (A^-T, B^T)" if F.m == 0 else "the dual of the invertible part Im A^n"
+    if not r.resolved:
+        prefix, cycle, z = r.certificate
+        cert = ActuationCertificate("functional", prefix, cycle, _functional(F, tuple(z)))
+        return ActuationAutomatonResult(
+            verdict=fails, worst_case_time=None, worst_case_pattern=None, certificate=cert,
+            method=f"{part}: {part_text}", states=r.states,
+            reason=(f"{part} is not observable under the DoS model: w^T D^t P B = 0 at every "
+                    "received t, so w^T D^(k-1) vanishes on S_sigma(k) and not on Im A^k"),
+            **common)
+    if F.m == 0:
+        return ActuationAutomatonResult(
+            verdict=holds, worst_case_time=r.worst_case_time,
+            worst_case_pattern=r.worst_case_pattern, certificate=None,
+            method=f"{part}: {part_text}", states=r.states,
+            reason=f"{part} is observable under the DoS model (theorem 1, pattern by pattern)",
+            **common)
+    return None
+
+
+def duration_actuation(A: Any, B: Any, Pi_d: Any, nu_d: Any, mode: str = "controllability", *,
+                       max_states: int | None = None) -> "ActuationAutomatonResult":
+    """Reachability or controllability of ``(A, B)`` under the duration bound
+    ``Φ_d(k) <= Π_d + ν_d k`` (``assump:duration``), singular ``A`` included.
+
+    The invertible part by its dual (:func:`verify.worsttime.duration.duration_worst_time`);
+    then, for singular ``A``, the verdict by the search over the slack automaton capped at
+    ``K + ν + 3 · 2^ν`` (theorem 6 of :doc:`/explanation/actuation`) and the worst time by the
+    exact search.
+
+    Examples
+    --------
+    >>> N2, e2 = [[0, 1], [0, 0]], [[0], [1]]        # reached after two receptions in a row
+    >>> [duration_actuation(N2, e2, 1, "1/3", "reachability").worst_case_time,
+    ...  duration_actuation(N2, e2, 1, "1/2", "reachability").certificate.to_dict()]
+    [8, {'kind': 'lasso', 'prefix': '001', 'cycle': '01', 'w': None}]
+    >>> r = duration_actuation([[1, 0], [0, 0]], [[1], [1]], 1, "1/3", "reachability")
+    >>> r.verdict, r.worst_case_time, r.worst_case_pattern
+    ('reachable', 4, '0101')
+    """
+    from fractions import Fraction
+
+    from verify.dos.models import DosConstraints
+    from verify.dos.parameters import check_duration
+    from verify.worsttime.duration import duration_worst_time
+
+    if mode not in ("reachability", "controllability"):
+        raise InputError(f"mode {mode!r}: the duration search decides reachability and "
+                         "controllability")
+    A, B = _matrices(A, B, mode)
+    Pi, nu = check_duration(Pi_d, nu_d)
+    model = DosConstraints(duration=(Pi, nu))
+    p = _prepare(A, B, mode)
+    F = p.F
+    common = dict(mode=mode, model=model.describe(), invertible=F.m == 0)
+    states = K = 0
+    if F.r > 0:
+        r = duration_worst_time(*p.dual, Pi, nu, "observability", max_states=max_states)
+        done = _invertible_part(p, mode, r, "the reception-tree search under the duration bound",
+                                common)
+        if done is not None:
+            return done
+        states, K = r.states, r.worst_case_time
+    nu_index = F.nilpotency_index()
+    cap = Fraction(K + nu_index + 3 * 2 ** nu_index)
+    capped = _CappedDuration(model, cap) if mode == "reachability" else None
+    return _search_route(A, B, mode, model, capped, max_states, common, states, K, F.m)
+
+
 def automaton_actuation(A: Any, B: Any, aut: Any, mode: str = "controllability", *,
                         max_states: int | None = None) -> ActuationAutomatonResult:
     """Reachability or controllability of ``(A, B)`` under a DoS automaton, exactly.
@@ -193,49 +308,14 @@ def automaton_actuation(A: Any, B: Any, aut: Any, mode: str = "controllability",
     A, B = _matrices(A, B, mode)
     p = _prepare(A, B, mode)
     F = p.F
-    holds, fails = VERDICTS[mode]
-    model = f"automaton({aut.describe()})"
-    common = dict(mode=mode, model=model, invertible=F.m == 0)
-    states = 0
-    K = 0
+    common = dict(mode=mode, model=f"automaton({aut.describe()})", invertible=F.m == 0)
+    states = K = 0
     if F.r > 0:
         from verify.worsttime.automaton import automaton_worst_time
 
         r = automaton_worst_time(*p.dual, aut, "observability", max_states=max_states)
-        states = r.states
-        part = "the dual (A^-T, B^T)" if F.m == 0 else "the dual of the invertible part Im A^n"
-        if not r.resolved:
-            prefix, cycle, z = r.certificate
-            cert = ActuationCertificate("functional", prefix, cycle, _functional(F, tuple(z)))
-            return ActuationAutomatonResult(
-                verdict=fails, worst_case_time=None, worst_case_pattern=None, certificate=cert,
-                method=f"{part}: the exact search over the automaton", states=states,
-                reason=(f"{part} is not observable under the automaton: w^T D^t P B = 0 at every "
-                        "received t, so w^T D^(k-1) vanishes on S_sigma(k) and not on Im A^k"),
-                **common)
-        if F.m == 0:
-            return ActuationAutomatonResult(
-                verdict=holds, worst_case_time=r.worst_case_time,
-                worst_case_pattern=r.worst_case_pattern, certificate=None,
-                method=f"{part}: the exact search over the automaton", states=states,
-                reason=f"{part} is observable under the automaton (theorem 1, pattern by pattern)",
-                **common)
-        K = r.worst_case_time
-    try:
-        t, bits, more = _product_search(A, B, aut, mode, max_states)
-    except _Lasso as lasso:
-        return ActuationAutomatonResult(
-            verdict=fails, worst_case_time=None, worst_case_pattern=None,
-            certificate=ActuationCertificate("lasso", lasso.prefix, lasso.cycle),
-            method="memoised search over (S_k, automaton state, min(k, n)) over Q",
-            states=states, reason=(
-                f"A is singular (dim ker A^n = {F.m}): the pattern prefix.cycle^omega is an "
-                "infinite path of the automaton, S_sigma never reaches along prefix and one cycle "
-                "and returns to the same subspace after it, so it never reaches"), **common)
-    return ActuationAutomatonResult(
-        verdict=holds, worst_case_time=t, worst_case_pattern=bits, certificate=None,
-        method="memoised search over (S_k, automaton state, min(k, n)) over Q",
-        states=states + more, reason=(
-            f"A is singular (dim ker A^n = {F.m}); the invertible part is reached by time {K} on "
-            "every admissible pattern, so the states (S_k, q) are finitely many and form a DAG "
-            "without a repeated state on any path: every admissible pattern reaches"), **common)
+        done = _invertible_part(p, mode, r, "the exact search over the automaton", common)
+        if done is not None:
+            return done
+        states, K = r.states, r.worst_case_time
+    return _search_route(A, B, mode, aut, None, max_states, common, states, K, F.m)

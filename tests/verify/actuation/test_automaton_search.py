@@ -90,3 +90,40 @@ def test_automaton_of_varpi_agrees_with_the_varpi_route(plant, varpi, mode):
 def test_bad_mode_is_refused():
     with pytest.raises(InputError, match="reachability and controllability"):
         automaton_actuation(N2, E2, varpi_automaton(1), "detectability")
+
+
+# -- the duration bound ------------------------------------------------------------------
+
+DURATIONS = st.tuples(st.sampled_from([0, 1, 2, "3/2"]),
+                      st.sampled_from([0, "1/4", "1/3", "1/2", "2/3", 1]))
+
+
+@given(actuated_plants(), DURATIONS, st.sampled_from(MODES))
+def test_duration_search_agrees_with_the_brute_force_recursion(plant, bound, mode):
+    from verify.actuation.automaton import duration_actuation
+    from verify.dos.models import DosConstraints
+
+    A, B = plant
+    n = A.nrows()
+    try:
+        r = duration_actuation(A, B, *bound, mode, max_states=20_000)
+    except BudgetExhausted:
+        assume(False)
+    model = DosConstraints(duration=bound)
+    if r.holds:
+        assert model.admits(r.worst_case_pattern)
+        assert first_reaching_time(A, B, r.worst_case_pattern, mode) == r.worst_case_time
+        assert brute_worst_time_model(A, B, model, mode, r.worst_case_time + 1) == r.worst_case_time
+    else:
+        assert brute_worst_time_model(A, B, model, mode, 4 * n + 6) is None
+        cert = r.certificate
+        assert model.admits(cert.prefix + cert.cycle * 4)
+
+
+def test_duration_threshold_of_the_nilpotent_pair_is_one_half():
+    from verify.actuation.automaton import duration_actuation
+
+    for nu, holds in (("0", True), ("1/3", True), ("49/100", True), ("1/2", False), ("1", False)):
+        for Pi in (0, 2):
+            assert duration_actuation(N2, E2, Pi, nu, "reachability").holds is holds
+            assert duration_actuation(N2, E2, Pi, nu, "controllability").worst_case_time == 2
