@@ -174,7 +174,7 @@ class _CappedDuration:
 
 
 def _search_route(A, B, mode: str, model: Any, capped: Any, max_states: int | None, common: dict,
-                  states: int, K: int, m: int) -> "ActuationAutomatonResult":
+                  states: int, K: int | None, m: int) -> "ActuationAutomatonResult":
     """The memoised search of step 2: on ``capped`` (the verdict), then on ``model`` (the
     exact worst time; finite by König when the verdict holds)."""
     holds, fails = VERDICTS[mode]
@@ -195,9 +195,11 @@ def _search_route(A, B, mode: str, model: Any, capped: Any, max_states: int | No
     return ActuationAutomatonResult(
         verdict=holds, worst_case_time=t, worst_case_pattern=bits, certificate=None,
         method=method, states=states + more, reason=(
-            f"A is singular (dim ker A^n = {m}); the invertible part is reached by time {K} on "
-            "every admissible pattern, and the search over (S_k, model state) has no repeated "
-            "state on any path: every admissible pattern reaches"), **common)
+            f"A is singular (dim ker A^n = {m}); "
+            + ("A is nilpotent" if K is None else
+               f"the invertible part is reached by time {K} on every admissible pattern")
+            + ", and the search over (S_k, model state) has no repeated state on any path: "
+            "every admissible pattern reaches"), **common)
 
 
 def _invertible_part(p, mode: str, r, part_text: str, common: dict):
@@ -259,7 +261,7 @@ def duration_actuation(A: Any, B: Any, Pi_d: Any, nu_d: Any, mode: str = "contro
     p = _prepare(A, B, mode)
     F = p.F
     common = dict(mode=mode, model=model.describe(), invertible=F.m == 0)
-    states = K = 0
+    states, K = 0, None
     if F.r > 0:
         r = duration_worst_time(*p.dual, Pi, nu, "observability", max_states=max_states)
         done = _invertible_part(p, mode, r, "the reception-tree search under the duration bound",
@@ -268,7 +270,7 @@ def duration_actuation(A: Any, B: Any, Pi_d: Any, nu_d: Any, mode: str = "contro
             return done
         states, K = r.states, r.worst_case_time
     nu_index = F.nilpotency_index()
-    cap = Fraction(K + nu_index + 3 * 2 ** nu_index)
+    cap = Fraction((K or 0) + nu_index + 3 * 2 ** nu_index)
     capped = _CappedDuration(model, cap) if mode == "reachability" else None
     return _search_route(A, B, mode, model, capped, max_states, common, states, K, F.m)
 
@@ -309,7 +311,7 @@ def automaton_actuation(A: Any, B: Any, aut: Any, mode: str = "controllability",
     p = _prepare(A, B, mode)
     F = p.F
     common = dict(mode=mode, model=f"automaton({aut.describe()})", invertible=F.m == 0)
-    states = K = 0
+    states, K = 0, None
     if F.r > 0:
         from verify.worsttime.automaton import automaton_worst_time
 

@@ -68,7 +68,8 @@ class ActuationWorstTime:
     decision : ActuationDecision, ActuationAutomatonResult or None
         The verdict: under at most ϖ consecutive losses, or under a finite automaton
         (:func:`verify.actuation.automaton.automaton_actuation`; a file's automaton, and every
-        automaton model for singular ``A``); None for the duration and frequency models.
+        automaton model for singular ``A``) or the duration bound (singular ``A``,
+        :func:`verify.actuation.automaton.duration_actuation`); None otherwise.
     method : str
     states : int
     """
@@ -232,9 +233,18 @@ def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controlla
         return ActuationWorstTime(mode, r.model, r.worst_case_time, r.worst_case_pattern, decision,
                                   f"dual (A^-T, B^T): {r.method}", r.states)
     if not bounded:
+        from verify.dos.models import DosConstraints
+
+        if isinstance(model, DosConstraints) and model.duration is not None \
+                and model.frequency is None and model.varpi is None:
+            from verify.actuation.automaton import duration_actuation
+
+            r = duration_actuation(A, B, *model.duration, mode, max_states=max_states)
+            return ActuationWorstTime(mode, r.model, r.worst_case_time, r.worst_case_pattern, r,
+                                      r.method, r.states)
         raise InputError("for a singular A the actuation worst time is decided under at most varpi "
-                         "consecutive losses or a finite DoS automaton (not under the duration "
-                         "and frequency bounds)")
+                         "consecutive losses, the duration bound alone or a finite DoS automaton "
+                         "(not under the frequency bound)")
     decision = decide_actuation(A, B, model, mode)
     name = f"bounded_runs(varpi={model})"
     if not decision.holds:

@@ -534,11 +534,11 @@ def check_worst_time_document(doc: dict, *, notes: list[str] | None = None) -> l
     notes = [] if notes is None else notes
     validate(doc, "reach-time")
     mode, varpi = doc["mode"], doc["varpi"]
-    if varpi is None and doc.get("automaton") is not None:
-        return _check_automaton_worst_time(doc, notes)
+    if varpi is None and (doc.get("automaton") is not None or doc.get("duration") is not None):
+        return _check_model_worst_time(doc, notes)
     if varpi is None:
-        raise DocumentError("certify checks actuation worst-time documents of --varpi K and "
-                            "--automaton FILE only "
+        raise DocumentError("certify checks the actuation worst-time documents that carry their "
+                            "verdict (--varpi K, --automaton FILE, --duration for a singular A) "
                             "(this one is of the model " + repr(doc["model"]) + ")")
     A, B = _matrices(doc["A"], doc["B"], mode)
     problems: list[str] = []
@@ -675,16 +675,74 @@ def _lasso_problems(A, B, prefix: str, cycle: str, mode: str) -> list[str]:
     return []
 
 
-def _check_automaton_worst_time(doc: dict, notes: list[str]) -> list[str]:
-    """An automaton worst-time document: the automaton re-read and trimmed here
-    (:mod:`verify.certify.automaton`), patterns checked as infinite paths of it."""
-    from verify.certify.automaton import _automaton, _infinite, _read
+class _AutomatonPatterns:
+    """The admissible patterns of the document's automaton, re-read and trimmed by
+    :mod:`verify.certify.automaton`."""
 
+    def __init__(self, data: Any):
+        from verify.certify.automaton import _automaton
+
+        self.start, self.succ = _automaton(data)
+
+    def empty(self) -> bool:
+        return self.start not in self.succ
+
+    def prefix_ok(self, word: str) -> bool:
+        from verify.certify.automaton import _read
+
+        return bool(_read(self.succ, {self.start}, word))
+
+    def lasso_ok(self, prefix: str, cycle: str) -> bool:
+        from verify.certify.automaton import _infinite, _read
+
+        return _infinite(self.succ, _read(self.succ, {self.start}, prefix), cycle)
+
+    def successors(self, state: Any):
+        return self.succ[state]
+
+
+class _DurationPatterns:
+    """The patterns of ``Φ_d(k) <= Π_d + ν_d k`` (:class:`verify.dos.models.DosConstraints`,
+    counted from the definition for words): a lasso is admissible iff ``prefix · cycle`` is
+    and the cycle loses at most ``ν_d |cycle|`` packets (the slack at each later cycle start
+    is then at least the one before)."""
+
+    def __init__(self, bound: Any):
+        from verify.dos.models import DosConstraints
+
+        try:
+            self.model = DosConstraints(duration=tuple(parse_rational(v, "duration") for v in bound))
+        except (InputError, ValueError) as exc:
+            raise DocumentError(f"reach-time document: duration: {exc}") from None
+        self.start = self.model.start
+
+    def empty(self) -> bool:
+        return False
+
+    def prefix_ok(self, word: str) -> bool:
+        return self.model.admits(word)
+
+    def lasso_ok(self, prefix: str, cycle: str) -> bool:
+        nu = self.model.duration[1]
+        return self.model.admits(prefix + cycle) and cycle.count("0") <= nu * len(cycle)
+
+    def successors(self, state: Any):
+        return self.model.successors(state)
+
+
+def _check_model_worst_time(doc: dict, notes: list[str]) -> list[str]:
+    """A worst-time document under the document's automaton or duration bound: patterns
+    checked against that model, the certificate and the time as for ``--varpi``."""
+    patterns = (_AutomatonPatterns(doc["automaton"]) if doc.get("automaton") is not None
+                else _DurationPatterns(doc["duration"]))
+    return _check_patterns_worst_time(doc, patterns, notes)
+
+
+def _check_patterns_worst_time(doc: dict, patterns: Any, notes: list[str]) -> list[str]:
     mode = doc["mode"]
     A, B = _matrices(doc["A"], doc["B"], mode)
-    start, succ = _automaton(doc["automaton"])
     problems: list[str] = []
-    if start not in succ:
+    if patterns.empty():
         return ["the automaton has no infinite path from its start"]
     if doc["n"] != A.nrows() or doc["inputs"] != B.ncols():
         problems.append("n or inputs do not match A and B")
@@ -696,35 +754,36 @@ def _check_automaton_worst_time(doc: dict, notes: list[str]) -> list[str]:
             return problems + [f"an infinite worst time needs the verdict {fails_word} and its "
                                "certificate"]
         prefix, cycle = cert["prefix"], cert["cycle"]
-        if not _infinite(succ, _read(succ, {start}, prefix), cycle):
-            return problems + ["certificate: prefix.cycle^omega is not an infinite path of the automaton"]
+        if not patterns.lasso_ok(prefix, cycle):
+            return problems + ["certificate: prefix.cycle^omega is not an admissible pattern of "
+                               "the DoS model"]
         if cert["kind"] == "functional":
             found = _functional_problems(A, B, prefix, cycle, cert["w"])
         elif cert["kind"] == "lasso":
             found = ([] if cert["w"] is None else ["a lasso certificate has no vector w"]) \
                 or _lasso_problems(A, B, prefix, cycle, mode)
         else:
-            found = [f"certificate kind {cert['kind']!r} cannot refute {mode} under an automaton "
+            found = [f"certificate kind {cert['kind']!r} cannot refute {mode} under this model "
                      "(expected functional or lasso)"]
         return problems + [f"certificate: {m}" for m in found]
     if doc["verdict"] != holds_word or cert is not None:
         problems.append(f"a finite worst time goes with the verdict {holds_word} and no certificate")
     if pattern is None or len(pattern) != T:
         return problems + [f"worst_case_pattern must have length the worst time {T}"]
-    if not _read(succ, {start}, pattern):
-        problems.append("worst_case_pattern is not a path of the automaton")
+    if not patterns.prefix_ok(pattern):
+        problems.append("worst_case_pattern is not admissible under the DoS model")
     else:
         first = first_reaching_time(A, B, pattern, mode)
         if first != T:
             problems.append(f"worst_case_pattern first reaches at {first}, not at {T}")
     n = A.nrows()
-    layer = {((), start): flint.fmpq_mat(n, 0)}
+    layer = {((), patterns.start): flint.fmpq_mat(n, 0)}
     for k in range(T):
-        checkpoint({"stage": "certify actuation: automaton layers", "time": k})
+        checkpoint({"stage": "certify actuation: model layers", "time": k})
         nxt: dict = {}
         for (_, q), S in layer.items():
             AS = A * S
-            for bit, v in succ[q]:
+            for bit, v in patterns.successors(q):
                 S2 = _columns(hstack([AS, B]) if bit else AS)
                 if not _reached(S2, A ** min(k + 1, n), n, mode):
                     nxt[(_subspace_key(S2), v)] = S2

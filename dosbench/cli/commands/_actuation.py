@@ -46,11 +46,13 @@ def _describe(doc: dict, max_run: bool) -> str:
     return "\n".join(lines)
 
 
-def run_decide_dual(args) -> int:
+def run_decide_dual(args, max_states: int | None = None, timeout: float | None = None) -> int:
     """``decide --mode reachability|controllability --duration | --nu-d-threshold | --automaton``:
     the sensor-channel decision of the dual ``(A^-T, B^T)`` under the same patterns (invertible
     ``A``; :doc:`/explanation/actuation`, theorem 1), wrapped in a document of kind
-    ``actuation_dual`` that ``certify`` checks (the inner document, and that it is the dual)."""
+    ``actuation_dual`` that ``certify`` checks (the inner document, and that it is the dual).
+    Singular ``A`` under ``--duration`` or ``--automaton``: the search of
+    :mod:`verify.actuation.automaton`, a worst-time document (theorems 5 and 6)."""
     import argparse
     import contextlib
     import io
@@ -73,8 +75,11 @@ def run_decide_dual(args) -> int:
     system = load_system_arg(args)
     B = system_matrix(system, args.mode)
     if system.A.det() == 0:
-        raise InputError(f"mode {args.mode} under --duration, --nu-d-threshold or --automaton needs "
-                         f"an invertible A (that of {system.name} is singular); use --varpi")
+        if args.nu_d_threshold or args.frequency is not None:
+            raise InputError(f"mode {args.mode} under --nu-d-threshold or --frequency needs an "
+                             f"invertible A (that of {system.name} is singular); use --duration, "
+                             "--automaton or --varpi")
+        return _run_singular(args, system, B, max_states, timeout)
     dual = System(f"{system.name}_dual", "discrete", system.A.inv().transpose(), B.transpose())
     shown = io.StringIO()
     with tempfile.TemporaryDirectory() as tmp:
@@ -116,7 +121,7 @@ def run_decide_actuation(args, max_states: int, timeout: float | None) -> int:
     from verify.dos.parameters import read_varpi
 
     if args.varpi is None and not args.max_varpi:
-        return run_decide_dual(args)
+        return run_decide_dual(args, max_states, timeout)
     varpi = None if args.max_varpi else read_varpi(args.varpi, "argument --varpi")
     start = time.perf_counter()
     with time_limit(timeout, what="decide", stats=lambda: {"stage": f"mode {args.mode}"}):
@@ -133,9 +138,71 @@ def run_decide_actuation(args, max_states: int, timeout: float | None) -> int:
     return code
 
 
+def _worst_time_doc(system, B, r, model, aut, seconds: float) -> dict:
+    """The reach-time document of one actuation worst time (``worst-time`` and the singular
+    ``decide`` routes): the automaton, or the duration bound when a verdict came with the time
+    (singular ``A``), included for ``certify``."""
+    from verify.dos.models import DosConstraints
+    from verify.exact.matrices import matrix_to_strings
+    from verify.exact.numbers import format_rational
+
+    doc = {"kind": "actuation_worst_time", "system": system.name, "n": system.n,
+           "inputs": B.ncols(), "varpi": model if isinstance(model, int) else None,
+           **r.to_dict(), "seconds": seconds,
+           "A": matrix_to_strings(system.A), "B": matrix_to_strings(B)}
+    if aut is not None:
+        doc["automaton"] = aut.to_json()
+    if isinstance(model, DosConstraints) and model.frequency is None and model.varpi is None \
+            and model.duration is not None and r.decision is not None:
+        doc["duration"] = [format_rational(v) for v in model.duration]
+    return doc
+
+
+def _describe_worst_time(doc: dict, mode: str) -> str:
+    if doc["worst_case_time"] is not None:
+        return (f"{doc['system']}: worst-case {mode} time {doc['worst_case_time']} under "
+                f"{doc['model']}, attained by {doc['worst_case_pattern'] or '(empty)'} "
+                f"({doc['method']})")
+    cert = doc["certificate"]
+    extra = "" if cert is None else (f"; certificate ({cert['kind']}): sigma = "
+                                     f"'{cert['prefix']}' then '{cert['cycle']}' repeated")
+    return (f"{doc['system']}: {doc['verdict'] or 'not resolved'} under {doc['model']}: the worst "
+            f"time is infinite{extra}")
+
+
+def _run_singular(args, system, B, max_states, timeout) -> int:
+    """``decide --mode reachability|controllability --duration | --automaton`` for singular ``A``."""
+    from verify.actuation.worst_time import worst_case_time_actuation
+
+    start = time.perf_counter()
+    aut = None
+    with time_limit(timeout, what="decide", stats=lambda: {"stage": f"mode {args.mode}"}):
+        if args.automaton is not None:
+            from verify.worsttime.automaton import read_automaton
+
+            aut = model = read_automaton(args.automaton)
+        else:
+            from verify.dos.models import DosConstraints
+            from verify.dos.parameters import read_bound
+
+            model = DosConstraints(duration=read_bound("duration", args.duration,
+                                                       "argument --duration", text=True))
+        r = worst_case_time_actuation(system.A, B, model, args.mode, max_states=max_states)
+    doc = _worst_time_doc(system, B, r, model, aut, round(time.perf_counter() - start, 6))
+
+    def describe(doc: dict) -> str:
+        word = doc["verdict"].replace("_", " ").upper()
+        return "\n".join([f"{system.name}: n = {system.n}, mode {args.mode}, A singular, under "
+                          f"{doc['model']}: {word}",
+                          "  " + _describe_worst_time(doc, args.mode),
+                          f"  reason: {r.decision.reason}"])
+
+    emit_document(args, doc, describe)
+    return 0 if r.worst_case_time is not None else 1
+
+
 def run_worst_time_actuation(args, build, max_states: int | None, timeout: float | None) -> int:
     """``dosbench worst-time SYSTEM --mode reachability|controllability`` under one DoS model."""
-    from verify.exact.matrices import matrix_to_strings
     from verify.actuation.worst_time import worst_case_time_actuation
 
     if args.mode not in ("reachability", "controllability"):
@@ -170,22 +237,9 @@ def run_worst_time_actuation(args, build, max_states: int | None, timeout: float
         else:
             model = build()
         r = worst_case_time_actuation(system.A, B, model, args.mode, max_states=max_states)
-    doc = {"kind": "actuation_worst_time", "system": system.name, "n": system.n,
-           "inputs": B.ncols(), "varpi": model if isinstance(model, int) else None,
-           **r.to_dict(), "seconds": round(time.perf_counter() - start, 6),
-           "A": matrix_to_strings(system.A), "B": matrix_to_strings(B)}
-    if aut is not None:
-        doc["automaton"] = aut.to_json()
+    doc = _worst_time_doc(system, B, r, model, aut, round(time.perf_counter() - start, 6))
     if args.json:
         print_json(doc)
     else:
-        if r.worst_case_time is not None:
-            print(f"{system.name}: worst-case {args.mode} time {r.worst_case_time} under {r.model}, "
-                  f"attained by {r.worst_case_pattern or '(empty)'} ({r.method})")
-        else:
-            cert = doc["certificate"]
-            extra = "" if cert is None else (f"; certificate ({cert['kind']}): sigma = "
-                                             f"'{cert['prefix']}' then '{cert['cycle']}' repeated")
-            print(f"{system.name}: {doc['verdict'] or 'not resolved'} under {r.model}: the worst "
-                  f"time is infinite{extra}")
+        print(_describe_worst_time(doc, args.mode))
     return 0 if r.worst_case_time is not None else 1

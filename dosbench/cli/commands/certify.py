@@ -163,7 +163,7 @@ def run(args) -> int:
         claim = ("infinite (certificate valid)" if doc["worst_case_time"] is None
                  else str(doc["worst_case_time"]))
         model = (f"varpi = {doc['varpi']}" if doc["varpi"] is not None
-                 else "under the document's automaton")
+                 else "under the document's DoS model")
         print(f"{args.document}: worst-case {doc['mode']} time verified ({doc.get('system')}, "
               f"{model}: {claim})")
         for note in notes:

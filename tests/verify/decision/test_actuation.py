@@ -95,7 +95,8 @@ def test_validation():
     with pytest.raises(InputError, match="reachability and controllability"):
         worst_case_time_actuation(P4, E1, 1, "detectability")
     with pytest.raises(InputError, match="singular A"):
-        worst_case_time_actuation(N2, E2, DosConstraints(duration=(2, "1/5")), "reachability")
+        worst_case_time_actuation(N2, E2, DosConstraints(duration=(2, "1/5"), frequency=(1, 0)),
+                                  "reachability")
 
 
 def test_with_max_varpi_reports_the_next_varpi():
