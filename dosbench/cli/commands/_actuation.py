@@ -194,7 +194,7 @@ def _run_singular(args, system, B, max_states, timeout) -> int:
         word = doc["verdict"].replace("_", " ").upper()
         return "\n".join([f"{system.name}: n = {system.n}, mode {args.mode}, A singular, under "
                           f"{doc['model']}: {word}",
-                          "  " + _describe_worst_time(doc, args.mode),
+                          "  " + _describe_worst_time(doc, args.mode).split(": ", 1)[1],
                           f"  reason: {r.decision.reason}"])
 
     emit_document(args, doc, describe)
