@@ -5,7 +5,10 @@ Layer: above :mod:`verify.worsttime` and :mod:`verify.decision`; below :mod:`ver
 (which imports nothing of this package: its checks are independent).  Modules:
 :mod:`verify.actuation.decide` (the verdicts and ``max_varpi``, through the dual
 ``(A^{-T}, B^T)`` on the invertible part and an exact search on the nilpotent part) and
-:mod:`verify.actuation.worst_time` (the worst time to reach or to steer to zero).  The proofs:
+:mod:`verify.actuation.worst_time` (the worst time to reach or to steer to zero) and
+:mod:`verify.actuation.automaton` (reachability and controllability under a finite DoS automaton
+or the duration bound, singular ``A`` included: a search over the subspace reached and the
+model's state).  The proofs:
 the explanation page *The actuation channel*.
 """
 

@@ -127,3 +127,41 @@ def test_duration_threshold_of_the_nilpotent_pair_is_one_half():
         for Pi in (0, 2):
             assert duration_actuation(N2, E2, Pi, nu, "reachability").holds is holds
             assert duration_actuation(N2, E2, Pi, nu, "controllability").worst_case_time == 2
+
+
+# -- the independent checker ----------------------------------------------------------------
+
+def _document(A, B, r, extra: dict) -> dict:
+    from verify.exact.matrices import exact_matrix, matrix_to_strings
+
+    A, B = exact_matrix(A, name="A", square=True), exact_matrix(B, name="B")
+    return {"kind": "actuation_worst_time", "system": None, "n": A.nrows(), "inputs": B.ncols(),
+            "varpi": None, **r.to_dict(), "seconds": None, "A": matrix_to_strings(A),
+            "B": matrix_to_strings(B), **extra}
+
+
+@given(actuated_plants(), small_automata(), DURATIONS, st.sampled_from(MODES), st.booleans())
+def test_checker_accepts_honest_documents_and_rejects_flipped_verdicts(plant, aut, bound, mode,
+                                                                       use_automaton):
+    from verify.actuation.automaton import duration_actuation
+    from verify.certify.actuation import check_worst_time_document
+
+    A, B = plant
+    try:
+        if use_automaton:
+            r = automaton_actuation(A, B, aut, mode, max_states=20_000)
+            extra = {"automaton": aut.to_json()}
+        else:
+            r = duration_actuation(A, B, *bound, mode, max_states=20_000)
+            extra = {"duration": [str(v) for v in bound]}
+    except BudgetExhausted:
+        assume(False)
+    doc = _document(A, B, r, extra)
+    assert check_worst_time_document(doc) == []
+    words = {"reachable": "not_reachable", "not_reachable": "reachable",
+             "controllable": "not_controllable", "not_controllable": "controllable"}
+    assert check_worst_time_document({**doc, "verdict": words[doc["verdict"]]}) != []
+    if doc["worst_case_time"]:
+        shorter = {**doc, "worst_case_time": doc["worst_case_time"] - 1,
+                   "worst_case_pattern": doc["worst_case_pattern"][:-1]}
+        assert check_worst_time_document(shorter) != []
