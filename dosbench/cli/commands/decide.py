@@ -33,10 +33,8 @@ certificate when not observable.  --duration PI_D,NU_D and --nu-d-threshold: the
 duration bound (assump:duration), decided exactly: exit 0 observable (or the threshold),
 1 not observable (certificate), 2, 3 as above.
 
---mode reachability|controllability|stabilizability (lost control packets; needs B) or
-detectability: a verdict and certificate (also --duration/--automaton: on the dual (A^-T, B^T)
-for invertible A; for singular A a search over the subspace reached and the DoS model's state,
-with the worst time or a certificate; --nu-d-threshold and --frequency need an invertible A).
+--mode reachability|controllability|stabilizability (lost control packets; needs B) or detectability:
+a verdict and certificate (also --duration/--automaton; --nu-d-threshold, --frequency: invertible A).
 
 A parametric system without --at is decided as a family: the generic answer and every
 exceptional value of degree <= --degree D (default 2).
