@@ -114,7 +114,7 @@ def test_other_dos_models_need_an_invertible_A_and_a_control_mode(tmp_path):
                  'C = [[1, 0]]\n')
     code, _, err = run("decide", str(f), "--mode", "reachability", "--nu-d-threshold")
     assert code == 2 and "invertible A" in err and err.count("\n") == 1
-    code, _, err = run("decide", str(f), "--mode", "controllability", "--duration", "1,1/2",
+    code, _, err = run("decide", str(f), "--mode", "reachability", "--duration", "1,1/2",
                        "--frequency", "1,0")
     assert code == 2 and "invertible A" in err and err.count("\n") == 1
     code, _, err = run("decide", "circulant4", "--mode", "detectability", "--nu-d-threshold")

@@ -49,11 +49,12 @@ def certify(doc: dict, tmp) -> int:
     ("nil", "reachability", ("--duration", "1,1/3"), 0, 8),
     ("nil", "reachability", ("--duration", "1,1/2"), 1, None),
     ("diag", "controllability", ("--duration", "1,1/2"), 0, 4),
+    ("diag", "controllability", ("--duration", "1,1/2", "--frequency", "1,1/4"), 0, 4),
 ])
 def test_singular_routes_exit_codes_and_certify(files, command, plant, mode, model, code, time):
-    flag, value = model
-    value = files.get(value, value)
-    got, out, err = run(command, files[plant], "--mode", mode, flag, value, "--json")
+    flag = model[0]
+    model = [files.get(v, v) for v in model]
+    got, out, err = run(command, files[plant], "--mode", mode, *model, "--json")
     assert (got, err) == (code, "")
     doc = json.loads(out)
     assert doc["kind"] == "actuation_worst_time" and doc["worst_case_time"] == time

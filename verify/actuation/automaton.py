@@ -227,14 +227,32 @@ def _invertible_part(p, mode: str, r, part_text: str, common: dict):
 
 
 def duration_actuation(A: Any, B: Any, Pi_d: Any, nu_d: Any, mode: str = "controllability", *,
+                       frequency: Any = None,
                        max_states: int | None = None) -> "ActuationAutomatonResult":
     """Reachability or controllability of ``(A, B)`` under the duration bound
-    ``Φ_d(k) <= Π_d + ν_d k`` (``assump:duration``), singular ``A`` included.
+    ``Φ_d(k) <= Π_d + ν_d k`` (``assump:duration``), singular ``A`` included; controllability
+    also with a frequency bound ``frequency = (Π_f, ν_f)`` (``assump:freq``).
 
-    The invertible part by its dual (:func:`verify.worsttime.duration.duration_worst_time`);
-    then, for singular ``A``, the verdict by the search over the slack automaton capped at
-    ``K + ν + 3 · 2^ν`` (theorem 6 of :doc:`/explanation/actuation`) and the worst time by the
-    exact search.
+    The invertible part by its dual (:func:`verify.worsttime.duration.duration_worst_time`, or
+    :func:`verify.worsttime.frequency.frequency_worst_time` with ``frequency``); then, for
+    singular ``A``, the verdict of reachability by the search over the slack automaton capped
+    at ``K + ν + 3 · 2^ν`` (theorem 6 of :doc:`/explanation/actuation`), and the worst time by
+    the exact search (finite by König's lemma when the property holds).
+
+    Raises
+    ------
+    InputError
+        A bad bound or mode; reachability of a singular ``A`` with a frequency bound (not
+        decided: the capping argument of theorem 6 is for one slack).
+
+    See Also
+    --------
+    automaton_actuation, verify.actuation.worst_time.worst_case_time_actuation,
+    verify.certify.actuation.check_worst_time_document
+
+    References
+    ----------
+    ``assump:duration``, ``assump:freq``.
 
     Examples
     --------
@@ -245,27 +263,41 @@ def duration_actuation(A: Any, B: Any, Pi_d: Any, nu_d: Any, mode: str = "contro
     >>> r = duration_actuation([[1, 0], [0, 0]], [[1], [1]], 1, "1/3", "reachability")
     >>> r.verdict, r.worst_case_time, r.worst_case_pattern
     ('reachable', 4, '0101')
+    >>> duration_actuation([[1, 0], [0, 0]], [[1], [1]], 1, "1/2", "controllability",
+    ...                    frequency=(1, "1/4")).worst_case_time
+    4
     """
     from fractions import Fraction
 
     from verify.dos.models import DosConstraints
     from verify.dos.parameters import check_duration
-    from verify.worsttime.duration import duration_worst_time
 
     if mode not in ("reachability", "controllability"):
         raise InputError(f"mode {mode!r}: the duration search decides reachability and "
                          "controllability")
     A, B = _matrices(A, B, mode)
     Pi, nu = check_duration(Pi_d, nu_d)
-    model = DosConstraints(duration=(Pi, nu))
+    model = DosConstraints(duration=(Pi, nu), frequency=frequency)
     p = _prepare(A, B, mode)
     F = p.F
+    if model.frequency is not None and mode == "reachability" and F.m > 0:
+        raise InputError("reachability of a singular A under a frequency bound is not decided "
+                         "(use the duration bound alone, an automaton, or --varpi)")
     common = dict(mode=mode, model=model.describe(), invertible=F.m == 0)
     states, K = 0, None
     if F.r > 0:
-        r = duration_worst_time(*p.dual, Pi, nu, "observability", max_states=max_states)
-        done = _invertible_part(p, mode, r, "the reception-tree search under the duration bound",
-                                common)
+        if model.frequency is None:
+            from verify.worsttime.duration import duration_worst_time
+
+            r = duration_worst_time(*p.dual, Pi, nu, "observability", max_states=max_states)
+            how = "the reception-tree search under the duration bound"
+        else:
+            from verify.worsttime.frequency import frequency_worst_time
+
+            r = frequency_worst_time(*p.dual, (Pi, nu), model.frequency, "observability",
+                                     max_states=max_states)
+            how = "the exact search under the duration and frequency bounds"
+        done = _invertible_part(p, mode, r, how, common)
         if done is not None:
             return done
         states, K = r.states, r.worst_case_time
@@ -293,6 +325,11 @@ def automaton_actuation(A: Any, B: Any, aut: Any, mode: str = "controllability",
     -------
     ActuationAutomatonResult
         The worst time and a pattern attaining it, or the certificate.
+
+    See Also
+    --------
+    duration_actuation, verify.worsttime.automaton.automaton_worst_time,
+    verify.certify.actuation.check_worst_time_document
 
     Examples
     --------

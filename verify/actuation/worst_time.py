@@ -236,15 +236,16 @@ def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controlla
         from verify.dos.models import DosConstraints
 
         if isinstance(model, DosConstraints) and model.duration is not None \
-                and model.frequency is None and model.varpi is None:
+                and model.varpi is None:
             from verify.actuation.automaton import duration_actuation
 
-            r = duration_actuation(A, B, *model.duration, mode, max_states=max_states)
+            r = duration_actuation(A, B, *model.duration, mode, frequency=model.frequency,
+                                   max_states=max_states)
             return ActuationWorstTime(mode, r.model, r.worst_case_time, r.worst_case_pattern, r,
                                       r.method, r.states)
         raise InputError("for a singular A the actuation worst time is decided under at most varpi "
-                         "consecutive losses, the duration bound alone or a finite DoS automaton "
-                         "(not under the frequency bound)")
+                         "consecutive losses, the duration bound (with a frequency bound: "
+                         "controllability only) or a finite DoS automaton")
     decision = decide_actuation(A, B, model, mode)
     name = f"bounded_runs(varpi={model})"
     if not decision.holds:

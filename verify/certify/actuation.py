@@ -702,18 +702,21 @@ class _AutomatonPatterns:
 
 
 class _DurationPatterns:
-    """The patterns of ``Φ_d(k) <= Π_d + ν_d k`` (:class:`verify.dos.models.DosConstraints`,
-    counted from the definition for words): a lasso is admissible iff ``prefix · cycle`` is
-    and the cycle loses at most ``ν_d |cycle|`` packets (the slack at each later cycle start
-    is then at least the one before)."""
+    """The patterns of ``Φ_d(k) <= Π_d + ν_d k`` (and ``Φ_f(k) <= Π_f + ν_f k`` with a
+    frequency bound; :class:`verify.dos.models.DosConstraints`, counted from the definitions
+    for words).  A lasso is admissible iff ``prefix · cycle · cycle`` is and one pass of the
+    cycle after another loses at most ``ν_d |cycle|`` packets and starts at most
+    ``ν_f |cycle|`` bursts: from the second pass on every pass sees the same steps, so the
+    slacks at its start only grow."""
 
-    def __init__(self, bound: Any):
+    def __init__(self, bound: Any, frequency: Any = None):
         from verify.dos.models import DosConstraints
 
         try:
-            self.model = DosConstraints(duration=tuple(parse_rational(v, "duration") for v in bound))
+            pair = (lambda b: None if b is None else tuple(parse_rational(v, "bound") for v in b))
+            self.model = DosConstraints(duration=pair(bound), frequency=pair(frequency))
         except (InputError, ValueError) as exc:
-            raise DocumentError(f"reach-time document: duration: {exc}") from None
+            raise DocumentError(f"reach-time document: duration or frequency: {exc}") from None
         self.start = self.model.start
 
     def empty(self) -> bool:
@@ -723,8 +726,16 @@ class _DurationPatterns:
         return self.model.admits(word)
 
     def lasso_ok(self, prefix: str, cycle: str) -> bool:
-        nu = self.model.duration[1]
-        return self.model.admits(prefix + cycle) and cycle.count("0") <= nu * len(cycle)
+        c = len(cycle)
+        if not self.model.admits(prefix + cycle + cycle) or \
+                cycle.count("0") > self.model.duration[1] * c:
+            return False
+        if self.model.frequency is None:
+            return True
+        bursts = sum(1 for o in range(c) if cycle[o] == "0" and cycle[o - 1] == "1")
+        if "1" not in cycle:
+            bursts = 0                         # one endless burst, started before
+        return bursts <= self.model.frequency[1] * c
 
     def successors(self, state: Any):
         return self.model.successors(state)
@@ -734,7 +745,7 @@ def _check_model_worst_time(doc: dict, notes: list[str]) -> list[str]:
     """A worst-time document under the document's automaton or duration bound: patterns
     checked against that model, the certificate and the time as for ``--varpi``."""
     patterns = (_AutomatonPatterns(doc["automaton"]) if doc.get("automaton") is not None
-                else _DurationPatterns(doc["duration"]))
+                else _DurationPatterns(doc["duration"], doc.get("frequency")))
     return _check_patterns_worst_time(doc, patterns, notes)
 
 

@@ -75,10 +75,11 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
     system = load_system_arg(args)
     B = system_matrix(system, args.mode)
     if system.A.det() == 0:
-        if args.nu_d_threshold or args.frequency is not None:
-            raise InputError(f"mode {args.mode} under --nu-d-threshold or --frequency needs an "
-                             f"invertible A (that of {system.name} is singular); use --duration, "
-                             "--automaton or --varpi")
+        if args.nu_d_threshold or (args.frequency is not None and args.mode == "reachability"):
+            what = "--nu-d-threshold" if args.nu_d_threshold else "--frequency"
+            raise InputError(f"mode {args.mode} under {what} needs an invertible A (that of "
+                             f"{system.name} is singular); use --duration alone, --automaton "
+                             "or --varpi")
         return _run_singular(args, system, B, max_states, timeout)
     dual = System(f"{system.name}_dual", "discrete", system.A.inv().transpose(), B.transpose())
     shown = io.StringIO()
@@ -152,9 +153,11 @@ def _worst_time_doc(system, B, r, model, aut, seconds: float) -> dict:
            "A": matrix_to_strings(system.A), "B": matrix_to_strings(B)}
     if aut is not None:
         doc["automaton"] = aut.to_json()
-    if isinstance(model, DosConstraints) and model.frequency is None and model.varpi is None \
+    if isinstance(model, DosConstraints) and model.varpi is None \
             and model.duration is not None and r.decision is not None:
         doc["duration"] = [format_rational(v) for v in model.duration]
+        if model.frequency is not None:
+            doc["frequency"] = [format_rational(v) for v in model.frequency]
     return doc
 
 
@@ -185,8 +188,11 @@ def _run_singular(args, system, B, max_states, timeout) -> int:
             from verify.dos.models import DosConstraints
             from verify.dos.parameters import read_bound
 
+            frequency = None if args.frequency is None else \
+                read_bound("frequency", args.frequency, "argument --frequency", text=True)
             model = DosConstraints(duration=read_bound("duration", args.duration,
-                                                       "argument --duration", text=True))
+                                                       "argument --duration", text=True),
+                                   frequency=frequency)
         r = worst_case_time_actuation(system.A, B, model, args.mode, max_states=max_states)
     doc = _worst_time_doc(system, B, r, model, aut, round(time.perf_counter() - start, 6))
 

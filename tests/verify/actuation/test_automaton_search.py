@@ -165,3 +165,32 @@ def test_checker_accepts_honest_documents_and_rejects_flipped_verdicts(plant, au
         shorter = {**doc, "worst_case_time": doc["worst_case_time"] - 1,
                    "worst_case_pattern": doc["worst_case_pattern"][:-1]}
         assert check_worst_time_document(shorter) != []
+
+
+@given(actuated_plants(), DURATIONS, st.tuples(st.sampled_from([0, 1, 2]),
+                                               st.sampled_from([0, "1/4", "1/3", "1/2"])))
+def test_controllability_with_a_frequency_bound_agrees_with_the_brute_force(plant, bound, freq):
+    from verify.actuation.automaton import duration_actuation
+    from verify.certify.actuation import check_worst_time_document
+    from verify.dos.models import DosConstraints
+
+    A, B = plant
+    try:
+        r = duration_actuation(A, B, *bound, "controllability", frequency=freq, max_states=20_000)
+    except BudgetExhausted:
+        assume(False)
+    model = DosConstraints(duration=bound, frequency=freq)
+    if r.holds:
+        assert brute_worst_time_model(A, B, model, "controllability",
+                                      r.worst_case_time + 1) == r.worst_case_time
+    else:
+        assert brute_worst_time_model(A, B, model, "controllability", 4 * A.nrows() + 6) is None
+    doc = _document(A, B, r, {"duration": [str(v) for v in bound], "frequency": [str(v) for v in freq]})
+    assert check_worst_time_document(doc) == []
+
+
+def test_reachability_of_a_singular_plant_with_a_frequency_bound_is_refused():
+    from verify.actuation.automaton import duration_actuation
+
+    with pytest.raises(InputError, match="frequency bound is not decided"):
+        duration_actuation(N2, E2, 1, "1/3", "reachability", frequency=(1, "1/4"))
