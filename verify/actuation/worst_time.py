@@ -8,8 +8,11 @@ branching tree without an infinite path).
 
 * Invertible ``A``: ``S_σ(k) = Q^n`` iff the dual ``(A^{-T}, B^T)`` is observable at ``k`` under
   the *same* ``σ`` (:doc:`/explanation/actuation`, theorem 1), for every DoS model: the worst
-  time and its pattern are those of the dual (:func:`verify.worsttime.explore.worst_case_time`,
-  any model it accepts: ϖ, duration and frequency bounds, automata).
+  time and its pattern are those of the dual (:func:`verify.worsttime.explore.worst_case_time`
+  under ϖ and the duration and frequency bounds).
+* Finite automata (a file's, ``--window``, ``--periodic``), and the duration bound for
+  singular ``A``: :mod:`verify.actuation.automaton` (the verdict, the worst time or a
+  certificate; theorems 5 and 6 of :doc:`/explanation/actuation`).
 * Singular ``A`` (at most ϖ consecutive losses): a memoised search over the states
   ``(S_k, run of losses, min(k, n))`` of the recursion ``S_{k+1} = A S_k + σ(k) Im B`` with
   canonical subspace keys.  When the property holds this graph is a finite DAG (a repeated
@@ -66,9 +69,9 @@ class ActuationWorstTime:
     worst_case_pattern : str or None
         A pattern of that length whose first reaching time is the worst time.
     decision : ActuationDecision, ActuationAutomatonResult or None
-        The verdict: under at most ϖ consecutive losses, or under a finite automaton
-        (:func:`verify.actuation.automaton.automaton_actuation`; a file's automaton, and every
-        automaton model for singular ``A``) or the duration bound (singular ``A``,
+        The verdict: under at most ϖ consecutive losses, or under a finite automaton (a file's,
+        ``--window``, ``--periodic``: :func:`verify.actuation.automaton.automaton_actuation`) or
+        the duration bound (singular ``A``,
         :func:`verify.actuation.automaton.duration_actuation`); None otherwise.
     method : str
     states : int
@@ -141,12 +144,6 @@ def _explore(A: flint.fmpq_mat, B: flint.fmpq_mat, varpi: int, mode: str,
     return t, bits, len(memo)
 
 
-def _is_automaton(model: Any) -> bool:
-    from verify.worsttime.automaton import Automaton
-
-    return isinstance(model, Automaton)
-
-
 def _as_automaton(model: Any) -> Any:
     """The :class:`verify.worsttime.automaton.Automaton` of a finite automaton model (a file's
     automaton, a networkx DoS automaton such as ``--window`` or ``--periodic`` builds), else None
@@ -214,7 +211,7 @@ def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controlla
     A, B = _matrices(A, B, mode)
     bounded = isinstance(model, int) and not isinstance(model, bool)
     p = _prepare(A, B, mode)
-    aut = None if bounded or (p.F.m == 0 and not _is_automaton(model)) else _as_automaton(model)
+    aut = None if bounded else _as_automaton(model)
     if aut is not None:
         from verify.actuation.automaton import automaton_actuation
 

@@ -151,6 +151,10 @@ def _worst_time_doc(system, B, r, model, aut, seconds: float) -> dict:
            "inputs": B.ncols(), "varpi": model if isinstance(model, int) else None,
            **r.to_dict(), "seconds": seconds,
            "A": matrix_to_strings(system.A), "B": matrix_to_strings(B)}
+    if aut is None and not isinstance(model, (int, DosConstraints)) and r.decision is not None:
+        from verify.actuation.worst_time import _as_automaton
+
+        aut = _as_automaton(model)          # --window, --periodic: the automaton they build
     if aut is not None:
         doc["automaton"] = aut.to_json()
     if isinstance(model, DosConstraints) and model.varpi is None \

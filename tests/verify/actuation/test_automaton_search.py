@@ -194,3 +194,30 @@ def test_reachability_of_a_singular_plant_with_a_frequency_bound_is_refused():
 
     with pytest.raises(InputError, match="frequency bound is not decided"):
         duration_actuation(N2, E2, 1, "1/3", "reachability", frequency=(1, "1/4"))
+
+
+@st.composite
+def invertible_actuated(draw):
+    A, B = draw(actuated_plants())
+    assume(A.det() != 0)
+    return A, B
+
+
+@given(invertible_actuated(), st.sampled_from([(1, 3), (2, 4), (1, 2)]), st.sampled_from(MODES))
+def test_window_automaton_route_equals_the_duals_exploration(plant, window, mode):
+    from verify.actuation.decide import _prepare
+    from verify.dos.models import sliding_window
+    from verify.worsttime.explore import worst_case_time
+
+    A, B = plant
+    r = automaton_actuation(A, B, _window_automaton(*window), mode)
+    dual = _prepare(A, B, mode).dual
+    d = worst_case_time(*dual, sliding_window(*window), "observability")
+    assert r.worst_case_time == d.worst_case_time
+
+
+def _window_automaton(d, w):
+    from verify.actuation.worst_time import _as_automaton
+    from verify.dos.models import sliding_window
+
+    return _as_automaton(sliding_window(d, w))
