@@ -106,3 +106,26 @@ def test_what_stays_refused_is_one_line(files):
 def test_decide_text_names_the_verdict_and_the_certificate(files):
     code, out, _ = run("decide", files["nil"], "--mode", "reachability", "--automaton", files["aut"])
     assert code == 1 and "NOT REACHABLE" in out and "certificate (lasso)" in out
+
+
+def test_threshold_of_singular_controllability_is_the_invertible_parts(files):
+    from verify.actuation.automaton import duration_actuation
+
+    A = [[0, 1, 0, 0, 0], [0, 0, 0, 0, 0], [0, 0, 0, 0, 1], [0, 0, 1, 0, 0], [0, 0, 0, 1, 0]]
+    B = [[0], [1], [1], [0], [0]]
+    f = files["tmp"] / "sing.toml"
+    f.write_text(f'name = "sing"\ntime = "discrete"\nA = {A}\nB = {B}\nC = [[1, 0, 0, 0, 0]]\n')
+    code, out, err = run("decide", str(f), "--mode", "controllability", "--nu-d-threshold", "--json")
+    doc = json.loads(out)
+    assert (code, err, doc["kind"]) == (0, "", "actuation_dual")
+    assert doc["dual"]["nu_d_threshold"] == "1/3" and len(doc["invertible_basis"]) == 5
+    assert certify(doc, files["tmp"]) == 0
+    # the threshold is where the verdict under the duration bound changes
+    assert duration_actuation(A, B, 2, "3/10", "controllability").holds
+    assert not duration_actuation(A, B, 2, "1/3", "controllability").holds
+    forged = json.loads(json.dumps(doc))
+    forged["invertible_basis"][0][0] = "7"
+    assert certify(forged, files["tmp"]) == 1
+    assert certify({**doc, "mode": "reachability", "verdict": None}, files["tmp"]) == 1
+    code, _, err = run("decide", files["nil"], "--mode", "controllability", "--nu-d-threshold")
+    assert code == 2 and "nilpotent" in err and err.count("\n") == 1

@@ -596,17 +596,22 @@ def check_dual_document(doc: dict, inner_check, *, notes: list[str] | None = Non
     if not isinstance(inner, dict):
         raise DocumentError("decide-dual document: 'dual' must be a document (an object)")
     problems: list[str] = []
-    if A.det() == 0:
-        return ["A is singular: the dual (A^-T, B^T) does not exist (decide under --varpi)"]
     try:
         Ad = exact_matrix(inner.get("A"), name="dual A", square=True)
         Cd = exact_matrix(inner.get("C"), name="dual C")
     except ValueError as exc:
         raise DocumentError(f"decide-dual document: the dual's matrices: {exc}") from None
-    if Ad != A.inv().transpose():
-        problems.append("the dual's A is not A^-T")
-    if Cd.nrows() != B.ncols() or Cd.ncols() != B.nrows() or Cd != B.transpose():
-        problems.append("the dual's C is not B^T")
+    if A.det() == 0:
+        if doc.get("invertible_basis") is None:
+            return ["A is singular: the dual (A^-T, B^T) does not exist (decide under --varpi)"]
+        problems += _invertible_part_dual(A, B, doc, Ad, Cd)
+    else:
+        if doc.get("invertible_basis") is not None:
+            problems.append("invertible_basis is only for a singular A")
+        if Ad != A.inv().transpose():
+            problems.append("the dual's A is not A^-T")
+        if Cd.nrows() != B.ncols() or Cd.ncols() != B.nrows() or Cd != B.transpose():
+            problems.append("the dual's C is not B^T")
     if inner.get("mode") != "observability":
         problems.append(f"the dual is decided in mode {inner.get('mode')!r}, not observability")
     holds, fails = _WORDS[mode]
@@ -615,6 +620,33 @@ def check_dual_document(doc: dict, inner_check, *, notes: list[str] | None = Non
         problems.append(f"verdict {doc['verdict']!r} is not the translation {expected!r} of the "
                         f"dual's verdict {inner.get('verdict')!r}")
     return problems + [f"dual: {m}" for m in inner_check(inner, notes=notes)]
+
+
+def _invertible_part_dual(A, B, doc: dict, Ad, Cd) -> list[str]:
+    """The dual is ``(A_I^{-T}, B_I^T)`` of the invertible part in the basis ``T_I`` of the
+    document: ``T_I`` a basis of ``Im A^n``, ``A T_I = T_I A_I``, ``P B = T_I B_I``; only
+    controllability is the invertible part's property (theorem 5 (i) of the explanation page)."""
+    if doc["mode"] != "controllability":
+        return [f"mode {doc['mode']}: only controllability of a singular A is decided on the dual "
+                "of its invertible part"]
+    n = A.nrows()
+    try:
+        T = exact_matrix(doc["invertible_basis"], name="invertible_basis", rows=n)
+    except ValueError as exc:
+        raise DocumentError(f"decide-dual document: invertible_basis: {exc}") from None
+    split = _Split(A)
+    r = split.r
+    if T.ncols() != r or (r and T.rank() != r) or (r and hstack([A ** n, T]).rank() != r):
+        return [f"invertible_basis is not a basis of Im A^n (dimension {r})"]
+    if Ad.nrows() != r or Cd.ncols() != r or Cd.nrows() != B.ncols() or Ad.det() == 0:
+        return ["the dual's matrices do not have the size of the invertible part"]
+    A_I = Ad.transpose().inv()
+    problems = []
+    if A * T != T * A_I:
+        problems.append("the dual's A is not A_I^-T for the basis invertible_basis")
+    if split.P * B != T * Cd.transpose():
+        problems.append("the dual's C is not B_I^T for the basis invertible_basis")
+    return problems
 
 
 # -- worst-time documents under a finite automaton -------------------------------------------

@@ -74,14 +74,26 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
         check_output_path(args.output)
     system = load_system_arg(args)
     B = system_matrix(system, args.mode)
+    basis = None
     if system.A.det() == 0:
-        if args.nu_d_threshold or (args.frequency is not None and args.mode == "reachability"):
+        if args.mode == "reachability" and (args.nu_d_threshold or args.frequency is not None):
             what = "--nu-d-threshold" if args.nu_d_threshold else "--frequency"
             raise InputError(f"mode {args.mode} under {what} needs an invertible A (that of "
                              f"{system.name} is singular); use --duration alone, --automaton "
                              "or --varpi")
-        return _run_singular(args, system, B, max_states, timeout)
-    dual = System(f"{system.name}_dual", "discrete", system.A.inv().transpose(), B.transpose())
+        if not args.nu_d_threshold:
+            return _run_singular(args, system, B, max_states, timeout)
+        from verify.actuation.decide import _prepare
+
+        prepared = _prepare(system.A, B, args.mode)
+        if prepared.F.r == 0:
+            raise InputError(f"A of {system.name} is nilpotent: every loss pattern steers every "
+                             "state to zero by time n, there is no threshold to compute")
+        Ad, Cd = prepared.dual                 # theorem 5 (i): the dual of the invertible part
+        basis = matrix_to_strings(_columns_of(prepared.F.T, prepared.F.m))
+    else:
+        Ad, Cd = system.A.inv().transpose(), B.transpose()
+    dual = System(f"{system.name}_dual", "discrete", Ad, Cd)
     shown = io.StringIO()
     with tempfile.TemporaryDirectory() as tmp:
         path, inner_path = Path(tmp) / "dual.json", Path(tmp) / "inner.json"
@@ -104,13 +116,16 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
     verdict = None if verdict is None else (holds if verdict == "observable" else fails)
     doc = {"kind": "actuation_dual", "system": system.name, "mode": args.mode, "verdict": verdict,
            "A": matrix_to_strings(system.A), "B": matrix_to_strings(B), "dual": inner}
+    if basis is not None:
+        doc["invertible_basis"] = basis
     if getattr(args, "output", None):
         write_atomic(args.output, json_text(doc) + "\n")
     if args.json:
         print_json(doc)
     else:
         what = "" if verdict is None else f": {verdict.replace('_', ' ').upper()}"
-        print(f"{system.name}: mode {args.mode}, decided on the dual (A^-T, B^T) under the same "
+        which = "(A^-T, B^T)" if basis is None else "of the invertible part (A_I^-T, B_I^T)"
+        print(f"{system.name}: mode {args.mode}, decided on the dual {which} under the same "
               f"loss patterns{what}")
         print("\n".join("  " + line for line in shown.getvalue().rstrip("\n").splitlines()))
     return code
@@ -137,6 +152,16 @@ def run_decide_actuation(args, max_states: int, timeout: float | None) -> int:
     code = (1 if best == -1 else 0) if args.max_varpi else (0 if d.holds else 1)
     emit_document(args, doc, lambda x: _describe(x, args.max_varpi))
     return code
+
+
+def _columns_of(T, first: int):
+    """The columns ``first, first + 1, ...`` of ``T`` (the basis of ``Im A^n`` in the Fitting
+    basis ``T = [T_N | T_I]``)."""
+    import flint
+
+    n = T.nrows()
+    return flint.fmpq_mat(n, T.ncols() - first, [T[i, j] for i in range(n)
+                                                 for j in range(first, T.ncols())])
 
 
 def _worst_time_doc(system, B, r, model, aut, seconds: float) -> dict:

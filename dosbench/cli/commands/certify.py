@@ -155,7 +155,9 @@ def run(args) -> int:
         inner = doc["dual"]
         what = (f"nu_d* = {inner['nu_d_threshold']}" if inner.get("kind") == "nu_d_threshold"
                 else str(doc["verdict"]))
-        print(f"{args.document}: {doc['mode']} claims verified on the dual (A^-T, B^T) "
+        which = ("(A^-T, B^T)" if doc.get("invertible_basis") is None
+                 else "of the invertible part (A_I^-T, B_I^T)")
+        print(f"{args.document}: {doc['mode']} claims verified on the dual {which} "
               f"({doc.get('system')}, {inner.get('kind')}: {what})")
         for note in notes:
             print(f"  note: {note}")
