@@ -93,12 +93,17 @@ def test_forged_automaton_duration_and_w_are_rejected(files):
 
 
 def test_what_stays_refused_is_one_line(files):
+    dead = str(files["tmp"] / "dead.json")          # no infinite path from the start
+    (files["tmp"] / "dead.json").write_text(json.dumps(
+        {"states": [0, 1], "start": 0, "transitions": [[0, 1, 1]]}))
     for argv in (("decide", files["nil"], "--mode", "reachability", "--nu-d-threshold"),
                  ("worst-time", files["nil"], "--mode", "reachability", "--duration", "1,1/3",
                   "--frequency", "1,0"),
                  ("worst-time", files["nil"], "--mode", "detectability", "--automaton", files["aut"]),
                  ("decide", files["nil"], "--mode", "reachability", "--automaton",
-                  str(files["tmp"] / "missing.json"))):
+                  str(files["tmp"] / "missing.json")),
+                 ("decide", files["nil"], "--mode", "detectability", "--automaton", files["aut"]),
+                 ("worst-time", files["nil"], "--mode", "reachability", "--automaton", dead)):
         code, out, err = run(*argv)
         assert code == 2 and out == "" and err.count("\n") == 1, (argv, err)
 
