@@ -39,7 +39,7 @@ at the decision's speed, with no exploration.
 (S_sigma(k) = R^n, or Im A^k inside it; a lost control packet applies u = 0; the
 system needs B) under --varpi, --window, --periodic, --automaton or --duration (invertible A:
 the dual (A^-T, B^T) under the same patterns; singular A: a search over the subspace reached
-and the DoS model's state, every model but --frequency).
+and the DoS model's state, with --frequency for controllability only).
 
 Exit codes: 0 every admissible pattern is resolved; 1 some pattern is not
 (cycle, doomed state, or still unresolved at the horizon); 2 bad input;
