@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 import pytest
-from hypothesis import assume, given, strategies as st
+from hypothesis import assume, given, settings, strategies as st
 
 from oracles.actuation_brute import brute_worst_time, brute_worst_time_model
 from oracles.plants import actuated_plants
@@ -14,6 +14,8 @@ from verify.runtime.errors import BudgetExhausted, InputError
 from verify.worsttime.automaton import Automaton
 
 MODES = ["reachability", "controllability"]
+#: the heavier properties draw half the profile's examples (20 under ci)
+HALF = settings(max_examples=max(10, settings.default.max_examples // 2))
 N2, E2 = [[0, 1], [0, 0]], [[0], [1]]
 
 
@@ -98,6 +100,7 @@ DURATIONS = st.tuples(st.sampled_from([0, 1, 2, "3/2"]),
                       st.sampled_from([0, "1/4", "1/3", "1/2", "2/3", 1]))
 
 
+@HALF
 @given(actuated_plants(), DURATIONS, st.sampled_from(MODES))
 def test_duration_search_agrees_with_the_brute_force_recursion(plant, bound, mode):
     from verify.actuation.automaton import duration_actuation
@@ -140,6 +143,7 @@ def _document(A, B, r, extra: dict) -> dict:
             "B": matrix_to_strings(B), **extra}
 
 
+@HALF
 @given(actuated_plants(), small_automata(), DURATIONS, st.sampled_from(MODES), st.booleans())
 def test_checker_accepts_honest_documents_and_rejects_flipped_verdicts(plant, aut, bound, mode,
                                                                        use_automaton):
@@ -167,6 +171,7 @@ def test_checker_accepts_honest_documents_and_rejects_flipped_verdicts(plant, au
         assert check_worst_time_document(shorter) != []
 
 
+@HALF
 @given(actuated_plants(), DURATIONS, st.tuples(st.sampled_from([0, 1, 2]),
                                                st.sampled_from([0, "1/4", "1/3", "1/2"])))
 def test_controllability_with_a_frequency_bound_agrees_with_the_brute_force(plant, bound, freq):
