@@ -534,8 +534,11 @@ def check_worst_time_document(doc: dict, *, notes: list[str] | None = None) -> l
     notes = [] if notes is None else notes
     validate(doc, "reach-time")
     mode, varpi = doc["mode"], doc["varpi"]
+    if varpi is None and (doc.get("automaton") is not None or doc.get("duration") is not None):
+        return _check_model_worst_time(doc, notes)
     if varpi is None:
-        raise DocumentError("certify checks actuation worst-time documents of --varpi K only "
+        raise DocumentError("certify checks the actuation worst-time documents that carry their "
+                            "verdict (--varpi K, --automaton FILE, --duration for a singular A) "
                             "(this one is of the model " + repr(doc["model"]) + ")")
     A, B = _matrices(doc["A"], doc["B"], mode)
     problems: list[str] = []
@@ -593,17 +596,22 @@ def check_dual_document(doc: dict, inner_check, *, notes: list[str] | None = Non
     if not isinstance(inner, dict):
         raise DocumentError("decide-dual document: 'dual' must be a document (an object)")
     problems: list[str] = []
-    if A.det() == 0:
-        return ["A is singular: the dual (A^-T, B^T) does not exist (decide under --varpi)"]
     try:
         Ad = exact_matrix(inner.get("A"), name="dual A", square=True)
         Cd = exact_matrix(inner.get("C"), name="dual C")
     except ValueError as exc:
         raise DocumentError(f"decide-dual document: the dual's matrices: {exc}") from None
-    if Ad != A.inv().transpose():
-        problems.append("the dual's A is not A^-T")
-    if Cd.nrows() != B.ncols() or Cd.ncols() != B.nrows() or Cd != B.transpose():
-        problems.append("the dual's C is not B^T")
+    if A.det() == 0:
+        if doc.get("invertible_basis") is None:
+            return ["A is singular: the dual (A^-T, B^T) does not exist (decide under --varpi)"]
+        problems += _invertible_part_dual(A, B, doc, Ad, Cd)
+    else:
+        if doc.get("invertible_basis") is not None:
+            problems.append("invertible_basis is only for a singular A")
+        if Ad != A.inv().transpose():
+            problems.append("the dual's A is not A^-T")
+        if Cd.nrows() != B.ncols() or Cd.ncols() != B.nrows() or Cd != B.transpose():
+            problems.append("the dual's C is not B^T")
     if inner.get("mode") != "observability":
         problems.append(f"the dual is decided in mode {inner.get('mode')!r}, not observability")
     holds, fails = _WORDS[mode]
@@ -612,3 +620,221 @@ def check_dual_document(doc: dict, inner_check, *, notes: list[str] | None = Non
         problems.append(f"verdict {doc['verdict']!r} is not the translation {expected!r} of the "
                         f"dual's verdict {inner.get('verdict')!r}")
     return problems + [f"dual: {m}" for m in inner_check(inner, notes=notes)]
+
+
+def _invertible_part_dual(A, B, doc: dict, Ad, Cd) -> list[str]:
+    """The dual is ``(A_I^{-T}, B_I^T)`` of the invertible part in the basis ``T_I`` of the
+    document: ``T_I`` a basis of ``Im A^n``, ``A T_I = T_I A_I``, ``P B = T_I B_I``; only
+    controllability is the invertible part's property (theorem 5 (i) of the explanation page)."""
+    if doc["mode"] != "controllability":
+        return [f"mode {doc['mode']}: only controllability of a singular A is decided on the dual "
+                "of its invertible part"]
+    n = A.nrows()
+    try:
+        T = exact_matrix(doc["invertible_basis"], name="invertible_basis", rows=n)
+    except ValueError as exc:
+        raise DocumentError(f"decide-dual document: invertible_basis: {exc}") from None
+    split = _Split(A)
+    r = split.r
+    if T.ncols() != r or (r and T.rank() != r) or (r and hstack([A ** n, T]).rank() != r):
+        return [f"invertible_basis is not a basis of Im A^n (dimension {r})"]
+    if Ad.nrows() != r or Cd.ncols() != r or Cd.nrows() != B.ncols() or Ad.det() == 0:
+        return ["the dual's matrices do not have the size of the invertible part"]
+    A_I = Ad.transpose().inv()
+    problems = []
+    if A * T != T * A_I:
+        problems.append("the dual's A is not A_I^-T for the basis invertible_basis")
+    if split.P * B != T * Cd.transpose():
+        problems.append("the dual's C is not B_I^T for the basis invertible_basis")
+    return problems
+
+
+# -- worst-time documents under a finite automaton -------------------------------------------
+
+def _subspace_key(S: flint.fmpq_mat) -> tuple:
+    return tuple(S.transpose().rref()[0].entries()) if S.ncols() else ()
+
+
+def _functional_problems(A, B, prefix: str, cycle: str, w: Any) -> list[str]:
+    """``w ≠ 0``, ``w^T P = w^T`` and ``w^T D^t P B = 0`` at every received time of
+    ``prefix · cycle^ω`` (prefix times; ``n`` repetitions of each received cycle offset, by
+    Cayley-Hamilton for ``D^c``), whatever the DoS model."""
+    if not isinstance(w, list):
+        return [f"a functional certificate needs the vector w (a list of n numbers), got {w!r}"]
+    values = [parse_rational(v, f"w[{i}]") for i, v in enumerate(w)]
+    n = A.nrows()
+    if len(values) != n:
+        return [f"w has {len(values)} entries, the state has n = {n}"]
+    wv = flint.fmpq_mat(n, 1, [flint.fmpq(v.numerator, v.denominator) for v in values])
+    if all(e == 0 for e in wv.entries()):
+        return ["w is zero (a certificate needs a nonzero functional)"]
+    split = _Split(A)
+    if split.P.transpose() * wv != wv:
+        return ["w^T P != w^T: w does not vanish on ker A^n"]
+    row, PB = wv.transpose(), split.P * B
+    p, c = len(prefix), len(cycle)
+    times = [t for t in range(p) if prefix[t] == "1"]
+    times += [p + o + c * i for o in range(c) if cycle[o] == "1" for i in range(n)]
+    D, Dt, at = split.D, identity(n), 0
+    for t in sorted(times):
+        checkpoint({"stage": "certify actuation: functional", "time": t})
+        while at < t:
+            Dt, at = Dt * D, at + 1
+        if any(e != 0 for e in (row * Dt * PB).entries()):
+            return [f"w^T D^{t} P B is not zero: the packet received at time {t} reaches w"]
+    return []
+
+
+def _lasso_problems(A, B, prefix: str, cycle: str, mode: str) -> list[str]:
+    """``S_σ(k)`` has not reached for ``k <= p + c`` and ``S_σ(p + c) = S_σ(p)`` (``p >= n``
+    for controllability, where ``Im A^k = Im A^n``): then ``S_σ`` is periodic from ``p`` on and
+    never reaches."""
+    n, p = A.nrows(), len(prefix)
+    if mode == "controllability" and p < n:
+        return [f"a controllability lasso needs a prefix of at least n = {n} steps"]
+    S = flint.fmpq_mat(n, 0)
+    at_p = None
+    for k, bit in enumerate(prefix + cycle):
+        checkpoint({"stage": "certify actuation: lasso", "time": k})
+        if k == p:
+            at_p = _subspace_key(S)
+        S = _columns(hstack([A * S, B]) if bit == "1" else A * S)
+        if _reached(S, A ** min(k + 1, n), n, mode):
+            return [f"sigma reaches at time {k + 1}: S_sigma({k + 1}) "
+                    + ("= Q^n" if mode == "reachability" else "contains Im A^k")]
+    if _subspace_key(S) != at_p:
+        return [f"S_sigma({p + len(cycle)}) differs from S_sigma({p}): the lasso does not close"]
+    return []
+
+
+class _AutomatonPatterns:
+    """The admissible patterns of the document's automaton, re-read and trimmed by
+    :mod:`verify.certify.automaton`."""
+
+    def __init__(self, data: Any):
+        from verify.certify.automaton import _automaton
+
+        self.start, self.succ = _automaton(data)
+
+    def empty(self) -> bool:
+        return self.start not in self.succ
+
+    def prefix_ok(self, word: str) -> bool:
+        from verify.certify.automaton import _read
+
+        return bool(_read(self.succ, {self.start}, word))
+
+    def lasso_ok(self, prefix: str, cycle: str) -> bool:
+        from verify.certify.automaton import _infinite, _read
+
+        return _infinite(self.succ, _read(self.succ, {self.start}, prefix), cycle)
+
+    def successors(self, state: Any):
+        return self.succ[state]
+
+
+class _DurationPatterns:
+    """The patterns of ``Φ_d(k) <= Π_d + ν_d k`` (and ``Φ_f(k) <= Π_f + ν_f k`` with a
+    frequency bound; :class:`verify.dos.models.DosConstraints`, counted from the definitions
+    for words).  A lasso is admissible iff ``prefix · cycle · cycle`` is and one pass of the
+    cycle after another loses at most ``ν_d |cycle|`` packets and starts at most
+    ``ν_f |cycle|`` bursts: from the second pass on every pass sees the same steps, so the
+    slacks at its start only grow."""
+
+    def __init__(self, bound: Any, frequency: Any = None):
+        from verify.dos.models import DosConstraints
+
+        try:
+            pair = (lambda b: None if b is None else tuple(parse_rational(v, "bound") for v in b))
+            self.model = DosConstraints(duration=pair(bound), frequency=pair(frequency))
+        except (InputError, ValueError) as exc:
+            raise DocumentError(f"reach-time document: duration or frequency: {exc}") from None
+        self.start = self.model.start
+
+    def empty(self) -> bool:
+        return False
+
+    def prefix_ok(self, word: str) -> bool:
+        return self.model.admits(word)
+
+    def lasso_ok(self, prefix: str, cycle: str) -> bool:
+        c = len(cycle)
+        if not self.model.admits(prefix + cycle + cycle) or \
+                cycle.count("0") > self.model.duration[1] * c:
+            return False
+        if self.model.frequency is None:
+            return True
+        bursts = sum(1 for o in range(c) if cycle[o] == "0" and cycle[o - 1] == "1")
+        if "1" not in cycle:
+            bursts = 0                         # one endless burst, started before
+        return bursts <= self.model.frequency[1] * c
+
+    def successors(self, state: Any):
+        return self.model.successors(state)
+
+
+def _check_model_worst_time(doc: dict, notes: list[str]) -> list[str]:
+    """A worst-time document under the document's automaton or duration bound: patterns
+    checked against that model, the certificate and the time as for ``--varpi``."""
+    patterns = (_AutomatonPatterns(doc["automaton"]) if doc.get("automaton") is not None
+                else _DurationPatterns(doc["duration"], doc.get("frequency")))
+    return _check_patterns_worst_time(doc, patterns, notes)
+
+
+def _check_patterns_worst_time(doc: dict, patterns: Any, notes: list[str]) -> list[str]:
+    mode = doc["mode"]
+    A, B = _matrices(doc["A"], doc["B"], mode)
+    problems: list[str] = []
+    if patterns.empty():
+        return ["the automaton has no infinite path from its start"]
+    if doc["n"] != A.nrows() or doc["inputs"] != B.ncols():
+        problems.append("n or inputs do not match A and B")
+    T, pattern = doc["worst_case_time"], doc["worst_case_pattern"]
+    holds_word, fails_word = _WORDS[mode]
+    cert = doc["certificate"]
+    if T is None:
+        if doc["verdict"] != fails_word or cert is None:
+            return problems + [f"an infinite worst time needs the verdict {fails_word} and its "
+                               "certificate"]
+        prefix, cycle = cert["prefix"], cert["cycle"]
+        if not patterns.lasso_ok(prefix, cycle):
+            return problems + ["certificate: prefix.cycle^omega is not an admissible pattern of "
+                               "the DoS model"]
+        if cert["kind"] == "functional":
+            found = _functional_problems(A, B, prefix, cycle, cert["w"])
+        elif cert["kind"] == "lasso":
+            found = ([] if cert["w"] is None else ["a lasso certificate has no vector w"]) \
+                or _lasso_problems(A, B, prefix, cycle, mode)
+        else:
+            found = [f"certificate kind {cert['kind']!r} cannot refute {mode} under this model "
+                     "(expected functional or lasso)"]
+        return problems + [f"certificate: {m}" for m in found]
+    if doc["verdict"] != holds_word or cert is not None:
+        problems.append(f"a finite worst time goes with the verdict {holds_word} and no certificate")
+    if pattern is None or len(pattern) != T:
+        return problems + [f"worst_case_pattern must have length the worst time {T}"]
+    if not patterns.prefix_ok(pattern):
+        problems.append("worst_case_pattern is not admissible under the DoS model")
+    else:
+        first = first_reaching_time(A, B, pattern, mode)
+        if first != T:
+            problems.append(f"worst_case_pattern first reaches at {first}, not at {T}")
+    n = A.nrows()
+    layer = {((), patterns.start): flint.fmpq_mat(n, 0)}
+    for k in range(T):
+        checkpoint({"stage": "certify actuation: model layers", "time": k})
+        nxt: dict = {}
+        for (_, q), S in layer.items():
+            AS = A * S
+            for bit, v in patterns.successors(q):
+                S2 = _columns(hstack([AS, B]) if bit else AS)
+                if not _reached(S2, A ** min(k + 1, n), n, mode):
+                    nxt[(_subspace_key(S2), v)] = S2
+        if len(nxt) > MAX_CHECKED_STATES:
+            notes.append(f"upper bound not checked: more than {MAX_CHECKED_STATES} states in a layer")
+            return problems
+        layer = nxt
+    if layer:
+        problems.append(f"some admissible pattern has not reached by time {T}: the worst time is "
+                        "larger")
+    return problems

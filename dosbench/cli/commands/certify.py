@@ -155,15 +155,19 @@ def run(args) -> int:
         inner = doc["dual"]
         what = (f"nu_d* = {inner['nu_d_threshold']}" if inner.get("kind") == "nu_d_threshold"
                 else str(doc["verdict"]))
-        print(f"{args.document}: {doc['mode']} claims verified on the dual (A^-T, B^T) "
+        which = ("(A^-T, B^T)" if doc.get("invertible_basis") is None
+                 else "of the invertible part (A_I^-T, B_I^T)")
+        print(f"{args.document}: {doc['mode']} claims verified on the dual {which} "
               f"({doc.get('system')}, {inner.get('kind')}: {what})")
         for note in notes:
             print(f"  note: {note}")
     elif valid and doc.get("kind") == "actuation_worst_time":
         claim = ("infinite (certificate valid)" if doc["worst_case_time"] is None
                  else str(doc["worst_case_time"]))
+        model = (f"varpi = {doc['varpi']}" if doc["varpi"] is not None
+                 else "under the document's DoS model")
         print(f"{args.document}: worst-case {doc['mode']} time verified ({doc.get('system')}, "
-              f"varpi = {doc['varpi']}: {claim})")
+              f"{model}: {claim})")
         for note in notes:
             print(f"  note: {note}")
     elif valid:

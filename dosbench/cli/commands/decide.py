@@ -33,8 +33,8 @@ certificate when not observable.  --duration PI_D,NU_D and --nu-d-threshold: the
 duration bound (assump:duration), decided exactly: exit 0 observable (or the threshold),
 1 not observable (certificate), 2, 3 as above.
 
---mode reachability|controllability|stabilizability (lost control packets; needs B) or
-detectability: a verdict and certificate (also --duration/--automaton: on the dual (A^-T, B^T)).
+--mode reachability|controllability|stabilizability (lost control packets; needs B) or detectability:
+a verdict and certificate (also --duration/--automaton; --nu-d-threshold, --frequency: invertible A).
 
 A parametric system without --at is decided as a family: the generic answer and every
 exceptional value of degree <= --degree D (default 2).
