@@ -4,7 +4,7 @@ stabilizability when control packets are lost (a lost packet applies ``u = 0``).
 Layer: above :mod:`verify.worsttime` and :mod:`verify.decision`; below :mod:`verify.certify`
 (which imports nothing of this package: its checks are independent).  Modules:
 :mod:`verify.actuation.decide` (the verdicts and ``max_varpi``, through the dual
-``(A^{-T}, B^T)`` on the invertible part and an exact search on the nilpotent part) and
+``(A^{-T}, B^T)`` on the invertible part and an exact search on the nilpotent part),
 :mod:`verify.actuation.worst_time` (the worst time to reach or to steer to zero),
 :mod:`verify.actuation.automaton` (reachability and controllability under a finite DoS automaton
 or the duration bound, singular ``A`` included: a search over the subspace reached and the
