@@ -73,7 +73,6 @@ from verify.runtime.budget import validate_max_states
 from verify.decision.decide import _prepare as _prepare_pair
 from verify.exact.matrices import exact_matrix, hstack, identity, matrix_to_strings
 from verify.exact.numbers import format_rational
-from verify.exact.periods import eigenvalue_ratio_period
 from verify.exact.primary import restriction
 from verify.exact.schur import is_schur_matrix
 from verify.exact.subspaces import Subspace, image, kernel
@@ -371,16 +370,24 @@ class _UnstableSearch:
 
     def __init__(self, Ap: flint.fmpq_mat, Cp: flint.fmpq_mat, inverse: bool, L: int):
         self.L = L                      # the period of A (inverted ratios: the same for A^-T)
-        L = self.L
-        N = unobservable_subspace(Ap ** L, Cp)
-        self.N = N
-        self.G = (Ap ** L).inv() if inverse else Ap ** L
-        self.U, P = [], identity(Ap.nrows())
-        for _ in range(L):
-            checkpoint({"stage": "actuation: U_a", "period": L})
-            self.U.append(N.preimage(P))
-            P = Ap * P
+        self.Ap = Ap
+        AL = Ap ** L
+        self.N = unobservable_subspace(AL, Cp)
+        self.G = AL.inv() if inverse else AL
+        # U_a = {x : A'^a x in N_L}, computed when the search first reaches the residue a: when
+        # G restricted to U_0 = N_L is Schur stable no R is unstable and none is needed
+        self._U: dict[int, Subspace] = {0: self.N}
+        self._powers = [identity(Ap.nrows())]          # A'^0, A'^1, ...
         self._stable: dict = {}
+
+    def U(self, a: int) -> Subspace:
+        """``U_a = {x : A'^a x ∈ N_L}`` (``0 <= a < L``), memoised."""
+        if a not in self._U:
+            checkpoint({"stage": "actuation: U_a", "period": self.L})
+            while len(self._powers) <= a:
+                self._powers.append(self.Ap * self._powers[-1])
+            self._U[a] = self.N.preimage(self._powers[a])
+        return self._U[a]
 
     def unstable(self, V: Subspace) -> bool:
         key = V.key
@@ -400,7 +407,7 @@ class _UnstableSearch:
             if key in failed:
                 return None
             for b in range(min(a + step, L - 1), a, -1):
-                W = V & self.U[b]
+                W = V & self.U(b)
                 if self.unstable(W):
                     rest = go(b, W)
                     if rest is not None:
@@ -408,7 +415,7 @@ class _UnstableSearch:
             failed.add(key)
             return None
 
-        V0 = self.U[0]
+        V0 = self.N
         return go(0, V0) if self.unstable(V0) else None
 
     def max_varpi(self) -> int | str:
@@ -446,6 +453,10 @@ class _Prepared:
     M: flint.fmpq_mat
     mode: str
     F: Fitting
+    #: The eigenvalue-ratio period of ``A``, from the sensor decision's cached preparation of
+    #: ``(A, C)`` or ``(A^T, B^T)``: the period depends only on the set of distinct nonzero
+    #: eigenvalues, which ``A``, ``A^T`` and the invertible part ``A_I`` share.
+    ratio_period: int
 
     @functools.cached_property
     def period(self) -> int:
@@ -481,7 +492,7 @@ class _Prepared:
 
     @functools.cached_property
     def unstable_search(self) -> _UnstableSearch:
-        L = eigenvalue_ratio_period(self.F.A_I)
+        L = self.ratio_period
         if self.mode == "detectability":
             return _UnstableSearch(self.F.A_I, self.parts[1], inverse=False, L=L)
         Ap, Cp = self.transposed          # V_R of the dual is V_{-R} of (B_I^T, A_I^T)
@@ -492,7 +503,8 @@ def _prepare(A: flint.fmpq_mat, M: flint.fmpq_mat, mode: str) -> _Prepared:
     # the sensor decision's cached preparation of the pair it will search anyway ((A^T, B^T),
     # or (A, C)) knows whether A is invertible: a 512 x 512 determinant is not paid twice
     pair = (A, M) if mode == "detectability" else (A.transpose(), M.transpose())
-    return _Prepared(A, M, mode, fitting(A, _prepare_pair(*pair).invertible))
+    prepared = _prepare_pair(*pair)
+    return _Prepared(A, M, mode, fitting(A, prepared.invertible), prepared.period)
 
 
 def _decide(p: _Prepared, varpi: int, max_states: int) -> ActuationDecision:
