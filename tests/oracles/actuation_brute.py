@@ -11,6 +11,10 @@ conversion) and :func:`verify.exact.matrices.nullspace`; nothing of :mod:`verify
   exact RREF keys), and returns the largest first time at which ``S_σ(k) = Q^n``
   (reachability) or ``Im A^k ⊆ S_σ(k)`` (controllability), or ``None`` when some admissible
   prefix of length ``horizon`` has still not reached (evidence, not proof, of *fails*).
+* :func:`brute_unstable_duration_cycle` does the same over the periodic patterns admissible
+  under the duration bound ``Φ_d(k) <= Π_d + ν_d k``, counted literally on the first two
+  periods (each further period adds ``|cycle| (loss fraction - ν_d)``, checked ``<= 0``), the
+  all-lost cycle ``0`` included (then every trajectory is hidden / no input arrives).
 * :func:`brute_unstable_cycle` tries every admissible periodic pattern from time 0 of period
   ``<= max_period`` (runs counted across the wrap) and tests the one-period lifted pair with
   root enclosures (arb): the hidden subspace of ``(C, A)`` under the pattern, or the left
@@ -30,17 +34,23 @@ True
 2
 >>> brute_unstable_cycle([[0, 1], [-1, 0]], [[1, 0]], 1, "detectability", 4)
 '01'
+>>> brute_unstable_duration_cycle([[0, 2], [2, 0]], [[1, 0]], 0, "1/2", "detectability", 4)
+'10'
+>>> brute_unstable_duration_cycle([[0, 2], [2, 0]], [[1, 0]], 9, "2/5", "detectability", 6) is None
+True
 """
 
 from __future__ import annotations
 
 import itertools
+from fractions import Fraction
 
 import flint
 
 from verify.exact.matrices import exact_matrix, nullspace
 
-__all__ = ["brute_worst_time", "brute_unstable_cycle", "admissible_cycles", "schur_by_enclosure"]
+__all__ = ["brute_worst_time", "brute_unstable_cycle", "admissible_cycles", "schur_by_enclosure",
+           "duration_admissible_cycles", "brute_unstable_duration_cycle"]
 
 
 def _rref_key(M: flint.fmpq_mat) -> tuple:
@@ -165,6 +175,8 @@ def _restricted_charpoly(F: flint.fmpq_mat, V: flint.fmpq_mat) -> flint.fmpq_pol
 def _unstable_under(A: flint.fmpq_mat, M: flint.fmpq_mat, cycle: str, mode: str) -> bool:
     n, c = A.nrows(), len(cycle)
     F = A ** c
+    if "1" not in cycle:                # nothing received: every state hidden, no input arrives
+        return not schur_by_enclosure(F.charpoly())
     if mode == "detectability":
         rows = [M * A ** o for o in range(c) if cycle[o] == "1"]
         H = rows[0]
@@ -207,6 +219,37 @@ def brute_unstable_cycle(A, M, varpi: int, mode: str, max_period: int) -> str | 
     else:
         M = exact_matrix(M, name="B", rows=A.nrows())
     for cycle in admissible_cycles(varpi, max_period):
+        if _unstable_under(A, M, cycle, mode):
+            return cycle
+    return None
+
+
+def duration_admissible_cycles(Pi_d, nu_d, max_period: int):
+    """Every word ``w`` of length ``1..max_period`` with ``w^ω`` admissible under the duration bound."""
+    Pi, nu = Fraction(Pi_d), Fraction(nu_d)
+    for length in range(1, max_period + 1):
+        for bits in itertools.product("01", repeat=length):
+            w = "".join(bits)
+            if Fraction(w.count("0"), length) > nu:
+                continue
+            lost, ok = 0, True
+            for k, bit in enumerate(w + w, start=1):
+                lost += bit == "0"
+                if lost > Pi + nu * k:
+                    ok = False
+                    break
+            if ok:
+                yield w
+
+
+def brute_unstable_duration_cycle(A, M, Pi_d, nu_d, mode: str, max_period: int) -> str | None:
+    """The first duration-admissible cycle (from time 0) defeating detectability / stabilizability."""
+    A = exact_matrix(A, name="A", square=True)
+    if mode == "detectability":
+        M = exact_matrix(M, name="C", cols=A.nrows())
+    else:
+        M = exact_matrix(M, name="B", rows=A.nrows())
+    for cycle in duration_admissible_cycles(Pi_d, nu_d, max_period):
         if _unstable_under(A, M, cycle, mode):
             return cycle
     return None

@@ -373,6 +373,7 @@ class _UnstableSearch:
         self.Ap = Ap
         AL = Ap ** L
         self.N = unobservable_subspace(AL, Cp)
+        self.whole = Subspace.full(Ap.nrows())     # V of the empty residue set
         self.G = AL.inv() if inverse else AL
         # U_a = {x : A'^a x in N_L}, computed when the search first reaches the residue a: when
         # G restricted to U_0 = N_L is Schur stable no R is unstable and none is needed

@@ -14,6 +14,7 @@ name                   document
 ``decide-automaton``   ``dosbench decide --automaton FILE --json``
 ``decide-actuation``   ``dosbench decide --mode reachability|controllability|... --json``
 ``decide-dual``        ``dosbench decide --mode reachability --duration|--automaton ... --json``
+``decide-actuation-duration``  ``dosbench decide --mode detectability --duration ... --json``
 ``worst-time``         ``dosbench worst-time ... --json``
 ``reach-time``         ``dosbench worst-time --mode reachability|controllability ... --json``
 ``consecutive``        ``dosbench consecutive ... --json``
@@ -86,6 +87,7 @@ SCHEMAS: dict[str, str] = {
     "decide-automaton": "decide-automaton.json",
     "decide-actuation": "decide-actuation.json",
     "decide-dual": "decide-dual.json",
+    "decide-actuation-duration": "decide-actuation-duration.json",
     "worst-time": "worst-time.json",
     "reach-time": "reach-time.json",
     "consecutive": "consecutive.json",

@@ -15,7 +15,8 @@ from dosbench.cli.commands._params import load_system_arg
 from verify.runtime.budget import time_limit
 from verify.runtime.errors import InputError
 
-__all__ = ["run_decide_actuation", "run_decide_dual", "run_worst_time_actuation", "system_matrix"]
+__all__ = ["run_decide_actuation", "run_decide_dual", "run_decide_duration_actuation",
+           "run_worst_time_actuation", "system_matrix"]
 
 
 def system_matrix(system, mode: str):
@@ -64,8 +65,7 @@ def run_decide_dual(args) -> int:
     from verify.systems.system import System
 
     if args.mode not in ("reachability", "controllability"):
-        raise InputError(f"mode {args.mode}: --duration, --nu-d-threshold and --automaton are "
-                         "decided for reachability and controllability (use --varpi or --max-varpi)")
+        return run_decide_duration_actuation(args)
     if getattr(args, "output", None):
         from verify.runtime.io import check_output_path
 
@@ -108,6 +108,52 @@ def run_decide_dual(args) -> int:
               f"loss patterns{what}")
         print("\n".join("  " + line for line in shown.getvalue().rstrip("\n").splitlines()))
     return code
+
+
+def _describe_duration(doc: dict) -> str:
+    lines = [f"{doc['system']}: n = {doc['n']}, mode {doc['mode']}, period L = {doc['period']}"]
+    nu = doc["nu_d_threshold"]
+    if nu is None:
+        lines.append(f"  {doc['mode']} under every loss pattern (no threshold): A is Schur stable "
+                     "or nilpotent")
+    else:
+        lines.append(f"  exact: {doc['mode']} under the duration bound, for every Pi_d, iff "
+                     f"nu_d < nu* = {nu} (R = {doc['witness_residues']})")
+    if doc["duration"] is not None:
+        lines.append(f"  duration = {','.join(doc['duration'])}: "
+                     f"{doc['verdict'].replace('_', ' ').upper()}")
+    cert = doc["certificate"]
+    if cert is not None:
+        lines.append(f"  certificate ({cert['kind']}): sigma = '{cert['cycle']}' repeated from "
+                     "time 0 (1 = received), admissible for every Pi_d")
+    lines.append(f"  reason: {doc['reason']}")
+    return "\n".join(lines)
+
+
+def run_decide_duration_actuation(args) -> int:
+    """``decide --mode detectability|stabilizability --duration PI,NU | --nu-d-threshold``:
+    exact under the duration bound (theorem 5 of :doc:`/explanation/actuation`); the frequency
+    bound and automata are refused for these modes."""
+    from dosbench.cli.commands._common import decide_limits
+    from verify.actuation.duration import actuation_duration_document
+    from verify.dos.parameters import read_bound
+
+    if args.automaton is not None or args.frequency is not None:
+        what = "--automaton" if args.automaton is not None else "--frequency"
+        raise InputError(f"mode {args.mode} is not decided under {what} (a hidden unstable "
+                         "direction must also survive the start and the bursts: not proved here); "
+                         "use --duration, --nu-d-threshold, --varpi or --max-varpi")
+    duration = read_bound("duration", args.duration, "argument --duration", text=True)
+    _, timeout = decide_limits(args)        # -o FILE checked writable before any work
+    start = time.perf_counter()
+    with time_limit(timeout, what="decide", stats=lambda: {"stage": f"mode {args.mode}, duration"}):
+        system = load_system_arg(args)
+        M = system_matrix(system, args.mode)
+        doc = actuation_duration_document(system.A, M, args.mode, duration=duration,
+                                          system=system.name)
+    doc["seconds"] = round(time.perf_counter() - start, 6)
+    emit_document(args, doc, _describe_duration)
+    return 0 if doc["verdict"] is None or not doc["verdict"].startswith("not_") else 1
 
 
 def run_decide_actuation(args, max_states: int, timeout: float | None) -> int:

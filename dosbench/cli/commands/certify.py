@@ -159,6 +159,13 @@ def run(args) -> int:
               f"({doc.get('system')}, {inner.get('kind')}: {what})")
         for note in notes:
             print(f"  note: {note}")
+    elif valid and doc.get("kind") == "actuation_duration":
+        claim = f"nu* = {doc['nu_d_threshold'] or 'none (holds under every pattern)'}"
+        if doc["duration"] is not None:
+            claim += f", duration = {','.join(doc['duration'])}: {doc['verdict']}"
+        print(f"{args.document}: {doc['mode']} claims verified ({doc.get('system')}, {claim})")
+        for note in notes:
+            print(f"  note: {note}")
     elif valid and doc.get("kind") == "actuation_worst_time":
         claim = ("infinite (certificate valid)" if doc["worst_case_time"] is None
                  else str(doc["worst_case_time"]))

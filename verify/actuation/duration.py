@@ -1,0 +1,336 @@
+"""Detectability and stabilizability under the duration bound, exactly: the threshold and the verdict.
+
+Under ``Φ_d(k) <= Π_d + ν_d k`` (``assump:duration``, counted from time 0, on the sensor
+channel for detectability of ``(C, A)``, on the actuation channel for stabilizability of
+``(A, B)``).  With ``(C', A')``, ``L``, ``N_L``, ``V_R = {x : A'^a x ∈ N_L, a ∈ R}`` and ``G``
+as in theorem 4 of :mod:`verify.actuation.decide` (the invertible part, or the dual
+``(B_I^T, A_I^{-T})``), let ``m* = max{|R| : R ⊆ Z_L, G|V_R not Schur stable}`` (``R = ∅``:
+``V_∅`` is the whole invertible part).
+
+**Theorem 5** (:doc:`/explanation/actuation`).  If ``G`` is Schur stable on the whole
+invertible part (``A`` is Schur stable), the property holds under every pattern.  Otherwise,
+for every ``Π_d >= 0``, it holds under ``(Π_d, ν_d)`` iff ``ν_d < ν* = 1 - m*/L``: the verdict
+does not depend on ``Π_d``.  When it fails, the ``L``-periodic pattern receiving exactly at a
+maximal unstable ``R``, rotated to start where its running excess of losses over ``ν_d`` is
+largest (the cycle lemma), is admissible even for ``Π_d = 0`` and is the certificate
+(``unstable_cycle``, checked by :mod:`verify.certify.actuation_duration`).
+
+The duration model is not shift-invariant (a suffix may spend credit saved before it), so the
+compactness proof of theorem 4 does not carry over; the proof here is by densities.  The
+frequency bound and the automata are not decided for these two modes (``dosbench decide``
+refuses them).
+
+Layer: ``verify.actuation``, above :mod:`verify.actuation.decide` (the prepared pair and its
+unstable-residue search) and :mod:`verify.exact.numbers` (flint only).
+
+Examples
+--------
+>>> from verify.actuation.duration import actuation_nu_d_threshold, decide_actuation_duration
+>>> A, C = [[0, 2], [2, 0]], [[1, 0]]          # eigenvalues ±2: L = 2, x_2 hidden at even times
+>>> t = actuation_nu_d_threshold(A, C, "detectability")
+>>> str(t.value), t.period, t.witness_residues
+('1/2', 2, (0,))
+>>> d = decide_actuation_duration(A, C, 0, "1/2", "detectability")
+>>> d.verdict, d.certificate.cycle
+('not_detectable', '10')
+>>> decide_actuation_duration(A, C, 100, "49/100", "detectability").verdict
+'detectable'
+
+References
+----------
+``assump:duration``; Jungers, Kundu, Heemels (2018).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+from verify.actuation.decide import (VERDICTS, ActuationCertificate, _cycle_of, _matrices,
+                                     _prepare, _Prepared, validate_actuation_mode)
+from verify.dos.parameters import check_duration
+from verify.exact.matrices import matrix_to_strings
+from verify.exact.numbers import format_rational
+from verify.runtime.budget import checkpoint
+from verify.runtime.errors import InputError
+
+__all__ = [
+    "DURATION_MODES",
+    "ActuationThreshold",
+    "ActuationDurationDecision",
+    "actuation_nu_d_threshold",
+    "decide_actuation_duration",
+    "least_excess_rotation",
+    "actuation_duration_document",
+]
+
+#: The modes decided under the duration bound here (reachability and controllability go
+#: through the dual observability decision instead).
+DURATION_MODES = ("detectability", "stabilizability")
+
+
+@dataclass(frozen=True)
+class ActuationThreshold:
+    """``ν*`` of theorem 5 and a largest unstable residue set.
+
+    Attributes
+    ----------
+    value : Fraction or None
+        ``ν* = 1 - m*/L``; ``None`` when the property holds under every pattern (``A`` Schur
+        stable, or nilpotent).
+    period : int
+        ``L``, the eigenvalue-ratio period of ``A``.
+    witness_residues : tuple of int or None
+        A largest ``R`` with ``G|V_R`` not Schur stable, in the pattern's own coordinates
+        (received times ``R + LZ``; for stabilizability already reflected back from the
+        transposed pair); ``()`` for ``R = ∅``.
+    """
+
+    value: Fraction | None
+    period: int
+    witness_residues: tuple[int, ...] | None
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{"nu_d_threshold", "period", "witness_residues"}`` (exact strings, or null)."""
+        return {"nu_d_threshold": None if self.value is None else format_rational(self.value),
+                "period": self.period,
+                "witness_residues": None if self.witness_residues is None else list(self.witness_residues)}
+
+
+@dataclass(frozen=True)
+class ActuationDurationDecision:
+    """Result of :func:`decide_actuation_duration`: the verdict, ``ν*`` and the certificate."""
+
+    verdict: str
+    mode: str
+    duration: tuple[Fraction, Fraction]
+    n: int
+    invertible: bool
+    threshold: ActuationThreshold
+    certificate: ActuationCertificate | None
+    reason: str
+
+    @property
+    def holds(self) -> bool:
+        """True when the property holds under the duration bound."""
+        return self.verdict == VERDICTS[self.mode][0]
+
+
+def _largest_unstable(p: _Prepared) -> tuple[int, ...] | None:
+    """A largest ``R ⊆ Z_L`` with ``G|V_R`` not Schur stable (``()``: only ``∅``), or None.
+
+    Unstable sets are closed under subsets (``V_R ⊆ V_R'`` for ``R' ⊆ R``, and ``V_R`` is
+    ``G``-invariant) and under rotation (``A'^r V_R ⊆ V_{R - r}`` with ``G`` commuting with
+    ``A'^r``), so a non-empty one may be taken to contain 0; the depth-first walk adds residues
+    in increasing order and memoises the best extension of each ``(last residue, V_R)``.
+    """
+    s = p.unstable_search
+    L = s.L
+    if not s.unstable(s.whole):
+        return None
+    if not s.unstable(s.N):
+        return ()
+    memo: dict = {}
+
+    def best(a: int, V) -> tuple[int, ...]:
+        key = (a, V.key)
+        if key not in memo:
+            checkpoint({"stage": "actuation: largest unstable residue set", "period": L})
+            top: tuple[int, ...] = ()
+            for b in range(a + 1, L):
+                if len(top) >= L - b:
+                    break                    # no extension through b can be longer
+                W = V & s.U(b)
+                if s.unstable(W):
+                    ext = (b,) + best(b, W)
+                    if len(ext) > len(top):
+                        top = ext
+            memo[key] = top
+        return memo[key]
+
+    return (0,) + best(0, s.N)
+
+
+def _threshold(p: _Prepared) -> ActuationThreshold:
+    if p.F.r == 0:
+        return ActuationThreshold(None, 1, None)
+    L = p.unstable_search.L
+    R = _largest_unstable(p)
+    if R is None:
+        return ActuationThreshold(None, L, None)
+    if R and p.mode == "stabilizability":
+        R = tuple(sorted((-a) % L for a in R))       # back from (B^T, A^T) to the dual
+    return ActuationThreshold(1 - Fraction(len(R), L), L, R)
+
+
+def least_excess_rotation(cycle: str, nu_d: Fraction) -> str:
+    """The rotation of ``cycle`` whose running excess ``Φ_d(k) - ν_d k`` never exceeds 0.
+
+    It exists when the loss fraction of ``cycle`` is at most ``ν_d`` (the cycle lemma: start
+    where the excess of the periodic word is largest; from there each partial sum within a
+    period is ``<= 0`` and each period adds ``|cycle| (loss fraction - ν_d) <= 0``).  Then
+    ``cycle^ω`` is admissible under ``(Π_d, ν_d)`` for every ``Π_d >= 0``.
+
+    >>> least_excess_rotation("0011", Fraction(1, 2))
+    '1100'
+    >>> least_excess_rotation("1110", Fraction(1, 4))
+    '1110'
+    """
+    c = len(cycle)
+    losses = cycle.count("0")
+    if Fraction(losses, c) > nu_d:
+        raise InputError(f"the cycle {cycle!r} loses {losses}/{c} > nu_d = {format_rational(nu_d)} "
+                         "of its steps: no rotation is admissible")
+    excess, best, start = Fraction(0), Fraction(0), 0
+    for j in range(c):
+        excess += (cycle[j] == "0") - nu_d
+        if excess > best:
+            best, start = excess, (j + 1) % c
+    return cycle[start:] + cycle[:start]
+
+
+def actuation_nu_d_threshold(A: Any, M: Any = None, mode: str = "detectability") -> ActuationThreshold:
+    """``ν*`` of theorem 5: the property holds under ``(Π_d, ν_d)`` iff ``ν_d < ν*``.
+
+    Parameters
+    ----------
+    A, M : matrices
+        ``A`` and ``C`` (detectability) or ``B`` (stabilizability), or a system in the place
+        of ``A``.
+    mode : {"detectability", "stabilizability"}
+
+    Returns
+    -------
+    ActuationThreshold
+
+    See Also
+    --------
+    decide_actuation_duration, verify.worsttime.duration.nu_d_threshold (the sensor channel's
+    threshold, with ``V_R ≠ {0}`` in the place of "not Schur stable")
+
+    Examples
+    --------
+    >>> actuation_nu_d_threshold([["1/2", 0], [0, "1/3"]], [[0, 0]], "detectability").value is None
+    True
+    >>> t = actuation_nu_d_threshold([[2, 0], [0, 3]], [[1], [1]], "stabilizability")
+    >>> str(t.value), t.witness_residues          # only losing everything defeats it
+    ('1', ())
+    >>> str(actuation_nu_d_threshold([[2, 0], [0, 3]], [[1], [0]], "stabilizability").value)
+    '0'
+    """
+    mode = _duration_mode(mode)
+    A, M = _matrices(A, M, mode)
+    return _threshold(_prepare(A, M, mode))
+
+
+def _duration_mode(mode: Any) -> str:
+    mode = validate_actuation_mode(mode)
+    if mode not in DURATION_MODES:
+        raise InputError(f"mode {mode} under the duration bound is decided on the dual "
+                         "observability problem, not here (modes: detectability, stabilizability)")
+    return mode
+
+
+def decide_actuation_duration(A: Any, M: Any, Pi_d: Any, nu_d: Any,
+                              mode: str = "detectability") -> ActuationDurationDecision:
+    """Detectability of ``(C, A)`` or stabilizability of ``(A, B)`` under ``Φ_d(k) <= Π_d + ν_d k``.
+
+    Exact (theorem 5 of the module docstring); the verdict does not depend on ``Π_d``.
+
+    Returns
+    -------
+    ActuationDurationDecision
+        With an ``unstable_cycle`` certificate (periodic from time 0, admissible for every
+        ``Π_d >= 0``) when the property fails.
+
+    Raises
+    ------
+    InputError
+        Bad matrices, bound or mode.
+
+    See Also
+    --------
+    actuation_nu_d_threshold, verify.actuation.decide.decide_actuation (at most ``ϖ``
+    consecutive losses), verify.certify.actuation_duration.check_actuation_duration_document
+
+    Examples
+    --------
+    >>> d = decide_actuation_duration([[2, 0], [0, 3]], [[1], [1]], 5, 1, "stabilizability")
+    >>> d.verdict, d.certificate.cycle
+    ('not_stabilizable', '0')
+    >>> decide_actuation_duration([[2, 0], [0, 3]], [[1], [1]], 5, "9/10", "stabilizability").verdict
+    'stabilizable'
+    """
+    mode = _duration_mode(mode)
+    A, M = _matrices(A, M, mode)
+    Pi_d, nu_d = check_duration(Pi_d, nu_d)
+    p = _prepare(A, M, mode)
+    th = _threshold(p)
+    holds, fails = VERDICTS[mode]
+    common = dict(mode=mode, duration=(Pi_d, nu_d), n=A.nrows(), invertible=p.F.m == 0, threshold=th)
+    pair = "(C, A)" if mode == "detectability" else "the dual (B^T, A^-T)"
+    if th.value is None:
+        why = "A is nilpotent" if p.F.r == 0 else "A is Schur stable"
+        return ActuationDurationDecision(holds, certificate=None, reason=(
+            f"{why}: every trajectory decays, whatever the losses"), **common)
+    nu_star = format_rational(th.value)
+    if nu_d < th.value:
+        return ActuationDurationDecision(holds, certificate=None, reason=(
+            f"{pair}: L = {th.period}, every residue set R with G restricted to V_R not Schur "
+            f"stable has 1 - |R|/L >= nu* = {nu_star} > nu_d = {format_rational(nu_d)}: a "
+            "non-decaying hidden trajectory needs a loss fraction >= nu* (for every Pi_d)"), **common)
+    if th.witness_residues:
+        cycle = least_excess_rotation(_cycle_of(list(th.witness_residues), th.period), nu_d)
+    else:
+        cycle = "0"                        # R = ∅ and nu_d = nu* = 1: lose everything
+    return ActuationDurationDecision(fails, certificate=ActuationCertificate("unstable_cycle", "", cycle),
+                                     reason=(
+        f"{pair}: L = {th.period}, R = {list(th.witness_residues)} has G restricted to V_R not "
+        f"Schur stable and loss fraction 1 - |R|/L = nu* = {nu_star} <= nu_d = "
+        f"{format_rational(nu_d)}: the cycle, rotated to start at its largest excess of losses, is "
+        "admissible for every Pi_d"), **common)
+
+
+def actuation_duration_document(A: Any, M: Any, mode: str, *, duration: Any = None,
+                                system: str | None = None, seconds: float | None = None) -> dict:
+    """The JSON document of ``dosbench decide --mode MODE --duration PI,NU | --nu-d-threshold``
+    (schema ``decide-actuation-duration``; ``duration=None``: the threshold only, verdict null).
+
+    >>> doc = actuation_duration_document([[0, 2], [2, 0]], [[1, 0]], "detectability", duration=(0, "1/2"))
+    >>> doc["kind"], doc["verdict"], doc["nu_d_threshold"], doc["certificate"]["cycle"]
+    ('actuation_duration', 'not_detectable', '1/2', '10')
+    """
+    mode = _duration_mode(mode)
+    A, M = _matrices(A, M, mode)
+    if duration is None:
+        p = _prepare(A, M, mode)
+        th, verdict, cert, reason, invertible = _threshold(p), None, None, None, p.F.m == 0
+    else:
+        d = decide_actuation_duration(A, M, duration[0], duration[1], mode)
+        th, verdict, cert, reason, invertible = (d.threshold, d.verdict, d.certificate, d.reason,
+                                                 d.invertible)
+        duration = d.duration
+    if reason is None:
+        reason = ("the property holds under every loss pattern (A is Schur stable or nilpotent)"
+                  if th.value is None else
+                  f"largest residue set R with G restricted to V_R not Schur stable: "
+                  f"{list(th.witness_residues)} of Z_{th.period}, so nu* = 1 - |R|/L")
+    name = "C" if mode == "detectability" else "B"
+    return {
+        "kind": "actuation_duration",
+        "system": system,
+        "n": A.nrows(),
+        ("outputs" if name == "C" else "inputs"): M.nrows() if name == "C" else M.ncols(),
+        "mode": mode,
+        "duration": None if duration is None else [format_rational(duration[0]),
+                                                   format_rational(duration[1])],
+        "verdict": verdict,
+        **th.to_dict(),
+        "certificate": None if cert is None else cert.to_dict(),
+        "seconds": seconds,
+        "A": matrix_to_strings(A),
+        name: matrix_to_strings(M),
+        "invertible": invertible,
+        "reason": reason,
+    }
