@@ -61,7 +61,8 @@ def test_a_system_without_B_is_bad_input(tmp_path):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (("decide", "circulant4", "--mode", "stabilizability", "--duration", "1,1/2"), "use --varpi"),
+    (("decide", "circulant4", "--mode", "stabilizability", "--automaton", "a.json"),
+     "not decided under --automaton"),
     (("decide", "oscillator_k", "--mode", "reachability", "--varpi", "1"), "without parameters"),
     (("worst-time", "circulant4", "--mode", "detectability", "--varpi", "1"), "no worst-case time"),
     (("worst-time", "circulant4", "--mode", "reachability", "--varpi", "1", "--horizon", "3"),
@@ -114,8 +115,9 @@ def test_other_dos_models_need_an_invertible_A_and_a_control_mode(tmp_path):
                  'C = [[1, 0]]\n')
     code, _, err = run("decide", str(f), "--mode", "reachability", "--duration", "1,1/2")
     assert code == 2 and "invertible A" in err
-    code, _, err = run("decide", "circulant4", "--mode", "detectability", "--nu-d-threshold")
-    assert code == 2 and "use --varpi" in err
+    code, _, err = run("decide", "circulant4", "--mode", "detectability", "--nu-d-threshold",
+                       "--frequency", "1,1/3")
+    assert code == 2 and "use --duration" in err
 
 
 def test_budget_and_time_limits_exit_3():

@@ -27,7 +27,9 @@ FILES = {
 
 CASES = [
     (["decide", "circulant4", "--mode", "reachability", "--varpi", "x"], "--varpi"),
-    (["decide", "circulant4", "--mode", "detectability", "--duration", "2,1/2"], "detectability"),
+    (["decide", "circulant4", "--mode", "detectability", "--duration", "2,1/2", "--frequency", "1,1/3"],
+     "detectability"),
+    (["decide", "circulant4", "--mode", "stabilizability", "--automaton", "u.graphml"], "stabilizability"),
     (["decide", "circulant4", "--mode", "controllability", "--automaton", "u.graphml"], "undirected"),
     (["worst-time", "circulant4", "--mode", "controllability", "--automaton", "u.graphml"], "automaton"),
     (["stability", "batch_reactor", "--window", "1,99"], "W must be an integer in [1, 20]"),

@@ -13,7 +13,7 @@ for every ``Π_d >= 0``, it holds under ``(Π_d, ν_d)`` iff ``ν_d < ν* = 1 - 
 does not depend on ``Π_d``.  When it fails, the ``L``-periodic pattern receiving exactly at a
 maximal unstable ``R``, rotated to start where its running excess of losses over ``ν_d`` is
 largest (the cycle lemma), is admissible even for ``Π_d = 0`` and is the certificate
-(``unstable_cycle``, checked by :mod:`verify.certify.actuation_duration`).
+(``unstable_cycle``, checked by :mod:`verify.certify.actuation`).
 
 The duration model is not shift-invariant (a suffix may spend credit saved before it), so the
 compactness proof of theorem 4 does not carry over; the proof here is by densities.  The
@@ -206,8 +206,9 @@ def actuation_nu_d_threshold(A: Any, M: Any = None, mode: str = "detectability")
 
     See Also
     --------
-    decide_actuation_duration, verify.worsttime.duration.nu_d_threshold (the sensor channel's
-    threshold, with ``V_R ≠ {0}`` in the place of "not Schur stable")
+    decide_actuation_duration : the verdict at one ``(Π_d, ν_d)``, with its certificate.
+    verify.worsttime.duration.nu_d_threshold : the sensor channel's threshold (``V_R ≠ {0}``
+        in the place of "not Schur stable").
 
     Examples
     --------
@@ -251,8 +252,9 @@ def decide_actuation_duration(A: Any, M: Any, Pi_d: Any, nu_d: Any,
 
     See Also
     --------
-    actuation_nu_d_threshold, verify.actuation.decide.decide_actuation (at most ``ϖ``
-    consecutive losses), verify.certify.actuation_duration.check_actuation_duration_document
+    actuation_nu_d_threshold : ``ν*`` alone.
+    verify.actuation.decide.decide_actuation : under at most ``ϖ`` consecutive losses.
+    verify.certify.actuation.check_actuation_duration_document : the independent check.
 
     Examples
     --------

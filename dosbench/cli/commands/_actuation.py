@@ -140,9 +140,8 @@ def run_decide_duration_actuation(args) -> int:
 
     if args.automaton is not None or args.frequency is not None:
         what = "--automaton" if args.automaton is not None else "--frequency"
-        raise InputError(f"mode {args.mode} is not decided under {what} (a hidden unstable "
-                         "direction must also survive the start and the bursts: not proved here); "
-                         "use --duration, --nu-d-threshold, --varpi or --max-varpi")
+        raise InputError(f"mode {args.mode} is not decided under {what} (no exact method for it "
+                         "yet); use --duration, --nu-d-threshold, --varpi or --max-varpi")
     duration = read_bound("duration", args.duration, "argument --duration", text=True)
     _, timeout = decide_limits(args)        # -o FILE checked writable before any work
     start = time.perf_counter()

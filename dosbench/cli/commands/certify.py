@@ -44,6 +44,11 @@ verdict re-decided by the checker's own methods, and the max_varpi claim; an act
 worst-time document ('worst-time --mode reachability|controllability --varpi K --json') by its
 pattern (admissible, first reaching at the worst time) and the layers of the recursion (every
 admissible prefix of that length has reached), or the certificate of an infinite time.
+A detectability or stabilizability document under the duration bound ('decide --mode
+detectability|stabilizability --duration PI,NU | --nu-d-threshold --json', key 'kind' =
+"actuation_duration") is checked by its witness residue set (the periodic pattern receiving
+there is unstable, nu* = 1 - |R|/L, and no larger set is), the loss pattern (admissible for
+PI,NU and unstable over one cycle) and the verdict against nu*.
 
 A family document (the output of 'dosbench decide FAMILY --json', recognised by its key
 'parameters') is checked by the family checker: its own schema, the generic answer at a

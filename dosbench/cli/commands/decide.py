@@ -34,7 +34,7 @@ duration bound (assump:duration), decided exactly: exit 0 observable (or the thr
 1 not observable (certificate), 2, 3 as above.
 
 --mode reachability|controllability|stabilizability (lost control packets; needs B) or
-detectability: a verdict and certificate (also --duration/--automaton: on the dual (A^-T, B^T)).
+detectability: a verdict and certificate, also under --duration and --nu-d-threshold.
 
 A parametric system without --at is decided as a family: the generic answer and every
 exceptional value of degree <= --degree D (default 2).
@@ -84,7 +84,8 @@ def add_arguments(parser) -> None:
                         help="observability (default) or reconstructability of (C, A) under sensor "
                              "losses; reachability, controllability (to zero) or stabilizability "
                              "of (A, B) under lost control packets (the system needs B); "
-                             "detectability of (C, A) (with --varpi or --max-varpi)")
+                             "detectability of (C, A); --automaton only with reachability and "
+                             "controllability (decided on the dual (A^-T, B^T))")
     parser.add_argument("--max-states", "--budget", dest="max_states", metavar="STATES",
                         default=str(DEFAULT_MAX_STATES),
                         help=f"search states of the whole run, max_varpi binary search included "

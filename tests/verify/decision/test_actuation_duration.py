@@ -1,5 +1,5 @@
 """verify.actuation.duration (detectability and stabilizability under the duration bound) against
-the periodic brute force, and its independent checker verify.certify.actuation_duration."""
+the periodic brute force, and its independent checker verify.certify.actuation."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from oracles.plants import actuated_plants
 from verify.actuation.decide import decide_actuation
 from verify.actuation.duration import (actuation_duration_document, actuation_nu_d_threshold,
                                        decide_actuation_duration, least_excess_rotation)
-from verify.certify.actuation_duration import check_actuation_duration_document
+from verify.certify.actuation import check_actuation_duration_document
 from verify.dos.models import DosConstraints
 from verify.exact.periods import eigenvalue_ratio_period
 from verify.runtime.errors import DocumentError, InputError

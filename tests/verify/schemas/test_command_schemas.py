@@ -15,7 +15,7 @@ from verify.runtime.errors import DocumentError
 from verify.runtime.io import parse_json
 from verify.schemas import SCHEMAS, load_schema, schema_errors, validate
 
-NAMES = ("decide-actuation", "decide-dual", "reach-time", "obsv", "structure", "structure-family",
+NAMES = ("decide-actuation", "decide-dual", "decide-actuation-duration", "reach-time", "obsv", "structure", "structure-family",
          "certify", "thresholds", "simulate", "check", "systems", "system", "vandermonde", "jsr",
          "budget", "stability", "stability-frontier")
 
@@ -55,6 +55,9 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
         "decide-dual": [
             _json("decide", "circulant4", "--mode", "reachability", "--duration", "2,1/5", "--json", code=0),
             _json("decide", "circulant4", "--mode", "controllability", "--nu-d-threshold", "--json", code=0)],
+        "decide-actuation-duration": [
+            _json("decide", "circulant4", "--mode", "stabilizability", "--duration", "0,1/2", "--json", code=1),
+            _json("decide", "circulant4", "--mode", "detectability", "--nu-d-threshold", "--json", code=0)],
         "reach-time": [
             _json("worst-time", "circulant4", "--mode", "reachability", "--varpi", "0", "--json", code=0),
             _json("worst-time", "circulant4", "--mode", "controllability", "--varpi", "1", "--json", code=1),
