@@ -72,3 +72,32 @@ def test_time_limit_exits_3():
     code, out, _ = run("decide", "circulant4", "--mode", "detectability", "--duration", "1,1/2",
                        "--timeout", "0.000001", "--json")
     assert code == 3 and json.loads(out)["budget_exhausted"] is True
+
+
+VARPI1 = '{"states": [0, 1], "start": 0, "transitions": [[0, 1, 0], [0, 0, 1], [1, 1, 0]]}'
+
+
+@pytest.mark.parametrize("system, code, verdict", [("circulant4", 1, "not_detectable"),
+                                                   ("batch_reactor", 0, "detectable")])
+def test_detectability_under_an_automaton(tmp_path, system, code, verdict):
+    aut, path = tmp_path / "v1.json", tmp_path / "doc.json"
+    aut.write_text(VARPI1)
+    got, out, err = run("decide", system, "--mode", "detectability", "--automaton", str(aut),
+                        "--json", "-o", str(path))
+    doc = json.loads(out)
+    validate(doc, "decide-actuation-automaton")
+    assert (got, err, doc["kind"], doc["verdict"]) == (code, "", "actuation_automaton", verdict)
+    got, out, _ = run("certify", str(path))
+    assert got == 0 and "verified" in out
+    doc["verdict"] = "detectable" if code else "not_detectable"
+    doc["depth"], doc["certificate"] = (4, None) if code else (None, {"prefix": "", "cycle": "1"})
+    path.write_text(json.dumps(doc))
+    got, out, _ = run("certify", str(path))
+    assert got == 1 and "REJECTED" in out
+
+
+def test_a_bad_automaton_file_is_one_line_exit_2(tmp_path):
+    aut = tmp_path / "bad.json"
+    aut.write_text('{"states": [0], "start": 0, "transitions": [[0, 2, 0]]}')
+    code, out, err = run("decide", "circulant4", "--mode", "detectability", "--automaton", str(aut))
+    assert (code, out) == (2, "") and len(err.strip().splitlines()) == 1

@@ -15,6 +15,11 @@ conversion) and :func:`verify.exact.matrices.nullspace`; nothing of :mod:`verify
   under the duration bound ``Φ_d(k) <= Π_d + ν_d k``, counted literally on the first two
   periods (each further period adds ``|cycle| (loss fraction - ν_d)``, checked ``<= 0``), the
   all-lost cycle ``0`` included (then every trajectory is hidden / no input arrives).
+* :func:`brute_automaton_lasso` tries every lasso ``prefix · cycle^ω`` (lengths bounded) that
+  is a run of a DoS automaton from its start (sets of states, read literally from the JSON
+  transitions) and tests whether it hides a non-decaying trajectory: the states hidden on the
+  prefix whose ``A^{|prefix|}``-image is hidden by the lifted cycle, closed under ``A``, with a
+  root of modulus ``>= 1`` (arb enclosures).
 * :func:`brute_unstable_cycle` tries every admissible periodic pattern from time 0 of period
   ``<= max_period`` (runs counted across the wrap) and tests the one-period lifted pair with
   root enclosures (arb): the hidden subspace of ``(C, A)`` under the pattern, or the left
@@ -50,7 +55,8 @@ import flint
 from verify.exact.matrices import exact_matrix, nullspace
 
 __all__ = ["brute_worst_time", "brute_unstable_cycle", "admissible_cycles", "schur_by_enclosure",
-           "duration_admissible_cycles", "brute_unstable_duration_cycle"]
+           "duration_admissible_cycles", "brute_unstable_duration_cycle", "lasso_hides_unstable",
+           "brute_automaton_lasso"]
 
 
 def _rref_key(M: flint.fmpq_mat) -> tuple:
@@ -252,4 +258,61 @@ def brute_unstable_duration_cycle(A, M, Pi_d, nu_d, mode: str, max_period: int) 
     for cycle in duration_admissible_cycles(Pi_d, nu_d, max_period):
         if _unstable_under(A, M, cycle, mode):
             return cycle
+    return None
+
+
+def _is_run(transitions, start, prefix: str, cycle: str) -> bool:
+    """``prefix · cycle^ω`` is an infinite run from ``start`` (nondeterminism allowed)."""
+    def read(states, word):
+        for ch in word:
+            states = {v for (u, b, v) in transitions if u in states and b == int(ch)}
+        return states
+
+    after = read({start}, prefix)
+    nodes = {u for (u, _, _) in transitions} | {v for (_, _, v) in transitions}
+    rel = {u: read({u}, cycle) for u in nodes}
+    live = set(nodes)
+    while True:
+        keep = {u for u in live if rel[u] & live}
+        if keep == live:
+            return bool(after & live)
+        live = keep
+
+
+def lasso_hides_unstable(A, C, prefix: str, cycle: str) -> bool:
+    """Some trajectory hidden by ``prefix · cycle^ω`` does not decay (from the definition)."""
+    A = exact_matrix(A, name="A", square=True)
+    C = exact_matrix(C, name="C", cols=A.nrows())
+    n, p, c = A.nrows(), len(prefix), len(cycle)
+    rows = [C * A ** t for t in range(p) if prefix[t] == "1"]
+    F = A ** c
+    for o in range(c):
+        if cycle[o] == "1":
+            R = C * A ** (p + o)
+            for _ in range(n):
+                rows.append(R)
+                R = R * F
+    O = None
+    for r in rows:
+        O = r if O is None else _hcat(O.transpose(), r.transpose()).transpose()
+    W = _kernel_basis(O) if O is not None else _kernel_basis(flint.fmpq_mat(0, n))
+    if W.ncols() == 0:
+        return False
+    K = W                                   # close under A: span{A^i W}
+    for _ in range(n):
+        K = _basis(_hcat(K, A * K))
+    return not schur_by_enclosure(_restricted_charpoly(A, K))
+
+
+def brute_automaton_lasso(A, C, automaton: dict, max_prefix: int, max_cycle: int):
+    """The first lasso (by lengths) of the automaton that hides a non-decaying trajectory, or None."""
+    transitions = [(u, int(b), v) for u, b, v in automaton["transitions"]]
+    for p in range(max_prefix + 1):
+        for c in range(1, max_cycle + 1):
+            for pre in itertools.product("01", repeat=p):
+                for cyc in itertools.product("01", repeat=c):
+                    prefix, cycle = "".join(pre), "".join(cyc)
+                    if _is_run(transitions, automaton["start"], prefix, cycle) and \
+                            lasso_hides_unstable(A, C, prefix, cycle):
+                        return prefix, cycle
     return None

@@ -33,7 +33,9 @@ König's lemma), detectability and stabilizability by the lifted test of every a
 :data:`MAX_CHECKED_PERIOD`).  Why these suffice: :doc:`/explanation/actuation`.
 
 Documents of kind ``actuation_duration`` (detectability, stabilizability under the duration
-bound): :func:`check_actuation_duration_document` (its section below says what it checks).
+bound) and ``actuation_automaton`` (detectability under a DoS automaton):
+:func:`check_actuation_duration_document`, :func:`check_actuation_automaton_document` (their
+sections below say what they check).
 
 Layer: ``verify.certify``.
 
@@ -80,6 +82,8 @@ __all__ = [
     "check_actuation_duration_document",
     "pattern_unstable",
     "duration_cycle_problems",
+    "lasso_unstable",
+    "check_actuation_automaton_document",
 ]
 
 #: States (subspace, run) of one time layer the upper-bound check of a worst time may hold.
@@ -773,3 +777,104 @@ def _check_threshold(doc, A, M, mode, L, problems, notes) -> Fraction | None:
                                 f"(|R| = {size} > {len(R)}) is unstable")
                 return nu_star
     return nu_star
+
+
+# -- finite DoS automata (kind actuation_automaton) -------------------------------------------
+#
+# Documents of ``dosbench decide --mode detectability --automaton FILE``.  A *fails* verdict:
+# ``prefix · cycle^ω`` is a run of the (trimmed) automaton from its start, and the states
+# hidden by the prefix whose ``A^{|prefix|}``-image is hidden by the lifted cycle are not all in
+# the stable subspace (their ``A``-invariant closure is not Schur stable).  A *holds* verdict
+# with depth ``K``: the hidden current states ``Y`` (``Y_0 = Q^n``, ``A (Y ∩ ker C)`` received,
+# ``A Y`` lost) of every admissible prefix of length ``K`` lie in the stable subspace, so every
+# hidden trajectory decays (theorem 6 of :doc:`/explanation/actuation`).
+
+def _closure_unstable(A: flint.fmpq_mat, W: flint.fmpq_mat) -> bool:
+    """``span{A^i W}`` (columns of ``W``) is not inside the stable subspace of ``A``."""
+    n = A.nrows()
+    if W.ncols() == 0:
+        return False
+    K = W
+    for _ in range(n):
+        checkpoint({"stage": "certify actuation: Krylov closure"})
+        K = _columns(hstack([K, A * K]))
+    Kt = K.transpose()
+    return not is_schur_matrix((Kt * K).inv() * Kt * A * K)
+
+
+def lasso_unstable(A: flint.fmpq_mat, C: flint.fmpq_mat, prefix: str, cycle: str) -> bool:
+    """``prefix · cycle^ω`` hides a trajectory of ``(C, A)`` that does not decay.
+
+    >>> A, C = flint.fmpq_mat([[2, 0], [0, 1]]), flint.fmpq_mat([[1, 1]])
+    >>> lasso_unstable(A, C, "1", "0"), lasso_unstable(A, C, "", "1")
+    (True, False)
+    """
+    n, p, c = A.nrows(), len(prefix), len(cycle)
+    rows = [C * A ** t for t in range(p) if prefix[t] == "1"]
+    F = A ** c
+    for o in range(c):
+        if cycle[o] == "1":
+            R = C * A ** (p + o)
+            for _ in range(n):
+                rows.append(R)
+                R = R * F
+    W = nullspace(vstack(rows, cols=n)) if rows else identity(n)
+    return _closure_unstable(A, W)
+
+
+def check_actuation_automaton_document(doc: dict, *, notes: list[str] | None = None) -> list[str]:
+    """Problems with an ``actuation_automaton`` document (empty list = valid); see the section above."""
+    from verify.certify.automaton import _automaton, _infinite, _read
+    from verify.exact.subspaces import Subspace, kernel
+
+    notes = [] if notes is None else notes
+    from verify.schemas import validate
+
+    validate(doc, "decide-actuation-automaton")
+    A = exact_matrix(doc["A"], name="A", square=True)
+    n = A.nrows()
+    C = exact_matrix(doc["C"], name="C", cols=n)
+    start, succ = _automaton(doc["automaton"])
+    problems: list[str] = []
+    if doc["n"] != n or doc["outputs"] != C.nrows():
+        problems.append(f"n = {doc['n']!r}, outputs = {doc['outputs']!r} but A is {n}x{n} and C has "
+                        f"{C.nrows()} rows")
+    if doc["period"] != eigenvalue_ratio_period(A):
+        problems.append(f"period = {doc['period']!r} but the eigenvalue-ratio period of A is "
+                        f"{eigenvalue_ratio_period(A)}")
+    cert, depth = doc["certificate"], doc["depth"]
+    if doc["verdict"] == "not_detectable":
+        if cert is None or depth is not None:
+            problems.append("verdict not_detectable needs a certificate and depth null")
+            return problems
+        prefix, cycle = cert["prefix"], cert["cycle"]
+        if start not in succ or not _infinite(succ, _read(succ, {start}, prefix), cycle):
+            problems.append(f"certificate: {prefix!r} then {cycle!r} repeated is not a run of the "
+                            "automaton from its start")
+        elif not lasso_unstable(A, C, prefix, cycle):
+            problems.append(f"certificate: every trajectory hidden by {prefix!r} then {cycle!r} "
+                            "repeated decays")
+        return problems
+    if cert is not None or depth is None:
+        problems.append("verdict detectable needs a depth and no certificate")
+        return problems
+    kerC = kernel(C)
+    layer = {(Subspace.full(n).key, start): Subspace.full(n)} if start in succ else {}
+    for _ in range(depth):
+        nxt: dict = {}
+        for (_, q), Y in layer.items():
+            checkpoint({"stage": "certify actuation: automaton layers"})
+            for b, v in succ[q]:
+                Y2 = (Y & kerC).image(A) if b else Y.image(A)
+                nxt[(Y2.key, v)] = Y2
+        if len(nxt) > MAX_CHECKED_STATES:
+            notes.append(f"the detectable claim was not re-checked (more than {MAX_CHECKED_STATES} "
+                         "states in a layer)")
+            return problems
+        layer = nxt
+    for Y in layer.values():
+        if _closure_unstable(A, Y.basis_columns()):
+            problems.append(f"verdict detectable is wrong at depth {depth}: an admissible prefix of "
+                            "that length leaves a hidden state outside the stable subspace")
+            break
+    return problems

@@ -15,6 +15,7 @@ name                   document
 ``decide-actuation``   ``dosbench decide --mode reachability|controllability|... --json``
 ``decide-dual``        ``dosbench decide --mode reachability --duration|--automaton ... --json``
 ``decide-actuation-duration``  ``dosbench decide --mode detectability --duration ... --json``
+``decide-actuation-automaton``  ``dosbench decide --mode detectability --automaton ... --json``
 ``worst-time``         ``dosbench worst-time ... --json``
 ``reach-time``         ``dosbench worst-time --mode reachability|controllability ... --json``
 ``consecutive``        ``dosbench consecutive ... --json``
@@ -88,6 +89,7 @@ SCHEMAS: dict[str, str] = {
     "decide-actuation": "decide-actuation.json",
     "decide-dual": "decide-dual.json",
     "decide-actuation-duration": "decide-actuation-duration.json",
+    "decide-actuation-automaton": "decide-actuation-automaton.json",
     "worst-time": "worst-time.json",
     "reach-time": "reach-time.json",
     "consecutive": "consecutive.json",

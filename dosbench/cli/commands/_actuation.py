@@ -15,7 +15,8 @@ from dosbench.cli.commands._params import load_system_arg
 from verify.runtime.budget import time_limit
 from verify.runtime.errors import InputError
 
-__all__ = ["run_decide_actuation", "run_decide_dual", "run_decide_duration_actuation",
+__all__ = ["run_decide_actuation", "run_decide_automaton_detectability", "run_decide_dual",
+           "run_decide_duration_actuation",
            "run_worst_time_actuation", "system_matrix"]
 
 
@@ -64,6 +65,8 @@ def run_decide_dual(args) -> int:
     from verify.runtime.io import json_text, write_atomic
     from verify.systems.system import System
 
+    if args.mode == "detectability" and args.automaton is not None:
+        return run_decide_automaton_detectability(args)
     if args.mode not in ("reachability", "controllability"):
         return run_decide_duration_actuation(args)
     if getattr(args, "output", None):
@@ -133,7 +136,7 @@ def _describe_duration(doc: dict) -> str:
 def run_decide_duration_actuation(args) -> int:
     """``decide --mode detectability|stabilizability --duration PI,NU | --nu-d-threshold``:
     exact under the duration bound (theorem 5 of :doc:`/explanation/actuation`); the frequency
-    bound and automata are refused for these modes."""
+    bound, and automata for stabilizability, are refused."""
     from dosbench.cli.commands._common import decide_limits
     from verify.actuation.duration import actuation_duration_document
     from verify.dos.parameters import read_bound
@@ -153,6 +156,36 @@ def run_decide_duration_actuation(args) -> int:
     doc["seconds"] = round(time.perf_counter() - start, 6)
     emit_document(args, doc, _describe_duration)
     return 0 if doc["verdict"] is None or not doc["verdict"].startswith("not_") else 1
+
+
+def run_decide_automaton_detectability(args) -> int:
+    """``decide --mode detectability --automaton FILE``: exact (theorem 6 of
+    :doc:`/explanation/actuation`), the depth by which every admissible prefix leaves only
+    decaying hidden states, or a lasso certificate."""
+    from dosbench.cli.commands._common import decide_limits
+    from verify.actuation.automaton import automaton_detectability_document, detectability_automaton
+    from verify.worsttime.automaton import read_automaton
+
+    max_states, timeout = decide_limits(args)
+    start = time.perf_counter()
+    with time_limit(timeout, what="decide", stats=lambda: {"stage": "detectability, automaton"}):
+        aut = read_automaton(args.automaton)
+        system = load_system_arg(args)
+        result = detectability_automaton(system.A, system.C, aut, max_states=max_states)
+        doc = automaton_detectability_document(system.A, system.C, aut, result, system=system.name,
+                                               seconds=round(time.perf_counter() - start, 6))
+
+    def describe(d: dict) -> str:
+        lines = [f"{d['system']}: n = {d['n']}, mode detectability, automaton {args.automaton}, "
+                 f"period L = {d['period']}", f"  {d['verdict'].replace('_', ' ').upper()}"]
+        if d["certificate"] is not None:
+            lines.append(f"  certificate: sigma = '{d['certificate']['prefix']}' then "
+                         f"'{d['certificate']['cycle']}' repeated (1 = received), a run of the automaton")
+        lines.append(f"  reason: {d['reason']}")
+        return "\n".join(lines)
+
+    emit_document(args, doc, describe)
+    return 0 if result.holds else 1
 
 
 def run_decide_actuation(args, max_states: int, timeout: float | None) -> int:

@@ -48,7 +48,10 @@ A detectability or stabilizability document under the duration bound ('decide --
 detectability|stabilizability --duration PI,NU | --nu-d-threshold --json', key 'kind' =
 "actuation_duration") is checked by its witness residue set (the periodic pattern receiving
 there is unstable, nu* = 1 - |R|/L, and no larger set is), the loss pattern (admissible for
-PI,NU and unstable over one cycle) and the verdict against nu*.
+PI,NU and unstable over one cycle) and the verdict against nu*; under an automaton ('decide
+--mode detectability --automaton FILE --json', kind "actuation_automaton") by the lasso (a run
+of the automaton hiding a trajectory that does not decay) or, for detectable, by the layers of
+hidden states up to the stated depth.
 
 A family document (the output of 'dosbench decide FAMILY --json', recognised by its key
 'parameters') is checked by the family checker: its own schema, the generic answer at a
@@ -169,6 +172,12 @@ def run(args) -> int:
         if doc["duration"] is not None:
             claim += f", duration = {','.join(doc['duration'])}: {doc['verdict']}"
         print(f"{args.document}: {doc['mode']} claims verified ({doc.get('system')}, {claim})")
+        for note in notes:
+            print(f"  note: {note}")
+    elif valid and doc.get("kind") == "actuation_automaton":
+        claim = (f"detectable, every admissible prefix of length {doc['depth']} leaves only decaying "
+                 "hidden states" if doc["verdict"] == "detectable" else "not_detectable (lasso valid)")
+        print(f"{args.document}: detectability under the automaton verified ({doc.get('system')}, {claim})")
         for note in notes:
             print(f"  note: {note}")
     elif valid and doc.get("kind") == "actuation_worst_time":

@@ -84,8 +84,8 @@ def add_arguments(parser) -> None:
                         help="observability (default) or reconstructability of (C, A) under sensor "
                              "losses; reachability, controllability (to zero) or stabilizability "
                              "of (A, B) under lost control packets (the system needs B); "
-                             "detectability of (C, A); --automaton only with reachability and "
-                             "controllability (decided on the dual (A^-T, B^T))")
+                             "detectability of (C, A); --automaton with every mode but "
+                             "stabilizability")
     parser.add_argument("--max-states", "--budget", dest="max_states", metavar="STATES",
                         default=str(DEFAULT_MAX_STATES),
                         help=f"search states of the whole run, max_varpi binary search included "

@@ -15,7 +15,8 @@ from verify.runtime.errors import DocumentError
 from verify.runtime.io import parse_json
 from verify.schemas import SCHEMAS, load_schema, schema_errors, validate
 
-NAMES = ("decide-actuation", "decide-dual", "decide-actuation-duration", "reach-time", "obsv", "structure", "structure-family",
+NAMES = ("decide-actuation", "decide-dual", "decide-actuation-duration", "decide-actuation-automaton",
+         "reach-time", "obsv", "structure", "structure-family",
          "certify", "thresholds", "simulate", "check", "systems", "system", "vandermonde", "jsr",
          "budget", "stability", "stability-frontier")
 
@@ -46,6 +47,7 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
                                   '[2, "a", 0], [0, "b", 1], [1, "b", 2]]}}')
     (tmp / "jordan.json").write_text('{"modes": {"a": [["0.9", "0.5"], ["0", "0.9"]]}}')
     _run("jsr", str(tmp / "ajpr.json"), "-o", str(tmp / "jsr.json"), code=1)
+    (tmp / "v1.json").write_text('{"states": [0, 1], "start": 0, "transitions": [[0, 1, 0], [0, 0, 1], [1, 1, 0]]}')
     docs = {
         "decide-actuation": [
             _json("decide", "circulant4", "--mode", "reachability", "--varpi", "1", "--json", code=1),
@@ -58,6 +60,11 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
         "decide-actuation-duration": [
             _json("decide", "circulant4", "--mode", "stabilizability", "--duration", "0,1/2", "--json", code=1),
             _json("decide", "circulant4", "--mode", "detectability", "--nu-d-threshold", "--json", code=0)],
+        "decide-actuation-automaton": [
+            _json("decide", "circulant4", "--mode", "detectability", "--automaton", str(tmp / "v1.json"),
+                  "--json", code=1),
+            _json("decide", "batch_reactor", "--mode", "detectability", "--automaton", str(tmp / "v1.json"),
+                  "--json", code=0)],
         "reach-time": [
             _json("worst-time", "circulant4", "--mode", "reachability", "--varpi", "0", "--json", code=0),
             _json("worst-time", "circulant4", "--mode", "controllability", "--varpi", "1", "--json", code=1),
