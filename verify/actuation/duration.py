@@ -17,8 +17,8 @@ largest (the cycle lemma), is admissible even for ``Π_d = 0`` and is the certif
 
 The duration model is not shift-invariant (a suffix may spend credit saved before it), so the
 compactness proof of theorem 4 does not carry over; the proof here is by densities.  The
-frequency bound and the automata are not decided for these two modes (``dosbench decide``
-refuses them).
+frequency bound is not decided for these two modes (``dosbench decide`` refuses it); automata:
+:mod:`verify.actuation.automaton` (detectability).
 
 Layer: ``verify.actuation``, above :mod:`verify.actuation.decide` (the prepared pair and its
 unstable-residue search) and :mod:`verify.exact.numbers` (flint only).
