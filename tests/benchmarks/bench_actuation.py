@@ -6,7 +6,9 @@ reachability, controllability, stabilizability (on ``(A, B)``) and detectability
 ``(C, A)``) beside ``verify.decision.decide.decide`` (observability of ``(C, A)``) on the same
 plant and ``ϖ``, as ratios of medians (target: at most 1.5); every call starts cold (the
 decision caches are cleared), after one warm-up round over all plants (the shared caches of
-the cyclotomic tests).  Then ring consensus ``n = 32, 64`` (``--ring N``: up to 512)
+the cyclotomic tests).  Then, on the same plants, the duration-bound thresholds: detectability's
+and stabilizability's ``ν*`` (:mod:`verify.actuation.duration`) beside the sensor channel's
+``ν_d*`` (:func:`verify.worsttime.duration.nu_d_threshold`), as ratios of medians.  Then ring consensus ``n = 32, 64`` (``--ring N``: up to 512)
 ``max_varpi``: controllability of ``(A, B)`` beside observability of ``(C, A)``.
 
 Run ``python tests/benchmarks/bench_actuation.py [--json] [--plants K] [--seed S] [--ring N ...]``.
@@ -30,6 +32,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_decide import random_cycle_plant  # noqa: E402
 from verify.actuation.decide import decide_actuation, max_varpi_actuation  # noqa: E402
+from verify.actuation.duration import actuation_nu_d_threshold  # noqa: E402
+from verify.worsttime.duration import nu_d_threshold  # noqa: E402
 from verify.decision.decide import _prepared_from_key, decide, max_varpi  # noqa: E402
 from verify.systems.examples import ring_consensus  # noqa: E402
 
@@ -70,6 +74,30 @@ def plants_table(count: int, seed: int) -> dict:
             for m, t in times.items()}
 
 
+def threshold_table(count: int, seed: int) -> dict:
+    rng = random.Random(seed)
+    cases = []
+    for _ in range(count):
+        n = rng.randint(2, 10)
+        A, C = random_cycle_plant(rng, n)
+        rng.randint(0, 3)                 # the varpi draw of plants_table: the same plants
+        cases.append((A, C))
+    times = {"observability": [], "detectability": [], "stabilizability": []}
+    for rnd in range(2):
+        for A, C in cases:
+            runs = {"observability": lambda: nu_d_threshold(A, C),
+                    "detectability": lambda: actuation_nu_d_threshold(A, C, "detectability"),
+                    "stabilizability": lambda: actuation_nu_d_threshold(A, C.transpose(), "stabilizability")}
+            for mode, fn in runs.items():
+                t = _cold(fn)
+                if rnd:
+                    times[mode].append(t)
+    base = statistics.median(times["observability"])
+    return {m: {"median_ms": round(1e3 * statistics.median(t), 3),
+                "ratio_to_observability": round(statistics.median(t) / base, 3)}
+            for m, t in times.items()}
+
+
 def ring_table(sizes) -> list[dict]:
     rows = []
     for n in sizes:
@@ -89,12 +117,16 @@ def main(argv=None) -> int:
     parser.add_argument("--ring", type=int, nargs="*", default=[32, 64])
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
-    result = {"plants": plants_table(args.plants, args.seed), "rings": ring_table(args.ring)}
+    result = {"plants": plants_table(args.plants, args.seed),
+              "thresholds": threshold_table(args.plants, args.seed), "rings": ring_table(args.ring)}
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
     print(f"{'mode':18} {'median ms':>10} {'ratio to observability':>24}")
     for mode, row in result["plants"].items():
+        print(f"{mode:18} {row['median_ms']:>10} {row['ratio_to_observability']:>24}")
+    print(f"\n{'duration threshold':18} {'median ms':>10} {'ratio to observability':>24}")
+    for mode, row in result["thresholds"].items():
         print(f"{mode:18} {row['median_ms']:>10} {row['ratio_to_observability']:>24}")
     print(f"\n{'ring n':>6} {'observability s':>16} {'controllability s':>18} {'ratio':>7}")
     for row in result["rings"]:

@@ -111,7 +111,7 @@ def detectability_automaton(A: Any, C: Any, aut: Automaton, *,
     aut : verify.worsttime.automaton.Automaton
         Trimmed; ``1`` received, ``0`` lost.
     max_states : int, optional
-        Search states before :class:`BudgetExhausted`.
+        Search states before :class:`verify.runtime.errors.BudgetExhausted`.
 
     Returns
     -------
