@@ -26,6 +26,8 @@ def run(*argv: str) -> tuple[int, str, str]:
     (("circulant4", "--mode", "stabilizability", "--duration", "0,1/2"), 1, "not_stabilizable", "1/4"),
     (("batch_reactor", "--mode", "stabilizability", "--duration", "3,99/100"), 0, "stabilizable", "1"),
     (("batch_reactor", "--mode", "detectability", "--nu-d-threshold"), 0, None, "1"),
+    (("circulant4", "--mode", "detectability", "--duration", "0,1/2", "--frequency", "0,1/2"), 1,
+     "not_detectable", "1/4"),
 ])
 def test_exit_codes_documents_and_certify(tmp_path, argv, code, verdict, nu):
     path = tmp_path / "doc.json"
@@ -52,8 +54,8 @@ def test_text_output_names_the_threshold_and_the_certificate():
 
 @pytest.mark.parametrize("argv, match", [
     (("circulant4", "--mode", "detectability", "--nu-d-threshold", "--frequency", "1,1/3"), "--frequency"),
-    (("circulant4", "--mode", "stabilizability", "--duration", "1,1/2", "--frequency", "1,1/3"),
-     "--frequency"),
+    (("circulant4", "--mode", "detectability", "--duration", "0,1/2", "--frequency", "0,1/10"),
+     "not decided exactly"),
     (("circulant4", "--mode", "detectability", "--duration", "1,3/2"), "nu_d must lie in"),
     (("circulant4", "--mode", "detectability", "--duration", "1"), "--duration"),
     (("NOB", "--mode", "stabilizability", "--duration", "1,1/2"), "needs B"),

@@ -27,7 +27,7 @@ FILES = {
 
 CASES = [
     (["decide", "circulant4", "--mode", "reachability", "--varpi", "x"], "--varpi"),
-    (["decide", "circulant4", "--mode", "detectability", "--duration", "2,1/2", "--frequency", "1,1/3"],
+    (["decide", "circulant4", "--mode", "detectability", "--nu-d-threshold", "--frequency", "1,1/3"],
      "detectability"),
     (["decide", "circulant4", "--mode", "stabilizability", "--automaton", "u.graphml"], "stabilizability"),
     (["decide", "circulant4", "--mode", "controllability", "--automaton", "u.graphml"], "undirected"),

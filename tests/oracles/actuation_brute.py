@@ -230,32 +230,41 @@ def brute_unstable_cycle(A, M, varpi: int, mode: str, max_period: int) -> str | 
     return None
 
 
-def duration_admissible_cycles(Pi_d, nu_d, max_period: int):
-    """Every word ``w`` of length ``1..max_period`` with ``w^ω`` admissible under the duration bound."""
+def duration_admissible_cycles(Pi_d, nu_d, max_period: int, frequency=None):
+    """Every word ``w`` of length ``1..max_period`` with ``w^ω`` admissible under the duration
+    bound (and the frequency bound ``(Π_f, ν_f)`` when given: DoS intervals counted literally)."""
     Pi, nu = Fraction(Pi_d), Fraction(nu_d)
     for length in range(1, max_period + 1):
         for bits in itertools.product("01", repeat=length):
             w = "".join(bits)
             if Fraction(w.count("0"), length) > nu:
                 continue
-            lost, ok = 0, True
-            for k, bit in enumerate(w + w, start=1):
+            if frequency is not None:
+                starts = sum(1 for t in range(length) if w[t] == "0" and w[t - 1] == "1")
+                if Fraction(starts, length) > Fraction(frequency[1]):
+                    continue
+            lost, bursts, ok = 0, 0, True
+            word = w + w + w[:1]
+            for k, bit in enumerate(word, start=1):
                 lost += bit == "0"
-                if lost > Pi + nu * k:
+                bursts += bit == "0" and (k == 1 or word[k - 2] == "1")
+                if lost > Pi + nu * k or (frequency is not None and
+                                          bursts > Fraction(frequency[0]) + Fraction(frequency[1]) * k):
                     ok = False
                     break
             if ok:
                 yield w
 
 
-def brute_unstable_duration_cycle(A, M, Pi_d, nu_d, mode: str, max_period: int) -> str | None:
+def brute_unstable_duration_cycle(A, M, Pi_d, nu_d, mode: str, max_period: int,
+                                  frequency=None) -> str | None:
     """The first duration-admissible cycle (from time 0) defeating detectability / stabilizability."""
     A = exact_matrix(A, name="A", square=True)
     if mode == "detectability":
         M = exact_matrix(M, name="C", cols=A.nrows())
     else:
         M = exact_matrix(M, name="B", rows=A.nrows())
-    for cycle in duration_admissible_cycles(Pi_d, nu_d, max_period):
+    for cycle in duration_admissible_cycles(Pi_d, nu_d, max_period, frequency):
         if _unstable_under(A, M, cycle, mode):
             return cycle
     return None

@@ -16,9 +16,9 @@ largest (the cycle lemma), is admissible even for ``Π_d = 0`` and is the certif
 (``unstable_cycle``, checked by :mod:`verify.certify.actuation`).
 
 The duration model is not shift-invariant (a suffix may spend credit saved before it), so the
-compactness proof of theorem 4 does not carry over; the proof here is by densities.  The
-frequency bound is not decided for these two modes (``dosbench decide`` refuses it); automata:
-:mod:`verify.actuation.automaton` (detectability).
+compactness proof of theorem 4 does not carry over; the proof here is by densities.  With the
+frequency bound too, a case is decided when the duration bound alone proves it or a periodic
+pattern satisfies both bounds, else refused; automata: :mod:`verify.actuation.automaton`.
 
 Layer: ``verify.actuation``, above :mod:`verify.actuation.decide` (the prepared pair and its
 unstable-residue search) and :mod:`verify.exact.numbers` (flint only).
@@ -49,7 +49,8 @@ from typing import Any
 
 from verify.actuation.decide import (VERDICTS, ActuationCertificate, _cycle_of, _matrices,
                                      _prepare, _Prepared, validate_actuation_mode)
-from verify.dos.parameters import check_duration
+from verify.dos.models import DosConstraints
+from verify.dos.parameters import check_duration, check_frequency
 from verify.exact.matrices import matrix_to_strings
 from verify.exact.numbers import format_rational
 from verify.runtime.budget import checkpoint
@@ -110,6 +111,7 @@ class ActuationDurationDecision:
     threshold: ActuationThreshold
     certificate: ActuationCertificate | None
     reason: str
+    frequency: tuple[Fraction, Fraction] | None = None
 
     @property
     def holds(self) -> bool:
@@ -233,11 +235,52 @@ def _duration_mode(mode: Any) -> str:
     return mode
 
 
+def _periodic_candidates(p: _Prepared, nu_d: Fraction):
+    """Cycles (from time 0) of every unstable ``R ∋ 0`` with loss fraction ``<= ν_d``, every
+    rotation, largest ``R`` first; the all-lost cycle when ``ν_d = 1``."""
+    s = p.unstable_search
+    L = s.L
+    found: list[tuple[int, ...]] = []
+
+    def walk(R: tuple[int, ...], V) -> None:
+        checkpoint({"stage": "actuation: unstable residue sets", "period": L})
+        if 1 - Fraction(len(R), L) <= nu_d:
+            found.append(R)
+        for b in range(R[-1] + 1, L):
+            W = V & s.U(b)
+            if s.unstable(W):
+                walk(R + (b,), W)
+
+    if s.unstable(s.N):
+        walk((0,), s.N)
+    seen = set()
+    for R in sorted(found, key=len, reverse=True):
+        if p.mode == "stabilizability":
+            R = tuple(sorted((-a) % L for a in R))
+        cycle = _cycle_of(list(R), L)
+        for r in range(len(cycle)):
+            word = cycle[r:] + cycle[:r]
+            if word not in seen:
+                seen.add(word)
+                yield word
+    if nu_d == 1 and s.unstable(s.whole):
+        yield "0"
+
+
+#: Largest period whose unstable residue sets are enumerated with a frequency bound.
+MAX_FREQUENCY_PERIOD = 12
+
+
 def decide_actuation_duration(A: Any, M: Any, Pi_d: Any, nu_d: Any,
-                              mode: str = "detectability") -> ActuationDurationDecision:
+                              mode: str = "detectability", *,
+                              frequency: Any = None) -> ActuationDurationDecision:
     """Detectability of ``(C, A)`` or stabilizability of ``(A, B)`` under ``Φ_d(k) <= Π_d + ν_d k``.
 
-    Exact (theorem 5 of the module docstring); the verdict does not depend on ``Π_d``.
+    Exact (theorem 5 of the module docstring); the verdict does not depend on ``Π_d``.  With
+    ``frequency = (Π_f, ν_f)`` as well (``assump:freq``, both bounds): it holds when it holds
+    under the duration bound alone (fewer patterns), and fails with the first periodic pattern
+    of an unstable residue set that satisfies both bounds; when neither happens the case is
+    not decided and :class:`InputError` says so (never a guess).
 
     Returns
     -------
@@ -248,7 +291,7 @@ def decide_actuation_duration(A: Any, M: Any, Pi_d: Any, nu_d: Any,
     Raises
     ------
     InputError
-        Bad matrices, bound or mode.
+        Bad matrices, bound or mode; or, with ``frequency``, a case this method cannot decide.
 
     See Also
     --------
@@ -263,14 +306,19 @@ def decide_actuation_duration(A: Any, M: Any, Pi_d: Any, nu_d: Any,
     ('not_stabilizable', '0')
     >>> decide_actuation_duration([[2, 0], [0, 3]], [[1], [1]], 5, "9/10", "stabilizability").verdict
     'stabilizable'
+    >>> decide_actuation_duration([[0, 2], [2, 0]], [[1, 0]], 0, "1/2", frequency=(0, "1/2")).certificate.cycle
+    '10'
     """
     mode = _duration_mode(mode)
     A, M = _matrices(A, M, mode)
     Pi_d, nu_d = check_duration(Pi_d, nu_d)
+    if frequency is not None:
+        frequency = check_frequency(*frequency)
     p = _prepare(A, M, mode)
     th = _threshold(p)
     holds, fails = VERDICTS[mode]
-    common = dict(mode=mode, duration=(Pi_d, nu_d), n=A.nrows(), invertible=p.F.m == 0, threshold=th)
+    common = dict(mode=mode, duration=(Pi_d, nu_d), n=A.nrows(), invertible=p.F.m == 0, threshold=th,
+                  frequency=frequency)
     pair = "(C, A)" if mode == "detectability" else "the dual (B^T, A^-T)"
     if th.value is None:
         why = "A is nilpotent" if p.F.r == 0 else "A is Schur stable"
@@ -282,6 +330,8 @@ def decide_actuation_duration(A: Any, M: Any, Pi_d: Any, nu_d: Any,
             f"{pair}: L = {th.period}, every residue set R with G restricted to V_R not Schur "
             f"stable has 1 - |R|/L >= nu* = {nu_star} > nu_d = {format_rational(nu_d)}: a "
             "non-decaying hidden trajectory needs a loss fraction >= nu* (for every Pi_d)"), **common)
+    if frequency is not None:
+        return _with_frequency(p, th, (Pi_d, nu_d), frequency, common, pair)
     if th.witness_residues:
         cycle = least_excess_rotation(_cycle_of(list(th.witness_residues), th.period), nu_d)
     else:
@@ -294,8 +344,33 @@ def decide_actuation_duration(A: Any, M: Any, Pi_d: Any, nu_d: Any,
         "admissible for every Pi_d"), **common)
 
 
+def _with_frequency(p: _Prepared, th: ActuationThreshold, duration, frequency, common: dict,
+                    pair: str) -> ActuationDurationDecision:
+    """``ν_d >= ν*`` and a frequency bound: a periodic pattern admissible under both, or refuse."""
+    if th.period > MAX_FREQUENCY_PERIOD:
+        raise InputError(f"mode {p.mode} under --duration and --frequency is not decided exactly for "
+                         f"period L = {th.period} > {MAX_FREQUENCY_PERIOD} (nu_d >= nu* = "
+                         f"{format_rational(th.value)}, so the duration bound alone does not decide it)")
+    model = DosConstraints(duration=duration, frequency=frequency)
+    for cycle in _periodic_candidates(p, duration[1]):
+        # both counts grow by a fixed amount per period after time 0, so two periods and one
+        # step decide admissibility of cycle^ω once the densities are within the bounds
+        c = len(cycle)
+        bursts = sum(1 for t in range(c) if cycle[t] == "0" and cycle[t - 1] == "1")
+        if Fraction(bursts, c) <= frequency[1] and model.admits(cycle * 2 + cycle[:1]):
+            return ActuationDurationDecision(VERDICTS[p.mode][1], certificate=ActuationCertificate(
+                "unstable_cycle", "", cycle), reason=(
+                f"{pair}: L = {th.period}, the periodic pattern {cycle!r} of an unstable residue set "
+                "satisfies both the duration and the frequency bound"), **common)
+    raise InputError(f"mode {p.mode} under --duration and --frequency is not decided exactly here: "
+                     f"nu_d >= nu* = {format_rational(th.value)} (the duration bound alone does not "
+                     "prove it) and no periodic pattern of period L of an unstable residue set satisfies "
+                     "both bounds")
+
+
 def actuation_duration_document(A: Any, M: Any, mode: str, *, duration: Any = None,
-                                system: str | None = None, seconds: float | None = None) -> dict:
+                                frequency: Any = None, system: str | None = None,
+                                seconds: float | None = None) -> dict:
     """The JSON document of ``dosbench decide --mode MODE --duration PI,NU | --nu-d-threshold``
     (schema ``decide-actuation-duration``; ``duration=None``: the threshold only, verdict null).
 
@@ -309,10 +384,10 @@ def actuation_duration_document(A: Any, M: Any, mode: str, *, duration: Any = No
         p = _prepare(A, M, mode)
         th, verdict, cert, reason, invertible = _threshold(p), None, None, None, p.F.m == 0
     else:
-        d = decide_actuation_duration(A, M, duration[0], duration[1], mode)
+        d = decide_actuation_duration(A, M, duration[0], duration[1], mode, frequency=frequency)
         th, verdict, cert, reason, invertible = (d.threshold, d.verdict, d.certificate, d.reason,
                                                  d.invertible)
-        duration = d.duration
+        duration, frequency = d.duration, d.frequency
     if reason is None:
         reason = ("the property holds under every loss pattern (A is Schur stable or nilpotent)"
                   if th.value is None else
@@ -327,6 +402,8 @@ def actuation_duration_document(A: Any, M: Any, mode: str, *, duration: Any = No
         "mode": mode,
         "duration": None if duration is None else [format_rational(duration[0]),
                                                    format_rational(duration[1])],
+        "frequency": None if frequency is None else [format_rational(frequency[0]),
+                                                     format_rational(frequency[1])],
         "verdict": verdict,
         **th.to_dict(),
         "certificate": None if cert is None else cert.to_dict(),

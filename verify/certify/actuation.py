@@ -82,6 +82,7 @@ __all__ = [
     "check_actuation_duration_document",
     "pattern_unstable",
     "duration_cycle_problems",
+    "frequency_cycle_problems",
     "lasso_unstable",
     "check_actuation_automaton_document",
 ]
@@ -634,8 +635,9 @@ def check_dual_document(doc: dict, inner_check, *, notes: list[str] | None = Non
 # not Schur stable), ``ν* = 1 - |R|/L``, and no ``R' ∋ 0`` with ``|R'| > |R|`` is unstable (all
 # enumerated when ``L <= MAX_CHECKED_PERIOD``; rotations need no check).  A *fails* verdict: the
 # cycle is admissible for ``(Π_d, ν_d)`` (``Φ_d`` on two periods, loss fraction ``<= ν_d``) and
-# unstable, and ``ν_d >= ν*``; a *holds* verdict: ``ν_d < ν*`` (theorem 5 of
-# :doc:`/explanation/actuation` once the threshold is checked).
+# for the frequency bound when the document has one, unstable, and ``ν_d >= ν*``; a *holds*
+# verdict: ``ν_d < ν*`` (theorem 5 of :doc:`/explanation/actuation` once the threshold is checked;
+# a frequency bound only removes patterns).
 
 def pattern_unstable(A: flint.fmpq_mat, M: flint.fmpq_mat, cycle: str, mode: str) -> bool:
     """``cycle^ω`` (from time 0) defeats detectability / stabilizability (lifted test).
@@ -669,6 +671,30 @@ def duration_cycle_problems(cycle: Any, Pi_d: Fraction, nu_d: Fraction) -> list[
         if lost > Pi_d + nu_d * k:
             return [f"the pattern loses {lost} > Pi_d + nu_d k = {format_rational(Pi_d + nu_d * k)} "
                     f"packets on [0, {k})"]
+    return []
+
+
+def frequency_cycle_problems(cycle: str, Pi_f: Fraction, nu_f: Fraction) -> list[str]:
+    """Why ``cycle^ω`` is not admissible under ``Φ_f(k) <= Π_f + ν_f k`` (empty: admissible).
+
+    ``Φ_f(k)`` counts the DoS intervals (maximal runs of losses) starting on ``[0, k)``; after
+    time 0 each period starts the same number ``b`` of them, so the bound holds for every ``k``
+    iff ``b <= ν_f |cycle|`` and it holds for ``k <= 2 |cycle| + 1``.
+
+    >>> frequency_cycle_problems("10", Fraction(0), Fraction(1, 2)), frequency_cycle_problems("0", Fraction(0), Fraction(1, 2))
+    ([], ['the pattern starts 1 DoS interval(s) on [0, 1), more than Pi_f + nu_f k = 1/2'])
+    """
+    c = len(cycle)
+    bursts = sum(1 for t in range(c) if cycle[t] == "0" and cycle[t - 1] == "1")
+    if Fraction(bursts, c) > nu_f:
+        return [f"the cycle starts {bursts} DoS interval(s) per {c} steps, more than nu_f = "
+                f"{format_rational(nu_f)}"]
+    word, count = cycle * 2 + cycle[:1], 0
+    for k in range(1, len(word) + 1):
+        count += word[k - 1] == "0" and (k == 1 or word[k - 2] == "1")
+        if count > Pi_f + nu_f * k:
+            return [f"the pattern starts {count} DoS interval(s) on [0, {k}), more than "
+                    f"Pi_f + nu_f k = {format_rational(Pi_f + nu_f * k)}"]
     return []
 
 
@@ -712,9 +738,16 @@ def check_actuation_duration_document(doc: dict, *, notes: list[str] | None = No
     holds_word, fails_word = _WORDS[mode]
     verdict, cert = doc["verdict"], doc["certificate"]
     if doc["duration"] is None:
-        if verdict is not None or cert is not None:
-            problems.append("a threshold document (duration null) has no verdict and no certificate")
+        if verdict is not None or cert is not None or doc["frequency"] is not None:
+            problems.append("a threshold document (duration null) has no verdict, no certificate "
+                            "and no frequency bound")
         return problems
+    frequency = None
+    if doc["frequency"] is not None:
+        frequency = tuple(parse_rational(x, "frequency") for x in doc["frequency"])
+        if not (frequency[0] >= 0 and 0 <= frequency[1] <= Fraction(1, 2)):
+            problems.append(f"frequency {doc['frequency']} is out of range (Pi_f >= 0, 0 <= nu_f <= 1/2)")
+            return problems
     Pi_d, nu_d = (parse_rational(x, "duration") for x in doc["duration"])
     if not (0 <= nu_d <= 1 and Pi_d >= 0):
         problems.append(f"duration {doc['duration']} is out of range (Pi_d >= 0, 0 <= nu_d <= 1)")
@@ -736,6 +769,8 @@ def check_actuation_duration_document(doc: dict, *, notes: list[str] | None = No
             problems.append("certificate: expected kind unstable_cycle, an empty prefix and w null")
         else:
             found = duration_cycle_problems(cert["cycle"], Pi_d, nu_d)
+            if not found and frequency is not None:
+                found = frequency_cycle_problems(cert["cycle"], *frequency)
             if not found and not pattern_unstable(A, M, cert["cycle"], mode):
                 found = [f"under sigma = ({cert['cycle']})^w every hidden trajectory decays"
                          if mode == "detectability" else

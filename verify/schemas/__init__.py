@@ -14,8 +14,6 @@ name                   document
 ``decide-automaton``   ``dosbench decide --automaton FILE --json``
 ``decide-actuation``   ``dosbench decide --mode reachability|controllability|... --json``
 ``decide-dual``        ``dosbench decide --mode reachability --duration|--automaton ... --json``
-``decide-actuation-duration``  ``dosbench decide --mode detectability --duration ... --json``
-``decide-actuation-automaton``  ``dosbench decide --mode detectability --automaton ... --json``
 ``worst-time``         ``dosbench worst-time ... --json``
 ``reach-time``         ``dosbench worst-time --mode reachability|controllability ... --json``
 ``consecutive``        ``dosbench consecutive ... --json``
@@ -35,6 +33,10 @@ name                   document
 ``jsr``                ``dosbench jsr FILE --json`` (a certified interval on the CJSR)
 ``budget``             any ``--json`` on exit 3: ``{"error", "budget_exhausted": true, ...}``
 =====================  ================================================================
+
+Two more: ``decide-actuation-duration`` (``dosbench decide --mode detectability|stabilizability
+--duration ... | --nu-d-threshold --json``) and ``decide-actuation-automaton`` (``dosbench decide
+--mode detectability --automaton FILE --json``).
 
 ``common.json`` holds the shared definitions (exact numbers, matrices, certificates).  Every
 property has a ``description`` (the documentation's reference renders them).  A schema

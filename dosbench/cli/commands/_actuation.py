@@ -123,36 +123,42 @@ def _describe_duration(doc: dict) -> str:
         lines.append(f"  exact: {doc['mode']} under the duration bound, for every Pi_d, iff "
                      f"nu_d < nu* = {nu} (R = {doc['witness_residues']})")
     if doc["duration"] is not None:
-        lines.append(f"  duration = {','.join(doc['duration'])}: "
+        both = "" if doc["frequency"] is None else f", frequency = {','.join(doc['frequency'])}"
+        lines.append(f"  duration = {','.join(doc['duration'])}{both}: "
                      f"{doc['verdict'].replace('_', ' ').upper()}")
     cert = doc["certificate"]
     if cert is not None:
+        where = "for every Pi_d" if doc["frequency"] is None else "under both bounds"
         lines.append(f"  certificate ({cert['kind']}): sigma = '{cert['cycle']}' repeated from "
-                     "time 0 (1 = received), admissible for every Pi_d")
+                     f"time 0 (1 = received), admissible {where}")
     lines.append(f"  reason: {doc['reason']}")
     return "\n".join(lines)
 
 
 def run_decide_duration_actuation(args) -> int:
-    """``decide --mode detectability|stabilizability --duration PI,NU | --nu-d-threshold``:
-    exact under the duration bound (theorem 5 of :doc:`/explanation/actuation`); the frequency
-    bound, and automata for stabilizability, are refused."""
+    """``decide --mode detectability|stabilizability --duration PI,NU [--frequency PI_F,NU_F] |
+    --nu-d-threshold``: exact under the duration bound (theorem 5 of
+    :doc:`/explanation/actuation`); with both bounds, decided when the duration bound alone
+    proves it or a periodic pattern satisfies both, else refused; automata for stabilizability
+    are refused."""
     from dosbench.cli.commands._common import decide_limits
     from verify.actuation.duration import actuation_duration_document
     from verify.dos.parameters import read_bound
 
-    if args.automaton is not None or args.frequency is not None:
-        what = "--automaton" if args.automaton is not None else "--frequency"
+    if args.automaton is not None or (args.frequency is not None and args.duration is None):
+        what = "--automaton" if args.automaton is not None else "--frequency with --nu-d-threshold"
         raise InputError(f"mode {args.mode} is not decided under {what} (no exact method for it "
-                         "yet); use --duration, --nu-d-threshold, --varpi or --max-varpi")
+                         "yet); use --duration (with or without --frequency), --nu-d-threshold, "
+                         "--varpi or --max-varpi")
     duration = read_bound("duration", args.duration, "argument --duration", text=True)
+    frequency = read_bound("frequency", args.frequency, "argument --frequency", text=True)
     _, timeout = decide_limits(args)        # -o FILE checked writable before any work
     start = time.perf_counter()
     with time_limit(timeout, what="decide", stats=lambda: {"stage": f"mode {args.mode}, duration"}):
         system = load_system_arg(args)
         M = system_matrix(system, args.mode)
         doc = actuation_duration_document(system.A, M, args.mode, duration=duration,
-                                          system=system.name)
+                                          frequency=frequency, system=system.name)
     doc["seconds"] = round(time.perf_counter() - start, 6)
     emit_document(args, doc, _describe_duration)
     return 0 if doc["verdict"] is None or not doc["verdict"].startswith("not_") else 1

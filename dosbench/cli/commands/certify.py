@@ -47,8 +47,8 @@ admissible prefix of that length has reached), or the certificate of an infinite
 A detectability or stabilizability document under the duration bound ('decide --mode
 detectability|stabilizability --duration PI,NU | --nu-d-threshold --json', key 'kind' =
 "actuation_duration") is checked by its witness residue set (the periodic pattern receiving
-there is unstable, nu* = 1 - |R|/L, and no larger set is), the loss pattern (admissible for
-PI,NU and unstable over one cycle) and the verdict against nu*; under an automaton ('decide
+there is unstable, nu* = 1 - (size of R)/L, and no larger set is), the loss pattern (admissible for
+PI,NU and any frequency bound, unstable over one cycle) and the verdict against nu*; under an automaton ('decide
 --mode detectability --automaton FILE --json', kind "actuation_automaton") by the lasso (a run
 of the automaton hiding a trajectory that does not decay) or, for detectable, by the layers of
 hidden states up to the stated depth.
@@ -170,7 +170,8 @@ def run(args) -> int:
     elif valid and doc.get("kind") == "actuation_duration":
         claim = f"nu* = {doc['nu_d_threshold'] or 'none (holds under every pattern)'}"
         if doc["duration"] is not None:
-            claim += f", duration = {','.join(doc['duration'])}: {doc['verdict']}"
+            both = "" if doc["frequency"] is None else f", frequency = {','.join(doc['frequency'])}"
+            claim += f", duration = {','.join(doc['duration'])}{both}: {doc['verdict']}"
         print(f"{args.document}: {doc['mode']} claims verified ({doc.get('system')}, {claim})")
         for note in notes:
             print(f"  note: {note}")

@@ -47,6 +47,27 @@ def test_duration_verdict_agrees_with_the_periodic_brute_force(plant, Pi_d, nu_d
         assert brute_unstable_duration_cycle(A, M, Pi_d, nu_d, mode, len(cycle)) is not None
 
 
+@given(actuated_plants(), st.sampled_from(NUS[1:]), st.integers(0, 1),
+       st.sampled_from([Fraction(1, 10), Fraction(1, 4), Fraction(1, 2)]), st.sampled_from(MODES))
+def test_with_a_frequency_bound_decided_cases_agree_with_the_brute_force(plant, nu_d, Pi_f, nu_f, mode):
+    A, M = _matrix(plant, mode)
+    L = eigenvalue_ratio_period(A)
+    assume(L <= 4)
+    try:
+        d = decide_actuation_duration(A, M, 0, nu_d, mode, frequency=(Pi_f, nu_f))
+    except InputError as exc:
+        assert "not decided exactly" in str(exc)
+        assert not decide_actuation_duration(A, M, 0, nu_d, mode).holds
+        return
+    found = brute_unstable_duration_cycle(A, M, 0, nu_d, mode, max(L, 4), (Pi_f, nu_f))
+    if d.holds:
+        assert found is None, f"oracle found the defeating cycle {found}"
+    else:
+        cycle = d.certificate.cycle
+        assert DosConstraints(duration=(0, nu_d), frequency=(Pi_f, nu_f)).admits(cycle * 4)
+        assert brute_unstable_duration_cycle(A, M, 0, nu_d, mode, len(cycle), (Pi_f, nu_f))
+
+
 @settings(max_examples=15)
 @given(actuated_plants(), st.sampled_from(MODES))
 def test_the_threshold_separates_and_does_not_depend_on_pi_d(plant, mode):
@@ -111,7 +132,9 @@ def documents():
             "holds": actuation_duration_document(c4.A, c4.C, "detectability", duration=(5, "1/5")),
             "threshold": actuation_duration_document(c4.A, c4.C, "detectability"),
             "stable": actuation_duration_document([["1/2", 1], [0, "-1/3"]], [[0, 0]], "detectability",
-                                                  duration=(1, 1))}
+                                                  duration=(1, 1)),
+            "both": actuation_duration_document(c4.A, c4.C, "detectability", duration=(0, "1/2"),
+                                                frequency=(0, "1/2"))}
 
 
 def test_certify_accepts_genuine_documents(documents):
@@ -136,6 +159,9 @@ FORGERIES = [
     ("threshold", {"A": HALF_P4}, "not unstable"),
     ("threshold", {"nu_d_threshold": None, "witness_residues": None}, "not Schur stable|it is not"),
     ("threshold", {"period": 2}, "eigenvalue-ratio period"),
+    ("both", {"frequency": ["0", "1/10"]}, "DoS interval"),
+    ("both", {"frequency": ["0", "1"]}, "out of range"),
+    ("threshold", {"frequency": ["0", "1/10"]}, "no frequency bound"),
     ("stable", {"verdict": "not_detectable",
                 "certificate": {"kind": "unstable_cycle", "prefix": "", "cycle": "0", "w": None}},
      "needs nu_d >= nu"),
