@@ -102,7 +102,7 @@ def test_what_stays_refused_is_one_line(files):
                  ("worst-time", files["nil"], "--mode", "detectability", "--automaton", files["aut"]),
                  ("decide", files["nil"], "--mode", "reachability", "--automaton",
                   str(files["tmp"] / "missing.json")),
-                 ("decide", files["nil"], "--mode", "detectability", "--automaton", files["aut"]),
+                 ("decide", files["nil"], "--mode", "stabilizability", "--automaton", files["aut"]),
                  ("worst-time", files["nil"], "--mode", "reachability", "--automaton", dead)):
         code, out, err = run(*argv)
         assert code == 2 and out == "" and err.count("\n") == 1, (argv, err)

@@ -14,6 +14,15 @@ conversion) and :func:`verify.exact.matrices.nullspace`; nothing of :mod:`verify
 * :func:`brute_worst_time_model` is the same recursion over the admissible prefixes of any DoS
   model with ``start`` and ``successors(state)`` (a finite automaton, the duration and
   frequency slack states): the layers are keyed by ``(S, model state)``.
+* :func:`brute_unstable_duration_cycle` does the same over the periodic patterns admissible
+  under the duration bound ``Φ_d(k) <= Π_d + ν_d k``, counted literally on the first two
+  periods (each further period adds ``|cycle| (loss fraction - ν_d)``, checked ``<= 0``), the
+  all-lost cycle ``0`` included (then every trajectory is hidden / no input arrives).
+* :func:`brute_automaton_lasso` tries every lasso ``prefix · cycle^ω`` (lengths bounded) that
+  is a run of a DoS automaton from its start (sets of states, read literally from the JSON
+  transitions) and tests whether it hides a non-decaying trajectory: the states hidden on the
+  prefix whose ``A^{|prefix|}``-image is hidden by the lifted cycle, closed under ``A``, with a
+  root of modulus ``>= 1`` (arb enclosures).
 * :func:`brute_unstable_cycle` tries every admissible periodic pattern from time 0 of period
   ``<= max_period`` (runs counted across the wrap) and tests the one-period lifted pair with
   root enclosures (arb): the hidden subspace of ``(C, A)`` under the pattern, or the left
@@ -33,18 +42,24 @@ True
 2
 >>> brute_unstable_cycle([[0, 1], [-1, 0]], [[1, 0]], 1, "detectability", 4)
 '01'
+>>> brute_unstable_duration_cycle([[0, 2], [2, 0]], [[1, 0]], 0, "1/2", "detectability", 4)
+'10'
+>>> brute_unstable_duration_cycle([[0, 2], [2, 0]], [[1, 0]], 9, "2/5", "detectability", 6) is None
+True
 """
 
 from __future__ import annotations
 
 import itertools
+from fractions import Fraction
 
 import flint
 
 from verify.exact.matrices import exact_matrix, nullspace
 
 __all__ = ["brute_worst_time", "brute_worst_time_model", "brute_unstable_cycle", "admissible_cycles",
-           "schur_by_enclosure"]
+           "schur_by_enclosure", "duration_admissible_cycles", "brute_unstable_duration_cycle",
+           "lasso_hides_unstable", "brute_automaton_lasso"]
 
 
 def _rref_key(M: flint.fmpq_mat) -> tuple:
@@ -206,6 +221,8 @@ def _restricted_charpoly(F: flint.fmpq_mat, V: flint.fmpq_mat) -> flint.fmpq_pol
 def _unstable_under(A: flint.fmpq_mat, M: flint.fmpq_mat, cycle: str, mode: str) -> bool:
     n, c = A.nrows(), len(cycle)
     F = A ** c
+    if "1" not in cycle:                # nothing received: every state hidden, no input arrives
+        return not schur_by_enclosure(F.charpoly())
     if mode == "detectability":
         rows = [M * A ** o for o in range(c) if cycle[o] == "1"]
         H = rows[0]
@@ -250,4 +267,101 @@ def brute_unstable_cycle(A, M, varpi: int, mode: str, max_period: int) -> str | 
     for cycle in admissible_cycles(varpi, max_period):
         if _unstable_under(A, M, cycle, mode):
             return cycle
+    return None
+
+
+def duration_admissible_cycles(Pi_d, nu_d, max_period: int, frequency=None):
+    """Every word ``w`` of length ``1..max_period`` with ``w^ω`` admissible under the duration
+    bound (and the frequency bound ``(Π_f, ν_f)`` when given: DoS intervals counted literally)."""
+    Pi, nu = Fraction(Pi_d), Fraction(nu_d)
+    for length in range(1, max_period + 1):
+        for bits in itertools.product("01", repeat=length):
+            w = "".join(bits)
+            if Fraction(w.count("0"), length) > nu:
+                continue
+            if frequency is not None:
+                starts = sum(1 for t in range(length) if w[t] == "0" and w[t - 1] == "1")
+                if Fraction(starts, length) > Fraction(frequency[1]):
+                    continue
+            lost, bursts, ok = 0, 0, True
+            word = w + w + w[:1]
+            for k, bit in enumerate(word, start=1):
+                lost += bit == "0"
+                bursts += bit == "0" and (k == 1 or word[k - 2] == "1")
+                if lost > Pi + nu * k or (frequency is not None and
+                                          bursts > Fraction(frequency[0]) + Fraction(frequency[1]) * k):
+                    ok = False
+                    break
+            if ok:
+                yield w
+
+
+def brute_unstable_duration_cycle(A, M, Pi_d, nu_d, mode: str, max_period: int,
+                                  frequency=None) -> str | None:
+    """The first duration-admissible cycle (from time 0) defeating detectability / stabilizability."""
+    A = exact_matrix(A, name="A", square=True)
+    if mode == "detectability":
+        M = exact_matrix(M, name="C", cols=A.nrows())
+    else:
+        M = exact_matrix(M, name="B", rows=A.nrows())
+    for cycle in duration_admissible_cycles(Pi_d, nu_d, max_period, frequency):
+        if _unstable_under(A, M, cycle, mode):
+            return cycle
+    return None
+
+
+def _is_run(transitions, start, prefix: str, cycle: str) -> bool:
+    """``prefix · cycle^ω`` is an infinite run from ``start`` (nondeterminism allowed)."""
+    def read(states, word):
+        for ch in word:
+            states = {v for (u, b, v) in transitions if u in states and b == int(ch)}
+        return states
+
+    after = read({start}, prefix)
+    nodes = {u for (u, _, _) in transitions} | {v for (_, _, v) in transitions}
+    rel = {u: read({u}, cycle) for u in nodes}
+    live = set(nodes)
+    while True:
+        keep = {u for u in live if rel[u] & live}
+        if keep == live:
+            return bool(after & live)
+        live = keep
+
+
+def lasso_hides_unstable(A, C, prefix: str, cycle: str) -> bool:
+    """Some trajectory hidden by ``prefix · cycle^ω`` does not decay (from the definition)."""
+    A = exact_matrix(A, name="A", square=True)
+    C = exact_matrix(C, name="C", cols=A.nrows())
+    n, p, c = A.nrows(), len(prefix), len(cycle)
+    rows = [C * A ** t for t in range(p) if prefix[t] == "1"]
+    F = A ** c
+    for o in range(c):
+        if cycle[o] == "1":
+            R = C * A ** (p + o)
+            for _ in range(n):
+                rows.append(R)
+                R = R * F
+    O = None
+    for r in rows:
+        O = r if O is None else _hcat(O.transpose(), r.transpose()).transpose()
+    W = _kernel_basis(O) if O is not None else _kernel_basis(flint.fmpq_mat(0, n))
+    if W.ncols() == 0:
+        return False
+    K = W                                   # close under A: span{A^i W}
+    for _ in range(n):
+        K = _basis(_hcat(K, A * K))
+    return not schur_by_enclosure(_restricted_charpoly(A, K))
+
+
+def brute_automaton_lasso(A, C, automaton: dict, max_prefix: int, max_cycle: int):
+    """The first lasso (by lengths) of the automaton that hides a non-decaying trajectory, or None."""
+    transitions = [(u, int(b), v) for u, b, v in automaton["transitions"]]
+    for p in range(max_prefix + 1):
+        for c in range(1, max_cycle + 1):
+            for pre in itertools.product("01", repeat=p):
+                for cyc in itertools.product("01", repeat=c):
+                    prefix, cycle = "".join(pre), "".join(cyc)
+                    if _is_run(transitions, automaton["start"], prefix, cycle) and \
+                            lasso_hides_unstable(A, C, prefix, cycle):
+                        return prefix, cycle
     return None

@@ -3,7 +3,7 @@ singular ``A`` included: the verdict, the exact worst time, or a certificate.
 
 ``S_σ(k) = span{A^{k-1-t} B : σ(t) = 1, t < k}`` and ``S_{k+1} = A S_k + σ(k) Im B``; the
 admissible patterns are the labels of the infinite paths of the (trimmed) automaton from its
-start.  The route (proofs: :doc:`/explanation/actuation`, theorem 5):
+start.  The route (proofs: :doc:`/explanation/actuation`, theorem 7):
 
 1. *The invertible part* ``(A_I, B_I)`` of the Fitting decomposition is decided on its dual
    ``(A_I^{-T}, B_I^T)`` by :func:`verify.worsttime.automaton.automaton_worst_time` (theorem 1
@@ -160,7 +160,7 @@ def _product_search(A, B, aut, mode: str, max_states: int | None) -> tuple[int, 
 
 class _CappedDuration:
     """The duration slack automaton with the slack capped at ``cap`` (``min(s, cap)`` after
-    every step): every word it admits the real bound admits (theorem 6 of
+    every step): every word it admits the real bound admits (theorem 8 of
     :doc:`/explanation/actuation`), and it has finitely many states."""
 
     def __init__(self, constraints: Any, cap: Any):
@@ -236,14 +236,14 @@ def duration_actuation(A: Any, B: Any, Pi_d: Any, nu_d: Any, mode: str = "contro
     The invertible part by its dual (:func:`verify.worsttime.duration.duration_worst_time`, or
     :func:`verify.worsttime.frequency.frequency_worst_time` with ``frequency``); then, for
     singular ``A``, the verdict of reachability by the search over the slack automaton capped
-    at ``K + ν + 3 · 2^ν`` (theorem 6 of :doc:`/explanation/actuation`), and the worst time by
+    at ``K + ν + 3 · 2^ν`` (theorem 8 of :doc:`/explanation/actuation`), and the worst time by
     the exact search (finite by König's lemma when the property holds).
 
     Raises
     ------
     InputError
         A bad bound or mode; reachability of a singular ``A`` with a frequency bound (not
-        decided: the capping argument of theorem 6 is for one slack).
+        decided: the capping argument of theorem 8 is for one slack).
 
     See Also
     --------

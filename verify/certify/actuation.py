@@ -32,6 +32,11 @@ König's lemma), detectability and stabilizability by the lifted test of every a
 ``L``-periodic pattern (every ``R ∋ 0`` with cyclic gaps ``<= ϖ + 1``; at most
 :data:`MAX_CHECKED_PERIOD`).  Why these suffice: :doc:`/explanation/actuation`.
 
+Documents of kind ``actuation_duration`` (detectability, stabilizability under the duration
+bound) and ``actuation_automaton`` (detectability under a DoS automaton):
+:func:`check_actuation_duration_document`, :func:`check_actuation_automaton_document` (their
+sections below say what they check).
+
 Layer: ``verify.certify``.
 
 Examples
@@ -51,13 +56,14 @@ References
 
 from __future__ import annotations
 
+from fractions import Fraction
 from typing import Any
 
 import flint
 
 from verify.certify.certificate import _longest_zero_run, check_certificate, hidden_state
 from verify.exact.matrices import exact_matrix, hstack, identity, nullspace, vstack
-from verify.exact.numbers import parse_rational
+from verify.exact.numbers import format_rational, parse_rational
 from verify.exact.periods import eigenvalue_ratio_period
 from verify.exact.schur import is_schur_matrix
 from verify.observability.primitives import ACTUATION_MODES
@@ -73,6 +79,12 @@ __all__ = [
     "check_worst_time_document",
     "check_dual_document",
     "MAX_CHECKED_STATES",
+    "check_actuation_duration_document",
+    "pattern_unstable",
+    "duration_cycle_problems",
+    "frequency_cycle_problems",
+    "lasso_unstable",
+    "check_actuation_automaton_document",
 ]
 
 #: States (subspace, run) of one time layer the upper-bound check of a worst time may hold.
@@ -625,7 +637,7 @@ def check_dual_document(doc: dict, inner_check, *, notes: list[str] | None = Non
 def _invertible_part_dual(A, B, doc: dict, Ad, Cd) -> list[str]:
     """The dual is ``(A_I^{-T}, B_I^T)`` of the invertible part in the basis ``T_I`` of the
     document: ``T_I`` a basis of ``Im A^n``, ``A T_I = T_I A_I``, ``P B = T_I B_I``; only
-    controllability is the invertible part's property (theorem 5 (i) of the explanation page)."""
+    controllability is the invertible part's property (theorem 7 (i) of the explanation page)."""
     if doc["mode"] != "controllability":
         return [f"mode {doc['mode']}: only controllability of a singular A is decided on the dual "
                 "of its invertible part"]
@@ -837,4 +849,293 @@ def _check_patterns_worst_time(doc: dict, patterns: Any, notes: list[str]) -> li
     if layer:
         problems.append(f"some admissible pattern has not reached by time {T}: the worst time is "
                         "larger")
+    return problems
+
+
+# -- the duration bound (kind actuation_duration) --------------------------------------------
+#
+# Documents of ``dosbench decide --mode detectability|stabilizability --duration PI,NU |
+# --nu-d-threshold``.  ``n``, ``inputs`` / ``outputs``, ``invertible`` and ``L`` are recomputed.
+# ``nu_d_threshold`` null: ``A`` is Schur stable.  Otherwise the witness ``R ⊆ Z_L`` is unstable
+# (the lifted pair of the pattern receiving exactly at ``R + LZ`` from time 0; ``R = ∅``: ``A`` is
+# not Schur stable), ``ν* = 1 - |R|/L``, and no ``R' ∋ 0`` with ``|R'| > |R|`` is unstable (all
+# enumerated when ``L <= MAX_CHECKED_PERIOD``; rotations need no check).  A *fails* verdict: the
+# cycle is admissible for ``(Π_d, ν_d)`` (``Φ_d`` on two periods, loss fraction ``<= ν_d``) and
+# for the frequency bound when the document has one, unstable, and ``ν_d >= ν*``; a *holds*
+# verdict: ``ν_d < ν*`` (theorem 5 of :doc:`/explanation/actuation` once the threshold is checked;
+# a frequency bound only removes patterns).
+
+def pattern_unstable(A: flint.fmpq_mat, M: flint.fmpq_mat, cycle: str, mode: str) -> bool:
+    """``cycle^ω`` (from time 0) defeats detectability / stabilizability (lifted test).
+
+    >>> A = flint.fmpq_mat([[2, 0], [0, "1/2"]])
+    >>> pattern_unstable(A, flint.fmpq_mat([[1, 0]]), "0", "detectability"), pattern_unstable(A, flint.fmpq_mat([[1, 0]]), "1", "detectability")
+    (True, False)
+    """
+    if "1" not in cycle:        # nothing received: every trajectory hidden, no input arrives
+        return not is_schur_matrix(A ** len(cycle))
+    return _lifted_unstable(A, M, cycle, mode)
+
+
+def duration_cycle_problems(cycle: Any, Pi_d: Fraction, nu_d: Fraction) -> list[str]:
+    """Why ``cycle^ω`` is not admissible under ``Φ_d(k) <= Π_d + ν_d k`` (empty: admissible).
+
+    >>> duration_cycle_problems("0011", Fraction(0), Fraction(1, 2))
+    ['the pattern loses 1 > Pi_d + nu_d k = 1/2 packets on [0, 1)']
+    >>> duration_cycle_problems("1100", Fraction(0), Fraction(1, 2))
+    []
+    """
+    if not isinstance(cycle, str) or not cycle or any(ch not in "01" for ch in cycle):
+        return [f"cycle must be a non-empty string over {{0, 1}}, got {cycle!r}"]
+    c = len(cycle)
+    if Fraction(cycle.count("0"), c) > nu_d:
+        return [f"the cycle loses {format_rational(Fraction(cycle.count('0'), c))} of its steps, "
+                f"more than nu_d = {format_rational(nu_d)}"]
+    lost = 0
+    for k, bit in enumerate(cycle + cycle, start=1):
+        lost += bit == "0"
+        if lost > Pi_d + nu_d * k:
+            return [f"the pattern loses {lost} > Pi_d + nu_d k = {format_rational(Pi_d + nu_d * k)} "
+                    f"packets on [0, {k})"]
+    return []
+
+
+def frequency_cycle_problems(cycle: str, Pi_f: Fraction, nu_f: Fraction) -> list[str]:
+    """Why ``cycle^ω`` is not admissible under ``Φ_f(k) <= Π_f + ν_f k`` (empty: admissible).
+
+    ``Φ_f(k)`` counts the DoS intervals (maximal runs of losses) starting on ``[0, k)``; after
+    time 0 each period starts the same number ``b`` of them, so the bound holds for every ``k``
+    iff ``b <= ν_f |cycle|`` and it holds for ``k <= 2 |cycle| + 1``.
+
+    >>> frequency_cycle_problems("10", Fraction(0), Fraction(1, 2)), frequency_cycle_problems("0", Fraction(0), Fraction(1, 2))
+    ([], ['the pattern starts 1 DoS interval(s) on [0, 1), more than Pi_f + nu_f k = 1/2'])
+    """
+    c = len(cycle)
+    bursts = sum(1 for t in range(c) if cycle[t] == "0" and cycle[t - 1] == "1")
+    if Fraction(bursts, c) > nu_f:
+        return [f"the cycle starts {bursts} DoS interval(s) per {c} steps, more than nu_f = "
+                f"{format_rational(nu_f)}"]
+    word, count = cycle * 2 + cycle[:1], 0
+    for k in range(1, len(word) + 1):
+        count += word[k - 1] == "0" and (k == 1 or word[k - 2] == "1")
+        if count > Pi_f + nu_f * k:
+            return [f"the pattern starts {count} DoS interval(s) on [0, {k}), more than "
+                    f"Pi_f + nu_f k = {format_rational(Pi_f + nu_f * k)}"]
+    return []
+
+
+def _residue_sets(L: int, size: int):
+    """Every ``R ∋ 0`` of ``Z_L`` with ``|R| = size``, as a pattern of length ``L``."""
+    from itertools import combinations
+
+    for rest in combinations(range(1, L), size - 1):
+        bits = ["0"] * L
+        for a in (0,) + rest:
+            bits[a] = "1"
+        yield "".join(bits)
+
+
+def check_actuation_duration_document(doc: dict, *, notes: list[str] | None = None) -> list[str]:
+    """Problems with an ``actuation_duration`` document (empty list = valid); see the module docstring."""
+    from verify.schemas import validate
+
+    notes = [] if notes is None else notes
+    validate(doc, "decide-actuation-duration")
+    mode = doc["mode"]
+    name = "C" if mode == "detectability" else "B"
+    if name not in doc:
+        raise DocumentError(f"decide-actuation-duration document of mode {mode} lacks the matrix {name}")
+    A = exact_matrix(doc["A"], name="A", square=True)
+    n = A.nrows()
+    M = exact_matrix(doc[name], name=name, **({"cols": n} if name == "C" else {"rows": n}))
+    problems: list[str] = []
+    if doc["n"] != n:
+        problems.append(f"n = {doc['n']!r} but A is {n}x{n}")
+    count, key = (M.nrows(), "outputs") if name == "C" else (M.ncols(), "inputs")
+    if doc.get(key) != count:
+        problems.append(f"{key} = {doc.get(key)!r} but {name} has {count}")
+    if doc["invertible"] != (A.det() != 0):
+        problems.append(f"invertible = {doc['invertible']} is wrong")
+    L = eigenvalue_ratio_period(A)
+    if doc["period"] != L:
+        problems.append(f"period = {doc['period']!r} but the eigenvalue-ratio period of A is {L}")
+        return problems
+    nu_star = _check_threshold(doc, A, M, mode, L, problems, notes)
+    holds_word, fails_word = _WORDS[mode]
+    verdict, cert = doc["verdict"], doc["certificate"]
+    if doc["duration"] is None:
+        if verdict is not None or cert is not None or doc["frequency"] is not None:
+            problems.append("a threshold document (duration null) has no verdict, no certificate "
+                            "and no frequency bound")
+        return problems
+    frequency = None
+    if doc["frequency"] is not None:
+        frequency = tuple(parse_rational(x, "frequency") for x in doc["frequency"])
+        if not (frequency[0] >= 0 and 0 <= frequency[1] <= Fraction(1, 2)):
+            problems.append(f"frequency {doc['frequency']} is out of range (Pi_f >= 0, 0 <= nu_f <= 1/2)")
+            return problems
+    Pi_d, nu_d = (parse_rational(x, "duration") for x in doc["duration"])
+    if not (0 <= nu_d <= 1 and Pi_d >= 0):
+        problems.append(f"duration {doc['duration']} is out of range (Pi_d >= 0, 0 <= nu_d <= 1)")
+        return problems
+    shown = "" if nu_star is None else format_rational(nu_star)
+    if verdict == holds_word:
+        if cert is not None:
+            problems.append(f"verdict {holds_word} carries a certificate (null expected)")
+        if nu_star is not None and nu_d >= nu_star:
+            problems.append(f"verdict {holds_word} needs nu_d < nu* = {shown}, got nu_d = "
+                            f"{format_rational(nu_d)}")
+    elif verdict == fails_word:
+        if nu_star is None or nu_d < nu_star:
+            problems.append(f"verdict {fails_word} needs nu_d >= nu* = {shown or 'none (A is Schur stable)'}, "
+                            f"got nu_d = {format_rational(nu_d)}")
+        if cert is None:
+            problems.append(f"verdict {fails_word} needs a certificate")
+        elif cert.get("kind") != "unstable_cycle" or cert.get("prefix") != "" or cert.get("w") is not None:
+            problems.append("certificate: expected kind unstable_cycle, an empty prefix and w null")
+        else:
+            found = duration_cycle_problems(cert["cycle"], Pi_d, nu_d)
+            if not found and frequency is not None:
+                found = frequency_cycle_problems(cert["cycle"], *frequency)
+            if not found and not pattern_unstable(A, M, cert["cycle"], mode):
+                found = [f"under sigma = ({cert['cycle']})^w every hidden trajectory decays"
+                         if mode == "detectability" else
+                         f"under sigma = ({cert['cycle']})^w every unreached mode is stable"]
+            problems += [f"certificate: {m}" for m in found]
+    else:
+        problems.append(f"verdict {verdict!r} is not a verdict of mode {mode} ({holds_word} or {fails_word})")
+    return problems
+
+
+def _check_threshold(doc, A, M, mode, L, problems, notes) -> Fraction | None:
+    """Check ``nu_d_threshold`` and ``witness_residues``; return the claimed ``ν*`` (or None)."""
+    claim, R = doc["nu_d_threshold"], doc["witness_residues"]
+    if claim is None:
+        if R is not None:
+            problems.append("nu_d_threshold null (holds under every pattern) carries witness residues")
+        if not is_schur_matrix(A):
+            problems.append("nu_d_threshold null claims A is Schur stable; it is not")
+        return None
+    nu_star = parse_rational(claim, "nu_d_threshold")
+    if R is None or len(set(R)) != len(R) or any(not 0 <= a < L for a in R) or (R and 0 not in R):
+        problems.append(f"witness_residues must be distinct residues of Z_{L} containing 0, got {R!r}")
+        return nu_star
+    if nu_star != 1 - Fraction(len(R), L):
+        problems.append(f"nu_d_threshold = {claim} but 1 - |R|/L = "
+                        f"{format_rational(1 - Fraction(len(R), L))}")
+    bits = ["0"] * L
+    for a in R:
+        bits[a] = "1"
+    if not pattern_unstable(A, M, "".join(bits), mode):
+        problems.append(f"witness_residues {R}: the pattern receiving exactly there is not unstable")
+    if L > MAX_CHECKED_PERIOD:
+        notes.append(f"maximality of the witness not checked (period {L} > {MAX_CHECKED_PERIOD})")
+        return nu_star
+    for size in range(max(len(R), 0) + 1, L + 1):
+        for pattern in _residue_sets(L, size):
+            if pattern_unstable(A, M, pattern, mode):
+                problems.append(f"nu_d_threshold = {claim} is too large: the pattern {pattern} "
+                                f"(|R| = {size} > {len(R)}) is unstable")
+                return nu_star
+    return nu_star
+
+
+# -- finite DoS automata (kind actuation_automaton) -------------------------------------------
+#
+# Documents of ``dosbench decide --mode detectability --automaton FILE``.  A *fails* verdict:
+# ``prefix · cycle^ω`` is a run of the (trimmed) automaton from its start, and the states
+# hidden by the prefix whose ``A^{|prefix|}``-image is hidden by the lifted cycle are not all in
+# the stable subspace (their ``A``-invariant closure is not Schur stable).  A *holds* verdict
+# with depth ``K``: the hidden current states ``Y`` (``Y_0 = Q^n``, ``A (Y ∩ ker C)`` received,
+# ``A Y`` lost) of every admissible prefix of length ``K`` lie in the stable subspace, so every
+# hidden trajectory decays (theorem 6 of :doc:`/explanation/actuation`).
+
+def _closure_unstable(A: flint.fmpq_mat, W: flint.fmpq_mat) -> bool:
+    """``span{A^i W}`` (columns of ``W``) is not inside the stable subspace of ``A``."""
+    n = A.nrows()
+    if W.ncols() == 0:
+        return False
+    K = W
+    for _ in range(n):
+        checkpoint({"stage": "certify actuation: Krylov closure"})
+        K = _columns(hstack([K, A * K]))
+    Kt = K.transpose()
+    return not is_schur_matrix((Kt * K).inv() * Kt * A * K)
+
+
+def lasso_unstable(A: flint.fmpq_mat, C: flint.fmpq_mat, prefix: str, cycle: str) -> bool:
+    """``prefix · cycle^ω`` hides a trajectory of ``(C, A)`` that does not decay.
+
+    >>> A, C = flint.fmpq_mat([[2, 0], [0, 1]]), flint.fmpq_mat([[1, 1]])
+    >>> lasso_unstable(A, C, "1", "0"), lasso_unstable(A, C, "", "1")
+    (True, False)
+    """
+    n, p, c = A.nrows(), len(prefix), len(cycle)
+    rows = [C * A ** t for t in range(p) if prefix[t] == "1"]
+    F = A ** c
+    for o in range(c):
+        if cycle[o] == "1":
+            R = C * A ** (p + o)
+            for _ in range(n):
+                rows.append(R)
+                R = R * F
+    W = nullspace(vstack(rows, cols=n)) if rows else identity(n)
+    return _closure_unstable(A, W)
+
+
+def check_actuation_automaton_document(doc: dict, *, notes: list[str] | None = None) -> list[str]:
+    """Problems with an ``actuation_automaton`` document (empty list = valid); see the section above."""
+    from verify.certify.automaton import _automaton, _infinite, _read
+    from verify.exact.subspaces import Subspace, kernel
+
+    notes = [] if notes is None else notes
+    from verify.schemas import validate
+
+    validate(doc, "decide-actuation-automaton")
+    A = exact_matrix(doc["A"], name="A", square=True)
+    n = A.nrows()
+    C = exact_matrix(doc["C"], name="C", cols=n)
+    start, succ = _automaton(doc["automaton"])
+    problems: list[str] = []
+    if doc["n"] != n or doc["outputs"] != C.nrows():
+        problems.append(f"n = {doc['n']!r}, outputs = {doc['outputs']!r} but A is {n}x{n} and C has "
+                        f"{C.nrows()} rows")
+    if doc["period"] != eigenvalue_ratio_period(A):
+        problems.append(f"period = {doc['period']!r} but the eigenvalue-ratio period of A is "
+                        f"{eigenvalue_ratio_period(A)}")
+    cert, depth = doc["certificate"], doc["depth"]
+    if doc["verdict"] == "not_detectable":
+        if cert is None or depth is not None:
+            problems.append("verdict not_detectable needs a certificate and depth null")
+            return problems
+        prefix, cycle = cert["prefix"], cert["cycle"]
+        if start not in succ or not _infinite(succ, _read(succ, {start}, prefix), cycle):
+            problems.append(f"certificate: {prefix!r} then {cycle!r} repeated is not a run of the "
+                            "automaton from its start")
+        elif not lasso_unstable(A, C, prefix, cycle):
+            problems.append(f"certificate: every trajectory hidden by {prefix!r} then {cycle!r} "
+                            "repeated decays")
+        return problems
+    if cert is not None or depth is None:
+        problems.append("verdict detectable needs a depth and no certificate")
+        return problems
+    kerC = kernel(C)
+    layer = {(Subspace.full(n).key, start): Subspace.full(n)} if start in succ else {}
+    for _ in range(depth):
+        nxt: dict = {}
+        for (_, q), Y in layer.items():
+            checkpoint({"stage": "certify actuation: automaton layers"})
+            for b, v in succ[q]:
+                Y2 = (Y & kerC).image(A) if b else Y.image(A)
+                nxt[(Y2.key, v)] = Y2
+        if len(nxt) > MAX_CHECKED_STATES:
+            notes.append(f"the detectable claim was not re-checked (more than {MAX_CHECKED_STATES} "
+                         "states in a layer)")
+            return problems
+        layer = nxt
+    for Y in layer.values():
+        if _closure_unstable(A, Y.basis_columns()):
+            problems.append(f"verdict detectable is wrong at depth {depth}: an admissible prefix of "
+                            "that length leaves a hidden state outside the stable subspace")
+            break
     return problems

@@ -34,6 +34,10 @@ name                   document
 ``budget``             any ``--json`` on exit 3: ``{"error", "budget_exhausted": true, ...}``
 =====================  ================================================================
 
+Two more: ``decide-actuation-duration`` (``dosbench decide --mode detectability|stabilizability
+--duration ... | --nu-d-threshold --json``) and ``decide-actuation-automaton`` (``dosbench decide
+--mode detectability --automaton FILE --json``).
+
 ``common.json`` holds the shared definitions (exact numbers, matrices, certificates).  Every
 property has a ``description`` (the documentation's reference renders them).  A schema
 describes the *shape*; what a document claims (ranks, periods, verdicts) is re-checked in
@@ -86,6 +90,8 @@ SCHEMAS: dict[str, str] = {
     "decide-automaton": "decide-automaton.json",
     "decide-actuation": "decide-actuation.json",
     "decide-dual": "decide-dual.json",
+    "decide-actuation-duration": "decide-actuation-duration.json",
+    "decide-actuation-automaton": "decide-actuation-automaton.json",
     "worst-time": "worst-time.json",
     "reach-time": "reach-time.json",
     "consecutive": "consecutive.json",

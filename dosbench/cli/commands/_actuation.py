@@ -15,7 +15,9 @@ from dosbench.cli.commands._params import load_system_arg
 from verify.runtime.budget import time_limit
 from verify.runtime.errors import InputError
 
-__all__ = ["run_decide_actuation", "run_decide_dual", "run_worst_time_actuation", "system_matrix"]
+__all__ = ["run_decide_actuation", "run_decide_automaton_detectability", "run_decide_dual",
+           "run_decide_duration_actuation",
+           "run_worst_time_actuation", "system_matrix"]
 
 
 def system_matrix(system, mode: str):
@@ -52,7 +54,7 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
     ``A``; :doc:`/explanation/actuation`, theorem 1), wrapped in a document of kind
     ``actuation_dual`` that ``certify`` checks (the inner document, and that it is the dual).
     Singular ``A`` under ``--duration`` or ``--automaton``: the search of
-    :mod:`verify.actuation.automaton`, a worst-time document (theorems 5 and 6)."""
+    :mod:`verify.actuation.automaton`, a worst-time document (theorems 7 and 8)."""
     import argparse
     import contextlib
     import io
@@ -65,9 +67,10 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
     from verify.runtime.io import json_text, write_atomic
     from verify.systems.system import System
 
+    if args.mode == "detectability" and args.automaton is not None:
+        return run_decide_automaton_detectability(args)
     if args.mode not in ("reachability", "controllability"):
-        raise InputError(f"mode {args.mode}: --duration, --nu-d-threshold and --automaton are "
-                         "decided for reachability and controllability (use --varpi or --max-varpi)")
+        return run_decide_duration_actuation(args)
     if getattr(args, "output", None):
         from verify.runtime.io import check_output_path
 
@@ -89,7 +92,7 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
         if prepared.F.r == 0:
             raise InputError(f"A of {system.name} is nilpotent: every loss pattern steers every "
                              "state to zero by time n, there is no threshold to compute")
-        Ad, Cd = prepared.dual                 # theorem 5 (i): the dual of the invertible part
+        Ad, Cd = prepared.dual                 # theorem 7 (i): the dual of the invertible part
         basis = matrix_to_strings(_columns_of(prepared.F.T, prepared.F.m))
     else:
         Ad, Cd = system.A.inv().transpose(), B.transpose()
@@ -129,6 +132,87 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
               f"loss patterns{what}")
         print("\n".join("  " + line for line in shown.getvalue().rstrip("\n").splitlines()))
     return code
+
+
+def _describe_duration(doc: dict) -> str:
+    lines = [f"{doc['system']}: n = {doc['n']}, mode {doc['mode']}, period L = {doc['period']}"]
+    nu = doc["nu_d_threshold"]
+    if nu is None:
+        lines.append(f"  {doc['mode']} under every loss pattern (no threshold): A is Schur stable "
+                     "or nilpotent")
+    else:
+        lines.append(f"  exact: {doc['mode']} under the duration bound, for every Pi_d, iff "
+                     f"nu_d < nu* = {nu} (R = {doc['witness_residues']})")
+    if doc["duration"] is not None:
+        both = "" if doc["frequency"] is None else f", frequency = {','.join(doc['frequency'])}"
+        lines.append(f"  duration = {','.join(doc['duration'])}{both}: "
+                     f"{doc['verdict'].replace('_', ' ').upper()}")
+    cert = doc["certificate"]
+    if cert is not None:
+        where = "for every Pi_d" if doc["frequency"] is None else "under both bounds"
+        lines.append(f"  certificate ({cert['kind']}): sigma = '{cert['cycle']}' repeated from "
+                     f"time 0 (1 = received), admissible {where}")
+    lines.append(f"  reason: {doc['reason']}")
+    return "\n".join(lines)
+
+
+def run_decide_duration_actuation(args) -> int:
+    """``decide --mode detectability|stabilizability --duration PI,NU [--frequency PI_F,NU_F] |
+    --nu-d-threshold``: exact under the duration bound (theorem 5 of
+    :doc:`/explanation/actuation`); with both bounds, decided when the duration bound alone
+    proves it or a periodic pattern satisfies both, else refused; automata for stabilizability
+    are refused."""
+    from dosbench.cli.commands._common import decide_limits
+    from verify.actuation.duration import actuation_duration_document
+    from verify.dos.parameters import read_bound
+
+    if args.automaton is not None or (args.frequency is not None and args.duration is None):
+        what = "--automaton" if args.automaton is not None else "--frequency with --nu-d-threshold"
+        raise InputError(f"mode {args.mode} is not decided under {what} (no exact method for it "
+                         "yet); use --duration (with or without --frequency), --nu-d-threshold, "
+                         "--varpi or --max-varpi")
+    duration = read_bound("duration", args.duration, "argument --duration", text=True)
+    frequency = read_bound("frequency", args.frequency, "argument --frequency", text=True)
+    _, timeout = decide_limits(args)        # -o FILE checked writable before any work
+    start = time.perf_counter()
+    with time_limit(timeout, what="decide", stats=lambda: {"stage": f"mode {args.mode}, duration"}):
+        system = load_system_arg(args)
+        M = system_matrix(system, args.mode)
+        doc = actuation_duration_document(system.A, M, args.mode, duration=duration,
+                                          frequency=frequency, system=system.name)
+    doc["seconds"] = round(time.perf_counter() - start, 6)
+    emit_document(args, doc, _describe_duration)
+    return 0 if doc["verdict"] is None or not doc["verdict"].startswith("not_") else 1
+
+
+def run_decide_automaton_detectability(args) -> int:
+    """``decide --mode detectability --automaton FILE``: exact (theorem 6 of
+    :doc:`/explanation/actuation`), the depth by which every admissible prefix leaves only
+    decaying hidden states, or a lasso certificate."""
+    from dosbench.cli.commands._common import decide_limits
+    from verify.actuation.detect_automaton import automaton_detectability_document, detectability_automaton
+    from verify.worsttime.automaton import read_automaton
+
+    max_states, timeout = decide_limits(args)
+    start = time.perf_counter()
+    with time_limit(timeout, what="decide", stats=lambda: {"stage": "detectability, automaton"}):
+        aut = read_automaton(args.automaton)
+        system = load_system_arg(args)
+        result = detectability_automaton(system.A, system.C, aut, max_states=max_states)
+        doc = automaton_detectability_document(system.A, system.C, aut, result, system=system.name,
+                                               seconds=round(time.perf_counter() - start, 6))
+
+    def describe(d: dict) -> str:
+        lines = [f"{d['system']}: n = {d['n']}, mode detectability, automaton {args.automaton}, "
+                 f"period L = {d['period']}", f"  {d['verdict'].replace('_', ' ').upper()}"]
+        if d["certificate"] is not None:
+            lines.append(f"  certificate: sigma = '{d['certificate']['prefix']}' then "
+                         f"'{d['certificate']['cycle']}' repeated (1 = received), a run of the automaton")
+        lines.append(f"  reason: {d['reason']}")
+        return "\n".join(lines)
+
+    emit_document(args, doc, describe)
+    return 0 if result.holds else 1
 
 
 def run_decide_actuation(args, max_states: int, timeout: float | None) -> int:

@@ -44,6 +44,14 @@ verdict re-decided by the checker's own methods, and the max_varpi claim; an act
 worst-time document ('worst-time --mode reachability|controllability --varpi K --json') by its
 pattern (admissible, first reaching at the worst time) and the layers of the recursion (every
 admissible prefix of that length has reached), or the certificate of an infinite time.
+A detectability or stabilizability document under the duration bound ('decide --mode
+detectability|stabilizability --duration PI,NU | --nu-d-threshold --json', key 'kind' =
+"actuation_duration") is checked by its witness residue set (the periodic pattern receiving
+there is unstable, nu* = 1 - (size of R)/L, and no larger set is), the loss pattern (admissible for
+PI,NU and any frequency bound, unstable over one cycle) and the verdict against nu*; under an automaton ('decide
+--mode detectability --automaton FILE --json', kind "actuation_automaton") by the lasso (a run
+of the automaton hiding a trajectory that does not decay) or, for detectable, by the layers of
+hidden states up to the stated depth.
 
 A family document (the output of 'dosbench decide FAMILY --json', recognised by its key
 'parameters') is checked by the family checker: its own schema, the generic answer at a
@@ -159,6 +167,20 @@ def run(args) -> int:
                  else "of the invertible part (A_I^-T, B_I^T)")
         print(f"{args.document}: {doc['mode']} claims verified on the dual {which} "
               f"({doc.get('system')}, {inner.get('kind')}: {what})")
+        for note in notes:
+            print(f"  note: {note}")
+    elif valid and doc.get("kind") == "actuation_duration":
+        claim = f"nu* = {doc['nu_d_threshold'] or 'none (holds under every pattern)'}"
+        if doc["duration"] is not None:
+            both = "" if doc["frequency"] is None else f", frequency = {','.join(doc['frequency'])}"
+            claim += f", duration = {','.join(doc['duration'])}{both}: {doc['verdict']}"
+        print(f"{args.document}: {doc['mode']} claims verified ({doc.get('system')}, {claim})")
+        for note in notes:
+            print(f"  note: {note}")
+    elif valid and doc.get("kind") == "actuation_automaton":
+        claim = (f"detectable, every admissible prefix of length {doc['depth']} leaves only decaying "
+                 "hidden states" if doc["verdict"] == "detectable" else "not_detectable (lasso valid)")
+        print(f"{args.document}: detectability under the automaton verified ({doc.get('system')}, {claim})")
         for note in notes:
             print(f"  note: {note}")
     elif valid and doc.get("kind") == "actuation_worst_time":

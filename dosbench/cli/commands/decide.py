@@ -33,8 +33,8 @@ certificate when not observable.  --duration PI_D,NU_D and --nu-d-threshold: the
 duration bound (assump:duration), decided exactly: exit 0 observable (or the threshold),
 1 not observable (certificate), 2, 3 as above.
 
---mode reachability|controllability|stabilizability (lost control packets; needs B) or detectability:
-a verdict and certificate (also --duration/--automaton; --nu-d-threshold, --frequency: invertible A).
+--mode reachability|controllability|stabilizability (needs B) or detectability: a verdict and
+certificate, also under --duration, --nu-d-threshold and --automaton (not stabilizability).
 
 A parametric system without --at is decided as a family: the generic answer and every
 exceptional value of degree <= --degree D (default 2).
@@ -84,7 +84,8 @@ def add_arguments(parser) -> None:
                         help="observability (default) or reconstructability of (C, A) under sensor "
                              "losses; reachability, controllability (to zero) or stabilizability "
                              "of (A, B) under lost control packets (the system needs B); "
-                             "detectability of (C, A) (with --varpi or --max-varpi)")
+                             "detectability of (C, A); --automaton with every mode but "
+                             "stabilizability")
     parser.add_argument("--max-states", "--budget", dest="max_states", metavar="STATES",
                         default=str(DEFAULT_MAX_STATES),
                         help=f"search states of the whole run, max_varpi binary search included "
