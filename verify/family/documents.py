@@ -33,7 +33,7 @@ from verify.symbolic.elimination import _normalized
 from verify.symbolic.points import point_text
 from verify.systems.parametric import ParametricSystem
 
-__all__ = ["family_document", "structure_document"]
+__all__ = ["family_document", "actuation_family_document", "structure_document"]
 
 
 def _point_json(name: str, value: RealAlgebraic) -> dict:
@@ -49,6 +49,38 @@ def _certificate(decision, best, A, C, system: str, varpi: int | None) -> dict:
     if varpi is None and best == "unbounded":
         doc["varpi"] = None
     return doc
+
+
+def _answers(result: Any, certificate: Any) -> tuple:
+    """``generic, exceptional_points, higher_degree_candidates, exceptional_conditions, box`` of a
+    family result, the certificates built by ``certificate(decision, best, A, M, system, varpi)``."""
+    fam = result.family
+    names = list(fam.parameter_names)
+    g = result.generic
+    where = point_text(g.point)
+    generic = {"verdict": g.verdict, "max_varpi": g.max_varpi, "period": g.period,
+               "point": [v.to_json(n) for n, v in g.point.items()],
+               "certificate": certificate(g.decision, g.max_varpi, g.A, g.C, f"{fam.name} at {where}",
+                                          result.varpi)}
+    points = []
+    for p in result.points:
+        pt = {names[0]: p.value}
+        entry = _point_json(names[0], p.value)
+        entry.update(verdict=p.verdict, max_varpi=p.max_varpi, cause=list(p.causes),
+                     certificate=certificate(p.decision, p.max_varpi, p.A, p.C,
+                                             f"{fam.name} at {point_text(pt)}", result.varpi))
+        points.append(entry)
+    higher = []
+    for h in result.higher_degree:
+        entry = _point_json(names[0], h.value)
+        entry["cause"] = list(h.causes)
+        higher.append(entry)
+    conditions = [{"polynomial": str(c.polynomial), "cause": list(c.causes)} for c in result.conditions]
+    from verify.exact.numbers import format_rational
+
+    box = {p.name: {"min": None if p.min is None else format_rational(p.min),
+                    "max": None if p.max is None else format_rational(p.max)} for p in fam.parameters}
+    return generic, points, higher, conditions, box
 
 
 def family_document(result: Any, *, seconds: float | None = None) -> dict:
@@ -77,30 +109,7 @@ def family_document(result: Any, *, seconds: float | None = None) -> dict:
     """
     fam = result.family
     names = list(fam.parameter_names)
-    g = result.generic
-    where = point_text(g.point)
-    generic = {"verdict": g.verdict, "max_varpi": g.max_varpi, "period": g.period,
-               "point": [v.to_json(n) for n, v in g.point.items()],
-               "certificate": _certificate(g.decision, g.max_varpi, g.A, g.C, f"{fam.name} at {where}",
-                                           result.varpi)}
-    points = []
-    for p in result.points:
-        pt = {names[0]: p.value}
-        entry = _point_json(names[0], p.value)
-        entry.update(verdict=p.verdict, max_varpi=p.max_varpi, cause=list(p.causes),
-                     certificate=_certificate(p.decision, p.max_varpi, p.A, p.C,
-                                              f"{fam.name} at {point_text(pt)}", result.varpi))
-        points.append(entry)
-    higher = []
-    for h in result.higher_degree:
-        entry = _point_json(names[0], h.value)
-        entry["cause"] = list(h.causes)
-        higher.append(entry)
-    conditions = [{"polynomial": str(c.polynomial), "cause": list(c.causes)} for c in result.conditions]
-    from verify.exact.numbers import format_rational
-
-    box = {p.name: {"min": None if p.min is None else format_rational(p.min),
-                    "max": None if p.max is None else format_rational(p.max)} for p in fam.parameters}
+    generic, points, higher, conditions, box = _answers(result, _certificate)
     return {
         "system": fam.name,
         "parameters": names,
@@ -120,6 +129,67 @@ def family_document(result: Any, *, seconds: float | None = None) -> dict:
         "statistics": dict(result.statistics),
         "complete": result.complete,
         "reason": result.reason,
+        "seconds": seconds,
+    }
+
+
+def _actuation_certificate(decision, best, A, B, system: str, varpi: int | None) -> dict:
+    from verify.actuation.decide import actuation_document
+
+    doc = actuation_document(decision, A, B, system=system, max_varpi=best, seconds=None)
+    if varpi is None and best == "unbounded":
+        doc["varpi"] = None
+    return doc
+
+
+def actuation_family_document(result: Any, *, seconds: float | None = None) -> dict:
+    """The JSON document of ``dosbench decide FAMILY --mode reachability|controllability --json``.
+
+    Kind ``actuation_family`` (schema ``decide-family-actuation``): the keys of the family
+    document, ``inputs`` instead of ``outputs``, every ``certificate`` the ``dosbench decide
+    --mode MODE --json`` document of the plant at the point (kind ``actuation``), and
+    ``transposed``: the family document of ``(B^T, A^T)`` in reconstructability mode.
+
+    Parameters
+    ----------
+    result : verify.family.actuation.ActuationFamilyDecision
+    seconds : float, optional
+
+    Examples
+    --------
+    >>> from verify.systems.parametric import ParametricSystem
+    >>> from verify.family.actuation import decide_actuation_family
+    >>> fam = ParametricSystem("f", ("k",), [["k", "1"], ["0", "1"]], [["1", "0"]], B=[["0"], ["1"]])
+    >>> doc = actuation_family_document(decide_actuation_family(fam, 1, "reachability", degree=1))
+    >>> doc["kind"], doc["generic"]["verdict"], [(p["value"], p["verdict"]) for p in doc["exceptional_points"]]
+    ('actuation_family', 'reachable', [('-1', 'not_reachable')])
+    >>> doc["generic"]["certificate"]["kind"], doc["transposed"]["mode"]
+    ('actuation', 'reconstructability')
+    """
+    fam = result.family
+    generic, points, higher, conditions, box = _answers(result, _actuation_certificate)
+    return {
+        "kind": "actuation_family",
+        "system": fam.name,
+        "parameters": list(fam.parameter_names),
+        "box": box,
+        "n": fam.n,
+        "inputs": fam.B.ncols(),
+        "mode": result.mode,
+        "varpi": result.varpi,
+        "degree": result.degree,
+        "A": fam.A.to_strings(),
+        "B": fam.B.to_strings(),
+        "C": fam.C.to_strings(),
+        "generic": generic,
+        "exceptional_points": points,
+        "higher_degree_candidates": higher,
+        "exceptional_conditions": conditions,
+        "singular_values": [_point_json(fam.parameter_names[0], v) for v in result.singular_values],
+        "statistics": dict(result.statistics),
+        "complete": result.complete,
+        "reason": result.reason,
+        "transposed": family_document(result.dual),
         "seconds": seconds,
     }
 

@@ -145,6 +145,8 @@ def run_family_decide(args) -> int:
     max_states, timeout = decide_limits(args)
     varpi = None if args.max_varpi else read_varpi(args.varpi, "argument --varpi")
     degree = _degree(args)
+    if args.mode in ("reachability", "controllability"):
+        return _run_actuation_family(args, varpi, degree, max_states, timeout)
     bar = ProgressBar("dosbench decide (family candidates)", progress_enabled(args.progress))
     partial: dict = {"stage": "reading the system"}
     start = time.perf_counter()
@@ -161,6 +163,66 @@ def run_family_decide(args) -> int:
     if varpi is None:
         return 1 if g["max_varpi"] == -1 else 0
     return 0 if g["verdict"] == "observable" else 1
+
+
+def _describe_actuation(doc: dict) -> str:
+    names, g, mode = doc["parameters"], doc["generic"], doc["mode"]
+    lines = [f"{doc['system']} (parameters: {', '.join(names)}): family, n = {doc['n']}, "
+             f"{doc['inputs']} input(s), mode {mode}"]
+    where = ", ".join(f"{p['name']} = {p['value']}" for p in g["point"])
+    if doc["varpi"] is None:
+        lines.append(f"  generic: max_varpi = {g['max_varpi']} (period L = {g['period']}; decided at the "
+                     f"regular point {where})")
+    else:
+        lines.append(f"  generic: varpi = {doc['varpi']}: {g['verdict'].replace('_', ' ').upper()} "
+                     f"(max_varpi = {g['max_varpi']}, period L = {g['period']}; decided at the regular "
+                     f"point {where})")
+    if len(names) == 1:
+        what = "max_varpi" if doc["varpi"] is None else "the verdict"
+        pts = doc["exceptional_points"]
+        lines.append(f"  exceptional values of {names[0]} (degree <= {doc['degree']}, where {what} differs; "
+                     f"complete): {len(pts) if pts else 'none'}")
+        for p in pts:
+            lines.append(f"    {_value_line(names[0], p)}: max_varpi = {p['max_varpi']}, "
+                         f"{p['verdict'].replace('_', ' ')} [{'; '.join(p['cause'])}]")
+        higher = doc["higher_degree_candidates"]
+        if higher:
+            degrees = sorted({h["degree"] for h in higher})
+            lines.append(f"  candidates of degree > {doc['degree']} (no verdict): {len(higher)} "
+                         f"(degrees {', '.join(map(str, degrees))}; see --json)")
+    else:
+        lines.append("  conditions under which the answer can differ (hypersurfaces; not complete):")
+        for c in doc["exceptional_conditions"]:
+            lines.append(f"    {c['polynomial']} = 0  [{'; '.join(c['cause'])}]")
+    lines.append(f"  reason: {doc['reason']}")
+    return "\n".join(lines)
+
+
+def _run_actuation_family(args, varpi, degree, max_states, timeout) -> int:
+    """``decide FAMILY --mode reachability|controllability``: through the transposed family."""
+    from dosbench.cli.commands._common import emit_document
+    from verify.actuation.decide import VERDICTS
+    from verify.family.actuation import decide_actuation_family
+    from verify.family.documents import actuation_family_document
+    from verify.runtime.budget import time_limit
+    from verify.runtime.progress import ProgressBar, progress_enabled
+
+    bar = ProgressBar("dosbench decide (family candidates)", progress_enabled(args.progress))
+    partial: dict = {"stage": "reading the system"}
+    start = time.perf_counter()
+    try:
+        with time_limit(timeout, what="decide (family)", stats=lambda: dict(partial)):
+            family = _load(args)
+            result = decide_actuation_family(family, varpi, args.mode, degree, max_states=max_states,
+                                             progress=bar, partial=partial)
+            doc = actuation_family_document(result, seconds=round(time.perf_counter() - start, 6))
+    finally:
+        bar.close()
+    emit_document(args, doc, _describe_actuation)
+    g = doc["generic"]
+    if varpi is None:
+        return 1 if g["max_varpi"] == -1 else 0
+    return 0 if g["verdict"] == VERDICTS[args.mode][0] else 1
 
 
 def run_family_structure(args) -> int:

@@ -37,7 +37,8 @@ duration bound (assump:duration), decided exactly: exit 0 observable (or the thr
 detectability: a verdict and certificate (also --duration/--automaton: on the dual (A^-T, B^T)).
 
 A parametric system without --at is decided as a family: the generic answer and every
-exceptional value of degree <= --degree D (default 2).
+exceptional value of degree <= --degree D (default 2), for observability, reconstructability,
+reachability and controllability (--varpi or --max-varpi).
 """
 
 from __future__ import annotations
@@ -121,7 +122,13 @@ def _describe(doc: dict, max_run: bool = False) -> str:
 def run(args) -> int:
     if args.mode in ACTUATION_MODES:
         if is_family(args):
-            raise InputError(f"mode {args.mode} needs a system without parameters (or --at)")
+            if args.mode not in ("reachability", "controllability"):
+                raise InputError(f"mode {args.mode} of a family is not decided (its answer can change "
+                                 f"on whole intervals of the parameter): decide one point with --at")
+            if args.varpi is None and not args.max_varpi:
+                raise InputError(f"mode {args.mode} of a family is decided with --varpi or --max-varpi "
+                                 "(for --duration, --nu-d-threshold or --automaton give --at)")
+            return run_family_decide(args)
         if args.frequency is not None and not (args.duration is not None or args.nu_d_threshold):
             raise InputError("argument --frequency needs --nu-d-threshold")
         from dosbench.cli.commands._actuation import run_decide_actuation
