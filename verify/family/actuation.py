@@ -83,8 +83,9 @@ class ActuationFamilyDecision:
         ``decision`` an :class:`~verify.actuation.decide.ActuationDecision`; ``C`` holds ``B``.
     points : list of ExceptionalPoint
         One parameter: every value of degree ``<= degree`` where the answer differs (complete).
-    singular_values : list of RealAlgebraic
-        The roots of ``c_z`` of degree ``<= degree`` in the box, each decided at the point.
+    singular_values : list of ExceptionalPoint
+        The roots of ``c_z`` of degree ``<= degree`` in the box, each decided at the point
+        (whether or not its answer differs).
     statistics : dict
     complete : bool
     reason : str
@@ -257,12 +258,15 @@ def _assemble(family, mode, varpi, degree, dual, structure, max_states) -> Actua
                                       "from the transposed family's")
             points.append(ExceptionalPoint(p.value, p.causes, dp.verdict, bp, dp, Ap, Bp))
         causes = {p.value.value_text(name): p.causes for p in dual.points}
+        decided = []
         for value in singular:
             checkpoint({"stage": "actuation: singular values"})
             dp, bp, Ap, Bp = _decide_at(family, {name: value}, varpi, mode, max_states)
+            cause = causes.get(value.value_text(name), ("singular A",))
+            decided.append(ExceptionalPoint(value, cause, dp.verdict, bp, dp, Ap, Bp))
             if _key(varpi, dp, bp) != generic_key:
-                cause = causes.get(value.value_text(name), ("singular A",))
-                points.append(ExceptionalPoint(value, cause, dp.verdict, bp, dp, Ap, Bp))
+                points.append(decided[-1])
+        singular = decided
         points.sort(key=functools.cmp_to_key(lambda a, b: a.value.compare(b.value)))
         stats.update(singular_values=len(singular), exceptional_points=len(points))
     q = "max_varpi" if varpi is None else f"verdict under varpi = {varpi}"

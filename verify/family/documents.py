@@ -142,6 +142,16 @@ def _actuation_certificate(decision, best, A, B, system: str, varpi: int | None)
     return doc
 
 
+def _singular_json(fam, result, p) -> dict:
+    name = fam.parameter_names[0]
+    entry = _point_json(name, p.value)
+    entry.update(verdict=p.verdict, max_varpi=p.max_varpi,
+                 certificate=_actuation_certificate(p.decision, p.max_varpi, p.A, p.C,
+                                                    f"{fam.name} at {point_text({name: p.value})}",
+                                                    result.varpi))
+    return entry
+
+
 def actuation_family_document(result: Any, *, seconds: float | None = None) -> dict:
     """The JSON document of ``dosbench decide FAMILY --mode reachability|controllability --json``.
 
@@ -185,7 +195,7 @@ def actuation_family_document(result: Any, *, seconds: float | None = None) -> d
         "exceptional_points": points,
         "higher_degree_candidates": higher,
         "exceptional_conditions": conditions,
-        "singular_values": [_point_json(fam.parameter_names[0], v) for v in result.singular_values],
+        "singular_values": [_singular_json(fam, result, v) for v in result.singular_values],
         "statistics": dict(result.statistics),
         "complete": result.complete,
         "reason": result.reason,

@@ -9,6 +9,8 @@ name                   document
 =====================  ================================================================
 ``decide``             ``dosbench decide SYSTEM --varpi K | --max-varpi --json`` / ``-o``
 ``decide-family``      ``dosbench decide FAMILY --json`` (a parametric system, no --at)
+``decide-family-``     ``dosbench decide FAMILY --mode reachability|controllability --json``
+``actuation``
 ``decide-duration``    ``dosbench decide --duration PI_D,NU_D [--frequency ...] --json``
 ``decide-threshold``   ``dosbench decide --nu-d-threshold [--frequency ...] --json``
 ``decide-automaton``   ``dosbench decide --automaton FILE --json``
@@ -81,6 +83,7 @@ BASE_URI = "https://dosbench.invalid/schemas/"
 SCHEMAS: dict[str, str] = {
     "decide": "decide.json",
     "decide-family": "decide-family.json",
+    "decide-family-actuation": "decide-family-actuation.json",
     "decide-duration": "decide-duration.json",
     "decide-threshold": "decide-threshold.json",
     "decide-automaton": "decide-automaton.json",

@@ -118,7 +118,7 @@ def test_a_singular_value_changes_the_answer_and_is_listed():
     every k: controllability is decided, reachability refused."""
     fam = _family([["0", "1"], ["k", "0"]], [["0"], ["1"]])
     ctrl = _check_complete(fam, None, "controllability")
-    assert ctrl.generic.max_varpi == 0 and [v.value_text("k") for v in ctrl.singular_values] == ["0"]
+    assert ctrl.generic.max_varpi == 0 and [v.value.value_text("k") for v in ctrl.singular_values] == ["0"]
     assert [(p.value.value_text("k"), p.max_varpi, p.causes) for p in ctrl.points] == \
         [("0", "unbounded", ("singular A",))]
     reach = _check_complete(fam, None, "reachability")

@@ -15,7 +15,7 @@ from verify.runtime.errors import DocumentError
 from verify.runtime.io import parse_json
 from verify.schemas import SCHEMAS, load_schema, schema_errors, validate
 
-NAMES = ("decide-actuation", "decide-dual", "reach-time", "obsv", "structure", "structure-family",
+NAMES = ("decide-actuation", "decide-family-actuation", "decide-dual", "reach-time", "obsv", "structure", "structure-family",
          "certify", "thresholds", "simulate", "check", "systems", "system", "vandermonde", "jsr",
          "budget", "stability", "stability-frontier")
 
@@ -52,6 +52,11 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
             _json("decide", "batch_reactor", "--mode", "controllability", "--max-varpi", "--json", code=0),
             _json("decide", "rotation", "--mode", "detectability", "--varpi", "1", "--json"),
             _json("decide", "batch_reactor", "--mode", "stabilizability", "--varpi", "0", "--json", code=0)],
+        "decide-family-actuation": [
+            _json("decide", "oscillator_k", "--mode", "reachability", "--varpi", "1", "--degree", "1", "--json",
+                  code=0),
+            _json("decide", "oscillator_k", "--mode", "controllability", "--max-varpi", "--degree", "2",
+                  "--json", code=0)],
         "decide-dual": [
             _json("decide", "circulant4", "--mode", "reachability", "--duration", "2,1/5", "--json", code=0),
             _json("decide", "circulant4", "--mode", "controllability", "--nu-d-threshold", "--json", code=0)],
