@@ -390,26 +390,7 @@ def _decide_family(family, varpi, mode, degree, max_states, progress, partial) -
         checkpoint()
 
     try:
-        stage("eigenvalue structure")
-        structure = family_structure(family)
-        partial["period"] = structure.period
-        stage("ratio conditions")
-        if mode == "observability" and structure.zero_multiplicity > 0:
-            ratio = []                       # Theorem B: only the rank of O(C, A) matters
-        else:
-            ratio = ratio_conditions(structure, degree)
-        stage("rank conditions")
-        chains = rank_conditions(family, structure, mode)
-        conds = [Condition(c.polynomial, (c.cause,)) for c in ratio] + chains.conditions
-        stage("factoring the candidate polynomials")
-        factors = _factor_table(conds, names)
-        poles = _pole_factors(family, names)
-        pole_keys = {str(p) for p in poles}
-        factors = [f for f in factors if str(f.polynomial) not in pole_keys]
-        stats = {"ratio_conditions": len(ratio), "chains_visited": chains.visited,
-                 "chains_expanded": chains.expanded, "chains_merged": chains.merged,
-                 "rank_conditions": len(chains.conditions), "candidate_factors": len(factors)}
-        partial["statistics"] = stats
+        structure, chains, factors, poles, stats = _conditions(family, mode, degree, stage, partial)
         stage("generic point")
         gpoint = _generic_point(family, structure, factors, chains, poles)
         A, C = realization_at(family, gpoint)
@@ -423,24 +404,10 @@ def _decide_family(family, varpi, mode, degree, max_states, progress, partial) -
         generic_key = _question_key(varpi, d, best)
         points: list[ExceptionalPoint] = []
         higher: list[Candidate] = []
-        unlisted: list[dict] = []
         kept_conditions: list[Condition] = []
         if one:
-            param = family.parameters[0]
-            candidates: list[Candidate] = []
             stage("real roots of the candidate factors")
-            for cond in factors:
-                f = _univariate(cond.polynomial, 0)
-                deg = f.degree()
-                if deg > max(degree, MAX_LISTED_DEGREE):
-                    unlisted.append({"degree": int(deg), "cause": list(cond.causes)})
-                    continue
-                checkpoint({"stage": "real roots", "degree": int(deg)})
-                roots = [a for a in real_roots(f) if param.contains(a)]
-                target = candidates if deg <= degree else higher
-                target.extend(Candidate(a, cond.causes) for a in roots)
-            candidates.sort(key=_sort_key)
-            higher.sort(key=_sort_key)
+            candidates, higher, unlisted = _candidate_roots(family, factors, degree)
             stats.update(candidate_points=len(candidates), higher_degree_candidates=len(higher),
                          unlisted_factors=unlisted)
             if progress is not None:
@@ -469,6 +436,56 @@ def _decide_family(family, varpi, mode, degree, max_states, progress, partial) -
         inner, outer = exc.stats.get("stage"), partial.get("stage")
         merged["stage"] = f"{outer}: {inner}" if inner and outer and inner != outer else (inner or outer)
         raise BudgetExhausted(str(exc), merged) from None
+
+
+def _conditions(family, mode, degree, stage, partial) -> tuple:
+    """Theorem C's candidate factors: ``(structure, chains, factors, poles, statistics)``, the
+    factors irreducible, with their causes, off the poles."""
+    names = tuple(family.parameter_names)
+    stage("eigenvalue structure")
+    structure = family_structure(family)
+    partial["period"] = structure.period
+    stage("ratio conditions")
+    if mode == "observability" and structure.zero_multiplicity > 0:
+        ratio = []                       # Theorem B: only the rank of O(C, A) matters
+    else:
+        ratio = ratio_conditions(structure, degree)
+    stage("rank conditions")
+    chains = rank_conditions(family, structure, mode)
+    conds = [Condition(c.polynomial, (c.cause,)) for c in ratio] + chains.conditions
+    stage("factoring the candidate polynomials")
+    factors = _factor_table(conds, names)
+    poles = _pole_factors(family, names)
+    pole_keys = {str(p) for p in poles}
+    factors = [f for f in factors if str(f.polynomial) not in pole_keys]
+    stats = {"ratio_conditions": len(ratio), "chains_visited": chains.visited,
+             "chains_expanded": chains.expanded, "chains_merged": chains.merged,
+             "rank_conditions": len(chains.conditions), "candidate_factors": len(factors)}
+    partial["statistics"] = stats
+    return structure, chains, factors, poles, stats
+
+
+def _candidate_roots(family, factors, degree) -> tuple[list, list, list]:
+    """One parameter: ``(candidates, higher_degree, unlisted)``, the real roots in the box of the
+    candidate factors of degree ``<= degree``, of degree up to :data:`MAX_LISTED_DEGREE`, and the
+    larger factors (degree and causes), roots sorted."""
+    param = family.parameters[0]
+    candidates: list[Candidate] = []
+    higher: list[Candidate] = []
+    unlisted: list[dict] = []
+    for cond in factors:
+        f = _univariate(cond.polynomial, 0)
+        deg = f.degree()
+        if deg > max(degree, MAX_LISTED_DEGREE):
+            unlisted.append({"degree": int(deg), "cause": list(cond.causes)})
+            continue
+        checkpoint({"stage": "real roots", "degree": int(deg)})
+        roots = [a for a in real_roots(f) if param.contains(a)]
+        target = candidates if deg <= degree else higher
+        target.extend(Candidate(a, cond.causes) for a in roots)
+    candidates.sort(key=_sort_key)
+    higher.sort(key=_sort_key)
+    return candidates, higher, unlisted
 
 
 def _sort_key(c):

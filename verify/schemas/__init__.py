@@ -11,6 +11,8 @@ name                   document
 ``decide-family``      ``dosbench decide FAMILY --json`` (a parametric system, no --at)
 ``decide-family-``     ``dosbench decide FAMILY --mode reachability|controllability --json``
 ``actuation``
+``decide-family-``     ``dosbench decide FAMILY --nu-d-threshold --json``
+``threshold``
 ``decide-duration``    ``dosbench decide --duration PI_D,NU_D [--frequency ...] --json``
 ``decide-threshold``   ``dosbench decide --nu-d-threshold [--frequency ...] --json``
 ``decide-automaton``   ``dosbench decide --automaton FILE --json``
@@ -84,6 +86,7 @@ SCHEMAS: dict[str, str] = {
     "decide": "decide.json",
     "decide-family": "decide-family.json",
     "decide-family-actuation": "decide-family-actuation.json",
+    "decide-family-threshold": "decide-family-threshold.json",
     "decide-duration": "decide-duration.json",
     "decide-threshold": "decide-threshold.json",
     "decide-automaton": "decide-automaton.json",

@@ -22,7 +22,8 @@ from typing import Any
 
 from verify.runtime.errors import InputError
 
-__all__ = ["add_degree_argument", "is_family", "run_family_decide", "run_family_structure"]
+__all__ = ["add_degree_argument", "is_family", "run_family_decide", "run_family_threshold",
+           "run_family_structure"]
 
 
 def add_degree_argument(parser) -> None:
@@ -223,6 +224,58 @@ def _run_actuation_family(args, varpi, degree, max_states, timeout) -> int:
     if varpi is None:
         return 1 if g["max_varpi"] == -1 else 0
     return 0 if g["verdict"] == VERDICTS[args.mode][0] else 1
+
+
+def _describe_threshold(doc: dict) -> str:
+    names, g = doc["parameters"], doc["generic"]
+
+    def shown(entry: dict) -> str:
+        return (f"nu_d* = {entry['nu_d_threshold']} ("
+                + ("every nu_d <= nu_d* works" if entry["threshold_included"] else
+                   "(C2) holds for every Pi_d iff nu_d < nu_d*") + ")")
+
+    where = ", ".join(f"{p['name']} = {p['value']}" for p in g["point"])
+    lines = [f"{doc['system']} (parameters: {', '.join(names)}): family, n = {doc['n']}, "
+             f"{doc['outputs']} output(s), mode {doc['mode']}",
+             f"  generic: {shown(g)}; period L = {g['period']}; decided at the regular point {where}"]
+    if len(names) == 1:
+        pts = doc["exceptional_points"]
+        lines.append(f"  exceptional values of {names[0]} (degree <= {doc['degree']}, where nu_d* differs; "
+                     f"complete): {len(pts) if pts else 'none'}")
+        lines.extend(f"    {_value_line(names[0], p)}: nu_d* = {p['nu_d_threshold']}"
+                     f"{' (included)' if p['threshold_included'] else ''} [{'; '.join(p['cause'])}]"
+                     for p in pts)
+    else:
+        lines.append("  conditions under which nu_d* can differ (hypersurfaces; not complete):")
+        lines.extend(f"    {c['polynomial']} = 0  [{'; '.join(c['cause'])}]" for c in doc["exceptional_conditions"])
+    lines.append(f"  reason: {doc['reason']}")
+    return "\n".join(lines)
+
+
+def run_family_threshold(args) -> int:
+    """``dosbench decide FAMILY --nu-d-threshold [--degree d]``: exit 0 (a threshold, no verdict)."""
+    from dosbench.cli.commands._common import emit_document, parse_timeout
+    from verify.family.threshold import nu_d_threshold_family, threshold_family_document
+    from verify.runtime.budget import time_limit
+
+    if args.mode not in ("observability", "reconstructability"):
+        raise InputError(f"--nu-d-threshold of a family is decided in observability and reconstructability "
+                         f"mode; for mode {args.mode} give --at (or ask the transposed family (B^T, A^T) "
+                         "in observability mode)")
+    if getattr(args, "output", None):
+        from verify.runtime.io import check_output_path
+
+        check_output_path(args.output)
+    timeout = parse_timeout(args.timeout)
+    degree = _degree(args)
+    partial: dict = {"stage": "reading the system"}
+    start = time.perf_counter()
+    with time_limit(timeout, what="decide (family threshold)", stats=lambda: dict(partial)):
+        family = _load(args)
+        result = nu_d_threshold_family(family, args.mode, degree, partial=partial)
+        doc = threshold_family_document(result, seconds=round(time.perf_counter() - start, 6))
+    emit_document(args, doc, _describe_threshold)
+    return 0
 
 
 def run_family_structure(args) -> int:

@@ -38,7 +38,8 @@ detectability: a verdict and certificate (also --duration/--automaton: on the du
 
 A parametric system without --at is decided as a family: the generic answer and every
 exceptional value of degree <= --degree D (default 2), for observability, reconstructability,
-reachability and controllability (--varpi or --max-varpi).
+reachability and controllability (--varpi or --max-varpi); --nu-d-threshold gives the
+generic nu_d* and every exceptional value where it differs (observability, reconstructability).
 """
 
 from __future__ import annotations
@@ -127,7 +128,8 @@ def run(args) -> int:
                                  f"on whole intervals of the parameter): decide one point with --at")
             if args.varpi is None and not args.max_varpi:
                 raise InputError(f"mode {args.mode} of a family is decided with --varpi or --max-varpi "
-                                 "(for --duration, --nu-d-threshold or --automaton give --at)")
+                                 "(for --duration, --nu-d-threshold or --automaton give --at, or ask "
+                                 "--nu-d-threshold of the transposed family in observability mode)")
             return run_family_decide(args)
         if args.frequency is not None and not (args.duration is not None or args.nu_d_threshold):
             raise InputError("argument --frequency needs --nu-d-threshold")
@@ -146,8 +148,12 @@ def run(args) -> int:
         return run_decide_automaton(args)
     if args.duration is not None or args.nu_d_threshold:
         if is_family(args):
-            raise InputError("arguments --duration and --nu-d-threshold need a system without "
-                             "parameters (or --at)")
+            if args.duration is not None or args.frequency is not None:
+                raise InputError("arguments --duration and --frequency need a system without "
+                                 "parameters (or --at); a family takes --nu-d-threshold alone")
+            from dosbench.cli.commands._family import run_family_threshold
+
+            return run_family_threshold(args)
         from dosbench.cli.commands._duration import run_decide
 
         return run_decide(args)

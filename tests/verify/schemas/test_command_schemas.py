@@ -15,7 +15,7 @@ from verify.runtime.errors import DocumentError
 from verify.runtime.io import parse_json
 from verify.schemas import SCHEMAS, load_schema, schema_errors, validate
 
-NAMES = ("decide-actuation", "decide-family-actuation", "decide-dual", "reach-time", "obsv", "structure", "structure-family",
+NAMES = ("decide-actuation", "decide-family-actuation", "decide-family-threshold", "decide-dual", "reach-time", "obsv", "structure", "structure-family",
          "certify", "thresholds", "simulate", "check", "systems", "system", "vandermonde", "jsr",
          "budget", "stability", "stability-frontier")
 
@@ -56,6 +56,10 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
             _json("decide", "oscillator_k", "--mode", "reachability", "--varpi", "1", "--degree", "1", "--json",
                   code=0),
             _json("decide", "oscillator_k", "--mode", "controllability", "--max-varpi", "--degree", "2",
+                  "--json", code=0)],
+        "decide-family-threshold": [
+            _json("decide", "oscillator_k", "--nu-d-threshold", "--degree", "2", "--json", code=0),
+            _json("decide", "diag_ab", "--nu-d-threshold", "--mode", "reconstructability", "--degree", "1",
                   "--json", code=0)],
         "decide-dual": [
             _json("decide", "circulant4", "--mode", "reachability", "--duration", "2,1/5", "--json", code=0),
