@@ -91,7 +91,7 @@ def _check_complete(fam, varpi, mode):
         assert listed[p.value.value_text("k")] == _answer(fam, p.value, varpi, mode) != generic
     poles = [f for f in fam.denominators()]
     for v in _GRID:
-        if any(f(v) == 0 for f in poles):
+        if any(f(v) == 0 for f in poles) or not fam.parameters[0].contains(v):
             continue
         expected = listed.get(RealAlgebraic.from_rational(v).value_text("k"), generic)
         assert _answer(fam, v, varpi, mode) == expected, (str(v), mode, varpi)
