@@ -60,9 +60,9 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
         return check_automaton_document(doc, notes=notes)
     if isinstance(doc, dict) and doc.get("kind") in ("duration", "nu_d_threshold"):
         return check_duration_document(doc, notes=notes)
-    if isinstance(doc, dict) and doc.get("kind") == "actuation_family":
-        return ["a family document of the actuation channel (kind actuation_family) is not re-checked "
-                "yet: certify its 'transposed' family document and the point documents instead"]
+    if isinstance(doc, dict) and doc.get("kind") in ("actuation_family", "nu_d_threshold_family"):
+        return [f"a family document of kind {doc['kind']} is not re-checked yet: certify the documents "
+                "of its points (each 'certificate') instead"]
     if isinstance(doc, dict) and "parameters" in doc:
         return check_family_document(doc, notes=notes, check_max_varpi=check_max_varpi)
     return check_point_document(doc, check_max_varpi=check_max_varpi, notes=notes)

@@ -96,7 +96,7 @@ def run(args) -> int:
         with time_limit(timeout, what="certify", stats=lambda: dict(stats)):
             doc = load_document(args.document)
             stats["stage"] = "checking"
-            family = isinstance(doc, dict) and "parameters" in doc and doc.get("kind") != "actuation_family"
+            family = isinstance(doc, dict) and "parameters" in doc and "kind" not in doc
             if family:
                 from verify.certify.family import check_family_document
 
@@ -109,7 +109,7 @@ def run(args) -> int:
     except BudgetExhausted as exc:
         raise BudgetExhausted(f"{args.document}: NOT CHECKED: {exc}", exc.stats) from None
     valid = not problems
-    family = "parameters" in doc and doc.get("kind") != "actuation_family"
+    family = "parameters" in doc and "kind" not in doc
     verdict = doc["generic"]["verdict"] if family else doc.get("verdict")
     complete = (status.get("complete", False) and valid) if family else None
     reason = None if not family or complete else (status.get("complete_reason") or "not checked")

@@ -36,10 +36,8 @@ duration bound (assump:duration), decided exactly: exit 0 observable (or the thr
 --mode reachability|controllability|stabilizability (lost control packets; needs B) or
 detectability: a verdict and certificate (also --duration/--automaton: on the dual (A^-T, B^T)).
 
-A parametric system without --at is decided as a family: the generic answer and every
-exceptional value of degree <= --degree D (default 2), for observability, reconstructability,
-reachability and controllability (--varpi or --max-varpi); --nu-d-threshold gives the
-generic nu_d* and every exceptional value where it differs (observability, reconstructability).
+A parametric system without --at is a family: the generic answer and every exceptional value
+of degree <= --degree D (default 2), also of reachability, controllability and --nu-d-threshold.
 """
 
 from __future__ import annotations
@@ -78,7 +76,8 @@ def add_arguments(parser) -> None:
                        help="decide under a finite DoS automaton (JSON or GraphML): worst time or "
                             "a lasso certificate")
     group.add_argument("--nu-d-threshold", action="store_true",
-                       help="the exact nu_d* below which (C2) holds for every Pi_d")
+                       help="the exact nu_d* below which (C2) holds for every Pi_d (a family "
+                            "without --at: the generic nu_d* and every value where it differs)")
     parser.add_argument("--frequency", metavar="PI_F,NU_F",
                         help="with --nu-d-threshold: also the exact asymptotic (nu_d, nu_f) region "
                              "and nu_d*(NU_F) (assump:freq)")
@@ -86,7 +85,8 @@ def add_arguments(parser) -> None:
                         help="observability (default) or reconstructability of (C, A) under sensor "
                              "losses; reachability, controllability (to zero) or stabilizability "
                              "of (A, B) under lost control packets (the system needs B); "
-                             "detectability of (C, A) (with --varpi or --max-varpi)")
+                             "detectability of (C, A) (with --varpi or --max-varpi); a family "
+                             "without --at: all but detectability and stabilizability")
     parser.add_argument("--max-states", "--budget", dest="max_states", metavar="STATES",
                         default=str(DEFAULT_MAX_STATES),
                         help=f"search states of the whole run, max_varpi binary search included "
