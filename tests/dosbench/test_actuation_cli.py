@@ -62,7 +62,7 @@ def test_a_system_without_B_is_bad_input(tmp_path):
 
 @pytest.mark.parametrize("argv, message", [
     (("decide", "circulant4", "--mode", "stabilizability", "--duration", "1,1/2"), "use --varpi"),
-    (("decide", "oscillator_k", "--mode", "reachability", "--varpi", "1"), "without parameters"),
+    (("decide", "oscillator_k", "--mode", "detectability", "--varpi", "1"), "decide one point with --at"),
     (("worst-time", "circulant4", "--mode", "detectability", "--varpi", "1"), "no worst-case time"),
     (("worst-time", "circulant4", "--mode", "reachability", "--varpi", "1", "--horizon", "3"),
      "not used"),
