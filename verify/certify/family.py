@@ -58,7 +58,8 @@ from verify.certify.shapes import validate_family_document
 from verify.runtime.budget import checkpoint
 from verify.runtime.errors import BudgetExhausted, InputError
 
-__all__ = ["check_family_document", "family_from_document", "RANDOM_POINTS"]
+__all__ = ["check_family_document", "check_actuation_family_document", "family_from_document",
+           "RANDOM_POINTS"]
 
 #: Random rational points at which the generic claim is re-checked.
 RANDOM_POINTS = 3
@@ -460,3 +461,183 @@ def _random_points(doc, family, checker, z, generic_orders, mats, listed, generi
             notes.append(f"the random point {where} is irregular (answer {key}): on an exceptional set of "
                          "codimension >= 2 that is not listed")
 
+
+
+# ----------------------------------------------------------------------------- actuation families
+
+def _lowest_charpoly_coefficient(family) -> tuple[int, flint.fmpq_poly]:
+    """``(z, c_z)`` of ``det(λI - P_A(k))`` for one parameter, by exact interpolation of every
+    coefficient from ``n e + 1`` integer points (``e`` the degree of ``P_A``)."""
+    from verify.certify.family_forms import Evaluator
+
+    ev = Evaluator(family)
+    n = family.n
+    xs = list(range(n * ev.eA + 1))
+    values = [charpoly_coeffs(ev.at([x])[0]) for x in xs]
+    for j in range(n + 1):
+        checkpoint({"stage": "certify: characteristic polynomial"})
+        c = interpolate(0, [v[j] for v in values])
+        if not c.is_zero():
+            return j, c
+    raise ArithmeticError("internal error: det(lambda I - A) vanished")          # pragma: no cover
+
+
+def _univariate_q(f) -> flint.fmpz_poly:
+    """A one-parameter ``fmpq_mpoly`` as a primitive integer polynomial."""
+    d = f.to_dict()
+    top = max((m[0] for m in d), default=0)
+    q = flint.fmpq_poly([d.get((i,), 0) for i in range(top + 1)])
+    p = q.numer()
+    c = p.content()
+    return p if c in (0, 1) else flint.fmpz_poly([a // c for a in p.coeffs()])
+
+
+def _singular_roots(family, degree: int) -> list:
+    """Real roots in the box of ``c_z`` of degree ``<= degree`` whose factor is not a pole factor."""
+    from verify.exact.algebraic import real_roots
+
+    _z, cz = _lowest_charpoly_coefficient(family)
+    if cz.degree() <= 0:
+        return []
+    poles = {str(_univariate_q(f)) for f in family.denominators()}
+    param = family.parameters[0]
+    out = []
+    _, factors = cz.numer().factor()
+    for f, _e in factors:
+        if f.degree() > degree or str(f) in poles or str(-f) in poles:
+            continue
+        out.extend(a for a in real_roots(f) if param.contains(a))
+    return out
+
+
+def _transposed_strings(M) -> list:
+    rows = M.to_strings()
+    return [list(col) for col in zip(*rows)] if rows else []
+
+
+def check_actuation_family_document(doc: dict, *, notes: list[str] | None = None,
+                                    check_max_varpi: bool = True, status: dict | None = None) -> list[str]:
+    """Problems with a ``dosbench decide FAMILY --mode reachability|controllability --json``
+    document (kind ``actuation_family``; empty list = every checked claim holds).
+
+    Checked: the schema; the ``transposed`` document by :func:`check_family_document` and that
+    its family is ``(B^T, A^T)`` (input ``C^T``) with the same box, ``varpi`` and degree, in
+    reconstructability mode; every point document by
+    :func:`verify.certify.actuation.check_actuation_document`, as the family's plant at its point,
+    answering the document's question; the generic answer is the transposed family's (the
+    Lemma of the families page) at the same point; ``singular_values`` are the real roots of
+    degree ``<= degree`` in the box of the lowest coefficient of ``det(λI - A)``, recomputed
+    here by interpolation; the exceptional list is exactly the transposed family's values off
+    those roots and the roots whose answer differs.  ``status["complete"]`` is True when the
+    transposed list was shown complete as well.
+
+    >>> from verify.systems.files import load_system
+    >>> from verify.family.actuation import decide_actuation_family
+    >>> from verify.family.documents import actuation_family_document
+    >>> fam = load_system("oscillator_k", allow_parameters=True)
+    >>> doc = actuation_family_document(decide_actuation_family(fam, 1, "reachability", degree=1))
+    >>> check_actuation_family_document(doc)
+    []
+    >>> doc["exceptional_points"] = []
+    >>> check_actuation_family_document(doc)
+    ['the document omits the exceptional value k = 0 (not_reachable there, generic reachable)']
+    """
+    from verify.certify.actuation import check_actuation_document
+    from verify.schemas import validate
+
+    validate(doc, "decide-family-actuation")
+    notes = [] if notes is None else notes
+    status = {} if status is None else status
+    status.update(complete=False, complete_reason="not checked", complete_budget=False)
+    problems: list[str] = []
+    family = family_from_document(doc)
+    tdoc = doc["transposed"]
+    tstatus: dict = {}
+    problems += [f"transposed: {m}" for m in check_family_document(tdoc, notes=[], status=tstatus,
+                                                                   check_max_varpi=check_max_varpi)]
+    tfam = family_from_document(tdoc)
+    mode, varpi, degree = doc["mode"], doc["varpi"], doc["degree"]
+    if (tdoc["A"], tdoc["C"], tdoc["B"]) != (_transposed_strings(family.A), _transposed_strings(family.B),
+                                             _transposed_strings(family.C)) \
+            or tfam.parameters != family.parameters:
+        problems.append("the transposed family is not (B^T, A^T) (input C^T) of the family, on the same box")
+    if (tdoc["mode"], tdoc["varpi"], tdoc["degree"]) != ("reconstructability", varpi, degree):
+        problems.append("the transposed document answers another question (it must be "
+                        "reconstructability, with the same varpi and degree)")
+    if doc["n"] != family.n or doc["inputs"] != family.B.ncols():
+        problems.append("n or inputs do not match A and B")
+    holds, fails = {"reachability": ("reachable", "not_reachable"),
+                    "controllability": ("controllable", "not_controllable")}[mode]
+
+    def mapped(entry: dict) -> Any:
+        if varpi is None:
+            return entry["max_varpi"]
+        return holds if entry["verdict"] == "observable" else fails
+
+    def point_problems(entry: dict, point: dict, where: str) -> list[str]:
+        cert = entry["certificate"]
+        out = [f"{where}: {m}" for m in check_actuation_document(cert, check_max_varpi=check_max_varpi)]
+        system = family.at(point)
+        from verify.exact.matrices import exact_matrix
+
+        if exact_matrix(cert["A"]) != system.A or exact_matrix(cert["B"]) != system.B:
+            out.append(f"{where}: the certificate is not the plant of the family there")
+        if cert["mode"] != mode or (varpi is not None and cert["varpi"] != varpi):
+            out.append(f"{where}: the certificate answers another question (mode or varpi)")
+        if (entry["verdict"], entry["max_varpi"]) != (cert["verdict"], cert["max_varpi"]):
+            out.append(f"{where}: verdict/max_varpi differ from the certificate's")
+        return out
+
+    from verify.symbolic.points import parse_point
+
+    def point_of(entry_points) -> dict:
+        return parse_point(",".join(f"{p['name']}={p['value']}" for p in entry_points), family.parameters)
+
+    g = doc["generic"]
+    if g["point"] != tdoc["generic"]["point"] or g["period"] != tdoc["generic"]["period"]:
+        problems.append("the generic point or period is not the transposed family's")
+    problems += point_problems(g, point_of(g["point"]), "generic")
+    generic_key = g["max_varpi"] if varpi is None else g["verdict"]
+    if generic_key != mapped(tdoc["generic"]):
+        problems.append(f"the generic answer {generic_key} is not the transposed family's "
+                        f"({mapped(tdoc['generic'])})")
+    if mode == "reachability" and not g["certificate"]["invertible"]:
+        problems.append("reachability of a family needs det A not identically zero (A is singular at the "
+                        "generic point)")
+    names = list(family.parameter_names)
+    if len(names) == 1:
+        name = names[0]
+        roots = {r.value_text(name) for r in _singular_roots(family, degree)}
+        listed_singular = {}
+        for s in doc["singular_values"]:
+            listed_singular[s["value"]] = s["max_varpi"] if varpi is None else s["verdict"]
+            problems += point_problems(s, point_of([s]), f"{name} = {s['value']}")
+        if set(listed_singular) != roots:
+            problems.append(f"singular_values are not the roots of the lowest coefficient of "
+                            f"det(lambda I - A) of degree <= {degree} in the box: expected "
+                            f"{sorted(roots) or 'none'}")
+        expected = {p["value"]: mapped(p) for p in tdoc["exceptional_points"] if p["value"] not in roots}
+        expected.update({v: key for v, key in listed_singular.items() if key != generic_key})
+        listed = {}
+        for p in doc["exceptional_points"]:
+            listed[p["value"]] = p["max_varpi"] if varpi is None else p["verdict"]
+            problems += point_problems(p, point_of([p]), f"{name} = {p['value']}")
+        for v in sorted(set(expected) - set(listed)):
+            problems.append(f"the document omits the exceptional value {name} = {v} ({expected[v]} there, "
+                            f"generic {generic_key})")
+        for v in sorted(set(listed) - set(expected)):
+            problems.append(f"{name} = {v} is listed but its answer {listed[v]} is the generic one or it "
+                            "is not a candidate")
+        for v in sorted(set(listed) & set(expected)):
+            if listed[v] != expected[v]:
+                problems.append(f"{name} = {v}: answer {listed[v]}, expected {expected[v]}")
+    elif doc["exceptional_points"] or doc["singular_values"]:
+        problems.append("exceptional_points and singular_values must be empty with several parameters")
+    if doc["complete"] != tdoc["complete"]:
+        problems.append("complete differs from the transposed document's")
+    complete = not problems and bool(tstatus.get("complete"))
+    status.update(complete=complete, complete_reason=None if complete else
+                  (tstatus.get("complete_reason") or "the document was rejected"))
+    notes.append("the Lemma of the families page (controllability of (A, B) = reconstructability of "
+                 "(B^T, A^T)) links the transposed family's answers to the actuation answers")
+    return problems

@@ -96,12 +96,13 @@ def run(args) -> int:
         with time_limit(timeout, what="certify", stats=lambda: dict(stats)):
             doc = load_document(args.document)
             stats["stage"] = "checking"
-            family = isinstance(doc, dict) and "parameters" in doc and "kind" not in doc
+            family = isinstance(doc, dict) and "parameters" in doc and doc.get("kind") in (None,
+                                                                                          "actuation_family")
             if family:
-                from verify.certify.family import check_family_document
+                from verify.certify.family import check_actuation_family_document, check_family_document
 
-                problems = check_family_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes,
-                                                 status=status)
+                check = check_family_document if "kind" not in doc else check_actuation_family_document
+                problems = check(doc, check_max_varpi=not args.no_max_varpi, notes=notes, status=status)
             else:
                 problems = check_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes)
             problems += (_family_system_problems(args, doc) if family
@@ -109,7 +110,7 @@ def run(args) -> int:
     except BudgetExhausted as exc:
         raise BudgetExhausted(f"{args.document}: NOT CHECKED: {exc}", exc.stats) from None
     valid = not problems
-    family = "parameters" in doc and "kind" not in doc
+    family = "parameters" in doc and doc.get("kind") in (None, "actuation_family")
     verdict = doc["generic"]["verdict"] if family else doc.get("verdict")
     complete = (status.get("complete", False) and valid) if family else None
     reason = None if not family or complete else (status.get("complete_reason") or "not checked")

@@ -182,3 +182,55 @@ def test_cli(capsys, tmp_path):
                           (("oscillator_k", "--mode", "reachability", "--duration", "1,1/2"), "--at")):
         code, out, err = _cli(capsys, "decide", *argv)
         assert code == 2 and out == "" and message in err and len(err.strip().splitlines()) == 1
+
+
+# ----------------------------------------------------------------------------- certify
+
+@pytest.fixture(scope="module")
+def nil_document():
+    fam = _family([["0", "1"], ["k", "0"]], [["0"], ["1"]], box=(-2, 2))
+    return json.loads(json.dumps(actuation_family_document(decide_actuation_family(fam, None, "controllability",
+                                                                                   degree=1))))
+
+
+def test_certify_accepts_the_document_and_shows_it_complete(nil_document):
+    from verify.certify.documents import check_document
+    from verify.certify.family import check_actuation_family_document
+
+    status = {}
+    assert check_actuation_family_document(nil_document, status=status) == []
+    assert status["complete"] is True and check_document(nil_document) == []
+
+
+@pytest.mark.parametrize("forge, message", [
+    (lambda d: d["generic"].update(max_varpi=1), "generic"),
+    (lambda d: d.update(mode="reachability"), "another question"),
+    (lambda d: d["exceptional_points"].clear(), "omits the exceptional value k = 0"),
+    (lambda d: d["singular_values"].clear(), "singular_values are not the roots"),
+    (lambda d: d["transposed"]["C"][0].reverse(), "transposed"),
+    (lambda d: d["exceptional_points"][0].update(max_varpi=0), "verdict/max_varpi differ"),
+    (lambda d: d["B"][0].__setitem__(0, "1"), "not the plant of the family"),
+])
+def test_certify_rejects_forged_documents(nil_document, forge, message):
+    import copy
+
+    from verify.certify.family import check_actuation_family_document
+
+    doc = copy.deepcopy(nil_document)
+    forge(doc)
+    problems = check_actuation_family_document(doc)
+    assert problems and any(message in p for p in problems), problems
+
+
+def test_certify_cli(capsys, tmp_path):
+    path = tmp_path / "fam.json"
+    assert main(["decide", "oscillator_k", "--mode", "controllability", "--varpi", "1", "--degree", "1",
+                 "-o", str(path)]) == 0
+    capsys.readouterr()
+    assert main(["certify", str(path), "--require-complete", "--system", "oscillator_k"]) == 0
+    assert "family claims verified" in capsys.readouterr().out
+    doc = json.loads(path.read_text(encoding="utf-8"))
+    doc["generic"]["verdict"] = "not_controllable"
+    path.write_text(json.dumps(doc), encoding="utf-8")
+    assert main(["certify", str(path)]) == 1
+    assert "REJECTED" in capsys.readouterr().out
