@@ -34,8 +34,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from verify.family.actuation import FAMILY_ACTUATION_MODES, transposed_family
 from verify.family.conditions import DEFAULT_DEGREE, _validate_degree
-from verify.family.decide import (_candidate_roots, _conditions, _generic_point, realization_at)
+from verify.family.decide import _candidate_roots, _conditions, _generic_point
+from verify.family.structure import family_structure
 from verify.runtime.budget import checkpoint, time_limit
 from verify.runtime.errors import BudgetExhausted, InputError
 from verify.symbolic.points import point_text
@@ -94,6 +96,9 @@ class ThresholdFamilyDecision:
     statistics : dict
     complete : bool
     reason : str
+    singular_values : list of verify.family.decide.Candidate
+        Actuation modes, one parameter: the candidate values where ``A`` is singular (no
+        threshold is defined there).
     """
 
     family: ParametricSystem
@@ -108,6 +113,7 @@ class ThresholdFamilyDecision:
     statistics: dict
     complete: bool
     reason: str
+    singular_values: list = ()
 
 
 def nu_d_threshold_family(family: ParametricSystem, mode: str = "observability",
@@ -118,7 +124,9 @@ def nu_d_threshold_family(family: ParametricSystem, mode: str = "observability",
     Parameters
     ----------
     family : ParametricSystem
-    mode : {"observability", "reconstructability"}
+    mode : {"observability", "reconstructability", "reachability", "controllability"}
+        The actuation modes: the threshold of the dual ``(A^-T, B^T)`` (as ``dosbench decide
+        --mode MODE --nu-d-threshold`` at a point), ``A`` generically invertible.
     degree : int
         List every exceptional real value of algebraic degree ``<= degree``.
     timeout : float or None, optional
@@ -158,7 +166,10 @@ def nu_d_threshold_family(family: ParametricSystem, mode: str = "observability",
     """
     from verify.observability.primitives import validate_mode
 
-    mode = validate_mode(mode)
+    if mode in FAMILY_ACTUATION_MODES:
+        transposed_family(family)           # InputError without B
+    else:
+        mode = validate_mode(mode)
     degree = _validate_degree(degree)
     partial = {} if partial is None else partial
     for p in family.parameters:
@@ -178,24 +189,44 @@ def nu_d_threshold_family(family: ParametricSystem, mode: str = "observability",
             raise BudgetExhausted(str(exc), {**partial, **exc.stats}) from None
 
 
-def _at(family, point, mode, causes=()) -> ThresholdPoint:
+def _at(family, point, mode, causes=()) -> ThresholdPoint | None:
+    """``ν_d*`` at a point; for an actuation mode that of the dual ``(A^-T, B^T)`` (None where
+    ``A`` is singular: no threshold is defined there)."""
     from verify.worsttime.duration import nu_d_threshold
 
     system = family.at(point)
+    if mode in FAMILY_ACTUATION_MODES:
+        if system.A.det() == 0:
+            return None
+        from verify.systems.system import System
+
+        dual = System(f"{system.name} dual", "discrete", system.A.inv().transpose(), system.B.transpose())
+        return ThresholdPoint(point, tuple(causes), nu_d_threshold(dual.A, dual.C, "observability"), dual)
     return ThresholdPoint(point, tuple(causes), nu_d_threshold(system.A, system.C, mode), system)
 
 
 def _threshold_family(family, mode, degree, stage, partial) -> ThresholdFamilyDecision:
     names = tuple(family.parameter_names)
-    structure, chains, factors, poles, stats = _conditions(family, mode, degree, stage, partial)
+    # the actuation modes: the conditions of the transposed family (B^T, A^T) in observability
+    # mode; the threshold at each point is the dual's (A^-T, B^T)
+    actuation = mode in FAMILY_ACTUATION_MODES
+    if actuation:
+        if family_structure(family).zero_multiplicity > 0:
+            raise InputError(f"A of family {family.name} is singular for every parameter value: the "
+                             f"{mode} threshold nu_d* needs an invertible A")
+        conditions_of, conditions_mode = transposed_family(family), "observability"
+    else:
+        conditions_of, conditions_mode = family, mode
+    structure, chains, factors, poles, stats = _conditions(conditions_of, conditions_mode, degree, stage,
+                                                           partial)
     stage("generic point")
-    gpoint = _generic_point(family, structure, factors, chains, poles)
+    gpoint = _generic_point(conditions_of, structure, factors, chains, poles)
     generic = _at(family, gpoint, mode)
     if generic.threshold.period != structure.period:
         raise ArithmeticError(f"internal error: period {generic.threshold.period} at the generic point "
                               f"{point_text(gpoint)}, but the generic period is {structure.period}")
     partial["generic"] = {"nu_d_threshold": str(generic.threshold.value), "point": point_text(gpoint)}
-    points, higher, conditions = [], [], []
+    points, higher, conditions, singular = [], [], [], []
     one = len(names) == 1
     if one:
         stage("real roots of the candidate factors")
@@ -206,7 +237,9 @@ def _threshold_family(family, mode, degree, stage, partial) -> ThresholdFamilyDe
             partial["stage"] = f"deciding candidate {i + 1} of {len(candidates)}"
             checkpoint({"candidate": cand.value.value_text(names[0])})
             at = _at(family, {names[0]: cand.value}, mode, cand.causes)
-            if at.key() != generic.key():
+            if at is None:
+                singular.append(cand)
+            elif at.key() != generic.key():
                 points.append(at)
         stats["exceptional_points"] = len(points)
     else:
@@ -223,16 +256,23 @@ def _threshold_family(family, mode, degree, stage, partial) -> ThresholdFamilyDe
     else:
         reason += ("; several parameters: nu_d* can differ only on the listed hypersurfaces and on sets "
                    "of codimension >= 2; use --at to decide a point exactly")
+    if actuation:
+        reason += (f"; mode {mode}: the threshold of the dual (A^-T, B^T) under the same loss patterns, "
+                   "the candidates those of the transposed family (B^T, A^T) in observability mode")
+        if singular:
+            reason += (f"; at {len(singular)} value(s) A is singular and the {mode} threshold is not "
+                       "defined (singular_values)")
     if poles:
         reason += "; the family is undefined (excluded) where " + " or ".join(f"{p} = 0" for p in poles)
     return ThresholdFamilyDecision(family, mode, degree, structure.period, g, generic, points, higher,
-                                   conditions, stats, one, reason)
+                                   conditions, stats, one, reason, singular)
 
 
 def threshold_family_document(result: ThresholdFamilyDecision, *, seconds: float | None = None) -> dict:
     """The JSON document of ``dosbench decide FAMILY --nu-d-threshold --json`` (kind
     ``nu_d_threshold_family``, schema ``decide-family-threshold``): every point carries the
-    ``dosbench decide --nu-d-threshold --json`` document of its plant as ``certificate``.
+    ``dosbench decide --nu-d-threshold --json`` document of its plant as ``certificate`` (of the
+    dual ``(A^-T, B^T)`` in an actuation mode).
 
     >>> from verify.systems.files import load_system
     >>> doc = threshold_family_document(nu_d_threshold_family(load_system("oscillator_k", allow_parameters=True), degree=1))
@@ -245,10 +285,13 @@ def threshold_family_document(result: ThresholdFamilyDecision, *, seconds: float
     fam = result.family
     names = list(fam.parameter_names)
 
+    # actuation modes: the point documents are those of the dual (A^-T, B^T), in observability mode
+    cert_mode = "observability" if result.mode in FAMILY_ACTUATION_MODES else result.mode
+
     def entry(at: ThresholdPoint) -> dict:
         th = at.threshold
         return {"nu_d_threshold": format_rational(th.value), "threshold_included": th.included,
-                "certificate": threshold_document(at.system, th, result.mode, None)}
+                "certificate": threshold_document(at.system, th, cert_mode, None)}
 
     def point_json(at: ThresholdPoint) -> dict:
         out = at.value.to_json(names[0])
@@ -282,6 +325,8 @@ def threshold_family_document(result: ThresholdFamilyDecision, *, seconds: float
         "higher_degree_candidates": higher,
         "exceptional_conditions": [{"polynomial": str(c.polynomial), "cause": list(c.causes)}
                                    for c in result.conditions],
+        "singular_values": [{**_candidate_json(names[0], c.value), "cause": list(c.causes)}
+                            for c in result.singular_values],
         "statistics": dict(result.statistics),
         "complete": result.complete,
         "reason": result.reason,

@@ -229,14 +229,15 @@ def _run_actuation_family(args, varpi, degree, max_states, timeout) -> int:
 def _describe_threshold(doc: dict) -> str:
     names, g = doc["parameters"], doc["generic"]
 
+    holds = "(C2) holds" if doc["mode"] in ("observability", "reconstructability") else f"{doc['mode']} holds"
+
     def shown(entry: dict) -> str:
         return (f"nu_d* = {entry['nu_d_threshold']} ("
                 + ("every nu_d <= nu_d* works" if entry["threshold_included"] else
-                   "(C2) holds for every Pi_d iff nu_d < nu_d*") + ")")
+                   f"{holds} for every Pi_d iff nu_d < nu_d*") + ")")
 
     where = ", ".join(f"{p['name']} = {p['value']}" for p in g["point"])
-    lines = [f"{doc['system']} (parameters: {', '.join(names)}): family, n = {doc['n']}, "
-             f"{doc['outputs']} output(s), mode {doc['mode']}",
+    lines = [f"{doc['system']} (parameters: {', '.join(names)}): family, n = {doc['n']}, mode {doc['mode']}",
              f"  generic: {shown(g)}; period L = {g['period']}; decided at the regular point {where}"]
     if len(names) == 1:
         pts = doc["exceptional_points"]
@@ -245,6 +246,8 @@ def _describe_threshold(doc: dict) -> str:
         lines.extend(f"    {_value_line(names[0], p)}: nu_d* = {p['nu_d_threshold']}"
                      f"{' (included)' if p['threshold_included'] else ''} [{'; '.join(p['cause'])}]"
                      for p in pts)
+        lines.extend(f"    {_value_line(names[0], p)}: A is singular, no {doc['mode']} threshold"
+                     for p in doc["singular_values"])
     else:
         lines.append("  conditions under which nu_d* can differ (hypersurfaces; not complete):")
         lines.extend(f"    {c['polynomial']} = 0  [{'; '.join(c['cause'])}]" for c in doc["exceptional_conditions"])
@@ -258,10 +261,8 @@ def run_family_threshold(args) -> int:
     from verify.family.threshold import nu_d_threshold_family, threshold_family_document
     from verify.runtime.budget import time_limit
 
-    if args.mode not in ("observability", "reconstructability"):
-        raise InputError(f"--nu-d-threshold of a family is decided in observability and reconstructability "
-                         f"mode; for mode {args.mode} give --at (or ask the transposed family (B^T, A^T) "
-                         "in observability mode)")
+    if args.mode not in ("observability", "reconstructability", "reachability", "controllability"):
+        raise InputError(f"--nu-d-threshold of a family is not decided in mode {args.mode}: give --at")
     if getattr(args, "output", None):
         from verify.runtime.io import check_output_path
 

@@ -86,7 +86,7 @@ def add_arguments(parser) -> None:
                              "losses; reachability, controllability (to zero) or stabilizability "
                              "of (A, B) under lost control packets (the system needs B); "
                              "detectability of (C, A) (with --varpi or --max-varpi); a family "
-                             "without --at: all but detectability and stabilizability")
+                             "without --at: all modes but detectability and stabilizability")
     parser.add_argument("--max-states", "--budget", dest="max_states", metavar="STATES",
                         default=str(DEFAULT_MAX_STATES),
                         help=f"search states of the whole run, max_varpi binary search included "
@@ -126,10 +126,13 @@ def run(args) -> int:
             if args.mode not in ("reachability", "controllability"):
                 raise InputError(f"mode {args.mode} of a family is not decided (its answer can change "
                                  f"on whole intervals of the parameter): decide one point with --at")
+            if args.nu_d_threshold and args.frequency is None:
+                from dosbench.cli.commands._family import run_family_threshold
+
+                return run_family_threshold(args)
             if args.varpi is None and not args.max_varpi:
-                raise InputError(f"mode {args.mode} of a family is decided with --varpi or --max-varpi "
-                                 "(for --duration, --nu-d-threshold or --automaton give --at, or ask "
-                                 "--nu-d-threshold of the transposed family in observability mode)")
+                raise InputError(f"mode {args.mode} of a family is decided with --varpi, --max-varpi or "
+                                 "--nu-d-threshold (for --duration, --frequency or --automaton give --at)")
             return run_family_decide(args)
         if args.frequency is not None and not (args.duration is not None or args.nu_d_threshold):
             raise InputError("argument --frequency needs --nu-d-threshold")

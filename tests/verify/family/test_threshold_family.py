@@ -125,7 +125,7 @@ def test_cli(capsys):
     assert code == 0 and "k = 0: nu_d* = 1/2" in out
     for argv, message in ((("--nu-d-threshold", "--frequency", "1,1/2"), "--frequency"),
                           (("--duration", "1,1/2"), "--duration"),
-                          (("--nu-d-threshold", "--mode", "controllability"), "--at"),
+                          (("--nu-d-threshold", "--mode", "detectability"), "--at"),
                           (("--nu-d-threshold", "--degree", "9"), "--degree")):
         code, out, err = _cli(capsys, "decide", "oscillator_k", *argv)
         assert code == 2 and out == "" and message in err and len(err.strip().splitlines()) == 1
@@ -133,9 +133,48 @@ def test_cli(capsys):
 
 def test_bad_input():
     fam = _family([["k"]], [["1"]])
-    with pytest.raises(InputError, match="mode"):
+    with pytest.raises(InputError, match="no input matrix B"):
         nu_d_threshold_family(fam, "reachability")
+    with pytest.raises(InputError, match="mode"):
+        nu_d_threshold_family(fam, "detectability")
+    with pytest.raises(InputError, match="singular for every parameter value"):
+        nu_d_threshold_family(ParametricSystem("s", (Parameter("k"),), [["k", "1"], ["0", "0"]], [["1", "0"]],
+                                               B=[["0"], ["1"]]), "controllability")
     with pytest.raises(InputError, match="degree"):
         nu_d_threshold_family(fam, degree=0)
     with pytest.raises(InputError, match="single point"):
         nu_d_threshold_family(_family([["k"]], [["1"]], box=(1, 1)))
+
+
+def _with_b(A, B, box=(-3, 3)):
+    return ParametricSystem("fam", (Parameter("k", Fraction(box[0]), Fraction(box[1])),),
+                            [[str(e) for e in row] for row in A], [["1"] * len(A)],
+                            B=[[str(e) for e in row] for row in B])
+
+
+@settings(max_examples=6, deadline=None)
+@given(linear_families(), st.sampled_from(["reachability", "controllability"]))
+def test_the_actuation_threshold_is_complete_on_a_grid(family, mode):
+    """Actuation modes: nu_d* of the dual (A^-T, B^T), brute force by every residue mask, at every
+    rational of the grid in the box where A is invertible; where A is singular the value must be
+    listed under singular_values."""
+    A, C = family
+    fam = _with_b(A, [[e] for e in C[0]])
+    try:
+        res = nu_d_threshold_family(fam, mode, 1)
+    except InputError as exc:
+        assert "singular for every parameter value" in str(exc)
+        return
+    generic = (res.generic.value, res.generic.included)
+    listed = {p.value.value_text("k"): p.key() for p in res.points}
+    singular = {c.value.value_text("k") for c in res.singular_values}
+    for v in _GRID:
+        if not fam.parameters[0].contains(v) or any(f(v) == 0 for f in fam.denominators()):
+            continue
+        text = RealAlgebraic.from_rational(v).value_text("k")
+        system = fam.at({"k": RealAlgebraic.from_rational(v)})
+        if system.A.det() == 0:
+            assert text in singular
+            continue
+        got = brute_threshold(system.A.inv().transpose(), system.B.transpose(), "observability")
+        assert got == listed.get(text, generic), (str(v), mode)

@@ -60,6 +60,8 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
         "decide-family-threshold": [
             _json("decide", "oscillator_k", "--nu-d-threshold", "--degree", "2", "--json", code=0),
             _json("decide", "diag_ab", "--nu-d-threshold", "--mode", "reconstructability", "--degree", "1",
+                  "--json", code=0),
+            _json("decide", "oscillator_k", "--nu-d-threshold", "--mode", "controllability", "--degree", "1",
                   "--json", code=0)],
         "decide-dual": [
             _json("decide", "circulant4", "--mode", "reachability", "--duration", "2,1/5", "--json", code=0),
