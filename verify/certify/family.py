@@ -633,6 +633,8 @@ def check_actuation_family_document(doc: dict, *, notes: list[str] | None = None
                 problems.append(f"{name} = {v}: answer {listed[v]}, expected {expected[v]}")
     elif doc["exceptional_points"] or doc["singular_values"]:
         problems.append("exceptional_points and singular_values must be empty with several parameters")
+    if doc["exceptional_conditions"] != tdoc["exceptional_conditions"]:
+        problems.append("exceptional_conditions differ from the transposed document's")
     if doc["complete"] != tdoc["complete"]:
         problems.append("complete differs from the transposed document's")
     complete = not problems and bool(tstatus.get("complete"))

@@ -222,6 +222,19 @@ def test_certify_rejects_forged_documents(nil_document, forge, message):
     assert problems and any(message in p for p in problems), problems
 
 
+def test_several_parameters_give_the_transposed_conditions_and_certify():
+    from verify.certify.family import check_actuation_family_document
+
+    diag = load_system("diag_ab", allow_parameters=True)
+    res = decide_actuation_family(diag, 1, "controllability", degree=1)
+    assert not res.complete and res.points == [] and res.conditions == res.dual.conditions
+    doc = json.loads(json.dumps(actuation_family_document(res)))
+    status = {}
+    assert check_actuation_family_document(doc, status=status) == []
+    doc["exceptional_conditions"].pop()
+    assert any("exceptional_conditions differ" in p for p in check_actuation_family_document(doc))
+
+
 def test_certify_cli(capsys, tmp_path):
     path = tmp_path / "fam.json"
     assert main(["decide", "oscillator_k", "--mode", "controllability", "--varpi", "1", "--degree", "1",
