@@ -21,7 +21,8 @@ from verify.certify.actuation import (check_actuation_document, check_dual_docum
                                       check_worst_time_document)
 from verify.certify.automaton import check_automaton_document
 from verify.certify.duration import check_duration_document
-from verify.certify.family import check_actuation_family_document, check_family_document
+from verify.certify.family import (check_actuation_family_document, check_family_document,
+                                    check_threshold_family_document)
 from verify.certify.jsr import check_jsr_document
 from verify.certify.point import check_point_document
 from verify.certify.stability import check_stability_document
@@ -40,7 +41,8 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
     :func:`verify.certify.actuation.check_actuation_document`), ``"actuation_worst_time"``
     (:func:`verify.certify.actuation.check_worst_time_document`), ``"actuation_dual"``
     (:func:`verify.certify.actuation.check_dual_document`), ``"actuation_family"``
-    (:func:`verify.certify.family.check_actuation_family_document`), ``"automaton"``
+    (:func:`verify.certify.family.check_actuation_family_document`), ``"nu_d_threshold_family"``
+    (:func:`verify.certify.family.check_threshold_family_document`), ``"automaton"``
     (:func:`verify.certify.automaton.check_automaton_document`), ``"duration"`` or
     ``"nu_d_threshold"`` (:func:`verify.certify.duration.check_duration_document`), the key
     ``parameters`` (a family, :func:`verify.certify.family.check_family_document`), else a
@@ -64,8 +66,7 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
     if isinstance(doc, dict) and doc.get("kind") == "actuation_family":
         return check_actuation_family_document(doc, notes=notes, check_max_varpi=check_max_varpi)
     if isinstance(doc, dict) and doc.get("kind") == "nu_d_threshold_family":
-        return [f"a family document of kind {doc['kind']} is not re-checked yet: certify the documents "
-                "of its points (each 'certificate') instead"]
+        return check_threshold_family_document(doc, notes=notes)
     if isinstance(doc, dict) and "parameters" in doc:
         return check_family_document(doc, notes=notes, check_max_varpi=check_max_varpi)
     return check_point_document(doc, check_max_varpi=check_max_varpi, notes=notes)

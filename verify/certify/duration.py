@@ -36,7 +36,7 @@ from verify.exact.numbers import format_rational, parse_rational
 from verify.exact.periods import eigenvalue_ratio_period
 from verify.schemas import load_schema, validate
 
-__all__ = ["DURATION_KEYS", "THRESHOLD_KEYS", "check_duration_document"]
+__all__ = ["DURATION_KEYS", "THRESHOLD_KEYS", "check_duration_document", "threshold_at"]
 
 #: The keys of a ``--nu-d-threshold`` and a ``--duration`` document, in order (their schemas:
 #: ``verify/schemas/decide-threshold.json``, ``verify/schemas/decide-duration.json``).
@@ -597,3 +597,29 @@ def check_duration_document(doc: Any, notes: list | None = None) -> list[str]:
             raise
         problems.append(f"the remaining checks were not made: {exc}")
     return problems
+
+
+def threshold_at(A: Any, C: Any, mode: str) -> tuple[Fraction, bool]:
+    """``(ν_d*, included)`` of one plant, recomputed here: 0 for a singular ``A`` in observability
+    mode, ``(1, True)`` for a nilpotent one, else ``1 - m/L`` with ``m`` the largest ``|R|``,
+    ``0 ∈ R``, with ``V_R ≠ {0}`` on ``Im A^n`` (every residue layer, :func:`_residue_layers`).
+
+    >>> threshold_at([[0, 1], [1, 0]], [[1, 0]], "observability")
+    (Fraction(1, 2), False)
+    >>> threshold_at([[0, 1], [0, 0]], [[1, 0]], "reconstructability")
+    (Fraction(1, 1), True)
+    """
+    A = exact_matrix(A, name="A", square=True)
+    C = exact_matrix(C, name="C", cols=A.nrows())
+    n = A.nrows()
+    if mode == "observability" and A.det() == 0:
+        return Fraction(0), False
+    T = _image_basis(A ** n)
+    r = T.ncols()
+    if r == 0:
+        return Fraction(1), True
+    L = eigenvalue_ratio_period(A)
+    blocks = [M * T for M in _residue_blocks(A, C, L, identity(n))]
+    layer = _residue_layers(blocks, r, L, first=0)
+    m = max((len(R) for _, R in layer.values()), default=0)
+    return 1 - Fraction(m, L), False

@@ -58,8 +58,8 @@ from verify.certify.shapes import validate_family_document
 from verify.runtime.budget import checkpoint
 from verify.runtime.errors import BudgetExhausted, InputError
 
-__all__ = ["check_family_document", "check_actuation_family_document", "family_from_document",
-           "RANDOM_POINTS"]
+__all__ = ["check_family_document", "check_actuation_family_document", "check_threshold_family_document",
+           "family_from_document", "RANDOM_POINTS"]
 
 #: Random rational points at which the generic claim is re-checked.
 RANDOM_POINTS = 3
@@ -173,42 +173,10 @@ def _check(doc: dict, problems: list[str], notes: list[str], check_document, sta
     if (g["verdict"], g["max_varpi"]) != (gcert["verdict"], gcert["max_varpi"]):
         problems.append(f"generic verdict/max_varpi {g['verdict']}/{g['max_varpi']} differ from the "
                         f"certificate's {gcert['verdict']}/{gcert['max_varpi']}")
-    checker = Checker(family, mode)
-    z = checker.zero_multiplicity()
-    A0, _C0 = checker.ev.at(pt)
-    coeffs = charpoly_coeffs(A0)
-    zp = next(j for j, c in enumerate(coeffs) if c != 0)
-    if zp != z:
-        problems.append(f"the generic point is not regular: A has a zero eigenvalue of multiplicity {zp} "
-                        f"there, {z} over Q(p)")
+    regular = _regular_generic(family, mode, pt, g["period"], problems)
+    if regular is None:
         return
-    from verify.exact.periods import ratio_orders
-
-    generic_orders = {m for m in ratio_orders(A0) if checker.identically_zero_order(m, z)}
-    if set(ratio_orders(A0)) != generic_orders:
-        problems.append(f"the generic point is not regular: eigenvalue ratios of order "
-                        f"{sorted(set(ratio_orders(A0)) - generic_orders)} there, not over Q(p)")
-        return
-    period = 1
-    for m in generic_orders:
-        period = period * m // math.gcd(period, m)
-    if g["period"] != period:
-        problems.append(f"generic period = {g['period']} but the eigenvalue-ratio period over Q(p) is {period}")
-    try:
-        mats = checker.matrices(z, period, pt)
-    except Irregular as exc:
-        problems.append(f"the generic point is not regular: {exc}")
-        return
-    except TooLarge as exc:
-        raise BudgetExhausted(f"not checked: {exc}", {"stage": "certify: chains"}) from None
-    for M in mats:
-        M.rank = checker.generic_rank(M)
-        Ax, Cx = checker.ev.at(pt)
-        r = M.build(Ax, Cx).rank()
-        if r != M.rank:
-            problems.append(f"the generic point is not regular: the rank of the {M.label} matrix is {r} "
-                            f"there, {M.rank} over Q(p)")
-            return
+    checker, z, period, generic_orders, mats = regular
     generic_key = _key(g, varpi)
 
     # (3) the exceptional points
@@ -282,6 +250,48 @@ def _check(doc: dict, problems: list[str], notes: list[str], check_document, sta
         status.update(complete=reason is None, complete_reason=reason)
 
 
+def _regular_generic(family, mode: str, pt: list, claimed_period: int, problems: list) -> tuple | None:
+    """(2) Regularity of the generic point ``pt`` by certify's own tests: ``(checker, z, period,
+    generic_orders, mats)``, or None with a problem appended when it is not regular."""
+    checker = Checker(family, mode)
+    z = checker.zero_multiplicity()
+    A0, _C0 = checker.ev.at(pt)
+    coeffs = charpoly_coeffs(A0)
+    zp = next(j for j, c in enumerate(coeffs) if c != 0)
+    if zp != z:
+        problems.append(f"the generic point is not regular: A has a zero eigenvalue of multiplicity {zp} "
+                        f"there, {z} over Q(p)")
+        return None
+    from verify.exact.periods import ratio_orders
+
+    generic_orders = {m for m in ratio_orders(A0) if checker.identically_zero_order(m, z)}
+    if set(ratio_orders(A0)) != generic_orders:
+        problems.append(f"the generic point is not regular: eigenvalue ratios of order "
+                        f"{sorted(set(ratio_orders(A0)) - generic_orders)} there, not over Q(p)")
+        return None
+    period = 1
+    for m in generic_orders:
+        period = period * m // math.gcd(period, m)
+    if claimed_period != period:
+        problems.append(f"generic period = {claimed_period} but the eigenvalue-ratio period over Q(p) is {period}")
+    try:
+        mats = checker.matrices(z, period, pt)
+    except Irregular as exc:
+        problems.append(f"the generic point is not regular: {exc}")
+        return None
+    except TooLarge as exc:
+        raise BudgetExhausted(f"not checked: {exc}", {"stage": "certify: chains"}) from None
+    for M in mats:
+        M.rank = checker.generic_rank(M)
+        Ax, Cx = checker.ev.at(pt)
+        r = M.build(Ax, Cx).rank()
+        if r != M.rank:
+            problems.append(f"the generic point is not regular: the rank of the {M.label} matrix is {r} "
+                            f"there, {M.rank} over Q(p)")
+            return None
+    return checker, z, period, generic_orders, mats
+
+
 def _block(count: int, avoid: Callable[[int], bool] = lambda x: False) -> list[int]:
     """``count`` consecutive integers ``x0, x0 + 1, ...`` (``x0 >= 0``) none of which is avoided."""
     x0, xs = 0, []
@@ -295,13 +305,17 @@ def _block(count: int, avoid: Callable[[int], bool] = lambda x: False) -> list[i
 
 
 def _completeness(doc, family, checker, z, period, generic_orders, mats, listed, generic_key,
-                  problems, gpt) -> None:
-    """Every real root of degree <= d of certify's own candidate polynomials is listed or generic."""
+                  problems, gpt, *, answer=None, mode=None, what=None) -> None:
+    """Every real root of degree <= d of certify's own candidate polynomials is listed or generic.
+
+    ``answer(point)`` (default: :func:`answer_at` of the document's question) gives the answer
+    at a candidate value; ``mode`` overrides the document's mode for the candidate polynomials;
+    ``what`` names the answer in the messages."""
     from verify.exact.algebraic import real_roots
 
     names = list(family.parameter_names)
     name = names[0]
-    mode, varpi, d = doc["mode"], doc["varpi"], doc["degree"]
+    mode, varpi, d = mode or doc["mode"], doc.get("varpi"), doc["degree"]
     ev = checker.ev
     n = family.n
     nred = n - z
@@ -381,9 +395,9 @@ def _completeness(doc, family, checker, z, period, generic_orders, mats, listed,
             continue                                   # a pole: not a point of the family
         if text in listed:
             continue
-        key = answer_at(Ap, Cp, mode, varpi)
+        key = answer_at(Ap, Cp, mode, varpi) if answer is None else answer({name: a})
         if key != generic_key:
-            what = "max_varpi" if varpi is None else f"verdict under varpi = {varpi}"
+            what = what or ("max_varpi" if varpi is None else f"verdict under varpi = {varpi}")
             shown = text if a.is_rational else f"{a.decimal()} ({text})"
             problems.append(f"the document omits the exceptional value {name} = {shown} ({what} = {key} there, "
                             f"generic {what} = {generic_key}; cause: {' or '.join(causes)})")
@@ -393,7 +407,8 @@ def _completeness(doc, family, checker, z, period, generic_orders, mats, listed,
                             "a root of certify's candidate polynomials")
 
 
-def _random_points(doc, family, checker, z, generic_orders, mats, listed, generic_key, problems, notes):
+def _random_points(doc, family, checker, z, generic_orders, mats, listed, generic_key, problems, notes,
+                   answer=None):
     from verify.exact.algebraic import RealAlgebraic
     from verify.exact.periods import ratio_orders
 
@@ -438,7 +453,7 @@ def _random_points(doc, family, checker, z, generic_orders, mats, listed, generi
         except InputError:
             continue
         done += 1
-        key = answer_at(A, C, doc["mode"], doc["varpi"])
+        key = answer_at(A, C, doc["mode"], doc["varpi"]) if answer is None else answer(point)
         if key == generic_key:
             continue
         where = ",".join(f"{n}={point[n].value_text(n)}" for n in names)
@@ -642,4 +657,160 @@ def check_actuation_family_document(doc: dict, *, notes: list[str] | None = None
                   (tstatus.get("complete_reason") or "the document was rejected"))
     notes.append("the Lemma of the families page (controllability of (A, B) = reconstructability of "
                  "(B^T, A^T)) links the transposed family's answers to the actuation answers")
+    return problems
+
+
+# ----------------------------------------------------------------------------- threshold families
+
+def _transposed_family(family):
+    """``(B^T, A^T)`` with ``C^T`` as input, parsed from the transposed strings."""
+    from verify.systems.parametric import parse_parametric_system
+
+    params = {p.name: {k: v for k, v in (("min", p.min), ("max", p.max)) if v is not None}
+              for p in family.parameters}
+    params = {name: {k: str(v) for k, v in b.items()} for name, b in params.items()}
+    return parse_parametric_system({"name": f"{family.name}_transposed", "parameters": params,
+                                    "A": _transposed_strings(family.A), "C": _transposed_strings(family.B),
+                                    "B": _transposed_strings(family.C)}, source="document")
+
+
+def check_threshold_family_document(doc: dict, *, notes: list[str] | None = None,
+                                    status: dict | None = None, check_max_varpi: bool = True) -> list[str]:
+    """Problems with a ``dosbench decide FAMILY --nu-d-threshold --json`` document (kind
+    ``nu_d_threshold_family``; empty list = every checked claim holds).
+
+    Checked, without :mod:`verify.family` or :mod:`verify.worsttime`: the schema; the generic point
+    is regular by certify's own tests (of the transposed family ``(B^T, A^T)`` in observability
+    mode for an actuation mode) and its period is the generic one; every point document
+    (``decide --nu-d-threshold``, of the dual ``(A^-T, B^T)`` in an actuation mode) passes
+    :func:`verify.certify.duration.check_duration_document`, is the plant of the family there and
+    carries the entry's threshold; listed values differ from the generic one, ``singular_values``
+    are exactly where ``A`` is singular among them; with one parameter every root of degree
+    ``<= degree`` of certify's own candidate polynomials is listed or has the generic threshold
+    (:func:`verify.certify.duration.threshold_at`), and a few random points have it.
+
+    >>> from verify.systems.files import load_system
+    >>> from verify.family.threshold import nu_d_threshold_family, threshold_family_document
+    >>> doc = threshold_family_document(nu_d_threshold_family(load_system("oscillator_k", allow_parameters=True), degree=1))
+    >>> check_threshold_family_document(doc)
+    []
+    >>> del doc["exceptional_points"][1]
+    >>> check_threshold_family_document(doc)
+    ['the document omits the exceptional value k = 0 (nu_d* = 1/2 there, generic nu_d* = 1; cause: eigenvalue ratio of order 2)']
+    """
+    from fractions import Fraction
+
+    from verify.certify.duration import check_duration_document, threshold_at
+    from verify.exact.matrices import exact_matrix
+    from verify.exact.numbers import format_rational, parse_rational
+    from verify.schemas import validate
+    from verify.symbolic.points import parse_point
+
+    validate(doc, "decide-family-threshold")
+    notes = [] if notes is None else notes
+    status = {} if status is None else status
+    status.update(complete=False, complete_reason="not checked", complete_budget=False)
+    problems: list[str] = []
+    family = family_from_document(doc)
+    names = list(family.parameter_names)
+    one = len(names) == 1
+    mode, degree = doc["mode"], doc["degree"]
+    actuation = mode in ("reachability", "controllability")
+    if actuation and family.B is None:
+        problems.append(f"mode {mode} needs B")
+        return problems
+    cond_family, cond_mode = (_transposed_family(family), "observability") if actuation else (family, mode)
+    cert_mode = "observability" if actuation else mode
+    if doc["n"] != family.n or doc["outputs"] != family.outputs:
+        problems.append("n or outputs do not match A and C")
+
+    def plant(point: dict):
+        system = family.at(point)
+        if not actuation:
+            return system.A, system.C
+        if system.A.det() == 0:
+            return None
+        return system.A.inv().transpose(), system.B.transpose()
+
+    def shown(value: Fraction, included: bool) -> str:
+        return format_rational(value) + (" (included)" if included else "")
+
+    def answer(point: dict) -> str:
+        pair = plant(point)
+        return "singular" if pair is None else shown(*threshold_at(pair[0], pair[1], cert_mode))
+
+    def key(entry: dict) -> str:
+        return shown(parse_rational(entry["nu_d_threshold"], "nu_d_threshold"), entry["threshold_included"])
+
+    def entry_problems(entry: dict, point: dict, where: str) -> list[str]:
+        cert = entry["certificate"]
+        out = [f"{where}: {m}" for m in check_duration_document(cert)]
+        pair = plant(point)
+        if pair is None:
+            return out + [f"{where}: A is singular there: no {mode} threshold"]
+        try:
+            if exact_matrix(cert["A"]) != pair[0] or exact_matrix(cert["C"]) != pair[1]:
+                out.append(f"{where}: the certificate is not the plant of the family there"
+                           + (" (the dual (A^-T, B^T))" if actuation else ""))
+        except ValueError:
+            out.append(f"{where}: the certificate's matrices do not parse")
+        if cert["mode"] != cert_mode:
+            out.append(f"{where}: the certificate is in mode {cert['mode']}, not {cert_mode}")
+        if (cert["nu_d_threshold"], cert["threshold_included"]) != (entry["nu_d_threshold"],
+                                                                     entry["threshold_included"]):
+            out.append(f"{where}: nu_d_threshold/threshold_included differ from the certificate's")
+        return out
+
+    g = doc["generic"]
+    gpoint = parse_point(",".join(f"{p['name']}={p['value']}" for p in g["point"]), family.parameters,
+                         where="generic point")
+    if any(not v.is_rational for v in gpoint.values()):
+        problems.append("the generic point must be rational")
+        return problems
+    pt = [gpoint[n].rational for n in names]
+    problems += entry_problems(g, gpoint, "generic")
+    if problems:
+        return problems
+    regular = _regular_generic(cond_family, cond_mode, pt, g["period"], problems)
+    if regular is None:
+        return problems
+    checker, z, period, generic_orders, mats = regular
+    generic_key = key(g)
+    listed: dict[str, dict] = {}
+    for p in doc["exceptional_points"]:
+        where = f"{p['name']} = {p['value']}"
+        value = parse_point(f"{p['name']}={p['value']}", family.parameters, where=where)[names[0]]
+        if value.degree > degree or p["degree"] != value.degree:
+            problems.append(f"{where}: degree {p['degree']} (the value has {value.degree}; at most {degree})")
+        problems += entry_problems(p, {names[0]: value}, where)
+        if key(p) == generic_key:
+            problems.append(f"{where}: its nu_d* is the generic one: not exceptional")
+        listed[value.value_text(names[0])] = p
+    for p in doc["singular_values"]:
+        where = f"{p['name']} = {p['value']}"
+        value = parse_point(f"{p['name']}={p['value']}", family.parameters, where=where)[names[0]]
+        if not actuation or plant({names[0]: value}) is not None:
+            problems.append(f"{where} is listed as singular but A is invertible there (or the mode "
+                            "has no singular values)")
+        listed[value.value_text(names[0])] = p
+    if one and doc["complete"]:
+        before = len(problems)
+        _completeness({**doc, "mode": cond_mode}, cond_family, checker, z, period, generic_orders, mats,
+                      listed, generic_key, problems, pt, answer=answer, mode=cond_mode, what="nu_d*")
+        if len(problems) == before:
+            status.update(complete=True, complete_reason=None)
+    elif one:
+        status.update(complete=False, complete_reason="the document does not claim completeness")
+    else:
+        if doc["complete"]:
+            problems.append("complete = true, but with several parameters the exceptional points are not "
+                            "enumerated")
+        status.update(complete=False, complete_reason="several parameters: the exceptional conditions "
+                                                      "of a threshold family are not re-checked")
+        notes.append("exceptional_conditions are informational (not checked)")
+    _random_points(doc, family, checker, z, generic_orders, mats, listed, generic_key, problems, notes,
+                   answer=answer)
+    if actuation:
+        notes.append("the thresholds of the actuation mode are those of the dual (A^-T, B^T) under the same "
+                     "loss patterns; the candidates are the transposed family's")
     return problems

@@ -319,6 +319,7 @@ def threshold_family_document(result: ThresholdFamilyDecision, *, seconds: float
         "mode": result.mode,
         "degree": result.degree,
         "A": fam.A.to_strings(),
+        "B": None if fam.B is None else fam.B.to_strings(),
         "C": fam.C.to_strings(),
         "generic": generic,
         "exceptional_points": points,

@@ -87,6 +87,10 @@ def add_arguments(parser) -> None:
     add_json_argument(parser)
 
 
+#: The kinds of family documents (None: the sensor-channel decision under varpi).
+_FAMILY_KINDS = (None, "actuation_family", "nu_d_threshold_family")
+
+
 def run(args) -> int:
     timeout = parse_timeout(args.timeout)
     stats = {"stage": "reading the document"}
@@ -96,12 +100,13 @@ def run(args) -> int:
         with time_limit(timeout, what="certify", stats=lambda: dict(stats)):
             doc = load_document(args.document)
             stats["stage"] = "checking"
-            family = isinstance(doc, dict) and "parameters" in doc and doc.get("kind") in (None,
-                                                                                          "actuation_family")
+            family = isinstance(doc, dict) and "parameters" in doc and doc.get("kind") in _FAMILY_KINDS
             if family:
-                from verify.certify.family import check_actuation_family_document, check_family_document
+                from verify.certify import family as checks
 
-                check = check_family_document if "kind" not in doc else check_actuation_family_document
+                check = {None: checks.check_family_document,
+                         "actuation_family": checks.check_actuation_family_document,
+                         "nu_d_threshold_family": checks.check_threshold_family_document}[doc.get("kind")]
                 problems = check(doc, check_max_varpi=not args.no_max_varpi, notes=notes, status=status)
             else:
                 problems = check_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes)
@@ -110,8 +115,8 @@ def run(args) -> int:
     except BudgetExhausted as exc:
         raise BudgetExhausted(f"{args.document}: NOT CHECKED: {exc}", exc.stats) from None
     valid = not problems
-    family = "parameters" in doc and doc.get("kind") in (None, "actuation_family")
-    verdict = doc["generic"]["verdict"] if family else doc.get("verdict")
+    family = "parameters" in doc and doc.get("kind") in _FAMILY_KINDS
+    verdict = doc["generic"].get("verdict") if family else doc.get("verdict")
     complete = (status.get("complete", False) and valid) if family else None
     reason = None if not family or complete else (status.get("complete_reason") or "not checked")
     if args.json:
@@ -122,9 +127,14 @@ def run(args) -> int:
         several = len(doc["parameters"]) > 1
         shown = (("exceptional conditions complete" if several else "complete") if complete else
                  f"NOT shown complete: {reason}")
+        if "nu_d_threshold" in g:
+            question = f"nu_d*: generic {g['nu_d_threshold']}"
+        elif doc["varpi"] is None:
+            question = f"max_varpi: generic max_varpi = {g['max_varpi']}"
+        else:
+            question = f"varpi = {doc['varpi']}: generic {g['verdict']}"
         print(f"{args.document}: family claims verified ({doc.get('system')}, mode {doc.get('mode')}, "
-              f"{'max_varpi' if doc['varpi'] is None else 'varpi = ' + str(doc['varpi'])}: generic "
-              f"{g['verdict'] if doc['varpi'] is not None else 'max_varpi = ' + str(g['max_varpi'])}, "
+              f"{question}, "
               + (f"{len(doc['exceptional_conditions'])} exceptional condition(s)" if several else
                  f"{len(doc['exceptional_points'])} exceptional value(s)")
               + f" of degree <= {doc['degree']}; {shown})")

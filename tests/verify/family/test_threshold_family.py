@@ -178,3 +178,68 @@ def test_the_actuation_threshold_is_complete_on_a_grid(family, mode):
             continue
         got = brute_threshold(system.A.inv().transpose(), system.B.transpose(), "observability")
         assert got == listed.get(text, generic), (str(v), mode)
+
+
+# ----------------------------------------------------------------------------- certify
+
+@settings(max_examples=25)
+@given(st.integers(1, 3).flatmap(lambda n: st.tuples(
+    st.lists(st.lists(st.integers(-2, 2), min_size=n, max_size=n), min_size=n, max_size=n),
+    st.lists(st.lists(st.integers(-1, 1), min_size=n, max_size=n), min_size=1, max_size=1))),
+    st.sampled_from(["observability", "reconstructability"]))
+def test_certify_threshold_at_agrees_with_every_residue_mask(plant, mode):
+    import flint
+
+    from verify.certify.duration import threshold_at
+
+    A, C = plant
+    assert threshold_at(A, C, mode) == brute_threshold(flint.fmpq_mat(A), flint.fmpq_mat(C), mode)
+
+
+@pytest.fixture(scope="module")
+def documents():
+    nil_b = ParametricSystem("nil", (Parameter("k", Fraction(-2), Fraction(2)),), [["0", "1"], ["k", "0"]],
+                             [["1", "0"]], B=[["0"], ["1"]])
+    osc = load_system("oscillator_k", allow_parameters=True)
+    return {"osc": json.loads(json.dumps(threshold_family_document(nu_d_threshold_family(osc, degree=1)))),
+            "nil": json.loads(json.dumps(threshold_family_document(
+                nu_d_threshold_family(nil_b, "controllability", degree=1))))}
+
+
+def test_certify_accepts_threshold_families(documents):
+    from verify.certify.documents import check_document
+    from verify.certify.family import check_threshold_family_document
+
+    for doc in documents.values():
+        status = {}
+        assert check_threshold_family_document(doc, status=status) == [] and status["complete"]
+        assert check_document(doc) == []
+
+
+@pytest.mark.parametrize("which, forge, message", [
+    ("osc", lambda d: d["generic"].update(nu_d_threshold="1/2"), "differ from the certificate"),
+    ("osc", lambda d: d["exceptional_points"].pop(0), "omits the exceptional value k = -1"),
+    ("osc", lambda d: d["exceptional_points"][0].update(nu_d_threshold="1/3"), "differ from the certificate"),
+    ("osc", lambda d: d.update(mode="reconstructability"), "in mode observability"),
+    ("osc", lambda d: d["generic"]["certificate"].update(nu_d_threshold="1/2", witness_residues=[0, 1]),
+     "generic"),
+    ("nil", lambda d: d["singular_values"].clear(), "omits the exceptional value k = 0"),
+    ("nil", lambda d: d.update(mode="reachability", B=[["1"], ["1"]]), "not the plant"),
+])
+def test_certify_rejects_forged_threshold_families(documents, which, forge, message):
+    import copy
+
+    from verify.certify.family import check_threshold_family_document
+
+    doc = copy.deepcopy(documents[which])
+    forge(doc)
+    problems = check_threshold_family_document(doc)
+    assert problems and any(message in p for p in problems), problems
+
+
+def test_certify_cli_on_a_threshold_family(capsys, tmp_path):
+    path = tmp_path / "t.json"
+    assert main(["decide", "oscillator_k", "--nu-d-threshold", "--degree", "1", "-o", str(path)]) == 0
+    capsys.readouterr()
+    assert main(["certify", str(path), "--require-complete", "--system", "oscillator_k"]) == 0
+    assert "nu_d*: generic 1, 3 exceptional value(s)" in capsys.readouterr().out
