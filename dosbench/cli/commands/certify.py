@@ -54,7 +54,10 @@ an exceptional value), with several parameters the exceptional conditions (certi
 candidate hypersurfaces: an unlisted one on which the answer differs rejects the document;
 "complete" says whether every one was shown listed or harmless),
 and random rational points.  --system SYSTEM then checks that the
-family is SYSTEM's (--at is refused for a family document).
+family is SYSTEM's (--at is refused for a family document).  A family document of lost
+control packets ('decide FAMILY --mode reachability|controllability') is checked through its
+transposed family document and its point documents; one of 'decide FAMILY --nu-d-threshold'
+by the regular point, its point documents and certify's own candidates and thresholds.
 
 JSON keys (--json): file, valid, verdict, complete (family documents: the exceptional set
 was shown complete; null for a single plant), complete_reason (why not, else null),
