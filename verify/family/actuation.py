@@ -49,7 +49,8 @@ from verify.actuation.decide import VERDICTS, decide_actuation_with_max_varpi
 from verify.exact.algebraic import real_roots
 from verify.exact.expressions import factor_polynomial
 from verify.family.conditions import DEFAULT_DEGREE, _validate_degree
-from verify.family.decide import ExceptionalPoint, FamilyDecision, GenericAnswer, decide_family
+from verify.family.decide import (ExceptionalPoint, FamilyDecision, GenericAnswer, _question_key,
+                                  decide_family)
 from verify.family.polynomials import _univariate
 from verify.family.structure import _pole_factors, family_structure
 from verify.runtime.budget import checkpoint, time_limit
@@ -146,10 +147,6 @@ def transposed_family(family: ParametricSystem) -> ParametricSystem:
                             source=family.source)
 
 
-def _key(varpi, decision, best):
-    return best if varpi is None else decision.verdict
-
-
 def decide_actuation_family(family: ParametricSystem, varpi: int | None = None,
                             mode: str = "controllability", degree: int = DEFAULT_DEGREE, *,
                             max_states: int | None = None, timeout: float | None = None,
@@ -241,7 +238,7 @@ def _assemble(family, mode, varpi, degree, dual, structure, max_states) -> Actua
                               f"({d.verdict}, max_varpi {best}) is not the transposed family's "
                               f"({g.verdict}, max_varpi {g.max_varpi})")
     generic = GenericAnswer(d.verdict, best, g.period, g.point, d, A, B)
-    generic_key = _key(varpi, d, best)
+    generic_key = _question_key(varpi, d, best)
     points, singular = [], []
     stats = dict(dual.statistics)
     if dual.complete:
@@ -264,7 +261,7 @@ def _assemble(family, mode, varpi, degree, dual, structure, max_states) -> Actua
             dp, bp, Ap, Bp = _decide_at(family, {name: value}, varpi, mode, max_states)
             cause = causes.get(value.value_text(name), ("singular A",))
             decided.append(ExceptionalPoint(value, cause, dp.verdict, bp, dp, Ap, Bp))
-            if _key(varpi, dp, bp) != generic_key:
+            if _question_key(varpi, dp, bp) != generic_key:
                 points.append(decided[-1])
         singular = decided
         points.sort(key=functools.cmp_to_key(lambda a, b: a.value.compare(b.value)))

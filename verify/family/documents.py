@@ -42,6 +42,14 @@ def _point_json(name: str, value: RealAlgebraic) -> dict:
     return out
 
 
+def _box(family: ParametricSystem) -> dict:
+    """``{name: {"min", "max"}}`` of the parameters, exact strings or None."""
+    from verify.exact.numbers import format_rational
+
+    return {p.name: {"min": None if p.min is None else format_rational(p.min),
+                     "max": None if p.max is None else format_rational(p.max)} for p in family.parameters}
+
+
 def _certificate(decision, best, A, C, system: str, varpi: int | None) -> dict:
     from verify.decision.decide import decision_document
 
@@ -76,11 +84,7 @@ def _answers(result: Any, certificate: Any) -> tuple:
         entry["cause"] = list(h.causes)
         higher.append(entry)
     conditions = [{"polynomial": str(c.polynomial), "cause": list(c.causes)} for c in result.conditions]
-    from verify.exact.numbers import format_rational
-
-    box = {p.name: {"min": None if p.min is None else format_rational(p.min),
-                    "max": None if p.max is None else format_rational(p.max)} for p in fam.parameters}
-    return generic, points, higher, conditions, box
+    return generic, points, higher, conditions, _box(fam)
 
 
 def family_document(result: Any, *, seconds: float | None = None) -> dict:
@@ -248,8 +252,7 @@ def structure_document(family: ParametricSystem, degree: int = DEFAULT_DEGREE) -
             pts.sort(key=functools.cmp_to_key(lambda a, b: a.compare(b)))
             entry["points"] = [_point_json(names[0], a) for a in pts]
         out_conditions.append(entry)
-    box = {p.name: {"min": None if p.min is None else format_rational(p.min),
-                    "max": None if p.max is None else format_rational(p.max)} for p in family.parameters}
+    box = _box(family)
     reason = (f"R = Res_lambda(chi~(lambda), chi~(omega lambda)) factored over Z[p, omega]: generic orders "
               f"{list(st.orders) or 'none'}, period L = {st.period} (Theorem A of verify.family.decide); conditions "
               f"for parameter values of algebraic degree <= {degree} (orders m with phi(m) <= {degree} "

@@ -37,6 +37,7 @@ from typing import Any
 from verify.family.actuation import FAMILY_ACTUATION_MODES, transposed_family
 from verify.family.conditions import DEFAULT_DEGREE, _validate_degree
 from verify.family.decide import _candidate_roots, _conditions, _generic_point
+from verify.family.documents import _box, _point_json
 from verify.family.structure import family_structure
 from verify.runtime.budget import checkpoint, time_limit
 from verify.runtime.errors import BudgetExhausted, InputError
@@ -293,27 +294,20 @@ def threshold_family_document(result: ThresholdFamilyDecision, *, seconds: float
         return {"nu_d_threshold": format_rational(th.value), "threshold_included": th.included,
                 "certificate": threshold_document(at.system, th, cert_mode, None)}
 
-    def point_json(at: ThresholdPoint) -> dict:
-        out = at.value.to_json(names[0])
-        out["degree"] = at.value.degree
-        return out
-
     g = result.generic_point
     generic = {**entry(g), "period": result.period,
                "point": [v.to_json(n) for n, v in g.point.items()]}
     generic = {k: generic[k] for k in ("nu_d_threshold", "threshold_included", "period", "point",
                                        "certificate")}
-    points = [{**point_json(p), "nu_d_threshold": format_rational(p.threshold.value),
+    points = [{**_point_json(names[0], p.value), "nu_d_threshold": format_rational(p.threshold.value),
                "threshold_included": p.threshold.included, "cause": list(p.causes),
                "certificate": entry(p)["certificate"]} for p in result.points]
-    higher = [{**_candidate_json(names[0], h.value), "cause": list(h.causes)} for h in result.higher_degree]
-    box = {p.name: {"min": None if p.min is None else format_rational(p.min),
-                    "max": None if p.max is None else format_rational(p.max)} for p in fam.parameters}
+    higher = [{**_point_json(names[0], h.value), "cause": list(h.causes)} for h in result.higher_degree]
     return {
         "kind": "nu_d_threshold_family",
         "system": fam.name,
         "parameters": names,
-        "box": box,
+        "box": _box(fam),
         "n": fam.n,
         "outputs": fam.outputs,
         "mode": result.mode,
@@ -326,16 +320,10 @@ def threshold_family_document(result: ThresholdFamilyDecision, *, seconds: float
         "higher_degree_candidates": higher,
         "exceptional_conditions": [{"polynomial": str(c.polynomial), "cause": list(c.causes)}
                                    for c in result.conditions],
-        "singular_values": [{**_candidate_json(names[0], c.value), "cause": list(c.causes)}
+        "singular_values": [{**_point_json(names[0], c.value), "cause": list(c.causes)}
                             for c in result.singular_values],
         "statistics": dict(result.statistics),
         "complete": result.complete,
         "reason": result.reason,
         "seconds": seconds,
     }
-
-
-def _candidate_json(name, value) -> dict:
-    out = value.to_json(name)
-    out["degree"] = value.degree
-    return out
