@@ -91,7 +91,7 @@ def _check_complete(fam, varpi, mode):
         assert listed[p.value.value_text("k")] == _answer(fam, p.value, varpi, mode) != generic
     poles = [f for f in fam.denominators()]
     for v in _GRID:
-        if any(f(v) == 0 for f in poles) or not fam.parameters[0].contains(v):
+        if any(f(flint.fmpq(v.numerator, v.denominator)) == 0 for f in poles) or not fam.parameters[0].contains(v):
             continue
         expected = listed.get(RealAlgebraic.from_rational(v).value_text("k"), generic)
         assert _answer(fam, v, varpi, mode) == expected, (str(v), mode, varpi)
@@ -247,3 +247,16 @@ def test_certify_cli(capsys, tmp_path):
     path.write_text(json.dumps(doc), encoding="utf-8")
     assert main(["certify", str(path)]) == 1
     assert "REJECTED" in capsys.readouterr().out
+
+
+def test_rational_entries_and_poles():
+    """A = [[0, 1], [1/(k - 1), k/2]], B = (1, 1/(k + 1)): k = +-1 are poles (excluded, the grid
+    skips them); the list is complete on the grid and certify accepts the document."""
+    from verify.certify.family import check_actuation_family_document
+
+    fam = _family([["0", "1"], ["1/(k-1)", "k/2"]], [["1"], ["1/(k+1)"]])
+    for mode in ("reachability", "controllability"):
+        res = _check_complete(fam, None, mode)
+        assert [(p.value.value_text("k"), p.max_varpi) for p in res.points] == [("-2", 4), ("0", 0)]
+    assert "k + 1 = 0 or k - 1 = 0" in res.reason
+    assert check_actuation_family_document(json.loads(json.dumps(actuation_family_document(res)))) == []

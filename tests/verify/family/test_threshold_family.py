@@ -5,6 +5,7 @@ oscillator's 1 - 1/m, several parameters, the CLI and bad input."""
 import json
 from fractions import Fraction
 
+import flint
 import pytest
 from hypothesis import given, settings, strategies as st
 
@@ -41,7 +42,7 @@ def _check_complete(fam, mode, degree=1):
         assert _brute_at(fam, p.value, mode) == p.key() != generic
     poles = fam.denominators()
     for v in _GRID:
-        if any(f(v) == 0 for f in poles) or not fam.parameters[0].contains(v):
+        if any(f(flint.fmpq(v.numerator, v.denominator)) == 0 for f in poles) or not fam.parameters[0].contains(v):
             continue
         expected = listed.get(RealAlgebraic.from_rational(v).value_text("k"), generic)
         assert _brute_at(fam, v, mode) == expected, (str(v), mode)
@@ -169,7 +170,7 @@ def test_the_actuation_threshold_is_complete_on_a_grid(family, mode):
     listed = {p.value.value_text("k"): p.key() for p in res.points}
     singular = {c.value.value_text("k") for c in res.singular_values}
     for v in _GRID:
-        if not fam.parameters[0].contains(v) or any(f(v) == 0 for f in fam.denominators()):
+        if not fam.parameters[0].contains(v) or any(f(flint.fmpq(v.numerator, v.denominator)) == 0 for f in fam.denominators()):
             continue
         text = RealAlgebraic.from_rational(v).value_text("k")
         system = fam.at({"k": RealAlgebraic.from_rational(v)})
