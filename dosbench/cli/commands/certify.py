@@ -62,7 +62,10 @@ an exceptional value), with several parameters the exceptional conditions (certi
 candidate hypersurfaces: an unlisted one on which the answer differs rejects the document;
 "complete" says whether every one was shown listed or harmless),
 and random rational points.  --system SYSTEM then checks that the
-family is SYSTEM's (--at is refused for a family document).
+family is SYSTEM's (--at is refused for a family document).  A family document of lost
+control packets ('decide FAMILY --mode reachability|controllability') is checked through its
+transposed family document and its point documents; one of 'decide FAMILY --nu-d-threshold'
+by the regular point, its point documents and certify's own candidates and thresholds.
 
 JSON keys (--json): file, valid, verdict, complete (family documents: the exceptional set
 was shown complete; null for a single plant), complete_reason (why not, else null),
@@ -95,6 +98,10 @@ def add_arguments(parser) -> None:
     add_json_argument(parser)
 
 
+#: The kinds of family documents (None: the sensor-channel decision under varpi).
+_FAMILY_KINDS = (None, "actuation_family", "nu_d_threshold_family")
+
+
 def run(args) -> int:
     timeout = parse_timeout(args.timeout)
     stats = {"stage": "reading the document"}
@@ -104,12 +111,14 @@ def run(args) -> int:
         with time_limit(timeout, what="certify", stats=lambda: dict(stats)):
             doc = load_document(args.document)
             stats["stage"] = "checking"
-            family = isinstance(doc, dict) and "parameters" in doc
+            family = isinstance(doc, dict) and "parameters" in doc and doc.get("kind") in _FAMILY_KINDS
             if family:
-                from verify.certify.family import check_family_document
+                from verify.certify import family as checks
 
-                problems = check_family_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes,
-                                                 status=status)
+                check = {None: checks.check_family_document,
+                         "actuation_family": checks.check_actuation_family_document,
+                         "nu_d_threshold_family": checks.check_threshold_family_document}[doc.get("kind")]
+                problems = check(doc, check_max_varpi=not args.no_max_varpi, notes=notes, status=status)
             else:
                 problems = check_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes)
             problems += (_family_system_problems(args, doc) if family
@@ -117,8 +126,8 @@ def run(args) -> int:
     except BudgetExhausted as exc:
         raise BudgetExhausted(f"{args.document}: NOT CHECKED: {exc}", exc.stats) from None
     valid = not problems
-    family = "parameters" in doc
-    verdict = doc["generic"]["verdict"] if family else doc.get("verdict")
+    family = "parameters" in doc and doc.get("kind") in _FAMILY_KINDS
+    verdict = doc["generic"].get("verdict") if family else doc.get("verdict")
     complete = (status.get("complete", False) and valid) if family else None
     reason = None if not family or complete else (status.get("complete_reason") or "not checked")
     if args.json:
@@ -129,9 +138,14 @@ def run(args) -> int:
         several = len(doc["parameters"]) > 1
         shown = (("exceptional conditions complete" if several else "complete") if complete else
                  f"NOT shown complete: {reason}")
+        if "nu_d_threshold" in g:
+            question = f"nu_d*: generic {g['nu_d_threshold']}"
+        elif doc["varpi"] is None:
+            question = f"max_varpi: generic max_varpi = {g['max_varpi']}"
+        else:
+            question = f"varpi = {doc['varpi']}: generic {g['verdict']}"
         print(f"{args.document}: family claims verified ({doc.get('system')}, mode {doc.get('mode')}, "
-              f"{'max_varpi' if doc['varpi'] is None else 'varpi = ' + str(doc['varpi'])}: generic "
-              f"{g['verdict'] if doc['varpi'] is not None else 'max_varpi = ' + str(g['max_varpi'])}, "
+              f"{question}, "
               + (f"{len(doc['exceptional_conditions'])} exceptional condition(s)" if several else
                  f"{len(doc['exceptional_points'])} exceptional value(s)")
               + f" of degree <= {doc['degree']}; {shown})")

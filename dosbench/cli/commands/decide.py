@@ -36,8 +36,8 @@ duration bound (assump:duration), decided exactly: exit 0 observable (or the thr
 --mode reachability|controllability|stabilizability (needs B) or detectability: a verdict and
 certificate, also under --duration, --nu-d-threshold and --automaton (not stabilizability).
 
-A parametric system without --at is decided as a family: the generic answer and every
-exceptional value of degree <= --degree D (default 2).
+A parametric system without --at is a family: the generic answer and every exceptional value
+of degree <= --degree D (default 2), also of reachability, controllability and --nu-d-threshold.
 """
 
 from __future__ import annotations
@@ -76,7 +76,8 @@ def add_arguments(parser) -> None:
                        help="decide under a finite DoS automaton (JSON or GraphML): worst time or "
                             "a lasso certificate")
     group.add_argument("--nu-d-threshold", action="store_true",
-                       help="the exact nu_d* below which (C2) holds for every Pi_d")
+                       help="the exact nu_d* below which (C2) holds for every Pi_d (a family "
+                            "without --at: the generic nu_d* and every value where it differs)")
     parser.add_argument("--frequency", metavar="PI_F,NU_F",
                         help="with --nu-d-threshold: also the exact asymptotic (nu_d, nu_f) region "
                              "and nu_d*(NU_F) (assump:freq)")
@@ -85,7 +86,8 @@ def add_arguments(parser) -> None:
                              "losses; reachability, controllability (to zero) or stabilizability "
                              "of (A, B) under lost control packets (the system needs B); "
                              "detectability of (C, A); --automaton with every mode but "
-                             "stabilizability")
+                             "stabilizability; a family without --at: all modes but "
+                             "detectability and stabilizability")
     parser.add_argument("--max-states", "--budget", dest="max_states", metavar="STATES",
                         default=str(DEFAULT_MAX_STATES),
                         help=f"search states of the whole run, max_varpi binary search included "
@@ -122,7 +124,17 @@ def _describe(doc: dict, max_run: bool = False) -> str:
 def run(args) -> int:
     if args.mode in ACTUATION_MODES:
         if is_family(args):
-            raise InputError(f"mode {args.mode} needs a system without parameters (or --at)")
+            if args.mode not in ("reachability", "controllability"):
+                raise InputError(f"mode {args.mode} of a family is not decided (its answer can change "
+                                 f"on whole intervals of the parameter): decide one point with --at")
+            if args.nu_d_threshold and args.frequency is None:
+                from dosbench.cli.commands._family import run_family_threshold
+
+                return run_family_threshold(args)
+            if args.varpi is None and not args.max_varpi:
+                raise InputError(f"mode {args.mode} of a family is decided with --varpi, --max-varpi or "
+                                 "--nu-d-threshold (for --duration, --frequency or --automaton give --at)")
+            return run_family_decide(args)
         if args.frequency is not None and not (args.duration is not None or args.nu_d_threshold):
             raise InputError("argument --frequency needs --nu-d-threshold")
         from dosbench.cli.commands._actuation import run_decide_actuation
@@ -140,8 +152,12 @@ def run(args) -> int:
         return run_decide_automaton(args)
     if args.duration is not None or args.nu_d_threshold:
         if is_family(args):
-            raise InputError("arguments --duration and --nu-d-threshold need a system without "
-                             "parameters (or --at)")
+            if args.duration is not None or args.frequency is not None:
+                raise InputError("arguments --duration and --frequency need a system without "
+                                 "parameters (or --at); a family takes --nu-d-threshold alone")
+            from dosbench.cli.commands._family import run_family_threshold
+
+            return run_family_threshold(args)
         from dosbench.cli.commands._duration import run_decide
 
         return run_decide(args)
