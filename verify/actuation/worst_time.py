@@ -8,8 +8,11 @@ branching tree without an infinite path).
 
 * Invertible ``A``: ``S_σ(k) = Q^n`` iff the dual ``(A^{-T}, B^T)`` is observable at ``k`` under
   the *same* ``σ`` (:doc:`/explanation/actuation`, theorem 1), for every DoS model: the worst
-  time and its pattern are those of the dual (:func:`verify.worsttime.explore.worst_case_time`,
-  any model it accepts: ϖ, duration and frequency bounds, automata).
+  time and its pattern are those of the dual (:func:`verify.worsttime.explore.worst_case_time`
+  under ϖ and the duration and frequency bounds).
+* Finite automata (a file's, ``--window``, ``--periodic``), and the duration bound for
+  singular ``A``: :mod:`verify.actuation.automaton` (the verdict, the worst time or a
+  certificate; theorems 7 and 8 of :doc:`/explanation/actuation`).
 * Singular ``A`` (at most ϖ consecutive losses): a memoised search over the states
   ``(S_k, run of losses, min(k, n))`` of the recursion ``S_{k+1} = A S_k + σ(k) Im B`` with
   canonical subspace keys.  When the property holds this graph is a finite DAG (a repeated
@@ -65,8 +68,11 @@ class ActuationWorstTime:
         None when infinite (the property fails; ``decision`` then has a certificate).
     worst_case_pattern : str or None
         A pattern of that length whose first reaching time is the worst time.
-    decision : ActuationDecision or None
-        The verdict (under at most ϖ consecutive losses); None for other models.
+    decision : ActuationDecision, ActuationAutomatonResult or None
+        The verdict: under at most ϖ consecutive losses, or under a finite automaton (a file's,
+        ``--window``, ``--periodic``: :func:`verify.actuation.automaton.automaton_actuation`) or
+        the duration bound (singular ``A``,
+        :func:`verify.actuation.automaton.duration_actuation`); None otherwise.
     method : str
     states : int
     """
@@ -138,6 +144,31 @@ def _explore(A: flint.fmpq_mat, B: flint.fmpq_mat, varpi: int, mode: str,
     return t, bits, len(memo)
 
 
+def _as_automaton(model: Any) -> Any:
+    """The :class:`verify.worsttime.automaton.Automaton` of a finite automaton model (a file's
+    automaton, a networkx DoS automaton such as ``--window`` or ``--periodic`` builds), else None
+    (the duration and frequency constraints)."""
+    from verify.dos.models import AutomatonModel, DosConstraints
+    from verify.worsttime.automaton import Automaton
+
+    if isinstance(model, Automaton):
+        return model
+    if isinstance(model, DosConstraints):
+        return None
+    try:
+        import networkx as nx
+    except ImportError:  # pragma: no cover (networkx is a dependency)
+        return None
+    if isinstance(model, nx.DiGraph):
+        model = AutomatonModel(model)
+    if isinstance(model, AutomatonModel):
+        succ = {u: model.successors(u) for u in model.graph}
+        return Automaton.from_json({"states": list(succ), "start": model.start,
+                                    "transitions": [[u, b, v] for u in succ for b, v in succ[u]]},
+                                   model.describe())
+    return None
+
+
 def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controllability", *,
                               max_states: int | None = None) -> ActuationWorstTime:
     """Exact worst-case reachability (or controllability) time of ``(A, B)`` under a DoS model.
@@ -180,6 +211,13 @@ def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controlla
     A, B = _matrices(A, B, mode)
     bounded = isinstance(model, int) and not isinstance(model, bool)
     p = _prepare(A, B, mode)
+    aut = None if bounded else _as_automaton(model)
+    if aut is not None:
+        from verify.actuation.automaton import automaton_actuation
+
+        r = automaton_actuation(A, B, aut, mode, max_states=max_states)
+        return ActuationWorstTime(mode, r.model, r.worst_case_time, r.worst_case_pattern, r,
+                                  r.method, r.states)
     if p.F.m == 0:
         from verify.worsttime.explore import worst_case_time
 
@@ -192,8 +230,19 @@ def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controlla
         return ActuationWorstTime(mode, r.model, r.worst_case_time, r.worst_case_pattern, decision,
                                   f"dual (A^-T, B^T): {r.method}", r.states)
     if not bounded:
+        from verify.dos.models import DosConstraints
+
+        if isinstance(model, DosConstraints) and model.duration is not None \
+                and model.varpi is None:
+            from verify.actuation.automaton import duration_actuation
+
+            r = duration_actuation(A, B, *model.duration, mode, frequency=model.frequency,
+                                   max_states=max_states)
+            return ActuationWorstTime(mode, r.model, r.worst_case_time, r.worst_case_pattern, r,
+                                      r.method, r.states)
         raise InputError("for a singular A the actuation worst time is decided under at most varpi "
-                         "consecutive losses only (give an integer varpi)")
+                         "consecutive losses, the duration bound (with a frequency bound: "
+                         "controllability only) or a finite DoS automaton")
     decision = decide_actuation(A, B, model, mode)
     name = f"bounded_runs(varpi={model})"
     if not decision.holds:

@@ -32,6 +32,11 @@ König's lemma), detectability and stabilizability by the lifted test of every a
 ``L``-periodic pattern (every ``R ∋ 0`` with cyclic gaps ``<= ϖ + 1``; at most
 :data:`MAX_CHECKED_PERIOD`).  Why these suffice: :doc:`/explanation/actuation`.
 
+Documents of kind ``actuation_duration`` (detectability, stabilizability under the duration
+bound) and ``actuation_automaton`` (detectability under a DoS automaton):
+:func:`check_actuation_duration_document`, :func:`check_actuation_automaton_document` (their
+sections below say what they check).
+
 Layer: ``verify.certify``.
 
 Examples
@@ -51,13 +56,14 @@ References
 
 from __future__ import annotations
 
+from fractions import Fraction
 from typing import Any
 
 import flint
 
 from verify.certify.certificate import _longest_zero_run, check_certificate, hidden_state
 from verify.exact.matrices import exact_matrix, hstack, identity, nullspace, vstack
-from verify.exact.numbers import parse_rational
+from verify.exact.numbers import format_rational, parse_rational
 from verify.exact.periods import eigenvalue_ratio_period
 from verify.exact.schur import is_schur_matrix
 from verify.observability.primitives import ACTUATION_MODES
@@ -73,6 +79,12 @@ __all__ = [
     "check_worst_time_document",
     "check_dual_document",
     "MAX_CHECKED_STATES",
+    "check_actuation_duration_document",
+    "pattern_unstable",
+    "duration_cycle_problems",
+    "frequency_cycle_problems",
+    "lasso_unstable",
+    "check_actuation_automaton_document",
 ]
 
 #: States (subspace, run) of one time layer the upper-bound check of a worst time may hold.
@@ -534,8 +546,11 @@ def check_worst_time_document(doc: dict, *, notes: list[str] | None = None) -> l
     notes = [] if notes is None else notes
     validate(doc, "reach-time")
     mode, varpi = doc["mode"], doc["varpi"]
+    if varpi is None and (doc.get("automaton") is not None or doc.get("duration") is not None):
+        return _check_model_worst_time(doc, notes)
     if varpi is None:
-        raise DocumentError("certify checks actuation worst-time documents of --varpi K only "
+        raise DocumentError("certify checks the actuation worst-time documents that carry their "
+                            "verdict (--varpi K, --automaton FILE, --duration for a singular A) "
                             "(this one is of the model " + repr(doc["model"]) + ")")
     A, B = _matrices(doc["A"], doc["B"], mode)
     problems: list[str] = []
@@ -593,17 +608,22 @@ def check_dual_document(doc: dict, inner_check, *, notes: list[str] | None = Non
     if not isinstance(inner, dict):
         raise DocumentError("decide-dual document: 'dual' must be a document (an object)")
     problems: list[str] = []
-    if A.det() == 0:
-        return ["A is singular: the dual (A^-T, B^T) does not exist (decide under --varpi)"]
     try:
         Ad = exact_matrix(inner.get("A"), name="dual A", square=True)
         Cd = exact_matrix(inner.get("C"), name="dual C")
     except ValueError as exc:
         raise DocumentError(f"decide-dual document: the dual's matrices: {exc}") from None
-    if Ad != A.inv().transpose():
-        problems.append("the dual's A is not A^-T")
-    if Cd.nrows() != B.ncols() or Cd.ncols() != B.nrows() or Cd != B.transpose():
-        problems.append("the dual's C is not B^T")
+    if A.det() == 0:
+        if doc.get("invertible_basis") is None:
+            return ["A is singular: the dual (A^-T, B^T) does not exist (decide under --varpi)"]
+        problems += _invertible_part_dual(A, B, doc, Ad, Cd)
+    else:
+        if doc.get("invertible_basis") is not None:
+            problems.append("invertible_basis is only for a singular A")
+        if Ad != A.inv().transpose():
+            problems.append("the dual's A is not A^-T")
+        if Cd.nrows() != B.ncols() or Cd.ncols() != B.nrows() or Cd != B.transpose():
+            problems.append("the dual's C is not B^T")
     if inner.get("mode") != "observability":
         problems.append(f"the dual is decided in mode {inner.get('mode')!r}, not observability")
     holds, fails = _WORDS[mode]
@@ -612,3 +632,510 @@ def check_dual_document(doc: dict, inner_check, *, notes: list[str] | None = Non
         problems.append(f"verdict {doc['verdict']!r} is not the translation {expected!r} of the "
                         f"dual's verdict {inner.get('verdict')!r}")
     return problems + [f"dual: {m}" for m in inner_check(inner, notes=notes)]
+
+
+def _invertible_part_dual(A, B, doc: dict, Ad, Cd) -> list[str]:
+    """The dual is ``(A_I^{-T}, B_I^T)`` of the invertible part in the basis ``T_I`` of the
+    document: ``T_I`` a basis of ``Im A^n``, ``A T_I = T_I A_I``, ``P B = T_I B_I``; only
+    controllability is the invertible part's property (theorem 7 (i) of the explanation page)."""
+    if doc["mode"] != "controllability":
+        return [f"mode {doc['mode']}: only controllability of a singular A is decided on the dual "
+                "of its invertible part"]
+    n = A.nrows()
+    try:
+        T = exact_matrix(doc["invertible_basis"], name="invertible_basis", rows=n)
+    except ValueError as exc:
+        raise DocumentError(f"decide-dual document: invertible_basis: {exc}") from None
+    split = _Split(A)
+    r = split.r
+    if T.ncols() != r or (r and T.rank() != r) or (r and hstack([A ** n, T]).rank() != r):
+        return [f"invertible_basis is not a basis of Im A^n (dimension {r})"]
+    if Ad.nrows() != r or Cd.ncols() != r or Cd.nrows() != B.ncols() or Ad.det() == 0:
+        return ["the dual's matrices do not have the size of the invertible part"]
+    A_I = Ad.transpose().inv()
+    problems = []
+    if A * T != T * A_I:
+        problems.append("the dual's A is not A_I^-T for the basis invertible_basis")
+    if split.P * B != T * Cd.transpose():
+        problems.append("the dual's C is not B_I^T for the basis invertible_basis")
+    return problems
+
+
+# -- worst-time documents under a finite automaton -------------------------------------------
+
+def _subspace_key(S: flint.fmpq_mat) -> tuple:
+    return tuple(S.transpose().rref()[0].entries()) if S.ncols() else ()
+
+
+def _functional_problems(A, B, prefix: str, cycle: str, w: Any) -> list[str]:
+    """``w ≠ 0``, ``w^T P = w^T`` and ``w^T D^t P B = 0`` at every received time of
+    ``prefix · cycle^ω`` (prefix times; ``n`` repetitions of each received cycle offset, by
+    Cayley-Hamilton for ``D^c``), whatever the DoS model."""
+    if not isinstance(w, list):
+        return [f"a functional certificate needs the vector w (a list of n numbers), got {w!r}"]
+    values = [parse_rational(v, f"w[{i}]") for i, v in enumerate(w)]
+    n = A.nrows()
+    if len(values) != n:
+        return [f"w has {len(values)} entries, the state has n = {n}"]
+    wv = flint.fmpq_mat(n, 1, [flint.fmpq(v.numerator, v.denominator) for v in values])
+    if all(e == 0 for e in wv.entries()):
+        return ["w is zero (a certificate needs a nonzero functional)"]
+    split = _Split(A)
+    if split.P.transpose() * wv != wv:
+        return ["w^T P != w^T: w does not vanish on ker A^n"]
+    row, PB = wv.transpose(), split.P * B
+    p, c = len(prefix), len(cycle)
+    times = [t for t in range(p) if prefix[t] == "1"]
+    times += [p + o + c * i for o in range(c) if cycle[o] == "1" for i in range(n)]
+    D, Dt, at = split.D, identity(n), 0
+    for t in sorted(times):
+        checkpoint({"stage": "certify actuation: functional", "time": t})
+        while at < t:
+            Dt, at = Dt * D, at + 1
+        if any(e != 0 for e in (row * Dt * PB).entries()):
+            return [f"w^T D^{t} P B is not zero: the packet received at time {t} reaches w"]
+    return []
+
+
+def _lasso_problems(A, B, prefix: str, cycle: str, mode: str) -> list[str]:
+    """``S_σ(k)`` has not reached for ``k <= p + c`` and ``S_σ(p + c) = S_σ(p)`` (``p >= n``
+    for controllability, where ``Im A^k = Im A^n``): then ``S_σ`` is periodic from ``p`` on and
+    never reaches."""
+    n, p = A.nrows(), len(prefix)
+    if mode == "controllability" and p < n:
+        return [f"a controllability lasso needs a prefix of at least n = {n} steps"]
+    S = flint.fmpq_mat(n, 0)
+    at_p = None
+    for k, bit in enumerate(prefix + cycle):
+        checkpoint({"stage": "certify actuation: lasso", "time": k})
+        if k == p:
+            at_p = _subspace_key(S)
+        S = _columns(hstack([A * S, B]) if bit == "1" else A * S)
+        if _reached(S, A ** min(k + 1, n), n, mode):
+            return [f"sigma reaches at time {k + 1}: S_sigma({k + 1}) "
+                    + ("= Q^n" if mode == "reachability" else "contains Im A^k")]
+    if _subspace_key(S) != at_p:
+        return [f"S_sigma({p + len(cycle)}) differs from S_sigma({p}): the lasso does not close"]
+    return []
+
+
+class _AutomatonPatterns:
+    """The admissible patterns of the document's automaton, re-read and trimmed by
+    :mod:`verify.certify.automaton`."""
+
+    def __init__(self, data: Any):
+        from verify.certify.automaton import _automaton
+
+        self.start, self.succ = _automaton(data)
+
+    def empty(self) -> bool:
+        return self.start not in self.succ
+
+    def prefix_ok(self, word: str) -> bool:
+        from verify.certify.automaton import _read
+
+        return bool(_read(self.succ, {self.start}, word))
+
+    def lasso_ok(self, prefix: str, cycle: str) -> bool:
+        from verify.certify.automaton import _infinite, _read
+
+        return _infinite(self.succ, _read(self.succ, {self.start}, prefix), cycle)
+
+    def successors(self, state: Any):
+        return self.succ[state]
+
+
+class _DurationPatterns:
+    """The patterns of ``Φ_d(k) <= Π_d + ν_d k`` (and ``Φ_f(k) <= Π_f + ν_f k`` with a
+    frequency bound; :class:`verify.dos.models.DosConstraints`, counted from the definitions
+    for words).  A lasso is admissible iff ``prefix · cycle · cycle`` is and one pass of the
+    cycle after another loses at most ``ν_d |cycle|`` packets and starts at most
+    ``ν_f |cycle|`` bursts: from the second pass on every pass sees the same steps, so the
+    slacks at its start only grow."""
+
+    def __init__(self, bound: Any, frequency: Any = None):
+        from verify.dos.models import DosConstraints
+
+        try:
+            pair = (lambda b: None if b is None else tuple(parse_rational(v, "bound") for v in b))
+            self.model = DosConstraints(duration=pair(bound), frequency=pair(frequency))
+        except (InputError, ValueError) as exc:
+            raise DocumentError(f"reach-time document: duration or frequency: {exc}") from None
+        self.start = self.model.start
+
+    def empty(self) -> bool:
+        return False
+
+    def prefix_ok(self, word: str) -> bool:
+        return self.model.admits(word)
+
+    def lasso_ok(self, prefix: str, cycle: str) -> bool:
+        c = len(cycle)
+        if not self.model.admits(prefix + cycle + cycle) or \
+                cycle.count("0") > self.model.duration[1] * c:
+            return False
+        if self.model.frequency is None:
+            return True
+        bursts = sum(1 for o in range(c) if cycle[o] == "0" and cycle[o - 1] == "1")
+        if "1" not in cycle:
+            bursts = 0                         # one endless burst, started before
+        return bursts <= self.model.frequency[1] * c
+
+    def successors(self, state: Any):
+        return self.model.successors(state)
+
+
+def _check_model_worst_time(doc: dict, notes: list[str]) -> list[str]:
+    """A worst-time document under the document's automaton or duration bound: patterns
+    checked against that model, the certificate and the time as for ``--varpi``."""
+    patterns = (_AutomatonPatterns(doc["automaton"]) if doc.get("automaton") is not None
+                else _DurationPatterns(doc["duration"], doc.get("frequency")))
+    return _check_patterns_worst_time(doc, patterns, notes)
+
+
+def _check_patterns_worst_time(doc: dict, patterns: Any, notes: list[str]) -> list[str]:
+    mode = doc["mode"]
+    A, B = _matrices(doc["A"], doc["B"], mode)
+    problems: list[str] = []
+    if patterns.empty():
+        return ["the automaton has no infinite path from its start"]
+    if doc["n"] != A.nrows() or doc["inputs"] != B.ncols():
+        problems.append("n or inputs do not match A and B")
+    T, pattern = doc["worst_case_time"], doc["worst_case_pattern"]
+    holds_word, fails_word = _WORDS[mode]
+    cert = doc["certificate"]
+    if T is None:
+        if doc["verdict"] != fails_word or cert is None:
+            return problems + [f"an infinite worst time needs the verdict {fails_word} and its "
+                               "certificate"]
+        prefix, cycle = cert["prefix"], cert["cycle"]
+        if not patterns.lasso_ok(prefix, cycle):
+            return problems + ["certificate: prefix.cycle^omega is not an admissible pattern of "
+                               "the DoS model"]
+        if cert["kind"] == "functional":
+            found = _functional_problems(A, B, prefix, cycle, cert["w"])
+        elif cert["kind"] == "lasso":
+            found = ([] if cert["w"] is None else ["a lasso certificate has no vector w"]) \
+                or _lasso_problems(A, B, prefix, cycle, mode)
+        else:
+            found = [f"certificate kind {cert['kind']!r} cannot refute {mode} under this model "
+                     "(expected functional or lasso)"]
+        return problems + [f"certificate: {m}" for m in found]
+    if doc["verdict"] != holds_word or cert is not None:
+        problems.append(f"a finite worst time goes with the verdict {holds_word} and no certificate")
+    if pattern is None or len(pattern) != T:
+        return problems + [f"worst_case_pattern must have length the worst time {T}"]
+    if not patterns.prefix_ok(pattern):
+        problems.append("worst_case_pattern is not admissible under the DoS model")
+    else:
+        first = first_reaching_time(A, B, pattern, mode)
+        if first != T:
+            problems.append(f"worst_case_pattern first reaches at {first}, not at {T}")
+    n = A.nrows()
+    layer = {((), patterns.start): flint.fmpq_mat(n, 0)}
+    for k in range(T):
+        checkpoint({"stage": "certify actuation: model layers", "time": k})
+        nxt: dict = {}
+        for (_, q), S in layer.items():
+            AS = A * S
+            for bit, v in patterns.successors(q):
+                S2 = _columns(hstack([AS, B]) if bit else AS)
+                if not _reached(S2, A ** min(k + 1, n), n, mode):
+                    nxt[(_subspace_key(S2), v)] = S2
+        if len(nxt) > MAX_CHECKED_STATES:
+            notes.append(f"upper bound not checked: more than {MAX_CHECKED_STATES} states in a layer")
+            return problems
+        layer = nxt
+    if layer:
+        problems.append(f"some admissible pattern has not reached by time {T}: the worst time is "
+                        "larger")
+    return problems
+
+
+# -- the duration bound (kind actuation_duration) --------------------------------------------
+#
+# Documents of ``dosbench decide --mode detectability|stabilizability --duration PI,NU |
+# --nu-d-threshold``.  ``n``, ``inputs`` / ``outputs``, ``invertible`` and ``L`` are recomputed.
+# ``nu_d_threshold`` null: ``A`` is Schur stable.  Otherwise the witness ``R ⊆ Z_L`` is unstable
+# (the lifted pair of the pattern receiving exactly at ``R + LZ`` from time 0; ``R = ∅``: ``A`` is
+# not Schur stable), ``ν* = 1 - |R|/L``, and no ``R' ∋ 0`` with ``|R'| > |R|`` is unstable (all
+# enumerated when ``L <= MAX_CHECKED_PERIOD``; rotations need no check).  A *fails* verdict: the
+# cycle is admissible for ``(Π_d, ν_d)`` (``Φ_d`` on two periods, loss fraction ``<= ν_d``) and
+# for the frequency bound when the document has one, unstable, and ``ν_d >= ν*``; a *holds*
+# verdict: ``ν_d < ν*`` (theorem 5 of :doc:`/explanation/actuation` once the threshold is checked;
+# a frequency bound only removes patterns).
+
+def pattern_unstable(A: flint.fmpq_mat, M: flint.fmpq_mat, cycle: str, mode: str) -> bool:
+    """``cycle^ω`` (from time 0) defeats detectability / stabilizability (lifted test).
+
+    >>> A = flint.fmpq_mat([[2, 0], [0, "1/2"]])
+    >>> pattern_unstable(A, flint.fmpq_mat([[1, 0]]), "0", "detectability"), pattern_unstable(A, flint.fmpq_mat([[1, 0]]), "1", "detectability")
+    (True, False)
+    """
+    if "1" not in cycle:        # nothing received: every trajectory hidden, no input arrives
+        return not is_schur_matrix(A ** len(cycle))
+    return _lifted_unstable(A, M, cycle, mode)
+
+
+def duration_cycle_problems(cycle: Any, Pi_d: Fraction, nu_d: Fraction) -> list[str]:
+    """Why ``cycle^ω`` is not admissible under ``Φ_d(k) <= Π_d + ν_d k`` (empty: admissible).
+
+    >>> duration_cycle_problems("0011", Fraction(0), Fraction(1, 2))
+    ['the pattern loses 1 > Pi_d + nu_d k = 1/2 packets on [0, 1)']
+    >>> duration_cycle_problems("1100", Fraction(0), Fraction(1, 2))
+    []
+    """
+    if not isinstance(cycle, str) or not cycle or any(ch not in "01" for ch in cycle):
+        return [f"cycle must be a non-empty string over {{0, 1}}, got {cycle!r}"]
+    c = len(cycle)
+    if Fraction(cycle.count("0"), c) > nu_d:
+        return [f"the cycle loses {format_rational(Fraction(cycle.count('0'), c))} of its steps, "
+                f"more than nu_d = {format_rational(nu_d)}"]
+    lost = 0
+    for k, bit in enumerate(cycle + cycle, start=1):
+        lost += bit == "0"
+        if lost > Pi_d + nu_d * k:
+            return [f"the pattern loses {lost} > Pi_d + nu_d k = {format_rational(Pi_d + nu_d * k)} "
+                    f"packets on [0, {k})"]
+    return []
+
+
+def frequency_cycle_problems(cycle: str, Pi_f: Fraction, nu_f: Fraction) -> list[str]:
+    """Why ``cycle^ω`` is not admissible under ``Φ_f(k) <= Π_f + ν_f k`` (empty: admissible).
+
+    ``Φ_f(k)`` counts the DoS intervals (maximal runs of losses) starting on ``[0, k)``; after
+    time 0 each period starts the same number ``b`` of them, so the bound holds for every ``k``
+    iff ``b <= ν_f |cycle|`` and it holds for ``k <= 2 |cycle| + 1``.
+
+    >>> frequency_cycle_problems("10", Fraction(0), Fraction(1, 2)), frequency_cycle_problems("0", Fraction(0), Fraction(1, 2))
+    ([], ['the pattern starts 1 DoS interval(s) on [0, 1), more than Pi_f + nu_f k = 1/2'])
+    """
+    c = len(cycle)
+    bursts = sum(1 for t in range(c) if cycle[t] == "0" and cycle[t - 1] == "1")
+    if Fraction(bursts, c) > nu_f:
+        return [f"the cycle starts {bursts} DoS interval(s) per {c} steps, more than nu_f = "
+                f"{format_rational(nu_f)}"]
+    word, count = cycle * 2 + cycle[:1], 0
+    for k in range(1, len(word) + 1):
+        count += word[k - 1] == "0" and (k == 1 or word[k - 2] == "1")
+        if count > Pi_f + nu_f * k:
+            return [f"the pattern starts {count} DoS interval(s) on [0, {k}), more than "
+                    f"Pi_f + nu_f k = {format_rational(Pi_f + nu_f * k)}"]
+    return []
+
+
+def _residue_sets(L: int, size: int):
+    """Every ``R ∋ 0`` of ``Z_L`` with ``|R| = size``, as a pattern of length ``L``."""
+    from itertools import combinations
+
+    for rest in combinations(range(1, L), size - 1):
+        bits = ["0"] * L
+        for a in (0,) + rest:
+            bits[a] = "1"
+        yield "".join(bits)
+
+
+def check_actuation_duration_document(doc: dict, *, notes: list[str] | None = None) -> list[str]:
+    """Problems with an ``actuation_duration`` document (empty list = valid); see the module docstring."""
+    from verify.schemas import validate
+
+    notes = [] if notes is None else notes
+    validate(doc, "decide-actuation-duration")
+    mode = doc["mode"]
+    name = "C" if mode == "detectability" else "B"
+    if name not in doc:
+        raise DocumentError(f"decide-actuation-duration document of mode {mode} lacks the matrix {name}")
+    A = exact_matrix(doc["A"], name="A", square=True)
+    n = A.nrows()
+    M = exact_matrix(doc[name], name=name, **({"cols": n} if name == "C" else {"rows": n}))
+    problems: list[str] = []
+    if doc["n"] != n:
+        problems.append(f"n = {doc['n']!r} but A is {n}x{n}")
+    count, key = (M.nrows(), "outputs") if name == "C" else (M.ncols(), "inputs")
+    if doc.get(key) != count:
+        problems.append(f"{key} = {doc.get(key)!r} but {name} has {count}")
+    if doc["invertible"] != (A.det() != 0):
+        problems.append(f"invertible = {doc['invertible']} is wrong")
+    L = eigenvalue_ratio_period(A)
+    if doc["period"] != L:
+        problems.append(f"period = {doc['period']!r} but the eigenvalue-ratio period of A is {L}")
+        return problems
+    nu_star = _check_threshold(doc, A, M, mode, L, problems, notes)
+    holds_word, fails_word = _WORDS[mode]
+    verdict, cert = doc["verdict"], doc["certificate"]
+    if doc["duration"] is None:
+        if verdict is not None or cert is not None or doc["frequency"] is not None:
+            problems.append("a threshold document (duration null) has no verdict, no certificate "
+                            "and no frequency bound")
+        return problems
+    frequency = None
+    if doc["frequency"] is not None:
+        frequency = tuple(parse_rational(x, "frequency") for x in doc["frequency"])
+        if not (frequency[0] >= 0 and 0 <= frequency[1] <= Fraction(1, 2)):
+            problems.append(f"frequency {doc['frequency']} is out of range (Pi_f >= 0, 0 <= nu_f <= 1/2)")
+            return problems
+    Pi_d, nu_d = (parse_rational(x, "duration") for x in doc["duration"])
+    if not (0 <= nu_d <= 1 and Pi_d >= 0):
+        problems.append(f"duration {doc['duration']} is out of range (Pi_d >= 0, 0 <= nu_d <= 1)")
+        return problems
+    shown = "" if nu_star is None else format_rational(nu_star)
+    if verdict == holds_word:
+        if cert is not None:
+            problems.append(f"verdict {holds_word} carries a certificate (null expected)")
+        if nu_star is not None and nu_d >= nu_star:
+            problems.append(f"verdict {holds_word} needs nu_d < nu* = {shown}, got nu_d = "
+                            f"{format_rational(nu_d)}")
+    elif verdict == fails_word:
+        if nu_star is None or nu_d < nu_star:
+            problems.append(f"verdict {fails_word} needs nu_d >= nu* = {shown or 'none (A is Schur stable)'}, "
+                            f"got nu_d = {format_rational(nu_d)}")
+        if cert is None:
+            problems.append(f"verdict {fails_word} needs a certificate")
+        elif cert.get("kind") != "unstable_cycle" or cert.get("prefix") != "" or cert.get("w") is not None:
+            problems.append("certificate: expected kind unstable_cycle, an empty prefix and w null")
+        else:
+            found = duration_cycle_problems(cert["cycle"], Pi_d, nu_d)
+            if not found and frequency is not None:
+                found = frequency_cycle_problems(cert["cycle"], *frequency)
+            if not found and not pattern_unstable(A, M, cert["cycle"], mode):
+                found = [f"under sigma = ({cert['cycle']})^w every hidden trajectory decays"
+                         if mode == "detectability" else
+                         f"under sigma = ({cert['cycle']})^w every unreached mode is stable"]
+            problems += [f"certificate: {m}" for m in found]
+    else:
+        problems.append(f"verdict {verdict!r} is not a verdict of mode {mode} ({holds_word} or {fails_word})")
+    return problems
+
+
+def _check_threshold(doc, A, M, mode, L, problems, notes) -> Fraction | None:
+    """Check ``nu_d_threshold`` and ``witness_residues``; return the claimed ``ν*`` (or None)."""
+    claim, R = doc["nu_d_threshold"], doc["witness_residues"]
+    if claim is None:
+        if R is not None:
+            problems.append("nu_d_threshold null (holds under every pattern) carries witness residues")
+        if not is_schur_matrix(A):
+            problems.append("nu_d_threshold null claims A is Schur stable; it is not")
+        return None
+    nu_star = parse_rational(claim, "nu_d_threshold")
+    if R is None or len(set(R)) != len(R) or any(not 0 <= a < L for a in R) or (R and 0 not in R):
+        problems.append(f"witness_residues must be distinct residues of Z_{L} containing 0, got {R!r}")
+        return nu_star
+    if nu_star != 1 - Fraction(len(R), L):
+        problems.append(f"nu_d_threshold = {claim} but 1 - |R|/L = "
+                        f"{format_rational(1 - Fraction(len(R), L))}")
+    bits = ["0"] * L
+    for a in R:
+        bits[a] = "1"
+    if not pattern_unstable(A, M, "".join(bits), mode):
+        problems.append(f"witness_residues {R}: the pattern receiving exactly there is not unstable")
+    if L > MAX_CHECKED_PERIOD:
+        notes.append(f"maximality of the witness not checked (period {L} > {MAX_CHECKED_PERIOD})")
+        return nu_star
+    for size in range(max(len(R), 0) + 1, L + 1):
+        for pattern in _residue_sets(L, size):
+            if pattern_unstable(A, M, pattern, mode):
+                problems.append(f"nu_d_threshold = {claim} is too large: the pattern {pattern} "
+                                f"(|R| = {size} > {len(R)}) is unstable")
+                return nu_star
+    return nu_star
+
+
+# -- finite DoS automata (kind actuation_automaton) -------------------------------------------
+#
+# Documents of ``dosbench decide --mode detectability --automaton FILE``.  A *fails* verdict:
+# ``prefix · cycle^ω`` is a run of the (trimmed) automaton from its start, and the states
+# hidden by the prefix whose ``A^{|prefix|}``-image is hidden by the lifted cycle are not all in
+# the stable subspace (their ``A``-invariant closure is not Schur stable).  A *holds* verdict
+# with depth ``K``: the hidden current states ``Y`` (``Y_0 = Q^n``, ``A (Y ∩ ker C)`` received,
+# ``A Y`` lost) of every admissible prefix of length ``K`` lie in the stable subspace, so every
+# hidden trajectory decays (theorem 6 of :doc:`/explanation/actuation`).
+
+def _closure_unstable(A: flint.fmpq_mat, W: flint.fmpq_mat) -> bool:
+    """``span{A^i W}`` (columns of ``W``) is not inside the stable subspace of ``A``."""
+    n = A.nrows()
+    if W.ncols() == 0:
+        return False
+    K = W
+    for _ in range(n):
+        checkpoint({"stage": "certify actuation: Krylov closure"})
+        K = _columns(hstack([K, A * K]))
+    Kt = K.transpose()
+    return not is_schur_matrix((Kt * K).inv() * Kt * A * K)
+
+
+def lasso_unstable(A: flint.fmpq_mat, C: flint.fmpq_mat, prefix: str, cycle: str) -> bool:
+    """``prefix · cycle^ω`` hides a trajectory of ``(C, A)`` that does not decay.
+
+    >>> A, C = flint.fmpq_mat([[2, 0], [0, 1]]), flint.fmpq_mat([[1, 1]])
+    >>> lasso_unstable(A, C, "1", "0"), lasso_unstable(A, C, "", "1")
+    (True, False)
+    """
+    n, p, c = A.nrows(), len(prefix), len(cycle)
+    rows = [C * A ** t for t in range(p) if prefix[t] == "1"]
+    F = A ** c
+    for o in range(c):
+        if cycle[o] == "1":
+            R = C * A ** (p + o)
+            for _ in range(n):
+                rows.append(R)
+                R = R * F
+    W = nullspace(vstack(rows, cols=n)) if rows else identity(n)
+    return _closure_unstable(A, W)
+
+
+def check_actuation_automaton_document(doc: dict, *, notes: list[str] | None = None) -> list[str]:
+    """Problems with an ``actuation_automaton`` document (empty list = valid); see the section above."""
+    from verify.certify.automaton import _automaton, _infinite, _read
+    from verify.exact.subspaces import Subspace, kernel
+
+    notes = [] if notes is None else notes
+    from verify.schemas import validate
+
+    validate(doc, "decide-actuation-automaton")
+    A = exact_matrix(doc["A"], name="A", square=True)
+    n = A.nrows()
+    C = exact_matrix(doc["C"], name="C", cols=n)
+    start, succ = _automaton(doc["automaton"])
+    problems: list[str] = []
+    if doc["n"] != n or doc["outputs"] != C.nrows():
+        problems.append(f"n = {doc['n']!r}, outputs = {doc['outputs']!r} but A is {n}x{n} and C has "
+                        f"{C.nrows()} rows")
+    if doc["period"] != eigenvalue_ratio_period(A):
+        problems.append(f"period = {doc['period']!r} but the eigenvalue-ratio period of A is "
+                        f"{eigenvalue_ratio_period(A)}")
+    cert, depth = doc["certificate"], doc["depth"]
+    if doc["verdict"] == "not_detectable":
+        if cert is None or depth is not None:
+            problems.append("verdict not_detectable needs a certificate and depth null")
+            return problems
+        prefix, cycle = cert["prefix"], cert["cycle"]
+        if start not in succ or not _infinite(succ, _read(succ, {start}, prefix), cycle):
+            problems.append(f"certificate: {prefix!r} then {cycle!r} repeated is not a run of the "
+                            "automaton from its start")
+        elif not lasso_unstable(A, C, prefix, cycle):
+            problems.append(f"certificate: every trajectory hidden by {prefix!r} then {cycle!r} "
+                            "repeated decays")
+        return problems
+    if cert is not None or depth is None:
+        problems.append("verdict detectable needs a depth and no certificate")
+        return problems
+    kerC = kernel(C)
+    layer = {(Subspace.full(n).key, start): Subspace.full(n)} if start in succ else {}
+    for _ in range(depth):
+        nxt: dict = {}
+        for (_, q), Y in layer.items():
+            checkpoint({"stage": "certify actuation: automaton layers"})
+            for b, v in succ[q]:
+                Y2 = (Y & kerC).image(A) if b else Y.image(A)
+                nxt[(Y2.key, v)] = Y2
+        if len(nxt) > MAX_CHECKED_STATES:
+            notes.append(f"the detectable claim was not re-checked (more than {MAX_CHECKED_STATES} "
+                         "states in a layer)")
+            return problems
+        layer = nxt
+    for Y in layer.values():
+        if _closure_unstable(A, Y.basis_columns()):
+            problems.append(f"verdict detectable is wrong at depth {depth}: an admissible prefix of "
+                            "that length leaves a hidden state outside the stable subspace")
+            break
+    return problems

@@ -15,7 +15,9 @@ from dosbench.cli.commands._params import load_system_arg
 from verify.runtime.budget import time_limit
 from verify.runtime.errors import InputError
 
-__all__ = ["run_decide_actuation", "run_decide_dual", "run_worst_time_actuation", "system_matrix"]
+__all__ = ["run_decide_actuation", "run_decide_automaton_detectability", "run_decide_dual",
+           "run_decide_duration_actuation",
+           "run_worst_time_actuation", "system_matrix"]
 
 
 def system_matrix(system, mode: str):
@@ -46,11 +48,13 @@ def _describe(doc: dict, max_run: bool) -> str:
     return "\n".join(lines)
 
 
-def run_decide_dual(args) -> int:
+def run_decide_dual(args, max_states: int | None = None, timeout: float | None = None) -> int:
     """``decide --mode reachability|controllability --duration | --nu-d-threshold | --automaton``:
     the sensor-channel decision of the dual ``(A^-T, B^T)`` under the same patterns (invertible
     ``A``; :doc:`/explanation/actuation`, theorem 1), wrapped in a document of kind
-    ``actuation_dual`` that ``certify`` checks (the inner document, and that it is the dual)."""
+    ``actuation_dual`` that ``certify`` checks (the inner document, and that it is the dual).
+    Singular ``A`` under ``--duration`` or ``--automaton``: the search of
+    :mod:`verify.actuation.automaton`, a worst-time document (theorems 7 and 8)."""
     import argparse
     import contextlib
     import io
@@ -63,19 +67,36 @@ def run_decide_dual(args) -> int:
     from verify.runtime.io import json_text, write_atomic
     from verify.systems.system import System
 
+    if args.mode == "detectability" and args.automaton is not None:
+        return run_decide_automaton_detectability(args)
     if args.mode not in ("reachability", "controllability"):
-        raise InputError(f"mode {args.mode}: --duration, --nu-d-threshold and --automaton are "
-                         "decided for reachability and controllability (use --varpi or --max-varpi)")
+        return run_decide_duration_actuation(args)
     if getattr(args, "output", None):
         from verify.runtime.io import check_output_path
 
         check_output_path(args.output)
     system = load_system_arg(args)
     B = system_matrix(system, args.mode)
+    basis = None
     if system.A.det() == 0:
-        raise InputError(f"mode {args.mode} under --duration, --nu-d-threshold or --automaton needs "
-                         f"an invertible A (that of {system.name} is singular); use --varpi")
-    dual = System(f"{system.name}_dual", "discrete", system.A.inv().transpose(), B.transpose())
+        if args.mode == "reachability" and (args.nu_d_threshold or args.frequency is not None):
+            what = "--nu-d-threshold" if args.nu_d_threshold else "--frequency"
+            raise InputError(f"mode {args.mode} under {what} needs an invertible A (that of "
+                             f"{system.name} is singular); use --duration alone, --automaton "
+                             "or --varpi")
+        if not args.nu_d_threshold:
+            return _run_singular(args, system, B, max_states, timeout)
+        from verify.actuation.decide import _prepare
+
+        prepared = _prepare(system.A, B, args.mode)
+        if prepared.F.r == 0:
+            raise InputError(f"A of {system.name} is nilpotent: every loss pattern steers every "
+                             "state to zero by time n, there is no threshold to compute")
+        Ad, Cd = prepared.dual                 # theorem 7 (i): the dual of the invertible part
+        basis = matrix_to_strings(_columns_of(prepared.F.T, prepared.F.m))
+    else:
+        Ad, Cd = system.A.inv().transpose(), B.transpose()
+    dual = System(f"{system.name}_dual", "discrete", Ad, Cd)
     shown = io.StringIO()
     with tempfile.TemporaryDirectory() as tmp:
         path, inner_path = Path(tmp) / "dual.json", Path(tmp) / "inner.json"
@@ -98,16 +119,100 @@ def run_decide_dual(args) -> int:
     verdict = None if verdict is None else (holds if verdict == "observable" else fails)
     doc = {"kind": "actuation_dual", "system": system.name, "mode": args.mode, "verdict": verdict,
            "A": matrix_to_strings(system.A), "B": matrix_to_strings(B), "dual": inner}
+    if basis is not None:
+        doc["invertible_basis"] = basis
     if getattr(args, "output", None):
         write_atomic(args.output, json_text(doc) + "\n")
     if args.json:
         print_json(doc)
     else:
         what = "" if verdict is None else f": {verdict.replace('_', ' ').upper()}"
-        print(f"{system.name}: mode {args.mode}, decided on the dual (A^-T, B^T) under the same "
+        which = "(A^-T, B^T)" if basis is None else "of the invertible part (A_I^-T, B_I^T)"
+        print(f"{system.name}: mode {args.mode}, decided on the dual {which} under the same "
               f"loss patterns{what}")
         print("\n".join("  " + line for line in shown.getvalue().rstrip("\n").splitlines()))
     return code
+
+
+def _describe_duration(doc: dict) -> str:
+    lines = [f"{doc['system']}: n = {doc['n']}, mode {doc['mode']}, period L = {doc['period']}"]
+    nu = doc["nu_d_threshold"]
+    if nu is None:
+        lines.append(f"  {doc['mode']} under every loss pattern (no threshold): A is Schur stable "
+                     "or nilpotent")
+    else:
+        lines.append(f"  exact: {doc['mode']} under the duration bound, for every Pi_d, iff "
+                     f"nu_d < nu* = {nu} (R = {doc['witness_residues']})")
+    if doc["duration"] is not None:
+        both = "" if doc["frequency"] is None else f", frequency = {','.join(doc['frequency'])}"
+        lines.append(f"  duration = {','.join(doc['duration'])}{both}: "
+                     f"{doc['verdict'].replace('_', ' ').upper()}")
+    cert = doc["certificate"]
+    if cert is not None:
+        where = "for every Pi_d" if doc["frequency"] is None else "under both bounds"
+        lines.append(f"  certificate ({cert['kind']}): sigma = '{cert['cycle']}' repeated from "
+                     f"time 0 (1 = received), admissible {where}")
+    lines.append(f"  reason: {doc['reason']}")
+    return "\n".join(lines)
+
+
+def run_decide_duration_actuation(args) -> int:
+    """``decide --mode detectability|stabilizability --duration PI,NU [--frequency PI_F,NU_F] |
+    --nu-d-threshold``: exact under the duration bound (theorem 5 of
+    :doc:`/explanation/actuation`); with both bounds, decided when the duration bound alone
+    proves it or a periodic pattern satisfies both, else refused; automata for stabilizability
+    are refused."""
+    from dosbench.cli.commands._common import decide_limits
+    from verify.actuation.duration import actuation_duration_document
+    from verify.dos.parameters import read_bound
+
+    if args.automaton is not None or (args.frequency is not None and args.duration is None):
+        what = "--automaton" if args.automaton is not None else "--frequency with --nu-d-threshold"
+        raise InputError(f"mode {args.mode} is not decided under {what} (no exact method for it "
+                         "yet); use --duration (with or without --frequency), --nu-d-threshold, "
+                         "--varpi or --max-varpi")
+    duration = read_bound("duration", args.duration, "argument --duration", text=True)
+    frequency = read_bound("frequency", args.frequency, "argument --frequency", text=True)
+    _, timeout = decide_limits(args)        # -o FILE checked writable before any work
+    start = time.perf_counter()
+    with time_limit(timeout, what="decide", stats=lambda: {"stage": f"mode {args.mode}, duration"}):
+        system = load_system_arg(args)
+        M = system_matrix(system, args.mode)
+        doc = actuation_duration_document(system.A, M, args.mode, duration=duration,
+                                          frequency=frequency, system=system.name)
+    doc["seconds"] = round(time.perf_counter() - start, 6)
+    emit_document(args, doc, _describe_duration)
+    return 0 if doc["verdict"] is None or not doc["verdict"].startswith("not_") else 1
+
+
+def run_decide_automaton_detectability(args) -> int:
+    """``decide --mode detectability --automaton FILE``: exact (theorem 6 of
+    :doc:`/explanation/actuation`), the depth by which every admissible prefix leaves only
+    decaying hidden states, or a lasso certificate."""
+    from dosbench.cli.commands._common import decide_limits
+    from verify.actuation.detect_automaton import automaton_detectability_document, detectability_automaton
+    from verify.worsttime.automaton import read_automaton
+
+    max_states, timeout = decide_limits(args)
+    start = time.perf_counter()
+    with time_limit(timeout, what="decide", stats=lambda: {"stage": "detectability, automaton"}):
+        aut = read_automaton(args.automaton)
+        system = load_system_arg(args)
+        result = detectability_automaton(system.A, system.C, aut, max_states=max_states)
+        doc = automaton_detectability_document(system.A, system.C, aut, result, system=system.name,
+                                               seconds=round(time.perf_counter() - start, 6))
+
+    def describe(d: dict) -> str:
+        lines = [f"{d['system']}: n = {d['n']}, mode detectability, automaton {args.automaton}, "
+                 f"period L = {d['period']}", f"  {d['verdict'].replace('_', ' ').upper()}"]
+        if d["certificate"] is not None:
+            lines.append(f"  certificate: sigma = '{d['certificate']['prefix']}' then "
+                         f"'{d['certificate']['cycle']}' repeated (1 = received), a run of the automaton")
+        lines.append(f"  reason: {d['reason']}")
+        return "\n".join(lines)
+
+    emit_document(args, doc, describe)
+    return 0 if result.holds else 1
 
 
 def run_decide_actuation(args, max_states: int, timeout: float | None) -> int:
@@ -116,7 +221,7 @@ def run_decide_actuation(args, max_states: int, timeout: float | None) -> int:
     from verify.dos.parameters import read_varpi
 
     if args.varpi is None and not args.max_varpi:
-        return run_decide_dual(args)
+        return run_decide_dual(args, max_states, timeout)
     varpi = None if args.max_varpi else read_varpi(args.varpi, "argument --varpi")
     start = time.perf_counter()
     with time_limit(timeout, what="decide", stats=lambda: {"stage": f"mode {args.mode}"}):
@@ -133,9 +238,90 @@ def run_decide_actuation(args, max_states: int, timeout: float | None) -> int:
     return code
 
 
+def _columns_of(T, first: int):
+    """The columns ``first, first + 1, ...`` of ``T`` (the basis of ``Im A^n`` in the Fitting
+    basis ``T = [T_N | T_I]``)."""
+    import flint
+
+    n = T.nrows()
+    return flint.fmpq_mat(n, T.ncols() - first, [T[i, j] for i in range(n)
+                                                 for j in range(first, T.ncols())])
+
+
+def _worst_time_doc(system, B, r, model, aut, seconds: float) -> dict:
+    """The reach-time document of one actuation worst time (``worst-time`` and the singular
+    ``decide`` routes): the automaton, or the duration bound when a verdict came with the time
+    (singular ``A``), included for ``certify``."""
+    from verify.dos.models import DosConstraints
+    from verify.exact.matrices import matrix_to_strings
+    from verify.exact.numbers import format_rational
+
+    doc = {"kind": "actuation_worst_time", "system": system.name, "n": system.n,
+           "inputs": B.ncols(), "varpi": model if isinstance(model, int) else None,
+           **r.to_dict(), "seconds": seconds,
+           "A": matrix_to_strings(system.A), "B": matrix_to_strings(B)}
+    if aut is None and not isinstance(model, (int, DosConstraints)) and r.decision is not None:
+        from verify.actuation.worst_time import _as_automaton
+
+        aut = _as_automaton(model)          # --window, --periodic: the automaton they build
+    if aut is not None:
+        doc["automaton"] = aut.to_json()
+    if isinstance(model, DosConstraints) and model.varpi is None \
+            and model.duration is not None and r.decision is not None:
+        doc["duration"] = [format_rational(v) for v in model.duration]
+        if model.frequency is not None:
+            doc["frequency"] = [format_rational(v) for v in model.frequency]
+    return doc
+
+
+def _describe_worst_time(doc: dict, mode: str) -> str:
+    if doc["worst_case_time"] is not None:
+        return (f"{doc['system']}: worst-case {mode} time {doc['worst_case_time']} under "
+                f"{doc['model']}, attained by {doc['worst_case_pattern'] or '(empty)'} "
+                f"({doc['method']})")
+    cert = doc["certificate"]
+    extra = "" if cert is None else (f"; certificate ({cert['kind']}): sigma = "
+                                     f"'{cert['prefix']}' then '{cert['cycle']}' repeated")
+    return (f"{doc['system']}: {doc['verdict'] or 'not resolved'} under {doc['model']}: the worst "
+            f"time is infinite{extra}")
+
+
+def _run_singular(args, system, B, max_states, timeout) -> int:
+    """``decide --mode reachability|controllability --duration | --automaton`` for singular ``A``."""
+    from verify.actuation.worst_time import worst_case_time_actuation
+
+    start = time.perf_counter()
+    aut = None
+    with time_limit(timeout, what="decide", stats=lambda: {"stage": f"mode {args.mode}"}):
+        if args.automaton is not None:
+            from verify.worsttime.automaton import read_automaton
+
+            aut = model = read_automaton(args.automaton)
+        else:
+            from verify.dos.models import DosConstraints
+            from verify.dos.parameters import read_bound
+
+            frequency = None if args.frequency is None else \
+                read_bound("frequency", args.frequency, "argument --frequency", text=True)
+            model = DosConstraints(duration=read_bound("duration", args.duration,
+                                                       "argument --duration", text=True),
+                                   frequency=frequency)
+        r = worst_case_time_actuation(system.A, B, model, args.mode, max_states=max_states)
+    doc = _worst_time_doc(system, B, r, model, aut, round(time.perf_counter() - start, 6))
+
+    def describe(doc: dict) -> str:
+        word = doc["verdict"].replace("_", " ").upper()
+        return "\n".join([f"{system.name}: n = {system.n}, mode {args.mode}, A singular, under "
+                          f"{doc['model']}: {word}",
+                          "  " + _describe_worst_time(doc, args.mode).split(": ", 1)[1],
+                          f"  reason: {r.decision.reason}"])
+
+    emit_document(args, doc, describe)
+    return 0 if r.worst_case_time is not None else 1
+
+
 def run_worst_time_actuation(args, build, max_states: int | None, timeout: float | None) -> int:
     """``dosbench worst-time SYSTEM --mode reachability|controllability`` under one DoS model."""
-    from verify.exact.matrices import matrix_to_strings
     from verify.actuation.worst_time import worst_case_time_actuation
 
     if args.mode not in ("reachability", "controllability"):
@@ -143,14 +329,18 @@ def run_worst_time_actuation(args, build, max_states: int | None, timeout: float
                          f"'dosbench decide --mode {args.mode}' for its verdict")
     if args.horizon is not None or args.graph is not None:
         raise InputError("arguments --horizon and --graph are not used with an actuation mode")
-    if args.automaton is not None:
-        raise InputError("argument --automaton is not supported with an actuation mode yet "
-                         "(use --varpi, --window, --periodic or --duration)")
     start = time.perf_counter()
+    aut = None
     with time_limit(timeout, what="worst-time", stats=lambda: {"stage": f"mode {args.mode}"}):
+        if args.automaton is not None:
+            from verify.worsttime.automaton import read_automaton
+
+            aut = model = read_automaton(args.automaton)
         system = load_system_arg(args)
         B = system_matrix(system, args.mode)
-        if build is None:
+        if aut is not None:
+            pass
+        elif build is None:
             from verify.dos.models import DosConstraints
             from verify.dos.parameters import read_bound
 
@@ -166,20 +356,9 @@ def run_worst_time_actuation(args, build, max_states: int | None, timeout: float
         else:
             model = build()
         r = worst_case_time_actuation(system.A, B, model, args.mode, max_states=max_states)
-    doc = {"kind": "actuation_worst_time", "system": system.name, "n": system.n,
-           "inputs": B.ncols(), "varpi": model if isinstance(model, int) else None,
-           **r.to_dict(), "seconds": round(time.perf_counter() - start, 6),
-           "A": matrix_to_strings(system.A), "B": matrix_to_strings(B)}
+    doc = _worst_time_doc(system, B, r, model, aut, round(time.perf_counter() - start, 6))
     if args.json:
         print_json(doc)
     else:
-        if r.worst_case_time is not None:
-            print(f"{system.name}: worst-case {args.mode} time {r.worst_case_time} under {r.model}, "
-                  f"attained by {r.worst_case_pattern or '(empty)'} ({r.method})")
-        else:
-            cert = doc["certificate"]
-            extra = "" if cert is None else (f"; certificate ({cert['kind']}): sigma = "
-                                             f"'{cert['prefix']}' then '{cert['cycle']}' repeated")
-            print(f"{system.name}: {doc['verdict'] or 'not resolved'} under {r.model}: the worst "
-                  f"time is infinite{extra}")
+        print(_describe_worst_time(doc, args.mode))
     return 0 if r.worst_case_time is not None else 1

@@ -44,6 +44,14 @@ verdict re-decided by the checker's own methods, and the max_varpi claim; an act
 worst-time document ('worst-time --mode reachability|controllability --varpi K --json') by its
 pattern (admissible, first reaching at the worst time) and the layers of the recursion (every
 admissible prefix of that length has reached), or the certificate of an infinite time.
+A detectability or stabilizability document under the duration bound ('decide --mode
+detectability|stabilizability --duration PI,NU | --nu-d-threshold --json', key 'kind' =
+"actuation_duration") is checked by its witness residue set (the periodic pattern receiving
+there is unstable, nu* = 1 - (size of R)/L, and no larger set is), the loss pattern (admissible for
+PI,NU and any frequency bound, unstable over one cycle) and the verdict against nu*; under an automaton ('decide
+--mode detectability --automaton FILE --json', kind "actuation_automaton") by the lasso (a run
+of the automaton hiding a trajectory that does not decay) or, for detectable, by the layers of
+hidden states up to the stated depth.
 
 A family document (the output of 'dosbench decide FAMILY --json', recognised by its key
 'parameters') is checked by the family checker: its own schema, the generic answer at a
@@ -54,7 +62,10 @@ an exceptional value), with several parameters the exceptional conditions (certi
 candidate hypersurfaces: an unlisted one on which the answer differs rejects the document;
 "complete" says whether every one was shown listed or harmless),
 and random rational points.  --system SYSTEM then checks that the
-family is SYSTEM's (--at is refused for a family document).
+family is SYSTEM's (--at is refused for a family document).  A family document of lost
+control packets ('decide FAMILY --mode reachability|controllability') is checked through its
+transposed family document and its point documents; one of 'decide FAMILY --nu-d-threshold'
+by the regular point, its point documents and certify's own candidates and thresholds.
 
 JSON keys (--json): file, valid, verdict, complete (family documents: the exceptional set
 was shown complete; null for a single plant), complete_reason (why not, else null),
@@ -87,6 +98,10 @@ def add_arguments(parser) -> None:
     add_json_argument(parser)
 
 
+#: The kinds of family documents (None: the sensor-channel decision under varpi).
+_FAMILY_KINDS = (None, "actuation_family", "nu_d_threshold_family")
+
+
 def run(args) -> int:
     timeout = parse_timeout(args.timeout)
     stats = {"stage": "reading the document"}
@@ -96,12 +111,14 @@ def run(args) -> int:
         with time_limit(timeout, what="certify", stats=lambda: dict(stats)):
             doc = load_document(args.document)
             stats["stage"] = "checking"
-            family = isinstance(doc, dict) and "parameters" in doc
+            family = isinstance(doc, dict) and "parameters" in doc and doc.get("kind") in _FAMILY_KINDS
             if family:
-                from verify.certify.family import check_family_document
+                from verify.certify import family as checks
 
-                problems = check_family_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes,
-                                                 status=status)
+                check = {None: checks.check_family_document,
+                         "actuation_family": checks.check_actuation_family_document,
+                         "nu_d_threshold_family": checks.check_threshold_family_document}[doc.get("kind")]
+                problems = check(doc, check_max_varpi=not args.no_max_varpi, notes=notes, status=status)
             else:
                 problems = check_document(doc, check_max_varpi=not args.no_max_varpi, notes=notes)
             problems += (_family_system_problems(args, doc) if family
@@ -109,8 +126,8 @@ def run(args) -> int:
     except BudgetExhausted as exc:
         raise BudgetExhausted(f"{args.document}: NOT CHECKED: {exc}", exc.stats) from None
     valid = not problems
-    family = "parameters" in doc
-    verdict = doc["generic"]["verdict"] if family else doc.get("verdict")
+    family = "parameters" in doc and doc.get("kind") in _FAMILY_KINDS
+    verdict = doc["generic"].get("verdict") if family else doc.get("verdict")
     complete = (status.get("complete", False) and valid) if family else None
     reason = None if not family or complete else (status.get("complete_reason") or "not checked")
     if args.json:
@@ -121,9 +138,14 @@ def run(args) -> int:
         several = len(doc["parameters"]) > 1
         shown = (("exceptional conditions complete" if several else "complete") if complete else
                  f"NOT shown complete: {reason}")
+        if "nu_d_threshold" in g:
+            question = f"nu_d*: generic {g['nu_d_threshold']}"
+        elif doc["varpi"] is None:
+            question = f"max_varpi: generic max_varpi = {g['max_varpi']}"
+        else:
+            question = f"varpi = {doc['varpi']}: generic {g['verdict']}"
         print(f"{args.document}: family claims verified ({doc.get('system')}, mode {doc.get('mode')}, "
-              f"{'max_varpi' if doc['varpi'] is None else 'varpi = ' + str(doc['varpi'])}: generic "
-              f"{g['verdict'] if doc['varpi'] is not None else 'max_varpi = ' + str(g['max_varpi'])}, "
+              f"{question}, "
               + (f"{len(doc['exceptional_conditions'])} exceptional condition(s)" if several else
                  f"{len(doc['exceptional_points'])} exceptional value(s)")
               + f" of degree <= {doc['degree']}; {shown})")
@@ -155,15 +177,33 @@ def run(args) -> int:
         inner = doc["dual"]
         what = (f"nu_d* = {inner['nu_d_threshold']}" if inner.get("kind") == "nu_d_threshold"
                 else str(doc["verdict"]))
-        print(f"{args.document}: {doc['mode']} claims verified on the dual (A^-T, B^T) "
+        which = ("(A^-T, B^T)" if doc.get("invertible_basis") is None
+                 else "of the invertible part (A_I^-T, B_I^T)")
+        print(f"{args.document}: {doc['mode']} claims verified on the dual {which} "
               f"({doc.get('system')}, {inner.get('kind')}: {what})")
+        for note in notes:
+            print(f"  note: {note}")
+    elif valid and doc.get("kind") == "actuation_duration":
+        claim = f"nu* = {doc['nu_d_threshold'] or 'none (holds under every pattern)'}"
+        if doc["duration"] is not None:
+            both = "" if doc["frequency"] is None else f", frequency = {','.join(doc['frequency'])}"
+            claim += f", duration = {','.join(doc['duration'])}{both}: {doc['verdict']}"
+        print(f"{args.document}: {doc['mode']} claims verified ({doc.get('system')}, {claim})")
+        for note in notes:
+            print(f"  note: {note}")
+    elif valid and doc.get("kind") == "actuation_automaton":
+        claim = (f"detectable, every admissible prefix of length {doc['depth']} leaves only decaying "
+                 "hidden states" if doc["verdict"] == "detectable" else "not_detectable (lasso valid)")
+        print(f"{args.document}: detectability under the automaton verified ({doc.get('system')}, {claim})")
         for note in notes:
             print(f"  note: {note}")
     elif valid and doc.get("kind") == "actuation_worst_time":
         claim = ("infinite (certificate valid)" if doc["worst_case_time"] is None
                  else str(doc["worst_case_time"]))
+        model = (f"varpi = {doc['varpi']}" if doc["varpi"] is not None
+                 else "under the document's DoS model")
         print(f"{args.document}: worst-case {doc['mode']} time verified ({doc.get('system')}, "
-              f"varpi = {doc['varpi']}: {claim})")
+              f"{model}: {claim})")
         for note in notes:
             print(f"  note: {note}")
     elif valid:
