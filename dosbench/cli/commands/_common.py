@@ -53,7 +53,8 @@ def add_system_argument(parser) -> None:
 #: The help sentences of ``--json`` and ``--timeout``, the same in every command
 #: (:mod:`dosbench.cli.commands._options`).
 JSON_HELP = "print the result as JSON on stdout"
-TIMEOUT_HELP = "stop with exit 3 after SECONDS of work; with --json the partial statistics are printed"
+TIMEOUT_HELP = ("stop with exit 3 SECONDS after the command started (start-up included); with --json "
+                "the partial statistics are printed")
 
 
 def add_json_argument(parser) -> None:
