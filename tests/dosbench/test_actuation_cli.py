@@ -112,7 +112,8 @@ def test_other_dos_models_need_an_invertible_A_and_a_control_mode(tmp_path):
     f = tmp_path / "nil.toml"
     f.write_text('name = "nil"\ntime = "discrete"\nA = [[0, 1], [0, 0]]\nB = [[0], [1]]\n'
                  'C = [[1, 0]]\n')
-    code, _, err = run("decide", str(f), "--mode", "reachability", "--nu-d-threshold")
+    code, _, err = run("decide", str(f), "--mode", "reachability", "--nu-d-threshold",
+                       "--frequency", "1,1/4")
     assert code == 2 and "invertible A" in err and err.count("\n") == 1
     code, _, err = run("decide", str(f), "--mode", "reachability", "--duration", "1,1/2",
                        "--frequency", "1,0")

@@ -96,7 +96,8 @@ def test_what_stays_refused_is_one_line(files):
     dead = str(files["tmp"] / "dead.json")          # no infinite path from the start
     (files["tmp"] / "dead.json").write_text(json.dumps(
         {"states": [0, 1], "start": 0, "transitions": [[0, 1, 1]]}))
-    for argv in (("decide", files["nil"], "--mode", "reachability", "--nu-d-threshold"),
+    for argv in (("decide", files["nil"], "--mode", "reachability", "--nu-d-threshold",
+                  "--frequency", "1,1/4"),
                  ("worst-time", files["nil"], "--mode", "reachability", "--duration", "1,1/3",
                   "--frequency", "1,0"),
                  ("worst-time", files["nil"], "--mode", "detectability", "--automaton", files["aut"]),
@@ -132,5 +133,6 @@ def test_threshold_of_singular_controllability_is_the_invertible_parts(files):
     forged["invertible_basis"][0][0] = "7"
     assert certify(forged, files["tmp"]) == 1
     assert certify({**doc, "mode": "reachability", "verdict": None}, files["tmp"]) == 1
-    code, _, err = run("decide", files["nil"], "--mode", "controllability", "--nu-d-threshold")
+    code, _, err = run("decide", files["nil"], "--mode", "controllability", "--nu-d-threshold",
+                       "--frequency", "1,1/4")
     assert code == 2 and "nilpotent" in err and err.count("\n") == 1

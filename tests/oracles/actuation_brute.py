@@ -14,6 +14,12 @@ conversion) and :func:`verify.exact.matrices.nullspace`; nothing of :mod:`verify
 * :func:`brute_worst_time_model` is the same recursion over the admissible prefixes of any DoS
   model with ``start`` and ``successors(state)`` (a finite automaton, the duration and
   frequency slack states): the layers are keyed by ``(S, model state)``.
+* :func:`brute_window_threshold` is the least loss fraction of a periodic pattern none of whose
+  windows of the last ``n`` bits spans ``Q^n`` together with ``Im A^n`` (so the pattern never
+  reaches): min-plus powers of the ``2^n``-window graph, the least ``(W^l)[v][v] / l`` over
+  closed walks of length ``l <= 2^n``; no Fitting split, no nilpotency index.
+  :func:`brute_reach_threshold` is its minimum with the threshold of the invertible part's dual
+  (:func:`oracles.duration_brute.brute_threshold`, all residue masks).
 * :func:`brute_unstable_cycle` tries every admissible periodic pattern from time 0 of period
   ``<= max_period`` (runs counted across the wrap) and tests the one-period lifted pair with
   root enclosures (arb): the hidden subspace of ``(C, A)`` under the pattern, or the left
@@ -44,7 +50,7 @@ import flint
 from verify.exact.matrices import exact_matrix, nullspace
 
 __all__ = ["brute_worst_time", "brute_worst_time_model", "brute_unstable_cycle", "admissible_cycles",
-           "schur_by_enclosure"]
+           "schur_by_enclosure", "brute_window_threshold", "brute_reach_threshold"]
 
 
 def _rref_key(M: flint.fmpq_mat) -> tuple:
@@ -251,3 +257,68 @@ def brute_unstable_cycle(A, M, varpi: int, mode: str, max_period: int) -> str | 
         if _unstable_under(A, M, cycle, mode):
             return cycle
     return None
+
+
+def brute_window_threshold(A, B):
+    """The least loss fraction of a cycle of ``n``-bit windows that never reach (Fraction).
+
+    >>> brute_window_threshold([[0, 1], [0, 0]], [[0], [1]])
+    Fraction(1, 2)
+    """
+    from fractions import Fraction
+
+    A = exact_matrix(A, name="A", square=True)
+    B = exact_matrix(B, name="B", rows=A.nrows())
+    n = A.nrows()
+    An = A ** n
+    cols = [A ** j * B for j in range(n)]
+
+    def bad(code: int) -> bool:
+        M = An
+        for j in range(n):
+            if code >> j & 1:
+                M = _hcat(M, cols[j])
+        return _rank(M) < n
+
+    N = 2 ** n
+    badset = [c for c in range(N) if bad(c)]
+    INF = None
+    W = {(u, ((u << 1) | bit) % N): 1 - bit for u in badset for bit in (0, 1)
+         if bad(((u << 1) | bit) % N)}
+    P = dict(W)
+    best = None
+    for length in range(1, len(badset) + 1):
+        for v in badset:
+            c = P.get((v, v), INF)
+            if c is not INF and (best is None or Fraction(c, length) < best):
+                best = Fraction(c, length)
+        nxt: dict = {}
+        for (u, w), c in P.items():
+            for v in badset:
+                e = W.get((w, v))
+                if e is not None and ((u, v) not in nxt or c + e < nxt[(u, v)]):
+                    nxt[(u, v)] = c + e
+        P = nxt
+    return best
+
+
+def brute_reach_threshold(A, B):
+    """``ν_d*`` of reachability of a singular ``A`` under the duration bound: the smaller of
+    :func:`brute_window_threshold` and the dual ``(A_I^{-T}, B_I^T)``'s threshold."""
+    from tests.oracles.duration_brute import brute_threshold
+
+    A = exact_matrix(A, name="A", square=True)
+    B = exact_matrix(B, name="B", rows=A.nrows())
+    n = A.nrows()
+    win = brute_window_threshold(A, B)
+    An = A ** n
+    K, I = nullspace(An), _basis(An)
+    if I.ncols() == 0:
+        return win
+    T = _hcat(K, I)
+    m, r = K.ncols(), I.ncols()
+    X, Y = T.inv() * A * T, T.inv() * B
+    A_I = flint.fmpq_mat(r, r, [X[m + i, m + j] for i in range(r) for j in range(r)])
+    B_I = flint.fmpq_mat(r, B.ncols(), [Y[m + i, j] for i in range(r) for j in range(B.ncols())])
+    dual, _ = brute_threshold(A_I.inv().transpose(), B_I.transpose(), "observability")
+    return min(win, dual)

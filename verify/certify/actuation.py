@@ -57,7 +57,7 @@ import flint
 
 from verify.certify.certificate import _longest_zero_run, check_certificate, hidden_state
 from verify.exact.matrices import exact_matrix, hstack, identity, nullspace, vstack
-from verify.exact.numbers import parse_rational
+from verify.exact.numbers import format_rational, parse_rational
 from verify.exact.periods import eigenvalue_ratio_period
 from verify.exact.schur import is_schur_matrix
 from verify.observability.primitives import ACTUATION_MODES
@@ -72,6 +72,7 @@ __all__ = [
     "first_reaching_time",
     "check_worst_time_document",
     "check_dual_document",
+    "check_threshold_document",
     "MAX_CHECKED_STATES",
 ]
 
@@ -629,11 +630,16 @@ def _invertible_part_dual(A, B, doc: dict, Ad, Cd) -> list[str]:
     if doc["mode"] != "controllability":
         return [f"mode {doc['mode']}: only controllability of a singular A is decided on the dual "
                 "of its invertible part"]
+    return _basis_problems(A, B, doc["invertible_basis"], Ad, Cd, "decide-dual")
+
+
+def _basis_problems(A, B, basis: Any, Ad, Cd, what: str) -> list[str]:
+    """``basis`` is a basis ``T_I`` of ``Im A^n`` and ``(Ad, Cd) = (A_I^{-T}, B_I^T)`` in it."""
     n = A.nrows()
     try:
-        T = exact_matrix(doc["invertible_basis"], name="invertible_basis", rows=n)
+        T = exact_matrix(basis, name="invertible_basis", rows=n)
     except ValueError as exc:
-        raise DocumentError(f"decide-dual document: invertible_basis: {exc}") from None
+        raise DocumentError(f"{what} document: invertible_basis: {exc}") from None
     split = _Split(A)
     r = split.r
     if T.ncols() != r or (r and T.rank() != r) or (r and hstack([A ** n, T]).rank() != r):
@@ -646,6 +652,152 @@ def _invertible_part_dual(A, B, doc: dict, Ad, Cd) -> list[str]:
         problems.append("the dual's A is not A_I^-T for the basis invertible_basis")
     if split.P * B != T * Cd.transpose():
         problems.append("the dual's C is not B_I^T for the basis invertible_basis")
+    return problems
+
+
+# -- the threshold of a singular A (theorem 7) -------------------------------------------------
+
+def _window_problems(split: _Split, B, win: Any) -> tuple[list[str], Any]:
+    """The witness cycle's windows never fill ``ker A^n`` and its loss fraction is the claimed
+    ``μ*``; no cycle of such windows loses less (Bellman-Ford: no negative cycle for the
+    weights ``q [loss] - p``).  Returns the problems and ``μ*`` (a Fraction)."""
+    from fractions import Fraction
+
+    nu = split.nilpotency_index()
+    if win.get("nilpotency_index") != nu:
+        return [f"windows: nilpotency index {win.get('nilpotency_index')!r}, not {nu}"], None
+    mu = Fraction(parse_rational(win["threshold"], "windows threshold"))
+    cycle = win["cycle"]
+    vecs, V = [], split.coords(B)[0]
+    for _ in range(nu):
+        vecs.append(V)
+        V = split.A_N * V
+
+    def fills(window: tuple) -> bool:
+        cols = [vecs[j] for j in range(nu) if window[j]]
+        return bool(cols) and hstack(cols).rank() == split.m
+
+    problems = []
+    c = len(cycle)
+    word = cycle * (nu // c + 2)            # a window of cycle^omega at each cycle offset
+    for k in range(len(word) - c, len(word)):
+        window = tuple(int(word[k - 1 - j]) for j in range(nu))
+        if fills(window):
+            problems.append(f"windows: the cycle {cycle!r} repeated fills ker A^n at offset "
+                            f"{k % c}: it reaches")
+            break
+    if Fraction(cycle.count("0"), c) != mu:
+        problems.append(f"windows: the cycle {cycle!r} loses {cycle.count('0')}/{c} of the packets, "
+                        f"not {win['threshold']}")
+    bad = [w for w in (tuple((code >> j) & 1 for j in range(nu)) for code in range(2 ** nu))
+           if not fills(w)]
+    if win.get("windows") != len(bad):
+        problems.append(f"windows: {win.get('windows')!r} windows claimed not to fill ker A^n, "
+                        f"there are {len(bad)}")
+    where = {w: i for i, w in enumerate(bad)}
+    edges = [(where[w], where[(b,) + w[:-1]], 1 - b) for w in bad for b in (0, 1)
+             if (b,) + w[:-1] in where]
+    p, q = mu.numerator, mu.denominator
+    d = [0] * len(bad)
+    for _ in range(len(bad) + 1):
+        checkpoint({"stage": "certify actuation threshold: Bellman-Ford"})
+        changed = False
+        for u, v, loss in edges:
+            if d[u] + q * loss - p < d[v]:
+                d[v], changed = d[u] + q * loss - p, True
+        if not changed:
+            break
+    else:
+        problems.append(f"windows: some cycle of windows that do not fill ker A^n loses less "
+                        f"than {win['threshold']} of the packets")
+    return problems, mu
+
+
+def check_threshold_document(doc: dict, inner_check, *, notes: list[str] | None = None) -> list[str]:
+    """Problems with a ``decide --mode reachability --nu-d-threshold`` document of a singular
+    ``A`` (or ``--mode controllability`` of a nilpotent ``A``; kind ``actuation_threshold``).
+
+    Re-checked (theorem 7 of :doc:`/explanation/actuation`): ``A`` singular; nilpotent
+    controllability claims every ``ν_d`` (``1``, included); for reachability the witness cycle
+    (every window of ``cycle^ω`` fails to fill ``ker A^n``, its loss fraction is ``μ*``), that
+    no cycle of such windows loses a smaller fraction (Bellman-Ford on the window graph, built
+    here), and, when ``Im A^n ≠ {0}``, that the inner document is the threshold of
+    ``(A_I^{-T}, B_I^T)`` in the document's basis (checked by ``inner_check``); then
+    ``ν_d* = min(ν_I*, μ*)``, not included.
+
+    >>> doc = {"kind": "actuation_threshold", "system": "n2", "mode": "reachability", "n": 2,
+    ...        "inputs": 1, "nu_d_threshold": "1/2", "threshold_included": False,
+    ...        "limited_by": "windows", "dual": None, "invertible_basis": None,
+    ...        "windows": {"nilpotency_index": 2, "threshold": "1/2", "cycle": "01", "windows": 3},
+    ...        "A": [["0", "1"], ["0", "0"]], "B": [["0"], ["1"]], "reason": ""}
+    >>> check_threshold_document(doc, None)
+    []
+    >>> check_threshold_document({**doc, "nu_d_threshold": "2/3", "windows": {
+    ...     **doc["windows"], "threshold": "2/3", "cycle": "001"}}, None)[-1]
+    'windows: some cycle of windows that do not fill ker A^n loses less than 2/3 of the packets'
+    """
+    from fractions import Fraction
+
+    from verify.schemas import validate
+
+    validate(doc, "actuation-nu-d")
+    mode = doc["mode"]
+    A, B = _matrices(doc["A"], doc["B"], mode)
+    if A.det() != 0:
+        return ["A is invertible: its threshold is the dual's (an actuation_dual document)"]
+    if doc["n"] != A.nrows() or doc["inputs"] != B.ncols():
+        return [f"n = {doc['n']}, inputs = {doc['inputs']} do not match A and B"]
+    split = _Split(A)
+    claimed = Fraction(parse_rational(doc["nu_d_threshold"], "nu_d_threshold"))
+    if mode == "controllability":
+        if split.r:
+            return ["controllability of a singular A that is not nilpotent is decided on the dual "
+                    "of its invertible part (an actuation_dual document)"]
+        problems = []
+        if claimed != 1 or doc["threshold_included"] is not True or doc["limited_by"] != "none":
+            problems.append("A is nilpotent: controllability holds for every nu_d in [0, 1] "
+                            "(nu_d_threshold 1, included, limited by none)")
+        if doc["windows"] is not None or doc["dual"] is not None:
+            problems.append("controllability of a nilpotent A has no windows and no dual")
+        return problems
+    if doc["windows"] is None:
+        return ["reachability of a singular A needs the windows' threshold"]
+    problems, mu = _window_problems(split, B, doc["windows"])
+    if mu is None:
+        return problems
+    candidates = {"windows": mu}
+    if split.r == 0:
+        if doc["dual"] is not None or doc["invertible_basis"] is not None:
+            problems.append("A is nilpotent: there is no invertible part and no dual")
+    else:
+        inner = doc["dual"]
+        if not isinstance(inner, dict) or doc["invertible_basis"] is None:
+            return problems + ["Im A^n is not {0}: the document needs the dual's threshold "
+                               "document and invertible_basis"]
+        try:
+            Ad = exact_matrix(inner.get("A"), name="dual A", square=True)
+            Cd = exact_matrix(inner.get("C"), name="dual C")
+        except ValueError as exc:
+            raise DocumentError(f"actuation threshold document: the dual's matrices: {exc}") from None
+        problems += _basis_problems(A, B, doc["invertible_basis"], Ad, Cd, "actuation threshold")
+        if inner.get("kind") != "nu_d_threshold" or inner.get("mode") != "observability":
+            problems.append("the dual's document is not an observability threshold document")
+            return problems
+        if inner.get("frequency") is not None:
+            problems.append("the dual's threshold document has a frequency bound")
+        problems += [f"dual: {m}" for m in inner_check(inner, notes=notes)]
+        candidates["invertible_part"] = Fraction(parse_rational(inner["nu_d_threshold"],
+                                                                "dual nu_d_threshold"))
+    least = min(candidates.values())
+    attained = [k for k, v in candidates.items() if v == least]
+    limited = attained[0] if len(attained) == 1 else "both"
+    if claimed != least:
+        problems.append(f"nu_d_threshold {doc['nu_d_threshold']} is not the minimum "
+                        f"{format_rational(least)}")
+    if doc["threshold_included"]:
+        problems.append("reachability fails at nu_d = nu_d* (the witness is admissible there)")
+    if doc["limited_by"] != limited:
+        problems.append(f"limited_by {doc['limited_by']!r}, not {limited!r}")
     return problems
 
 

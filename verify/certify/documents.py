@@ -18,6 +18,7 @@ Examples
 from __future__ import annotations
 
 from verify.certify.actuation import (check_actuation_document, check_dual_document,
+                                      check_threshold_document,
                                       check_worst_time_document)
 from verify.certify.automaton import check_automaton_document
 from verify.certify.duration import check_duration_document
@@ -39,7 +40,8 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
     ``"actuation"`` (the actuation channel,
     :func:`verify.certify.actuation.check_actuation_document`), ``"actuation_worst_time"``
     (:func:`verify.certify.actuation.check_worst_time_document`), ``"actuation_dual"``
-    (:func:`verify.certify.actuation.check_dual_document`), ``"automaton"``
+    (:func:`verify.certify.actuation.check_dual_document`), ``"actuation_threshold"``
+    (:func:`verify.certify.actuation.check_threshold_document`), ``"automaton"``
     (:func:`verify.certify.automaton.check_automaton_document`), ``"duration"`` or
     ``"nu_d_threshold"`` (:func:`verify.certify.duration.check_duration_document`), the key
     ``parameters`` (a family, :func:`verify.certify.family.check_family_document`), else a
@@ -52,6 +54,8 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
         return check_stability_document(doc, notes=notes)
     if isinstance(doc, dict) and doc.get("kind") == "actuation_dual":
         return check_dual_document(doc, check_document, notes=notes)
+    if isinstance(doc, dict) and doc.get("kind") == "actuation_threshold":
+        return check_threshold_document(doc, check_document, notes=notes)
     if isinstance(doc, dict) and doc.get("kind") == "actuation_worst_time":
         return check_worst_time_document(doc, notes=notes)
     if isinstance(doc, dict) and doc.get("kind") == "actuation":

@@ -14,6 +14,7 @@ name                   document
 ``decide-automaton``   ``dosbench decide --automaton FILE --json``
 ``decide-actuation``   ``dosbench decide --mode reachability|controllability|... --json``
 ``decide-dual``        ``dosbench decide --mode reachability --duration|--automaton ... --json``
+``actuation-nu-d``     ``dosbench decide --mode reachability --nu-d-threshold --json`` (A singular)
 ``worst-time``         ``dosbench worst-time ... --json``
 ``reach-time``         ``dosbench worst-time --mode reachability|controllability ... --json``
 ``consecutive``        ``dosbench consecutive ... --json``
@@ -57,7 +58,7 @@ Traceback (most recent call last):
 ...
 verify.runtime.errors.DocumentError: decide document lacks the key(s) system, outputs, mode, ... (expected the output of 'dosbench decide --json')
 >>> sorted(SCHEMAS)[:3]
-['budget', 'certify', 'check']
+['actuation-nu-d', 'budget', 'certify']
 """
 
 from __future__ import annotations
@@ -86,6 +87,7 @@ SCHEMAS: dict[str, str] = {
     "decide-automaton": "decide-automaton.json",
     "decide-actuation": "decide-actuation.json",
     "decide-dual": "decide-dual.json",
+    "actuation-nu-d": "actuation-nu-d.json",
     "worst-time": "worst-time.json",
     "reach-time": "reach-time.json",
     "consecutive": "consecutive.json",

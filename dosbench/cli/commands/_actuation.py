@@ -76,19 +76,21 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
     B = system_matrix(system, args.mode)
     basis = None
     if system.A.det() == 0:
-        if args.mode == "reachability" and (args.nu_d_threshold or args.frequency is not None):
-            what = "--nu-d-threshold" if args.nu_d_threshold else "--frequency"
+        if args.mode == "reachability" and args.frequency is not None:
+            what = "--nu-d-threshold with --frequency" if args.nu_d_threshold else "--frequency"
             raise InputError(f"mode {args.mode} under {what} needs an invertible A (that of "
-                             f"{system.name} is singular); use --duration alone, --automaton "
-                             "or --varpi")
+                             f"{system.name} is singular); use --duration alone, "
+                             "--nu-d-threshold alone, --automaton or --varpi")
         if not args.nu_d_threshold:
             return _run_singular(args, system, B, max_states, timeout)
         from verify.actuation.decide import _prepare
 
         prepared = _prepare(system.A, B, args.mode)
-        if prepared.F.r == 0:
-            raise InputError(f"A of {system.name} is nilpotent: every loss pattern steers every "
-                             "state to zero by time n, there is no threshold to compute")
+        if args.mode == "reachability" or prepared.F.r == 0:
+            if args.frequency is not None:
+                raise InputError(f"A of {system.name} is nilpotent: --nu-d-threshold with "
+                                 "--frequency is not decided for it (use --nu-d-threshold alone)")
+            return _run_threshold(args, system, B, prepared, timeout)
         Ad, Cd = prepared.dual                 # theorem 5 (i): the dual of the invertible part
         basis = matrix_to_strings(_columns_of(prepared.F.T, prepared.F.m))
     else:
@@ -129,6 +131,54 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
               f"loss patterns{what}")
         print("\n".join("  " + line for line in shown.getvalue().rstrip("\n").splitlines()))
     return code
+
+
+def _run_threshold(args, system, B, prepared, timeout) -> int:
+    """``decide --mode reachability --nu-d-threshold`` of a singular ``A``, and
+    ``--mode controllability --nu-d-threshold`` of a nilpotent ``A`` (theorem 7): a document of
+    kind ``actuation_threshold`` with the windows' witness cycle and the dual's threshold
+    document."""
+    from verify.actuation.threshold import nu_d_threshold_actuation
+    from verify.exact.matrices import matrix_to_strings
+    from verify.exact.numbers import format_rational
+    from verify.systems.system import System
+    from verify.worsttime.documents import threshold_document
+
+    start = time.perf_counter()
+    with time_limit(timeout, what="decide", stats=lambda: {"stage": f"mode {args.mode} threshold"}):
+        th = nu_d_threshold_actuation(system.A, B, args.mode)
+        dual = basis = None
+        if th.dual is not None:
+            dual_system = System(f"{system.name}_dual", "discrete", *prepared.dual)
+            dual = threshold_document(dual_system, th.dual, "observability", None)
+            basis = matrix_to_strings(_columns_of(prepared.F.T, prepared.F.m))
+    doc = {"kind": "actuation_threshold", "system": system.name, "mode": args.mode,
+           "n": system.n, "inputs": B.ncols(), "nu_d_threshold": format_rational(th.value),
+           "threshold_included": th.included, "limited_by": th.limited_by,
+           "windows": None if th.windows is None else th.windows.to_dict(),
+           "dual": dual, "invertible_basis": basis,
+           "seconds": round(time.perf_counter() - start, 6),
+           "A": matrix_to_strings(system.A), "B": matrix_to_strings(B), "reason": th.reason}
+
+    def describe(doc: dict) -> str:
+        head = f"{system.name}: n = {system.n}, mode {args.mode}, A singular"
+        if doc["threshold_included"]:
+            line = f"  exact: {args.mode} holds for every Pi_d and every nu_d in [0, 1]"
+        elif doc["nu_d_threshold"] == "0":
+            line = f"  exact: nu_d* = 0: no nu_d guarantees {args.mode} for every Pi_d"
+        else:
+            line = (f"  exact: {args.mode} holds for every Pi_d iff nu_d < nu_d* = "
+                    f"{doc['nu_d_threshold']} (limited by: {doc['limited_by'].replace('_', ' ')})")
+        lines = [head, line]
+        if doc["windows"] is not None and doc["limited_by"] in ("windows", "both"):
+            w = doc["windows"]
+            lines.append(f"  witness: the loss pattern '{w['cycle']}' repeated from time 0 never "
+                         f"reaches and loses a fraction {w['threshold']} of the packets")
+        lines.append(f"  reason: {doc['reason']}")
+        return "\n".join(lines)
+
+    emit_document(args, doc, describe)
+    return 0
 
 
 def run_decide_actuation(args, max_states: int, timeout: float | None) -> int:

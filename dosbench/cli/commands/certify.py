@@ -44,6 +44,9 @@ verdict re-decided by the checker's own methods, and the max_varpi claim; an act
 worst-time document ('worst-time --mode reachability|controllability --varpi K --json') by its
 pattern (admissible, first reaching at the worst time) and the layers of the recursion (every
 admissible prefix of that length has reached), or the certificate of an infinite time.
+An actuation threshold document ('decide --mode reachability --nu-d-threshold --json' for a
+singular A) by its witness loss pattern (it never reaches and loses the claimed fraction of
+packets), the absence of any cheaper such pattern, and the dual's threshold document.
 
 A family document (the output of 'dosbench decide FAMILY --json', recognised by its key
 'parameters') is checked by the family checker: its own schema, the generic answer at a
@@ -159,6 +162,12 @@ def run(args) -> int:
                  else "of the invertible part (A_I^-T, B_I^T)")
         print(f"{args.document}: {doc['mode']} claims verified on the dual {which} "
               f"({doc.get('system')}, {inner.get('kind')}: {what})")
+        for note in notes:
+            print(f"  note: {note}")
+    elif valid and doc.get("kind") == "actuation_threshold":
+        print(f"{args.document}: {doc['mode']} threshold verified ({doc.get('system')}, nu_d* = "
+              f"{doc['nu_d_threshold']}" + (", included" if doc["threshold_included"] else "")
+              + f", limited by {doc['limited_by'].replace('_', ' ')})")
         for note in notes:
             print(f"  note: {note}")
     elif valid and doc.get("kind") == "actuation_worst_time":

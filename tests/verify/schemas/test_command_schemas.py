@@ -15,7 +15,7 @@ from verify.runtime.errors import DocumentError
 from verify.runtime.io import parse_json
 from verify.schemas import SCHEMAS, load_schema, schema_errors, validate
 
-NAMES = ("decide-actuation", "decide-dual", "reach-time", "obsv", "structure", "structure-family",
+NAMES = ("decide-actuation", "decide-dual", "actuation-nu-d", "reach-time", "obsv", "structure", "structure-family",
          "certify", "thresholds", "simulate", "check", "systems", "system", "vandermonde", "jsr",
          "budget", "stability", "stability-frontier")
 
@@ -46,6 +46,11 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
                                   '[2, "a", 0], [0, "b", 1], [1, "b", 2]]}}')
     (tmp / "jordan.json").write_text('{"modes": {"a": [["0.9", "0.5"], ["0", "0.9"]]}}')
     _run("jsr", str(tmp / "ajpr.json"), "-o", str(tmp / "jsr.json"), code=1)
+    (tmp / "swap0.toml").write_text('name = "swap0"\ntime = "discrete"\n'
+                                    'A = [[0, 1, 0], [1, 0, 0], [0, 0, 0]]\nB = [[1], [0], [1]]\n'
+                                    'C = [[1, 0, 0]]\n')
+    (tmp / "nil2.toml").write_text('name = "nil2"\ntime = "discrete"\nA = [[0, 1], [0, 0]]\n'
+                                   'B = [[0], [1]]\nC = [[1, 0]]\n')
     docs = {
         "decide-actuation": [
             _json("decide", "circulant4", "--mode", "reachability", "--varpi", "1", "--json", code=1),
@@ -55,6 +60,11 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
         "decide-dual": [
             _json("decide", "circulant4", "--mode", "reachability", "--duration", "2,1/5", "--json", code=0),
             _json("decide", "circulant4", "--mode", "controllability", "--nu-d-threshold", "--json", code=0)],
+        "actuation-nu-d": [
+            _json("decide", str(tmp / "swap0.toml"), "--mode", "reachability", "--nu-d-threshold",
+                  "--json", code=0),
+            _json("decide", str(tmp / "nil2.toml"), "--mode", "controllability", "--nu-d-threshold",
+                  "--json", code=0)],
         "reach-time": [
             _json("worst-time", "circulant4", "--mode", "reachability", "--varpi", "0", "--json", code=0),
             _json("worst-time", "circulant4", "--mode", "controllability", "--varpi", "1", "--json", code=1),
