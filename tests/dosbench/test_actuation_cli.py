@@ -117,7 +117,7 @@ def test_other_dos_models_need_an_invertible_A_and_a_control_mode(tmp_path):
     assert code == 2 and "invertible A" in err and err.count("\n") == 1
     code, _, err = run("decide", str(f), "--mode", "reachability", "--duration", "1,1/2",
                        "--frequency", "1,0")
-    assert code == 2 and "invertible A" in err and err.count("\n") == 1
+    assert (code, err) == (0, "")             # decided for a singular A too (theorem 8)
     code, _, err = run("decide", "circulant4", "--mode", "detectability", "--nu-d-threshold")
     assert code == 2 and "use --varpi" in err
 

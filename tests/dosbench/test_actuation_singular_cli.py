@@ -50,6 +50,8 @@ def certify(doc: dict, tmp) -> int:
     ("nil", "reachability", ("--duration", "1,1/2"), 1, None),
     ("diag", "controllability", ("--duration", "1,1/2"), 0, 4),
     ("diag", "controllability", ("--duration", "1,1/2", "--frequency", "1,1/4"), 0, 4),
+    ("nil", "reachability", ("--duration", "1,2/3", "--frequency", "1,1/4"), 0, 23),
+    ("nil", "reachability", ("--duration", "1,2/3", "--frequency", "1,1/3"), 1, None),
 ])
 def test_singular_routes_exit_codes_and_certify(files, command, plant, mode, model, code, time):
     flag = model[0]
@@ -98,8 +100,6 @@ def test_what_stays_refused_is_one_line(files):
         {"states": [0, 1], "start": 0, "transitions": [[0, 1, 1]]}))
     for argv in (("decide", files["nil"], "--mode", "reachability", "--nu-d-threshold",
                   "--frequency", "1,1/4"),
-                 ("worst-time", files["nil"], "--mode", "reachability", "--duration", "1,1/3",
-                  "--frequency", "1,0"),
                  ("worst-time", files["nil"], "--mode", "detectability", "--automaton", files["aut"]),
                  ("decide", files["nil"], "--mode", "reachability", "--automaton",
                   str(files["tmp"] / "missing.json")),

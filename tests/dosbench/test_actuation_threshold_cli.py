@@ -114,7 +114,7 @@ def test_text_names_the_threshold_and_the_witness(files):
     ("decide", "nil", "--mode", "reachability", "--nu-d-threshold", "--frequency", "1,1/4"),
     ("decide", "swap", "--mode", "reachability", "--nu-d-threshold", "--frequency", "1,1/4"),
     ("decide", "nil", "--mode", "controllability", "--nu-d-threshold", "--frequency", "1,1/4"),
-    ("decide", "swap", "--mode", "reachability", "--duration", "1,1/4", "--frequency", "1,1/4"),
+    ("decide", "swap", "--mode", "detectability", "--nu-d-threshold"),
 ])
 def test_what_stays_refused_is_one_line(files, argv):
     argv = [files.get(a, a) for a in argv]

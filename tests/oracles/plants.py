@@ -3,7 +3,7 @@
 import flint
 from hypothesis import strategies as st
 
-__all__ = ["block_diag", "unimodular", "small_plants", "actuated_plants"]
+__all__ = ["block_diag", "unimodular", "small_plants", "actuated_plants", "singular_actuated_plants"]
 
 
 def block_diag(*blocks):
@@ -93,4 +93,24 @@ def actuated_plants(draw):
     n = A.nrows()
     m = draw(st.integers(1, 2))
     B = flint.fmpq_mat([[draw(st.integers(-1, 1)) for _ in range(m)] for _ in range(n)])
+    return A, B
+
+
+@st.composite
+def singular_actuated_plants(draw, max_n: int = 4):
+    """(A, B), n <= max_n, A singular: entries in {-1, 0, 1} (singular ones kept), or a
+    nilpotent A (strictly upper triangular, rows and columns permuted alike); B with one or
+    two columns in {-1, 0, 1}."""
+    from hypothesis import assume
+
+    n = draw(st.integers(1, max_n))
+    if draw(st.booleans()):
+        rows = [[draw(st.integers(0, 1)) if j > i else 0 for j in range(n)] for i in range(n)]
+        perm = draw(st.permutations(range(n)))
+        A = flint.fmpq_mat([[rows[perm[i]][perm[j]] for j in range(n)] for i in range(n)])
+    else:
+        A = flint.fmpq_mat([[draw(st.integers(-1, 1)) for _ in range(n)] for _ in range(n)])
+        assume(A.det() == 0)
+    k = draw(st.integers(1, 2))
+    B = flint.fmpq_mat([[draw(st.integers(-1, 1)) for _ in range(k)] for _ in range(n)])
     return A, B

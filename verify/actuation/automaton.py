@@ -107,14 +107,24 @@ class _Lasso(Exception):
         self.prefix, self.cycle = prefix, cycle
 
 
-def _product_search(A, B, aut, mode: str, max_states: int | None) -> tuple[int, str, int]:
+def _slack_repeat(ancestor: Any, state: Any) -> bool:
+    """``state = (s_d, s_f, run)`` repeats ``ancestor`` up to slack: the same run flag and
+    slacks at least as large (theorem 8 of :doc:`/explanation/actuation`)."""
+    return ancestor[2] == state[2] and all(a is None or b >= a
+                                           for a, b in zip(ancestor[:2], state[:2]))
+
+
+def _product_search(A, B, aut, mode: str, max_states: int | None,
+                    repeats: Any = None) -> tuple[int, str, int]:
     """``(worst time, pattern, states)`` of the search over ``(S_k, q, min(k, n))``; raises
-    :class:`_Lasso` on a state repeated along the current path."""
+    :class:`_Lasso` on a state repeated along the current path (``repeats(ancestor_q, q)``
+    with the same ``S_k``: ``q`` equal by default)."""
     n = A.nrows()
     imB = image(B)
     targets = [image(A ** k) for k in range(n + 1)]
     memo: dict = {}
     on_path: dict = {}
+    by_base: dict = {}
     bits_path: list[str] = []
 
     def reached(S: Subspace, k: int) -> bool:
@@ -127,11 +137,17 @@ def _product_search(A, B, aut, mode: str, max_states: int | None) -> tuple[int, 
         if key in on_path:
             at = on_path[key]
             raise _Lasso("".join(bits_path[:at]), "".join(bits_path[at:]))
+        base = (key[0], key[2])
+        if repeats is not None:
+            for q_anc, at in by_base.get(base, ()):
+                if repeats(q_anc, q):
+                    raise _Lasso("".join(bits_path[:at]), "".join(bits_path[at:]))
         if max_states is not None and len(memo) >= max_states:
             raise BudgetExhausted(f"actuation automaton search: more than {max_states} states",
                                   stats={"states": len(memo)})
         checkpoint({"stage": "actuation automaton search", "states": len(memo)})
         on_path[key] = len(bits_path)
+        by_base.setdefault(base, []).append((q, len(bits_path)))
         best = (-1, "")
         AS = S.image(A)
         for bit, v in aut.successors(q):
@@ -146,6 +162,7 @@ def _product_search(A, B, aut, mode: str, max_states: int | None) -> tuple[int, 
             if cand[0] > best[0]:
                 best = cand
         del on_path[key]
+        by_base[base].pop()
         memo[key] = best
         return best
 
@@ -174,16 +191,18 @@ class _CappedDuration:
 
 
 def _search_route(A, B, mode: str, model: Any, capped: Any, max_states: int | None, common: dict,
-                  states: int, K: int | None, m: int) -> "ActuationAutomatonResult":
+                  states: int, K: int | None, m: int, repeats: Any = None
+                  ) -> "ActuationAutomatonResult":
     """The memoised search of step 2: on ``capped`` (the verdict), then on ``model`` (the
-    exact worst time; finite by König when the verdict holds)."""
+    exact worst time; finite by König when the verdict holds; with ``repeats``, a lasso also
+    where a state repeats an ancestor up to slack, which makes it finite either way)."""
     holds, fails = VERDICTS[mode]
     method = "memoised search over (S_k, DoS model state, min(k, n)) over Q"
     try:
         if capped is not None:
             _, _, first = _product_search(A, B, capped, mode, max_states)
             states += first
-        t, bits, more = _product_search(A, B, model, mode, max_states)
+        t, bits, more = _product_search(A, B, model, mode, max_states, repeats)
     except _Lasso as lasso:
         return ActuationAutomatonResult(
             verdict=fails, worst_case_time=None, worst_case_pattern=None,
@@ -230,20 +249,22 @@ def duration_actuation(A: Any, B: Any, Pi_d: Any, nu_d: Any, mode: str = "contro
                        frequency: Any = None,
                        max_states: int | None = None) -> "ActuationAutomatonResult":
     """Reachability or controllability of ``(A, B)`` under the duration bound
-    ``Φ_d(k) <= Π_d + ν_d k`` (``assump:duration``), singular ``A`` included; controllability
-    also with a frequency bound ``frequency = (Π_f, ν_f)`` (``assump:freq``).
+    ``Φ_d(k) <= Π_d + ν_d k`` (``assump:duration``), singular ``A`` included, also with a
+    frequency bound ``frequency = (Π_f, ν_f)`` (``assump:freq``).
 
     The invertible part by its dual (:func:`verify.worsttime.duration.duration_worst_time`, or
     :func:`verify.worsttime.frequency.frequency_worst_time` with ``frequency``); then, for
     singular ``A``, the verdict of reachability by the search over the slack automaton capped
     at ``K + ν + 3 · 2^ν`` (theorem 6 of :doc:`/explanation/actuation`), and the worst time by
-    the exact search (finite by König's lemma when the property holds).
+    the exact search (finite by König's lemma when the property holds).  With a frequency
+    bound, reachability by one exact search that closes a lasso where a state repeats an
+    ancestor on its path up to slack (same subspace, same run flag, both slacks at least as
+    large): finite by Dickson's lemma (theorem 8).
 
     Raises
     ------
     InputError
-        A bad bound or mode; reachability of a singular ``A`` with a frequency bound (not
-        decided: the capping argument of theorem 6 is for one slack).
+        A bad bound or mode.
 
     See Also
     --------
@@ -266,6 +287,11 @@ def duration_actuation(A: Any, B: Any, Pi_d: Any, nu_d: Any, mode: str = "contro
     >>> duration_actuation([[1, 0], [0, 0]], [[1], [1]], 1, "1/2", "controllability",
     ...                    frequency=(1, "1/4")).worst_case_time
     4
+    >>> r = duration_actuation(N2, e2, 1, "2/3", "reachability", frequency=(1, "1/3"))
+    >>> r.verdict, r.certificate.prefix, r.certificate.cycle           # (001)^w: 2/3 lost, 1/3 bursts
+    ('not_reachable', '000', '100')
+    >>> duration_actuation(N2, e2, 1, "2/3", "reachability", frequency=(1, "1/4")).worst_case_time
+    23
     """
     from fractions import Fraction
 
@@ -280,9 +306,6 @@ def duration_actuation(A: Any, B: Any, Pi_d: Any, nu_d: Any, mode: str = "contro
     model = DosConstraints(duration=(Pi, nu), frequency=frequency)
     p = _prepare(A, B, mode)
     F = p.F
-    if model.frequency is not None and mode == "reachability" and F.m > 0:
-        raise InputError("reachability of a singular A under a frequency bound is not decided "
-                         "(use the duration bound alone, an automaton, or --varpi)")
     common = dict(mode=mode, model=model.describe(), invertible=F.m == 0)
     states, K = 0, None
     if F.r > 0:
@@ -301,6 +324,9 @@ def duration_actuation(A: Any, B: Any, Pi_d: Any, nu_d: Any, mode: str = "contro
         if done is not None:
             return done
         states, K = r.states, r.worst_case_time
+    if model.frequency is not None:      # theorem 8: a lasso where a state repeats up to slack
+        repeats = _slack_repeat if mode == "reachability" else None
+        return _search_route(A, B, mode, model, None, max_states, common, states, K, F.m, repeats)
     nu_index = F.nilpotency_index()
     cap = Fraction((K or 0) + nu_index + 3 * 2 ** nu_index)
     capped = _CappedDuration(model, cap) if mode == "reachability" else None

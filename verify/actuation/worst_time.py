@@ -241,8 +241,8 @@ def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controlla
             return ActuationWorstTime(mode, r.model, r.worst_case_time, r.worst_case_pattern, r,
                                       r.method, r.states)
         raise InputError("for a singular A the actuation worst time is decided under at most varpi "
-                         "consecutive losses, the duration bound (with a frequency bound: "
-                         "controllability only) or a finite DoS automaton")
+                         "consecutive losses, the duration bound (also with a frequency bound) "
+                         "or a finite DoS automaton")
     decision = decide_actuation(A, B, model, mode)
     name = f"bounded_runs(varpi={model})"
     if not decision.holds:

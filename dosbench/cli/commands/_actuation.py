@@ -76,11 +76,10 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
     B = system_matrix(system, args.mode)
     basis = None
     if system.A.det() == 0:
-        if args.mode == "reachability" and args.frequency is not None:
-            what = "--nu-d-threshold with --frequency" if args.nu_d_threshold else "--frequency"
-            raise InputError(f"mode {args.mode} under {what} needs an invertible A (that of "
-                             f"{system.name} is singular); use --duration alone, "
-                             "--nu-d-threshold alone, --automaton or --varpi")
+        if args.mode == "reachability" and args.frequency is not None and args.nu_d_threshold:
+            raise InputError(f"mode {args.mode} under --nu-d-threshold with --frequency needs an "
+                             f"invertible A (that of {system.name} is singular); use "
+                             "--nu-d-threshold alone, or --duration with --frequency")
         if not args.nu_d_threshold:
             return _run_singular(args, system, B, max_states, timeout)
         from verify.actuation.decide import _prepare

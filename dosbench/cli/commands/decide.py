@@ -34,7 +34,11 @@ duration bound (assump:duration), decided exactly: exit 0 observable (or the thr
 1 not observable (certificate), 2, 3 as above.
 
 --mode reachability|controllability|stabilizability (lost control packets; needs B) or detectability:
-a verdict and certificate (also --duration/--automaton; --nu-d-threshold, --frequency: invertible A).
+a verdict and certificate (also --duration/--automaton; --frequency: invertible A, or
+controllability).  --nu-d-threshold with --mode reachability or controllability: the exact
+nu_d* below which every loss pattern reaches (or steers to zero) for every Pi_d; for a
+singular A the smaller of the invertible part's threshold and the least fraction of losses of
+a repeated pattern that never fills the nilpotent part, with that pattern as witness.
 
 A parametric system without --at is decided as a family: the generic answer and every
 exceptional value of degree <= --degree D (default 2).
@@ -76,7 +80,9 @@ def add_arguments(parser) -> None:
                        help="decide under a finite DoS automaton (JSON or GraphML): worst time or "
                             "a lasso certificate")
     group.add_argument("--nu-d-threshold", action="store_true",
-                       help="the exact nu_d* below which (C2) holds for every Pi_d")
+                       help="the exact nu_d* below which (C2) holds for every Pi_d (with "
+                            "--mode reachability or controllability: below which every loss "
+                            "pattern reaches, or steers to zero, for every Pi_d)")
     parser.add_argument("--frequency", metavar="PI_F,NU_F",
                         help="with --nu-d-threshold: also the exact asymptotic (nu_d, nu_f) region "
                              "and nu_d*(NU_F) (assump:freq)")

@@ -10,6 +10,7 @@ from oracles.actuation_brute import brute_worst_time, brute_worst_time_model
 from oracles.plants import actuated_plants
 from verify.actuation.automaton import automaton_actuation
 from verify.certify.actuation import check_actuation_certificate, first_reaching_time
+from verify.dos.models import DosConstraints
 from verify.runtime.errors import BudgetExhausted, InputError
 from verify.worsttime.automaton import Automaton
 
@@ -194,11 +195,13 @@ def test_controllability_with_a_frequency_bound_agrees_with_the_brute_force(plan
     assert check_worst_time_document(doc) == []
 
 
-def test_reachability_of_a_singular_plant_with_a_frequency_bound_is_refused():
+def test_reachability_of_a_singular_plant_with_a_frequency_bound_is_decided():
     from verify.actuation.automaton import duration_actuation
 
-    with pytest.raises(InputError, match="frequency bound is not decided"):
-        duration_actuation(N2, E2, 1, "1/3", "reachability", frequency=(1, "1/4"))
+    # fewer losses allowed than with the duration bound alone: reachable, and its worst time
+    r = duration_actuation(N2, E2, 1, "1/3", "reachability", frequency=(1, "1/4"))
+    model = DosConstraints(duration=(1, "1/3"), frequency=(1, "1/4"))
+    assert r.holds and r.worst_case_time == brute_worst_time_model(N2, E2, model, "reachability", 30)
 
 
 @st.composite

@@ -8,10 +8,11 @@ from fractions import Fraction
 
 import flint
 import pytest
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import given, settings
 
 from oracles.actuation_brute import (brute_reach_threshold, brute_window_threshold,
                                      brute_worst_time_model)
+from oracles.plants import singular_actuated_plants
 from verify.actuation.automaton import duration_actuation
 from verify.actuation.decide import fitting
 from verify.actuation.threshold import nu_d_threshold_actuation, window_threshold
@@ -23,21 +24,7 @@ from verify.runtime.errors import InputError
 QUARTER = settings(max_examples=max(5, settings.default.max_examples // 4))
 
 
-@st.composite
-def singular_plants(draw):
-    """(A, B), n <= 4, A singular: entries in {-1, 0, 1} (singular ones kept), or a nilpotent
-    A (strictly upper triangular, rows and columns permuted alike); B with one or two columns."""
-    n = draw(st.integers(1, 4))
-    if draw(st.booleans()):
-        rows = [[draw(st.integers(0, 1)) if j > i else 0 for j in range(n)] for i in range(n)]
-        perm = draw(st.permutations(range(n)))
-        A = flint.fmpq_mat([[rows[perm[i]][perm[j]] for j in range(n)] for i in range(n)])
-    else:
-        A = flint.fmpq_mat([[draw(st.integers(-1, 1)) for _ in range(n)] for _ in range(n)])
-        assume(A.det() == 0)
-    k = draw(st.integers(1, 2))
-    B = flint.fmpq_mat([[draw(st.integers(-1, 1)) for _ in range(k)] for _ in range(n)])
-    return A, B
+singular_plants = singular_actuated_plants
 
 
 def _nilpotent(A) -> bool:
