@@ -7,8 +7,10 @@ Layer: above :mod:`verify.worsttime` and :mod:`verify.decision`; below :mod:`ver
 ``(A^{-T}, B^T)`` on the invertible part and an exact search on the nilpotent part),
 :mod:`verify.actuation.worst_time` (the worst time to reach or to steer to zero),
 :mod:`verify.actuation.automaton` (reachability and controllability under a finite DoS automaton
-or the duration bound, singular ``A`` included: a search over the subspace reached and the
-model's state) and :mod:`verify.actuation.structure_document` (the document of ``dosbench
+or the duration bound, with or without a frequency bound, singular ``A`` included: a search
+over the subspace reached and the model's state), :mod:`verify.actuation.threshold` (the exact
+duration threshold ``ν_d*`` of a singular ``A``: the invertible part's and the nilpotent
+windows' minimum mean loss cycle) and :mod:`verify.actuation.structure_document` (the document of ``dosbench
 structure``, which puts the actuation facts beside the sensor channel's).  The proofs:
 the explanation page *The actuation channel*.
 """

@@ -34,11 +34,7 @@ duration bound (assump:duration), decided exactly: exit 0 observable (or the thr
 1 not observable (certificate), 2, 3 as above.
 
 --mode reachability|controllability|stabilizability (lost control packets; needs B) or detectability:
-a verdict and certificate (also --duration/--automaton; --frequency: invertible A, or
-controllability).  --nu-d-threshold with --mode reachability or controllability: the exact
-nu_d* below which every loss pattern reaches (or steers to zero) for every Pi_d; for a
-singular A the smaller of the invertible part's threshold and the least fraction of losses of
-a repeated pattern that never fills the nilpotent part, with that pattern as witness.
+a verdict and certificate (also --duration, --frequency, --automaton, --nu-d-threshold).
 
 A parametric system without --at is decided as a family: the generic answer and every
 exceptional value of degree <= --degree D (default 2).
