@@ -224,13 +224,19 @@ def window_threshold(F: Any, B_N: Any) -> WindowThreshold:
                 if row[v] is INF or c < row[v]:
                     row[v] = c
         D.append(row)
-    best = None
+    best = None                          # (numerator, denominator), compared crosswise
     for v in range(N):
-        if D[N][v] is INF:
+        top = D[N][v]
+        if top is INF:
             continue
-        worst = max(Fraction(D[N][v] - D[k][v], N - k) for k in range(N) if D[k][v] is not INF)
-        if best is None or worst < best:
+        worst = None
+        for k in range(N):
+            low = D[k][v]
+            if low is not INF and (worst is None or (top - low) * worst[1] > worst[0] * (N - k)):
+                worst = (top - low, N - k)
+        if best is None or worst[0] * best[1] < best[0] * worst[1]:
             best = worst
+    best = Fraction(*best)
     # the zero window loops (cost 1), so some walk of N edges exists and best is set
     cycle = _tight_cycle(succ, best.numerator, best.denominator)
     return WindowThreshold(nu, best, cycle, N)
