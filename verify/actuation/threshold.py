@@ -50,10 +50,14 @@ from verify.actuation.decide import _matrices, _prepare, _window_vectors
 from verify.exact.matrices import hstack
 from verify.exact.numbers import format_rational
 from verify.runtime.budget import checkpoint
-from verify.runtime.errors import InputError
+from verify.runtime.errors import BudgetExhausted, InputError
 
-__all__ = ["WindowThreshold", "ActuationThreshold", "bad_windows", "window_threshold",
-           "nu_d_threshold_actuation"]
+__all__ = ["MAX_WINDOWS", "WindowThreshold", "ActuationThreshold", "bad_windows",
+           "window_threshold", "nu_d_threshold_actuation"]
+
+#: Karp's table has ``(N + 1) N`` entries for ``N`` bad windows: beyond this many windows (or
+#: a nilpotency index above 16) :func:`window_threshold` raises :class:`BudgetExhausted`.
+MAX_WINDOWS = 2048
 
 
 @dataclass(frozen=True)
@@ -124,6 +128,9 @@ def bad_windows(F: Any, B_N: Any) -> tuple[int, list[tuple[int, ...]]]:
     """
     vecs = _window_vectors(F, B_N)
     nu, m = len(vecs), F.m
+    if nu > 16:
+        raise BudgetExhausted(f"actuation threshold: windows of {nu} bits (nilpotency index "
+                              f"{nu}) are more than 2^16 words", stats={"nilpotency_index": nu})
     out = []
     for code in range(2 ** nu):
         checkpoint({"stage": "actuation threshold: windows", "windows": code})
@@ -209,8 +216,12 @@ def window_threshold(F: Any, B_N: Any) -> WindowThreshold:
     if F.m == 0:
         raise InputError("A is invertible: there are no nilpotent windows")
     nu, windows = bad_windows(F, B_N)
-    succ = _edges(windows)
     N = len(windows)
+    if N > MAX_WINDOWS:
+        raise BudgetExhausted(f"actuation threshold: {N} windows do not fill ker A^n, more than "
+                              f"{MAX_WINDOWS} (Karp's table would hold {N + 1} x {N} entries)",
+                              stats={"windows": N})
+    succ = _edges(windows)
     INF = None
     D = [[0] * N]
     for k in range(1, N + 1):

@@ -18,7 +18,7 @@ from verify.actuation.decide import fitting
 from verify.actuation.threshold import nu_d_threshold_actuation, window_threshold
 from verify.certify.actuation import first_reaching_time
 from verify.dos.models import DosConstraints
-from verify.runtime.errors import InputError
+from verify.runtime.errors import BudgetExhausted, InputError
 
 #: the verdict checks run two searches and the oracle: a quarter of the profile's examples
 QUARTER = settings(max_examples=max(5, settings.default.max_examples // 4))
@@ -108,3 +108,12 @@ def test_refusals():
     F = fitting(flint.fmpq_mat([[2]]))
     with pytest.raises(InputError, match="no nilpotent windows"):
         window_threshold(F, flint.fmpq_mat(0, 1))
+
+
+def test_too_many_windows_is_a_budget_error(monkeypatch):
+    import verify.actuation.threshold as threshold
+
+    monkeypatch.setattr(threshold, "MAX_WINDOWS", 6)
+    A = [[0, 1, 0], [0, 0, 1], [0, 0, 0]]           # 7 bad windows
+    with pytest.raises(BudgetExhausted, match="7 windows"):
+        nu_d_threshold_actuation(A, [[0], [0], [1]], "reachability")
