@@ -10,7 +10,9 @@ Layer: above :mod:`verify.worsttime` and :mod:`verify.decision`; below :mod:`ver
 or the duration bound, with or without a frequency bound, singular ``A`` included: a search
 over the subspace reached and the model's state), :mod:`verify.actuation.threshold` (the exact
 duration threshold ``ν_d*`` of a singular ``A``: the invertible part's and the nilpotent
-windows' minimum mean loss cycle) and :mod:`verify.actuation.structure_document` (the document of ``dosbench
+windows' minimum mean loss cycle), :mod:`verify.actuation.duration` (detectability and
+stabilizability under the duration bound), :mod:`verify.actuation.detect_automaton`
+(detectability under a finite DoS automaton) and :mod:`verify.actuation.structure_document` (the document of ``dosbench
 structure``, which puts the actuation facts beside the sensor channel's).  The proofs:
 the explanation page *The actuation channel*.
 """

@@ -3,7 +3,7 @@ singular ``A`` included: the verdict, the exact worst time, or a certificate.
 
 ``S_σ(k) = span{A^{k-1-t} B : σ(t) = 1, t < k}`` and ``S_{k+1} = A S_k + σ(k) Im B``; the
 admissible patterns are the labels of the infinite paths of the (trimmed) automaton from its
-start.  The route (proofs: :doc:`/explanation/actuation`, theorem 5):
+start.  The route (proofs: :doc:`/explanation/actuation`, theorem 7):
 
 1. *The invertible part* ``(A_I, B_I)`` of the Fitting decomposition is decided on its dual
    ``(A_I^{-T}, B_I^T)`` by :func:`verify.worsttime.automaton.automaton_worst_time` (theorem 1
@@ -109,7 +109,7 @@ class _Lasso(Exception):
 
 def _slack_repeat(ancestor: Any, state: Any) -> bool:
     """``state = (s_d, s_f, run)`` repeats ``ancestor`` up to slack: the same run flag and
-    slacks at least as large (theorem 8 of :doc:`/explanation/actuation`)."""
+    slacks at least as large (theorem 10 of :doc:`/explanation/actuation`)."""
     return ancestor[2] == state[2] and all(a is None or b >= a
                                            for a, b in zip(ancestor[:2], state[:2]))
 
@@ -177,7 +177,7 @@ def _product_search(A, B, aut, mode: str, max_states: int | None,
 
 class _CappedDuration:
     """The duration slack automaton with the slack capped at ``cap`` (``min(s, cap)`` after
-    every step): every word it admits the real bound admits (theorem 6 of
+    every step): every word it admits the real bound admits (theorem 8 of
     :doc:`/explanation/actuation`), and it has finitely many states."""
 
     def __init__(self, constraints: Any, cap: Any):
@@ -255,11 +255,11 @@ def duration_actuation(A: Any, B: Any, Pi_d: Any, nu_d: Any, mode: str = "contro
     The invertible part by its dual (:func:`verify.worsttime.duration.duration_worst_time`, or
     :func:`verify.worsttime.frequency.frequency_worst_time` with ``frequency``); then, for
     singular ``A``, the verdict of reachability by the search over the slack automaton capped
-    at ``K + ν + 3 · 2^ν`` (theorem 6 of :doc:`/explanation/actuation`), and the worst time by
+    at ``K + ν + 3 · 2^ν`` (theorem 8 of :doc:`/explanation/actuation`), and the worst time by
     the exact search (finite by König's lemma when the property holds).  With a frequency
     bound, reachability by one exact search that closes a lasso where a state repeats an
     ancestor on its path up to slack (same subspace, same run flag, both slacks at least as
-    large): finite by Dickson's lemma (theorem 8).
+    large): finite by Dickson's lemma (theorem 10).
 
     Raises
     ------
@@ -324,7 +324,7 @@ def duration_actuation(A: Any, B: Any, Pi_d: Any, nu_d: Any, mode: str = "contro
         if done is not None:
             return done
         states, K = r.states, r.worst_case_time
-    if model.frequency is not None:      # theorem 8: a lasso where a state repeats up to slack
+    if model.frequency is not None:      # theorem 10: a lasso where a state repeats up to slack
         repeats = _slack_repeat if mode == "reachability" else None
         return _search_route(A, B, mode, model, None, max_states, common, states, K, F.m, repeats)
     nu_index = F.nilpotency_index()

@@ -7,7 +7,7 @@ the Fitting split ``A = diag(A_N, A_I)`` (:func:`verify.actuation.decide.fitting
 nilpotency index of ``A_N``), let ``H`` be the graph of the *bad windows*: ``ν``-bit words
 ``w = (σ(k-1), ..., σ(k-ν))`` with ``span{A_N^j B_N : w_j = 1} ≠ Q^m``, an edge ``w -> w'``
 when ``w' = (b, w_0, ..., w_{ν-2})``, costing one loss when ``b = 0``.  Let ``μ*`` be the
-minimum mean loss of a cycle of ``H`` (exact, Karp's algorithm).  Then (theorem 7 of
+minimum mean loss of a cycle of ``H`` (exact, Karp's algorithm).  Then (theorem 9 of
 :doc:`/explanation/actuation`):
 
 * nilpotent ``A``, controllability: every pattern steers every state to 0 by time ``n``:

@@ -12,7 +12,7 @@ branching tree without an infinite path).
   under ϖ and the duration and frequency bounds).
 * Finite automata (a file's, ``--window``, ``--periodic``), and the duration bound for
   singular ``A``: :mod:`verify.actuation.automaton` (the verdict, the worst time or a
-  certificate; theorems 5 and 6 of :doc:`/explanation/actuation`).
+  certificate; theorems 7 and 8 of :doc:`/explanation/actuation`).
 * Singular ``A`` (at most ϖ consecutive losses): a memoised search over the states
   ``(S_k, run of losses, min(k, n))`` of the recursion ``S_{k+1} = A S_k + σ(k) Im B`` with
   canonical subspace keys.  When the property holds this graph is a finite DAG (a repeated

@@ -9,6 +9,10 @@ name                   document
 =====================  ================================================================
 ``decide``             ``dosbench decide SYSTEM --varpi K | --max-varpi --json`` / ``-o``
 ``decide-family``      ``dosbench decide FAMILY --json`` (a parametric system, no --at)
+``decide-family-``     ``dosbench decide FAMILY --mode reachability|controllability --json``
+``actuation``
+``decide-family-``     ``dosbench decide FAMILY --nu-d-threshold --json``
+``threshold``
 ``decide-duration``    ``dosbench decide --duration PI_D,NU_D [--frequency ...] --json``
 ``decide-threshold``   ``dosbench decide --nu-d-threshold [--frequency ...] --json``
 ``decide-automaton``   ``dosbench decide --automaton FILE --json``
@@ -34,6 +38,10 @@ name                   document
 ``jsr``                ``dosbench jsr FILE --json`` (a certified interval on the CJSR)
 ``budget``             any ``--json`` on exit 3: ``{"error", "budget_exhausted": true, ...}``
 =====================  ================================================================
+
+Two more: ``decide-actuation-duration`` (``dosbench decide --mode detectability|stabilizability
+--duration ... | --nu-d-threshold --json``) and ``decide-actuation-automaton`` (``dosbench decide
+--mode detectability --automaton FILE --json``).
 
 ``common.json`` holds the shared definitions (exact numbers, matrices, certificates).  Every
 property has a ``description`` (the documentation's reference renders them).  A schema
@@ -82,12 +90,16 @@ BASE_URI = "https://dosbench.invalid/schemas/"
 SCHEMAS: dict[str, str] = {
     "decide": "decide.json",
     "decide-family": "decide-family.json",
+    "decide-family-actuation": "decide-family-actuation.json",
+    "decide-family-threshold": "decide-family-threshold.json",
     "decide-duration": "decide-duration.json",
     "decide-threshold": "decide-threshold.json",
     "decide-automaton": "decide-automaton.json",
     "decide-actuation": "decide-actuation.json",
     "decide-dual": "decide-dual.json",
     "actuation-nu-d": "actuation-nu-d.json",
+    "decide-actuation-duration": "decide-actuation-duration.json",
+    "decide-actuation-automaton": "decide-actuation-automaton.json",
     "worst-time": "worst-time.json",
     "reach-time": "reach-time.json",
     "consecutive": "consecutive.json",

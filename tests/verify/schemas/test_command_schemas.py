@@ -15,7 +15,9 @@ from verify.runtime.errors import DocumentError
 from verify.runtime.io import parse_json
 from verify.schemas import SCHEMAS, load_schema, schema_errors, validate
 
-NAMES = ("decide-actuation", "decide-dual", "actuation-nu-d", "reach-time", "obsv", "structure", "structure-family",
+NAMES = ("decide-actuation", "decide-dual", "decide-actuation-duration", "decide-actuation-automaton",
+         "decide-family-actuation", "decide-family-threshold", "reach-time", "obsv", "structure",
+         "structure-family", "actuation-nu-d",
          "certify", "thresholds", "simulate", "check", "systems", "system", "vandermonde", "jsr",
          "budget", "stability", "stability-frontier")
 
@@ -51,12 +53,24 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
                                     'C = [[1, 0, 0]]\n')
     (tmp / "nil2.toml").write_text('name = "nil2"\ntime = "discrete"\nA = [[0, 1], [0, 0]]\n'
                                    'B = [[0], [1]]\nC = [[1, 0]]\n')
+    (tmp / "v1.json").write_text('{"states": [0, 1], "start": 0, "transitions": [[0, 1, 0], [0, 0, 1], [1, 1, 0]]}')
     docs = {
         "decide-actuation": [
             _json("decide", "circulant4", "--mode", "reachability", "--varpi", "1", "--json", code=1),
             _json("decide", "batch_reactor", "--mode", "controllability", "--max-varpi", "--json", code=0),
             _json("decide", "rotation", "--mode", "detectability", "--varpi", "1", "--json"),
             _json("decide", "batch_reactor", "--mode", "stabilizability", "--varpi", "0", "--json", code=0)],
+        "decide-family-actuation": [
+            _json("decide", "oscillator_k", "--mode", "reachability", "--varpi", "1", "--degree", "1", "--json",
+                  code=0),
+            _json("decide", "oscillator_k", "--mode", "controllability", "--max-varpi", "--degree", "2",
+                  "--json", code=0)],
+        "decide-family-threshold": [
+            _json("decide", "oscillator_k", "--nu-d-threshold", "--degree", "2", "--json", code=0),
+            _json("decide", "diag_ab", "--nu-d-threshold", "--mode", "reconstructability", "--degree", "1",
+                  "--json", code=0),
+            _json("decide", "oscillator_k", "--nu-d-threshold", "--mode", "controllability", "--degree", "1",
+                  "--json", code=0)],
         "decide-dual": [
             _json("decide", "circulant4", "--mode", "reachability", "--duration", "2,1/5", "--json", code=0),
             _json("decide", "circulant4", "--mode", "controllability", "--nu-d-threshold", "--json", code=0)],
@@ -64,6 +78,14 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
             _json("decide", str(tmp / "swap0.toml"), "--mode", "reachability", "--nu-d-threshold",
                   "--json", code=0),
             _json("decide", str(tmp / "nil2.toml"), "--mode", "controllability", "--nu-d-threshold",
+                  "--json", code=0)],
+        "decide-actuation-duration": [
+            _json("decide", "circulant4", "--mode", "stabilizability", "--duration", "0,1/2", "--json", code=1),
+            _json("decide", "circulant4", "--mode", "detectability", "--nu-d-threshold", "--json", code=0)],
+        "decide-actuation-automaton": [
+            _json("decide", "circulant4", "--mode", "detectability", "--automaton", str(tmp / "v1.json"),
+                  "--json", code=1),
+            _json("decide", "batch_reactor", "--mode", "detectability", "--automaton", str(tmp / "v1.json"),
                   "--json", code=0)],
         "reach-time": [
             _json("worst-time", "circulant4", "--mode", "reachability", "--varpi", "0", "--json", code=0),
