@@ -94,9 +94,9 @@ def test_validation():
         decide_actuation(P4, E1, -1, "reachability")
     with pytest.raises(InputError, match="reachability and controllability"):
         worst_case_time_actuation(P4, E1, 1, "detectability")
-    with pytest.raises(InputError, match="singular A"):
-        worst_case_time_actuation(N2, E2, DosConstraints(duration=(2, "1/5"), frequency=(1, 0)),
-                                  "reachability")
+    # a singular A under both bounds is decided (theorem 10), not refused
+    assert worst_case_time_actuation(N2, E2, DosConstraints(duration=(2, "1/5"), frequency=(1, 0)),
+                                     "reachability").worst_case_time is not None
 
 
 def test_with_max_varpi_reports_the_next_varpi():
