@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from verify.certify.actuation import (check_actuation_automaton_document, check_actuation_document,
                                       check_actuation_duration_document, check_dual_document,
+                                      check_threshold_document,
                                       check_worst_time_document)
 from verify.certify.automaton import check_automaton_document
 from verify.certify.duration import check_duration_document
@@ -41,7 +42,8 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
     ``"actuation"`` (the actuation channel,
     :func:`verify.certify.actuation.check_actuation_document`), ``"actuation_worst_time"``
     (:func:`verify.certify.actuation.check_worst_time_document`), ``"actuation_dual"``
-    (:func:`verify.certify.actuation.check_dual_document`), ``"actuation_duration"``
+    (:func:`verify.certify.actuation.check_dual_document`), ``"actuation_threshold"``
+    (:func:`verify.certify.actuation.check_threshold_document`), ``"actuation_duration"``
     (:func:`verify.certify.actuation.check_actuation_duration_document`),
     ``"actuation_automaton"`` (:func:`verify.certify.actuation.check_actuation_automaton_document`),
     ``"actuation_family"`` (:func:`verify.certify.family.check_actuation_family_document`),
@@ -59,6 +61,8 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
         return check_stability_document(doc, notes=notes)
     if isinstance(doc, dict) and doc.get("kind") == "actuation_dual":
         return check_dual_document(doc, check_document, notes=notes)
+    if isinstance(doc, dict) and doc.get("kind") == "actuation_threshold":
+        return check_threshold_document(doc, check_document, notes=notes)
     if isinstance(doc, dict) and doc.get("kind") == "actuation_worst_time":
         return check_worst_time_document(doc, notes=notes)
     if isinstance(doc, dict) and doc.get("kind") == "actuation_automaton":

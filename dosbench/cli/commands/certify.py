@@ -52,6 +52,9 @@ PI,NU and any frequency bound, unstable over one cycle) and the verdict against 
 --mode detectability --automaton FILE --json', kind "actuation_automaton") by the lasso (a run
 of the automaton hiding a trajectory that does not decay) or, for detectable, by the layers of
 hidden states up to the stated depth.
+An actuation threshold document ('decide --mode reachability --nu-d-threshold --json' for a
+singular A) by its witness loss pattern (it never reaches and loses the claimed fraction of
+packets), the absence of any cheaper such pattern, and the dual's threshold document.
 
 A family document (the output of 'dosbench decide FAMILY --json', recognised by its key
 'parameters') is checked by the family checker: its own schema, the generic answer at a
@@ -195,6 +198,12 @@ def run(args) -> int:
         claim = (f"detectable, every admissible prefix of length {doc['depth']} leaves only decaying "
                  "hidden states" if doc["verdict"] == "detectable" else "not_detectable (lasso valid)")
         print(f"{args.document}: detectability under the automaton verified ({doc.get('system')}, {claim})")
+        for note in notes:
+            print(f"  note: {note}")
+    elif valid and doc.get("kind") == "actuation_threshold":
+        print(f"{args.document}: {doc['mode']} threshold verified ({doc.get('system')}, nu_d* = "
+              f"{doc['nu_d_threshold']}" + (", included" if doc["threshold_included"] else "")
+              + f", limited by {doc['limited_by'].replace('_', ' ')})")
         for note in notes:
             print(f"  note: {note}")
     elif valid and doc.get("kind") == "actuation_worst_time":

@@ -34,7 +34,7 @@ duration bound (assump:duration), decided exactly: exit 0 observable (or the thr
 1 not observable (certificate), 2, 3 as above.
 
 --mode reachability|controllability|stabilizability (needs B) or detectability: a verdict and
-certificate, also under --duration, --nu-d-threshold and --automaton (not stabilizability).
+certificate, also under --duration, --frequency, --nu-d-threshold and --automaton (not stabilizability).
 
 A parametric system without --at is a family: the generic answer and every exceptional value
 of degree <= --degree D (default 2), also of reachability, controllability and --nu-d-threshold.
@@ -77,7 +77,9 @@ def add_arguments(parser) -> None:
                             "a lasso certificate")
     group.add_argument("--nu-d-threshold", action="store_true",
                        help="the exact nu_d* below which (C2) holds for every Pi_d (a family "
-                            "without --at: the generic nu_d* and every value where it differs)")
+                            "without --at: the generic nu_d* and every value where it differs; "
+                            "--mode reachability or controllability: below which every loss "
+                            "pattern reaches, or steers to zero, for every Pi_d)")
     parser.add_argument("--frequency", metavar="PI_F,NU_F",
                         help="with --nu-d-threshold: also the exact asymptotic (nu_d, nu_f) region "
                              "and nu_d*(NU_F) (assump:freq)")
