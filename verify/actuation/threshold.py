@@ -52,7 +52,7 @@ from verify.exact.numbers import format_rational
 from verify.runtime.budget import checkpoint
 from verify.runtime.errors import BudgetExhausted, InputError
 
-__all__ = ["MAX_WINDOWS", "WindowThreshold", "ActuationThreshold", "bad_windows",
+__all__ = ["MAX_WINDOWS", "WindowThreshold", "ActuationThreshold", "bad_windows", "channel_nu_d",
            "window_threshold", "nu_d_threshold_actuation"]
 
 #: Karp's table has ``(N + 1) N`` entries for ``N`` bad windows: beyond this many windows (or
@@ -316,3 +316,61 @@ def nu_d_threshold_actuation(A: Any, B: Any, mode: str = "reachability") -> Actu
         f"the dual of the invertible part has nu_I* = {format_rational(dual.value)} (L = "
         f"{dual.period}); {text}; a pattern that defeats either never reaches, and below both "
         f"every pattern reaches, so nu_d* = {format_rational(value)}"))
+
+
+def channel_nu_d(A: Any, B: Any, mode: str = "reachability") -> dict | None:
+    """``{"value", "included"}``: the exact ``ν_d*`` of reachability or controllability of
+    ``(A, B)`` for any ``A``, as ``structure`` and ``thresholds`` report it beside the sensor
+    channel's; ``None`` when the window table is over :data:`MAX_WINDOWS`.
+
+    Invertible ``A``: the dual's threshold (:func:`verify.worsttime.duration.nu_d_threshold` of
+    ``(A^{-T}, B^T)``, theorem 1 of :doc:`/explanation/actuation`); singular ``A``:
+    :func:`nu_d_threshold_actuation`, or for controllability of a singular ``A`` that is not
+    nilpotent the dual of the invertible part (theorem 7 (i)).
+
+    Parameters
+    ----------
+    A, B : matrices
+        ``n x n`` and ``n x m``, exact.
+    mode : {"reachability", "controllability"}
+
+    Returns
+    -------
+    dict or None
+        ``value`` (a rational string) and ``included`` (``ν_d = ν_d*`` works too).
+
+    Raises
+    ------
+    InputError
+        A bad mode or matrices that do not fit.
+
+    References
+    ----------
+    ``assump:duration``.
+
+    Examples
+    --------
+    >>> channel_nu_d([[0, 1, 0], [1, 0, 0], [0, 0, 0]], [[1], [0], [1]])
+    {'value': '1/2', 'included': False}
+    >>> channel_nu_d([[0, 1], [0, 0]], [[0], [1]], "controllability")
+    {'value': '1', 'included': True}
+    """
+    from verify.worsttime.duration import nu_d_threshold
+
+    if mode not in ("reachability", "controllability"):
+        raise InputError(f"mode {mode!r}: the actuation threshold is for reachability and "
+                         "controllability")
+    A, B = _matrices(A, B, mode)
+    if A.det() != 0:
+        th = nu_d_threshold(A.inv().transpose(), B.transpose())
+        return {"value": format_rational(th.value), "included": th.included}
+    p = _prepare(A, B, mode)
+    if mode == "controllability" and p.F.r:
+        th = nu_d_threshold(*p.dual, "observability")
+        return {"value": format_rational(th.value), "included": th.included}
+    try:
+        t = nu_d_threshold_actuation(A, B, mode)
+    except BudgetExhausted:
+        checkpoint()                 # an enclosing time limit that passed is not swallowed
+        return None
+    return {"value": format_rational(t.value), "included": t.included}

@@ -258,8 +258,8 @@ def actuation_facts(A: Any, B: Any, C: Any) -> dict[str, Any]:
 
     ``max_varpi`` of every actuation mode (the control modes only with ``B``), the worst
     reachability time without losses and under one loss in a row (None when infinite), and
-    the exact ``ν_d*`` of reachability under the duration bound (the dual's threshold,
-    invertible ``A`` only).
+    the exact ``ν_d*`` of reachability under the duration bound
+    (:func:`verify.actuation.threshold.channel_nu_d`, singular ``A`` included).
 
     Examples
     --------
@@ -269,7 +269,6 @@ def actuation_facts(A: Any, B: Any, C: Any) -> dict[str, Any]:
     (0, {'varpi_0': 4, 'varpi_1': None}, '1/4')
     """
     from verify.actuation.decide import max_varpi_actuation
-    from verify.exact.numbers import format_rational
 
     modes = ["detectability"] + ([] if B is None else
                                  ["reachability", "controllability", "stabilizability"])
@@ -280,12 +279,9 @@ def actuation_facts(A: Any, B: Any, C: Any) -> dict[str, Any]:
         return facts
     facts["worst_time"] = {f"varpi_{v}": worst_case_time_actuation(A, B, v, "reachability").worst_case_time
                            for v in (0, 1)}
-    A_, B_ = _matrices(A, B, "reachability")
-    if A_.det() != 0:
-        from verify.worsttime.duration import nu_d_threshold
+    from verify.actuation.threshold import channel_nu_d
 
-        th = nu_d_threshold(A_.inv().transpose(), B_.transpose())
-        facts["nu_d_threshold"] = {"value": format_rational(th.value), "included": th.included}
+    facts["nu_d_threshold"] = channel_nu_d(A, B, "reachability")
     return facts
 
 
@@ -319,9 +315,9 @@ def control_channel_facts(A: Any, B: Any, mode: str = "controllability", varpi: 
         ``{"varpi", "value", "pattern", "resolved"}`` under at most ``varpi`` consecutive losses
         (``value`` None when the property fails there, or when ``resolved`` is False: the search
         passed ``worst_time_states``); ``nu_d_threshold`` ``{"value", "included"}``, the
-        exact ``ν_d*`` of the duration bound (that of the dual ``(A^{-T}, B^T)`` under the same
-        patterns, as ``dosbench decide --mode MODE --nu-d-threshold`` computes it), None for a
-        singular ``A``.
+        exact ``ν_d*`` of the duration bound (:func:`verify.actuation.threshold.channel_nu_d`, as
+        ``dosbench decide --mode MODE --nu-d-threshold`` computes it), None when the window
+        table of a singular ``A`` is too large.
 
     See Also
     --------
@@ -337,11 +333,10 @@ def control_channel_facts(A: Any, B: Any, mode: str = "controllability", varpi: 
     >>> f = control_channel_facts(P4, [[1], [0], [0], [0]], "reachability", 0)
     >>> f["max_varpi"], f["worst_time"], f["nu_d_threshold"]
     (0, {'varpi': 0, 'value': 4, 'pattern': '1111', 'resolved': True}, {'value': '1/4', 'included': False})
-    >>> control_channel_facts([[0, 1], [0, 0]], [[0], [1]])["nu_d_threshold"] is None
-    True
+    >>> control_channel_facts([[0, 1], [0, 0]], [[0], [1]])["nu_d_threshold"]    # nilpotent
+    {'value': '1', 'included': True}
     """
     from verify.actuation.decide import max_varpi_actuation
-    from verify.exact.numbers import format_rational
 
     if mode not in ("reachability", "controllability"):
         raise InputError(f"mode must be reachability or controllability, got {mode!r}")
@@ -356,9 +351,7 @@ def control_channel_facts(A: Any, B: Any, mode: str = "controllability", varpi: 
         worst = {"varpi": varpi, "value": None, "pattern": None, "resolved": False}
     facts: dict[str, Any] = {"mode": mode, "max_varpi": best, "worst_time": worst,
                              "nu_d_threshold": None}
-    if A_.det() != 0:
-        from verify.worsttime.duration import nu_d_threshold
+    from verify.actuation.threshold import channel_nu_d
 
-        th = nu_d_threshold(A_.inv().transpose(), B_.transpose())
-        facts["nu_d_threshold"] = {"value": format_rational(th.value), "included": th.included}
+    facts["nu_d_threshold"] = channel_nu_d(A_, B_, mode)
     return facts

@@ -173,5 +173,5 @@ def run(args) -> int:
             print(f"  worst reachability time: {wt['varpi_0']} without losses, "
                   f"{'infinite' if wt['varpi_1'] is None else wt['varpi_1']} with at most 1 in a row"
                   + ("" if th is None else f"; reachable for every Pi_d iff nu_d "
-                     f"{'<=' if th['included'] else '<'} {th['value']} (the dual's nu_d*)"))
+                     f"{'<=' if th['included'] else '<'} {th['value']}"))
     return 0 if s.assumption_diagonal else 1
