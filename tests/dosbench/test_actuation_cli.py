@@ -61,8 +61,8 @@ def test_a_system_without_B_is_bad_input(tmp_path):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (("decide", "circulant4", "--mode", "stabilizability", "--automaton", "a.json"),
-     "not decided under --automaton"),
+    (("decide", "circulant4", "--mode", "stabilizability", "--nu-d-threshold", "--frequency", "1,1/4"),
+     "not decided under --frequency with --nu-d-threshold"),
     (("decide", "oscillator_k", "--mode", "reachability", "--varpi", "1"), "without parameters"),
     (("worst-time", "circulant4", "--mode", "detectability", "--varpi", "1"), "no worst-case time"),
     (("worst-time", "circulant4", "--mode", "reachability", "--varpi", "1", "--horizon", "3"),

@@ -59,7 +59,8 @@ from verify.exact.matrices import exact_matrix, nullspace
 
 __all__ = ["brute_worst_time", "brute_worst_time_model", "brute_unstable_cycle", "admissible_cycles",
            "schur_by_enclosure", "duration_admissible_cycles", "brute_unstable_duration_cycle",
-           "lasso_hides_unstable", "brute_automaton_lasso"]
+           "lasso_hides_unstable", "brute_automaton_lasso", "lasso_never_stabilizes",
+           "brute_stabilizability_lasso"]
 
 
 def _rref_key(M: flint.fmpq_mat) -> tuple:
@@ -363,5 +364,59 @@ def brute_automaton_lasso(A, C, automaton: dict, max_prefix: int, max_cycle: int
                     prefix, cycle = "".join(pre), "".join(cyc)
                     if _is_run(transitions, automaton["start"], prefix, cycle) and \
                             lasso_hides_unstable(A, C, prefix, cycle):
+                        return prefix, cycle
+    return None
+
+
+def _stable_subspace(A: flint.fmpq_mat) -> flint.fmpq_mat:
+    """Columns spanning ``ker Π f(A)^e`` over the irreducible factors ``f`` of the characteristic
+    polynomial whose roots all lie inside the circle (by enclosures): ``X_s`` when no factor has
+    roots on both sides of the circle."""
+    n = A.nrows()
+    P = flint.fmpq_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+    _, factors = flint.fmpq_poly(A.charpoly()).factor()
+    for f, e in factors:
+        if schur_by_enclosure(flint.fmpq_poly(f)):
+            for _ in range(e):
+                V = flint.fmpq_mat(n, n)
+                for c in reversed(flint.fmpq_poly(f).coeffs()):     # Horner: f(A)
+                    V = V * A
+                    for i in range(n):
+                        V[i, i] += c
+                P = P * V
+    return _kernel_basis(P)
+
+
+def lasso_never_stabilizes(A, B, prefix: str, cycle: str) -> bool:
+    """Under ``prefix · cycle^ω`` the reachable set ``S_σ(k)`` (the recursion ``S_{k+1} = A S_k +
+    σ(k) Im B``) never spans ``Q^n`` together with the stable subspace, checked up to
+    ``k = p + n c + n`` (from there the invertible part's reachable span is saturated)."""
+    A = exact_matrix(A, name="A", square=True)
+    B = exact_matrix(B, name="B", rows=A.nrows())
+    n = A.nrows()
+    Xs = _stable_subspace(A)
+    S = flint.fmpq_mat(n, 0)
+    p, c = len(prefix), len(cycle)
+    for k in range(p + n * c + n + 1):
+        if _rank(_hcat(S, Xs)) == n:
+            return False
+        S = A * S
+        if (prefix[k] if k < p else cycle[(k - p) % c]) == "1":
+            S = _hcat(S, B)
+        S = _basis(S)
+    return _rank(_hcat(S, Xs)) < n
+
+
+def brute_stabilizability_lasso(A, B, automaton: dict, max_prefix: int, max_cycle: int):
+    """The first lasso (by lengths) of the automaton under which ``(A, B)`` is never
+    stabilized, or None."""
+    transitions = [(u, int(b), v) for u, b, v in automaton["transitions"]]
+    for p in range(max_prefix + 1):
+        for c in range(1, max_cycle + 1):
+            for pre in itertools.product("01", repeat=p):
+                for cyc in itertools.product("01", repeat=c):
+                    prefix, cycle = "".join(pre), "".join(cyc)
+                    if _is_run(transitions, automaton["start"], prefix, cycle) and \
+                            lasso_never_stabilizes(A, B, prefix, cycle):
                         return prefix, cycle
     return None

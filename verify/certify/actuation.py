@@ -85,6 +85,8 @@ __all__ = [
     "frequency_cycle_problems",
     "lasso_unstable",
     "check_actuation_automaton_document",
+    "lasso_never_stabilized",
+    "check_stabilizability_automaton_document",
 ]
 
 #: States (subspace, run) of one time layer the upper-bound check of a worst time may hold.
@@ -1137,5 +1139,110 @@ def check_actuation_automaton_document(doc: dict, *, notes: list[str] | None = N
         if _closure_unstable(A, Y.basis_columns()):
             problems.append(f"verdict detectable is wrong at depth {depth}: an admissible prefix of "
                             "that length leaves a hidden state outside the stable subspace")
+            break
+    return problems
+
+
+# -- stabilizability under finite DoS automata (kind stabilizability_automaton) ----------------
+#
+# Documents of ``dosbench decide --mode stabilizability --automaton FILE``.  By theorem 9 of
+# :doc:`/explanation/actuation`, ``(A, B)`` is stabilizable under one pattern iff the reachable
+# set ``S_σ(k)`` (``S_{k+1} = A S_k + σ(k) Im B``, recomputed here) spans ``Q^n`` together with
+# the stable subspace ``X_s`` at some ``k``.  A *fails* verdict: ``prefix · cycle^ω`` is a run of
+# the automaton and ``S_σ(k) + X_s ≠ Q^n`` up to ``k = p + n c + n`` (from ``p + r c`` on, the
+# invertible part's reachable span ``A_I^{-(k-1)} S^I_σ(k)`` no longer grows: a Krylov space of
+# ``A_I^{-c}``).  A *holds* verdict with depth ``K``: every admissible prefix of length ``K``
+# has ``S_σ(K) + X_s = Q^n`` (then inputs cancel the unstable part and the state decays).
+
+def _spans_with(S: flint.fmpq_mat, Xs: flint.fmpq_mat, n: int) -> bool:
+    M = hstack([S, Xs]) if S.ncols() + Xs.ncols() else flint.fmpq_mat(n, 0)
+    return M.ncols() > 0 and M.rank() == n
+
+
+def lasso_never_stabilized(A: flint.fmpq_mat, B: flint.fmpq_mat, prefix: str, cycle: str) -> bool:
+    """Under ``prefix · cycle^ω`` no inputs drive every initial state to 0 (theorem 9): the
+    reachable set never spans the space together with the stable subspace.
+
+    >>> A, B = flint.fmpq_mat([[2, 0], [0, 3]]), flint.fmpq_mat([[1], [1]])
+    >>> lasso_never_stabilized(A, B, "1", "0"), lasso_never_stabilized(A, B, "", "1")
+    (True, False)
+    """
+    from verify.exact.spectral import spectral_subspaces
+
+    n, p, c = A.nrows(), len(prefix), len(cycle)
+    Xs = spectral_subspaces(A)[0].basis_columns()
+    S = flint.fmpq_mat(n, 0)
+    for k in range(p + n * c + n + 1):
+        if _spans_with(S, Xs, n):
+            return False
+        checkpoint({"stage": "certify actuation: reachable sets"})
+        S = A * S
+        if (prefix[k] if k < p else cycle[(k - p) % c]) == "1":
+            S = hstack([S, B])
+        S = _columns(S)
+    return not _spans_with(S, Xs, n)
+
+
+def check_stabilizability_automaton_document(doc: dict, *, notes: list[str] | None = None) -> list[str]:
+    """Problems with a ``stabilizability_automaton`` document (empty list = valid); see the
+    section above."""
+    from verify.certify.automaton import _automaton, _infinite, _read
+    from verify.exact.spectral import MixedSpectrum, spectral_subspaces
+    from verify.schemas import validate
+
+    notes = [] if notes is None else notes
+    validate(doc, "decide-stabilizability-automaton")
+    A = exact_matrix(doc["A"], name="A", square=True)
+    n = A.nrows()
+    B = exact_matrix(doc["B"], name="B", rows=n)
+    start, succ = _automaton(doc["automaton"])
+    problems: list[str] = []
+    if doc["n"] != n or doc["inputs"] != B.ncols():
+        problems.append(f"n = {doc['n']!r}, inputs = {doc['inputs']!r} but A is {n}x{n} and B has "
+                        f"{B.ncols()} columns")
+    split = _Split(A)
+    L = eigenvalue_ratio_period(split.A_I) if split.r else 1
+    if doc["period"] != L:
+        problems.append(f"period = {doc['period']!r} but the eigenvalue-ratio period of the "
+                        f"invertible part of A is {L}")
+    try:
+        Xs = spectral_subspaces(A)[0].basis_columns()
+    except MixedSpectrum as exc:
+        problems.append(f"no verdict can be checked: {exc}")
+        return problems
+    cert, depth = doc["certificate"], doc["depth"]
+    if doc["verdict"] == "not_stabilizable":
+        if cert is None or depth is not None:
+            problems.append("verdict not_stabilizable needs a certificate and depth null")
+            return problems
+        prefix, cycle = cert["prefix"], cert["cycle"]
+        if start not in succ or not _infinite(succ, _read(succ, {start}, prefix), cycle):
+            problems.append(f"certificate: {prefix!r} then {cycle!r} repeated is not a run of the "
+                            "automaton from its start")
+        elif not lasso_never_stabilized(A, B, prefix, cycle):
+            problems.append(f"certificate: under {prefix!r} then {cycle!r} repeated the inputs "
+                            "reach the unstable part (the plant is stabilized)")
+        return problems
+    if cert is not None or depth is None:
+        problems.append("verdict stabilizable needs a depth and no certificate")
+        return problems
+    empty = flint.fmpq_mat(n, 0)
+    layer = {((), start): empty} if start in succ else {}
+    for _ in range(depth):
+        nxt: dict = {}
+        for (_, q), S in layer.items():
+            checkpoint({"stage": "certify actuation: automaton layers"})
+            for b, v in succ[q]:
+                S2 = _columns(hstack([A * S, B]) if b else A * S)
+                nxt[(_subspace_key(S2), v)] = S2
+        if len(nxt) > MAX_CHECKED_STATES:
+            notes.append(f"the stabilizable claim was not re-checked (more than {MAX_CHECKED_STATES} "
+                         "states in a layer)")
+            return problems
+        layer = nxt
+    for S in layer.values():
+        if not _spans_with(S, Xs, n):
+            problems.append(f"verdict stabilizable is wrong at depth {depth}: along an admissible "
+                            "prefix of that length the inputs have not reached the unstable part")
             break
     return problems

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from verify.certify.actuation import (check_actuation_automaton_document, check_actuation_document,
                                       check_actuation_duration_document, check_dual_document,
+                                      check_stabilizability_automaton_document,
                                       check_worst_time_document)
 from verify.certify.automaton import check_automaton_document
 from verify.certify.duration import check_duration_document
@@ -43,7 +44,8 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
     (:func:`verify.certify.actuation.check_dual_document`), ``"actuation_duration"``
     (:func:`verify.certify.actuation.check_actuation_duration_document`),
     ``"actuation_automaton"`` (:func:`verify.certify.actuation.check_actuation_automaton_document`),
-    ``"automaton"``
+    ``"stabilizability_automaton"``
+    (:func:`verify.certify.actuation.check_stabilizability_automaton_document`), ``"automaton"``
     (:func:`verify.certify.automaton.check_automaton_document`), ``"duration"`` or
     ``"nu_d_threshold"`` (:func:`verify.certify.duration.check_duration_document`), the key
     ``parameters`` (a family, :func:`verify.certify.family.check_family_document`), else a
@@ -60,6 +62,8 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
         return check_worst_time_document(doc, notes=notes)
     if isinstance(doc, dict) and doc.get("kind") == "actuation_automaton":
         return check_actuation_automaton_document(doc, notes=notes)
+    if isinstance(doc, dict) and doc.get("kind") == "stabilizability_automaton":
+        return check_stabilizability_automaton_document(doc, notes=notes)
     if isinstance(doc, dict) and doc.get("kind") == "actuation_duration":
         return check_actuation_duration_document(doc, notes=notes)
     if isinstance(doc, dict) and doc.get("kind") == "actuation":

@@ -36,7 +36,8 @@ name                   document
 
 Two more: ``decide-actuation-duration`` (``dosbench decide --mode detectability|stabilizability
 --duration ... | --nu-d-threshold --json``) and ``decide-actuation-automaton`` (``dosbench decide
---mode detectability --automaton FILE --json``).
+--mode detectability --automaton FILE --json``), and ``decide-stabilizability-automaton``
+(``dosbench decide --mode stabilizability --automaton FILE --json``).
 
 ``common.json`` holds the shared definitions (exact numbers, matrices, certificates).  Every
 property has a ``description`` (the documentation's reference renders them).  A schema
@@ -92,6 +93,7 @@ SCHEMAS: dict[str, str] = {
     "decide-dual": "decide-dual.json",
     "decide-actuation-duration": "decide-actuation-duration.json",
     "decide-actuation-automaton": "decide-actuation-automaton.json",
+    "decide-stabilizability-automaton": "decide-stabilizability-automaton.json",
     "worst-time": "worst-time.json",
     "reach-time": "reach-time.json",
     "consecutive": "consecutive.json",

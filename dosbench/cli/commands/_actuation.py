@@ -15,7 +15,8 @@ from dosbench.cli.commands._params import load_system_arg
 from verify.runtime.budget import time_limit
 from verify.runtime.errors import InputError
 
-__all__ = ["run_decide_actuation", "run_decide_automaton_detectability", "run_decide_dual",
+__all__ = ["run_decide_actuation", "run_decide_automaton_detectability",
+           "run_decide_automaton_stabilizability", "run_decide_dual",
            "run_decide_duration_actuation",
            "run_worst_time_actuation", "system_matrix"]
 
@@ -69,6 +70,8 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
 
     if args.mode == "detectability" and args.automaton is not None:
         return run_decide_automaton_detectability(args)
+    if args.mode == "stabilizability" and args.automaton is not None:
+        return run_decide_automaton_stabilizability(args)
     if args.mode not in ("reachability", "controllability"):
         return run_decide_duration_actuation(args)
     if getattr(args, "output", None):
@@ -160,17 +163,15 @@ def run_decide_duration_actuation(args) -> int:
     """``decide --mode detectability|stabilizability --duration PI,NU [--frequency PI_F,NU_F] |
     --nu-d-threshold``: exact under the duration bound (theorem 5 of
     :doc:`/explanation/actuation`); with both bounds, decided when the duration bound alone
-    proves it or a periodic pattern satisfies both, else refused; automata for stabilizability
-    are refused."""
+    proves it or a periodic pattern satisfies both, else refused (automata: theorems 6 and 9)."""
     from dosbench.cli.commands._common import decide_limits
     from verify.actuation.duration import actuation_duration_document
     from verify.dos.parameters import read_bound
 
-    if args.automaton is not None or (args.frequency is not None and args.duration is None):
-        what = "--automaton" if args.automaton is not None else "--frequency with --nu-d-threshold"
-        raise InputError(f"mode {args.mode} is not decided under {what} (no exact method for it "
-                         "yet); use --duration (with or without --frequency), --nu-d-threshold, "
-                         "--varpi or --max-varpi")
+    if args.frequency is not None and args.duration is None:
+        raise InputError(f"mode {args.mode} is not decided under --frequency with --nu-d-threshold "
+                         "(no exact method for it yet); use --duration (with or without "
+                         "--frequency), --nu-d-threshold, --automaton, --varpi or --max-varpi")
     duration = read_bound("duration", args.duration, "argument --duration", text=True)
     frequency = read_bound("frequency", args.frequency, "argument --frequency", text=True)
     _, timeout = decide_limits(args)        # -o FILE checked writable before any work
@@ -204,6 +205,38 @@ def run_decide_automaton_detectability(args) -> int:
 
     def describe(d: dict) -> str:
         lines = [f"{d['system']}: n = {d['n']}, mode detectability, automaton {args.automaton}, "
+                 f"period L = {d['period']}", f"  {d['verdict'].replace('_', ' ').upper()}"]
+        if d["certificate"] is not None:
+            lines.append(f"  certificate: sigma = '{d['certificate']['prefix']}' then "
+                         f"'{d['certificate']['cycle']}' repeated (1 = received), a run of the automaton")
+        lines.append(f"  reason: {d['reason']}")
+        return "\n".join(lines)
+
+    emit_document(args, doc, describe)
+    return 0 if result.holds else 1
+
+
+def run_decide_automaton_stabilizability(args) -> int:
+    """``decide --mode stabilizability --automaton FILE``: exact (theorem 9 of
+    :doc:`/explanation/actuation`), the depth by which every admissible prefix has reached the
+    unstable part, or a lasso certificate; refused (exit 2) when the stable subspace of the
+    invertible part is not rational."""
+    from dosbench.cli.commands._common import decide_limits
+    from verify.actuation.stab_automaton import automaton_stabilizability_document, stabilizability_automaton
+    from verify.worsttime.automaton import read_automaton
+
+    max_states, timeout = decide_limits(args)
+    start = time.perf_counter()
+    with time_limit(timeout, what="decide", stats=lambda: {"stage": "stabilizability, automaton"}):
+        aut = read_automaton(args.automaton)
+        system = load_system_arg(args)
+        B = system_matrix(system, args.mode)
+        result = stabilizability_automaton(system.A, B, aut, max_states=max_states)
+        doc = automaton_stabilizability_document(system.A, B, aut, result, system=system.name,
+                                                 seconds=round(time.perf_counter() - start, 6))
+
+    def describe(d: dict) -> str:
+        lines = [f"{d['system']}: n = {d['n']}, mode stabilizability, automaton {args.automaton}, "
                  f"period L = {d['period']}", f"  {d['verdict'].replace('_', ' ').upper()}"]
         if d["certificate"] is not None:
             lines.append(f"  certificate: sigma = '{d['certificate']['prefix']}' then "

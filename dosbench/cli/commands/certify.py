@@ -51,7 +51,10 @@ there is unstable, nu* = 1 - (size of R)/L, and no larger set is), the loss patt
 PI,NU and any frequency bound, unstable over one cycle) and the verdict against nu*; under an automaton ('decide
 --mode detectability --automaton FILE --json', kind "actuation_automaton") by the lasso (a run
 of the automaton hiding a trajectory that does not decay) or, for detectable, by the layers of
-hidden states up to the stated depth.
+hidden states up to the stated depth; stabilizability under an automaton ('decide --mode
+stabilizability --automaton FILE --json', kind "stabilizability_automaton") by the lasso (a run
+of the automaton under which the inputs never reach the unstable part) or, for stabilizable,
+by the reachable sets of every admissible prefix of the stated length.
 
 A family document (the output of 'dosbench decide FAMILY --json', recognised by its key
 'parameters') is checked by the family checker: its own schema, the generic answer at a
@@ -181,6 +184,12 @@ def run(args) -> int:
         claim = (f"detectable, every admissible prefix of length {doc['depth']} leaves only decaying "
                  "hidden states" if doc["verdict"] == "detectable" else "not_detectable (lasso valid)")
         print(f"{args.document}: detectability under the automaton verified ({doc.get('system')}, {claim})")
+        for note in notes:
+            print(f"  note: {note}")
+    elif valid and doc.get("kind") == "stabilizability_automaton":
+        claim = (f"stabilizable, every admissible prefix of length {doc['depth']} reaches the "
+                 "unstable part" if doc["verdict"] == "stabilizable" else "not_stabilizable (lasso valid)")
+        print(f"{args.document}: stabilizability under the automaton verified ({doc.get('system')}, {claim})")
         for note in notes:
             print(f"  note: {note}")
     elif valid and doc.get("kind") == "actuation_worst_time":

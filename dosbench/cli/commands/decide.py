@@ -34,7 +34,8 @@ duration bound (assump:duration), decided exactly: exit 0 observable (or the thr
 1 not observable (certificate), 2, 3 as above.
 
 --mode reachability|controllability|stabilizability (needs B) or detectability: a verdict and
-certificate, also under --duration, --nu-d-threshold and --automaton (not stabilizability).
+certificate, also under --duration, --nu-d-threshold and --automaton (stabilizability: exit 2
+when a factor of the characteristic polynomial has roots on both sides of the unit circle).
 
 A parametric system without --at is decided as a family: the generic answer and every
 exceptional value of degree <= --degree D (default 2).
@@ -84,8 +85,7 @@ def add_arguments(parser) -> None:
                         help="observability (default) or reconstructability of (C, A) under sensor "
                              "losses; reachability, controllability (to zero) or stabilizability "
                              "of (A, B) under lost control packets (the system needs B); "
-                             "detectability of (C, A); --automaton with every mode but "
-                             "stabilizability")
+                             "detectability of (C, A); every mode also with --automaton")
     parser.add_argument("--max-states", "--budget", dest="max_states", metavar="STATES",
                         default=str(DEFAULT_MAX_STATES),
                         help=f"search states of the whole run, max_varpi binary search included "

@@ -16,6 +16,7 @@ from verify.runtime.io import parse_json
 from verify.schemas import SCHEMAS, load_schema, schema_errors, validate
 
 NAMES = ("decide-actuation", "decide-dual", "decide-actuation-duration", "decide-actuation-automaton",
+         "decide-stabilizability-automaton",
          "reach-time", "obsv", "structure", "structure-family",
          "certify", "thresholds", "simulate", "check", "systems", "system", "vandermonde", "jsr",
          "budget", "stability", "stability-frontier")
@@ -64,6 +65,11 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
             _json("decide", "circulant4", "--mode", "detectability", "--automaton", str(tmp / "v1.json"),
                   "--json", code=1),
             _json("decide", "batch_reactor", "--mode", "detectability", "--automaton", str(tmp / "v1.json"),
+                  "--json", code=0)],
+        "decide-stabilizability-automaton": [
+            _json("decide", "circulant4", "--mode", "stabilizability", "--automaton", str(tmp / "v1.json"),
+                  "--json", code=1),
+            _json("decide", "rotation", "--mode", "stabilizability", "--automaton", str(tmp / "v1.json"),
                   "--json", code=0)],
         "reach-time": [
             _json("worst-time", "circulant4", "--mode", "reachability", "--varpi", "0", "--json", code=0),

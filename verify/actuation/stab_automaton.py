@@ -1,0 +1,231 @@
+"""Stabilizability of ``(A, B)`` under a finite DoS automaton, exactly, with a lasso certificate.
+
+**Theorem 9** (:doc:`/explanation/actuation`).  For one pattern ``σ``: ``(A, B)`` is
+stabilizable under ``σ`` (for every ``x_0`` some inputs give ``x_k → 0``) iff the projected
+pair on ``X_u`` along ``X_s`` is reached at a finite time, i.e. ``S_σ(k) + X_s = Q^n`` for
+some ``k``.  On the invertible part, in the dual pair ``(C', A') = (B_I^T, A_I^{-T})``, the
+functionals that still vanish on the reachable set after a prefix ``w`` are
+``A'^{-1} (Y_w ∩ X')``, where ``Y_w`` are the *hidden current states* of the dual (``Y_ε =
+Q^r``, ``A' (Y ∩ ker C')`` received, ``A' Y`` lost) and ``X' = X_s(A_I)^⊥``, the spectral
+subspace of ``A'`` for ``|μ| <= 1``.  So the search of theorem 6 decides it with *doomed*
+meaning ``Y ∩ X' = {0}`` (reached: every extension stays reached) and the periodic test
+``Y ∩ V_R ∩ X' ≠ {0}`` with, from the automaton state, a path receiving only at phases in
+``R``.  Both tests are exact when ``X_s`` is rational (no irreducible factor of the
+characteristic polynomial of ``A_I`` has roots on both sides of the unit circle,
+:mod:`verify.exact.spectral`); otherwise the query is refused.
+
+Layer: ``verify.actuation``, above :mod:`verify.worsttime.automaton` and
+:mod:`verify.worsttime.duration`.  The independent checker is
+:func:`verify.certify.actuation.check_stabilizability_automaton_document`.
+
+Examples
+--------
+>>> from verify.worsttime.automaton import Automaton
+>>> aut = Automaton.from_json({"states": [0, 1], "start": 0,
+...                            "transitions": [[0, 1, 0], [0, 0, 1], [1, 1, 0]]})    # varpi = 1
+>>> stabilizability_automaton([[0, 1], [-1, 0]], [[0], [1]], aut).certificate    # 1(01)^w
+('1', '01')
+>>> r = stabilizability_automaton([[2, 0], [0, 3]], [[1], [1]], aut)
+>>> r.verdict, r.depth
+('stabilizable', 4)
+
+References
+----------
+Jungers, Kundu, Heemels (2018); ``assump:consecutiveDOS`` (the automaton of bounded runs).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import flint
+
+from verify.actuation.decide import fitting
+from verify.decision.decide import _prepare as _prepare_pair
+from verify.exact.matrices import exact_matrix, matrix_to_strings
+from verify.exact.spectral import MixedSpectrum, spectral_subspaces
+from verify.exact.subspaces import Subspace, kernel
+from verify.runtime.budget import checkpoint
+from verify.runtime.errors import BudgetExhausted, InputError
+from verify.worsttime.automaton import Automaton, _lasso
+from verify.worsttime.duration import closed_residue_sets, residue_equations
+
+__all__ = ["AutomatonStabilizability", "stabilizability_automaton",
+           "automaton_stabilizability_document"]
+
+
+@dataclass(frozen=True)
+class AutomatonStabilizability:
+    """Result of :func:`stabilizability_automaton`.
+
+    Attributes
+    ----------
+    verdict : {"stabilizable", "not_stabilizable"}
+    depth : int or None
+        Stabilizable: along every admissible prefix of this length the unstable part is reached.
+    certificate : (prefix, cycle) or None
+        Not stabilizable: ``prefix · cycle^ω`` is a path of the automaton from its start along
+        which the unstable part is never reached.
+    period : int
+    states : int
+        Search states ``(Y, q)`` created.
+    reason : str
+    """
+
+    verdict: str
+    depth: int | None
+    certificate: tuple[str, str] | None
+    period: int
+    states: int
+    reason: str
+
+    @property
+    def holds(self) -> bool:
+        """True when stabilizable."""
+        return self.verdict == "stabilizable"
+
+    def to_dict(self) -> dict:
+        """Plain data."""
+        return {"verdict": self.verdict, "depth": self.depth,
+                "certificate": None if self.certificate is None else list(self.certificate),
+                "period": self.period, "states": self.states, "reason": self.reason}
+
+
+def stabilizability_automaton(A: Any, B: Any, aut: Automaton, *,
+                              max_states: int | None = None) -> AutomatonStabilizability:
+    """Stabilizability of ``(A, B)`` under the finite DoS automaton ``aut`` (Theorem 9).
+
+    Parameters
+    ----------
+    A, B : matrices
+        Exact, ``n x n`` and ``n x m`` (``A`` may be singular).
+    aut : verify.worsttime.automaton.Automaton
+        Trimmed; ``1`` received, ``0`` lost (on the actuation channel).
+    max_states : int, optional
+        Search states before :class:`verify.runtime.errors.BudgetExhausted`.
+
+    Returns
+    -------
+    AutomatonStabilizability
+
+    Raises
+    ------
+    verify.runtime.errors.InputError
+        When the stable subspace of the invertible part is not rational (a mixed factor).
+
+    Examples
+    --------
+    >>> from verify.worsttime.automaton import Automaton
+    >>> every = Automaton.from_json({"states": [0], "start": 0, "transitions": [[0, 0, 0], [0, 1, 0]]})
+    >>> stabilizability_automaton([[2, 0], [0, "1/2"]], [[1], [0]], every).certificate
+    ('', '0')
+    >>> stabilizability_automaton([["1/2", 1], [0, "1/3"]], [[0], [0]], every).depth
+    0
+    """
+    A = exact_matrix(A, name="A", square=True)
+    B = exact_matrix(B, name="B", rows=A.nrows())
+    F = fitting(A)
+    _, B_I = F.split(B)
+    r = F.r
+    if r == 0:
+        return AutomatonStabilizability("stabilizable", 0, None, 1, 1,
+                                        "A is nilpotent: every trajectory reaches 0")
+    try:
+        Xs, Xu = spectral_subspaces(F.A_I)
+    except MixedSpectrum as exc:
+        raise InputError(f"stabilizability under an automaton is not decided for this plant "
+                         f"(no exact method for it yet): {exc}; --varpi, --max-varpi and "
+                         "--duration decide it") \
+            from None
+    Ad = F.A_I.inv().transpose()                        # A' = A_I^{-T}
+    Cd = B_I.transpose()                                # C' = B_I^T
+    L = _prepare_pair(Ad, Cd).period
+    if Xu.is_zero():
+        return AutomatonStabilizability("stabilizable", 0, None, L, 1,
+                                        "A is Schur stable: every trajectory decays")
+    Xd = kernel(Xs.basis_columns().transpose()) if not Xs.is_zero() else Subspace.full(r)
+    family = [(frozenset(R), Subspace.from_columns(V))
+              for R, V in closed_residue_sets(residue_equations(Ad, Cd, L), r, L)]
+    kerC = kernel(Cd)
+    memo: dict = {}
+
+    def doomed(Y: Subspace) -> bool:
+        if Y.key not in memo:
+            memo[Y.key] = (Y & Xd).is_zero()
+        return memo[Y.key]
+
+    lassos: dict = {}
+    start = Subspace.full(r)
+    layer = {(start.key, aut.start): (start, aut.start, "")}
+    depth, states = 0, 1
+    while True:
+        nxt: dict = {}
+        for Y, q, word in layer.values():
+            checkpoint({"stage": "stabilizability automaton", "depth": depth, "states": states})
+            for R, V in family:
+                if doomed(Y & V):
+                    continue
+                if (q, R) not in lassos:
+                    lassos[(q, R)] = _lasso(aut, q, R, L)
+                if lassos[(q, R)] is not None:
+                    stem, cycle = lassos[(q, R)]
+                    return AutomatonStabilizability(
+                        "not_stabilizable", None, (word + stem, cycle), L, states,
+                        f"after {word or 'the empty prefix'!r} a functional that vanishes on every "
+                        f"received A^-t B and on the stable subspace lies in V_R, R = {sorted(R)} "
+                        f"(mod L = {L}) of the dual, and from the automaton state a path receives "
+                        "only at phases in R: the unstable part is never reached, and no inputs "
+                        "drive every initial state to 0")
+            for b, v in aut.succ[q]:
+                Y2 = (Y & kerC).image(Ad) if b else Y.image(Ad)
+                if doomed(Y2) or (Y2.key, v) in nxt:
+                    continue
+                nxt[(Y2.key, v)] = (Y2, v, word + str(b))
+                states += 1
+                if max_states is not None and states > max_states:
+                    raise BudgetExhausted(f"state budget exhausted: more than {max_states} states "
+                                          f"(depth {depth})", {"states": states, "depth": depth})
+        depth += 1
+        if not nxt:
+            return AutomatonStabilizability(
+                "stabilizable", depth, None, L, states,
+                f"along every admissible prefix of length {depth} the received inputs reach the "
+                "unstable part (S_sigma(k) + X_s is the whole space): cancel it, then the state "
+                "decays")
+        layer = nxt
+
+
+def automaton_stabilizability_document(A: Any, B: Any, aut: Automaton,
+                                       result: AutomatonStabilizability, *,
+                                       system: str | None = None,
+                                       seconds: float | None = None) -> dict:
+    """The JSON document of ``dosbench decide --mode stabilizability --automaton FILE``
+    (kind ``stabilizability_automaton``, schema ``decide-stabilizability-automaton``).
+
+    >>> from verify.worsttime.automaton import Automaton
+    >>> aut = Automaton.from_json({"states": [0], "start": 0, "transitions": [[0, 1, 0]]})
+    >>> r = stabilizability_automaton([[2]], [[1]], aut)
+    >>> automaton_stabilizability_document([[2]], [[1]], aut, r)["verdict"]
+    'stabilizable'
+    """
+    A = exact_matrix(A, name="A", square=True)
+    B = exact_matrix(B, name="B", rows=A.nrows())
+    cert = result.certificate
+    return {
+        "kind": "stabilizability_automaton",
+        "system": system,
+        "n": A.nrows(),
+        "inputs": B.ncols(),
+        "mode": "stabilizability",
+        "verdict": result.verdict,
+        "period": result.period,
+        "depth": result.depth,
+        "certificate": None if cert is None else {"prefix": cert[0], "cycle": cert[1]},
+        "states": result.states,
+        "seconds": seconds,
+        "automaton": aut.to_json(),
+        "A": matrix_to_strings(A),
+        "B": matrix_to_strings(B),
+        "reason": result.reason,
+    }
