@@ -34,8 +34,7 @@ duration bound (assump:duration), decided exactly: exit 0 observable (or the thr
 1 not observable (certificate), 2, 3 as above.
 
 --mode reachability|controllability|stabilizability (needs B) or detectability: a verdict and
-certificate, also under --duration, --nu-d-threshold and --automaton (stabilizability: exit 2
-when a factor of the characteristic polynomial has roots on both sides of the unit circle).
+certificate, also under --duration, --nu-d-threshold and --automaton (every mode).
 
 A parametric system without --at is decided as a family: the generic answer and every
 exceptional value of degree <= --degree D (default 2).
@@ -85,7 +84,9 @@ def add_arguments(parser) -> None:
                         help="observability (default) or reconstructability of (C, A) under sensor "
                              "losses; reachability, controllability (to zero) or stabilizability "
                              "of (A, B) under lost control packets (the system needs B); "
-                             "detectability of (C, A); every mode also with --automaton")
+                             "detectability of (C, A); every mode also with --automaton "
+                             "(stabilizability: exit 2 when a factor of the characteristic "
+                             "polynomial has roots on both sides of the unit circle)")
     parser.add_argument("--max-states", "--budget", dest="max_states", metavar="STATES",
                         default=str(DEFAULT_MAX_STATES),
                         help=f"search states of the whole run, max_varpi binary search included "
