@@ -346,7 +346,21 @@ def decide_actuation_duration(A: Any, M: Any, Pi_d: Any, nu_d: Any,
 
 def _with_frequency(p: _Prepared, th: ActuationThreshold, duration, frequency, common: dict,
                     pair: str) -> ActuationDurationDecision:
-    """``ν_d >= ν*`` and a frequency bound: a periodic pattern admissible under both, or refuse."""
+    """``ν_d >= ν*`` and a frequency bound: finitely many losses, a periodic pattern admissible
+    under both, or refuse.
+
+    With ``ν_f = 0`` and ``ν_d < 1`` every admissible pattern loses finitely many packets (at
+    most ``Π_f`` bursts, none infinite), and from its last loss on it receives everything; when
+    ``ν* > 0`` the residue set of all phases is stable (no losses at all keeps the property),
+    and then the property holds under every such pattern (theorem 5 of
+    :doc:`/explanation/actuation`, the frequency paragraph)."""
+    Pi_f, nu_f = frequency
+    if nu_f == 0 and duration[1] < 1 and th.value > 0:
+        return ActuationDurationDecision(VERDICTS[p.mode][0], certificate=None, reason=(
+            f"{pair}: nu_f = 0 and nu_d < 1, so every admissible pattern has at most Pi_f bursts, "
+            "each finite, and receives everything after its last loss; and nu* = "
+            f"{format_rational(th.value)} > 0: with every packet received the property holds, so "
+            "it holds under every admissible pattern"), **common)
     if th.period > MAX_FREQUENCY_PERIOD:
         raise InputError(f"mode {p.mode} under --duration and --frequency is not decided exactly for "
                          f"period L = {th.period} > {MAX_FREQUENCY_PERIOD} (nu_d >= nu* = "

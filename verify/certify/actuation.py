@@ -984,7 +984,9 @@ def check_actuation_duration_document(doc: dict, *, notes: list[str] | None = No
     if verdict == holds_word:
         if cert is not None:
             problems.append(f"verdict {holds_word} carries a certificate (null expected)")
-        if nu_star is not None and nu_d >= nu_star:
+        finite_losses = (frequency is not None and frequency[1] == 0 and nu_d < 1
+                         and not pattern_unstable(A, M, "1", mode))
+        if nu_star is not None and nu_d >= nu_star and not finite_losses:
             problems.append(f"verdict {holds_word} needs nu_d < nu* = {shown}, got nu_d = "
                             f"{format_rational(nu_d)}")
     elif verdict == fails_word:
