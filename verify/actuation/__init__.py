@@ -10,7 +10,8 @@ Layer: above :mod:`verify.worsttime` and :mod:`verify.decision`; below :mod:`ver
 or the duration bound, singular ``A`` included: a search over the subspace reached and the
 model's state), :mod:`verify.actuation.duration` (detectability and stabilizability under the
 duration bound), :mod:`verify.actuation.detect_automaton` (detectability under a finite DoS
-automaton) and :mod:`verify.actuation.structure_document` (the document of ``dosbench
+automaton), :mod:`verify.actuation.stab_automaton` (stabilizability under a finite DoS automaton)
+and :mod:`verify.actuation.structure_document` (the document of ``dosbench
 structure``, which puts the actuation facts beside the sensor channel's).  The proofs:
 the explanation page *The actuation channel*.
 """

@@ -33,9 +33,8 @@ König's lemma), detectability and stabilizability by the lifted test of every a
 :data:`MAX_CHECKED_PERIOD`).  Why these suffice: :doc:`/explanation/actuation`.
 
 Documents of kind ``actuation_duration`` (detectability, stabilizability under the duration
-bound) and ``actuation_automaton`` (detectability under a DoS automaton):
-:func:`check_actuation_duration_document`, :func:`check_actuation_automaton_document` (their
-sections below say what they check).
+bound), ``actuation_automaton`` and ``stabilizability_automaton`` (under a DoS automaton): the
+``check_*_document`` functions below (their sections say what they check).
 
 Layer: ``verify.certify``.
 
