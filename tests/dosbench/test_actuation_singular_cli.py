@@ -102,10 +102,12 @@ def test_what_stays_refused_is_one_line(files):
                  ("worst-time", files["nil"], "--mode", "detectability", "--automaton", files["aut"]),
                  ("decide", files["nil"], "--mode", "reachability", "--automaton",
                   str(files["tmp"] / "missing.json")),
-                 ("decide", files["nil"], "--mode", "stabilizability", "--automaton", files["aut"]),
                  ("worst-time", files["nil"], "--mode", "reachability", "--automaton", dead)):
         code, out, err = run(*argv)
         assert code == 2 and out == "" and err.count("\n") == 1, (argv, err)
+    # stabilizability under an automaton is decided now (a nilpotent A: every state reaches 0)
+    code, out, _ = run("decide", files["nil"], "--mode", "stabilizability", "--automaton", files["aut"])
+    assert code == 0 and "STABILIZABLE" in out
 
 
 def test_decide_text_names_the_verdict_and_the_certificate(files):

@@ -29,7 +29,7 @@ CASES = [
     (["decide", "circulant4", "--mode", "reachability", "--varpi", "x"], "--varpi"),
     (["decide", "circulant4", "--mode", "detectability", "--nu-d-threshold", "--frequency", "1,1/3"],
      "detectability"),
-    (["decide", "circulant4", "--mode", "stabilizability", "--automaton", "u.graphml"], "stabilizability"),
+    (["decide", "circulant4", "--mode", "stabilizability", "--automaton", "u.graphml"], "undirected"),
     (["decide", "circulant4", "--mode", "controllability", "--automaton", "u.graphml"], "undirected"),
     (["worst-time", "circulant4", "--mode", "controllability", "--automaton", "u.graphml"], "automaton"),
     (["stability", "batch_reactor", "--window", "1,99"], "W must be an integer in [1, 20]"),
