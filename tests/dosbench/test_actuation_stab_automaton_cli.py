@@ -1,6 +1,6 @@
 """dosbench decide --mode stabilizability --automaton FILE: exit 0 stabilizable, 1 not (a lasso
-certificate), 2 when the plant's stable subspace is not rational; the document passes certify
-and forged ones do not."""
+certificate), 2 when a factor of the characteristic polynomial has roots on the unit circle and
+on both sides of it; the document passes certify and forged ones do not."""
 
 from __future__ import annotations
 
@@ -51,8 +51,14 @@ def test_text_output_names_the_certificate(tmp_path):
     assert code == 1 and "NOT STABILIZABLE" in out and "certificate: sigma = '" in out
 
 
-def test_a_mixed_spectrum_is_one_line_exit_2(tmp_path):
+def test_the_batch_reactor_is_decided_and_a_salem_factor_is_one_line_exit_2(tmp_path):
     aut = tmp_path / "v1.json"
     aut.write_text(VARPI1)
-    code, out, err = run("decide", "batch_reactor", "--mode", "stabilizability", "--automaton", str(aut))
-    assert code == 2 and out == "" and err.count("\n") == 1 and "both sides of the unit circle" in err
+    # an irreducible quartic with two roots inside the circle and two outside: exact algebraic route
+    code, out, _ = run("decide", "batch_reactor", "--mode", "stabilizability", "--automaton", str(aut))
+    assert code == 0 and "STABILIZABLE" in out
+    salem = tmp_path / "salem.toml"
+    salem.write_text('name = "salem"\ntime = "discrete"\nA = [[0, 0, 0, -1], [1, 0, 0, 1], '
+                     '[0, 1, 0, 1], [0, 0, 1, 1]]\nB = [[1], [0], [0], [0]]\nC = [[1, 0, 0, 0]]\n')
+    code, out, err = run("decide", str(salem), "--mode", "stabilizability", "--automaton", str(aut))
+    assert code == 2 and out == "" and err.count("\n") == 1 and "on the unit circle and on both" in err

@@ -60,7 +60,7 @@ from verify.exact.matrices import exact_matrix, nullspace
 __all__ = ["brute_worst_time", "brute_worst_time_model", "brute_unstable_cycle", "admissible_cycles",
            "schur_by_enclosure", "duration_admissible_cycles", "brute_unstable_duration_cycle",
            "lasso_hides_unstable", "brute_automaton_lasso", "lasso_never_stabilizes",
-           "brute_stabilizability_lasso"]
+           "brute_stabilizability_lasso", "lasso_never_stabilizes_numerically"]
 
 
 def _rref_key(M: flint.fmpq_mat) -> tuple:
@@ -420,3 +420,53 @@ def brute_stabilizability_lasso(A, B, automaton: dict, max_prefix: int, max_cycl
                             lasso_never_stabilizes(A, B, prefix, cycle):
                         return prefix, cycle
     return None
+
+
+def lasso_never_stabilizes_numerically(A, B, prefix: str, cycle: str) -> bool:
+    """:func:`lasso_never_stabilizes` for plants whose stable subspace is not rational: the
+    reachable set spans the space with ``X_s`` iff ``q_s(A) S`` has rank ``dim X_u`` (``q_s``
+    the monic factor of the characteristic polynomial with the roots inside the circle, whose
+    image is ``X_u`` and kernel ``X_s``), by 60-digit numerics (singular values below ``1e-25``
+    count as zero; a root within ``1e-20`` of the circle counts as on it)."""
+    import mpmath
+
+    A = exact_matrix(A, name="A", square=True)
+    B = exact_matrix(B, name="B", rows=A.nrows())
+    n, p, c = A.nrows(), len(prefix), len(cycle)
+    with mpmath.workdps(60):
+        def mp(M):
+            return mpmath.matrix([[mpmath.mpf(int(M[i, j].p)) / int(M[i, j].q) for j in range(M.ncols())]
+                                  for i in range(M.nrows())])
+
+        Am, Bm = mp(A), mp(B)
+        roots = mpmath.eig(Am, left=False, right=False)
+        Q, unstable = mpmath.eye(n), 0
+        for z in roots:
+            if abs(z) < 1 - mpmath.mpf("1e-20"):
+                Q = (Am - z * mpmath.eye(n)) * Q
+            else:
+                unstable += 1
+        S = None
+        for k in range(p + n * c + n + 1):
+            if unstable == 0:
+                return False
+            if S is not None:
+                sv = mpmath.svd_c(Q * S, compute_uv=False)
+                if sum(1 for x in sv if abs(x) > mpmath.mpf("1e-25")) == unstable:
+                    return False
+                S = Am * S
+            if (prefix[k] if k < p else cycle[(k - p) % c]) == "1":
+                S = Bm if S is None else _mp_hcat(S, Bm)
+        return True
+
+
+def _mp_hcat(X, Y):
+    import mpmath
+
+    out = mpmath.matrix(X.rows, X.cols + Y.cols)
+    for i in range(X.rows):
+        for j in range(X.cols):
+            out[i, j] = X[i, j]
+        for j in range(Y.cols):
+            out[i, X.cols + j] = Y[i, j]
+    return out

@@ -10,9 +10,9 @@ Q^r``, ``A' (Y ∩ ker C')`` received, ``A' Y`` lost) and ``X' = X_s(A_I)^⊥``,
 subspace of ``A'`` for ``|μ| <= 1``.  So the search of theorem 6 decides it with *doomed*
 meaning ``Y ∩ X' = {0}`` (reached: every extension stays reached) and the periodic test
 ``Y ∩ V_R ∩ X' ≠ {0}`` with, from the automaton state, a path receiving only at phases in
-``R``.  Both tests are exact when ``X_s`` is rational (no irreducible factor of the
-characteristic polynomial of ``A_I`` has roots on both sides of the unit circle,
-:mod:`verify.exact.spectral`); otherwise the query is refused.
+``R``.  Both tests are exact (:class:`verify.exact.spectral.SpectralTest`: rational
+intersections when ``X_s`` is rational, else an exact algebraic zero test); a plant with an
+irreducible factor that has roots on the unit circle and on both sides of it is refused.
 
 Layer: ``verify.actuation``, above :mod:`verify.worsttime.automaton` and
 :mod:`verify.worsttime.duration`.  The independent checker is
@@ -44,7 +44,7 @@ import flint
 from verify.actuation.decide import fitting
 from verify.decision.decide import _prepare as _prepare_pair
 from verify.exact.matrices import exact_matrix, matrix_to_strings
-from verify.exact.spectral import MixedSpectrum, spectral_subspaces
+from verify.exact.spectral import MixedSpectrum, SpectralTest
 from verify.exact.subspaces import Subspace, kernel
 from verify.runtime.budget import checkpoint
 from verify.runtime.errors import BudgetExhausted, InputError
@@ -131,20 +131,18 @@ def stabilizability_automaton(A: Any, B: Any, aut: Automaton, *,
     if r == 0:
         return AutomatonStabilizability("stabilizable", 0, None, 1, 1,
                                         "A is nilpotent: every trajectory reaches 0")
-    try:
-        Xs, Xu = spectral_subspaces(F.A_I)
+    try:            # X' = X_s(A_I)^⊥: the spectral subspace of A_I^T for |λ| >= 1
+        Xd = SpectralTest(F.A_I.transpose(), unstable=True)
     except MixedSpectrum as exc:
         raise InputError(f"stabilizability under an automaton is not decided for this plant "
                          f"(no exact method for it yet): {exc}; --varpi, --max-varpi and "
-                         "--duration decide it") \
-            from None
+                         "--duration decide it") from None
     Ad = F.A_I.inv().transpose()                        # A' = A_I^{-T}
     Cd = B_I.transpose()                                # C' = B_I^T
     L = _prepare_pair(Ad, Cd).period
-    if Xu.is_zero():
+    if Xd.X is not None and Xd.X.is_zero():
         return AutomatonStabilizability("stabilizable", 0, None, L, 1,
                                         "A is Schur stable: every trajectory decays")
-    Xd = kernel(Xs.basis_columns().transpose()) if not Xs.is_zero() else Subspace.full(r)
     family = [(frozenset(R), Subspace.from_columns(V))
               for R, V in closed_residue_sets(residue_equations(Ad, Cd, L), r, L)]
     kerC = kernel(Cd)
@@ -152,7 +150,7 @@ def stabilizability_automaton(A: Any, B: Any, aut: Automaton, *,
 
     def doomed(Y: Subspace) -> bool:
         if Y.key not in memo:
-            memo[Y.key] = (Y & Xd).is_zero()
+            memo[Y.key] = not Xd.meets(Y)
         return memo[Y.key]
 
     lassos: dict = {}

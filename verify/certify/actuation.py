@@ -1155,9 +1155,13 @@ def check_actuation_automaton_document(doc: dict, *, notes: list[str] | None = N
 # ``A_I^{-c}``).  A *holds* verdict with depth ``K``: every admissible prefix of length ``K``
 # has ``S_σ(K) + X_s = Q^n`` (then inputs cancel the unstable part and the state decays).
 
-def _spans_with(S: flint.fmpq_mat, Xs: flint.fmpq_mat, n: int) -> bool:
-    M = hstack([S, Xs]) if S.ncols() + Xs.ncols() else flint.fmpq_mat(n, 0)
-    return M.ncols() > 0 and M.rank() == n
+def _spans_with(S: flint.fmpq_mat, Xu_dual: Any, n: int) -> bool:
+    """``S + X_s = Q^n``, i.e. no functional vanishing on ``S`` lies in ``X_s^⊥``, the spectral
+    subspace of ``A^T`` for ``|λ| >= 1`` (``Xu_dual``, a :class:`verify.exact.spectral.SpectralTest`)."""
+    from verify.exact.subspaces import Subspace
+
+    perp = Subspace.full(n) if S.ncols() == 0 else Subspace.from_columns(nullspace(S.transpose()))
+    return not Xu_dual.meets(perp)
 
 
 def lasso_never_stabilized(A: flint.fmpq_mat, B: flint.fmpq_mat, prefix: str, cycle: str) -> bool:
@@ -1168,10 +1172,10 @@ def lasso_never_stabilized(A: flint.fmpq_mat, B: flint.fmpq_mat, prefix: str, cy
     >>> lasso_never_stabilized(A, B, "1", "0"), lasso_never_stabilized(A, B, "", "1")
     (True, False)
     """
-    from verify.exact.spectral import spectral_subspaces
+    from verify.exact.spectral import SpectralTest
 
     n, p, c = A.nrows(), len(prefix), len(cycle)
-    Xs = spectral_subspaces(A)[0].basis_columns()
+    Xs = SpectralTest(A.transpose(), unstable=True)
     S = flint.fmpq_mat(n, 0)
     for k in range(p + n * c + n + 1):
         if _spans_with(S, Xs, n):
@@ -1188,7 +1192,7 @@ def check_stabilizability_automaton_document(doc: dict, *, notes: list[str] | No
     """Problems with a ``stabilizability_automaton`` document (empty list = valid); see the
     section above."""
     from verify.certify.automaton import _automaton, _infinite, _read
-    from verify.exact.spectral import MixedSpectrum, spectral_subspaces
+    from verify.exact.spectral import MixedSpectrum, SpectralTest
     from verify.schemas import validate
 
     notes = [] if notes is None else notes
@@ -1207,7 +1211,7 @@ def check_stabilizability_automaton_document(doc: dict, *, notes: list[str] | No
         problems.append(f"period = {doc['period']!r} but the eigenvalue-ratio period of the "
                         f"invertible part of A is {L}")
     try:
-        Xs = spectral_subspaces(A)[0].basis_columns()
+        Xs = SpectralTest(A.transpose(), unstable=True)
     except MixedSpectrum as exc:
         problems.append(f"no verdict can be checked: {exc}")
         return problems

@@ -219,8 +219,8 @@ def run_decide_automaton_detectability(args) -> int:
 def run_decide_automaton_stabilizability(args) -> int:
     """``decide --mode stabilizability --automaton FILE``: exact (theorem 9 of
     :doc:`/explanation/actuation`), the depth by which every admissible prefix has reached the
-    unstable part, or a lasso certificate; refused (exit 2) when the stable subspace of the
-    invertible part is not rational."""
+    unstable part, or a lasso certificate; refused (exit 2) when a factor of the characteristic
+    polynomial has roots on the unit circle and on both sides of it."""
     from dosbench.cli.commands._common import decide_limits
     from verify.actuation.stab_automaton import automaton_stabilizability_document, stabilizability_automaton
     from verify.worsttime.automaton import read_automaton

@@ -86,7 +86,7 @@ def add_arguments(parser) -> None:
                              "of (A, B) under lost control packets (the system needs B); "
                              "detectability of (C, A); every mode also with --automaton "
                              "(stabilizability: exit 2 when a factor of the characteristic "
-                             "polynomial has roots on both sides of the unit circle)")
+                             "polynomial has roots on the unit circle and on both sides of it)")
     parser.add_argument("--max-states", "--budget", dest="max_states", metavar="STATES",
                         default=str(DEFAULT_MAX_STATES),
                         help=f"search states of the whole run, max_varpi binary search included "

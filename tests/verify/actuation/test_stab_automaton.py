@@ -7,7 +7,7 @@ import copy
 
 import flint
 import pytest
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import assume, given, strategies as st
 
 from oracles.actuation_brute import brute_stabilizability_lasso, lasso_never_stabilizes
 from oracles.plants import actuated_plants
@@ -87,9 +87,9 @@ def test_the_prefix_and_the_tail_matter():
     assert lasso_never_stabilizes(A, [[0], [1], [0], [1]], *r.certificate)
 
 
-def test_mixed_spectra_are_refused_and_the_classes():
-    with pytest.raises(InputError, match="both sides of the unit circle"):
-        stabilizability_automaton([[3, -1], [1, 0]], [[1], [0]], Automaton.from_json(VARPI1))
+def test_salem_factors_are_refused_and_the_classes():
+    # roots (3 ± √5)/2: decided by the algebraic route (tests in test_stab_automaton_mixed.py)
+    assert stabilizability_automaton([[3, -1], [1, 0]], [[1], [0]], Automaton.from_json(VARPI1)).holds
     with pytest.raises(MixedSpectrum):
         spectral_subspaces(flint.fmpq_mat([[0, 0, 0, -1], [1, 0, 0, 1], [0, 1, 0, 1], [0, 0, 1, 1]]))
     # z^4 - z^3 - z^2 - z + 1 (a Salem polynomial: two roots on the circle, 1.72..., 0.58...)
