@@ -1,6 +1,6 @@
 """Stabilizability of ``(A, B)`` under a finite DoS automaton, exactly, with a lasso certificate.
 
-**Theorem 9** (:doc:`/explanation/actuation`).  For one pattern ``σ``: ``(A, B)`` is
+**Theorem 11** (:doc:`/explanation/actuation`).  For one pattern ``σ``: ``(A, B)`` is
 stabilizable under ``σ`` (for every ``x_0`` some inputs give ``x_k → 0``) iff the projected
 pair on ``X_u`` along ``X_s`` is reached at a finite time, i.e. ``S_σ(k) + X_s = Q^n`` for
 some ``k``.  On the invertible part, in the dual pair ``(C', A') = (B_I^T, A_I^{-T})``, the
@@ -94,7 +94,7 @@ class AutomatonStabilizability:
 
 def stabilizability_automaton(A: Any, B: Any, aut: Automaton, *,
                               max_states: int | None = None) -> AutomatonStabilizability:
-    """Stabilizability of ``(A, B)`` under the finite DoS automaton ``aut`` (Theorem 9).
+    """Stabilizability of ``(A, B)`` under the finite DoS automaton ``aut`` (Theorem 11).
 
     Parameters
     ----------

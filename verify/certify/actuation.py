@@ -1146,7 +1146,7 @@ def check_actuation_automaton_document(doc: dict, *, notes: list[str] | None = N
 
 # -- stabilizability under finite DoS automata (kind stabilizability_automaton) ----------------
 #
-# Documents of ``dosbench decide --mode stabilizability --automaton FILE``.  By theorem 9 of
+# Documents of ``dosbench decide --mode stabilizability --automaton FILE``.  By theorem 11 of
 # :doc:`/explanation/actuation`, ``(A, B)`` is stabilizable under one pattern iff the reachable
 # set ``S_σ(k)`` (``S_{k+1} = A S_k + σ(k) Im B``, recomputed here) spans ``Q^n`` together with
 # the stable subspace ``X_s`` at some ``k``.  A *fails* verdict: ``prefix · cycle^ω`` is a run of
@@ -1165,7 +1165,7 @@ def _spans_with(S: flint.fmpq_mat, Xu_dual: Any, n: int) -> bool:
 
 
 def lasso_never_stabilized(A: flint.fmpq_mat, B: flint.fmpq_mat, prefix: str, cycle: str) -> bool:
-    """Under ``prefix · cycle^ω`` no inputs drive every initial state to 0 (theorem 9): the
+    """Under ``prefix · cycle^ω`` no inputs drive every initial state to 0 (theorem 11): the
     reachable set never spans the space together with the stable subspace.
 
     >>> A, B = flint.fmpq_mat([[2, 0], [0, 3]]), flint.fmpq_mat([[1], [1]])

@@ -163,7 +163,7 @@ def run_decide_duration_actuation(args) -> int:
     """``decide --mode detectability|stabilizability --duration PI,NU [--frequency PI_F,NU_F] |
     --nu-d-threshold``: exact under the duration bound (theorem 5 of
     :doc:`/explanation/actuation`); with both bounds, decided when the duration bound alone
-    proves it or a periodic pattern satisfies both, else refused (automata: theorems 6 and 9)."""
+    proves it or a periodic pattern satisfies both, else refused (automata: theorems 6 and 11)."""
     from dosbench.cli.commands._common import decide_limits
     from verify.actuation.duration import actuation_duration_document
     from verify.dos.parameters import read_bound
@@ -217,7 +217,7 @@ def run_decide_automaton_detectability(args) -> int:
 
 
 def run_decide_automaton_stabilizability(args) -> int:
-    """``decide --mode stabilizability --automaton FILE``: exact (theorem 9 of
+    """``decide --mode stabilizability --automaton FILE``: exact (theorem 11 of
     :doc:`/explanation/actuation`), the depth by which every admissible prefix has reached the
     unstable part, or a lasso certificate; refused (exit 2) when a factor of the characteristic
     polynomial has roots on the unit circle and on both sides of it."""

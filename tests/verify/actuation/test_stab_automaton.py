@@ -1,4 +1,4 @@
-"""verify.actuation.stab_automaton (stabilizability under a finite DoS automaton, theorem 9)
+"""verify.actuation.stab_automaton (stabilizability under a finite DoS automaton, theorem 11)
 against the lasso brute force, the bounded-runs verdict of theorem 4, and its checker."""
 
 from __future__ import annotations
