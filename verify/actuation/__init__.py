@@ -12,8 +12,10 @@ over the subspace reached and the model's state), :mod:`verify.actuation.thresho
 duration threshold ``ν_d*`` of a singular ``A``: the invertible part's and the nilpotent
 windows' minimum mean loss cycle), :mod:`verify.actuation.duration` (detectability and
 stabilizability under the duration bound), :mod:`verify.actuation.detect_automaton`
-(detectability under a finite DoS automaton) and :mod:`verify.actuation.structure_document` (the document of ``dosbench
-structure``, which puts the actuation facts beside the sensor channel's).  The proofs:
+(detectability under a finite DoS automaton), :mod:`verify.actuation.stab_automaton`
+(stabilizability under a finite DoS automaton) and :mod:`verify.actuation.structure_document`
+(the document of ``dosbench structure``, which puts the actuation facts beside the sensor
+channel's).  The proofs:
 the explanation page *The actuation channel*.
 """
 

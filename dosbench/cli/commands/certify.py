@@ -51,7 +51,10 @@ there is unstable, nu* = 1 - (size of R)/L, and no larger set is), the loss patt
 PI,NU and any frequency bound, unstable over one cycle) and the verdict against nu*; under an automaton ('decide
 --mode detectability --automaton FILE --json', kind "actuation_automaton") by the lasso (a run
 of the automaton hiding a trajectory that does not decay) or, for detectable, by the layers of
-hidden states up to the stated depth.
+hidden states up to the stated depth; stabilizability under an automaton ('decide --mode
+stabilizability --automaton FILE --json', kind "stabilizability_automaton") by the lasso (a run
+of the automaton under which the inputs never reach the unstable part) or, for stabilizable,
+by the reachable sets of every admissible prefix of the stated length.
 An actuation threshold document ('decide --mode reachability --nu-d-threshold --json' for a
 singular A) by its witness loss pattern (it never reaches and loses the claimed fraction of
 packets), the absence of any cheaper such pattern, and the dual's threshold document.
@@ -204,6 +207,10 @@ def run(args) -> int:
         print(f"{args.document}: {doc['mode']} threshold verified ({doc.get('system')}, nu_d* = "
               f"{doc['nu_d_threshold']}" + (", included" if doc["threshold_included"] else "")
               + f", limited by {doc['limited_by'].replace('_', ' ')})")
+    elif valid and doc.get("kind") == "stabilizability_automaton":
+        claim = (f"stabilizable, every admissible prefix of length {doc['depth']} reaches the "
+                 "unstable part" if doc["verdict"] == "stabilizable" else "not_stabilizable (lasso valid)")
+        print(f"{args.document}: stabilizability under the automaton verified ({doc.get('system')}, {claim})")
         for note in notes:
             print(f"  note: {note}")
     elif valid and doc.get("kind") == "actuation_worst_time":

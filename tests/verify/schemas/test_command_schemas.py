@@ -17,7 +17,7 @@ from verify.schemas import SCHEMAS, load_schema, schema_errors, validate
 
 NAMES = ("decide-actuation", "decide-dual", "decide-actuation-duration", "decide-actuation-automaton",
          "decide-family-actuation", "decide-family-threshold", "reach-time", "obsv", "structure",
-         "structure-family", "actuation-nu-d",
+         "structure-family", "actuation-nu-d", "decide-stabilizability-automaton",
          "certify", "thresholds", "simulate", "check", "systems", "system", "vandermonde", "jsr",
          "budget", "stability", "stability-frontier")
 
@@ -86,6 +86,11 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
             _json("decide", "circulant4", "--mode", "detectability", "--automaton", str(tmp / "v1.json"),
                   "--json", code=1),
             _json("decide", "batch_reactor", "--mode", "detectability", "--automaton", str(tmp / "v1.json"),
+                  "--json", code=0)],
+        "decide-stabilizability-automaton": [
+            _json("decide", "circulant4", "--mode", "stabilizability", "--automaton", str(tmp / "v1.json"),
+                  "--json", code=1),
+            _json("decide", "rotation", "--mode", "stabilizability", "--automaton", str(tmp / "v1.json"),
                   "--json", code=0)],
         "reach-time": [
             _json("worst-time", "circulant4", "--mode", "reachability", "--varpi", "0", "--json", code=0),
