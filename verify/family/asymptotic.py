@@ -67,7 +67,7 @@ from verify.symbolic.elimination import _normalized
 from verify.systems.parametric import ParametricSystem
 
 __all__ = ["ASYMPTOTIC_MODES", "Piece", "Region", "AsymptoticFamilyDecision", "circle_polynomials",
-           "decide_asymptotic_family"]
+           "decide_asymptotic_family", "asymptotic_family_document"]
 
 #: The modes whose family answer is a partition of the box.
 ASYMPTOTIC_MODES = ("detectability", "stabilizability")
@@ -182,20 +182,16 @@ class AsymptoticFamilyDecision:
         return [p for p in self.pieces if p.verdict is None]
 
     @property
-    def holds(self) -> bool:
-        """Every piece decided and holding (``max_varpi`` question: every piece ``unbounded``)."""
-        good = VERDICTS[self.mode][0]
-        if self.varpi is None:
-            return all(p.max_varpi == "unbounded" for p in self.pieces)
-        return all(p.verdict == good for p in self.pieces)
-
-    @property
     def fails_somewhere(self) -> bool:
-        """Some piece decided and failing (its decision is the certificate)."""
-        bad = VERDICTS[self.mode][1]
+        """Some piece decided and failing (its decision is the certificate); for the
+        ``max_varpi`` question, a piece with ``max_varpi = -1`` (fails with no loss at all)."""
         if self.varpi is None:
-            return any(p.verdict is not None and p.max_varpi != "unbounded" for p in self.pieces)
-        return any(p.verdict == bad for p in self.pieces)
+            return any(p.verdict is not None and p.max_varpi == -1 for p in self.pieces)
+        return any(p.verdict == VERDICTS[self.mode][1] for p in self.pieces)
+
+    def exit_code(self) -> int:
+        """``dosbench decide``'s: 1 some piece fails, else 3 some piece undecided, else 0."""
+        return 1 if self.fails_somewhere else (3 if self.undecided else 0)
 
     def regions(self) -> list:
         """Maximal runs of consecutive decided pieces with the same answer, as :class:`Region`."""
@@ -531,3 +527,68 @@ def _point(family, mode, varpi, v, name, max_states) -> Piece:
                  + ", so the property fails at some conjugate of this value, not necessarily at this "
                  "real one" + ("" if varpi is not None else f" (max_varpi here is at least {best})"),
                  d, A, M)
+
+
+# ----------------------------------------------------------------------------- the document
+
+def asymptotic_family_document(result: AsymptoticFamilyDecision, *, seconds: float | None = None) -> dict:
+    """The JSON document of ``dosbench decide FAMILY --mode detectability|stabilizability --json``.
+
+    Kind ``asymptotic_family`` (schema ``decide-family-asymptotic``): the family, ``pieces`` in
+    ascending order (``kind`` interval or point, ``lo``/``hi`` real algebraic numbers in the family
+    documents' form or null for an unbounded end, the ``sample`` where it was decided, ``verdict``
+    (null: not decided), ``max_varpi``, ``reason``, ``certificate`` the ``dosbench decide --mode
+    MODE --json`` document of the plant decided), ``regions`` (runs of pieces with one answer),
+    ``boundary`` and ``poles``.
+
+    Examples
+    --------
+    >>> from verify.systems.parametric import ParametricSystem
+    >>> fam = ParametricSystem("scalar", ("p",), [["p"]], [["0"]])
+    >>> doc = asymptotic_family_document(decide_asymptotic_family(fam, 1, "detectability"))
+    >>> doc["kind"], [(r["lo"] and r["lo"]["value"], r["verdict"]) for r in doc["regions"]]
+    ('asymptotic_family', [(None, 'not_detectable'), ('-1', 'detectable'), ('1', 'not_detectable')])
+    >>> doc["pieces"][2]["sample"]["value"], doc["pieces"][2]["certificate"]["kind"]
+    ('-1/2', 'actuation')
+    """
+    from verify.family.documents import _actuation_certificate, _box, _point_json
+    from verify.symbolic.points import point_text
+
+    fam = result.family
+    name = fam.parameter_names[0]
+
+    def value(v):
+        return None if v is None else _point_json(name, v)
+
+    def piece(p: Piece) -> dict:
+        cert = None
+        if p.verdict is not None:
+            cert = _actuation_certificate(p.decision, p.max_varpi, p.A, p.M,
+                                          f"{fam.name} at {point_text({name: p.sample})}", result.varpi)
+        return {"kind": p.kind, "lo": value(p.lo), "hi": value(p.hi), "sample": value(p.sample),
+                "verdict": p.verdict, "max_varpi": p.max_varpi, "reason": p.reason, "certificate": cert}
+
+    return {
+        "kind": "asymptotic_family",
+        "system": fam.name,
+        "parameters": [name],
+        "box": _box(fam),
+        "n": fam.n,
+        "mode": result.mode,
+        "varpi": result.varpi,
+        "degree": result.degree,
+        "A": fam.A.to_strings(),
+        "B": None if fam.B is None else fam.B.to_strings(),
+        "C": fam.C.to_strings(),
+        "pieces": [piece(p) for p in result.pieces],
+        "regions": [{"lo": value(r.lo), "lo_closed": r.lo_closed, "hi": value(r.hi),
+                     "hi_closed": r.hi_closed, "verdict": r.verdict, "max_varpi": r.max_varpi,
+                     "text": r.text(name)} for r in result.regions()],
+        "boundary": [value(v) for v in result.boundary],
+        "poles": [value(v) for v in result.poles],
+        "undecided": len(result.undecided),
+        "holds": result.exit_code() == 0,
+        "statistics": dict(result.statistics),
+        "reason": result.reason,
+        "seconds": seconds,
+    }

@@ -13,6 +13,11 @@ the exit code; 2 bad input; 3 ``--timeout`` (default 60 s) or ``--max-states`` (
 *each* exact decision at a point) exhausted, with ``--json`` the partial results
 (``{"error", "budget_exhausted": true, "stage", "generic", "exceptional_points", ...}``).
 ``structure FAMILY`` exits 0 (a description, no claim), 2 or 3.
+
+``decide FAMILY --mode detectability|stabilizability`` (one parameter) answers with a partition
+of the box (:mod:`verify.family.asymptotic`): exit 0 when every piece holds, 1 when some piece
+fails (its certificate is in the document), 3 when none fails but some boundary value is not
+decided (or a budget ran out), 2 bad input.
 """
 
 from __future__ import annotations
@@ -148,6 +153,8 @@ def run_family_decide(args) -> int:
     degree = _degree(args)
     if args.mode in ("reachability", "controllability"):
         return _run_actuation_family(args, varpi, degree, max_states, timeout)
+    if args.mode in ("detectability", "stabilizability"):
+        return _run_asymptotic_family(args, varpi, degree, max_states, timeout)
     bar = ProgressBar("dosbench decide (family candidates)", progress_enabled(args.progress))
     partial: dict = {"stage": "reading the system"}
     start = time.perf_counter()
@@ -224,6 +231,45 @@ def _run_actuation_family(args, varpi, degree, max_states, timeout) -> int:
     if varpi is None:
         return 1 if g["max_varpi"] == -1 else 0
     return 0 if g["verdict"] == VERDICTS[args.mode][0] else 1
+
+
+def _describe_asymptotic(doc: dict) -> str:
+    name, mode = doc["parameters"][0], doc["mode"]
+    what = "every piece's max_varpi" if doc["varpi"] is None else f"varpi = {doc['varpi']}"
+    lines = [f"{doc['system']} (parameter: {name}): family, n = {doc['n']}, mode {mode}, {what}: "
+             f"{len(doc['pieces'])} pieces ({len(doc['boundary'])} boundary values"
+             + (f", {len(doc['poles'])} pole(s) excluded" if doc["poles"] else "") + ")"]
+    for r in doc["regions"]:
+        if r["verdict"] is None:
+            answer = "NOT DECIDED"
+        else:
+            answer = r["verdict"].replace("_", " ")
+            answer = f"{answer} (max_varpi = {r['max_varpi']})" if doc["varpi"] is None else answer
+        lines.append(f"  {r['text']}: {answer}")
+    for p in doc["pieces"]:
+        if p["verdict"] is None:
+            lines.append(f"  not decided at {_value_line(name, p['lo'])}: {p['reason']}")
+    if doc["undecided"]:
+        lines.append(f"  {doc['undecided']} boundary value(s) not decided (exit 3 unless a piece fails)")
+    lines.append(f"  reason: {doc['reason']}")
+    return "\n".join(lines)
+
+
+def _run_asymptotic_family(args, varpi, degree, max_states, timeout) -> int:
+    """``decide FAMILY --mode detectability|stabilizability``: a partition of the box."""
+    from dosbench.cli.commands._common import emit_document
+    from verify.family.asymptotic import asymptotic_family_document, decide_asymptotic_family
+    from verify.runtime.budget import time_limit
+
+    partial: dict = {"stage": "reading the system"}
+    start = time.perf_counter()
+    with time_limit(timeout, what="decide (family)", stats=lambda: dict(partial)):
+        family = _load(args)
+        partial["stage"] = "partition of the box"
+        result = decide_asymptotic_family(family, varpi, args.mode, degree, max_states=max_states)
+        doc = asymptotic_family_document(result, seconds=round(time.perf_counter() - start, 6))
+    emit_document(args, doc, _describe_asymptotic)
+    return result.exit_code()
 
 
 def _describe_threshold(doc: dict) -> str:

@@ -38,6 +38,9 @@ certificate, also under --duration, --nu-d-threshold and --automaton (not stabil
 
 A parametric system without --at is a family: the generic answer and every exceptional value
 of degree <= --degree D (default 2), also of reachability, controllability and --nu-d-threshold.
+Detectability and stabilizability of a one-parameter family: the parameter range split into
+intervals and points, each with its verdict; exit 0 every part holds, 1 some part fails, 3 none
+fails but some boundary value could not be decided exactly.
 """
 
 from __future__ import annotations
@@ -86,8 +89,9 @@ def add_arguments(parser) -> None:
                              "losses; reachability, controllability (to zero) or stabilizability "
                              "of (A, B) under lost control packets (the system needs B); "
                              "detectability of (C, A); --automaton with every mode but "
-                             "stabilizability; a family without --at: all modes but "
-                             "detectability and stabilizability")
+                             "stabilizability; a family without --at: every mode (detectability "
+                             "and stabilizability of a one-parameter family: the parameter range "
+                             "split into intervals and points, each with its verdict)")
     parser.add_argument("--max-states", "--budget", dest="max_states", metavar="STATES",
                         default=str(DEFAULT_MAX_STATES),
                         help=f"search states of the whole run, max_varpi binary search included "
@@ -124,9 +128,10 @@ def _describe(doc: dict, max_run: bool = False) -> str:
 def run(args) -> int:
     if args.mode in ACTUATION_MODES:
         if is_family(args):
-            if args.mode not in ("reachability", "controllability"):
-                raise InputError(f"mode {args.mode} of a family is not decided (its answer can change "
-                                 f"on whole intervals of the parameter): decide one point with --at")
+            if args.mode not in ("reachability", "controllability") and args.varpi is None \
+                    and not args.max_varpi:
+                raise InputError(f"mode {args.mode} of a family is decided with --varpi or --max-varpi "
+                                 "(for --duration, --nu-d-threshold or --automaton give --at)")
             if args.nu_d_threshold and args.frequency is None:
                 from dosbench.cli.commands._family import run_family_threshold
 
