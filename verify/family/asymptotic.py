@@ -19,8 +19,14 @@ unity of an order that Theorem C did not search (the caveat of
 ``I``, decided by :func:`verify.actuation.decide.decide_actuation_with_max_varpi`.  Rational
 points of ``Z`` are decided at the point; at an irrational point ``α`` the rational
 realization (restriction of scalars) is the direct sum, over ``C``, of the plants at the
-conjugates of ``α``, so if it holds the property holds at ``α``; if it fails the verdict at
-``α`` is not decided (``None``).
+conjugates of ``α``, so if it holds the property holds at ``α``; if it fails, and an adjacent
+interval fails, the property fails at ``α`` by the Lemma; else the verdict at ``α`` is not
+decided (``None``).
+
+**Lemma (failure is closed).**  For a fixed ϖ the set of parameter values (off the poles) where
+``(C, A)`` is not detectable, or ``(A, B)`` not stabilizable, is closed: take the limit of the
+hidden unit vectors of the unstable spectral subspace and of the admissible patterns (a compact
+shift-invariant set), as in the proof of Theorem 4 of the actuation page.
 
 The proof: :doc:`/explanation/families` (section "Detectability and stabilizability of a
 family").
@@ -90,7 +96,11 @@ class Piece:
     reason : str
     decision : verify.actuation.decide.ActuationDecision or None
     A, M : flint.fmpq_mat or None
-        The plant decided (``M`` is ``C`` for detectability, ``B`` for stabilizability).
+        The plant decided (``M`` is ``C`` for detectability, ``B`` for stabilizability); at an
+        irrational point its rational realization.  ``decision`` is None for a point decided
+        by closedness (Lemma of the module), with no certificate of its own.
+    lower : int or str or None
+        At an irrational point, the realization's ``max_varpi`` (a lower bound).
     """
 
     kind: str
@@ -103,6 +113,7 @@ class Piece:
     decision: Any = None
     A: Any = None
     M: Any = None
+    lower: Any = None
 
     def text(self, name: str) -> str:
         """The piece as an inequality in ``name`` (``-1 < p < 1``, ``p = 2``, ``p < -1``)."""
@@ -486,6 +497,7 @@ def _partition(family, pair, mode, varpi, degree, max_states, param) -> Asymptot
             pieces.append(_interval(family, mode, varpi, v, nxt, name, max_states))
     if not cuts:
         pieces.append(_interval(family, mode, varpi, None, None, name, max_states))
+    pieces = _closed(pieces, mode, varpi)
     stats = dict(stats, candidate_values=n_candidates, circle_polynomials=len(circle),
                  circle_values=n_circle, boundary_values=len(z), poles=len(pole_values),
                  pieces=len(pieces), undecided=sum(p.verdict is None for p in pieces))
@@ -526,7 +538,37 @@ def _point(family, mode, varpi, v, name, max_states) -> Piece:
                  + (f"is {d.verdict}" if varpi is not None else f"has max_varpi {best}")
                  + ", so the property fails at some conjugate of this value, not necessarily at this "
                  "real one" + ("" if varpi is not None else f" (max_varpi here is at least {best})"),
-                 d, A, M)
+                 d, A, M, lower=best)
+
+
+def _order(x: Any) -> float:
+    return float("inf") if x == "unbounded" else float(x)
+
+
+def _closed(pieces: list, mode: str, varpi: int | None) -> list:
+    """Undecided points next to a failing interval fail too (the Lemma: failure is closed)."""
+    bad = VERDICTS[mode][1]
+    out = list(pieces)
+    for i, p in enumerate(pieces):
+        if p.verdict is not None:
+            continue
+        near = [q for q in (pieces[i - 1] if i else None, pieces[i + 1] if i + 1 < len(pieces) else None)
+                if q is not None and q.kind == "interval" and q.verdict is not None]
+        if varpi is not None:
+            if any(q.verdict == bad for q in near):
+                out[i] = Piece("point", p.lo, p.hi, p.sample, bad, None,
+                               "fails on an adjacent interval, and the set of parameter values where it "
+                               "fails is closed (Lemma of the partition)", None, None, None, p.lower)
+            continue
+        if not near:
+            continue
+        m = min((q.max_varpi for q in near), key=_order)
+        if p.lower is not None and _order(p.lower) == _order(m):
+            out[i] = Piece("point", p.lo, p.hi, p.sample, bad, m,
+                           f"max_varpi = {m}: at least {m} (the rational realization) and at most the "
+                           "adjacent interval's (the set where the property fails under a given varpi "
+                           "is closed)", None, None, None, p.lower)
+    return out
 
 
 # ----------------------------------------------------------------------------- the document
@@ -562,7 +604,7 @@ def asymptotic_family_document(result: AsymptoticFamilyDecision, *, seconds: flo
 
     def piece(p: Piece) -> dict:
         cert = None
-        if p.verdict is not None:
+        if p.verdict is not None and p.decision is not None:
             cert = _actuation_certificate(p.decision, p.max_varpi, p.A, p.M,
                                           f"{fam.name} at {point_text({name: p.sample})}", result.varpi)
         return {"kind": p.kind, "lo": value(p.lo), "hi": value(p.hi), "sample": value(p.sample),

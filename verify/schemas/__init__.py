@@ -38,6 +38,8 @@ name                   document
 ``budget``             any ``--json`` on exit 3: ``{"error", "budget_exhausted": true, ...}``
 =====================  ================================================================
 
+And ``decide-family-asymptotic`` (``dosbench decide FAMILY --mode
+detectability|stabilizability --json``: the parameter's range split into intervals and points).
 Two more: ``decide-actuation-duration`` (``dosbench decide --mode detectability|stabilizability
 --duration ... | --nu-d-threshold --json``) and ``decide-actuation-automaton`` (``dosbench decide
 --mode detectability --automaton FILE --json``).
@@ -91,6 +93,7 @@ SCHEMAS: dict[str, str] = {
     "decide-family": "decide-family.json",
     "decide-family-actuation": "decide-family-actuation.json",
     "decide-family-threshold": "decide-family-threshold.json",
+    "decide-family-asymptotic": "decide-family-asymptotic.json",
     "decide-duration": "decide-duration.json",
     "decide-threshold": "decide-threshold.json",
     "decide-automaton": "decide-automaton.json",

@@ -16,8 +16,8 @@ from verify.runtime.io import parse_json
 from verify.schemas import SCHEMAS, load_schema, schema_errors, validate
 
 NAMES = ("decide-actuation", "decide-dual", "decide-actuation-duration", "decide-actuation-automaton",
-         "decide-family-actuation", "decide-family-threshold", "reach-time", "obsv", "structure",
-         "structure-family",
+         "decide-family-actuation", "decide-family-threshold", "decide-family-asymptotic", "reach-time",
+         "obsv", "structure", "structure-family",
          "certify", "thresholds", "simulate", "check", "systems", "system", "vandermonde", "jsr",
          "budget", "stability", "stability-frontier")
 
@@ -66,6 +66,11 @@ def documents(tmp_path_factory) -> dict[str, list[dict]]:
                   "--json", code=0),
             _json("decide", "oscillator_k", "--nu-d-threshold", "--mode", "controllability", "--degree", "1",
                   "--json", code=0)],
+        "decide-family-asymptotic": [
+            _json("decide", "oscillator_k", "--mode", "detectability", "--varpi", "1", "--degree", "1", "--json",
+                  code=1),
+            _json("decide", "oscillator_k", "--mode", "stabilizability", "--max-varpi", "--degree", "2",
+                  "--json", code=3)],
         "decide-dual": [
             _json("decide", "circulant4", "--mode", "reachability", "--duration", "2,1/5", "--json", code=0),
             _json("decide", "circulant4", "--mode", "controllability", "--nu-d-threshold", "--json", code=0)],
