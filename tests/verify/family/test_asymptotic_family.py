@@ -236,3 +236,11 @@ def test_document_round_trip():
     json.dumps(doc)
     assert [(r["text"], r["max_varpi"]) for r in doc["regions"]] == \
         [("-3 <= k <= -1", 0), ("-1 < k < 1", "unbounded"), ("1 <= k <= 3", 0)]
+
+
+def test_certify_says_it_does_not_check_this_kind(capsys, tmp_path):
+    path = tmp_path / "a.json"
+    path.write_text(json.dumps(asymptotic_family_document(_decided(SCALAR, 1, "detectability"))))
+    assert main(["certify", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "does not check documents of kind asymptotic_family" in err and len(err.splitlines()) == 1
