@@ -63,7 +63,7 @@ def test_a_system_without_B_is_bad_input(tmp_path):
 @pytest.mark.parametrize("argv, message", [
     (("decide", "circulant4", "--mode", "stabilizability", "--automaton", "a.json"),
      "not decided under --automaton"),
-    (("decide", "oscillator_k", "--mode", "detectability", "--varpi", "1"), "decide one point with --at"),
+    (("decide", "oscillator_k", "--mode", "detectability", "--automaton", "a.json"), "give --at"),
     (("worst-time", "circulant4", "--mode", "detectability", "--varpi", "1"), "no worst-case time"),
     (("worst-time", "circulant4", "--mode", "reachability", "--varpi", "1", "--horizon", "3"),
      "not used"),

@@ -198,8 +198,9 @@ def decide_actuation_family(family: ParametricSystem, varpi: int | None = None,
     """
     if mode not in FAMILY_ACTUATION_MODES:
         if mode in ("detectability", "stabilizability"):
-            raise InputError(f"mode {mode} of a family is not decided (its answer can change on whole "
-                             f"intervals of the parameter): decide a point with --at")
+            raise InputError(f"mode {mode} of a family has no generic answer (it can change on whole "
+                             "intervals of the parameter): decide_asymptotic_family of "
+                             "verify.family.asymptotic splits the box into pieces")
         raise InputError(f"mode must be one of {', '.join(FAMILY_ACTUATION_MODES)}, got {mode!r}")
     degree = _validate_degree(degree)
     dual_family = transposed_family(family)

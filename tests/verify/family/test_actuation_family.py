@@ -153,7 +153,7 @@ def test_bad_input():
         transposed_family(no_b)
     fam = _family([["k", "1"], ["0", "1"]], [["0"], ["1"]])
     for mode in ("detectability", "stabilizability"):
-        with pytest.raises(InputError, match="decide a point with --at"):
+        with pytest.raises(InputError, match="decide_asymptotic_family"):
             decide_actuation_family(fam, 1, mode)
     with pytest.raises(InputError, match="mode must be one of"):
         decide_actuation_family(fam, 1, "observability")
@@ -177,8 +177,8 @@ def test_cli(capsys, tmp_path):
     path = tmp_path / "nob.toml"
     path.write_text('name = "nob"\nparameters = ["k"]\nA = [["k"]]\nC = [["1"]]\n', encoding="utf-8")
     for argv, message in (((str(path), "--mode", "controllability", "--varpi", "1"), "no input matrix B"),
-                          (("oscillator_k", "--mode", "detectability", "--varpi", "1"), "--at"),
-                          (("oscillator_k", "--mode", "stabilizability", "--max-varpi"), "--at"),
+                          (("oscillator_k", "--mode", "detectability", "--duration", "1,1/2"), "--at"),
+                          (("oscillator_k", "--mode", "stabilizability", "--nu-d-threshold"), "--at"),
                           (("oscillator_k", "--mode", "reachability", "--duration", "1,1/2"), "--at")):
         code, out, err = _cli(capsys, "decide", *argv)
         assert code == 2 and out == "" and message in err and len(err.strip().splitlines()) == 1
