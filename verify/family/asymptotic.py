@@ -523,8 +523,17 @@ def _interval(family, mode, varpi, a, b, name, max_states) -> Piece:
                  d, A, M)
 
 
+#: Irrational boundary values of larger degree are not decided through their rational
+#: realization (dimension ``n * degree``): only by closedness (Lemma), else listed undecided.
+MAX_REALIZED_DEGREE = 8
+
+
 def _point(family, mode, varpi, v, name, max_states) -> Piece:
     checkpoint({"stage": "deciding the boundary values"})
+    if v.degree > MAX_REALIZED_DEGREE:
+        return Piece("point", v, v, v, None, None,
+                     f"not decided: degree {v.degree} > {MAX_REALIZED_DEGREE}, the rational realization "
+                     f"(dimension {family.n * v.degree}) is not tried")
     d, best, A, M = _decide_at(family, mode, varpi, {name: v}, max_states)
     if v.is_rational:
         return Piece("point", v, v, v, d.verdict, best, "decided at the point", d, A, M)
