@@ -24,10 +24,10 @@ from verify.certify.automaton import check_automaton_document
 from verify.certify.duration import check_duration_document
 from verify.certify.family import (check_actuation_family_document, check_family_document,
                                     check_threshold_family_document)
+from verify.certify.family_asymptotic import check_asymptotic_family_document
 from verify.certify.jsr import check_jsr_document
 from verify.certify.point import check_point_document
 from verify.certify.stability import check_stability_document
-from verify.runtime.errors import InputError
 
 __all__ = ["check_document"]
 
@@ -47,7 +47,8 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
     ``"actuation_automaton"`` (:func:`verify.certify.actuation.check_actuation_automaton_document`),
     ``"actuation_family"`` (:func:`verify.certify.family.check_actuation_family_document`),
     ``"nu_d_threshold_family"`` (:func:`verify.certify.family.check_threshold_family_document`),
-    ``"asymptotic_family"`` (not checked yet: :class:`~verify.runtime.errors.InputError`),
+    ``"asymptotic_family"``
+    (:func:`verify.certify.family_asymptotic.check_asymptotic_family_document`),
     ``"automaton"``
     (:func:`verify.certify.automaton.check_automaton_document`), ``"duration"`` or
     ``"nu_d_threshold"`` (:func:`verify.certify.duration.check_duration_document`), the key
@@ -78,8 +79,7 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
     if isinstance(doc, dict) and doc.get("kind") == "nu_d_threshold_family":
         return check_threshold_family_document(doc, notes=notes)
     if isinstance(doc, dict) and doc.get("kind") == "asymptotic_family":
-        raise InputError("certify does not check documents of kind asymptotic_family (detectability or "
-                         "stabilizability of a family) yet: certify each piece's certificate on its own")
+        return check_asymptotic_family_document(doc, notes=notes, check_max_varpi=check_max_varpi)
     if isinstance(doc, dict) and "parameters" in doc:
         return check_family_document(doc, notes=notes, check_max_varpi=check_max_varpi)
     return check_point_document(doc, check_max_varpi=check_max_varpi, notes=notes)

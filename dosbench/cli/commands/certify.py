@@ -151,6 +151,13 @@ def run(args) -> int:
               + f" of degree <= {doc['degree']}; {shown})")
         for note in notes:
             print(f"  note: {note}")
+    elif valid and doc.get("kind") == "asymptotic_family":
+        decided = len(doc["pieces"]) - doc["undecided"]
+        print(f"{args.document}: partition claims verified ({doc.get('system')}, mode {doc['mode']}, "
+              f"{'max_varpi' if doc['varpi'] is None else 'varpi = ' + str(doc['varpi'])}: the verdict of "
+              f"{decided} of {len(doc['pieces'])} pieces at its sample; {doc['undecided']} undecided)")
+        for note in notes:
+            print(f"  note: {note}")
     elif valid and doc.get("kind") == "jsr":
         print(f"{args.document}: jsr claims verified ({doc['name']}: {doc['lower']} <= CJSR <= "
               f"{doc['upper']}, {doc['verdict']}; {doc['certificate']['upper']['kind']} certificate)")

@@ -36,6 +36,8 @@ TURNING = _family([["k/2", "-1/2"], ["1/2", "k/2"]], [["1", "0"]], [["1"], ["0"]
 TURNING0 = _family([["k/2", "-1/2"], ["1/2", "k/2"]], [["0", "0"]], [["0"], ["0"]], name="turning0")
 #: a pole at k = 2, eigenvalues 1/(k - 2) and 1/2
 POLE = _family([["1/(k - 2)", "1"], ["0", "1/2"]], [["0", "1"]], [["1"], ["1"]], box=(-4, 6), name="pole")
+#: eigenvalues k - 1 and k^2 - 2: at sqrt 2 stable, at its conjugate -sqrt 2 not
+DIAG = _family([["k - 1", "0"], ["0", "k^2 - 2"]], [["0", "0"]], box=("11/10", "3/2"), name="diag")
 #: n = 3, a block that is observable and one that is not
 THREE = _family([["k", "1", "0"], ["0", "1/3", "0"], ["0", "0", "k - 1"]], [["0", "1", "0"]],
                 [["0"], ["1"], ["0"]], box=(-4, 4), name="three")
@@ -238,9 +240,44 @@ def test_document_round_trip():
         [("-3 <= k <= -1", 0), ("-1 < k < 1", "unbounded"), ("1 <= k <= 3", 0)]
 
 
-def test_certify_says_it_does_not_check_this_kind(capsys, tmp_path):
+def test_certify_checks_every_piece_and_rejects_forgeries(capsys, tmp_path):
+    import copy
+
+    from verify.certify.documents import check_document
+
+    doc = asymptotic_family_document(_decided(DIAG, 0, "detectability"))
+    notes: list = []
+    assert check_document(doc, notes=notes) == [] and any("not recomputed" in n for n in notes)
     path = tmp_path / "a.json"
-    path.write_text(json.dumps(asymptotic_family_document(_decided(SCALAR, 1, "detectability"))))
-    assert main(["certify", str(path)]) == 2
-    err = capsys.readouterr().err.strip()
-    assert "does not check documents of kind asymptotic_family" in err and len(err.splitlines()) == 1
+    path.write_text(json.dumps(doc))
+    assert main(["certify", str(path)]) == 0
+    assert "partition claims verified" in capsys.readouterr().out
+    forged = []
+    d = copy.deepcopy(doc)                          # an interval's verdict turned
+    i = next(j for j, p in enumerate(d["pieces"]) if p["verdict"] == "detectable" and p["kind"] == "interval")
+    d["pieces"][i]["verdict"] = "not_detectable"
+    forged.append(d)
+    d = copy.deepcopy(doc)                          # a boundary point dropped
+    del d["pieces"][i + 1]
+    d["pieces"][i]["hi"] = d["pieces"][i + 1]["lo"]
+    forged.append(d)
+    d = copy.deepcopy(doc)                          # an undecided point claimed detectable
+    j = next(j for j, p in enumerate(d["pieces"]) if p["verdict"] is None)
+    d["pieces"][j]["verdict"] = "detectable"
+    forged.append(d)
+    d = copy.deepcopy(doc)                          # a sample outside its interval
+    d["pieces"][i]["sample"] = d["pieces"][0]["sample"]
+    forged.append(d)
+    d = copy.deepcopy(doc)                          # holds claimed
+    d["holds"] = True
+    forged.append(d)
+    pole = asymptotic_family_document(_decided(POLE, 1, "stabilizability"))
+    assert check_document(pole, notes=[]) == []
+    d = copy.deepcopy(pole)                         # two intervals meeting where no pole is listed
+    d["poles"] = []
+    forged.append(d)
+    d = copy.deepcopy(pole)                         # a certificate of another plant
+    d["pieces"][1]["certificate"] = copy.deepcopy(d["pieces"][3]["certificate"])
+    forged.append(d)
+    for d in forged:
+        assert check_document(d, notes=[]) != []
