@@ -22,9 +22,8 @@ from verify.certify.actuation import (check_actuation_automaton_document, check_
                                       check_worst_time_document)
 from verify.certify.automaton import check_automaton_document
 from verify.certify.duration import check_duration_document
-from verify.certify.family import (check_actuation_family_document, check_family_document,
-                                    check_threshold_family_document)
-from verify.certify.family_asymptotic import check_asymptotic_family_document
+from verify.certify.family import (check_actuation_family_document, check_asymptotic_family_document,
+                                    check_family_document, check_threshold_family_document)
 from verify.certify.jsr import check_jsr_document
 from verify.certify.point import check_point_document
 from verify.certify.stability import check_stability_document
@@ -48,7 +47,7 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
     ``"actuation_family"`` (:func:`verify.certify.family.check_actuation_family_document`),
     ``"nu_d_threshold_family"`` (:func:`verify.certify.family.check_threshold_family_document`),
     ``"asymptotic_family"``
-    (:func:`verify.certify.family_asymptotic.check_asymptotic_family_document`),
+    (:func:`verify.certify.family.check_asymptotic_family_document`),
     ``"automaton"``
     (:func:`verify.certify.automaton.check_automaton_document`), ``"duration"`` or
     ``"nu_d_threshold"`` (:func:`verify.certify.duration.check_duration_document`), the key

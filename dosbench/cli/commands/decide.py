@@ -37,10 +37,7 @@ duration bound (assump:duration), decided exactly: exit 0 observable (or the thr
 certificate, also under --duration, --nu-d-threshold and --automaton (not stabilizability).
 
 A parametric system without --at is a family: the generic answer and every exceptional value
-of degree <= --degree D (default 2), also of reachability, controllability and --nu-d-threshold.
-Detectability and stabilizability of a one-parameter family: the parameter range split into
-intervals and points, each with its verdict; exit 0 every part holds, 1 some part fails, 3 none
-fails but some boundary value could not be decided exactly.
+(degree <= --degree D); detectability, stabilizability: the range in pieces, each with a verdict.
 """
 
 from __future__ import annotations
@@ -91,7 +88,8 @@ def add_arguments(parser) -> None:
                              "detectability of (C, A); --automaton with every mode but "
                              "stabilizability; a family without --at: every mode (detectability "
                              "and stabilizability of a one-parameter family: the parameter range "
-                             "split into intervals and points, each with its verdict)")
+                             "split into intervals and points, each with its verdict; exit 1 if "
+                             "one fails, 3 if none fails but a boundary value is not decided)")
     parser.add_argument("--max-states", "--budget", dest="max_states", metavar="STATES",
                         default=str(DEFAULT_MAX_STATES),
                         help=f"search states of the whole run, max_varpi binary search included "
