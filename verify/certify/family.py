@@ -842,7 +842,8 @@ def check_asymptotic_family_document(doc: dict, *, notes: list[str] | None = Non
     certificate passes :func:`verify.certify.actuation.check_actuation_document`, is the
     family's plant (or rational realization) at the sample, answers the document's question
     and carries the piece's answer (at an irrational point: a realization that holds); a point
-    decided by closedness (no certificate) fails next to a failing interval; ``undecided`` and
+    decided by closedness (no certificate) fails next to a failing interval, one that holds
+    with no certificate has ``A`` Schur stable there (recomputed in ``Q(α)``); ``undecided`` and
     ``holds``.  **Not** checked, said in ``notes``: that the boundary values are all of them (so
     that the verdict is constant on each interval, the partition theorem of the families page).
 
@@ -925,6 +926,10 @@ def check_asymptotic_family_document(doc: dict, *, notes: list[str] | None = Non
                 problems.append(f"{where}: no verdict but a certificate")
             continue
         cert = p["certificate"]
+        if cert is None and p["kind"] == "point" and p["verdict"] == good:     # A(alpha) Schur stable
+            if p["max_varpi"] != "unbounded" or not _schur_at_point(family, lo):
+                problems.append(f"{where}: holds without a certificate, but A is not Schur stable there")
+            continue
         if cert is None:                          # closedness: a point next to a failing interval
             near = [pieces[j] for j in (i - 2, i) if 0 <= j < len(pieces) and pieces[j]["kind"] == "interval"]
             ok = p["kind"] == "point" and p["verdict"] == bad and any(
@@ -969,3 +974,41 @@ def _pole_tests(family) -> list[Any]:
     for f in family.denominators():
         out.append(lambda x, f=f: f(flint.fmpq(x.numerator, x.denominator)))
     return out
+
+
+def _schur_at_point(family, alpha) -> bool:
+    """``A(α)`` Schur stable, recomputed: the entries as elements of ``Q(α)``, the characteristic
+    polynomial by Faddeev-LeVerrier there, the recursion of
+    :func:`verify.exact.schur.is_schur_stable_at`."""
+    import flint
+
+    from verify.exact.algebraic import inverse_mod
+    from verify.exact.schur import is_schur_stable_at
+
+    mu = flint.fmpq_poly(alpha.minimal_polynomial)
+
+    def value(f) -> flint.fmpq_poly:
+        coeffs: dict[int, Any] = {}
+        for monom, c in f.to_dict().items():
+            coeffs[int(monom[0]) if monom else 0] = c
+        top = max(coeffs, default=0)
+        return flint.fmpq_poly([coeffs.get(i, 0) for i in range(top + 1)]) % mu
+
+    A = family.A
+    n = A.nrows()
+    M = [[(value(e.numerator) * inverse_mod(value(e.denominator), mu)) % mu
+          for e in A.entries[i * n:(i + 1) * n]] for i in range(n)]
+
+    def mul(X, Y):
+        return [[sum((X[i][k] * Y[k][j] for k in range(n)), flint.fmpq_poly([])) % mu for j in range(n)]
+                for i in range(n)]
+
+    coeffs = [flint.fmpq_poly([1])]              # c_n = 1, then c_{n-1}, ..., c_0
+    Mk = [[flint.fmpq_poly([0])] * n for _ in range(n)]
+    for k in range(1, n + 1):                    # Faddeev-LeVerrier: M_k = A M_{k-1} + c_{n-k+1} I
+        Mk = [[Mk[i][j] + (coeffs[-1] if i == j else 0) for j in range(n)] for i in range(n)]
+        AM = mul(M, Mk)
+        trace = sum((AM[i][i] for i in range(n)), flint.fmpq_poly([]))
+        coeffs.append((-trace / k) % mu)
+        Mk = AM
+    return is_schur_stable_at(coeffs[::-1], alpha)

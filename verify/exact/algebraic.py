@@ -247,6 +247,29 @@ class RealAlgebraic:
         v = self.minimal_polynomial(_q(x))
         return (v > 0) - (v < 0)
 
+    def sign_of(self, g: Any) -> int:
+        """The sign of ``g(α)`` for a rational polynomial ``g`` (exact: ``g(α) = 0`` iff the
+        minimal polynomial divides ``g``; else the interval is narrowed until ``g`` has no root
+        in it, and ``g`` is evaluated at one end).
+
+        >>> import flint
+        >>> r2 = RealAlgebraic.from_interval(flint.fmpz_poly([-2, 0, 1]), 1, 2)
+        >>> r2.sign_of(flint.fmpq_poly([-99, 70])), r2.sign_of(flint.fmpq_poly([-2, 0, 1]))  # 70 sqrt2 < 99
+        (-1, 0)
+        """
+        g = flint.fmpq_poly(g) % flint.fmpq_poly(self.minimal_polynomial)
+        if g.is_zero():
+            return 0
+        if self.is_rational or g.degree() == 0:
+            v = g(_q(self.lo))
+            return (v > 0) - (v < 0)
+        gz = _primitive(g)
+        r = self
+        while root_count(gz, r.lo, r.hi):
+            r = r.refined((r.hi - r.lo) / 4)
+        v = g(_q(r.lo))
+        return (v > 0) - (v < 0)
+
     def refined(self, width: Any) -> "RealAlgebraic":
         """The same number with an isolating interval of width ``<= width`` (bisection, exact)."""
         width = parse_rational(width)

@@ -40,11 +40,13 @@ I. Schur (1917), A. Cohn (1922); the Jury table is the same recursion.
 
 from __future__ import annotations
 
+from typing import Any
+
 import flint
 
 from verify.runtime.errors import InputError
 
-__all__ = ["is_schur_stable", "is_schur_matrix"]
+__all__ = ["is_schur_stable", "is_schur_stable_at", "is_schur_matrix"]
 
 
 def is_schur_stable(p: flint.fmpq_poly | flint.fmpz_poly) -> bool:
@@ -73,6 +75,36 @@ def is_schur_stable(p: flint.fmpq_poly | flint.fmpz_poly) -> bool:
         rev = coeffs[::-1]
         q = [ad * c - a0 * r for c, r in zip(coeffs, rev)]
         coeffs = q[1:]          # q[0] = ad a0 - a0 ad = 0: divide by z
+    return True
+
+
+def is_schur_stable_at(coeffs: list, alpha: Any) -> bool:
+    """True iff every root of ``Σ c_i(α) z^i`` has modulus ``< 1``, the ``c_i`` rational
+    polynomials evaluated at the real algebraic number ``alpha`` (a
+    :class:`~verify.exact.algebraic.RealAlgebraic`): the recursion of :func:`is_schur_stable` in
+    ``Q(α)``, each comparison an exact sign (:meth:`~verify.exact.algebraic.RealAlgebraic.sign_of`).
+
+    Examples
+    --------
+    >>> import flint
+    >>> from verify.exact.algebraic import real_roots
+    >>> r2 = real_roots(flint.fmpz_poly([-2, 0, 1]))[1]
+    >>> x = flint.fmpq_poly([0, 1])
+    >>> is_schur_stable_at([x - 1, 1], r2), is_schur_stable_at([-x, 1], r2)   # z + 1 - sqrt2, z - sqrt2
+    (True, False)
+    """
+    mu = flint.fmpq_poly(alpha.minimal_polynomial)
+    cs = [flint.fmpq_poly(c) % mu for c in coeffs]
+    while cs and cs[-1].is_zero():
+        cs.pop()
+    if not cs:
+        raise InputError("is_schur_stable_at: the zero polynomial has every number as a root")
+    while len(cs) > 1:
+        a0, ad = cs[0], cs[-1]
+        if alpha.sign_of(ad * ad - a0 * a0) <= 0:
+            return False
+        rev = cs[::-1]
+        cs = [(ad * c - a0 * r) % mu for c, r in zip(cs, rev)][1:]
     return True
 
 

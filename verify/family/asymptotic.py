@@ -19,7 +19,8 @@ unity of an order that Theorem C did not search (the caveat of
 ``I``, decided by :func:`verify.actuation.decide.decide_actuation_with_max_varpi`.  Rational
 points of ``Z`` are decided at the point; at an irrational point ``α`` the rational
 realization (restriction of scalars) is the direct sum, over ``C``, of the plants at the
-conjugates of ``α``, so if it holds the property holds at ``α``; if it fails, and an adjacent
+conjugates of ``α``, so if it holds the property holds at ``α``; so it does if ``A(α)`` is Schur
+stable (:func:`verify.exact.schur.is_schur_stable_at`, exact in ``Q(α)``); if it fails, and an adjacent
 interval fails, the property fails at ``α`` by the Lemma; else the verdict at ``α`` is not
 decided (``None``).
 
@@ -63,6 +64,7 @@ import flint
 from verify.actuation.decide import VERDICTS, decide_actuation_with_max_varpi
 from verify.exact.algebraic import MAX_ROOT_DEGREE, RealAlgebraic, real_roots
 from verify.exact.expressions import factor_polynomial
+from verify.exact.schur import is_schur_stable_at
 from verify.family.conditions import DEFAULT_DEGREE, _validate_degree
 from verify.family.decide import _conditions
 from verify.family.polynomials import _by_power, _ctx, _univariate
@@ -98,7 +100,8 @@ class Piece:
     A, M : flint.fmpq_mat or None
         The plant decided (``M`` is ``C`` for detectability, ``B`` for stabilizability); at an
         irrational point its rational realization.  ``decision`` is None for a point decided
-        by closedness (Lemma of the module), with no certificate of its own.
+        by closedness (Lemma of the module) or by the Schur stability of ``A`` there, with no
+        certificate of its own.
     lower : int or str or None
         At an irrational point, the realization's ``max_varpi`` (a lower bound).
     """
@@ -473,7 +476,9 @@ def _partition(family, pair, mode, varpi, degree, max_states, param) -> Asymptot
     for cond in factors:
         z.extend(_roots_in_box(cond.polynomial, param, "candidate"))
     n_candidates = len(z)
-    circle = circle_polynomials(_charpoly_of_A(family, structure), names)
+    chi_A = _charpoly_of_A(family, structure)
+    circle = circle_polynomials(chi_A, names)
+    lam_coeffs = [flint.fmpq_poly(_univariate(c, 0)) for c in _by_power(chi_A, 1, _ctx(names))]
     for c in circle:
         if str(c) not in pole_keys:
             z.extend(_roots_in_box(c, param, "circle polynomial"))
@@ -491,7 +496,7 @@ def _partition(family, pair, mode, varpi, degree, max_states, param) -> Asymptot
         if i == 0 and param.min is None:
             pieces.append(_interval(family, mode, varpi, None, v, name, max_states))
         if v.value_text(name) not in is_pole:
-            pieces.append(_point(family, mode, varpi, v, name, max_states))
+            pieces.append(_point(family, mode, varpi, v, name, max_states, lam_coeffs))
         nxt = cuts[i + 1] if i + 1 < len(cuts) else None
         if nxt is not None or param.max is None:
             pieces.append(_interval(family, mode, varpi, v, nxt, name, max_states))
@@ -528,8 +533,12 @@ def _interval(family, mode, varpi, a, b, name, max_states) -> Piece:
 MAX_REALIZED_DEGREE = 8
 
 
-def _point(family, mode, varpi, v, name, max_states) -> Piece:
+def _point(family, mode, varpi, v, name, max_states, lam_coeffs) -> Piece:
     checkpoint({"stage": "deciding the boundary values"})
+    if not v.is_rational and is_schur_stable_at(lam_coeffs, v):
+        return Piece("point", v, v, v, VERDICTS[mode][0], "unbounded",
+                     "A is Schur stable here (exact Schur-Cohn recursion in Q(alpha)): every trajectory "
+                     "decays under every loss pattern")
     if v.degree > MAX_REALIZED_DEGREE:
         return Piece("point", v, v, v, None, None,
                      f"not decided: degree {v.degree} > {MAX_REALIZED_DEGREE}, the rational realization "

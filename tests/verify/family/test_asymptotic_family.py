@@ -16,6 +16,7 @@ from verify.actuation.decide import VERDICTS, decide_actuation_with_max_varpi
 from verify.exact.algebraic import RealAlgebraic
 from verify.family.asymptotic import (asymptotic_family_document, circle_polynomials,
                                       decide_asymptotic_family)
+from verify.exact.schur import is_schur_matrix
 from verify.family.polynomials import _ctx
 from verify.runtime.errors import InputError
 from verify.schemas import validate
@@ -36,8 +37,11 @@ TURNING = _family([["k/2", "-1/2"], ["1/2", "k/2"]], [["1", "0"]], [["1"], ["0"]
 TURNING0 = _family([["k/2", "-1/2"], ["1/2", "k/2"]], [["0", "0"]], [["0"], ["0"]], name="turning0")
 #: a pole at k = 2, eigenvalues 1/(k - 2) and 1/2
 POLE = _family([["1/(k - 2)", "1"], ["0", "1/2"]], [["0", "1"]], [["1"], ["1"]], box=(-4, 6), name="pole")
-#: eigenvalues k - 1 and k^2 - 2: at sqrt 2 stable, at its conjugate -sqrt 2 not
-DIAG = _family([["k - 1", "0"], ["0", "k^2 - 2"]], [["0", "0"]], box=("11/10", "3/2"), name="diag")
+#: eigenvalues k - 1, k^2 - 2 (hidden) and 2 (seen): detectable at sqrt 2, not at its conjugate -sqrt 2
+DIAG = _family([["k - 1", "0", "0"], ["0", "k^2 - 2", "0"], ["0", "0", "2"]], [["0", "0", "1"]],
+               box=("11/10", "3/2"), name="diag")
+#: eigenvalues k - 1 and k^2 - 2, nothing seen: Schur stable at sqrt 2, on the circle at sqrt 3
+DIAG0 = _family([["k - 1", "0"], ["0", "k^2 - 2"]], [["0", "0"]], box=("11/10", "2"), name="diag0")
 #: n = 3, a block that is observable and one that is not
 THREE = _family([["k", "1", "0"], ["0", "1/3", "0"], ["0", "0", "k - 1"]], [["0", "1", "0"]],
                 [["0"], ["1"], ["0"]], box=(-4, 4), name="three")
@@ -100,7 +104,11 @@ def _check_partition(fam, varpi, mode, extra=(), near=True):
             assert cycle is None or expected == VERDICTS[mode][1], (str(x), cycle)
     for i, p in enumerate(res.pieces):         # irrational points: realization holds, or closedness
         if p.kind == "point" and not p.lo.is_rational and p.verdict is not None:
-            if p.decision is None:
+            if p.decision is None and p.verdict == VERDICTS[mode][0]:    # A(alpha) Schur stable
+                r = p.lo.refined(Fraction(1, 10 ** 9))
+                assert all(is_schur_matrix(fam.at({"k": RealAlgebraic.from_rational(x)}).A)
+                           for x in (r.lo, r.hi))                      # an open condition
+            elif p.decision is None:
                 near = [q for q in res.pieces[max(i - 1, 0):i + 2] if q.kind == "interval"]
                 assert p.verdict == VERDICTS[mode][1]
                 assert any(q.verdict == p.verdict and (varpi is not None or q.max_varpi == p.max_varpi)
@@ -144,15 +152,14 @@ def test_irrational_ends_are_listed_without_a_guess():
     circle at k = ±sqrt 3: the rational realization (both conjugates) fails there, but the outer
     interval fails and failure is closed, so both points fail; the values of Theorem C where
     an eigenvalue ratio is a root of unity (1 ± sqrt 2, ...) and the realization fails are
-    decided the same way outside, and left undecided (None, never guessed) inside."""
+    decided the same way outside, and inside because A is Schur stable there (exactly, in
+    Q(alpha))."""
     for mode in ("detectability", "stabilizability"):
         res = _check_partition(TURNING0, 0, mode, [Fraction(17, 10), Fraction(-7, 4)])
         regions = [(r.text("k"), r.verdict) for r in res.regions()]
         assert regions[0] == ("-3 <= k <= root:x^2-3:-1.74:-1.73", VERDICTS[mode][1])
         assert regions[-1] == ("root:x^2-3:1.73:1.74 <= k <= 3", VERDICTS[mode][1])
-        assert {v for _, v in regions[1:-1]} == {VERDICTS[mode][0], None}
-        root3 = res.regions()[-1].lo                 # +sqrt 3
-        assert res.undecided and all(-root3.hi < p.lo.lo and p.lo.hi < root3.lo for p in res.undecided)
+        assert [v for _, v in regions[1:-1]] == [VERDICTS[mode][0]] and not res.undecided
         assert res.exit_code() == 1
 
 
@@ -209,10 +216,10 @@ def test_cli(capsys, tmp_path):
     doc = json.loads(capsys.readouterr().out)
     validate(doc, "decide-family-asymptotic")
     assert doc["kind"] == "asymptotic_family" and doc["holds"] and doc["undecided"] == 0
-    # eigenvalues k - 1 and k^2 - 2: stable at k = sqrt 2, not at its conjugate -sqrt 2, so the
+    # DIAG: detectable at k = sqrt 2, not at its conjugate -sqrt 2, A not Schur stable, so the
     # rational realization at sqrt 2 fails and that point is not decided: exit 3
-    turning = _write(tmp_path, "t.toml", 'name = "t"\nA = [["k - 1", "0"], ["0", "k^2 - 2"]]\nC = [["0", "0"]]\n'
-                     '[parameters.k]\nmin = "11/10"\nmax = "3/2"\n')
+    turning = _write(tmp_path, "t.toml", 'name = "t"\nA = [["k - 1", "0", "0"], ["0", "k^2 - 2", "0"], '
+                     '["0", "0", "2"]]\nC = [["0", "0", "1"]]\n[parameters.k]\nmin = "11/10"\nmax = "3/2"\n')
     assert main(["decide", turning, "--mode", "detectability", "--varpi", "0", "--json"]) == 3
     doc = json.loads(capsys.readouterr().out)
     validate(doc, "decide-family-asymptotic")
@@ -278,6 +285,14 @@ def test_certify_checks_every_piece_and_rejects_forgeries(capsys, tmp_path):
     forged.append(d)
     d = copy.deepcopy(pole)                         # a certificate of another plant
     d["pieces"][1]["certificate"] = copy.deepcopy(d["pieces"][3]["certificate"])
+    forged.append(d)
+    schur = asymptotic_family_document(_decided(DIAG0, 0, "detectability"))   # A Schur stable at sqrt 2
+    assert check_document(schur, notes=[]) == []
+    assert any(p["certificate"] is None and p["verdict"] == "detectable" for p in schur["pieces"])
+    d = copy.deepcopy(schur)                        # Schur stability claimed at sqrt 3 (on the circle)
+    j = next(j for j, p in enumerate(d["pieces"]) if p["kind"] == "point" and p["verdict"] == "not_detectable"
+             and p["certificate"] is None)
+    d["pieces"][j].update(verdict="detectable", max_varpi="unbounded")
     forged.append(d)
     for d in forged:
         assert check_document(d, notes=[]) != []
