@@ -24,8 +24,8 @@ from verify.certify.actuation import (check_actuation_automaton_document, check_
                                       check_worst_time_document)
 from verify.certify.automaton import check_automaton_document
 from verify.certify.duration import check_duration_document
-from verify.certify.family import (check_actuation_family_document, check_family_document,
-                                    check_threshold_family_document)
+from verify.certify.family import (check_actuation_family_document, check_asymptotic_family_document,
+                                    check_family_document, check_threshold_family_document)
 from verify.certify.jsr import check_jsr_document
 from verify.certify.point import check_point_document
 from verify.certify.stability import check_stability_document
@@ -50,7 +50,9 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
     ``"actuation_family"`` (:func:`verify.certify.family.check_actuation_family_document`),
     ``"nu_d_threshold_family"`` (:func:`verify.certify.family.check_threshold_family_document`),
     ``"stabilizability_automaton"``
-    (:func:`verify.certify.actuation.check_stabilizability_automaton_document`), ``"automaton"``
+    (:func:`verify.certify.actuation.check_stabilizability_automaton_document`),
+    ``"asymptotic_family"`` (:func:`verify.certify.family.check_asymptotic_family_document`),
+    ``"automaton"``
     (:func:`verify.certify.automaton.check_automaton_document`), ``"duration"`` or
     ``"nu_d_threshold"`` (:func:`verify.certify.duration.check_duration_document`), the key
     ``parameters`` (a family, :func:`verify.certify.family.check_family_document`), else a
@@ -83,6 +85,8 @@ def check_document(doc: dict, *, check_max_varpi: bool = True,
         return check_actuation_family_document(doc, notes=notes, check_max_varpi=check_max_varpi)
     if isinstance(doc, dict) and doc.get("kind") == "nu_d_threshold_family":
         return check_threshold_family_document(doc, notes=notes)
+    if isinstance(doc, dict) and doc.get("kind") == "asymptotic_family":
+        return check_asymptotic_family_document(doc, notes=notes, check_max_varpi=check_max_varpi)
     if isinstance(doc, dict) and "parameters" in doc:
         return check_family_document(doc, notes=notes, check_max_varpi=check_max_varpi)
     return check_point_document(doc, check_max_varpi=check_max_varpi, notes=notes)

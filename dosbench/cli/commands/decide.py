@@ -37,7 +37,7 @@ duration bound (assump:duration), decided exactly: exit 0 observable (or the thr
 certificate, also under --duration, --frequency, --nu-d-threshold and --automaton.
 
 A parametric system without --at is a family: the generic answer and every exceptional value
-of degree <= --degree D (default 2), also of reachability, controllability and --nu-d-threshold.
+(degree <= --degree D); detectability, stabilizability: the range in pieces, each with a verdict.
 """
 
 from __future__ import annotations
@@ -90,8 +90,10 @@ def add_arguments(parser) -> None:
                              "detectability of (C, A); every mode also with --automaton "
                              "(stabilizability: exit 2 when a factor of the characteristic "
                              "polynomial has roots on the unit circle and on both sides of it); "
-                             "a family without --at: all modes but detectability and "
-                             "stabilizability")
+                             "a family without --at: every mode (detectability and "
+                             "stabilizability of a one-parameter family: the parameter range "
+                             "split into intervals and points, each with its verdict; exit 1 if "
+                             "one fails, 3 if none fails but a boundary value is not decided)")
     parser.add_argument("--max-states", "--budget", dest="max_states", metavar="STATES",
                         default=str(DEFAULT_MAX_STATES),
                         help=f"search states of the whole run, max_varpi binary search included "
@@ -128,9 +130,10 @@ def _describe(doc: dict, max_run: bool = False) -> str:
 def run(args) -> int:
     if args.mode in ACTUATION_MODES:
         if is_family(args):
-            if args.mode not in ("reachability", "controllability"):
-                raise InputError(f"mode {args.mode} of a family is not decided (its answer can change "
-                                 f"on whole intervals of the parameter): decide one point with --at")
+            if args.mode not in ("reachability", "controllability") and args.varpi is None \
+                    and not args.max_varpi:
+                raise InputError(f"mode {args.mode} of a family is decided with --varpi or --max-varpi "
+                                 "(for --duration, --nu-d-threshold or --automaton give --at)")
             if args.nu_d_threshold and args.frequency is None:
                 from dosbench.cli.commands._family import run_family_threshold
 
