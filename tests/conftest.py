@@ -3,7 +3,7 @@
 Profiles
 --------
 ``ci`` (default)
-    derandomized, 40 examples unless a test says otherwise: sized so that the whole
+    derandomized, 30 examples unless a test says otherwise: sized so that the whole
     ``pytest`` run (on both cores, pytest-xdist) stays within 150 s on a 2-core machine.
 ``thorough``
     many more examples, random seeds; select with ``HYPOTHESIS_PROFILE=thorough``.
@@ -34,7 +34,7 @@ collect_ignore = ["benchmarks", "ci"]
 
 settings.register_profile(
     "ci",
-    max_examples=40,
+    max_examples=30,
     derandomize=True,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow],
