@@ -28,6 +28,12 @@ if "oracles" not in sys.modules:
     sys.modules["oracles"] = _module
     _spec.loader.exec_module(_module)
 
+# Bytecode caches for the suite's own processes: a machine that sets PYTHONDONTWRITEBYTECODE=1
+# (this one does) makes every command-line test recompile the package in its child process,
+# about 0.15 s of each 0.4 s run.  Caching changes no result; a read-only checkout just skips it.
+os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
+sys.dont_write_bytecode = False
+
 # the benchmarks and the CI scripts (python tests/benchmarks/bench_x.py, tests/ci/*) are not
 # test modules (tests/ci/docs_browser.py needs selenium, from the docs extra)
 collect_ignore = ["benchmarks", "ci"]
