@@ -37,18 +37,18 @@ Jungers, Kundu, Heemels (2018); ``assump:consecutiveDOS`` (the automaton of boun
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import flint
 
+from verify.actuation._lasso_layers import _AutomatonLassoResult, _Found, _lasso_layers
 from verify.decision.decide import _prepare as _prepare_pair
 from verify.exact.matrices import check_pair, exact_matrix, matrix_to_strings
 from verify.exact.primary import restriction
 from verify.exact.schur import is_schur_matrix
 from verify.exact.subspaces import Subspace, kernel
 from verify.runtime.budget import checkpoint
-from verify.runtime.errors import BudgetExhausted
-from verify.worsttime.automaton import Automaton, _lasso
+from verify.worsttime.automaton import Automaton
 from verify.worsttime.duration import closed_residue_sets, residue_equations
 
 __all__ = ["AutomatonDetectability", "krylov_closure", "detectability_automaton",
@@ -56,7 +56,7 @@ __all__ = ["AutomatonDetectability", "krylov_closure", "detectability_automaton"
 
 
 @dataclass(frozen=True)
-class AutomatonDetectability:
+class AutomatonDetectability(_AutomatonLassoResult):
     """Result of :func:`detectability_automaton`.
 
     Attributes
@@ -71,19 +71,11 @@ class AutomatonDetectability:
     states : int
         Search states ``(Y, q)`` created.
     reason : str
+    holds : bool
+        True when detectable.
     """
 
-    verdict: str
-    depth: int | None
-    certificate: tuple[str, str] | None
-    period: int
-    states: int
-    reason: str
-
-    @property
-    def holds(self) -> bool:
-        """True when detectable."""
-        return self.verdict == "detectable"
+    HOLDS: ClassVar[str] = "detectable"
 
 
 def krylov_closure(A: flint.fmpq_mat, Y: Subspace) -> Subspace:
@@ -151,41 +143,20 @@ def detectability_automaton(A: Any, C: Any, aut: Automaton, *,
     if stable(start):
         return AutomatonDetectability("detectable", 0, None, L, 1,
                                       "A is Schur stable: every trajectory decays")
-    lassos: dict = {}
-    layer = {(start.key, aut.start): (start, aut.start, "")}
-    depth, states = 0, 1
-    while True:
-        nxt: dict = {}
-        for Y, q, word in layer.values():
-            checkpoint({"stage": "detectability automaton", "depth": depth, "states": states})
-            for R, V in family:
-                if stable(Y & V):
-                    continue
-                if (q, R) not in lassos:
-                    lassos[(q, R)] = _lasso(aut, q, R, L)
-                if lassos[(q, R)] is not None:
-                    stem, cycle = lassos[(q, R)]
-                    return AutomatonDetectability(
-                        "not_detectable", None, (word + stem, cycle), L, states,
-                        f"after {word or 'the empty prefix'!r} a hidden state y outside the stable "
-                        f"subspace lies in V_R, R = {sorted(R)} (mod L = {L}), and from the automaton "
-                        "state a path receives only at phases in R: y stays hidden and does not decay")
-            for b, v in aut.succ[q]:
-                Y2 = (Y & kerC).image(A) if b else Y.image(A)
-                if stable(Y2) or (Y2.key, v) in nxt:
-                    continue
-                nxt[(Y2.key, v)] = (Y2, v, word + str(b))
-                states += 1
-                if max_states is not None and states > max_states:
-                    raise BudgetExhausted(f"state budget exhausted: more than {max_states} states "
-                                          f"(depth {depth})", {"states": states, "depth": depth})
-        depth += 1
-        if not nxt:
-            return AutomatonDetectability(
-                "detectable", depth, None, L, states,
-                f"every admissible prefix of length {depth} leaves only hidden states in the stable "
-                "subspace (their Krylov closures are Schur stable)")
-        layer = nxt
+    found = _lasso_layers(A, kerC, aut, family, L, start, stable, "detectability automaton",
+                          max_states)
+    if isinstance(found, _Found):
+        word, R = found.word, found.R
+        return AutomatonDetectability(
+            "not_detectable", None, (word + found.stem, found.cycle), L, found.states,
+            f"after {word or 'the empty prefix'!r} a hidden state y outside the stable "
+            f"subspace lies in V_R, R = {sorted(R)} (mod L = {L}), and from the automaton "
+            "state a path receives only at phases in R: y stays hidden and does not decay")
+    depth = found.depth
+    return AutomatonDetectability(
+        "detectable", depth, None, L, found.states,
+        f"every admissible prefix of length {depth} leaves only hidden states in the stable "
+        "subspace (their Krylov closures are Schur stable)")
 
 
 def automaton_detectability_document(A: Any, C: Any, aut: Automaton, result: AutomatonDetectability,

@@ -37,18 +37,18 @@ Jungers, Kundu, Heemels (2018); ``assump:consecutiveDOS`` (the automaton of boun
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import flint
 
+from verify.actuation._lasso_layers import _AutomatonLassoResult, _Found, _lasso_layers
 from verify.actuation.decide import fitting
 from verify.decision.decide import _prepare as _prepare_pair
 from verify.exact.matrices import exact_matrix, matrix_to_strings
 from verify.exact.spectral import MixedSpectrum, SpectralTest
 from verify.exact.subspaces import Subspace, kernel
-from verify.runtime.budget import checkpoint
-from verify.runtime.errors import BudgetExhausted, InputError
-from verify.worsttime.automaton import Automaton, _lasso
+from verify.runtime.errors import InputError
+from verify.worsttime.automaton import Automaton
 from verify.worsttime.duration import closed_residue_sets, residue_equations
 
 __all__ = ["AutomatonStabilizability", "stabilizability_automaton",
@@ -56,7 +56,7 @@ __all__ = ["AutomatonStabilizability", "stabilizability_automaton",
 
 
 @dataclass(frozen=True)
-class AutomatonStabilizability:
+class AutomatonStabilizability(_AutomatonLassoResult):
     """Result of :func:`stabilizability_automaton`.
 
     Attributes
@@ -71,19 +71,11 @@ class AutomatonStabilizability:
     states : int
         Search states ``(Y, q)`` created.
     reason : str
+    holds : bool
+        True when stabilizable.
     """
 
-    verdict: str
-    depth: int | None
-    certificate: tuple[str, str] | None
-    period: int
-    states: int
-    reason: str
-
-    @property
-    def holds(self) -> bool:
-        """True when stabilizable."""
-        return self.verdict == "stabilizable"
+    HOLDS: ClassVar[str] = "stabilizable"
 
     def to_dict(self) -> dict:
         """Plain data."""
@@ -153,45 +145,23 @@ def stabilizability_automaton(A: Any, B: Any, aut: Automaton, *,
             memo[Y.key] = not Xd.meets(Y)
         return memo[Y.key]
 
-    lassos: dict = {}
-    start = Subspace.full(r)
-    layer = {(start.key, aut.start): (start, aut.start, "")}
-    depth, states = 0, 1
-    while True:
-        nxt: dict = {}
-        for Y, q, word in layer.values():
-            checkpoint({"stage": "stabilizability automaton", "depth": depth, "states": states})
-            for R, V in family:
-                if doomed(Y & V):
-                    continue
-                if (q, R) not in lassos:
-                    lassos[(q, R)] = _lasso(aut, q, R, L)
-                if lassos[(q, R)] is not None:
-                    stem, cycle = lassos[(q, R)]
-                    return AutomatonStabilizability(
-                        "not_stabilizable", None, (word + stem, cycle), L, states,
-                        f"after {word or 'the empty prefix'!r} a functional that vanishes on every "
-                        f"received A^-t B and on the stable subspace lies in V_R, R = {sorted(R)} "
-                        f"(mod L = {L}) of the dual, and from the automaton state a path receives "
-                        "only at phases in R: the unstable part is never reached, and no inputs "
-                        "drive every initial state to 0")
-            for b, v in aut.succ[q]:
-                Y2 = (Y & kerC).image(Ad) if b else Y.image(Ad)
-                if doomed(Y2) or (Y2.key, v) in nxt:
-                    continue
-                nxt[(Y2.key, v)] = (Y2, v, word + str(b))
-                states += 1
-                if max_states is not None and states > max_states:
-                    raise BudgetExhausted(f"state budget exhausted: more than {max_states} states "
-                                          f"(depth {depth})", {"states": states, "depth": depth})
-        depth += 1
-        if not nxt:
-            return AutomatonStabilizability(
-                "stabilizable", depth, None, L, states,
-                f"along every admissible prefix of length {depth} the received inputs reach the "
-                "unstable part (S_sigma(k) + X_s is the whole space): cancel it, then the state "
-                "decays")
-        layer = nxt
+    found = _lasso_layers(Ad, kerC, aut, family, L, Subspace.full(r), doomed,
+                          "stabilizability automaton", max_states)
+    if isinstance(found, _Found):
+        word, R = found.word, found.R
+        return AutomatonStabilizability(
+            "not_stabilizable", None, (word + found.stem, found.cycle), L, found.states,
+            f"after {word or 'the empty prefix'!r} a functional that vanishes on every "
+            f"received A^-t B and on the stable subspace lies in V_R, R = {sorted(R)} "
+            f"(mod L = {L}) of the dual, and from the automaton state a path receives "
+            "only at phases in R: the unstable part is never reached, and no inputs "
+            "drive every initial state to 0")
+    depth = found.depth
+    return AutomatonStabilizability(
+        "stabilizable", depth, None, L, found.states,
+        f"along every admissible prefix of length {depth} the received inputs reach the "
+        "unstable part (S_sigma(k) + X_s is the whole space): cancel it, then the state "
+        "decays")
 
 
 def automaton_stabilizability_document(A: Any, B: Any, aut: Automaton,
