@@ -1238,9 +1238,57 @@ def lasso_unstable(A: flint.fmpq_mat, C: flint.fmpq_mat, prefix: str, cycle: str
     return _closure_unstable(A, W)
 
 
+def _automaton_claim_problems(doc: dict, start: Any, succ: dict, fails: str, holds: str,
+                              lasso_ok: Any, lasso_wrong: str) -> list[str] | None:
+    """The claim checks both automaton documents share (theorems 6 and 11).
+
+    A ``fails`` verdict needs a certificate whose ``prefix · cycle^ω`` is a run of the automaton
+    from its start and satisfies ``lasso_ok(prefix, cycle)`` (else ``lasso_wrong``, formatted
+    with ``prefix`` and ``cycle``); a ``holds`` verdict needs a depth and no certificate.
+    Returns the problems to add and stop, or None when a ``holds`` depth remains to be checked.
+    """
+    from verify.certify.automaton import _infinite, _read
+
+    cert, depth = doc["certificate"], doc["depth"]
+    if doc["verdict"] == fails:
+        if cert is None or depth is not None:
+            return [f"verdict {fails} needs a certificate and depth null"]
+        prefix, cycle = cert["prefix"], cert["cycle"]
+        if start not in succ or not _infinite(succ, _read(succ, {start}, prefix), cycle):
+            return [f"certificate: {prefix!r} then {cycle!r} repeated is not a run of the "
+                    "automaton from its start"]
+        if not lasso_ok(prefix, cycle):
+            return [lasso_wrong.format(prefix=prefix, cycle=cycle)]
+        return []
+    if cert is not None or depth is None:
+        return [f"verdict {holds} needs a depth and no certificate"]
+    return None
+
+
+def _automaton_layers(start: Any, succ: dict, depth: int, initial: Any, initial_key: Any,
+                      step: Any, key: Any, claim: str, notes: list[str]) -> list | None:
+    """The distinct states after every admissible prefix of length ``depth`` from ``start``
+    (``step(state, bit)``, merged by ``key``); None, with a note, past
+    :data:`MAX_CHECKED_STATES` states in a layer."""
+    layer = {(initial_key, start): initial} if start in succ else {}
+    for _ in range(depth):
+        nxt: dict = {}
+        for (_, q), S in layer.items():
+            checkpoint({"stage": "certify actuation: automaton layers"})
+            for b, v in succ[q]:
+                S2 = step(S, b)
+                nxt[(key(S2), v)] = S2
+        if len(nxt) > MAX_CHECKED_STATES:
+            notes.append(f"the {claim} claim was not re-checked (more than {MAX_CHECKED_STATES} "
+                         "states in a layer)")
+            return None
+        layer = nxt
+    return list(layer.values())
+
+
 def check_actuation_automaton_document(doc: dict, *, notes: list[str] | None = None) -> list[str]:
     """Problems with an ``actuation_automaton`` document (empty list = valid); see the section above."""
-    from verify.certify.automaton import _automaton, _infinite, _read
+    from verify.certify.automaton import _automaton
     from verify.exact.subspaces import Subspace, kernel
 
     notes = [] if notes is None else notes
@@ -1258,37 +1306,19 @@ def check_actuation_automaton_document(doc: dict, *, notes: list[str] | None = N
     if doc["period"] != eigenvalue_ratio_period(A):
         problems.append(f"period = {doc['period']!r} but the eigenvalue-ratio period of A is "
                         f"{eigenvalue_ratio_period(A)}")
-    cert, depth = doc["certificate"], doc["depth"]
-    if doc["verdict"] == "not_detectable":
-        if cert is None or depth is not None:
-            problems.append("verdict not_detectable needs a certificate and depth null")
-            return problems
-        prefix, cycle = cert["prefix"], cert["cycle"]
-        if start not in succ or not _infinite(succ, _read(succ, {start}, prefix), cycle):
-            problems.append(f"certificate: {prefix!r} then {cycle!r} repeated is not a run of the "
-                            "automaton from its start")
-        elif not lasso_unstable(A, C, prefix, cycle):
-            problems.append(f"certificate: every trajectory hidden by {prefix!r} then {cycle!r} "
-                            "repeated decays")
-        return problems
-    if cert is not None or depth is None:
-        problems.append("verdict detectable needs a depth and no certificate")
-        return problems
+    claim = _automaton_claim_problems(
+        doc, start, succ, "not_detectable", "detectable", lambda p, c: lasso_unstable(A, C, p, c),
+        "certificate: every trajectory hidden by {prefix!r} then {cycle!r} repeated decays")
+    if claim is not None:
+        return problems + claim
+    depth = doc["depth"]
     kerC = kernel(C)
-    layer = {(Subspace.full(n).key, start): Subspace.full(n)} if start in succ else {}
-    for _ in range(depth):
-        nxt: dict = {}
-        for (_, q), Y in layer.items():
-            checkpoint({"stage": "certify actuation: automaton layers"})
-            for b, v in succ[q]:
-                Y2 = (Y & kerC).image(A) if b else Y.image(A)
-                nxt[(Y2.key, v)] = Y2
-        if len(nxt) > MAX_CHECKED_STATES:
-            notes.append(f"the detectable claim was not re-checked (more than {MAX_CHECKED_STATES} "
-                         "states in a layer)")
-            return problems
-        layer = nxt
-    for Y in layer.values():
+    last = _automaton_layers(start, succ, depth, Subspace.full(n), Subspace.full(n).key,
+                             lambda Y, b: (Y & kerC).image(A) if b else Y.image(A),
+                             lambda Y: Y.key, "detectable", notes)
+    if last is None:
+        return problems
+    for Y in last:
         if _closure_unstable(A, Y.basis_columns()):
             problems.append(f"verdict detectable is wrong at depth {depth}: an admissible prefix of "
                             "that length leaves a hidden state outside the stable subspace")
@@ -1343,7 +1373,7 @@ def lasso_never_stabilized(A: flint.fmpq_mat, B: flint.fmpq_mat, prefix: str, cy
 def check_stabilizability_automaton_document(doc: dict, *, notes: list[str] | None = None) -> list[str]:
     """Problems with a ``stabilizability_automaton`` document (empty list = valid); see the
     section above."""
-    from verify.certify.automaton import _automaton, _infinite, _read
+    from verify.certify.automaton import _automaton
     from verify.exact.spectral import MixedSpectrum, SpectralTest
     from verify.schemas import validate
 
@@ -1367,37 +1397,20 @@ def check_stabilizability_automaton_document(doc: dict, *, notes: list[str] | No
     except MixedSpectrum as exc:
         problems.append(f"no verdict can be checked: {exc}")
         return problems
-    cert, depth = doc["certificate"], doc["depth"]
-    if doc["verdict"] == "not_stabilizable":
-        if cert is None or depth is not None:
-            problems.append("verdict not_stabilizable needs a certificate and depth null")
-            return problems
-        prefix, cycle = cert["prefix"], cert["cycle"]
-        if start not in succ or not _infinite(succ, _read(succ, {start}, prefix), cycle):
-            problems.append(f"certificate: {prefix!r} then {cycle!r} repeated is not a run of the "
-                            "automaton from its start")
-        elif not lasso_never_stabilized(A, B, prefix, cycle):
-            problems.append(f"certificate: under {prefix!r} then {cycle!r} repeated the inputs "
-                            "reach the unstable part (the plant is stabilized)")
+    claim = _automaton_claim_problems(
+        doc, start, succ, "not_stabilizable", "stabilizable",
+        lambda p, c: lasso_never_stabilized(A, B, p, c),
+        "certificate: under {prefix!r} then {cycle!r} repeated the inputs reach the unstable part "
+        "(the plant is stabilized)")
+    if claim is not None:
+        return problems + claim
+    depth = doc["depth"]
+    last = _automaton_layers(start, succ, depth, flint.fmpq_mat(n, 0), (),
+                             lambda S, b: _columns(hstack([A * S, B]) if b else A * S),
+                             _subspace_key, "stabilizable", notes)
+    if last is None:
         return problems
-    if cert is not None or depth is None:
-        problems.append("verdict stabilizable needs a depth and no certificate")
-        return problems
-    empty = flint.fmpq_mat(n, 0)
-    layer = {((), start): empty} if start in succ else {}
-    for _ in range(depth):
-        nxt: dict = {}
-        for (_, q), S in layer.items():
-            checkpoint({"stage": "certify actuation: automaton layers"})
-            for b, v in succ[q]:
-                S2 = _columns(hstack([A * S, B]) if b else A * S)
-                nxt[(_subspace_key(S2), v)] = S2
-        if len(nxt) > MAX_CHECKED_STATES:
-            notes.append(f"the stabilizable claim was not re-checked (more than {MAX_CHECKED_STATES} "
-                         "states in a layer)")
-            return problems
-        layer = nxt
-    for S in layer.values():
+    for S in last:
         if not _spans_with(S, Xs, n):
             problems.append(f"verdict stabilizable is wrong at depth {depth}: along an admissible "
                             "prefix of that length the inputs have not reached the unstable part")
