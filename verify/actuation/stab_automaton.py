@@ -39,8 +39,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
-import flint
-
 from verify.actuation._lasso_layers import _AutomatonLassoResult, _Found, _lasso_layers
 from verify.actuation.decide import fitting
 from verify.decision.decide import _prepare as _prepare_pair
