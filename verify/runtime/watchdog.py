@@ -62,7 +62,11 @@ from verify.runtime import budget
 from verify.runtime.errors import EXIT_INTERNAL_ERROR
 
 __all__ = ["WatchResult", "run_watched", "grace_seconds", "fork_available", "killed_document",
-           "die_with_parent", "process_age"]
+           "die_with_parent", "process_age", "START_UP"]
+
+#: The ``stage`` of a partial document when the limit passed before the command's first stage
+#: (``--timeout`` counts from the process start, so start-up and imports count).
+START_UP = "start-up (before the first stage)"
 
 
 def fork_available() -> bool:
@@ -278,9 +282,11 @@ def run_watched(target: Callable[[], int], hard_seconds: float) -> WatchResult:
 def killed_document(result: WatchResult, timeout: float, what: str) -> tuple[str, dict[str, Any]]:
     """The stderr message and the partial-statistics document of a killed child."""
     stage = dict(result.stage or {})
-    where = stage.get("stage")
+    if stage.get("stage") is None:        # the limit counts from the process start: none reached yet
+        stage["stage"] = START_UP
+    where = stage["stage"]
     message = (f"time limit of {timeout:g} s exhausted ({what}); stopped inside one computation that "
-               f"cannot be interrupted" + (f", during '{where}'" if where else ""))
+               f"cannot be interrupted, during '{where}'")
     stage["seconds"] = round(result.seconds, 6)
     stage["stopped_by"] = "hard time limit (the child process was killed)"
     return message, stage

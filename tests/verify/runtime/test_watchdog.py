@@ -16,7 +16,7 @@ import time
 import pytest
 
 from verify.runtime.budget import checkpoint, set_stage_relay, time_limit
-from verify.runtime.watchdog import fork_available, grace_seconds, killed_document, run_watched
+from verify.runtime.watchdog import START_UP, fork_available, grace_seconds, killed_document, run_watched
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="os.fork is POSIX only")
 
@@ -129,8 +129,10 @@ def test_cli_limit_on_a_large_file_is_exit_3_and_writes_nothing(big_system, tmp_
     assert len(lines) == 1 and "Traceback" not in proc.stderr
     assert lines[0].startswith("dosbench decide: error: time limit of 0.2 s exhausted")
     doc = json.loads(proc.stdout)
+    # on a loaded machine the limit can pass while the child is still starting (the limit
+    # counts from the process start): then the stage says so
     assert doc["budget_exhausted"] is True and doc["stage"] in ("reading the system file",
-                                                                 "reading matrix entries")
+                                                                 "reading matrix entries", START_UP)
     assert not out.exists() and list(tmp_path.iterdir()) == []
 
 
@@ -214,3 +216,12 @@ def test_a_failed_fork_runs_the_command_in_process(monkeypatch, capsys):
     monkeypatch.setattr(watchdog.os, "fork", no_fork)
     assert main(["decide", "circulant4", "--varpi", "1", "--json"], watch=True) == 1
     assert json.loads(capsys.readouterr().out)["verdict"] == "not_observable"
+
+
+def test_a_child_killed_before_its_first_stage_says_start_up():
+    from verify.runtime.watchdog import WatchResult
+
+    message, doc = killed_document(WatchResult(3, True, None, 0.3), 0.2, "decide")
+    assert doc["stage"] == START_UP and f"during '{START_UP}'" in message
+    message, doc = killed_document(WatchResult(3, True, {"stage": "period"}, 0.3), 0.2, "decide")
+    assert doc["stage"] == "period" and "during 'period'" in message
