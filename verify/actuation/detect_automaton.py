@@ -71,8 +71,6 @@ class AutomatonDetectability(_AutomatonLassoResult):
     states : int
         Search states ``(Y, q)`` created.
     reason : str
-    holds : bool
-        True when detectable.
     """
 
     HOLDS: ClassVar[str] = "detectable"

@@ -69,8 +69,6 @@ class AutomatonStabilizability(_AutomatonLassoResult):
     states : int
         Search states ``(Y, q)`` created.
     reason : str
-    holds : bool
-        True when stabilizable.
     """
 
     HOLDS: ClassVar[str] = "stabilizable"
