@@ -61,3 +61,27 @@ def test_bad_input_is_one_line_exit_2_nothing_written(tmp_path, monkeypatch, cap
     assert code == 2, (code, err)
     assert out == "" and len(err.strip().splitlines()) == 1 and match in err, err
     assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
+
+
+@pytest.mark.parametrize("mode, flag", [("reachability", "--nu-d-threshold"),
+                                        ("controllability", "--varpi"),
+                                        ("detectability", "--varpi")])
+@pytest.mark.parametrize("mangle", ["parameters", "box"])
+def test_family_document_box_not_matching_parameters_is_exit_2(tmp_path, capsys, mode, flag, mangle):
+    """Every family kind (threshold, actuation, asymptotic): a box that does not name the parameters."""
+    doc_path = tmp_path / "fam.json"
+    argv = ["decide", "oscillator_k", "--mode", mode, flag]
+    if flag == "--varpi":
+        argv.append("2")
+    main([*argv, "--json", "-o", str(doc_path)])
+    capsys.readouterr()
+    doc = json.loads(doc_path.read_text())
+    if mangle == "parameters":
+        doc["parameters"] = ["garbage"]
+    else:
+        del doc["box"]["k"]
+    doc_path.write_text(json.dumps(doc))
+    code = main(["certify", str(doc_path)])
+    out, err = capsys.readouterr()
+    assert code == 2, (code, err)
+    assert out == "" and len(err.strip().splitlines()) == 1 and "$.box must have exactly the keys" in err, err

@@ -57,7 +57,7 @@ from verify.certify.family_several import several_completeness
 from verify.certify.point import check_point_document
 from verify.certify.shapes import validate_family_document
 from verify.runtime.budget import checkpoint
-from verify.runtime.errors import BudgetExhausted, InputError
+from verify.runtime.errors import BudgetExhausted, DocumentError, InputError
 
 __all__ = ["check_family_document", "check_actuation_family_document", "check_threshold_family_document",
            "check_asymptotic_family_document", "family_from_document", "RANDOM_POINTS"]
@@ -72,6 +72,11 @@ def family_from_document(doc: dict):
     """The :class:`verify.systems.parametric.ParametricSystem` a family document describes (parsed strictly)."""
     from verify.systems.parametric import parse_parametric_system
 
+    if sorted(doc["box"]) != sorted(doc["parameters"]):
+        # Every family kind reads its parameters here: a box that does not name exactly the
+        # parameters is bad input (exit 2), not a KeyError deep in the checker.
+        raise DocumentError(f"family document: $.box must have exactly the keys "
+                            f"{', '.join(map(str, doc['parameters']))} (the parameters)")
     params = {}
     for name in doc["parameters"]:
         bounds = doc["box"][name]
