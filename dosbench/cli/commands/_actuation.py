@@ -56,13 +56,6 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
     ``actuation_dual`` that ``certify`` checks (the inner document, and that it is the dual).
     Singular ``A`` under ``--duration`` or ``--automaton``: the search of
     :mod:`verify.actuation.automaton`, a worst-time document (theorems 7, 8 and 10)."""
-    import argparse
-    import contextlib
-    import io
-    import json
-    import tempfile
-    from pathlib import Path
-
     from verify.actuation.decide import VERDICTS
     from verify.exact.matrices import matrix_to_strings
     from verify.runtime.io import json_text, write_atomic
@@ -101,23 +94,7 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
     else:
         Ad, Cd = system.A.inv().transpose(), B.transpose()
     dual = System(f"{system.name}_dual", "discrete", Ad, Cd)
-    shown = io.StringIO()
-    with tempfile.TemporaryDirectory() as tmp:
-        path, inner_path = Path(tmp) / "dual.json", Path(tmp) / "inner.json"
-        path.write_text(json.dumps(dual.to_dict()), encoding="utf-8")
-        inner_args = argparse.Namespace(**{**vars(args), "mode": "observability", "at": None,
-                                           "system": str(path), "output": str(inner_path)})
-        with contextlib.redirect_stdout(shown):
-            if args.automaton is not None:
-                from dosbench.cli.commands._automaton import run_decide_automaton
-
-                code = run_decide_automaton(inner_args)
-            else:
-                from dosbench.cli.commands._duration import run_decide
-
-                code = run_decide(inner_args)
-        inner = json.loads(inner_path.read_text(encoding="utf-8"))
-    inner["system"] = dual.name
+    inner, code, describe = _decide_on_dual(args, dual, max_states, timeout)
     holds, fails = VERDICTS[args.mode]
     verdict = inner.get("verdict")
     verdict = None if verdict is None else (holds if verdict == "observable" else fails)
@@ -134,8 +111,35 @@ def run_decide_dual(args, max_states: int | None = None, timeout: float | None =
         which = "(A^-T, B^T)" if basis is None else "of the invertible part (A_I^-T, B_I^T)"
         print(f"{system.name}: mode {args.mode}, decided on the dual {which} under the same "
               f"loss patterns{what}")
-        print("\n".join("  " + line for line in shown.getvalue().rstrip("\n").splitlines()))
+        shown = describe(inner) if callable(describe) else describe
+        print("\n".join("  " + line for line in shown.rstrip("\n").splitlines()))
     return code
+
+
+def _decide_on_dual(args, dual, max_states: int | None, timeout: float | None):
+    """``(document, exit code, text)`` of the sensor-channel decision of ``dual`` in mode
+    observability under the patterns of ``args`` (``--automaton FILE``, or ``--duration`` /
+    ``--nu-d-threshold`` with ``--frequency``): the same computation as ``decide`` of that
+    system, on the system in memory."""
+    start = time.perf_counter()
+    if args.automaton is not None:
+        from dosbench.cli.commands._automaton import decide_automaton
+        from verify.worsttime.automaton import read_automaton
+
+        stats = {"stage": "reading the automaton"}
+        with time_limit(timeout, what="decide", stats=lambda: dict(stats)):
+            aut = read_automaton(args.automaton)
+            return decide_automaton(dual, aut, "observability", max_states, args.automaton,
+                                    stats=stats, start=start)
+    from dosbench.cli.commands._duration import decide_duration
+    from verify.dos.parameters import read_bound
+
+    duration = read_bound("duration", args.duration, "argument --duration", text=True)
+    frequency = read_bound("frequency", args.frequency, "argument --frequency", text=True)
+    stats = {"stage": "threshold"}
+    with time_limit(timeout, what="decide", stats=lambda: dict(stats)):
+        return decide_duration(dual, "observability", duration, frequency, max_states,
+                               stats=stats, start=start)
 
 
 def _run_threshold(args, system, B, prepared, timeout) -> int:

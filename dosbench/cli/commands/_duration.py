@@ -31,7 +31,7 @@ from dosbench.cli.commands._common import decide_limits, emit_document, pattern_
 from verify.dos.parameters import read_bound
 from verify.worsttime.documents import duration_document, threshold_document
 
-__all__ = ["region_lines", "run_decide", "describe_threshold", "exact_lines"]
+__all__ = ["region_lines", "run_decide", "decide_duration", "describe_threshold", "exact_lines"]
 
 
 def describe_threshold(doc: dict) -> list[str]:
@@ -80,15 +80,10 @@ def _describe(doc: dict) -> str:
     return "\n".join(lines)
 
 
-def _finish(args, doc: dict, text: str, code: int) -> int:
-    emit_document(args, doc, text)
-    return code
-
-
 def run_decide(args) -> int:
-    """``decide --nu-d-threshold`` or ``decide --duration`` (called by dosbench.cli.commands.decide)."""
+    """``decide --nu-d-threshold`` or ``decide --duration`` (called by dosbench.cli.commands.decide):
+    reads the options and the system, then prints or writes what :func:`decide_duration` finds."""
     from dosbench.cli.commands._params import load_system_arg
-    from verify.worsttime.duration import duration_worst_time, nu_d_threshold
 
     duration = read_bound("duration", args.duration, "argument --duration", text=True)
     frequency = read_bound("frequency", args.frequency, "argument --frequency", text=True)
@@ -97,33 +92,83 @@ def run_decide(args) -> int:
     stats = {"stage": "reading the system"}
     with time_limit(timeout, what="decide", stats=lambda: dict(stats)):
         system = load_system_arg(args)
-        stats.update(stage="threshold", n=system.n)
-        th = nu_d_threshold(system.A, system.C, args.mode)
-        if duration is None:
-            region = None
-            if frequency is not None:
-                from verify.worsttime.region import frequency_region
+        doc, code, text = decide_duration(system, args.mode, duration, frequency, max_states,
+                                          stats=stats, start=start)
+    emit_document(args, doc, text)
+    return code
 
-                stats["stage"] = "frequency region"
-                region = frequency_region(system.A, system.C, args.mode)
-            doc = threshold_document(system, th, args.mode, round(time.perf_counter() - start, 6),
-                                     frequency, region)
-            text = "\n".join([f"{system.name}: n = {system.n}, mode {args.mode}, period L = {th.period}"]
-                             + describe_threshold(doc) + region_lines(doc) + [f"  reason: {th.reason}"])
-            return _finish(args, doc, text, 0)
-        if frequency is None:
-            stats["stage"] = "reception-tree search"
-            result = duration_worst_time(system.A, system.C, duration[0], duration[1], args.mode,
-                                         max_states=max_states, threshold=th)
-        else:
-            from verify.worsttime.frequency import frequency_worst_time
 
-            stats["stage"] = "duration and frequency search"
-            result = frequency_worst_time(system.A, system.C, duration, frequency, args.mode,
-                                          max_states=max_states)
-    doc = duration_document(system, result, args.mode, duration, round(time.perf_counter() - start, 6),
+def decide_duration(system, mode: str, duration, frequency, max_states: int | None, *,
+                    stats: dict | None = None, start: float | None = None):
+    """The answer of ``decide --nu-d-threshold | --duration`` for one system, printed by nobody.
+
+    Parameters
+    ----------
+    system : verify.systems.system.System
+    mode : {"observability", "reconstructability"}
+    duration, frequency : tuple of Fraction or None
+        ``(PI_D, NU_D)`` and ``(PI_F, NU_F)`` as read by :func:`verify.dos.parameters.read_bound`;
+        ``duration`` None: the threshold ``nu_d*`` (with the exact region when ``frequency``).
+    max_states : int or None
+        The state budget of the search.
+    stats : dict, optional
+        Its ``"stage"`` (and ``"n"``) follow the work, for the partial statistics of a time limit
+        the caller runs this under.
+    start : float, optional
+        ``time.perf_counter()`` when the command started (the document's ``seconds``).
+
+    Returns
+    -------
+    tuple
+        ``(document, exit code, text)``: the document of
+        :func:`verify.worsttime.documents.threshold_document` or
+        :func:`verify.worsttime.documents.duration_document`, 0 or 1, and the text (a string, or
+        a function of the document) that :func:`dosbench.cli.commands._common.emit_document`
+        prints.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> from verify.systems.files import load_system
+    >>> doc, code, text = decide_duration(load_system("circulant4"), "observability", None, None, None)
+    >>> doc["kind"], doc["nu_d_threshold"], code
+    ('nu_d_threshold', '1/4', 0)
+    >>> doc, code, text = decide_duration(load_system("circulant4"), "observability",
+    ...                                   (Fraction(1), Fraction(1, 2)), None, None)
+    >>> doc["verdict"], code, text(doc).splitlines()[1]
+    ('not_observable', 1, '  Pi_d = 1, nu_d = 1/2: NOT OBSERVABLE')
+    """
+    from verify.worsttime.duration import duration_worst_time, nu_d_threshold
+
+    start = time.perf_counter() if start is None else start
+    stats = {} if stats is None else stats
+    stats.update(stage="threshold", n=system.n)
+    th = nu_d_threshold(system.A, system.C, mode)
+    if duration is None:
+        region = None
+        if frequency is not None:
+            from verify.worsttime.region import frequency_region
+
+            stats["stage"] = "frequency region"
+            region = frequency_region(system.A, system.C, mode)
+        doc = threshold_document(system, th, mode, round(time.perf_counter() - start, 6),
+                                 frequency, region)
+        text = "\n".join([f"{system.name}: n = {system.n}, mode {mode}, period L = {th.period}"]
+                         + describe_threshold(doc) + region_lines(doc) + [f"  reason: {th.reason}"])
+        return doc, 0, text
+    if frequency is None:
+        stats["stage"] = "reception-tree search"
+        result = duration_worst_time(system.A, system.C, duration[0], duration[1], mode,
+                                     max_states=max_states, threshold=th)
+    else:
+        from verify.worsttime.frequency import frequency_worst_time
+
+        stats["stage"] = "duration and frequency search"
+        result = frequency_worst_time(system.A, system.C, duration, frequency, mode,
+                                      max_states=max_states)
+    doc = duration_document(system, result, mode, duration, round(time.perf_counter() - start, 6),
                             threshold=th, frequency=frequency)
-    return _finish(args, doc, _describe(doc), 0 if result.resolved else 1)
+    return doc, 0 if result.resolved else 1, _describe
 
 
 def exact_lines(exact: dict) -> list[str]:
