@@ -9,10 +9,11 @@ branching tree without an infinite path).
 * Invertible ``A``: ``S_σ(k) = Q^n`` iff the dual ``(A^{-T}, B^T)`` is observable at ``k`` under
   the *same* ``σ`` (:doc:`/explanation/actuation`, theorem 1), for every DoS model: the worst
   time and its pattern are those of the dual (:func:`verify.worsttime.explore.worst_case_time`
-  under ϖ and the duration and frequency bounds).
-* Finite automata (a file's, ``--window``, ``--periodic``), and the duration bound for
-  singular ``A``: :mod:`verify.actuation.automaton` (the verdict, the worst time or a
-  certificate; theorems 7 and 8 of :doc:`/explanation/actuation`).
+  under ϖ and the other :class:`~verify.dos.models.DosConstraints`).
+* Finite automata (a file's, ``--window``, ``--periodic``) and the duration bound (also with a
+  frequency bound), every ``A``: :mod:`verify.actuation.automaton` (the verdict, the worst time
+  or a certificate; for invertible ``A`` the dual's exact search under the same model,
+  theorem 1; for singular ``A`` theorems 7, 8 and 10 of :doc:`/explanation/actuation`).
 * Singular ``A`` (at most ϖ consecutive losses): a memoised search over the states
   ``(S_k, run of losses, min(k, n))`` of the recursion ``S_{k+1} = A S_k + σ(k) Im B`` with
   canonical subspace keys.  When the property holds this graph is a finite DAG (a repeated
@@ -71,8 +72,9 @@ class ActuationWorstTime:
     decision : ActuationDecision, ActuationAutomatonResult or None
         The verdict: under at most ϖ consecutive losses, or under a finite automaton (a file's,
         ``--window``, ``--periodic``: :func:`verify.actuation.automaton.automaton_actuation`) or
-        the duration bound (singular ``A``,
-        :func:`verify.actuation.automaton.duration_actuation`); None otherwise.
+        the duration bound, with or without a frequency bound
+        (:func:`verify.actuation.automaton.duration_actuation`); None for the other
+        :class:`~verify.dos.models.DosConstraints` (with ``varpi`` beside a bound).
     method : str
     states : int
     """
@@ -178,9 +180,11 @@ def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controlla
     A, B : matrices
         ``n x n`` and ``n x m``, exact.
     model : int, DosConstraints or automaton
-        An integer ``ϖ`` (at most ϖ consecutive losses; every ``A``), or any model
+        An integer ``ϖ`` (at most ϖ consecutive losses; every ``A``), a finite automaton or the
+        duration bound (with or without a frequency bound; every ``A``, with the verdict and a
+        certificate when it fails), or any other model
         :func:`verify.worsttime.explore.worst_case_time` accepts (invertible ``A``: the dual's
-        exploration under the same patterns).
+        exploration under the same patterns, no verdict).
     mode : {"reachability", "controllability"}
     max_states : int, optional
         State cap of the singular search (:class:`BudgetExhausted` beyond it).
@@ -204,6 +208,10 @@ def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controlla
     >>> worst_case_time_actuation(P4, [[1], [0], [0], [0]], DosConstraints(duration=(2, "1/5")),
     ...                           "reachability").worst_case_time
     44
+    >>> r = worst_case_time_actuation(P4, [[1], [0], [0], [0]], DosConstraints(duration=(1, "1/2")),
+    ...                               "reachability")
+    >>> r.worst_case_time, r.decision.verdict, r.decision.certificate.kind
+    (None, 'not_reachable', 'functional')
     """
     if mode not in ("reachability", "controllability"):
         raise InputError(f"worst-case times are defined for reachability and controllability, "
@@ -218,6 +226,17 @@ def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controlla
         r = automaton_actuation(A, B, aut, mode, max_states=max_states)
         return ActuationWorstTime(mode, r.model, r.worst_case_time, r.worst_case_pattern, r,
                                   r.method, r.states)
+    if not bounded:
+        from verify.dos.models import DosConstraints
+
+        if isinstance(model, DosConstraints) and model.duration is not None \
+                and model.varpi is None:
+            from verify.actuation.automaton import duration_actuation
+
+            r = duration_actuation(A, B, *model.duration, mode, frequency=model.frequency,
+                                   max_states=max_states)
+            return ActuationWorstTime(mode, r.model, r.worst_case_time, r.worst_case_pattern, r,
+                                      r.method, r.states)
     if p.F.m == 0:
         from verify.worsttime.explore import worst_case_time
 
@@ -230,16 +249,6 @@ def worst_case_time_actuation(A: Any, B: Any, model: Any, mode: str = "controlla
         return ActuationWorstTime(mode, r.model, r.worst_case_time, r.worst_case_pattern, decision,
                                   f"dual (A^-T, B^T): {r.method}", r.states)
     if not bounded:
-        from verify.dos.models import DosConstraints
-
-        if isinstance(model, DosConstraints) and model.duration is not None \
-                and model.varpi is None:
-            from verify.actuation.automaton import duration_actuation
-
-            r = duration_actuation(A, B, *model.duration, mode, frequency=model.frequency,
-                                   max_states=max_states)
-            return ActuationWorstTime(mode, r.model, r.worst_case_time, r.worst_case_pattern, r,
-                                      r.method, r.states)
         raise InputError("for a singular A the actuation worst time is decided under at most varpi "
                          "consecutive losses, the duration bound (also with a frequency bound) "
                          "or a finite DoS automaton")

@@ -535,8 +535,9 @@ def _every_prefix_reaches(A, B, varpi: int, mode: str, T: int) -> bool | None:
 
 
 def check_worst_time_document(doc: dict, *, notes: list[str] | None = None) -> list[str]:
-    """Problems with a ``dosbench worst-time --mode reachability|controllability --varpi K --json``
-    document (empty list = every claim checks).
+    """Problems with a ``dosbench worst-time --mode reachability|controllability --json``
+    document (empty list = every claim checks): under ``--varpi K``, or under the automaton or
+    the duration (and frequency) bound the document carries (every ``A``).
 
     A finite worst time ``T`` is checked both ways: its pattern is admissible and first reaches
     at ``T`` (the worst time is at least ``T``), and every admissible prefix of length ``T`` has
@@ -552,8 +553,9 @@ def check_worst_time_document(doc: dict, *, notes: list[str] | None = None) -> l
         return _check_model_worst_time(doc, notes)
     if varpi is None:
         raise DocumentError("certify checks the actuation worst-time documents that carry their "
-                            "verdict (--varpi K, --automaton FILE, --duration for a singular A) "
-                            "(this one is of the model " + repr(doc["model"]) + ")")
+                            "verdict and their DoS model (--varpi K, --automaton FILE, --window, "
+                            "--periodic, --duration with or without --frequency) (this one is of "
+                            "the model " + repr(doc["model"]) + ")")
     A, B = _matrices(doc["A"], doc["B"], mode)
     problems: list[str] = []
     if doc["n"] != A.nrows():

@@ -334,8 +334,8 @@ def _columns_of(T, first: int):
 
 def _worst_time_doc(system, B, r, model, aut, seconds: float) -> dict:
     """The reach-time document of one actuation worst time (``worst-time`` and the singular
-    ``decide`` routes): the automaton, or the duration bound when a verdict came with the time
-    (singular ``A``), included for ``certify``."""
+    ``decide`` routes): the automaton, or the duration bound (and the frequency bound) when a
+    verdict came with the time, included for ``certify``."""
     from verify.dos.models import DosConstraints
     from verify.exact.matrices import matrix_to_strings
     from verify.exact.numbers import format_rational
