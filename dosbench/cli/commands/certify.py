@@ -41,9 +41,11 @@ An actuation document ('decide --mode reachability|controllability|detectability
 stabilizability --json', key 'kind' = "actuation") is checked without the search: the
 loss pattern and the functional w (or the windows, or the lifted periodic pattern), or the
 verdict re-decided by the checker's own methods, and the max_varpi claim; an actuation
-worst-time document ('worst-time --mode reachability|controllability --varpi K --json') by its
-pattern (admissible, first reaching at the worst time) and the layers of the recursion (every
-admissible prefix of that length has reached), or the certificate of an infinite time.
+worst-time document ('worst-time --mode reachability|controllability --json' under --varpi K,
+--window, --periodic, --automaton FILE or --duration PI,NU with or without --frequency) by its
+pattern (admissible under the document's DoS model, first reaching at the worst time) and the
+layers of the recursion (every admissible prefix of that length has reached), or the
+certificate of an infinite time (admissible, and it never reaches).
 A detectability or stabilizability document under the duration bound ('decide --mode
 detectability|stabilizability --duration PI,NU | --nu-d-threshold --json', key 'kind' =
 "actuation_duration") is checked by its witness residue set (the periodic pattern receiving
