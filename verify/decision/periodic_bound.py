@@ -61,7 +61,7 @@ from verify.observability.primitives import validate_mode
 from verify.runtime.budget import checkpoint
 from verify.systems.inputs import plant_pair
 
-__all__ = ["PeriodicLowerBound", "periodic_lower_bound", "BOUND_PRIMES"]
+__all__ = ["PeriodicLowerBound", "periodic_lower_bound", "power_text", "BOUND_PRIMES"]
 
 #: Primes of the modular search, tried in order for a pattern that does not resolve modulo one.
 BOUND_PRIMES = (2**61 - 1, 2**62 - 57)
@@ -98,28 +98,34 @@ class PeriodicLowerBound:
     seconds: float
 
     def pattern_text(self) -> str:
-        """``pattern`` written with a power: ``(001)^86``, ``001(01)^5``.
-
-        >>> PeriodicLowerBound(9, "001001001", 2, "001", "row count", 0.0).pattern_text()
-        '(001)^3'
-        """
-        head = "0" * self.lead + "1"
-        rest, count = self.pattern[len(head):], 0
-        while rest.startswith(self.cycle) and self.cycle:
-            rest, count = rest[len(self.cycle):], count + 1
-        if not self.pattern:
-            return "(empty)"
-        if head == self.cycle:
-            body = f"({self.cycle})^{count + 1}"
-        else:
-            body = head + (f"({self.cycle})^{count}" if count > 1 else self.cycle * count)
-        return body + rest
+        """``pattern`` written with a power (:func:`power_text`)."""
+        return power_text(self.pattern)
 
     def to_dict(self) -> dict:
         """JSON-ready dict: ``lower_bound``, ``lower_bound_pattern``, ``certified_by``, ``seconds``."""
         return {"lower_bound": self.lower_bound, "lower_bound_pattern": self.pattern,
                 "lower_bound_text": self.pattern_text(), "certified_by": self.certified_by,
                 "seconds": round(self.seconds, 6)}
+
+
+def power_text(pattern: str) -> str:
+    """A pattern ``0^a 1 (0^j 1)^r w`` written with a power: ``(001)^86``, ``01(1)^2``.
+
+    >>> power_text("001001001"), power_text("0111"), power_text("0101100"), power_text("")
+    ('(001)^3', '01(1)^2', '(01)^2·100', '(empty)')
+    """
+    if not pattern:
+        return "(empty)"
+    head = pattern[:pattern.find("1") + 1] if "1" in pattern else pattern
+    rest = pattern[len(head):]
+    cycle = rest[:rest.find("1") + 1] if "1" in rest else ""
+    count = 0
+    while cycle and rest.startswith(cycle):
+        rest, count = rest[len(cycle):], count + 1
+    tail = "·" + rest if rest and count else rest
+    if cycle and head == cycle:
+        return f"({cycle})^{count + 1}" + tail
+    return head + (f"({cycle})^{count}" if count > 1 else cycle * count) + tail
 
 
 def periodic_lower_bound(A: Any, C: Any, varpi: int, mode: str = "observability"

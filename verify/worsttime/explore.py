@@ -56,6 +56,7 @@ from verify.dos.consecutive import (ConsecutiveResult, ProgressCallback, check_b
 from verify.dos.models import DosConstraints, as_model
 from verify.exact.matrices import check_pair, identity, matrix_power, nullspace, vstack
 from verify.decision.first import decision_certificate
+from verify.decision.periodic_bound import periodic_lower_bound
 from verify.worsttime.essential import EssentialReceptions, bounded_runs_varpi
 from verify.worsttime.explore_layers import LayeredExplorer
 from verify.worsttime.explore_modp import runs_modulo_primes
@@ -63,7 +64,7 @@ from verify.worsttime.explore_result import WorstCaseResult
 from verify.worsttime.explore_state import StateEncoding
 from verify.observability.primitives import observability_index
 from verify.runtime.budget import checkpoint, memory_limit_bytes, time_limit
-from verify.runtime.errors import InputError, InvalidArgument, NotObservableError
+from verify.runtime.errors import BudgetExhausted, InputError, InvalidArgument, NotObservableError
 
 __all__ = [
     "worst_case_time",
@@ -132,7 +133,11 @@ def worst_case_time(A: Any, C: Any = None, model: Any = None, mode: str = "obser
         Bad matrices, ``model``, ``mode``, ``horizon``, ``max_states`` or ``timeout``.
     BudgetExhausted
         More than ``max_states`` states, or ``timeout`` passed; ``stats`` holds the states seen,
-        the depth reached and the seconds.
+        the depth reached and the seconds, and for bounded runs ``lower_bound`` and
+        ``lower_bound_pattern``: the certified lower bound of
+        :func:`verify.decision.periodic_bound.periodic_lower_bound`, computed before exploring
+        (the worst time is at least ``lower_bound``; the pattern's prefix one bit shorter is
+        unresolved over Q).
 
     See Also
     --------
@@ -142,6 +147,8 @@ def worst_case_time(A: Any, C: Any = None, model: Any = None, mode: str = "obser
     WorstCaseResult : the fields of the result.
     verify.dos.models.DosConstraints :
         the duration, frequency and consecutive DoS bounds as a model.
+    verify.decision.periodic_bound.periodic_lower_bound :
+        the certified lower bound reported when the budget runs out.
 
     References
     ----------
@@ -181,7 +188,8 @@ def worst_case_time(A: Any, C: Any = None, model: Any = None, mode: str = "obser
     holder: dict = {}
 
     def stats() -> dict:
-        return holder["stats"]() if "stats" in holder else {"states": 0, "depth": 0}
+        out = holder["stats"]() if "stats" in holder else {"states": 0, "depth": 0}
+        return {**out, **holder.get("bound", {})}
 
     with time_limit(timeout, what="worst-time exploration", stats=stats):
         t0 = time.monotonic()
@@ -192,23 +200,47 @@ def worst_case_time(A: Any, C: Any = None, model: Any = None, mode: str = "obser
             cert = decision_certificate(A, C, m, mode)
             if cert is not None:
                 return _never_resolved(cert, mode, m.describe(), horizon, time.monotonic() - t0)
-        essential = varpi is not None and prune is not False
-        if essential and horizon is None and not keep_graph and enc.invertible and enc.Z is None \
-                and enc.n > 0:
-            fast = runs_modulo_primes(A, C, varpi, mode, m.describe(), max_states=max_states,
-                                       progress=progress, holder=holder)
-            if fast is not None:
-                return fast
-        explored = EssentialReceptions(varpi) if essential else m
-        prune_layers = varpi is None and (prune is True or (
-            prune is None and isinstance(m, DosConstraints)
-            and (m.duration is not None or m.frequency is not None)))
-        ex = LayeredExplorer(enc, explored, horizon=horizon, max_states=max_states,
-                       progress=progress, prune=prune_layers)
-        holder["stats"] = ex.stats
-        ex.enc_mode, ex.model_name = mode, m.describe()
-        out = ex.run()
-        graph = ex.export_graph() if keep_graph else None
+        bound = None
+        if varpi is not None and horizon is None and enc.Z is None:
+            # a certified lower bound first (verify.decision.periodic_bound: a few ranks modulo p,
+            # well under a millisecond on small plants), reported if the exploration runs out
+            bound = periodic_lower_bound(A, C, varpi, mode)
+            if bound is not None:
+                holder["bound"] = {"lower_bound": bound.lower_bound,
+                                   "lower_bound_pattern": bound.pattern}
+                checkpoint({"stage": "exploration", **holder["bound"]})
+        try:
+            result = _explore(A, C, m, mode, varpi, enc, horizon, max_states, progress, keep_graph,
+                              prune, holder)
+        except BudgetExhausted as exc:
+            exc.stats.update(holder.get("bound", {}))
+            raise
+    if bound is not None and result.resolved and result.worst_case_time < bound.lower_bound:
+        raise AssertionError(f"the worst time {result.worst_case_time} is below the certified "
+                             f"lower bound {bound.lower_bound} ({bound.pattern})")
+    return result
+
+
+def _explore(A, C, m, mode, varpi, enc, horizon, max_states, progress, keep_graph, prune,
+             holder) -> WorstCaseResult:
+    """The exploration :func:`worst_case_time` chooses (the decision has not answered)."""
+    essential = varpi is not None and prune is not False
+    if essential and horizon is None and not keep_graph and enc.invertible and enc.Z is None \
+            and enc.n > 0:
+        fast = runs_modulo_primes(A, C, varpi, mode, m.describe(), max_states=max_states,
+                                   progress=progress, holder=holder)
+        if fast is not None:
+            return fast
+    explored = EssentialReceptions(varpi) if essential else m
+    prune_layers = varpi is None and (prune is True or (
+        prune is None and isinstance(m, DosConstraints)
+        and (m.duration is not None or m.frequency is not None)))
+    ex = LayeredExplorer(enc, explored, horizon=horizon, max_states=max_states,
+                         progress=progress, prune=prune_layers)
+    holder["stats"] = ex.stats
+    ex.enc_mode, ex.model_name = mode, m.describe()
+    out = ex.run()
+    graph = ex.export_graph() if keep_graph else None
     method = "layers over Q" + (", essential receptions" if essential else "") + \
         (", dominance" if prune_layers else "")
     return WorstCaseResult(

@@ -44,6 +44,13 @@ and the DoS model's state, with --frequency for controllability only).
 Exit codes: 0 every admissible pattern is resolved; 1 some pattern is not
 (cycle, doomed state, or still unresolved at the horizon); 2 bad input;
 3 budget (--max-states, --timeout) exhausted, with partial statistics.
+
+When a limit runs out under --varpi, the answer is still a certified lower bound:
+before exploring, the patterns 0^a 1 (0^j 1)^omega (a, j <= K) are followed to their
+first resolution, exactly, and exit 3 says "worst-case time at least T (attained by
+(001)^86), the exact value not determined within the limit"; the --json document
+adds lower_bound (T) and lower_bound_pattern (the first T bits of that pattern: one
+bit shorter, it is still unresolved).
 --timeout SECONDS (default 60) covers all the work: reading the system, building
 the DoS automaton (--periodic, --window: checked inside the construction) and
 the exploration.  --graph FILE is checked before any work, written atomically.
@@ -53,7 +60,9 @@ JSON keys: system, n, mode, model, worst_case_time, worst_case_pattern,
 resolved, unresolved_pattern, unresolved_reason, cycle_length, horizon, states,
 depth, method, seconds (and eta, consecutive, paper_bound for --duration; without
 --horizon also nu_d_threshold and certificate: null or {prefix, cycle, x0}; certificate
-also when the decision answered first).
+also when the decision answered first).  Exit 3 with --json: error,
+budget_exhausted, stage, states, depth, seconds, and under --varpi lower_bound,
+lower_bound_pattern.
 """
 
 from __future__ import annotations
@@ -232,10 +241,12 @@ def run(args) -> int:
             except BudgetExhausted as exc:
                 over = remaining()
                 if over is None or over > 0:        # the state budget, not the time limit
-                    raise
+                    if "lower_bound" not in exc.stats:
+                        raise
+                    raise BudgetExhausted(str(exc) + _bound_text(exc.stats), exc.stats) from None
                 # the explorer's clock ran out with the command's: one message for one limit
-                raise BudgetExhausted(f"time limit of {timeout:g} s exhausted (worst-time)",
-                                      {**stats, **exc.stats}) from None
+                raise BudgetExhausted(f"time limit of {timeout:g} s exhausted (worst-time)"
+                                      + _bound_text(exc.stats), {**stats, **exc.stats}) from None
             if args.graph is not None:
                 stats["stage"] = "writing the graph"
                 text = graph_text(result.graph, args.graph)
@@ -253,6 +264,17 @@ def run(args) -> int:
             c = exact["certificate"]
             print(f"  certificate: x0 = [{', '.join(c['x0'])}] has zero received outputs forever")
     return 0 if result.resolved else 1
+
+
+def _bound_text(stats: dict) -> str:
+    """What the exit-3 message adds when the certified lower bound is known ("" otherwise)."""
+    if "lower_bound" not in stats:
+        return ""
+    from verify.decision.periodic_bound import power_text
+
+    return (f"; worst-case time at least {stats['lower_bound']} (attained by "
+            f"{power_text(stats['lower_bound_pattern'])}), the exact value not determined within "
+            "the limit")
 
 
 def _run_automaton(args, max_states, timeout) -> int:
