@@ -1,7 +1,7 @@
 """A certified lower bound on the worst-case time under at most ϖ consecutive losses.
 
-Layer: ``verify.decision``, above :mod:`verify.observability.primitives` and
-:mod:`verify.exact.matrices`; imports python-flint only.  Used by
+Layer: ``verify.decision``, above :mod:`verify.observability.primitives`,
+:mod:`verify.systems.inputs` and :mod:`verify.exact.matrices`; imports python-flint only.  Used by
 :func:`verify.worsttime.explore.worst_case_time`, which computes the bound before it explores
 and reports it when the exploration runs out of its budget.
 
@@ -31,7 +31,8 @@ exact rank; if it fails ``m*`` is searched downwards over Q.  Patterns that reso
 neither prime are left out (a maximum over fewer patterns is still a lower bound).  Singular
 ``A`` in reconstructability mode (resolution may come at a loss there): the exact recursion
 ``W_{k+1} = A (W_k ∩ ker C)`` or ``A W_k`` along each pattern.  The proofs, with the
-measurements on rings: :doc:`/explanation/scale` (section "Worst-case times on networks").
+measurements on rings: :doc:`/explanation/scale` (section "When the exact search runs out: a
+certified lower bound").
 
 Examples
 --------
@@ -357,8 +358,12 @@ def _confirm(rows: _Rows, candidates: list, parts) -> tuple | None:
 
 
 def _by_subspaces(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int) -> tuple | None:
-    """Singular ``A``, reconstructability: ``W_k`` along each pattern, exactly, while it can
-    still resolve (after ``a + 1 + (j + 1)(n + 1)`` steps it is periodic: left out)."""
+    """Singular ``A``, reconstructability: ``W_k = A^k N_k`` along each pattern, exactly.
+
+    Unresolved after ``a + 1 + (j + 1)(n + 1)`` steps, it never resolves (left out): ``N_k``
+    is constant after ``n`` receptions (the Krylov argument), and ``A^k N = 0`` for some ``k``
+    iff for ``k = n`` (``ker A^k`` is constant from ``n`` on).
+    """
     n = A.nrows()
     best = None
     for a in range(varpi + 1):
