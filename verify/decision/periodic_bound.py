@@ -199,20 +199,18 @@ class _Rows:
         self.Z, _ = A.numer_denom()
         self.Cz, _ = C.numer_denom()
         self.n, self.q = A.nrows(), C.nrows()
-        self.mod: dict[int, tuple[list, list, flint.nmod_mat]] = {}
+        self.mod: dict[int, tuple[list, flint.nmod_mat]] = {}
         self.exact: list[flint.fmpz_mat] = [self.Cz]
         self.rank_C = rank(C)
 
-    def modular(self, p: int, e: int) -> list[int]:
+    def modular(self, p: int, e: int) -> flint.nmod_mat:
         if p not in self.mod:
-            self.mod[p] = ([flint.nmod_mat(self.Cz, p)], [], flint.nmod_mat(self.Z, p))
-        rows, ints, Zp = self.mod[p]
+            self.mod[p] = ([flint.nmod_mat(self.Cz, p)], flint.nmod_mat(self.Z, p))
+        rows, Zp = self.mod[p]
         while len(rows) <= e:
             checkpoint()
             rows.append(rows[-1] * Zp)
-        while len(ints) <= e:
-            ints.append([int(x) for x in rows[len(ints)].entries()])
-        return ints[e]
+        return rows[e]
 
     def integer(self, e: int) -> flint.fmpz_mat:
         while len(self.exact) <= e:
@@ -223,7 +221,7 @@ class _Rows:
     def stack(self, exponents: list[int], p: int | None) -> Any:
         size = (len(exponents) * self.q, self.n)
         if p:
-            return flint.nmod_mat(*size, [x for e in exponents for x in self.modular(p, e)], p)
+            return flint.nmod_mat(*size, [x for e in exponents for x in self.modular(p, e).entries()], p)
         return flint.fmpz_mat(*size, [x for e in exponents for x in self.integer(e).entries()])
 
 
