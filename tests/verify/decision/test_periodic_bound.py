@@ -63,6 +63,15 @@ def test_rings_the_bound_is_the_exact_worst_time(n, varpi):
     assert b.pattern == ("0" * varpi + "1") * -(-n // 3) and b.certified_by == "row count"
 
 
+def test_ring_varpi_1_the_bound_passes_the_row_count_by_a_kernel_vector():
+    """Under ϖ = 1 the Krylov rows of A^2 need 10 receptions (double eigenvalues), not 8: the
+    prefix with 9 (27 rows of rank 23) is confirmed by a kernel vector; the exact value is 20."""
+    s = ring_consensus(24, "2/7", [0, 1, 3])
+    b = periodic_lower_bound(s.A, s.C, 1)
+    assert (b.lower_bound, b.pattern, b.certified_by) == (20, "01" * 10, "kernel vector over Q")
+    assert worst_case_time(s, 1).worst_case_time == 20
+
+
 def test_a_rank_deficient_prefix_is_confirmed_by_a_kernel_vector():
     P = exact_matrix([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [1, 0, 0, 0]])
     C = exact_matrix([[1, 0, 0, 0], [0, 1, 0, 0]])         # C, CP share a row: rank 3 of 4 rows
