@@ -27,7 +27,10 @@ modulo ``p`` is at least ``m*`` over Q.  It is found modulo a prime, then the pr
 ``m* - 1`` receptions is confirmed unresolved over Q: by the row count when
 ``(m* - 1) rank C < n`` (the generic case), else by one kernel vector over Q (pivots modulo
 ``p``, an exact nonsingular solve, checked by exact multiplication on every row), else by the
-exact rank; if it fails ``m*`` is searched downwards over Q.  Patterns that resolve modulo
+exact rank; if it fails ``m*`` is searched downwards over Q.  The row-count value comes first
+(relayed as the stage ``"lower bound"``), the exact confirmations after it, under a limit of
+their own if asked (``exact_seconds``: worst-time gives them a quarter of the time left).
+Patterns that resolve modulo
 neither prime are left out (a maximum over fewer patterns is still a lower bound).  Singular
 ``A`` in reconstructability mode (resolution may come at a loss there): the exact recursion
 ``W_{k+1} = A (W_k ∩ ker C)`` or ``A W_k`` along each pattern.  The proofs, with the
@@ -42,9 +45,9 @@ Examples
 >>> b.lower_bound, b.pattern, b.pattern_text(), b.certified_by     # generic: n (ϖ + 1)
 (9, '001001001', '(001)^3', 'row count')
 >>> P = exact_matrix([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [1, 0, 0, 0]])
->>> b2 = periodic_lower_bound(P, exact_matrix([[1, 0, 0, 0], [0, 1, 0, 0]]), 1)
->>> b2.lower_bound, b2.pattern_text(), b2.certified_by     # 4 rows of rank 3 (the exact value: 5)
-(4, '01(1)^2', 'kernel vector over Q')
+>>> b2 = periodic_lower_bound(P, exact_matrix([[1, 0, 0, 0], [0, 1, 0, 0]]), 0)
+>>> b2.lower_bound, b2.pattern_text(), b2.certified_by     # 2 receptions: 4 rows of rank 3
+(3, '(1)^3', 'kernel vector over Q')
 """
 
 from __future__ import annotations
@@ -59,7 +62,8 @@ import flint
 from verify.dos.parameters import check_varpi
 from verify.exact.matrices import is_invertible, nullspace, rank
 from verify.observability.primitives import validate_mode
-from verify.runtime.budget import checkpoint
+from verify.runtime.budget import checkpoint, remaining, time_limit
+from verify.runtime.errors import BudgetExhausted
 from verify.systems.inputs import plant_pair
 
 __all__ = ["PeriodicLowerBound", "periodic_lower_bound", "power_text", "BOUND_PRIMES"]
@@ -129,8 +133,8 @@ def power_text(pattern: str) -> str:
     return head + (f"({cycle})^{count}" if count > 1 else cycle * count) + tail
 
 
-def periodic_lower_bound(A: Any, C: Any, varpi: int, mode: str = "observability"
-                         ) -> PeriodicLowerBound | None:
+def periodic_lower_bound(A: Any, C: Any, varpi: int, mode: str = "observability", *,
+                         exact_seconds: float | None = None) -> PeriodicLowerBound | None:
     """The largest first resolution time of the patterns ``0^a 1 (0^j 1)^ω``, ``a, j ≤ ϖ``,
     exact: a lower bound on the worst-case time under at most ``ϖ`` consecutive losses.
 
@@ -141,6 +145,11 @@ def periodic_lower_bound(A: Any, C: Any, varpi: int, mode: str = "observability"
     varpi : int
         At most ``ϖ`` consecutive losses.
     mode : {"observability", "reconstructability"}
+    exact_seconds : float, optional
+        A time limit of its own for the confirmations over Q beyond the row count (kernel
+        vectors, exact ranks); when it passes, the bound the row count proves is returned.
+        None: no limit of its own (an enclosing :func:`~verify.runtime.budget.time_limit`
+        still applies, and raises).
 
     Returns
     -------
@@ -175,17 +184,20 @@ def periodic_lower_bound(A: Any, C: Any, varpi: int, mode: str = "observability"
     if n == 0:
         return PeriodicLowerBound(0, "", varpi, "1", "row count", time.monotonic() - t0)
     if is_invertible(A):
-        found = _invertible(A, C, varpi)
+        found = _invertible(A, C, varpi, exact_seconds)
     elif mode == "observability":
-        found = _by_ranks(A, C, varpi)
+        found = _by_ranks(A, C, varpi, exact_seconds)
     else:
         found = _by_subspaces(A, C, varpi)
     if found is None:
         return None
     T, lead, j, how = found
-    cycle = "0" * j + "1"
-    word = "0" * lead + "1" + cycle * ((T - lead - 1) // (j + 1) + 1)
-    return PeriodicLowerBound(T, word[:T], lead, cycle, how, time.monotonic() - t0)
+    return PeriodicLowerBound(T, _word(T, lead, j), lead, "0" * j + "1", how, time.monotonic() - t0)
+
+
+def _word(T: int, lead: int, j: int) -> str:
+    """The first ``T`` bits of ``0^lead 1 (0^j 1)^ω``."""
+    return ("0" * lead + "1" + ("0" * j + "1") * ((T - lead - 1) // (j + 1) + 1))[:T]
 
 
 # -- the rows C A^e, modulo p and over Z ----------------------------------------------------
@@ -304,7 +316,7 @@ def _kernel_vector(K: flint.fmpz_mat, p: int) -> bool:
     return (K * xz).is_zero()
 
 
-def _invertible(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int) -> tuple | None:
+def _invertible(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int, exact_seconds) -> tuple | None:
     """Invertible ``A``: per ``j``, ``m*`` of the Krylov rows ``C B^t`` (``a = 0`` rows, the same
     rank over Q as for any ``a``), reported for ``a = ϖ``."""
     rows = _Rows(A, C)
@@ -315,10 +327,10 @@ def _invertible(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int) -> tuple | Non
             if m is not None:
                 candidates.append((varpi + (j + 1) * (m - 1) + 1, j, m))
                 break
-    return _confirm(rows, candidates, lambda j: (varpi, 0, j))
+    return _confirm(rows, candidates, lambda j: (varpi, 0, j), exact_seconds)
 
 
-def _by_ranks(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int) -> tuple | None:
+def _by_ranks(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int, exact_seconds) -> tuple | None:
     """Singular ``A``, observability: every ``a`` (the rows ``C A^a B^t`` depend on it)."""
     rows = _Rows(A, C)
     candidates = []
@@ -329,29 +341,51 @@ def _by_ranks(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int) -> tuple | None:
                 if m is not None:
                     candidates.append((a + (j + 1) * (m - 1) + 1, (a, j), m))
                     break
-    return _confirm(rows, candidates, lambda aj: (aj[0], aj[0], aj[1]))
+    return _confirm(rows, candidates, lambda aj: (aj[0], aj[0], aj[1]), exact_seconds)
 
 
-def _confirm(rows: _Rows, candidates: list, parts) -> tuple | None:
+def _confirm(rows: _Rows, candidates: list, parts, exact_seconds: float | None) -> tuple | None:
     """The largest candidate confirmed over Q (``T_Q ≤ T_p``: the first one confirmed at its
-    modular value is the maximum), each stepped down over Q when its confirmation fails."""
+    modular value is the maximum), each stepped down over Q when its confirmation fails.
+
+    First the value every candidate has by the row count alone (relayed as the stage
+    ``"lower bound"``, so that a process killed inside a long exact call still reports it); then
+    the exact confirmations, under a limit of ``exact_seconds`` of their own: when it passes
+    (and the enclosing limit has not), the remaining candidates keep their row-count values.
+    """
+    def value(lead: int, j: int, m: int) -> int:      # the time of the m-th reception, plus 1
+        return lead + (j + 1) * (m - 1) + 1
+
+    count_m = -(-rows.n // rows.rank_C) if rows.rank_C else 1
     best = None
-    for T, key, m in sorted(candidates, key=lambda c: -c[0]):
-        lead, a, j = parts(key)
-        if best is not None and T <= best[0]:
-            break
-        # m receptions resolve over Q (rank over Q >= rank mod p); find the largest unresolved
-        how = None
-        while m > 1:
-            how = _unresolved_over_q(rows, a, j, m - 1)
-            if how is not None:
-                break
-            m -= 1
-        if m == 1:
-            how = "row count"                  # no reception yet: nothing is known (n >= 1)
-        value = lead + (j + 1) * (m - 1) + 1
-        if best is None or value > best[0]:
-            best = (value, lead, j, how)
+    for T, key, m in candidates:                       # certified by the row count
+        lead, _, j = parts(key)
+        if best is None or value(lead, j, min(m, count_m)) > best[0]:
+            best = (value(lead, j, min(m, count_m)), lead, j, "row count")
+    if best is None:
+        return None
+    checkpoint({"stage": "lower bound", "lower_bound": best[0],
+                "lower_bound_pattern": _word(*best[:3])})
+    try:
+        with time_limit(exact_seconds):
+            for T, key, m in sorted(candidates, key=lambda c: -c[0]):
+                lead, a, j = parts(key)
+                if T <= best[0]:
+                    break
+                # m receptions resolve over Q (rank over Q >= rank mod p): the largest unresolved
+                while m > count_m:
+                    how = _unresolved_over_q(rows, a, j, m - 1)
+                    if how is not None:
+                        break
+                    m -= 1
+                else:
+                    how = "row count"
+                if value(lead, j, m) > best[0]:
+                    best = (value(lead, j, m), lead, j, how)
+    except BudgetExhausted:
+        left = remaining()
+        if left is not None and left <= 0:             # the enclosing limit: not ours
+            raise
     return best
 
 

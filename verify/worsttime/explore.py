@@ -63,7 +63,7 @@ from verify.worsttime.explore_modp import runs_modulo_primes
 from verify.worsttime.explore_result import WorstCaseResult
 from verify.worsttime.explore_state import StateEncoding
 from verify.observability.primitives import observability_index
-from verify.runtime.budget import checkpoint, memory_limit_bytes, time_limit
+from verify.runtime.budget import checkpoint, memory_limit_bytes, remaining, time_limit
 from verify.runtime.errors import BudgetExhausted, InputError, InvalidArgument, NotObservableError
 
 __all__ = [
@@ -204,7 +204,9 @@ def worst_case_time(A: Any, C: Any = None, model: Any = None, mode: str = "obser
         if varpi is not None and horizon is None and enc.Z is None:
             # a certified lower bound first (verify.decision.periodic_bound: a few ranks modulo p,
             # well under a millisecond on small plants), reported if the exploration runs out
-            bound = periodic_lower_bound(A, C, varpi, mode)
+            left = remaining()          # a quarter of what is left for the confirmations over Q
+            bound = periodic_lower_bound(A, C, varpi, mode,
+                                         exact_seconds=None if left is None else max(left / 4, 1e-3))
             if bound is not None:
                 holder["bound"] = {"lower_bound": bound.lower_bound,
                                    "lower_bound_pattern": bound.pattern}

@@ -75,11 +75,23 @@ def test_ring_varpi_1_the_bound_passes_the_row_count_by_a_kernel_vector():
 def test_a_rank_deficient_prefix_is_confirmed_by_a_kernel_vector():
     P = exact_matrix([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [1, 0, 0, 0]])
     C = exact_matrix([[1, 0, 0, 0], [0, 1, 0, 0]])         # C, CP share a row: rank 3 of 4 rows
-    b = check_bound(P, C, 1, "observability")
-    assert (b.lower_bound, b.pattern, b.certified_by) == (4, "0111", "kernel vector over Q")
-    assert b.to_dict() == {"lower_bound": 4, "lower_bound_pattern": "0111",
-                           "lower_bound_text": "01(1)^2", "certified_by": "kernel vector over Q",
+    b = check_bound(P, C, 0, "observability")
+    assert (b.lower_bound, b.pattern, b.certified_by) == (3, "111", "kernel vector over Q")
+    assert b.to_dict() == {"lower_bound": 3, "lower_bound_pattern": "111",
+                           "lower_bound_text": "(1)^3", "certified_by": "kernel vector over Q",
                            "seconds": round(b.seconds, 6)}
+    # under varpi = 1 the row count already proves 4, by (01)^2: no exact work is needed
+    assert periodic_lower_bound(P, C, 1).certified_by == "row count"
+
+
+def test_the_exact_confirmations_have_a_limit_of_their_own():
+    """When it passes, the row-count value is returned (ring 24, varpi 1: 16 instead of 20)."""
+    s = ring_consensus(24, "2/7", [0, 1, 3])
+    b = periodic_lower_bound(s.A, s.C, 1, exact_seconds=1e-9)
+    assert (b.lower_bound, b.pattern, b.certified_by) == (16, "01" * 8, "row count")
+    with pytest.raises(BudgetExhausted):               # the enclosing limit still raises
+        with time_limit(1e-9):
+            periodic_lower_bound(s.A, s.C, 1, exact_seconds=60)
 
 
 def test_a_bad_prime_is_corrected_over_q(monkeypatch):

@@ -48,8 +48,10 @@ def test_the_bound_is_relayed_with_the_exploration_stage():
             worst_case_time(RING, 2)
     finally:
         set_stage_relay(None)
-    stage = [s for s in seen if s.get("stage") == "exploration"]
-    assert stage and stage[0]["lower_bound"] == 24 and stage[0]["lower_bound_pattern"] == PATTERN
+    stages = {s["stage"]: s for s in seen}
+    assert list(stages)[-2:] == ["lower bound", "exploration"]      # by the row count, then all
+    for stage in ("lower bound", "exploration"):
+        assert stages[stage]["lower_bound"] == 24 and stages[stage]["lower_bound_pattern"] == PATTERN
 
 
 def test_cli_exit_3_says_the_bound(ring_file, capsys):
