@@ -64,7 +64,7 @@ def test_rings_the_bound_is_the_exact_worst_time(n, varpi):
 
 
 def test_ring_varpi_1_the_bound_passes_the_row_count_by_a_kernel_vector():
-    """Under ϖ = 1 the Krylov rows of A^2 need 10 receptions (double eigenvalues), not 8: the
+    """Under ϖ = 1 the Krylov rows of A^2 need 10 receptions, not 8: the
     prefix with 9 (27 rows of rank 23) is confirmed by a kernel vector; the exact value is 20."""
     s = ring_consensus(24, "2/7", [0, 1, 3])
     b = periodic_lower_bound(s.A, s.C, 1)
