@@ -1,8 +1,12 @@
 """Plant matrices as floats and the controller/observer gains ``K``, ``L``.
 
 Layer: ``model`` (float side), bottom.  Imports :mod:`verify.systems.files` for the
-exact system and turns it into numpy float arrays; python-control is imported
-lazily inside the functions that need it.
+exact system and turns it into numpy float arrays.  The default gains solve their
+Riccati equations with :func:`scipy.linalg.solve_discrete_are` (:func:`dlqr_gain`,
+:func:`dlqe_gain`: the computation python-control's ``dlqr``/``dlqe`` run without slycot,
+step for step, without importing python-control, which with its matplotlib and
+scipy.signal costs about 1.2 s of every command's start-up); python-control is imported
+lazily inside the functions that need it (pole placement, :func:`c2d_zoh`).
 
 The paper's controller (``eq:controller``) needs a feedback gain ``K`` with
 ``A - BK`` Schur and an observer gain ``L`` with ``A - LC`` Schur
@@ -58,6 +62,8 @@ __all__ = [
     "Design",
     "design_gains",
     "c2d_zoh",
+    "dlqr_gain",
+    "dlqe_gain",
     "spectral_radius",
     "is_schur",
     "float_matrices",
@@ -264,8 +270,8 @@ def design_gains(system, *, Q_lqr=None, R_lqr=None, process_noise=None, measurem
     Raises
     ------
     DesignError
-        The system has no ``B``, a weight is not symmetric/definite, python-control
-        cannot solve the Riccati equation, or ``A - BK`` / ``A - LC`` is not Schur.
+        The system has no ``B``, a weight is not symmetric/definite, the Riccati
+        equation has no stabilizing solution, or ``A - BK`` / ``A - LC`` is not Schur.
     InputError
         A matrix entry has no float64 (``1e400``; :mod:`model.control.floats`).
 
@@ -281,8 +287,6 @@ def design_gains(system, *, Q_lqr=None, R_lqr=None, process_noise=None, measurem
     ...
     verify.runtime.errors.DesignError: A - BK is not Schur stable for system 'rotation' (spectral radius 1); choose another K
     """
-    import control
-
     table = dict(system.design or {})
     A, B, C = float_matrices(system)
     n, p = A.shape[0], C.shape[0]
@@ -315,10 +319,9 @@ def design_gains(system, *, Q_lqr=None, R_lqr=None, process_noise=None, measurem
         _check_psd(Qw, "the LQR weight Q", strict=False)
         _check_psd(Rw, "the LQR weight R", strict=True)
         try:
-            Kg, _, _ = control.dlqr(A, B, Qw, Rw)
-        except Exception as exc:  # python-control raises several kinds; keep the cause
+            Kg = dlqr_gain(A, B, Qw, Rw)
+        except Exception as exc:  # scipy raises several kinds (ValueError, LinAlgError); keep the cause
             raise DesignError(f"dlqr failed for system {system.name!r}: {exc}") from exc
-        Kg = np.asarray(Kg, dtype=float)
         weights.update(Q_lqr=Qw, R_lqr=Rw)
     if Lg is None:
         W = pick(process_noise, "process_noise", (n, n))
@@ -328,10 +331,9 @@ def design_gains(system, *, Q_lqr=None, R_lqr=None, process_noise=None, measurem
         _check_psd(W, "process_noise", strict=False)
         _check_psd(V, "measurement_noise", strict=True)
         try:
-            Lg, _, _ = control.dlqe(A, np.eye(n), C, W, V)
-        except Exception as exc:  # python-control raises several kinds; keep the cause
+            Lg = dlqe_gain(A, C, W, V)
+        except Exception as exc:  # scipy raises several kinds (ValueError, LinAlgError); keep the cause
             raise DesignError(f"dlqe failed for system {system.name!r}: {exc}") from exc
-        Lg = np.asarray(Lg, dtype=float)
         weights.update(process_noise=W, measurement_noise=V)
     source = ("keywords" if explicit else "design table" if used_table
               else "dlqr/dlqe defaults (Section V)")
@@ -344,6 +346,69 @@ def design_gains(system, *, Q_lqr=None, R_lqr=None, process_noise=None, measurem
         raise DesignError(f"A - LC is not Schur stable for system {system.name!r} "
                           f"(spectral radius {d.spectral_radius_ALC:.6g}); choose another L")
     return d
+
+
+def dlqr_gain(A, B, Q, R) -> np.ndarray:
+    """The discrete LQR gain ``K = (B^T X B + R)^{-1} B^T X A``, ``X`` the stabilizing DARE solution.
+
+    The computation of python-control's ``dlqr(A, B, Q, R)`` (0.10, without slycot: its
+    ``dare`` with a zero cross weight), step for step, so the gain is the one it returns;
+    :func:`scipy.linalg.solve_discrete_are` solves the Riccati equation.  Raises scipy's
+    ``ValueError`` or ``LinAlgError`` when there is no stabilizing solution.
+
+    References
+    ----------
+    Section V ("Plant and controller": ``K`` by dlqr with ``Q = I``, ``R = I``).
+
+    See Also
+    --------
+    dlqe_gain, design_gains
+
+    Examples
+    --------
+    >>> K = dlqr_gain([[2.0]], [[1.0]], [[1.0]], [[1.0]])      # X = 2 + sqrt(5), K = 2X / (X + 1)
+    >>> round(float(K[0, 0]), 12)
+    1.61803398875
+    """
+    from scipy.linalg import solve, solve_discrete_are
+
+    A, B = np.array(A, ndmin=2, dtype=float), np.array(B, ndmin=2, dtype=float)
+    Q, R = np.array(Q, ndmin=2, dtype=float), np.array(R, ndmin=2, dtype=float)
+    S = np.zeros((Q.shape[0], R.shape[1]))
+    X = solve_discrete_are(A, B, Q, R, e=None, s=S)
+    return np.asarray(solve(B.T @ X @ B + R, B.T @ X @ A + S.T), dtype=float)
+
+
+def dlqe_gain(A, C, W, V) -> np.ndarray:
+    """The predictor-form steady-state Kalman gain ``L = A P C^T (C P C^T + V)^{-1}``.
+
+    ``P`` is the stabilizing solution of the filter DARE with process noise ``W`` (entering
+    through the identity) and measurement noise ``V``; the computation of python-control's
+    ``dlqe(A, I, C, W, V)`` (0.10, without slycot), step for step: the transpose of the LQR
+    gain of the dual pair ``(A^T, C^T)``.
+
+    References
+    ----------
+    Section V ("Plant and controller": the Kalman gain with ``W = I``, ``V = 0.1 I``).
+
+    See Also
+    --------
+    dlqr_gain, design_gains
+
+    Examples
+    --------
+    >>> L = dlqe_gain([[2.0]], [[1.0]], [[1.0]], [[1.0]])      # the dual of dlqr_gain's example
+    >>> round(float(L[0, 0]), 12)
+    1.61803398875
+    """
+    from scipy.linalg import solve, solve_discrete_are
+
+    A, C = np.array(A, ndmin=2, dtype=float), np.array(C, ndmin=2, dtype=float)
+    W, V = np.array(W, ndmin=2, dtype=float), np.array(V, ndmin=2, dtype=float)
+    G = np.eye(A.shape[0])
+    At, Ct, Wg = np.array(A.T, ndmin=2), np.array(C.T, ndmin=2), np.array(G @ W @ G.T, ndmin=2)
+    P = solve_discrete_are(At, Ct, Wg, V, e=None, s=None)
+    return np.asarray(solve(Ct.T @ P @ Ct + V, Ct.T @ P @ At), dtype=float).T
 
 
 def _place(A: np.ndarray, B: np.ndarray, poles, name: str, system_name: str) -> np.ndarray:

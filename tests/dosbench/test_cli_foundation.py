@@ -81,6 +81,17 @@ def test_obsv_does_not_import_heavy_packages():
     assert proc.stdout.strip().splitlines()[-1] == "HEAVY:"
 
 
+def test_default_gains_do_not_import_python_control():
+    """The Section V gains (dlqr, the Kalman gain) come from scipy: python-control and the
+    matplotlib it imports cost about 1.2 s of start-up and are not needed."""
+    code = ("import sys; from dosbench.cli import main;"
+            "main(['thresholds', 'batch_reactor', '--scheme', 'estimate-contractive', '--N', '71']);"
+            "heavy = [m for m in ('control', 'matplotlib') if m in sys.modules];"
+            "print('HEAVY:' + ','.join(heavy))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert "nu_d < 0.1064" in proc.stdout and proc.stdout.strip().splitlines()[-1] == "HEAVY:", proc.stderr
+
+
 @pytest.mark.parametrize("command", [
     ["obsv", "{f}", "--times", "0"],
     ["decide", "{f}", "--varpi", "1"],

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import assume, given, settings, strategies as st
 from hypothesis.extra import numpy as hnp
 
-from model.control.plant import c2d_zoh, design_gains, float_matrices, is_schur, spectral_radius
+from model.control.plant import (c2d_zoh, design_gains, dlqe_gain, dlqr_gain, float_matrices, is_schur,
+                                 spectral_radius)
 from verify.runtime.errors import DesignError, DimensionError
 from verify.exact.matrices import matrix_to_numpy
 from verify.systems.files import load_system, parse_system
@@ -55,6 +56,32 @@ def test_defaults_are_section_v(reactor):
     assert is_schur(d.A_BK) and is_schur(d.A_LC)
     # Section V / DESIGN.md: rho(A) = theta_a = 1.4891 after ZOH with h = 0.2
     assert abs(spectral_radius(d.A) - 1.4891) < 5e-5
+
+
+_SMALL = st.floats(-2, 2, allow_subnormal=False).map(lambda v: round(v, 3))
+
+
+@settings(max_examples=10)
+@given(st.integers(1, 3).flatmap(lambda n: st.tuples(hnp.arrays(np.float64, (n, n), elements=_SMALL),
+                                                     hnp.arrays(np.float64, (n, 2), elements=_SMALL),
+                                                     hnp.arrays(np.float64, (1, n), elements=_SMALL))))
+def test_gains_are_python_controls_dlqr_and_dlqe(plant):
+    """dlqr_gain / dlqe_gain (scipy, without importing python-control) agree with
+    python-control's dlqr / dlqe on random plants that are controllable and observable with
+    margin (so that both solvers succeed); the iterations above are the independent oracle
+    of the defaults and of the design table (test_defaults_are_section_v and below)."""
+    import control
+
+    A, B, C = plant
+    n = A.shape[0]
+    ctrb = np.hstack([np.linalg.matrix_power(A, j) @ B for j in range(n)])
+    obsv = np.vstack([C @ np.linalg.matrix_power(A, j) for j in range(n)])
+    assume(np.linalg.svd(ctrb, compute_uv=False)[-1] > 0.1 and np.linalg.svd(obsv, compute_uv=False)[-1] > 0.1)
+    Q, R, W, V = np.eye(n), np.diag([1.0, 2.0]), np.eye(n), 0.1 * np.eye(1)
+    K = dlqr_gain(A, B, Q, R)
+    L = dlqe_gain(A, C, W, V)
+    np.testing.assert_allclose(K, control.dlqr(A, B, Q, R)[0], rtol=1e-9, atol=1e-10)
+    np.testing.assert_allclose(L, control.dlqe(A, np.eye(n), C, W, V)[0], rtol=1e-9, atol=1e-10)
 
 
 def test_predictor_form_differs_from_filter_form(reactor):
