@@ -12,8 +12,6 @@ References: thm:evans (Evans & Isaacs, Theorem 6), lem:one_cycle.
 
 import itertools
 import json
-import subprocess
-import sys
 
 import flint
 import pytest
@@ -300,9 +298,13 @@ def test_cli_vandermonde_prime_modular(capsys):
     (["--zeta", "5", "--a", "0", "--b", ""], "comma-separated"),
     (["--zeta", "5", "--a", "0"], "required: --b"),
 ])
-def test_cli_vandermonde_bad_input(args, message):
-    proc = subprocess.run([sys.executable, "-m", "dosbench.cli", "vandermonde", *args],
-                          capture_output=True, text=True)
-    assert proc.returncode == 2
-    assert proc.stderr.count("\n") == 1 and message in proc.stderr
-    assert "Traceback" not in proc.stderr
+def test_cli_vandermonde_bad_input(capsys, args, message):
+    # in-process (the process's exit 2 and one line: tests/dosbench/test_cli_foundation.py)
+    try:
+        code = main(["vandermonde", *args])
+    except SystemExit as exc:                            # argparse's errors
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1 and message in err
+    assert "Traceback" not in err

@@ -8,8 +8,6 @@ attack; then the command line.
 import itertools
 import json
 import math
-import subprocess
-import sys
 from fractions import Fraction
 
 import pytest
@@ -221,7 +219,12 @@ def test_cli_structure_duration_and_failure(capsys):
     (["structure", "circulant5", "--duration=-1,0"], "argument --duration: Pi_d must lie in [0, 1000000], got -1"),
     (["structure"], "required"),
 ])
-def test_cli_structure_bad_input(args, message):
-    proc = subprocess.run([sys.executable, "-m", "dosbench.cli", *args], capture_output=True, text=True)
-    assert proc.returncode == 2
-    assert proc.stderr.count("\n") == 1 and message in proc.stderr and "Traceback" not in proc.stderr
+def test_cli_structure_bad_input(capsys, args, message):
+    # in-process (the process's exit 2 and one line: tests/dosbench/test_cli_foundation.py)
+    try:
+        code = main(args)
+    except SystemExit as exc:                            # argparse's errors
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1 and message in err and "Traceback" not in err

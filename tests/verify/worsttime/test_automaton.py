@@ -1,10 +1,11 @@
 """verify.worsttime.automaton (any finite DoS automaton) against every admissible prefix, the
 independent checker verify.certify.automaton (forgeries rejected) and the CLI."""
 
+import contextlib
 import copy
+import io
 import json
 import subprocess
-import sys
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -101,7 +102,16 @@ def test_certify_rejects_forged_automaton_documents():
 
 
 def _run(*args):
-    return subprocess.run([sys.executable, "-m", "dosbench.cli", *args], capture_output=True, text=True)
+    """The command in-process (the logic is under test here, not the process)."""
+    from dosbench.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = main(list(args))
+        except SystemExit as exc:                     # argparse's errors
+            code = exc.code
+    return subprocess.CompletedProcess(args, code, out.getvalue(), err.getvalue())
 
 
 def test_cli_automaton(tmp_path):

@@ -1,7 +1,9 @@
 """verify.worsttime.duration (threshold nu_d*, the reception-tree search) against brute-force oracles,
 the independent checker verify.certify.duration (forgeries rejected) and the CLI."""
 
+import contextlib
 import copy
+import io
 import json
 import subprocess
 import sys
@@ -235,6 +237,19 @@ def test_certify_rejects_forged_threshold_documents():
 # -- the command line ---------------------------------------------------------------------------
 
 def _run(*args):
+    """The command in-process (what these tests are about is the logic, not the process)."""
+    from dosbench.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = main(list(args))
+        except SystemExit as exc:                     # argparse's errors
+            code = exc.code
+    return subprocess.CompletedProcess(args, code, out.getvalue(), err.getvalue())
+
+
+def _run_process(*args):
     return subprocess.run([sys.executable, "-m", "dosbench.cli", *args], capture_output=True, text=True)
 
 
@@ -246,7 +261,8 @@ def test_bad_duration_input_is_one_line_exit_2(flag):
 
 
 def test_bad_frequency_input_is_one_line_exit_2():
-    p = _run("worst-time", "circulant4", "--duration", "2,1/5", "--frequency", "1,3/5")
+    # the console script itself: exit 2 and one line on stderr from a real process
+    p = _run_process("worst-time", "circulant4", "--duration", "2,1/5", "--frequency", "1,3/5")
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1
 
 
