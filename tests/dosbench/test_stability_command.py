@@ -37,10 +37,20 @@ def test_stable_unstable_and_certify(tmp_path):
     assert code == 0 and "stability claims verified" in out
 
 
-@pytest.mark.parametrize("forge", ["mode", "verdict", "gain"])
-def test_forged_stability_document_rejected(tmp_path, forge):
+@pytest.fixture(scope="module")
+def unstable_document():
+    """The document of ``stability batch_reactor --varpi 4`` (certified unstable), computed once
+    for the forgeries below (each takes a deep copy)."""
     code, out, _ = _run("stability", "batch_reactor", "--varpi", "4", "--json")
-    doc = json.loads(out)
+    assert code == 1
+    return out
+
+
+@pytest.mark.parametrize("forge", ["mode", "verdict", "gain"])
+def test_forged_stability_document_rejected(tmp_path, forge, unstable_document):
+    doc = json.loads(unstable_document)
+    path = _file(tmp_path, unstable_document, "genuine.json")
+    assert _run("certify", path)[0] == 0           # the genuine one passes: the forgery is the cause
     if forge == "mode":
         doc["jsr"]["modes"]["lost"][0][0] = "1/2"
     elif forge == "verdict":
