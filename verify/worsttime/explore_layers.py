@@ -24,14 +24,15 @@ from __future__ import annotations
 
 import time
 from array import array
-from typing import Any, Hashable
-
-import networkx as nx
+from typing import TYPE_CHECKING, Any, Hashable
 
 from verify.dos.consecutive import ProgressCallback
 from verify.exact.subspaces import Subspace
 from verify.worsttime.explore_state import RESOLVED, StateEncoding, compact_key, find_cycle, state_budget
 from verify.runtime.budget import checkpoint
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = ["LayeredExplorer"]
 
@@ -218,6 +219,8 @@ class LayeredExplorer:
                     raise AssertionError("a layer deeper than the state count without a cycle")
 
     def export_graph(self) -> nx.DiGraph:
+        import networkx as nx     # only here: the searches themselves never need it (start-up)
+
         G = nx.DiGraph(mode=self.enc_mode, model=self.model_name)
         G.add_node("resolved", dim=0, state="", resolved=True, first_depth=-1)
         for i, q in enumerate(self.qstate):

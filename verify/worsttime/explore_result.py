@@ -1,6 +1,6 @@
 """The answer of a worst-case detection-time exploration: :class:`WorstCaseResult`.
 
-Layer: ``verify``; imports networkx only (for the type of the explored graph).  Built by
+Layer: ``verify``; names networkx only in a type (never imported at run time).  Built by
 :mod:`verify.worsttime.explore` (:func:`~verify.worsttime.explore.worst_case_time`)
 and :mod:`verify.worsttime.explore_modp`; the time convention is that of
 :mod:`verify.worsttime.explore`.
@@ -9,8 +9,10 @@ and :mod:`verify.worsttime.explore_modp`; the time convention is that of
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
-import networkx as nx
+if TYPE_CHECKING:      # the graph's type; networkx itself only when a graph is exported
+    import networkx as nx
 
 __all__ = ["WorstCaseResult"]
 

@@ -132,3 +132,20 @@ def test_decide_automaton_asks_the_decision_without_networkx(tmp_path):
             "if m in sys.modules]; print(code, heavy, file=sys.stderr)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stderr.strip().splitlines()[-1] == "1 []"
+
+
+def test_worst_time_without_a_graph_does_not_import_networkx():
+    """The layered exploration imports networkx only to export its graph: worst-time under the
+    duration bound or an automaton file (no networkx model) starts without it."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    aut = Path(__file__).resolve().parents[3] / "docs" / "automata" / "varpi2.json"
+    code = ("import sys, io, contextlib; from dosbench.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    codes = [main(['worst-time', 'circulant4', '--duration', '2,1/5']),\n"
+            f"             main(['worst-time', 'batch_reactor', '--automaton', {str(aut)!r}])]\n"
+            "print(codes, 'networkx' in sys.modules, file=sys.stderr)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stderr.strip().splitlines()[-1] == "[0, 0] False"
