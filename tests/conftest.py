@@ -34,6 +34,16 @@ if "oracles" not in sys.modules:
 os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
 sys.dont_write_bytecode = False
 
+# One BLAS thread per process.  The bench's float matrices are tiny, so OpenBLAS's threads never
+# help, and with pytest-xdist on every core a threaded call waits for a core another worker holds:
+# measured on a loaded 2-core machine (8 x 8 matrices, default threads -> one thread),
+# scipy.linalg.solve_triangular 5.3 ms -> 0.12 ms, scipy.linalg.solve 0.69 -> 0.04 ms,
+# numpy.linalg.eigvals 0.44 -> 0.03 ms, scipy.linalg.expm 3.1 -> 0.02 ms.  Set before numpy is
+# first imported (nothing has imported it when this file runs); the xdist workers and the
+# processes the tests start inherit it; a value set by the caller is kept.  No result changes:
+# no test may depend on a float's last bits (tests/ci/float_kernels.sh varies the kernels).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 # the benchmarks and the CI scripts (python tests/benchmarks/bench_x.py, tests/ci/*) are not
 # test modules (tests/ci/docs_browser.py needs selenium, from the docs extra)
 collect_ignore = ["benchmarks", "ci"]
