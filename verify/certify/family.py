@@ -11,7 +11,9 @@ its embedded certificate is the family's plant at ``p*`` and passes
 parameter, a candidate set containing every irregular point is recomputed by interpolation
 and every root not listed is shown to have the generic answer, so a dropped point is
 rejected; (5) a few random rational points have the generic answer.  The partition documents of
-detectability and stabilizability: :func:`check_asymptotic_family_document`.
+detectability and stabilizability: :func:`check_asymptotic_family_document`, with their boundary
+recomputed by :func:`recomputed_boundary` (claim (4)'s candidate polynomials of the relevant pair,
+of any degree, the circle polynomials by evaluation in the parameter, the poles).
 
 Layer: ``verify.certify``, above :mod:`verify.certify.point` (which checks the single-plant
 certificates embedded in the document), :mod:`verify.certify.shapes` (the document's shape),
@@ -41,26 +43,29 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
 import random
 from fractions import Fraction
-from typing import Any, Callable
+from typing import Any
 
 import flint
 
-from verify.certify.family_forms import (Checker, Irregular, TooLarge, answer_at, charpoly_coeffs,
-                                         interpolate, orders_up_to, q_values, realization,
-                                         same_plant)
+from verify.certify.family_forms import (Checker, Irregular, TooLarge, answer_at, candidate_polynomials,
+                                         candidate_roots, charpoly_coeffs, circle_polynomials, interpolate,
+                                         realization, same_plant)
 from verify.certify.family_several import several_completeness
 from verify.certify.point import check_point_document
 from verify.certify.shapes import validate_family_document
+from verify.exact.algebraic import RealAlgebraic
 from verify.runtime.budget import checkpoint
 from verify.runtime.errors import BudgetExhausted, DocumentError, InputError
 
 __all__ = ["check_family_document", "check_actuation_family_document", "check_threshold_family_document",
-           "check_asymptotic_family_document", "family_from_document", "RANDOM_POINTS"]
+           "check_asymptotic_family_document", "recomputed_boundary", "family_from_document", "RANDOM_POINTS",
+           "MAX_REALIZED_DEGREE"]
 
 #: Random rational points at which the generic claim is re-checked.
 RANDOM_POINTS = 3
@@ -298,18 +303,6 @@ def _regular_generic(family, mode: str, pt: list, claimed_period: int, problems:
     return checker, z, period, generic_orders, mats
 
 
-def _block(count: int, avoid: Callable[[int], bool] = lambda x: False) -> list[int]:
-    """``count`` consecutive integers ``x0, x0 + 1, ...`` (``x0 >= 0``) none of which is avoided."""
-    x0, xs = 0, []
-    while len(xs) < count:
-        x = x0 + len(xs)
-        if avoid(x):
-            x0, xs = x + 1, []
-        else:
-            xs.append(x)
-    return xs
-
-
 def _completeness(doc, family, checker, z, period, generic_orders, mats, listed, generic_key,
                   problems, gpt, *, answer=None, mode=None, what=None) -> None:
     """Every real root of degree <= d of certify's own candidate polynomials is listed or generic.
@@ -317,82 +310,11 @@ def _completeness(doc, family, checker, z, period, generic_orders, mats, listed,
     ``answer(point)`` (default: :func:`answer_at` of the document's question) gives the answer
     at a candidate value; ``mode`` overrides the document's mode for the candidate polynomials;
     ``what`` names the answer in the messages."""
-    from verify.exact.algebraic import real_roots
-
     names = list(family.parameter_names)
     name = names[0]
     mode, varpi, d = mode or doc["mode"], doc.get("varpi"), doc["degree"]
-    ev = checker.ev
-    n = family.n
-    nred = n - z
-    polys: list[tuple[flint.fmpq_poly, str]] = []
-    # c_z by interpolation of the characteristic polynomial (degree <= n e)
-    if not (mode == "observability" and z > 0):
-        N = n * ev.eA + 1
-        xs = _block(N)
-        vals = [charpoly_coeffs(ev.at([x])[0])[z] for x in xs]
-        polys.append((interpolate(xs[0], vals), "singular A"))
-        # Q_m for m >= 2, phi(m) <= d n'(n' - 1)
-        if nred >= 2:
-            orders = orders_up_to(d * nred * (nred - 1))
-            top = max(int(flint.fmpz(m).euler_phi()) for m in orders)
-            N = nred * nred * top * ev.eA + 1
-
-            def bad(x):
-                return checker.reduced_charpoly_at([x], z)[0] == 0
-
-            xs = _block(N, bad)
-            need = {m: nred * nred * int(flint.fmpz(m).euler_phi()) * ev.eA + 1 for m in orders}
-            table = {}
-            for i, x in enumerate(xs):
-                checkpoint({"stage": "certify: order conditions"})
-                table[x] = q_values(checker.reduced_charpoly_at([x], z), [m for m in orders if need[m] > i])
-            for m in orders:
-                Q = interpolate(xs[0], [table[x][m] for x in xs[:need[m]]])
-                if Q.is_zero():
-                    if m not in generic_orders:
-                        problems.append(f"internal inconsistency: Q_{m} vanishes identically but {m} is not "
-                                        "an order at the generic point")
-                    continue
-                polys.append((Q, f"eigenvalue ratio of order {m}"))
-    # rank conditions g_M = det(U M V)
-    rng = random.Random(1234)
-    for M in mats:
-        r = M.rank
-        if r == 0:
-            continue
-        N = r * M.degree + 1
-        xs = _block(N)
-        built = [(x, M.build(*ev.at([x]))) for x in xs]
-        for _attempt in range(8):
-            U = flint.fmpq_mat(r, built[0][1].nrows(), [rng.randint(-9, 9) for _ in range(r * built[0][1].nrows())])
-            V = flint.fmpq_mat(built[0][1].ncols(), r, [rng.randint(-9, 9) for _ in range(r * built[0][1].ncols())])
-            vals = []
-            for x, B in built:
-                checkpoint({"stage": "certify: rank conditions", "matrix": M.label})
-                vals.append((U * B * V).det())
-            g = interpolate(xs[0], vals)
-            if not g.is_zero():
-                polys.append((g, f"rank drop of the {M.label} matrix"))
-                break
-        else:  # pragma: no cover (probability ~ 0)
-            raise BudgetExhausted(f"not checked: no compression of the {M.label} matrix was nonzero",
-                                  {"stage": "certify: rank conditions"})
-    # the candidates
-    candidates: dict[str, tuple[Any, list[str]]] = {}
-    for poly, cause in polys:
-        if poly.degree() < 1:
-            continue
-        _, factors = poly.numer().factor()
-        for f, _e in factors:
-            if f.degree() > d:
-                continue
-            for a in real_roots(f):
-                if not family.parameters[0].contains(a):
-                    continue
-                entry = candidates.setdefault(a.value_text(name), (a, []))
-                if cause not in entry[1]:
-                    entry[1].append(cause)
+    polys = candidate_polynomials(checker, z, generic_orders, mats, d, problems, mode=mode)
+    candidates = candidate_roots(polys, family.parameters[0], name, max_degree=d)
     for text, (a, causes) in sorted(candidates.items()):
         checkpoint({"stage": "certify: candidates", "candidate": text})
         try:
@@ -849,8 +771,12 @@ def check_asymptotic_family_document(doc: dict, *, notes: list[str] | None = Non
     and carries the piece's answer (at an irrational point: a realization that holds); a point
     decided by closedness (no certificate) fails next to a failing interval, one that holds
     with no certificate has ``A`` Schur stable there (recomputed in ``Q(α)``); ``undecided`` and
-    ``holds``.  **Not** checked, said in ``notes``: that the boundary values are all of them (so
-    that the verdict is constant on each interval, the partition theorem of the families page).
+    ``holds``; the poles, recomputed.  The boundary: a set ``Z'`` containing the boundary
+    values of the partition theorem (families page) is recomputed (:func:`recomputed_boundary`);
+    each value of it is a point piece or a pole, or the answer on both sides of it and at it,
+    decided here (:func:`verify.certify.actuation.actuation_holds`), is the piece's, so that
+    the verdict is constant on each interval; an answer that cannot be decided is noted.  Not
+    covered, said in ``notes``: the theorem's caveat on values of degree ``> degree``.
 
     >>> from verify.systems.parametric import ParametricSystem
     >>> from verify.family.asymptotic import asymptotic_family_document, decide_asymptotic_family
@@ -862,6 +788,12 @@ def check_asymptotic_family_document(doc: dict, *, notes: list[str] | None = Non
     >>> doc["pieces"][2]["verdict"] = "not_detectable"
     >>> check_asymptotic_family_document(doc)[0]
     'piece 3 (-1 < p < 0): verdict/max_varpi differ from its certificate'
+    >>> doc = asymptotic_family_document(decide_asymptotic_family(fam, 1, "detectability"))
+    >>> [_piece_text(p, "p") for p in doc["pieces"][4:]]
+    ['0 < p < 1', 'p = 1', '1 < p']
+    >>> doc["pieces"][4:] = [{**doc["pieces"][4], "hi": None}]     # p = 1 dropped, one interval
+    >>> check_asymptotic_family_document(doc)
+    ['the document omits the boundary value p = 1, where the verdict under varpi = 1 changes: detectable just below, not_detectable at it, not_detectable just above (piece 5 (0 < p) claims detectable; cause: the unit circle)']
     """
     from verify.certify.actuation import check_actuation_document
     from verify.exact.matrices import exact_matrix
@@ -891,9 +823,13 @@ def check_asymptotic_family_document(doc: dict, *, notes: list[str] | None = Non
 
     pieces = doc["pieces"]
     poles = [value(p) for p in doc["poles"]]
+    pole_values = _poles_in_box(family)                    # recomputed: every real root, any degree
     for v in poles:
-        if v.is_rational and not any(f(v.rational) == 0 for f in _pole_tests(family)):
+        if not any(v.compare(q) == 0 for q in pole_values):
             problems.append(f"{name} = {v} is listed as a pole but the family is defined there")
+    for q in pole_values:
+        if not any(q.compare(v) == 0 for v in poles):
+            problems.append(f"the family has a pole at {name} = {q}, which the document does not list")
     # shape: ascending, covering, meeting end to end
     first, last = pieces[0], pieces[-1]
     lo0, hi1 = value(first["lo"]), value(last["hi"])
@@ -967,18 +903,268 @@ def check_asymptotic_family_document(doc: dict, *, notes: list[str] | None = Non
                 for p in pieces)
     if doc["holds"] != (not fails and undecided == 0):
         problems.append("holds does not match the pieces")
-    notes.append("the boundary values are not recomputed: that the verdict is constant on each open "
-                 "interval (the partition theorem) is not checked, only the verdict at each sample")
+    if problems:
+        notes.append("the boundary values were not recomputed (the document is already rejected)")
+        return problems
+    ranges = [(value(p["lo"]), value(p["hi"]), value(p["sample"])) for p in pieces]
+    _boundary_problems(family, mode, varpi, doc["degree"], pieces, ranges, problems, notes)
+    notes.append(f"values of degree > {doc['degree']} where an eigenvalue ratio is a root of unity of an "
+                 "order not searched are not covered (the caveat of the partition theorem)")
     return problems
 
 
-def _pole_tests(family) -> list[Any]:
-    import flint
+# ----------------------------------------------------------------------------- the boundary, recomputed
 
-    out = []
+#: Irrational boundary values of larger degree that the document does not list are not decided
+#: through their rational realization (only by Schur stability or closedness).
+MAX_REALIZED_DEGREE = 8
+
+
+def _poles_in_box(family) -> list:
+    """The real values in the box (any degree) where a denominator of the family vanishes."""
+    from verify.exact.algebraic import real_roots
+
+    param = family.parameters[0]
+    out: list = []
     for f in family.denominators():
-        out.append(lambda x, f=f: f(flint.fmpq(x.numerator, x.denominator)))
+        u = _univariate_q(f)
+        if u.degree() < 1:
+            continue
+        for g, _e in u.factor()[1]:
+            for a in real_roots(g):
+                if param.contains(a) and not any(a.compare(b) == 0 for b in out):
+                    out.append(a)
     return out
+
+
+def _generic_reconstructability(pair) -> tuple:
+    """``(checker, z, generic_orders, mats)`` of the pair in reconstructability mode over
+    ``Q(p)``, by certify's own tests (as for claim (2)): ``z`` on a grid, the generic orders
+    those of a point with ``z`` zero eigenvalues whose ``Q_m`` vanish identically, the chain
+    matrices of that period with their ranks over ``Q(p)``."""
+    from verify.exact.periods import ratio_orders
+
+    checker = Checker(pair, "reconstructability")
+    z = checker.zero_multiplicity()
+    zero_order: dict[int, bool] = {}
+    for x in range(64):
+        checkpoint({"stage": "certify: a regular point"})
+        A0, _C0 = checker.ev.at([x])
+        if next(j for j, c in enumerate(charpoly_coeffs(A0)) if c != 0) != z:
+            continue
+        orders = set()
+        for m in ratio_orders(A0):
+            if m not in zero_order:
+                zero_order[m] = checker.identically_zero_order(m, z)
+            if zero_order[m]:
+                orders.add(m)
+        period = 1
+        for m in orders:
+            period = period * m // math.gcd(period, m)
+        try:
+            mats = checker.matrices(z, period, [x])
+        except Irregular:
+            continue
+        except TooLarge as exc:
+            raise BudgetExhausted(f"not checked: {exc}", {"stage": "certify: boundary values"}) from None
+        for M in mats:
+            M.rank = checker.generic_rank(M)
+        return checker, z, orders, mats
+    raise BudgetExhausted("not checked: no integer point in 0..63 has the generic zero multiplicity "  # pragma: no cover
+                          "and a basis of Im A^n", {"stage": "certify: boundary values"})
+
+
+def recomputed_boundary(family, mode: str, degree: int, problems: list[str] | None = None) -> dict:
+    """A finite set ``Z'`` of values of the box containing the boundary set ``Z`` of the
+    partition theorem (families page), recomputed without :mod:`verify.family`:
+    ``value text -> (value, causes)``, poles included.
+
+    (a) The real roots, of any degree, of certify's candidate polynomials of the relevant pair
+    (``(C, A)`` for detectability, ``(B^T, A^T)`` for stabilizability) in reconstructability
+    mode (:func:`verify.certify.family_forms.candidate_polynomials`, the rank conditions as
+    gcds of two random compressions; ``c_z`` among them, which is (c)); (b) those of
+    :func:`verify.certify.family_forms.circle_polynomials` (evaluation and interpolation in
+    ``p``); (c) the poles and the ends of the box.
+
+    >>> from verify.systems.parametric import ParametricSystem
+    >>> fam = ParametricSystem("scalar", ("p",), [["p"]], [["0"]])
+    >>> sorted(recomputed_boundary(fam, "detectability", 1))
+    ['-1', '0', '1']
+    """
+    problems = [] if problems is None else problems
+    pair = family if mode == "detectability" else _transposed_family(family)
+    checker, z, orders, mats = _generic_reconstructability(pair)
+    polys = candidate_polynomials(checker, z, orders, mats, degree, problems, compressions=2)
+    polys += circle_polynomials(family)
+    name = family.parameter_names[0]
+    out = candidate_roots(polys, family.parameters[0], name)
+    for v in _poles_in_box(family):
+        out.setdefault(v.value_text(name), (v, []))[1].append("pole")
+    for end in (family.parameters[0].min, family.parameters[0].max):
+        if end is not None:
+            v = RealAlgebraic.from_rational(end)
+            out.setdefault(v.value_text(name), (v, []))[1].append("end of the box")
+    return out
+
+
+def _simplest_between(x: Fraction, y: Fraction | None) -> Fraction:
+    """The rational of least denominator strictly between ``x < y`` (``y`` None: infinity)."""
+    if x < 0 and (y is None or y > 0):
+        return Fraction(0)
+    if y is not None and y <= 0:
+        return -_simplest_between(-y, -x)
+    n = math.floor(x)
+    if y is None or n + 1 < y:
+        return Fraction(n + 1)
+    # n <= x < y <= n + 1: n + 1 / (the simplest rational in (1/(y - n), 1/(x - n)))
+    inner = _simplest_between(1 / (y - n), None if x == n else 1 / (x - n))
+    return n + 1 / inner
+
+
+def _rational_between(a, b) -> Fraction:
+    """A simple rational strictly between two real algebraic numbers (None: unbounded)."""
+    if a is None and b is None:
+        return Fraction(0)
+    if a is None:
+        return Fraction(math.floor(b.lo) - 1)
+    if b is None:
+        return Fraction(math.ceil(a.hi) + 1)
+    width = Fraction(1)
+    while True:
+        a2, b2 = a.refined(width), b.refined(width)
+        if a2.hi < b2.lo:
+            return _simplest_between(a2.hi, b2.lo)
+        width /= 2
+
+
+def _asymptotic_answer(A, M, mode: str, varpi: int | None):
+    """The verdict under ``varpi`` (or ``max_varpi``) at a rational plant, by
+    :func:`verify.certify.actuation.actuation_holds` (None: its period is too large to check)."""
+    from verify.certify.actuation import actuation_holds
+    from verify.exact.periods import eigenvalue_ratio_period
+
+    good, bad = _ASYMPTOTIC_WORDS[mode]
+    cache: dict = {}
+
+    def holds(v: int):
+        if v not in cache:
+            cache[v] = actuation_holds(A, M, v, mode)
+        return cache[v]
+
+    if varpi is not None:
+        h = holds(varpi)
+        return None if h is None else (good if h else bad)
+    top = max(eigenvalue_ratio_period(A) - 1, 2 * A.nrows() + 2, 1)
+    if holds(top):
+        return "unbounded"
+    if holds(top) is None or holds(0) is None:
+        return None
+    if not holds(0):
+        return -1
+    lo, hi = 0, top
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if holds(mid):
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def _answer_at(family, mode: str, varpi: int | None, v, left, right):
+    """The answer at a boundary value ``v`` between two sub-intervals with answers ``left`` and
+    ``right`` (None: not decided): exact at a rational ``v``; at an irrational one the document's
+    own rules: ``A(v)`` Schur stable, or the rational realization holds, or failure next to a
+    failing side (closed, Lemma 2), or for ``max_varpi`` the realization's lower bound equal to
+    the smaller side's value."""
+    name = family.parameter_names[0]
+    good, bad = _ASYMPTOTIC_WORDS[mode]
+
+    def plant(point):
+        system = family.at({name: point})
+        return system.A, (system.C if mode == "detectability" else system.B)
+
+    if v.is_rational:
+        return _asymptotic_answer(*plant(v), mode, varpi)
+    if _schur_at_point(family, v):
+        return good if varpi is not None else "unbounded"
+    if varpi is not None and bad in (left, right):
+        return bad
+    if varpi is None and -1 in (left, right):
+        return -1
+    if v.degree > MAX_REALIZED_DEGREE:
+        return None
+    r = _asymptotic_answer(*plant(v), mode, varpi)      # the realization: all conjugates
+    if r in (good, "unbounded"):
+        return r
+    if varpi is not None or r is None:
+        return None
+    finite = [x for x in (left, right) if x is not None and x != "unbounded"]
+    return r if finite and r == min(finite) else None   # a lower bound met by closedness
+
+
+def _boundary_problems(family, mode: str, varpi: int | None, degree: int, pieces: list, ranges: list,
+                       problems: list[str], notes: list[str]) -> None:
+    """Every recomputed boundary value (:func:`recomputed_boundary`) is a point piece or a pole;
+    one inside an interval piece is a problem when the answer at it or on either side of it
+    differs from the piece's.  ``ranges``: the parsed ``(lo, hi, sample)`` of each piece."""
+    name = family.parameter_names[0]
+    what = "max_varpi" if varpi is None else f"the verdict under varpi = {varpi}"
+    values = recomputed_boundary(family, mode, degree, problems)
+
+    def position(j: int, v) -> int:              # piece j below v (-1), containing it (0), above (1)
+        lo, hi, _s = ranges[j]
+        if pieces[j]["kind"] == "point":
+            return lo.compare(v)
+        if hi is not None and hi.compare(v) <= 0:
+            return -1
+        return 1 if lo is not None and lo.compare(v) >= 0 else 0
+
+    inside: dict[int, list] = {}
+    points = {ranges[j][0].value_text(name) for j, p in enumerate(pieces) if p["kind"] == "point"}
+    ordered = sorted((entry for text, entry in values.items()    # a listed text is that point
+                      if "pole" not in entry[1] and text not in points),
+                     key=functools.cmp_to_key(lambda a, b: a[0].compare(b[0])))
+    j = 0
+    for v, causes in ordered:                    # one pass: both lists ascend
+        while j < len(pieces) and position(j, v) < 0:
+            j += 1
+        if j == len(pieces) or position(j, v) != 0:     # pragma: no cover (the shape was checked)
+            problems.append(f"the boundary value {name} = {v.value_text(name)} lies in no piece")
+        elif pieces[j]["kind"] == "interval":
+            inside.setdefault(j, []).append((v, causes))
+    for i, found in sorted(inside.items()):
+        piece = pieces[i]
+        where = f"piece {i + 1} ({_piece_text(piece, name)})"
+        claim = piece["max_varpi"] if varpi is None else piece["verdict"]
+        if piece["verdict"] is None:                   # pragma: no cover (intervals are decided)
+            notes.append(f"{where} has no verdict: the boundary values inside it are not checked")
+            continue
+        lo, hi, sample = ranges[i]
+        ends = [lo] + [v for v, _ in found] + [hi]
+        sides = []
+        for a, b in zip(ends, ends[1:]):
+            checkpoint({"stage": "certify: boundary values"})
+            if (a is None or a.compare(sample) < 0) and (b is None or sample.compare(b) < 0):
+                sides.append(claim)                    # the checked certificate at the sample
+                continue
+            q = _rational_between(a, b)
+            system = family.at({name: RealAlgebraic.from_rational(q)})
+            sides.append(_asymptotic_answer(system.A, system.C if mode == "detectability" else system.B,
+                                            mode, varpi))
+        for j, (v, causes) in enumerate(found):
+            left, right = sides[j], sides[j + 1]
+            at = _answer_at(family, mode, varpi, v, left, right)
+            shown = v.value_text(name) if v.is_rational else f"{v.decimal(6)} ({v.value_text(name)})"
+            answers = (left, at, right)
+            if any(x is not None and x != claim for x in answers):
+                said = ["not decided" if x is None else str(x) for x in answers]
+                problems.append(f"the document omits the boundary value {name} = {shown}, where {what} "
+                                f"changes: {said[0]} just below, {said[1]} at it, {said[2]} just above ({where} "
+                                f"claims {claim}; cause: {' or '.join(causes)})")
+            elif None in answers:
+                notes.append(f"the boundary value {name} = {shown} inside {where} is not listed and {what} "
+                             "there (or next to it) could not be decided: the partition is not checked there")
 
 
 def _schur_at_point(family, alpha) -> bool:

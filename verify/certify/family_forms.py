@@ -1,6 +1,8 @@
 """The generic data of a parametric family, for :mod:`verify.certify.family`: exact evaluation of its
 polynomial forms at rational points, identically-zero tests on grids, generic ranks and orders,
-and the answer at a point by the residue-layer enumeration.
+the answer at a point by the residue-layer enumeration, and for one parameter the candidate
+polynomials of the irregular points and the circle polynomials of the characteristic polynomial,
+by evaluation at integer points and interpolation.
 
 Layer: ``verify.certify`` (imports :mod:`verify.certify.certificate` and the exact primitives;
 nothing of :mod:`verify.family.decide`).  The proofs (grid tests, the ``Q_m`` formulas, the chain
@@ -29,7 +31,8 @@ from verify.exact.periods import eigenvalue_ratio_period
 
 __all__ = ["MAX_CERTIFY_CHAINS", "Evaluator", "OnHypersurface", "grid", "charpoly_coeffs", "interpolate",
            "q_values", "orders_up_to", "ChainMatrix", "Checker", "Irregular", "TooLarge", "answer_at",
-           "realization", "same_plant"]
+           "realization", "same_plant", "consecutive_block", "candidate_polynomials", "candidate_roots",
+           "resultant_in_parameter", "charpoly_in_parameter", "circle_polynomials"]
 
 #: Most chains ``2^{L-1}`` the completeness check enumerates (beyond: not checked, exit 3).
 MAX_CERTIFY_CHAINS = 4096
@@ -390,3 +393,248 @@ def same_plant(cert: dict, A, C) -> bool:
         return exact_matrix(cert["A"]) == A and exact_matrix(cert["C"]) == C
     except ValueError:
         return False
+
+
+# ----------------------------------------------------------------------------- one parameter: candidate polynomials
+
+def consecutive_block(count: int, avoid: Callable[[int], bool] = lambda x: False) -> list[int]:
+    """``count`` consecutive integers ``x0, x0 + 1, ...`` (``x0 >= 0``) none of which is avoided.
+
+    >>> consecutive_block(3, lambda x: x == 1)
+    [2, 3, 4]
+    """
+    x0, xs = 0, []
+    while len(xs) < count:
+        x = x0 + len(xs)
+        if avoid(x):
+            x0, xs = x + 1, []
+        else:
+            xs.append(x)
+    return xs
+
+
+def candidate_polynomials(checker: Checker, z: int, generic_orders: set, mats: list, degree: int,
+                          problems: list[str], *, mode: str | None = None,
+                          compressions: int = 1) -> list[tuple[flint.fmpq_poly, str]]:
+    """Polynomials in the one parameter whose real roots contain every irregular point of
+    degree ``<= degree`` (Theorem B of the families page): ``(polynomial, cause)``.
+
+    ``c_z`` and ``Q_m`` (``m >= 2``, ``φ(m) <= degree n'(n' - 1)``, not identically zero) by
+    interpolation, and for each chain matrix ``M`` of generic rank ``r`` the gcd of
+    ``compressions`` determinants ``det(U M V)`` with random integer ``U`` (``r`` rows), ``V``
+    (``r`` columns): each vanishes where the rank of ``M`` drops, the gcd has fewer other roots.
+    An identically zero ``Q_m`` of an order that is not generic is an internal inconsistency,
+    appended to ``problems``.  ``mode`` (default the checker's) decides whether the ratio
+    conditions count (not in observability with a singular ``A``: Theorem B).
+    """
+    import random
+
+    from verify.runtime.errors import BudgetExhausted
+
+    ev = checker.ev
+    n = checker.n
+    nred = n - z
+    polys: list[tuple[flint.fmpq_poly, str]] = []
+    mode = checker.mode if mode is None else mode
+    if not (mode == "observability" and z > 0):
+        N = n * ev.eA + 1
+        xs = consecutive_block(N)
+        vals = [charpoly_coeffs(ev.at([x])[0])[z] for x in xs]
+        polys.append((interpolate(xs[0], vals), "singular A"))
+        if nred >= 2:
+            orders = orders_up_to(degree * nred * (nred - 1))
+            top = max(int(flint.fmpz(m).euler_phi()) for m in orders)
+            N = nred * nred * top * ev.eA + 1
+
+            def bad(x):
+                return checker.reduced_charpoly_at([x], z)[0] == 0
+
+            xs = consecutive_block(N, bad)
+            need = {m: nred * nred * int(flint.fmpz(m).euler_phi()) * ev.eA + 1 for m in orders}
+            table = {}
+            for i, x in enumerate(xs):
+                checkpoint({"stage": "certify: order conditions"})
+                table[x] = q_values(checker.reduced_charpoly_at([x], z), [m for m in orders if need[m] > i])
+            for m in orders:
+                Q = interpolate(xs[0], [table[x][m] for x in xs[:need[m]]])
+                if Q.is_zero():
+                    if m not in generic_orders:
+                        problems.append(f"internal inconsistency: Q_{m} vanishes identically but {m} is not "
+                                        "an order at the generic point")
+                    continue
+                polys.append((Q, f"eigenvalue ratio of order {m}"))
+    rng = random.Random(1234)
+    for M in mats:
+        r = M.rank
+        if r == 0:
+            continue
+        N = r * M.degree + 1
+        xs = consecutive_block(N)
+        built = [(x, M.build(*ev.at([x]))) for x in xs]
+        rows, cols = built[0][1].nrows(), built[0][1].ncols()
+        g = None
+        found = 0
+        for _attempt in range(8 * compressions):
+            U = flint.fmpq_mat(r, rows, [rng.randint(-9, 9) for _ in range(r * rows)])
+            V = flint.fmpq_mat(cols, r, [rng.randint(-9, 9) for _ in range(r * cols)])
+            vals = []
+            for x, B in built:
+                checkpoint({"stage": "certify: rank conditions", "matrix": M.label})
+                vals.append((U * B * V).det())
+            h = interpolate(xs[0], vals)
+            if h.is_zero():
+                continue
+            g = h if g is None else g.gcd(h)
+            found += 1
+            if found == compressions or g.degree() < 1:
+                break
+        if g is None:  # pragma: no cover (probability ~ 0)
+            raise BudgetExhausted(f"not checked: no compression of the {M.label} matrix was nonzero",
+                                  {"stage": "certify: rank conditions"})
+        polys.append((g, f"rank drop of the {M.label} matrix"))
+    return polys
+
+
+def candidate_roots(polys: list[tuple[flint.fmpq_poly, str]], param, name: str,
+                    max_degree: int | None = None) -> dict[str, tuple[Any, list[str]]]:
+    """The real roots in ``param``'s box of the polynomials, ``value text -> (value, causes)``.
+
+    ``max_degree``: only the irreducible factors of at most this degree; None: every factor (a
+    factor too large to isolate, over :data:`verify.exact.algebraic.MAX_ROOT_DEGREE`, raises
+    BudgetExhausted: the roots are not known, so nothing is claimed).
+    """
+    from verify.exact.algebraic import MAX_ROOT_DEGREE, real_roots
+    from verify.runtime.errors import BudgetExhausted
+
+    out: dict[str, tuple[Any, list[str]]] = {}
+    for poly, cause in polys:
+        if poly.degree() < 1:
+            continue
+        _, factors = poly.numer().factor()
+        for f, _e in factors:
+            if max_degree is not None and f.degree() > max_degree:
+                continue
+            if f.degree() > MAX_ROOT_DEGREE:
+                raise BudgetExhausted(f"not checked: a factor of degree {f.degree()} > {MAX_ROOT_DEGREE} "
+                                      f"({cause}) is too large to isolate its real roots",
+                                      {"stage": "certify: boundary values"})
+            checkpoint({"stage": "certify: real roots", "degree": int(f.degree())})
+            for a in real_roots(f):
+                if not param.contains(a):
+                    continue
+                entry = out.setdefault(a.value_text(name), (a, []))
+                if cause not in entry[1]:
+                    entry[1].append(cause)
+    return out
+
+
+# ----------------------------------------------------------------------------- one parameter: the circle
+
+def _lambda_coefficients(f: flint.fmpz_mpoly) -> list[flint.fmpz_poly]:
+    """A polynomial of ``(p, λ)`` as its coefficients (low to high in ``λ``), polynomials in ``p``."""
+    d = f.to_dict()
+    top = max((int(m[1]) for m in d), default=0)
+    coeffs: list[dict[int, int]] = [{} for _ in range(top + 1)]
+    for (ep, el), c in d.items():
+        coeffs[int(el)][int(ep)] = int(c)
+    return [flint.fmpz_poly([c.get(i, 0) for i in range(max(c, default=-1) + 1)]) for c in coeffs]
+
+
+def resultant_in_parameter(F: list[flint.fmpz_poly], G: list[flint.fmpz_poly]) -> flint.fmpq_poly:
+    """``Res_λ(F, G)`` for polynomials of ``λ`` given by their coefficients in ``p`` (low to high
+    in ``λ``, leading coefficients not identically zero), as a polynomial in ``p``.
+
+    Evaluated at consecutive integers where neither leading coefficient vanishes (there the
+    resultant of the specializations is the specialization of the resultant: the degrees in
+    ``λ`` are kept) and interpolated: the Sylvester determinant has degree at most
+    ``deg_λ G · e_F + deg_λ F · e_G`` in ``p`` (``e`` the largest degree of a coefficient).
+
+    >>> resultant_in_parameter([flint.fmpz_poly([0, -1]), flint.fmpz_poly([1])],     # λ - p
+    ...                        [flint.fmpz_poly([-1]), flint.fmpz_poly([0, 1])])     # p λ - 1
+    x^2 + (-1)
+    """
+    k, l = len(F) - 1, len(G) - 1
+    eF = max(max(c.degree(), 0) for c in F)
+    eG = max(max(c.degree(), 0) for c in G)
+    xs = consecutive_block(l * eF + k * eG + 1, lambda x: F[-1](x) == 0 or G[-1](x) == 0)
+    vals = []
+    for x in xs:
+        checkpoint({"stage": "certify: circle polynomials"})
+        vals.append(flint.fmpz_poly([c(x) for c in F]).resultant(flint.fmpz_poly([c(x) for c in G])))
+    return interpolate(xs[0], vals)
+
+
+def charpoly_in_parameter(family) -> flint.fmpz_mpoly:
+    """``det(δ(p) λ I - P_A(p))`` (``A = P_A / δ``) over ``(p, λ)``: its roots in ``λ`` are the
+    eigenvalues of ``A``.  Each coefficient ``c_j`` of ``det(μ I - P_A)`` (degree ``<= n e`` in
+    ``p``) is interpolated from ``n e + 1`` integer points, then ``μ = δ λ`` gives
+    ``Σ_j c_j δ^j λ^j``."""
+    from verify.symbolic.matrices import polynomial_form
+
+    ev = Evaluator(family)
+    n = family.n
+    _, delta = polynomial_form(family.A)
+    dd = {int(m[0]) if m else 0: int(c) for m, c in delta.to_dict().items()}
+    dpoly = flint.fmpq_poly([dd.get(i, 0) for i in range(max(dd, default=0) + 1)])
+    values = [charpoly_coeffs(ev.at([x])[0]) for x in range(n * ev.eA + 1)]
+    name = family.parameter_names[0]
+    ctx = flint.fmpz_mpoly_ctx.get((name, "_lam" if name != "_lam" else "_mu"), "lex")
+    terms: dict[tuple[int, int], int] = {}
+    for j in range(n + 1):
+        checkpoint({"stage": "certify: characteristic polynomial"})
+        c = interpolate(0, [v[j] for v in values]) * dpoly ** j
+        if c.denom() != 1:
+            raise ArithmeticError("internal error: det(delta lambda I - P_A) is not an integer polynomial")
+        for i, a in enumerate(c.numer().coeffs()):
+            if a != 0:
+                terms[(i, j)] = int(a)
+    return ctx.from_dict(terms)
+
+
+def circle_polynomials(family) -> list[tuple[flint.fmpq_poly, str]]:
+    """Polynomials in the one parameter whose real roots contain every value where the number of
+    eigenvalues of ``A`` on the unit circle can change, or two eigenvalues meet (the sets (b) and
+    the collisions of the partition theorem of the families page), recomputed by evaluation.
+
+    For each irreducible factor ``f`` of :func:`charpoly_in_parameter` depending on ``p`` and
+    ``λ``: its leading coefficient; ``Res_λ(f, f*)`` (``f*`` reversed) when ``f`` is not
+    self-reciprocal, else ``f(1)``, ``f(-1)`` and ``Res_λ(f, ∂f/∂λ)``; ``Res_λ(f, ∂f/∂λ)``
+    when ``f`` has degree ``>= 2`` in ``λ`` (collisions inside ``f``) and ``Res_λ(f, g)`` for
+    every other factor ``g`` of positive degree in ``λ`` other than ``λ`` (collisions between
+    factors).  All by :func:`resultant_in_parameter`.
+
+    >>> from verify.systems.parametric import ParametricSystem
+    >>> osc = ParametricSystem("osc", ("k",), [["0", "1"], ["-1", "k"]], [["1", "0"]])
+    >>> [(str(f), cause) for f, cause in circle_polynomials(osc)]
+    [('x + (-2)', 'the unit circle'), ('x + 2', 'the unit circle'), ('x^2 + (-4)', 'the unit circle')]
+    """
+    chi = charpoly_in_parameter(family)
+    factors = []
+    for f, _e in chi.factor()[1]:
+        F = _lambda_coefficients(f)
+        if len(F) < 2 or F == [flint.fmpz_poly([]), flint.fmpz_poly([1])]:
+            continue                                  # free of λ (a pole factor of δ^n), or λ itself
+        factors.append((F, any(c.degree() > 0 for c in F)))
+    out: list[tuple[flint.fmpq_poly, str]] = []
+    for i, (F, moving) in enumerate(factors):
+        if not moving:
+            continue                                  # fixed roots
+        if F[-1].degree() > 0:
+            out.append((flint.fmpq_poly(F[-1]), "leading coefficient"))
+        R = F[::-1]
+        derivative = [c * j for j, c in enumerate(F)][1:]
+        if R == F or R == [-c for c in F]:            # self-reciprocal
+            out.append((flint.fmpq_poly(sum(F[1:], F[0])), "the unit circle"))
+            out.append((flint.fmpq_poly(sum(((-1) ** j * c for j, c in enumerate(F[1:], 1)), F[0])),
+                        "the unit circle"))
+            out.append((resultant_in_parameter(F, derivative), "the unit circle"))
+        else:
+            out.append((resultant_in_parameter(F, R), "the unit circle"))
+            if len(F) > 2:
+                out.append((resultant_in_parameter(F, derivative), "eigenvalue collision"))
+        for G, _moving in factors[i + 1:] + [g for g in factors[:i] if not g[1]]:
+            out.append((resultant_in_parameter(F, G), "eigenvalue collision"))
+    for f, cause in out:
+        if f.is_zero():
+            raise ArithmeticError(f"internal error: a polynomial of {cause} vanished identically")
+    return [(-f if f.coeffs()[-1] < 0 else f, cause) for f, cause in out if f.degree() >= 1]

@@ -161,7 +161,8 @@ def run(args) -> int:
         decided = len(doc["pieces"]) - doc["undecided"]
         print(f"{args.document}: partition claims verified ({doc.get('system')}, mode {doc['mode']}, "
               f"{'max_varpi' if doc['varpi'] is None else 'varpi = ' + str(doc['varpi'])}: the verdict of "
-              f"{decided} of {len(doc['pieces'])} pieces at its sample; {doc['undecided']} undecided)")
+              f"{decided} of {len(doc['pieces'])} pieces at its sample, the boundary values recomputed; "
+              f"{doc['undecided']} undecided)")
         for note in notes:
             print(f"  note: {note}")
     elif valid and doc.get("kind") == "jsr":

@@ -254,7 +254,7 @@ def test_certify_checks_every_piece_and_rejects_forgeries(capsys, tmp_path):
 
     doc = asymptotic_family_document(_decided(DIAG, 0, "detectability"))
     notes: list = []
-    assert check_document(doc, notes=notes) == [] and any("not recomputed" in n for n in notes)
+    assert check_document(doc, notes=notes) == [] and any("caveat of the partition theorem" in n for n in notes)
     path = tmp_path / "a.json"
     path.write_text(json.dumps(doc))
     assert main(["certify", str(path)]) == 0
