@@ -55,7 +55,7 @@ import flint
 
 from verify.certify.family_forms import (Checker, Irregular, TooLarge, answer_at, candidate_polynomials,
                                          candidate_roots, charpoly_coeffs, circle_polynomials, interpolate,
-                                         realization, same_plant)
+                                         ratio_factor_degree, realization, same_plant)
 from verify.certify.family_several import several_completeness
 from verify.certify.point import check_point_document
 from verify.certify.shapes import validate_family_document
@@ -981,8 +981,9 @@ def recomputed_boundary(family, mode: str, degree: int, problems: list[str] | No
 
     (a) The real roots, of any degree, of certify's candidate polynomials of the relevant pair
     (``(C, A)`` for detectability, ``(B^T, A^T)`` for stabilizability) in reconstructability
-    mode (:func:`verify.certify.family_forms.candidate_polynomials`, the rank conditions as
-    gcds of two random compressions; ``c_z`` among them, which is (c)); (b) those of
+    mode (:func:`verify.certify.family_forms.candidate_polynomials`, the ratio orders bounded
+    by ``degree`` times :func:`verify.certify.family_forms.ratio_factor_degree`, the rank
+    conditions as gcds of two random compressions; ``c_z`` among them, which is (c)); (b) those of
     :func:`verify.certify.family_forms.circle_polynomials` (evaluation and interpolation in
     ``p``); (c) the poles and the ends of the box.
 
@@ -994,7 +995,9 @@ def recomputed_boundary(family, mode: str, degree: int, problems: list[str] | No
     problems = [] if problems is None else problems
     pair = family if mode == "detectability" else _transposed_family(family)
     checker, z, orders, mats = _generic_reconstructability(pair)
-    polys = candidate_polynomials(checker, z, orders, mats, degree, problems, compressions=2)
+    bound = degree * ratio_factor_degree(checker, z)
+    polys = candidate_polynomials(checker, z, orders, mats, degree, problems, compressions=2,
+                                  order_bound=bound)
     polys += circle_polynomials(family)
     name = family.parameter_names[0]
     out = candidate_roots(polys, family.parameters[0], name)
@@ -1122,14 +1125,18 @@ def _boundary_problems(family, mode: str, varpi: int | None, degree: int, pieces
 
     inside: dict[int, list] = {}
     points = {ranges[j][0].value_text(name) for j, p in enumerate(pieces) if p["kind"] == "point"}
-    ordered = sorted((entry for text, entry in values.items()    # a listed text is that point
-                      if "pole" not in entry[1] and text not in points),
-                     key=functools.cmp_to_key(lambda a, b: a[0].compare(b[0])))
+    ordered = sorted((entry for text, entry in values.items() if text not in points),
+                     key=functools.cmp_to_key(lambda a, b: a[0].compare(b[0])))  # a listed text: that point
     j = 0
     for v, causes in ordered:                    # one pass: both lists ascend
         while j < len(pieces) and position(j, v) < 0:
             j += 1
-        if j == len(pieces) or position(j, v) != 0:     # pragma: no cover (the shape was checked)
+        contained = j < len(pieces) and position(j, v) == 0
+        if "pole" in causes:
+            if contained:
+                problems.append(f"the family has a pole at {name} = {v.value_text(name)}, inside piece "
+                                f"{j + 1} ({_piece_text(pieces[j], name)})")
+        elif not contained:                      # pragma: no cover (the shape was checked)
             problems.append(f"the boundary value {name} = {v.value_text(name)} lies in no piece")
         elif pieces[j]["kind"] == "interval":
             inside.setdefault(j, []).append((v, causes))

@@ -32,7 +32,7 @@ from verify.exact.periods import eigenvalue_ratio_period
 __all__ = ["MAX_CERTIFY_CHAINS", "Evaluator", "OnHypersurface", "grid", "charpoly_coeffs", "interpolate",
            "q_values", "orders_up_to", "ChainMatrix", "Checker", "Irregular", "TooLarge", "answer_at",
            "realization", "same_plant", "consecutive_block", "candidate_polynomials", "candidate_roots",
-           "resultant_in_parameter", "charpoly_in_parameter", "circle_polynomials"]
+           "resultant_in_parameter", "charpoly_in_parameter", "circle_polynomials", "ratio_factor_degree"]
 
 #: Most chains ``2^{L-1}`` the completeness check enumerates (beyond: not checked, exit 3).
 MAX_CERTIFY_CHAINS = 4096
@@ -413,9 +413,58 @@ def consecutive_block(count: int, avoid: Callable[[int], bool] = lambda x: False
     return xs
 
 
+def ratio_factor_degree(checker: Checker, z: int) -> int:
+    """The largest degree in ``ω`` of an irreducible factor of ``∏_{i,j} (λ_j ω - λ_i)`` (over the
+    nonzero eigenvalues ``λ`` of ``A``) that depends on the parameter (0: none does).
+
+    The polynomial is ``((-1)^{n'} c_0)^{n'} det(ω I - F ⊗ F^{-1})`` at each point (``F`` the
+    companion matrix of the reduced characteristic polynomial, ``c_0`` its constant term), with
+    coefficients of degree ``<= n'^2 e`` in ``p``, so interpolated from ``n'^2 e + 1``
+    consecutive integers where ``c_0 != 0``, then factored over ``Q[p, ω]``.  At a point of
+    degree ``<= d`` a ratio that is a primitive ``m``-th root of unity is a root of such a
+    factor, so ``φ(m) <= d`` times its degree (Theorem C's bound, per factor).
+
+    >>> from verify.systems.parametric import ParametricSystem
+    >>> osc = ParametricSystem("osc", ("k",), [["0", "1"], ["-1", "k"]], [["1", "0"]])
+    >>> ratio_factor_degree(Checker(osc, "reconstructability"), 0)     # ω^2 - (k^2 - 2) ω + 1
+    2
+    >>> diag = ParametricSystem("diag", ("k",), [["2", "0"], ["0", "3"]], [["1", "1"]])
+    >>> ratio_factor_degree(Checker(diag, "reconstructability"), 0)    # constant ratios
+    0
+    """
+    nred = checker.n - z
+    if nred < 2:
+        return 0
+    N = nred * nred * checker.ev.eA + 1
+    xs = consecutive_block(N, lambda x: checker.reduced_charpoly_at([x], z)[0] == 0)
+    values = []
+    for x in xs:
+        checkpoint({"stage": "certify: ratio polynomial"})
+        reduced = checker.reduced_charpoly_at([x], z)
+        F = companion_matrix(flint.fmpq_poly(reduced))
+        P = flint.fmpq_poly(kronecker(F, F.inv()).charpoly().coeffs()) * ((-1) ** nred * reduced[0]) ** nred
+        values.append([P[i] for i in range(nred * nred + 1)])
+    name = checker.names[0]
+    ctx = flint.fmpz_mpoly_ctx.get((name, "_w" if name != "_w" else "_v"), "lex")
+    terms: dict[tuple[int, int], int] = {}
+    for j in range(nred * nred + 1):
+        c = interpolate(xs[0], [v[j] for v in values])
+        if c.denom() != 1:
+            raise ArithmeticError("internal error: the ratio polynomial is not an integer polynomial")
+        for i, a in enumerate(c.numer().coeffs()):
+            if a != 0:
+                terms[(i, j)] = int(a)
+    top = 0
+    for f, _e in ctx.from_dict(terms).factor()[1]:
+        degs = f.degrees()
+        if degs[0] > 0 and degs[1] > 0:
+            top = max(top, int(degs[1]))
+    return top
+
+
 def candidate_polynomials(checker: Checker, z: int, generic_orders: set, mats: list, degree: int,
-                          problems: list[str], *, mode: str | None = None,
-                          compressions: int = 1) -> list[tuple[flint.fmpq_poly, str]]:
+                          problems: list[str], *, mode: str | None = None, compressions: int = 1,
+                          order_bound: int | None = None) -> list[tuple[flint.fmpq_poly, str]]:
     """Polynomials in the one parameter whose real roots contain every irregular point of
     degree ``<= degree`` (Theorem B of the families page): ``(polynomial, cause)``.
 
@@ -425,7 +474,9 @@ def candidate_polynomials(checker: Checker, z: int, generic_orders: set, mats: l
     (``r`` columns): each vanishes where the rank of ``M`` drops, the gcd has fewer other roots.
     An identically zero ``Q_m`` of an order that is not generic is an internal inconsistency,
     appended to ``problems``.  ``mode`` (default the checker's) decides whether the ratio
-    conditions count (not in observability with a singular ``A``: Theorem B).
+    conditions count (not in observability with a singular ``A``: Theorem B).  ``order_bound``
+    replaces the coarse ``degree n'(n' - 1)`` as the largest ``φ(m)`` (e.g. ``degree`` times
+    :func:`ratio_factor_degree`).
     """
     import random
 
@@ -442,8 +493,8 @@ def candidate_polynomials(checker: Checker, z: int, generic_orders: set, mats: l
         vals = [charpoly_coeffs(ev.at([x])[0])[z] for x in xs]
         polys.append((interpolate(xs[0], vals), "singular A"))
         if nred >= 2:
-            orders = orders_up_to(degree * nred * (nred - 1))
-            top = max(int(flint.fmpz(m).euler_phi()) for m in orders)
+            orders = orders_up_to(degree * nred * (nred - 1) if order_bound is None else order_bound)
+            top = max((int(flint.fmpz(m).euler_phi()) for m in orders), default=0)
             N = nred * nred * top * ev.eA + 1
 
             def bad(x):

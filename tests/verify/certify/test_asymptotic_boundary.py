@@ -223,6 +223,8 @@ def test_a_pole_the_document_does_not_list_is_a_problem():
     forged = _merged(doc, i, i + 1, i)
     forged["poles"] = []
     assert "the family has a pole at k = 2, which the document does not list" in check_document(forged, notes=[])
+    forged["poles"] = copy.deepcopy(doc["poles"])          # listed, but inside an interval
+    assert "the family has a pole at k = 2, inside piece" in " ".join(check_document(forged, notes=[]))
 
 
 def test_certify_exits_1_on_a_forged_partition(tmp_path, capsys):
