@@ -32,6 +32,7 @@ from typing import Any, Iterable, Literal, Sequence
 import flint
 
 from verify.dos.models import as_sigma, parse_times
+from verify.runtime.budget import checkpoint
 from verify.runtime.errors import InputError, NotObservableError
 from verify.exact.matrices import check_pair, rank, vstack
 from verify.exact.subspaces import Subspace, kernel
@@ -96,15 +97,24 @@ def _exact_pair(A: Any, C: Any) -> tuple[flint.fmpq_mat, flint.fmpq_mat]:
 
 
 def _powers_rows(A: flint.fmpq_mat, C: flint.fmpq_mat, exponents: Sequence[int]) -> flint.fmpq_mat:
-    """Stack ``C A^e`` for the given non-decreasing exponents, reusing powers."""
+    """Stack ``C A^e`` for the given non-decreasing exponents, reusing powers.
+
+    Each product ``(C A^t) A`` is one python-flint call; a time limit is checked before each
+    (:func:`verify.runtime.budget.checkpoint`, without a stage of its own: the caller's stage
+    stays the one reported), so ``--timeout`` stops a long stack of rows between two products
+    (the rows of a rational realization at an algebraic point of high degree, whose entries
+    grow with every power).
+    """
     n = check_pair(A, C)
     blocks = []
     current, at = flint.fmpq_mat(C), 0
     for e in exponents:
         while at < e:
+            checkpoint()
             current = current * A
             at += 1
         blocks.append(current)
+    checkpoint()                                  # the stack itself: one more call
     return vstack(blocks, cols=n)
 
 
@@ -213,6 +223,7 @@ def sigma_observability_matrix(A: Any, C: Any, sigma: Sequence[int] | str) -> fl
     blocks, current = [], flint.fmpq_mat(C)
     for j, bit in enumerate(bits):
         if j:
+            checkpoint()
             current = current * A
         blocks.append(current if bit else flint.fmpq_mat(p, n))
     return vstack(blocks, cols=n)
