@@ -41,11 +41,13 @@ A^L over Q"), the stages on :doc:`/explanation/scale`.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
 import random
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 import flint
 
@@ -63,6 +65,7 @@ __all__ = [
     "ResidueSet",
     "ScaleSearch",
     "observed_rows",
+    "reused_krylov_rows",
     "progression_divisors",
     "gap_search",
     "ModularArrangement",
@@ -109,6 +112,47 @@ class ResidueSet:
 
 # -- exact helpers --------------------------------------------------------------------
 
+#: The pairs ``(C, M)`` whose Krylov rows :func:`observed_rows` has computed inside the active
+#: :func:`reused_krylov_rows` scope, with the rows; None: no scope, nothing kept.
+_krylov_memo: contextvars.ContextVar[list | None] = contextvars.ContextVar("dosbench_krylov_rows",
+                                                                           default=None)
+#: Pairs kept by one scope (the oldest is dropped first): a command asks for a handful.
+_KRYLOV_MEMO_SIZE = 4
+
+
+@contextlib.contextmanager
+def reused_krylov_rows() -> Iterator[None]:
+    """Inside the block, :func:`observed_rows` computes the rows of each exact pair once.
+
+    One command may ask for the same Krylov rows twice: ``dosbench worst-time`` builds its
+    state encoding from the unobservable subspace of ``(C, A)`` and then consults the
+    decision, whose progression ``d = 1`` is the same subspace (the 1024-agent ring: two
+    computations of about a second each).  The pairs are compared by exact equality of the
+    matrices (copies are kept, so a caller that later changes its matrix cannot alter an
+    answer); at most :data:`_KRYLOV_MEMO_SIZE` of them are kept, and all are dropped when the
+    outermost block ends, so nothing large outlives the command.  Nested blocks share the
+    outer one's memo.  Outside any block :func:`observed_rows` keeps nothing.
+
+    Examples
+    --------
+    >>> from verify.exact.matrices import exact_matrix
+    >>> C, M = exact_matrix([[1, 1]]), exact_matrix([[2, 0], [0, 3]])
+    >>> with reused_krylov_rows():
+    ...     first = observed_rows(C, M)
+    ...     again = observed_rows(exact_matrix([[1, 1]]), exact_matrix([[2, 0], [0, 3]]))
+    >>> first == again, first is again          # equal rows, each caller its own copy
+    (True, False)
+    """
+    if _krylov_memo.get() is not None:
+        yield
+        return
+    token = _krylov_memo.set([])
+    try:
+        yield
+    finally:
+        _krylov_memo.reset(token)
+
+
 def observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
     """Integer rows spanning the row space of ``[C; C M; C M^2; ...]`` (exact, by doubling).
 
@@ -125,7 +169,8 @@ def observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
     full rank ``k`` modulo ``p`` proves ``S = Q^k`` (the identity rows are returned) without
     the rational reductions, whose entries grow with the powers of ``M`` (ring networks:
     ``n = 128`` took 5 s).  Otherwise the exact doubling decides.  Below ``k = 16`` the
-    rational doubling is cheaper than the test and runs alone.
+    rational doubling is cheaper than the test and runs alone.  Inside a
+    :func:`reused_krylov_rows` block a pair already seen is answered from its memo.
 
     Examples
     --------
@@ -137,6 +182,20 @@ def observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
     [1, 0]
     [0, 1]
     """
+    memo = _krylov_memo.get()
+    if memo is None:
+        return _observed_rows(C, M)
+    for C0, M0, rows in memo:
+        if C0.nrows() == C.nrows() and M0.nrows() == M.nrows() and C0 == C and M0 == M:
+            return flint.fmpz_mat(rows)
+    rows = _observed_rows(C, M)
+    memo.append((flint.fmpq_mat(C), flint.fmpq_mat(M), flint.fmpz_mat(rows)))
+    del memo[:-_KRYLOV_MEMO_SIZE]
+    return rows
+
+
+def _observed_rows(C: flint.fmpq_mat, M: flint.fmpq_mat) -> flint.fmpz_mat:
+    """:func:`observed_rows` without the memo of :func:`reused_krylov_rows`."""
     k = M.ncols()
     C_int, M_int = C.numer_denom()[0], M.numer_denom()[0]
     if k >= _MODULAR_KRYLOV_FROM:

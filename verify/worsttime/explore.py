@@ -57,6 +57,7 @@ from verify.dos.models import DosConstraints, as_model
 from verify.exact.matrices import check_pair, identity, matrix_power, nullspace, vstack
 from verify.decision.first import decision_certificate
 from verify.decision.periodic_bound import periodic_lower_bound
+from verify.decision.scale import reused_krylov_rows
 from verify.worsttime.essential import EssentialReceptions, bounded_runs_varpi
 from verify.worsttime.explore_layers import LayeredExplorer
 from verify.worsttime.explore_modp import runs_modulo_primes
@@ -191,7 +192,9 @@ def worst_case_time(A: Any, C: Any = None, model: Any = None, mode: str = "obser
         out = holder["stats"]() if "stats" in holder else {"states": 0, "depth": 0}
         return {**out, **holder.get("bound", {})}
 
-    with time_limit(timeout, what="worst-time exploration", stats=stats):
+    # The state encoding and the decision consulted first ask for the same Krylov rows: one
+    # computation, kept for this call only.
+    with time_limit(timeout, what="worst-time exploration", stats=stats), reused_krylov_rows():
         t0 = time.monotonic()
         enc = StateEncoding(A, C, mode)
         # With an unobservable direction (enc.Z) the start or depth 1 is doomed: the exploration
