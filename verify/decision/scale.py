@@ -129,8 +129,8 @@ def reused_krylov_rows() -> Iterator[None]:
     decision, whose progression ``d = 1`` is the same subspace (the 1024-agent ring: two
     computations of about a second each).  The pairs are compared by exact equality of the
     matrices (copies are kept, so a caller that later changes its matrix cannot alter an
-    answer); at most :data:`_KRYLOV_MEMO_SIZE` of them are kept, and all are dropped when the
-    outermost block ends, so nothing large outlives the command.  Nested blocks share the
+    answer); at most four of them are kept (the oldest is dropped first), and all are dropped
+    when the outermost block ends, so nothing large outlives the command.  Nested blocks share the
     outer one's memo.  Outside any block :func:`observed_rows` keeps nothing.
 
     Examples

@@ -530,6 +530,10 @@ def _interval(family, mode, varpi, a, b, name, max_states) -> Piece:
 
 #: Irrational boundary values of larger degree are not decided through their rational
 #: realization (dimension ``n * degree``): only by closedness (Lemma), else listed undecided.
+#: A time limit would stop them (checkpoints between the products ``C A^t``), but the limit
+#: is not the reason: one such value of a dense ``n = 3`` family costs 27 s at degree 12 and
+#: minutes and gigabytes at degree 36, mostly in single exact eliminations, and a family
+#: has dozens of them.
 MAX_REALIZED_DEGREE = 8
 
 
