@@ -47,6 +47,7 @@ from verify.exact.matrices import check_pair
 from verify.observability.primitives import validate_mode
 from verify.exact.subspaces import Subspace
 from verify.decision.first import DECISION_FIRST_REASON, decision_certificate
+from verify.decision.scale import reused_krylov_rows
 
 __all__ = ["Automaton", "AutomatonResult", "read_automaton", "automaton_worst_time"]
 
@@ -226,7 +227,8 @@ def automaton_worst_time(A: Any, C: Any, aut: Automaton, mode: str = "observabil
     n = check_pair(A, C)
     mode = validate_mode(mode)
     t0 = time.monotonic()
-    with time_limit(timeout, what="automaton search"):
+    # the decision and the state encoding share the Krylov rows of (C, A): one computation
+    with time_limit(timeout, what="automaton search"), reused_krylov_rows():
         first = decision_certificate(A, C, aut, mode)
         if first is not None:
             return AutomatonResult(False, None, None, first, 0, 0, time.monotonic() - t0,

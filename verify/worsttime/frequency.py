@@ -117,6 +117,7 @@ def frequency_worst_time(A: Any, C: Any, duration, frequency, mode: str = "obser
     """
     from verify.worsttime.automaton import AutomatonResult, _hidden_x0, hidden_residue_sets, residue_setup
     from verify.decision.first import DECISION_FIRST_REASON, decision_certificate
+    from verify.decision.scale import reused_krylov_rows
     from verify.dos.models import DosConstraints
     from verify.worsttime.duration import closed_residue_sets
     from verify.worsttime.region import lower_chain, pattern_points, _phi
@@ -128,7 +129,8 @@ def frequency_worst_time(A: Any, C: Any, duration, frequency, mode: str = "obser
     cons = DosConstraints(duration=duration, frequency=frequency)
     nu_d, nu_f = cons.duration[1], cons.frequency[1]
     t0 = time.monotonic()
-    with time_limit(timeout, what="duration and frequency search"):
+    # the decision and the state encoding share the Krylov rows of (C, A): one computation
+    with time_limit(timeout, what="duration and frequency search"), reused_krylov_rows():
         first = decision_certificate(A, C, cons, mode)
         if first is not None:
             return AutomatonResult(False, None, None, first, 0, 0, time.monotonic() - t0,

@@ -45,6 +45,23 @@ def test_worst_time_of_a_ring_computes_its_krylov_rows_once(monkeypatch):
                                                                  shared.worst_case_pattern) == (12, "010101010101")
 
 
+def test_the_duration_and_frequency_search_of_a_ring_computes_them_once(monkeypatch):
+    from verify.worsttime.frequency import frequency_worst_time
+
+    ring = ring_consensus(8, Fraction(2, 7), (0, 1, 3))
+    bounds = (2, Fraction(1, 5)), (2, Fraction(1, 5))
+    calls = _counting(monkeypatch)
+    decide_module._prepared_from_key.cache_clear()
+    shared = frequency_worst_time(ring.A, ring.C, *bounds)
+    assert calls == [8]
+    calls.clear()
+    decide_module._prepared_from_key.cache_clear()
+    monkeypatch.setattr(scale, "reused_krylov_rows", contextlib.nullcontext)
+    alone = frequency_worst_time(ring.A, ring.C, *bounds)
+    assert calls == [8, 8]
+    assert alone.worst_case_time == shared.worst_case_time == 6
+
+
 def test_nothing_is_kept_outside_the_block(monkeypatch):
     C, M = exact_matrix([[1, 1]]), exact_matrix([[2, 0], [0, 3]])
     calls = _counting(monkeypatch)
