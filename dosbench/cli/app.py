@@ -232,6 +232,10 @@ def _run_watched(args, timeout: float, deadline=None) -> int:
         return result.code
     result = dataclasses.replace(result, seconds=result.seconds + before)
     message, stats = killed_document(result, timeout, args.command)
+    if "lower_bound" in stats:                       # worst-time relayed its certified bound
+        from dosbench.cli.commands.worst_time import lower_bound_text
+
+        message += lower_bound_text(stats)
     from verify.runtime.progress import progress_enabled
 
     if progress_enabled(getattr(args, "progress", False)):

@@ -8,7 +8,7 @@
   matrix, one python-flint call of several seconds) and on the 1024-agent ring file (5 MB:
   its parse, then the rows of the exact matrices, checked between rows): wall time to exit
   3, watched, against the in-process run (which stops only once the call returns), and the
-  promised bound ``T + max(1, T/20)``.  And, where the checkpoints themselves must stop it,
+  promised bound ``T + max(0.25, T/100)``.  And, where the checkpoints themselves must stop it,
   a family decided at one algebraic point of degree 36 (``decide FAMILY --mode detectability
   --at k=root:...``: the rational realization has dimension 108 and its rows ``C A^t`` grow
   with every power; a time limit is checked between two products): the in-process run

@@ -78,7 +78,7 @@ from dosbench.cli.commands._params import add_at_argument, load_system_arg
 from verify.observability.primitives import ACTUATION_MODES, MODES
 from verify.runtime.progress import ProgressBar, progress_enabled
 
-__all__ = ["add_arguments", "run", "graph_to_dot", "graph_text", "write_graph"]
+__all__ = ["add_arguments", "run", "graph_to_dot", "graph_text", "write_graph", "lower_bound_text"]
 
 
 def add_arguments(parser) -> None:
@@ -243,10 +243,10 @@ def run(args) -> int:
                 if over is None or over > 0:        # the state budget, not the time limit
                     if "lower_bound" not in exc.stats:
                         raise
-                    raise BudgetExhausted(str(exc) + _bound_text(exc.stats), exc.stats) from None
+                    raise BudgetExhausted(str(exc) + lower_bound_text(exc.stats), exc.stats) from None
                 # the explorer's clock ran out with the command's: one message for one limit
                 raise BudgetExhausted(f"time limit of {timeout:g} s exhausted (worst-time)"
-                                      + _bound_text(exc.stats), {**stats, **exc.stats}) from None
+                                      + lower_bound_text(exc.stats), {**stats, **exc.stats}) from None
             if args.graph is not None:
                 stats["stage"] = "writing the graph"
                 text = graph_text(result.graph, args.graph)
@@ -266,7 +266,7 @@ def run(args) -> int:
     return 0 if result.resolved else 1
 
 
-def _bound_text(stats: dict) -> str:
+def lower_bound_text(stats: dict) -> str:
     """What the exit-3 message adds when the certified lower bound is known ("" otherwise)."""
     if "lower_bound" not in stats:
         return ""

@@ -71,3 +71,22 @@ def test_cli_finished_search_is_unchanged(ring_file, capsys):
     assert main(["worst-time", ring_file, "--varpi", "2", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["worst_case_time"] == 24 and "lower_bound" not in doc
+
+
+def test_a_killed_child_names_the_relayed_bound_on_stderr(monkeypatch, capsys):
+    """The watchdog's kill line (a child stopped inside one uninterruptible computation) says
+    the certified bound the child relayed as its stage, as the --json document does."""
+    import argparse
+
+    import verify.runtime.watchdog as watchdog
+    from dosbench.cli import app
+
+    stage = {"stage": "exploration", "lower_bound": 24, "lower_bound_pattern": PATTERN}
+    monkeypatch.setattr(watchdog, "run_watched",
+                        lambda work, limit: watchdog.WatchResult(3, True, stage, 0.4))
+    args = argparse.Namespace(command="worst-time", json=True, progress=False)
+    assert app._run_watched(args, 0.3) == 3
+    captured = capsys.readouterr()
+    assert "worst-case time at least 24 (attained by (001)^8)" in captured.err
+    doc = json.loads(captured.out)
+    assert doc["lower_bound"] == 24 and "at least 24" in doc["error"]
