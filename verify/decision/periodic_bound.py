@@ -28,8 +28,12 @@ modulo ``p`` is at least ``m*`` over Q.  It is found modulo a prime, then the pr
 ``(m* - 1) rank C < n`` (the generic case), else by one kernel vector over Q (pivots modulo
 ``p``, an exact nonsingular solve, checked by exact multiplication on every row), else by the
 exact rank; if it fails ``m*`` is searched downwards over Q.  The row-count value comes first
-(relayed as the stage ``"lower bound"``), the exact confirmations after it, under a limit of
-their own if asked (``exact_seconds``: worst-time gives them a quarter of the time left).
+(``⌈n / rank C⌉ - 1`` receptions leave fewer than ``n`` rows, with no modular search; relayed as
+the stage ``"lower bound"``), then the modular search and the exact confirmations (stages
+``"lower bound: modular search"``, ``"lower bound: confirmation over Q"``), together under a
+limit of their own if asked (``exact_seconds``: worst-time gives them a quarter of the time
+left; on a ring of 1024 agents the modular search alone takes tens of seconds).  A reduction
+modulo ``p`` that would outlast the limit at the rate measured so far is not started.
 Patterns that resolve modulo
 neither prime are left out (a maximum over fewer patterns is still a lower bound).  Singular
 ``A`` in reconstructability mode (resolution may come at a loss there): the exact recursion
@@ -146,8 +150,9 @@ def periodic_lower_bound(A: Any, C: Any, varpi: int, mode: str = "observability"
         At most ``ϖ`` consecutive losses.
     mode : {"observability", "reconstructability"}
     exact_seconds : float, optional
-        A time limit of its own for the confirmations over Q beyond the row count (kernel
-        vectors, exact ranks); when it passes, the bound the row count proves is returned.
+        A time limit of its own for the work beyond the row count (the modular search, kernel
+        vectors, exact ranks); when it passes, the row count's value (or the larger value
+        confirmed so far) is returned.
         None: no limit of its own (an enclosing :func:`~verify.runtime.budget.time_limit`
         still applies, and raises).
 
@@ -214,6 +219,7 @@ class _Rows:
         self.mod: dict[int, tuple[list, flint.nmod_mat]] = {}
         self.exact: list[flint.fmpz_mat] = [self.Cz]
         self.rank_C = rank(C)
+        self.reduce_rate = 0.0                 # seconds per stacked row of a reduction modulo p
 
     def modular(self, p: int, e: int) -> flint.nmod_mat:
         if p not in self.mod:
@@ -254,12 +260,26 @@ def _first_full_rank(rows: _Rows, a: int, j: int, p: int) -> int | None:
     m = -(-n // rows.rank_C)                   # fewer receptions: fewer than n independent rows
     while True:
         checkpoint()
-        independent = _pivots(rows.stack(_exponents(a, j, m), p).transpose())
+        _fits(rows, m * q)
+        stacked = rows.stack(_exponents(a, j, m), p).transpose()
+        t0 = time.monotonic()
+        independent = _pivots(stacked)
+        rows.reduce_rate = max(rows.reduce_rate, (time.monotonic() - t0) / (m * q))
         if len(independent) == n:
             return independent[-1] // q + 1
         if m >= n:
             return None
         m = min(n, 2 * m)
+
+
+def _fits(rows: _Rows, columns: int) -> None:
+    """Raise :class:`BudgetExhausted` before a reduction modulo ``p`` (one call that cannot be
+    interrupted) that would outlast the active limit: its time is about proportional to the
+    stacked rows (``n`` pivots at most), at the slowest rate measured so far on this plant."""
+    left = remaining()
+    if left is not None and rows.reduce_rate * columns > left:
+        raise BudgetExhausted("a reduction modulo p would outlast the time limit",
+                              {"stage": "lower bound: modular search"})
 
 
 def _unresolved_over_q(rows: _Rows, a: int, j: int, m: int) -> str | None:
@@ -319,57 +339,68 @@ def _kernel_vector(K: flint.fmpz_mat, p: int) -> bool:
 def _invertible(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int, exact_seconds) -> tuple | None:
     """Invertible ``A``: per ``j``, ``m*`` of the Krylov rows ``C B^t`` (``a = 0`` rows, the same
     rank over Q as for any ``a``), reported for ``a = ϖ``."""
-    rows = _Rows(A, C)
-    candidates = []
-    for j in range(varpi + 1):
-        for p in BOUND_PRIMES:
-            m = _first_full_rank(rows, 0, j, p)
-            if m is not None:
-                candidates.append((varpi + (j + 1) * (m - 1) + 1, j, m))
-                break
-    return _confirm(rows, candidates, lambda j: (varpi, 0, j), exact_seconds)
+    return _bound(_Rows(A, C), [(varpi, 0, j) for j in range(varpi + 1)], exact_seconds)
 
 
 def _by_ranks(A: flint.fmpq_mat, C: flint.fmpq_mat, varpi: int, exact_seconds) -> tuple | None:
     """Singular ``A``, observability: every ``a`` (the rows ``C A^a B^t`` depend on it)."""
-    rows = _Rows(A, C)
-    candidates = []
-    for a in range(varpi + 1):
-        for j in range(varpi + 1):
-            for p in BOUND_PRIMES:
-                m = _first_full_rank(rows, a, j, p)
-                if m is not None:
-                    candidates.append((a + (j + 1) * (m - 1) + 1, (a, j), m))
-                    break
-    return _confirm(rows, candidates, lambda aj: (aj[0], aj[0], aj[1]), exact_seconds)
+    return _bound(_Rows(A, C), [(a, a, j) for a in range(varpi + 1) for j in range(varpi + 1)],
+                  exact_seconds)
 
 
-def _confirm(rows: _Rows, candidates: list, parts, exact_seconds: float | None) -> tuple | None:
-    """The largest candidate confirmed over Q (``T_Q ≤ T_p``: the first one confirmed at its
-    modular value is the maximum), each stepped down over Q when its confirmation fails.
+def _value(lead: int, j: int, m: int) -> int:
+    """The time of the ``m``-th reception of ``0^lead 1 (0^j 1)^ω``, plus 1."""
+    return lead + (j + 1) * (m - 1) + 1
 
-    First the value every candidate has by the row count alone (relayed as the stage
-    ``"lower bound"``, so that a process killed inside a long exact call still reports it); then
-    the exact confirmations, under a limit of ``exact_seconds`` of their own: when it passes
-    (and the enclosing limit has not), the remaining candidates keep their row-count values.
+
+def _stage(name: str, best: tuple) -> None:
+    checkpoint({"stage": name, "lower_bound": best[0], "lower_bound_pattern": _word(*best[:3])})
+
+
+def _bound(rows: _Rows, patterns: list, exact_seconds: float | None) -> tuple | None:
+    """The largest value confirmed over Q among the patterns ``(lead, a, j)`` (``T_Q ≤ T_p``: the
+    first one confirmed at its modular value is the maximum), each stepped down over Q when its
+    confirmation fails.
+
+    First the largest value a pattern has by the row count alone (``⌈n / rank C⌉ - 1``
+    receptions leave fewer than ``n`` rows: unresolved, whatever the modular search finds, so
+    a lower bound even for a pattern that never resolves), relayed as the stage
+    ``"lower bound"`` so that a process killed inside a long exact call still reports it.  Once
+    the modular search has finished, only the patterns it saw resolve count (a maximum over
+    the patterns that resolve).  Then the modular search (stage
+    ``"lower bound: modular search"``) and the
+    exact confirmations (``"lower bound: confirmation over Q"``), together under a limit of
+    ``exact_seconds`` of their own: when it passes (and the enclosing limit has not), the row
+    count's value and the candidates confirmed so far are what is returned.  None when the
+    modular search finished and no pattern resolved modulo either prime.
     """
-    def value(lead: int, j: int, m: int) -> int:      # the time of the m-th reception, plus 1
-        return lead + (j + 1) * (m - 1) + 1
-
-    count_m = -(-rows.n // rows.rank_C) if rows.rank_C else 1
-    best = None
-    for T, key, m in candidates:                       # certified by the row count
-        lead, _, j = parts(key)
-        if best is None or value(lead, j, min(m, count_m)) > best[0]:
-            best = (value(lead, j, min(m, count_m)), lead, j, "row count")
-    if best is None:
+    if rows.rank_C == 0:
         return None
-    checkpoint({"stage": "lower bound", "lower_bound": best[0],
-                "lower_bound_pattern": _word(*best[:3])})
+    count_m = -(-rows.n // rows.rank_C)
+    best = None
+    for lead, _, j in patterns:                        # certified by the row count
+        if best is None or _value(lead, j, count_m) > best[0]:
+            best = (_value(lead, j, count_m), lead, j, "row count")
+    _stage("lower bound", best)
+    candidates: list = []
+    searched = False
     try:
         with time_limit(exact_seconds):
-            for T, key, m in sorted(candidates, key=lambda c: -c[0]):
-                lead, a, j = parts(key)
+            _stage("lower bound: modular search", best)
+            for lead, a, j in patterns:
+                for p in BOUND_PRIMES:
+                    m = _first_full_rank(rows, a, j, p)
+                    if m is not None:
+                        candidates.append((_value(lead, j, m), lead, a, j, m))
+                        break
+            searched = True
+            if candidates:                             # the row count over those that resolve
+                best = None
+                for _, lead, _, j, _ in candidates:
+                    if best is None or _value(lead, j, count_m) > best[0]:
+                        best = (_value(lead, j, count_m), lead, j, "row count")
+            _stage("lower bound: confirmation over Q", best)
+            for T, lead, a, j, m in sorted(candidates, key=lambda c: -c[0]):
                 if T <= best[0]:
                     break
                 # m receptions resolve over Q (rank over Q >= rank mod p): the largest unresolved
@@ -380,12 +411,14 @@ def _confirm(rows: _Rows, candidates: list, parts, exact_seconds: float | None) 
                     m -= 1
                 else:
                     how = "row count"
-                if value(lead, j, m) > best[0]:
-                    best = (value(lead, j, m), lead, j, how)
+                if _value(lead, j, m) > best[0]:
+                    best = (_value(lead, j, m), lead, j, how)
     except BudgetExhausted:
         left = remaining()
         if left is not None and left <= 0:             # the enclosing limit: not ours
             raise
+    if searched and not candidates:
+        return None
     return best
 
 

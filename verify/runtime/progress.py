@@ -71,7 +71,13 @@ class ProgressBar:
         self._draw(now)
 
     def stage(self, stats: dict) -> None:
-        """Show the stage a long computation is in (a :func:`verify.runtime.budget.stage_listener`)."""
+        """Show the stage a long computation is in (a :func:`verify.runtime.budget.stage_listener`).
+
+        A new stage is drawn at once (not held back by the ten-a-second limit), so that the line
+        never names a stage that a later one replaced.
+        """
+        if stats.get("stage") != self.fields.get("stage"):
+            self.last = 0.0
         self.update(0, stage=stats.get("stage"))
 
     def __call__(self, depth: int, states: int, layer: int) -> None:

@@ -190,16 +190,22 @@ def worst_case_time(A: Any, C: Any = None, model: Any = None, mode: str = "obser
 
     def stats() -> dict:
         out = holder["stats"]() if "stats" in holder else {"states": 0, "depth": 0}
-        return {**out, **holder.get("bound", {})}
+        return {"stage": holder["stage"], **out, **holder.get("bound", {})}
+
+    def stage(name: str) -> None:          # on the progress line and in a time limit's stats
+        holder["stage"] = name
+        checkpoint({"stage": name, **holder.get("bound", {})})
 
     # The state encoding and the decision consulted first ask for the same Krylov rows: one
     # computation, kept for this call only.
     with time_limit(timeout, what="worst-time exploration", stats=stats), reused_krylov_rows():
         t0 = time.monotonic()
+        holder["stage"] = "time-invariant encoding"
         enc = StateEncoding(A, C, mode)
         # With an unobservable direction (enc.Z) the start or depth 1 is doomed: the exploration
         # answers at once.  Otherwise the decision comes first (verify.decision.first).
         if enc.Z is None and prune is not False and not keep_graph:
+            stage("the decision first")
             cert = decision_certificate(A, C, m, mode)
             if cert is not None:
                 return _never_resolved(cert, mode, m.describe(), horizon, time.monotonic() - t0)
@@ -207,13 +213,14 @@ def worst_case_time(A: Any, C: Any = None, model: Any = None, mode: str = "obser
         if varpi is not None and horizon is None and enc.Z is None:
             # a certified lower bound first (verify.decision.periodic_bound: a few ranks modulo p,
             # well under a millisecond on small plants), reported if the exploration runs out
-            left = remaining()          # a quarter of what is left for the confirmations over Q
+            holder["stage"] = "lower bound"     # relayed by periodic_lower_bound, with its value
+            left = remaining()          # a quarter of what is left beyond the row count's value
             bound = periodic_lower_bound(A, C, varpi, mode,
                                          exact_seconds=None if left is None else max(left / 4, 1e-3))
             if bound is not None:
                 holder["bound"] = {"lower_bound": bound.lower_bound,
                                    "lower_bound_pattern": bound.pattern}
-                checkpoint({"stage": "exploration", **holder["bound"]})
+        stage("exploration")
         try:
             result = _explore(A, C, m, mode, varpi, enc, horizon, max_states, progress, keep_graph,
                               prune, holder)

@@ -49,8 +49,9 @@ def test_the_bound_is_relayed_with_the_exploration_stage():
     finally:
         set_stage_relay(None)
     stages = {s["stage"]: s for s in seen}
-    assert list(stages)[-2:] == ["lower bound", "exploration"]      # by the row count, then all
-    for stage in ("lower bound", "exploration"):
+    assert list(stages)[-4:] == ["lower bound", "lower bound: modular search",
+                                 "lower bound: confirmation over Q", "exploration"]
+    for stage in ("lower bound", "exploration"):                     # by the row count, then all
         assert stages[stage]["lower_bound"] == 24 and stages[stage]["lower_bound_pattern"] == PATTERN
 
 
