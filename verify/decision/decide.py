@@ -44,6 +44,8 @@ losses*, IEEE TAC 63(10), 2018.
 from __future__ import annotations
 
 import functools
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -265,8 +267,49 @@ class _PairKey:
                 and self.C.nrows() == other.C.nrows() and self.A == other.A and self.C == other.C)
 
 
-@functools.lru_cache(maxsize=16)
+#: The cache of :func:`_prepared_from_key` keeps at most this many pairs ...
+_CACHE_PAIRS = 16
+#: ... of at most this total size, the sum of ``n²`` over the pairs kept (one pair of 1024
+#: states, four of 512, sixteen of 256): a pair of 1024 states with its Krylov bases weighs
+#: about 70 MiB, so that sixteen of them would stay in memory after a loop over networks.
+_CACHE_ENTRIES = 1 << 20
+
+_cache: OrderedDict = OrderedDict()
+_cache_lock = threading.Lock()
+
+
 def _prepared_from_key(key: _PairKey) -> _Prepared:
+    """The preparation of ``key``'s pair, from a cache bounded by size (least recently used out).
+
+    At most ``_CACHE_PAIRS`` pairs whose sizes ``n²`` add up to at most
+    ``_CACHE_ENTRIES``; the pair just prepared is always kept (one larger pair stays alone),
+    so the calls of one command on one pair reuse it however large it is.
+    """
+    with _cache_lock:
+        hit = _cache.get(key)
+        if hit is not None:
+            _cache.move_to_end(key)
+            return hit
+    prepared = _prepared_now(key)
+    with _cache_lock:
+        _cache[key] = prepared
+        _cache.move_to_end(key)
+        while len(_cache) > 1 and (len(_cache) > _CACHE_PAIRS or sum(
+                k.A.nrows() ** 2 for k in _cache) > _CACHE_ENTRIES):
+            _cache.popitem(last=False)
+    return prepared
+
+
+def _cache_clear() -> None:
+    """Empty the cache of :func:`_prepared_from_key` (benchmarks: every round from scratch)."""
+    with _cache_lock:
+        _cache.clear()
+
+
+_prepared_from_key.cache_clear = _cache_clear     # type: ignore[attr-defined]
+
+
+def _prepared_now(key: _PairKey) -> _Prepared:
     A, C = key.A, key.C
     n = A.nrows()
     checkpoint({"stage": "period"})
