@@ -28,12 +28,9 @@ modulo ``p`` is at least ``m*`` over Q.  It is found modulo a prime, then the pr
 ``(m* - 1) rank C < n`` (the generic case), else by one kernel vector over Q (pivots modulo
 ``p``, an exact nonsingular solve, checked by exact multiplication on every row), else by the
 exact rank; if it fails ``m*`` is searched downwards over Q.  The row-count value comes first
-(``⌈n / rank C⌉ - 1`` receptions leave fewer than ``n`` rows, with no modular search; relayed as
-the stage ``"lower bound"``), then the modular search and the exact confirmations (stages
-``"lower bound: modular search"``, ``"lower bound: confirmation over Q"``), together under a
-limit of their own if asked (``exact_seconds``: worst-time gives them a quarter of the time
-left; on a ring of 1024 agents the modular search alone takes tens of seconds).  A reduction
-modulo ``p`` that would outlast the limit at the rate measured so far is not started.
+(no modular search; the stage ``"lower bound"``), then the modular search and the confirmations,
+together under a limit of their own if asked (``exact_seconds``: worst-time gives them a quarter
+of the time left; on a ring of 1024 agents the modular search alone takes tens of seconds).
 Patterns that resolve modulo
 neither prime are left out (a maximum over fewer patterns is still a lower bound).  Singular
 ``A`` in reconstructability mode (resolution may come at a loss there): the exact recursion

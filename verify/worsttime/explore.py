@@ -226,6 +226,7 @@ def worst_case_time(A: Any, C: Any = None, model: Any = None, mode: str = "obser
                               prune, holder)
         except BudgetExhausted as exc:
             exc.stats.update(holder.get("bound", {}))
+            exc.stats.setdefault("stage", holder["stage"])
             raise
     if bound is not None and result.resolved and result.worst_case_time < bound.lower_bound:
         raise AssertionError(f"the worst time {result.worst_case_time} is below the certified "

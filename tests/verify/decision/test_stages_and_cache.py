@@ -1,0 +1,71 @@
+"""Worst-time names each of its stages in order (progress line, time limit's statistics), the
+lower bound keeps its row-count value when its share of the time runs out, and the decision's
+cache of prepared pairs stays bounded."""
+
+from __future__ import annotations
+
+import pytest
+
+import verify.decision.decide as decide_module
+from verify.decision.decide import _PairKey, _prepared_from_key
+from verify.decision.periodic_bound import periodic_lower_bound
+from verify.exact.matrices import exact_matrix
+from verify.runtime.budget import stage_listener, time_limit
+from verify.runtime.errors import BudgetExhausted
+from verify.runtime.progress import ProgressBar
+from verify.systems.examples import ring_consensus
+from verify.worsttime.explore import worst_case_time
+
+RING = ring_consensus(24, "2/7", [0, 1, 3])      # worst time 24 by (001)^8, 294 states
+
+ORDER = ["the decision first", "period", "lower bound", "lower bound: modular search",
+         "lower bound: confirmation over Q", "exploration"]
+
+
+def test_worst_time_names_its_stages_in_order_and_the_budget_says_the_last():
+    seen = []
+    with pytest.raises(BudgetExhausted) as info:
+        with stage_listener(lambda s: seen.append(s["stage"])), time_limit(600):
+            worst_case_time(RING, 2, max_states=20)
+    at = [seen.index(name) for name in ORDER]          # each one, once it is reached
+    assert at == sorted(at), seen
+    assert seen[-1] == "exploration" and info.value.stats["stage"] == "exploration"
+    assert info.value.stats["lower_bound"] == 24
+
+
+def test_the_progress_line_draws_a_new_stage_at_once(capsys, monkeypatch):
+    monkeypatch.setattr("sys.stderr.isatty", lambda: False, raising=False)
+    bar = ProgressBar("x", enabled=True)
+    bar.stage({"stage": "period"})
+    bar.stage({"stage": "lower bound"})                # within the same tenth of a second
+    bar.stage({"stage": "lower bound"})
+    err = capsys.readouterr().err
+    assert err.count("stage lower bound") == 1 and err.rindex("period") < err.rindex("lower bound")
+
+
+def test_no_time_for_the_modular_search_keeps_the_row_count_value():
+    b = periodic_lower_bound(RING.A, RING.C, 2, exact_seconds=1e-9)
+    assert (b.lower_bound, b.certified_by, b.pattern) == (24, "row count", "001" * 8)
+    full = periodic_lower_bound(RING.A, RING.C, 2)
+    assert full.lower_bound >= b.lower_bound
+
+
+def _pair(n: int, shift: int):
+    A = exact_matrix([[j + 1 + shift if i == j else 0 for j in range(n)] for i in range(n)])
+    return _PairKey(A, exact_matrix([[1] * n]))
+
+
+def test_the_cache_of_prepared_pairs_is_bounded_in_count_and_size(monkeypatch):
+    monkeypatch.setattr(decide_module, "_cache", type(decide_module._cache)())
+    for shift in range(20):
+        _prepared_from_key(_pair(2, shift))
+    assert len(decide_module._cache) == 16                   # the oldest dropped first
+    again = _prepared_from_key(_pair(2, 19))
+    assert again is _prepared_from_key(_pair(2, 19))         # still reused
+    monkeypatch.setattr(decide_module, "_CACHE_ENTRIES", 50)
+    _prepared_from_key(_pair(4, 0))
+    assert sum(k.A.nrows() ** 2 for k in decide_module._cache) <= 50
+    _prepared_from_key(_pair(8, 0))                          # larger than the budget: kept alone
+    assert [k.A.nrows() for k in decide_module._cache] == [8]
+    _prepared_from_key.cache_clear()
+    assert len(decide_module._cache) == 0
