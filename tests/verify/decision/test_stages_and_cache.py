@@ -69,3 +69,16 @@ def test_the_cache_of_prepared_pairs_is_bounded_in_count_and_size(monkeypatch):
     assert [k.A.nrows() for k in decide_module._cache] == [8]
     _prepared_from_key.cache_clear()
     assert len(decide_module._cache) == 0
+
+
+def test_a_reduction_that_would_outlast_the_limit_is_not_started():
+    from verify.decision.periodic_bound import BOUND_PRIMES, _first_full_rank, _Rows
+
+    rows = _Rows(RING.A, RING.C)
+    rows.reduce_rate = 1.0                                   # 1 s per stacked row: 24 s > 10 s
+    with time_limit(10), pytest.raises(BudgetExhausted):
+        _first_full_rank(rows, 0, 2, BOUND_PRIMES[0])
+    rows.reduce_rate = 0.0
+    with time_limit(10):
+        assert _first_full_rank(rows, 0, 2, BOUND_PRIMES[0]) == 8      # (001)^8: the row count
+    assert rows.reduce_rate < 1.0                            # measured, not kept at 1 s
