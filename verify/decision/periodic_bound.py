@@ -410,9 +410,11 @@ def _bound(rows: _Rows, patterns: list, exact_seconds: float | None) -> tuple | 
                     how = "row count"
                 if _value(lead, j, m) > best[0]:
                     best = (_value(lead, j, m), lead, j, how)
-    except BudgetExhausted:
+    except BudgetExhausted as exc:
         left = remaining()
         if left is not None and left <= 0:             # the enclosing limit: not ours
+            exc.stats.setdefault("lower_bound", best[0])       # still certified
+            exc.stats.setdefault("lower_bound_pattern", _word(*best[:3]))
             raise
     if searched and not candidates:
         return None

@@ -82,3 +82,22 @@ def test_a_reduction_that_would_outlast_the_limit_is_not_started():
     with time_limit(10):
         assert _first_full_rank(rows, 0, 2, BOUND_PRIMES[0]) == 8      # (001)^8: the row count
     assert rows.reduce_rate < 1.0                            # measured, not kept at 1 s
+
+
+def test_the_enclosing_limit_running_out_in_the_search_still_carries_the_row_count_value(
+        monkeypatch):
+    import time
+
+    import verify.decision.periodic_bound as periodic_bound
+    from verify.runtime.budget import checkpoint
+
+    def slow(*args):                                         # the limit passes inside the search
+        time.sleep(0.03)
+        checkpoint()
+
+    monkeypatch.setattr(periodic_bound, "_first_full_rank", slow)
+    rows = periodic_bound._Rows(RING.A, RING.C)
+    with pytest.raises(BudgetExhausted) as info, time_limit(0.02):
+        periodic_bound._bound(rows, [(2, 0, j) for j in range(3)], None)
+    assert info.value.stats["lower_bound"] == 24
+    assert info.value.stats["lower_bound_pattern"] == "001" * 8
