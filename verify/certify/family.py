@@ -775,7 +775,8 @@ def check_asymptotic_family_document(doc: dict, *, notes: list[str] | None = Non
     values of the partition theorem (families page) is recomputed (:func:`recomputed_boundary`);
     each value of it is a point piece or a pole, or the answer on both sides of it and at it,
     decided here (:func:`verify.certify.actuation.actuation_holds`), is the piece's, so that
-    the verdict is constant on each interval; an answer that cannot be decided is noted.  Not
+    the verdict is constant on each interval; an answer that cannot be decided there raises
+    BudgetExhausted (not checked: the claim may be false there).  Not
     covered, said in ``notes``: the theorem's caveat on values of degree ``> degree``.
 
     >>> from verify.systems.parametric import ParametricSystem
@@ -1110,7 +1111,8 @@ def _boundary_problems(family, mode: str, varpi: int | None, degree: int, pieces
                        problems: list[str], notes: list[str]) -> None:
     """Every recomputed boundary value (:func:`recomputed_boundary`) is a point piece or a pole;
     one inside an interval piece is a problem when the answer at it or on either side of it
-    differs from the piece's.  ``ranges``: the parsed ``(lo, hi, sample)`` of each piece."""
+    differs from the piece's; when none differs but one cannot be decided, BudgetExhausted (not
+    checked).  ``ranges``: the parsed ``(lo, hi, sample)`` of each piece."""
     name = family.parameter_names[0]
     what = "max_varpi" if varpi is None else f"the verdict under varpi = {varpi}"
     values = recomputed_boundary(family, mode, degree, problems)
@@ -1124,6 +1126,7 @@ def _boundary_problems(family, mode: str, varpi: int | None, degree: int, pieces
         return 1 if lo is not None and lo.compare(v) >= 0 else 0
 
     inside: dict[int, list] = {}
+    undecided: list[str] = []
     points = {ranges[j][0].value_text(name) for j, p in enumerate(pieces) if p["kind"] == "point"}
     ordered = sorted((entry for text, entry in values.items() if text not in points),
                      key=functools.cmp_to_key(lambda a, b: a[0].compare(b[0])))  # a listed text: that point
@@ -1170,8 +1173,11 @@ def _boundary_problems(family, mode: str, varpi: int | None, degree: int, pieces
                                 f"changes: {said[0]} just below, {said[1]} at it, {said[2]} just above ({where} "
                                 f"claims {claim}; cause: {' or '.join(causes)})")
             elif None in answers:
-                notes.append(f"the boundary value {name} = {shown} inside {where} is not listed and {what} "
-                             "there (or next to it) could not be decided: the partition is not checked there")
+                undecided.append(f"the boundary value {name} = {shown} inside {where} is not listed and "
+                                 f"{what} there (or next to it) could not be decided")
+    if undecided and not problems:
+        # the piece's claim is not verified there (it may be false): not checked, never exit 0
+        raise BudgetExhausted("not checked: " + "; ".join(undecided), {"stage": "certify: boundary values"})
 
 
 def _schur_at_point(family, alpha) -> bool:

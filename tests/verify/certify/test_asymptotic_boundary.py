@@ -16,6 +16,7 @@ from verify.certify.documents import check_document
 from verify.certify.family import recomputed_boundary
 from verify.certify.family_forms import circle_polynomials as certify_circle_polynomials
 from verify.exact.algebraic import real_roots
+from verify.runtime.errors import BudgetExhausted
 from verify.family.asymptotic import (_charpoly_of_A, asymptotic_family_document, circle_polynomials,
                                       decide_asymptotic_family)
 from verify.family.polynomials import _univariate
@@ -204,17 +205,43 @@ def test_a_merge_where_the_verdict_does_not_change_passes():
     assert check_document(forged, notes=[]) == []
 
 
-def test_an_undecidable_unlisted_value_is_noted_not_passed_silently():
+def test_an_undecidable_unlisted_value_is_not_checked_never_passed():
     """DIAG at k = sqrt 2 is detectable but the rational realization (with -sqrt 2, where it is
     not) fails: the decision lists the point undecided.  A document that drops it and joins the
-    two detectable intervals passes no check there: certify says so in a note."""
+    two detectable intervals cannot be checked there: certify says not checked (exit 3)."""
     doc = asymptotic_family_document(_decided(DIAG, 0, "detectability"))
     j = next(j for j, p in enumerate(doc["pieces"]) if p["verdict"] is None)
     forged = _merged(doc, j - 1, j + 1, j - 1)
     forged["undecided"] -= 1
-    notes: list = []
-    problems = check_document(forged, notes=notes)
-    assert problems == [] and any("could not be decided" in n and "root:k^2-2" in n for n in notes), notes
+    with pytest.raises(BudgetExhausted, match=r"not checked: .*root:k\^2-2.*could not be decided"):
+        check_document(forged, notes=[])
+
+
+def test_a_false_claim_over_an_undecided_value_is_not_certified(tmp_path, capsys):
+    """The oscillator at k = sqrt 3 has an eigenvalue ratio of order 6 (max_varpi 4 there: the
+    realization, both conjugates alike, fails under varpi = 5), the decision lists it undecided; a
+    document that drops it and claims max_varpi unbounded across it once passed certify (exit 0)
+    with a note.  Now: exit 3, NOT CHECKED, and the genuine document still certifies."""
+    from verify.certify.actuation import actuation_holds
+    from verify.exact.matrices import exact_matrix
+
+    real = exact_matrix([[0, 0, 1, 0], [0, 0, 0, 1], [-1, 0, 0, 3], [0, -1, 1, 0]])  # k = [[0, 3], [1, 0]]
+    obs = exact_matrix([[1, 0, 0, 0], [0, 1, 0, 0]])
+    assert actuation_holds(real, obs, 4, "detectability") and not actuation_holds(real, obs, 5, "detectability")
+    osc = _family([["0", "1"], ["-1", "k"]], [["1", "0"]], box=("33/20", "9/5"), name="osc_sqrt3")
+    doc = asymptotic_family_document(_decided(osc, None, "detectability"))
+    j = next(j for j, p in enumerate(doc["pieces"]) if p["verdict"] is None)
+    assert doc["pieces"][j]["lo"]["minimal_polynomial"] is not None          # k = sqrt 3, undecided
+    forged = _merged(doc, j - 1, j + 1, j - 1)
+    forged["undecided"] -= 1
+    forged["holds"] = forged["undecided"] == 0                                 # every piece decided now
+    assert forged["pieces"][j - 1]["max_varpi"] == "unbounded"
+    path = tmp_path / "forged.json"
+    path.write_text(json.dumps(forged))
+    assert main(["certify", str(path)]) == 3
+    assert "NOT CHECKED" in capsys.readouterr().err
+    path.write_text(json.dumps(doc))
+    assert main(["certify", str(path)]) == 0
 
 
 def test_a_pole_the_document_does_not_list_is_a_problem():
