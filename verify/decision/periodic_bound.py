@@ -82,7 +82,10 @@ class PeriodicLowerBound:
         ``T``: the prefix of ``pattern`` of length ``T - 1`` is unresolved over Q, so the
         worst-case time is at least ``T``.
     pattern : str
-        The first ``T`` bits of ``0^lead 1 (cycle)^ω`` (1 = received); it resolves at ``T``.
+        The first ``T`` bits of ``0^lead 1 (cycle)^ω`` (1 = received); it resolves at ``T``,
+        except when the exact confirmations ran out of ``exact_seconds`` and the row count's
+        value was kept (``certified_by == "row count"``): then only its prefix of length
+        ``T - 1`` is known unresolved (it may resolve later than ``T``).
     lead, cycle : int, str
         The pattern ``0^lead 1 (cycle)^ω`` with ``cycle = 0^j 1``.
     certified_by : {"row count", "kernel vector over Q", "rank over Q", "subspaces over Q"}

@@ -89,6 +89,11 @@ def test_the_exact_confirmations_have_a_limit_of_their_own():
     s = ring_consensus(24, "2/7", [0, 1, 3])
     b = periodic_lower_bound(s.A, s.C, 1, exact_seconds=1e-9)
     assert (b.lower_bound, b.pattern, b.certified_by) == (16, "01" * 8, "row count")
+    # a witness, not an attaining pattern: its prefix one bit shorter is unresolved, but it does
+    # not resolve at 16 (it does at 20), as the docstring of PeriodicLowerBound.pattern says
+    assert not naive_resolved(s.A, s.C, b.pattern[:-1], "observability")
+    assert not naive_resolved(s.A, s.C, b.pattern, "observability")
+    assert naive_resolved(s.A, s.C, "01" * 10, "observability")
     with pytest.raises(BudgetExhausted):               # the enclosing limit still raises
         with time_limit(1e-9):
             periodic_lower_bound(s.A, s.C, 1, exact_seconds=60)
