@@ -81,6 +81,7 @@ def _tamper_time(doc: dict, shift: int) -> dict:
     (lambda d: {**d, "worst_case_pattern": "0000"}, "not admissible"),
     (lambda d: {**d, "duration": ["3", "1/5"]}, "has not reached by time 4"),
     (lambda d: {**d, "verdict": "not_reachable"}, "goes with the verdict reachable"),
+    (lambda d: {**d, "model": "duration(Pi_d=2, nu_d=1/4)"}, "is not that of the duration"),
 ])
 def test_a_tampered_finite_worst_time_is_refused(tmp_path, reachable, tamper, message):
     code, out, err = certify(tamper(reachable), tmp_path)

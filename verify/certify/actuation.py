@@ -943,9 +943,17 @@ class _DurationPatterns:
 def _check_model_worst_time(doc: dict, notes: list[str]) -> list[str]:
     """A worst-time document under the document's automaton or duration bound: patterns
     checked against that model, the certificate and the time as for ``--varpi``."""
-    patterns = (_AutomatonPatterns(doc["automaton"]) if doc.get("automaton") is not None
-                else _DurationPatterns(doc["duration"], doc.get("frequency")))
-    return _check_patterns_worst_time(doc, patterns, notes)
+    if doc.get("automaton") is not None:
+        return _check_patterns_worst_time(doc, _AutomatonPatterns(doc["automaton"]), notes)
+    from verify.dos.models import DosConstraints
+
+    problems = []
+    named = DosConstraints(duration=doc["duration"], frequency=doc.get("frequency")).describe()
+    if doc.get("model") != named:          # the text a reader sees must be the model checked
+        problems.append(f"model {doc.get('model')!r} is not that of the duration/frequency fields "
+                        f"({named!r})")
+    return problems + _check_patterns_worst_time(
+        doc, _DurationPatterns(doc["duration"], doc.get("frequency")), notes)
 
 
 def _check_patterns_worst_time(doc: dict, patterns: Any, notes: list[str]) -> list[str]:

@@ -47,7 +47,7 @@ Exit codes: 0 every admissible pattern is resolved; 1 some pattern is not
 
 When a limit runs out under --varpi, the answer is still a certified lower bound:
 before exploring, the patterns 0^a 1 (0^j 1)^omega (a, j <= K) are followed to their
-first resolution, exactly, and exit 3 says "worst-case time at least T (attained by
+first resolution, exactly, and exit 3 says "worst-case time at least T (witnessed by
 (001)^86), the exact value not determined within the limit"; the --json document
 adds lower_bound (T) and lower_bound_pattern (the first T bits of that pattern: one
 bit shorter, it is still unresolved).
@@ -272,7 +272,7 @@ def lower_bound_text(stats: dict) -> str:
         return ""
     from verify.decision.periodic_bound import power_text
 
-    return (f"; worst-case time at least {stats['lower_bound']} (attained by "
+    return (f"; worst-case time at least {stats['lower_bound']} (witnessed by "
             f"{power_text(stats['lower_bound_pattern'])}), the exact value not determined within "
             "the limit")
 

@@ -59,7 +59,7 @@ def test_cli_exit_3_says_the_bound(ring_file, capsys):
     assert main(["worst-time", ring_file, "--varpi", "2", "--max-states", "20"]) == 3
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1
-    assert err.endswith("; worst-case time at least 24 (attained by (001)^8), the exact value not "
+    assert err.endswith("; worst-case time at least 24 (witnessed by (001)^8), the exact value not "
                         "determined within the limit\n")
     assert main(["worst-time", ring_file, "--varpi", "2", "--max-states", "20", "--json"]) == 3
     doc = json.loads(capsys.readouterr().out)
@@ -88,6 +88,6 @@ def test_a_killed_child_names_the_relayed_bound_on_stderr(monkeypatch, capsys):
     args = argparse.Namespace(command="worst-time", json=True, progress=False)
     assert app._run_watched(args, 0.3) == 3
     captured = capsys.readouterr()
-    assert "worst-case time at least 24 (attained by (001)^8)" in captured.err
+    assert "worst-case time at least 24 (witnessed by (001)^8)" in captured.err
     doc = json.loads(captured.out)
     assert doc["lower_bound"] == 24 and "at least 24" in doc["error"]
