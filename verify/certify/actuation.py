@@ -213,6 +213,78 @@ def _lifted_unstable(A: flint.fmpq_mat, M: flint.fmpq_mat, cycle: str, mode: str
     return not is_schur_matrix(restricted)
 
 
+class _LiftedResidues:
+    """:func:`_lifted_unstable` for many patterns of one length ``L``, sharing the work.
+
+    Every pattern of length ``L`` has the same ``G = A^L`` (or its transpose), and the rows of
+    its ``H`` are the rows ``P_o`` of the received residues ``o``; the hidden subspace
+    ``ker [H; HG; ...; HG^{n-1}]`` is the intersection over those ``o`` of
+    ``ker [P_o; P_o G; ...; P_o G^{n-1}]``.  So the reduced row basis of each residue's
+    block is computed once, the patterns' row spaces grow one residue at a time along the
+    shared prefixes of the enumeration (at most ``n`` rows, never the whole stack), a full
+    row space (no hidden state) answers at once, and the Schur test on the restricted map is
+    kept per row space (it depends only on the subspace).  The answers are those of
+    :func:`_lifted_unstable` pattern by pattern.
+    """
+
+    def __init__(self, A: flint.fmpq_mat, M: flint.fmpq_mat, L: int, mode: str):
+        self.n, self.L = A.nrows(), L
+        F = A ** L
+        if mode == "detectability":
+            self.G, rows, P = F, [], M
+            for _ in range(L):
+                rows.append(P)
+                P = P * A
+        else:
+            self.G, rows, P = F.transpose(), [None] * L, M
+            for o in range(L - 1, -1, -1):      # P_o = (A^{L-1-o} M)^T
+                rows[o] = P.transpose()
+                P = A * P
+        self._residue = [None] * L
+        self._rows_of = rows
+        self._spaces: dict = {(): flint.fmpq_mat(0, self.n)}
+        self._verdicts: dict = {}
+
+    def _basis(self, M: flint.fmpq_mat) -> flint.fmpq_mat:
+        R, r = M.rref()
+        return flint.fmpq_mat(r, self.n, R.entries()[: r * self.n])
+
+    def _residue_basis(self, o: int) -> flint.fmpq_mat:
+        if self._residue[o] is None:
+            blocks, cur = [], self._rows_of[o]
+            for _ in range(self.n):
+                checkpoint({"stage": "certify actuation: lifted pair"})
+                blocks.append(cur)
+                cur = cur * self.G
+            self._residue[o] = self._basis(vstack(blocks, cols=self.n))
+        return self._residue[o]
+
+    def _space(self, received: tuple) -> flint.fmpq_mat:
+        if received not in self._spaces:
+            head = self._space(received[:-1])
+            if head.nrows() == self.n:
+                self._spaces[received] = head
+            else:
+                both = vstack([head, self._residue_basis(received[-1])], cols=self.n)
+                self._spaces[received] = self._basis(both)
+        return self._spaces[received]
+
+    def unstable(self, pattern: str) -> bool:
+        """``pattern^ω`` (length ``L``, from time 0) defeats the mode."""
+        S = self._space(tuple(o for o in range(self.L) if pattern[o] == "1"))
+        if S.nrows() == self.n:
+            return False
+        key = tuple(S.entries())
+        if key not in self._verdicts:
+            V, G = nullspace(S), self.G
+            Vt = V.transpose()
+            restricted = (Vt * V).inv() * Vt * G * V
+            if V * restricted != G * V:  # pragma: no cover (the kernel is G-invariant)
+                raise AssertionError("lifted hidden subspace is not invariant")
+            self._verdicts[key] = not is_schur_matrix(restricted)
+        return self._verdicts[key]
+
+
 # -- certificates ---------------------------------------------------------------------
 
 def check_actuation_certificate(A: Any, M: Any, varpi: int, mode: str, cert: Any) -> list[str]:
@@ -354,8 +426,8 @@ def actuation_holds(A: Any, M: Any, varpi: int, mode: str) -> bool | None:
         L = eigenvalue_ratio_period(A)
         if L > MAX_CHECKED_PERIOD:
             return None
-        return not any(_lifted_unstable(A, M, pattern, mode)
-                       for pattern in _residue_patterns(L, varpi + 1))
+        lifted = _LiftedResidues(A, M, L, mode)
+        return not any(lifted.unstable(pattern) for pattern in _residue_patterns(L, varpi + 1))
     split = _Split(A)
     B_N, B_I = split.coords(M)
     if split.r:
