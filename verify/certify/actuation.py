@@ -890,8 +890,23 @@ def check_threshold_document(doc: dict, inner_check, *, notes: list[str] | None 
 
 # -- worst-time documents under a finite automaton -------------------------------------------
 
+def _entries_key(M: flint.fmpq_mat) -> tuple:
+    # (numerator, denominator) pairs: equal exactly when the entries are, and hashed as plain
+    # ints (hashing an fmpq goes through a Fraction, ~1 us per entry)
+    return tuple((int(e.p), int(e.q)) for e in M.entries())
+
+
 def _subspace_key(S: flint.fmpq_mat) -> tuple:
-    return tuple(S.transpose().rref()[0].entries()) if S.ncols() else ()
+    return _entries_key(S.transpose().rref()[0]) if S.ncols() else ()
+
+
+def _span_and_rows(M: flint.fmpq_mat) -> tuple[flint.fmpq_mat, flint.fmpq_mat]:
+    """``_columns(M)`` and the reduced rows it is the transpose of, from one reduction (they
+    are their own reduced form: ``_subspace_key`` of the span is their ``_entries_key``)."""
+    n = M.nrows()
+    R, r = M.transpose().rref() if M.ncols() else (None, 0)
+    rows = flint.fmpq_mat(r, n, R.entries()[: r * n]) if r else flint.fmpq_mat(0, n)
+    return rows.transpose(), rows
 
 
 def _functional_problems(A, B, prefix: str, cycle: str, w: Any) -> list[str]:
@@ -1063,12 +1078,17 @@ def _check_patterns_worst_time(doc: dict, patterns: Any, notes: list[str]) -> li
     for k in range(T):
         checkpoint({"stage": "certify actuation: model layers", "time": k})
         nxt: dict = {}
+        target = A ** min(k + 1, n) if mode != "reachability" else None
         for (_, q), S in layer.items():
-            AS = A * S
+            AS, spans = A * S, {}
             for bit, v in patterns.successors(q):
-                S2 = _columns(hstack([AS, B]) if bit else AS)
-                if not _reached(S2, A ** min(k + 1, n), n, mode):
-                    nxt[(_subspace_key(S2), v)] = S2
+                if bit not in spans:
+                    S2, rows = _span_and_rows(hstack([AS, B]) if bit else AS)
+                    spans[bit] = None if _reached(S2, target, n, mode) else \
+                        (S2, _entries_key(rows) if rows.nrows() else ())
+                if spans[bit] is not None:
+                    S2, key = spans[bit]
+                    nxt[(key, v)] = S2
         if len(nxt) > MAX_CHECKED_STATES:
             notes.append(f"upper bound not checked: more than {MAX_CHECKED_STATES} states in a layer")
             return problems
