@@ -816,10 +816,18 @@ def check_asymptotic_family_document(doc: dict, *, notes: list[str] | None = Non
     if doc["n"] != family.n:
         problems.append("n does not match A")
 
+    parsed: dict = {}
+
     def value(entry: dict | None):
+        # a boundary value is written up to five times (the ends of its neighbours, its own
+        # point piece's ends and sample) and parsing an algebraic one (factoring, Sturm
+        # counts) is the costly part: each text is parsed once
         if entry is None:
             return None
-        return parse_point(f"{name}={entry['value']}", (param,))[name]
+        text = entry["value"]
+        if text not in parsed:
+            parsed[text] = parse_point(f"{name}={text}", (param,))[name]
+        return parsed[text]
 
     pieces = doc["pieces"]
     poles = [value(p) for p in doc["poles"]]
@@ -841,7 +849,7 @@ def check_asymptotic_family_document(doc: dict, *, notes: list[str] | None = Non
         problems.append("the last piece does not end at the upper end of the box")
     for i, (p, q) in enumerate(zip(pieces, pieces[1:]), 1):
         a, b = value(p["hi"]), value(q["lo"])
-        if a is None or b is None or a.compare(b) != 0:
+        if a is None or b is None or not (a is b or a.compare(b) == 0):   # one text, one value
             problems.append(f"pieces {i} and {i + 1} do not meet end to end")
             continue
         if p["kind"] == "point" and q["kind"] == "point":
@@ -854,7 +862,8 @@ def check_asymptotic_family_document(doc: dict, *, notes: list[str] | None = Non
         where = f"piece {i} ({_piece_text(p, name)})"
         lo, hi, s = value(p["lo"]), value(p["hi"]), value(p["sample"])
         if p["kind"] == "point":
-            if lo is None or hi is None or lo.compare(hi) != 0 or s.compare(lo) != 0:
+            if lo is None or hi is None or not (lo is hi or lo.compare(hi) == 0) or \
+                    not (s is lo or s.compare(lo) == 0):
                 problems.append(f"{where}: a point whose ends or sample differ")
                 continue
         elif (lo is not None and s.compare(lo) <= 0) or (hi is not None and s.compare(hi) >= 0) \
