@@ -34,7 +34,8 @@ def _worst_pattern(A, B, model, mode, T):
 
 def _doc(A, B, mode, bound, T, pattern):
     return {"kind": "actuation_worst_time", "system": "test", "n": A.nrows(), "inputs": B.ncols(),
-            "varpi": None, "mode": mode, "model": "duration", "worst_case_time": T,
+            "varpi": None, "mode": mode, "model": DosConstraints(duration=bound).describe(),
+            "worst_case_time": T,
             "worst_case_pattern": pattern, "verdict": _WORD[mode], "certificate": None,
             "method": "test", "states": 0, "seconds": None, "A": matrix_to_strings(A),
             "B": matrix_to_strings(B), "duration": [str(b) for b in bound]}
@@ -55,3 +56,9 @@ def test_the_layered_check_agrees_with_the_recursion(plant, mode, bound):
     assert check_document(_doc(A, B, mode, bound, T, pattern), notes=[]) == []
     short = check_document(_doc(A, B, mode, bound, T - 1, pattern[:-1]), notes=[])
     assert any(f"has not reached by time {T - 1}" in p for p in short), short
+    # a claim of T - 1 whose own pattern does first reach at T - 1: only the exhaustive check of
+    # every admissible pattern (the layers, with their subspace keys) can refuse it
+    earlier = _worst_pattern(A, B, model, mode, T - 1) if T > 1 else None
+    if earlier is not None:
+        forged = check_document(_doc(A, B, mode, bound, T - 1, earlier), notes=[])
+        assert any(f"has not reached by time {T - 1}" in p for p in forged), forged
