@@ -74,6 +74,11 @@ family is SYSTEM's (--at is refused for a family document).  A family document o
 control packets ('decide FAMILY --mode reachability|controllability') is checked through its
 transposed family document and its point documents; one of 'decide FAMILY --nu-d-threshold'
 by the regular point, its point documents and certify's own candidates and thresholds.
+A partition document of one parameter ('decide FAMILY --mode detectability|stabilizability',
+kind "asymptotic_family") by its pieces (ascending, covering the box, each sample inside its
+piece, each certificate the family's plant there) and by the boundary values recomputed with
+certify's own algorithms: an unlisted one where the verdict changes rejects the document (exit
+1), one that cannot be decided is not checked (exit 3); --require-complete does not apply.
 
 JSON keys (--json): file, valid, verdict, complete (family documents: the exceptional set
 was shown complete; null for a single plant), complete_reason (why not, else null),
