@@ -117,26 +117,10 @@ def _describe(doc: dict) -> str:
         verdict = word if g["verdict"] == "observable" else f"NOT {word}"
         lines.append(f"  generic: varpi = {doc['varpi']}: {verdict} (max_varpi = {g['max_varpi']}, period "
                      f"L = {g['period']}; decided at the regular point {where})")
-    if len(names) == 1:
-        what = "max_varpi" if doc["varpi"] is None else "the verdict"
-        pts = doc["exceptional_points"]
-        lines.append(f"  exceptional values of {names[0]} (degree <= {doc['degree']}, where {what} differs; "
-                     f"complete): {len(pts) if pts else 'none'}")
-        for p in pts:
-            verdict = word.lower() if p["verdict"] == "observable" else f"not {word.lower()}"
-            lines.append(f"    {_value_line(names[0], p)}: max_varpi = {p['max_varpi']}, "
-                         f"{verdict} [{'; '.join(p['cause'])}]")
-        higher = doc["higher_degree_candidates"]
-        if higher:
-            degrees = sorted({h["degree"] for h in higher})
-            lines.append(f"  candidates of degree > {doc['degree']} (no verdict): {len(higher)} "
-                         f"(degrees {', '.join(map(str, degrees))}; see --json)")
-    else:
-        lines.append("  conditions under which the answer can differ (hypersurfaces; not complete):")
-        for c in doc["exceptional_conditions"]:
-            lines.append(f"    {c['polynomial']} = 0  [{'; '.join(c['cause'])}]")
-    lines.append(f"  reason: {doc['reason']}")
-    return "\n".join(lines)
+    def verdict(p: dict) -> str:
+        return word.lower() if p["verdict"] == "observable" else f"not {word.lower()}"
+
+    return _exceptional_text(doc, names, lines, verdict)
 
 
 def run_family_decide(args) -> int:
@@ -185,6 +169,12 @@ def _describe_actuation(doc: dict) -> str:
         lines.append(f"  generic: varpi = {doc['varpi']}: {g['verdict'].replace('_', ' ').upper()} "
                      f"(max_varpi = {g['max_varpi']}, period L = {g['period']}; decided at the regular "
                      f"point {where})")
+    return _exceptional_text(doc, names, lines, lambda p: p["verdict"].replace("_", " "))
+
+
+def _exceptional_text(doc: dict, names: list, lines: list[str], verdict) -> str:
+    """The exceptional values (one parameter) or conditions (several) and the reason, after
+    ``lines``; ``verdict(point)`` words a point's verdict."""
     if len(names) == 1:
         what = "max_varpi" if doc["varpi"] is None else "the verdict"
         pts = doc["exceptional_points"]
@@ -192,7 +182,7 @@ def _describe_actuation(doc: dict) -> str:
                      f"complete): {len(pts) if pts else 'none'}")
         for p in pts:
             lines.append(f"    {_value_line(names[0], p)}: max_varpi = {p['max_varpi']}, "
-                         f"{p['verdict'].replace('_', ' ')} [{'; '.join(p['cause'])}]")
+                         f"{verdict(p)} [{'; '.join(p['cause'])}]")
         higher = doc["higher_degree_candidates"]
         if higher:
             degrees = sorted({h["degree"] for h in higher})
