@@ -28,6 +28,7 @@ from array import array
 
 import flint
 
+from verify.decision.periodic_bound import BOUND_PRIMES
 from verify.dos.consecutive import ProgressCallback
 from verify.exact.matrices import rank
 from verify.worsttime.explore_result import WorstCaseResult
@@ -41,8 +42,9 @@ __all__ = [
     "runs_modulo_primes",
 ]
 
-#: Primes for the modular exploration, tried in order (then the layered exploration over Q).
-PRIMES = (2**61 - 1, 2**62 - 57)
+#: Primes for the modular exploration, tried in order (then the layered exploration over Q):
+#: those of the certified lower bound that worst-time computes first (one definition).
+PRIMES = BOUND_PRIMES
 
 
 
