@@ -66,7 +66,7 @@ from verify.exact.algebraic import MAX_ROOT_DEGREE, RealAlgebraic, real_roots
 from verify.exact.expressions import factor_polynomial
 from verify.exact.schur import is_schur_stable_at
 from verify.family.conditions import DEFAULT_DEGREE, _validate_degree
-from verify.family.decide import _conditions
+from verify.family.decide import check_box_is_not_a_point, _conditions
 from verify.family.polynomials import _by_power, _ctx, _univariate
 from verify.family.actuation import transposed_family
 from verify.runtime.budget import checkpoint, time_limit
@@ -449,10 +449,7 @@ def decide_asymptotic_family(family: ParametricSystem, varpi: int | None = None,
         raise InputError(f"family {family.name} has {len(names)} parameters ({', '.join(names)}): "
                          f"{mode} of a family is decided for one parameter only (fix the others, or "
                          "decide a point with --at)")
-    for p in family.parameters:
-        if p.min is not None and p.min == p.max:
-            raise InputError(f"the box of {p.name} is the single point {p.name} = {p.min}: decide it with "
-                             f"--at {p.name}={p.min}")
+    check_box_is_not_a_point(family)
     pair = family if mode == "detectability" else transposed_family(family)
     param = family.parameters[0]
     with time_limit(timeout, what="decide_family"):

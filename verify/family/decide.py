@@ -62,6 +62,7 @@ from verify.symbolic.points import point_text
 from verify.systems.parametric import ParametricSystem
 
 __all__ = [
+    "check_box_is_not_a_point",
     "MAX_LISTED_DEGREE",
     "GenericAnswer",
     "ExceptionalPoint",
@@ -379,10 +380,7 @@ def _decide_family(family, varpi, mode, degree, max_states, progress, partial) -
     partial = {} if partial is None else partial
     names = tuple(family.parameter_names)
     one = len(names) == 1
-    for p in family.parameters:
-        if p.min is not None and p.min == p.max:
-            raise InputError(f"the box of {p.name} is the single point {p.name} = {p.min}: decide it with "
-                             f"--at {p.name}={p.min}")
+    check_box_is_not_a_point(family)
 
     def stage(text: str, **more: Any) -> None:
         partial["stage"] = text
@@ -523,3 +521,21 @@ def _reason(family, structure, generic, varpi, degree, one, poles, stats, mode) 
         parts.append("the family is undefined (excluded) where " +
                      " or ".join(f"{p} = 0" for p in poles))
     return "; ".join(parts)
+
+
+def check_box_is_not_a_point(family: ParametricSystem) -> None:
+    """Refuse a box that is a single point for some parameter (bad input: decide that point with
+    ``--at``), before any family work.
+
+    >>> from fractions import Fraction
+    >>> from verify.symbolic.parameters import Parameter
+    >>> half = Fraction(1, 2)
+    >>> check_box_is_not_a_point(ParametricSystem("s", (Parameter("p", half, half),), [["p"]], [["1"]]))
+    Traceback (most recent call last):
+    ...
+    verify.runtime.errors.InputError: the box of p is the single point p = 1/2: decide it with --at p=1/2
+    """
+    for p in family.parameters:
+        if p.min is not None and p.min == p.max:
+            raise InputError(f"the box of {p.name} is the single point {p.name} = {p.min}: decide it with "
+                             f"--at {p.name}={p.min}")

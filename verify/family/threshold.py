@@ -36,7 +36,7 @@ from typing import Any
 
 from verify.family.actuation import FAMILY_ACTUATION_MODES, transposed_family
 from verify.family.conditions import DEFAULT_DEGREE, _validate_degree
-from verify.family.decide import _candidate_roots, _conditions, _generic_point
+from verify.family.decide import check_box_is_not_a_point, _candidate_roots, _conditions, _generic_point
 from verify.family.documents import _box, _point_json
 from verify.family.structure import family_structure
 from verify.runtime.budget import checkpoint, time_limit
@@ -173,10 +173,7 @@ def nu_d_threshold_family(family: ParametricSystem, mode: str = "observability",
         mode = validate_mode(mode)
     degree = _validate_degree(degree)
     partial = {} if partial is None else partial
-    for p in family.parameters:
-        if p.min is not None and p.min == p.max:
-            raise InputError(f"the box of {p.name} is the single point {p.name} = {p.min}: decide it with "
-                             f"--at {p.name}={p.min}")
+    check_box_is_not_a_point(family)
 
     def stage(text: str, **more: Any) -> None:
         partial["stage"] = text
